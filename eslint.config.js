@@ -1,0 +1,33 @@
+// @ts-check
+import js from '@eslint/js';
+import tseslint from 'typescript-eslint';
+import globals from 'globals';
+
+export default tseslint.config(
+  { ignores: ['dist', 'node_modules', 'coverage'] },
+  js.configs.recommended,
+  ...tseslint.configs.recommended,
+  {
+    languageOptions: { globals: { ...globals.node, ...globals.browser } },
+    rules: {
+      '@typescript-eslint/no-unused-vars': ['error', { argsIgnorePattern: '^_' }],
+      'no-new-func': 'error',
+      'no-eval': 'error',
+    },
+  },
+  {
+    // The pure core: no DOM, no UI layers, no third-party adapters other than its own.
+    files: ['src/cas/**', 'src/dynamics/**', 'src/numeric/**', 'src/robot/**'],
+    rules: {
+      'no-restricted-imports': [
+        'error',
+        {
+          patterns: [
+            { group: ['**/ui/**', '**/view3d/**', '**/worker/**', '**/cli/**'], message: 'The core may not import outer layers.' },
+            { group: ['three', 'katex'], message: 'The core may not import presentation libraries.' },
+          ],
+        },
+      ],
+    },
+  },
+);

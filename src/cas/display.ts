@@ -1,0 +1,154 @@
+/**
+ * Display expressions: the pretty, non-canonical forms made at the end for people
+ * (factored coefficients, terms grouped by q̈_k, q̇_j q̇_k and gravity), and their printers
+ * to plain text and LaTeX. Canonical Polys are for computing; DExprs only for showing.
+ */
+import { Rational } from './rational';
+import { DEFAULT_STYLE, varLatex, varText, type NameStyle, type Printers } from './names';
+import { Poly } from './poly';
+import { compareMonomialsForDisplay, compareVarsForDisplay } from './order';
+
+export type DExpr =
+  | { readonly t: 'num'; readonly r: Rational }
+  | { readonly t: 'var'; readonly index: number; readonly exp: number }
+  /** c · Π factors, the factors positive (vars, sums, powers of sums). */
+  | { readonly t: 'mul'; readonly c: Rational; readonly factors: readonly DExpr[] }
+  | { readonly t: 'add'; readonly terms: readonly DExpr[] }
+  | { readonly t: 'pow'; readonly base: DExpr; readonly exp: number };
+
+export function num(r: Rational): DExpr {
+  return { t: 'num', r };
+}
+
+export function mul(c: Rational, factors: DExpr[]): DExpr {
+  const flat: DExpr[] = [];
+  for (const f of factors) {
+    if (f.t === 'mul') {
+      c = c.mul(f.c);
+      flat.push(...f.factors);
+    } else if (f.t === 'num') c = c.mul(f.r);
+    else flat.push(f);
+  }
+  if (c.isZero()) return num(Rational.ZERO);
+  if (flat.length === 0) return num(c);
+  if (flat.length === 1 && c.isOne()) return flat[0]!;
+  return { t: 'mul', c, factors: flat };
+}
+
+export function add(terms: DExpr[]): DExpr {
+  const flat: DExpr[] = [];
+  for (const t of terms) {
+    if (t.t === 'add') flat.push(...t.terms);
+    else if (!(t.t === 'num' && t.r.isZero())) flat.push(t);
+  }
+  if (flat.length === 0) return num(Rational.ZERO);
+  if (flat.length === 1) return flat[0]!;
+  return { t: 'add', terms: flat };
+}
+
+/** The expanded display form of a Poly: its terms in display order. */
+export function expanded(p: Poly): DExpr {
+  const entries = [...p.terms].sort((a, b) => compareMonomialsForDisplay(a[0], b[0]));
+  return add(entries.map(([m, c]) => monomialExpr(c, m)));
+}
+
+export function monomialExpr(c: Rational, m: string): DExpr {
+  const factors: DExpr[] = [];
+  for (let k = 0; k < m.length; k++) {
+    const x = m.charCodeAt(k);
+    factors.push({ t: 'var', index: x >> 4, exp: x & 15 });
+  }
+  factors.sort((a, b) => compareVarsForDisplay((a as { index: number }).index, (b as { index: number }).index));
+  return mul(c, factors);
+}
+
+
+function sign(d: DExpr): number {
+  if (d.t === 'num') return d.r.sign();
+  if (d.t === 'mul') return d.c.sign();
+  return 1;
+}
+
+function negate(d: DExpr): DExpr {
+  if (d.t === 'num') return num(d.r.neg());
+  if (d.t === 'mul') return { ...d, c: d.c.neg() };
+  return mul(Rational.MINUS_ONE, [d]);
+}
+
+/** Plain text, parseable by nerdamer and by most CAS: `2*m2*a2*C2 - Ixx3*S2^2`. */
+export function toText(d: DExpr, style: NameStyle = DEFAULT_STYLE): string {
+  const printers = makePrinters(style);
+  const go = (e: DExpr): string => {
+    switch (e.t) {
+      case 'num':
+        return e.r.toString();
+      case 'var': {
+        const name = varText(e.index, style, printers);
+        return e.exp === 1 ? name : `${name}^${e.exp}`;
+      }
+      case 'pow':
+        return `(${go(e.base)})^${e.exp}`;
+      case 'add':
+        return e.terms
+          .map((t, i) => {
+            const s = sign(t);
+            const body = go(s < 0 ? negate(t) : t);
+            return i === 0 ? (s < 0 ? `-${body}` : body) : s < 0 ? ` - ${body}` : ` + ${body}`;
+          })
+          .join('');
+      case 'mul': {
+        const parts = e.factors.map((f) => (f.t === 'add' ? `(${go(f)})` : go(f)));
+        const a = e.c.abs();
+        if (!a.isOne()) parts.unshift(a.toString());
+        return (e.c.sign() < 0 ? '-' : '') + parts.join('*');
+      }
+    }
+  };
+  return go(d);
+}
+
+/** LaTeX for KaTeX: `2 m_{2} a_{2} C_{2} - I_{xx3} S_{2}^{2}`. */
+export function toLatex(d: DExpr, style: NameStyle = DEFAULT_STYLE): string {
+  const printers = makePrinters(style);
+  const go = (e: DExpr): string => {
+    switch (e.t) {
+      case 'num':
+        return rationalLatex(e.r);
+      case 'var': {
+        const name = varLatex(e.index, style, printers);
+        return e.exp === 1 ? name : `${name}^{${e.exp}}`;
+      }
+      case 'pow':
+        return `\\left(${go(e.base)}\\right)^{${e.exp}}`;
+      case 'add':
+        return e.terms
+          .map((t, i) => {
+            const s = sign(t);
+            const body = go(s < 0 ? negate(t) : t);
+            return i === 0 ? (s < 0 ? `-${body}` : body) : s < 0 ? ` - ${body}` : ` + ${body}`;
+          })
+          .join('');
+      case 'mul': {
+        const parts = e.factors.map((f) => (f.t === 'add' ? `\\left(${go(f)}\\right)` : go(f)));
+        const a = e.c.abs();
+        if (!a.isOne()) parts.unshift(rationalLatex(a));
+        return (e.c.sign() < 0 ? '-' : '') + parts.join(' ');
+      }
+    }
+  };
+  return go(d);
+}
+
+function rationalLatex(r: Rational): string {
+  if (r.isInteger()) return r.toString();
+  const s = r.sign() < 0 ? '-' : '';
+  const a = r.abs();
+  return `${s}\\frac{${a.n}}{${a.d}}`;
+}
+
+function makePrinters(style: NameStyle): Printers {
+  return {
+    text: (p) => toText(expanded(p), style),
+    latex: (p) => toLatex(expanded(p), style),
+  };
+}

@@ -1,0 +1,198 @@
+/**
+ * Factoring for display (the 1988 paper's FCTR): pulls out the numeric content and the
+ * common monomial, finds binomial factors such as (Q3 + Z3) by exact division, and
+ * collects terms by their kinematic part (sines, cosines, prismatic q) with factored
+ * coefficients, keeping whichever form prints shorter. Every rewrite is bounded (term
+ * counts, depth), and the result denotes the same polynomial (tests re-expand it).
+ *
+ * Factoring works in the plain polynomial ring (products are not reduced modulo
+ * sin² + cos² − 1), so the factored form equals the canonical one as a function.
+ */
+import { Rational, gcd } from './rational';
+import { add, expanded, monomialExpr, mul, num, toText, type DExpr } from './display';
+import { divides, exponentOf, gcdMonomial, monomialOf, quotient, type Monomial } from './monomial';
+import { compareLex } from './order';
+import { Poly, type Terms } from './poly';
+import { varInfo } from './variables';
+
+/** Polynomials with more terms than this are grouped, but not searched for factors. */
+const MAX_TERMS_TO_FACTOR = 200;
+const MAX_DEPTH = 6;
+
+export function factorForDisplay(p: Poly): DExpr {
+  return factorRec(p, 0);
+}
+
+function factorRec(p: Poly, depth: number): DExpr {
+  if (p.isZero()) return num(Rational.ZERO);
+  if (p.size === 1) {
+    const [m, c] = [...p.terms][0]!;
+    return monomialExpr(c, m);
+  }
+  const { content, common, rest } = splitContent(p);
+  const head = monomialExpr(content, common);
+  const inner = depth >= MAX_DEPTH ? expanded(rest) : factorPrimitive(rest, depth);
+  return mul(Rational.ONE, [head, inner]);
+}
+
+/** p = content · common · rest, with rest primitive and its leading coefficient positive. */
+function splitContent(p: Poly): { content: Rational; common: Monomial; rest: Poly } {
+  let numGcd = 0n;
+  let denLcm = 1n;
+  let common: Monomial | undefined;
+  let first: Rational | undefined;
+  for (const [m, c] of p.terms) {
+    numGcd = gcd(numGcd, c.n);
+    denLcm = (denLcm / gcd(denLcm, c.d)) * c.d;
+    common = common === undefined ? m : gcdMonomial(common, m);
+    first ??= c;
+  }
+  let content = Rational.of(numGcd, denLcm);
+  // Make the first displayed term positive.
+  const lead = expandedFirstCoefficient(p) ?? first!;
+  if (lead.sign() < 0) content = content.neg();
+  const acc: Terms = new Map();
+  for (const [m, c] of p.terms) acc.set(quotient(m, common!), c.div(content));
+  return { content, common: common!, rest: Poly.fromCanonicalTerms(acc) };
+}
+
+function expandedFirstCoefficient(p: Poly): Rational | undefined {
+  const e = expanded(p);
+  const t = e.t === 'add' ? e.terms[0]! : e;
+  return t.t === 'mul' ? t.c : t.t === 'num' ? t.r : Rational.ONE;
+}
+
+function factorPrimitive(q: Poly, depth: number): DExpr {
+  const candidates: DExpr[] = [expanded(q)];
+  if (q.size <= MAX_TERMS_TO_FACTOR) {
+    const split = findBinomialFactor(q);
+    if (split) {
+      candidates.push(mul(Rational.ONE, [factorRec(split.factor, depth + 1), factorRec(split.cofactor, depth + 1)]));
+    }
+  }
+  const grouped = groupByKinematics(q, depth);
+  if (grouped) candidates.push(grouped);
+  let best = candidates[0]!;
+  let bestLen = toText(best).length;
+  for (const c of candidates.slice(1)) {
+    const len = toText(c).length;
+    if (len < bestLen) {
+      best = c;
+      bestLen = len;
+    }
+  }
+  return best;
+}
+
+function isKinematic(index: number): boolean {
+  const v = varInfo(index);
+  return v.joint !== undefined && (v.kind === 'sin' || v.kind === 'cos' || v.kind === 'q');
+}
+
+/** Σ_k (factored coefficient_k) · kinematic monomial_k, when that groups anything. */
+function groupByKinematics(q: Poly, depth: number): DExpr | undefined {
+  const groups = new Map<Monomial, Terms>();
+  for (const [m, c] of q.terms) {
+    let kin = '';
+    let par = '';
+    for (let k = 0; k < m.length; k++) {
+      const ch = m[k]!;
+      if (isKinematic(m.charCodeAt(k) >> 4)) kin += ch;
+      else par += ch;
+    }
+    let g = groups.get(kin);
+    if (!g) groups.set(kin, (g = new Map()));
+    g.set(par, c);
+  }
+  if (groups.size <= 1 || groups.size === q.size) return undefined;
+  const parts = [...groups].sort((a, b) => b[1].size - a[1].size || (a[0] < b[0] ? -1 : 1));
+  return add(
+    parts.map(([kin, terms]) => {
+      const coef = Poly.fromCanonicalTerms(terms);
+      return mul(Rational.ONE, [factorRec(coef, depth + 1), monomialExpr(Rational.ONE, kin)]);
+    }),
+  );
+}
+
+/**
+ * Looks for a factor x + b/(d·a) from q = a x^d + b x^(d−1) + … with a a single term (the
+ * linear factor of a perfect power or of an exact product), confirmed by exact division.
+ */
+function findBinomialFactor(q: Poly): { factor: Poly; cofactor: Poly } | undefined {
+  for (const index of q.variables()) {
+    let d = 0;
+    for (const m of q.terms.keys()) d = Math.max(d, exponentOf(m, index));
+    if (d === 0) continue;
+    const top: Terms = new Map();
+    const next: Terms = new Map();
+    for (const [m, c] of q.terms) {
+      const e = exponentOf(m, index);
+      if (e === d) top.set(quotient(m, monomialOf(index, d)), c);
+      else if (e === d - 1) next.set(d - 1 === 0 ? m : quotient(m, monomialOf(index, d - 1)), c);
+    }
+    if (top.size !== 1 || next.size === 0) continue;
+    const [am, ac] = [...top][0]!;
+    const scale = ac.mul(Rational.int(BigInt(d)));
+    const lin: Terms = new Map([[monomialOf(index, 1), Rational.ONE]]);
+    let ok = true;
+    for (const [m, c] of next) {
+      if (!divides(am, m)) {
+        ok = false;
+        break;
+      }
+      lin.set(quotient(m, am), c.div(scale));
+    }
+    if (!ok || lin.size < 2) continue;
+    const factor = Poly.fromCanonicalTerms(lin);
+    const cofactor = exactDivide(q, factor);
+    if (cofactor) return { factor, cofactor };
+  }
+  return undefined;
+}
+
+function leadingTerm(p: Terms): [Monomial, Rational] | undefined {
+  let best: [Monomial, Rational] | undefined;
+  for (const e of p) if (!best || compareLex(e[0], best[0]) > 0) best = e;
+  return best;
+}
+
+/** q / f in the plain polynomial ring when f divides q exactly, else undefined. */
+export function exactDivide(q: Poly, f: Poly): Poly | undefined {
+  const lf = leadingTerm(f.terms);
+  if (!lf) return undefined;
+  const rem: Terms = new Map(q.terms);
+  const quo: Terms = new Map();
+  let steps = 0;
+  while (rem.size > 0) {
+    if (++steps > 10_000) return undefined;
+    const lr = leadingTerm(rem)!;
+    if (!divides(lf[0], lr[0])) return undefined;
+    const qm = quotient(lr[0], lf[0]);
+    const qc = lr[1].div(lf[1]);
+    quo.set(qm, (quo.get(qm) ?? Rational.ZERO).add(qc));
+    const t = Poly.fromCanonicalTerms(new Map([[qm, qc]])).mulPlain(f);
+    for (const [m, c] of t.terms) {
+      const s = (rem.get(m) ?? Rational.ZERO).sub(c);
+      if (s.isZero()) rem.delete(m);
+      else rem.set(m, s);
+    }
+  }
+  for (const [m, c] of quo) if (c.isZero()) quo.delete(m);
+  return Poly.fromCanonicalTerms(quo);
+}
+
+/** Re-expands a display expression as a plain polynomial (for tests and checks). */
+export function expandDisplay(d: DExpr): Poly {
+  switch (d.t) {
+    case 'num':
+      return Poly.constant(d.r);
+    case 'var':
+      return Poly.fromCanonicalTerms(new Map([[monomialOf(d.index, d.exp), Rational.ONE]]));
+    case 'pow':
+      return expandDisplay(d.base).pow(d.exp);
+    case 'add':
+      return Poly.sum(d.terms.map(expandDisplay));
+    case 'mul':
+      return d.factors.reduce((acc, f) => acc.mulPlain(expandDisplay(f)), Poly.constant(d.c));
+  }
+}

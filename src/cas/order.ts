@@ -1,0 +1,61 @@
+/**
+ * The order in which variables and terms are shown: kinematic variables (accelerations,
+ * velocities, joint sines/cosines, prismatic q) after the parameters inside a product,
+ * and terms sorted by degree, then alphabetically, so output is stable and readable.
+ */
+import type { Monomial } from './monomial';
+import { varInfo } from './variables';
+
+const KIND_RANK: Record<string, number> = { pi: 0, param: 1, atom: 2, q: 3, sin: 4, cos: 5, qd: 6, qdd: 7 };
+
+function rank(index: number): number {
+  const v = varInfo(index);
+  if ((v.kind === 'sin' || v.kind === 'cos') && v.joint === undefined) return 2;
+  return KIND_RANK[v.kind] ?? 9;
+}
+
+export function compareVarsForDisplay(a: number, b: number): number {
+  const ra = rank(a);
+  const rb = rank(b);
+  if (ra !== rb) return ra - rb;
+  const va = varInfo(a);
+  const vb = varInfo(b);
+  if (va.joint !== undefined && vb.joint !== undefined && va.joint !== vb.joint) return va.joint - vb.joint;
+  return va.name < vb.name ? -1 : va.name > vb.name ? 1 : 0;
+}
+
+function sortKey(m: Monomial): string {
+  const names: string[] = [];
+  for (let k = 0; k < m.length; k++) {
+    const x = m.charCodeAt(k);
+    names.push(`${varInfo(x >> 4).name}^${x & 15}`);
+  }
+  return names.sort().join('*');
+}
+
+export function compareMonomialsForDisplay(a: Monomial, b: Monomial): number {
+  let da = 0;
+  let db = 0;
+  for (let k = 0; k < a.length; k++) da += a.charCodeAt(k) & 15;
+  for (let k = 0; k < b.length; k++) db += b.charCodeAt(k) & 15;
+  if (da !== db) return db - da;
+  const ka = sortKey(a);
+  const kb = sortKey(b);
+  return ka < kb ? -1 : ka > kb ? 1 : 0;
+}
+
+/**
+ * Pure lexicographic monomial order (the variable of smallest index most significant):
+ * positive when a > b. A true monomial order, used by exact division.
+ */
+export function compareLex(a: Monomial, b: Monomial): number {
+  const n = Math.min(a.length, b.length);
+  for (let k = 0; k < n; k++) {
+    const x = a.charCodeAt(k);
+    const y = b.charCodeAt(k);
+    if (x === y) continue;
+    if (x >> 4 !== y >> 4) return (x >> 4) < (y >> 4) ? 1 : -1;
+    return (x & 15) - (y & 15);
+  }
+  return a.length - b.length;
+}

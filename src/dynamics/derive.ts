@@ -1,0 +1,91 @@
+/**
+ * The derivation pipeline: robot → RobotPolys → T_0i → D, Christoffel symbols, C, G, τ.
+ *
+ * Conventions (stated once): the equation of motion is
+ *   τ = D(q) q̈ + C(q, q̇) q̇ + G(q),
+ * D includes the actuator inertias on its diagonal, and G = ∂V/∂q with
+ * V = −Σ m_i g·p_ci is on the same side as the torque: the torque that holds the arm
+ * still. All indices in this module are 0-based; joint i is q_{i+1} in printed output.
+ */
+import type { Poly } from '../cas/poly';
+import type { RobotModel } from '../robot/types';
+import { christoffelSymbols, coriolisMatrix, coriolisVector, jointTorques } from './christoffel';
+import type { JointSymbols } from './joint';
+import { gravityFromJacobians, massMatrixFromJacobians } from './kinetic-energy-route';
+import { lagrangeEuler } from './lagrange-euler';
+import { linkJacobians } from './link-jacobians';
+import { tick, type RunControl } from './progress';
+import { robotPolys, type RobotPolys } from './robot-polys';
+import { baseTransforms } from './transforms';
+import type { Transform } from './vec';
+
+/**
+ * `energy` (default): link Jacobians in link frames by the Newton-Euler velocity
+ * recursion, D and G from the energies, Christoffel symbols from D.
+ * `lagrange-euler`: the 1988 paper's formulas (2.6)-(2.9) with U_ij = ∂T_0i/∂q_j,
+ * the paper's H_ikm as the velocity coefficients.
+ */
+export type Method = 'energy' | 'lagrange-euler';
+export const METHODS: readonly Method[] = ['energy', 'lagrange-euler'];
+
+export interface Derivation {
+  readonly method: Method;
+  readonly robot: RobotPolys;
+  readonly n: number;
+  readonly joints: readonly JointSymbols[];
+  /** T_0i for i = 1…n (index i−1). */
+  readonly T0: readonly Transform[];
+  /** D = M, symmetric, actuator inertias included. */
+  readonly D: readonly (readonly Poly[])[];
+  /** c[i][j][k]: Christoffel symbols of the first kind (= the paper's H_ijk), symmetric in j, k. */
+  readonly christoffel: readonly (readonly (readonly Poly[])[])[];
+  /** C(q, q̇) with Ḋ − 2C skew-symmetric. */
+  readonly C: readonly (readonly Poly[])[];
+  /** C(q, q̇) q̇ */
+  readonly Cqd: readonly Poly[];
+  readonly G: readonly Poly[];
+  /** τ_i = F_i */
+  readonly tau: readonly Poly[];
+}
+
+export interface DeriveOptions extends RunControl {
+  method?: Method;
+}
+
+export function derive(model: RobotModel, options: DeriveOptions = {}): Derivation {
+  const method = options.method ?? 'energy';
+  const robot = robotPolys(model);
+  const joints = robot.links.map((l) => l.joint);
+  const T0 = baseTransforms(robot, options);
+  let D: Poly[][];
+  let c: Poly[][][];
+  let G: Poly[];
+  if (method === 'lagrange-euler') {
+    const le = lagrangeEuler(robot, T0, options);
+    D = le.D;
+    c = le.H;
+    G = le.G;
+  } else {
+    const J = linkJacobians(robot, options);
+    D = massMatrixFromJacobians(robot, J, options);
+    c = christoffelSymbols(D, joints, options);
+    G = gravityFromJacobians(robot, J, options);
+  }
+  tick(options, 'equations', 0, 1);
+  const C = coriolisMatrix(c, joints);
+  const Cqd = coriolisVector(C, joints);
+  const tau = jointTorques(D, Cqd, G, joints);
+  tick(options, 'equations', 1, 1);
+  return { method, robot, n: robot.n, joints, T0, D, christoffel: c, C, Cqd, G, tau };
+}
+
+/** Total number of terms in D, the Christoffel symbols (j ≤ k), G and τ. */
+export function derivationSize(d: Derivation): number {
+  let s = 0;
+  for (let i = 0; i < d.n; i++) {
+    for (let k = i; k < d.n; k++) s += d.D[i]![k]!.size;
+    for (let j = 0; j < d.n; j++) for (let k = j; k < d.n; k++) s += d.christoffel[i]![j]![k]!.size;
+    s += d.G[i]!.size + d.tau[i]!.size;
+  }
+  return s;
+}

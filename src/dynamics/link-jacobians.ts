@@ -1,0 +1,67 @@
+/**
+ * Velocity Jacobians of every link, expressed in the link's own frame (where its inertia
+ * is constant and the expressions are shortest), built by the outward recursion of
+ * Newton-Euler with the joint rates left symbolic (Luh, Walker & Paul 1980; Khalil &
+ * Dombre ch. 9): for link i and joint j ≤ i, the columns
+ *   W_i[j] = ∂ω_i/∂q̇_j,   V_i[j] = ∂v_{O_i}/∂q̇_j,   Vc_i[j] = V_i[j] + W_i[j] × r_i,
+ * all in frame i. With A_i = (R_i, p_i):
+ *   standard DH (joint i about/along z_{i−1}):
+ *     W_i[j] = R_iᵀ W_{i−1}[j],  V_i[j] = R_iᵀ (V_{i−1}[j] + W_{i−1}[j] × p_i)      (j < i)
+ *     R: W_i[i] = R_iᵀ z, V_i[i] = R_iᵀ (z × p_i);   P: W_i[i] = 0, V_i[i] = R_iᵀ z
+ *   modified DH (joint i about/along z_i):
+ *     same recursion for j < i;  R: W_i[i] = z, V_i[i] = 0;  P: W_i[i] = 0, V_i[i] = z
+ * Gravity in frame i: g_i = R_iᵀ g_{i−1}, g_0 = g.
+ */
+import type { RunControl } from './progress';
+import { tick } from './progress';
+import type { RobotPolys } from './robot-polys';
+import { cross, EZ, matTVec, vadd, ZERO3, type Vec3 } from './vec';
+
+export interface LinkJacobians {
+  /** W[i][j]: angular-velocity column of joint j for link i (0-based, j ≤ i), frame i. */
+  readonly W: readonly (readonly Vec3[])[];
+  /** V[i][j]: linear velocity of the origin of frame i, frame i. */
+  readonly V: readonly (readonly Vec3[])[];
+  /** Vc[i][j]: linear velocity of the COM of link i, frame i. */
+  readonly Vc: readonly (readonly Vec3[])[];
+  /** Gravity expressed in frame i. */
+  readonly g: readonly Vec3[];
+}
+
+export function linkJacobians(robot: RobotPolys, control?: RunControl): LinkJacobians {
+  const W: Vec3[][] = [];
+  const V: Vec3[][] = [];
+  const Vc: Vec3[][] = [];
+  const g: Vec3[] = [];
+  const standard = robot.model.convention === 'standard';
+  let prevW: Vec3[] = [];
+  let prevV: Vec3[] = [];
+  let prevG = robot.gravity;
+  robot.links.forEach((link, i) => {
+    tick(control, 'jacobians', i, robot.n);
+    const { R, p } = link.A;
+    const Wi: Vec3[] = [];
+    const Vi: Vec3[] = [];
+    for (let j = 0; j < i; j++) {
+      Wi.push(matTVec(R, prevW[j]!));
+      Vi.push(matTVec(R, vadd(prevV[j]!, cross(prevW[j]!, p))));
+    }
+    const revolute = link.joint.type === 'R';
+    if (standard) {
+      Wi.push(revolute ? matTVec(R, EZ) : ZERO3);
+      Vi.push(revolute ? matTVec(R, cross(EZ, p)) : matTVec(R, EZ));
+    } else {
+      Wi.push(revolute ? EZ : ZERO3);
+      Vi.push(revolute ? ZERO3 : EZ);
+    }
+    const gi = matTVec(R, prevG);
+    W.push(Wi);
+    V.push(Vi);
+    Vc.push(Wi.map((w, j) => vadd(Vi[j]!, cross(w, link.com))));
+    g.push(gi);
+    prevW = Wi;
+    prevV = Vi;
+    prevG = gi;
+  });
+  return { W, V, Vc, g };
+}

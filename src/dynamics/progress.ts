@@ -1,0 +1,36 @@
+/** Progress reporting and cancellation for a derivation. */
+export type Stage = 'transforms' | 'jacobians' | 'inertia' | 'christoffel' | 'gravity' | 'equations';
+
+export const STAGES: readonly Stage[] = ['transforms', 'jacobians', 'inertia', 'christoffel', 'gravity', 'equations'];
+
+export interface ProgressEvent {
+  readonly stage: Stage;
+  /** 0-based link (or row) being worked on within the stage, and how many there are. */
+  readonly step: number;
+  readonly of: number;
+  /** Overall fraction done, 0…1. */
+  readonly fraction: number;
+}
+
+export interface RunControl {
+  onProgress?: (e: ProgressEvent) => void;
+  /** Polled between steps; returning true stops the derivation with DerivationCancelled. */
+  isCancelled?: () => boolean;
+}
+
+export class DerivationCancelled extends Error {
+  override readonly name = 'DerivationCancelled';
+  constructor() {
+    super('derivation cancelled');
+  }
+}
+
+/** Calls the progress hook and honours cancellation. */
+export function tick(control: RunControl | undefined, stage: Stage, step: number, of: number): void {
+  if (!control) return;
+  if (control.isCancelled?.()) throw new DerivationCancelled();
+  if (control.onProgress) {
+    const s = STAGES.indexOf(stage);
+    control.onProgress({ stage, step, of, fraction: (s + (of > 0 ? step / of : 0)) / STAGES.length });
+  }
+}

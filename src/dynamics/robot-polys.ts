@@ -1,0 +1,147 @@
+/**
+ * The robot as Polys: each link's DH transform A_i (with its joint variable), its mass,
+ * centre of mass, inertia tensors about the COM and about the frame origin, pseudo-inertia
+ * matrix, actuator inertia; and gravity. Everything downstream works on this.
+ */
+import { Rational } from '../cas/rational';
+import { Poly } from '../cas/poly';
+import { addAngles, ConversionError, toPoly, trigOf, type Trig } from '../robot/to-poly';
+import { RobotConfigError, type ConfigError, type Param, type RobotModel } from '../robot/types';
+import { jointSymbols, type JointSymbols } from './joint';
+import type { Mat3, Transform, Vec3 } from './vec';
+
+export interface LinkPolys {
+  readonly joint: JointSymbols;
+  /** ^{i−1}A_i */
+  readonly A: Transform;
+  readonly mass: Poly;
+  /** r_i: centre of mass in frame i */
+  readonly com: Vec3;
+  /** Inertia tensor about the COM, axes of frame i. */
+  readonly inertiaCom: Mat3;
+  /** Inertia tensor about the origin of frame i. */
+  readonly inertiaOrigin: Mat3;
+  readonly Ia: Poly;
+}
+
+export interface RobotPolys {
+  readonly model: RobotModel;
+  readonly n: number;
+  readonly links: readonly LinkPolys[];
+  readonly gravity: Vec3;
+}
+
+function convert(path: string, p: Param, errors: ConfigError[]): Poly {
+  try {
+    return toPoly(p.expr);
+  } catch (e) {
+    if (e instanceof ConversionError || e instanceof RangeError) {
+      errors.push({ path, message: e.message });
+      return Poly.ZERO;
+    }
+    throw e;
+  }
+}
+
+function convertAngle(path: string, p: Param, errors: ConfigError[]): Trig {
+  try {
+    return trigOf(toPoly(p.expr));
+  } catch (e) {
+    if (e instanceof ConversionError || e instanceof RangeError) {
+      errors.push({ path, message: e.message });
+      return { cos: Poly.ONE, sin: Poly.ZERO };
+    }
+    throw e;
+  }
+}
+
+/**
+ * Standard DH (Paul; the 1988 paper's (2.1)): A_i = Rz(θ) Tz(d) Tx(a) Rx(α)
+ *   R = [[cθ, −sθ cα, sθ sα], [sθ, cθ cα, −cθ sα], [0, sα, cα]],  p = [a cθ, a sθ, d].
+ * Modified DH (Craig): A_i = Rx(α_{i−1}) Tx(a_{i−1}) Rz(θ_i) Tz(d_i)
+ *   R = [[cθ, −sθ, 0], [sθ cα, cθ cα, −sα], [sθ sα, cθ sα, cα]],  p = [a, −sα d, cα d].
+ */
+export function dhTransform(convention: 'standard' | 'modified', th: Trig, d: Poly, a: Poly, al: Trig): Transform {
+  const [ct, st, ca, sa] = [th.cos, th.sin, al.cos, al.sin];
+  if (convention === 'standard') {
+    return {
+      R: [
+        [ct, st.mul(ca).neg(), st.mul(sa)],
+        [st, ct.mul(ca), ct.mul(sa).neg()],
+        [Poly.ZERO, sa, ca],
+      ],
+      p: [a.mul(ct), a.mul(st), d],
+    };
+  }
+  return {
+    R: [
+      [ct, st.neg(), Poly.ZERO],
+      [st.mul(ca), ct.mul(ca), sa.neg()],
+      [st.mul(sa), ct.mul(sa), ca],
+    ],
+    p: [a, sa.mul(d).neg(), ca.mul(d)],
+  };
+}
+
+export function robotPolys(model: RobotModel): RobotPolys {
+  const errors: ConfigError[] = [];
+  const links = model.links.map((l, i): LinkPolys => {
+    const path = `links[${i}]`;
+    const joint = jointSymbols(i + 1, l.type);
+    const theta0 = convertAngle(`${path}.theta`, l.theta, errors);
+    const d0 = convert(`${path}.d`, l.d, errors);
+    const th = joint.trig ? addAngles(joint.trig, theta0) : theta0;
+    const d = joint.q ? joint.q.add(d0) : d0;
+    const A = dhTransform(model.convention, th, d, convert(`${path}.a`, l.a, errors), convertAngle(`${path}.alpha`, l.alpha, errors));
+    const mass = convert(`${path}.mass`, l.mass, errors);
+    const com = l.com.map((c, k) => convert(`${path}.com[${k}]`, c, errors)) as unknown as Vec3;
+    const I = l.inertia;
+    const t = (k: keyof typeof I) => convert(`${path}.inertia.${k}`, I[k], errors);
+    const [xx, yy, zz, xy, xz, yz] = [t('xx'), t('yy'), t('zz'), t('xy'), t('xz'), t('yz')];
+    const given: Mat3 = [
+      [xx, xy, xz],
+      [xy, yy, yz],
+      [xz, yz, zz],
+    ];
+    // Parallel-axis theorem: I_o = I_c + m (|r|² E − r rᵀ).
+    const shift = parallelAxis(mass, com);
+    const sub = (a: Mat3, b: Mat3, sign: 1 | -1): Mat3 =>
+      a.map((row, r) => row.map((x, c) => (sign > 0 ? x.add(b[r]![c]!) : x.sub(b[r]![c]!)))) as unknown as Mat3;
+    const inertiaCom = model.inertiaFrame === 'com' ? given : sub(given, shift, -1);
+    const inertiaOrigin = model.inertiaFrame === 'origin' ? given : sub(given, shift, 1);
+    return { joint, A, mass, com, inertiaCom, inertiaOrigin, Ia: convert(`${path}.Ia`, l.Ia, errors) };
+  });
+  const gravity = model.gravity.map((g, k) => convert(`gravity[${k}]`, g, errors)) as unknown as Vec3;
+  if (errors.length > 0) throw new RobotConfigError(errors);
+  return { model, n: links.length, links, gravity };
+}
+
+/** m (|r|² E − r rᵀ) */
+function parallelAxis(m: Poly, r: Vec3): Mat3 {
+  const r2 = r[0].mul(r[0]).add(r[1].mul(r[1])).add(r[2].mul(r[2]));
+  const e = (i: number, j: number) => (i === j ? r2 : Poly.ZERO).sub(r[i]!.mul(r[j]!)).mul(m);
+  return [
+    [e(0, 0), e(0, 1), e(0, 2)],
+    [e(1, 0), e(1, 1), e(1, 2)],
+    [e(2, 0), e(2, 1), e(2, 2)],
+  ];
+}
+
+/**
+ * The pseudo-inertia matrix of the 1988 paper's (2.9), about the origin of frame i:
+ * J = ∫ [r;1][r;1]ᵀ dm = [[½ tr(I_o) E − I_o, m r], [m rᵀ, m]].
+ * (I_o holds tensor entries: its xy is −∫xy dm, so J's xy is ∫xy dm = −I_o,xy.)
+ */
+export function pseudoInertia(link: LinkPolys): Poly[][] {
+  const Io = link.inertiaOrigin;
+  const half = Io[0][0].add(Io[1][1]).add(Io[2][2]).scale(Rational.HALF);
+  const J: Poly[][] = [];
+  for (let r = 0; r < 3; r++) {
+    const row: Poly[] = [];
+    for (let c = 0; c < 3; c++) row.push((r === c ? half : Poly.ZERO).sub(Io[r]![c]!));
+    row.push(link.mass.mul(link.com[r]!));
+    J.push(row);
+  }
+  J.push([link.mass.mul(link.com[0]), link.mass.mul(link.com[1]), link.mass.mul(link.com[2]), link.mass]);
+  return J;
+}

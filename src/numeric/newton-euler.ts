@@ -1,0 +1,173 @@
+/**
+ * Numeric recursive Newton-Euler inverse dynamics (Luh, Walker & Paul 1980; Craig ch. 6),
+ * written separately from the symbolic core as its independent check.
+ *
+ *   rnea(robot, q, qd, qdd, gravityOn) → τ ∈ ℝⁿ
+ *
+ * Outward pass in link frames (base acceleration −g stands in for gravity), inward pass
+ * for forces and moments; standard DH joints act about z_{i−1} through O_{i−1}, modified
+ * DH joints about z_i through O_i. Actuator inertia adds Ia_i q̈_i.
+ * M by columns: M e_k = τ(q, 0, e_k) without gravity (Walker & Orin method 1).
+ */
+import type { Mat3n, NumericRobot, Vec3n } from './numeric-robot';
+
+function crossN(a: Vec3n, b: Vec3n): Vec3n {
+  return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]];
+}
+function addN(a: Vec3n, b: Vec3n): Vec3n {
+  return [a[0] + b[0], a[1] + b[1], a[2] + b[2]];
+}
+function scaleN(a: Vec3n, s: number): Vec3n {
+  return [a[0] * s, a[1] * s, a[2] * s];
+}
+function dotN(a: Vec3n, b: Vec3n): number {
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+function mulN(R: Mat3n, v: Vec3n): Vec3n {
+  return [dotN(R[0], v), dotN(R[1], v), dotN(R[2], v)];
+}
+function mulTN(R: Mat3n, v: Vec3n): Vec3n {
+  return [
+    R[0][0] * v[0] + R[1][0] * v[1] + R[2][0] * v[2],
+    R[0][1] * v[0] + R[1][1] * v[1] + R[2][1] * v[2],
+    R[0][2] * v[0] + R[1][2] * v[1] + R[2][2] * v[2],
+  ];
+}
+
+/** Rotation and translation of link i's DH transform at joint value q. */
+export function linkTransformN(robot: NumericRobot, i: number, q: number): { R: Mat3n; p: Vec3n } {
+  const l = robot.links[i]!;
+  const th = l.type === 'R' ? l.theta + q : l.theta;
+  const d = l.type === 'P' ? l.d + q : l.d;
+  const [ct, st, ca, sa] = [Math.cos(th), Math.sin(th), Math.cos(l.alpha), Math.sin(l.alpha)];
+  if (robot.convention === 'standard') {
+    return {
+      R: [
+        [ct, -st * ca, st * sa],
+        [st, ct * ca, -ct * sa],
+        [0, sa, ca],
+      ],
+      p: [l.a * ct, l.a * st, d],
+    };
+  }
+  return {
+    R: [
+      [ct, -st, 0],
+      [st * ca, ct * ca, -sa],
+      [st * sa, ct * sa, ca],
+    ],
+    p: [l.a, -sa * d, ca * d],
+  };
+}
+
+const EZN: Vec3n = [0, 0, 1];
+
+export function rnea(
+  robot: NumericRobot,
+  q: readonly number[],
+  qd: readonly number[],
+  qdd: readonly number[],
+  gravityOn = true,
+): number[] {
+  const n = robot.links.length;
+  const standard = robot.convention === 'standard';
+  const Rs: Mat3n[] = [];
+  const ps: Vec3n[] = [];
+  const F: Vec3n[] = [];
+  const N: Vec3n[] = [];
+  let w: Vec3n = [0, 0, 0];
+  let dw: Vec3n = [0, 0, 0];
+  let a: Vec3n = gravityOn ? scaleN(robot.gravity, -1) : [0, 0, 0];
+  for (let i = 0; i < n; i++) {
+    const l = robot.links[i]!;
+    const { R, p } = linkTransformN(robot, i, q[i]!);
+    Rs.push(R);
+    ps.push(p);
+    const rev = l.type === 'R';
+    let wi: Vec3n;
+    let dwi: Vec3n;
+    let ai: Vec3n;
+    if (standard) {
+      // in frame i−1, then rotated into frame i
+      const wp = rev ? addN(w, scaleN(EZN, qd[i]!)) : w;
+      const dwp = rev ? addN(addN(dw, scaleN(EZN, qdd[i]!)), crossN(w, scaleN(EZN, qd[i]!))) : dw;
+      let ap = addN(a, addN(crossN(dwp, p), crossN(wp, crossN(wp, p))));
+      if (!rev) ap = addN(ap, addN(scaleN(EZN, qdd[i]!), crossN(scaleN(w, 2), scaleN(EZN, qd[i]!))));
+      wi = mulTN(R, wp);
+      dwi = mulTN(R, dwp);
+      ai = mulTN(R, ap);
+    } else {
+      const ap = addN(a, addN(crossN(dw, p), crossN(w, crossN(w, p))));
+      const wr = mulTN(R, w);
+      const dwr = mulTN(R, dw);
+      if (rev) {
+        wi = addN(wr, scaleN(EZN, qd[i]!));
+        dwi = addN(addN(dwr, scaleN(EZN, qdd[i]!)), crossN(wr, scaleN(EZN, qd[i]!)));
+        ai = mulTN(R, ap);
+      } else {
+        wi = wr;
+        dwi = dwr;
+        ai = addN(mulTN(R, ap), addN(scaleN(EZN, qdd[i]!), crossN(scaleN(wr, 2), scaleN(EZN, qd[i]!))));
+      }
+    }
+    const r = l.com;
+    const ac = addN(ai, addN(crossN(dwi, r), crossN(wi, crossN(wi, r))));
+    F.push(scaleN(ac, l.mass));
+    const I = l.inertiaCom;
+    N.push(addN(mulN(I, dwi), crossN(wi, mulN(I, wi))));
+    w = wi;
+    dw = dwi;
+    a = ai;
+  }
+  const tau = new Array<number>(n).fill(0);
+  let f: Vec3n = [0, 0, 0];
+  let nm: Vec3n = [0, 0, 0];
+  for (let i = n - 1; i >= 0; i--) {
+    const l = robot.links[i]!;
+    let fc: Vec3n = [0, 0, 0];
+    let nc: Vec3n = [0, 0, 0];
+    if (i + 1 < n) {
+      // forces of link i+1 on link i, rotated into frame i; acting at O_{i+1}
+      fc = mulN(Rs[i + 1]!, f);
+      nc = addN(mulN(Rs[i + 1]!, nm), crossN(ps[i + 1]!, fc));
+    }
+    const fi = addN(F[i]!, fc);
+    const ni = addN(addN(N[i]!, crossN(l.com, F[i]!)), nc);
+    // moment about O_i in frame i
+    let axis: Vec3n;
+    let moment: Vec3n = ni;
+    if (standard) {
+      axis = mulTN(Rs[i]!, EZN);
+      // about O_{i−1}: n + (O_i − O_{i−1}) × f, with O_i − O_{i−1} = Rᵀ p in frame i
+      moment = addN(ni, crossN(mulTN(Rs[i]!, ps[i]!), fi));
+    } else axis = EZN;
+    tau[i] = (l.type === 'R' ? dotN(moment, axis) : dotN(fi, axis)) + l.Ia * qdd[i]!;
+    f = fi;
+    nm = ni;
+  }
+  return tau;
+}
+
+export interface DynamicsAtState {
+  tau: number[];
+  M: number[][];
+  G: number[];
+  Cqd: number[];
+}
+
+/** τ, M (by columns), G and C q̇ by Newton-Euler. */
+export function newtonEulerDynamics(robot: NumericRobot, q: readonly number[], qd: readonly number[], qdd: readonly number[]): DynamicsAtState {
+  const n = robot.links.length;
+  const zero = new Array<number>(n).fill(0);
+  const G = rnea(robot, q, zero, zero, true);
+  const Cqd = rnea(robot, q, qd, zero, false);
+  const M: number[][] = Array.from({ length: n }, () => new Array<number>(n).fill(0));
+  for (let k = 0; k < n; k++) {
+    const e = zero.slice();
+    e[k] = 1;
+    const col = rnea(robot, q, zero, e, false);
+    for (let i = 0; i < n; i++) M[i]![k] = col[i]!;
+  }
+  const tau = rnea(robot, q, qd, qdd, true);
+  return { tau, M, G, Cqd };
+}

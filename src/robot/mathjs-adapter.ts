@@ -1,0 +1,102 @@
+/**
+ * The one place mathjs is imported. It parses a user's expression text into a mathjs
+ * tree (parsing never evaluates anything) and walks that tree against a whitelist into
+ * our own ExprNode. Nothing of mathjs escapes this module.
+ */
+import { create, parseDependencies, type MathNode } from 'mathjs';
+import { ALLOWED_FUNCTIONS, RESERVED_NAME, SYMBOL_NAME, type AllowedFunction, type ExprNode } from './expr';
+
+const math = create({ parseDependencies });
+
+/** The longest expression text accepted (a guard against hostile documents). */
+export const MAX_EXPRESSION_LENGTH = 2000;
+const MAX_DEPTH = 100;
+
+export class ExpressionError extends Error {
+  override readonly name = 'ExpressionError';
+}
+
+/** Parses `text` into an ExprNode or throws an ExpressionError with a message for the user. */
+export function parseExpression(text: string): ExprNode {
+  if (text.trim() === '') throw new ExpressionError('empty expression');
+  if (text.length > MAX_EXPRESSION_LENGTH) {
+    throw new ExpressionError(`expression is longer than ${MAX_EXPRESSION_LENGTH} characters`);
+  }
+  let node: MathNode;
+  try {
+    node = math.parse(text);
+  } catch (e) {
+    throw new ExpressionError(`cannot parse "${text}": ${(e as Error).message}`);
+  }
+  return convert(node, 0);
+}
+
+const BINARY: Record<string, 'add' | 'sub' | 'mul' | 'div' | 'pow'> = {
+  add: 'add',
+  subtract: 'sub',
+  multiply: 'mul',
+  divide: 'div',
+  pow: 'pow',
+};
+
+function convert(node: MathNode, depth: number): ExprNode {
+  if (depth > MAX_DEPTH) throw new ExpressionError('expression is nested too deeply');
+  const n = node as MathNode & Record<string, unknown>;
+  switch (node.type) {
+    case 'ConstantNode': {
+      const value = n.value;
+      if (typeof value !== 'number') throw new ExpressionError(`unexpected constant ${JSON.stringify(value)}`);
+      if (!Number.isFinite(value)) throw new ExpressionError('number out of range');
+      return { k: 'num', text: String(value) };
+    }
+    case 'SymbolNode': {
+      const name = n.name as string;
+      if (!SYMBOL_NAME.test(name)) throw new ExpressionError(`invalid symbol "${name}"`);
+      if (RESERVED_NAME.test(name)) {
+        throw new ExpressionError(`"${name}" is reserved for the joint variables`);
+      }
+      return { k: 'sym', name };
+    }
+    case 'ParenthesisNode':
+      return convert(n.content as MathNode, depth + 1);
+    case 'OperatorNode': {
+      const fn = n.fn as string;
+      const args = n.args as MathNode[];
+      if (fn === 'unaryMinus' && args.length === 1) return { k: 'neg', a: convert(args[0]!, depth + 1) };
+      if (fn === 'unaryPlus' && args.length === 1) return convert(args[0]!, depth + 1);
+      const k = BINARY[fn];
+      if (k && args.length === 2) {
+        return { k, a: convert(args[0]!, depth + 1), b: convert(args[1]!, depth + 1) };
+      }
+      throw new ExpressionError(`operator "${n.op as string}" is not allowed`);
+    }
+    case 'FunctionNode': {
+      const fnNode = n.fn as MathNode & { name?: string };
+      const name = fnNode.type === 'SymbolNode' ? (fnNode.name ?? '') : '';
+      if (!(ALLOWED_FUNCTIONS as readonly string[]).includes(name)) {
+        throw new ExpressionError(`unknown function "${name || '?'}"`);
+      }
+      const args = n.args as MathNode[];
+      if (args.length !== 1) throw new ExpressionError(`${name} takes one argument`);
+      return { k: 'call', fn: name as AllowedFunction, a: convert(args[0]!, depth + 1) };
+    }
+    default:
+      throw new ExpressionError(`${describe(node.type)} is not allowed in an expression`);
+  }
+}
+
+function describe(type: string): string {
+  const names: Record<string, string> = {
+    AssignmentNode: 'an assignment',
+    FunctionAssignmentNode: 'a function definition',
+    AccessorNode: 'a property access',
+    IndexNode: 'an index',
+    ArrayNode: 'a matrix',
+    ObjectNode: 'an object',
+    ConditionalNode: 'a conditional',
+    RangeNode: 'a range',
+    BlockNode: 'a block',
+    RelationalNode: 'a comparison',
+  };
+  return names[type] ?? `"${type}"`;
+}

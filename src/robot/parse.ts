@@ -1,0 +1,197 @@
+/**
+ * Parse and validate a robot description (docs/robot-format.md). Collects every problem,
+ * each with the JSON path of its field, and returns either the RobotModel or the errors.
+ */
+import { freeSymbols, RESERVED_NAME, SYMBOL_NAME } from './expr';
+import { ExpressionError, parseExpression } from './mathjs-adapter';
+import {
+  INERTIA_KEYS,
+  RobotConfigError,
+  type ConfigError,
+  type InertiaParams,
+  type LinkModel,
+  type Param,
+  type RobotModel,
+} from './types';
+
+export const MAX_LINKS = 32;
+const TOP_KEYS = new Set(['name', 'convention', 'inertiaFrame', 'gravity', 'links', 'values', '$schema', 'version']);
+const LINK_KEYS = new Set(['type', 'theta', 'd', 'a', 'alpha', 'mass', 'com', 'inertia', 'Ia', 'limits', 'name']);
+
+export type ParseResult = { ok: true; robot: RobotModel } | { ok: false; errors: ConfigError[] };
+
+function isRecord(x: unknown): x is Record<string, unknown> {
+  return typeof x === 'object' && x !== null && !Array.isArray(x);
+}
+
+function own(o: Record<string, unknown>, k: string): unknown {
+  return Object.prototype.hasOwnProperty.call(o, k) ? o[k] : undefined;
+}
+
+export function parseRobot(input: unknown): ParseResult {
+  const errors: ConfigError[] = [];
+  const err = (path: string, message: string) => errors.push({ path, message });
+
+  if (!isRecord(input)) return { ok: false, errors: [{ path: '', message: 'the robot must be a JSON object' }] };
+
+  for (const k of Object.keys(input)) if (!TOP_KEYS.has(k)) err(k, 'unknown field');
+
+  const param = (path: string, raw: unknown, fallback?: string): Param => {
+    if (raw === undefined && fallback !== undefined) return { source: fallback, expr: { k: 'num', text: fallback } };
+    if (raw === undefined) {
+      err(path, 'required');
+      return ZERO;
+    }
+    if (typeof raw === 'number') {
+      if (!Number.isFinite(raw)) {
+        err(path, 'must be a finite number');
+        return ZERO;
+      }
+      return { source: String(raw), expr: { k: 'num', text: String(raw) } };
+    }
+    if (typeof raw !== 'string') {
+      err(path, `must be a number or an expression string, not ${kindOf(raw)}`);
+      return ZERO;
+    }
+    try {
+      return { source: raw, expr: parseExpression(raw) };
+    } catch (e) {
+      if (e instanceof ExpressionError) err(path, e.message);
+      else throw e;
+      return ZERO;
+    }
+  };
+
+  const vector3 = (path: string, raw: unknown, fallback: string[]): [Param, Param, Param] => {
+    if (raw === undefined) return fallback.map((f, i) => param(`${path}[${i}]`, undefined, f)) as [Param, Param, Param];
+    if (!Array.isArray(raw) || raw.length !== 3) {
+      err(path, 'must be an array of 3 expressions');
+      return [ZERO, ZERO, ZERO];
+    }
+    return raw.map((r, i) => param(`${path}[${i}]`, r)) as [Param, Param, Param];
+  };
+
+  const name = own(input, 'name');
+  if (name !== undefined && typeof name !== 'string') err('name', 'must be a string');
+  if (typeof name === 'string' && name.length > 200) err('name', 'is longer than 200 characters');
+
+  const convention = own(input, 'convention') ?? 'standard';
+  if (convention !== 'standard' && convention !== 'modified') {
+    err('convention', `must be "standard" or "modified", not ${JSON.stringify(convention)}`);
+  }
+  const inertiaFrame = own(input, 'inertiaFrame') ?? 'com';
+  if (inertiaFrame !== 'com' && inertiaFrame !== 'origin') {
+    err('inertiaFrame', `must be "com" or "origin", not ${JSON.stringify(inertiaFrame)}`);
+  }
+  const gravity = vector3('gravity', own(input, 'gravity'), ['0', '0', '-9.81']);
+
+  const linksRaw = own(input, 'links');
+  const links: LinkModel[] = [];
+  if (!Array.isArray(linksRaw)) err('links', linksRaw === undefined ? 'required' : 'must be an array of links');
+  else if (linksRaw.length === 0) err('links', 'a robot needs at least one joint');
+  else if (linksRaw.length > MAX_LINKS) err('links', `at most ${MAX_LINKS} links are supported, got ${linksRaw.length}`);
+  else {
+    linksRaw.forEach((raw, i) => {
+      const p = `links[${i}]`;
+      if (!isRecord(raw)) {
+        err(p, 'must be an object');
+        return;
+      }
+      for (const k of Object.keys(raw)) if (!LINK_KEYS.has(k)) err(`${p}.${k}`, 'unknown field');
+      const type = own(raw, 'type');
+      if (type !== 'R' && type !== 'P') {
+        err(`${p}.type`, type === undefined ? 'required ("R" or "P")' : `must be "R" or "P", not ${JSON.stringify(type)}`);
+      }
+      const inertiaRaw = own(raw, 'inertia');
+      if (inertiaRaw !== undefined && !isRecord(inertiaRaw)) err(`${p}.inertia`, 'must be an object');
+      const inRec = isRecord(inertiaRaw) ? inertiaRaw : {};
+      for (const k of Object.keys(inRec)) {
+        if (!(INERTIA_KEYS as readonly string[]).includes(k)) err(`${p}.inertia.${k}`, 'unknown field');
+      }
+      const inertia = Object.fromEntries(
+        INERTIA_KEYS.map((k) => [k, param(`${p}.inertia.${k}`, own(inRec, k), '0')]),
+      ) as unknown as InertiaParams;
+      const limitsRaw = own(raw, 'limits');
+      let limits: [number, number] | undefined;
+      if (limitsRaw !== undefined) {
+        if (
+          !Array.isArray(limitsRaw) ||
+          limitsRaw.length !== 2 ||
+          !limitsRaw.every((x) => typeof x === 'number' && Number.isFinite(x)) ||
+          limitsRaw[0] >= limitsRaw[1]
+        ) {
+          err(`${p}.limits`, 'must be [lower, upper] with two numbers, lower < upper');
+        } else limits = [limitsRaw[0], limitsRaw[1]];
+      }
+      links.push({
+        type: type === 'P' ? 'P' : 'R',
+        theta: param(`${p}.theta`, own(raw, 'theta'), '0'),
+        d: param(`${p}.d`, own(raw, 'd'), '0'),
+        a: param(`${p}.a`, own(raw, 'a'), '0'),
+        alpha: param(`${p}.alpha`, own(raw, 'alpha'), '0'),
+        mass: param(`${p}.mass`, own(raw, 'mass')),
+        com: vector3(`${p}.com`, own(raw, 'com'), ['0', '0', '0']),
+        inertia,
+        Ia: param(`${p}.Ia`, own(raw, 'Ia'), '0'),
+        ...(limits ? { limits } : {}),
+      });
+    });
+  }
+
+  const symbols = new Set<string>();
+  for (const g of gravity) freeSymbols(g.expr, symbols);
+  for (const l of links) {
+    for (const prm of [l.theta, l.d, l.a, l.alpha, l.mass, l.Ia, ...l.com, ...Object.values(l.inertia)]) {
+      freeSymbols(prm.expr, symbols);
+    }
+  }
+
+  const values: Record<string, number> = Object.create(null);
+  const valuesRaw = own(input, 'values');
+  if (valuesRaw !== undefined) {
+    if (!isRecord(valuesRaw)) err('values', 'must be an object of numbers');
+    else {
+      for (const [k, v] of Object.entries(valuesRaw)) {
+        const path = `values.${k}`;
+        if (!SYMBOL_NAME.test(k)) err(path, 'is not a valid symbol name');
+        else if (RESERVED_NAME.test(k)) err(path, `"${k}" is reserved for the joint variables`);
+        else if (typeof v !== 'number' || !Number.isFinite(v)) err(path, 'must be a finite number');
+        else values[k] = v;
+      }
+    }
+  }
+
+  if (errors.length > 0) return { ok: false, errors };
+  return {
+    ok: true,
+    robot: {
+      name: typeof name === 'string' ? name : '',
+      convention: convention as RobotModel['convention'],
+      inertiaFrame: inertiaFrame as RobotModel['inertiaFrame'],
+      gravity,
+      links,
+      values: { ...values },
+      symbols: [...symbols].sort(),
+    },
+  };
+}
+
+/** parseRobot that throws a RobotConfigError. */
+export function parseRobotOrThrow(input: unknown): RobotModel {
+  const r = parseRobot(input);
+  if (!r.ok) throw new RobotConfigError(r.errors);
+  return r.robot;
+}
+
+const ZERO: Param = { source: '0', expr: { k: 'num', text: '0' } };
+
+function kindOf(x: unknown): string {
+  if (x === null) return 'null';
+  if (Array.isArray(x)) return 'an array';
+  return `a ${typeof x}`;
+}
+
+/** The symbols without a number in `values`: what must be supplied before evaluating. */
+export function missingValues(robot: RobotModel): string[] {
+  return robot.symbols.filter((s) => !Object.prototype.hasOwnProperty.call(robot.values, s));
+}

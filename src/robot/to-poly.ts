@@ -1,0 +1,156 @@
+/**
+ * From a parameter's ExprNode to an exact canonical Poly.
+ *
+ * - Numbers are exact decimals (0.4318 = 4318/10000), π is the variable `pi`, deg = π/180.
+ * - sin and cos of a constant angle: the angle is split into k·π/2 plus a rest; the
+ *   quarter turns are applied exactly (cos(π/2) = 0) and the rest, if any, becomes the
+ *   variable pair sin(rest), cos(rest), with its own relation sin² + cos² = 1. So a
+ *   twist of −π/2 gives exact 0 and −1, while a twist `alpha2` or 0.3 rad stays exact as
+ *   sin(alpha2), cos(alpha2).
+ * - sqrt of a perfect rational square is exact; otherwise sqrt(x) and a division by a
+ *   non-constant expression are opaque atoms, evaluated numerically from `values`.
+ */
+import { Rational } from '../cas/rational';
+import { Poly } from '../cas/poly';
+import { expanded, toText } from '../cas/display';
+import { atomVar, paramVar, piVar, trigPair } from '../cas/variables';
+import { monomialOf } from '../cas/monomial';
+import type { ExprNode } from './expr';
+
+export class ConversionError extends Error {
+  override readonly name = 'ConversionError';
+}
+
+/** cos and sin of an angle, as Polys. */
+export interface Trig {
+  readonly cos: Poly;
+  readonly sin: Poly;
+}
+
+const MAX_POWER = 12;
+
+export function toPoly(e: ExprNode): Poly {
+  switch (e.k) {
+    case 'num': {
+      const r = Rational.parseDecimal(e.text);
+      if (!r) throw new ConversionError(`not a number: ${e.text}`);
+      return Poly.constant(r);
+    }
+    case 'sym':
+      if (e.name === 'pi') return Poly.variable(piVar());
+      if (e.name === 'deg') return Poly.variable(piVar()).scale(Rational.of(1n, 180n));
+      return Poly.variable(paramVar(e.name));
+    case 'neg':
+      return toPoly(e.a).neg();
+    case 'add':
+      return toPoly(e.a).add(toPoly(e.b));
+    case 'sub':
+      return toPoly(e.a).sub(toPoly(e.b));
+    case 'mul':
+      return toPoly(e.a).mul(toPoly(e.b));
+    case 'div': {
+      const num = toPoly(e.a);
+      const den = toPoly(e.b);
+      const c = den.constantValue();
+      if (c !== undefined) {
+        if (c.isZero()) throw new ConversionError('division by zero');
+        return num.scale(Rational.ONE.div(c));
+      }
+      return num.mul(reciprocal(den));
+    }
+    case 'pow': {
+      const base = toPoly(e.a);
+      const ex = toPoly(e.b).constantValue();
+      if (ex === undefined || !ex.isInteger()) {
+        throw new ConversionError('an exponent must be a constant integer (use sqrt for square roots)');
+      }
+      const k = Number(ex.n);
+      if (Math.abs(k) > MAX_POWER) throw new ConversionError(`exponent ${k} is too large (at most ${MAX_POWER})`);
+      if (k >= 0) return base.pow(k);
+      const c = base.constantValue();
+      if (c !== undefined) {
+        if (c.isZero()) throw new ConversionError('division by zero');
+        return Poly.constant(c.pow(k));
+      }
+      return reciprocal(base).pow(-k);
+    }
+    case 'call': {
+      const arg = toPoly(e.a);
+      if (e.fn === 'sqrt') return sqrtOf(arg);
+      const t = trigOf(arg);
+      return e.fn === 'sin' ? t.sin : t.cos;
+    }
+  }
+}
+
+function reciprocal(den: Poly): Poly {
+  return Poly.variable(atomVar(`1/(${canonicalText(den)})`, 'inv', den));
+}
+
+function sqrtOf(arg: Poly): Poly {
+  const c = arg.constantValue();
+  if (c !== undefined) {
+    if (c.sign() < 0) throw new ConversionError('square root of a negative number');
+    const n = isqrt(c.n);
+    const d = isqrt(c.d);
+    if (n * n === c.n && d * d === c.d) return Poly.constant(Rational.of(n, d));
+  }
+  return Poly.variable(atomVar(`sqrt(${canonicalText(arg)})`, 'sqrt', arg));
+}
+
+function isqrt(n: bigint): bigint {
+  if (n < 2n) return n;
+  let x = BigInt(Math.floor(Math.sqrt(Number(n))));
+  while (x * x > n) x--;
+  while ((x + 1n) * (x + 1n) <= n) x++;
+  return x;
+}
+
+/** A stable text for a constant Poly, used to name the variables made from it. */
+export function canonicalText(p: Poly): string {
+  return toText(expanded(p), { trig: 'long' });
+}
+
+const QUARTER: ReadonlyArray<readonly [number, number]> = [
+  [1, 0],
+  [0, 1],
+  [-1, 0],
+  [0, -1],
+];
+
+/** cos and sin of a constant angle given as a Poly (see the module comment). */
+export function trigOf(angle: Poly): Trig {
+  const piMono = monomialOf(piVar().index, 1);
+  let quarters = 0;
+  let rest = angle;
+  const piCoef = angle.terms.get(piMono);
+  if (piCoef) {
+    const twice = piCoef.mul(Rational.int(2n));
+    if (twice.isInteger()) {
+      quarters = Number(((twice.n % 4n) + 4n) % 4n);
+      rest = angle.sub(Poly.variable(piVar()).scale(piCoef));
+    }
+  }
+  const [qc, qs] = QUARTER[quarters]!;
+  if (rest.isZero()) return { cos: Poly.constant(qc), sin: Poly.constant(qs) };
+  // sin(−x) = −sin x: name the pair by the form whose first term is positive.
+  const text = canonicalText(rest);
+  const negative = text.startsWith('-');
+  const arg = negative ? rest.neg() : rest;
+  const pair = trigPair(negative ? canonicalText(arg) : text, { arg });
+  const c = Poly.variable(pair.cos);
+  const s = negative ? Poly.variable(pair.sin).neg() : Poly.variable(pair.sin);
+  // cos(x + kπ/2) = cos x·cos kπ/2 − sin x·sin kπ/2;  sin(x + kπ/2) = sin x·cos kπ/2 + cos x·sin kπ/2
+  return {
+    cos: c.scale(Rational.fromNumber(qc)).sub(s.scale(Rational.fromNumber(qs))),
+    sin: s.scale(Rational.fromNumber(qc)).add(c.scale(Rational.fromNumber(qs))),
+  };
+}
+
+/** cos(a + b), sin(a + b). */
+export function addAngles(a: Trig, b: Trig): Trig {
+  return {
+    cos: a.cos.mul(b.cos).sub(a.sin.mul(b.sin)),
+    sin: a.sin.mul(b.cos).add(a.cos.mul(b.sin)),
+  };
+}
