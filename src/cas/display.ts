@@ -81,7 +81,7 @@ export function toText(d: DExpr, style: NameStyle = DEFAULT_STYLE): string {
   const go = (e: DExpr): string => {
     switch (e.t) {
       case 'num':
-        return e.r.toString();
+        return e.r.toDisplayString();
       case 'var': {
         const name = varText(e.index, style, printers);
         return e.exp === 1 ? name : `${name}^${e.exp}`;
@@ -99,7 +99,7 @@ export function toText(d: DExpr, style: NameStyle = DEFAULT_STYLE): string {
       case 'mul': {
         const parts = e.factors.map((f) => (f.t === 'add' ? `(${go(f)})` : go(f)));
         const a = e.c.abs();
-        if (!a.isOne()) parts.unshift(a.toString());
+        if (!a.isOne()) parts.unshift(a.toDisplayString());
         return (e.c.sign() < 0 ? '-' : '') + parts.join('*');
       }
     }
@@ -141,6 +141,10 @@ export function toLatex(d: DExpr, style: NameStyle = DEFAULT_STYLE): string {
 
 function rationalLatex(r: Rational): string {
   if (r.isInteger()) return r.toString();
+  if (r.d > 1000n) {
+    const dec = r.toDecimalString();
+    if (dec !== undefined) return dec;
+  }
   const s = r.sign() < 0 ? '-' : '';
   const a = r.abs();
   return `${s}\\frac{${a.n}}{${a.d}}`;

@@ -13,6 +13,7 @@ import { add, expanded, monomialExpr, mul, num, toText, type DExpr } from './dis
 import { divides, exponentOf, gcdMonomial, monomialOf, quotient, type Monomial } from './monomial';
 import { compareLex } from './order';
 import { Poly, type Terms } from './poly';
+import { shorterTrigForm } from './trig-forms';
 import { varInfo } from './variables';
 
 /** Polynomials with more terms than this are grouped, but not searched for factors. */
@@ -20,7 +21,7 @@ const MAX_TERMS_TO_FACTOR = 200;
 const MAX_DEPTH = 6;
 
 export function factorForDisplay(p: Poly): DExpr {
-  return factorRec(p, 0);
+  return factorRec(shorterTrigForm(p), 0);
 }
 
 function factorRec(p: Poly, depth: number): DExpr {
@@ -40,17 +41,18 @@ function splitContent(p: Poly): { content: Rational; common: Monomial; rest: Pol
   let numGcd = 0n;
   let denLcm = 1n;
   let common: Monomial | undefined;
-  let first: Rational | undefined;
+  let negative = 0;
   for (const [m, c] of p.terms) {
     numGcd = gcd(numGcd, c.n);
     denLcm = (denLcm / gcd(denLcm, c.d)) * c.d;
     common = common === undefined ? m : gcdMonomial(common, m);
-    first ??= c;
+    if (c.sign() < 0) negative++;
   }
-  let content = Rational.of(numGcd, denLcm);
-  // Make the first displayed term positive.
-  const lead = expandedFirstCoefficient(p) ?? first!;
-  if (lead.sign() < 0) content = content.neg();
+  // Small denominators (halves, thirds) are pulled out; decimals stay in their terms.
+  let content = denLcm <= 1000n ? Rational.of(numGcd, denLcm) : Rational.ONE;
+  // Pull out a minus sign when most terms are negative (ties: when the first shown is).
+  const firstNegative = (expandedFirstCoefficient(p)?.sign() ?? 1) < 0;
+  if (2 * negative > p.size || (2 * negative === p.size && firstNegative)) content = content.neg();
   const acc: Terms = new Map();
   for (const [m, c] of p.terms) acc.set(quotient(m, common!), c.div(content));
   return { content, common: common!, rest: Poly.fromCanonicalTerms(acc) };
@@ -84,12 +86,13 @@ function factorPrimitive(q: Poly, depth: number): DExpr {
   return best;
 }
 
+/** Joint sines and cosines: the parts terms are collected by. */
 function isKinematic(index: number): boolean {
   const v = varInfo(index);
-  return v.joint !== undefined && (v.kind === 'sin' || v.kind === 'cos' || v.kind === 'q');
+  return v.joint !== undefined && (v.kind === 'sin' || v.kind === 'cos');
 }
 
-/** Σ_k (factored coefficient_k) · kinematic monomial_k, when that groups anything. */
+/** Σ_k (factored coefficient_k) · trigonometric monomial_k, when that groups anything. */
 function groupByKinematics(q: Poly, depth: number): DExpr | undefined {
   const groups = new Map<Monomial, Terms>();
   for (const [m, c] of q.terms) {

@@ -117,6 +117,37 @@ export class Rational {
     return Number(this.n >> shift) / Number(this.d >> shift);
   }
 
+  /**
+   * The exact decimal expansion when the denominator is 2^a·5^b ("0.00040432"), else
+   * undefined.
+   */
+  toDecimalString(): string | undefined {
+    let d = this.d;
+    let twos = 0;
+    let fives = 0;
+    while (d % 2n === 0n) {
+      d /= 2n;
+      twos++;
+    }
+    while (d % 5n === 0n) {
+      d /= 5n;
+      fives++;
+    }
+    if (d !== 1n) return undefined;
+    const k = Math.max(twos, fives);
+    const scaled = (this.n < 0n ? -this.n : this.n) * (this.d === 1n ? 1n : 10n ** BigInt(k) / this.d);
+    const digits = scaled.toString().padStart(k + 1, '0');
+    const int = digits.slice(0, digits.length - k);
+    const frac = digits.slice(digits.length - k).replace(/0+$/, '');
+    return (this.n < 0n ? '-' : '') + int + (frac ? `.${frac}` : '');
+  }
+
+  /** "3", "-1/2"; decimals such as "0.4318" for large power-of-ten denominators. */
+  toDisplayString(): string {
+    if (this.d === 1n || this.d <= 1000n) return this.toString();
+    return this.toDecimalString() ?? this.toString();
+  }
+
   /** "3", "-1/2". */
   toString(): string {
     return this.d === 1n ? this.n.toString() : `${this.n}/${this.d}`;

@@ -26,20 +26,36 @@ export function parameterValues(model: RobotModel): Float64Array {
   return values;
 }
 
+/** Where each joint's values go in the value vector (−1: the variable does not exist). */
+export interface JointSlots {
+  readonly sin: Int32Array;
+  readonly cos: Int32Array;
+  readonly q: Int32Array;
+  readonly qd: Int32Array;
+  readonly qdd: Int32Array;
+}
+
+export function jointSlots(n: number): JointSlots {
+  const slot = (name: (i: number) => string) =>
+    Int32Array.from({ length: n }, (_, k) => findVar(name(k + 1))?.index ?? -1);
+  return {
+    sin: slot((i) => `sin(q${i})`),
+    cos: slot((i) => `cos(q${i})`),
+    q: slot((i) => `q${i}`),
+    qd: slot((i) => `qd${i}`),
+    qdd: slot((i) => `qdd${i}`),
+  };
+}
+
 /** Writes the joint part of the value vector in place. */
-export function setJointValues(values: Float64Array, n: number, state: JointState): void {
-  for (let i = 1; i <= n; i++) {
-    const q = state.q[i - 1]!;
-    const s = findVar(`sin(q${i})`);
-    const c = findVar(`cos(q${i})`);
-    if (s) values[s.index] = Math.sin(q);
-    if (c) values[c.index] = Math.cos(q);
-    const qv = findVar(`q${i}`);
-    if (qv) values[qv.index] = q;
-    const qd = findVar(`qd${i}`);
-    if (qd) values[qd.index] = state.qd ? state.qd[i - 1]! : 0;
-    const qdd = findVar(`qdd${i}`);
-    if (qdd) values[qdd.index] = state.qdd ? state.qdd[i - 1]! : 0;
+export function setJointValues(values: Float64Array, n: number, state: JointState, slots: JointSlots = jointSlots(n)): void {
+  for (let k = 0; k < n; k++) {
+    const q = state.q[k]!;
+    if (slots.sin[k]! >= 0) values[slots.sin[k]!] = Math.sin(q);
+    if (slots.cos[k]! >= 0) values[slots.cos[k]!] = Math.cos(q);
+    if (slots.q[k]! >= 0) values[slots.q[k]!] = q;
+    if (slots.qd[k]! >= 0) values[slots.qd[k]!] = state.qd ? state.qd[k]! : 0;
+    if (slots.qdd[k]! >= 0) values[slots.qdd[k]!] = state.qdd ? state.qdd[k]! : 0;
   }
 }
 

@@ -29,6 +29,9 @@ export interface Trig {
 
 const MAX_POWER = 12;
 
+/** Numeric angles this close to a multiple of π/2 are taken as that multiple. */
+export const SNAP_TOLERANCE = 1e-12;
+
 export function toPoly(e: ExprNode): Poly {
   switch (e.k) {
     case 'num': {
@@ -129,6 +132,16 @@ export function trigOf(angle: Poly): Trig {
     if (twice.isInteger()) {
       quarters = Number(((twice.n % 4n) + 4n) % 4n);
       rest = angle.sub(Poly.variable(piVar()).scale(piCoef));
+    }
+  }
+  const numeric = rest.constantValue();
+  if (numeric !== undefined && !numeric.isZero()) {
+    // A decimal within 1e-12 of a multiple of π/2 (such as 1.5707963267948966, the double
+    // nearest π/2) means that multiple: its cosine is 0, not 6e-17.
+    const k = Math.round(numeric.toNumber() / (Math.PI / 2));
+    if (Math.abs(numeric.toNumber() - (k * Math.PI) / 2) < SNAP_TOLERANCE) {
+      quarters = (((quarters + k) % 4) + 4) % 4;
+      rest = Poly.ZERO;
     }
   }
   const [qc, qs] = QUARTER[quarters]!;

@@ -1,0 +1,43 @@
+/**
+ * A small, strict option parser: `--name value` or `--name=value`, positional
+ * arguments, and an error naming any unknown option or missing value.
+ */
+import { CliError } from './errors';
+
+export interface ParsedArgs {
+  readonly positional: string[];
+  readonly options: Map<string, string>;
+}
+
+export function parseArgs(argv: readonly string[], known: Readonly<Record<string, 'value' | 'flag'>>): ParsedArgs {
+  const positional: string[] = [];
+  const options = new Map<string, string>();
+  for (let i = 0; i < argv.length; i++) {
+    const a = argv[i]!;
+    if (!a.startsWith('--') || a === '--') {
+      positional.push(a);
+      continue;
+    }
+    const eq = a.indexOf('=');
+    const name = a.slice(2, eq < 0 ? undefined : eq);
+    const kind = known[name];
+    if (!kind) throw new CliError(`unknown option --${name}`);
+    if (kind === 'flag') {
+      if (eq >= 0) throw new CliError(`--${name} takes no value`);
+      options.set(name, 'true');
+      continue;
+    }
+    const value = eq >= 0 ? a.slice(eq + 1) : argv[++i];
+    if (value === undefined || (eq < 0 && value.startsWith('--'))) throw new CliError(`--${name} needs a value`);
+    options.set(name, value);
+  }
+  return { positional, options };
+}
+
+export function choice<T extends string>(name: string, value: string | undefined, allowed: readonly T[], fallback: T): T {
+  if (value === undefined) return fallback;
+  if (!(allowed as readonly string[]).includes(value)) {
+    throw new CliError(`--${name} must be one of ${allowed.join(', ')}, not "${value}"`);
+  }
+  return value as T;
+}

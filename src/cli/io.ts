@@ -1,0 +1,36 @@
+/** Reading the command line's input files, with errors that name the file and field. */
+import { readFileSync } from 'node:fs';
+import { parseRobot } from '../robot/parse';
+import type { RobotModel } from '../robot/types';
+import { CliError } from './errors';
+
+export const MAX_INPUT_BYTES = 20 * 1024 * 1024;
+
+export function readJson(path: string): unknown {
+  let text: string;
+  try {
+    const buf = readFileSync(path);
+    if (buf.length > MAX_INPUT_BYTES) throw new CliError(`${path}: file is larger than ${MAX_INPUT_BYTES} bytes`);
+    text = buf.toString('utf8');
+  } catch (e) {
+    if (e instanceof CliError) throw e;
+    const code = (e as NodeJS.ErrnoException).code;
+    const why = code === 'ENOENT' ? 'no such file' : code === 'EISDIR' ? 'is a directory' : code === 'EACCES' ? 'permission denied' : (e as Error).message;
+    throw new CliError(`${path}: cannot read file (${why})`);
+  }
+  try {
+    return JSON.parse(text);
+  } catch (e) {
+    throw new CliError(`${path}: invalid JSON (${(e as Error).message})`);
+  }
+}
+
+export function readRobot(path: string): RobotModel {
+  const r = parseRobot(readJson(path));
+  if (!r.ok) {
+    const first = r.errors[0]!;
+    const more = r.errors.length > 1 ? ` (and ${r.errors.length - 1} more)` : '';
+    throw new CliError(`${path}: ${first.path ? `${first.path}: ` : ''}${first.message}${more}`);
+  }
+  return r.robot;
+}

@@ -1,0 +1,57 @@
+/**
+ * Presentation of a derivation: every entry as plain text and LaTeX, the coefficients
+ * factored (factor.ts), and the equations of motion in the 1988 paper's form (2.5):
+ *   F_i = Σ_k D_ik q̈_k + Σ_{j ≤ k} h_ijk q̇_j q̇_k + G_i,
+ * where h_ijk = c_ijk for j = k and 2 c_ijk for j < k (c the Christoffel symbols).
+ */
+import { Rational } from '../cas/rational';
+import { add, monomialExpr, mul, toLatex, toText, type DExpr } from '../cas/display';
+import { factorForDisplay } from '../cas/factor';
+import { multiplyMonomials } from '../cas/monomial';
+import type { NameStyle } from '../cas/names';
+import type { Poly } from '../cas/poly';
+import type { Derivation } from './derive';
+
+export interface Printed {
+  readonly text: string;
+  readonly latex: string;
+}
+
+/** S1/C1 unless the robot has a parameter with such a name. */
+export function nameStyleFor(d: Derivation): NameStyle {
+  return { trig: d.robot.model.symbols.some((s) => /^[SC]\d+$/.test(s)) ? 'long' : 'short' };
+}
+
+export function printPoly(p: Poly, style: NameStyle): Printed {
+  const e = factorForDisplay(p);
+  return { text: toText(e, style), latex: toLatex(e, style) };
+}
+
+/** The monomial of a one-variable Poly such as q̈_k. */
+function monomialOfVariable(p: Poly): string {
+  return [...p.terms.keys()][0]!;
+}
+
+/** The display form of F_i grouped by q̈_k, q̇_j q̇_k and gravity. */
+export function equationDisplay(d: Derivation, i: number): DExpr {
+  const terms: DExpr[] = [];
+  const withFactor = (coef: Poly, monomial: string, scale: Rational) => {
+    if (coef.isZero()) return;
+    const c = factorForDisplay(coef.scale(scale));
+    terms.push(mul(Rational.ONE, [c, monomialExpr(Rational.ONE, monomial)]));
+  };
+  for (let k = 0; k < d.n; k++) withFactor(d.D[i]![k]!, monomialOfVariable(d.joints[k]!.qdd), Rational.ONE);
+  for (let j = 0; j < d.n; j++) {
+    for (let k = j; k < d.n; k++) {
+      const m = multiplyMonomials(monomialOfVariable(d.joints[j]!.qd), monomialOfVariable(d.joints[k]!.qd));
+      withFactor(d.christoffel[i]![j]![k]!, m, j === k ? Rational.ONE : Rational.of(2n));
+    }
+  }
+  if (!d.G[i]!.isZero()) terms.push(factorForDisplay(d.G[i]!));
+  return add(terms);
+}
+
+export function printEquation(d: Derivation, i: number, style: NameStyle = nameStyleFor(d)): Printed {
+  const e = equationDisplay(d, i);
+  return { text: toText(e, style), latex: toLatex(e, style) };
+}

@@ -1,0 +1,73 @@
+/**
+ * The printed derivation as plain JSON: every entry of T_0i, D, the Christoffel symbols,
+ * C, G and τ as text and LaTeX, plus the equations of motion in the paper's form. This is
+ * what `dynagen derive --format json` prints and what the worker sends to the page.
+ */
+import { toLatex, toText, expanded } from '../cas/display';
+import type { Poly } from '../cas/poly';
+import type { Derivation } from './derive';
+import { derivationSize } from './derive';
+import { nameStyleFor, printEquation, printPoly, type Printed } from './present';
+
+export interface DerivationReport {
+  readonly name: string;
+  readonly n: number;
+  readonly method: string;
+  readonly convention: string;
+  readonly inertiaFrame: string;
+  readonly jointTypes: string;
+  /** Terms in canonical form (D, Christoffel j ≤ k, G, τ). */
+  readonly terms: number;
+  /** F_i in the paper's form, grouped by q̈_k, q̇_j q̇_k and gravity. */
+  readonly equations: readonly Printed[];
+  readonly D: readonly (readonly Printed[])[];
+  /** christoffel[i][j][k] (symmetric in j, k). */
+  readonly christoffel: readonly (readonly (readonly Printed[])[])[];
+  readonly C: readonly (readonly Printed[])[];
+  readonly G: readonly Printed[];
+  readonly tau: readonly Printed[];
+  /** T_0i as 4×4 (rows). */
+  readonly T0: readonly (readonly (readonly Printed[])[])[];
+}
+
+export interface ReportOptions {
+  /** Skip C and the full τ expansion (large and implied by the rest). */
+  compact?: boolean;
+}
+
+export function buildReport(d: Derivation, options: ReportOptions = {}): DerivationReport {
+  const style = nameStyleFor(d);
+  const cache = new Map<Poly, Printed>();
+  const pr = (p: Poly): Printed => {
+    let v = cache.get(p);
+    if (!v) cache.set(p, (v = printPoly(p, style)));
+    return v;
+  };
+  const plain = (p: Poly): Printed => {
+    const e = expanded(p);
+    return { text: toText(e, style), latex: toLatex(e, style) };
+  };
+  const n = d.n;
+  const model = d.robot.model;
+  return {
+    name: model.name,
+    n,
+    method: d.method,
+    convention: model.convention,
+    inertiaFrame: model.inertiaFrame,
+    jointTypes: model.links.map((l) => l.type).join(''),
+    terms: derivationSize(d),
+    equations: Array.from({ length: n }, (_, i) => printEquation(d, i, style)),
+    D: d.D.map((row) => row.map(pr)),
+    christoffel: d.christoffel.map((ci) => ci.map((cij) => cij.map(pr))),
+    C: options.compact ? [] : d.C.map((row) => row.map(pr)),
+    G: d.G.map(pr),
+    tau: options.compact ? [] : d.tau.map(plain),
+    T0: d.T0.map((T) => [
+      [...T.R[0], T.p[0]].map(pr),
+      [...T.R[1], T.p[1]].map(pr),
+      [...T.R[2], T.p[2]].map(pr),
+      ['0', '0', '0', '1'].map((x) => ({ text: x, latex: x })),
+    ]),
+  };
+}

@@ -1,0 +1,95 @@
+/**
+ * The derived D(q), C(q, q̇) q̇ and G(q) as one compiled numeric function, and forward
+ * dynamics q̈ = D⁻¹ (τ − C q̇ − G) by a Cholesky solve (D is symmetric positive definite).
+ */
+import type { Poly } from '../cas/poly';
+import { fillDerivedValues } from '../cas/variables';
+import type { Derivation } from '../dynamics/derive';
+import { compilePolys, type CompiledPolys } from './compile';
+import { jointSlots, parameterValues, setJointValues } from './state-values';
+
+export class SingularInertiaError extends Error {
+  override readonly name = 'SingularInertiaError';
+}
+
+export interface CompiledDynamics {
+  readonly n: number;
+  readonly code: CompiledPolys;
+  /** Writes D (row-major n×n), C q̇ and G at (q, q̇) into the given arrays. */
+  evaluate(q: ArrayLike<number>, qd: ArrayLike<number>, D: Float64Array, Cqd: Float64Array, G: Float64Array): void;
+  /** q̈ = D⁻¹ (τ − C q̇ − G); throws SingularInertiaError if D is not positive definite. */
+  forward(q: ArrayLike<number>, qd: ArrayLike<number>, tau: ArrayLike<number>, qdd: Float64Array): void;
+}
+
+export function compileDynamics(d: Derivation, options: { interpret?: boolean } = {}): CompiledDynamics {
+  const n = d.n;
+  const polys: Poly[] = [];
+  for (let i = 0; i < n; i++) for (let k = i; k < n; k++) polys.push(d.D[i]![k]!);
+  polys.push(...d.Cqd, ...d.G);
+  const code = compilePolys(polys, options);
+  const values = parameterValues(d.robot.model);
+  const out = new Float64Array(polys.length);
+  const Dm = new Float64Array(n * n);
+  const Cv = new Float64Array(n);
+  const Gv = new Float64Array(n);
+  const L = new Float64Array(n * n);
+  const y = new Float64Array(n);
+  const state = { q: [] as number[], qd: [] as number[] };
+  const slots = jointSlots(n);
+  let derivedFilled = false;
+
+  const evaluate: CompiledDynamics['evaluate'] = (q, qd, D, Cqd, G) => {
+    state.q = q as number[];
+    state.qd = qd as number[];
+    setJointValues(values, n, state, slots);
+    if (!derivedFilled) {
+      fillDerivedValues(values);
+      derivedFilled = true;
+    }
+    code.fn(values, out);
+    let t = 0;
+    for (let i = 0; i < n; i++) {
+      for (let k = i; k < n; k++) {
+        D[i * n + k] = out[t]!;
+        D[k * n + i] = out[t]!;
+        t++;
+      }
+    }
+    for (let i = 0; i < n; i++) Cqd[i] = out[t + i]!;
+    for (let i = 0; i < n; i++) G[i] = out[t + n + i]!;
+  };
+
+  const forward: CompiledDynamics['forward'] = (q, qd, tau, qdd) => {
+    evaluate(q, qd, Dm, Cv, Gv);
+    for (let i = 0; i < n; i++) y[i] = tau[i]! - Cv[i]! - Gv[i]!;
+    choleskySolve(Dm, n, L, y, qdd);
+  };
+
+  return { n, code, evaluate, forward };
+}
+
+/** Solves A x = b for symmetric positive definite A (row-major), by A = L Lᵀ. */
+export function choleskySolve(A: Float64Array, n: number, L: Float64Array, b: Float64Array, x: Float64Array): void {
+  for (let i = 0; i < n; i++) {
+    for (let j = 0; j <= i; j++) {
+      let s = A[i * n + j]!;
+      for (let k = 0; k < j; k++) s -= L[i * n + k]! * L[j * n + k]!;
+      if (i === j) {
+        if (!(s > 0) || !Number.isFinite(s)) {
+          throw new SingularInertiaError(`the inertia matrix D is not positive definite (pivot ${i + 1} is ${s})`);
+        }
+        L[i * n + i] = Math.sqrt(s);
+      } else L[i * n + j] = s / L[j * n + j]!;
+    }
+  }
+  for (let i = 0; i < n; i++) {
+    let s = b[i]!;
+    for (let k = 0; k < i; k++) s -= L[i * n + k]! * x[k]!;
+    x[i] = s / L[i * n + i]!;
+  }
+  for (let i = n - 1; i >= 0; i--) {
+    let s = x[i]!;
+    for (let k = i + 1; k < n; k++) s -= L[k * n + i]! * x[k]!;
+    x[i] = s / L[i * n + i]!;
+  }
+}
