@@ -40,6 +40,14 @@ function escapeText(s: string): string {
   return s.replace(/[^A-Za-z0-9,]/g, '');
 }
 
+/** `q2 + 0.3`, `q2 - alpha`, `q2 + (a - b)`: a joint angle plus its constant offset. */
+export function offsetAngleText(base: string, offset: string, latex = false): string {
+  const single = !/[^(]\s[+-]\s/.test(offset.replace(/\([^()]*\)/g, '()'));
+  if (single && offset.startsWith('-')) return `${base} - ${offset.slice(1)}`;
+  if (single) return `${base} + ${offset}`;
+  return latex ? `${base} + \\left(${offset}\\right)` : `${base} + (${offset})`;
+}
+
 export interface Printers {
   text(p: Poly): string;
   latex(p: Poly): string;
@@ -52,6 +60,7 @@ export function varText(index: number, style: NameStyle, printers: Printers): st
     case 'sin':
     case 'cos':
       if (v.joint !== undefined) {
+        if (v.arg) return `${v.kind}(${offsetAngleText(`q${v.joint}`, printers.text(v.arg as Poly))})`;
         return style.trig === 'short' ? `${v.kind === 'sin' ? 'S' : 'C'}${v.joint}` : `${v.kind}(q${v.joint})`;
       }
       return `${v.kind}(${printers.text(v.arg as Poly)})`;
@@ -68,6 +77,7 @@ export function varLatex(index: number, style: NameStyle, printers: Printers): s
     case 'sin':
     case 'cos':
       if (v.joint !== undefined) {
+        if (v.arg) return `\\${v.kind}\\left(${offsetAngleText(`q_{${v.joint}}`, printers.latex(v.arg as Poly), true)}\\right)`;
         return style.trig === 'short'
           ? `${v.kind === 'sin' ? 'S' : 'C'}_{${v.joint}}`
           : `\\${v.kind} q_{${v.joint}}`;

@@ -4,6 +4,7 @@
  * rules of ∂/∂q_i (∂s_i = c_i, ∂c_i = −s_i; ∂q_i = 1).
  */
 import { Poly } from '../cas/poly';
+import { offsetAngleText } from '../cas/names';
 import { accelerationVar, jointVar, trigPair, velocityVar } from '../cas/variables';
 import type { JointType } from '../robot/types';
 import type { Trig } from '../robot/to-poly';
@@ -23,16 +24,30 @@ export interface JointSymbols {
   readonly dVelocityRules: ReadonlyMap<number, Poly>;
   /** Indices of the variables that carry q_i (s_i, c_i or q_i). */
   readonly positionVars: readonly number[];
+  /** Value-vector slots: sine and cosine (revolute) or q (prismatic), q̇, q̈ (−1 if absent). */
+  readonly slots: { readonly sin: number; readonly cos: number; readonly q: number; readonly qd: number; readonly qdd: number };
+  /**
+   * A revolute joint whose DH θ has a constant part θ0 that is not a multiple of π/2 uses
+   * s_i = sin(q_i + θ0), c_i = cos(q_i + θ0) as its variables (a change of variable that
+   * keeps the closed form short); `offset` is θ0.
+   */
+  readonly offset?: Poly;
 }
 
-export function jointSymbols(joint: number, type: JointType): JointSymbols {
+/**
+ * The symbols of joint `joint`; `offset` (revolute only) is the constant part of θ that is
+ * not a multiple of π/2, with `offsetText` its canonical text.
+ */
+export function jointSymbols(joint: number, type: JointType, offset?: { poly: Poly; text: string }): JointSymbols {
   const qdVar = velocityVar(joint);
   const qddVar = accelerationVar(joint);
   const qd = Poly.variable(qdVar);
   const qdd = Poly.variable(qddVar);
   const dVelocityRules = new Map([[qdVar.index, Poly.ONE]]);
   if (type === 'R') {
-    const { sin, cos } = trigPair(`q${joint}`, { joint });
+    const { sin, cos } = offset
+      ? trigPair(offsetAngleText(`q${joint}`, offset.text), { joint, arg: offset.poly })
+      : trigPair(`q${joint}`, { joint });
     const s = Poly.variable(sin);
     const c = Poly.variable(cos);
     return {
@@ -47,6 +62,8 @@ export function jointSymbols(joint: number, type: JointType): JointSymbols {
       ]),
       dVelocityRules,
       positionVars: [sin.index, cos.index],
+      slots: { sin: sin.index, cos: cos.index, q: -1, qd: qdVar.index, qdd: qddVar.index },
+      ...(offset ? { offset: offset.poly } : {}),
     };
   }
   const qv = jointVar(joint);
@@ -59,6 +76,7 @@ export function jointSymbols(joint: number, type: JointType): JointSymbols {
     dRules: new Map([[qv.index, Poly.ONE]]),
     dVelocityRules,
     positionVars: [qv.index],
+    slots: { sin: -1, cos: -1, q: qv.index, qd: qdVar.index, qdd: qddVar.index },
   };
 }
 

@@ -5,7 +5,7 @@
  */
 import { Rational } from '../cas/rational';
 import { Poly } from '../cas/poly';
-import { addAngles, ConversionError, toPoly, trigOf, type Trig } from '../robot/to-poly';
+import { addAngles, canonicalText, ConversionError, quarterTurn, splitAngle, toPoly, trigOf, type Trig } from '../robot/to-poly';
 import { RobotConfigError, type ConfigError, type Param, type RobotModel } from '../robot/types';
 import { jointSymbols, type JointSymbols } from './joint';
 import type { Mat3, Transform, Vec3 } from './vec';
@@ -87,10 +87,18 @@ export function robotPolys(model: RobotModel): RobotPolys {
   const errors: ConfigError[] = [];
   const links = model.links.map((l, i): LinkPolys => {
     const path = `links[${i}]`;
-    const joint = jointSymbols(i + 1, l.type);
-    const theta0 = convertAngle(`${path}.theta`, l.theta, errors);
+    let joint: JointSymbols;
+    let th: Trig;
+    if (l.type === 'R') {
+      // θ = q_i + k·π/2 + θ0: the quarter turns exactly, θ0 folded into the joint's variables.
+      const split = splitAngle(convert(`${path}.theta`, l.theta, errors));
+      joint = jointSymbols(i + 1, 'R', split.rest.isZero() ? undefined : { poly: split.rest, text: canonicalText(split.rest) });
+      th = addAngles(joint.trig!, quarterTurn(split.quarters));
+    } else {
+      joint = jointSymbols(i + 1, 'P');
+      th = convertAngle(`${path}.theta`, l.theta, errors);
+    }
     const d0 = convert(`${path}.d`, l.d, errors);
-    const th = joint.trig ? addAngles(joint.trig, theta0) : theta0;
     const d = joint.q ? joint.q.add(d0) : d0;
     const A = dhTransform(model.convention, th, d, convert(`${path}.a`, l.a, errors), convertAngle(`${path}.alpha`, l.alpha, errors));
     const mass = convert(`${path}.mass`, l.mass, errors);

@@ -6,7 +6,7 @@ import type { Poly } from '../cas/poly';
 import { fillDerivedValues } from '../cas/variables';
 import type { Derivation } from '../dynamics/derive';
 import { compilePolys, type CompiledPolys } from './compile';
-import { jointSlots, parameterValues, setJointValues } from './state-values';
+import { jointOffsets, parameterValues, setJointValues } from './state-values';
 
 export class SingularInertiaError extends Error {
   override readonly name = 'SingularInertiaError';
@@ -35,17 +35,13 @@ export function compileDynamics(d: Derivation, options: { interpret?: boolean } 
   const L = new Float64Array(n * n);
   const y = new Float64Array(n);
   const state = { q: [] as number[], qd: [] as number[] };
-  const slots = jointSlots(n);
-  let derivedFilled = false;
+  fillDerivedValues(values);
+  const offsets = jointOffsets(d.joints, values);
 
   const evaluate: CompiledDynamics['evaluate'] = (q, qd, D, Cqd, G) => {
     state.q = q as number[];
     state.qd = qd as number[];
-    setJointValues(values, n, state, slots);
-    if (!derivedFilled) {
-      fillDerivedValues(values);
-      derivedFilled = true;
-    }
+    setJointValues(values, d.joints, state, offsets);
     code.fn(values, out);
     let t = 0;
     for (let i = 0; i < n; i++) {

@@ -4,7 +4,7 @@ import type { DynamicsAtState } from './newton-euler';
 import { stateValues, type JointState } from './state-values';
 
 export function evaluateDerivation(d: Derivation, state: JointState): DynamicsAtState {
-  const values = stateValues(d.robot.model, state);
+  const values = stateValues(d, state);
   return {
     tau: d.tau.map((p) => p.evaluate(values)),
     M: d.D.map((row) => row.map((p) => p.evaluate(values))),

@@ -4,6 +4,8 @@
  * then the derived variables (constant sines/cosines, atoms, π).
  */
 import { fillDerivedValues, findVar, variableCount, varInfo } from '../cas/variables';
+import type { Derivation } from '../dynamics/derive';
+import type { JointSymbols } from '../dynamics/joint';
 import { RobotConfigError, type RobotModel } from '../robot/types';
 
 export interface JointState {
@@ -26,43 +28,35 @@ export function parameterValues(model: RobotModel): Float64Array {
   return values;
 }
 
-/** Where each joint's values go in the value vector (−1: the variable does not exist). */
-export interface JointSlots {
-  readonly sin: Int32Array;
-  readonly cos: Int32Array;
-  readonly q: Int32Array;
-  readonly qd: Int32Array;
-  readonly qdd: Int32Array;
-}
-
-export function jointSlots(n: number): JointSlots {
-  const slot = (name: (i: number) => string) =>
-    Int32Array.from({ length: n }, (_, k) => findVar(name(k + 1))?.index ?? -1);
-  return {
-    sin: slot((i) => `sin(q${i})`),
-    cos: slot((i) => `cos(q${i})`),
-    q: slot((i) => `q${i}`),
-    qd: slot((i) => `qd${i}`),
-    qdd: slot((i) => `qdd${i}`),
-  };
-}
-
-/** Writes the joint part of the value vector in place. */
-export function setJointValues(values: Float64Array, n: number, state: JointState, slots: JointSlots = jointSlots(n)): void {
-  for (let k = 0; k < n; k++) {
+/** Writes the joint part of the value vector in place (offsets: θ0 of each joint, or 0). */
+export function setJointValues(
+  values: Float64Array,
+  joints: readonly JointSymbols[],
+  state: JointState,
+  offsets: ArrayLike<number> = jointOffsets(joints, values),
+): void {
+  for (let k = 0; k < joints.length; k++) {
+    const s = joints[k]!.slots;
     const q = state.q[k]!;
-    if (slots.sin[k]! >= 0) values[slots.sin[k]!] = Math.sin(q);
-    if (slots.cos[k]! >= 0) values[slots.cos[k]!] = Math.cos(q);
-    if (slots.q[k]! >= 0) values[slots.q[k]!] = q;
-    if (slots.qd[k]! >= 0) values[slots.qd[k]!] = state.qd ? state.qd[k]! : 0;
-    if (slots.qdd[k]! >= 0) values[slots.qdd[k]!] = state.qdd ? state.qdd[k]! : 0;
+    if (s.sin >= 0) {
+      const th = q + offsets[k]!;
+      values[s.sin] = Math.sin(th);
+      values[s.cos] = Math.cos(th);
+    } else values[s.q] = q;
+    values[s.qd] = state.qd ? state.qd[k]! : 0;
+    values[s.qdd] = state.qdd ? state.qdd[k]! : 0;
   }
 }
 
-export function stateValues(model: RobotModel, state: JointState): Float64Array {
-  const values = parameterValues(model);
-  setJointValues(values, model.links.length, state);
+/** The constant offsets θ0 of the joints' angle variables, at the parameter values. */
+export function jointOffsets(joints: readonly JointSymbols[], values: Float64Array): Float64Array {
+  return Float64Array.from(joints, (j) => (j.offset ? j.offset.evaluate(values) : 0));
+}
+
+export function stateValues(d: Derivation, state: JointState): Float64Array {
+  const values = parameterValues(d.robot.model);
   fillDerivedValues(values);
+  setJointValues(values, d.joints, state);
   return values;
 }
 

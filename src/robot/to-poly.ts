@@ -121,8 +121,13 @@ const QUARTER: ReadonlyArray<readonly [number, number]> = [
   [0, -1],
 ];
 
-/** cos and sin of a constant angle given as a Poly (see the module comment). */
-export function trigOf(angle: Poly): Trig {
+/** An angle split as k·π/2 + rest (k in 0…3). */
+export interface SplitAngle {
+  readonly quarters: number;
+  readonly rest: Poly;
+}
+
+export function splitAngle(angle: Poly): SplitAngle {
   const piMono = monomialOf(piVar().index, 1);
   let quarters = 0;
   let rest = angle;
@@ -144,6 +149,18 @@ export function trigOf(angle: Poly): Trig {
       rest = Poly.ZERO;
     }
   }
+  return { quarters, rest };
+}
+
+/** cos and sin of k·π/2. */
+export function quarterTurn(quarters: number): Trig {
+  const [qc, qs] = QUARTER[quarters]!;
+  return { cos: Poly.constant(qc), sin: Poly.constant(qs) };
+}
+
+/** cos and sin of a constant angle given as a Poly (see the module comment). */
+export function trigOf(angle: Poly): Trig {
+  const { quarters, rest } = splitAngle(angle);
   const [qc, qs] = QUARTER[quarters]!;
   if (rest.isZero()) return { cos: Poly.constant(qc), sin: Poly.constant(qs) };
   // sin(−x) = −sin x: name the pair by the form whose first term is positive.
