@@ -8,7 +8,7 @@ import { numericRobot } from '../src/numeric/numeric-robot';
 import { parseRobotOrThrow } from '../src/robot/parse';
 import { relativeError } from './helpers/compare';
 
-export const VECTORS_DIR = join(__dirname, '..', '..', 'shared', 'vectors');
+import { VECTORS_DIR } from './helpers/paths';
 
 interface Expected {
   tau: number[];

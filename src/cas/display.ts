@@ -141,7 +141,7 @@ export function toLatex(d: DExpr, style: NameStyle = DEFAULT_STYLE): string {
 
 function rationalLatex(r: Rational): string {
   if (r.isInteger()) return r.toString();
-  if (r.d > 1000n) {
+  if (r.d > 8n) {
     const dec = r.toDecimalString();
     if (dec !== undefined) return dec;
   }

@@ -49,7 +49,7 @@ function splitContent(p: Poly): { content: Rational; common: Monomial; rest: Pol
     if (c.sign() < 0) negative++;
   }
   // Small denominators (halves, thirds) are pulled out; decimals stay in their terms.
-  let content = denLcm <= 1000n ? Rational.of(numGcd, denLcm) : Rational.ONE;
+  let content = denLcm <= 24n ? Rational.of(numGcd, denLcm) : Rational.ONE;
   // Pull out a minus sign when most terms are negative (ties: when the first shown is).
   const firstNegative = (expandedFirstCoefficient(p)?.sign() ?? 1) < 0;
   if (2 * negative > p.size || (2 * negative === p.size && firstNegative)) content = content.neg();

@@ -142,9 +142,9 @@ export class Rational {
     return (this.n < 0n ? '-' : '') + int + (frac ? `.${frac}` : '');
   }
 
-  /** "3", "-1/2"; decimals such as "0.4318" for large power-of-ten denominators. */
+  /** "3", "-1/2", "1/3"; decimals such as "0.4318" when the denominator is 2^a·5^b above 8. */
   toDisplayString(): string {
-    if (this.d === 1n || this.d <= 1000n) return this.toString();
+    if (this.d <= 8n) return this.toString();
     return this.toDecimalString() ?? this.toString();
   }
 

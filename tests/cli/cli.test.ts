@@ -1,0 +1,101 @@
+import { mkdtempSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { readFileSync } from 'node:fs';
+import { describe, expect, it } from 'vitest';
+import { run } from '../../src/cli/main';
+import { relativeError } from '../helpers/compare';
+import { VECTORS_DIR } from '../helpers/paths';
+
+function cli(...argv: string[]): { status: number; out: string; err: string } {
+  let out = '';
+  let err = '';
+  const status = run(argv, { out: (s) => (out += s), err: (s) => (err += s) });
+  return { status, out, err };
+}
+
+const dir = mkdtempSync(join(tmpdir(), 'dynagen-cli-'));
+function file(name: string, content: string): string {
+  const p = join(dir, name);
+  writeFileSync(p, content);
+  return p;
+}
+const EX = join(__dirname, '../../examples');
+
+describe('dynagen derive', () => {
+  it('prints the equations as text', () => {
+    const r = cli('derive', join(EX, 'stanford-1988.json'));
+    expect(r.status).toBe(0);
+    expect(r.out).toContain('tau3 = -D2*M3*S2*qdd1 + (Ia3 + M3)*qdd3');
+    expect(r.out).toContain('D33 = Ia3 + M3');
+  });
+  it('prints LaTeX and JSON with every entry', () => {
+    const tex = cli('derive', join(EX, 'planar-2r.json'), '--format', 'latex');
+    expect(tex.status).toBe(0);
+    expect(tex.out).toMatch(/\\begin\{document\}[\s\S]*D_\{12\}[\s\S]*\\end\{document\}/);
+    const js = cli('derive', join(EX, 'planar-2r.json'), '--format=json', '--method', 'lagrange-euler');
+    expect(js.status).toBe(0);
+    const j = JSON.parse(js.out);
+    expect(j.method).toBe('lagrange-euler');
+    expect(j.D).toHaveLength(2);
+    expect(j.D[0][1].text).toBeTypeOf('string');
+    expect(j.D[0][1].latex).toBeTypeOf('string');
+    expect(j.christoffel[0][0]).toHaveLength(2);
+    expect(j.C[1]).toHaveLength(2);
+    expect(j.G).toHaveLength(2);
+    expect(j.tau).toHaveLength(2);
+  });
+});
+
+describe('dynagen eval', () => {
+  for (const name of ['planar2r', 'stanford3', 'puma560']) {
+    for (const variant of ['numeric', 'symbolic']) {
+      for (const method of ['symbolic', 'newton-euler']) {
+        it(`${name}.${variant} by ${method} agrees with the reference to 1e-9`, () => {
+          const r = cli('eval', join(VECTORS_DIR, `${name}.${variant}.json`), join(VECTORS_DIR, `${name}.states.json`), '--method', method);
+          expect(r.err).toBe('');
+          expect(r.status).toBe(0);
+          const got = JSON.parse(r.out).results;
+          const ref = JSON.parse(readFileSync(join(VECTORS_DIR, `${name}.expected.json`), 'utf8')).results;
+          expect(got).toHaveLength(ref.length);
+          got.forEach((g: Record<string, number[]>, k: number) => {
+            for (const key of ['tau', 'M', 'G', 'Cqd']) expect(relativeError(g[key]!, ref[k][key])).toBeLessThan(1e-9);
+          });
+        });
+      }
+    }
+  }
+});
+
+describe('bad input: one line naming the field, exit 2', () => {
+  const robot = join(EX, 'planar-2r.json');
+  const states = file('s.json', JSON.stringify({ states: [{ q: [0, 0], qd: [0, 0], qdd: [0, 0] }] }));
+  const cases: [string, string[], RegExp][] = [
+    ['unreadable file', ['derive', join(dir, 'nope.json')], /nope\.json: cannot read file \(no such file\)/],
+    ['invalid JSON', ['derive', file('bad.json', '{ "links": [')], /bad\.json: invalid JSON/],
+    ['unknown field', ['derive', file('u.json', JSON.stringify({ links: [{ type: 'R', mass: 1, colour: 2 }] }))], /links\[0\]\.colour: unknown field/],
+    ['wrong type', ['derive', file('w.json', JSON.stringify({ links: [{ type: 'R', mass: [1] }] }))], /links\[0\]\.mass: must be a number or an expression string/],
+    ['empty expression', ['derive', file('e.json', JSON.stringify({ links: [{ type: 'R', mass: '' }] }))], /links\[0\]\.mass: empty expression/],
+    ['unparsable expression', ['derive', file('p.json', JSON.stringify({ links: [{ type: 'R', mass: '2**' }] }))], /links\[0\]\.mass: cannot parse/],
+    ['reserved symbol', ['derive', file('r.json', JSON.stringify({ links: [{ type: 'R', mass: 'qdd1' }] }))], /links\[0\]\.mass: "qdd1" is reserved/],
+    ['unknown function', ['derive', file('f.json', JSON.stringify({ links: [{ type: 'R', mass: 'exp(1)' }] }))], /links\[0\]\.mass: unknown function "exp"/],
+    ['zero joints', ['derive', file('z.json', JSON.stringify({ links: [] }))], /links: a robot needs at least one joint/],
+    ['symbol without value', ['eval', file('nv.json', JSON.stringify({ links: [{ type: 'R', mass: 'm1', a: 1 }] })), file('s1.json', JSON.stringify({ states: [{ q: [0] }] }))], /values\.m1: no number for symbol "m1"/],
+    ['wrong state length', ['eval', robot, file('s3.json', JSON.stringify({ states: [{ q: [0, 0, 0] }] }))], /states\[0\]\.q: has 3 entries, the robot has 2 joints/],
+    ['state not numbers', ['eval', robot, file('s4.json', JSON.stringify({ states: [{ q: [0, 'a'] }] }))], /states\[0\]\.q\[1\]: must be a finite number/],
+    ['unknown option', ['derive', robot, '--colour', 'red'], /unknown option --colour/],
+    ['bad format', ['derive', robot, '--format', 'pdf'], /--format must be one of text, latex, json, not "pdf"/],
+    ['bad method', ['eval', robot, states, '--method', 'magic'], /--method must be one of symbolic, newton-euler/],
+    ['unknown command', ['frobnicate'], /unknown command "frobnicate"/],
+  ];
+  for (const [what, argv, re] of cases) {
+    it(what, () => {
+      const r = cli(...argv);
+      expect(r.status).toBe(2);
+      expect(r.out).toBe('');
+      expect(r.err).toMatch(re);
+      expect(r.err.trim().split('\n')).toHaveLength(1);
+      expect(r.err).not.toMatch(/\n\s+at /);
+    });
+  }
+});

@@ -1,0 +1,96 @@
+/**
+ * What users copy is right: the printed plain text of every entry (factored, grouped,
+ * short forms) is re-read by nerdamer and evaluated at random points, and must agree
+ * with the canonical polynomial; the factored display forms re-expand to the same
+ * polynomial exactly.
+ */
+import { readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { describe, expect, it } from 'vitest';
+import { expandDisplay, factorForDisplay } from '../../src/cas/factor';
+import { evaluateText } from '../../src/cas/nerdamer-adapter';
+import { Poly } from '../../src/cas/poly';
+import { varInfo } from '../../src/cas/variables';
+import { derive, type Derivation } from '../../src/dynamics/derive';
+import { buildReport } from '../../src/dynamics/report';
+import { stateValues } from '../../src/numeric/state-values';
+import { parseRobotOrThrow } from '../../src/robot/parse';
+import { rng } from '../helpers/random';
+import { randomRobot, randomState } from '../helpers/random-robot';
+
+const EX = join(__dirname, '../../examples');
+
+/** The text-level values of every symbol at a state: S2 = sin q2, qd1, m1, … */
+function textValues(d: Derivation, values: Float64Array, q: number[]): Record<string, number> {
+  const out: Record<string, number> = {};
+  for (const [k, v] of Object.entries(d.robot.model.values)) out[k] = v;
+  d.joints.forEach((j, k) => {
+    const i = k + 1;
+    if (j.trig) {
+      out[`S${i}`] = values[j.slots.sin]!;
+      out[`C${i}`] = values[j.slots.cos]!;
+    }
+    out[`q${i}`] = q[k]!; // sin(q3 + th3) is left to nerdamer
+    out[`qd${i}`] = values[j.slots.qd]!;
+    out[`qdd${i}`] = values[j.slots.qdd]!;
+  });
+  return out;
+}
+
+function check(d: Derivation, seed: number) {
+  const r = rng(seed);
+  const report = buildReport(d);
+  for (let trial = 0; trial < 2; trial++) {
+    const state = randomState(r, d.n);
+    const values = stateValues(d, state);
+    const tv = textValues(d, values, state.q);
+    const pairs: [string, Poly, string][] = [];
+    for (let i = 0; i < d.n; i++) {
+      pairs.push([`tau${i + 1} (equation)`, d.tau[i]!, report.equations[i]!.text]);
+      pairs.push([`tau${i + 1}`, d.tau[i]!, report.tau[i]!.text]);
+      pairs.push([`G${i + 1}`, d.G[i]!, report.G[i]!.text]);
+      for (let k = 0; k < d.n; k++) {
+        pairs.push([`D${i + 1}${k + 1}`, d.D[i]![k]!, report.D[i]![k]!.text]);
+        pairs.push([`C${i + 1}${k + 1}`, d.C[i]![k]!, report.C[i]![k]!.text]);
+      }
+    }
+    for (const [what, p, text] of pairs) {
+      const exact = p.evaluate(values);
+      const reread = evaluateText(text, tv);
+      expect(Math.abs(reread - exact), `${what}: ${text}`).toBeLessThan(1e-9 * Math.max(1, Math.abs(exact)));
+    }
+  }
+}
+
+describe('printed text re-read by nerdamer', () => {
+  for (const file of ['stanford-1988.json', 'planar-3r.json', 'scara.json', 'cylindrical.json']) {
+    it(`examples/${file}`, () => check(derive(parseRobotOrThrow(JSON.parse(readFileSync(join(EX, file), 'utf8')))), 11));
+  }
+  it('a random 3-joint robot with symbolic and numeric twists', () => {
+    const model = parseRobotOrThrow(randomRobot(rng(5), { n: 3, symbolic: 0.5, convention: 'modified' }));
+    const d = derive(model);
+    // constant sines and cosines print as sin(al2), sin(0.3): nerdamer evaluates those itself
+    check(d, 12);
+  });
+});
+
+describe('factored display forms', () => {
+  it('re-expand to the canonical polynomial exactly', () => {
+    const d = derive(parseRobotOrThrow(JSON.parse(readFileSync(join(EX, 'puma560-symbolic.json'), 'utf8'))));
+    const polys = [...d.D.flat(), ...d.G, ...d.christoffel[1]!.flat()];
+    for (const p of polys) {
+      const back = Poly.fromTerms(expandDisplay(factorForDisplay(p)).terms);
+      expect(back.equals(p)).toBe(true);
+    }
+  });
+
+  it('factor the paper\'s coefficients as the paper does (FCTR)', () => {
+    const d = derive(parseRobotOrThrow(JSON.parse(readFileSync(join(EX, 'stanford-1988.json'), 'utf8'))));
+    const report = buildReport(d);
+    expect(report.D[0]![1]!.text).toBe('-D2*M3*C2*(Z3 + q3)');
+    expect(report.D[2]![2]!.text).toBe('Ia3 + M3');
+    expect(report.G[1]!.text).toBe('-G*M3*S2*(Z3 + q3)');
+    expect(report.D[0]![1]!.latex).toBe('-D_{2} M_{3} C_{2} \\left(Z_{3} + q_{3}\\right)');
+    expect(varInfo(d.joints[1]!.slots.sin).name).toBe('sin(q2)');
+  });
+});

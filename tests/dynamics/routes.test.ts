@@ -1,0 +1,51 @@
+/**
+ * The two routes (link-frame energy and the paper's Lagrange-Euler) give structurally
+ * equal canonical polynomials, and the paper's H_ijk equals the Christoffel symbols
+ * computed from D (both are the symmetric coefficients of the same quadratic form).
+ */
+import { readdirSync, readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { describe, expect, it } from 'vitest';
+import { derive, type Derivation } from '../../src/dynamics/derive';
+import { parseRobotOrThrow } from '../../src/robot/parse';
+import { rng } from '../helpers/random';
+import { randomRobot } from '../helpers/random-robot';
+
+const EXAMPLES = join(__dirname, '../../examples');
+
+function expectEqualDerivations(a: Derivation, b: Derivation): void {
+  const n = a.n;
+  for (let i = 0; i < n; i++) {
+    expect(a.G[i]!.equals(b.G[i]!), `G${i + 1}`).toBe(true);
+    expect(a.tau[i]!.equals(b.tau[i]!), `tau${i + 1}`).toBe(true);
+    for (let k = 0; k < n; k++) {
+      expect(a.D[i]![k]!.equals(b.D[i]![k]!), `D${i + 1}${k + 1}`).toBe(true);
+      // a: Christoffel symbols from D; b: the paper's H from second derivatives of T
+      for (let m = 0; m < n; m++) {
+        expect(a.christoffel[i]![k]![m]!.equals(b.christoffel[i]![k]![m]!), `c${i + 1}${k + 1}${m + 1}`).toBe(true);
+      }
+    }
+  }
+}
+
+const examples = readdirSync(EXAMPLES).filter((f) => f.endsWith('.json'));
+
+describe('energy route = Lagrange-Euler route, structurally', () => {
+  for (const file of examples) {
+    const model = parseRobotOrThrow(JSON.parse(readFileSync(join(EXAMPLES, file), 'utf8')));
+    if (model.links.length > 6) continue;
+    it(`examples/${file}`, () => {
+      expectEqualDerivations(derive(model, { method: 'energy' }), derive(model, { method: 'lagrange-euler' }));
+    });
+  }
+  for (let seed = 1; seed <= 12; seed++) {
+    const r = rng(seed * 7919);
+    const n = 1 + (seed % 4);
+    const convention = seed % 2 ? 'standard' : 'modified';
+    const inertiaFrame = seed % 3 ? 'com' : 'origin';
+    it(`random ${n}-joint robot, ${convention} DH, inertia about ${inertiaFrame} (seed ${seed})`, () => {
+      const model = parseRobotOrThrow(randomRobot(r, { n, convention, inertiaFrame, symbolic: 0.6 }));
+      expectEqualDerivations(derive(model, { method: 'energy' }), derive(model, { method: 'lagrange-euler' }));
+    });
+  }
+});

@@ -1,0 +1,49 @@
+import { readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { describe, expect, it } from 'vitest';
+import { derive } from '../../src/dynamics/derive';
+import { compileDynamics } from '../../src/numeric/compiled-dynamics';
+import { evaluateDerivation } from '../../src/numeric/evaluate-derivation';
+import { newtonEulerDynamics } from '../../src/numeric/newton-euler';
+import { numericRobot } from '../../src/numeric/numeric-robot';
+import { parseRobotOrThrow } from '../../src/robot/parse';
+import { rng } from '../helpers/random';
+import { randomRobot, randomState } from '../helpers/random-robot';
+
+const EX = join(__dirname, '../../examples');
+
+describe('compiled dynamics', () => {
+  const models = [
+    ...['puma560.json', 'stanford-1988.json', 'scara.json', 'panda7-symbolic.json'].map((f) => parseRobotOrThrow(JSON.parse(readFileSync(join(EX, f), 'utf8')))),
+    parseRobotOrThrow(randomRobot(rng(77), { n: 4, symbolic: 0.5, convention: 'modified', inertiaFrame: 'origin' })),
+  ];
+  for (const model of models) {
+    for (const interpret of [false, true]) {
+      it(`${model.name} (${interpret ? 'interpreter' : 'generated code'}) agrees with exact evaluation to 1e-12`, () => {
+        const d = derive(model);
+        const c = compileDynamics(d, { interpret });
+        expect(c.code.generated).toBe(!interpret);
+        const r = rng(3);
+        const n = d.n;
+        const [D, Cqd, G] = [new Float64Array(n * n), new Float64Array(n), new Float64Array(n)];
+        for (let t = 0; t < 3; t++) {
+          const s = randomState(r, n);
+          c.evaluate(s.q, s.qd, D, Cqd, G);
+          const ref = evaluateDerivation(d, s);
+          const scale = Math.max(1, ...ref.M.flat().map(Math.abs), ...ref.G.map(Math.abs), ...ref.Cqd.map(Math.abs));
+          for (let i = 0; i < n; i++) {
+            expect(Math.abs(G[i]! - ref.G[i]!)).toBeLessThan(1e-12 * scale);
+            expect(Math.abs(Cqd[i]! - ref.Cqd[i]!)).toBeLessThan(1e-12 * scale);
+            for (let k = 0; k < n; k++) expect(Math.abs(D[i * n + k]! - ref.M[i]![k]!)).toBeLessThan(1e-12 * scale);
+          }
+          // forward dynamics inverts Newton-Euler: τ(q, q̇, q̈) → q̈
+          const nr = numericRobot(model);
+          const tau = newtonEulerDynamics(nr, s.q, s.qd, s.qdd).tau;
+          const qdd = new Float64Array(n);
+          c.forward(s.q, s.qd, tau, qdd);
+          for (let i = 0; i < n; i++) expect(Math.abs(qdd[i]! - s.qdd[i]!)).toBeLessThan(1e-8 * (1 + Math.abs(s.qdd[i]!)));
+        }
+      });
+    }
+  }
+});
