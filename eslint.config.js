@@ -23,8 +23,14 @@ export default tseslint.config(
         'error',
         {
           patterns: [
-            { group: ['**/ui/**', '**/view3d/**', '**/worker/**', '**/cli/**'], message: 'The core may not import outer layers.' },
-            { group: ['three', 'katex'], message: 'The core may not import presentation libraries.' },
+            {
+              group: ['**/ui/**', '**/view3d/**', '**/worker/**', '**/cli/**'],
+              message: 'The core may not import outer layers.',
+            },
+            {
+              group: ['three', 'katex'],
+              message: 'The core may not import presentation libraries.',
+            },
           ],
         },
       ],

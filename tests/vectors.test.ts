@@ -24,7 +24,9 @@ function load(name: string): unknown {
 const robots = ['planar2r', 'stanford3', 'puma560'];
 
 describe.each(robots)('reference vectors: %s', (name) => {
-  const states = (load(`${name}.states.json`) as { states: { q: number[]; qd: number[]; qdd: number[] }[] }).states;
+  const states = (
+    load(`${name}.states.json`) as { states: { q: number[]; qd: number[]; qdd: number[] }[] }
+  ).states;
   const expected = (load(`${name}.expected.json`) as { results: Expected[] }).results;
 
   for (const variant of ['numeric', 'symbolic']) {
@@ -34,7 +36,9 @@ describe.each(robots)('reference vectors: %s', (name) => {
       states.forEach((s, k) => {
         const got = newtonEulerDynamics(robot, s.q, s.qd, s.qdd);
         for (const key of ['tau', 'M', 'G', 'Cqd'] as const) {
-          expect(relativeError(got[key], expected[k]![key]), `${key} state ${k}`).toBeLessThan(1e-9);
+          expect(relativeError(got[key], expected[k]![key]), `${key} state ${k}`).toBeLessThan(
+            1e-9,
+          );
         }
       });
     });
@@ -45,7 +49,9 @@ describe.each(robots)('reference vectors: %s', (name) => {
         states.forEach((s, k) => {
           const got = evaluateDerivation(d, s);
           for (const key of ['tau', 'M', 'G', 'Cqd'] as const) {
-            expect(relativeError(got[key], expected[k]![key]), `${key} state ${k}`).toBeLessThan(1e-9);
+            expect(relativeError(got[key], expected[k]![key]), `${key} state ${k}`).toBeLessThan(
+              1e-9,
+            );
           }
         });
       });

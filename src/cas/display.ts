@@ -58,10 +58,11 @@ export function monomialExpr(c: Rational, m: string): DExpr {
     const x = m.charCodeAt(k);
     factors.push({ t: 'var', index: x >> 4, exp: x & 15 });
   }
-  factors.sort((a, b) => compareVarsForDisplay((a as { index: number }).index, (b as { index: number }).index));
+  factors.sort((a, b) =>
+    compareVarsForDisplay((a as { index: number }).index, (b as { index: number }).index),
+  );
   return mul(c, factors);
 }
-
 
 function sign(d: DExpr): number {
   if (d.t === 'num') return d.r.sign();

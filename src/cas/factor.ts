@@ -69,7 +69,12 @@ function factorPrimitive(q: Poly, depth: number): DExpr {
   if (q.size <= MAX_TERMS_TO_FACTOR) {
     const split = findBinomialFactor(q);
     if (split) {
-      candidates.push(mul(Rational.ONE, [factorRec(split.factor, depth + 1), factorRec(split.cofactor, depth + 1)]));
+      candidates.push(
+        mul(Rational.ONE, [
+          factorRec(split.factor, depth + 1),
+          factorRec(split.cofactor, depth + 1),
+        ]),
+      );
     }
   }
   const grouped = groupByKinematics(q, depth);

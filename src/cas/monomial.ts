@@ -75,7 +75,8 @@ export function multiplyMonomials(a: Monomial, b: Monomial): Monomial {
       j++;
     } else {
       const e = (x & 15) + (y & 15);
-      if (e > MAX_EXPONENT) throw new RangeError(`exponent of ${varInfo(vx).name} exceeds ${MAX_EXPONENT}`);
+      if (e > MAX_EXPONENT)
+        throw new RangeError(`exponent of ${varInfo(vx).name} exceeds ${MAX_EXPONENT}`);
       if (e >= 2 && isSine[vx] === 1) lastProductNeedsReduction = true;
       scratch[n++] = (vx << 4) | e;
       i++;

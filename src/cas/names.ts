@@ -15,15 +15,43 @@ export interface NameStyle {
 export const DEFAULT_STYLE: NameStyle = { trig: 'short' };
 
 const GREEK = new Set([
-  'alpha', 'beta', 'gamma', 'delta', 'epsilon', 'zeta', 'eta', 'theta', 'iota', 'kappa',
-  'lambda', 'mu', 'nu', 'xi', 'rho', 'sigma', 'tau', 'phi', 'chi', 'psi', 'omega',
-  'Gamma', 'Delta', 'Theta', 'Lambda', 'Xi', 'Sigma', 'Phi', 'Psi', 'Omega',
+  'alpha',
+  'beta',
+  'gamma',
+  'delta',
+  'epsilon',
+  'zeta',
+  'eta',
+  'theta',
+  'iota',
+  'kappa',
+  'lambda',
+  'mu',
+  'nu',
+  'xi',
+  'rho',
+  'sigma',
+  'tau',
+  'phi',
+  'chi',
+  'psi',
+  'omega',
+  'Gamma',
+  'Delta',
+  'Theta',
+  'Lambda',
+  'Xi',
+  'Sigma',
+  'Phi',
+  'Psi',
+  'Omega',
 ]);
 
 /** LaTeX for a parameter symbol: m1 → m_{1}, Ixx2 → I_{xx2}, alpha3 → \alpha_{3}, D_2 → D_{2}. */
 export function symbolLatex(name: string): string {
   const us = name.indexOf('_');
-  if (us > 0) return `${baseLatex(name.slice(0, us))}_{${escapeText(name.slice(us + 1).replace(/_/g, ','))}}`;
+  if (us > 0)
+    return `${baseLatex(name.slice(0, us))}_{${escapeText(name.slice(us + 1).replace(/_/g, ','))}}`;
   const greek = /^([A-Za-z]+?)(\d*)$/.exec(name);
   if (greek && GREEK.has(greek[1]!)) return `\\${greek[1]}${greek[2] ? `_{${greek[2]}}` : ''}`;
   const m = /^([A-Za-z])([A-Za-z]{0,3}\d*)$/.exec(name);
@@ -60,12 +88,17 @@ export function varText(index: number, style: NameStyle, printers: Printers): st
     case 'sin':
     case 'cos':
       if (v.joint !== undefined) {
-        if (v.arg) return `${v.kind}(${offsetAngleText(`q${v.joint}`, printers.text(v.arg as Poly))})`;
-        return style.trig === 'short' ? `${v.kind === 'sin' ? 'S' : 'C'}${v.joint}` : `${v.kind}(q${v.joint})`;
+        if (v.arg)
+          return `${v.kind}(${offsetAngleText(`q${v.joint}`, printers.text(v.arg as Poly))})`;
+        return style.trig === 'short'
+          ? `${v.kind === 'sin' ? 'S' : 'C'}${v.joint}`
+          : `${v.kind}(q${v.joint})`;
       }
       return `${v.kind}(${printers.text(v.arg as Poly)})`;
     case 'atom':
-      return v.atomFn === 'sqrt' ? `sqrt(${printers.text(v.arg as Poly)})` : `(1/(${printers.text(v.arg as Poly)}))`;
+      return v.atomFn === 'sqrt'
+        ? `sqrt(${printers.text(v.arg as Poly)})`
+        : `(1/(${printers.text(v.arg as Poly)}))`;
     default:
       return v.name;
   }
@@ -77,7 +110,8 @@ export function varLatex(index: number, style: NameStyle, printers: Printers): s
     case 'sin':
     case 'cos':
       if (v.joint !== undefined) {
-        if (v.arg) return `\\${v.kind}\\left(${offsetAngleText(`q_{${v.joint}}`, printers.latex(v.arg as Poly), true)}\\right)`;
+        if (v.arg)
+          return `\\${v.kind}\\left(${offsetAngleText(`q_{${v.joint}}`, printers.latex(v.arg as Poly), true)}\\right)`;
         return style.trig === 'short'
           ? `${v.kind === 'sin' ? 'S' : 'C'}_{${v.joint}}`
           : `\\${v.kind} q_{${v.joint}}`;

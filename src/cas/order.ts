@@ -6,7 +6,16 @@
 import type { Monomial } from './monomial';
 import { varInfo } from './variables';
 
-const KIND_RANK: Record<string, number> = { pi: 0, param: 1, atom: 2, q: 3, sin: 4, cos: 5, qd: 6, qdd: 7 };
+const KIND_RANK: Record<string, number> = {
+  pi: 0,
+  param: 1,
+  atom: 2,
+  q: 3,
+  sin: 4,
+  cos: 5,
+  qd: 6,
+  qdd: 7,
+};
 
 function rank(index: number): number {
   const v = varInfo(index);
@@ -20,7 +29,8 @@ export function compareVarsForDisplay(a: number, b: number): number {
   if (ra !== rb) return ra - rb;
   const va = varInfo(a);
   const vb = varInfo(b);
-  if (va.joint !== undefined && vb.joint !== undefined && va.joint !== vb.joint) return va.joint - vb.joint;
+  if (va.joint !== undefined && vb.joint !== undefined && va.joint !== vb.joint)
+    return va.joint - vb.joint;
   return va.name < vb.name ? -1 : va.name > vb.name ? 1 : 0;
 }
 
@@ -54,7 +64,7 @@ export function compareLex(a: Monomial, b: Monomial): number {
     const x = a.charCodeAt(k);
     const y = b.charCodeAt(k);
     if (x === y) continue;
-    if (x >> 4 !== y >> 4) return (x >> 4) < (y >> 4) ? 1 : -1;
+    if (x >> 4 !== y >> 4) return x >> 4 < y >> 4 ? 1 : -1;
     return (x & 15) - (y & 15);
   }
   return a.length - b.length;

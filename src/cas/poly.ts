@@ -65,14 +65,16 @@ export class Poly implements Evaluable {
   }
 
   static constant(c: Rational | number | bigint): Poly {
-    const r = c instanceof Rational ? c : typeof c === 'bigint' ? Rational.int(c) : Rational.fromNumber(c);
+    const r =
+      c instanceof Rational ? c : typeof c === 'bigint' ? Rational.int(c) : Rational.fromNumber(c);
     if (r.isZero()) return Poly.ZERO;
     return new Poly(new Map([['', r]]));
   }
 
   static variable(v: VarInfo | number, exponent = 1): Poly {
     const index = typeof v === 'number' ? v : v.index;
-    if (isSine[index] === 1 && exponent >= 2) return Poly.fromTerms([[monomialOf(index, exponent), Rational.ONE]]);
+    if (isSine[index] === 1 && exponent >= 2)
+      return Poly.fromTerms([[monomialOf(index, exponent), Rational.ONE]]);
     return new Poly(new Map([[monomialOf(index, exponent), Rational.ONE]]));
   }
 
@@ -150,9 +152,10 @@ export class Poly implements Evaluable {
   }
 
   pow(k: number): Poly {
-    if (!Number.isInteger(k) || k < 0) throw new RangeError(`pow: exponent must be a natural number, got ${k}`);
+    if (!Number.isInteger(k) || k < 0)
+      throw new RangeError(`pow: exponent must be a natural number, got ${k}`);
     let result: Poly = Poly.ONE;
-    let base: Poly = this;
+    let base = this as Poly;
     while (k > 0) {
       if (k & 1) result = result.mul(base);
       k >>= 1;
@@ -219,7 +222,8 @@ export class Poly implements Evaluable {
   /** Indices of the variables that occur. */
   variables(): Set<number> {
     const out = new Set<number>();
-    for (const m of this.terms.keys()) for (let k = 0; k < m.length; k++) out.add(m.charCodeAt(k) >> 4);
+    for (const m of this.terms.keys())
+      for (let k = 0; k < m.length; k++) out.add(m.charCodeAt(k) >> 4);
     return out;
   }
 

@@ -60,7 +60,8 @@ export class Rational {
    */
   static fromNumber(x: number): Rational {
     if (!Number.isFinite(x)) throw new RangeError(`not a finite number: ${x}`);
-    if (Number.isInteger(x) && Math.abs(x) <= Number.MAX_SAFE_INTEGER) return Rational.int(BigInt(x));
+    if (Number.isInteger(x) && Math.abs(x) <= Number.MAX_SAFE_INTEGER)
+      return Rational.int(BigInt(x));
     const r = Rational.parseDecimal(String(x));
     if (!r) throw new RangeError(`not a finite number: ${x}`);
     return r;
@@ -135,7 +136,8 @@ export class Rational {
     }
     if (d !== 1n) return undefined;
     const k = Math.max(twos, fives);
-    const scaled = (this.n < 0n ? -this.n : this.n) * (this.d === 1n ? 1n : 10n ** BigInt(k) / this.d);
+    const scaled =
+      (this.n < 0n ? -this.n : this.n) * (this.d === 1n ? 1n : 10n ** BigInt(k) / this.d);
     const digits = scaled.toString().padStart(k + 1, '0');
     const int = digits.slice(0, digits.length - k);
     const frac = digits.slice(digits.length - k).replace(/0+$/, '');

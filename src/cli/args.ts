@@ -9,7 +9,10 @@ export interface ParsedArgs {
   readonly options: Map<string, string>;
 }
 
-export function parseArgs(argv: readonly string[], known: Readonly<Record<string, 'value' | 'flag'>>): ParsedArgs {
+export function parseArgs(
+  argv: readonly string[],
+  known: Readonly<Record<string, 'value' | 'flag'>>,
+): ParsedArgs {
   const positional: string[] = [];
   const options = new Map<string, string>();
   for (let i = 0; i < argv.length; i++) {
@@ -28,13 +31,19 @@ export function parseArgs(argv: readonly string[], known: Readonly<Record<string
       continue;
     }
     const value = eq >= 0 ? a.slice(eq + 1) : argv[++i];
-    if (value === undefined || (eq < 0 && value.startsWith('--'))) throw new CliError(`--${name} needs a value`);
+    if (value === undefined || (eq < 0 && value.startsWith('--')))
+      throw new CliError(`--${name} needs a value`);
     options.set(name, value);
   }
   return { positional, options };
 }
 
-export function choice<T extends string>(name: string, value: string | undefined, allowed: readonly T[], fallback: T): T {
+export function choice<T extends string>(
+  name: string,
+  value: string | undefined,
+  allowed: readonly T[],
+  fallback: T,
+): T {
   if (value === undefined) return fallback;
   if (!(allowed as readonly string[]).includes(value)) {
     throw new CliError(`--${name} must be one of ${allowed.join(', ')}, not "${value}"`);

@@ -10,12 +10,20 @@ export function readJson(path: string): unknown {
   let text: string;
   try {
     const buf = readFileSync(path);
-    if (buf.length > MAX_INPUT_BYTES) throw new CliError(`${path}: file is larger than ${MAX_INPUT_BYTES} bytes`);
+    if (buf.length > MAX_INPUT_BYTES)
+      throw new CliError(`${path}: file is larger than ${MAX_INPUT_BYTES} bytes`);
     text = buf.toString('utf8');
   } catch (e) {
     if (e instanceof CliError) throw e;
     const code = (e as NodeJS.ErrnoException).code;
-    const why = code === 'ENOENT' ? 'no such file' : code === 'EISDIR' ? 'is a directory' : code === 'EACCES' ? 'permission denied' : (e as Error).message;
+    const why =
+      code === 'ENOENT'
+        ? 'no such file'
+        : code === 'EISDIR'
+          ? 'is a directory'
+          : code === 'EACCES'
+            ? 'permission denied'
+            : (e as Error).message;
     throw new CliError(`${path}: cannot read file (${why})`);
   }
   try {

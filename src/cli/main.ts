@@ -32,12 +32,17 @@ export interface Io {
 
 function textReport(r: DerivationReport): string {
   const lines: string[] = [];
-  lines.push(`# ${r.name || 'robot'}: ${r.n} joints (${r.jointTypes}), ${r.convention} DH, inertia about the ${r.inertiaFrame}`);
-  lines.push(`# tau = D(q) qdd + C(q, qd) qd + G(q); S1 = sin(q1), C1 = cos(q1); route: ${r.method}; ${r.terms} terms`);
+  lines.push(
+    `# ${r.name || 'robot'}: ${r.n} joints (${r.jointTypes}), ${r.convention} DH, inertia about the ${r.inertiaFrame}`,
+  );
+  lines.push(
+    `# tau = D(q) qdd + C(q, qd) qd + G(q); S1 = sin(q1), C1 = cos(q1); route: ${r.method}; ${r.terms} terms`,
+  );
   lines.push('', '## Equations of motion');
   r.equations.forEach((e, i) => lines.push(`tau${i + 1} = ${e.text}`));
   lines.push('', '## Inertia matrix D (symmetric; upper triangle)');
-  for (let i = 0; i < r.n; i++) for (let k = i; k < r.n; k++) lines.push(`D${i + 1}${k + 1} = ${r.D[i]![k]!.text}`);
+  for (let i = 0; i < r.n; i++)
+    for (let k = i; k < r.n; k++) lines.push(`D${i + 1}${k + 1} = ${r.D[i]![k]!.text}`);
   lines.push('', '## Christoffel symbols c_ijk (nonzero, j <= k; c_ijk = c_ikj)');
   for (let i = 0; i < r.n; i++) {
     for (let j = 0; j < r.n; j++) {
@@ -57,7 +62,12 @@ function textReport(r: DerivationReport): string {
 function runDerive(argv: readonly string[], io: Io): void {
   const { positional, options } = parseArgs(argv, { format: 'value', method: 'value' });
   if (positional.length !== 1) throw new CliError('derive takes one robot file');
-  const format = choice('format', options.get('format'), ['text', 'latex', 'json'] as const, 'text');
+  const format = choice(
+    'format',
+    options.get('format'),
+    ['text', 'latex', 'json'] as const,
+    'text',
+  );
   const method = choice('method', options.get('method'), METHODS, 'energy');
   const robot = readRobot(positional[0]!);
   const report = buildReport(derive(robot, { method }));
@@ -69,7 +79,12 @@ function runDerive(argv: readonly string[], io: Io): void {
 function runEval(argv: readonly string[], io: Io): void {
   const { positional, options } = parseArgs(argv, { method: 'value' });
   if (positional.length !== 2) throw new CliError('eval takes a robot file and a states file');
-  const method = choice('method', options.get('method'), ['symbolic', 'newton-euler'] as const, 'symbolic');
+  const method = choice(
+    'method',
+    options.get('method'),
+    ['symbolic', 'newton-euler'] as const,
+    'symbolic',
+  );
   const robot = readRobot(positional[0]!);
   const states = parseStates(readJson(positional[1]!), robot.links.length, positional[1]!);
   let results;
@@ -108,7 +123,10 @@ export function run(argv: readonly string[], io: Io): number {
     }
   } catch (e) {
     if (e instanceof CliError) io.err(`dynagen: ${e.message}\n`);
-    else if (e instanceof RobotConfigError) io.err(`dynagen: ${e.errors.map((x) => (x.path ? `${x.path}: ${x.message}` : x.message))[0]}\n`);
+    else if (e instanceof RobotConfigError)
+      io.err(
+        `dynagen: ${e.errors.map((x) => (x.path ? `${x.path}: ${x.message}` : x.message))[0]}\n`,
+      );
     else io.err(`dynagen: internal error: ${(e as Error).message}\n`);
     return e instanceof CliError || e instanceof RobotConfigError ? 2 : 1;
   }

@@ -6,7 +6,8 @@ export function parseStates(input: unknown, n: number, file: string): JointState
   const fail = (path: string, msg: string): never => {
     throw new CliError(`${file}: ${path}: ${msg}`);
   };
-  if (typeof input !== 'object' || input === null || Array.isArray(input)) fail('', 'must be an object with "states"');
+  if (typeof input !== 'object' || input === null || Array.isArray(input))
+    fail('', 'must be an object with "states"');
   const rec = input as Record<string, unknown>;
   for (const k of Object.keys(rec)) if (k !== 'states') fail(k, 'unknown field');
   const states = rec.states;
@@ -15,14 +16,16 @@ export function parseStates(input: unknown, n: number, file: string): JointState
     const p = `states[${i}]`;
     if (typeof s !== 'object' || s === null || Array.isArray(s)) fail(p, 'must be an object');
     const o = s as Record<string, unknown>;
-    for (const k of Object.keys(o)) if (!['q', 'qd', 'qdd'].includes(k)) fail(`${p}.${k}`, 'unknown field');
+    for (const k of Object.keys(o))
+      if (!['q', 'qd', 'qdd'].includes(k)) fail(`${p}.${k}`, 'unknown field');
     const vec = (k: string, required: boolean): number[] => {
       const v = o[k];
       if (v === undefined && !required) return new Array<number>(n).fill(0);
       if (!Array.isArray(v)) return fail(`${p}.${k}`, `must be an array of ${n} numbers`);
       if (v.length !== n) fail(`${p}.${k}`, `has ${v.length} entries, the robot has ${n} joints`);
       v.forEach((x, j) => {
-        if (typeof x !== 'number' || !Number.isFinite(x)) fail(`${p}.${k}[${j}]`, 'must be a finite number');
+        if (typeof x !== 'number' || !Number.isFinite(x))
+          fail(`${p}.${k}[${j}]`, 'must be a finite number');
       });
       return v as number[];
     };

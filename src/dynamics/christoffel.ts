@@ -11,7 +11,11 @@ import type { JointSymbols } from './joint';
 import type { RunControl } from './progress';
 import { tick } from './progress';
 
-export function christoffelSymbols(D: readonly (readonly Poly[])[], joints: readonly JointSymbols[], control?: RunControl): Poly[][][] {
+export function christoffelSymbols(
+  D: readonly (readonly Poly[])[],
+  joints: readonly JointSymbols[],
+  control?: RunControl,
+): Poly[][][] {
   const n = D.length;
   // dD[k][i][j] = ∂D_ij/∂q_k (i ≤ j stored, symmetric)
   const dD: Poly[][][] = [];
@@ -43,19 +47,30 @@ export function christoffelSymbols(D: readonly (readonly Poly[])[], joints: read
   return c;
 }
 
-export function coriolisMatrix(c: readonly (readonly (readonly Poly[])[])[], joints: readonly JointSymbols[]): Poly[][] {
+export function coriolisMatrix(
+  c: readonly (readonly (readonly Poly[])[])[],
+  joints: readonly JointSymbols[],
+): Poly[][] {
   const qd = joints.map((j) => j.qd);
   return c.map((ci) => ci.map((cij) => dot(cij, qd)));
 }
 
 /** (C q̇)_i */
-export function coriolisVector(C: readonly (readonly Poly[])[], joints: readonly JointSymbols[]): Poly[] {
+export function coriolisVector(
+  C: readonly (readonly Poly[])[],
+  joints: readonly JointSymbols[],
+): Poly[] {
   const qd = joints.map((j) => j.qd);
   return C.map((row) => dot(row, qd));
 }
 
 /** τ_i = Σ_k D_ik q̈_k + (C q̇)_i + G_i  (the 1988 paper's F_i, (2.5)) */
-export function jointTorques(D: readonly (readonly Poly[])[], Cqd: readonly Poly[], G: readonly Poly[], joints: readonly JointSymbols[]): Poly[] {
+export function jointTorques(
+  D: readonly (readonly Poly[])[],
+  Cqd: readonly Poly[],
+  G: readonly Poly[],
+  joints: readonly JointSymbols[],
+): Poly[] {
   const qdd = joints.map((j) => j.qdd);
   return D.map((row, i) => dot(row, qdd).add(Cqd[i]!).add(G[i]!));
 }

@@ -25,7 +25,13 @@ export interface JointSymbols {
   /** Indices of the variables that carry q_i (s_i, c_i or q_i). */
   readonly positionVars: readonly number[];
   /** Value-vector slots: sine and cosine (revolute) or q (prismatic), q̇, q̈ (−1 if absent). */
-  readonly slots: { readonly sin: number; readonly cos: number; readonly q: number; readonly qd: number; readonly qdd: number };
+  readonly slots: {
+    readonly sin: number;
+    readonly cos: number;
+    readonly q: number;
+    readonly qd: number;
+    readonly qdd: number;
+  };
   /**
    * A revolute joint whose DH θ has a constant part θ0 that is not a multiple of π/2 uses
    * s_i = sin(q_i + θ0), c_i = cos(q_i + θ0) as its variables (a change of variable that
@@ -38,7 +44,11 @@ export interface JointSymbols {
  * The symbols of joint `joint`; `offset` (revolute only) is the constant part of θ that is
  * not a multiple of π/2, with `offsetText` its canonical text.
  */
-export function jointSymbols(joint: number, type: JointType, offset?: { poly: Poly; text: string }): JointSymbols {
+export function jointSymbols(
+  joint: number,
+  type: JointType,
+  offset?: { poly: Poly; text: string },
+): JointSymbols {
   const qdVar = velocityVar(joint);
   const qddVar = accelerationVar(joint);
   const qd = Poly.variable(qdVar);

@@ -19,7 +19,11 @@ import { tick } from './progress';
 import type { RobotPolys } from './robot-polys';
 import { cross, matVec, type Vec3 } from './vec';
 
-export function massMatrixFromJacobians(robot: RobotPolys, J: LinkJacobians, control?: RunControl): Poly[][] {
+export function massMatrixFromJacobians(
+  robot: RobotPolys,
+  J: LinkJacobians,
+  control?: RunControl,
+): Poly[][] {
   const n = robot.n;
   const origin = robot.model.inertiaFrame === 'origin';
   // Each entry is one sum of products, accumulated term by term.
@@ -63,7 +67,11 @@ export function massMatrixFromJacobians(robot: RobotPolys, J: LinkJacobians, con
   return M;
 }
 
-export function gravityFromJacobians(robot: RobotPolys, J: LinkJacobians, control?: RunControl): Poly[] {
+export function gravityFromJacobians(
+  robot: RobotPolys,
+  J: LinkJacobians,
+  control?: RunControl,
+): Poly[] {
   const n = robot.n;
   const G: Poly[] = [];
   for (let j = 0; j < n; j++) {

@@ -43,7 +43,9 @@ function traceProduct(A: Rows3x4, BJ: Rows3x4): Poly {
 }
 
 function timesJ(B: Rows3x4, J: Poly[][]): Rows3x4 {
-  return B.map((row) => [0, 1, 2, 3].map((c) => dot(row, [J[0]![c]!, J[1]![c]!, J[2]![c]!, J[3]![c]!])));
+  return B.map((row) =>
+    [0, 1, 2, 3].map((c) => dot(row, [J[0]![c]!, J[1]![c]!, J[2]![c]!, J[3]![c]!])),
+  );
 }
 
 export interface LagrangeEulerResult {
@@ -53,7 +55,11 @@ export interface LagrangeEulerResult {
   readonly G: Poly[];
 }
 
-export function lagrangeEuler(robot: RobotPolys, T0: readonly Transform[], control?: RunControl): LagrangeEulerResult {
+export function lagrangeEuler(
+  robot: RobotPolys,
+  T0: readonly Transform[],
+  control?: RunControl,
+): LagrangeEulerResult {
   const n = robot.n;
   const rules = robot.links.map((l) => l.joint.dRules);
   const J = robot.links.map(pseudoInertia);
@@ -80,7 +86,9 @@ export function lagrangeEuler(robot: RobotPolys, T0: readonly Transform[], contr
     }
   }
 
-  const H: Poly[][][] = Array.from({ length: n }, () => Array.from({ length: n }, () => new Array<Poly>(n)));
+  const H: Poly[][][] = Array.from({ length: n }, () =>
+    Array.from({ length: n }, () => new Array<Poly>(n)),
+  );
   for (let j = 0; j < n; j++) {
     tick(control, 'christoffel', j, n);
     for (let k = 0; k <= j; k++) {
@@ -113,7 +121,7 @@ export function lagrangeEuler(robot: RobotPolys, T0: readonly Transform[], contr
       const link = robot.links[j]!;
       const r = [...link.com, Poly.ONE];
       const Ur = U[j]![i]!.map((row) => dot(row, r));
-      parts.push(dot(robot.gravity as Poly[], Ur).mul(link.mass).neg());
+      parts.push(dot(robot.gravity, Ur).mul(link.mass).neg());
     }
     G.push(Poly.sum(parts));
   }

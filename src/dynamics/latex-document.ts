@@ -10,7 +10,8 @@ function escapeTextMode(s: string): string {
 
 export function latexDocument(r: DerivationReport): string {
   const out: string[] = [];
-  const eq = (lhs: string, rhs: string) => out.push(`\\begin{dmath*}\n${lhs} = ${rhs}\n\\end{dmath*}`);
+  const eq = (lhs: string, rhs: string) =>
+    out.push(`\\begin{dmath*}\n${lhs} = ${rhs}\n\\end{dmath*}`);
   out.push(
     '\\documentclass{article}',
     '\\usepackage{amsmath}',
@@ -24,7 +25,8 @@ export function latexDocument(r: DerivationReport): string {
   );
   r.equations.forEach((e, i) => eq(`\\tau_{${i + 1}}`, e.latex));
   out.push('\\subsection*{Inertia matrix $D$}');
-  for (let i = 0; i < r.n; i++) for (let k = i; k < r.n; k++) eq(`D_{${i + 1}${k + 1}}`, r.D[i]![k]!.latex);
+  for (let i = 0; i < r.n; i++)
+    for (let k = i; k < r.n; k++) eq(`D_{${i + 1}${k + 1}}`, r.D[i]![k]!.latex);
   out.push('\\subsection*{Christoffel symbols $c_{ijk}$ (nonzero, $j \\le k$)}');
   for (let i = 0; i < r.n; i++) {
     for (let j = 0; j < r.n; j++) {
@@ -39,7 +41,8 @@ export function latexDocument(r: DerivationReport): string {
   out.push('\\subsection*{Transforms $T_{0i}$}');
   r.T0.forEach((T, i) => {
     for (let row = 0; row < 3; row++) {
-      for (let c = 0; c < 4; c++) eq(`\\left(T_{0${i + 1}}\\right)_{${row + 1}${c + 1}}`, T[row]![c]!.latex);
+      for (let c = 0; c < 4; c++)
+        eq(`\\left(T_{0${i + 1}}\\right)_{${row + 1}${c + 1}}`, T[row]![c]!.latex);
     }
   });
   out.push('\\end{document}', '');

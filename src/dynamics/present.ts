@@ -40,10 +40,14 @@ export function equationDisplay(d: Derivation, i: number): DExpr {
     const c = factorForDisplay(coef.scale(scale));
     terms.push(mul(Rational.ONE, [c, monomialExpr(Rational.ONE, monomial)]));
   };
-  for (let k = 0; k < d.n; k++) withFactor(d.D[i]![k]!, monomialOfVariable(d.joints[k]!.qdd), Rational.ONE);
+  for (let k = 0; k < d.n; k++)
+    withFactor(d.D[i]![k]!, monomialOfVariable(d.joints[k]!.qdd), Rational.ONE);
   for (let j = 0; j < d.n; j++) {
     for (let k = j; k < d.n; k++) {
-      const m = multiplyMonomials(monomialOfVariable(d.joints[j]!.qd), monomialOfVariable(d.joints[k]!.qd));
+      const m = multiplyMonomials(
+        monomialOfVariable(d.joints[j]!.qd),
+        monomialOfVariable(d.joints[k]!.qd),
+      );
       withFactor(d.christoffel[i]![j]![k]!, m, j === k ? Rational.ONE : Rational.of(2n));
     }
   }
@@ -51,7 +55,11 @@ export function equationDisplay(d: Derivation, i: number): DExpr {
   return add(terms);
 }
 
-export function printEquation(d: Derivation, i: number, style: NameStyle = nameStyleFor(d)): Printed {
+export function printEquation(
+  d: Derivation,
+  i: number,
+  style: NameStyle = nameStyleFor(d),
+): Printed {
   const e = equationDisplay(d, i);
   return { text: toText(e, style), latex: toLatex(e, style) };
 }

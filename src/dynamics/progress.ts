@@ -1,7 +1,15 @@
 /** Progress reporting and cancellation for a derivation. */
-export type Stage = 'transforms' | 'jacobians' | 'inertia' | 'christoffel' | 'gravity' | 'equations';
+export type Stage =
+  'transforms' | 'jacobians' | 'inertia' | 'christoffel' | 'gravity' | 'equations';
 
-export const STAGES: readonly Stage[] = ['transforms', 'jacobians', 'inertia', 'christoffel', 'gravity', 'equations'];
+export const STAGES: readonly Stage[] = [
+  'transforms',
+  'jacobians',
+  'inertia',
+  'christoffel',
+  'gravity',
+  'equations',
+];
 
 export interface ProgressEvent {
   readonly stage: Stage;
@@ -26,11 +34,21 @@ export class DerivationCancelled extends Error {
 }
 
 /** Calls the progress hook and honours cancellation. */
-export function tick(control: RunControl | undefined, stage: Stage, step: number, of: number): void {
+export function tick(
+  control: RunControl | undefined,
+  stage: Stage,
+  step: number,
+  of: number,
+): void {
   if (!control) return;
   if (control.isCancelled?.()) throw new DerivationCancelled();
   if (control.onProgress) {
     const s = STAGES.indexOf(stage);
-    control.onProgress({ stage, step, of, fraction: (s + (of > 0 ? step / of : 0)) / STAGES.length });
+    control.onProgress({
+      stage,
+      step,
+      of,
+      fraction: (s + (of > 0 ? step / of : 0)) / STAGES.length,
+    });
   }
 }

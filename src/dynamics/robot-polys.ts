@@ -5,7 +5,16 @@
  */
 import { Rational } from '../cas/rational';
 import { Poly } from '../cas/poly';
-import { addAngles, canonicalText, ConversionError, quarterTurn, splitAngle, toPoly, trigOf, type Trig } from '../robot/to-poly';
+import {
+  addAngles,
+  canonicalText,
+  ConversionError,
+  quarterTurn,
+  splitAngle,
+  toPoly,
+  trigOf,
+  type Trig,
+} from '../robot/to-poly';
 import { RobotConfigError, type ConfigError, type Param, type RobotModel } from '../robot/types';
 import { jointSymbols, type JointSymbols } from './joint';
 import type { Mat3, Transform, Vec3 } from './vec';
@@ -61,7 +70,13 @@ function convertAngle(path: string, p: Param, errors: ConfigError[]): Trig {
  * Modified DH (Craig): A_i = Rx(α_{i−1}) Tx(a_{i−1}) Rz(θ_i) Tz(d_i)
  *   R = [[cθ, −sθ, 0], [sθ cα, cθ cα, −sα], [sθ sα, cθ sα, cα]],  p = [a, −sα d, cα d].
  */
-export function dhTransform(convention: 'standard' | 'modified', th: Trig, d: Poly, a: Poly, al: Trig): Transform {
+export function dhTransform(
+  convention: 'standard' | 'modified',
+  th: Trig,
+  d: Poly,
+  a: Poly,
+  al: Trig,
+): Transform {
   const [ct, st, ca, sa] = [th.cos, th.sin, al.cos, al.sin];
   if (convention === 'standard') {
     return {
@@ -92,7 +107,11 @@ export function robotPolys(model: RobotModel): RobotPolys {
     if (l.type === 'R') {
       // θ = q_i + k·π/2 + θ0: the quarter turns exactly, θ0 folded into the joint's variables.
       const split = splitAngle(convert(`${path}.theta`, l.theta, errors));
-      joint = jointSymbols(i + 1, 'R', split.rest.isZero() ? undefined : { poly: split.rest, text: canonicalText(split.rest) });
+      joint = jointSymbols(
+        i + 1,
+        'R',
+        split.rest.isZero() ? undefined : { poly: split.rest, text: canonicalText(split.rest) },
+      );
       th = addAngles(joint.trig!, quarterTurn(split.quarters));
     } else {
       joint = jointSymbols(i + 1, 'P');
@@ -100,7 +119,13 @@ export function robotPolys(model: RobotModel): RobotPolys {
     }
     const d0 = convert(`${path}.d`, l.d, errors);
     const d = joint.q ? joint.q.add(d0) : d0;
-    const A = dhTransform(model.convention, th, d, convert(`${path}.a`, l.a, errors), convertAngle(`${path}.alpha`, l.alpha, errors));
+    const A = dhTransform(
+      model.convention,
+      th,
+      d,
+      convert(`${path}.a`, l.a, errors),
+      convertAngle(`${path}.alpha`, l.alpha, errors),
+    );
     const mass = convert(`${path}.mass`, l.mass, errors);
     const com = l.com.map((c, k) => convert(`${path}.com[${k}]`, c, errors)) as unknown as Vec3;
     const I = l.inertia;
@@ -114,12 +139,24 @@ export function robotPolys(model: RobotModel): RobotPolys {
     // Parallel-axis theorem: I_o = I_c + m (|r|² E − r rᵀ).
     const shift = parallelAxis(mass, com);
     const sub = (a: Mat3, b: Mat3, sign: 1 | -1): Mat3 =>
-      a.map((row, r) => row.map((x, c) => (sign > 0 ? x.add(b[r]![c]!) : x.sub(b[r]![c]!)))) as unknown as Mat3;
+      a.map((row, r) =>
+        row.map((x, c) => (sign > 0 ? x.add(b[r]![c]!) : x.sub(b[r]![c]!))),
+      ) as unknown as Mat3;
     const inertiaCom = model.inertiaFrame === 'com' ? given : sub(given, shift, -1);
     const inertiaOrigin = model.inertiaFrame === 'origin' ? given : sub(given, shift, 1);
-    return { joint, A, mass, com, inertiaCom, inertiaOrigin, Ia: convert(`${path}.Ia`, l.Ia, errors) };
+    return {
+      joint,
+      A,
+      mass,
+      com,
+      inertiaCom,
+      inertiaOrigin,
+      Ia: convert(`${path}.Ia`, l.Ia, errors),
+    };
   });
-  const gravity = model.gravity.map((g, k) => convert(`gravity[${k}]`, g, errors)) as unknown as Vec3;
+  const gravity = model.gravity.map((g, k) =>
+    convert(`gravity[${k}]`, g, errors),
+  ) as unknown as Vec3;
   if (errors.length > 0) throw new RobotConfigError(errors);
   return { model, n: links.length, links, gravity };
 }
@@ -150,6 +187,11 @@ export function pseudoInertia(link: LinkPolys): Poly[][] {
     row.push(link.mass.mul(link.com[r]!));
     J.push(row);
   }
-  J.push([link.mass.mul(link.com[0]), link.mass.mul(link.com[1]), link.mass.mul(link.com[2]), link.mass]);
+  J.push([
+    link.mass.mul(link.com[0]),
+    link.mass.mul(link.com[1]),
+    link.mass.mul(link.com[2]),
+    link.mass,
+  ]);
   return J;
 }

@@ -86,7 +86,8 @@ export function generateSource(polys: readonly Poly[]): string {
     used.add(index);
     if (e === 1) return `x${index}`;
     const key = `${index}_${e}`;
-    if (!powers.has(key)) powers.set(key, `const p${key} = ${Array(e).fill(`x${index}`).join('*')};`);
+    if (!powers.has(key))
+      powers.set(key, `const p${key} = ${Array(e).fill(`x${index}`).join('*')};`);
     return `p${key}`;
   };
   polys.forEach((p, k) => {
@@ -98,7 +99,9 @@ export function generateSource(polys: readonly Poly[]): string {
         fs.push(factor(x >> 4, x & 15));
       }
       const cn = c.toNumber();
-      terms.push(fs.length === 0 ? literal(cn) : cn === 1 ? fs.join('*') : `${literal(cn)}*${fs.join('*')}`);
+      terms.push(
+        fs.length === 0 ? literal(cn) : cn === 1 ? fs.join('*') : `${literal(cn)}*${fs.join('*')}`,
+      );
     }
     lines.push(`o[${k}] = ${terms.length ? terms.join(' + ') : '0'};`);
   });
@@ -106,7 +109,10 @@ export function generateSource(polys: readonly Poly[]): string {
   return [...loads, ...powers.values(), ...lines].join('\n');
 }
 
-export function compilePolys(polys: readonly Poly[], options: { interpret?: boolean } = {}): CompiledPolys {
+export function compilePolys(
+  polys: readonly Poly[],
+  options: { interpret?: boolean } = {},
+): CompiledPolys {
   if (!options.interpret) {
     try {
       // Generated from numbers and indices only (see the module comment).

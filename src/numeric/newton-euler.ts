@@ -92,7 +92,8 @@ export function rnea(
       const wp = rev ? addN(w, scaleN(EZN, qd[i]!)) : w;
       const dwp = rev ? addN(addN(dw, scaleN(EZN, qdd[i]!)), crossN(w, scaleN(EZN, qd[i]!))) : dw;
       let ap = addN(a, addN(crossN(dwp, p), crossN(wp, crossN(wp, p))));
-      if (!rev) ap = addN(ap, addN(scaleN(EZN, qdd[i]!), crossN(scaleN(w, 2), scaleN(EZN, qd[i]!))));
+      if (!rev)
+        ap = addN(ap, addN(scaleN(EZN, qdd[i]!), crossN(scaleN(w, 2), scaleN(EZN, qd[i]!))));
       wi = mulTN(R, wp);
       dwi = mulTN(R, dwp);
       ai = mulTN(R, ap);
@@ -107,7 +108,10 @@ export function rnea(
       } else {
         wi = wr;
         dwi = dwr;
-        ai = addN(mulTN(R, ap), addN(scaleN(EZN, qdd[i]!), crossN(scaleN(wr, 2), scaleN(EZN, qd[i]!))));
+        ai = addN(
+          mulTN(R, ap),
+          addN(scaleN(EZN, qdd[i]!), crossN(scaleN(wr, 2), scaleN(EZN, qd[i]!))),
+        );
       }
     }
     const r = l.com;
@@ -156,7 +160,12 @@ export interface DynamicsAtState {
 }
 
 /** τ, M (by columns), G and C q̇ by Newton-Euler. */
-export function newtonEulerDynamics(robot: NumericRobot, q: readonly number[], qd: readonly number[], qdd: readonly number[]): DynamicsAtState {
+export function newtonEulerDynamics(
+  robot: NumericRobot,
+  q: readonly number[],
+  qd: readonly number[],
+  qdd: readonly number[],
+): DynamicsAtState {
   const n = robot.links.length;
   const zero = new Array<number>(n).fill(0);
   const G = rnea(robot, q, zero, zero, true);

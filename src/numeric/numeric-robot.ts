@@ -55,7 +55,9 @@ export function numericRobot(model: RobotModel): NumericRobot {
     ];
     if (model.inertiaFrame === 'origin') {
       const r2 = com[0] ** 2 + com[1] ** 2 + com[2] ** 2;
-      I = I.map((row, r) => row.map((x, c) => x - mass * ((r === c ? r2 : 0) - com[r]! * com[c]!))) as Mat3n;
+      I = I.map((row, r) =>
+        row.map((x, c) => x - mass * ((r === c ? r2 : 0) - com[r]! * com[c]!)),
+      ) as Mat3n;
     }
     return {
       type: l.type,

@@ -16,9 +16,13 @@ export interface JointState {
 
 /** The parameter part of the value vector (joint parts left NaN); checks every symbol has a number. */
 export function parameterValues(model: RobotModel): Float64Array {
-  const missing = model.symbols.filter((s) => !Object.prototype.hasOwnProperty.call(model.values, s));
+  const missing = model.symbols.filter(
+    (s) => !Object.prototype.hasOwnProperty.call(model.values, s),
+  );
   if (missing.length > 0) {
-    throw new RobotConfigError(missing.map((s) => ({ path: `values.${s}`, message: `no number for symbol "${s}"` })));
+    throw new RobotConfigError(
+      missing.map((s) => ({ path: `values.${s}`, message: `no number for symbol "${s}"` })),
+    );
   }
   const values = new Float64Array(variableCount()).fill(NaN);
   for (const [name, x] of Object.entries(model.values)) {

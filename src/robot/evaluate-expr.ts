@@ -18,7 +18,8 @@ export function evaluateExpr(e: ExprNode, values: Readonly<Record<string, number
     case 'sym': {
       if (e.name === 'pi') return Math.PI;
       if (e.name === 'deg') return Math.PI / 180;
-      if (!Object.prototype.hasOwnProperty.call(values, e.name)) throw new MissingValueError(e.name);
+      if (!Object.prototype.hasOwnProperty.call(values, e.name))
+        throw new MissingValueError(e.name);
       return values[e.name]!;
     }
     case 'neg':

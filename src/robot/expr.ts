@@ -7,7 +7,11 @@ export type ExprNode =
   | { readonly k: 'num'; readonly text: string }
   | { readonly k: 'sym'; readonly name: string }
   | { readonly k: 'neg'; readonly a: ExprNode }
-  | { readonly k: 'add' | 'sub' | 'mul' | 'div' | 'pow'; readonly a: ExprNode; readonly b: ExprNode }
+  | {
+      readonly k: 'add' | 'sub' | 'mul' | 'div' | 'pow';
+      readonly a: ExprNode;
+      readonly b: ExprNode;
+    }
   | { readonly k: 'call'; readonly fn: AllowedFunction; readonly a: ExprNode };
 
 export const ALLOWED_FUNCTIONS = ['sqrt', 'sin', 'cos'] as const;

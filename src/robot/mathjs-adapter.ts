@@ -4,7 +4,13 @@
  * our own ExprNode. Nothing of mathjs escapes this module.
  */
 import { create, parseDependencies, type MathNode } from 'mathjs';
-import { ALLOWED_FUNCTIONS, RESERVED_NAME, SYMBOL_NAME, type AllowedFunction, type ExprNode } from './expr';
+import {
+  ALLOWED_FUNCTIONS,
+  RESERVED_NAME,
+  SYMBOL_NAME,
+  type AllowedFunction,
+  type ExprNode,
+} from './expr';
 
 const math = create({ parseDependencies });
 
@@ -45,7 +51,8 @@ function convert(node: MathNode, depth: number): ExprNode {
   switch (node.type) {
     case 'ConstantNode': {
       const value = n.value;
-      if (typeof value !== 'number') throw new ExpressionError(`unexpected constant ${JSON.stringify(value)}`);
+      if (typeof value !== 'number')
+        throw new ExpressionError(`unexpected constant ${JSON.stringify(value)}`);
       if (!Number.isFinite(value)) throw new ExpressionError('number out of range');
       return { k: 'num', text: String(value) };
     }
@@ -62,7 +69,8 @@ function convert(node: MathNode, depth: number): ExprNode {
     case 'OperatorNode': {
       const fn = n.fn as string;
       const args = n.args as MathNode[];
-      if (fn === 'unaryMinus' && args.length === 1) return { k: 'neg', a: convert(args[0]!, depth + 1) };
+      if (fn === 'unaryMinus' && args.length === 1)
+        return { k: 'neg', a: convert(args[0]!, depth + 1) };
       if (fn === 'unaryPlus' && args.length === 1) return convert(args[0]!, depth + 1);
       const k = BINARY[fn];
       if (k && args.length === 2) {

@@ -15,8 +15,29 @@ import {
 } from './types';
 
 export const MAX_LINKS = 32;
-const TOP_KEYS = new Set(['name', 'convention', 'inertiaFrame', 'gravity', 'links', 'values', '$schema', 'version']);
-const LINK_KEYS = new Set(['type', 'theta', 'd', 'a', 'alpha', 'mass', 'com', 'inertia', 'Ia', 'limits', 'name']);
+const TOP_KEYS = new Set([
+  'name',
+  'convention',
+  'inertiaFrame',
+  'gravity',
+  'links',
+  'values',
+  '$schema',
+  'version',
+]);
+const LINK_KEYS = new Set([
+  'type',
+  'theta',
+  'd',
+  'a',
+  'alpha',
+  'mass',
+  'com',
+  'inertia',
+  'Ia',
+  'limits',
+  'name',
+]);
 
 export type ParseResult = { ok: true; robot: RobotModel } | { ok: false; errors: ConfigError[] };
 
@@ -32,12 +53,14 @@ export function parseRobot(input: unknown): ParseResult {
   const errors: ConfigError[] = [];
   const err = (path: string, message: string) => errors.push({ path, message });
 
-  if (!isRecord(input)) return { ok: false, errors: [{ path: '', message: 'the robot must be a JSON object' }] };
+  if (!isRecord(input))
+    return { ok: false, errors: [{ path: '', message: 'the robot must be a JSON object' }] };
 
   for (const k of Object.keys(input)) if (!TOP_KEYS.has(k)) err(k, 'unknown field');
 
   const param = (path: string, raw: unknown, fallback?: string): Param => {
-    if (raw === undefined && fallback !== undefined) return { source: fallback, expr: { k: 'num', text: fallback } };
+    if (raw === undefined && fallback !== undefined)
+      return { source: fallback, expr: { k: 'num', text: fallback } };
     if (raw === undefined) {
       err(path, 'required');
       return ZERO;
@@ -63,7 +86,8 @@ export function parseRobot(input: unknown): ParseResult {
   };
 
   const vector3 = (path: string, raw: unknown, fallback: string[]): [Param, Param, Param] => {
-    if (raw === undefined) return fallback.map((f, i) => param(`${path}[${i}]`, undefined, f)) as [Param, Param, Param];
+    if (raw === undefined)
+      return fallback.map((f, i) => param(`${path}[${i}]`, undefined, f)) as [Param, Param, Param];
     if (!Array.isArray(raw) || raw.length !== 3) {
       err(path, 'must be an array of 3 expressions');
       return [ZERO, ZERO, ZERO];
@@ -87,9 +111,11 @@ export function parseRobot(input: unknown): ParseResult {
 
   const linksRaw = own(input, 'links');
   const links: LinkModel[] = [];
-  if (!Array.isArray(linksRaw)) err('links', linksRaw === undefined ? 'required' : 'must be an array of links');
+  if (!Array.isArray(linksRaw))
+    err('links', linksRaw === undefined ? 'required' : 'must be an array of links');
   else if (linksRaw.length === 0) err('links', 'a robot needs at least one joint');
-  else if (linksRaw.length > MAX_LINKS) err('links', `at most ${MAX_LINKS} links are supported, got ${linksRaw.length}`);
+  else if (linksRaw.length > MAX_LINKS)
+    err('links', `at most ${MAX_LINKS} links are supported, got ${linksRaw.length}`);
   else {
     linksRaw.forEach((raw, i) => {
       const p = `links[${i}]`;
@@ -100,13 +126,20 @@ export function parseRobot(input: unknown): ParseResult {
       for (const k of Object.keys(raw)) if (!LINK_KEYS.has(k)) err(`${p}.${k}`, 'unknown field');
       const type = own(raw, 'type');
       if (type !== 'R' && type !== 'P') {
-        err(`${p}.type`, type === undefined ? 'required ("R" or "P")' : `must be "R" or "P", not ${JSON.stringify(type)}`);
+        err(
+          `${p}.type`,
+          type === undefined
+            ? 'required ("R" or "P")'
+            : `must be "R" or "P", not ${JSON.stringify(type)}`,
+        );
       }
       const inertiaRaw = own(raw, 'inertia');
-      if (inertiaRaw !== undefined && !isRecord(inertiaRaw)) err(`${p}.inertia`, 'must be an object');
+      if (inertiaRaw !== undefined && !isRecord(inertiaRaw))
+        err(`${p}.inertia`, 'must be an object');
       const inRec = isRecord(inertiaRaw) ? inertiaRaw : {};
       for (const k of Object.keys(inRec)) {
-        if (!(INERTIA_KEYS as readonly string[]).includes(k)) err(`${p}.inertia.${k}`, 'unknown field');
+        if (!(INERTIA_KEYS as readonly string[]).includes(k))
+          err(`${p}.inertia.${k}`, 'unknown field');
       }
       const inertia = Object.fromEntries(
         INERTIA_KEYS.map((k) => [k, param(`${p}.inertia.${k}`, own(inRec, k), '0')]),
@@ -141,7 +174,16 @@ export function parseRobot(input: unknown): ParseResult {
   const symbols = new Set<string>();
   for (const g of gravity) freeSymbols(g.expr, symbols);
   for (const l of links) {
-    for (const prm of [l.theta, l.d, l.a, l.alpha, l.mass, l.Ia, ...l.com, ...Object.values(l.inertia)]) {
+    for (const prm of [
+      l.theta,
+      l.d,
+      l.a,
+      l.alpha,
+      l.mass,
+      l.Ia,
+      ...l.com,
+      ...Object.values(l.inertia),
+    ]) {
       freeSymbols(prm.expr, symbols);
     }
   }

@@ -65,10 +65,13 @@ export function toPoly(e: ExprNode): Poly {
       const base = toPoly(e.a);
       const ex = toPoly(e.b).constantValue();
       if (ex === undefined || !ex.isInteger()) {
-        throw new ConversionError('an exponent must be a constant integer (use sqrt for square roots)');
+        throw new ConversionError(
+          'an exponent must be a constant integer (use sqrt for square roots)',
+        );
       }
       const k = Number(ex.n);
-      if (Math.abs(k) > MAX_POWER) throw new ConversionError(`exponent ${k} is too large (at most ${MAX_POWER})`);
+      if (Math.abs(k) > MAX_POWER)
+        throw new ConversionError(`exponent ${k} is too large (at most ${MAX_POWER})`);
       if (k >= 0) return base.pow(k);
       const c = base.constantValue();
       if (c !== undefined) {

@@ -10,18 +10,32 @@ const a = Poly.variable(paramVar('pa'));
 const b = Poly.variable(paramVar('pb'));
 const X = trigPair('q901', { joint: 901 });
 const Y = trigPair('q902', { joint: 902 });
-const atoms = [a, b, Poly.variable(X.sin), Poly.variable(X.cos), Poly.variable(Y.sin), Poly.variable(Y.cos)];
+const atoms = [
+  a,
+  b,
+  Poly.variable(X.sin),
+  Poly.variable(X.cos),
+  Poly.variable(Y.sin),
+  Poly.variable(Y.cos),
+];
 const dx = new Map([
   [X.sin.index, Poly.variable(X.cos)],
   [X.cos.index, Poly.variable(X.sin).neg()],
 ]);
 
-const coef = fc.tuple(fc.integer({ min: -9, max: 9 }), fc.integer({ min: 1, max: 4 })).map(([n, d]) => Rational.of(n, d));
+const coef = fc
+  .tuple(fc.integer({ min: -9, max: 9 }), fc.integer({ min: 1, max: 4 }))
+  .map(([n, d]) => Rational.of(n, d));
 const term = fc
   .tuple(coef, fc.array(fc.integer({ min: 0, max: atoms.length - 1 }), { maxLength: 4 }))
   .map(([c, idx]) => idx.reduce((p, i) => p.mul(atoms[i]!), Poly.constant(c)));
 const poly = fc.array(term, { maxLength: 6 }).map((ts) => Poly.sum(ts));
-const point = fc.tuple(fc.double({ min: -3, max: 3, noNaN: true }), fc.double({ min: -3, max: 3, noNaN: true }), fc.double({ min: -3, max: 3, noNaN: true }), fc.double({ min: -3, max: 3, noNaN: true }));
+const point = fc.tuple(
+  fc.double({ min: -3, max: 3, noNaN: true }),
+  fc.double({ min: -3, max: 3, noNaN: true }),
+  fc.double({ min: -3, max: 3, noNaN: true }),
+  fc.double({ min: -3, max: 3, noNaN: true }),
+);
 
 function valuesAt([pa, pb, x, y]: [number, number, number, number]): Float64Array {
   const v = new Float64Array(variableCount()).fill(NaN);
@@ -50,7 +64,12 @@ describe('canonical polynomials', () => {
       fc.property(poly, poly, poly, (p, q, r) => {
         expect(p.add(q).equals(q.add(p))).toBe(true);
         expect(p.mul(q).equals(q.mul(p))).toBe(true);
-        expect(p.mul(q).mul(r).equals(p.mul(q.mul(r)))).toBe(true);
+        expect(
+          p
+            .mul(q)
+            .mul(r)
+            .equals(p.mul(q.mul(r))),
+        ).toBe(true);
         expect(p.mul(q.add(r)).equals(p.mul(q).add(p.mul(r)))).toBe(true);
         expect(p.sub(p).isZero()).toBe(true);
         expect(p.mul(Poly.ONE).equals(p)).toBe(true);
@@ -95,11 +114,16 @@ describe('canonical polynomials', () => {
     fc.assert(
       fc.property(poly, poly, point, (p, q, pt) => {
         const lhs = p.mul(q).derivative(dx);
-        const rhs = p.derivative(dx).mul(q).add(p.mul(q.derivative(dx)));
+        const rhs = p
+          .derivative(dx)
+          .mul(q)
+          .add(p.mul(q.derivative(dx)));
         expect(lhs.equals(rhs)).toBe(true);
         const h = 1e-6;
         const [pa, pb, x, y] = pt;
-        const fd = (p.evaluate(valuesAt([pa, pb, x + h, y])) - p.evaluate(valuesAt([pa, pb, x - h, y]))) / (2 * h);
+        const fd =
+          (p.evaluate(valuesAt([pa, pb, x + h, y])) - p.evaluate(valuesAt([pa, pb, x - h, y]))) /
+          (2 * h);
         const exact = p.derivative(dx).evaluate(valuesAt(pt));
         expect(Math.abs(fd - exact)).toBeLessThan(1e-5 * (1 + Math.abs(exact)));
       }),

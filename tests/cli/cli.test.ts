@@ -33,7 +33,13 @@ describe('dynagen derive', () => {
     const tex = cli('derive', join(EX, 'planar-2r.json'), '--format', 'latex');
     expect(tex.status).toBe(0);
     expect(tex.out).toMatch(/\\begin\{document\}[\s\S]*D_\{12\}[\s\S]*\\end\{document\}/);
-    const js = cli('derive', join(EX, 'planar-2r.json'), '--format=json', '--method', 'lagrange-euler');
+    const js = cli(
+      'derive',
+      join(EX, 'planar-2r.json'),
+      '--format=json',
+      '--method',
+      'lagrange-euler',
+    );
     expect(js.status).toBe(0);
     const j = JSON.parse(js.out);
     expect(j.method).toBe('lagrange-euler');
@@ -52,14 +58,23 @@ describe('dynagen eval', () => {
     for (const variant of ['numeric', 'symbolic']) {
       for (const method of ['symbolic', 'newton-euler']) {
         it(`${name}.${variant} by ${method} agrees with the reference to 1e-9`, () => {
-          const r = cli('eval', join(VECTORS_DIR, `${name}.${variant}.json`), join(VECTORS_DIR, `${name}.states.json`), '--method', method);
+          const r = cli(
+            'eval',
+            join(VECTORS_DIR, `${name}.${variant}.json`),
+            join(VECTORS_DIR, `${name}.states.json`),
+            '--method',
+            method,
+          );
           expect(r.err).toBe('');
           expect(r.status).toBe(0);
           const got = JSON.parse(r.out).results;
-          const ref = JSON.parse(readFileSync(join(VECTORS_DIR, `${name}.expected.json`), 'utf8')).results;
+          const ref = JSON.parse(
+            readFileSync(join(VECTORS_DIR, `${name}.expected.json`), 'utf8'),
+          ).results;
           expect(got).toHaveLength(ref.length);
           got.forEach((g: Record<string, number[]>, k: number) => {
-            for (const key of ['tau', 'M', 'G', 'Cqd']) expect(relativeError(g[key]!, ref[k][key])).toBeLessThan(1e-9);
+            for (const key of ['tau', 'M', 'G', 'Cqd'])
+              expect(relativeError(g[key]!, ref[k][key])).toBeLessThan(1e-9);
           });
         });
       }
@@ -69,23 +84,82 @@ describe('dynagen eval', () => {
 
 describe('bad input: one line naming the field, exit 2', () => {
   const robot = join(EX, 'planar-2r.json');
-  const states = file('s.json', JSON.stringify({ states: [{ q: [0, 0], qd: [0, 0], qdd: [0, 0] }] }));
+  const states = file(
+    's.json',
+    JSON.stringify({ states: [{ q: [0, 0], qd: [0, 0], qdd: [0, 0] }] }),
+  );
   const cases: [string, string[], RegExp][] = [
-    ['unreadable file', ['derive', join(dir, 'nope.json')], /nope\.json: cannot read file \(no such file\)/],
+    [
+      'unreadable file',
+      ['derive', join(dir, 'nope.json')],
+      /nope\.json: cannot read file \(no such file\)/,
+    ],
     ['invalid JSON', ['derive', file('bad.json', '{ "links": [')], /bad\.json: invalid JSON/],
-    ['unknown field', ['derive', file('u.json', JSON.stringify({ links: [{ type: 'R', mass: 1, colour: 2 }] }))], /links\[0\]\.colour: unknown field/],
-    ['wrong type', ['derive', file('w.json', JSON.stringify({ links: [{ type: 'R', mass: [1] }] }))], /links\[0\]\.mass: must be a number or an expression string/],
-    ['empty expression', ['derive', file('e.json', JSON.stringify({ links: [{ type: 'R', mass: '' }] }))], /links\[0\]\.mass: empty expression/],
-    ['unparsable expression', ['derive', file('p.json', JSON.stringify({ links: [{ type: 'R', mass: '2**' }] }))], /links\[0\]\.mass: cannot parse/],
-    ['reserved symbol', ['derive', file('r.json', JSON.stringify({ links: [{ type: 'R', mass: 'qdd1' }] }))], /links\[0\]\.mass: "qdd1" is reserved/],
-    ['unknown function', ['derive', file('f.json', JSON.stringify({ links: [{ type: 'R', mass: 'exp(1)' }] }))], /links\[0\]\.mass: unknown function "exp"/],
-    ['zero joints', ['derive', file('z.json', JSON.stringify({ links: [] }))], /links: a robot needs at least one joint/],
-    ['symbol without value', ['eval', file('nv.json', JSON.stringify({ links: [{ type: 'R', mass: 'm1', a: 1 }] })), file('s1.json', JSON.stringify({ states: [{ q: [0] }] }))], /values\.m1: no number for symbol "m1"/],
-    ['wrong state length', ['eval', robot, file('s3.json', JSON.stringify({ states: [{ q: [0, 0, 0] }] }))], /states\[0\]\.q: has 3 entries, the robot has 2 joints/],
-    ['state not numbers', ['eval', robot, file('s4.json', JSON.stringify({ states: [{ q: [0, 'a'] }] }))], /states\[0\]\.q\[1\]: must be a finite number/],
+    [
+      'unknown field',
+      ['derive', file('u.json', JSON.stringify({ links: [{ type: 'R', mass: 1, colour: 2 }] }))],
+      /links\[0\]\.colour: unknown field/,
+    ],
+    [
+      'wrong type',
+      ['derive', file('w.json', JSON.stringify({ links: [{ type: 'R', mass: [1] }] }))],
+      /links\[0\]\.mass: must be a number or an expression string/,
+    ],
+    [
+      'empty expression',
+      ['derive', file('e.json', JSON.stringify({ links: [{ type: 'R', mass: '' }] }))],
+      /links\[0\]\.mass: empty expression/,
+    ],
+    [
+      'unparsable expression',
+      ['derive', file('p.json', JSON.stringify({ links: [{ type: 'R', mass: '2**' }] }))],
+      /links\[0\]\.mass: cannot parse/,
+    ],
+    [
+      'reserved symbol',
+      ['derive', file('r.json', JSON.stringify({ links: [{ type: 'R', mass: 'qdd1' }] }))],
+      /links\[0\]\.mass: "qdd1" is reserved/,
+    ],
+    [
+      'unknown function',
+      ['derive', file('f.json', JSON.stringify({ links: [{ type: 'R', mass: 'exp(1)' }] }))],
+      /links\[0\]\.mass: unknown function "exp"/,
+    ],
+    [
+      'zero joints',
+      ['derive', file('z.json', JSON.stringify({ links: [] }))],
+      /links: a robot needs at least one joint/,
+    ],
+    [
+      'symbol without value',
+      [
+        'eval',
+        file('nv.json', JSON.stringify({ links: [{ type: 'R', mass: 'm1', a: 1 }] })),
+        file('s1.json', JSON.stringify({ states: [{ q: [0] }] })),
+      ],
+      /values\.m1: no number for symbol "m1"/,
+    ],
+    [
+      'wrong state length',
+      ['eval', robot, file('s3.json', JSON.stringify({ states: [{ q: [0, 0, 0] }] }))],
+      /states\[0\]\.q: has 3 entries, the robot has 2 joints/,
+    ],
+    [
+      'state not numbers',
+      ['eval', robot, file('s4.json', JSON.stringify({ states: [{ q: [0, 'a'] }] }))],
+      /states\[0\]\.q\[1\]: must be a finite number/,
+    ],
     ['unknown option', ['derive', robot, '--colour', 'red'], /unknown option --colour/],
-    ['bad format', ['derive', robot, '--format', 'pdf'], /--format must be one of text, latex, json, not "pdf"/],
-    ['bad method', ['eval', robot, states, '--method', 'magic'], /--method must be one of symbolic, newton-euler/],
+    [
+      'bad format',
+      ['derive', robot, '--format', 'pdf'],
+      /--format must be one of text, latex, json, not "pdf"/,
+    ],
+    [
+      'bad method',
+      ['eval', robot, states, '--method', 'magic'],
+      /--method must be one of symbolic, newton-euler/,
+    ],
     ['unknown command', ['frobnicate'], /unknown command "frobnicate"/],
   ];
   for (const [what, argv, re] of cases) {

@@ -57,17 +57,22 @@ function check(d: Derivation, seed: number) {
     for (const [what, p, text] of pairs) {
       const exact = p.evaluate(values);
       const reread = evaluateText(text, tv);
-      expect(Math.abs(reread - exact), `${what}: ${text}`).toBeLessThan(1e-9 * Math.max(1, Math.abs(exact)));
+      expect(Math.abs(reread - exact), `${what}: ${text}`).toBeLessThan(
+        1e-9 * Math.max(1, Math.abs(exact)),
+      );
     }
   }
 }
 
 describe('printed text re-read by nerdamer', () => {
   for (const file of ['stanford-1988.json', 'planar-3r.json', 'scara.json', 'cylindrical.json']) {
-    it(`examples/${file}`, () => check(derive(parseRobotOrThrow(JSON.parse(readFileSync(join(EX, file), 'utf8')))), 11));
+    it(`examples/${file}`, () =>
+      check(derive(parseRobotOrThrow(JSON.parse(readFileSync(join(EX, file), 'utf8')))), 11));
   }
   it('a random 3-joint robot with symbolic and numeric twists', () => {
-    const model = parseRobotOrThrow(randomRobot(rng(5), { n: 3, symbolic: 0.5, convention: 'modified' }));
+    const model = parseRobotOrThrow(
+      randomRobot(rng(5), { n: 3, symbolic: 0.5, convention: 'modified' }),
+    );
     const d = derive(model);
     // constant sines and cosines print as sin(al2), sin(0.3): nerdamer evaluates those itself
     check(d, 12);
@@ -76,7 +81,9 @@ describe('printed text re-read by nerdamer', () => {
 
 describe('factored display forms', () => {
   it('re-expand to the canonical polynomial exactly', () => {
-    const d = derive(parseRobotOrThrow(JSON.parse(readFileSync(join(EX, 'puma560-symbolic.json'), 'utf8'))));
+    const d = derive(
+      parseRobotOrThrow(JSON.parse(readFileSync(join(EX, 'puma560-symbolic.json'), 'utf8'))),
+    );
     const polys = [...d.D.flat(), ...d.G, ...d.christoffel[1]!.flat()];
     for (const p of polys) {
       const back = Poly.fromTerms(expandDisplay(factorForDisplay(p)).terms);
@@ -84,8 +91,10 @@ describe('factored display forms', () => {
     }
   });
 
-  it('factor the paper\'s coefficients as the paper does (FCTR)', () => {
-    const d = derive(parseRobotOrThrow(JSON.parse(readFileSync(join(EX, 'stanford-1988.json'), 'utf8'))));
+  it("factor the paper's coefficients as the paper does (FCTR)", () => {
+    const d = derive(
+      parseRobotOrThrow(JSON.parse(readFileSync(join(EX, 'stanford-1988.json'), 'utf8'))),
+    );
     const report = buildReport(d);
     expect(report.D[0]![1]!.text).toBe('-D2*M3*C2*(Z3 + q3)');
     expect(report.D[2]![2]!.text).toBe('Ia3 + M3');

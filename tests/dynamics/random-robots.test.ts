@@ -14,73 +14,107 @@ import { relativeError } from '../helpers/compare';
 import { rng } from '../helpers/random';
 import { randomRobot, randomState } from '../helpers/random-robot';
 
-const cases: { n: number; convention: 'standard' | 'modified'; inertiaFrame: 'com' | 'origin'; symbolic: number; seed: number }[] = [];
+const cases: {
+  n: number;
+  convention: 'standard' | 'modified';
+  inertiaFrame: 'com' | 'origin';
+  symbolic: number;
+  seed: number;
+}[] = [];
 for (let n = 1; n <= 8; n++) {
-  cases.push({ n, convention: 'standard', inertiaFrame: 'com', symbolic: n <= 4 ? 0.5 : 0, seed: 100 + n });
-  cases.push({ n, convention: 'modified', inertiaFrame: 'origin', symbolic: n <= 4 ? 0.5 : 0, seed: 200 + n });
-  if (n <= 5) cases.push({ n, convention: n % 2 ? 'modified' : 'standard', inertiaFrame: n % 2 ? 'com' : 'origin', symbolic: 0.2, seed: 300 + n });
+  cases.push({
+    n,
+    convention: 'standard',
+    inertiaFrame: 'com',
+    symbolic: n <= 4 ? 0.5 : 0,
+    seed: 100 + n,
+  });
+  cases.push({
+    n,
+    convention: 'modified',
+    inertiaFrame: 'origin',
+    symbolic: n <= 4 ? 0.5 : 0,
+    seed: 200 + n,
+  });
+  if (n <= 5)
+    cases.push({
+      n,
+      convention: n % 2 ? 'modified' : 'standard',
+      inertiaFrame: n % 2 ? 'com' : 'origin',
+      symbolic: 0.2,
+      seed: 300 + n,
+    });
 }
 
 /** The derived τ, M, G, C q̇ against the independent numeric Newton-Euler. */
-describe.each(cases)('random robot: $n joints, $convention DH, inertia about $inertiaFrame, seed $seed', ({ n, convention, inertiaFrame, symbolic, seed }) => {
-  const r = rng(seed);
-  const model = parseRobotOrThrow(randomRobot(r, { n, convention, inertiaFrame, symbolic }));
-  const d = derive(model);
-  const nr = numericRobot(model);
-  const states = [0, 1, 2].map(() => randomState(r, n));
+describe.each(cases)(
+  'random robot: $n joints, $convention DH, inertia about $inertiaFrame, seed $seed',
+  ({ n, convention, inertiaFrame, symbolic, seed }) => {
+    const r = rng(seed);
+    const model = parseRobotOrThrow(randomRobot(r, { n, convention, inertiaFrame, symbolic }));
+    const d = derive(model);
+    const nr = numericRobot(model);
+    const states = [0, 1, 2].map(() => randomState(r, n));
 
-  it('agrees with numeric Newton-Euler to 1e-9', () => {
-    for (const s of states) {
-      const got = evaluateDerivation(d, s);
-      const ref = newtonEulerDynamics(nr, s.q, s.qd, s.qdd);
-      // round-off of Newton-Euler is relative to the largest torque or inertia in play
-      const floor = Math.max(...ref.tau.map(Math.abs), ...ref.M.flat().map(Math.abs));
-      for (const key of ['tau', 'M', 'G', 'Cqd'] as const) {
-        expect(relativeError(got[key], ref[key], 1e-6 * floor), `${key}`).toBeLessThan(1e-9);
+    it('agrees with numeric Newton-Euler to 1e-9', () => {
+      for (const s of states) {
+        const got = evaluateDerivation(d, s);
+        const ref = newtonEulerDynamics(nr, s.q, s.qd, s.qdd);
+        // round-off of Newton-Euler is relative to the largest torque or inertia in play
+        const floor = Math.max(...ref.tau.map(Math.abs), ...ref.M.flat().map(Math.abs));
+        for (const key of ['tau', 'M', 'G', 'Cqd'] as const) {
+          expect(relativeError(got[key], ref[key], 1e-6 * floor), `${key}`).toBeLessThan(1e-9);
+        }
       }
-    }
-  });
+    });
 
-  it('D is symmetric and positive definite; ½ q̇ᵀ D q̇ is the kinetic energy', () => {
-    for (let i = 0; i < n; i++) for (let k = 0; k < n; k++) expect(d.D[i]![k]!.equals(d.D[k]![i]!)).toBe(true);
-    for (const s of states) {
-      const M = evaluateDerivation(d, s).M;
-      expect(isPositiveDefinite(M)).toBe(true);
-      // kinetic energy from Newton-Euler: ½ q̇ᵀ (τ(q, q̇, q̈=M⁻¹…)…) — use the identity
-      // q̇ᵀ M q̇ = q̇ᵀ τ(q, 0, q̇) (no gravity), an independent evaluation of M q̇.
-      const ref = newtonEulerDynamics(nr, s.q, new Array(n).fill(0), s.qd);
-      const tauNoG = ref.tau.map((t, i) => t - ref.G[i]!);
-      const keNE = 0.5 * tauNoG.reduce((acc, t, i) => acc + t * s.qd[i]!, 0);
-      const keSym = 0.5 * M.reduce((acc, row, i) => acc + row.reduce((a2, x, k) => a2 + x * s.qd[k]!, 0) * s.qd[i]!, 0);
-      expect(Math.abs(keNE - keSym)).toBeLessThan(1e-9 * Math.max(1, Math.abs(keNE)));
-    }
-  });
-
-  it('Ḋ − 2C is skew-symmetric (exactly)', () => {
-    if (n > 5) return; // exact check on the smaller arms; numeric skew check below covers all
-    for (let i = 0; i < n; i++) {
-      for (let k = i; k < n; k++) {
-        const a = timeDerivative(d.D[i]![k]!, d.joints).sub(d.C[i]![k]!.scale(TWO));
-        const b = timeDerivative(d.D[k]![i]!, d.joints).sub(d.C[k]![i]!.scale(TWO));
-        expect(a.add(b).isZero()).toBe(true);
+    it('D is symmetric and positive definite; ½ q̇ᵀ D q̇ is the kinetic energy', () => {
+      for (let i = 0; i < n; i++)
+        for (let k = 0; k < n; k++) expect(d.D[i]![k]!.equals(d.D[k]![i]!)).toBe(true);
+      for (const s of states) {
+        const M = evaluateDerivation(d, s).M;
+        expect(isPositiveDefinite(M)).toBe(true);
+        // kinetic energy from Newton-Euler: ½ q̇ᵀ (τ(q, q̇, q̈=M⁻¹…)…) — use the identity
+        // q̇ᵀ M q̇ = q̇ᵀ τ(q, 0, q̇) (no gravity), an independent evaluation of M q̇.
+        const ref = newtonEulerDynamics(nr, s.q, new Array(n).fill(0), s.qd);
+        const tauNoG = ref.tau.map((t, i) => t - ref.G[i]!);
+        const keNE = 0.5 * tauNoG.reduce((acc, t, i) => acc + t * s.qd[i]!, 0);
+        const keSym =
+          0.5 *
+          M.reduce(
+            (acc, row, i) => acc + row.reduce((a2, x, k) => a2 + x * s.qd[k]!, 0) * s.qd[i]!,
+            0,
+          );
+        expect(Math.abs(keNE - keSym)).toBeLessThan(1e-9 * Math.max(1, Math.abs(keNE)));
       }
-    }
-  });
+    });
 
-  it('Ḋ − 2C is skew-symmetric (numerically)', () => {
-    if (n > 6) return; // the exact and numeric checks on up to 6 joints; larger arms are covered by Newton-Euler
-    const s = states[0]!;
-    const v = stateValues(d, s);
-    for (let i = 0; i < n; i++) {
-      for (let k = 0; k < n; k++) {
-        const dd = (p: Poly) => timeDerivative(p, d.joints).evaluate(v);
-        const a = dd(d.D[i]![k]!) - 2 * d.C[i]![k]!.evaluate(v);
-        const b = dd(d.D[k]![i]!) - 2 * d.C[k]![i]!.evaluate(v);
-        expect(Math.abs(a + b)).toBeLessThan(1e-9 * (1 + Math.abs(a)));
+    it('Ḋ − 2C is skew-symmetric (exactly)', () => {
+      if (n > 5) return; // exact check on the smaller arms; numeric skew check below covers all
+      for (let i = 0; i < n; i++) {
+        for (let k = i; k < n; k++) {
+          const a = timeDerivative(d.D[i]![k]!, d.joints).sub(d.C[i]![k]!.scale(TWO));
+          const b = timeDerivative(d.D[k]![i]!, d.joints).sub(d.C[k]![i]!.scale(TWO));
+          expect(a.add(b).isZero()).toBe(true);
+        }
       }
-    }
-  });
-});
+    });
+
+    it('Ḋ − 2C is skew-symmetric (numerically)', () => {
+      if (n > 6) return; // the exact and numeric checks on up to 6 joints; larger arms are covered by Newton-Euler
+      const s = states[0]!;
+      const v = stateValues(d, s);
+      for (let i = 0; i < n; i++) {
+        for (let k = 0; k < n; k++) {
+          const dd = (p: Poly) => timeDerivative(p, d.joints).evaluate(v);
+          const a = dd(d.D[i]![k]!) - 2 * d.C[i]![k]!.evaluate(v);
+          const b = dd(d.D[k]![i]!) - 2 * d.C[k]![i]!.evaluate(v);
+          expect(Math.abs(a + b)).toBeLessThan(1e-9 * (1 + Math.abs(a)));
+        }
+      }
+    });
+  },
+);
 
 function isPositiveDefinite(M: number[][]): boolean {
   const n = M.length;

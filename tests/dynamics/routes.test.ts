@@ -22,7 +22,10 @@ function expectEqualDerivations(a: Derivation, b: Derivation): void {
       expect(a.D[i]![k]!.equals(b.D[i]![k]!), `D${i + 1}${k + 1}`).toBe(true);
       // a: Christoffel symbols from D; b: the paper's H from second derivatives of T
       for (let m = 0; m < n; m++) {
-        expect(a.christoffel[i]![k]![m]!.equals(b.christoffel[i]![k]![m]!), `c${i + 1}${k + 1}${m + 1}`).toBe(true);
+        expect(
+          a.christoffel[i]![k]![m]!.equals(b.christoffel[i]![k]![m]!),
+          `c${i + 1}${k + 1}${m + 1}`,
+        ).toBe(true);
       }
     }
   }
@@ -35,7 +38,10 @@ describe('energy route = Lagrange-Euler route, structurally', () => {
     const model = parseRobotOrThrow(JSON.parse(readFileSync(join(EXAMPLES, file), 'utf8')));
     if (model.links.length > 6) continue;
     it(`examples/${file}`, () => {
-      expectEqualDerivations(derive(model, { method: 'energy' }), derive(model, { method: 'lagrange-euler' }));
+      expectEqualDerivations(
+        derive(model, { method: 'energy' }),
+        derive(model, { method: 'lagrange-euler' }),
+      );
     });
   }
   for (let seed = 1; seed <= 12; seed++) {
@@ -44,8 +50,13 @@ describe('energy route = Lagrange-Euler route, structurally', () => {
     const convention = seed % 2 ? 'standard' : 'modified';
     const inertiaFrame = seed % 3 ? 'com' : 'origin';
     it(`random ${n}-joint robot, ${convention} DH, inertia about ${inertiaFrame} (seed ${seed})`, () => {
-      const model = parseRobotOrThrow(randomRobot(r, { n, convention, inertiaFrame, symbolic: 0.6 }));
-      expectEqualDerivations(derive(model, { method: 'energy' }), derive(model, { method: 'lagrange-euler' }));
+      const model = parseRobotOrThrow(
+        randomRobot(r, { n, convention, inertiaFrame, symbolic: 0.6 }),
+      );
+      expectEqualDerivations(
+        derive(model, { method: 'energy' }),
+        derive(model, { method: 'lagrange-euler' }),
+      );
     });
   }
 });

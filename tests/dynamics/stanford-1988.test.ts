@@ -17,11 +17,19 @@ import { parseExpression } from '../../src/robot/mathjs-adapter';
 import { parseRobotOrThrow } from '../../src/robot/parse';
 import { toPoly } from '../../src/robot/to-poly';
 
-const model = parseRobotOrThrow(JSON.parse(readFileSync(join(__dirname, '../../examples/stanford-1988.json'), 'utf8')));
+const model = parseRobotOrThrow(
+  JSON.parse(readFileSync(join(__dirname, '../../examples/stanford-1988.json'), 'utf8')),
+);
 
 /** The paper's text in its own symbols, mapped onto the derivation's joint variables. */
 function paper(d: Derivation, text: string): Poly {
-  const p = toPoly(parseExpression(text.replace(/sin\(2\*Q2\)/g, '(2*sin(Q2)*cos(Q2))').replace(/cos\(2\*Q2\)/g, '(1 - 2*sin(Q2)^2)')));
+  const p = toPoly(
+    parseExpression(
+      text
+        .replace(/sin\(2\*Q2\)/g, '(2*sin(Q2)*cos(Q2))')
+        .replace(/cos\(2\*Q2\)/g, '(1 - 2*sin(Q2)^2)'),
+    ),
+  );
   let out = p;
   const sub = (name: string, value: Poly) => {
     const v = findVar(name);
@@ -42,7 +50,8 @@ const F: Record<number, { dd: Record<number, string>; dq: Record<string, string>
       3: '-D2*M3*sin(Q2)',
     },
     dq: {
-      '1,2': '2*Q3*M3*Z3*sin(2*Q2) + IXX2*sin(2*Q2) - IZZ2*sin(2*Q2) + IXX3*sin(2*Q2) - IZZ3*sin(2*Q2) + Q3^2*M3*sin(2*Q2)',
+      '1,2':
+        '2*Q3*M3*Z3*sin(2*Q2) + IXX2*sin(2*Q2) - IZZ2*sin(2*Q2) + IXX3*sin(2*Q2) - IZZ3*sin(2*Q2) + Q3^2*M3*sin(2*Q2)',
       '2,2': 'D2*M3*(Q3 + Z3)*sin(Q2)',
       '1,3': 'Q3*M3 - Q3*M3*cos(2*Q2) + M3*Z3 - M3*Z3*cos(2*Q2)',
       '2,3': '-2*D2*M3*cos(Q2)',

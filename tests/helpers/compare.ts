@@ -3,7 +3,11 @@
  * `floor` is the scale below which a quantity counts as zero (for C q̇ of a single joint,
  * identically 0, whose Newton-Euler value is round-off of the size of the torques).
  */
-export function relativeError(x: number[] | number[][], ref: number[] | number[][], floor = 0): number {
+export function relativeError(
+  x: number[] | number[][],
+  ref: number[] | number[][],
+  floor = 0,
+): number {
   const a = (x as (number | number[])[]).flat() as number[];
   const b = (ref as (number | number[])[]).flat() as number[];
   if (a.length !== b.length) return Infinity;

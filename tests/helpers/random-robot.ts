@@ -37,12 +37,15 @@ export function randomRobot(r: () => number, opts: RandomRobotOptions): Record<s
     const p = [uniform(r, 0.05, 0.3), uniform(r, 0.05, 0.3), 0];
     p[2] = uniform(r, Math.abs(p[0]! - p[1]!) + 0.01, p[0]! + p[1]! - 0.01);
     const R = randomRotation(r);
-    const I = [0, 1, 2].map((a) => [0, 1, 2].map((b) => R[a]!.reduce((s, _, k) => s + R[a]![k]! * p[k]! * R[b]![k]!, 0)));
+    const I = [0, 1, 2].map((a) =>
+      [0, 1, 2].map((b) => R[a]!.reduce((s, _, k) => s + R[a]![k]! * p[k]! * R[b]![k]!, 0)),
+    );
     const round = (x: number) => Number(x.toFixed(6));
     const com = [decimal(r, -0.3, 0.3), decimal(r, -0.3, 0.3), decimal(r, -0.3, 0.3)];
     // For inertiaFrame "origin", give the tensor about the origin (parallel-axis shift).
     const r2 = com.reduce((s, x) => s + x * x, 0);
-    const shift = (a: number, b: number) => (opts.inertiaFrame === 'origin' ? m * ((a === b ? r2 : 0) - com[a]! * com[b]!) : 0);
+    const shift = (a: number, b: number) =>
+      opts.inertiaFrame === 'origin' ? m * ((a === b ? r2 : 0) - com[a]! * com[b]!) : 0;
     const t = (a: number, b: number) => round(I[a]![b]! + shift(a, b));
     return {
       type: r() < 0.7 ? 'R' : 'P',
@@ -92,7 +95,10 @@ function randomRotation(r: () => number): number[][] {
   ];
 }
 
-export function randomState(r: () => number, n: number): { q: number[]; qd: number[]; qdd: number[] } {
+export function randomState(
+  r: () => number,
+  n: number,
+): { q: number[]; qd: number[]; qdd: number[] } {
   const v = () => Array.from({ length: n }, () => uniform(r, -2, 2));
   return { q: v(), qd: v(), qdd: v() };
 }

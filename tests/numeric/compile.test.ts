@@ -14,8 +14,12 @@ const EX = join(__dirname, '../../examples');
 
 describe('compiled dynamics', () => {
   const models = [
-    ...['puma560.json', 'stanford-1988.json', 'scara.json', 'panda7-symbolic.json'].map((f) => parseRobotOrThrow(JSON.parse(readFileSync(join(EX, f), 'utf8')))),
-    parseRobotOrThrow(randomRobot(rng(77), { n: 4, symbolic: 0.5, convention: 'modified', inertiaFrame: 'origin' })),
+    ...['puma560.json', 'stanford-1988.json', 'scara.json', 'panda7-symbolic.json'].map((f) =>
+      parseRobotOrThrow(JSON.parse(readFileSync(join(EX, f), 'utf8'))),
+    ),
+    parseRobotOrThrow(
+      randomRobot(rng(77), { n: 4, symbolic: 0.5, convention: 'modified', inertiaFrame: 'origin' }),
+    ),
   ];
   for (const model of models) {
     for (const interpret of [false, true]) {
@@ -30,18 +34,25 @@ describe('compiled dynamics', () => {
           const s = randomState(r, n);
           c.evaluate(s.q, s.qd, D, Cqd, G);
           const ref = evaluateDerivation(d, s);
-          const scale = Math.max(1, ...ref.M.flat().map(Math.abs), ...ref.G.map(Math.abs), ...ref.Cqd.map(Math.abs));
+          const scale = Math.max(
+            1,
+            ...ref.M.flat().map(Math.abs),
+            ...ref.G.map(Math.abs),
+            ...ref.Cqd.map(Math.abs),
+          );
           for (let i = 0; i < n; i++) {
             expect(Math.abs(G[i]! - ref.G[i]!)).toBeLessThan(1e-12 * scale);
             expect(Math.abs(Cqd[i]! - ref.Cqd[i]!)).toBeLessThan(1e-12 * scale);
-            for (let k = 0; k < n; k++) expect(Math.abs(D[i * n + k]! - ref.M[i]![k]!)).toBeLessThan(1e-12 * scale);
+            for (let k = 0; k < n; k++)
+              expect(Math.abs(D[i * n + k]! - ref.M[i]![k]!)).toBeLessThan(1e-12 * scale);
           }
           // forward dynamics inverts Newton-Euler: τ(q, q̇, q̈) → q̈
           const nr = numericRobot(model);
           const tau = newtonEulerDynamics(nr, s.q, s.qd, s.qdd).tau;
           const qdd = new Float64Array(n);
           c.forward(s.q, s.qd, tau, qdd);
-          for (let i = 0; i < n; i++) expect(Math.abs(qdd[i]! - s.qdd[i]!)).toBeLessThan(1e-8 * (1 + Math.abs(s.qdd[i]!)));
+          for (let i = 0; i < n; i++)
+            expect(Math.abs(qdd[i]! - s.qdd[i]!)).toBeLessThan(1e-8 * (1 + Math.abs(s.qdd[i]!)));
         }
       });
     }

@@ -29,32 +29,79 @@ describe('parseRobot', () => {
     ['no links', {}, /^links: required/],
     ['unknown top-level field', { ...base, colour: 'red' }, /^colour: unknown field/],
     ['unknown link field', { links: [{ ...link, mas: 1 }] }, /^links\[0\]\.mas: unknown field/],
-    ['bad joint type', { links: [{ ...link, type: 'X' }] }, /^links\[0\]\.type: must be "R" or "P"/],
+    [
+      'bad joint type',
+      { links: [{ ...link, type: 'X' }] },
+      /^links\[0\]\.type: must be "R" or "P"/,
+    ],
     ['missing mass', { links: [{ type: 'R' }] }, /^links\[0\]\.mass: required/],
-    ['wrong type', { links: [{ ...link, a: true }] }, /^links\[0\]\.a: must be a number or an expression string, not a boolean/],
+    [
+      'wrong type',
+      { links: [{ ...link, a: true }] },
+      /^links\[0\]\.a: must be a number or an expression string, not a boolean/,
+    ],
     ['empty expression', { links: [{ ...link, d: '  ' }] }, /^links\[0\]\.d: empty expression/],
-    ['unparsable expression', { links: [{ ...link, d: '2*(L1' }] }, /^links\[0\]\.d: cannot parse "2\*\(L1"/],
-    ['unknown function', { links: [link, { ...link, alpha: 'foo(3)' }] }, /^links\[1\]\.alpha: unknown function "foo"/],
-    ['reserved symbol', { links: [{ ...link, d: 'q1 + 1' }] }, /^links\[0\]\.d: "q1" is reserved for the joint variables/],
+    [
+      'unparsable expression',
+      { links: [{ ...link, d: '2*(L1' }] },
+      /^links\[0\]\.d: cannot parse "2\*\(L1"/,
+    ],
+    [
+      'unknown function',
+      { links: [link, { ...link, alpha: 'foo(3)' }] },
+      /^links\[1\]\.alpha: unknown function "foo"/,
+    ],
+    [
+      'reserved symbol',
+      { links: [{ ...link, d: 'q1 + 1' }] },
+      /^links\[0\]\.d: "q1" is reserved for the joint variables/,
+    ],
     ['reserved t', { links: [{ ...link, d: '2*t' }] }, /"t" is reserved/],
-    ['JavaScript', { links: [{ ...link, d: 'constructor.constructor("alert(1)")()' }] }, /^links\[0\]\.d: /],
+    [
+      'JavaScript',
+      { links: [{ ...link, d: 'constructor.constructor("alert(1)")()' }] },
+      /^links\[0\]\.d: /,
+    ],
     ['assignment', { links: [{ ...link, d: 'x = 3' }] }, /an assignment is not allowed/],
-    ['bad convention', { ...base, convention: 'craig' }, /^convention: must be "standard" or "modified"/],
-    ['bad inertia frame', { ...base, inertiaFrame: 'tip' }, /^inertiaFrame: must be "com" or "origin"/],
+    [
+      'bad convention',
+      { ...base, convention: 'craig' },
+      /^convention: must be "standard" or "modified"/,
+    ],
+    [
+      'bad inertia frame',
+      { ...base, inertiaFrame: 'tip' },
+      /^inertiaFrame: must be "com" or "origin"/,
+    ],
     ['gravity length', { ...base, gravity: [0, 0] }, /^gravity: must be an array of 3 expressions/],
     ['com type', { links: [{ ...link, com: 'x' }] }, /^links\[0\]\.com: must be an array of 3/],
-    ['inertia key', { links: [{ ...link, inertia: { xw: 1 } }] }, /^links\[0\]\.inertia\.xw: unknown field/],
+    [
+      'inertia key',
+      { links: [{ ...link, inertia: { xw: 1 } }] },
+      /^links\[0\]\.inertia\.xw: unknown field/,
+    ],
     ['values type', { ...base, values: { m1: 'heavy' } }, /^values\.m1: must be a finite number/],
     ['reserved value', { ...base, values: { qd2: 1 } }, /^values\.qd2: "qd2" is reserved/],
-    ['__proto__ key', JSON.parse('{"links":[{"type":"R","mass":"1"}],"__proto__":{"x":1}}'), /^__proto__: unknown field/],
+    [
+      '__proto__ key',
+      JSON.parse('{"links":[{"type":"R","mass":"1"}],"__proto__":{"x":1}}'),
+      /^__proto__: unknown field/,
+    ],
     ['huge string', { links: [{ ...link, d: 'x'.repeat(10_000) }] }, /longer than 2000 characters/],
-    ['too many links', { links: Array.from({ length: 1000 }, () => link) }, /^links: at most 32 links/],
+    [
+      'too many links',
+      { links: Array.from({ length: 1000 }, () => link) },
+      /^links: at most 32 links/,
+    ],
   ];
   for (const [what, doc, re] of bad) {
     it(`rejects ${what} with a message naming the field`, () => {
       const errs = errorsOf(doc);
       expect(errs.length).toBeGreaterThan(0);
-      expect(errs.some((e) => re.test(e)), errs.join('\n')).toBe(true);
+      expect(
+        errs.some((e) => re.test(e)),
+        errs.join('\n'),
+      ).toBe(true);
     });
   }
 
@@ -67,11 +114,22 @@ describe('parseRobot', () => {
   });
 
   it('understands pi, deg and exact quarter turns', () => {
-    const m = parseRobotOrThrow({ links: [{ ...link, alpha: '-90 deg' }, { ...link, alpha: '-pi/2' }, { ...link, alpha: -1.5707963267948966 }], values: base.values });
+    const m = parseRobotOrThrow({
+      links: [
+        { ...link, alpha: '-90 deg' },
+        { ...link, alpha: '-pi/2' },
+        { ...link, alpha: -1.5707963267948966 },
+      ],
+      values: base.values,
+    });
     const d = derive(m);
     // the third row of each A_i is [0, sin α, cos α] = [0, −1, 0] exactly
     for (const i of [0, 1, 2]) {
-      expect(d.robot.links[i]!.A.R[2].map((p) => p.constantValue()?.toString())).toEqual(['0', '-1', '0']);
+      expect(d.robot.links[i]!.A.R[2].map((p) => p.constantValue()?.toString())).toEqual([
+        '0',
+        '-1',
+        '0',
+      ]);
     }
     const T1 = d.T0[0]!;
     expect(T1.R[2]![1]!.constantValue()?.toString()).toBe('-1'); // sin(−90°) exactly

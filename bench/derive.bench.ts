@@ -1,0 +1,245 @@
+/**
+ * npm run bench: derivation times, peak memory and result sizes for the cases of the
+ * symbolic-core issue, and the compiled forward-dynamics rate. Each case runs in its own
+ * Node process (so its peak memory is its own); times exclude Node's start-up.
+ *
+ *   npm run bench               all cases
+ *   npm run bench -- --case X   one case, as JSON (used by the parent)
+ */
+import { execFileSync } from 'node:child_process';
+import { readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { derive, derivationSize, type Method } from '../src/dynamics/derive';
+import { buildReport } from '../src/dynamics/report';
+import { compileDynamics } from '../src/numeric/compiled-dynamics';
+import { rnea } from '../src/numeric/newton-euler';
+import { numericRobot } from '../src/numeric/numeric-robot';
+import { parseRobotOrThrow } from '../src/robot/parse';
+
+const here = fileURLToPath(new URL('.', import.meta.url));
+const examples = join(here, '..', 'examples');
+
+interface Case {
+  readonly id: string;
+  readonly label: string;
+  readonly file: string;
+  readonly method: Method;
+  /** target in ms, or undefined */
+  readonly targetMs?: number;
+}
+
+const CASES: Case[] = [
+  { id: 'planar2r', label: 'planar 2R', file: 'planar-2r.json', method: 'energy' },
+  {
+    id: 'stanford3',
+    label: 'Stanford 3-joint (the paper; 35-41 s on an 80286)',
+    file: 'stanford-1988.json',
+    method: 'energy',
+    targetMs: 20,
+  },
+  {
+    id: 'puma-sym',
+    label: 'PUMA 560, fully symbolic, full tensors',
+    file: 'puma560-symbolic.json',
+    method: 'energy',
+    targetMs: 1000,
+  },
+  {
+    id: 'stanford6',
+    label: 'Stanford 6-joint, fully symbolic, full tensors',
+    file: 'stanford6-symbolic.json',
+    method: 'energy',
+  },
+  {
+    id: 'panda7',
+    label: '7 joints (Panda-like), fully symbolic, full tensors',
+    file: 'panda7-symbolic.json',
+    method: 'energy',
+    targetMs: 4000,
+  },
+  {
+    id: 'puma-num',
+    label: 'PUMA 560 numeric',
+    file: 'puma560.json',
+    method: 'energy',
+    targetMs: 200,
+  },
+  {
+    id: 'puma-sym-le',
+    label: 'Lagrange-Euler route, PUMA 560 fully symbolic',
+    file: 'puma560-symbolic.json',
+    method: 'lagrange-euler',
+    targetMs: 3000,
+  },
+];
+
+function load(file: string) {
+  return parseRobotOrThrow(JSON.parse(readFileSync(join(examples, file), 'utf8')));
+}
+
+function median(xs: number[]): number {
+  const s = [...xs].sort((a, b) => a - b);
+  return s[Math.floor(s.length / 2)]!;
+}
+
+function runCase(c: Case) {
+  const model = load(c.file);
+  const first = performance.now();
+  let d = derive(model, { method: c.method });
+  const coldMs = performance.now() - first;
+  const times: number[] = [];
+  const deadline = performance.now() + 3000;
+  for (let k = 0; k < 7 && (k < 2 || performance.now() < deadline); k++) {
+    const t = performance.now();
+    d = derive(model, { method: c.method });
+    times.push(performance.now() - t);
+  }
+  const t = performance.now();
+  buildReport(d);
+  const printMs = performance.now() - t;
+  return {
+    coldMs,
+    medianMs: median(times),
+    minMs: Math.min(...times),
+    runs: times.length,
+    printMs,
+    terms: derivationSize(d),
+    peakRssMiB: process.resourceUsage().maxRSS / 1024,
+  };
+}
+
+function runForward() {
+  const model = load('puma560.json');
+  const d = derive(model);
+  const c = compileDynamics(d);
+  const nr = numericRobot(model);
+  const n = d.n;
+  const q = Float64Array.from({ length: n }, (_, i) => 0.1 * (i + 1));
+  const qd = Float64Array.from({ length: n }, (_, i) => 0.2 - 0.05 * i);
+  const tau = new Float64Array(n);
+  const qdd = new Float64Array(n);
+  const rate = (f: () => void) => {
+    for (let k = 0; k < 2000; k++) f();
+    let count = 0;
+    const t0 = performance.now();
+    while (performance.now() - t0 < 1000) {
+      for (let k = 0; k < 1000; k++) f();
+      count += 1000;
+    }
+    return count / ((performance.now() - t0) / 1000);
+  };
+  const compiled = rate(() => c.forward(q, qd, tau, qdd));
+  // Newton-Euler forward dynamics: M by n + 1 RNEA calls (Walker & Orin method 1), then solve.
+  const zero = new Array<number>(n).fill(0);
+  const M = new Float64Array(n * n);
+  const L = new Float64Array(n * n);
+  const b = new Float64Array(n);
+  const qa = Array.from(q);
+  const qda = Array.from(qd);
+  const ne = rate(() => {
+    const h = rnea(nr, qa, qda, zero, true);
+    for (let k = 0; k < n; k++) {
+      const e = zero.slice();
+      e[k] = 1;
+      const col = rnea(nr, qa, zero, e, false);
+      for (let i = 0; i < n; i++) M[i * n + k] = col[i]!;
+    }
+    for (let i = 0; i < n; i++) b[i] = tau[i]! - h[i]!;
+    choleskyInPlace(M, L, b, n, qdd);
+  });
+  return { compiled, ne, generated: c.code.generated };
+}
+
+function choleskyInPlace(
+  A: Float64Array,
+  L: Float64Array,
+  b: Float64Array,
+  n: number,
+  x: Float64Array,
+) {
+  for (let i = 0; i < n; i++) {
+    for (let j = 0; j <= i; j++) {
+      let s = A[i * n + j]!;
+      for (let k = 0; k < j; k++) s -= L[i * n + k]! * L[j * n + k]!;
+      L[i * n + j] = i === j ? Math.sqrt(s) : s / L[j * n + j]!;
+    }
+  }
+  for (let i = 0; i < n; i++) {
+    let s = b[i]!;
+    for (let k = 0; k < i; k++) s -= L[i * n + k]! * x[k]!;
+    x[i] = s / L[i * n + i]!;
+  }
+  for (let i = n - 1; i >= 0; i--) {
+    let s = x[i]!;
+    for (let k = i + 1; k < n; k++) s -= L[k * n + i]! * x[k]!;
+    x[i] = s / L[i * n + i]!;
+  }
+}
+
+const argv = process.argv.slice(2);
+const ci = argv.indexOf('--case');
+if (ci >= 0) {
+  const id = argv[ci + 1];
+  const out = id === 'forward' ? runForward() : runCase(CASES.find((c) => c.id === id)!);
+  process.stdout.write(JSON.stringify(out));
+} else {
+  const self = fileURLToPath(import.meta.url);
+  const child = (id: string) =>
+    JSON.parse(
+      execFileSync(process.execPath, ['--import', 'tsx', self, '--case', id], {
+        encoding: 'utf8',
+        maxBuffer: 1 << 26,
+      }),
+    );
+  console.log(`dynagen benchmark: Node ${process.version}, ${new Date().toISOString()}`);
+  console.log('');
+  console.log(
+    'derivation of T_0i, D, Christoffel symbols, C, G and tau in canonical form (each case in its own process)',
+  );
+  const rows: string[][] = [
+    [
+      'case',
+      'route',
+      'median ms',
+      'min ms',
+      'cold ms',
+      'print ms',
+      'terms',
+      'peak RSS MiB',
+      'target',
+      '',
+    ],
+  ];
+  for (const c of CASES) {
+    const r = child(c.id);
+    const ok = c.targetMs === undefined ? '' : r.medianMs <= c.targetMs ? 'meets' : 'MISSES';
+    rows.push([
+      c.label,
+      c.method,
+      r.medianMs.toFixed(1),
+      r.minMs.toFixed(1),
+      r.coldMs.toFixed(1),
+      r.printMs.toFixed(0),
+      String(r.terms),
+      r.peakRssMiB.toFixed(0),
+      c.targetMs ? `<= ${c.targetMs} ms` : '',
+      ok,
+    ]);
+  }
+  const widths = rows[0]!.map((_, k) => Math.max(...rows.map((r) => r[k]!.length)));
+  for (const r of rows)
+    console.log(
+      r.map((x, k) => (k === 0 ? x.padEnd(widths[k]!) : x.padStart(widths[k]!))).join('  '),
+    );
+  console.log('');
+  const f = child('forward');
+  console.log('forward dynamics, PUMA 560 numeric: qdd = D^-1 (tau - C qd - G)');
+  console.log(
+    `  compiled closed form (${f.generated ? 'generated code' : 'interpreter'}): ${Math.round(f.compiled).toLocaleString('en')} evaluations/s (target >= 200,000: ${f.compiled >= 200000 ? 'meets' : 'MISSES'})`,
+  );
+  console.log(
+    `  numeric Newton-Euler (n+1 RNEA + Cholesky):  ${Math.round(f.ne).toLocaleString('en')} evaluations/s`,
+  );
+  console.log(`  ratio compiled / Newton-Euler: ${(f.compiled / f.ne).toFixed(2)}`);
+}
