@@ -9,9 +9,9 @@
  * sin² + cos² − 1), so the factored form equals the canonical one as a function.
  */
 import { Rational, gcd } from './rational';
-import { add, expanded, monomialExpr, mul, num, toText, type DExpr } from './display';
+import { add, expanded, monomialExpr, mul, num, type DExpr } from './display';
 import { divides, exponentOf, gcdMonomial, monomialOf, quotient, type Monomial } from './monomial';
-import { compareLex } from './order';
+import { compareLex, compareMonomialsForDisplay } from './order';
 import { Poly, type Terms } from './poly';
 import { shorterTrigForm } from './trig-forms';
 import { varInfo } from './variables';
@@ -58,10 +58,30 @@ function splitContent(p: Poly): { content: Rational; common: Monomial; rest: Pol
   return { content, common: common!, rest: Poly.fromCanonicalTerms(acc) };
 }
 
+/** The coefficient of the term shown first (the least in display order). */
 function expandedFirstCoefficient(p: Poly): Rational | undefined {
-  const e = expanded(p);
-  const t = e.t === 'add' ? e.terms[0]! : e;
-  return t.t === 'mul' ? t.c : t.t === 'num' ? t.r : Rational.ONE;
+  let best: [string, Rational] | undefined;
+  for (const e of p.terms) if (!best || compareMonomialsForDisplay(e[0], best[0]) < 0) best = e;
+  return best?.[1];
+}
+
+/** A printed-length estimate: symbols, numbers and operators (cheaper than printing). */
+function cost(d: DExpr): number {
+  switch (d.t) {
+    case 'num':
+      return 1;
+    case 'var':
+      return d.exp === 1 ? 1 : 2;
+    case 'pow':
+      return cost(d.base) + 3;
+    case 'add':
+      return d.terms.reduce((s, t) => s + cost(t) + 1, -1);
+    case 'mul':
+      return d.factors.reduce(
+        (s, f) => s + cost(f) + (f.t === 'add' ? 3 : 1),
+        d.c.abs().isOne() ? -1 : 1,
+      );
+  }
 }
 
 function factorPrimitive(q: Poly, depth: number): DExpr {
@@ -80,9 +100,9 @@ function factorPrimitive(q: Poly, depth: number): DExpr {
   const grouped = groupByKinematics(q, depth);
   if (grouped) candidates.push(grouped);
   let best = candidates[0]!;
-  let bestLen = toText(best).length;
+  let bestLen = cost(best);
   for (const c of candidates.slice(1)) {
-    const len = toText(c).length;
+    const len = cost(c);
     if (len < bestLen) {
       best = c;
       bestLen = len;

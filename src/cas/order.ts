@@ -17,7 +17,13 @@ const KIND_RANK: Record<string, number> = {
   qdd: 7,
 };
 
+const ranks: number[] = [];
+
 function rank(index: number): number {
+  return (ranks[index] ??= computeRank(index));
+}
+
+function computeRank(index: number): number {
   const v = varInfo(index);
   if ((v.kind === 'sin' || v.kind === 'cos') && v.joint === undefined) return 2;
   return KIND_RANK[v.kind] ?? 9;
@@ -34,7 +40,19 @@ export function compareVarsForDisplay(a: number, b: number): number {
   return va.name < vb.name ? -1 : va.name > vb.name ? 1 : 0;
 }
 
+const sortKeys = new Map<Monomial, string>();
+
+/** Monomials recur across entries: their display keys are computed once per process. */
 function sortKey(m: Monomial): string {
+  const cached = sortKeys.get(m);
+  if (cached !== undefined) return cached;
+  const key = computeSortKey(m);
+  if (sortKeys.size > 1_000_000) sortKeys.clear();
+  sortKeys.set(m, key);
+  return key;
+}
+
+function computeSortKey(m: Monomial): string {
   const names: string[] = [];
   for (let k = 0; k < m.length; k++) {
     const x = m.charCodeAt(k);

@@ -22,9 +22,37 @@ export function nameStyleFor(d: Derivation): NameStyle {
   return { trig: d.robot.model.symbols.some((s) => /^[SC]\d+$/.test(s)) ? 'long' : 'short' };
 }
 
-export function printPoly(p: Poly, style: NameStyle): Printed {
-  const e = factorForDisplay(p);
+const factored = new WeakMap<Poly, DExpr>();
+
+/** factorForDisplay, once per Poly (entries recur: D_ik in F_i, c_ijk in C_ij). */
+export function displayOf(p: Poly): DExpr {
+  let e = factored.get(p);
+  if (!e) factored.set(p, (e = factorForDisplay(p)));
+  return e;
+}
+
+export function printDisplay(e: DExpr, style: NameStyle): Printed {
   return { text: toText(e, style), latex: toLatex(e, style) };
+}
+
+export function printPoly(p: Poly, style: NameStyle): Printed {
+  return printDisplay(displayOf(p), style);
+}
+
+/** C_ij = Σ_k c_ijk q̇_k, shown as that sum of factored Christoffel symbols. */
+export function coriolisEntryDisplay(d: Derivation, i: number, j: number): DExpr {
+  const terms: DExpr[] = [];
+  for (let k = 0; k < d.n; k++) {
+    const c = d.christoffel[i]![j]![k]!;
+    if (!c.isZero())
+      terms.push(
+        mul(Rational.ONE, [
+          displayOf(c),
+          monomialExpr(Rational.ONE, monomialOfVariable(d.joints[k]!.qd)),
+        ]),
+      );
+  }
+  return add(terms);
 }
 
 /** The monomial of a one-variable Poly such as q̈_k. */
@@ -37,8 +65,7 @@ export function equationDisplay(d: Derivation, i: number): DExpr {
   const terms: DExpr[] = [];
   const withFactor = (coef: Poly, monomial: string, scale: Rational) => {
     if (coef.isZero()) return;
-    const c = factorForDisplay(coef.scale(scale));
-    terms.push(mul(Rational.ONE, [c, monomialExpr(Rational.ONE, monomial)]));
+    terms.push(mul(scale, [displayOf(coef), monomialExpr(Rational.ONE, monomial)]));
   };
   for (let k = 0; k < d.n; k++)
     withFactor(d.D[i]![k]!, monomialOfVariable(d.joints[k]!.qdd), Rational.ONE);
@@ -51,7 +78,7 @@ export function equationDisplay(d: Derivation, i: number): DExpr {
       withFactor(d.christoffel[i]![j]![k]!, m, j === k ? Rational.ONE : Rational.of(2n));
     }
   }
-  if (!d.G[i]!.isZero()) terms.push(factorForDisplay(d.G[i]!));
+  if (!d.G[i]!.isZero()) terms.push(displayOf(d.G[i]!));
   return add(terms);
 }
 

@@ -1,7 +1,14 @@
 /** Progress reporting and cancellation for a derivation. */
 export type Stage =
-  'transforms' | 'jacobians' | 'inertia' | 'christoffel' | 'gravity' | 'equations';
+  | 'transforms'
+  | 'jacobians'
+  | 'inertia'
+  | 'christoffel'
+  | 'gravity'
+  | 'equations'
+  | 'simplification';
 
+/** The stages of derive(); 'simplification' (factoring for display) belongs to buildReport. */
 export const STAGES: readonly Stage[] = [
   'transforms',
   'jacobians',
@@ -10,6 +17,7 @@ export const STAGES: readonly Stage[] = [
   'gravity',
   'equations',
 ];
+export const ALL_STAGES: readonly Stage[] = [...STAGES, 'simplification'];
 
 export interface ProgressEvent {
   readonly stage: Stage;
@@ -43,12 +51,12 @@ export function tick(
   if (!control) return;
   if (control.isCancelled?.()) throw new DerivationCancelled();
   if (control.onProgress) {
-    const s = STAGES.indexOf(stage);
+    const s = ALL_STAGES.indexOf(stage);
     control.onProgress({
       stage,
       step,
       of,
-      fraction: (s + (of > 0 ? step / of : 0)) / STAGES.length,
+      fraction: (s + (of > 0 ? step / of : 0)) / ALL_STAGES.length,
     });
   }
 }

@@ -3,11 +3,18 @@
  * C, G and τ as text and LaTeX, plus the equations of motion in the paper's form. This is
  * what `dynagen derive --format json` prints and what the worker sends to the page.
  */
-import { toLatex, toText, expanded } from '../cas/display';
 import type { Poly } from '../cas/poly';
 import type { Derivation } from './derive';
 import { derivationSize } from './derive';
-import { nameStyleFor, printEquation, printPoly, type Printed } from './present';
+import {
+  coriolisEntryDisplay,
+  nameStyleFor,
+  printDisplay,
+  printEquation,
+  printPoly,
+  type Printed,
+} from './present';
+import { tick, type RunControl } from './progress';
 
 export interface DerivationReport {
   readonly name: string;
@@ -18,24 +25,21 @@ export interface DerivationReport {
   readonly jointTypes: string;
   /** Terms in canonical form (D, Christoffel j ≤ k, G, τ). */
   readonly terms: number;
-  /** F_i in the paper's form, grouped by q̈_k, q̇_j q̇_k and gravity. */
+  /** τ_i = F_i in the paper's form, grouped by q̈_k, q̇_j q̇_k and gravity. */
   readonly equations: readonly Printed[];
   readonly D: readonly (readonly Printed[])[];
   /** christoffel[i][j][k] (symmetric in j, k). */
   readonly christoffel: readonly (readonly (readonly Printed[])[])[];
   readonly C: readonly (readonly Printed[])[];
   readonly G: readonly Printed[];
+  /** The same as `equations` (τ_i = F_i). */
   readonly tau: readonly Printed[];
   /** T_0i as 4×4 (rows). */
   readonly T0: readonly (readonly (readonly Printed[])[])[];
 }
 
-export interface ReportOptions {
-  /** Skip C and the full τ expansion (large and implied by the rest). */
-  compact?: boolean;
-}
-
-export function buildReport(d: Derivation, options: ReportOptions = {}): DerivationReport {
+/** Prints the derivation; `control` reports the 'simplification' stage per row and can cancel. */
+export function buildReport(d: Derivation, control?: RunControl): DerivationReport {
   const style = nameStyleFor(d);
   const cache = new Map<Poly, Printed>();
   const pr = (p: Poly): Printed => {
@@ -43,12 +47,17 @@ export function buildReport(d: Derivation, options: ReportOptions = {}): Derivat
     if (!v) cache.set(p, (v = printPoly(p, style)));
     return v;
   };
-  const plain = (p: Poly): Printed => {
-    const e = expanded(p);
-    return { text: toText(e, style), latex: toLatex(e, style) };
-  };
   const n = d.n;
   const model = d.robot.model;
+  // Factor every entry once, row by row, so progress and cancellation are fine-grained.
+  for (let i = 0; i < n; i++) {
+    tick(control, 'simplification', i, n);
+    d.D[i]!.forEach(pr);
+    d.christoffel[i]!.forEach((row) => row.forEach(pr));
+    pr(d.G[i]!);
+  }
+  tick(control, 'simplification', n, n);
+  const equations = Array.from({ length: n }, (_, i) => printEquation(d, i, style));
   return {
     name: model.name,
     n,
@@ -57,12 +66,12 @@ export function buildReport(d: Derivation, options: ReportOptions = {}): Derivat
     inertiaFrame: model.inertiaFrame,
     jointTypes: model.links.map((l) => l.type).join(''),
     terms: derivationSize(d),
-    equations: Array.from({ length: n }, (_, i) => printEquation(d, i, style)),
+    equations,
     D: d.D.map((row) => row.map(pr)),
     christoffel: d.christoffel.map((ci) => ci.map((cij) => cij.map(pr))),
-    C: options.compact ? [] : d.C.map((row) => row.map(pr)),
+    C: d.C.map((row, i) => row.map((_, j) => printDisplay(coriolisEntryDisplay(d, i, j), style))),
     G: d.G.map(pr),
-    tau: options.compact ? [] : d.tau.map(plain),
+    tau: equations,
     T0: d.T0.map((T) => [
       [...T.R[0], T.p[0]].map(pr),
       [...T.R[1], T.p[1]].map(pr),
