@@ -148,7 +148,7 @@ function runForward() {
     for (let i = 0; i < n; i++) b[i] = tau[i]! - h[i]!;
     choleskyInPlace(M, L, b, n, qdd);
   });
-  return { compiled, ne, generated: c.code.generated };
+  return { compiled, ne, generated: c.generated };
 }
 
 function choleskyInPlace(

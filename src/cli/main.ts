@@ -3,16 +3,19 @@
  *
  *   dynagen derive ROBOT.json [--format text|latex|json] [--method energy|lagrange-euler]
  *   dynagen eval ROBOT.json STATES.json [--method symbolic|newton-euler]
+ *   dynagen url ROBOT.json [--base URL]    the shareable fragment #r=1.<base64url>
  *
  * Bad input prints one line naming the file and field to standard error and exits 2.
  */
 import { derive, METHODS } from '../dynamics/derive';
 import { latexDocument } from '../dynamics/latex-document';
-import { buildReport, type DerivationReport } from '../dynamics/report';
+import { textReport } from '../dynamics/text-report';
+import { buildReport } from '../dynamics/report';
 import { evaluateDerivation } from '../numeric/evaluate-derivation';
 import { newtonEulerDynamics } from '../numeric/newton-euler';
 import { numericRobot } from '../numeric/numeric-robot';
 import { RobotConfigError } from '../robot/types';
+import { robotFragment } from '../robot/url-codec';
 import { choice, parseArgs } from './args';
 import { CliError } from './errors';
 import { readJson, readRobot } from './io';
@@ -21,6 +24,7 @@ import { parseStates } from './states';
 export const USAGE = `usage:
   dynagen derive ROBOT.json [--format text|latex|json] [--method energy|lagrange-euler]
   dynagen eval ROBOT.json STATES.json [--method symbolic|newton-euler]
+  dynagen url ROBOT.json [--base https://host/path/]
   dynagen help
 
 ROBOT.json follows docs/robot-format.md; STATES.json is {"states": [{"q": [...], "qd": [...], "qdd": [...]}]}.`;
@@ -28,35 +32,6 @@ ROBOT.json follows docs/robot-format.md; STATES.json is {"states": [{"q": [...],
 export interface Io {
   out(s: string): void;
   err(s: string): void;
-}
-
-function textReport(r: DerivationReport): string {
-  const lines: string[] = [];
-  lines.push(
-    `# ${r.name || 'robot'}: ${r.n} joints (${r.jointTypes}), ${r.convention} DH, inertia about the ${r.inertiaFrame}`,
-  );
-  lines.push(
-    `# tau = D(q) qdd + C(q, qd) qd + G(q); S1 = sin(q1), C1 = cos(q1); route: ${r.method}; ${r.terms} terms`,
-  );
-  lines.push('', '## Equations of motion');
-  r.equations.forEach((e, i) => lines.push(`tau${i + 1} = ${e.text}`));
-  lines.push('', '## Inertia matrix D (symmetric; upper triangle)');
-  for (let i = 0; i < r.n; i++)
-    for (let k = i; k < r.n; k++) lines.push(`D${i + 1}${k + 1} = ${r.D[i]![k]!.text}`);
-  lines.push('', '## Christoffel symbols c_ijk (nonzero, j <= k; c_ijk = c_ikj)');
-  for (let i = 0; i < r.n; i++) {
-    for (let j = 0; j < r.n; j++) {
-      for (let k = j; k < r.n; k++) {
-        const c = r.christoffel[i]![j]![k]!.text;
-        if (c !== '0') lines.push(`c${i + 1}${j + 1}${k + 1} = ${c}`);
-      }
-    }
-  }
-  lines.push('', '## Gravity vector G');
-  r.G.forEach((g, i) => lines.push(`G${i + 1} = ${g.text}`));
-  lines.push('', `## Transform T0${r.n} (rows)`);
-  for (const row of r.T0[r.n - 1]!) lines.push(`[ ${row.map((x) => x.text).join(', ')} ]`);
-  return lines.join('\n') + '\n';
 }
 
 function runDerive(argv: readonly string[], io: Io): void {
@@ -76,6 +51,14 @@ function runDerive(argv: readonly string[], io: Io): void {
   else io.out(textReport(report));
 }
 
+function runUrl(argv: readonly string[], io: Io): void {
+  const { positional, options } = parseArgs(argv, { base: 'value' });
+  if (positional.length !== 1) throw new CliError('url takes one robot file');
+  const doc = readJson(positional[0]!);
+  readRobot(positional[0]!); // validates, with the same messages as derive
+  io.out(`${options.get('base') ?? ''}${robotFragment(doc)}\n`);
+}
+
 function runEval(argv: readonly string[], io: Io): void {
   const { positional, options } = parseArgs(argv, { method: 'value' });
   if (positional.length !== 2) throw new CliError('eval takes a robot file and a states file');
@@ -90,7 +73,7 @@ function runEval(argv: readonly string[], io: Io): void {
   let results;
   if (method === 'newton-euler') {
     const nr = numericRobot(robot);
-    results = states.map((s) => newtonEulerDynamics(nr, s.q, s.qd!, s.qdd!));
+    results = states.map((s) => newtonEulerDynamics(nr, Array.from(s.q), Array.from(s.qd!), Array.from(s.qdd!)));
   } else {
     numericRobot(robot); // checks every symbol has a number before the derivation
     const d = derive(robot);
@@ -109,6 +92,9 @@ export function run(argv: readonly string[], io: Io): number {
         return 0;
       case 'eval':
         runEval(rest, io);
+        return 0;
+      case 'url':
+        runUrl(rest, io);
         return 0;
       case 'help':
       case '--help':

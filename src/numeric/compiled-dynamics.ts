@@ -1,62 +1,94 @@
 /**
  * The derived D(q), C(q, q̇) q̇ and G(q) as one compiled numeric function, and forward
  * dynamics q̈ = D⁻¹ (τ − C q̇ − G) by a Cholesky solve (D is symmetric positive definite).
+ *
+ * A DynamicsSpec is the plain-JSON form (generated source, parameter values, joint slots)
+ * that a worker sends to the page; `instantiate` turns it into working functions.
  */
 import type { Poly } from '../cas/poly';
 import { fillDerivedValues } from '../cas/variables';
 import type { Derivation } from '../dynamics/derive';
-import { compilePolys, type CompiledPolys } from './compile';
+import { compilePolys, generateSource, type CompiledFn } from './compile';
 import { jointOffsets, parameterValues, setJointValues } from './state-values';
 
 export class SingularInertiaError extends Error {
   override readonly name = 'SingularInertiaError';
 }
 
-export interface CompiledDynamics {
+/** Plain data: crosses the worker boundary as JSON. */
+export interface DynamicsSpec {
   readonly n: number;
-  readonly code: CompiledPolys;
-  /** Writes D (row-major n×n), C q̇ and G at (q, q̇) into the given arrays. */
-  evaluate(
-    q: ArrayLike<number>,
-    qd: ArrayLike<number>,
-    D: Float64Array,
-    Cqd: Float64Array,
-    G: Float64Array,
-  ): void;
-  /** q̈ = D⁻¹ (τ − C q̇ − G); throws SingularInertiaError if D is not positive definite. */
-  forward(
-    q: ArrayLike<number>,
-    qd: ArrayLike<number>,
-    tau: ArrayLike<number>,
-    qdd: Float64Array,
-  ): void;
+  /** Body of `(v, o) => void`, numbers and indices only (compile.ts). */
+  readonly source: string;
+  /** The value vector with every parameter and derived constant filled in. */
+  readonly values: readonly number[];
+  readonly slots: readonly { sin: number; cos: number; q: number; qd: number; qdd: number }[];
+  readonly offsets: readonly number[];
 }
 
-export function compileDynamics(
-  d: Derivation,
-  options: { interpret?: boolean } = {},
-): CompiledDynamics {
-  const n = d.n;
+export interface CompiledDynamics {
+  readonly n: number;
+  readonly generated: boolean;
+  /** Writes D (row-major n×n), C q̇ and G at (q, q̇) into the given arrays. */
+  evaluate(q: ArrayLike<number>, qd: ArrayLike<number>, D: Float64Array, Cqd: Float64Array, G: Float64Array): void;
+  /** q̈ = D⁻¹ (τ − C q̇ − G); throws SingularInertiaError if D is not positive definite. */
+  forward(q: ArrayLike<number>, qd: ArrayLike<number>, tau: ArrayLike<number>, qdd: Float64Array): void;
+}
+
+function outputs(d: Derivation): Poly[] {
   const polys: Poly[] = [];
-  for (let i = 0; i < n; i++) for (let k = i; k < n; k++) polys.push(d.D[i]![k]!);
+  for (let i = 0; i < d.n; i++) for (let k = i; k < d.n; k++) polys.push(d.D[i]![k]!);
   polys.push(...d.Cqd, ...d.G);
-  const code = compilePolys(polys, options);
+  return polys;
+}
+
+/** Throws RobotConfigError naming `values.X` when a symbol has no number. */
+export function dynamicsSpec(d: Derivation): DynamicsSpec {
   const values = parameterValues(d.robot.model);
-  const out = new Float64Array(polys.length);
+  fillDerivedValues(values);
+  return {
+    n: d.n,
+    source: generateSource(outputs(d)),
+    values: Array.from(values, (x) => (Number.isNaN(x) ? 0 : x)),
+    slots: d.joints.map((j) => ({ ...j.slots })),
+    offsets: Array.from(jointOffsets(d.joints, values)),
+  };
+}
+
+export function compileDynamics(d: Derivation, options: { interpret?: boolean } = {}): CompiledDynamics {
+  const spec = dynamicsSpec(d);
+  if (options.interpret) {
+    return build(spec, compilePolys(outputs(d), { interpret: true }).fn, false);
+  }
+  return instantiate(spec);
+}
+
+/** Builds the functions from a spec (generated code; the interpreter needs the Polys). */
+export function instantiate(spec: DynamicsSpec): CompiledDynamics {
+  // The source is made by generateSource from numbers and indices only.
+  // eslint-disable-next-line no-new-func
+  const fn = new Function('v', 'o', spec.source) as CompiledFn;
+  return build(spec, fn, true);
+}
+
+function build(spec: DynamicsSpec, fn: CompiledFn, generated: boolean): CompiledDynamics {
+  const n = spec.n;
+  const values = Float64Array.from(spec.values);
+  const offsets = Float64Array.from(spec.offsets);
+  const joints = spec.slots.map((slots) => ({ slots }));
+  const out = new Float64Array((n * (n + 1)) / 2 + 2 * n);
   const Dm = new Float64Array(n * n);
   const Cv = new Float64Array(n);
   const Gv = new Float64Array(n);
   const L = new Float64Array(n * n);
   const y = new Float64Array(n);
-  const state = { q: [] as number[], qd: [] as number[] };
-  fillDerivedValues(values);
-  const offsets = jointOffsets(d.joints, values);
+  const state = { q: [] as ArrayLike<number>, qd: [] as ArrayLike<number> };
 
   const evaluate: CompiledDynamics['evaluate'] = (q, qd, D, Cqd, G) => {
-    state.q = q as number[];
-    state.qd = qd as number[];
-    setJointValues(values, d.joints, state, offsets);
-    code.fn(values, out);
+    state.q = q;
+    state.qd = qd;
+    setJointValues(values, joints, state, offsets);
+    fn(values, out);
     let t = 0;
     for (let i = 0; i < n; i++) {
       for (let k = i; k < n; k++) {
@@ -75,26 +107,18 @@ export function compileDynamics(
     choleskySolve(Dm, n, L, y, qdd);
   };
 
-  return { n, code, evaluate, forward };
+  return { n, generated, evaluate, forward };
 }
 
 /** Solves A x = b for symmetric positive definite A (row-major), by A = L Lᵀ. */
-export function choleskySolve(
-  A: Float64Array,
-  n: number,
-  L: Float64Array,
-  b: Float64Array,
-  x: Float64Array,
-): void {
+export function choleskySolve(A: Float64Array, n: number, L: Float64Array, b: Float64Array, x: Float64Array): void {
   for (let i = 0; i < n; i++) {
     for (let j = 0; j <= i; j++) {
       let s = A[i * n + j]!;
       for (let k = 0; k < j; k++) s -= L[i * n + k]! * L[j * n + k]!;
       if (i === j) {
         if (!(s > 0) || !Number.isFinite(s)) {
-          throw new SingularInertiaError(
-            `the inertia matrix D is not positive definite (pivot ${i + 1} is ${s})`,
-          );
+          throw new SingularInertiaError(`the inertia matrix D is not positive definite (pivot ${i + 1} is ${s})`);
         }
         L[i * n + i] = Math.sqrt(s);
       } else L[i * n + j] = s / L[j * n + j]!;

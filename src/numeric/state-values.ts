@@ -9,9 +9,9 @@ import type { JointSymbols } from '../dynamics/joint';
 import { RobotConfigError, type RobotModel } from '../robot/types';
 
 export interface JointState {
-  readonly q: readonly number[];
-  readonly qd?: readonly number[];
-  readonly qdd?: readonly number[];
+  readonly q: ArrayLike<number>;
+  readonly qd?: ArrayLike<number>;
+  readonly qdd?: ArrayLike<number>;
 }
 
 /** The parameter part of the value vector (joint parts left NaN); checks every symbol has a number. */
@@ -35,9 +35,9 @@ export function parameterValues(model: RobotModel): Float64Array {
 /** Writes the joint part of the value vector in place (offsets: θ0 of each joint, or 0). */
 export function setJointValues(
   values: Float64Array,
-  joints: readonly JointSymbols[],
+  joints: readonly Pick<JointSymbols, 'slots'>[],
   state: JointState,
-  offsets: ArrayLike<number> = jointOffsets(joints, values),
+  offsets: ArrayLike<number>,
 ): void {
   for (let k = 0; k < joints.length; k++) {
     const s = joints[k]!.slots;
@@ -53,14 +53,14 @@ export function setJointValues(
 }
 
 /** The constant offsets θ0 of the joints' angle variables, at the parameter values. */
-export function jointOffsets(joints: readonly JointSymbols[], values: Float64Array): Float64Array {
+export function jointOffsets(joints: readonly Pick<JointSymbols, 'offset'>[], values: Float64Array): Float64Array {
   return Float64Array.from(joints, (j) => (j.offset ? j.offset.evaluate(values) : 0));
 }
 
 export function stateValues(d: Derivation, state: JointState): Float64Array {
   const values = parameterValues(d.robot.model);
   fillDerivedValues(values);
-  setJointValues(values, d.joints, state);
+  setJointValues(values, d.joints, state, jointOffsets(d.joints, values));
   return values;
 }
 

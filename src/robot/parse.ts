@@ -98,6 +98,10 @@ export function parseRobot(input: unknown): ParseResult {
   const name = own(input, 'name');
   if (name !== undefined && typeof name !== 'string') err('name', 'must be a string');
   if (typeof name === 'string' && name.length > 200) err('name', 'is longer than 200 characters');
+  // Free text, but never markup or control characters (it is shown in pages and files).
+  if (typeof name === 'string' && /[<>\u0000-\u001f\u007f]/.test(name)) {
+    err('name', 'may not contain <, > or control characters');
+  }
 
   const convention = own(input, 'convention') ?? 'standard';
   if (convention !== 'standard' && convention !== 'modified') {

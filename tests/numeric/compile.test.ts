@@ -26,7 +26,7 @@ describe('compiled dynamics', () => {
       it(`${model.name} (${interpret ? 'interpreter' : 'generated code'}) agrees with exact evaluation to 1e-12`, () => {
         const d = derive(model);
         const c = compileDynamics(d, { interpret });
-        expect(c.code.generated).toBe(!interpret);
+        expect(c.generated).toBe(!interpret);
         const r = rng(3);
         const n = d.n;
         const [D, Cqd, G] = [new Float64Array(n * n), new Float64Array(n), new Float64Array(n)];

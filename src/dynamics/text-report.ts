@@ -1,0 +1,31 @@
+/** The derivation as plain text: what `dynagen derive` prints and the page's "Copy text". */
+import type { DerivationReport } from './report';
+
+export function textReport(r: DerivationReport): string {
+  const lines: string[] = [];
+  lines.push(
+    `# ${r.name || 'robot'}: ${r.n} joints (${r.jointTypes}), ${r.convention} DH, inertia about the ${r.inertiaFrame}`,
+  );
+  lines.push(
+    `# tau = D(q) qdd + C(q, qd) qd + G(q); S1 = sin(q1), C1 = cos(q1); route: ${r.method}; ${r.terms} terms`,
+  );
+  lines.push('', '## Equations of motion');
+  r.equations.forEach((e, i) => lines.push(`tau${i + 1} = ${e.text}`));
+  lines.push('', '## Inertia matrix D (symmetric; upper triangle)');
+  for (let i = 0; i < r.n; i++)
+    for (let k = i; k < r.n; k++) lines.push(`D${i + 1}${k + 1} = ${r.D[i]![k]!.text}`);
+  lines.push('', '## Christoffel symbols c_ijk (nonzero, j <= k; c_ijk = c_ikj)');
+  for (let i = 0; i < r.n; i++) {
+    for (let j = 0; j < r.n; j++) {
+      for (let k = j; k < r.n; k++) {
+        const c = r.christoffel[i]![j]![k]!.text;
+        if (c !== '0') lines.push(`c${i + 1}${j + 1}${k + 1} = ${c}`);
+      }
+    }
+  }
+  lines.push('', '## Gravity vector G');
+  r.G.forEach((g, i) => lines.push(`G${i + 1} = ${g.text}`));
+  lines.push('', `## Transform T0${r.n} (rows)`);
+  for (const row of r.T0[r.n - 1]!) lines.push(`[ ${row.map((x) => x.text).join(', ')} ]`);
+  return lines.join('\n') + '\n';
+}

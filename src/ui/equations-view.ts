@@ -1,0 +1,146 @@
+/**
+ * The derived equations, typeset with KaTeX entry by entry: τ_i in the paper's form, D
+ * (an overview of which entries vanish, then each entry), C, the Christoffel symbols
+ * (= the paper's H_ijk, on request), G and the transforms T_0i. Entries are typeset when
+ * they scroll into view, so a 7-joint arm's thousands of terms cost nothing until read.
+ */
+import type { DerivationReport } from '../dynamics/report';
+import type { Printed } from '../dynamics/present';
+import { latexDocument } from '../dynamics/latex-document';
+import { textReport } from '../dynamics/text-report';
+import { copyButton, download, el } from './dom';
+import { renderMath } from './katex-adapter';
+
+const sub = (...ix: number[]) => ix.map((i) => i + 1).join('');
+
+export class EquationsView {
+  private observer: IntersectionObserver | undefined;
+  private report: DerivationReport | undefined;
+
+  constructor(private readonly root: HTMLElement) {}
+
+  clear(message: string): void {
+    this.observer?.disconnect();
+    this.report = undefined;
+    this.root.replaceChildren(el('p', { class: 'muted', text: message }));
+  }
+
+  show(r: DerivationReport): void {
+    this.observer?.disconnect();
+    this.report = r;
+    this.observer =
+      typeof IntersectionObserver === 'undefined'
+        ? undefined
+        : new IntersectionObserver((entries) => {
+            for (const e of entries) {
+              if (e.isIntersecting) {
+                this.typeset(e.target as HTMLElement);
+                this.observer?.unobserve(e.target);
+              }
+            }
+          }, { rootMargin: '400px' });
+
+    const toolbar = el(
+      'div',
+      { class: 'toolbar', role: 'group', 'aria-label': 'Whole derivation' },
+      copyButton('Copy LaTeX', 'Copy the whole derivation as a LaTeX document', () => latexDocument(r)),
+      copyButton('Copy text', 'Copy the whole derivation as plain text', () => textReport(r)),
+      this.button('Download .tex', () => download(`${fileBase(r)}.tex`, latexDocument(r), 'application/x-tex')),
+      this.button('Download JSON', () => download(`${fileBase(r)}.json`, JSON.stringify(r, null, 1), 'application/json')),
+    );
+
+    const n = r.n;
+    const sections: HTMLElement[] = [toolbar];
+    sections.push(
+      this.section('Equations of motion', 'tau = D(q) qdd + C(q, qd) qd + G(q), grouped as in the 1988 paper', true,
+        r.equations.map((e, i) => this.entry(`\\tau_{${i + 1}}`, `tau${i + 1}`, e, true))),
+    );
+    const overview = el('div', { class: 'overview' });
+    this.lazy(overview, `D = \\begin{bmatrix}${r.D.map((row, i) => row.map((x, k) => (x.text === '0' ? '0' : `D_{${sub(i, k)}}`)).join(' & ')).join(' \\\\ ')}\\end{bmatrix}`, true);
+    const dEntries: HTMLElement[] = [overview];
+    for (let i = 0; i < n; i++) for (let k = i; k < n; k++) dEntries.push(this.entry(`D_{${sub(i, k)}}`, `D${sub(i, k)}`, r.D[i]![k]!));
+    sections.push(this.section('Inertia matrix D (symmetric; actuator inertias on the diagonal)', '', true, dEntries));
+    const cEntries: HTMLElement[] = [];
+    for (let i = 0; i < n; i++) for (let j = 0; j < n; j++) cEntries.push(this.entry(`C_{${sub(i, j)}}`, `C${sub(i, j)}`, r.C[i]![j]!));
+    sections.push(this.section('Coriolis and centrifugal matrix C (Ḋ − 2C skew-symmetric)', '', true, cEntries));
+    sections.push(this.section('Gravity vector G', 'G = ∂V/∂q, the torque that holds the arm still', true,
+      r.G.map((g, i) => this.entry(`G_{${i + 1}}`, `G${i + 1}`, g))));
+    const h: HTMLElement[] = [];
+    for (let i = 0; i < n; i++) {
+      for (let j = 0; j < n; j++) {
+        for (let k = j; k < n; k++) {
+          const c = r.christoffel[i]![j]![k]!;
+          if (c.text !== '0') h.push(this.entry(`c_{${sub(i, j, k)}} = H_{${sub(i, j, k)}}`, `c${sub(i, j, k)}`, c));
+        }
+      }
+    }
+    sections.push(this.section('Christoffel symbols c_ijk = H_ijk (nonzero, j ≤ k; c_ijk = c_ikj)', '', false, h));
+    const t: HTMLElement[] = [];
+    r.T0.forEach((T, i) => {
+      const small = T.flat().reduce((s, x) => s + x.latex.length, 0) < 1500;
+      if (small) {
+        const latex = `T_{0${i + 1}} = \\begin{bmatrix}${T.map((row) => row.map((x) => x.latex).join(' & ')).join(' \\\\ ')}\\end{bmatrix}`;
+        const text = T.map((row) => `[${row.map((x) => x.text).join(', ')}]`).join('\n');
+        t.push(this.entry(`T_{0${i + 1}}`, `T0${i + 1}`, { latex: latex.replace(/^T_\{0\d+\} = /, ''), text }));
+      } else {
+        T.slice(0, 3).forEach((row, a) => row.forEach((x, b) => t.push(this.entry(`(T_{0${i + 1}})_{${a + 1}${b + 1}}`, `T0${i + 1}[${a + 1},${b + 1}]`, x))));
+      }
+    });
+    sections.push(this.section('Transforms T_0i', 'T_0i = A_1 A_2 ⋯ A_i', false, t));
+    this.root.replaceChildren(...sections);
+  }
+
+  private button(label: string, onClick: () => void): HTMLButtonElement {
+    const b = el('button', { type: 'button', class: 'small', text: label });
+    b.addEventListener('click', onClick);
+    return b;
+  }
+
+  private section(title: string, note: string, open: boolean, entries: HTMLElement[]): HTMLElement {
+    const d = el('details', { class: 'eq-section' });
+    d.open = open;
+    const summary = el('summary', {}, el('span', { class: 'h', text: title }), el('span', { class: 'count', text: ` (${entries.length})` }));
+    d.append(summary);
+    if (note) d.append(el('p', { class: 'muted', text: note }));
+    d.append(...entries);
+    if (!open) {
+      // typeset what is inside when the section is opened
+      d.addEventListener('toggle', () => d.open && d.querySelectorAll<HTMLElement>('.math[data-latex]').forEach((m) => this.observer?.observe(m)), { once: true });
+    }
+    return d;
+  }
+
+  private lazy(target: HTMLElement, latex: string, now = false): void {
+    target.classList.add('math');
+    target.dataset.latex = latex;
+    target.textContent = latex.length > 200 ? `${latex.slice(0, 200)}…` : latex;
+    if (now || !this.observer) this.typeset(target);
+    else queueMicrotask(() => target.closest('details')?.open && this.observer?.observe(target));
+  }
+
+  private typeset(target: HTMLElement): void {
+    const latex = target.dataset.latex;
+    if (latex === undefined) return;
+    delete target.dataset.latex;
+    renderMath(target, latex, true);
+    target.classList.add('typeset');
+  }
+
+  private entry(lhsLatex: string, name: string, p: Printed, now = false): HTMLElement {
+    const math = el('div', { class: 'math', 'aria-label': `${name} = ${p.text}` });
+    const card = el(
+      'div',
+      { class: 'entry', 'data-entry': name },
+      math,
+      el('div', { class: 'tools' },
+        copyButton('LaTeX', `Copy ${name} as LaTeX`, () => `${lhsLatex} = ${p.latex}`),
+        copyButton('Text', `Copy ${name} as plain text`, () => `${name} = ${p.text}`)),
+    );
+    this.lazy(math, `${lhsLatex} = ${p.latex}`, now);
+    return card;
+  }
+}
+
+function fileBase(r: DerivationReport): string {
+  return (r.name || 'robot').replace(/[^A-Za-z0-9]+/g, '-').replace(/^-|-$/g, '').toLowerCase().slice(0, 60) || 'robot';
+}

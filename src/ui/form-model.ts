@@ -1,0 +1,174 @@
+/**
+ * The robot editor's model: the robot document itself (docs/robot-format.md, every field a
+ * string as typed), edited by path, with per-cell validation and the list of free symbols.
+ * Pure: no DOM, tested on its own.
+ */
+import { freeSymbols } from '../robot/expr';
+import { ExpressionError, parseExpression } from '../robot/mathjs-adapter';
+import { parseRobot } from '../robot/parse';
+import { INERTIA_KEYS } from '../robot/types';
+
+export interface LinkDoc {
+  type: 'R' | 'P';
+  theta: string;
+  d: string;
+  a: string;
+  alpha: string;
+  mass: string;
+  com: [string, string, string];
+  inertia: Record<(typeof INERTIA_KEYS)[number], string>;
+  Ia: string;
+  limits?: [number, number];
+}
+
+export interface RobotDoc {
+  name: string;
+  convention: 'standard' | 'modified';
+  inertiaFrame: 'com' | 'origin';
+  gravity: [string, string, string];
+  links: LinkDoc[];
+  values: Record<string, number>;
+}
+
+/** The columns of the DH table: [path suffix, label]. */
+export const LINK_FIELDS: readonly (readonly [string, string])[] = [
+  ['theta', 'θ'],
+  ['d', 'd'],
+  ['a', 'a'],
+  ['alpha', 'α'],
+  ['mass', 'mass'],
+  ['com[0]', 'COM x'],
+  ['com[1]', 'COM y'],
+  ['com[2]', 'COM z'],
+  ...INERTIA_KEYS.map((k) => [`inertia.${k}`, `I${k}`] as const),
+  ['Ia', 'Ia'],
+];
+
+const str = (x: unknown, fallback = '0'): string =>
+  typeof x === 'number' ? String(x) : typeof x === 'string' ? x : fallback;
+
+/** A RobotDoc from any valid robot document (numbers become their text). */
+export function toRobotDoc(raw: Record<string, unknown>): RobotDoc {
+  const links = (raw.links as Record<string, unknown>[]).map((l): LinkDoc => {
+    const com = (l.com as unknown[] | undefined) ?? [0, 0, 0];
+    const inertia = (l.inertia as Record<string, unknown> | undefined) ?? {};
+    return {
+      type: l.type === 'P' ? 'P' : 'R',
+      theta: str(l.theta),
+      d: str(l.d),
+      a: str(l.a),
+      alpha: str(l.alpha),
+      mass: str(l.mass, ''),
+      com: [str(com[0]), str(com[1]), str(com[2])],
+      inertia: Object.fromEntries(INERTIA_KEYS.map((k) => [k, str(inertia[k])])) as LinkDoc['inertia'],
+      Ia: str(l.Ia),
+      ...(Array.isArray(l.limits) ? { limits: [Number(l.limits[0]), Number(l.limits[1])] as [number, number] } : {}),
+    };
+  });
+  const g = (raw.gravity as unknown[] | undefined) ?? [0, 0, -9.81];
+  return {
+    name: str(raw.name, ''),
+    convention: raw.convention === 'modified' ? 'modified' : 'standard',
+    inertiaFrame: raw.inertiaFrame === 'origin' ? 'origin' : 'com',
+    gravity: [str(g[0]), str(g[1]), str(g[2])],
+    links,
+    values: { ...((raw.values as Record<string, number> | undefined) ?? {}) },
+  };
+}
+
+export function newLink(): LinkDoc {
+  return {
+    type: 'R',
+    theta: '0',
+    d: '0',
+    a: '0',
+    alpha: '0',
+    mass: '1',
+    com: ['0', '0', '0'],
+    inertia: { xx: '0', yy: '0', zz: '0', xy: '0', xz: '0', yz: '0' },
+    Ia: '0',
+  };
+}
+
+export function cloneDoc(doc: RobotDoc): RobotDoc {
+  return JSON.parse(JSON.stringify(doc)) as RobotDoc;
+}
+
+/** Reads a cell by its path within a link (`com[1]`, `inertia.xy`, `alpha`). */
+export function getLinkField(link: LinkDoc, field: string): string {
+  const m = /^com\[(\d)\]$/.exec(field);
+  if (m) return link.com[Number(m[1])]!;
+  if (field.startsWith('inertia.')) return link.inertia[field.slice(8) as keyof LinkDoc['inertia']];
+  return (link as unknown as Record<string, string>)[field]!;
+}
+
+export function setLinkField(link: LinkDoc, field: string, value: string): void {
+  const m = /^com\[(\d)\]$/.exec(field);
+  if (m) link.com[Number(m[1])] = value;
+  else if (field.startsWith('inertia.')) link.inertia[field.slice(8) as keyof LinkDoc['inertia']] = value;
+  else (link as unknown as Record<string, string>)[field] = value;
+}
+
+export function addLink(doc: RobotDoc, at = doc.links.length): RobotDoc {
+  const d = cloneDoc(doc);
+  d.links.splice(at, 0, newLink());
+  return d;
+}
+
+export function removeLink(doc: RobotDoc, i: number): RobotDoc {
+  const d = cloneDoc(doc);
+  d.links.splice(i, 1);
+  return d;
+}
+
+/** Moves link i by delta (−1 up, +1 down) when there is room. */
+export function moveLink(doc: RobotDoc, i: number, delta: number): RobotDoc {
+  const j = i + delta;
+  if (j < 0 || j >= doc.links.length) return doc;
+  const d = cloneDoc(doc);
+  const [l] = d.links.splice(i, 1);
+  d.links.splice(j, 0, l!);
+  return d;
+}
+
+/** The message for each invalid cell, by JSON path (`links[2].alpha`), from the real parser. */
+export function cellErrors(doc: RobotDoc): Map<string, string> {
+  const out = new Map<string, string>();
+  const r = parseRobot(doc);
+  if (!r.ok) for (const e of r.errors) if (!out.has(e.path)) out.set(e.path, e.message);
+  return out;
+}
+
+/** Every free symbol used by a cell that parses, sorted. */
+export function docSymbols(doc: RobotDoc): string[] {
+  const set = new Set<string>();
+  const add = (text: string) => {
+    try {
+      freeSymbols(parseExpression(text), set);
+    } catch (e) {
+      if (!(e instanceof ExpressionError)) throw e;
+    }
+  };
+  doc.gravity.forEach(add);
+  for (const l of doc.links) for (const [f] of LINK_FIELDS) add(getLinkField(l, f));
+  return [...set].sort();
+}
+
+/**
+ * The values table kept in step with the symbols: a symbol the robot no longer uses is
+ * dropped, a new one is listed without a number until the user gives it one.
+ */
+export function valueRows(doc: RobotDoc): { symbol: string; value: number | undefined }[] {
+  return docSymbols(doc).map((symbol) => ({
+    symbol,
+    value: Object.prototype.hasOwnProperty.call(doc.values, symbol) ? doc.values[symbol] : undefined,
+  }));
+}
+
+/** The document as saved, shared and derived: values only for symbols in use. */
+export function toJson(doc: RobotDoc): Record<string, unknown> {
+  const used = new Set(docSymbols(doc));
+  const values: Record<string, number> = {};
+  for (const [k, v] of Object.entries(doc.values)) if (used.has(k)) values[k] = v;
+  return { ...cloneDoc(doc), values };
+}

@@ -1,0 +1,160 @@
+/**
+ * The page: wires the robot editor, the derivation worker, the equations view and the URL.
+ * Editing (debounced) or pressing Derive sends the robot to the worker; a new edit
+ * supersedes a running derivation; Cancel stops it at once.
+ */
+import './style.css';
+import type { Method } from '../dynamics/derive';
+import { browserWorkerFactory, DerivationClient, DerivationError, type DeriveResult } from '../worker/client';
+import { copyText } from './dom';
+import { EquationsView } from './equations-view';
+import { DEFAULT_EXAMPLE, EXAMPLES } from './examples';
+import { cellErrors, toJson, toRobotDoc, type RobotDoc } from './form-model';
+import { FormView } from './form-view';
+import { readLocation, writeLocation } from './url-state';
+
+const $ = <T extends HTMLElement>(id: string) => document.getElementById(id) as T;
+
+const STAGE_LABEL: Record<string, string> = {
+  transforms: 'transforms T_0i',
+  jacobians: 'partial derivatives',
+  inertia: 'inertia matrix D',
+  christoffel: 'Christoffel symbols / H',
+  gravity: 'gravity G',
+  equations: 'equations',
+  simplification: 'simplification',
+};
+
+export interface PageHooks {
+  /** Called with each successful derivation (the 3-D view and simulation listen). */
+  onDerived?: (result: DeriveResult, doc: RobotDoc) => void;
+  onDocChange?: (doc: RobotDoc) => void;
+}
+
+export const hooks: PageHooks = {};
+
+function start(): void {
+  const notice = $<HTMLDivElement>('notice');
+  const errorBox = $<HTMLDivElement>('error');
+  const progress = $<HTMLProgressElement>('progress');
+  const stage = $<HTMLSpanElement>('stage');
+  const status = $<HTMLSpanElement>('status');
+  const cancelBtn = $<HTMLButtonElement>('cancel');
+  const methodSel = $<HTMLSelectElement>('method');
+  const exampleSel = $<HTMLSelectElement>('example');
+  const equations = new EquationsView($('equations'));
+  const client = new DerivationClient(browserWorkerFactory());
+
+  let initial: RobotDoc = toRobotDoc(DEFAULT_EXAMPLE.doc);
+  const fromUrl = readLocation(location.hash);
+  if (fromUrl?.ok) initial = toRobotDoc(fromUrl.doc);
+  else if (fromUrl && !fromUrl.ok) {
+    notice.textContent = `The link could not be opened: ${fromUrl.reason}. Showing the default robot instead.`;
+    notice.hidden = false;
+  }
+
+  for (const ex of EXAMPLES) {
+    const o = document.createElement('option');
+    o.value = ex.id;
+    o.textContent = ex.label;
+    exampleSel.append(o);
+  }
+  exampleSel.value = fromUrl?.ok ? '' : DEFAULT_EXAMPLE.id;
+
+  let timer: ReturnType<typeof setTimeout> | undefined;
+  let generation = 0;
+
+  const setBusy = (busy: boolean) => {
+    progress.hidden = !busy;
+    cancelBtn.hidden = !busy;
+    if (!busy) stage.textContent = '';
+  };
+
+  const runDerive = () => {
+    clearTimeout(timer);
+    const doc = form.current;
+    const errors = cellErrors(doc);
+    form.showErrors(errors);
+    if (errors.size > 0) {
+      status.textContent = `${errors.size} invalid field${errors.size > 1 ? 's' : ''}: fix ${errors.size > 1 ? 'them' : 'it'} to derive.`;
+      return;
+    }
+    const gen = ++generation;
+    errorBox.hidden = true;
+    setBusy(true);
+    progress.value = 0;
+    status.textContent = '';
+    const t0 = performance.now();
+    client
+      .derive(toJson(doc), methodSel.value as Method, {
+        onProgress: (s, f) => {
+          progress.value = f;
+          stage.textContent = `${STAGE_LABEL[s] ?? s}…`;
+        },
+      })
+      .then((r) => {
+        if (gen !== generation) return;
+        setBusy(false);
+        equations.show(r.report);
+        const total = performance.now() - t0;
+        status.textContent = `${r.report.n} joints, ${r.report.terms.toLocaleString('en')} terms; derived in ${r.timings.deriveMs.toFixed(0)} ms, simplified in ${r.timings.printMs.toFixed(0)} ms (${total.toFixed(0)} ms in all${client.usesWorker ? '' : ', in the page'})`;
+        document.body.dataset.derived = String(gen);
+        hooks.onDerived?.(r, doc);
+      })
+      .catch((e: unknown) => {
+        if (gen !== generation) return;
+        setBusy(false);
+        if (e instanceof DerivationError && e.data.code === 'cancelled') {
+          status.textContent = 'Cancelled.';
+          return;
+        }
+        const data = e instanceof DerivationError ? e.data : { message: String(e), errors: undefined, path: undefined };
+        if (data.errors) form.showErrors(new Map(data.errors.map((x) => [x.path, x.message])));
+        errorBox.textContent = `The derivation failed: ${data.message}`;
+        errorBox.hidden = false;
+        status.textContent = '';
+      });
+  };
+
+  const form = new FormView($('form'), $('values'), initial, {
+    onChange: (doc) => {
+      form.showErrors(cellErrors(doc));
+      writeLocation(toJson(doc));
+      hooks.onDocChange?.(doc);
+      clearTimeout(timer);
+      timer = setTimeout(runDerive, 500);
+    },
+  });
+
+  exampleSel.addEventListener('change', () => {
+    const ex = EXAMPLES.find((e) => e.id === exampleSel.value);
+    if (!ex) return;
+    notice.hidden = true;
+    form.load(toRobotDoc(ex.doc));
+    writeLocation(toJson(form.current));
+    hooks.onDocChange?.(form.current);
+    runDerive();
+  });
+  methodSel.addEventListener('change', runDerive);
+  $('derive').addEventListener('click', runDerive);
+  cancelBtn.addEventListener('click', () => {
+    generation++;
+    client.cancel();
+    setBusy(false);
+    status.textContent = 'Cancelled.';
+  });
+  $('share').addEventListener('click', () => {
+    const url = writeLocation(toJson(form.current));
+    void copyText(url).then((ok) => {
+      status.textContent = ok ? 'Link copied.' : `Link: ${url}`;
+    });
+  });
+
+  equations.clear('Deriving…');
+  if (!fromUrl?.ok) writeLocation(toJson(form.current));
+  hooks.onDocChange?.(form.current);
+  runDerive();
+  document.body.dataset.ready = 'true';
+}
+
+start();

@@ -1,0 +1,122 @@
+/**
+ * The page's side of the worker: requests with ids, progress, and cancellation by
+ * terminating and respawning the worker (a derivation is synchronous inside it, so that is
+ * the only way to stop it at once). A new request supersedes the running one. Where
+ * workers are unavailable, requests run in the page (the fallback), between frames.
+ */
+import type { Method } from '../dynamics/derive';
+import { handleRequest } from './handler';
+import { PROTOCOL_VERSION, type ErrorData, type WorkerResponse } from './protocol';
+
+export type DeriveResult = Extract<WorkerResponse, { type: 'result' }>;
+
+export interface DeriveCallbacks {
+  onProgress?: (stage: string, fraction: number) => void;
+}
+
+export class DerivationError extends Error {
+  override readonly name = 'DerivationError';
+  constructor(readonly data: ErrorData) {
+    super(data.message);
+  }
+}
+
+interface WorkerLike {
+  postMessage(m: unknown): void;
+  terminate(): void;
+  onmessage: ((e: MessageEvent) => void) | null;
+  onerror: ((e: ErrorEvent) => void) | null;
+}
+
+export type WorkerFactory = () => WorkerLike;
+
+interface Pending {
+  id: number;
+  resolve: (r: DeriveResult) => void;
+  reject: (e: Error) => void;
+  callbacks: DeriveCallbacks;
+}
+
+export class DerivationClient {
+  private worker: WorkerLike | undefined;
+  private pending: Pending | undefined;
+  private nextId = 1;
+  private cancelledInline = new Set<number>();
+
+  /** `factory` undefined: run in the page. */
+  constructor(private readonly factory: WorkerFactory | undefined) {}
+
+  get usesWorker(): boolean {
+    return this.factory !== undefined;
+  }
+
+  derive(robot: unknown, method: Method, callbacks: DeriveCallbacks = {}): Promise<DeriveResult> {
+    this.cancel();
+    const id = this.nextId++;
+    return new Promise<DeriveResult>((resolve, reject) => {
+      this.pending = { id, resolve, reject, callbacks };
+      const request = { v: PROTOCOL_VERSION, id, type: 'derive', robot, method } as const;
+      if (this.factory) {
+        this.ensureWorker().postMessage(request);
+      } else {
+        // Fallback: in the page, after the current frame; cancellation is polled.
+        setTimeout(() => handleRequest(request, (r) => this.receive(r), () => this.cancelledInline.has(id)), 0);
+      }
+    });
+  }
+
+  /** Stops the running derivation at once; its promise rejects with code 'cancelled'. */
+  cancel(): void {
+    const p = this.pending;
+    if (!p) return;
+    this.pending = undefined;
+    if (this.worker) {
+      this.worker.terminate();
+      this.worker = undefined;
+    }
+    this.cancelledInline.add(p.id);
+    p.reject(new DerivationError({ name: 'DerivationCancelled', code: 'cancelled', message: 'derivation cancelled' }));
+  }
+
+  dispose(): void {
+    this.cancel();
+    this.worker?.terminate();
+    this.worker = undefined;
+  }
+
+  private ensureWorker(): WorkerLike {
+    if (!this.worker) {
+      const w = this.factory!();
+      w.onmessage = (e) => this.receive(e.data as WorkerResponse);
+      w.onerror = (e) => {
+        const p = this.pending;
+        this.pending = undefined;
+        this.worker?.terminate();
+        this.worker = undefined;
+        p?.reject(new DerivationError({ name: 'WorkerError', code: 'internal', message: e.message || 'the worker failed' }));
+      };
+      this.worker = w;
+    }
+    return this.worker;
+  }
+
+  private receive(r: WorkerResponse): void {
+    const p = this.pending;
+    if (!p || r.id !== p.id) return; // a superseded request's late message
+    if (r.type === 'progress') p.callbacks.onProgress?.(r.stage, r.fraction);
+    else if (r.type === 'result') {
+      this.pending = undefined;
+      p.resolve(r);
+    } else {
+      this.pending = undefined;
+      this.cancelledInline.delete(p.id);
+      p.reject(new DerivationError(r.error));
+    }
+  }
+}
+
+/** The browser's worker, built by Vite from derive.worker.ts; undefined where unsupported. */
+export function browserWorkerFactory(): WorkerFactory | undefined {
+  if (typeof Worker === 'undefined') return undefined;
+  return () => new Worker(new URL('./derive.worker.ts', import.meta.url), { type: 'module' }) as unknown as WorkerLike;
+}

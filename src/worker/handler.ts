@@ -1,0 +1,74 @@
+/**
+ * What the worker does with one request, as a plain function of the request (shared by the
+ * worker shell and the in-page fallback): parse, derive, print, compile; progress and
+ * errors as messages.
+ */
+import { derive } from '../dynamics/derive';
+import { DerivationCancelled, type RunControl } from '../dynamics/progress';
+import { buildReport } from '../dynamics/report';
+import { dynamicsSpec } from '../numeric/compiled-dynamics';
+import { parseRobot } from '../robot/parse';
+import { RobotConfigError } from '../robot/types';
+import { PROTOCOL_VERSION, type ErrorData, type WorkerRequest, type WorkerResponse } from './protocol';
+
+export function errorData(e: unknown): ErrorData {
+  if (e instanceof DerivationCancelled) return { name: e.name, code: 'cancelled', message: e.message };
+  if (e instanceof RobotConfigError) {
+    const first = e.errors[0];
+    const missing = first?.path.startsWith('values.') && /no number/.test(first.message);
+    return {
+      name: e.name,
+      code: missing ? 'missing-values' : 'invalid-robot',
+      message: first ? (first.path ? `${first.path}: ${first.message}` : first.message) : e.message,
+      ...(first?.path ? { path: first.path } : {}),
+      errors: e.errors.map((x) => ({ path: x.path, message: x.message })),
+    };
+  }
+  const err = e instanceof Error ? e : new Error(String(e));
+  return { name: err.name, code: 'internal', message: err.message };
+}
+
+export function handleRequest(
+  req: WorkerRequest,
+  post: (r: WorkerResponse) => void,
+  isCancelled: () => boolean = () => false,
+): void {
+  const v = PROTOCOL_VERSION;
+  if (req.type !== 'derive') return;
+  try {
+    const parsed = parseRobot(req.robot);
+    if (!parsed.ok) throw new RobotConfigError(parsed.errors);
+    let last = -1;
+    const control: RunControl = {
+      isCancelled,
+      onProgress: (e) => {
+        // at most ~100 progress messages, one per new percent
+        const f = Math.floor(e.fraction * 100);
+        if (f === last) return;
+        last = f;
+        post({ v, id: req.id, type: 'progress', stage: e.stage, fraction: e.fraction });
+      },
+    };
+    const t0 = performance.now();
+    const d = derive(parsed.robot, { method: req.method, ...control });
+    const t1 = performance.now();
+    const report = buildReport(d, control);
+    const t2 = performance.now();
+    let dynamics: Extract<WorkerResponse, { type: 'result' }>['dynamics'];
+    try {
+      dynamics = { ok: true, spec: dynamicsSpec(d) };
+    } catch (e) {
+      dynamics = { ok: false, error: errorData(e) };
+    }
+    post({ v, id: req.id, type: 'result', report, timings: { deriveMs: t1 - t0, printMs: t2 - t1 }, dynamics });
+  } catch (e) {
+    post({ v, id: req.id, type: 'error', error: errorData(e) });
+  }
+}
+
+/** Checks the shape of an incoming message before it is trusted. */
+export function isRequest(x: unknown): x is WorkerRequest {
+  if (typeof x !== 'object' || x === null) return false;
+  const r = x as Record<string, unknown>;
+  return r.v === PROTOCOL_VERSION && typeof r.id === 'number' && (r.type === 'derive' || r.type === 'cancel');
+}

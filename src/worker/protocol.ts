@@ -1,0 +1,44 @@
+/**
+ * The messages between the page and the derivation worker: plain JSON, tagged, versioned.
+ * Errors are data ({ name, code, message, path? }), never thrown across the boundary.
+ */
+import type { Method } from '../dynamics/derive';
+import type { Stage } from '../dynamics/progress';
+import type { DerivationReport } from '../dynamics/report';
+import type { DynamicsSpec } from '../numeric/compiled-dynamics';
+
+export const PROTOCOL_VERSION = 1;
+
+export type WorkerRequest =
+  | { readonly v: 1; readonly id: number; readonly type: 'derive'; readonly robot: unknown; readonly method: Method }
+  | { readonly v: 1; readonly id: number; readonly type: 'cancel' };
+
+export type ErrorCode = 'invalid-robot' | 'missing-values' | 'cancelled' | 'protocol' | 'internal';
+
+export interface ErrorData {
+  readonly name: string;
+  readonly code: ErrorCode;
+  readonly message: string;
+  /** The JSON path of the offending field, e.g. `links[2].alpha`. */
+  readonly path?: string;
+  /** Every problem when there are several. */
+  readonly errors?: readonly { path: string; message: string }[];
+}
+
+export interface Timings {
+  readonly deriveMs: number;
+  readonly printMs: number;
+}
+
+export type WorkerResponse =
+  | { readonly v: 1; readonly id: number; readonly type: 'progress'; readonly stage: Stage; readonly fraction: number }
+  | {
+      readonly v: 1;
+      readonly id: number;
+      readonly type: 'result';
+      readonly report: DerivationReport;
+      readonly timings: Timings;
+      /** The compiled equations for simulation, or why there are none (a symbol without a number). */
+      readonly dynamics: { readonly ok: true; readonly spec: DynamicsSpec } | { readonly ok: false; readonly error: ErrorData };
+    }
+  | { readonly v: 1; readonly id: number; readonly type: 'error'; readonly error: ErrorData };
