@@ -73,7 +73,9 @@ function runEval(argv: readonly string[], io: Io): void {
   let results;
   if (method === 'newton-euler') {
     const nr = numericRobot(robot);
-    results = states.map((s) => newtonEulerDynamics(nr, Array.from(s.q), Array.from(s.qd!), Array.from(s.qdd!)));
+    results = states.map((s) =>
+      newtonEulerDynamics(nr, Array.from(s.q), Array.from(s.qd!), Array.from(s.qdd!)),
+    );
   } else {
     numericRobot(robot); // checks every symbol has a number before the derivation
     const d = derive(robot);

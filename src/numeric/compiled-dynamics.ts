@@ -30,9 +30,20 @@ export interface CompiledDynamics {
   readonly n: number;
   readonly generated: boolean;
   /** Writes D (row-major n×n), C q̇ and G at (q, q̇) into the given arrays. */
-  evaluate(q: ArrayLike<number>, qd: ArrayLike<number>, D: Float64Array, Cqd: Float64Array, G: Float64Array): void;
+  evaluate(
+    q: ArrayLike<number>,
+    qd: ArrayLike<number>,
+    D: Float64Array,
+    Cqd: Float64Array,
+    G: Float64Array,
+  ): void;
   /** q̈ = D⁻¹ (τ − C q̇ − G); throws SingularInertiaError if D is not positive definite. */
-  forward(q: ArrayLike<number>, qd: ArrayLike<number>, tau: ArrayLike<number>, qdd: Float64Array): void;
+  forward(
+    q: ArrayLike<number>,
+    qd: ArrayLike<number>,
+    tau: ArrayLike<number>,
+    qdd: Float64Array,
+  ): void;
 }
 
 function outputs(d: Derivation): Poly[] {
@@ -55,7 +66,10 @@ export function dynamicsSpec(d: Derivation): DynamicsSpec {
   };
 }
 
-export function compileDynamics(d: Derivation, options: { interpret?: boolean } = {}): CompiledDynamics {
+export function compileDynamics(
+  d: Derivation,
+  options: { interpret?: boolean } = {},
+): CompiledDynamics {
   const spec = dynamicsSpec(d);
   if (options.interpret) {
     return build(spec, compilePolys(outputs(d), { interpret: true }).fn, false);
@@ -111,14 +125,22 @@ function build(spec: DynamicsSpec, fn: CompiledFn, generated: boolean): Compiled
 }
 
 /** Solves A x = b for symmetric positive definite A (row-major), by A = L Lᵀ. */
-export function choleskySolve(A: Float64Array, n: number, L: Float64Array, b: Float64Array, x: Float64Array): void {
+export function choleskySolve(
+  A: Float64Array,
+  n: number,
+  L: Float64Array,
+  b: Float64Array,
+  x: Float64Array,
+): void {
   for (let i = 0; i < n; i++) {
     for (let j = 0; j <= i; j++) {
       let s = A[i * n + j]!;
       for (let k = 0; k < j; k++) s -= L[i * n + k]! * L[j * n + k]!;
       if (i === j) {
         if (!(s > 0) || !Number.isFinite(s)) {
-          throw new SingularInertiaError(`the inertia matrix D is not positive definite (pivot ${i + 1} is ${s})`);
+          throw new SingularInertiaError(
+            `the inertia matrix D is not positive definite (pivot ${i + 1} is ${s})`,
+          );
         }
         L[i * n + i] = Math.sqrt(s);
       } else L[i * n + j] = s / L[j * n + j]!;

@@ -53,7 +53,10 @@ export function setJointValues(
 }
 
 /** The constant offsets θ0 of the joints' angle variables, at the parameter values. */
-export function jointOffsets(joints: readonly Pick<JointSymbols, 'offset'>[], values: Float64Array): Float64Array {
+export function jointOffsets(
+  joints: readonly Pick<JointSymbols, 'offset'>[],
+  values: Float64Array,
+): Float64Array {
   return Float64Array.from(joints, (j) => (j.offset ? j.offset.evaluate(values) : 0));
 }
 

@@ -99,7 +99,7 @@ export function parseRobot(input: unknown): ParseResult {
   if (name !== undefined && typeof name !== 'string') err('name', 'must be a string');
   if (typeof name === 'string' && name.length > 200) err('name', 'is longer than 200 characters');
   // Free text, but never markup or control characters (it is shown in pages and files).
-  if (typeof name === 'string' && /[<>\u0000-\u001f\u007f]/.test(name)) {
+  if (typeof name === 'string' && hasMarkupOrControl(name)) {
     err('name', 'may not contain <, > or control characters');
   }
 
@@ -227,6 +227,14 @@ export function parseRobotOrThrow(input: unknown): RobotModel {
   const r = parseRobot(input);
   if (!r.ok) throw new RobotConfigError(r.errors);
   return r.robot;
+}
+
+function hasMarkupOrControl(s: string): boolean {
+  for (let i = 0; i < s.length; i++) {
+    const c = s.charCodeAt(i);
+    if (c < 32 || c === 127 || c === 60 || c === 62) return true; // controls, '<', '>'
+  }
+  return false;
 }
 
 const ZERO: Param = { source: '0', expr: { k: 'num', text: '0' } };

@@ -4,7 +4,7 @@
  * bounded before and after inflating, the JSON goes through parseRobot like any file, and
  * every failure is a reason for a notice (the page then opens the default robot).
  */
-import { deflateSync, inflateSync } from 'fflate';
+import { deflateSync, inflateSync, strFromU8, strToU8 } from 'fflate';
 import { parseRobot } from './parse';
 import type { RobotModel } from './types';
 
@@ -15,31 +15,48 @@ export const MAX_FRAGMENT_LENGTH = 100_000;
 export const MAX_DOCUMENT_BYTES = 256 * 1024;
 
 export type DecodeResult =
-  | { ok: true; doc: Record<string, unknown>; robot: RobotModel }
-  | { ok: false; reason: string };
+  { ok: true; doc: Record<string, unknown>; robot: RobotModel } | { ok: false; reason: string };
 
+const ALPHABET = 'ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789-_';
+const DECODE = new Int16Array(128).fill(-1);
+for (let i = 0; i < ALPHABET.length; i++) DECODE[ALPHABET.charCodeAt(i)] = i;
+
+/** base64url without padding (RFC 4648 §5); written here so the core needs no DOM. */
 function toBase64Url(bytes: Uint8Array): string {
-  let bin = '';
-  for (let i = 0; i < bytes.length; i += 0x8000) bin += String.fromCharCode(...bytes.subarray(i, i + 0x8000));
-  return btoa(bin).replace(/\+/g, '-').replace(/\//g, '_').replace(/=+$/, '');
+  const out: string[] = [];
+  for (let i = 0; i < bytes.length; i += 3) {
+    const [a, b, c] = [bytes[i]!, bytes[i + 1], bytes[i + 2]];
+    const n = (a << 16) | ((b ?? 0) << 8) | (c ?? 0);
+    out.push(ALPHABET[(n >> 18) & 63]!, ALPHABET[(n >> 12) & 63]!);
+    if (b !== undefined) out.push(ALPHABET[(n >> 6) & 63]!);
+    if (c !== undefined) out.push(ALPHABET[n & 63]!);
+  }
+  return out.join('');
 }
 
 function fromBase64Url(text: string): Uint8Array | undefined {
-  if (!/^[A-Za-z0-9_-]*$/.test(text)) return undefined;
-  const b64 = text.replace(/-/g, '+').replace(/_/g, '/') + '='.repeat((4 - (text.length % 4)) % 4);
-  try {
-    const bin = atob(b64);
-    const out = new Uint8Array(bin.length);
-    for (let i = 0; i < bin.length; i++) out[i] = bin.charCodeAt(i);
-    return out;
-  } catch {
-    return undefined;
+  if (text.length % 4 === 1) return undefined;
+  const out = new Uint8Array(Math.floor((text.length * 3) / 4));
+  let o = 0;
+  for (let i = 0; i < text.length; i += 4) {
+    let n = 0;
+    const chunk = Math.min(4, text.length - i);
+    for (let k = 0; k < 4; k++) {
+      const code = k < chunk ? text.charCodeAt(i + k) : 65; // 'A' pads
+      const v = code < 128 ? DECODE[code]! : -1;
+      if (v < 0) return undefined;
+      n = (n << 6) | v;
+    }
+    out[o++] = (n >> 16) & 255;
+    if (chunk > 2) out[o++] = (n >> 8) & 255;
+    if (chunk > 3) out[o++] = n & 255;
   }
+  return out.subarray(0, o);
 }
 
 /** The fragment value for a robot document (without the leading `#r=`). */
 export function encodeRobot(doc: unknown): string {
-  const json = new TextEncoder().encode(JSON.stringify(doc));
+  const json = strToU8(JSON.stringify(doc));
   return `${URL_CODEC_VERSION}.${toBase64Url(deflateSync(json, { level: 9 }))}`;
 }
 
@@ -58,34 +75,44 @@ export function fragmentValue(hash: string): string | undefined {
 }
 
 export function decodeRobot(value: string): DecodeResult {
-  if (value.length > MAX_FRAGMENT_LENGTH) return { ok: false, reason: `the link is too long (${value.length} characters)` };
+  if (value.length > MAX_FRAGMENT_LENGTH)
+    return { ok: false, reason: `the link is too long (${value.length} characters)` };
   const dot = value.indexOf('.');
   const version = dot > 0 ? Number(value.slice(0, dot)) : NaN;
-  if (!Number.isInteger(version)) return { ok: false, reason: 'the link is not a dynagen robot link' };
+  if (!Number.isInteger(version))
+    return { ok: false, reason: 'the link is not a dynagen robot link' };
   if (version > URL_CODEC_VERSION) {
-    return { ok: false, reason: `the link is from a newer version of dynagen (format ${version}); this page reads format ${URL_CODEC_VERSION}` };
+    return {
+      ok: false,
+      reason: `the link is from a newer version of dynagen (format ${version}); this page reads format ${URL_CODEC_VERSION}`,
+    };
   }
   if (version < 1) return { ok: false, reason: `unknown link format ${version}` };
   const bytes = fromBase64Url(value.slice(dot + 1));
-  if (!bytes || bytes.length === 0) return { ok: false, reason: 'the link is corrupted (not base64url)' };
+  if (!bytes || bytes.length === 0)
+    return { ok: false, reason: 'the link is corrupted (not base64url)' };
   let json: Uint8Array;
   try {
     const out = new Uint8Array(MAX_DOCUMENT_BYTES + 1);
     json = inflateSync(bytes, { out });
-    if (json.length > MAX_DOCUMENT_BYTES) return { ok: false, reason: 'the robot in the link is too large' };
+    if (json.length > MAX_DOCUMENT_BYTES)
+      return { ok: false, reason: 'the robot in the link is too large' };
   } catch {
     return { ok: false, reason: 'the link is truncated or corrupted (it does not decompress)' };
   }
   let doc: unknown;
   try {
-    doc = JSON.parse(new TextDecoder('utf-8', { fatal: true }).decode(json));
+    doc = JSON.parse(strFromU8(json));
   } catch {
     return { ok: false, reason: 'the link is corrupted (not valid JSON)' };
   }
   const parsed = parseRobot(doc);
   if (!parsed.ok) {
     const e = parsed.errors[0]!;
-    return { ok: false, reason: `the robot in the link is invalid: ${e.path ? `${e.path}: ` : ''}${e.message}` };
+    return {
+      ok: false,
+      reason: `the robot in the link is invalid: ${e.path ? `${e.path}: ` : ''}${e.message}`,
+    };
   }
   return { ok: true, doc: doc as Record<string, unknown>, robot: parsed.robot };
 }

@@ -13,6 +13,12 @@ import { renderMath } from './katex-adapter';
 
 const sub = (...ix: number[]) => ix.map((i) => i + 1).join('');
 
+/**
+ * LaTeX longer than this is not typeset by itself (KaTeX needs about 2 s for a fully
+ * symbolic PUMA's τ1 of 260,000 characters): the entry shows its plain text and a button.
+ */
+export const MAX_AUTO_TYPESET = 12_000;
+
 export class EquationsView {
   private observer: IntersectionObserver | undefined;
   private report: DerivationReport | undefined;
@@ -31,59 +37,114 @@ export class EquationsView {
     this.observer =
       typeof IntersectionObserver === 'undefined'
         ? undefined
-        : new IntersectionObserver((entries) => {
-            for (const e of entries) {
-              if (e.isIntersecting) {
-                this.typeset(e.target as HTMLElement);
-                this.observer?.unobserve(e.target);
+        : new IntersectionObserver(
+            (entries) => {
+              for (const e of entries) {
+                if (e.isIntersecting) {
+                  this.typeset(e.target as HTMLElement);
+                  this.observer?.unobserve(e.target);
+                }
               }
-            }
-          }, { rootMargin: '400px' });
+            },
+            { rootMargin: '400px' },
+          );
 
     const toolbar = el(
       'div',
       { class: 'toolbar', role: 'group', 'aria-label': 'Whole derivation' },
-      copyButton('Copy LaTeX', 'Copy the whole derivation as a LaTeX document', () => latexDocument(r)),
+      copyButton('Copy LaTeX', 'Copy the whole derivation as a LaTeX document', () =>
+        latexDocument(r),
+      ),
       copyButton('Copy text', 'Copy the whole derivation as plain text', () => textReport(r)),
-      this.button('Download .tex', () => download(`${fileBase(r)}.tex`, latexDocument(r), 'application/x-tex')),
-      this.button('Download JSON', () => download(`${fileBase(r)}.json`, JSON.stringify(r, null, 1), 'application/json')),
+      this.button('Download .tex', () =>
+        download(`${fileBase(r)}.tex`, latexDocument(r), 'application/x-tex'),
+      ),
+      this.button('Download JSON', () =>
+        download(`${fileBase(r)}.json`, JSON.stringify(r, null, 1), 'application/json'),
+      ),
     );
 
     const n = r.n;
     const sections: HTMLElement[] = [toolbar];
     sections.push(
-      this.section('Equations of motion', 'tau = D(q) qdd + C(q, qd) qd + G(q), grouped as in the 1988 paper', true,
-        r.equations.map((e, i) => this.entry(`\\tau_{${i + 1}}`, `tau${i + 1}`, e, true))),
+      this.section(
+        'Equations of motion',
+        'tau = D(q) qdd + C(q, qd) qd + G(q), grouped as in the 1988 paper',
+        true,
+        r.equations.map((e, i) => this.entry(`\\tau_{${i + 1}}`, `tau${i + 1}`, e, true)),
+      ),
     );
     const overview = el('div', { class: 'overview' });
-    this.lazy(overview, `D = \\begin{bmatrix}${r.D.map((row, i) => row.map((x, k) => (x.text === '0' ? '0' : `D_{${sub(i, k)}}`)).join(' & ')).join(' \\\\ ')}\\end{bmatrix}`, true);
+    this.lazy(
+      overview,
+      `D = \\begin{bmatrix}${r.D.map((row, i) => row.map((x, k) => (x.text === '0' ? '0' : `D_{${sub(i, k)}}`)).join(' & ')).join(' \\\\ ')}\\end{bmatrix}`,
+      true,
+    );
     const dEntries: HTMLElement[] = [overview];
-    for (let i = 0; i < n; i++) for (let k = i; k < n; k++) dEntries.push(this.entry(`D_{${sub(i, k)}}`, `D${sub(i, k)}`, r.D[i]![k]!));
-    sections.push(this.section('Inertia matrix D (symmetric; actuator inertias on the diagonal)', '', true, dEntries));
+    for (let i = 0; i < n; i++)
+      for (let k = i; k < n; k++)
+        dEntries.push(this.entry(`D_{${sub(i, k)}}`, `D${sub(i, k)}`, r.D[i]![k]!));
+    sections.push(
+      this.section(
+        'Inertia matrix D (symmetric; actuator inertias on the diagonal)',
+        '',
+        true,
+        dEntries,
+      ),
+    );
     const cEntries: HTMLElement[] = [];
-    for (let i = 0; i < n; i++) for (let j = 0; j < n; j++) cEntries.push(this.entry(`C_{${sub(i, j)}}`, `C${sub(i, j)}`, r.C[i]![j]!));
-    sections.push(this.section('Coriolis and centrifugal matrix C (Ḋ − 2C skew-symmetric)', '', true, cEntries));
-    sections.push(this.section('Gravity vector G', 'G = ∂V/∂q, the torque that holds the arm still', true,
-      r.G.map((g, i) => this.entry(`G_{${i + 1}}`, `G${i + 1}`, g))));
+    for (let i = 0; i < n; i++)
+      for (let j = 0; j < n; j++)
+        cEntries.push(this.entry(`C_{${sub(i, j)}}`, `C${sub(i, j)}`, r.C[i]![j]!));
+    sections.push(
+      this.section('Coriolis and centrifugal matrix C (Ḋ − 2C skew-symmetric)', '', true, cEntries),
+    );
+    sections.push(
+      this.section(
+        'Gravity vector G',
+        'G = ∂V/∂q, the torque that holds the arm still',
+        true,
+        r.G.map((g, i) => this.entry(`G_{${i + 1}}`, `G${i + 1}`, g)),
+      ),
+    );
     const h: HTMLElement[] = [];
     for (let i = 0; i < n; i++) {
       for (let j = 0; j < n; j++) {
         for (let k = j; k < n; k++) {
           const c = r.christoffel[i]![j]![k]!;
-          if (c.text !== '0') h.push(this.entry(`c_{${sub(i, j, k)}} = H_{${sub(i, j, k)}}`, `c${sub(i, j, k)}`, c));
+          if (c.text !== '0')
+            h.push(this.entry(`c_{${sub(i, j, k)}} = H_{${sub(i, j, k)}}`, `c${sub(i, j, k)}`, c));
         }
       }
     }
-    sections.push(this.section('Christoffel symbols c_ijk = H_ijk (nonzero, j ≤ k; c_ijk = c_ikj)', '', false, h));
+    sections.push(
+      this.section(
+        'Christoffel symbols c_ijk = H_ijk (nonzero, j ≤ k; c_ijk = c_ikj)',
+        '',
+        false,
+        h,
+      ),
+    );
     const t: HTMLElement[] = [];
     r.T0.forEach((T, i) => {
       const small = T.flat().reduce((s, x) => s + x.latex.length, 0) < 1500;
       if (small) {
         const latex = `T_{0${i + 1}} = \\begin{bmatrix}${T.map((row) => row.map((x) => x.latex).join(' & ')).join(' \\\\ ')}\\end{bmatrix}`;
         const text = T.map((row) => `[${row.map((x) => x.text).join(', ')}]`).join('\n');
-        t.push(this.entry(`T_{0${i + 1}}`, `T0${i + 1}`, { latex: latex.replace(/^T_\{0\d+\} = /, ''), text }));
+        t.push(
+          this.entry(`T_{0${i + 1}}`, `T0${i + 1}`, {
+            latex: latex.replace(/^T_\{0\d+\} = /, ''),
+            text,
+          }),
+        );
       } else {
-        T.slice(0, 3).forEach((row, a) => row.forEach((x, b) => t.push(this.entry(`(T_{0${i + 1}})_{${a + 1}${b + 1}}`, `T0${i + 1}[${a + 1},${b + 1}]`, x))));
+        T.slice(0, 3).forEach((row, a) =>
+          row.forEach((x, b) =>
+            t.push(
+              this.entry(`(T_{0${i + 1}})_{${a + 1}${b + 1}}`, `T0${i + 1}[${a + 1},${b + 1}]`, x),
+            ),
+          ),
+        );
       }
     });
     sections.push(this.section('Transforms T_0i', 'T_0i = A_1 A_2 ⋯ A_i', false, t));
@@ -99,19 +160,50 @@ export class EquationsView {
   private section(title: string, note: string, open: boolean, entries: HTMLElement[]): HTMLElement {
     const d = el('details', { class: 'eq-section' });
     d.open = open;
-    const summary = el('summary', {}, el('span', { class: 'h', text: title }), el('span', { class: 'count', text: ` (${entries.length})` }));
+    const summary = el(
+      'summary',
+      {},
+      el('span', { class: 'h', text: title }),
+      el('span', { class: 'count', text: ` (${entries.length})` }),
+    );
     d.append(summary);
     if (note) d.append(el('p', { class: 'muted', text: note }));
     d.append(...entries);
     if (!open) {
       // typeset what is inside when the section is opened
-      d.addEventListener('toggle', () => d.open && d.querySelectorAll<HTMLElement>('.math[data-latex]').forEach((m) => this.observer?.observe(m)), { once: true });
+      d.addEventListener(
+        'toggle',
+        () =>
+          d.open &&
+          d
+            .querySelectorAll<HTMLElement>('.math[data-latex]')
+            .forEach((m) => this.observer?.observe(m)),
+        { once: true },
+      );
     }
     return d;
   }
 
-  private lazy(target: HTMLElement, latex: string, now = false): void {
+  private lazy(target: HTMLElement, latex: string, now = false, text?: string): void {
     target.classList.add('math');
+    if (latex.length > MAX_AUTO_TYPESET) {
+      const preview = text ?? latex;
+      target.classList.add('preview');
+      target.textContent = preview.length > 400 ? `${preview.slice(0, 400)}…` : preview;
+      const b = el('button', {
+        type: 'button',
+        class: 'small',
+        text: `Typeset (${Math.round(latex.length / 1000)}k characters of LaTeX)`,
+      });
+      b.addEventListener('click', () => {
+        b.remove();
+        target.classList.remove('preview');
+        target.dataset.latex = latex;
+        this.typeset(target);
+      });
+      target.after(b);
+      return;
+    }
     target.dataset.latex = latex;
     target.textContent = latex.length > 200 ? `${latex.slice(0, 200)}…` : latex;
     if (now || !this.observer) this.typeset(target);
@@ -132,15 +224,24 @@ export class EquationsView {
       'div',
       { class: 'entry', 'data-entry': name },
       math,
-      el('div', { class: 'tools' },
+      el(
+        'div',
+        { class: 'tools' },
         copyButton('LaTeX', `Copy ${name} as LaTeX`, () => `${lhsLatex} = ${p.latex}`),
-        copyButton('Text', `Copy ${name} as plain text`, () => `${name} = ${p.text}`)),
+        copyButton('Text', `Copy ${name} as plain text`, () => `${name} = ${p.text}`),
+      ),
     );
-    this.lazy(math, `${lhsLatex} = ${p.latex}`, now);
+    this.lazy(math, `${lhsLatex} = ${p.latex}`, now, `${name} = ${p.text}`);
     return card;
   }
 }
 
 function fileBase(r: DerivationReport): string {
-  return (r.name || 'robot').replace(/[^A-Za-z0-9]+/g, '-').replace(/^-|-$/g, '').toLowerCase().slice(0, 60) || 'robot';
+  return (
+    (r.name || 'robot')
+      .replace(/[^A-Za-z0-9]+/g, '-')
+      .replace(/^-|-$/g, '')
+      .toLowerCase()
+      .slice(0, 60) || 'robot'
+  );
 }

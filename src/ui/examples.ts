@@ -1,5 +1,8 @@
 /** The example robots of examples/, bundled into the page, in menu order. */
-const files = import.meta.glob('../../examples/*.json', { eager: true, import: 'default' }) as Record<string, Record<string, unknown>>;
+const files = import.meta.glob('../../examples/*.json', {
+  eager: true,
+  import: 'default',
+}) as Record<string, Record<string, unknown>>;
 
 const ORDER = [
   'stanford-1988',

@@ -60,9 +60,13 @@ export function toRobotDoc(raw: Record<string, unknown>): RobotDoc {
       alpha: str(l.alpha),
       mass: str(l.mass, ''),
       com: [str(com[0]), str(com[1]), str(com[2])],
-      inertia: Object.fromEntries(INERTIA_KEYS.map((k) => [k, str(inertia[k])])) as LinkDoc['inertia'],
+      inertia: Object.fromEntries(
+        INERTIA_KEYS.map((k) => [k, str(inertia[k])]),
+      ) as LinkDoc['inertia'],
       Ia: str(l.Ia),
-      ...(Array.isArray(l.limits) ? { limits: [Number(l.limits[0]), Number(l.limits[1])] as [number, number] } : {}),
+      ...(Array.isArray(l.limits)
+        ? { limits: [Number(l.limits[0]), Number(l.limits[1])] as [number, number] }
+        : {}),
     };
   });
   const g = (raw.gravity as unknown[] | undefined) ?? [0, 0, -9.81];
@@ -105,7 +109,8 @@ export function getLinkField(link: LinkDoc, field: string): string {
 export function setLinkField(link: LinkDoc, field: string, value: string): void {
   const m = /^com\[(\d)\]$/.exec(field);
   if (m) link.com[Number(m[1])] = value;
-  else if (field.startsWith('inertia.')) link.inertia[field.slice(8) as keyof LinkDoc['inertia']] = value;
+  else if (field.startsWith('inertia.'))
+    link.inertia[field.slice(8) as keyof LinkDoc['inertia']] = value;
   else (link as unknown as Record<string, string>)[field] = value;
 }
 
@@ -161,7 +166,9 @@ export function docSymbols(doc: RobotDoc): string[] {
 export function valueRows(doc: RobotDoc): { symbol: string; value: number | undefined }[] {
   return docSymbols(doc).map((symbol) => ({
     symbol,
-    value: Object.prototype.hasOwnProperty.call(doc.values, symbol) ? doc.values[symbol] : undefined,
+    value: Object.prototype.hasOwnProperty.call(doc.values, symbol)
+      ? doc.values[symbol]
+      : undefined,
   }));
 }
 

@@ -68,9 +68,24 @@ export class FormView {
     this.callbacks.onChange(cloneDoc(this.doc), structural);
   }
 
-  private field(path: string, label: string, value: string, onInput: (v: string) => void, cls = ''): HTMLElement {
+  private field(
+    path: string,
+    label: string,
+    value: string,
+    onInput: (v: string) => void,
+    cls = '',
+  ): HTMLElement {
     const id = `f-${path.replace(/[^A-Za-z0-9]+/g, '-')}`;
-    const input = el('input', { id, type: 'text', class: `cell ${cls}`, value, 'aria-label': label, 'aria-describedby': `${id}-err`, spellcheck: 'false', autocomplete: 'off' });
+    const input = el('input', {
+      id,
+      type: 'text',
+      class: `cell ${cls}`,
+      value,
+      'aria-label': label,
+      'aria-describedby': `${id}-err`,
+      spellcheck: 'false',
+      autocomplete: 'off',
+    });
     input.value = value;
     input.dataset.path = path;
     input.addEventListener('input', () => {
@@ -83,7 +98,13 @@ export class FormView {
     return el('div', { class: 'field' }, input, err);
   }
 
-  private select<T extends string>(path: string, label: string, value: T, options: readonly (readonly [T, string])[], onChange: (v: T) => void): HTMLSelectElement {
+  private select<T extends string>(
+    path: string,
+    label: string,
+    value: T,
+    options: readonly (readonly [T, string])[],
+    onChange: (v: T) => void,
+  ): HTMLSelectElement {
     const s = el('select', { 'aria-label': label, id: `f-${path}` });
     for (const [v, text] of options) {
       const o = el('option', { value: v, text });
@@ -105,34 +126,138 @@ export class FormView {
     const settings = el(
       'div',
       { class: 'settings' },
-      el('label', { for: 'f-name' }, 'Name ', this.field('name', 'Robot name', d.name, (v) => (d.name = v), 'wide')),
-      el('label', {}, 'DH convention ', this.select('convention', 'DH convention', d.convention, [['standard', 'standard (Paul)'], ['modified', 'modified (Craig)']], (v) => (d.convention = v))),
-      el('label', {}, 'Inertia about ', this.select('inertiaFrame', 'Inertia tensors about', d.inertiaFrame, [['com', 'centre of mass'], ['origin', 'frame origin']], (v) => (d.inertiaFrame = v))),
-      el('fieldset', { class: 'gravity' }, el('legend', { text: 'Gravity (base frame)' }),
-        ...[0, 1, 2].map((k) => this.field(`gravity[${k}]`, `Gravity ${'xyz'[k]}`, d.gravity[k]!, (v) => (d.gravity[k] = v)))),
+      el(
+        'label',
+        { for: 'f-name' },
+        'Name ',
+        this.field('name', 'Robot name', d.name, (v) => (d.name = v), 'wide'),
+      ),
+      el(
+        'label',
+        {},
+        'DH convention ',
+        this.select(
+          'convention',
+          'DH convention',
+          d.convention,
+          [
+            ['standard', 'standard (Paul)'],
+            ['modified', 'modified (Craig)'],
+          ],
+          (v) => (d.convention = v),
+        ),
+      ),
+      el(
+        'label',
+        {},
+        'Inertia about ',
+        this.select(
+          'inertiaFrame',
+          'Inertia tensors about',
+          d.inertiaFrame,
+          [
+            ['com', 'centre of mass'],
+            ['origin', 'frame origin'],
+          ],
+          (v) => (d.inertiaFrame = v),
+        ),
+      ),
+      el(
+        'fieldset',
+        { class: 'gravity' },
+        el('legend', { text: 'Gravity (base frame)' }),
+        ...[0, 1, 2].map((k) =>
+          this.field(
+            `gravity[${k}]`,
+            `Gravity ${'xyz'[k]}`,
+            d.gravity[k]!,
+            (v) => (d.gravity[k] = v),
+          ),
+        ),
+      ),
     );
 
-    const head = el('tr', {}, el('th', { scope: 'col', text: '#' }), el('th', { scope: 'col', text: 'joint' }),
-      ...LINK_FIELDS.map(([, l]) => el('th', { scope: 'col', text: l })), el('th', { scope: 'col', text: 'row' }));
+    const head = el(
+      'tr',
+      {},
+      el('th', { scope: 'col', text: '#' }),
+      el('th', { scope: 'col', text: 'joint' }),
+      ...LINK_FIELDS.map(([, l]) => el('th', { scope: 'col', text: l })),
+      el('th', { scope: 'col', text: 'row' }),
+    );
     const body = el('tbody');
     d.links.forEach((link, i) => {
       const p = `links[${i}]`;
       const cells = LINK_FIELDS.map(([f]) =>
-        el('td', {}, this.field(`${p}.${f}`, `Link ${i + 1} ${FIELD_LABEL[f]}`, getLinkField(link, f), (v) => setLinkField(link, f, v))),
+        el(
+          'td',
+          {},
+          this.field(`${p}.${f}`, `Link ${i + 1} ${FIELD_LABEL[f]}`, getLinkField(link, f), (v) =>
+            setLinkField(link, f, v),
+          ),
+        ),
       );
-      const type = this.select(`${p}.type`, `Link ${i + 1} joint type`, link.type, [['R', 'R'], ['P', 'P']], (v) => (link.type = v));
+      const type = this.select(
+        `${p}.type`,
+        `Link ${i + 1} joint type`,
+        link.type,
+        [
+          ['R', 'R'],
+          ['P', 'P'],
+        ],
+        (v) => (link.type = v),
+      );
       const btn = (label: string, text: string, f: () => void, disabled = false) => {
-        const b = el('button', { type: 'button', class: 'small', 'aria-label': label, title: label, text });
+        const b = el('button', {
+          type: 'button',
+          class: 'small',
+          'aria-label': label,
+          title: label,
+          text,
+        });
         b.disabled = disabled;
         b.addEventListener('click', f);
         return b;
       };
       body.append(
-        el('tr', {}, el('th', { scope: 'row', text: String(i + 1) }), el('td', {}, type), ...cells,
-          el('td', { class: 'row-tools' },
-            btn(`Move link ${i + 1} up`, '↑', () => { this.doc = moveLink(this.doc, i, -1); this.changed(true); }, i === 0),
-            btn(`Move link ${i + 1} down`, '↓', () => { this.doc = moveLink(this.doc, i, 1); this.changed(true); }, i === d.links.length - 1),
-            btn(`Remove link ${i + 1}`, '✕', () => { this.doc = removeLink(this.doc, i); this.changed(true); }, d.links.length <= 1))),
+        el(
+          'tr',
+          {},
+          el('th', { scope: 'row', text: String(i + 1) }),
+          el('td', {}, type),
+          ...cells,
+          el(
+            'td',
+            { class: 'row-tools' },
+            btn(
+              `Move link ${i + 1} up`,
+              '↑',
+              () => {
+                this.doc = moveLink(this.doc, i, -1);
+                this.changed(true);
+              },
+              i === 0,
+            ),
+            btn(
+              `Move link ${i + 1} down`,
+              '↓',
+              () => {
+                this.doc = moveLink(this.doc, i, 1);
+                this.changed(true);
+              },
+              i === d.links.length - 1,
+            ),
+            btn(
+              `Remove link ${i + 1}`,
+              '✕',
+              () => {
+                this.doc = removeLink(this.doc, i);
+                this.changed(true);
+              },
+              d.links.length <= 1,
+            ),
+          ),
+        ),
       );
     });
     const add = el('button', { type: 'button', text: '+ Add link' });
@@ -140,8 +265,25 @@ export class FormView {
       this.doc = addLink(this.doc);
       this.changed(true);
     });
-    const table = el('div', { class: 'table-wrap' }, el('table', { class: 'dh' }, el('caption', { text: 'Denavit-Hartenberg table and link inertial parameters (numbers or expressions: L1, pi/2, -90 deg, 0.5*m2)' }), el('thead', {}, head), body));
-    this.root.replaceChildren(settings, table, add, el('pre', { class: 'form-errors err', role: 'status' }));
+    const table = el(
+      'div',
+      { class: 'table-wrap' },
+      el(
+        'table',
+        { class: 'dh' },
+        el('caption', {
+          text: 'Denavit-Hartenberg table and link inertial parameters (numbers or expressions: L1, pi/2, -90 deg, 0.5*m2)',
+        }),
+        el('thead', {}, head),
+        body,
+      ),
+    );
+    this.root.replaceChildren(
+      settings,
+      table,
+      add,
+      el('pre', { class: 'form-errors err', role: 'status' }),
+    );
     this.valuesKey = '';
     this.renderValues();
   }
@@ -153,14 +295,22 @@ export class FormView {
     this.valuesKey = key;
     for (const p of [...this.inputs.keys()]) if (p.startsWith('values.')) this.inputs.delete(p);
     if (rows.length === 0) {
-      this.valuesRoot.replaceChildren(el('p', { class: 'muted', text: 'The robot has no symbols: every parameter is a number.' }));
+      this.valuesRoot.replaceChildren(
+        el('p', { class: 'muted', text: 'The robot has no symbols: every parameter is a number.' }),
+      );
       return;
     }
     const grid = el('div', { class: 'values-grid' });
     for (const r of rows) {
       const path = `values.${r.symbol}`;
       const id = `v-${r.symbol}`;
-      const input = el('input', { id, type: 'number', step: 'any', class: 'cell', 'aria-describedby': `${id}-err` });
+      const input = el('input', {
+        id,
+        type: 'number',
+        step: 'any',
+        class: 'cell',
+        'aria-describedby': `${id}-err`,
+      });
       input.value = r.value === undefined ? '' : String(r.value);
       input.dataset.path = path;
       if (r.value === undefined) input.classList.add('missing');
@@ -168,14 +318,25 @@ export class FormView {
         const x = input.valueAsNumber;
         if (input.value.trim() === '' || !Number.isFinite(x)) delete this.doc.values[r.symbol];
         else this.doc.values[r.symbol] = x;
-        input.classList.toggle('missing', !Object.prototype.hasOwnProperty.call(this.doc.values, r.symbol));
+        input.classList.toggle(
+          'missing',
+          !Object.prototype.hasOwnProperty.call(this.doc.values, r.symbol),
+        );
         this.callbacks.onChange(cloneDoc(this.doc), false);
       });
       const err = el('span', { id: `${id}-err`, class: 'err', role: 'status' });
       this.inputs.set(path, input);
       this.errorSpans.set(path, err);
-      grid.append(el('div', { class: 'value' }, el('label', { for: id, text: r.symbol }), input, err));
+      grid.append(
+        el('div', { class: 'value' }, el('label', { for: id, text: r.symbol }), input, err),
+      );
     }
-    this.valuesRoot.replaceChildren(el('p', { class: 'muted', text: 'Numbers for the symbols, used to evaluate and simulate (the equations stay symbolic).' }), grid);
+    this.valuesRoot.replaceChildren(
+      el('p', {
+        class: 'muted',
+        text: 'Numbers for the symbols, used to evaluate and simulate (the equations stay symbolic).',
+      }),
+      grid,
+    );
   }
 }

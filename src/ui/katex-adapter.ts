@@ -8,7 +8,14 @@ import 'katex/dist/katex.min.css';
  */
 export function renderMath(el: HTMLElement, latex: string, display = false): void {
   try {
-    katex.render(display ? `\\displaystyle ${latex}` : latex, el, { displayMode: false, throwOnError: true, trust: false, strict: 'ignore', maxExpand: 1000, output: 'html' });
+    katex.render(display ? `\\displaystyle ${latex}` : latex, el, {
+      displayMode: false,
+      throwOnError: true,
+      trust: false,
+      strict: 'ignore',
+      maxExpand: 1000,
+      output: 'html',
+    });
   } catch (e) {
     el.textContent = latex;
     el.title = `could not typeset: ${(e as Error).message}`;

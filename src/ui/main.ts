@@ -5,7 +5,12 @@
  */
 import './style.css';
 import type { Method } from '../dynamics/derive';
-import { browserWorkerFactory, DerivationClient, DerivationError, type DeriveResult } from '../worker/client';
+import {
+  browserWorkerFactory,
+  DerivationClient,
+  DerivationError,
+  type DeriveResult,
+} from '../worker/client';
 import { copyText } from './dom';
 import { EquationsView } from './equations-view';
 import { DEFAULT_EXAMPLE, EXAMPLES } from './examples';
@@ -108,7 +113,10 @@ function start(): void {
           status.textContent = 'Cancelled.';
           return;
         }
-        const data = e instanceof DerivationError ? e.data : { message: String(e), errors: undefined, path: undefined };
+        const data =
+          e instanceof DerivationError
+            ? e.data
+            : { message: String(e), errors: undefined, path: undefined };
         if (data.errors) form.showErrors(new Map(data.errors.map((x) => [x.path, x.message])));
         errorBox.textContent = `The derivation failed: ${data.message}`;
         errorBox.hidden = false;

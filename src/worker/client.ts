@@ -60,7 +60,15 @@ export class DerivationClient {
         this.ensureWorker().postMessage(request);
       } else {
         // Fallback: in the page, after the current frame; cancellation is polled.
-        setTimeout(() => handleRequest(request, (r) => this.receive(r), () => this.cancelledInline.has(id)), 0);
+        setTimeout(
+          () =>
+            handleRequest(
+              request,
+              (r) => this.receive(r),
+              () => this.cancelledInline.has(id),
+            ),
+          0,
+        );
       }
     });
   }
@@ -75,7 +83,13 @@ export class DerivationClient {
       this.worker = undefined;
     }
     this.cancelledInline.add(p.id);
-    p.reject(new DerivationError({ name: 'DerivationCancelled', code: 'cancelled', message: 'derivation cancelled' }));
+    p.reject(
+      new DerivationError({
+        name: 'DerivationCancelled',
+        code: 'cancelled',
+        message: 'derivation cancelled',
+      }),
+    );
   }
 
   dispose(): void {
@@ -93,7 +107,13 @@ export class DerivationClient {
         this.pending = undefined;
         this.worker?.terminate();
         this.worker = undefined;
-        p?.reject(new DerivationError({ name: 'WorkerError', code: 'internal', message: e.message || 'the worker failed' }));
+        p?.reject(
+          new DerivationError({
+            name: 'WorkerError',
+            code: 'internal',
+            message: e.message || 'the worker failed',
+          }),
+        );
       };
       this.worker = w;
     }
@@ -118,5 +138,8 @@ export class DerivationClient {
 /** The browser's worker, built by Vite from derive.worker.ts; undefined where unsupported. */
 export function browserWorkerFactory(): WorkerFactory | undefined {
   if (typeof Worker === 'undefined') return undefined;
-  return () => new Worker(new URL('./derive.worker.ts', import.meta.url), { type: 'module' }) as unknown as WorkerLike;
+  return () =>
+    new Worker(new URL('./derive.worker.ts', import.meta.url), {
+      type: 'module',
+    }) as unknown as WorkerLike;
 }

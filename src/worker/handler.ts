@@ -9,10 +9,16 @@ import { buildReport } from '../dynamics/report';
 import { dynamicsSpec } from '../numeric/compiled-dynamics';
 import { parseRobot } from '../robot/parse';
 import { RobotConfigError } from '../robot/types';
-import { PROTOCOL_VERSION, type ErrorData, type WorkerRequest, type WorkerResponse } from './protocol';
+import {
+  PROTOCOL_VERSION,
+  type ErrorData,
+  type WorkerRequest,
+  type WorkerResponse,
+} from './protocol';
 
 export function errorData(e: unknown): ErrorData {
-  if (e instanceof DerivationCancelled) return { name: e.name, code: 'cancelled', message: e.message };
+  if (e instanceof DerivationCancelled)
+    return { name: e.name, code: 'cancelled', message: e.message };
   if (e instanceof RobotConfigError) {
     const first = e.errors[0];
     const missing = first?.path.startsWith('values.') && /no number/.test(first.message);
@@ -60,7 +66,14 @@ export function handleRequest(
     } catch (e) {
       dynamics = { ok: false, error: errorData(e) };
     }
-    post({ v, id: req.id, type: 'result', report, timings: { deriveMs: t1 - t0, printMs: t2 - t1 }, dynamics });
+    post({
+      v,
+      id: req.id,
+      type: 'result',
+      report,
+      timings: { deriveMs: t1 - t0, printMs: t2 - t1 },
+      dynamics,
+    });
   } catch (e) {
     post({ v, id: req.id, type: 'error', error: errorData(e) });
   }
@@ -70,5 +83,9 @@ export function handleRequest(
 export function isRequest(x: unknown): x is WorkerRequest {
   if (typeof x !== 'object' || x === null) return false;
   const r = x as Record<string, unknown>;
-  return r.v === PROTOCOL_VERSION && typeof r.id === 'number' && (r.type === 'derive' || r.type === 'cancel');
+  return (
+    r.v === PROTOCOL_VERSION &&
+    typeof r.id === 'number' &&
+    (r.type === 'derive' || r.type === 'cancel')
+  );
 }

@@ -10,7 +10,13 @@ import type { DynamicsSpec } from '../numeric/compiled-dynamics';
 export const PROTOCOL_VERSION = 1;
 
 export type WorkerRequest =
-  | { readonly v: 1; readonly id: number; readonly type: 'derive'; readonly robot: unknown; readonly method: Method }
+  | {
+      readonly v: 1;
+      readonly id: number;
+      readonly type: 'derive';
+      readonly robot: unknown;
+      readonly method: Method;
+    }
   | { readonly v: 1; readonly id: number; readonly type: 'cancel' };
 
 export type ErrorCode = 'invalid-robot' | 'missing-values' | 'cancelled' | 'protocol' | 'internal';
@@ -31,7 +37,13 @@ export interface Timings {
 }
 
 export type WorkerResponse =
-  | { readonly v: 1; readonly id: number; readonly type: 'progress'; readonly stage: Stage; readonly fraction: number }
+  | {
+      readonly v: 1;
+      readonly id: number;
+      readonly type: 'progress';
+      readonly stage: Stage;
+      readonly fraction: number;
+    }
   | {
       readonly v: 1;
       readonly id: number;
@@ -39,6 +51,8 @@ export type WorkerResponse =
       readonly report: DerivationReport;
       readonly timings: Timings;
       /** The compiled equations for simulation, or why there are none (a symbol without a number). */
-      readonly dynamics: { readonly ok: true; readonly spec: DynamicsSpec } | { readonly ok: false; readonly error: ErrorData };
+      readonly dynamics:
+        | { readonly ok: true; readonly spec: DynamicsSpec }
+        | { readonly ok: false; readonly error: ErrorData };
     }
   | { readonly v: 1; readonly id: number; readonly type: 'error'; readonly error: ErrorData };

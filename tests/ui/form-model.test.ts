@@ -1,0 +1,72 @@
+import { describe, expect, it } from 'vitest';
+import { readdirSync, readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import {
+  addLink,
+  cellErrors,
+  docSymbols,
+  moveLink,
+  removeLink,
+  setLinkField,
+  toJson,
+  toRobotDoc,
+  valueRows,
+} from '../../src/ui/form-model';
+import { derive } from '../../src/dynamics/derive';
+import { parseRobotOrThrow } from '../../src/robot/parse';
+
+const EX = join(__dirname, '../../examples');
+const load = (f: string) =>
+  JSON.parse(readFileSync(join(EX, f), 'utf8')) as Record<string, unknown>;
+
+describe('form model', () => {
+  for (const f of readdirSync(EX)) {
+    it(`round-trips examples/${f} through the form without changing its equations`, () => {
+      const raw = load(f);
+      const viaForm = parseRobotOrThrow(toJson(toRobotDoc(raw)));
+      const direct = parseRobotOrThrow(raw);
+      expect(viaForm.symbols).toEqual(direct.symbols);
+      if (direct.links.length <= 3) {
+        const a = derive(viaForm);
+        const b = derive(direct);
+        a.tau.forEach((t, i) => expect(t.equals(b.tau[i]!)).toBe(true));
+      }
+    });
+  }
+
+  it('adds, removes and reorders links', () => {
+    const doc = toRobotDoc(load('planar-3r.json'));
+    const added = addLink(doc);
+    expect(added.links).toHaveLength(4);
+    expect(doc.links).toHaveLength(3); // the original is untouched
+    const moved = moveLink(doc, 0, 1);
+    expect(moved.links[1]!.a).toBe('l1');
+    expect(moved.links[0]!.a).toBe('l2');
+    expect(moveLink(doc, 0, -1)).toBe(doc);
+    expect(removeLink(doc, 1).links.map((l) => l.a)).toEqual(['l1', 'l3']);
+  });
+
+  it('names each invalid cell by its path', () => {
+    const doc = toRobotDoc(load('planar-2r.json'));
+    setLinkField(doc.links[1]!, 'alpha', 'foo(1)');
+    setLinkField(doc.links[0]!, 'inertia.xy', '');
+    setLinkField(doc.links[0]!, 'com[2]', 'q1');
+    const errors = cellErrors(doc);
+    expect(errors.get('links[1].alpha')).toMatch(/unknown function "foo"/);
+    expect(errors.get('links[0].inertia.xy')).toMatch(/empty expression/);
+    expect(errors.get('links[0].com[2]')).toMatch(/reserved/);
+    expect(errors.has('links[0].a')).toBe(false);
+  });
+
+  it('lists every free symbol, keeping numbers already given and dropping unused ones', () => {
+    const doc = toRobotDoc(load('planar-2r.json'));
+    setLinkField(doc.links[0]!, 'd', 'h0 + 2*pi');
+    expect(docSymbols(doc)).toContain('h0');
+    expect(docSymbols(doc)).not.toContain('pi');
+    const rows = valueRows(doc);
+    expect(rows.find((r) => r.symbol === 'h0')!.value).toBeUndefined();
+    expect(rows.find((r) => r.symbol === 'l1')!.value).toBe(1);
+    setLinkField(doc.links[0]!, 'a', '1');
+    expect(Object.keys(toJson(doc).values as Record<string, number>)).not.toContain('l1');
+  });
+});
