@@ -1,0 +1,89 @@
+/**
+ * npm run bench:page: the page's speed in headless Chromium (Debian's chromium), on the
+ * built site served locally: page load to interactive, and the time from pressing Derive
+ * to the equations being visible (τ_i shown: typeset, or as text where they are too long
+ * to typeset), for the paper's Stanford arm, PUMA 560 fully symbolic and the 7-joint arm;
+ * and the production bundle's size.
+ */
+import { readdirSync, readFileSync, statSync } from 'node:fs';
+import { join } from 'node:path';
+import { gzipSync } from 'node:zlib';
+import { encodeRobot } from '../src/robot/url-codec';
+import { launch, ROOT, serveDist } from '../tests/e2e/browser';
+
+const CASES = [
+  { file: 'stanford-1988.json', label: 'Stanford 3-joint (the paper)', targetMs: 150 },
+  { file: 'puma560-symbolic.json', label: 'PUMA 560, fully symbolic', targetMs: 2000 },
+  { file: 'panda7-symbolic.json', label: '7 joints, fully symbolic', targetMs: 6000 },
+];
+
+const median = (xs: number[]) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)]!;
+
+const site = await serveDist();
+const browser = await launch();
+try {
+  console.log(`dynagen page benchmark: ${new Date().toISOString()}, headless Chromium`);
+  const loads: number[] = [];
+  for (let k = 0; k < 5; k++) {
+    const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+    const t0 = Date.now();
+    await page.goto(site.url);
+    await page.waitForSelector('body[data-ready="true"]');
+    loads.push(Date.now() - t0);
+    await page.close();
+  }
+  console.log(`page load to interactive (navigation to a working form): median ${median(loads)} ms (target <= 1000 ms: ${median(loads) <= 1000 ? 'meets' : 'MISSES'})`);
+  console.log('');
+  console.log('Derive pressed -> equations visible (median of 3, after the first derivation warmed the worker)');
+  for (const c of CASES) {
+    const doc = JSON.parse(readFileSync(join(ROOT, 'examples', c.file), 'utf8'));
+    const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+    await page.goto(`${site.url}#r=${encodeRobot(doc)}`);
+    await page.waitForFunction(() => Number(document.body.dataset.derived ?? 0) > 0, undefined, { timeout: 120_000 });
+    const times: number[] = [];
+    for (let k = 0; k < 3; k++) {
+      // a string, not a function: tsx would wrap a function's inner functions in __name()
+      const ms = (await page.evaluate(`new Promise((resolve) => {
+        const before = Number(document.body.dataset.derived ?? 0);
+        const t0 = performance.now();
+        const check = () => {
+          if (Number(document.body.dataset.derived ?? 0) > before &&
+              document.querySelector('[data-entry="tau1"] .math.typeset, [data-entry="tau1"] .math.preview')) {
+            requestAnimationFrame(() => resolve(performance.now() - t0));
+          } else setTimeout(check, 2);
+        };
+        document.getElementById('derive').click();
+        check();
+      })`)) as number;
+      times.push(ms);
+    }
+    const m = median(times);
+    const status = await page.locator('#status').textContent();
+    console.log(`  ${c.label.padEnd(30)} ${m.toFixed(0).padStart(6)} ms  (target <= ${c.targetMs} ms: ${m <= c.targetMs ? 'meets' : 'MISSES'})  [${status}]`);
+    await page.close();
+  }
+  console.log('');
+  const dir = join(ROOT, 'dist', 'assets');
+  let js = 0;
+  let jsGz = 0;
+  let css = 0;
+  let fonts = 0;
+  const rows: string[] = [];
+  for (const f of readdirSync(dir)) {
+    const p = join(dir, f);
+    const size = statSync(p).size;
+    if (f.endsWith('.js')) {
+      const gz = gzipSync(readFileSync(p)).length;
+      js += size;
+      jsGz += gz;
+      rows.push(`  ${f.padEnd(40)} ${(size / 1024).toFixed(0).padStart(6)} KiB  (gzip ${(gz / 1024).toFixed(0)} KiB)`);
+    } else if (f.endsWith('.css')) css += size;
+    else fonts += size;
+  }
+  console.log('production bundle (dist/assets):');
+  for (const r of rows) console.log(r);
+  console.log(`  JavaScript ${(js / 1024).toFixed(0)} KiB (gzip ${(jsGz / 1024).toFixed(0)} KiB), CSS ${(css / 1024).toFixed(0)} KiB, KaTeX fonts ${(fonts / 1024).toFixed(0)} KiB (loaded on use, once)`);
+} finally {
+  await browser.close();
+  await site.stop();
+}
