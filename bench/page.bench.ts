@@ -32,14 +32,20 @@ try {
     loads.push(Date.now() - t0);
     await page.close();
   }
-  console.log(`page load to interactive (navigation to a working form): median ${median(loads)} ms (target <= 1000 ms: ${median(loads) <= 1000 ? 'meets' : 'MISSES'})`);
+  console.log(
+    `page load to interactive (navigation to a working form): median ${median(loads)} ms (target <= 1000 ms: ${median(loads) <= 1000 ? 'meets' : 'MISSES'})`,
+  );
   console.log('');
-  console.log('Derive pressed -> equations visible (median of 3, after the first derivation warmed the worker)');
+  console.log(
+    'Derive pressed -> equations visible (median of 3, after the first derivation warmed the worker)',
+  );
   for (const c of CASES) {
     const doc = JSON.parse(readFileSync(join(ROOT, 'examples', c.file), 'utf8'));
     const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
     await page.goto(`${site.url}#r=${encodeRobot(doc)}`);
-    await page.waitForFunction(() => Number(document.body.dataset.derived ?? 0) > 0, undefined, { timeout: 120_000 });
+    await page.waitForFunction(() => Number(document.body.dataset.derived ?? 0) > 0, undefined, {
+      timeout: 120_000,
+    });
     const times: number[] = [];
     for (let k = 0; k < 3; k++) {
       // a string, not a function: tsx would wrap a function's inner functions in __name()
@@ -59,7 +65,9 @@ try {
     }
     const m = median(times);
     const status = await page.locator('#status').textContent();
-    console.log(`  ${c.label.padEnd(30)} ${m.toFixed(0).padStart(6)} ms  (target <= ${c.targetMs} ms: ${m <= c.targetMs ? 'meets' : 'MISSES'})  [${status}]`);
+    console.log(
+      `  ${c.label.padEnd(30)} ${m.toFixed(0).padStart(6)} ms  (target <= ${c.targetMs} ms: ${m <= c.targetMs ? 'meets' : 'MISSES'})  [${status}]`,
+    );
     await page.close();
   }
   console.log('');
@@ -76,13 +84,17 @@ try {
       const gz = gzipSync(readFileSync(p)).length;
       js += size;
       jsGz += gz;
-      rows.push(`  ${f.padEnd(40)} ${(size / 1024).toFixed(0).padStart(6)} KiB  (gzip ${(gz / 1024).toFixed(0)} KiB)`);
+      rows.push(
+        `  ${f.padEnd(40)} ${(size / 1024).toFixed(0).padStart(6)} KiB  (gzip ${(gz / 1024).toFixed(0)} KiB)`,
+      );
     } else if (f.endsWith('.css')) css += size;
     else fonts += size;
   }
   console.log('production bundle (dist/assets):');
   for (const r of rows) console.log(r);
-  console.log(`  JavaScript ${(js / 1024).toFixed(0)} KiB (gzip ${(jsGz / 1024).toFixed(0)} KiB), CSS ${(css / 1024).toFixed(0)} KiB, KaTeX fonts ${(fonts / 1024).toFixed(0)} KiB (loaded on use, once)`);
+  console.log(
+    `  JavaScript ${(js / 1024).toFixed(0)} KiB (gzip ${(jsGz / 1024).toFixed(0)} KiB), CSS ${(css / 1024).toFixed(0)} KiB, KaTeX fonts ${(fonts / 1024).toFixed(0)} KiB (loaded on use, once)`,
+  );
 } finally {
   await browser.close();
   await site.stop();

@@ -14,6 +14,8 @@ import { buildReport } from '../dynamics/report';
 import { evaluateDerivation } from '../numeric/evaluate-derivation';
 import { newtonEulerDynamics } from '../numeric/newton-euler';
 import { numericRobot } from '../numeric/numeric-robot';
+import { instantiate, simulationSpec, SingularInertiaError } from '../numeric/compiled-dynamics';
+import { simulate, SimulationError } from '../numeric/simulate';
 import { RobotConfigError } from '../robot/types';
 import { robotFragment } from '../robot/url-codec';
 import { choice, parseArgs } from './args';
@@ -25,6 +27,9 @@ export const USAGE = `usage:
   dynagen derive ROBOT.json [--format text|latex|json] [--method energy|lagrange-euler]
   dynagen eval ROBOT.json STATES.json [--method symbolic|newton-euler]
   dynagen url ROBOT.json [--base https://host/path/]
+  dynagen simulate ROBOT.json [--q0 0.1,0.2,...] [--qd0 ...] [--t 2] [--dt 1e-3]
+      [--torque zero|gravity|pd] [--integrator rk4|symplectic] [--every N]
+      [--target ...] [--kp ...] [--kd ...] [--friction ...]
   dynagen help
 
 ROBOT.json follows docs/robot-format.md; STATES.json is {"states": [{"q": [...], "qd": [...], "qdd": [...]}]}.`;
@@ -57,6 +62,104 @@ function runUrl(argv: readonly string[], io: Io): void {
   const doc = readJson(positional[0]!);
   readRobot(positional[0]!); // validates, with the same messages as derive
   io.out(`${options.get('base') ?? ''}${robotFragment(doc)}\n`);
+}
+
+/** A comma-separated list of n finite numbers. */
+function numberList(
+  name: string,
+  value: string | undefined,
+  n: number,
+  fallback: number,
+): number[] {
+  if (value === undefined) return new Array<number>(n).fill(fallback);
+  const parts = value.split(',').map((x) => x.trim());
+  if (parts.length !== n)
+    throw new CliError(
+      `--${name} needs ${n} comma-separated numbers (one per joint), got ${parts.length}`,
+    );
+  return parts.map((x, i) => {
+    const v = x === '' ? NaN : Number(x);
+    if (!Number.isFinite(v))
+      throw new CliError(`--${name}: entry ${i + 1} is not a number: "${x}"`);
+    return v;
+  });
+}
+
+function positiveNumber(
+  name: string,
+  value: string | undefined,
+  fallback: number,
+  allowZero = false,
+): number {
+  if (value === undefined) return fallback;
+  const v = Number(value);
+  if (value.trim() === '' || !Number.isFinite(v) || v < 0 || (!allowZero && v === 0)) {
+    throw new CliError(
+      `--${name} must be a ${allowZero ? 'non-negative' : 'positive'} number, not "${value}"`,
+    );
+  }
+  return v;
+}
+
+function runSimulate(argv: readonly string[], io: Io): void {
+  const known = {
+    q0: 'value',
+    qd0: 'value',
+    t: 'value',
+    dt: 'value',
+    torque: 'value',
+    integrator: 'value',
+    every: 'value',
+    target: 'value',
+    kp: 'value',
+    kd: 'value',
+    friction: 'value',
+  } as const;
+  const { positional, options } = parseArgs(argv, known);
+  if (positional.length !== 1) throw new CliError('simulate takes one robot file');
+  const robot = readRobot(positional[0]!);
+  const n = robot.links.length;
+  const torque = choice(
+    'torque',
+    options.get('torque'),
+    ['zero', 'gravity', 'pd'] as const,
+    'zero',
+  );
+  const integrator = choice(
+    'integrator',
+    options.get('integrator'),
+    ['rk4', 'symplectic'] as const,
+    'rk4',
+  );
+  const q0 = numberList('q0', options.get('q0'), n, 0);
+  const qd0 = numberList('qd0', options.get('qd0'), n, 0);
+  const duration = positiveNumber('t', options.get('t'), 2, true);
+  const dt = positiveNumber('dt', options.get('dt'), 1e-3);
+  const everyText = options.get('every');
+  const every = everyText === undefined ? 1 : Number(everyText);
+  if (!Number.isInteger(every) || every < 1)
+    throw new CliError(`--every must be a whole number of at least 1, not "${everyText}"`);
+  if (duration / dt > 1e7)
+    throw new CliError(`--t / --dt is ${Math.round(duration / dt)} steps; at most 10,000,000`);
+  const spec = simulationSpec(robot);
+  const model = instantiate(spec);
+  const trajectory = simulate(
+    model,
+    q0,
+    qd0,
+    {
+      dt,
+      torque,
+      integrator,
+      target: numberList('target', options.get('target'), n, 0),
+      kp: numberList('kp', options.get('kp'), n, 100),
+      kd: numberList('kd', options.get('kd'), n, 20),
+      friction: numberList('friction', options.get('friction'), n, 0),
+    },
+    duration,
+    every,
+  );
+  io.out(JSON.stringify(trajectory) + '\n');
 }
 
 function runEval(argv: readonly string[], io: Io): void {
@@ -98,6 +201,9 @@ export function run(argv: readonly string[], io: Io): number {
       case 'url':
         runUrl(rest, io);
         return 0;
+      case 'simulate':
+        runSimulate(rest, io);
+        return 0;
       case 'help':
       case '--help':
       case '-h':
@@ -111,11 +217,17 @@ export function run(argv: readonly string[], io: Io): number {
     }
   } catch (e) {
     if (e instanceof CliError) io.err(`dynagen: ${e.message}\n`);
+    else if (e instanceof SimulationError || e instanceof SingularInertiaError)
+      io.err(`dynagen: simulation stopped: ${e.message}\n`);
     else if (e instanceof RobotConfigError)
       io.err(
         `dynagen: ${e.errors.map((x) => (x.path ? `${x.path}: ${x.message}` : x.message))[0]}\n`,
       );
     else io.err(`dynagen: internal error: ${(e as Error).message}\n`);
-    return e instanceof CliError || e instanceof RobotConfigError ? 2 : 1;
+    return e instanceof CliError || e instanceof RobotConfigError
+      ? 2
+      : e instanceof SimulationError || e instanceof SingularInertiaError
+        ? 3
+        : 1;
   }
 }

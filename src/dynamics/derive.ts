@@ -7,7 +7,7 @@
  * V = −Σ m_i g·p_ci is on the same side as the torque: the torque that holds the arm
  * still. All indices in this module are 0-based; joint i is q_{i+1} in printed output.
  */
-import type { Poly } from '../cas/poly';
+import { dot, type Poly } from '../cas/poly';
 import type { RobotModel } from '../robot/types';
 import { christoffelSymbols, coriolisMatrix, coriolisVector, jointTorques } from './christoffel';
 import type { JointSymbols } from './joint';
@@ -17,7 +17,7 @@ import { linkJacobians } from './link-jacobians';
 import { tick, type RunControl } from './progress';
 import { robotPolys, type RobotPolys } from './robot-polys';
 import { baseTransforms } from './transforms';
-import type { Transform } from './vec';
+import { matVec, vadd, type Transform } from './vec';
 
 /**
  * `energy` (default): link Jacobians in link frames by the Newton-Euler velocity
@@ -46,6 +46,8 @@ export interface Derivation {
   readonly G: readonly Poly[];
   /** τ_i = F_i */
   readonly tau: readonly Poly[];
+  /** Potential energy V = −Σ m_i g·p_ci (p_ci = T_0i r_i), so that G = ∂V/∂q. */
+  readonly V: Poly;
 }
 
 export interface DeriveOptions extends RunControl {
@@ -75,8 +77,23 @@ export function derive(model: RobotModel, options: DeriveOptions = {}): Derivati
   const C = coriolisMatrix(c, joints);
   const Cqd = coriolisVector(C, joints);
   const tau = jointTorques(D, Cqd, G, joints);
+  const V = potentialEnergy(robot, T0);
   tick(options, 'equations', 1, 1);
-  return { method, robot, n: robot.n, joints, T0, D, christoffel: c, C, Cqd, G, tau };
+  return { method, robot, n: robot.n, joints, T0, D, christoffel: c, C, Cqd, G, tau, V };
+}
+
+/** V = −Σ_i m_i g·(R_0i r_i + p_0i) */
+export function potentialEnergy(robot: RobotPolys, T0: readonly Transform[]): Poly {
+  const a: Poly[] = [];
+  const b: Poly[] = [];
+  robot.links.forEach((link, i) => {
+    const pc = vadd(matVec(T0[i]!.R, link.com), T0[i]!.p);
+    for (let k = 0; k < 3; k++) {
+      a.push(robot.gravity[k]!.mul(link.mass).neg());
+      b.push(pc[k]!);
+    }
+  });
+  return dot(a, b);
 }
 
 /** Total number of terms in D, the Christoffel symbols (j ≤ k), G and τ. */

@@ -7,7 +7,9 @@
  */
 import type { Poly } from '../cas/poly';
 import { fillDerivedValues } from '../cas/variables';
-import type { Derivation } from '../dynamics/derive';
+import { derive, type Derivation } from '../dynamics/derive';
+import { substituteValues } from '../robot/substitute-values';
+import type { RobotModel } from '../robot/types';
 import { compilePolys, generateSource, type CompiledFn } from './compile';
 import { jointOffsets, parameterValues, setJointValues } from './state-values';
 
@@ -44,12 +46,17 @@ export interface CompiledDynamics {
     tau: ArrayLike<number>,
     qdd: Float64Array,
   ): void;
+  /** G(q) into `G` (gravity compensation). */
+  gravity(q: ArrayLike<number>, G: Float64Array): void;
+  /** Kinetic and potential energy: ½ q̇ᵀ D q̇ and V(q). */
+  energy(q: ArrayLike<number>, qd: ArrayLike<number>): { kinetic: number; potential: number };
 }
 
+/** D (upper triangle, row by row), C q̇, G, then V. */
 function outputs(d: Derivation): Poly[] {
   const polys: Poly[] = [];
   for (let i = 0; i < d.n; i++) for (let k = i; k < d.n; k++) polys.push(d.D[i]![k]!);
-  polys.push(...d.Cqd, ...d.G);
+  polys.push(...d.Cqd, ...d.G, d.V);
   return polys;
 }
 
@@ -90,7 +97,7 @@ function build(spec: DynamicsSpec, fn: CompiledFn, generated: boolean): Compiled
   const values = Float64Array.from(spec.values);
   const offsets = Float64Array.from(spec.offsets);
   const joints = spec.slots.map((slots) => ({ slots }));
-  const out = new Float64Array((n * (n + 1)) / 2 + 2 * n);
+  const out = new Float64Array((n * (n + 1)) / 2 + 2 * n + 1);
   const Dm = new Float64Array(n * n);
   const Cv = new Float64Array(n);
   const Gv = new Float64Array(n);
@@ -121,7 +128,23 @@ function build(spec: DynamicsSpec, fn: CompiledFn, generated: boolean): Compiled
     choleskySolve(Dm, n, L, y, qdd);
   };
 
-  return { n, generated, evaluate, forward };
+  const gravity: CompiledDynamics['gravity'] = (q, G) => {
+    evaluate(q, zeros, Dm, Cv, G);
+  };
+  const zeros = new Float64Array(n);
+
+  const energy: CompiledDynamics['energy'] = (q, qd) => {
+    evaluate(q, qd, Dm, Cv, Gv);
+    let kinetic = 0;
+    for (let i = 0; i < n; i++) {
+      let s = 0;
+      for (let k = 0; k < n; k++) s += Dm[i * n + k]! * qd[k]!;
+      kinetic += 0.5 * qd[i]! * s;
+    }
+    return { kinetic, potential: out[out.length - 1]! };
+  };
+
+  return { n, generated, evaluate, forward, gravity, energy };
 }
 
 /** Solves A x = b for symmetric positive definite A (row-major), by A = L Lᵀ. */
@@ -156,4 +179,13 @@ export function choleskySolve(
     for (let k = i + 1; k < n; k++) s -= L[k * n + i]! * x[k]!;
     x[i] = s / L[i * n + i]!;
   }
+}
+
+/**
+ * The compiled equations for simulation: the robot's equations with its numbers
+ * substituted before compiling (robot/substitute-values.ts). Throws RobotConfigError naming
+ * `values.X` when a symbol has no number.
+ */
+export function simulationSpec(model: RobotModel): DynamicsSpec {
+  return dynamicsSpec(derive(substituteValues(model)));
 }

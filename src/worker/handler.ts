@@ -6,7 +6,7 @@
 import { derive } from '../dynamics/derive';
 import { DerivationCancelled, type RunControl } from '../dynamics/progress';
 import { buildReport } from '../dynamics/report';
-import { dynamicsSpec } from '../numeric/compiled-dynamics';
+import { simulationSpec } from '../numeric/compiled-dynamics';
 import { parseRobot } from '../robot/parse';
 import { RobotConfigError } from '../robot/types';
 import {
@@ -62,7 +62,7 @@ export function handleRequest(
     const t2 = performance.now();
     let dynamics: Extract<WorkerResponse, { type: 'result' }>['dynamics'];
     try {
-      dynamics = { ok: true, spec: dynamicsSpec(d) };
+      dynamics = { ok: true, spec: simulationSpec(parsed.robot) };
     } catch (e) {
       dynamics = { ok: false, error: errorData(e) };
     }

@@ -173,3 +173,82 @@ describe('bad input: one line naming the field, exit 2', () => {
     });
   }
 });
+
+describe('dynagen simulate', () => {
+  const robot = join(EX, 'planar-2r.json');
+  it('prints the trajectory: every N-th step and always the last', () => {
+    const r = cli(
+      'simulate',
+      robot,
+      '--q0',
+      '0.5,-0.3',
+      '--qd0',
+      '0,0.1',
+      '--t',
+      '0.0105',
+      '--dt',
+      '1e-3',
+      '--every',
+      '4',
+    );
+    expect(r.err).toBe('');
+    expect(r.status).toBe(0);
+    const tr = JSON.parse(r.out);
+    expect(tr.t.map((t: number) => Number(t.toFixed(6)))).toEqual([0, 0.004, 0.008, 0.011]);
+    expect(tr.q).toHaveLength(4);
+    expect(tr.qd[0]).toEqual([0, 0.1]);
+    expect(tr.energy).toHaveLength(4);
+    expect(Math.abs(tr.energy[3] - tr.energy[0])).toBeLessThan(1e-9);
+  });
+  it('holds still under gravity compensation, with the symplectic integrator too', () => {
+    for (const integrator of ['rk4', 'symplectic']) {
+      const r = cli(
+        'simulate',
+        robot,
+        '--q0',
+        '0.5,-0.3',
+        '--torque',
+        'gravity',
+        '--integrator',
+        integrator,
+        '--t',
+        '0.5',
+        '--every',
+        '500',
+      );
+      expect(r.status).toBe(0);
+      const tr = JSON.parse(r.out);
+      expect(Math.max(...tr.qd.at(-1).map(Math.abs))).toBeLessThan(1e-9);
+    }
+  });
+  const bad: [string, string[], RegExp][] = [
+    ['wrong q0 length', ['--q0', '1,2,3'], /--q0 needs 2 comma-separated numbers/],
+    ['q0 not numbers', ['--q0', '1,x'], /--q0: entry 2 is not a number: "x"/],
+    ['negative dt', ['--dt', '-1'], /--dt must be a positive number/],
+    ['zero dt', ['--dt', '0'], /--dt must be a positive number/],
+    ['bad every', ['--every', '2.5'], /--every must be a whole number/],
+    ['bad torque', ['--torque', 'magic'], /--torque must be one of zero, gravity, pd/],
+    ['bad integrator', ['--integrator', 'euler'], /--integrator must be one of rk4, symplectic/],
+    ['too many steps', ['--t', '1e6'], /steps; at most 10,000,000/],
+    ['unknown option', ['--speed', '2'], /unknown option --speed/],
+  ];
+  for (const [what, args, re] of bad) {
+    it(`rejects ${what} with exit 2`, () => {
+      const r = cli('simulate', robot, ...args);
+      expect(r.status).toBe(2);
+      expect(r.err).toMatch(re);
+      expect(r.err.trim().split('\n')).toHaveLength(1);
+    });
+  }
+  it('names a symbol without a number', () => {
+    const f = file('nosim.json', JSON.stringify({ links: [{ type: 'R', a: 'L', mass: 1 }] }));
+    const r = cli('simulate', f);
+    expect(r.status).toBe(2);
+    expect(r.err).toMatch(/values\.L: no number for symbol "L"/);
+  });
+  it('stops a blow-up with a message (exit 3)', () => {
+    const r = cli('simulate', robot, '--qd0', '5000,0', '--t', '0.01');
+    expect(r.status).toBe(3);
+    expect(r.err).toMatch(/simulation stopped: the simulation blew up/);
+  });
+});

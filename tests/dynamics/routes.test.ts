@@ -60,3 +60,19 @@ describe('energy route = Lagrange-Euler route, structurally', () => {
     });
   }
 });
+
+describe('the potential energy', () => {
+  it('gives G = ∂V/∂q exactly', () => {
+    for (let seed = 1; seed <= 6; seed++) {
+      const model = parseRobotOrThrow(
+        randomRobot(rng(seed * 31), {
+          n: 1 + (seed % 5),
+          symbolic: 0.5,
+          convention: seed % 2 ? 'standard' : 'modified',
+        }),
+      );
+      const d = derive(model);
+      d.G.forEach((g, i) => expect(d.V.derivative(d.joints[i]!.dRules).equals(g)).toBe(true));
+    }
+  });
+});

@@ -1,0 +1,85 @@
+/**
+ * What the simulation needs of a robot's dynamics: q̈ from (q, q̇, τ), G(q) and the
+ * energy. Two implementations: the compiled closed-form equations (compiled-dynamics.ts)
+ * and, as the independent reference, numeric Newton-Euler (M by columns, then a solve).
+ */
+import { choleskySolve } from './compiled-dynamics';
+import { rnea } from './newton-euler';
+import type { NumericRobot } from './numeric-robot';
+import { linkTransformN } from './newton-euler';
+
+export interface ForwardModel {
+  readonly n: number;
+  forward(
+    q: ArrayLike<number>,
+    qd: ArrayLike<number>,
+    tau: ArrayLike<number>,
+    qdd: Float64Array,
+  ): void;
+  gravity(q: ArrayLike<number>, G: Float64Array): void;
+  energy(q: ArrayLike<number>, qd: ArrayLike<number>): { kinetic: number; potential: number };
+}
+
+/** Forward dynamics by Newton-Euler: M e_k = τ(q, 0, e_k) − G… (Walker & Orin method 1). */
+export function newtonEulerModel(robot: NumericRobot): ForwardModel {
+  const n = robot.links.length;
+  const zero = new Array<number>(n).fill(0);
+  const M = new Float64Array(n * n);
+  const L = new Float64Array(n * n);
+  const b = new Float64Array(n);
+  const massMatrix = (qa: number[]) => {
+    for (let k = 0; k < n; k++) {
+      const e = zero.slice();
+      e[k] = 1;
+      const col = rnea(robot, qa, zero, e, false);
+      for (let i = 0; i < n; i++) M[i * n + k] = col[i]!;
+    }
+  };
+  return {
+    n,
+    forward(q, qd, tau, qdd) {
+      const qa = Array.from(q);
+      const h = rnea(robot, qa, Array.from(qd), zero, true); // C q̇ + G
+      massMatrix(qa);
+      for (let i = 0; i < n; i++) b[i] = tau[i]! - h[i]!;
+      choleskySolve(M, n, L, b, qdd);
+    },
+    gravity(q, G) {
+      const g = rnea(robot, Array.from(q), zero, zero, true);
+      for (let i = 0; i < n; i++) G[i] = g[i]!;
+    },
+    energy(q, qd) {
+      const qa = Array.from(q);
+      massMatrix(qa);
+      let kinetic = 0;
+      for (let i = 0; i < n; i++)
+        for (let k = 0; k < n; k++) kinetic += 0.5 * qd[i]! * M[i * n + k]! * qd[k]!;
+      return { kinetic, potential: potentialN(robot, qa) };
+    },
+  };
+}
+
+/** V = −Σ m_i g·p_ci from numeric forward kinematics. */
+export function potentialN(robot: NumericRobot, q: readonly number[]): number {
+  let R = [
+    [1, 0, 0],
+    [0, 1, 0],
+    [0, 0, 1],
+  ];
+  let p = [0, 0, 0];
+  let V = 0;
+  robot.links.forEach((l, i) => {
+    const A = linkTransformN(robot, i, q[i]!);
+    const Rn = R.map((row) =>
+      [0, 1, 2].map((c) => row[0]! * A.R[0][c]! + row[1]! * A.R[1][c]! + row[2]! * A.R[2][c]!),
+    );
+    p = [0, 1, 2].map((r) => R[r]![0]! * A.p[0] + R[r]![1]! * A.p[1] + R[r]![2]! * A.p[2] + p[r]!);
+    R = Rn;
+    const pc = [0, 1, 2].map(
+      (r) => R[r]![0]! * l.com[0] + R[r]![1]! * l.com[1] + R[r]![2]! * l.com[2] + p[r]!,
+    );
+    V -=
+      l.mass * (robot.gravity[0] * pc[0]! + robot.gravity[1] * pc[1]! + robot.gravity[2] * pc[2]!);
+  });
+  return V;
+}
