@@ -12,7 +12,7 @@ import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { derive, derivationSize, type Method } from '../src/dynamics/derive';
 import { buildReport } from '../src/dynamics/report';
-import { compileDynamics } from '../src/numeric/compiled-dynamics';
+import { instantiate, simulationSpec } from '../src/numeric/compiled-dynamics';
 import { rnea } from '../src/numeric/newton-euler';
 import { numericRobot } from '../src/numeric/numeric-robot';
 import { parseRobotOrThrow } from '../src/robot/parse';
@@ -109,10 +109,10 @@ function runCase(c: Case) {
   };
 }
 
-function runForward() {
-  const model = load('puma560.json');
+function runForward(file = 'puma560.json') {
+  const model = load(file);
   const d = derive(model);
-  const c = compileDynamics(d);
+  const c = instantiate(simulationSpec(model));
   const nr = numericRobot(model);
   const n = d.n;
   const q = Float64Array.from({ length: n }, (_, i) => 0.1 * (i + 1));
@@ -181,7 +181,12 @@ const argv = process.argv.slice(2);
 const ci = argv.indexOf('--case');
 if (ci >= 0) {
   const id = argv[ci + 1];
-  const out = id === 'forward' ? runForward() : runCase(CASES.find((c) => c.id === id)!);
+  const out =
+    id === 'forward'
+      ? runForward()
+      : id === 'forward7'
+        ? runForward('panda7-symbolic.json')
+        : runCase(CASES.find((c) => c.id === id)!);
   process.stdout.write(JSON.stringify(out));
 } else {
   const self = fileURLToPath(import.meta.url);
@@ -234,7 +239,9 @@ if (ci >= 0) {
     );
   console.log('');
   const f = child('forward');
-  console.log('forward dynamics, PUMA 560 numeric: qdd = D^-1 (tau - C qd - G)');
+  console.log(
+    'forward dynamics, PUMA 560 numeric: qdd = D^-1 (tau - C qd - G), compiled as the simulation compiles it',
+  );
   console.log(
     `  compiled closed form (${f.generated ? 'generated code' : 'interpreter'}): ${Math.round(f.compiled).toLocaleString('en')} evaluations/s (target >= 200,000: ${f.compiled >= 200000 ? 'meets' : 'MISSES'})`,
   );
@@ -242,4 +249,14 @@ if (ci >= 0) {
     `  numeric Newton-Euler (n+1 RNEA + Cholesky):  ${Math.round(f.ne).toLocaleString('en')} evaluations/s`,
   );
   console.log(`  ratio compiled / Newton-Euler: ${(f.compiled / f.ne).toFixed(2)}`);
+  const f7 = child('forward7');
+  console.log(
+    'forward dynamics, 7-joint arm (its numbers substituted, as the simulation compiles it)',
+  );
+  console.log(
+    `  compiled closed form: ${Math.round(f7.compiled).toLocaleString('en')} evaluations/s; numeric Newton-Euler: ${Math.round(f7.ne).toLocaleString('en')} evaluations/s; ratio ${(f7.compiled / f7.ne).toFixed(2)}`,
+  );
+  console.log(
+    `  (RK4 at 1 kHz needs 4,000 evaluations/s: ${(f7.compiled / 4000).toFixed(0)}x headroom)`,
+  );
 }

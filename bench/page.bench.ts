@@ -71,6 +71,31 @@ try {
     await page.close();
   }
   console.log('');
+  {
+    const doc = JSON.parse(readFileSync(join(ROOT, 'examples', 'panda7-symbolic.json'), 'utf8'));
+    const page = await browser.newPage({ viewport: { width: 1280, height: 1000 } });
+    await page.goto(`${site.url}#r=${encodeRobot(doc)}`);
+    await page.waitForSelector('#sim-play:not([disabled])', { timeout: 120_000 });
+    await page.click('#sim-play');
+    await page.waitForTimeout(500);
+    const read = () =>
+      page.evaluate('({ ...globalThis.__dynagenSim, t: performance.now() })') as Promise<{
+        frames: number;
+        physicsSteps: number;
+        t: number;
+      }>;
+    const a = await read();
+    await page.waitForTimeout(3000);
+    const b = await read();
+    const secs = (b.t - a.t) / 1000;
+    const fps = (b.frames - a.frames) / secs;
+    const hz = (b.physicsSteps - a.physicsSteps) / secs;
+    console.log(
+      `simulating the 7-joint arm (RK4, 1 ms physics step, 3-D view drawn every frame): ${fps.toFixed(1)} frames/s, ${hz.toFixed(0)} physics steps/s (targets: 60 frames/s at 1000 steps/s: ${fps >= 58 && hz >= 990 ? 'meets' : 'MISSES'})`,
+    );
+    await page.close();
+  }
+  console.log('');
   const dir = join(ROOT, 'dist', 'assets');
   let js = 0;
   let jsGz = 0;

@@ -77,36 +77,64 @@ function literal(x: number): string {
   return x < 0 ? `(${s})` : s;
 }
 
-/** Source of the straight-line function; powers of each variable are computed once. */
+/** Terms per generated chunk: small enough for the JIT to optimize each function. */
+const CHUNK_TERMS = 300;
+
+/**
+ * Source of a factory that returns the evaluator `(v, o) => void`. Each output is a sum
+ * of chunk functions of at most CHUNK_TERMS terms (a single function of 10⁴ terms is never
+ * optimized by the JIT: one such function ran 30 times slower); a chunk loads the
+ * variables it uses and computes each power once.
+ */
 export function generateSource(polys: readonly Poly[]): string {
-  const lines: string[] = [];
-  const powers = new Map<string, string>();
-  const used = new Set<number>();
-  const factor = (index: number, e: number): string => {
-    used.add(index);
-    if (e === 1) return `x${index}`;
-    const key = `${index}_${e}`;
-    if (!powers.has(key))
-      powers.set(key, `const p${key} = ${Array(e).fill(`x${index}`).join('*')};`);
-    return `p${key}`;
-  };
+  const chunks: string[] = [];
+  const outputs: string[] = [];
   polys.forEach((p, k) => {
-    const terms: string[] = [];
-    for (const [m, c] of p.terms) {
-      const fs: string[] = [];
-      for (let j = 0; j < m.length; j++) {
-        const x = m.charCodeAt(j);
-        fs.push(factor(x >> 4, x & 15));
+    const entries = [...p.terms];
+    const names: string[] = [];
+    for (let start = 0; start < entries.length; start += CHUNK_TERMS) {
+      const used = new Set<number>();
+      const powers = new Map<string, string>();
+      const factor = (index: number, e: number): string => {
+        used.add(index);
+        if (e === 1) return `x${index}`;
+        const key = `${index}_${e}`;
+        if (!powers.has(key))
+          powers.set(key, `const p${key} = ${Array(e).fill(`x${index}`).join('*')};`);
+        return `p${key}`;
+      };
+      const terms: string[] = [];
+      for (const [m, c] of entries.slice(start, start + CHUNK_TERMS)) {
+        const fs: string[] = [];
+        for (let j = 0; j < m.length; j++) {
+          const x = m.charCodeAt(j);
+          fs.push(factor(x >> 4, x & 15));
+        }
+        const cn = c.toNumber();
+        terms.push(
+          fs.length === 0
+            ? literal(cn)
+            : cn === 1
+              ? fs.join('*')
+              : `${literal(cn)}*${fs.join('*')}`,
+        );
       }
-      const cn = c.toNumber();
-      terms.push(
-        fs.length === 0 ? literal(cn) : cn === 1 ? fs.join('*') : `${literal(cn)}*${fs.join('*')}`,
+      const loads = [...used].sort((a, b) => a - b).map((i) => `const x${i} = v[${i}];`);
+      const name = `c${chunks.length}`;
+      chunks.push(
+        `function ${name}(v) {\n${[...loads, ...powers.values()].join('\n')}\nreturn ${terms.join(' + ')};\n}`,
       );
+      names.push(`${name}(v)`);
     }
-    lines.push(`o[${k}] = ${terms.length ? terms.join(' + ') : '0'};`);
+    outputs.push(`o[${k}] = ${names.length ? names.join(' + ') : '0'};`);
   });
-  const loads = [...used].sort((a, b) => a - b).map((i) => `const x${i} = v[${i}];`);
-  return [...loads, ...powers.values(), ...lines].join('\n');
+  return `'use strict';\n${chunks.join('\n')}\nreturn function evaluate(v, o) {\n${outputs.join('\n')}\n};`;
+}
+
+/** Builds the evaluator from generateSource's text (numbers and indices only). */
+export function evaluatorFromSource(source: string): CompiledFn {
+  // eslint-disable-next-line no-new-func
+  return new Function(source)() as CompiledFn;
 }
 
 export function compilePolys(
@@ -115,9 +143,7 @@ export function compilePolys(
 ): CompiledPolys {
   if (!options.interpret) {
     try {
-      // Generated from numbers and indices only (see the module comment).
-      // eslint-disable-next-line no-new-func
-      const fn = new Function('v', 'o', generateSource(polys)) as CompiledFn;
+      const fn = evaluatorFromSource(generateSource(polys));
       return { size: polys.length, fn, generated: true };
     } catch {
       // fall through to the interpreter

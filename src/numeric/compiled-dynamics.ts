@@ -10,7 +10,7 @@ import { fillDerivedValues } from '../cas/variables';
 import { derive, type Derivation } from '../dynamics/derive';
 import { substituteValues } from '../robot/substitute-values';
 import type { RobotModel } from '../robot/types';
-import { compilePolys, generateSource, type CompiledFn } from './compile';
+import { compilePolys, evaluatorFromSource, generateSource, type CompiledFn } from './compile';
 import { jointOffsets, parameterValues, setJointValues } from './state-values';
 
 export class SingularInertiaError extends Error {
@@ -87,9 +87,7 @@ export function compileDynamics(
 /** Builds the functions from a spec (generated code; the interpreter needs the Polys). */
 export function instantiate(spec: DynamicsSpec): CompiledDynamics {
   // The source is made by generateSource from numbers and indices only.
-  // eslint-disable-next-line no-new-func
-  const fn = new Function('v', 'o', spec.source) as CompiledFn;
-  return build(spec, fn, true);
+  return build(spec, evaluatorFromSource(spec.source), true);
 }
 
 function build(spec: DynamicsSpec, fn: CompiledFn, generated: boolean): CompiledDynamics {

@@ -17,6 +17,8 @@ import { DEFAULT_EXAMPLE, EXAMPLES } from './examples';
 import { cellErrors, toJson, toRobotDoc, type RobotDoc } from './form-model';
 import { FormView } from './form-view';
 import { readLocation, writeLocation } from './url-state';
+import { parseRobot } from '../robot/parse';
+import { SimPanel } from '../view3d/sim-panel';
 
 const $ = <T extends HTMLElement>(id: string) => document.getElementById(id) as T;
 
@@ -30,13 +32,20 @@ const STAGE_LABEL: Record<string, string> = {
   simplification: 'simplification',
 };
 
-export interface PageHooks {
-  /** Called with each successful derivation (the 3-D view and simulation listen). */
-  onDerived?: (result: DeriveResult, doc: RobotDoc) => void;
-  onDocChange?: (doc: RobotDoc) => void;
+/** The 3-D view and simulation follow the editor and the derivations. */
+function connectSimulation(panel: SimPanel) {
+  return {
+    onDocChange(doc: RobotDoc): void {
+      const r = parseRobot(toJson(doc));
+      if (r.ok) panel.setModel(r.robot);
+      panel.setDynamics(undefined, 'the equations are being derived…');
+    },
+    onDerived(result: DeriveResult): void {
+      if (result.dynamics.ok) panel.setDynamics(result.dynamics.spec);
+      else panel.setDynamics(undefined, result.dynamics.error.message);
+    },
+  };
 }
-
-export const hooks: PageHooks = {};
 
 function start(): void {
   const notice = $<HTMLDivElement>('notice');
@@ -49,6 +58,7 @@ function start(): void {
   const exampleSel = $<HTMLSelectElement>('example');
   const equations = new EquationsView($('equations'));
   const client = new DerivationClient(browserWorkerFactory());
+  const hooks = connectSimulation(new SimPanel($('view3d')));
 
   let initial: RobotDoc = toRobotDoc(DEFAULT_EXAMPLE.doc);
   const fromUrl = readLocation(location.hash);
@@ -104,7 +114,7 @@ function start(): void {
         const total = performance.now() - t0;
         status.textContent = `${r.report.n} joints, ${r.report.terms.toLocaleString('en')} terms; derived in ${r.timings.deriveMs.toFixed(0)} ms, simplified in ${r.timings.printMs.toFixed(0)} ms (${total.toFixed(0)} ms in all${client.usesWorker ? '' : ', in the page'})`;
         document.body.dataset.derived = String(gen);
-        hooks.onDerived?.(r, doc);
+        hooks.onDerived(r);
       })
       .catch((e: unknown) => {
         if (gen !== generation) return;
@@ -128,7 +138,7 @@ function start(): void {
     onChange: (doc) => {
       form.showErrors(cellErrors(doc));
       writeLocation(toJson(doc));
-      hooks.onDocChange?.(doc);
+      hooks.onDocChange(doc);
       clearTimeout(timer);
       timer = setTimeout(runDerive, 500);
     },
@@ -140,7 +150,7 @@ function start(): void {
     notice.hidden = true;
     form.load(toRobotDoc(ex.doc));
     writeLocation(toJson(form.current));
-    hooks.onDocChange?.(form.current);
+    hooks.onDocChange(form.current);
     runDerive();
   });
   methodSel.addEventListener('change', runDerive);
@@ -160,7 +170,7 @@ function start(): void {
 
   equations.clear('Deriving…');
   if (!fromUrl?.ok) writeLocation(toJson(form.current));
-  hooks.onDocChange?.(form.current);
+  hooks.onDocChange(form.current);
   runDerive();
   document.body.dataset.ready = 'true';
 }

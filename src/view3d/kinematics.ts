@@ -1,0 +1,108 @@
+/**
+ * Numeric forward kinematics for drawing: every frame T_0i (4×4, row-major Float64Array)
+ * and the points a link body runs through, from the numeric DH table. Pure (no three.js),
+ * so it is tested in Node; the view reads its results.
+ *
+ * Standard DH: link i runs from O_{i−1} along z_{i−1} by d_i, then along x_i by a_i to O_i,
+ * and joint i sits at O_{i−1} on z_{i−1}. Modified DH: link i runs from O_{i−1} along
+ * x_{i−1} by a_{i−1}, then along z_i by d_i to O_i, and joint i sits on z_i.
+ */
+import { linkTransformN } from '../numeric/newton-euler';
+import type { NumericRobot } from '../numeric/numeric-robot';
+
+export type Mat4 = Float64Array;
+
+export interface ArmPose {
+  /** T_0i for i = 0…n (T_00 = identity). */
+  readonly frames: Mat4[];
+  /** Per link: [start, corner, end] of its body in base coordinates. */
+  readonly bodies: [number, number, number][][];
+  /** Per joint: the point and unit axis it acts on, in base coordinates. */
+  readonly joints: {
+    point: [number, number, number];
+    axis: [number, number, number];
+    type: 'R' | 'P';
+  }[];
+  /** Per link: its centre of mass in base coordinates. */
+  readonly coms: [number, number, number][];
+}
+
+export function identity4(): Mat4 {
+  const m = new Float64Array(16);
+  m[0] = m[5] = m[10] = m[15] = 1;
+  return m;
+}
+
+function mul4(a: Mat4, b: Mat4): Mat4 {
+  const out = new Float64Array(16);
+  for (let r = 0; r < 4; r++)
+    for (let c = 0; c < 4; c++) {
+      let s = 0;
+      for (let k = 0; k < 4; k++) s += a[r * 4 + k]! * b[k * 4 + c]!;
+      out[r * 4 + c] = s;
+    }
+  return out;
+}
+
+function apply(m: Mat4, p: readonly number[]): [number, number, number] {
+  return [0, 1, 2].map(
+    (r) => m[r * 4]! * p[0]! + m[r * 4 + 1]! * p[1]! + m[r * 4 + 2]! * p[2]! + m[r * 4 + 3]!,
+  ) as [number, number, number];
+}
+
+function axisZ(m: Mat4): [number, number, number] {
+  return [m[2]!, m[6]!, m[10]!];
+}
+
+export function armPose(robot: NumericRobot, q: ArrayLike<number>): ArmPose {
+  const frames: Mat4[] = [identity4()];
+  const bodies: ArmPose['bodies'] = [];
+  const joints: ArmPose['joints'] = [];
+  const coms: ArmPose['coms'] = [];
+  const standard = robot.convention === 'standard';
+  robot.links.forEach((l, i) => {
+    const prev = frames[i]!;
+    const { R, p } = linkTransformN(robot, i, q[i]!);
+    const A = new Float64Array([
+      R[0][0],
+      R[0][1],
+      R[0][2],
+      p[0],
+      R[1][0],
+      R[1][1],
+      R[1][2],
+      p[1],
+      R[2][0],
+      R[2][1],
+      R[2][2],
+      p[2],
+      0,
+      0,
+      0,
+      1,
+    ]);
+    const T = mul4(prev, A);
+    frames.push(T);
+    const start = apply(prev, [0, 0, 0]);
+    const end = apply(T, [0, 0, 0]);
+    const d = l.type === 'P' ? l.d + q[i]! : l.d;
+    const corner = standard ? apply(prev, [0, 0, d]) : apply(prev, [l.a, 0, 0]);
+    bodies.push([start, corner, end]);
+    joints.push(
+      standard
+        ? { point: start, axis: axisZ(prev), type: l.type }
+        : { point: corner, axis: axisZ(T), type: l.type },
+    );
+    coms.push(apply(T, l.com));
+  });
+  return { frames, bodies, joints, coms };
+}
+
+/** A typical length of the arm (for sizing bodies and the camera). */
+export function armScale(robot: NumericRobot): number {
+  const s = robot.links.reduce(
+    (acc, l) => acc + Math.abs(l.a) + Math.abs(l.d) + (l.type === 'P' ? 0.3 : 0),
+    0,
+  );
+  return Math.max(0.2, s);
+}

@@ -1,0 +1,99 @@
+/** The arm and its simulation in headless Chromium: play, see it move, pause, see it stop. */
+import { mkdirSync } from 'node:fs';
+import { join } from 'node:path';
+import type { Browser, Page } from 'playwright-core';
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { launch, SCREENSHOTS, serveDist, type Site } from './browser';
+
+let site: Site;
+let browser: Browser;
+
+beforeAll(async () => {
+  site = await serveDist();
+  browser = await launch();
+  mkdirSync(SCREENSHOTS, { recursive: true });
+});
+
+afterAll(async () => {
+  await browser?.close();
+  await site?.stop();
+});
+
+const readouts = (page: Page) => page.locator('.slider output').allTextContents();
+
+async function openExample(id: string): Promise<{ page: Page; errors: string[] }> {
+  const page = await browser.newPage({ viewport: { width: 1280, height: 1100 } });
+  const errors: string[] = [];
+  page.on('pageerror', (e) => errors.push(e.message));
+  await page.goto(site.url);
+  await page.waitForFunction(() => Number(document.body.dataset.derived ?? 0) > 0);
+  await page.selectOption('#example', id);
+  await page.waitForFunction(() => Number(document.body.dataset.derived ?? 0) > 1, undefined, {
+    timeout: 60_000,
+  });
+  await page.waitForSelector('#sim-play:not([disabled])');
+  return { page, errors };
+}
+
+describe('the simulation in the page', () => {
+  it('PUMA 560: play moves the arm, pause stops it', async () => {
+    const { page, errors } = await openExample('puma560');
+    const before = await readouts(page);
+    await page.click('#sim-play');
+    await page.waitForTimeout(400);
+    const a = await readouts(page);
+    await page.waitForTimeout(400);
+    const b = await readouts(page);
+    expect(a).not.toEqual(before);
+    expect(b).not.toEqual(a); // joint values change between frames
+    expect(await page.locator('#sim-drift').textContent()).toMatch(
+      /drift from the start \d\.\d\de-\d+/,
+    );
+    await page.locator('#view3d').screenshot({ path: join(SCREENSHOTS, 'simulation-puma560.png') });
+    await page.click('#sim-play'); // pause
+    const c = await readouts(page);
+    await page.waitForTimeout(400);
+    expect(await readouts(page)).toEqual(c);
+    expect(await page.locator('#sim-play').textContent()).toBe('Play');
+    expect(errors).toEqual([]);
+    await page.close();
+  });
+
+  it('gravity compensation holds the arm still; a blow-up stops with a message', async () => {
+    const { page, errors } = await openExample('planar-2r');
+    await page.evaluate(() => {
+      const s = document.getElementById('q-slider-1') as HTMLInputElement;
+      s.value = '0.7';
+      s.dispatchEvent(new Event('input'));
+    });
+    await page.selectOption('#sim-torque', 'gravity');
+    const start = await readouts(page);
+    await page.click('#sim-play');
+    await page.waitForTimeout(500);
+    expect(await readouts(page)).toEqual(start);
+    await page.click('#sim-play');
+    await page.click('#sim-reset');
+    await page.selectOption('#sim-torque', 'zero');
+    await page.fill('#sim-qd0', '5000');
+    await page.click('#sim-play');
+    await expect
+      .poll(() => page.locator('.sim-message').textContent())
+      .toMatch(/The simulation stopped: the simulation blew up/);
+    expect(await page.locator('#sim-play').textContent()).toBe('Play');
+    // the page keeps working
+    await page.fill('#sim-qd0', '0');
+    await page.click('#sim-step');
+    expect(await page.locator('#sim-time').textContent()).toBe('t = 0.001 s');
+    expect(errors).toEqual([]);
+    await page.close();
+  });
+
+  it('a symbol without a number says so instead of simulating', async () => {
+    const { page } = await openExample('planar-2r');
+    await page.fill('#v-m1', '');
+    await expect
+      .poll(() => page.locator('.sim-message').textContent(), { timeout: 20_000 })
+      .toMatch(/values\.m1: no number for symbol "m1"|Cannot draw the arm: values\.m1/);
+    await page.close();
+  });
+});
