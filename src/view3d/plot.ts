@@ -45,10 +45,16 @@ export class LinePlot {
     let lo = Infinity;
     let hi = -Infinity;
     const first = this.t.findIndex((x) => x >= t0);
-    for (const s of this.series)
-      for (let k = first; k < s.length; k++)
-        ((lo = Math.min(lo, s[k]!)), (hi = Math.max(hi, s[k]!)));
-    if (hi - lo < 1e-12) ((hi += 1e-6), (lo -= 1e-6));
+    for (const s of this.series) {
+      for (let k = first; k < s.length; k++) {
+        lo = Math.min(lo, s[k]!);
+        hi = Math.max(hi, s[k]!);
+      }
+    }
+    if (hi - lo < 1e-12) {
+      hi += 1e-6;
+      lo -= 1e-6;
+    }
     const pad = 16;
     const x = (t: number) => pad + ((t - t0) / Math.max(1e-9, t1 - t0)) * (w - 2 * pad);
     const y = (v: number) => h - pad - ((v - lo) / (hi - lo)) * (h - 2 * pad);
