@@ -33,11 +33,12 @@ export class ArmScene {
 
   constructor(private readonly host: HTMLElement) {
     // Multisampling is what a software renderer (SwiftShader, headless) can least afford.
-    this.renderer = new THREE.WebGLRenderer({
-      antialias: !softwareRenderer(),
-      preserveDrawingBuffer: true,
-    });
-    this.renderer.setPixelRatio(Math.min(2, globalThis.devicePixelRatio || 1));
+    // and on such a renderer the canvas is drawn at a lower resolution (scaled up by CSS),
+    // so that the page keeps its frame rate while the simulation runs.
+    this.renderer = new THREE.WebGLRenderer({ antialias: !this.software });
+    this.renderer.setPixelRatio(
+      this.software ? 0.6 : Math.min(2, globalThis.devicePixelRatio || 1),
+    );
     this.renderer.setClearColor(0xf4f6f9);
     host.append(this.renderer.domElement);
     this.renderer.domElement.setAttribute(
@@ -69,6 +70,15 @@ export class ArmScene {
     this.dirty = true;
   }
 
+  private readonly software = softwareRenderer();
+
+  /** Physically based shading on a GPU; cheap Lambert shading on a software renderer. */
+  private material(p: { color: number; metalness?: number; roughness?: number }): THREE.Material {
+    return this.software
+      ? new THREE.MeshLambertMaterial({ color: p.color })
+      : new THREE.MeshStandardMaterial(p);
+  }
+
   /** Rebuilds the arm's objects for a robot (after an edit of the DH table). */
   setRobot(robot: NumericRobot): void {
     this.robot = robot;
@@ -83,13 +93,13 @@ export class ArmScene {
     }
     const s = armScale(robot);
     const r = Math.max(0.008, s * 0.025);
-    const linkMat = new THREE.MeshStandardMaterial({
+    const linkMat = this.material({
       color: 0x4a78b5,
       metalness: 0.2,
       roughness: 0.5,
     });
-    const jointMatR = new THREE.MeshStandardMaterial({ color: 0xe07a2e, roughness: 0.4 });
-    const jointMatP = new THREE.MeshStandardMaterial({ color: 0x2e9e6b, roughness: 0.4 });
+    const jointMatR = this.material({ color: 0xe07a2e, roughness: 0.4 });
+    const jointMatP = this.material({ color: 0x2e9e6b, roughness: 0.4 });
     const cyl = new THREE.CylinderGeometry(r, r, 1, 16);
     this.segments = robot.links.flatMap(() => [
       new THREE.Mesh(cyl, linkMat),
@@ -104,20 +114,20 @@ export class ArmScene {
       () =>
         new THREE.Mesh(
           new THREE.SphereGeometry(r * 1.2, 12, 8),
-          new THREE.MeshStandardMaterial({ color: 0xc0392b }),
+          this.material({ color: 0xc0392b }),
         ),
     );
     this.triads = robot.links.map((_, i) => triad(s * 0.12, `${i + 1}`));
     this.triads.unshift(triad(s * 0.12, '0'));
     const base = new THREE.Mesh(
       new THREE.CylinderGeometry(r * 4, r * 5, r * 2, 24),
-      new THREE.MeshStandardMaterial({ color: 0x555f6b }),
+      this.material({ color: 0x555f6b }),
     );
     base.rotation.x = Math.PI / 2;
     base.position.z = -r;
     this.effector = new THREE.Mesh(
       new THREE.SphereGeometry(r * 1.6, 16, 12),
-      new THREE.MeshStandardMaterial({ color: 0x8e44ad }),
+      this.material({ color: 0x8e44ad }),
     );
     this.armGroup.add(
       base,

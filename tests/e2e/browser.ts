@@ -49,7 +49,10 @@ export async function serveDist(): Promise<Site> {
     { cwd: ROOT, stdio: 'pipe' },
   );
   const url = `http://127.0.0.1:${port}/`;
-  const deadline = Date.now() + 20_000;
+  const deadline = Date.now() + 60_000;
+  let output = '';
+  child.stdout?.on('data', (d) => (output += String(d)));
+  child.stderr?.on('data', (d) => (output += String(d)));
   for (;;) {
     try {
       const r = await fetch(url);
@@ -59,7 +62,7 @@ export async function serveDist(): Promise<Site> {
     }
     if (Date.now() > deadline) {
       child.kill();
-      throw new Error('vite preview did not start');
+      throw new Error(`vite preview did not start: ${output}`);
     }
     await new Promise((r) => setTimeout(r, 100));
   }
