@@ -14,6 +14,7 @@ import { divides, exponentOf, gcdMonomial, monomialOf, quotient, type Monomial }
 import { compareLex, compareMonomialsForDisplay } from './order';
 import { Poly, type Terms } from './poly';
 import { shorterTrigForm } from './trig-forms';
+import { compactAngleSums } from './angle-sums';
 import { varInfo } from './variables';
 
 /** Polynomials with more terms than this are grouped, but not searched for factors. */
@@ -21,7 +22,7 @@ const MAX_TERMS_TO_FACTOR = 200;
 const MAX_DEPTH = 6;
 
 export function factorForDisplay(p: Poly): DExpr {
-  return factorRec(shorterTrigForm(p), 0);
+  return factorRec(shorterTrigForm(compactAngleSums(p)), 0);
 }
 
 function factorRec(p: Poly, depth: number): DExpr {

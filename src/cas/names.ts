@@ -87,6 +87,12 @@ export function varText(index: number, style: NameStyle, printers: Printers): st
   switch (v.kind) {
     case 'sin':
     case 'cos':
+      if (v.angleSum) {
+        const short = style.trig === 'short' && v.angleSum.every((j) => j < 10);
+        return short
+          ? `${v.kind === 'sin' ? 'S' : 'C'}${v.angleSum.join('')}`
+          : `${v.kind}(${v.angleSum.map((j) => `q${j}`).join(' + ')})`;
+      }
       if (v.joint !== undefined) {
         if (v.arg)
           return `${v.kind}(${offsetAngleText(`q${v.joint}`, printers.text(v.arg as Poly))})`;
@@ -109,6 +115,12 @@ export function varLatex(index: number, style: NameStyle, printers: Printers): s
   switch (v.kind) {
     case 'sin':
     case 'cos':
+      if (v.angleSum) {
+        const short = style.trig === 'short' && v.angleSum.every((j) => j < 10);
+        return short
+          ? `${v.kind === 'sin' ? 'S' : 'C'}_{${v.angleSum.join('')}}`
+          : `\\${v.kind}\\left(${v.angleSum.map((j) => `q_{${j}}`).join(' + ')}\\right)`;
+      }
       if (v.joint !== undefined) {
         if (v.arg)
           return `\\${v.kind}\\left(${offsetAngleText(`q_{${v.joint}}`, printers.latex(v.arg as Poly), true)}\\right)`;

@@ -35,6 +35,11 @@ export interface VarInfo {
   readonly arg?: Evaluable;
   /** For atoms: the function applied to arg. */
   readonly atomFn?: 'sqrt' | 'inv';
+  /**
+   * Display only: sin/cos of a sum of consecutive joint angles q_i + … + q_j (the C23 of
+   * textbooks), made by compaction for showing; never part of a canonical Poly.
+   */
+  readonly angleSum?: readonly number[];
 }
 
 export const MAX_VARIABLES = 4096;
@@ -111,6 +116,16 @@ export function trigPair(
   sin.partner = cos.index;
   cos.partner = sin.index;
   isSine[sin.index] = 1;
+  return { sin, cos };
+}
+
+/** The display-only pair sin(q_i + … + q_j), cos(q_i + … + q_j) of consecutive joints. */
+export function angleSumPair(joints: readonly number[]): { sin: VarInfo; cos: VarInfo } {
+  const name = joints.map((j) => `q${j}`).join(' + ');
+  const sin = intern({ name: `sin(${name})`, kind: 'sin', angleSum: joints });
+  const cos = intern({ name: `cos(${name})`, kind: 'cos', angleSum: joints });
+  sin.partner = cos.index;
+  cos.partner = sin.index;
   return { sin, cos };
 }
 

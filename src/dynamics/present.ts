@@ -17,9 +17,13 @@ export interface Printed {
   readonly latex: string;
 }
 
-/** S1/C1 unless the robot has a parameter with such a name. */
+/**
+ * S1, C1, C23 unless a parameter has such a name, or the arm has 10 joints or more (where
+ * S12 could be joint 12 or q1 + q2): then sin(q1), cos(q2 + q3).
+ */
 export function nameStyleFor(d: Derivation): NameStyle {
-  return { trig: d.robot.model.symbols.some((s) => /^[SC]\d+$/.test(s)) ? 'long' : 'short' };
+  const clash = d.robot.model.symbols.some((s) => /^[SC]\d+$/.test(s));
+  return { trig: clash || d.n >= 10 ? 'long' : 'short' };
 }
 
 const factored = new WeakMap<Poly, DExpr>();

@@ -9,6 +9,7 @@ import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
 import { expandDisplay, factorForDisplay } from '../../src/cas/factor';
 import { evaluateText } from '../../src/cas/nerdamer-adapter';
+import { expandAngleSums } from '../../src/cas/angle-sums';
 import { Poly } from '../../src/cas/poly';
 import { varInfo } from '../../src/cas/variables';
 import { derive, type Derivation } from '../../src/dynamics/derive';
@@ -31,6 +32,16 @@ function textValues(d: Derivation, values: Float64Array, q: number[]): Record<st
       out[`C${i}`] = values[j.slots.cos]!;
     }
     out[`q${i}`] = q[k]!; // sin(q3 + th3) is left to nerdamer
+    // angle sums of consecutive joints: C23 = cos(q2 + q3), S234 = sin(q2 + q3 + q4)
+    let sum = 0;
+    for (let j = k; j < d.n; j++) {
+      sum += q[j]!;
+      if (j > k) {
+        const name = Array.from({ length: j - k + 1 }, (_, t) => k + 1 + t).join('');
+        out[`C${name}`] = Math.cos(sum);
+        out[`S${name}`] = Math.sin(sum);
+      }
+    }
     out[`qd${i}`] = values[j.slots.qd]!;
     out[`qdd${i}`] = values[j.slots.qdd]!;
   });
@@ -65,7 +76,14 @@ function check(d: Derivation, seed: number) {
 }
 
 describe('printed text re-read by nerdamer', () => {
-  for (const file of ['stanford-1988.json', 'planar-3r.json', 'scara.json', 'cylindrical.json']) {
+  for (const file of [
+    'stanford-1988.json',
+    'planar-2r.json',
+    'planar-3r.json',
+    'scara.json',
+    'cylindrical.json',
+    'puma560.json',
+  ]) {
     it(`examples/${file}`, () =>
       check(derive(parseRobotOrThrow(JSON.parse(readFileSync(join(EX, file), 'utf8')))), 11));
   }
@@ -86,7 +104,7 @@ describe('factored display forms', () => {
     );
     const polys = [...d.D.flat(), ...d.G, ...d.christoffel[1]!.flat()];
     for (const p of polys) {
-      const back = Poly.fromTerms(expandDisplay(factorForDisplay(p)).terms);
+      const back = expandAngleSums(expandDisplay(factorForDisplay(p)));
       expect(back.equals(p)).toBe(true);
     }
   });
@@ -101,5 +119,18 @@ describe('factored display forms', () => {
     expect(report.G[1]!.text).toBe('-G*M3*S2*(Z3 + q3)');
     expect(report.D[0]![1]!.latex).toBe('-D_{2} M_{3} C_{2} \\left(Z_{3} + q_{3}\\right)');
     expect(varInfo(d.joints[1]!.slots.sin).name).toBe('sin(q2)');
+  });
+
+  it('write sums of consecutive joint angles as C23, S23 (textbook short forms)', () => {
+    const planar = buildReport(
+      derive(parseRobotOrThrow(JSON.parse(readFileSync(join(EX, 'planar-3r.json'), 'utf8')))),
+    );
+    expect(planar.G[2]!.text).toMatch(/C123/);
+    expect(planar.G[2]!.latex).toMatch(/C_\{123\}/);
+    const puma = buildReport(
+      derive(parseRobotOrThrow(JSON.parse(readFileSync(join(EX, 'puma560.json'), 'utf8')))),
+    );
+    expect(puma.G[1]!.text).toMatch(/S23/);
+    expect(puma.G[1]!.text).not.toMatch(/S2\*C3|C2\*S3/);
   });
 });
