@@ -77,11 +77,15 @@ try {
     await page.goto(`${site.url}#r=${encodeRobot(doc)}`);
     await page.waitForSelector('#sim-play:not([disabled])', { timeout: 120_000 });
     await page.click('#sim-play');
-    await page.waitForTimeout(500);
+    // the compiled code (thousands of terms in small functions) takes a few seconds of
+    // running before the JIT has optimized all of it; measure after that warm-up
+    await page.waitForTimeout(6000);
     const read = () =>
       page.evaluate('({ ...globalThis.__dynagenSim, t: performance.now() })') as Promise<{
         frames: number;
         physicsSteps: number;
+        physicsMs: number;
+        renderMs: number;
         t: number;
       }>;
     const a = await read();
@@ -90,8 +94,13 @@ try {
     const secs = (b.t - a.t) / 1000;
     const fps = (b.frames - a.frames) / secs;
     const hz = (b.physicsSteps - a.physicsSteps) / secs;
+    const perFrame = (k: 'physicsMs' | 'renderMs') =>
+      ((b[k] - a[k]) / Math.max(1, b.frames - a.frames)).toFixed(2);
     console.log(
-      `simulating the 7-joint arm (RK4, 1 ms physics step, 3-D view drawn every frame): ${fps.toFixed(1)} frames/s, ${hz.toFixed(0)} physics steps/s (targets: 60 frames/s at 1000 steps/s: ${fps >= 58 && hz >= 990 ? 'meets' : 'MISSES'})`,
+      `  per frame on the main thread: physics ${perFrame('physicsMs')} ms, WebGL draw call ${perFrame('renderMs')} ms`,
+    );
+    console.log(
+      `simulating the 7-joint arm (RK4, 1 ms physics step, 3-D view drawn every frame, after 6 s of warm-up): ${fps.toFixed(1)} frames/s, ${hz.toFixed(0)} physics steps/s (targets: 60 frames/s at 1000 steps/s: ${fps >= 58 && hz >= 990 ? 'meets' : 'MISSES'})`,
     );
     await page.close();
   }

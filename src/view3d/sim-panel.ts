@@ -21,7 +21,7 @@ import { LinePlot } from './plot';
 import { ArmScene, webglAvailable } from './scene';
 
 /** Counters for tests and benchmarks. */
-export const simStats = { frames: 0, physicsSteps: 0 };
+export const simStats = { frames: 0, physicsSteps: 0, physicsMs: 0, renderMs: 0 };
 (globalThis as Record<string, unknown>).__dynagenSim = simStats;
 
 const PHYSICS_DT = 1e-3;
@@ -425,12 +425,18 @@ export class SimPanel {
         steps = MAX_STEPS_PER_FRAME; // too slow for real time: run slower rather than freeze
         this.acc = 0;
       }
-      if (steps > 0) this.advance(steps);
+      if (steps > 0) {
+        const t0 = performance.now();
+        this.advance(steps);
+        simStats.physicsMs += performance.now() - t0;
+      }
     }
     this.last = now;
     this.qPlot.draw();
     this.ePlot.draw();
+    const t1 = performance.now();
     this.scene?.render();
+    simStats.renderMs += performance.now() - t1;
     requestAnimationFrame((t) => this.frame(t));
   }
 }
