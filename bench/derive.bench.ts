@@ -13,7 +13,7 @@ import { fileURLToPath } from 'node:url';
 import { derive, derivationSize, type Method } from '../src/dynamics/derive';
 import { buildReport } from '../src/dynamics/report';
 import { instantiate, simulationSpec } from '../src/numeric/compiled-dynamics';
-import { rnea } from '../src/numeric/newton-euler';
+import { newtonEulerModel } from '../src/numeric/forward-model';
 import { numericRobot } from '../src/numeric/numeric-robot';
 import { parseRobotOrThrow } from '../src/robot/parse';
 
@@ -130,51 +130,10 @@ function runForward(file = 'puma560.json') {
     return count / ((performance.now() - t0) / 1000);
   };
   const compiled = rate(() => c.forward(q, qd, tau, qdd));
-  // Newton-Euler forward dynamics: M by n + 1 RNEA calls (Walker & Orin method 1), then solve.
-  const zero = new Array<number>(n).fill(0);
-  const M = new Float64Array(n * n);
-  const L = new Float64Array(n * n);
-  const b = new Float64Array(n);
-  const qa = Array.from(q);
-  const qda = Array.from(qd);
-  const ne = rate(() => {
-    const h = rnea(nr, qa, qda, zero, true);
-    for (let k = 0; k < n; k++) {
-      const e = zero.slice();
-      e[k] = 1;
-      const col = rnea(nr, qa, zero, e, false);
-      for (let i = 0; i < n; i++) M[i * n + k] = col[i]!;
-    }
-    for (let i = 0; i < n; i++) b[i] = tau[i]! - h[i]!;
-    choleskyInPlace(M, L, b, n, qdd);
-  });
+  // Newton-Euler forward dynamics: M by n RNEA calls, C q̇ + G by one, then a Cholesky solve
+  const neModel = newtonEulerModel(nr);
+  const ne = rate(() => neModel.forward(q, qd, tau, qdd));
   return { compiled, ne, generated: c.generated };
-}
-
-function choleskyInPlace(
-  A: Float64Array,
-  L: Float64Array,
-  b: Float64Array,
-  n: number,
-  x: Float64Array,
-) {
-  for (let i = 0; i < n; i++) {
-    for (let j = 0; j <= i; j++) {
-      let s = A[i * n + j]!;
-      for (let k = 0; k < j; k++) s -= L[i * n + k]! * L[j * n + k]!;
-      L[i * n + j] = i === j ? Math.sqrt(s) : s / L[j * n + j]!;
-    }
-  }
-  for (let i = 0; i < n; i++) {
-    let s = b[i]!;
-    for (let k = 0; k < i; k++) s -= L[i * n + k]! * x[k]!;
-    x[i] = s / L[i * n + i]!;
-  }
-  for (let i = n - 1; i >= 0; i--) {
-    let s = x[i]!;
-    for (let k = i + 1; k < n; k++) s -= L[k * n + i]! * x[k]!;
-    x[i] = s / L[i * n + i]!;
-  }
 }
 
 const argv = process.argv.slice(2);

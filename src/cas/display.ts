@@ -76,6 +76,17 @@ function negate(d: DExpr): DExpr {
   return mul(Rational.MINUS_ONE, [d]);
 }
 
+/** a + b - c: each term printed by `go` without its sign, the sign as the operator. */
+function signedSum(terms: readonly DExpr[], go: (e: DExpr) => string): string {
+  return terms
+    .map((t, i) => {
+      const s = sign(t);
+      const body = go(s < 0 ? negate(t) : t);
+      return i === 0 ? (s < 0 ? `-${body}` : body) : s < 0 ? ` - ${body}` : ` + ${body}`;
+    })
+    .join('');
+}
+
 /** Plain text, parseable by nerdamer and by most CAS: `2*m2*a2*C2 - Ixx3*S2^2`. */
 export function toText(d: DExpr, style: NameStyle = DEFAULT_STYLE): string {
   const printers = makePrinters(style);
@@ -90,13 +101,7 @@ export function toText(d: DExpr, style: NameStyle = DEFAULT_STYLE): string {
       case 'pow':
         return `(${go(e.base)})^${e.exp}`;
       case 'add':
-        return e.terms
-          .map((t, i) => {
-            const s = sign(t);
-            const body = go(s < 0 ? negate(t) : t);
-            return i === 0 ? (s < 0 ? `-${body}` : body) : s < 0 ? ` - ${body}` : ` + ${body}`;
-          })
-          .join('');
+        return signedSum(e.terms, go);
       case 'mul': {
         const parts = e.factors.map((f) => (f.t === 'add' ? `(${go(f)})` : go(f)));
         const a = e.c.abs();
@@ -122,13 +127,7 @@ export function toLatex(d: DExpr, style: NameStyle = DEFAULT_STYLE): string {
       case 'pow':
         return `\\left(${go(e.base)}\\right)^{${e.exp}}`;
       case 'add':
-        return e.terms
-          .map((t, i) => {
-            const s = sign(t);
-            const body = go(s < 0 ? negate(t) : t);
-            return i === 0 ? (s < 0 ? `-${body}` : body) : s < 0 ? ` - ${body}` : ` + ${body}`;
-          })
-          .join('');
+        return signedSum(e.terms, go);
       case 'mul': {
         const parts = e.factors.map((f) => (f.t === 'add' ? `\\left(${go(f)}\\right)` : go(f)));
         const a = e.c.abs();

@@ -10,6 +10,7 @@ import { fillDerivedValues } from '../cas/variables';
 import { derive, type Derivation } from '../dynamics/derive';
 import { substituteValues } from '../robot/substitute-values';
 import type { RobotModel } from '../robot/types';
+import type { ForwardModel } from './forward-model';
 import { compilePolys, evaluatorFromSource, generateSource, type CompiledFn } from './compile';
 import { jointOffsets, parameterValues, setJointValues } from './state-values';
 
@@ -28,7 +29,8 @@ export interface DynamicsSpec {
   readonly offsets: readonly number[];
 }
 
-export interface CompiledDynamics {
+/** The compiled equations: a ForwardModel (forward, gravity, energy) plus `evaluate`. */
+export interface CompiledDynamics extends ForwardModel {
   readonly n: number;
   readonly generated: boolean;
   /** Writes D (row-major n×n), C q̇ and G at (q, q̇) into the given arrays. */
@@ -39,17 +41,6 @@ export interface CompiledDynamics {
     Cqd: Float64Array,
     G: Float64Array,
   ): void;
-  /** q̈ = D⁻¹ (τ − C q̇ − G); throws SingularInertiaError if D is not positive definite. */
-  forward(
-    q: ArrayLike<number>,
-    qd: ArrayLike<number>,
-    tau: ArrayLike<number>,
-    qdd: Float64Array,
-  ): void;
-  /** G(q) into `G` (gravity compensation). */
-  gravity(q: ArrayLike<number>, G: Float64Array): void;
-  /** Kinetic and potential energy: ½ q̇ᵀ D q̇ and V(q). */
-  energy(q: ArrayLike<number>, qd: ArrayLike<number>): { kinetic: number; potential: number };
 }
 
 /** D (upper triangle, row by row), C q̇, G, then V. */
