@@ -18,7 +18,7 @@ import { cellErrors, toJson, toRobotDoc, type RobotDoc } from './form-model';
 import { FormView } from './form-view';
 import { readLocation, writeLocation } from './url-state';
 import { parseRobot } from '../robot/parse';
-import { SimPanel } from '../view3d/sim-panel';
+import type { SimPanel } from '../view3d/sim-panel';
 
 const $ = <T extends HTMLElement>(id: string) => document.getElementById(id) as T;
 
@@ -32,17 +32,47 @@ const STAGE_LABEL: Record<string, string> = {
   simplification: 'simplification',
 };
 
-/** The 3-D view and simulation follow the editor and the derivations. */
-function connectSimulation(panel: SimPanel) {
-  return {
-    onDocChange(doc: RobotDoc): void {
+/**
+ * The 3-D view and simulation follow the editor and the derivations. three.js is loaded
+ * after the page is up (its own chunk), so it does not delay the form and the equations;
+ * until then only the latest document and derivation are kept.
+ */
+function connectSimulation(host: HTMLElement) {
+  let panel: SimPanel | undefined;
+  let doc: RobotDoc | undefined;
+  let result: DeriveResult | undefined;
+  const apply = () => {
+    if (!panel) return;
+    if (doc) {
       const r = parseRobot(toJson(doc));
       if (r.ok) panel.setModel(r.robot);
       panel.setDynamics(undefined, 'the equations are being derived…');
-    },
-    onDerived(result: DeriveResult): void {
+      doc = undefined;
+    }
+    if (result) {
       if (result.dynamics.ok) panel.setDynamics(result.dynamics.spec);
       else panel.setDynamics(undefined, result.dynamics.error.message);
+      result = undefined;
+    }
+  };
+  host.textContent = 'Loading the 3-D view…';
+  void import('../view3d/sim-panel')
+    .then((m) => {
+      panel = new m.SimPanel(host);
+      apply();
+    })
+    .catch((e: unknown) => {
+      host.textContent = `The 3-D view could not be loaded: ${(e as Error).message}`;
+    });
+  return {
+    onDocChange(d: RobotDoc): void {
+      doc = d;
+      result = undefined;
+      apply();
+    },
+    onDerived(r: DeriveResult): void {
+      result = r;
+      apply();
     },
   };
 }
@@ -58,7 +88,7 @@ function start(): void {
   const exampleSel = $<HTMLSelectElement>('example');
   const equations = new EquationsView($('equations'));
   const client = new DerivationClient(browserWorkerFactory());
-  const hooks = connectSimulation(new SimPanel($('view3d')));
+  const hooks = connectSimulation($('view3d'));
 
   let initial: RobotDoc = toRobotDoc(DEFAULT_EXAMPLE.doc);
   const fromUrl = readLocation(location.hash);
