@@ -26,10 +26,10 @@ try {
   const loads: number[] = [];
   for (let k = 0; k < 5; k++) {
     const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
-    const t0 = Date.now();
     await page.goto(site.url);
     await page.waitForSelector('body[data-ready="true"]');
-    loads.push(Date.now() - t0);
+    // the page's own clock: from navigation start to the form working
+    loads.push(Number(await page.evaluate('document.body.dataset.readyAt')));
     await page.close();
   }
   console.log(

@@ -56,14 +56,18 @@ function connectSimulation(host: HTMLElement) {
     }
   };
   host.textContent = 'Loading the 3-D view…';
-  void import('../view3d/sim-panel')
-    .then((m) => {
-      panel = new m.SimPanel(host);
-      apply();
-    })
-    .catch((e: unknown) => {
-      host.textContent = `The 3-D view could not be loaded: ${(e as Error).message}`;
-    });
+  const load = () =>
+    void import('../view3d/sim-panel')
+      .then((m) => {
+        panel = new m.SimPanel(host);
+        apply();
+      })
+      .catch((e: unknown) => {
+        host.textContent = `The 3-D view could not be loaded: ${(e as Error).message}`;
+      });
+  // after the form and the first equations have had the main thread
+  if ('requestIdleCallback' in globalThis) requestIdleCallback(load, { timeout: 1500 });
+  else setTimeout(load, 300);
   return {
     onDocChange(d: RobotDoc): void {
       doc = d;
@@ -203,6 +207,7 @@ function start(): void {
   hooks.onDocChange(form.current);
   runDerive();
   document.body.dataset.ready = 'true';
+  document.body.dataset.readyAt = String(Math.round(performance.now()));
 }
 
 start();
