@@ -4,7 +4,7 @@
  * downloads are impossible here, so the system browser is used).
  */
 import { spawn, type ChildProcess } from 'node:child_process';
-import { existsSync } from 'node:fs';
+import { existsSync, mkdirSync } from 'node:fs';
 import { createServer } from 'node:net';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -92,4 +92,23 @@ export async function launch(): Promise<Browser> {
       '--enable-unsafe-swiftshader',
     ],
   });
+}
+
+/** beforeAll/afterAll for a test file: the served site and a browser, shared by its tests. */
+export function useBrowser(hooks: {
+  beforeAll: (f: () => Promise<void>) => void;
+  afterAll: (f: () => Promise<void>) => void;
+}): { site: () => Site; browser: () => Browser } {
+  let site: Site | undefined;
+  let browser: Browser | undefined;
+  hooks.beforeAll(async () => {
+    site = await serveDist();
+    browser = await launch();
+    mkdirSync(SCREENSHOTS, { recursive: true });
+  });
+  hooks.afterAll(async () => {
+    await browser?.close();
+    await site?.stop();
+  });
+  return { site: () => site!, browser: () => browser! };
 }

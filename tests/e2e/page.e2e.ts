@@ -2,39 +2,27 @@
  * The page in real headless Chromium: examples, editing, errors, sharing, hostile links,
  * cancellation; a screenshot of the main view is kept under tests/e2e/__screenshots__/.
  */
-import { mkdirSync, readFileSync } from 'node:fs';
+import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
-import type { Browser, Page } from 'playwright-core';
+import type { Page } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { encodeRobot } from '../../src/robot/url-codec';
-import { launch, ROOT, SCREENSHOTS, serveDist, type Site } from './browser';
+import { ROOT, SCREENSHOTS, useBrowser } from './browser';
 
-let site: Site;
-let browser: Browser;
-
-beforeAll(async () => {
-  site = await serveDist();
-  browser = await launch();
-  mkdirSync(SCREENSHOTS, { recursive: true });
-});
-
-afterAll(async () => {
-  await browser?.close();
-  await site?.stop();
-});
+const env = useBrowser({ beforeAll, afterAll });
 
 async function open(
   hash = '',
   viewport = { width: 1280, height: 800 },
 ): Promise<{ page: Page; errors: string[] }> {
-  const page = await browser.newPage({ viewport });
+  const page = await env.browser().newPage({ viewport });
   const errors: string[] = [];
   page.on('pageerror', (e) => errors.push(e.message));
   page.on('dialog', (d) => {
     errors.push(`dialog: ${d.message()}`);
     void d.dismiss();
   });
-  await page.goto(site.url + hash);
+  await page.goto(env.site().url + hash);
   await page.waitForSelector('body[data-ready="true"]');
   return { page, errors };
 }
@@ -127,7 +115,7 @@ describe('the page', () => {
     await page.fill('#f-links-0-a', 'l1 + 0.1');
     await page.waitForFunction(() => location.hash.startsWith('#r=1.'));
     const url = await page.evaluate(() => location.href);
-    const again = await browser.newPage();
+    const again = await env.browser().newPage();
     await again.goto(url);
     await again.waitForSelector('body[data-ready="true"]');
     expect(await again.locator('#f-links-0-a').inputValue()).toBe('l1 + 0.1');

@@ -1,31 +1,18 @@
 /** The arm and its simulation in headless Chromium: play, see it move, pause, see it stop. */
-import { mkdirSync } from 'node:fs';
 import { join } from 'node:path';
-import type { Browser, Page } from 'playwright-core';
+import type { Page } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { launch, SCREENSHOTS, serveDist, type Site } from './browser';
+import { SCREENSHOTS, useBrowser } from './browser';
 
-let site: Site;
-let browser: Browser;
-
-beforeAll(async () => {
-  site = await serveDist();
-  browser = await launch();
-  mkdirSync(SCREENSHOTS, { recursive: true });
-});
-
-afterAll(async () => {
-  await browser?.close();
-  await site?.stop();
-});
+const env = useBrowser({ beforeAll, afterAll });
 
 const readouts = (page: Page) => page.locator('.slider output').allTextContents();
 
 async function openExample(id: string): Promise<{ page: Page; errors: string[] }> {
-  const page = await browser.newPage({ viewport: { width: 1280, height: 1100 } });
+  const page = await env.browser().newPage({ viewport: { width: 1280, height: 1100 } });
   const errors: string[] = [];
   page.on('pageerror', (e) => errors.push(e.message));
-  await page.goto(site.url);
+  await page.goto(env.site().url);
   await page.waitForFunction(() => Number(document.body.dataset.derived ?? 0) > 0);
   await page.selectOption('#example', id);
   await page.waitForFunction(() => Number(document.body.dataset.derived ?? 0) > 1, undefined, {

@@ -1,8 +1,13 @@
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
-import { derive } from '../../src/dynamics/derive';
-import { compileDynamics, instantiate, simulationSpec } from '../../src/numeric/compiled-dynamics';
+import { derive, type Derivation } from '../../src/dynamics/derive';
+import {
+  compileDynamics,
+  instantiate,
+  simulationSpec,
+  type CompiledDynamics,
+} from '../../src/numeric/compiled-dynamics';
 import { evaluateDerivation } from '../../src/numeric/evaluate-derivation';
 import { newtonEulerDynamics } from '../../src/numeric/newton-euler';
 import { numericRobot } from '../../src/numeric/numeric-robot';
@@ -12,29 +17,35 @@ import { randomRobot, randomState } from '../helpers/random-robot';
 
 const EX = join(__dirname, '../../examples');
 
+/** The compiled D, C q̇, G at a state against exact evaluation of the derivation, to 1e-12. */
+function expectMatchesExact(
+  c: CompiledDynamics,
+  d: Derivation,
+  s: { q: number[]; qd: number[]; qdd: number[] },
+): void {
+  const n = d.n;
+  const [D, Cqd, G] = [new Float64Array(n * n), new Float64Array(n), new Float64Array(n)];
+  c.evaluate(s.q, s.qd, D, Cqd, G);
+  const ref = evaluateDerivation(d, s);
+  const scale = Math.max(
+    1,
+    ...ref.M.flat().map(Math.abs),
+    ...ref.G.map(Math.abs),
+    ...ref.Cqd.map(Math.abs),
+  );
+  ref.G.forEach((g, i) => expect(Math.abs(G[i]! - g)).toBeLessThan(1e-12 * scale));
+  ref.Cqd.forEach((x, i) => expect(Math.abs(Cqd[i]! - x)).toBeLessThan(1e-12 * scale));
+  ref.M.flat().forEach((x, k) => expect(Math.abs(D[k]! - x)).toBeLessThan(1e-12 * scale));
+}
+
 describe('compiled dynamics for simulation (numbers substituted first)', () => {
   for (const f of ['puma560-symbolic.json', 'panda7-symbolic.json', 'stanford-1988.json']) {
     it(`${f}: agrees with exact evaluation of the symbolic equations to 1e-12`, () => {
       const model = parseRobotOrThrow(JSON.parse(readFileSync(join(EX, f), 'utf8')));
       const d = derive(model);
       const c = instantiate(simulationSpec(model));
-      const n = d.n;
       const r = rng(9);
-      const [D, Cqd, G] = [new Float64Array(n * n), new Float64Array(n), new Float64Array(n)];
-      for (let t = 0; t < 3; t++) {
-        const s = randomState(r, n);
-        c.evaluate(s.q, s.qd, D, Cqd, G);
-        const ref = evaluateDerivation(d, s);
-        const scale = Math.max(
-          1,
-          ...ref.M.flat().map(Math.abs),
-          ...ref.G.map(Math.abs),
-          ...ref.Cqd.map(Math.abs),
-        );
-        ref.G.forEach((g, i) => expect(Math.abs(G[i]! - g)).toBeLessThan(1e-12 * scale));
-        ref.Cqd.forEach((x, i) => expect(Math.abs(Cqd[i]! - x)).toBeLessThan(1e-12 * scale));
-        ref.M.flat().forEach((x, k) => expect(Math.abs(D[k]! - x)).toBeLessThan(1e-12 * scale));
-      }
+      for (let t = 0; t < 3; t++) expectMatchesExact(c, d, randomState(r, d.n));
     });
   }
 });
@@ -56,23 +67,9 @@ describe('compiled dynamics', () => {
         expect(c.generated).toBe(!interpret);
         const r = rng(3);
         const n = d.n;
-        const [D, Cqd, G] = [new Float64Array(n * n), new Float64Array(n), new Float64Array(n)];
         for (let t = 0; t < 3; t++) {
           const s = randomState(r, n);
-          c.evaluate(s.q, s.qd, D, Cqd, G);
-          const ref = evaluateDerivation(d, s);
-          const scale = Math.max(
-            1,
-            ...ref.M.flat().map(Math.abs),
-            ...ref.G.map(Math.abs),
-            ...ref.Cqd.map(Math.abs),
-          );
-          for (let i = 0; i < n; i++) {
-            expect(Math.abs(G[i]! - ref.G[i]!)).toBeLessThan(1e-12 * scale);
-            expect(Math.abs(Cqd[i]! - ref.Cqd[i]!)).toBeLessThan(1e-12 * scale);
-            for (let k = 0; k < n; k++)
-              expect(Math.abs(D[i * n + k]! - ref.M[i]![k]!)).toBeLessThan(1e-12 * scale);
-          }
+          expectMatchesExact(c, d, s);
           // forward dynamics inverts Newton-Euler: τ(q, q̇, q̈) → q̈
           const nr = numericRobot(model);
           const tau = newtonEulerDynamics(nr, s.q, s.qd, s.qdd).tau;
