@@ -47,6 +47,7 @@ export class SimPanel {
   private readonly ePlot: LinePlot;
   private nextSample = 0;
   private lastText = 0;
+  private lastPlot = 0;
 
   constructor(private readonly host: HTMLElement) {
     const view = el('div', { class: 'canvas-host' });
@@ -432,8 +433,12 @@ export class SimPanel {
       }
     }
     this.last = now;
-    this.qPlot.draw();
-    this.ePlot.draw();
+    // the plots scroll slowly: redrawing them at the text rate is enough
+    if (now - this.lastPlot > TEXT_INTERVAL_MS / 2) {
+      this.lastPlot = now;
+      this.qPlot.draw();
+      this.ePlot.draw();
+    }
     const t1 = performance.now();
     this.scene?.render();
     simStats.renderMs += performance.now() - t1;
