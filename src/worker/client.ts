@@ -60,15 +60,14 @@ export class DerivationClient {
         this.ensureWorker().postMessage(request);
       } else {
         // Fallback: in the page, after the current frame; cancellation is polled.
-        setTimeout(
-          () =>
-            handleRequest(
-              request,
-              (r) => this.receive(r),
-              () => this.cancelledInline.has(id),
-            ),
-          0,
-        );
+        setTimeout(() => {
+          handleRequest(
+            request,
+            (r) => this.receive(r),
+            () => this.cancelledInline.has(id),
+          );
+          this.cancelledInline.delete(id); // finished (or stopped): forget it
+        }, 0);
       }
     });
   }
@@ -129,7 +128,6 @@ export class DerivationClient {
       p.resolve(r);
     } else {
       this.pending = undefined;
-      this.cancelledInline.delete(p.id);
       p.reject(new DerivationError(r.error));
     }
   }
