@@ -180,11 +180,3 @@ export function reduceMonomial(m: Monomial): Array<[Monomial, bigint]> {
   }
   return [[m, 1n]];
 }
-
-/** Calls f(index, exponent) for each factor. */
-export function forEachFactor(m: Monomial, f: (index: number, exponent: number) => void): void {
-  for (let k = 0; k < m.length; k++) {
-    const x = m.charCodeAt(k);
-    f(x >> 4, x & 15);
-  }
-}

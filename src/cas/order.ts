@@ -3,7 +3,7 @@
  * velocities, joint sines/cosines, prismatic q) after the parameters inside a product,
  * and terms sorted by degree, then alphabetically, so output is stable and readable.
  */
-import type { Monomial } from './monomial';
+import { degree, type Monomial } from './monomial';
 import { varInfo } from './variables';
 
 const KIND_RANK: Record<string, number> = {
@@ -62,10 +62,8 @@ function computeSortKey(m: Monomial): string {
 }
 
 export function compareMonomialsForDisplay(a: Monomial, b: Monomial): number {
-  let da = 0;
-  let db = 0;
-  for (let k = 0; k < a.length; k++) da += a.charCodeAt(k) & 15;
-  for (let k = 0; k < b.length; k++) db += b.charCodeAt(k) & 15;
+  const da = degree(a);
+  const db = degree(b);
   if (da !== db) return db - da;
   const ka = sortKey(a);
   const kb = sortKey(b);

@@ -8,7 +8,6 @@
  */
 import { Rational } from './rational';
 import {
-  degree,
   divideByVariable,
   exponentOf,
   factorAt,
@@ -225,13 +224,6 @@ export class Poly implements Evaluable {
     for (const m of this.terms.keys())
       for (let k = 0; k < m.length; k++) out.add(m.charCodeAt(k) >> 4);
     return out;
-  }
-
-  /** The largest total degree of a term. */
-  totalDegree(): number {
-    let d = 0;
-    for (const m of this.terms.keys()) d = Math.max(d, degree(m));
-    return d;
   }
 }
 

@@ -30,10 +30,6 @@ export function vadd(a: Vec3, b: Vec3): Vec3 {
   return [a[0].add(b[0]), a[1].add(b[1]), a[2].add(b[2])];
 }
 
-export function vdot(a: Vec3, b: Vec3): Poly {
-  return dot(a, b);
-}
-
 /** a × b */
 export function cross(a: Vec3, b: Vec3): Vec3 {
   return [
@@ -41,10 +37,6 @@ export function cross(a: Vec3, b: Vec3): Vec3 {
     dot([a[2], a[0].neg()], [b[0], b[2]]),
     dot([a[0], a[1].neg()], [b[1], b[0]]),
   ];
-}
-
-export function isZeroVec(a: Vec3): boolean {
-  return a[0].isZero() && a[1].isZero() && a[2].isZero();
 }
 
 /** R v */
@@ -75,12 +67,4 @@ export function matMul(A: Mat3, B: Mat3): Mat3 {
 /** T_a T_b = [[Ra Rb, Ra pb + pa], [0, 1]] */
 export function compose(a: Transform, b: Transform): Transform {
   return { R: matMul(a.R, b.R), p: vadd(matVec(a.R, b.p), a.p) };
-}
-
-export function mapVec(v: Vec3, f: (p: Poly) => Poly): Vec3 {
-  return [f(v[0]), f(v[1]), f(v[2])];
-}
-
-export function mapMat(m: Mat3, f: (p: Poly) => Poly): Mat3 {
-  return [mapVec(m[0], f), mapVec(m[1], f), mapVec(m[2], f)];
 }

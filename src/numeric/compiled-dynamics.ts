@@ -53,11 +53,15 @@ function outputs(d: Derivation): Poly[] {
 
 /** Throws RobotConfigError naming `values.X` when a symbol has no number. */
 export function dynamicsSpec(d: Derivation): DynamicsSpec {
+  return { ...stateLayout(d), source: generateSource(outputs(d)) };
+}
+
+/** Everything of a spec but the source: the value vector, joint slots and offsets. */
+function stateLayout(d: Derivation): Omit<DynamicsSpec, 'source'> {
   const values = parameterValues(d.robot.model);
   fillDerivedValues(values);
   return {
     n: d.n,
-    source: generateSource(outputs(d)),
     values: Array.from(values, (x) => (Number.isNaN(x) ? 0 : x)),
     slots: d.joints.map((j) => ({ ...j.slots })),
     offsets: Array.from(jointOffsets(d.joints, values)),
@@ -68,11 +72,10 @@ export function compileDynamics(
   d: Derivation,
   options: { interpret?: boolean } = {},
 ): CompiledDynamics {
-  const spec = dynamicsSpec(d);
   if (options.interpret) {
-    return build(spec, compilePolys(outputs(d), { interpret: true }).fn, false);
+    return build(stateLayout(d), compilePolys(outputs(d), { interpret: true }).fn, false);
   }
-  return instantiate(spec);
+  return instantiate(dynamicsSpec(d));
 }
 
 /** Builds the functions from a spec (generated code; the interpreter needs the Polys). */
@@ -81,7 +84,11 @@ export function instantiate(spec: DynamicsSpec): CompiledDynamics {
   return build(spec, evaluatorFromSource(spec.source), true);
 }
 
-function build(spec: DynamicsSpec, fn: CompiledFn, generated: boolean): CompiledDynamics {
+function build(
+  spec: Omit<DynamicsSpec, 'source'>,
+  fn: CompiledFn,
+  generated: boolean,
+): CompiledDynamics {
   const n = spec.n;
   const values = Float64Array.from(spec.values);
   const offsets = Float64Array.from(spec.offsets);

@@ -4,9 +4,8 @@
  * and, as the independent reference, numeric Newton-Euler (M by columns, then a solve).
  */
 import { choleskySolve } from './compiled-dynamics';
-import { rnea } from './newton-euler';
+import { linkTransformN, rnea } from './newton-euler';
 import type { NumericRobot } from './numeric-robot';
-import { linkTransformN } from './newton-euler';
 
 export interface ForwardModel {
   readonly n: number;

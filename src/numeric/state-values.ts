@@ -3,7 +3,7 @@
  * robot parameters from `values`, s_i = sin q_i, c_i = cos q_i, prismatic q_i, q̇_i, q̈_i,
  * then the derived variables (constant sines/cosines, atoms, π).
  */
-import { fillDerivedValues, findVar, variableCount, varInfo } from '../cas/variables';
+import { fillDerivedValues, findVar, variableCount } from '../cas/variables';
 import type { Derivation } from '../dynamics/derive';
 import type { JointSymbols } from '../dynamics/joint';
 import { RobotConfigError, type RobotModel } from '../robot/types';
@@ -65,11 +65,4 @@ export function stateValues(d: Derivation, state: JointState): Float64Array {
   fillDerivedValues(values);
   setJointValues(values, d.joints, state, jointOffsets(d.joints, values));
   return values;
-}
-
-/** Names of variables whose value is still NaN among those given (for messages). */
-export function unsetVariables(values: Float64Array, indices: Iterable<number>): string[] {
-  const out: string[] = [];
-  for (const i of indices) if (Number.isNaN(values[i]!)) out.push(varInfo(i).name);
-  return out;
 }

@@ -244,8 +244,3 @@ function kindOf(x: unknown): string {
   if (Array.isArray(x)) return 'an array';
   return `a ${typeof x}`;
 }
-
-/** The symbols without a number in `values`: what must be supplied before evaluating. */
-export function missingValues(robot: RobotModel): string[] {
-  return robot.symbols.filter((s) => !Object.prototype.hasOwnProperty.call(robot.values, s));
-}

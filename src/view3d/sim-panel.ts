@@ -369,7 +369,7 @@ export class SimPanel {
     const scale = Math.max(Math.abs(this.e0), 1e-9);
     this.maxDrift = Math.max(this.maxDrift, Math.abs(e - this.e0) / scale);
     if (performance.now() - this.lastText < TEXT_INTERVAL_MS && this.playing) return;
-    this.els.drift.textContent = `energy ${e.toPrecision(8)} J; largest relative drift from the start ${this.maxDrift.toExponential(2)}${this.els.torque.value === 'zero' && this.list(this.els.friction, 'friction')?.every((b) => b === 0) ? ' (τ = 0, no friction: energy should be conserved)' : ''}`;
+    this.els.drift.textContent = `energy ${e.toPrecision(8)} J; largest relative drift from the start ${this.maxDrift.toExponential(2)}${sim.options.torque === 'zero' && (sim.options.friction ?? []).every((b) => b === 0) ? ' (τ = 0, no friction: energy should be conserved)' : ''}`;
   }
 
   private advance(steps: number): void {
