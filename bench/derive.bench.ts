@@ -119,21 +119,30 @@ function runForward(file = 'puma560.json') {
   const qd = Float64Array.from({ length: n }, (_, i) => 0.2 - 0.05 * i);
   const tau = new Float64Array(n);
   const qdd = new Float64Array(n);
-  const rate = (f: () => void) => {
-    for (let k = 0; k < 2000; k++) f();
+  /** Evaluations per second over `ms` of calling f. */
+  const during = (f: () => void, ms: number) => {
     let count = 0;
     const t0 = performance.now();
-    while (performance.now() - t0 < 1000) {
-      for (let k = 0; k < 1000; k++) f();
-      count += 1000;
+    while (performance.now() - t0 < ms) {
+      for (let k = 0; k < 50; k++) f();
+      count += 50;
     }
     return count / ((performance.now() - t0) / 1000);
   };
+  // the JIT needs a while for thousands of terms of straight-line code: the first half
+  // second is reported, then 3 s of warm-up, then 2 s measured
+  let coldRate = 0;
+  const rate = (f: () => void) => {
+    coldRate = during(f, 500);
+    during(f, 3000);
+    return during(f, 2000);
+  };
   const compiled = rate(() => c.forward(q, qd, tau, qdd));
+  const compiledCold = coldRate;
   // Newton-Euler forward dynamics: M by n RNEA calls, C q̇ + G by one, then a Cholesky solve
   const neModel = newtonEulerModel(nr);
   const ne = rate(() => neModel.forward(q, qd, tau, qdd));
-  return { compiled, ne, generated: c.generated };
+  return { compiled, compiledCold, ne, generated: c.generated };
 }
 
 const argv = process.argv.slice(2);
@@ -216,6 +225,6 @@ if (ci >= 0) {
     `  compiled closed form: ${Math.round(f7.compiled).toLocaleString('en')} evaluations/s; numeric Newton-Euler: ${Math.round(f7.ne).toLocaleString('en')} evaluations/s; ratio ${(f7.compiled / f7.ne).toFixed(2)}`,
   );
   console.log(
-    `  (RK4 at 1 kHz needs 4,000 evaluations/s: ${(f7.compiled / 4000).toFixed(0)}x headroom)`,
+    `  (RK4 at 1 kHz needs 4,000 evaluations/s: ${(f7.compiled / 4000).toFixed(0)}x headroom; in the first 0.5 s, before the JIT has optimized the code: ${Math.round(f7.compiledCold).toLocaleString('en')} evaluations/s)`,
   );
 }

@@ -11,13 +11,13 @@ import type { JointSymbols } from './joint';
 import type { RunControl } from './progress';
 import { tick } from './progress';
 
-export function christoffelSymbols(
+/** dD[k][i][j] = ∂D_ij/∂q_k (symmetric in i, j; the same Poly object at [i][j] and [j][i]). */
+export function massMatrixDerivatives(
   D: readonly (readonly Poly[])[],
   joints: readonly JointSymbols[],
   control?: RunControl,
 ): Poly[][][] {
   const n = D.length;
-  // dD[k][i][j] = ∂D_ij/∂q_k (i ≤ j stored, symmetric)
   const dD: Poly[][][] = [];
   for (let k = 0; k < n; k++) {
     tick(control, 'christoffel', k, 2 * n);
@@ -31,6 +31,16 @@ export function christoffelSymbols(
     }
     dD.push(rows);
   }
+  return dD;
+}
+
+export function christoffelSymbols(
+  D: readonly (readonly Poly[])[],
+  joints: readonly JointSymbols[],
+  control?: RunControl,
+): Poly[][][] {
+  const n = D.length;
+  const dD = massMatrixDerivatives(D, joints, control);
   const c: Poly[][][] = [];
   for (let i = 0; i < n; i++) {
     tick(control, 'christoffel', n + i, 2 * n);

@@ -6,14 +6,19 @@
  * Where the Function constructor is unavailable (a strict Content-Security-Policy), an
  * interpreter over the same flat arrays is used instead.
  */
+import type { Monomial } from '../cas/monomial';
 import type { Poly } from '../cas/poly';
+import type { Rational } from '../cas/rational';
 
 export type CompiledFn = (values: ArrayLike<number>, out: Float64Array) => void;
 
+/** Groups of outputs, each compiled to its own evaluator writing `o[0…]` of that group. */
+export type PolyGroups = readonly (readonly Poly[])[];
+
 export interface CompiledPolys {
-  readonly size: number;
-  readonly fn: CompiledFn;
-  /** Whether `fn` is generated code (true) or the interpreter (false). */
+  /** One evaluator per group, in order. */
+  readonly fns: readonly CompiledFn[];
+  /** Whether `fns` are generated code (true) or the interpreter (false). */
   readonly generated: boolean;
 }
 
@@ -80,74 +85,79 @@ function literal(x: number): string {
 /** Terms per generated chunk: small enough for the JIT to optimize each function. */
 const CHUNK_TERMS = 300;
 
+/** Source of one chunk function: loads the variables it uses, computes each power once. */
+function chunkSource(name: string, entries: readonly (readonly [Monomial, Rational])[]): string {
+  const used = new Set<number>();
+  const powers = new Map<string, string>();
+  const factor = (index: number, e: number): string => {
+    used.add(index);
+    if (e === 1) return `x${index}`;
+    const key = `${index}_${e}`;
+    if (!powers.has(key))
+      powers.set(key, `const p${key} = ${Array(e).fill(`x${index}`).join('*')};`);
+    return `p${key}`;
+  };
+  const terms: string[] = [];
+  for (const [m, c] of entries) {
+    const fs: string[] = [];
+    for (let j = 0; j < m.length; j++) {
+      const x = m.charCodeAt(j);
+      fs.push(factor(x >> 4, x & 15));
+    }
+    const cn = c.toNumber();
+    terms.push(
+      fs.length === 0 ? literal(cn) : cn === 1 ? fs.join('*') : `${literal(cn)}*${fs.join('*')}`,
+    );
+  }
+  const loads = [...used].sort((a, b) => a - b).map((i) => `const x${i} = v[${i}];`);
+  return `function ${name}(v) {\n${[...loads, ...powers.values()].join('\n')}\nreturn ${terms.join(' + ')};\n}`;
+}
+
 /**
- * Source of a factory that returns the evaluator `(v, o) => void`. Each output is a sum
- * of chunk functions of at most CHUNK_TERMS terms (a single function of 10⁴ terms is never
- * optimized by the JIT: one such function ran 30 times slower); a chunk loads the
- * variables it uses and computes each power once.
+ * Source of a factory that returns one evaluator `(v, o) => void` per group. Each output
+ * is a sum of chunk functions of at most CHUNK_TERMS terms (a single function of 10⁴ terms
+ * is never optimized by the JIT: one such function ran 30 times slower). A Poly that
+ * appears in several groups (the same object) shares its chunks.
  */
-export function generateSource(polys: readonly Poly[]): string {
+export function generateSource(groups: PolyGroups): string {
   const chunks: string[] = [];
-  const outputs: string[] = [];
-  polys.forEach((p, k) => {
+  const sums = new Map<Poly, string>();
+  const sum = (p: Poly): string => {
+    const known = sums.get(p);
+    if (known !== undefined) return known;
     const entries = [...p.terms];
     const names: string[] = [];
     for (let start = 0; start < entries.length; start += CHUNK_TERMS) {
-      const used = new Set<number>();
-      const powers = new Map<string, string>();
-      const factor = (index: number, e: number): string => {
-        used.add(index);
-        if (e === 1) return `x${index}`;
-        const key = `${index}_${e}`;
-        if (!powers.has(key))
-          powers.set(key, `const p${key} = ${Array(e).fill(`x${index}`).join('*')};`);
-        return `p${key}`;
-      };
-      const terms: string[] = [];
-      for (const [m, c] of entries.slice(start, start + CHUNK_TERMS)) {
-        const fs: string[] = [];
-        for (let j = 0; j < m.length; j++) {
-          const x = m.charCodeAt(j);
-          fs.push(factor(x >> 4, x & 15));
-        }
-        const cn = c.toNumber();
-        terms.push(
-          fs.length === 0
-            ? literal(cn)
-            : cn === 1
-              ? fs.join('*')
-              : `${literal(cn)}*${fs.join('*')}`,
-        );
-      }
-      const loads = [...used].sort((a, b) => a - b).map((i) => `const x${i} = v[${i}];`);
       const name = `c${chunks.length}`;
-      chunks.push(
-        `function ${name}(v) {\n${[...loads, ...powers.values()].join('\n')}\nreturn ${terms.join(' + ')};\n}`,
-      );
+      chunks.push(chunkSource(name, entries.slice(start, start + CHUNK_TERMS)));
       names.push(`${name}(v)`);
     }
-    outputs.push(`o[${k}] = ${names.length ? names.join(' + ') : '0'};`);
-  });
-  return `'use strict';\n${chunks.join('\n')}\nreturn function evaluate(v, o) {\n${outputs.join('\n')}\n};`;
+    const s = names.length ? names.join(' + ') : '0';
+    sums.set(p, s);
+    return s;
+  };
+  const evaluators = groups.map(
+    (polys) => `function (v, o) {\n${polys.map((p, k) => `o[${k}] = ${sum(p)};`).join('\n')}\n}`,
+  );
+  return `'use strict';\n${chunks.join('\n')}\nreturn [\n${evaluators.join(',\n')}\n];`;
 }
 
-/** Builds the evaluator from generateSource's text (numbers and indices only). */
-export function evaluatorFromSource(source: string): CompiledFn {
+/** Builds the evaluators from generateSource's text (numbers and indices only). */
+export function evaluatorsFromSource(source: string): CompiledFn[] {
   // eslint-disable-next-line no-new-func
-  return new Function(source)() as CompiledFn;
+  return new Function(source)() as CompiledFn[];
 }
 
 export function compilePolys(
-  polys: readonly Poly[],
+  groups: PolyGroups,
   options: { interpret?: boolean } = {},
 ): CompiledPolys {
   if (!options.interpret) {
     try {
-      const fn = evaluatorFromSource(generateSource(polys));
-      return { size: polys.length, fn, generated: true };
+      return { fns: evaluatorsFromSource(generateSource(groups)), generated: true };
     } catch {
       // fall through to the interpreter
     }
   }
-  return { size: polys.length, fn: interpreter(flatten(polys)), generated: false };
+  return { fns: groups.map((polys) => interpreter(flatten(polys))), generated: false };
 }

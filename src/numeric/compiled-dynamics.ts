@@ -1,6 +1,13 @@
 /**
- * The derived D(q), C(q, q̇) q̇ and G(q) as one compiled numeric function, and forward
+ * The derived D(q), C(q, q̇) q̇ and G(q) as compiled numeric functions, and forward
  * dynamics q̈ = D⁻¹ (τ − C q̇ − G) by a Cholesky solve (D is symmetric positive definite).
+ *
+ * What is compiled is D, its derivatives ∂D/∂q_k and G (all functions of q alone), G on
+ * its own and V. C q̇ is then the Christoffel contraction of the compiled ∂D/∂q_k
+ * (coriolis-contraction.ts), which is the derivation's C q̇ exactly (the tests compare them
+ * to 1e-12). For a 7-joint arm that is twice as fast as compiling C q̇ itself: its
+ * non-zero ∂D_ij/∂q_k have 15,863 terms in q, its C q̇ 27,243 terms each also multiplied
+ * by two joint velocities (`npm run bench`: ~52,000 against ~27,000 evaluations/s).
  *
  * A DynamicsSpec is the plain-JSON form (generated source, parameter values, joint slots)
  * that a worker sends to the page; `instantiate` turns it into working functions.
@@ -10,8 +17,22 @@ import { fillDerivedValues } from '../cas/variables';
 import { derive, type Derivation } from '../dynamics/derive';
 import { substituteValues } from '../robot/substitute-values';
 import type { RobotModel } from '../robot/types';
+import {
+  contractionFromSource,
+  contractionSource,
+  interpretedContraction,
+  type Contraction,
+  type DerivativeEntry,
+} from './coriolis-contraction';
 import type { ForwardModel } from './forward-model';
-import { compilePolys, evaluatorFromSource, generateSource, type CompiledFn } from './compile';
+import { massMatrixDerivatives } from '../dynamics/christoffel';
+import {
+  compilePolys,
+  evaluatorsFromSource,
+  generateSource,
+  type CompiledFn,
+  type PolyGroups,
+} from './compile';
 import { jointOffsets, parameterValues, setJointValues } from './state-values';
 
 export class SingularInertiaError extends Error {
@@ -21,12 +42,16 @@ export class SingularInertiaError extends Error {
 /** Plain data: crosses the worker boundary as JSON. */
 export interface DynamicsSpec {
   readonly n: number;
-  /** Body of `(v, o) => void`, numbers and indices only (compile.ts). */
+  /** Factory of the evaluators of `groups()` (compile.ts): numbers and indices only. */
   readonly source: string;
   /** The value vector with every parameter and derived constant filled in. */
   readonly values: readonly number[];
   readonly slots: readonly { sin: number; cos: number; q: number; qd: number; qdd: number }[];
   readonly offsets: readonly number[];
+  /** [k, i, j] (i ≤ j) of each ∂D_ij/∂q_k that is not identically zero, in output order. */
+  readonly dDEntries: readonly DerivativeEntry[];
+  /** Factory of the C q̇ contraction (coriolis-contraction.ts): numbers and indices only. */
+  readonly contraction: string;
 }
 
 /** The compiled equations: a ForwardModel (forward, gravity, energy) plus `evaluate`. */
@@ -43,21 +68,56 @@ export interface CompiledDynamics extends ForwardModel {
   ): void;
 }
 
-/** D (upper triangle, row by row), C q̇, G, then V. */
-function outputs(d: Derivation): Poly[] {
+type Layout = Omit<DynamicsSpec, 'source' | 'contraction'>;
+
+/**
+ * The layout and the compiled groups: [0] D (upper triangle, row by row), then the
+ * ∂D_ij/∂q_k of `dDEntries`, then G; [1] G alone (shares the code of [0]); [2] V.
+ * Throws RobotConfigError naming `values.X` when a symbol has no number.
+ */
+function parts(d: Derivation): { layout: Layout; groups: PolyGroups } {
+  const upper: Poly[] = [];
+  for (let i = 0; i < d.n; i++) for (let k = i; k < d.n; k++) upper.push(d.D[i]![k]!);
+  const { entries, polys } = nonzeroDerivatives(d);
+  return {
+    layout: { ...stateLayout(d), dDEntries: entries },
+    groups: [[...upper, ...polys, ...d.G], d.G, [d.V]],
+  };
+}
+
+/** The ∂D_ij/∂q_k (i ≤ j) that are not identically zero. */
+function nonzeroDerivatives(d: Derivation): {
+  entries: DerivativeEntry[];
+  polys: Poly[];
+} {
+  const dD = massMatrixDerivatives(d.D, d.joints);
+  const entries: DerivativeEntry[] = [];
   const polys: Poly[] = [];
-  for (let i = 0; i < d.n; i++) for (let k = i; k < d.n; k++) polys.push(d.D[i]![k]!);
-  polys.push(...d.Cqd, ...d.G, d.V);
-  return polys;
+  for (let k = 0; k < d.n; k++) {
+    for (let i = 0; i < d.n; i++) {
+      for (let j = i; j < d.n; j++) {
+        const p = dD[k]![i]![j]!;
+        if (p.isZero()) continue;
+        entries.push([k, i, j]);
+        polys.push(p);
+      }
+    }
+  }
+  return { entries, polys };
 }
 
 /** Throws RobotConfigError naming `values.X` when a symbol has no number. */
 export function dynamicsSpec(d: Derivation): DynamicsSpec {
-  return { ...stateLayout(d), source: generateSource(outputs(d)) };
+  const { layout, groups } = parts(d);
+  return {
+    ...layout,
+    source: generateSource(groups),
+    contraction: contractionSource(d.n, layout.dDEntries, triangle(d.n)),
+  };
 }
 
-/** Everything of a spec but the source: the value vector, joint slots and offsets. */
-function stateLayout(d: Derivation): Omit<DynamicsSpec, 'source'> {
+/** The value vector, joint slots and offsets. */
+function stateLayout(d: Derivation): Omit<Layout, 'dDEntries'> {
   const values = parameterValues(d.robot.model);
   fillDerivedValues(values);
   return {
@@ -73,7 +133,9 @@ export function compileDynamics(
   options: { interpret?: boolean } = {},
 ): CompiledDynamics {
   if (options.interpret) {
-    return build(stateLayout(d), compilePolys(outputs(d), { interpret: true }).fn, false);
+    const { layout, groups } = parts(d);
+    const contraction = interpretedContraction(d.n, layout.dDEntries, triangle(d.n));
+    return build(layout, compilePolys(groups, { interpret: true }).fns, contraction, false);
   }
   return instantiate(dynamicsSpec(d));
 }
@@ -81,41 +143,59 @@ export function compileDynamics(
 /** Builds the functions from a spec (generated code; the interpreter needs the Polys). */
 export function instantiate(spec: DynamicsSpec): CompiledDynamics {
   // The source is made by generateSource from numbers and indices only.
-  return build(spec, evaluatorFromSource(spec.source), true);
+  return build(
+    spec,
+    evaluatorsFromSource(spec.source),
+    contractionFromSource(spec.contraction),
+    true,
+  );
 }
 
+/** Outputs in the upper triangle of an n×n matrix. */
+const triangle = (n: number) => (n * (n + 1)) / 2;
+
 function build(
-  spec: Omit<DynamicsSpec, 'source'>,
-  fn: CompiledFn,
+  spec: Layout,
+  fns: readonly CompiledFn[],
+  contract: Contraction,
   generated: boolean,
 ): CompiledDynamics {
+  const [motion, gravityOnly, potential] = fns as [CompiledFn, CompiledFn, CompiledFn];
   const n = spec.n;
+  const tri = triangle(n);
   const values = Float64Array.from(spec.values);
   const offsets = Float64Array.from(spec.offsets);
   const joints = spec.slots.map((slots) => ({ slots }));
-  const out = new Float64Array((n * (n + 1)) / 2 + 2 * n + 1);
+  const entries = spec.dDEntries;
+  const out = new Float64Array(tri + entries.length + n);
+  const V = new Float64Array(1);
   const Dm = new Float64Array(n * n);
   const Cv = new Float64Array(n);
   const Gv = new Float64Array(n);
   const L = new Float64Array(n * n);
   const y = new Float64Array(n);
   const state = { q: [] as ArrayLike<number>, qd: [] as ArrayLike<number> };
-
-  const evaluate: CompiledDynamics['evaluate'] = (q, qd, D, Cqd, G) => {
+  const setState = (q: ArrayLike<number>, qd: ArrayLike<number>) => {
     state.q = q;
     state.qd = qd;
     setJointValues(values, joints, state, offsets);
-    fn(values, out);
-    let t = 0;
-    for (let i = 0; i < n; i++) {
-      for (let k = i; k < n; k++) {
-        D[i * n + k] = out[t]!;
-        D[k * n + i] = out[t]!;
-        t++;
+  };
+  const unpack = (M: Float64Array) => {
+    for (let i = 0, t = 0; i < n; i++) {
+      for (let j = i; j < n; j++, t++) {
+        M[i * n + j] = out[t]!;
+        M[j * n + i] = out[t]!;
       }
     }
-    for (let i = 0; i < n; i++) Cqd[i] = out[t + i]!;
-    for (let i = 0; i < n; i++) G[i] = out[t + n + i]!;
+  };
+
+  const evaluate: CompiledDynamics['evaluate'] = (q, qd, D, Cqd, G) => {
+    setState(q, qd);
+    motion(values, out);
+    unpack(D);
+    contract(out, qd, Cqd);
+    const g = tri + entries.length;
+    for (let i = 0; i < n; i++) G[i] = out[g + i]!;
   };
 
   const forward: CompiledDynamics['forward'] = (q, qd, tau, qdd) => {
@@ -125,19 +205,23 @@ function build(
   };
 
   const gravity: CompiledDynamics['gravity'] = (q, G) => {
-    evaluate(q, zeros, Dm, Cv, G);
+    setState(q, zeros);
+    gravityOnly(values, G);
   };
   const zeros = new Float64Array(n);
 
   const energy: CompiledDynamics['energy'] = (q, qd) => {
-    evaluate(q, qd, Dm, Cv, Gv);
+    setState(q, qd);
+    motion(values, out);
+    unpack(Dm);
+    potential(values, V);
     let kinetic = 0;
     for (let i = 0; i < n; i++) {
       let s = 0;
       for (let k = 0; k < n; k++) s += Dm[i * n + k]! * qd[k]!;
       kinetic += 0.5 * qd[i]! * s;
     }
-    return { kinetic, potential: out[out.length - 1]! };
+    return { kinetic, potential: V[0]! };
   };
 
   return { n, generated, evaluate, forward, gravity, energy };

@@ -11,6 +11,7 @@ import {
 import { evaluateDerivation } from '../../src/numeric/evaluate-derivation';
 import { newtonEulerDynamics } from '../../src/numeric/newton-euler';
 import { numericRobot } from '../../src/numeric/numeric-robot';
+import { stateValues } from '../../src/numeric/state-values';
 import { parseRobotOrThrow } from '../../src/robot/parse';
 import { rng } from '../helpers/random';
 import { randomRobot, randomState } from '../helpers/random-robot';
@@ -36,6 +37,18 @@ function expectMatchesExact(
   ref.G.forEach((g, i) => expect(Math.abs(G[i]! - g)).toBeLessThan(1e-12 * scale));
   ref.Cqd.forEach((x, i) => expect(Math.abs(Cqd[i]! - x)).toBeLessThan(1e-12 * scale));
   ref.M.flat().forEach((x, k) => expect(Math.abs(D[k]! - x)).toBeLessThan(1e-12 * scale));
+  // G alone, and the energies ½ q̇ᵀ D q̇ and V
+  const G2 = new Float64Array(n);
+  c.gravity(s.q, G2);
+  ref.G.forEach((g, i) => expect(Math.abs(G2[i]! - g)).toBeLessThan(1e-12 * scale));
+  const e = c.energy(s.q, s.qd);
+  const kinetic = ref.M.reduce(
+    (sum, row, i) => sum + 0.5 * s.qd[i]! * row.reduce((r, x, k) => r + x * s.qd[k]!, 0),
+    0,
+  );
+  const V = d.V.evaluate(stateValues(d, s));
+  expect(Math.abs(e.kinetic - kinetic)).toBeLessThan(1e-12 * Math.max(1, Math.abs(kinetic)));
+  expect(Math.abs(e.potential - V)).toBeLessThan(1e-12 * Math.max(1, Math.abs(V)));
 }
 
 describe('compiled dynamics for simulation (numbers substituted first)', () => {
