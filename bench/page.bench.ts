@@ -72,8 +72,10 @@ try {
   }
   console.log('');
   {
+    // a browser of its own, so that nothing left of the pages above competes for the CPU
+    const own = await launch();
     const doc = JSON.parse(readFileSync(join(ROOT, 'examples', 'panda7-symbolic.json'), 'utf8'));
-    const page = await browser.newPage({ viewport: { width: 1280, height: 1000 } });
+    const page = await own.newPage({ viewport: { width: 1280, height: 1000 } });
     await page.goto(`${site.url}#r=${encodeRobot(doc)}`);
     await page.waitForSelector('#sim-play:not([disabled])', { timeout: 120_000 });
     await page.click('#sim-play');
@@ -89,20 +91,36 @@ try {
         t: number;
       }>;
     const a = await read();
-    await page.waitForTimeout(3000);
+    // the intervals between animation frames over the 5 s, recorded in the page
+    const gaps = (await page.evaluate(`new Promise((resolve) => {
+      const gaps = [];
+      let last = performance.now();
+      const end = last + 5000;
+      const f = (t) => {
+        gaps.push(t - last);
+        last = t;
+        if (t < end) requestAnimationFrame(f);
+        else resolve(gaps);
+      };
+      requestAnimationFrame(f);
+    })`)) as number[];
     const b = await read();
+    const long = gaps.filter((g) => g > 20);
     const secs = (b.t - a.t) / 1000;
     const fps = (b.frames - a.frames) / secs;
     const hz = (b.physicsSteps - a.physicsSteps) / secs;
-    const perFrame = (k: 'physicsMs' | 'renderMs') =>
-      ((b[k] - a[k]) / Math.max(1, b.frames - a.frames)).toFixed(2);
+    const physicsShare = (b.physicsMs - a.physicsMs) / (b.t - a.t);
+    const drawMs = (b.renderMs - a.renderMs) / Math.max(1, b.frames - a.frames);
     console.log(
-      `  per frame on the main thread: physics ${perFrame('physicsMs')} ms, WebGL draw call ${perFrame('renderMs')} ms`,
+      `  physics in the simulation worker: ${(physicsShare * 100).toFixed(1)}% of one core; on the main thread the WebGL draw call takes ${drawMs.toFixed(2)} ms per frame`,
     );
     console.log(
-      `simulating the 7-joint arm (RK4, 1 ms physics step, 3-D view drawn every frame, after 6 s of warm-up): ${fps.toFixed(1)} frames/s, ${hz.toFixed(0)} physics steps/s (targets: 60 frames/s at 1000 steps/s: ${fps >= 58 && hz >= 990 ? 'meets' : 'MISSES'})`,
+      `  frames longer than 20 ms: ${long.length} of ${gaps.length} (longest ${Math.max(...gaps).toFixed(0)} ms)`,
     );
-    await page.close();
+    console.log(
+      `simulating the 7-joint arm (RK4, 1 ms physics step, 3-D view drawn every frame; 5 s measured after 6 s of warm-up): ${fps.toFixed(1)} frames/s, ${hz.toFixed(0)} physics steps/s (targets: 60 frames/s at 1000 steps/s: ${fps >= 58 && hz >= 990 ? 'meets' : 'MISSES'})`,
+    );
+    await own.close();
   }
   console.log('');
   const dir = join(ROOT, 'dist', 'assets');

@@ -9,31 +9,18 @@
  * non-zero ∂D_ij/∂q_k have 15,863 terms in q, its C q̇ 27,243 terms each also multiplied
  * by two joint velocities (`npm run bench`: ~52,000 against ~27,000 evaluations/s).
  *
- * A DynamicsSpec is the plain-JSON form (generated source, parameter values, joint slots)
- * that a worker sends to the page; `instantiate` turns it into working functions.
+ * A DynamicsSpec (dynamics-spec.ts makes it) is the plain-JSON form (generated sources,
+ * parameter values, joint slots) that a worker sends on; `instantiate` turns it into
+ * working functions.
  */
-import type { Poly } from '../cas/poly';
-import { fillDerivedValues } from '../cas/variables';
-import { derive, type Derivation } from '../dynamics/derive';
-import { substituteValues } from '../robot/substitute-values';
-import type { RobotModel } from '../robot/types';
+import { evaluatorsFromSource, type CompiledFn } from './compile';
 import {
   contractionFromSource,
-  contractionSource,
-  interpretedContraction,
   type Contraction,
   type DerivativeEntry,
 } from './coriolis-contraction';
 import type { ForwardModel } from './forward-model';
-import { massMatrixDerivatives } from '../dynamics/christoffel';
-import {
-  compilePolys,
-  evaluatorsFromSource,
-  generateSource,
-  type CompiledFn,
-  type PolyGroups,
-} from './compile';
-import { jointOffsets, parameterValues, setJointValues } from './state-values';
+import { setJointValues } from './state-values';
 
 export class SingularInertiaError extends Error {
   override readonly name = 'SingularInertiaError';
@@ -42,7 +29,7 @@ export class SingularInertiaError extends Error {
 /** Plain data: crosses the worker boundary as JSON. */
 export interface DynamicsSpec {
   readonly n: number;
-  /** Factory of the evaluators of `groups()` (compile.ts): numbers and indices only. */
+  /** Factory of the evaluators (compile.ts; the groups of dynamics-spec.ts): numbers and indices only. */
   readonly source: string;
   /** The value vector with every parameter and derived constant filled in. */
   readonly values: readonly number[];
@@ -53,6 +40,9 @@ export interface DynamicsSpec {
   /** Factory of the C q̇ contraction (coriolis-contraction.ts): numbers and indices only. */
   readonly contraction: string;
 }
+
+/** A spec without its generated sources. */
+export type DynamicsLayout = Omit<DynamicsSpec, 'source' | 'contraction'>;
 
 /** The compiled equations: a ForwardModel (forward, gravity, energy) plus `evaluate`. */
 export interface CompiledDynamics extends ForwardModel {
@@ -68,82 +58,10 @@ export interface CompiledDynamics extends ForwardModel {
   ): void;
 }
 
-type Layout = Omit<DynamicsSpec, 'source' | 'contraction'>;
-
-/**
- * The layout and the compiled groups: [0] D (upper triangle, row by row), then the
- * ∂D_ij/∂q_k of `dDEntries`, then G; [1] G alone (shares the code of [0]); [2] V.
- * Throws RobotConfigError naming `values.X` when a symbol has no number.
- */
-function parts(d: Derivation): { layout: Layout; groups: PolyGroups } {
-  const upper: Poly[] = [];
-  for (let i = 0; i < d.n; i++) for (let k = i; k < d.n; k++) upper.push(d.D[i]![k]!);
-  const { entries, polys } = nonzeroDerivatives(d);
-  return {
-    layout: { ...stateLayout(d), dDEntries: entries },
-    groups: [[...upper, ...polys, ...d.G], d.G, [d.V]],
-  };
-}
-
-/** The ∂D_ij/∂q_k (i ≤ j) that are not identically zero. */
-function nonzeroDerivatives(d: Derivation): {
-  entries: DerivativeEntry[];
-  polys: Poly[];
-} {
-  const dD = massMatrixDerivatives(d.D, d.joints);
-  const entries: DerivativeEntry[] = [];
-  const polys: Poly[] = [];
-  for (let k = 0; k < d.n; k++) {
-    for (let i = 0; i < d.n; i++) {
-      for (let j = i; j < d.n; j++) {
-        const p = dD[k]![i]![j]!;
-        if (p.isZero()) continue;
-        entries.push([k, i, j]);
-        polys.push(p);
-      }
-    }
-  }
-  return { entries, polys };
-}
-
-/** Throws RobotConfigError naming `values.X` when a symbol has no number. */
-export function dynamicsSpec(d: Derivation): DynamicsSpec {
-  const { layout, groups } = parts(d);
-  return {
-    ...layout,
-    source: generateSource(groups),
-    contraction: contractionSource(d.n, layout.dDEntries, triangle(d.n)),
-  };
-}
-
-/** The value vector, joint slots and offsets. */
-function stateLayout(d: Derivation): Omit<Layout, 'dDEntries'> {
-  const values = parameterValues(d.robot.model);
-  fillDerivedValues(values);
-  return {
-    n: d.n,
-    values: Array.from(values, (x) => (Number.isNaN(x) ? 0 : x)),
-    slots: d.joints.map((j) => ({ ...j.slots })),
-    offsets: Array.from(jointOffsets(d.joints, values)),
-  };
-}
-
-export function compileDynamics(
-  d: Derivation,
-  options: { interpret?: boolean } = {},
-): CompiledDynamics {
-  if (options.interpret) {
-    const { layout, groups } = parts(d);
-    const contraction = interpretedContraction(d.n, layout.dDEntries, triangle(d.n));
-    return build(layout, compilePolys(groups, { interpret: true }).fns, contraction, false);
-  }
-  return instantiate(dynamicsSpec(d));
-}
-
 /** Builds the functions from a spec (generated code; the interpreter needs the Polys). */
 export function instantiate(spec: DynamicsSpec): CompiledDynamics {
   // The source is made by generateSource from numbers and indices only.
-  return build(
+  return buildDynamics(
     spec,
     evaluatorsFromSource(spec.source),
     contractionFromSource(spec.contraction),
@@ -152,10 +70,10 @@ export function instantiate(spec: DynamicsSpec): CompiledDynamics {
 }
 
 /** Outputs in the upper triangle of an n×n matrix. */
-const triangle = (n: number) => (n * (n + 1)) / 2;
+export const triangle = (n: number) => (n * (n + 1)) / 2;
 
-function build(
-  spec: Layout,
+export function buildDynamics(
+  spec: DynamicsLayout,
   fns: readonly CompiledFn[],
   contract: Contraction,
   generated: boolean,
@@ -259,13 +177,4 @@ export function choleskySolve(
     for (let k = i + 1; k < n; k++) s -= L[k * n + i]! * x[k]!;
     x[i] = s / L[i * n + i]!;
   }
-}
-
-/**
- * The compiled equations for simulation: the robot's equations with its numbers
- * substituted before compiling (robot/substitute-values.ts). Throws RobotConfigError naming
- * `values.X` when a symbol has no number.
- */
-export function simulationSpec(model: RobotModel): DynamicsSpec {
-  return dynamicsSpec(derive(substituteValues(model)));
 }

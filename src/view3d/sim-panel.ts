@@ -1,22 +1,19 @@
 /**
  * The 3-D view and the simulation panel: joint sliders (kinematic mode) with T_0n shown,
- * and forward dynamics integrated from the derived equations (compiled in the worker,
- * instantiated here) at a fixed physics step in a loop apart from rendering ("Fix Your
- * Timestep"); play, pause, step, reset, speed; torque modes, friction, PD gains; live plots
- * of q(t) and the total energy with its drift. Bad numbers stop the simulation with a
- * message; the page keeps working.
+ * and forward dynamics integrated from the derived equations (compiled in the derivation
+ * worker) at a fixed physics step in the simulation worker (worker/sim-runner.ts), apart
+ * from rendering: each frame draws the latest state it sent. Play, pause, step, reset,
+ * speed; torque modes, friction, PD gains; live plots of q(t) and the total energy with
+ * its drift. Bad numbers stop the simulation with a message; the page keeps working.
  */
-import {
-  instantiate,
-  SingularInertiaError,
-  type CompiledDynamics,
-  type DynamicsSpec,
-} from '../numeric/compiled-dynamics';
+import type { DynamicsSpec } from '../numeric/compiled-dynamics';
 import { numericRobot, type NumericRobot } from '../numeric/numeric-robot';
-import { SimulationError, Simulator, type Integrator, type TorqueMode } from '../numeric/simulate';
+import type { Integrator, TorqueMode } from '../numeric/simulate';
 import { RobotConfigError, type RobotModel } from '../robot/types';
 import { el } from '../ui/dom';
-import { armPose } from './kinematics';
+import { browserSimWorkerFactory, SimClient } from '../worker/sim-client';
+import type { SimResponse, SimState } from '../worker/sim-protocol';
+import { armPose, type ArmPose } from './kinematics';
 import { LinePlot } from './plot';
 import { ArmScene, webglAvailable } from './scene';
 
@@ -25,29 +22,34 @@ export const simStats = { frames: 0, physicsSteps: 0, physicsMs: 0, renderMs: 0 
 (globalThis as Record<string, unknown>).__dynagenSim = simStats;
 
 const PHYSICS_DT = 1e-3;
-const MAX_STEPS_PER_FRAME = 250;
-/** Text readouts change at most this often while playing (text forces layout; the 3-D view and plots draw every frame). */
+/** While playing, the sliders and the text change at most this often, the plots twice as often; the 3-D view draws every frame. */
 const TEXT_INTERVAL_MS = 100;
 
 export class SimPanel {
   private scene: ArmScene | undefined;
   private robot: NumericRobot | undefined;
-  private dynamics: CompiledDynamics | undefined;
-  private sim: Simulator | undefined;
+  private readonly client: SimClient;
+  /** Whether the worker has compiled equations, and a run started from the page's q. */
+  private loaded = false;
+  private started = false;
+  /** The number of the request that started the current run. */
+  private runSeq = 0;
   private q = new Float64Array(0);
   private playing = false;
-  private last = 0;
-  private acc = 0;
-  private e0 = 0;
-  private maxDrift = 0;
+  /** The latest state from the worker, not yet drawn. */
+  private fresh: SimState | undefined;
+  private simT = 0;
+  private realTime = 1;
+  /** τ = 0 and no friction in the options sent: the energy should stay constant. */
+  private conservative = false;
   private readonly sliders: HTMLInputElement[] = [];
   private readonly readouts: HTMLOutputElement[] = [];
   private readonly els;
   private readonly qPlot: LinePlot;
   private readonly ePlot: LinePlot;
-  private nextSample = 0;
-  private lastText = 0;
-  private lastPlot = 0;
+  private pose: ArmPose | undefined;
+  /** The latest energy sample and the largest relative drift so far. */
+  private energy: { last: number; maxDrift: number } | undefined;
 
   constructor(private readonly host: HTMLElement) {
     const view = el('div', { class: 'canvas-host' });
@@ -165,6 +167,7 @@ export class SimPanel {
       drift,
       time,
     };
+    this.client = new SimClient(browserSimWorkerFactory(), (r) => this.receive(r));
     this.qPlot = new LinePlot(qCanvas, 'q(t)');
     this.ePlot = new LinePlot(eCanvas, 'total energy (kinetic + potential)');
     if (webglAvailable()) {
@@ -180,7 +183,10 @@ export class SimPanel {
     play.addEventListener('click', () => (this.playing ? this.pause() : this.play()));
     step.addEventListener('click', () => {
       this.pause();
-      if (this.ensureSim()) this.advance(1);
+      if (this.ensureStarted()) this.client.send({ type: 'step' });
+    });
+    speed.addEventListener('change', () => {
+      if (this.playing) this.client.send({ type: 'speed', speed: this.speed() });
     });
     reset.addEventListener('click', () => this.reset());
     for (const s of [
@@ -200,8 +206,7 @@ export class SimPanel {
   /** A new robot (after an edit): redraw it; simulation waits for its derived equations. */
   setModel(model: RobotModel): void {
     this.pause();
-    this.sim = undefined;
-    this.dynamics = undefined;
+    this.started = false;
     try {
       this.robot = numericRobot(model);
     } catch (e) {
@@ -224,8 +229,10 @@ export class SimPanel {
   /** The derived, compiled equations to simulate (or why there are none). */
   setDynamics(spec: DynamicsSpec | undefined, why?: string): void {
     this.pause();
-    this.sim = undefined;
-    this.dynamics = spec ? instantiate(spec) : undefined;
+    this.started = false;
+    if (spec) this.client.send({ type: 'load', spec });
+    else if (this.loaded) this.client.send({ type: 'unload' });
+    this.loaded = spec !== undefined;
     this.els.play.disabled = !spec;
     this.els.step.disabled = !spec;
     if (!spec) this.message(`Nothing to simulate: ${why ?? 'derive the equations first'}`);
@@ -256,7 +263,7 @@ export class SimPanel {
       s.addEventListener('input', () => {
         this.q[i] = Number(s.value);
         out.textContent = this.q[i]!.toFixed(3);
-        this.sim = undefined;
+        this.started = false;
         this.redrawScene();
       });
       this.sliders.push(s);
@@ -299,14 +306,21 @@ export class SimPanel {
     };
   }
 
-  private applyOptions(): void {
-    const o = this.options();
-    if (o && this.sim) this.sim.options = o;
+  private speed(): number {
+    return Number(this.els.speed.value) || 1;
   }
 
-  private ensureSim(): boolean {
-    if (this.sim) return true;
-    if (!this.dynamics) {
+  private applyOptions(): void {
+    const o = this.options();
+    if (!o || !this.started) return;
+    this.client.send({ type: 'options', options: o });
+    this.conservative = o.torque === 'zero' && o.friction.every((b) => b === 0);
+  }
+
+  /** Starts a run in the worker from the sliders' q and the initial q̇, unless one is going. */
+  private ensureStarted(): boolean {
+    if (this.started) return true;
+    if (!this.loaded) {
       this.message(
         'Nothing to simulate yet: the equations are still being derived, or some symbol has no number.',
       );
@@ -315,32 +329,32 @@ export class SimPanel {
     const o = this.options();
     const qd0 = this.list(this.els.qd0, 'initial q̇');
     if (!o || !qd0) return false;
-    try {
-      this.sim = new Simulator(this.dynamics, this.q, qd0, o);
-      this.e0 = this.sim.energy();
-    } catch (e) {
-      this.message(`The simulation cannot start: ${(e as Error).message}`);
-      return false;
-    }
-    this.maxDrift = 0;
+    this.runSeq = this.client.send({ type: 'start', q0: Array.from(this.q), qd0, options: o });
+    this.conservative = o.torque === 'zero' && o.friction.every((b) => b === 0);
+    this.started = true;
     this.message('');
     this.qPlot.clear(this.q.length);
     this.ePlot.clear(1);
-    this.nextSample = 0;
-    this.sample();
+    this.simT = 0;
+    this.realTime = 1;
+    this.energy = undefined;
     return true;
   }
 
   private play(): void {
-    if (!this.ensureSim()) return;
+    if (!this.ensureStarted()) return;
+    this.client.send({ type: 'play', speed: this.speed() });
     this.playing = true;
-    this.last = performance.now();
-    this.acc = 0;
     this.els.play.textContent = 'Pause';
     this.sliders.forEach((s) => (s.disabled = true));
   }
 
   private pause(): void {
+    if (this.playing) this.client.send({ type: 'pause' });
+    this.showPaused();
+  }
+
+  private showPaused(): void {
     this.playing = false;
     this.els.play.textContent = 'Play';
     this.sliders.forEach((s) => (s.disabled = false));
@@ -348,96 +362,120 @@ export class SimPanel {
 
   private reset(): void {
     this.pause();
-    this.sim = undefined;
+    this.started = false;
     this.q.fill(0);
     this.sliders.forEach((s, i) => {
       s.value = String(Math.min(Number(s.max), Math.max(Number(s.min), 0)));
       this.q[i] = Number(s.value);
       this.readouts[i]!.textContent = this.q[i]!.toFixed(3);
     });
+    this.simT = 0;
     this.message('');
     this.redrawScene();
   }
 
-  private sample(): void {
-    const sim = this.sim!;
-    if (sim.t + 1e-12 < this.nextSample) return;
-    this.nextSample = sim.t + 0.01;
-    const e = sim.energy();
-    this.qPlot.push(sim.t, sim.q);
-    this.ePlot.push(sim.t, [e]);
-    const scale = Math.max(Math.abs(this.e0), 1e-9);
-    this.maxDrift = Math.max(this.maxDrift, Math.abs(e - this.e0) / scale);
-    if (performance.now() - this.lastText < TEXT_INTERVAL_MS && this.playing) return;
-    this.els.drift.textContent = `energy ${e.toPrecision(8)} J; largest relative drift from the start ${this.maxDrift.toExponential(2)}${sim.options.torque === 'zero' && (sim.options.friction ?? []).every((b) => b === 0) ? ' (τ = 0, no friction: energy should be conserved)' : ''}`;
-  }
-
-  private advance(steps: number): void {
-    const sim = this.sim!;
-    try {
-      for (let k = 0; k < steps; k++) {
-        sim.step();
-        simStats.physicsSteps++;
-        this.sample();
+  private receive(r: SimResponse): void {
+    // where the physics runs, for tests: the worker, or the page if the browser refused it
+    this.host.dataset.simWorker = String(this.client.usesWorker);
+    if (r.type === 'stopped') {
+      if (r.seq < this.runSeq) return; // about a run the page has since replaced
+      this.started = false;
+      this.showPaused();
+      this.host.dataset.sim = 'stopped';
+      this.message(r.reason);
+    } else if (r.type === 'state') {
+      // a state made before the page's latest request (a pause, new options) is stale
+      if (r.seq !== this.client.seq) return;
+      this.q.set(r.q);
+      this.simT = r.t;
+      this.realTime = 0.9 * this.realTime + 0.1 * r.realTime;
+      simStats.physicsSteps = r.physicsSteps;
+      simStats.physicsMs = r.physicsMs;
+      const { t, q, energy } = r.samples;
+      for (let k = 0; k < t.length; k++) {
+        this.qPlot.push(t[k]!, q[k]!);
+        this.ePlot.push(t[k]!, [energy[k]!]);
       }
-    } catch (e) {
-      this.pause();
-      this.sim = undefined;
-      const why =
-        e instanceof SimulationError || e instanceof SingularInertiaError
-          ? e.message
-          : `unexpected error: ${(e as Error).message}`;
-      this.message(`The simulation stopped: ${why}`);
+      this.host.dataset.sim = r.playing ? 'playing' : 'paused';
+      this.fresh = r;
+      if (!r.playing) this.drawState(true);
     }
-    this.q.set(sim.q);
-    this.redrawScene(!this.playing || performance.now() - this.lastText > TEXT_INTERVAL_MS);
   }
 
-  /** The text readouts (sliders, T_0n, time): at most every TEXT_INTERVAL_MS while playing. */
-  private updateText(): void {
-    this.lastText = performance.now();
+  /** The latest state: the arm now; while playing, the text and plots by `domJobs`. */
+  private drawState(all: boolean): void {
+    const r = this.fresh;
+    if (!r) return;
+    this.fresh = undefined;
+    const last = r.samples.energy[r.samples.energy.length - 1];
+    if (last !== undefined) this.energy = { last, maxDrift: r.maxDrift };
+    this.redrawScene(all);
+    if (all) this.drawPlots();
+  }
+
+  /** The sliders follow the simulated q. */
+  private updateSliders(): void {
     this.sliders.forEach((s, i) => (s.value = String(this.q[i])));
-    this.readouts.forEach((o, i) => (o.textContent = this.q[i]!.toFixed(3)));
-    if (this.sim) this.els.time.textContent = `t = ${this.sim.t.toFixed(3)} s`;
   }
 
+  /** The readouts, time, T_0n and energy. */
+  private updateText(): void {
+    this.readouts.forEach((o, i) => (o.textContent = this.q[i]!.toFixed(3)));
+    const slow = this.playing && this.realTime < 0.8 * this.speed();
+    this.els.time.textContent = `t = ${this.simT.toFixed(3)} s${slow ? ` (running at ${this.realTime.toFixed(2)}× real time)` : ''}`;
+    if (this.pose && this.robot) {
+      const T = this.pose.frames[this.pose.frames.length - 1]!;
+      const f = (x: number) => (Math.abs(x) < 5e-13 ? 0 : x).toFixed(4).padStart(8);
+      this.els.t0n.textContent = `T0${this.robot.links.length} =\n${[0, 1, 2, 3].map((r) => `[${[0, 1, 2, 3].map((c) => f(T[r * 4 + c]!)).join(' ')} ]`).join('\n')}`;
+    }
+    if (this.energy && this.started) {
+      const { last, maxDrift } = this.energy;
+      this.els.drift.textContent = `energy ${last.toPrecision(8)} J; largest relative drift from the start ${maxDrift.toExponential(2)}${this.conservative ? ' (τ = 0, no friction: energy should be conserved)' : ''}`;
+    }
+  }
+
+  private drawPlots(): void {
+    this.qPlot.draw();
+    this.ePlot.draw();
+  }
+
+  /** The arm at this.q; with `text`, the sliders and text too. */
   private redrawScene(text = true): void {
     if (!this.robot) return;
     if (this.scene) {
       this.scene.showFrames = this.els.frames.checked;
       this.scene.showComs = this.els.coms.checked;
     }
-    const pose = this.scene?.setJoints(this.q) ?? armPose(this.robot, this.q);
+    this.pose = this.scene?.setJoints(this.q) ?? armPose(this.robot, this.q);
     if (!text) return;
+    this.updateSliders();
     this.updateText();
-    const T = pose.frames[pose.frames.length - 1]!;
-    const f = (x: number) => (Math.abs(x) < 5e-13 ? 0 : x).toFixed(4).padStart(8);
-    this.els.t0n.textContent = `T0${this.robot.links.length} =\n${[0, 1, 2, 3].map((r) => `[${[0, 1, 2, 3].map((c) => f(T[r * 4 + c]!)).join(' ')} ]`).join('\n')}`;
   }
+
+  /**
+   * While playing, the page's other updates (each makes the browser repaint part of the
+   * page) run at most one a frame, the most overdue first: together in one frame they
+   * made it miss its deadline with software rendering (measured with `npm run bench:page`).
+   */
+  private readonly domJobs = [
+    { run: () => this.updateSliders(), every: TEXT_INTERVAL_MS, last: 0 },
+    { run: () => this.updateText(), every: TEXT_INTERVAL_MS, last: 0 },
+    { run: () => this.drawPlots(), every: TEXT_INTERVAL_MS / 2, last: 0 },
+  ];
 
   private frame(now: number): void {
     simStats.frames++;
-    if (this.playing && this.sim) {
-      const speed = Number(this.els.speed.value) || 1;
-      this.acc += (Math.min(100, now - this.last) / 1000) * speed;
-      let steps = Math.floor(this.acc / PHYSICS_DT + 1e-9);
-      this.acc -= steps * PHYSICS_DT;
-      if (steps > MAX_STEPS_PER_FRAME) {
-        steps = MAX_STEPS_PER_FRAME; // too slow for real time: run slower rather than freeze
-        this.acc = 0;
+    if (this.fresh) this.drawState(!this.playing);
+    if (this.playing) {
+      let due: (typeof this.domJobs)[number] | undefined;
+      for (const job of this.domJobs) {
+        if (now - job.last >= job.every && (!due || job.last + job.every < due.last + due.every))
+          due = job;
       }
-      if (steps > 0) {
-        const t0 = performance.now();
-        this.advance(steps);
-        simStats.physicsMs += performance.now() - t0;
+      if (due) {
+        due.last = now;
+        due.run();
       }
-    }
-    this.last = now;
-    // the plots scroll slowly: redrawing them at the text rate is enough
-    if (now - this.lastPlot > TEXT_INTERVAL_MS / 2) {
-      this.lastPlot = now;
-      this.qPlot.draw();
-      this.ePlot.draw();
     }
     const t1 = performance.now();
     this.scene?.render();

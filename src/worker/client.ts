@@ -21,7 +21,7 @@ export class DerivationError extends Error {
   }
 }
 
-interface WorkerLike {
+export interface WorkerLike {
   postMessage(m: unknown): void;
   terminate(): void;
   onmessage: ((e: MessageEvent) => void) | null;

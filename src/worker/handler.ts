@@ -6,7 +6,7 @@
 import { derive } from '../dynamics/derive';
 import { DerivationCancelled, type RunControl } from '../dynamics/progress';
 import { buildReport } from '../dynamics/report';
-import { simulationSpec } from '../numeric/compiled-dynamics';
+import { simulationSpec } from '../numeric/dynamics-spec';
 import { parseRobot } from '../robot/parse';
 import { RobotConfigError } from '../robot/types';
 import {

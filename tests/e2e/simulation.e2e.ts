@@ -31,6 +31,7 @@ describe('the simulation in the page', () => {
     const a = await readouts(page);
     await page.waitForTimeout(400);
     const b = await readouts(page);
+    expect(await page.getAttribute('#view3d', 'data-sim-worker')).toBe('true');
     expect(a).not.toEqual(before);
     expect(b).not.toEqual(a); // joint values change between frames
     expect(await page.locator('#sim-drift').textContent()).toMatch(
@@ -38,6 +39,7 @@ describe('the simulation in the page', () => {
     );
     await page.locator('#view3d').screenshot({ path: join(SCREENSHOTS, 'simulation-puma560.png') });
     await page.click('#sim-play'); // pause
+    await page.waitForSelector('#view3d[data-sim="paused"]'); // the worker's last state shown
     const c = await readouts(page);
     await page.waitForTimeout(400);
     expect(await readouts(page)).toEqual(c);
@@ -70,7 +72,7 @@ describe('the simulation in the page', () => {
     // the page keeps working
     await page.fill('#sim-qd0', '0');
     await page.click('#sim-step');
-    expect(await page.locator('#sim-time').textContent()).toBe('t = 0.001 s');
+    await expect.poll(() => page.locator('#sim-time').textContent()).toBe('t = 0.001 s');
     expect(errors).toEqual([]);
     await page.close();
   });

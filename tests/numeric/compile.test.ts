@@ -2,12 +2,8 @@ import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
 import { derive, type Derivation } from '../../src/dynamics/derive';
-import {
-  compileDynamics,
-  instantiate,
-  simulationSpec,
-  type CompiledDynamics,
-} from '../../src/numeric/compiled-dynamics';
+import { instantiate, type CompiledDynamics } from '../../src/numeric/compiled-dynamics';
+import { compileDynamics, simulationSpec } from '../../src/numeric/dynamics-spec';
 import { evaluateDerivation } from '../../src/numeric/evaluate-derivation';
 import { newtonEulerDynamics } from '../../src/numeric/newton-euler';
 import { numericRobot } from '../../src/numeric/numeric-robot';

@@ -2,12 +2,8 @@ import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
 import { derive } from '../../src/dynamics/derive';
-import {
-  compileDynamics,
-  instantiate,
-  simulationSpec,
-  SingularInertiaError,
-} from '../../src/numeric/compiled-dynamics';
+import { instantiate, SingularInertiaError } from '../../src/numeric/compiled-dynamics';
+import { compileDynamics, simulationSpec } from '../../src/numeric/dynamics-spec';
 import type { ForwardModel } from '../../src/numeric/forward-model';
 import type { Trajectory } from '../../src/numeric/simulate';
 import { newtonEulerModel } from '../../src/numeric/forward-model';

@@ -1,0 +1,54 @@
+/**
+ * The messages between the page and the simulation worker: plain data, tagged. Every
+ * request carries a sequence number; a `state` carries the number of the last request the
+ * worker had handled when it was made, so the page can tell a state made before its
+ * latest request (a pause, new options) from one made after it.
+ */
+import type { DynamicsSpec } from '../numeric/compiled-dynamics';
+import type { SimulationOptions } from '../numeric/simulate';
+
+export type SimRequest =
+  | { readonly seq: number; readonly type: 'load'; readonly spec: DynamicsSpec }
+  | { readonly seq: number; readonly type: 'unload' }
+  | {
+      readonly seq: number;
+      readonly type: 'start';
+      readonly q0: readonly number[];
+      readonly qd0: readonly number[];
+      readonly options: SimulationOptions;
+    }
+  | { readonly seq: number; readonly type: 'options'; readonly options: SimulationOptions }
+  | { readonly seq: number; readonly type: 'play'; readonly speed: number }
+  | { readonly seq: number; readonly type: 'speed'; readonly speed: number }
+  | { readonly seq: number; readonly type: 'pause' }
+  | { readonly seq: number; readonly type: 'step' };
+
+/** Energy samples taken every SAMPLE_INTERVAL of simulated time since the last state. */
+export interface SimSamples {
+  readonly t: number[];
+  readonly q: number[][];
+  readonly energy: number[];
+}
+
+export interface SimState {
+  readonly seq: number;
+  readonly type: 'state';
+  readonly playing: boolean;
+  readonly t: number;
+  readonly q: number[];
+  readonly samples: SimSamples;
+  /** Energy at the start of the run, and the largest relative drift from it so far. */
+  readonly energy0: number;
+  readonly maxDrift: number;
+  /** Simulated seconds per wall-clock second over the last state interval (1 = real time × speed). */
+  readonly realTime: number;
+  /** Counters since the worker started: physics steps and the milliseconds spent in them. */
+  readonly physicsSteps: number;
+  readonly physicsMs: number;
+}
+
+export type SimResponse =
+  | { readonly seq: number; readonly type: 'loaded'; readonly generated: boolean }
+  | SimState
+  /** The run ended or could not start (a blow-up, a singular D, a bad initial state): `reason` is the sentence the page shows. */
+  | { readonly seq: number; readonly type: 'stopped'; readonly reason: string };

@@ -1,0 +1,264 @@
+/**
+ * The simulation loop, apart from the page: it instantiates the compiled equations, runs
+ * the fixed-step integrator in real time (times the speed) in short ticks, and posts the
+ * state after each tick with the energy samples taken since the last one. The page only
+ * draws the latest state, so the physics never delays a frame. Used unchanged by the
+ * simulation worker and, where workers are unavailable, in the page.
+ *
+ * When the integration cannot keep up (the JIT has not yet optimized a large arm's code,
+ * or a slow machine) it runs slower than real time rather than piling up work; the state
+ * says how fast it ran.
+ */
+import {
+  instantiate,
+  SingularInertiaError,
+  type CompiledDynamics,
+} from '../numeric/compiled-dynamics';
+import { SimulationError, Simulator } from '../numeric/simulate';
+import type { SimRequest, SimResponse, SimSamples } from './sim-protocol';
+
+export interface RunnerHost {
+  now(): number;
+  schedule(f: () => void, ms: number): void;
+  post(r: SimResponse): void;
+}
+
+/** Simulated seconds between energy and q samples (the plots' resolution). */
+export const SAMPLE_INTERVAL = 0.01;
+/** Wall-clock milliseconds between ticks while playing. */
+const TICK_MS = 8;
+/** A tick stops stepping after this long, so requests never wait for long. */
+const TICK_BUDGET_MS = 12;
+/** Behind real time by more than this (s): carry on from here, slower, instead of catching up. */
+const MAX_LAG = 0.1;
+/** After a load, the compiled code is run this long (in slices) so the JIT optimizes it before Play. */
+const WARM_UP_MS = 4000;
+const WARM_SLICE_MS = 10;
+
+export class SimRunner {
+  private dynamics: CompiledDynamics | undefined;
+  private sim: Simulator | undefined;
+  private seq = 0;
+  private playing = false;
+  private speed = 1;
+  private anchorWall = 0;
+  private anchorT = 0;
+  private ticking = false;
+  private samples: SimSamples = { t: [], q: [], energy: [] };
+  private nextSample = 0;
+  private energy0 = 0;
+  private maxDrift = 0;
+  private physicsSteps = 0;
+  private physicsMs = 0;
+  private lastPostWall = 0;
+  private lastPostT = 0;
+
+  constructor(private readonly host: RunnerHost) {}
+
+  handle(r: SimRequest): void {
+    this.seq = r.seq;
+    switch (r.type) {
+      case 'load':
+        this.endRun();
+        try {
+          this.dynamics = instantiate(r.spec);
+        } catch (e) {
+          this.dynamics = undefined;
+          this.stop(`The compiled equations could not be loaded: ${(e as Error).message}`);
+          return;
+        }
+        this.host.post({ seq: r.seq, type: 'loaded', generated: this.dynamics.generated });
+        this.warmUp(this.dynamics);
+        return;
+      case 'unload':
+        this.endRun();
+        this.dynamics = undefined;
+        return;
+      case 'start':
+        this.start(r.q0, r.qd0, r);
+        return;
+      case 'options':
+        if (this.sim) this.sim.options = r.options;
+        return;
+      case 'play':
+        if (!this.sim) {
+          this.stop('Nothing to play: the simulation has not started.');
+          return;
+        }
+        this.speed = r.speed;
+        this.playing = true;
+        this.anchor();
+        if (!this.ticking) {
+          this.ticking = true;
+          this.host.schedule(() => this.tick(), 0);
+        }
+        return;
+      case 'speed':
+        this.speed = r.speed;
+        this.anchor();
+        return;
+      case 'pause':
+        this.playing = false;
+        if (this.sim) this.postState();
+        return;
+      case 'step':
+        this.playing = false;
+        if (!this.sim) {
+          this.stop('Nothing to step: the simulation has not started.');
+          return;
+        }
+        if (this.advance(1, Infinity)) this.postState();
+        return;
+    }
+  }
+
+  private start(
+    q0: readonly number[],
+    qd0: readonly number[],
+    r: Extract<SimRequest, { type: 'start' }>,
+  ): void {
+    this.endRun();
+    if (!this.dynamics) {
+      this.stop('Nothing to simulate: the equations have not been compiled.');
+      return;
+    }
+    try {
+      this.sim = new Simulator(this.dynamics, q0, qd0, r.options);
+      this.energy0 = this.sim.energy();
+    } catch (e) {
+      this.sim = undefined;
+      this.stop(`The simulation cannot start: ${(e as Error).message}`);
+      return;
+    }
+    this.maxDrift = 0;
+    this.nextSample = 0;
+    this.sample();
+    this.postState();
+  }
+
+  private endRun(): void {
+    this.sim = undefined;
+    this.playing = false;
+    this.samples = { t: [], q: [], energy: [] };
+  }
+
+  private stop(reason: string): void {
+    this.endRun();
+    this.host.post({ seq: this.seq, type: 'stopped', reason });
+  }
+
+  /** Real time starts counting again from the current state. */
+  private anchor(): void {
+    this.anchorWall = this.host.now();
+    this.anchorT = this.sim?.t ?? 0;
+    this.lastPostWall = this.anchorWall;
+    this.lastPostT = this.anchorT;
+  }
+
+  private tick(): void {
+    const sim = this.sim;
+    if (!this.playing || !sim) {
+      this.ticking = false;
+      return;
+    }
+    const now = this.host.now();
+    let target = this.anchorT + ((now - this.anchorWall) / 1000) * this.speed;
+    if (target - sim.t > MAX_LAG) {
+      // too slow for real time: go on from here rather than try to catch up
+      this.anchorWall = now;
+      this.anchorT = sim.t;
+      target = sim.t + (TICK_MS / 1000) * this.speed;
+    }
+    const steps = Math.floor((target - sim.t) / sim.options.dt + 1e-9);
+    if (steps > 0 && !this.advance(steps, now + TICK_BUDGET_MS)) {
+      this.ticking = false;
+      return;
+    }
+    this.postState();
+    this.host.schedule(() => this.tick(), TICK_MS);
+  }
+
+  /** Up to `steps` steps, until `deadline`; false (and a `stopped` message) if the run failed. */
+  private advance(steps: number, deadline: number): boolean {
+    const sim = this.sim!;
+    const t0 = this.host.now();
+    try {
+      for (let k = 0; k < steps; k++) {
+        sim.step();
+        this.physicsSteps++;
+        this.sample();
+        if ((k & 3) === 3 && this.host.now() > deadline) break;
+      }
+    } catch (e) {
+      this.physicsMs += this.host.now() - t0;
+      const why =
+        e instanceof SimulationError || e instanceof SingularInertiaError
+          ? e.message
+          : `unexpected error: ${(e as Error).message}`;
+      this.stop(`The simulation stopped: ${why}`);
+      return false;
+    }
+    this.physicsMs += this.host.now() - t0;
+    return true;
+  }
+
+  private sample(): void {
+    const sim = this.sim!;
+    if (sim.t + 1e-12 < this.nextSample) return;
+    this.nextSample = sim.t + SAMPLE_INTERVAL;
+    const e = sim.energy();
+    this.samples.t.push(sim.t);
+    this.samples.q.push(Array.from(sim.q));
+    this.samples.energy.push(e);
+    const scale = Math.max(Math.abs(this.energy0), 1e-9);
+    this.maxDrift = Math.max(this.maxDrift, Math.abs(e - this.energy0) / scale);
+  }
+
+  private postState(): void {
+    const sim = this.sim!;
+    const now = this.host.now();
+    const wall = (now - this.lastPostWall) / 1000;
+    const realTime = wall > 0 ? (sim.t - this.lastPostT) / wall : this.speed;
+    this.lastPostWall = now;
+    this.lastPostT = sim.t;
+    this.host.post({
+      seq: this.seq,
+      type: 'state',
+      playing: this.playing,
+      t: sim.t,
+      q: Array.from(sim.q),
+      samples: this.samples,
+      energy0: this.energy0,
+      maxDrift: this.maxDrift,
+      realTime,
+      physicsSteps: this.physicsSteps,
+      physicsMs: this.physicsMs,
+    });
+    this.samples = { t: [], q: [], energy: [] };
+  }
+
+  /** Runs the new equations for a while in slices, until a run starts or another load. */
+  private warmUp(d: CompiledDynamics): void {
+    const n = d.n;
+    const q = Float64Array.from({ length: n }, (_, i) => 0.3 * (i + 1));
+    const qd = Float64Array.from({ length: n }, (_, i) => 0.2 - 0.1 * i);
+    const tau = new Float64Array(n);
+    const out = new Float64Array(n);
+    const until = this.host.now() + WARM_UP_MS;
+    const slice = () => {
+      if (this.dynamics !== d || this.sim || this.host.now() > until) return;
+      const end = this.host.now() + WARM_SLICE_MS;
+      try {
+        do {
+          d.forward(q, qd, tau, out);
+          d.gravity(q, out);
+        } while (this.host.now() < end);
+        d.energy(q, qd);
+      } catch {
+        return; // bad numbers: the run will say so when it starts
+      }
+      this.host.schedule(slice, 0);
+    };
+    this.host.schedule(slice, 0);
+  }
+}
