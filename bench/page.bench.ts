@@ -71,8 +71,10 @@ try {
     await page.close();
   }
   console.log('');
+  // one page in a browser of its own, as a user has it: the first browser is closed (what
+  // is left of the pages above took frames from it in some runs)
+  await browser.close();
   {
-    // a browser of its own, so that nothing left of the pages above competes for the CPU
     const own = await launch();
     const doc = JSON.parse(readFileSync(join(ROOT, 'examples', 'panda7-symbolic.json'), 'utf8'));
     const page = await own.newPage({ viewport: { width: 1280, height: 1000 } });

@@ -22,7 +22,7 @@ export const simStats = { frames: 0, physicsSteps: 0, physicsMs: 0, renderMs: 0 
 (globalThis as Record<string, unknown>).__dynagenSim = simStats;
 
 const PHYSICS_DT = 1e-3;
-/** While playing, the sliders and the text change at most this often, the plots twice as often; the 3-D view draws every frame. */
+/** While playing, the text and each plot change at most this often; the 3-D view draws every frame. */
 const TEXT_INTERVAL_MS = 100;
 
 export class SimPanel {
@@ -374,14 +374,19 @@ export class SimPanel {
     this.redrawScene();
   }
 
+  /** A data attribute on the panel, written only when it changes (a write restyles). */
+  private setData(key: string, value: string): void {
+    if (this.host.dataset[key] !== value) this.host.dataset[key] = value;
+  }
+
   private receive(r: SimResponse): void {
     // where the physics runs, for tests: the worker, or the page if the browser refused it
-    this.host.dataset.simWorker = String(this.client.usesWorker);
+    this.setData('simWorker', String(this.client.usesWorker));
     if (r.type === 'stopped') {
       if (r.seq < this.runSeq) return; // about a run the page has since replaced
       this.started = false;
       this.showPaused();
-      this.host.dataset.sim = 'stopped';
+      this.setData('sim', 'stopped');
       this.message(r.reason);
     } else if (r.type === 'state') {
       // a state made before the page's latest request (a pause, new options) is stale
@@ -396,7 +401,7 @@ export class SimPanel {
         this.qPlot.push(t[k]!, q[k]!);
         this.ePlot.push(t[k]!, [energy[k]!]);
       }
-      this.host.dataset.sim = r.playing ? 'playing' : 'paused';
+      this.setData('sim', r.playing ? 'playing' : 'paused');
       this.fresh = r;
       if (!r.playing) this.drawState(true);
     }
@@ -456,11 +461,14 @@ export class SimPanel {
    * While playing, the page's other updates (each makes the browser repaint part of the
    * page) run at most one a frame, the most overdue first: together in one frame they
    * made it miss its deadline with software rendering (measured with `npm run bench:page`).
+   * The sliders (disabled while playing) are not moved until the simulation pauses:
+   * repainting seven range inputs alone cost a frame every few updates; their readouts
+   * show the live values.
    */
   private readonly domJobs = [
-    { run: () => this.updateSliders(), every: TEXT_INTERVAL_MS, last: 0 },
     { run: () => this.updateText(), every: TEXT_INTERVAL_MS, last: 0 },
-    { run: () => this.drawPlots(), every: TEXT_INTERVAL_MS / 2, last: 0 },
+    { run: () => this.qPlot.draw(), every: TEXT_INTERVAL_MS, last: 0 },
+    { run: () => this.ePlot.draw(), every: TEXT_INTERVAL_MS, last: 0 },
   ];
 
   private frame(now: number): void {
