@@ -71,13 +71,9 @@ try {
     await page.close();
   }
   console.log('');
-  // one page in a browser of its own, as a user has it: the first browser is closed (what
-  // is left of the pages above took frames from it in some runs)
-  await browser.close();
   {
-    const own = await launch();
     const doc = JSON.parse(readFileSync(join(ROOT, 'examples', 'panda7-symbolic.json'), 'utf8'));
-    const page = await own.newPage({ viewport: { width: 1280, height: 1000 } });
+    const page = await browser.newPage({ viewport: { width: 1280, height: 1000 } });
     await page.goto(`${site.url}#r=${encodeRobot(doc)}`);
     await page.waitForSelector('#sim-play:not([disabled])', { timeout: 120_000 });
     await page.click('#sim-play');
@@ -122,7 +118,7 @@ try {
     console.log(
       `simulating the 7-joint arm (RK4, 1 ms physics step, 3-D view drawn every frame; 5 s measured after 6 s of warm-up): ${fps.toFixed(1)} frames/s, ${hz.toFixed(0)} physics steps/s (targets: 60 frames/s at 1000 steps/s: ${fps >= 58 && hz >= 990 ? 'meets' : 'MISSES'})`,
     );
-    await own.close();
+    await page.close();
   }
   console.log('');
   const dir = join(ROOT, 'dist', 'assets');

@@ -461,12 +461,10 @@ export class SimPanel {
    * While playing, the page's other updates (each makes the browser repaint part of the
    * page) run at most one a frame, the most overdue first: together in one frame they
    * made it miss its deadline with software rendering (measured with `npm run bench:page`).
-   * The sliders (disabled while playing) are not moved until the simulation pauses:
-   * repainting seven range inputs alone cost a frame every few updates; their readouts
-   * show the live values.
    */
   private readonly domJobs = [
     { run: () => this.updateText(), every: TEXT_INTERVAL_MS, last: 0 },
+    { run: () => this.updateSliders(), every: TEXT_INTERVAL_MS, last: 0 },
     { run: () => this.qPlot.draw(), every: TEXT_INTERVAL_MS, last: 0 },
     { run: () => this.ePlot.draw(), every: TEXT_INTERVAL_MS, last: 0 },
   ];
