@@ -31,9 +31,19 @@ const TICK_MS = 8;
 const TICK_BUDGET_MS = 12;
 /** Behind real time by more than this (s): carry on from here, slower, instead of catching up. */
 const MAX_LAG = 0.1;
-/** After a load, the compiled code is run this long (in slices) so the JIT optimizes it before Play. */
+/**
+ * After a load, the compiled code is run in slices (every other WARM_SLICE_MS, so as to
+ * leave the machine to a new derivation and the page's typesetting) until the JIT has
+ * made it fast enough for real time with room to spare, or for at most WARM_UP_MS. A
+ * 7-joint arm's code starts ~60 times slower than when optimized (npm run bench).
+ */
 const WARM_UP_MS = 4000;
 const WARM_SLICE_MS = 10;
+/** Warming starts this long after a load (the page is showing the new equations then), with a short first slice (small arms' code is fast at once). */
+const WARM_DELAY_MS = 250;
+const WARM_FIRST_SLICE_MS = 2;
+/** Forward-dynamics evaluations per second at which warming stops: RK4 at 1 kHz in a quarter of a core. */
+const WARM_ENOUGH = 16_000;
 
 export class SimRunner {
   private dynamics: CompiledDynamics | undefined;
@@ -244,21 +254,26 @@ export class SimRunner {
     const qd = Float64Array.from({ length: n }, (_, i) => 0.2 - 0.1 * i);
     const tau = new Float64Array(n);
     const out = new Float64Array(n);
-    const until = this.host.now() + WARM_UP_MS;
+    const until = this.host.now() + WARM_DELAY_MS + WARM_UP_MS;
+    let length = WARM_FIRST_SLICE_MS;
     const slice = () => {
       if (this.dynamics !== d || this.sim || this.host.now() > until) return;
-      const end = this.host.now() + WARM_SLICE_MS;
+      const start = this.host.now();
+      let count = 0;
       try {
         do {
           d.forward(q, qd, tau, out);
           d.gravity(q, out);
-        } while (this.host.now() < end);
+          count++;
+        } while (this.host.now() < start + length);
         d.energy(q, qd);
       } catch {
         return; // bad numbers: the run will say so when it starts
       }
-      this.host.schedule(slice, 0);
+      const rate = count / ((this.host.now() - start) / 1000);
+      length = WARM_SLICE_MS;
+      if (rate < WARM_ENOUGH) this.host.schedule(slice, WARM_SLICE_MS);
     };
-    this.host.schedule(slice, 0);
+    this.host.schedule(slice, WARM_DELAY_MS);
   }
 }
