@@ -34,7 +34,7 @@ function parts(d: Derivation): { layout: DynamicsLayout; groups: PolyGroups } {
   for (let i = 0; i < d.n; i++) for (let k = i; k < d.n; k++) upper.push(d.D[i]![k]!);
   const { entries, polys } = nonzeroDerivatives(d);
   return {
-    layout: { ...stateDynamicsLayout(d), dDEntries: entries },
+    layout: { ...stateLayout(d), dDEntries: entries },
     groups: [[...upper, ...polys, ...d.G], d.G, [d.V]],
   };
 }
@@ -71,7 +71,7 @@ export function dynamicsSpec(d: Derivation): DynamicsSpec {
 }
 
 /** The value vector, joint slots and offsets. */
-function stateDynamicsLayout(d: Derivation): Omit<DynamicsLayout, 'dDEntries'> {
+function stateLayout(d: Derivation): Omit<DynamicsLayout, 'dDEntries'> {
   const values = parameterValues(d.robot.model);
   fillDerivedValues(values);
   return {
