@@ -51,9 +51,13 @@ export class LinePlot {
         hi = Math.max(hi, s[k]!);
       }
     }
-    if (hi - lo < 1e-12) {
-      hi += 1e-6;
-      lo -= 1e-6;
+    // a span of at least a millionth of the values: round-off in a conserved energy
+    // (relative drift ~1e-13) draws as the flat line it is, not as magnified noise
+    const span = Math.max(1e-9, 1e-6 * Math.max(Math.abs(lo), Math.abs(hi)));
+    if (hi - lo < span) {
+      const mid = (hi + lo) / 2;
+      hi = mid + span / 2;
+      lo = mid - span / 2;
     }
     const pad = 16;
     const x = (t: number) => pad + ((t - t0) / Math.max(1e-9, t1 - t0)) * (w - 2 * pad);
