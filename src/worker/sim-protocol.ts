@@ -23,7 +23,7 @@ export type SimRequest =
   | { readonly seq: number; readonly type: 'pause' }
   | { readonly seq: number; readonly type: 'step' };
 
-/** Energy samples taken every SAMPLE_INTERVAL of simulated time since the last state. */
+/** q and energy samples taken every SAMPLE_INTERVAL (sim-runner.ts) of simulated time since the last state. */
 export interface SimSamples {
   readonly t: number[];
   readonly q: number[][];
@@ -37,8 +37,7 @@ export interface SimState {
   readonly t: number;
   readonly q: number[];
   readonly samples: SimSamples;
-  /** Energy at the start of the run, and the largest relative drift from it so far. */
-  readonly energy0: number;
+  /** The largest relative drift of the energy from its value at the start of the run. */
   readonly maxDrift: number;
   /** Simulated seconds per wall-clock second over the last state interval (1 = real time × speed). */
   readonly realTime: number;

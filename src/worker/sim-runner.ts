@@ -24,7 +24,7 @@ export interface RunnerHost {
 }
 
 /** Simulated seconds between energy and q samples (the plots' resolution). */
-export const SAMPLE_INTERVAL = 0.01;
+const SAMPLE_INTERVAL = 0.01;
 /** Wall-clock milliseconds between ticks while playing. */
 const TICK_MS = 8;
 /** A tick stops stepping after this long, so requests never wait for long. */
@@ -85,7 +85,7 @@ export class SimRunner {
         this.dynamics = undefined;
         return;
       case 'start':
-        this.start(r.q0, r.qd0, r);
+        this.start(r);
         return;
       case 'options':
         if (this.sim) this.sim.options = r.options;
@@ -122,18 +122,14 @@ export class SimRunner {
     }
   }
 
-  private start(
-    q0: readonly number[],
-    qd0: readonly number[],
-    r: Extract<SimRequest, { type: 'start' }>,
-  ): void {
+  private start(r: Extract<SimRequest, { type: 'start' }>): void {
     this.endRun();
     if (!this.dynamics) {
       this.stop('Nothing to simulate: the equations have not been compiled.');
       return;
     }
     try {
-      this.sim = new Simulator(this.dynamics, q0, qd0, r.options);
+      this.sim = new Simulator(this.dynamics, r.q0, r.qd0, r.options);
       this.energy0 = this.sim.energy();
     } catch (e) {
       this.sim = undefined;
@@ -200,15 +196,15 @@ export class SimRunner {
         if ((k & 3) === 3 && this.host.now() > deadline) break;
       }
     } catch (e) {
-      this.physicsMs += this.host.now() - t0;
       const why =
         e instanceof SimulationError || e instanceof SingularInertiaError
           ? e.message
           : `unexpected error: ${(e as Error).message}`;
       this.stop(`The simulation stopped: ${why}`);
       return false;
+    } finally {
+      this.physicsMs += this.host.now() - t0;
     }
-    this.physicsMs += this.host.now() - t0;
     return true;
   }
 
@@ -238,7 +234,6 @@ export class SimRunner {
       t: sim.t,
       q: Array.from(sim.q),
       samples: this.samples,
-      energy0: this.energy0,
       maxDrift: this.maxDrift,
       realTime,
       physicsSteps: this.physicsSteps,
