@@ -34,13 +34,12 @@ export function massMatrixDerivatives(
   return dD;
 }
 
+/** From dD[k][i][j] = ∂D_ij/∂q_k (massMatrixDerivatives). */
 export function christoffelSymbols(
-  D: readonly (readonly Poly[])[],
-  joints: readonly JointSymbols[],
+  dD: readonly (readonly (readonly Poly[])[])[],
   control?: RunControl,
 ): Poly[][][] {
-  const n = D.length;
-  const dD = massMatrixDerivatives(D, joints, control);
+  const n = dD.length;
   const c: Poly[][][] = [];
   for (let i = 0; i < n; i++) {
     tick(control, 'christoffel', n + i, 2 * n);

@@ -9,7 +9,13 @@
  */
 import { dot, type Poly } from '../cas/poly';
 import type { RobotModel } from '../robot/types';
-import { christoffelSymbols, coriolisMatrix, coriolisVector, jointTorques } from './christoffel';
+import {
+  christoffelSymbols,
+  coriolisMatrix,
+  coriolisVector,
+  jointTorques,
+  massMatrixDerivatives,
+} from './christoffel';
 import type { JointSymbols } from './joint';
 import { gravityFromJacobians, massMatrixFromJacobians } from './kinetic-energy-route';
 import { lagrangeEuler } from './lagrange-euler';
@@ -37,6 +43,8 @@ export interface Derivation {
   readonly T0: readonly Transform[];
   /** D = M, symmetric, actuator inertias included. */
   readonly D: readonly (readonly Poly[])[];
+  /** dD[k][i][j] = ∂D_ij/∂q_k, where the route computed them (`energy`; the paper's route does not). */
+  readonly dD?: readonly (readonly (readonly Poly[])[])[];
   /** c[i][j][k]: Christoffel symbols of the first kind (= the paper's H_ijk), symmetric in j, k. */
   readonly christoffel: readonly (readonly (readonly Poly[])[])[];
   /** C(q, q̇) with Ḋ − 2C skew-symmetric. */
@@ -62,6 +70,7 @@ export function derive(model: RobotModel, options: DeriveOptions = {}): Derivati
   let D: Poly[][];
   let c: Poly[][][];
   let G: Poly[];
+  let dD: Poly[][][] | undefined;
   if (method === 'lagrange-euler') {
     const le = lagrangeEuler(robot, T0, options);
     D = le.D;
@@ -70,7 +79,8 @@ export function derive(model: RobotModel, options: DeriveOptions = {}): Derivati
   } else {
     const J = linkJacobians(robot, options);
     D = massMatrixFromJacobians(robot, J, options);
-    c = christoffelSymbols(D, joints, options);
+    dD = massMatrixDerivatives(D, joints, options);
+    c = christoffelSymbols(dD, options);
     G = gravityFromJacobians(robot, J, options);
   }
   tick(options, 'equations', 0, 1);
@@ -79,7 +89,21 @@ export function derive(model: RobotModel, options: DeriveOptions = {}): Derivati
   const tau = jointTorques(D, Cqd, G, joints);
   const V = potentialEnergy(robot, T0);
   tick(options, 'equations', 1, 1);
-  return { method, robot, n: robot.n, joints, T0, D, christoffel: c, C, Cqd, G, tau, V };
+  return {
+    method,
+    robot,
+    n: robot.n,
+    joints,
+    T0,
+    D,
+    ...(dD ? { dD } : {}),
+    christoffel: c,
+    C,
+    Cqd,
+    G,
+    tau,
+    V,
+  };
 }
 
 /** V = −Σ_i m_i g·(R_0i r_i + p_0i) */

@@ -44,7 +44,7 @@ function nonzeroDerivatives(d: Derivation): {
   entries: DerivativeEntry[];
   polys: Poly[];
 } {
-  const dD = massMatrixDerivatives(d.D, d.joints);
+  const dD = d.dD ?? massMatrixDerivatives(d.D, d.joints);
   const entries: DerivativeEntry[] = [];
   const polys: Poly[] = [];
   for (let k = 0; k < d.n; k++) {
