@@ -3,7 +3,7 @@
  * dynamics q̈ = D⁻¹ (τ − C q̇ − G) by a Cholesky solve (D is symmetric positive definite).
  *
  * What is compiled is D, its derivatives ∂D/∂q_k and G (all functions of q alone), G on
- * its own and V. C q̇ is then the Christoffel contraction of the compiled ∂D/∂q_k
+ * its own, and D with V for the energy. C q̇ is then the Christoffel contraction of the compiled ∂D/∂q_k
  * (coriolis-contraction.ts), which is the derivation's C q̇ exactly (the tests compare them
  * to 1e-12). For a 7-joint arm that is twice as fast as compiling C q̇ itself: its
  * non-zero ∂D_ij/∂q_k have 15,863 terms in q, its C q̇ 27,243 terms each also multiplied
@@ -78,7 +78,7 @@ export function buildDynamics(
   contract: Contraction,
   generated: boolean,
 ): CompiledDynamics {
-  const [motion, gravityOnly, potential] = fns as [CompiledFn, CompiledFn, CompiledFn];
+  const [motion, gravityOnly, energies] = fns as [CompiledFn, CompiledFn, CompiledFn];
   const n = spec.n;
   const tri = triangle(n);
   const values = Float64Array.from(spec.values);
@@ -86,7 +86,6 @@ export function buildDynamics(
   const joints = spec.slots.map((slots) => ({ slots }));
   const entries = spec.dDEntries;
   const out = new Float64Array(tri + entries.length + n);
-  const V = new Float64Array(1);
   const Dm = new Float64Array(n * n);
   const Cv = new Float64Array(n);
   const Gv = new Float64Array(n);
@@ -130,16 +129,15 @@ export function buildDynamics(
 
   const energy: CompiledDynamics['energy'] = (q, qd) => {
     setState(q, qd);
-    motion(values, out);
+    energies(values, out); // D's upper triangle, then V
     unpack(Dm);
-    potential(values, V);
     let kinetic = 0;
     for (let i = 0; i < n; i++) {
       let s = 0;
       for (let k = 0; k < n; k++) s += Dm[i * n + k]! * qd[k]!;
       kinetic += 0.5 * qd[i]! * s;
     }
-    return { kinetic, potential: V[0]! };
+    return { kinetic, potential: out[tri]! };
   };
 
   return { n, generated, evaluate, forward, gravity, energy };

@@ -1,6 +1,6 @@
 /**
  * The DynamicsSpec of a derivation: what compiled-dynamics.ts compiles (D, the non-zero
- * ∂D_ij/∂q_k, G, G alone, V) as generated sources with the value vector and joint slots.
+ * ∂D_ij/∂q_k, G; G alone; D and V) as generated sources with the value vector and joint slots.
  */
 import type { Poly } from '../cas/poly';
 import { fillDerivedValues } from '../cas/variables';
@@ -26,7 +26,8 @@ import { jointOffsets, parameterValues } from './state-values';
 
 /**
  * The layout and the compiled groups: [0] D (upper triangle, row by row), then the
- * ∂D_ij/∂q_k of `dDEntries`, then G; [1] G alone (shares the code of [0]); [2] V.
+ * ∂D_ij/∂q_k of `dDEntries`, then G; [1] G alone; [2] D's upper triangle and V (for the
+ * energy). D and G share their code between the groups.
  * Throws RobotConfigError naming `values.X` when a symbol has no number.
  */
 function parts(d: Derivation): { layout: DynamicsLayout; groups: PolyGroups } {
@@ -35,7 +36,7 @@ function parts(d: Derivation): { layout: DynamicsLayout; groups: PolyGroups } {
   const { entries, polys } = nonzeroDerivatives(d);
   return {
     layout: { ...stateLayout(d), dDEntries: entries },
-    groups: [[...upper, ...polys, ...d.G], d.G, [d.V]],
+    groups: [[...upper, ...polys, ...d.G], d.G, [...upper, d.V]],
   };
 }
 
