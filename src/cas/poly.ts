@@ -14,6 +14,7 @@ import {
   lastProductNeedsReduction,
   monomialOf,
   multiplyMonomials,
+  ONE_MONOMIAL,
   reduceMonomial,
   type Monomial,
 } from './monomial';
@@ -67,7 +68,7 @@ export class Poly implements Evaluable {
     const r =
       c instanceof Rational ? c : typeof c === 'bigint' ? Rational.int(c) : Rational.fromNumber(c);
     if (r.isZero()) return Poly.ZERO;
-    return new Poly(new Map([['', r]]));
+    return new Poly(new Map([[ONE_MONOMIAL, r]]));
   }
 
   static variable(v: VarInfo | number, exponent = 1): Poly {
@@ -95,7 +96,7 @@ export class Poly implements Evaluable {
   constantValue(): Rational | undefined {
     if (this.terms.size === 0) return Rational.ZERO;
     if (this.terms.size === 1) {
-      const c = this.terms.get('');
+      const c = this.terms.get(ONE_MONOMIAL);
       if (c) return c;
     }
     return undefined;
