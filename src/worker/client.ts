@@ -133,11 +133,15 @@ export class DerivationClient {
   }
 }
 
+/** A factory of `make`'s workers; undefined where the browser has no workers. */
+export function moduleWorker(make: () => Worker): WorkerFactory | undefined {
+  if (typeof Worker === 'undefined') return undefined;
+  return () => make() as unknown as WorkerLike;
+}
+
 /** The browser's worker, built by Vite from derive.worker.ts; undefined where unsupported. */
 export function browserWorkerFactory(): WorkerFactory | undefined {
-  if (typeof Worker === 'undefined') return undefined;
-  return () =>
-    new Worker(new URL('./derive.worker.ts', import.meta.url), {
-      type: 'module',
-    }) as unknown as WorkerLike;
+  return moduleWorker(
+    () => new Worker(new URL('./derive.worker.ts', import.meta.url), { type: 'module' }),
+  );
 }

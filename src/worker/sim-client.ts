@@ -4,25 +4,23 @@
  * loaded equations are sent to the new one first). Where workers are unavailable the same
  * SimRunner runs in the page, between frames.
  */
-import type { WorkerLike } from './client';
+import { moduleWorker, type WorkerFactory, type WorkerLike } from './client';
 import type { SimRequest, SimResponse } from './sim-protocol';
 import { SimRunner } from './sim-runner';
 
 type Unnumbered<T> = T extends unknown ? Omit<T, 'seq'> : never;
 export type SimCommand = Unnumbered<SimRequest>;
 
-export type SimWorkerFactory = () => WorkerLike;
-
 export class SimClient {
   private worker: WorkerLike | undefined;
   private inline: SimRunner | undefined;
   private lastLoad: SimRequest | undefined;
   private nextSeq = 1;
-  private factory: SimWorkerFactory | undefined;
+  private factory: WorkerFactory | undefined;
 
   /** `factory` undefined: run in the page (also when the browser refuses to start the worker). */
   constructor(
-    factory: SimWorkerFactory | undefined,
+    factory: WorkerFactory | undefined,
     private readonly receive: (r: SimResponse) => void,
   ) {
     this.factory = factory;
@@ -43,12 +41,14 @@ export class SimClient {
     if (request.type === 'load') this.lastLoad = request;
     if (request.type === 'unload') this.lastLoad = undefined;
     if (this.factory && !this.worker) {
+      // a new worker (or the page, if refused) gets the loaded equations first
+      const replay = this.lastLoad !== request ? this.lastLoad : undefined;
       try {
         this.worker = this.spawn(this.factory);
-        if (this.lastLoad && this.lastLoad !== request) this.worker.postMessage(this.lastLoad);
+        if (replay) this.worker.postMessage(replay);
       } catch {
         this.factory = undefined; // e.g. a Content-Security-Policy without worker-src
-        if (this.lastLoad && this.lastLoad !== request) this.runInline(this.lastLoad);
+        if (replay) this.runInline(replay);
       }
     }
     if (this.worker) this.worker.postMessage(request);
@@ -72,7 +72,7 @@ export class SimClient {
     this.worker = undefined;
   }
 
-  private spawn(factory: SimWorkerFactory): WorkerLike {
+  private spawn(factory: WorkerFactory): WorkerLike {
     const w = factory();
     w.onmessage = (e) => this.receive(e.data as SimResponse);
     w.onerror = (e) => {
@@ -89,10 +89,8 @@ export class SimClient {
 }
 
 /** The browser's worker, built by Vite from sim.worker.ts; undefined where unsupported. */
-export function browserSimWorkerFactory(): SimWorkerFactory | undefined {
-  if (typeof Worker === 'undefined') return undefined;
-  return () =>
-    new Worker(new URL('./sim.worker.ts', import.meta.url), {
-      type: 'module',
-    }) as unknown as WorkerLike;
+export function browserSimWorkerFactory(): WorkerFactory | undefined {
+  return moduleWorker(
+    () => new Worker(new URL('./sim.worker.ts', import.meta.url), { type: 'module' }),
+  );
 }

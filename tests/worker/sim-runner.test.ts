@@ -9,7 +9,8 @@ import { simulationSpec } from '../../src/numeric/dynamics-spec';
 import { simulate } from '../../src/numeric/simulate';
 import { instantiate } from '../../src/numeric/compiled-dynamics';
 import { parseRobotOrThrow } from '../../src/robot/parse';
-import { SimClient, type SimWorkerFactory } from '../../src/worker/sim-client';
+import type { WorkerFactory } from '../../src/worker/client';
+import { SimClient } from '../../src/worker/sim-client';
 import type { SimRequest, SimResponse, SimState } from '../../src/worker/sim-protocol';
 import { SimRunner } from '../../src/worker/sim-runner';
 
@@ -41,7 +42,7 @@ class ShimWorker {
 }
 
 /** A client and everything it received. */
-function setUp(factory: SimWorkerFactory | undefined) {
+function setUp(factory: WorkerFactory | undefined) {
   const got: SimResponse[] = [];
   const client = new SimClient(factory, (r) => got.push(r));
   const states = () => got.filter((r): r is SimState => r.type === 'state');
