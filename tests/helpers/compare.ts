@@ -1,5 +1,5 @@
 /**
- * max|x − ref| / max(max|ref|, max|x|, floor), the measure of shared/vectors/README.md.
+ * max|x − ref| / max(max|ref|, max|x|, floor), the measure of tests/fixtures/vectors/README.md.
  * `floor` is the scale below which a quantity counts as zero (for C q̇ of a single joint,
  * identically 0, whose Newton-Euler value is round-off of the size of the torques).
  */

@@ -1,4 +1,7 @@
 import { join } from 'node:path';
 
-/** ../shared/vectors beside the project (also where CI lays shared/). */
-export const VECTORS_DIR = join(__dirname, '..', '..', '..', 'shared', 'vectors');
+/** The project's own copy of the reference vectors (tests read nothing outside the repository). */
+export const VECTORS_DIR = join(__dirname, '..', 'fixtures', 'vectors');
+
+/** The project's copy of the URDF reference robots (UR5, Panda) with their licenses. */
+export const URDF_DIR = join(__dirname, '..', 'fixtures', 'urdf');
