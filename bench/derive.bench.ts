@@ -1,6 +1,7 @@
 /**
- * npm run bench: derivation times, peak memory and result sizes for the cases of the
- * symbolic-core issue, and the compiled forward-dynamics rate. Each case runs in its own
+ * npm run bench: the command's wall time as a user runs it (bench/startup.ts), derivation
+ * times, peak memory and result sizes for the cases of the symbolic-core issue, and the
+ * compiled forward-dynamics rate. Each case runs in its own
  * Node process (so its peak memory is its own); times exclude Node's start-up.
  *
  *   npm run bench               all cases
@@ -17,6 +18,7 @@ import { simulationSpec } from '../src/numeric/dynamics-spec';
 import { newtonEulerModel } from '../src/numeric/forward-model';
 import { numericRobot } from '../src/numeric/numeric-robot';
 import { parseRobotOrThrow } from '../src/robot/parse';
+import { measureStartup } from './startup';
 
 const here = fileURLToPath(new URL('.', import.meta.url));
 const examples = join(here, '..', 'examples');
@@ -167,6 +169,19 @@ if (ci >= 0) {
       }),
     );
   console.log(`dynagen benchmark: Node ${process.version}, ${new Date().toISOString()}`);
+  console.log('');
+  const st = measureStartup(join(here, '..'));
+  const sec = (x: number) => `${x.toFixed(2)} s`;
+  console.log(
+    'the command as a whole process: dynagen derive examples/planar-2r.json (median wall time, start-up and printing included)',
+  );
+  console.log(
+    `  installed package, its bin (what a shell runs):  ${sec(st.bin)}  (target <= 0.3 s: ${st.bin <= 0.3 ? 'meets' : 'MISSES'}; node -e 0 takes ${sec(st.nodeEmpty)})`,
+  );
+  console.log(
+    `  npx dynagen (installed package):                 ${sec(st.npx)}  (npx launching an empty bin takes ${sec(st.npxEmpty)} by itself)`,
+  );
+  console.log(`  npm run dynagen (sources through tsx):           ${sec(st.npmRun)}`);
   console.log('');
   console.log(
     'derivation of T_0i, D, Christoffel symbols, C, G and tau in canonical form (each case in its own process)',

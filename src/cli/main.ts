@@ -8,8 +8,7 @@
  * Bad input prints one line naming the file and field to standard error and exits 2.
  */
 import { derive, METHODS } from '../dynamics/derive';
-import { latexDocument } from '../dynamics/latex-document';
-import { textReport } from '../dynamics/text-report';
+import { formatReport, OUTPUT_FORMATS } from '../dynamics/format-report';
 import { buildReport } from '../dynamics/report';
 import { evaluateDerivation } from '../numeric/evaluate-derivation';
 import { newtonEulerDynamics } from '../numeric/newton-euler';
@@ -43,18 +42,11 @@ export interface Io {
 function runDerive(argv: readonly string[], io: Io): void {
   const { positional, options } = parseArgs(argv, { format: 'value', method: 'value' });
   if (positional.length !== 1) throw new CliError('derive takes one robot file');
-  const format = choice(
-    'format',
-    options.get('format'),
-    ['text', 'latex', 'json'] as const,
-    'text',
-  );
+  const format = choice('format', options.get('format'), OUTPUT_FORMATS, 'text');
   const method = choice('method', options.get('method'), METHODS, 'energy');
   const robot = readRobot(positional[0]!);
   const report = buildReport(derive(robot, { method }));
-  if (format === 'json') io.out(JSON.stringify(report, null, 1) + '\n');
-  else if (format === 'latex') io.out(latexDocument(report));
-  else io.out(textReport(report));
+  io.out(formatReport(report, format));
 }
 
 function runUrl(argv: readonly string[], io: Io): void {

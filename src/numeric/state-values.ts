@@ -14,6 +14,24 @@ export interface JointState {
   readonly qdd?: ArrayLike<number>;
 }
 
+/**
+ * Throws a RangeError unless q (and q̇, q̈ where given) have one finite entry per joint:
+ * the size check at the library's entry (Pinocchio's habit), so that a wrong state is a
+ * message and not a NaN.
+ */
+export function checkState(n: number, state: JointState): void {
+  for (const key of ['q', 'qd', 'qdd'] as const) {
+    const x = state[key];
+    if (x === undefined && key !== 'q') continue;
+    if (x === undefined || typeof x.length !== 'number')
+      throw new RangeError(`state.${key} must be an array of ${n} numbers`);
+    if (x.length !== n)
+      throw new RangeError(`state.${key} has ${x.length} entries; the robot has ${n} joints`);
+    for (let i = 0; i < n; i++)
+      if (!Number.isFinite(x[i])) throw new RangeError(`state.${key}[${i}] is not a finite number`);
+  }
+}
+
 /** The parameter part of the value vector (joint parts left NaN); checks every symbol has a number. */
 export function parameterValues(model: RobotModel): Float64Array {
   const missing = model.symbols.filter(

@@ -1,0 +1,121 @@
+/**
+ * dynagen's public API: the package's one entry point (`import … from 'dynagen'`).
+ *
+ * The pipeline, in the order a program calls it:
+ *
+ *   loadRobot(document)            robot JSON (docs/robot-format.md) → RobotModel, or a
+ *                                  RobotConfigError whose `errors` name each bad field
+ *   derive(robot, { method })      → Derivation: T_0i, D, Christoffel symbols, C, C q̇, G, τ
+ *                                  as exact canonical polynomials
+ *   formatDerivation(d, format)    → 'text' | 'latex' (a standalone document) | 'json'
+ *                                  (every entry as {text, latex}), as `dynagen derive` prints
+ *   evaluate(d, state)             → {tau, M, G, Cqd} at one state, from the closed form
+ *   newtonEuler(robot, state)      → the same from an independent numeric Newton-Euler
+ *   compileRobot(robot)            → fast numeric forward dynamics (numbers substituted)
+ *   simulate(model, q0, qd0, options, duration)
+ *                                  → {t, q, qd, energy} by fixed-step RK4 / symplectic Euler
+ *
+ * Conventions: τ = D(q) q̈ + C(q, q̇) q̇ + G(q); D includes the actuator inertias; G is the
+ * holding torque (G = ∂V/∂q); SI units; joint i is index i − 1 in every array.
+ */
+import { version } from '../package.json';
+import type { Derivation } from './dynamics/derive';
+import { formatReport, type OutputFormat } from './dynamics/format-report';
+import { buildReport, type DerivationReport } from './dynamics/report';
+import { instantiate, type CompiledDynamics } from './numeric/compiled-dynamics';
+import { simulationSpec } from './numeric/dynamics-spec';
+import { newtonEulerDynamics, type DynamicsAtState } from './numeric/newton-euler';
+import { numericRobot } from './numeric/numeric-robot';
+import { evaluateDerivation } from './numeric/evaluate-derivation';
+import { checkState, type JointState } from './numeric/state-values';
+import { parseRobotOrThrow } from './robot/parse';
+import type { RobotModel } from './robot/types';
+
+export { derive, METHODS } from './dynamics/derive';
+export type { Derivation, DeriveOptions, Method } from './dynamics/derive';
+export { DerivationCancelled } from './dynamics/progress';
+export type { ProgressEvent, RunControl, Stage } from './dynamics/progress';
+export { buildReport } from './dynamics/report';
+export type { DerivationReport } from './dynamics/report';
+export type { Printed } from './dynamics/present';
+export { OUTPUT_FORMATS } from './dynamics/format-report';
+export type { OutputFormat } from './dynamics/format-report';
+export type { DynamicsAtState } from './numeric/newton-euler';
+export type { JointState } from './numeric/state-values';
+export { SingularInertiaError } from './numeric/compiled-dynamics';
+export type { CompiledDynamics } from './numeric/compiled-dynamics';
+export type { ForwardModel } from './numeric/forward-model';
+export { simulate, Simulator, SimulationError } from './numeric/simulate';
+export type { Integrator, SimulationOptions, TorqueMode, Trajectory } from './numeric/simulate';
+export { parseRobot } from './robot/parse';
+export type { ParseResult } from './robot/parse';
+export { RobotConfigError } from './robot/types';
+export type {
+  ConfigError,
+  Convention,
+  InertiaFrame,
+  JointType,
+  LinkModel,
+  Param,
+  RobotModel,
+} from './robot/types';
+export { decodeRobot, encodeRobot, robotFragment } from './robot/url-codec';
+export type { DecodeResult } from './robot/url-codec';
+export { Poly } from './cas/poly';
+
+/** The package version, from package.json. */
+export const VERSION: string = version;
+
+/**
+ * Validates a robot document (the parsed JSON of docs/robot-format.md). Throws a
+ * RobotConfigError whose `errors` list `{path, message}` for every bad field
+ * (e.g. `links[2].alpha: unknown function "foo"`).
+ */
+export function loadRobot(document: unknown): RobotModel {
+  return parseRobotOrThrow(document);
+}
+
+/**
+ * The printed derivation, as `dynagen derive --format …` prints it: `text` (one line per
+ * entry), `latex` (a standalone document that pdflatex compiles) or `json` (every entry of
+ * T_0i, D, the Christoffel symbols, C, G and τ as `{text, latex}`). Takes a Derivation or
+ * the report `buildReport` made of it (to print one derivation in several formats).
+ */
+export function formatDerivation(d: Derivation | DerivationReport, format: OutputFormat): string {
+  return formatReport('equations' in d ? d : buildReport(d), format);
+}
+
+/**
+ * τ, M (rows), G and C q̇ at one state (q̇, q̈ default to zeros), from the derived closed
+ * form. Every symbol of the robot needs a number in its `values`. Throws a RangeError for
+ * a state of the wrong size.
+ */
+export function evaluate(d: Derivation, state: JointState): DynamicsAtState {
+  checkState(d.n, state);
+  return evaluateDerivation(d, state);
+}
+
+/**
+ * τ, M, G and C q̇ at one state by an independent recursive Newton-Euler (the check of
+ * the closed form). Every symbol of the robot needs a number in its `values`.
+ */
+export function newtonEuler(robot: RobotModel, state: JointState): DynamicsAtState {
+  const n = robot.links.length;
+  checkState(n, state);
+  const zeros = new Array<number>(n).fill(0);
+  return newtonEulerDynamics(
+    numericRobot(robot),
+    Array.from(state.q),
+    state.qd ? Array.from(state.qd) : zeros,
+    state.qdd ? Array.from(state.qdd) : zeros,
+  );
+}
+
+/**
+ * The robot's derived equations with its numbers substituted, compiled to numeric
+ * functions: `forward(q, qd, tau, qdd)` (q̈ = D⁻¹(τ − C q̇ − G)), `gravity`, `energy`,
+ * `evaluate(q, qd, D, Cqd, G)`. Pass the result to `simulate`.
+ */
+export function compileRobot(robot: RobotModel): CompiledDynamics {
+  return instantiate(simulationSpec(robot));
+}
