@@ -36,4 +36,38 @@ export default tseslint.config(
       ],
     },
   },
+  {
+    // The drawing layer (three.js scene, plots, kinematics for drawing) sits under the page.
+    files: ['src/view3d/**'],
+    rules: {
+      'no-restricted-imports': [
+        'error',
+        {
+          patterns: [
+            {
+              group: ['**/ui/**', '**/cli/**', '**/worker/**'],
+              message: 'view3d draws; panels and controls live in src/ui.',
+            },
+          ],
+        },
+      ],
+    },
+  },
+  {
+    // Workers and the command line use the core, never the page.
+    files: ['src/worker/**', 'src/cli/**'],
+    rules: {
+      'no-restricted-imports': [
+        'error',
+        {
+          patterns: [
+            {
+              group: ['**/ui/**', '**/view3d/**'],
+              message: 'Workers and the command line may not import the page.',
+            },
+          ],
+        },
+      ],
+    },
+  },
 );

@@ -18,7 +18,7 @@ import { cellErrors, toJson, toRobotDoc, type RobotDoc } from './form-model';
 import { FormView } from './form-view';
 import { readLocation, writeLocation } from './url-state';
 import { parseRobot } from '../robot/parse';
-import type { SimPanel } from '../view3d/sim-panel';
+import type { SimPanel } from './sim-panel';
 
 const $ = <T extends HTMLElement>(id: string) => document.getElementById(id) as T;
 
@@ -57,7 +57,7 @@ function connectSimulation(host: HTMLElement) {
   };
   host.textContent = 'Loading the 3-D view…';
   const load = () =>
-    void import('../view3d/sim-panel')
+    void import('./sim-panel')
       .then((m) => {
         panel = new m.SimPanel(host);
         apply();

@@ -10,12 +10,12 @@ import type { DynamicsSpec } from '../numeric/compiled-dynamics';
 import { numericRobot, type NumericRobot } from '../numeric/numeric-robot';
 import type { Integrator, TorqueMode } from '../numeric/simulate';
 import { RobotConfigError, type RobotModel } from '../robot/types';
-import { el } from '../ui/dom';
+import { el } from './dom';
 import { browserSimWorkerFactory, SimClient } from '../worker/sim-client';
 import type { SimResponse, SimState } from '../worker/sim-protocol';
-import { armPose, type ArmPose } from './kinematics';
-import { LinePlot } from './plot';
-import { ArmScene, webglAvailable } from './scene';
+import { armPose, type ArmPose } from '../view3d/kinematics';
+import { LinePlot } from '../view3d/plot';
+import { ArmScene, webglAvailable } from '../view3d/scene';
 
 /** Counters for tests and benchmarks. */
 export const simStats = { frames: 0, physicsSteps: 0, physicsMs: 0, renderMs: 0 };
