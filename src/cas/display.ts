@@ -125,11 +125,11 @@ export function toLatex(d: DExpr, style: NameStyle = DEFAULT_STYLE): string {
         return e.exp === 1 ? name : `${name}^{${e.exp}}`;
       }
       case 'pow':
-        return `\\left(${go(e.base)}\\right)^{${e.exp}}`;
+        return `${parenthesized(go(e.base))}^{${e.exp}}`;
       case 'add':
         return signedSum(e.terms, go);
       case 'mul': {
-        const parts = e.factors.map((f) => (f.t === 'add' ? `\\left(${go(f)}\\right)` : go(f)));
+        const parts = e.factors.map((f) => (f.t === 'add' ? parenthesized(go(f)) : go(f)));
         const a = e.c.abs();
         if (!a.isOne()) parts.unshift(rationalLatex(a));
         return (e.c.sign() < 0 ? '-' : '') + parts.join(' ');
@@ -137,6 +137,16 @@ export function toLatex(d: DExpr, style: NameStyle = DEFAULT_STYLE): string {
     }
   };
   return go(d);
+}
+
+/**
+ * Parentheses as \bigl( … \bigr), never \left( … \right): a \left…\right pair is one
+ * unbreakable box (in KaTeX's inline mode as in TeX), so a long factored coefficient could
+ * never be broken across lines; fixed-size delimiters leave every + and − inside breakable.
+ * A size larger around fractions, which are tall in display style.
+ */
+function parenthesized(inner: string): string {
+  return inner.includes('\\frac') ? `\\Bigl(${inner}\\Bigr)` : `\\bigl(${inner}\\bigr)`;
 }
 
 function rationalLatex(r: Rational): string {

@@ -1,7 +1,7 @@
 /** Reading the command line's input files, with errors that name the file and field. */
 import { readFileSync } from 'node:fs';
 import { parseRobot } from '../robot/parse';
-import type { RobotModel } from '../robot/types';
+import { RobotConfigError, type ConfigError, type RobotModel } from '../robot/types';
 import { CliError } from './errors';
 
 export const MAX_INPUT_BYTES = 20 * 1024 * 1024;
@@ -33,12 +33,28 @@ export function readJson(path: string): unknown {
   }
 }
 
+/** One line for the robot file's first problem: `robot.json: links[2].alpha: … (and 2 more)`. */
+function robotErrorLine(path: string, errors: readonly ConfigError[]): string {
+  const first = errors[0]!;
+  const more = errors.length > 1 ? ` (and ${errors.length - 1} more)` : '';
+  return `${path}: ${first.path ? `${first.path}: ` : ''}${first.message}${more}`;
+}
+
 export function readRobot(path: string): RobotModel {
   const r = parseRobot(readJson(path));
-  if (!r.ok) {
-    const first = r.errors[0]!;
-    const more = r.errors.length > 1 ? ` (and ${r.errors.length - 1} more)` : '';
-    throw new CliError(`${path}: ${first.path ? `${first.path}: ` : ''}${first.message}${more}`);
-  }
+  if (!r.ok) throw new CliError(robotErrorLine(path, r.errors));
   return r.robot;
+}
+
+/**
+ * Runs a command's work on the robot read from `path`: a problem found in the robot later
+ * (while deriving, compiling or evaluating it) names the file as a parse error does.
+ */
+export function withRobotFile<T>(path: string, work: () => T): T {
+  try {
+    return work();
+  } catch (e) {
+    if (e instanceof RobotConfigError) throw new CliError(robotErrorLine(path, e.errors));
+    throw e;
+  }
 }

@@ -16,11 +16,10 @@ import { numericRobot } from '../numeric/numeric-robot';
 import { instantiate, SingularInertiaError } from '../numeric/compiled-dynamics';
 import { simulationSpec } from '../numeric/dynamics-spec';
 import { simulate, SimulationError } from '../numeric/simulate';
-import { RobotConfigError } from '../robot/types';
 import { robotFragment } from '../robot/url-codec';
 import { choice, parseArgs } from './args';
 import { CliError } from './errors';
-import { readJson, readRobot } from './io';
+import { readJson, readRobot, withRobotFile } from './io';
 import { parseStates } from './states';
 
 export const USAGE = `usage:
@@ -44,8 +43,9 @@ function runDerive(argv: readonly string[], io: Io): void {
   if (positional.length !== 1) throw new CliError('derive takes one robot file');
   const format = choice('format', options.get('format'), OUTPUT_FORMATS, 'text');
   const method = choice('method', options.get('method'), METHODS, 'energy');
-  const robot = readRobot(positional[0]!);
-  const report = buildReport(derive(robot, { method }));
+  const path = positional[0]!;
+  const robot = readRobot(path);
+  const report = withRobotFile(path, () => buildReport(derive(robot, { method })));
   io.out(formatReport(report, format));
 }
 
@@ -134,8 +134,7 @@ function runSimulate(argv: readonly string[], io: Io): void {
     throw new CliError(`--every must be a whole number of at least 1, not "${everyText}"`);
   if (duration / dt > 1e7)
     throw new CliError(`--t / --dt is ${Math.round(duration / dt)} steps; at most 10,000,000`);
-  const spec = simulationSpec(robot);
-  const model = instantiate(spec);
+  const model = withRobotFile(positional[0]!, () => instantiate(simulationSpec(robot)));
   const trajectory = simulate(
     model,
     q0,
@@ -166,17 +165,15 @@ function runEval(argv: readonly string[], io: Io): void {
   );
   const robot = readRobot(positional[0]!);
   const states = parseStates(readJson(positional[1]!), robot.links.length, positional[1]!);
-  let results;
-  if (method === 'newton-euler') {
-    const nr = numericRobot(robot);
-    results = states.map((s) =>
-      newtonEulerDynamics(nr, Array.from(s.q), Array.from(s.qd!), Array.from(s.qdd!)),
-    );
-  } else {
-    numericRobot(robot); // checks every symbol has a number before the derivation
+  const results = withRobotFile(positional[0]!, () => {
+    const nr = numericRobot(robot); // checks every symbol has a number before the derivation
+    if (method === 'newton-euler')
+      return states.map((s) =>
+        newtonEulerDynamics(nr, Array.from(s.q), Array.from(s.qd!), Array.from(s.qdd!)),
+      );
     const d = derive(robot);
-    results = states.map((s) => evaluateDerivation(d, s));
-  }
+    return states.map((s) => evaluateDerivation(d, s));
+  });
   io.out(JSON.stringify({ results }, null, 1) + '\n');
 }
 
@@ -212,12 +209,8 @@ export function run(argv: readonly string[], io: Io): number {
     if (e instanceof CliError) io.err(`dynagen: ${e.message}\n`);
     else if (e instanceof SimulationError || e instanceof SingularInertiaError)
       io.err(`dynagen: simulation stopped: ${e.message}\n`);
-    else if (e instanceof RobotConfigError)
-      io.err(
-        `dynagen: ${e.errors.map((x) => (x.path ? `${x.path}: ${x.message}` : x.message))[0]}\n`,
-      );
     else io.err(`dynagen: internal error: ${(e as Error).message}\n`);
-    return e instanceof CliError || e instanceof RobotConfigError
+    return e instanceof CliError
       ? 2
       : e instanceof SimulationError || e instanceof SingularInertiaError
         ? 3

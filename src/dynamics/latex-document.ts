@@ -1,48 +1,80 @@
 /**
- * A standalone LaTeX document of a derivation (breqn's dmath* breaks long equations),
- * as downloaded from the page and printed by `dynagen derive --format latex`.
+ * A standalone LaTeX document of a derivation, as downloaded from the page and printed by
+ * `dynagen derive --format latex`. It needs only the LaTeX kernel, amsmath and geometry
+ * (Debian's texlive-latex-base) and compiles with pdflatex within its margins:
+ *
+ * - each entry is a paragraph of display-style inline math, so that TeX breaks it into
+ *   lines itself after its top-level + and − (TeX never breaks a display formula). The
+ *   printer writes parentheses as \bigl( … \bigr) (cas/display.ts), so every + and −
+ *   inside them is at the top level too; continuation lines hang under the right side;
+ * - an entry whose LaTeX is longer than MAX_DOCUMENT_ENTRY characters (a fully symbolic
+ *   7-joint arm's τ_1 has 800,000) is not typeset; the document says so and points to the
+ *   JSON and text output, which hold every entry in full.
  */
+import type { Printed } from './present';
 import type { DerivationReport } from './report';
+
+/** The longest entry typeset in the document, in characters of LaTeX (a few pages). */
+export const MAX_DOCUMENT_ENTRY = 30_000;
 
 function escapeTextMode(s: string): string {
   return s.replace(/[\\{}$&#^_%~]/g, (c) => `\\${c === '\\' ? 'textbackslash{}' : c}`);
 }
 
+/** One entry `lhs = rhs` as its own paragraph, or a note when it is too long to typeset. */
+function equation(lhs: string, name: string, p: Printed): string {
+  if (p.latex.length > MAX_DOCUMENT_ENTRY) {
+    return (
+      `\\entry{${lhs} = \\text{\\small(${(p.latex.length / 1000).toFixed(0)}k characters of \\LaTeX: too long to typeset here)}}\n` +
+      `\\emph{${escapeTextMode(name)} is in full in the JSON output (\\texttt{dynagen derive --format json}, or Download JSON) and in the text output.}\\par`
+    );
+  }
+  return `\\entry{${lhs} = ${p.latex}}`;
+}
+
 export function latexDocument(r: DerivationReport): string {
   const out: string[] = [];
-  const eq = (lhs: string, rhs: string) =>
-    out.push(`\\begin{dmath*}\n${lhs} = ${rhs}\n\\end{dmath*}`);
+  const eq = (lhs: string, name: string, p: Printed) => out.push(equation(lhs, name, p));
   out.push(
     '\\documentclass{article}',
     '\\usepackage{amsmath}',
-    '\\usepackage{breqn}',
-    '\\usepackage[margin=2cm]{geometry}',
+    '\\usepackage[a4paper,margin=2cm]{geometry}',
+    '% one entry: a paragraph of display-style math that TeX breaks after + and -',
+    '\\newcommand{\\entry}[1]{\\par\\smallskip\\noindent\\hangindent=3em\\hangafter=1$\\displaystyle #1$\\par}',
+    '\\setlength{\\parindent}{0pt}',
+    '\\raggedright',
+    '\\binoppenalty=200',
+    '\\relpenalty=200',
+    '\\emergencystretch=3em',
     '\\begin{document}',
     `\\section*{${escapeTextMode(r.name || 'Robot')}: equations of motion}`,
     `${r.n} joints (${r.jointTypes}), ${r.convention} DH, inertia about the ${r.inertiaFrame === 'com' ? 'centre of mass' : 'frame origin'}, derived by the ${r.method} route.`,
     '$\\tau = D(q)\\ddot q + C(q,\\dot q)\\dot q + G(q)$; $S_i = \\sin q_i$, $C_i = \\cos q_i$.',
     '\\subsection*{Joint torques and forces}',
   );
-  r.equations.forEach((e, i) => eq(`\\tau_{${i + 1}}`, e.latex));
+  r.equations.forEach((e, i) => eq(`\\tau_{${i + 1}}`, `tau${i + 1}`, e));
   out.push('\\subsection*{Inertia matrix $D$}');
   for (let i = 0; i < r.n; i++)
-    for (let k = i; k < r.n; k++) eq(`D_{${i + 1}${k + 1}}`, r.D[i]![k]!.latex);
+    for (let k = i; k < r.n; k++) eq(`D_{${i + 1}${k + 1}}`, `D${i + 1}${k + 1}`, r.D[i]![k]!);
   out.push('\\subsection*{Christoffel symbols $c_{ijk}$ (nonzero, $j \\le k$)}');
   for (let i = 0; i < r.n; i++) {
     for (let j = 0; j < r.n; j++) {
       for (let k = j; k < r.n; k++) {
         const c = r.christoffel[i]![j]![k]!;
-        if (c.text !== '0') eq(`c_{${i + 1}${j + 1}${k + 1}}`, c.latex);
+        const ix = `${i + 1}${j + 1}${k + 1}`;
+        if (c.text !== '0') eq(`c_{${ix}}`, `c${ix}`, c);
       }
     }
   }
   out.push('\\subsection*{Gravity vector $G$}');
-  r.G.forEach((g, i) => eq(`G_{${i + 1}}`, g.latex));
+  r.G.forEach((g, i) => eq(`G_{${i + 1}}`, `G${i + 1}`, g));
   out.push('\\subsection*{Transforms $T_{0i}$}');
   r.T0.forEach((T, i) => {
     for (let row = 0; row < 3; row++) {
-      for (let c = 0; c < 4; c++)
-        eq(`\\left(T_{0${i + 1}}\\right)_{${row + 1}${c + 1}}`, T[row]![c]!.latex);
+      for (let c = 0; c < 4; c++) {
+        const ix = `${row + 1}${c + 1}`;
+        eq(`\\left(T_{0${i + 1}}\\right)_{${ix}}`, `T0${i + 1}[${row + 1},${c + 1}]`, T[row]![c]!);
+      }
     }
   });
   out.push('\\end{document}', '');

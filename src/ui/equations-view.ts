@@ -184,10 +184,14 @@ export class EquationsView {
     return d;
   }
 
-  private lazy(target: HTMLElement, latex: string, now = false, text?: string): void {
+  /**
+   * Typesets `latex` into `target` now, when it scrolls into view, or (very long) on request.
+   * Until then the entry shows its plain-text form `text`, never the LaTeX source.
+   */
+  private lazy(target: HTMLElement, latex: string, now = false, text = ''): void {
     target.classList.add('math');
     if (latex.length > MAX_AUTO_TYPESET) {
-      const preview = text ?? latex;
+      const preview = text;
       target.classList.add('preview');
       target.textContent = preview.length > 400 ? `${preview.slice(0, 400)}…` : preview;
       const b = el('button', {
@@ -205,7 +209,7 @@ export class EquationsView {
       return;
     }
     target.dataset.latex = latex;
-    target.textContent = latex.length > 200 ? `${latex.slice(0, 200)}…` : latex;
+    target.textContent = text.length > 300 ? `${text.slice(0, 300)}…` : text;
     if (now || !this.observer) this.typeset(target);
     else queueMicrotask(() => target.closest('details')?.open && this.observer?.observe(target));
   }

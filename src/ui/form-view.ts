@@ -27,7 +27,8 @@ export class FormView {
   private doc: RobotDoc;
   private readonly inputs = new Map<string, HTMLInputElement | HTMLSelectElement>();
   private readonly errorSpans = new Map<string, HTMLElement>();
-  private valuesKey = '';
+  /** The symbols the values table shows (undefined: not drawn for the current document). */
+  private valuesKey: string | undefined;
 
   constructor(
     private readonly root: HTMLElement,
@@ -281,10 +282,11 @@ export class FormView {
     this.root.replaceChildren(
       settings,
       table,
+      scrollHint(table),
       add,
       el('pre', { class: 'form-errors err', role: 'status' }),
     );
-    this.valuesKey = '';
+    this.valuesKey = undefined;
     this.renderValues();
   }
 
@@ -339,4 +341,38 @@ export class FormView {
       grid,
     );
   }
+}
+
+/**
+ * A visible cue under a table wider than its panel (scrollbars may be hidden, as overlay
+ * scrollbars are): which columns are out of sight, as a button that scrolls to them.
+ * Hidden while every column shows; kept current on scrolling and resizing.
+ */
+function scrollHint(wrap: HTMLElement): HTMLButtonElement {
+  const hint = el('button', { type: 'button', class: 'small scroll-hint' });
+  hint.hidden = true;
+  let direction = 1;
+  const update = () => {
+    const box = wrap.getBoundingClientRect();
+    const heads = [...wrap.querySelectorAll<HTMLElement>('thead th')];
+    const name = (h: HTMLElement) => h.textContent ?? '';
+    const right = heads.filter((h) => h.getBoundingClientRect().right > box.right + 1).map(name);
+    const left = heads.filter((h) => h.getBoundingClientRect().left < box.left - 1).map(name);
+    direction = right.length > 0 ? 1 : -1;
+    hint.hidden = right.length === 0 && left.length === 0;
+    hint.textContent =
+      right.length > 0
+        ? `More columns → ${right.join(', ')}`
+        : left.length > 0
+          ? `← More columns: ${left.join(', ')}`
+          : '';
+    hint.dataset.hidden = (right.length > 0 ? right : left).join(',');
+  };
+  hint.addEventListener('click', () =>
+    wrap.scrollBy({ left: direction * wrap.clientWidth * 0.8, behavior: 'smooth' }),
+  );
+  wrap.addEventListener('scroll', update, { passive: true });
+  if (typeof ResizeObserver !== 'undefined') new ResizeObserver(update).observe(wrap);
+  requestAnimationFrame(update);
+  return hint;
 }

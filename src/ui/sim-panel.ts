@@ -236,6 +236,7 @@ export class SimPanel {
     this.els.play.disabled = !spec;
     this.els.step.disabled = !spec;
     if (!spec) this.message(`Nothing to simulate: ${why ?? 'derive the equations first'}`);
+    else if (this.robot) this.message(''); // the arm is drawn and its equations are in
   }
 
   private message(text: string): void {

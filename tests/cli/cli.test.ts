@@ -174,6 +174,32 @@ describe('bad input: one line naming the field, exit 2', () => {
   }
 });
 
+describe('a problem found in a robot after parsing names its file too', () => {
+  const huge = file(
+    'huge-exponent.json',
+    JSON.stringify({ links: [{ type: 'R', a: 1, mass: 'm^99999999' }], values: { m: 1 } }),
+  );
+  const unvalued = file(
+    'unvalued.json',
+    JSON.stringify({ links: [{ type: 'R', mass: 'm1', a: 1 }] }),
+  );
+  const one = file('one-state.json', JSON.stringify({ states: [{ q: [0] }] }));
+  const cases: [string, string[], string][] = [
+    ['derive', ['derive', huge], `${huge}: links[0].mass: exponent 99999999 is too large`],
+    ['eval', ['eval', huge, one], `${huge}: links[0].mass: exponent 99999999 is too large`],
+    ['simulate', ['simulate', huge], `${huge}: links[0].mass: exponent 99999999 is too large`],
+    ['simulate without a value', ['simulate', unvalued], `${unvalued}: values.m1: no number`],
+  ];
+  for (const [what, argv, start] of cases) {
+    it(what, () => {
+      const r = cli(...argv);
+      expect(r.status).toBe(2);
+      expect(r.err.startsWith(`dynagen: ${start}`), r.err).toBe(true);
+      expect(r.err.trim().split('\n')).toHaveLength(1);
+    });
+  }
+});
+
 describe('dynagen simulate', () => {
   const robot = join(EX, 'planar-2r.json');
   it('prints the trajectory: every N-th step and always the last', () => {

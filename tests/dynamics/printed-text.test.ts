@@ -117,7 +117,7 @@ describe('factored display forms', () => {
     expect(report.D[0]![1]!.text).toBe('-D2*M3*C2*(Z3 + q3)');
     expect(report.D[2]![2]!.text).toBe('Ia3 + M3');
     expect(report.G[1]!.text).toBe('-G*M3*S2*(Z3 + q3)');
-    expect(report.D[0]![1]!.latex).toBe('-D_{2} M_{3} C_{2} \\left(Z_{3} + q_{3}\\right)');
+    expect(report.D[0]![1]!.latex).toBe('-D_{2} M_{3} C_{2} \\bigl(Z_{3} + q_{3}\\bigr)');
     expect(varInfo(d.joints[1]!.slots.sin).name).toBe('sin(q2)');
   });
 

@@ -1,0 +1,63 @@
+/**
+ * Every example's LaTeX document (`dynagen derive --format latex`, the page's Download
+ * .tex) compiles with pdflatex, with no line beyond the margins. pdflatex comes from
+ * Debian's texlive-latex-base, which `.ci/run` installs; without it (a machine that has no
+ * TeX) these tests are skipped, except in CI, where its absence is a failure.
+ */
+import { spawnSync } from 'node:child_process';
+import { mkdtempSync, readdirSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { afterAll, describe, expect, it } from 'vitest';
+import { derive } from '../../src/dynamics/derive';
+import { latexDocument, MAX_DOCUMENT_ENTRY } from '../../src/dynamics/latex-document';
+import { buildReport } from '../../src/dynamics/report';
+import { parseRobotOrThrow } from '../../src/robot/parse';
+
+const EXAMPLES = join(__dirname, '..', '..', 'examples');
+const hasPdflatex = spawnSync('pdflatex', ['--version'], { encoding: 'utf8' }).status === 0;
+const dir = mkdtempSync(join(tmpdir(), 'dynagen-tex-'));
+afterAll(() => rmSync(dir, { recursive: true, force: true }));
+
+function documentOf(file: string): string {
+  const robot = parseRobotOrThrow(JSON.parse(readFileSync(join(EXAMPLES, file), 'utf8')));
+  return latexDocument(buildReport(derive(robot)));
+}
+
+describe('the LaTeX document', () => {
+  it('pdflatex is installed where CI runs', () => {
+    if (process.env.CI)
+      expect(hasPdflatex, 'pdflatex missing: apt-get install texlive-latex-base').toBe(true);
+  });
+
+  it('breaks no entry it typesets: parentheses are \\bigl/\\bigr, never \\left/\\right around sums', () => {
+    const tex = documentOf('puma560.json');
+    expect(tex).not.toMatch(/\\left\(\s*[^)]*[+-] /);
+    expect(tex).toContain('\\bigl(');
+    expect(tex).not.toContain('breqn');
+  });
+
+  it('says which entries are too long to typeset and where they are in full', () => {
+    const tex = documentOf('panda7-symbolic.json');
+    const notes = tex.match(/too long to typeset here/g) ?? [];
+    expect(notes.length).toBeGreaterThan(0);
+    expect(tex).toContain('dynagen derive --format json');
+    for (const line of tex.split('\n')) expect(line.length).toBeLessThan(MAX_DOCUMENT_ENTRY + 200);
+  });
+
+  for (const file of readdirSync(EXAMPLES).filter((f) => f.endsWith('.json'))) {
+    it.skipIf(!hasPdflatex)(`of ${file} compiles with pdflatex within the margins`, () => {
+      const base = file.replace(/\.json$/, '');
+      writeFileSync(join(dir, `${base}.tex`), documentOf(file));
+      const r = spawnSync(
+        'pdflatex',
+        ['-interaction=nonstopmode', '-halt-on-error', '-no-shell-escape', `${base}.tex`],
+        { cwd: dir, encoding: 'utf8', timeout: 120_000 },
+      );
+      const log = readFileSync(join(dir, `${base}.log`), 'utf8');
+      expect(r.status, log.slice(-2000)).toBe(0);
+      expect(log).toMatch(/Output written on .*\((\d+) pages?/);
+      expect(log.match(/Overfull \\hbox.*/g) ?? []).toEqual([]);
+    });
+  }
+});
