@@ -112,6 +112,17 @@ console.log(JSON.stringify({
     expect(out.error).toMatch(/^links\[0\]\.alpha: unknown function "foo"/);
   });
 
+  it("runs the README's Library example as written", () => {
+    const readme = readFileSync(join(ROOT, 'README.md'), 'utf8');
+    const example = /## Library[\s\S]*?```js\n([\s\S]*?)```/.exec(readme)?.[1];
+    expect(example).toContain("from 'dynagen'");
+    writeFileSync(join(app, 'readme.mjs'), example!);
+    const r = sh('node', ['readme.mjs'], app);
+    expect(r.stderr).toBe('');
+    expect(r.status).toBe(0);
+    expect(r.stdout).toContain('tau1 =');
+  });
+
   it('type-checks and runs a TypeScript program against the package types', () => {
     writeFileSync(
       join(app, 'tsconfig.json'),
