@@ -191,9 +191,8 @@ export class EquationsView {
   private lazy(target: HTMLElement, latex: string, now = false, text = ''): void {
     target.classList.add('math');
     if (latex.length > MAX_AUTO_TYPESET) {
-      const preview = text;
       target.classList.add('preview');
-      target.textContent = preview.length > 400 ? `${preview.slice(0, 400)}…` : preview;
+      target.textContent = text.length > 400 ? `${text.slice(0, 400)}…` : text;
       const b = el('button', {
         type: 'button',
         class: 'small',
