@@ -1,0 +1,248 @@
+/**
+ * Symbolic recursive Newton-Euler over the expression DAG (dag.ts): the "customized"
+ * Newton-Euler of Khalil & Kleinfinger (1987), where every product with a zero or a one
+ * of the DH geometry vanishes as it is built and repeated subexpressions are shared.
+ *
+ *   τ = rne(q, q̇, q̈, gravity) = D(q) q̈ + C(q, q̇) q̇ + G(q)   (+ Ia_i q̈_i)
+ *
+ * Outward pass in link frames (Luh, Walker & Paul 1980; Fu, Gonzalez & Lee 1987 §3.3 for
+ * standard DH, where joint i turns about z_{i−1} through O_{i−1}; Craig 2005 §6.5 for
+ * modified DH, joint i about z_i through O_i), the base acceleration −g standing in for
+ * gravity; inward pass for forces and moments. Rotations are applied as their two
+ * elementary factors, R = Rz(θ) Rx(α) (standard) or Rx(α) Rz(θ) (modified): with a twist
+ * of a quarter turn, Rx is a signed permutation and costs nothing.
+ *
+ * Cross products of the form ω × (ω × x) are written (ω·x) ω − (ω·ω) x, so that ω·ω is
+ * computed once per link for all its uses.
+ */
+import type { Dag, Node } from './dag';
+import type { LinkNodes, RobotNodes, Vec3 } from './robot-nodes';
+
+interface Rotation {
+  /** R v */
+  apply(v: Vec3): Vec3;
+  /** Rᵀ v */
+  applyT(v: Vec3): Vec3;
+}
+
+export interface RneInputs {
+  readonly q: readonly Node[];
+  readonly qd: readonly Node[];
+  readonly qdd: readonly Node[];
+  /** false: no gravity (the velocity and acceleration terms only) */
+  readonly gravity: boolean;
+}
+
+export function rne(dag: Dag, robot: RobotNodes, inputs: RneInputs): Node[] {
+  const V = vectorOps(dag);
+  const n = robot.links.length;
+  const standard = robot.convention === 'standard';
+  const rot: Rotation[] = [];
+  /** standard: O_{i−1} → O_i in frame i (Rᵀp); modified: O_{i−1} → O_i in frame i−1 */
+  const offset: Vec3[] = [];
+  const F: Vec3[] = [];
+  const N: Vec3[] = [];
+  const zero: Vec3 = [dag.zero, dag.zero, dag.zero];
+  let w = zero;
+  let dw = zero;
+  let acc: Vec3 = inputs.gravity ? V.neg(robot.gravity) : zero;
+
+  for (let i = 0; i < n; i++) {
+    const l = robot.links[i]!;
+    const rev = l.type === 'R';
+    const qd = inputs.qd[i]!;
+    const qdd = inputs.qdd[i]!;
+    const { sinT, cosT, d } = jointTrig(dag, l, inputs.q[i]!);
+    const sa = dag.sin(l.alpha);
+    const ca = dag.cos(l.alpha);
+    const R = standard ? rotationZX(dag, sinT, cosT, sa, ca) : rotationXZ(dag, sinT, cosT, sa, ca);
+    rot.push(R);
+    let wi: Vec3;
+    let dwi: Vec3;
+    let ai: Vec3;
+    if (standard) {
+      const p: Vec3 = [l.a, dag.mul(d, sa), dag.mul(d, ca)];
+      offset.push(p);
+      if (rev) {
+        const wp: Vec3 = [w[0], w[1], dag.add(w[2], qd)];
+        // ω̇ + z q̈ + ω × z q̇
+        const dwp: Vec3 = [
+          dag.add(dw[0], dag.mul(w[1], qd)),
+          dag.sub(dw[1], dag.mul(w[0], qd)),
+          dag.add(dw[2], qdd),
+        ];
+        wi = R.applyT(wp);
+        dwi = R.applyT(dwp);
+        ai = V.add(R.applyT(acc), V.rigid(dwi, wi, p));
+      } else {
+        wi = R.applyT(w);
+        dwi = R.applyT(dw);
+        const u: Vec3 = [dag.zero, sa, ca]; // z_{i−1} in frame i
+        ai = V.add(
+          V.add(R.applyT([acc[0], acc[1], dag.add(acc[2], qdd)]), V.rigid(dwi, wi, p)),
+          V.scale(V.cross(wi, u), dag.mul(dag.constant(2), qd)),
+        );
+      }
+    } else {
+      const p: Vec3 = [l.a, dag.neg(dag.mul(sa, d)), dag.mul(ca, d)];
+      offset.push(p);
+      const ap = V.add(acc, V.rigid(dw, w, p));
+      const wr = R.applyT(w);
+      const dwr = R.applyT(dw);
+      if (rev) {
+        wi = [wr[0], wr[1], dag.add(wr[2], qd)];
+        dwi = [
+          dag.add(dwr[0], dag.mul(wr[1], qd)),
+          dag.sub(dwr[1], dag.mul(wr[0], qd)),
+          dag.add(dwr[2], qdd),
+        ];
+        ai = R.applyT(ap);
+      } else {
+        wi = wr;
+        dwi = dwr;
+        const two = dag.mul(dag.constant(2), qd);
+        const a0 = R.applyT(ap);
+        ai = [
+          dag.add(a0[0], dag.mul(wr[1], two)),
+          dag.sub(a0[1], dag.mul(wr[0], two)),
+          dag.add(a0[2], qdd),
+        ];
+      }
+    }
+    labelVec(dag, wi, `w${i + 1}`);
+    labelVec(dag, dwi, `dw${i + 1}`);
+    labelVec(dag, ai, `dv${i + 1}`);
+    const ac = V.add(ai, V.rigid(dwi, wi, l.com));
+    const Fi = labelVec(dag, V.scale(ac, l.mass), `F${i + 1}`);
+    F.push(Fi);
+    const I = l.inertiaCom;
+    const Iw: Vec3 = [V.dot(I[0], wi), V.dot(I[1], wi), V.dot(I[2], wi)];
+    const Idw: Vec3 = [V.dot(I[0], dwi), V.dot(I[1], dwi), V.dot(I[2], dwi)];
+    N.push(labelVec(dag, V.add(Idw, V.cross(wi, Iw)), `N${i + 1}`));
+    w = wi;
+    dw = dwi;
+    acc = ai;
+  }
+
+  const tau: Node[] = new Array<Node>(n);
+  let f = zero; // force of link i+1 on link i, frame i+1
+  let m = zero; // its moment: standard, about O_i; modified, about O_{i+1}; frame i+1
+  for (let i = n - 1; i >= 0; i--) {
+    const l = robot.links[i]!;
+    let fi = F[i]!;
+    let ni = V.add(N[i]!, V.cross(l.com, F[i]!));
+    if (i + 1 < n) {
+      const R = rot[i + 1]!;
+      const fr = R.apply(f);
+      fi = V.add(fi, fr);
+      ni = V.add(ni, R.apply(m));
+      if (!standard) ni = V.add(ni, V.cross(offset[i + 1]!, fr));
+    }
+    labelVec(dag, fi, `f${i + 1}`);
+    labelVec(dag, ni, `n${i + 1}`);
+    let t: Node;
+    if (standard) {
+      // about O_{i−1}, still in frame i; the joint axis z_{i−1} is (0, sin α, cos α) here
+      const mi = V.add(ni, V.cross(offset[i]!, fi));
+      const sa = dag.sin(l.alpha);
+      const ca = dag.cos(l.alpha);
+      const along = l.type === 'R' ? mi : fi;
+      t = dag.add(dag.mul(sa, along[1]), dag.mul(ca, along[2]));
+      m = mi;
+    } else {
+      t = l.type === 'R' ? ni[2] : fi[2];
+      m = ni;
+    }
+    f = fi;
+    tau[i] = dag.add(t, dag.mul(l.Ia, inputs.qdd[i]!));
+  }
+  return tau;
+}
+
+/** sin θ, cos θ and d of joint i at q: θ = θ0 + q (R) or d = d0 + q (P). */
+function jointTrig(dag: Dag, l: LinkNodes, q: Node): { sinT: Node; cosT: Node; d: Node } {
+  if (l.type === 'P') return { sinT: dag.sin(l.theta), cosT: dag.cos(l.theta), d: dag.add(l.d, q) };
+  const th0 = l.theta;
+  if (th0.op === 'const') {
+    // θ0 a multiple of π/2: sin(q + kπ/2), cos(q + kπ/2) from sin q, cos q by signs
+    const k = Math.round(th0.value / (Math.PI / 2));
+    if (Math.abs(th0.value - (k * Math.PI) / 2) <= 1e-12 * Math.max(1, Math.abs(th0.value))) {
+      const s = dag.sin(q);
+      const c = dag.cos(q);
+      const turns = [
+        [s, c],
+        [c, dag.neg(s)],
+        [dag.neg(s), dag.neg(c)],
+        [dag.neg(c), s],
+      ][((k % 4) + 4) % 4]!;
+      return { sinT: turns[0]!, cosT: turns[1]!, d: l.d };
+    }
+  }
+  const th = dag.add(q, th0);
+  return { sinT: dag.sin(th), cosT: dag.cos(th), d: l.d };
+}
+
+function rotZ(dag: Dag, s: Node, c: Node, v: Vec3, transpose: boolean): Vec3 {
+  return transpose
+    ? [dag.add(dag.mul(c, v[0]), dag.mul(s, v[1])), dag.sub(dag.mul(c, v[1]), dag.mul(s, v[0])), v[2]]
+    : [dag.sub(dag.mul(c, v[0]), dag.mul(s, v[1])), dag.add(dag.mul(s, v[0]), dag.mul(c, v[1])), v[2]];
+}
+
+function rotX(dag: Dag, s: Node, c: Node, v: Vec3, transpose: boolean): Vec3 {
+  return transpose
+    ? [v[0], dag.add(dag.mul(c, v[1]), dag.mul(s, v[2])), dag.sub(dag.mul(c, v[2]), dag.mul(s, v[1]))]
+    : [v[0], dag.sub(dag.mul(c, v[1]), dag.mul(s, v[2])), dag.add(dag.mul(s, v[1]), dag.mul(c, v[2]))];
+}
+
+/** R = Rz(θ) Rx(α) (standard DH). */
+function rotationZX(dag: Dag, st: Node, ct: Node, sa: Node, ca: Node): Rotation {
+  return {
+    apply: (v) => rotZ(dag, st, ct, rotX(dag, sa, ca, v, false), false),
+    applyT: (v) => rotX(dag, sa, ca, rotZ(dag, st, ct, v, true), true),
+  };
+}
+
+/** R = Rx(α) Rz(θ) (modified DH). */
+function rotationXZ(dag: Dag, st: Node, ct: Node, sa: Node, ca: Node): Rotation {
+  return {
+    apply: (v) => rotX(dag, sa, ca, rotZ(dag, st, ct, v, false), false),
+    applyT: (v) => rotZ(dag, st, ct, rotX(dag, sa, ca, v, true), true),
+  };
+}
+
+function labelVec(dag: Dag, v: Vec3, name: string): Vec3 {
+  v.forEach((x, k) => dag.label(x, `${name}${'xyz'[k]}`));
+  return v;
+}
+
+function vectorOps(dag: Dag) {
+  const add = (a: Vec3, b: Vec3): Vec3 => [dag.add(a[0], b[0]), dag.add(a[1], b[1]), dag.add(a[2], b[2])];
+  const sub = (a: Vec3, b: Vec3): Vec3 => [dag.sub(a[0], b[0]), dag.sub(a[1], b[1]), dag.sub(a[2], b[2])];
+  const scale = (a: Vec3, s: Node): Vec3 => [dag.mul(a[0], s), dag.mul(a[1], s), dag.mul(a[2], s)];
+  const dot = (a: Vec3, b: Vec3): Node =>
+    dag.add(dag.add(dag.mul(a[0], b[0]), dag.mul(a[1], b[1])), dag.mul(a[2], b[2]));
+  const cross = (a: Vec3, b: Vec3): Vec3 => [
+    dag.sub(dag.mul(a[1], b[2]), dag.mul(a[2], b[1])),
+    dag.sub(dag.mul(a[2], b[0]), dag.mul(a[0], b[2])),
+    dag.sub(dag.mul(a[0], b[1]), dag.mul(a[1], b[0])),
+  ];
+  /**
+   * ω̇ × x + ω × (ω × x) = U x, the acceleration of a point x fixed in a body turning with
+   * ω, where U = [ω̇]× + [ω]×² (Khalil & Dombre §9.5): U's products ω_a ω_b are made once
+   * per link and U serves the centre of mass and the next origin alike.
+   */
+  const rigid = (dw: Vec3, w: Vec3, x: Vec3): Vec3 => {
+    const sq = [dag.mul(w[0], w[0]), dag.mul(w[1], w[1]), dag.mul(w[2], w[2])];
+    const xy = dag.mul(w[0], w[1]);
+    const xz = dag.mul(w[0], w[2]);
+    const yz = dag.mul(w[1], w[2]);
+    const U: Vec3[] = [
+      [dag.neg(dag.add(sq[1]!, sq[2]!)), dag.sub(xy, dw[2]), dag.add(xz, dw[1])],
+      [dag.add(xy, dw[2]), dag.neg(dag.add(sq[0]!, sq[2]!)), dag.sub(yz, dw[0])],
+      [dag.sub(xz, dw[1]), dag.add(yz, dw[0]), dag.neg(dag.add(sq[0]!, sq[1]!))],
+    ];
+    return [dot(U[0]!, x), dot(U[1]!, x), dot(U[2]!, x)];
+  };
+  const neg = (a: Vec3): Vec3 => [dag.neg(a[0]), dag.neg(a[1]), dag.neg(a[2])];
+  return { add, sub, scale, dot, cross, rigid, neg };
+}

@@ -1,0 +1,111 @@
+/**
+ * The robot's parameters as DAG nodes: numbers are constants, every free symbol is an entry
+ * of the parameter vector p (in the order of `robot.symbols`, which the generated code
+ * states), `pi` and `deg` are constants. Integer powers become products.
+ */
+import type { ExprNode } from '../robot/expr';
+import type { RobotModel } from '../robot/types';
+import type { Dag, Node } from './dag';
+
+export type Vec3 = readonly [Node, Node, Node];
+export type Mat3 = readonly [Vec3, Vec3, Vec3];
+
+export interface LinkNodes {
+  readonly type: 'R' | 'P';
+  readonly theta: Node;
+  readonly d: Node;
+  readonly a: Node;
+  readonly alpha: Node;
+  readonly mass: Node;
+  readonly com: Vec3;
+  /** The inertia tensor about the centre of mass, axes of frame i. */
+  readonly inertiaCom: Mat3;
+  readonly Ia: Node;
+}
+
+export interface RobotNodes {
+  readonly convention: 'standard' | 'modified';
+  readonly links: readonly LinkNodes[];
+  readonly gravity: Vec3;
+  /** The names of p, in order. */
+  readonly params: readonly string[];
+}
+
+export function exprNode(dag: Dag, e: ExprNode, params: ReadonlyMap<string, number>): Node {
+  const go = (x: ExprNode): Node => {
+    switch (x.k) {
+      case 'num':
+        return dag.constant(Number(x.text));
+      case 'sym':
+        if (x.name === 'pi') return dag.constant(Math.PI);
+        if (x.name === 'deg') return dag.constant(Math.PI / 180);
+        return dag.input('p', params.get(x.name)!);
+      case 'neg':
+        return dag.neg(go(x.a));
+      case 'add':
+        return dag.add(go(x.a), go(x.b));
+      case 'sub':
+        return dag.sub(go(x.a), go(x.b));
+      case 'mul':
+        return dag.mul(go(x.a), go(x.b));
+      case 'div':
+        return dag.div(go(x.a), go(x.b));
+      case 'pow': {
+        const base = go(x.a);
+        const exp = go(x.b);
+        if (exp.op !== 'const' || !Number.isInteger(exp.value) || Math.abs(exp.value) > 64)
+          throw new RangeError('only integer powers (up to 64) can be generated as code');
+        const p = dag.powInt(base, Math.abs(exp.value));
+        return exp.value < 0 ? dag.div(dag.one, p) : p;
+      }
+      case 'call': {
+        const a = go(x.a);
+        return x.fn === 'sqrt' ? dag.sqrt(a) : x.fn === 'sin' ? dag.sin(a) : dag.cos(a);
+      }
+    }
+  };
+  return go(e);
+}
+
+export function robotNodes(dag: Dag, model: RobotModel): RobotNodes {
+  const params = model.symbols;
+  const index = new Map(params.map((s, i) => [s, i]));
+  const node = (e: ExprNode) => exprNode(dag, e, index);
+  const links = model.links.map((l): LinkNodes => {
+    const mass = node(l.mass.expr);
+    const com = l.com.map((c) => node(c.expr)) as unknown as Vec3;
+    const t = (k: keyof typeof l.inertia) => node(l.inertia[k].expr);
+    const [xx, yy, zz, xy, xz, yz] = [t('xx'), t('yy'), t('zz'), t('xy'), t('xz'), t('yz')];
+    let I: Mat3 = [
+      [xx, xy, xz],
+      [xy, yy, yz],
+      [xz, yz, zz],
+    ];
+    if (model.inertiaFrame === 'origin') {
+      // about the centre of mass: I_c = I_o − m (|r|² E − r rᵀ) (parallel axes)
+      const r2 = dag.add(dag.add(dag.mul(com[0], com[0]), dag.mul(com[1], com[1])), dag.mul(com[2], com[2]));
+      I = I.map((row, a) =>
+        row.map((x, b) =>
+          dag.sub(x, dag.mul(mass, dag.sub(a === b ? r2 : dag.zero, dag.mul(com[a]!, com[b]!)))),
+        ),
+      ) as unknown as Mat3;
+    }
+    return {
+      type: l.type,
+      theta: node(l.theta.expr),
+      d: node(l.d.expr),
+      a: node(l.a.expr),
+      alpha: node(l.alpha.expr),
+      mass,
+      com,
+      inertiaCom: I,
+      Ia: node(l.Ia.expr),
+    };
+  });
+  return {
+    convention: model.convention,
+    links,
+    gravity: model.gravity.map((g) => node(g.expr)) as unknown as Vec3,
+    params,
+  };
+}
