@@ -16,7 +16,12 @@ export type InputArray = 'q' | 'qd' | 'qdd' | 'tau' | 'p';
 
 export type Node =
   | { readonly id: number; readonly op: 'const'; readonly value: number }
-  | { readonly id: number; readonly op: 'input'; readonly array: InputArray; readonly index: number }
+  | {
+      readonly id: number;
+      readonly op: 'input';
+      readonly array: InputArray;
+      readonly index: number;
+    }
   | { readonly id: number; readonly op: 'add' | 'mul' | 'div'; readonly a: Node; readonly b: Node }
   | { readonly id: number; readonly op: 'neg' | 'sin' | 'cos' | 'sqrt'; readonly a: Node };
 

@@ -184,14 +184,30 @@ function jointTrig(dag: Dag, l: LinkNodes, q: Node): { sinT: Node; cosT: Node; d
 
 function rotZ(dag: Dag, s: Node, c: Node, v: Vec3, transpose: boolean): Vec3 {
   return transpose
-    ? [dag.add(dag.mul(c, v[0]), dag.mul(s, v[1])), dag.sub(dag.mul(c, v[1]), dag.mul(s, v[0])), v[2]]
-    : [dag.sub(dag.mul(c, v[0]), dag.mul(s, v[1])), dag.add(dag.mul(s, v[0]), dag.mul(c, v[1])), v[2]];
+    ? [
+        dag.add(dag.mul(c, v[0]), dag.mul(s, v[1])),
+        dag.sub(dag.mul(c, v[1]), dag.mul(s, v[0])),
+        v[2],
+      ]
+    : [
+        dag.sub(dag.mul(c, v[0]), dag.mul(s, v[1])),
+        dag.add(dag.mul(s, v[0]), dag.mul(c, v[1])),
+        v[2],
+      ];
 }
 
 function rotX(dag: Dag, s: Node, c: Node, v: Vec3, transpose: boolean): Vec3 {
   return transpose
-    ? [v[0], dag.add(dag.mul(c, v[1]), dag.mul(s, v[2])), dag.sub(dag.mul(c, v[2]), dag.mul(s, v[1]))]
-    : [v[0], dag.sub(dag.mul(c, v[1]), dag.mul(s, v[2])), dag.add(dag.mul(s, v[1]), dag.mul(c, v[2]))];
+    ? [
+        v[0],
+        dag.add(dag.mul(c, v[1]), dag.mul(s, v[2])),
+        dag.sub(dag.mul(c, v[2]), dag.mul(s, v[1])),
+      ]
+    : [
+        v[0],
+        dag.sub(dag.mul(c, v[1]), dag.mul(s, v[2])),
+        dag.add(dag.mul(s, v[1]), dag.mul(c, v[2])),
+      ];
 }
 
 /** R = Rz(θ) Rx(α) (standard DH). */
@@ -216,8 +232,16 @@ function labelVec(dag: Dag, v: Vec3, name: string): Vec3 {
 }
 
 function vectorOps(dag: Dag) {
-  const add = (a: Vec3, b: Vec3): Vec3 => [dag.add(a[0], b[0]), dag.add(a[1], b[1]), dag.add(a[2], b[2])];
-  const sub = (a: Vec3, b: Vec3): Vec3 => [dag.sub(a[0], b[0]), dag.sub(a[1], b[1]), dag.sub(a[2], b[2])];
+  const add = (a: Vec3, b: Vec3): Vec3 => [
+    dag.add(a[0], b[0]),
+    dag.add(a[1], b[1]),
+    dag.add(a[2], b[2]),
+  ];
+  const sub = (a: Vec3, b: Vec3): Vec3 => [
+    dag.sub(a[0], b[0]),
+    dag.sub(a[1], b[1]),
+    dag.sub(a[2], b[2]),
+  ];
   const scale = (a: Vec3, s: Node): Vec3 => [dag.mul(a[0], s), dag.mul(a[1], s), dag.mul(a[2], s)];
   const dot = (a: Vec3, b: Vec3): Node =>
     dag.add(dag.add(dag.mul(a[0], b[0]), dag.mul(a[1], b[1])), dag.mul(a[2], b[2]));

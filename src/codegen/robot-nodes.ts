@@ -83,7 +83,10 @@ export function robotNodes(dag: Dag, model: RobotModel): RobotNodes {
     ];
     if (model.inertiaFrame === 'origin') {
       // about the centre of mass: I_c = I_o − m (|r|² E − r rᵀ) (parallel axes)
-      const r2 = dag.add(dag.add(dag.mul(com[0], com[0]), dag.mul(com[1], com[1])), dag.mul(com[2], com[2]));
+      const r2 = dag.add(
+        dag.add(dag.mul(com[0], com[0]), dag.mul(com[1], com[1])),
+        dag.mul(com[2], com[2]),
+      );
       I = I.map((row, a) =>
         row.map((x, b) =>
           dag.sub(x, dag.mul(mass, dag.sub(a === b ? r2 : dag.zero, dag.mul(com[a]!, com[b]!)))),

@@ -1,0 +1,43 @@
+/**
+ * Code generation for one robot: `generateCode(robot, options)` gives the files of one
+ * language and the operation count of each function (dynagen codegen, the page's Code
+ * panel, the library).
+ */
+import type { RobotModel } from '../robot/types';
+import type { OpCount } from './dag';
+import { FUNCTION_NAMES, generatedFunctions, type FunctionName } from './functions';
+import { functionCounts, generateFiles, type GeneratedFile, type Language } from './languages';
+
+export interface CodegenOptions {
+  readonly lang: Language;
+  /** identifier for the generated functions (C: NAME_tau, MATLAB: NAME_tau.m, module NAME) */
+  readonly name?: string;
+  readonly functions?: readonly FunctionName[];
+  /** C: NAME.h and NAME.c instead of one self-contained NAME.c */
+  readonly split?: boolean;
+  readonly version: string;
+}
+
+export interface GeneratedCode {
+  readonly files: readonly GeneratedFile[];
+  readonly counts: Readonly<Record<string, OpCount>>;
+  readonly params: readonly string[];
+}
+
+export const CODE_NAME = /^[A-Za-z][A-Za-z0-9_]{0,39}$/;
+
+export function generateCode(model: RobotModel, options: CodegenOptions): GeneratedCode {
+  const name = options.name ?? 'robot';
+  if (!CODE_NAME.test(name))
+    throw new RangeError(`name "${name}" must be a letter then letters, digits or _ (at most 40)`);
+  const functions = options.functions ?? FUNCTION_NAMES;
+  const g = generatedFunctions(model, functions);
+  const files = generateFiles(options.lang, g, {
+    name,
+    robotName: model.name,
+    version: options.version,
+    functions,
+    split: options.split,
+  });
+  return { files, counts: functionCounts(g, functions), params: g.robot.params };
+}

@@ -1,0 +1,99 @@
+/**
+ * A DAG's roots as straight-line code: a statement for each node that is used more than
+ * once (or is a sine or cosine), the rest inlined into the expressions that use them, in
+ * an order where every temporary comes before its uses. The syntax is the language's
+ * (languages.ts): how inputs, constants, calls and temporaries are written.
+ */
+import { topological, type Node } from './dag';
+
+export interface Syntax {
+  /** q[i], q(i+1), … */
+  input(array: string, index: number): string;
+  constant(x: number): string;
+  call(fn: 'sin' | 'cos' | 'sqrt', arg: string): string;
+  temp(k: number): string;
+}
+
+export interface StraightLine {
+  /** [temporary, expression] in order */
+  readonly temps: readonly (readonly [string, string])[];
+  /** the expression of each root */
+  readonly results: readonly string[];
+}
+
+const ADD = 1;
+const MUL = 2;
+const UNARY = 3;
+const ATOM = 4;
+
+export function straightLine(roots: readonly Node[], syntax: Syntax): StraightLine {
+  const order = topological(roots);
+  const uses = new Map<number, number>();
+  const use = (n: Node, k: number) => uses.set(n.id, (uses.get(n.id) ?? 0) + k);
+  for (const r of roots) use(r, 2); // roots are read out by name
+  // parents before children; a sign is printed where it is used, so its operand is used
+  // as often as the sign is
+  for (let k = order.length - 1; k >= 0; k--) {
+    const n = order[k]!;
+    if (n.op === 'neg') use(n.a, uses.get(n.id) ?? 0);
+    else {
+      if ('a' in n) use(n.a, 1);
+      if ('b' in n) use(n.b, 1);
+    }
+  }
+  const names = new Map<number, string>();
+  const temps: [string, string][] = [];
+  // [text, precedence] of a node where it is used
+  const printed = new Map<number, [string, number]>();
+  const wrap = (n: Node, min: number): string => {
+    const [t, p] = printed.get(n.id)!;
+    return p < min ? `(${t})` : t;
+  };
+  for (const n of order) {
+    let text: string;
+    let prec: number;
+    switch (n.op) {
+      case 'const':
+        text = syntax.constant(n.value);
+        prec = n.value < 0 ? UNARY : ATOM;
+        break;
+      case 'input':
+        text = syntax.input(n.array, n.index);
+        prec = ATOM;
+        break;
+      case 'add':
+        if (n.b.op === 'neg') text = `${wrap(n.a, ADD)} - ${wrap(n.b.a, MUL)}`;
+        else if (n.b.op === 'const' && n.b.value < 0)
+          text = `${wrap(n.a, ADD)} - ${syntax.constant(-n.b.value)}`;
+        else text = `${wrap(n.a, ADD)} + ${wrap(n.b, ADD)}`;
+        prec = ADD;
+        break;
+      case 'mul':
+        text = `${wrap(n.a, MUL)}*${wrap(n.b, UNARY)}`;
+        prec = MUL;
+        break;
+      case 'div':
+        text = `${wrap(n.a, MUL)}/${wrap(n.b, ATOM)}`;
+        prec = MUL;
+        break;
+      case 'neg':
+        text = `-${wrap(n.a, ATOM)}`;
+        prec = UNARY;
+        break;
+      case 'sin':
+      case 'cos':
+      case 'sqrt':
+        text = syntax.call(n.op, wrap(n.a, 0));
+        prec = ATOM;
+        break;
+    }
+    const leaf = n.op === 'const' || n.op === 'input' || n.op === 'neg';
+    if (!leaf && ((uses.get(n.id) ?? 0) > 1 || n.op === 'sin' || n.op === 'cos')) {
+      const name = syntax.temp(temps.length);
+      temps.push([name, text]);
+      names.set(n.id, name);
+      printed.set(n.id, [name, ATOM]);
+    } else printed.set(n.id, [text, prec]);
+  }
+  return { temps, results: roots.map((r) => wrap(r, 0)) };
+}

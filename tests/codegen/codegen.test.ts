@@ -1,0 +1,312 @@
+/**
+ * Generated code run for real: C (gcc, warning-free as C99 and as C++), Python (python3),
+ * MATLAB (Octave) and JavaScript (imported here), for every example, every reference
+ * robot (both variants) and random robots of 1-7 joints (R/P mixes, both DH conventions,
+ * both inertia frames). Each function is compared with an independent reference at random
+ * states: τ, M, G, C q̇ with the numeric Newton-Euler, C with the derivation's closed form,
+ * fd with the q̈ that produced the Newton-Euler τ; all to 1e-9 relative. gcc and python3
+ * are on every machine here; Octave (Debian's `octave`) is installed by .ci/run, and
+ * without it the MATLAB check is skipped except in CI.
+ */
+import { spawnSync } from 'node:child_process';
+import { mkdirSync, mkdtempSync, readdirSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { pathToFileURL } from 'node:url';
+import { afterAll, describe, expect, it } from 'vitest';
+import { generateCode } from '../../src/codegen/generate';
+import { FUNCTION_NAMES } from '../../src/codegen/functions';
+import type { Language } from '../../src/codegen/languages';
+import { derive } from '../../src/dynamics/derive';
+import { newtonEulerDynamics } from '../../src/numeric/newton-euler';
+import { numericRobot } from '../../src/numeric/numeric-robot';
+import { stateValues } from '../../src/numeric/state-values';
+import { parseRobotOrThrow } from '../../src/robot/parse';
+import type { RobotModel } from '../../src/robot/types';
+import { relativeError } from '../helpers/compare';
+import { VECTORS_DIR } from '../helpers/paths';
+import { rng } from '../helpers/random';
+import { randomRobot } from '../helpers/random-robot';
+
+const EXAMPLES = join(__dirname, '..', '..', 'examples');
+const dir = mkdtempSync(join(tmpdir(), 'dynagen-codegen-'));
+afterAll(() => rmSync(dir, { recursive: true, force: true }));
+const has = (cmd: string, arg = '--version') => spawnSync(cmd, [arg]).status === 0;
+const hasOctave = has('octave', '--version');
+
+interface Case {
+  readonly id: string;
+  readonly robot: RobotModel;
+}
+
+const load = (file: string) => parseRobotOrThrow(JSON.parse(readFileSync(file, 'utf8')));
+const CASES: Case[] = [
+  ...readdirSync(EXAMPLES)
+    .filter((f) => f.endsWith('.json'))
+    .map((f) => ({
+      id: f.replace(/\.json$/, '').replace(/\W/g, '_'),
+      robot: load(join(EXAMPLES, f)),
+    })),
+  ...['planar2r', 'stanford3', 'puma560'].flatMap((v) =>
+    ['numeric', 'symbolic'].map((k) => ({
+      id: `vec_${v}_${k}`,
+      robot: load(join(VECTORS_DIR, `${v}.${k}.json`)),
+    })),
+  ),
+  ...Array.from({ length: 14 }, (_, k) => {
+    const r = rng(700 + k);
+    const n = 1 + (k % 7);
+    const doc = randomRobot(r, {
+      n,
+      convention: k % 2 === 0 ? 'standard' : 'modified',
+      inertiaFrame: k % 4 < 2 ? 'com' : 'origin',
+      symbolic: k % 3 === 0 ? 0 : 0.6,
+    });
+    return { id: `random${k}_${n}`, robot: parseRobotOrThrow(doc) };
+  }),
+];
+
+interface State {
+  q: number[];
+  qd: number[];
+  qdd: number[];
+}
+
+/** What each function must give at a state. */
+function references(robot: RobotModel, states: State[]) {
+  const nr = numericRobot(robot);
+  const d = derive(robot);
+  const n = robot.links.length;
+  return states.map((s) => {
+    const ne = newtonEulerDynamics(nr, s.q, s.qd, s.qdd);
+    const v = stateValues(d, s);
+    return {
+      tau: ne.tau,
+      M: ne.M.flat(),
+      G: ne.G,
+      Cqd: ne.Cqd,
+      C: d.C.flat().map((p) => p.evaluate(v)),
+      fd: s.qdd,
+      tauIn: ne.tau,
+      n,
+    };
+  });
+}
+
+function statesFor(n: number, seed: number): State[] {
+  const r = rng(seed);
+  const v = () => Array.from({ length: n }, () => 2 * r() - 1);
+  return [0, 1, 2].map(() => ({ q: v().map((x) => 3 * x), qd: v(), qdd: v() }));
+}
+
+/** stdin of the C, Python and Octave harnesses: per state q, qd, qdd, tau; numbers by lines. */
+function harnessInput(states: State[], refs: ReturnType<typeof references>): string {
+  return (
+    states.map((s, k) => [...s.q, ...s.qd, ...s.qdd, ...refs[k]!.tauIn].join(' ')).join('\n') + '\n'
+  );
+}
+
+/** Their stdout: per state, the outputs of every function, in FUNCTION_NAMES order. */
+function parseOutput(text: string, n: number) {
+  const nums = text.trim().split(/\s+/).map(Number);
+  const sizes = { tau: n, M: n * n, G: n, Cqd: n, C: n * n, fd: n };
+  const per = Object.values(sizes).reduce((a, b) => a + b, 0);
+  expect(nums.length % per).toBe(0);
+  const out = [];
+  for (let k = 0; k < nums.length; k += per) {
+    let at = k;
+    const r: Record<string, number[]> = {};
+    for (const f of FUNCTION_NAMES) {
+      r[f] = nums.slice(at, at + sizes[f]);
+      at += sizes[f];
+    }
+    out.push(r);
+  }
+  return out;
+}
+
+function compare(
+  got: Record<string, ArrayLike<number>>[],
+  refs: ReturnType<typeof references>,
+  what: string,
+) {
+  expect(got).toHaveLength(refs.length);
+  got.forEach((g, k) => {
+    for (const f of FUNCTION_NAMES) {
+      const ref = refs[k]![f] as number[];
+      // a quantity identically zero (C q̇ of one joint) is compared at the torques' scale
+      const floor = 1e-3 * Math.max(...refs[k]!.tau.map(Math.abs));
+      const err = relativeError(Array.from(g[f]!), ref, floor);
+      expect(err, `${what} ${f} at state ${k}`).toBeLessThan(1e-9);
+    }
+  });
+}
+
+function generate(c: Case, lang: Language, split = false) {
+  return generateCode(c.robot, { lang, name: c.id, version: 'test', split });
+}
+
+function writeAll(sub: string, files: readonly { name: string; content: string }[]): string {
+  const d = join(dir, sub);
+  mkdirSync(d, { recursive: true });
+  for (const f of files) writeFileSync(join(d, f.name), f.content);
+  return d;
+}
+
+const cHarness = (c: Case, n: number, np: number) => `#include <stdio.h>
+#include "${c.id}.h"
+int main(void) {
+  double q[${n}], qd[${n}], qdd[${n}], tau[${n}], p[${Math.max(np, 1)}] = {0};
+  double o[${n}], M[${n * n}], C[${n * n}];
+  static const double values[] = {${[...c.robot.symbols.map((s) => c.robot.values[s]!), 0].join(', ')}};
+  int i;
+  for (i = 0; i < ${np}; i++) p[i] = values[i];
+  for (;;) {
+    for (i = 0; i < ${n}; i++) if (scanf("%lf", &q[i]) != 1) return 0;
+    for (i = 0; i < ${n}; i++) if (scanf("%lf", &qd[i]) != 1) return 1;
+    for (i = 0; i < ${n}; i++) if (scanf("%lf", &qdd[i]) != 1) return 1;
+    for (i = 0; i < ${n}; i++) if (scanf("%lf", &tau[i]) != 1) return 1;
+    ${c.id}_tau(q, qd, qdd, p, o); for (i = 0; i < ${n}; i++) printf("%.17g ", o[i]);
+    ${c.id}_M(q, p, M); for (i = 0; i < ${n * n}; i++) printf("%.17g ", M[i]);
+    ${c.id}_G(q, p, o); for (i = 0; i < ${n}; i++) printf("%.17g ", o[i]);
+    ${c.id}_Cqd(q, qd, p, o); for (i = 0; i < ${n}; i++) printf("%.17g ", o[i]);
+    ${c.id}_C(q, qd, p, C); for (i = 0; i < ${n * n}; i++) printf("%.17g ", C[i]);
+    ${c.id}_fd(q, qd, tau, p, o); for (i = 0; i < ${n}; i++) printf("%.17g ", o[i]);
+    printf("\\n");
+  }
+}
+`;
+
+const FLAGS = ['-O1', '-Wall', '-Wextra', '-pedantic', '-Werror'];
+
+describe('generated code', () => {
+  it('octave is installed where CI runs', () => {
+    if (process.env.CI) expect(hasOctave, 'octave missing: apt-get install octave').toBe(true);
+  });
+
+  CASES.forEach((c, k) => {
+    const n = c.robot.links.length;
+    const states = statesFor(n, 9000 + k);
+    const refs = references(c.robot, states);
+    const input = harnessInput(states, refs);
+    const p = c.robot.symbols.map((s) => c.robot.values[s]!);
+
+    it(`${c.id}: JavaScript`, async () => {
+      const gen = generate(c, 'js');
+      const d = writeAll(`js-${c.id}`, gen.files);
+      const m = await import(pathToFileURL(join(d, `${c.id}.js`)).href);
+      expect(m.N).toBe(n);
+      expect(m.PARAM_NAMES).toEqual(c.robot.symbols);
+      const got = states.map((s, i) => ({
+        tau: m.tau(s.q, s.qd, s.qdd, p),
+        M: m.M(s.q, p),
+        G: m.G(s.q, p),
+        Cqd: m.Cqd(s.q, s.qd, p),
+        C: m.C(s.q, s.qd, p),
+        fd: m.fd(s.q, s.qd, refs[i]!.tauIn, p),
+      }));
+      compare(got, refs, 'js');
+    });
+
+    it(`${c.id}: C (gcc -std=c99 and as C++, -Wall -Wextra -pedantic -Werror)`, () => {
+      const gen = generate(c, 'c', true);
+      const d = writeAll(`c-${c.id}`, gen.files);
+      writeFileSync(join(d, 'main.c'), cHarness(c, n, p.length));
+      const cc = spawnSync(
+        'gcc',
+        ['-std=c99', ...FLAGS, '-o', 'run', 'main.c', `${c.id}.c`, '-lm'],
+        {
+          cwd: d,
+          encoding: 'utf8',
+        },
+      );
+      expect(cc.stderr + cc.stdout).toBe('');
+      expect(cc.status).toBe(0);
+      if (k % 5 === 0) {
+        // the self-contained single file, as C++
+        const one = writeAll(`cpp-${c.id}`, generate(c, 'c').files);
+        const cpp = spawnSync('g++', ['-x', 'c++', ...FLAGS, '-c', `${c.id}.c`], {
+          cwd: one,
+          encoding: 'utf8',
+        });
+        expect(cpp.stderr + cpp.stdout).toBe('');
+        expect(cpp.status).toBe(0);
+      }
+      const r = spawnSync(join(d, 'run'), [], { input, encoding: 'utf8' });
+      expect(r.status).toBe(0);
+      compare(parseOutput(r.stdout, n), refs, 'c');
+    });
+
+    it(`${c.id}: Python`, () => {
+      const gen = generate(c, 'python');
+      const d = writeAll(`py-${c.id}`, gen.files);
+      const compiled = spawnSync('python3', ['-m', 'py_compile', `${c.id}.py`], {
+        cwd: d,
+        encoding: 'utf8',
+      });
+      expect(compiled.stderr).toBe('');
+      writeFileSync(
+        join(d, 'main.py'),
+        `import sys
+import ${c.id} as m
+n = m.N
+p = (${[...p, ''].join(', ')})
+assert len(m.PARAM_NAMES) == len(p)
+nums = [float(x) for x in sys.stdin.read().split()]
+for k in range(0, len(nums), 4 * n):
+    q, qd, qdd, tau = (tuple(nums[k + j * n:k + (j + 1) * n]) for j in range(4))
+    out = m.tau(q, qd, qdd, p) + [x for row in m.M(list(q), p) for x in row] + m.G(q, p) \\
+        + m.Cqd(q, qd, p) + [x for row in m.C(q, qd, p) for x in row] + m.fd(q, qd, tau, p)
+    print(' '.join(repr(x) for x in out))
+`,
+      );
+      const r = spawnSync('python3', ['main.py'], { cwd: d, input, encoding: 'utf8' });
+      expect(r.stderr).toBe('');
+      compare(parseOutput(r.stdout, n), refs, 'python');
+    });
+  });
+
+  it.skipIf(!hasOctave)('MATLAB/Octave, every case in one Octave run', () => {
+    const script: string[] = ['1;'];
+    const expected: ReturnType<typeof references>[] = [];
+    CASES.forEach((c, k) => {
+      const n = c.robot.links.length;
+      const states = statesFor(n, 9000 + k);
+      const refs = references(c.robot, states);
+      expected.push(refs);
+      const d = writeAll(`m-${c.id}`, generate(c, 'matlab').files);
+      const p = c.robot.symbols.map((s) => c.robot.values[s]!);
+      script.push(
+        `addpath('${d}');`,
+        `names = ${c.id}_param_names(); assert(numel(names) == ${p.length});`,
+        `p = [${p.join('; ')}];`,
+      );
+      states.forEach((s, i) => {
+        const col = (x: number[]) => `[${x.join('; ')}]`;
+        script.push(
+          `q = ${col(s.q)}; qd = ${col(s.qd)}; qdd = ${col(s.qdd)}; tau = ${col(refs[i]!.tauIn)};`,
+          `M = ${c.id}_M(q, p); C = ${c.id}_C(q, qd, p);`,
+          `o = [${c.id}_tau(q, qd, qdd, p); reshape(M.', [], 1); ${c.id}_G(q, p); ${c.id}_Cqd(q, qd, p); reshape(C.', [], 1); ${c.id}_fd(q, qd, tau, p)];`,
+          `printf('%.17g ', o); printf('\\n');`,
+        );
+      });
+      script.push(`printf('END\\n');`, `rmpath('${d}');`);
+    });
+    writeFileSync(join(dir, 'run_all.m'), script.join('\n') + '\n');
+    const r = spawnSync(
+      'octave',
+      ['--no-gui', '--norc', '--quiet', '--no-window-system', 'run_all.m'],
+      {
+        cwd: dir,
+        encoding: 'utf8',
+        timeout: 300_000,
+      },
+    );
+    expect(r.status, r.stderr).toBe(0);
+    const blocks = r.stdout.split('END').slice(0, -1);
+    expect(blocks).toHaveLength(CASES.length);
+    blocks.forEach((b, k) =>
+      compare(parseOutput(b, CASES[k]!.robot.links.length), expected[k]!, `octave ${CASES[k]!.id}`),
+    );
+  });
+});
