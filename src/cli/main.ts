@@ -4,6 +4,7 @@
  *   dynagen derive ROBOT.json [--format text|latex|json] [--method energy|lagrange-euler]
  *   dynagen eval ROBOT.json STATES.json [--method symbolic|newton-euler]
  *   dynagen url ROBOT.json [--base URL]    the shareable fragment #r=1.<base64url>
+ *   dynagen codegen ROBOT.json --lang c|python|matlab|js   the equations as code (codegen.ts)
  *
  * Bad input prints one line naming the file and field to standard error and exits 2.
  */
@@ -20,6 +21,7 @@ import { robotFragment } from '../robot/url-codec';
 import { choice, parseArgs } from './args';
 import { CliError } from './errors';
 import { readJson, readRobot, withRobotFile } from './io';
+import { runCodegen } from './codegen';
 import { parseStates } from './states';
 
 export const USAGE = `usage:
@@ -29,6 +31,8 @@ export const USAGE = `usage:
   dynagen simulate ROBOT.json [--q0 0.1,0.2,...] [--qd0 ...] [--t 2] [--dt 1e-3]
       [--torque zero|gravity|pd] [--integrator rk4|symplectic] [--every N]
       [--target ...] [--kp ...] [--kd ...] [--friction ...]
+  dynagen codegen ROBOT.json --lang c|python|matlab|js [--name NAME]
+      [--functions tau,M,G,Cqd,C,fd] [--out DIR] [--count]
   dynagen help
 
 ROBOT.json follows docs/robot-format.md; STATES.json is {"states": [{"q": [...], "qd": [...], "qdd": [...]}]}.`;
@@ -193,6 +197,9 @@ export function run(argv: readonly string[], io: Io): number {
         return 0;
       case 'simulate':
         runSimulate(rest, io);
+        return 0;
+      case 'codegen':
+        runCodegen(rest, io);
         return 0;
       case 'help':
       case '--help':

@@ -4,7 +4,7 @@
  * states), `pi` and `deg` are constants. Integer powers become products.
  */
 import type { ExprNode } from '../robot/expr';
-import type { RobotModel } from '../robot/types';
+import { RobotConfigError, type RobotModel } from '../robot/types';
 import type { Dag, Node } from './dag';
 
 export type Vec3 = readonly [Node, Node, Node];
@@ -70,11 +70,20 @@ export function exprNode(dag: Dag, e: ExprNode, params: ReadonlyMap<string, numb
 export function robotNodes(dag: Dag, model: RobotModel): RobotNodes {
   const params = model.symbols;
   const index = new Map(params.map((s, i) => [s, i]));
-  const node = (e: ExprNode) => exprNode(dag, e, index);
-  const links = model.links.map((l): LinkNodes => {
-    const mass = node(l.mass.expr);
-    const com = l.com.map((c) => node(c.expr)) as unknown as Vec3;
-    const t = (k: keyof typeof l.inertia) => node(l.inertia[k].expr);
+  /** A parameter's node; what cannot be generated is a RobotConfigError naming the field. */
+  const at = (path: string, e: ExprNode) => {
+    try {
+      return exprNode(dag, e, index);
+    } catch (err) {
+      if (err instanceof RangeError) throw new RobotConfigError([{ path, message: err.message }]);
+      throw err;
+    }
+  };
+  const links = model.links.map((l, i): LinkNodes => {
+    const node = (field: string, e: ExprNode) => at(`links[${i}].${field}`, e);
+    const mass = node('mass', l.mass.expr);
+    const com = l.com.map((c, k) => node(`com[${k}]`, c.expr)) as unknown as Vec3;
+    const t = (k: keyof typeof l.inertia) => node(`inertia.${k}`, l.inertia[k].expr);
     const [xx, yy, zz, xy, xz, yz] = [t('xx'), t('yy'), t('zz'), t('xy'), t('xz'), t('yz')];
     let I: Mat3 = [
       [xx, xy, xz],
@@ -95,20 +104,20 @@ export function robotNodes(dag: Dag, model: RobotModel): RobotNodes {
     }
     return {
       type: l.type,
-      theta: node(l.theta.expr),
-      d: node(l.d.expr),
-      a: node(l.a.expr),
-      alpha: node(l.alpha.expr),
+      theta: node('theta', l.theta.expr),
+      d: node('d', l.d.expr),
+      a: node('a', l.a.expr),
+      alpha: node('alpha', l.alpha.expr),
       mass,
       com,
       inertiaCom: I,
-      Ia: node(l.Ia.expr),
+      Ia: node('Ia', l.Ia.expr),
     };
   });
   return {
     convention: model.convention,
     links,
-    gravity: model.gravity.map((g) => node(g.expr)) as unknown as Vec3,
+    gravity: model.gravity.map((g, k) => at(`gravity[${k}]`, g.expr)) as unknown as Vec3,
     params,
   };
 }

@@ -1,3 +1,4 @@
+import { spawnSync } from 'node:child_process';
 import { mkdtempSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
@@ -170,6 +171,78 @@ describe('bad input: one line naming the field, exit 2', () => {
       expect(r.err).toMatch(re);
       expect(r.err.trim().split('\n')).toHaveLength(1);
       expect(r.err).not.toMatch(/\n\s+at /);
+    });
+  }
+});
+
+describe('dynagen codegen', () => {
+  const robot = join(EX, 'planar-2r.json');
+  it('prints one self-contained C file that gcc compiles', () => {
+    const r = cli('codegen', robot, '--lang', 'c', '--name', 'arm');
+    expect(r.err).toBe('');
+    expect(r.out).toContain(
+      'void arm_tau(const double *q, const double *qd, const double *qdd, const double *p, double *tau)',
+    );
+    expect(r.out).toContain('const char *const arm_param_names[] = {"g", "l1", "l2", "m1", "m2"};');
+    const c = file('arm.c', r.out);
+    const cc = spawnSync(
+      'gcc',
+      ['-std=c99', '-Wall', '-Wextra', '-pedantic', '-Werror', '-c', c, '-o', join(dir, 'arm.o')],
+      { encoding: 'utf8' },
+    );
+    expect(cc.stderr).toBe('');
+    expect(cc.status).toBe(0);
+  });
+  it('writes the files of a language with --out and lists them', () => {
+    const out = join(dir, 'matlab-out');
+    const r = cli('codegen', robot, '--lang', 'matlab', '--functions', 'M,tau', '--out', out);
+    expect(r.status).toBe(0);
+    expect(
+      r.out
+        .trim()
+        .split('\n')
+        .map((l) => l.replace(/^.*\//, '')),
+    ).toEqual(['robot_tau.m', 'robot_M.m', 'robot_param_names.m']);
+    expect(readFileSync(join(out, 'robot_M.m'), 'utf8')).toMatch(/^function M = robot_M\(q, p\)/);
+  });
+  it('prints the operation counts as JSON', () => {
+    const r = cli('codegen', join(EX, 'puma560.json'), '--count', '--functions', 'tau,fd');
+    expect(r.status).toBe(0);
+    const counts = JSON.parse(r.out);
+    expect(Object.keys(counts)).toEqual(['tau', 'fd']);
+    expect(counts.tau.mul).toBeGreaterThan(100);
+    expect(counts.tau.add).toBeGreaterThan(100);
+  });
+  const bad: [string[], RegExp][] = [
+    [['codegen', robot], /codegen needs --lang/],
+    [
+      ['codegen', robot, '--lang', 'fortran'],
+      /--lang must be one of c, python, matlab, js, not "fortran"/,
+    ],
+    [
+      ['codegen', robot, '--lang', 'c', '--functions', 'tau,foo'],
+      /--functions: unknown function "foo"/,
+    ],
+    [['codegen', robot, '--lang', 'c', '--name', '1x'], /--name must be a letter/],
+    [
+      [
+        'codegen',
+        file(
+          'pw.json',
+          JSON.stringify({ links: [{ type: 'R', a: 1, mass: 'm^0.5' }], values: { m: 1 } }),
+        ),
+        '--lang',
+        'c',
+      ],
+      /pw\.json: links\[0\]\.mass: only integer powers/,
+    ],
+  ];
+  for (const [argv, re] of bad) {
+    it(`refuses ${argv.slice(2).join(' ') || 'no --lang'} with one line, exit 2`, () => {
+      const r = cli(...argv);
+      expect(r.status).toBe(2);
+      expect(r.err).toMatch(re);
+      expect(r.err.trim().split('\n')).toHaveLength(1);
     });
   }
 });

@@ -1,0 +1,79 @@
+/**
+ * dynagen codegen ROBOT.json --lang c|python|matlab|js [--name NAME]
+ *     [--functions tau,M,G,Cqd,C,fd] [--out DIR] [--count]
+ *
+ * Without --out the code goes to standard output: one self-contained C file, one Python
+ * module, the JavaScript module, or the MATLAB function files one after the other (each
+ * under a `% file: NAME_f.m` line; --out writes them as files). --count prints the
+ * operation counts of the functions as JSON instead.
+ */
+import { mkdirSync, writeFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { version } from '../../package.json';
+import { FUNCTION_NAMES, type FunctionName } from '../codegen/functions';
+import { generateCode } from '../codegen/generate';
+import { LANGUAGES } from '../codegen/languages';
+import { choice, parseArgs } from './args';
+import { CliError } from './errors';
+import { readRobot, withRobotFile } from './io';
+import type { Io } from './main';
+
+function functionList(text: string | undefined): FunctionName[] {
+  if (text === undefined) return [...FUNCTION_NAMES];
+  const names = text.split(',').map((x) => x.trim());
+  for (const f of names)
+    if (!(FUNCTION_NAMES as readonly string[]).includes(f))
+      throw new CliError(
+        `--functions: unknown function "${f}" (choose from ${FUNCTION_NAMES.join(', ')})`,
+      );
+  // in the canonical order, each once
+  return FUNCTION_NAMES.filter((f) => names.includes(f));
+}
+
+export function runCodegen(argv: readonly string[], io: Io): void {
+  const { positional, options } = parseArgs(argv, {
+    lang: 'value',
+    name: 'value',
+    functions: 'value',
+    out: 'value',
+    count: 'flag',
+  });
+  if (positional.length !== 1) throw new CliError('codegen takes one robot file');
+  if (!options.has('lang') && !options.has('count'))
+    throw new CliError(`codegen needs --lang (one of ${LANGUAGES.join(', ')})`);
+  const lang = choice('lang', options.get('lang'), LANGUAGES, 'c');
+  const name = options.get('name') ?? 'robot';
+  if (!/^[A-Za-z][A-Za-z0-9_]{0,39}$/.test(name))
+    throw new CliError(
+      `--name must be a letter then letters, digits or _ (at most 40), not "${name}"`,
+    );
+  const functions = functionList(options.get('functions'));
+  const path = positional[0]!;
+  const robot = readRobot(path);
+  const out = options.get('out');
+  const code = withRobotFile(path, () =>
+    generateCode(robot, { lang, name, functions, split: out !== undefined, version }),
+  );
+  if (options.has('count')) {
+    io.out(JSON.stringify(code.counts, null, 1) + '\n');
+    return;
+  }
+  if (out !== undefined) {
+    try {
+      mkdirSync(out, { recursive: true });
+      for (const f of code.files) writeFileSync(join(out, f.name), f.content);
+    } catch (e) {
+      throw new CliError(
+        `--out ${out}: cannot write (${(e as NodeJS.ErrnoException).code ?? (e as Error).message})`,
+      );
+    }
+    for (const f of code.files) io.out(`${join(out, f.name)}\n`);
+    return;
+  }
+  const printed = lang === 'js' ? code.files.filter((f) => f.name.endsWith('.js')) : code.files;
+  io.out(
+    printed
+      .map((f) => (printed.length > 1 ? `% file: ${f.name}\n${f.content}` : f.content))
+      .join('\n'),
+  );
+}
