@@ -1,13 +1,15 @@
 /**
  * dynagen command line.
  *
- *   dynagen derive ROBOT.json [--format text|latex|json] [--method energy|lagrange-euler]
+ *   dynagen derive ROBOT.json [--format text|latex|json|compact|compact-latex]
+      [--method energy|lagrange-euler]
  *   dynagen eval ROBOT.json STATES.json [--method symbolic|newton-euler]
  *   dynagen url ROBOT.json [--base URL]    the shareable fragment #r=1.<base64url>
  *   dynagen codegen ROBOT.json --lang c|python|matlab|js   the equations as code (codegen.ts)
  *
  * Bad input prints one line naming the file and field to standard error and exits 2.
  */
+import { compactForm, compactLatexDocument, compactText } from '../codegen/compact';
 import { derive, METHODS } from '../dynamics/derive';
 import { formatReport, OUTPUT_FORMATS } from '../dynamics/format-report';
 import { buildReport } from '../dynamics/report';
@@ -25,7 +27,8 @@ import { runCodegen } from './codegen';
 import { parseStates } from './states';
 
 export const USAGE = `usage:
-  dynagen derive ROBOT.json [--format text|latex|json] [--method energy|lagrange-euler]
+  dynagen derive ROBOT.json [--format text|latex|json|compact|compact-latex]
+      [--method energy|lagrange-euler]
   dynagen eval ROBOT.json STATES.json [--method symbolic|newton-euler]
   dynagen url ROBOT.json [--base https://host/path/]
   dynagen simulate ROBOT.json [--q0 0.1,0.2,...] [--qd0 ...] [--t 2] [--dt 1e-3]
@@ -45,10 +48,21 @@ export interface Io {
 function runDerive(argv: readonly string[], io: Io): void {
   const { positional, options } = parseArgs(argv, { format: 'value', method: 'value' });
   if (positional.length !== 1) throw new CliError('derive takes one robot file');
-  const format = choice('format', options.get('format'), OUTPUT_FORMATS, 'text');
+  const format = choice(
+    'format',
+    options.get('format'),
+    [...OUTPUT_FORMATS, 'compact', 'compact-latex'] as const,
+    'text',
+  );
   const method = choice('method', options.get('method'), METHODS, 'energy');
   const path = positional[0]!;
   const robot = readRobot(path);
+  if (format === 'compact' || format === 'compact-latex') {
+    // the Newton-Euler recursion, without expanding the equations at all
+    const lines = withRobotFile(path, () => compactForm(robot));
+    io.out(format === 'compact' ? compactText(robot, lines) : compactLatexDocument(robot, lines));
+    return;
+  }
   const report = withRobotFile(path, () => buildReport(derive(robot, { method })));
   io.out(formatReport(report, format));
 }

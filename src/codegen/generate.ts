@@ -4,12 +4,16 @@
  * panel, the library).
  */
 import type { RobotModel } from '../robot/types';
+import { compactForm, compactLatexDocument, compactText, type CompactLine } from './compact';
 import type { OpCount } from './dag';
 import { FUNCTION_NAMES, generatedFunctions, type FunctionName } from './functions';
 import { functionCounts, generateFiles, type GeneratedFile, type Language } from './languages';
 
+export type CodeLanguage = Language | 'compact';
+
 export interface CodegenOptions {
-  readonly lang: Language;
+  /** a language, or `compact`: the recursion for people, as text and LaTeX (compact.ts) */
+  readonly lang: CodeLanguage;
   /** identifier for the generated functions (C: NAME_tau, MATLAB: NAME_tau.m, module NAME) */
   readonly name?: string;
   readonly functions?: readonly FunctionName[];
@@ -22,6 +26,8 @@ export interface GeneratedCode {
   readonly files: readonly GeneratedFile[];
   readonly counts: Readonly<Record<string, OpCount>>;
   readonly params: readonly string[];
+  /** `compact` only: the recursion line by line, as text and LaTeX */
+  readonly lines?: readonly CompactLine[];
 }
 
 export const CODE_NAME = /^[A-Za-z][A-Za-z0-9_]{0,39}$/;
@@ -30,6 +36,19 @@ export function generateCode(model: RobotModel, options: CodegenOptions): Genera
   const name = options.name ?? 'robot';
   if (!CODE_NAME.test(name))
     throw new RangeError(`name "${name}" must be a letter then letters, digits or _ (at most 40)`);
+  if (options.lang === 'compact') {
+    const lines = compactForm(model);
+    const g = generatedFunctions(model, ['tau']);
+    return {
+      files: [
+        { name: `${name}-recursion.txt`, content: compactText(model, lines) },
+        { name: `${name}-recursion.tex`, content: compactLatexDocument(model, lines) },
+      ],
+      counts: functionCounts(g, ['tau']),
+      params: g.robot.params,
+      lines,
+    };
+  }
   const functions = options.functions ?? FUNCTION_NAMES;
   const g = generatedFunctions(model, functions);
   const files = generateFiles(options.lang, g, {

@@ -11,7 +11,13 @@ export interface Syntax {
   input(array: string, index: number): string;
   constant(x: number): string;
   call(fn: 'sin' | 'cos' | 'sqrt', arg: string): string;
-  temp(k: number): string;
+  /** the name of the k-th temporary, which holds `node` */
+  temp(k: number, node: Node): string;
+  /** a node that gets a line of its own even if used once (the compact form's named quantities) */
+  keep?(node: Node): boolean;
+  /** a·b and a/b; default `a*b`, `a/b` */
+  mul?(a: string, b: string): string;
+  div?(a: string, b: string): string;
 }
 
 export interface StraightLine {
@@ -41,7 +47,6 @@ export function straightLine(roots: readonly Node[], syntax: Syntax): StraightLi
       if ('b' in n) use(n.b, 1);
     }
   }
-  const names = new Map<number, string>();
   const temps: [string, string][] = [];
   // [text, precedence] of a node where it is used
   const printed = new Map<number, [string, number]>();
@@ -69,11 +74,15 @@ export function straightLine(roots: readonly Node[], syntax: Syntax): StraightLi
         prec = ADD;
         break;
       case 'mul':
-        text = `${wrap(n.a, MUL)}*${wrap(n.b, UNARY)}`;
+        text = syntax.mul
+          ? syntax.mul(wrap(n.a, MUL), wrap(n.b, UNARY))
+          : `${wrap(n.a, MUL)}*${wrap(n.b, UNARY)}`;
         prec = MUL;
         break;
       case 'div':
-        text = `${wrap(n.a, MUL)}/${wrap(n.b, ATOM)}`;
+        text = syntax.div
+          ? syntax.div(wrap(n.a, 0), wrap(n.b, 0))
+          : `${wrap(n.a, MUL)}/${wrap(n.b, ATOM)}`;
         prec = MUL;
         break;
       case 'neg':
@@ -88,10 +97,10 @@ export function straightLine(roots: readonly Node[], syntax: Syntax): StraightLi
         break;
     }
     const leaf = n.op === 'const' || n.op === 'input' || n.op === 'neg';
-    if (!leaf && ((uses.get(n.id) ?? 0) > 1 || n.op === 'sin' || n.op === 'cos')) {
-      const name = syntax.temp(temps.length);
+    const own = (uses.get(n.id) ?? 0) > 1 || n.op === 'sin' || n.op === 'cos' || syntax.keep?.(n);
+    if (!leaf && own) {
+      const name = syntax.temp(temps.length, n);
       temps.push([name, text]);
-      names.set(n.id, name);
       printed.set(n.id, [name, ATOM]);
     } else printed.set(n.id, [text, prec]);
   }

@@ -31,8 +31,8 @@ export async function copyText(text: string): Promise<boolean> {
   }
 }
 
-export function download(filename: string, text: string, type: string): void {
-  const url = URL.createObjectURL(new Blob([text], { type }));
+export function download(filename: string, data: string | Uint8Array, type: string): void {
+  const url = URL.createObjectURL(new Blob([data as BlobPart], { type }));
   const a = el('a', { href: url, download: filename });
   document.body.append(a);
   a.click();

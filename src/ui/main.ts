@@ -19,6 +19,7 @@ import { FormView } from './form-view';
 import { readLocation, writeLocation } from './url-state';
 import { parseRobot } from '../robot/parse';
 import type { SimPanel } from './sim-panel';
+import type { CodePanel } from './code-panel';
 
 const $ = <T extends HTMLElement>(id: string) => document.getElementById(id) as T;
 
@@ -81,6 +82,29 @@ function connectSimulation(host: HTMLElement) {
   };
 }
 
+/** The Code panel (highlight.js in its own chunk, loaded in idle time) follows the derived robot. */
+function connectCode(host: HTMLElement) {
+  let panel: CodePanel | undefined;
+  let latest: { robot: unknown; name: string } | undefined;
+  const load = () =>
+    void import('./code-panel')
+      .then((m) => {
+        panel = new m.CodePanel(host);
+        if (latest) panel.setRobot(latest.robot, latest.name);
+      })
+      .catch((e: unknown) => {
+        host.textContent = `The Code panel could not be loaded: ${(e as Error).message}`;
+      });
+  if ('requestIdleCallback' in globalThis) requestIdleCallback(load, { timeout: 2000 });
+  else setTimeout(load, 500);
+  return {
+    onDerived(robot: unknown, name: string): void {
+      latest = { robot, name };
+      panel?.setRobot(robot, name);
+    },
+  };
+}
+
 function start(): void {
   const notice = $<HTMLDivElement>('notice');
   const errorBox = $<HTMLDivElement>('error');
@@ -93,6 +117,7 @@ function start(): void {
   const equations = new EquationsView($('equations'));
   const client = new DerivationClient(browserWorkerFactory());
   const hooks = connectSimulation($('view3d'));
+  const code = connectCode($('code'));
 
   let initial: RobotDoc = toRobotDoc(DEFAULT_EXAMPLE.doc);
   const fromUrl = readLocation(location.hash);
@@ -134,8 +159,9 @@ function start(): void {
     progress.value = 0;
     status.textContent = '';
     const t0 = performance.now();
+    const robotJson = toJson(doc);
     client
-      .derive(toJson(doc), methodSel.value as Method, {
+      .derive(robotJson, methodSel.value as Method, {
         onProgress: (s, f) => {
           progress.value = f;
           stage.textContent = `${STAGE_LABEL[s] ?? s}…`;
@@ -149,6 +175,7 @@ function start(): void {
         status.textContent = `${r.report.n} joints, ${r.report.terms.toLocaleString('en')} terms; derived in ${r.timings.deriveMs.toFixed(0)} ms, simplified in ${r.timings.printMs.toFixed(0)} ms (${total.toFixed(0)} ms in all${client.usesWorker ? '' : ', in the page'})`;
         document.body.dataset.derived = String(gen);
         hooks.onDerived(r);
+        code.onDerived(robotJson, r.report.name);
       })
       .catch((e: unknown) => {
         if (gen !== generation) return;

@@ -6,9 +6,18 @@
  */
 import type { Method } from '../dynamics/derive';
 import { handleRequest } from './handler';
-import { PROTOCOL_VERSION, type ErrorData, type WorkerResponse } from './protocol';
+import type { FunctionName } from '../codegen/functions';
+import type { CodeLanguage } from '../codegen/generate';
+import {
+  PROTOCOL_VERSION,
+  type ErrorData,
+  type WorkerRequest,
+  type WorkerResponse,
+} from './protocol';
 
 export type DeriveResult = Extract<WorkerResponse, { type: 'result' }>;
+export type CodeResult = Extract<WorkerResponse, { type: 'code' }>;
+type Request = Extract<WorkerRequest, { type: 'derive' | 'codegen' }>;
 
 export interface DeriveCallbacks {
   onProgress?: (stage: string, fraction: number) => void;
@@ -32,7 +41,7 @@ export type WorkerFactory = () => WorkerLike;
 
 interface Pending {
   id: number;
-  resolve: (r: DeriveResult) => void;
+  resolve: (r: DeriveResult | CodeResult) => void;
   reject: (e: Error) => void;
   callbacks: DeriveCallbacks;
 }
@@ -51,11 +60,32 @@ export class DerivationClient {
   }
 
   derive(robot: unknown, method: Method, callbacks: DeriveCallbacks = {}): Promise<DeriveResult> {
+    return this.send(
+      { v: PROTOCOL_VERSION, id: 0, type: 'derive', robot, method },
+      callbacks,
+    ) as Promise<DeriveResult>;
+  }
+
+  /** The robot's equations as code (codegen/generate.ts), in the worker. */
+  codegen(
+    robot: unknown,
+    lang: CodeLanguage,
+    functions: readonly FunctionName[],
+    name: string,
+  ): Promise<CodeResult> {
+    return this.send(
+      { v: PROTOCOL_VERSION, id: 0, type: 'codegen', robot, lang, functions, name },
+      {},
+    ) as Promise<CodeResult>;
+  }
+
+  /** Sends a request under a new id; it supersedes (cancels) the running one. */
+  private send(body: Request, callbacks: DeriveCallbacks): Promise<DeriveResult | CodeResult> {
     this.cancel();
     const id = this.nextId++;
-    return new Promise<DeriveResult>((resolve, reject) => {
+    const request = { ...body, id };
+    return new Promise<DeriveResult | CodeResult>((resolve, reject) => {
       this.pending = { id, resolve, reject, callbacks };
-      const request = { v: PROTOCOL_VERSION, id, type: 'derive', robot, method } as const;
       if (this.factory) {
         this.ensureWorker().postMessage(request);
       } else {
@@ -123,7 +153,7 @@ export class DerivationClient {
     const p = this.pending;
     if (!p || r.id !== p.id) return; // a superseded request's late message
     if (r.type === 'progress') p.callbacks.onProgress?.(r.stage, r.fraction);
-    else if (r.type === 'result') {
+    else if (r.type === 'result' || r.type === 'code') {
       this.pending = undefined;
       p.resolve(r);
     } else {

@@ -3,6 +3,8 @@
  * worker shell and the in-page fallback): parse, derive, print, compile; progress and
  * errors as messages.
  */
+import { version } from '../../package.json';
+import { generateCode } from '../codegen/generate';
 import { derive } from '../dynamics/derive';
 import { DerivationCancelled, type RunControl } from '../dynamics/progress';
 import { buildReport } from '../dynamics/report';
@@ -40,6 +42,32 @@ export function handleRequest(
   isCancelled: () => boolean = () => false,
 ): void {
   const v = PROTOCOL_VERSION;
+  if (req.type === 'codegen') {
+    try {
+      const parsed = parseRobot(req.robot);
+      if (!parsed.ok) throw new RobotConfigError(parsed.errors);
+      const t0 = performance.now();
+      const code = generateCode(parsed.robot, {
+        lang: req.lang,
+        name: req.name,
+        functions: req.functions,
+        split: true,
+        version,
+      });
+      post({
+        v,
+        id: req.id,
+        type: 'code',
+        files: code.files,
+        counts: code.counts,
+        ...(code.lines ? { lines: code.lines } : {}),
+        ms: performance.now() - t0,
+      });
+    } catch (e) {
+      post({ v, id: req.id, type: 'error', error: errorData(e) });
+    }
+    return;
+  }
   if (req.type !== 'derive') return;
   try {
     const parsed = parseRobot(req.robot);
@@ -86,6 +114,6 @@ export function isRequest(x: unknown): x is WorkerRequest {
   return (
     r.v === PROTOCOL_VERSION &&
     typeof r.id === 'number' &&
-    (r.type === 'derive' || r.type === 'cancel')
+    (r.type === 'derive' || r.type === 'codegen' || r.type === 'cancel')
   );
 }

@@ -6,6 +6,9 @@ import type { Method } from '../dynamics/derive';
 import type { Stage } from '../dynamics/progress';
 import type { DerivationReport } from '../dynamics/report';
 import type { DynamicsSpec } from '../numeric/compiled-dynamics';
+import type { OpCount } from '../codegen/dag';
+import type { FunctionName } from '../codegen/functions';
+import type { CodeLanguage } from '../codegen/generate';
 
 export const PROTOCOL_VERSION = 1;
 
@@ -16,6 +19,15 @@ export type WorkerRequest =
       readonly type: 'derive';
       readonly robot: unknown;
       readonly method: Method;
+    }
+  | {
+      readonly v: 1;
+      readonly id: number;
+      readonly type: 'codegen';
+      readonly robot: unknown;
+      readonly lang: CodeLanguage;
+      readonly functions: readonly FunctionName[];
+      readonly name: string;
     }
   | { readonly v: 1; readonly id: number; readonly type: 'cancel' };
 
@@ -54,5 +66,15 @@ export type WorkerResponse =
       readonly dynamics:
         | { readonly ok: true; readonly spec: DynamicsSpec }
         | { readonly ok: false; readonly error: ErrorData };
+    }
+  | {
+      readonly v: 1;
+      readonly id: number;
+      readonly type: 'code';
+      readonly files: readonly { readonly name: string; readonly content: string }[];
+      readonly counts: Readonly<Record<string, OpCount>>;
+      /** the compact form line by line (text and LaTeX) */
+      readonly lines?: readonly { readonly text: string; readonly latex: string }[];
+      readonly ms: number;
     }
   | { readonly v: 1; readonly id: number; readonly type: 'error'; readonly error: ErrorData };

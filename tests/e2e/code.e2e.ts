@@ -1,0 +1,90 @@
+/**
+ * The Code panel end to end: C for the PUMA 560 generated in the worker, highlighted,
+ * counted, copied and downloaded (a .zip of robot.h and robot.c that gcc compiles); the
+ * SymPy figures beside the symbolic PUMA's counts; the compact form typeset.
+ */
+import { spawnSync } from 'node:child_process';
+import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { strFromU8, unzipSync } from 'fflate';
+import type { Page } from 'playwright-core';
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { SCREENSHOTS, useBrowser } from './browser';
+
+const env = useBrowser({ beforeAll, afterAll });
+
+async function derivedAfter(page: Page, after: number): Promise<number> {
+  await page.waitForFunction((a) => Number(document.body.dataset.derived ?? 0) > a, after, {
+    timeout: 60_000,
+  });
+  return Number(await page.evaluate(() => document.body.dataset.derived));
+}
+
+describe('the Code panel', () => {
+  it('generates C for the PUMA 560: highlighted, counted, copied and downloaded', async () => {
+    const context = await env.browser().newContext({ viewport: { width: 1440, height: 1000 } });
+    await context.grantPermissions(['clipboard-read', 'clipboard-write']);
+    const page = await context.newPage();
+    const errors: string[] = [];
+    page.on('pageerror', (e) => errors.push(e.message));
+    await page.goto(env.site().url);
+    await page.waitForSelector('body[data-ready="true"]');
+    let gen = await derivedAfter(page, 0);
+    await page.selectOption('#example', 'puma560');
+    gen = await derivedAfter(page, gen);
+    await page.waitForSelector('#code-panel');
+    await page.click('#code-panel summary');
+    await page.waitForSelector('#code-panel[data-generated="c"]', { timeout: 60_000 });
+    const code = page.locator('.code-file[data-file="robot.c"] code');
+    expect(await code.textContent()).toContain('void robot_tau(const double *q');
+    expect(await code.locator('span').count()).toBeGreaterThan(50); // highlighted
+    const rows = await page
+      .locator('table.code-counts tr[data-fn]')
+      .evaluateAll((rs) => rs.map((r) => r.getAttribute('data-fn')));
+    expect(rows).toEqual(['tau', 'M', 'G', 'Cqd', 'C', 'fd']);
+    const tauMul = Number(await page.locator('tr[data-fn="tau"] td').first().textContent());
+    expect(tauMul).toBeGreaterThan(100);
+
+    await page.click('.code-file[data-file="robot.c"] button:has-text("Copy")');
+    await expect
+      .poll(() => page.evaluate(() => navigator.clipboard.readText()))
+      .toContain('void robot_fd(');
+
+    const [download] = await Promise.all([
+      page.waitForEvent('download'),
+      page.click('#code-download'),
+    ]);
+    expect(download.suggestedFilename()).toBe('robot-c.zip');
+    const files = unzipSync(readFileSync((await download.path())!));
+    expect(Object.keys(files).sort()).toEqual(['robot.c', 'robot.h']);
+    const dir = mkdtempSync(join(tmpdir(), 'dynagen-e2e-code-'));
+    for (const [name, data] of Object.entries(files))
+      writeFileSync(join(dir, name), strFromU8(data));
+    const cc = spawnSync(
+      'gcc',
+      ['-std=c99', '-O2', '-Wall', '-Wextra', '-pedantic', '-Werror', '-c', 'robot.c'],
+      { cwd: dir, encoding: 'utf8' },
+    );
+    expect(cc.stderr).toBe('');
+    expect(cc.status).toBe(0);
+    await page.screenshot({ path: join(SCREENSHOTS, 'code-panel-puma560.png'), fullPage: false });
+
+    // the symbolic PUMA: its τ count beside SymPy's
+    await page.selectOption('#example', 'puma560-symbolic');
+    gen = await derivedAfter(page, gen);
+    await expect
+      .poll(() => page.locator('tr[data-fn="tau"] td').last().textContent(), { timeout: 60_000 })
+      .toBe('432 / 344');
+
+    // the compact form, typeset
+    await page.selectOption('#code-lang', 'compact');
+    await page.waitForSelector('#code-panel[data-generated="compact"]', { timeout: 60_000 });
+    expect(await page.locator('.compact-lines .katex').count()).toBeGreaterThan(50);
+    expect(
+      await page.locator('.code-file[data-file="robot-recursion.txt"] code').textContent(),
+    ).toContain('tau6 = ');
+    expect(errors).toEqual([]);
+    await context.close();
+  });
+});
