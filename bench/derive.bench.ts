@@ -18,6 +18,7 @@ import { simulationSpec } from '../src/numeric/dynamics-spec';
 import { newtonEulerModel } from '../src/numeric/forward-model';
 import { numericRobot } from '../src/numeric/numeric-robot';
 import { parseRobotOrThrow } from '../src/robot/parse';
+import { codegenCounts, codegenRates } from './codegen';
 import { measureStartup } from './startup';
 
 const here = fileURLToPath(new URL('.', import.meta.url));
@@ -243,4 +244,8 @@ if (ci >= 0) {
   console.log(
     `  (RK4 at 1 kHz needs 4,000 evaluations/s: ${(f7.compiled / 4000).toFixed(0)}x headroom; in the first 0.5 s, before the JIT has optimized the code: ${Math.round(f7.compiledCold).toLocaleString('en')} evaluations/s)`,
   );
+  console.log('');
+  for (const line of codegenCounts()) console.log(line);
+  console.log('');
+  for (const line of codegenRates(examples)) console.log(line);
 }

@@ -14,6 +14,8 @@
  *   compileRobot(robot)            → fast numeric forward dynamics (numbers substituted)
  *   simulate(model, q0, qd0, options, duration)
  *                                  → {t, q, qd, energy} by fixed-step RK4 / symplectic Euler
+ *   generateCode(robot, { lang, version })
+ *                                  → C, Python, MATLAB or JavaScript files and operation counts
  *
  * Conventions: τ = D(q) q̈ + C(q, q̇) q̇ + G(q); D includes the actuator inertias; G is the
  * holding torque (G = ∂V/∂q); SI units; joint i is index i − 1 in every array.
@@ -62,6 +64,13 @@ export type {
 export { decodeRobot, encodeRobot, robotFragment } from './robot/url-codec';
 export type { DecodeResult } from './robot/url-codec';
 export { Poly } from './cas/poly';
+export { generateCode } from './codegen/generate';
+export type { CodegenOptions, CodeLanguage, GeneratedCode } from './codegen/generate';
+export { compactForm } from './codegen/compact';
+export type { CompactLine } from './codegen/compact';
+export { FUNCTION_NAMES } from './codegen/functions';
+export type { FunctionName } from './codegen/functions';
+export type { OpCount } from './codegen/dag';
 
 /** The package version, from package.json. */
 export const VERSION: string = version;
