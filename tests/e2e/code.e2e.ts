@@ -72,7 +72,7 @@ describe('the Code panel', () => {
 
     // the symbolic PUMA: its τ count beside SymPy's
     await page.selectOption('#example', 'puma560-symbolic');
-    gen = await derivedAfter(page, gen);
+    await derivedAfter(page, gen);
     await expect
       .poll(() => page.locator('tr[data-fn="tau"] td').last().textContent(), { timeout: 60_000 })
       .toBe('432 / 344');
