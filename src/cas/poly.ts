@@ -18,6 +18,7 @@ import {
   reduceMonomial,
   type Monomial,
 } from './monomial';
+import { spendTerms } from './term-budget';
 import { isSine, type Evaluable, type VarInfo } from './variables';
 
 export type Terms = Map<Monomial, Rational>;
@@ -80,7 +81,10 @@ export class Poly implements Evaluable {
 
   static sum(polys: Iterable<Poly>): Poly {
     const acc: Terms = new Map();
-    for (const p of polys) for (const [m, c] of p.terms) addTo(acc, m, c);
+    for (const p of polys) {
+      spendTerms(p.terms.size);
+      for (const [m, c] of p.terms) addTo(acc, m, c);
+    }
     return Poly.fromCanonicalTerms(acc);
   }
 
@@ -115,6 +119,7 @@ export class Poly implements Evaluable {
   add(o: Poly): Poly {
     if (o.terms.size === 0) return this;
     if (this.terms.size === 0) return o;
+    spendTerms(this.terms.size + o.terms.size);
     const acc: Terms = new Map(this.terms);
     for (const [m, c] of o.terms) addTo(acc, m, c);
     return Poly.fromCanonicalTerms(acc);
@@ -122,6 +127,7 @@ export class Poly implements Evaluable {
 
   sub(o: Poly): Poly {
     if (o.terms.size === 0) return this;
+    spendTerms(this.terms.size + o.terms.size);
     const acc: Terms = new Map(this.terms);
     for (const [m, c] of o.terms) addTo(acc, m, c.neg());
     return Poly.fromCanonicalTerms(acc);
@@ -169,6 +175,7 @@ export class Poly implements Evaluable {
    * (for a revolute q_i: sin q_i ↦ cos q_i, cos q_i ↦ −sin q_i; for a prismatic q_i: q_i ↦ 1).
    */
   derivative(rules: ReadonlyMap<number, Poly>): Poly {
+    spendTerms(this.terms.size);
     const acc: Terms = new Map();
     for (const [m, c] of this.terms) {
       for (let k = 0; k < m.length; k++) {
@@ -231,6 +238,7 @@ export class Poly implements Evaluable {
 /** acc += a·b, returning acc. */
 export function multiplyInto(acc: Terms, a: Poly, b: Poly, reduce: boolean): Terms {
   if (a.terms.size > b.terms.size) [a, b] = [b, a];
+  spendTerms(a.terms.size * b.terms.size);
   for (const [ma, ca] of a.terms) {
     const unit = ca.isOne();
     for (const [mb, cb] of b.terms) {

@@ -2,14 +2,15 @@
  * dynagen command line.
  *
  *   dynagen derive ROBOT.json [--format text|latex|json|compact|compact-latex]
-      [--method energy|lagrange-euler]
- *   dynagen eval ROBOT.json STATES.json [--method symbolic|newton-euler]
+      [--method energy|lagrange-euler] [--max-terms N]
+ *   dynagen eval ROBOT.json STATES.json [--method symbolic|newton-euler] [--max-terms N]
  *   dynagen url ROBOT.json [--base URL]    the shareable fragment #r=1.<base64url>
  *   dynagen codegen ROBOT.json --lang c|python|matlab|js   the equations as code (codegen.ts)
  *
  * Bad input prints one line naming the file and field to standard error and exits 2.
  */
 import { compactForm, compactLatexDocument, compactText } from '../codegen/compact';
+import { DEFAULT_MAX_TERMS, TermBudgetExceeded } from '../cas/term-budget';
 import { derive, METHODS } from '../dynamics/derive';
 import { formatReport, OUTPUT_FORMATS } from '../dynamics/format-report';
 import { buildReport } from '../dynamics/report';
@@ -29,11 +30,11 @@ import { parseStates } from './states';
 export const USAGE = `usage:
   dynagen derive ROBOT.json [--format text|latex|json|compact|compact-latex]
       [--method energy|lagrange-euler]
-  dynagen eval ROBOT.json STATES.json [--method symbolic|newton-euler]
+  dynagen eval ROBOT.json STATES.json [--method symbolic|newton-euler] [--max-terms N]
   dynagen url ROBOT.json [--base https://host/path/]
   dynagen simulate ROBOT.json [--q0 0.1,0.2,...] [--qd0 ...] [--t 2] [--dt 1e-3]
       [--torque zero|gravity|pd] [--integrator rk4|symplectic] [--every N]
-      [--target ...] [--kp ...] [--kd ...] [--friction ...]
+      [--target ...] [--kp ...] [--kd ...] [--friction ...] [--max-terms N]
   dynagen codegen ROBOT.json --lang c|python|matlab|js [--name NAME]
       [--functions tau,M,G,Cqd,C,fd] [--out DIR] [--count]
   dynagen help
@@ -46,8 +47,13 @@ export interface Io {
 }
 
 function runDerive(argv: readonly string[], io: Io): void {
-  const { positional, options } = parseArgs(argv, { format: 'value', method: 'value' });
+  const { positional, options } = parseArgs(argv, {
+    format: 'value',
+    method: 'value',
+    'max-terms': 'value',
+  });
   if (positional.length !== 1) throw new CliError('derive takes one robot file');
+  const maxTerms = maxTermsOption(options.get('max-terms'));
   const format = choice(
     'format',
     options.get('format'),
@@ -63,7 +69,7 @@ function runDerive(argv: readonly string[], io: Io): void {
     io.out(format === 'compact' ? compactText(robot, lines) : compactLatexDocument(robot, lines));
     return;
   }
-  const report = withRobotFile(path, () => buildReport(derive(robot, { method })));
+  const report = withRobotFile(path, () => buildReport(derive(robot, { method, maxTerms })));
   io.out(formatReport(report, format));
 }
 
@@ -73,6 +79,17 @@ function runUrl(argv: readonly string[], io: Io): void {
   const doc = readJson(positional[0]!);
   readRobot(positional[0]!); // validates, with the same messages as derive
   io.out(`${options.get('base') ?? ''}${robotFragment(doc)}\n`);
+}
+
+/** --max-terms N: the closed form's term budget (cas/term-budget.ts). */
+function maxTermsOption(value: string | undefined): number {
+  if (value === undefined) return DEFAULT_MAX_TERMS;
+  const n = Number(value);
+  if (!Number.isInteger(n) || n < 1 || n > 1e9)
+    throw new CliError(
+      `--max-terms must be a whole number from 1 to 1,000,000,000, not "${value}"`,
+    );
+  return n;
 }
 
 /** A comma-separated list of n finite numbers. */
@@ -125,6 +142,7 @@ function runSimulate(argv: readonly string[], io: Io): void {
     kp: 'value',
     kd: 'value',
     friction: 'value',
+    'max-terms': 'value',
   } as const;
   const { positional, options } = parseArgs(argv, known);
   if (positional.length !== 1) throw new CliError('simulate takes one robot file');
@@ -152,7 +170,10 @@ function runSimulate(argv: readonly string[], io: Io): void {
     throw new CliError(`--every must be a whole number of at least 1, not "${everyText}"`);
   if (duration / dt > 1e7)
     throw new CliError(`--t / --dt is ${Math.round(duration / dt)} steps; at most 10,000,000`);
-  const model = withRobotFile(positional[0]!, () => instantiate(simulationSpec(robot)));
+  const maxTerms = maxTermsOption(options.get('max-terms'));
+  const model = withRobotFile(positional[0]!, () =>
+    instantiate(simulationSpec(robot, { maxTerms })),
+  );
   const trajectory = simulate(
     model,
     q0,
@@ -173,8 +194,9 @@ function runSimulate(argv: readonly string[], io: Io): void {
 }
 
 function runEval(argv: readonly string[], io: Io): void {
-  const { positional, options } = parseArgs(argv, { method: 'value' });
+  const { positional, options } = parseArgs(argv, { method: 'value', 'max-terms': 'value' });
   if (positional.length !== 2) throw new CliError('eval takes a robot file and a states file');
+  const maxTerms = maxTermsOption(options.get('max-terms'));
   const method = choice(
     'method',
     options.get('method'),
@@ -189,10 +211,20 @@ function runEval(argv: readonly string[], io: Io): void {
       return states.map((s) =>
         newtonEulerDynamics(nr, Array.from(s.q), Array.from(s.qd!), Array.from(s.qdd!)),
       );
-    const d = derive(robot);
+    const d = derive(robot, { maxTerms });
     return states.map((s) => evaluateDerivation(d, s));
   });
   io.out(JSON.stringify({ results }, null, 1) + '\n');
+}
+
+/** One line: how far the derivation got and what to do instead. */
+function tooLargeMessage(argv: readonly string[], e: TermBudgetExceeded): string {
+  const file = argv.slice(1).find((a) => !a.startsWith('--')) ?? 'the robot';
+  return (
+    `${file}: ${e.message}. Generic twists and offsets make the expanded equations huge: ` +
+    'use dynagen derive --format compact or dynagen codegen (the Newton-Euler recursion, small for any robot), ' +
+    'give twists that are multiples of 90 degrees, or raise --max-terms'
+  );
 }
 
 /** Runs the command line; returns the exit status. */
@@ -228,12 +260,15 @@ export function run(argv: readonly string[], io: Io): number {
     }
   } catch (e) {
     if (e instanceof CliError) io.err(`dynagen: ${e.message}\n`);
+    else if (e instanceof TermBudgetExceeded) io.err(`dynagen: ${tooLargeMessage(argv, e)}\n`);
     else if (e instanceof SimulationError || e instanceof SingularInertiaError)
       io.err(`dynagen: simulation stopped: ${e.message}\n`);
     else io.err(`dynagen: internal error: ${(e as Error).message}\n`);
     return e instanceof CliError
       ? 2
-      : e instanceof SimulationError || e instanceof SingularInertiaError
+      : e instanceof SimulationError ||
+          e instanceof SingularInertiaError ||
+          e instanceof TermBudgetExceeded
         ? 3
         : 1;
   }

@@ -8,6 +8,7 @@
  * still. All indices in this module are 0-based; joint i is q_{i+1} in printed output.
  */
 import { dot, type Poly } from '../cas/poly';
+import { DEFAULT_MAX_TERMS, TermBudgetExceeded, withTermBudget } from '../cas/term-budget';
 import type { RobotModel } from '../robot/types';
 import {
   christoffelSymbols,
@@ -60,9 +61,26 @@ export interface Derivation {
 
 export interface DeriveOptions extends RunControl {
   method?: Method;
+  /**
+   * The most terms the expanded closed form may have (DEFAULT_MAX_TERMS); the work of
+   * deriving it is bounded in proportion (cas/term-budget.ts). Past it, TermBudgetExceeded.
+   */
+  maxTerms?: number;
 }
 
+/**
+ * Derives the closed form within its term budget: a robot whose expanded equations would
+ * be too large (generic twists) stops early with TermBudgetExceeded, saying where.
+ */
 export function derive(model: RobotModel, options: DeriveOptions = {}): Derivation {
+  const maxTerms = options.maxTerms ?? DEFAULT_MAX_TERMS;
+  const d = withTermBudget(maxTerms, () => deriveUnbounded(model, options));
+  const size = derivationSize(d);
+  if (size > maxTerms) throw new TermBudgetExceeded(maxTerms, 'the finished equations', size);
+  return d;
+}
+
+function deriveUnbounded(model: RobotModel, options: DeriveOptions): Derivation {
   const method = options.method ?? 'energy';
   const robot = robotPolys(model);
   const joints = robot.links.map((l) => l.joint);

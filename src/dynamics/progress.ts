@@ -1,4 +1,5 @@
 /** Progress reporting and cancellation for a derivation. */
+import { budgetStage } from '../cas/term-budget';
 export type Stage =
   | 'transforms'
   | 'jacobians'
@@ -48,6 +49,7 @@ export function tick(
   step: number,
   of: number,
 ): void {
+  budgetStage(`${stage}, ${of > 1 ? `step ${Math.min(step + 1, of)} of ${of}` : 'start'}`);
   if (!control) return;
   if (control.isCancelled?.()) throw new DerivationCancelled();
   if (control.onProgress) {

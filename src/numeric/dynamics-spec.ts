@@ -100,6 +100,9 @@ export function compileDynamics(
  * substituted before compiling (robot/substitute-values.ts). Throws RobotConfigError naming
  * `values.X` when a symbol has no number.
  */
-export function simulationSpec(model: RobotModel): DynamicsSpec {
-  return dynamicsSpec(derive(substituteValues(model)));
+export function simulationSpec(
+  model: RobotModel,
+  options: { maxTerms?: number } = {},
+): DynamicsSpec {
+  return dynamicsSpec(derive(substituteValues(model), options));
 }

@@ -42,6 +42,7 @@ function connectSimulation(host: HTMLElement) {
   let panel: SimPanel | undefined;
   let doc: RobotDoc | undefined;
   let result: DeriveResult | undefined;
+  let failed: string | undefined;
   const apply = () => {
     if (!panel) return;
     if (doc) {
@@ -54,6 +55,10 @@ function connectSimulation(host: HTMLElement) {
       if (result.dynamics.ok) panel.setDynamics(result.dynamics.spec);
       else panel.setDynamics(undefined, result.dynamics.error.message);
       result = undefined;
+    }
+    if (failed) {
+      panel.setDynamics(undefined, failed);
+      failed = undefined;
     }
   };
   host.textContent = 'Loading the 3-D view…';
@@ -73,10 +78,16 @@ function connectSimulation(host: HTMLElement) {
     onDocChange(d: RobotDoc): void {
       doc = d;
       result = undefined;
+      failed = undefined;
       apply();
     },
     onDerived(r: DeriveResult): void {
       result = r;
+      apply();
+    },
+    /** The derivation ended without equations to simulate. */
+    onFailed(why: string): void {
+      failed = why;
       apply();
     },
   };
@@ -182,16 +193,28 @@ function start(): void {
         setBusy(false);
         if (e instanceof DerivationError && e.data.code === 'cancelled') {
           status.textContent = 'Cancelled.';
+          hooks.onFailed('the derivation was cancelled');
           return;
         }
         const data =
           e instanceof DerivationError
             ? e.data
-            : { message: String(e), errors: undefined, path: undefined };
+            : { message: String(e), errors: undefined, path: undefined, code: 'internal' };
+        if (data.code === 'too-large') {
+          // the robot is fine; its expanded equations are too large to build: say so where
+          // the status goes, and offer what works for any robot
+          equations.clear('The expanded equations are too large to show for this robot.');
+          status.textContent = `Stopped: ${data.message}. Generic twists and offsets make the expanded form huge; the Code panel below gives the Newton-Euler recursion (compact form) and code for any robot, or use twists that are multiples of 90°.`;
+          document.body.dataset.stopped = String(gen);
+          code.onDerived(robotJson, doc.name);
+          hooks.onFailed('its expanded equations are too large to build (see the status line)');
+          return;
+        }
         if (data.errors) form.showErrors(new Map(data.errors.map((x) => [x.path, x.message])));
         errorBox.textContent = `The derivation failed: ${data.message}`;
         errorBox.hidden = false;
         status.textContent = '';
+        hooks.onFailed('the derivation failed (see above)');
       });
   };
 
@@ -221,6 +244,7 @@ function start(): void {
     client.cancel();
     setBusy(false);
     status.textContent = 'Cancelled.';
+    hooks.onFailed('the derivation was cancelled');
   });
   $('share').addEventListener('click', () => {
     const url = writeLocation(toJson(form.current));

@@ -140,7 +140,7 @@ export class DerivationClient {
           new DerivationError({
             name: 'WorkerError',
             code: 'internal',
-            message: e.message || 'the worker failed',
+            message: `the derivation worker stopped (${e.message || 'it may have run out of memory'}); a new one starts with the next derivation`,
           }),
         );
       };

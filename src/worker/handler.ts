@@ -5,6 +5,7 @@
  */
 import { version } from '../../package.json';
 import { generateCode } from '../codegen/generate';
+import { TermBudgetExceeded } from '../cas/term-budget';
 import { derive } from '../dynamics/derive';
 import { DerivationCancelled, type RunControl } from '../dynamics/progress';
 import { buildReport } from '../dynamics/report';
@@ -21,6 +22,8 @@ import {
 export function errorData(e: unknown): ErrorData {
   if (e instanceof DerivationCancelled)
     return { name: e.name, code: 'cancelled', message: e.message };
+  if (e instanceof TermBudgetExceeded)
+    return { name: e.name, code: 'too-large', message: e.message };
   if (e instanceof RobotConfigError) {
     const first = e.errors[0];
     const missing = first?.path.startsWith('values.') && /no number/.test(first.message);

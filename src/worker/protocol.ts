@@ -31,7 +31,8 @@ export type WorkerRequest =
     }
   | { readonly v: 1; readonly id: number; readonly type: 'cancel' };
 
-export type ErrorCode = 'invalid-robot' | 'missing-values' | 'cancelled' | 'protocol' | 'internal';
+export type ErrorCode =
+  'invalid-robot' | 'missing-values' | 'too-large' | 'cancelled' | 'protocol' | 'internal';
 
 export interface ErrorData {
   readonly name: string;
