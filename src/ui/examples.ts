@@ -14,6 +14,8 @@ const ORDER = [
   'puma560',
   'puma560-symbolic',
   'panda7-symbolic',
+  'ur5',
+  'panda',
 ];
 
 export interface Example {

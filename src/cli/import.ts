@@ -1,0 +1,58 @@
+/**
+ * dynagen import ROBOT.urdf [--tip LINK] [--base LINK] [--gravity gx,gy,gz]
+ *
+ * Prints the serial chain of a URDF as a dynagen robot (robot/urdf/urdf-import.ts) on
+ * standard output; what it merged or locked goes to standard error as notes.
+ */
+import { readFileSync, statSync } from 'node:fs';
+import type { Vec3n } from '../numeric/numeric-robot';
+import { importUrdf } from '../robot/urdf/urdf-import';
+import { MAX_URDF_BYTES, UrdfError } from '../robot/urdf/urdf-model';
+import { parseArgs } from './args';
+import { CliError } from './errors';
+import type { Io } from './main';
+
+export function runImport(argv: readonly string[], io: Io): void {
+  const { positional, options } = parseArgs(argv, {
+    tip: 'value',
+    base: 'value',
+    gravity: 'value',
+  });
+  if (positional.length !== 1) throw new CliError('import takes one URDF file');
+  const path = positional[0]!;
+  let gravity: Vec3n | undefined;
+  const g = options.get('gravity');
+  if (g !== undefined) {
+    const xs = g.split(',').map((x) => Number(x.trim()));
+    if (xs.length !== 3 || xs.some((x) => !Number.isFinite(x)))
+      throw new CliError(
+        `--gravity needs three comma-separated numbers (m/s², root frame), not "${g}"`,
+      );
+    gravity = xs as Vec3n;
+  }
+  let text: string;
+  try {
+    if (statSync(path).size > MAX_URDF_BYTES)
+      throw new CliError(`${path}: file is larger than ${MAX_URDF_BYTES} bytes`);
+    text = readFileSync(path, 'utf8');
+  } catch (e) {
+    if (e instanceof CliError) throw e;
+    const code = (e as NodeJS.ErrnoException).code;
+    throw new CliError(
+      `${path}: cannot read file (${code === 'ENOENT' ? 'no such file' : (code ?? (e as Error).message)})`,
+    );
+  }
+  let result;
+  try {
+    result = importUrdf(text, {
+      ...(options.has('tip') ? { tip: options.get('tip')! } : {}),
+      ...(options.has('base') ? { base: options.get('base')! } : {}),
+      ...(gravity ? { gravity } : {}),
+    });
+  } catch (e) {
+    if (e instanceof UrdfError) throw new CliError(`${path}: ${e.message}`);
+    throw e;
+  }
+  for (const note of result.notes) io.err(`dynagen: note: ${note}\n`);
+  io.out(JSON.stringify(result.doc, null, 2) + '\n');
+}

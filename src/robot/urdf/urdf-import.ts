@@ -1,0 +1,380 @@
+/**
+ * URDF → dynagen: the serial chain from the root link (or `base`) to `tip`, as a robot
+ * document in modified DH (Craig) with every number in it.
+ *
+ * - Joints: `revolute`, `continuous` → R, `prismatic` → P, in chain order root → tip;
+ *   q is the URDF joint position (the DH z axis is the URDF axis, θ or d offsets make
+ *   q = 0 the URDF zero). `fixed` joints, and joints off the chain (locked at 0, with a
+ *   note), merge their links rigidly into the chain link they hang from: masses add, the
+ *   COM is the mass-weighted mean, tensors are moved to it by the parallel-axis theorem.
+ * - The DH frames come from the joint axes at q = 0 (each x_i along the common normal of
+ *   axes i and i+1, as in Craig 2005 §3.4); frame 0 is frame 1 at q = 0, so gravity
+ *   (the root frame's, default [0, 0, −9.81]) is written in its axes.
+ * - Angles within 1e-9 rad of a multiple of π/2 (URDFs write π/2 as 1.57079632679) are
+ *   written as exact multiples (`pi/2`); lengths below 1e-12 m are 0; other numbers keep 12
+ *   significant digits.
+ * - `floating` and `planar` joints and `mimic` on the chain cannot be modelled: UrdfError.
+ *   A joint's <dynamics damping> is reported in the notes (the format has no friction yet).
+ */
+import type { Mat3n, Vec3n } from '../../numeric/numeric-robot';
+import { readUrdf, UrdfError, type UrdfJoint, type UrdfPose, type UrdfRobot } from './urdf-model';
+
+export interface ImportOptions {
+  readonly tip?: string;
+  readonly base?: string;
+  readonly gravity?: Vec3n;
+}
+
+export interface ImportResult {
+  readonly doc: Record<string, unknown>;
+  /** what the importer did that a user should know (locked joints, merged links, damping) */
+  readonly notes: readonly string[];
+}
+
+const add = (a: Vec3n, b: Vec3n): Vec3n => [a[0] + b[0], a[1] + b[1], a[2] + b[2]];
+const sub = (a: Vec3n, b: Vec3n): Vec3n => [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
+const scale = (a: Vec3n, s: number): Vec3n => [a[0] * s, a[1] * s, a[2] * s];
+const dot = (a: Vec3n, b: Vec3n) => a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+const cross = (a: Vec3n, b: Vec3n): Vec3n => [
+  a[1] * b[2] - a[2] * b[1],
+  a[2] * b[0] - a[0] * b[2],
+  a[0] * b[1] - a[1] * b[0],
+];
+const norm = (a: Vec3n) => Math.hypot(a[0], a[1], a[2]);
+const unit = (a: Vec3n) => scale(a, 1 / norm(a));
+const matVec = (R: Mat3n, v: Vec3n): Vec3n => [dot(R[0], v), dot(R[1], v), dot(R[2], v)];
+const matMul = (A: Mat3n, B: Mat3n): Mat3n =>
+  A.map((row) =>
+    [0, 1, 2].map((c) => row[0] * B[0][c] + row[1] * B[1][c] + row[2] * B[2][c]),
+  ) as Mat3n;
+const transpose = (A: Mat3n): Mat3n => [0, 1, 2].map((r) => [A[0][r], A[1][r], A[2][r]]) as Mat3n;
+
+interface Pose {
+  readonly R: Mat3n;
+  readonly p: Vec3n;
+}
+
+/** URDF's rpy: R = Rz(yaw) Ry(pitch) Rx(roll). */
+function rpyMatrix([r, p, y]: Vec3n): Mat3n {
+  const [cr, sr, cp, sp, cy, sy] = [
+    Math.cos(r),
+    Math.sin(r),
+    Math.cos(p),
+    Math.sin(p),
+    Math.cos(y),
+    Math.sin(y),
+  ];
+  return [
+    [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+    [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+    [-sp, cp * sr, cp * cr],
+  ];
+}
+
+function compose(a: Pose, o: UrdfPose): Pose {
+  return { R: matMul(a.R, rpyMatrix(o.rpy)), p: add(a.p, matVec(a.R, o.xyz)) };
+}
+
+const MOVABLE = new Set(['revolute', 'continuous', 'prismatic']);
+
+/** Mass, COM and tensor about the COM (root axes) of a set of URDF links at their poses. */
+interface Body {
+  mass: number;
+  /** Σ m c */
+  moment: Vec3n;
+  /** Σ (I_c + m (|c|² E − c cᵀ)): the tensor about the root origin */
+  inertiaAtOrigin: Mat3n;
+}
+
+function addLinkTo(body: Body, robot: UrdfRobot, link: string, at: Pose): void {
+  const inertial = robot.links.get(link)!.inertial;
+  if (!inertial || inertial.mass === 0) return;
+  const frame = compose(at, inertial.origin);
+  const [xx, yy, zz, xy, xz, yz] = inertial.inertia;
+  const Ic = matMul(
+    matMul(frame.R, [
+      [xx, xy, xz],
+      [xy, yy, yz],
+      [xz, yz, zz],
+    ]),
+    transpose(frame.R),
+  );
+  const c = frame.p;
+  const m = inertial.mass;
+  const c2 = dot(c, c);
+  body.mass += m;
+  body.moment = add(body.moment, scale(c, m));
+  body.inertiaAtOrigin = body.inertiaAtOrigin.map((row, a) =>
+    row.map((x, b) => x + Ic[a]![b]! + m * ((a === b ? c2 : 0) - c[a]! * c[b]!)),
+  ) as Mat3n;
+}
+
+/** A number as the document writes it: quarter turns exact, noise zero, 12 digits. */
+function angle(x: number): string | number {
+  const k = Math.round(x / (Math.PI / 2));
+  if (Math.abs(x - (k * Math.PI) / 2) < 1e-9) {
+    const names: Record<number, string> = {
+      0: '0',
+      1: 'pi/2',
+      2: 'pi',
+      [-1]: '-pi/2',
+      [-2]: '-pi',
+    };
+    return names[k] ?? `${k}*pi/2`;
+  }
+  return Number(x.toPrecision(12));
+}
+
+function length(x: number): number {
+  return Math.abs(x) < 1e-12 ? 0 : Number(x.toPrecision(12));
+}
+
+function anyPerpendicular(u: Vec3n): Vec3n {
+  const e: Vec3n = Math.abs(u[0]) < 0.9 ? [1, 0, 0] : [0, 1, 0];
+  return unit(sub(e, scale(u, dot(e, u))));
+}
+
+export function importUrdf(text: string, options: ImportOptions = {}): ImportResult {
+  const robot = readUrdf(text);
+  const notes: string[] = [];
+  const byChild = new Map(robot.joints.map((j) => [j.child, j]));
+  const childrenOf = new Map<string, UrdfJoint[]>();
+  for (const j of robot.joints) childrenOf.set(j.parent, [...(childrenOf.get(j.parent) ?? []), j]);
+  const roots = [...robot.links.keys()].filter((l) => !byChild.has(l));
+  if (roots.length !== 1)
+    throw new UrdfError(
+      `the links must form one tree, but ${roots.length} links have no parent: ${roots.join(', ')}`,
+    );
+  const base = options.base ?? roots[0]!;
+  if (!robot.links.has(base)) throw new UrdfError(`--base: there is no link "${base}"`);
+
+  // poses of every link at q = 0, from the root
+  const pose = new Map<string, Pose>();
+  const stack: [string, Pose][] = [
+    [
+      roots[0]!,
+      {
+        R: [
+          [1, 0, 0],
+          [0, 1, 0],
+          [0, 0, 1],
+        ],
+        p: [0, 0, 0],
+      },
+    ],
+  ];
+  while (stack.length > 0) {
+    const [l, P] = stack.pop()!;
+    if (pose.has(l)) throw new UrdfError(`link "${l}" is reached twice (the joints form a loop)`);
+    pose.set(l, P);
+    for (const j of childrenOf.get(l) ?? []) stack.push([j.child, compose(P, j.origin)]);
+  }
+  if (pose.size !== robot.links.size)
+    throw new UrdfError('some links are not connected to the root');
+
+  // the chain base → tip
+  const below = (l: string): string[] => [
+    l,
+    ...(childrenOf.get(l) ?? []).flatMap((j) => below(j.child)),
+  ];
+  let tip = options.tip;
+  if (tip === undefined) {
+    // a chain is its movable joints: leaves fixed to the same last moving link are one tip
+    const lastMovable = (l: string): UrdfJoint | undefined => {
+      for (let x = l; x !== base;) {
+        const j = byChild.get(x)!;
+        // floating and planar joints count, so that the chain check names them
+        if (j.type !== 'fixed') return j;
+        x = j.parent;
+      }
+      return undefined;
+    };
+    const tips = new Set<string>();
+    for (const l of below(base))
+      if ((childrenOf.get(l) ?? []).length === 0) {
+        const j = lastMovable(l);
+        if (j) tips.add(j.child);
+      }
+    if (tips.size !== 1)
+      throw new UrdfError(
+        `the robot has ${tips.size} chains; choose one with --tip: ${[...tips].join(', ')}`,
+      );
+    tip = [...tips][0]!;
+  }
+  if (!robot.links.has(tip)) throw new UrdfError(`--tip: there is no link "${tip}"`);
+  const path: UrdfJoint[] = [];
+  for (let l = tip; l !== base;) {
+    const j = byChild.get(l);
+    if (!j) throw new UrdfError(`--tip: link "${tip}" is not below the base "${base}"`);
+    path.unshift(j);
+    l = j.parent;
+  }
+  for (const j of path) {
+    if (j.type === 'floating' || j.type === 'planar')
+      throw new UrdfError(`joint "${j.name}": a ${j.type} joint cannot be part of a serial chain`);
+    if (j.mimic && MOVABLE.has(j.type))
+      throw new UrdfError(`joint "${j.name}": <mimic> joints are not supported on the chain`);
+  }
+  const chain = path.filter((j) => MOVABLE.has(j.type));
+  if (chain.length === 0)
+    throw new UrdfError(
+      `no revolute, continuous or prismatic joint between "${base}" and "${tip}"`,
+    );
+
+  // bodies: each chain joint's child with everything rigidly attached below it
+  const onChain = new Set(chain.map((j) => j.name));
+  const pathJoints = new Set(path.map((j) => j.name));
+  const locked: string[] = [];
+  const merged: string[] = [];
+  const bodies: Body[] = chain.map(() => ({
+    mass: 0,
+    moment: [0, 0, 0],
+    inertiaAtOrigin: [
+      [0, 0, 0],
+      [0, 0, 0],
+      [0, 0, 0],
+    ],
+  }));
+  chain.forEach((cj, k) => {
+    const todo = [cj.child];
+    while (todo.length > 0) {
+      const l = todo.pop()!;
+      addLinkTo(bodies[k]!, robot, l, pose.get(l)!);
+      if (l !== cj.child) merged.push(l);
+      for (const j of childrenOf.get(l) ?? []) {
+        if (onChain.has(j.name)) continue;
+        if (MOVABLE.has(j.type) || j.type === 'floating' || j.type === 'planar') {
+          if (pathJoints.has(j.name))
+            throw new UrdfError(`joint "${j.name}": unexpected on the chain`);
+          locked.push(j.name);
+        }
+        todo.push(j.child);
+      }
+    }
+  });
+  if (locked.length > 0) notes.push(`locked at 0 and merged into the chain: ${locked.join(', ')}`);
+  if (merged.length > 0) notes.push(`links merged rigidly into chain links: ${merged.join(', ')}`);
+  const damped = chain.filter((j) => j.damping);
+  if (damped.length > 0)
+    notes.push(
+      `damping not carried over (the robot format has no friction yet): ${damped.map((j) => `${j.name} ${j.damping}`).join(', ')}`,
+    );
+
+  // joint axes at q = 0 (root frame), then the modified DH frames
+  const axes = chain.map((j) => {
+    const J = compose(pose.get(j.parent)!, j.origin);
+    return { p: J.p, u: unit(matVec(J.R, j.axis)) };
+  });
+  const n = chain.length;
+  const O: Vec3n[] = [];
+  const X: Vec3n[] = [];
+  const A: number[] = []; // a_i, along x_i from axis i to axis i+1
+  for (let i = 0; i < n; i++) {
+    const { p, u } = axes[i]!;
+    // where x_{i−1} meets axis i (frame 0 is frame 1: axis 1's own point)
+    const Q = i === 0 ? p : add(O[i - 1]!, scale(X[i - 1]!, A[i - 1]!));
+    if (i === n - 1) {
+      O.push(Q);
+      const prev = i > 0 ? sub(X[i - 1]!, scale(u, dot(X[i - 1]!, u))) : ([0, 0, 0] as Vec3n);
+      X.push(norm(prev) > 1e-9 ? unit(prev) : anyPerpendicular(u));
+      A.push(0);
+      break;
+    }
+    const next = axes[i + 1]!;
+    const w = cross(u, next.u);
+    let o: Vec3n;
+    let x: Vec3n;
+    if (norm(w) > 1e-9) {
+      // the common normal: its foot on axis i, and its direction towards axis i+1
+      const t = dot(cross(sub(next.p, p), next.u), w) / dot(w, w);
+      o = add(p, scale(u, t));
+      x = unit(w);
+      if (dot(sub(next.p, o), x) < 0) x = scale(x, -1);
+    } else {
+      // parallel axes: the normal through Q (so that d_i = 0)
+      o = Q;
+      const r = sub(next.p, o);
+      const perp = sub(r, scale(u, dot(r, u)));
+      if (norm(perp) > 1e-12) x = unit(perp);
+      else {
+        const prev = i > 0 ? sub(X[i - 1]!, scale(u, dot(X[i - 1]!, u))) : ([0, 0, 0] as Vec3n);
+        x = norm(prev) > 1e-9 ? unit(prev) : anyPerpendicular(u);
+      }
+    }
+    O.push(o);
+    X.push(x);
+    A.push(dot(sub(next.p, o), x));
+  }
+
+  const gRoot = options.gravity ?? [0, 0, -9.81];
+  const frame = (i: number): Mat3n => {
+    const z = axes[i]!.u;
+    const x = X[i]!;
+    const y = cross(z, x);
+    return [
+      [x[0], y[0], z[0]],
+      [x[1], y[1], z[1]],
+      [x[2], y[2], z[2]],
+    ];
+  };
+  const R1 = frame(0);
+  const gravity = matVec(transpose(R1), gRoot).map(length);
+
+  const links = chain.map((j, i) => {
+    const u = axes[i]!.u;
+    let alpha = 0;
+    let a = 0;
+    let theta = 0;
+    let d = 0;
+    if (i > 0) {
+      const uPrev = axes[i - 1]!.u;
+      const xPrev = X[i - 1]!;
+      alpha = Math.atan2(dot(cross(uPrev, u), xPrev), dot(uPrev, u));
+      a = A[i - 1]!;
+      const Q = add(O[i - 1]!, scale(xPrev, a));
+      d = dot(sub(O[i]!, Q), u);
+      theta = Math.atan2(dot(cross(xPrev, X[i]!), u), dot(xPrev, X[i]!));
+    }
+    // the body's inertials in DH frame i (which moves with it)
+    const b = bodies[i]!;
+    const Ri = frame(i);
+    const RiT = transpose(Ri);
+    const c: Vec3n = b.mass > 0 ? scale(b.moment, 1 / b.mass) : [0, 0, 0];
+    const c2 = dot(c, c);
+    const Icom = b.inertiaAtOrigin.map((row, r) =>
+      row.map((x, s) => x - b.mass * ((r === s ? c2 : 0) - c[r]! * c[s]!)),
+    ) as Mat3n;
+    const I = matMul(matMul(RiT, Icom), Ri);
+    const com = matVec(RiT, sub(c, O[i]!));
+    const link: Record<string, unknown> = {
+      type: j.type === 'prismatic' ? 'P' : 'R',
+      theta: angle(theta),
+      d: length(d),
+      a: length(a),
+      alpha: angle(alpha),
+      mass: length(b.mass),
+      com: com.map(length),
+      inertia: {
+        xx: length(I[0][0]),
+        yy: length(I[1][1]),
+        zz: length(I[2][2]),
+        xy: length(I[0][1]),
+        xz: length(I[0][2]),
+        yz: length(I[1][2]),
+      },
+      Ia: 0,
+    };
+    if (j.limits) link.limits = [...j.limits];
+    return link;
+  });
+  return {
+    doc: {
+      name: `${robot.name} (from URDF: ${base} → ${tip})`,
+      convention: 'modified',
+      inertiaFrame: 'com',
+      gravity,
+      links,
+    },
+    notes,
+  };
+}

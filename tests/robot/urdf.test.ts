@@ -1,0 +1,349 @@
+/**
+ * URDF import: the UR5 and the Panda (example-robot-data 6.0.0) agree with Pinocchio's
+ * values to 1e-9 after `dynagen import`, by the derived closed form and by Newton-Euler;
+ * URDFs of our own (fixed joints, off-chain branches, odd axes and origins, prismatic
+ * joints) agree with a Newton-Euler written here directly on the URDF tree (joint axes
+ * anywhere, Rodrigues rotations), independent of the DH conversion; bad files give one
+ * clear error naming the element.
+ */
+import { readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { describe, expect, it } from 'vitest';
+import { run } from '../../src/cli/main';
+import { derive } from '../../src/dynamics/derive';
+import { evaluateDerivation } from '../../src/numeric/evaluate-derivation';
+import { newtonEulerDynamics } from '../../src/numeric/newton-euler';
+import { numericRobot } from '../../src/numeric/numeric-robot';
+import { parseRobotOrThrow } from '../../src/robot/parse';
+import { importUrdf } from '../../src/robot/urdf/urdf-import';
+import { readUrdf, UrdfError, type UrdfPose } from '../../src/robot/urdf/urdf-model';
+import { relativeError } from '../helpers/compare';
+import { URDF_DIR } from '../helpers/paths';
+import { rng } from '../helpers/random';
+
+type V = [number, number, number];
+type M = [V, V, V];
+const cross = (a: V, b: V): V => [
+  a[1] * b[2] - a[2] * b[1],
+  a[2] * b[0] - a[0] * b[2],
+  a[0] * b[1] - a[1] * b[0],
+];
+const add = (a: V, b: V): V => [a[0] + b[0], a[1] + b[1], a[2] + b[2]];
+const sc = (a: V, s: number): V => [a[0] * s, a[1] * s, a[2] * s];
+const dot = (a: V, b: V) => a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+const mv = (R: M, v: V): V => [dot(R[0], v), dot(R[1], v), dot(R[2], v)];
+const mtv = (R: M, v: V): V =>
+  [0, 1, 2].map((c) => R[0][c] * v[0] + R[1][c] * v[1] + R[2][c] * v[2]) as V;
+const mm = (A: M, B: M): M =>
+  A.map((r) => [0, 1, 2].map((c) => r[0] * B[0][c] + r[1] * B[1][c] + r[2] * B[2][c])) as M;
+function rpy([r, p, y]: V): M {
+  const Rx: M = [
+    [1, 0, 0],
+    [0, Math.cos(r), -Math.sin(r)],
+    [0, Math.sin(r), Math.cos(r)],
+  ];
+  const Ry: M = [
+    [Math.cos(p), 0, Math.sin(p)],
+    [0, 1, 0],
+    [-Math.sin(p), 0, Math.cos(p)],
+  ];
+  const Rz: M = [
+    [Math.cos(y), -Math.sin(y), 0],
+    [Math.sin(y), Math.cos(y), 0],
+    [0, 0, 1],
+  ];
+  return mm(Rz, mm(Ry, Rx));
+}
+/** Rodrigues: rotation by q about the unit axis u. */
+function axisAngle(u: V, q: number): M {
+  const c = Math.cos(q);
+  const s = Math.sin(q);
+  const t = 1 - c;
+  return [
+    [c + u[0] * u[0] * t, u[0] * u[1] * t - u[2] * s, u[0] * u[2] * t + u[1] * s],
+    [u[1] * u[0] * t + u[2] * s, c + u[1] * u[1] * t, u[1] * u[2] * t - u[0] * s],
+    [u[2] * u[0] * t - u[1] * s, u[2] * u[1] * t + u[0] * s, c + u[2] * u[2] * t],
+  ];
+}
+
+/**
+ * τ by Newton-Euler on the URDF tree itself (every link a body in its own frame; joints
+ * not in `chain` held at 0), gravity g in the root frame: M by unit accelerations.
+ */
+function urdfDynamics(
+  text: string,
+  chain: readonly string[],
+  q: number[],
+  qd: number[],
+  qdd: number[],
+  g: V,
+) {
+  const robot = readUrdf(text);
+  const index = new Map(chain.map((n, i) => [n, i]));
+  const children = new Map<string, typeof robot.joints>();
+  for (const j of robot.joints) children.set(j.parent, [...(children.get(j.parent) ?? []), j]);
+  const root = [...robot.links.keys()].find((l) => !robot.joints.some((j) => j.child === l))!;
+  const rnea = (q: number[], qd: number[], qdd: number[], grav: V): number[] => {
+    const tau = new Array<number>(chain.length).fill(0);
+    // returns force and moment (about the link origin, link frame) the parent exerts on the subtree
+    const visit = (link: string, w: V, dw: V, a: V): { f: V; n: V } => {
+      let f: V = [0, 0, 0];
+      let n: V = [0, 0, 0];
+      const inertial = robot.links.get(link)!.inertial;
+      if (inertial && inertial.mass > 0) {
+        const Rc = rpy(inertial.origin.rpy);
+        const c = inertial.origin.xyz as V;
+        const [xx, yy, zz, xy, xz, yz] = inertial.inertia;
+        const Ic = mm(
+          mm(Rc, [
+            [xx, xy, xz],
+            [xy, yy, yz],
+            [xz, yz, zz],
+          ]),
+          [0, 1, 2].map((r) => [Rc[0][r], Rc[1][r], Rc[2][r]]) as M,
+        );
+        const ac = add(a, add(cross(dw, c), cross(w, cross(w, c))));
+        const F = sc(ac, inertial.mass);
+        const N = add(mv(Ic, dw), cross(w, mv(Ic, w)));
+        f = add(f, F);
+        n = add(n, add(N, cross(c, F)));
+      }
+      for (const j of children.get(link) ?? []) {
+        const k = index.get(j.name);
+        const qj = k === undefined ? 0 : q[k]!;
+        const qdj = k === undefined ? 0 : qd[k]!;
+        const qddj = k === undefined ? 0 : qdd[k]!;
+        const o = (j.origin as UrdfPose).xyz as V;
+        const u = j.axis as V;
+        const rev = j.type === 'revolute' || j.type === 'continuous';
+        const Rj = mm(
+          rpy(j.origin.rpy as V),
+          rev
+            ? axisAngle(u, qj)
+            : [
+                [1, 0, 0],
+                [0, 1, 0],
+                [0, 0, 1],
+              ],
+        );
+        const pj = j.type === 'prismatic' ? add(o, mv(rpy(j.origin.rpy as V), sc(u, qj))) : o;
+        // child frame quantities
+        const aj = add(a, add(cross(dw, pj), cross(w, cross(w, pj))));
+        let wc = mtv(Rj, w);
+        let dwc = mtv(Rj, dw);
+        let ac = mtv(Rj, aj);
+        if (rev) {
+          dwc = add(add(dwc, sc(u, qddj)), cross(wc, sc(u, qdj)));
+          wc = add(wc, sc(u, qdj));
+        } else if (j.type === 'prismatic') {
+          ac = add(add(ac, sc(u, qddj)), cross(sc(wc, 2), sc(u, qdj)));
+        }
+        const child = visit(j.child, wc, dwc, ac);
+        if (k !== undefined) tau[k] = rev ? dot(child.n, u) : dot(child.f, u);
+        const fr = mv(Rj, child.f);
+        f = add(f, fr);
+        n = add(n, add(mv(Rj, child.n), cross(pj, fr)));
+      }
+      return { f, n };
+    };
+    visit(root, [0, 0, 0], [0, 0, 0], sc(grav, -1));
+    return tau;
+  };
+  const n = chain.length;
+  const zero = new Array<number>(n).fill(0);
+  const M = Array.from({ length: n }, (_, k) =>
+    rnea(
+      q,
+      zero,
+      zero.map((_, i) => (i === k ? 1 : 0)),
+      [0, 0, 0],
+    ),
+  );
+  return {
+    tau: rnea(q, qd, qdd, g),
+    M: M[0]!.map((_, i) => M.map((col) => col[i]!)),
+    G: rnea(q, zero, zero, g),
+  };
+}
+
+const FIXTURE = (f: string) => readFileSync(join(URDF_DIR, f), 'utf8');
+
+describe('URDF import: the reference robots', () => {
+  for (const [name, file, tip] of [
+    ['ur5', 'ur5_robot.urdf', undefined],
+    ['panda', 'panda.urdf', 'panda_hand'],
+  ] as const) {
+    it(`${name}: import then eval agrees with Pinocchio to 1e-9 (closed form and Newton-Euler)`, () => {
+      const { doc } = importUrdf(FIXTURE(file), tip ? { tip } : {});
+      const robot = parseRobotOrThrow(doc);
+      const states = JSON.parse(FIXTURE(`${name}.states.json`)).states;
+      const expected = JSON.parse(FIXTURE(`${name}.expected.json`)).results;
+      const d = derive(robot);
+      const nr = numericRobot(robot);
+      states.forEach((s: { q: number[]; qd: number[]; qdd: number[] }, k: number) => {
+        const sym = evaluateDerivation(d, s);
+        const ne = newtonEulerDynamics(nr, s.q, s.qd, s.qdd);
+        for (const x of ['tau', 'M', 'G', 'Cqd'] as const) {
+          expect(relativeError(sym[x], expected[k][x]), `${name} ${x} state ${k}`).toBeLessThan(
+            1e-9,
+          );
+          expect(relativeError(ne[x], expected[k][x]), `${name} ${x} state ${k}`).toBeLessThan(
+            1e-9,
+          );
+        }
+      });
+    });
+  }
+
+  it('the command line: import prints the robot and its notes; eval on it matches', () => {
+    let out = '';
+    let err = '';
+    const status = run(['import', join(URDF_DIR, 'panda.urdf'), '--tip', 'panda_hand'], {
+      out: (s) => (out += s),
+      err: (s) => (err += s),
+    });
+    expect(status).toBe(0);
+    expect(err).toContain(
+      'dynagen: note: locked at 0 and merged into the chain: panda_finger_joint1, panda_finger_joint2',
+    );
+    // the page's Panda example is this import
+    const example = JSON.parse(
+      readFileSync(join(__dirname, '..', '..', 'examples', 'panda.json'), 'utf8'),
+    );
+    expect(JSON.parse(out).links).toEqual(example.links);
+  });
+});
+
+/** A URDF of our own with a fixed joint, an off-chain branch, odd axes and a prismatic joint. */
+function ourUrdf(seed: number): { text: string; chain: string[] } {
+  const r = rng(seed);
+  const num = (lo: number, hi: number) => (lo + (hi - lo) * r()).toFixed(4);
+  const vec = (lo: number, hi: number) => `${num(lo, hi)} ${num(lo, hi)} ${num(lo, hi)}`;
+  const inertial = () => {
+    const a = 0.02 + 0.05 * r();
+    const b = 0.02 + 0.05 * r();
+    const c = Math.abs(a - b) + 0.01 + 0.03 * r();
+    return `<inertial><origin xyz="${vec(-0.1, 0.1)}" rpy="${vec(-1, 1)}"/><mass value="${num(0.5, 3)}"/><inertia ixx="${a.toFixed(4)}" iyy="${b.toFixed(4)}" izz="${c.toFixed(4)}" ixy="0.001" ixz="-0.002" iyz="0.0005"/></inertial>`;
+  };
+  const types = ['revolute', 'continuous', 'prismatic', 'revolute'];
+  const parts = [`<robot name="ours${seed}">`, '<link name="base"/>'];
+  const chain: string[] = [];
+  let parent = 'base';
+  types.forEach((t, i) => {
+    const link = `l${i + 1}`;
+    parts.push(`<link name="${link}">${inertial()}</link>`);
+    const axis = i % 2 === 0 ? vec(-1, 1) : '0 0 1';
+    parts.push(
+      `<joint name="j${i + 1}" type="${t}"><parent link="${parent}"/><child link="${link}"/><origin xyz="${vec(-0.3, 0.3)}" rpy="${vec(-1.5, 1.5)}"/><axis xyz="${axis}"/>${t !== 'continuous' ? '<limit lower="-2" upper="2" effort="1" velocity="1"/>' : ''}</joint>`,
+    );
+    chain.push(`j${i + 1}`);
+    parent = link;
+    if (i === 1) {
+      // a fixed sensor and an off-chain gripper joint hanging from l2
+      parts.push(`<link name="sensor">${inertial()}</link>`);
+      parts.push(
+        `<joint name="fix" type="fixed"><parent link="l2"/><child link="sensor"/><origin xyz="${vec(-0.1, 0.1)}" rpy="${vec(-1, 1)}"/></joint>`,
+      );
+      parts.push(`<link name="finger">${inertial()}</link>`);
+      parts.push(
+        `<joint name="grip" type="prismatic"><parent link="sensor"/><child link="finger"/><origin xyz="${vec(-0.1, 0.1)}"/><axis xyz="0 1 0"/><limit lower="0" upper="0.04" effort="1" velocity="1"/></joint>`,
+      );
+    }
+  });
+  parts.push(`<link name="tool">${inertial()}</link>`);
+  parts.push(
+    `<joint name="tool_fix" type="fixed"><parent link="${parent}"/><child link="tool"/><origin xyz="0 0 0.1" rpy="0.3 0 0"/></joint>`,
+  );
+  parts.push('</robot>');
+  return { text: parts.join('\n'), chain };
+}
+
+describe('URDF import: our own files against Newton-Euler on the URDF tree', () => {
+  for (const seed of [1, 2, 3, 4, 5]) {
+    it(`random URDF ${seed}: fixed joints, a locked branch, odd axes, a prismatic joint`, () => {
+      const { text, chain } = ourUrdf(seed);
+      const g: V = [0.3, -1.2, -9.6];
+      const { doc, notes } = importUrdf(text, { tip: 'l4', gravity: g });
+      expect(notes.join('\n')).toContain('locked at 0 and merged into the chain: grip');
+      const robot = parseRobotOrThrow(doc);
+      const nr = numericRobot(robot);
+      const r = rng(100 + seed);
+      for (let k = 0; k < 3; k++) {
+        const v = () => Array.from({ length: 4 }, () => 2 * r() - 1);
+        const [q, qd, qdd] = [v(), v(), v()];
+        const ref = urdfDynamics(text, chain, q, qd, qdd, g);
+        const ne = newtonEulerDynamics(nr, q, qd, qdd);
+        expect(relativeError(ne.tau, ref.tau), 'tau').toBeLessThan(1e-9);
+        expect(relativeError(ne.M, ref.M), 'M').toBeLessThan(1e-9);
+        expect(relativeError(ne.G, ref.G), 'G').toBeLessThan(1e-9);
+      }
+    });
+  }
+});
+
+describe('URDF import: bad files', () => {
+  const wrap = (body: string) => `<robot name="x"><link name="a"/><link name="b"/>${body}</robot>`;
+  const cases: [string, string, RegExp][] = [
+    ['not XML', '<robot><link name="a">', /not well-formed XML/],
+    ['no robot', '<thing/>', /no <robot> element/],
+    [
+      'floating on the chain',
+      wrap('<joint name="f" type="floating"><parent link="a"/><child link="b"/></joint>'),
+      /joint "f": a floating joint cannot be part/,
+    ],
+    [
+      'planar on the chain',
+      wrap('<joint name="p" type="planar"><parent link="a"/><child link="b"/></joint>'),
+      /joint "p": a planar joint/,
+    ],
+    [
+      'mimic on the chain',
+      wrap(
+        '<joint name="m" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/><mimic joint="x"/></joint>',
+      ),
+      /joint "m": <mimic> joints are not supported/,
+    ],
+    [
+      'unknown type',
+      wrap('<joint name="u" type="ball"><parent link="a"/><child link="b"/></joint>'),
+      /joint "u": type "ball" is not one of/,
+    ],
+    [
+      'bad origin',
+      wrap(
+        '<joint name="o" type="revolute"><parent link="a"/><child link="b"/><origin xyz="0 1"/></joint>',
+      ),
+      /joint "o" <origin xyz>: "0 1" is not three numbers/,
+    ],
+    [
+      'missing link',
+      wrap('<joint name="k" type="revolute"><parent link="a"/><child link="zz"/></joint>'),
+      /joint "k": <child link="zz"> names no link/,
+    ],
+    [
+      'negative mass',
+      '<robot name="x"><link name="a"><inertial><mass value="-1"/><inertia ixx="1" iyy="1" izz="1"/></inertial></link></robot>',
+      /link "a" <inertial> <mass>: value -1 is negative/,
+    ],
+  ];
+  for (const [what, text, re] of cases) {
+    it(what, () => {
+      expect(() => importUrdf(text)).toThrow(UrdfError);
+      expect(() => importUrdf(text)).toThrow(re);
+    });
+  }
+  it('several chains: the error lists the tips', () => {
+    expect(() => importUrdf(FIXTURE('panda.urdf'))).toThrow(
+      /the robot has 3 chains; choose one with --tip: .*panda_leftfinger/,
+    );
+  });
+  it('the command line names the file, exit 2', () => {
+    let err = '';
+    const status = run(['import', join(URDF_DIR, 'panda.urdf'), '--tip', 'nope'], {
+      out: () => {},
+      err: (s) => (err += s),
+    });
+    expect(status).toBe(2);
+    expect(err).toMatch(/^dynagen: .*panda\.urdf: --tip: there is no link "nope"\n$/);
+  });
+});
