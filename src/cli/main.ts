@@ -25,6 +25,7 @@ import { choice, parseArgs } from './args';
 import { CliError } from './errors';
 import { readJson, readRobot, withRobotFile } from './io';
 import { runCodegen } from './codegen';
+import { runExport } from './export';
 import { runImport } from './import';
 import { parseStates } from './states';
 
@@ -39,6 +40,7 @@ export const USAGE = `usage:
   dynagen codegen ROBOT.json --lang c|python|matlab|js [--name NAME]
       [--functions tau,M,G,Cqd,C,fd] [--out DIR] [--count]
   dynagen import ROBOT.urdf [--tip LINK] [--base LINK] [--gravity gx,gy,gz]
+  dynagen export ROBOT.json --format urdf
   dynagen help
 
 ROBOT.json follows docs/robot-format.md; STATES.json is {"states": [{"q": [...], "qd": [...], "qdd": [...]}]}.`;
@@ -251,6 +253,9 @@ export function run(argv: readonly string[], io: Io): number {
         return 0;
       case 'import':
         runImport(rest, io);
+        return 0;
+      case 'export':
+        runExport(rest, io);
         return 0;
       case 'help':
       case '--help':

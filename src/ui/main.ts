@@ -11,7 +11,7 @@ import {
   DerivationError,
   type DeriveResult,
 } from '../worker/client';
-import { copyText } from './dom';
+import { copyText, download, el } from './dom';
 import { EquationsView } from './equations-view';
 import { DEFAULT_EXAMPLE, EXAMPLES } from './examples';
 import { cellErrors, toJson, toRobotDoc, type RobotDoc } from './form-model';
@@ -245,6 +245,82 @@ function start(): void {
     setBusy(false);
     status.textContent = 'Cancelled.';
     hooks.onFailed('the derivation was cancelled');
+  });
+  /** A URDF file, imported in the page: its robot loads like an example; notes show. */
+  const openUrdf = async (file: File, tip?: string) => {
+    const { importUrdf } = await import('../robot/urdf/urdf-import');
+    let result;
+    try {
+      if (file.size > 5 * 1024 * 1024) throw new Error('the file is larger than 5 MB');
+      result = importUrdf(await file.text(), tip ? { tip } : {});
+    } catch (e) {
+      const tips = (e as { tips?: readonly string[] }).tips;
+      if (tips) {
+        // several chains: the user picks the tip link
+        const pick = el('select', { id: 'urdf-tip', 'aria-label': 'Tip link of the chain' });
+        for (const t of tips) pick.append(el('option', { value: t, text: t }));
+        const go = el('button', {
+          type: 'button',
+          class: 'small',
+          id: 'urdf-tip-import',
+          text: 'Import',
+        });
+        go.addEventListener('click', () => void openUrdf(file, pick.value));
+        notice.replaceChildren(
+          `${file.name} has ${tips.length} chains: import the one ending at `,
+          pick,
+          ' ',
+          go,
+        );
+      } else notice.textContent = `${file.name}: ${(e as Error).message}`;
+      notice.hidden = false;
+      return;
+    }
+    notice.textContent = `Imported ${file.name}: ${result.doc.links ? (result.doc.links as unknown[]).length : 0} joints.${result.notes.length > 0 ? ` ${result.notes.join('; ')}.` : ''}`;
+    notice.hidden = false;
+    exampleSel.value = '';
+    form.load(toRobotDoc(result.doc));
+    writeLocation(toJson(form.current));
+    hooks.onDocChange(form.current);
+    runDerive();
+  };
+  const fileInput = $<HTMLInputElement>('urdf-file');
+  $('open-urdf').addEventListener('click', () => fileInput.click());
+  fileInput.addEventListener('change', () => {
+    const f = fileInput.files?.[0];
+    fileInput.value = '';
+    if (f) void openUrdf(f);
+  });
+  const editor = document.querySelector<HTMLElement>('section.editor')!;
+  editor.addEventListener('dragover', (e) => {
+    e.preventDefault();
+    editor.classList.add('dropping');
+  });
+  editor.addEventListener('dragleave', () => editor.classList.remove('dropping'));
+  editor.addEventListener('drop', (e) => {
+    e.preventDefault();
+    editor.classList.remove('dropping');
+    const f = e.dataTransfer?.files?.[0];
+    if (f) void openUrdf(f);
+  });
+  $('download-urdf').addEventListener('click', () => {
+    void import('../robot/urdf/urdf-export').then(({ exportUrdf }) => {
+      const parsed = parseRobot(toJson(form.current));
+      if (!parsed.ok) {
+        status.textContent = 'Fix the invalid fields to download a URDF.';
+        return;
+      }
+      try {
+        const name = (form.current.name || 'robot').replace(/[^A-Za-z0-9]+/g, '-').toLowerCase();
+        download(
+          `${name.slice(0, 60) || 'robot'}.urdf`,
+          exportUrdf(parsed.robot),
+          'application/xml',
+        );
+      } catch (e) {
+        status.textContent = `Cannot export: ${(e as Error).message}`;
+      }
+    });
   });
   $('share').addEventListener('click', () => {
     const url = writeLocation(toJson(form.current));

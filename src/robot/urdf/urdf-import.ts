@@ -88,7 +88,8 @@ interface Body {
 
 function addLinkTo(body: Body, robot: UrdfRobot, link: string, at: Pose): void {
   const inertial = robot.links.get(link)!.inertial;
-  if (!inertial || inertial.mass === 0) return;
+  // a massless link may still carry a tensor (the PUMA's first link in Armstrong's data)
+  if (!inertial || (inertial.mass === 0 && inertial.inertia.every((x) => x === 0))) return;
   const frame = compose(at, inertial.origin);
   const [xx, yy, zz, xy, xz, yz] = inertial.inertia;
   const Ic = matMul(
@@ -198,6 +199,7 @@ export function importUrdf(text: string, options: ImportOptions = {}): ImportRes
     if (tips.size !== 1)
       throw new UrdfError(
         `the robot has ${tips.size} chains; choose one with --tip: ${[...tips].join(', ')}`,
+        [...tips],
       );
     tip = [...tips][0]!;
   }
@@ -362,7 +364,7 @@ export function importUrdf(text: string, options: ImportOptions = {}): ImportRes
         xz: length(I[0][2]),
         yz: length(I[1][2]),
       },
-      Ia: 0,
+      Ia: length(j.rotorInertia ?? 0),
     };
     if (j.limits) link.limits = [...j.limits];
     return link;

@@ -9,6 +9,13 @@ import type { Vec3n } from '../../numeric/numeric-robot';
 
 export class UrdfError extends Error {
   override readonly name = 'UrdfError';
+  constructor(
+    message: string,
+    /** where the robot has several chains: the tips to choose from */
+    readonly tips?: readonly string[],
+  ) {
+    super(message);
+  }
 }
 
 export interface UrdfPose {
@@ -41,6 +48,8 @@ export interface UrdfJoint {
   readonly axis: Vec3n;
   readonly limits?: readonly [number, number];
   readonly damping?: number;
+  /** dynagen's extension <dynagen:rotor_inertia value>: the actuator inertia (kg m²) */
+  readonly rotorInertia?: number;
   readonly mimic: boolean;
 }
 
@@ -177,6 +186,10 @@ export function readUrdf(text: string): UrdfRobot {
     const dyn = first(j, 'dynamics', where);
     const damping =
       dyn?.['@_damping'] !== undefined ? number(dyn, 'damping', `${where} <dynamics>`) : undefined;
+    const rotor = first(j, 'dynagen:rotor_inertia', where);
+    const rotorInertia = rotor
+      ? number(rotor, 'value', `${where} <dynagen:rotor_inertia>`)
+      : undefined;
     return {
       name: n,
       type: type as UrdfJointType,
@@ -186,6 +199,7 @@ export function readUrdf(text: string): UrdfRobot {
       axis: (norm > 0 ? axis.map((x) => x / norm) : axis) as Vec3n,
       ...(limits ? { limits } : {}),
       ...(damping !== undefined ? { damping } : {}),
+      ...(rotorInertia !== undefined ? { rotorInertia } : {}),
       mimic: first(j, 'mimic', where) !== undefined,
     };
   });

@@ -1,0 +1,131 @@
+/**
+ * dynagen → URDF: a robot's DH chain as a URDF that ROS tools and Pinocchio load. Links
+ * `base_link`, `link1` … `linkN` with inertials (mass, COM, tensor about the COM in the
+ * link's DH frame), joints `joint1` … with origins, z axes and limits. Numbers come from the
+ * robot's `values` (a symbol without one is a RobotConfigError). URDF has no gravity (a
+ * comment says it; `dynagen import --gravity` reads it back) and no actuator inertia: that
+ * goes in a namespaced extension element, `<dynagen:rotor_inertia value="…"/>` in the
+ * joint (as Drake's `drake:` tags do), which other URDF readers ignore and dynagen reads.
+ *
+ * Modified DH: joint i's frame is frame i at q = 0, reached from frame i−1 by
+ * Rx(α_{i−1}) Tx(a_{i−1}) Rz(θ_i0) Tz(d_i0): URDF origin xyz = (a, −sin α d, cos α d),
+ * rpy of Rx(α) Rz(θ). Standard DH: joint i turns about z_{i−1}, so link i's URDF frame is
+ * frame i−1 rotated by Rz(θ_i0) and moved by d_i0 along z (the joint frame), and the next
+ * joint's origin adds Tx(a_i) Rx(α_i); link i's inertials are moved from frame i into it.
+ */
+import { numericRobot, type Mat3n, type Vec3n } from '../../numeric/numeric-robot';
+import type { RobotModel } from '../types';
+
+const f = (x: number) => (Math.abs(x) < 1e-15 ? '0' : String(x));
+const v3 = (v: readonly number[]) => v.map(f).join(' ');
+
+/** roll, pitch, yaw of R = Rz(yaw) Ry(pitch) Rx(roll). */
+function rpyOf(R: Mat3n): Vec3n {
+  const pitch = Math.atan2(-R[2][0], Math.hypot(R[0][0], R[1][0]));
+  if (Math.abs(Math.cos(pitch)) < 1e-12) {
+    // gimbal lock: yaw 0
+    return [Math.atan2(-R[1][2], R[1][1]), pitch, 0];
+  }
+  return [Math.atan2(R[2][1], R[2][2]), pitch, Math.atan2(R[1][0], R[0][0])];
+}
+
+const rotX = (a: number): Mat3n => [
+  [1, 0, 0],
+  [0, Math.cos(a), -Math.sin(a)],
+  [0, Math.sin(a), Math.cos(a)],
+];
+const rotZ = (t: number): Mat3n => [
+  [Math.cos(t), -Math.sin(t), 0],
+  [Math.sin(t), Math.cos(t), 0],
+  [0, 0, 1],
+];
+const mul = (A: Mat3n, B: Mat3n): Mat3n =>
+  A.map((r) => [0, 1, 2].map((c) => r[0] * B[0][c] + r[1] * B[1][c] + r[2] * B[2][c])) as Mat3n;
+const apply = (R: Mat3n, v: Vec3n): Vec3n =>
+  [0, 1, 2].map((r) => R[r]![0]! * v[0] + R[r]![1]! * v[1] + R[r]![2]! * v[2]) as Vec3n;
+
+function escape(s: string): string {
+  return s.replace(/[<>&"']/g, (c) => `&#${c.charCodeAt(0)};`);
+}
+
+export function exportUrdf(model: RobotModel): string {
+  const robot = numericRobot(model);
+  const name = model.name || 'robot';
+  const limits = model.links.map((l) => l.limits);
+  const n = robot.links.length;
+  const out = [
+    '<?xml version="1.0"?>',
+    `<!-- ${escape(name)}: exported by dynagen. Gravity in base_link: [${robot.gravity.map(f).join(', ')}] m/s^2 -->`,
+    `<robot name="${escape(name.replace(/[^A-Za-z0-9_]+/g, '_').slice(0, 60) || 'robot')}" xmlns:dynagen="https://dynagen.invalid/urdf">`,
+    '  <link name="base_link"/>',
+  ];
+  // the pose of link i's URDF frame in its DH frame i: (R, p) with x_dh = R x_urdf + p
+  const standard = robot.convention === 'standard';
+  for (let i = 0; i < n; i++) {
+    const l = robot.links[i]!;
+    const rev = l.type === 'R';
+    let origin: { xyz: Vec3n; R: Mat3n };
+    // URDF frame of link i, expressed in its DH frame i (to move the inertials)
+    let inDh: { R: Mat3n; p: Vec3n };
+    if (!standard) {
+      const R = mul(rotX(l.alpha), rotZ(l.theta));
+      origin = { xyz: [l.a, -Math.sin(l.alpha) * l.d, Math.cos(l.alpha) * l.d], R };
+      inDh = {
+        R: [
+          [1, 0, 0],
+          [0, 1, 0],
+          [0, 0, 1],
+        ],
+        p: [0, 0, 0],
+      };
+    } else {
+      // joint frame i: frame i−1 · Rz(θ0) Tz(d0); the previous link's Tx(a) Rx(α) goes first
+      const prev = i > 0 ? robot.links[i - 1]! : undefined;
+      const R = mul(prev ? rotX(prev.alpha) : rotX(0), rotZ(l.theta));
+      const xyz: Vec3n = prev
+        ? [prev.a, -Math.sin(prev.alpha) * l.d, Math.cos(prev.alpha) * l.d]
+        : [0, 0, l.d];
+      origin = { xyz, R };
+      // frame i = joint frame · Tx(a_i) Rx(α_i): a point x in the joint frame is
+      // Rx(α)ᵀ (x − (a, 0, 0)) in frame i
+      const RxT = rotX(-l.alpha);
+      inDh = { R: RxT, p: apply(RxT, [-l.a, 0, 0]) };
+    }
+    const com = apply(transposeM(inDh.R), subV(l.com, inDh.p));
+    const I = mul(mul(transposeM(inDh.R), l.inertiaCom), inDh.R);
+    const [rr, pp, yy] = rpyOf(origin.R);
+    const lim = limits[i];
+    out.push(
+      `  <link name="link${i + 1}">`,
+      '    <inertial>',
+      `      <origin xyz="${v3(com)}" rpy="0 0 0"/>`,
+      `      <mass value="${f(l.mass)}"/>`,
+      `      <inertia ixx="${f(I[0][0])}" ixy="${f(I[0][1])}" ixz="${f(I[0][2])}" iyy="${f(I[1][1])}" iyz="${f(I[1][2])}" izz="${f(I[2][2])}"/>`,
+      '    </inertial>',
+      '  </link>',
+      `  <joint name="joint${i + 1}" type="${rev ? (lim ? 'revolute' : 'continuous') : 'prismatic'}">`,
+      `    <parent link="${i === 0 ? 'base_link' : `link${i}`}"/>`,
+      `    <child link="link${i + 1}"/>`,
+      `    <origin xyz="${v3(origin.xyz)}" rpy="${v3([rr, pp, yy])}"/>`,
+      '    <axis xyz="0 0 1"/>',
+      // URDF requires limits on revolute and prismatic joints: without the robot's, ±10 m
+      ...(lim || !rev
+        ? [
+            `    <limit lower="${f(lim ? lim[0] : -10)}" upper="${f(lim ? lim[1] : 10)}" effort="0" velocity="0"/>`,
+          ]
+        : []),
+      ...(l.Ia !== 0 ? [`    <dynagen:rotor_inertia value="${f(l.Ia)}"/>`] : []),
+      '  </joint>',
+    );
+  }
+  out.push('</robot>', '');
+  return out.join('\n');
+}
+
+function transposeM(A: Mat3n): Mat3n {
+  return [0, 1, 2].map((r) => [A[0][r], A[1][r], A[2][r]]) as Mat3n;
+}
+
+function subV(a: Vec3n, b: Vec3n): Vec3n {
+  return [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
+}

@@ -1,0 +1,104 @@
+/**
+ * URDF in the page: Open URDF… (the file picker) and a file dropped on the editor import
+ * the robot in the browser, show the importer's notes, derive it and put it in the URL;
+ * a bad file gives its message; Download URDF writes a file that imports back.
+ */
+import { readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import type { Page } from 'playwright-core';
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { importUrdf } from '../../src/robot/urdf/urdf-import';
+import { ROOT, useBrowser } from './browser';
+
+const env = useBrowser({ beforeAll, afterAll });
+const URDF = join(ROOT, 'tests', 'fixtures', 'urdf');
+
+async function open(): Promise<Page> {
+  const page = await env.browser().newPage({ viewport: { width: 1440, height: 1000 } });
+  await page.goto(env.site().url);
+  await page.waitForSelector('body[data-ready="true"]');
+  await page.waitForFunction(() => Number(document.body.dataset.derived ?? 0) > 0);
+  return page;
+}
+
+const derivedCount = (page: Page) =>
+  page.evaluate(() => Number(document.body.dataset.derived ?? 0));
+
+describe('URDF in the page', () => {
+  it('Open URDF… imports the UR5, derives it and puts it in the URL', async () => {
+    const page = await open();
+    const gen = await derivedCount(page);
+    await page.setInputFiles('#urdf-file', join(URDF, 'ur5_robot.urdf'));
+    await page.waitForFunction((g) => Number(document.body.dataset.derived ?? 0) > g, gen, {
+      timeout: 60_000,
+    });
+    expect(await page.locator('#notice').textContent()).toMatch(
+      /^Imported ur5_robot\.urdf: 6 joints\. links merged rigidly/,
+    );
+    expect(await page.locator('.entry[data-entry^="tau"]').count()).toBe(6);
+    expect(await page.locator('#f-name').inputValue()).toContain('ur5');
+    expect(await page.evaluate(() => location.hash)).toMatch(/^#r=1\./);
+    await page.close();
+  });
+
+  it('a URDF dropped on the editor is imported; a bad one says why', async () => {
+    const page = await open();
+    const drop = (name: string, text: string) =>
+      page.evaluate(
+        ([n, t]) => {
+          const dt = new DataTransfer();
+          dt.items.add(new File([t!], n!, { type: 'text/xml' }));
+          const editor = document.querySelector('section.editor')!;
+          editor.dispatchEvent(
+            new DragEvent('dragover', { dataTransfer: dt, bubbles: true, cancelable: true }),
+          );
+          editor.dispatchEvent(
+            new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }),
+          );
+        },
+        [name, text],
+      );
+    await drop('broken.urdf', '<robot name="x"><link name="a">');
+    await expect
+      .poll(() => page.locator('#notice').textContent())
+      .toMatch(/^broken\.urdf: not well-formed XML/);
+    await drop('panda.urdf', readFileSync(join(URDF, 'panda.urdf'), 'utf8'));
+    await expect
+      .poll(() => page.locator('#notice').textContent())
+      .toContain('panda.urdf has 3 chains');
+    const tips = await page
+      .locator('#urdf-tip option')
+      .evaluateAll((os) => os.map((o) => o.textContent));
+    expect(tips).toEqual(expect.arrayContaining(['panda_leftfinger', 'panda_rightfinger']));
+    // the user picks a chain: the left finger's (8 joints)
+    let gen = await derivedCount(page);
+    await page.selectOption('#urdf-tip', 'panda_leftfinger');
+    await page.click('#urdf-tip-import');
+    await page.waitForFunction((g) => Number(document.body.dataset.derived ?? 0) > g, gen, {
+      timeout: 60_000,
+    });
+    expect(await page.locator('.entry[data-entry^="tau"]').count()).toBe(8);
+    gen = await derivedCount(page);
+    await drop('ur5.urdf', readFileSync(join(URDF, 'ur5_robot.urdf'), 'utf8'));
+    await page.waitForFunction((g) => Number(document.body.dataset.derived ?? 0) > g, gen, {
+      timeout: 60_000,
+    });
+    expect(await page.locator('.entry[data-entry^="tau"]').count()).toBe(6);
+    await page.close();
+  });
+
+  it('Download URDF writes the current robot as a URDF that imports back', async () => {
+    const page = await open();
+    await page.selectOption('#example', 'puma560');
+    const [download] = await Promise.all([
+      page.waitForEvent('download'),
+      page.click('#download-urdf'),
+    ]);
+    expect(download.suggestedFilename()).toMatch(/^puma-560.*\.urdf$/);
+    const text = readFileSync((await download.path())!, 'utf8');
+    expect(text).toContain('<robot name=');
+    const back = importUrdf(text, { tip: 'link6' });
+    expect((back.doc.links as unknown[]).length).toBe(6);
+    await page.close();
+  });
+});
