@@ -70,6 +70,20 @@ const CASES: Case[] = [
     targetMs: 200,
   },
   {
+    id: 'ur5',
+    label: 'UR5 from its URDF (dynagen import)',
+    file: 'ur5.json',
+    method: 'energy',
+    targetMs: 300,
+  },
+  {
+    id: 'panda',
+    label: 'Franka Panda from its URDF (dynagen import)',
+    file: 'panda.json',
+    method: 'energy',
+    targetMs: 1000,
+  },
+  {
     id: 'puma-sym-le',
     label: 'Lagrange-Euler route, PUMA 560 fully symbolic',
     file: 'puma560-symbolic.json',
