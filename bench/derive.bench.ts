@@ -20,6 +20,7 @@ import { numericRobot } from '../src/numeric/numeric-robot';
 import { parseRobotOrThrow } from '../src/robot/parse';
 import { codegenCounts, codegenRates } from './codegen';
 import { measureStartup } from './startup';
+import { genericArm } from '../tests/helpers/generic-robots';
 
 const here = fileURLToPath(new URL('.', import.meta.url));
 const examples = join(here, '..', 'examples');
@@ -163,6 +164,41 @@ function runForward(file = 'puma560.json') {
   return { compiled, compiledCold, ne, generated: c.generated };
 }
 
+/** Time to the first integration step: simulationSpec (derive or recursion) + compile + 10 steps. */
+function runSimStart() {
+  const robots: [string, Record<string, unknown>][] = [
+    ['UR5 (URDF)', JSON.parse(readFileSync(join(examples, 'ur5.json'), 'utf8'))],
+    ['Panda (URDF)', JSON.parse(readFileSync(join(examples, 'panda.json'), 'utf8'))],
+    ['numeric 6R, generic twists and offsets', numericGeneric(6)],
+    ['numeric 7R, generic twists and offsets', numericGeneric(7)],
+  ];
+  return robots.map(([label, doc]) => {
+    const model = parseRobotOrThrow(doc);
+    const t0 = performance.now();
+    const spec = simulationSpec(model);
+    const c = instantiate(spec);
+    const n = model.links.length;
+    const q = new Float64Array(n);
+    const out = new Float64Array(n);
+    for (let k = 0; k < 10; k++) c.forward(q, q, q, out);
+    return { label, ms: performance.now() - t0, kind: spec.kind ?? 'closed-form' };
+  });
+}
+
+/** genericArm with every symbol replaced by its number. */
+function numericGeneric(n: number): Record<string, unknown> {
+  const doc = genericArm(n, 'decimal') as { values: Record<string, number>; links: unknown[] };
+  const sub = (x: unknown): unknown =>
+    typeof x === 'string' && x in doc.values
+      ? doc.values[x]
+      : Array.isArray(x)
+        ? x.map(sub)
+        : x && typeof x === 'object'
+          ? Object.fromEntries(Object.entries(x).map(([k, v]) => [k, sub(v)]))
+          : x;
+  return { ...doc, links: doc.links.map(sub), gravity: [0.3, -0.2, -9.81], values: {} };
+}
+
 const argv = process.argv.slice(2);
 const ci = argv.indexOf('--case');
 if (ci >= 0) {
@@ -170,9 +206,11 @@ if (ci >= 0) {
   const out =
     id === 'forward'
       ? runForward()
-      : id === 'forward7'
-        ? runForward('panda7-symbolic.json')
-        : runCase(CASES.find((c) => c.id === id)!);
+      : id === 'simstart'
+        ? runSimStart()
+        : id === 'forward7'
+          ? runForward('panda7-symbolic.json')
+          : runCase(CASES.find((c) => c.id === id)!);
   process.stdout.write(JSON.stringify(out));
 } else {
   const self = fileURLToPath(import.meta.url);
@@ -258,6 +296,14 @@ if (ci >= 0) {
   console.log(
     `  (RK4 at 1 kHz needs 4,000 evaluations/s: ${(f7.compiled / 4000).toFixed(0)}x headroom; in the first 0.5 s, before the JIT has optimized the code: ${Math.round(f7.compiledCold).toLocaleString('en')} evaluations/s)`,
   );
+  console.log('');
+  console.log(
+    'simulation start: equations ready and 10 steps taken (closed form, or the Newton-Euler recursion for generic geometry)',
+  );
+  for (const r of child('simstart') as { label: string; ms: number; kind: string }[])
+    console.log(
+      `  ${r.label.padEnd(40)} ${r.ms.toFixed(0).padStart(6)} ms  (${r.kind}; target < 1000 ms: ${r.ms < 1000 ? 'meets' : 'MISSES'})`,
+    );
   console.log('');
   for (const line of codegenCounts()) console.log(line);
   console.log('');

@@ -33,10 +33,11 @@ export const DEFAULT_MAX_TERMS = 400_000;
 
 /**
  * Term operations (products, and terms added or differentiated) allowed per term of the
- * budget. The examples use 3.5-6 per term of their result (the fully symbolic 7-joint
- * arm 549,000 for 154,570); a 6R arm with generic twists stops within about 10 s.
+ * budget. The examples use 3.5-6 per term of their result (the fully symbolic 7-joint arm
+ * 549,000 for 154,570), random numeric 7R arms up to about 10; a 6R or 7R arm with generic
+ * twists stops within 15-20 s.
  */
-export const WORK_PER_TERM = 6;
+export const WORK_PER_TERM = 12;
 
 let limit = Infinity;
 let used = 0;

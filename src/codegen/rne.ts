@@ -18,7 +18,7 @@
 import type { Dag, Node } from './dag';
 import type { LinkNodes, RobotNodes, Vec3 } from './robot-nodes';
 
-interface Rotation {
+export interface Rotation {
   /** R v */
   apply(v: Vec3): Vec3;
   /** Rᵀ v */
@@ -160,7 +160,7 @@ export function rne(dag: Dag, robot: RobotNodes, inputs: RneInputs): Node[] {
 }
 
 /** sin θ, cos θ and d of joint i at q: θ = θ0 + q (R) or d = d0 + q (P). */
-function jointTrig(dag: Dag, l: LinkNodes, q: Node): { sinT: Node; cosT: Node; d: Node } {
+export function jointTrig(dag: Dag, l: LinkNodes, q: Node): { sinT: Node; cosT: Node; d: Node } {
   if (l.type === 'P') return { sinT: dag.sin(l.theta), cosT: dag.cos(l.theta), d: dag.add(l.d, q) };
   const th0 = l.theta;
   if (th0.op === 'const') {
@@ -211,7 +211,7 @@ function rotX(dag: Dag, s: Node, c: Node, v: Vec3, transpose: boolean): Vec3 {
 }
 
 /** R = Rz(θ) Rx(α) (standard DH). */
-function rotationZX(dag: Dag, st: Node, ct: Node, sa: Node, ca: Node): Rotation {
+export function rotationZX(dag: Dag, st: Node, ct: Node, sa: Node, ca: Node): Rotation {
   return {
     apply: (v) => rotZ(dag, st, ct, rotX(dag, sa, ca, v, false), false),
     applyT: (v) => rotX(dag, sa, ca, rotZ(dag, st, ct, v, true), true),
@@ -219,7 +219,7 @@ function rotationZX(dag: Dag, st: Node, ct: Node, sa: Node, ca: Node): Rotation 
 }
 
 /** R = Rx(α) Rz(θ) (modified DH). */
-function rotationXZ(dag: Dag, st: Node, ct: Node, sa: Node, ca: Node): Rotation {
+export function rotationXZ(dag: Dag, st: Node, ct: Node, sa: Node, ca: Node): Rotation {
   return {
     apply: (v) => rotX(dag, sa, ca, rotZ(dag, st, ct, v, false), false),
     applyT: (v) => rotZ(dag, st, ct, rotX(dag, sa, ca, v, true), true),

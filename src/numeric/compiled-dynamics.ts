@@ -20,14 +20,23 @@ import {
   type DerivativeEntry,
 } from './coriolis-contraction';
 import type { ForwardModel } from './forward-model';
+import { instantiateRecursion, type RecursionSpec } from './recursion-dynamics';
 import { setJointValues } from './state-values';
 
 export class SingularInertiaError extends Error {
   override readonly name = 'SingularInertiaError';
 }
 
-/** Plain data: crosses the worker boundary as JSON. */
-export interface DynamicsSpec {
+/**
+ * What the simulation compiles, plain data that crosses the worker boundary as JSON: the
+ * closed form (below), or the Newton-Euler recursion (recursion-dynamics.ts) for robots
+ * whose closed form is too large or slow to build.
+ */
+export type DynamicsSpec = ClosedFormSpec | RecursionSpec;
+
+/** The expanded closed form's compiled sources. */
+export interface ClosedFormSpec {
+  readonly kind?: 'closed-form';
   readonly n: number;
   /** Factory of the evaluators (compile.ts; the groups of dynamics-spec.ts): numbers and indices only. */
   readonly source: string;
@@ -42,7 +51,7 @@ export interface DynamicsSpec {
 }
 
 /** A spec without its generated sources. */
-export type DynamicsLayout = Omit<DynamicsSpec, 'source' | 'contraction'>;
+export type DynamicsLayout = Omit<ClosedFormSpec, 'source' | 'contraction' | 'kind'>;
 
 /** The compiled equations: a ForwardModel (forward, gravity, energy) plus `evaluate`. */
 export interface CompiledDynamics extends ForwardModel {
@@ -60,6 +69,7 @@ export interface CompiledDynamics extends ForwardModel {
 
 /** Builds the functions from a spec (generated code; the interpreter needs the Polys). */
 export function instantiate(spec: DynamicsSpec): CompiledDynamics {
+  if (spec.kind === 'recursion') return instantiateRecursion(spec);
   // The source is made by generateSource from numbers and indices only.
   return buildDynamics(
     spec,

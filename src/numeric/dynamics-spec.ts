@@ -7,6 +7,10 @@ import { fillDerivedValues } from '../cas/variables';
 import { massMatrixDerivatives } from '../dynamics/christoffel';
 import { derive, type Derivation } from '../dynamics/derive';
 import { substituteValues } from '../robot/substitute-values';
+import { TermBudgetExceeded } from '../cas/term-budget';
+import { evaluateExpr } from '../robot/evaluate-expr';
+import { freeSymbols, type ExprNode } from '../robot/expr';
+import { SNAP_TOLERANCE } from '../robot/to-poly';
 import type { RobotModel } from '../robot/types';
 import { compilePolys, generateSource, type PolyGroups } from './compile';
 import {
@@ -14,9 +18,11 @@ import {
   instantiate,
   triangle,
   type CompiledDynamics,
+  type ClosedFormSpec,
   type DynamicsLayout,
   type DynamicsSpec,
 } from './compiled-dynamics';
+import { recursionSpec } from './recursion-dynamics';
 import {
   contractionSource,
   interpretedContraction,
@@ -62,7 +68,7 @@ function nonzeroDerivatives(d: Derivation): {
 }
 
 /** Throws RobotConfigError naming `values.X` when a symbol has no number. */
-export function dynamicsSpec(d: Derivation): DynamicsSpec {
+export function dynamicsSpec(d: Derivation): ClosedFormSpec {
   const { layout, groups } = parts(d);
   return {
     ...layout,
@@ -96,13 +102,45 @@ export function compileDynamics(
 }
 
 /**
- * The compiled equations for simulation: the robot's equations with its numbers
- * substituted before compiling (robot/substitute-values.ts). Throws RobotConfigError naming
- * `values.X` when a symbol has no number.
+ * The compiled equations for simulation: the robot's derived closed form with its numbers
+ * substituted before compiling (robot/substitute-values.ts) — or, for a robot whose twists
+ * or joint offsets are not multiples of π/2 (there the expanded form is large and its exact
+ * coefficients slow to build) or whose closed form exceeds the term budget, the
+ * Newton-Euler recursion (recursion-dynamics.ts), which starts at once for any robot.
+ * Throws RobotConfigError naming `values.X` when a symbol has no number.
  */
 export function simulationSpec(
   model: RobotModel,
   options: { maxTerms?: number } = {},
 ): DynamicsSpec {
-  return dynamicsSpec(derive(substituteValues(model), options));
+  if (hasGenericAngles(model)) return recursionSpec(model);
+  try {
+    return dynamicsSpec(derive(substituteValues(model), options));
+  } catch (e) {
+    if (e instanceof TermBudgetExceeded) return recursionSpec(model);
+    throw e;
+  }
+}
+
+/** A twist or joint offset that is not a number within 1e-12 of a multiple of π/2. */
+export function hasGenericAngles(model: RobotModel): boolean {
+  const quarter = (e: ExprNode) => {
+    let x: number;
+    try {
+      x = evaluateExpr(e, model.values);
+    } catch {
+      return false;
+    }
+    const k = Math.round(x / (Math.PI / 2));
+    return (
+      Math.abs(x - (k * Math.PI) / 2) <= SNAP_TOLERANCE * Math.max(1, Math.abs(x)) &&
+      freeSymbols(e).size === 0
+    );
+  };
+  return model.links.some(
+    (l) =>
+      !quarter(l.alpha.expr) ||
+      (l.type === 'R' && !quarter(l.theta.expr)) ||
+      (l.type === 'P' && !quarter(l.theta.expr)),
+  );
 }

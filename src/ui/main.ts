@@ -20,6 +20,7 @@ import { readLocation, writeLocation } from './url-state';
 import { parseRobot } from '../robot/parse';
 import type { SimPanel } from './sim-panel';
 import type { CodePanel } from './code-panel';
+import type { DynamicsSpec } from '../numeric/compiled-dynamics';
 
 const $ = <T extends HTMLElement>(id: string) => document.getElementById(id) as T;
 
@@ -43,6 +44,7 @@ function connectSimulation(host: HTMLElement) {
   let doc: RobotDoc | undefined;
   let result: DeriveResult | undefined;
   let failed: string | undefined;
+  let pendingSpec: DynamicsSpec | undefined;
   const apply = () => {
     if (!panel) return;
     if (doc) {
@@ -59,6 +61,10 @@ function connectSimulation(host: HTMLElement) {
     if (failed) {
       panel.setDynamics(undefined, failed);
       failed = undefined;
+    }
+    if (pendingSpec) {
+      panel.setDynamics(pendingSpec);
+      pendingSpec = undefined;
     }
   };
   host.textContent = 'Loading the 3-D view…';
@@ -79,10 +85,16 @@ function connectSimulation(host: HTMLElement) {
       doc = d;
       result = undefined;
       failed = undefined;
+      pendingSpec = undefined;
       apply();
     },
     onDerived(r: DeriveResult): void {
       result = r;
+      apply();
+    },
+    /** Equations to simulate without a derivation to show (the Newton-Euler recursion). */
+    onSpec(spec: DynamicsSpec): void {
+      pendingSpec = spec;
       apply();
     },
     /** The derivation ended without equations to simulate. */
@@ -207,7 +219,10 @@ function start(): void {
           status.textContent = `Stopped: ${data.message}. Generic twists and offsets make the expanded form huge; the Code panel below gives the Newton-Euler recursion (compact form) and code for any robot, or use twists that are multiples of 90°.`;
           document.body.dataset.stopped = String(gen);
           code.onDerived(robotJson, doc.name);
-          hooks.onFailed('its expanded equations are too large to build (see the status line)');
+          const spec = e instanceof DerivationError && e.dynamics?.ok ? e.dynamics.spec : undefined;
+          if (spec) hooks.onSpec(spec);
+          else
+            hooks.onFailed('its expanded equations are too large to build (see the status line)');
           return;
         }
         if (data.errors) form.showErrors(new Map(data.errors.map((x) => [x.path, x.message])));

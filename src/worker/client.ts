@@ -25,7 +25,11 @@ export interface DeriveCallbacks {
 
 export class DerivationError extends Error {
   override readonly name = 'DerivationError';
-  constructor(readonly data: ErrorData) {
+  constructor(
+    readonly data: ErrorData,
+    /** what can still be simulated (a robot too large to derive) */
+    readonly dynamics?: DeriveResult['dynamics'],
+  ) {
     super(data.message);
   }
 }
@@ -158,7 +162,7 @@ export class DerivationClient {
       p.resolve(r);
     } else {
       this.pending = undefined;
-      p.reject(new DerivationError(r.error));
+      p.reject(new DerivationError(r.error, r.dynamics));
     }
   }
 }

@@ -10,7 +10,9 @@ import { derive } from '../dynamics/derive';
 import { DerivationCancelled, type RunControl } from '../dynamics/progress';
 import { buildReport } from '../dynamics/report';
 import { simulationSpec } from '../numeric/dynamics-spec';
-import { parseRobot } from '../robot/parse';
+import type { DynamicsSpec } from '../numeric/compiled-dynamics';
+import { recursionSpec } from '../numeric/recursion-dynamics';
+import { parseRobot, parseRobotOrThrow } from '../robot/parse';
 import { RobotConfigError } from '../robot/types';
 import {
   PROTOCOL_VERSION,
@@ -106,7 +108,15 @@ export function handleRequest(
       dynamics,
     });
   } catch (e) {
-    post({ v, id: req.id, type: 'error', error: errorData(e) });
+    let dynamics: { ok: true; spec: DynamicsSpec } | undefined;
+    if (e instanceof TermBudgetExceeded) {
+      try {
+        dynamics = { ok: true, spec: recursionSpec(parseRobotOrThrow(req.robot)) };
+      } catch {
+        dynamics = undefined; // a symbol without a number: nothing to simulate
+      }
+    }
+    post({ v, id: req.id, type: 'error', error: errorData(e), ...(dynamics ? { dynamics } : {}) });
   }
 }
 

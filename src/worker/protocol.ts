@@ -78,4 +78,11 @@ export type WorkerResponse =
       readonly lines?: readonly { readonly text: string; readonly latex: string }[];
       readonly ms: number;
     }
-  | { readonly v: 1; readonly id: number; readonly type: 'error'; readonly error: ErrorData };
+  | {
+      readonly v: 1;
+      readonly id: number;
+      readonly type: 'error';
+      readonly error: ErrorData;
+      /** a robot too large to derive can still be simulated (by the Newton-Euler recursion) */
+      readonly dynamics?: { readonly ok: true; readonly spec: DynamicsSpec };
+    };

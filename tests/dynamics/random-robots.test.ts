@@ -52,7 +52,9 @@ describe.each(cases)(
   ({ n, convention, inertiaFrame, symbolic, seed }) => {
     const r = rng(seed);
     const model = parseRobotOrThrow(randomRobot(r, { n, convention, inertiaFrame, symbolic }));
-    const d = derive(model);
+    // some random 7R arms (random decimal twists) expand to over a million terms: more than
+    // a user's default budget, well within what this correctness check may take
+    const d = derive(model, { maxTerms: 5_000_000 });
     const nr = numericRobot(model);
     const states = [0, 1, 2].map(() => randomState(r, n));
 

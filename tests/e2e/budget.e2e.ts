@@ -1,8 +1,8 @@
 /**
  * Robots whose expanded equations are too large (6R and 7R arms with generic twists, as
  * decimals with symbolic inertials and as symbols) in the page: the derivation stops with
- * the message in the status line, the page stays responsive, the simulation panel says
- * why there is nothing to simulate, and the Code panel still gives the compact form.
+ * the message in the status line, the page stays responsive, the arm still simulates (from
+ * the Newton-Euler recursion), and the Code panel still gives the compact form.
  */
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { encodeRobot } from '../../src/robot/url-codec';
@@ -28,9 +28,15 @@ describe('a robot whose expanded equations are too large', () => {
         const status = await page.locator('#status').textContent();
         expect(status).toMatch(/^Stopped: the expanded equations .*budget of 400,000 terms/);
         expect(status).toContain('compact form');
-        await expect
-          .poll(() => page.locator('#view3d .sim-message').textContent(), { timeout: 30_000 })
-          .toContain('too large');
+        // the arm still simulates, from the Newton-Euler recursion
+        const play = page.locator('#sim-play');
+        await expect.poll(() => play.isEnabled(), { timeout: 30_000 }).toBe(true);
+        expect(await page.locator('#view3d .sim-message').textContent()).toBe('');
+        await play.click();
+        await page.waitForSelector('#view3d[data-sim="playing"]', { timeout: 30_000 });
+        await page.waitForTimeout(500);
+        await play.click();
+        await page.waitForSelector('#view3d[data-sim="paused"]', { timeout: 30_000 });
         await page.click('#code-panel summary');
         await page.selectOption('#code-lang', 'compact');
         await page.waitForSelector('#code-panel[data-generated="compact"]', { timeout: 60_000 });

@@ -7,8 +7,10 @@
  */
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
+import { fileURLToPath } from 'node:url';
 
-const EXAMPLES = join(__dirname, '..', '..', 'examples');
+// import.meta.url, not __dirname: the benchmark loads this as an ES module
+const EXAMPLES = fileURLToPath(new URL('../../examples/', import.meta.url));
 
 export interface SympyCase {
   readonly label: string;

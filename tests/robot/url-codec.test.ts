@@ -11,7 +11,7 @@ const pack = (text: string, version = 1) =>
   `${version}.${b64url(deflateSync(new TextEncoder().encode(text)))}`;
 
 describe('URL codec', () => {
-  for (const file of readdirSync(EX)) {
+  for (const file of readdirSync(EX).filter((f) => f.endsWith('.json'))) {
     it(`round-trips examples/${file}`, () => {
       const doc = JSON.parse(readFileSync(join(EX, file), 'utf8'));
       const frag = robotFragment(doc);

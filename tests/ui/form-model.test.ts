@@ -20,7 +20,7 @@ const load = (f: string) =>
   JSON.parse(readFileSync(join(EX, f), 'utf8')) as Record<string, unknown>;
 
 describe('form model', () => {
-  for (const f of readdirSync(EX)) {
+  for (const f of readdirSync(EX).filter((f) => f.endsWith('.json'))) {
     it(`round-trips examples/${f} through the form without changing its equations`, () => {
       const raw = load(f);
       const viaForm = parseRobotOrThrow(toJson(toRobotDoc(raw)));
