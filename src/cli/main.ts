@@ -226,6 +226,7 @@ function tooLargeMessage(argv: readonly string[], e: TermBudgetExceeded): string
   const file = argv.slice(1).find((a) => !a.startsWith('--')) ?? 'the robot';
   return (
     `${file}: ${e.message}. Generic twists and offsets make the expanded equations huge: ` +
+    (argv[0] === 'eval' ? 'use --method newton-euler, ' : '') +
     'use dynagen derive --format compact or dynagen codegen (the Newton-Euler recursion, small for any robot), ' +
     'give twists that are multiples of 90 degrees, or raise --max-terms'
   );

@@ -122,25 +122,16 @@ export function simulationSpec(
   }
 }
 
-/** A twist or joint offset that is not a number within 1e-12 of a multiple of π/2. */
+/**
+ * A twist α or offset θ that is a symbol, or a number farther than SNAP_TOLERANCE from a
+ * multiple of π/2 (where the closed form's exact sines and cosines grow without end).
+ */
 export function hasGenericAngles(model: RobotModel): boolean {
-  const quarter = (e: ExprNode) => {
-    let x: number;
-    try {
-      x = evaluateExpr(e, model.values);
-    } catch {
-      return false;
-    }
+  const quarterTurn = (e: ExprNode) => {
+    if (freeSymbols(e).size > 0) return false;
+    const x = evaluateExpr(e, model.values);
     const k = Math.round(x / (Math.PI / 2));
-    return (
-      Math.abs(x - (k * Math.PI) / 2) <= SNAP_TOLERANCE * Math.max(1, Math.abs(x)) &&
-      freeSymbols(e).size === 0
-    );
+    return Math.abs(x - (k * Math.PI) / 2) <= SNAP_TOLERANCE * Math.max(1, Math.abs(x));
   };
-  return model.links.some(
-    (l) =>
-      !quarter(l.alpha.expr) ||
-      (l.type === 'R' && !quarter(l.theta.expr)) ||
-      (l.type === 'P' && !quarter(l.theta.expr)),
-  );
+  return model.links.some((l) => !quarterTurn(l.alpha.expr) || !quarterTurn(l.theta.expr));
 }

@@ -6,7 +6,7 @@
  * straight-line JavaScript function (numbers and indices only, like compile.ts), and
  * forward dynamics solves M q̈ = τ − C q̇ − G by Cholesky.
  */
-import { Dag } from '../codegen/dag';
+import { Dag, type Node } from '../codegen/dag';
 import { potentialEnergy } from '../codegen/potential';
 import { rne } from '../codegen/rne';
 import { robotNodes } from '../codegen/robot-nodes';
@@ -31,7 +31,7 @@ export function recursionSpec(model: RobotModel): RecursionSpec {
   const vec = (a: 'q' | 'qd') => Array.from({ length: n }, (_, i) => dag.input(a, i));
   const q = vec('q');
   const zeros = new Array(n).fill(dag.zero);
-  const M: import('../codegen/dag').Node[] = [];
+  const M: Node[] = [];
   for (let k = 0; k < n; k++) {
     const col = rne(dag, robot, {
       q,
