@@ -33,7 +33,9 @@ const UNARY = 3;
 const ATOM = 4;
 
 export function straightLine(roots: readonly Node[], syntax: Syntax): StraightLine {
-  const order = topological(roots);
+  // by creation: a node's operands are always older than it, and the Newton-Euler
+  // recursion built them link by link, so the code reads in the recursion's order
+  const order = topological(roots).sort((a, b) => a.id - b.id);
   const uses = new Map<number, number>();
   const use = (n: Node, k: number) => uses.set(n.id, (uses.get(n.id) ?? 0) + k);
   for (const r of roots) use(r, 2); // roots are read out by name
