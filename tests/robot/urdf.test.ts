@@ -332,6 +332,20 @@ describe('URDF import: bad files', () => {
       expect(() => importUrdf(text)).toThrow(re);
     });
   }
+  it('hostile files: nesting too deep, a chain too long', () => {
+    const deep = `<robot name="x">${'<a>'.repeat(200_000)}${'</a>'.repeat(200_000)}</robot>`;
+    expect(() => importUrdf(deep)).toThrow(UrdfError);
+    const links = Array.from({ length: 3000 }, (_, i) => `<link name="l${i}"/>`).join('');
+    const joints = Array.from(
+      { length: 2999 },
+      (_, i) =>
+        `<joint name="j${i}" type="revolute"><parent link="l${i}"/><child link="l${i + 1}"/><axis xyz="0 0 1"/></joint>`,
+    ).join('');
+    expect(() => importUrdf(`<robot name="x">${links}${joints}</robot>`)).toThrow(
+      /the chain has 2999 joints; dynagen takes at most 32/,
+    );
+  });
+
   it('several chains: the error lists the tips', () => {
     expect(() => importUrdf(FIXTURE('panda.urdf'))).toThrow(
       /the robot has 3 chains; choose one with --tip: .*panda_leftfinger/,

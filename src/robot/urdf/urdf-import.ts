@@ -17,6 +17,7 @@
  *   A joint's <dynamics damping> is reported in the notes (the format has no friction yet).
  */
 import type { Mat3n, Vec3n } from '../../numeric/numeric-robot';
+import { MAX_LINKS } from '../parse';
 import { readUrdf, UrdfError, type UrdfJoint, type UrdfPose, type UrdfRobot } from './urdf-model';
 
 export interface ImportOptions {
@@ -174,10 +175,17 @@ export function importUrdf(text: string, options: ImportOptions = {}): ImportRes
     throw new UrdfError('some links are not connected to the root');
 
   // the chain base → tip
-  const below = (l: string): string[] => [
-    l,
-    ...(childrenOf.get(l) ?? []).flatMap((j) => below(j.child)),
-  ];
+  /** `l` and every link below it (iteratively: a hostile file may be deep). */
+  const below = (l: string): string[] => {
+    const out: string[] = [];
+    const todo = [l];
+    while (todo.length > 0) {
+      const x = todo.pop()!;
+      out.push(x);
+      for (const j of childrenOf.get(x) ?? []) todo.push(j.child);
+    }
+    return out;
+  };
   let tip = options.tip;
   if (tip === undefined) {
     // a chain is its movable joints: leaves fixed to the same last moving link are one tip
@@ -218,6 +226,8 @@ export function importUrdf(text: string, options: ImportOptions = {}): ImportRes
       throw new UrdfError(`joint "${j.name}": <mimic> joints are not supported on the chain`);
   }
   const chain = path.filter((j) => MOVABLE.has(j.type));
+  if (chain.length > MAX_LINKS)
+    throw new UrdfError(`the chain has ${chain.length} joints; dynagen takes at most ${MAX_LINKS}`);
   if (chain.length === 0)
     throw new UrdfError(
       `no revolute, continuous or prismatic joint between "${base}" and "${tip}"`,

@@ -124,13 +124,19 @@ export function readUrdf(text: string): UrdfRobot {
   const valid = XMLValidator.validate(text);
   if (valid !== true)
     throw new UrdfError(`not well-formed XML: ${valid.err.msg} (line ${valid.err.line})`);
-  const doc = new XMLParser({
-    ignoreAttributes: false,
-    attributeNamePrefix: '@_',
-    parseAttributeValue: false,
-    processEntities: false,
-    isArray: (tag) => tag === 'link' || tag === 'joint',
-  }).parse(text) as XmlElement;
+  let doc: XmlElement;
+  try {
+    doc = new XMLParser({
+      ignoreAttributes: false,
+      attributeNamePrefix: '@_',
+      parseAttributeValue: false,
+      processEntities: false,
+      isArray: (tag) => tag === 'link' || tag === 'joint',
+    }).parse(text) as XmlElement;
+  } catch (e) {
+    // the parser's own limits (elements nested absurdly deep): a bad file, not a crash
+    throw new UrdfError(`cannot read the XML: ${(e as Error).message}`);
+  }
   const robot = doc.robot as XmlElement | undefined;
   if (!robot || typeof robot !== 'object') throw new UrdfError('there is no <robot> element');
   const links = new Map<string, UrdfLink>();
