@@ -3,7 +3,7 @@
  *
  *   dynagen derive ROBOT.json [--format text|latex|json|compact|compact-latex]
       [--method energy|lagrange-euler] [--max-terms N]
- *   dynagen eval ROBOT.json STATES.json [--method symbolic|newton-euler] [--max-terms N]
+ *   dynagen eval ROBOT.json STATES.json [--method symbolic|recursion|newton-euler] [--max-terms N]
  *   dynagen url ROBOT.json [--base URL]    the shareable fragment #r=1.<base64url>
  *   dynagen codegen ROBOT.json --lang c|python|matlab|js   the equations as code (codegen.ts)
  *
@@ -18,7 +18,8 @@ import { evaluateDerivation } from '../numeric/evaluate-derivation';
 import { newtonEulerDynamics } from '../numeric/newton-euler';
 import { numericRobot } from '../numeric/numeric-robot';
 import { instantiate, SingularInertiaError } from '../numeric/compiled-dynamics';
-import { simulationSpec } from '../numeric/dynamics-spec';
+import { hasGenericAngles, simulationSpec } from '../numeric/dynamics-spec';
+import { recursionSpec } from '../numeric/recursion-dynamics';
 import { simulate, SimulationError } from '../numeric/simulate';
 import { robotFragment } from '../robot/url-codec';
 import { choice, parseArgs } from './args';
@@ -32,7 +33,7 @@ import { parseStates } from './states';
 export const USAGE = `usage:
   dynagen derive ROBOT.json [--format text|latex|json|compact|compact-latex]
       [--method energy|lagrange-euler]
-  dynagen eval ROBOT.json STATES.json [--method symbolic|newton-euler] [--max-terms N]
+  dynagen eval ROBOT.json STATES.json [--method symbolic|recursion|newton-euler] [--max-terms N]
   dynagen url ROBOT.json [--base https://host/path/]
   dynagen simulate ROBOT.json [--q0 0.1,0.2,...] [--qd0 ...] [--t 2] [--dt 1e-3]
       [--torque zero|gravity|pd] [--integrator rk4|symplectic] [--every N]
@@ -201,20 +202,40 @@ function runEval(argv: readonly string[], io: Io): void {
   const { positional, options } = parseArgs(argv, { method: 'value', 'max-terms': 'value' });
   if (positional.length !== 2) throw new CliError('eval takes a robot file and a states file');
   const maxTerms = maxTermsOption(options.get('max-terms'));
-  const method = choice(
+  const asked = choice(
     'method',
     options.get('method'),
-    ['symbolic', 'newton-euler'] as const,
+    ['symbolic', 'recursion', 'newton-euler'] as const,
     'symbolic',
   );
   const robot = readRobot(positional[0]!);
   const states = parseStates(readJson(positional[1]!), robot.links.length, positional[1]!);
+  // generic twists or offsets: the closed form would be huge, the recursion answers at once
+  const method =
+    options.get('method') === undefined && hasGenericAngles(robot) ? 'recursion' : asked;
+  if (method !== asked)
+    io.err(
+      'dynagen: note: generic twists or offsets: evaluated by the generated Newton-Euler recursion (--method symbolic forces the closed form)\n',
+    );
   const results = withRobotFile(positional[0]!, () => {
     const nr = numericRobot(robot); // checks every symbol has a number before the derivation
     if (method === 'newton-euler')
       return states.map((s) =>
         newtonEulerDynamics(nr, Array.from(s.q), Array.from(s.qd!), Array.from(s.qdd!)),
       );
+    if (method === 'recursion') {
+      const model = instantiate(recursionSpec(robot));
+      const n = robot.links.length;
+      return states.map((s) => {
+        const D = new Float64Array(n * n);
+        const Cqd = new Float64Array(n);
+        const G = new Float64Array(n);
+        model.evaluate(s.q, s.qd!, D, Cqd, G);
+        const M = Array.from({ length: n }, (_, i) => Array.from(D.subarray(i * n, i * n + n)));
+        const tau = M.map((row, i) => row.reduce((a, m, k) => a + m * s.qdd![k]!, Cqd[i]! + G[i]!));
+        return { tau, M, G: Array.from(G), Cqd: Array.from(Cqd) };
+      });
+    }
     const d = derive(robot, { maxTerms });
     return states.map((s) => evaluateDerivation(d, s));
   });
@@ -226,7 +247,7 @@ function tooLargeMessage(argv: readonly string[], e: TermBudgetExceeded): string
   const file = argv.slice(1).find((a) => !a.startsWith('--')) ?? 'the robot';
   return (
     `${file}: ${e.message}. Generic twists and offsets make the expanded equations huge: ` +
-    (argv[0] === 'eval' ? 'use --method newton-euler, ' : '') +
+    (argv[0] === 'eval' ? 'use --method recursion or newton-euler, ' : '') +
     'use dynagen derive --format compact or dynagen codegen (the Newton-Euler recursion, small for any robot), ' +
     'give twists that are multiples of 90 degrees, or raise --max-terms'
   );

@@ -6,6 +6,7 @@ import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
 import { run } from '../../src/cli/main';
 import { relativeError } from '../helpers/compare';
+import { genericArm } from '../helpers/generic-robots';
 import { VECTORS_DIR } from '../helpers/paths';
 
 function cli(...argv: string[]): { status: number; out: string; err: string } {
@@ -57,7 +58,7 @@ describe('dynagen derive', () => {
 describe('dynagen eval', () => {
   for (const name of ['planar2r', 'stanford3', 'puma560']) {
     for (const variant of ['numeric', 'symbolic']) {
-      for (const method of ['symbolic', 'newton-euler']) {
+      for (const method of ['symbolic', 'recursion', 'newton-euler']) {
         it(`${name}.${variant} by ${method} agrees with the reference to 1e-9`, () => {
           const r = cli(
             'eval',
@@ -159,7 +160,7 @@ describe('bad input: one line naming the field, exit 2', () => {
     [
       'bad method',
       ['eval', robot, states, '--method', 'magic'],
-      /--method must be one of symbolic, newton-euler/,
+      /--method must be one of symbolic, recursion, newton-euler/,
     ],
     ['unknown command', ['frobnicate'], /unknown command "frobnicate"/],
   ];
@@ -173,6 +174,30 @@ describe('bad input: one line naming the field, exit 2', () => {
       expect(r.err).not.toMatch(/\n\s+at /);
     });
   }
+});
+
+describe('dynagen eval of a robot with generic twists', () => {
+  it('uses the Newton-Euler recursion by itself (with a note), agreeing with Newton-Euler', () => {
+    const doc = JSON.parse(JSON.stringify(genericArm(6, 'decimal'))) as Record<string, unknown>;
+    const robot = file('generic6.json', JSON.stringify(doc));
+    const states = file(
+      'generic6-states.json',
+      JSON.stringify({
+        states: [
+          { q: [0.1, 0.2, 0.3, 0.4, 0.5, 0.6], qd: [1, 0, 0, 0, 0, 1], qdd: [0, 1, 0, 0, 0, 0] },
+        ],
+      }),
+    );
+    const r = cli('eval', robot, states);
+    expect(r.status).toBe(0);
+    expect(r.err).toMatch(
+      /^dynagen: note: generic twists or offsets: evaluated by the generated Newton-Euler recursion/,
+    );
+    const ne = cli('eval', robot, states, '--method', 'newton-euler');
+    const a = JSON.parse(r.out).results[0];
+    const b = JSON.parse(ne.out).results[0];
+    for (const k of ['tau', 'M', 'G', 'Cqd']) expect(relativeError(a[k], b[k])).toBeLessThan(1e-12);
+  });
 });
 
 describe('dynagen codegen', () => {
