@@ -109,8 +109,19 @@ export class CodePanel {
     this.robot = robot;
     this.robotName = name;
     this.generated = false;
+    delete this.details.dataset.generated;
+    this.status.textContent = '';
     if (this.details.open) void this.generate();
     else this.output.replaceChildren();
+  }
+
+  /** No robot to generate for (invalid cells): say so instead of showing stale code. */
+  clear(message: string): void {
+    this.robot = undefined;
+    this.generated = false;
+    delete this.details.dataset.generated;
+    this.status.textContent = message;
+    this.output.replaceChildren();
   }
 
   private async generate(): Promise<void> {

@@ -125,6 +125,11 @@ function connectCode(host: HTMLElement) {
       latest = { robot, name };
       panel?.setRobot(robot, name);
     },
+    /** The form has invalid cells: no code for a robot that is not there. */
+    onInvalid(): void {
+      latest = undefined;
+      panel?.clear('Fix the invalid fields to generate code.');
+    },
   };
 }
 
@@ -174,6 +179,7 @@ function start(): void {
     form.showErrors(errors);
     if (errors.size > 0) {
       status.textContent = `${errors.size} invalid field${errors.size > 1 ? 's' : ''}: fix ${errors.size > 1 ? 'them' : 'it'} to derive.`;
+      code.onInvalid();
       return;
     }
     const gen = ++generation;
@@ -183,6 +189,8 @@ function start(): void {
     status.textContent = '';
     const t0 = performance.now();
     const robotJson = toJson(doc);
+    // the code does not wait for the closed form: it comes from the recursion
+    code.onDerived(robotJson, doc.name);
     client
       .derive(robotJson, methodSel.value as Method, {
         onProgress: (s, f) => {
@@ -198,7 +206,6 @@ function start(): void {
         status.textContent = `${r.report.n} joints, ${r.report.terms.toLocaleString('en')} terms; derived in ${r.timings.deriveMs.toFixed(0)} ms, simplified in ${r.timings.printMs.toFixed(0)} ms (${total.toFixed(0)} ms in all${client.usesWorker ? '' : ', in the page'})`;
         document.body.dataset.derived = String(gen);
         hooks.onDerived(r);
-        code.onDerived(robotJson, r.report.name);
       })
       .catch((e: unknown) => {
         if (gen !== generation) return;
@@ -218,7 +225,6 @@ function start(): void {
           equations.clear('The expanded equations are too large to show for this robot.');
           status.textContent = `Stopped: ${data.message}. Generic twists and offsets make the expanded form huge; the Code panel below gives the Newton-Euler recursion (compact form) and code for any robot, or use twists that are multiples of 90°.`;
           document.body.dataset.stopped = String(gen);
-          code.onDerived(robotJson, doc.name);
           const spec = e instanceof DerivationError && e.dynamics?.ok ? e.dynamics.spec : undefined;
           if (spec) hooks.onSpec(spec);
           else

@@ -84,6 +84,14 @@ describe('the Code panel', () => {
     expect(
       await page.locator('.code-file[data-file="robot-recursion.txt"] code').textContent(),
     ).toContain('tau6 = ');
+    // an invalid cell: no stale code, a message; fixed, the code comes back
+    await page.fill('#f-links-1-alpha', 'foo(3)');
+    await expect
+      .poll(() => page.locator('#code-panel .code-controls [role="status"]').textContent())
+      .toBe('Fix the invalid fields to generate code.');
+    expect(await page.locator('.code-file').count()).toBe(0);
+    await page.fill('#f-links-1-alpha', '0');
+    await page.waitForSelector('#code-panel[data-generated="compact"]', { timeout: 60_000 });
     expect(errors).toEqual([]);
     await context.close();
   });
