@@ -11,7 +11,7 @@ import { mkdirSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { version } from '../../package.json';
 import { FUNCTION_NAMES, type FunctionName } from '../codegen/functions';
-import { generateCode } from '../codegen/generate';
+import { CODE_NAME, generateCode } from '../codegen/generate';
 import { LANGUAGES } from '../codegen/languages';
 import { choice, parseArgs } from './args';
 import { CliError } from './errors';
@@ -43,7 +43,7 @@ export function runCodegen(argv: readonly string[], io: Io): void {
     throw new CliError(`codegen needs --lang (one of ${LANGUAGES.join(', ')})`);
   const lang = choice('lang', options.get('lang'), LANGUAGES, 'c');
   const name = options.get('name') ?? 'robot';
-  if (!/^[A-Za-z][A-Za-z0-9_]{0,39}$/.test(name))
+  if (!CODE_NAME.test(name))
     throw new CliError(
       `--name must be a letter then letters, digits or _ (at most 40), not "${name}"`,
     );

@@ -3,7 +3,7 @@
  * only), MATLAB/Octave and JavaScript (an ES module with its .d.ts). Each file starts with
  * a comment: robot, dynagen version, conventions, the parameter order, operation counts.
  */
-import { countOps, type Node, type OpCount } from './dag';
+import { countOps, type OpCount } from './dag';
 import {
   FUNCTION_INPUTS,
   FUNCTION_OUTPUT,
@@ -83,14 +83,6 @@ function header(g: GeneratedFunctions, o: CodeOptions, comment: string): string 
   return lines.map((l) => (comment + ' ' + l).trimEnd()).join('\n');
 }
 
-function body(
-  roots: readonly Node[],
-  syntax: Syntax,
-): { temps: (readonly [string, string])[]; results: readonly string[] } {
-  const s = straightLine(roots, syntax);
-  return { temps: [...s.temps], results: s.results };
-}
-
 const zeroBased = (call: (fn: string, a: string) => string): Syntax => ({
   input: (a, i) => `${a}[${i}]`,
   constant: literal,
@@ -117,7 +109,7 @@ export function cCode(g: GeneratedFunctions, o: CodeOptions): GeneratedFile[] {
     `const char *const ${N}_param_names[] = {${np > 0 ? g.robot.params.map((s) => `"${s}"`).join(', ') : '0'}};`,
   ];
   for (const f of o.functions) {
-    const { temps, results } = body(g.outputs[f], syntax);
+    const { temps, results } = straightLine(g.outputs[f], syntax);
     const used = new Set<string>();
     const all = [...temps.map((t) => t[1]), ...results].join(' ');
     for (const a of [...FUNCTION_INPUTS[f], 'p'])
@@ -170,7 +162,7 @@ export function pythonCode(g: GeneratedFunctions, o: CodeOptions): GeneratedFile
     `PARAM_NAMES = (${g.robot.params.map((s) => `"${s}"`).join(', ')}${g.robot.params.length === 1 ? ',' : ''})`,
   ];
   for (const f of o.functions) {
-    const { temps, results } = body(g.outputs[f], syntax);
+    const { temps, results } = straightLine(g.outputs[f], syntax);
     const matrix = f === 'M' || f === 'C';
     const ret = matrix
       ? `[${Array.from({ length: n }, (_, i) => `[${results.slice(i * n, i * n + n).join(', ')}]`).join(',\n            ')}]`
@@ -198,7 +190,7 @@ export function matlabCode(g: GeneratedFunctions, o: CodeOptions): GeneratedFile
   const n = g.n;
   const head = header(g, o, '%');
   const files: GeneratedFile[] = o.functions.map((f) => {
-    const { temps, results } = body(g.outputs[f], syntax);
+    const { temps, results } = straightLine(g.outputs[f], syntax);
     const out = FUNCTION_OUTPUT[f];
     const matrix = f === 'M' || f === 'C';
     const assign = results.map((e, k) =>
@@ -250,7 +242,7 @@ export function jsCode(g: GeneratedFunctions, o: CodeOptions): GeneratedFile[] {
     'export declare const PARAM_NAMES: readonly string[];',
   ];
   for (const f of o.functions) {
-    const { temps, results } = body(g.outputs[f], syntax);
+    const { temps, results } = straightLine(g.outputs[f], syntax);
     const out = FUNCTION_OUTPUT[f];
     const size = f === 'M' || f === 'C' ? n * n : n;
     const args = [...FUNCTION_INPUTS[f], 'p = []', `${out} = new Float64Array(${size})`];
