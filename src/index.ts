@@ -16,6 +16,11 @@
  *                                  → {t, q, qd, energy} by fixed-step RK4 / symplectic Euler
  *   generateCode(robot, { lang, version })
  *                                  → C, Python, MATLAB or JavaScript files and operation counts
+ *   importUrdf(text, { tip }), exportUrdf(robot)
+ *                                  URDF → robot document (and notes), robot → URDF text
+ *
+ * A derivation works within a term budget (derive's `maxTerms`, DEFAULT_MAX_TERMS) and
+ * stops with TermBudgetExceeded past it (generic twists expand beyond any size).
  *
  * Conventions: τ = D(q) q̈ + C(q, q̇) q̇ + G(q); D includes the actuator inertias; G is the
  * holding torque (G = ∂V/∂q); SI units; joint i is index i − 1 in every array.
@@ -71,6 +76,11 @@ export type { CompactLine } from './codegen/compact';
 export { FUNCTION_NAMES } from './codegen/functions';
 export type { FunctionName } from './codegen/functions';
 export type { OpCount } from './codegen/dag';
+export { importUrdf } from './robot/urdf/urdf-import';
+export type { ImportOptions, ImportResult } from './robot/urdf/urdf-import';
+export { exportUrdf } from './robot/urdf/urdf-export';
+export { UrdfError } from './robot/urdf/urdf-model';
+export { DEFAULT_MAX_TERMS, TermBudgetExceeded } from './cas/term-budget';
 
 /** The package version, from package.json. */
 export const VERSION: string = version;
