@@ -193,6 +193,9 @@ function start(): void {
     code.onDerived(robotJson, doc.name);
     client
       .derive(robotJson, methodSel.value as Method, {
+        onDynamics: (spec) => {
+          if (gen === generation) hooks.onSpec(spec);
+        },
         onProgress: (s, f) => {
           progress.value = f;
           stage.textContent = `${STAGE_LABEL[s] ?? s}…`;

@@ -31,6 +31,8 @@ export class SimPanel {
   private readonly client: SimClient;
   /** Whether the worker has compiled equations, and a run started from the page's q. */
   private loaded = false;
+  /** the generated source of the loaded equations */
+  private loadedSource: string | undefined;
   private started = false;
   /** The number of the request that started the current run. */
   private runSeq = 0;
@@ -228,6 +230,9 @@ export class SimPanel {
 
   /** The derived, compiled equations to simulate (or why there are none). */
   setDynamics(spec: DynamicsSpec | undefined, why?: string): void {
+    // the same equations again (sent early, then with the derivation): keep the run going
+    if (spec && this.loaded && spec.source === this.loadedSource) return;
+    this.loadedSource = spec?.source;
     this.pause();
     this.started = false;
     if (spec) this.client.send({ type: 'load', spec });

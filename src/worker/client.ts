@@ -7,6 +7,7 @@
 import type { Method } from '../dynamics/derive';
 import { handleRequest } from './handler';
 import type { FunctionName } from '../codegen/functions';
+import type { DynamicsSpec } from '../numeric/compiled-dynamics';
 import type { CodeLanguage } from '../codegen/generate';
 import {
   PROTOCOL_VERSION,
@@ -21,6 +22,8 @@ type Request = Extract<WorkerRequest, { type: 'derive' | 'codegen' }>;
 
 export interface DeriveCallbacks {
   onProgress?: (stage: string, fraction: number) => void;
+  /** equations to simulate, sent before the derivation ends (generic geometry) */
+  onDynamics?: (spec: DynamicsSpec) => void;
 }
 
 export class DerivationError extends Error {
@@ -157,6 +160,7 @@ export class DerivationClient {
     const p = this.pending;
     if (!p || r.id !== p.id) return; // a superseded request's late message
     if (r.type === 'progress') p.callbacks.onProgress?.(r.stage, r.fraction);
+    else if (r.type === 'dynamics') p.callbacks.onDynamics?.(r.spec);
     else if (r.type === 'result' || r.type === 'code') {
       this.pending = undefined;
       p.resolve(r);

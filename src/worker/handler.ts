@@ -9,7 +9,7 @@ import { TermBudgetExceeded } from '../cas/term-budget';
 import { derive } from '../dynamics/derive';
 import { DerivationCancelled, type RunControl } from '../dynamics/progress';
 import { buildReport } from '../dynamics/report';
-import { simulationSpec } from '../numeric/dynamics-spec';
+import { hasGenericAngles, simulationSpec } from '../numeric/dynamics-spec';
 import type { DynamicsSpec } from '../numeric/compiled-dynamics';
 import { recursionSpec } from '../numeric/recursion-dynamics';
 import { parseRobot, parseRobotOrThrow } from '../robot/parse';
@@ -88,6 +88,17 @@ export function handleRequest(
         post({ v, id: req.id, type: 'progress', stage: e.stage, fraction: e.fraction });
       },
     };
+    // generic geometry: the simulation runs on the recursion, which is ready long before
+    // the closed form (if that fits its budget at all)
+    let early: DynamicsSpec | undefined;
+    if (hasGenericAngles(parsed.robot)) {
+      try {
+        early = recursionSpec(parsed.robot);
+        post({ v, id: req.id, type: 'dynamics', spec: early });
+      } catch {
+        early = undefined; // a symbol without a number: said with the result
+      }
+    }
     const t0 = performance.now();
     const d = derive(parsed.robot, { method: req.method, ...control });
     const t1 = performance.now();
@@ -95,7 +106,7 @@ export function handleRequest(
     const t2 = performance.now();
     let dynamics: Extract<WorkerResponse, { type: 'result' }>['dynamics'];
     try {
-      dynamics = { ok: true, spec: simulationSpec(parsed.robot) };
+      dynamics = { ok: true, spec: early ?? simulationSpec(parsed.robot) };
     } catch (e) {
       dynamics = { ok: false, error: errorData(e) };
     }

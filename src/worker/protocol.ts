@@ -69,6 +69,13 @@ export type WorkerResponse =
         | { readonly ok: false; readonly error: ErrorData };
     }
   | {
+      /** sent before the derivation for generic geometry: the recursion simulates at once */
+      readonly v: 1;
+      readonly id: number;
+      readonly type: 'dynamics';
+      readonly spec: DynamicsSpec;
+    }
+  | {
       readonly v: 1;
       readonly id: number;
       readonly type: 'code';

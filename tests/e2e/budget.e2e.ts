@@ -24,6 +24,11 @@ describe('a robot whose expanded equations are too large', () => {
         const t0 = Date.now();
         await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => r(null))));
         expect(Date.now() - t0).toBeLessThan(1000);
+        // the recursion's equations arrive before the closed form gives up: Play is ready early
+        await expect
+          .poll(() => page.locator('#sim-play').isEnabled(), { timeout: 10_000 })
+          .toBe(true);
+        expect(await page.evaluate(() => document.body.dataset.stopped)).toBeUndefined();
         await page.waitForSelector('body[data-stopped]', { timeout: 90_000 });
         const status = await page.locator('#status').textContent();
         expect(status).toMatch(/^Stopped: the expanded equations .*budget of 400,000 terms/);
