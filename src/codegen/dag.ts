@@ -12,6 +12,8 @@
  * Operation count (the issue's rule): each `mul` and `div` node is one multiplication,
  * each `add` node one addition (a − b is add(a, neg b)); `neg` is free; sin and cos apart.
  */
+import { SNAP_TOLERANCE } from '../robot/to-poly';
+
 export type InputArray = 'q' | 'qd' | 'qdd' | 'tau' | 'p';
 
 export type Node =
@@ -118,7 +120,7 @@ export class Dag {
     return this.intern(`/${a.id},${b.id}`, (id) => ({ id, op: 'div', a, b }));
   }
 
-  /** sin, cos of a constant are folded, exactly at multiples of π/2 (snapped within 1e-12). */
+  /** sin, cos of a constant are folded, exactly at multiples of π/2 (within SNAP_TOLERANCE). */
   sin(a: Node): Node {
     if (a.op === 'const') return this.constant(snappedSin(a.value));
     if (a.op === 'neg') return this.neg(this.sin(a.a));
@@ -169,10 +171,10 @@ function order(a: Node, b: Node): [Node, Node] {
 
 const QUARTER = Math.PI / 2;
 
-/** sin x, exactly 0, ±1 where x is within 1e-12 (relative) of a multiple of π/2. */
+/** sin x, exactly 0, ±1 where x is within SNAP_TOLERANCE (relative) of a multiple of π/2. */
 function snappedSin(x: number): number {
   const k = Math.round(x / QUARTER);
-  if (Math.abs(x - k * QUARTER) <= 1e-12 * Math.max(1, Math.abs(x))) {
+  if (Math.abs(x - k * QUARTER) <= SNAP_TOLERANCE * Math.max(1, Math.abs(x))) {
     return [0, 1, 0, -1][((k % 4) + 4) % 4]!;
   }
   return Math.sin(x);

@@ -29,8 +29,12 @@ export interface Trig {
 
 const MAX_POWER = 12;
 
-/** Numeric angles this close to a multiple of π/2 are taken as that multiple. */
-export const SNAP_TOLERANCE = 1e-12;
+/**
+ * Numeric angles this close to a multiple of π/2 are taken as that multiple. Real files
+ * write π/2 as `1.57079632679` (5·10⁻¹² off) or `1.5707963267949`; 10⁻¹⁰ rad takes those,
+ * and moves τ by at most ~10⁻¹⁰ relative, far inside the 10⁻⁹ the tests ask.
+ */
+export const SNAP_TOLERANCE = 1e-10;
 
 export function toPoly(e: ExprNode): Poly {
   switch (e.k) {
