@@ -156,13 +156,9 @@ export class CodePanel {
       el(
         'tr',
         {},
-        ...[
-          'function',
-          'multiplications',
-          'additions',
-          'sin/cos',
-          ...(sympy ? ['SymPy RNE + cse'] : []),
-        ].map((h) => el('th', { scope: 'col', text: h })),
+        ...['function', 'mul', 'add', 'sin/cos', ...(sympy ? ['SymPy mul / add'] : [])].map((h) =>
+          el('th', { scope: 'col', text: h }),
+        ),
       ),
     );
     for (const [f, c] of Object.entries(r.counts)) {
@@ -180,7 +176,7 @@ export class CodePanel {
     }
     const note = el('p', {
       class: 'muted',
-      text: `Operation counts: every * and / a multiplication, every binary + and − an addition, a sign free.${sympy ? ` SymPy: its recursive Newton-Euler with cse for the ${sympy[2]}, every parameter a symbol, measured by the same rule.` : ''}`,
+      text: `Operation counts: mul, every * and /; add, every binary + and −; a sign is free.${sympy ? ` SymPy: its recursive Newton-Euler with cse for the ${sympy[2]}, every parameter a symbol, measured by the same rule.` : ''}`,
     });
     const toolbar = el('div', { class: 'toolbar' });
     const all = r.files;

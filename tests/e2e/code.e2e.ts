@@ -84,6 +84,12 @@ describe('the Code panel', () => {
     expect(
       await page.locator('.code-file[data-file="robot-recursion.txt"] code').textContent(),
     ).toContain('tau6 = ');
+    // a narrow screen: the panel fits
+    await page.setViewportSize({ width: 390, height: 844 });
+    await expect
+      .poll(() => page.evaluate(() => document.documentElement.scrollWidth - window.innerWidth))
+      .toBeLessThanOrEqual(1);
+    await page.setViewportSize({ width: 1440, height: 1000 });
     // an invalid cell: no stale code, a message; fixed, the code comes back
     await page.fill('#f-links-1-alpha', 'foo(3)');
     await expect
