@@ -74,6 +74,9 @@ export function handleRequest(
     return;
   }
   if (req.type !== 'derive') return;
+  // generic geometry: the simulation runs on the recursion, which is ready long before
+  // the closed form (if that fits its budget at all)
+  let early: DynamicsSpec | undefined;
   try {
     const parsed = parseRobot(req.robot);
     if (!parsed.ok) throw new RobotConfigError(parsed.errors);
@@ -88,9 +91,6 @@ export function handleRequest(
         post({ v, id: req.id, type: 'progress', stage: e.stage, fraction: e.fraction });
       },
     };
-    // generic geometry: the simulation runs on the recursion, which is ready long before
-    // the closed form (if that fits its budget at all)
-    let early: DynamicsSpec | undefined;
     if (hasGenericAngles(parsed.robot)) {
       try {
         early = recursionSpec(parsed.robot);
@@ -122,7 +122,7 @@ export function handleRequest(
     let dynamics: { ok: true; spec: DynamicsSpec } | undefined;
     if (e instanceof TermBudgetExceeded) {
       try {
-        dynamics = { ok: true, spec: recursionSpec(parseRobotOrThrow(req.robot)) };
+        dynamics = { ok: true, spec: early ?? recursionSpec(parseRobotOrThrow(req.robot)) };
       } catch {
         dynamics = undefined; // a symbol without a number: nothing to simulate
       }
