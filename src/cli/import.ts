@@ -4,12 +4,12 @@
  * Prints the serial chain of a URDF as a dynagen robot (robot/urdf/urdf-import.ts) on
  * standard output; what it merged or locked goes to standard error as notes.
  */
-import { readFileSync, statSync } from 'node:fs';
 import type { Vec3n } from '../numeric/numeric-robot';
 import { importUrdf } from '../robot/urdf/urdf-import';
 import { MAX_URDF_BYTES, UrdfError } from '../robot/urdf/urdf-model';
 import { parseArgs } from './args';
 import { CliError } from './errors';
+import { readText } from './io';
 import type { Io } from './main';
 
 export function runImport(argv: readonly string[], io: Io): void {
@@ -30,18 +30,7 @@ export function runImport(argv: readonly string[], io: Io): void {
       );
     gravity = xs as Vec3n;
   }
-  let text: string;
-  try {
-    if (statSync(path).size > MAX_URDF_BYTES)
-      throw new CliError(`${path}: file is larger than ${MAX_URDF_BYTES} bytes`);
-    text = readFileSync(path, 'utf8');
-  } catch (e) {
-    if (e instanceof CliError) throw e;
-    const code = (e as NodeJS.ErrnoException).code;
-    throw new CliError(
-      `${path}: cannot read file (${code === 'ENOENT' ? 'no such file' : (code ?? (e as Error).message)})`,
-    );
-  }
+  const text = readText(path, MAX_URDF_BYTES);
   let result;
   try {
     result = importUrdf(text, {

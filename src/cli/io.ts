@@ -1,18 +1,17 @@
 /** Reading the command line's input files, with errors that name the file and field. */
-import { readFileSync } from 'node:fs';
+import { readFileSync, statSync } from 'node:fs';
 import { parseRobot } from '../robot/parse';
 import { RobotConfigError, type ConfigError, type RobotModel } from '../robot/types';
 import { CliError } from './errors';
 
 export const MAX_INPUT_BYTES = 20 * 1024 * 1024;
 
-export function readJson(path: string): unknown {
-  let text: string;
+/** A file's text, or a CliError naming it (missing, a directory, unreadable, too large). */
+export function readText(path: string, maxBytes = MAX_INPUT_BYTES): string {
   try {
-    const buf = readFileSync(path);
-    if (buf.length > MAX_INPUT_BYTES)
-      throw new CliError(`${path}: file is larger than ${MAX_INPUT_BYTES} bytes`);
-    text = buf.toString('utf8');
+    if (statSync(path).size > maxBytes)
+      throw new CliError(`${path}: file is larger than ${maxBytes} bytes`);
+    return readFileSync(path, 'utf8');
   } catch (e) {
     if (e instanceof CliError) throw e;
     const code = (e as NodeJS.ErrnoException).code;
@@ -26,6 +25,10 @@ export function readJson(path: string): unknown {
             : (e as Error).message;
     throw new CliError(`${path}: cannot read file (${why})`);
   }
+}
+
+export function readJson(path: string): unknown {
+  const text = readText(path);
   try {
     return JSON.parse(text);
   } catch (e) {
