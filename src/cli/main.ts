@@ -2,10 +2,10 @@
  * dynagen command line.
  *
  *   dynagen derive ROBOT.json [--format text|latex|json|compact|compact-latex]
-      [--method energy|lagrange-euler] [--max-terms N]
+ *       [--method energy|lagrange-euler] [--max-terms N]
  *   dynagen eval ROBOT.json STATES.json [--method symbolic|recursion|newton-euler] [--max-terms N]
  *   dynagen url ROBOT.json [--base URL]    the shareable fragment #r=1.<base64url>
- *   dynagen codegen ROBOT.json --lang c|python|matlab|js   the equations as code (codegen.ts)
+ *   dynagen simulate, codegen, import, export: see USAGE
  *
  * Bad input prints one line naming the file and field to standard error and exits 2.
  */
@@ -32,7 +32,7 @@ import { parseStates } from './states';
 
 export const USAGE = `usage:
   dynagen derive ROBOT.json [--format text|latex|json|compact|compact-latex]
-      [--method energy|lagrange-euler]
+      [--method energy|lagrange-euler] [--max-terms N]
   dynagen eval ROBOT.json STATES.json [--method symbolic|recursion|newton-euler] [--max-terms N]
   dynagen url ROBOT.json [--base https://host/path/]
   dynagen simulate ROBOT.json [--q0 0.1,0.2,...] [--qd0 ...] [--t 2] [--dt 1e-3]
