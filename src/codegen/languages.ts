@@ -90,6 +90,9 @@ const zeroBased = (call: (fn: string, a: string) => string): Syntax => ({
   temp: (k) => `t${k}`,
 });
 
+/** JavaScript expressions: q[i], Math.sin(x) (the JS module and the simulation's recursion). */
+export const JS_SYNTAX: Syntax = zeroBased((fn, a) => `Math.${fn}(${a})`);
+
 /** C99 (and C++): void NAME_f(inputs…, const double *p, double *out). */
 export function cCode(g: GeneratedFunctions, o: CodeOptions): GeneratedFile[] {
   const N = o.name;
@@ -228,7 +231,7 @@ export function matlabCode(g: GeneratedFunctions, o: CodeOptions): GeneratedFile
 
 /** JavaScript: an ES module on Float64Arrays (any array-like in), and its .d.ts. */
 export function jsCode(g: GeneratedFunctions, o: CodeOptions): GeneratedFile[] {
-  const syntax = zeroBased((fn, a) => `Math.${fn}(${a})`);
+  const syntax = JS_SYNTAX;
   const n = g.n;
   const head = header(g, o, ' *').replace(/^ \*/, '/**');
   const js = [

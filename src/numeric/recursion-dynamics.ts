@@ -6,10 +6,9 @@
  * straight-line JavaScript function (numbers and indices only, like compile.ts), and
  * forward dynamics solves M q̈ = τ − C q̇ − G by Cholesky.
  */
-import { Dag, type Node } from '../codegen/dag';
+import { generatedFunctions } from '../codegen/functions';
+import { JS_SYNTAX } from '../codegen/languages';
 import { potentialEnergy } from '../codegen/potential';
-import { rne } from '../codegen/rne';
-import { robotNodes } from '../codegen/robot-nodes';
 import { straightLine } from '../codegen/straight-line';
 import { substituteValues } from '../robot/substitute-values';
 import type { RobotModel } from '../robot/types';
@@ -24,33 +23,12 @@ export interface RecursionSpec {
 }
 
 export function recursionSpec(model: RobotModel): RecursionSpec {
-  const numeric = substituteValues(model);
-  const dag = new Dag();
-  const robot = robotNodes(dag, numeric);
-  const n = robot.links.length;
-  const vec = (a: 'q' | 'qd') => Array.from({ length: n }, (_, i) => dag.input(a, i));
-  const q = vec('q');
-  const zeros = new Array(n).fill(dag.zero);
-  const M: Node[] = [];
-  for (let k = 0; k < n; k++) {
-    const col = rne(dag, robot, {
-      q,
-      qd: zeros,
-      qdd: zeros.map((z, i) => (i === k ? dag.one : z)),
-      gravity: false,
-    });
-    for (let i = 0; i < n; i++) M[i * n + k] = col[i]!;
-  }
-  const G = rne(dag, robot, { q, qd: zeros, qdd: zeros, gravity: true });
-  const Cqd = rne(dag, robot, { q, qd: vec('qd'), qdd: zeros, gravity: false });
-  const V = potentialEnergy(dag, robot, q);
-  const roots = [...M, ...G, ...Cqd, V];
-  const code = straightLine(roots, {
-    input: (a, i) => `${a}[${i}]`,
-    constant: (x) => String(x),
-    call: (fn, a) => `Math.${fn}(${a})`,
-    temp: (k) => `t${k}`,
-  });
+  const g = generatedFunctions(substituteValues(model), ['M', 'G', 'Cqd']);
+  const n = g.n;
+  const q = Array.from({ length: n }, (_, i) => g.dag.input('q', i));
+  const V = potentialEnergy(g.dag, g.robot, q);
+  const roots = [...g.outputs.M, ...g.outputs.G, ...g.outputs.Cqd, V];
+  const code = straightLine(roots, JS_SYNTAX);
   const out = code.results.map((e, k) => {
     if (k < n * n) return `M[${k}] = ${e};`;
     if (k < n * n + n) return `G[${k - n * n}] = ${e};`;
