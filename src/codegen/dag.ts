@@ -12,7 +12,7 @@
  * Operation count (the issue's rule): each `mul` and `div` node is one multiplication,
  * each `add` node one addition (a − b is add(a, neg b)); `neg` is free; sin and cos apart.
  */
-import { SNAP_TOLERANCE } from '../robot/to-poly';
+import { quarterTurns } from '../robot/to-poly';
 
 export type InputArray = 'q' | 'qd' | 'qdd' | 'tau' | 'p';
 
@@ -120,7 +120,7 @@ export class Dag {
     return this.intern(`/${a.id},${b.id}`, (id) => ({ id, op: 'div', a, b }));
   }
 
-  /** sin, cos of a constant are folded, exactly at multiples of π/2 (within SNAP_TOLERANCE). */
+  /** sin, cos of a constant are folded, exactly at multiples of π/2 (quarterTurns). */
   sin(a: Node): Node {
     if (a.op === 'const') return this.constant(snappedSin(a.value));
     if (a.op === 'neg') return this.neg(this.sin(a.a));
@@ -169,15 +169,10 @@ function order(a: Node, b: Node): [Node, Node] {
   return a.id <= b.id ? [a, b] : [b, a];
 }
 
-const QUARTER = Math.PI / 2;
-
-/** sin x, exactly 0, ±1 where x is within SNAP_TOLERANCE (relative) of a multiple of π/2. */
+/** sin x, exactly 0, ±1 at a quarter turn (quarterTurns). */
 function snappedSin(x: number): number {
-  const k = Math.round(x / QUARTER);
-  if (Math.abs(x - k * QUARTER) <= SNAP_TOLERANCE * Math.max(1, Math.abs(x))) {
-    return [0, 1, 0, -1][((k % 4) + 4) % 4]!;
-  }
-  return Math.sin(x);
+  const k = quarterTurns(x);
+  return k === undefined ? Math.sin(x) : [0, 1, 0, -1][((k % 4) + 4) % 4]!;
 }
 
 /** The nodes reachable from `roots`, children before parents. */

@@ -15,7 +15,7 @@
  * Cross products of the form ω × (ω × x) are written (ω·x) ω − (ω·ω) x, so that ω·ω is
  * computed once per link for all its uses.
  */
-import { SNAP_TOLERANCE } from '../robot/to-poly';
+import { quarterTurns } from '../robot/to-poly';
 import type { Dag, Node } from './dag';
 import type { LinkNodes, RobotNodes, Vec3 } from './robot-nodes';
 
@@ -166,11 +166,8 @@ export function jointTrig(dag: Dag, l: LinkNodes, q: Node): { sinT: Node; cosT: 
   const th0 = l.theta;
   if (th0.op === 'const') {
     // θ0 a multiple of π/2: sin(q + kπ/2), cos(q + kπ/2) from sin q, cos q by signs
-    const k = Math.round(th0.value / (Math.PI / 2));
-    if (
-      Math.abs(th0.value - (k * Math.PI) / 2) <=
-      SNAP_TOLERANCE * Math.max(1, Math.abs(th0.value))
-    ) {
+    const k = quarterTurns(th0.value);
+    if (k !== undefined) {
       const s = dag.sin(q);
       const c = dag.cos(q);
       const turns = [

@@ -10,7 +10,7 @@ import { substituteValues } from '../robot/substitute-values';
 import { TermBudgetExceeded } from '../cas/term-budget';
 import { evaluateExpr } from '../robot/evaluate-expr';
 import { freeSymbols, type ExprNode } from '../robot/expr';
-import { SNAP_TOLERANCE } from '../robot/to-poly';
+import { quarterTurns } from '../robot/to-poly';
 import type { RobotModel } from '../robot/types';
 import { compilePolys, generateSource, type PolyGroups } from './compile';
 import {
@@ -123,15 +123,11 @@ export function simulationSpec(
 }
 
 /**
- * A twist α or offset θ that is a symbol, or a number farther than SNAP_TOLERANCE from a
- * multiple of π/2 (where the closed form's exact sines and cosines grow without end).
+ * A twist α or offset θ that is a symbol, or a number that is not a quarter turn
+ * (quarterTurns): there the closed form's exact sines and cosines grow without end.
  */
 export function hasGenericAngles(model: RobotModel): boolean {
-  const quarterTurn = (e: ExprNode) => {
-    if (freeSymbols(e).size > 0) return false;
-    const x = evaluateExpr(e, model.values);
-    const k = Math.round(x / (Math.PI / 2));
-    return Math.abs(x - (k * Math.PI) / 2) <= SNAP_TOLERANCE * Math.max(1, Math.abs(x));
-  };
+  const quarterTurn = (e: ExprNode) =>
+    freeSymbols(e).size === 0 && quarterTurns(evaluateExpr(e, model.values)) !== undefined;
   return model.links.some((l) => !quarterTurn(l.alpha.expr) || !quarterTurn(l.theta.expr));
 }

@@ -36,6 +36,17 @@ const MAX_POWER = 12;
  */
 export const SNAP_TOLERANCE = 1e-10;
 
+/**
+ * k when x is within SNAP_TOLERANCE (relative to max(1, |x|)) of k·π/2, else undefined:
+ * the quarter-turn test of the generated code and of the simulation's choice of equations.
+ */
+export function quarterTurns(x: number): number | undefined {
+  const k = Math.round(x / (Math.PI / 2));
+  return Math.abs(x - (k * Math.PI) / 2) <= SNAP_TOLERANCE * Math.max(1, Math.abs(x))
+    ? k
+    : undefined;
+}
+
 export function toPoly(e: ExprNode): Poly {
   switch (e.k) {
     case 'num': {
