@@ -8,7 +8,7 @@
 import { symbolLatex } from '../cas/names';
 import type { RobotModel } from '../robot/types';
 import type { Node } from './dag';
-import { generatedFunctions } from './functions';
+import { generatedFunctions, type GeneratedFunctions } from './functions';
 import { straightLine, type Syntax } from './straight-line';
 
 export interface CompactLine {
@@ -31,7 +31,11 @@ function number(x: number): string {
 }
 
 export function compactForm(model: RobotModel): CompactLine[] {
-  const g = generatedFunctions(model, ['tau']);
+  return compactLines(generatedFunctions(model, ['tau']));
+}
+
+/** The compact form of functions already built (τ among them). */
+export function compactLines(g: GeneratedFunctions): CompactLine[] {
   const { dag } = g;
   const params = g.robot.params;
   const trigName = (node: Node): string | undefined =>

@@ -4,7 +4,7 @@
  * panel, the library).
  */
 import type { RobotModel } from '../robot/types';
-import { compactForm, compactLatexDocument, compactText, type CompactLine } from './compact';
+import { compactLatexDocument, compactLines, compactText, type CompactLine } from './compact';
 import type { OpCount } from './dag';
 import { FUNCTION_NAMES, generatedFunctions, type FunctionName } from './functions';
 import { functionCounts, generateFiles, type GeneratedFile, type Language } from './languages';
@@ -37,8 +37,8 @@ export function generateCode(model: RobotModel, options: CodegenOptions): Genera
   if (!CODE_NAME.test(name))
     throw new RangeError(`name "${name}" must be a letter then letters, digits or _ (at most 40)`);
   if (options.lang === 'compact') {
-    const lines = compactForm(model);
     const g = generatedFunctions(model, ['tau']);
+    const lines = compactLines(g);
     return {
       files: [
         { name: `${name}-recursion.txt`, content: compactText(model, lines) },
