@@ -272,10 +272,11 @@ function start(): void {
   });
   /** A URDF file, imported in the page: its robot loads like an example; notes show. */
   const openUrdf = async (file: File, tip?: string) => {
-    const { importUrdf } = await import('../robot/urdf/urdf-import');
+    const { importUrdf, MAX_URDF_BYTES } = await import('../robot/urdf/urdf-import');
     let result;
     try {
-      if (file.size > 5 * 1024 * 1024) throw new Error('the file is larger than 5 MB');
+      if (file.size > MAX_URDF_BYTES)
+        throw new Error(`the file is larger than ${MAX_URDF_BYTES / 1024 / 1024} MB`);
       result = importUrdf(await file.text(), tip ? { tip } : {});
     } catch (e) {
       const tips = (e as { tips?: readonly string[] }).tips;

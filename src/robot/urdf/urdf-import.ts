@@ -20,6 +20,8 @@ import type { Mat3n, Vec3n } from '../../numeric/numeric-robot';
 import { MAX_LINKS } from '../parse';
 import { readUrdf, UrdfError, type UrdfJoint, type UrdfPose, type UrdfRobot } from './urdf-model';
 
+export { MAX_URDF_BYTES } from './urdf-model';
+
 export interface ImportOptions {
   readonly tip?: string;
   readonly base?: string;
