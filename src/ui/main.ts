@@ -42,9 +42,8 @@ const STAGE_LABEL: Record<string, string> = {
 function connectSimulation(host: HTMLElement) {
   let panel: SimPanel | undefined;
   let doc: RobotDoc | undefined;
-  let result: DeriveResult | undefined;
-  let failed: string | undefined;
-  let pendingSpec: DynamicsSpec | undefined;
+  /** the latest equations to simulate, or why there are none */
+  let dynamics: { spec: DynamicsSpec } | { why: string } | undefined;
   const apply = () => {
     if (!panel) return;
     if (doc) {
@@ -53,18 +52,10 @@ function connectSimulation(host: HTMLElement) {
       panel.setDynamics(undefined, 'the equations are being derived…');
       doc = undefined;
     }
-    if (result) {
-      if (result.dynamics.ok) panel.setDynamics(result.dynamics.spec);
-      else panel.setDynamics(undefined, result.dynamics.error.message);
-      result = undefined;
-    }
-    if (failed) {
-      panel.setDynamics(undefined, failed);
-      failed = undefined;
-    }
-    if (pendingSpec) {
-      panel.setDynamics(pendingSpec);
-      pendingSpec = undefined;
+    if (dynamics) {
+      if ('spec' in dynamics) panel.setDynamics(dynamics.spec);
+      else panel.setDynamics(undefined, dynamics.why);
+      dynamics = undefined;
     }
   };
   host.textContent = 'Loading the 3-D view…';
@@ -83,23 +74,21 @@ function connectSimulation(host: HTMLElement) {
   return {
     onDocChange(d: RobotDoc): void {
       doc = d;
-      result = undefined;
-      failed = undefined;
-      pendingSpec = undefined;
+      dynamics = undefined;
       apply();
     },
     onDerived(r: DeriveResult): void {
-      result = r;
+      dynamics = r.dynamics.ok ? { spec: r.dynamics.spec } : { why: r.dynamics.error.message };
       apply();
     },
     /** Equations to simulate without a derivation to show (the Newton-Euler recursion). */
     onSpec(spec: DynamicsSpec): void {
-      pendingSpec = spec;
+      dynamics = { spec };
       apply();
     },
     /** The derivation ended without equations to simulate. */
     onFailed(why: string): void {
-      failed = why;
+      dynamics = { why };
       apply();
     },
   };
