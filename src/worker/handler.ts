@@ -12,8 +12,8 @@ import { buildReport } from '../dynamics/report';
 import { hasGenericAngles, simulationSpec } from '../numeric/dynamics-spec';
 import type { DynamicsSpec } from '../numeric/compiled-dynamics';
 import { recursionSpec } from '../numeric/recursion-dynamics';
-import { parseRobot, parseRobotOrThrow } from '../robot/parse';
-import { RobotConfigError } from '../robot/types';
+import { parseRobotOrThrow } from '../robot/parse';
+import { RobotConfigError, type RobotModel } from '../robot/types';
 import {
   PROTOCOL_VERSION,
   type ErrorData,
@@ -49,10 +49,9 @@ export function handleRequest(
   const v = PROTOCOL_VERSION;
   if (req.type === 'codegen') {
     try {
-      const parsed = parseRobot(req.robot);
-      if (!parsed.ok) throw new RobotConfigError(parsed.errors);
+      const robot = parseRobotOrThrow(req.robot);
       const t0 = performance.now();
-      const code = generateCode(parsed.robot, {
+      const code = generateCode(robot, {
         lang: req.lang,
         name: req.name,
         functions: req.functions,
@@ -77,9 +76,9 @@ export function handleRequest(
   // generic geometry: the simulation runs on the recursion, which is ready long before
   // the closed form (if that fits its budget at all)
   let early: DynamicsSpec | undefined;
+  let robot: RobotModel | undefined;
   try {
-    const parsed = parseRobot(req.robot);
-    if (!parsed.ok) throw new RobotConfigError(parsed.errors);
+    robot = parseRobotOrThrow(req.robot);
     let last = -1;
     const control: RunControl = {
       isCancelled,
@@ -91,22 +90,22 @@ export function handleRequest(
         post({ v, id: req.id, type: 'progress', stage: e.stage, fraction: e.fraction });
       },
     };
-    if (hasGenericAngles(parsed.robot)) {
+    if (hasGenericAngles(robot)) {
       try {
-        early = recursionSpec(parsed.robot);
+        early = recursionSpec(robot);
         post({ v, id: req.id, type: 'dynamics', spec: early });
       } catch {
         early = undefined; // a symbol without a number: said with the result
       }
     }
     const t0 = performance.now();
-    const d = derive(parsed.robot, { method: req.method, ...control });
+    const d = derive(robot, { method: req.method, ...control });
     const t1 = performance.now();
     const report = buildReport(d, control);
     const t2 = performance.now();
     let dynamics: Extract<WorkerResponse, { type: 'result' }>['dynamics'];
     try {
-      dynamics = { ok: true, spec: early ?? simulationSpec(parsed.robot) };
+      dynamics = { ok: true, spec: early ?? simulationSpec(robot) };
     } catch (e) {
       dynamics = { ok: false, error: errorData(e) };
     }
@@ -120,9 +119,9 @@ export function handleRequest(
     });
   } catch (e) {
     let dynamics: { ok: true; spec: DynamicsSpec } | undefined;
-    if (e instanceof TermBudgetExceeded) {
+    if (e instanceof TermBudgetExceeded && robot) {
       try {
-        dynamics = { ok: true, spec: early ?? recursionSpec(parseRobotOrThrow(req.robot)) };
+        dynamics = { ok: true, spec: early ?? recursionSpec(robot) };
       } catch {
         dynamics = undefined; // a symbol without a number: nothing to simulate
       }
