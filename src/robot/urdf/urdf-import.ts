@@ -133,7 +133,10 @@ function length(x: number): number {
   return Math.abs(x) < 1e-12 ? 0 : Number(x.toPrecision(12));
 }
 
-function anyPerpendicular(u: Vec3n): Vec3n {
+/** A unit vector ⟂ u: `hint` made perpendicular to u if it can be, else any. */
+function perpendicular(u: Vec3n, hint?: Vec3n): Vec3n {
+  const h = hint ? sub(hint, scale(u, dot(hint, u))) : ([0, 0, 0] as Vec3n);
+  if (norm(h) > 1e-9) return unit(h);
   const e: Vec3n = Math.abs(u[0]) < 0.9 ? [1, 0, 0] : [0, 1, 0];
   return unit(sub(e, scale(u, dot(e, u))));
 }
@@ -289,8 +292,7 @@ export function importUrdf(text: string, options: ImportOptions = {}): ImportRes
     const Q = i === 0 ? p : add(O[i - 1]!, scale(X[i - 1]!, A[i - 1]!));
     if (i === n - 1) {
       O.push(Q);
-      const prev = i > 0 ? sub(X[i - 1]!, scale(u, dot(X[i - 1]!, u))) : ([0, 0, 0] as Vec3n);
-      X.push(norm(prev) > 1e-9 ? unit(prev) : anyPerpendicular(u));
+      X.push(perpendicular(u, X[i - 1]));
       A.push(0);
       break;
     }
@@ -311,8 +313,7 @@ export function importUrdf(text: string, options: ImportOptions = {}): ImportRes
       const perp = sub(r, scale(u, dot(r, u)));
       if (norm(perp) > 1e-12) x = unit(perp);
       else {
-        const prev = i > 0 ? sub(X[i - 1]!, scale(u, dot(X[i - 1]!, u))) : ([0, 0, 0] as Vec3n);
-        x = norm(prev) > 1e-9 ? unit(prev) : anyPerpendicular(u);
+        x = perpendicular(u, X[i - 1]);
       }
     }
     O.push(o);
