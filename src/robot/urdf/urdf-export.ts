@@ -15,6 +15,7 @@
  */
 import { numericRobot, type Mat3n, type Vec3n } from '../../numeric/numeric-robot';
 import type { RobotModel } from '../types';
+import { matMul, matVec, rotX, rotZ, sub, transpose } from './mat3';
 
 const f = (x: number) => (Math.abs(x) < 1e-15 ? '0' : String(x));
 const v3 = (v: readonly number[]) => v.map(f).join(' ');
@@ -28,21 +29,6 @@ function rpyOf(R: Mat3n): Vec3n {
   }
   return [Math.atan2(R[2][1], R[2][2]), pitch, Math.atan2(R[1][0], R[0][0])];
 }
-
-const rotX = (a: number): Mat3n => [
-  [1, 0, 0],
-  [0, Math.cos(a), -Math.sin(a)],
-  [0, Math.sin(a), Math.cos(a)],
-];
-const rotZ = (t: number): Mat3n => [
-  [Math.cos(t), -Math.sin(t), 0],
-  [Math.sin(t), Math.cos(t), 0],
-  [0, 0, 1],
-];
-const mul = (A: Mat3n, B: Mat3n): Mat3n =>
-  A.map((r) => [0, 1, 2].map((c) => r[0] * B[0][c] + r[1] * B[1][c] + r[2] * B[2][c])) as Mat3n;
-const apply = (R: Mat3n, v: Vec3n): Vec3n =>
-  [0, 1, 2].map((r) => R[r]![0]! * v[0] + R[r]![1]! * v[1] + R[r]![2]! * v[2]) as Vec3n;
 
 function escape(s: string): string {
   return s.replace(/[<>&"']/g, (c) => `&#${c.charCodeAt(0)};`);
@@ -68,7 +54,7 @@ export function exportUrdf(model: RobotModel): string {
     // URDF frame of link i, expressed in its DH frame i (to move the inertials)
     let inDh: { R: Mat3n; p: Vec3n };
     if (!standard) {
-      const R = mul(rotX(l.alpha), rotZ(l.theta));
+      const R = matMul(rotX(l.alpha), rotZ(l.theta));
       origin = { xyz: [l.a, -Math.sin(l.alpha) * l.d, Math.cos(l.alpha) * l.d], R };
       inDh = {
         R: [
@@ -81,7 +67,7 @@ export function exportUrdf(model: RobotModel): string {
     } else {
       // joint frame i: frame i−1 · Rz(θ0) Tz(d0); the previous link's Tx(a) Rx(α) goes first
       const prev = i > 0 ? robot.links[i - 1]! : undefined;
-      const R = mul(prev ? rotX(prev.alpha) : rotX(0), rotZ(l.theta));
+      const R = matMul(prev ? rotX(prev.alpha) : rotX(0), rotZ(l.theta));
       const xyz: Vec3n = prev
         ? [prev.a, -Math.sin(prev.alpha) * l.d, Math.cos(prev.alpha) * l.d]
         : [0, 0, l.d];
@@ -89,10 +75,10 @@ export function exportUrdf(model: RobotModel): string {
       // frame i = joint frame · Tx(a_i) Rx(α_i): a point x in the joint frame is
       // Rx(α)ᵀ (x − (a, 0, 0)) in frame i
       const RxT = rotX(-l.alpha);
-      inDh = { R: RxT, p: apply(RxT, [-l.a, 0, 0]) };
+      inDh = { R: RxT, p: matVec(RxT, [-l.a, 0, 0]) };
     }
-    const com = apply(transposeM(inDh.R), subV(l.com, inDh.p));
-    const I = mul(mul(transposeM(inDh.R), l.inertiaCom), inDh.R);
+    const com = matVec(transpose(inDh.R), sub(l.com, inDh.p));
+    const I = matMul(matMul(transpose(inDh.R), l.inertiaCom), inDh.R);
     const [rr, pp, yy] = rpyOf(origin.R);
     const lim = limits[i];
     out.push(
@@ -120,12 +106,4 @@ export function exportUrdf(model: RobotModel): string {
   }
   out.push('</robot>', '');
   return out.join('\n');
-}
-
-function transposeM(A: Mat3n): Mat3n {
-  return [0, 1, 2].map((r) => [A[0][r], A[1][r], A[2][r]]) as Mat3n;
-}
-
-function subV(a: Vec3n, b: Vec3n): Vec3n {
-  return [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
 }

@@ -18,6 +18,7 @@
  */
 import type { Mat3n, Vec3n } from '../../numeric/numeric-robot';
 import { MAX_LINKS } from '../parse';
+import { add, cross, dot, matMul, matVec, norm, scale, sub, transpose, unit } from './mat3';
 import { readUrdf, UrdfError, type UrdfJoint, type UrdfPose, type UrdfRobot } from './urdf-model';
 
 export { MAX_URDF_BYTES } from './urdf-model';
@@ -33,24 +34,6 @@ export interface ImportResult {
   /** what the importer did that a user should know (locked joints, merged links, damping) */
   readonly notes: readonly string[];
 }
-
-const add = (a: Vec3n, b: Vec3n): Vec3n => [a[0] + b[0], a[1] + b[1], a[2] + b[2]];
-const sub = (a: Vec3n, b: Vec3n): Vec3n => [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
-const scale = (a: Vec3n, s: number): Vec3n => [a[0] * s, a[1] * s, a[2] * s];
-const dot = (a: Vec3n, b: Vec3n) => a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-const cross = (a: Vec3n, b: Vec3n): Vec3n => [
-  a[1] * b[2] - a[2] * b[1],
-  a[2] * b[0] - a[0] * b[2],
-  a[0] * b[1] - a[1] * b[0],
-];
-const norm = (a: Vec3n) => Math.hypot(a[0], a[1], a[2]);
-const unit = (a: Vec3n) => scale(a, 1 / norm(a));
-const matVec = (R: Mat3n, v: Vec3n): Vec3n => [dot(R[0], v), dot(R[1], v), dot(R[2], v)];
-const matMul = (A: Mat3n, B: Mat3n): Mat3n =>
-  A.map((row) =>
-    [0, 1, 2].map((c) => row[0] * B[0][c] + row[1] * B[1][c] + row[2] * B[2][c]),
-  ) as Mat3n;
-const transpose = (A: Mat3n): Mat3n => [0, 1, 2].map((r) => [A[0][r], A[1][r], A[2][r]]) as Mat3n;
 
 interface Pose {
   readonly R: Mat3n;
