@@ -51,12 +51,14 @@ export function generateCode(model: RobotModel, options: CodegenOptions): Genera
   }
   const functions = options.functions ?? FUNCTION_NAMES;
   const g = generatedFunctions(model, functions);
+  const counts = functionCounts(g, functions);
   const files = generateFiles(options.lang, g, {
     name,
     robotName: model.name,
     version: options.version,
     functions,
     split: options.split,
+    counts,
   });
-  return { files, counts: functionCounts(g, functions), params: g.robot.params };
+  return { files, counts, params: g.robot.params };
 }

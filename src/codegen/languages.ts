@@ -28,6 +28,8 @@ export interface CodeOptions {
   readonly functions: readonly FunctionName[];
   /** C only: a header and a source file instead of one self-contained .c */
   readonly split?: boolean;
+  /** the operation counts of `functions` (functionCounts), for each file's header */
+  readonly counts: Readonly<Record<string, OpCount>>;
 }
 
 /** A double literal that reads back as the same double in all four languages. */
@@ -61,7 +63,7 @@ function wrapWords(text: string, width = 86): string[] {
 
 function header(g: GeneratedFunctions, o: CodeOptions, comment: string): string {
   const counts = o.functions.map((f) => {
-    const c = countOps(g.outputs[f]);
+    const c = o.counts[f]!;
     return `  ${f.padEnd(4)} ${c.mul} multiplications, ${c.add} additions, ${c.trig} sin/cos${c.sqrt ? `, ${c.sqrt} sqrt` : ''}`;
   });
   const params = g.robot.params;
