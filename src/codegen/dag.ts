@@ -14,7 +14,8 @@
  */
 import { quarterTurns } from '../robot/to-poly';
 
-export type InputArray = 'q' | 'qd' | 'qdd' | 'tau' | 'p';
+/** q, q̇, q̈, τ; p the parameters; ps the robot's own parameters where p are grouped ones */
+export type InputArray = 'q' | 'qd' | 'qdd' | 'tau' | 'p' | 'ps' | 'g';
 
 export type Node =
   | { readonly id: number; readonly op: 'const'; readonly value: number }
@@ -220,6 +221,8 @@ export interface DagInputs {
   readonly qdd?: ArrayLike<number>;
   readonly tau?: ArrayLike<number>;
   readonly p?: ArrayLike<number>;
+  readonly ps?: ArrayLike<number>;
+  readonly g?: ArrayLike<number>;
 }
 
 /** Evaluates `roots` numerically (for tests and checks; generated code is the fast path). */
@@ -262,4 +265,51 @@ export function evaluateDag(roots: readonly Node[], inputs: DagInputs): number[]
     v.set(n.id, x);
   }
   return roots.map((r) => v.get(r.id)!);
+}
+
+/**
+ * `roots` built again in `into`, each input replaced by `input(node)`: the same
+ * expressions over other inputs, folded and shared anew.
+ */
+export function rebuild(
+  into: Dag,
+  roots: readonly Node[],
+  input: (n: Extract<Node, { op: 'input' }>) => Node,
+): Node[] {
+  const made = new Map<number, Node>();
+  const get = (n: Node) => made.get(n.id)!;
+  for (const n of topological(roots)) {
+    let x: Node;
+    switch (n.op) {
+      case 'const':
+        x = into.constant(n.value);
+        break;
+      case 'input':
+        x = input(n);
+        break;
+      case 'add':
+        x = into.add(get(n.a), get(n.b));
+        break;
+      case 'mul':
+        x = into.mul(get(n.a), get(n.b));
+        break;
+      case 'div':
+        x = into.div(get(n.a), get(n.b));
+        break;
+      case 'neg':
+        x = into.neg(get(n.a));
+        break;
+      case 'sin':
+        x = into.sin(get(n.a));
+        break;
+      case 'cos':
+        x = into.cos(get(n.a));
+        break;
+      case 'sqrt':
+        x = into.sqrt(get(n.a));
+        break;
+    }
+    made.set(n.id, x);
+  }
+  return roots.map(get);
 }

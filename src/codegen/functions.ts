@@ -15,13 +15,28 @@
  * Matrices are row-major, n×n.
  */
 import type { RobotModel } from '../robot/types';
-import { Dag, type Node } from './dag';
+import { countOps, Dag, rebuild, topological, type Node } from './dag';
 import { derivative } from './derivative';
-import { rne } from './rne';
+import {
+  BODY_ENTRIES,
+  bodyEntries,
+  bodyFromEntries,
+  groupedLinks,
+  groupedRne,
+  type GroupedLink,
+} from './grouped-rne';
+import { rne, type RneInputs } from './rne';
 import { robotNodes, type RobotNodes } from './robot-nodes';
 
 export const FUNCTION_NAMES = ['tau', 'M', 'G', 'Cqd', 'C', 'fd'] as const;
 export type FunctionName = (typeof FUNCTION_NAMES)[number];
+
+/**
+ * What p holds. `standard`: the robot's own parameter symbols. `grouped`: the geometry,
+ * gravity and actuator symbols, then the grouped inertial parameters (grouped-rne.ts),
+ * which a generated `grouped(ps) → p` computes from the robot's own parameters ps.
+ */
+export type ParamMode = 'standard' | 'grouped';
 
 /** Which input arrays each function takes, in order (p always last). */
 export const FUNCTION_INPUTS: Record<FunctionName, readonly ('q' | 'qd' | 'qdd' | 'tau')[]> = {
@@ -42,20 +57,133 @@ export const FUNCTION_OUTPUT: Record<FunctionName, string> = {
   fd: 'qdd',
 };
 
+/** A grouped parameter: its name and its expression in the robot's own parameters. */
+export interface GroupedParam {
+  readonly name: string;
+  /** index in the robot's parameters when p holds one of them unchanged */
+  readonly standard?: number;
+}
+
 export interface GeneratedFunctions {
   readonly dag: Dag;
   readonly robot: RobotNodes;
   readonly n: number;
   readonly outputs: Record<FunctionName, readonly Node[]>;
+  /** the names of p, in order */
+  readonly params: readonly string[];
+  /** grouped mode: p from the robot's own parameters (inputs `ps`, named robot.params) */
+  readonly grouping?: { readonly params: readonly GroupedParam[]; readonly p: readonly Node[] };
 }
+
+export interface FunctionOptions {
+  readonly params?: ParamMode;
+  /**
+   * Only the plain recursion of rne.ts, whose intermediate quantities are named (the
+   * compact form); otherwise each function takes whichever recursion counts fewer
+   * operations.
+   */
+  readonly readable?: boolean;
+}
+
+type Dynamics = (inputs: RneInputs) => Node[];
 
 export function generatedFunctions(
   model: RobotModel,
   which: readonly FunctionName[] = FUNCTION_NAMES,
+  options: FunctionOptions = {},
 ): GeneratedFunctions {
+  if (options.params === 'grouped') return groupedFunctions(model, which);
   const dag = new Dag();
   const robot = robotNodes(dag, model);
+  const plain = build(dag, robot.links.length, which, (i) => rne(dag, robot, i));
+  if (options.readable)
+    return { dag, robot, n: robot.links.length, outputs: plain, params: robot.params };
+  const links = groupedLinks(dag, robot);
+  const grouped = build(dag, robot.links.length, which, (i) => groupedRne(dag, robot, i, links));
+  const cost = (roots: readonly Node[]) => {
+    const c = countOps(roots);
+    return c.mul + c.add;
+  };
+  const outputs = {} as Record<FunctionName, readonly Node[]>;
+  for (const f of which) outputs[f] = cost(grouped[f]) < cost(plain[f]) ? grouped[f] : plain[f];
+  return { dag, robot, n: robot.links.length, outputs, params: robot.params };
+}
+
+/** The functions over the geometry and the grouped parameters (ParamMode `grouped`). */
+function groupedFunctions(model: RobotModel, which: readonly FunctionName[]): GeneratedFunctions {
+  const work = new Dag();
+  const robot = robotNodes(work, model);
   const n = robot.links.length;
+  const expressions: Node[] = [];
+  const names: string[] = [];
+  const links: GroupedLink[] = groupedLinks(work, robot).map((l, j) => {
+    const own = bodyEntries(l.own);
+    const entries = bodyEntries(l.body).map((e, k) => {
+      if (e.op === 'const') return e;
+      names.push(`${BODY_ENTRIES[k]}${j + 1}${e === own[k] ? '' : 'R'}`);
+      expressions.push(e);
+      return work.input('g', expressions.length - 1);
+    });
+    return { ...l, body: bodyFromEntries(entries) };
+  });
+  const built = build(work, n, which, (i) => groupedRne(work, robot, i, links));
+  // p: the robot's symbols still used (geometry, gravity, Ia), then the grouped parameters
+  const usedP = new Set<number>();
+  const usedG = new Set<number>();
+  for (const x of topological(which.flatMap((f) => built[f]))) {
+    if (x.op === 'input' && x.array === 'p') usedP.add(x.index);
+    if (x.op === 'input' && x.array === 'g') usedG.add(x.index);
+  }
+  const taken = new Set(robot.params);
+  const unique = (name: string) => {
+    let s = name;
+    while (taken.has(s)) s = `${s}_`;
+    taken.add(s);
+    return s;
+  };
+  const params: GroupedParam[] = [
+    ...[...usedP].sort((a, b) => a - b).map((k) => ({ name: robot.params[k]!, standard: k })),
+    ...[...usedG].sort((a, b) => a - b).map((k) => ({ name: unique(names[k]!) })),
+  ];
+  const gIndex = [...usedG].sort((a, b) => a - b);
+  const pIndex = new Map<string, number>();
+  params.forEach((p, i) => {
+    if (p.standard !== undefined) pIndex.set(`p${p.standard}`, i);
+  });
+  gIndex.forEach((k, i) => pIndex.set(`g${k}`, usedP.size + i));
+  const dag = new Dag();
+  const outputs = {} as Record<FunctionName, readonly Node[]>;
+  for (const f of which)
+    outputs[f] = rebuild(dag, built[f], (x) =>
+      x.array === 'p' || x.array === 'g'
+        ? dag.input('p', pIndex.get(`${x.array}${x.index}`)!)
+        : dag.input(x.array, x.index),
+    );
+  const fromStandard = rebuild(
+    dag,
+    [
+      ...params.filter((p) => p.standard !== undefined).map((p) => work.input('p', p.standard!)),
+      ...gIndex.map((k) => expressions[k]!),
+    ],
+    (x) => dag.input('ps', x.index),
+  );
+  return {
+    dag,
+    robot,
+    n,
+    outputs,
+    params: params.map((p) => p.name),
+    grouping: { params, p: fromStandard },
+  };
+}
+
+/** The functions from one recursion `dyn` (τ = dyn(q, q̇, q̈) with or without gravity). */
+function build(
+  dag: Dag,
+  n: number,
+  which: readonly FunctionName[],
+  dyn: Dynamics,
+): Record<FunctionName, readonly Node[]> {
   const vec = (a: 'q' | 'qd' | 'qdd' | 'tau') =>
     Array.from({ length: n }, (_, i) => dag.input(a, i));
   const zeros = new Array<Node>(n).fill(dag.zero);
@@ -66,18 +194,17 @@ export function generatedFunctions(
     const M: Node[] = new Array<Node>(n * n);
     for (let k = 0; k < n; k++) {
       const e = zeros.map((z, i) => (i === k ? dag.one : z));
-      const col = rne(dag, robot, { q, qd: zeros, qdd: e, gravity: false });
+      const col = dyn({ q, qd: zeros, qdd: e, gravity: false });
       // symmetric: the lower triangle from the columns, mirrored
       for (let i = k; i < n; i++) M[i * n + k] = M[k * n + i] = col[i]!;
     }
     return M;
   };
   const need = new Set(which);
-  if (need.has('tau')) outputs.tau = rne(dag, robot, { q, qd, qdd: vec('qdd'), gravity: true });
+  if (need.has('tau')) outputs.tau = dyn({ q, qd, qdd: vec('qdd'), gravity: true });
   if (need.has('M') || need.has('fd')) outputs.M = massMatrix();
-  if (need.has('G')) outputs.G = rne(dag, robot, { q, qd: zeros, qdd: zeros, gravity: true });
-  if (need.has('Cqd') || need.has('C'))
-    outputs.Cqd = rne(dag, robot, { q, qd, qdd: zeros, gravity: false });
+  if (need.has('G')) outputs.G = dyn({ q, qd: zeros, qdd: zeros, gravity: true });
+  if (need.has('Cqd') || need.has('C')) outputs.Cqd = dyn({ q, qd, qdd: zeros, gravity: false });
   if (need.has('C')) {
     const half = dag.constant(0.5);
     const C: Node[] = new Array<Node>(n * n);
@@ -88,7 +215,7 @@ export function generatedFunctions(
     outputs.C = C;
   }
   if (need.has('fd')) {
-    const bias = rne(dag, robot, { q, qd, qdd: zeros, gravity: true });
+    const bias = dyn({ q, qd, qdd: zeros, gravity: true });
     const tau = vec('tau');
     outputs.fd = ldltSolve(
       dag,
@@ -97,7 +224,7 @@ export function generatedFunctions(
     );
   }
   for (const k of Object.keys(outputs) as FunctionName[]) if (!need.has(k)) delete outputs[k];
-  return { dag, robot, n, outputs };
+  return outputs;
 }
 
 /**
