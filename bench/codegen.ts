@@ -18,27 +18,36 @@ import { parseRobotOrThrow } from '../src/robot/parse';
 import { SYMPY_CASES } from '../tests/helpers/sympy-robots';
 
 export function codegenCounts(): string[] {
+  const others = FUNCTION_NAMES.filter((f) => f !== 'tau');
   const out = [
     'generated code: operations (mul / add) per function, every parameter a symbol, gravity [gx, gy, gz]',
-    `  ${'robot'.padEnd(36)} ${'SymPy tau'.padStart(10)} ${'tau'.padStart(10)} ${'ratio'.padStart(11)}  ${FUNCTION_NAMES.filter(
-      (f) => f !== 'tau',
-    )
+    `  ${'robot, p'.padEnd(46)} ${'SymPy tau'.padStart(10)} ${'tau'.padStart(10)} ${'ratio'.padStart(11)}  ${[
+      ...others,
+      'grouped',
+    ]
       .map((f) => f.padStart(11))
       .join(' ')}`,
   ];
   for (const c of SYMPY_CASES) {
-    const g = generatedFunctions(parseRobotOrThrow(c.doc));
-    const k = (f: (typeof FUNCTION_NAMES)[number]) => countOps(g.outputs[f]);
-    const tau = k('tau');
-    out.push(
-      `  ${c.label.padEnd(36)} ${`${c.sympy[0]}/${c.sympy[1]}`.padStart(10)} ${`${tau.mul}/${tau.add}`.padStart(10)} ${`${(tau.mul / c.sympy[0]).toFixed(2)}/${(tau.add / c.sympy[1]).toFixed(2)}`.padStart(11)}  ${FUNCTION_NAMES.filter(
-        (f) => f !== 'tau',
-      )
-        .map((f) => `${k(f).mul}/${k(f).add}`.padStart(11))
-        .join(' ')}`,
-    );
+    for (const params of ['standard', 'grouped'] as const) {
+      const g = generatedFunctions(parseRobotOrThrow(c.doc), FUNCTION_NAMES, { params });
+      const k = (f: (typeof FUNCTION_NAMES)[number]) => countOps(g.outputs[f]);
+      const tau = k('tau');
+      const grouping = g.grouping ? countOps(g.grouping.p) : undefined;
+      out.push(
+        `  ${`${c.label}, ${params}`.padEnd(46)} ${`${c.sympy[0]}/${c.sympy[1]}`.padStart(10)} ${`${tau.mul}/${tau.add}`.padStart(10)} ${`${(tau.mul / c.sympy[0]).toFixed(2)}/${(tau.add / c.sympy[1]).toFixed(2)}`.padStart(11)}  ${[
+          ...others.map((f) => `${k(f).mul}/${k(f).add}`),
+          grouping ? `${grouping.mul}/${grouping.add}` : '-',
+        ]
+          .map((x) => x.padStart(11))
+          .join(' ')}`,
+      );
+    }
   }
-  out.push('  (target: tau at most 0.8x SymPy in both)');
+  out.push(
+    '  (target: tau at most 0.8x SymPy in both; "grouped": p holds the grouped inertial parameters,',
+    '   which the generated grouped(ps) computes once from the robot parameters at the cost shown)',
+  );
   return out;
 }
 

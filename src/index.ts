@@ -74,7 +74,7 @@ export type { CodegenOptions, CodeLanguage, GeneratedCode } from './codegen/gene
 export { compactForm } from './codegen/compact';
 export type { CompactLine } from './codegen/compact';
 export { FUNCTION_NAMES } from './codegen/functions';
-export type { FunctionName } from './codegen/functions';
+export type { FunctionName, ParamMode } from './codegen/functions';
 export type { OpCount } from './codegen/dag';
 export { importUrdf } from './robot/urdf/urdf-import';
 export type { ImportOptions, ImportResult } from './robot/urdf/urdf-import';

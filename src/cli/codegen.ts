@@ -1,11 +1,12 @@
 /**
  * dynagen codegen ROBOT.json --lang c|python|matlab|js [--name NAME]
- *     [--functions tau,M,G,Cqd,C,fd] [--out DIR] [--count]
+ *     [--functions tau,M,G,Cqd,C,fd] [--params standard|grouped] [--out DIR] [--count]
  *
  * Without --out the code goes to standard output: one self-contained C file, one Python
  * module, the JavaScript module, or the MATLAB function files one after the other (each
  * under a `% file: NAME_f.m` line; --out writes them as files). --count prints the
- * operation counts of the functions as JSON instead.
+ * operation counts of the functions as JSON instead. --params grouped: p holds the grouped
+ * inertial parameters (functions.ts), and a `grouped` function computes them.
  */
 import { mkdirSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
@@ -37,6 +38,7 @@ export function runCodegen(argv: readonly string[], io: Io): void {
     functions: 'value',
     out: 'value',
     count: 'flag',
+    params: 'value',
   });
   if (positional.length !== 1) throw new CliError('codegen takes one robot file');
   if (!options.has('lang') && !options.has('count'))
@@ -48,11 +50,17 @@ export function runCodegen(argv: readonly string[], io: Io): void {
       `--name must be a letter then letters, digits or _ (at most 40), not "${name}"`,
     );
   const functions = functionList(options.get('functions'));
+  const params = choice(
+    'params',
+    options.get('params'),
+    ['standard', 'grouped'] as const,
+    'standard',
+  );
   const path = positional[0]!;
   const robot = readRobot(path);
   const out = options.get('out');
   const code = withRobotFile(path, () =>
-    generateCode(robot, { lang, name, functions, split: out !== undefined, version }),
+    generateCode(robot, { lang, name, functions, params, split: out !== undefined, version }),
   );
   if (options.has('count')) {
     io.out(JSON.stringify(code.counts, null, 1) + '\n');

@@ -31,7 +31,7 @@ function number(x: number): string {
 }
 
 export function compactForm(model: RobotModel): CompactLine[] {
-  return compactLines(generatedFunctions(model, ['tau']));
+  return compactLines(generatedFunctions(model, ['tau'], { readable: true }));
 }
 
 /** The compact form of functions already built (τ among them). */

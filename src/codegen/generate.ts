@@ -6,7 +6,7 @@
 import type { RobotModel } from '../robot/types';
 import { compactLatexDocument, compactLines, compactText, type CompactLine } from './compact';
 import type { OpCount } from './dag';
-import { FUNCTION_NAMES, generatedFunctions, type FunctionName } from './functions';
+import { FUNCTION_NAMES, generatedFunctions, type FunctionName, type ParamMode } from './functions';
 import { functionCounts, generateFiles, type GeneratedFile, type Language } from './languages';
 
 export type CodeLanguage = Language | 'compact';
@@ -19,6 +19,8 @@ export interface CodegenOptions {
   readonly functions?: readonly FunctionName[];
   /** C: NAME.h and NAME.c instead of one self-contained NAME.c */
   readonly split?: boolean;
+  /** what p holds (functions.ts): the robot's own symbols (default), or grouped parameters */
+  readonly params?: ParamMode;
   readonly version: string;
 }
 
@@ -37,7 +39,7 @@ export function generateCode(model: RobotModel, options: CodegenOptions): Genera
   if (!CODE_NAME.test(name))
     throw new RangeError(`name "${name}" must be a letter then letters, digits or _ (at most 40)`);
   if (options.lang === 'compact') {
-    const g = generatedFunctions(model, ['tau']);
+    const g = generatedFunctions(model, ['tau'], { readable: true });
     const lines = compactLines(g);
     return {
       files: [
@@ -45,12 +47,12 @@ export function generateCode(model: RobotModel, options: CodegenOptions): Genera
         { name: `${name}-recursion.tex`, content: compactLatexDocument(model, lines) },
       ],
       counts: functionCounts(g, ['tau']),
-      params: g.robot.params,
+      params: g.params,
       lines,
     };
   }
   const functions = options.functions ?? FUNCTION_NAMES;
-  const g = generatedFunctions(model, functions);
+  const g = generatedFunctions(model, functions, { params: options.params });
   const counts = functionCounts(g, functions);
   const files = generateFiles(options.lang, g, {
     name,
@@ -60,5 +62,5 @@ export function generateCode(model: RobotModel, options: CodegenOptions): Genera
     split: options.split,
     counts,
   });
-  return { files, counts, params: g.robot.params };
+  return { files, counts, params: g.params };
 }

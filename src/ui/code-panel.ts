@@ -5,7 +5,7 @@
  * for the arms they were measured on; copy, and download (a .zip for several files).
  */
 import { strToU8, zipSync } from 'fflate';
-import type { FunctionName } from '../codegen/functions';
+import type { FunctionName, ParamMode } from '../codegen/functions';
 import type { CodeLanguage } from '../codegen/generate';
 import {
   browserWorkerFactory,
@@ -57,6 +57,7 @@ export class CodePanel {
   private robot: unknown;
   private robotName = '';
   private readonly lang: HTMLSelectElement;
+  private readonly params: HTMLSelectElement;
   private readonly boxes = new Map<FunctionName, HTMLInputElement>();
   private readonly output: HTMLElement;
   private readonly status: HTMLElement;
@@ -73,6 +74,15 @@ export class CodePanel {
       this.boxes.set(f, box);
       fns.append(el('label', { for: box.id }, box, ` ${label}`));
     }
+    this.params = el('select', { id: 'code-params', 'aria-label': 'Parameters p' });
+    this.params.append(
+      el('option', { value: 'standard', text: "the robot's parameters" }),
+      el('option', {
+        value: 'grouped',
+        text: 'grouped inertial parameters (fewest operations; grouped(ps) computes them)',
+      }),
+    );
+    this.params.addEventListener('change', () => void this.generate());
     const generate = el('button', { type: 'button', id: 'code-generate', text: 'Generate' });
     generate.addEventListener('click', () => void this.generate());
     this.lang.addEventListener('change', () => void this.generate());
@@ -92,6 +102,8 @@ export class CodePanel {
         { class: 'code-controls' },
         el('label', { for: 'code-lang', text: 'Language ' }),
         this.lang,
+        el('label', { for: 'code-params', text: ' p holds ' }),
+        this.params,
         generate,
         this.status,
       ),
@@ -136,7 +148,13 @@ export class CodePanel {
     this.generated = true;
     let r: CodeResult;
     try {
-      r = await this.client.codegen(this.robot, lang, functions, 'robot');
+      r = await this.client.codegen(
+        this.robot,
+        lang,
+        functions,
+        'robot',
+        this.params.value as ParamMode,
+      );
     } catch (e) {
       if (e instanceof DerivationError && e.data.code === 'cancelled') return;
       this.status.textContent = `Cannot generate: ${(e as Error).message}`;
@@ -146,6 +164,7 @@ export class CodePanel {
     this.status.textContent = `generated in ${r.ms.toFixed(0)} ms`;
     this.show(r, lang);
     this.details.dataset.generated = lang;
+    this.details.dataset.params = this.params.value;
   }
 
   private show(r: CodeResult, lang: CodeLanguage): void {
@@ -174,9 +193,13 @@ export class CodePanel {
         ),
       );
     }
+    const grouped =
+      'grouped' in r.counts
+        ? ' p holds the grouped inertial parameters; the row "grouped" is what computing them from the robot\'s parameters costs, once per parameter set.'
+        : '';
     const note = el('p', {
       class: 'muted',
-      text: `Operation counts: mul, every * and /; add, every binary + and −; a sign is free.${sympy ? ` SymPy: its recursive Newton-Euler with cse for the ${sympy[2]}, every parameter a symbol, measured by the same rule.` : ''}`,
+      text: `Operation counts: mul, every * and /; add, every binary + and −; a sign is free.${sympy ? ` SymPy: its recursive Newton-Euler with cse for the ${sympy[2]}, every parameter a symbol, measured by the same rule.` : ''}${grouped}`,
     });
     const toolbar = el('div', { class: 'toolbar' });
     const all = r.files;

@@ -6,7 +6,7 @@
  */
 import type { Method } from '../dynamics/derive';
 import { handleRequest } from './handler';
-import type { FunctionName } from '../codegen/functions';
+import type { FunctionName, ParamMode } from '../codegen/functions';
 import type { DynamicsSpec } from '../numeric/compiled-dynamics';
 import type { CodeLanguage } from '../codegen/generate';
 import {
@@ -79,9 +79,10 @@ export class DerivationClient {
     lang: CodeLanguage,
     functions: readonly FunctionName[],
     name: string,
+    params: ParamMode = 'standard',
   ): Promise<CodeResult> {
     return this.send(
-      { v: PROTOCOL_VERSION, id: 0, type: 'codegen', robot, lang, functions, name },
+      { v: PROTOCOL_VERSION, id: 0, type: 'codegen', robot, lang, functions, name, params },
       {},
     ) as Promise<CodeResult>;
   }

@@ -55,6 +55,7 @@ export function handleRequest(
         lang: req.lang,
         name: req.name,
         functions: req.functions,
+        params: req.params === 'grouped' ? 'grouped' : 'standard',
         split: true,
         version,
       });

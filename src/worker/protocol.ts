@@ -7,7 +7,7 @@ import type { Stage } from '../dynamics/progress';
 import type { DerivationReport } from '../dynamics/report';
 import type { DynamicsSpec } from '../numeric/compiled-dynamics';
 import type { OpCount } from '../codegen/dag';
-import type { FunctionName } from '../codegen/functions';
+import type { FunctionName, ParamMode } from '../codegen/functions';
 import type { CodeLanguage } from '../codegen/generate';
 
 export const PROTOCOL_VERSION = 1;
@@ -28,6 +28,8 @@ export type WorkerRequest =
       readonly lang: CodeLanguage;
       readonly functions: readonly FunctionName[];
       readonly name: string;
+      /** what p holds; standard when absent */
+      readonly params?: ParamMode;
     }
   | { readonly v: 1; readonly id: number; readonly type: 'cancel' };
 

@@ -238,8 +238,25 @@ describe('dynagen codegen', () => {
     expect(counts.tau.mul).toBeGreaterThan(100);
     expect(counts.tau.add).toBeGreaterThan(100);
   });
+  it('--params grouped: p holds the grouped parameters, grouped(ps) computes them', () => {
+    const sym = join(EX, 'puma560-symbolic.json');
+    const std = JSON.parse(cli('codegen', sym, '--count', '--functions', 'tau').out);
+    const r = cli('codegen', sym, '--count', '--functions', 'tau', '--params', 'grouped');
+    expect(r.status).toBe(0);
+    const grouped = JSON.parse(r.out);
+    expect(Object.keys(grouped)).toEqual(['tau', 'grouped']);
+    expect(grouped.tau.mul).toBeLessThan(std.tau.mul);
+    expect(grouped.tau.add).toBeLessThan(std.tau.add);
+    const py = cli('codegen', sym, '--lang', 'python', '--params', 'grouped');
+    expect(py.out).toContain('def grouped(ps):');
+    expect(py.out).toMatch(/PARAM_NAMES = \([^)]*"ZZ1R"/);
+  });
   const bad: [string[], RegExp][] = [
     [['codegen', robot], /codegen needs --lang/],
+    [
+      ['codegen', robot, '--lang', 'c', '--params', 'base'],
+      /--params must be one of standard, grouped, not "base"/,
+    ],
     [
       ['codegen', robot, '--lang', 'fortran'],
       /--lang must be one of c, python, matlab, js, not "fortran"/,

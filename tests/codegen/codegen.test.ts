@@ -142,9 +142,15 @@ function compare(
   });
 }
 
-function generate(c: Case, lang: Language, split = false) {
-  return generateCode(c.robot, { lang, name: c.id, version: 'test', split });
+type Mode = 'standard' | 'grouped';
+
+function generate(c: Case, lang: Language, split = false, params: Mode = 'standard') {
+  return generateCode(c.robot, { lang, name: c.id, version: 'test', split, params });
 }
+
+/** Grouped parameters (p computed by the generated `grouped` from the robot's own) for all
+ * cases in JavaScript, and for every third case in C, Python and Octave. */
+const groupedToo = (k: number) => k % 3 === 0;
 
 function writeAll(sub: string, files: readonly { name: string; content: string }[]): string {
   const d = join(dir, sub);
@@ -153,14 +159,14 @@ function writeAll(sub: string, files: readonly { name: string; content: string }
   return d;
 }
 
-const cHarness = (c: Case, n: number, np: number) => `#include <stdio.h>
+const cHarness = (c: Case, n: number, np: number, grouped: boolean) => `#include <stdio.h>
 #include "${c.id}.h"
 int main(void) {
   double q[${n}], qd[${n}], qdd[${n}], tau[${n}], p[${Math.max(np, 1)}] = {0};
   double o[${n}], M[${n * n}], C[${n * n}];
   static const double values[] = {${[...c.robot.symbols.map((s) => c.robot.values[s]!), 0].join(', ')}};
   int i;
-  for (i = 0; i < ${np}; i++) p[i] = values[i];
+  ${grouped ? `${c.id}_grouped(values, p);` : `for (i = 0; i < ${np}; i++) p[i] = values[i];`}
   for (;;) {
     for (i = 0; i < ${n}; i++) if (scanf("%lf", &q[i]) != 1) return 0;
     for (i = 0; i < ${n}; i++) if (scanf("%lf", &qd[i]) != 1) return 1;
@@ -191,66 +197,74 @@ describe('generated code', () => {
     const input = harnessInput(states, refs);
     const p = c.robot.symbols.map((s) => c.robot.values[s]!);
 
-    it(`${c.id}: JavaScript`, async () => {
-      const gen = generate(c, 'js');
-      const d = writeAll(`js-${c.id}`, gen.files);
-      const m = await import(pathToFileURL(join(d, `${c.id}.js`)).href);
-      expect(m.N).toBe(n);
-      expect(m.PARAM_NAMES).toEqual(c.robot.symbols);
-      const got = states.map((s, i) => ({
-        tau: m.tau(s.q, s.qd, s.qdd, p),
-        M: m.M(s.q, p),
-        G: m.G(s.q, p),
-        Cqd: m.Cqd(s.q, s.qd, p),
-        C: m.C(s.q, s.qd, p),
-        fd: m.fd(s.q, s.qd, refs[i]!.tauIn, p),
-      }));
-      compare(got, refs, 'js');
-    });
+    for (const mode of ['standard', 'grouped'] as const)
+      it(`${c.id}: JavaScript, ${mode} parameters`, async () => {
+        const gen = generate(c, 'js', false, mode);
+        const d = writeAll(`js-${mode}-${c.id}`, gen.files);
+        const m = await import(pathToFileURL(join(d, `${c.id}.js`)).href);
+        expect(m.N).toBe(n);
+        if (mode === 'standard') expect(m.PARAM_NAMES).toEqual(c.robot.symbols);
+        else expect(m.ROBOT_PARAM_NAMES).toEqual(c.robot.symbols);
+        const pp: ArrayLike<number> = mode === 'grouped' ? m.grouped(p) : p;
+        expect(pp).toHaveLength(m.PARAM_NAMES.length);
+        const got = states.map((s, i) => ({
+          tau: m.tau(s.q, s.qd, s.qdd, pp),
+          M: m.M(s.q, pp),
+          G: m.G(s.q, pp),
+          Cqd: m.Cqd(s.q, s.qd, pp),
+          C: m.C(s.q, s.qd, pp),
+          fd: m.fd(s.q, s.qd, refs[i]!.tauIn, pp),
+        }));
+        compare(got, refs, `js ${mode}`);
+      });
 
-    it(`${c.id}: C (gcc -std=c99 and as C++, -Wall -Wextra -pedantic -Werror)`, () => {
-      const gen = generate(c, 'c', true);
-      const d = writeAll(`c-${c.id}`, gen.files);
-      writeFileSync(join(d, 'main.c'), cHarness(c, n, p.length));
-      const cc = spawnSync(
-        'gcc',
-        ['-std=c99', ...FLAGS, '-o', 'run', 'main.c', `${c.id}.c`, '-lm'],
-        {
+    const modes = (): Mode[] => (groupedToo(k) ? ['standard', 'grouped'] : ['standard']);
+    for (const mode of modes())
+      it(`${c.id}: C (gcc -std=c99 and as C++, -Wall -Wextra -pedantic -Werror), ${mode} parameters`, () => {
+        const gen = generate(c, 'c', true, mode);
+        const d = writeAll(`c-${mode}-${c.id}`, gen.files);
+        writeFileSync(join(d, 'main.c'), cHarness(c, n, gen.params.length, mode === 'grouped'));
+        const cc = spawnSync(
+          'gcc',
+          ['-std=c99', ...FLAGS, '-o', 'run', 'main.c', `${c.id}.c`, '-lm'],
+          {
+            cwd: d,
+            encoding: 'utf8',
+          },
+        );
+        expect(cc.stderr + cc.stdout).toBe('');
+        expect(cc.status).toBe(0);
+        if (k % 5 === 0) {
+          // the self-contained single file, as C++
+          const one = writeAll(`cpp-${mode}-${c.id}`, generate(c, 'c', false, mode).files);
+          const cpp = spawnSync('g++', ['-x', 'c++', ...FLAGS, '-c', `${c.id}.c`], {
+            cwd: one,
+            encoding: 'utf8',
+          });
+          expect(cpp.stderr + cpp.stdout).toBe('');
+          expect(cpp.status).toBe(0);
+        }
+        const r = spawnSync(join(d, 'run'), [], { input, encoding: 'utf8' });
+        expect(r.status).toBe(0);
+        compare(parseOutput(r.stdout, n), refs, `c ${mode}`);
+      });
+
+    for (const mode of modes())
+      it(`${c.id}: Python, ${mode} parameters`, () => {
+        const gen = generate(c, 'python', false, mode);
+        const d = writeAll(`py-${mode}-${c.id}`, gen.files);
+        const compiled = spawnSync('python3', ['-m', 'py_compile', `${c.id}.py`], {
           cwd: d,
           encoding: 'utf8',
-        },
-      );
-      expect(cc.stderr + cc.stdout).toBe('');
-      expect(cc.status).toBe(0);
-      if (k % 5 === 0) {
-        // the self-contained single file, as C++
-        const one = writeAll(`cpp-${c.id}`, generate(c, 'c').files);
-        const cpp = spawnSync('g++', ['-x', 'c++', ...FLAGS, '-c', `${c.id}.c`], {
-          cwd: one,
-          encoding: 'utf8',
         });
-        expect(cpp.stderr + cpp.stdout).toBe('');
-        expect(cpp.status).toBe(0);
-      }
-      const r = spawnSync(join(d, 'run'), [], { input, encoding: 'utf8' });
-      expect(r.status).toBe(0);
-      compare(parseOutput(r.stdout, n), refs, 'c');
-    });
-
-    it(`${c.id}: Python`, () => {
-      const gen = generate(c, 'python');
-      const d = writeAll(`py-${c.id}`, gen.files);
-      const compiled = spawnSync('python3', ['-m', 'py_compile', `${c.id}.py`], {
-        cwd: d,
-        encoding: 'utf8',
-      });
-      expect(compiled.stderr).toBe('');
-      writeFileSync(
-        join(d, 'main.py'),
-        `import sys
+        expect(compiled.stderr).toBe('');
+        writeFileSync(
+          join(d, 'main.py'),
+          `import sys
 import ${c.id} as m
 n = m.N
 p = (${[...p, ''].join(', ')})
+${mode === 'grouped' ? 'assert len(m.ROBOT_PARAM_NAMES) == len(p)\np = m.grouped(p)' : ''}
 assert len(m.PARAM_NAMES) == len(p)
 nums = [float(x) for x in sys.stdin.read().split()]
 for k in range(0, len(nums), 4 * n):
@@ -259,27 +273,34 @@ for k in range(0, len(nums), 4 * n):
         + m.Cqd(q, qd, p) + [x for row in m.C(q, qd, p) for x in row] + m.fd(q, qd, tau, p)
     print(' '.join(repr(x) for x in out))
 `,
-      );
-      const r = spawnSync('python3', ['main.py'], { cwd: d, input, encoding: 'utf8' });
-      expect(r.stderr).toBe('');
-      compare(parseOutput(r.stdout, n), refs, 'python');
-    });
+        );
+        const r = spawnSync('python3', ['main.py'], { cwd: d, input, encoding: 'utf8' });
+        expect(r.stderr).toBe('');
+        compare(parseOutput(r.stdout, n), refs, `python ${mode}`);
+      });
   });
 
   it.skipIf(!hasOctave)('MATLAB/Octave, every case in one Octave run', () => {
     const script: string[] = ['1;'];
     const expected: ReturnType<typeof references>[] = [];
-    CASES.forEach((c, k) => {
+    const runs = CASES.flatMap((c, k) =>
+      (groupedToo(k) ? (['standard', 'grouped'] as const) : (['standard'] as const)).map(
+        (mode) => ({ c, k, mode }),
+      ),
+    );
+    runs.forEach(({ c, k, mode }) => {
       const n = c.robot.links.length;
       const states = statesFor(n, 9000 + k);
       const refs = references(c.robot, states);
       expected.push(refs);
-      const d = writeAll(`m-${c.id}`, generate(c, 'matlab').files);
+      const gen = generate(c, 'matlab', false, mode);
+      const d = writeAll(`m-${mode}-${c.id}`, gen.files);
       const p = c.robot.symbols.map((s) => c.robot.values[s]!);
       script.push(
         `addpath('${d}');`,
-        `names = ${c.id}_param_names(); assert(numel(names) == ${p.length});`,
         `p = [${p.join('; ')}];`,
+        ...(mode === 'grouped' ? [`p = ${c.id}_grouped(p);`] : []),
+        `names = ${c.id}_param_names(); assert(numel(names) == ${gen.params.length}); assert(numel(p) == numel(names));`,
       );
       states.forEach((s, i) => {
         const col = (x: number[]) => `[${x.join('; ')}]`;
@@ -304,9 +325,10 @@ for k in range(0, len(nums), 4 * n):
     );
     expect(r.status, r.stderr).toBe(0);
     const blocks = r.stdout.split('END').slice(0, -1);
-    expect(blocks).toHaveLength(CASES.length);
-    blocks.forEach((b, k) =>
-      compare(parseOutput(b, CASES[k]!.robot.links.length), expected[k]!, `octave ${CASES[k]!.id}`),
-    );
+    expect(blocks).toHaveLength(runs.length);
+    blocks.forEach((b, k) => {
+      const { c, mode } = runs[k]!;
+      compare(parseOutput(b, c.robot.links.length), expected[k]!, `octave ${c.id} ${mode}`);
+    });
   });
 });

@@ -1,8 +1,11 @@
 /**
  * Operation counts of the generated τ for the arms of the SymPy measurements
  * (tests/helpers/sympy-robots.ts). Counts are deterministic, so these are exact checks,
- * not timings. The issue's target is 0.8× SymPy's multiplications and additions; what is
- * reached today (0.85-0.88× and 0.93-0.95×) is held here so that it cannot regress.
+ * not timings. The issue's target, 0.8× SymPy's multiplications and additions, is met by τ
+ * over the grouped inertial parameters (the literature's customized Newton-Euler with base
+ * parameters), the parameters computed once by the generated `grouped`; with p the robot's
+ * own symbols (each call paying for the grouping) what is reached today (0.76-0.88× and
+ * 0.93-0.95×) is held so that it cannot regress.
  */
 import { describe, expect, it } from 'vitest';
 import { countOps } from '../../src/codegen/dag';
@@ -16,6 +19,16 @@ describe('operation counts of the generated tau', () => {
       const tau = countOps(generatedFunctions(parseRobotOrThrow(c.doc), ['tau']).outputs.tau);
       expect(tau.mul).toBeLessThanOrEqual(Math.floor(0.9 * c.sympy[0]));
       expect(tau.add).toBeLessThanOrEqual(Math.floor(0.96 * c.sympy[1]));
+    });
+
+    it(`${c.label}: at most 0.8× SymPy's operations over the grouped parameters`, () => {
+      const g = generatedFunctions(parseRobotOrThrow(c.doc), ['tau'], { params: 'grouped' });
+      const tau = countOps(g.outputs.tau);
+      expect(tau.mul).toBeLessThanOrEqual(Math.floor(0.8 * c.sympy[0]));
+      expect(tau.add).toBeLessThanOrEqual(Math.floor(0.8 * c.sympy[1]));
+      // the grouping itself, once per parameter set, is a small fraction of a call
+      const grouping = countOps(g.grouping!.p);
+      expect(grouping.mul + grouping.add).toBeLessThan((tau.mul + tau.add) / 2);
     });
   }
 

@@ -1,7 +1,8 @@
 /**
  * The Code panel end to end: C for the PUMA 560 generated in the worker, highlighted,
  * counted, copied and downloaded (a .zip of robot.h and robot.c that gcc compiles); the
- * SymPy figures beside the symbolic PUMA's counts; the compact form typeset.
+ * SymPy figures beside the symbolic PUMA's counts, and under them over the grouped
+ * parameters; the compact form typeset.
  */
 import { spawnSync } from 'node:child_process';
 import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
@@ -76,6 +77,18 @@ describe('the Code panel', () => {
     await expect
       .poll(() => page.locator('tr[data-fn="tau"] td').last().textContent(), { timeout: 60_000 })
       .toBe('432 / 344');
+    // over the grouped parameters: at most 0.8× SymPy's τ, and the function that makes them
+    await page.selectOption('#code-params', 'grouped');
+    await page.waitForSelector('#code-panel[data-generated="c"][data-params="grouped"]', {
+      timeout: 60_000,
+    });
+    const cells = await page.locator('tr[data-fn="tau"] td').allTextContents();
+    expect(Number(cells[0])).toBeLessThanOrEqual(0.8 * 432);
+    expect(Number(cells[1])).toBeLessThanOrEqual(0.8 * 344);
+    expect(await page.locator('tr[data-fn="grouped"]').count()).toBe(1);
+    expect(await page.locator('.code-file[data-file="robot.h"] code').textContent()).toContain(
+      'void robot_grouped(const double *ps, double *p);',
+    );
 
     // the compact form, typeset
     await page.selectOption('#code-lang', 'compact');
