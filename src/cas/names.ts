@@ -139,6 +139,8 @@ export function varLatex(index: number, style: NameStyle, printers: Printers): s
       return `\\dot{q}_{${v.joint}}`;
     case 'qdd':
       return `\\ddot{q}_{${v.joint}}`;
+    case 'sgn':
+      return `\\operatorname{sgn}(\\dot{q}_{${v.joint}})`;
     case 'pi':
       return '\\pi';
     default:

@@ -15,6 +15,7 @@ const KIND_RANK: Record<string, number> = {
   cos: 5,
   qd: 6,
   qdd: 7,
+  sgn: 8,
 };
 
 const ranks: number[] = [];

@@ -11,11 +11,12 @@
  *   has a `partner` cosine, and the ring is reduced modulo sin² + cos² − 1 by rewriting
  *   sin² → 1 − cos², which makes every polynomial's form canonical.
  * - `q`, `qd`, `qdd`: a prismatic joint variable, a joint velocity, a joint acceleration.
+ * - `sgn`: sgn(q̇_i), the sign of a joint velocity (Coulomb friction's factor).
  * - `param`: a robot parameter symbol (`m1`, `Ixx2`, `g`).
  * - `pi`: the number π, kept exact.
  * - `atom`: an opaque constant that is not polynomial (`sqrt(2)`, `1/(L1)`), with `arg`.
  */
-export type VarKind = 'sin' | 'cos' | 'q' | 'qd' | 'qdd' | 'param' | 'pi' | 'atom';
+export type VarKind = 'sin' | 'cos' | 'q' | 'qd' | 'qdd' | 'sgn' | 'param' | 'pi' | 'atom';
 
 /** Anything that can be evaluated at a vector of variable values. */
 export interface Evaluable {
@@ -101,6 +102,11 @@ export function velocityVar(joint: number): VarInfo {
 
 export function accelerationVar(joint: number): VarInfo {
   return intern({ name: `qdd${joint}`, kind: 'qdd', joint });
+}
+
+/** sgn(q̇_i): +1, −1 or 0 with the joint velocity (Coulomb friction). */
+export function velocitySignVar(joint: number): VarInfo {
+  return intern({ name: `sign(qd${joint})`, kind: 'sgn', joint });
 }
 
 /**

@@ -15,8 +15,8 @@ import { derive, METHODS } from '../dynamics/derive';
 import { formatReport, OUTPUT_FORMATS } from '../dynamics/format-report';
 import { buildReport } from '../dynamics/report';
 import { evaluateDerivation } from '../numeric/evaluate-derivation';
-import { newtonEulerDynamics } from '../numeric/newton-euler';
-import { numericRobot } from '../numeric/numeric-robot';
+import { frictionTorque, newtonEulerDynamics } from '../numeric/newton-euler';
+import { frictionOptions, numericRobot } from '../numeric/numeric-robot';
 import { instantiate, SingularInertiaError } from '../numeric/compiled-dynamics';
 import { hasGenericAngles, simulationSpec } from '../numeric/dynamics-spec';
 import { recursionSpec } from '../numeric/recursion-dynamics';
@@ -176,8 +176,9 @@ function runSimulate(argv: readonly string[], io: Io): void {
   if (duration / dt > 1e7)
     throw new CliError(`--t / --dt is ${Math.round(duration / dt)} steps; at most 10,000,000`);
   const maxTerms = maxTermsOption(options.get('max-terms'));
-  const model = withRobotFile(positional[0]!, () =>
-    instantiate(simulationSpec(robot, { maxTerms })),
+  const [model, nr] = withRobotFile(
+    positional[0]!,
+    () => [instantiate(simulationSpec(robot, { maxTerms })), numericRobot(robot)] as const,
   );
   const trajectory = simulate(
     model,
@@ -190,7 +191,7 @@ function runSimulate(argv: readonly string[], io: Io): void {
       target: numberList('target', options.get('target'), n, 0),
       kp: numberList('kp', options.get('kp'), n, 100),
       kd: numberList('kd', options.get('kd'), n, 20),
-      friction: numberList('friction', options.get('friction'), n, 0),
+      ...frictionOptions(nr, numberList('friction', options.get('friction'), n, 0)),
     },
     duration,
     every,
@@ -232,7 +233,10 @@ function runEval(argv: readonly string[], io: Io): void {
         const G = new Float64Array(n);
         model.evaluate(s.q, s.qd!, D, Cqd, G);
         const M = Array.from({ length: n }, (_, i) => Array.from(D.subarray(i * n, i * n + n)));
-        const tau = M.map((row, i) => row.reduce((a, m, k) => a + m * s.qdd![k]!, Cqd[i]! + G[i]!));
+        const F = frictionTorque(nr, s.qd!);
+        const tau = M.map((row, i) =>
+          row.reduce((a, m, k) => a + m * s.qdd![k]!, Cqd[i]! + G[i]! + F[i]!),
+        );
         return { tau, M, G: Array.from(G), Cqd: Array.from(Cqd) };
       });
     }

@@ -70,7 +70,12 @@ export function compactLines(g: GeneratedFunctions): CompactLine[] {
             ? `\\dot{q}_{${i + 1}}`
             : `\\ddot{q}_{${i + 1}}`,
     constant: number,
-    call: (fn, a) => (fn === 'sqrt' ? `\\sqrt{${a}}` : `\\${fn}(${a})`),
+    call: (fn, a) =>
+      fn === 'sqrt'
+        ? `\\sqrt{${a}}`
+        : fn === 'sign'
+          ? `\\operatorname{sgn}(${a})`
+          : `\\${fn}(${a})`,
     temp: latexName,
     keep,
     mul: (a, b) => `${a}\\,${b}`,

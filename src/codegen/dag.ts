@@ -26,7 +26,7 @@ export type Node =
       readonly index: number;
     }
   | { readonly id: number; readonly op: 'add' | 'mul' | 'div'; readonly a: Node; readonly b: Node }
-  | { readonly id: number; readonly op: 'neg' | 'sin' | 'cos' | 'sqrt'; readonly a: Node };
+  | { readonly id: number; readonly op: 'neg' | 'sin' | 'cos' | 'sqrt' | 'sign'; readonly a: Node };
 
 /** The expressions of one generated unit, built in one Dag so that they share subexpressions. */
 export class Dag {
@@ -132,6 +132,13 @@ export class Dag {
     if (a.op === 'const') return this.constant(snappedSin(a.value + Math.PI / 2));
     if (a.op === 'neg') return this.cos(a.a);
     return this.intern(`k${a.id}`, (id) => ({ id, op: 'cos', a }));
+  }
+
+  /** sgn a: −1, 0 or 1 (Coulomb friction), counted apart like sin and cos */
+  sign(a: Node): Node {
+    if (a.op === 'const') return this.constant(Math.sign(a.value));
+    if (a.op === 'neg') return this.neg(this.sign(a.a));
+    return this.intern(`g${a.id}`, (id) => ({ id, op: 'sign', a }));
   }
 
   sqrt(a: Node): Node {
@@ -261,6 +268,9 @@ export function evaluateDag(roots: readonly Node[], inputs: DagInputs): number[]
       case 'sqrt':
         x = Math.sqrt(v.get(n.a.id)!);
         break;
+      case 'sign':
+        x = Math.sign(v.get(n.a.id)!);
+        break;
     }
     v.set(n.id, x);
   }
@@ -307,6 +317,9 @@ export function rebuild(
         break;
       case 'sqrt':
         x = into.sqrt(get(n.a));
+        break;
+      case 'sign':
+        x = into.sign(get(n.a));
         break;
     }
     made.set(n.id, x);

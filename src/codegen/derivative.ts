@@ -2,7 +2,7 @@
  * Forward-mode differentiation of DAG expressions with respect to one input node, in the
  * same Dag (so derivatives share subexpressions with what they differentiate):
  * d(a + b) = da + db, d(ab) = da·b + a·db, d(a/b) = (da − (a/b)·db)/b,
- * d sin a = cos a·da, d cos a = −sin a·da, d √a = da/(2√a).
+ * d sin a = cos a·da, d cos a = −sin a·da, d √a = da/(2√a), d sgn a = 0.
  */
 import { topological, type Dag, type Node } from './dag';
 
@@ -37,6 +37,9 @@ export function derivative(dag: Dag, roots: readonly Node[], wrt: Node): Node[] 
         break;
       case 'sqrt':
         x = dag.div(d.get(n.a.id)!, dag.mul(dag.constant(2), n));
+        break;
+      case 'sign':
+        x = dag.zero; // almost everywhere (friction's sgn q̇ in τ, never in C q̇)
         break;
     }
     d.set(n.id, x);

@@ -2,14 +2,15 @@
  * The functions that generated code provides, as DAG roots (one Dag for all, so that they
  * are built once; each is emitted and counted on its own):
  *
- *   tau(q, qd, qdd, p) = M q̈ + C q̇ + G     the Newton-Euler recursion (rne.ts)
+ *   tau(q, qd, qdd, p) = M q̈ + C q̇ + G + F  the Newton-Euler recursion (rne.ts), F the
+ *                                           friction Fv q̇ + Fc sgn q̇
  *   M(q, p)                                 column k = rne(q, 0, e_k) without gravity
  *   G(q, p)                                 rne(q, 0, 0) with gravity
  *   Cqd(q, qd, p)                           rne(q, q̇, 0) without gravity
  *   C(q, qd, p)                             ½ ∂(C q̇)/∂q̇: (C q̇)_i = Σ_jk c_ijk q̇_j q̇_k with c
  *                                           the Christoffel symbols, symmetric in j, k, so
  *                                           ∂(C q̇)_i/∂q̇_j = 2 Σ_k c_ijk q̇_k = 2 C_ij
- *   fd(q, qd, tau, p) = q̈                  M q̈ = τ − C q̇ − G solved by LDLᵀ (M is
+ *   fd(q, qd, tau, p) = q̈                  M q̈ = τ − C q̇ − G − F solved by LDLᵀ (M is
  *                                           symmetric positive definite), unrolled
  *
  * Matrices are row-major, n×n.
@@ -95,11 +96,11 @@ export function generatedFunctions(
   if (options.params === 'grouped') return groupedFunctions(model, which);
   const dag = new Dag();
   const robot = robotNodes(dag, model);
-  const plain = build(dag, robot.links.length, which, (i) => rne(dag, robot, i));
+  const plain = build(dag, robot, which, (i) => rne(dag, robot, i));
   if (options.readable)
     return { dag, robot, n: robot.links.length, outputs: plain, params: robot.params };
   const links = groupedLinks(dag, robot);
-  const grouped = build(dag, robot.links.length, which, (i) => groupedRne(dag, robot, i, links));
+  const grouped = build(dag, robot, which, (i) => groupedRne(dag, robot, i, links));
   const cost = (roots: readonly Node[]) => {
     const c = countOps(roots);
     return c.mul + c.add;
@@ -126,7 +127,7 @@ function groupedFunctions(model: RobotModel, which: readonly FunctionName[]): Ge
     });
     return { ...l, body: bodyFromEntries(entries) };
   });
-  const built = build(work, n, which, (i) => groupedRne(work, robot, i, links));
+  const built = build(work, robot, which, (i) => groupedRne(work, robot, i, links));
   // p: the robot's symbols still used (geometry, gravity, Ia), then the grouped parameters
   const usedP = new Set<number>();
   const usedG = new Set<number>();
@@ -177,13 +178,22 @@ function groupedFunctions(model: RobotModel, which: readonly FunctionName[]): Ge
   };
 }
 
-/** The functions from one recursion `dyn` (τ = dyn(q, q̇, q̈) with or without gravity). */
+/**
+ * The functions from one recursion `dyn` (τ = dyn(q, q̇, q̈) with or without gravity), the
+ * joints' friction τ_f = Fv q̇ + Fc sgn(q̇) added to τ (and so taken off in fd).
+ */
 function build(
   dag: Dag,
-  n: number,
+  robot: RobotNodes,
   which: readonly FunctionName[],
   dyn: Dynamics,
 ): Record<FunctionName, readonly Node[]> {
+  const n = robot.links.length;
+  const withFriction = (tau: readonly Node[], v: readonly Node[]) =>
+    tau.map((t, i) => {
+      const l = robot.links[i]!;
+      return dag.add(t, dag.add(dag.mul(l.viscous, v[i]!), dag.mul(l.coulomb, dag.sign(v[i]!))));
+    });
   const vec = (a: 'q' | 'qd' | 'qdd' | 'tau') =>
     Array.from({ length: n }, (_, i) => dag.input(a, i));
   const zeros = new Array<Node>(n).fill(dag.zero);
@@ -201,7 +211,8 @@ function build(
     return M;
   };
   const need = new Set(which);
-  if (need.has('tau')) outputs.tau = dyn({ q, qd, qdd: vec('qdd'), gravity: true });
+  if (need.has('tau'))
+    outputs.tau = withFriction(dyn({ q, qd, qdd: vec('qdd'), gravity: true }), qd);
   if (need.has('M') || need.has('fd')) outputs.M = massMatrix();
   if (need.has('G')) outputs.G = dyn({ q, qd: zeros, qdd: zeros, gravity: true });
   if (need.has('Cqd') || need.has('C')) outputs.Cqd = dyn({ q, qd, qdd: zeros, gravity: false });
@@ -215,7 +226,7 @@ function build(
     outputs.C = C;
   }
   if (need.has('fd')) {
-    const bias = dyn({ q, qd, qdd: zeros, gravity: true });
+    const bias = withFriction(dyn({ q, qd, qdd: zeros, gravity: true }), qd);
     const tau = vec('tau');
     outputs.fd = ldltSolve(
       dag,

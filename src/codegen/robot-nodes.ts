@@ -21,6 +21,9 @@ export interface LinkNodes {
   /** The inertia tensor about the centre of mass, axes of frame i. */
   readonly inertiaCom: Mat3;
   readonly Ia: Node;
+  /** friction: τ_f = viscous·q̇ + coulomb·sgn(q̇) */
+  readonly viscous: Node;
+  readonly coulomb: Node;
 }
 
 export interface RobotNodes {
@@ -112,6 +115,8 @@ export function robotNodes(dag: Dag, model: RobotModel): RobotNodes {
       com,
       inertiaCom: I,
       Ia: node('Ia', l.Ia.expr),
+      viscous: node('friction.viscous', l.friction.viscous.expr),
+      coulomb: node('friction.coulomb', l.friction.coulomb.expr),
     };
   });
   return {

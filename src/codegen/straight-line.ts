@@ -10,7 +10,7 @@ export interface Syntax {
   /** q[i], q(i+1), … */
   input(array: string, index: number): string;
   constant(x: number): string;
-  call(fn: 'sin' | 'cos' | 'sqrt', arg: string): string;
+  call(fn: 'sin' | 'cos' | 'sqrt' | 'sign', arg: string): string;
   /** the name of the k-th temporary, which holds `node` */
   temp(k: number, node: Node): string;
   /** a node that gets a line of its own even if used once (the compact form's named quantities) */
@@ -94,6 +94,7 @@ export function straightLine(roots: readonly Node[], syntax: Syntax): StraightLi
       case 'sin':
       case 'cos':
       case 'sqrt':
+      case 'sign':
         text = syntax.call(n.op, wrap(n.a, 0));
         prec = ATOM;
         break;

@@ -53,7 +53,9 @@ export interface Derivation {
   /** C(q, q̇) q̇ */
   readonly Cqd: readonly Poly[];
   readonly G: readonly Poly[];
-  /** τ_i = F_i */
+  /** τ_f,i = Fv_i q̇_i + Fc_i sgn(q̇_i): the joints' friction (zero without a `friction` entry) */
+  readonly friction: readonly Poly[];
+  /** τ_i = F_i = Σ_k D_ik q̈_k + (C q̇)_i + G_i + τ_f,i */
   readonly tau: readonly Poly[];
   /** Potential energy V = −Σ m_i g·p_ci (p_ci = T_0i r_i), so that G = ∂V/∂q. */
   readonly V: Poly;
@@ -104,7 +106,10 @@ function deriveUnbounded(model: RobotModel, options: DeriveOptions): Derivation 
   tick(options, 'equations', 0, 1);
   const C = coriolisMatrix(c, joints);
   const Cqd = coriolisVector(C, joints);
-  const tau = jointTorques(D, Cqd, G, joints);
+  const friction = robot.links.map((l, i) =>
+    l.friction.viscous.mul(joints[i]!.qd).add(l.friction.coulomb.mul(joints[i]!.sgn)),
+  );
+  const tau = jointTorques(D, Cqd, G, joints).map((t, i) => t.add(friction[i]!));
   const V = potentialEnergy(robot, T0);
   tick(options, 'equations', 1, 1);
   return {
@@ -119,6 +124,7 @@ function deriveUnbounded(model: RobotModel, options: DeriveOptions): Derivation 
     C,
     Cqd,
     G,
+    friction,
     tau,
     V,
   };

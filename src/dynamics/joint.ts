@@ -5,7 +5,13 @@
  */
 import { Poly } from '../cas/poly';
 import { offsetAngleText } from '../cas/names';
-import { accelerationVar, jointVar, trigPair, velocityVar } from '../cas/variables';
+import {
+  accelerationVar,
+  jointVar,
+  trigPair,
+  velocitySignVar,
+  velocityVar,
+} from '../cas/variables';
 import type { JointType } from '../robot/types';
 import type { Trig } from '../robot/to-poly';
 
@@ -18,19 +24,22 @@ export interface JointSymbols {
   readonly q?: Poly;
   readonly qd: Poly;
   readonly qdd: Poly;
+  /** sgn(q̇_i) (Coulomb friction) */
+  readonly sgn: Poly;
   /** Variable index ↦ its derivative with respect to q_i. */
   readonly dRules: ReadonlyMap<number, Poly>;
   /** Variable index ↦ its derivative with respect to q̇_i (q̇_i ↦ 1). */
   readonly dVelocityRules: ReadonlyMap<number, Poly>;
   /** Indices of the variables that carry q_i (s_i, c_i or q_i). */
   readonly positionVars: readonly number[];
-  /** Value-vector slots: sine and cosine (revolute) or q (prismatic), q̇, q̈ (−1 if absent). */
+  /** Value-vector slots: sine and cosine (revolute) or q (prismatic), q̇, q̈, sgn q̇ (−1 if absent). */
   readonly slots: {
     readonly sin: number;
     readonly cos: number;
     readonly q: number;
     readonly qd: number;
     readonly qdd: number;
+    readonly sgn: number;
   };
   /**
    * A revolute joint whose DH θ has a constant part θ0 that is not a multiple of π/2 uses
@@ -53,6 +62,8 @@ export function jointSymbols(
   const qddVar = accelerationVar(joint);
   const qd = Poly.variable(qdVar);
   const qdd = Poly.variable(qddVar);
+  const sgnVar = velocitySignVar(joint);
+  const sgn = Poly.variable(sgnVar);
   const dVelocityRules = new Map([[qdVar.index, Poly.ONE]]);
   if (type === 'R') {
     const { sin, cos } = offset
@@ -66,13 +77,21 @@ export function jointSymbols(
       trig: { cos: c, sin: s },
       qd,
       qdd,
+      sgn,
       dRules: new Map([
         [sin.index, c],
         [cos.index, s.neg()],
       ]),
       dVelocityRules,
       positionVars: [sin.index, cos.index],
-      slots: { sin: sin.index, cos: cos.index, q: -1, qd: qdVar.index, qdd: qddVar.index },
+      slots: {
+        sin: sin.index,
+        cos: cos.index,
+        q: -1,
+        qd: qdVar.index,
+        qdd: qddVar.index,
+        sgn: sgnVar.index,
+      },
       ...(offset ? { offset: offset.poly } : {}),
     };
   }
@@ -83,10 +102,18 @@ export function jointSymbols(
     q: Poly.variable(qv),
     qd,
     qdd,
+    sgn,
     dRules: new Map([[qv.index, Poly.ONE]]),
     dVelocityRules,
     positionVars: [qv.index],
-    slots: { sin: -1, cos: -1, q: qv.index, qd: qdVar.index, qdd: qddVar.index },
+    slots: {
+      sin: -1,
+      cos: -1,
+      q: qv.index,
+      qd: qdVar.index,
+      qdd: qddVar.index,
+      sgn: sgnVar.index,
+    },
   };
 }
 

@@ -49,7 +49,7 @@ export function latexDocument(r: DerivationReport): string {
     '\\begin{document}',
     `\\section*{${escapeTextMode(r.name || 'Robot')}: equations of motion}`,
     `${r.n} joints (${r.jointTypes}), ${r.convention} DH, inertia about the ${r.inertiaFrame === 'com' ? 'centre of mass' : 'frame origin'}, derived by the ${r.method} route.`,
-    '$\\tau = D(q)\\ddot q + C(q,\\dot q)\\dot q + G(q)$; $S_i = \\sin q_i$, $C_i = \\cos q_i$.',
+    `$\\tau = D(q)\\ddot q + C(q,\\dot q)\\dot q + G(q)${r.friction ? ' + F(\\dot q)' : ''}$; $S_i = \\sin q_i$, $C_i = \\cos q_i$.`,
     '\\subsection*{Joint torques and forces}',
   );
   r.equations.forEach((e, i) => eq(`\\tau_{${i + 1}}`, `tau${i + 1}`, e));
@@ -68,6 +68,12 @@ export function latexDocument(r: DerivationReport): string {
   }
   out.push('\\subsection*{Gravity vector $G$}');
   r.G.forEach((g, i) => eq(`G_{${i + 1}}`, `G${i + 1}`, g));
+  if (r.friction) {
+    out.push(
+      '\\subsection*{Friction $F(\\dot q) = F_v \\dot q + F_c \\operatorname{sgn}(\\dot q)$}',
+    );
+    r.friction.forEach((f, i) => eq(`F_{${i + 1}}`, `F${i + 1}`, f));
+  }
   out.push('\\subsection*{Transforms $T_{0i}$}');
   r.T0.forEach((T, i) => {
     for (let row = 0; row < 3; row++) {

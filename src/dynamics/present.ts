@@ -64,7 +64,10 @@ function monomialOfVariable(p: Poly): string {
   return [...p.terms.keys()][0]!;
 }
 
-/** The display form of F_i grouped by q̈_k, q̇_j q̇_k and gravity. */
+/**
+ * The display form of F_i grouped by q̈_k, q̇_j q̇_k, gravity and friction:
+ * τ_i = Σ_k D_ik q̈_k + Σ_{j≤k} (2 − δ_jk) c_ijk q̇_j q̇_k + G_i + Fv_i q̇_i + Fc_i sgn(q̇_i)
+ */
 export function equationDisplay(d: Derivation, i: number): DExpr {
   const terms: DExpr[] = [];
   const withFactor = (coef: Poly, monomial: string, scale: Rational) => {
@@ -83,6 +86,10 @@ export function equationDisplay(d: Derivation, i: number): DExpr {
     }
   }
   if (!d.G[i]!.isZero()) terms.push(displayOf(d.G[i]!));
+  // friction: Fv_i q̇_i + Fc_i sgn(q̇_i)
+  const f = d.robot.links[i]!.friction;
+  withFactor(f.viscous, monomialOfVariable(d.joints[i]!.qd), Rational.ONE);
+  withFactor(f.coulomb, monomialOfVariable(d.joints[i]!.sgn), Rational.ONE);
   return add(terms);
 }
 

@@ -32,6 +32,8 @@ export interface DerivationReport {
   readonly christoffel: readonly (readonly (readonly Printed[])[])[];
   readonly C: readonly (readonly Printed[])[];
   readonly G: readonly Printed[];
+  /** τ_f,i = Fv_i q̇_i + Fc_i sgn(q̇_i), when some joint has friction (absent otherwise) */
+  readonly friction?: readonly Printed[];
   /** The same as `equations` (τ_i = F_i). */
   readonly tau: readonly Printed[];
   /** T_0i as 4×4 (rows). */
@@ -71,6 +73,7 @@ export function buildReport(d: Derivation, control?: RunControl): DerivationRepo
     christoffel: d.christoffel.map((ci) => ci.map((cij) => cij.map(pr))),
     C: d.C.map((row, i) => row.map((_, j) => printDisplay(coriolisEntryDisplay(d, i, j), style))),
     G: d.G.map(pr),
+    ...(d.friction.some((f) => !f.isZero()) ? { friction: d.friction.map(pr) } : {}),
     tau: equations,
     T0: d.T0.map((T) => [
       [...T.R[0], T.p[0]].map(pr),

@@ -31,6 +31,8 @@ export interface LinkPolys {
   /** Inertia tensor about the origin of frame i. */
   readonly inertiaOrigin: Mat3;
   readonly Ia: Poly;
+  /** τ_f = viscous·q̇ + coulomb·sgn(q̇) */
+  readonly friction: { readonly viscous: Poly; readonly coulomb: Poly };
 }
 
 export interface RobotPolys {
@@ -152,6 +154,10 @@ export function robotPolys(model: RobotModel): RobotPolys {
       inertiaCom,
       inertiaOrigin,
       Ia: convert(`${path}.Ia`, l.Ia, errors),
+      friction: {
+        viscous: convert(`${path}.friction.viscous`, l.friction.viscous, errors),
+        coulomb: convert(`${path}.friction.coulomb`, l.friction.coulomb, errors),
+      },
     };
   });
   const gravity = model.gravity.map((g, k) =>

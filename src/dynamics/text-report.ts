@@ -7,7 +7,7 @@ export function textReport(r: DerivationReport): string {
     `# ${r.name || 'robot'}: ${r.n} joints (${r.jointTypes}), ${r.convention} DH, inertia about the ${r.inertiaFrame}`,
   );
   lines.push(
-    `# tau = D(q) qdd + C(q, qd) qd + G(q); S1 = sin(q1), C1 = cos(q1); route: ${r.method}; ${r.terms} terms`,
+    `# tau = D(q) qdd + C(q, qd) qd + G(q)${r.friction ? ' + F(qd)' : ''}; S1 = sin(q1), C1 = cos(q1); route: ${r.method}; ${r.terms} terms`,
   );
   lines.push('', '## Equations of motion');
   r.equations.forEach((e, i) => lines.push(`tau${i + 1} = ${e.text}`));
@@ -25,6 +25,10 @@ export function textReport(r: DerivationReport): string {
   }
   lines.push('', '## Gravity vector G');
   r.G.forEach((g, i) => lines.push(`G${i + 1} = ${g.text}`));
+  if (r.friction) {
+    lines.push('', '## Friction F(qd) = Fv qd + Fc sign(qd)');
+    r.friction.forEach((f, i) => lines.push(`F${i + 1} = ${f.text}`));
+  }
   lines.push('', `## Transform T0${r.n} (rows)`);
   for (const row of r.T0[r.n - 1]!) lines.push(`[ ${row.map((x) => x.text).join(', ')} ]`);
   return lines.join('\n') + '\n';

@@ -42,7 +42,14 @@ export interface ClosedFormSpec {
   readonly source: string;
   /** The value vector with every parameter and derived constant filled in. */
   readonly values: readonly number[];
-  readonly slots: readonly { sin: number; cos: number; q: number; qd: number; qdd: number }[];
+  readonly slots: readonly {
+    sin: number;
+    cos: number;
+    q: number;
+    qd: number;
+    qdd: number;
+    sgn: number;
+  }[];
   readonly offsets: readonly number[];
   /** [k, i, j] (i ≤ j) of each ∂D_ij/∂q_k that is not identically zero, in output order. */
   readonly dDEntries: readonly DerivativeEntry[];

@@ -159,7 +159,7 @@ export interface DynamicsAtState {
   Cqd: number[];
 }
 
-/** τ, M (by columns), G and C q̇ by Newton-Euler. */
+/** τ (friction included), M (by columns), G and C q̇ by Newton-Euler. */
 export function newtonEulerDynamics(
   robot: NumericRobot,
   q: readonly number[],
@@ -177,6 +177,12 @@ export function newtonEulerDynamics(
     const col = rnea(robot, q, zero, e, false);
     for (let i = 0; i < n; i++) M[i]![k] = col[i]!;
   }
-  const tau = rnea(robot, q, qd, qdd, true);
+  const F = frictionTorque(robot, qd);
+  const tau = rnea(robot, q, qd, qdd, true).map((t, i) => t + F[i]!);
   return { tau, M, G, Cqd };
+}
+
+/** τ_f,i = Fv_i q̇_i + Fc_i sgn(q̇_i), the joints' friction (part of τ, not of C q̇). */
+export function frictionTorque(robot: NumericRobot, qd: ArrayLike<number>): number[] {
+  return robot.links.map((l, i) => l.viscous * qd[i]! + l.coulomb * Math.sign(qd[i]!));
 }

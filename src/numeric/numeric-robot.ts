@@ -19,6 +19,9 @@ export interface NumericLink {
   /** Inertia tensor about the COM, axes of frame i. */
   readonly inertiaCom: Mat3n;
   readonly Ia: number;
+  /** friction: τ_f = viscous·q̇ + coulomb·sgn(q̇) */
+  readonly viscous: number;
+  readonly coulomb: number;
 }
 
 export interface NumericRobot {
@@ -69,11 +72,27 @@ export function numericRobot(model: RobotModel): NumericRobot {
       com,
       inertiaCom: I,
       Ia: num(`${p}.Ia`, l.Ia),
+      viscous: num(`${p}.friction.viscous`, l.friction.viscous),
+      coulomb: num(`${p}.friction.coulomb`, l.friction.coulomb),
     };
   });
   const gravity = model.gravity.map((g, k) => num(`gravity[${k}]`, g)) as Vec3n;
   if (errors.length > 0) throw new RobotConfigError(dedupe(errors));
   return { convention: model.convention, links, gravity };
+}
+
+/**
+ * The simulation's friction options: the robot's viscous friction plus `extraViscous` (the
+ * user's), and its Coulomb friction (numeric/simulate.ts smooths it).
+ */
+export function frictionOptions(
+  robot: NumericRobot,
+  extraViscous: readonly number[] = [],
+): { friction: number[]; coulomb: number[] } {
+  return {
+    friction: robot.links.map((l, i) => l.viscous + (extraViscous[i] ?? 0)),
+    coulomb: robot.links.map((l) => l.coulomb),
+  };
 }
 
 function dedupe(errors: ConfigError[]): ConfigError[] {

@@ -7,7 +7,11 @@
  * Numerical Integration, I.1.2): first order, but its energy error stays bounded.
  *
  * Torque modes: `zero` (free motion), `gravity` (τ = G(q): the arm floats), `pd`
- * (τ = Kp (q* − q) − Kd q̇ + G(q)); optional viscous friction subtracts b_i q̇_i.
+ * (τ = Kp (q* − q) − Kd q̇ + G(q)). Friction (the robot's own, plus any viscous friction the
+ * user adds) subtracts Fv_i q̇_i + Fc_i tanh(q̇_i / v_s): Coulomb friction's sgn q̇ smoothed
+ * over v_s (COULOMB_SPEED, 0.01 rad/s or m/s), so that a fixed-step integrator can cross
+ * q̇ = 0 (the step Fc would chatter there); a joint held still by gravity alone creeps
+ * at |q̇| ≲ v_s·|τ|/Fc instead of sticking.
  */
 import type { ForwardModel } from './forward-model';
 
@@ -20,6 +24,8 @@ export interface SimulationOptions {
   readonly integrator: Integrator;
   /** Viscous friction per joint (N·m·s/rad or N·s/m); default 0. */
   readonly friction?: readonly number[];
+  /** Coulomb friction per joint (N·m or N), smoothed over COULOMB_SPEED; default 0. */
+  readonly coulomb?: readonly number[];
   /** PD gains and target for `pd`. */
   readonly kp?: readonly number[];
   readonly kd?: readonly number[];
@@ -27,6 +33,9 @@ export interface SimulationOptions {
   /** Speeds above this (rad/s or m/s) stop the simulation as a blow-up; default 1e3. */
   readonly maxSpeed?: number;
 }
+
+/** v_s of the smoothed Coulomb friction Fc tanh(q̇ / v_s) (rad/s or m/s). */
+export const COULOMB_SPEED = 0.01;
 
 export class SimulationError extends Error {
   override readonly name = 'SimulationError';
@@ -89,6 +98,9 @@ export class Simulator {
       }
     }
     if (o.friction) for (let i = 0; i < n; i++) out[i] = out[i]! - (o.friction[i] ?? 0) * qd[i]!;
+    if (o.coulomb)
+      for (let i = 0; i < n; i++)
+        out[i] = out[i]! - (o.coulomb[i] ?? 0) * Math.tanh(qd[i]! / COULOMB_SPEED);
   }
 
   private accel(q: ArrayLike<number>, qd: ArrayLike<number>, qdd: Float64Array): void {

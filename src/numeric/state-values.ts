@@ -67,6 +67,7 @@ export function setJointValues(
     } else values[s.q] = q;
     values[s.qd] = state.qd ? state.qd[k]! : 0;
     values[s.qdd] = state.qdd ? state.qdd[k]! : 0;
+    if (s.sgn >= 0) values[s.sgn] = state.qd ? Math.sign(state.qd[k]!) : 0;
   }
 }
 

@@ -5,6 +5,7 @@
 import { freeSymbols, RESERVED_NAME, SYMBOL_NAME } from './expr';
 import { ExpressionError, parseExpression } from './mathjs-adapter';
 import {
+  FRICTION_KEYS,
   INERTIA_KEYS,
   RobotConfigError,
   type ConfigError,
@@ -35,6 +36,7 @@ const LINK_KEYS = new Set([
   'com',
   'inertia',
   'Ia',
+  'friction',
   'limits',
   'name',
 ]);
@@ -148,6 +150,18 @@ export function parseRobot(input: unknown): ParseResult {
       const inertia = Object.fromEntries(
         INERTIA_KEYS.map((k) => [k, param(`${p}.inertia.${k}`, own(inRec, k), '0')]),
       ) as unknown as InertiaParams;
+      const frictionRaw = own(raw, 'friction');
+      if (frictionRaw !== undefined && !isRecord(frictionRaw))
+        err(`${p}.friction`, 'must be an object { "viscous": …, "coulomb": … }');
+      const frRec = isRecord(frictionRaw) ? frictionRaw : {};
+      for (const k of Object.keys(frRec)) {
+        if (!(FRICTION_KEYS as readonly string[]).includes(k))
+          err(`${p}.friction.${k}`, 'unknown field (viscous or coulomb)');
+      }
+      const friction = {
+        viscous: param(`${p}.friction.viscous`, own(frRec, 'viscous'), '0'),
+        coulomb: param(`${p}.friction.coulomb`, own(frRec, 'coulomb'), '0'),
+      };
       const limitsRaw = own(raw, 'limits');
       let limits: [number, number] | undefined;
       if (limitsRaw !== undefined) {
@@ -170,6 +184,7 @@ export function parseRobot(input: unknown): ParseResult {
         com: vector3(`${p}.com`, own(raw, 'com'), ['0', '0', '0']),
         inertia,
         Ia: param(`${p}.Ia`, own(raw, 'Ia'), '0'),
+        friction,
         ...(limits ? { limits } : {}),
       });
     });
@@ -185,6 +200,8 @@ export function parseRobot(input: unknown): ParseResult {
       l.alpha,
       l.mass,
       l.Ia,
+      l.friction.viscous,
+      l.friction.coulomb,
       ...l.com,
       ...Object.values(l.inertia),
     ]) {

@@ -56,6 +56,10 @@ export function substituteValues(model: RobotModel): RobotModel {
         Object.entries(l.inertia).map(([k, v]) => [k, p(v, `${base}.inertia.${k}`)]),
       ) as unknown as LinkModel['inertia'],
       Ia: p(l.Ia, `${base}.Ia`),
+      friction: {
+        viscous: p(l.friction.viscous, `${base}.friction.viscous`),
+        coulomb: p(l.friction.coulomb, `${base}.friction.coulomb`),
+      },
     };
   });
   const gravity = model.gravity.map((g, k) =>

@@ -26,6 +26,15 @@ export interface InertiaParams {
 
 export const INERTIA_KEYS = ['xx', 'yy', 'zz', 'xy', 'xz', 'yz'] as const;
 
+export interface FrictionParams {
+  /** Fv: N·m·s/rad (revolute) or N·s/m (prismatic) */
+  readonly viscous: Param;
+  /** Fc: N·m or N */
+  readonly coulomb: Param;
+}
+
+export const FRICTION_KEYS = ['viscous', 'coulomb'] as const;
+
 export interface LinkModel {
   readonly type: JointType;
   /** DH row. For `modified`, alpha and a are α_{i−1} and a_{i−1} (Craig). */
@@ -39,6 +48,11 @@ export interface LinkModel {
   readonly inertia: InertiaParams;
   /** Actuator inertia reflected to the joint. */
   readonly Ia: Param;
+  /**
+   * Joint friction, τ_f = viscous·q̇ + coulomb·sgn(q̇), part of the joint's torque
+   * (both 0 when the file gives none).
+   */
+  readonly friction: FrictionParams;
   /** Optional joint limits [lower, upper] (rad or m), for sliders and the view. */
   readonly limits?: readonly [number, number];
 }

@@ -18,6 +18,8 @@ export interface LinkDoc {
   com: [string, string, string];
   inertia: Record<(typeof INERTIA_KEYS)[number], string>;
   Ia: string;
+  /** absent when both are 0 (so a robot without friction keeps its short document) */
+  friction?: { viscous: string; coulomb: string };
   limits?: [number, number];
 }
 
@@ -42,7 +44,12 @@ export const LINK_FIELDS: readonly (readonly [string, string])[] = [
   ['com[2]', 'COM z'],
   ...INERTIA_KEYS.map((k) => [`inertia.${k}`, `I${k}`] as const),
   ['Ia', 'Ia'],
+  ['friction.viscous', 'Fv'],
+  ['friction.coulomb', 'Fc'],
 ];
+
+const isRecord = (x: unknown): x is Record<string, unknown> =>
+  typeof x === 'object' && x !== null && !Array.isArray(x);
 
 const str = (x: unknown, fallback = '0'): string =>
   typeof x === 'number' ? String(x) : typeof x === 'string' ? x : fallback;
@@ -64,6 +71,9 @@ export function toRobotDoc(raw: Record<string, unknown>): RobotDoc {
         INERTIA_KEYS.map((k) => [k, str(inertia[k])]),
       ) as LinkDoc['inertia'],
       Ia: str(l.Ia),
+      ...(isRecord(l.friction)
+        ? { friction: { viscous: str(l.friction.viscous), coulomb: str(l.friction.coulomb) } }
+        : {}),
       ...(Array.isArray(l.limits)
         ? { limits: [Number(l.limits[0]), Number(l.limits[1])] as [number, number] }
         : {}),
@@ -103,6 +113,8 @@ export function getLinkField(link: LinkDoc, field: string): string {
   const m = /^com\[(\d)\]$/.exec(field);
   if (m) return link.com[Number(m[1])]!;
   if (field.startsWith('inertia.')) return link.inertia[field.slice(8) as keyof LinkDoc['inertia']];
+  if (field === 'friction.viscous') return link.friction?.viscous ?? '0';
+  if (field === 'friction.coulomb') return link.friction?.coulomb ?? '0';
   return (link as unknown as Record<string, string>)[field]!;
 }
 
@@ -111,7 +123,12 @@ export function setLinkField(link: LinkDoc, field: string, value: string): void 
   if (m) link.com[Number(m[1])] = value;
   else if (field.startsWith('inertia.'))
     link.inertia[field.slice(8) as keyof LinkDoc['inertia']] = value;
-  else (link as unknown as Record<string, string>)[field] = value;
+  else if (field === 'friction.viscous' || field === 'friction.coulomb') {
+    const f = { viscous: '0', coulomb: '0', ...link.friction };
+    f[field === 'friction.viscous' ? 'viscous' : 'coulomb'] = value;
+    if (f.viscous.trim() === '0' && f.coulomb.trim() === '0') delete link.friction;
+    else link.friction = f;
+  } else (link as unknown as Record<string, string>)[field] = value;
 }
 
 export function addLink(doc: RobotDoc, at = doc.links.length): RobotDoc {

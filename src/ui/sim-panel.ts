@@ -7,7 +7,7 @@
  * its drift. Bad numbers stop the simulation with a message; the page keeps working.
  */
 import type { DynamicsSpec } from '../numeric/compiled-dynamics';
-import { numericRobot, type NumericRobot } from '../numeric/numeric-robot';
+import { frictionOptions, numericRobot, type NumericRobot } from '../numeric/numeric-robot';
 import type { Integrator, TorqueMode } from '../numeric/simulate';
 import { RobotConfigError, type RobotModel } from '../robot/types';
 import { el } from './dom';
@@ -305,7 +305,8 @@ export class SimPanel {
       dt: PHYSICS_DT,
       torque: this.els.torque.value as TorqueMode,
       integrator: this.els.integrator.value as Integrator,
-      friction,
+      // the robot's own friction (its `friction` entries) plus what the field adds
+      ...(this.robot ? frictionOptions(this.robot, friction) : { friction, coulomb: [] }),
       kp,
       kd,
       target,
@@ -320,7 +321,7 @@ export class SimPanel {
     const o = this.options();
     if (!o || !this.started) return;
     this.client.send({ type: 'options', options: o });
-    this.conservative = o.torque === 'zero' && o.friction.every((b) => b === 0);
+    this.conservative = isConservative(o);
   }
 
   /** Starts a run in the worker from the sliders' q and the initial q̇, unless one is going. */
@@ -336,7 +337,7 @@ export class SimPanel {
     const qd0 = this.list(this.els.qd0, 'initial q̇');
     if (!o || !qd0) return false;
     this.runSeq = this.client.send({ type: 'start', q0: Array.from(this.q), qd0, options: o });
-    this.conservative = o.torque === 'zero' && o.friction.every((b) => b === 0);
+    this.conservative = isConservative(o);
     this.started = true;
     this.message('');
     this.qPlot.clear(this.q.length);
@@ -506,4 +507,13 @@ function selectEl(
   for (const [v, t] of options) s.append(el('option', { value: v, text: t }));
   s.value = value;
   return s;
+}
+
+/** τ = 0 and no friction at all: the energy should stay constant. */
+function isConservative(o: {
+  torque: TorqueMode;
+  friction: readonly number[];
+  coulomb: readonly number[];
+}): boolean {
+  return o.torque === 'zero' && [...o.friction, ...o.coulomb].every((b) => b === 0);
 }

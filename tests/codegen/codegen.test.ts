@@ -61,6 +61,7 @@ const CASES: Case[] = [
       convention: k % 2 === 0 ? 'standard' : 'modified',
       inertiaFrame: k % 4 < 2 ? 'com' : 'origin',
       symbolic: k % 3 === 0 ? 0 : 0.6,
+      friction: k % 2 === 0,
     });
     return { id: `random${k}_${n}`, robot: parseRobotOrThrow(doc) };
   }),

@@ -95,6 +95,13 @@ describe('printed text re-read by nerdamer', () => {
     // constant sines and cosines print as sin(al2), sin(0.3): nerdamer evaluates those itself
     check(d, 12);
   });
+  it('a random 3-joint robot with friction (sign(qd1) as nerdamer and SymPy read it)', () => {
+    const model = parseRobotOrThrow(randomRobot(rng(6), { n: 3, symbolic: 0.5, friction: true }));
+    const d = derive(model);
+    expect(d.friction.every((f) => !f.isZero())).toBe(true);
+    expect(buildReport(d).friction).toHaveLength(3);
+    check(d, 13);
+  });
 });
 
 describe('factored display forms', () => {

@@ -51,7 +51,11 @@ describe.each(cases)(
   'random robot: $n joints, $convention DH, inertia about $inertiaFrame, seed $seed',
   ({ n, convention, inertiaFrame, symbolic, seed }) => {
     const r = rng(seed);
-    const model = parseRobotOrThrow(randomRobot(r, { n, convention, inertiaFrame, symbolic }));
+    // friction on every other case: τ gains Fv q̇ + Fc sgn q̇, checked against Newton-Euler's
+    const friction = seed % 2 === 0;
+    const model = parseRobotOrThrow(
+      randomRobot(r, { n, convention, inertiaFrame, symbolic, friction }),
+    );
     // some random 7R arms (random decimal twists) expand to over a million terms: more than
     // a user's default budget, well within what this correctness check may take
     const d = derive(model, { maxTerms: 5_000_000 });

@@ -11,6 +11,9 @@ export interface RandomRobotOptions {
   inertiaFrame?: 'com' | 'origin';
   /** Fraction of parameters written as symbols (with numbers in values). */
   symbolic?: number;
+  /** Give every joint viscous and Coulomb friction (drawn after the rest, so the same
+   * seed gives the same robot apart from its friction). */
+  friction?: boolean;
 }
 
 export function randomRobot(r: () => number, opts: RandomRobotOptions): Record<string, unknown> {
@@ -68,6 +71,15 @@ export function randomRobot(r: () => number, opts: RandomRobotOptions): Record<s
   });
   const gdir = [uniform(r, -1, 1), uniform(r, -1, 1), uniform(r, -1, 1)];
   const gn = Math.hypot(...gdir) || 1;
+  if (opts.friction)
+    links.forEach((l, i) => {
+      Object.assign(l, {
+        friction: {
+          viscous: sym(`Fv${i + 1}`, decimal(r, 0, 2)),
+          coulomb: sym(`Fc${i + 1}`, decimal(r, 0, 1)),
+        },
+      });
+    });
   return {
     name: 'random',
     convention: opts.convention ?? 'standard',

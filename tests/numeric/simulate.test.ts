@@ -7,7 +7,7 @@ import { compileDynamics, simulationSpec } from '../../src/numeric/dynamics-spec
 import type { ForwardModel } from '../../src/numeric/forward-model';
 import type { Trajectory } from '../../src/numeric/simulate';
 import { newtonEulerModel } from '../../src/numeric/forward-model';
-import { numericRobot } from '../../src/numeric/numeric-robot';
+import { frictionOptions, numericRobot } from '../../src/numeric/numeric-robot';
 import { simulate, SimulationError, Simulator } from '../../src/numeric/simulate';
 import { parseRobotOrThrow } from '../../src/robot/parse';
 import { VECTORS_DIR } from '../helpers/paths';
@@ -113,6 +113,29 @@ describe('simulation options and failures', () => {
     );
     for (let k = 1; k < tr.energy.length; k++)
       expect(tr.energy[k]!).toBeLessThanOrEqual(tr.energy[k - 1]! + 1e-9);
+  });
+
+  it("the robot's Coulomb friction stops a free joint; its viscous friction dissipates", () => {
+    // a pendulum-free case: the planar arm in its plane with gravity off, spinning
+    const doc = JSON.parse(readFileSync(join(VECTORS_DIR, 'planar2r.numeric.json'), 'utf8'));
+    doc.gravity = [0, 0, 0];
+    doc.links = doc.links.map((l: object) => ({ ...l, friction: { viscous: 0.1, coulomb: 5 } }));
+    const robot = parseRobotOrThrow(doc);
+    const model = instantiate(simulationSpec(robot));
+    const tr = simulate(
+      model,
+      [0.5, -0.3],
+      [2, -1],
+      { dt: 1e-3, torque: 'zero', integrator: 'rk4', ...frictionOptions(numericRobot(robot)) },
+      6,
+      100,
+    );
+    // dissipation, up to the integrator's error once the smoothed sgn q̇ is stiff (|q̇| ≲ v_s)
+    for (let k = 1; k < tr.energy.length; k++)
+      expect(tr.energy[k]!).toBeLessThanOrEqual(tr.energy[k - 1]! + 1e-6 * tr.energy[0]!);
+    // Coulomb friction ends the motion in finite time (viscous alone only decays)
+    const last = tr.qd[tr.qd.length - 1]!;
+    expect(Math.max(...last.map(Math.abs))).toBeLessThan(0.02);
   });
 
   it('the PD controller with gravity compensation reaches its target', () => {

@@ -80,6 +80,21 @@ describe('parseRobot', () => {
       { links: [{ ...link, inertia: { xw: 1 } }] },
       /^links\[0\]\.inertia\.xw: unknown field/,
     ],
+    [
+      'friction key',
+      { links: [{ ...link, friction: { static: 1 } }] },
+      /^links\[0\]\.friction\.static: unknown field \(viscous or coulomb\)/,
+    ],
+    [
+      'friction type',
+      { links: [{ ...link, friction: 0.1 }] },
+      /^links\[0\]\.friction: must be an object/,
+    ],
+    [
+      'friction expression',
+      { links: [{ ...link, friction: { coulomb: 'foo(' } }] },
+      /^links\[0\]\.friction\.coulomb: /,
+    ],
     ['values type', { ...base, values: { m1: 'heavy' } }, /^values\.m1: must be a finite number/],
     ['reserved value', { ...base, values: { qd2: 1 } }, /^values\.qd2: "qd2" is reserved/],
     [

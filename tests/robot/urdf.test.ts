@@ -180,16 +180,21 @@ describe('URDF import: the reference robots', () => {
       const expected = JSON.parse(FIXTURE(`${name}.expected.json`)).results;
       const d = derive(robot);
       const nr = numericRobot(robot);
+      // the URDF's <dynamics damping> becomes viscous friction (the Panda's 0.003 per joint)
+      const damping = name === 'panda' ? 0.003 : 0;
+      for (const l of doc.links as { friction?: { viscous: number; coulomb: number } }[])
+        expect(l.friction ?? { viscous: 0, coulomb: 0 }).toEqual({ viscous: damping, coulomb: 0 });
       states.forEach((s: { q: number[]; qd: number[]; qdd: number[] }, k: number) => {
         const sym = evaluateDerivation(d, s);
         const ne = newtonEulerDynamics(nr, s.q, s.qd, s.qdd);
+        // Pinocchio's rnea has no joint friction: its τ plus the damping's is ours
+        const ref = {
+          ...expected[k],
+          tau: expected[k].tau.map((t: number, i: number) => t + damping * s.qd[i]!),
+        };
         for (const x of ['tau', 'M', 'G', 'Cqd'] as const) {
-          expect(relativeError(sym[x], expected[k][x]), `${name} ${x} state ${k}`).toBeLessThan(
-            1e-9,
-          );
-          expect(relativeError(ne[x], expected[k][x]), `${name} ${x} state ${k}`).toBeLessThan(
-            1e-9,
-          );
+          expect(relativeError(sym[x], ref[x]), `${name} ${x} state ${k}`).toBeLessThan(1e-9);
+          expect(relativeError(ne[x], ref[x]), `${name} ${x} state ${k}`).toBeLessThan(1e-9);
         }
       });
     });

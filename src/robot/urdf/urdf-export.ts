@@ -100,6 +100,9 @@ export function exportUrdf(model: RobotModel): string {
             `    <limit lower="${f(lim ? lim[0] : -10)}" upper="${f(lim ? lim[1] : 10)}" effort="0" velocity="0"/>`,
           ]
         : []),
+      ...(l.viscous !== 0 || l.coulomb !== 0
+        ? [`    <dynamics damping="${f(l.viscous)}" friction="${f(l.coulomb)}"/>`]
+        : []),
       ...(l.Ia !== 0 ? [`    <dynagen:rotor_inertia value="${f(l.Ia)}"/>`] : []),
       '  </joint>',
     );

@@ -14,7 +14,7 @@
  *   written as exact multiples (`pi/2`); lengths below 1e-12 m are 0; other numbers keep 12
  *   significant digits.
  * - `floating` and `planar` joints and `mimic` on the chain cannot be modelled: UrdfError.
- *   A joint's <dynamics damping> is reported in the notes (the format has no friction yet).
+ *   A joint's <dynamics damping friction> becomes its viscous and Coulomb friction.
  */
 import type { Mat3n, Vec3n } from '../../numeric/numeric-robot';
 import { MAX_LINKS } from '../parse';
@@ -254,11 +254,6 @@ export function importUrdf(text: string, options: ImportOptions = {}): ImportRes
   });
   if (locked.length > 0) notes.push(`locked at 0 and merged into the chain: ${locked.join(', ')}`);
   if (merged.length > 0) notes.push(`links merged rigidly into chain links: ${merged.join(', ')}`);
-  const damped = chain.filter((j) => j.damping);
-  if (damped.length > 0)
-    notes.push(
-      `damping not carried over (the robot format has no friction yet): ${damped.map((j) => `${j.name} ${j.damping}`).join(', ')}`,
-    );
 
   // joint axes at q = 0 (root frame), then the modified DH frames
   const axes = chain.map((j) => {
@@ -362,6 +357,8 @@ export function importUrdf(text: string, options: ImportOptions = {}): ImportRes
       },
       Ia: length(j.rotorInertia ?? 0),
     };
+    if (j.damping || j.friction)
+      link.friction = { viscous: length(j.damping ?? 0), coulomb: length(j.friction ?? 0) };
     if (j.limits) link.limits = [...j.limits];
     return link;
   });

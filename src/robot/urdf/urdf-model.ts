@@ -47,7 +47,9 @@ export interface UrdfJoint {
   readonly origin: UrdfPose;
   readonly axis: Vec3n;
   readonly limits?: readonly [number, number];
+  /** <dynamics damping> (viscous friction) and friction (Coulomb friction) */
   readonly damping?: number;
+  readonly friction?: number;
   /** dynagen's extension <dynagen:rotor_inertia value>: the actuator inertia (kg m²) */
   readonly rotorInertia?: number;
   readonly mimic: boolean;
@@ -192,6 +194,10 @@ export function readUrdf(text: string): UrdfRobot {
     const dyn = first(j, 'dynamics', where);
     const damping =
       dyn?.['@_damping'] !== undefined ? number(dyn, 'damping', `${where} <dynamics>`) : undefined;
+    const friction =
+      dyn?.['@_friction'] !== undefined
+        ? number(dyn, 'friction', `${where} <dynamics>`)
+        : undefined;
     const rotor = first(j, 'dynagen:rotor_inertia', where);
     const rotorInertia = rotor
       ? number(rotor, 'value', `${where} <dynagen:rotor_inertia>`)
@@ -205,6 +211,7 @@ export function readUrdf(text: string): UrdfRobot {
       axis: (norm > 0 ? axis.map((x) => x / norm) : axis) as Vec3n,
       ...(limits ? { limits } : {}),
       ...(damping !== undefined ? { damping } : {}),
+      ...(friction !== undefined ? { friction } : {}),
       ...(rotorInertia !== undefined ? { rotorInertia } : {}),
       mimic: first(j, 'mimic', where) !== undefined,
     };
