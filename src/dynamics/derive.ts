@@ -24,7 +24,7 @@ import { linkJacobians } from './link-jacobians';
 import { tick, type RunControl } from './progress';
 import { robotPolys, type RobotPolys } from './robot-polys';
 import { baseTransforms } from './transforms';
-import { matVec, vadd, type Transform } from './vec';
+import { matVec, type Transform } from './vec';
 
 /**
  * `energy` (default): link Jacobians in link frames by the Newton-Euler velocity
@@ -130,15 +130,15 @@ function deriveUnbounded(model: RobotModel, options: DeriveOptions): Derivation 
   };
 }
 
-/** V = −Σ_i m_i g·(R_0i r_i + p_0i) */
+/** V = −Σ_i m_i g·(R_0i r_i + p_0i) = −Σ_i g·(R_0i m_i r_i + m_i p_0i) */
 export function potentialEnergy(robot: RobotPolys, T0: readonly Transform[]): Poly {
   const a: Poly[] = [];
   const b: Poly[] = [];
   robot.links.forEach((link, i) => {
-    const pc = vadd(matVec(T0[i]!.R, link.com), T0[i]!.p);
+    const Rmr = matVec(T0[i]!.R, link.firstMoment);
     for (let k = 0; k < 3; k++) {
-      a.push(robot.gravity[k]!.mul(link.mass).neg());
-      b.push(pc[k]!);
+      a.push(robot.gravity[k]!.neg(), robot.gravity[k]!.mul(link.mass).neg());
+      b.push(Rmr[k]!, T0[i]!.p[k]!);
     }
   });
   return dot(a, b);

@@ -42,15 +42,16 @@ export function massMatrixFromJacobians(
     const Ii = origin ? link.inertiaOrigin : link.inertiaCom;
     const IW = W.map((w) => matVec(Ii, w));
     const mLin = lin.map((v) => v.map((x) => x.mul(m)) as unknown as Vec3);
-    // origin form: m (V_j·(W_k × r) + V_k·(W_j × r)) = m V_j·(W_k × r) + m V_k·(W_j × r)
-    const Wxr = origin ? W.map((w) => cross(w, link.com)) : [];
+    // origin form: m (V_j·(W_k × r) + V_k·(W_j × r)) = V_j·(W_k × m r) + V_k·(W_j × m r)
+    const Wxr = origin ? W.map((w) => cross(w, link.firstMoment)) : [];
+    const linJ = origin ? lin : mLin;
     for (let j = 0; j <= i; j++) {
       for (let k = j; k <= i; k++) {
         push(j, k, mLin[j]!, lin[k]!);
         push(j, k, W[j]!, IW[k]!);
         if (origin) {
-          push(j, k, mLin[j]!, Wxr[k]!);
-          push(j, k, mLin[k]!, Wxr[j]!);
+          push(j, k, linJ[j]!, Wxr[k]!);
+          push(j, k, linJ[k]!, Wxr[j]!);
         }
       }
     }
@@ -73,15 +74,23 @@ export function gravityFromJacobians(
   control?: RunControl,
 ): Poly[] {
   const n = robot.n;
+  const origin = robot.model.inertiaFrame === 'origin';
   const G: Poly[] = [];
   for (let j = 0; j < n; j++) {
     tick(control, 'gravity', j, n);
     const a: Poly[] = [];
     const b: Poly[] = [];
     for (let i = j; i < n; i++) {
-      const mg = J.g[i]!.map((x) => x.mul(robot.links[i]!.mass).neg());
+      const link = robot.links[i]!;
+      const mg = J.g[i]!.map((x) => x.mul(link.mass).neg());
       a.push(...mg);
-      b.push(...J.Vc[i]![j]!);
+      if (!origin) b.push(...J.Vc[i]![j]!);
+      else {
+        // −m g·(V + W × r) = −m g·V − g·(W × m r): linear in the first moments
+        b.push(...J.V[i]![j]!);
+        a.push(...J.g[i]!.map((x) => x.neg()));
+        b.push(...cross(J.W[i]![j]!, link.firstMoment));
+      }
     }
     G.push(dot(a, b));
   }

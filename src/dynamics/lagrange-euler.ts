@@ -119,9 +119,10 @@ export function lagrangeEuler(
     const parts: Poly[] = [];
     for (let j = i; j < n; j++) {
       const link = robot.links[j]!;
-      const r = [...link.com, Poly.ONE];
-      const Ur = U[j]![i]!.map((row) => dot(row, r));
-      parts.push(dot(robot.gravity, Ur).mul(link.mass).neg());
+      // m_j g·(U_ji r_j) with m_j r_j = the first moments: −g·U_ji [m r; m]
+      const mr = [...link.firstMoment, link.mass];
+      const Ur = U[j]![i]!.map((row) => dot(row, mr));
+      parts.push(dot(robot.gravity, Ur).neg());
     }
     G.push(Poly.sum(parts));
   }

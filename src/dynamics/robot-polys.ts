@@ -26,6 +26,11 @@ export interface LinkPolys {
   readonly mass: Poly;
   /** r_i: centre of mass in frame i */
   readonly com: Vec3;
+  /**
+   * m_i r_i, the first moments. Origin-frame formulas use these and never m and r apart,
+   * so that a robot given by its standard parameters (identification) derives linearly.
+   */
+  readonly firstMoment: Vec3;
   /** Inertia tensor about the COM, axes of frame i. */
   readonly inertiaCom: Mat3;
   /** Inertia tensor about the origin of frame i. */
@@ -151,6 +156,7 @@ export function robotPolys(model: RobotModel): RobotPolys {
       A,
       mass,
       com,
+      firstMoment: com.map((c) => mass.mul(c)) as unknown as Vec3,
       inertiaCom,
       inertiaOrigin,
       Ia: convert(`${path}.Ia`, l.Ia, errors),
@@ -190,14 +196,9 @@ export function pseudoInertia(link: LinkPolys): Poly[][] {
   for (let r = 0; r < 3; r++) {
     const row: Poly[] = [];
     for (let c = 0; c < 3; c++) row.push((r === c ? half : Poly.ZERO).sub(Io[r]![c]!));
-    row.push(link.mass.mul(link.com[r]!));
+    row.push(link.firstMoment[r]!);
     J.push(row);
   }
-  J.push([
-    link.mass.mul(link.com[0]),
-    link.mass.mul(link.com[1]),
-    link.mass.mul(link.com[2]),
-    link.mass,
-  ]);
+  J.push([...link.firstMoment, link.mass]);
   return J;
 }

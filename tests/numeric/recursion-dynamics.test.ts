@@ -10,7 +10,7 @@ import { describe, expect, it } from 'vitest';
 import { instantiate } from '../../src/numeric/compiled-dynamics';
 import { simulationSpec } from '../../src/numeric/dynamics-spec';
 import { potentialN } from '../../src/numeric/forward-model';
-import { newtonEulerDynamics } from '../../src/numeric/newton-euler';
+import { frictionTorque, newtonEulerDynamics } from '../../src/numeric/newton-euler';
 import { numericRobot } from '../../src/numeric/numeric-robot';
 import { recursionSpec } from '../../src/numeric/recursion-dynamics';
 import { simulate } from '../../src/numeric/simulate';
@@ -65,8 +65,10 @@ describe('the Newton-Euler recursion as the simulation equations', () => {
         expect(relativeError(Array.from(D), ne.M.flat(), floor)).toBeLessThan(1e-12);
         expect(relativeError(Array.from(G), ne.G, floor)).toBeLessThan(1e-12);
         expect(relativeError(Array.from(C), ne.Cqd, floor)).toBeLessThan(1e-12);
+        // the forward model is the rigid body's (the simulator applies the joints' friction)
+        const F = frictionTorque(nr, qd);
         const acc = new Float64Array(n);
-        model.forward(q, qd, ne.tau, acc);
+        model.forward(q, qd, ne.tau.map((t, i) => t - F[i]!), acc);
         expect(relativeError(Array.from(acc), qdd)).toBeLessThan(1e-9);
         const e = model.energy(q, qd);
         expect(Math.abs(e.potential - potentialN(nr, q))).toBeLessThan(
