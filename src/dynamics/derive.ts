@@ -75,16 +75,23 @@ export interface DeriveOptions extends RunControl {
  * be too large (generic twists) stops early with TermBudgetExceeded, saying where.
  */
 export function derive(model: RobotModel, options: DeriveOptions = {}): Derivation {
+  return derivePolys(robotPolys(model), options);
+}
+
+/**
+ * `derive` for a robot already made Polys (the identification's, whose inertials are the
+ * standard-parameter symbols).
+ */
+export function derivePolys(robot: RobotPolys, options: DeriveOptions = {}): Derivation {
   const maxTerms = options.maxTerms ?? DEFAULT_MAX_TERMS;
-  const d = withTermBudget(maxTerms, () => deriveUnbounded(model, options));
+  const d = withTermBudget(maxTerms, () => deriveUnbounded(robot, options));
   const size = derivationSize(d);
   if (size > maxTerms) throw new TermBudgetExceeded(maxTerms, 'the finished equations', size);
   return d;
 }
 
-function deriveUnbounded(model: RobotModel, options: DeriveOptions): Derivation {
+function deriveUnbounded(robot: RobotPolys, options: DeriveOptions): Derivation {
   const method = options.method ?? 'energy';
-  const robot = robotPolys(model);
   const joints = robot.links.map((l) => l.joint);
   const T0 = baseTransforms(robot, options);
   let D: Poly[][];

@@ -1,0 +1,429 @@
+/**
+ * The base parameters: the fewest linear combinations β of the standard parameters π with
+ * Y_b(q, q̇, q̈) β = τ for every state (Gautier & Khalil 1990; Khalil & Dombre 2002, ch. 12).
+ *
+ * Found exactly and symbolically by Khalil's grouping rules, derived here from their physics
+ * (the same rules as codegen/grouped-rne.ts, on Polys). From the last link to the first:
+ * behind a revolute joint j, the mass M_j, the first moment MZ_j along its axis and the
+ * inertia YY_j·diag(1, 1, 0) form a body symmetric about z_j whose energies do not depend
+ * on q_j, so it acts on τ as if fixed to link j − 1: its parameters are added there (placed
+ * with the parallel-axis theorem at O_j, orientation Rx(α_j)) and XX_j becomes XX_j − YY_j;
+ * behind a prismatic joint, the whole tensor moves (R = Rx(α_j) Rz(θ_j)). Behind joint 1 what
+ * moves acts on the fixed base: it leaves τ. Ia_1 behind a revolute joint 1 joins ZZ_1.
+ *
+ *   J' = R J Rᵀ + M (|p|² E − p pᵀ) + 2 (p·s') E − p s'ᵀ − s' pᵀ,  s' = R s,  MS' = s' + M p
+ *
+ * Each remaining entry of each link is a base parameter (suffix R when grouping changed it),
+ * its regressor column the column of its own standard parameter; entries whose column is
+ * identically zero (XX_1 of a first revolute joint, …) are not identifiable and leave. The
+ * result is checked by the numerical rank of Y stacked over random states (rankCheck).
+ */
+import { Poly } from '../cas/poly';
+import { Rational } from '../cas/rational';
+import { paramVar } from '../cas/variables';
+import type { Derivation, DeriveOptions } from '../dynamics/derive';
+import type { Mat3, Vec3 } from '../dynamics/vec';
+import { toPoly, trigOf } from '../robot/to-poly';
+import { mulberry32, randomState, regressorEvaluator } from './evaluate';
+import { backSubstitute, householderQR, matrix } from './linear-algebra';
+import { regressor } from './regressor';
+import {
+  BODY_KEYS,
+  type BodyKey,
+  type IdentificationModel,
+  type ParamKey,
+  type StandardParam,
+} from './standard-params';
+
+export interface BaseParam {
+  /** `ZZ2R`, `MX3`, `Ia2`, `Fv1` */
+  readonly name: string;
+  /** β as a linear combination of the standard parameters */
+  readonly expression: Poly;
+  /** the standard parameter whose regressor column is this one's */
+  readonly column: number;
+}
+
+export interface BaseParameters {
+  readonly idm: IdentificationModel;
+  readonly derivation: Derivation;
+  /** the standard parameters' regressor, n × P */
+  readonly Y: readonly (readonly Poly[])[];
+  readonly base: readonly BaseParam[];
+  /** n × B: Y_b β = τ */
+  readonly Yb: readonly (readonly Poly[])[];
+  /** what the reduction could not do exactly */
+  readonly notes: readonly string[];
+}
+
+type Body = { M: Poly; MS: Vec3; J: Mat3 };
+
+export function baseParameters(
+  idm: IdentificationModel,
+  options: DeriveOptions = {},
+): BaseParameters {
+  const { derivation, Y } = regressor(idm, options);
+  const n = idm.robot.n;
+  const geometry = idm.robot.model;
+  const index = new Map(idm.params.map((p, k) => [`${p.key}${p.link}`, k]));
+  const variable = (key: ParamKey, j: number) => {
+    const k = index.get(`${key}${j}`);
+    return k === undefined ? Poly.ZERO : Poly.variable(idm.params[k]!.variable);
+  };
+  const bodies: Body[] = Array.from({ length: n }, (_, j) => {
+    const [xx, xy, xz, yy, yz, zz, mx, my, mz, m] = BODY_KEYS.map((k) => variable(k, j)) as Poly[];
+    return {
+      M: m!,
+      MS: [mx!, my!, mz!],
+      J: [
+        [xx!, xy!, xz!],
+        [xy!, yy!, yz!],
+        [xz!, yz!, zz!],
+      ],
+    };
+  });
+  const extra = new Map<string, Poly>(); // Ia, Fv, Fc per link
+  for (const p of idm.params)
+    if (p.key === 'Ia' || p.key === 'Fv' || p.key === 'Fc')
+      extra.set(`${p.key}${p.link}`, Poly.variable(p.variable));
+  for (let j = n - 1; j >= 0; j--) {
+    const l = geometry.links[j]!;
+    const body = bodies[j]!;
+    const alpha = trigOf(toPoly(l.alpha.expr));
+    const Rx: Mat3 = [
+      [Poly.ONE, Poly.ZERO, Poly.ZERO],
+      [Poly.ZERO, alpha.cos, alpha.sin.neg()],
+      [Poly.ZERO, alpha.sin, alpha.cos],
+    ];
+    let moved: Body;
+    let R: Mat3;
+    if (l.type === 'R') {
+      const YY = body.J[1][1];
+      moved = {
+        M: body.M,
+        MS: [Poly.ZERO, Poly.ZERO, body.MS[2]],
+        J: diag(YY, YY, Poly.ZERO),
+      };
+      bodies[j] = {
+        M: Poly.ZERO,
+        MS: [body.MS[0], body.MS[1], Poly.ZERO],
+        J: sym((r, c) =>
+          r === 0 && c === 0
+            ? body.J[0][0].sub(YY)
+            : r === 1 && c === 1
+              ? Poly.ZERO
+              : body.J[r]![c]!,
+        ),
+      };
+      R = Rx;
+    } else {
+      moved = { M: Poly.ZERO, MS: [Poly.ZERO, Poly.ZERO, Poly.ZERO], J: body.J };
+      bodies[j] = { M: body.M, MS: body.MS, J: diag(Poly.ZERO, Poly.ZERO, Poly.ZERO) };
+      const th = trigOf(toPoly(l.theta.expr));
+      R = matMul(Rx, [
+        [th.cos, th.sin.neg(), Poly.ZERO],
+        [th.sin, th.cos, Poly.ZERO],
+        [Poly.ZERO, Poly.ZERO, Poly.ONE],
+      ]);
+    }
+    if (j === 0) {
+      if (l.type === 'R') {
+        const Ia = extra.get('Ia0') ?? Poly.ZERO;
+        const b = bodies[0]!;
+        bodies[0] = {
+          ...b,
+          J: sym((r, c) => (r === 2 && c === 2 ? b.J[2][2].add(Ia) : b.J[r]![c]!)),
+        };
+        extra.delete('Ia0');
+      }
+      continue;
+    }
+    const a = toPoly(l.a.expr);
+    const d = toPoly(l.d.expr);
+    const p: Vec3 = [a, alpha.sin.mul(d).neg(), alpha.cos.mul(d)];
+    bodies[j - 1] = addBody(bodies[j - 1]!, place(moved, R, p));
+  }
+  const base: BaseParam[] = [];
+  for (let j = 0; j < n; j++) {
+    const b = bodies[j]!;
+    const entries: Record<BodyKey, Poly> = {
+      XX: b.J[0][0],
+      XY: b.J[0][1],
+      XZ: b.J[0][2],
+      YY: b.J[1][1],
+      YZ: b.J[1][2],
+      ZZ: b.J[2][2],
+      MX: b.MS[0],
+      MY: b.MS[1],
+      MZ: b.MS[2],
+      M: b.M,
+    };
+    const add = (key: ParamKey, e: Poly) => {
+      if (e.isZero()) return;
+      const column = index.get(`${key}${j}`)!;
+      if (Y.every((row) => row[column]!.isZero())) return; // acts on no torque
+      const own = Poly.variable(idm.params[column]!.variable);
+      base.push({ name: `${key}${j + 1}${e.equals(own) ? '' : 'R'}`, expression: e, column });
+    };
+    for (const key of BODY_KEYS) add(key, entries[key]);
+    for (const key of ['Ia', 'Fv', 'Fc'] as const) {
+      const e = extra.get(`${key}${j}`);
+      if (e) add(key, e);
+    }
+  }
+  const grouped: BaseParameters = {
+    idm,
+    derivation,
+    Y,
+    base,
+    Yb: Y.map((row) => base.map((b) => row[b.column]!)),
+    notes: [],
+  };
+  return reduceDependent(grouped);
+}
+
+/**
+ * The dependencies the grouping rules leave (parallel axes, a prismatic joint along the one
+ * before, an actuator inertia that only ever acts with ZZ_j…): found numerically by QR of
+ * Y_b stacked over random states, columns in order, so that a later column leaves in favour
+ * of earlier ones (Gautier 1991). The coefficients K_i of a dependent column are read as
+ * exact rationals (continued fractions) or, where the geometry has symbols, as polynomials
+ * of degree ≤ 2 in them fitted over random geometries; either way they are then checked
+ * exactly (Y_d = Σ K_i Y_i as polynomials) before β_i += K_i β_d and column d leaves. A
+ * dependency that fails the check is kept, with a note.
+ */
+function reduceDependent(b: BaseParameters): BaseParameters {
+  let current = b;
+  const symbols = b.derivation.robot.model.symbols;
+  for (let round = 0; round < b.base.length; round++) {
+    const rng = mulberry32(7 + round);
+    const draw = () => Object.fromEntries(symbols.map((s) => [s, 0.3 + rng()]));
+    const first = dependencyAt(current, symbols.length === 0 ? {} : draw(), rng);
+    if (!first) return current;
+    const { d } = first;
+    let K: [number, Poly][] = first.x.flatMap((k, i) =>
+      Math.abs(k) < 1e-10 ? [] : [[i, Poly.constant(rationalNear(k))] as [number, Poly]],
+    );
+    if (!holdsExactly(current, d, K) && symbols.length > 0) {
+      // K_i as polynomials in the geometry's symbols: fit Σ c_m g^m over random geometries
+      const monos = geometryMonomials(symbols.length);
+      const samples = Array.from({ length: 2 * monos.length + 4 }, () => {
+        const g = draw();
+        const dep = dependencyAt(current, g, rng, d);
+        return { g: symbols.map((s) => g[s]!), x: dep?.x };
+      }).filter((s): s is { g: number[]; x: number[] } => s.x !== undefined);
+      K = fitCoefficients(samples, monos, d, symbols);
+    }
+    if (!holdsExactly(current, d, K)) {
+      return {
+        ...current,
+        notes: [
+          ...current.notes,
+          `${current.base[d]!.name} depends on the other base parameters in a way not found exactly: kept`,
+        ],
+      };
+    }
+    const expr = current.base[d]!.expression;
+    const base = current.base
+      .map((x, k) => {
+        const c = K.find(([i]) => i === k)?.[1];
+        if (!c) return x;
+        const e = x.expression.add(expr.mul(c));
+        const own = Poly.variable(current.idm.params[x.column]!.variable);
+        return {
+          ...x,
+          expression: e,
+          name: x.name.endsWith('R') || e.equals(own) ? x.name : `${x.name}R`,
+        };
+      })
+      .filter((_, k) => k !== d);
+    current = { ...current, base, Yb: current.Yb.map((row) => row.filter((_, k) => k !== d)) };
+  }
+  return current;
+}
+
+function holdsExactly(b: BaseParameters, d: number, K: readonly [number, Poly][]): boolean {
+  return b.Yb.every((row) => Poly.sum(K.map(([k, c]) => row[k]!.mul(c))).equals(row[d]!));
+}
+
+/** Exponent vectors of the monomials of degree ≤ 2 in `g` variables. */
+function geometryMonomials(g: number): number[][] {
+  const out: number[][] = [new Array<number>(g).fill(0)];
+  for (let a = 0; a < g; a++) {
+    const e = new Array<number>(g).fill(0);
+    e[a] = 1;
+    out.push(e);
+  }
+  for (let a = 0; a < g; a++)
+    for (let c = a; c < g; c++) {
+      const e = new Array<number>(g).fill(0);
+      e[a]! += 1;
+      e[c]! += 1;
+      out.push(e);
+    }
+  return out;
+}
+
+function fitCoefficients(
+  samples: readonly { g: number[]; x: number[] }[],
+  monos: readonly number[][],
+  d: number,
+  symbols: readonly string[],
+): [number, Poly][] {
+  const m = monos.length;
+  const A = matrix(samples.length, m);
+  samples.forEach((s, r) =>
+    monos.forEach((e, c) => (A.data[r * m + c] = e.reduce((p, k, v) => p * s.g[v]! ** k, 1))),
+  );
+  const K: [number, Poly][] = [];
+  for (let i = 0; i < d; i++) {
+    const y = Float64Array.from(samples, (s) => s.x[i]!);
+    if (y.every((v) => Math.abs(v) < 1e-10)) continue;
+    const qr = householderQR({ rows: A.rows, cols: m, data: A.data.slice() }, false, y);
+    const c = backSubstitute(qr.R, m, qr.qtb!);
+    const terms = monos.flatMap((e, k) => {
+      if (Math.abs(c[k]!) < 1e-9) return [];
+      let p = Poly.constant(rationalNear(c[k]!));
+      e.forEach((pow, v) => {
+        if (pow > 0) p = p.mul(Poly.variable(paramVar(symbols[v]!), pow));
+      });
+      return [p];
+    });
+    if (terms.length > 0) K.push([i, Poly.sum(terms)]);
+  }
+  return K;
+}
+
+/**
+ * The first column d of Y_b (at the geometry `geometry`) that depends on earlier ones — or
+ * column `only` — with its coefficients x_i (i < d): column d = Σ x_i column i.
+ */
+function dependencyAt(
+  b: BaseParameters,
+  geometry: Readonly<Record<string, number>>,
+  rng: () => number,
+  only?: number,
+): { d: number; x: number[] } | undefined {
+  const B = b.base.length;
+  if (B < 2) return undefined;
+  const ev = regressorEvaluator(b, { ...b.idm.model.values, ...geometry });
+  const n = ev.n;
+  const states = Math.ceil((3 * B) / n) + 10;
+  const A = matrix(states * n, B);
+  const row = new Float64Array(n * B);
+  for (let s = 0; s < states; s++) {
+    ev.evaluate(randomState(rng, b), row);
+    A.data.set(row, s * n * B);
+  }
+  const scale = new Float64Array(B);
+  for (let c = 0; c < B; c++) {
+    let norm = 0;
+    for (let i = 0; i < A.rows; i++) norm += A.data[i * B + c]! ** 2;
+    scale[c] = Math.sqrt(norm) || 1;
+    for (let i = 0; i < A.rows; i++) A.data[i * B + c] = A.data[i * B + c]! / scale[c]!;
+  }
+  const R = householderQR(A, false).R;
+  const r0 = Math.max(...Array.from({ length: B }, (_, k) => Math.abs(R[k * B + k]!)));
+  let d = only ?? -1;
+  if (only === undefined)
+    for (let k = 0; k < B; k++)
+      if (Math.abs(R[k * B + k]!) < 1e-9 * r0) {
+        d = k;
+        break;
+      }
+  if (d < 0) return undefined;
+  // column d (scaled) = Σ_{i<d} x_i column i (scaled): R[0:d,0:d] x = R[0:d, d]
+  const Rd = new Float64Array(d * d);
+  for (let i = 0; i < d; i++) for (let j = 0; j < d; j++) Rd[i * d + j] = R[i * B + j]!;
+  const x = backSubstitute(
+    Rd,
+    d,
+    Array.from({ length: d }, (_, i) => R[i * B + d]!),
+  );
+  return { d, x: Array.from(x, (v, i) => (v * scale[d]!) / scale[i]!) };
+}
+
+/** The simplest rational within 1e-10 (relative) of x, by continued fractions. */
+function rationalNear(x: number): Rational {
+  let h0 = 1n;
+  let h1 = 0n;
+  let k0 = 0n;
+  let k1 = 1n;
+  let y = x;
+  for (let i = 0; i < 40; i++) {
+    const a = Math.floor(y);
+    const A = BigInt(a);
+    [h0, h1] = [A * h0 + h1, h0];
+    [k0, k1] = [A * k0 + k1, k0];
+    if (Math.abs(Number(h0) / Number(k0) - x) <= 1e-10 * Math.max(1, Math.abs(x))) break;
+    const f = y - a;
+    if (f === 0) break;
+    y = 1 / f;
+  }
+  return Rational.of(h0, k0);
+}
+
+/** Y_b β for the base parameters as expressions of π: τ again, exactly (a check). */
+export function baseTorques(b: BaseParameters): Poly[] {
+  return b.Yb.map((row) => Poly.sum(row.map((y, k) => y.mul(b.base[k]!.expression))));
+}
+
+/** The value of each base parameter from the standard parameters' values. */
+export function baseValues(b: BaseParameters, standard: readonly number[]): number[] {
+  const values = new Float64Array(Math.max(...b.idm.params.map((p) => p.variable.index)) + 1);
+  b.idm.params.forEach((p, k) => (values[p.variable.index] = standard[k]!));
+  return b.base.map((x) => x.expression.evaluate(values));
+}
+
+export function standardParamOf(b: BaseParameters, x: BaseParam): StandardParam {
+  return b.idm.params[x.column]!;
+}
+
+function sym(f: (r: number, c: number) => Poly): Mat3 {
+  const m = [0, 1, 2].map((r) => [0, 1, 2].map((c) => (c >= r ? f(r, c) : Poly.ZERO)));
+  for (let r = 0; r < 3; r++) for (let c = 0; c < r; c++) m[r]![c] = m[c]![r]!;
+  return m as unknown as Mat3;
+}
+
+function diag(a: Poly, b: Poly, c: Poly): Mat3 {
+  return sym((r, k) => (r !== k ? Poly.ZERO : [a, b, c][r]!));
+}
+
+const dot3 = (a: readonly Poly[], b: readonly Poly[]) =>
+  a[0]!.mul(b[0]!).add(a[1]!.mul(b[1]!)).add(a[2]!.mul(b[2]!));
+
+function matVec(A: Mat3, x: Vec3): Vec3 {
+  return [dot3(A[0], x), dot3(A[1], x), dot3(A[2], x)];
+}
+
+function matMul(A: Mat3, B: Mat3): Mat3 {
+  const col = (c: number) => [B[0][c]!, B[1][c]!, B[2][c]!];
+  return A.map((row) => [0, 1, 2].map((c) => dot3(row, col(c)))) as unknown as Mat3;
+}
+
+function addBody(x: Body, y: Body): Body {
+  return {
+    M: x.M.add(y.M),
+    MS: [x.MS[0].add(y.MS[0]), x.MS[1].add(y.MS[1]), x.MS[2].add(y.MS[2])],
+    J: sym((r, c) => x.J[r]![c]!.add(y.J[r]![c]!)),
+  };
+}
+
+/** The body placed at p with orientation R, about the new origin (module comment). */
+function place(b: Body, R: Mat3, p: Vec3): Body {
+  const s = matVec(R, b.MS);
+  const Mp: Vec3 = [p[0].mul(b.M), p[1].mul(b.M), p[2].mul(b.M)];
+  const pp = dot3(p, Mp);
+  const ps = dot3(p, s).scale(Rational.of(2n));
+  const RJ = matMul(R, b.J);
+  const RJRt = sym((r, c) => dot3(RJ[r]!, R[c]!));
+  return {
+    M: b.M,
+    MS: [s[0].add(Mp[0]), s[1].add(Mp[1]), s[2].add(Mp[2])],
+    J: sym((r, c) => {
+      let x = RJRt[r]![c]!.sub(p[r]!.mul(Mp[c]!)).sub(p[r]!.mul(s[c]!)).sub(s[r]!.mul(p[c]!));
+      if (r === c) x = x.add(pp).add(ps);
+      return x;
+    }),
+  };
+}

@@ -1,0 +1,99 @@
+/**
+ * Y_b at numeric states: the closed-form base regressor compiled (numeric/compile.ts) and
+ * evaluated row by row; and the numerical rank of Y_b stacked over random states, the
+ * independent check that the base parameters are as few as they can be.
+ */
+import { fillDerivedValues, findVar, variableCount } from '../cas/variables';
+import { compilePolys } from '../numeric/compile';
+import { jointOffsets, setJointValues, type JointState } from '../numeric/state-values';
+import type { BaseParameters } from './base-params';
+import { householderQR, matrix, rankOf } from './linear-algebra';
+
+export interface RegressorEvaluator {
+  readonly n: number;
+  readonly B: number;
+  /** Y_b(q, q̇, q̈), n × B row-major, into `out` */
+  evaluate(state: Required<JointState>, out: Float64Array): void;
+}
+
+/**
+ * `geometry`: numbers for the symbols the geometry and gravity use (default: the robot's
+ * values). Throws RangeError naming a symbol without one.
+ */
+export function regressorEvaluator(
+  b: BaseParameters,
+  geometry: Readonly<Record<string, number>> = b.idm.model.values,
+): RegressorEvaluator {
+  const d = b.derivation;
+  const n = d.n;
+  const B = b.base.length;
+  const fn = compilePolys([b.Yb.flat()]).fns[0]!;
+  const values = new Float64Array(variableCount()).fill(NaN);
+  for (const s of d.robot.model.symbols) {
+    const x = geometry[s];
+    if (x === undefined) throw new RangeError(`no number for symbol "${s}"`);
+    values[findVar(s)!.index] = x;
+  }
+  fillDerivedValues(values);
+  const offsets = jointOffsets(d.joints, values);
+  return {
+    n,
+    B,
+    evaluate(state, out) {
+      setJointValues(values, d.joints, state, offsets);
+      fn(values, out);
+    },
+  };
+}
+
+/** A state drawn uniformly: q in ±π (±0.5 m prismatic), q̇ and q̈ in ±1. */
+export function randomState(r: () => number, b: BaseParameters): Required<JointState> {
+  const joints = b.derivation.joints;
+  const u = () => 2 * r() - 1;
+  return {
+    q: joints.map((j) => (j.type === 'R' ? Math.PI * u() : 0.5 * u())),
+    qd: joints.map(u),
+    qdd: joints.map(u),
+  };
+}
+
+/**
+ * The rank of Y_b stacked over random states (columns scaled to unit norm; geometry
+ * symbols without a number drawn at random too): equal to the number of base parameters
+ * when none is redundant.
+ */
+export function numericalRank(b: BaseParameters, seed = 1): number {
+  const r = mulberry32(seed);
+  const geometry: Record<string, number> = {};
+  for (const s of b.derivation.robot.model.symbols)
+    geometry[s] = b.idm.model.values[s] ?? 0.2 + r();
+  const ev = regressorEvaluator(b, geometry);
+  const { n, B } = ev;
+  if (B === 0) return 0;
+  const states = Math.ceil((3 * B) / n) + 10;
+  const W = matrix(states * n, B);
+  const row = new Float64Array(n * B);
+  for (let s = 0; s < states; s++) {
+    ev.evaluate(randomState(r, b), row);
+    W.data.set(row, s * n * B);
+  }
+  for (let c = 0; c < B; c++) {
+    let norm = 0;
+    for (let i = 0; i < W.rows; i++) norm += W.data[i * B + c]! ** 2;
+    norm = Math.sqrt(norm) || 1;
+    for (let i = 0; i < W.rows; i++) W.data[i * B + c] = W.data[i * B + c]! / norm;
+  }
+  return rankOf(householderQR(W, true), B);
+}
+
+/** A small seeded generator (Mulberry32): reproducible random states. */
+export function mulberry32(seed: number): () => number {
+  let a = seed >>> 0;
+  return () => {
+    a = (a + 0x6d2b79f5) >>> 0;
+    let t = a;
+    t = Math.imul(t ^ (t >>> 15), t | 1);
+    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
+    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
+  };
+}

@@ -1,0 +1,192 @@
+/**
+ * Dense least squares for identification: Householder QR with optional column pivoting
+ * (Golub & Van Loan, Matrix Computations, 4th ed., §5.2 and §5.4.1), on row-major
+ * Float64Arrays. Small and self-contained: B ≤ a few hundred columns, rows in the tens of
+ * thousands.
+ */
+
+export interface Matrix {
+  readonly rows: number;
+  readonly cols: number;
+  /** row-major */
+  readonly data: Float64Array;
+}
+
+export function matrix(rows: number, cols: number): Matrix {
+  return { rows, cols, data: new Float64Array(rows * cols) };
+}
+
+export interface QR {
+  /** R, cols × cols upper triangular (row-major), of A P */
+  readonly R: Float64Array;
+  /** the column order: A P's column k is A's column perm[k] */
+  readonly perm: Int32Array;
+  /** Qᵀ b for the right-hand side given, if any */
+  readonly qtb?: Float64Array;
+}
+
+/**
+ * A P = Q R by Householder reflections; with `pivot`, the column of largest remaining norm
+ * comes next (rank-revealing). A is overwritten. `b` (length rows) is transformed to Qᵀ b.
+ */
+export function householderQR(A: Matrix, pivot: boolean, b?: Float64Array): QR {
+  const { rows: m, cols: n, data: a } = A;
+  const perm = Int32Array.from({ length: n }, (_, k) => k);
+  const norms = new Float64Array(n);
+  for (let j = 0; j < n; j++) {
+    let s = 0;
+    for (let i = 0; i < m; i++) s += a[i * n + j]! ** 2;
+    norms[j] = s;
+  }
+  const steps = Math.min(m, n);
+  const v = new Float64Array(m);
+  for (let k = 0; k < steps; k++) {
+    if (pivot) {
+      let best = k;
+      for (let j = k + 1; j < n; j++) if (norms[j]! > norms[best]!) best = j;
+      if (best !== k) {
+        for (let i = 0; i < m; i++) {
+          const t = a[i * n + k]!;
+          a[i * n + k] = a[i * n + best]!;
+          a[i * n + best] = t;
+        }
+        [norms[k], norms[best]] = [norms[best]!, norms[k]!];
+        [perm[k], perm[best]] = [perm[best]!, perm[k]!];
+      }
+    }
+    let alpha = 0;
+    for (let i = k; i < m; i++) alpha += a[i * n + k]! ** 2;
+    alpha = Math.sqrt(alpha);
+    if (alpha === 0) continue;
+    const x0 = a[k * n + k]!;
+    const sign = x0 >= 0 ? 1 : -1;
+    // v = x + sign·|x| e1, H = I − 2 v vᵀ / vᵀv
+    for (let i = k; i < m; i++) v[i] = a[i * n + k]!;
+    v[k] = x0 + sign * alpha;
+    let vv = 0;
+    for (let i = k; i < m; i++) vv += v[i]! ** 2;
+    for (let j = k; j < n; j++) {
+      let s = 0;
+      for (let i = k; i < m; i++) s += v[i]! * a[i * n + j]!;
+      const f = (2 * s) / vv;
+      for (let i = k; i < m; i++) a[i * n + j] = a[i * n + j]! - f * v[i]!;
+    }
+    if (b) {
+      let s = 0;
+      for (let i = k; i < m; i++) s += v[i]! * b[i]!;
+      const f = (2 * s) / vv;
+      for (let i = k; i < m; i++) b[i] = b[i]! - f * v[i]!;
+    }
+    // the remaining columns' norms below row k (recomputed: robust, and cheap enough here)
+    if (pivot)
+      for (let j = k + 1; j < n; j++) {
+        let s = 0;
+        for (let i = k + 1; i < m; i++) s += a[i * n + j]! ** 2;
+        norms[j] = s;
+      }
+  }
+  const R = new Float64Array(n * n);
+  for (let i = 0; i < Math.min(m, n); i++) for (let j = i; j < n; j++) R[i * n + j] = a[i * n + j]!;
+  return { R, perm, ...(b ? { qtb: b } : {}) };
+}
+
+/** The numerical rank of R: diagonal entries above tol·|R_00|. */
+export function rankOf(qr: QR, n: number, tol = 1e-8): number {
+  const r0 = Math.abs(qr.R[0]!);
+  let r = 0;
+  for (let k = 0; k < n; k++) if (Math.abs(qr.R[k * n + k]!) > tol * r0) r++;
+  return r;
+}
+
+/** x with R x = y, R upper triangular n × n (row-major). */
+export function backSubstitute(R: Float64Array, n: number, y: ArrayLike<number>): Float64Array {
+  const x = new Float64Array(n);
+  for (let i = n - 1; i >= 0; i--) {
+    let s = y[i]!;
+    for (let j = i + 1; j < n; j++) s -= R[i * n + j]! * x[j]!;
+    x[i] = s / R[i * n + i]!;
+  }
+  return x;
+}
+
+function diagNorm(A: Float64Array, n: number): number {
+  let s = 0;
+  for (let k = 0; k < n; k++) s += A[k * n + k]! ** 2;
+  return s;
+}
+
+/** The Cholesky factor L (row-major, lower) of a symmetric positive-definite A, or undefined. */
+export function cholesky(A: Float64Array, n: number): Float64Array | undefined {
+  const L = new Float64Array(n * n);
+  let maxDiag = 0;
+  for (let k = 0; k < n; k++) maxDiag = Math.max(maxDiag, A[k * n + k]!);
+  for (let j = 0; j < n; j++) {
+    let d = A[j * n + j]!;
+    for (let k = 0; k < j; k++) d -= L[j * n + k]! ** 2;
+    if (!(d > 1e-13 * maxDiag)) return undefined;
+    const ljj = Math.sqrt(d);
+    L[j * n + j] = ljj;
+    for (let i = j + 1; i < n; i++) {
+      let s = A[i * n + j]!;
+      for (let k = 0; k < j; k++) s -= L[i * n + k]! * L[j * n + k]!;
+      L[i * n + j] = s / ljj;
+    }
+  }
+  return L;
+}
+
+/** x with L Lᵀ x = b. */
+export function choleskySolveVec(L: Float64Array, n: number, b: ArrayLike<number>): Float64Array {
+  const y = new Float64Array(n);
+  for (let i = 0; i < n; i++) {
+    let s = b[i]!;
+    for (let k = 0; k < i; k++) s -= L[i * n + k]! * y[k]!;
+    y[i] = s / L[i * n + i]!;
+  }
+  const x = new Float64Array(n);
+  for (let i = n - 1; i >= 0; i--) {
+    let s = y[i]!;
+    for (let k = i + 1; k < n; k++) s -= L[k * n + i]! * x[k]!;
+    x[i] = s / L[i * n + i]!;
+  }
+  return x;
+}
+
+/** λ_max/λ_min of a symmetric positive-definite matrix (cyclic Jacobi). */
+export function symmetricCondition(S: Float64Array, n: number): number {
+  const A = S.slice();
+  for (let sweep = 0; sweep < 60; sweep++) {
+    let off = 0;
+    for (let p = 0; p < n; p++) for (let q = p + 1; q < n; q++) off += A[p * n + q]! ** 2;
+    if (off < 1e-30 * (1 + diagNorm(A, n))) break;
+    for (let p = 0; p < n; p++)
+      for (let q = p + 1; q < n; q++) {
+        const apq = A[p * n + q]!;
+        if (apq === 0) continue;
+        const theta = (A[q * n + q]! - A[p * n + p]!) / (2 * apq);
+        const t = Math.sign(theta || 1) / (Math.abs(theta) + Math.sqrt(theta * theta + 1));
+        const c = 1 / Math.sqrt(t * t + 1);
+        const s = t * c;
+        for (let k = 0; k < n; k++) {
+          const akp = A[k * n + p]!;
+          const akq = A[k * n + q]!;
+          A[k * n + p] = c * akp - s * akq;
+          A[k * n + q] = s * akp + c * akq;
+        }
+        for (let k = 0; k < n; k++) {
+          const apk = A[p * n + k]!;
+          const aqk = A[q * n + k]!;
+          A[p * n + k] = c * apk - s * aqk;
+          A[q * n + k] = s * apk + c * aqk;
+        }
+      }
+  }
+  let lo = Infinity;
+  let hi = 0;
+  for (let k = 0; k < n; k++) {
+    const x = Math.abs(A[k * n + k]!);
+    lo = Math.min(lo, x);
+    hi = Math.max(hi, x);
+  }
+  return hi / lo;
+}
