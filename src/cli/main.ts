@@ -27,6 +27,7 @@ import { CliError } from './errors';
 import { readJson, readRobot, withRobotFile } from './io';
 import { runCodegen } from './codegen';
 import { runExport } from './export';
+import { runExcite, runIdentify } from './identify';
 import { runImport } from './import';
 import { parseStates } from './states';
 
@@ -39,12 +40,16 @@ export const USAGE = `usage:
       [--torque zero|gravity|pd] [--integrator rk4|symplectic] [--every N]
       [--target ...] [--kp ...] [--kd ...] [--friction ...] [--max-terms N]
   dynagen codegen ROBOT.json --lang c|python|matlab|js [--name NAME]
-      [--functions tau,M,G,Cqd,C,fd] [--out DIR] [--count]
+      [--functions tau,M,G,Cqd,C,fd] [--params standard|grouped] [--out DIR] [--count]
+  dynagen identify ROBOT.json [STATES.json] [--data LOG.csv] [--friction]
+      [--format text|latex|json] [--max-terms N]
+  dynagen excite ROBOT.json [--samples 2000] [--dt 0.01] [--noise SIGMA] [--seed K]
   dynagen import ROBOT.urdf [--tip LINK] [--base LINK] [--gravity gx,gy,gz]
   dynagen export ROBOT.json --format urdf
   dynagen help
 
-ROBOT.json follows docs/robot-format.md; STATES.json is {"states": [{"q": [...], "qd": [...], "qdd": [...]}]}.`;
+ROBOT.json follows docs/robot-format.md; STATES.json is {"states": [{"q": [...], "qd": [...], "qdd": [...]}]};
+LOG.csv has a header naming q1..qn, qd1..qn, qdd1..qn, tau1..taun (what excite writes).`;
 
 export interface Io {
   out(s: string): void;
@@ -282,6 +287,12 @@ export function run(argv: readonly string[], io: Io): number {
         return 0;
       case 'export':
         runExport(rest, io);
+        return 0;
+      case 'identify':
+        runIdentify(rest, io, maxTermsOption);
+        return 0;
+      case 'excite':
+        runExcite(rest, io);
         return 0;
       case 'help':
       case '--help':

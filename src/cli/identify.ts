@@ -1,0 +1,186 @@
+/**
+ * dynagen identify ROBOT.json [STATES.json] [--data LOG.csv] [--friction]
+ *     [--format text|latex|json] [--max-terms N]
+ * dynagen excite ROBOT.json [--samples N] [--dt S] [--noise SIGMA] [--seed K]
+ *
+ * identify: the standard and base parameters and the base regressor Y_b (identification/);
+ * with STATES.json, Y_b at each state as JSON {"base": [{name, expression, value}],
+ * "results": [{"Y": [[…]]}]}; with --data, the base parameters fitted to the log by
+ * weighted least squares (text or JSON). excite: a synthetic log (CSV) of an exciting
+ * trajectory with the robot's own numbers, optionally noisy, to try the loop.
+ */
+import { baseValues } from '../identification/base-params';
+import { regressorEvaluator } from '../identification/evaluate';
+import { excitationLog } from '../identification/excitation';
+import { fitBaseParameters, FitError, type FitResult } from '../identification/fit';
+import { formatLog, LogError, parseLog } from '../identification/log-csv';
+import {
+  identificationLatex,
+  identificationText,
+  identify,
+  type IdentificationReport,
+} from '../identification/report';
+import { standardValues } from '../identification/standard-params';
+import { numericRobot } from '../numeric/numeric-robot';
+import { choice, parseArgs } from './args';
+import { CliError } from './errors';
+import { readJson, readRobot, readText, withRobotFile } from './io';
+import type { Io } from './main';
+import { parseStates } from './states';
+
+export function runIdentify(
+  argv: readonly string[],
+  io: Io,
+  maxTermsOf: (v?: string) => number,
+): void {
+  const { positional, options } = parseArgs(argv, {
+    format: 'value',
+    friction: 'flag',
+    data: 'value',
+    'max-terms': 'value',
+  });
+  if (positional.length < 1 || positional.length > 2)
+    throw new CliError('identify takes a robot file, and optionally a states file');
+  const format = choice(
+    'format',
+    options.get('format'),
+    ['text', 'latex', 'json'] as const,
+    'text',
+  );
+  const path = positional[0]!;
+  const robot = readRobot(path);
+  const maxTerms = maxTermsOf(options.get('max-terms'));
+  const data = options.get('data');
+  const { b, report } = withRobotFile(path, () =>
+    identify(robot, { friction: options.has('friction'), maxTerms }),
+  );
+  if (positional.length === 2) {
+    const states = parseStates(readJson(positional[1]!), robot.links.length, positional[1]!);
+    const ev = withRobotFile(path, () => {
+      try {
+        return regressorEvaluator(b);
+      } catch (e) {
+        if (e instanceof RangeError)
+          throw new CliError(`${path}: ${e.message} (needed to evaluate Y_b)`);
+        throw e;
+      }
+    });
+    const out = new Float64Array(ev.n * ev.B);
+    const results = states.map((s) => {
+      const zero = new Array<number>(ev.n).fill(0);
+      ev.evaluate({ q: s.q, qd: s.qd ?? zero, qdd: s.qdd ?? zero }, out);
+      return {
+        Y: Array.from({ length: ev.n }, (_, i) =>
+          Array.from(out.subarray(i * ev.B, (i + 1) * ev.B)),
+        ),
+      };
+    });
+    io.out(JSON.stringify({ base: baseList(report), results }, null, 1) + '\n');
+    return;
+  }
+  if (data !== undefined) {
+    let fit: FitResult;
+    try {
+      const samples = parseLog(readText(data), robot.links.length);
+      fit = withRobotFile(path, () => fitBaseParameters(b, samples));
+    } catch (e) {
+      if (e instanceof LogError || e instanceof FitError)
+        throw new CliError(`${data}: ${e.message}`);
+      throw e;
+    }
+    const std = standardValues(b.idm);
+    const own = std ? baseValues(b, std) : undefined;
+    if (format === 'json') {
+      io.out(
+        JSON.stringify(
+          {
+            samples: fit.samples,
+            condition: fit.condition,
+            rms: fit.rms,
+            base: report.base.map((x, k) => ({
+              name: x.name,
+              expression: x.expression.text,
+              value: fit.params[k]!.value,
+              sd: fit.params[k]!.sd,
+              relativeSd: fit.params[k]!.relativeSd,
+              robotValue: own ? own[k]! : null,
+            })),
+          },
+          null,
+          1,
+        ) + '\n',
+      );
+      return;
+    }
+    io.out(fitText(report, fit, own));
+    return;
+  }
+  if (format === 'json') io.out(JSON.stringify(report, null, 1) + '\n');
+  else if (format === 'latex') io.out(identificationLatex(report));
+  else io.out(identificationText(report));
+}
+
+function baseList(r: IdentificationReport) {
+  return r.base.map((x) => ({ name: x.name, expression: x.expression.text, value: x.value }));
+}
+
+function fitText(
+  r: IdentificationReport,
+  fit: FitResult,
+  own: readonly number[] | undefined,
+): string {
+  const g = (x: number) => Number(x.toPrecision(6)).toString();
+  const w = Math.max(...r.base.map((b) => b.name.length), 4);
+  const lines = [
+    `# ${r.name || 'robot'}: ${r.base.length} base parameters fitted to ${fit.samples} samples (weighted least squares)`,
+    `# condition number of the weighted regressor: ${g(fit.condition)}`,
+    `# residual RMS per joint: ${fit.rms.map(g).join(', ')}`,
+    '',
+    `${'name'.padEnd(w)}  ${'value'.padStart(14)}  ${'sd'.padStart(12)}  ${'sd %'.padStart(9)}${own ? `  ${'robot file'.padStart(14)}` : ''}`,
+    ...fit.params.map(
+      (p, k) =>
+        `${p.name.padEnd(w)}  ${g(p.value).padStart(14)}  ${g(p.sd).padStart(12)}  ${(Number.isFinite(p.relativeSd) ? p.relativeSd.toFixed(2) : 'inf').padStart(9)}${own ? `  ${g(own[k]!).padStart(14)}` : ''}`,
+    ),
+  ];
+  return lines.join('\n') + '\n';
+}
+
+export function runExcite(argv: readonly string[], io: Io): void {
+  const { positional, options } = parseArgs(argv, {
+    samples: 'value',
+    dt: 'value',
+    noise: 'value',
+    seed: 'value',
+  });
+  if (positional.length !== 1) throw new CliError('excite takes one robot file');
+  const path = positional[0]!;
+  const robot = readRobot(path);
+  const number = (name: string, fallback: number, ok: (x: number) => boolean, what: string) => {
+    const t = options.get(name);
+    if (t === undefined) return fallback;
+    const x = Number(t);
+    if (!ok(x)) throw new CliError(`--${name} must be ${what}, not "${t}"`);
+    return x;
+  };
+  const samples = number(
+    'samples',
+    2000,
+    (x) => Number.isInteger(x) && x >= 1 && x <= 1e6,
+    'a whole number from 1 to 1,000,000',
+  );
+  const dt = number(
+    'dt',
+    0.01,
+    (x) => x > 0 && x <= 10,
+    'a positive sampling period in seconds (at most 10)',
+  );
+  const noise = number(
+    'noise',
+    0,
+    (x) => x >= 0 && Number.isFinite(x),
+    'a standard deviation ≥ 0 (N·m or N)',
+  );
+  const seed = number('seed', 1, (x) => Number.isInteger(x) && x >= 0, 'a whole number ≥ 0');
+  const nr = withRobotFile(path, () => numericRobot(robot));
+  io.out(formatLog(robot.links.length, excitationLog(nr, { samples, dt, noise, seed })));
+}
