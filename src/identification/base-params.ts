@@ -20,7 +20,7 @@
  */
 import { Poly } from '../cas/poly';
 import { Rational } from '../cas/rational';
-import { paramVar } from '../cas/variables';
+import { fillDerivedValues, findVar, paramVar, variableCount } from '../cas/variables';
 import type { Derivation, DeriveOptions } from '../dynamics/derive';
 import type { Mat3, Vec3 } from '../dynamics/vec';
 import { toPoly, trigOf } from '../robot/to-poly';
@@ -370,7 +370,13 @@ export function baseTorques(b: BaseParameters): Poly[] {
 
 /** The value of each base parameter from the standard parameters' values. */
 export function baseValues(b: BaseParameters, standard: readonly number[]): number[] {
-  const values = new Float64Array(Math.max(...b.idm.params.map((p) => p.variable.index)) + 1);
+  // the expressions hold the geometry's symbols (a2, d3) and constant sines, besides π
+  const values = new Float64Array(variableCount()).fill(NaN);
+  for (const [name, x] of Object.entries(b.idm.model.values)) {
+    const v = findVar(name);
+    if (v && v.kind === 'param') values[v.index] = x;
+  }
+  fillDerivedValues(values);
   b.idm.params.forEach((p, k) => (values[p.variable.index] = standard[k]!));
   return b.base.map((x) => x.expression.evaluate(values));
 }
