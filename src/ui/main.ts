@@ -19,7 +19,6 @@ import { FormView } from './form-view';
 import { readLocation, writeLocation } from './url-state';
 import { parseRobot } from '../robot/parse';
 import type { SimPanel } from './sim-panel';
-import type { CodePanel } from './code-panel';
 import type { DynamicsSpec } from '../numeric/compiled-dynamics';
 
 const $ = <T extends HTMLElement>(id: string) => document.getElementById(id) as T;
@@ -94,18 +93,32 @@ function connectSimulation(host: HTMLElement) {
   };
 }
 
-/** The Code panel (highlight.js in its own chunk, loaded in idle time) follows the derived robot. */
-function connectCode(host: HTMLElement) {
-  let panel: CodePanel | undefined;
+/** A panel that follows the derived robot: setRobot, or clear when the cells are invalid. */
+interface RobotPanel {
+  setRobot(robot: unknown, name: string): void;
+  clear(message: string): void;
+}
+
+/**
+ * A panel in its own chunk, loaded in idle time (the Code panel's highlight.js, the Identify
+ * panel's solver), following the derived robot.
+ */
+function connectLazy(
+  host: HTMLElement,
+  what: string,
+  invalid: string,
+  make: (host: HTMLElement) => Promise<RobotPanel>,
+) {
+  let panel: RobotPanel | undefined;
   let latest: { robot: unknown; name: string } | undefined;
   const load = () =>
-    void import('./code-panel')
-      .then((m) => {
-        panel = new m.CodePanel(host);
+    void make(host)
+      .then((p) => {
+        panel = p;
         if (latest) panel.setRobot(latest.robot, latest.name);
       })
       .catch((e: unknown) => {
-        host.textContent = `The Code panel could not be loaded: ${(e as Error).message}`;
+        host.textContent = `The ${what} panel could not be loaded: ${(e as Error).message}`;
       });
   if ('requestIdleCallback' in globalThis) requestIdleCallback(load, { timeout: 2000 });
   else setTimeout(load, 500);
@@ -114,10 +127,10 @@ function connectCode(host: HTMLElement) {
       latest = { robot, name };
       panel?.setRobot(robot, name);
     },
-    /** The form has invalid cells: no code for a robot that is not there. */
+    /** The form has invalid cells: nothing for a robot that is not there. */
     onInvalid(): void {
       latest = undefined;
-      panel?.clear('Fix the invalid fields to generate code.');
+      panel?.clear(invalid);
     },
   };
 }
@@ -134,7 +147,15 @@ function start(): void {
   const equations = new EquationsView($('equations'));
   const client = new DerivationClient(browserWorkerFactory());
   const hooks = connectSimulation($('view3d'));
-  const code = connectCode($('code'));
+  const code = connectLazy($('code'), 'Code', 'Fix the invalid fields to generate code.', (h) =>
+    import('./code-panel').then((m) => new m.CodePanel(h)),
+  );
+  const identifyPanel = connectLazy(
+    $('identify'),
+    'Identify',
+    'Fix the invalid fields to find the base parameters.',
+    (h) => import('./identify-panel').then((m) => new m.IdentifyPanel(h)),
+  );
 
   let initial: RobotDoc = toRobotDoc(DEFAULT_EXAMPLE.doc);
   const fromUrl = readLocation(location.hash);
@@ -169,6 +190,7 @@ function start(): void {
     if (errors.size > 0) {
       status.textContent = `${errors.size} invalid field${errors.size > 1 ? 's' : ''}: fix ${errors.size > 1 ? 'them' : 'it'} to derive.`;
       code.onInvalid();
+      identifyPanel.onInvalid();
       return;
     }
     const gen = ++generation;
@@ -180,6 +202,7 @@ function start(): void {
     const robotJson = toJson(doc);
     // the code does not wait for the closed form: it comes from the recursion
     code.onDerived(robotJson, doc.name);
+    identifyPanel.onDerived(robotJson, doc.name);
     client
       .derive(robotJson, methodSel.value as Method, {
         onDynamics: (spec) => {

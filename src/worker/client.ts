@@ -18,7 +18,9 @@ import {
 
 export type DeriveResult = Extract<WorkerResponse, { type: 'result' }>;
 export type CodeResult = Extract<WorkerResponse, { type: 'code' }>;
-type Request = Extract<WorkerRequest, { type: 'derive' | 'codegen' }>;
+export type IdentifyResult = Extract<WorkerResponse, { type: 'identified' }>;
+type Result = DeriveResult | CodeResult | IdentifyResult;
+type Request = Extract<WorkerRequest, { type: 'derive' | 'codegen' | 'identify' }>;
 
 export interface DeriveCallbacks {
   onProgress?: (stage: string, fraction: number) => void;
@@ -48,7 +50,7 @@ export type WorkerFactory = () => WorkerLike;
 
 interface Pending {
   id: number;
-  resolve: (r: DeriveResult | CodeResult) => void;
+  resolve: (r: Result) => void;
   reject: (e: Error) => void;
   callbacks: DeriveCallbacks;
 }
@@ -87,12 +89,27 @@ export class DerivationClient {
     ) as Promise<CodeResult>;
   }
 
+  /** The base parameters, a fit to `csv`, or a synthetic log (identification/), in the worker. */
+  identify(
+    robot: unknown,
+    options: {
+      friction: boolean;
+      csv?: string;
+      excite?: { samples: number; noise: number };
+    },
+  ): Promise<IdentifyResult> {
+    return this.send(
+      { v: PROTOCOL_VERSION, id: 0, type: 'identify', robot, ...options },
+      {},
+    ) as Promise<IdentifyResult>;
+  }
+
   /** Sends a request under a new id; it supersedes (cancels) the running one. */
-  private send(body: Request, callbacks: DeriveCallbacks): Promise<DeriveResult | CodeResult> {
+  private send(body: Request, callbacks: DeriveCallbacks): Promise<Result> {
     this.cancel();
     const id = this.nextId++;
     const request = { ...body, id };
-    return new Promise<DeriveResult | CodeResult>((resolve, reject) => {
+    return new Promise<Result>((resolve, reject) => {
       this.pending = { id, resolve, reject, callbacks };
       if (this.factory) {
         this.ensureWorker().postMessage(request);
@@ -162,7 +179,7 @@ export class DerivationClient {
     if (!p || r.id !== p.id) return; // a superseded request's late message
     if (r.type === 'progress') p.callbacks.onProgress?.(r.stage, r.fraction);
     else if (r.type === 'dynamics') p.callbacks.onDynamics?.(r.spec);
-    else if (r.type === 'result' || r.type === 'code') {
+    else if (r.type === 'result' || r.type === 'code' || r.type === 'identified') {
       this.pending = undefined;
       p.resolve(r);
     } else {

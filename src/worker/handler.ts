@@ -12,6 +12,11 @@ import { buildReport } from '../dynamics/report';
 import { hasGenericAngles, simulationSpec } from '../numeric/dynamics-spec';
 import type { DynamicsSpec } from '../numeric/compiled-dynamics';
 import { recursionSpec } from '../numeric/recursion-dynamics';
+import { excitationLog } from '../identification/excitation';
+import { fitBaseParameters } from '../identification/fit';
+import { formatLog, parseLog } from '../identification/log-csv';
+import { identify } from '../identification/report';
+import { numericRobot } from '../numeric/numeric-robot';
 import { parseRobotOrThrow } from '../robot/parse';
 import { RobotConfigError, type RobotModel } from '../robot/types';
 import {
@@ -68,6 +73,14 @@ export function handleRequest(
         ...(code.lines ? { lines: code.lines } : {}),
         ms: performance.now() - t0,
       });
+    } catch (e) {
+      post({ v, id: req.id, type: 'error', error: errorData(e) });
+    }
+    return;
+  }
+  if (req.type === 'identify') {
+    try {
+      post(identifyResponse(req));
     } catch (e) {
       post({ v, id: req.id, type: 'error', error: errorData(e) });
     }
@@ -138,6 +151,50 @@ export function isRequest(x: unknown): x is WorkerRequest {
   return (
     r.v === PROTOCOL_VERSION &&
     typeof r.id === 'number' &&
-    (r.type === 'derive' || r.type === 'codegen' || r.type === 'cancel')
+    (r.type === 'derive' || r.type === 'codegen' || r.type === 'identify' || r.type === 'cancel')
   );
+}
+
+/** At most this many points per joint in the fit's plot. */
+const PLOT_POINTS = 1500;
+
+function identifyResponse(req: Extract<WorkerRequest, { type: 'identify' }>): WorkerResponse {
+  const t0 = performance.now();
+  const robot = parseRobotOrThrow(req.robot);
+  const { b, report } = identify(robot, { friction: req.friction });
+  let fit: Extract<WorkerResponse, { type: 'identified' }>['fit'];
+  if (req.csv !== undefined) {
+    const samples = parseLog(req.csv, robot.links.length);
+    const f = fitBaseParameters(b, samples);
+    const step = Math.max(1, Math.ceil(samples.length / PLOT_POINTS));
+    const thin = <T>(xs: readonly T[]) => xs.filter((_, k) => k % step === 0);
+    fit = {
+      samples: f.samples,
+      condition: f.condition,
+      rms: f.rms,
+      params: f.params,
+      measured: thin(samples).map((s) => s.tau),
+      predicted: thin(f.predicted),
+    };
+  }
+  const log = req.excite
+    ? formatLog(
+        robot.links.length,
+        excitationLog(numericRobot(robot), {
+          samples: Math.min(Math.max(1, Math.floor(req.excite.samples)), 100_000),
+          dt: 0.01,
+          noise: Math.max(0, req.excite.noise),
+          seed: 1,
+        }),
+      )
+    : undefined;
+  return {
+    v: PROTOCOL_VERSION,
+    id: req.id,
+    type: 'identified',
+    report,
+    ...(fit ? { fit } : {}),
+    ...(log !== undefined ? { log } : {}),
+    ms: performance.now() - t0,
+  };
 }

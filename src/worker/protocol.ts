@@ -9,6 +9,8 @@ import type { DynamicsSpec } from '../numeric/compiled-dynamics';
 import type { OpCount } from '../codegen/dag';
 import type { FunctionName, ParamMode } from '../codegen/functions';
 import type { CodeLanguage } from '../codegen/generate';
+import type { FittedParam } from '../identification/fit';
+import type { IdentificationReport } from '../identification/report';
 
 export const PROTOCOL_VERSION = 1;
 
@@ -30,6 +32,16 @@ export type WorkerRequest =
       readonly name: string;
       /** what p holds; standard when absent */
       readonly params?: ParamMode;
+    }
+  | {
+      /** the base parameters; with `csv`, a fit to that log; with `excite`, a synthetic log */
+      readonly v: 1;
+      readonly id: number;
+      readonly type: 'identify';
+      readonly robot: unknown;
+      readonly friction: boolean;
+      readonly csv?: string;
+      readonly excite?: { readonly samples: number; readonly noise: number };
     }
   | { readonly v: 1; readonly id: number; readonly type: 'cancel' };
 
@@ -85,6 +97,24 @@ export type WorkerResponse =
       readonly counts: Readonly<Record<string, OpCount>>;
       /** the compact form line by line (text and LaTeX) */
       readonly lines?: readonly { readonly text: string; readonly latex: string }[];
+      readonly ms: number;
+    }
+  | {
+      readonly v: 1;
+      readonly id: number;
+      readonly type: 'identified';
+      readonly report: IdentificationReport;
+      /** the fit, when a log was sent (measured and predicted τ thinned for plotting) */
+      readonly fit?: {
+        readonly samples: number;
+        readonly condition: number;
+        readonly rms: readonly number[];
+        readonly params: readonly FittedParam[];
+        readonly measured: readonly (readonly number[])[];
+        readonly predicted: readonly (readonly number[])[];
+      };
+      /** the synthetic log asked for */
+      readonly log?: string;
       readonly ms: number;
     }
   | {

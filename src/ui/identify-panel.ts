@@ -1,0 +1,256 @@
+/**
+ * The Identify panel: the current robot's base parameters typeset (identification/, in a
+ * worker of its own), a CSV log dropped or opened to fit them, the fitted values with their
+ * deviations in a table, and measured against predicted τ per joint in a plot. "Synthetic
+ * log" writes a CSV from an exciting trajectory with the robot's own numbers, to try it.
+ */
+import {
+  browserWorkerFactory,
+  DerivationClient,
+  DerivationError,
+  type IdentifyResult,
+} from '../worker/client';
+import { download, el } from './dom';
+import { renderMath } from './katex-adapter';
+
+const COLORS = ['#1f5fbf', '#c0392b', '#2e8b57', '#8e44ad', '#d68910', '#16a085', '#7f8c8d'];
+
+export class IdentifyPanel {
+  private readonly client = new DerivationClient(browserWorkerFactory());
+  private robot: unknown;
+  private robotName = '';
+  private csv: string | undefined;
+  private readonly details: HTMLDetailsElement;
+  private readonly friction: HTMLInputElement;
+  private readonly status: HTMLElement;
+  private readonly base: HTMLElement;
+  private readonly fit: HTMLElement;
+  private readonly file: HTMLInputElement;
+  private shown = false;
+
+  constructor(host: HTMLElement) {
+    this.friction = el('input', { type: 'checkbox', id: 'identify-friction' });
+    this.friction.addEventListener('change', () => void this.run());
+    this.file = el('input', { type: 'file', id: 'identify-file', accept: '.csv,text/csv' });
+    this.file.hidden = true;
+    this.file.addEventListener('change', () => {
+      const f = this.file.files?.[0];
+      if (f) void this.readFile(f);
+    });
+    const open = el('button', { type: 'button', id: 'identify-open', text: 'Fit a log (CSV)…' });
+    open.addEventListener('click', () => this.file.click());
+    const synth = el('button', {
+      type: 'button',
+      id: 'identify-synthetic',
+      class: 'small',
+      text: 'Download a synthetic log',
+      title: 'an exciting trajectory with the robot’s own numbers, τ with noise 0.01',
+    });
+    synth.addEventListener('click', () => void this.synthetic());
+    this.status = el('span', { class: 'muted', role: 'status' });
+    this.base = el('div', { class: 'identify-base' });
+    this.fit = el('div', { class: 'identify-fit' });
+    const drop = el(
+      'div',
+      { class: 'identify-drop', id: 'identify-drop' },
+      'Drop a CSV log here (columns q1…qn, qd1…, qdd1…, tau1…, with a header), or ',
+      open,
+      ' ',
+      synth,
+      this.file,
+    );
+    drop.addEventListener('dragover', (e) => e.preventDefault());
+    drop.addEventListener('drop', (e) => {
+      e.preventDefault();
+      const f = e.dataTransfer?.files[0];
+      if (f) void this.readFile(f);
+    });
+    this.details = el(
+      'details',
+      { class: 'eq-section identify-panel', id: 'identify-panel' },
+      el(
+        'summary',
+        {},
+        el('span', { class: 'h', text: 'Identify: base parameters and a fit from measured data' }),
+      ),
+      el(
+        'div',
+        { class: 'code-controls' },
+        el('label', { for: 'identify-friction' }, this.friction, ' friction parameters (Fv, Fc)'),
+        this.status,
+      ),
+      this.base,
+      drop,
+      this.fit,
+    );
+    this.details.addEventListener('toggle', () => {
+      if (this.details.open && !this.shown) void this.run();
+    });
+    host.replaceChildren(this.details);
+  }
+
+  setRobot(robot: unknown, name: string): void {
+    this.robot = robot;
+    this.robotName = name;
+    this.csv = undefined;
+    this.shown = false;
+    delete this.details.dataset.identified;
+    delete this.details.dataset.fitted;
+    this.fit.replaceChildren();
+    if (this.details.open) void this.run();
+    else this.base.replaceChildren();
+  }
+
+  clear(message: string): void {
+    this.robot = undefined;
+    this.shown = false;
+    this.status.textContent = message;
+    this.base.replaceChildren();
+    this.fit.replaceChildren();
+  }
+
+  private async readFile(f: File): Promise<void> {
+    if (f.size > 50 * 1024 * 1024) {
+      this.status.textContent = `${f.name} is larger than 50 MB: decimate the log first.`;
+      return;
+    }
+    this.csv = await f.text();
+    await this.run();
+  }
+
+  private async request(
+    options: Parameters<DerivationClient['identify']>[1],
+  ): Promise<IdentifyResult | undefined> {
+    if (this.robot === undefined) return undefined;
+    try {
+      return await this.client.identify(this.robot, options);
+    } catch (e) {
+      if (e instanceof DerivationError && e.data.code === 'cancelled') return undefined;
+      this.status.textContent = `Cannot identify: ${(e as Error).message}`;
+      return undefined;
+    }
+  }
+
+  private async run(): Promise<void> {
+    this.status.textContent = this.csv ? 'Fitting…' : 'Finding the base parameters…';
+    this.shown = true;
+    const r = await this.request({
+      friction: this.friction.checked,
+      ...(this.csv !== undefined ? { csv: this.csv } : {}),
+    });
+    if (!r) {
+      this.fit.replaceChildren();
+      return;
+    }
+    const rep = r.report;
+    this.status.textContent = `${rep.base.length} base parameters of ${rep.standard.length} (numerical rank ${rep.rank}); ${r.ms.toFixed(0)} ms`;
+    const list = el('div', { class: 'compact-lines' });
+    for (const b of rep.base) {
+      const m = el('div', { class: 'identify-param', 'data-name': b.name });
+      renderMath(m, `${b.latex} = ${b.expression.latex}`);
+      list.append(m);
+    }
+    const notes = rep.notes.map((n) => el('p', { class: 'muted', text: n }));
+    this.base.replaceChildren(
+      el('p', {
+        class: 'muted',
+        text: "τ = Y_b(q, q̇, q̈) β. Standard parameters per link, in Khalil's (modified DH) frames: XX…ZZ the tensor about the frame's origin, MX MY MZ = m·r, M the mass, Ia the actuator, Fv Fc friction; suffix R: grouped.",
+      }),
+      list,
+      ...notes,
+    );
+    this.details.dataset.identified = String(rep.base.length);
+    if (r.fit) this.showFit(r);
+  }
+
+  private showFit(r: IdentifyResult): void {
+    const f = r.fit!;
+    const own = r.report.base.map((b) => b.value);
+    const g = (x: number) => Number(x.toPrecision(6)).toString();
+    const table = el('table', { class: 'code-counts identify-table' });
+    table.append(
+      el(
+        'tr',
+        {},
+        ...['parameter', 'fitted', 'sd', 'sd %', 'robot file'].map((h) =>
+          el('th', { scope: 'col', text: h }),
+        ),
+      ),
+    );
+    f.params.forEach((p, k) =>
+      table.append(
+        el(
+          'tr',
+          { 'data-name': p.name },
+          el('th', { scope: 'row', text: p.name }),
+          el('td', { text: g(p.value) }),
+          el('td', { text: g(p.sd) }),
+          el('td', { text: Number.isFinite(p.relativeSd) ? p.relativeSd.toFixed(2) : '∞' }),
+          el('td', { text: own[k] === null ? '–' : g(own[k]!) }),
+        ),
+      ),
+    );
+    const summary = el('p', {
+      class: 'muted',
+      text: `${f.samples} samples, weighted least squares; condition number ${g(f.condition)}; residual RMS per joint ${f.rms.map(g).join(', ')}.`,
+    });
+    const canvas = el('canvas', { class: 'identify-plot', id: 'identify-plot' });
+    this.fit.replaceChildren(summary, canvas, table);
+    drawFit(canvas, f.measured, f.predicted);
+    this.details.dataset.fitted = String(f.params.length);
+  }
+
+  private async synthetic(): Promise<void> {
+    this.status.textContent = 'Writing a synthetic log…';
+    const r = await this.request({
+      friction: this.friction.checked,
+      excite: { samples: 2000, noise: 0.01 },
+    });
+    if (!r?.log) return;
+    this.status.textContent = 'Synthetic log written: drop it here to fit it.';
+    download(`${this.robotName || 'robot'}-log.csv`.replace(/[^\w.-]+/g, '_'), r.log, 'text/csv');
+  }
+}
+
+/** Measured (thin, light) and predicted (dark) τ per joint, one band per joint. */
+function drawFit(
+  canvas: HTMLCanvasElement,
+  measured: readonly (readonly number[])[],
+  predicted: readonly (readonly number[])[],
+): void {
+  const n = measured[0]?.length ?? 0;
+  const width = canvas.parentElement?.clientWidth || 640;
+  const band = 90;
+  const dpr = globalThis.devicePixelRatio || 1;
+  canvas.style.width = `${width}px`;
+  canvas.style.height = `${band * n}px`;
+  canvas.width = Math.round(width * dpr);
+  canvas.height = Math.round(band * n * dpr);
+  const ctx = canvas.getContext('2d');
+  if (!ctx || n === 0) return;
+  ctx.scale(dpr, dpr);
+  ctx.font = '11px system-ui, sans-serif';
+  for (let i = 0; i < n; i++) {
+    const ys = measured.map((m) => m[i]!);
+    const lo = Math.min(...ys);
+    const hi = Math.max(...ys);
+    const span = hi - lo || 1;
+    const y0 = i * band;
+    const X = (k: number) => 40 + ((width - 50) * k) / Math.max(1, measured.length - 1);
+    const Y = (v: number) => y0 + band - 8 - ((band - 16) * (v - lo)) / span;
+    const line = (data: readonly (readonly number[])[], color: string, w: number) => {
+      ctx.strokeStyle = color;
+      ctx.lineWidth = w;
+      ctx.beginPath();
+      data.forEach((d, k) => (k === 0 ? ctx.moveTo(X(k), Y(d[i]!)) : ctx.lineTo(X(k), Y(d[i]!))));
+      ctx.stroke();
+    };
+    const color = COLORS[i % COLORS.length]!;
+    ctx.globalAlpha = 0.35;
+    line(measured, color, 2.5);
+    ctx.globalAlpha = 1;
+    line(predicted, '#222', 1);
+    ctx.fillStyle = '#333';
+    ctx.fillText(`τ${i + 1}`, 4, y0 + band / 2);
+  }
+}

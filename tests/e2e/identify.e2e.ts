@@ -1,0 +1,77 @@
+/**
+ * The Identify panel end to end: the PUMA 560's base parameters typeset in the worker; a
+ * CSV log (a synthetic exciting trajectory of its own numbers, with noise) opened in the
+ * panel gives the table of fitted values near the robot's and the plot of τ per joint.
+ */
+import { readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import type { Page } from 'playwright-core';
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { excitationLog } from '../../src/identification/excitation';
+import { formatLog } from '../../src/identification/log-csv';
+import { numericRobot } from '../../src/numeric/numeric-robot';
+import { parseRobotOrThrow } from '../../src/robot/parse';
+import { SCREENSHOTS, useBrowser } from './browser';
+
+const env = useBrowser({ beforeAll, afterAll });
+
+async function derivedAfter(page: Page, after: number): Promise<number> {
+  await page.waitForFunction((a) => Number(document.body.dataset.derived ?? 0) > a, after, {
+    timeout: 60_000,
+  });
+  return Number(await page.evaluate(() => document.body.dataset.derived));
+}
+
+describe('the Identify panel', () => {
+  it('shows the PUMA 560 base parameters; a CSV log gives a table and a plot', async () => {
+    const context = await env.browser().newContext({ viewport: { width: 1440, height: 1000 } });
+    const page = await context.newPage();
+    const errors: string[] = [];
+    page.on('pageerror', (e) => errors.push(e.message));
+    await page.goto(env.site().url);
+    await page.waitForSelector('body[data-ready="true"]');
+    const gen = await derivedAfter(page, 0);
+    await page.selectOption('#example', 'puma560');
+    await derivedAfter(page, gen);
+    await page.waitForSelector('#identify-panel');
+    await page.click('#identify-panel summary');
+    await page.waitForSelector('#identify-panel[data-identified="40"]', { timeout: 60_000 });
+    expect(await page.locator('.identify-param .katex').count()).toBe(40);
+    expect(await page.locator('.identify-param[data-name="ZZ1R"]').textContent()).toContain('ZZ');
+
+    const robot = parseRobotOrThrow(
+      JSON.parse(readFileSync(join(__dirname, '..', '..', 'examples', 'puma560.json'), 'utf8')),
+    );
+    const csv = formatLog(
+      6,
+      excitationLog(numericRobot(robot), { samples: 1500, dt: 0.01, noise: 0.01, seed: 5 }),
+    );
+    await page.setInputFiles('#identify-file', {
+      name: 'puma-log.csv',
+      mimeType: 'text/csv',
+      buffer: Buffer.from(csv),
+    });
+    await page.waitForSelector('#identify-panel[data-fitted="40"]', { timeout: 60_000 });
+    const rows = page.locator('table.identify-table tr[data-name]');
+    expect(await rows.count()).toBe(40);
+    // ZZ1R fitted near the robot file's value
+    const cells = await page.locator('tr[data-name="ZZ1R"] td').allTextContents();
+    expect(Math.abs(Number(cells[0]) - Number(cells[3])) / Number(cells[3])).toBeLessThan(0.01);
+    const box = await page.locator('#identify-plot').boundingBox();
+    expect(box!.height).toBeGreaterThan(400);
+    // the plot has ink
+    const ink = await page.evaluate(() => {
+      const c = document.getElementById('identify-plot') as HTMLCanvasElement;
+      const d = c.getContext('2d')!.getImageData(0, 0, c.width, c.height).data;
+      let n = 0;
+      for (let k = 3; k < d.length; k += 4) if (d[k]! > 0) n++;
+      return n;
+    });
+    expect(ink).toBeGreaterThan(1000);
+    await page
+      .locator('#identify-panel')
+      .screenshot({ path: join(SCREENSHOTS, 'identify-puma560.png') });
+    expect(errors).toEqual([]);
+    await context.close();
+  });
+});
