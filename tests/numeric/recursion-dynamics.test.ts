@@ -68,7 +68,12 @@ describe('the Newton-Euler recursion as the simulation equations', () => {
         // the forward model is the rigid body's (the simulator applies the joints' friction)
         const F = frictionTorque(nr, qd);
         const acc = new Float64Array(n);
-        model.forward(q, qd, ne.tau.map((t, i) => t - F[i]!), acc);
+        model.forward(
+          q,
+          qd,
+          ne.tau.map((t, i) => t - F[i]!),
+          acc,
+        );
         expect(relativeError(Array.from(acc), qdd)).toBeLessThan(1e-9);
         const e = model.energy(q, qd);
         expect(Math.abs(e.potential - potentialN(nr, q))).toBeLessThan(
