@@ -19,6 +19,7 @@ import { newtonEulerModel } from '../src/numeric/forward-model';
 import { numericRobot } from '../src/numeric/numeric-robot';
 import { parseRobotOrThrow } from '../src/robot/parse';
 import { codegenCounts, codegenRates } from './codegen';
+import { fitCase, identifyCase } from './identify';
 import { measureStartup } from './startup';
 import { genericArm } from '../tests/helpers/generic-robots';
 
@@ -210,7 +211,11 @@ if (ci >= 0) {
         ? runSimStart()
         : id === 'forward7'
           ? runForward('panda7-symbolic.json')
-          : runCase(CASES.find((c) => c.id === id)!);
+          : id?.startsWith('identify:')
+            ? identifyCase(examples, id.slice('identify:'.length))
+            : id === 'fit'
+              ? fitCase(examples)
+              : runCase(CASES.find((c) => c.id === id)!);
   process.stdout.write(JSON.stringify(out));
 } else {
   const self = fileURLToPath(import.meta.url);
@@ -308,4 +313,19 @@ if (ci >= 0) {
   for (const line of codegenCounts()) console.log(line);
   console.log('');
   for (const line of codegenRates(examples)) console.log(line);
+  console.log('');
+  console.log('identification (each in a fresh process)');
+  for (const [file, label, target] of [
+    ['puma560-symbolic.json', 'PUMA 560, fully symbolic', 1000],
+    ['panda7-symbolic.json', '7-joint arm, fully symbolic', 5000],
+  ] as const) {
+    const r = child(`identify:${file}`) as { base: number; baseMs: number; printMs: number };
+    console.log(
+      `  ${label.padEnd(28)} ${r.base} base parameters and closed-form Y_b in ${r.baseMs.toFixed(0)} ms (target <= ${target} ms: ${r.baseMs <= target ? 'meets' : 'MISSES'}); printing beta and Y_b (text, LaTeX) ${r.printMs.toFixed(0)} ms more`,
+    );
+  }
+  const fit = child('fit') as { samples: number; ms: number; base: number };
+  console.log(
+    `  fit, 7-joint arm with friction: ${fit.samples.toLocaleString('en')} samples, ${fit.base} base parameters, ${fit.ms.toFixed(0)} ms (median of 3; target <= 1000 ms: ${fit.ms <= 1000 ? 'meets' : 'MISSES'})`,
+  );
 }
