@@ -17,7 +17,14 @@ export default tseslint.config(
   },
   {
     // The pure core: no DOM, no UI layers, no third-party adapters other than its own.
-    files: ['src/cas/**', 'src/dynamics/**', 'src/numeric/**', 'src/robot/**', 'src/codegen/**'],
+    files: [
+      'src/cas/**',
+      'src/dynamics/**',
+      'src/numeric/**',
+      'src/robot/**',
+      'src/codegen/**',
+      'src/identification/**',
+    ],
     rules: {
       'no-restricted-imports': [
         'error',

@@ -81,6 +81,13 @@ export type { ImportOptions, ImportResult } from './robot/urdf/urdf-import';
 export { exportUrdf } from './robot/urdf/urdf-export';
 export { UrdfError } from './robot/urdf/urdf-model';
 export { DEFAULT_MAX_TERMS, TermBudgetExceeded } from './cas/term-budget';
+export { identificationLatex, identificationText, identify } from './identification/report';
+export type { IdentificationReport, IdentifyOptions } from './identification/report';
+export { baseValues } from './identification/base-params';
+export type { BaseParam, BaseParameters } from './identification/base-params';
+export { FitError, fitBaseParameters } from './identification/fit';
+export type { FitResult, FittedParam, Sample } from './identification/fit';
+export { formatLog, LogError, parseLog } from './identification/log-csv';
 
 /** The package version, from package.json. */
 export const VERSION: string = version;
