@@ -17,36 +17,50 @@ import type { DerivationReport } from './report';
 /** The longest entry typeset in the document, in characters of LaTeX (a few pages). */
 export const MAX_DOCUMENT_ENTRY = 30_000;
 
-function escapeTextMode(s: string): string {
+/** Text for LaTeX's text mode, its special characters escaped. */
+export function escapeTextMode(s: string): string {
   return s.replace(/[\\{}$&#^_%~]/g, (c) => `\\${c === '\\' ? 'textbackslash{}' : c}`);
 }
 
-/** One entry `lhs = rhs` as its own paragraph, or a note when it is too long to typeset. */
-function equation(lhs: string, name: string, p: Printed): string {
+/**
+ * One entry `lhs = rhs` as its own paragraph, or a note when it is too long to typeset
+ * (`where`: the command that prints it in full).
+ */
+export function documentEntry(
+  lhs: string,
+  name: string,
+  p: Printed,
+  where = 'dynagen derive --format json',
+): string {
   if (p.latex.length > MAX_DOCUMENT_ENTRY) {
     return (
       `\\entry{${lhs} = \\text{\\small(${(p.latex.length / 1000).toFixed(0)}k characters of \\LaTeX: too long to typeset here)}}\n` +
-      `\\emph{${escapeTextMode(name)} is in full in the JSON output (\\texttt{dynagen derive --format json}, or Download JSON) and in the text output.}\\par`
+      `\\emph{${escapeTextMode(name)} is in full in the JSON output (\\texttt{${escapeTextMode(where)}}, or Download JSON) and in the text output.}\\par`
     );
   }
   return `\\entry{${lhs} = ${p.latex}}`;
 }
 
+/** The documents' preamble: amsmath, A4, an `\\entry` macro TeX breaks after + and −. */
+export const DOCUMENT_PREAMBLE: readonly string[] = [
+  '\\documentclass{article}',
+  '\\usepackage{amsmath}',
+  '\\usepackage[a4paper,margin=2cm]{geometry}',
+  '% one entry: a paragraph of display-style math that TeX breaks after + and -',
+  '\\newcommand{\\entry}[1]{\\par\\smallskip\\noindent\\hangindent=3em\\hangafter=1$\\displaystyle #1$\\par}',
+  '\\setlength{\\parindent}{0pt}',
+  '\\raggedright',
+  '\\binoppenalty=200',
+  '\\relpenalty=200',
+  '\\emergencystretch=3em',
+  '\\begin{document}',
+];
+
 export function latexDocument(r: DerivationReport): string {
   const out: string[] = [];
-  const eq = (lhs: string, name: string, p: Printed) => out.push(equation(lhs, name, p));
+  const eq = (lhs: string, name: string, p: Printed) => out.push(documentEntry(lhs, name, p));
   out.push(
-    '\\documentclass{article}',
-    '\\usepackage{amsmath}',
-    '\\usepackage[a4paper,margin=2cm]{geometry}',
-    '% one entry: a paragraph of display-style math that TeX breaks after + and -',
-    '\\newcommand{\\entry}[1]{\\par\\smallskip\\noindent\\hangindent=3em\\hangafter=1$\\displaystyle #1$\\par}',
-    '\\setlength{\\parindent}{0pt}',
-    '\\raggedright',
-    '\\binoppenalty=200',
-    '\\relpenalty=200',
-    '\\emergencystretch=3em',
-    '\\begin{document}',
+    ...DOCUMENT_PREAMBLE,
     `\\section*{${escapeTextMode(r.name || 'Robot')}: equations of motion}`,
     `${r.n} joints (${r.jointTypes}), ${r.convention} DH, inertia about the ${r.inertiaFrame === 'com' ? 'centre of mass' : 'frame origin'}, derived by the ${r.method} route.`,
     `$\\tau = D(q)\\ddot q + C(q,\\dot q)\\dot q + G(q)${r.friction ? ' + F(\\dot q)' : ''}$; $S_i = \\sin q_i$, $C_i = \\cos q_i$.`,

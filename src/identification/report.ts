@@ -8,6 +8,7 @@ import { symbolLatex } from '../cas/names';
 import { tick, type RunControl } from '../dynamics/progress';
 import { printPoly, type Printed } from '../dynamics/present';
 import type { DeriveOptions } from '../dynamics/derive';
+import { DOCUMENT_PREAMBLE, documentEntry, escapeTextMode } from '../dynamics/latex-document';
 import type { RobotModel } from '../robot/types';
 import { baseParameters, baseValues, type BaseParameters } from './base-params';
 import { numericalRank } from './evaluate';
@@ -121,26 +122,20 @@ export function identificationText(r: IdentificationReport): string {
 }
 
 export function identificationLatex(r: IdentificationReport): string {
-  const esc = (s: string) => s.replace(/[\\{}$&#^_%~]/g, (c) => `\\${c}`);
-  const entry = (lhs: string, rhs: string) => `\\entry{${lhs} = ${rhs}}`;
+  const where = 'dynagen identify --format json';
   const out = [
-    '\\documentclass[10pt]{article}',
-    '\\usepackage{amsmath}',
-    '\\usepackage[a4paper,margin=2cm]{geometry}',
-    '\\newcommand{\\entry}[1]{\\par\\smallskip\\noindent\\hangindent=3em\\hangafter=1$\\displaystyle #1$\\par}',
-    '\\setlength{\\parindent}{0pt}',
-    '\\raggedright',
-    '\\emergencystretch=3em',
-    '\\begin{document}',
-    `\\section*{${esc(r.name || 'Robot')}: base parameters}`,
+    ...DOCUMENT_PREAMBLE,
+    `\\section*{${escapeTextMode(r.name || 'Robot')}: base parameters}`,
     `${r.standard.length} standard parameters, ${r.base.length} base parameters; $\\tau = Y_b(q, \\dot q, \\ddot q)\\,\\beta$.`,
     '\\subsection*{Base parameters $\\beta$}',
-    ...r.base.map((b) => entry(b.latex, b.expression.latex)),
+    ...r.base.map((b) => documentEntry(b.latex, b.name, b.expression, where)),
     '\\subsection*{Base regressor $Y_b$ (nonzero entries)}',
   ];
   r.Yb.forEach((row, i) =>
     row.forEach((y, k) => {
-      if (y.text !== '0') out.push(entry(`Y_{${i + 1},${r.base[k]!.latex}}`, y.latex));
+      const b = r.base[k]!;
+      if (y.text !== '0')
+        out.push(documentEntry(`Y_{${i + 1},${b.latex}}`, `Yb[${i + 1},${b.name}]`, y, where));
     }),
   );
   out.push('\\end{document}', '');

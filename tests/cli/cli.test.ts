@@ -393,3 +393,70 @@ describe('dynagen simulate', () => {
     expect(r.err).toMatch(/simulation stopped: the simulation blew up/);
   });
 });
+
+describe('dynagen identify and excite', () => {
+  const planar = join(EX, 'planar-2r.json');
+  it('prints the base parameters and Y_b as text, LaTeX and JSON', () => {
+    const text = cli('identify', planar);
+    expect(text.status).toBe(0);
+    expect(text.out).toContain('ZZ1R = M2*l1^2 + Ia1 + ZZ1   [= 3.5]');
+    expect(text.out).toContain('Yb[1,MX1R] = g*C1');
+    const json = JSON.parse(cli('identify', planar, '--format', 'json').out);
+    expect(json.base.map((b: { name: string }) => b.name)).toEqual([
+      'ZZ1R',
+      'MX1R',
+      'MY1',
+      'ZZ2',
+      'MX2',
+      'MY2',
+      'Ia2',
+    ]);
+    expect(json.rank).toBe(7);
+    expect(cli('identify', planar, '--format', 'latex').out).toMatch(/^\\documentclass/);
+    const fr = JSON.parse(cli('identify', planar, '--friction', '--format', 'json').out);
+    expect(fr.base.map((b: { name: string }) => b.name)).toContain('Fc2');
+  });
+  it('evaluates Y_b at states', () => {
+    const states = file(
+      'id-states.json',
+      JSON.stringify({ states: [{ q: [0, 0], qd: [0, 0], qdd: [1, 0] }] }),
+    );
+    const r = JSON.parse(cli('identify', planar, states).out);
+    expect(r.base[0]).toEqual({ name: 'ZZ1R', expression: 'M2*l1^2 + Ia1 + ZZ1', value: 3.5 });
+    expect(r.results[0].Y[0][0]).toBe(1); // ∂τ1/∂ZZ1R = q̈1
+  });
+  it('excite writes a log that identify --data fits back to the robot', () => {
+    const log = cli('excite', join(EX, 'puma560.json'), '--samples', '800');
+    expect(log.status).toBe(0);
+    expect(log.out.split('\n')[0]).toMatch(/^t,q1,.*,tau6$/);
+    const path = file('puma-log.csv', log.out);
+    const fit = JSON.parse(
+      cli('identify', join(EX, 'puma560.json'), '--data', path, '--format', 'json').out,
+    );
+    expect(fit.samples).toBe(800);
+    for (const b of fit.base)
+      expect(Math.abs(b.value - b.robotValue)).toBeLessThan(
+        1e-6 * Math.max(1, Math.abs(b.robotValue)),
+      );
+  });
+  const bad: [string[], RegExp][] = [
+    [['identify'], /identify takes a robot file/],
+    [['identify', planar, '--format', 'pdf'], /--format must be one of text, latex, json/],
+    [['identify', planar, '--data', '/nonexistent.csv'], /cannot read file \(no such file\)/],
+    [['excite', planar, '--samples', '0'], /--samples must be a whole number/],
+    [['excite', planar, '--noise', '-1'], /--noise must be a standard deviation/],
+  ];
+  for (const [args, message] of bad)
+    it(`${args.slice(0, 1).concat(args.slice(2)).join(' ')}: exit 2, one line`, () => {
+      const r = cli(...args);
+      expect(r.status).toBe(2);
+      expect(r.err).toMatch(message);
+      expect(r.err.trim().split('\n')).toHaveLength(1);
+    });
+  it('a log with a bad cell names its line and column', () => {
+    const path = file('bad-log.csv', 'q1,q2,qd1,qd2,qdd1,qdd2,tau1,tau2\n1,2,3,4,5,6,7,oops\n');
+    const r = cli('identify', planar, '--data', path);
+    expect(r.status).toBe(2);
+    expect(r.err).toMatch(/bad-log\.csv: line 2, column "tau2": not a number \("oops"\)/);
+  });
+});

@@ -9,6 +9,7 @@ import { mkdtempSync, readdirSync, readFileSync, rmSync, writeFileSync } from 'n
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { afterAll, describe, expect, it } from 'vitest';
+import { identificationLatex, identify } from '../../src/identification/report';
 import { derive } from '../../src/dynamics/derive';
 import { latexDocument, MAX_DOCUMENT_ENTRY } from '../../src/dynamics/latex-document';
 import { buildReport } from '../../src/dynamics/report';
@@ -60,4 +61,22 @@ describe('the LaTeX document', () => {
       expect(log.match(/Overfull \\hbox.*/g) ?? []).toEqual([]);
     });
   }
+
+  for (const file of ['puma560-symbolic.json', 'panda7-symbolic.json', 'scara.json'])
+    it.skipIf(!hasPdflatex)(
+      `dynagen identify --format latex of ${file} compiles within the margins`,
+      () => {
+        const base = `identify-${file.replace(/\.json$/, '')}`;
+        const robot = parseRobotOrThrow(JSON.parse(readFileSync(join(EXAMPLES, file), 'utf8')));
+        writeFileSync(join(dir, `${base}.tex`), identificationLatex(identify(robot).report));
+        const r = spawnSync(
+          'pdflatex',
+          ['-interaction=nonstopmode', '-halt-on-error', '-no-shell-escape', `${base}.tex`],
+          { cwd: dir, encoding: 'utf8', timeout: 120_000 },
+        );
+        const log = readFileSync(join(dir, `${base}.log`), 'utf8');
+        expect(r.status, log.slice(-2000)).toBe(0);
+        expect(log.match(/Overfull \\hbox.*/g) ?? []).toEqual([]);
+      },
+    );
 });
