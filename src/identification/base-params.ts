@@ -20,7 +20,8 @@
  */
 import { Poly } from '../cas/poly';
 import { Rational } from '../cas/rational';
-import { fillDerivedValues, findVar, paramVar, variableCount } from '../cas/variables';
+import { factorAt } from '../cas/monomial';
+import { fillDerivedValues, findVar, variableCount, varInfo } from '../cas/variables';
 import type { Derivation, DeriveOptions } from '../dynamics/derive';
 import type { Mat3, Vec3 } from '../dynamics/vec';
 import { toPoly, trigOf } from '../robot/to-poly';
@@ -195,31 +196,47 @@ export function baseParameters(
 function reduceDependent(b: BaseParameters): BaseParameters {
   let current = b;
   const symbols = b.derivation.robot.model.symbols;
+  const free = freeVariables(b);
   for (let round = 0; round < b.base.length; round++) {
     const rng = mulberry32(7 + round);
-    const draw = () => Object.fromEntries(symbols.map((s) => [s, 0.3 + rng()]));
-    const first = dependencyAt(current, symbols.length === 0 ? {} : draw(), rng);
+    // a random geometry: every symbol, and every constant angle's sine and cosine
+    const draw = () => {
+      const geometry = Object.fromEntries(symbols.map((s) => [s, 0.3 + rng()]));
+      const overrides = new Map<number, number>();
+      for (const [sin, cos, constant] of free.angles)
+        if (constant) {
+          const x = 2 * Math.PI * rng();
+          overrides.set(sin, Math.sin(x));
+          overrides.set(cos, Math.cos(x));
+        }
+      return { geometry, overrides };
+    };
+    const first = dependencyAt(current, draw(), rng);
     if (!first) return current;
     const { d } = first;
     let K: [number, Poly][] = first.x.flatMap((k, i) =>
       Math.abs(k) < 1e-10 ? [] : [[i, Poly.constant(rationalNear(k))] as [number, Poly]],
     );
-    if (!holdsExactly(current, d, K) && symbols.length > 0) {
-      // K_i as polynomials in the geometry's symbols: fit Σ c_m g^m over random geometries
-      const monos = geometryMonomials(symbols.length);
+    // K_i as polynomials in the geometry's free variables (lengths, sines and cosines of
+    // twists), of degree 2 then 3 (while the basis stays small), fitted over random
+    // geometries. A dependency whose coefficients are not such polynomials (a prismatic
+    // joint's MZ behind a generic twist, where 1/sin α appears) is kept, with a note.
+    for (let degree = 2; degree <= 3 && !holdsExactly(current, d, K); degree++) {
+      if (free.vars.length === 0) break;
+      const monos = freeMonomials(free, degree);
+      if (monos.length > 300) break;
       const samples = Array.from({ length: 2 * monos.length + 4 }, () => {
-        const g = draw();
-        const dep = dependencyAt(current, g, rng, d);
-        return { g: symbols.map((s) => g[s]!), x: dep?.x };
-      }).filter((s): s is { g: number[]; x: number[] } => s.x !== undefined);
-      K = fitCoefficients(samples, monos, d, symbols);
+        const dep = dependencyAt(current, draw(), rng, d);
+        return dep && { g: free.vars.map((v) => dep.values[v]!), x: dep.x };
+      }).filter((x) => x !== undefined);
+      K = fitCoefficients(samples, monos, d, free.vars);
     }
     if (!holdsExactly(current, d, K)) {
       return {
         ...current,
         notes: [
           ...current.notes,
-          `${current.base[d]!.name} depends on the other base parameters in a way not found exactly: kept`,
+          `${current.base[d]!.name} depends on the other base parameters through coefficients that are not polynomials in the lengths and the sines of the twists (a prismatic joint behind a generic twist): kept, so there is one base parameter more than the rank`,
         ],
       };
     }
@@ -246,21 +263,56 @@ function holdsExactly(b: BaseParameters, d: number, K: readonly [number, Poly][]
   return b.Yb.every((row) => Poly.sum(K.map(([k, c]) => row[k]!.mul(c))).equals(row[d]!));
 }
 
-/** Exponent vectors of the monomials of degree ≤ 2 in `g` variables. */
-function geometryMonomials(g: number): number[][] {
-  const out: number[][] = [new Array<number>(g).fill(0)];
-  for (let a = 0; a < g; a++) {
-    const e = new Array<number>(g).fill(0);
-    e[a] = 1;
-    out.push(e);
-  }
-  for (let a = 0; a < g; a++)
-    for (let c = a; c < g; c++) {
-      const e = new Array<number>(g).fill(0);
-      e[a]! += 1;
-      e[c]! += 1;
-      out.push(e);
+/**
+ * The variables a dependency's coefficients may hold: the geometry's symbols and the sines
+ * and cosines of its constant angles (a symbolic or decimal twist), found in Y_b itself.
+ * `angles`: [sin, cos, whether the angle is a number (its values are drawn directly)].
+ */
+function freeVariables(b: BaseParameters): {
+  vars: number[];
+  angles: [number, number, boolean][];
+} {
+  const seen = new Set<number>();
+  for (const row of b.Yb)
+    for (const p of row)
+      for (const m of p.terms.keys())
+        for (let f = 0; f < m.length; f++) seen.add(factorAt(m, f).index);
+  const vars: number[] = [];
+  const angles: [number, number, boolean][] = [];
+  for (const v of [...seen].sort((x, y) => x - y)) {
+    const info = varInfo(v);
+    if (info.kind === 'param') vars.push(v);
+    else if (info.kind === 'sin' && info.joint === undefined && info.partner !== undefined) {
+      const constant = (info.arg as Poly | undefined)?.constantValue() !== undefined;
+      angles.push([v, info.partner, constant]);
     }
+  }
+  for (const [s, c] of angles) vars.push(s, c);
+  return { vars, angles };
+}
+
+/**
+ * Exponent vectors over `free.vars` of total degree ≤ `degree`, without sin² (it is
+ * 1 − cos² in the canonical ring, so sin² and cos² together would be redundant).
+ */
+function freeMonomials(
+  free: { vars: number[]; angles: [number, number, boolean][] },
+  degree: number,
+): number[][] {
+  const sines = new Set(free.angles.map(([s]) => free.vars.indexOf(s)));
+  const g = free.vars.length;
+  const out: number[][] = [];
+  const walk = (from: number, left: number, e: number[]) => {
+    out.push(e.slice());
+    if (left === 0) return;
+    for (let v = from; v < g; v++) {
+      if (sines.has(v) && e[v]! >= 1) continue;
+      e[v]! += 1;
+      walk(v, left - 1, e);
+      e[v]! -= 1;
+    }
+  };
+  walk(0, degree, new Array<number>(g).fill(0));
   return out;
 }
 
@@ -268,7 +320,7 @@ function fitCoefficients(
   samples: readonly { g: number[]; x: number[] }[],
   monos: readonly number[][],
   d: number,
-  symbols: readonly string[],
+  vars: readonly number[],
 ): [number, Poly][] {
   const m = monos.length;
   const A = matrix(samples.length, m);
@@ -282,10 +334,10 @@ function fitCoefficients(
     const qr = householderQR({ rows: A.rows, cols: m, data: A.data.slice() }, false, y);
     const c = backSubstitute(qr.R, m, qr.qtb!);
     const terms = monos.flatMap((e, k) => {
-      if (Math.abs(c[k]!) < 1e-9) return [];
+      if (!(Math.abs(c[k]!) > 1e-9)) return [];
       let p = Poly.constant(rationalNear(c[k]!));
       e.forEach((pow, v) => {
-        if (pow > 0) p = p.mul(Poly.variable(paramVar(symbols[v]!), pow));
+        if (pow > 0) p = p.mul(Poly.variable(vars[v]!, pow));
       });
       return [p];
     });
@@ -300,13 +352,16 @@ function fitCoefficients(
  */
 function dependencyAt(
   b: BaseParameters,
-  geometry: Readonly<Record<string, number>>,
+  at: {
+    geometry: Readonly<Record<string, number>>;
+    overrides?: ReadonlyMap<number, number>;
+  },
   rng: () => number,
   only?: number,
-): { d: number; x: number[] } | undefined {
+): { d: number; x: number[]; values: Float64Array } | undefined {
   const B = b.base.length;
   if (B < 2) return undefined;
-  const ev = regressorEvaluator(b, { ...b.idm.model.values, ...geometry });
+  const ev = regressorEvaluator(b, { ...b.idm.model.values, ...at.geometry }, at.overrides);
   const n = ev.n;
   const states = Math.ceil((3 * B) / n) + 10;
   const A = matrix(states * n, B);
@@ -340,7 +395,7 @@ function dependencyAt(
     d,
     Array.from({ length: d }, (_, i) => R[i * B + d]!),
   );
-  return { d, x: Array.from(x, (v, i) => (v * scale[d]!) / scale[i]!) };
+  return { d, x: Array.from(x, (v, i) => (v * scale[d]!) / scale[i]!), values: ev.values };
 }
 
 /** The simplest rational within 1e-10 (relative) of x, by continued fractions. */

@@ -12,6 +12,8 @@ import { householderQR, matrix, rankOf } from './linear-algebra';
 export interface RegressorEvaluator {
   readonly n: number;
   readonly B: number;
+  /** the value vector (variable index ↦ value) the evaluations use */
+  readonly values: Float64Array;
   /** Y_b(q, q̇, q̈), n × B row-major, into `out` */
   evaluate(state: Required<JointState>, out: Float64Array): void;
 }
@@ -23,6 +25,8 @@ export interface RegressorEvaluator {
 export function regressorEvaluator(
   b: BaseParameters,
   geometry: Readonly<Record<string, number>> = b.idm.model.values,
+  /** values that replace derived ones (a constant angle's sine and cosine), by variable index */
+  overrides: ReadonlyMap<number, number> = new Map(),
 ): RegressorEvaluator {
   const d = b.derivation;
   const n = d.n;
@@ -35,10 +39,12 @@ export function regressorEvaluator(
     values[findVar(s)!.index] = x;
   }
   fillDerivedValues(values);
+  for (const [k, x] of overrides) values[k] = x;
   const offsets = jointOffsets(d.joints, values);
   return {
     n,
     B,
+    values,
     evaluate(state, out) {
       setJointValues(values, d.joints, state, offsets);
       fn(values, out);
