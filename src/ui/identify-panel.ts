@@ -31,7 +31,12 @@ export class IdentifyPanel {
   constructor(host: HTMLElement) {
     this.friction = el('input', { type: 'checkbox', id: 'identify-friction' });
     this.friction.addEventListener('change', () => void this.run());
-    this.file = el('input', { type: 'file', id: 'identify-file', accept: '.csv,text/csv' });
+    this.file = el('input', {
+      type: 'file',
+      id: 'identify-file',
+      accept: '.csv,text/csv',
+      'aria-label': 'CSV log to fit',
+    });
     this.file.hidden = true;
     this.file.addEventListener('change', () => {
       const f = this.file.files?.[0];
