@@ -26,7 +26,7 @@ import type { Derivation, DeriveOptions } from '../dynamics/derive';
 import type { Mat3, Vec3 } from '../dynamics/vec';
 import { toPoly, trigOf } from '../robot/to-poly';
 import { mulberry32, randomState, regressorEvaluator } from './evaluate';
-import { backSubstitute, householderQR, matrix } from './linear-algebra';
+import { backSubstitute, householderQR, matrix, type Matrix } from './linear-algebra';
 import { regressor } from './regressor';
 import {
   BODY_KEYS,
@@ -214,33 +214,29 @@ function reduceDependent(b: BaseParameters): BaseParameters {
     const first = dependencyAt(current, draw(), rng);
     if (!first) return current;
     const { d } = first;
-    let K: [number, Poly][] = first.x.flatMap((k, i) =>
-      Math.abs(k) < 1e-10 ? [] : [[i, Poly.constant(rationalNear(k))] as [number, Poly]],
-    );
-    // K_i as polynomials in the geometry's free variables (lengths, sines and cosines of
-    // twists), of degree 2 then 3 (while the basis stays small), fitted over random
-    // geometries. A dependency whose coefficients are not such polynomials (a prismatic
-    // joint's MZ behind a generic twist, where 1/sin α appears) is kept, with a note.
-    for (let degree = 2; degree <= 3 && !holdsExactly(current, d, K); degree++) {
-      if (free.vars.length === 0) break;
-      const monos = freeMonomials(free, degree);
-      if (monos.length > 300) break;
-      const samples = Array.from({ length: 2 * monos.length + 4 }, () => {
-        const dep = dependencyAt(current, draw(), rng, d);
-        return dep && { g: free.vars.map((v) => dep.values[v]!), x: dep.x };
-      }).filter((x) => x !== undefined);
-      K = fitCoefficients(samples, monos, d, free.vars);
+    // the columns in the relation; the last one leaves unless its coefficients are not
+    // polynomials (1/sin α behind a prismatic joint), then another one of them may
+    const support = first.x.flatMap((k, i) => (Math.abs(k) < 1e-10 ? [] : [i]));
+    let found: { t: number; K: [number, Poly][] } | undefined;
+    for (const t of [d, ...support.slice().reverse()]) {
+      const using = [...support, d].filter((i) => i !== t);
+      const K = exactCoefficients(current, t, using, draw, rng, free);
+      if (K) {
+        found = { t, K };
+        break;
+      }
     }
-    if (!holdsExactly(current, d, K)) {
+    if (!found) {
       return {
         ...current,
         notes: [
           ...current.notes,
-          `${current.base[d]!.name} depends on the other base parameters through coefficients that are not polynomials in the lengths and the sines of the twists (a prismatic joint behind a generic twist): kept, so there is one base parameter more than the rank`,
+          `${current.base[d]!.name} depends on the other base parameters through a ratio such as tan α of a twist that is not a quarter turn (the identifiable combination is then sin α·MZ − cos α·MY, not one parameter): kept, so there is one base parameter more than the rank`,
         ],
       };
     }
-    const expr = current.base[d]!.expression;
+    const { t, K } = found;
+    const expr = current.base[t]!.expression;
     const base = current.base
       .map((x, k) => {
         const c = K.find(([i]) => i === k)?.[1];
@@ -253,14 +249,94 @@ function reduceDependent(b: BaseParameters): BaseParameters {
           name: x.name.endsWith('R') || e.equals(own) ? x.name : `${x.name}R`,
         };
       })
-      .filter((_, k) => k !== d);
-    current = { ...current, base, Yb: current.Yb.map((row) => row.filter((_, k) => k !== d)) };
+      .filter((_, k) => k !== t);
+    current = { ...current, base, Yb: current.Yb.map((row) => row.filter((_, k) => k !== t)) };
   }
   return current;
 }
 
-function holdsExactly(b: BaseParameters, d: number, K: readonly [number, Poly][]): boolean {
-  return b.Yb.every((row) => Poly.sum(K.map(([k, c]) => row[k]!.mul(c))).equals(row[d]!));
+function holdsExactly(b: BaseParameters, t: number, K: readonly [number, Poly][]): boolean {
+  return b.Yb.every((row) => Poly.sum(K.map(([k, c]) => row[k]!.mul(c))).equals(row[t]!));
+}
+
+type Draw = () => { geometry: Record<string, number>; overrides: Map<number, number> };
+
+/**
+ * Column t of Y_b as Σ K_i column i over `using`, with K_i exact: rationals, or polynomials
+ * of degree 2 then 3 in the geometry's free variables (lengths, sines and cosines of
+ * twists) fitted over random geometries; each candidate checked as a polynomial identity.
+ */
+function exactCoefficients(
+  b: BaseParameters,
+  t: number,
+  using: readonly number[],
+  draw: Draw,
+  rng: () => number,
+  free: { vars: number[]; angles: [number, number, boolean][] },
+): [number, Poly][] | undefined {
+  const first = coefficientsAt(b, draw(), rng, t, using);
+  let K: [number, Poly][] = using.flatMap((col, k) =>
+    Math.abs(first.x[k]!) < 1e-10 ? [] : [[col, Poly.constant(rationalNear(first.x[k]!))]],
+  );
+  for (let degree = 2; degree <= 3 && !holdsExactly(b, t, K); degree++) {
+    if (free.vars.length === 0) break;
+    const monos = freeMonomials(free, degree);
+    if (monos.length > 300) break;
+    const samples = Array.from({ length: 2 * monos.length + 4 }, () => {
+      const c = coefficientsAt(b, draw(), rng, t, using);
+      return { g: free.vars.map((v) => c.values[v]!), x: c.x };
+    });
+    K = fitCoefficients(samples, monos, using, free.vars);
+  }
+  return holdsExactly(b, t, K) ? K : undefined;
+}
+
+/** Y_b at random states (geometry `at`), columns scaled to unit norm. */
+function stackedColumns(
+  b: BaseParameters,
+  at: { geometry: Readonly<Record<string, number>>; overrides?: ReadonlyMap<number, number> },
+  rng: () => number,
+): { A: Matrix; scale: Float64Array; values: Float64Array } {
+  const B = b.base.length;
+  const ev = regressorEvaluator(b, { ...b.idm.model.values, ...at.geometry }, at.overrides);
+  const n = ev.n;
+  const states = Math.ceil((3 * B) / n) + 10;
+  const A = matrix(states * n, B);
+  const row = new Float64Array(n * B);
+  for (let s = 0; s < states; s++) {
+    ev.evaluate(randomState(rng, b), row);
+    A.data.set(row, s * n * B);
+  }
+  const scale = new Float64Array(B);
+  for (let c = 0; c < B; c++) {
+    let norm = 0;
+    for (let i = 0; i < A.rows; i++) norm += A.data[i * B + c]! ** 2;
+    scale[c] = Math.sqrt(norm) || 1;
+    for (let i = 0; i < A.rows; i++) A.data[i * B + c] = A.data[i * B + c]! / scale[c]!;
+  }
+  return { A, scale, values: ev.values };
+}
+
+/** The least-squares coefficients of column t on the columns `using`, at one geometry. */
+function coefficientsAt(
+  b: BaseParameters,
+  at: { geometry: Readonly<Record<string, number>>; overrides?: ReadonlyMap<number, number> },
+  rng: () => number,
+  t: number,
+  using: readonly number[],
+): { x: number[]; values: Float64Array } {
+  const { A, scale, values } = stackedColumns(b, at, rng);
+  const B = b.base.length;
+  const m = using.length;
+  const S = matrix(A.rows, m);
+  const rhs = new Float64Array(A.rows);
+  for (let i = 0; i < A.rows; i++) {
+    for (let k = 0; k < m; k++) S.data[i * m + k] = A.data[i * B + using[k]!]!;
+    rhs[i] = A.data[i * B + t]!;
+  }
+  const qr = householderQR(S, false, rhs);
+  const x = backSubstitute(qr.R, m, qr.qtb!);
+  return { x: Array.from(x, (v, k) => (v * scale[t]!) / scale[using[k]!]!), values };
 }
 
 /**
@@ -319,7 +395,7 @@ function freeMonomials(
 function fitCoefficients(
   samples: readonly { g: number[]; x: number[] }[],
   monos: readonly number[][],
-  d: number,
+  using: readonly number[],
   vars: readonly number[],
 ): [number, Poly][] {
   const m = monos.length;
@@ -328,7 +404,7 @@ function fitCoefficients(
     monos.forEach((e, c) => (A.data[r * m + c] = e.reduce((p, k, v) => p * s.g[v]! ** k, 1))),
   );
   const K: [number, Poly][] = [];
-  for (let i = 0; i < d; i++) {
+  for (let i = 0; i < using.length; i++) {
     const y = Float64Array.from(samples, (s) => s.x[i]!);
     if (y.every((v) => Math.abs(v) < 1e-10)) continue;
     const qr = householderQR({ rows: A.rows, cols: m, data: A.data.slice() }, false, y);
@@ -341,51 +417,28 @@ function fitCoefficients(
       });
       return [p];
     });
-    if (terms.length > 0) K.push([i, Poly.sum(terms)]);
+    if (terms.length > 0) K.push([using[i]!, Poly.sum(terms)]);
   }
   return K;
 }
 
-/**
- * The first column d of Y_b (at the geometry `geometry`) that depends on earlier ones — or
- * column `only` — with its coefficients x_i (i < d): column d = Σ x_i column i.
- */
+/** The first column d of Y_b (at the geometry `at`) that depends on earlier ones, and how. */
 function dependencyAt(
   b: BaseParameters,
-  at: {
-    geometry: Readonly<Record<string, number>>;
-    overrides?: ReadonlyMap<number, number>;
-  },
+  at: { geometry: Readonly<Record<string, number>>; overrides?: ReadonlyMap<number, number> },
   rng: () => number,
-  only?: number,
-): { d: number; x: number[]; values: Float64Array } | undefined {
+): { d: number; x: number[] } | undefined {
   const B = b.base.length;
   if (B < 2) return undefined;
-  const ev = regressorEvaluator(b, { ...b.idm.model.values, ...at.geometry }, at.overrides);
-  const n = ev.n;
-  const states = Math.ceil((3 * B) / n) + 10;
-  const A = matrix(states * n, B);
-  const row = new Float64Array(n * B);
-  for (let s = 0; s < states; s++) {
-    ev.evaluate(randomState(rng, b), row);
-    A.data.set(row, s * n * B);
-  }
-  const scale = new Float64Array(B);
-  for (let c = 0; c < B; c++) {
-    let norm = 0;
-    for (let i = 0; i < A.rows; i++) norm += A.data[i * B + c]! ** 2;
-    scale[c] = Math.sqrt(norm) || 1;
-    for (let i = 0; i < A.rows; i++) A.data[i * B + c] = A.data[i * B + c]! / scale[c]!;
-  }
+  const { A, scale } = stackedColumns(b, at, rng);
   const R = householderQR(A, false).R;
   const r0 = Math.max(...Array.from({ length: B }, (_, k) => Math.abs(R[k * B + k]!)));
-  let d = only ?? -1;
-  if (only === undefined)
-    for (let k = 0; k < B; k++)
-      if (Math.abs(R[k * B + k]!) < 1e-9 * r0) {
-        d = k;
-        break;
-      }
+  let d = -1;
+  for (let k = 0; k < B; k++)
+    if (Math.abs(R[k * B + k]!) < 1e-9 * r0) {
+      d = k;
+      break;
+    }
   if (d < 0) return undefined;
   // column d (scaled) = Σ_{i<d} x_i column i (scaled): R[0:d,0:d] x = R[0:d, d]
   const Rd = new Float64Array(d * d);
@@ -395,7 +448,7 @@ function dependencyAt(
     d,
     Array.from({ length: d }, (_, i) => R[i * B + d]!),
   );
-  return { d, x: Array.from(x, (v, i) => (v * scale[d]!) / scale[i]!), values: ev.values };
+  return { d, x: Array.from(x, (v, i) => (v * scale[d]!) / scale[i]!) };
 }
 
 /** The simplest rational within 1e-10 (relative) of x, by continued fractions. */
