@@ -85,8 +85,27 @@ function cost(d: DExpr): number {
   }
 }
 
+/**
+ * cost(expanded(q)) without building it (sorting every level's terms for display was a
+ * third of the printing time): each term c·m costs as monomialExpr's DExpr would.
+ */
+function expandedCost(q: Poly): number {
+  let total = q.size - 1;
+  for (const [m, c] of q.terms) {
+    if (m.length === 0) {
+      total += 1;
+      continue;
+    }
+    let vars = 0;
+    for (let k = 0; k < m.length; k++) vars += (m.charCodeAt(k) & 15) === 1 ? 1 : 2;
+    if (m.length === 1 && c.isOne()) total += vars;
+    else total += (c.abs().isOne() ? -1 : 1) + vars + m.length;
+  }
+  return total;
+}
+
 function factorPrimitive(q: Poly, depth: number): DExpr {
-  const candidates: DExpr[] = [expanded(q)];
+  const candidates: DExpr[] = [];
   if (q.size <= MAX_TERMS_TO_FACTOR) {
     const split = findBinomialFactor(q);
     if (split) {
@@ -100,16 +119,17 @@ function factorPrimitive(q: Poly, depth: number): DExpr {
   }
   const grouped = groupByKinematics(q, depth);
   if (grouped) candidates.push(grouped);
-  let best = candidates[0]!;
-  let bestLen = cost(best);
-  for (const c of candidates.slice(1)) {
+  // the expanded form wins ties (it came first)
+  let best: DExpr | undefined;
+  let bestLen = expandedCost(q);
+  for (const c of candidates) {
     const len = cost(c);
     if (len < bestLen) {
       best = c;
       bestLen = len;
     }
   }
-  return best;
+  return best ?? expanded(q);
 }
 
 /** Joint sines and cosines: the parts terms are collected by. */
