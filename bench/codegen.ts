@@ -29,7 +29,7 @@ export function codegenCounts(): string[] {
       .join(' ')}`,
   ];
   for (const c of SYMPY_CASES) {
-    for (const params of ['standard', 'grouped'] as const) {
+    for (const params of ['standard', 'grouped', 'base'] as const) {
       const g = generatedFunctions(parseRobotOrThrow(c.doc), FUNCTION_NAMES, { params });
       const k = (f: (typeof FUNCTION_NAMES)[number]) => countOps(g.outputs[f]);
       const tau = k('tau');
@@ -46,7 +46,8 @@ export function codegenCounts(): string[] {
   }
   out.push(
     '  (target: tau at most 0.8x SymPy in both; "grouped": p holds the grouped inertial parameters,',
-    '   which the generated grouped(ps) computes once from the robot parameters at the cost shown)',
+    '   "base": the base parameters of dynagen identify; the generated grouped(ps) computes either',
+    '   once from the robot parameters, at the cost shown)',
   );
   return out;
 }

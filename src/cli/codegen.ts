@@ -1,12 +1,13 @@
 /**
  * dynagen codegen ROBOT.json --lang c|python|matlab|js [--name NAME]
- *     [--functions tau,M,G,Cqd,C,fd] [--params standard|grouped] [--out DIR] [--count]
+ *     [--functions tau,M,G,Cqd,C,fd] [--params standard|grouped|base] [--out DIR] [--count]
  *
  * Without --out the code goes to standard output: one self-contained C file, one Python
  * module, the JavaScript module, or the MATLAB function files one after the other (each
  * under a `% file: NAME_f.m` line; --out writes them as files). --count prints the
  * operation counts of the functions as JSON instead. --params grouped: p holds the grouped
- * inertial parameters (functions.ts), and a `grouped` function computes them.
+ * inertial parameters (functions.ts), and a `grouped` function computes them; --params base:
+ * p holds the base parameters of dynagen identify (fitted values can go straight in).
  */
 import { mkdirSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
@@ -53,7 +54,7 @@ export function runCodegen(argv: readonly string[], io: Io): void {
   const params = choice(
     'params',
     options.get('params'),
-    ['standard', 'grouped'] as const,
+    ['standard', 'grouped', 'base'] as const,
     'standard',
   );
   const path = positional[0]!;

@@ -40,7 +40,7 @@ export const USAGE = `usage:
       [--torque zero|gravity|pd] [--integrator rk4|symplectic] [--every N]
       [--target ...] [--kp ...] [--kd ...] [--friction ...] [--max-terms N]
   dynagen codegen ROBOT.json --lang c|python|matlab|js [--name NAME]
-      [--functions tau,M,G,Cqd,C,fd] [--params standard|grouped] [--out DIR] [--count]
+      [--functions tau,M,G,Cqd,C,fd] [--params standard|grouped|base] [--out DIR] [--count]
   dynagen identify ROBOT.json [STATES.json] [--data LOG.csv] [--friction]
       [--format text|latex|json] [--max-terms N]
   dynagen excite ROBOT.json [--samples 2000] [--dt 0.01] [--noise SIGMA] [--seed K]

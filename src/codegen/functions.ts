@@ -26,6 +26,11 @@ import {
   groupedRne,
   type GroupedLink,
 } from './grouped-rne';
+import { factorAt } from '../cas/monomial';
+import type { Poly } from '../cas/poly';
+import { varInfo } from '../cas/variables';
+import { baseParameters } from '../identification/base-params';
+import { identificationModel, type IdentificationModel } from '../identification/standard-params';
 import { rne, type RneInputs } from './rne';
 import { robotNodes, type RobotNodes } from './robot-nodes';
 
@@ -36,8 +41,11 @@ export type FunctionName = (typeof FUNCTION_NAMES)[number];
  * What p holds. `standard`: the robot's own parameter symbols. `grouped`: the geometry,
  * gravity and actuator symbols, then the grouped inertial parameters (grouped-rne.ts),
  * which a generated `grouped(ps) → p` computes from the robot's own parameters ps.
+ * `base`: the geometry, gravity symbols, then the base parameters β of `dynagen identify`
+ * (identification/base-params.ts), the fewest there are; `grouped(ps)` computes them too,
+ * or they come from a fit.
  */
-export type ParamMode = 'standard' | 'grouped';
+export type ParamMode = 'standard' | 'grouped' | 'base';
 
 /** Which input arrays each function takes, in order (p always last). */
 export const FUNCTION_INPUTS: Record<FunctionName, readonly ('q' | 'qd' | 'qdd' | 'tau')[]> = {
@@ -73,7 +81,12 @@ export interface GeneratedFunctions {
   /** the names of p, in order */
   readonly params: readonly string[];
   /** grouped mode: p from the robot's own parameters (inputs `ps`, named robot.params) */
-  readonly grouping?: { readonly params: readonly GroupedParam[]; readonly p: readonly Node[] };
+  readonly grouping?: {
+    /** grouped: Khalil's rules (grouped-rne.ts); base: identification's base parameters */
+    readonly kind: 'grouped' | 'base';
+    readonly params: readonly GroupedParam[];
+    readonly p: readonly Node[];
+  };
 }
 
 export interface FunctionOptions {
@@ -94,6 +107,7 @@ export function generatedFunctions(
   options: FunctionOptions = {},
 ): GeneratedFunctions {
   if (options.params === 'grouped') return groupedFunctions(model, which);
+  if (options.params === 'base') return baseFunctions(model, which);
   const dag = new Dag();
   const robot = robotNodes(dag, model);
   const plain = build(dag, robot, which, (i) => rne(dag, robot, i));
@@ -114,7 +128,6 @@ export function generatedFunctions(
 function groupedFunctions(model: RobotModel, which: readonly FunctionName[]): GeneratedFunctions {
   const work = new Dag();
   const robot = robotNodes(work, model);
-  const n = robot.links.length;
   const expressions: Node[] = [];
   const names: string[] = [];
   const links: GroupedLink[] = groupedLinks(work, robot).map((l, j) => {
@@ -128,7 +141,117 @@ function groupedFunctions(model: RobotModel, which: readonly FunctionName[]): Ge
     return { ...l, body: bodyFromEntries(entries) };
   });
   const built = build(work, robot, which, (i) => groupedRne(work, robot, i, links));
-  // p: the robot's symbols still used (geometry, gravity, Ia), then the grouped parameters
+  return withParams(work, robot, which, built, names, expressions, 'grouped');
+}
+
+/**
+ * The functions over the geometry and the base parameters β of identification/ (ParamMode
+ * `base`): τ = Y π = Y_b β, so the recursion runs on bodies whose only nonzero entries are
+ * the base parameters' own standard parameters, set to β (Khalil's frames, as there).
+ */
+function baseFunctions(model: RobotModel, which: readonly FunctionName[]): GeneratedFunctions {
+  const idm = identificationModel(model);
+  const bp = baseParameters(idm);
+  const work = new Dag();
+  const robot = robotNodes(work, model);
+  const grouped = groupedLinks(work, robot);
+  const own = grouped.map((l) => bodyEntries(l.own));
+  const names = bp.base.map((b) => b.name);
+  const expressions = bp.base.map((b) =>
+    polyNode(
+      work,
+      b.expression,
+      robot,
+      (k) => {
+        const sp = idm.params[k]!;
+        const l = robot.links[sp.link]!;
+        if (sp.key === 'Ia') return l.Ia;
+        if (sp.key === 'Fv') return l.viscous;
+        if (sp.key === 'Fc') return l.coulomb;
+        return own[sp.link]![BODY_ENTRIES.indexOf(sp.key)]!;
+      },
+      idm,
+    ),
+  );
+  const entries = grouped.map(() => new Array<Node>(10).fill(work.zero));
+  const extra = robot.links.map(() => ({ Ia: work.zero, viscous: work.zero, coulomb: work.zero }));
+  bp.base.forEach((b, k) => {
+    const sp = idm.params[b.column]!;
+    const input = work.input('g', k);
+    if (sp.key === 'Ia') extra[sp.link]!.Ia = input;
+    else if (sp.key === 'Fv') extra[sp.link]!.viscous = input;
+    else if (sp.key === 'Fc') extra[sp.link]!.coulomb = input;
+    else entries[sp.link]![BODY_ENTRIES.indexOf(sp.key)] = input;
+  });
+  const robotB: RobotNodes = {
+    ...robot,
+    links: robot.links.map((l, j) => ({ ...l, ...extra[j]! })),
+  };
+  const links: GroupedLink[] = grouped.map((l, j) => ({
+    ...l,
+    link: robotB.links[j]!,
+    body: bodyFromEntries(entries[j]!),
+  }));
+  const built = build(work, robotB, which, (i) => groupedRne(work, robotB, i, links));
+  return withParams(work, robot, which, built, names, expressions, 'base');
+}
+
+/**
+ * A canonical Poly of identification/ as a DAG node: standard parameters from `standard`,
+ * the geometry's symbols as inputs p, constant sines and cosines and π as they are.
+ */
+function polyNode(
+  dag: Dag,
+  p: Poly,
+  robot: RobotNodes,
+  standard: (k: number) => Node,
+  idm: IdentificationModel,
+): Node {
+  const stdIndex = new Map(idm.params.map((x, k) => [x.variable.index, k]));
+  const symbol = new Map(robot.params.map((s, k) => [s, k]));
+  const variable = (v: number): Node => {
+    const k = stdIndex.get(v);
+    if (k !== undefined) return standard(k);
+    const info = varInfo(v);
+    if (info.kind === 'param') return dag.input('p', symbol.get(info.name)!);
+    if (info.kind === 'pi') return dag.constant(Math.PI);
+    if ((info.kind === 'sin' || info.kind === 'cos') && info.arg) {
+      const arg = polyNode(dag, info.arg as Poly, robot, standard, idm);
+      return info.kind === 'sin' ? dag.sin(arg) : dag.cos(arg);
+    }
+    if (info.kind === 'atom' && info.arg) {
+      const arg = polyNode(dag, info.arg as Poly, robot, standard, idm);
+      return info.atomFn === 'sqrt' ? dag.sqrt(arg) : dag.div(dag.one, arg);
+    }
+    throw new RangeError(`cannot generate code for ${info.name}`);
+  };
+  let sum: Node = dag.zero;
+  for (const [m, c] of p.terms) {
+    let term: Node = dag.constant(c.toNumber());
+    for (let f = 0; f < m.length; f++) {
+      const { index, exponent } = factorAt(m, f);
+      term = dag.mul(term, dag.powInt(variable(index), exponent));
+    }
+    sum = dag.add(sum, term);
+  }
+  return sum;
+}
+
+/**
+ * p: the robot's symbols still used (geometry, gravity, Ia), then the new parameters
+ * (inputs g of `work`, named `names`, computed from the robot's by `expressions`); the
+ * functions rebuilt over that p, and the function that makes p from the robot's ps.
+ */
+function withParams(
+  work: Dag,
+  robot: RobotNodes,
+  which: readonly FunctionName[],
+  built: Record<FunctionName, readonly Node[]>,
+  names: readonly string[],
+  expressions: readonly Node[],
+  kind: 'grouped' | 'base',
+): GeneratedFunctions {
+  const n = robot.links.length;
   const usedP = new Set<number>();
   const usedG = new Set<number>();
   for (const x of topological(which.flatMap((f) => built[f]))) {
@@ -174,7 +297,7 @@ function groupedFunctions(model: RobotModel, which: readonly FunctionName[]): Ge
     n,
     outputs,
     params: params.map((p) => p.name),
-    grouping: { params, p: fromStandard },
+    grouping: { kind, params, p: fromStandard },
   };
 }
 

@@ -108,7 +108,9 @@ function header(g: GeneratedFunctions, o: CodeOptions, comment: string): string 
   const grouped = g.grouping
     ? [
         ...wrapWords(
-          "p holds grouped inertial parameters (Khalil & Kleinfinger 1987): each link's mass M, first moments MX MY MZ and inertia tensor XX XY XZ YY YZ ZZ about the origin of its modified DH frame, with those that do not act on their own joint moved to the link before (suffix R). grouped(ps) computes p from the robot's own parameters:",
+          g.grouping.kind === 'base'
+            ? "p holds the base parameters of dynagen identify (the fewest combinations of the standard parameters that tau depends on; Khalil's modified DH frames; suffix R: grouped). grouped(ps) computes them from the robot's own parameters, or give fitted values:"
+            : "p holds grouped inertial parameters (Khalil & Kleinfinger 1987): each link's mass M, first moments MX MY MZ and inertia tensor XX XY XZ YY YZ ZZ about the origin of its modified DH frame, with those that do not act on their own joint moved to the link before (suffix R). grouped(ps) computes p from the robot's own parameters:",
         ),
         ...wrapWords(list('ps', g.robot.params)),
       ]

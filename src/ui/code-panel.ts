@@ -81,6 +81,10 @@ export class CodePanel {
         value: 'grouped',
         text: 'grouped inertial parameters (fewest operations; grouped(ps) computes them)',
       }),
+      el('option', {
+        value: 'base',
+        text: 'base parameters (as identified; grouped(ps) computes them)',
+      }),
     );
     this.params.addEventListener('change', () => void this.generate());
     const generate = el('button', { type: 'button', id: 'code-generate', text: 'Generate' });

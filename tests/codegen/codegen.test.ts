@@ -143,14 +143,15 @@ function compare(
   });
 }
 
-type Mode = 'standard' | 'grouped';
+type Mode = 'standard' | 'grouped' | 'base';
 
 function generate(c: Case, lang: Language, split = false, params: Mode = 'standard') {
   return generateCode(c.robot, { lang, name: c.id, version: 'test', split, params });
 }
 
-/** Grouped parameters (p computed by the generated `grouped` from the robot's own) for all
- * cases in JavaScript, and for every third case in C, Python and Octave. */
+/** Grouped and base parameters (p computed by the generated `grouped` from the robot's own)
+ * for all cases in JavaScript, and for every third case in C, Python and Octave (grouped
+ * and base by turns). */
 const groupedToo = (k: number) => k % 3 === 0;
 
 function writeAll(sub: string, files: readonly { name: string; content: string }[]): string {
@@ -198,7 +199,7 @@ describe('generated code', () => {
     const input = harnessInput(states, refs);
     const p = c.robot.symbols.map((s) => c.robot.values[s]!);
 
-    for (const mode of ['standard', 'grouped'] as const)
+    for (const mode of ['standard', 'grouped', 'base'] as const)
       it(`${c.id}: JavaScript, ${mode} parameters`, async () => {
         const gen = generate(c, 'js', false, mode);
         const d = writeAll(`js-${mode}-${c.id}`, gen.files);
@@ -206,7 +207,7 @@ describe('generated code', () => {
         expect(m.N).toBe(n);
         if (mode === 'standard') expect(m.PARAM_NAMES).toEqual(c.robot.symbols);
         else expect(m.ROBOT_PARAM_NAMES).toEqual(c.robot.symbols);
-        const pp: ArrayLike<number> = mode === 'grouped' ? m.grouped(p) : p;
+        const pp: ArrayLike<number> = mode === 'standard' ? p : m.grouped(p);
         expect(pp).toHaveLength(m.PARAM_NAMES.length);
         const got = states.map((s, i) => ({
           tau: m.tau(s.q, s.qd, s.qdd, pp),
@@ -219,12 +220,13 @@ describe('generated code', () => {
         compare(got, refs, `js ${mode}`);
       });
 
-    const modes = (): Mode[] => (groupedToo(k) ? ['standard', 'grouped'] : ['standard']);
+    const modes = (): Mode[] =>
+      groupedToo(k) ? ['standard', k % 2 === 0 ? 'grouped' : 'base'] : ['standard'];
     for (const mode of modes())
       it(`${c.id}: C (gcc -std=c99 and as C++, -Wall -Wextra -pedantic -Werror), ${mode} parameters`, () => {
         const gen = generate(c, 'c', true, mode);
         const d = writeAll(`c-${mode}-${c.id}`, gen.files);
-        writeFileSync(join(d, 'main.c'), cHarness(c, n, gen.params.length, mode === 'grouped'));
+        writeFileSync(join(d, 'main.c'), cHarness(c, n, gen.params.length, mode !== 'standard'));
         const cc = spawnSync(
           'gcc',
           ['-std=c99', ...FLAGS, '-o', 'run', 'main.c', `${c.id}.c`, '-lm'],
@@ -265,7 +267,7 @@ describe('generated code', () => {
 import ${c.id} as m
 n = m.N
 p = (${[...p, ''].join(', ')})
-${mode === 'grouped' ? 'assert len(m.ROBOT_PARAM_NAMES) == len(p)\np = m.grouped(p)' : ''}
+${mode !== 'standard' ? 'assert len(m.ROBOT_PARAM_NAMES) == len(p)\np = m.grouped(p)' : ''}
 assert len(m.PARAM_NAMES) == len(p)
 nums = [float(x) for x in sys.stdin.read().split()]
 for k in range(0, len(nums), 4 * n):
@@ -285,9 +287,10 @@ for k in range(0, len(nums), 4 * n):
     const script: string[] = ['1;'];
     const expected: ReturnType<typeof references>[] = [];
     const runs = CASES.flatMap((c, k) =>
-      (groupedToo(k) ? (['standard', 'grouped'] as const) : (['standard'] as const)).map(
-        (mode) => ({ c, k, mode }),
-      ),
+      (groupedToo(k)
+        ? (['standard', k % 2 === 0 ? 'grouped' : 'base'] as const)
+        : (['standard'] as const)
+      ).map((mode) => ({ c, k, mode })),
     );
     runs.forEach(({ c, k, mode }) => {
       const n = c.robot.links.length;
@@ -300,7 +303,7 @@ for k in range(0, len(nums), 4 * n):
       script.push(
         `addpath('${d}');`,
         `p = [${p.join('; ')}];`,
-        ...(mode === 'grouped' ? [`p = ${c.id}_grouped(p);`] : []),
+        ...(mode !== 'standard' ? [`p = ${c.id}_grouped(p);`] : []),
         `names = ${c.id}_param_names(); assert(numel(names) == ${gen.params.length}); assert(numel(p) == numel(names));`,
       );
       states.forEach((s, i) => {

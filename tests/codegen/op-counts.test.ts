@@ -21,15 +21,18 @@ describe('operation counts of the generated tau', () => {
       expect(tau.add).toBeLessThanOrEqual(Math.floor(0.96 * c.sympy[1]));
     });
 
-    it(`${c.label}: at most 0.8× SymPy's operations over the grouped parameters`, () => {
-      const g = generatedFunctions(parseRobotOrThrow(c.doc), ['tau'], { params: 'grouped' });
-      const tau = countOps(g.outputs.tau);
-      expect(tau.mul).toBeLessThanOrEqual(Math.floor(0.8 * c.sympy[0]));
-      expect(tau.add).toBeLessThanOrEqual(Math.floor(0.8 * c.sympy[1]));
-      // the grouping itself, once per parameter set, is a small fraction of a call
-      const grouping = countOps(g.grouping!.p);
-      expect(grouping.mul + grouping.add).toBeLessThan((tau.mul + tau.add) / 2);
-    });
+    it.each(['grouped', 'base'] as const)(
+      `${c.label}: at most 0.8× SymPy's operations over the %s parameters`,
+      (params) => {
+        const g = generatedFunctions(parseRobotOrThrow(c.doc), ['tau'], { params });
+        const tau = countOps(g.outputs.tau);
+        expect(tau.mul).toBeLessThanOrEqual(Math.floor(0.8 * c.sympy[0]));
+        expect(tau.add).toBeLessThanOrEqual(Math.floor(0.8 * c.sympy[1]));
+        // the grouping itself, once per parameter set, is a small fraction of a call
+        const grouping = countOps(g.grouping!.p);
+        expect(grouping.mul + grouping.add).toBeLessThan((tau.mul + tau.add) / 2);
+      },
+    );
   }
 
   it('counts each shared subexpression once, a sign as free', () => {
