@@ -247,6 +247,10 @@ describe('dynagen codegen', () => {
     expect(Object.keys(grouped)).toEqual(['tau', 'grouped']);
     expect(grouped.tau.mul).toBeLessThan(std.tau.mul);
     expect(grouped.tau.add).toBeLessThan(std.tau.add);
+    const base = JSON.parse(
+      cli('codegen', sym, '--count', '--functions', 'tau', '--params', 'base').out,
+    );
+    expect(base.tau.add).toBeLessThan(std.tau.add);
     const py = cli('codegen', sym, '--lang', 'python', '--params', 'grouped');
     expect(py.out).toContain('def grouped(ps):');
     expect(py.out).toMatch(/PARAM_NAMES = \([^)]*"ZZ1R"/);
@@ -254,8 +258,8 @@ describe('dynagen codegen', () => {
   const bad: [string[], RegExp][] = [
     [['codegen', robot], /codegen needs --lang/],
     [
-      ['codegen', robot, '--lang', 'c', '--params', 'base'],
-      /--params must be one of standard, grouped, not "base"/,
+      ['codegen', robot, '--lang', 'c', '--params', 'basic'],
+      /--params must be one of standard, grouped, base, not "basic"/,
     ],
     [
       ['codegen', robot, '--lang', 'fortran'],
