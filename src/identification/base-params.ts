@@ -16,7 +16,7 @@
  * Each remaining entry of each link is a base parameter (suffix R when grouping changed it),
  * its regressor column the column of its own standard parameter; entries whose column is
  * identically zero (XX_1 of a first revolute joint, …) are not identifiable and leave. The
- * result is checked by the numerical rank of Y stacked over random states (rankCheck).
+ * result is checked by the numerical rank of Y_b stacked over random states (evaluate.ts).
  */
 import { Poly } from '../cas/poly';
 import { Rational } from '../cas/rational';
@@ -187,11 +187,13 @@ export function baseParameters(
  * The dependencies the grouping rules leave (parallel axes, a prismatic joint along the one
  * before, an actuator inertia that only ever acts with ZZ_j…): found numerically by QR of
  * Y_b stacked over random states, columns in order, so that a later column leaves in favour
- * of earlier ones (Gautier 1991). The coefficients K_i of a dependent column are read as
- * exact rationals (continued fractions) or, where the geometry has symbols, as polynomials
- * of degree ≤ 2 in them fitted over random geometries; either way they are then checked
- * exactly (Y_d = Σ K_i Y_i as polynomials) before β_i += K_i β_d and column d leaves. A
- * dependency that fails the check is kept, with a note.
+ * of earlier ones (Gautier 1991). The coefficients K_i are read as exact rationals
+ * (continued fractions) or as polynomials of degree 2, then 3, in the geometry's free
+ * variables (its symbols, the sines and cosines of twists that are not quarter turns),
+ * fitted over random geometries; either way they are checked exactly (Y_d = Σ K_i Y_i as
+ * polynomials) before β_i += K_i β_d and column d leaves. When the last column's
+ * coefficients are not polynomials, another column of the relation may leave instead.
+ * A relation none of whose columns can leave exactly stops the reduction, with a note.
  */
 function reduceDependent(b: BaseParameters): BaseParameters {
   let current = b;
