@@ -203,5 +203,9 @@ export function standardValues(idm: IdentificationModel): number[] | undefined {
     };
     return body;
   });
-  return idm.params.map((p) => per[p.link]![p.key]);
+  const values = idm.params.map((p) => per[p.link]![p.key]);
+  // the frame change leaves round-off where a value is 0 (−4.9e-20): zero it, relative to
+  // the largest value, so that printed values say 0
+  const scale = Math.max(...values.map(Math.abs));
+  return values.map((x) => (Math.abs(x) < 1e-14 * scale ? 0 : x));
 }
