@@ -1,7 +1,8 @@
 /**
  * The Identify panel end to end: the PUMA 560's base parameters typeset in the worker; a
  * CSV log (a synthetic exciting trajectory of its own numbers, with noise) opened in the
- * panel gives the table of fitted values near the robot's and the plot of τ per joint.
+ * panel gives the table of fitted values near the robot's and the plot of τ per joint;
+ * friction parameters on demand; the synthetic log downloads as a CSV.
  */
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
@@ -71,6 +72,19 @@ describe('the Identify panel', () => {
     await page
       .locator('#identify-panel')
       .screenshot({ path: join(SCREENSHOTS, 'identify-puma560.png') });
+    // friction parameters: 6 joints × (Fv, Fc) more
+    await page.check('#identify-friction');
+    await page.waitForSelector('#identify-panel[data-identified="52"]', { timeout: 60_000 });
+    expect(await page.locator('.identify-param[data-name="Fc6"]').count()).toBe(1);
+    // the synthetic log downloads as a CSV the panel can read
+    const [download] = await Promise.all([
+      page.waitForEvent('download'),
+      page.click('#identify-synthetic'),
+    ]);
+    expect(download.suggestedFilename()).toMatch(/\.csv$/);
+    const text = readFileSync((await download.path())!, 'utf8');
+    expect(text.split('\n')[0]).toMatch(/^t,q1,.*,tau6$/);
+    expect(text.trim().split('\n')).toHaveLength(2001);
     expect(errors).toEqual([]);
     await context.close();
   });
