@@ -6,7 +6,7 @@
  */
 import { symbolLatex } from '../cas/names';
 import { tick, type RunControl } from '../dynamics/progress';
-import { printPoly, type Printed } from '../dynamics/present';
+import { nameStyleFor, printPoly, type Printed } from '../dynamics/present';
 import type { DeriveOptions } from '../dynamics/derive';
 import { DOCUMENT_PREAMBLE, documentEntry, escapeTextMode } from '../dynamics/latex-document';
 import type { RobotModel } from '../robot/types';
@@ -27,7 +27,7 @@ export interface IdentificationReport {
   }[];
   /** n × B: Y_b's entries (text "0" where zero) */
   readonly Yb: readonly (readonly Printed[])[];
-  /** the rank of Y_b stacked over random states: equal to base.length */
+  /** the rank of Y_b stacked over random states: base.length, less one for each note */
   readonly rank: number;
   readonly notes: readonly string[];
 }
@@ -46,7 +46,7 @@ export function identify(
   return { b, report: identificationReport(b, options) };
 }
 
-/** `XX2R` → `XX_{2}^{R}` */
+/** `XX2R` → `\mathrm{XX}_{2\mathrm{R}}`, `MY3` → `\mathrm{MY}_{3}` */
 export function paramLatex(name: string): string {
   const m = /^([A-Z][A-Za-z]*?)(\d+)(R?)$/.exec(name);
   if (!m) return symbolLatex(name);
@@ -57,7 +57,7 @@ export function identificationReport(
   b: BaseParameters,
   control?: RunControl,
 ): IdentificationReport {
-  const style = { trig: b.derivation.n >= 10 ? 'long' : 'short' } as const;
+  const style = nameStyleFor(b.derivation);
   const std = standardValues(b.idm);
   const beta = std ? baseValues(b, std) : undefined;
   const n = b.derivation.n;
