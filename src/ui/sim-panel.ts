@@ -100,7 +100,7 @@ export class SimPanel {
         el('input', { id, type: 'text', class: 'cell', value, 'aria-label': label }),
       );
     const qd0 = textIn('sim-qd0', 'initial q̇', '0');
-    const friction = textIn('sim-friction', 'viscous friction', '0');
+    const friction = textIn('sim-friction', 'added viscous friction', '0');
     const kp = textIn('sim-kp', 'Kp', '100');
     const kd = textIn('sim-kd', 'Kd', '20');
     const target = textIn('sim-target', 'target q', '0');
@@ -296,7 +296,7 @@ export class SimPanel {
   }
 
   private options() {
-    const friction = this.list(this.els.friction, 'viscous friction');
+    const friction = this.list(this.els.friction, 'added viscous friction');
     const kp = this.list(this.els.kp, 'Kp');
     const kd = this.list(this.els.kd, 'Kd');
     const target = this.list(this.els.target, 'target q');
