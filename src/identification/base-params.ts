@@ -15,7 +15,8 @@
  *
  * Each remaining entry of each link is a base parameter (suffix R when grouping changed it),
  * its regressor column the column of its own standard parameter; entries whose column is
- * identically zero (XX_1 of a first revolute joint, …) are not identifiable and leave. The
+ * identically zero (XX_1 of a first revolute joint, …) are not identifiable and leave. What
+ * the rules leave dependent (parallel axes, …) is reduced by dependencies.ts, exactly; the
  * result is checked by the numerical rank of Y_b stacked over random states (evaluate.ts).
  */
 import { Poly } from '../cas/poly';
