@@ -23,7 +23,7 @@
  */
 import type { Dag, Node } from './dag';
 import type { RneInputs, Rotation } from './rne';
-import { jointTrig, rotationXZ } from './rne';
+import { jointTrig, modifiedJointStep, rotationXZ, vectorOps } from './rne';
 import type { LinkNodes, Mat3, RobotNodes, Vec3 } from './robot-nodes';
 
 /** A rigid body's inertials about a frame's origin, in that frame. */
@@ -71,29 +71,16 @@ export function groupedRne(
     const p: Vec3 = [a, dag.neg(dag.mul(sa, d)), dag.mul(ca, d)];
     offset.push(p);
     const ap = U ? V.add(acc, V.apply(U, p)) : acc;
-    const wr = R.applyT(w);
-    const dwr = R.applyT(dw);
-    const qd = inputs.qd[j]!;
-    const qdd = inputs.qdd[j]!;
-    if (link.type === 'R') {
-      w = [wr[0], wr[1], dag.add(wr[2], qd)];
-      dw = [
-        dag.add(dwr[0], dag.mul(wr[1], qd)),
-        dag.sub(dwr[1], dag.mul(wr[0], qd)),
-        dag.add(dwr[2], qdd),
-      ];
-      acc = R.applyT(ap);
-    } else {
-      w = wr;
-      dw = dwr;
-      const two = dag.mul(dag.constant(2), qd);
-      const a0 = R.applyT(ap);
-      acc = [
-        dag.add(a0[0], dag.mul(wr[1], two)),
-        dag.sub(a0[1], dag.mul(wr[0], two)),
-        dag.add(a0[2], qdd),
-      ];
-    }
+    ({ w, dw, acc } = modifiedJointStep(
+      dag,
+      link.type,
+      R,
+      w,
+      dw,
+      ap,
+      inputs.qd[j]!,
+      inputs.qdd[j]!,
+    ));
     U = V.rigidMatrix(dw, w);
     // F = M v̇ + U MS;  N = J ω̇ + ω × (J ω) + MS × v̇ (about O_j)
     F.push(V.add(V.scale(acc, body.M), V.apply(U, body.MS)));
@@ -268,21 +255,8 @@ function rotZ(dag: Dag, theta: Node): Mat3 {
 }
 
 function ops(dag: Dag) {
-  const add = (a: Vec3, b: Vec3): Vec3 => [
-    dag.add(a[0], b[0]),
-    dag.add(a[1], b[1]),
-    dag.add(a[2], b[2]),
-  ];
-  const neg = (a: Vec3): Vec3 => [dag.neg(a[0]), dag.neg(a[1]), dag.neg(a[2])];
-  const scale = (a: Vec3, s: Node): Vec3 => [dag.mul(a[0], s), dag.mul(a[1], s), dag.mul(a[2], s)];
-  const dot = (a: Vec3, b: Vec3): Node =>
-    dag.add(dag.add(dag.mul(a[0], b[0]), dag.mul(a[1], b[1])), dag.mul(a[2], b[2]));
-  const cross = (a: Vec3, b: Vec3): Vec3 => [
-    dag.sub(dag.mul(a[1], b[2]), dag.mul(a[2], b[1])),
-    dag.sub(dag.mul(a[2], b[0]), dag.mul(a[0], b[2])),
-    dag.sub(dag.mul(a[0], b[1]), dag.mul(a[1], b[0])),
-  ];
-  const apply = (A: Mat3, x: Vec3): Vec3 => [dot(A[0], x), dot(A[1], x), dot(A[2], x)];
+  const base = vectorOps(dag);
+  const { add, scale, dot, apply } = base;
   const col = (A: Mat3, c: number): Vec3 => [A[0][c]!, A[1][c]!, A[2][c]!];
   const mul = (A: Mat3, B: Mat3): Mat3 =>
     A.map((row) => [0, 1, 2].map((c) => dot(row, col(B, c)))) as unknown as Mat3;
@@ -290,18 +264,6 @@ function ops(dag: Dag) {
   const congruence = (R: Mat3, A: Mat3): Mat3 => {
     const RA = mul(R, A);
     return symmetric((r, c) => dot(RA[r]!, R[c]!));
-  };
-  /** U = [ω̇]× + [ω]×²: U x = ω̇ × x + ω × (ω × x) */
-  const rigidMatrix = (dw: Vec3, w: Vec3): Mat3 => {
-    const sq = [dag.mul(w[0], w[0]), dag.mul(w[1], w[1]), dag.mul(w[2], w[2])];
-    const xy = dag.mul(w[0], w[1]);
-    const xz = dag.mul(w[0], w[2]);
-    const yz = dag.mul(w[1], w[2]);
-    return [
-      [dag.neg(dag.add(sq[1]!, sq[2]!)), dag.sub(xy, dw[2]), dag.add(xz, dw[1])],
-      [dag.add(xy, dw[2]), dag.neg(dag.add(sq[0]!, sq[2]!)), dag.sub(yz, dw[0])],
-      [dag.sub(xz, dw[1]), dag.add(yz, dw[0]), dag.neg(dag.add(sq[0]!, sq[1]!))],
-    ];
   };
   const addBody = (x: Body, y: Body): Body => ({
     M: dag.add(x.M, y.M),
@@ -328,5 +290,5 @@ function ops(dag: Dag) {
       }),
     };
   };
-  return { add, neg, scale, dot, cross, apply, mul, congruence, rigidMatrix, addBody, place };
+  return { ...base, mul, congruence, addBody, place };
 }

@@ -17,7 +17,7 @@
  */
 import { quarterTurns } from '../robot/to-poly';
 import type { Dag, Node } from './dag';
-import type { LinkNodes, RobotNodes, Vec3 } from './robot-nodes';
+import type { LinkNodes, Mat3, RobotNodes, Vec3 } from './robot-nodes';
 
 export interface Rotation {
   /** R v */
@@ -87,28 +87,11 @@ export function rne(dag: Dag, robot: RobotNodes, inputs: RneInputs): Node[] {
     } else {
       const p: Vec3 = [l.a, dag.neg(dag.mul(sa, d)), dag.mul(ca, d)];
       offset.push(p);
-      const ap = V.add(acc, V.rigid(dw, w, p));
-      const wr = R.applyT(w);
-      const dwr = R.applyT(dw);
-      if (rev) {
-        wi = [wr[0], wr[1], dag.add(wr[2], qd)];
-        dwi = [
-          dag.add(dwr[0], dag.mul(wr[1], qd)),
-          dag.sub(dwr[1], dag.mul(wr[0], qd)),
-          dag.add(dwr[2], qdd),
-        ];
-        ai = R.applyT(ap);
-      } else {
-        wi = wr;
-        dwi = dwr;
-        const two = dag.mul(dag.constant(2), qd);
-        const a0 = R.applyT(ap);
-        ai = [
-          dag.add(a0[0], dag.mul(wr[1], two)),
-          dag.sub(a0[1], dag.mul(wr[0], two)),
-          dag.add(a0[2], qdd),
-        ];
-      }
+      const ap = V.add(acc, V.rigid(dw, w, p)); // O_i's acceleration, frame i−1
+      const step = modifiedJointStep(dag, l.type, R, w, dw, ap, qd, qdd);
+      wi = step.w;
+      dwi = step.dw;
+      ai = step.acc;
     }
     labelVec(dag, wi, `w${i + 1}`);
     labelVec(dag, dwi, `dw${i + 1}`);
@@ -183,6 +166,47 @@ export function jointTrig(dag: Dag, l: LinkNodes, q: Node): { sinT: Node; cosT: 
   return { sinT: dag.sin(th), cosT: dag.cos(th), d: l.d };
 }
 
+/**
+ * One joint of the outward pass in modified DH (Craig 2005 §6.5): from link j−1's ω, ω̇ and
+ * the acceleration `ap` of O_j (frame j−1) to link j's, joint j about or along z_j:
+ *   R: ω = Rᵀω + q̇ z,  ω̇ = Rᵀω̇ + q̈ z + Rᵀω × q̇ z,  v̇ = Rᵀ ap
+ *   P: ω = Rᵀω,  ω̇ = Rᵀω̇,  v̇ = Rᵀ ap + 2 Rᵀω × q̇ z + q̈ z
+ */
+export function modifiedJointStep(
+  dag: Dag,
+  type: 'R' | 'P',
+  R: Rotation,
+  w: Vec3,
+  dw: Vec3,
+  ap: Vec3,
+  qd: Node,
+  qdd: Node,
+): { w: Vec3; dw: Vec3; acc: Vec3 } {
+  const wr = R.applyT(w);
+  const dwr = R.applyT(dw);
+  const a0 = R.applyT(ap);
+  if (type === 'R')
+    return {
+      w: [wr[0], wr[1], dag.add(wr[2], qd)],
+      dw: [
+        dag.add(dwr[0], dag.mul(wr[1], qd)),
+        dag.sub(dwr[1], dag.mul(wr[0], qd)),
+        dag.add(dwr[2], qdd),
+      ],
+      acc: a0,
+    };
+  const two = dag.mul(dag.constant(2), qd);
+  return {
+    w: wr,
+    dw: dwr,
+    acc: [
+      dag.add(a0[0], dag.mul(wr[1], two)),
+      dag.sub(a0[1], dag.mul(wr[0], two)),
+      dag.add(a0[2], qdd),
+    ],
+  };
+}
+
 function rotZ(dag: Dag, s: Node, c: Node, v: Vec3, transpose: boolean): Vec3 {
   return transpose
     ? [
@@ -232,7 +256,8 @@ function labelVec(dag: Dag, v: Vec3, name: string): Vec3 {
   return v;
 }
 
-function vectorOps(dag: Dag) {
+/** Vector and 3×3 matrix operations on DAG nodes. */
+export function vectorOps(dag: Dag) {
   const add = (a: Vec3, b: Vec3): Vec3 => [
     dag.add(a[0], b[0]),
     dag.add(a[1], b[1]),
@@ -251,23 +276,25 @@ function vectorOps(dag: Dag) {
     dag.sub(dag.mul(a[2], b[0]), dag.mul(a[0], b[2])),
     dag.sub(dag.mul(a[0], b[1]), dag.mul(a[1], b[0])),
   ];
+  const apply = (A: Mat3, x: Vec3): Vec3 => [dot(A[0], x), dot(A[1], x), dot(A[2], x)];
   /**
-   * ω̇ × x + ω × (ω × x) = U x, the acceleration of a point x fixed in a body turning with
-   * ω, where U = [ω̇]× + [ω]×² (Khalil & Dombre §9.5): U's products ω_a ω_b are made once
-   * per link and U serves the centre of mass and the next origin alike.
+   * U = [ω̇]× + [ω]×², so that U x = ω̇ × x + ω × (ω × x), the acceleration of a point x
+   * fixed in a body turning with ω (Khalil & Dombre §9.5): U's products ω_a ω_b are made
+   * once per link and U serves the centre of mass and the next origin alike.
    */
-  const rigid = (dw: Vec3, w: Vec3, x: Vec3): Vec3 => {
+  const rigidMatrix = (dw: Vec3, w: Vec3): Mat3 => {
     const sq = [dag.mul(w[0], w[0]), dag.mul(w[1], w[1]), dag.mul(w[2], w[2])];
     const xy = dag.mul(w[0], w[1]);
     const xz = dag.mul(w[0], w[2]);
     const yz = dag.mul(w[1], w[2]);
-    const U: Vec3[] = [
+    return [
       [dag.neg(dag.add(sq[1]!, sq[2]!)), dag.sub(xy, dw[2]), dag.add(xz, dw[1])],
       [dag.add(xy, dw[2]), dag.neg(dag.add(sq[0]!, sq[2]!)), dag.sub(yz, dw[0])],
       [dag.sub(xz, dw[1]), dag.add(yz, dw[0]), dag.neg(dag.add(sq[0]!, sq[1]!))],
     ];
-    return [dot(U[0]!, x), dot(U[1]!, x), dot(U[2]!, x)];
   };
+  /** ω̇ × x + ω × (ω × x) = U x */
+  const rigid = (dw: Vec3, w: Vec3, x: Vec3): Vec3 => apply(rigidMatrix(dw, w), x);
   const neg = (a: Vec3): Vec3 => [dag.neg(a[0]), dag.neg(a[1]), dag.neg(a[2])];
-  return { add, sub, scale, dot, cross, rigid, neg };
+  return { add, sub, scale, dot, cross, apply, rigidMatrix, rigid, neg };
 }
