@@ -7,7 +7,8 @@ import { Poly } from '../cas/poly';
 import { Rational } from '../cas/rational';
 import { varInfo } from '../cas/variables';
 import type { BaseParameters } from './base-params';
-import { mulberry32, randomState, regressorEvaluator } from './evaluate';
+import { mulberry32 } from '../numeric/seeded-random';
+import { randomState, regressorEvaluator } from './evaluate';
 import { backSubstitute, householderQR, matrix, type Matrix } from './linear-algebra';
 
 /**

@@ -8,6 +8,7 @@ import { compilePolys } from '../numeric/compile';
 import { jointOffsets, setJointValues, type JointState } from '../numeric/state-values';
 import type { BaseParameters } from './base-params';
 import { householderQR, matrix, rankOf } from './linear-algebra';
+import { mulberry32 } from '../numeric/seeded-random';
 
 export interface RegressorEvaluator {
   readonly n: number;
@@ -90,16 +91,4 @@ export function numericalRank(b: BaseParameters, seed = 1): number {
     for (let i = 0; i < W.rows; i++) W.data[i * B + c] = W.data[i * B + c]! / norm;
   }
   return rankOf(householderQR(W, true), B);
-}
-
-/** A small seeded generator (Mulberry32): reproducible random states. */
-export function mulberry32(seed: number): () => number {
-  let a = seed >>> 0;
-  return () => {
-    a = (a + 0x6d2b79f5) >>> 0;
-    let t = a;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
 }

@@ -11,7 +11,7 @@
  */
 import { newtonEulerDynamics } from '../numeric/newton-euler';
 import type { NumericRobot } from '../numeric/numeric-robot';
-import { mulberry32 } from './evaluate';
+import { mulberry32 } from '../numeric/seeded-random';
 
 export interface ExcitationOptions {
   readonly samples: number;
