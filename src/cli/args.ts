@@ -2,6 +2,7 @@
  * A small, strict option parser: `--name value` or `--name=value`, positional
  * arguments, and an error naming any unknown option or missing value.
  */
+import { DEFAULT_MAX_TERMS } from '../cas/term-budget';
 import { CliError } from './errors';
 
 export interface ParsedArgs {
@@ -49,4 +50,15 @@ export function choice<T extends string>(
     throw new CliError(`--${name} must be one of ${allowed.join(', ')}, not "${value}"`);
   }
   return value as T;
+}
+
+/** --max-terms N: the closed form's term budget (cas/term-budget.ts). */
+export function maxTermsOption(value: string | undefined): number {
+  if (value === undefined) return DEFAULT_MAX_TERMS;
+  const n = Number(value);
+  if (!Number.isInteger(n) || n < 1 || n > 1e9)
+    throw new CliError(
+      `--max-terms must be a whole number from 1 to 1,000,000,000, not "${value}"`,
+    );
+  return n;
 }

@@ -22,17 +22,13 @@ import {
 } from '../identification/report';
 import { standardValues } from '../identification/standard-params';
 import { numericRobot } from '../numeric/numeric-robot';
-import { choice, parseArgs } from './args';
+import { choice, maxTermsOption, parseArgs } from './args';
 import { CliError } from './errors';
 import { readJson, readRobot, readText, withRobotFile } from './io';
 import type { Io } from './main';
 import { parseStates } from './states';
 
-export function runIdentify(
-  argv: readonly string[],
-  io: Io,
-  maxTermsOf: (v?: string) => number,
-): void {
+export function runIdentify(argv: readonly string[], io: Io): void {
   const { positional, options } = parseArgs(argv, {
     format: 'value',
     friction: 'flag',
@@ -49,7 +45,7 @@ export function runIdentify(
   );
   const path = positional[0]!;
   const robot = readRobot(path);
-  const maxTerms = maxTermsOf(options.get('max-terms'));
+  const maxTerms = maxTermsOption(options.get('max-terms'));
   const data = options.get('data');
   const { b, report } = withRobotFile(path, () =>
     identify(robot, { friction: options.has('friction'), maxTerms }),

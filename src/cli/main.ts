@@ -10,7 +10,7 @@
  * Bad input prints one line naming the file and field to standard error and exits 2.
  */
 import { compactForm, compactLatexDocument, compactText } from '../codegen/compact';
-import { DEFAULT_MAX_TERMS, TermBudgetExceeded } from '../cas/term-budget';
+import { TermBudgetExceeded } from '../cas/term-budget';
 import { derive, METHODS } from '../dynamics/derive';
 import { formatReport, OUTPUT_FORMATS } from '../dynamics/format-report';
 import { buildReport } from '../dynamics/report';
@@ -22,7 +22,7 @@ import { hasGenericAngles, simulationSpec } from '../numeric/dynamics-spec';
 import { recursionSpec } from '../numeric/recursion-dynamics';
 import { simulate, SimulationError } from '../numeric/simulate';
 import { robotFragment } from '../robot/url-codec';
-import { choice, parseArgs } from './args';
+import { choice, maxTermsOption, parseArgs } from './args';
 import { CliError } from './errors';
 import { readJson, readRobot, withRobotFile } from './io';
 import { runCodegen } from './codegen';
@@ -89,17 +89,6 @@ function runUrl(argv: readonly string[], io: Io): void {
   const doc = readJson(positional[0]!);
   readRobot(positional[0]!); // validates, with the same messages as derive
   io.out(`${options.get('base') ?? ''}${robotFragment(doc)}\n`);
-}
-
-/** --max-terms N: the closed form's term budget (cas/term-budget.ts). */
-function maxTermsOption(value: string | undefined): number {
-  if (value === undefined) return DEFAULT_MAX_TERMS;
-  const n = Number(value);
-  if (!Number.isInteger(n) || n < 1 || n > 1e9)
-    throw new CliError(
-      `--max-terms must be a whole number from 1 to 1,000,000,000, not "${value}"`,
-    );
-  return n;
 }
 
 /** A comma-separated list of n finite numbers. */
@@ -289,7 +278,7 @@ export function run(argv: readonly string[], io: Io): number {
         runExport(rest, io);
         return 0;
       case 'identify':
-        runIdentify(rest, io, maxTermsOption);
+        runIdentify(rest, io);
         return 0;
       case 'excite':
         runExcite(rest, io);
