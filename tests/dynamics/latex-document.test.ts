@@ -25,6 +25,17 @@ function documentOf(file: string): string {
   return latexDocument(buildReport(derive(robot)));
 }
 
+/** `tex` written as `base`.tex in the temporary folder and compiled: status and log. */
+function pdflatex(base: string, tex: string): { status: number | null; log: string } {
+  writeFileSync(join(dir, `${base}.tex`), tex);
+  const r = spawnSync(
+    'pdflatex',
+    ['-interaction=nonstopmode', '-halt-on-error', '-no-shell-escape', `${base}.tex`],
+    { cwd: dir, encoding: 'utf8', timeout: 120_000 },
+  );
+  return { status: r.status, log: readFileSync(join(dir, `${base}.log`), 'utf8') };
+}
+
 describe('the LaTeX document', () => {
   it('pdflatex is installed where CI runs', () => {
     if (process.env.CI)
@@ -48,15 +59,8 @@ describe('the LaTeX document', () => {
 
   for (const file of readdirSync(EXAMPLES).filter((f) => f.endsWith('.json'))) {
     it.skipIf(!hasPdflatex)(`of ${file} compiles with pdflatex within the margins`, () => {
-      const base = file.replace(/\.json$/, '');
-      writeFileSync(join(dir, `${base}.tex`), documentOf(file));
-      const r = spawnSync(
-        'pdflatex',
-        ['-interaction=nonstopmode', '-halt-on-error', '-no-shell-escape', `${base}.tex`],
-        { cwd: dir, encoding: 'utf8', timeout: 120_000 },
-      );
-      const log = readFileSync(join(dir, `${base}.log`), 'utf8');
-      expect(r.status, log.slice(-2000)).toBe(0);
+      const { status, log } = pdflatex(file.replace(/\.json$/, ''), documentOf(file));
+      expect(status, log.slice(-2000)).toBe(0);
       expect(log).toMatch(/Output written on .*\((\d+) pages?/);
       expect(log.match(/Overfull \\hbox.*/g) ?? []).toEqual([]);
     });
@@ -66,16 +70,10 @@ describe('the LaTeX document', () => {
     it.skipIf(!hasPdflatex)(
       `dynagen identify --format latex of ${file} compiles within the margins`,
       () => {
-        const base = `identify-${file.replace(/\.json$/, '')}`;
         const robot = parseRobotOrThrow(JSON.parse(readFileSync(join(EXAMPLES, file), 'utf8')));
-        writeFileSync(join(dir, `${base}.tex`), identificationLatex(identify(robot).report));
-        const r = spawnSync(
-          'pdflatex',
-          ['-interaction=nonstopmode', '-halt-on-error', '-no-shell-escape', `${base}.tex`],
-          { cwd: dir, encoding: 'utf8', timeout: 120_000 },
-        );
-        const log = readFileSync(join(dir, `${base}.log`), 'utf8');
-        expect(r.status, log.slice(-2000)).toBe(0);
+        const tex = identificationLatex(identify(robot).report);
+        const { status, log } = pdflatex(`identify-${file.replace(/\.json$/, '')}`, tex);
+        expect(status, log.slice(-2000)).toBe(0);
         expect(log.match(/Overfull \\hbox.*/g) ?? []).toEqual([]);
       },
     );
