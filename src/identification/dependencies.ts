@@ -8,8 +8,8 @@ import { Rational } from '../cas/rational';
 import { varInfo } from '../cas/variables';
 import type { BaseParameters } from './base-params';
 import { mulberry32 } from '../numeric/seeded-random';
-import { randomState, regressorEvaluator } from './evaluate';
-import { backSubstitute, householderQR, matrix, type Matrix } from './linear-algebra';
+import { stackedColumns } from './evaluate';
+import { backSubstitute, householderQR, matrix } from './linear-algebra';
 
 /**
  * The dependencies the grouping rules leave (parallel axes, a prismatic joint along the one
@@ -119,32 +119,6 @@ function exactCoefficients(
     K = fitCoefficients(samples, monos, using, free.vars);
   }
   return holdsExactly(b, t, K) ? K : undefined;
-}
-
-/** Y_b at random states (geometry `at`), columns scaled to unit norm. */
-function stackedColumns(
-  b: BaseParameters,
-  at: { geometry: Readonly<Record<string, number>>; overrides?: ReadonlyMap<number, number> },
-  rng: () => number,
-): { A: Matrix; scale: Float64Array; values: Float64Array } {
-  const B = b.base.length;
-  const ev = regressorEvaluator(b, { ...b.idm.model.values, ...at.geometry }, at.overrides);
-  const n = ev.n;
-  const states = Math.ceil((3 * B) / n) + 10;
-  const A = matrix(states * n, B);
-  const row = new Float64Array(n * B);
-  for (let s = 0; s < states; s++) {
-    ev.evaluate(randomState(rng, b), row);
-    A.data.set(row, s * n * B);
-  }
-  const scale = new Float64Array(B);
-  for (let c = 0; c < B; c++) {
-    let norm = 0;
-    for (let i = 0; i < A.rows; i++) norm += A.data[i * B + c]! ** 2;
-    scale[c] = Math.sqrt(norm) || 1;
-    for (let i = 0; i < A.rows; i++) A.data[i * B + c] = A.data[i * B + c]! / scale[c]!;
-  }
-  return { A, scale, values: ev.values };
 }
 
 /** The least-squares coefficients of column t on the columns `using`, at one geometry. */

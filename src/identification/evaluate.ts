@@ -7,7 +7,7 @@ import { fillDerivedValues, findVar, variableCount } from '../cas/variables';
 import { compilePolys } from '../numeric/compile';
 import { jointOffsets, setJointValues, type JointState } from '../numeric/state-values';
 import type { BaseParameters } from './base-params';
-import { householderQR, matrix, rankOf } from './linear-algebra';
+import { householderQR, matrix, normalizeColumns, rankOf, type Matrix } from './linear-algebra';
 import { mulberry32 } from '../numeric/seeded-random';
 
 export interface RegressorEvaluator {
@@ -74,21 +74,29 @@ export function numericalRank(b: BaseParameters, seed = 1): number {
   const geometry: Record<string, number> = {};
   for (const s of b.derivation.robot.model.symbols)
     geometry[s] = b.idm.model.values[s] ?? 0.2 + r();
-  const ev = regressorEvaluator(b, geometry);
-  const { n, B } = ev;
+  const B = b.base.length;
   if (B === 0) return 0;
+  const { A } = stackedColumns(b, { geometry }, r);
+  return rankOf(householderQR(A, true), B);
+}
+
+/**
+ * Y_b at random states (enough rows for its columns three times over) at the geometry `at`,
+ * columns scaled to unit norm (normalizeColumns), with the scales and the value vector.
+ */
+export function stackedColumns(
+  b: BaseParameters,
+  at: { geometry: Readonly<Record<string, number>>; overrides?: ReadonlyMap<number, number> },
+  rng: () => number,
+): { A: Matrix; scale: Float64Array; values: Float64Array } {
+  const ev = regressorEvaluator(b, { ...b.idm.model.values, ...at.geometry }, at.overrides);
+  const { n, B } = ev;
   const states = Math.ceil((3 * B) / n) + 10;
-  const W = matrix(states * n, B);
+  const A = matrix(states * n, B);
   const row = new Float64Array(n * B);
   for (let s = 0; s < states; s++) {
-    ev.evaluate(randomState(r, b), row);
-    W.data.set(row, s * n * B);
+    ev.evaluate(randomState(rng, b), row);
+    A.data.set(row, s * n * B);
   }
-  for (let c = 0; c < B; c++) {
-    let norm = 0;
-    for (let i = 0; i < W.rows; i++) norm += W.data[i * B + c]! ** 2;
-    norm = Math.sqrt(norm) || 1;
-    for (let i = 0; i < W.rows; i++) W.data[i * B + c] = W.data[i * B + c]! / norm;
-  }
-  return rankOf(householderQR(W, true), B);
+  return { A, scale: normalizeColumns(A), values: ev.values };
 }

@@ -90,6 +90,30 @@ export function householderQR(A: Matrix, pivot: boolean, b?: Float64Array): QR {
   return { R, perm, ...(b ? { qtb: b } : {}) };
 }
 
+/**
+ * Scales A's columns to unit norm in place and returns each column's norm (1 for a zero
+ * column). A column whose norm is at most `zeroBelow` times the largest is set to zero: the
+ * round-off of a quantity that is exactly zero must not be scaled up into a direction.
+ */
+export function normalizeColumns(A: Matrix, zeroBelow = 0): Float64Array {
+  const { rows, cols, data } = A;
+  const norms = new Float64Array(cols);
+  for (let c = 0; c < cols; c++) {
+    let s = 0;
+    for (let i = 0; i < rows; i++) s += data[i * cols + c]! ** 2;
+    norms[c] = Math.sqrt(s);
+  }
+  const largest = Math.max(0, ...norms);
+  const scale = new Float64Array(cols);
+  for (let c = 0; c < cols; c++) {
+    const zero = norms[c]! <= zeroBelow * largest;
+    scale[c] = zero || norms[c] === 0 ? 1 : norms[c]!;
+    const f = zero ? 0 : 1 / scale[c]!;
+    for (let i = 0; i < rows; i++) data[i * cols + c] = data[i * cols + c]! * f;
+  }
+  return scale;
+}
+
 /** The numerical rank of R: diagonal entries above tol·|R_00|. */
 export function rankOf(qr: QR, n: number, tol = 1e-8): number {
   const r0 = Math.abs(qr.R[0]!);

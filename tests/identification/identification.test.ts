@@ -24,7 +24,12 @@ import { regressorEvaluator } from '../../src/identification/evaluate';
 import { mulberry32 } from '../../src/numeric/seeded-random';
 import { excitationLog } from '../../src/identification/excitation';
 import { fitBaseParameters } from '../../src/identification/fit';
-import { householderQR, matrix, rankOf } from '../../src/identification/linear-algebra';
+import {
+  householderQR,
+  matrix,
+  normalizeColumns,
+  rankOf,
+} from '../../src/identification/linear-algebra';
 import { LogError, formatLog, parseLog } from '../../src/identification/log-csv';
 import { numericRegressor } from '../../src/identification/numeric-regressor';
 import { identificationModel, standardValues } from '../../src/identification/standard-params';
@@ -126,16 +131,7 @@ describe.each(CASES)('identification: $id', ({ robot, friction }) => {
     });
     // columns to unit norm; a column of round-off only (a parameter that acts on nothing,
     // ~1e-16 from Newton-Euler's cancellations) is zero, not noise scaled up to 1
-    const norms = Array.from({ length: P }, (_, c) => {
-      let s = 0;
-      for (let i = 0; i < W.rows; i++) s += W.data[i * P + c]! ** 2;
-      return Math.sqrt(s);
-    });
-    const largest = Math.max(...norms);
-    for (let c = 0; c < P; c++) {
-      const f = norms[c]! > 1e-10 * largest ? 1 / norms[c]! : 0;
-      for (let i = 0; i < W.rows; i++) W.data[i * P + c] = W.data[i * P + c]! * f;
-    }
+    normalizeColumns(W, 1e-10);
     const rank = rankOf(householderQR(W, true), P);
     if (b.notes.length === 0) expect(b.base.length).toBe(rank);
     else expect(b.base.length - b.notes.length).toBe(rank);
