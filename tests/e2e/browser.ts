@@ -8,7 +8,7 @@ import { existsSync, mkdirSync } from 'node:fs';
 import { createServer } from 'node:net';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { chromium, type Browser } from 'playwright-core';
+import { chromium, type Browser, type Page } from 'playwright-core';
 
 const here = dirname(fileURLToPath(import.meta.url));
 export const ROOT = join(here, '..', '..');
@@ -111,4 +111,12 @@ export function useBrowser(hooks: {
     await site?.stop();
   });
   return { site: () => site!, browser: () => browser! };
+}
+
+/** Waits until the page has finished a derivation numbered above `after`; its number. */
+export async function derivedAfter(page: Page, after: number): Promise<number> {
+  await page.waitForFunction((a) => Number(document.body.dataset.derived ?? 0) > a, after, {
+    timeout: 60_000,
+  });
+  return Number(await page.evaluate(() => document.body.dataset.derived));
 }

@@ -9,18 +9,10 @@ import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { strFromU8, unzipSync } from 'fflate';
-import type { Page } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { SCREENSHOTS, useBrowser } from './browser';
+import { derivedAfter, SCREENSHOTS, useBrowser } from './browser';
 
 const env = useBrowser({ beforeAll, afterAll });
-
-async function derivedAfter(page: Page, after: number): Promise<number> {
-  await page.waitForFunction((a) => Number(document.body.dataset.derived ?? 0) > a, after, {
-    timeout: 60_000,
-  });
-  return Number(await page.evaluate(() => document.body.dataset.derived));
-}
 
 describe('the Code panel', () => {
   it('generates C for the PUMA 560: highlighted, counted, copied and downloaded', async () => {

@@ -11,7 +11,7 @@ import { derive } from '../../src/dynamics/derive';
 import { latexDocument } from '../../src/dynamics/latex-document';
 import { buildReport } from '../../src/dynamics/report';
 import { parseRobotOrThrow } from '../../src/robot/parse';
-import { ROOT, SCREENSHOTS, useBrowser } from './browser';
+import { derivedAfter, ROOT, SCREENSHOTS, useBrowser } from './browser';
 
 const env = useBrowser({ beforeAll, afterAll });
 
@@ -21,13 +21,6 @@ async function open(viewport = { width: 1440, height: 1000 }): Promise<Page> {
   await page.waitForSelector('body[data-ready="true"]');
   await derivedAfter(page, 0);
   return page;
-}
-
-async function derivedAfter(page: Page, after: number): Promise<number> {
-  await page.waitForFunction((a) => Number(document.body.dataset.derived ?? 0) > a, after, {
-    timeout: 60_000,
-  });
-  return Number(await page.evaluate(() => document.body.dataset.derived));
 }
 
 async function choose(page: Page, id: string): Promise<void> {

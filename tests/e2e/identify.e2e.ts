@@ -6,22 +6,14 @@
  */
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
-import type { Page } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { excitationLog } from '../../src/identification/excitation';
 import { formatLog } from '../../src/identification/log-csv';
 import { numericRobot } from '../../src/numeric/numeric-robot';
 import { parseRobotOrThrow } from '../../src/robot/parse';
-import { SCREENSHOTS, useBrowser } from './browser';
+import { derivedAfter, SCREENSHOTS, useBrowser } from './browser';
 
 const env = useBrowser({ beforeAll, afterAll });
-
-async function derivedAfter(page: Page, after: number): Promise<number> {
-  await page.waitForFunction((a) => Number(document.body.dataset.derived ?? 0) > a, after, {
-    timeout: 60_000,
-  });
-  return Number(await page.evaluate(() => document.body.dataset.derived));
-}
 
 describe('the Identify panel', () => {
   it('shows the PUMA 560 base parameters; a CSV log gives a table and a plot', async () => {
