@@ -9,7 +9,6 @@
  * weighted least squares (text or JSON). excite: a synthetic log (CSV) of an exciting
  * trajectory with the robot's own numbers, optionally noisy, to try the loop.
  */
-import { baseValues } from '../identification/base-params';
 import { regressorEvaluator } from '../identification/evaluate';
 import { excitationLog } from '../identification/excitation';
 import { fitBaseParameters, FitError, type FitResult } from '../identification/fit';
@@ -20,7 +19,6 @@ import {
   identify,
   type IdentificationReport,
 } from '../identification/report';
-import { standardValues } from '../identification/standard-params';
 import { numericRobot } from '../numeric/numeric-robot';
 import { choice, maxTermsOption, parseArgs } from './args';
 import { CliError } from './errors';
@@ -84,8 +82,10 @@ export function runIdentify(argv: readonly string[], io: Io): void {
         throw new CliError(`${data}: ${e.message}`);
       throw e;
     }
-    const std = standardValues(b.idm);
-    const own = std ? baseValues(b, std) : undefined;
+    // the robot file's own values of β, as the report has them (all, or none without numbers)
+    const own = report.base.every((x) => x.value !== null)
+      ? report.base.map((x) => x.value!)
+      : undefined;
     if (format === 'json') {
       io.out(
         JSON.stringify(
