@@ -123,15 +123,17 @@ export class IdentifyPanel {
     await this.run();
   }
 
-  private async request(
-    options: Parameters<DerivationClient['identify']>[1],
-  ): Promise<IdentifyResult | undefined> {
+  /** `call` in the worker; a failure becomes the status line, cancellation nothing. */
+  private async request<T>(
+    what: string,
+    call: (robot: unknown) => Promise<T>,
+  ): Promise<T | undefined> {
     if (this.robot === undefined) return undefined;
     try {
-      return await this.client.identify(this.robot, options);
+      return await call(this.robot);
     } catch (e) {
       if (e instanceof DerivationError && e.data.code === 'cancelled') return undefined;
-      this.status.textContent = `Cannot identify: ${(e as Error).message}`;
+      this.status.textContent = `Cannot ${what}: ${(e as Error).message}`;
       return undefined;
     }
   }
@@ -139,10 +141,11 @@ export class IdentifyPanel {
   private async run(): Promise<void> {
     this.status.textContent = this.csv ? 'Fitting…' : 'Finding the base parameters…';
     this.shown = true;
-    const r = await this.request({
+    const options = {
       friction: this.friction.checked,
       ...(this.csv !== undefined ? { csv: this.csv } : {}),
-    });
+    };
+    const r = await this.request('identify', (robot) => this.client.identify(robot, options));
     if (!r) {
       this.fit.replaceChildren();
       return;
@@ -207,13 +210,10 @@ export class IdentifyPanel {
 
   private async synthetic(): Promise<void> {
     this.status.textContent = 'Writing a synthetic log…';
-    const r = await this.request({
-      friction: this.friction.checked,
-      excite: { samples: 2000, noise: 0.01 },
-    });
-    if (!r?.log) return;
+    const r = await this.request('write the log', (robot) => this.client.excite(robot, 2000, 0.01));
+    if (!r) return;
     this.status.textContent = 'Synthetic log written: drop it here to fit it.';
-    download(`${this.robotName || 'robot'}-log.csv`.replace(/[^\w.-]+/g, '_'), r.log, 'text/csv');
+    download(`${this.robotName || 'robot'}-log.csv`.replace(/[^\w.-]+/g, '_'), r.csv, 'text/csv');
   }
 }
 

@@ -19,8 +19,9 @@ import {
 export type DeriveResult = Extract<WorkerResponse, { type: 'result' }>;
 export type CodeResult = Extract<WorkerResponse, { type: 'code' }>;
 export type IdentifyResult = Extract<WorkerResponse, { type: 'identified' }>;
-type Result = DeriveResult | CodeResult | IdentifyResult;
-type Request = Extract<WorkerRequest, { type: 'derive' | 'codegen' | 'identify' }>;
+export type LogResult = Extract<WorkerResponse, { type: 'log' }>;
+type Result = DeriveResult | CodeResult | IdentifyResult | LogResult;
+type Request = Extract<WorkerRequest, { type: 'derive' | 'codegen' | 'identify' | 'excite' }>;
 
 export interface DeriveCallbacks {
   onProgress?: (stage: string, fraction: number) => void;
@@ -89,19 +90,20 @@ export class DerivationClient {
     ) as Promise<CodeResult>;
   }
 
-  /** The base parameters, a fit to `csv`, or a synthetic log (identification/), in the worker. */
-  identify(
-    robot: unknown,
-    options: {
-      friction: boolean;
-      csv?: string;
-      excite?: { samples: number; noise: number };
-    },
-  ): Promise<IdentifyResult> {
+  /** The base parameters, and a fit to `csv` when given (identification/), in the worker. */
+  identify(robot: unknown, options: { friction: boolean; csv?: string }): Promise<IdentifyResult> {
     return this.send(
       { v: PROTOCOL_VERSION, id: 0, type: 'identify', robot, ...options },
       {},
     ) as Promise<IdentifyResult>;
+  }
+
+  /** A synthetic log of an exciting trajectory (identification/excitation.ts), as CSV. */
+  excite(robot: unknown, samples: number, noise: number): Promise<LogResult> {
+    return this.send(
+      { v: PROTOCOL_VERSION, id: 0, type: 'excite', robot, samples, noise },
+      {},
+    ) as Promise<LogResult>;
   }
 
   /** Sends a request under a new id; it supersedes (cancels) the running one. */
@@ -179,7 +181,12 @@ export class DerivationClient {
     if (!p || r.id !== p.id) return; // a superseded request's late message
     if (r.type === 'progress') p.callbacks.onProgress?.(r.stage, r.fraction);
     else if (r.type === 'dynamics') p.callbacks.onDynamics?.(r.spec);
-    else if (r.type === 'result' || r.type === 'code' || r.type === 'identified') {
+    else if (
+      r.type === 'result' ||
+      r.type === 'code' ||
+      r.type === 'identified' ||
+      r.type === 'log'
+    ) {
       this.pending = undefined;
       p.resolve(r);
     } else {

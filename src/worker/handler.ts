@@ -78,9 +78,9 @@ export function handleRequest(
     }
     return;
   }
-  if (req.type === 'identify') {
+  if (req.type === 'identify' || req.type === 'excite') {
     try {
-      post(identifyResponse(req));
+      post(req.type === 'identify' ? identifyResponse(req) : exciteResponse(req));
     } catch (e) {
       post({ v, id: req.id, type: 'error', error: errorData(e) });
     }
@@ -151,7 +151,11 @@ export function isRequest(x: unknown): x is WorkerRequest {
   return (
     r.v === PROTOCOL_VERSION &&
     typeof r.id === 'number' &&
-    (r.type === 'derive' || r.type === 'codegen' || r.type === 'identify' || r.type === 'cancel')
+    (r.type === 'derive' ||
+      r.type === 'codegen' ||
+      r.type === 'identify' ||
+      r.type === 'excite' ||
+      r.type === 'cancel')
   );
 }
 
@@ -177,24 +181,23 @@ function identifyResponse(req: Extract<WorkerRequest, { type: 'identify' }>): Wo
       predicted: thin(f.predicted),
     };
   }
-  const log = req.excite
-    ? formatLog(
-        robot.links.length,
-        excitationLog(numericRobot(robot), {
-          samples: Math.min(Math.max(1, Math.floor(req.excite.samples)), 100_000),
-          dt: 0.01,
-          noise: Math.max(0, req.excite.noise),
-          seed: 1,
-        }),
-      )
-    : undefined;
   return {
     v: PROTOCOL_VERSION,
     id: req.id,
     type: 'identified',
     report,
     ...(fit ? { fit } : {}),
-    ...(log !== undefined ? { log } : {}),
     ms: performance.now() - t0,
   };
+}
+
+function exciteResponse(req: Extract<WorkerRequest, { type: 'excite' }>): WorkerResponse {
+  const robot = parseRobotOrThrow(req.robot);
+  const rows = excitationLog(numericRobot(robot), {
+    samples: Math.min(Math.max(1, Math.floor(req.samples)), 100_000),
+    dt: 0.01,
+    noise: Math.max(0, req.noise),
+    seed: 1,
+  });
+  return { v: PROTOCOL_VERSION, id: req.id, type: 'log', csv: formatLog(robot.links.length, rows) };
 }

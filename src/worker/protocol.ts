@@ -34,14 +34,22 @@ export type WorkerRequest =
       readonly params?: ParamMode;
     }
   | {
-      /** the base parameters; with `csv`, a fit to that log; with `excite`, a synthetic log */
+      /** the base parameters; with `csv`, a fit to that log */
       readonly v: 1;
       readonly id: number;
       readonly type: 'identify';
       readonly robot: unknown;
       readonly friction: boolean;
       readonly csv?: string;
-      readonly excite?: { readonly samples: number; readonly noise: number };
+    }
+  | {
+      /** a synthetic log (CSV) of an exciting trajectory with the robot's own numbers */
+      readonly v: 1;
+      readonly id: number;
+      readonly type: 'excite';
+      readonly robot: unknown;
+      readonly samples: number;
+      readonly noise: number;
     }
   | { readonly v: 1; readonly id: number; readonly type: 'cancel' };
 
@@ -113,10 +121,9 @@ export type WorkerResponse =
         readonly measured: readonly (readonly number[])[];
         readonly predicted: readonly (readonly number[])[];
       };
-      /** the synthetic log asked for */
-      readonly log?: string;
       readonly ms: number;
     }
+  | { readonly v: 1; readonly id: number; readonly type: 'log'; readonly csv: string }
   | {
       readonly v: 1;
       readonly id: number;
