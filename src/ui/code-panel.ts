@@ -148,17 +148,12 @@ export class CodePanel {
       this.status.textContent = 'Choose at least one function.';
       return;
     }
+    const params = this.params.value as ParamMode;
     this.status.textContent = 'Generating…';
     this.generated = true;
     let r: CodeResult;
     try {
-      r = await this.client.codegen(
-        this.robot,
-        lang,
-        functions,
-        'robot',
-        this.params.value as ParamMode,
-      );
+      r = await this.client.codegen(this.robot, lang, functions, 'robot', params);
     } catch (e) {
       if (e instanceof DerivationError && e.data.code === 'cancelled') return;
       this.status.textContent = `Cannot generate: ${(e as Error).message}`;
@@ -168,7 +163,7 @@ export class CodePanel {
     this.status.textContent = `generated in ${r.ms.toFixed(0)} ms`;
     this.show(r, lang);
     this.details.dataset.generated = lang;
-    this.details.dataset.params = this.params.value;
+    this.details.dataset.params = params;
   }
 
   private show(r: CodeResult, lang: CodeLanguage): void {

@@ -60,7 +60,7 @@ export function handleRequest(
         lang: req.lang,
         name: req.name,
         functions: req.functions,
-        params: req.params === 'grouped' ? 'grouped' : 'standard',
+        params: req.params === 'grouped' || req.params === 'base' ? req.params : 'standard',
         split: true,
         version,
       });

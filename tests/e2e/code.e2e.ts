@@ -81,6 +81,17 @@ describe('the Code panel', () => {
     expect(await page.locator('.code-file[data-file="robot.h"] code').textContent()).toContain(
       'void robot_grouped(const double *ps, double *p);',
     );
+    // over the base parameters of identification: the same, and the header says so
+    await page.selectOption('#code-params', 'base');
+    await page.waitForSelector('#code-panel[data-generated="c"][data-params="base"]', {
+      timeout: 60_000,
+    });
+    const header = await page.locator('.code-file[data-file="robot.h"] code').textContent();
+    expect(header).toContain('p holds the base parameters of dynagen identify');
+    expect(header).toContain('ZZ1R');
+    const base = await page.locator('tr[data-fn="tau"] td').allTextContents();
+    expect(Number(base[0])).toBeLessThanOrEqual(0.8 * 432);
+    expect(Number(base[1])).toBeLessThanOrEqual(0.8 * 344);
 
     // the compact form, typeset
     await page.selectOption('#code-lang', 'compact');
