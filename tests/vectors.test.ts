@@ -42,10 +42,17 @@ describe.each(robots)('reference vectors: %s', (name) => {
         }
       });
     });
-    for (const method of METHODS) {
+    for (const [method, exact] of METHODS.flatMap(
+      (m) =>
+        [
+          [m, false],
+          [m, true],
+        ] as const,
+    )) {
       if (name === 'puma560' && variant === 'symbolic' && method === 'lagrange-euler') continue; // covered in the slower suite
-      it(`${variant}: derived equations (${method}) agree to 1e-9`, () => {
-        const d = derive(model, { method });
+      const arithmetic = exact ? 'exact' : 'floating-point';
+      it(`${variant}: derived equations (${method}, ${arithmetic}) agree to 1e-9`, () => {
+        const d = derive(model, { method, exact });
         states.forEach((s, k) => {
           const got = evaluateDerivation(d, s);
           for (const key of ['tau', 'M', 'G', 'Cqd'] as const) {

@@ -5,7 +5,7 @@
  * until nothing pairs (bounded). Works in the plain polynomial ring over the canonical form;
  * `expandAngleSums` undoes it exactly (tests check the round trip).
  */
-import { Rational } from './rational';
+import { Rational, type Coef } from './rational';
 import { divides, monomialOf, multiplyMonomials, quotient, type Monomial } from './monomial';
 import { Poly, type Terms } from './poly';
 import { angleSumPair, findVar, varInfo } from './variables';
@@ -96,7 +96,7 @@ export function compactAngleSums(p: Poly): Poly {
   return Poly.fromCanonicalTerms(terms);
 }
 
-function add(terms: Terms, m: Monomial, c: Rational): void {
+function add(terms: Terms, m: Monomial, c: Coef): void {
   const s = (terms.get(m) ?? Rational.ZERO).add(c);
   if (s.isZero()) terms.delete(m);
   else terms.set(m, s);

@@ -3,24 +3,24 @@
  * (factored coefficients, terms grouped by q̈_k, q̇_j q̇_k and gravity), and their printers
  * to plain text and LaTeX. Canonical Polys are for computing; DExprs only for showing.
  */
-import { Rational } from './rational';
+import { Rational, type Coef } from './rational';
 import { DEFAULT_STYLE, varLatex, varText, type NameStyle, type Printers } from './names';
 import { Poly } from './poly';
 import { compareMonomialsForDisplay, compareVarsForDisplay } from './order';
 
 export type DExpr =
-  | { readonly t: 'num'; readonly r: Rational }
+  | { readonly t: 'num'; readonly r: Coef }
   | { readonly t: 'var'; readonly index: number; readonly exp: number }
   /** c · Π factors, the factors positive (vars, sums, powers of sums). */
-  | { readonly t: 'mul'; readonly c: Rational; readonly factors: readonly DExpr[] }
+  | { readonly t: 'mul'; readonly c: Coef; readonly factors: readonly DExpr[] }
   | { readonly t: 'add'; readonly terms: readonly DExpr[] }
   | { readonly t: 'pow'; readonly base: DExpr; readonly exp: number };
 
-export function num(r: Rational): DExpr {
+export function num(r: Coef): DExpr {
   return { t: 'num', r };
 }
 
-export function mul(c: Rational, factors: DExpr[]): DExpr {
+export function mul(c: Coef, factors: DExpr[]): DExpr {
   const flat: DExpr[] = [];
   for (const f of factors) {
     if (f.t === 'mul') {
@@ -52,7 +52,7 @@ export function expanded(p: Poly): DExpr {
   return add(entries.map(([m, c]) => monomialExpr(c, m)));
 }
 
-export function monomialExpr(c: Rational, m: string): DExpr {
+export function monomialExpr(c: Coef, m: string): DExpr {
   const factors: DExpr[] = [];
   for (let k = 0; k < m.length; k++) {
     const x = m.charCodeAt(k);
@@ -93,7 +93,7 @@ export function toText(d: DExpr, style: NameStyle = DEFAULT_STYLE): string {
   const go = (e: DExpr): string => {
     switch (e.t) {
       case 'num':
-        return e.r.toDisplayString();
+        return numberText(e.r, style);
       case 'var': {
         const name = varText(e.index, style, printers);
         return e.exp === 1 ? name : `${name}^${e.exp}`;
@@ -105,12 +105,16 @@ export function toText(d: DExpr, style: NameStyle = DEFAULT_STYLE): string {
       case 'mul': {
         const parts = e.factors.map((f) => (f.t === 'add' ? `(${go(f)})` : go(f)));
         const a = e.c.abs();
-        if (!a.isOne()) parts.unshift(a.toDisplayString());
+        if (!a.isOne()) parts.unshift(numberText(a, style));
         return (e.c.sign() < 0 ? '-' : '') + parts.join('*');
       }
     }
   };
   return go(d);
+}
+
+function numberText(r: Coef, style: NameStyle): string {
+  return style.fullPrecision && !(r instanceof Rational) ? r.toString() : r.toDisplayString();
 }
 
 /** LaTeX for KaTeX: `2 m_{2} a_{2} C_{2} - I_{xx3} S_{2}^{2}`. */
@@ -149,7 +153,12 @@ function parenthesized(inner: string): string {
   return inner.includes('\\frac') ? `\\Bigl(${inner}\\Bigr)` : `\\bigl(${inner}\\bigr)`;
 }
 
-function rationalLatex(r: Rational): string {
+function rationalLatex(r: Coef): string {
+  if (!(r instanceof Rational)) {
+    // a measured number: 1.5e-7 as 1.5 \cdot 10^{-7}
+    const [m, e] = r.toDisplayString().split('e');
+    return e === undefined ? m! : `${m} \\cdot 10^{${e}}`;
+  }
   if (r.isInteger()) return r.toString();
   if (r.d > 8n) {
     const dec = r.toDecimalString();

@@ -8,7 +8,7 @@
  * Factoring works in the plain polynomial ring (products are not reduced modulo
  * sin² + cos² − 1), so the factored form equals the canonical one as a function.
  */
-import { Rational, gcd } from './rational';
+import { Rational, gcd, type Coef } from './rational';
 import { add, expanded, monomialExpr, mul, num, type DExpr } from './display';
 import { divides, exponentOf, gcdMonomial, monomialOf, quotient, type Monomial } from './monomial';
 import { compareLex, compareMonomialsForDisplay } from './order';
@@ -43,14 +43,18 @@ function splitContent(p: Poly): { content: Rational; common: Monomial; rest: Pol
   let denLcm = 1n;
   let common: Monomial | undefined;
   let negative = 0;
+  let measured = false;
   for (const [m, c] of p.terms) {
-    numGcd = gcd(numGcd, c.n);
-    denLcm = (denLcm / gcd(denLcm, c.d)) * c.d;
+    if (c instanceof Rational) {
+      numGcd = gcd(numGcd, c.n);
+      denLcm = (denLcm / gcd(denLcm, c.d)) * c.d;
+    } else measured = true;
     common = common === undefined ? m : gcdMonomial(common, m);
     if (c.sign() < 0) negative++;
   }
-  // Small denominators (halves, thirds) are pulled out; decimals stay in their terms.
-  let content = denLcm <= 24n ? Rational.of(numGcd, denLcm) : Rational.ONE;
+  // Small denominators (halves, thirds) are pulled out; decimals, and measured (floating)
+  // numbers, stay in their terms.
+  let content = denLcm <= 24n && !measured ? Rational.of(numGcd, denLcm) : Rational.ONE;
   // Pull out a minus sign when most terms are negative (ties: when the first shown is).
   const firstNegative = (expandedFirstCoefficient(p)?.sign() ?? 1) < 0;
   if (2 * negative > p.size || (2 * negative === p.size && firstNegative)) content = content.neg();
@@ -60,8 +64,8 @@ function splitContent(p: Poly): { content: Rational; common: Monomial; rest: Pol
 }
 
 /** The coefficient of the term shown first (the least in display order). */
-function expandedFirstCoefficient(p: Poly): Rational | undefined {
-  let best: [string, Rational] | undefined;
+function expandedFirstCoefficient(p: Poly): Coef | undefined {
+  let best: [string, Coef] | undefined;
   for (const e of p.terms) if (!best || compareMonomialsForDisplay(e[0], best[0]) < 0) best = e;
   return best?.[1];
 }
@@ -199,8 +203,8 @@ function findBinomialFactor(q: Poly): { factor: Poly; cofactor: Poly } | undefin
   return undefined;
 }
 
-function leadingTerm(p: Terms): [Monomial, Rational] | undefined {
-  let best: [Monomial, Rational] | undefined;
+function leadingTerm(p: Terms): [Monomial, Coef] | undefined {
+  let best: [Monomial, Coef] | undefined;
   for (const e of p) if (!best || compareLex(e[0], best[0]) > 0) best = e;
   return best;
 }

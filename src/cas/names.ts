@@ -10,6 +10,11 @@ import type { Poly } from './poly';
 export interface NameStyle {
   /** `short`: S1, C1. `long`: sin(q1), cos(q1). */
   readonly trig: 'short' | 'long';
+  /**
+   * Measured (floating) numbers in full round-trip precision rather than the printed
+   * 12 digits: for names that must tell two numbers apart (a variable cos(q1 + 0.11)).
+   */
+  readonly fullPrecision?: boolean;
 }
 
 export const DEFAULT_STYLE: NameStyle = { trig: 'short' };

@@ -6,7 +6,7 @@
  * Two Polys denote the same function exactly when their term maps are equal, so `equals`
  * is structural and `isZero` is exact.
  */
-import { Rational } from './rational';
+import { Rational, type Coef } from './rational';
 import {
   divideByVariable,
   exponentOf,
@@ -21,9 +21,9 @@ import {
 import { spendTerms } from './term-budget';
 import { isSine, type Evaluable, type VarInfo } from './variables';
 
-export type Terms = Map<Monomial, Rational>;
+export type Terms = Map<Monomial, Coef>;
 
-function addTo(acc: Terms, m: Monomial, c: Rational): void {
+function addTo(acc: Terms, m: Monomial, c: Coef): void {
   const old = acc.get(m);
   if (old === undefined) acc.set(m, c);
   else {
@@ -34,7 +34,7 @@ function addTo(acc: Terms, m: Monomial, c: Rational): void {
 }
 
 /** Adds c·m to acc, reducing m first when `reduce` says it needs it. */
-function addReduced(acc: Terms, m: Monomial, c: Rational, reduce: boolean): void {
+function addReduced(acc: Terms, m: Monomial, c: Coef, reduce: boolean): void {
   if (!reduce) {
     addTo(acc, m, c);
     return;
@@ -59,15 +59,15 @@ export class Poly implements Evaluable {
   }
 
   /** Builds a Poly from arbitrary (possibly unreduced) terms. */
-  static fromTerms(terms: Iterable<[Monomial, Rational]>): Poly {
+  static fromTerms(terms: Iterable<[Monomial, Coef]>): Poly {
     const acc: Terms = new Map();
     for (const [m, c] of terms) if (!c.isZero()) addReduced(acc, m, c, true);
     return Poly.fromCanonicalTerms(acc);
   }
 
-  static constant(c: Rational | number | bigint): Poly {
+  static constant(c: Coef | number | bigint): Poly {
     const r =
-      c instanceof Rational ? c : typeof c === 'bigint' ? Rational.int(c) : Rational.fromNumber(c);
+      typeof c === 'bigint' ? Rational.int(c) : typeof c === 'number' ? Rational.fromNumber(c) : c;
     if (r.isZero()) return Poly.ZERO;
     return new Poly(new Map([[ONE_MONOMIAL, r]]));
   }
@@ -97,7 +97,7 @@ export class Poly implements Evaluable {
   }
 
   /** The constant value if this Poly has no variables, else undefined. */
-  constantValue(): Rational | undefined {
+  constantValue(): Coef | undefined {
     if (this.terms.size === 0) return Rational.ZERO;
     if (this.terms.size === 1) {
       const c = this.terms.get(ONE_MONOMIAL);
@@ -139,7 +139,7 @@ export class Poly implements Evaluable {
     return Poly.fromCanonicalTerms(acc);
   }
 
-  scale(r: Rational): Poly {
+  scale(r: Coef): Poly {
     if (r.isZero()) return Poly.ZERO;
     if (r.isOne()) return this;
     const acc: Terms = new Map();

@@ -1,10 +1,16 @@
 /**
  * Exact rational numbers n/d with BigInt parts, d > 0, gcd(n, d) = 1.
  *
- * The coefficients of every canonical polynomial are Rationals, so that a zero is exactly
- * zero and two equal expressions are structurally equal. Integers (d = 1) take fast paths
+ * The coefficients of a canonical polynomial are Rationals (or, for measured numbers,
+ * Reals: cas/real.ts), so that a zero is exactly zero and two equal expressions are
+ * structurally equal. Integers (d = 1) take fast paths
  * that skip the gcd, which is what nearly all symbolic dynamics coefficients are.
  */
+import { Real } from './real';
+
+/** A polynomial coefficient: exact (Rational) or measured (Real, cas/real.ts). */
+export type Coef = Rational | Real;
+
 export class Rational {
   private constructor(
     readonly n: bigint,
@@ -80,19 +86,36 @@ export class Rational {
     return this.n > 0n ? 1 : this.n < 0n ? -1 : 0;
   }
 
-  add(o: Rational): Rational {
+  add(o: Rational): Rational;
+  add(o: Coef): Coef;
+  add(o: Coef): Coef {
+    if (o instanceof Real) return o.add(this);
     if (this.d === 1n && o.d === 1n) return Rational.int(this.n + o.n);
     if (this.d === o.d) return Rational.of(this.n + o.n, this.d);
     return Rational.of(this.n * o.d + o.n * this.d, this.d * o.d);
   }
-  sub(o: Rational): Rational {
+  sub(o: Rational): Rational;
+  sub(o: Coef): Coef;
+  sub(o: Coef): Coef {
     return this.add(o.neg());
   }
-  mul(o: Rational): Rational {
+  mul(o: Rational): Rational;
+  mul(o: Coef): Coef;
+  mul(o: Coef): Coef {
+    if (o instanceof Real) return o.mul(this);
     if (this.d === 1n && o.d === 1n) return Rational.int(this.n * o.n);
     return Rational.of(this.n * o.n, this.d * o.d);
   }
-  div(o: Rational): Rational {
+  div(o: Rational): Rational;
+  div(o: Coef): Coef;
+  div(o: Coef): Coef {
+    if (o instanceof Real) {
+      if (this.isZero()) return this;
+      return Real.of(
+        this.toNumber() / o.v,
+        (Math.abs(this.toNumber()) / Math.abs(o.v)) * (o.s / Math.abs(o.v)),
+      );
+    }
     return Rational.of(this.n * o.d, this.d * o.n);
   }
   neg(): Rational {
@@ -101,8 +124,8 @@ export class Rational {
   abs(): Rational {
     return this.n < 0n ? this.neg() : this;
   }
-  equals(o: Rational): boolean {
-    return this.n === o.n && this.d === o.d;
+  equals(o: Coef): boolean {
+    return o instanceof Rational && this.n === o.n && this.d === o.d;
   }
   pow(k: number): Rational {
     if (k < 0) return Rational.ONE.div(this).pow(-k);

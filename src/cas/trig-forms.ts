@@ -4,7 +4,7 @@
  * mirror form (cos² → 1 − sin²) is often shorter and is the textbook's habit
  * (the 1988 paper's D11 has (sin Q2)²). Each pair takes whichever form has fewer terms.
  */
-import { Rational } from './rational';
+import { Rational, type Coef } from './rational';
 import { divideByVariable, exponentOf, monomialOf, multiplyMonomials } from './monomial';
 import { Poly, type Terms } from './poly';
 import { varInfo } from './variables';
@@ -13,7 +13,7 @@ import { varInfo } from './variables';
 export function mirrorForm(p: Poly, cosIndex: number): Poly {
   const sinIndex = varInfo(cosIndex).partner!;
   const acc: Terms = new Map();
-  const put = (m: string, c: Rational) => {
+  const put = (m: string, c: Coef) => {
     const s = (acc.get(m) ?? Rational.ZERO).add(c);
     if (s.isZero()) acc.delete(m);
     else acc.set(m, s);

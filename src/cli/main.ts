@@ -2,8 +2,9 @@
  * dynagen command line.
  *
  *   dynagen derive ROBOT.json [--format text|latex|json|compact|compact-latex]
- *       [--method energy|lagrange-euler] [--max-terms N]
+ *       [--method energy|lagrange-euler] [--max-terms N] [--exact]
  *   dynagen eval ROBOT.json STATES.json [--method symbolic|recursion|newton-euler] [--max-terms N]
+ *       [--exact]
  *   dynagen url ROBOT.json [--base URL]    the shareable fragment #r=1.<base64url>
  *   dynagen simulate, codegen, import, export: see USAGE
  *
@@ -33,8 +34,9 @@ import { parseStates } from './states';
 
 export const USAGE = `usage:
   dynagen derive ROBOT.json [--format text|latex|json|compact|compact-latex]
-      [--method energy|lagrange-euler] [--max-terms N]
+      [--method energy|lagrange-euler] [--max-terms N] [--exact]
   dynagen eval ROBOT.json STATES.json [--method symbolic|recursion|newton-euler] [--max-terms N]
+      [--exact]
   dynagen url ROBOT.json [--base https://host/path/]
   dynagen simulate ROBOT.json [--q0 0.1,0.2,...] [--qd0 ...] [--t 2] [--dt 1e-3]
       [--torque zero|gravity|pd] [--integrator rk4|symplectic] [--every N]
@@ -49,7 +51,9 @@ export const USAGE = `usage:
   dynagen help
 
 ROBOT.json follows docs/robot-format.md; STATES.json is {"states": [{"q": [...], "qd": [...], "qdd": [...]}]};
-LOG.csv has a header naming q1..qn, qd1..qn, qdd1..qn, tau1..taun (what excite writes).`;
+LOG.csv has a header naming q1..qn, qd1..qn, qdd1..qn, tau1..taun (what excite writes).
+Decimals (0.4318) are measured numbers, kept as doubles with the sines and cosines of
+constant angles; --exact keeps every number an exact rational instead (slower).`;
 
 export interface Io {
   out(s: string): void;
@@ -61,6 +65,7 @@ function runDerive(argv: readonly string[], io: Io): void {
     format: 'value',
     method: 'value',
     'max-terms': 'value',
+    exact: 'flag',
   });
   if (positional.length !== 1) throw new CliError('derive takes one robot file');
   const maxTerms = maxTermsOption(options.get('max-terms'));
@@ -79,7 +84,8 @@ function runDerive(argv: readonly string[], io: Io): void {
     io.out(format === 'compact' ? compactText(robot, lines) : compactLatexDocument(robot, lines));
     return;
   }
-  const report = withRobotFile(path, () => buildReport(derive(robot, { method, maxTerms })));
+  const exact = options.has('exact');
+  const report = withRobotFile(path, () => buildReport(derive(robot, { method, maxTerms, exact })));
   io.out(formatReport(report, format));
 }
 
@@ -194,7 +200,11 @@ function runSimulate(argv: readonly string[], io: Io): void {
 }
 
 function runEval(argv: readonly string[], io: Io): void {
-  const { positional, options } = parseArgs(argv, { method: 'value', 'max-terms': 'value' });
+  const { positional, options } = parseArgs(argv, {
+    method: 'value',
+    'max-terms': 'value',
+    exact: 'flag',
+  });
   if (positional.length !== 2) throw new CliError('eval takes a robot file and a states file');
   const maxTerms = maxTermsOption(options.get('max-terms'));
   const asked = choice(
@@ -234,7 +244,7 @@ function runEval(argv: readonly string[], io: Io): void {
         return { tau, M, G: Array.from(G), Cqd: Array.from(Cqd) };
       });
     }
-    const d = derive(robot, { maxTerms });
+    const d = derive(robot, { maxTerms, exact: options.has('exact') });
     return states.map((s) => evaluateDerivation(d, s));
   });
   io.out(JSON.stringify({ results }, null, 1) + '\n');

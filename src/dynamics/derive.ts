@@ -7,6 +7,7 @@
  * V = −Σ m_i g·p_ci is on the same side as the torque: the torque that holds the arm
  * still. All indices in this module are 0-based; joint i is q_{i+1} in printed output.
  */
+import { withoutNegligible } from '../cas/negligible';
 import { dot, type Poly } from '../cas/poly';
 import { DEFAULT_MAX_TERMS, TermBudgetExceeded, withTermBudget } from '../cas/term-budget';
 import type { RobotModel } from '../robot/types';
@@ -68,6 +69,12 @@ export interface DeriveOptions extends RunControl {
    * deriving it is bounded in proportion (cas/term-budget.ts). Past it, TermBudgetExceeded.
    */
   maxTerms?: number;
+  /**
+   * Keep every number exact (BigInt rationals, constant angles as sin/cos variable pairs),
+   * as the closed form was before measured numbers became doubles. Default false: decimals
+   * and the sines and cosines of constant angles are floating point (cas/real.ts).
+   */
+  exact?: boolean;
 }
 
 /**
@@ -75,7 +82,7 @@ export interface DeriveOptions extends RunControl {
  * be too large (generic twists) stops early with TermBudgetExceeded, saying where.
  */
 export function derive(model: RobotModel, options: DeriveOptions = {}): Derivation {
-  return derivePolys(robotPolys(model), options);
+  return derivePolys(robotPolys(model, options.exact ? 'exact' : 'float'), options);
 }
 
 /**
@@ -98,17 +105,20 @@ function deriveUnbounded(robot: RobotPolys, options: DeriveOptions): Derivation 
   let c: Poly[][][];
   let G: Poly[];
   let dD: Poly[][][] | undefined;
+  // measured (floating-point) coefficients: negligible terms go (cas/negligible.ts), before
+  // anything is built from D, c and G, so that τ = D q̈ + C q̇ + G still holds term by term
+  const prune = (ps: Poly[]) => ps.map((p) => withoutNegligible(p));
   if (method === 'lagrange-euler') {
     const le = lagrangeEuler(robot, T0, options);
-    D = le.D;
-    c = le.H;
-    G = le.G;
+    D = le.D.map(prune);
+    c = le.H.map((h) => h.map(prune));
+    G = prune(le.G);
   } else {
     const J = linkJacobians(robot, options);
-    D = massMatrixFromJacobians(robot, J, options);
+    D = massMatrixFromJacobians(robot, J, options).map(prune);
     dD = massMatrixDerivatives(D, joints, options);
     c = christoffelSymbols(dD, options);
-    G = gravityFromJacobians(robot, J, options);
+    G = prune(gravityFromJacobians(robot, J, options));
   }
   tick(options, 'equations', 0, 1);
   const C = coriolisMatrix(c, joints);

@@ -13,6 +13,7 @@ import {
   splitAngle,
   toPoly,
   trigOf,
+  type Arithmetic,
   type Trig,
 } from '../robot/to-poly';
 import { RobotConfigError, type ConfigError, type Param, type RobotModel } from '../robot/types';
@@ -47,9 +48,9 @@ export interface RobotPolys {
   readonly gravity: Vec3;
 }
 
-function convert(path: string, p: Param, errors: ConfigError[]): Poly {
+function convert(path: string, p: Param, errors: ConfigError[], arithmetic: Arithmetic): Poly {
   try {
-    return toPoly(p.expr);
+    return toPoly(p.expr, arithmetic);
   } catch (e) {
     if (e instanceof ConversionError || e instanceof RangeError) {
       errors.push({ path, message: e.message });
@@ -59,9 +60,9 @@ function convert(path: string, p: Param, errors: ConfigError[]): Poly {
   }
 }
 
-function convertAngle(path: string, p: Param, errors: ConfigError[]): Trig {
+function convertAngle(path: string, p: Param, errors: ConfigError[], arithmetic: Arithmetic): Trig {
   try {
-    return trigOf(toPoly(p.expr));
+    return trigOf(toPoly(p.expr, arithmetic), arithmetic);
   } catch (e) {
     if (e instanceof ConversionError || e instanceof RangeError) {
       errors.push({ path, message: e.message });
@@ -105,7 +106,12 @@ export function dhTransform(
   };
 }
 
-export function robotPolys(model: RobotModel): RobotPolys {
+/**
+ * `arithmetic` (robot/to-poly.ts): `exact` keeps every number a rational (identification,
+ * whose dependencies are checked as exact identities); `float`, what `derive` uses by
+ * default, makes measured decimals and the sines and cosines of constant angles doubles.
+ */
+export function robotPolys(model: RobotModel, arithmetic: Arithmetic = 'exact'): RobotPolys {
   const errors: ConfigError[] = [];
   const links = model.links.map((l, i): LinkPolys => {
     const path = `links[${i}]`;
@@ -113,7 +119,7 @@ export function robotPolys(model: RobotModel): RobotPolys {
     let th: Trig;
     if (l.type === 'R') {
       // θ = q_i + k·π/2 + θ0: the quarter turns exactly, θ0 folded into the joint's variables.
-      const split = splitAngle(convert(`${path}.theta`, l.theta, errors));
+      const split = splitAngle(convert(`${path}.theta`, l.theta, errors, arithmetic), arithmetic);
       joint = jointSymbols(
         i + 1,
         'R',
@@ -122,21 +128,23 @@ export function robotPolys(model: RobotModel): RobotPolys {
       th = addAngles(joint.trig!, quarterTurn(split.quarters));
     } else {
       joint = jointSymbols(i + 1, 'P');
-      th = convertAngle(`${path}.theta`, l.theta, errors);
+      th = convertAngle(`${path}.theta`, l.theta, errors, arithmetic);
     }
-    const d0 = convert(`${path}.d`, l.d, errors);
+    const d0 = convert(`${path}.d`, l.d, errors, arithmetic);
     const d = joint.q ? joint.q.add(d0) : d0;
     const A = dhTransform(
       model.convention,
       th,
       d,
-      convert(`${path}.a`, l.a, errors),
-      convertAngle(`${path}.alpha`, l.alpha, errors),
+      convert(`${path}.a`, l.a, errors, arithmetic),
+      convertAngle(`${path}.alpha`, l.alpha, errors, arithmetic),
     );
-    const mass = convert(`${path}.mass`, l.mass, errors);
-    const com = l.com.map((c, k) => convert(`${path}.com[${k}]`, c, errors)) as unknown as Vec3;
+    const mass = convert(`${path}.mass`, l.mass, errors, arithmetic);
+    const com = l.com.map((c, k) =>
+      convert(`${path}.com[${k}]`, c, errors, arithmetic),
+    ) as unknown as Vec3;
     const I = l.inertia;
-    const t = (k: keyof typeof I) => convert(`${path}.inertia.${k}`, I[k], errors);
+    const t = (k: keyof typeof I) => convert(`${path}.inertia.${k}`, I[k], errors, arithmetic);
     const [xx, yy, zz, xy, xz, yz] = [t('xx'), t('yy'), t('zz'), t('xy'), t('xz'), t('yz')];
     const given: Mat3 = [
       [xx, xy, xz],
@@ -159,15 +167,15 @@ export function robotPolys(model: RobotModel): RobotPolys {
       firstMoment: com.map((c) => mass.mul(c)) as unknown as Vec3,
       inertiaCom,
       inertiaOrigin,
-      Ia: convert(`${path}.Ia`, l.Ia, errors),
+      Ia: convert(`${path}.Ia`, l.Ia, errors, arithmetic),
       friction: {
-        viscous: convert(`${path}.friction.viscous`, l.friction.viscous, errors),
-        coulomb: convert(`${path}.friction.coulomb`, l.friction.coulomb, errors),
+        viscous: convert(`${path}.friction.viscous`, l.friction.viscous, errors, arithmetic),
+        coulomb: convert(`${path}.friction.coulomb`, l.friction.coulomb, errors, arithmetic),
       },
     };
   });
   const gravity = model.gravity.map((g, k) =>
-    convert(`gravity[${k}]`, g, errors),
+    convert(`gravity[${k}]`, g, errors, arithmetic),
   ) as unknown as Vec3;
   if (errors.length > 0) throw new RobotConfigError(errors);
   return { model, n: links.length, links, gravity };

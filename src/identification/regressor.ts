@@ -6,7 +6,7 @@
  */
 import { divideByVariable, factorAt, type Monomial } from '../cas/monomial';
 import { Poly } from '../cas/poly';
-import type { Rational } from '../cas/rational';
+import type { Coef } from '../cas/rational';
 import type { Derivation, DeriveOptions } from '../dynamics/derive';
 import { deriveIdentification, type IdentificationModel } from './standard-params';
 
@@ -25,7 +25,7 @@ export function regressor(idm: IdentificationModel, options: DeriveOptions = {})
   const column = new Map(idm.params.map((p, k) => [p.variable.index, k]));
   const P = idm.params.length;
   const Y = d.tau.map((tau, i) => {
-    const cols: Map<Monomial, Rational>[] = Array.from({ length: P }, () => new Map());
+    const cols: Map<Monomial, Coef>[] = Array.from({ length: P }, () => new Map());
     for (const [m, c] of tau.terms) {
       let found = -1;
       let index = -1;

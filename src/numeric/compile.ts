@@ -8,7 +8,7 @@
  */
 import type { Monomial } from '../cas/monomial';
 import type { Poly } from '../cas/poly';
-import type { Rational } from '../cas/rational';
+import type { Coef } from '../cas/rational';
 
 export type CompiledFn = (values: ArrayLike<number>, out: Float64Array) => void;
 
@@ -86,7 +86,7 @@ function literal(x: number): string {
 const CHUNK_TERMS = 300;
 
 /** Source of one chunk function: loads the variables it uses, computes each power once. */
-function chunkSource(name: string, entries: readonly (readonly [Monomial, Rational])[]): string {
+function chunkSource(name: string, entries: readonly (readonly [Monomial, Coef])[]): string {
   const used = new Set<number>();
   const powers = new Map<string, string>();
   const factor = (index: number, e: number): string => {

@@ -1,16 +1,23 @@
 /**
- * From a parameter's ExprNode to an exact canonical Poly.
+ * From a parameter's ExprNode to a canonical Poly, in one of two arithmetics:
  *
- * - Numbers are exact decimals (0.4318 = 4318/10000), π is the variable `pi`, deg = π/180.
- * - sin and cos of a constant angle: the angle is split into k·π/2 plus a rest; the
- *   quarter turns are applied exactly (cos(π/2) = 0) and the rest, if any, becomes the
- *   variable pair sin(rest), cos(rest), with its own relation sin² + cos² = 1. So a
- *   twist of −π/2 gives exact 0 and −1, while a twist `alpha2` or 0.3 rad stays exact as
- *   sin(alpha2), cos(alpha2).
+ * - `float` (what `derive` uses unless told `exact`): a decimal that is not an integer
+ *   (0.4318, 9.81, 1e-3) is a measured number, a double (cas/real.ts); integers, fractions
+ *   of integers (1/3), π and symbols stay exact. sin and cos of a constant angle (no
+ *   symbol in it, π allowed) are doubles, except at a multiple of π/2 (within
+ *   SNAP_TOLERANCE), where they are exact 0 and ±1. A symbolic angle (`alpha2`,
+ *   `alpha2 + 0.1`) is a variable pair as below.
+ * - `exact`: numbers are exact decimals (0.4318 = 4318/10000), π is the variable `pi`,
+ *   deg = π/180. sin and cos of a constant angle: the angle is split into k·π/2 plus a
+ *   rest; the quarter turns are applied exactly (cos(π/2) = 0) and the rest, if any,
+ *   becomes the variable pair sin(rest), cos(rest), with its own relation
+ *   sin² + cos² = 1. So a twist of −π/2 gives exact 0 and −1, while a twist `alpha2` or
+ *   0.3 rad stays exact as sin(alpha2), cos(alpha2).
  * - sqrt of a perfect rational square is exact; otherwise sqrt(x) and a division by a
  *   non-constant expression are opaque atoms, evaluated numerically from `values`.
  */
 import { Rational } from '../cas/rational';
+import { Real } from '../cas/real';
 import { Poly } from '../cas/poly';
 import { expanded, toText } from '../cas/display';
 import { atomVar, paramVar, piVar, trigPair } from '../cas/variables';
@@ -47,11 +54,15 @@ export function quarterTurns(x: number): number | undefined {
     : undefined;
 }
 
-export function toPoly(e: ExprNode): Poly {
+/** How numbers are kept: exact BigInt rationals, or measured decimals as doubles. */
+export type Arithmetic = 'exact' | 'float';
+
+export function toPoly(e: ExprNode, arithmetic: Arithmetic = 'exact'): Poly {
   switch (e.k) {
     case 'num': {
       const r = Rational.parseDecimal(e.text);
       if (!r) throw new ConversionError(`not a number: ${e.text}`);
+      if (arithmetic === 'float' && !r.isInteger()) return Poly.constant(Real.of(Number(e.text)));
       return Poly.constant(r);
     }
     case 'sym':
@@ -59,16 +70,16 @@ export function toPoly(e: ExprNode): Poly {
       if (e.name === 'deg') return Poly.variable(piVar()).scale(Rational.of(1n, 180n));
       return Poly.variable(paramVar(e.name));
     case 'neg':
-      return toPoly(e.a).neg();
+      return toPoly(e.a, arithmetic).neg();
     case 'add':
-      return toPoly(e.a).add(toPoly(e.b));
+      return toPoly(e.a, arithmetic).add(toPoly(e.b, arithmetic));
     case 'sub':
-      return toPoly(e.a).sub(toPoly(e.b));
+      return toPoly(e.a, arithmetic).sub(toPoly(e.b, arithmetic));
     case 'mul':
-      return toPoly(e.a).mul(toPoly(e.b));
+      return toPoly(e.a, arithmetic).mul(toPoly(e.b, arithmetic));
     case 'div': {
-      const num = toPoly(e.a);
-      const den = toPoly(e.b);
+      const num = toPoly(e.a, arithmetic);
+      const den = toPoly(e.b, arithmetic);
       const c = den.constantValue();
       if (c !== undefined) {
         if (c.isZero()) throw new ConversionError('division by zero');
@@ -77,9 +88,9 @@ export function toPoly(e: ExprNode): Poly {
       return num.mul(reciprocal(den));
     }
     case 'pow': {
-      const base = toPoly(e.a);
-      const ex = toPoly(e.b).constantValue();
-      if (ex === undefined || !ex.isInteger()) {
+      const base = toPoly(e.a, arithmetic);
+      const ex = toPoly(e.b, arithmetic).constantValue();
+      if (!(ex instanceof Rational) || !ex.isInteger()) {
         throw new ConversionError(
           'an exponent must be a constant integer (use sqrt for square roots)',
         );
@@ -96,9 +107,9 @@ export function toPoly(e: ExprNode): Poly {
       return reciprocal(base).pow(-k);
     }
     case 'call': {
-      const arg = toPoly(e.a);
-      if (e.fn === 'sqrt') return sqrtOf(arg);
-      const t = trigOf(arg);
+      const arg = toPoly(e.a, arithmetic);
+      if (e.fn === 'sqrt') return sqrtOf(arg, arithmetic);
+      const t = trigOf(arg, arithmetic);
       return e.fn === 'sin' ? t.sin : t.cos;
     }
   }
@@ -108,13 +119,15 @@ function reciprocal(den: Poly): Poly {
   return Poly.variable(atomVar(`1/(${canonicalText(den)})`, 'inv', den));
 }
 
-function sqrtOf(arg: Poly): Poly {
+function sqrtOf(arg: Poly, arithmetic: Arithmetic): Poly {
   const c = arg.constantValue();
   if (c !== undefined) {
     if (c.sign() < 0) throw new ConversionError('square root of a negative number');
+    if (!(c instanceof Rational)) return Poly.constant(Real.of(Math.sqrt(c.toNumber())));
     const n = isqrt(c.n);
     const d = isqrt(c.d);
     if (n * n === c.n && d * d === c.d) return Poly.constant(Rational.of(n, d));
+    if (arithmetic === 'float') return Poly.constant(Real.of(Math.sqrt(c.toNumber())));
   }
   return Poly.variable(atomVar(`sqrt(${canonicalText(arg)})`, 'sqrt', arg));
 }
@@ -129,7 +142,7 @@ function isqrt(n: bigint): bigint {
 
 /** A stable text for a constant Poly, used to name the variables made from it. */
 export function canonicalText(p: Poly): string {
-  return toText(expanded(p), { trig: 'long' });
+  return toText(expanded(p), { trig: 'long', fullPrecision: true });
 }
 
 const QUARTER: ReadonlyArray<readonly [number, number]> = [
@@ -145,24 +158,24 @@ export interface SplitAngle {
   readonly rest: Poly;
 }
 
-export function splitAngle(angle: Poly): SplitAngle {
+export function splitAngle(angle: Poly, arithmetic: Arithmetic = 'exact'): SplitAngle {
   const piMono = monomialOf(piVar().index, 1);
   let quarters = 0;
   let rest = angle;
   const piCoef = angle.terms.get(piMono);
-  if (piCoef) {
+  if (piCoef instanceof Rational) {
     const twice = piCoef.mul(Rational.int(2n));
     if (twice.isInteger()) {
       quarters = Number(((twice.n % 4n) + 4n) % 4n);
       rest = angle.sub(Poly.variable(piVar()).scale(piCoef));
     }
   }
-  const numeric = rest.constantValue();
-  if (numeric !== undefined && !numeric.isZero()) {
-    // A decimal within 1e-12 of a multiple of π/2 (such as 1.5707963267948966, the double
-    // nearest π/2) means that multiple: its cosine is 0, not 6e-17.
-    const k = Math.round(numeric.toNumber() / (Math.PI / 2));
-    if (Math.abs(numeric.toNumber() - (k * Math.PI) / 2) < SNAP_TOLERANCE) {
+  const numeric = arithmetic === 'float' ? constantAngle(rest) : rest.constantValue()?.toNumber();
+  if (numeric !== undefined && numeric !== 0) {
+    // A decimal within SNAP_TOLERANCE of a multiple of π/2 (such as 1.5707963267948966,
+    // the double nearest π/2) means that multiple: its cosine is 0, not 6e-17.
+    const k = Math.round(numeric / (Math.PI / 2));
+    if (Math.abs(numeric - (k * Math.PI) / 2) < SNAP_TOLERANCE) {
       quarters = (((quarters + k) % 4) + 4) % 4;
       rest = Poly.ZERO;
     }
@@ -176,11 +189,32 @@ export function quarterTurn(quarters: number): Trig {
   return { cos: Poly.constant(qc), sin: Poly.constant(qs) };
 }
 
+/** The value of an angle made of numbers and π only, else undefined. */
+function constantAngle(p: Poly): number | undefined {
+  const piMono = monomialOf(piVar().index, 1);
+  let x = 0;
+  for (const [m, c] of p.terms) {
+    if (m === '') x += c.toNumber();
+    else if (m === piMono) x += c.toNumber() * Math.PI;
+    else return undefined;
+  }
+  return x;
+}
+
 /** cos and sin of a constant angle given as a Poly (see the module comment). */
-export function trigOf(angle: Poly): Trig {
-  const { quarters, rest } = splitAngle(angle);
+export function trigOf(angle: Poly, arithmetic: Arithmetic = 'exact'): Trig {
+  const { quarters, rest } = splitAngle(angle, arithmetic);
   const [qc, qs] = QUARTER[quarters]!;
   if (rest.isZero()) return { cos: Poly.constant(qc), sin: Poly.constant(qs) };
+  const measured = arithmetic === 'float' ? constantAngle(rest) : undefined;
+  if (measured !== undefined) {
+    const c = Real.of(Math.cos(measured));
+    const s = Real.of(Math.sin(measured));
+    return {
+      cos: Poly.constant(c.mul(Rational.fromNumber(qc)).sub(s.mul(Rational.fromNumber(qs)))),
+      sin: Poly.constant(s.mul(Rational.fromNumber(qc)).add(c.mul(Rational.fromNumber(qs)))),
+    };
+  }
   // sin(−x) = −sin x: name the pair by the form whose first term is positive.
   const text = canonicalText(rest);
   const negative = text.startsWith('-');

@@ -20,6 +20,8 @@ const cases: {
   inertiaFrame: 'com' | 'origin';
   symbolic: number;
   seed: number;
+  /** floating point (the default) for every case; exact arithmetic too up to 5 joints */
+  arithmetic: 'float' | 'exact';
 }[] = [];
 for (let n = 1; n <= 8; n++) {
   cases.push({
@@ -28,6 +30,7 @@ for (let n = 1; n <= 8; n++) {
     inertiaFrame: 'com',
     symbolic: n <= 4 ? 0.5 : 0,
     seed: 100 + n,
+    arithmetic: 'float',
   });
   cases.push({
     n,
@@ -35,6 +38,7 @@ for (let n = 1; n <= 8; n++) {
     inertiaFrame: 'origin',
     symbolic: n <= 4 ? 0.5 : 0,
     seed: 200 + n,
+    arithmetic: 'float',
   });
   if (n <= 5)
     cases.push({
@@ -43,13 +47,15 @@ for (let n = 1; n <= 8; n++) {
       inertiaFrame: n % 2 ? 'com' : 'origin',
       symbolic: 0.2,
       seed: 300 + n,
+      arithmetic: 'float',
     });
 }
+for (const c of [...cases]) if (c.n <= 5) cases.push({ ...c, arithmetic: 'exact' });
 
 /** The derived τ, M, G, C q̇ against the independent numeric Newton-Euler. */
 describe.each(cases)(
-  'random robot: $n joints, $convention DH, inertia about $inertiaFrame, seed $seed',
-  ({ n, convention, inertiaFrame, symbolic, seed }) => {
+  'random robot: $n joints, $convention DH, inertia about $inertiaFrame, seed $seed, $arithmetic',
+  ({ n, convention, inertiaFrame, symbolic, seed, arithmetic }) => {
     const r = rng(seed);
     // friction on every other case: τ gains Fv q̇ + Fc sgn q̇, checked against Newton-Euler's
     const friction = seed % 2 === 0;
@@ -58,7 +64,7 @@ describe.each(cases)(
     );
     // some random 7R arms (random decimal twists) expand to over a million terms: more than
     // a user's default budget, well within what this correctness check may take
-    const d = derive(model, { maxTerms: 5_000_000 });
+    const d = derive(model, { maxTerms: 5_000_000, exact: arithmetic === 'exact' });
     const nr = numericRobot(model);
     const states = [0, 1, 2].map(() => randomState(r, n));
 

@@ -1,7 +1,9 @@
 /**
  * The two routes (link-frame energy and the paper's Lagrange-Euler) give structurally
- * equal canonical polynomials, and the paper's H_ijk equals the Christoffel symbols
- * computed from D (both are the symmetric coefficients of the same quadratic form).
+ * equal canonical polynomials in exact arithmetic, and the paper's H_ijk equals the
+ * Christoffel symbols computed from D (both are the symmetric coefficients of the same
+ * quadratic form). In floating point the two routes round differently, so they agree to
+ * 1e-9 at random states instead.
  */
 import { readdirSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
@@ -9,7 +11,9 @@ import { describe, expect, it } from 'vitest';
 import { derive, type Derivation } from '../../src/dynamics/derive';
 import { parseRobotOrThrow } from '../../src/robot/parse';
 import { rng } from '../helpers/random';
-import { randomRobot } from '../helpers/random-robot';
+import { randomRobot, randomState } from '../helpers/random-robot';
+import { evaluateDerivation } from '../../src/numeric/evaluate-derivation';
+import { relativeError } from '../helpers/compare';
 
 const EXAMPLES = join(__dirname, '../../examples');
 
@@ -39,8 +43,8 @@ describe('energy route = Lagrange-Euler route, structurally', () => {
     if (model.links.length > 6) continue;
     it(`examples/${file}`, () => {
       expectEqualDerivations(
-        derive(model, { method: 'energy' }),
-        derive(model, { method: 'lagrange-euler' }),
+        derive(model, { method: 'energy', exact: true }),
+        derive(model, { method: 'lagrange-euler', exact: true }),
       );
     });
   }
@@ -54,9 +58,21 @@ describe('energy route = Lagrange-Euler route, structurally', () => {
         randomRobot(r, { n, convention, inertiaFrame, symbolic: 0.6 }),
       );
       expectEqualDerivations(
-        derive(model, { method: 'energy' }),
-        derive(model, { method: 'lagrange-euler' }),
+        derive(model, { method: 'energy', exact: true }),
+        derive(model, { method: 'lagrange-euler', exact: true }),
       );
+    });
+    it(`the same robot in floating point: the routes agree to 1e-9 (seed ${seed})`, () => {
+      const model = parseRobotOrThrow(
+        randomRobot(rng(seed * 7919), { n, convention, inertiaFrame, symbolic: 0.6 }),
+      );
+      const a = derive(model, { method: 'energy' });
+      const b = derive(model, { method: 'lagrange-euler' });
+      const s = randomState(rng(seed), n);
+      const [x, y] = [evaluateDerivation(a, s), evaluateDerivation(b, s)];
+      const floor = Math.max(...y.M.flat().map(Math.abs));
+      for (const key of ['tau', 'M', 'G', 'Cqd'] as const)
+        expect(relativeError(x[key], y[key], 1e-6 * floor), key).toBeLessThan(1e-9);
     });
   }
 });
@@ -71,7 +87,7 @@ describe('the potential energy', () => {
           convention: seed % 2 ? 'standard' : 'modified',
         }),
       );
-      const d = derive(model);
+      const d = derive(model, { exact: true });
       d.G.forEach((g, i) => expect(d.V.derivative(d.joints[i]!.dRules).equals(g)).toBe(true));
     }
   });
