@@ -1,5 +1,6 @@
 /**
  * dynagen import ROBOT.urdf [--tip LINK] [--base LINK] [--gravity gx,gy,gz]
+ *     [--convention modified|urdf]
  *
  * Prints the serial chain of a URDF as a dynagen robot (robot/urdf/urdf-import.ts) on
  * standard output; what it merged or locked goes to standard error as notes.
@@ -7,7 +8,7 @@
 import type { Vec3n } from '../numeric/numeric-robot';
 import { importUrdf } from '../robot/urdf/urdf-import';
 import { MAX_URDF_BYTES, UrdfError } from '../robot/urdf/urdf-model';
-import { parseArgs } from './args';
+import { choice, parseArgs } from './args';
 import { CliError } from './errors';
 import { readText } from './io';
 import type { Io } from './main';
@@ -17,7 +18,14 @@ export function runImport(argv: readonly string[], io: Io): void {
     tip: 'value',
     base: 'value',
     gravity: 'value',
+    convention: 'value',
   });
+  const convention = choice(
+    'convention',
+    options.get('convention'),
+    ['modified', 'urdf'] as const,
+    'modified',
+  );
   if (positional.length !== 1) throw new CliError('import takes one URDF file');
   const path = positional[0]!;
   let gravity: Vec3n | undefined;
@@ -37,6 +45,7 @@ export function runImport(argv: readonly string[], io: Io): void {
       ...(options.has('tip') ? { tip: options.get('tip')! } : {}),
       ...(options.has('base') ? { base: options.get('base')! } : {}),
       ...(gravity ? { gravity } : {}),
+      convention,
     });
   } catch (e) {
     if (e instanceof UrdfError) throw new CliError(`${path}: ${e.message}`);

@@ -47,6 +47,7 @@ export const USAGE = `usage:
       [--format text|latex|json] [--max-terms N]
   dynagen excite ROBOT.json [--samples 2000] [--dt 0.01] [--noise SIGMA] [--seed K]
   dynagen import ROBOT.urdf [--tip LINK] [--base LINK] [--gravity gx,gy,gz]
+      [--convention modified|urdf]
   dynagen export ROBOT.json --format urdf
   dynagen help
 

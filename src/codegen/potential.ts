@@ -4,8 +4,31 @@
  * energy when it runs on the Newton-Euler recursion.
  */
 import type { Dag, Node } from './dag';
-import { jointTrig, rotationXZ, rotationZX } from './rne';
-import type { RobotNodes, Vec3 } from './robot-nodes';
+import type { Rotation } from './rne';
+import { jointTrig, rotationXZ, rotationZX, urdfFrame } from './rne';
+import type { LinkNodes, RobotNodes, Vec3 } from './robot-nodes';
+
+/** Link i's rotation and O_{i−1} → O_i in frame i−1. */
+function frameStep(
+  dag: Dag,
+  l: LinkNodes,
+  q: Node,
+  standard: boolean,
+): { R: Rotation; step: Vec3 } {
+  if (l.origin) {
+    const { R, p } = urdfFrame(dag, l.origin, l.type, q);
+    return { R, step: p };
+  }
+  const { sinT, cosT, d } = jointTrig(dag, l, q);
+  const sa = dag.sin(l.alpha);
+  const ca = dag.cos(l.alpha);
+  return standard
+    ? { R: rotationZX(dag, sinT, cosT, sa, ca), step: [dag.mul(l.a, cosT), dag.mul(l.a, sinT), d] }
+    : {
+        R: rotationXZ(dag, sinT, cosT, sa, ca),
+        step: [l.a, dag.neg(dag.mul(sa, d)), dag.mul(ca, d)],
+      };
+}
 
 export function potentialEnergy(dag: Dag, robot: RobotNodes, q: readonly Node[]): Node {
   const standard = robot.convention === 'standard';
@@ -14,14 +37,7 @@ export function potentialEnergy(dag: Dag, robot: RobotNodes, q: readonly Node[])
   let origin: Vec3 = [dag.zero, dag.zero, dag.zero];
   let V = dag.zero;
   robot.links.forEach((l, i) => {
-    const { sinT, cosT, d } = jointTrig(dag, l, q[i]!);
-    const sa = dag.sin(l.alpha);
-    const ca = dag.cos(l.alpha);
-    const R = standard ? rotationZX(dag, sinT, cosT, sa, ca) : rotationXZ(dag, sinT, cosT, sa, ca);
-    // O_{i−1} → O_i in frame i−1
-    const step: Vec3 = standard
-      ? [dag.mul(l.a, cosT), dag.mul(l.a, sinT), d]
-      : [l.a, dag.neg(dag.mul(sa, d)), dag.mul(ca, d)];
+    const { R, step } = frameStep(dag, l, q[i]!, standard);
     const prev = toBase;
     const o = prev(step);
     origin = [dag.add(origin[0], o[0]), dag.add(origin[1], o[1]), dag.add(origin[2], o[2])];

@@ -17,7 +17,7 @@
  */
 import { quarterTurns } from '../robot/to-poly';
 import type { Dag, Node } from './dag';
-import type { LinkNodes, Mat3, RobotNodes, Vec3 } from './robot-nodes';
+import type { LinkNodes, Mat3, OriginNodes, RobotNodes, Vec3 } from './robot-nodes';
 
 export interface Rotation {
   /** R v */
@@ -53,15 +53,24 @@ export function rne(dag: Dag, robot: RobotNodes, inputs: RneInputs): Node[] {
     const rev = l.type === 'R';
     const qd = inputs.qd[i]!;
     const qdd = inputs.qdd[i]!;
-    const { sinT, cosT, d } = jointTrig(dag, l, inputs.q[i]!);
-    const sa = dag.sin(l.alpha);
-    const ca = dag.cos(l.alpha);
-    const R = standard ? rotationZX(dag, sinT, cosT, sa, ca) : rotationXZ(dag, sinT, cosT, sa, ca);
-    rot.push(R);
     let wi: Vec3;
     let dwi: Vec3;
     let ai: Vec3;
-    if (standard) {
+    if (l.origin) {
+      const { R, p } = urdfFrame(dag, l.origin, l.type, inputs.q[i]!);
+      rot.push(R);
+      offset.push(p);
+      const ap = V.add(acc, V.rigid(dw, w, p)); // O_i's acceleration, frame i−1
+      const step = modifiedJointStep(dag, l.type, R, w, dw, ap, qd, qdd, l.origin.axis);
+      wi = step.w;
+      dwi = step.dw;
+      ai = step.acc;
+    } else if (standard) {
+      const { sinT, cosT, d } = jointTrig(dag, l, inputs.q[i]!);
+      const sa = dag.sin(l.alpha);
+      const ca = dag.cos(l.alpha);
+      const R = rotationZX(dag, sinT, cosT, sa, ca);
+      rot.push(R);
       const p: Vec3 = [l.a, dag.mul(d, sa), dag.mul(d, ca)];
       offset.push(p);
       if (rev) {
@@ -85,6 +94,11 @@ export function rne(dag: Dag, robot: RobotNodes, inputs: RneInputs): Node[] {
         );
       }
     } else {
+      const { sinT, cosT, d } = jointTrig(dag, l, inputs.q[i]!);
+      const sa = dag.sin(l.alpha);
+      const ca = dag.cos(l.alpha);
+      const R = rotationXZ(dag, sinT, cosT, sa, ca);
+      rot.push(R);
       const p: Vec3 = [l.a, dag.neg(dag.mul(sa, d)), dag.mul(ca, d)];
       offset.push(p);
       const ap = V.add(acc, V.rigid(dw, w, p)); // O_i's acceleration, frame i−1
@@ -134,7 +148,8 @@ export function rne(dag: Dag, robot: RobotNodes, inputs: RneInputs): Node[] {
       t = dag.add(dag.mul(sa, along[1]), dag.mul(ca, along[2]));
       m = mi;
     } else {
-      t = l.type === 'R' ? ni[2] : fi[2];
+      const along = l.type === 'R' ? ni : fi;
+      t = l.origin ? V.dot(along, l.origin.axis) : along[2];
       m = ni;
     }
     f = fi;
@@ -167,10 +182,43 @@ export function jointTrig(dag: Dag, l: LinkNodes, q: Node): { sinT: Node; cosT: 
 }
 
 /**
+ * A `urdf` joint's frame: R = F·Rot(k, q) (revolute) or F (prismatic), and O_{i−1} → O_i
+ * in frame i−1, xyz (revolute) or xyz + F k q (prismatic). Rodrigues, applied to a vector:
+ *   Rot(k, q) v = cos q·v + sin q·(k × v) + (1 − cos q)(k·v) k,  Rot(k, q)ᵀ: sin q → −sin q.
+ */
+export function urdfFrame(
+  dag: Dag,
+  origin: OriginNodes,
+  type: 'R' | 'P',
+  q: Node,
+): { R: Rotation; p: Vec3 } {
+  const V = vectorOps(dag);
+  const { F, xyz, axis: k } = origin;
+  const Fapply = (v: Vec3): Vec3 => V.apply(F, v);
+  const FapplyT = (v: Vec3): Vec3 =>
+    [0, 1, 2].map((c) => V.dot([F[0][c]!, F[1][c]!, F[2][c]!], v)) as unknown as Vec3;
+  if (type === 'P')
+    return { R: { apply: Fapply, applyT: FapplyT }, p: V.add(xyz, V.scale(Fapply(k), q)) };
+  const s = dag.sin(q);
+  const c = dag.cos(q);
+  const versine = dag.sub(dag.one, c);
+  const turn = (v: Vec3, sin: Node): Vec3 =>
+    V.add(
+      V.add(V.scale(v, c), V.scale(V.cross(k, v), sin)),
+      V.scale(k, dag.mul(versine, V.dot(k, v))),
+    );
+  return {
+    R: { apply: (v) => Fapply(turn(v, s)), applyT: (v) => turn(FapplyT(v), dag.neg(s)) },
+    p: xyz,
+  };
+}
+
+/**
  * One joint of the outward pass in modified DH (Craig 2005 §6.5): from link j−1's ω, ω̇ and
- * the acceleration `ap` of O_j (frame j−1) to link j's, joint j about or along z_j:
- *   R: ω = Rᵀω + q̇ z,  ω̇ = Rᵀω̇ + q̈ z + Rᵀω × q̇ z,  v̇ = Rᵀ ap
- *   P: ω = Rᵀω,  ω̇ = Rᵀω̇,  v̇ = Rᵀ ap + 2 Rᵀω × q̇ z + q̈ z
+ * the acceleration `ap` of O_j (frame j−1) to link j's, joint j about or along z_j (or the
+ * axis k of a urdf joint):
+ *   R: ω = Rᵀω + q̇ k,  ω̇ = Rᵀω̇ + q̈ k + Rᵀω × q̇ k,  v̇ = Rᵀ ap
+ *   P: ω = Rᵀω,  ω̇ = Rᵀω̇,  v̇ = Rᵀ ap + 2 Rᵀω × q̇ k + q̈ k
  */
 export function modifiedJointStep(
   dag: Dag,
@@ -181,10 +229,28 @@ export function modifiedJointStep(
   ap: Vec3,
   qd: Node,
   qdd: Node,
+  axis?: Vec3,
 ): { w: Vec3; dw: Vec3; acc: Vec3 } {
   const wr = R.applyT(w);
   const dwr = R.applyT(dw);
   const a0 = R.applyT(ap);
+  if (axis) {
+    const V = vectorOps(dag);
+    if (type === 'R')
+      return {
+        w: V.add(wr, V.scale(axis, qd)),
+        dw: V.add(V.add(dwr, V.scale(axis, qdd)), V.scale(V.cross(wr, axis), qd)),
+        acc: a0,
+      };
+    return {
+      w: wr,
+      dw: dwr,
+      acc: V.add(
+        V.add(a0, V.scale(V.cross(wr, axis), dag.mul(dag.constant(2), qd))),
+        V.scale(axis, qdd),
+      ),
+    };
+  }
   if (type === 'R')
     return {
       w: [wr[0], wr[1], dag.add(wr[2], qd)],

@@ -4,14 +4,23 @@
  * states), `pi` and `deg` are constants. Integer powers become products.
  */
 import type { ExprNode } from '../robot/expr';
-import { RobotConfigError, type RobotModel } from '../robot/types';
+import { RobotConfigError, type Convention, type RobotModel } from '../robot/types';
 import type { Dag, Node } from './dag';
 
 export type Vec3 = readonly [Node, Node, Node];
 export type Mat3 = readonly [Vec3, Vec3, Vec3];
 
+/** A `urdf` joint (robot/types.ts): xyz, F = Rz(yaw) Ry(pitch) Rx(roll), the axis k. */
+export interface OriginNodes {
+  readonly xyz: Vec3;
+  readonly F: Mat3;
+  readonly axis: Vec3;
+}
+
 export interface LinkNodes {
   readonly type: 'R' | 'P';
+  /** urdf convention only (then theta … alpha are 0) */
+  readonly origin?: OriginNodes;
   readonly theta: Node;
   readonly d: Node;
   readonly a: Node;
@@ -27,7 +36,7 @@ export interface LinkNodes {
 }
 
 export interface RobotNodes {
-  readonly convention: 'standard' | 'modified';
+  readonly convention: Convention;
   readonly links: readonly LinkNodes[];
   readonly gravity: Vec3;
   /** The names of p, in order. */
@@ -70,6 +79,24 @@ export function exprNode(dag: Dag, e: ExprNode, params: ReadonlyMap<string, numb
   return go(e);
 }
 
+/** Rz(yaw) Ry(pitch) Rx(roll) multiplied out; quarter turns fold to 0 and ±1 in the DAG. */
+function rpyNodes(dag: Dag, [roll, pitch, yaw]: Vec3): Mat3 {
+  const [cr, sr, cp, sp, cy, sy] = [
+    dag.cos(roll),
+    dag.sin(roll),
+    dag.cos(pitch),
+    dag.sin(pitch),
+    dag.cos(yaw),
+    dag.sin(yaw),
+  ];
+  const m = (a: Node, b: Node) => dag.mul(a, b);
+  return [
+    [m(cy, cp), dag.sub(m(m(cy, sp), sr), m(sy, cr)), dag.add(m(m(cy, sp), cr), m(sy, sr))],
+    [m(sy, cp), dag.add(m(m(sy, sp), sr), m(cy, cr)), dag.sub(m(m(sy, sp), cr), m(cy, sr))],
+    [dag.neg(sp), m(cp, sr), m(cp, cr)],
+  ];
+}
+
 export function robotNodes(dag: Dag, model: RobotModel): RobotNodes {
   const params = model.symbols;
   const index = new Map(params.map((s, i) => [s, i]));
@@ -105,8 +132,16 @@ export function robotNodes(dag: Dag, model: RobotModel): RobotNodes {
         ),
       ) as unknown as Mat3;
     }
+    const vec = (field: string, v: readonly { expr: ExprNode }[]) =>
+      v.map((x, k) => node(`${field}[${k}]`, x.expr)) as unknown as Vec3;
+    const origin = l.origin && {
+      xyz: vec('xyz', l.origin.xyz),
+      F: rpyNodes(dag, vec('rpy', l.origin.rpy)),
+      axis: vec('axis', l.origin.axis),
+    };
     return {
       type: l.type,
+      ...(origin ? { origin } : {}),
       theta: node('theta', l.theta.expr),
       d: node('d', l.d.expr),
       a: node('a', l.a.expr),

@@ -12,7 +12,7 @@
  *   JSON and text output, which hold every entry in full.
  */
 import type { Printed } from './present';
-import type { DerivationReport } from './report';
+import { conventionText, type DerivationReport } from './report';
 
 /** The longest entry typeset in the document, in characters of LaTeX (a few pages). */
 export const MAX_DOCUMENT_ENTRY = 30_000;
@@ -62,7 +62,7 @@ export function latexDocument(r: DerivationReport): string {
   out.push(
     ...DOCUMENT_PREAMBLE,
     `\\section*{${escapeTextMode(r.name || 'Robot')}: equations of motion}`,
-    `${r.n} joints (${r.jointTypes}), ${r.convention} DH, inertia about the ${r.inertiaFrame === 'com' ? 'centre of mass' : 'frame origin'}, derived by the ${r.method} route.`,
+    `${r.n} joints (${r.jointTypes}), ${conventionText(r.convention)}, inertia about the ${r.inertiaFrame === 'com' ? 'centre of mass' : 'frame origin'}, derived by the ${r.method} route.`,
     `$\\tau = D(q)\\ddot q + C(q,\\dot q)\\dot q + G(q)${r.friction ? ' + F(\\dot q)' : ''}$; $S_i = \\sin q_i$, $C_i = \\cos q_i$.`,
     '\\subsection*{Joint torques and forces}',
   );

@@ -8,8 +8,8 @@
  *   standard DH (joint i about/along z_{i−1}):
  *     W_i[j] = R_iᵀ W_{i−1}[j],  V_i[j] = R_iᵀ (V_{i−1}[j] + W_{i−1}[j] × p_i)      (j < i)
  *     R: W_i[i] = R_iᵀ z, V_i[i] = R_iᵀ (z × p_i);   P: W_i[i] = 0, V_i[i] = R_iᵀ z
- *   modified DH (joint i about/along z_i):
- *     same recursion for j < i;  R: W_i[i] = z, V_i[i] = 0;  P: W_i[i] = 0, V_i[i] = z
+ *   modified DH (joint i about/along z_i), and urdf (about/along its axis k in frame i):
+ *     same recursion for j < i;  R: W_i[i] = k, V_i[i] = 0;  P: W_i[i] = 0, V_i[i] = k
  * Gravity in frame i: g_i = R_iᵀ g_{i−1}, g_0 = g.
  */
 import type { RunControl } from './progress';
@@ -51,8 +51,8 @@ export function linkJacobians(robot: RobotPolys, control?: RunControl): LinkJaco
       Wi.push(revolute ? matTVec(R, EZ) : ZERO3);
       Vi.push(revolute ? matTVec(R, cross(EZ, p)) : matTVec(R, EZ));
     } else {
-      Wi.push(revolute ? EZ : ZERO3);
-      Vi.push(revolute ? ZERO3 : EZ);
+      Wi.push(revolute ? link.axis : ZERO3);
+      Vi.push(revolute ? ZERO3 : link.axis);
     }
     const gi = matTVec(R, prevG);
     W.push(Wi);

@@ -83,3 +83,8 @@ export function buildReport(d: Derivation, control?: RunControl): DerivationRepo
     ]),
   };
 }
+
+/** "standard DH", "modified DH", "URDF joints (xyz, rpy, axis)": for report headers. */
+export function conventionText(convention: string): string {
+  return convention === 'urdf' ? 'URDF joints (xyz, rpy, axis)' : `${convention} DH`;
+}

@@ -16,14 +16,27 @@ import {
   type Arithmetic,
   type Trig,
 } from '../robot/to-poly';
-import { RobotConfigError, type ConfigError, type Param, type RobotModel } from '../robot/types';
+import {
+  RobotConfigError,
+  type ConfigError,
+  type Convention,
+  type JointOrigin,
+  type LinkModel,
+  type Param,
+  type RobotModel,
+} from '../robot/types';
 import { jointSymbols, type JointSymbols } from './joint';
-import type { Mat3, Transform, Vec3 } from './vec';
+import { EZ, matMul, matVec, vadd, type Mat3, type Transform, type Vec3 } from './vec';
 
 export interface LinkPolys {
   readonly joint: JointSymbols;
   /** ^{i−1}A_i */
   readonly A: Transform;
+  /**
+   * The joint's axis in frame i for the joint-at-the-frame conventions (modified DH: z;
+   * urdf: its `axis`); standard DH's joint i acts about z_{i−1} instead.
+   */
+  readonly axis: Vec3;
   readonly mass: Poly;
   /** r_i: centre of mass in frame i */
   readonly com: Vec3;
@@ -115,30 +128,12 @@ export function robotPolys(model: RobotModel, arithmetic: Arithmetic = 'exact'):
   const errors: ConfigError[] = [];
   const links = model.links.map((l, i): LinkPolys => {
     const path = `links[${i}]`;
-    let joint: JointSymbols;
-    let th: Trig;
-    if (l.type === 'R') {
-      // θ = q_i + k·π/2 + θ0: the quarter turns exactly, θ0 folded into the joint's variables.
-      const split = splitAngle(convert(`${path}.theta`, l.theta, errors, arithmetic), arithmetic);
-      joint = jointSymbols(
-        i + 1,
-        'R',
-        split.rest.isZero() ? undefined : { poly: split.rest, text: canonicalText(split.rest) },
-      );
-      th = addAngles(joint.trig!, quarterTurn(split.quarters));
-    } else {
-      joint = jointSymbols(i + 1, 'P');
-      th = convertAngle(`${path}.theta`, l.theta, errors, arithmetic);
-    }
-    const d0 = convert(`${path}.d`, l.d, errors, arithmetic);
-    const d = joint.q ? joint.q.add(d0) : d0;
-    const A = dhTransform(
-      model.convention,
-      th,
-      d,
-      convert(`${path}.a`, l.a, errors, arithmetic),
-      convertAngle(`${path}.alpha`, l.alpha, errors, arithmetic),
-    );
+    const cv = (field: string, prm: Param) => convert(`${path}.${field}`, prm, errors, arithmetic);
+    const ca = (field: string, prm: Param) =>
+      convertAngle(`${path}.${field}`, prm, errors, arithmetic);
+    const { joint, A, axis } = l.origin
+      ? urdfJoint(i + 1, l.type, l.origin, cv, ca)
+      : dhJoint(i + 1, model.convention, l, cv, ca, arithmetic);
     const mass = convert(`${path}.mass`, l.mass, errors, arithmetic);
     const com = l.com.map((c, k) =>
       convert(`${path}.com[${k}]`, c, errors, arithmetic),
@@ -162,6 +157,7 @@ export function robotPolys(model: RobotModel, arithmetic: Arithmetic = 'exact'):
     return {
       joint,
       A,
+      axis,
       mass,
       com,
       firstMoment: com.map((c) => mass.mul(c)) as unknown as Vec3,
@@ -179,6 +175,110 @@ export function robotPolys(model: RobotModel, arithmetic: Arithmetic = 'exact'):
   ) as unknown as Vec3;
   if (errors.length > 0) throw new RobotConfigError(errors);
   return { model, n: links.length, links, gravity };
+}
+
+type Convert = (field: string, p: Param) => Poly;
+type ConvertAngle = (field: string, p: Param) => Trig;
+
+interface JointPolys {
+  readonly joint: JointSymbols;
+  readonly A: Transform;
+  readonly axis: Vec3;
+}
+
+/** A DH row's joint and transform (dhTransform). */
+function dhJoint(
+  number: number,
+  convention: Convention,
+  l: LinkModel,
+  cv: Convert,
+  ca: ConvertAngle,
+  arithmetic: Arithmetic,
+): JointPolys {
+  let joint: JointSymbols;
+  let th: Trig;
+  if (l.type === 'R') {
+    // θ = q_i + k·π/2 + θ0: the quarter turns exactly, θ0 folded into the joint's variables.
+    const split = splitAngle(cv('theta', l.theta), arithmetic);
+    joint = jointSymbols(
+      number,
+      'R',
+      split.rest.isZero() ? undefined : { poly: split.rest, text: canonicalText(split.rest) },
+    );
+    th = addAngles(joint.trig!, quarterTurn(split.quarters));
+  } else {
+    joint = jointSymbols(number, 'P');
+    th = ca('theta', l.theta);
+  }
+  const d0 = cv('d', l.d);
+  const d = joint.q ? joint.q.add(d0) : d0;
+  const dh = convention === 'standard' ? 'standard' : 'modified';
+  const A = dhTransform(dh, th, d, cv('a', l.a), ca('alpha', l.alpha));
+  return { joint, A, axis: EZ };
+}
+
+/**
+ * A `urdf` joint (robot/types.ts JointOrigin): with F = Rz(yaw) Ry(pitch) Rx(roll) and k
+ * the axis, revolute A = (F·Rot(k, q), xyz), prismatic A = (F, xyz + F k q), where
+ * Rot(k, q) = cos q·E + sin q·[k]× + (1 − cos q)·k kᵀ (Rodrigues).
+ */
+function urdfJoint(
+  number: number,
+  type: 'R' | 'P',
+  origin: JointOrigin,
+  cv: Convert,
+  ca: ConvertAngle,
+): JointPolys {
+  const xyz = origin.xyz.map((x, k) => cv(`xyz[${k}]`, x)) as unknown as Vec3;
+  const [roll, pitch, yaw] = origin.rpy.map((x, k) => ca(`rpy[${k}]`, x)) as [Trig, Trig, Trig];
+  const axis = origin.axis.map((x, k) => cv(`axis[${k}]`, x)) as unknown as Vec3;
+  const F = matMul(matMul(rotZ(yaw), rotY(pitch)), rotX(roll));
+  const joint = jointSymbols(number, type);
+  if (type === 'P') {
+    const slide = matVec(F, axis).map((x) => x.mul(joint.q!)) as unknown as Vec3;
+    return { joint, A: { R: F, p: vadd(xyz, slide) }, axis };
+  }
+  const { cos: c, sin: s } = joint.trig!;
+  const versine = Poly.ONE.sub(c);
+  const [kx, ky, kz] = axis;
+  const skew: Mat3 = [
+    [Poly.ZERO, kz.neg(), ky],
+    [kz, Poly.ZERO, kx.neg()],
+    [ky.neg(), kx, Poly.ZERO],
+  ];
+  const rot = [0, 1, 2].map((r) =>
+    [0, 1, 2].map((col) =>
+      (r === col ? c : Poly.ZERO)
+        .add(s.mul(skew[r]![col]!))
+        .add(versine.mul(axis[r]!).mul(axis[col]!)),
+    ),
+  ) as unknown as Mat3;
+  return { joint, A: { R: matMul(F, rot), p: xyz }, axis };
+}
+
+function rotX({ cos: c, sin: s }: Trig): Mat3 {
+  const [O, I] = [Poly.ZERO, Poly.ONE];
+  return [
+    [I, O, O],
+    [O, c, s.neg()],
+    [O, s, c],
+  ];
+}
+function rotY({ cos: c, sin: s }: Trig): Mat3 {
+  const [O, I] = [Poly.ZERO, Poly.ONE];
+  return [
+    [c, O, s],
+    [O, I, O],
+    [s.neg(), O, c],
+  ];
+}
+function rotZ({ cos: c, sin: s }: Trig): Mat3 {
+  const [O, I] = [Poly.ZERO, Poly.ONE];
+  return [
+    [c, s.neg(), O],
+    [s, c, O],
+    [O, O, I],
+  ];
 }
 
 /** m (|r|² E − r rᵀ) */

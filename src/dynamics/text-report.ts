@@ -1,10 +1,10 @@
 /** The derivation as plain text: what `dynagen derive` prints and the page's "Copy text". */
-import type { DerivationReport } from './report';
+import { conventionText, type DerivationReport } from './report';
 
 export function textReport(r: DerivationReport): string {
   const lines: string[] = [];
   lines.push(
-    `# ${r.name || 'robot'}: ${r.n} joints (${r.jointTypes}), ${r.convention} DH, inertia about the ${r.inertiaFrame}`,
+    `# ${r.name || 'robot'}: ${r.n} joints (${r.jointTypes}), ${conventionText(r.convention)}, inertia about the ${r.inertiaFrame}`,
   );
   lines.push(
     `# tau = D(q) qdd + C(q, qd) qd + G(q)${r.friction ? ' + F(qd)' : ''}; S1 = sin(q1), C1 = cos(q1); route: ${r.method}; ${r.terms} terms`,

@@ -57,6 +57,14 @@ export function identificationModel(
   model: RobotModel,
   options: IdentificationOptions = {},
 ): IdentificationModel {
+  if (model.convention === 'urdf')
+    throw new RobotConfigError([
+      {
+        path: 'convention',
+        message:
+          'identification works in DH frames (Khalil\'s): convert the robot with dynagen import ROBOT.urdf, which writes modified DH',
+      },
+    ]);
   const friction =
     options.friction === true ||
     model.links.some(

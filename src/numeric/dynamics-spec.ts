@@ -123,11 +123,16 @@ export function simulationSpec(
 }
 
 /**
- * A twist α or offset θ that is a symbol, or a number that is not a quarter turn
+ * A twist α, offset θ or urdf rpy angle that is a symbol, or a number that is not a quarter turn
  * (quarterTurns): there the closed form's exact sines and cosines grow without end.
  */
 export function hasGenericAngles(model: RobotModel): boolean {
   const quarterTurn = (e: ExprNode) =>
     freeSymbols(e).size === 0 && quarterTurns(evaluateExpr(e, model.values)) !== undefined;
-  return model.links.some((l) => !quarterTurn(l.alpha.expr) || !quarterTurn(l.theta.expr));
+  return model.links.some(
+    (l) =>
+      !quarterTurn(l.alpha.expr) ||
+      !quarterTurn(l.theta.expr) ||
+      (l.origin?.rpy.some((x) => !quarterTurn(x.expr)) ?? false),
+  );
 }

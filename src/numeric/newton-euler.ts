@@ -6,7 +6,7 @@
  *
  * Outward pass in link frames (base acceleration −g stands in for gravity), inward pass
  * for forces and moments; standard DH joints act about z_{i−1} through O_{i−1}, modified
- * DH joints about z_i through O_i. Actuator inertia adds Ia_i q̈_i.
+ * DH joints about z_i through O_i, urdf joints about their axis k through O_i. Actuator inertia adds Ia_i q̈_i.
  * M by columns: M e_k = τ(q, 0, e_k) without gravity (Walker & Orin method 1).
  */
 import type { Mat3n, NumericRobot, Vec3n } from './numeric-robot';
@@ -37,6 +37,28 @@ function mulTN(R: Mat3n, v: Vec3n): Vec3n {
 /** Rotation and translation of link i's DH transform at joint value q. */
 export function linkTransformN(robot: NumericRobot, i: number, q: number): { R: Mat3n; p: Vec3n } {
   const l = robot.links[i]!;
+  if (l.origin) {
+    // urdf: revolute (F·Rot(k, q), xyz); prismatic (F, xyz + F k q)
+    const { F, xyz, axis } = l.origin;
+    if (l.type === 'P') return { R: F, p: addN(xyz, scaleN(mulN(F, axis), q)) };
+    const [c, s] = [Math.cos(q), Math.sin(q)];
+    const [x, y, z] = axis;
+    const rot: Mat3n = [
+      [c + (1 - c) * x * x, (1 - c) * x * y - s * z, (1 - c) * x * z + s * y],
+      [(1 - c) * y * x + s * z, c + (1 - c) * y * y, (1 - c) * y * z - s * x],
+      [(1 - c) * z * x - s * y, (1 - c) * z * y + s * x, c + (1 - c) * z * z],
+    ];
+    const col = (j: number): Vec3n => mulN(F, [rot[0][j]!, rot[1][j]!, rot[2][j]!]);
+    const [c0, c1, c2] = [col(0), col(1), col(2)];
+    return {
+      R: [
+        [c0[0], c1[0], c2[0]],
+        [c0[1], c1[1], c2[1]],
+        [c0[2], c1[2], c2[2]],
+      ],
+      p: xyz,
+    };
+  }
   const th = l.type === 'R' ? l.theta + q : l.theta;
   const d = l.type === 'P' ? l.d + q : l.d;
   const [ct, st, ca, sa] = [Math.cos(th), Math.sin(th), Math.cos(l.alpha), Math.sin(l.alpha)];
@@ -98,20 +120,18 @@ export function rnea(
       dwi = mulTN(R, dwp);
       ai = mulTN(R, ap);
     } else {
+      const k = l.origin?.axis ?? EZN; // the joint axis in frame i
       const ap = addN(a, addN(crossN(dw, p), crossN(w, crossN(w, p))));
       const wr = mulTN(R, w);
       const dwr = mulTN(R, dw);
       if (rev) {
-        wi = addN(wr, scaleN(EZN, qd[i]!));
-        dwi = addN(addN(dwr, scaleN(EZN, qdd[i]!)), crossN(wr, scaleN(EZN, qd[i]!)));
+        wi = addN(wr, scaleN(k, qd[i]!));
+        dwi = addN(addN(dwr, scaleN(k, qdd[i]!)), crossN(wr, scaleN(k, qd[i]!)));
         ai = mulTN(R, ap);
       } else {
         wi = wr;
         dwi = dwr;
-        ai = addN(
-          mulTN(R, ap),
-          addN(scaleN(EZN, qdd[i]!), crossN(scaleN(wr, 2), scaleN(EZN, qd[i]!))),
-        );
+        ai = addN(mulTN(R, ap), addN(scaleN(k, qdd[i]!), crossN(scaleN(wr, 2), scaleN(k, qd[i]!))));
       }
     }
     const r = l.com;
@@ -144,7 +164,7 @@ export function rnea(
       axis = mulTN(Rs[i]!, EZN);
       // about O_{i−1}: n + (O_i − O_{i−1}) × f, with O_i − O_{i−1} = Rᵀ p in frame i
       moment = addN(ni, crossN(mulTN(Rs[i]!, ps[i]!), fi));
-    } else axis = EZN;
+    } else axis = l.origin?.axis ?? EZN;
     tau[i] = (l.type === 'R' ? dotN(moment, axis) : dotN(fi, axis)) + l.Ia * qdd[i]!;
     f = fi;
     nm = ni;

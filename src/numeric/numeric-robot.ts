@@ -3,13 +3,28 @@
  * Newton-Euler check and the simulation's reference.
  */
 import { evaluateExpr, MissingValueError } from '../robot/evaluate-expr';
-import { RobotConfigError, type ConfigError, type Param, type RobotModel } from '../robot/types';
+import {
+  RobotConfigError,
+  type ConfigError,
+  type Convention,
+  type Param,
+  type RobotModel,
+} from '../robot/types';
 
 export type Vec3n = [number, number, number];
 export type Mat3n = [Vec3n, Vec3n, Vec3n];
 
+/** A `urdf` joint in numbers: F = Rz(yaw) Ry(pitch) Rx(roll), the unit axis, xyz. */
+export interface NumericOrigin {
+  readonly xyz: Vec3n;
+  readonly F: Mat3n;
+  readonly axis: Vec3n;
+}
+
 export interface NumericLink {
   readonly type: 'R' | 'P';
+  /** urdf convention only (then theta … alpha are 0) */
+  readonly origin?: NumericOrigin;
   readonly theta: number;
   readonly d: number;
   readonly a: number;
@@ -25,7 +40,7 @@ export interface NumericLink {
 }
 
 export interface NumericRobot {
-  readonly convention: 'standard' | 'modified';
+  readonly convention: Convention;
   readonly links: readonly NumericLink[];
   readonly gravity: Vec3n;
 }
@@ -62,8 +77,16 @@ export function numericRobot(model: RobotModel): NumericRobot {
         row.map((x, c) => x - mass * ((r === c ? r2 : 0) - com[r]! * com[c]!)),
       ) as Mat3n;
     }
+    const vec = (field: string, v: readonly Param[]) =>
+      v.map((x, k) => num(`${p}.${field}[${k}]`, x)) as Vec3n;
+    const origin = l.origin && {
+      xyz: vec('xyz', l.origin.xyz),
+      F: rpyMatrix(vec('rpy', l.origin.rpy)),
+      axis: vec('axis', l.origin.axis),
+    };
     return {
       type: l.type,
+      ...(origin ? { origin } : {}),
       theta: num(`${p}.theta`, l.theta),
       d: num(`${p}.d`, l.d),
       a: num(`${p}.a`, l.a),
@@ -79,6 +102,23 @@ export function numericRobot(model: RobotModel): NumericRobot {
   const gravity = model.gravity.map((g, k) => num(`gravity[${k}]`, g)) as Vec3n;
   if (errors.length > 0) throw new RobotConfigError(dedupe(errors));
   return { convention: model.convention, links, gravity };
+}
+
+/** URDF's rpy: R = Rz(yaw) Ry(pitch) Rx(roll), multiplied out. */
+export function rpyMatrix([roll, pitch, yaw]: Vec3n): Mat3n {
+  const [cr, sr, cp, sp, cy, sy] = [
+    Math.cos(roll),
+    Math.sin(roll),
+    Math.cos(pitch),
+    Math.sin(pitch),
+    Math.cos(yaw),
+    Math.sin(yaw),
+  ];
+  return [
+    [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+    [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+    [-sp, cp * sr, cp * cr],
+  ];
 }
 
 /**

@@ -2,9 +2,11 @@
  * Parse and validate a robot description (docs/robot-format.md). Collects every problem,
  * each with the JSON path of its field, and returns either the RobotModel or the errors.
  */
+import { evaluateExpr, MissingValueError } from './evaluate-expr';
 import { freeSymbols, RESERVED_NAME, SYMBOL_NAME } from './expr';
 import { ExpressionError, parseExpression } from './mathjs-adapter';
 import {
+  CONVENTIONS,
   FRICTION_KEYS,
   INERTIA_KEYS,
   RobotConfigError,
@@ -40,6 +42,8 @@ const LINK_KEYS = new Set([
   'limits',
   'name',
 ]);
+const DH_KEYS = ['theta', 'd', 'a', 'alpha'] as const;
+const URDF_KEYS = ['xyz', 'rpy', 'axis'] as const;
 
 export type ParseResult = { ok: true; robot: RobotModel } | { ok: false; errors: ConfigError[] };
 
@@ -106,9 +110,13 @@ export function parseRobot(input: unknown): ParseResult {
   }
 
   const convention = own(input, 'convention') ?? 'standard';
-  if (convention !== 'standard' && convention !== 'modified') {
-    err('convention', `must be "standard" or "modified", not ${JSON.stringify(convention)}`);
+  if (!(CONVENTIONS as readonly unknown[]).includes(convention)) {
+    err(
+      'convention',
+      `must be "standard", "modified" or "urdf", not ${JSON.stringify(convention)}`,
+    );
   }
+  const urdf = convention === 'urdf';
   const inertiaFrame = own(input, 'inertiaFrame') ?? 'com';
   if (inertiaFrame !== 'com' && inertiaFrame !== 'origin') {
     err('inertiaFrame', `must be "com" or "origin", not ${JSON.stringify(inertiaFrame)}`);
@@ -129,7 +137,22 @@ export function parseRobot(input: unknown): ParseResult {
         err(p, 'must be an object');
         return;
       }
-      for (const k of Object.keys(raw)) if (!LINK_KEYS.has(k)) err(`${p}.${k}`, 'unknown field');
+      for (const k of Object.keys(raw)) {
+        if ((URDF_KEYS as readonly string[]).includes(k)) {
+          if (!urdf)
+            err(`${p}.${k}`, 'is for "convention": "urdf" (DH links give theta, d, a, alpha)');
+        } else if ((DH_KEYS as readonly string[]).includes(k)) {
+          if (urdf) err(`${p}.${k}`, 'is a DH parameter; a "urdf" link gives xyz, rpy and axis');
+        } else if (!LINK_KEYS.has(k)) err(`${p}.${k}`, 'unknown field');
+      }
+      const origin = urdf
+        ? {
+            xyz: vector3(`${p}.xyz`, own(raw, 'xyz'), ['0', '0', '0']),
+            rpy: vector3(`${p}.rpy`, own(raw, 'rpy'), ['0', '0', '0']),
+            axis: vector3(`${p}.axis`, own(raw, 'axis'), ['0', '0', '1']),
+          }
+        : undefined;
+      if (origin) checkUnitAxis(`${p}.axis`, origin.axis, err);
       const type = own(raw, 'type');
       if (type !== 'R' && type !== 'P') {
         err(
@@ -176,6 +199,7 @@ export function parseRobot(input: unknown): ParseResult {
       }
       links.push({
         type: type === 'P' ? 'P' : 'R',
+        ...(origin ? { origin } : {}),
         theta: param(`${p}.theta`, own(raw, 'theta'), '0'),
         d: param(`${p}.d`, own(raw, 'd'), '0'),
         a: param(`${p}.a`, own(raw, 'a'), '0'),
@@ -202,6 +226,7 @@ export function parseRobot(input: unknown): ParseResult {
       l.Ia,
       l.friction.viscous,
       l.friction.coulomb,
+      ...(l.origin ? [...l.origin.xyz, ...l.origin.rpy, ...l.origin.axis] : []),
       ...l.com,
       ...Object.values(l.inertia),
     ]) {
@@ -244,6 +269,28 @@ export function parseRobotOrThrow(input: unknown): RobotModel {
   const r = parseRobot(input);
   if (!r.ok) throw new RobotConfigError(r.errors);
   return r.robot;
+}
+
+/**
+ * A numeric axis must be a unit vector (URDF readers normalise silently; a mistyped axis
+ * is better reported). One with symbols is taken as given.
+ */
+function checkUnitAxis(
+  path: string,
+  axis: readonly [Param, Param, Param],
+  err: (path: string, message: string) => void,
+): void {
+  let xs: number[];
+  try {
+    xs = axis.map((a) => evaluateExpr(a.expr, {}));
+  } catch (e) {
+    if (e instanceof MissingValueError) return;
+    throw e;
+  }
+  if (!xs.every(Number.isFinite)) return;
+  const norm = Math.hypot(...xs);
+  if (Math.abs(norm - 1) > 1e-9)
+    err(path, `must be a unit vector (its length is ${Number(norm.toPrecision(6))})`);
 }
 
 function hasMarkupOrControl(s: string): boolean {

@@ -6,7 +6,16 @@
 import type { ExprNode } from './expr';
 
 export type JointType = 'R' | 'P';
-export type Convention = 'standard' | 'modified';
+/**
+ * `standard` (Paul) and `modified` (Craig) DH rows, or `urdf`: each joint as URDF writes
+ * it, a fixed transform (xyz, rpy) from the previous link's frame to the joint frame,
+ * which is the link's own frame, and a joint axis in it.
+ */
+export type Convention = 'standard' | 'modified' | 'urdf';
+export const CONVENTIONS: readonly Convention[] = ['standard', 'modified', 'urdf'];
+
+/** The DH conventions, where theta, d, a, alpha describe a link. */
+export type DhConvention = 'standard' | 'modified';
 export type InertiaFrame = 'com' | 'origin';
 
 /** One parameter: the text the user wrote and its parsed tree. */
@@ -35,8 +44,22 @@ export interface FrictionParams {
 
 export const FRICTION_KEYS = ['viscous', 'coulomb'] as const;
 
+/**
+ * A joint of the `urdf` convention: the link frame is the joint frame
+ *   T_{i−1,i}(q) = Trans(xyz) · Rz(yaw) Ry(pitch) Rx(roll) · Rot(axis, q)   (revolute)
+ *   T_{i−1,i}(q) = Trans(xyz) · Rz(yaw) Ry(pitch) Rx(roll) · Trans(axis·q)  (prismatic)
+ * with rpy = [roll, pitch, yaw] as URDF's <origin rpy>, and axis a unit vector.
+ */
+export interface JointOrigin {
+  readonly xyz: readonly [Param, Param, Param];
+  readonly rpy: readonly [Param, Param, Param];
+  readonly axis: readonly [Param, Param, Param];
+}
+
 export interface LinkModel {
   readonly type: JointType;
+  /** The joint of the `urdf` convention (absent for DH, whose theta … alpha are all 0 then). */
+  readonly origin?: JointOrigin;
   /** DH row. For `modified`, alpha and a are α_{i−1} and a_{i−1} (Craig). */
   readonly theta: Param;
   readonly d: Param;

@@ -85,6 +85,17 @@ export function armPose(robot: NumericRobot, q: ArrayLike<number>): ArmPose {
     frames.push(T);
     const start = apply(prev, [0, 0, 0]);
     const end = apply(T, [0, 0, 0]);
+    if (l.origin) {
+      // urdf: a straight body from the previous joint to this one, the axis k in frame i
+      const k = l.origin.axis;
+      const axis = [0, 1, 2].map(
+        (r) => T[4 * r]! * k[0] + T[4 * r + 1]! * k[1] + T[4 * r + 2]! * k[2],
+      );
+      bodies.push([start, end, end]);
+      joints.push({ point: end, axis: axis as [number, number, number], type: l.type });
+      coms.push(apply(T, l.com));
+      return;
+    }
     const d = l.type === 'P' ? l.d + q[i]! : l.d;
     const corner = standard ? apply(prev, [0, 0, d]) : apply(prev, [l.a, 0, 0]);
     bodies.push([start, corner, end]);
@@ -101,7 +112,10 @@ export function armPose(robot: NumericRobot, q: ArrayLike<number>): ArmPose {
 /** A typical length of the arm (for sizing bodies and the camera). */
 export function armScale(robot: NumericRobot): number {
   const s = robot.links.reduce(
-    (acc, l) => acc + Math.abs(l.a) + Math.abs(l.d) + (l.type === 'P' ? 0.3 : 0),
+    (acc, l) =>
+      acc +
+      (l.origin ? Math.hypot(...l.origin.xyz) : Math.abs(l.a) + Math.abs(l.d)) +
+      (l.type === 'P' ? 0.3 : 0),
     0,
   );
   return Math.max(0.2, s);

@@ -169,12 +169,15 @@ function urdfDynamics(
 const FIXTURE = (f: string) => readFileSync(join(URDF_DIR, f), 'utf8');
 
 describe('URDF import: the reference robots', () => {
-  for (const [name, file, tip] of [
-    ['ur5', 'ur5_robot.urdf', undefined],
-    ['panda', 'panda.urdf', 'panda_hand'],
+  for (const [name, file, tip, convention] of [
+    ['ur5', 'ur5_robot.urdf', undefined, 'modified'],
+    ['panda', 'panda.urdf', 'panda_hand', 'modified'],
+    ['ur5', 'ur5_robot.urdf', undefined, 'urdf'],
+    ['panda', 'panda.urdf', 'panda_hand', 'urdf'],
   ] as const) {
-    it(`${name}: import then eval agrees with Pinocchio to 1e-9 (closed form and Newton-Euler)`, () => {
-      const { doc } = importUrdf(FIXTURE(file), tip ? { tip } : {});
+    it(`${name}: import (${convention} convention) then eval agrees with Pinocchio to 1e-9 (closed form and Newton-Euler)`, () => {
+      const { doc } = importUrdf(FIXTURE(file), { ...(tip ? { tip } : {}), convention });
+      expect(doc.convention).toBe(convention);
       const robot = parseRobotOrThrow(doc);
       const states = JSON.parse(FIXTURE(`${name}.states.json`)).states;
       const expected = JSON.parse(FIXTURE(`${name}.expected.json`)).results;
@@ -281,6 +284,28 @@ describe('URDF import: our own files against Newton-Euler on the URDF tree', () 
         expect(relativeError(ne.tau, ref.tau), 'tau').toBeLessThan(1e-9);
         expect(relativeError(ne.M, ref.M), 'M').toBeLessThan(1e-9);
         expect(relativeError(ne.G, ref.G), 'G').toBeLessThan(1e-9);
+      }
+    });
+    it(`random URDF ${seed} in the urdf convention: closed form and Newton-Euler against the tree`, () => {
+      const { text, chain } = ourUrdf(seed);
+      const g: V = [0.3, -1.2, -9.6];
+      const { doc } = importUrdf(text, { tip: 'l4', gravity: g, convention: 'urdf' });
+      const robot = parseRobotOrThrow(doc);
+      const d = derive(robot);
+      const nr = numericRobot(robot);
+      const r = rng(200 + seed);
+      for (let k = 0; k < 3; k++) {
+        const v = () => Array.from({ length: 4 }, () => 2 * r() - 1);
+        const [q, qd, qdd] = [v(), v(), v()];
+        const ref = urdfDynamics(text, chain, q, qd, qdd, g);
+        for (const got of [
+          evaluateDerivation(d, { q, qd, qdd }),
+          newtonEulerDynamics(nr, q, qd, qdd),
+        ]) {
+          expect(relativeError(got.tau, ref.tau), 'tau').toBeLessThan(1e-9);
+          expect(relativeError(got.M, ref.M), 'M').toBeLessThan(1e-9);
+          expect(relativeError(got.G, ref.G), 'G').toBeLessThan(1e-9);
+        }
       }
     });
   }

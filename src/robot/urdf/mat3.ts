@@ -30,3 +30,13 @@ export const rotZ = (t: number): Mat3n => [
   [Math.sin(t), Math.cos(t), 0],
   [0, 0, 1],
 ];
+
+/** roll, pitch, yaw of R = Rz(yaw) Ry(pitch) Rx(roll). */
+export function rpyOf(R: Mat3n): Vec3n {
+  const pitch = Math.atan2(-R[2][0], Math.hypot(R[0][0], R[1][0]));
+  if (Math.abs(Math.cos(pitch)) < 1e-12) {
+    // gimbal lock: yaw 0
+    return [Math.atan2(-R[1][2], R[1][1]), pitch, 0];
+  }
+  return [Math.atan2(R[2][1], R[2][2]), pitch, Math.atan2(R[1][0], R[0][0])];
+}

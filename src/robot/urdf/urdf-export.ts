@@ -15,20 +15,10 @@
  */
 import { numericRobot, type Mat3n, type Vec3n } from '../../numeric/numeric-robot';
 import type { RobotModel } from '../types';
-import { matMul, matVec, rotX, rotZ, sub, transpose } from './mat3';
+import { matMul, matVec, rotX, rotZ, rpyOf, sub, transpose } from './mat3';
 
 const f = (x: number) => (Math.abs(x) < 1e-15 ? '0' : String(x));
 const v3 = (v: readonly number[]) => v.map(f).join(' ');
-
-/** roll, pitch, yaw of R = Rz(yaw) Ry(pitch) Rx(roll). */
-function rpyOf(R: Mat3n): Vec3n {
-  const pitch = Math.atan2(-R[2][0], Math.hypot(R[0][0], R[1][0]));
-  if (Math.abs(Math.cos(pitch)) < 1e-12) {
-    // gimbal lock: yaw 0
-    return [Math.atan2(-R[1][2], R[1][1]), pitch, 0];
-  }
-  return [Math.atan2(R[2][1], R[2][2]), pitch, Math.atan2(R[1][0], R[0][0])];
-}
 
 function escape(s: string): string {
   return s.replace(/[<>&"']/g, (c) => `&#${c.charCodeAt(0)};`);
@@ -53,7 +43,18 @@ export function exportUrdf(model: RobotModel): string {
     let origin: { xyz: Vec3n; R: Mat3n };
     // URDF frame of link i, expressed in its DH frame i (to move the inertials)
     let inDh: { R: Mat3n; p: Vec3n };
-    if (!standard) {
+    if (l.origin) {
+      // the urdf convention is URDF's own joint: its frame is the link's
+      origin = { xyz: l.origin.xyz, R: l.origin.F };
+      inDh = {
+        R: [
+          [1, 0, 0],
+          [0, 1, 0],
+          [0, 0, 1],
+        ],
+        p: [0, 0, 0],
+      };
+    } else if (!standard) {
       const R = matMul(rotX(l.alpha), rotZ(l.theta));
       origin = { xyz: [l.a, -Math.sin(l.alpha) * l.d, Math.cos(l.alpha) * l.d], R };
       inDh = {
@@ -93,7 +94,7 @@ export function exportUrdf(model: RobotModel): string {
       `    <parent link="${i === 0 ? 'base_link' : `link${i}`}"/>`,
       `    <child link="link${i + 1}"/>`,
       `    <origin xyz="${v3(origin.xyz)}" rpy="${v3([rr, pp, yy])}"/>`,
-      '    <axis xyz="0 0 1"/>',
+      `    <axis xyz="${l.origin ? v3(l.origin.axis) : '0 0 1'}"/>`,
       // URDF requires limits on revolute and prismatic joints: without the robot's, ±10 m
       ...(lim || !rev
         ? [

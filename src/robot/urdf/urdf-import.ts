@@ -18,7 +18,7 @@
  */
 import type { Mat3n, Vec3n } from '../../numeric/numeric-robot';
 import { MAX_LINKS } from '../parse';
-import { add, cross, dot, matMul, matVec, norm, scale, sub, transpose, unit } from './mat3';
+import { add, cross, dot, matMul, matVec, norm, rpyOf, scale, sub, transpose, unit } from './mat3';
 import { readUrdf, UrdfError, type UrdfJoint, type UrdfPose, type UrdfRobot } from './urdf-model';
 
 export { MAX_URDF_BYTES } from './urdf-model';
@@ -27,6 +27,12 @@ export interface ImportOptions {
   readonly tip?: string;
   readonly base?: string;
   readonly gravity?: Vec3n;
+  /**
+   * `modified` (default): modified DH rows, frames from the joint axes. `urdf`: the
+   * file's own joints (xyz, rpy, axis between consecutive chain joints, the fixed joints
+   * between them multiplied in), inertials in the URDF joint frames.
+   */
+  readonly convention?: 'modified' | 'urdf';
 }
 
 export interface ImportResult {
@@ -114,6 +120,76 @@ function angle(x: number): string | number {
 
 function length(x: number): number {
   return Math.abs(x) < 1e-12 ? 0 : Number(x.toPrecision(12));
+}
+
+/**
+ * A body's mass, COM and tensor about the COM in the frame `at` (root coordinates), and
+ * its joint's actuator inertia, friction and limits: the link entries after the geometry.
+ */
+function inertialsIn(at: Pose, b: Body, j: UrdfJoint): Record<string, unknown> {
+  const RT = transpose(at.R);
+  const c: Vec3n = b.mass > 0 ? scale(b.moment, 1 / b.mass) : [0, 0, 0];
+  const c2 = dot(c, c);
+  const Icom = b.inertiaAtOrigin.map((row, r) =>
+    row.map((x, s) => x - b.mass * ((r === s ? c2 : 0) - c[r]! * c[s]!)),
+  ) as Mat3n;
+  const I = matMul(matMul(RT, Icom), at.R);
+  const out: Record<string, unknown> = {
+    mass: length(b.mass),
+    com: matVec(RT, sub(c, at.p)).map(length),
+    inertia: {
+      xx: length(I[0][0]),
+      yy: length(I[1][1]),
+      zz: length(I[2][2]),
+      xy: length(I[0][1]),
+      xz: length(I[0][2]),
+      yz: length(I[1][2]),
+    },
+    Ia: length(j.rotorInertia ?? 0),
+  };
+  if (j.damping || j.friction)
+    out.friction = { viscous: length(j.damping ?? 0), coulomb: length(j.friction ?? 0) };
+  if (j.limits) out.limits = [...j.limits];
+  return out;
+}
+
+/**
+ * The chain in the `urdf` convention: link i's frame is joint i's frame (URDF's child
+ * frame at q = 0); its xyz and rpy are the pose of that frame in the previous one (the
+ * base link's for i = 1), so fixed joints between two chain joints are multiplied in;
+ * gravity in the base link's axes.
+ */
+function urdfConventionDoc(
+  name: string,
+  base: string,
+  tip: string,
+  chain: readonly UrdfJoint[],
+  bodies: readonly Body[],
+  pose: ReadonlyMap<string, Pose>,
+  gravity: Vec3n = [0, 0, -9.81],
+): Record<string, unknown> {
+  let prev = pose.get(base)!;
+  const links = chain.map((j, i) => {
+    const J = compose(pose.get(j.parent)!, j.origin);
+    const PT = transpose(prev.R);
+    const rel = matMul(PT, J.R);
+    const link = {
+      type: j.type === 'prismatic' ? 'P' : 'R',
+      xyz: matVec(PT, sub(J.p, prev.p)).map(length),
+      rpy: rpyOf(rel).map(angle),
+      axis: unit(j.axis).map(length),
+      ...inertialsIn(J, bodies[i]!, j),
+    };
+    prev = J;
+    return link;
+  });
+  return {
+    name: `${name} (from URDF: ${base} → ${tip})`,
+    convention: 'urdf',
+    inertiaFrame: 'com',
+    gravity: matVec(transpose(pose.get(base)!.R), gravity).map(length),
+    links,
+  };
 }
 
 /** A unit vector ⟂ u: `hint` made perpendicular to u if it can be, else any. */
@@ -255,6 +331,12 @@ export function importUrdf(text: string, options: ImportOptions = {}): ImportRes
   if (locked.length > 0) notes.push(`locked at 0 and merged into the chain: ${locked.join(', ')}`);
   if (merged.length > 0) notes.push(`links merged rigidly into chain links: ${merged.join(', ')}`);
 
+  if (options.convention === 'urdf')
+    return {
+      doc: urdfConventionDoc(robot.name, base, tip, chain, bodies, pose, options.gravity),
+      notes,
+    };
+
   // joint axes at q = 0 (root frame), then the modified DH frames
   const axes = chain.map((j) => {
     const J = compose(pose.get(j.parent)!, j.origin);
@@ -329,37 +411,15 @@ export function importUrdf(text: string, options: ImportOptions = {}): ImportRes
       theta = Math.atan2(dot(cross(xPrev, X[i]!), u), dot(xPrev, X[i]!));
     }
     // the body's inertials in DH frame i (which moves with it)
-    const b = bodies[i]!;
     const Ri = frame(i);
-    const RiT = transpose(Ri);
-    const c: Vec3n = b.mass > 0 ? scale(b.moment, 1 / b.mass) : [0, 0, 0];
-    const c2 = dot(c, c);
-    const Icom = b.inertiaAtOrigin.map((row, r) =>
-      row.map((x, s) => x - b.mass * ((r === s ? c2 : 0) - c[r]! * c[s]!)),
-    ) as Mat3n;
-    const I = matMul(matMul(RiT, Icom), Ri);
-    const com = matVec(RiT, sub(c, O[i]!));
     const link: Record<string, unknown> = {
       type: j.type === 'prismatic' ? 'P' : 'R',
       theta: angle(theta),
       d: length(d),
       a: length(a),
       alpha: angle(alpha),
-      mass: length(b.mass),
-      com: com.map(length),
-      inertia: {
-        xx: length(I[0][0]),
-        yy: length(I[1][1]),
-        zz: length(I[2][2]),
-        xy: length(I[0][1]),
-        xz: length(I[0][2]),
-        yz: length(I[1][2]),
-      },
-      Ia: length(j.rotorInertia ?? 0),
+      ...inertialsIn({ R: Ri, p: O[i]! }, bodies[i]!, j),
     };
-    if (j.damping || j.friction)
-      link.friction = { viscous: length(j.damping ?? 0), coulomb: length(j.friction ?? 0) };
-    if (j.limits) link.limits = [...j.limits];
     return link;
   });
   return {
