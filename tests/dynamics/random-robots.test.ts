@@ -16,7 +16,7 @@ import { randomRobot, randomState } from '../helpers/random-robot';
 
 const cases: {
   n: number;
-  convention: 'standard' | 'modified';
+  convention: 'standard' | 'modified' | 'urdf';
   inertiaFrame: 'com' | 'origin';
   symbolic: number;
   seed: number;
@@ -50,11 +50,24 @@ for (let n = 1; n <= 8; n++) {
       arithmetic: 'float',
     });
 }
-for (const c of [...cases]) if (c.n <= 5) cases.push({ ...c, arithmetic: 'exact' });
+// URDF joints: origins with random angles, axes along coordinate axes or not
+for (let n = 1; n <= 4; n++)
+  cases.push({
+    n,
+    convention: 'urdf',
+    inertiaFrame: n % 2 ? 'com' : 'origin',
+    symbolic: n <= 3 ? 0.5 : 0,
+    seed: 400 + n,
+    arithmetic: 'float',
+  });
+// exact arithmetic up to 5 joints (URDF origins, with three angles a joint, up to 2: their
+// symbolic angles make exact sin/cos pairs whose products grow for minutes)
+for (const c of [...cases])
+  if (c.n <= (c.convention === 'urdf' ? 2 : 5)) cases.push({ ...c, arithmetic: 'exact' });
 
 /** The derived τ, M, G, C q̇ against the independent numeric Newton-Euler. */
 describe.each(cases)(
-  'random robot: $n joints, $convention DH, inertia about $inertiaFrame, seed $seed, $arithmetic',
+  'random robot: $n joints, $convention convention, inertia about $inertiaFrame, seed $seed, $arithmetic',
   ({ n, convention, inertiaFrame, symbolic, seed, arithmetic }) => {
     const r = rng(seed);
     // friction on every other case: τ gains Fv q̇ + Fc sgn q̇, checked against Newton-Euler's

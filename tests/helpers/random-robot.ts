@@ -7,7 +7,7 @@ import { decimal, uniform } from './random';
 
 export interface RandomRobotOptions {
   n: number;
-  convention?: 'standard' | 'modified';
+  convention?: 'standard' | 'modified' | 'urdf';
   inertiaFrame?: 'com' | 'origin';
   /** Fraction of parameters written as symbols (with numbers in values). */
   symbolic?: number;
@@ -69,6 +69,29 @@ export function randomRobot(r: () => number, opts: RandomRobotOptions): Record<s
       Ia: r() < 0.5 ? 0 : sym(`Ia${j}`, decimal(r, 0, 0.5)),
     };
   });
+  if (opts.convention === 'urdf') {
+    // URDF joints instead of DH rows: an origin (lengths and angles as above) and an axis,
+    // a coordinate axis or one of a few exact unit vectors
+    const axes = [
+      [0, 0, 1],
+      [1, 0, 0],
+      [0, -1, 0],
+      [0.6, 0.8, 0],
+      [0.48, -0.6, 0.64],
+      [0, 0.28, -0.96],
+    ];
+    links.forEach((l, i) => {
+      const j = i + 1;
+      const rest: Record<string, unknown> = { ...l };
+      for (const k of ['theta', 'd', 'a', 'alpha']) delete rest[k];
+      links[i] = {
+        ...rest,
+        xyz: [0, 1, 2].map((k) => sym(`p${'xyz'[k]}${j}`, decimal(r, -0.4, 0.4))),
+        rpy: [angle(`ro${j}`), angle(`pi${j}`), angle(`ya${j}`)],
+        axis: axes[Math.floor(r() * axes.length)]!,
+      } as unknown as (typeof links)[number];
+    });
+  }
   const gdir = [uniform(r, -1, 1), uniform(r, -1, 1), uniform(r, -1, 1)];
   const gn = Math.hypot(...gdir) || 1;
   if (opts.friction)
