@@ -65,6 +65,18 @@ const CASES: Case[] = [
     });
     return { id: `random${k}_${n}`, robot: parseRobotOrThrow(doc) };
   }),
+  // URDF joints (oblique axes, random origins); only p standard: grouping needs DH frames
+  ...Array.from({ length: 3 }, (_, k) => {
+    const n = 2 + k;
+    const doc = randomRobot(rng(760 + k), {
+      n,
+      convention: 'urdf',
+      inertiaFrame: k % 2 ? 'origin' : 'com',
+      symbolic: k === 1 ? 0.6 : 0,
+      friction: k !== 1,
+    });
+    return { id: `urdf${k}_${n}`, robot: parseRobotOrThrow(doc) };
+  }),
 ];
 
 interface State {
@@ -152,7 +164,9 @@ function generate(c: Case, lang: Language, split = false, params: Mode = 'standa
 /** Grouped and base parameters (p computed by the generated `grouped` from the robot's own)
  * for all cases in JavaScript, and for every third case in C, Python and Octave (grouped
  * and base by turns). */
-const groupedToo = (k: number) => k % 3 === 0;
+const groupedToo = (c: Case, k: number) => k % 3 === 0 && c.robot.convention !== 'urdf';
+const jsModes = (c: Case): Mode[] =>
+  c.robot.convention === 'urdf' ? ['standard'] : ['standard', 'grouped', 'base'];
 
 function writeAll(sub: string, files: readonly { name: string; content: string }[]): string {
   const d = join(dir, sub);
@@ -188,6 +202,14 @@ int main(void) {
 const FLAGS = ['-O1', '-Wall', '-Wextra', '-pedantic', '-Werror'];
 
 describe('generated code', () => {
+  it('a urdf robot: grouped and base parameters are refused with a message naming the way out', () => {
+    const urdf = CASES.find((c) => c.robot.convention === 'urdf')!;
+    for (const params of ['grouped', 'base'] as const)
+      expect(() => generateCode(urdf.robot, { lang: 'js', params })).toThrow(
+        /needs DH frames.*dynagen import ROBOT.urdf/,
+      );
+  });
+
   it('octave is installed where CI runs', () => {
     if (process.env.CI) expect(hasOctave, 'octave missing: apt-get install octave').toBe(true);
   });
@@ -199,7 +221,7 @@ describe('generated code', () => {
     const input = harnessInput(states, refs);
     const p = c.robot.symbols.map((s) => c.robot.values[s]!);
 
-    for (const mode of ['standard', 'grouped', 'base'] as const)
+    for (const mode of jsModes(c))
       it(`${c.id}: JavaScript, ${mode} parameters`, async () => {
         const gen = generate(c, 'js', false, mode);
         const d = writeAll(`js-${mode}-${c.id}`, gen.files);
@@ -221,7 +243,7 @@ describe('generated code', () => {
       });
 
     const modes = (): Mode[] =>
-      groupedToo(k) ? ['standard', k % 2 === 0 ? 'grouped' : 'base'] : ['standard'];
+      groupedToo(c, k) ? ['standard', k % 2 === 0 ? 'grouped' : 'base'] : ['standard'];
     for (const mode of modes())
       it(`${c.id}: C (gcc -std=c99 and as C++, -Wall -Wextra -pedantic -Werror), ${mode} parameters`, () => {
         const gen = generate(c, 'c', true, mode);
@@ -287,7 +309,7 @@ for k in range(0, len(nums), 4 * n):
     const script: string[] = ['1;'];
     const expected: ReturnType<typeof references>[] = [];
     const runs = CASES.flatMap((c, k) =>
-      (groupedToo(k)
+      (groupedToo(c, k)
         ? (['standard', k % 2 === 0 ? 'grouped' : 'base'] as const)
         : (['standard'] as const)
       ).map((mode) => ({ c, k, mode })),
