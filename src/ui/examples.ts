@@ -15,6 +15,7 @@ const ORDER = [
   'puma560-symbolic',
   'panda7-symbolic',
   'ur5',
+  'ur5-urdf-joints',
   'panda',
 ];
 

@@ -2,14 +2,24 @@
  * The robot editor's model: the robot document itself (docs/robot-format.md, every field a
  * string as typed), edited by path, with per-cell validation and the list of free symbols.
  * Pure: no DOM, tested on its own.
+ *
+ * A link keeps both its DH row and its URDF joint (xyz, rpy, axis): the convention says
+ * which the table shows and the document carries, so switching back and forth loses
+ * nothing typed.
  */
 import { freeSymbols } from '../robot/expr';
 import { ExpressionError, parseExpression } from '../robot/mathjs-adapter';
 import { parseRobot } from '../robot/parse';
 import { INERTIA_KEYS } from '../robot/types';
 
+type Triple = [string, string, string];
+
 export interface LinkDoc {
   type: 'R' | 'P';
+  /** the urdf convention's joint (robot/types.ts JointOrigin) */
+  xyz: Triple;
+  rpy: Triple;
+  axis: Triple;
   theta: string;
   d: string;
   a: string;
@@ -25,19 +35,35 @@ export interface LinkDoc {
 
 export interface RobotDoc {
   name: string;
-  convention: 'standard' | 'modified';
+  convention: 'standard' | 'modified' | 'urdf';
   inertiaFrame: 'com' | 'origin';
   gravity: [string, string, string];
   links: LinkDoc[];
   values: Record<string, number>;
 }
 
-/** The columns of the DH table: [path suffix, label]. */
-export const LINK_FIELDS: readonly (readonly [string, string])[] = [
+type Fields = readonly (readonly [string, string])[];
+
+const DH_FIELDS: Fields = [
   ['theta', 'θ'],
   ['d', 'd'],
   ['a', 'a'],
   ['alpha', 'α'],
+];
+
+const URDF_FIELDS: Fields = [
+  ['xyz[0]', 'x'],
+  ['xyz[1]', 'y'],
+  ['xyz[2]', 'z'],
+  ['rpy[0]', 'roll'],
+  ['rpy[1]', 'pitch'],
+  ['rpy[2]', 'yaw'],
+  ['axis[0]', 'axis x'],
+  ['axis[1]', 'axis y'],
+  ['axis[2]', 'axis z'],
+];
+
+const INERTIAL_FIELDS: Fields = [
   ['mass', 'mass'],
   ['com[0]', 'COM x'],
   ['com[1]', 'COM y'],
@@ -47,6 +73,14 @@ export const LINK_FIELDS: readonly (readonly [string, string])[] = [
   ['friction.viscous', 'Fv'],
   ['friction.coulomb', 'Fc'],
 ];
+
+/** The columns of the link table for a convention: [path suffix, label]. */
+export function linkFields(convention: RobotDoc['convention']): Fields {
+  return [...(convention === 'urdf' ? URDF_FIELDS : DH_FIELDS), ...INERTIAL_FIELDS];
+}
+
+/** Every column of either convention (labels for any path). */
+export const ALL_LINK_FIELDS: Fields = [...DH_FIELDS, ...URDF_FIELDS, ...INERTIAL_FIELDS];
 
 const isRecord = (x: unknown): x is Record<string, unknown> =>
   typeof x === 'object' && x !== null && !Array.isArray(x);
@@ -59,8 +93,13 @@ export function toRobotDoc(raw: Record<string, unknown>): RobotDoc {
   const links = (raw.links as Record<string, unknown>[]).map((l): LinkDoc => {
     const com = (l.com as unknown[] | undefined) ?? [0, 0, 0];
     const inertia = (l.inertia as Record<string, unknown> | undefined) ?? {};
+    const triple = (x: unknown, fallback: Triple): Triple =>
+      Array.isArray(x) ? [str(x[0]), str(x[1]), str(x[2])] : [...fallback];
     return {
       type: l.type === 'P' ? 'P' : 'R',
+      xyz: triple(l.xyz, ['0', '0', '0']),
+      rpy: triple(l.rpy, ['0', '0', '0']),
+      axis: triple(l.axis, ['0', '0', '1']),
       theta: str(l.theta),
       d: str(l.d),
       a: str(l.a),
@@ -82,7 +121,8 @@ export function toRobotDoc(raw: Record<string, unknown>): RobotDoc {
   const g = (raw.gravity as unknown[] | undefined) ?? [0, 0, -9.81];
   return {
     name: str(raw.name, ''),
-    convention: raw.convention === 'modified' ? 'modified' : 'standard',
+    convention:
+      raw.convention === 'modified' || raw.convention === 'urdf' ? raw.convention : 'standard',
     inertiaFrame: raw.inertiaFrame === 'origin' ? 'origin' : 'com',
     gravity: [str(g[0]), str(g[1]), str(g[2])],
     links,
@@ -93,6 +133,9 @@ export function toRobotDoc(raw: Record<string, unknown>): RobotDoc {
 export function newLink(): LinkDoc {
   return {
     type: 'R',
+    xyz: ['0', '0', '0'],
+    rpy: ['0', '0', '0'],
+    axis: ['0', '0', '1'],
     theta: '0',
     d: '0',
     a: '0',
@@ -110,8 +153,8 @@ export function cloneDoc(doc: RobotDoc): RobotDoc {
 
 /** Reads a cell by its path within a link (`com[1]`, `inertia.xy`, `alpha`). */
 export function getLinkField(link: LinkDoc, field: string): string {
-  const m = /^com\[(\d)\]$/.exec(field);
-  if (m) return link.com[Number(m[1])]!;
+  const m = /^(com|xyz|rpy|axis)\[(\d)\]$/.exec(field);
+  if (m) return link[m[1] as 'com' | 'xyz' | 'rpy' | 'axis'][Number(m[2])]!;
   if (field.startsWith('inertia.')) return link.inertia[field.slice(8) as keyof LinkDoc['inertia']];
   if (field === 'friction.viscous') return link.friction?.viscous ?? '0';
   if (field === 'friction.coulomb') return link.friction?.coulomb ?? '0';
@@ -119,8 +162,8 @@ export function getLinkField(link: LinkDoc, field: string): string {
 }
 
 export function setLinkField(link: LinkDoc, field: string, value: string): void {
-  const m = /^com\[(\d)\]$/.exec(field);
-  if (m) link.com[Number(m[1])] = value;
+  const m = /^(com|xyz|rpy|axis)\[(\d)\]$/.exec(field);
+  if (m) link[m[1] as 'com' | 'xyz' | 'rpy' | 'axis'][Number(m[2])] = value;
   else if (field.startsWith('inertia.'))
     link.inertia[field.slice(8) as keyof LinkDoc['inertia']] = value;
   else if (field === 'friction.viscous' || field === 'friction.coulomb') {
@@ -156,7 +199,7 @@ export function moveLink(doc: RobotDoc, i: number, delta: number): RobotDoc {
 /** The message for each invalid cell, by JSON path (`links[2].alpha`), from the real parser. */
 export function cellErrors(doc: RobotDoc): Map<string, string> {
   const out = new Map<string, string>();
-  const r = parseRobot(doc);
+  const r = parseRobot(documentOf(doc, doc.values));
   if (!r.ok) for (const e of r.errors) if (!out.has(e.path)) out.set(e.path, e.message);
   return out;
 }
@@ -172,7 +215,8 @@ export function docSymbols(doc: RobotDoc): string[] {
     }
   };
   doc.gravity.forEach(add);
-  for (const l of doc.links) for (const [f] of LINK_FIELDS) add(getLinkField(l, f));
+  const fields = linkFields(doc.convention);
+  for (const l of doc.links) for (const [f] of fields) add(getLinkField(l, f));
   return [...set].sort();
 }
 
@@ -194,5 +238,15 @@ export function toJson(doc: RobotDoc): Record<string, unknown> {
   const used = new Set(docSymbols(doc));
   const values: Record<string, number> = {};
   for (const [k, v] of Object.entries(doc.values)) if (used.has(k)) values[k] = v;
-  return { ...cloneDoc(doc), values };
+  return documentOf(doc, values);
+}
+
+/** The robot document: each link with the fields of the doc's convention only. */
+function documentOf(doc: RobotDoc, values: Record<string, number>): Record<string, unknown> {
+  const urdf = doc.convention === 'urdf';
+  const links = cloneDoc(doc).links.map((l) => {
+    const { xyz, rpy, axis, theta, d, a, alpha, ...rest } = l;
+    return urdf ? { ...rest, xyz, rpy, axis } : { ...rest, theta, d, a, alpha };
+  });
+  return { ...cloneDoc(doc), links, values };
 }

@@ -8,7 +8,8 @@ import {
   addLink,
   cloneDoc,
   getLinkField,
-  LINK_FIELDS,
+  ALL_LINK_FIELDS,
+  linkFields,
   moveLink,
   removeLink,
   setLinkField,
@@ -21,7 +22,9 @@ export interface FormCallbacks {
   onChange(doc: RobotDoc, structural: boolean): void;
 }
 
-const FIELD_LABEL: Record<string, string> = Object.fromEntries(LINK_FIELDS.map(([f, l]) => [f, l]));
+const FIELD_LABEL: Record<string, string> = Object.fromEntries(
+  ALL_LINK_FIELDS.map(([f, l]) => [f, l]),
+);
 
 export class FormView {
   private doc: RobotDoc;
@@ -105,6 +108,8 @@ export class FormView {
     value: T,
     options: readonly (readonly [T, string])[],
     onChange: (v: T) => void,
+    /** the table's structure follows (the convention decides its columns) */
+    structural = false,
   ): HTMLSelectElement {
     const s = el('select', { 'aria-label': label, id: `f-${path}` });
     for (const [v, text] of options) {
@@ -114,7 +119,7 @@ export class FormView {
     }
     s.addEventListener('change', () => {
       onChange(s.value as T);
-      this.changed(false);
+      this.changed(structural);
     });
     this.inputs.set(path, s);
     return s;
@@ -124,6 +129,7 @@ export class FormView {
     this.inputs.clear();
     this.errorSpans.clear();
     const d = this.doc;
+    const fields = linkFields(d.convention);
     const settings = el(
       'div',
       { class: 'settings' },
@@ -136,16 +142,18 @@ export class FormView {
       el(
         'label',
         {},
-        'DH convention ',
+        'Convention ',
         this.select(
           'convention',
-          'DH convention',
+          'Convention',
           d.convention,
           [
-            ['standard', 'standard (Paul)'],
-            ['modified', 'modified (Craig)'],
+            ['standard', 'standard DH (Paul)'],
+            ['modified', 'modified DH (Craig)'],
+            ['urdf', 'URDF joints (xyz, rpy, axis)'],
           ],
           (v) => (d.convention = v),
+          true,
         ),
       ),
       el(
@@ -183,13 +191,13 @@ export class FormView {
       {},
       el('th', { scope: 'col', text: '#' }),
       el('th', { scope: 'col', text: 'joint' }),
-      ...LINK_FIELDS.map(([, l]) => el('th', { scope: 'col', text: l })),
+      ...fields.map(([, l]) => el('th', { scope: 'col', text: l })),
       el('th', { scope: 'col', text: 'row' }),
     );
     const body = el('tbody');
     d.links.forEach((link, i) => {
       const p = `links[${i}]`;
-      const cells = LINK_FIELDS.map(([f]) =>
+      const cells = fields.map(([f]) =>
         el(
           'td',
           {},
@@ -273,7 +281,10 @@ export class FormView {
         'table',
         { class: 'dh' },
         el('caption', {
-          text: 'Denavit-Hartenberg table and link inertial parameters (numbers or expressions: L1, pi/2, -90 deg, 0.5*m2)',
+          text:
+            d.convention === 'urdf'
+              ? 'Joints as URDF writes them (origin xyz and rpy from the previous link frame, axis in the link frame) and link inertial parameters (numbers or expressions: L1, pi/2, -90 deg, 0.5*m2)'
+              : 'Denavit-Hartenberg table and link inertial parameters (numbers or expressions: L1, pi/2, -90 deg, 0.5*m2)',
         }),
         el('thead', {}, head),
         body,

@@ -205,7 +205,7 @@ describe('generated code', () => {
   it('a urdf robot: grouped and base parameters are refused with a message naming the way out', () => {
     const urdf = CASES.find((c) => c.robot.convention === 'urdf')!;
     for (const params of ['grouped', 'base'] as const)
-      expect(() => generateCode(urdf.robot, { lang: 'js', params })).toThrow(
+      expect(() => generateCode(urdf.robot, { lang: 'js', params, version: 'test' })).toThrow(
         /needs DH frames.*dynagen import ROBOT.urdf/,
       );
   });

@@ -66,7 +66,27 @@ describe('parseRobot', () => {
     [
       'bad convention',
       { ...base, convention: 'craig' },
-      /^convention: must be "standard" or "modified"/,
+      /^convention: must be "standard", "modified" or "urdf"/,
+    ],
+    [
+      'urdf fields in a DH robot',
+      { links: [{ ...link, xyz: [0, 0, 1] }] },
+      /^links\[0\]\.xyz: is for "convention": "urdf"/,
+    ],
+    [
+      'DH fields in a urdf robot',
+      { convention: 'urdf', links: [{ ...link, alpha: 'pi/2' }] },
+      /^links\[0\]\.alpha: is a DH parameter; a "urdf" link gives xyz, rpy and axis/,
+    ],
+    [
+      'a urdf axis that is not a unit vector',
+      { convention: 'urdf', links: [{ ...link, axis: [0, 2, 0] }] },
+      /^links\[0\]\.axis: must be a unit vector \(its length is 2\)/,
+    ],
+    [
+      'a urdf rpy of two numbers',
+      { convention: 'urdf', links: [{ ...link, rpy: [0, 1] }] },
+      /^links\[0\]\.rpy: must be an array of 3 expressions/,
     ],
     [
       'bad inertia frame',

@@ -5,6 +5,7 @@ import {
   addLink,
   cellErrors,
   docSymbols,
+  linkFields,
   moveLink,
   removeLink,
   setLinkField,
@@ -33,6 +34,26 @@ describe('form model', () => {
       }
     });
   }
+
+  it('the urdf convention: its own columns, and switching keeps what was typed in either', () => {
+    const doc = toRobotDoc(load('planar-2r.json'));
+    setLinkField(doc.links[0]!, 'a', 'L9');
+    doc.convention = 'urdf';
+    setLinkField(doc.links[0]!, 'xyz[2]', 'h1');
+    setLinkField(doc.links[1]!, 'axis[0]', '2');
+    const json = toJson(doc) as { links: Record<string, unknown>[] };
+    expect(json.links[0]).toHaveProperty('xyz', ['0', '0', 'h1']);
+    expect(json.links[0]).not.toHaveProperty('a');
+    expect(docSymbols(doc)).toContain('h1');
+    expect(docSymbols(doc)).not.toContain('L9');
+    expect(cellErrors(doc).get('links[1].axis')).toMatch(/unit vector/);
+    doc.convention = 'standard';
+    const back = toJson(doc) as { links: Record<string, unknown>[] };
+    expect(back.links[0]).toHaveProperty('a', 'L9');
+    expect(back.links[0]).not.toHaveProperty('xyz');
+    expect(docSymbols(doc)).toContain('L9');
+    expect(linkFields('urdf').map(([f]) => f)).toContain('rpy[2]');
+  });
 
   it('adds, removes and reorders links', () => {
     const doc = toRobotDoc(load('planar-3r.json'));
