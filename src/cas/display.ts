@@ -105,7 +105,8 @@ export function toText(d: DExpr, style: NameStyle = DEFAULT_STYLE): string {
       case 'mul': {
         const parts = e.factors.map((f) => (f.t === 'add' ? `(${go(f)})` : go(f)));
         const a = e.c.abs();
-        if (!a.isOne()) parts.unshift(numberText(a, style));
+        const k = numberText(a, style); // a measured 1.0000000000000002 prints as 1 too
+        if (k !== '1') parts.unshift(k);
         return (e.c.sign() < 0 ? '-' : '') + parts.join('*');
       }
     }
@@ -135,7 +136,8 @@ export function toLatex(d: DExpr, style: NameStyle = DEFAULT_STYLE): string {
       case 'mul': {
         const parts = e.factors.map((f) => (f.t === 'add' ? parenthesized(go(f)) : go(f)));
         const a = e.c.abs();
-        if (!a.isOne()) parts.unshift(rationalLatex(a));
+        const k = rationalLatex(a);
+        if (k !== '1') parts.unshift(k);
         return (e.c.sign() < 0 ? '-' : '') + parts.join(' ');
       }
     }
