@@ -8,8 +8,10 @@
  *   npm run bench -- --case X   one case, as JSON (used by the parent)
  */
 import { execFileSync } from 'node:child_process';
-import { readFileSync } from 'node:fs';
+import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
 import { join } from 'node:path';
+import * as cli from '../src/cli/main';
 import { fileURLToPath } from 'node:url';
 import { derive, derivationSize, type Method } from '../src/dynamics/derive';
 import { buildReport } from '../src/dynamics/report';
@@ -129,6 +131,39 @@ function runCase(c: Case) {
   };
 }
 
+/** The robots of the whole-command table: example files, and generated generic arms. */
+const COMMAND_CASES: readonly { id: string; label: string; targetMs?: number }[] = [
+  { id: 'puma560-symbolic.json', label: 'PUMA 560, fully symbolic', targetMs: 250 },
+  { id: 'panda7-symbolic.json', label: '7 joints, fully symbolic', targetMs: 1000 },
+  { id: 'ur5.json', label: 'UR5 from its URDF', targetMs: 300 },
+  { id: 'ur5-urdf-joints.json', label: 'UR5, URDF joints (--convention urdf)', targetMs: 300 },
+  { id: 'panda.json', label: 'Franka Panda from its URDF', targetMs: 1000 },
+  { id: 'generic:6', label: 'numeric 6R, generic twists and offsets', targetMs: 300 },
+  { id: 'generic:7', label: 'numeric 7R, generic twists and offsets', targetMs: 1000 },
+];
+
+/**
+ * `dynagen derive FILE --format json` in a fresh process, timed from the call to the last
+ * byte written (what the user waits for after Node's start-up): derivation, factoring for
+ * display, LaTeX and JSON. Also the printed size.
+ */
+function runCommand(id: string) {
+  const { run } = cli;
+  let path = join(examples, id);
+  if (id.startsWith('generic:')) {
+    path = join(mkdtempSync(join(tmpdir(), 'dynagen-bench-')), 'arm.json');
+    writeFileSync(path, JSON.stringify(numericGeneric(Number(id.slice(8)))));
+  }
+  let chars = 0;
+  let err = '';
+  const t = performance.now();
+  const status = run(['derive', path, '--format', 'json'], {
+    out: (x) => (chars += x.length),
+    err: (x) => (err += x),
+  });
+  return { ms: performance.now() - t, chars, status, err: err.trim() };
+}
+
 function runForward(file = 'puma560.json') {
   const model = load(file);
   const d = derive(model);
@@ -207,15 +242,17 @@ if (ci >= 0) {
   const out =
     id === 'forward'
       ? runForward()
-      : id === 'simstart'
-        ? runSimStart()
-        : id === 'forward7'
-          ? runForward('panda7-symbolic.json')
-          : id?.startsWith('identify:')
-            ? identifyCase(examples, id.slice('identify:'.length))
-            : id === 'fit'
-              ? fitCase(examples)
-              : runCase(CASES.find((c) => c.id === id)!);
+      : id?.startsWith('command:')
+        ? runCommand(id.slice('command:'.length))
+        : id === 'simstart'
+          ? runSimStart()
+          : id === 'forward7'
+            ? runForward('panda7-symbolic.json')
+            : id?.startsWith('identify:')
+              ? identifyCase(examples, id.slice('identify:'.length))
+              : id === 'fit'
+                ? fitCase(examples)
+                : runCase(CASES.find((c) => c.id === id)!);
   process.stdout.write(JSON.stringify(out));
 } else {
   const self = fileURLToPath(import.meta.url);
@@ -279,6 +316,25 @@ if (ci >= 0) {
     console.log(
       r.map((x, k) => (k === 0 ? x.padEnd(widths[k]!) : x.padStart(widths[k]!))).join('  '),
     );
+  console.log('');
+  console.log(
+    'the whole command after start-up: dynagen derive FILE --format json (derivation, factoring, text, LaTeX, JSON; fresh process, first run)',
+  );
+  for (const c of COMMAND_CASES) {
+    const r = child(`command:${c.id}`) as {
+      ms: number;
+      chars: number;
+      status: number;
+      err: string;
+    };
+    const what =
+      r.status === 0
+        ? `${(r.ms / 1000).toFixed(2)} s, ${r.chars.toLocaleString('en')} characters`
+        : `exit ${r.status} after ${(r.ms / 1000).toFixed(2)} s: ${r.err.slice(0, 90)}…`;
+    const verdict =
+      c.targetMs === undefined ? '' : r.status === 0 && r.ms <= c.targetMs ? 'meets' : 'MISSES';
+    console.log(`  ${c.label.padEnd(40)} ${what}  (target <= ${c.targetMs} ms: ${verdict})`);
+  }
   console.log('');
   const f = child('forward');
   console.log(

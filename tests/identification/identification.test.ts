@@ -47,9 +47,11 @@ const EX = join(__dirname, '..', '..', 'examples');
 const load = (f: string) => parseRobotOrThrow(JSON.parse(readFileSync(join(EX, f), 'utf8')));
 
 const CASES: { id: string; robot: RobotModel; friction: boolean }[] = [
+  // every example in DH frames (a urdf-convention robot is refused: tested below)
   ...readdirSync(EX)
     .filter((f) => f.endsWith('.json'))
-    .map((f) => ({ id: f, robot: load(f), friction: f === 'scara.json' })),
+    .map((f) => ({ id: f, robot: load(f), friction: f === 'scara.json' }))
+    .filter((c) => c.robot.convention !== 'urdf'),
   ...Array.from({ length: 8 }, (_, k) => {
     const n = 2 + (k % 4);
     return {
@@ -80,6 +82,14 @@ const randomStates = (n: number, count: number, seed: number) => {
     qdd: Array.from({ length: n }, u),
   }));
 };
+
+describe('identification of a urdf-convention robot', () => {
+  it('is refused with a message naming the way out', () => {
+    expect(() => identificationModel(load('ur5-urdf-joints.json'))).toThrow(
+      /identification works in DH frames.*dynagen import ROBOT.urdf/,
+    );
+  });
+});
 
 describe.each(CASES)('identification: $id', ({ robot, friction }) => {
   const idm = identificationModel(robot, { friction });
