@@ -62,7 +62,7 @@ export function identificationModel(
       {
         path: 'convention',
         message:
-          'identification works in DH frames (Khalil\'s): convert the robot with dynagen import ROBOT.urdf, which writes modified DH',
+          "identification works in DH frames (Khalil's): convert the robot with dynagen import ROBOT.urdf, which writes modified DH",
       },
     ]);
   const friction =
