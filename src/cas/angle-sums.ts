@@ -18,7 +18,16 @@ interface Angle {
 
 const MAX_ROUNDS = 8;
 
+/** angleOf by variable index (null: not an angle); variables never change once made. */
+const angles: (Angle | null | undefined)[] = [];
+
 function angleOf(index: number): Angle | undefined {
+  let a = angles[index];
+  if (a === undefined) angles[index] = a = angleOfVar(index) ?? null;
+  return a ?? undefined;
+}
+
+function angleOfVar(index: number): Angle | undefined {
   const v = varInfo(index);
   if (v.kind !== 'sin' && v.kind !== 'cos') return undefined;
   let joints: readonly number[] | undefined;

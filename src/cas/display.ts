@@ -87,10 +87,31 @@ function signedSum(terms: readonly DExpr[], go: (e: DExpr) => string): string {
     .join('');
 }
 
+/**
+ * Printed sums and products by node, per style: factored coefficients are shared DExpr
+ * nodes (factor.ts finds each once), and recur in D, the Christoffel symbols, C and the
+ * equations, so each is printed once. Weak maps: they go with the nodes.
+ */
+type PrintMemo = WeakMap<NameStyle, WeakMap<DExpr, string>>;
+const textMemo: PrintMemo = new WeakMap();
+const latexMemo: PrintMemo = new WeakMap();
+
+function memoized(memo: PrintMemo, style: NameStyle, print: (e: DExpr) => string) {
+  let m = memo.get(style);
+  if (!m) memo.set(style, (m = new WeakMap()));
+  const cache = m;
+  return (e: DExpr): string => {
+    if (e.t === 'num' || e.t === 'var') return print(e);
+    let s = cache.get(e);
+    if (s === undefined) cache.set(e, (s = print(e)));
+    return s;
+  };
+}
+
 /** Plain text, parseable by nerdamer and by most CAS: `2*m2*a2*C2 - Ixx3*S2^2`. */
 export function toText(d: DExpr, style: NameStyle = DEFAULT_STYLE): string {
   const printers = makePrinters(style);
-  const go = (e: DExpr): string => {
+  const go = memoized(textMemo, style, (e: DExpr): string => {
     switch (e.t) {
       case 'num':
         return numberText(e.r, style);
@@ -110,7 +131,7 @@ export function toText(d: DExpr, style: NameStyle = DEFAULT_STYLE): string {
         return (e.c.sign() < 0 ? '-' : '') + parts.join('*');
       }
     }
-  };
+  });
   return go(d);
 }
 
@@ -121,7 +142,7 @@ function numberText(r: Coef, style: NameStyle): string {
 /** LaTeX for KaTeX: `2 m_{2} a_{2} C_{2} - I_{xx3} S_{2}^{2}`. */
 export function toLatex(d: DExpr, style: NameStyle = DEFAULT_STYLE): string {
   const printers = makePrinters(style);
-  const go = (e: DExpr): string => {
+  const go = memoized(latexMemo, style, (e: DExpr): string => {
     switch (e.t) {
       case 'num':
         return rationalLatex(e.r);
@@ -141,7 +162,7 @@ export function toLatex(d: DExpr, style: NameStyle = DEFAULT_STYLE): string {
         return (e.c.sign() < 0 ? '-' : '') + parts.join(' ');
       }
     }
-  };
+  });
   return go(d);
 }
 

@@ -15,7 +15,7 @@ import { compareLex, compareMonomialsForDisplay } from './order';
 import { Poly, type Terms } from './poly';
 import { shorterTrigForm } from './trig-forms';
 import { compactAngleSums } from './angle-sums';
-import { varInfo } from './variables';
+import { MAX_VARIABLES, varInfo } from './variables';
 
 /** Polynomials with more terms than this are grouped, but not searched for factors. */
 const MAX_TERMS_TO_FACTOR = 200;
@@ -25,12 +25,40 @@ export function factorForDisplay(p: Poly): DExpr {
   return factorRec(shorterTrigForm(compactAngleSums(p)), 0);
 }
 
+/**
+ * The factored forms already found, by polynomial and depth. The search tries a binomial
+ * split and a kinematic grouping at every level, so the same sub-polynomials come back
+ * again and again (the symbolic PUMA's 130 entries made 37,601 calls on 586 distinct
+ * polynomials): each is factored once. Keys are the polynomial's terms in a canonical
+ * order; variable indices are fixed for the process, so keys stay valid. Emptied when
+ * large, so memory stays bounded.
+ */
+const memo = new Map<string, DExpr>();
+const MEMO_LIMIT = 20_000;
+
+function memoKey(p: Poly, depth: number): string {
+  const parts: string[] = [];
+  for (const [m, c] of p.terms) parts.push(`${m}\u0000${c.toString()}`);
+  parts.sort();
+  return `${Math.min(depth, MAX_DEPTH)}\u0001${parts.join('\u0001')}`;
+}
+
 function factorRec(p: Poly, depth: number): DExpr {
   if (p.isZero()) return num(Rational.ZERO);
   if (p.size === 1) {
     const [m, c] = [...p.terms][0]!;
     return monomialExpr(c, m);
   }
+  const key = memoKey(p, depth);
+  const known = memo.get(key);
+  if (known) return known;
+  const found = factorFresh(p, depth);
+  if (memo.size >= MEMO_LIMIT) memo.clear();
+  memo.set(key, found);
+  return found;
+}
+
+function factorFresh(p: Poly, depth: number): DExpr {
   const { content, common, rest } = splitContent(p);
   const head = monomialExpr(content, common);
   const inner = depth >= MAX_DEPTH ? expanded(rest) : factorPrimitive(rest, depth);
@@ -136,10 +164,18 @@ function factorPrimitive(q: Poly, depth: number): DExpr {
   return best ?? expanded(q);
 }
 
+/** By variable index: 0 not yet known, 1 not kinematic, 2 a joint's sine or cosine. */
+const kinematicFlag = new Uint8Array(MAX_VARIABLES);
+
 /** Joint sines and cosines: the parts terms are collected by. */
 function isKinematic(index: number): boolean {
-  const v = varInfo(index);
-  return v.joint !== undefined && (v.kind === 'sin' || v.kind === 'cos');
+  let f = kinematicFlag[index]!;
+  if (f === 0) {
+    const v = varInfo(index);
+    f = v.joint !== undefined && (v.kind === 'sin' || v.kind === 'cos') ? 2 : 1;
+    kinematicFlag[index] = f;
+  }
+  return f === 2;
 }
 
 /** Σ_k (factored coefficient_k) · trigonometric monomial_k, when that groups anything. */

@@ -42,6 +42,10 @@ export function shorterTrigForm(p: Poly): Poly {
   for (const index of p.variables()) {
     const v = varInfo(index);
     if (v.kind !== 'cos' || v.partner === undefined) continue;
+    // without a cos² there is nothing to mirror
+    let squared = false;
+    for (const m of best.terms.keys()) if (exponentOf(m, index) >= 2) squared = true;
+    if (!squared) continue;
     const alt = mirrorForm(best, index);
     if (alt.size < best.size) best = alt;
   }
