@@ -8,7 +8,7 @@
 import { Rational, type Coef } from './rational';
 import { divides, monomialOf, multiplyMonomials, quotient, type Monomial } from './monomial';
 import { Poly, type Terms } from './poly';
-import { angleSumPair, findVar, varInfo } from './variables';
+import { angleSumPair, findVar, trigPair, varInfo } from './variables';
 
 interface Angle {
   readonly joints: readonly number[];
@@ -47,8 +47,93 @@ function sumPair(a: Angle, b: Angle): Angle {
 const mono = (...ix: number[]) =>
   ix.reduce<Monomial>((m, i) => multiplyMonomials(m, monomialOf(i)), '');
 
+/**
+ * The joints of a chain's absolute angle (variables.ts absoluteAnglePair), or [j] for a
+ * plain joint angle q_j (no offset), which may begin a chain; else undefined.
+ */
+function absoluteJoints(index: number): readonly number[] | undefined {
+  const v = varInfo(index);
+  if (v.kind !== 'sin' && v.kind !== 'cos') return undefined;
+  if (v.absolute) return v.absolute;
+  if (v.joint !== undefined && v.arg === undefined && !v.angleSum && !/\+/.test(v.name))
+    return [v.joint];
+  return undefined;
+}
+
+/** The display pair of the relative angle q_f + … + q_k (a joint's own pair when f = k). */
+function relativePair(joints: readonly number[]): { sin: number; cos: number } {
+  if (joints.length === 1) {
+    const p = trigPair(`q${joints[0]}`, { joint: joints[0]! });
+    return { sin: p.sin.index, cos: p.cos.index };
+  }
+  const p = angleSumPair(joints);
+  return { sin: p.sin.index, cos: p.cos.index };
+}
+
+/**
+ * Differences of a chain's absolute angles back to relative ones, for display (the
+ * canonical form of a chain of parallel axes is in φ_k = q_a + … + q_k, robot-polys.ts):
+ *   c·M·C_A·C_B + c·M·S_A·S_B → c·M·C_D,   c·M·S_B·C_A − c·M·C_B·S_A → c·M·S_D,
+ * for A = q_a + … + q_j, B = q_a + … + q_k (j < k) and D = q_{j+1} + … + q_k: so the planar
+ * arm's D_11 shows cos q_2, as in the textbooks, not C_1 C_12 + S_1 S_12.
+ */
+export function compactDifferences(p: Poly): Poly {
+  const vars = new Map<string, { joints: readonly number[]; sin: number; cos: number }>();
+  for (const index of p.variables()) {
+    const joints = absoluteJoints(index);
+    const v = varInfo(index);
+    if (!joints || v.partner === undefined) continue;
+    const [sin, cos] = v.kind === 'sin' ? [index, v.partner] : [v.partner, index];
+    vars.set(joints.join(','), { joints, sin, cos });
+  }
+  const list = [...vars.values()];
+  const pairs: [(typeof list)[number], (typeof list)[number]][] = [];
+  for (const a of list)
+    for (const b of list)
+      if (
+        b.joints.length > a.joints.length &&
+        b.joints[0] === a.joints[0] &&
+        b.joints[a.joints.length - 1] === a.joints[a.joints.length - 1]
+      )
+        pairs.push([a, b]);
+  if (pairs.length === 0) return p;
+  const terms: Terms = new Map(p.terms);
+  for (const [a, b] of pairs) {
+    const d = relativePair(b.joints.slice(a.joints.length));
+    const cc = mono(a.cos, b.cos);
+    const ss = mono(a.sin, b.sin);
+    const ca_sb = mono(a.cos, b.sin);
+    const sa_cb = mono(a.sin, b.cos);
+    for (const [m, c] of [...terms]) {
+      if (!terms.has(m)) continue;
+      if (divides(cc, m)) {
+        const rest = quotient(m, cc);
+        const partner = multiplyMonomials(rest, ss);
+        const pc = terms.get(partner);
+        if (pc && pc.equals(c) && partner !== m) {
+          terms.delete(m);
+          terms.delete(partner);
+          add(terms, multiplyMonomials(rest, monomialOf(d.cos)), c);
+          continue;
+        }
+      }
+      if (divides(ca_sb, m)) {
+        const rest = quotient(m, ca_sb);
+        const partner = multiplyMonomials(rest, sa_cb);
+        const pc = terms.get(partner);
+        if (pc && pc.equals(c.neg()) && partner !== m) {
+          terms.delete(m);
+          terms.delete(partner);
+          add(terms, multiplyMonomials(rest, monomialOf(d.sin)), c);
+        }
+      }
+    }
+  }
+  return Poly.fromCanonicalTerms(terms);
+}
+
 export function compactAngleSums(p: Poly): Poly {
-  let terms: Terms = new Map(p.terms);
+  let terms: Terms = new Map(compactDifferences(p).terms);
   for (let round = 0; round < MAX_ROUNDS; round++) {
     const angles = new Map<string, Angle>();
     for (const m of terms.keys()) {
@@ -111,14 +196,36 @@ function add(terms: Terms, m: Monomial, c: Coef): void {
   else terms.set(m, s);
 }
 
-/** Rewrites every angle-sum variable back into its joints' sines and cosines (canonical). */
-export function expandAngleSums(p: Poly): Poly {
+/**
+ * Rewrites every angle-sum variable back into its joints' sines and cosines (canonical).
+ * With `canonical` (the variables of the canonical form it came from), a relative angle
+ * of a chain of parallel axes whose own variables are not canonical goes back to the
+ * chain's absolute angles: cos D = C_A C_B + S_A S_B, sin D = S_B C_A − C_B S_A.
+ */
+export function expandAngleSums(p: Poly, canonical?: ReadonlySet<number>): Poly {
   let out = Poly.fromTerms(p.terms);
+  const done = new Set<number>();
   for (;;) {
-    const index = [...out.variables()].find((i) => varInfo(i).angleSum);
+    const index = [...out.variables()].find((i) => {
+      if (done.has(i)) return false;
+      const v = varInfo(i);
+      return (
+        v.angleSum !== undefined ||
+        (canonical !== undefined && !canonical.has(i) && absoluteJoints(i)?.length === 1)
+      );
+    });
     if (index === undefined) return out;
     const v = varInfo(index);
-    const joints = v.angleSum!;
+    const joints = v.angleSum ?? [v.joint!];
+    const difference = canonical && chainDifference(joints, canonical);
+    if (difference) {
+      out = out.substitute(index, v.kind === 'cos' ? difference.cos : difference.sin);
+      continue;
+    }
+    if (!v.angleSum) {
+      done.add(index);
+      continue;
+    }
     let c = Poly.ONE;
     let s = Poly.ZERO;
     for (const j of joints) {
@@ -128,4 +235,29 @@ export function expandAngleSums(p: Poly): Poly {
     }
     out = out.substitute(index, v.kind === 'cos' ? c : s);
   }
+}
+
+/** cos and sin of q_f + … + q_k as C_A C_B + S_A S_B, S_B C_A − C_B S_A over canonical φ's. */
+function chainDifference(
+  joints: readonly number[],
+  canonical: ReadonlySet<number>,
+): { cos: Poly; sin: Poly } | undefined {
+  const f = joints[0]!;
+  const k = joints[joints.length - 1]!;
+  const pair = (js: number[]) => {
+    const name = js.length === 1 ? `q${js[0]}` : js.map((j) => `q${j}`).join('+');
+    const s = findVar(`sin(${name})`);
+    const c = findVar(`cos(${name})`);
+    return s && c && canonical.has(s.index) && canonical.has(c.index)
+      ? { s: Poly.variable(s), c: Poly.variable(c) }
+      : undefined;
+  };
+  const range = (from: number, to: number) =>
+    Array.from({ length: to - from + 1 }, (_, i) => from + i);
+  for (let a = f - 1; a >= 1; a--) {
+    const A = pair(range(a, f - 1));
+    const B = pair(range(a, k));
+    if (A && B) return { cos: A.c.mul(B.c).add(A.s.mul(B.s)), sin: B.s.mul(A.c).sub(B.c.mul(A.s)) };
+  }
+  return undefined;
 }

@@ -92,11 +92,12 @@ export function varText(index: number, style: NameStyle, printers: Printers): st
   switch (v.kind) {
     case 'sin':
     case 'cos':
-      if (v.angleSum) {
-        const short = style.trig === 'short' && v.angleSum.every((j) => j < 10);
+      if (v.angleSum ?? v.absolute) {
+        const joints = (v.angleSum ?? v.absolute)!;
+        const short = style.trig === 'short' && joints.every((j) => j < 10);
         return short
-          ? `${v.kind === 'sin' ? 'S' : 'C'}${v.angleSum.join('')}`
-          : `${v.kind}(${v.angleSum.map((j) => `q${j}`).join(' + ')})`;
+          ? `${v.kind === 'sin' ? 'S' : 'C'}${joints.join('')}`
+          : `${v.kind}(${joints.map((j) => `q${j}`).join(' + ')})`;
       }
       if (v.joint !== undefined) {
         if (v.arg)
@@ -120,11 +121,12 @@ export function varLatex(index: number, style: NameStyle, printers: Printers): s
   switch (v.kind) {
     case 'sin':
     case 'cos':
-      if (v.angleSum) {
-        const short = style.trig === 'short' && v.angleSum.every((j) => j < 10);
+      if (v.angleSum ?? v.absolute) {
+        const joints = (v.angleSum ?? v.absolute)!;
+        const short = style.trig === 'short' && joints.every((j) => j < 10);
         return short
-          ? `${v.kind === 'sin' ? 'S' : 'C'}_{${v.angleSum.join('')}}`
-          : `\\${v.kind}\\left(${v.angleSum.map((j) => `q_{${j}}`).join(' + ')}\\right)`;
+          ? `${v.kind === 'sin' ? 'S' : 'C'}_{${joints.join('')}}`
+          : `\\${v.kind}\\left(${joints.map((j) => `q_{${j}}`).join(' + ')}\\right)`;
       }
       if (v.joint !== undefined) {
         if (v.arg)

@@ -41,6 +41,12 @@ export interface VarInfo {
    * textbooks), made by compaction for showing; never part of a canonical Poly.
    */
   readonly angleSum?: readonly number[];
+  /**
+   * An absolute angle of a chain of parallel axes, φ_k = q_a + … + q_k (1-based joints
+   * a … k), as the canonical variables sin φ_k, cos φ_k of joint k (dynamics/robot-polys.ts
+   * parallelGroups): printed as the angle sums are.
+   */
+  readonly absolute?: readonly number[];
 }
 
 export const MAX_VARIABLES = 4096;
@@ -119,6 +125,22 @@ export function trigPair(
 ): { sin: VarInfo; cos: VarInfo } {
   const sin = intern({ name: `sin(${argName})`, kind: 'sin', joint: opts.joint, arg: opts.arg });
   const cos = intern({ name: `cos(${argName})`, kind: 'cos', joint: opts.joint, arg: opts.arg });
+  sin.partner = cos.index;
+  cos.partner = sin.index;
+  isSine[sin.index] = 1;
+  return { sin, cos };
+}
+
+/**
+ * The canonical pair sin φ, cos φ of the absolute angle φ = q_a + … + q_k of a chain of
+ * parallel axes (joints a … k), bound to joint k. Named `sin(q2+q3)`, without the spaces
+ * of the display-only angle sums, so the two kinds never meet.
+ */
+export function absoluteAnglePair(joints: readonly number[]): { sin: VarInfo; cos: VarInfo } {
+  const name = joints.map((j) => `q${j}`).join('+');
+  const joint = joints[joints.length - 1]!;
+  const sin = intern({ name: `sin(${name})`, kind: 'sin', joint, absolute: joints });
+  const cos = intern({ name: `cos(${name})`, kind: 'cos', joint, absolute: joints });
   sin.partner = cos.index;
   cos.partner = sin.index;
   isSine[sin.index] = 1;

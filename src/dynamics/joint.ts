@@ -6,6 +6,7 @@
 import { Poly } from '../cas/poly';
 import { offsetAngleText } from '../cas/names';
 import {
+  absoluteAnglePair,
   accelerationVar,
   jointVar,
   trigPair,
@@ -40,6 +41,8 @@ export interface JointSymbols {
     readonly qd: number;
     readonly qdd: number;
     readonly sgn: number;
+    /** an absolute angle φ = Σ q_j + θ0_j over these joints (0-based), for sin and cos */
+    readonly sum?: readonly number[];
   };
   /**
    * A revolute joint whose DH θ has a constant part θ0 that is not a multiple of π/2 uses
@@ -57,6 +60,8 @@ export function jointSymbols(
   joint: number,
   type: JointType,
   offset?: { poly: Poly; text: string },
+  /** revolute joints a … joint of a chain of parallel axes: the variables are sin φ, cos φ */
+  absolute?: readonly number[],
 ): JointSymbols {
   const qdVar = velocityVar(joint);
   const qddVar = accelerationVar(joint);
@@ -66,9 +71,11 @@ export function jointSymbols(
   const sgn = Poly.variable(sgnVar);
   const dVelocityRules = new Map([[qdVar.index, Poly.ONE]]);
   if (type === 'R') {
-    const { sin, cos } = offset
-      ? trigPair(offsetAngleText(`q${joint}`, offset.text), { joint, arg: offset.poly })
-      : trigPair(`q${joint}`, { joint });
+    const { sin, cos } = absolute
+      ? absoluteAnglePair(absolute)
+      : offset
+        ? trigPair(offsetAngleText(`q${joint}`, offset.text), { joint, arg: offset.poly })
+        : trigPair(`q${joint}`, { joint });
     const s = Poly.variable(sin);
     const c = Poly.variable(cos);
     return {
@@ -91,6 +98,7 @@ export function jointSymbols(
         qd: qdVar.index,
         qdd: qddVar.index,
         sgn: sgnVar.index,
+        ...(absolute ? { sum: absolute.map((j) => j - 1) } : {}),
       },
       ...(offset ? { offset: offset.poly } : {}),
     };

@@ -126,14 +126,18 @@ export function dhTransform(
  */
 export function robotPolys(model: RobotModel, arithmetic: Arithmetic = 'exact'): RobotPolys {
   const errors: ConfigError[] = [];
+  const groups = parallelGroups(model);
+  let previous: JointSymbols | undefined;
   const links = model.links.map((l, i): LinkPolys => {
     const path = `links[${i}]`;
     const cv = (field: string, prm: Param) => convert(`${path}.${field}`, prm, errors, arithmetic);
     const ca = (field: string, prm: Param) =>
       convertAngle(`${path}.${field}`, prm, errors, arithmetic);
+    const start = groups[i];
     const { joint, A, axis } = l.origin
       ? urdfJoint(i + 1, l.type, l.origin, cv, ca)
-      : dhJoint(i + 1, model.convention, l, cv, ca, arithmetic);
+      : dhJoint(i + 1, model.convention, l, cv, ca, arithmetic, start, previous);
+    previous = joint;
     const mass = convert(`${path}.mass`, l.mass, errors, arithmetic);
     const com = l.com.map((c, k) =>
       convert(`${path}.com[${k}]`, c, errors, arithmetic),
@@ -174,7 +178,79 @@ export function robotPolys(model: RobotModel, arithmetic: Arithmetic = 'exact'):
     convert(`gravity[${k}]`, g, errors, arithmetic),
   ) as unknown as Vec3;
   if (errors.length > 0) throw new RobotConfigError(errors);
-  return { model, n: links.length, links, gravity };
+  return { model, n: links.length, links: withChainRule(links, groups), gravity };
+}
+
+/**
+ * Chains of parallel revolute axes (Part 3 of the real-robots issue): for joint i, the
+ * first joint a < i of the chain it continues, or undefined. Joint i continues the chain of
+ * joint i − 1 when both are revolute, the twist between their axes is exactly 0 (standard
+ * DH: α of row i − 1; modified: α of row i) and θ of joint i has no constant part; the
+ * chain's first joint may have quarter turns in θ, no other offset.
+ *
+ * In such a chain each joint k > a takes the absolute angle φ_k = φ_{k−1} + q_k (φ_a the
+ * first joint's own angle) as its variables sin φ_k, cos φ_k, and its DH rotation uses
+ * q_k = φ_k − φ_{k−1}: cos q_k = c_k c_{k−1} + s_k s_{k−1}, sin q_k = s_k c_{k−1} − c_k s_{k−1}.
+ * Expanded in relative angles, cos(q_2 + … + q_12) alone has 2¹⁰ terms; in absolute angles
+ * each link's orientation is one pair. The φ_k are independent functions of q, so the
+ * canonical form stays unique and equality structural; ∂/∂q_j acts on every φ_k with
+ * a ≤ j ≤ k (withChainRule).
+ */
+export function parallelGroups(model: RobotModel): (number | undefined)[] {
+  const out: (number | undefined)[] = [];
+  if (model.convention === 'urdf') return model.links.map(() => undefined);
+  const exactly = (p: Param, value: 0 | 1) => {
+    try {
+      const c = toPoly(p.expr).constantValue();
+      return c !== undefined && (value === 0 ? c.isZero() : c.isOne());
+    } catch {
+      return false;
+    }
+  };
+  const zeroTwist = (p: Param) => {
+    try {
+      const t = trigOf(toPoly(p.expr));
+      return t.sin.isZero() && t.cos.constantValue()?.isOne() === true;
+    } catch {
+      return false;
+    }
+  };
+  const noRest = (p: Param) => {
+    try {
+      return splitAngle(toPoly(p.expr)).rest.isZero();
+    } catch {
+      return false;
+    }
+  };
+  model.links.forEach((l, i) => {
+    const prev = model.links[i - 1];
+    const twist = model.convention === 'standard' ? prev?.alpha : l.alpha;
+    const continues =
+      prev !== undefined &&
+      prev.type === 'R' &&
+      l.type === 'R' &&
+      zeroTwist(twist!) &&
+      exactly(l.theta, 0) &&
+      (out[i - 1] !== undefined || noRest(prev.theta));
+    out.push(continues ? (out[i - 1] ?? i - 1) : undefined);
+  });
+  return out;
+}
+
+/** Each joint's ∂/∂q_j also acts on the absolute angles φ_k (k > j) of its chain. */
+function withChainRule(links: LinkPolys[], groups: readonly (number | undefined)[]): LinkPolys[] {
+  return links.map((link, j) => {
+    const start = groups[j] ?? j;
+    const extra: [number, Poly][] = [];
+    for (let k = j + 1; k < links.length && groups[k] === start; k++) {
+      const t = links[k]!.joint.trig!;
+      const [s] = t.sin.variables();
+      const [c] = t.cos.variables();
+      extra.push([s!, t.cos], [c!, t.sin.neg()]);
+    }
+    if (extra.length === 0) return link;
+    return { ...link, joint: { ...link.joint, dRules: new Map([...link.joint.dRules, ...extra]) } };
+  });
 }
 
 type Convert = (field: string, p: Param) => Poly;
@@ -194,10 +270,20 @@ function dhJoint(
   cv: Convert,
   ca: ConvertAngle,
   arithmetic: Arithmetic,
+  /** the first joint (0-based) of the chain of parallel axes this joint continues */
+  start?: number,
+  previous?: JointSymbols,
 ): JointPolys {
   let joint: JointSymbols;
   let th: Trig;
-  if (l.type === 'R') {
+  if (start !== undefined && previous?.trig) {
+    // q = φ − φ_prev (parallelGroups)
+    const joints = Array.from({ length: number - start }, (_, k) => start + 1 + k);
+    joint = jointSymbols(number, 'R', undefined, joints);
+    const { cos: c, sin: s } = joint.trig!;
+    const { cos: cp, sin: sp } = previous.trig;
+    th = { cos: c.mul(cp).add(s.mul(sp)), sin: s.mul(cp).sub(c.mul(sp)) };
+  } else if (l.type === 'R') {
     // θ = q_i + k·π/2 + θ0: the quarter turns exactly, θ0 folded into the joint's variables.
     const split = splitAngle(cv('theta', l.theta), arithmetic);
     joint = jointSymbols(

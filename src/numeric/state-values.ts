@@ -61,7 +61,11 @@ export function setJointValues(
     const s = joints[k]!.slots;
     const q = state.q[k]!;
     if (s.sin >= 0) {
-      const th = q + offsets[k]!;
+      let th = q + offsets[k]!;
+      if (s.sum) {
+        th = 0;
+        for (const j of s.sum) th += state.q[j]! + offsets[j]!;
+      }
       values[s.sin] = Math.sin(th);
       values[s.cos] = Math.cos(th);
     } else values[s.q] = q;

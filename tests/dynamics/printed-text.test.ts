@@ -27,7 +27,12 @@ function textValues(d: Derivation, values: Float64Array, q: number[]): Record<st
   for (const [k, v] of Object.entries(d.robot.model.values)) out[k] = v;
   d.joints.forEach((j, k) => {
     const i = k + 1;
-    if (j.trig) {
+    if (j.slots.sum) {
+      // a joint of a chain of parallel axes: its variables are the absolute angle's; S_i in
+      // print is still sin q_i (no offset in a chain)
+      out[`S${i}`] = Math.sin(q[k]!);
+      out[`C${i}`] = Math.cos(q[k]!);
+    } else if (j.trig) {
       out[`S${i}`] = values[j.slots.sin]!;
       out[`C${i}`] = values[j.slots.cos]!;
     }
@@ -105,16 +110,18 @@ describe('printed text re-read by nerdamer', () => {
 });
 
 describe('factored display forms', () => {
-  it('re-expand to the canonical polynomial exactly', () => {
-    const d = derive(
-      parseRobotOrThrow(JSON.parse(readFileSync(join(EX, 'puma560-symbolic.json'), 'utf8'))),
-    );
-    const polys = [...d.D.flat(), ...d.G, ...d.christoffel[1]!.flat()];
-    for (const p of polys) {
-      const back = expandAngleSums(expandDisplay(factorForDisplay(p)));
-      expect(back.equals(p)).toBe(true);
-    }
-  });
+  for (const file of ['puma560-symbolic.json', 'planar-3r.json', 'ur5.json', 'scara.json'])
+    it(`re-expand to the canonical polynomial exactly (${file})`, () => {
+      const d = derive(parseRobotOrThrow(JSON.parse(readFileSync(join(EX, file), 'utf8'))), {
+        exact: true,
+      });
+      const polys = [...d.D.flat(), ...d.G, ...d.christoffel[1]!.flat()];
+      for (const p of polys) {
+        // chains of parallel axes print their absolute angles' differences as q_k again
+        const back = expandAngleSums(expandDisplay(factorForDisplay(p)), p.variables());
+        expect(back.equals(p)).toBe(true);
+      }
+    });
 
   it("factor the paper's coefficients as the paper does (FCTR)", () => {
     const d = derive(

@@ -32,8 +32,8 @@ describe('the term budget', () => {
       );
     }
     // a finished closed form larger than the budget says its size
-    expect(() => derive(puma, { maxTerms: 30_000 })).toThrow(
-      /have 38,331 terms, more than the budget/,
+    expect(() => derive(puma, { maxTerms: 20_000 })).toThrow(
+      /have 21,113 terms, more than the budget/,
     );
     expect(derive(puma).n).toBe(6);
   });
