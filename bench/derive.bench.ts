@@ -24,6 +24,7 @@ import { codegenCounts, codegenRates } from './codegen';
 import { fitCase, identifyCase } from './identify';
 import { measureStartup } from './startup';
 import { genericArm } from '../tests/helpers/generic-robots';
+import { planarArm } from '../tests/helpers/planar-arm';
 
 const here = fileURLToPath(new URL('.', import.meta.url));
 const examples = join(here, '..', 'examples');
@@ -140,6 +141,9 @@ const COMMAND_CASES: readonly { id: string; label: string; targetMs?: number }[]
   { id: 'panda.json', label: 'Franka Panda from its URDF', targetMs: 1000 },
   { id: 'generic:6', label: 'numeric 6R, generic twists and offsets', targetMs: 300 },
   { id: 'generic:7', label: 'numeric 7R, generic twists and offsets', targetMs: 1000 },
+  { id: 'planar:8', label: 'planar 8R, symbolic (parallel axes)' },
+  { id: 'planar:12', label: 'planar 12R, symbolic (parallel axes)', targetMs: 1000 },
+  { id: 'planar:20', label: 'planar 20R, symbolic (parallel axes)', targetMs: 5000 },
 ];
 
 /**
@@ -150,9 +154,11 @@ const COMMAND_CASES: readonly { id: string; label: string; targetMs?: number }[]
 function runCommand(id: string) {
   const { run } = cli;
   let path = join(examples, id);
-  if (id.startsWith('generic:')) {
+  if (id.startsWith('generic:') || id.startsWith('planar:')) {
+    const [kind, n] = id.split(':') as [string, string];
     path = join(mkdtempSync(join(tmpdir(), 'dynagen-bench-')), 'arm.json');
-    writeFileSync(path, JSON.stringify(numericGeneric(Number(id.slice(8)))));
+    const doc = kind === 'generic' ? numericGeneric(Number(n)) : planarArm(Number(n));
+    writeFileSync(path, JSON.stringify(doc));
   }
   let chars = 0;
   let err = '';

@@ -23,6 +23,7 @@ function file(name: string, content: string): string {
   return p;
 }
 const EX = join(__dirname, '../../examples');
+const URDF_DIR = join(__dirname, '../fixtures/urdf');
 
 describe('dynagen derive', () => {
   it('prints the equations as text', () => {
@@ -52,6 +53,64 @@ describe('dynagen derive', () => {
     expect(j.C[1]).toHaveLength(2);
     expect(j.G).toHaveLength(2);
     expect(j.tau).toHaveLength(2);
+  });
+});
+
+describe('dynagen derive: floating point, --exact, the urdf convention', () => {
+  const arm = file(
+    'measured.json',
+    JSON.stringify({
+      links: [
+        { type: 'R', a: 0.31, alpha: 0.3, mass: 1.7, com: [0.1, 0, 0] },
+        { type: 'R', a: 0.27, alpha: 0, mass: 1.1, com: [0.12, 0, 0] },
+      ],
+    }),
+  );
+  it('keeps measured numbers as doubles, or exact with --exact', () => {
+    const f = cli('derive', arm);
+    expect(f.status).toBe(0);
+    expect(f.out).not.toMatch(/sin\(0\.3\)/);
+    expect(f.out).toMatch(/0\.295520206661/); // sin 0.3 in 12 digits
+    const e = cli('derive', arm, '--exact');
+    expect(e.status).toBe(0);
+    expect(e.out).toMatch(/sin\(0\.3\)/);
+    const states = file(
+      'm-states.json',
+      JSON.stringify({ states: [{ q: [0.3, -0.4], qd: [1, 2], qdd: [0.5, -1] }] }),
+    );
+    const a = JSON.parse(cli('eval', arm, states, '--method', 'symbolic').out).results[0];
+    const b = JSON.parse(cli('eval', arm, states, '--method', 'symbolic', '--exact').out)
+      .results[0];
+    a.tau.forEach((t: number, i: number) => expect(t).toBeCloseTo(b.tau[i], 12));
+  });
+  it('import --convention urdf prints URDF joints that derive like the modified-DH import', () => {
+    const urdf = join(URDF_DIR, 'ur5_robot.urdf');
+    const r = cli('import', urdf, '--convention', 'urdf');
+    expect(r.status).toBe(0);
+    const doc = JSON.parse(r.out);
+    expect(doc.convention).toBe('urdf');
+    expect(doc.links[1]).toMatchObject({ rpy: ['0', 'pi/2', '0'], axis: [0, 1, 0] });
+    const u = file('ur5-urdf.json', r.out);
+    const m = file('ur5-dh.json', cli('import', urdf).out);
+    const states = file(
+      'ur5-states.json',
+      JSON.stringify({
+        states: [
+          {
+            q: [0.1, -0.7, 1.2, 0.3, -0.5, 0.9],
+            qd: [1, 0.5, -0.2, 0.3, 0.1, -1],
+            qdd: [0.2, 0.1, 0.3, -0.4, 0.5, 0.6],
+          },
+        ],
+      }),
+    );
+    const a = JSON.parse(cli('eval', u, states).out).results[0];
+    const b = JSON.parse(cli('eval', m, states).out).results[0];
+    a.tau.forEach((t: number, i: number) =>
+      expect(Math.abs(t - b.tau[i])).toBeLessThan(1e-9 * (1 + Math.abs(t))),
+    );
+    expect(cli('import', urdf, '--convention', 'dh').err).toMatch(/--convention/);
+    expect(cli('identify', u).err).toMatch(/identification works in DH frames/);
   });
 });
 
