@@ -17,9 +17,9 @@ describe('URDF joints in the page', () => {
     page.on('pageerror', (e) => errors.push(e.message));
     await page.goto(env.site().url);
     await page.waitForSelector('body[data-ready="true"]');
-    let gen = await derivedAfter(page, 0);
+    const gen = await derivedAfter(page, 0);
     await page.selectOption('#example', 'ur5-urdf-joints');
-    gen = await derivedAfter(page, gen);
+    await derivedAfter(page, gen);
     const heads = () => page.locator('table.dh thead th').allTextContents();
     expect(await heads()).toEqual(
       expect.arrayContaining(['x', 'y', 'z', 'roll', 'pitch', 'yaw', 'axis x', 'axis z', 'mass']),
