@@ -339,7 +339,8 @@ if (ci >= 0) {
         : `exit ${r.status} after ${(r.ms / 1000).toFixed(2)} s: ${r.err.slice(0, 90)}…`;
     const verdict =
       c.targetMs === undefined ? '' : r.status === 0 && r.ms <= c.targetMs ? 'meets' : 'MISSES';
-    console.log(`  ${c.label.padEnd(40)} ${what}  (target <= ${c.targetMs} ms: ${verdict})`);
+    const target = c.targetMs === undefined ? '' : `  (target <= ${c.targetMs} ms: ${verdict})`;
+    console.log(`  ${c.label.padEnd(40)} ${what}${target}`);
   }
   console.log('');
   const f = child('forward');
