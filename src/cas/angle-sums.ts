@@ -98,14 +98,37 @@ export function compactDifferences(p: Poly): Poly {
         pairs.push([a, b]);
   if (pairs.length === 0) return p;
   const terms: Terms = new Map(p.terms);
+  // every pattern holds C_A: the terms by the absolute cosines they hold, kept up to date
+  const cosines = new Set(list.map((x) => x.cos));
+  const byCos = new Map<number, Set<Monomial>>();
+  const index = (m: Monomial) => {
+    for (let k = 0; k < m.length; k++) {
+      const v = m.charCodeAt(k) >> 4;
+      if (!cosines.has(v)) continue;
+      let set = byCos.get(v);
+      if (!set) byCos.set(v, (set = new Set()));
+      set.add(m);
+    }
+  };
+  for (const m of terms.keys()) index(m);
+  const put = (m: Monomial, c: Coef) => {
+    add(terms, m, c);
+    index(m);
+  };
   for (const [a, b] of pairs) {
+    const candidates = byCos.get(a.cos);
+    if (!candidates) continue;
     const d = relativePair(b.joints.slice(a.joints.length));
     const cc = mono(a.cos, b.cos);
     const ss = mono(a.sin, b.sin);
     const ca_sb = mono(a.cos, b.sin);
     const sa_cb = mono(a.sin, b.cos);
-    for (const [m, c] of [...terms]) {
-      if (!terms.has(m)) continue;
+    for (const m of [...candidates]) {
+      const c = terms.get(m);
+      if (c === undefined) {
+        candidates.delete(m);
+        continue;
+      }
       if (divides(cc, m)) {
         const rest = quotient(m, cc);
         const partner = multiplyMonomials(rest, ss);
@@ -113,7 +136,7 @@ export function compactDifferences(p: Poly): Poly {
         if (pc && pc.equals(c) && partner !== m) {
           terms.delete(m);
           terms.delete(partner);
-          add(terms, multiplyMonomials(rest, monomialOf(d.cos)), c);
+          put(multiplyMonomials(rest, monomialOf(d.cos)), c);
           continue;
         }
       }
@@ -124,7 +147,7 @@ export function compactDifferences(p: Poly): Poly {
         if (pc && pc.equals(c.neg()) && partner !== m) {
           terms.delete(m);
           terms.delete(partner);
-          add(terms, multiplyMonomials(rest, monomialOf(d.sin)), c);
+          put(multiplyMonomials(rest, monomialOf(d.sin)), c);
         }
       }
     }
@@ -149,14 +172,37 @@ export function compactAngleSums(p: Poly): Poly {
       for (const b of list)
         if (b.joints[0] === a.joints[a.joints.length - 1]! + 1) pairs.push([a, b]);
     let changed = false;
+    // both patterns hold C_B: the terms by the angle cosines they hold, kept up to date
+    const cosines = new Set(pairs.map(([, b]) => b.cos));
+    const byCos = new Map<number, Set<Monomial>>();
+    const index = (m: Monomial) => {
+      for (let k = 0; k < m.length; k++) {
+        const v = m.charCodeAt(k) >> 4;
+        if (!cosines.has(v)) continue;
+        let set = byCos.get(v);
+        if (!set) byCos.set(v, (set = new Set()));
+        set.add(m);
+      }
+    };
+    for (const m of terms.keys()) index(m);
+    const put = (m: Monomial, c: Coef) => {
+      add(terms, m, c);
+      index(m);
+    };
     for (const [a, b] of pairs) {
+      const candidates = byCos.get(b.cos);
+      if (!candidates) continue;
       const sum = sumPair(a, b);
       const cc = mono(a.cos, b.cos);
       const ss = mono(a.sin, b.sin);
       const sc = mono(a.sin, b.cos);
       const cs = mono(a.cos, b.sin);
-      for (const [m, c] of [...terms]) {
-        if (!terms.has(m)) continue;
+      for (const m of [...candidates]) {
+        const c = terms.get(m);
+        if (c === undefined) {
+          candidates.delete(m);
+          continue;
+        }
         // C_A C_B · rest  with  −S_A S_B · rest
         if (divides(cc, m)) {
           const rest = quotient(m, cc);
@@ -165,7 +211,7 @@ export function compactAngleSums(p: Poly): Poly {
           if (pc && pc.equals(c.neg()) && partner !== m) {
             terms.delete(m);
             terms.delete(partner);
-            add(terms, multiplyMonomials(rest, monomialOf(sum.cos)), c);
+            put(multiplyMonomials(rest, monomialOf(sum.cos)), c);
             changed = true;
             continue;
           }
@@ -178,7 +224,7 @@ export function compactAngleSums(p: Poly): Poly {
           if (pc && pc.equals(c) && partner !== m) {
             terms.delete(m);
             terms.delete(partner);
-            add(terms, multiplyMonomials(rest, monomialOf(sum.sin)), c);
+            put(multiplyMonomials(rest, monomialOf(sum.sin)), c);
             changed = true;
           }
         }
