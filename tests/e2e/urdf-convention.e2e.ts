@@ -1,7 +1,8 @@
 /**
  * The urdf convention in the page: the UR5 as URDF joints derives, its table has the
  * URDF columns (x y z, roll pitch yaw, axis), the arm is drawn and plays, the URL carries
- * it; switching the convention switches the columns and keeps what was typed.
+ * it; identification and grouped parameters say they need DH frames; switching the
+ * convention switches the columns and keeps what was typed.
  */
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { decodeRobot, fragmentValue } from '../../src/robot/url-codec';
@@ -45,6 +46,20 @@ describe('URDF joints in the page', () => {
     await expect.poll(readouts, { timeout: 20_000 }).not.toEqual(before);
     await page.click('#sim-play');
     await page.locator('#view3d').screenshot({ path: join(SCREENSHOTS, 'ur5-urdf-joints.png') });
+
+    // identification and grouped parameters need DH frames: each panel says so
+    await page.click('#identify-panel summary');
+    await expect
+      .poll(() => page.locator('#identify-panel [role="status"]').textContent(), {
+        timeout: 30_000,
+      })
+      .toMatch(/identification works in DH frames/);
+    await page.click('#code-panel summary');
+    await page.waitForSelector('#code-panel[data-generated="c"]', { timeout: 60_000 });
+    await page.selectOption('#code-params', 'grouped');
+    await expect
+      .poll(() => page.locator('#code-panel [role="status"]').textContent(), { timeout: 30_000 })
+      .toMatch(/needs DH frames/);
 
     // switching to modified DH shows the DH columns; switching back restores the joints
     await page.selectOption('#f-convention', 'modified');
