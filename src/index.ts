@@ -5,8 +5,10 @@
  *
  *   loadRobot(document)            robot JSON (docs/robot-format.md) → RobotModel, or a
  *                                  RobotConfigError whose `errors` name each bad field
- *   derive(robot, { method })      → Derivation: T_0i, D, Christoffel symbols, C, C q̇, G, τ
- *                                  as exact canonical polynomials
+ *   derive(robot, { method, exact })
+ *                                  → Derivation: T_0i, D, Christoffel symbols, C, C q̇, G, τ
+ *                                  as canonical polynomials (measured decimals as doubles,
+ *                                  everything exact with `exact: true`)
  *   formatDerivation(d, format)    → 'text' | 'latex' (a standalone document) | 'json'
  *                                  (every entry as {text, latex}), as `dynagen derive` prints
  *   evaluate(d, state)             → {tau, M, G, Cqd} at one state, from the closed form
