@@ -78,76 +78,76 @@ function relativePair(joints: readonly number[]): { sin: number; cos: number } {
  * arm's D_11 shows cos q_2, as in the textbooks, not C_1 C_12 + S_1 S_12.
  */
 export function compactDifferences(p: Poly): Poly {
-  const vars = new Map<string, { joints: readonly number[]; sin: number; cos: number }>();
+  interface Absolute {
+    readonly joints: readonly number[];
+    readonly sin: number;
+    readonly cos: number;
+  }
+  const byVar = new Map<number, Absolute>();
   for (const index of p.variables()) {
+    if (byVar.has(index)) continue;
     const joints = absoluteJoints(index);
     const v = varInfo(index);
     if (!joints || v.partner === undefined) continue;
     const [sin, cos] = v.kind === 'sin' ? [index, v.partner] : [v.partner, index];
-    vars.set(joints.join(','), { joints, sin, cos });
+    const a = { joints, sin, cos };
+    byVar.set(sin, a).set(cos, a);
   }
-  const list = [...vars.values()];
-  const pairs: [(typeof list)[number], (typeof list)[number]][] = [];
-  for (const a of list)
-    for (const b of list)
-      if (
-        b.joints.length > a.joints.length &&
-        b.joints[0] === a.joints[0] &&
-        b.joints[a.joints.length - 1] === a.joints[a.joints.length - 1]
-      )
-        pairs.push([a, b]);
-  if (pairs.length === 0) return p;
+  if (byVar.size < 4) return p;
+  /** B extends A: the same chain, A's joints a proper prefix of B's */
+  const extendsAngle = (b: Absolute, a: Absolute) =>
+    b.joints.length > a.joints.length &&
+    b.joints[0] === a.joints[0] &&
+    b.joints[a.joints.length - 1] === a.joints[a.joints.length - 1];
   const terms: Terms = new Map(p.terms);
-  // every pattern holds C_A: the terms by the absolute cosines they hold, kept up to date
-  const cosines = new Set(list.map((x) => x.cos));
-  const byCos = new Map<number, Set<Monomial>>();
-  const index = (m: Monomial) => {
+  // each term is looked at for its own pairs of absolute factors (there are few), and a
+  // term made by a rewrite is looked at again: it may hold another pair
+  const queue = [...terms.keys()];
+  while (queue.length > 0) {
+    const m = queue.pop()!;
+    const c = terms.get(m);
+    if (c === undefined) continue;
+    const factors: Absolute[] = [];
     for (let k = 0; k < m.length; k++) {
-      const v = m.charCodeAt(k) >> 4;
-      if (!cosines.has(v)) continue;
-      let set = byCos.get(v);
-      if (!set) byCos.set(v, (set = new Set()));
-      set.add(m);
+      const a = byVar.get(m.charCodeAt(k) >> 4);
+      if (a && !factors.includes(a)) factors.push(a);
     }
-  };
-  for (const m of terms.keys()) index(m);
-  const put = (m: Monomial, c: Coef) => {
-    add(terms, m, c);
-    index(m);
-  };
-  for (const [a, b] of pairs) {
-    const candidates = byCos.get(a.cos);
-    if (!candidates) continue;
-    const d = relativePair(b.joints.slice(a.joints.length));
-    const cc = mono(a.cos, b.cos);
-    const ss = mono(a.sin, b.sin);
-    const ca_sb = mono(a.cos, b.sin);
-    const sa_cb = mono(a.sin, b.cos);
-    for (const m of [...candidates]) {
-      const c = terms.get(m);
-      if (c === undefined) {
-        candidates.delete(m);
-        continue;
-      }
-      if (divides(cc, m)) {
-        const rest = quotient(m, cc);
-        const partner = multiplyMonomials(rest, ss);
-        const pc = terms.get(partner);
-        if (pc && pc.equals(c) && partner !== m) {
-          terms.delete(m);
-          terms.delete(partner);
-          put(multiplyMonomials(rest, monomialOf(d.cos)), c);
-          continue;
+    if (factors.length < 2) continue;
+    rewrite: for (const a of factors) {
+      const ca = monomialOf(a.cos);
+      if (!divides(ca, m)) continue;
+      for (const b of factors) {
+        if (!extendsAngle(b, a)) continue;
+        const d = relativePair(b.joints.slice(a.joints.length));
+        // C_A C_B + S_A S_B → C_D
+        const cc = mono(a.cos, b.cos);
+        if (divides(cc, m)) {
+          const rest = quotient(m, cc);
+          const partner = multiplyMonomials(rest, mono(a.sin, b.sin));
+          const pc = terms.get(partner);
+          if (pc && pc.equals(c) && partner !== m) {
+            terms.delete(m);
+            terms.delete(partner);
+            const made = multiplyMonomials(rest, monomialOf(d.cos));
+            add(terms, made, c);
+            queue.push(made);
+            break rewrite;
+          }
         }
-      }
-      if (divides(ca_sb, m)) {
-        const rest = quotient(m, ca_sb);
-        const partner = multiplyMonomials(rest, sa_cb);
-        const pc = terms.get(partner);
-        if (pc && pc.equals(c.neg()) && partner !== m) {
-          terms.delete(m);
-          terms.delete(partner);
-          put(multiplyMonomials(rest, monomialOf(d.sin)), c);
+        // S_B C_A − C_B S_A → S_D
+        const csb = mono(a.cos, b.sin);
+        if (divides(csb, m)) {
+          const rest = quotient(m, csb);
+          const partner = multiplyMonomials(rest, mono(a.sin, b.cos));
+          const pc = terms.get(partner);
+          if (pc && pc.equals(c.neg()) && partner !== m) {
+            terms.delete(m);
+            terms.delete(partner);
+            const made = multiplyMonomials(rest, monomialOf(d.sin));
+            add(terms, made, c);
+            queue.push(made);
+            break rewrite;
+          }
         }
       }
     }
