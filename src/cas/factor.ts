@@ -31,10 +31,14 @@ export function factorForDisplay(p: Poly): DExpr {
  * again and again (the symbolic PUMA's 130 entries made 37,601 calls on 586 distinct
  * polynomials): each is factored once. Keys are the polynomial's terms in a canonical
  * order; variable indices are fixed for the process, so keys stay valid. Emptied when
- * large, so memory stays bounded.
+ * it holds MEMO_LIMIT entries or MEMO_KEY_CHARS characters of keys, so memory stays
+ * bounded in a worker that derives robot after robot.
  */
 const memo = new Map<string, DExpr>();
 const MEMO_LIMIT = 20_000;
+/** and at most this many characters of keys (a generic arm's entries are long) */
+const MEMO_KEY_CHARS = 20_000_000;
+let memoChars = 0;
 
 function memoKey(p: Poly, depth: number): string {
   const parts: string[] = [];
@@ -53,8 +57,12 @@ function factorRec(p: Poly, depth: number): DExpr {
   const known = memo.get(key);
   if (known) return known;
   const found = factorFresh(p, depth);
-  if (memo.size >= MEMO_LIMIT) memo.clear();
+  if (memo.size >= MEMO_LIMIT || memoChars + key.length > MEMO_KEY_CHARS) {
+    memo.clear();
+    memoChars = 0;
+  }
   memo.set(key, found);
+  memoChars += key.length;
   return found;
 }
 
