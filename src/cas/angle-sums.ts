@@ -8,7 +8,7 @@
 import { Rational, type Coef } from './rational';
 import { divides, monomialOf, multiplyMonomials, quotient, type Monomial } from './monomial';
 import { Poly, type Terms } from './poly';
-import { angleSumPair, findVar, trigPair, varInfo } from './variables';
+import { angleSumPair, findAbsolutePair, findVar, trigPair, varInfo } from './variables';
 
 interface Angle {
   readonly joints: readonly number[];
@@ -119,35 +119,14 @@ export function compactDifferences(p: Poly): Poly {
       for (const b of factors) {
         if (!extendsAngle(b, a)) continue;
         const d = relativePair(b.joints.slice(a.joints.length));
-        // C_A C_B + S_A S_B → C_D
-        const cc = mono(a.cos, b.cos);
-        if (divides(cc, m)) {
-          const rest = quotient(m, cc);
-          const partner = multiplyMonomials(rest, mono(a.sin, b.sin));
-          const pc = terms.get(partner);
-          if (pc && pc.equals(c) && partner !== m) {
-            terms.delete(m);
-            terms.delete(partner);
-            const made = multiplyMonomials(rest, monomialOf(d.cos));
-            add(terms, made, c);
-            queue.push(made);
-            break rewrite;
-          }
-        }
-        // S_B C_A − C_B S_A → S_D
-        const csb = mono(a.cos, b.sin);
-        if (divides(csb, m)) {
-          const rest = quotient(m, csb);
-          const partner = multiplyMonomials(rest, mono(a.sin, b.cos));
-          const pc = terms.get(partner);
-          if (pc && pc.equals(c.neg()) && partner !== m) {
-            terms.delete(m);
-            terms.delete(partner);
-            const made = multiplyMonomials(rest, monomialOf(d.sin));
-            add(terms, made, c);
-            queue.push(made);
-            break rewrite;
-          }
+        const made =
+          // C_A C_B + S_A S_B → C_D
+          combine(terms, m, c, mono(a.cos, b.cos), mono(a.sin, b.sin), 1, d.cos) ??
+          // S_B C_A − C_B S_A → S_D
+          combine(terms, m, c, mono(a.cos, b.sin), mono(a.sin, b.cos), -1, d.sin);
+        if (made !== undefined) {
+          queue.push(made);
+          break rewrite;
         }
       }
     }
@@ -185,10 +164,6 @@ export function compactAngleSums(p: Poly): Poly {
       }
     };
     for (const m of terms.keys()) index(m);
-    const put = (m: Monomial, c: Coef) => {
-      add(terms, m, c);
-      index(m);
-    };
     for (const [a, b] of pairs) {
       const candidates = byCos.get(b.cos);
       if (!candidates) continue;
@@ -203,30 +178,14 @@ export function compactAngleSums(p: Poly): Poly {
           candidates.delete(m);
           continue;
         }
-        // C_A C_B · rest  with  −S_A S_B · rest
-        if (divides(cc, m)) {
-          const rest = quotient(m, cc);
-          const partner = multiplyMonomials(rest, ss);
-          const pc = terms.get(partner);
-          if (pc && pc.equals(c.neg()) && partner !== m) {
-            terms.delete(m);
-            terms.delete(partner);
-            put(multiplyMonomials(rest, monomialOf(sum.cos)), c);
-            changed = true;
-            continue;
-          }
-        }
-        // S_A C_B · rest  with  C_A S_B · rest
-        if (divides(sc, m)) {
-          const rest = quotient(m, sc);
-          const partner = multiplyMonomials(rest, cs);
-          const pc = terms.get(partner);
-          if (pc && pc.equals(c) && partner !== m) {
-            terms.delete(m);
-            terms.delete(partner);
-            put(multiplyMonomials(rest, monomialOf(sum.sin)), c);
-            changed = true;
-          }
+        const made =
+          // C_A C_B · rest  with  −S_A S_B · rest
+          combine(terms, m, c, cc, ss, -1, sum.cos) ??
+          // S_A C_B · rest  with  C_A S_B · rest
+          combine(terms, m, c, sc, cs, 1, sum.sin);
+        if (made !== undefined) {
+          index(made);
+          changed = true;
         }
       }
     }
@@ -234,6 +193,31 @@ export function compactAngleSums(p: Poly): Poly {
     terms = new Map(terms);
   }
   return Poly.fromCanonicalTerms(terms);
+}
+
+/**
+ * The rewrite both compactions make: the term c·x·rest with its partner ±c·y·rest becomes
+ * c·z·rest. Returns the monomial made, or undefined when m is not such a pair's first term.
+ */
+function combine(
+  terms: Terms,
+  m: Monomial,
+  c: Coef,
+  x: Monomial,
+  y: Monomial,
+  sign: 1 | -1,
+  z: number,
+): Monomial | undefined {
+  if (!divides(x, m)) return undefined;
+  const rest = quotient(m, x);
+  const partner = multiplyMonomials(rest, y);
+  const pc = terms.get(partner);
+  if (!pc || partner === m || !pc.equals(sign > 0 ? c : c.neg())) return undefined;
+  terms.delete(m);
+  terms.delete(partner);
+  const made = multiplyMonomials(rest, monomialOf(z));
+  add(terms, made, c);
+  return made;
 }
 
 function add(terms: Terms, m: Monomial, c: Coef): void {
@@ -291,11 +275,9 @@ function chainDifference(
   const f = joints[0]!;
   const k = joints[joints.length - 1]!;
   const pair = (js: number[]) => {
-    const name = js.length === 1 ? `q${js[0]}` : js.map((j) => `q${j}`).join('+');
-    const s = findVar(`sin(${name})`);
-    const c = findVar(`cos(${name})`);
-    return s && c && canonical.has(s.index) && canonical.has(c.index)
-      ? { s: Poly.variable(s), c: Poly.variable(c) }
+    const found = findAbsolutePair(js);
+    return found && canonical.has(found.sin.index) && canonical.has(found.cos.index)
+      ? { s: Poly.variable(found.sin), c: Poly.variable(found.cos) }
       : undefined;
   };
   const range = (from: number, to: number) =>

@@ -109,13 +109,7 @@ export class Rational {
   div(o: Rational): Rational;
   div(o: Coef): Coef;
   div(o: Coef): Coef {
-    if (o instanceof Real) {
-      if (this.isZero()) return this;
-      return Real.of(
-        this.toNumber() / o.v,
-        (Math.abs(this.toNumber()) / Math.abs(o.v)) * (o.s / Math.abs(o.v)),
-      );
-    }
+    if (o instanceof Real) return this.isZero() ? this : Real.of(this.toNumber()).div(o);
     return Rational.of(this.n * o.d, this.d * o.n);
   }
   neg(): Rational {

@@ -137,7 +137,7 @@ export function trigPair(
  * of the display-only angle sums, so the two kinds never meet.
  */
 export function absoluteAnglePair(joints: readonly number[]): { sin: VarInfo; cos: VarInfo } {
-  const name = joints.map((j) => `q${j}`).join('+');
+  const name = absoluteAngleName(joints);
   const joint = joints[joints.length - 1]!;
   const sin = intern({ name: `sin(${name})`, kind: 'sin', joint, absolute: joints });
   const cos = intern({ name: `cos(${name})`, kind: 'cos', joint, absolute: joints });
@@ -145,6 +145,24 @@ export function absoluteAnglePair(joints: readonly number[]): { sin: VarInfo; co
   cos.partner = sin.index;
   isSine[sin.index] = 1;
   return { sin, cos };
+}
+
+/** `q2+q3` for a chain's absolute angle; a single joint's is its own angle `q2`. */
+function absoluteAngleName(joints: readonly number[]): string {
+  return joints.map((j) => `q${j}`).join('+');
+}
+
+/**
+ * The existing pair of the angle q_a + … + q_k (absoluteAnglePair), or of q_a itself for a
+ * single joint (a chain's first joint keeps its own angle); undefined if never made.
+ */
+export function findAbsolutePair(
+  joints: readonly number[],
+): { sin: VarInfo; cos: VarInfo } | undefined {
+  const name = absoluteAngleName(joints);
+  const sin = byName.get(`sin(${name})`);
+  const cos = byName.get(`cos(${name})`);
+  return sin && cos ? { sin, cos } : undefined;
 }
 
 /** The display-only pair sin(q_i + … + q_j), cos(q_i + … + q_j) of consecutive joints. */

@@ -199,29 +199,21 @@ export function robotPolys(model: RobotModel, arithmetic: Arithmetic = 'exact'):
 export function parallelGroups(model: RobotModel): (number | undefined)[] {
   const out: (number | undefined)[] = [];
   if (model.convention === 'urdf') return model.links.map(() => undefined);
-  const exactly = (p: Param, value: 0 | 1) => {
+  // a parameter that does not convert is not in a chain (robotPolys reports it)
+  const holds = (p: Param, test: (x: Poly) => boolean) => {
     try {
-      const c = toPoly(p.expr).constantValue();
-      return c !== undefined && (value === 0 ? c.isZero() : c.isOne());
+      return test(toPoly(p.expr));
     } catch {
       return false;
     }
   };
-  const zeroTwist = (p: Param) => {
-    try {
-      const t = trigOf(toPoly(p.expr));
+  const zero = (p: Param) => holds(p, (x) => x.isZero());
+  const zeroTwist = (p: Param) =>
+    holds(p, (x) => {
+      const t = trigOf(x);
       return t.sin.isZero() && t.cos.constantValue()?.isOne() === true;
-    } catch {
-      return false;
-    }
-  };
-  const noRest = (p: Param) => {
-    try {
-      return splitAngle(toPoly(p.expr)).rest.isZero();
-    } catch {
-      return false;
-    }
-  };
+    });
+  const noRest = (p: Param) => holds(p, (x) => splitAngle(x).rest.isZero());
   model.links.forEach((l, i) => {
     const prev = model.links[i - 1];
     const twist = model.convention === 'standard' ? prev?.alpha : l.alpha;
@@ -230,7 +222,7 @@ export function parallelGroups(model: RobotModel): (number | undefined)[] {
       prev.type === 'R' &&
       l.type === 'R' &&
       zeroTwist(twist!) &&
-      exactly(l.theta, 0) &&
+      zero(l.theta) &&
       (out[i - 1] !== undefined || noRest(prev.theta));
     out.push(continues ? (out[i - 1] ?? i - 1) : undefined);
   });

@@ -207,26 +207,29 @@ export function trigOf(angle: Poly, arithmetic: Arithmetic = 'exact'): Trig {
   const [qc, qs] = QUARTER[quarters]!;
   if (rest.isZero()) return { cos: Poly.constant(qc), sin: Poly.constant(qs) };
   const measured = arithmetic === 'float' ? constantAngle(rest) : undefined;
-  if (measured !== undefined) {
-    const c = Real.of(Math.cos(measured));
-    const s = Real.of(Math.sin(measured));
-    return {
-      cos: Poly.constant(c.mul(Rational.fromNumber(qc)).sub(s.mul(Rational.fromNumber(qs)))),
-      sin: Poly.constant(s.mul(Rational.fromNumber(qc)).add(c.mul(Rational.fromNumber(qs)))),
-    };
-  }
-  // sin(−x) = −sin x: name the pair by the form whose first term is positive.
-  const text = canonicalText(rest);
-  const negative = text.startsWith('-');
-  const arg = negative ? rest.neg() : rest;
-  const pair = trigPair(negative ? canonicalText(arg) : text, { arg });
-  const c = Poly.variable(pair.cos);
-  const s = negative ? Poly.variable(pair.sin).neg() : Poly.variable(pair.sin);
+  const { cos: c, sin: s } =
+    measured !== undefined
+      ? {
+          cos: Poly.constant(Real.of(Math.cos(measured))),
+          sin: Poly.constant(Real.of(Math.sin(measured))),
+        }
+      : trigPairOf(rest);
   // cos(x + kπ/2) = cos x·cos kπ/2 − sin x·sin kπ/2;  sin(x + kπ/2) = sin x·cos kπ/2 + cos x·sin kπ/2
   return {
     cos: c.scale(Rational.fromNumber(qc)).sub(s.scale(Rational.fromNumber(qs))),
     sin: s.scale(Rational.fromNumber(qc)).add(c.scale(Rational.fromNumber(qs))),
   };
+}
+
+/** The variable pair of a symbolic angle, named by its form whose first term is positive. */
+function trigPairOf(rest: Poly): Trig {
+  // sin(−x) = −sin x
+  const text = canonicalText(rest);
+  const negative = text.startsWith('-');
+  const arg = negative ? rest.neg() : rest;
+  const pair = trigPair(negative ? canonicalText(arg) : text, { arg });
+  const s = Poly.variable(pair.sin);
+  return { cos: Poly.variable(pair.cos), sin: negative ? s.neg() : s };
 }
 
 /** cos(a + b), sin(a + b). */

@@ -244,9 +244,10 @@ export function toJson(doc: RobotDoc): Record<string, unknown> {
 /** The robot document: each link with the fields of the doc's convention only. */
 function documentOf(doc: RobotDoc, values: Record<string, number>): Record<string, unknown> {
   const urdf = doc.convention === 'urdf';
-  const links = cloneDoc(doc).links.map((l) => {
+  const copy = cloneDoc(doc);
+  const links = copy.links.map((l) => {
     const { xyz, rpy, axis, theta, d, a, alpha, ...rest } = l;
     return urdf ? { ...rest, xyz, rpy, axis } : { ...rest, theta, d, a, alpha };
   });
-  return { ...cloneDoc(doc), links, values };
+  return { ...copy, links, values };
 }

@@ -43,20 +43,14 @@ export function exportUrdf(model: RobotModel): string {
     let origin: { xyz: Vec3n; R: Mat3n };
     // URDF frame of link i, expressed in its DH frame i (to move the inertials)
     let inDh: { R: Mat3n; p: Vec3n };
-    if (l.origin) {
-      // the urdf convention is URDF's own joint: its frame is the link's
-      origin = { xyz: l.origin.xyz, R: l.origin.F };
-      inDh = {
-        R: [
-          [1, 0, 0],
-          [0, 1, 0],
-          [0, 0, 1],
-        ],
-        p: [0, 0, 0],
-      };
-    } else if (!standard) {
-      const R = matMul(rotX(l.alpha), rotZ(l.theta));
-      origin = { xyz: [l.a, -Math.sin(l.alpha) * l.d, Math.cos(l.alpha) * l.d], R };
+    if (l.origin || !standard) {
+      // urdf (URDF's own joint) and modified DH: the joint frame is the link's frame
+      origin = l.origin
+        ? { xyz: l.origin.xyz, R: l.origin.F }
+        : {
+            xyz: [l.a, -Math.sin(l.alpha) * l.d, Math.cos(l.alpha) * l.d],
+            R: matMul(rotX(l.alpha), rotZ(l.theta)),
+          };
       inDh = {
         R: [
           [1, 0, 0],

@@ -16,7 +16,7 @@
  * - `floating` and `planar` joints and `mimic` on the chain cannot be modelled: UrdfError.
  *   A joint's <dynamics damping friction> becomes its viscous and Coulomb friction.
  */
-import type { Mat3n, Vec3n } from '../../numeric/numeric-robot';
+import { rpyMatrix, type Mat3n, type Vec3n } from '../../numeric/numeric-robot';
 import { MAX_LINKS } from '../parse';
 import { add, cross, dot, matMul, matVec, norm, rpyOf, scale, sub, transpose, unit } from './mat3';
 import { readUrdf, UrdfError, type UrdfJoint, type UrdfPose, type UrdfRobot } from './urdf-model';
@@ -44,23 +44,6 @@ export interface ImportResult {
 interface Pose {
   readonly R: Mat3n;
   readonly p: Vec3n;
-}
-
-/** URDF's rpy: R = Rz(yaw) Ry(pitch) Rx(roll). */
-function rpyMatrix([r, p, y]: Vec3n): Mat3n {
-  const [cr, sr, cp, sp, cy, sy] = [
-    Math.cos(r),
-    Math.sin(r),
-    Math.cos(p),
-    Math.sin(p),
-    Math.cos(y),
-    Math.sin(y),
-  ];
-  return [
-    [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
-    [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
-    [-sp, cp * sr, cp * cr],
-  ];
 }
 
 function compose(a: Pose, o: UrdfPose): Pose {
