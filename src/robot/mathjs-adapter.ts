@@ -28,6 +28,11 @@ export function parseExpression(text: string): ExprNode {
   if (text.length > MAX_EXPRESSION_LENGTH) {
     throw new ExpressionError(`expression is longer than ${MAX_EXPRESSION_LENGTH} characters`);
   }
+  return simpleExpression(text) ?? mathjsExpression(text);
+}
+
+/** parseExpression through mathjs alone (exported for the test of the direct path). */
+export function mathjsExpression(text: string): ExprNode {
   let node: MathNode;
   try {
     node = math.parse(text);
@@ -35,6 +40,54 @@ export function parseExpression(text: string): ExprNode {
     throw new ExpressionError(`cannot parse "${text}": ${(e as Error).message}`);
   }
   return convert(node, 0);
+}
+
+/** A decimal literal as mathjs reads one (its value is then printed by String). */
+const NUMBER_LITERAL = /^(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$/;
+/** Names mathjs reads as constants or operators, not symbols: left to mathjs. */
+const MATHJS_WORDS = new Set([
+  'true',
+  'false',
+  'null',
+  'undefined',
+  'NaN',
+  'Infinity',
+  'to',
+  'in',
+  'mod',
+  'and',
+  'or',
+  'xor',
+  'not',
+]);
+
+function simpleAtom(text: string): ExprNode | undefined {
+  if (NUMBER_LITERAL.test(text)) {
+    const value = Number(text);
+    return Number.isFinite(value) ? { k: 'num', text: String(value) } : undefined;
+  }
+  if (SYMBOL_NAME.test(text) && !RESERVED_NAME.test(text) && !MATHJS_WORDS.has(text))
+    return { k: 'sym', name: text };
+  return undefined;
+}
+
+/**
+ * The shapes nearly every robot file is made of — `0.4318`, `a2`, `-pi/2`, `2*pi`,
+ * `m3*g` — read directly, to the very tree mathjs would give (the unary minus binds to
+ * the first atom, as in mathjs): creating mathjs's parser costs ~50 ms of a command's
+ * start. Anything else (undefined here) goes to mathjs. Tested against mathjs.
+ */
+export function simpleExpression(raw: string): ExprNode | undefined {
+  const text = raw.trim();
+  const neg = text.startsWith('-');
+  const body = neg ? text.slice(1).trimStart() : text;
+  const op = body.search(/[*/]/);
+  const first = simpleAtom((op < 0 ? body : body.slice(0, op)).trim());
+  if (!first) return undefined;
+  const a: ExprNode = neg ? { k: 'neg', a: first } : first;
+  if (op < 0) return a;
+  const b = simpleAtom(body.slice(op + 1).trim());
+  return b ? { k: body[op] === '*' ? 'mul' : 'div', a, b } : undefined;
 }
 
 const BINARY: Record<string, 'add' | 'sub' | 'mul' | 'div' | 'pow'> = {
