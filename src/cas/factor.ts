@@ -9,6 +9,7 @@
  * sin² + cos² − 1), so the factored form equals the canonical one as a function.
  */
 import { Rational, gcd, type Coef } from './rational';
+import { Real } from './real';
 import { add, expanded, monomialExpr, mul, num, type DExpr } from './display';
 import { divides, exponentOf, gcdMonomial, monomialOf, quotient, type Monomial } from './monomial';
 import { compareLex, compareMonomialsForDisplay } from './order';
@@ -29,22 +30,58 @@ export function factorForDisplay(p: Poly): DExpr {
  * The factored forms already found, by polynomial and depth. The search tries a binomial
  * split and a kinematic grouping at every level, so the same sub-polynomials come back
  * again and again (the symbolic PUMA's 130 entries made 37,601 calls on 586 distinct
- * polynomials): each is factored once. Keys are the polynomial's terms in a canonical
- * order; variable indices are fixed for the process, so keys stay valid. Emptied when
- * it holds MEMO_LIMIT entries or MEMO_KEY_CHARS characters of keys, so memory stays
+ * polynomials): each is factored once. Looked up by a hash of the terms (independent of
+ * their order) and confirmed by exact equality of every term, so no key strings are
+ * built. Emptied when it holds MEMO_LIMIT entries or MEMO_TERMS terms, so memory stays
  * bounded in a worker that derives robot after robot.
  */
-const memo = new Map<string, DExpr>();
+interface MemoEntry {
+  readonly depth: number;
+  readonly poly: Poly;
+  readonly found: DExpr;
+}
+const memo = new Map<number, MemoEntry[]>();
 const MEMO_LIMIT = 20_000;
-/** and at most this many characters of keys (a generic arm's entries are long) */
-const MEMO_KEY_CHARS = 20_000_000;
-let memoChars = 0;
+/** and at most this many terms in the polynomials kept (a generic arm's entries are long) */
+const MEMO_TERMS = 2_000_000;
+let memoEntries = 0;
+let memoTerms = 0;
 
-function memoKey(p: Poly, depth: number): string {
-  const parts: string[] = [];
-  for (const [m, c] of p.terms) parts.push(`${m}\u0000${c.toString()}`);
-  parts.sort();
-  return `${Math.min(depth, MAX_DEPTH)}\u0001${parts.join('\u0001')}`;
+const hashFloat = new Float64Array(1);
+const hashWords = new Int32Array(hashFloat.buffer);
+
+function numberHash(x: number): number {
+  hashFloat[0] = x;
+  return Math.imul(hashWords[0]! ^ 0x9e3779b9, 0x85ebca6b) ^ hashWords[1]!;
+}
+
+function coefHash(c: Coef): number {
+  return c instanceof Rational
+    ? Math.imul(numberHash(Number(c.n)), 31) ^ numberHash(Number(c.d))
+    : numberHash(c.v) ^ 0x5bd1e995;
+}
+
+/** A hash of the terms that does not depend on their order in the map. */
+function termsHash(p: Poly): number {
+  let total = p.size;
+  for (const [m, c] of p.terms) {
+    let h = 0x811c9dc5;
+    for (let k = 0; k < m.length; k++) h = Math.imul(h ^ m.charCodeAt(k), 0x01000193);
+    h = Math.imul(h ^ coefHash(c), 0xc2b2ae35);
+    total = (total + (h ^ (h >>> 15))) | 0;
+  }
+  return total;
+}
+
+/** Exact equality of coefficients (Real's equals allows rounding; the memo must not). */
+function sameTerms(a: Poly, b: Poly): boolean {
+  if (a.size !== b.size) return false;
+  for (const [m, c] of a.terms) {
+    const d = b.terms.get(m);
+    if (d === undefined) return false;
+    if (c instanceof Rational ? !c.equals(d) : !(d instanceof Real && d.v === c.v)) return false;
+  }
+  return true;
 }
 
 function factorRec(p: Poly, depth: number): DExpr {
@@ -53,16 +90,22 @@ function factorRec(p: Poly, depth: number): DExpr {
     const [m, c] = [...p.terms][0]!;
     return monomialExpr(c, m);
   }
-  const key = memoKey(p, depth);
-  const known = memo.get(key);
-  if (known) return known;
+  const level = Math.min(depth, MAX_DEPTH);
+  const hash = termsHash(p);
+  const bucket = memo.get(hash);
+  if (bucket) for (const e of bucket) if (e.depth === level && sameTerms(e.poly, p)) return e.found;
   const found = factorFresh(p, depth);
-  if (memo.size >= MEMO_LIMIT || memoChars + key.length > MEMO_KEY_CHARS) {
+  if (memoEntries >= MEMO_LIMIT || memoTerms + p.size > MEMO_TERMS) {
     memo.clear();
-    memoChars = 0;
+    memoEntries = 0;
+    memoTerms = 0;
   }
-  memo.set(key, found);
-  memoChars += key.length;
+  const entry = { depth: level, poly: p, found };
+  const list = memo.get(hash);
+  if (list) list.push(entry);
+  else memo.set(hash, [entry]);
+  memoEntries++;
+  memoTerms += p.size;
   return found;
 }
 
@@ -211,15 +254,44 @@ function groupByKinematics(q: Poly, depth: number): DExpr | undefined {
   );
 }
 
+const maxExponent = new Uint8Array(MAX_VARIABLES);
+const topCount = new Uint32Array(MAX_VARIABLES);
+
+/**
+ * The variables x (in order of first appearance) whose highest power x^d is in exactly
+ * one term, with that d: the only ones findBinomialFactor can use. One pass over the
+ * terms instead of one per variable.
+ */
+function singleTopVariables(q: Poly): [number, number][] {
+  const seen: number[] = [];
+  for (const m of q.terms.keys()) {
+    for (let k = 0; k < m.length; k++) {
+      const x = m.charCodeAt(k);
+      const v = x >> 4;
+      const e = x & 15;
+      const top = maxExponent[v]!;
+      if (top === 0) seen.push(v);
+      if (e > top) {
+        maxExponent[v] = e;
+        topCount[v] = 1;
+      } else if (e === top) topCount[v]!++;
+    }
+  }
+  const out: [number, number][] = [];
+  for (const v of seen) {
+    if (topCount[v] === 1) out.push([v, maxExponent[v]!]);
+    maxExponent[v] = 0;
+    topCount[v] = 0;
+  }
+  return out;
+}
+
 /**
  * Looks for a factor x + b/(d·a) from q = a x^d + b x^(d−1) + … with a a single term (the
  * linear factor of a perfect power or of an exact product), confirmed by exact division.
  */
 function findBinomialFactor(q: Poly): { factor: Poly; cofactor: Poly } | undefined {
-  for (const index of q.variables()) {
-    let d = 0;
-    for (const m of q.terms.keys()) d = Math.max(d, exponentOf(m, index));
-    if (d === 0) continue;
+  for (const [index, d] of singleTopVariables(q)) {
     const top: Terms = new Map();
     const next: Terms = new Map();
     for (const [m, c] of q.terms) {
