@@ -120,14 +120,16 @@ function deriveUnbounded(robot: RobotPolys, options: DeriveOptions): Derivation 
     c = christoffelSymbols(dD, options);
     G = prune(gravityFromJacobians(robot, J, options));
   }
-  tick(options, 'equations', 0, 1);
-  const C = coriolisMatrix(c, joints);
-  const Cqd = coriolisVector(C, joints);
+  // C, C q̇, τ and V are built when first asked for: they repeat D, c and G (the printed
+  // report and `derive --format json` show them from those), and for a 7-joint arm they
+  // were a third of the derivation's time
   const friction = robot.links.map((l, i) =>
     l.friction.viscous.mul(joints[i]!.qd).add(l.friction.coulomb.mul(joints[i]!.sgn)),
   );
-  const tau = jointTorques(D, Cqd, G, joints).map((t, i) => t.add(friction[i]!));
-  const V = potentialEnergy(robot, T0);
+  const C = once(() => coriolisMatrix(c, joints));
+  const Cqd = once(() => coriolisVector(C(), joints));
+  const tau = once(() => jointTorques(D, Cqd(), G, joints).map((t, i) => t.add(friction[i]!)));
+  const V = once(() => potentialEnergy(robot, T0));
   tick(options, 'equations', 1, 1);
   return {
     method,
@@ -138,13 +140,26 @@ function deriveUnbounded(robot: RobotPolys, options: DeriveOptions): Derivation 
     D,
     ...(dD ? { dD } : {}),
     christoffel: c,
-    C,
-    Cqd,
+    get C() {
+      return C();
+    },
+    get Cqd() {
+      return Cqd();
+    },
     G,
     friction,
-    tau,
-    V,
+    get tau() {
+      return tau();
+    },
+    get V() {
+      return V();
+    },
   };
+}
+
+function once<T>(make: () => T): () => T {
+  let value: T | undefined;
+  return () => (value ??= make());
 }
 
 /** V = −Σ_i m_i g·(R_0i r_i + p_0i) = −Σ_i g·(R_0i m_i r_i + m_i p_0i) */
@@ -167,7 +182,20 @@ export function derivationSize(d: Derivation): number {
   for (let i = 0; i < d.n; i++) {
     for (let k = i; k < d.n; k++) s += d.D[i]![k]!.size;
     for (let j = 0; j < d.n; j++) for (let k = j; k < d.n; k++) s += d.christoffel[i]![j]![k]!.size;
-    s += d.G[i]!.size + d.tau[i]!.size;
+    s += d.G[i]!.size + torqueSize(d, i);
   }
+  return s;
+}
+
+/**
+ * |τ_i| without building τ_i: its parts Σ_k D_ik q̈_k, Σ_{j≤k} (2 − δ_jk) c_ijk q̇_j q̇_k,
+ * G_i and Fv_i q̇_i + Fc_i sgn(q̇_i) share no monomial (they differ in q̈, in the degree in
+ * q̇ and in sgn; D, c and G hold none of these), and a nonzero c_ijk stays nonzero doubled,
+ * so nothing cancels: |τ_i| = Σ_k |D_ik| + Σ_{j≤k} |c_ijk| + |G_i| + |τ_f,i| (tested).
+ */
+function torqueSize(d: Derivation, i: number): number {
+  let s = d.G[i]!.size + d.friction[i]!.size;
+  for (let k = 0; k < d.n; k++) s += d.D[i]![k]!.size;
+  for (let j = 0; j < d.n; j++) for (let k = j; k < d.n; k++) s += d.christoffel[i]![j]![k]!.size;
   return s;
 }

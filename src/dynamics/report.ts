@@ -71,7 +71,7 @@ export function buildReport(d: Derivation, control?: RunControl): DerivationRepo
     equations,
     D: d.D.map((row) => row.map(pr)),
     christoffel: d.christoffel.map((ci) => ci.map((cij) => cij.map(pr))),
-    C: d.C.map((row, i) => row.map((_, j) => printDisplay(coriolisEntryDisplay(d, i, j), style))),
+    C: d.D.map((row, i) => row.map((_, j) => printDisplay(coriolisEntryDisplay(d, i, j), style))),
     G: d.G.map(pr),
     ...(d.friction.some((f) => !f.isZero()) ? { friction: d.friction.map(pr) } : {}),
     tau: equations,
