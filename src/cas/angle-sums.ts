@@ -6,7 +6,7 @@
  * `expandAngleSums` undoes it exactly (tests check the round trip).
  */
 import { Rational, type Coef } from './rational';
-import { divides, monomialOf, multiplyMonomials, quotient, type Monomial } from './monomial';
+import { divides, monomialOf, multiplyMonomials, swapFactors, type Monomial } from './monomial';
 import { Poly, type Terms } from './poly';
 import { angleSumPair, findAbsolutePair, findVar, trigPair, varInfo } from './variables';
 
@@ -83,8 +83,11 @@ export function compactDifferences(p: Poly): Poly {
     readonly sin: number;
     readonly cos: number;
   }
+  const vars = p.variables();
+  // B extends A needs B to be some chain's absolute angle of two joints or more
+  if (![...vars].some((i) => (varInfo(i).absolute?.length ?? 0) >= 2)) return p;
   const byVar = new Map<number, Absolute>();
-  for (const index of p.variables()) {
+  for (const index of vars) {
     if (byVar.has(index)) continue;
     const joints = absoluteJoints(index);
     const v = varInfo(index);
@@ -137,11 +140,12 @@ export function compactDifferences(p: Poly): Poly {
 export function compactAngleSums(p: Poly): Poly {
   let terms: Terms = new Map(compactDifferences(p).terms);
   for (let round = 0; round < MAX_ROUNDS; round++) {
-    const angles = new Map<string, Angle>();
+    // the angles present, by their sine's index (one entry for S_A and C_A)
+    const angles = new Map<number, Angle>();
     for (const m of terms.keys()) {
       for (let k = 0; k < m.length; k++) {
         const a = angleOf(m.charCodeAt(k) >> 4);
-        if (a) angles.set(a.joints.join(','), a);
+        if (a && !angles.has(a.sin)) angles.set(a.sin, a);
       }
     }
     const list = [...angles.values()];
@@ -209,13 +213,12 @@ function combine(
   z: number,
 ): Monomial | undefined {
   if (!divides(x, m)) return undefined;
-  const rest = quotient(m, x);
-  const partner = multiplyMonomials(rest, y);
+  const partner = swapFactors(m, x, y);
   const pc = terms.get(partner);
   if (!pc || partner === m || !pc.equals(sign > 0 ? c : c.neg())) return undefined;
   terms.delete(m);
   terms.delete(partner);
-  const made = multiplyMonomials(rest, monomialOf(z));
+  const made = swapFactors(m, x, monomialOf(z));
   add(terms, made, c);
   return made;
 }

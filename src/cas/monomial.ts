@@ -133,6 +133,32 @@ export function quotient(a: Monomial, b: Monomial): Monomial {
   return build(n);
 }
 
+/** (a / x) · y in one pass, assuming x divides a (quotient then multiplyMonomials, unreduced). */
+export function swapFactors(a: Monomial, x: Monomial, y: Monomial): Monomial {
+  let n = 0;
+  let i = 0;
+  let j = 0;
+  let k = 0;
+  const la = a.length;
+  const lx = x.length;
+  const ly = y.length;
+  while (i < la || k < ly) {
+    const va = i < la ? a.charCodeAt(i) >> 4 : Infinity;
+    const vy = k < ly ? y.charCodeAt(k) >> 4 : Infinity;
+    const v = va < vy ? va : vy;
+    let e = 0;
+    if (va === v) {
+      e = a.charCodeAt(i++) & 15;
+      if (j < lx && x.charCodeAt(j) >> 4 === v) e -= x.charCodeAt(j++) & 15;
+    }
+    if (vy === v) e += y.charCodeAt(k++) & 15;
+    if (e > MAX_EXPONENT)
+      throw new RangeError(`exponent of ${varInfo(v).name} exceeds ${MAX_EXPONENT}`);
+    if (e > 0) scratch[n++] = (v << 4) | e;
+  }
+  return build(n);
+}
+
 /** The greatest common divisor of two monomials. */
 export function gcdMonomial(a: Monomial, b: Monomial): Monomial {
   let i = 0;

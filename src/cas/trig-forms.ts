@@ -5,25 +5,30 @@
  * (the 1988 paper's D11 has (sin Q2)²). Each pair takes whichever form has fewer terms.
  */
 import { Rational, type Coef } from './rational';
-import { divideByVariable, exponentOf, monomialOf, multiplyMonomials } from './monomial';
+import {
+  divideByVariable,
+  exponentOf,
+  monomialOf,
+  multiplyMonomials,
+  type Monomial,
+} from './monomial';
 import { Poly, type Terms } from './poly';
 import { varInfo } from './variables';
 
-/** p with every cos^e of pair `cosIndex` rewritten as cos^(e mod 2) (1 − sin²)^⌊e/2⌋ (plain ring). */
-export function mirrorForm(p: Poly, cosIndex: number): Poly {
+/**
+ * What the mirror form of pair `cosIndex` changes in p, as additions to its terms: every
+ * cos^e rewritten as cos^(e mod 2) (1 − sin²)^⌊e/2⌋ (plain ring). `squared` are the terms
+ * of p with a cos² of the pair, in p's order: only they are touched, so weighing a pair
+ * costs what it changes.
+ */
+function mirrorChanges(p: Poly, cosIndex: number, squared: readonly Monomial[]): Terms {
   const sinIndex = varInfo(cosIndex).partner!;
-  const acc: Terms = new Map();
-  const put = (m: string, c: Coef) => {
-    const s = (acc.get(m) ?? Rational.ZERO).add(c);
-    if (s.isZero()) acc.delete(m);
-    else acc.set(m, s);
-  };
-  for (const [m, c] of p.terms) {
+  const changes: Terms = new Map();
+  const put = (m: Monomial, c: Coef) => changes.set(m, (changes.get(m) ?? Rational.ZERO).add(c));
+  for (const m of squared) {
+    const c = p.terms.get(m)!;
     const e = exponentOf(m, cosIndex);
-    if (e < 2) {
-      put(m, c);
-      continue;
-    }
+    put(m, c.neg());
     const h = e >> 1;
     const rest = divideByVariable(m, cosIndex, 2 * h);
     let binom = 1n;
@@ -33,21 +38,60 @@ export function mirrorForm(p: Poly, cosIndex: number): Poly {
       binom = (binom * BigInt(h - j)) / BigInt(j + 1);
     }
   }
+  return changes;
+}
+
+/** By cosine index (of a pair): the terms of p holding its square, in p's order. */
+function squaredCosines(p: Poly): Map<number, Monomial[]> {
+  const out = new Map<number, Monomial[]>();
+  for (const m of p.terms.keys()) {
+    for (let k = 0; k < m.length; k++) {
+      const x = m.charCodeAt(k);
+      if ((x & 15) < 2) continue;
+      const v = varInfo(x >> 4);
+      if (v.kind !== 'cos' || v.partner === undefined) continue;
+      let list = out.get(x >> 4);
+      if (!list) out.set(x >> 4, (list = []));
+      list.push(m);
+    }
+  }
+  return out;
+}
+
+/** The number of terms p would have with `changes` added. */
+function sizeWith(p: Poly, changes: Terms): number {
+  let size = p.size;
+  for (const [m, d] of changes) {
+    const old = p.terms.get(m);
+    const now = old === undefined ? d : old.add(d);
+    size += (now.isZero() ? 0 : 1) - (old === undefined ? 0 : 1);
+  }
+  return size;
+}
+
+function withChanges(p: Poly, changes: Terms): Poly {
+  const acc: Terms = new Map(p.terms);
+  for (const [m, d] of changes) {
+    const old = acc.get(m);
+    const now = old === undefined ? d : old.add(d);
+    if (now.isZero()) acc.delete(m);
+    else acc.set(m, now);
+  }
   return Poly.fromCanonicalTerms(acc);
 }
 
 /** For each sine/cosine pair in p, the form with fewer terms (ties keep the canonical one). */
 export function shorterTrigForm(p: Poly): Poly {
   let best = p;
+  let squares = squaredCosines(p);
   for (const index of p.variables()) {
-    const v = varInfo(index);
-    if (v.kind !== 'cos' || v.partner === undefined) continue;
-    // without a cos² there is nothing to mirror
-    let squared = false;
-    for (const m of best.terms.keys()) if (exponentOf(m, index) >= 2) squared = true;
-    if (!squared) continue;
-    const alt = mirrorForm(best, index);
-    if (alt.size < best.size) best = alt;
+    const squared = squares.get(index);
+    if (!squared) continue; // without a cos² there is nothing to mirror
+    const changes = mirrorChanges(best, index, squared);
+    if (sizeWith(best, changes) < best.size) {
+      best = withChanges(best, changes);
+      squares = squaredCosines(best);
+    }
   }
   return best;
 }

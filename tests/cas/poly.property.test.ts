@@ -3,7 +3,14 @@ import { describe, expect, it } from 'vitest';
 import { Poly } from '../../src/cas/poly';
 import { Rational } from '../../src/cas/rational';
 import { paramVar, trigPair, fillDerivedValues, variableCount } from '../../src/cas/variables';
-import { reduceMonomial } from '../../src/cas/monomial';
+import {
+  divides,
+  monomialOf,
+  multiplyMonomials,
+  quotient,
+  reduceMonomial,
+  swapFactors,
+} from '../../src/cas/monomial';
 
 // A small ring: two parameters a, b and the trigonometric pairs of x and y.
 const a = Poly.variable(paramVar('pa'));
@@ -156,5 +163,22 @@ describe('Rational', () => {
     expect(Rational.of(404320000n, 10n ** 12n).toDecimalString()).toBe('0.00040432');
     expect(Rational.of(-3n, 4n).toDecimalString()).toBe('-0.75');
     expect(Rational.of(1n, 3n).toDecimalString()).toBeUndefined();
+  });
+});
+
+describe('monomials', () => {
+  // monomials of variables 1…6 with exponents 0…3
+  const monomial = fc
+    .array(fc.integer({ min: 0, max: 3 }), { minLength: 6, maxLength: 6 })
+    .map((es) => es.reduce((m, e, i) => multiplyMonomials(m, monomialOf(i + 1, e)), ''));
+  it('swapFactors(a, x, y) is (a / x) · y for every x dividing a', () => {
+    fc.assert(
+      fc.property(monomial, monomial, monomial, (x, rest, y) => {
+        const a = multiplyMonomials(x, rest);
+        expect(divides(x, a)).toBe(true);
+        expect(swapFactors(a, x, y)).toBe(multiplyMonomials(quotient(a, x), y));
+      }),
+      { numRuns: 300 },
+    );
   });
 });
