@@ -125,10 +125,10 @@ function splitContent(p: Poly): { content: Rational; common: Monomial; rest: Pol
   let measured = false;
   for (const [m, c] of p.terms) {
     if (c instanceof Rational) {
-      numGcd = gcd(numGcd, c.n);
-      denLcm = (denLcm / gcd(denLcm, c.d)) * c.d;
+      if (numGcd !== 1n) numGcd = gcd(numGcd, c.n);
+      if (c.d !== 1n && denLcm <= 24n) denLcm = (denLcm / gcd(denLcm, c.d)) * c.d;
     } else measured = true;
-    common = common === undefined ? m : gcdMonomial(common, m);
+    common = common === undefined ? m : common === '' ? '' : gcdMonomial(common, m);
     if (c.sign() < 0) negative++;
   }
   // Small denominators (halves, thirds) are pulled out; decimals, and measured (floating)
@@ -137,6 +137,7 @@ function splitContent(p: Poly): { content: Rational; common: Monomial; rest: Pol
   // Pull out a minus sign when most terms are negative (ties: when the first shown is).
   const firstNegative = (expandedFirstCoefficient(p)?.sign() ?? 1) < 0;
   if (2 * negative > p.size || (2 * negative === p.size && firstNegative)) content = content.neg();
+  if (common === '' && content.isOne()) return { content, common, rest: p };
   const acc: Terms = new Map();
   for (const [m, c] of p.terms) acc.set(quotient(m, common!), c.div(content));
   return { content, common: common!, rest: Poly.fromCanonicalTerms(acc) };
@@ -229,17 +230,38 @@ function isKinematic(index: number): boolean {
   return f === 2;
 }
 
+/**
+ * m as (its sines and cosines, the rest). Slices when the kinematic factors are one run
+ * of m (the usual case: variables are sorted by index, and a joint's pair is made before
+ * the parameters of the links after it), else built factor by factor.
+ */
+function splitKinematic(m: Monomial): [Monomial, Monomial] {
+  let first = -1;
+  let last = -1;
+  let count = 0;
+  for (let k = 0; k < m.length; k++) {
+    if (!isKinematic(m.charCodeAt(k) >> 4)) continue;
+    if (first < 0) first = k;
+    last = k;
+    count++;
+  }
+  if (count === 0) return ['', m];
+  if (last - first + 1 === count)
+    return [m.slice(first, last + 1), m.slice(0, first) + m.slice(last + 1)];
+  let kin = '';
+  let par = '';
+  for (let k = 0; k < m.length; k++) {
+    if (isKinematic(m.charCodeAt(k) >> 4)) kin += m[k];
+    else par += m[k];
+  }
+  return [kin, par];
+}
+
 /** Σ_k (factored coefficient_k) · trigonometric monomial_k, when that groups anything. */
 function groupByKinematics(q: Poly, depth: number): DExpr | undefined {
   const groups = new Map<Monomial, Terms>();
   for (const [m, c] of q.terms) {
-    let kin = '';
-    let par = '';
-    for (let k = 0; k < m.length; k++) {
-      const ch = m[k]!;
-      if (isKinematic(m.charCodeAt(k) >> 4)) kin += ch;
-      else par += ch;
-    }
+    const [kin, par] = splitKinematic(m);
     let g = groups.get(kin);
     if (!g) groups.set(kin, (g = new Map()));
     g.set(par, c);
