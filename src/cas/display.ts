@@ -90,20 +90,36 @@ function signedSum(terms: readonly DExpr[], go: (e: DExpr) => string): string {
 /**
  * Printed sums and products by node, per style: factored coefficients are shared DExpr
  * nodes (factor.ts finds each once), and recur in D, the Christoffel symbols, C and the
- * equations, so each is printed once. Weak maps: they go with the nodes.
+ * equations, so each is printed once. Variables by index and exponent, and numbers by
+ * their Coef object, are printed once too (their nodes are made afresh for every term).
+ * Weak maps: they go with the nodes and the style.
  */
-type PrintMemo = WeakMap<NameStyle, WeakMap<DExpr, string>>;
+interface StyleMemo {
+  readonly nodes: WeakMap<DExpr, string>;
+  readonly vars: Map<number, string>;
+  readonly numbers: WeakMap<Coef, string>;
+}
+type PrintMemo = WeakMap<NameStyle, StyleMemo>;
 const textMemo: PrintMemo = new WeakMap();
 const latexMemo: PrintMemo = new WeakMap();
 
 function memoized(memo: PrintMemo, style: NameStyle, print: (e: DExpr) => string) {
   let m = memo.get(style);
-  if (!m) memo.set(style, (m = new WeakMap()));
-  const cache = m;
+  if (!m) memo.set(style, (m = { nodes: new WeakMap(), vars: new Map(), numbers: new WeakMap() }));
+  const { nodes, vars, numbers } = m;
   return (e: DExpr): string => {
-    if (e.t === 'num' || e.t === 'var') return print(e);
-    let s = cache.get(e);
-    if (s === undefined) cache.set(e, (s = print(e)));
+    let s: string | undefined;
+    if (e.t === 'var') {
+      const key = (e.index << 4) | e.exp;
+      s = vars.get(key);
+      if (s === undefined) vars.set(key, (s = print(e)));
+    } else if (e.t === 'num') {
+      s = numbers.get(e.r);
+      if (s === undefined) numbers.set(e.r, (s = print(e)));
+    } else {
+      s = nodes.get(e);
+      if (s === undefined) nodes.set(e, (s = print(e)));
+    }
     return s;
   };
 }
