@@ -228,6 +228,19 @@ function runSimStart() {
 }
 
 /** genericArm with every symbol replaced by its number. */
+/** The same fixed integer loop five times: how fast (and how steady) this machine is now. */
+function calibration() {
+  const times: number[] = [];
+  for (let k = 0; k < 5; k++) {
+    const t = performance.now();
+    let s = 0;
+    for (let i = 0; i < 3e8; i++) s += i % 7;
+    times.push(performance.now() - t);
+    if (s < 0) console.log(s); // keeps the loop from being optimized away
+  }
+  return { median: median(times), min: Math.min(...times), max: Math.max(...times) };
+}
+
 function numericGeneric(n: number): Record<string, unknown> {
   const doc = genericArm(n, 'decimal') as { values: Record<string, number>; links: unknown[] };
   const sub = (x: unknown): unknown =>
@@ -270,6 +283,10 @@ if (ci >= 0) {
       }),
     );
   console.log(`dynagen benchmark: Node ${process.version}, ${new Date().toISOString()}`);
+  const loop = calibration();
+  console.log(
+    `machine speed: a fixed loop of 3e8 integer steps takes ${loop.median.toFixed(0)} ms (median of 5; ${loop.min.toFixed(0)}-${loop.max.toFixed(0)}): compare figures across machines by it`,
+  );
   console.log('');
   const st = measureStartup(join(here, '..'));
   const sec = (x: number) => `${x.toFixed(2)} s`;
@@ -324,18 +341,24 @@ if (ci >= 0) {
     );
   console.log('');
   console.log(
-    'the whole command after start-up: dynagen derive FILE --format json (derivation, factoring, text, LaTeX, JSON; fresh process, first run)',
+    'the whole command after start-up: dynagen derive FILE --format json (derivation, factoring, text, LaTeX, JSON; fresh process, first run; median of 3 processes, their range in parentheses)',
   );
   for (const c of COMMAND_CASES) {
-    const r = child(`command:${c.id}`) as {
-      ms: number;
-      chars: number;
-      status: number;
-      err: string;
-    };
+    type Run = { ms: number; chars: number; status: number; err: string };
+    // three fresh processes (this machine is shared: one run can be 40% off), the median
+    // shown with the range; a case that fails or takes over 5 s runs once
+    const runs: Run[] = [child(`command:${c.id}`) as Run];
+    while (runs.length < 3 && runs[0]!.status === 0 && runs[0]!.ms < 5000)
+      runs.push(child(`command:${c.id}`) as Run);
+    const sorted = [...runs].sort((a, b) => a.ms - b.ms);
+    const r = sorted[Math.floor(sorted.length / 2)]!;
+    const range =
+      runs.length > 1
+        ? ` (${(sorted[0]!.ms / 1000).toFixed(2)}-${(sorted[sorted.length - 1]!.ms / 1000).toFixed(2)})`
+        : '';
     const what =
       r.status === 0
-        ? `${(r.ms / 1000).toFixed(2)} s, ${r.chars.toLocaleString('en')} characters`
+        ? `${(r.ms / 1000).toFixed(2)} s${range}, ${r.chars.toLocaleString('en')} characters`
         : `exit ${r.status} after ${(r.ms / 1000).toFixed(2)} s: ${r.err.slice(0, 90)}…`;
     const verdict =
       c.targetMs === undefined ? '' : r.status === 0 && r.ms <= c.targetMs ? 'meets' : 'MISSES';

@@ -19,7 +19,7 @@ import {
   massMatrixDerivatives,
 } from './christoffel';
 import type { JointSymbols } from './joint';
-import { gravityFromJacobians, massMatrixFromJacobians } from './kinetic-energy-route';
+import { gravityFromMoments, massMatrixFromJacobians } from './kinetic-energy-route';
 import { lagrangeEuler } from './lagrange-euler';
 import { linkJacobians } from './link-jacobians';
 import { tick, type RunControl } from './progress';
@@ -118,7 +118,7 @@ function deriveUnbounded(robot: RobotPolys, options: DeriveOptions): Derivation 
     D = massMatrixFromJacobians(robot, J, options).map(prune);
     dD = massMatrixDerivatives(D, joints, options);
     c = christoffelSymbols(dD, options);
-    G = prune(gravityFromJacobians(robot, J, options));
+    G = prune(gravityFromMoments(robot, options));
   }
   // C, C q̇, τ and V are built when first asked for: they repeat D, c and G (the printed
   // report and `derive --format json` show them from those), and for a 7-joint arm they
