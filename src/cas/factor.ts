@@ -23,7 +23,18 @@ const MAX_TERMS_TO_FACTOR = 200;
 const MAX_DEPTH = 6;
 
 export function factorForDisplay(p: Poly): DExpr {
-  return factorRec(shorterTrigForm(compactAngleSums(p)), 0);
+  return factorRec(shorterTrigForm(compactAngleSums(inMonomialOrder(p))), 0);
+}
+
+/**
+ * p with its terms in monomial order. Every choice the display makes (which pair to
+ * mirror first, which binomial factor, which angle sums pair up) follows the order it
+ * meets terms in; sorting first makes the printed form a function of the polynomial
+ * alone, whatever route built it.
+ */
+function inMonomialOrder(p: Poly): Poly {
+  const terms = [...p.terms].sort((a, b) => (a[0] < b[0] ? -1 : a[0] > b[0] ? 1 : 0));
+  return Poly.fromCanonicalTerms(new Map(terms));
 }
 
 /**

@@ -19,7 +19,8 @@ import {
   massMatrixDerivatives,
 } from './christoffel';
 import type { JointSymbols } from './joint';
-import { gravityFromMoments, massMatrixFromJacobians } from './kinetic-energy-route';
+import { massMatrixComposite } from './composite-inertia';
+import { gravityFromMoments } from './gravity';
 import { lagrangeEuler } from './lagrange-euler';
 import { linkJacobians } from './link-jacobians';
 import { tick, type RunControl } from './progress';
@@ -29,7 +30,11 @@ import { matVec, type Transform } from './vec';
 
 /**
  * `energy` (default): link Jacobians in link frames by the Newton-Euler velocity
- * recursion, D and G from the energies, Christoffel symbols from D.
+ * recursion (link-jacobians.ts); D = M by composite rigid bodies, the kinetic energy
+ * T = ½ q̇ᵀ D q̇ (composite-inertia.ts); G = ∂V/∂q from the subchains' first moments
+ * (gravity.ts); the Christoffel symbols from D. Written in scalar form these are the
+ * paper's equations, and both routes give structurally equal canonical polynomials
+ * (tested).
  * `lagrange-euler`: the 1988 paper's formulas (2.6)-(2.9) with U_ij = ∂T_0i/∂q_j,
  * the paper's H_ikm as the velocity coefficients.
  */
@@ -115,7 +120,7 @@ function deriveUnbounded(robot: RobotPolys, options: DeriveOptions): Derivation 
     G = prune(le.G);
   } else {
     const J = linkJacobians(robot, options);
-    D = massMatrixFromJacobians(robot, J, options).map(prune);
+    D = massMatrixComposite(robot, J, options).map(prune);
     dD = massMatrixDerivatives(D, joints, options);
     c = christoffelSymbols(dD, options);
     G = prune(gravityFromMoments(robot, options));

@@ -9,6 +9,7 @@ import { readdirSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
 import { derive, type Derivation } from '../../src/dynamics/derive';
+import { buildReport } from '../../src/dynamics/report';
 import { parseRobotOrThrow } from '../../src/robot/parse';
 import { rng } from '../helpers/random';
 import { randomRobot, randomState } from '../helpers/random-robot';
@@ -35,6 +36,12 @@ function expectEqualDerivations(a: Derivation, b: Derivation): void {
   }
 }
 
+/** Every printed entry of the report (all but its header, which names the route). */
+function printed(d: Derivation): string {
+  const { equations, D, christoffel, C, G, T0 } = buildReport(d);
+  return JSON.stringify({ equations, D, christoffel, C, G, T0 });
+}
+
 const examples = readdirSync(EXAMPLES).filter((f) => f.endsWith('.json'));
 
 describe('energy route = Lagrange-Euler route, structurally', () => {
@@ -42,10 +49,11 @@ describe('energy route = Lagrange-Euler route, structurally', () => {
     const model = parseRobotOrThrow(JSON.parse(readFileSync(join(EXAMPLES, file), 'utf8')));
     if (model.links.length > 6) continue;
     it(`examples/${file}`, () => {
-      expectEqualDerivations(
-        derive(model, { method: 'energy', exact: true }),
-        derive(model, { method: 'lagrange-euler', exact: true }),
-      );
+      const a = derive(model, { method: 'energy', exact: true });
+      const b = derive(model, { method: 'lagrange-euler', exact: true });
+      expectEqualDerivations(a, b);
+      // and print the same: the display depends on the polynomial, not on the route
+      expect(printed(a)).toBe(printed(b));
     });
   }
   for (let seed = 1; seed <= 12; seed++) {

@@ -51,7 +51,11 @@ describe('the term budget', () => {
         expect(r.status, r.stderr).toBe(3);
         expect(r.stdout).toBe('');
         expect(r.stderr.trim().split('\n')).toHaveLength(1);
-        expect(r.stderr).toMatch(/^dynagen: .*: the expanded equations .* budget of 400,000 terms/);
+        // stopped while building (grew past the budget) or once built (have N terms, more
+        // than the budget): which depends on how much work each term cost
+        expect(r.stderr).toMatch(
+          /^dynagen: .*: the expanded equations (grew past the budget of 400,000 terms|have [\d,]+ terms, more than the budget of 400,000)/,
+        );
         expect(r.stderr).toContain('--format compact');
       }, 130_000);
     }

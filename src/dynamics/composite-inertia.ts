@@ -1,0 +1,115 @@
+/**
+ * D (= M) by composite rigid bodies (Walker & Orin 1982; Featherstone's CRBA; Khalil &
+ * Dombre ch. 9), in closed form. Each link's spatial inertia about its frame origin,
+ * (m, h = m r, J = I_O), is carried down the chain: the bodies i…n make one rigid body
+ * whose inertia, moved into the frame before by A = (R, p), is
+ *   M' = M,   h' = c + M p  (c = R h),
+ *   J' = R J Rᵀ − (p cᵀ + c pᵀ) + 2 (c·p) 1 − M (p pᵀ − |p|² 1)
+ * (from J_O = −Σ m [y×]² with y = R x + p). A joint's motion (ω, v) at the origin of the
+ * frame it acts in meets that composite body with momentum
+ *   f = M v + ω × h,   n = J ω + h × v,
+ * and D_jk = W_j · n + V_j · f, with (W_j, V_j) the motion of joint j ≤ k in the same frame
+ * (link-jacobians.ts: the columns of the link whose frame it is). Every product is of
+ * polynomials in disjoint joints (the composite body through the joints after k, the
+ * motions through those before), so nothing is built only to cancel, as in
+ * Σ_i m_i Vc_i[j]·Vc_i[k] + W_i[j]ᵀ I_i W_i[k]. The frame of joint k: standard DH's acts
+ * about z_{k−1} at O_{k−1}, modified DH's and urdf's about their axis at O_k.
+ */
+import { dot, Poly } from '../cas/poly';
+import type { LinkJacobians } from './link-jacobians';
+import { tick, type RunControl } from './progress';
+import type { RobotPolys } from './robot-polys';
+import {
+  cross,
+  EZ,
+  matMul,
+  matVec,
+  vadd,
+  ZERO3,
+  type Mat3,
+  type Transform,
+  type Vec3,
+} from './vec';
+
+/** A rigid body's spatial inertia about a frame's origin, in that frame's axes. */
+interface SpatialInertia {
+  readonly M: Poly;
+  /** first moment m r */
+  readonly h: Vec3;
+  /** inertia tensor about the origin */
+  readonly J: Mat3;
+}
+
+function addInertia(a: SpatialInertia, b: SpatialInertia): SpatialInertia {
+  const J = a.J.map((row, r) => row.map((x, s) => x.add(b.J[r]![s]!))) as unknown as Mat3;
+  return { M: a.M.add(b.M), h: vadd(a.h, b.h), J };
+}
+
+/** The body given in frame i, expressed in frame i−1 (A = ^{i−1}A_i). */
+function moveInertia(body: SpatialInertia, A: Transform): SpatialInertia {
+  const { R, p } = A;
+  const { M, h, J } = body;
+  const c = matVec(R, h);
+  const Mp = p.map((x) => x.mul(M)) as unknown as Vec3;
+  const RJ = matMul(R, J);
+  const cp2 = [c[0], c[1], c[2], c[0], c[1], c[2], Mp[0], Mp[1], Mp[2]];
+  const pp = [p[0], p[1], p[2], p[0], p[1], p[2], p[0], p[1], p[2]];
+  const entry = (r: number, s: number): Poly => {
+    const a = [...RJ[r]!, p[r]!.neg(), c[r]!.neg(), Mp[r]!.neg()];
+    const b = [...R[s]!, c[s]!, p[s]!, p[s]!];
+    return r === s ? dot([...a, ...cp2], [...b, ...pp]) : dot(a, b);
+  };
+  const J01 = entry(0, 1);
+  const J02 = entry(0, 2);
+  const J12 = entry(1, 2);
+  const moved: Mat3 = [
+    [entry(0, 0), J01, J02],
+    [J01, entry(1, 1), J12],
+    [J02, J12, entry(2, 2)],
+  ];
+  return { M, h: vadd(c, Mp), J: moved };
+}
+
+/** W·n + V·f for the momentum (n, f) of `body` moving with the twist (ω, v). */
+function work(W: Vec3, V: Vec3, body: SpatialInertia, omega: Vec3, v: Vec3): Poly {
+  const f = vadd(v.map((x) => x.mul(body.M)) as unknown as Vec3, cross(omega, body.h));
+  const n = vadd(matVec(body.J, omega), cross(body.h, v));
+  return dot([...W, ...V], [...n, ...f]);
+}
+
+export function massMatrixComposite(
+  robot: RobotPolys,
+  J: LinkJacobians,
+  control?: RunControl,
+): Poly[][] {
+  const n = robot.n;
+  const standard = robot.model.convention === 'standard';
+  const links = robot.links;
+  const M: Poly[][] = Array.from({ length: n }, () => new Array<Poly>(n));
+  // composite[k]: links k…n−1 about the origin of joint k's frame, in its axes
+  let composite: SpatialInertia | undefined;
+  for (let k = n - 1; k >= 0; k--) {
+    tick(control, 'inertia', n - 1 - k, n);
+    const link = links[k]!;
+    let own: SpatialInertia = { M: link.mass, h: link.firstMoment, J: link.inertiaOrigin };
+    if (standard) {
+      // links k+1… are already about O_k in frame k (where joint k+1 acts): with link k
+      // added, the whole is moved into frame k−1, where joint k acts
+      if (composite) own = addInertia(own, composite);
+      composite = moveInertia(own, link.A);
+    } else {
+      composite = composite ? addInertia(own, moveInertia(composite, links[k + 1]!.A)) : own;
+    }
+    const body = composite;
+    const revolute = link.joint.type === 'R';
+    const axis = standard ? EZ : link.axis;
+    const omega = revolute ? axis : ZERO3;
+    const v = revolute ? ZERO3 : axis;
+    // the columns of the joints j < k in joint k's frame: link k−1's (standard) or k's
+    const frame = standard ? k - 1 : k;
+    for (let j = 0; j < k; j++)
+      M[j]![k] = M[k]![j] = work(J.W[frame]![j]!, J.V[frame]![j]!, body, omega, v);
+    M[k]![k] = work(omega, v, body, omega, v).add(link.Ia);
+  }
+  return M;
+}
