@@ -8,6 +8,8 @@
  */
 export class TermBudgetExceeded extends Error {
   override readonly name = 'TermBudgetExceeded';
+  /** why this robot's equations are large and what to give instead (set by derive) */
+  advice?: { readonly cause: string; readonly remedy: string };
   constructor(
     /** the budget, in terms of the closed form (the work allowed is WORK_PER_TERM times it) */
     readonly maxTerms: number,

@@ -254,11 +254,15 @@ function runEval(argv: readonly string[], io: Io): void {
 /** One line: how far the derivation got and what to do instead. */
 function tooLargeMessage(argv: readonly string[], e: TermBudgetExceeded): string {
   const file = argv.slice(1).find((a) => !a.startsWith('--')) ?? 'the robot';
+  const advice = e.advice ?? {
+    cause: 'Its expanded equations are huge',
+    remedy: 'give twists that are multiples of 90 degrees',
+  };
   return (
-    `${file}: ${e.message}. Generic twists and offsets make the expanded equations huge: ` +
+    `${file}: ${e.message}. ${advice.cause}: ` +
     (argv[0] === 'eval' ? 'use --method recursion or newton-euler, ' : '') +
     'use dynagen derive --format compact or dynagen codegen (the Newton-Euler recursion, small for any robot), ' +
-    'give twists that are multiples of 90 degrees, or raise --max-terms'
+    `${advice.remedy}, or raise --max-terms`
   );
 }
 

@@ -25,6 +25,7 @@ import { lagrangeEuler } from './lagrange-euler';
 import { linkJacobians } from './link-jacobians';
 import { tick, type RunControl } from './progress';
 import { robotPolys, type RobotPolys } from './robot-polys';
+import { sizeAdvice } from './size-advice';
 import { baseTransforms } from './transforms';
 import { matVec, type Transform } from './vec';
 
@@ -96,10 +97,15 @@ export function derive(model: RobotModel, options: DeriveOptions = {}): Derivati
  */
 export function derivePolys(robot: RobotPolys, options: DeriveOptions = {}): Derivation {
   const maxTerms = options.maxTerms ?? DEFAULT_MAX_TERMS;
-  const d = withTermBudget(maxTerms, () => deriveUnbounded(robot, options));
-  const size = derivationSize(d);
-  if (size > maxTerms) throw new TermBudgetExceeded(maxTerms, 'the finished equations', size);
-  return d;
+  try {
+    const d = withTermBudget(maxTerms, () => deriveUnbounded(robot, options));
+    const size = derivationSize(d);
+    if (size > maxTerms) throw new TermBudgetExceeded(maxTerms, 'the finished equations', size);
+    return d;
+  } catch (e) {
+    if (e instanceof TermBudgetExceeded) e.advice ??= sizeAdvice(robot.model);
+    throw e;
+  }
 }
 
 function deriveUnbounded(robot: RobotPolys, options: DeriveOptions): Derivation {

@@ -20,6 +20,7 @@ import { readLocation, writeLocation } from './url-state';
 import { parseRobot } from '../robot/parse';
 import type { SimPanel } from './sim-panel';
 import type { DynamicsSpec } from '../numeric/compiled-dynamics';
+import type { ErrorData } from '../worker/protocol';
 
 const $ = <T extends HTMLElement>(id: string) => document.getElementById(id) as T;
 
@@ -230,15 +231,15 @@ function start(): void {
           hooks.onFailed('the derivation was cancelled');
           return;
         }
-        const data =
-          e instanceof DerivationError
-            ? e.data
-            : { message: String(e), errors: undefined, path: undefined, code: 'internal' };
+        const data: Omit<ErrorData, 'name'> =
+          e instanceof DerivationError ? e.data : { message: String(e), code: 'internal' };
         if (data.code === 'too-large') {
           // the robot is fine; its expanded equations are too large to build: say so where
           // the status goes, and offer what works for any robot
           equations.clear('The expanded equations are too large to show for this robot.');
-          status.textContent = `Stopped: ${data.message}. Generic twists and offsets make the expanded form huge; the Code panel below gives the Newton-Euler recursion (compact form) and code for any robot, or use twists that are multiples of 90°.`;
+          const cause = data.advice?.cause ?? 'Its expanded equations are huge';
+          const remedy = data.advice?.remedy ?? 'give twists that are multiples of 90 degrees';
+          status.textContent = `Stopped: ${data.message}. ${cause}; the Code panel below gives the Newton-Euler recursion (compact form) and code for any robot, or ${remedy}.`;
           document.body.dataset.stopped = String(gen);
           const spec = e instanceof DerivationError && e.dynamics?.ok ? e.dynamics.spec : undefined;
           if (spec) hooks.onSpec(spec);

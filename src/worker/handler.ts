@@ -30,7 +30,12 @@ export function errorData(e: unknown): ErrorData {
   if (e instanceof DerivationCancelled)
     return { name: e.name, code: 'cancelled', message: e.message };
   if (e instanceof TermBudgetExceeded)
-    return { name: e.name, code: 'too-large', message: e.message };
+    return {
+      name: e.name,
+      code: 'too-large',
+      message: e.message,
+      ...(e.advice ? { advice: e.advice } : {}),
+    };
   if (e instanceof RobotConfigError) {
     const first = e.errors[0];
     const missing = first?.path.startsWith('values.') && /no number/.test(first.message);

@@ -64,6 +64,8 @@ export interface ErrorData {
   readonly path?: string;
   /** Every problem when there are several. */
   readonly errors?: readonly { path: string; message: string }[];
+  /** too-large: why this robot's equations are large and what to give instead */
+  readonly advice?: { readonly cause: string; readonly remedy: string };
 }
 
 export interface Timings {

@@ -57,6 +57,7 @@ describe('the term budget', () => {
           /^dynagen: .*: the expanded equations (grew past the budget of 400,000 terms|have [\d,]+ terms, more than the budget of 400,000)/,
         );
         expect(r.stderr).toContain('--format compact');
+        expect(r.stderr).toContain('Generic twists and offsets');
       }, 130_000);
     }
   }

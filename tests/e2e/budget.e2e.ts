@@ -31,7 +31,10 @@ describe('a robot whose expanded equations are too large', () => {
         expect(await page.evaluate(() => document.body.dataset.stopped)).toBeUndefined();
         await page.waitForSelector('body[data-stopped]', { timeout: 90_000 });
         const status = await page.locator('#status').textContent();
-        expect(status).toMatch(/^Stopped: the expanded equations .*budget of 400,000 terms/);
+        expect(status).toMatch(
+          /^Stopped: the expanded equations (grew past the budget of 400,000 terms|have [\d,]+ terms, more than the budget of 400,000)/,
+        );
+        expect(status).toContain('Generic twists and offsets');
         expect(status).toContain('compact form');
         // the arm still simulates, from the Newton-Euler recursion
         const play = page.locator('#sim-play');
