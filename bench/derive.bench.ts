@@ -36,6 +36,8 @@ interface Case {
   readonly method: Method;
   /** target in ms, or undefined */
   readonly targetMs?: number;
+  /** a budget other than the default (dynagen derive --max-terms) */
+  readonly maxTerms?: number;
 }
 
 const CASES: Case[] = [
@@ -89,6 +91,21 @@ const CASES: Case[] = [
     targetMs: 1000,
   },
   {
+    id: 'generic6',
+    label: 'numeric 6R, generic twists and offsets',
+    file: 'generic:6',
+    method: 'energy',
+    targetMs: 300,
+  },
+  {
+    id: 'generic7',
+    label: 'numeric 7R, generic twists and offsets (--max-terms 2000000)',
+    file: 'generic:7',
+    method: 'energy',
+    targetMs: 1000,
+    maxTerms: 2_000_000,
+  },
+  {
     id: 'puma-sym-le',
     label: 'Lagrange-Euler route, PUMA 560 fully symbolic',
     file: 'puma560-symbolic.json',
@@ -98,6 +115,7 @@ const CASES: Case[] = [
 ];
 
 function load(file: string) {
+  if (file.startsWith('generic:')) return parseRobotOrThrow(numericGeneric(Number(file.slice(8))));
   return parseRobotOrThrow(JSON.parse(readFileSync(join(examples, file), 'utf8')));
 }
 
@@ -109,13 +127,14 @@ function median(xs: number[]): number {
 function runCase(c: Case) {
   const model = load(c.file);
   const first = performance.now();
-  let d = derive(model, { method: c.method });
+  const options = { method: c.method, ...(c.maxTerms ? { maxTerms: c.maxTerms } : {}) };
+  let d = derive(model, options);
   const coldMs = performance.now() - first;
   const times: number[] = [];
   const deadline = performance.now() + 3000;
   for (let k = 0; k < 7 && (k < 2 || performance.now() < deadline); k++) {
     const t = performance.now();
-    d = derive(model, { method: c.method });
+    d = derive(model, options);
     times.push(performance.now() - t);
   }
   const t = performance.now();

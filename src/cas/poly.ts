@@ -251,6 +251,17 @@ export function multiplyInto(acc: Terms, a: Poly, b: Poly, reduce: boolean): Ter
 }
 
 /** Σ a_k·b_k, accumulated in one map (no intermediate Polys). */
+/** Σ_k c_k p_k, accumulated into one term map (no intermediate sums). */
+export function linearCombination(parts: readonly (readonly [Coef, Poly])[]): Poly {
+  const acc: Terms = new Map();
+  for (const [k, p] of parts) {
+    if (k.isZero() || p.isZero()) continue;
+    spendTerms(p.terms.size);
+    for (const [m, c] of p.terms) addTo(acc, m, k.isOne() ? c : c.mul(k));
+  }
+  return Poly.fromCanonicalTerms(acc);
+}
+
 export function dot(a: readonly Poly[], b: readonly Poly[]): Poly {
   const acc: Terms = new Map();
   for (let k = 0; k < a.length; k++) {

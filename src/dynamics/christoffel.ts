@@ -6,10 +6,13 @@
  * Indices are 0-based here; c[i][j][k] is symmetric in j and k.
  */
 import { Rational } from '../cas/rational';
-import { dot, Poly } from '../cas/poly';
+import { dot, linearCombination, Poly } from '../cas/poly';
 import type { JointSymbols } from './joint';
 import type { RunControl } from './progress';
 import { tick } from './progress';
+
+const HALF = Rational.HALF;
+const MINUS_HALF = Rational.HALF.neg();
 
 /** dD[k][i][j] = ∂D_ij/∂q_k (symmetric in i, j; the same Poly object at [i][j] and [j][i]). */
 export function massMatrixDerivatives(
@@ -46,7 +49,11 @@ export function christoffelSymbols(
     const ci: Poly[][] = Array.from({ length: n }, () => new Array<Poly>(n));
     for (let j = 0; j < n; j++) {
       for (let k = j; k < n; k++) {
-        const v = dD[k]![i]![j]!.add(dD[j]![i]![k]!).sub(dD[i]![j]![k]!).scale(Rational.HALF);
+        const v = linearCombination([
+          [HALF, dD[k]![i]![j]!],
+          [HALF, dD[j]![i]![k]!],
+          [MINUS_HALF, dD[i]![j]![k]!],
+        ]);
         ci[j]![k] = v;
         ci[k]![j] = v;
       }

@@ -8,28 +8,18 @@
  * (from J_O = −Σ m [y×]² with y = R x + p). A joint's motion (ω, v) at the origin of the
  * frame it acts in meets that composite body with momentum
  *   f = M v + ω × h,   n = J ω + h × v,
- * and D_jk = W_j · n + V_j · f, with (W_j, V_j) the motion of joint j ≤ k in the same frame
- * (link-jacobians.ts: the columns of the link whose frame it is). Every product is of
- * polynomials in disjoint joints (the composite body through the joints after k, the
- * motions through those before), so nothing is built only to cancel, as in
- * Σ_i m_i Vc_i[j]·Vc_i[k] + W_i[j]ᵀ I_i W_i[k]. The frame of joint k: standard DH's acts
- * about z_{k−1} at O_{k−1}, modified DH's and urdf's about their axis at O_k.
+ * and D_jk = W_j · n + V_j · f, with (W_j, V_j) the motion of joint j ≤ k, all in frame k
+ * at O_k (link-jacobians.ts: link k's columns). Joint k's own motion there is a constant
+ * of its row (standard DH: R_kᵀ z, R_kᵀ (z × p_k), free of q_k), the composite body of
+ * links k…n depends on the joints after k and the motions of the joints j < k on those
+ * up to k: every product is of polynomials in disjoint joints, so nothing is built only
+ * to cancel, as in Σ_i m_i Vc_i[j]·Vc_i[k] + W_i[j]ᵀ I_i W_i[k].
  */
 import { dot, Poly } from '../cas/poly';
 import type { LinkJacobians } from './link-jacobians';
 import { tick, type RunControl } from './progress';
 import type { RobotPolys } from './robot-polys';
-import {
-  cross,
-  EZ,
-  matMul,
-  matVec,
-  vadd,
-  ZERO3,
-  type Mat3,
-  type Transform,
-  type Vec3,
-} from './vec';
+import { cross, matMul, matVec, vadd, type Mat3, type Transform, type Vec3 } from './vec';
 
 /** A rigid body's spatial inertia about a frame's origin, in that frame's axes. */
 interface SpatialInertia {
@@ -83,33 +73,22 @@ export function massMatrixComposite(
   control?: RunControl,
 ): Poly[][] {
   const n = robot.n;
-  const standard = robot.model.convention === 'standard';
   const links = robot.links;
   const M: Poly[][] = Array.from({ length: n }, () => new Array<Poly>(n));
-  // composite[k]: links k…n−1 about the origin of joint k's frame, in its axes
+  // composite: links k…n−1 about O_k in frame k's axes
   let composite: SpatialInertia | undefined;
   for (let k = n - 1; k >= 0; k--) {
     tick(control, 'inertia', n - 1 - k, n);
     const link = links[k]!;
-    let own: SpatialInertia = { M: link.mass, h: link.firstMoment, J: link.inertiaOrigin };
-    if (standard) {
-      // links k+1… are already about O_k in frame k (where joint k+1 acts): with link k
-      // added, the whole is moved into frame k−1, where joint k acts
-      if (composite) own = addInertia(own, composite);
-      composite = moveInertia(own, link.A);
-    } else {
-      composite = composite ? addInertia(own, moveInertia(composite, links[k + 1]!.A)) : own;
-    }
-    const body = composite;
-    const revolute = link.joint.type === 'R';
-    const axis = standard ? EZ : link.axis;
-    const omega = revolute ? axis : ZERO3;
-    const v = revolute ? ZERO3 : axis;
-    // the columns of the joints j < k in joint k's frame: link k−1's (standard) or k's
-    const frame = standard ? k - 1 : k;
+    const own: SpatialInertia = { M: link.mass, h: link.firstMoment, J: link.inertiaOrigin };
+    composite = composite ? addInertia(own, moveInertia(composite, links[k + 1]!.A)) : own;
+    // joint k's own motion in frame k: (axis, 0) or (0, axis) for modified DH and urdf; for
+    // standard DH (R_kᵀ z, R_kᵀ (z × p_k)) or (0, R_kᵀ z), constants of the DH row alone
+    const omega = J.W[k]![k]!;
+    const v = J.V[k]![k]!;
     for (let j = 0; j < k; j++)
-      M[j]![k] = M[k]![j] = work(J.W[frame]![j]!, J.V[frame]![j]!, body, omega, v);
-    M[k]![k] = work(omega, v, body, omega, v).add(link.Ia);
+      M[j]![k] = M[k]![j] = work(J.W[k]![j]!, J.V[k]![j]!, composite, omega, v);
+    M[k]![k] = work(omega, v, composite, omega, v).add(link.Ia);
   }
   return M;
 }
