@@ -250,7 +250,6 @@ export function multiplyInto(acc: Terms, a: Poly, b: Poly, reduce: boolean): Ter
   return acc;
 }
 
-/** Σ a_k·b_k, accumulated in one map (no intermediate Polys). */
 /** Σ_k c_k p_k, accumulated into one term map (no intermediate sums). */
 export function linearCombination(parts: readonly (readonly [Coef, Poly])[]): Poly {
   const acc: Terms = new Map();
@@ -262,6 +261,7 @@ export function linearCombination(parts: readonly (readonly [Coef, Poly])[]): Po
   return Poly.fromCanonicalTerms(acc);
 }
 
+/** Σ a_k·b_k, accumulated in one map (no intermediate Polys). */
 export function dot(a: readonly Poly[], b: readonly Poly[]): Poly {
   const acc: Terms = new Map();
   for (let k = 0; k < a.length; k++) {

@@ -5,8 +5,8 @@
  * whose inertia, moved into the frame before by A = (R, p), is
  *   M' = M,   h' = c + M p  (c = R h),
  *   J' = R J Rᵀ − (p cᵀ + c pᵀ) + 2 (c·p) 1 − M (p pᵀ − |p|² 1)
- * (from J_O = −Σ m [y×]² with y = R x + p). A joint's motion (ω, v) at the origin of the
- * frame it acts in meets that composite body with momentum
+ * (from J_O = −Σ m [y×]² with y = R x + p). A motion (ω, v) at O_k in frame k meets the
+ * composite body of links k…n with momentum
  *   f = M v + ω × h,   n = J ω + h × v,
  * and D_jk = W_j · n + V_j · f, with (W_j, V_j) the motion of joint j ≤ k, all in frame k
  * at O_k (link-jacobians.ts: link k's columns). Joint k's own motion there is a constant
