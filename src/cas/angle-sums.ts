@@ -18,6 +18,14 @@ interface Angle {
 
 const MAX_ROUNDS = 8;
 
+/**
+ * Angles by their joints (first joint, then length): the order rewrites are tried in,
+ * so that the result does not depend on the variables' indices (the process's history).
+ */
+function byJoints(a: { joints: readonly number[] }, b: { joints: readonly number[] }): number {
+  return a.joints[0]! - b.joints[0]! || a.joints.length - b.joints.length;
+}
+
 /** angleOf by variable index (null: not an angle); variables never change once made. */
 const angles: (Angle | null | undefined)[] = [];
 
@@ -116,6 +124,7 @@ export function compactDifferences(p: Poly): Poly {
       if (a && !factors.includes(a)) factors.push(a);
     }
     if (factors.length < 2) continue;
+    factors.sort(byJoints); // an order of the angles, not of their variables' indices
     rewrite: for (const a of factors) {
       const ca = monomialOf(a.cos);
       if (!divides(ca, m)) continue;
@@ -148,7 +157,7 @@ export function compactAngleSums(p: Poly): Poly {
         if (a && !angles.has(a.sin)) angles.set(a.sin, a);
       }
     }
-    const list = [...angles.values()];
+    const list = [...angles.values()].sort(byJoints);
     // adjacent pairs: A ends where B begins
     const pairs: [Angle, Angle][] = [];
     for (const a of list)

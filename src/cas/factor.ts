@@ -12,7 +12,7 @@ import { Rational, gcd, type Coef } from './rational';
 import { Real } from './real';
 import { add, expanded, monomialExpr, mul, num, type DExpr } from './display';
 import { divides, exponentOf, gcdMonomial, monomialOf, quotient, type Monomial } from './monomial';
-import { compareLex, compareMonomialsForDisplay } from './order';
+import { compareLex, compareMonomialsForDisplay, compareVarsForDisplay } from './order';
 import { Poly, type Terms } from './poly';
 import { shorterTrigForm } from './trig-forms';
 import { compactAngleSums } from './angle-sums';
@@ -27,13 +27,14 @@ export function factorForDisplay(p: Poly): DExpr {
 }
 
 /**
- * p with its terms in monomial order. Every choice the display makes (which pair to
- * mirror first, which binomial factor, which angle sums pair up) follows the order it
- * meets terms in; sorting first makes the printed form a function of the polynomial
- * alone, whatever route built it.
+ * p with its terms in display order. Every choice the display makes (which pair to mirror
+ * first, which binomial factor, which angle sums pair up) follows the order it meets
+ * terms in; sorting them by their variables' names first makes the printed form a
+ * function of the polynomial alone: the same whatever route built it, and whatever the
+ * process derived before (variable indices depend on that history; names do not).
  */
 function inMonomialOrder(p: Poly): Poly {
-  const terms = [...p.terms].sort((a, b) => (a[0] < b[0] ? -1 : a[0] > b[0] ? 1 : 0));
+  const terms = [...p.terms].sort((a, b) => compareMonomialsForDisplay(a[0], b[0]));
   return Poly.fromCanonicalTerms(new Map(terms));
 }
 
@@ -278,7 +279,9 @@ function groupByKinematics(q: Poly, depth: number): DExpr | undefined {
     g.set(par, c);
   }
   if (groups.size <= 1 || groups.size === q.size) return undefined;
-  const parts = [...groups].sort((a, b) => b[1].size - a[1].size || (a[0] < b[0] ? -1 : 1));
+  const parts = [...groups].sort(
+    (a, b) => b[1].size - a[1].size || compareMonomialsForDisplay(a[0], b[0]),
+  );
   return add(
     parts.map(([kin, terms]) => {
       const coef = Poly.fromCanonicalTerms(terms);
@@ -291,7 +294,7 @@ const maxExponent = new Uint8Array(MAX_VARIABLES);
 const topCount = new Uint32Array(MAX_VARIABLES);
 
 /**
- * The variables x (in order of first appearance) whose highest power x^d is in exactly
+ * The variables x (in display order) whose highest power x^d is in exactly
  * one term, with that d: the only ones findBinomialFactor can use. One pass over the
  * terms instead of one per variable.
  */
@@ -311,6 +314,8 @@ function singleTopVariables(q: Poly): [number, number][] {
     }
   }
   const out: [number, number][] = [];
+  // in the order of their names, not of their indices (the process's history)
+  seen.sort(compareVarsForDisplay);
   for (const v of seen) {
     if (topCount[v] === 1) out.push([v, maxExponent[v]!]);
     maxExponent[v] = 0;

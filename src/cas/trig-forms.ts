@@ -13,6 +13,7 @@ import {
   type Monomial,
 } from './monomial';
 import { Poly, type Terms } from './poly';
+import { compareVarsForDisplay } from './order';
 import { varInfo } from './variables';
 
 /**
@@ -84,7 +85,8 @@ function withChanges(p: Poly, changes: Terms): Poly {
 export function shorterTrigForm(p: Poly): Poly {
   let best = p;
   let squares = squaredCosines(p);
-  for (const index of p.variables()) {
+  // pairs in the order of their names, not of their indices (the process's history)
+  for (const index of [...squares.keys()].sort(compareVarsForDisplay)) {
     const squared = squares.get(index);
     if (!squared) continue; // without a cos² there is nothing to mirror
     const changes = mirrorChanges(best, index, squared);
