@@ -6,9 +6,23 @@
  * `expandAngleSums` undoes it exactly (tests check the round trip).
  */
 import { Rational, type Coef } from './rational';
-import { divides, monomialOf, multiplyMonomials, swapFactors, type Monomial } from './monomial';
+import {
+  divides,
+  exponentOf,
+  monomialOf,
+  multiplyMonomials,
+  swapFactors,
+  type Monomial,
+} from './monomial';
 import { Poly, type Terms } from './poly';
-import { angleSumPair, findAbsolutePair, findVar, trigPair, varInfo } from './variables';
+import {
+  angleSumPair,
+  findAbsolutePair,
+  findVar,
+  MAX_VARIABLES,
+  trigPair,
+  varInfo,
+} from './variables';
 
 interface Angle {
   readonly joints: readonly number[];
@@ -68,8 +82,18 @@ function absoluteJoints(index: number): readonly number[] | undefined {
   return undefined;
 }
 
+const relativePairs = new Map<number, { sin: number; cos: number }>();
+
 /** The display pair of the relative angle q_f + … + q_k (a joint's own pair when f = k). */
 function relativePair(joints: readonly number[]): { sin: number; cos: number } {
+  // joints are consecutive: q_f … q_k is keyed by (f, k); variables never change once made
+  const key = joints[0]! * MAX_VARIABLES + joints[joints.length - 1]!;
+  let pair = relativePairs.get(key);
+  if (!pair) relativePairs.set(key, (pair = makeRelativePair(joints)));
+  return pair;
+}
+
+function makeRelativePair(joints: readonly number[]): { sin: number; cos: number } {
   if (joints.length === 1) {
     const p = trigPair(`q${joints[0]}`, { joint: joints[0]! });
     return { sin: p.sin.index, cos: p.cos.index };
@@ -94,22 +118,47 @@ export function compactDifferences(p: Poly): Poly {
   const vars = p.variables();
   // B extends A needs B to be some chain's absolute angle of two joints or more
   if (![...vars].some((i) => (varInfo(i).absolute?.length ?? 0) >= 2)) return p;
-  const byVar = new Map<number, Absolute>();
+  // by variable index (a dense array: looked up for every factor of every term)
+  const byVar: (Absolute | undefined)[] = new Array<Absolute | undefined>(MAX_VARIABLES);
+  let absolutes = 0;
   for (const index of vars) {
-    if (byVar.has(index)) continue;
+    if (byVar[index]) continue;
     const joints = absoluteJoints(index);
     const v = varInfo(index);
     if (!joints || v.partner === undefined) continue;
     const [sin, cos] = v.kind === 'sin' ? [index, v.partner] : [v.partner, index];
     const a = { joints, sin, cos };
-    byVar.set(sin, a).set(cos, a);
+    byVar[sin] = byVar[cos] = a;
+    absolutes++;
   }
-  if (byVar.size < 4) return p;
+  if (absolutes < 2) return p;
   /** B extends A: the same chain, A's joints a proper prefix of B's */
   const extendsAngle = (b: Absolute, a: Absolute) =>
     b.joints.length > a.joints.length &&
     b.joints[0] === a.joints[0] &&
     b.joints[a.joints.length - 1] === a.joints[a.joints.length - 1];
+  /** the monomials of both rewrites of the pair (A, B), made once per pair */
+  const patterns = new Map<
+    number,
+    readonly [Monomial, Monomial, number, Monomial, Monomial, number]
+  >();
+  const patternsOf = (a: Absolute, b: Absolute) => {
+    const key = a.sin * MAX_VARIABLES + b.sin;
+    let found = patterns.get(key);
+    if (!found) {
+      const d = relativePair(b.joints.slice(a.joints.length));
+      found = [
+        mono(a.cos, b.cos),
+        mono(a.sin, b.sin),
+        d.cos,
+        mono(a.cos, b.sin),
+        mono(a.sin, b.cos),
+        d.sin,
+      ];
+      patterns.set(key, found);
+    }
+    return found;
+  };
   const terms: Terms = new Map(p.terms);
   // each term is looked at for its own pairs of absolute factors (there are few), and a
   // term made by a rewrite is looked at again: it may hold another pair
@@ -120,22 +169,24 @@ export function compactDifferences(p: Poly): Poly {
     if (c === undefined) continue;
     const factors: Absolute[] = [];
     for (let k = 0; k < m.length; k++) {
-      const a = byVar.get(m.charCodeAt(k) >> 4);
+      const a = byVar[m.charCodeAt(k) >> 4];
       if (a && !factors.includes(a)) factors.push(a);
     }
     if (factors.length < 2) continue;
-    factors.sort(byJoints); // an order of the angles, not of their variables' indices
+    // in an order of the angles, not of their variables' indices (insertion: a few)
+    for (let i = 1; i < factors.length; i++)
+      for (let j = i; j > 0 && byJoints(factors[j - 1]!, factors[j]!) > 0; j--)
+        [factors[j - 1], factors[j]] = [factors[j]!, factors[j - 1]!];
     rewrite: for (const a of factors) {
-      const ca = monomialOf(a.cos);
-      if (!divides(ca, m)) continue;
+      if (exponentOf(m, a.cos) === 0) continue;
       for (const b of factors) {
         if (!extendsAngle(b, a)) continue;
-        const d = relativePair(b.joints.slice(a.joints.length));
+        const [cc, ss, dcos, cs, sc, dsin] = patternsOf(a, b);
         const made =
           // C_A C_B + S_A S_B → C_D
-          combine(terms, m, c, mono(a.cos, b.cos), mono(a.sin, b.sin), 1, d.cos) ??
+          combine(terms, m, c, cc, ss, 1, dcos) ??
           // S_B C_A − C_B S_A → S_D
-          combine(terms, m, c, mono(a.cos, b.sin), mono(a.sin, b.cos), -1, d.sin);
+          combine(terms, m, c, cs, sc, -1, dsin);
         if (made !== undefined) {
           queue.push(made);
           break rewrite;

@@ -6,7 +6,7 @@
 import { Rational, type Coef } from './rational';
 import { DEFAULT_STYLE, varLatex, varText, type NameStyle, type Printers } from './names';
 import { Poly } from './poly';
-import { compareMonomialsForDisplay, compareVarsForDisplay } from './order';
+import { compareVarsForDisplay, sortedForDisplay } from './order';
 
 export type DExpr =
   | { readonly t: 'num'; readonly r: Coef }
@@ -48,7 +48,7 @@ export function add(terms: DExpr[]): DExpr {
 
 /** The expanded display form of a Poly: its terms in display order. */
 export function expanded(p: Poly): DExpr {
-  const entries = [...p.terms].sort((a, b) => compareMonomialsForDisplay(a[0], b[0]));
+  const entries = sortedForDisplay(p.terms);
   return add(entries.map(([m, c]) => monomialExpr(c, m)));
 }
 

@@ -12,7 +12,12 @@ import { Rational, gcd, type Coef } from './rational';
 import { Real } from './real';
 import { add, expanded, monomialExpr, mul, num, type DExpr } from './display';
 import { divides, exponentOf, gcdMonomial, monomialOf, quotient, type Monomial } from './monomial';
-import { compareLex, compareMonomialsForDisplay, compareVarsForDisplay } from './order';
+import {
+  compareLex,
+  compareMonomialsForDisplay,
+  compareVarsForDisplay,
+  sortedForDisplay,
+} from './order';
 import { Poly, type Terms } from './poly';
 import { shorterTrigForm } from './trig-forms';
 import { compactAngleSums } from './angle-sums';
@@ -34,8 +39,7 @@ export function factorForDisplay(p: Poly): DExpr {
  * process derived before (variable indices depend on that history; names do not).
  */
 function inMonomialOrder(p: Poly): Poly {
-  const terms = [...p.terms].sort((a, b) => compareMonomialsForDisplay(a[0], b[0]));
-  return Poly.fromCanonicalTerms(new Map(terms));
+  return Poly.fromCanonicalTerms(new Map(sortedForDisplay(p.terms)));
 }
 
 /**

@@ -72,6 +72,16 @@ export function compareMonomialsForDisplay(a: Monomial, b: Monomial): number {
 }
 
 /**
+ * Entries sorted by their monomials in display order (compareMonomialsForDisplay), with
+ * each monomial's degree and key looked up once rather than at every comparison.
+ */
+export function sortedForDisplay<T>(entries: Iterable<readonly [Monomial, T]>): [Monomial, T][] {
+  const decorated = Array.from(entries, (e) => ({ e, d: degree(e[0]), k: sortKey(e[0]) }));
+  decorated.sort((a, b) => b.d - a.d || (a.k < b.k ? -1 : a.k > b.k ? 1 : 0));
+  return decorated.map((x) => [x.e[0], x.e[1]]);
+}
+
+/**
  * Pure lexicographic monomial order (the variable of smallest index most significant):
  * positive when a > b. A true monomial order, used by exact division.
  */
