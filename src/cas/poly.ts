@@ -186,7 +186,9 @@ export class Poly implements Evaluable {
         const ce = exponent === 1 ? c : c.mul(Rational.int(BigInt(exponent)));
         for (const [dm, dc] of dv.terms) {
           const prod = multiplyMonomials(rest, dm);
-          addReduced(acc, prod, ce.mul(dc), lastProductNeedsReduction);
+          // the rules' coefficients are ±1 (sin ↦ cos, cos ↦ −sin, q ↦ 1)
+          const k = dc === Rational.ONE ? ce : dc === Rational.MINUS_ONE ? ce.neg() : ce.mul(dc);
+          addReduced(acc, prod, k, lastProductNeedsReduction);
         }
       }
     }

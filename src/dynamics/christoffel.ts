@@ -14,7 +14,12 @@ import { tick } from './progress';
 const HALF = Rational.HALF;
 const MINUS_HALF = Rational.HALF.neg();
 
-/** dD[k][i][j] = ∂D_ij/∂q_k (symmetric in i, j; the same Poly object at [i][j] and [j][i]). */
+/**
+ * dD[k][i][j] = ∂D_ij/∂q_k (symmetric in i, j; the same Poly object at [i][j] and [j][i]).
+ * D_ij does not depend on q_k for k ≤ min(i, j): joint k moves every link from k on
+ * rigidly, and with them the motions of joints i and j and every inertia D_ij pairs them
+ * through, so no inner product changes. Those derivatives are zero without being taken.
+ */
 export function massMatrixDerivatives(
   D: readonly (readonly Poly[])[],
   joints: readonly JointSymbols[],
@@ -27,7 +32,7 @@ export function massMatrixDerivatives(
     const rows: Poly[][] = Array.from({ length: n }, () => new Array<Poly>(n));
     for (let i = 0; i < n; i++) {
       for (let j = i; j < n; j++) {
-        const d = D[i]![j]!.derivative(joints[k]!.dRules);
+        const d = k <= i ? Poly.ZERO : D[i]![j]!.derivative(joints[k]!.dRules);
         rows[i]![j] = d;
         rows[j]![i] = d;
       }
