@@ -246,7 +246,6 @@ function runSimStart() {
   });
 }
 
-/** genericArm with every symbol replaced by its number. */
 /** The same fixed integer loop five times: how fast (and how steady) this machine is now. */
 function calibration() {
   const times: number[] = [];
@@ -260,6 +259,7 @@ function calibration() {
   return { median: median(times), min: Math.min(...times), max: Math.max(...times) };
 }
 
+/** genericArm with every symbol replaced by its number. */
 function numericGeneric(n: number): Record<string, unknown> {
   const doc = genericArm(n, 'decimal') as { values: Record<string, number>; links: unknown[] };
   const sub = (x: unknown): unknown =>

@@ -173,10 +173,7 @@ export function compactDifferences(p: Poly): Poly {
       if (a && !factors.includes(a)) factors.push(a);
     }
     if (factors.length < 2) continue;
-    // in an order of the angles, not of their variables' indices (insertion: a few)
-    for (let i = 1; i < factors.length; i++)
-      for (let j = i; j > 0 && byJoints(factors[j - 1]!, factors[j]!) > 0; j--)
-        [factors[j - 1], factors[j]] = [factors[j]!, factors[j - 1]!];
+    factors.sort(byJoints); // an order of the angles, not of their variables' indices
     rewrite: for (const a of factors) {
       if (exponentOf(m, a.cos) === 0) continue;
       for (const b of factors) {

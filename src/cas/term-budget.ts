@@ -6,10 +6,24 @@
  * of terms and exhaust memory after minutes), so a derivation runs within a budget and
  * stops early, saying how far it got, instead.
  */
+/** Why a robot's expanded equations are large, and what to give instead (the message's end). */
+export interface SizeAdvice {
+  /** what makes them large, as a sentence without its full stop */
+  readonly cause: string;
+  /** what to give instead, as a clause ("give …") */
+  readonly remedy: string;
+}
+
+/** The advice when nothing named the cause (derive always does: dynamics/size-advice.ts). */
+export const DEFAULT_SIZE_ADVICE: SizeAdvice = {
+  cause: 'Its expanded equations are huge',
+  remedy: 'give twists that are multiples of 90 degrees',
+};
+
 export class TermBudgetExceeded extends Error {
   override readonly name = 'TermBudgetExceeded';
   /** why this robot's equations are large and what to give instead (set by derive) */
-  advice?: { readonly cause: string; readonly remedy: string };
+  advice?: SizeAdvice;
   constructor(
     /** the budget, in terms of the closed form (the work allowed is WORK_PER_TERM times it) */
     readonly maxTerms: number,

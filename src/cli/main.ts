@@ -11,7 +11,7 @@
  * Bad input prints one line naming the file and field to standard error and exits 2.
  */
 import { compactForm, compactLatexDocument, compactText } from '../codegen/compact';
-import { TermBudgetExceeded } from '../cas/term-budget';
+import { DEFAULT_SIZE_ADVICE, TermBudgetExceeded } from '../cas/term-budget';
 import { derive, METHODS } from '../dynamics/derive';
 import { formatReport, OUTPUT_FORMATS } from '../dynamics/format-report';
 import { buildReport } from '../dynamics/report';
@@ -254,10 +254,7 @@ function runEval(argv: readonly string[], io: Io): void {
 /** One line: how far the derivation got and what to do instead. */
 function tooLargeMessage(argv: readonly string[], e: TermBudgetExceeded): string {
   const file = argv.slice(1).find((a) => !a.startsWith('--')) ?? 'the robot';
-  const advice = e.advice ?? {
-    cause: 'Its expanded equations are huge',
-    remedy: 'give twists that are multiples of 90 degrees',
-  };
+  const advice = e.advice ?? DEFAULT_SIZE_ADVICE;
   return (
     `${file}: ${e.message}. ${advice.cause}: ` +
     (argv[0] === 'eval' ? 'use --method recursion or newton-euler, ' : '') +

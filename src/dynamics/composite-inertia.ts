@@ -19,10 +19,10 @@ import { dot, Poly } from '../cas/poly';
 import type { LinkJacobians } from './link-jacobians';
 import { tick, type RunControl } from './progress';
 import type { RobotPolys } from './robot-polys';
-import { cross, matMul, matVec, vadd, type Mat3, type Transform, type Vec3 } from './vec';
+import { cross, matMul, matVec, vadd, vscale, type Mat3, type Transform, type Vec3 } from './vec';
 
 /** A rigid body's spatial inertia about a frame's origin, in that frame's axes. */
-interface SpatialInertia {
+export interface SpatialInertia {
   readonly M: Poly;
   /** first moment m r */
   readonly h: Vec3;
@@ -40,7 +40,7 @@ function moveInertia(body: SpatialInertia, A: Transform): SpatialInertia {
   const { R, p } = A;
   const { M, h, J } = body;
   const c = matVec(R, h);
-  const Mp = p.map((x) => x.mul(M)) as unknown as Vec3;
+  const Mp = vscale(p, M);
   const RJ = matMul(R, J);
   const cp2 = [c[0], c[1], c[2], c[0], c[1], c[2], Mp[0], Mp[1], Mp[2]];
   const pp = [p[0], p[1], p[2], p[0], p[1], p[2], p[0], p[1], p[2]];
@@ -62,33 +62,45 @@ function moveInertia(body: SpatialInertia, A: Transform): SpatialInertia {
 
 /** W·n + V·f for the momentum (n, f) of `body` moving with the twist (ω, v). */
 function work(W: Vec3, V: Vec3, body: SpatialInertia, omega: Vec3, v: Vec3): Poly {
-  const f = vadd(v.map((x) => x.mul(body.M)) as unknown as Vec3, cross(omega, body.h));
+  const f = vadd(vscale(v, body.M), cross(omega, body.h));
   const n = vadd(matVec(body.J, omega), cross(body.h, v));
   return dot([...W, ...V], [...n, ...f]);
+}
+
+/**
+ * bodies[k]: links k…n−1 as one rigid body about O_k in frame k's axes, carried down the
+ * chain by bodies[k] = link k + bodies[k+1] moved by A_{k+1}. Its mass and first moment
+ * are what gravity needs too (gravity.ts).
+ */
+export function compositeBodies(robot: RobotPolys, control?: RunControl): SpatialInertia[] {
+  const n = robot.n;
+  const links = robot.links;
+  const bodies = new Array<SpatialInertia>(n);
+  for (let k = n - 1; k >= 0; k--) {
+    tick(control, 'inertia', n - 1 - k, n);
+    const link = links[k]!;
+    const own: SpatialInertia = { M: link.mass, h: link.firstMoment, J: link.inertiaOrigin };
+    bodies[k] = k === n - 1 ? own : addInertia(own, moveInertia(bodies[k + 1]!, links[k + 1]!.A));
+  }
+  return bodies;
 }
 
 export function massMatrixComposite(
   robot: RobotPolys,
   J: LinkJacobians,
-  control?: RunControl,
+  bodies: readonly SpatialInertia[],
 ): Poly[][] {
   const n = robot.n;
-  const links = robot.links;
   const M: Poly[][] = Array.from({ length: n }, () => new Array<Poly>(n));
-  // composite: links k…n−1 about O_k in frame k's axes
-  let composite: SpatialInertia | undefined;
-  for (let k = n - 1; k >= 0; k--) {
-    tick(control, 'inertia', n - 1 - k, n);
-    const link = links[k]!;
-    const own: SpatialInertia = { M: link.mass, h: link.firstMoment, J: link.inertiaOrigin };
-    composite = composite ? addInertia(own, moveInertia(composite, links[k + 1]!.A)) : own;
+  for (let k = 0; k < n; k++) {
+    const body = bodies[k]!;
     // joint k's own motion in frame k: (axis, 0) or (0, axis) for modified DH and urdf; for
     // standard DH (R_kᵀ z, R_kᵀ (z × p_k)) or (0, R_kᵀ z), constants of the DH row alone
     const omega = J.W[k]![k]!;
     const v = J.V[k]![k]!;
     for (let j = 0; j < k; j++)
-      M[j]![k] = M[k]![j] = work(J.W[k]![j]!, J.V[k]![j]!, composite, omega, v);
-    M[k]![k] = work(omega, v, composite, omega, v).add(link.Ia);
+      M[j]![k] = M[k]![j] = work(J.W[k]![j]!, J.V[k]![j]!, body, omega, v);
+    M[k]![k] = work(omega, v, body, omega, v).add(robot.links[k]!.Ia);
   }
   return M;
 }

@@ -19,7 +19,7 @@ import {
   massMatrixDerivatives,
 } from './christoffel';
 import type { JointSymbols } from './joint';
-import { massMatrixComposite } from './composite-inertia';
+import { compositeBodies, massMatrixComposite } from './composite-inertia';
 import { gravityFromMoments } from './gravity';
 import { lagrangeEuler } from './lagrange-euler';
 import { linkJacobians } from './link-jacobians';
@@ -126,10 +126,11 @@ function deriveUnbounded(robot: RobotPolys, options: DeriveOptions): Derivation 
     G = prune(le.G);
   } else {
     const J = linkJacobians(robot, options);
-    D = massMatrixComposite(robot, J, options).map(prune);
+    const bodies = compositeBodies(robot, options);
+    D = massMatrixComposite(robot, J, bodies).map(prune);
     dD = massMatrixDerivatives(D, joints, options);
     c = christoffelSymbols(dD, options);
-    G = prune(gravityFromMoments(robot, options));
+    G = prune(gravityFromMoments(robot, bodies, options));
   }
   // C, C q̇, τ and V are built when first asked for: they repeat D, c and G (the printed
   // report and `derive --format json` show them from those), and for a 7-joint arm they

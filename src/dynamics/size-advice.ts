@@ -7,36 +7,31 @@
  *   - long chains with symbolic inertials: with m_k and l_k symbols, each entry of a
  *     planar n-link arm has O(n³) monomials l_i l_j m_k, and the equations O(n⁵) terms.
  */
+import type { SizeAdvice } from '../cas/term-budget';
 import { evaluateExpr, MissingValueError } from '../robot/evaluate-expr';
 import { quarterTurns } from '../robot/to-poly';
 import type { Param, RobotModel } from '../robot/types';
 
-export interface SizeAdvice {
-  /** what makes them large, as a sentence without its full stop */
-  readonly cause: string;
-  /** what to give instead, as a clause ("give …") */
-  readonly remedy: string;
+/** The parameter's number, or undefined when it is given by a symbol. */
+function constantOf(p: Param): number | undefined {
+  try {
+    return evaluateExpr(p.expr, {});
+  } catch (e) {
+    if (e instanceof MissingValueError) return undefined;
+    throw e;
+  }
 }
 
 /** A constant angle that is not a quarter turn, or an angle given by a symbol. */
 function isGenericAngle(p: Param): boolean {
-  try {
-    return quarterTurns(evaluateExpr(p.expr, {})) === undefined;
-  } catch (e) {
-    if (e instanceof MissingValueError) return true;
-    throw e;
-  }
+  const x = constantOf(p);
+  return x === undefined || quarterTurns(x) === undefined;
 }
 
 /** An axis component other than 0 or ±1 (an oblique axis), or a symbol. */
 function isGenericAxisComponent(p: Param): boolean {
-  try {
-    const x = evaluateExpr(p.expr, {});
-    return x !== 0 && Math.abs(x) !== 1;
-  } catch (e) {
-    if (e instanceof MissingValueError) return true;
-    throw e;
-  }
+  const x = constantOf(p);
+  return x === undefined || (x !== 0 && Math.abs(x) !== 1);
 }
 
 export function sizeAdvice(model: RobotModel): SizeAdvice {

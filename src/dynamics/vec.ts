@@ -30,6 +30,11 @@ export function vadd(a: Vec3, b: Vec3): Vec3 {
   return [a[0].add(b[0]), a[1].add(b[1]), a[2].add(b[2])];
 }
 
+/** k v */
+export function vscale(v: Vec3, k: Poly): Vec3 {
+  return [v[0].mul(k), v[1].mul(k), v[2].mul(k)];
+}
+
 /** a × b */
 export function cross(a: Vec3, b: Vec3): Vec3 {
   return [

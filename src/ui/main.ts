@@ -21,6 +21,7 @@ import { parseRobot } from '../robot/parse';
 import type { SimPanel } from './sim-panel';
 import type { DynamicsSpec } from '../numeric/compiled-dynamics';
 import type { ErrorData } from '../worker/protocol';
+import { DEFAULT_SIZE_ADVICE } from '../cas/term-budget';
 
 const $ = <T extends HTMLElement>(id: string) => document.getElementById(id) as T;
 
@@ -237,8 +238,7 @@ function start(): void {
           // the robot is fine; its expanded equations are too large to build: say so where
           // the status goes, and offer what works for any robot
           equations.clear('The expanded equations are too large to show for this robot.');
-          const cause = data.advice?.cause ?? 'Its expanded equations are huge';
-          const remedy = data.advice?.remedy ?? 'give twists that are multiples of 90 degrees';
+          const { cause, remedy } = data.advice ?? DEFAULT_SIZE_ADVICE;
           status.textContent = `Stopped: ${data.message}. ${cause}; the Code panel below gives the Newton-Euler recursion (compact form) and code for any robot, or ${remedy}.`;
           document.body.dataset.stopped = String(gen);
           const spec = e instanceof DerivationError && e.dynamics?.ok ? e.dynamics.spec : undefined;

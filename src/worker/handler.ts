@@ -5,7 +5,7 @@
  */
 import { version } from '../../package.json';
 import { generateCode } from '../codegen/generate';
-import { TermBudgetExceeded } from '../cas/term-budget';
+import { DEFAULT_SIZE_ADVICE, TermBudgetExceeded } from '../cas/term-budget';
 import { derive } from '../dynamics/derive';
 import { DerivationCancelled, type RunControl } from '../dynamics/progress';
 import { buildReport } from '../dynamics/report';
@@ -34,7 +34,7 @@ export function errorData(e: unknown): ErrorData {
       name: e.name,
       code: 'too-large',
       message: e.message,
-      ...(e.advice ? { advice: e.advice } : {}),
+      advice: e.advice ?? DEFAULT_SIZE_ADVICE,
     };
   if (e instanceof RobotConfigError) {
     const first = e.errors[0];

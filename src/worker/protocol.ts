@@ -2,6 +2,7 @@
  * The messages between the page and the derivation worker: plain JSON, tagged, versioned.
  * Errors are data ({ name, code, message, path? }), never thrown across the boundary.
  */
+import type { SizeAdvice } from '../cas/term-budget';
 import type { Method } from '../dynamics/derive';
 import type { Stage } from '../dynamics/progress';
 import type { DerivationReport } from '../dynamics/report';
@@ -65,7 +66,7 @@ export interface ErrorData {
   /** Every problem when there are several. */
   readonly errors?: readonly { path: string; message: string }[];
   /** too-large: why this robot's equations are large and what to give instead */
-  readonly advice?: { readonly cause: string; readonly remedy: string };
+  readonly advice?: SizeAdvice;
 }
 
 export interface Timings {
