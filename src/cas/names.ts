@@ -146,6 +146,10 @@ export function varLatex(index: number, style: NameStyle, printers: Printers): s
       return `\\dot{q}_{${v.joint}}`;
     case 'qdd':
       return `\\ddot{q}_{${v.joint}}`;
+    case 'phid':
+      return `\\dot{\\varphi}_{${v.joint}}`;
+    case 'phidd':
+      return `\\ddot{\\varphi}_{${v.joint}}`;
     case 'sgn':
       return `\\operatorname{sgn}(\\dot{q}_{${v.joint}})`;
     case 'pi':

@@ -14,7 +14,9 @@ const KIND_RANK: Record<string, number> = {
   sin: 4,
   cos: 5,
   qd: 6,
+  phid: 6,
   qdd: 7,
+  phidd: 7,
   sgn: 8,
 };
 

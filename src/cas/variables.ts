@@ -12,11 +12,14 @@
  *   sin² → 1 − cos², which makes every polynomial's form canonical.
  * - `q`, `qd`, `qdd`: a prismatic joint variable, a joint velocity, a joint acceleration.
  * - `sgn`: sgn(q̇_i), the sign of a joint velocity (Coulomb friction's factor).
+ * - `phid`, `phidd`: φ̇_k, φ̈_k of an absolute angle (dynamics/absolute-angles.ts), for
+ *   showing the equations in those angles; never part of a Poly that is evaluated.
  * - `param`: a robot parameter symbol (`m1`, `Ixx2`, `g`).
  * - `pi`: the number π, kept exact.
  * - `atom`: an opaque constant that is not polynomial (`sqrt(2)`, `1/(L1)`), with `arg`.
  */
-export type VarKind = 'sin' | 'cos' | 'q' | 'qd' | 'qdd' | 'sgn' | 'param' | 'pi' | 'atom';
+export type VarKind =
+  'sin' | 'cos' | 'q' | 'qd' | 'qdd' | 'sgn' | 'phid' | 'phidd' | 'param' | 'pi' | 'atom';
 
 /** Anything that can be evaluated at a vector of variable values. */
 export interface Evaluable {
@@ -108,6 +111,16 @@ export function velocityVar(joint: number): VarInfo {
 
 export function accelerationVar(joint: number): VarInfo {
   return intern({ name: `qdd${joint}`, kind: 'qdd', joint });
+}
+
+/** φ̇_k of the absolute angle bound to joint k (display only). */
+export function absoluteVelocityVar(joint: number): VarInfo {
+  return intern({ name: `phid${joint}`, kind: 'phid', joint });
+}
+
+/** φ̈_k (display only). */
+export function absoluteAccelerationVar(joint: number): VarInfo {
+  return intern({ name: `phidd${joint}`, kind: 'phidd', joint });
 }
 
 /** sgn(q̇_i): +1, −1 or 0 with the joint velocity (Coulomb friction). */

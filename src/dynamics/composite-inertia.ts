@@ -60,8 +60,11 @@ function moveInertia(body: SpatialInertia, A: Transform): SpatialInertia {
   return { M, h: vadd(c, Mp), J: moved };
 }
 
-/** W·n + V·f for the momentum (n, f) of `body` moving with the twist (ω, v). */
-function work(W: Vec3, V: Vec3, body: SpatialInertia, omega: Vec3, v: Vec3): Poly {
+/**
+ * W·n + V·f for the momentum (n, f) of `body` moving with the twist (ω, v): the kinetic
+ * energy's bilinear form ⟨(W, V), I (ω, v)⟩ (absolute-angles.ts pairs link by link).
+ */
+export function kineticPairing(W: Vec3, V: Vec3, body: SpatialInertia, omega: Vec3, v: Vec3): Poly {
   const f = vadd(vscale(v, body.M), cross(omega, body.h));
   const n = vadd(matVec(body.J, omega), cross(body.h, v));
   return dot([...W, ...V], [...n, ...f]);
@@ -99,8 +102,8 @@ export function massMatrixComposite(
     const omega = J.W[k]![k]!;
     const v = J.V[k]![k]!;
     for (let j = 0; j < k; j++)
-      M[j]![k] = M[k]![j] = work(J.W[k]![j]!, J.V[k]![j]!, body, omega, v);
-    M[k]![k] = work(omega, v, body, omega, v).add(robot.links[k]!.Ia);
+      M[j]![k] = M[k]![j] = kineticPairing(J.W[k]![j]!, J.V[k]![j]!, body, omega, v);
+    M[k]![k] = kineticPairing(omega, v, body, omega, v).add(robot.links[k]!.Ia);
   }
   return M;
 }

@@ -21,6 +21,12 @@ import {
 import type { JointSymbols } from './joint';
 import { compositeBodies, massMatrixComposite } from './composite-inertia';
 import { gravityFromMoments } from './gravity';
+import {
+  absoluteForm,
+  inJointCoordinates,
+  longestChain,
+  type AbsoluteForm,
+} from './absolute-angles';
 import { lagrangeEuler } from './lagrange-euler';
 import { linkJacobians } from './link-jacobians';
 import { tick, type RunControl } from './progress';
@@ -41,6 +47,19 @@ import { matVec, type Transform } from './vec';
  */
 export type Method = 'energy' | 'lagrange-euler';
 export const METHODS: readonly Method[] = ['energy', 'lagrange-euler'];
+
+/**
+ * The coordinates the closed form is built (and printed) in. `joint`: q. `absolute`: along
+ * each chain of parallel revolute axes the absolute angles φ_k = q_a + … + q_k
+ * (absolute-angles.ts), where a planar arm's equations have O(n³) terms instead of O(n⁵);
+ * D, the Christoffel symbols and G in q then follow from them exactly when asked for.
+ * `auto` (default): `absolute` for the energy route when some chain has at least
+ * ABSOLUTE_FROM joints, else `joint` (a PUMA's or a UR5's two or three parallel axes
+ * print shortest in q, as textbooks show them).
+ */
+export type Coordinates = 'auto' | 'joint' | 'absolute';
+export const COORDINATES: readonly Coordinates[] = ['auto', 'joint', 'absolute'];
+export const ABSOLUTE_FROM = 4;
 
 export interface Derivation {
   readonly method: Method;
@@ -66,6 +85,12 @@ export interface Derivation {
   readonly tau: readonly Poly[];
   /** Potential energy V = −Σ m_i g·p_ci (p_ci = T_0i r_i), so that G = ∂V/∂q. */
   readonly V: Poly;
+  /**
+   * The closed form in absolute angles, when it was built in them (Coordinates): then
+   * D, the Christoffel symbols and G above are made from it when first read, within the
+   * same term budget, and the report prints this form.
+   */
+  readonly absolute?: AbsoluteForm;
 }
 
 export interface DeriveOptions extends RunControl {
@@ -81,6 +106,8 @@ export interface DeriveOptions extends RunControl {
    * and the sines and cosines of constant angles are floating point (cas/real.ts).
    */
   exact?: boolean;
+  /** `auto` unless given (Coordinates) */
+  coordinates?: Coordinates;
 }
 
 /**
@@ -98,7 +125,7 @@ export function derive(model: RobotModel, options: DeriveOptions = {}): Derivati
 export function derivePolys(robot: RobotPolys, options: DeriveOptions = {}): Derivation {
   const maxTerms = options.maxTerms ?? DEFAULT_MAX_TERMS;
   try {
-    const d = withTermBudget(maxTerms, () => deriveUnbounded(robot, options));
+    const d = withTermBudget(maxTerms, () => deriveUnbounded(robot, options, maxTerms));
     const size = derivationSize(d);
     if (size > maxTerms) throw new TermBudgetExceeded(maxTerms, 'the finished equations', size);
     return d;
@@ -108,40 +135,65 @@ export function derivePolys(robot: RobotPolys, options: DeriveOptions = {}): Der
   }
 }
 
-function deriveUnbounded(robot: RobotPolys, options: DeriveOptions): Derivation {
+function deriveUnbounded(robot: RobotPolys, options: DeriveOptions, maxTerms: number): Derivation {
   const method = options.method ?? 'energy';
   const joints = robot.links.map((l) => l.joint);
   const T0 = baseTransforms(robot, options);
-  let D: Poly[][];
-  let c: Poly[][][];
-  let G: Poly[];
+  const V = once(() => potentialEnergy(robot, T0));
+  const friction = robot.links.map((l, i) =>
+    l.friction.viscous.mul(joints[i]!.qd).add(l.friction.coulomb.mul(joints[i]!.sgn)),
+  );
+  let D: () => Poly[][];
+  let c: () => Poly[][][];
+  let G: () => Poly[];
   let dD: Poly[][][] | undefined;
+  let absolute: AbsoluteForm | undefined;
   // measured (floating-point) coefficients: negligible terms go (cas/negligible.ts), before
   // anything is built from D, c and G, so that τ = D q̈ + C q̇ + G still holds term by term
   const prune = (ps: Poly[]) => ps.map((p) => withoutNegligible(p));
   if (method === 'lagrange-euler') {
     const le = lagrangeEuler(robot, T0, options);
-    D = le.D.map(prune);
-    c = le.H.map((h) => h.map(prune));
-    G = prune(le.G);
+    const [LD, Lc, LG] = [le.D.map(prune), le.H.map((h) => h.map(prune)), prune(le.G)];
+    [D, c, G] = [() => LD, () => Lc, () => LG];
+  } else if (inAbsoluteAngles(robot, options.coordinates ?? 'auto')) {
+    const form = absoluteForm(
+      robot,
+      linkJacobians(robot, options),
+      V(),
+      withoutNegligible,
+      options,
+    );
+    absolute = form;
+    // q's forms are O(n⁵) for a planar arm: built within the budget only when read
+    const q = once(() => {
+      try {
+        const f = withTermBudget(maxTerms, () => inJointCoordinates(form));
+        const size = formSize(f, friction, robot.n);
+        if (size > maxTerms)
+          throw new TermBudgetExceeded(maxTerms, 'the equations in joint coordinates', size);
+        return f;
+      } catch (e) {
+        if (e instanceof TermBudgetExceeded) e.advice ??= sizeAdvice(robot.model);
+        throw e;
+      }
+    });
+    [D, c, G] = [() => q().D, () => q().christoffel, () => q().G];
   } else {
     const J = linkJacobians(robot, options);
     const bodies = compositeBodies(robot, options);
-    D = massMatrixComposite(robot, J, bodies).map(prune);
-    dD = massMatrixDerivatives(D, joints, options);
-    c = christoffelSymbols(dD, options);
-    G = prune(gravityFromMoments(robot, bodies, options));
+    const ED = massMatrixComposite(robot, J, bodies).map(prune);
+    const EdD = massMatrixDerivatives(ED, joints, options);
+    const Ec = christoffelSymbols(EdD, options);
+    const EG = prune(gravityFromMoments(robot, bodies, options));
+    dD = EdD;
+    [D, c, G] = [() => ED, () => Ec, () => EG];
   }
   // C, C q̇, τ and V are built when first asked for: they repeat D, c and G (the printed
   // report and `derive --format json` show them from those), and for a 7-joint arm they
   // were a third of the derivation's time
-  const friction = robot.links.map((l, i) =>
-    l.friction.viscous.mul(joints[i]!.qd).add(l.friction.coulomb.mul(joints[i]!.sgn)),
-  );
-  const C = once(() => coriolisMatrix(c, joints));
+  const C = once(() => coriolisMatrix(c(), joints));
   const Cqd = once(() => coriolisVector(C(), joints));
-  const tau = once(() => jointTorques(D, Cqd(), G, joints).map((t, i) => t.add(friction[i]!)));
-  const V = once(() => potentialEnergy(robot, T0));
+  const tau = once(() => jointTorques(D(), Cqd(), G(), joints).map((t, i) => t.add(friction[i]!)));
   tick(options, 'equations', 1, 1);
   return {
     method,
@@ -149,16 +201,22 @@ function deriveUnbounded(robot: RobotPolys, options: DeriveOptions): Derivation 
     n: robot.n,
     joints,
     T0,
-    D,
+    get D() {
+      return D();
+    },
     ...(dD ? { dD } : {}),
-    christoffel: c,
+    get christoffel() {
+      return c();
+    },
     get C() {
       return C();
     },
     get Cqd() {
       return Cqd();
     },
-    G,
+    get G() {
+      return G();
+    },
     friction,
     get tau() {
       return tau();
@@ -166,7 +224,15 @@ function deriveUnbounded(robot: RobotPolys, options: DeriveOptions): Derivation 
     get V() {
       return V();
     },
+    ...(absolute ? { absolute } : {}),
   };
+}
+
+/** Coordinates `auto`: absolute angles when some chain of parallel axes has ABSOLUTE_FROM joints. */
+function inAbsoluteAngles(robot: RobotPolys, coordinates: Coordinates): boolean {
+  if (coordinates === 'joint') return false;
+  const longest = longestChain(robot);
+  return longest >= 2 && (coordinates === 'absolute' || longest >= ABSOLUTE_FROM);
 }
 
 function once<T>(make: () => T): () => T {
@@ -188,13 +254,23 @@ export function potentialEnergy(robot: RobotPolys, T0: readonly Transform[]): Po
   return dot(a, b);
 }
 
-/** Total number of terms in D, the Christoffel symbols (j ≤ k), G and τ. */
+/**
+ * Total number of terms in D, the Christoffel symbols (j ≤ k), G and τ: of the form that
+ * is printed, the absolute angles' when the derivation was built in them (there τ_φ's;
+ * τ_q is its sums along the chains).
+ */
 export function derivationSize(d: Derivation): number {
+  return formSize(d.absolute ?? d, d.friction, d.n);
+}
+
+type Form = Pick<Derivation, 'D' | 'christoffel' | 'G'>;
+
+function formSize(f: Form, friction: readonly Poly[], n: number): number {
   let s = 0;
-  for (let i = 0; i < d.n; i++) {
-    for (let k = i; k < d.n; k++) s += d.D[i]![k]!.size;
-    for (let j = 0; j < d.n; j++) for (let k = j; k < d.n; k++) s += d.christoffel[i]![j]![k]!.size;
-    s += d.G[i]!.size + torqueSize(d, i);
+  for (let i = 0; i < n; i++) {
+    for (let k = i; k < n; k++) s += f.D[i]![k]!.size;
+    for (let j = 0; j < n; j++) for (let k = j; k < n; k++) s += f.christoffel[i]![j]![k]!.size;
+    s += f.G[i]!.size + torqueSize(f, friction[i]!, n, i);
   }
   return s;
 }
@@ -205,9 +281,9 @@ export function derivationSize(d: Derivation): number {
  * q̇ and in sgn; D, c and G hold none of these), and a nonzero c_ijk stays nonzero doubled,
  * so nothing cancels: |τ_i| = Σ_k |D_ik| + Σ_{j≤k} |c_ijk| + |G_i| + |τ_f,i| (tested).
  */
-function torqueSize(d: Derivation, i: number): number {
-  let s = d.G[i]!.size + d.friction[i]!.size;
-  for (let k = 0; k < d.n; k++) s += d.D[i]![k]!.size;
-  for (let j = 0; j < d.n; j++) for (let k = j; k < d.n; k++) s += d.christoffel[i]![j]![k]!.size;
+function torqueSize(f: Form, friction: Poly, n: number, i: number): number {
+  let s = f.G[i]!.size + friction.size;
+  for (let k = 0; k < n; k++) s += f.D[i]![k]!.size;
+  for (let j = 0; j < n; j++) for (let k = j; k < n; k++) s += f.christoffel[i]![j]![k]!.size;
   return s;
 }

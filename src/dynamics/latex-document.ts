@@ -59,29 +59,45 @@ export const DOCUMENT_PREAMBLE: readonly string[] = [
 export function latexDocument(r: DerivationReport): string {
   const out: string[] = [];
   const eq = (lhs: string, name: string, p: Printed) => out.push(documentEntry(lhs, name, p));
+  const abs = r.coordinates;
   out.push(
     ...DOCUMENT_PREAMBLE,
     `\\section*{${escapeTextMode(r.name || 'Robot')}: equations of motion}`,
     `${r.n} joints (${r.jointTypes}), ${conventionText(r.convention)}, inertia about the ${r.inertiaFrame === 'com' ? 'centre of mass' : 'frame origin'}, derived by the ${r.method} route.`,
-    `$\\tau = D(q)\\ddot q + C(q,\\dot q)\\dot q + G(q)${r.friction ? ' + F(\\dot q)' : ''}$; $S_i = \\sin q_i$, $C_i = \\cos q_i$.`,
-    '\\subsection*{Joint torques and forces}',
+    abs
+      ? `In the absolute angles $\\varphi$ of the chains of parallel axes: $\\tau = A^{\\mathsf T} \\tau^{\\varphi}${r.friction ? ' + F(\\dot q)' : ''}$, $\\tau^{\\varphi} = D(\\varphi)\\ddot \\varphi + C(\\varphi,\\dot \\varphi)\\dot \\varphi + G(\\varphi)$; $S_{123} = \\sin(q_1 + q_2 + q_3)$.`
+      : `$\\tau = D(q)\\ddot q + C(q,\\dot q)\\dot q + G(q)${r.friction ? ' + F(\\dot q)' : ''}$; $S_i = \\sin q_i$, $C_i = \\cos q_i$.`,
   );
-  r.equations.forEach((e, i) => eq(`\\tau_{${i + 1}}`, `tau${i + 1}`, e));
-  out.push('\\subsection*{Inertia matrix $D$}');
+  if (abs) {
+    out.push('\\subsection*{Absolute angles}');
+    abs.angles.forEach((a) => out.push(`\\entry{${a.latex}}`));
+  }
+  out.push('\\subsection*{Joint torques and forces}');
+  if (abs) r.tau.forEach((e, i) => eq(`\\tau_{${i + 1}}`, `tau${i + 1}`, e));
+  r.equations.forEach((e, i) =>
+    eq(
+      abs ? `\\tau^{\\varphi}_{${i + 1}}` : `\\tau_{${i + 1}}`,
+      `${abs ? 'tauphi' : 'tau'}${i + 1}`,
+      e,
+    ),
+  );
+  const phi = abs ? '^{\\varphi}' : '';
+  out.push(`\\subsection*{Inertia matrix $D${phi}$}`);
   for (let i = 0; i < r.n; i++)
-    for (let k = i; k < r.n; k++) eq(`D_{${i + 1}${k + 1}}`, `D${i + 1}${k + 1}`, r.D[i]![k]!);
-  out.push('\\subsection*{Christoffel symbols $c_{ijk}$ (nonzero, $j \\le k$)}');
+    for (let k = i; k < r.n; k++)
+      eq(`D${phi}_{${i + 1}${k + 1}}`, `D${i + 1}${k + 1}`, r.D[i]![k]!);
+  out.push(`\\subsection*{Christoffel symbols $c${phi}_{ijk}$ (nonzero, $j \\le k$)}`);
   for (let i = 0; i < r.n; i++) {
     for (let j = 0; j < r.n; j++) {
       for (let k = j; k < r.n; k++) {
         const c = r.christoffel[i]![j]![k]!;
         const ix = `${i + 1}${j + 1}${k + 1}`;
-        if (c.text !== '0') eq(`c_{${ix}}`, `c${ix}`, c);
+        if (c.text !== '0') eq(`c${phi}_{${ix}}`, `c${ix}`, c);
       }
     }
   }
-  out.push('\\subsection*{Gravity vector $G$}');
-  r.G.forEach((g, i) => eq(`G_{${i + 1}}`, `G${i + 1}`, g));
+  out.push(`\\subsection*{Gravity vector $G${phi}$}`);
+  r.G.forEach((g, i) => eq(`G${phi}_{${i + 1}}`, `G${i + 1}`, g));
   if (r.friction) {
     out.push(
       '\\subsection*{Friction $F(\\dot q) = F_v \\dot q + F_c \\operatorname{sgn}(\\dot q)$}',

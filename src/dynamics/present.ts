@@ -7,7 +7,8 @@
 import { Rational } from '../cas/rational';
 import { add, monomialExpr, mul, toLatex, toText, type DExpr } from '../cas/display';
 import { factorForDisplay } from '../cas/factor';
-import { multiplyMonomials } from '../cas/monomial';
+import { monomialOf, multiplyMonomials, type Monomial } from '../cas/monomial';
+import { absoluteAccelerationVar, absoluteVelocityVar } from '../cas/variables';
 import type { NameStyle } from '../cas/names';
 import type { Poly } from '../cas/poly';
 import type { Derivation } from './derive';
@@ -43,19 +44,51 @@ export function printPoly(p: Poly, style: NameStyle): Printed {
   return printDisplay(displayOf(p), style);
 }
 
+/**
+ * What the report shows: D, the Christoffel symbols and G, with the rates they multiply:
+ * in q (q̇_k, q̈_k), or in the absolute angles φ when the derivation was built in them
+ * (φ̇_k, φ̈_k; absolute-angles.ts).
+ */
+export interface ShownForm {
+  readonly absolute: boolean;
+  readonly D: readonly (readonly Poly[])[];
+  readonly christoffel: readonly (readonly (readonly Poly[])[])[];
+  readonly G: readonly Poly[];
+  /** the monomials q̇_k (or φ̇_k) and q̈_k (or φ̈_k) */
+  readonly rate: readonly Monomial[];
+  readonly acceleration: readonly Monomial[];
+}
+
+export function shownForm(d: Derivation): ShownForm {
+  const f = d.absolute;
+  if (!f)
+    return {
+      absolute: false,
+      D: d.D,
+      christoffel: d.christoffel,
+      G: d.G,
+      rate: d.joints.map((j) => monomialOfVariable(j.qd)),
+      acceleration: d.joints.map((j) => monomialOfVariable(j.qdd)),
+    };
+  const one = (v: { index: number }) => monomialOf(v.index, 1);
+  return {
+    absolute: true,
+    D: f.D,
+    christoffel: f.christoffel,
+    G: f.G,
+    rate: d.joints.map((j) => one(absoluteVelocityVar(j.joint))),
+    acceleration: d.joints.map((j) => one(absoluteAccelerationVar(j.joint))),
+  };
+}
+
 /** C_ij = Σ_k c_ijk q̇_k, shown as that sum of factored Christoffel symbols. */
-export function coriolisEntryDisplay(d: Derivation, i: number, j: number): DExpr {
+export function coriolisEntryDisplay(f: ShownForm, i: number, j: number): DExpr {
   const terms: DExpr[] = [];
-  for (let k = 0; k < d.n; k++) {
-    const c = d.christoffel[i]![j]![k]!;
+  f.rate.forEach((rate, k) => {
+    const c = f.christoffel[i]![j]![k]!;
     if (!c.isZero())
-      terms.push(
-        mul(Rational.ONE, [
-          displayOf(c),
-          monomialExpr(Rational.ONE, monomialOfVariable(d.joints[k]!.qd)),
-        ]),
-      );
-  }
+      terms.push(mul(Rational.ONE, [displayOf(c), monomialExpr(Rational.ONE, rate)]));
+  });
   return add(terms);
 }
 
@@ -66,38 +99,81 @@ function monomialOfVariable(p: Poly): string {
 
 /**
  * The display form of F_i grouped by q̈_k, q̇_j q̇_k, gravity and friction:
- * τ_i = Σ_k D_ik q̈_k + Σ_{j≤k} (2 − δ_jk) c_ijk q̇_j q̇_k + G_i + Fv_i q̇_i + Fc_i sgn(q̇_i)
+ * τ_i = Σ_k D_ik q̈_k + Σ_{j≤k} (2 − δ_jk) c_ijk q̇_j q̇_k + G_i + Fv_i q̇_i + Fc_i sgn(q̇_i);
+ * in absolute angles the generalized force of φ_i, without the joints' friction (which
+ * acts on q: τ_q = Aᵀ τ_φ + τ_f, torqueInAbsoluteAngles).
  */
-export function equationDisplay(d: Derivation, i: number): DExpr {
+export function equationDisplay(d: Derivation, i: number, f: ShownForm = shownForm(d)): DExpr {
   const terms: DExpr[] = [];
   const withFactor = (coef: Poly, monomial: string, scale: Rational) => {
     if (coef.isZero()) return;
     terms.push(mul(scale, [displayOf(coef), monomialExpr(Rational.ONE, monomial)]));
   };
-  for (let k = 0; k < d.n; k++)
-    withFactor(d.D[i]![k]!, monomialOfVariable(d.joints[k]!.qdd), Rational.ONE);
+  for (let k = 0; k < d.n; k++) withFactor(f.D[i]![k]!, f.acceleration[k]!, Rational.ONE);
   for (let j = 0; j < d.n; j++) {
     for (let k = j; k < d.n; k++) {
-      const m = multiplyMonomials(
-        monomialOfVariable(d.joints[j]!.qd),
-        monomialOfVariable(d.joints[k]!.qd),
-      );
-      withFactor(d.christoffel[i]![j]![k]!, m, j === k ? Rational.ONE : Rational.of(2n));
+      const m = multiplyMonomials(f.rate[j]!, f.rate[k]!);
+      withFactor(f.christoffel[i]![j]![k]!, m, j === k ? Rational.ONE : Rational.of(2n));
     }
   }
-  if (!d.G[i]!.isZero()) terms.push(displayOf(d.G[i]!));
-  // friction: Fv_i q̇_i + Fc_i sgn(q̇_i)
-  const f = d.robot.links[i]!.friction;
-  withFactor(f.viscous, monomialOfVariable(d.joints[i]!.qd), Rational.ONE);
-  withFactor(f.coulomb, monomialOfVariable(d.joints[i]!.sgn), Rational.ONE);
+  if (!f.G[i]!.isZero()) terms.push(displayOf(f.G[i]!));
+  if (!f.absolute) terms.push(frictionDisplay(d, i));
   return add(terms);
+}
+
+/** Fv_i q̇_i + Fc_i sgn(q̇_i) */
+function frictionDisplay(d: Derivation, i: number): DExpr {
+  const f = d.robot.links[i]!.friction;
+  const terms: DExpr[] = [];
+  const withFactor = (coef: Poly, p: Poly) => {
+    if (!coef.isZero())
+      terms.push(
+        mul(Rational.ONE, [displayOf(coef), monomialExpr(Rational.ONE, monomialOfVariable(p))]),
+      );
+  };
+  withFactor(f.viscous, d.joints[i]!.qd);
+  withFactor(f.coulomb, d.joints[i]!.sgn);
+  return add(terms);
+}
+
+/**
+ * τ_i in absolute angles: τ_q = Aᵀ τ_φ + τ_f, that is τ_i = τ^φ_i + τ^φ_{i+1} + … over the
+ * joints of i's chain from i on (absolute-angles.ts), plus joint i's friction.
+ */
+export function torqueInAbsoluteAngles(d: Derivation, i: number, style: NameStyle): Printed {
+  const chain = d.absolute!.chain;
+  const forces = chain.flatMap((c, a) => (c.includes(i) ? [a + 1] : []));
+  const friction = printDisplay(frictionDisplay(d, i), style);
+  const join = (parts: string[], extra: string) =>
+    extra === '0'
+      ? parts.join(' + ')
+      : `${parts.join(' + ')} ${extra.startsWith('-') ? `- ${extra.slice(1)}` : `+ ${extra}`}`;
+  return {
+    text: join(
+      forces.map((a) => `tauphi${a}`),
+      friction.text,
+    ),
+    latex: join(
+      forces.map((a) => `\\tau^{\\varphi}_{${a}}`),
+      friction.latex,
+    ),
+  };
+}
+
+/** φ_k = q_a + … + q_k for every joint (φ_k = q_k outside a chain of parallel axes). */
+export function absoluteAngles(d: Derivation): Printed[] {
+  return d.absolute!.chain.map((c, k) => ({
+    text: `phi${k + 1} = ${c.map((j) => `q${j + 1}`).join(' + ')}`,
+    latex: `\\varphi_{${k + 1}} = ${c.map((j) => `q_{${j + 1}}`).join(' + ')}`,
+  }));
 }
 
 export function printEquation(
   d: Derivation,
   i: number,
   style: NameStyle = nameStyleFor(d),
+  f: ShownForm = shownForm(d),
 ): Printed {
-  const e = equationDisplay(d, i);
+  const e = equationDisplay(d, i, f);
   return { text: toText(e, style), latex: toLatex(e, style) };
 }

@@ -7,7 +7,10 @@ import type { Poly } from '../cas/poly';
 import type { Derivation } from './derive';
 import { derivationSize } from './derive';
 import {
+  absoluteAngles,
   coriolisEntryDisplay,
+  shownForm,
+  torqueInAbsoluteAngles,
   nameStyleFor,
   printDisplay,
   printEquation,
@@ -34,8 +37,18 @@ export interface DerivationReport {
   readonly G: readonly Printed[];
   /** τ_f,i = Fv_i q̇_i + Fc_i sgn(q̇_i), when some joint has friction (absent otherwise) */
   readonly friction?: readonly Printed[];
-  /** The same as `equations` (τ_i = F_i). */
+  /**
+   * The same as `equations` (τ_i = F_i); in absolute angles τ_i as the sum of the
+   * generalized forces τ^φ_k of the angles that contain q_i, plus its friction.
+   */
   readonly tau: readonly Printed[];
+  /**
+   * Present when the equations are shown in the absolute angles of chains of parallel axes
+   * (dynamics/absolute-angles.ts): `angles[k]` is φ_{k+1} = q_a + … + q_{k+1}. Then D, the
+   * Christoffel symbols, C and G are those of φ, `equations` are the generalized forces
+   * τ^φ_k (in φ̈, φ̇), and `tau` gives τ = Aᵀ τ^φ + τ_f.
+   */
+  readonly coordinates?: { readonly kind: 'absolute'; readonly angles: readonly Printed[] };
   /** T_0i as 4×4 (rows). */
   readonly T0: readonly (readonly (readonly Printed[])[])[];
 }
@@ -51,15 +64,16 @@ export function buildReport(d: Derivation, control?: RunControl): DerivationRepo
   };
   const n = d.n;
   const model = d.robot.model;
+  const f = shownForm(d);
   // Factor every entry once, row by row, so progress and cancellation are fine-grained.
   for (let i = 0; i < n; i++) {
     tick(control, 'simplification', i, n);
-    d.D[i]!.forEach(pr);
-    d.christoffel[i]!.forEach((row) => row.forEach(pr));
-    pr(d.G[i]!);
+    f.D[i]!.forEach(pr);
+    f.christoffel[i]!.forEach((row) => row.forEach(pr));
+    pr(f.G[i]!);
   }
   tick(control, 'simplification', n, n);
-  const equations = Array.from({ length: n }, (_, i) => printEquation(d, i, style));
+  const equations = Array.from({ length: n }, (_, i) => printEquation(d, i, style, f));
   return {
     name: model.name,
     n,
@@ -69,12 +83,17 @@ export function buildReport(d: Derivation, control?: RunControl): DerivationRepo
     jointTypes: model.links.map((l) => l.type).join(''),
     terms: derivationSize(d),
     equations,
-    D: d.D.map((row) => row.map(pr)),
-    christoffel: d.christoffel.map((ci) => ci.map((cij) => cij.map(pr))),
-    C: d.D.map((row, i) => row.map((_, j) => printDisplay(coriolisEntryDisplay(d, i, j), style))),
-    G: d.G.map(pr),
-    ...(d.friction.some((f) => !f.isZero()) ? { friction: d.friction.map(pr) } : {}),
-    tau: equations,
+    D: f.D.map((row) => row.map(pr)),
+    christoffel: f.christoffel.map((ci) => ci.map((cij) => cij.map(pr))),
+    C: f.D.map((row, i) => row.map((_, j) => printDisplay(coriolisEntryDisplay(f, i, j), style))),
+    G: f.G.map(pr),
+    ...(d.friction.some((x) => !x.isZero()) ? { friction: d.friction.map(pr) } : {}),
+    tau: f.absolute
+      ? Array.from({ length: n }, (_, i) => torqueInAbsoluteAngles(d, i, style))
+      : equations,
+    ...(f.absolute
+      ? { coordinates: { kind: 'absolute' as const, angles: absoluteAngles(d) } }
+      : {}),
     T0: d.T0.map((T) => [
       [...T.R[0], T.p[0]].map(pr),
       [...T.R[1], T.p[1]].map(pr),

@@ -6,15 +6,24 @@ export function textReport(r: DerivationReport): string {
   lines.push(
     `# ${r.name || 'robot'}: ${r.n} joints (${r.jointTypes}), ${conventionText(r.convention)}, inertia about the ${r.inertiaFrame}`,
   );
+  const abs = r.coordinates;
   lines.push(
-    `# tau = D(q) qdd + C(q, qd) qd + G(q)${r.friction ? ' + F(qd)' : ''}; S1 = sin(q1), C1 = cos(q1); route: ${r.method}; ${r.terms} terms`,
+    abs
+      ? `# in the absolute angles phi of the chains of parallel axes: tau = A^T tauphi${r.friction ? ' + F(qd)' : ''}, tauphi = D(phi) phidd + C(phi, phid) phid + G(phi); route: ${r.method}; ${r.terms} terms`
+      : `# tau = D(q) qdd + C(q, qd) qd + G(q)${r.friction ? ' + F(qd)' : ''}; S1 = sin(q1), C1 = cos(q1); route: ${r.method}; ${r.terms} terms`,
   );
+  if (abs) {
+    lines.push('', '## Absolute angles (phid, phidd their rates; S123 = sin(q1 + q2 + q3))');
+    abs.angles.forEach((a) => lines.push(a.text));
+  }
   lines.push('', '## Equations of motion');
-  r.equations.forEach((e, i) => lines.push(`tau${i + 1} = ${e.text}`));
-  lines.push('', '## Inertia matrix D (symmetric; upper triangle)');
+  if (abs) r.tau.forEach((e, i) => lines.push(`tau${i + 1} = ${e.text}`));
+  r.equations.forEach((e, i) => lines.push(`${abs ? 'tauphi' : 'tau'}${i + 1} = ${e.text}`));
+  const inPhi = abs ? ' in phi' : '';
+  lines.push('', `## Inertia matrix D${inPhi} (symmetric; upper triangle)`);
   for (let i = 0; i < r.n; i++)
     for (let k = i; k < r.n; k++) lines.push(`D${i + 1}${k + 1} = ${r.D[i]![k]!.text}`);
-  lines.push('', '## Christoffel symbols c_ijk (nonzero, j <= k; c_ijk = c_ikj)');
+  lines.push('', `## Christoffel symbols c_ijk${inPhi} (nonzero, j <= k; c_ijk = c_ikj)`);
   for (let i = 0; i < r.n; i++) {
     for (let j = 0; j < r.n; j++) {
       for (let k = j; k < r.n; k++) {
@@ -23,7 +32,7 @@ export function textReport(r: DerivationReport): string {
       }
     }
   }
-  lines.push('', '## Gravity vector G');
+  lines.push('', `## Gravity vector G${inPhi}`);
   r.G.forEach((g, i) => lines.push(`G${i + 1} = ${g.text}`));
   if (r.friction) {
     lines.push('', '## Friction F(qd) = Fv qd + Fc sign(qd)');
