@@ -160,9 +160,10 @@ const COMMAND_CASES: readonly { id: string; label: string; targetMs?: number }[]
   { id: 'panda.json', label: 'Franka Panda from its URDF', targetMs: 1000 },
   { id: 'generic:6', label: 'numeric 6R, generic twists and offsets', targetMs: 300 },
   { id: 'generic:7', label: 'numeric 7R, generic twists and offsets', targetMs: 1000 },
-  { id: 'planar:8', label: 'planar 8R, symbolic (parallel axes)' },
-  { id: 'planar:12', label: 'planar 12R, symbolic (parallel axes)', targetMs: 1000 },
-  { id: 'planar:20', label: 'planar 20R, symbolic (parallel axes)', targetMs: 5000 },
+  { id: 'planar:8', label: 'planar 8R, symbolic (absolute angles)' },
+  { id: 'planar:12', label: 'planar 12R, symbolic (absolute angles)', targetMs: 1000 },
+  { id: 'planar:20', label: 'planar 20R, symbolic (absolute angles)', targetMs: 5000 },
+  { id: 'planar:12:joint', label: 'planar 12R, --coordinates joint (in q)' },
 ];
 
 /**
@@ -173,8 +174,10 @@ const COMMAND_CASES: readonly { id: string; label: string; targetMs?: number }[]
 function runCommand(id: string) {
   const { run } = cli;
   let path = join(examples, id);
+  const extra: string[] = [];
   if (id.startsWith('generic:') || id.startsWith('planar:')) {
-    const [kind, n] = id.split(':') as [string, string];
+    const [kind, n, coordinates] = id.split(':') as [string, string, string | undefined];
+    if (coordinates) extra.push('--coordinates', coordinates);
     path = join(mkdtempSync(join(tmpdir(), 'dynagen-bench-')), 'arm.json');
     const doc = kind === 'generic' ? numericGeneric(Number(n)) : planarArm(Number(n));
     writeFileSync(path, JSON.stringify(doc));
@@ -182,7 +185,7 @@ function runCommand(id: string) {
   let chars = 0;
   let err = '';
   const t = performance.now();
-  const status = run(['derive', path, '--format', 'json'], {
+  const status = run(['derive', path, '--format', 'json', ...extra], {
     out: (x) => (chars += x.length),
     err: (x) => (err += x),
   });

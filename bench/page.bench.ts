@@ -10,11 +10,15 @@ import { join } from 'node:path';
 import { gzipSync } from 'node:zlib';
 import { encodeRobot } from '../src/robot/url-codec';
 import { launch, ROOT, serveDist } from '../tests/e2e/browser';
+import { planarArm } from '../tests/helpers/planar-arm';
 
-const CASES = [
+const CASES: { file: string; label: string; targetMs?: number }[] = [
   { file: 'stanford-1988.json', label: 'Stanford 3-joint (the paper)', targetMs: 150 },
   { file: 'puma560-symbolic.json', label: 'PUMA 560, fully symbolic', targetMs: 2000 },
   { file: 'panda7-symbolic.json', label: '7 joints, fully symbolic', targetMs: 6000 },
+  // planar arms with symbolic inertials, shown in their absolute angles
+  { file: 'planar:12', label: 'planar 12R, symbolic' },
+  { file: 'planar:20', label: 'planar 20R, symbolic' },
 ];
 
 const median = (xs: number[]) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)]!;
@@ -40,7 +44,9 @@ try {
     'Derive pressed -> equations visible (median of 3, after the first derivation warmed the worker)',
   );
   for (const c of CASES) {
-    const doc = JSON.parse(readFileSync(join(ROOT, 'examples', c.file), 'utf8'));
+    const doc = c.file.startsWith('planar:')
+      ? planarArm(Number(c.file.slice('planar:'.length)))
+      : JSON.parse(readFileSync(join(ROOT, 'examples', c.file), 'utf8'));
     const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
     await page.goto(`${site.url}#r=${encodeRobot(doc)}`);
     await page.waitForFunction(() => Number(document.body.dataset.derived ?? 0) > 0, undefined, {
@@ -66,7 +72,7 @@ try {
     const m = median(times);
     const status = await page.locator('#status').textContent();
     console.log(
-      `  ${c.label.padEnd(30)} ${m.toFixed(0).padStart(6)} ms  (target <= ${c.targetMs} ms: ${m <= c.targetMs ? 'meets' : 'MISSES'})  [${status}]`,
+      `  ${c.label.padEnd(30)} ${m.toFixed(0).padStart(6)} ms  ${c.targetMs === undefined ? '' : `(target <= ${c.targetMs} ms: ${m <= c.targetMs ? 'meets' : 'MISSES'})  `}[${status}]`,
     );
     await page.close();
   }

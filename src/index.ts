@@ -5,7 +5,7 @@
  *
  *   loadRobot(document)            robot JSON (docs/robot-format.md) → RobotModel, or a
  *                                  RobotConfigError whose `errors` name each bad field
- *   derive(robot, { method, exact })
+ *   derive(robot, { method, exact, coordinates })
  *                                  → Derivation: T_0i, D, Christoffel symbols, C, C q̇, G, τ
  *                                  as canonical polynomials (measured decimals as doubles,
  *                                  everything exact with `exact: true`)
@@ -40,8 +40,8 @@ import { checkState, type JointState } from './numeric/state-values';
 import { parseRobotOrThrow } from './robot/parse';
 import type { RobotModel } from './robot/types';
 
-export { derive, METHODS } from './dynamics/derive';
-export type { Derivation, DeriveOptions, Method } from './dynamics/derive';
+export { COORDINATES, derive, METHODS } from './dynamics/derive';
+export type { Coordinates, Derivation, DeriveOptions, Method } from './dynamics/derive';
 export { DerivationCancelled } from './dynamics/progress';
 export type { ProgressEvent, RunControl, Stage } from './dynamics/progress';
 export { buildReport } from './dynamics/report';

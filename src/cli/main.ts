@@ -2,7 +2,7 @@
  * dynagen command line.
  *
  *   dynagen derive ROBOT.json [--format text|latex|json|compact|compact-latex]
- *       [--method energy|lagrange-euler] [--max-terms N] [--exact]
+ *       [--method energy|lagrange-euler] [--max-terms N] [--exact] [--coordinates auto|joint|absolute]
  *   dynagen eval ROBOT.json STATES.json [--method symbolic|recursion|newton-euler] [--max-terms N]
  *       [--exact]
  *   dynagen url ROBOT.json [--base URL]    the shareable fragment #r=1.<base64url>
@@ -12,7 +12,7 @@
  */
 import { compactForm, compactLatexDocument, compactText } from '../codegen/compact';
 import { DEFAULT_SIZE_ADVICE, TermBudgetExceeded } from '../cas/term-budget';
-import { derive, METHODS } from '../dynamics/derive';
+import { ABSOLUTE_FROM, COORDINATES, derive, METHODS } from '../dynamics/derive';
 import { formatReport, OUTPUT_FORMATS } from '../dynamics/format-report';
 import { buildReport } from '../dynamics/report';
 import { evaluateDerivation } from '../numeric/evaluate-derivation';
@@ -35,6 +35,7 @@ import { parseStates } from './states';
 export const USAGE = `usage:
   dynagen derive ROBOT.json [--format text|latex|json|compact|compact-latex]
       [--method energy|lagrange-euler] [--max-terms N] [--exact]
+      [--coordinates auto|joint|absolute]
   dynagen eval ROBOT.json STATES.json [--method symbolic|recursion|newton-euler] [--max-terms N]
       [--exact]
   dynagen url ROBOT.json [--base https://host/path/]
@@ -54,7 +55,9 @@ export const USAGE = `usage:
 ROBOT.json follows docs/robot-format.md; STATES.json is {"states": [{"q": [...], "qd": [...], "qdd": [...]}]};
 LOG.csv has a header naming q1..qn, qd1..qn, qdd1..qn, tau1..taun (what excite writes).
 Decimals (0.4318) are measured numbers, kept as doubles with the sines and cosines of
-constant angles; --exact keeps every number an exact rational instead (slower).`;
+constant angles; --exact keeps every number an exact rational instead (slower).
+--coordinates absolute prints a chain of parallel axes in its absolute angles
+phi_k = q_a + ... + q_k (auto: from a chain of ${ABSOLUTE_FROM} joints); joint keeps q.`;
 
 export interface Io {
   out(s: string): void;
@@ -67,8 +70,10 @@ function runDerive(argv: readonly string[], io: Io): void {
     method: 'value',
     'max-terms': 'value',
     exact: 'flag',
+    coordinates: 'value',
   });
   if (positional.length !== 1) throw new CliError('derive takes one robot file');
+  const coordinates = choice('coordinates', options.get('coordinates'), COORDINATES, 'auto');
   const maxTerms = maxTermsOption(options.get('max-terms'));
   const format = choice(
     'format',
@@ -86,7 +91,9 @@ function runDerive(argv: readonly string[], io: Io): void {
     return;
   }
   const exact = options.has('exact');
-  const report = withRobotFile(path, () => buildReport(derive(robot, { method, maxTerms, exact })));
+  const report = withRobotFile(path, () =>
+    buildReport(derive(robot, { method, maxTerms, exact, coordinates })),
+  );
   io.out(formatReport(report, format));
 }
 

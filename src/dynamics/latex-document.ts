@@ -70,7 +70,7 @@ export function latexDocument(r: DerivationReport): string {
   );
   if (abs) {
     out.push('\\subsection*{Absolute angles}');
-    abs.angles.forEach((a) => out.push(`\\entry{${a.latex}}`));
+    abs.angles.forEach((a, i) => eq(`\\varphi_{${i + 1}}`, `phi${i + 1}`, a));
   }
   out.push('\\subsection*{Joint torques and forces}');
   if (abs) r.tau.forEach((e, i) => eq(`\\tau_{${i + 1}}`, `tau${i + 1}`, e));

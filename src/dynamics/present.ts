@@ -162,9 +162,9 @@ export function torqueInAbsoluteAngles(d: Derivation, i: number, style: NameStyl
 
 /** φ_k = q_a + … + q_k for every joint (φ_k = q_k outside a chain of parallel axes). */
 export function absoluteAngles(d: Derivation): Printed[] {
-  return d.absolute!.chain.map((c, k) => ({
-    text: `phi${k + 1} = ${c.map((j) => `q${j + 1}`).join(' + ')}`,
-    latex: `\\varphi_{${k + 1}} = ${c.map((j) => `q_{${j + 1}}`).join(' + ')}`,
+  return d.absolute!.chain.map((c) => ({
+    text: c.map((j) => `q${j + 1}`).join(' + '),
+    latex: c.map((j) => `q_{${j + 1}}`).join(' + '),
   }));
 }
 

@@ -44,7 +44,7 @@ export interface DerivationReport {
   readonly tau: readonly Printed[];
   /**
    * Present when the equations are shown in the absolute angles of chains of parallel axes
-   * (dynamics/absolute-angles.ts): `angles[k]` is φ_{k+1} = q_a + … + q_{k+1}. Then D, the
+   * (dynamics/absolute-angles.ts): `angles[k]` is φ_{k+1}: q_a + … + q_{k+1}. Then D, the
    * Christoffel symbols, C and G are those of φ, `equations` are the generalized forces
    * τ^φ_k (in φ̈, φ̇), and `tau` gives τ = Aᵀ τ^φ + τ_f.
    */

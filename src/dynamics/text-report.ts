@@ -14,7 +14,7 @@ export function textReport(r: DerivationReport): string {
   );
   if (abs) {
     lines.push('', '## Absolute angles (phid, phidd their rates; S123 = sin(q1 + q2 + q3))');
-    abs.angles.forEach((a) => lines.push(a.text));
+    abs.angles.forEach((a, i) => lines.push(`phi${i + 1} = ${a.text}`));
   }
   lines.push('', '## Equations of motion');
   if (abs) r.tau.forEach((e, i) => lines.push(`tau${i + 1} = ${e.text}`));

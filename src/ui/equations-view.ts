@@ -19,9 +19,14 @@ const sub = (...ix: number[]) => ix.map((i) => i + 1).join('');
  */
 export const MAX_AUTO_TYPESET = 12_000;
 
+/** LaTeX typeset at once when equations are shown; later entries wait to be scrolled to. */
+const EAGER_LATEX = 10_000;
+
 export class EquationsView {
   private observer: IntersectionObserver | undefined;
   private report: DerivationReport | undefined;
+  /** characters of LaTeX still to typeset at once in this `show` (EAGER_LATEX) */
+  private eager = 0;
 
   constructor(private readonly root: HTMLElement) {}
 
@@ -34,6 +39,7 @@ export class EquationsView {
   show(r: DerivationReport): void {
     this.observer?.disconnect();
     this.report = r;
+    this.eager = EAGER_LATEX;
     this.observer =
       typeof IntersectionObserver === 'undefined'
         ? undefined
@@ -66,27 +72,52 @@ export class EquationsView {
 
     const n = r.n;
     const sections: HTMLElement[] = [toolbar];
+    // in the absolute angles φ of chains of parallel axes (report.coordinates): D, C, c
+    // and G are φ's, the equations τ^φ, and τ their sums along the chains
+    const abs = r.coordinates;
+    const phi = abs ? '^{\\varphi}' : '';
+    const inPhi = abs ? ' in the absolute angles φ' : '';
+    if (abs)
+      sections.push(
+        this.section(
+          'Absolute angles φ',
+          'along each chain of parallel axes; its equations are shortest in these angles',
+          true,
+          abs.angles.map((a, i) => this.entry(`\\varphi_{${i + 1}}`, `phi${i + 1}`, a)),
+        ),
+      );
     sections.push(
       this.section(
         'Equations of motion',
-        'tau = D(q) qdd + C(q, qd) qd + G(q), grouped as in the 1988 paper',
+        abs
+          ? 'tau = Aᵀ tauphi + F(qd), tauphi = D(φ) φ̈ + C(φ, φ̇) φ̇ + G(φ)'
+          : 'tau = D(q) qdd + C(q, qd) qd + G(q), grouped as in the 1988 paper',
         true,
-        r.equations.map((e, i) => this.entry(`\\tau_{${i + 1}}`, `tau${i + 1}`, e, true)),
+        [
+          ...(abs
+            ? r.tau.map((e, i) => this.entry(`\\tau_{${i + 1}}`, `tau${i + 1}`, e, true))
+            : []),
+          ...r.equations.map((e, i) =>
+            abs
+              ? this.entry(`\\tau^{\\varphi}_{${i + 1}}`, `tauphi${i + 1}`, e, true)
+              : this.entry(`\\tau_{${i + 1}}`, `tau${i + 1}`, e, true),
+          ),
+        ],
       ),
     );
     const overview = el('div', { class: 'overview' });
     this.lazy(
       overview,
-      `D = \\begin{bmatrix}${r.D.map((row, i) => row.map((x, k) => (x.text === '0' ? '0' : `D_{${sub(i, k)}}`)).join(' & ')).join(' \\\\ ')}\\end{bmatrix}`,
+      `D${phi} = \\begin{bmatrix}${r.D.map((row, i) => row.map((x, k) => (x.text === '0' ? '0' : `D_{${sub(i, k)}}`)).join(' & ')).join(' \\\\ ')}\\end{bmatrix}`,
       true,
     );
     const dEntries: HTMLElement[] = [overview];
     for (let i = 0; i < n; i++)
       for (let k = i; k < n; k++)
-        dEntries.push(this.entry(`D_{${sub(i, k)}}`, `D${sub(i, k)}`, r.D[i]![k]!));
+        dEntries.push(this.entry(`D${phi}_{${sub(i, k)}}`, `D${sub(i, k)}`, r.D[i]![k]!));
     sections.push(
       this.section(
-        'Inertia matrix D (symmetric; actuator inertias on the diagonal)',
+        `Inertia matrix D${inPhi} (symmetric; actuator inertias ${abs ? 'included' : 'on the diagonal'})`,
         '',
         true,
         dEntries,
@@ -95,16 +126,21 @@ export class EquationsView {
     const cEntries: HTMLElement[] = [];
     for (let i = 0; i < n; i++)
       for (let j = 0; j < n; j++)
-        cEntries.push(this.entry(`C_{${sub(i, j)}}`, `C${sub(i, j)}`, r.C[i]![j]!));
+        cEntries.push(this.entry(`C${phi}_{${sub(i, j)}}`, `C${sub(i, j)}`, r.C[i]![j]!));
     sections.push(
-      this.section('Coriolis and centrifugal matrix C (Ḋ − 2C skew-symmetric)', '', true, cEntries),
+      this.section(
+        `Coriolis and centrifugal matrix C${inPhi} (Ḋ − 2C skew-symmetric)`,
+        '',
+        true,
+        cEntries,
+      ),
     );
     sections.push(
       this.section(
-        'Gravity vector G',
-        'G = ∂V/∂q, the torque that holds the arm still',
+        `Gravity vector G${inPhi}`,
+        abs ? 'G = ∂V/∂φ' : 'G = ∂V/∂q, the torque that holds the arm still',
         true,
-        r.G.map((g, i) => this.entry(`G_{${i + 1}}`, `G${i + 1}`, g)),
+        r.G.map((g, i) => this.entry(`G${phi}_{${i + 1}}`, `G${i + 1}`, g)),
       ),
     );
     const h: HTMLElement[] = [];
@@ -113,7 +149,13 @@ export class EquationsView {
         for (let k = j; k < n; k++) {
           const c = r.christoffel[i]![j]![k]!;
           if (c.text !== '0')
-            h.push(this.entry(`c_{${sub(i, j, k)}} = H_{${sub(i, j, k)}}`, `c${sub(i, j, k)}`, c));
+            h.push(
+              this.entry(
+                `c${phi}_{${sub(i, j, k)}} = H${phi}_{${sub(i, j, k)}}`,
+                `c${sub(i, j, k)}`,
+                c,
+              ),
+            );
         }
       }
     }
@@ -209,7 +251,9 @@ export class EquationsView {
     }
     target.dataset.latex = latex;
     target.textContent = text.length > 300 ? `${text.slice(0, 300)}…` : text;
-    if (now || !this.observer) this.typeset(target);
+    // the first entries at once, up to EAGER_LATEX characters in all; the rest as they come
+    // into view (a planar 20R's forty equations made 330,000 elements to lay out)
+    if (!this.observer || (now && (this.eager -= latex.length) >= 0)) this.typeset(target);
     else queueMicrotask(() => target.closest('details')?.open && this.observer?.observe(target));
   }
 

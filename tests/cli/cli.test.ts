@@ -7,6 +7,7 @@ import { describe, expect, it } from 'vitest';
 import { run } from '../../src/cli/main';
 import { relativeError } from '../helpers/compare';
 import { genericArm } from '../helpers/generic-robots';
+import { planarArm } from '../helpers/planar-arm';
 import { VECTORS_DIR } from '../helpers/paths';
 
 function cli(...argv: string[]): { status: number; out: string; err: string } {
@@ -31,6 +32,19 @@ describe('dynagen derive', () => {
     expect(r.status).toBe(0);
     expect(r.out).toContain('tau3 = -D2*M3*S2*qdd1 + (Ia3 + M3)*qdd3');
     expect(r.out).toContain('D33 = Ia3 + M3');
+  });
+  it('prints a long planar chain in its absolute angles, or in q with --coordinates joint', () => {
+    const arm = file('planar6.json', JSON.stringify(planarArm(6)));
+    const abs = JSON.parse(cli('derive', arm, '--format', 'json').out);
+    expect(abs.coordinates.angles[5].text).toBe('q1 + q2 + q3 + q4 + q5 + q6');
+    expect(abs.tau[4].text).toBe('tauphi5 + tauphi6');
+    const joint = JSON.parse(cli('derive', arm, '--format', 'json', '--coordinates', 'joint').out);
+    expect(joint.coordinates).toBeUndefined();
+    expect(joint.terms).toBeGreaterThan(4 * abs.terms);
+    // the PUMA's two parallel axes print in q unless asked
+    const puma = join(EX, 'puma560.json');
+    expect(cli('derive', puma).out).not.toContain('phi');
+    expect(cli('derive', puma, '--coordinates', 'absolute').out).toContain('phi3 = q2 + q3\n');
   });
   it('prints LaTeX and JSON with every entry', () => {
     const tex = cli('derive', join(EX, 'planar-2r.json'), '--format', 'latex');
@@ -220,6 +234,11 @@ describe('bad input: one line naming the field, exit 2', () => {
       'bad method',
       ['eval', robot, states, '--method', 'magic'],
       /--method must be one of symbolic, recursion, newton-euler/,
+    ],
+    [
+      'bad coordinates',
+      ['derive', robot, '--coordinates', 'polar'],
+      /--coordinates must be one of auto, joint, absolute, not "polar"/,
     ],
     ['unknown command', ['frobnicate'], /unknown command "frobnicate"/],
   ];

@@ -166,10 +166,10 @@ describe('the printed form in absolute angles', () => {
     const d = derive(parseRobotOrThrow(planarArm(4)), { exact: true });
     const r = buildReport(d);
     expect(r.coordinates?.angles.map((a) => a.text)).toEqual([
-      'phi1 = q1',
-      'phi2 = q1 + q2',
-      'phi3 = q1 + q2 + q3',
-      'phi4 = q1 + q2 + q3 + q4',
+      'q1',
+      'q1 + q2',
+      'q1 + q2 + q3',
+      'q1 + q2 + q3 + q4',
     ]);
     expect(r.tau.map((t) => t.text)).toEqual([
       'tauphi1 + tauphi2 + tauphi3 + tauphi4',
@@ -190,10 +190,11 @@ describe('the printed form in absolute angles', () => {
       );
     const text = textReport(r);
     expect(text).toContain('## Absolute angles');
+    expect(text).toContain('\nphi3 = q1 + q2 + q3\n');
     expect(text).toContain('tauphi4 = ');
     expect(text).toContain('## Inertia matrix D in phi');
     const tex = latexDocument(r);
-    expect(tex).toContain('\\varphi_{4} = q_{1} + q_{2} + q_{3} + q_{4}');
+    expect(tex).toContain('\\varphi_{4} = q_{1} + q_{2} + q_{3} + q_{4}}');
     expect(tex).toContain('D^{\\varphi}_{34}');
   });
   it('friction stays on the joints: τ_i = … + Fv_i q̇_i + Fc_i sgn(q̇_i)', () => {

@@ -14,6 +14,7 @@ import { derive } from '../../src/dynamics/derive';
 import { latexDocument, MAX_DOCUMENT_ENTRY } from '../../src/dynamics/latex-document';
 import { buildReport } from '../../src/dynamics/report';
 import { parseRobotOrThrow } from '../../src/robot/parse';
+import { planarArm } from '../helpers/planar-arm';
 
 const EXAMPLES = join(__dirname, '..', '..', 'examples');
 const hasPdflatex = spawnSync('pdflatex', ['--version'], { encoding: 'utf8' }).status === 0;
@@ -65,6 +66,17 @@ describe('the LaTeX document', () => {
       expect(log.match(/Overfull \\hbox.*/g) ?? []).toEqual([]);
     });
   }
+
+  it.skipIf(!hasPdflatex)(
+    'of a planar 12R arm in its absolute angles compiles with pdflatex within the margins',
+    () => {
+      const r = buildReport(derive(parseRobotOrThrow(planarArm(12))));
+      expect(r.coordinates).toBeDefined();
+      const { status, log } = pdflatex('planar12', latexDocument(r));
+      expect(status, log.slice(-2000)).toBe(0);
+      expect(log.match(/Overfull \\hbox.*/g) ?? []).toEqual([]);
+    },
+  );
 
   for (const file of ['puma560-symbolic.json', 'panda7-symbolic.json', 'scara.json'])
     it.skipIf(!hasPdflatex)(

@@ -7,6 +7,7 @@ import { join } from 'node:path';
 import type { Page } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { encodeRobot } from '../../src/robot/url-codec';
+import { planarArm } from '../helpers/planar-arm';
 import { ROOT, SCREENSHOTS, useBrowser } from './browser';
 
 const env = useBrowser({ beforeAll, afterAll });
@@ -159,6 +160,25 @@ describe('the page', () => {
       await page.close();
     });
   }
+
+  it('shows a long planar chain in its absolute angles (12 links, symbolic)', async () => {
+    const { page, errors } = await open(`#r=${encodeRobot(planarArm(12))}`);
+    await derived(page);
+    expect(await page.locator('[data-entry="phi12"]').count()).toBe(1);
+    expect(await page.locator('[data-entry="tauphi12"]').count()).toBe(1);
+    expect(await firstEquation(page)).toBe(
+      `tau1 = ${Array.from({ length: 12 }, (_, i) => `tauphi${i + 1}`).join(' + ')}`,
+    );
+    expect(await page.locator('[data-entry="phi3"] .math').getAttribute('aria-label')).toBe(
+      'phi3 = q1 + q2 + q3',
+    );
+    expect(await page.locator('details.eq-section summary').first().textContent()).toContain(
+      'Absolute angles φ',
+    );
+    expect(await page.locator('#status').textContent()).not.toMatch(/budget|error/i);
+    expect(errors).toEqual([]);
+    await page.close();
+  });
 
   it('cancels a long derivation (7 joints, fully symbolic) and responds within 200 ms', async () => {
     const { page } = await open();
