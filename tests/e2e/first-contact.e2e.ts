@@ -89,9 +89,15 @@ describe('first contact', () => {
       const page = await open(viewport);
       await choose(page, 'puma560');
       const tau = page.locator('.entry[data-entry^="tau"] .math');
-      await expect
-        .poll(() => tau.evaluateAll((ms) => ms.every((m) => m.classList.contains('typeset'))))
-        .toBe(true);
+      // the first entries are typeset at once, the others as they come into view
+      await expect.poll(() => tau.count()).toBe(6);
+      for (let k = 0; k < 6; k++) {
+        await tau.nth(k).scrollIntoViewIfNeeded();
+        await expect
+          .poll(() => tau.nth(k).evaluate((m) => m.classList.contains('typeset')))
+          .toBe(true);
+      }
+      await tau.first().scrollIntoViewIfNeeded();
       const widths = await tau.evaluateAll((ms) =>
         ms.map((m) => ({
           scroll: m.scrollWidth,
