@@ -5,10 +5,54 @@ import { stateValues, type JointState } from './state-values';
 
 export function evaluateDerivation(d: Derivation, state: JointState): DynamicsAtState {
   const values = stateValues(d, state);
+  if (d.absolute) return inAbsoluteAngles(d, state, values);
   return {
     tau: d.tau.map((p) => p.evaluate(values)),
     M: d.D.map((row) => row.map((p) => p.evaluate(values))),
     G: d.G.map((p) => p.evaluate(values)),
     Cqd: d.Cqd.map((p) => p.evaluate(values)),
   };
+}
+
+/**
+ * A derivation in absolute angles (dynamics/absolute-angles.ts) evaluated in φ and mapped
+ * numerically, without building its q form (a planar 20R's has millions of terms):
+ *   φ̇ = A q̇, φ̈ = A q̈,  M = Aᵀ M_φ A,  G = Aᵀ G_φ,  C q̇ = Aᵀ (Σ_lm c_φ,klm φ̇_l φ̇_m),
+ *   τ = M q̈ + C q̇ + G + Fv q̇ + Fc sgn(q̇),
+ * where (A x)_k = Σ of x over the joints φ_k sums (its chain up to k).
+ */
+function inAbsoluteAngles(d: Derivation, state: JointState, values: Float64Array): DynamicsAtState {
+  const f = d.absolute!;
+  const n = d.n;
+  const A = (x: ArrayLike<number>) => f.chain.map((c) => c.reduce((s, j) => s + x[j]!, 0));
+  const zeros = new Array<number>(n).fill(0);
+  const qdd = state.qdd ?? zeros;
+  /** (Aᵀ y)_i = Σ of y over the angles that contain q_i */
+  const At = (y: readonly number[]) =>
+    Array.from({ length: n }, (_, i) =>
+      f.chain.reduce((s, c, k) => (c.includes(i) ? s + y[k]! : s), 0),
+    );
+  const Mphi = f.D.map((row) => row.map((p) => p.evaluate(values)));
+  const rate = A(state.qd ?? zeros);
+  const Gphi = f.G.map((p) => p.evaluate(values));
+  const cphi = f.christoffel.map((ck) =>
+    ck.reduce(
+      (s, row, l) => row.reduce((t, p, m) => t + p.evaluate(values) * rate[l]! * rate[m]!, s),
+      0,
+    ),
+  );
+  // M = Aᵀ (M_φ A), with (M_φ A)_kj = (Aᵀ row_k)_j and M_ij = (Aᵀ column_j)_i
+  const MA = Mphi.map((row) => At(row));
+  const columns = Array.from({ length: n }, (_, j) => At(MA.map((row) => row[j]!)));
+  const M = Array.from({ length: n }, (_, i) => columns.map((col) => col[i]!));
+  const G = At(Gphi);
+  const Cqd = At(cphi);
+  const tau = M.map(
+    (row, i) =>
+      row.reduce((s, x, j) => s + x * qdd[j]!, 0) +
+      Cqd[i]! +
+      G[i]! +
+      d.friction[i]!.evaluate(values),
+  );
+  return { tau, M, G, Cqd };
 }

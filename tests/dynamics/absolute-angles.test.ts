@@ -17,6 +17,7 @@ import { latexDocument } from '../../src/dynamics/latex-document';
 import { evaluateDerivation } from '../../src/numeric/evaluate-derivation';
 import { newtonEulerDynamics } from '../../src/numeric/newton-euler';
 import { numericRobot } from '../../src/numeric/numeric-robot';
+import { stateValues } from '../../src/numeric/state-values';
 import { parseRobotOrThrow } from '../../src/robot/parse';
 import type { RobotModel } from '../../src/robot/types';
 import { relativeError } from '../helpers/compare';
@@ -120,6 +121,16 @@ describe('in floating point, against Newton-Euler', () => {
       const floor = Math.max(...ref.tau.map(Math.abs), ...ref.M.flat().map(Math.abs));
       for (const key of ['tau', 'M', 'G', 'Cqd'] as const)
         expect(relativeError(got[key], ref[key], 1e-6 * floor), key).toBeLessThan(1e-9);
+      // evaluateDerivation maps φ's numbers; the q form built from it gives the same
+      const v = stateValues(d, s);
+      const inQ = {
+        tau: d.tau.map((p) => p.evaluate(v)),
+        M: d.D.map((row) => row.map((p) => p.evaluate(v))),
+        G: d.G.map((p) => p.evaluate(v)),
+        Cqd: d.Cqd.map((p) => p.evaluate(v)),
+      };
+      for (const key of ['tau', 'M', 'G', 'Cqd'] as const)
+        expect(relativeError(got[key], inQ[key], 1e-6 * floor), key).toBeLessThan(1e-12);
     }
   };
   for (let seed = 11; seed <= 16; seed++) {
@@ -203,6 +214,16 @@ describe('the printed form in absolute angles', () => {
     const r = buildReport(derive(parseRobotOrThrow(doc), { exact: true }));
     expect(r.tau[1]!.text).toBe('tauphi2 + tauphi3 + tauphi4 + Fv2*qd2 + Fc2*sign(qd2)');
     expect(r.equations[1]!.text).not.toContain('Fv2');
+  });
+  it('a planar 20R arm evaluates from φ without its q form, as Newton-Euler does', () => {
+    const model = parseRobotOrThrow(planarArm(20));
+    const d = derive(model);
+    const s = randomState(rng(20), 20);
+    const got = evaluateDerivation(d, s);
+    const ref = newtonEulerDynamics(numericRobot(model), s.q, s.qd, s.qdd);
+    const floor = Math.max(...ref.tau.map(Math.abs), ...ref.M.flat().map(Math.abs));
+    for (const key of ['tau', 'M', 'G', 'Cqd'] as const)
+      expect(relativeError(got[key], ref[key], 1e-6 * floor), key).toBeLessThan(1e-9);
   });
   it('a planar 20R arm: tens of thousands of terms in φ, its q form past the budget', () => {
     const d = derive(parseRobotOrThrow(planarArm(20)));
