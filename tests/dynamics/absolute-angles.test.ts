@@ -95,6 +95,29 @@ describe('absolute angles = joint coordinates, structurally (exact arithmetic)',
       expectSameClosedForm(a, derive(model, { exact: true, coordinates: 'joint' }));
     });
   }
+  it('two chains, broken by a twist, with friction and actuator inertias', () => {
+    const doc = planarArm(7) as { links: Record<string, unknown>[] };
+    doc.links[2]!.alpha = 'pi/2'; // standard DH: the twist between axes 3 and 4
+    doc.links.forEach((l, i) => {
+      l.Ia = `Ia${i + 1}`;
+      l.friction = { viscous: `Fv${i + 1}` };
+    });
+    const values = (doc as unknown as { values: Record<string, number> }).values;
+    for (let i = 1; i <= 7; i++) Object.assign(values, { [`Ia${i}`]: 0.01, [`Fv${i}`]: 0.1 });
+    const model = parseRobotOrThrow(doc);
+    const a = derive(model, { exact: true });
+    expect(a.absolute?.chain).toEqual([
+      [0],
+      [0, 1],
+      [0, 1, 2],
+      [3],
+      [3, 4],
+      [3, 4, 5],
+      [3, 4, 5, 6],
+    ]);
+    expectSameClosedForm(a, derive(model, { exact: true, coordinates: 'joint' }));
+    expect(buildReport(a).tau[2]!.text).toBe('tauphi3 + Fv3*qd3');
+  });
   it('planar arms of 3 to 7 links, as `auto` derives them', () => {
     for (let n = 3; n <= 7; n++) {
       const model = parseRobotOrThrow(planarArm(n));
