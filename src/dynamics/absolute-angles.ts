@@ -10,8 +10,9 @@
  * link k about axis k and translates the links after it (q_k += δ, q_{k+1} −= δ), so
  *   D_φ = A⁻ᵀ D_q A⁻¹,   D_φ,kl = Σ_{i ≥ max(k, l)} ⟨S^φ_i,k, I_i S^φ_i,l⟩
  * with the φ-columns of link i's Jacobian S^φ_i,k = S_i,k − S_i,k+1 (k + 1 in k's chain
- * and ≤ i) or S_i,k, a term or two each; for a planar arm D_φ,kl = (l_k l_l Σ_{i>l} m_i
- * + l_k m_l r_l) cos(φ_k − φ_l): O(n) terms, where D_q,kl has O(n³). With ∂/∂φ_k acting
+ * and ≤ i) or S_i,k, a term or two each; for a planar arm (k < l, link l's centre of mass
+ * at s_l from its joint) D_φ,kl = l_k (l_l Σ_{i>l} m_i + m_l s_l) cos(φ_l − φ_k): O(n)
+ * terms, where D_q,kl has O(n³). With ∂/∂φ_k acting
  * on φ_k's own pair only, the Christoffel symbols and G = ∂V/∂φ follow as in q, and
  * everything maps back exactly (A is constant; Christoffel symbols of the first kind
  * are covariant in each index):
