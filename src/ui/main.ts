@@ -4,7 +4,7 @@
  * supersedes a running derivation; Cancel stops it at once.
  */
 import './style.css';
-import type { Method } from '../dynamics/derive';
+import type { Coordinates, Method } from '../dynamics/derive';
 import {
   browserWorkerFactory,
   DerivationClient,
@@ -145,6 +145,7 @@ function start(): void {
   const status = $<HTMLSpanElement>('status');
   const cancelBtn = $<HTMLButtonElement>('cancel');
   const methodSel = $<HTMLSelectElement>('method');
+  const coordinatesSel = $<HTMLSelectElement>('coordinates');
   const exampleSel = $<HTMLSelectElement>('example');
   const equations = new EquationsView($('equations'));
   const client = new DerivationClient(browserWorkerFactory());
@@ -206,15 +207,20 @@ function start(): void {
     code.onDerived(robotJson, doc.name);
     identifyPanel.onDerived(robotJson, doc.name);
     client
-      .derive(robotJson, methodSel.value as Method, {
-        onDynamics: (spec) => {
-          if (gen === generation) hooks.onSpec(spec);
+      .derive(
+        robotJson,
+        methodSel.value as Method,
+        {
+          onDynamics: (spec) => {
+            if (gen === generation) hooks.onSpec(spec);
+          },
+          onProgress: (s, f) => {
+            progress.value = f;
+            stage.textContent = `${STAGE_LABEL[s] ?? s}…`;
+          },
         },
-        onProgress: (s, f) => {
-          progress.value = f;
-          stage.textContent = `${STAGE_LABEL[s] ?? s}…`;
-        },
-      })
+        coordinatesSel.value as Coordinates,
+      )
       .then((r) => {
         if (gen !== generation) return;
         setBusy(false);
@@ -275,6 +281,7 @@ function start(): void {
     runDerive();
   });
   methodSel.addEventListener('change', runDerive);
+  coordinatesSel.addEventListener('change', runDerive);
   $('derive').addEventListener('click', runDerive);
   cancelBtn.addEventListener('click', () => {
     generation++;

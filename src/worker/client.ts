@@ -4,7 +4,7 @@
  * the only way to stop it at once). A new request supersedes the running one. Where
  * workers are unavailable, requests run in the page (the fallback), between frames.
  */
-import type { Method } from '../dynamics/derive';
+import type { Coordinates, Method } from '../dynamics/derive';
 import { handleRequest } from './handler';
 import type { FunctionName, ParamMode } from '../codegen/functions';
 import type { DynamicsSpec } from '../numeric/compiled-dynamics';
@@ -69,9 +69,14 @@ export class DerivationClient {
     return this.factory !== undefined;
   }
 
-  derive(robot: unknown, method: Method, callbacks: DeriveCallbacks = {}): Promise<DeriveResult> {
+  derive(
+    robot: unknown,
+    method: Method,
+    callbacks: DeriveCallbacks = {},
+    coordinates: Coordinates = 'auto',
+  ): Promise<DeriveResult> {
     return this.send(
-      { v: PROTOCOL_VERSION, id: 0, type: 'derive', robot, method },
+      { v: PROTOCOL_VERSION, id: 0, type: 'derive', robot, method, coordinates },
       callbacks,
     ) as Promise<DeriveResult>;
   }

@@ -6,7 +6,7 @@
 import { version } from '../../package.json';
 import { generateCode } from '../codegen/generate';
 import { DEFAULT_SIZE_ADVICE, TermBudgetExceeded } from '../cas/term-budget';
-import { derive } from '../dynamics/derive';
+import { COORDINATES, derive } from '../dynamics/derive';
 import { DerivationCancelled, type RunControl } from '../dynamics/progress';
 import { buildReport } from '../dynamics/report';
 import { hasGenericAngles, simulationSpec } from '../numeric/dynamics-spec';
@@ -118,7 +118,8 @@ export function handleRequest(
       }
     }
     const t0 = performance.now();
-    const d = derive(robot, { method: req.method, ...control });
+    const coordinates = COORDINATES.includes(req.coordinates!) ? req.coordinates : 'auto';
+    const d = derive(robot, { method: req.method, coordinates, ...control });
     const t1 = performance.now();
     const report = buildReport(d, control);
     const t2 = performance.now();

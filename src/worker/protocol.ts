@@ -3,7 +3,7 @@
  * Errors are data ({ name, code, message, path? }), never thrown across the boundary.
  */
 import type { SizeAdvice } from '../cas/term-budget';
-import type { Method } from '../dynamics/derive';
+import type { Coordinates, Method } from '../dynamics/derive';
 import type { Stage } from '../dynamics/progress';
 import type { DerivationReport } from '../dynamics/report';
 import type { DynamicsSpec } from '../numeric/compiled-dynamics';
@@ -22,6 +22,8 @@ export type WorkerRequest =
       readonly type: 'derive';
       readonly robot: unknown;
       readonly method: Method;
+      /** `auto` when absent (dynamics/derive.ts Coordinates) */
+      readonly coordinates?: Coordinates;
     }
   | {
       readonly v: 1;

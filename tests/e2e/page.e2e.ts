@@ -180,6 +180,23 @@ describe('the page', () => {
     await page.close();
   });
 
+  it('shows the equations in joint angles when Angles says so', async () => {
+    const { page, errors } = await open(`#r=${encodeRobot(planarArm(5))}`);
+    let gen = await derived(page);
+    expect(await page.locator('[data-entry="phi5"]').count()).toBe(1);
+    await page.selectOption('#coordinates', 'joint');
+    gen = await derived(page, gen);
+    expect(await page.locator('[data-entry="phi5"]').count()).toBe(0);
+    expect(await firstEquation(page)).toMatch(/^tau1 = .*qdd1/);
+    await page.selectOption('#coordinates', 'absolute');
+    await derived(page, gen);
+    expect(await firstEquation(page)).toBe(
+      'tau1 = tauphi1 + tauphi2 + tauphi3 + tauphi4 + tauphi5',
+    );
+    expect(errors).toEqual([]);
+    await page.close();
+  });
+
   it('cancels a long derivation (7 joints, fully symbolic) and responds within 200 ms', async () => {
     const { page } = await open();
     await derived(page);
