@@ -225,14 +225,28 @@ export function compactAngleSums(p: Poly): Poly {
       }
     };
     for (const m of terms.keys()) index(m);
+    // each rewrite needs a partner term holding S_A S_B or C_A S_B, both with S_B: the
+    // terms with S_B now (a rewrite keeps the rest of its term, so it makes no partner the
+    // terms did not already hold)
+    const sines = new Set(pairs.map(([, b]) => b.sin));
+    const bySin = new Map<number, Monomial[]>();
+    for (const m of terms.keys())
+      for (let k = 0; k < m.length; k++) {
+        const v = m.charCodeAt(k) >> 4;
+        if (!sines.has(v)) continue;
+        let list = bySin.get(v);
+        if (!list) bySin.set(v, (list = []));
+        list.push(m);
+      }
     for (const [a, b] of pairs) {
       const candidates = byCos.get(b.cos);
       if (!candidates) continue;
+      const ss = mono(a.sin, b.sin);
+      const cs = mono(a.cos, b.sin);
+      if (!bySin.get(b.sin)?.some((m) => divides(ss, m) || divides(cs, m))) continue;
       const sum = sumPair(a, b);
       const cc = mono(a.cos, b.cos);
-      const ss = mono(a.sin, b.sin);
       const sc = mono(a.sin, b.cos);
-      const cs = mono(a.cos, b.sin);
       for (const m of [...candidates]) {
         const c = terms.get(m);
         if (c === undefined) {
