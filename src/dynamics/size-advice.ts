@@ -8,38 +8,11 @@
  *     planar n-link arm has O(n³) monomials l_i l_j m_k, and the equations O(n⁵) terms.
  */
 import type { SizeAdvice } from '../cas/term-budget';
-import { evaluateExpr, MissingValueError } from '../robot/evaluate-expr';
-import { quarterTurns } from '../robot/to-poly';
-import type { Param, RobotModel } from '../robot/types';
-
-/** The parameter's number, or undefined when it is given by a symbol. */
-function constantOf(p: Param): number | undefined {
-  try {
-    return evaluateExpr(p.expr, {});
-  } catch (e) {
-    if (e instanceof MissingValueError) return undefined;
-    throw e;
-  }
-}
-
-/** A constant angle that is not a quarter turn, or an angle given by a symbol. */
-function isGenericAngle(p: Param): boolean {
-  const x = constantOf(p);
-  return x === undefined || quarterTurns(x) === undefined;
-}
-
-/** An axis component other than 0 or ±1 (an oblique axis), or a symbol. */
-function isGenericAxisComponent(p: Param): boolean {
-  const x = constantOf(p);
-  return x === undefined || (x !== 0 && Math.abs(x) !== 1);
-}
+import { hasGenericAngles, hasObliqueAxes } from '../robot/generic-geometry';
+import type { RobotModel } from '../robot/types';
 
 export function sizeAdvice(model: RobotModel): SizeAdvice {
-  const generic = model.links.some((l) =>
-    l.origin
-      ? l.origin.rpy.some(isGenericAngle) || l.origin.axis.some(isGenericAxisComponent)
-      : isGenericAngle(l.alpha) || isGenericAngle(l.theta),
-  );
+  const generic = hasGenericAngles(model) || hasObliqueAxes(model);
   if (generic)
     return {
       cause:

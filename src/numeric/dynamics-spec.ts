@@ -8,9 +8,7 @@ import { massMatrixDerivatives } from '../dynamics/christoffel';
 import { derive, type Derivation } from '../dynamics/derive';
 import { substituteValues } from '../robot/substitute-values';
 import { TermBudgetExceeded } from '../cas/term-budget';
-import { evaluateExpr } from '../robot/evaluate-expr';
-import { freeSymbols, type ExprNode } from '../robot/expr';
-import { quarterTurns } from '../robot/to-poly';
+import { hasGenericAngles } from '../robot/generic-geometry';
 import type { RobotModel } from '../robot/types';
 import { compilePolys, generateSource, type PolyGroups } from './compile';
 import {
@@ -120,19 +118,4 @@ export function simulationSpec(
     if (e instanceof TermBudgetExceeded) return recursionSpec(model);
     throw e;
   }
-}
-
-/**
- * A twist α, offset θ or urdf rpy angle that is a symbol, or a number that is not a quarter turn
- * (quarterTurns): there the closed form's exact sines and cosines grow without end.
- */
-export function hasGenericAngles(model: RobotModel): boolean {
-  const quarterTurn = (e: ExprNode) =>
-    freeSymbols(e).size === 0 && quarterTurns(evaluateExpr(e, model.values)) !== undefined;
-  return model.links.some(
-    (l) =>
-      !quarterTurn(l.alpha.expr) ||
-      !quarterTurn(l.theta.expr) ||
-      (l.origin?.rpy.some((x) => !quarterTurn(x.expr)) ?? false),
-  );
 }

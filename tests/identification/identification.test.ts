@@ -33,7 +33,7 @@ import {
 import { LogError, formatLog, parseLog } from '../../src/identification/log-csv';
 import { numericRegressor } from '../../src/identification/numeric-regressor';
 import { identificationModel, standardValues } from '../../src/identification/standard-params';
-import { hasGenericAngles } from '../../src/numeric/dynamics-spec';
+import { hasGenericAngles } from '../../src/robot/generic-geometry';
 import { newtonEulerDynamics } from '../../src/numeric/newton-euler';
 import { numericRobot } from '../../src/numeric/numeric-robot';
 import { stateValues } from '../../src/numeric/state-values';
