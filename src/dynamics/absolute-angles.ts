@@ -27,7 +27,7 @@ import { kineticPairing, type SpatialInertia } from './composite-inertia';
 import type { JointSymbols } from './joint';
 import type { LinkJacobians } from './link-jacobians';
 import { tick, type RunControl } from './progress';
-import { parallelGroups, type RobotPolys } from './robot-polys';
+import type { RobotPolys } from './robot-polys';
 import { vadd, vscale, type Vec3 } from './vec';
 
 /** The closed form in the absolute angles φ (0-based indices, as in derive.ts). */
@@ -47,19 +47,17 @@ export interface AbsoluteForm {
   readonly G: readonly Poly[];
 }
 
-/** The chains' structure of a robot: chain[k] and continues[k] of AbsoluteForm. */
-export function absoluteChains(robot: RobotPolys): Pick<AbsoluteForm, 'chain' | 'continues'> {
-  const groups = parallelGroups(robot.model);
+/** The chains' structure: chain[k] and continues[k] of AbsoluteForm. */
+export type Chains = Pick<AbsoluteForm, 'chain' | 'continues'>;
+
+/** The chains of a robot's parallel axes (robot-polys.ts parallelGroups). */
+export function absoluteChains(robot: RobotPolys): Chains {
+  const groups = robot.parallel;
   const chain = groups.map((start, k) =>
     Array.from({ length: k - (start ?? k) + 1 }, (_, j) => (start ?? k) + j),
   );
   const continues = groups.map((_, k) => groups[k + 1] !== undefined);
   return { chain, continues };
-}
-
-/** The longest chain of parallel revolute axes (1 when there is none). */
-export function longestChain(robot: RobotPolys): number {
-  return Math.max(1, ...absoluteChains(robot).chain.map((c) => c.length));
 }
 
 /** ∂/∂φ_k: on φ_k's own variables only (a joint's dRules also reach its chain's later φ). */
@@ -83,13 +81,13 @@ const vsub = (a: Vec3, b: Vec3): Vec3 => vadd(a, vscale(b, Poly.ONE.neg()));
  */
 export function absoluteForm(
   robot: RobotPolys,
+  { chain, continues }: Chains,
   J: LinkJacobians,
   V: Poly,
   prune: (p: Poly) => Poly,
   control?: RunControl,
 ): AbsoluteForm {
   const n = robot.n;
-  const { chain, continues } = absoluteChains(robot);
   // φ-columns of link i's Jacobian (frame i): S_i,k − S_i,k+1 when k + 1 continues k's chain
   const column = (i: number, k: number): [Vec3, Vec3] =>
     continues[k] && k + 1 <= i
@@ -145,13 +143,20 @@ export function absoluteForm(
 }
 
 /** (Aᵀ x)_i = x_i + (Aᵀ x)_{i+1} while joint i + 1 continues i's chain, along one index. */
-function chainSums<T>(
+export function chainSums<T>(
   xs: readonly T[],
   continues: readonly boolean[],
   add: (a: T, b: T) => T,
 ): T[] {
   const out = xs.slice();
   for (let i = xs.length - 2; i >= 0; i--) if (continues[i]) out[i] = add(out[i]!, out[i + 1]!);
+  return out;
+}
+
+/** (A x)_k = x_k + (A x)_{k−1} while joint k continues k − 1's chain: φ̇ = A q̇. */
+export function chainPrefixSums(xs: ArrayLike<number>, continues: readonly boolean[]): number[] {
+  const out = Array.from(xs);
+  for (let k = 1; k < out.length; k++) if (continues[k - 1]) out[k] = out[k]! + out[k - 1]!;
   return out;
 }
 

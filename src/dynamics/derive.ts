@@ -22,10 +22,11 @@ import type { JointSymbols } from './joint';
 import { compositeBodies, massMatrixComposite } from './composite-inertia';
 import { gravityFromMoments } from './gravity';
 import {
+  absoluteChains,
   absoluteForm,
   inJointCoordinates,
-  longestChain,
   type AbsoluteForm,
+  type Chains,
 } from './absolute-angles';
 import { lagrangeEuler } from './lagrange-euler';
 import { linkJacobians } from './link-jacobians';
@@ -124,16 +125,39 @@ export function derive(model: RobotModel, options: DeriveOptions = {}): Derivati
  */
 export function derivePolys(robot: RobotPolys, options: DeriveOptions = {}): Derivation {
   const maxTerms = options.maxTerms ?? DEFAULT_MAX_TERMS;
+  return withinBudget(
+    robot,
+    maxTerms,
+    'the finished equations',
+    () => deriveUnbounded(robot, options, maxTerms),
+    derivationSize,
+  );
+}
+
+/**
+ * `build` within the term budget, and its result no larger than it (`size`, measured at
+ * `stage`); past either, TermBudgetExceeded with the robot's advice (size-advice.ts).
+ */
+function withinBudget<T>(
+  robot: RobotPolys,
+  maxTerms: number,
+  stage: string,
+  build: () => T,
+  size: (x: T) => number,
+): T {
   try {
-    const d = withTermBudget(maxTerms, () => deriveUnbounded(robot, options, maxTerms));
-    const size = derivationSize(d);
-    if (size > maxTerms) throw new TermBudgetExceeded(maxTerms, 'the finished equations', size);
-    return d;
+    const x = withTermBudget(maxTerms, build);
+    const terms = size(x);
+    if (terms > maxTerms) throw new TermBudgetExceeded(maxTerms, stage, terms);
+    return x;
   } catch (e) {
     if (e instanceof TermBudgetExceeded) e.advice ??= sizeAdvice(robot.model);
     throw e;
   }
 }
+
+/** D, the Christoffel symbols and G: what every route builds, and the rest follows from. */
+type Form = Pick<Derivation, 'D' | 'christoffel' | 'G'>;
 
 function deriveUnbounded(robot: RobotPolys, options: DeriveOptions, maxTerms: number): Derivation {
   const method = options.method ?? 'energy';
@@ -143,57 +167,51 @@ function deriveUnbounded(robot: RobotPolys, options: DeriveOptions, maxTerms: nu
   const friction = robot.links.map((l, i) =>
     l.friction.viscous.mul(joints[i]!.qd).add(l.friction.coulomb.mul(joints[i]!.sgn)),
   );
-  let D: () => Poly[][];
-  let c: () => Poly[][][];
-  let G: () => Poly[];
+  let form: () => Form;
   let dD: Poly[][][] | undefined;
   let absolute: AbsoluteForm | undefined;
   // measured (floating-point) coefficients: negligible terms go (cas/negligible.ts), before
   // anything is built from D, c and G, so that τ = D q̈ + C q̇ + G still holds term by term
   const prune = (ps: Poly[]) => ps.map((p) => withoutNegligible(p));
+  const chains = absoluteChains(robot);
   if (method === 'lagrange-euler') {
     const le = lagrangeEuler(robot, T0, options);
-    const [LD, Lc, LG] = [le.D.map(prune), le.H.map((h) => h.map(prune)), prune(le.G)];
-    [D, c, G] = [() => LD, () => Lc, () => LG];
-  } else if (inAbsoluteAngles(robot, options.coordinates ?? 'auto')) {
-    const form = absoluteForm(
-      robot,
-      linkJacobians(robot, options),
-      V(),
-      withoutNegligible,
-      options,
-    );
-    absolute = form;
+    const f = { D: le.D.map(prune), christoffel: le.H.map((h) => h.map(prune)), G: prune(le.G) };
+    form = () => f;
+  } else if (inAbsoluteAngles(chains, options.coordinates ?? 'auto')) {
+    const J = linkJacobians(robot, options);
+    const phi = absoluteForm(robot, chains, J, V(), withoutNegligible, options);
+    absolute = phi;
     // q's forms are O(n⁵) for a planar arm: built within the budget only when read
-    const q = once(() => {
-      try {
-        const f = withTermBudget(maxTerms, () => inJointCoordinates(form));
-        const size = formSize(f, friction, robot.n);
-        if (size > maxTerms)
-          throw new TermBudgetExceeded(maxTerms, 'the equations in joint coordinates', size);
-        return f;
-      } catch (e) {
-        if (e instanceof TermBudgetExceeded) e.advice ??= sizeAdvice(robot.model);
-        throw e;
-      }
-    });
-    [D, c, G] = [() => q().D, () => q().christoffel, () => q().G];
+    form = once(() =>
+      withinBudget(
+        robot,
+        maxTerms,
+        'the equations in joint coordinates',
+        () => inJointCoordinates(phi),
+        (f) => formSize(f, friction, robot.n),
+      ),
+    );
   } else {
     const J = linkJacobians(robot, options);
     const bodies = compositeBodies(robot, options);
-    const ED = massMatrixComposite(robot, J, bodies).map(prune);
-    const EdD = massMatrixDerivatives(ED, joints, options);
-    const Ec = christoffelSymbols(EdD, options);
-    const EG = prune(gravityFromMoments(robot, bodies, options));
-    dD = EdD;
-    [D, c, G] = [() => ED, () => Ec, () => EG];
+    const D = massMatrixComposite(robot, J, bodies).map(prune);
+    dD = massMatrixDerivatives(D, joints, options);
+    const f = {
+      D,
+      christoffel: christoffelSymbols(dD, options),
+      G: prune(gravityFromMoments(robot, bodies, options)),
+    };
+    form = () => f;
   }
   // C, C q̇, τ and V are built when first asked for: they repeat D, c and G (the printed
   // report and `derive --format json` show them from those), and for a 7-joint arm they
   // were a third of the derivation's time
-  const C = once(() => coriolisMatrix(c(), joints));
+  const C = once(() => coriolisMatrix(form().christoffel, joints));
   const Cqd = once(() => coriolisVector(C(), joints));
-  const tau = once(() => jointTorques(D(), Cqd(), G(), joints).map((t, i) => t.add(friction[i]!)));
+  const tau = once(() =>
+    jointTorques(form().D, Cqd(), form().G, joints).map((t, i) => t.add(friction[i]!)),
+  );
   tick(options, 'equations', 1, 1);
   return {
     method,
@@ -202,11 +220,11 @@ function deriveUnbounded(robot: RobotPolys, options: DeriveOptions, maxTerms: nu
     joints,
     T0,
     get D() {
-      return D();
+      return form().D;
     },
     ...(dD ? { dD } : {}),
     get christoffel() {
-      return c();
+      return form().christoffel;
     },
     get C() {
       return C();
@@ -215,7 +233,7 @@ function deriveUnbounded(robot: RobotPolys, options: DeriveOptions, maxTerms: nu
       return Cqd();
     },
     get G() {
-      return G();
+      return form().G;
     },
     friction,
     get tau() {
@@ -229,9 +247,9 @@ function deriveUnbounded(robot: RobotPolys, options: DeriveOptions, maxTerms: nu
 }
 
 /** Coordinates `auto`: absolute angles when some chain of parallel axes has ABSOLUTE_FROM joints. */
-function inAbsoluteAngles(robot: RobotPolys, coordinates: Coordinates): boolean {
+function inAbsoluteAngles(chains: Chains, coordinates: Coordinates): boolean {
   if (coordinates === 'joint') return false;
-  const longest = longestChain(robot);
+  const longest = Math.max(...chains.chain.map((c) => c.length));
   return longest >= 2 && (coordinates === 'absolute' || longest >= ABSOLUTE_FROM);
 }
 
@@ -262,8 +280,6 @@ export function potentialEnergy(robot: RobotPolys, T0: readonly Transform[]): Po
 export function derivationSize(d: Derivation): number {
   return formSize(d.absolute ?? d, d.friction, d.n);
 }
-
-type Form = Pick<Derivation, 'D' | 'christoffel' | 'G'>;
 
 function formSize(f: Form, friction: readonly Poly[], n: number): number {
   let s = 0;

@@ -59,6 +59,8 @@ export interface RobotPolys {
   readonly n: number;
   readonly links: readonly LinkPolys[];
   readonly gravity: Vec3;
+  /** parallel[i]: the first joint of the chain of parallel axes joint i continues (parallelGroups) */
+  readonly parallel: readonly (number | undefined)[];
 }
 
 function convert(path: string, p: Param, errors: ConfigError[], arithmetic: Arithmetic): Poly {
@@ -178,7 +180,7 @@ export function robotPolys(model: RobotModel, arithmetic: Arithmetic = 'exact'):
     convert(`gravity[${k}]`, g, errors, arithmetic),
   ) as unknown as Vec3;
   if (errors.length > 0) throw new RobotConfigError(errors);
-  return { model, n: links.length, links: withChainRule(links, groups), gravity };
+  return { model, n: links.length, links: withChainRule(links, groups), gravity, parallel: groups };
 }
 
 /**

@@ -1,4 +1,5 @@
 /** The derived closed-form equations evaluated exactly as written, at a state. */
+import { chainPrefixSums, chainSums } from '../dynamics/absolute-angles';
 import type { Derivation } from '../dynamics/derive';
 import type { DynamicsAtState } from './newton-euler';
 import { stateValues, type JointState } from './state-values';
@@ -19,19 +20,15 @@ export function evaluateDerivation(d: Derivation, state: JointState): DynamicsAt
  * numerically, without building its q form (a planar 20R's has millions of terms):
  *   φ̇ = A q̇, φ̈ = A q̈,  M = Aᵀ M_φ A,  G = Aᵀ G_φ,  C q̇ = Aᵀ (Σ_lm c_φ,klm φ̇_l φ̇_m),
  *   τ = M q̈ + C q̇ + G + Fv q̇ + Fc sgn(q̇),
- * where (A x)_k = Σ of x over the joints φ_k sums (its chain up to k).
+ * with A and Aᵀ as sums along the chains (absolute-angles.ts).
  */
 function inAbsoluteAngles(d: Derivation, state: JointState, values: Float64Array): DynamicsAtState {
   const f = d.absolute!;
   const n = d.n;
-  const A = (x: ArrayLike<number>) => f.chain.map((c) => c.reduce((s, j) => s + x[j]!, 0));
   const zeros = new Array<number>(n).fill(0);
   const qdd = state.qdd ?? zeros;
-  /** (Aᵀ y)_i = Σ of y over the angles that contain q_i */
-  const At = (y: readonly number[]) =>
-    Array.from({ length: n }, (_, i) =>
-      f.chain.reduce((s, c, k) => (c.includes(i) ? s + y[k]! : s), 0),
-    );
+  const A = (x: ArrayLike<number>) => chainPrefixSums(x, f.continues);
+  const At = (y: readonly number[]) => chainSums(y, f.continues, (a, b) => a + b);
   const Mphi = f.D.map((row) => row.map((p) => p.evaluate(values)));
   const rate = A(state.qd ?? zeros);
   const Gphi = f.G.map((p) => p.evaluate(values));
