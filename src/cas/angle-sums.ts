@@ -212,38 +212,31 @@ export function compactAngleSums(p: Poly): Poly {
       for (const b of list)
         if (b.joints[0] === a.joints[a.joints.length - 1]! + 1) pairs.push([a, b]);
     let changed = false;
-    // both patterns hold C_B: the terms by the angle cosines they hold, kept up to date
-    const cosines = new Set(pairs.map(([, b]) => b.cos));
-    const byCos = new Map<number, Set<Monomial>>();
-    const index = (m: Monomial) => {
-      for (let k = 0; k < m.length; k++) {
-        const v = m.charCodeAt(k) >> 4;
-        if (!cosines.has(v)) continue;
-        let set = byCos.get(v);
-        if (!set) byCos.set(v, (set = new Set()));
-        set.add(m);
-      }
-    };
-    for (const m of terms.keys()) index(m);
+    // both patterns hold C_B: the terms by the angle cosines they hold, kept up to date;
     // each rewrite needs a partner term holding S_A S_B or C_A S_B, both with S_B: the
-    // terms with S_B now (a rewrite keeps the rest of its term, so it makes no partner the
-    // terms did not already hold)
-    const sines = new Set(pairs.map(([, b]) => b.sin));
-    const bySin = new Map<number, Monomial[]>();
-    for (const m of terms.keys())
-      for (let k = 0; k < m.length; k++) {
-        const v = m.charCodeAt(k) >> 4;
-        if (!sines.has(v)) continue;
-        let list = bySin.get(v);
-        if (!list) bySin.set(v, (list = []));
-        list.push(m);
-      }
+    // terms by the sines they hold now (a rewrite keeps the rest of its term, so it makes
+    // no partner the terms did not already hold)
+    const byCos = new Map<number, Set<Monomial>>();
+    const bySin = new Map<number, Set<Monomial>>();
+    for (const [, b] of pairs) {
+      byCos.set(b.cos, new Set());
+      bySin.set(b.sin, new Set());
+    }
+    const index = (m: Monomial, by: Map<number, Set<Monomial>>) => {
+      for (let k = 0; k < m.length; k++) by.get(m.charCodeAt(k) >> 4)?.add(m);
+    };
+    for (const m of terms.keys()) {
+      index(m, byCos);
+      index(m, bySin);
+    }
     for (const [a, b] of pairs) {
-      const candidates = byCos.get(b.cos);
-      if (!candidates) continue;
+      const candidates = byCos.get(b.cos)!;
+      if (candidates.size === 0) continue;
       const ss = mono(a.sin, b.sin);
       const cs = mono(a.cos, b.sin);
-      if (!bySin.get(b.sin)?.some((m) => divides(ss, m) || divides(cs, m))) continue;
+      let partners = false;
+      for (const m of bySin.get(b.sin)!) if ((partners = divides(ss, m) || divides(cs, m))) break;
+      if (!partners) continue;
       const sum = sumPair(a, b);
       const cc = mono(a.cos, b.cos);
       const sc = mono(a.sin, b.cos);
@@ -259,7 +252,7 @@ export function compactAngleSums(p: Poly): Poly {
           // S_A C_B · rest  with  C_A S_B · rest
           combine(terms, m, c, sc, cs, 1, sum.sin);
         if (made !== undefined) {
-          index(made);
+          index(made, byCos);
           changed = true;
         }
       }
