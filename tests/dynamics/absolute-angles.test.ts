@@ -10,7 +10,7 @@ import { describe, expect, it } from 'vitest';
 import { TermBudgetExceeded } from '../../src/cas/term-budget';
 import { expandAngleSums } from '../../src/cas/angle-sums';
 import { expandDisplay, factorForDisplay } from '../../src/cas/factor';
-import { derivationSize, derive, type Derivation } from '../../src/dynamics/derive';
+import { derivationSize, derive } from '../../src/dynamics/derive';
 import { buildReport } from '../../src/dynamics/report';
 import { textReport } from '../../src/dynamics/text-report';
 import { latexDocument } from '../../src/dynamics/latex-document';
@@ -21,26 +21,11 @@ import { stateValues } from '../../src/numeric/state-values';
 import { parseRobotOrThrow } from '../../src/robot/parse';
 import type { RobotModel } from '../../src/robot/types';
 import { relativeError } from '../helpers/compare';
+import { expectSameClosedForm } from '../helpers/same-derivation';
 import { EXAMPLES_DIR } from '../helpers/paths';
 import { planarArm } from '../helpers/planar-arm';
 import { rng } from '../helpers/random';
 import { randomRobot, randomState } from '../helpers/random-robot';
-
-function expectSameClosedForm(a: Derivation, b: Derivation): void {
-  const n = a.n;
-  for (let i = 0; i < n; i++) {
-    expect(a.G[i]!.equals(b.G[i]!), `G${i + 1}`).toBe(true);
-    expect(a.tau[i]!.equals(b.tau[i]!), `tau${i + 1}`).toBe(true);
-    for (let j = 0; j < n; j++) {
-      expect(a.D[i]![j]!.equals(b.D[i]![j]!), `D${i + 1}${j + 1}`).toBe(true);
-      for (let k = 0; k < n; k++)
-        expect(
-          a.christoffel[i]![j]![k]!.equals(b.christoffel[i]![j]![k]!),
-          `c${i + 1}${j + 1}${k + 1}`,
-        ).toBe(true);
-    }
-  }
-}
 
 /**
  * A random robot whose joints `from` … `to` (0-based) make a chain of parallel revolute

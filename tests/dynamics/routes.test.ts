@@ -15,26 +15,9 @@ import { rng } from '../helpers/random';
 import { randomRobot, randomState } from '../helpers/random-robot';
 import { evaluateDerivation } from '../../src/numeric/evaluate-derivation';
 import { relativeError } from '../helpers/compare';
+import { expectSameClosedForm } from '../helpers/same-derivation';
 
 const EXAMPLES = join(__dirname, '../../examples');
-
-function expectEqualDerivations(a: Derivation, b: Derivation): void {
-  const n = a.n;
-  for (let i = 0; i < n; i++) {
-    expect(a.G[i]!.equals(b.G[i]!), `G${i + 1}`).toBe(true);
-    expect(a.tau[i]!.equals(b.tau[i]!), `tau${i + 1}`).toBe(true);
-    for (let k = 0; k < n; k++) {
-      expect(a.D[i]![k]!.equals(b.D[i]![k]!), `D${i + 1}${k + 1}`).toBe(true);
-      // a: Christoffel symbols from D; b: the paper's H from second derivatives of T
-      for (let m = 0; m < n; m++) {
-        expect(
-          a.christoffel[i]![k]![m]!.equals(b.christoffel[i]![k]![m]!),
-          `c${i + 1}${k + 1}${m + 1}`,
-        ).toBe(true);
-      }
-    }
-  }
-}
 
 /** Every printed entry of the report (all but its header, which names the route). */
 function printed(d: Derivation): string {
@@ -51,7 +34,8 @@ describe('energy route = Lagrange-Euler route, structurally', () => {
     it(`examples/${file}`, () => {
       const a = derive(model, { method: 'energy', exact: true });
       const b = derive(model, { method: 'lagrange-euler', exact: true });
-      expectEqualDerivations(a, b);
+      // a: Christoffel symbols from D; b: the paper's H from second derivatives of T
+      expectSameClosedForm(a, b);
       // and print the same: the display depends on the polynomial, not on the route
       expect(printed(a)).toBe(printed(b));
     });
@@ -65,7 +49,7 @@ describe('energy route = Lagrange-Euler route, structurally', () => {
       const model = parseRobotOrThrow(
         randomRobot(r, { n, convention, inertiaFrame, symbolic: 0.6 }),
       );
-      expectEqualDerivations(
+      expectSameClosedForm(
         derive(model, { method: 'energy', exact: true }),
         derive(model, { method: 'lagrange-euler', exact: true }),
       );
