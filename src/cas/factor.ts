@@ -26,8 +26,25 @@ import { MAX_VARIABLES, varInfo } from './variables';
 /** Polynomials with more terms than this are grouped, but not searched for factors. */
 const MAX_TERMS_TO_FACTOR = 200;
 const MAX_DEPTH = 6;
+/** The memo's level for whole entries (factorForDisplay), apart from factorRec's depths. */
+const TOP = -1;
 
+/**
+ * c · (the factored form of p / c), with c the numeric content splitContent would pull
+ * out of p (sign included). The display's rewrites (angle sums, the cos² mirror, the
+ * search) decide by term counts and exact coefficient matches, so they commute with
+ * scaling: p and k·p print alike. D, the Christoffel symbols and G repeat one another up
+ * to such factors (Γ_ijk = −Γ_jik when ∂D_ij/∂q_k = 0; ½ ∂D/∂q in several places): a
+ * third of the symbolic PUMA's printed terms. Each is factored once (memo depth TOP).
+ */
 export function factorForDisplay(p: Poly): DExpr {
+  if (p.size <= 1) return factorRec(p, 0);
+  const content = numericContent(p);
+  const unit = content.isOne() ? p : p.scale(Rational.ONE.div(content));
+  return mul(content, [memoized(unit, TOP, () => factorPipeline(unit))]);
+}
+
+function factorPipeline(p: Poly): DExpr {
   return factorRec(shorterTrigForm(compactAngleSums(inMonomialOrder(p))), 0);
 }
 
@@ -106,11 +123,15 @@ function factorRec(p: Poly, depth: number): DExpr {
     const [m, c] = [...p.terms][0]!;
     return monomialExpr(c, m);
   }
-  const level = Math.min(depth, MAX_DEPTH);
+  return memoized(p, Math.min(depth, MAX_DEPTH), () => factorFresh(p, depth));
+}
+
+/** The memo's entry for (p, level), made by `find` when there is none. */
+function memoized(p: Poly, level: number, find: () => DExpr): DExpr {
   const hash = termsHash(p);
   const bucket = memo.get(hash);
   if (bucket) for (const e of bucket) if (e.depth === level && sameTerms(e.poly, p)) return e.found;
-  const found = factorFresh(p, depth);
+  const found = find();
   if (memoEntries >= MEMO_LIMIT || memoTerms + p.size > MEMO_TERMS) {
     memo.clear();
     memoEntries = 0;
@@ -134,29 +155,38 @@ function factorFresh(p: Poly, depth: number): DExpr {
 
 /** p = content · common · rest, with rest primitive and its leading coefficient positive. */
 function splitContent(p: Poly): { content: Rational; common: Monomial; rest: Poly } {
-  let numGcd = 0n;
-  let denLcm = 1n;
   let common: Monomial | undefined;
-  let negative = 0;
-  let measured = false;
-  for (const [m, c] of p.terms) {
-    if (c instanceof Rational) {
-      if (numGcd !== 1n) numGcd = gcd(numGcd, c.n);
-      if (c.d !== 1n && denLcm <= 24n) denLcm = (denLcm / gcd(denLcm, c.d)) * c.d;
-    } else measured = true;
+  for (const m of p.terms.keys())
     common = common === undefined ? m : common === '' ? '' : gcdMonomial(common, m);
-    if (c.sign() < 0) negative++;
-  }
-  // Small denominators (halves, thirds) are pulled out; decimals, and measured (floating)
-  // numbers, stay in their terms.
-  let content = denLcm <= 24n && !measured ? Rational.of(numGcd, denLcm) : Rational.ONE;
-  // Pull out a minus sign when most terms are negative (ties: when the first shown is).
-  const firstNegative = (expandedFirstCoefficient(p)?.sign() ?? 1) < 0;
-  if (2 * negative > p.size || (2 * negative === p.size && firstNegative)) content = content.neg();
+  const content = numericContent(p);
   if (common === '' && content.isOne()) return { content, common, rest: p };
   const acc: Terms = new Map();
   for (const [m, c] of p.terms) acc.set(quotient(m, common!), c.div(content));
   return { content, common: common!, rest: Poly.fromCanonicalTerms(acc) };
+}
+
+/**
+ * The number pulled out of p's terms: the gcd of the numerators over the lcm of small
+ * denominators (halves, thirds: up to 24; decimals, and measured floating numbers, stay in
+ * their terms), negative when most terms are (ties: when the first shown is).
+ */
+function numericContent(p: Poly): Rational {
+  let numGcd = 0n;
+  let denLcm = 1n;
+  let negative = 0;
+  let measured = false;
+  for (const c of p.terms.values()) {
+    if (c instanceof Rational) {
+      if (numGcd !== 1n) numGcd = gcd(numGcd, c.n);
+      if (c.d !== 1n && denLcm <= 24n) denLcm = (denLcm / gcd(denLcm, c.d)) * c.d;
+    } else measured = true;
+    if (c.sign() < 0) negative++;
+  }
+  const content = denLcm <= 24n && !measured ? Rational.of(numGcd, denLcm) : Rational.ONE;
+  const firstNegative = (expandedFirstCoefficient(p)?.sign() ?? 1) < 0;
+  return 2 * negative > p.size || (2 * negative === p.size && firstNegative)
+    ? content.neg()
+    : content;
 }
 
 /** The coefficient of the term shown first (the least in display order). */
