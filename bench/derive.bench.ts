@@ -12,6 +12,7 @@ import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import * as cli from '../src/cli/main';
+import { tuneV8ForOneCommand } from '../src/cli/v8-tuning';
 import { fileURLToPath } from 'node:url';
 import { derive, derivationSize, type Method } from '../src/dynamics/derive';
 import { buildReport } from '../src/dynamics/report';
@@ -169,10 +170,12 @@ const COMMAND_CASES: readonly { id: string; label: string; targetMs?: number }[]
 /**
  * `dynagen derive FILE --format json` in a fresh process, timed from the call to the last
  * byte written (what the user waits for after Node's start-up): derivation, factoring for
- * display, LaTeX and JSON. Also the printed size.
+ * display, LaTeX and JSON. Also the printed size. V8 is set up as the command's entry
+ * sets it (src/cli/v8-tuning.ts).
  */
 function runCommand(id: string) {
   const { run } = cli;
+  tuneV8ForOneCommand(); // as the command's entry does (src/cli/entry.ts)
   let path = join(examples, id);
   const extra: string[] = [];
   if (id.startsWith('generic:') || id.startsWith('planar:')) {

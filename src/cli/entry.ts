@@ -1,5 +1,8 @@
 /** Process entry point of the command line. */
 import { run } from './main';
+import { tuneV8ForOneCommand } from './v8-tuning';
+
+tuneV8ForOneCommand();
 
 // `dynagen … | head` closes the pipe early: that ends the output, not in a stack trace
 process.stdout.on('error', (e: NodeJS.ErrnoException) => {
