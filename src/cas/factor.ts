@@ -41,10 +41,11 @@ export function factorForDisplay(p: Poly): DExpr {
   if (p.size <= 1) return factorRec(p, 0);
   const content = numericContent(p);
   const unit = content.isOne() ? p : p.scale(Rational.ONE.div(content));
-  return mul(content, [memoized(unit, TOP, () => factorPipeline(unit))]);
+  return mul(content, [memoized(unit, TOP, () => factorUnscaled(unit))]);
 }
 
-function factorPipeline(p: Poly): DExpr {
+/** The display's search on p as given, without the scaling above (tests compare them). */
+export function factorUnscaled(p: Poly): DExpr {
   return factorRec(shorterTrigForm(compactAngleSums(inMonomialOrder(p))), 0);
 }
 

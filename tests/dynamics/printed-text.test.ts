@@ -7,7 +7,9 @@
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
-import { expandDisplay, factorForDisplay } from '../../src/cas/factor';
+import { expandDisplay, factorForDisplay, factorUnscaled } from '../../src/cas/factor';
+import { toText } from '../../src/cas/display';
+import { Rational } from '../../src/cas/rational';
 import { evaluateText } from '../../src/cas/nerdamer-adapter';
 import { expandAngleSums } from '../../src/cas/angle-sums';
 import { Poly } from '../../src/cas/poly';
@@ -122,6 +124,22 @@ describe('factored display forms', () => {
         expect(back.equals(p)).toBe(true);
       }
     });
+
+  it('print k·p as k times the print of p (the rewrites commute with scaling)', () => {
+    // factorForDisplay factors p / content(p) once for all its multiples; the search run
+    // on each multiple itself must print the same
+    for (const file of ['puma560-symbolic.json', 'planar-3r.json', 'stanford6-symbolic.json']) {
+      const d = derive(parseRobotOrThrow(JSON.parse(readFileSync(join(EX, file), 'utf8'))), {
+        exact: true,
+      });
+      const polys = [...d.D.flat(), ...d.G, ...d.christoffel.flat(2)].filter((p) => p.size > 1);
+      for (const p of polys.slice(0, 40))
+        for (const k of [Rational.int(-1n), Rational.int(2n), Rational.of(-3n, 4n)]) {
+          const kp = p.scale(k);
+          expect(toText(factorForDisplay(kp))).toBe(toText(factorUnscaled(kp)));
+        }
+    }
+  });
 
   it("factor the paper's coefficients as the paper does (FCTR)", () => {
     const d = derive(
