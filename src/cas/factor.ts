@@ -184,10 +184,10 @@ function numericContent(p: Poly): Rational {
     if (c.sign() < 0) negative++;
   }
   const content = denLcm <= 24n && !measured ? Rational.of(numGcd, denLcm) : Rational.ONE;
-  const firstNegative = (expandedFirstCoefficient(p)?.sign() ?? 1) < 0;
-  return 2 * negative > p.size || (2 * negative === p.size && firstNegative)
-    ? content.neg()
-    : content;
+  const minus =
+    2 * negative > p.size ||
+    (2 * negative === p.size && (expandedFirstCoefficient(p)?.sign() ?? 1) < 0);
+  return minus ? content.neg() : content;
 }
 
 /** The coefficient of the term shown first (the least in display order). */

@@ -4,7 +4,7 @@
  * and terms sorted by degree, then alphabetically, so output is stable and readable.
  */
 import { degree, type Monomial } from './monomial';
-import { varInfo } from './variables';
+import { MAX_VARIABLES, varInfo } from './variables';
 
 const KIND_RANK: Record<string, number> = {
   pi: 0,
@@ -55,13 +55,18 @@ function sortKey(m: Monomial): string {
   return key;
 }
 
+/** "name^e" by a monomial's factor code (index << 4 | exponent): variables never change. */
+const tokens = new Array<string | undefined>(MAX_VARIABLES << 4);
+
 function computeSortKey(m: Monomial): string {
+  if (m.length === 1) return token(m.charCodeAt(0));
   const names: string[] = [];
-  for (let k = 0; k < m.length; k++) {
-    const x = m.charCodeAt(k);
-    names.push(`${varInfo(x >> 4).name}^${x & 15}`);
-  }
+  for (let k = 0; k < m.length; k++) names.push(token(m.charCodeAt(k)));
   return names.sort().join('*');
+}
+
+function token(x: number): string {
+  return (tokens[x] ??= `${varInfo(x >> 4).name}^${x & 15}`);
 }
 
 export function compareMonomialsForDisplay(a: Monomial, b: Monomial): number {
