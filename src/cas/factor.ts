@@ -73,6 +73,10 @@ interface MemoEntry {
   readonly depth: number;
   readonly poly: Poly;
   readonly found: DExpr;
+  /** how many levels below `depth` its search went */
+  readonly height: number;
+  /** whether its search stopped somewhere at MAX_DEPTH (then it holds at `depth` only) */
+  readonly cut: boolean;
 }
 const memo = new Map<number, MemoEntry[]>();
 const MEMO_LIMIT = 20_000;
@@ -118,38 +122,84 @@ function sameTerms(a: Poly, b: Poly): boolean {
   return true;
 }
 
+/**
+ * The deepest level the search in progress has reached, and whether it stopped anywhere
+ * at MAX_DEPTH: depth matters to the search only there, so a form found at depth d
+ * without a stop is also the form at any depth d' with d' + its height < MAX_DEPTH (the
+ * same calls, shifted). The symbolic PUMA's search met its polynomials at 3 depths each
+ * on average; each is now searched once.
+ */
+let reach = 0;
+let cutSeen = false;
+
 function factorRec(p: Poly, depth: number): DExpr {
   if (p.isZero()) return num(Rational.ZERO);
   if (p.size === 1) {
     const [m, c] = [...p.terms][0]!;
     return monomialExpr(c, m);
   }
-  return memoized(p, Math.min(depth, MAX_DEPTH), () => factorFresh(p, depth));
+  const level = Math.min(depth, MAX_DEPTH);
+  const hash = termsHash(p);
+  const known = lookUp(hash, p, level);
+  if (known) {
+    reach = Math.max(reach, level + known.height);
+    cutSeen ||= known.cut;
+    return known.found;
+  }
+  const [outerReach, outerCut] = [reach, cutSeen];
+  reach = level;
+  cutSeen = false;
+  const found = factorFresh(p, depth);
+  const height = reach - level;
+  const cut = cutSeen;
+  reach = Math.max(outerReach, reach);
+  cutSeen = outerCut || cut;
+  remember(hash, { depth: level, poly: p, found, height, cut });
+  return found;
+}
+
+/** An entry that holds for p at `level` (TOP entries only at TOP). */
+function lookUp(hash: number, p: Poly, level: number): MemoEntry | undefined {
+  const bucket = memo.get(hash);
+  if (!bucket) return undefined;
+  for (const e of bucket) {
+    const holds =
+      e.depth === level || (level >= 0 && e.depth >= 0 && !e.cut && level + e.height < MAX_DEPTH);
+    if (holds && sameTerms(e.poly, p)) return e;
+  }
+  return undefined;
+}
+
+/** Empties the memo (tests compare a fresh search with one that reuses its entries). */
+export function clearFactorMemo(): void {
+  memo.clear();
+  memoEntries = 0;
+  memoTerms = 0;
+}
+
+function remember(hash: number, entry: MemoEntry): void {
+  if (memoEntries >= MEMO_LIMIT || memoTerms + entry.poly.size > MEMO_TERMS) clearFactorMemo();
+  const list = memo.get(hash);
+  if (list) list.push(entry);
+  else memo.set(hash, [entry]);
+  memoEntries++;
+  memoTerms += entry.poly.size;
 }
 
 /** The memo's entry for (p, level), made by `find` when there is none. */
 function memoized(p: Poly, level: number, find: () => DExpr): DExpr {
   const hash = termsHash(p);
-  const bucket = memo.get(hash);
-  if (bucket) for (const e of bucket) if (e.depth === level && sameTerms(e.poly, p)) return e.found;
+  const known = lookUp(hash, p, level);
+  if (known) return known.found;
   const found = find();
-  if (memoEntries >= MEMO_LIMIT || memoTerms + p.size > MEMO_TERMS) {
-    memo.clear();
-    memoEntries = 0;
-    memoTerms = 0;
-  }
-  const entry = { depth: level, poly: p, found };
-  const list = memo.get(hash);
-  if (list) list.push(entry);
-  else memo.set(hash, [entry]);
-  memoEntries++;
-  memoTerms += p.size;
+  remember(hash, { depth: level, poly: p, found, height: 0, cut: true });
   return found;
 }
 
 function factorFresh(p: Poly, depth: number): DExpr {
   const { content, common, rest } = splitContent(p);
   const head = monomialExpr(content, common);
+  if (depth >= MAX_DEPTH) cutSeen = true;
   const inner = depth >= MAX_DEPTH ? expanded(rest) : factorPrimitive(rest, depth);
   return mul(Rational.ONE, [head, inner]);
 }
@@ -384,7 +434,8 @@ function findBinomialFactor(q: Poly): { factor: Poly; cofactor: Poly } | undefin
       }
       lin.set(quotient(m, am), c.div(scale));
     }
-    if (!ok || lin.size < 2) continue;
+    // a binomial q is its own factor (q = q · 1): nothing to split
+    if (!ok || lin.size < 2 || lin.size === q.size) continue;
     const factor = Poly.fromCanonicalTerms(lin);
     const cofactor = exactDivide(q, factor);
     if (cofactor) return { factor, cofactor };

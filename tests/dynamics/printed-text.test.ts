@@ -7,7 +7,12 @@
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
-import { expandDisplay, factorForDisplay, factorUnscaled } from '../../src/cas/factor';
+import {
+  clearFactorMemo,
+  expandDisplay,
+  factorForDisplay,
+  factorUnscaled,
+} from '../../src/cas/factor';
 import { toText } from '../../src/cas/display';
 import { Rational } from '../../src/cas/rational';
 import { evaluateText } from '../../src/cas/nerdamer-adapter';
@@ -138,6 +143,20 @@ describe('factored display forms', () => {
           const kp = p.scale(k);
           expect(toText(factorForDisplay(kp))).toBe(toText(factorUnscaled(kp)));
         }
+    }
+  });
+
+  it('print each entry alike whether the memo is empty or holds forms from other depths', () => {
+    for (const file of ['puma560-symbolic.json', 'stanford6-symbolic.json']) {
+      const d = derive(parseRobotOrThrow(JSON.parse(readFileSync(join(EX, file), 'utf8'))));
+      const polys = [...d.D.flat(), ...d.G, ...d.christoffel.flat(2)];
+      clearFactorMemo();
+      const shared = polys.map((p) => toText(factorForDisplay(p)));
+      const alone = polys.map((p) => {
+        clearFactorMemo();
+        return toText(factorForDisplay(p));
+      });
+      expect(shared).toEqual(alone);
     }
   });
 
