@@ -11,12 +11,21 @@
 import { Rational, gcd, type Coef } from './rational';
 import { Real } from './real';
 import { add, expanded, monomialExpr, mul, num, type DExpr } from './display';
-import { divides, exponentOf, gcdMonomial, monomialOf, quotient, type Monomial } from './monomial';
+import {
+  degree,
+  divides,
+  exponentOf,
+  gcdMonomial,
+  monomialOf,
+  quotient,
+  type Monomial,
+} from './monomial';
 import {
   compareLex,
   compareMonomialsForDisplay,
   compareVarsForDisplay,
   sortedForDisplay,
+  sortKey,
 } from './order';
 import { Poly, type Terms } from './poly';
 import { shorterTrigForm } from './trig-forms';
@@ -364,11 +373,18 @@ function groupByKinematics(q: Poly, depth: number): DExpr | undefined {
     g.set(par, c);
   }
   if (groups.size <= 1 || groups.size === q.size) return undefined;
-  const parts = [...groups].sort(
-    (a, b) => b[1].size - a[1].size || compareMonomialsForDisplay(a[0], b[0]),
+  // the largest groups first, ties in display order (compareMonomialsForDisplay), each
+  // kinematic part's degree and key looked up once
+  const parts = Array.from(groups, ([kin, terms]) => ({
+    kin,
+    terms,
+    d: degree(kin),
+    k: sortKey(kin),
+  })).sort(
+    (a, b) => b.terms.size - a.terms.size || b.d - a.d || (a.k < b.k ? -1 : a.k > b.k ? 1 : 0),
   );
   return add(
-    parts.map(([kin, terms]) => {
+    parts.map(({ kin, terms }) => {
       const coef = Poly.fromCanonicalTerms(terms);
       return mul(Rational.ONE, [factorRec(coef, depth + 1), monomialExpr(Rational.ONE, kin)]);
     }),

@@ -45,8 +45,11 @@ export function compareVarsForDisplay(a: number, b: number): number {
 
 const sortKeys = new Map<Monomial, string>();
 
-/** Monomials recur across entries: their display keys are computed once per process. */
-function sortKey(m: Monomial): string {
+/**
+ * The key that orders monomials of one degree for display. Monomials recur across
+ * entries: their keys are computed once per process.
+ */
+export function sortKey(m: Monomial): string {
   const cached = sortKeys.get(m);
   if (cached !== undefined) return cached;
   const key = computeSortKey(m);

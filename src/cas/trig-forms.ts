@@ -25,13 +25,23 @@ import { varInfo } from './variables';
 function mirrorChanges(p: Poly, cosIndex: number, squared: readonly Monomial[]): Terms {
   const sinIndex = varInfo(cosIndex).partner!;
   const changes: Terms = new Map();
-  const put = (m: Monomial, c: Coef) => changes.set(m, (changes.get(m) ?? Rational.ZERO).add(c));
+  const put = (m: Monomial, c: Coef) => {
+    const old = changes.get(m);
+    changes.set(m, old === undefined ? c : old.add(c));
+  };
   for (const m of squared) {
     const c = p.terms.get(m)!;
     const e = exponentOf(m, cosIndex);
-    put(m, c.neg());
+    const minus = c.neg();
+    put(m, minus);
     const h = e >> 1;
     const rest = divideByVariable(m, cosIndex, 2 * h);
+    if (h === 1) {
+      // cos² → 1 − sin², the usual case
+      put(rest, c);
+      put(multiplyMonomials(rest, monomialOf(sinIndex, 2)), minus);
+      continue;
+    }
     let binom = 1n;
     for (let j = 0; j <= h; j++) {
       const mono = j === 0 ? rest : multiplyMonomials(rest, monomialOf(sinIndex, 2 * j));
@@ -42,10 +52,15 @@ function mirrorChanges(p: Poly, cosIndex: number, squared: readonly Monomial[]):
   return changes;
 }
 
-/** By cosine index (of a pair): the terms of p holding its square, in p's order. */
-function squaredCosines(p: Poly): Map<number, Monomial[]> {
-  const out = new Map<number, Monomial[]>();
-  for (const m of p.terms.keys()) {
+/**
+ * By cosine index (of a pair): the monomials holding its square, in the order given,
+ * appended to `out`.
+ */
+function squaredCosines(
+  monomials: Iterable<Monomial>,
+  out = new Map<number, Monomial[]>(),
+): Map<number, Monomial[]> {
+  for (const m of monomials) {
     for (let k = 0; k < m.length; k++) {
       const x = m.charCodeAt(k);
       if ((x & 15) < 2) continue;
@@ -84,15 +99,25 @@ function withChanges(p: Poly, changes: Terms): Poly {
 /** For each sine/cosine pair in p, the form with fewer terms (ties keep the canonical one). */
 export function shorterTrigForm(p: Poly): Poly {
   let best = p;
-  let squares = squaredCosines(p);
+  // the terms of best holding each cos², in best's order
+  const squares = squaredCosines(p.terms.keys());
   // pairs in the order of their names, not of their indices (the process's history)
   for (const index of [...squares.keys()].sort(compareVarsForDisplay)) {
-    const squared = squares.get(index);
-    if (!squared) continue; // without a cos² there is nothing to mirror
+    const squared = squares.get(index)!;
+    if (squared.length === 0) continue; // without a cos² there is nothing to mirror
     const changes = mirrorChanges(best, index, squared);
     if (sizeWith(best, changes) < best.size) {
+      const before = best;
       best = withChanges(best, changes);
-      squares = squaredCosines(best);
+      // best's order is before's, less the terms that cancelled, then the new terms in
+      // the order of `changes` (withChanges): the lists follow it without a rescan
+      for (const [i, list] of squares)
+        squares.set(
+          i,
+          list.filter((m) => best.terms.has(m)),
+        );
+      const made = [...changes.keys()].filter((m) => !before.terms.has(m) && best.terms.has(m));
+      squaredCosines(made, squares);
     }
   }
   return best;
