@@ -111,12 +111,12 @@ function coefHash(c: Coef): number {
 /** A hash of the terms that does not depend on their order in the map. */
 function termsHash(p: Poly): number {
   let total = p.size;
-  for (const [m, c] of p.terms) {
+  p.terms.forEach((c, m) => {
     let h = 0x811c9dc5;
     for (let k = 0; k < m.length; k++) h = Math.imul(h ^ m.charCodeAt(k), 0x01000193);
     h = Math.imul(h ^ coefHash(c), 0xc2b2ae35);
     total = (total + (h ^ (h >>> 15))) | 0;
-  }
+  });
   return total;
 }
 
@@ -221,7 +221,7 @@ function splitContent(p: Poly): { content: Rational; common: Monomial; rest: Pol
   const content = numericContent(p);
   if (common === '' && content.isOne()) return { content, common, rest: p };
   const acc: Terms = new Map();
-  for (const [m, c] of p.terms) acc.set(quotient(m, common!), c.div(content));
+  p.terms.forEach((c, m) => acc.set(quotient(m, common!), c.div(content)));
   return { content, common: common!, rest: Poly.fromCanonicalTerms(acc) };
 }
 
@@ -281,16 +281,16 @@ function cost(d: DExpr): number {
  */
 function expandedCost(q: Poly): number {
   let total = q.size - 1;
-  for (const [m, c] of q.terms) {
+  q.terms.forEach((c, m) => {
     if (m.length === 0) {
       total += 1;
-      continue;
+      return;
     }
     let vars = 0;
     for (let k = 0; k < m.length; k++) vars += (m.charCodeAt(k) & 15) === 1 ? 1 : 2;
     if (m.length === 1 && c.isOne()) total += vars;
     else total += (c.abs().isOne() ? -1 : 1) + vars + m.length;
-  }
+  });
   return total;
 }
 
@@ -366,12 +366,12 @@ function splitKinematic(m: Monomial): [Monomial, Monomial] {
 /** Σ_k (factored coefficient_k) · trigonometric monomial_k, when that groups anything. */
 function groupByKinematics(q: Poly, depth: number): DExpr | undefined {
   const groups = new Map<Monomial, Terms>();
-  for (const [m, c] of q.terms) {
+  q.terms.forEach((c, m) => {
     const [kin, par] = splitKinematic(m);
     let g = groups.get(kin);
     if (!g) groups.set(kin, (g = new Map()));
     g.set(par, c);
-  }
+  });
   if (groups.size <= 1 || groups.size === q.size) return undefined;
   // the largest groups first, ties in display order (compareMonomialsForDisplay), each
   // kinematic part's degree and key looked up once
@@ -433,11 +433,11 @@ function findBinomialFactor(q: Poly): { factor: Poly; cofactor: Poly } | undefin
   for (const [index, d] of singleTopVariables(q)) {
     const top: Terms = new Map();
     const next: Terms = new Map();
-    for (const [m, c] of q.terms) {
+    q.terms.forEach((c, m) => {
       const e = exponentOf(m, index);
       if (e === d) top.set(quotient(m, monomialOf(index, d)), c);
       else if (e === d - 1) next.set(d - 1 === 0 ? m : quotient(m, monomialOf(index, d - 1)), c);
-    }
+    });
     if (top.size !== 1 || next.size === 0) continue;
     const [am, ac] = [...top][0]!;
     const scale = ac.mul(Rational.int(BigInt(d)));

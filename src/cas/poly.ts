@@ -10,7 +10,6 @@ import { Rational, type Coef } from './rational';
 import {
   divideByVariable,
   exponentOf,
-  factorAt,
   lastProductNeedsReduction,
   monomialOf,
   multiplyMonomials,
@@ -83,7 +82,7 @@ export class Poly implements Evaluable {
     const acc: Terms = new Map();
     for (const p of polys) {
       spendTerms(p.terms.size);
-      for (const [m, c] of p.terms) addTo(acc, m, c);
+      p.terms.forEach((c, m) => addTo(acc, m, c));
     }
     return Poly.fromCanonicalTerms(acc);
   }
@@ -121,7 +120,7 @@ export class Poly implements Evaluable {
     if (this.terms.size === 0) return o;
     spendTerms(this.terms.size + o.terms.size);
     const acc: Terms = new Map(this.terms);
-    for (const [m, c] of o.terms) addTo(acc, m, c);
+    o.terms.forEach((c, m) => addTo(acc, m, c));
     return Poly.fromCanonicalTerms(acc);
   }
 
@@ -129,13 +128,13 @@ export class Poly implements Evaluable {
     if (o.terms.size === 0) return this;
     spendTerms(this.terms.size + o.terms.size);
     const acc: Terms = new Map(this.terms);
-    for (const [m, c] of o.terms) addTo(acc, m, c.neg());
+    o.terms.forEach((c, m) => addTo(acc, m, c.neg()));
     return Poly.fromCanonicalTerms(acc);
   }
 
   neg(): Poly {
     const acc: Terms = new Map();
-    for (const [m, c] of this.terms) acc.set(m, c.neg());
+    this.terms.forEach((c, m) => acc.set(m, c.neg()));
     return Poly.fromCanonicalTerms(acc);
   }
 
@@ -143,7 +142,7 @@ export class Poly implements Evaluable {
     if (r.isZero()) return Poly.ZERO;
     if (r.isOne()) return this;
     const acc: Terms = new Map();
-    for (const [m, c] of this.terms) acc.set(m, c.mul(r));
+    this.terms.forEach((c, m) => acc.set(m, c.mul(r)));
     return Poly.fromCanonicalTerms(acc);
   }
 
@@ -177,21 +176,24 @@ export class Poly implements Evaluable {
   derivative(rules: ReadonlyMap<number, Poly>): Poly {
     spendTerms(this.terms.size);
     const acc: Terms = new Map();
-    for (const [m, c] of this.terms) {
+    // forEach rather than for…of over entries: no [m, c] array per term before the JIT
+    this.terms.forEach((c, m) => {
       for (let k = 0; k < m.length; k++) {
-        const { index, exponent } = factorAt(m, k);
+        const x = m.charCodeAt(k);
+        const index = x >> 4;
+        const exponent = x & 15;
         const dv = rules.get(index);
         if (!dv) continue;
         const rest = divideByVariable(m, index, 1);
         const ce = exponent === 1 ? c : c.mul(Rational.int(BigInt(exponent)));
-        for (const [dm, dc] of dv.terms) {
+        dv.terms.forEach((dc, dm) => {
           const prod = multiplyMonomials(rest, dm);
           // the rules' coefficients are ±1 (sin ↦ cos, cos ↦ −sin, q ↦ 1)
           const k = dc === Rational.ONE ? ce : dc === Rational.MINUS_ONE ? ce.neg() : ce.mul(dc);
           addReduced(acc, prod, k, lastProductNeedsReduction);
-        }
+        });
       }
-    }
+    });
     return Poly.fromCanonicalTerms(acc);
   }
 
@@ -241,14 +243,15 @@ export class Poly implements Evaluable {
 export function multiplyInto(acc: Terms, a: Poly, b: Poly, reduce: boolean): Terms {
   if (a.terms.size > b.terms.size) [a, b] = [b, a];
   spendTerms(a.terms.size * b.terms.size);
-  for (const [ma, ca] of a.terms) {
+  // forEach rather than for…of over entries: no [m, c] array per term before the JIT
+  a.terms.forEach((ca, ma) => {
     const unit = ca.isOne();
-    for (const [mb, cb] of b.terms) {
+    b.terms.forEach((cb, mb) => {
       const m = multiplyMonomials(ma, mb);
       const c = unit ? cb : ca.mul(cb);
       addReduced(acc, m, c, reduce && lastProductNeedsReduction);
-    }
-  }
+    });
+  });
   return acc;
 }
 
@@ -258,7 +261,8 @@ export function linearCombination(parts: readonly (readonly [Coef, Poly])[]): Po
   for (const [k, p] of parts) {
     if (k.isZero() || p.isZero()) continue;
     spendTerms(p.terms.size);
-    for (const [m, c] of p.terms) addTo(acc, m, k.isOne() ? c : c.mul(k));
+    const unit = k.isOne();
+    p.terms.forEach((c, m) => addTo(acc, m, unit ? c : c.mul(k)));
   }
   return Poly.fromCanonicalTerms(acc);
 }

@@ -77,22 +77,22 @@ function squaredCosines(
 /** The number of terms p would have with `changes` added. */
 function sizeWith(p: Poly, changes: Terms): number {
   let size = p.size;
-  for (const [m, d] of changes) {
+  changes.forEach((d, m) => {
     const old = p.terms.get(m);
     const now = old === undefined ? d : old.add(d);
     size += (now.isZero() ? 0 : 1) - (old === undefined ? 0 : 1);
-  }
+  });
   return size;
 }
 
 function withChanges(p: Poly, changes: Terms): Poly {
   const acc: Terms = new Map(p.terms);
-  for (const [m, d] of changes) {
+  changes.forEach((d, m) => {
     const old = acc.get(m);
     const now = old === undefined ? d : old.add(d);
     if (now.isZero()) acc.delete(m);
     else acc.set(m, now);
-  }
+  });
   return Poly.fromCanonicalTerms(acc);
 }
 
