@@ -85,10 +85,11 @@ export function compareMonomialsForDisplay(a: Monomial, b: Monomial): number {
  * Entries sorted by their monomials in display order (compareMonomialsForDisplay), with
  * each monomial's degree and key looked up once rather than at every comparison.
  */
-export function sortedForDisplay<T>(entries: Iterable<readonly [Monomial, T]>): [Monomial, T][] {
-  const decorated = Array.from(entries, (e) => ({ e, d: degree(e[0]), k: sortKey(e[0]) }));
+export function sortedForDisplay<T>(terms: ReadonlyMap<Monomial, T>): [Monomial, T][] {
+  const decorated: { m: Monomial; c: T; d: number; k: string }[] = [];
+  terms.forEach((c, m) => decorated.push({ m, c, d: degree(m), k: sortKey(m) }));
   decorated.sort((a, b) => b.d - a.d || (a.k < b.k ? -1 : a.k > b.k ? 1 : 0));
-  return decorated.map((x) => [x.e[0], x.e[1]]);
+  return decorated.map((x) => [x.m, x.c]);
 }
 
 /**
