@@ -194,6 +194,41 @@ export function compactDifferences(p: Poly): Poly {
   return Poly.fromCanonicalTerms(terms);
 }
 
+/**
+ * An order-free hash of a monomial, a sum over its factors: a factor's exponent changing
+ * from e to e' changes it by factorHash(v, e') − factorHash(v, e), so the hash of a
+ * rewrite's partner comes from m's exponents without building the partner.
+ */
+function factorHash(v: number, e: number): number {
+  if (e === 0) return 0;
+  const x = Math.imul((v << 4) | e, 0x9e3779b1);
+  return x ^ (x >>> 15);
+}
+
+function monomialHash(m: Monomial): number {
+  let h = 0;
+  for (let k = 0; k < m.length; k++) {
+    const x = m.charCodeAt(k);
+    h = (h + factorHash(x >> 4, x & 15)) | 0;
+  }
+  return h;
+}
+
+/** monomialHash(m / x · y) for monomials x, y of distinct variables with x dividing m. */
+function swappedHash(h: number, m: Monomial, x: Monomial, y: Monomial): number {
+  for (let k = 0; k < x.length; k++) {
+    const v = x.charCodeAt(k) >> 4;
+    const e = exponentOf(m, v);
+    h = (h - factorHash(v, e) + factorHash(v, e - (x.charCodeAt(k) & 15))) | 0;
+  }
+  for (let k = 0; k < y.length; k++) {
+    const v = y.charCodeAt(k) >> 4;
+    const e = exponentOf(m, v);
+    h = (h - factorHash(v, e) + factorHash(v, e + (y.charCodeAt(k) & 15))) | 0;
+  }
+  return h;
+}
+
 export function compactAngleSums(p: Poly): Poly {
   let terms: Terms = new Map(compactDifferences(p).terms);
   for (let round = 0; round < MAX_ROUNDS; round++) {
@@ -225,9 +260,14 @@ export function compactAngleSums(p: Poly): Poly {
     const index = (m: Monomial, by: Map<number, Set<Monomial>>) => {
       for (let k = 0; k < m.length; k++) by.get(m.charCodeAt(k) >> 4)?.add(m);
     };
+    // the hashes of every monomial the terms have held this round: a rewrite's partner
+    // whose hash is not here is not a term (most candidates of an arm without parallel
+    // axes stop here, without building the partner)
+    const hashes = new Set<number>();
     for (const m of terms.keys()) {
       index(m, byCos);
       index(m, bySin);
+      hashes.add(monomialHash(m));
     }
     for (const [a, b] of pairs) {
       const candidates = byCos.get(b.cos)!;
@@ -246,13 +286,19 @@ export function compactAngleSums(p: Poly): Poly {
           candidates.delete(m);
           continue;
         }
+        const h = monomialHash(m);
         const made =
           // C_A C_B · rest  with  −S_A S_B · rest
-          combine(terms, m, c, cc, ss, -1, sum.cos) ??
+          (divides(cc, m) && hashes.has(swappedHash(h, m, cc, ss))
+            ? combine(terms, m, c, cc, ss, -1, sum.cos)
+            : undefined) ??
           // S_A C_B · rest  with  C_A S_B · rest
-          combine(terms, m, c, sc, cs, 1, sum.sin);
+          (divides(sc, m) && hashes.has(swappedHash(h, m, sc, cs))
+            ? combine(terms, m, c, sc, cs, 1, sum.sin)
+            : undefined);
         if (made !== undefined) {
           index(made, byCos);
+          hashes.add(monomialHash(made));
           changed = true;
         }
       }
