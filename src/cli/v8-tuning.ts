@@ -8,7 +8,7 @@
  * derive, on this 2-core machine), competing with the work for the second core, and its
  * code comes too late. Without inlining, each job is a few milliseconds and the code
  * arrives while it is still useful: the symbolic PUMA's derivation and printing take
- * ~35% less in-process (0.85 → 0.47 s), its whole process ~15% less (medians of 7,
+ * ~40% less in-process (0.85 → 0.47 s), its whole process ~15% less (medians of 7,
  * `/usr/bin/time`); simulation, identification and code generation are unchanged within
  * the noise. Flags read when a compile job starts, as this one is, take effect when set
  * at run time (node:v8 setFlagsFromString).
