@@ -12,7 +12,6 @@ import { Rational, gcd, type Coef } from './rational';
 import { Real } from './real';
 import { add, expanded, monomialExpr, mul, num, type DExpr } from './display';
 import {
-  degree,
   divides,
   exponentOf,
   gcdMonomial,
@@ -24,8 +23,9 @@ import {
   compareLex,
   compareMonomialsForDisplay,
   compareVarsForDisplay,
+  byDisplayKey,
+  decorate,
   sortedForDisplay,
-  sortKey,
 } from './order';
 import { Poly, type Terms } from './poly';
 import { shorterTrigForm } from './trig-forms';
@@ -375,17 +375,10 @@ function groupByKinematics(q: Poly, depth: number): DExpr | undefined {
   });
   if (groups.size <= 1 || groups.size === q.size) return undefined;
   // the largest groups first, ties in display order (compareMonomialsForDisplay), each
-  // kinematic part's degree and key looked up once
-  const parts = Array.from(groups, ([kin, terms]) => ({
-    kin,
-    terms,
-    d: degree(kin),
-    k: sortKey(kin),
-  })).sort(
-    (a, b) => b.terms.size - a.terms.size || b.d - a.d || (a.k < b.k ? -1 : a.k > b.k ? 1 : 0),
-  );
+  // kinematic part's degree and key found once
+  const parts = decorate(groups).sort((a, b) => b.c.size - a.c.size || byDisplayKey(a, b));
   return add(
-    parts.map(({ kin, terms }) => {
+    parts.map(({ m: kin, c: terms }) => {
       const coef = Poly.fromCanonicalTerms(terms);
       return mul(Rational.ONE, [factorRec(coef, depth + 1), monomialExpr(Rational.ONE, kin)]);
     }),

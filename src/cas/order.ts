@@ -82,14 +82,101 @@ export function compareMonomialsForDisplay(a: Monomial, b: Monomial): number {
 }
 
 /**
- * Entries sorted by their monomials in display order (compareMonomialsForDisplay), with
- * each monomial's degree and key looked up once rather than at every comparison.
+ * Entries sorted by their monomials in display order (compareMonomialsForDisplay).
+ *
+ * A key string compares token by token ("name^e", in string order) with a shorter key
+ * first when it is a prefix: '*' sorts before every character a token goes on with (a
+ * digit of its exponent). So the order is that of the sorted token sequences, and the
+ * tokens present in one call can be ranked 1 … k among themselves (localRanks) and a
+ * monomial's first few ranks packed into one number: comparing those numbers decides
+ * most pairs, and the key strings are compared only when the packed prefixes tie.
+ * (When some token present is a prefix of another that goes on with a character at or
+ * before '*', which no variable name this program makes can give, the strings decide.)
  */
 export function sortedForDisplay<T>(terms: ReadonlyMap<Monomial, T>): [Monomial, T][] {
-  const decorated: { m: Monomial; c: T; d: number; k: string }[] = [];
-  terms.forEach((c, m) => decorated.push({ m, c, d: degree(m), k: sortKey(m) }));
-  decorated.sort((a, b) => b.d - a.d || (a.k < b.k ? -1 : a.k > b.k ? 1 : 0));
+  const decorated = decorate(terms);
+  decorated.sort(byDisplayKey);
   return decorated.map((x) => [x.m, x.c]);
+}
+
+/** A monomial with its degree and packed key, for sorting in display order. */
+export interface DisplayKeyed<T> {
+  readonly m: Monomial;
+  readonly c: T;
+  readonly d: number;
+  /** the first ranks of its sorted tokens, packed (−1: compare the key strings only) */
+  readonly p: number;
+  /** whether p holds every token of m, so that equal p means equal tokens */
+  readonly whole: boolean;
+}
+
+/** Display order of decorated monomials: degree (highest first), then the key. */
+export function byDisplayKey<T>(a: DisplayKeyed<T>, b: DisplayKeyed<T>): number {
+  if (a.d !== b.d) return b.d - a.d;
+  if (a.p !== b.p) return a.p - b.p;
+  if (a.whole && b.whole && a.p >= 0) return 0;
+  const ka = sortKey(a.m);
+  const kb = sortKey(b.m);
+  return ka < kb ? -1 : ka > kb ? 1 : 0;
+}
+
+/** By factor code: the rank of its token among those of one decorate() call, 0 outside. */
+const localRanks = new Uint16Array(MAX_VARIABLES << 4);
+const scratchRanks: number[] = [];
+
+/** The entries with their degrees and packed keys (see sortedForDisplay). */
+export function decorate<T>(terms: ReadonlyMap<Monomial, T>): DisplayKeyed<T>[] {
+  const codes: number[] = [];
+  terms.forEach((_, m) => {
+    for (let k = 0; k < m.length; k++) {
+      const x = m.charCodeAt(k);
+      if (localRanks[x] === 0) {
+        localRanks[x] = 1;
+        codes.push(x);
+      }
+    }
+  });
+  const names = codes.map(token);
+  const order = codes.map((_, i) => i).sort((i, j) => (names[i]! < names[j]! ? -1 : 1));
+  let packable = true;
+  order.forEach((i, r) => {
+    localRanks[codes[i]!] = r + 1;
+    const next = order[r + 1];
+    if (next !== undefined && names[next]!.startsWith(names[i]!)) {
+      // a token that is a prefix of the next: the key strings agree with the ranks only
+      // when the longer one goes on after '*' (a digit does)
+      if (names[next]!.charCodeAt(names[i]!.length) <= 42) packable = false;
+    }
+  });
+  // ranks of b bits, as many as fit in a double's 52-bit mantissa
+  const bits = Math.max(1, Math.ceil(Math.log2(codes.length + 1)));
+  const perKey = Math.floor(52 / bits);
+  const radix = 2 ** bits;
+  const out: DisplayKeyed<T>[] = [];
+  terms.forEach((c, m) => {
+    let d = 0;
+    scratchRanks.length = 0;
+    for (let k = 0; k < m.length; k++) {
+      const x = m.charCodeAt(k);
+      d += x & 15;
+      scratchRanks.push(localRanks[x]!);
+    }
+    let p = -1;
+    if (packable) {
+      // insertion sort: a monomial has a few factors
+      for (let i = 1; i < scratchRanks.length; i++) {
+        const r = scratchRanks[i]!;
+        let j = i - 1;
+        for (; j >= 0 && scratchRanks[j]! > r; j--) scratchRanks[j + 1] = scratchRanks[j]!;
+        scratchRanks[j + 1] = r;
+      }
+      p = 0;
+      for (let k = 0; k < perKey; k++) p = p * radix + (scratchRanks[k] ?? 0);
+    }
+    out.push({ m, c, d, p, whole: m.length <= perKey });
+  });
+  for (const x of codes) localRanks[x] = 0;
+  return out;
 }
 
 /**
