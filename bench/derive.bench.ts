@@ -11,9 +11,9 @@ import { execFileSync } from 'node:child_process';
 import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import * as cli from '../src/cli/main';
+import type * as cliModule from '../src/cli/main';
 import { tuneV8ForOneCommand } from '../src/cli/v8-tuning';
-import { fileURLToPath } from 'node:url';
+import { fileURLToPath, pathToFileURL } from 'node:url';
 import { derive, derivationSize, type Method } from '../src/dynamics/derive';
 import { buildReport } from '../src/dynamics/report';
 import { instantiate } from '../src/numeric/compiled-dynamics';
@@ -24,6 +24,7 @@ import { parseRobotOrThrow } from '../src/robot/parse';
 import { codegenCounts, codegenRates } from './codegen';
 import { fitCase, identifyCase } from './identify';
 import { measureStartup } from './startup';
+import { bundleCli } from './cli-bundle';
 import { genericArm } from '../tests/helpers/generic-robots';
 import { planarArm } from '../tests/helpers/planar-arm';
 
@@ -170,11 +171,13 @@ const COMMAND_CASES: readonly { id: string; label: string; targetMs?: number }[]
 /**
  * `dynagen derive FILE --format json` in a fresh process, timed from the call to the last
  * byte written (what the user waits for after Node's start-up): derivation, factoring for
- * display, LaTeX and JSON. Also the printed size. V8 is set up as the command's entry
- * sets it (src/cli/v8-tuning.ts).
+ * display, LaTeX and JSON. Also the printed size. The command is the one the package
+ * installs, bundled as lib/cli.js is (bench/cli-bundle.ts: the parent bundles it into
+ * DYNAGEN_BENCH_CLI), and V8 is set up as the command's entry sets it (src/cli/v8-tuning.ts).
  */
-function runCommand(id: string) {
-  const { run } = cli;
+async function runCommand(id: string) {
+  const bundle = process.env.DYNAGEN_BENCH_CLI ?? bundleCli();
+  const { run } = (await import(pathToFileURL(bundle).href)) as typeof cliModule;
   tuneV8ForOneCommand(); // as the command's entry does (src/cli/entry.ts)
   let path = join(examples, id);
   const extra: string[] = [];
@@ -287,7 +290,7 @@ if (ci >= 0) {
     id === 'forward'
       ? runForward()
       : id?.startsWith('command:')
-        ? runCommand(id.slice('command:'.length))
+        ? await runCommand(id.slice('command:'.length))
         : id === 'simstart'
           ? runSimStart()
           : id === 'forward7'
@@ -300,6 +303,8 @@ if (ci >= 0) {
   process.stdout.write(JSON.stringify(out));
 } else {
   const self = fileURLToPath(import.meta.url);
+  // the command line as the package bundles it, once for every child (runCommand)
+  process.env.DYNAGEN_BENCH_CLI = bundleCli();
   const child = (id: string) =>
     JSON.parse(
       execFileSync(process.execPath, ['--import', 'tsx', self, '--case', id], {
@@ -366,7 +371,7 @@ if (ci >= 0) {
     );
   console.log('');
   console.log(
-    'the whole command after start-up: dynagen derive FILE --format json (derivation, factoring, text, LaTeX, JSON; fresh process, first run; median of 3 processes, their range in parentheses)',
+    'the whole command after start-up: dynagen derive FILE --format json, bundled as installed (derivation, factoring, text, LaTeX, JSON; fresh process, first run; median of 3 processes, their range in parentheses)',
   );
   for (const c of COMMAND_CASES) {
     type Run = { ms: number; chars: number; status: number; err: string };

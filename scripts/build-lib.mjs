@@ -10,31 +10,21 @@ import { existsSync, readFileSync, readdirSync, rmSync, writeFileSync } from 'no
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { generateDtsBundle } from 'dts-bundle-generator';
+import { bundleOptions, nodeBundleOptions } from './bundle-options.mjs';
 
 const root = join(dirname(fileURLToPath(import.meta.url)), '..');
 const lib = join(root, 'lib');
 rmSync(lib, { recursive: true, force: true });
 
-const common = {
-  bundle: true,
-  platform: 'neutral',
-  format: 'esm',
-  target: 'es2022',
-  mainFields: ['module', 'main'],
-  legalComments: 'eof',
-  logLevel: 'warning',
-};
 const api = await build({
-  ...common,
+  ...bundleOptions,
   metafile: true,
   entryPoints: { index: join(root, 'src/index.ts') },
   outdir: lib,
 });
 const cli = await build({
   metafile: true,
-  ...common,
-  platform: 'node',
-  target: 'node20',
+  ...nodeBundleOptions,
   entryPoints: { cli: join(root, 'src/cli/entry.ts') },
   outdir: lib,
 });

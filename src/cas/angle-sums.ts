@@ -19,6 +19,7 @@ import {
   angleSumPair,
   findAbsolutePair,
   findVar,
+  madeChainAngles,
   MAX_VARIABLES,
   trigPair,
   varInfo,
@@ -115,8 +116,9 @@ export function compactDifferences(p: Poly): Poly {
     readonly sin: number;
     readonly cos: number;
   }
-  const vars = p.variables();
   // B extends A needs B to be some chain's absolute angle of two joints or more
+  if (!madeChainAngles()) return p;
+  const vars = p.variables();
   if (![...vars].some((i) => (varInfo(i).absolute?.length ?? 0) >= 2)) return p;
   // by variable index (a dense array: looked up for every factor of every term)
   const byVar: (Absolute | undefined)[] = new Array<Absolute | undefined>(MAX_VARIABLES);

@@ -11,14 +11,7 @@
 import { Rational, gcd, type Coef } from './rational';
 import { Real } from './real';
 import { add, expanded, monomialExpr, mul, num, type DExpr } from './display';
-import {
-  divides,
-  exponentOf,
-  gcdMonomial,
-  monomialOf,
-  quotient,
-  type Monomial,
-} from './monomial';
+import { divides, exponentOf, gcdMonomial, monomialOf, quotient, type Monomial } from './monomial';
 import {
   compareLex,
   compareMonomialsForDisplay,

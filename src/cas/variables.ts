@@ -150,6 +150,7 @@ export function trigPair(
  * of the display-only angle sums, so the two kinds never meet.
  */
 export function absoluteAnglePair(joints: readonly number[]): { sin: VarInfo; cos: VarInfo } {
+  if (joints.length >= 2) chainAnglesMade = true;
   const name = absoluteAngleName(joints);
   const joint = joints[joints.length - 1]!;
   const sin = intern({ name: `sin(${name})`, kind: 'sin', joint, absolute: joints });
@@ -158,6 +159,16 @@ export function absoluteAnglePair(joints: readonly number[]): { sin: VarInfo; co
   cos.partner = sin.index;
   isSine[sin.index] = 1;
   return { sin, cos };
+}
+
+let chainAnglesMade = false;
+
+/**
+ * Whether this process has made the absolute angle of a chain of two joints or more: until
+ * then no polynomial holds one (the display's compaction of their differences checks it).
+ */
+export function madeChainAngles(): boolean {
+  return chainAnglesMade;
 }
 
 /** `q2+q3` for a chain's absolute angle; a single joint's is its own angle `q2`. */
