@@ -103,6 +103,85 @@ function makeRelativePair(joints: readonly number[]): { sin: number; cos: number
   return { sin: p.sin.index, cos: p.cos.index };
 }
 
+interface Absolute {
+  readonly joints: readonly number[];
+  readonly sin: number;
+  readonly cos: number;
+}
+
+/** absoluteJoints' angle by variable index, one object for its sine and cosine (null: none). */
+const absolutes: (Absolute | null | undefined)[] = [];
+
+function absoluteOf(index: number): Absolute | undefined {
+  let a = absolutes[index];
+  if (a === undefined) {
+    a = null;
+    const joints = absoluteJoints(index);
+    const v = varInfo(index);
+    if (joints && v.partner !== undefined) {
+      const [sin, cos] = v.kind === 'sin' ? [index, v.partner] : [v.partner, index];
+      a = { joints, sin, cos };
+      absolutes[v.partner] = a;
+    }
+    absolutes[index] = a;
+  }
+  return a ?? undefined;
+}
+
+/** B extends A: the same chain, A's joints a proper prefix of B's */
+function extendsAngle(b: Absolute, a: Absolute): boolean {
+  return (
+    b.joints.length > a.joints.length &&
+    b.joints[0] === a.joints[0] &&
+    b.joints[a.joints.length - 1] === a.joints[a.joints.length - 1]
+  );
+}
+
+/** The distinct absolute angles among m's factors. */
+function absoluteFactors(m: Monomial): Absolute[] {
+  const factors: Absolute[] = [];
+  for (let k = 0; k < m.length; k++) {
+    const a = absoluteOf(m.charCodeAt(k) >> 4);
+    if (a && !factors.includes(a)) factors.push(a);
+  }
+  return factors;
+}
+
+/** Whether m holds C_A and an angle B extending A: what compactDifferences rewrites from. */
+function holdsDifference(m: Monomial): boolean {
+  const factors = absoluteFactors(m);
+  if (factors.length < 2) return false;
+  for (const a of factors) {
+    if (exponentOf(m, a.cos) === 0) continue;
+    for (const b of factors) if (extendsAngle(b, a)) return true;
+  }
+  return false;
+}
+
+/** The monomials of both rewrites of the pair (A, B), by a.sin and b.sin: made once. */
+const differencePatterns = new Map<
+  number,
+  readonly [Monomial, Monomial, number, Monomial, Monomial, number]
+>();
+
+function patternsOf(a: Absolute, b: Absolute) {
+  const key = a.sin * MAX_VARIABLES + b.sin;
+  let found = differencePatterns.get(key);
+  if (!found) {
+    const d = relativePair(b.joints.slice(a.joints.length));
+    found = [
+      mono(a.cos, b.cos),
+      mono(a.sin, b.sin),
+      d.cos,
+      mono(a.cos, b.sin),
+      mono(a.sin, b.cos),
+      d.sin,
+    ];
+    differencePatterns.set(key, found);
+  }
+  return found;
+}
+
 /**
  * Differences of a chain's absolute angles back to relative ones, for display (the
  * canonical form of a chain of parallel axes is in φ_k = q_a + … + q_k, robot-polys.ts):
@@ -111,56 +190,12 @@ function makeRelativePair(joints: readonly number[]): { sin: number; cos: number
  * arm's D_11 shows cos q_2, as in the textbooks, not C_1 C_12 + S_1 S_12.
  */
 export function compactDifferences(p: Poly): Poly {
-  interface Absolute {
-    readonly joints: readonly number[];
-    readonly sin: number;
-    readonly cos: number;
-  }
-  // B extends A needs B to be some chain's absolute angle of two joints or more
+  // B extends A needs B to be some chain's absolute angle of two joints or more, and a
+  // term holding C_A and such a B
   if (!madeChainAngles()) return p;
-  const vars = p.variables();
-  if (![...vars].some((i) => (varInfo(i).absolute?.length ?? 0) >= 2)) return p;
-  // by variable index (a dense array: looked up for every factor of every term)
-  const byVar: (Absolute | undefined)[] = new Array<Absolute | undefined>(MAX_VARIABLES);
-  let absolutes = 0;
-  for (const index of vars) {
-    if (byVar[index]) continue;
-    const joints = absoluteJoints(index);
-    const v = varInfo(index);
-    if (!joints || v.partner === undefined) continue;
-    const [sin, cos] = v.kind === 'sin' ? [index, v.partner] : [v.partner, index];
-    const a = { joints, sin, cos };
-    byVar[sin] = byVar[cos] = a;
-    absolutes++;
-  }
-  if (absolutes < 2) return p;
-  /** B extends A: the same chain, A's joints a proper prefix of B's */
-  const extendsAngle = (b: Absolute, a: Absolute) =>
-    b.joints.length > a.joints.length &&
-    b.joints[0] === a.joints[0] &&
-    b.joints[a.joints.length - 1] === a.joints[a.joints.length - 1];
-  /** the monomials of both rewrites of the pair (A, B), made once per pair */
-  const patterns = new Map<
-    number,
-    readonly [Monomial, Monomial, number, Monomial, Monomial, number]
-  >();
-  const patternsOf = (a: Absolute, b: Absolute) => {
-    const key = a.sin * MAX_VARIABLES + b.sin;
-    let found = patterns.get(key);
-    if (!found) {
-      const d = relativePair(b.joints.slice(a.joints.length));
-      found = [
-        mono(a.cos, b.cos),
-        mono(a.sin, b.sin),
-        d.cos,
-        mono(a.cos, b.sin),
-        mono(a.sin, b.cos),
-        d.sin,
-      ];
-      patterns.set(key, found);
-    }
-    return found;
-  };
+  let pairs = false;
+  for (const m of p.terms.keys()) if ((pairs = holdsDifference(m))) break;
+  if (!pairs) return p;
   const terms: Terms = new Map(p.terms);
   // each term is looked at for its own pairs of absolute factors (there are few), and a
   // term made by a rewrite is looked at again: it may hold another pair
@@ -169,11 +204,7 @@ export function compactDifferences(p: Poly): Poly {
     const m = queue.pop()!;
     const c = terms.get(m);
     if (c === undefined) continue;
-    const factors: Absolute[] = [];
-    for (let k = 0; k < m.length; k++) {
-      const a = byVar[m.charCodeAt(k) >> 4];
-      if (a && !factors.includes(a)) factors.push(a);
-    }
+    const factors = absoluteFactors(m);
     if (factors.length < 2) continue;
     factors.sort(byJoints); // an order of the angles, not of their variables' indices
     rewrite: for (const a of factors) {

@@ -52,15 +52,19 @@ export function expanded(p: Poly): DExpr {
   return add(entries.map(([m, c]) => monomialExpr(c, m)));
 }
 
+/** One node per factor code (index << 4 | exponent): nodes are never changed. */
+const varNodes: (DExpr | undefined)[] = [];
+
 export function monomialExpr(c: Coef, m: string): DExpr {
   const factors: DExpr[] = [];
   for (let k = 0; k < m.length; k++) {
     const x = m.charCodeAt(k);
-    factors.push({ t: 'var', index: x >> 4, exp: x & 15 });
+    factors.push((varNodes[x] ??= { t: 'var', index: x >> 4, exp: x & 15 }));
   }
-  factors.sort((a, b) =>
-    compareVarsForDisplay((a as { index: number }).index, (b as { index: number }).index),
-  );
+  if (factors.length > 1)
+    factors.sort((a, b) =>
+      compareVarsForDisplay((a as { index: number }).index, (b as { index: number }).index),
+    );
   return mul(c, factors);
 }
 
@@ -76,13 +80,19 @@ function negate(d: DExpr): DExpr {
   return mul(Rational.MINUS_ONE, [d]);
 }
 
-/** a + b - c: each term printed by `go` without its sign, the sign as the operator. */
+/**
+ * a + b - c: each term printed by `go` without its sign, the sign as the operator. A
+ * negative product prints as "-" and then what its negation prints (both printers give
+ * the factors and |c| alike), so its own printed form, memoized with the node, serves:
+ * no negated node is made, printed afresh and kept in the memo for every sum it is in.
+ */
 function signedSum(terms: readonly DExpr[], go: (e: DExpr) => string): string {
   return terms
     .map((t, i) => {
-      const s = sign(t);
-      const body = go(s < 0 ? negate(t) : t);
-      return i === 0 ? (s < 0 ? `-${body}` : body) : s < 0 ? ` - ${body}` : ` + ${body}`;
+      if (sign(t) >= 0) return i === 0 ? go(t) : ` + ${go(t)}`;
+      if (t.t === 'mul') return i === 0 ? go(t) : ` - ${go(t).slice(1)}`;
+      const body = go(negate(t));
+      return i === 0 ? `-${body}` : ` - ${body}`;
     })
     .join('');
 }
