@@ -262,9 +262,55 @@ function swappedHash(h: number, m: Monomial, x: Monomial, y: Monomial): number {
   return h;
 }
 
+/**
+ * Whether two of the terms could be a rewrite's pair (c·M·C_A·C_B with −c·M·S_A·S_B, or
+ * c·M·S_A·C_B with c·M·C_A·S_B): such a pair has the same coefficient up to sign and, angle
+ * by angle, the same total exponent of its sine and cosine. pairKey is a hash of exactly
+ * those, so a pair has one key twice; when every key differs, no rewrite can happen and a
+ * round would change nothing (an arm without parallel axes: every round of every entry).
+ */
+function mayHoldPair(terms: Terms): boolean {
+  const keys = new Set<number>();
+  let found = false;
+  terms.forEach((c, m) => {
+    if (found) return;
+    const k = pairKey(m, c);
+    if (keys.has(k)) found = true;
+    else keys.add(k);
+  });
+  return found;
+}
+
+/** Σ over m's factors of weight(x) · exponent, x the angle of a sine or cosine (else the
+ * variable), plus a hash of |c| when exact (a measured c matches within rounding). */
+function pairKey(m: Monomial, c: Coef): number {
+  let h =
+    c instanceof Rational
+      ? Math.imul(magnitudeHash(c.n < 0n ? -c.n : c.n), 31) + magnitudeHash(c.d)
+      : 0x5bd1e995;
+  for (let k = 0; k < m.length; k++) {
+    const x = m.charCodeAt(k);
+    const v = x >> 4;
+    const id = angleOf(v)?.sin ?? v;
+    h = (h + Math.imul(weight(id), x & 15)) | 0;
+  }
+  return h;
+}
+
+function weight(id: number): number {
+  const x = Math.imul(id + 1, 0x9e3779b1);
+  return (x ^ (x >>> 16)) | 1;
+}
+
+function magnitudeHash(n: bigint): number {
+  // small integers (nearly every coefficient) exactly, others by their low 32 bits and size
+  return n < 0x7fffffffn ? Number(n) : Number(BigInt.asIntN(32, n)) ^ n.toString(16).length;
+}
+
 export function compactAngleSums(p: Poly): Poly {
   let terms: Terms = new Map(compactDifferences(p).terms);
   for (let round = 0; round < MAX_ROUNDS; round++) {
+    if (!mayHoldPair(terms)) break;
     // the angles present, by their sine's index (one entry for S_A and C_A)
     const angles = new Map<number, Angle>();
     for (const m of terms.keys()) {
