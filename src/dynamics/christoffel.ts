@@ -12,7 +12,8 @@ import type { RunControl } from './progress';
 import { tick } from './progress';
 
 const HALF = Rational.HALF;
-const MINUS_HALF = Rational.HALF.neg();
+const ONE = Rational.ONE;
+const MINUS_ONE = Rational.MINUS_ONE;
 
 /**
  * dD[k][i][j] = ∂D_ij/∂q_k (symmetric in i, j; the same Poly object at [i][j] and [j][i]).
@@ -54,11 +55,13 @@ export function christoffelSymbols(
     const ci: Poly[][] = Array.from({ length: n }, () => new Array<Poly>(n));
     for (let j = 0; j < n; j++) {
       for (let k = j; k < n; k++) {
+        // 2 c_ijk first, then halved: one division per term instead of three (exact: the
+        // same rationals; a measured number's halving is exact in floating point too)
         const v = linearCombination([
-          [HALF, dD[k]![i]![j]!],
-          [HALF, dD[j]![i]![k]!],
-          [MINUS_HALF, dD[i]![j]![k]!],
-        ]);
+          [ONE, dD[k]![i]![j]!],
+          [ONE, dD[j]![i]![k]!],
+          [MINUS_ONE, dD[i]![j]![k]!],
+        ]).scale(HALF);
         ci[j]![k] = v;
         ci[k]![j] = v;
       }
