@@ -11,7 +11,15 @@
 import { Rational, gcd, type Coef } from './rational';
 import { Real } from './real';
 import { add, expanded, monomialExpr, mul, num, type DExpr } from './display';
-import { divides, exponentOf, gcdMonomial, monomialOf, quotient, type Monomial } from './monomial';
+import {
+  divides,
+  exponentOf,
+  gcdMonomial,
+  monomialOf,
+  multiplyMonomials,
+  quotient,
+  type Monomial,
+} from './monomial';
 import {
   compareLex,
   compareMonomialsForDisplay,
@@ -401,15 +409,42 @@ function singleTopVariables(q: Poly): [number, number][] {
       } else if (e === top) topCount[v]!++;
     }
   }
-  const out: [number, number][] = [];
+  const out: number[] = [];
+  for (const v of seen) if (topCount[v] === 1) out.push(v);
   // in the order of their names, not of their indices (the process's history)
-  seen.sort(compareVarsForDisplay);
+  out.sort(compareVarsForDisplay);
+  const found = out.map((v): [number, number] => [v, maxExponent[v]!]);
   for (const v of seen) {
-    if (topCount[v] === 1) out.push([v, maxExponent[v]!]);
     maxExponent[v] = 0;
     topCount[v] = 0;
   }
-  return out;
+  return found;
+}
+
+/**
+ * What findBinomialFactor asks of x^d before it builds anything: with a·x^d the one term
+ * of x^d, some term has x^(d−1), each such term is a multiple of a·x^(d−1), and those are
+ * not all the other terms (a binomial is its own factor). One pass, no monomial built per
+ * term: nearly every candidate fails here (the symbolic PUMA's 248 searches found none).
+ */
+function mayHaveBinomialFactor(q: Poly, index: number, d: number): boolean {
+  let top: Monomial | undefined;
+  for (const m of q.terms.keys()) {
+    if (exponentOf(m, index) === d) {
+      top = m;
+      break;
+    }
+  }
+  if (top === undefined) return false;
+  const a = quotient(top, monomialOf(index, d));
+  const ax = d === 1 ? a : multiplyMonomials(a, monomialOf(index, d - 1));
+  let next = 0;
+  for (const m of q.terms.keys()) {
+    if (exponentOf(m, index) !== d - 1) continue;
+    if (!divides(ax, m)) return false;
+    next++;
+  }
+  return next > 0 && next + 1 < q.size;
 }
 
 /**
@@ -418,6 +453,7 @@ function singleTopVariables(q: Poly): [number, number][] {
  */
 function findBinomialFactor(q: Poly): { factor: Poly; cofactor: Poly } | undefined {
   for (const [index, d] of singleTopVariables(q)) {
+    if (!mayHaveBinomialFactor(q, index, d)) continue;
     const top: Terms = new Map();
     const next: Terms = new Map();
     q.terms.forEach((c, m) => {
