@@ -65,9 +65,19 @@ function moveInertia(body: SpatialInertia, A: Transform): SpatialInertia {
  * energy's bilinear form ⟨(W, V), I (ω, v)⟩ (absolute-angles.ts pairs link by link).
  */
 export function kineticPairing(W: Vec3, V: Vec3, body: SpatialInertia, omega: Vec3, v: Vec3): Poly {
+  return pairing(W, V, momentum(body, omega, v));
+}
+
+/** (n, f) = (J ω + h × v, M v + ω × h): the momentum of `body` moving with (ω, v). */
+function momentum(body: SpatialInertia, omega: Vec3, v: Vec3): Poly[] {
   const f = vadd(vscale(v, body.M), cross(omega, body.h));
   const n = vadd(matVec(body.J, omega), cross(body.h, v));
-  return dot([...W, ...V], [...n, ...f]);
+  return [...n, ...f];
+}
+
+/** W·n + V·f */
+function pairing(W: Vec3, V: Vec3, nf: readonly Poly[]): Poly {
+  return dot([...W, ...V], nf);
 }
 
 /**
@@ -101,9 +111,10 @@ export function massMatrixComposite(
     // standard DH (R_kᵀ z, R_kᵀ (z × p_k)) or (0, R_kᵀ z), constants of the DH row alone
     const omega = J.W[k]![k]!;
     const v = J.V[k]![k]!;
-    for (let j = 0; j < k; j++)
-      M[j]![k] = M[k]![j] = kineticPairing(J.W[k]![j]!, J.V[k]![j]!, body, omega, v);
-    M[k]![k] = kineticPairing(omega, v, body, omega, v).add(robot.links[k]!.Ia);
+    // the composite body's momentum under joint k's motion, the same for every j ≤ k
+    const nf = momentum(body, omega, v);
+    for (let j = 0; j < k; j++) M[j]![k] = M[k]![j] = pairing(J.W[k]![j]!, J.V[k]![j]!, nf);
+    M[k]![k] = pairing(omega, v, nf).add(robot.links[k]!.Ia);
   }
   return M;
 }
