@@ -100,14 +100,14 @@ function signedSum(terms: readonly DExpr[], go: (e: DExpr) => string): string {
 /**
  * Printed sums and products by node, per style: factored coefficients are shared DExpr
  * nodes (factor.ts finds each once), and recur in D, the Christoffel symbols, C and the
- * equations, so each is printed once. Variables by index and exponent, and numbers by
- * their Coef object, are printed once too (their nodes are made afresh for every term).
+ * equations, so each is printed once. Variables are printed once per index and exponent.
+ * A number, or a product of variables (one term: most nodes), is printed afresh: it costs
+ * less than keeping it, and is printed once anyway unless inside a node already kept.
  * Weak maps: they go with the nodes and the style.
  */
 interface StyleMemo {
   readonly nodes: WeakMap<DExpr, string>;
   readonly vars: Map<number, string>;
-  readonly numbers: WeakMap<Coef, string>;
 }
 type PrintMemo = WeakMap<NameStyle, StyleMemo>;
 const textMemo: PrintMemo = new WeakMap();
@@ -115,23 +115,26 @@ const latexMemo: PrintMemo = new WeakMap();
 
 function memoized(memo: PrintMemo, style: NameStyle, print: (e: DExpr) => string) {
   let m = memo.get(style);
-  if (!m) memo.set(style, (m = { nodes: new WeakMap(), vars: new Map(), numbers: new WeakMap() }));
-  const { nodes, vars, numbers } = m;
+  if (!m) memo.set(style, (m = { nodes: new WeakMap(), vars: new Map() }));
+  const { nodes, vars } = m;
   return (e: DExpr): string => {
     let s: string | undefined;
     if (e.t === 'var') {
       const key = (e.index << 4) | e.exp;
       s = vars.get(key);
       if (s === undefined) vars.set(key, (s = print(e)));
-    } else if (e.t === 'num') {
-      s = numbers.get(e.r);
-      if (s === undefined) numbers.set(e.r, (s = print(e)));
+    } else if (e.t === 'num' || (e.t === 'mul' && e.factors.every(isVar))) {
+      s = print(e);
     } else {
       s = nodes.get(e);
       if (s === undefined) nodes.set(e, (s = print(e)));
     }
     return s;
   };
+}
+
+function isVar(e: DExpr): boolean {
+  return e.t === 'var';
 }
 
 /** Plain text, parseable by nerdamer and by most CAS: `2*m2*a2*C2 - Ixx3*S2^2`. */

@@ -124,12 +124,16 @@ function termsHash(p: Poly): number {
 /** Exact equality of coefficients (Real's equals allows rounding; the memo must not). */
 function sameTerms(a: Poly, b: Poly): boolean {
   if (a.size !== b.size) return false;
-  for (const [m, c] of a.terms) {
+  // forEach, not for…of: no [m, c] array per term (a hash match is nearly always equal)
+  let same = true;
+  a.terms.forEach((c, m) => {
+    if (!same) return;
     const d = b.terms.get(m);
-    if (d === undefined) return false;
-    if (c instanceof Rational ? !c.equals(d) : !(d instanceof Real && d.v === c.v)) return false;
-  }
-  return true;
+    if (d === undefined) same = false;
+    else if (c instanceof Rational ? !c.equals(d) : !(d instanceof Real && d.v === c.v))
+      same = false;
+  });
+  return same;
 }
 
 /**
@@ -396,7 +400,7 @@ const topCount = new Uint32Array(MAX_VARIABLES);
  */
 function singleTopVariables(q: Poly): [number, number][] {
   const seen: number[] = [];
-  for (const m of q.terms.keys()) {
+  q.terms.forEach((_, m) => {
     for (let k = 0; k < m.length; k++) {
       const x = m.charCodeAt(k);
       const v = x >> 4;
@@ -408,7 +412,7 @@ function singleTopVariables(q: Poly): [number, number][] {
         topCount[v] = 1;
       } else if (e === top) topCount[v]!++;
     }
-  }
+  });
   const out: number[] = [];
   for (const v of seen) if (topCount[v] === 1) out.push(v);
   // in the order of their names, not of their indices (the process's history)
@@ -429,22 +433,20 @@ function singleTopVariables(q: Poly): [number, number][] {
  */
 function mayHaveBinomialFactor(q: Poly, index: number, d: number): boolean {
   let top: Monomial | undefined;
-  for (const m of q.terms.keys()) {
-    if (exponentOf(m, index) === d) {
-      top = m;
-      break;
-    }
-  }
+  q.terms.forEach((_, m) => {
+    if (top === undefined && exponentOf(m, index) === d) top = m;
+  });
   if (top === undefined) return false;
   const a = quotient(top, monomialOf(index, d));
   const ax = d === 1 ? a : multiplyMonomials(a, monomialOf(index, d - 1));
   let next = 0;
-  for (const m of q.terms.keys()) {
-    if (exponentOf(m, index) !== d - 1) continue;
-    if (!divides(ax, m)) return false;
-    next++;
-  }
-  return next > 0 && next + 1 < q.size;
+  let multiples = true;
+  q.terms.forEach((_, m) => {
+    if (!multiples || exponentOf(m, index) !== d - 1) return;
+    if (divides(ax, m)) next++;
+    else multiples = false;
+  });
+  return multiples && next > 0 && next + 1 < q.size;
 }
 
 /**
