@@ -147,13 +147,19 @@ function absoluteFactors(m: Monomial): Absolute[] {
   return factors;
 }
 
-/** Whether m holds C_A and an angle B extending A: what compactDifferences rewrites from. */
+/**
+ * Whether m holds C_A and an angle B extending A: what compactDifferences rewrites from
+ * (a term without one is passed over). Looks at m's factors in place, building nothing.
+ */
 function holdsDifference(m: Monomial): boolean {
-  const factors = absoluteFactors(m);
-  if (factors.length < 2) return false;
-  for (const a of factors) {
-    if (exponentOf(m, a.cos) === 0) continue;
-    for (const b of factors) if (extendsAngle(b, a)) return true;
+  for (let k = 0; k < m.length; k++) {
+    const x = m.charCodeAt(k) >> 4;
+    const a = absoluteOf(x);
+    if (!a || a.cos !== x) continue;
+    for (let l = 0; l < m.length; l++) {
+      const b = absoluteOf(m.charCodeAt(l) >> 4);
+      if (b && extendsAngle(b, a)) return true;
+    }
   }
   return false;
 }
@@ -194,7 +200,9 @@ export function compactDifferences(p: Poly): Poly {
   // term holding C_A and such a B
   if (!madeChainAngles()) return p;
   let pairs = false;
-  for (const m of p.terms.keys()) if ((pairs = holdsDifference(m))) break;
+  p.terms.forEach((_, m) => {
+    pairs ||= holdsDifference(m);
+  });
   if (!pairs) return p;
   const terms: Terms = new Map(p.terms);
   // each term is looked at for its own pairs of absolute factors (there are few), and a
@@ -203,9 +211,8 @@ export function compactDifferences(p: Poly): Poly {
   while (queue.length > 0) {
     const m = queue.pop()!;
     const c = terms.get(m);
-    if (c === undefined) continue;
+    if (c === undefined || !holdsDifference(m)) continue;
     const factors = absoluteFactors(m);
-    if (factors.length < 2) continue;
     factors.sort(byJoints); // an order of the angles, not of their variables' indices
     rewrite: for (const a of factors) {
       if (exponentOf(m, a.cos) === 0) continue;
