@@ -147,11 +147,34 @@ function absoluteFactors(m: Monomial): Absolute[] {
   return factors;
 }
 
+const IS_ABSOLUTE_COS = 1;
+const IS_CHAIN_ANGLE = 2;
+const FLAGS_KNOWN = 128;
+/** By variable index: what holdsDifference needs of it, once known (FLAGS_KNOWN set). */
+const differenceFlagsByVar = new Uint8Array(MAX_VARIABLES);
+
+function differenceFlags(index: number): number {
+  let f = differenceFlagsByVar[index]!;
+  if (f === 0) {
+    const a = absoluteOf(index);
+    f = FLAGS_KNOWN;
+    if (a?.cos === index) f |= IS_ABSOLUTE_COS;
+    if (a && a.joints.length >= 2) f |= IS_CHAIN_ANGLE;
+    differenceFlagsByVar[index] = f;
+  }
+  return f;
+}
+
 /**
  * Whether m holds C_A and an angle B extending A: what compactDifferences rewrites from
  * (a term without one is passed over). Looks at m's factors in place, building nothing.
  */
 function holdsDifference(m: Monomial): boolean {
+  // first by flags: it needs some C_A, and some angle of two joints or more
+  let flags = 0;
+  for (let k = 0; k < m.length; k++) flags |= differenceFlags(m.charCodeAt(k) >> 4);
+  if ((flags & (IS_ABSOLUTE_COS | IS_CHAIN_ANGLE)) !== (IS_ABSOLUTE_COS | IS_CHAIN_ANGLE))
+    return false;
   for (let k = 0; k < m.length; k++) {
     const x = m.charCodeAt(k) >> 4;
     const a = absoluteOf(x);

@@ -127,6 +127,15 @@ const scratchRanks: number[] = [];
 /** The entries with their degrees and packed keys (see sortedForDisplay). */
 export function decorate<T>(terms: ReadonlyMap<Monomial, T>): DisplayKeyed<T>[] {
   const codes: number[] = [];
+  try {
+    return decorateWithRanks(terms, codes);
+  } finally {
+    for (const x of codes) localRanks[x] = 0;
+  }
+}
+
+/** decorate(), with `codes` the factor codes it marks in localRanks (its caller clears them). */
+function decorateWithRanks<T>(terms: ReadonlyMap<Monomial, T>, codes: number[]): DisplayKeyed<T>[] {
   terms.forEach((_, m) => {
     for (let k = 0; k < m.length; k++) {
       const x = m.charCodeAt(k);
@@ -175,7 +184,6 @@ export function decorate<T>(terms: ReadonlyMap<Monomial, T>): DisplayKeyed<T>[] 
     }
     out.push({ m, c, d, p, whole: m.length <= perKey });
   });
-  for (const x of codes) localRanks[x] = 0;
   return out;
 }
 
