@@ -52,20 +52,31 @@ export function expanded(p: Poly): DExpr {
   return add(entries.map(([m, c]) => monomialExpr(c, m)));
 }
 
-/** One node per factor code (index << 4 | exponent): nodes are never changed. */
-const varNodes: (DExpr | undefined)[] = [];
+type VarNode = Extract<DExpr, { t: 'var' }>;
 
+/** One node per factor code (index << 4 | exponent): nodes are never changed. */
+const varNodes: (VarNode | undefined)[] = [];
+
+/**
+ * c · m with m's variables in display order: what mul(c, [its variables]) makes, built
+ * directly (one per printed term: no sort's or mul's temporary arrays).
+ */
 export function monomialExpr(c: Coef, m: string): DExpr {
-  const factors: DExpr[] = [];
+  if (c.isZero()) return num(Rational.ZERO);
+  if (m.length === 0) return num(c);
+  const factors: VarNode[] = [];
   for (let k = 0; k < m.length; k++) {
     const x = m.charCodeAt(k);
-    factors.push((varNodes[x] ??= { t: 'var', index: x >> 4, exp: x & 15 }));
+    const node = (varNodes[x] ??= { t: 'var', index: x >> 4, exp: x & 15 });
+    // insertion sort by display order: a monomial has a few factors
+    let j = factors.length;
+    factors.push(node);
+    for (; j > 0 && compareVarsForDisplay(factors[j - 1]!.index, node.index) > 0; j--)
+      factors[j] = factors[j - 1]!;
+    factors[j] = node;
   }
-  if (factors.length > 1)
-    factors.sort((a, b) =>
-      compareVarsForDisplay((a as { index: number }).index, (b as { index: number }).index),
-    );
-  return mul(c, factors);
+  if (factors.length === 1 && c.isOne()) return factors[0]!;
+  return { t: 'mul', c, factors };
 }
 
 function sign(d: DExpr): number {

@@ -150,8 +150,9 @@ let cutSeen = false;
 function factorRec(p: Poly, depth: number): DExpr {
   if (p.isZero()) return num(Rational.ZERO);
   if (p.size === 1) {
-    const [m, c] = [...p.terms][0]!;
-    return monomialExpr(c, m);
+    let e: DExpr | undefined;
+    p.terms.forEach((c, m) => (e = monomialExpr(c, m)));
+    return e!;
   }
   const level = Math.min(depth, MAX_DEPTH);
   const hash = termsHash(p);
@@ -222,8 +223,9 @@ function factorFresh(p: Poly, depth: number): DExpr {
 /** p = content · common · rest, with rest primitive and its leading coefficient positive. */
 function splitContent(p: Poly): { content: Rational; common: Monomial; rest: Poly } {
   let common: Monomial | undefined;
-  for (const m of p.terms.keys())
+  p.terms.forEach((_, m) => {
     common = common === undefined ? m : common === '' ? '' : gcdMonomial(common, m);
+  });
   const content = numericContent(p);
   if (common === '' && content.isOne()) return { content, common, rest: p };
   const acc: Terms = new Map();
@@ -241,13 +243,13 @@ function numericContent(p: Poly): Rational {
   let denLcm = 1n;
   let negative = 0;
   let measured = false;
-  for (const c of p.terms.values()) {
+  p.terms.forEach((c) => {
     if (c instanceof Rational) {
       if (numGcd !== 1n) numGcd = gcd(numGcd, c.n);
       if (c.d !== 1n && denLcm <= 24n) denLcm = (denLcm / gcd(denLcm, c.d)) * c.d;
     } else measured = true;
     if (c.sign() < 0) negative++;
-  }
+  });
   const content = denLcm <= 24n && !measured ? Rational.of(numGcd, denLcm) : Rational.ONE;
   const minus =
     2 * negative > p.size ||
@@ -257,9 +259,15 @@ function numericContent(p: Poly): Rational {
 
 /** The coefficient of the term shown first (the least in display order). */
 function expandedFirstCoefficient(p: Poly): Coef | undefined {
-  let best: [string, Coef] | undefined;
-  for (const e of p.terms) if (!best || compareMonomialsForDisplay(e[0], best[0]) < 0) best = e;
-  return best?.[1];
+  let best: Monomial | undefined;
+  let coef: Coef | undefined;
+  p.terms.forEach((c, m) => {
+    if (best === undefined || compareMonomialsForDisplay(m, best) < 0) {
+      best = m;
+      coef = c;
+    }
+  });
+  return coef;
 }
 
 /** A printed-length estimate: symbols, numbers and operators (cheaper than printing). */
@@ -486,7 +494,9 @@ function findBinomialFactor(q: Poly): { factor: Poly; cofactor: Poly } | undefin
 
 function leadingTerm(p: Terms): [Monomial, Coef] | undefined {
   let best: [Monomial, Coef] | undefined;
-  for (const e of p) if (!best || compareLex(e[0], best[0]) > 0) best = e;
+  p.forEach((c, m) => {
+    if (!best || compareLex(m, best[0]) > 0) best = [m, c];
+  });
   return best;
 }
 
