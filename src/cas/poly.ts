@@ -105,6 +105,15 @@ export class Poly implements Evaluable {
     return undefined;
   }
 
+  /** Whether every coefficient is an exact rational (no measured, floating-point number). */
+  isExact(): boolean {
+    let exact = true;
+    this.terms.forEach((c) => {
+      if (exact && !(c instanceof Rational)) exact = false;
+    });
+    return exact;
+  }
+
   equals(o: Poly): boolean {
     if (this === o) return true;
     if (this.terms.size !== o.terms.size) return false;

@@ -101,6 +101,7 @@ export function dhTransform(
   al: Trig,
 ): Transform {
   const [ct, st, ca, sa] = [th.cos, th.sin, al.cos, al.sin];
+  const planes = { theta: th, alpha: al, zFirst: convention === 'standard' };
   if (convention === 'standard') {
     return {
       R: [
@@ -109,6 +110,7 @@ export function dhTransform(
         [Poly.ZERO, sa, ca],
       ],
       p: [a.mul(ct), a.mul(st), d],
+      planes,
     };
   }
   return {
@@ -118,6 +120,7 @@ export function dhTransform(
       [st.mul(sa), ct.mul(sa), ca],
     ],
     p: [a, sa.mul(d).neg(), ca.mul(d)],
+    planes,
   };
 }
 

@@ -12,6 +12,15 @@ export type Mat3 = readonly [Vec3, Vec3, Vec3];
 export interface Transform {
   readonly R: Mat3;
   readonly p: Vec3;
+  /**
+   * A DH transform's rotation as two plane rotations: R = Rz(θ) Rx(α) (standard DH) or
+   * Rx(α) Rz(θ) (modified DH), for conjugating by R in two cheap steps (composite-inertia.ts).
+   */
+  readonly planes?: {
+    readonly theta: { readonly cos: Poly; readonly sin: Poly };
+    readonly alpha: { readonly cos: Poly; readonly sin: Poly };
+    readonly zFirst: boolean;
+  };
 }
 
 const Z = Poly.ZERO;
