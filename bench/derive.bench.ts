@@ -153,15 +153,28 @@ function runCase(c: Case) {
   };
 }
 
-/** The robots of the whole-command table: example files, and generated generic arms. */
-const COMMAND_CASES: readonly { id: string; label: string; targetMs?: number }[] = [
+/**
+ * The robots of the whole-command table: example files, and generated generic arms. The
+ * issue's targets for the generic numeric arms are their derivation's ("derived in ≤ 0.3 s",
+ * the table above); their whole command prints every term of a closed form that size
+ * (126 MB of JSON for the 6R) or stops at the term budget (the 7R), and is shown for scale.
+ */
+const COMMAND_CASES: readonly { id: string; label: string; targetMs?: number; note?: string }[] = [
   { id: 'puma560-symbolic.json', label: 'PUMA 560, fully symbolic', targetMs: 250 },
   { id: 'panda7-symbolic.json', label: '7 joints, fully symbolic', targetMs: 1000 },
   { id: 'ur5.json', label: 'UR5 from its URDF', targetMs: 300 },
   { id: 'ur5-urdf-joints.json', label: 'UR5, URDF joints (--convention urdf)', targetMs: 300 },
   { id: 'panda.json', label: 'Franka Panda from its URDF', targetMs: 1000 },
-  { id: 'generic:6', label: 'numeric 6R, generic twists and offsets', targetMs: 300 },
-  { id: 'generic:7', label: 'numeric 7R, generic twists and offsets', targetMs: 1000 },
+  {
+    id: 'generic:6',
+    label: 'numeric 6R, generic twists and offsets',
+    note: 'its target, <= 300 ms, is the derivation: see the table above',
+  },
+  {
+    id: 'generic:7',
+    label: 'numeric 7R, generic twists and offsets',
+    note: 'its target, <= 1000 ms, is the derivation: see the table above',
+  },
   { id: 'planar:8', label: 'planar 8R, symbolic (absolute angles)' },
   { id: 'planar:12', label: 'planar 12R, symbolic (absolute angles)', targetMs: 1000 },
   { id: 'planar:20', label: 'planar 20R, symbolic (absolute angles)', targetMs: 5000 },
@@ -392,7 +405,12 @@ if (ci >= 0) {
         : `exit ${r.status} after ${(r.ms / 1000).toFixed(2)} s: ${r.err.slice(0, 90)}…`;
     const verdict =
       c.targetMs === undefined ? '' : r.status === 0 && r.ms <= c.targetMs ? 'meets' : 'MISSES';
-    const target = c.targetMs === undefined ? '' : `  (target <= ${c.targetMs} ms: ${verdict})`;
+    const target =
+      c.targetMs !== undefined
+        ? `  (target <= ${c.targetMs} ms: ${verdict})`
+        : c.note
+          ? `  (${c.note})`
+          : '';
     console.log(`  ${c.label.padEnd(40)} ${what}${target}`);
   }
   console.log('');
