@@ -384,15 +384,16 @@ if (ci >= 0) {
     );
   console.log('');
   console.log(
-    'the whole command after start-up: dynagen derive FILE --format json, bundled as installed (derivation, factoring, text, LaTeX, JSON; fresh process, first run; median of 3 processes, their range in parentheses)',
+    'the whole command after start-up: dynagen derive FILE --format json, bundled as installed (derivation, factoring, text, LaTeX, JSON; fresh process, first run; median of 5 processes, 3 past a second, their range in parentheses)',
   );
   for (const c of COMMAND_CASES) {
     type Run = { ms: number; chars: number; status: number; err: string };
-    // three fresh processes (this machine is shared: one run can be 40% off), the median
-    // shown with the range; a case that fails or takes over 5 s runs once
+    // fresh processes (this machine is shared: one run can be 40% off), the median shown
+    // with the range: five of a case under a second, three under 5 s, else one (and one of
+    // a case that fails)
     const runs: Run[] = [child(`command:${c.id}`) as Run];
-    while (runs.length < 3 && runs[0]!.status === 0 && runs[0]!.ms < 5000)
-      runs.push(child(`command:${c.id}`) as Run);
+    const count = runs[0]!.status !== 0 ? 1 : runs[0]!.ms < 1000 ? 5 : runs[0]!.ms < 5000 ? 3 : 1;
+    while (runs.length < count) runs.push(child(`command:${c.id}`) as Run);
     const sorted = [...runs].sort((a, b) => a.ms - b.ms);
     const r = sorted[Math.floor(sorted.length / 2)]!;
     const range =
