@@ -402,9 +402,9 @@ const maxExponent = new Uint8Array(MAX_VARIABLES);
 const topCount = new Uint32Array(MAX_VARIABLES);
 
 /**
- * The variables x (in display order) whose highest power x^d is in exactly
- * one term, with that d: the only ones findBinomialFactor can use. One pass over the
- * terms instead of one per variable.
+ * The variables x (in display order) whose highest power x^d, d ≥ 2, is in exactly one
+ * term, with that d: the only ones findBinomialFactor can use (with d = 1, q = a x + b is
+ * its own binomial). One pass over the terms instead of one per variable.
  */
 function singleTopVariables(q: Poly): [number, number][] {
   const seen: number[] = [];
@@ -422,7 +422,8 @@ function singleTopVariables(q: Poly): [number, number][] {
     }
   });
   const out: number[] = [];
-  for (const v of seen) if (topCount[v] === 1) out.push(v);
+  // x^1 in one term and x^0 in all others: the factor would be q itself (x + b/a)
+  for (const v of seen) if (topCount[v] === 1 && maxExponent[v]! >= 2) out.push(v);
   // in the order of their names, not of their indices (the process's history)
   out.sort(compareVarsForDisplay);
   const found = out.map((v): [number, number] => [v, maxExponent[v]!]);
