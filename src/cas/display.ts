@@ -6,7 +6,7 @@
 import { Rational, type Coef } from './rational';
 import { DEFAULT_STYLE, varLatex, varText, type NameStyle, type Printers } from './names';
 import { Poly } from './poly';
-import { compareVarsForDisplay, sortedForDisplay } from './order';
+import { compareVarsForDisplay, inDisplayOrder } from './order';
 
 export type DExpr =
   | { readonly t: 'num'; readonly r: Coef }
@@ -48,8 +48,7 @@ export function add(terms: DExpr[]): DExpr {
 
 /** The expanded display form of a Poly: its terms in display order. */
 export function expanded(p: Poly): DExpr {
-  const entries = sortedForDisplay(p.terms);
-  return add(entries.map(([m, c]) => monomialExpr(c, m)));
+  return add(inDisplayOrder(p.terms).map((x) => monomialExpr(x.c, x.m)));
 }
 
 type VarNode = Extract<DExpr, { t: 'var' }>;

@@ -26,7 +26,7 @@ import {
   compareVarsForDisplay,
   byDisplayKey,
   decorate,
-  sortedForDisplay,
+  inDisplayOrder,
 } from './order';
 import { Poly, type Terms } from './poly';
 import { shorterTrigForm } from './trig-forms';
@@ -67,7 +67,10 @@ export function factorUnscaled(p: Poly): DExpr {
  * process derived before (variable indices depend on that history; names do not).
  */
 function inMonomialOrder(p: Poly): Poly {
-  return Poly.fromCanonicalTerms(new Map(sortedForDisplay(p.terms)));
+  const ordered: Terms = new Map();
+  const sorted = inDisplayOrder(p.terms);
+  for (let k = 0; k < sorted.length; k++) ordered.set(sorted[k]!.m, sorted[k]!.c);
+  return Poly.fromCanonicalTerms(ordered);
 }
 
 /**

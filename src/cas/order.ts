@@ -82,7 +82,8 @@ export function compareMonomialsForDisplay(a: Monomial, b: Monomial): number {
 }
 
 /**
- * Entries sorted by their monomials in display order (compareMonomialsForDisplay).
+ * Entries sorted by their monomials in display order (compareMonomialsForDisplay), with
+ * each monomial's degree and packed key.
  *
  * A key string compares token by token ("name^e", in string order) with a shorter key
  * first when it is a prefix: '*' sorts before every character a token goes on with (a
@@ -93,10 +94,8 @@ export function compareMonomialsForDisplay(a: Monomial, b: Monomial): number {
  * (When some token present is a prefix of another that goes on with a character at or
  * before '*', which no variable name this program makes can give, the strings decide.)
  */
-export function sortedForDisplay<T>(terms: ReadonlyMap<Monomial, T>): [Monomial, T][] {
-  const decorated = decorate(terms);
-  decorated.sort(byDisplayKey);
-  return decorated.map((x) => [x.m, x.c]);
+export function inDisplayOrder<T>(terms: ReadonlyMap<Monomial, T>): DisplayKeyed<T>[] {
+  return decorate(terms).sort(byDisplayKey);
 }
 
 /** A monomial with its degree and packed key, for sorting in display order. */
@@ -124,7 +123,7 @@ export function byDisplayKey<T>(a: DisplayKeyed<T>, b: DisplayKeyed<T>): number 
 const localRanks = new Uint16Array(MAX_VARIABLES << 4);
 const scratchRanks: number[] = [];
 
-/** The entries with their degrees and packed keys (see sortedForDisplay). */
+/** The entries with their degrees and packed keys (see inDisplayOrder). */
 export function decorate<T>(terms: ReadonlyMap<Monomial, T>): DisplayKeyed<T>[] {
   const codes: number[] = [];
   try {

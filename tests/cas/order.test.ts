@@ -1,11 +1,11 @@
 import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
 import { monomialOf, multiplyMonomials, type Monomial } from '../../src/cas/monomial';
-import { compareMonomialsForDisplay, sortedForDisplay } from '../../src/cas/order';
+import { compareMonomialsForDisplay, inDisplayOrder } from '../../src/cas/order';
 import { paramVar, trigPair } from '../../src/cas/variables';
 
 /**
- * sortedForDisplay ranks the tokens of one call and compares packed ranks; the order must
+ * inDisplayOrder ranks the tokens of one call and compares packed ranks; the order must
  * be exactly that of the key strings (compareMonomialsForDisplay) it replaces.
  */
 function monomialsOver(indices: readonly number[]) {
@@ -31,7 +31,7 @@ function monomialsOver(indices: readonly number[]) {
 
 function expectKeyOrder(terms: ReadonlyMap<Monomial, number>) {
   const expected = [...terms.keys()].sort(compareMonomialsForDisplay);
-  expect(sortedForDisplay(terms).map(([m]) => m)).toEqual(expected);
+  expect(inDisplayOrder(terms).map((x) => x.m)).toEqual(expected);
 }
 
 describe('display order of monomials', () => {
@@ -61,6 +61,6 @@ describe('display order of monomials', () => {
       [monomialOf(y!, 3), 2],
       [multiplyMonomials(monomialOf(x!, 1), monomialOf(y!, 1)), 3],
     ]);
-    expect(sortedForDisplay(terms).map(([, k]) => k)).toEqual([2, 3, 1, 0]);
+    expect(inDisplayOrder(terms).map((x) => x.c)).toEqual([2, 3, 1, 0]);
   });
 });
