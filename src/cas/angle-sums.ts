@@ -338,9 +338,12 @@ function magnitudeHash(n: bigint): number {
 }
 
 export function compactAngleSums(p: Poly): Poly {
-  let terms: Terms = new Map(compactDifferences(p).terms);
+  const q = compactDifferences(p);
+  // nothing to pair (every entry of an arm without parallel axes): q as it is, uncopied
+  if (!mayHoldPair(q.terms)) return q;
+  let terms: Terms = new Map(q.terms);
   for (let round = 0; round < MAX_ROUNDS; round++) {
-    if (!mayHoldPair(terms)) break;
+    if (round > 0 && !mayHoldPair(terms)) break;
     // the angles present, by their sine's index (one entry for S_A and C_A)
     const angles = new Map<number, Angle>();
     for (const m of terms.keys()) {
