@@ -449,8 +449,8 @@ function mayHaveBinomialFactor(q: Poly, index: number, d: number): boolean {
     if (top === undefined && exponentOf(m, index) === d) top = m;
   });
   if (top === undefined) return false;
-  const a = quotient(top, monomialOf(index, d));
-  const ax = d === 1 ? a : multiplyMonomials(a, monomialOf(index, d - 1));
+  // d ≥ 2 (singleTopVariables)
+  const ax = multiplyMonomials(quotient(top, monomialOf(index, d)), monomialOf(index, d - 1));
   let next = 0;
   let multiples = true;
   q.terms.forEach((_, m) => {
@@ -467,28 +467,22 @@ function mayHaveBinomialFactor(q: Poly, index: number, d: number): boolean {
  */
 function findBinomialFactor(q: Poly): { factor: Poly; cofactor: Poly } | undefined {
   for (const [index, d] of singleTopVariables(q)) {
+    // the pre-check settles everything but the division, building nothing
     if (!mayHaveBinomialFactor(q, index, d)) continue;
-    const top: Terms = new Map();
-    const next: Terms = new Map();
+    // q = a·x^d + b·x^(d−1) + …: the factor x + b/(d·a), each term of b a multiple of a
+    let am: Monomial = '';
+    let ac: Coef = Rational.ONE;
+    const lower: [Monomial, Coef][] = [];
     q.terms.forEach((c, m) => {
       const e = exponentOf(m, index);
-      if (e === d) top.set(quotient(m, monomialOf(index, d)), c);
-      else if (e === d - 1) next.set(d - 1 === 0 ? m : quotient(m, monomialOf(index, d - 1)), c);
+      if (e === d) {
+        am = quotient(m, monomialOf(index, d));
+        ac = c;
+      } else if (e === d - 1) lower.push([quotient(m, monomialOf(index, d - 1)), c]);
     });
-    if (top.size !== 1 || next.size === 0) continue;
-    const [am, ac] = [...top][0]!;
     const scale = ac.mul(Rational.int(BigInt(d)));
     const lin: Terms = new Map([[monomialOf(index, 1), Rational.ONE]]);
-    let ok = true;
-    for (const [m, c] of next) {
-      if (!divides(am, m)) {
-        ok = false;
-        break;
-      }
-      lin.set(quotient(m, am), c.div(scale));
-    }
-    // a binomial q is its own factor (q = q · 1): nothing to split
-    if (!ok || lin.size < 2 || lin.size === q.size) continue;
+    for (const [m, c] of lower) lin.set(quotient(m, am), c.div(scale));
     const factor = Poly.fromCanonicalTerms(lin);
     const cofactor = exactDivide(q, factor);
     if (cofactor) return { factor, cofactor };

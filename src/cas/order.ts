@@ -49,7 +49,7 @@ const sortKeys = new Map<Monomial, string>();
  * The key that orders monomials of one degree for display. Monomials recur across
  * entries: their keys are computed once per process.
  */
-export function sortKey(m: Monomial): string {
+function sortKey(m: Monomial): string {
   const cached = sortKeys.get(m);
   if (cached !== undefined) return cached;
   const key = computeSortKey(m);
