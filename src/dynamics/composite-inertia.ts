@@ -46,13 +46,11 @@ function moveInertia(body: SpatialInertia, A: Transform): SpatialInertia {
   const pp = [p[0], p[1], p[2], p[0], p[1], p[2], p[0], p[1], p[2]];
   const RJRt = A.planes && exactly(J, A.planes) ? conjugateByPlanes(J, A.planes) : undefined;
   const RJ = RJRt ? undefined : matMul(R, J);
+  // J'_rs = (R J Rᵀ)_rs − p_r c_s − c_r p_s − M p_r p_s (+ 2 c·p + M |p|² on the diagonal)
   const entry = (r: number, s: number): Poly => {
-    const a = [p[r]!.neg(), c[r]!.neg(), Mp[r]!.neg()];
-    const b = [c[s]!, p[s]!, p[s]!];
-    if (RJRt) return RJRt[r]![s]!.add(r === s ? dot([...a, ...cp2], [...b, ...pp]) : dot(a, b));
-    a.unshift(...RJ![r]!);
-    b.unshift(...R[s]!);
-    return r === s ? dot([...a, ...cp2], [...b, ...pp]) : dot(a, b);
+    const a = [p[r]!.neg(), c[r]!.neg(), Mp[r]!.neg(), ...(r === s ? cp2 : [])];
+    const b = [c[s]!, p[s]!, p[s]!, ...(r === s ? pp : [])];
+    return RJRt ? RJRt[r]![s]!.add(dot(a, b)) : dot([...RJ![r]!, ...a], [...R[s]!, ...b]);
   };
   const J01 = entry(0, 1);
   const J02 = entry(0, 2);
