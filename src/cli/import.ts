@@ -1,9 +1,10 @@
 /**
  * dynagen import ROBOT.urdf [--tip LINK] [--base LINK] [--gravity gx,gy,gz]
- *     [--convention modified|urdf]
+ *     [--convention modified|urdf] [--no-snap]
  *
  * Prints the serial chain of a URDF as a dynagen robot (robot/urdf/urdf-import.ts) on
- * standard output; what it merged or locked goes to standard error as notes.
+ * standard output; what it merged, locked or read as quarter turns and zeros (snap.ts;
+ * `--no-snap` keeps the file's numbers) goes to standard error as notes.
  */
 import type { Vec3n } from '../numeric/numeric-robot';
 import { importUrdf } from '../robot/urdf/urdf-import';
@@ -19,6 +20,7 @@ export function runImport(argv: readonly string[], io: Io): void {
     base: 'value',
     gravity: 'value',
     convention: 'value',
+    'no-snap': 'flag',
   });
   const convention = choice(
     'convention',
@@ -46,6 +48,7 @@ export function runImport(argv: readonly string[], io: Io): void {
       ...(options.has('base') ? { base: options.get('base')! } : {}),
       ...(gravity ? { gravity } : {}),
       convention,
+      snap: !options.has('no-snap'),
     });
   } catch (e) {
     if (e instanceof UrdfError) throw new CliError(`${path}: ${e.message}`);

@@ -297,7 +297,10 @@ function start(): void {
     try {
       if (file.size > MAX_URDF_BYTES)
         throw new Error(`the file is larger than ${MAX_URDF_BYTES / 1024 / 1024} MB`);
-      result = importUrdf(await file.text(), tip ? { tip } : {});
+      result = importUrdf(await file.text(), {
+        ...(tip ? { tip } : {}),
+        snap: $<HTMLInputElement>('urdf-snap').checked,
+      });
     } catch (e) {
       const tips = (e as { tips?: readonly string[] }).tips;
       if (tips) {

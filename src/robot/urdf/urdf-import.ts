@@ -10,15 +10,17 @@
  * - The DH frames come from the joint axes at q = 0 (each x_i along the common normal of
  *   axes i and i+1, as in Craig 2005 §3.4); frame 0 is frame 1 at q = 0, so gravity
  *   (the root frame's, default [0, 0, −9.81]) is written in its axes.
- * - Angles within 1e-9 rad of a multiple of π/2 (URDFs write π/2 as 1.57079632679) are
- *   written as exact multiples (`pi/2`); lengths below 1e-12 m are 0; other numbers keep 12
- *   significant digits.
+ * - The file's numbers are first read as their author wrote them (snap.ts: `1.5708` is π/2,
+ *   `-5.19179e-17` is 0, each reading a note), unless `snap: false`. Computed DH angles
+ *   within 1e-9 rad of a multiple of π/2 are then written as exact multiples (`pi/2`);
+ *   lengths below 1e-12 m are 0; other numbers keep 12 significant digits.
  * - `floating` and `planar` joints and `mimic` on the chain cannot be modelled: UrdfError.
  *   A joint's <dynamics damping friction> becomes its viscous and Coulomb friction.
  */
 import { rpyMatrix, type Mat3n, type Vec3n } from '../../numeric/numeric-robot';
 import { MAX_LINKS } from '../parse';
 import { add, cross, dot, matMul, matVec, norm, rpyOf, scale, sub, transpose, unit } from './mat3';
+import { quarterTurnText, snapUrdf } from './snap';
 import { readUrdf, UrdfError, type UrdfJoint, type UrdfPose, type UrdfRobot } from './urdf-model';
 
 export { MAX_URDF_BYTES } from './urdf-model';
@@ -33,6 +35,11 @@ export interface ImportOptions {
    * between them multiplied in), inertials in the URDF joint frames.
    */
   readonly convention?: 'modified' | 'urdf';
+  /**
+   * true (default): read quarter turns written as `1.5708` as exact and CAD noise as 0
+   * (snap.ts), each reading listed in the notes; false: the file's numbers as they are.
+   */
+  readonly snap?: boolean;
 }
 
 export interface ImportResult {
@@ -89,14 +96,7 @@ function addLinkTo(body: Body, robot: UrdfRobot, link: string, at: Pose): void {
 function angle(x: number): string | number {
   const k = Math.round(x / (Math.PI / 2));
   if (Math.abs(x - (k * Math.PI) / 2) < 1e-9) {
-    const names: Record<number, string> = {
-      0: '0',
-      1: 'pi/2',
-      2: 'pi',
-      [-1]: '-pi/2',
-      [-2]: '-pi',
-    };
-    return names[k] ?? `${k}*pi/2`;
+    return quarterTurnText(k);
   }
   return Number(x.toPrecision(12));
 }
@@ -184,8 +184,18 @@ function perpendicular(u: Vec3n, hint?: Vec3n): Vec3n {
 }
 
 export function importUrdf(text: string, options: ImportOptions = {}): ImportResult {
-  const robot = readUrdf(text);
+  const raw = readUrdf(text);
   const notes: string[] = [];
+  let robot = raw;
+  if (options.snap !== false) {
+    const snapped = snapUrdf(raw);
+    robot = snapped.robot;
+    if (snapped.readings.length > 0)
+      notes.push(
+        `numbers read as their author wrote them (quarter turns as written to their digits, ` +
+          `CAD noise as 0; --no-snap keeps the file's numbers): ${snapped.readings.join('; ')}`,
+      );
+  }
   const byChild = new Map(robot.joints.map((j) => [j.child, j]));
   const childrenOf = new Map<string, UrdfJoint[]>();
   for (const j of robot.joints) childrenOf.set(j.parent, [...(childrenOf.get(j.parent) ?? []), j]);

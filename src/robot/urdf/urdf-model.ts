@@ -22,6 +22,9 @@ export interface UrdfPose {
   readonly xyz: Vec3n;
   /** roll, pitch, yaw: R = Rz(yaw) Ry(pitch) Rx(roll) */
   readonly rpy: Vec3n;
+  /** the numbers as the file writes them (`1.5708`), where it writes them: for snap.ts */
+  readonly xyzText?: readonly string[];
+  readonly rpyText?: readonly string[];
 }
 
 export interface UrdfInertial {
@@ -80,8 +83,12 @@ function list(x: unknown): XmlElement[] {
   return (Array.isArray(x) ? x : [x]) as XmlElement[];
 }
 
+function tokens(text: unknown): string[] {
+  return typeof text === 'string' ? text.trim().split(/\s+/) : [];
+}
+
 function numbers(text: unknown, count: number, where: string): number[] {
-  const parts = typeof text === 'string' ? text.trim().split(/\s+/) : [];
+  const parts = tokens(text);
   const xs = parts.map(Number);
   if (parts.length !== count || xs.some((x) => !Number.isFinite(x)))
     throw new UrdfError(
@@ -105,7 +112,12 @@ function pose(e: XmlElement | undefined, where: string): UrdfPose {
     e['@_xyz'] === undefined ? [0, 0, 0] : numbers(e['@_xyz'], 3, `${where} <origin xyz>`);
   const rpy =
     e['@_rpy'] === undefined ? [0, 0, 0] : numbers(e['@_rpy'], 3, `${where} <origin rpy>`);
-  return { xyz: xyz as Vec3n, rpy: rpy as Vec3n };
+  return {
+    xyz: xyz as Vec3n,
+    rpy: rpy as Vec3n,
+    ...(e['@_xyz'] === undefined ? {} : { xyzText: tokens(e['@_xyz']) }),
+    ...(e['@_rpy'] === undefined ? {} : { rpyText: tokens(e['@_rpy']) }),
+  };
 }
 
 function first(e: XmlElement, tag: string, where: string): XmlElement | undefined {
