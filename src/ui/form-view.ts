@@ -3,6 +3,7 @@
  * reorder), and the table of numbers for the symbols. Every input has a label, invalid
  * cells are marked at once with the message beside them, the rest keeps working.
  */
+import { cellText } from './cell-number';
 import { el } from './dom';
 import {
   addLink,
@@ -90,9 +91,24 @@ export class FormView {
       spellcheck: 'false',
       autocomplete: 'off',
     });
-    input.value = value;
     input.dataset.path = path;
+    // a long number reads right at the cell's width; the full text in the tooltip and
+    // while the cell is edited (cell-number.ts)
+    let full = value;
+    const show = () => {
+      const shown = cellText(full);
+      input.value = shown;
+      input.classList.toggle('rounded', shown !== full);
+      if (shown !== full) input.title = `${label} = ${full}`;
+      else input.removeAttribute('title');
+    };
+    show();
+    input.addEventListener('focus', () => {
+      if (input.value !== full) input.value = full;
+    });
+    input.addEventListener('blur', show);
     input.addEventListener('input', () => {
+      full = input.value;
       onInput(input.value);
       this.changed(false);
     });

@@ -101,4 +101,67 @@ describe('URDF in the page', () => {
     expect((back.doc.links as unknown[]).length).toBe(6);
     await page.close();
   });
+  it('snap numbers: the SO-101-like arm as its author wrote it; unticked, long and tiny numbers read right in their cells', async () => {
+    const page = await open();
+    const drop = (name: string, text: string) =>
+      page.evaluate(
+        ([n, t]) => {
+          const dt = new DataTransfer();
+          dt.items.add(new File([t!], n!, { type: 'text/xml' }));
+          const editor = document.querySelector('section.editor')!;
+          editor.dispatchEvent(
+            new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }),
+          );
+        },
+        [name, text],
+      );
+    const so101 = readFileSync(join(URDF, 'so101-like.urdf'), 'utf8');
+    let gen = await derivedCount(page);
+    await drop('so101-like.urdf', so101);
+    await page.waitForFunction((g) => Number(document.body.dataset.derived ?? 0) > g, gen, {
+      timeout: 60_000,
+    });
+    expect(await page.locator('#notice').textContent()).toContain(
+      'numbers read as their author wrote them',
+    );
+    expect(await page.locator('#notice').textContent()).toContain('-3.14159 → -pi');
+    const gravity = ['#f-gravity-0-', '#f-gravity-1-', '#f-gravity-2-'];
+    const shown = () => Promise.all(gravity.map((c) => page.locator(c).inputValue()));
+    expect(await shown()).toEqual(['0', '0', '9.81']);
+
+    await page.uncheck('#urdf-snap');
+    gen = await derivedCount(page);
+    await drop('so101-like.urdf', so101);
+    await page.waitForFunction((g) => Number(document.body.dataset.derived ?? 0) > g, gen, {
+      timeout: 60_000,
+    });
+    const raw = importUrdf(so101, { snap: false }).doc;
+    const g = raw.gravity as number[];
+    const values = await shown();
+    // each cell shows its number whole: it fits, and it reads as the number it holds
+    for (const [k, c] of gravity.entries()) {
+      const fits = await page
+        .locator(c)
+        .evaluate(
+          (e) => (e as HTMLInputElement).scrollWidth <= (e as HTMLInputElement).clientWidth,
+        );
+      expect(fits, `${c} shows ${values[k]}`).toBe(true);
+      expect(Math.abs(Number(values[k]) - g[k]!)).toBeLessThanOrEqual(0.05 * Math.abs(g[k]!));
+      expect(await page.locator(c).getAttribute('title')).toContain(String(g[k]));
+    }
+    expect(values[0]).toMatch(/e-11$/);
+    // every long or tiny number of the table fits its cell too
+    const overflowing = await page
+      .locator('input.cell')
+      .evaluateAll((es) =>
+        es
+          .filter((e) => (e as HTMLInputElement).scrollWidth > (e as HTMLInputElement).clientWidth)
+          .map((e) => (e as HTMLInputElement).value),
+      );
+    expect(overflowing.filter((v) => /^[-+]?[0-9.]+(e[-+]?[0-9]+)?$/.test(v))).toEqual([]);
+    // edited, the cell holds the full text
+    await page.focus('#f-gravity-1-');
+    expect(Number(await page.locator('#f-gravity-1-').inputValue())).toBe(g[1]);
+    await page.close();
+  });
 });

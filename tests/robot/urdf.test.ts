@@ -22,7 +22,6 @@ import { URDF_DIR } from '../helpers/paths';
 import { rng } from '../helpers/random';
 import { urdfDynamics, type V } from '../helpers/urdf-tree';
 
-
 const FIXTURE = (f: string) => readFileSync(join(URDF_DIR, f), 'utf8');
 
 describe('URDF import: the reference robots', () => {

@@ -185,17 +185,23 @@ function perpendicular(u: Vec3n, hint?: Vec3n): Vec3n {
 
 export function importUrdf(text: string, options: ImportOptions = {}): ImportResult {
   const raw = readUrdf(text);
+  if (options.snap === false) return importChain(raw, options);
+  const snapped = snapUrdf(raw);
+  const result = importChain(snapped.robot, options);
+  if (snapped.readings.length === 0) return result;
+  return {
+    ...result,
+    notes: [
+      ...result.notes,
+      `numbers read as their author wrote them (quarter turns as written to their digits, ` +
+        `CAD noise as 0; --no-snap keeps the file's numbers): ${snapped.readings.join('; ')}`,
+    ],
+  };
+}
+
+/** The chain of a URDF read (and snapped) into plain data. */
+function importChain(robot: UrdfRobot, options: ImportOptions): ImportResult {
   const notes: string[] = [];
-  let robot = raw;
-  if (options.snap !== false) {
-    const snapped = snapUrdf(raw);
-    robot = snapped.robot;
-    if (snapped.readings.length > 0)
-      notes.push(
-        `numbers read as their author wrote them (quarter turns as written to their digits, ` +
-          `CAD noise as 0; --no-snap keeps the file's numbers): ${snapped.readings.join('; ')}`,
-      );
-  }
   const byChild = new Map(robot.joints.map((j) => [j.child, j]));
   const childrenOf = new Map<string, UrdfJoint[]>();
   for (const j of robot.joints) childrenOf.set(j.parent, [...(childrenOf.get(j.parent) ?? []), j]);
