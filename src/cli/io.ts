@@ -1,6 +1,8 @@
 /** Reading the command line's input files, with errors that name the file and field. */
 import { readFileSync, statSync } from 'node:fs';
+import { physicalIssues } from '../numeric/physical-consistency';
 import { parseRobot } from '../robot/parse';
+import type { Io } from './main';
 import { RobotConfigError, type ConfigError, type RobotModel } from '../robot/types';
 import { CliError } from './errors';
 
@@ -60,4 +62,13 @@ export function withRobotFile<T>(path: string, work: () => T): T {
     if (e instanceof RobotConfigError) throw new CliError(robotErrorLine(path, e.errors));
     throw e;
   }
+}
+
+/**
+ * Notes on standard error for inertials that no body can have (a mass <= 0, a tensor failing
+ * the triangle inequality): the command still runs; `consequence` says what it may spoil.
+ */
+export function notePhysicalIssues(robot: RobotModel, io: Io, consequence = ''): void {
+  for (const x of physicalIssues(robot))
+    io.err(`dynagen: note: ${x.message}${consequence ? `; ${consequence}` : ''}\n`);
 }

@@ -26,7 +26,7 @@ import { simulate, SimulationError } from '../numeric/simulate';
 import { robotFragment } from '../robot/url-codec';
 import { choice, maxTermsOption, parseArgs } from './args';
 import { CliError } from './errors';
-import { readJson, readRobot, withRobotFile } from './io';
+import { notePhysicalIssues, readJson, readRobot, withRobotFile } from './io';
 import { runCodegen } from './codegen';
 import { runExport } from './export';
 import { runExcite, runIdentify } from './identify';
@@ -85,6 +85,7 @@ function runDerive(argv: readonly string[], io: Io): void {
   const method = choice('method', options.get('method'), METHODS, 'energy');
   const path = positional[0]!;
   const robot = readRobot(path);
+  notePhysicalIssues(robot, io);
   if (format === 'compact' || format === 'compact-latex') {
     // the Newton-Euler recursion, without expanding the equations at all
     const lines = withRobotFile(path, () => compactForm(robot));
@@ -161,6 +162,7 @@ function runSimulate(argv: readonly string[], io: Io): void {
   const { positional, options } = parseArgs(argv, known);
   if (positional.length !== 1) throw new CliError('simulate takes one robot file');
   const robot = readRobot(positional[0]!);
+  notePhysicalIssues(robot, io, 'the simulated motion may be meaningless');
   const n = robot.links.length;
   const torque = choice(
     'torque',

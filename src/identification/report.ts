@@ -4,6 +4,7 @@
  * their values, the nonzero entries of the base regressor Y_b, and the check of the count by
  * the numerical rank. What `dynagen identify` prints and the page's Identify panel shows.
  */
+import { physicalIssues } from '../numeric/physical-consistency';
 import { symbolLatex } from '../cas/names';
 import { tick, type RunControl } from '../dynamics/progress';
 import { nameStyleFor, printPoly, type Printed } from '../dynamics/present';
@@ -43,7 +44,16 @@ export function identify(
 } {
   const idm = identificationModel(model, options);
   const b = baseParameters(idm, options);
-  return { b, report: identificationReport(b, options) };
+  const report = identificationReport(b, options);
+  // inertials no body can have: the derivation runs, but values computed from them mislead
+  const physical = physicalIssues(model).map(
+    (x) =>
+      `${x.message}; the standard values and the base values computed from them may be meaningless`,
+  );
+  return {
+    b,
+    report: physical.length === 0 ? report : { ...report, notes: [...report.notes, ...physical] },
+  };
 }
 
 /** `XX2R` → `\mathrm{XX}_{2\mathrm{R}}`, `MY3` → `\mathrm{MY}_{3}` */

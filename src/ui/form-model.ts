@@ -9,6 +9,7 @@
  */
 import { freeSymbols } from '../robot/expr';
 import { ExpressionError, parseExpression } from '../robot/mathjs-adapter';
+import { physicalIssues } from '../numeric/physical-consistency';
 import { parseRobot } from '../robot/parse';
 import { INERTIA_KEYS } from '../robot/types';
 
@@ -201,6 +202,23 @@ export function cellErrors(doc: RobotDoc): Map<string, string> {
   const out = new Map<string, string>();
   const r = parseRobot(documentOf(doc, doc.values));
   if (!r.ok) for (const e of r.errors) if (!out.has(e.path)) out.set(e.path, e.message);
+  return out;
+}
+
+/**
+ * Cells holding inertials that no body can have (numeric/physical-consistency.ts), by JSON
+ * path: the mass cell, or the tensor's diagonal cells. The robot still derives.
+ */
+export function cellWarnings(doc: RobotDoc): Map<string, string> {
+  const out = new Map<string, string>();
+  const r = parseRobot(documentOf(doc, doc.values));
+  if (!r.ok) return out;
+  for (const w of physicalIssues(r.robot)) {
+    const cells = w.path.endsWith('.inertia')
+      ? ['xx', 'yy', 'zz'].map((k) => `${w.path}.${k}`)
+      : [w.path];
+    for (const c of cells) out.set(c, w.message);
+  }
   return out;
 }
 

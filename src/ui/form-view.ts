@@ -53,18 +53,28 @@ export class FormView {
     this.render();
   }
 
-  /** Marks the cells named in `errors` (JSON path → message) and clears the others. */
-  showErrors(errors: Map<string, string>): void {
+  /**
+   * Marks the cells named in `errors` (JSON path → message) and clears the others; cells
+   * in `warnings` (inertials no body can have: they still derive) are marked apart, their
+   * messages listed under the table.
+   */
+  showErrors(errors: Map<string, string>, warnings: Map<string, string> = new Map()): void {
     for (const [path, input] of this.inputs) {
       const msg = errors.get(path);
       const span = this.errorSpans.get(path);
       input.classList.toggle('invalid', msg !== undefined);
       input.setAttribute('aria-invalid', msg !== undefined ? 'true' : 'false');
+      const warning = msg === undefined ? warnings.get(path) : undefined;
+      input.classList.toggle('suspect', warning !== undefined);
       if (span) span.textContent = msg ?? '';
+      if (warning !== undefined) input.dataset.warning = warning;
+      else delete input.dataset.warning;
     }
     const general = [...errors].filter(([p]) => !this.inputs.has(p));
     const box = this.root.querySelector<HTMLElement>('.form-errors');
     if (box) box.textContent = general.map(([p, m]) => (p ? `${p}: ${m}` : m)).join('\n');
+    const notes = this.root.querySelector<HTMLElement>('.form-warnings');
+    if (notes) notes.textContent = [...new Set(warnings.values())].join('\n');
   }
 
   private changed(structural: boolean): void {
@@ -312,6 +322,7 @@ export class FormView {
       scrollHint(table),
       add,
       el('pre', { class: 'form-errors err', role: 'status' }),
+      el('pre', { class: 'form-warnings', role: 'status' }),
     );
     this.valuesKey = undefined;
     this.renderValues();

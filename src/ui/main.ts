@@ -14,7 +14,7 @@ import {
 import { copyText, download, el } from './dom';
 import { EquationsView } from './equations-view';
 import { DEFAULT_EXAMPLE, EXAMPLES } from './examples';
-import { cellErrors, toJson, toRobotDoc, type RobotDoc } from './form-model';
+import { cellErrors, cellWarnings, toJson, toRobotDoc, type RobotDoc } from './form-model';
 import { FormView } from './form-view';
 import { readLocation, writeLocation } from './url-state';
 import { parseRobot } from '../robot/parse';
@@ -189,7 +189,7 @@ function start(): void {
     clearTimeout(timer);
     const doc = form.current;
     const errors = cellErrors(doc);
-    form.showErrors(errors);
+    form.showErrors(errors, cellWarnings(doc));
     if (errors.size > 0) {
       status.textContent = `${errors.size} invalid field${errors.size > 1 ? 's' : ''}: fix ${errors.size > 1 ? 'them' : 'it'} to derive.`;
       code.onInvalid();
@@ -263,7 +263,7 @@ function start(): void {
 
   const form = new FormView($('form'), $('values'), initial, {
     onChange: (doc) => {
-      form.showErrors(cellErrors(doc));
+      form.showErrors(cellErrors(doc), cellWarnings(doc));
       writeLocation(toJson(doc));
       hooks.onDocChange(doc);
       clearTimeout(timer);

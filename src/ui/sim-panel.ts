@@ -7,6 +7,7 @@
  * its drift. Bad numbers stop the simulation with a message; the page keeps working.
  */
 import type { DynamicsSpec } from '../numeric/compiled-dynamics';
+import { physicalIssuesOfNumeric } from '../numeric/physical-consistency';
 import { frictionOptions, numericRobot, type NumericRobot } from '../numeric/numeric-robot';
 import type { Integrator, TorqueMode } from '../numeric/simulate';
 import { RobotConfigError, type RobotModel } from '../robot/types';
@@ -58,6 +59,7 @@ export class SimPanel {
     const sliders = el('div', { class: 'sliders', role: 'group', 'aria-label': 'Joint positions' });
     const t0n = el('pre', { class: 'tmatrix', 'aria-label': 'End-effector transform T_0n' });
     const message = el('div', { class: 'sim-message', role: 'alert' });
+    const physics = el('div', { class: 'sim-physics form-warnings', role: 'status' });
     const play = el('button', { type: 'button', id: 'sim-play', text: 'Play' });
     const step = el('button', { type: 'button', id: 'sim-step', text: 'Step' });
     const reset = el('button', { type: 'button', id: 'sim-reset', text: 'Reset' });
@@ -144,6 +146,7 @@ export class SimPanel {
         el('label', { for: 'sim-coms' }, coms, ' centres of mass'),
       ),
       message,
+      physics,
       el('div', { class: 'sim-grid' }, sliders, t0n),
       el('div', { class: 'plots' }, qCanvas, eCanvas),
       drift,
@@ -153,6 +156,7 @@ export class SimPanel {
       sliders,
       t0n,
       message,
+      physics,
       play,
       step,
       reset,
@@ -221,6 +225,11 @@ export class SimPanel {
       return;
     }
     this.message('');
+    const issues = physicalIssuesOfNumeric(this.robot);
+    this.els.physics.textContent =
+      issues.length === 0
+        ? ''
+        : `Its motion may be meaningless: ${issues.map((x) => x.message).join('; ')}.`;
     const n = this.robot.links.length;
     if (this.q.length !== n) this.q = new Float64Array(n);
     this.buildSliders(model);

@@ -18,7 +18,8 @@
  *   A joint's <dynamics damping friction> becomes its viscous and Coulomb friction.
  */
 import { rpyMatrix, type Mat3n, type Vec3n } from '../../numeric/numeric-robot';
-import { MAX_LINKS } from '../parse';
+import { physicalIssues } from '../../numeric/physical-consistency';
+import { MAX_LINKS, parseRobot } from '../parse';
 import { add, cross, dot, matMul, matVec, norm, rpyOf, scale, sub, transpose, unit } from './mat3';
 import { quarterTurnText, snapUrdf } from './snap';
 import { readUrdf, UrdfError, type UrdfJoint, type UrdfPose, type UrdfRobot } from './urdf-model';
@@ -185,18 +186,27 @@ function perpendicular(u: Vec3n, hint?: Vec3n): Vec3n {
 
 export function importUrdf(text: string, options: ImportOptions = {}): ImportResult {
   const raw = readUrdf(text);
-  if (options.snap === false) return importChain(raw, options);
-  const snapped = snapUrdf(raw);
-  const result = importChain(snapped.robot, options);
-  if (snapped.readings.length === 0) return result;
-  return {
-    ...result,
-    notes: [
-      ...result.notes,
+  const snapped = options.snap === false ? undefined : snapUrdf(raw);
+  const result = importChain(snapped?.robot ?? raw, options);
+  const notes = [...result.notes];
+  if (snapped && snapped.readings.length > 0)
+    notes.push(
       `numbers read as their author wrote them (quarter turns as written to their digits, ` +
         `CAD noise as 0; --no-snap keeps the file's numbers): ${snapped.readings.join('; ')}`,
-    ],
-  };
+    );
+  // inertials no body can have: imported as they are, with a note naming the link
+  const parsed = parseRobot(result.doc);
+  if (parsed.ok) for (const x of physicalIssues(parsed.robot)) notes.push(x.message);
+  return { ...result, notes };
+}
+
+/** A loop of joints (every link has a parent): the links around it, for the message. */
+function loopOf(byChild: ReadonlyMap<string, UrdfJoint>, start: string): string[] {
+  const seen: string[] = [];
+  for (let l = start; !seen.includes(l); l = byChild.get(l)!.parent) seen.push(l);
+  const last = byChild.get(seen[seen.length - 1]!)!.parent;
+  // parent(x_end) = last: last → x_end → … → last, parent before child
+  return [last, ...seen.slice(seen.indexOf(last)).reverse()];
 }
 
 /** The chain of a URDF read (and snapped) into plain data. */
@@ -206,7 +216,12 @@ function importChain(robot: UrdfRobot, options: ImportOptions): ImportResult {
   const childrenOf = new Map<string, UrdfJoint[]>();
   for (const j of robot.joints) childrenOf.set(j.parent, [...(childrenOf.get(j.parent) ?? []), j]);
   const roots = [...robot.links.keys()].filter((l) => !byChild.has(l));
-  if (roots.length !== 1)
+  if (roots.length === 0)
+    throw new UrdfError(
+      `the links must form one tree, but every link has a parent: the joints form a loop ` +
+        `(${loopOf(byChild, [...robot.links.keys()][0]!).join(' → ')})`,
+    );
+  if (roots.length > 1)
     throw new UrdfError(
       `the links must form one tree, but ${roots.length} links have no parent: ${roots.join(', ')}`,
     );
