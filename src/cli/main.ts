@@ -22,7 +22,7 @@ import { instantiate, SingularInertiaError } from '../numeric/compiled-dynamics'
 import { simulationSpec } from '../numeric/dynamics-spec';
 import { hasGenericAngles } from '../robot/generic-geometry';
 import { recursionSpec } from '../numeric/recursion-dynamics';
-import { simulate, SimulationError } from '../numeric/simulate';
+import { chooseIntegrator, simulate, SimulationError } from '../numeric/simulate';
 import { robotFragment } from '../robot/url-codec';
 import { choice, maxTermsOption, parseArgs } from './args';
 import { CliError } from './errors';
@@ -41,7 +41,7 @@ export const USAGE = `usage:
       [--exact]
   dynagen url ROBOT.json [--base https://host/path/]
   dynagen simulate ROBOT.json [--q0 0.1,0.2,...] [--qd0 ...] [--t 2] [--dt 1e-3]
-      [--torque zero|gravity|pd] [--integrator rk4|symplectic] [--every N]
+      [--torque zero|gravity|pd] [--integrator auto|rk4|symplectic|implicit] [--every N]
       [--target ...] [--kp ...] [--kd ...] [--friction ...] [--max-terms N]
   dynagen codegen ROBOT.json --lang c|python|matlab|js [--name NAME]
       [--functions tau,M,G,Cqd,C,fd] [--params standard|grouped|base] [--out DIR] [--count]
@@ -170,11 +170,11 @@ function runSimulate(argv: readonly string[], io: Io): void {
     ['zero', 'gravity', 'pd'] as const,
     'zero',
   );
-  const integrator = choice(
+  const askedIntegrator = choice(
     'integrator',
     options.get('integrator'),
-    ['rk4', 'symplectic'] as const,
-    'rk4',
+    ['auto', 'rk4', 'symplectic', 'implicit'] as const,
+    'auto',
   );
   const q0 = numberList('q0', options.get('q0'), n, 0);
   const qd0 = numberList('qd0', options.get('qd0'), n, 0);
@@ -191,6 +191,7 @@ function runSimulate(argv: readonly string[], io: Io): void {
     positional[0]!,
     () => [instantiate(simulationSpec(robot, { maxTerms })), numericRobot(robot)] as const,
   );
+  const friction = frictionOptions(nr, numberList('friction', options.get('friction'), n, 0));
   const trajectory = simulate(
     model,
     q0,
@@ -198,11 +199,11 @@ function runSimulate(argv: readonly string[], io: Io): void {
     {
       dt,
       torque,
-      integrator,
+      integrator: chooseIntegrator(askedIntegrator, friction.friction, friction.coulomb),
       target: numberList('target', options.get('target'), n, 0),
       kp: numberList('kp', options.get('kp'), n, 100),
       kd: numberList('kd', options.get('kd'), n, 20),
-      ...frictionOptions(nr, numberList('friction', options.get('friction'), n, 0)),
+      ...friction,
     },
     duration,
     every,

@@ -16,6 +16,14 @@ export interface ForwardModel {
     qdd: Float64Array,
   ): void;
   gravity(q: ArrayLike<number>, G: Float64Array): void;
+  /** D (row-major n×n), C q̇ and G at (q, q̇): for the step that treats friction implicitly. */
+  evaluate(
+    q: ArrayLike<number>,
+    qd: ArrayLike<number>,
+    D: Float64Array,
+    Cqd: Float64Array,
+    G: Float64Array,
+  ): void;
   energy(q: ArrayLike<number>, qd: ArrayLike<number>): { kinetic: number; potential: number };
 }
 
@@ -46,6 +54,17 @@ export function newtonEulerModel(robot: NumericRobot): ForwardModel {
     gravity(q, G) {
       const g = rnea(robot, Array.from(q), zero, zero, true);
       for (let i = 0; i < n; i++) G[i] = g[i]!;
+    },
+    evaluate(q, qd, D, Cqd, G) {
+      const qa = Array.from(q);
+      const g = rnea(robot, qa, zero, zero, true);
+      const h = rnea(robot, qa, Array.from(qd), zero, true);
+      massMatrix(qa);
+      D.set(M);
+      for (let i = 0; i < n; i++) {
+        G[i] = g[i]!;
+        Cqd[i] = h[i]! - g[i]!;
+      }
     },
     energy(q, qd) {
       const qa = Array.from(q);

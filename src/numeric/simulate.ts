@@ -6,6 +6,19 @@
  * q̇ₙ₊₁ = q̇ₙ + h q̈(qₙ, q̇ₙ), qₙ₊₁ = qₙ + h q̇ₙ₊₁ (Hairer, Lubich & Wanner, Geometric
  * Numerical Integration, I.1.2): first order, but its energy error stays bounded.
  *
+ * With joint friction (a URDF's <dynamics damping friction>: 2–10 N·m·s/rad and a Coulomb
+ * slope Fc/v_s of 100 N·m·s/rad on a wrist link of 10⁻⁴ kg·m² make h·B/D ≈ 10³ at
+ * h = 1 ms) both explicit methods blow up, so `implicit` treats the friction implicitly:
+ * semi-implicit Euler whose velocity update is backward Euler in the friction f(q̇),
+ *     D(qₙ) (q̇ₙ₊₁ − q̇ₙ) + h f(q̇ₙ₊₁) = h (τ(qₙ, q̇ₙ) − C(qₙ, q̇ₙ) q̇ₙ − G(qₙ)),
+ *     qₙ₊₁ = qₙ + h q̇ₙ₊₁,
+ * solved by Newton's method with the Jacobian D + h diag(f'(q̇)) (f is diagonal and
+ * increasing, so this is the minimum of a strictly convex function: a backtracking line
+ * search on it makes Newton converge from any start). It is first order, L-stable in the
+ * friction (the friction can only take energy out, at any step), and without friction it
+ * is symplectic Euler. `auto` (the default) is `implicit` when the robot or the options
+ * have friction and RK4 otherwise.
+ *
  * Torque modes: `zero` (free motion), `gravity` (τ = G(q): the arm floats), `pd`
  * (τ = Kp (q* − q) − Kd q̇ + G(q)). Friction (the robot's own, plus any viscous friction the
  * user adds) subtracts Fv_i q̇_i + Fc_i tanh(q̇_i / v_s): Coulomb friction's sgn q̇ smoothed
@@ -13,10 +26,21 @@
  * q̇ = 0 (the step Fc would chatter there); a joint held still by gravity alone creeps
  * at |q̇| ≲ v_s·|τ|/Fc instead of sticking.
  */
+import { choleskySolve } from './compiled-dynamics';
 import type { ForwardModel } from './forward-model';
 
 export type TorqueMode = 'zero' | 'gravity' | 'pd';
-export type Integrator = 'rk4' | 'symplectic';
+export type Integrator = 'rk4' | 'symplectic' | 'implicit';
+
+/** `auto`'s choice: the implicit friction step when there is any friction, else RK4. */
+export function chooseIntegrator(
+  asked: Integrator | 'auto',
+  friction: readonly number[] = [],
+  coulomb: readonly number[] = [],
+): Integrator {
+  if (asked !== 'auto') return asked;
+  return [...friction, ...coulomb].some((x) => x !== 0) ? 'implicit' : 'rk4';
+}
 
 export interface SimulationOptions {
   readonly dt: number;
@@ -54,6 +78,7 @@ export class Simulator {
   private readonly tmpQd: Float64Array;
   private readonly newQ: Float64Array;
   private readonly newQd: Float64Array;
+  private implicit?: ImplicitFriction;
 
   get t(): number {
     return this.steps * this.options.dt;
@@ -82,8 +107,13 @@ export class Simulator {
     this.newQd = new Float64Array(n);
   }
 
-  /** The torque applied at (q, q̇). */
-  torque(q: ArrayLike<number>, qd: ArrayLike<number>, out: Float64Array): void {
+  /** The torque applied at (q, q̇), friction included unless `withFriction` is false. */
+  torque(
+    q: ArrayLike<number>,
+    qd: ArrayLike<number>,
+    out: Float64Array,
+    withFriction = true,
+  ): void {
     const o = this.options;
     const n = this.n;
     if (o.torque === 'zero') out.fill(0);
@@ -97,6 +127,7 @@ export class Simulator {
         }
       }
     }
+    if (!withFriction) return;
     if (o.friction) for (let i = 0; i < n; i++) out[i] = out[i]! - (o.friction[i] ?? 0) * qd[i]!;
     if (o.coulomb)
       for (let i = 0; i < n; i++)
@@ -113,7 +144,12 @@ export class Simulator {
     const n = this.n;
     const h = this.options.dt;
     const { q, qd, tmpQ, tmpQd, newQ, newQd } = this;
-    if (this.options.integrator === 'symplectic') {
+    if (this.options.integrator === 'implicit') {
+      this.implicit ??= new ImplicitFriction(n);
+      this.torque(q, qd, this.tau, false);
+      this.implicit.velocity(this.model, q, qd, this.tau, h, this.options, newQd);
+      for (let i = 0; i < n; i++) newQ[i] = q[i]! + h * newQd[i]!;
+    } else if (this.options.integrator === 'symplectic') {
       const a = this.k[0]!;
       this.accel(q, qd, a);
       for (let i = 0; i < n; i++) {
@@ -168,6 +204,115 @@ export class Simulator {
   energy(): number {
     const e = this.model.energy(this.q, this.qd);
     return e.kinetic + e.potential;
+  }
+}
+
+/** log cosh x without overflow: |x| + log(1 + e^(−2|x|)) − log 2. */
+function logCosh(x: number): number {
+  const a = Math.abs(x);
+  return a + Math.log1p(Math.exp(-2 * a)) - Math.LN2;
+}
+
+/** The implicit friction step's velocity solve (see the header), with its work arrays. */
+class ImplicitFriction {
+  private readonly D: Float64Array;
+  private readonly J: Float64Array;
+  private readonly L: Float64Array;
+  private readonly Cqd: Float64Array;
+  private readonly G: Float64Array;
+  private readonly r: Float64Array;
+  private readonly g: Float64Array;
+  private readonly delta: Float64Array;
+  private readonly trial: Float64Array;
+  private readonly Dv: Float64Array;
+
+  constructor(private readonly n: number) {
+    this.D = new Float64Array(n * n);
+    this.J = new Float64Array(n * n);
+    this.L = new Float64Array(n * n);
+    [this.Cqd, this.G, this.r, this.g, this.delta, this.trial, this.Dv] = Array.from(
+      { length: 7 },
+      () => new Float64Array(n),
+    ) as [
+      Float64Array,
+      Float64Array,
+      Float64Array,
+      Float64Array,
+      Float64Array,
+      Float64Array,
+      Float64Array,
+    ];
+  }
+
+  /**
+   * q̇ₙ₊₁ solving D (v − q̇ₙ) + h f(v) = h r, r = τ − C q̇ₙ − G: the minimum of
+   * Φ(v) = ½ (v − q̇ₙ)ᵀ D (v − q̇ₙ) + h Σ F_i(v_i) − h rᵀ v, F_i' = f_i.
+   */
+  velocity(
+    model: ForwardModel,
+    q: ArrayLike<number>,
+    qd: ArrayLike<number>,
+    tau: ArrayLike<number>,
+    h: number,
+    o: SimulationOptions,
+    v: Float64Array,
+  ): void {
+    const { n, D, J, L, Cqd, G, r, g, delta, trial, Dv } = this;
+    model.evaluate(q, qd, D, Cqd, G);
+    for (let i = 0; i < n; i++) r[i] = tau[i]! - Cqd[i]! - G[i]!;
+    const fv = (i: number) => o.friction?.[i] ?? 0;
+    const fc = (i: number) => o.coulomb?.[i] ?? 0;
+    const phi = (x: Float64Array): number => {
+      let s = 0;
+      for (let i = 0; i < n; i++) {
+        let Dd = 0;
+        for (let k = 0; k < n; k++) Dd += D[i * n + k]! * (x[k]! - qd[k]!);
+        s += 0.5 * (x[i]! - qd[i]!) * Dd;
+        s +=
+          h * (0.5 * fv(i) * x[i]! ** 2 + fc(i) * COULOMB_SPEED * logCosh(x[i]! / COULOMB_SPEED));
+        s -= h * r[i]! * x[i]!;
+      }
+      return s;
+    };
+    for (let i = 0; i < n; i++) v[i] = qd[i]!;
+    for (let iter = 0; iter < 50; iter++) {
+      // g = ∇Φ(v) = D (v − q̇ₙ) + h (f(v) − r), J = D + h diag(f'(v))
+      let gMax = 0;
+      let scale = 0;
+      for (let i = 0; i < n; i++) {
+        let s = 0;
+        for (let k = 0; k < n; k++) {
+          s += D[i * n + k]! * (v[k]! - qd[k]!);
+          J[i * n + k] = D[i * n + k]!;
+        }
+        const th = Math.tanh(v[i]! / COULOMB_SPEED);
+        Dv[i] = s;
+        g[i] = s + h * (fv(i) * v[i]! + fc(i) * th - r[i]!);
+        J[i * n + i] = J[i * n + i]! + h * (fv(i) + (fc(i) / COULOMB_SPEED) * (1 - th * th));
+        gMax = Math.max(gMax, Math.abs(g[i]!));
+        scale = Math.max(scale, Math.abs(Dv[i]!), h * Math.abs(r[i]!), h * Math.abs(fc(i)));
+      }
+      if (gMax <= 1e-13 * scale) return;
+      choleskySolve(J, n, L, g, delta);
+      // backtracking on Φ along −δ (Armijo; gᵀδ > 0 as J is positive definite)
+      let slope = 0;
+      for (let i = 0; i < n; i++) slope += g[i]! * delta[i]!;
+      const phi0 = phi(v);
+      let alpha = 1;
+      for (let k = 0; k < 40; k++) {
+        for (let i = 0; i < n; i++) trial[i] = v[i]! - alpha * delta[i]!;
+        if (phi(trial) <= phi0 - 1e-4 * alpha * slope) break;
+        alpha /= 2;
+      }
+      let step = 0;
+      let size = 0;
+      for (let i = 0; i < n; i++) {
+        step = Math.max(step, Math.abs(trial[i]! - v[i]!));
+        size = Math.max(size, Math.abs(trial[i]!));
+        v[i] = trial[i]!;
+      }
+      if (step <= 1e-14 * (1 + size)) return;
+    }
   }
 }
 

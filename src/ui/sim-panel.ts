@@ -9,7 +9,7 @@
 import type { DynamicsSpec } from '../numeric/compiled-dynamics';
 import { physicalIssuesOfNumeric } from '../numeric/physical-consistency';
 import { frictionOptions, numericRobot, type NumericRobot } from '../numeric/numeric-robot';
-import type { Integrator, TorqueMode } from '../numeric/simulate';
+import { chooseIntegrator, type Integrator, type TorqueMode } from '../numeric/simulate';
 import { RobotConfigError, type RobotModel } from '../robot/types';
 import { el } from './dom';
 import { browserSimWorkerFactory, SimClient } from '../worker/sim-client';
@@ -89,10 +89,12 @@ export class SimPanel {
       'sim-integrator',
       'Integrator',
       [
+        ['auto', 'auto'],
         ['rk4', 'RK4'],
         ['symplectic', 'symplectic Euler'],
+        ['implicit', 'implicit friction'],
       ],
-      'rk4',
+      'auto',
     );
     const textIn = (id: string, label: string, value: string) =>
       el(
@@ -310,12 +312,18 @@ export class SimPanel {
     const kd = this.list(this.els.kd, 'Kd');
     const target = this.list(this.els.target, 'target q');
     if (!friction || !kp || !kd || !target) return undefined;
+    // the robot's own friction (its `friction` entries) plus what the field adds
+    const all = this.robot ? frictionOptions(this.robot, friction) : { friction, coulomb: [] };
     return {
       dt: PHYSICS_DT,
       torque: this.els.torque.value as TorqueMode,
-      integrator: this.els.integrator.value as Integrator,
-      // the robot's own friction (its `friction` entries) plus what the field adds
-      ...(this.robot ? frictionOptions(this.robot, friction) : { friction, coulomb: [] }),
+      // auto: the implicit friction step when there is friction (stiff damping), else RK4
+      integrator: chooseIntegrator(
+        this.els.integrator.value as Integrator | 'auto',
+        all.friction,
+        all.coulomb,
+      ),
+      ...all,
       kp,
       kd,
       target,

@@ -451,7 +451,11 @@ describe('dynagen simulate', () => {
     ['zero dt', ['--dt', '0'], /--dt must be a positive number/],
     ['bad every', ['--every', '2.5'], /--every must be a whole number/],
     ['bad torque', ['--torque', 'magic'], /--torque must be one of zero, gravity, pd/],
-    ['bad integrator', ['--integrator', 'euler'], /--integrator must be one of rk4, symplectic/],
+    [
+      'bad integrator',
+      ['--integrator', 'euler'],
+      /--integrator must be one of auto, rk4, symplectic, implicit/,
+    ],
     ['too many steps', ['--t', '1e6'], /steps; at most 10,000,000/],
     ['unknown option', ['--speed', '2'], /unknown option --speed/],
   ];
