@@ -26,6 +26,8 @@ import type { Derivation, DeriveOptions } from '../dynamics/derive';
 import type { Mat3, Vec3 } from '../dynamics/vec';
 import { toPoly, trigOf } from '../robot/to-poly';
 import { reduceDependent } from './dependencies';
+import { reduceNumerically, stackedRegressor } from './numeric-dependencies';
+import { TermBudgetExceeded } from '../cas/term-budget';
 import { regressor } from './regressor';
 import {
   BODY_KEYS,
@@ -46,11 +48,16 @@ export interface BaseParam {
 
 export interface BaseParameters {
   readonly idm: IdentificationModel;
-  readonly derivation: Derivation;
-  /** the standard parameters' regressor, n × P */
+  /**
+   * The closed form the regressor came from; absent on the numeric route (a numeric
+   * geometry whose closed form is generic or past the term budget: Y and Y_b are then
+   * evaluated by the numeric Newton-Euler regressor only, and are empty here).
+   */
+  readonly derivation?: Derivation;
+  /** the standard parameters' regressor, n × P (empty on the numeric route) */
   readonly Y: readonly (readonly Poly[])[];
   readonly base: readonly BaseParam[];
-  /** n × B: Y_b β = τ */
+  /** n × B: Y_b β = τ (empty on the numeric route: Y_b is Y's columns `base[k].column`) */
   readonly Yb: readonly (readonly Poly[])[];
   /** what the reduction could not do exactly */
   readonly notes: readonly string[];
@@ -58,11 +65,59 @@ export interface BaseParameters {
 
 type Body = { M: Poly; MS: Vec3; J: Mat3 };
 
+export interface BaseOptions extends DeriveOptions {
+  /**
+   * `auto` (default): for a numeric geometry (every URDF import) the numeric route —
+   * the grouping rules, then QR of the numeric Newton-Euler regressor, no closed form;
+   * for a geometry with symbols the closed-form regressor and the exact search, then the
+   * numeric reduction at the robot's numbers (and the numeric route if the closed form is
+   * past the term budget);
+   * `numeric`: the numeric Newton-Euler regressor only; `symbolic`: the closed form only.
+   */
+  readonly route?: 'auto' | 'numeric' | 'symbolic';
+}
+
+/** Whether the geometry (and gravity) are numbers: the numeric route can take it. */
+function numericGeometry(idm: IdentificationModel): boolean {
+  return idm.robot.model.symbols.every((s) => idm.model.values[s] !== undefined);
+}
+
 export function baseParameters(
   idm: IdentificationModel,
-  options: DeriveOptions = {},
+  options: BaseOptions = {},
 ): BaseParameters {
-  const { derivation, Y } = regressor(idm, options);
+  const route = options.route ?? 'auto';
+  if (route === 'numeric' || (route === 'auto' && idm.robot.model.symbols.length === 0))
+    return grouped(idm, undefined);
+  if (route === 'auto' && numericGeometry(idm))
+    try {
+      return grouped(idm, regressor(idm, options));
+    } catch (e) {
+      if (e instanceof TermBudgetExceeded) {
+        const b = grouped(idm, undefined);
+        return {
+          ...b,
+          notes: [
+            `the closed-form regressor is past the term budget: the base parameters come from the numeric Newton-Euler regressor, and Y_b is not printed`,
+            ...b.notes,
+          ],
+        };
+      }
+      throw e;
+    }
+  return grouped(idm, regressor(idm, options));
+}
+
+/**
+ * Khalil's grouping rules, then the exact reduction of what they leave (with a closed-form
+ * regressor) and the numeric one. Without `reg`, a parameter acts on no torque when its
+ * column of the numeric regressor vanishes over random states.
+ */
+function grouped(
+  idm: IdentificationModel,
+  reg: { derivation: Derivation; Y: readonly (readonly Poly[])[] } | undefined,
+): BaseParameters {
+  const Y = reg?.Y ?? [];
   const n = idm.robot.n;
   const geometry = idm.robot.model;
   const index = new Map(idm.params.map((p, k) => [`${p.key}${p.link}`, k]));
@@ -143,6 +198,16 @@ export function baseParameters(
     const p: Vec3 = [a, alpha.sin.mul(d).neg(), alpha.cos.mul(d)];
     bodies[j - 1] = addBody(bodies[j - 1]!, place(moved, R, p));
   }
+  // the numeric route: which standard parameters act on some torque at random states
+  let acts: boolean[] | undefined;
+  if (!reg) {
+    const S = stackedRegressor(
+      idm,
+      idm.params.map((_, k) => k),
+    );
+    const largest = Math.max(0, ...S.norms);
+    acts = Array.from(S.norms, (x) => x > 1e-10 * largest);
+  }
   const base: BaseParam[] = [];
   for (let j = 0; j < n; j++) {
     const b = bodies[j]!;
@@ -161,7 +226,7 @@ export function baseParameters(
     const add = (key: ParamKey, e: Poly) => {
       if (e.isZero()) return;
       const column = index.get(`${key}${j}`)!;
-      if (Y.every((row) => row[column]!.isZero())) return; // acts on no torque
+      if (acts ? !acts[column] : Y.every((row) => row[column]!.isZero())) return; // acts on no torque
       const own = Poly.variable(idm.params[column]!.variable);
       base.push({ name: `${key}${j + 1}${e.equals(own) ? '' : 'R'}`, expression: e, column });
     };
@@ -171,15 +236,16 @@ export function baseParameters(
       if (e) add(key, e);
     }
   }
-  const grouped: BaseParameters = {
+  const result: BaseParameters = {
     idm,
-    derivation,
+    ...(reg ? { derivation: reg.derivation } : {}),
     Y,
     base,
     Yb: Y.map((row) => base.map((b) => row[b.column]!)),
     notes: [],
   };
-  return reduceDependent(grouped);
+  // what the exact search leaves (ratios such as tan α, …): numerically, to full rank
+  return reduceNumerically(reg ? reduceDependent(result) : result);
 }
 
 /** Y_b β for the base parameters as expressions of π: τ again, exactly (a check). */

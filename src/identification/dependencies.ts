@@ -24,6 +24,7 @@ import { backSubstitute, householderQR, matrix } from './linear-algebra';
  * A relation none of whose columns can leave exactly stops the reduction, with a note.
  */
 export function reduceDependent(b: BaseParameters): BaseParameters {
+  if (!b.derivation) return b; // the numeric route: numeric-dependencies.ts does it all
   let current = b;
   const symbols = b.derivation.robot.model.symbols;
   const free = freeVariables(b);

@@ -7,6 +7,7 @@ import { fillDerivedValues, findVar, variableCount } from '../cas/variables';
 import { compilePolys } from '../numeric/compile';
 import { jointOffsets, setJointValues, type JointState } from '../numeric/state-values';
 import type { BaseParameters } from './base-params';
+import { numericRegressor } from './numeric-regressor';
 import { householderQR, matrix, normalizeColumns, rankOf, type Matrix } from './linear-algebra';
 import { mulberry32 } from '../numeric/seeded-random';
 
@@ -30,6 +31,7 @@ export function regressorEvaluator(
   overrides: ReadonlyMap<number, number> = new Map(),
 ): RegressorEvaluator {
   const d = b.derivation;
+  if (!d) return numericEvaluator(b);
   const n = d.n;
   const B = b.base.length;
   const fn = compilePolys([b.Yb.flat()]).fns[0]!;
@@ -53,9 +55,28 @@ export function regressorEvaluator(
   };
 }
 
+/** Y_b on the numeric route: the numeric Newton-Euler regressor's base columns. */
+function numericEvaluator(b: BaseParameters): RegressorEvaluator {
+  const reg = numericRegressor(b.idm);
+  const { n, P } = reg;
+  const B = b.base.length;
+  const columns = b.base.map((x) => x.column);
+  const Y = new Float64Array(n * P);
+  return {
+    n,
+    B,
+    values: new Float64Array(0),
+    evaluate(state, out) {
+      reg.evaluate(state.q, state.qd, state.qdd, Y);
+      for (let i = 0; i < n; i++)
+        for (let k = 0; k < B; k++) out[i * B + k] = Y[i * P + columns[k]!]!;
+    },
+  };
+}
+
 /** A state drawn uniformly: q in ±π (±0.5 m prismatic), q̇ and q̈ in ±1. */
 export function randomState(r: () => number, b: BaseParameters): Required<JointState> {
-  const joints = b.derivation.joints;
+  const joints = b.idm.robot.model.links;
   const u = () => 2 * r() - 1;
   return {
     q: joints.map((j) => (j.type === 'R' ? Math.PI * u() : 0.5 * u())),
@@ -72,8 +93,7 @@ export function randomState(r: () => number, b: BaseParameters): Required<JointS
 export function numericalRank(b: BaseParameters, seed = 1): number {
   const r = mulberry32(seed);
   const geometry: Record<string, number> = {};
-  for (const s of b.derivation.robot.model.symbols)
-    geometry[s] = b.idm.model.values[s] ?? 0.2 + r();
+  for (const s of b.idm.robot.model.symbols) geometry[s] = b.idm.model.values[s] ?? 0.2 + r();
   const B = b.base.length;
   if (B === 0) return 0;
   const { A } = stackedColumns(b, { geometry }, r);

@@ -5,7 +5,7 @@
  * the numerical rank. What `dynagen identify` prints and the page's Identify panel shows.
  */
 import { physicalIssues } from '../numeric/physical-consistency';
-import { symbolLatex } from '../cas/names';
+import { symbolLatex, type NameStyle } from '../cas/names';
 import { tick, type RunControl } from '../dynamics/progress';
 import { nameStyleFor, printPoly, type Printed } from '../dynamics/present';
 import type { DeriveOptions } from '../dynamics/derive';
@@ -67,10 +67,10 @@ export function identificationReport(
   b: BaseParameters,
   control?: RunControl,
 ): IdentificationReport {
-  const style = nameStyleFor(b.derivation);
+  const style: NameStyle = b.derivation ? nameStyleFor(b.derivation) : { trig: 'short' };
   const std = standardValues(b.idm);
   const beta = std ? baseValues(b, std) : undefined;
-  const n = b.derivation.n;
+  const n = b.idm.robot.model.links.length;
   const Yb = b.Yb.map((row, i) => {
     tick(control, 'simplification', i, n);
     return row.map((y) => (y.isZero() ? { text: '0', latex: '0' } : printPoly(y, style)));
@@ -120,6 +120,10 @@ export function identificationText(r: IdentificationReport): string {
   ];
   if (r.notes.length > 0) lines.push('', ...r.notes.map((x) => `# note: ${x}`));
   lines.push('', '## Base regressor Yb (nonzero entries)');
+  if (r.Yb.length === 0)
+    lines.push(
+      '# (the numeric route: Y_b is the numeric Newton-Euler regressor, columns of the base parameters; its closed form is not printed)',
+    );
   r.Yb.forEach((row, i) =>
     row.forEach((y, k) => {
       if (y.text !== '0') lines.push(`Yb[${i + 1},${r.base[k]!.name}] = ${y.text}`);

@@ -96,14 +96,22 @@ describe.each(CASES)('identification: $id', ({ robot, friction }) => {
   const b = baseParameters(idm);
   const n = robot.links.length;
 
-  it('Y π = τ and Y_b β = τ, structurally', () => {
+  it('Y π = τ and Y_b β = τ, structurally (the closed-form route)', () => {
+    if (!b.derivation) {
+      // a numeric geometry: the numeric route, no closed form (checked numerically below)
+      expect(idm.robot.model.symbols).toEqual([]);
+      return;
+    }
     const tau = b.derivation.tau;
     b.Y.forEach((row, i) => {
       const back = Poly.sum(row.map((y, k) => y.mul(Poly.variable(idm.params[k]!.variable))));
       expect(back.equals(tau[i]!)).toBe(true);
     });
-    baseTorques(b).forEach((t, i) => expect(t.equals(tau[i]!)).toBe(true));
-    // a dependency through sin/cos of a symbolic twist is kept, with a note (README)
+    // a dependency through sin/cos of a symbolic twist is regrouped numerically, at the
+    // robot's numbers, with a note (README): then Y_b β = τ holds at those numbers (the
+    // next test), not as polynomials
+    if (!b.notes.some((x) => x.includes('found numerically')))
+      baseTorques(b).forEach((t, i) => expect(t.equals(tau[i]!)).toBe(true));
     if (!symbolicAngles(robot)) expect(b.notes).toEqual([]);
   });
 
@@ -117,9 +125,11 @@ describe.each(CASES)('identification: $id', ({ robot, friction }) => {
     const Yb = new Float64Array(n * ev.B);
     for (const s of randomStates(n, 3, 11)) {
       reg.evaluate(s.q, s.qd, s.qdd, Yn);
-      const v = stateValues(b.derivation, s);
-      const closed = b.Y.flat().map((p) => p.evaluate(v));
-      expect(relativeError(Array.from(Yn), closed, 1e-6)).toBeLessThan(1e-9);
+      if (b.derivation) {
+        const v = stateValues(b.derivation, s);
+        const closed = b.Y.flat().map((p) => p.evaluate(v));
+        expect(relativeError(Array.from(Yn), closed, 1e-6)).toBeLessThan(1e-9);
+      }
       ev.evaluate(s, Yb);
       const tau = Array.from({ length: n }, (_, i) =>
         beta.reduce((acc, x, k) => acc + Yb[i * ev.B + k]! * x, 0),
@@ -143,8 +153,8 @@ describe.each(CASES)('identification: $id', ({ robot, friction }) => {
     // ~1e-16 from Newton-Euler's cancellations) is zero, not noise scaled up to 1
     normalizeColumns(W, 1e-10);
     const rank = rankOf(householderQR(W, true), P);
-    if (b.notes.length === 0) expect(b.base.length).toBe(rank);
-    else expect(b.base.length - b.notes.length).toBe(rank);
+    // what the exact rules cannot reduce is reduced numerically: always a basis
+    expect(b.base.length).toBe(rank);
   });
 });
 
