@@ -23,6 +23,7 @@ import { numericRobot } from '../src/numeric/numeric-robot';
 import { parseRobotOrThrow } from '../src/robot/parse';
 import { codegenCounts, codegenRates } from './codegen';
 import { fitCase, identifyCase } from './identify';
+import { realRobotLines } from './real-robots';
 import { measureStartup } from './startup';
 import { bundleCli } from './cli-bundle';
 import { genericArm } from '../tests/helpers/generic-robots';
@@ -463,4 +464,7 @@ if (ci >= 0) {
   console.log(
     `  fit, 7-joint arm with friction: ${fit.samples.toLocaleString('en')} samples, ${fit.base} base parameters, ${fit.ms.toFixed(0)} ms (median of 3; target <= 1000 ms: ${fit.ms <= 1000 ? 'meets' : 'MISSES'})`,
   );
+  console.log('');
+  for (const line of realRobotLines(join(here, '..', 'tests', 'fixtures', 'urdf')))
+    console.log(line);
 }
