@@ -62,7 +62,7 @@ export function realRobotLines(urdfDir: string): string[] {
       seed: 1,
     });
     const t2 = performance.now();
-    let fit = 'fit failed';
+    let fit: string;
     try {
       fitBaseParameters(b, log);
       fit = `fit of 2,000 samples ${(performance.now() - t2).toFixed(0)} ms`;
