@@ -72,9 +72,24 @@ function runDerive(argv: readonly string[], io: Io): void {
     'max-terms': 'value',
     exact: 'flag',
     coordinates: 'value',
+    significance: 'value',
   });
   if (positional.length !== 1) throw new CliError('derive takes one robot file');
-  const coordinates = choice('coordinates', options.get('coordinates'), COORDINATES, 'auto');
+  const sigText = options.get('significance');
+  const significance = sigText === undefined ? undefined : Number(sigText);
+  if (significance !== undefined && !(significance > 0 && significance < 1))
+    throw new CliError(
+      `--significance must be a number between 0 and 1 (a share of each entry, such as 1e-3), not "${sigText}"`,
+    );
+  // the filter works in the joint angles: auto means q with it
+  const coordinates = choice(
+    'coordinates',
+    options.get('coordinates'),
+    COORDINATES,
+    significance === undefined ? 'auto' : 'joint',
+  );
+  if (significance !== undefined && coordinates === 'absolute')
+    throw new CliError('--significance works in the joint angles q: leave out --coordinates absolute');
   const maxTerms = maxTermsOption(options.get('max-terms'));
   const format = choice(
     'format',
@@ -94,7 +109,11 @@ function runDerive(argv: readonly string[], io: Io): void {
   }
   const exact = options.has('exact');
   const report = withRobotFile(path, () =>
-    buildReport(derive(robot, { method, maxTerms, exact, coordinates })),
+    buildReport(
+      derive(robot, { method, maxTerms, exact, coordinates }),
+      undefined,
+      significance === undefined ? {} : { significance },
+    ),
   );
   io.out(formatReport(report, format));
 }

@@ -68,6 +68,11 @@ export function latexDocument(r: DerivationReport): string {
       ? `In the absolute angles $\\varphi$ of the chains of parallel axes: $\\tau = A^{\\mathsf T} \\tau^{\\varphi}${r.friction ? ' + F(\\dot q)' : ''}$, $\\tau^{\\varphi} = D(\\varphi)\\ddot \\varphi + C(\\varphi,\\dot \\varphi)\\dot \\varphi + G(\\varphi)$; $S_{123} = \\sin(q_1 + q_2 + q_3)$.`
       : `$\\tau = D(q)\\ddot q + C(q,\\dot q)\\dot q + G(q)${r.friction ? ' + F(\\dot q)' : ''}$; $S_i = \\sin q_i$, $C_i = \\cos q_i$.`,
   );
+  const sig = r.significance;
+  if (sig)
+    out.push(
+      `Printed with significance ${sig.eps}: the terms of $D$, $c_{ijk}$ and $G$ below ${sig.eps} of their entry's largest magnitude over the joint ranges are dropped, and $C$ and $\\tau$ are printed from what is left. Each entry's bound on what was dropped, over the joint ranges, is in the text and JSON formats (\\texttt{dynagen derive --significance}).`,
+    );
   if (abs) {
     out.push('\\subsection*{Absolute angles}');
     abs.angles.forEach((a, i) => eq(`\\varphi_{${i + 1}}`, `phi${i + 1}`, a));

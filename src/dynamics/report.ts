@@ -18,6 +18,7 @@ import {
   type Printed,
 } from './present';
 import { tick, type RunControl } from './progress';
+import { significantForm, type FilteredEntry, type SignificantForm } from './significance';
 
 export interface DerivationReport {
   readonly name: string;
@@ -51,10 +52,62 @@ export interface DerivationReport {
   readonly coordinates?: { readonly kind: 'absolute'; readonly angles: readonly Printed[] };
   /** T_0i as 4×4 (rows). */
   readonly T0: readonly (readonly (readonly Printed[])[])[];
+  /**
+   * Present when the entries were printed with their insignificant terms dropped
+   * (significance.ts, `derive --significance EPS`): what each entry lost, and the bound
+   * that guarantees |full − printed| over the joint ranges.
+   */
+  readonly significance?: SignificanceReport;
+}
+
+export interface DroppedTerms {
+  readonly dropped: number;
+  /** |full − printed| ≤ bound at every q in the ranges */
+  readonly bound: number;
+}
+
+export interface SignificanceReport {
+  readonly eps: number;
+  /** [lower, upper] per joint: the ranges the bounds hold over */
+  readonly ranges: readonly (readonly [number, number])[];
+  readonly D: readonly (readonly DroppedTerms[])[];
+  readonly christoffel: readonly (readonly (readonly DroppedTerms[])[])[];
+  readonly G: readonly DroppedTerms[];
+  /** |ΔC_ij| ≤ rate · ‖q̇‖₁ (rate = max_k of the dropped bounds of c_ijk) */
+  readonly C: readonly (readonly { readonly rate: number }[])[];
+  /** |Δτ_i| ≤ gravity + accel · ‖q̈‖₁ + rate · ‖q̇‖₁² */
+  readonly tau: readonly { readonly gravity: number; readonly accel: number; readonly rate: number }[];
+}
+
+export interface ReportOptions {
+  /** drop from D, the Christoffel symbols and G the terms below this share of their entry */
+  readonly significance?: number;
+}
+
+function significanceReport(s: SignificantForm): SignificanceReport {
+  const note = (e: FilteredEntry): DroppedTerms => ({ dropped: e.dropped, bound: e.bound });
+  const maxOf = (xs: readonly FilteredEntry[]) => Math.max(0, ...xs.map((e) => e.bound));
+  return {
+    eps: s.eps,
+    ranges: s.ranges,
+    D: s.D.map((row) => row.map(note)),
+    christoffel: s.christoffel.map((ci) => ci.map((cij) => cij.map(note))),
+    G: s.G.map(note),
+    C: s.christoffel.map((ci) => ci.map((cij) => ({ rate: maxOf(cij) }))),
+    tau: s.G.map((g, i) => ({
+      gravity: g.bound,
+      accel: maxOf(s.D[i]!),
+      rate: Math.max(0, ...s.christoffel[i]!.map(maxOf)),
+    })),
+  };
 }
 
 /** Prints the derivation; `control` reports the 'simplification' stage per row and can cancel. */
-export function buildReport(d: Derivation, control?: RunControl): DerivationReport {
+export function buildReport(
+  d: Derivation,
+  control?: RunControl,
+  options: ReportOptions = {},
+): DerivationReport {
   const style = nameStyleFor(d);
   const cache = new Map<Poly, Printed>();
   const pr = (p: Poly): Printed => {
@@ -64,7 +117,17 @@ export function buildReport(d: Derivation, control?: RunControl): DerivationRepo
   };
   const n = d.n;
   const model = d.robot.model;
-  const f = shownForm(d);
+  const full = shownForm(d);
+  const sig =
+    options.significance === undefined ? undefined : significantForm(d, options.significance);
+  const f = sig
+    ? {
+        ...full,
+        D: sig.D.map((row) => row.map((e) => e.poly)),
+        christoffel: sig.christoffel.map((ci) => ci.map((cij) => cij.map((e) => e.poly))),
+        G: sig.G.map((e) => e.poly),
+      }
+    : full;
   // Factor every entry once, row by row, so progress and cancellation are fine-grained.
   for (let i = 0; i < n; i++) {
     tick(control, 'simplification', i, n);
@@ -94,6 +157,7 @@ export function buildReport(d: Derivation, control?: RunControl): DerivationRepo
     ...(f.absolute
       ? { coordinates: { kind: 'absolute' as const, angles: absoluteAngles(d) } }
       : {}),
+    ...(sig ? { significance: significanceReport(sig) } : {}),
     T0: d.T0.map((T) => [
       [...T.R[0], T.p[0]].map(pr),
       [...T.R[1], T.p[1]].map(pr),

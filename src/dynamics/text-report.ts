@@ -1,8 +1,23 @@
 /** The derivation as plain text: what `dynagen derive` prints and the page's "Copy text". */
-import { conventionText, type DerivationReport } from './report';
+import { conventionText, type DerivationReport, type DroppedTerms } from './report';
+
+const g3 = (x: number) => Number(x.toPrecision(3)).toString();
+
+/** `   # 12 terms dropped, |error| <= 3.1e-6` after an entry that lost terms. */
+export function droppedNote(x: DroppedTerms | undefined): string {
+  if (!x || x.dropped === 0) return '';
+  return `   # ${x.dropped} term${x.dropped > 1 ? 's' : ''} dropped, |error| <= ${g3(x.bound)}`;
+}
+
+/** `   # |error| <= G + A*|qdd|_1 + R*|qd|_1^2` after a torque printed from filtered entries. */
+export function torqueNote(x: { gravity: number; accel: number; rate: number } | undefined): string {
+  if (!x || x.gravity + x.accel + x.rate === 0) return '';
+  return `   # |error| <= ${g3(x.gravity)} + ${g3(x.accel)}*|qdd|_1 + ${g3(x.rate)}*|qd|_1^2`;
+}
 
 export function textReport(r: DerivationReport): string {
   const lines: string[] = [];
+  const sig = r.significance;
   lines.push(
     `# ${r.name || 'robot'}: ${r.n} joints (${r.jointTypes}), ${conventionText(r.convention)}, inertia about the ${r.inertiaFrame}`,
   );
@@ -12,28 +27,36 @@ export function textReport(r: DerivationReport): string {
       ? `# in the absolute angles phi of the chains of parallel axes: tau = A^T tauphi${r.friction ? ' + F(qd)' : ''}, tauphi = D(phi) phidd + C(phi, phid) phid + G(phi); route: ${r.method}; ${r.terms} terms`
       : `# tau = D(q) qdd + C(q, qd) qd + G(q)${r.friction ? ' + F(qd)' : ''}; S1 = sin(q1), C1 = cos(q1); route: ${r.method}; ${r.terms} terms`,
   );
+  if (sig)
+    lines.push(
+      `# significance ${sig.eps}: the terms of D, c and G below ${sig.eps} of their entry's largest magnitude over the joint ranges are dropped (C and tau are printed from what is left); "|error| <=" bounds what was dropped, over the ranges; eval, simulate and codegen use the full model`,
+    );
   if (abs) {
     lines.push('', '## Absolute angles (phid, phidd their rates; S123 = sin(q1 + q2 + q3))');
     abs.angles.forEach((a, i) => lines.push(`phi${i + 1} = ${a.text}`));
   }
   lines.push('', '## Equations of motion');
   if (abs) r.tau.forEach((e, i) => lines.push(`tau${i + 1} = ${e.text}`));
-  r.equations.forEach((e, i) => lines.push(`${abs ? 'tauphi' : 'tau'}${i + 1} = ${e.text}`));
+  r.equations.forEach((e, i) =>
+    lines.push(`${abs ? 'tauphi' : 'tau'}${i + 1} = ${e.text}${torqueNote(sig?.tau[i])}`),
+  );
   const inPhi = abs ? ' in phi' : '';
   lines.push('', `## Inertia matrix D${inPhi} (symmetric; upper triangle)`);
   for (let i = 0; i < r.n; i++)
-    for (let k = i; k < r.n; k++) lines.push(`D${i + 1}${k + 1} = ${r.D[i]![k]!.text}`);
+    for (let k = i; k < r.n; k++)
+      lines.push(`D${i + 1}${k + 1} = ${r.D[i]![k]!.text}${droppedNote(sig?.D[i]![k])}`);
   lines.push('', `## Christoffel symbols c_ijk${inPhi} (nonzero, j <= k; c_ijk = c_ikj)`);
   for (let i = 0; i < r.n; i++) {
     for (let j = 0; j < r.n; j++) {
       for (let k = j; k < r.n; k++) {
         const c = r.christoffel[i]![j]![k]!.text;
-        if (c !== '0') lines.push(`c${i + 1}${j + 1}${k + 1} = ${c}`);
+        if (c !== '0' || (sig?.christoffel[i]![j]![k]!.dropped ?? 0) > 0)
+          lines.push(`c${i + 1}${j + 1}${k + 1} = ${c}${droppedNote(sig?.christoffel[i]![j]![k])}`);
       }
     }
   }
   lines.push('', `## Gravity vector G${inPhi}`);
-  r.G.forEach((g, i) => lines.push(`G${i + 1} = ${g.text}`));
+  r.G.forEach((g, i) => lines.push(`G${i + 1} = ${g.text}${droppedNote(sig?.G[i])}`));
   if (r.friction) {
     lines.push('', '## Friction F(qd) = Fv qd + Fc sign(qd)');
     r.friction.forEach((f, i) => lines.push(`F${i + 1} = ${f.text}`));

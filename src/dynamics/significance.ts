@@ -1,0 +1,163 @@
+/**
+ * Significance filtering for display (issue 20, part 2; Armstrong, Khatib & Burdick 1986,
+ * "The explicit dynamic model and inertial parameters of the PUMA 560 arm", who printed
+ * the PUMA's model without the terms below 1% of their entry).
+ *
+ * For each entry E(q) of D, the Christoffel symbols and G (functions of q alone), written
+ * E = Σ_t c_t m_t(q) in canonical form:
+ *
+ * - each term's bound over the joint ranges: b_t = |c_t| Π |x|^e over its factors, with
+ *   |sin^a q cos^b q| ≤ √(a^a b^b / (a + b)^(a + b)) per joint (1 for a power of one of
+ *   them), a prismatic |q| ≤ max(|lower|, |upper|) of its range, and every other variable
+ *   (a parameter, a constant angle's sine) its number: a true upper bound of |c_t m_t(q)|
+ *   over the ranges;
+ * - the entry's magnitude: max |E(q)| over SAMPLES states drawn uniformly in the ranges
+ *   (and the zero pose), an estimate from below of its largest magnitude there;
+ * - the terms with b_t < ε · max|E| are dropped, and the entry's stated bound is Σ b_t of
+ *   the dropped terms: |E(q) − E_shown(q)| ≤ that bound at every q in the ranges, whatever
+ *   the estimate.
+ *
+ * Ranges: the links' `limits`, else ±π (revolute) and [0, 1] m (prismatic), as the robot
+ * format documents. A term holding a symbol without a number is never dropped. C and τ are
+ * printed from the filtered entries; their bounds follow: |ΔC_ij| ≤ Σ_k δc_ijk |q̇_k|,
+ * |Δτ_i| ≤ Σ_k δD_ik |q̈_k| + Σ_jk δc_ijk |q̇_j q̇_k| + δG_i. Only the display uses this:
+ * evaluation, simulation, code and identification use the full model.
+ */
+import { factorAt, type Monomial } from '../cas/monomial';
+import { Poly, type Terms } from '../cas/poly';
+import type { Coef } from '../cas/rational';
+import { fillDerivedValues } from '../cas/variables';
+import { mulberry32 } from '../numeric/seeded-random';
+import { jointOffsets, parameterValues, setJointValues } from '../numeric/state-values';
+import type { Derivation } from './derive';
+
+/** States sampled per robot to estimate each entry's largest magnitude. */
+export const SIGNIFICANCE_SAMPLES = 64;
+
+export interface FilteredEntry {
+  /** the entry without its insignificant terms */
+  readonly poly: Poly;
+  /** terms dropped */
+  readonly dropped: number;
+  /** Σ of the dropped terms' bounds: |full − shown| ≤ bound over the ranges */
+  readonly bound: number;
+}
+
+export interface SignificantForm {
+  readonly eps: number;
+  readonly D: readonly (readonly FilteredEntry[])[];
+  readonly christoffel: readonly (readonly (readonly FilteredEntry[])[])[];
+  readonly G: readonly FilteredEntry[];
+  /** the joint ranges used: [lower, upper] per joint */
+  readonly ranges: readonly (readonly [number, number])[];
+}
+
+export class SignificanceError extends Error {
+  override readonly name = 'SignificanceError';
+}
+
+/** The ranges the robot format documents: `limits`, else ±π or [0, 1] m. */
+export function jointRanges(d: Derivation): [number, number][] {
+  return d.robot.model.links.map((l) =>
+    l.limits ? [l.limits[0], l.limits[1]] : l.type === 'P' ? [0, 1] : [-Math.PI, Math.PI],
+  );
+}
+
+export function significantForm(d: Derivation, eps: number): SignificantForm {
+  if (!(eps > 0 && eps < 1)) throw new SignificanceError('the significance must be in (0, 1)');
+  if (d.absolute)
+    throw new SignificanceError(
+      'the significance filter works in the joint angles q: use --coordinates joint',
+    );
+  const ranges = jointRanges(d);
+  let values: Float64Array;
+  try {
+    values = parameterValues(d.robot.model);
+  } catch {
+    // symbols without numbers: nothing can be bounded, every term stays
+    values = new Float64Array(0);
+  }
+  const numeric = values.length > 0;
+  if (numeric) fillDerivedValues(values);
+  // |x| bounds per variable: joint sines and cosines 1, prismatic q its range, others their number
+  const mag = Float64Array.from(values, (x) => (Number.isFinite(x) ? Math.abs(x) : Infinity));
+  d.joints.forEach((j, k) => {
+    const s = j.slots;
+    if (s.sin >= 0) {
+      mag[s.sin] = 1;
+      mag[s.cos] = 1;
+    } else mag[s.q] = Math.max(Math.abs(ranges[k]![0]), Math.abs(ranges[k]![1]));
+  });
+  // a joint's sine and cosine: max |sin^a cos^b| = sqrt(a^a b^b / (a + b)^(a + b)) (at
+  // tan² = a/b), a bound over any range, tighter than 1 for a product of both
+  const trigOf = new Map<number, { joint: number; sin: boolean }>();
+  d.joints.forEach((j, k) => {
+    if (j.slots.sin < 0) return;
+    trigOf.set(j.slots.sin, { joint: k, sin: true });
+    trigOf.set(j.slots.cos, { joint: k, sin: false });
+  });
+  const a = new Int32Array(d.n);
+  const b = new Int32Array(d.n);
+  const termBound = (m: Monomial, c: Coef): number => {
+    let bound = Math.abs(c.toNumber());
+    a.fill(0);
+    b.fill(0);
+    for (let k = 0; k < m.length; k++) {
+      const f = factorAt(m, k);
+      const t = trigOf.get(f.index);
+      if (t) (t.sin ? a : b)[t.joint] += f.exponent;
+      else bound *= (mag[f.index] ?? Infinity) ** f.exponent;
+    }
+    for (let k = 0; k < d.n; k++) {
+      const x = a[k]!;
+      const y = b[k]!;
+      if (x > 0 && y > 0) bound *= Math.sqrt((x ** x * y ** y) / (x + y) ** (x + y));
+    }
+    return bound;
+  };
+  // sampled states within the ranges, and the zero pose
+  const samples: Float64Array[] = [];
+  if (numeric) {
+    const r = mulberry32(20_20);
+    const offsets = jointOffsets(d.joints, values);
+    for (let s = 0; s <= SIGNIFICANCE_SAMPLES; s++) {
+      const q = ranges.map(([lo, hi]) =>
+        s === 0 ? Math.min(hi, Math.max(lo, 0)) : lo + (hi - lo) * r(),
+      );
+      const v = Float64Array.from(values);
+      setJointValues(v, d.joints, { q }, offsets);
+      samples.push(v);
+    }
+  }
+  const largestOf = (p: Poly): number => {
+    let largest = 0;
+    if (numeric && !p.isZero())
+      for (const v of samples) largest = Math.max(largest, Math.abs(p.evaluate(v)));
+    return largest;
+  };
+  const filter = (p: Poly, scale: number): FilteredEntry => {
+    if (!numeric || p.isZero()) return { poly: p, dropped: 0, bound: 0 };
+    const threshold = eps * scale;
+    let dropped = 0;
+    let bound = 0;
+    const kept: Terms = new Map();
+    p.terms.forEach((c, m) => {
+      const b = termBound(m, c);
+      if (b < threshold) {
+        dropped++;
+        bound += b;
+      } else kept.set(m, c);
+    });
+    if (dropped === 0) return { poly: p, dropped: 0, bound: 0 };
+    return { poly: Poly.fromCanonicalTerms(kept), dropped, bound };
+  };
+  return {
+    eps,
+    D: d.D.map((row) => row.map((p) => filter(p, largestOf(p)))),
+    christoffel: d.christoffel.map((ci) =>
+      ci.map((cij) => cij.map((p) => filter(p, largestOf(p)))),
+    ),
+    G: d.G.map((p) => filter(p, largestOf(p))),
+    ranges,
+  };
+}
