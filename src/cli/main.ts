@@ -89,7 +89,9 @@ function runDerive(argv: readonly string[], io: Io): void {
     significance === undefined ? 'auto' : 'joint',
   );
   if (significance !== undefined && coordinates === 'absolute')
-    throw new CliError('--significance works in the joint angles q: leave out --coordinates absolute');
+    throw new CliError(
+      '--significance works in the joint angles q: leave out --coordinates absolute',
+    );
   const maxTerms = maxTermsOption(options.get('max-terms'));
   const format = choice(
     'format',

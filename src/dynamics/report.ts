@@ -76,7 +76,11 @@ export interface SignificanceReport {
   /** |ΔC_ij| ≤ rate · ‖q̇‖₁ (rate = max_k of the dropped bounds of c_ijk) */
   readonly C: readonly (readonly { readonly rate: number }[])[];
   /** |Δτ_i| ≤ gravity + accel · ‖q̈‖₁ + rate · ‖q̇‖₁² */
-  readonly tau: readonly { readonly gravity: number; readonly accel: number; readonly rate: number }[];
+  readonly tau: readonly {
+    readonly gravity: number;
+    readonly accel: number;
+    readonly rate: number;
+  }[];
 }
 
 export interface ReportOptions {

@@ -31,6 +31,20 @@ import { mulberry32 } from '../numeric/seeded-random';
 import { jointOffsets, parameterValues, setJointValues } from '../numeric/state-values';
 import type { Derivation } from './derive';
 
+/** The page's `auto` significance: a numeric robot this large is printed filtered. */
+export const AUTO_SIGNIFICANCE = 1e-3;
+export const AUTO_SIGNIFICANCE_TERMS = 10_000;
+
+/**
+ * The significance `auto` means for this derivation: AUTO_SIGNIFICANCE when every
+ * parameter is a number, the closed form is in the joint angles and it has more than
+ * AUTO_SIGNIFICANCE_TERMS terms; else none (the exact equations).
+ */
+export function autoSignificance(d: Derivation, terms: number): number | undefined {
+  if (d.absolute || terms <= AUTO_SIGNIFICANCE_TERMS) return undefined;
+  return d.robot.model.symbols.length === 0 ? AUTO_SIGNIFICANCE : undefined;
+}
+
 /** States sampled per robot to estimate each entry's largest magnitude. */
 export const SIGNIFICANCE_SAMPLES = 64;
 

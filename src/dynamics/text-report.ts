@@ -9,8 +9,16 @@ export function droppedNote(x: DroppedTerms | undefined): string {
   return `   # ${x.dropped} term${x.dropped > 1 ? 's' : ''} dropped, |error| <= ${g3(x.bound)}`;
 }
 
+/** `   # |error| <= R*|qd|_1` after an entry of C printed from filtered Christoffel symbols. */
+export function coriolisNote(x: { rate: number } | undefined): string {
+  if (!x || x.rate === 0) return '';
+  return `   # |error| <= ${g3(x.rate)}*|qd|_1`;
+}
+
 /** `   # |error| <= G + A*|qdd|_1 + R*|qd|_1^2` after a torque printed from filtered entries. */
-export function torqueNote(x: { gravity: number; accel: number; rate: number } | undefined): string {
+export function torqueNote(
+  x: { gravity: number; accel: number; rate: number } | undefined,
+): string {
   if (!x || x.gravity + x.accel + x.rate === 0) return '';
   return `   # |error| <= ${g3(x.gravity)} + ${g3(x.accel)}*|qdd|_1 + ${g3(x.rate)}*|qd|_1^2`;
 }

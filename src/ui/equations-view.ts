@@ -6,6 +6,7 @@
  */
 import type { DerivationReport } from '../dynamics/report';
 import type { Printed } from '../dynamics/present';
+import { coriolisNote, droppedNote, torqueNote } from '../dynamics/text-report';
 import { latexDocument } from '../dynamics/latex-document';
 import { textReport } from '../dynamics/text-report';
 import { copyButton, download, el } from './dom';
@@ -100,7 +101,13 @@ export class EquationsView {
           ...r.equations.map((e, i) =>
             abs
               ? this.entry(`\\tau^{\\varphi}_{${i + 1}}`, `tauphi${i + 1}`, e, true)
-              : this.entry(`\\tau_{${i + 1}}`, `tau${i + 1}`, e, true),
+              : this.entry(
+                  `\\tau_{${i + 1}}`,
+                  `tau${i + 1}`,
+                  e,
+                  true,
+                  torqueNote(r.significance?.tau[i]),
+                ),
           ),
         ],
       ),
@@ -114,7 +121,15 @@ export class EquationsView {
     const dEntries: HTMLElement[] = [overview];
     for (let i = 0; i < n; i++)
       for (let k = i; k < n; k++)
-        dEntries.push(this.entry(`D${phi}_{${sub(i, k)}}`, `D${sub(i, k)}`, r.D[i]![k]!));
+        dEntries.push(
+          this.entry(
+            `D${phi}_{${sub(i, k)}}`,
+            `D${sub(i, k)}`,
+            r.D[i]![k]!,
+            false,
+            droppedNote(r.significance?.D[i]![k]),
+          ),
+        );
     sections.push(
       this.section(
         `Inertia matrix D${inPhi} (symmetric; actuator inertias ${abs ? 'included' : 'on the diagonal'})`,
@@ -126,7 +141,15 @@ export class EquationsView {
     const cEntries: HTMLElement[] = [];
     for (let i = 0; i < n; i++)
       for (let j = 0; j < n; j++)
-        cEntries.push(this.entry(`C${phi}_{${sub(i, j)}}`, `C${sub(i, j)}`, r.C[i]![j]!));
+        cEntries.push(
+          this.entry(
+            `C${phi}_{${sub(i, j)}}`,
+            `C${sub(i, j)}`,
+            r.C[i]![j]!,
+            false,
+            coriolisNote(r.significance?.C[i]![j]),
+          ),
+        );
     sections.push(
       this.section(
         `Coriolis and centrifugal matrix C${inPhi} (Ḋ − 2C skew-symmetric)`,
@@ -140,7 +163,15 @@ export class EquationsView {
         `Gravity vector G${inPhi}`,
         abs ? 'G = ∂V/∂φ' : 'G = ∂V/∂q, the torque that holds the arm still',
         true,
-        r.G.map((g, i) => this.entry(`G${phi}_{${i + 1}}`, `G${i + 1}`, g)),
+        r.G.map((g, i) =>
+          this.entry(
+            `G${phi}_{${i + 1}}`,
+            `G${i + 1}`,
+            g,
+            false,
+            droppedNote(r.significance?.G[i]),
+          ),
+        ),
       ),
     );
     const h: HTMLElement[] = [];
@@ -154,6 +185,8 @@ export class EquationsView {
                 `c${phi}_{${sub(i, j, k)}} = H${phi}_{${sub(i, j, k)}}`,
                 `c${sub(i, j, k)}`,
                 c,
+                false,
+                droppedNote(r.significance?.christoffel[i]![j]![k]),
               ),
             );
         }
@@ -190,7 +223,17 @@ export class EquationsView {
       }
     });
     sections.push(this.section('Transforms T_0i', 'T_0i = A_1 A_2 ⋯ A_i', false, t));
-    this.root.replaceChildren(...sections);
+    const sig = r.significance;
+    const banner = sig
+      ? [
+          el('p', {
+            class: 'significance-note',
+            id: 'significance-note',
+            text: `Printed with significance ${sig.eps}: the terms of D, the Christoffel symbols and G below ${sig.eps} of their entry's largest magnitude over the joint ranges are left out, and C and τ are printed from what is left; each entry gives the bound on what was left out. The simulation, the code and identification use the full model (Significance: off prints it).`,
+          }),
+        ]
+      : [];
+    this.root.replaceChildren(...banner, ...sections);
   }
 
   private button(label: string, onClick: () => void): HTMLButtonElement {
@@ -265,12 +308,21 @@ export class EquationsView {
     target.classList.add('typeset');
   }
 
-  private entry(lhsLatex: string, name: string, p: Printed, now = false): HTMLElement {
+  private entry(
+    lhsLatex: string,
+    name: string,
+    p: Printed,
+    now = false,
+    /** what significance filtering dropped from it (text-report.ts droppedNote) */
+    note = '',
+  ): HTMLElement {
     const math = el('div', { class: 'math', 'aria-label': `${name} = ${p.text}` });
+    const dropped = note.replace(/^\s*#\s*/, '');
     const card = el(
       'div',
       { class: 'entry', 'data-entry': name },
       math,
+      ...(dropped ? [el('div', { class: 'dropped', text: dropped })] : []),
       el(
         'div',
         { class: 'tools' },

@@ -25,6 +25,10 @@ import { DEFAULT_SIZE_ADVICE } from '../cas/term-budget';
 
 const $ = <T extends HTMLElement>(id: string) => document.getElementById(id) as T;
 
+/** The Significance control's value as the worker takes it. */
+const significanceOf = (v: string): number | 'off' | 'auto' =>
+  v === 'off' || v === 'auto' ? v : Number(v);
+
 const STAGE_LABEL: Record<string, string> = {
   transforms: 'transforms T_0i',
   jacobians: 'partial derivatives',
@@ -146,6 +150,7 @@ function start(): void {
   const cancelBtn = $<HTMLButtonElement>('cancel');
   const methodSel = $<HTMLSelectElement>('method');
   const coordinatesSel = $<HTMLSelectElement>('coordinates');
+  const significanceSel = $<HTMLSelectElement>('significance');
   const exampleSel = $<HTMLSelectElement>('example');
   const equations = new EquationsView($('equations'));
   const client = new DerivationClient(browserWorkerFactory());
@@ -220,6 +225,7 @@ function start(): void {
           },
         },
         coordinatesSel.value as Coordinates,
+        significanceOf(significanceSel.value),
       )
       .then((r) => {
         if (gen !== generation) return;
@@ -282,6 +288,7 @@ function start(): void {
   });
   methodSel.addEventListener('change', runDerive);
   coordinatesSel.addEventListener('change', runDerive);
+  significanceSel.addEventListener('change', runDerive);
   $('derive').addEventListener('click', runDerive);
   cancelBtn.addEventListener('click', () => {
     generation++;

@@ -74,9 +74,10 @@ export class DerivationClient {
     method: Method,
     callbacks: DeriveCallbacks = {},
     coordinates: Coordinates = 'auto',
+    significance: number | 'off' | 'auto' = 'auto',
   ): Promise<DeriveResult> {
     return this.send(
-      { v: PROTOCOL_VERSION, id: 0, type: 'derive', robot, method, coordinates },
+      { v: PROTOCOL_VERSION, id: 0, type: 'derive', robot, method, coordinates, significance },
       callbacks,
     ) as Promise<DeriveResult>;
   }

@@ -6,7 +6,8 @@
 import { version } from '../../package.json';
 import { generateCode } from '../codegen/generate';
 import { DEFAULT_SIZE_ADVICE, TermBudgetExceeded } from '../cas/term-budget';
-import { COORDINATES, derive } from '../dynamics/derive';
+import { COORDINATES, derivationSize, derive } from '../dynamics/derive';
+import { autoSignificance } from '../dynamics/significance';
 import { DerivationCancelled, type RunControl } from '../dynamics/progress';
 import { buildReport } from '../dynamics/report';
 import { simulationSpec } from '../numeric/dynamics-spec';
@@ -122,7 +123,16 @@ export function handleRequest(
     const coordinates = COORDINATES.includes(req.coordinates!) ? req.coordinates : 'auto';
     const d = derive(robot, { method: req.method, coordinates, ...control });
     const t1 = performance.now();
-    const report = buildReport(d, control);
+    const asked = req.significance ?? 'auto';
+    const significance =
+      asked === 'off'
+        ? undefined
+        : asked === 'auto'
+          ? autoSignificance(d, derivationSize(d))
+          : typeof asked === 'number' && asked > 0 && asked < 1 && !d.absolute
+            ? asked
+            : undefined;
+    const report = buildReport(d, control, significance === undefined ? {} : { significance });
     const t2 = performance.now();
     let dynamics: Extract<WorkerResponse, { type: 'result' }>['dynamics'];
     try {

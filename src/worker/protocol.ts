@@ -24,6 +24,12 @@ export type WorkerRequest =
       readonly method: Method;
       /** `auto` when absent (dynamics/derive.ts Coordinates) */
       readonly coordinates?: Coordinates;
+      /**
+       * Significance filtering for display (dynamics/significance.ts): a share in (0, 1),
+       * `off`, or `auto` (absent): AUTO_SIGNIFICANCE for a numeric robot whose closed form
+       * has more than AUTO_SIGNIFICANCE_TERMS terms, else off.
+       */
+      readonly significance?: number | 'off' | 'auto';
     }
   | {
       readonly v: 1;

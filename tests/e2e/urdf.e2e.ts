@@ -164,4 +164,28 @@ describe('URDF in the page', () => {
     expect(Number(await page.locator('#f-gravity-1-').inputValue())).toBe(g[1]);
     await page.close();
   });
+  it('Significance: a large numeric robot is printed filtered by default, with each bound; off prints it whole', async () => {
+    const page = await open();
+    let gen = await derivedCount(page);
+    await page.setInputFiles('#urdf-file', join(URDF, 'xarm7-like.urdf'));
+    await page.waitForFunction((g) => Number(document.body.dataset.derived ?? 0) > g, gen, {
+      timeout: 60_000,
+    });
+    expect(await page.locator('#significance').inputValue()).toBe('auto');
+    await expect
+      .poll(() => page.locator('#significance-note').textContent())
+      .toContain('Printed with significance 0.001');
+    expect(await page.locator('.entry .dropped').count()).toBeGreaterThan(10);
+    expect(await page.locator('.entry[data-entry="tau1"] .dropped').textContent()).toMatch(
+      /^\|error\| <= .*\*\|qdd\|_1/,
+    );
+    gen = await derivedCount(page);
+    await page.selectOption('#significance', 'off');
+    await page.waitForFunction((g) => Number(document.body.dataset.derived ?? 0) > g, gen, {
+      timeout: 60_000,
+    });
+    expect(await page.locator('#significance-note').count()).toBe(0);
+    expect(await page.locator('.entry .dropped').count()).toBe(0);
+    await page.close();
+  });
 });
