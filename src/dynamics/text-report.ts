@@ -20,7 +20,12 @@ export function torqueNote(
   x: { gravity: number; accel: number; rate: number } | undefined,
 ): string {
   if (!x || x.gravity + x.accel + x.rate === 0) return '';
-  return `   # |error| <= ${g3(x.gravity)} + ${g3(x.accel)}*|qdd|_1 + ${g3(x.rate)}*|qd|_1^2`;
+  const parts = [
+    ...(x.gravity > 0 ? [g3(x.gravity)] : []),
+    ...(x.accel > 0 ? [`${g3(x.accel)}*|qdd|_1`] : []),
+    ...(x.rate > 0 ? [`${g3(x.rate)}*|qd|_1^2`] : []),
+  ];
+  return `   # |error| <= ${parts.join(' + ')}`;
 }
 
 export function textReport(r: DerivationReport): string {
