@@ -41,8 +41,10 @@ export function realRobotLines(urdfDir: string): string[] {
         const t1 = performance.now();
         const text = formatReport(buildReport(d), 'text');
         const t2 = performance.now();
+        const filtered = formatReport(buildReport(d, undefined, { significance: 1e-3 }), 'text');
+        const t3 = performance.now();
         lines.push(
-          `  ${label.padEnd(34)} derive ${(t1 - t0).toFixed(0)} ms + print ${(t2 - t1).toFixed(0)} ms, ${derivationSize(d).toLocaleString('en')} terms, ${kB(text.length)} of text`,
+          `  ${label.padEnd(34)} derive ${(t1 - t0).toFixed(0)} ms + print ${(t2 - t1).toFixed(0)} ms, ${derivationSize(d).toLocaleString('en')} terms, ${kB(text.length)} of text; --significance 1e-3: ${kB(filtered.length)} (${(t3 - t2).toFixed(0)} ms; target <= 100 kB: ${filtered.length <= 100_000 ? 'meets' : 'MISSES'})`,
         );
       } catch (e) {
         lines.push(`  ${label.padEnd(34)} ${(e as Error).message.slice(0, 90)}`);
