@@ -18,6 +18,13 @@
  * identically zero (XX_1 of a first revolute joint, …) are not identifiable and leave. What
  * the rules leave dependent (parallel axes, …) is reduced by dependencies.ts, exactly; the
  * result is checked by the numerical rank of Y_b stacked over random states (evaluate.ts).
+ *
+ * A numeric geometry (every URDF import) takes the numeric route instead: the same grouping
+ * rules on the parameters, with no closed form at all; a parameter acts on no torque when
+ * its column of the numeric Newton-Euler regressor vanishes over random states; every
+ * dependency the rules leave is found and applied by numeric-dependencies.ts (Gautier's QR),
+ * which also finishes the symbolic route at the robot's numbers. Either way the count is the
+ * numerical rank and Y_b has full column rank.
  */
 import { Poly } from '../cas/poly';
 import { Rational } from '../cas/rational';
@@ -50,8 +57,8 @@ export interface BaseParameters {
   readonly idm: IdentificationModel;
   /**
    * The closed form the regressor came from; absent on the numeric route (a numeric
-   * geometry whose closed form is generic or past the term budget: Y and Y_b are then
-   * evaluated by the numeric Newton-Euler regressor only, and are empty here).
+   * geometry, or a closed form past the term budget: Y and Y_b are then evaluated by the
+   * numeric Newton-Euler regressor only, and are empty here).
    */
   readonly derivation?: Derivation;
   /** the standard parameters' regressor, n × P (empty on the numeric route) */
