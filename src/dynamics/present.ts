@@ -121,6 +121,46 @@ export function equationDisplay(d: Derivation, i: number, f: ShownForm = shownFo
   return add(terms);
 }
 
+/**
+ * τ_i by the names of the entries it is made of, as the 1988 paper writes F_i:
+ * τ_i = Σ_k D_ik q̈_k + Σ_{j≤k} (2 − δ_jk) c_ijk q̇_j q̇_k + G_i + friction, zero entries
+ * left out (the filtered print of significance.ts, whose entries follow it).
+ */
+export function namedEquation(d: Derivation, i: number, f: ShownForm, style: NameStyle): Printed {
+  const two = (a: number) => (d.n >= 10 ? `${a + 1},` : `${a + 1}`);
+  const ix = (...xs: number[]) => xs.map(two).join('').replace(/,$/, '');
+  const text: string[] = [];
+  const latex: string[] = [];
+  for (let k = 0; k < d.n; k++)
+    if (!f.D[i]![k]!.isZero()) {
+      text.push(`D${ix(i, k)}*qdd${k + 1}`);
+      latex.push(`D_{${ix(i, k)}} \\ddot q_{${k + 1}}`);
+    }
+  for (let j = 0; j < d.n; j++)
+    for (let k = j; k < d.n; k++)
+      if (!f.christoffel[i]![j]![k]!.isZero()) {
+        const c = ix(i, j, k);
+        if (j === k) {
+          text.push(`c${c}*qd${j + 1}^2`);
+          latex.push(`c_{${c}} \\dot q_{${j + 1}}^2`);
+        } else {
+          text.push(`2*c${c}*qd${j + 1}*qd${k + 1}`);
+          latex.push(`2 c_{${c}} \\dot q_{${j + 1}} \\dot q_{${k + 1}}`);
+        }
+      }
+  if (!f.G[i]!.isZero()) {
+    text.push(`G${i + 1}`);
+    latex.push(`G_{${i + 1}}`);
+  }
+  const friction = printDisplay(frictionDisplay(d, i), style);
+  if (friction.text !== '0') {
+    text.push(friction.text);
+    latex.push(friction.latex);
+  }
+  const join = (xs: string[]) => (xs.length === 0 ? '0' : xs.join(' + ').replace(/\+ -/g, '- '));
+  return { text: join(text), latex: join(latex) };
+}
+
 /** Fv_i q̇_i + Fc_i sgn(q̇_i) */
 function frictionDisplay(d: Derivation, i: number): DExpr {
   const f = d.robot.links[i]!.friction;

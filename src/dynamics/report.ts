@@ -14,6 +14,7 @@ import {
   nameStyleFor,
   printDisplay,
   printEquation,
+  namedEquation,
   printPoly,
   type Printed,
 } from './present';
@@ -140,7 +141,10 @@ export function buildReport(
     pr(f.G[i]!);
   }
   tick(control, 'simplification', n, n);
-  const equations = Array.from({ length: n }, (_, i) => printEquation(d, i, style, f));
+  // filtered: τ by the names of its entries (printed below it), as the paper's F_i
+  const equations = Array.from({ length: n }, (_, i) =>
+    sig ? namedEquation(d, i, f, style) : printEquation(d, i, style, f),
+  );
   return {
     name: model.name,
     n,

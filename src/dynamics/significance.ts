@@ -16,6 +16,10 @@
  * - the terms with b_t < ε · max|E| are dropped, and the entry's stated bound is Σ b_t of
  *   the dropped terms: |E(q) − E_shown(q)| ≤ that bound at every q in the ranges, whatever
  *   the estimate.
+ * - The Christoffel symbols printed are those of the printed D, c'_ijk = ½(∂D'_ij/∂q_k +
+ *   ∂D'_ik/∂q_j − ∂D'_jk/∂q_i), filtered again the same way, so that the printed D, C, G
+ *   are one mechanical model (Ḋ' − 2C' skew-symmetric); the bound stated for c_ijk is Σ b_t
+ *   over the terms of c_ijk − c'_ijk (full minus printed), again true over the ranges.
  *
  * Ranges: the links' `limits`, else ±π (revolute) and [0, 1] m (prismatic), as the robot
  * format documents. A term holding a symbol without a number is never dropped. C and τ are
@@ -29,6 +33,7 @@ import type { Coef } from '../cas/rational';
 import { fillDerivedValues } from '../cas/variables';
 import { mulberry32 } from '../numeric/seeded-random';
 import { jointOffsets, parameterValues, setJointValues } from '../numeric/state-values';
+import { christoffelSymbols, massMatrixDerivatives } from './christoffel';
 import type { Derivation } from './derive';
 
 /** The page's `auto` significance: a numeric robot this large is printed filtered. */
@@ -165,12 +170,31 @@ export function significantForm(d: Derivation, eps: number): SignificantForm {
     if (dropped === 0) return { poly: p, dropped: 0, bound: 0 };
     return { poly: Poly.fromCanonicalTerms(kept), dropped, bound };
   };
+  const D = d.D.map((row) => row.map((p) => filter(p, largestOf(p))));
+  // the Christoffel symbols of the printed D (so that the printed model is one: Ḋ − 2C
+  // skew-symmetric), filtered again; their bound is that of what differs from the full c
+  const shownD = D.map((row) => row.map((e) => e.poly));
+  const ofShown = numeric
+    ? christoffelSymbols(massMatrixDerivatives(shownD, d.joints))
+    : d.christoffel;
+  const christoffel = ofShown.map((ci, i) => {
+    const row = ci.map(() => new Array<FilteredEntry>(d.n));
+    for (let j = 0; j < d.n; j++)
+      for (let k = j; k < d.n; k++) {
+        const full = d.christoffel[i]![j]![k]!;
+        const shown = filter(ci[j]![k]!, largestOf(ci[j]![k]!)).poly;
+        let bound = 0;
+        full.sub(shown).terms.forEach((c, m) => (bound += termBound(m, c)));
+        const e = { poly: shown, dropped: Math.max(0, full.size - shown.size), bound };
+        row[j]![k] = e;
+        row[k]![j] = e;
+      }
+    return row;
+  });
   return {
     eps,
-    D: d.D.map((row) => row.map((p) => filter(p, largestOf(p)))),
-    christoffel: d.christoffel.map((ci) =>
-      ci.map((cij) => cij.map((p) => filter(p, largestOf(p)))),
-    ),
+    D,
+    christoffel,
     G: d.G.map((p) => filter(p, largestOf(p))),
     ranges,
   };
