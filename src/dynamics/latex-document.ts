@@ -71,7 +71,7 @@ export function latexDocument(r: DerivationReport): string {
   const sig = r.significance;
   if (sig)
     out.push(
-      `Printed with significance ${sig.eps}: the terms of $D$, $c_{ijk}$ and $G$ below ${sig.eps} of their entry's largest magnitude over the joint ranges are dropped, and $C$ and $\\tau$ are printed from what is left. Each entry's bound on what was dropped, over the joint ranges, is in the text and JSON formats (\\texttt{dynagen derive --significance}).`,
+      `Printed with significance ${sig.eps}: the terms of $D$, $c_{ijk}$ and $G$ below ${sig.eps} of their entry's largest magnitude over the joint ranges are dropped, the $c_{ijk}$ are those of the printed $D$ (filtered again), and $\\tau$ is written by the names of its entries. Each entry's bound on what was dropped, over the joint ranges, is in the text and JSON formats (\\texttt{dynagen derive --significance}).`,
     );
   if (abs) {
     out.push('\\subsection*{Absolute angles}');

@@ -42,7 +42,7 @@ export function textReport(r: DerivationReport): string {
   );
   if (sig)
     lines.push(
-      `# significance ${sig.eps}: the terms of D, c and G below ${sig.eps} of their entry's largest magnitude over the joint ranges are dropped (C and tau are printed from what is left); "|error| <=" bounds what was dropped, over the ranges; eval, simulate and codegen use the full model`,
+      `# significance ${sig.eps}: the terms of D, c and G below ${sig.eps} of their entry's largest magnitude over the joint ranges are dropped, the c_ijk are those of the printed D (filtered again), tau is written by the names of its entries; "|error| <=" bounds the difference from the full model over the ranges; eval, simulate and codegen use the full model`,
     );
   if (abs) {
     lines.push('', '## Absolute angles (phid, phidd their rates; S123 = sin(q1 + q2 + q3))');

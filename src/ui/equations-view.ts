@@ -229,7 +229,7 @@ export class EquationsView {
           el('p', {
             class: 'significance-note',
             id: 'significance-note',
-            text: `Printed with significance ${sig.eps}: the terms of D, the Christoffel symbols and G below ${sig.eps} of their entry's largest magnitude over the joint ranges are left out, and C and τ are printed from what is left; each entry gives the bound on what was left out. The simulation, the code and identification use the full model (Significance: off prints it).`,
+            text: `Printed with significance ${sig.eps}: the terms of D, the Christoffel symbols and G below ${sig.eps} of their entry's largest magnitude over the joint ranges are left out, the Christoffel symbols (and C) are those of the printed D, filtered again, and τ is written by the names of its entries; each entry gives the bound on what it differs by from the full model. The simulation, the code and identification use the full model (Significance: off prints it).`,
           }),
         ]
       : [];

@@ -68,6 +68,20 @@ describe('the LaTeX document', () => {
   }
 
   it.skipIf(!hasPdflatex)(
+    'printed with significance (the PUMA 560, 1e-2: tau by its entries) compiles within the margins',
+    () => {
+      const robot = parseRobotOrThrow(
+        JSON.parse(readFileSync(join(EXAMPLES, 'puma560.json'), 'utf8')),
+      );
+      const tex = latexDocument(buildReport(derive(robot), undefined, { significance: 1e-2 }));
+      expect(tex).toContain('Printed with significance 0.01');
+      const { status, log } = pdflatex('puma-significance', tex);
+      expect(status, log.slice(-2000)).toBe(0);
+      expect(log.match(/Overfull \\hbox.*/g) ?? []).toEqual([]);
+    },
+  );
+
+  it.skipIf(!hasPdflatex)(
     'of a planar 12R arm in its absolute angles compiles with pdflatex within the margins',
     () => {
       const r = buildReport(derive(parseRobotOrThrow(planarArm(12))));
