@@ -20,6 +20,10 @@
  *   ∂D'_ik/∂q_j − ∂D'_jk/∂q_i), filtered again the same way, so that the printed D, C, G
  *   are one mechanical model (Ḋ' − 2C' skew-symmetric); the bound stated for c_ijk is Σ b_t
  *   over the terms of c_ijk − c'_ijk (full minus printed), again true over the ranges.
+ * - A kept measured coefficient is printed to max(3, ⌈−log₁₀ ε⌉ + 1) significant digits
+ *   (4 for ε = 10⁻³): the digits past that say nothing the filter has not already given up.
+ *   Every stated bound is Σ b_t over the terms of full − printed, so it covers the
+ *   rounding as well as the dropped terms.
  *
  * Ranges: the links' `limits`, else ±π (revolute) and [0, 1] m (prismatic), as the robot
  * format documents. A term holding a symbol without a number is never dropped. C and τ are
@@ -30,6 +34,7 @@
 import { factorAt, type Monomial } from '../cas/monomial';
 import { Poly, type Terms } from '../cas/poly';
 import type { Coef } from '../cas/rational';
+import { Real } from '../cas/real';
 import { fillDerivedValues } from '../cas/variables';
 import { mulberry32 } from '../numeric/seeded-random';
 import { jointOffsets, parameterValues, setJointValues } from '../numeric/state-values';
@@ -154,23 +159,34 @@ export function significantForm(d: Derivation, eps: number): SignificantForm {
       for (const v of samples) largest = Math.max(largest, Math.abs(p.evaluate(v)));
     return largest;
   };
-  const filter = (p: Poly, scale: number): FilteredEntry => {
-    if (!numeric || p.isZero()) return { poly: p, dropped: 0, bound: 0 };
-    const threshold = eps * scale;
-    let dropped = 0;
+  // a measured coefficient is printed to the digits the filter leaves meaningful
+  const digits = Math.max(3, Math.ceil(-Math.log10(eps)) + 1);
+  const rounded = (c: Coef): Coef =>
+    c instanceof Real ? Real.of(Number(c.toNumber().toPrecision(digits))) : c;
+  const boundOf = (difference: Poly): number => {
     let bound = 0;
+    difference.terms.forEach((c, m) => (bound += termBound(m, c)));
+    return bound;
+  };
+  /** `shown`'s insignificant terms dropped, the others' measured coefficients rounded. */
+  const filter = (p: Poly, full: Poly = p): FilteredEntry => {
+    if (!numeric || p.isZero()) return { poly: p, dropped: 0, bound: boundOf(full.sub(p)) };
+    const threshold = eps * largestOf(p);
     const kept: Terms = new Map();
     p.terms.forEach((c, m) => {
-      const b = termBound(m, c);
-      if (b < threshold) {
-        dropped++;
-        bound += b;
-      } else kept.set(m, c);
+      if (termBound(m, c) >= threshold) {
+        const r = rounded(c);
+        if (!r.isZero()) kept.set(m, r);
+      }
     });
-    if (dropped === 0) return { poly: p, dropped: 0, bound: 0 };
-    return { poly: Poly.fromCanonicalTerms(kept), dropped, bound };
+    const shown = Poly.fromCanonicalTerms(kept);
+    return {
+      poly: shown,
+      dropped: Math.max(0, full.size - shown.size),
+      bound: boundOf(full.sub(shown)),
+    };
   };
-  const D = d.D.map((row) => row.map((p) => filter(p, largestOf(p))));
+  const D = d.D.map((row) => row.map((p) => filter(p)));
   // the Christoffel symbols of the printed D (so that the printed model is one: Ḋ − 2C
   // skew-symmetric), filtered again; their bound is that of what differs from the full c
   const shownD = D.map((row) => row.map((e) => e.poly));
@@ -181,11 +197,7 @@ export function significantForm(d: Derivation, eps: number): SignificantForm {
     const row = ci.map(() => new Array<FilteredEntry>(d.n));
     for (let j = 0; j < d.n; j++)
       for (let k = j; k < d.n; k++) {
-        const full = d.christoffel[i]![j]![k]!;
-        const shown = filter(ci[j]![k]!, largestOf(ci[j]![k]!)).poly;
-        let bound = 0;
-        full.sub(shown).terms.forEach((c, m) => (bound += termBound(m, c)));
-        const e = { poly: shown, dropped: Math.max(0, full.size - shown.size), bound };
+        const e = filter(ci[j]![k]!, d.christoffel[i]![j]![k]!);
         row[j]![k] = e;
         row[k]![j] = e;
       }
@@ -195,7 +207,7 @@ export function significantForm(d: Derivation, eps: number): SignificantForm {
     eps,
     D,
     christoffel,
-    G: d.G.map((p) => filter(p, largestOf(p))),
+    G: d.G.map((p) => filter(p)),
     ranges,
   };
 }
