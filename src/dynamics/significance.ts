@@ -59,11 +59,11 @@ export function autoSignificance(d: Derivation, terms: number): number | undefin
 export const SIGNIFICANCE_SAMPLES = 64;
 
 export interface FilteredEntry {
-  /** the entry without its insignificant terms */
+  /** the entry as printed: without its insignificant terms, coefficients rounded */
   readonly poly: Poly;
-  /** terms dropped */
+  /** how many terms fewer than the full entry it has */
   readonly dropped: number;
-  /** Σ of the dropped terms' bounds: |full − shown| ≤ bound over the ranges */
+  /** Σ of the bounds of the terms of full − printed: |full − printed| ≤ bound over the ranges */
   readonly bound: number;
 }
 
@@ -168,7 +168,10 @@ export function significantForm(d: Derivation, eps: number): SignificantForm {
     difference.terms.forEach((c, m) => (bound += termBound(m, c)));
     return bound;
   };
-  /** `shown`'s insignificant terms dropped, the others' measured coefficients rounded. */
+  /**
+   * `p` without its insignificant terms, the others' measured coefficients rounded; its
+   * bound against `full` (the entry of the full model: p itself for D and G).
+   */
   const filter = (p: Poly, full: Poly = p): FilteredEntry => {
     if (!numeric || p.isZero()) return { poly: p, dropped: 0, bound: boundOf(full.sub(p)) };
     const threshold = eps * largestOf(p);

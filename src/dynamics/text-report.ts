@@ -5,8 +5,9 @@ const g3 = (x: number) => Number(x.toPrecision(3)).toString();
 
 /** `   # 12 terms dropped, |error| <= 3.1e-6` after an entry that lost terms. */
 export function droppedNote(x: DroppedTerms | undefined): string {
-  if (!x || x.dropped === 0) return '';
-  return `   # ${x.dropped} term${x.dropped > 1 ? 's' : ''} dropped, |error| <= ${g3(x.bound)}`;
+  if (!x || (x.dropped === 0 && x.bound === 0)) return '';
+  const what = x.dropped === 0 ? 'rounded' : `${x.dropped} term${x.dropped > 1 ? 's' : ''} dropped`;
+  return `   # ${what}, |error| <= ${g3(x.bound)}`;
 }
 
 /** `   # |error| <= R*|qd|_1` after an entry of C printed from filtered Christoffel symbols. */
@@ -63,7 +64,7 @@ export function textReport(r: DerivationReport): string {
     for (let j = 0; j < r.n; j++) {
       for (let k = j; k < r.n; k++) {
         const c = r.christoffel[i]![j]![k]!.text;
-        if (c !== '0' || (sig?.christoffel[i]![j]![k]!.dropped ?? 0) > 0)
+        if (c !== '0' || (sig?.christoffel[i]![j]![k]!.bound ?? 0) > 0)
           lines.push(`c${i + 1}${j + 1}${k + 1} = ${c}${droppedNote(sig?.christoffel[i]![j]![k])}`);
       }
     }
