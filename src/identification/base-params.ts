@@ -205,16 +205,16 @@ function grouped(
     const p: Vec3 = [a, alpha.sin.mul(d).neg(), alpha.cos.mul(d)];
     bodies[j - 1] = addBody(bodies[j - 1]!, place(moved, R, p));
   }
-  // the numeric route: which standard parameters act on some torque at random states
-  let acts: boolean[] | undefined;
-  if (!reg) {
-    const S = stackedRegressor(
-      idm,
-      idm.params.map((_, k) => k),
-    );
-    const largest = Math.max(0, ...S.norms);
-    acts = Array.from(S.norms, (x) => x > 1e-10 * largest);
-  }
+  // the numeric route: which standard parameters act on some torque at random states (the
+  // same stacked regressor then finds the dependencies)
+  const all = reg
+    ? undefined
+    : stackedRegressor(
+        idm,
+        idm.params.map((_, k) => k),
+      );
+  const largest = all ? Math.max(0, ...all.norms) : 0;
+  const acts = all ? Array.from(all.norms, (x) => x > 1e-10 * largest) : undefined;
   const base: BaseParam[] = [];
   for (let j = 0; j < n; j++) {
     const b = bodies[j]!;
@@ -252,7 +252,7 @@ function grouped(
     notes: [],
   };
   // what the exact search leaves (ratios such as tan α, …): numerically, to full rank
-  return reduceNumerically(reg ? reduceDependent(result) : result);
+  return reg ? reduceNumerically(reduceDependent(result)) : reduceNumerically(result, all);
 }
 
 /** Y_b β for the base parameters as expressions of π: τ again, exactly (a check). */

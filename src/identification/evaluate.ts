@@ -7,6 +7,7 @@ import { fillDerivedValues, findVar, variableCount } from '../cas/variables';
 import { compilePolys } from '../numeric/compile';
 import { jointOffsets, setJointValues, type JointState } from '../numeric/state-values';
 import type { BaseParameters } from './base-params';
+import type { IdentificationModel } from './standard-params';
 import { numericRegressor } from './numeric-regressor';
 import { householderQR, matrix, normalizeColumns, rankOf, type Matrix } from './linear-algebra';
 import { mulberry32 } from '../numeric/seeded-random';
@@ -75,8 +76,8 @@ function numericEvaluator(b: BaseParameters): RegressorEvaluator {
 }
 
 /** A state drawn uniformly: q in ±π (±0.5 m prismatic), q̇ and q̈ in ±1. */
-export function randomState(r: () => number, b: BaseParameters): Required<JointState> {
-  const joints = b.idm.robot.model.links;
+export function randomState(r: () => number, idm: IdentificationModel): Required<JointState> {
+  const joints = idm.robot.model.links;
   const u = () => 2 * r() - 1;
   return {
     q: joints.map((j) => (j.type === 'R' ? Math.PI * u() : 0.5 * u())),
@@ -115,7 +116,7 @@ export function stackedColumns(
   const A = matrix(states * n, B);
   const row = new Float64Array(n * B);
   for (let s = 0; s < states; s++) {
-    ev.evaluate(randomState(rng, b), row);
+    ev.evaluate(randomState(rng, b.idm), row);
     A.data.set(row, s * n * B);
   }
   return { A, scale: normalizeColumns(A), values: ev.values };

@@ -19,6 +19,7 @@ import { Real } from '../cas/real';
 import { mulberry32 } from '../numeric/seeded-random';
 import { RobotConfigError } from '../robot/types';
 import type { BaseParam, BaseParameters } from './base-params';
+import { randomState } from './evaluate';
 import { numericRegressor } from './numeric-regressor';
 import type { IdentificationModel } from './standard-params';
 
@@ -32,17 +33,6 @@ export interface StackedRegressor {
   readonly cols: number;
   /** each column's norm before scaling (0: the column is zero) */
   readonly norms: Float64Array;
-}
-
-/** A random state: q in ±π (±0.5 m prismatic), q̇ and q̈ in ±1 (as evaluate.ts). */
-function drawState(idm: IdentificationModel, r: () => number) {
-  const u = () => 2 * r() - 1;
-  const links = idm.robot.model.links;
-  return {
-    q: links.map((l) => (l.type === 'R' ? Math.PI * u() : 0.5 * u())),
-    qd: links.map(u),
-    qdd: links.map(u),
-  };
 }
 
 /** The numeric regressor's `columns`, stacked over enough random states (3× the columns). */
@@ -60,7 +50,7 @@ export function stackedRegressor(
   const Y = new Float64Array(n * P);
   const r = mulberry32(seed);
   for (let s = 0; s < states; s++) {
-    const x = drawState(idm, r);
+    const x = randomState(r, idm);
     reg.evaluate(x.q, x.qd, x.qdd, Y);
     for (let i = 0; i < n; i++)
       for (let c = 0; c < C; c++) W[(s * n + i) * C + c] = Y[i * P + columns[c]!]!;
@@ -74,6 +64,15 @@ export function stackedRegressor(
     for (let i = 0; i < rows; i++) W[i * C + c] = W[i * C + c]! * f;
   }
   return { W, rows, cols: C, norms };
+}
+
+/** Columns `columns` of a stacked regressor (its columns are unit already: a copy). */
+export function restrictColumns(S: StackedRegressor, columns: readonly number[]): StackedRegressor {
+  const C = columns.length;
+  const W = new Float64Array(S.rows * C);
+  for (let i = 0; i < S.rows; i++)
+    for (let c = 0; c < C; c++) W[i * C + c] = S.W[i * S.cols + columns[c]!]!;
+  return { W, rows: S.rows, cols: C, norms: Float64Array.from(columns, (k) => S.norms[k]!) };
 }
 
 export interface ColumnSelection {
@@ -153,15 +152,16 @@ function coefficient(c: number): Coef {
   return Real.of(c);
 }
 
-/** The base candidates reduced to full column rank, numerically (module comment). */
-export function reduceNumerically(b: BaseParameters): BaseParameters {
+/**
+ * The base candidates reduced to full column rank, numerically (module comment). `all`:
+ * the standard parameters' regressor already stacked (every column), if the caller has it.
+ */
+export function reduceNumerically(b: BaseParameters, all?: StackedRegressor): BaseParameters {
   if (b.base.length === 0) return b;
+  const columns = b.base.map((x) => x.column);
   let S: StackedRegressor;
   try {
-    S = stackedRegressor(
-      b.idm,
-      b.base.map((x) => x.column),
-    );
+    S = all ? restrictColumns(all, columns) : stackedRegressor(b.idm, columns);
   } catch (e) {
     if (e instanceof RobotConfigError)
       return {
