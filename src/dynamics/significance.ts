@@ -39,6 +39,7 @@ import { fillDerivedValues } from '../cas/variables';
 import { mulberry32 } from '../numeric/seeded-random';
 import { jointOffsets, parameterValues, setJointValues } from '../numeric/state-values';
 import { christoffelSymbols, massMatrixDerivatives } from './christoffel';
+import { RobotConfigError } from '../robot/types';
 import type { Derivation } from './derive';
 
 /** The page's `auto` significance: a numeric robot this large is printed filtered. */
@@ -97,7 +98,8 @@ export function significantForm(d: Derivation, eps: number): SignificantForm {
   let values: Float64Array;
   try {
     values = parameterValues(d.robot.model);
-  } catch {
+  } catch (e) {
+    if (!(e instanceof RobotConfigError)) throw e;
     // symbols without numbers: nothing can be bounded, every term stays
     values = new Float64Array(0);
   }
@@ -189,7 +191,10 @@ export function significantForm(d: Derivation, eps: number): SignificantForm {
       bound: boundOf(full.sub(shown)),
     };
   };
-  const D = d.D.map((row) => row.map((p) => filter(p)));
+  // D is symmetric: each entry once, mirrored
+  const D = d.D.map((row) => new Array<FilteredEntry>(row.length));
+  for (let i = 0; i < d.n; i++)
+    for (let k = i; k < d.n; k++) D[i]![k] = D[k]![i] = filter(d.D[i]![k]!);
   // the Christoffel symbols of the printed D (so that the printed model is one: Ḋ − 2C
   // skew-symmetric), filtered again; their bound is that of what differs from the full c
   const shownD = D.map((row) => row.map((e) => e.poly));

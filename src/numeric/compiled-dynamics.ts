@@ -60,18 +60,10 @@ export interface ClosedFormSpec {
 /** A spec without its generated sources. */
 export type DynamicsLayout = Omit<ClosedFormSpec, 'source' | 'contraction' | 'kind'>;
 
-/** The compiled equations: a ForwardModel (forward, gravity, energy) plus `evaluate`. */
+/** The compiled equations: a ForwardModel (forward, gravity, evaluate, energy), generated or not. */
 export interface CompiledDynamics extends ForwardModel {
   readonly n: number;
   readonly generated: boolean;
-  /** Writes D (row-major n×n), C q̇ and G at (q, q̇) into the given arrays. */
-  evaluate(
-    q: ArrayLike<number>,
-    qd: ArrayLike<number>,
-    D: Float64Array,
-    Cqd: Float64Array,
-    G: Float64Array,
-  ): void;
 }
 
 /** Builds the functions from a spec (generated code; the interpreter needs the Polys). */

@@ -9,7 +9,7 @@
  * a zero tensor (a point mass). The derivation still runs on the others (people study such
  * cases); identification and simulation name them as why their results may be meaningless.
  */
-import type { RobotModel } from '../robot/types';
+import { RobotConfigError, type RobotModel } from '../robot/types';
 import { numericRobot, type Mat3n, type NumericRobot } from './numeric-robot';
 
 export interface PhysicalIssue {
@@ -93,8 +93,9 @@ export function physicalIssues(model: RobotModel): PhysicalIssue[] {
   let robot: NumericRobot;
   try {
     robot = numericRobot(model);
-  } catch {
-    return []; // symbols without values: nothing to check
+  } catch (e) {
+    if (e instanceof RobotConfigError) return []; // symbols without values: nothing to check
+    throw e;
   }
   return physicalIssuesOfNumeric(robot);
 }

@@ -227,21 +227,18 @@ class ImplicitFriction {
   private readonly Dv: Float64Array;
 
   constructor(private readonly n: number) {
-    this.D = new Float64Array(n * n);
-    this.J = new Float64Array(n * n);
-    this.L = new Float64Array(n * n);
-    [this.Cqd, this.G, this.r, this.g, this.delta, this.trial, this.Dv] = Array.from(
-      { length: 7 },
-      () => new Float64Array(n),
-    ) as [
-      Float64Array,
-      Float64Array,
-      Float64Array,
-      Float64Array,
-      Float64Array,
-      Float64Array,
-      Float64Array,
-    ];
+    const square = () => new Float64Array(n * n);
+    const vector = () => new Float64Array(n);
+    this.D = square();
+    this.J = square();
+    this.L = square();
+    this.Cqd = vector();
+    this.G = vector();
+    this.r = vector();
+    this.g = vector();
+    this.delta = vector();
+    this.trial = vector();
+    this.Dv = vector();
   }
 
   /**

@@ -202,11 +202,16 @@ export function importUrdf(text: string, options: ImportOptions = {}): ImportRes
 
 /** A loop of joints (every link has a parent): the links around it, for the message. */
 function loopOf(byChild: ReadonlyMap<string, UrdfJoint>, start: string): string[] {
+  // the walk up the parents, in order, and each link's place in it (a hostile file may be long)
   const seen: string[] = [];
-  for (let l = start; !seen.includes(l); l = byChild.get(l)!.parent) seen.push(l);
+  const at = new Map<string, number>();
+  for (let l = start; !at.has(l); l = byChild.get(l)!.parent) {
+    at.set(l, seen.length);
+    seen.push(l);
+  }
   const last = byChild.get(seen[seen.length - 1]!)!.parent;
   // parent(x_end) = last: last → x_end → … → last, parent before child
-  return [last, ...seen.slice(seen.indexOf(last)).reverse()];
+  return [last, ...seen.slice(at.get(last)).reverse()];
 }
 
 /** The chain of a URDF read (and snapped) into plain data. */
