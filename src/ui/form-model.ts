@@ -199,27 +199,33 @@ export function moveLink(doc: RobotDoc, i: number, delta: number): RobotDoc {
 
 /** The message for each invalid cell, by JSON path (`links[2].alpha`), from the real parser. */
 export function cellErrors(doc: RobotDoc): Map<string, string> {
-  const out = new Map<string, string>();
-  const r = parseRobot(documentOf(doc, doc.values));
-  if (!r.ok) for (const e of r.errors) if (!out.has(e.path)) out.set(e.path, e.message);
-  return out;
+  return cellMarks(doc).errors;
 }
 
 /**
- * Cells holding inertials that no body can have (numeric/physical-consistency.ts), by JSON
- * path: the mass cell, or the tensor's diagonal cells. The robot still derives.
+ * What the form marks, from one parse: `errors`, the message for each invalid cell by JSON
+ * path (`links[2].alpha`); `warnings`, the cells holding inertials that no body can have
+ * (numeric/physical-consistency.ts: the mass cell, or the tensor's diagonal cells), which
+ * still derive.
  */
-export function cellWarnings(doc: RobotDoc): Map<string, string> {
-  const out = new Map<string, string>();
+export function cellMarks(doc: RobotDoc): {
+  errors: Map<string, string>;
+  warnings: Map<string, string>;
+} {
+  const errors = new Map<string, string>();
+  const warnings = new Map<string, string>();
   const r = parseRobot(documentOf(doc, doc.values));
-  if (!r.ok) return out;
+  if (!r.ok) {
+    for (const e of r.errors) if (!errors.has(e.path)) errors.set(e.path, e.message);
+    return { errors, warnings };
+  }
   for (const w of physicalIssues(r.robot)) {
     const cells = w.path.endsWith('.inertia')
       ? ['xx', 'yy', 'zz'].map((k) => `${w.path}.${k}`)
       : [w.path];
-    for (const c of cells) out.set(c, w.message);
+    for (const c of cells) warnings.set(c, w.message);
   }
-  return out;
+  return { errors, warnings };
 }
 
 /** Every free symbol used by a cell that parses, sorted. */

@@ -14,7 +14,7 @@ import {
 import { copyText, download, el } from './dom';
 import { EquationsView } from './equations-view';
 import { DEFAULT_EXAMPLE, EXAMPLES } from './examples';
-import { cellErrors, cellWarnings, toJson, toRobotDoc, type RobotDoc } from './form-model';
+import { cellMarks, toJson, toRobotDoc, type RobotDoc } from './form-model';
 import { FormView } from './form-view';
 import { readLocation, writeLocation } from './url-state';
 import { parseRobot } from '../robot/parse';
@@ -193,8 +193,8 @@ function start(): void {
   const runDerive = () => {
     clearTimeout(timer);
     const doc = form.current;
-    const errors = cellErrors(doc);
-    form.showErrors(errors, cellWarnings(doc));
+    const { errors, warnings } = cellMarks(doc);
+    form.showErrors(errors, warnings);
     if (errors.size > 0) {
       status.textContent = `${errors.size} invalid field${errors.size > 1 ? 's' : ''}: fix ${errors.size > 1 ? 'them' : 'it'} to derive.`;
       code.onInvalid();
@@ -269,7 +269,8 @@ function start(): void {
 
   const form = new FormView($('form'), $('values'), initial, {
     onChange: (doc) => {
-      form.showErrors(cellErrors(doc), cellWarnings(doc));
+      const marks = cellMarks(doc);
+      form.showErrors(marks.errors, marks.warnings);
       writeLocation(toJson(doc));
       hooks.onDocChange(doc);
       clearTimeout(timer);
