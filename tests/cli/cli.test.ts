@@ -4,18 +4,11 @@ import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
-import { run } from '../../src/cli/main';
 import { relativeError } from '../helpers/compare';
 import { genericArm } from '../helpers/generic-robots';
 import { planarArm } from '../helpers/planar-arm';
+import { cli } from '../helpers/cli';
 import { VECTORS_DIR } from '../helpers/paths';
-
-function cli(...argv: string[]): { status: number; out: string; err: string } {
-  let out = '';
-  let err = '';
-  const status = run(argv, { out: (s) => (out += s), err: (s) => (err += s) });
-  return { status, out, err };
-}
 
 const dir = mkdtempSync(join(tmpdir(), 'dynagen-cli-'));
 function file(name: string, content: string): string {

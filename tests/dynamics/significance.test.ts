@@ -7,13 +7,13 @@
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
-import { run } from '../../src/cli/main';
 import { derive, type Derivation } from '../../src/dynamics/derive';
 import { buildReport } from '../../src/dynamics/report';
 import { jointRanges, significantForm } from '../../src/dynamics/significance';
 import { stateValues } from '../../src/numeric/state-values';
 import { parseRobotOrThrow } from '../../src/robot/parse';
 import { importUrdf } from '../../src/robot/urdf/urdf-import';
+import { cli } from '../helpers/cli';
 import { EXAMPLES_DIR, URDF_DIR } from '../helpers/paths';
 import { rng } from '../helpers/random';
 
@@ -105,22 +105,16 @@ describe('significance filtering', () => {
 
   it('the command line: --significance prints less, with the bound beside each entry; a bad value names the option', () => {
     const path = join(EXAMPLES_DIR, 'puma560.json');
-    const go = (args: string[]) => {
-      let out = '';
-      let err = '';
-      const status = run(args, { out: (x) => (out += x), err: (x) => (err += x) });
-      return { status, out, err };
-    };
-    const full = go(['derive', path]);
-    const shown = go(['derive', path, '--significance', '1e-2']);
+    const full = cli('derive', path);
+    const shown = cli('derive', path, '--significance', '1e-2');
     expect(shown.status).toBe(0);
     expect(shown.out.length).toBeLessThan(full.out.length);
     expect(shown.out).toContain('# significance 0.01:');
     expect(shown.out).toMatch(/terms? dropped, \|error\| <= /);
     expect(shown.out).toMatch(/# \|error\| <= .*\*\|qdd\|_1 \+ .*\*\|qd\|_1\^2/);
-    const json = JSON.parse(go(['derive', path, '--significance', '1e-2', '--format', 'json']).out);
+    const json = JSON.parse(cli('derive', path, '--significance', '1e-2', '--format', 'json').out);
     expect(json.significance.eps).toBe(0.01);
-    const bad = go(['derive', path, '--significance', '2']);
+    const bad = cli('derive', path, '--significance', '2');
     expect(bad.status).toBe(2);
     expect(bad.err).toContain('--significance must be a number between 0 and 1');
   });

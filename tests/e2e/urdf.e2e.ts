@@ -21,6 +21,23 @@ async function open(): Promise<Page> {
   return page;
 }
 
+/** A file dropped on the editor, as a user drags it there (dragover, then drop). */
+const dropFile = (page: Page, name: string, text: string) =>
+  page.evaluate(
+    ([n, t]) => {
+      const dt = new DataTransfer();
+      dt.items.add(new File([t!], n!, { type: 'text/xml' }));
+      const editor = document.querySelector('section.editor')!;
+      editor.dispatchEvent(
+        new DragEvent('dragover', { dataTransfer: dt, bubbles: true, cancelable: true }),
+      );
+      editor.dispatchEvent(
+        new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }),
+      );
+    },
+    [name, text],
+  );
+
 const derivedCount = (page: Page) =>
   page.evaluate(() => Number(document.body.dataset.derived ?? 0));
 
@@ -43,26 +60,11 @@ describe('URDF in the page', () => {
 
   it('a URDF dropped on the editor is imported; a bad one says why', async () => {
     const page = await open();
-    const drop = (name: string, text: string) =>
-      page.evaluate(
-        ([n, t]) => {
-          const dt = new DataTransfer();
-          dt.items.add(new File([t!], n!, { type: 'text/xml' }));
-          const editor = document.querySelector('section.editor')!;
-          editor.dispatchEvent(
-            new DragEvent('dragover', { dataTransfer: dt, bubbles: true, cancelable: true }),
-          );
-          editor.dispatchEvent(
-            new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }),
-          );
-        },
-        [name, text],
-      );
-    await drop('broken.urdf', '<robot name="x"><link name="a">');
+    await dropFile(page, 'broken.urdf', '<robot name="x"><link name="a">');
     await expect
       .poll(() => page.locator('#notice').textContent())
       .toMatch(/^broken\.urdf: not well-formed XML/);
-    await drop('panda.urdf', readFileSync(join(URDF, 'panda.urdf'), 'utf8'));
+    await dropFile(page, 'panda.urdf', readFileSync(join(URDF, 'panda.urdf'), 'utf8'));
     await expect
       .poll(() => page.locator('#notice').textContent())
       .toContain('panda.urdf has 3 chains');
@@ -79,7 +81,7 @@ describe('URDF in the page', () => {
     });
     expect(await page.locator('.entry[data-entry^="tau"]').count()).toBe(8);
     gen = await derivedCount(page);
-    await drop('ur5.urdf', readFileSync(join(URDF, 'ur5_robot.urdf'), 'utf8'));
+    await dropFile(page, 'ur5.urdf', readFileSync(join(URDF, 'ur5_robot.urdf'), 'utf8'));
     await page.waitForFunction((g) => Number(document.body.dataset.derived ?? 0) > g, gen, {
       timeout: 60_000,
     });
@@ -103,21 +105,9 @@ describe('URDF in the page', () => {
   });
   it('snap numbers: the SO-101-like arm as its author wrote it; unticked, long and tiny numbers read right in their cells', async () => {
     const page = await open();
-    const drop = (name: string, text: string) =>
-      page.evaluate(
-        ([n, t]) => {
-          const dt = new DataTransfer();
-          dt.items.add(new File([t!], n!, { type: 'text/xml' }));
-          const editor = document.querySelector('section.editor')!;
-          editor.dispatchEvent(
-            new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }),
-          );
-        },
-        [name, text],
-      );
     const so101 = readFileSync(join(URDF, 'so101-like.urdf'), 'utf8');
     let gen = await derivedCount(page);
-    await drop('so101-like.urdf', so101);
+    await dropFile(page, 'so101-like.urdf', so101);
     await page.waitForFunction((g) => Number(document.body.dataset.derived ?? 0) > g, gen, {
       timeout: 60_000,
     });
@@ -131,7 +121,7 @@ describe('URDF in the page', () => {
 
     await page.uncheck('#urdf-snap');
     gen = await derivedCount(page);
-    await drop('so101-like.urdf', so101);
+    await dropFile(page, 'so101-like.urdf', so101);
     await page.waitForFunction((g) => Number(document.body.dataset.derived ?? 0) > g, gen, {
       timeout: 60_000,
     });

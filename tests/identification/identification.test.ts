@@ -21,7 +21,6 @@ import { Poly } from '../../src/cas/poly';
 import { paramVar } from '../../src/cas/variables';
 import { baseParameters, baseTorques, baseValues } from '../../src/identification/base-params';
 import { regressorEvaluator } from '../../src/identification/evaluate';
-import { mulberry32 } from '../../src/numeric/seeded-random';
 import { excitationLog } from '../../src/identification/excitation';
 import { fitBaseParameters } from '../../src/identification/fit';
 import {
@@ -40,7 +39,7 @@ import { stateValues } from '../../src/numeric/state-values';
 import { parseRobotOrThrow } from '../../src/robot/parse';
 import type { RobotModel } from '../../src/robot/types';
 import { relativeError } from '../helpers/compare';
-import { rng } from '../helpers/random';
+import { rng, seededStates } from '../helpers/random';
 import { randomRobot } from '../helpers/random-robot';
 
 const EX = join(__dirname, '..', '..', 'examples');
@@ -72,16 +71,6 @@ const CASES: { id: string; robot: RobotModel; friction: boolean }[] = [
 
 /** twists or offsets that are not quarter turns: their sines are variables of the ring */
 const symbolicAngles = hasGenericAngles;
-
-const randomStates = (n: number, count: number, seed: number) => {
-  const r = mulberry32(seed);
-  const u = () => 2 * r() - 1;
-  return Array.from({ length: count }, () => ({
-    q: Array.from({ length: n }, () => 3 * u()),
-    qd: Array.from({ length: n }, u),
-    qdd: Array.from({ length: n }, u),
-  }));
-};
 
 describe('identification of a urdf-convention robot', () => {
   it('is refused with a message naming the way out', () => {
@@ -123,7 +112,7 @@ describe.each(CASES)('identification: $id', ({ robot, friction }) => {
     const nr = numericRobot(robot);
     const Yn = new Float64Array(n * reg.P);
     const Yb = new Float64Array(n * ev.B);
-    for (const s of randomStates(n, 3, 11)) {
+    for (const s of seededStates(n, 3, 11)) {
       reg.evaluate(s.q, s.qd, s.qdd, Yn);
       if (b.derivation) {
         const v = stateValues(b.derivation, s);
@@ -142,7 +131,7 @@ describe.each(CASES)('identification: $id', ({ robot, friction }) => {
   it('as many base parameters as the rank of the numeric Y over random states', () => {
     const reg = numericRegressor(idm);
     const P = reg.P;
-    const states = randomStates(n, Math.ceil((3 * P) / n) + 10, 23);
+    const states = seededStates(n, Math.ceil((3 * P) / n) + 10, 23);
     const W = matrix(states.length * n, P);
     const row = new Float64Array(n * P);
     states.forEach((s, k) => {

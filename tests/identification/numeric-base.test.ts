@@ -22,23 +22,12 @@ import { numericRegressor } from '../../src/identification/numeric-regressor';
 import { identificationModel, standardValues } from '../../src/identification/standard-params';
 import { newtonEulerDynamics } from '../../src/numeric/newton-euler';
 import { numericRobot } from '../../src/numeric/numeric-robot';
-import { mulberry32 } from '../../src/numeric/seeded-random';
 import { parseRobotOrThrow } from '../../src/robot/parse';
 import type { RobotModel } from '../../src/robot/types';
 import { importUrdf } from '../../src/robot/urdf/urdf-import';
 import { relativeError } from '../helpers/compare';
 import { URDF_DIR } from '../helpers/paths';
-import { rng } from '../helpers/random';
-
-const states = (n: number, count: number, seed: number) => {
-  const r = mulberry32(seed);
-  const u = () => 2 * r() - 1;
-  return Array.from({ length: count }, () => ({
-    q: Array.from({ length: n }, () => 3 * u()),
-    qd: Array.from({ length: n }, u),
-    qdd: Array.from({ length: n }, u),
-  }));
-};
+import { rng, seededStates } from '../helpers/random';
 
 /** The numerical rank of columns `cols` of Y over many random states (unit columns). */
 function rankOver(robot: RobotModel, friction: boolean, cols?: readonly number[]): number {
@@ -46,7 +35,7 @@ function rankOver(robot: RobotModel, friction: boolean, cols?: readonly number[]
   const reg = numericRegressor(idm);
   const { n, P } = reg;
   const C = cols ?? Array.from({ length: P }, (_, k) => k);
-  const ss = states(n, Math.ceil((4 * P) / n) + 20, 97);
+  const ss = seededStates(n, Math.ceil((4 * P) / n) + 20, 97);
   const W = matrix(ss.length * n, C.length);
   const Y = new Float64Array(n * P);
   ss.forEach((s, k) => {
@@ -76,7 +65,7 @@ function check(robot: RobotModel, friction = false) {
   const n = robot.links.length;
   const nr = numericRobot(robot);
   const out = new Float64Array(n * ev.B);
-  for (const s of states(n, 4, 5)) {
+  for (const s of seededStates(n, 4, 5)) {
     ev.evaluate(s, out);
     const tau = Array.from({ length: n }, (_, i) =>
       beta.reduce((acc, x, k) => acc + out[i * ev.B + k]! * x, 0),

@@ -4,7 +4,7 @@
  */
 import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
-import { run } from '../../src/cli/main';
+import { cli } from '../helpers/cli';
 import { identify } from '../../src/identification/report';
 import type { Mat3n } from '../../src/numeric/numeric-robot';
 import { physicalIssues, symmetricEigenvalues } from '../../src/numeric/physical-consistency';
@@ -109,9 +109,8 @@ describe('physical consistency of the inertials', () => {
     const dir = mkdtempSync(join(tmpdir(), 'dynagen-phys-'));
     const file = join(dir, 'bad.json');
     writeFileSync(file, JSON.stringify(doc));
-    let out = '';
-    let err = '';
-    expect(run(['derive', file], { out: (s) => (out += s), err: (s) => (err += s) })).toBe(0);
+    const { status, out, err } = cli('derive', file);
+    expect(status).toBe(0);
     expect(out).toContain('tau1');
     expect(err).toContain('dynagen: note: link 1: the principal moments');
     const { report } = identify(parseRobotOrThrow(doc));

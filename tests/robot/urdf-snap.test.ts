@@ -6,13 +6,13 @@
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
-import { run } from '../../src/cli/main';
 import { derive } from '../../src/dynamics/derive';
 import { newtonEulerDynamics } from '../../src/numeric/newton-euler';
 import { numericRobot } from '../../src/numeric/numeric-robot';
 import { parseRobotOrThrow } from '../../src/robot/parse';
 import { quarterTurnOf } from '../../src/robot/urdf/snap';
 import { importUrdf } from '../../src/robot/urdf/urdf-import';
+import { cli } from '../helpers/cli';
 import { relativeError } from '../helpers/compare';
 import { URDF_DIR } from '../helpers/paths';
 import { rng } from '../helpers/random';
@@ -130,17 +130,11 @@ describe('snapped URDF robots', () => {
 
   it('the command line: --no-snap keeps the numbers, the default lists the readings', () => {
     const path = join(URDF_DIR, 'so101-like.urdf');
-    const go = (args: string[]) => {
-      let out = '';
-      let err = '';
-      const status = run(args, { out: (s) => (out += s), err: (s) => (err += s) });
-      return { status, out, err };
-    };
-    const snapped = go(['import', path]);
+    const snapped = cli('import', path);
     expect(snapped.status).toBe(0);
     expect(snapped.err).toContain('numbers read as their author wrote them');
     expect(snapped.err).toContain('1.5708 → pi/2');
-    const raw = go(['import', path, '--no-snap']);
+    const raw = cli('import', path, '--no-snap');
     expect(raw.status).toBe(0);
     expect(raw.err).not.toContain('read as their author wrote them');
     expect(JSON.parse(raw.out).gravity).not.toEqual([0, 0, 9.81]);
