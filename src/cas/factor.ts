@@ -326,6 +326,10 @@ function factorPrimitive(q: Poly, depth: number): DExpr {
   }
   const grouped = groupByKinematics(q, depth);
   if (grouped) candidates.push(grouped);
+  else {
+    const nested = nestByVariable(q, depth);
+    if (nested) candidates.push(nested);
+  }
   // the expanded form wins ties (it came first)
   let best: DExpr | undefined;
   let bestLen = expandedCost(q);
@@ -399,6 +403,61 @@ function groupByKinematics(q: Poly, depth: number): DExpr | undefined {
       return mul(Rational.ONE, [factorRec(coef, depth + 1), monomialExpr(Rational.ONE, kin)]);
     }),
   );
+}
+
+const termCount = new Uint32Array(MAX_VARIABLES);
+
+/**
+ * Horner's rule over the joints' sines and cosines (greedy): with x the one in the most
+ * terms, q = x · (those terms / x) + (the others), each part nested again. For a numeric
+ * robot, whose terms all have distinct kinematic parts (so groupByKinematics collects
+ * nothing), it shares the long products of sines and cosines: the real xArm7's
+ * significance-filtered text went from 226 kB to 155 kB. Parameters are not nested (a
+ * symbolic coefficient reads best collected, as groupByKinematics leaves it).
+ */
+function nestByVariable(q: Poly, depth: number): DExpr | undefined {
+  const seen: number[] = [];
+  q.terms.forEach((_, m) => {
+    for (let k = 0; k < m.length; k++) {
+      const v = m.charCodeAt(k) >> 4;
+      if (!isKinematic(v)) continue;
+      if (termCount[v] === 0) seen.push(v);
+      termCount[v]!++;
+    }
+  });
+  seen.sort(compareVarsForDisplay);
+  // the most frequent (ties in display order)
+  let best = -1;
+  let bestCount = 1;
+  for (const v of seen) {
+    if (termCount[v]! > bestCount) {
+      best = v;
+      bestCount = termCount[v]!;
+    }
+  }
+  for (const v of seen) termCount[v] = 0;
+  return best < 0 ? undefined : nestBy(q, best, depth);
+}
+
+function nestBy(q: Poly, v: number, depth: number): DExpr {
+  // x^e with e the least exponent of x in the terms that have it (x·x·(…) reads as x^2·(…))
+  let e = Infinity;
+  q.terms.forEach((_, m) => {
+    const k = exponentOf(m, v);
+    if (k > 0) e = Math.min(e, k);
+  });
+  const x = monomialOf(v, e);
+  const inner: Terms = new Map();
+  const outer: Terms = new Map();
+  q.terms.forEach((c, m) => {
+    if (exponentOf(m, v) > 0) inner.set(quotient(m, x), c);
+    else outer.set(m, c);
+  });
+  const withX = mul(Rational.ONE, [
+    monomialExpr(Rational.ONE, x),
+    factorRec(Poly.fromCanonicalTerms(inner), depth),
+  ]);
+  return outer.size === 0 ? withX : add([withX, factorRec(Poly.fromCanonicalTerms(outer), depth)]);
 }
 
 const maxExponent = new Uint8Array(MAX_VARIABLES);

@@ -96,9 +96,15 @@ export class Real {
     return this.v;
   }
 
-  /** PRINTED_DIGITS significant digits, trailing zeros dropped: "0.18645124", "1.5e-7". */
+  /**
+   * PRINTED_DIGITS significant digits, trailing zeros dropped: "0.18645124", "0.00012",
+   * "9.54e-5" (below 10⁻⁴ the exponent form is the shorter: "0.0000954" hides its digits).
+   */
   toDisplayString(): string {
-    const text = this.v.toPrecision(PRINTED_DIGITS);
+    const small = this.v !== 0 && Math.abs(this.v) < 1e-4;
+    const text = small
+      ? this.v.toExponential(PRINTED_DIGITS - 1)
+      : this.v.toPrecision(PRINTED_DIGITS);
     const [mantissa, exponent] = text.split('e');
     const m = mantissa!.includes('.') ? mantissa!.replace(/0+$/, '').replace(/\.$/, '') : mantissa!;
     return exponent === undefined ? m : `${m}e${Number(exponent)}`;

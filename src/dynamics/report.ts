@@ -20,6 +20,7 @@ import {
 } from './present';
 import { tick, type RunControl } from './progress';
 import { significantForm, type FilteredEntry, type SignificantForm } from './significance';
+import { repeatedEntries } from './entry-references';
 
 export interface DerivationReport {
   readonly name: string;
@@ -74,6 +75,12 @@ export interface SignificanceReport {
   readonly D: readonly (readonly DroppedTerms[])[];
   readonly christoffel: readonly (readonly (readonly DroppedTerms[])[])[];
   readonly G: readonly DroppedTerms[];
+  /**
+   * christoffelSame[i][j][k]: the printed c_ijk is ± the earlier symbol with these indices
+   * (from 0; c_jji = −c_ijj for j < i in a serial chain), and `christoffel` holds the
+   * reference (`-c112`) instead of the polynomial again; null when it is printed in full.
+   */
+  readonly christoffelSame: readonly (readonly (readonly (ChristoffelReference | null)[])[])[];
   /** |ΔC_ij| ≤ rate · ‖q̇‖₁ (rate = max_k of the dropped bounds of c_ijk) */
   readonly C: readonly (readonly { readonly rate: number }[])[];
   /** |Δτ_i| ≤ gravity + accel · ‖q̈‖₁ + rate · ‖q̇‖₁² */
@@ -84,12 +91,55 @@ export interface SignificanceReport {
   }[];
 }
 
+export interface ChristoffelReference {
+  readonly i: number;
+  readonly j: number;
+  readonly k: number;
+  readonly negated: boolean;
+}
+
 export interface ReportOptions {
   /** drop from D, the Christoffel symbols and G the terms below this share of their entry */
   readonly significance?: number;
 }
 
-function significanceReport(s: SignificantForm): SignificanceReport {
+/**
+ * For each c_ijk (j ≤ k, mirrored), the earlier printed symbol it equals up to sign, in
+ * the order they are printed (i, then j, then k ≥ j).
+ */
+function christoffelReferences(
+  c: readonly (readonly (readonly Poly[])[])[],
+): (ChristoffelReference | null)[][][] {
+  const n = c.length;
+  const at: [number, number, number][] = [];
+  const polys: Poly[] = [];
+  for (let i = 0; i < n; i++)
+    for (let j = 0; j < n; j++)
+      for (let k = j; k < n; k++) {
+        at.push([i, j, k]);
+        polys.push(c[i]![j]![k]!);
+      }
+  const out = c.map((ci) => ci.map((cij) => cij.map((): ChristoffelReference | null => null)));
+  repeatedEntries(polys).forEach((r, x) => {
+    if (!r) return;
+    const [i, j, k] = at[x]!;
+    const [a, b, e] = at[r.of]!;
+    out[i]![j]![k] = out[i]![k]![j] = { i: a, j: b, k: e, negated: r.negated };
+  });
+  return out;
+}
+
+/** `-c112`: the reference printed in place of an entry that repeats another. */
+function referencePrinted(r: ChristoffelReference): Printed {
+  const ix = `${r.i + 1}${r.j + 1}${r.k + 1}`;
+  const sign = r.negated ? '-' : '';
+  return { text: `${sign}c${ix}`, latex: `${sign}c_{${ix}}` };
+}
+
+function significanceReport(
+  s: SignificantForm,
+  same: readonly (readonly (readonly (ChristoffelReference | null)[])[])[],
+): SignificanceReport {
   const note = (e: FilteredEntry): DroppedTerms => ({ dropped: e.dropped, bound: e.bound });
   const maxOf = (xs: readonly FilteredEntry[]) => Math.max(0, ...xs.map((e) => e.bound));
   return {
@@ -98,6 +148,7 @@ function significanceReport(s: SignificantForm): SignificanceReport {
     D: s.D.map((row) => row.map(note)),
     christoffel: s.christoffel.map((ci) => ci.map((cij) => cij.map(note))),
     G: s.G.map(note),
+    christoffelSame: same,
     C: s.christoffel.map((ci) => ci.map((cij) => ({ rate: maxOf(cij) }))),
     tau: s.G.map((g, i) => ({
       gravity: g.bound,
@@ -141,6 +192,8 @@ export function buildReport(
     pr(f.G[i]!);
   }
   tick(control, 'simplification', n, n);
+  // filtered: a symbol that repeats an earlier one (up to sign) is printed as its name
+  const same = sig ? christoffelReferences(f.christoffel) : undefined;
   // filtered: τ by the names of its entries (printed below it), as the paper's F_i
   const equations = Array.from({ length: n }, (_, i) =>
     sig ? namedEquation(d, i, f, style) : printEquation(d, i, style, f),
@@ -155,7 +208,14 @@ export function buildReport(
     terms: derivationSize(d),
     equations,
     D: f.D.map((row) => row.map(pr)),
-    christoffel: f.christoffel.map((ci) => ci.map((cij) => cij.map(pr))),
+    christoffel: f.christoffel.map((ci, i) =>
+      ci.map((cij, j) =>
+        cij.map((c, k) => {
+          const r = same?.[i]![j]![k];
+          return r ? referencePrinted(r) : pr(c);
+        }),
+      ),
+    ),
     C: f.D.map((row, i) => row.map((_, j) => printDisplay(coriolisEntryDisplay(f, i, j), style))),
     G: f.G.map(pr),
     ...(d.friction.some((x) => !x.isZero()) ? { friction: d.friction.map(pr) } : {}),
@@ -165,7 +225,7 @@ export function buildReport(
     ...(f.absolute
       ? { coordinates: { kind: 'absolute' as const, angles: absoluteAngles(d) } }
       : {}),
-    ...(sig ? { significance: significanceReport(sig) } : {}),
+    ...(sig ? { significance: significanceReport(sig, same!) } : {}),
     T0: d.T0.map((T) => [
       [...T.R[0], T.p[0]].map(pr),
       [...T.R[1], T.p[1]].map(pr),

@@ -12,7 +12,8 @@
  *   (a parameter, a constant angle's sine) its number: a true upper bound of |c_t m_t(q)|
  *   over the ranges;
  * - the entry's magnitude: max |E(q)| over SAMPLES states drawn uniformly in the ranges
- *   (and the zero pose), an estimate from below of its largest magnitude there;
+ *   (and the zero pose), refined by a compass search from the best of them, an estimate
+ *   from below of its largest magnitude there;
  * - the terms with b_t < ε · max|E| are dropped, and the entry's stated bound is Σ b_t of
  *   the dropped terms: |E(q) − E_shown(q)| ≤ that bound at every q in the ranges, whatever
  *   the estimate.
@@ -20,10 +21,14 @@
  *   ∂D'_ik/∂q_j − ∂D'_jk/∂q_i), filtered again the same way, so that the printed D, C, G
  *   are one mechanical model (Ḋ' − 2C' skew-symmetric); the bound stated for c_ijk is Σ b_t
  *   over the terms of c_ijk − c'_ijk (full minus printed), again true over the ranges.
- * - A kept measured coefficient is printed to max(3, ⌈−log₁₀ ε⌉ + 1) significant digits
- *   (4 for ε = 10⁻³): the digits past that say nothing the filter has not already given up.
- *   Every stated bound is Σ b_t over the terms of full − printed, so it covers the
- *   rounding as well as the dropped terms.
+ * - A kept measured coefficient c_t is rounded to the coarsest decimal step that moves its
+ *   term by at most half the threshold, |Δc_t| · b_t/|c_t| ≤ ε · max|E| / 2 (rounding a
+ *   term changes the entry less than dropping a term at the threshold would), or to
+ *   max(3, ⌈−log₁₀ ε⌉ + 1) significant digits (4 for ε = 10⁻³) when that step is coarser:
+ *   the digits past those say nothing the filter has not already given up. An entry's coefficients are then
+ *   printed to about one absolute precision, as tables of measured models are (G2 = … +
+ *   0.97*S6 + 11.08 … for a gravity term of 35 N·m). Every stated bound is Σ b_t over the
+ *   terms of full − printed, so it covers the rounding as well as the dropped terms.
  *
  * Ranges: the links' `limits`, else ±π (revolute) and [0, 1] m (prismatic), as the robot
  * format documents. A term holding a symbol without a number is never dropped. C and τ are
@@ -58,6 +63,8 @@ export function autoSignificance(d: Derivation, terms: number): number | undefin
 
 /** States sampled per robot to estimate each entry's largest magnitude. */
 export const SIGNIFICANCE_SAMPLES = 64;
+/** Rounds of the compass search that refines each entry's largest sample. */
+const REFINE_ROUNDS = 5;
 
 export interface FilteredEntry {
   /** the entry as printed: without its insignificant terms, coefficients rounded */
@@ -66,6 +73,8 @@ export interface FilteredEntry {
   readonly dropped: number;
   /** Σ of the bounds of the terms of full − printed: |full − printed| ≤ bound over the ranges */
   readonly bound: number;
+  /** ε × the entry's estimated largest magnitude: the terms kept have bounds at least this */
+  readonly threshold: number;
 }
 
 export interface SignificantForm {
@@ -88,23 +97,16 @@ export function jointRanges(d: Derivation): [number, number][] {
   );
 }
 
-export function significantForm(d: Derivation, eps: number): SignificantForm {
-  if (!(eps > 0 && eps < 1)) throw new SignificanceError('the significance must be in (0, 1)');
-  if (d.absolute)
-    throw new SignificanceError(
-      'the significance filter works in the joint angles q: use --coordinates joint',
-    );
-  const ranges = jointRanges(d);
-  let values: Float64Array;
-  try {
-    values = parameterValues(d.robot.model);
-  } catch (e) {
-    if (!(e instanceof RobotConfigError)) throw e;
-    // symbols without numbers: nothing can be bounded, every term stays
-    values = new Float64Array(0);
-  }
-  const numeric = values.length > 0;
-  if (numeric) fillDerivedValues(values);
+/**
+ * b_t of the header for a term c·m: |c| times the bound of each factor over the ranges
+ * (a joint's sin^a cos^b as one, a prismatic q its range's end, a parameter its number;
+ * Infinity for a symbol without one). `values` are the parameters' numbers.
+ */
+export function termBoundOf(
+  d: Derivation,
+  ranges: readonly (readonly [number, number])[],
+  values: Float64Array,
+): (m: Monomial, c: Coef) => number {
   // |x| bounds per variable: joint sines and cosines 1, prismatic q its range, others their number
   const mag = Float64Array.from(values, (x) => (Number.isFinite(x) ? Math.abs(x) : Infinity));
   d.joints.forEach((j, k) => {
@@ -124,7 +126,7 @@ export function significantForm(d: Derivation, eps: number): SignificantForm {
   });
   const a = new Int32Array(d.n);
   const b = new Int32Array(d.n);
-  const termBound = (m: Monomial, c: Coef): number => {
+  return (m: Monomial, c: Coef): number => {
     let bound = Math.abs(c.toNumber());
     a.fill(0);
     b.fill(0);
@@ -141,30 +143,85 @@ export function significantForm(d: Derivation, eps: number): SignificantForm {
     }
     return bound;
   };
+}
+
+export function significantForm(d: Derivation, eps: number): SignificantForm {
+  if (!(eps > 0 && eps < 1)) throw new SignificanceError('the significance must be in (0, 1)');
+  if (d.absolute)
+    throw new SignificanceError(
+      'the significance filter works in the joint angles q: use --coordinates joint',
+    );
+  const ranges = jointRanges(d);
+  let values: Float64Array;
+  try {
+    values = parameterValues(d.robot.model);
+  } catch (e) {
+    if (!(e instanceof RobotConfigError)) throw e;
+    // symbols without numbers: nothing can be bounded, every term stays
+    values = new Float64Array(0);
+  }
+  const numeric = values.length > 0;
+  if (numeric) fillDerivedValues(values);
+  const termBound = termBoundOf(d, ranges, values);
   // sampled states within the ranges, and the zero pose
+  const poses: number[][] = [];
   const samples: Float64Array[] = [];
+  const offsets = numeric ? jointOffsets(d.joints, values) : [];
+  const stateAt = (q: readonly number[]): Float64Array => {
+    const v = Float64Array.from(values);
+    setJointValues(v, d.joints, { q: [...q] }, offsets);
+    return v;
+  };
   if (numeric) {
     const r = mulberry32(20_20);
-    const offsets = jointOffsets(d.joints, values);
     for (let s = 0; s <= SIGNIFICANCE_SAMPLES; s++) {
       const q = ranges.map(([lo, hi]) =>
         s === 0 ? Math.min(hi, Math.max(lo, 0)) : lo + (hi - lo) * r(),
       );
-      const v = Float64Array.from(values);
-      setJointValues(v, d.joints, { q }, offsets);
-      samples.push(v);
+      poses.push(q);
+      samples.push(stateAt(q));
     }
   }
+  // max |E| over the samples, then a compass search from the best of them (each joint
+  // moved by ± a step within its range, the steps halved REFINE_ROUNDS times): still an
+  // estimate from below, closer to the largest magnitude the criterion names
   const largestOf = (p: Poly): number => {
+    if (!numeric || p.isZero()) return 0;
     let largest = 0;
-    if (numeric && !p.isZero())
-      for (const v of samples) largest = Math.max(largest, Math.abs(p.evaluate(v)));
+    let at = 0;
+    samples.forEach((v, s) => {
+      const x = Math.abs(p.evaluate(v));
+      if (x > largest) [largest, at] = [x, s];
+    });
+    const q = [...poses[at]!];
+    const step = ranges.map(([lo, hi]) => (hi - lo) / 8);
+    for (let round = 0; round < REFINE_ROUNDS; round++) {
+      for (let j = 0; j < q.length; j++)
+        for (const sign of [1, -1]) {
+          const [lo, hi] = ranges[j]!;
+          const was = q[j]!;
+          q[j] = Math.min(hi, Math.max(lo, was + sign * step[j]!));
+          const x = Math.abs(p.evaluate(stateAt(q)));
+          if (x > largest) largest = x;
+          else q[j] = was;
+        }
+      for (let j = 0; j < step.length; j++) step[j]! /= 2;
+    }
     return largest;
   };
-  // a measured coefficient is printed to the digits the filter leaves meaningful
+  // a measured coefficient is printed to the digits the filter leaves meaningful: at most
+  // `digits` significant ones, and none below what moves its term by half the threshold
   const digits = Math.max(3, Math.ceil(-Math.log10(eps)) + 1);
-  const rounded = (c: Coef): Coef =>
-    c instanceof Real ? Real.of(Number(c.toNumber().toPrecision(digits))) : c;
+  const rounded = (c: Coef, bound: number, threshold: number): Coef => {
+    if (!(c instanceof Real)) return c;
+    const v = c.toNumber();
+    // |Δc| ≤ 10^p / 2 ≤ (threshold / 2) / (bound / |c|): the term moves by ≤ threshold / 2
+    const allowed = threshold > 0 ? (threshold / 2) * (Math.abs(v) / bound) : 0;
+    const p = allowed > 0 ? Math.floor(Math.log10(2 * allowed)) : -Infinity;
+    const significant = Math.floor(Math.log10(Math.abs(v))) - p + 1;
+    const keep = Math.min(digits, Math.max(1, Number.isFinite(significant) ? significant : digits));
+    return Real.of(Number(v.toPrecision(keep)));
+  };
   const boundOf = (difference: Poly): number => {
     let bound = 0;
     difference.terms.forEach((c, m) => (bound += termBound(m, c)));
@@ -175,12 +232,14 @@ export function significantForm(d: Derivation, eps: number): SignificantForm {
    * bound against `full` (the entry of the full model: p itself for D and G).
    */
   const filter = (p: Poly, full: Poly = p): FilteredEntry => {
-    if (!numeric || p.isZero()) return { poly: p, dropped: 0, bound: boundOf(full.sub(p)) };
+    if (!numeric || p.isZero())
+      return { poly: p, dropped: 0, bound: boundOf(full.sub(p)), threshold: 0 };
     const threshold = eps * largestOf(p);
     const kept: Terms = new Map();
     p.terms.forEach((c, m) => {
-      if (termBound(m, c) >= threshold) {
-        const r = rounded(c);
+      const bound = termBound(m, c);
+      if (bound >= threshold) {
+        const r = rounded(c, bound, threshold);
         if (!r.isZero()) kept.set(m, r);
       }
     });
@@ -189,6 +248,7 @@ export function significantForm(d: Derivation, eps: number): SignificantForm {
       poly: shown,
       dropped: Math.max(0, full.size - shown.size),
       bound: boundOf(full.sub(shown)),
+      threshold,
     };
   };
   // D is symmetric: each entry once, mirrored

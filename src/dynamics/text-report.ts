@@ -43,7 +43,7 @@ export function textReport(r: DerivationReport): string {
   );
   if (sig)
     lines.push(
-      `# significance ${sig.eps}: the terms of D, c and G below ${sig.eps} of their entry's largest magnitude over the joint ranges are dropped, the c_ijk are those of the printed D (filtered again), tau is written by the names of its entries; "|error| <=" bounds the difference from the full model over the ranges; eval, simulate and codegen use the full model`,
+      `# significance ${sig.eps}: the terms of D, c and G below ${sig.eps} of their entry's largest magnitude over the joint ranges are dropped, the c_ijk are those of the printed D (filtered again; one equal to +-an earlier one is written by its name), tau is written by the names of its entries; "|error| <=" bounds the difference from the full model over the ranges; eval, simulate and codegen use the full model`,
     );
   if (abs) {
     lines.push('', '## Absolute angles (phid, phidd their rates; S123 = sin(q1 + q2 + q3))');
@@ -64,8 +64,12 @@ export function textReport(r: DerivationReport): string {
     for (let j = 0; j < r.n; j++) {
       for (let k = j; k < r.n; k++) {
         const c = r.christoffel[i]![j]![k]!.text;
+        // a reference (c211 = -c112) has the note of the entry it names
+        const note = sig?.christoffelSame[i]![j]![k]
+          ? ''
+          : droppedNote(sig?.christoffel[i]![j]![k]);
         if (c !== '0' || (sig?.christoffel[i]![j]![k]!.bound ?? 0) > 0)
-          lines.push(`c${i + 1}${j + 1}${k + 1} = ${c}${droppedNote(sig?.christoffel[i]![j]![k])}`);
+          lines.push(`c${i + 1}${j + 1}${k + 1} = ${c}${note}`);
       }
     }
   }

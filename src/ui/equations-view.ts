@@ -186,7 +186,10 @@ export class EquationsView {
                 `c${sub(i, j, k)}`,
                 c,
                 false,
-                droppedNote(r.significance?.christoffel[i]![j]![k]),
+                // a reference (c211 = -c112) has the note of the entry it names
+                r.significance?.christoffelSame[i]![j]![k]
+                  ? ''
+                  : droppedNote(r.significance?.christoffel[i]![j]![k]),
               ),
             );
         }

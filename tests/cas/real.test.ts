@@ -46,6 +46,11 @@ describe('Real coefficients', () => {
     expect(x.toDisplayString()).toBe('0.18645124');
     expect(Number(x.toString())).toBe(0.4318 * 0.4318);
     expect((Real.of(1.5e-7) as Real).toDisplayString()).toBe('1.5e-7');
+    // below 1e-4 the exponent form (shorter, its digits in view); from 1e-4 on plain
+    expect((Real.of(0.0000954) as Real).toDisplayString()).toBe('9.54e-5');
+    expect((Real.of(-0.00004209) as Real).toDisplayString()).toBe('-4.209e-5');
+    expect((Real.of(0.0001) as Real).toDisplayString()).toBe('0.0001');
+    expect((Real.of(0.000421) as Real).toDisplayString()).toBe('0.000421');
   });
 });
 

@@ -13,7 +13,7 @@ import {
   factorForDisplay,
   factorUnscaled,
 } from '../../src/cas/factor';
-import { toText } from '../../src/cas/display';
+import { expanded, toText } from '../../src/cas/display';
 import { Rational } from '../../src/cas/rational';
 import { evaluateText } from '../../src/cas/nerdamer-adapter';
 import { expandAngleSums } from '../../src/cas/angle-sums';
@@ -23,6 +23,8 @@ import { derive, type Derivation } from '../../src/dynamics/derive';
 import { buildReport } from '../../src/dynamics/report';
 import { stateValues } from '../../src/numeric/state-values';
 import { parseRobotOrThrow } from '../../src/robot/parse';
+import { importUrdf } from '../../src/robot/urdf/urdf-import';
+import { URDF_DIR } from '../helpers/paths';
 import { rng } from '../helpers/random';
 import { randomRobot, randomState } from '../helpers/random-robot';
 
@@ -129,6 +131,19 @@ describe('factored display forms', () => {
         expect(back.equals(p)).toBe(true);
       }
     });
+
+  it('a measured robot (floating point, URDF): nested by its sines and cosines, re-expands to its terms', () => {
+    const doc = importUrdf(readFileSync(join(URDF_DIR, 'so101-like.urdf'), 'utf8')).doc;
+    const d = derive(parseRobotOrThrow(doc));
+    let nested = 0;
+    for (const p of [...d.D.flat(), ...d.G, ...d.christoffel[1]!.flat()]) {
+      const shown = factorForDisplay(p);
+      // the cos² mirror writes some C^2 as 1 - S^2: reduced again, the same terms
+      expect(Poly.fromTerms(expandDisplay(shown).terms).equals(p)).toBe(true);
+      if (toText(shown).length < toText(expanded(p)).length) nested++;
+    }
+    expect(nested).toBeGreaterThan(10);
+  });
 
   it('print k·p as k times the print of p (the rewrites commute with scaling)', () => {
     // factorForDisplay factors p / content(p) once for all its multiples; the search run

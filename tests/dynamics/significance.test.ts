@@ -9,7 +9,15 @@ import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
 import { derive, type Derivation } from '../../src/dynamics/derive';
 import { buildReport } from '../../src/dynamics/report';
-import { jointRanges, significantForm } from '../../src/dynamics/significance';
+import {
+  jointRanges,
+  significantForm,
+  termBoundOf,
+  type FilteredEntry,
+} from '../../src/dynamics/significance';
+import type { Poly } from '../../src/cas/poly';
+import { fillDerivedValues } from '../../src/cas/variables';
+import { parameterValues } from '../../src/numeric/state-values';
 import { stateValues } from '../../src/numeric/state-values';
 import { parseRobotOrThrow } from '../../src/robot/parse';
 import { importUrdf } from '../../src/robot/urdf/urdf-import';
@@ -33,6 +41,13 @@ const robots: [string, ReturnType<typeof parseRobotOrThrow>][] = [
       ],
   ),
 ];
+
+/** The parameters' numbers with the derived ones (constant sines) filled in. */
+function parameterValuesFilled(d: Derivation): Float64Array {
+  const v = parameterValues(d.robot.model);
+  fillDerivedValues(v);
+  return v;
+}
 
 function checkBounds(d: Derivation, eps: number, seed: number) {
   const s = significantForm(d, eps);
@@ -94,6 +109,35 @@ describe('significance filtering', () => {
     const shown = buildReport(d, undefined, { significance: 1e-3 });
     expect(shown.significance?.eps).toBe(1e-3);
     expect(JSON.stringify(shown.D).length).toBeLessThan(JSON.stringify(full.D).length);
+  });
+
+  it('rounds a kept coefficient by at most half the threshold of its term, or to 4 digits', () => {
+    const robot = robots.find(([n]) => n === 'xarm7-like.urdf')![1];
+    const d = derive(robot);
+    const s = significantForm(d, 1e-3);
+    const bound = termBoundOf(d, s.ranges, parameterValuesFilled(d));
+    let coarse = 0;
+    let terms = 0;
+    const check = (full: Poly, e: FilteredEntry) => {
+      e.poly.terms.forEach((c, m) => {
+        const was = full.terms.get(m);
+        expect(was).toBeDefined();
+        const v = was!.toNumber();
+        const dc = Math.abs(c.toNumber() - v);
+        const moved = dc * (bound(m, was!) / Math.abs(v));
+        const fourDigits = 0.5 * 10 ** (Math.floor(Math.log10(Math.abs(v))) - 3);
+        expect(moved <= (e.threshold / 2) * (1 + 1e-9) || dc <= fourDigits * (1 + 1e-9)).toBe(true);
+        // coarser than 4 digits where the threshold allows it
+        if (dc > fourDigits * (1 + 1e-9)) coarse++;
+        terms++;
+      });
+    };
+    for (let i = 0; i < d.n; i++) {
+      check(d.G[i]!, s.G[i]!);
+      for (let k = 0; k < d.n; k++) check(d.D[i]![k]!, s.D[i]![k]!);
+    }
+    expect(terms).toBeGreaterThan(100);
+    expect(coarse).toBeGreaterThan(terms / 10);
   });
 
   it('a symbolic robot without numbers keeps every term (nothing to bound)', () => {
