@@ -92,6 +92,7 @@ export function runIdentify(argv: readonly string[], io: Io): void {
           {
             samples: fit.samples,
             condition: fit.condition,
+            notes: fit.notes,
             rms: fit.rms,
             base: report.base.map((x, k) => ({
               name: x.name,
@@ -131,6 +132,7 @@ function fitText(
     `# ${r.name || 'robot'}: ${r.base.length} base parameters fitted to ${fit.samples} samples (weighted least squares)`,
     `# condition number of the weighted regressor: ${g(fit.condition)}`,
     `# residual RMS per joint: ${fit.rms.map(g).join(', ')}`,
+    ...fit.notes.map((x) => `# note: ${x}`),
     '',
     `${'name'.padEnd(w)}  ${'value'.padStart(14)}  ${'sd'.padStart(12)}  ${'sd %'.padStart(9)}${own ? `  ${'robot file'.padStart(14)}` : ''}`,
     ...fit.params.map(

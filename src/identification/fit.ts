@@ -3,14 +3,14 @@
  * method does (Gautier & Khalil 1990; Gautier 1997): stack W β = y over the samples, solve
  * by ordinary least squares, weight each joint's equations by 1/σ_j (σ_j the standard
  * deviation of that joint's residual), solve again. W comes from the numeric Newton-Euler
- * regressor (numeric-regressor.ts) and is solved through its normal equations by Cholesky
- * (fine for the condition numbers of exciting trajectories, 10–10⁴: the error grows as
- * cond²·ε). Reported: β, the standard deviations σ_β = sqrt(diag(σ² (WᵀW)⁻¹)) of the
- * weighted problem (σ² = |ρ|²/(rows − B)) and their relative values 100 σ_β/|β| %, the
- * condition number of the weighted W, and the residual RMS of each joint.
+ * regressor (numeric-regressor.ts) and is solved by Householder QR of the weighted W (the
+ * error grows as cond·ε, not as the normal equations' cond²·ε). Reported: β, the
+ * standard deviations σ_β = sqrt(diag(σ² (WᵀW)⁻¹)) of the weighted problem (σ² =
+ * |ρ|²/(rows − B)) and their relative values 100 σ_β/|β| %, the condition number of the
+ * weighted W (with a note above 10⁵), and the residual RMS of each joint.
  */
 import type { BaseParameters } from './base-params';
-import { cholesky, choleskySolveVec, symmetricCondition } from './linear-algebra';
+import { backSubstitute, householderQR, matrix, symmetricCondition } from './linear-algebra';
 import { numericRegressor } from './numeric-regressor';
 
 export interface Sample {
@@ -36,9 +36,16 @@ export interface FitResult {
   readonly condition: number;
   /** RMS of τ_measured − Y_b β per joint */
   readonly rms: readonly number[];
+  /** what the numbers may mean: an ill-conditioned log (empty when there is nothing to say) */
+  readonly notes: readonly string[];
   /** predicted τ per sample (for plots) */
   readonly predicted: readonly (readonly number[])[];
 }
+
+/** |R_kk| at most this share of the largest: the log leaves base parameter k undetermined. */
+const RANK_TOL = 1e-12;
+/** Above this condition number of W_ω the fit says its estimates may be poor. */
+const ILL_CONDITIONED = 1e5;
 
 export class FitError extends Error {
   override readonly name = 'FitError';
@@ -66,52 +73,28 @@ export function fitBaseParameters(b: BaseParameters, samples: readonly Sample[])
       y[k * n + i] = s.tau[i]!;
     }
   });
-  // per joint: A_i = Σ_k w_kiᵀ w_ki, c_i = Σ_k w_kiᵀ τ_ki (normal equations; the weighted
-  // problem is then Σ_i A_i / σ_i², its condition the square of W's)
-  const A = Array.from({ length: n }, () => new Float64Array(B * B));
-  const c = Array.from({ length: n }, () => new Float64Array(B));
-  for (let r = 0; r < N * n; r++) {
-    const i = r % n;
-    const Ai = A[i]!;
-    const ci = c[i]!;
-    const o = r * B;
-    for (let a = 0; a < B; a++) {
-      const x = W[o + a]!;
-      if (x === 0) continue;
-      ci[a] = ci[a]! + x * y[r]!;
-      for (let bb = a; bb < B; bb++) Ai[a * B + bb] = Ai[a * B + bb]! + x * W[o + bb]!;
-    }
-  }
+  // W_ω β = y_ω with each row scaled by its joint's weight, solved by Householder QR of
+  // W_ω itself (not its normal equations, whose condition is the square of W_ω's: a base
+  // parameter excited 10⁻⁶ as much as the others, as a nearly exact dependency of the
+  // geometry leaves it, is still solved, with the large standard deviation it has)
   const solve = (weights: readonly number[]) => {
-    const G = new Float64Array(B * B);
-    const rhs = new Float64Array(B);
-    for (let i = 0; i < n; i++) {
-      const w2 = weights[i]! ** 2;
-      for (let a = 0; a < B; a++) {
-        rhs[a] = rhs[a]! + w2 * c[i]![a]!;
-        for (let bb = a; bb < B; bb++) G[a * B + bb] = G[a * B + bb]! + w2 * A[i]![a * B + bb]!;
-      }
-    }
-    for (let a = 0; a < B; a++) for (let bb = 0; bb < a; bb++) G[a * B + bb] = G[bb * B + a]!;
-    const L = cholesky(G, B);
-    if (!L)
-      throw new FitError(
-        'the log does not excite every base parameter (the stacked regressor is rank deficient): use a richer trajectory',
-      );
-    // one step of iterative refinement (Golub & Van Loan §3.5.3): β += G⁻¹ Wᵀ Ω² (y − W β),
-    // which takes the normal equations' error from cond²·ε to about cond·ε
-    const beta = choleskySolveVec(L, B, rhs);
-    const g = new Float64Array(B);
+    const A = matrix(N * n, B);
+    const rhs = new Float64Array(N * n);
     for (let r = 0; r < N * n; r++) {
+      const w = weights[r % n]!;
       const o = r * B;
-      let s = y[r]!;
-      for (let a = 0; a < B; a++) s -= W[o + a]! * beta[a]!;
-      const w2s = weights[r % n]! ** 2 * s;
-      for (let a = 0; a < B; a++) g[a] = g[a]! + W[o + a]! * w2s;
+      for (let a = 0; a < B; a++) A.data[o + a] = w * W[o + a]!;
+      rhs[r] = w * y[r]!;
     }
-    const delta = choleskySolveVec(L, B, g);
-    for (let a = 0; a < B; a++) beta[a] = beta[a]! + delta[a]!;
-    return { G, L, beta };
+    const { R, qtb } = householderQR(A, false, rhs);
+    let largest = 0;
+    for (let k = 0; k < B; k++) largest = Math.max(largest, Math.abs(R[k * B + k]!));
+    for (let k = 0; k < B; k++)
+      if (!(Math.abs(R[k * B + k]!) > RANK_TOL * largest))
+        throw new FitError(
+          `the log does not excite base parameter ${b.base[k]!.name} apart from the ones before it (the stacked regressor is rank deficient): use a richer trajectory`,
+        );
+    return { R, beta: backSubstitute(R, B, qtb!) };
   };
   const residuals = (beta: Float64Array) => {
     const res = new Float64Array(N * n);
@@ -134,15 +117,23 @@ export function fitBaseParameters(b: BaseParameters, samples: readonly Sample[])
   const sigma = perJoint(residuals(first.beta));
   const scale = Math.max(...Array.from(y, Math.abs), 1e-300);
   const weights = sigma.map((s) => 1 / Math.max(s, 1e-12 * scale));
-  const { G, L, beta } = solve(weights);
+  const { R, beta } = solve(weights);
   const res = residuals(beta);
   let rho = 0;
   for (let r = 0; r < N * n; r++) rho += (res[r]! * weights[r % n]!) ** 2;
   const s2 = N * n > B ? rho / (N * n - B) : 0;
-  const params = b.base.map((p, k) => {
+  // (W_ωᵀ W_ω)⁻¹ = R⁻¹ R⁻ᵀ: its diagonal is the squared row norms of R⁻¹
+  const Rinv = new Float64Array(B * B);
+  for (let j = 0; j < B; j++) {
     const e = new Float64Array(B);
-    e[k] = 1;
-    const sd = Math.sqrt(Math.max(0, s2 * choleskySolveVec(L, B, e)[k]!));
+    e[j] = 1;
+    const col = backSubstitute(R, B, e);
+    for (let k = 0; k < B; k++) Rinv[k * B + j] = col[k]!;
+  }
+  const params = b.base.map((p, k) => {
+    let d = 0;
+    for (let j = k; j < B; j++) d += Rinv[k * B + j]! ** 2;
+    const sd = Math.sqrt(Math.max(0, s2 * d));
     const value = beta[k]!;
     return {
       name: p.name,
@@ -151,13 +142,28 @@ export function fitBaseParameters(b: BaseParameters, samples: readonly Sample[])
       relativeSd: value === 0 ? Infinity : (100 * sd) / Math.abs(value),
     };
   });
+  // cond(W_ω) = sqrt(cond(RᵀR))
+  const G = new Float64Array(B * B);
+  for (let a = 0; a < B; a++)
+    for (let c = a; c < B; c++) {
+      let x = 0;
+      for (let k = 0; k <= a; k++) x += R[k * B + a]! * R[k * B + c]!;
+      G[a * B + c] = G[c * B + a] = x;
+    }
+  const condition = Math.sqrt(symmetricCondition(G, B));
   const predicted = samples.map((_, k) =>
     Array.from({ length: n }, (__, i) => y[k * n + i]! - res[k * n + i]!),
   );
   return {
     samples: N,
     params,
-    condition: Math.sqrt(symmetricCondition(G, B)),
+    condition,
+    notes:
+      condition > ILL_CONDITIONED
+        ? [
+            `the weighted regressor's condition number is ${condition.toPrecision(3)} (above ${ILL_CONDITIONED.toExponential(0)}): some base parameters are hardly excited, and their estimates carry the large standard deviations shown; a richer trajectory helps, or, when the robot's geometry makes a dependency nearly exact (a URDF's 1.5708 for pi/2 read with --no-snap), the snapped import`,
+          ]
+        : [],
     rms: perJoint(res),
     predicted,
   };

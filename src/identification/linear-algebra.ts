@@ -139,43 +139,6 @@ function diagNorm(A: Float64Array, n: number): number {
   return s;
 }
 
-/** The Cholesky factor L (row-major, lower) of a symmetric positive-definite A, or undefined. */
-export function cholesky(A: Float64Array, n: number): Float64Array | undefined {
-  const L = new Float64Array(n * n);
-  let maxDiag = 0;
-  for (let k = 0; k < n; k++) maxDiag = Math.max(maxDiag, A[k * n + k]!);
-  for (let j = 0; j < n; j++) {
-    let d = A[j * n + j]!;
-    for (let k = 0; k < j; k++) d -= L[j * n + k]! ** 2;
-    if (!(d > 1e-13 * maxDiag)) return undefined;
-    const ljj = Math.sqrt(d);
-    L[j * n + j] = ljj;
-    for (let i = j + 1; i < n; i++) {
-      let s = A[i * n + j]!;
-      for (let k = 0; k < j; k++) s -= L[i * n + k]! * L[j * n + k]!;
-      L[i * n + j] = s / ljj;
-    }
-  }
-  return L;
-}
-
-/** x with L Lᵀ x = b. */
-export function choleskySolveVec(L: Float64Array, n: number, b: ArrayLike<number>): Float64Array {
-  const y = new Float64Array(n);
-  for (let i = 0; i < n; i++) {
-    let s = b[i]!;
-    for (let k = 0; k < i; k++) s -= L[i * n + k]! * y[k]!;
-    y[i] = s / L[i * n + i]!;
-  }
-  const x = new Float64Array(n);
-  for (let i = n - 1; i >= 0; i--) {
-    let s = y[i]!;
-    for (let k = i + 1; k < n; k++) s -= L[k * n + i]! * x[k]!;
-    x[i] = s / L[i * n + i]!;
-  }
-  return x;
-}
-
 /** λ_max/λ_min of a symmetric positive-definite matrix (cyclic Jacobi). */
 export function symmetricCondition(S: Float64Array, n: number): number {
   const A = S.slice();

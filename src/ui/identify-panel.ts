@@ -202,8 +202,11 @@ export class IdentifyPanel {
       class: 'muted',
       text: `${f.samples} samples, weighted least squares; condition number ${g(f.condition)}; residual RMS per joint ${f.rms.map(g).join(', ')}.`,
     });
+    const notes = f.notes.map((text) =>
+      el('p', { class: 'form-warnings fit-note', role: 'status', text }),
+    );
     const canvas = el('canvas', { class: 'identify-plot', id: 'identify-plot' });
-    this.fit.replaceChildren(summary, canvas, table);
+    this.fit.replaceChildren(summary, ...notes, canvas, table);
     drawFit(canvas, f.measured, f.predicted);
     this.details.dataset.fitted = String(f.params.length);
   }

@@ -192,6 +192,7 @@ function identifyResponse(req: Extract<WorkerRequest, { type: 'identify' }>): Wo
     fit = {
       samples: f.samples,
       condition: f.condition,
+      notes: f.notes,
       rms: f.rms,
       params: f.params,
       measured: thin(samples).map((s) => s.tau),

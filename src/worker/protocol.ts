@@ -127,6 +127,8 @@ export type WorkerResponse =
       readonly fit?: {
         readonly samples: number;
         readonly condition: number;
+        /** what the numbers may mean (an ill-conditioned log) */
+        readonly notes: readonly string[];
         readonly rms: readonly number[];
         readonly params: readonly FittedParam[];
         readonly measured: readonly (readonly number[])[];

@@ -159,5 +159,33 @@ describe('numeric base parameters: always a basis', () => {
     fit.params.forEach((p, k) =>
       expect(Math.abs(p.value - beta[k]!), p.name).toBeLessThan(5 * p.sd + 1e-9),
     );
+    expect(fit.notes).toEqual([]);
+  });
+
+  it('the raw xArm7-like arm (--no-snap): a nearly exact dependency is fitted, with its large sd and a note', () => {
+    // 1.5708 for π/2 leaves Ia2 and ZZ2R apart by 3.7e-6: the normal equations (the
+    // condition squared) could not be solved; the QR of the weighted regressor can
+    const robot = parseRobotOrThrow(
+      importUrdf(readFileSync(join(URDF_DIR, 'xarm7-like.urdf'), 'utf8'), { snap: false }).doc,
+    );
+    const idm = identificationModel(robot);
+    const b = baseParameters(idm);
+    const beta = baseValues(b, standardValues(idm)!);
+    const noisy = fitBaseParameters(
+      b,
+      excitationLog(numericRobot(robot), { samples: 2000, dt: 0.01, noise: 0.01, seed: 4 }),
+    );
+    expect(noisy.condition).toBeGreaterThan(1e5);
+    expect(noisy.notes.join(' ')).toMatch(/condition number is .* hardly excited/);
+    noisy.params.forEach((p, k) =>
+      expect(Math.abs(p.value - beta[k]!), p.name).toBeLessThan(5 * p.sd + 1e-9),
+    );
+    // without noise the fit reproduces the log's torques
+    const log = excitationLog(numericRobot(robot), { samples: 400, dt: 0.01, noise: 0, seed: 5 });
+    const exact = fitBaseParameters(b, log);
+    const scale = Math.max(...log.flatMap((s) => s.tau.map(Math.abs)));
+    exact.predicted.forEach((t, k) =>
+      t.forEach((x, i) => expect(Math.abs(x - log[k]!.tau[i]!)).toBeLessThan(1e-8 * scale)),
+    );
   });
 });
