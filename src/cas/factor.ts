@@ -541,7 +541,11 @@ function findBinomialFactor(q: Poly): { factor: Poly; cofactor: Poly } | undefin
     });
     const scale = ac.mul(Rational.int(BigInt(d)));
     const lin: Terms = new Map([[monomialOf(index, 1), Rational.ONE]]);
-    for (const [m, c] of lower) lin.set(quotient(m, am), c.div(scale));
+    for (const [m, c] of lower) {
+      // a measured quotient may be zero within its rounding (Real.isZero): not a term
+      const x = c.div(scale);
+      if (!x.isZero()) lin.set(quotient(m, am), x);
+    }
     const factor = Poly.fromCanonicalTerms(lin);
     const cofactor = exactDivide(q, factor);
     if (cofactor) return { factor, cofactor };
@@ -560,7 +564,7 @@ function leadingTerm(p: Terms): [Monomial, Coef] | undefined {
 /** q / f in the plain polynomial ring when f divides q exactly, else undefined. */
 export function exactDivide(q: Poly, f: Poly): Poly | undefined {
   const lf = leadingTerm(f.terms);
-  if (!lf) return undefined;
+  if (!lf || lf[1].isZero()) return undefined;
   const rem: Terms = new Map(q.terms);
   const quo: Terms = new Map();
   let steps = 0;

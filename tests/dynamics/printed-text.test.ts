@@ -18,7 +18,8 @@ import { Rational } from '../../src/cas/rational';
 import { evaluateText } from '../../src/cas/nerdamer-adapter';
 import { expandAngleSums } from '../../src/cas/angle-sums';
 import { Poly } from '../../src/cas/poly';
-import { varInfo } from '../../src/cas/variables';
+import { paramVar, varInfo } from '../../src/cas/variables';
+import { Real } from '../../src/cas/real';
 import { derive, type Derivation } from '../../src/dynamics/derive';
 import { buildReport } from '../../src/dynamics/report';
 import { stateValues } from '../../src/numeric/state-values';
@@ -143,6 +144,23 @@ describe('factored display forms', () => {
       if (toText(shown).length < toText(expanded(p)).length) nested++;
     }
     expect(nested).toBeGreaterThan(10);
+  });
+
+  it('a binomial factor whose measured coefficient cancels to zero is not tried (no division by zero)', () => {
+    // A x² + B x y + C with B/(2A) zero within its rounding (Real.of: |v| ≤ 1e-12 · its
+    // scale): the raw xArm7's print met this once its entries were nested
+    // y first: the zero term y·0 of the candidate factor x + 0·y is then its leading term
+    const y = Poly.variable(paramVar('y_binomial_test'));
+    const x = Poly.variable(paramVar('x_binomial_test'));
+    const A = Real.of(1e-3, 1e5);
+    const B = Real.of(1e-3, 1e8);
+    const q = x
+      .pow(2)
+      .scale(A)
+      .add(x.mul(y).scale(B))
+      .add(Poly.constant(Rational.of(3n)));
+    expect(() => factorForDisplay(q)).not.toThrow();
+    expect(Poly.fromTerms(expandDisplay(factorForDisplay(q)).terms).equals(q)).toBe(true);
   });
 
   it('print k·p as k times the print of p (the rewrites commute with scaling)', () => {
