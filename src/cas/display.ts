@@ -92,15 +92,25 @@ function negate(d: DExpr): DExpr {
 
 /**
  * a + b - c: each term printed by `go` without its sign, the sign as the operator. A
- * negative product prints as "-" and then what its negation prints (both printers give
- * the factors and |c| alike), so its own printed form, memoized with the node, serves:
- * no negated node is made, printed afresh and kept in the memo for every sum it is in.
+ * negative product after the first prints as " - " and what its negation prints, kept by
+ * the product's own node (`unsigned`): not its printed form sliced after the "-", which
+ * would copy the whole string (a nested numeric entry is products within products, and
+ * each level's slice copied everything inside it again).
  */
-function signedSum(terms: readonly DExpr[], go: (e: DExpr) => string): string {
+function signedSum(
+  terms: readonly DExpr[],
+  go: (e: DExpr) => string,
+  unsigned: WeakMap<DExpr, string>,
+): string {
   return terms
     .map((t, i) => {
       if (sign(t) >= 0) return i === 0 ? go(t) : ` + ${go(t)}`;
-      if (t.t === 'mul') return i === 0 ? go(t) : ` - ${go(t).slice(1)}`;
+      if (t.t === 'mul') {
+        if (i === 0) return go(t);
+        let body = unsigned.get(t);
+        if (body === undefined) unsigned.set(t, (body = go(negate(t))));
+        return ` - ${body}`;
+      }
       const body = go(negate(t));
       return i === 0 ? `-${body}` : ` - ${body}`;
     })
@@ -117,16 +127,22 @@ function signedSum(terms: readonly DExpr[], go: (e: DExpr) => string): string {
  */
 interface StyleMemo {
   readonly nodes: WeakMap<DExpr, string>;
+  /** a negative product's print without its sign (signedSum) */
+  readonly unsigned: WeakMap<DExpr, string>;
   readonly vars: Map<number, string>;
 }
 type PrintMemo = WeakMap<NameStyle, StyleMemo>;
 const textMemo: PrintMemo = new WeakMap();
 const latexMemo: PrintMemo = new WeakMap();
 
-function memoized(memo: PrintMemo, style: NameStyle, print: (e: DExpr) => string) {
+function styleMemo(memo: PrintMemo, style: NameStyle): StyleMemo {
   let m = memo.get(style);
-  if (!m) memo.set(style, (m = { nodes: new WeakMap(), vars: new Map() }));
-  const { nodes, vars } = m;
+  if (!m) memo.set(style, (m = { nodes: new WeakMap(), unsigned: new WeakMap(), vars: new Map() }));
+  return m;
+}
+
+function memoized(memo: PrintMemo, style: NameStyle, print: (e: DExpr) => string) {
+  const { nodes, vars } = styleMemo(memo, style);
   return (e: DExpr): string => {
     let s: string | undefined;
     if (e.t === 'var') {
@@ -161,7 +177,7 @@ export function toText(d: DExpr, style: NameStyle = DEFAULT_STYLE): string {
       case 'pow':
         return `(${go(e.base)})^${e.exp}`;
       case 'add':
-        return signedSum(e.terms, go);
+        return signedSum(e.terms, go, styleMemo(textMemo, style).unsigned);
       case 'mul': {
         const parts = e.factors.map((f) => (f.t === 'add' ? `(${go(f)})` : go(f)));
         const a = e.c.abs();
@@ -190,11 +206,13 @@ export function toLatex(d: DExpr, style: NameStyle = DEFAULT_STYLE): string {
         return e.exp === 1 ? name : `${name}^{${e.exp}}`;
       }
       case 'pow':
-        return `${parenthesized(go(e.base))}^{${e.exp}}`;
+        return `${parenthesized(go(e.base), hasFraction(e.base, go))}^{${e.exp}}`;
       case 'add':
-        return signedSum(e.terms, go);
+        return signedSum(e.terms, go, styleMemo(latexMemo, style).unsigned);
       case 'mul': {
-        const parts = e.factors.map((f) => (f.t === 'add' ? parenthesized(go(f)) : go(f)));
+        const parts = e.factors.map((f) =>
+          f.t === 'add' ? parenthesized(go(f), hasFraction(f, go)) : go(f),
+        );
         const a = e.c.abs();
         const k = rationalLatex(a);
         if (k !== '1') parts.unshift(k);
@@ -211,8 +229,44 @@ export function toLatex(d: DExpr, style: NameStyle = DEFAULT_STYLE): string {
  * never be broken across lines; fixed-size delimiters leave every + and − inside breakable.
  * A size larger around fractions, which are tall in display style.
  */
-function parenthesized(inner: string): string {
-  return inner.includes('\\frac') ? `\\Bigl(${inner}\\Bigr)` : `\\bigl(${inner}\\bigr)`;
+function parenthesized(inner: string, fraction: boolean): string {
+  return fraction ? `\\Bigl(${inner}\\Bigr)` : `\\bigl(${inner}\\bigr)`;
+}
+
+const fractionMemo = new WeakMap<DExpr, boolean>();
+
+/**
+ * Whether e's LaTeX (`go` prints it) holds a \frac: a fraction of small integers, or a
+ * name printed with one (1/x, an offset angle q_1 + 1/3). Read from the nodes, not by
+ * searching the printed string, which would copy it (V8 flattens a concatenated string
+ * to search it) at every level of a nested entry. Styles differ in names, not fractions.
+ */
+function hasFraction(e: DExpr, go: (e: DExpr) => string): boolean {
+  switch (e.t) {
+    case 'num':
+      return fractionNumber(e.r);
+    case 'var':
+      return go(e).includes('\\frac');
+    case 'pow':
+      return hasFraction(e.base, go);
+    default: {
+      let f = fractionMemo.get(e);
+      if (f === undefined) {
+        f =
+          e.t === 'add'
+            ? e.terms.some((t) => hasFraction(t, go))
+            : fractionNumber(e.c) || e.factors.some((t) => hasFraction(t, go));
+        fractionMemo.set(e, f);
+      }
+      return f;
+    }
+  }
+}
+
+/** Whether rationalLatex(r) is a \frac: an exact fraction it does not write as a decimal. */
+function fractionNumber(r: Coef): boolean {
+  if (!(r instanceof Rational) || r.isInteger()) return false;
+  return !(r.d > 8n && r.toDecimalString() !== undefined);
 }
 
 function rationalLatex(r: Coef): string {

@@ -31,7 +31,7 @@ import {
 import { Poly, type Terms } from './poly';
 import { shorterTrigForm } from './trig-forms';
 import { compactAngleSums } from './angle-sums';
-import { MAX_VARIABLES, varInfo } from './variables';
+import { MAX_EXPONENT, MAX_VARIABLES, varInfo } from './variables';
 
 /** Polynomials with more terms than this are grouped, but not searched for factors. */
 const MAX_TERMS_TO_FACTOR = 200;
@@ -327,7 +327,7 @@ function factorPrimitive(q: Poly, depth: number): DExpr {
   const grouped = groupByKinematics(q, depth);
   if (grouped) candidates.push(grouped);
   else {
-    const nested = nestByVariable(q, depth);
+    const nested = nestByVariable(q);
     if (nested) candidates.push(nested);
   }
   // the expanded form wins ties (it came first)
@@ -405,59 +405,157 @@ function groupByKinematics(q: Poly, depth: number): DExpr | undefined {
   );
 }
 
-const termCount = new Uint32Array(MAX_VARIABLES);
-
 /**
  * Horner's rule over the joints' sines and cosines (greedy): with x the one in the most
- * terms, q = x · (those terms / x) + (the others), each part nested again. For a numeric
- * robot, whose terms all have distinct kinematic parts (so groupByKinematics collects
- * nothing), it shares the long products of sines and cosines: the real xArm7's
- * significance-filtered text went from 226 kB to 155 kB. Parameters are not nested (a
- * symbolic coefficient reads best collected, as groupByKinematics leaves it).
+ * terms, q = x^e · (those terms / x^e) + (the others), e the least power of x among them,
+ * each part nested again after its common monomial (and the sign most of its terms have)
+ * is taken out. For a numeric robot, whose terms all have distinct kinematic parts (so
+ * groupByKinematics collects nothing), it shares the long products of sines and cosines:
+ * the real xArm7's significance-filtered text went from 226 kB to 155 kB. Parameters are
+ * not nested (a symbolic coefficient reads best collected, as groupByKinematics leaves
+ * it). Inside a nest the kinematic parts stay distinct (dividing by x^e keeps them so), so
+ * no other search is tried there, and the terms are not rebuilt at each level: each keeps
+ * its monomial, and `taken[v]` is the power of v the enclosing levels have taken out.
  */
-function nestByVariable(q: Poly, depth: number): DExpr | undefined {
+function nestByVariable(q: Poly): DExpr | undefined {
+  const ms: Monomial[] = [];
+  const cs: Coef[] = [];
+  q.terms.forEach((c, m) => {
+    ms.push(m);
+    cs.push(c);
+  });
+  if (nestVariable(ms, Array.from(ms.keys())) < 0) return undefined;
+  return nestTerms(ms, cs, Array.from(ms.keys()));
+}
+
+/** The power of each variable the enclosing levels of the nest have taken out. */
+const taken = new Uint8Array(MAX_VARIABLES);
+const termCount = new Uint32Array(MAX_VARIABLES);
+const leastPower = new Uint8Array(MAX_VARIABLES);
+
+/** The kinematic variable in the most of the terms `at` (ties in display order), if in ≥ 2. */
+function nestVariable(ms: readonly Monomial[], at: readonly number[]): number {
   const seen: number[] = [];
-  q.terms.forEach((_, m) => {
+  for (const t of at) {
+    const m = ms[t]!;
     for (let k = 0; k < m.length; k++) {
-      const v = m.charCodeAt(k) >> 4;
-      if (!isKinematic(v)) continue;
+      const x = m.charCodeAt(k);
+      const v = x >> 4;
+      if ((x & 15) - taken[v]! <= 0 || !isKinematic(v)) continue;
       if (termCount[v] === 0) seen.push(v);
       termCount[v]!++;
     }
-  });
-  seen.sort(compareVarsForDisplay);
-  // the most frequent (ties in display order)
+  }
+  // one pass, names compared only on ties
   let best = -1;
   let bestCount = 1;
   for (const v of seen) {
-    if (termCount[v]! > bestCount) {
+    const c = termCount[v]!;
+    if (c > bestCount || (c === bestCount && best >= 0 && compareVarsForDisplay(v, best) < 0)) {
       best = v;
-      bestCount = termCount[v]!;
+      bestCount = c;
     }
   }
   for (const v of seen) termCount[v] = 0;
-  return best < 0 ? undefined : nestBy(q, best, depth);
+  return best;
 }
 
-function nestBy(q: Poly, v: number, depth: number): DExpr {
-  // x^e with e the least exponent of x in the terms that have it (x·x·(…) reads as x^2·(…))
-  let e = Infinity;
-  q.terms.forEach((_, m) => {
-    const k = exponentOf(m, v);
-    if (k > 0) e = Math.min(e, k);
-  });
-  const x = monomialOf(v, e);
-  const inner: Terms = new Map();
-  const outer: Terms = new Map();
-  q.terms.forEach((c, m) => {
-    if (exponentOf(m, v) > 0) inner.set(quotient(m, x), c);
-    else outer.set(m, c);
-  });
-  const withX = mul(Rational.ONE, [
-    monomialExpr(Rational.ONE, x),
-    factorRec(Poly.fromCanonicalTerms(inner), depth),
-  ]);
-  return outer.size === 0 ? withX : add([withX, factorRec(Poly.fromCanonicalTerms(outer), depth)]);
+/** m without the powers taken out. */
+function remaining(m: Monomial): Monomial {
+  let out = '';
+  for (let k = 0; k < m.length; k++) {
+    const x = m.charCodeAt(k);
+    const e = (x & 15) - taken[x >> 4]!;
+    if (e > 0) out += String.fromCharCode((x & ~15) | e);
+  }
+  return out;
+}
+
+function nestTerms(ms: readonly Monomial[], cs: readonly Coef[], at: readonly number[]): DExpr {
+  const out: DExpr[] = [];
+  nestInto(ms, cs, at, out);
+  return out.length === 1 ? out[0]! : add(out);
+}
+
+/**
+ * Appends the nested form of the terms `at` to `out` as summands: x^e·(…) and then the
+ * others' summands in the same list (not a sum within a sum, whose flattening would copy
+ * the list again at every level), or one product when the terms share a monomial.
+ */
+function nestInto(
+  ms: readonly Monomial[],
+  cs: readonly Coef[],
+  at: readonly number[],
+  out: DExpr[],
+): void {
+  if (at.length === 1) {
+    out.push(monomialExpr(cs[at[0]!]!, remaining(ms[at[0]!]!)));
+    return;
+  }
+  // the common monomial: the variables in every term, to their least power
+  const seen: number[] = [];
+  for (const t of at) {
+    const m = ms[t]!;
+    for (let k = 0; k < m.length; k++) {
+      const x = m.charCodeAt(k);
+      const v = x >> 4;
+      const e = (x & 15) - taken[v]!;
+      if (e <= 0) continue;
+      if (termCount[v] === 0) {
+        seen.push(v);
+        leastPower[v] = e;
+      } else leastPower[v] = Math.min(leastPower[v]!, e);
+      termCount[v]!++;
+    }
+  }
+  const common: [number, number][] = [];
+  for (const v of seen) {
+    if (termCount[v] === at.length) common.push([v, leastPower[v]!]);
+    termCount[v] = 0;
+  }
+  common.sort((a, b) => a[0] - b[0]);
+  let commonMonomial = '';
+  for (const [v, e] of common) {
+    commonMonomial += monomialOf(v, e);
+    taken[v]! += e;
+  }
+  const head = monomialExpr(Rational.ONE, commonMonomial);
+  const x = nestVariable(ms, at);
+  if (x < 0) {
+    // a leaf: its terms expanded, the sign most of them have in front
+    let negative = 0;
+    for (const t of at) if (cs[t]!.sign() < 0) negative++;
+    const minus = 2 * negative > at.length;
+    const terms: Terms = new Map();
+    for (const t of at) terms.set(remaining(ms[t]!), minus ? cs[t]!.neg() : cs[t]!);
+    for (const [v, e] of common) taken[v]! -= e;
+    out.push(
+      mul(minus ? Rational.MINUS_ONE : Rational.ONE, [
+        head,
+        expanded(Poly.fromCanonicalTerms(terms)),
+      ]),
+    );
+    return;
+  }
+  const into = commonMonomial === '' ? out : [];
+  const inner: number[] = [];
+  const outer: number[] = [];
+  let e = MAX_EXPONENT;
+  for (const t of at) {
+    const k = exponentOf(ms[t]!, x) - taken[x]!;
+    if (k > 0) {
+      inner.push(t);
+      e = Math.min(e, k);
+    } else outer.push(t);
+  }
+  taken[x]! += e;
+  into.push(
+    mul(Rational.ONE, [monomialExpr(Rational.ONE, monomialOf(x, e)), nestTerms(ms, cs, inner)]),
+  );
+  taken[x]! -= e;
+  if (outer.length > 0) nestInto(ms, cs, outer, into);
+  for (const [v, e2] of common) taken[v]! -= e2;
+  if (into !== out) out.push(mul(Rational.ONE, [head, add(into)]));
 }
 
 const maxExponent = new Uint8Array(MAX_VARIABLES);

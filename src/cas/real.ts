@@ -101,6 +101,13 @@ export class Real {
    * "9.54e-5" (below 10⁻⁴ the exponent form is the shorter: "0.0000954" hides its digits).
    */
   toDisplayString(): string {
+    // printed twice per entry (text and LaTeX), and a shared coefficient more often
+    return (this.shown ??= this.displayText());
+  }
+
+  private shown: string | undefined;
+
+  private displayText(): string {
     const small = this.v !== 0 && Math.abs(this.v) < 1e-4;
     const text = small
       ? this.v.toExponential(PRINTED_DIGITS - 1)
