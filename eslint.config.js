@@ -44,6 +44,28 @@ export default tseslint.config(
     },
   },
   {
+    // The bottom layer (issue 21): scalars, vectors, inertias over any field. It imports
+    // nothing else of dynagen (and no library), so every algorithm can stand on it.
+    files: ['src/spatial/**'],
+    rules: {
+      'no-restricted-imports': [
+        'error',
+        {
+          patterns: [
+            {
+              group: ['../**', '!./**'],
+              message: 'src/spatial is the bottom layer: it imports only its own modules.',
+            },
+            {
+              group: ['three', 'katex', 'mathjs', 'nerdamer'],
+              message: 'src/spatial is the bottom layer: no libraries.',
+            },
+          ],
+        },
+      ],
+    },
+  },
+  {
     // The drawing layer (three.js scene, plots, kinematics for drawing) sits under the page.
     files: ['src/view3d/**'],
     rules: {

@@ -36,7 +36,7 @@ import { parseStates } from './states';
 export const USAGE = `usage:
   dynagen derive ROBOT.json [--format text|latex|json|compact|compact-latex]
       [--method energy|lagrange-euler] [--max-terms N] [--exact]
-      [--coordinates auto|joint|absolute]
+      [--coordinates auto|joint|absolute] [--significance EPS]
   dynagen eval ROBOT.json STATES.json [--method symbolic|recursion|newton-euler] [--max-terms N]
       [--exact]
   dynagen url ROBOT.json [--base https://host/path/]
@@ -49,7 +49,7 @@ export const USAGE = `usage:
       [--format text|latex|json] [--max-terms N]
   dynagen excite ROBOT.json [--samples 2000] [--dt 0.01] [--noise SIGMA] [--seed K]
   dynagen import ROBOT.urdf [--tip LINK] [--base LINK] [--gravity gx,gy,gz]
-      [--convention modified|urdf]
+      [--convention modified|urdf] [--no-snap]
   dynagen export ROBOT.json --format urdf
   dynagen help
 
@@ -58,7 +58,12 @@ LOG.csv has a header naming q1..qn, qd1..qn, qdd1..qn, tau1..taun (what excite w
 Decimals (0.4318) are measured numbers, kept as doubles with the sines and cosines of
 constant angles; --exact keeps every number an exact rational instead (slower).
 --coordinates absolute prints a chain of parallel axes in its absolute angles
-phi_k = q_a + ... + q_k (auto: from a chain of ${ABSOLUTE_FROM} joints); joint keeps q.`;
+phi_k = q_a + ... + q_k (auto: from a chain of ${ABSOLUTE_FROM} joints); joint keeps q.
+--significance 1e-3 prints each entry without its terms below 1e-3 of the entry's largest
+magnitude over the joint ranges, with the bound on what was left out (a real arm's
+equations to read; eval, simulate and codegen always use the full model).
+import reads 1.5708 as pi/2 and CAD noise (1e-17) as 0, and says so; --no-snap keeps the
+file's numbers.`;
 
 export interface Io {
   out(s: string): void;

@@ -25,13 +25,17 @@ import type { Dag, Node } from './dag';
 import type { RneInputs, Rotation } from './rne';
 import { jointTrig, modifiedJointStep, rotationXZ, vectorOps } from './rne';
 import type { LinkNodes, Mat3, RobotNodes, Vec3 } from './robot-nodes';
+import {
+  addBodies,
+  bodyAtOrigin,
+  congruence,
+  moveBody,
+  type BodyAtOrigin,
+} from '../spatial/inertia';
+import { symmetric, vec3Ops } from '../spatial/vec3';
 
 /** A rigid body's inertials about a frame's origin, in that frame. */
-export interface Body {
-  readonly M: Node;
-  readonly MS: Vec3;
-  readonly J: Mat3;
-}
+export type Body = BodyAtOrigin<Node>;
 
 /** One link in modified DH (frame j−1 → j: Rx(α) Tx(a) Rz(θ) Tz(d)) with its body. */
 export interface GroupedLink {
@@ -50,7 +54,7 @@ export function groupedRne(
   inputs: RneInputs,
   links: readonly GroupedLink[] = groupedLinks(dag, robot),
 ): Node[] {
-  const V = ops(dag);
+  const V = vectorOps(dag);
   const n = links.length;
   const zero: Vec3 = [dag.zero, dag.zero, dag.zero];
   const rot: Rotation[] = [];
@@ -110,7 +114,7 @@ export function groupedRne(
 
 /** The robot in modified DH with grouped bodies about each link's origin. */
 export function groupedLinks(dag: Dag, robot: RobotNodes): GroupedLink[] {
-  const V = ops(dag);
+  const V = vectorOps(dag);
   const standard = robot.convention === 'standard';
   const n = robot.links.length;
   const links = robot.links.map((l, j) => {
@@ -121,25 +125,13 @@ export function groupedLinks(dag: Dag, robot: RobotNodes): GroupedLink[] {
     if (standard) {
       const Rx = rotX(dag, l.alpha);
       com = V.add([l.a, dag.zero, dag.zero], V.apply(Rx, com));
-      I = V.congruence(Rx, I);
+      I = congruence(dag, Rx, I);
     }
     const prev = j > 0 ? robot.links[j - 1]! : undefined;
     const alpha = standard ? (prev ? prev.alpha : dag.zero) : l.alpha;
     const a = standard ? (prev ? prev.a : dag.zero) : l.a;
     // about the origin: MS = M r, J = I_c + M (|r|² E − r rᵀ)
-    const MS = V.scale(com, l.mass);
-    const J = symmetric((r, c) =>
-      r === c
-        ? dag.add(
-            I[r]![c]!,
-            dag.add(
-              dag.mul(MS[(r + 1) % 3]!, com[(r + 1) % 3]!),
-              dag.mul(MS[(r + 2) % 3]!, com[(r + 2) % 3]!),
-            ),
-          )
-        : dag.sub(I[r]![c]!, dag.mul(MS[r]!, com[c]!)),
-    );
-    const own: Body = { M: l.mass, MS, J };
+    const own: Body = bodyAtOrigin(dag, l.mass, com, I);
     return { link: l, alpha, a, own, body: own };
   });
   const bodies = links.map((g) => g.own);
@@ -171,7 +163,7 @@ export function groupedLinks(dag: Dag, robot: RobotNodes): GroupedLink[] {
     } else {
       moved = { M: dag.zero, MS: [dag.zero, dag.zero, dag.zero], J: body.J };
       bodies[j] = { M: body.M, MS: body.MS, J: symmetric(() => dag.zero) };
-      R = V.mul(rotX(dag, g.alpha), rotZ(dag, g.link.theta));
+      R = vec3Ops(dag).matMul(rotX(dag, g.alpha), rotZ(dag, g.link.theta));
     }
     if (j === 0) {
       // onto the fixed base: no effect on τ. Behind a first revolute joint ZZ_1 acts only
@@ -191,7 +183,7 @@ export function groupedLinks(dag: Dag, robot: RobotNodes): GroupedLink[] {
     const sa = dag.sin(g.alpha);
     const ca = dag.cos(g.alpha);
     const p: Vec3 = [g.a, dag.neg(dag.mul(sa, d)), dag.mul(ca, d)];
-    bodies[j - 1] = V.addBody(bodies[j - 1]!, V.place(moved, R, p));
+    bodies[j - 1] = addBodies(dag, bodies[j - 1]!, moveBody(dag, moved, R, p));
   }
   return links.map((g, j) => ({ ...g, body: bodies[j]! }));
 }
@@ -228,12 +220,6 @@ export function bodyFromEntries(e: readonly Node[]): Body {
   };
 }
 
-function symmetric(f: (r: number, c: number) => Node): Mat3 {
-  const m = [0, 1, 2].map((r) => [0, 1, 2].map((c) => (c >= r ? f(r, c) : undefined)));
-  for (let r = 0; r < 3; r++) for (let c = 0; c < r; c++) m[r]![c] = m[c]![r];
-  return m as unknown as Mat3;
-}
-
 function rotX(dag: Dag, alpha: Node): Mat3 {
   const s = dag.sin(alpha);
   const c = dag.cos(alpha);
@@ -252,43 +238,4 @@ function rotZ(dag: Dag, theta: Node): Mat3 {
     [s, c, dag.zero],
     [dag.zero, dag.zero, dag.one],
   ];
-}
-
-function ops(dag: Dag) {
-  const base = vectorOps(dag);
-  const { add, scale, dot, apply } = base;
-  const col = (A: Mat3, c: number): Vec3 => [A[0][c]!, A[1][c]!, A[2][c]!];
-  const mul = (A: Mat3, B: Mat3): Mat3 =>
-    A.map((row) => [0, 1, 2].map((c) => dot(row, col(B, c)))) as unknown as Mat3;
-  /** R A Rᵀ for a symmetric A */
-  const congruence = (R: Mat3, A: Mat3): Mat3 => {
-    const RA = mul(R, A);
-    return symmetric((r, c) => dot(RA[r]!, R[c]!));
-  };
-  const addBody = (x: Body, y: Body): Body => ({
-    M: dag.add(x.M, y.M),
-    MS: add(x.MS, y.MS),
-    J: symmetric((r, c) => dag.add(x.J[r]![c]!, y.J[r]![c]!)),
-  });
-  /** the body placed at p with orientation R, about the new origin (module comment) */
-  const place = (b: Body, R: Mat3, p: Vec3): Body => {
-    const s = apply(R, b.MS);
-    const Mp = scale(p, b.M);
-    const pp = dot(p, Mp);
-    const ps = dag.mul(dag.constant(2), dot(p, s));
-    const RJ = congruence(R, b.J);
-    return {
-      M: b.M,
-      MS: add(s, Mp),
-      J: symmetric((r, c) => {
-        let x = dag.sub(
-          RJ[r]![c]!,
-          dag.add(dag.mul(p[r]!, Mp[c]!), dag.add(dag.mul(p[r]!, s[c]!), dag.mul(s[r]!, p[c]!))),
-        );
-        if (r === c) x = dag.add(x, dag.add(pp, ps));
-        return x;
-      }),
-    };
-  };
-  return { ...base, mul, congruence, addBody, place };
 }
