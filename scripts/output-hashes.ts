@@ -120,7 +120,7 @@ function allHashes(): Record<string, Record<string, string>> {
 const mode = process.argv[2];
 const now = allHashes();
 if (mode === '--write') {
-  writeFileSync(FILE, JSON.stringify(now, null, 1) + '\n');
+  writeFileSync(FILE, JSON.stringify(now, null, 2) + '\n');
   console.log(`wrote ${FILE}`);
 } else if (mode === '--check') {
   const before = JSON.parse(readFileSync(FILE, 'utf8')) as Record<string, Record<string, string>>;
