@@ -66,6 +66,28 @@ export default tseslint.config(
     },
   },
   {
+    // The algorithms, each written once over any field (issue 21): on the spatial layer only,
+    // so that doubles, DAG nodes and polynomials all run them.
+    files: ['src/algorithms/**'],
+    rules: {
+      'no-restricted-imports': [
+        'error',
+        {
+          patterns: [
+            {
+              regex: '^\\.\\./(?!spatial/)',
+              message: 'src/algorithms stands on src/spatial alone (scalars come in as a Field).',
+            },
+            {
+              group: ['three', 'katex', 'mathjs', 'nerdamer'],
+              message: 'src/algorithms uses no libraries.',
+            },
+          ],
+        },
+      ],
+    },
+  },
+  {
     // The drawing layer (three.js scene, plots, kinematics for drawing) sits under the page.
     files: ['src/view3d/**'],
     rules: {

@@ -84,8 +84,3 @@ export function spendTerms(n: number): void {
   used += n;
   if (used > limit) throw new TermBudgetExceeded(Math.round(limit / WORK_PER_TERM), stage);
 }
-
-/** The term products counted so far under the current budget. */
-export function termsSpent(): number {
-  return used;
-}

@@ -222,61 +222,6 @@ export function countOps(roots: readonly Node[]): OpCount {
   return c;
 }
 
-export interface DagInputs {
-  readonly q?: ArrayLike<number>;
-  readonly qd?: ArrayLike<number>;
-  readonly qdd?: ArrayLike<number>;
-  readonly tau?: ArrayLike<number>;
-  readonly p?: ArrayLike<number>;
-  readonly ps?: ArrayLike<number>;
-  readonly g?: ArrayLike<number>;
-}
-
-/** Evaluates `roots` numerically (for tests and checks; generated code is the fast path). */
-export function evaluateDag(roots: readonly Node[], inputs: DagInputs): number[] {
-  const v = new Map<number, number>();
-  for (const n of topological(roots)) {
-    let x: number;
-    switch (n.op) {
-      case 'const':
-        x = n.value;
-        break;
-      case 'input': {
-        const arr = inputs[n.array];
-        if (!arr || n.index >= arr.length) throw new RangeError(`${n.array}[${n.index}] missing`);
-        x = arr[n.index]!;
-        break;
-      }
-      case 'add':
-        x = v.get(n.a.id)! + v.get(n.b.id)!;
-        break;
-      case 'mul':
-        x = v.get(n.a.id)! * v.get(n.b.id)!;
-        break;
-      case 'div':
-        x = v.get(n.a.id)! / v.get(n.b.id)!;
-        break;
-      case 'neg':
-        x = -v.get(n.a.id)!;
-        break;
-      case 'sin':
-        x = Math.sin(v.get(n.a.id)!);
-        break;
-      case 'cos':
-        x = Math.cos(v.get(n.a.id)!);
-        break;
-      case 'sqrt':
-        x = Math.sqrt(v.get(n.a.id)!);
-        break;
-      case 'sign':
-        x = Math.sign(v.get(n.a.id)!);
-        break;
-    }
-    v.set(n.id, x);
-  }
-  return roots.map((r) => v.get(r.id)!);
-}
-
 /**
  * `roots` built again in `into`, each input replaced by `input(node)`: the same
  * expressions over other inputs, folded and shared anew.

@@ -18,20 +18,14 @@
 import { RobotConfigError, type RobotModel } from '../robot/types';
 import { countOps, Dag, rebuild, topological, type Node } from './dag';
 import { derivative } from './derivative';
-import {
-  BODY_ENTRIES,
-  bodyEntries,
-  bodyFromEntries,
-  groupedLinks,
-  groupedRne,
-  type GroupedLink,
-} from './grouped-rne';
+import { groupedLinks, groupedRne, type GroupedLink } from './grouped-rne';
 import { factorAt } from '../cas/monomial';
 import type { Poly } from '../cas/poly';
 import { varInfo } from '../cas/variables';
 import { baseParameters } from '../identification/base-params';
 import { identificationModel, type IdentificationModel } from '../identification/standard-params';
 import { rne, type RneInputs } from './rne';
+import { bodyOfParameters, standardParameters, STANDARD_PARAMETER_NAMES } from '../spatial/inertia';
 import { robotNodes, type RobotNodes } from './robot-nodes';
 
 export const FUNCTION_NAMES = ['tau', 'M', 'G', 'Cqd', 'C', 'fd'] as const;
@@ -139,14 +133,14 @@ function groupedFunctions(model: RobotModel, which: readonly FunctionName[]): Ge
   const expressions: Node[] = [];
   const names: string[] = [];
   const links: GroupedLink[] = groupedLinks(work, robot).map((l, j) => {
-    const own = bodyEntries(l.own);
-    const entries = bodyEntries(l.body).map((e, k) => {
+    const own = standardParameters(l.own);
+    const entries = standardParameters(l.body).map((e, k) => {
       if (e.op === 'const') return e;
-      names.push(`${BODY_ENTRIES[k]}${j + 1}${e === own[k] ? '' : 'R'}`);
+      names.push(`${STANDARD_PARAMETER_NAMES[k]}${j + 1}${e === own[k] ? '' : 'R'}`);
       expressions.push(e);
       return work.input('g', expressions.length - 1);
     });
-    return { ...l, body: bodyFromEntries(entries) };
+    return { ...l, body: bodyOfParameters(entries) };
   });
   const built = build(work, robot, which, (i) => groupedRne(work, robot, i, links));
   return withParams(work, robot, which, built, names, expressions, 'grouped');
@@ -163,7 +157,7 @@ function baseFunctions(model: RobotModel, which: readonly FunctionName[]): Gener
   const work = new Dag();
   const robot = robotNodes(work, model);
   const grouped = groupedLinks(work, robot);
-  const own = grouped.map((l) => bodyEntries(l.own));
+  const own = grouped.map((l) => standardParameters(l.own));
   const names = bp.base.map((b) => b.name);
   const expressions = bp.base.map((b) =>
     polyNode(
@@ -176,7 +170,7 @@ function baseFunctions(model: RobotModel, which: readonly FunctionName[]): Gener
         if (sp.key === 'Ia') return l.Ia;
         if (sp.key === 'Fv') return l.viscous;
         if (sp.key === 'Fc') return l.coulomb;
-        return own[sp.link]![BODY_ENTRIES.indexOf(sp.key)]!;
+        return own[sp.link]![STANDARD_PARAMETER_NAMES.indexOf(sp.key)]!;
       },
       idm,
     ),
@@ -189,7 +183,7 @@ function baseFunctions(model: RobotModel, which: readonly FunctionName[]): Gener
     if (sp.key === 'Ia') extra[sp.link]!.Ia = input;
     else if (sp.key === 'Fv') extra[sp.link]!.viscous = input;
     else if (sp.key === 'Fc') extra[sp.link]!.coulomb = input;
-    else entries[sp.link]![BODY_ENTRIES.indexOf(sp.key)] = input;
+    else entries[sp.link]![STANDARD_PARAMETER_NAMES.indexOf(sp.key)] = input;
   });
   const robotB: RobotNodes = {
     ...robot,
@@ -198,7 +192,7 @@ function baseFunctions(model: RobotModel, which: readonly FunctionName[]): Gener
   const links: GroupedLink[] = grouped.map((l, j) => ({
     ...l,
     link: robotB.links[j]!,
-    body: bodyFromEntries(entries[j]!),
+    body: bodyOfParameters(entries[j]!),
   }));
   const built = build(work, robotB, which, (i) => groupedRne(work, robotB, i, links));
   return withParams(work, robot, which, built, names, expressions, 'base');

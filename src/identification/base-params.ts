@@ -2,16 +2,11 @@
  * The base parameters: the fewest linear combinations β of the standard parameters π with
  * Y_b(q, q̇, q̈) β = τ for every state (Gautier & Khalil 1990; Khalil & Dombre 2002, ch. 12).
  *
- * Found exactly and symbolically by Khalil's grouping rules, derived here from their physics
- * (the same rules as codegen/grouped-rne.ts, on Polys). From the last link to the first:
- * behind a revolute joint j, the mass M_j, the first moment MZ_j along its axis and the
- * inertia YY_j·diag(1, 1, 0) form a body symmetric about z_j whose energies do not depend
- * on q_j, so it acts on τ as if fixed to link j − 1: its parameters are added there (placed
- * with the parallel-axis theorem at O_j, orientation Rx(α_j)) and XX_j becomes XX_j − YY_j;
- * behind a prismatic joint, the whole tensor moves (R = Rx(α_j) Rz(θ_j)). Behind joint 1 what
- * moves acts on the fixed base: it leaves τ. Ia_1 behind a revolute joint 1 joins ZZ_1.
- *
- *   J' = R J Rᵀ + M (|p|² E − p pᵀ) + 2 (p·s') E − p s'ᵀ − s' pᵀ,  s' = R s,  MS' = s' + M p
+ * Found exactly and symbolically by Khalil's grouping rules (algorithms/grouping.ts, the
+ * one writing of them, here on polynomials; the code generator's grouped recursion runs the
+ * same on DAG nodes): behind a revolute joint j, M_j, MZ_j and YY_j·diag(1, 1, 0) move to
+ * link j − 1 and XX_j becomes XX_j − YY_j; behind a prismatic joint the whole tensor moves;
+ * behind joint 1 what moves leaves τ, and Ia_1 behind a revolute joint 1 joins ZZ_1.
  *
  * Each remaining entry of each link is a base parameter (suffix R when grouping changed it),
  * its regressor column the column of its own standard parameter; entries whose column is
@@ -27,10 +22,11 @@
  * numerical rank and Y_b has full column rank.
  */
 import { Poly } from '../cas/poly';
-import { Rational } from '../cas/rational';
+import { polyField } from '../cas/poly-field';
+import type { BodyAtOrigin } from '../spatial/inertia';
+import { groupInertias, rotationX, rotationZ, type GroupingLink } from '../algorithms/grouping';
 import { fillDerivedValues, findVar, variableCount } from '../cas/variables';
 import type { Derivation, DeriveOptions } from '../dynamics/derive';
-import type { Mat3, Vec3 } from '../dynamics/vec';
 import { toPoly, trigOf } from '../robot/to-poly';
 import { reduceDependent } from './dependencies';
 import { reduceNumerically, stackedRegressor } from './numeric-dependencies';
@@ -41,7 +37,6 @@ import {
   type BodyKey,
   type IdentificationModel,
   type ParamKey,
-  type StandardParam,
 } from './standard-params';
 
 export interface BaseParam {
@@ -70,7 +65,7 @@ export interface BaseParameters {
   readonly notes: readonly string[];
 }
 
-type Body = { M: Poly; MS: Vec3; J: Mat3 };
+type Body = BodyAtOrigin<Poly>;
 
 export interface BaseOptions extends DeriveOptions {
   /**
@@ -148,63 +143,31 @@ function grouped(
   for (const p of idm.params)
     if (p.key === 'Ia' || p.key === 'Fv' || p.key === 'Fc')
       extra.set(`${p.key}${p.link}`, Poly.variable(p.variable));
-  for (let j = n - 1; j >= 0; j--) {
-    const l = geometry.links[j]!;
-    const body = bodies[j]!;
-    const alpha = trigOf(toPoly(l.alpha.expr));
-    const Rx: Mat3 = [
-      [Poly.ONE, Poly.ZERO, Poly.ZERO],
-      [Poly.ZERO, alpha.cos, alpha.sin.neg()],
-      [Poly.ZERO, alpha.sin, alpha.cos],
-    ];
-    let moved: Body;
-    let R: Mat3;
-    if (l.type === 'R') {
-      const YY = body.J[1][1];
-      moved = {
-        M: body.M,
-        MS: [Poly.ZERO, Poly.ZERO, body.MS[2]],
-        J: diag(YY, YY, Poly.ZERO),
-      };
-      bodies[j] = {
-        M: Poly.ZERO,
-        MS: [body.MS[0], body.MS[1], Poly.ZERO],
-        J: sym((r, c) =>
-          r === 0 && c === 0
-            ? body.J[0][0].sub(YY)
-            : r === 1 && c === 1
-              ? Poly.ZERO
-              : body.J[r]![c]!,
-        ),
-      };
-      R = Rx;
-    } else {
-      moved = { M: Poly.ZERO, MS: [Poly.ZERO, Poly.ZERO, Poly.ZERO], J: body.J };
-      bodies[j] = { M: body.M, MS: body.MS, J: diag(Poly.ZERO, Poly.ZERO, Poly.ZERO) };
-      const th = trigOf(toPoly(l.theta.expr));
-      R = matMul(Rx, [
-        [th.cos, th.sin.neg(), Poly.ZERO],
-        [th.sin, th.cos, Poly.ZERO],
-        [Poly.ZERO, Poly.ZERO, Poly.ONE],
-      ]);
-    }
-    if (j === 0) {
-      if (l.type === 'R') {
-        const Ia = extra.get('Ia0') ?? Poly.ZERO;
-        const b = bodies[0]!;
-        bodies[0] = {
-          ...b,
-          J: sym((r, c) => (r === 2 && c === 2 ? b.J[2][2].add(Ia) : b.J[r]![c]!)),
-        };
-        extra.delete('Ia0');
-      }
-      continue;
-    }
-    const a = toPoly(l.a.expr);
-    const d = toPoly(l.d.expr);
-    const p: Vec3 = [a, alpha.sin.mul(d).neg(), alpha.cos.mul(d)];
-    bodies[j - 1] = addBody(bodies[j - 1]!, place(moved, R, p));
-  }
+  const trig = (e: Parameters<typeof toPoly>[0]) => trigOf(toPoly(e));
+  const grouping = groupInertias(
+    polyField,
+    geometry.links.map((l): GroupingLink<Poly> => ({
+      type: l.type,
+      rotX: () => {
+        const alpha = trig(l.alpha.expr);
+        return rotationX(polyField, alpha.sin, alpha.cos);
+      },
+      rotZ: () => {
+        const theta = trig(l.theta.expr);
+        return rotationZ(polyField, theta.sin, theta.cos);
+      },
+      origin: () => {
+        const alpha = trig(l.alpha.expr);
+        const d = toPoly(l.d.expr);
+        return [toPoly(l.a.expr), alpha.sin.mul(d).neg(), alpha.cos.mul(d)];
+      },
+    })),
+    bodies,
+    extra.get('Ia0') ?? Poly.ZERO,
+  );
+  bodies.splice(0, n, ...grouping.bodies);
+  // joint 1's actuator inertia is then part of ZZ_1, no parameter of its own
+  if (grouping.actuatorInZZ1) extra.delete('Ia0');
   // the numeric route: which standard parameters act on some torque at random states (the
   // same stacked regressor then finds the dependencies)
   const all = reg
@@ -271,57 +234,4 @@ export function baseValues(b: BaseParameters, standard: readonly number[]): numb
   fillDerivedValues(values);
   b.idm.params.forEach((p, k) => (values[p.variable.index] = standard[k]!));
   return b.base.map((x) => x.expression.evaluate(values));
-}
-
-export function standardParamOf(b: BaseParameters, x: BaseParam): StandardParam {
-  return b.idm.params[x.column]!;
-}
-
-function sym(f: (r: number, c: number) => Poly): Mat3 {
-  const m = [0, 1, 2].map((r) => [0, 1, 2].map((c) => (c >= r ? f(r, c) : Poly.ZERO)));
-  for (let r = 0; r < 3; r++) for (let c = 0; c < r; c++) m[r]![c] = m[c]![r]!;
-  return m as unknown as Mat3;
-}
-
-function diag(a: Poly, b: Poly, c: Poly): Mat3 {
-  return sym((r, k) => (r !== k ? Poly.ZERO : [a, b, c][r]!));
-}
-
-const dot3 = (a: readonly Poly[], b: readonly Poly[]) =>
-  a[0]!.mul(b[0]!).add(a[1]!.mul(b[1]!)).add(a[2]!.mul(b[2]!));
-
-function matVec(A: Mat3, x: Vec3): Vec3 {
-  return [dot3(A[0], x), dot3(A[1], x), dot3(A[2], x)];
-}
-
-function matMul(A: Mat3, B: Mat3): Mat3 {
-  const col = (c: number) => [B[0][c]!, B[1][c]!, B[2][c]!];
-  return A.map((row) => [0, 1, 2].map((c) => dot3(row, col(c)))) as unknown as Mat3;
-}
-
-function addBody(x: Body, y: Body): Body {
-  return {
-    M: x.M.add(y.M),
-    MS: [x.MS[0].add(y.MS[0]), x.MS[1].add(y.MS[1]), x.MS[2].add(y.MS[2])],
-    J: sym((r, c) => x.J[r]![c]!.add(y.J[r]![c]!)),
-  };
-}
-
-/** The body placed at p with orientation R, about the new origin (module comment). */
-function place(b: Body, R: Mat3, p: Vec3): Body {
-  const s = matVec(R, b.MS);
-  const Mp: Vec3 = [p[0].mul(b.M), p[1].mul(b.M), p[2].mul(b.M)];
-  const pp = dot3(p, Mp);
-  const ps = dot3(p, s).scale(Rational.of(2n));
-  const RJ = matMul(R, b.J);
-  const RJRt = sym((r, c) => dot3(RJ[r]!, R[c]!));
-  return {
-    M: b.M,
-    MS: [s[0].add(Mp[0]), s[1].add(Mp[1]), s[2].add(Mp[2])],
-    J: sym((r, c) => {
-      let x = RJRt[r]![c]!.sub(p[r]!.mul(Mp[c]!)).sub(p[r]!.mul(s[c]!)).sub(s[r]!.mul(p[c]!));
-      if (r === c) x = x.add(pp).add(ps);
-      return x;
-    }),
-  };
 }

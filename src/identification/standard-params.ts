@@ -25,9 +25,11 @@ import type { Mat3, Vec3 } from '../dynamics/vec';
 import { numericRobot, type Mat3n, type Vec3n } from '../numeric/numeric-robot';
 import { parseRobotOrThrow } from '../robot/parse';
 import { RobotConfigError, type RobotModel } from '../robot/types';
+import { STANDARD_PARAMETER_NAMES, type StandardParameterName } from '../spatial/inertia';
 
-export const BODY_KEYS = ['XX', 'XY', 'XZ', 'YY', 'YZ', 'ZZ', 'MX', 'MY', 'MZ', 'M'] as const;
-export type BodyKey = (typeof BODY_KEYS)[number];
+/** A link's 10 standard parameters, in Khalil's order (spatial/inertia.ts). */
+export const BODY_KEYS = STANDARD_PARAMETER_NAMES;
+export type BodyKey = StandardParameterName;
 export type ParamKey = BodyKey | 'Ia' | 'Fv' | 'Fc';
 
 export interface StandardParam {

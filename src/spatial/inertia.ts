@@ -107,6 +107,21 @@ export function addBodies<T>(F: Field<T>, a: BodyAtOrigin<T>, b: BodyAtOrigin<T>
   };
 }
 
+/** The 10 standard parameters' names, in Khalil's order: XX XY XZ YY YZ ZZ MX MY MZ M. */
+export const STANDARD_PARAMETER_NAMES = [
+  'XX',
+  'XY',
+  'XZ',
+  'YY',
+  'YZ',
+  'ZZ',
+  'MX',
+  'MY',
+  'MZ',
+  'M',
+] as const;
+export type StandardParameterName = (typeof STANDARD_PARAMETER_NAMES)[number];
+
 export type StandardParameters<T> = readonly [T, T, T, T, T, T, T, T, T, T];
 
 /** [XX, XY, XZ, YY, YZ, ZZ, MX, MY, MZ, M] of a body about its origin. */
@@ -115,9 +130,10 @@ export function standardParameters<T>(b: BodyAtOrigin<T>): StandardParameters<T>
   return [J[0][0], J[0][1], J[0][2], J[1][1], J[1][2], J[2][2], MS[0], MS[1], MS[2], M];
 }
 
-/** The body whose standard parameters these are. */
-export function bodyOfParameters<T>(p: StandardParameters<T>): BodyAtOrigin<T> {
-  const [XX, XY, XZ, YY, YZ, ZZ, MX, MY, MZ, M] = p;
+/** The body whose standard parameters these are (10 of them, in that order). */
+export function bodyOfParameters<T>(p: readonly T[]): BodyAtOrigin<T> {
+  if (p.length !== 10) throw new RangeError(`a body has 10 standard parameters, not ${p.length}`);
+  const [XX, XY, XZ, YY, YZ, ZZ, MX, MY, MZ, M] = p as StandardParameters<T>;
   return {
     M,
     MS: [MX, MY, MZ],
