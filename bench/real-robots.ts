@@ -44,7 +44,7 @@ export function realRobotLines(urdfDir: string): string[] {
         const filtered = formatReport(buildReport(d, undefined, { significance: 1e-3 }), 'text');
         const t3 = performance.now();
         lines.push(
-          `  ${label.padEnd(34)} derive ${(t1 - t0).toFixed(0)} ms + print ${(t2 - t1).toFixed(0)} ms, ${derivationSize(d).toLocaleString('en')} terms, ${kB(text.length)} of text; --significance 1e-3: ${kB(filtered.length)} (${(t3 - t2).toFixed(0)} ms; target <= 100 kB: ${filtered.length <= 100_000 ? 'meets' : 'MISSES'})`,
+          `  ${label.padEnd(34)} derive ${(t1 - t0).toFixed(0)} ms + print ${(t2 - t1).toFixed(0)} ms, ${derivationSize(d).toLocaleString('en')} terms, ${kB(text.length)} of text; --significance 1e-3: ${kB(filtered.length)} (${(t3 - t2).toFixed(0)} ms${snap ? `; target <= 100 kB: ${filtered.length <= 100_000 ? 'meets' : 'MISSES'}` : '; the target is for the import as a user makes it, snapped'})`,
         );
       } catch (e) {
         lines.push(`  ${label.padEnd(34)} ${(e as Error).message.slice(0, 90)}`);
