@@ -17,6 +17,7 @@
  */
 import { quarterTurns } from '../robot/to-poly';
 import type { Dag, Node } from './dag';
+import { vec3Ops } from '../spatial/vec3';
 import type { LinkNodes, Mat3, OriginNodes, RobotNodes, Vec3 } from './robot-nodes';
 
 export interface Rotation {
@@ -324,25 +325,8 @@ function labelVec(dag: Dag, v: Vec3, name: string): Vec3 {
 
 /** Vector and 3×3 matrix operations on DAG nodes. */
 export function vectorOps(dag: Dag) {
-  const add = (a: Vec3, b: Vec3): Vec3 => [
-    dag.add(a[0], b[0]),
-    dag.add(a[1], b[1]),
-    dag.add(a[2], b[2]),
-  ];
-  const sub = (a: Vec3, b: Vec3): Vec3 => [
-    dag.sub(a[0], b[0]),
-    dag.sub(a[1], b[1]),
-    dag.sub(a[2], b[2]),
-  ];
-  const scale = (a: Vec3, s: Node): Vec3 => [dag.mul(a[0], s), dag.mul(a[1], s), dag.mul(a[2], s)];
-  const dot = (a: Vec3, b: Vec3): Node =>
-    dag.add(dag.add(dag.mul(a[0], b[0]), dag.mul(a[1], b[1])), dag.mul(a[2], b[2]));
-  const cross = (a: Vec3, b: Vec3): Vec3 => [
-    dag.sub(dag.mul(a[1], b[2]), dag.mul(a[2], b[1])),
-    dag.sub(dag.mul(a[2], b[0]), dag.mul(a[0], b[2])),
-    dag.sub(dag.mul(a[0], b[1]), dag.mul(a[1], b[0])),
-  ];
-  const apply = (A: Mat3, x: Vec3): Vec3 => [dot(A[0], x), dot(A[1], x), dot(A[2], x)];
+  // the products of spatial/vec3.ts on DAG nodes, and the rigid-body acceleration below
+  const { add, sub, scale, dot, cross, apply, neg } = vec3Ops(dag);
   /**
    * U = [ω̇]× + [ω]×², so that U x = ω̇ × x + ω × (ω × x), the acceleration of a point x
    * fixed in a body turning with ω (Khalil & Dombre §9.5): U's products ω_a ω_b are made
@@ -361,6 +345,5 @@ export function vectorOps(dag: Dag) {
   };
   /** ω̇ × x + ω × (ω × x) = U x */
   const rigid = (dw: Vec3, w: Vec3, x: Vec3): Vec3 => apply(rigidMatrix(dw, w), x);
-  const neg = (a: Vec3): Vec3 => [dag.neg(a[0]), dag.neg(a[1]), dag.neg(a[2])];
   return { add, sub, scale, dot, cross, apply, rigidMatrix, rigid, neg };
 }

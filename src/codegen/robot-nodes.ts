@@ -6,9 +6,11 @@
 import type { ExprNode } from '../robot/expr';
 import { RobotConfigError, type Convention, type RobotModel } from '../robot/types';
 import type { Dag, Node } from './dag';
+import type { Mat3 as SpatialMat3, Vec3 as SpatialVec3 } from '../spatial/vec3';
 
-export type Vec3 = readonly [Node, Node, Node];
-export type Mat3 = readonly [Vec3, Vec3, Vec3];
+/** spatial/vec3.ts's vectors and matrices, of DAG nodes */
+export type Vec3 = SpatialVec3<Node>;
+export type Mat3 = SpatialMat3<Node>;
 
 /** A `urdf` joint (robot/types.ts): xyz, F = Rz(yaw) Ry(pitch) Rx(roll), the axis k. */
 export interface OriginNodes {

@@ -1,24 +1,23 @@
-/** 3-vectors and 3×3 matrices of numbers, for the URDF importer and exporter. */
+/**
+ * 3-vectors and 3×3 matrices of numbers for the URDF importer and exporter: spatial/vec3.ts
+ * on doubles (the one writing of these products), typed as the importer's mutable tuples.
+ */
 import type { Mat3n, Vec3n } from '../../numeric/numeric-robot';
+import { numberField } from '../../spatial/field';
+import { vec3Ops } from '../../spatial/vec3';
 
-export const add = (a: Vec3n, b: Vec3n): Vec3n => [a[0] + b[0], a[1] + b[1], a[2] + b[2]];
-export const sub = (a: Vec3n, b: Vec3n): Vec3n => [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
-export const scale = (a: Vec3n, s: number): Vec3n => [a[0] * s, a[1] * s, a[2] * s];
-export const dot = (a: Vec3n, b: Vec3n) => a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-export const cross = (a: Vec3n, b: Vec3n): Vec3n => [
-  a[1] * b[2] - a[2] * b[1],
-  a[2] * b[0] - a[0] * b[2],
-  a[0] * b[1] - a[1] * b[0],
-];
+const V = vec3Ops(numberField);
+
+export const add = (a: Vec3n, b: Vec3n) => V.add(a, b) as Vec3n;
+export const sub = (a: Vec3n, b: Vec3n) => V.sub(a, b) as Vec3n;
+export const scale = (a: Vec3n, s: number) => V.scale(a, s) as Vec3n;
+export const dot = (a: Vec3n, b: Vec3n) => V.dot(a, b);
+export const cross = (a: Vec3n, b: Vec3n) => V.cross(a, b) as Vec3n;
 export const norm = (a: Vec3n) => Math.hypot(a[0], a[1], a[2]);
 export const unit = (a: Vec3n) => scale(a, 1 / norm(a));
-export const matVec = (R: Mat3n, v: Vec3n): Vec3n => [dot(R[0], v), dot(R[1], v), dot(R[2], v)];
-export const matMul = (A: Mat3n, B: Mat3n): Mat3n =>
-  A.map((row) =>
-    [0, 1, 2].map((c) => row[0] * B[0][c] + row[1] * B[1][c] + row[2] * B[2][c]),
-  ) as Mat3n;
-export const transpose = (A: Mat3n): Mat3n =>
-  [0, 1, 2].map((r) => [A[0][r], A[1][r], A[2][r]]) as Mat3n;
+export const matVec = (R: Mat3n, v: Vec3n) => V.apply(R, v) as Vec3n;
+export const matMul = (A: Mat3n, B: Mat3n) => V.matMul(A, B) as Mat3n;
+export const transpose = (A: Mat3n) => V.transpose(A) as Mat3n;
 
 export const rotX = (a: number): Mat3n => [
   [1, 0, 0],

@@ -22,6 +22,14 @@ import { physicalIssues } from '../../numeric/physical-consistency';
 import { MAX_LINKS, parseRobot } from '../parse';
 import { add, cross, dot, matMul, matVec, norm, rpyOf, scale, sub, transpose, unit } from './mat3';
 import { quarterTurnText, snapUrdf } from './snap';
+import { numberField } from '../../spatial/field';
+import {
+  addBodies,
+  bodyAtOrigin,
+  congruence,
+  inertiaAboutCom,
+  type BodyAtOrigin,
+} from '../../spatial/inertia';
 import { readUrdf, UrdfError, type UrdfJoint, type UrdfPose, type UrdfRobot } from './urdf-model';
 
 export { MAX_URDF_BYTES } from './urdf-model';
@@ -60,37 +68,36 @@ function compose(a: Pose, o: UrdfPose): Pose {
 
 const MOVABLE = new Set(['revolute', 'continuous', 'prismatic']);
 
-/** Mass, COM and tensor about the COM (root axes) of a set of URDF links at their poses. */
-interface Body {
-  mass: number;
-  /** Σ m c */
-  moment: Vec3n;
-  /** Σ (I_c + m (|c|² E − c cᵀ)): the tensor about the root origin */
-  inertiaAtOrigin: Mat3n;
-}
+/**
+ * A set of URDF links at their poses as one body about the root origin (root axes): masses
+ * add, first moments add, and each tensor is moved there by the parallel-axis theorem
+ * (spatial/inertia.ts).
+ */
+type Body = BodyAtOrigin<number>;
 
-function addLinkTo(body: Body, robot: UrdfRobot, link: string, at: Pose): void {
+const EMPTY_BODY: Body = {
+  M: 0,
+  MS: [0, 0, 0],
+  J: [
+    [0, 0, 0],
+    [0, 0, 0],
+    [0, 0, 0],
+  ],
+};
+
+/** body with the link's inertial added (at its pose `at` in root coordinates). */
+function addLinkTo(body: Body, robot: UrdfRobot, link: string, at: Pose): Body {
   const inertial = robot.links.get(link)!.inertial;
   // a massless link may still carry a tensor (the PUMA's first link in Armstrong's data)
-  if (!inertial || (inertial.mass === 0 && inertial.inertia.every((x) => x === 0))) return;
+  if (!inertial || (inertial.mass === 0 && inertial.inertia.every((x) => x === 0))) return body;
   const frame = compose(at, inertial.origin);
   const [xx, yy, zz, xy, xz, yz] = inertial.inertia;
-  const Ic = matMul(
-    matMul(frame.R, [
-      [xx, xy, xz],
-      [xy, yy, yz],
-      [xz, yz, zz],
-    ]),
-    transpose(frame.R),
-  );
-  const c = frame.p;
-  const m = inertial.mass;
-  const c2 = dot(c, c);
-  body.mass += m;
-  body.moment = add(body.moment, scale(c, m));
-  body.inertiaAtOrigin = body.inertiaAtOrigin.map((row, a) =>
-    row.map((x, b) => x + Ic[a]![b]! + m * ((a === b ? c2 : 0) - c[a]! * c[b]!)),
-  ) as Mat3n;
+  const Ic = congruence(numberField, frame.R, [
+    [xx, xy, xz],
+    [xy, yy, yz],
+    [xz, yz, zz],
+  ]);
+  return addBodies(numberField, body, bodyAtOrigin(numberField, inertial.mass, frame.p, Ic));
 }
 
 /** A number as the document writes it: quarter turns exact, noise zero, 12 digits. */
@@ -112,14 +119,11 @@ function length(x: number): number {
  */
 function inertialsIn(at: Pose, b: Body, j: UrdfJoint): Record<string, unknown> {
   const RT = transpose(at.R);
-  const c: Vec3n = b.mass > 0 ? scale(b.moment, 1 / b.mass) : [0, 0, 0];
-  const c2 = dot(c, c);
-  const Icom = b.inertiaAtOrigin.map((row, r) =>
-    row.map((x, s) => x - b.mass * ((r === s ? c2 : 0) - c[r]! * c[s]!)),
-  ) as Mat3n;
+  const c: Vec3n = b.M > 0 ? scale(b.MS as Vec3n, 1 / b.M) : [0, 0, 0];
+  const Icom = inertiaAboutCom(numberField, b.MS, c, b.J) as Mat3n;
   const I = matMul(matMul(RT, Icom), at.R);
   const out: Record<string, unknown> = {
-    mass: length(b.mass),
+    mass: length(b.M),
     com: matVec(RT, sub(c, at.p)).map(length),
     inertia: {
       xx: length(I[0][0]),
@@ -321,20 +325,12 @@ function importChain(robot: UrdfRobot, options: ImportOptions): ImportResult {
   const pathJoints = new Set(path.map((j) => j.name));
   const locked: string[] = [];
   const merged: string[] = [];
-  const bodies: Body[] = chain.map(() => ({
-    mass: 0,
-    moment: [0, 0, 0],
-    inertiaAtOrigin: [
-      [0, 0, 0],
-      [0, 0, 0],
-      [0, 0, 0],
-    ],
-  }));
+  const bodies: Body[] = chain.map(() => EMPTY_BODY);
   chain.forEach((cj, k) => {
     const todo = [cj.child];
     while (todo.length > 0) {
       const l = todo.pop()!;
-      addLinkTo(bodies[k]!, robot, l, pose.get(l)!);
+      bodies[k] = addLinkTo(bodies[k]!, robot, l, pose.get(l)!);
       if (l !== cj.child) merged.push(l);
       for (const j of childrenOf.get(l) ?? []) {
         if (onChain.has(j.name)) continue;
