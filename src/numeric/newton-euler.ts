@@ -10,29 +10,17 @@
  * M by columns: M e_k = τ(q, 0, e_k) without gravity (Walker & Orin method 1).
  */
 import type { Mat3n, NumericRobot, Vec3n } from './numeric-robot';
+import { numberField } from '../spatial/field';
+import { vec3Ops } from '../spatial/vec3';
 
-function crossN(a: Vec3n, b: Vec3n): Vec3n {
-  return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]];
-}
-function addN(a: Vec3n, b: Vec3n): Vec3n {
-  return [a[0] + b[0], a[1] + b[1], a[2] + b[2]];
-}
-function scaleN(a: Vec3n, s: number): Vec3n {
-  return [a[0] * s, a[1] * s, a[2] * s];
-}
-function dotN(a: Vec3n, b: Vec3n): number {
-  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-function mulN(R: Mat3n, v: Vec3n): Vec3n {
-  return [dotN(R[0], v), dotN(R[1], v), dotN(R[2], v)];
-}
-function mulTN(R: Mat3n, v: Vec3n): Vec3n {
-  return [
-    R[0][0] * v[0] + R[1][0] * v[1] + R[2][0] * v[2],
-    R[0][1] * v[0] + R[1][1] * v[1] + R[2][1] * v[2],
-    R[0][2] * v[0] + R[1][2] * v[1] + R[2][2] * v[2],
-  ];
-}
+// the products of spatial/vec3.ts on doubles (the same writing as the generated code's)
+const V = vec3Ops(numberField);
+const crossN = (a: Vec3n, b: Vec3n) => V.cross(a, b) as Vec3n;
+const addN = (a: Vec3n, b: Vec3n) => V.add(a, b) as Vec3n;
+const scaleN = (a: Vec3n, s: number) => V.scale(a, s) as Vec3n;
+const dotN = V.dot;
+const mulN = (R: Mat3n, v: Vec3n) => V.apply(R, v) as Vec3n;
+const mulTN = (R: Mat3n, v: Vec3n) => V.applyT(R, v) as Vec3n;
 
 /** Rotation and translation of link i's DH transform at joint value q. */
 export function linkTransformN(robot: NumericRobot, i: number, q: number): { R: Mat3n; p: Vec3n } {
