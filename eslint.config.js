@@ -24,6 +24,7 @@ export default tseslint.config(
       'src/robot/**',
       'src/codegen/**',
       'src/identification/**',
+      'src/urdf/**',
     ],
     rules: {
       'no-restricted-imports': [
@@ -59,6 +60,30 @@ export default tseslint.config(
             {
               group: ['three', 'katex', 'mathjs', 'nerdamer'],
               message: 'src/spatial is the bottom layer: no libraries.',
+            },
+          ],
+        },
+      ],
+    },
+  },
+  {
+    // The robot format (parsing, expressions, the robot as polynomials) is upstream of
+    // everything that computes with it: it may use the CAS and the spatial layer only. The
+    // URDF adapters, which need numbers, live above in src/urdf.
+    files: ['src/robot/**'],
+    rules: {
+      'no-restricted-imports': [
+        'error',
+        {
+          patterns: [
+            {
+              regex: '^\\.\\./(?!cas/|spatial/|robot/)',
+              message:
+                'src/robot is upstream of the algorithms: it may import src/cas and src/spatial only.',
+            },
+            {
+              group: ['three', 'katex'],
+              message: 'The core may not import presentation libraries.',
             },
           ],
         },

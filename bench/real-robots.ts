@@ -19,7 +19,7 @@ import { simulationSpec } from '../src/numeric/dynamics-spec';
 import { frictionOptions, numericRobot } from '../src/numeric/numeric-robot';
 import { Simulator } from '../src/numeric/simulate';
 import { parseRobotOrThrow } from '../src/robot/parse';
-import { importUrdf } from '../src/robot/urdf/urdf-import';
+import { importUrdf } from '../src/urdf/urdf-import';
 
 const kB = (chars: number) =>
   `${(chars / 1000).toLocaleString('en', { maximumFractionDigits: 0 })} kB`;

@@ -1,5 +1,5 @@
-/** dynagen export ROBOT.json --format urdf: the robot as a URDF (robot/urdf/urdf-export.ts). */
-import { exportUrdf } from '../robot/urdf/urdf-export';
+/** dynagen export ROBOT.json --format urdf: the robot as a URDF (urdf/urdf-export.ts). */
+import { exportUrdf } from '../urdf/urdf-export';
 import { choice, parseArgs } from './args';
 import { CliError } from './errors';
 import { readRobot, withRobotFile } from './io';

@@ -2,13 +2,13 @@
  * dynagen import ROBOT.urdf [--tip LINK] [--base LINK] [--gravity gx,gy,gz]
  *     [--convention modified|urdf] [--no-snap]
  *
- * Prints the serial chain of a URDF as a dynagen robot (robot/urdf/urdf-import.ts) on
+ * Prints the serial chain of a URDF as a dynagen robot (urdf/urdf-import.ts) on
  * standard output; what it merged, locked or read as quarter turns and zeros (snap.ts;
  * `--no-snap` keeps the file's numbers) goes to standard error as notes.
  */
 import type { Vec3n } from '../numeric/numeric-robot';
-import { importUrdf } from '../robot/urdf/urdf-import';
-import { MAX_URDF_BYTES, UrdfError } from '../robot/urdf/urdf-model';
+import { importUrdf } from '../urdf/urdf-import';
+import { MAX_URDF_BYTES, UrdfError } from '../urdf/urdf-model';
 import { choice, parseArgs } from './args';
 import { CliError } from './errors';
 import { readText } from './io';

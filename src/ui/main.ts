@@ -300,7 +300,7 @@ function start(): void {
   });
   /** A URDF file, imported in the page: its robot loads like an example; notes show. */
   const openUrdf = async (file: File, tip?: string) => {
-    const { importUrdf, MAX_URDF_BYTES } = await import('../robot/urdf/urdf-import');
+    const { importUrdf, MAX_URDF_BYTES } = await import('../urdf/urdf-import');
     let result;
     try {
       if (file.size > MAX_URDF_BYTES)
@@ -360,7 +360,7 @@ function start(): void {
     if (f) void openUrdf(f);
   });
   $('download-urdf').addEventListener('click', () => {
-    void import('../robot/urdf/urdf-export').then(({ exportUrdf }) => {
+    void import('../urdf/urdf-export').then(({ exportUrdf }) => {
       const parsed = parseRobot(toJson(form.current));
       if (!parsed.ok) {
         status.textContent = 'Fix the invalid fields to download a URDF.';

@@ -18,7 +18,7 @@ import { significantForm } from '../../src/dynamics/significance';
 import { textReport } from '../../src/dynamics/text-report';
 import { stateValues } from '../../src/numeric/state-values';
 import { parseRobotOrThrow } from '../../src/robot/parse';
-import { importUrdf } from '../../src/robot/urdf/urdf-import';
+import { importUrdf } from '../../src/urdf/urdf-import';
 import { URDF_DIR } from '../helpers/paths';
 import { rng } from '../helpers/random';
 import { randomRobot } from '../helpers/random-robot';

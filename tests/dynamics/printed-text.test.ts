@@ -24,7 +24,7 @@ import { derive, type Derivation } from '../../src/dynamics/derive';
 import { buildReport } from '../../src/dynamics/report';
 import { stateValues } from '../../src/numeric/state-values';
 import { parseRobotOrThrow } from '../../src/robot/parse';
-import { importUrdf } from '../../src/robot/urdf/urdf-import';
+import { importUrdf } from '../../src/urdf/urdf-import';
 import { URDF_DIR } from '../helpers/paths';
 import { rng } from '../helpers/random';
 import { randomRobot, randomState } from '../helpers/random-robot';

@@ -20,7 +20,7 @@ import { fillDerivedValues } from '../../src/cas/variables';
 import { parameterValues } from '../../src/numeric/state-values';
 import { stateValues } from '../../src/numeric/state-values';
 import { parseRobotOrThrow } from '../../src/robot/parse';
-import { importUrdf } from '../../src/robot/urdf/urdf-import';
+import { importUrdf } from '../../src/urdf/urdf-import';
 import { cli } from '../helpers/cli';
 import { EXAMPLES_DIR, URDF_DIR } from '../helpers/paths';
 import { rng } from '../helpers/random';

@@ -7,7 +7,7 @@ import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import type { Page } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { importUrdf } from '../../src/robot/urdf/urdf-import';
+import { importUrdf } from '../../src/urdf/urdf-import';
 import { ROOT, useBrowser } from './browser';
 
 const env = useBrowser({ beforeAll, afterAll });

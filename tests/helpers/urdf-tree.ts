@@ -3,7 +3,7 @@
  * own frame, joint axes anywhere, Rodrigues rotations; joints off `chain` held at 0): the
  * oracle for the URDF importer, independent of the DH conversion.
  */
-import { readUrdf, type UrdfPose } from '../../src/robot/urdf/urdf-model';
+import { readUrdf, type UrdfPose } from '../../src/urdf/urdf-model';
 
 export type V = [number, number, number];
 type M = [V, V, V];

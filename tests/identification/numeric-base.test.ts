@@ -24,7 +24,7 @@ import { newtonEulerDynamics } from '../../src/numeric/newton-euler';
 import { numericRobot } from '../../src/numeric/numeric-robot';
 import { parseRobotOrThrow } from '../../src/robot/parse';
 import type { RobotModel } from '../../src/robot/types';
-import { importUrdf } from '../../src/robot/urdf/urdf-import';
+import { importUrdf } from '../../src/urdf/urdf-import';
 import { relativeError } from '../helpers/compare';
 import { URDF_DIR } from '../helpers/paths';
 import { rng, seededStates } from '../helpers/random';

@@ -19,7 +19,7 @@ import {
 } from '../../src/numeric/simulate';
 import { parseRobotOrThrow } from '../../src/robot/parse';
 import type { RobotModel } from '../../src/robot/types';
-import { importUrdf } from '../../src/robot/urdf/urdf-import';
+import { importUrdf } from '../../src/urdf/urdf-import';
 import { EXAMPLES_DIR, URDF_DIR } from '../helpers/paths';
 import { rng } from '../helpers/random';
 

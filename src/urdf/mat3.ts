@@ -2,9 +2,9 @@
  * 3-vectors and 3×3 matrices of numbers for the URDF importer and exporter: spatial/vec3.ts
  * on doubles (the one writing of these products), typed as the importer's mutable tuples.
  */
-import type { Mat3n, Vec3n } from '../../numeric/numeric-robot';
-import { numberField } from '../../spatial/field';
-import { vec3Ops } from '../../spatial/vec3';
+import type { Mat3n, Vec3n } from '../numeric/numeric-robot';
+import { numberField } from '../spatial/field';
+import { vec3Ops } from '../spatial/vec3';
 
 const V = vec3Ops(numberField);
 

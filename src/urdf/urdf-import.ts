@@ -17,19 +17,19 @@
  * - `floating` and `planar` joints and `mimic` on the chain cannot be modelled: UrdfError.
  *   A joint's <dynamics damping friction> becomes its viscous and Coulomb friction.
  */
-import { rpyMatrix, type Mat3n, type Vec3n } from '../../numeric/numeric-robot';
-import { physicalIssues } from '../../numeric/physical-consistency';
-import { MAX_LINKS, parseRobot } from '../parse';
+import { rpyMatrix, type Mat3n, type Vec3n } from '../numeric/numeric-robot';
+import { physicalIssues } from '../numeric/physical-consistency';
+import { MAX_LINKS, parseRobot } from '../robot/parse';
 import { add, cross, dot, matMul, matVec, norm, rpyOf, scale, sub, transpose, unit } from './mat3';
 import { quarterTurnText, snapUrdf } from './snap';
-import { numberField } from '../../spatial/field';
+import { numberField } from '../spatial/field';
 import {
   addBodies,
   bodyAtOrigin,
   congruence,
   inertiaAboutCom,
   type BodyAtOrigin,
-} from '../../spatial/inertia';
+} from '../spatial/inertia';
 import { readUrdf, UrdfError, type UrdfJoint, type UrdfPose, type UrdfRobot } from './urdf-model';
 
 export { MAX_URDF_BYTES } from './urdf-model';

@@ -1,5 +1,5 @@
 /**
- * Reading a URDF's numbers as their author wrote them (robot/urdf/snap.ts): `1.5708` is
+ * Reading a URDF's numbers as their author wrote them (urdf/snap.ts): `1.5708` is
  * π/2, CAD noise is 0, each reading is a note; the snapped arm differs from the raw file by
  * no more than the rounding implies, and `snap: false` is the raw file to 1e-9.
  */
@@ -10,8 +10,8 @@ import { derive } from '../../src/dynamics/derive';
 import { newtonEulerDynamics } from '../../src/numeric/newton-euler';
 import { numericRobot } from '../../src/numeric/numeric-robot';
 import { parseRobotOrThrow } from '../../src/robot/parse';
-import { quarterTurnOf } from '../../src/robot/urdf/snap';
-import { importUrdf } from '../../src/robot/urdf/urdf-import';
+import { quarterTurnOf } from '../../src/urdf/snap';
+import { importUrdf } from '../../src/urdf/urdf-import';
 import { cli } from '../helpers/cli';
 import { relativeError } from '../helpers/compare';
 import { URDF_DIR } from '../helpers/paths';

@@ -13,9 +13,9 @@ import { derive } from '../../src/dynamics/derive';
 import { evaluateDerivation } from '../../src/numeric/evaluate-derivation';
 import { numericRobot } from '../../src/numeric/numeric-robot';
 import { parseRobotOrThrow } from '../../src/robot/parse';
-import { exportUrdf } from '../../src/robot/urdf/urdf-export';
-import { importUrdf } from '../../src/robot/urdf/urdf-import';
-import { readUrdf } from '../../src/robot/urdf/urdf-model';
+import { exportUrdf } from '../../src/urdf/urdf-export';
+import { importUrdf } from '../../src/urdf/urdf-import';
+import { readUrdf } from '../../src/urdf/urdf-model';
 import { relativeError } from '../helpers/compare';
 import { rng } from '../helpers/random';
 

@@ -5,7 +5,7 @@
  * `joint "elbow": <origin xyz>: "0 1" is not three numbers`.
  */
 import { XMLParser, XMLValidator } from 'fast-xml-parser';
-import type { Vec3n } from '../../numeric/numeric-robot';
+import type { Vec3n } from '../numeric/numeric-robot';
 
 export class UrdfError extends Error {
   override readonly name = 'UrdfError';

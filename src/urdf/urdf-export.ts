@@ -13,8 +13,8 @@
  * frame i−1 rotated by Rz(θ_i0) and moved by d_i0 along z (the joint frame), and the next
  * joint's origin adds Tx(a_i) Rx(α_i); link i's inertials are moved from frame i into it.
  */
-import { numericRobot, type Mat3n, type Vec3n } from '../../numeric/numeric-robot';
-import type { RobotModel } from '../types';
+import { numericRobot, type Mat3n, type Vec3n } from '../numeric/numeric-robot';
+import type { RobotModel } from '../robot/types';
 import { matMul, matVec, rotX, rotZ, rpyOf, sub, transpose } from './mat3';
 
 const f = (x: number) => (Math.abs(x) < 1e-15 ? '0' : String(x));

@@ -17,7 +17,7 @@
  *
  * Each change is returned as a reading for the import's notes; `--no-snap` skips all this.
  */
-import type { Vec3n } from '../../numeric/numeric-robot';
+import type { Vec3n } from '../numeric/numeric-robot';
 import type { UrdfJoint, UrdfLink, UrdfPose, UrdfRobot } from './urdf-model';
 
 /** An angle this close to a multiple of π/2 is that multiple, whatever digits it has. */
