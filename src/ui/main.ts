@@ -141,163 +141,185 @@ function connectLazy(
   };
 }
 
-function start(): void {
-  const notice = $<HTMLDivElement>('notice');
-  const errorBox = $<HTMLDivElement>('error');
-  const progress = $<HTMLProgressElement>('progress');
-  const stage = $<HTMLSpanElement>('stage');
-  const status = $<HTMLSpanElement>('status');
-  const cancelBtn = $<HTMLButtonElement>('cancel');
-  const methodSel = $<HTMLSelectElement>('method');
-  const coordinatesSel = $<HTMLSelectElement>('coordinates');
-  const significanceSel = $<HTMLSelectElement>('significance');
-  const exampleSel = $<HTMLSelectElement>('example');
-  const equations = new EquationsView($('equations'));
-  const client = new DerivationClient(browserWorkerFactory());
-  const hooks = connectSimulation($('view3d'));
-  const code = connectLazy($('code'), 'Code', 'Fix the invalid fields to generate code.', (h) =>
-    import('./code-panel').then((m) => new m.CodePanel(h)),
-  );
-  const identifyPanel = connectLazy(
-    $('identify'),
-    'Identify',
-    'Fix the invalid fields to find the base parameters.',
-    (h) => import('./identify-panel').then((m) => new m.IdentifyPanel(h)),
-  );
+/** The page's controls and panels, found or made once; `form` once it exists. */
+interface Page {
+  readonly notice: HTMLDivElement;
+  readonly errorBox: HTMLDivElement;
+  readonly progress: HTMLProgressElement;
+  readonly stage: HTMLSpanElement;
+  readonly status: HTMLSpanElement;
+  readonly cancelBtn: HTMLButtonElement;
+  readonly methodSel: HTMLSelectElement;
+  readonly coordinatesSel: HTMLSelectElement;
+  readonly significanceSel: HTMLSelectElement;
+  readonly exampleSel: HTMLSelectElement;
+  readonly equations: EquationsView;
+  readonly client: DerivationClient;
+  readonly hooks: ReturnType<typeof connectSimulation>;
+  readonly code: ReturnType<typeof connectLazy>;
+  readonly identifyPanel: ReturnType<typeof connectLazy>;
+  form?: FormView;
+}
 
-  let initial: RobotDoc = toRobotDoc(DEFAULT_EXAMPLE.doc);
+function pageParts(): Page {
+  return {
+    notice: $<HTMLDivElement>('notice'),
+    errorBox: $<HTMLDivElement>('error'),
+    progress: $<HTMLProgressElement>('progress'),
+    stage: $<HTMLSpanElement>('stage'),
+    status: $<HTMLSpanElement>('status'),
+    cancelBtn: $<HTMLButtonElement>('cancel'),
+    methodSel: $<HTMLSelectElement>('method'),
+    coordinatesSel: $<HTMLSelectElement>('coordinates'),
+    significanceSel: $<HTMLSelectElement>('significance'),
+    exampleSel: $<HTMLSelectElement>('example'),
+    equations: new EquationsView($('equations')),
+    client: new DerivationClient(browserWorkerFactory()),
+    hooks: connectSimulation($('view3d')),
+    code: connectLazy($('code'), 'Code', 'Fix the invalid fields to generate code.', (h) =>
+      import('./code-panel').then((m) => new m.CodePanel(h)),
+    ),
+    identifyPanel: connectLazy(
+      $('identify'),
+      'Identify',
+      'Fix the invalid fields to find the base parameters.',
+      (h) => import('./identify-panel').then((m) => new m.IdentifyPanel(h)),
+    ),
+  };
+}
+
+function formOf(p: Page): FormView {
+  if (!p.form) throw new Error('the form is made before anything uses it');
+  return p.form;
+}
+
+/** The robot a visit starts with: the link's, else the default example (and why). */
+function openingDocument(p: Page): { doc: RobotDoc; fromLink: boolean } {
   const fromUrl = readLocation(location.hash);
-  if (fromUrl?.ok) initial = toRobotDoc(fromUrl.doc);
-  else if (fromUrl && !fromUrl.ok) {
-    notice.textContent = `The link could not be opened: ${fromUrl.reason}. Showing the default robot instead.`;
-    notice.hidden = false;
+  if (fromUrl?.ok) return { doc: toRobotDoc(fromUrl.doc), fromLink: true };
+  if (fromUrl && !fromUrl.ok) {
+    p.notice.textContent = `The link could not be opened: ${fromUrl.reason}. Showing the default robot instead.`;
+    p.notice.hidden = false;
   }
+  return { doc: toRobotDoc(DEFAULT_EXAMPLE.doc), fromLink: false };
+}
 
-  for (const ex of EXAMPLES) {
-    const o = document.createElement('option');
-    o.value = ex.id;
-    o.textContent = ex.label;
-    exampleSel.append(o);
-  }
-  exampleSel.value = fromUrl?.ok ? '' : DEFAULT_EXAMPLE.id;
-
+/**
+ * Derivation on demand: run now, or after a pause in typing; a newer run supersedes an
+ * older one (`generation`), and cancel stops the worker.
+ */
+function deriver(p: Page): { run(): void; schedule(): void; cancel(): void } {
   let timer: ReturnType<typeof setTimeout> | undefined;
   let generation = 0;
-
   const setBusy = (busy: boolean) => {
-    progress.hidden = !busy;
-    cancelBtn.hidden = !busy;
-    if (!busy) stage.textContent = '';
+    p.progress.hidden = !busy;
+    p.cancelBtn.hidden = !busy;
+    if (!busy) p.stage.textContent = '';
   };
-
-  const runDerive = () => {
+  const failed = (gen: number, e: unknown) => {
+    if (gen !== generation) return;
+    setBusy(false);
+    if (e instanceof DerivationError && e.data.code === 'cancelled') {
+      p.status.textContent = 'Cancelled.';
+      p.hooks.onFailed('the derivation was cancelled');
+      return;
+    }
+    const data: Omit<ErrorData, 'name'> =
+      e instanceof DerivationError ? e.data : { message: String(e), code: 'internal' };
+    if (data.code === 'too-large') {
+      // the robot is fine; its expanded equations are too large to build: say so where
+      // the status goes, and offer what works for any robot
+      p.equations.clear('The expanded equations are too large to show for this robot.');
+      const { cause, remedy } = data.advice ?? DEFAULT_SIZE_ADVICE;
+      p.status.textContent = `Stopped: ${data.message}. ${cause}; the Code panel below gives the Newton-Euler recursion (compact form) and code for any robot, or ${remedy}.`;
+      document.body.dataset.stopped = String(gen);
+      const spec = e instanceof DerivationError && e.dynamics?.ok ? e.dynamics.spec : undefined;
+      if (spec) p.hooks.onSpec(spec);
+      else p.hooks.onFailed('its expanded equations are too large to build (see the status line)');
+      return;
+    }
+    if (data.errors) formOf(p).showErrors(new Map(data.errors.map((x) => [x.path, x.message])));
+    p.errorBox.textContent = `The derivation failed: ${data.message}`;
+    p.errorBox.hidden = false;
+    p.status.textContent = '';
+    p.hooks.onFailed('the derivation failed (see above)');
+  };
+  const run = () => {
     clearTimeout(timer);
+    const form = formOf(p);
     const doc = form.current;
     const { errors, warnings } = cellMarks(doc);
     form.showErrors(errors, warnings);
     if (errors.size > 0) {
-      status.textContent = `${errors.size} invalid field${errors.size > 1 ? 's' : ''}: fix ${errors.size > 1 ? 'them' : 'it'} to derive.`;
-      code.onInvalid();
-      identifyPanel.onInvalid();
+      p.status.textContent = `${errors.size} invalid field${errors.size > 1 ? 's' : ''}: fix ${errors.size > 1 ? 'them' : 'it'} to derive.`;
+      p.code.onInvalid();
+      p.identifyPanel.onInvalid();
       return;
     }
     const gen = ++generation;
-    errorBox.hidden = true;
+    p.errorBox.hidden = true;
     setBusy(true);
-    progress.value = 0;
-    status.textContent = '';
+    p.progress.value = 0;
+    p.status.textContent = '';
     const t0 = performance.now();
     const robotJson = toJson(doc);
     // the code does not wait for the closed form: it comes from the recursion
-    code.onDerived(robotJson, doc.name);
-    identifyPanel.onDerived(robotJson, doc.name);
-    client
+    p.code.onDerived(robotJson, doc.name);
+    p.identifyPanel.onDerived(robotJson, doc.name);
+    p.client
       .derive(
         robotJson,
-        methodSel.value as Method,
+        p.methodSel.value as Method,
         {
           onDynamics: (spec) => {
-            if (gen === generation) hooks.onSpec(spec);
+            if (gen === generation) p.hooks.onSpec(spec);
           },
           onProgress: (s, f) => {
-            progress.value = f;
-            stage.textContent = `${STAGE_LABEL[s] ?? s}…`;
+            p.progress.value = f;
+            p.stage.textContent = `${STAGE_LABEL[s] ?? s}…`;
           },
         },
-        coordinatesSel.value as Coordinates,
-        significanceOf(significanceSel.value),
+        p.coordinatesSel.value as Coordinates,
+        significanceOf(p.significanceSel.value),
       )
       .then((r) => {
         if (gen !== generation) return;
         setBusy(false);
-        equations.show(r.report);
+        p.equations.show(r.report);
         const total = performance.now() - t0;
-        status.textContent = `${r.report.n} joints, ${r.report.terms.toLocaleString('en')} terms; derived in ${r.timings.deriveMs.toFixed(0)} ms, simplified in ${r.timings.printMs.toFixed(0)} ms (${total.toFixed(0)} ms in all${client.usesWorker ? '' : ', in the page'})`;
+        p.status.textContent = `${r.report.n} joints, ${r.report.terms.toLocaleString('en')} terms; derived in ${r.timings.deriveMs.toFixed(0)} ms, simplified in ${r.timings.printMs.toFixed(0)} ms (${total.toFixed(0)} ms in all${p.client.usesWorker ? '' : ', in the page'})`;
         document.body.dataset.derived = String(gen);
-        hooks.onDerived(r);
+        p.hooks.onDerived(r);
       })
-      .catch((e: unknown) => {
-        if (gen !== generation) return;
-        setBusy(false);
-        if (e instanceof DerivationError && e.data.code === 'cancelled') {
-          status.textContent = 'Cancelled.';
-          hooks.onFailed('the derivation was cancelled');
-          return;
-        }
-        const data: Omit<ErrorData, 'name'> =
-          e instanceof DerivationError ? e.data : { message: String(e), code: 'internal' };
-        if (data.code === 'too-large') {
-          // the robot is fine; its expanded equations are too large to build: say so where
-          // the status goes, and offer what works for any robot
-          equations.clear('The expanded equations are too large to show for this robot.');
-          const { cause, remedy } = data.advice ?? DEFAULT_SIZE_ADVICE;
-          status.textContent = `Stopped: ${data.message}. ${cause}; the Code panel below gives the Newton-Euler recursion (compact form) and code for any robot, or ${remedy}.`;
-          document.body.dataset.stopped = String(gen);
-          const spec = e instanceof DerivationError && e.dynamics?.ok ? e.dynamics.spec : undefined;
-          if (spec) hooks.onSpec(spec);
-          else
-            hooks.onFailed('its expanded equations are too large to build (see the status line)');
-          return;
-        }
-        if (data.errors) form.showErrors(new Map(data.errors.map((x) => [x.path, x.message])));
-        errorBox.textContent = `The derivation failed: ${data.message}`;
-        errorBox.hidden = false;
-        status.textContent = '';
-        hooks.onFailed('the derivation failed (see above)');
-      });
+      .catch((e: unknown) => failed(gen, e));
   };
-
-  const form = new FormView($('form'), $('values'), initial, {
-    onChange: (doc) => {
-      const marks = cellMarks(doc);
-      form.showErrors(marks.errors, marks.warnings);
-      writeLocation(toJson(doc));
-      hooks.onDocChange(doc);
+  return {
+    run,
+    schedule: () => {
       clearTimeout(timer);
-      timer = setTimeout(runDerive, 500);
+      timer = setTimeout(run, 500);
     },
-  });
+    cancel: () => {
+      generation++;
+      p.client.cancel();
+      setBusy(false);
+      p.status.textContent = 'Cancelled.';
+      p.hooks.onFailed('the derivation was cancelled');
+    },
+  };
+}
 
-  exampleSel.addEventListener('change', () => {
-    const ex = EXAMPLES.find((e) => e.id === exampleSel.value);
-    if (!ex) return;
-    notice.hidden = true;
-    form.load(toRobotDoc(ex.doc));
-    writeLocation(toJson(form.current));
-    hooks.onDocChange(form.current);
-    runDerive();
-  });
-  methodSel.addEventListener('change', runDerive);
-  coordinatesSel.addEventListener('change', runDerive);
-  significanceSel.addEventListener('change', runDerive);
-  $('derive').addEventListener('click', runDerive);
-  cancelBtn.addEventListener('click', () => {
-    generation++;
-    client.cancel();
-    setBusy(false);
-    status.textContent = 'Cancelled.';
-    hooks.onFailed('the derivation was cancelled');
-  });
+/** The one way a document becomes the page's robot: an example, a URDF, a link. */
+function loadDocument(p: Page, derive: () => void, doc?: RobotDoc): void {
+  const form = formOf(p);
+  if (doc) form.load(doc);
+  writeLocation(toJson(form.current));
+  p.hooks.onDocChange(form.current);
+  derive();
+}
+
+/** URDF in (the button, or a file dropped on the editor) and out (the download button). */
+function connectUrdf(p: Page, load: (doc: RobotDoc) => void): void {
   /** A URDF file, imported in the page: its robot loads like an example; notes show. */
   const openUrdf = async (file: File, tip?: string) => {
     const { importUrdf, MAX_URDF_BYTES } = await import('../urdf/urdf-import');
@@ -322,23 +344,20 @@ function start(): void {
           text: 'Import',
         });
         go.addEventListener('click', () => void openUrdf(file, pick.value));
-        notice.replaceChildren(
+        p.notice.replaceChildren(
           `${file.name} has ${tips.length} chains: import the one ending at `,
           pick,
           ' ',
           go,
         );
-      } else notice.textContent = `${file.name}: ${(e as Error).message}`;
-      notice.hidden = false;
+      } else p.notice.textContent = `${file.name}: ${(e as Error).message}`;
+      p.notice.hidden = false;
       return;
     }
-    notice.textContent = `Imported ${file.name}: ${result.doc.links ? (result.doc.links as unknown[]).length : 0} joints.${result.notes.length > 0 ? ` ${result.notes.join('; ')}.` : ''}`;
-    notice.hidden = false;
-    exampleSel.value = '';
-    form.load(toRobotDoc(result.doc));
-    writeLocation(toJson(form.current));
-    hooks.onDocChange(form.current);
-    runDerive();
+    p.notice.textContent = `Imported ${file.name}: ${result.doc.links ? (result.doc.links as unknown[]).length : 0} joints.${result.notes.length > 0 ? ` ${result.notes.join('; ')}.` : ''}`;
+    p.notice.hidden = false;
+    p.exampleSel.value = '';
+    load(toRobotDoc(result.doc));
   };
   const fileInput = $<HTMLInputElement>('urdf-file');
   $('open-urdf').addEventListener('click', () => fileInput.click());
@@ -361,34 +380,74 @@ function start(): void {
   });
   $('download-urdf').addEventListener('click', () => {
     void import('../urdf/urdf-export').then(({ exportUrdf }) => {
-      const parsed = parseRobot(toJson(form.current));
+      const current = formOf(p).current;
+      const parsed = parseRobot(toJson(current));
       if (!parsed.ok) {
-        status.textContent = 'Fix the invalid fields to download a URDF.';
+        p.status.textContent = 'Fix the invalid fields to download a URDF.';
         return;
       }
       try {
-        const name = (form.current.name || 'robot').replace(/[^A-Za-z0-9]+/g, '-').toLowerCase();
+        const name = (current.name || 'robot').replace(/[^A-Za-z0-9]+/g, '-').toLowerCase();
         download(
           `${name.slice(0, 60) || 'robot'}.urdf`,
           exportUrdf(parsed.robot),
           'application/xml',
         );
       } catch (e) {
-        status.textContent = `Cannot export: ${(e as Error).message}`;
+        p.status.textContent = `Cannot export: ${(e as Error).message}`;
       }
     });
   });
+}
+
+function start(): void {
+  const p = pageParts();
+  const opening = openingDocument(p);
+  for (const ex of EXAMPLES) {
+    const o = document.createElement('option');
+    o.value = ex.id;
+    o.textContent = ex.label;
+    p.exampleSel.append(o);
+  }
+  p.exampleSel.value = opening.fromLink ? '' : DEFAULT_EXAMPLE.id;
+
+  const derive = deriver(p);
+  const form = new FormView($('form'), $('values'), opening.doc, {
+    onChange: (doc) => {
+      const marks = cellMarks(doc);
+      form.showErrors(marks.errors, marks.warnings);
+      writeLocation(toJson(doc));
+      p.hooks.onDocChange(doc);
+      derive.schedule();
+    },
+  });
+  p.form = form;
+  const load = (doc: RobotDoc) => loadDocument(p, derive.run, doc);
+
+  p.exampleSel.addEventListener('change', () => {
+    const ex = EXAMPLES.find((e) => e.id === p.exampleSel.value);
+    if (!ex) return;
+    p.notice.hidden = true;
+    load(toRobotDoc(ex.doc));
+  });
+  for (const control of [p.methodSel, p.coordinatesSel, p.significanceSel])
+    control.addEventListener('change', derive.run);
+  $('derive').addEventListener('click', derive.run);
+  p.cancelBtn.addEventListener('click', derive.cancel);
+  connectUrdf(p, load);
   $('share').addEventListener('click', () => {
     const url = writeLocation(toJson(form.current));
     void copyText(url).then((ok) => {
-      status.textContent = ok ? 'Link copied.' : `Link: ${url}`;
+      p.status.textContent = ok ? 'Link copied.' : `Link: ${url}`;
     });
   });
 
-  equations.clear('Deriving…');
-  if (!fromUrl?.ok) writeLocation(toJson(form.current));
-  hooks.onDocChange(form.current);
-  runDerive();
+  p.equations.clear('Deriving…');
+  // a link's robot is already in the address bar
+  if (opening.fromLink) {
+    p.hooks.onDocChange(form.current);
+    derive.run();
+  } else loadDocument(p, derive.run);
   document.body.dataset.ready = 'true';
   document.body.dataset.readyAt = String(Math.round(performance.now()));
 }
