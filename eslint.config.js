@@ -91,6 +91,33 @@ export default tseslint.config(
     },
   },
   {
+    // Numbers (the compiled closed form, simulation, the numeric check) come before the code
+    // generator and identification in the pipeline: numeric/ imports neither (issue 21; the
+    // simulation's recursion is written in codegen/simulation-spec.ts).
+    files: ['src/numeric/**'],
+    rules: {
+      'no-restricted-imports': [
+        'error',
+        {
+          patterns: [
+            {
+              group: ['**/codegen/**', '**/identification/**', '**/urdf/**'],
+              message: 'src/numeric comes before the code generator, identification and URDF.',
+            },
+            {
+              group: ['**/ui/**', '**/view3d/**', '**/worker/**', '**/cli/**'],
+              message: 'The core may not import outer layers.',
+            },
+            {
+              group: ['three', 'katex'],
+              message: 'The core may not import presentation libraries.',
+            },
+          ],
+        },
+      ],
+    },
+  },
+  {
     // The algorithms, each written once over any field (issue 21): on the spatial layer only,
     // so that doubles, DAG nodes and polynomials all run them.
     files: ['src/algorithms/**'],

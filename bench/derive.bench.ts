@@ -17,7 +17,7 @@ import { fileURLToPath, pathToFileURL } from 'node:url';
 import { derive, derivationSize, type Method } from '../src/dynamics/derive';
 import { buildReport } from '../src/dynamics/report';
 import { instantiate } from '../src/numeric/compiled-dynamics';
-import { simulationSpec } from '../src/numeric/dynamics-spec';
+import { simulationSpec } from '../src/codegen/simulation-spec';
 import { newtonEulerModel } from '../src/numeric/forward-model';
 import { numericRobot } from '../src/numeric/numeric-robot';
 import { parseRobotOrThrow } from '../src/robot/parse';

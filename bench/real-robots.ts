@@ -15,7 +15,7 @@ import { fitBaseParameters } from '../src/identification/fit';
 import { identificationReport } from '../src/identification/report';
 import { identificationModel } from '../src/identification/standard-params';
 import { instantiate } from '../src/numeric/compiled-dynamics';
-import { simulationSpec } from '../src/numeric/dynamics-spec';
+import { simulationSpec } from '../src/codegen/simulation-spec';
 import { frictionOptions, numericRobot } from '../src/numeric/numeric-robot';
 import { Simulator } from '../src/numeric/simulate';
 import { parseRobotOrThrow } from '../src/robot/parse';

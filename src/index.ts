@@ -32,7 +32,7 @@ import type { Derivation } from './dynamics/derive';
 import { formatReport, type OutputFormat } from './dynamics/format-report';
 import { buildReport, type DerivationReport } from './dynamics/report';
 import { instantiate, type CompiledDynamics } from './numeric/compiled-dynamics';
-import { simulationSpec } from './numeric/dynamics-spec';
+import { simulationSpec } from './codegen/simulation-spec';
 import { newtonEulerDynamics, type DynamicsAtState } from './numeric/newton-euler';
 import { numericRobot } from './numeric/numeric-robot';
 import { evaluateDerivation } from './numeric/evaluate-derivation';

@@ -5,11 +5,7 @@
 import type { Poly } from '../cas/poly';
 import { fillDerivedValues } from '../cas/variables';
 import { massMatrixDerivatives } from '../dynamics/christoffel';
-import { derive, type Derivation } from '../dynamics/derive';
-import { substituteValues } from '../robot/substitute-values';
-import { TermBudgetExceeded } from '../cas/term-budget';
-import { hasGenericAngles } from '../robot/generic-geometry';
-import type { RobotModel } from '../robot/types';
+import type { Derivation } from '../dynamics/derive';
 import { compilePolys, generateSource, type PolyGroups } from './compile';
 import {
   buildDynamics,
@@ -18,9 +14,7 @@ import {
   type CompiledDynamics,
   type ClosedFormSpec,
   type DynamicsLayout,
-  type DynamicsSpec,
 } from './compiled-dynamics';
-import { recursionSpec } from './recursion-dynamics';
 import {
   contractionSource,
   interpretedContraction,
@@ -97,25 +91,4 @@ export function compileDynamics(
     return buildDynamics(layout, compilePolys(groups, { interpret: true }).fns, contraction, false);
   }
   return instantiate(dynamicsSpec(d));
-}
-
-/**
- * The compiled equations for simulation: the robot's derived closed form with its numbers
- * substituted before compiling (robot/substitute-values.ts) — or, for a robot whose twists
- * or joint offsets are not multiples of π/2 (there the expanded form is large and its exact
- * coefficients slow to build) or whose closed form exceeds the term budget, the
- * Newton-Euler recursion (recursion-dynamics.ts), which starts at once for any robot.
- * Throws RobotConfigError naming `values.X` when a symbol has no number.
- */
-export function simulationSpec(
-  model: RobotModel,
-  options: { maxTerms?: number } = {},
-): DynamicsSpec {
-  if (hasGenericAngles(model)) return recursionSpec(model);
-  try {
-    return dynamicsSpec(derive(substituteValues(model), options));
-  } catch (e) {
-    if (e instanceof TermBudgetExceeded) return recursionSpec(model);
-    throw e;
-  }
 }

@@ -1,17 +1,9 @@
 /**
- * The simulation's equations from the Newton-Euler recursion (codegen/rne.ts) instead of
- * the expanded closed form: for robots whose closed form is too large or slow to build
- * (generic twists and offsets, measured numbers from URDFs). The robot's numbers are
- * substituted, M, G and C q̇ (codegen/functions.ts) and V (codegen/potential.ts) become one
- * straight-line JavaScript function (numbers and indices only, like compile.ts), and
- * forward dynamics solves M q̈ = τ − C q̇ − G by Cholesky.
+ * The simulation's equations from the Newton-Euler recursion instead of the expanded closed
+ * form, as numbers: the straight-line JavaScript function that codegen/simulation-spec.ts
+ * writes (M, G, C q̇ and V; numbers and indices only, like compile.ts) instantiated, and
+ * forward dynamics solving M q̈ = τ − C q̇ − G by Cholesky.
  */
-import { generatedFunctions } from '../codegen/functions';
-import { JS_SYNTAX } from '../codegen/languages';
-import { potentialEnergy } from '../codegen/potential';
-import { straightLine } from '../codegen/straight-line';
-import { substituteValues } from '../robot/substitute-values';
-import type { RobotModel } from '../robot/types';
 import { choleskySolve, type CompiledDynamics } from './compiled-dynamics';
 
 /** Plain data for the simulation worker. */
@@ -20,26 +12,6 @@ export interface RecursionSpec {
   readonly n: number;
   /** `function (q, qd, M, G, Cqd, V)` filling M (row-major), G, C q̇ and V[0] */
   readonly source: string;
-}
-
-export function recursionSpec(model: RobotModel): RecursionSpec {
-  const g = generatedFunctions(substituteValues(model), ['M', 'G', 'Cqd']);
-  const n = g.n;
-  const q = Array.from({ length: n }, (_, i) => g.dag.input('q', i));
-  const V = potentialEnergy(g.dag, g.robot, q);
-  const roots = [...g.outputs.M, ...g.outputs.G, ...g.outputs.Cqd, V];
-  const code = straightLine(roots, JS_SYNTAX);
-  const out = code.results.map((e, k) => {
-    if (k < n * n) return `M[${k}] = ${e};`;
-    if (k < n * n + n) return `G[${k - n * n}] = ${e};`;
-    if (k < n * n + 2 * n) return `Cqd[${k - n * n - n}] = ${e};`;
-    return `V[0] = ${e};`;
-  });
-  return {
-    kind: 'recursion',
-    n,
-    source: `'use strict';\nreturn function (q, qd, M, G, Cqd, V) {\n${code.temps.map(([t, e]) => `const ${t} = ${e};`).join('\n')}\n${out.join('\n')}\n};`,
-  };
 }
 
 type Evaluator = (

@@ -9,7 +9,7 @@ import { readdirSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
 import { instantiate } from '../../src/numeric/compiled-dynamics';
-import { simulationSpec } from '../../src/numeric/dynamics-spec';
+import { simulationSpec } from '../../src/codegen/simulation-spec';
 import { frictionOptions, numericRobot } from '../../src/numeric/numeric-robot';
 import {
   chooseIntegrator,

@@ -5,7 +5,7 @@
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
-import { simulationSpec } from '../../src/numeric/dynamics-spec';
+import { simulationSpec } from '../../src/codegen/simulation-spec';
 import { simulate } from '../../src/numeric/simulate';
 import { instantiate } from '../../src/numeric/compiled-dynamics';
 import { parseRobotOrThrow } from '../../src/robot/parse';

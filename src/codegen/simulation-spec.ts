@@ -1,0 +1,66 @@
+/**
+ * The simulation's equations as plain data for the simulation worker (issue 21 moved them
+ * here from numeric/, which no longer imports the code generator): the robot's derived
+ * closed form (numeric/dynamics-spec.ts), or the Newton-Euler recursion written by this
+ * code generator as one straight-line JavaScript function (numeric/recursion-dynamics.ts
+ * instantiates it).
+ */
+import { TermBudgetExceeded } from '../cas/term-budget';
+import { derive } from '../dynamics/derive';
+import type { DynamicsSpec } from '../numeric/compiled-dynamics';
+import { dynamicsSpec } from '../numeric/dynamics-spec';
+import type { RecursionSpec } from '../numeric/recursion-dynamics';
+import { hasGenericAngles } from '../robot/generic-geometry';
+import { substituteValues } from '../robot/substitute-values';
+import type { RobotModel } from '../robot/types';
+import { generatedFunctions } from './functions';
+import { JS_SYNTAX } from './languages';
+import { potentialEnergy } from './potential';
+import { straightLine } from './straight-line';
+
+/**
+ * M, G and C q̇ (functions.ts) and V (potential.ts) of the robot with its numbers
+ * substituted, as one straight-line JavaScript function `(q, qd, M, G, Cqd, V)`: for robots
+ * whose closed form is too large or slow to build (generic twists and offsets, measured
+ * numbers from URDFs).
+ */
+export function recursionSpec(model: RobotModel): RecursionSpec {
+  const g = generatedFunctions(substituteValues(model), ['M', 'G', 'Cqd']);
+  const n = g.n;
+  const q = Array.from({ length: n }, (_, i) => g.dag.input('q', i));
+  const V = potentialEnergy(g.dag, g.robot, q);
+  const roots = [...g.outputs.M, ...g.outputs.G, ...g.outputs.Cqd, V];
+  const code = straightLine(roots, JS_SYNTAX);
+  const out = code.results.map((e, k) => {
+    if (k < n * n) return `M[${k}] = ${e};`;
+    if (k < n * n + n) return `G[${k - n * n}] = ${e};`;
+    if (k < n * n + 2 * n) return `Cqd[${k - n * n - n}] = ${e};`;
+    return `V[0] = ${e};`;
+  });
+  return {
+    kind: 'recursion',
+    n,
+    source: `'use strict';\nreturn function (q, qd, M, G, Cqd, V) {\n${code.temps.map(([t, e]) => `const ${t} = ${e};`).join('\n')}\n${out.join('\n')}\n};`,
+  };
+}
+
+/**
+ * The compiled equations for simulation: the robot's derived closed form with its numbers
+ * substituted before compiling (robot/substitute-values.ts) — or, for a robot whose twists
+ * or joint offsets are not multiples of π/2 (there the expanded form is large and its exact
+ * coefficients slow to build) or whose closed form exceeds the term budget, the
+ * Newton-Euler recursion (recursion-dynamics.ts), which starts at once for any robot.
+ * Throws RobotConfigError naming `values.X` when a symbol has no number.
+ */
+export function simulationSpec(
+  model: RobotModel,
+  options: { maxTerms?: number } = {},
+): DynamicsSpec {
+  if (hasGenericAngles(model)) return recursionSpec(model);
+  try {
+    return dynamicsSpec(derive(substituteValues(model), options));
+  } catch (e) {
+    if (e instanceof TermBudgetExceeded) return recursionSpec(model);
+    throw e;
+  }
+}
