@@ -118,6 +118,32 @@ export default tseslint.config(
     },
   },
   {
+    // The code generator works for any robot: it takes the base parameters as data and does
+    // not import identification (identification/base-code.ts joins the two; issue 21).
+    files: ['src/codegen/**'],
+    rules: {
+      'no-restricted-imports': [
+        'error',
+        {
+          patterns: [
+            {
+              group: ['**/identification/**', '**/urdf/**'],
+              message: 'src/codegen does not depend on identification or URDF.',
+            },
+            {
+              group: ['**/ui/**', '**/view3d/**', '**/worker/**', '**/cli/**'],
+              message: 'The core may not import outer layers.',
+            },
+            {
+              group: ['three', 'katex'],
+              message: 'The core may not import presentation libraries.',
+            },
+          ],
+        },
+      ],
+    },
+  },
+  {
     // The algorithms, each written once over any field (issue 21): on the spatial layer only,
     // so that doubles, DAG nodes and polynomials all run them.
     files: ['src/algorithms/**'],

@@ -39,6 +39,12 @@ import { evaluateDerivation } from './numeric/evaluate-derivation';
 import { checkState, type JointState } from './numeric/state-values';
 import { parseRobotOrThrow } from './robot/parse';
 import type { RobotModel } from './robot/types';
+import {
+  generateCode as generateCodeOf,
+  type CodegenOptions,
+  type GeneratedCode,
+} from './codegen/generate';
+import { withBaseParameters } from './identification/base-code';
 
 export { COORDINATES, derive, METHODS } from './dynamics/derive';
 export type { Coordinates, Derivation, DeriveOptions, Method } from './dynamics/derive';
@@ -71,7 +77,10 @@ export type {
 export { decodeRobot, encodeRobot, robotFragment } from './robot/url-codec';
 export type { DecodeResult } from './robot/url-codec';
 export { Poly } from './cas/poly';
-export { generateCode } from './codegen/generate';
+/** The generated code of one robot (codegen/generate.ts); `params: 'base'` finds them. */
+export function generateCode(model: RobotModel, options: CodegenOptions): GeneratedCode {
+  return generateCodeOf(model, withBaseParameters(model, options));
+}
 export type { CodegenOptions, CodeLanguage, GeneratedCode } from './codegen/generate';
 export { compactForm } from './codegen/compact';
 export type { CompactLine } from './codegen/compact';

@@ -14,6 +14,7 @@ import { join } from 'node:path';
 import { version } from '../../package.json';
 import { FUNCTION_NAMES, type FunctionName } from '../codegen/functions';
 import { CODE_NAME, generateCode } from '../codegen/generate';
+import { withBaseParameters } from '../identification/base-code';
 import { LANGUAGES } from '../codegen/languages';
 import { choice, parseArgs } from './args';
 import { CliError } from './errors';
@@ -61,7 +62,17 @@ export function runCodegen(argv: readonly string[], io: Io): void {
   const robot = readRobot(path);
   const out = options.get('out');
   const code = withRobotFile(path, () =>
-    generateCode(robot, { lang, name, functions, params, split: out !== undefined, version }),
+    generateCode(
+      robot,
+      withBaseParameters(robot, {
+        lang,
+        name,
+        functions,
+        params,
+        split: out !== undefined,
+        version,
+      }),
+    ),
   );
   if (options.has('count')) {
     io.out(JSON.stringify(code.counts, null, 1) + '\n');

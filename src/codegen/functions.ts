@@ -22,10 +22,14 @@ import { groupedLinks, groupedRne, type GroupedLink } from './grouped-rne';
 import { factorAt } from '../cas/monomial';
 import type { Poly } from '../cas/poly';
 import { varInfo } from '../cas/variables';
-import { baseParameters } from '../identification/base-params';
-import { identificationModel, type IdentificationModel } from '../identification/standard-params';
+import type { VarInfo } from '../cas/variables';
 import { rne, type RneInputs } from './rne';
-import { bodyOfParameters, standardParameters, STANDARD_PARAMETER_NAMES } from '../spatial/inertia';
+import {
+  bodyOfParameters,
+  standardParameters,
+  STANDARD_PARAMETER_NAMES,
+  type StandardParameterName,
+} from '../spatial/inertia';
 import { robotNodes, type RobotNodes } from './robot-nodes';
 
 export const FUNCTION_NAMES = ['tau', 'M', 'G', 'Cqd', 'C', 'fd'] as const;
@@ -83,8 +87,31 @@ export interface GeneratedFunctions {
   };
 }
 
+/**
+ * The base parameters the code is written over (ParamMode `base`), as identification/
+ * finds them (base-params.ts's BaseParameters is one): the standard parameters (key, link,
+ * variable), and each base parameter's name, expression in them and regressor column. The
+ * caller passes them in, so that the code generator does not depend on identification.
+ */
+export interface BaseParameterSet {
+  readonly idm: {
+    readonly params: readonly {
+      readonly key: string;
+      readonly link: number;
+      readonly variable: VarInfo;
+    }[];
+  };
+  readonly base: readonly {
+    readonly name: string;
+    readonly expression: Poly;
+    readonly column: number;
+  }[];
+}
+
 export interface FunctionOptions {
   readonly params?: ParamMode;
+  /** ParamMode `base`: the base parameters (identification/base-params.ts) */
+  readonly base?: BaseParameterSet;
   /**
    * Only the plain recursion of rne.ts, whose intermediate quantities are named (the
    * compact form); otherwise each function takes whichever recursion counts fewer
@@ -108,7 +135,13 @@ export function generatedFunctions(
       },
     ]);
   if (options.params === 'grouped') return groupedFunctions(model, which);
-  if (options.params === 'base') return baseFunctions(model, which);
+  if (options.params === 'base') {
+    if (!options.base)
+      throw new RangeError(
+        'code over the base parameters needs them: pass base: baseParameters(identificationModel(robot))',
+      );
+    return baseFunctions(model, which, options.base);
+  }
   const dag = new Dag();
   const robot = robotNodes(dag, model);
   const plain = build(dag, robot, which, (i) => rne(dag, robot, i));
@@ -148,12 +181,15 @@ function groupedFunctions(model: RobotModel, which: readonly FunctionName[]): Ge
 
 /**
  * The functions over the geometry and the base parameters β of identification/ (ParamMode
- * `base`): τ = Y π = Y_b β, so the recursion runs on bodies whose only nonzero entries are
+ * `base`, the caller's `bp`): τ = Y π = Y_b β, so the recursion runs on bodies whose only nonzero entries are
  * the base parameters' own standard parameters, set to β (Khalil's frames, as there).
  */
-function baseFunctions(model: RobotModel, which: readonly FunctionName[]): GeneratedFunctions {
-  const idm = identificationModel(model);
-  const bp = baseParameters(idm);
+function baseFunctions(
+  model: RobotModel,
+  which: readonly FunctionName[],
+  bp: BaseParameterSet,
+): GeneratedFunctions {
+  const idm = bp.idm;
   const work = new Dag();
   const robot = robotNodes(work, model);
   const grouped = groupedLinks(work, robot);
@@ -170,7 +206,7 @@ function baseFunctions(model: RobotModel, which: readonly FunctionName[]): Gener
         if (sp.key === 'Ia') return l.Ia;
         if (sp.key === 'Fv') return l.viscous;
         if (sp.key === 'Fc') return l.coulomb;
-        return own[sp.link]![STANDARD_PARAMETER_NAMES.indexOf(sp.key)]!;
+        return own[sp.link]![STANDARD_PARAMETER_NAMES.indexOf(sp.key as StandardParameterName)]!;
       },
       idm,
     ),
@@ -183,7 +219,8 @@ function baseFunctions(model: RobotModel, which: readonly FunctionName[]): Gener
     if (sp.key === 'Ia') extra[sp.link]!.Ia = input;
     else if (sp.key === 'Fv') extra[sp.link]!.viscous = input;
     else if (sp.key === 'Fc') extra[sp.link]!.coulomb = input;
-    else entries[sp.link]![STANDARD_PARAMETER_NAMES.indexOf(sp.key)] = input;
+    else
+      entries[sp.link]![STANDARD_PARAMETER_NAMES.indexOf(sp.key as StandardParameterName)] = input;
   });
   const robotB: RobotNodes = {
     ...robot,
@@ -207,7 +244,7 @@ function polyNode(
   p: Poly,
   robot: RobotNodes,
   standard: (k: number) => Node,
-  idm: IdentificationModel,
+  idm: BaseParameterSet['idm'],
 ): Node {
   const stdIndex = new Map(idm.params.map((x, k) => [x.variable.index, k]));
   const symbol = new Map(robot.params.map((s, k) => [s, k]));

@@ -6,7 +6,13 @@
 import type { RobotModel } from '../robot/types';
 import { compactLatexDocument, compactLines, compactText, type CompactLine } from './compact';
 import type { OpCount } from './dag';
-import { FUNCTION_NAMES, generatedFunctions, type FunctionName, type ParamMode } from './functions';
+import {
+  FUNCTION_NAMES,
+  generatedFunctions,
+  type BaseParameterSet,
+  type FunctionName,
+  type ParamMode,
+} from './functions';
 import { functionCounts, generateFiles, type GeneratedFile, type Language } from './languages';
 
 export type CodeLanguage = Language | 'compact';
@@ -21,6 +27,8 @@ export interface CodegenOptions {
   readonly split?: boolean;
   /** what p holds (functions.ts): the robot's own symbols (default), or grouped parameters */
   readonly params?: ParamMode;
+  /** `params: 'base'`: the base parameters (identification/base-params.ts) */
+  readonly base?: BaseParameterSet;
   readonly version: string;
 }
 
@@ -52,7 +60,10 @@ export function generateCode(model: RobotModel, options: CodegenOptions): Genera
     };
   }
   const functions = options.functions ?? FUNCTION_NAMES;
-  const g = generatedFunctions(model, functions, { params: options.params });
+  const g = generatedFunctions(model, functions, {
+    params: options.params,
+    ...(options.base ? { base: options.base } : {}),
+  });
   const counts = functionCounts(g, functions);
   const files = generateFiles(options.lang, g, {
     name,

@@ -5,6 +5,7 @@
  */
 import { version } from '../../package.json';
 import { generateCode } from '../codegen/generate';
+import { withBaseParameters } from '../identification/base-code';
 import { DEFAULT_SIZE_ADVICE, TermBudgetExceeded } from '../cas/term-budget';
 import { COORDINATES, derivationSize, derive } from '../dynamics/derive';
 import { autoSignificance } from '../dynamics/significance';
@@ -63,14 +64,17 @@ export function handleRequest(
     try {
       const robot = parseRobotOrThrow(req.robot);
       const t0 = performance.now();
-      const code = generateCode(robot, {
-        lang: req.lang,
-        name: req.name,
-        functions: req.functions,
-        params: req.params === 'grouped' || req.params === 'base' ? req.params : 'standard',
-        split: true,
-        version,
-      });
+      const code = generateCode(
+        robot,
+        withBaseParameters(robot, {
+          lang: req.lang,
+          name: req.name,
+          functions: req.functions,
+          params: req.params === 'grouped' || req.params === 'base' ? req.params : 'standard',
+          split: true,
+          version,
+        }),
+      );
       post({
         v,
         id: req.id,

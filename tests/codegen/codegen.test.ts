@@ -15,6 +15,7 @@ import { join } from 'node:path';
 import { pathToFileURL } from 'node:url';
 import { afterAll, describe, expect, it } from 'vitest';
 import { generateCode } from '../../src/codegen/generate';
+import { withBaseParameters } from '../../src/identification/base-code';
 import { FUNCTION_NAMES } from '../../src/codegen/functions';
 import type { Language } from '../../src/codegen/languages';
 import { derive } from '../../src/dynamics/derive';
@@ -158,7 +159,10 @@ function compare(
 type Mode = 'standard' | 'grouped' | 'base';
 
 function generate(c: Case, lang: Language, split = false, params: Mode = 'standard') {
-  return generateCode(c.robot, { lang, name: c.id, version: 'test', split, params });
+  return generateCode(
+    c.robot,
+    withBaseParameters(c.robot, { lang, name: c.id, version: 'test', split, params }),
+  );
 }
 
 /** Grouped and base parameters (p computed by the generated `grouped` from the robot's own)
@@ -205,9 +209,12 @@ describe('generated code', () => {
   it('a urdf robot: grouped and base parameters are refused with a message naming the way out', () => {
     const urdf = CASES.find((c) => c.robot.convention === 'urdf')!;
     for (const params of ['grouped', 'base'] as const)
-      expect(() => generateCode(urdf.robot, { lang: 'js', params, version: 'test' })).toThrow(
-        /needs DH frames.*dynagen import ROBOT.urdf/,
-      );
+      expect(() =>
+        generateCode(
+          urdf.robot,
+          withBaseParameters(urdf.robot, { lang: 'js', params, version: 'test' }),
+        ),
+      ).toThrow(/needs DH frames.*dynagen import ROBOT.urdf/);
   });
 
   it('octave is installed where CI runs', () => {

@@ -10,6 +10,8 @@
 import { describe, expect, it } from 'vitest';
 import { countOps } from '../../src/codegen/dag';
 import { generatedFunctions } from '../../src/codegen/functions';
+import { baseParameters } from '../../src/identification/base-params';
+import { identificationModel } from '../../src/identification/standard-params';
 import { parseRobotOrThrow } from '../../src/robot/parse';
 import { SYMPY_CASES } from '../helpers/sympy-robots';
 
@@ -24,7 +26,9 @@ describe('operation counts of the generated tau', () => {
     it.each(['grouped', 'base'] as const)(
       `${c.label}: at most 0.8× SymPy's operations over the %s parameters`,
       (params) => {
-        const g = generatedFunctions(parseRobotOrThrow(c.doc), ['tau'], { params });
+        const robot = parseRobotOrThrow(c.doc);
+        const base = params === 'base' ? baseParameters(identificationModel(robot)) : undefined;
+        const g = generatedFunctions(robot, ['tau'], { params, ...(base ? { base } : {}) });
         const tau = countOps(g.outputs.tau);
         expect(tau.mul).toBeLessThanOrEqual(Math.floor(0.8 * c.sympy[0]));
         expect(tau.add).toBeLessThanOrEqual(Math.floor(0.8 * c.sympy[1]));
@@ -53,5 +57,12 @@ describe('operation counts of the generated tau', () => {
     // point mass on a rod: τ = m l² q̈ + m g l cos q
     expect(countOps(g.outputs.G)).toEqual({ mul: 3, add: 0, trig: 1, sqrt: 0 });
     expect(countOps(g.outputs.tau).add).toBe(1);
+  });
+
+  it('code over the base parameters is given them: without, it says what to pass', () => {
+    const robot = parseRobotOrThrow(SYMPY_CASES[0]!.doc);
+    expect(() => generatedFunctions(robot, ['tau'], { params: 'base' })).toThrow(
+      'pass base: baseParameters(identificationModel(robot))',
+    );
   });
 });
