@@ -77,8 +77,9 @@ export interface SignificanceReport {
   readonly G: readonly DroppedTerms[];
   /**
    * christoffelSame[i][j][k]: the printed c_ijk is ± the earlier symbol with these indices
-   * (from 0; c_jji = −c_ijj for j < i in a serial chain), and `christoffel` holds the
-   * reference (`-c112`) instead of the polynomial again; null when it is printed in full.
+   * (from 0; in a serial chain c_jik = −c_ijk whenever k ≤ min(i, j), entry-references.ts),
+   * and `christoffel` holds the reference (`-c112`) instead of the polynomial again; null
+   * when it is printed in full.
    */
   readonly christoffelSame: readonly (readonly (readonly (ChristoffelReference | null)[])[])[];
   /** |ΔC_ij| ≤ rate · ‖q̇‖₁ (rate = max_k of the dropped bounds of c_ijk) */
