@@ -3,6 +3,19 @@ import js from '@eslint/js';
 import tseslint from 'typescript-eslint';
 import globals from 'globals';
 
+/**
+ * The two restrictions every core folder has (each folder's block below adds its own: a
+ * block's no-restricted-imports replaces an earlier one's for the same files).
+ */
+const OUTER_LAYERS = {
+  group: ['**/ui/**', '**/view3d/**', '**/worker/**', '**/cli/**'],
+  message: 'The core may not import outer layers.',
+};
+const PRESENTATION = {
+  group: ['three', 'katex'],
+  message: 'The core may not import presentation libraries.',
+};
+
 export default tseslint.config(
   { ignores: ['dist', 'lib', 'node_modules', 'coverage'] },
   js.configs.recommended,
@@ -30,16 +43,7 @@ export default tseslint.config(
       'no-restricted-imports': [
         'error',
         {
-          patterns: [
-            {
-              group: ['**/ui/**', '**/view3d/**', '**/worker/**', '**/cli/**'],
-              message: 'The core may not import outer layers.',
-            },
-            {
-              group: ['three', 'katex'],
-              message: 'The core may not import presentation libraries.',
-            },
-          ],
+          patterns: [OUTER_LAYERS, PRESENTATION],
         },
       ],
     },
@@ -81,10 +85,7 @@ export default tseslint.config(
               message:
                 'src/robot is upstream of the algorithms: it may import src/cas and src/spatial only.',
             },
-            {
-              group: ['three', 'katex'],
-              message: 'The core may not import presentation libraries.',
-            },
+            PRESENTATION,
           ],
         },
       ],
@@ -104,14 +105,8 @@ export default tseslint.config(
               group: ['**/codegen/**', '**/identification/**', '**/urdf/**'],
               message: 'src/numeric comes before the code generator, identification and URDF.',
             },
-            {
-              group: ['**/ui/**', '**/view3d/**', '**/worker/**', '**/cli/**'],
-              message: 'The core may not import outer layers.',
-            },
-            {
-              group: ['three', 'katex'],
-              message: 'The core may not import presentation libraries.',
-            },
+            OUTER_LAYERS,
+            PRESENTATION,
           ],
         },
       ],
@@ -130,14 +125,8 @@ export default tseslint.config(
               group: ['**/identification/**', '**/urdf/**'],
               message: 'src/codegen does not depend on identification or URDF.',
             },
-            {
-              group: ['**/ui/**', '**/view3d/**', '**/worker/**', '**/cli/**'],
-              message: 'The core may not import outer layers.',
-            },
-            {
-              group: ['three', 'katex'],
-              message: 'The core may not import presentation libraries.',
-            },
+            OUTER_LAYERS,
+            PRESENTATION,
           ],
         },
       ],

@@ -433,19 +433,34 @@ const taken = new Uint8Array(MAX_VARIABLES);
 const termCount = new Uint32Array(MAX_VARIABLES);
 const leastPower = new Uint8Array(MAX_VARIABLES);
 
-/** The kinematic variable in the most of the terms `at` (ties in display order), if in ≥ 2. */
-function nestVariable(ms: readonly Monomial[], at: readonly number[]): number {
+/**
+ * Counts, into termCount and leastPower, the variables (kinematic ones only, if asked)
+ * with a power left in the terms `at` after what the enclosing levels took out: in how
+ * many terms each is, and its least power there. Returns them; the caller resets
+ * termCount for them.
+ */
+function tally(ms: readonly Monomial[], at: readonly number[], kinematicOnly: boolean): number[] {
   const seen: number[] = [];
   for (const t of at) {
     const m = ms[t]!;
     for (let k = 0; k < m.length; k++) {
       const x = m.charCodeAt(k);
       const v = x >> 4;
-      if ((x & 15) - taken[v]! <= 0 || !isKinematic(v)) continue;
-      if (termCount[v] === 0) seen.push(v);
+      const e = (x & 15) - taken[v]!;
+      if (e <= 0 || (kinematicOnly && !isKinematic(v))) continue;
+      if (termCount[v] === 0) {
+        seen.push(v);
+        leastPower[v] = e;
+      } else leastPower[v] = Math.min(leastPower[v]!, e);
       termCount[v]!++;
     }
   }
+  return seen;
+}
+
+/** The kinematic variable in the most of the terms `at` (ties in display order), if in ≥ 2. */
+function nestVariable(ms: readonly Monomial[], at: readonly number[]): number {
+  const seen = tally(ms, at, true);
   // one pass, names compared only on ties
   let best = -1;
   let bestCount = 1;
@@ -493,21 +508,7 @@ function nestInto(
     return;
   }
   // the common monomial: the variables in every term, to their least power
-  const seen: number[] = [];
-  for (const t of at) {
-    const m = ms[t]!;
-    for (let k = 0; k < m.length; k++) {
-      const x = m.charCodeAt(k);
-      const v = x >> 4;
-      const e = (x & 15) - taken[v]!;
-      if (e <= 0) continue;
-      if (termCount[v] === 0) {
-        seen.push(v);
-        leastPower[v] = e;
-      } else leastPower[v] = Math.min(leastPower[v]!, e);
-      termCount[v]!++;
-    }
-  }
+  const seen = tally(ms, at, false);
   const common: [number, number][] = [];
   for (const v of seen) {
     if (termCount[v] === at.length) common.push([v, leastPower[v]!]);

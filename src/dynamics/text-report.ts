@@ -1,5 +1,10 @@
 /** The derivation as plain text: what `dynagen derive` prints and the page's "Copy text". */
-import { conventionText, type DerivationReport, type DroppedTerms } from './report';
+import {
+  conventionText,
+  type DerivationReport,
+  type DroppedTerms,
+  type SignificanceReport,
+} from './report';
 
 const g3 = (x: number) => Number(x.toPrecision(3)).toString();
 
@@ -8,6 +13,16 @@ export function droppedNote(x: DroppedTerms | undefined): string {
   if (!x || (x.dropped === 0 && x.bound === 0)) return '';
   const what = x.dropped === 0 ? 'rounded' : `${x.dropped} term${x.dropped > 1 ? 's' : ''} dropped`;
   return `   # ${what}, |error| <= ${g3(x.bound)}`;
+}
+
+/** The note after c_ijk: none for a name that repeats an entry (c211 = -c112), which has it. */
+export function christoffelNote(
+  sig: SignificanceReport | undefined,
+  i: number,
+  j: number,
+  k: number,
+): string {
+  return sig?.christoffelSame[i]![j]![k] ? '' : droppedNote(sig?.christoffel[i]![j]![k]);
 }
 
 /** `   # |error| <= R*|qd|_1` after an entry of C printed from filtered Christoffel symbols. */
@@ -64,12 +79,8 @@ export function textReport(r: DerivationReport): string {
     for (let j = 0; j < r.n; j++) {
       for (let k = j; k < r.n; k++) {
         const c = r.christoffel[i]![j]![k]!.text;
-        // a reference (c211 = -c112) has the note of the entry it names
-        const note = sig?.christoffelSame[i]![j]![k]
-          ? ''
-          : droppedNote(sig?.christoffel[i]![j]![k]);
         if (c !== '0' || (sig?.christoffel[i]![j]![k]!.bound ?? 0) > 0)
-          lines.push(`c${i + 1}${j + 1}${k + 1} = ${c}${note}`);
+          lines.push(`c${i + 1}${j + 1}${k + 1} = ${c}${christoffelNote(sig, i, j, k)}`);
       }
     }
   }

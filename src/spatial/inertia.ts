@@ -20,7 +20,7 @@
  * XX, XY, XZ, YY, YZ, ZZ of J about the link frame's origin, MX, MY, MZ = m c, and M.
  */
 import type { Field } from './field';
-import { vec3Ops, type Mat3, type Vec3 } from './vec3';
+import { symmetric, vec3Ops, type Mat3, type Vec3 } from './vec3';
 
 /** A body about its link frame's origin: J = I_O, s = m c. */
 export interface BodyAtOrigin<T> {
@@ -32,31 +32,24 @@ export interface BodyAtOrigin<T> {
 }
 
 /**
- * I_O = I_C + m (|c|² 1 − c cᵀ), the inertia about the origin from that about the COM,
- * given the first moment s = m c: (I_O)_rr = (I_C)_rr + (s_{r+1} c_{r+1} + s_{r+2} c_{r+2})
- * (indices mod 3: m (|c|² − c_r²) without forming |c|²) and (I_O)_rc = (I_C)_rc − s_r c_c.
+ * The (r, k) entry of m (|c|² 1 − c cᵀ), given the first moment s = m c: on the diagonal
+ * s_{r+1} c_{r+1} + s_{r+2} c_{r+2} (indices mod 3: m (|c|² − c_r²) without forming |c|²),
+ * off it −s_r c_k.
  */
+function steinerShift<T>(F: Field<T>, s: Vec3<T>, c: Vec3<T>, r: number, k: number): T {
+  return r === k
+    ? F.add(F.mul(s[(r + 1) % 3]!, c[(r + 1) % 3]!), F.mul(s[(r + 2) % 3]!, c[(r + 2) % 3]!))
+    : F.neg(F.mul(s[r]!, c[k]!));
+}
+
+/** I_O = I_C + m (|c|² 1 − c cᵀ): the inertia about the origin from that about the COM. */
 export function inertiaAboutOrigin<T>(F: Field<T>, s: Vec3<T>, c: Vec3<T>, Ic: Mat3<T>): Mat3<T> {
-  return vec3Ops(F).symmetric((r, k) =>
-    r === k
-      ? F.add(
-          Ic[r]![r]!,
-          F.add(F.mul(s[(r + 1) % 3]!, c[(r + 1) % 3]!), F.mul(s[(r + 2) % 3]!, c[(r + 2) % 3]!)),
-        )
-      : F.sub(Ic[r]![k]!, F.mul(s[r]!, c[k]!)),
-  );
+  return symmetric((r, k) => F.add(Ic[r]![k]!, steinerShift(F, s, c, r, k)));
 }
 
 /** I_C = I_O − m (|c|² 1 − c cᵀ): the inverse of inertiaAboutOrigin, term for term. */
 export function inertiaAboutCom<T>(F: Field<T>, s: Vec3<T>, c: Vec3<T>, Io: Mat3<T>): Mat3<T> {
-  return vec3Ops(F).symmetric((r, k) =>
-    r === k
-      ? F.sub(
-          Io[r]![r]!,
-          F.add(F.mul(s[(r + 1) % 3]!, c[(r + 1) % 3]!), F.mul(s[(r + 2) % 3]!, c[(r + 2) % 3]!)),
-        )
-      : F.add(Io[r]![k]!, F.mul(s[r]!, c[k]!)),
-  );
+  return symmetric((r, k) => F.sub(Io[r]![k]!, steinerShift(F, s, c, r, k)));
 }
 
 /** A body of mass m with its COM at c and inertia Ic about the COM, about the origin. */

@@ -6,9 +6,14 @@
  */
 import type { DerivationReport } from '../dynamics/report';
 import type { Printed } from '../dynamics/present';
-import { coriolisNote, droppedNote, torqueNote } from '../dynamics/text-report';
 import { latexDocument } from '../dynamics/latex-document';
-import { textReport } from '../dynamics/text-report';
+import {
+  christoffelNote,
+  coriolisNote,
+  droppedNote,
+  textReport,
+  torqueNote,
+} from '../dynamics/text-report';
 import { copyButton, download, el } from './dom';
 import { renderMath } from './katex-adapter';
 
@@ -186,10 +191,7 @@ export class EquationsView {
                 `c${sub(i, j, k)}`,
                 c,
                 false,
-                // a reference (c211 = -c112) has the note of the entry it names
-                r.significance?.christoffelSame[i]![j]![k]
-                  ? ''
-                  : droppedNote(r.significance?.christoffel[i]![j]![k]),
+                christoffelNote(r.significance, i, j, k),
               ),
             );
         }
