@@ -133,8 +133,31 @@ export default tseslint.config(
     },
   },
   {
-    // The algorithms, each written once over any field (issue 21): on the spatial layer only,
-    // so that doubles, DAG nodes and polynomials all run them.
+    // The robot as a model (issue 21): the parsed robot's scalars over any field, the parent
+    // array, and the joint models, the one place the conventions live. It stands on the
+    // spatial layer and the robot format only.
+    files: ['src/model/**'],
+    rules: {
+      'no-restricted-imports': [
+        'error',
+        {
+          patterns: [
+            {
+              regex: '^\\.\\./(?!spatial/|robot/)',
+              message: 'src/model stands on src/spatial and src/robot alone.',
+            },
+            {
+              group: ['three', 'katex', 'mathjs', 'nerdamer'],
+              message: 'src/model uses no libraries.',
+            },
+          ],
+        },
+      ],
+    },
+  },
+  {
+    // The algorithms, each written once over any field (issue 21): on the spatial layer and
+    // the model only, so that doubles, DAG nodes and polynomials all run them.
     files: ['src/algorithms/**'],
     rules: {
       'no-restricted-imports': [
@@ -142,8 +165,9 @@ export default tseslint.config(
         {
           patterns: [
             {
-              regex: '^\\.\\./(?!spatial/)',
-              message: 'src/algorithms stands on src/spatial alone (scalars come in as a Field).',
+              regex: '^\\.\\./(?!spatial/|model/)',
+              message:
+                'src/algorithms stands on src/spatial and src/model alone (scalars come in as a Field).',
             },
             {
               group: ['three', 'katex', 'mathjs', 'nerdamer'],

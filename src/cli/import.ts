@@ -38,7 +38,7 @@ export function runImport(argv: readonly string[], io: Io): void {
       throw new CliError(
         `--gravity needs three comma-separated numbers (m/s², root frame), not "${g}"`,
       );
-    gravity = xs as Vec3n;
+    gravity = xs as unknown as Vec3n;
   }
   const text = readText(path, MAX_URDF_BYTES);
   let result;

@@ -158,6 +158,11 @@ export class Dag {
     return k % 2 === 0 ? sq : this.mul(sq, a);
   }
 
+  /** a constant's value (spatial/field.ts's `known`) */
+  known(a: Node): number | undefined {
+    return a.op === 'const' ? a.value : undefined;
+  }
+
   /** Names `node` for the compact form (the first name given wins). */
   label(node: Node, name: string): Node {
     if (node.op !== 'const' && node.op !== 'input' && !this.labels.has(node.id))

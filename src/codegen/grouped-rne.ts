@@ -12,11 +12,13 @@
  * whichever counts fewer operations.
  */
 import type { Dag, Node } from './dag';
-import type { RneInputs, Rotation } from './rne';
-import { jointTrig, modifiedJointStep, rotationXZ, vectorOps } from './rne';
-import type { LinkNodes, Mat3, RobotNodes, Vec3 } from './robot-nodes';
+import type { RneInputs } from './rne';
+import type { LinkNodes, Mat3, RobotNodes } from './robot-nodes';
 import { groupInertias, rotationX, rotationZ, type GroupingLink } from '../algorithms/grouping';
+import { newtonEuler } from '../algorithms/newton-euler';
+import { modifiedDhJoint } from '../model/dh-joint';
 import { bodyAtOrigin, congruence, type BodyAtOrigin } from '../spatial/inertia';
+import { vec3Ops } from '../spatial/vec3';
 
 /** A rigid body's inertials about a frame's origin, in that frame. */
 export type Body = BodyAtOrigin<Node>;
@@ -32,73 +34,33 @@ export interface GroupedLink {
   readonly body: Body;
 }
 
+/** algorithms/newton-euler.ts with the grouped bodies about their origins, in modified DH. */
 export function groupedRne(
   dag: Dag,
   robot: RobotNodes,
   inputs: RneInputs,
   links: readonly GroupedLink[] = groupedLinks(dag, robot),
 ): Node[] {
-  const V = vectorOps(dag);
-  const n = links.length;
-  const zero: Vec3 = [dag.zero, dag.zero, dag.zero];
-  const rot: Rotation[] = [];
-  const offset: Vec3[] = [];
-  const F: Vec3[] = [];
-  const N: Vec3[] = [];
-  let w = zero;
-  let dw = zero;
-  let acc: Vec3 = inputs.gravity ? V.neg(robot.gravity) : zero;
-  let U: Mat3 | undefined;
-  for (let j = 0; j < n; j++) {
-    const { link, alpha, a, body } = links[j]!;
-    const { sinT, cosT, d } = jointTrig(dag, link, inputs.q[j]!);
-    const sa = dag.sin(alpha);
-    const ca = dag.cos(alpha);
-    const R = rotationXZ(dag, sinT, cosT, sa, ca);
-    rot.push(R);
-    const p: Vec3 = [a, dag.neg(dag.mul(sa, d)), dag.mul(ca, d)];
-    offset.push(p);
-    const ap = U ? V.add(acc, V.apply(U, p)) : acc;
-    ({ w, dw, acc } = modifiedJointStep(
-      dag,
-      link.type,
-      R,
-      w,
-      dw,
-      ap,
-      inputs.qd[j]!,
-      inputs.qdd[j]!,
-    ));
-    U = V.rigidMatrix(dw, w);
-    // F = M v̇ + U MS;  N = J ω̇ + ω × (J ω) + MS × v̇ (about O_j)
-    F.push(V.add(V.scale(acc, body.M), V.apply(U, body.MS)));
-    const Jw = V.apply(body.J, w);
-    N.push(V.add(V.add(V.apply(body.J, dw), V.cross(w, Jw)), V.cross(body.MS, acc)));
-  }
-  const tau: Node[] = new Array<Node>(n);
-  let f = zero;
-  let m = zero;
-  for (let j = n - 1; j >= 0; j--) {
-    let fj = F[j]!;
-    let nj = N[j]!;
-    if (j + 1 < n) {
-      const R = rot[j + 1]!;
-      const fr = R.apply(f);
-      fj = V.add(fj, fr);
-      nj = V.add(V.add(nj, R.apply(m)), V.cross(offset[j + 1]!, fr));
-    }
-    f = fj;
-    m = nj;
-    const l = links[j]!.link;
-    const t = l.type === 'R' ? nj[2] : fj[2];
-    tau[j] = dag.add(t, dag.mul(l.Ia, inputs.qdd[j]!));
-  }
-  return tau;
+  return newtonEuler(
+    dag,
+    links.map(({ link, alpha, a, body }, j) => ({
+      joint: modifiedDhJoint(dag, { type: link.type, theta: link.theta, d: link.d, a, alpha }),
+      parent: robot.parents[j]!,
+      body: { kind: 'origin', body },
+      Ia: link.Ia,
+    })),
+    {
+      q: inputs.q,
+      qd: inputs.qd,
+      qdd: inputs.qdd,
+      ...(inputs.gravity ? { gravity: robot.gravity } : {}),
+    },
+  );
 }
 
 /** The robot in modified DH with grouped bodies about each link's origin. */
 export function groupedLinks(dag: Dag, robot: RobotNodes): GroupedLink[] {
-  const V = vectorOps(dag);
+  const V = vec3Ops(dag);
   const standard = robot.convention === 'standard';
   const links = robot.links.map((l, j) => {
     // standard DH frame j = modified frame j · Tx(a_j) Rx(α_j); the modified link j takes

@@ -186,12 +186,14 @@ export function standardValues(idm: IdentificationModel): number[] | undefined {
         [0, k, -s],
         [0, s, k],
       ];
-      const Rc = R.map((row) => row[0] * c[0] + row[1] * c[1] + row[2] * c[2]) as Vec3n;
+      const Rc = R.map((row) => row[0] * c[0] + row[1] * c[1] + row[2] * c[2]) as unknown as Vec3n;
       c = [l.a + Rc[0], Rc[1], Rc[2]];
       const RI = R.map((row) =>
         [0, 1, 2].map((b) => row[0] * I[0][b]! + row[1] * I[1][b]! + row[2] * I[2][b]!),
       );
-      I = RI.map((row) => R.map((r) => row[0]! * r[0] + row[1]! * r[1] + row[2]! * r[2])) as Mat3n;
+      I = RI.map((row) =>
+        R.map((r) => row[0]! * r[0] + row[1]! * r[1] + row[2]! * r[2]),
+      ) as unknown as Mat3n;
     }
     const m = l.mass;
     const c2 = c[0] ** 2 + c[1] ** 2 + c[2] ** 2;

@@ -58,6 +58,12 @@ export interface JointOrigin {
 
 export interface LinkModel {
   readonly type: JointType;
+  /**
+   * The link's parent as an index into `links` (−1: the fixed base), always before the
+   * link; absent, the link before (a chain). The file writes it 1-based (`"parent": 2`,
+   * 0 for the base).
+   */
+  readonly parent?: number;
   /** The joint of the `urdf` convention (absent for DH, whose theta … alpha are all 0 then). */
   readonly origin?: JointOrigin;
   /** DH row. For `modified`, alpha and a are α_{i−1} and a_{i−1} (Craig). */

@@ -19,6 +19,11 @@ export interface Field<T> {
   mul(a: T, b: T): T;
   neg(a: T): T;
   div(a: T, b: T): T;
+  /**
+   * The double a scalar is known to be, if the instance knows it (a DAG's constants, every
+   * double; a symbol is known to be no number): for the exact folding of quarter turns.
+   */
+  known?(a: T): number | undefined;
 }
 
 /** A field whose scalars have sines and cosines (doubles, DAG nodes; not polynomials). */
@@ -37,6 +42,7 @@ export const numberField: TrigField<number> = {
   mul: (a, b) => a * b,
   neg: (a) => -a,
   div: (a, b) => a / b,
+  known: (a) => a,
   sin: Math.sin,
   cos: Math.cos,
 };

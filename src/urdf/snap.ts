@@ -80,14 +80,14 @@ export function snapUrdf(robot: UrdfRobot): Snapped {
       if (k === undefined || x === k * QUARTER) return x;
       changes.push(`${text} → ${quarterTurnText(k)}`);
       return k * QUARTER;
-    }) as Vec3n;
+    }) as unknown as Vec3n;
     if (changes.length > 0) readings.push(`${where} <origin rpy>: ${changes.join(', ')}`);
     const lengths: string[] = [];
     const xyz = p.xyz.map((x, i) => {
       if (x === 0 || Math.abs(x) > lengthNoise) return x;
       lengths.push(`${p.xyzText?.[i] ?? String(x)} → 0`);
       return 0;
-    }) as Vec3n;
+    }) as unknown as Vec3n;
     if (lengths.length > 0) readings.push(`${where} <origin xyz>: ${lengths.join(', ')}`);
     return { ...p, xyz, rpy };
   };
@@ -115,7 +115,7 @@ export function snapUrdf(robot: UrdfRobot): Snapped {
     if (noisy) {
       const a = j.axis.map((x) => (Math.abs(x) < 1e-9 ? 0 : x));
       const n = Math.hypot(...a);
-      axis = a.map((x) => x / n) as Vec3n;
+      axis = a.map((x) => x / n) as unknown as Vec3n;
       readings.push(`${where} <axis xyz>: ${j.axis.join(' ')} → ${axis.join(' ')}`);
     }
     return { ...j, origin, axis };

@@ -113,8 +113,8 @@ function pose(e: XmlElement | undefined, where: string): UrdfPose {
   const rpy =
     e['@_rpy'] === undefined ? [0, 0, 0] : numbers(e['@_rpy'], 3, `${where} <origin rpy>`);
   return {
-    xyz: xyz as Vec3n,
-    rpy: rpy as Vec3n,
+    xyz: xyz as unknown as Vec3n,
+    rpy: rpy as unknown as Vec3n,
     ...(e['@_xyz'] === undefined ? {} : { xyzText: tokens(e['@_xyz']) }),
     ...(e['@_rpy'] === undefined ? {} : { rpyText: tokens(e['@_rpy']) }),
   };
@@ -192,7 +192,9 @@ export function readUrdf(text: string): UrdfRobot {
       return l;
     };
     const axisEl = first(j, 'axis', where);
-    const axis = (axisEl ? numbers(axisEl['@_xyz'], 3, `${where} <axis xyz>`) : [1, 0, 0]) as Vec3n;
+    const axis = (axisEl
+      ? numbers(axisEl['@_xyz'], 3, `${where} <axis xyz>`)
+      : [1, 0, 0]) as unknown as Vec3n;
     const norm = Math.hypot(...axis);
     if ((type === 'revolute' || type === 'continuous' || type === 'prismatic') && norm < 1e-12)
       throw new UrdfError(`${where}: <axis xyz> is zero`);
@@ -220,7 +222,7 @@ export function readUrdf(text: string): UrdfRobot {
       parent: link('parent'),
       child: link('child'),
       origin: pose(first(j, 'origin', where), where),
-      axis: (norm > 0 ? axis.map((x) => x / norm) : axis) as Vec3n,
+      axis: (norm > 0 ? axis.map((x) => x / norm) : axis) as unknown as Vec3n,
       ...(limits ? { limits } : {}),
       ...(damping !== undefined ? { damping } : {}),
       ...(friction !== undefined ? { friction } : {}),

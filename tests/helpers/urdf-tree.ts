@@ -75,7 +75,7 @@ export function urdfDynamics(
       let n: V = [0, 0, 0];
       const inertial = robot.links.get(link)!.inertial;
       if (inertial && inertial.mass > 0) {
-        const Rc = rpy(inertial.origin.rpy);
+        const Rc = rpy([...inertial.origin.rpy] as V);
         const c = inertial.origin.xyz as V;
         const [xx, yy, zz, xy, xz, yz] = inertial.inertia;
         const Ic = mm(

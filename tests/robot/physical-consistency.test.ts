@@ -48,7 +48,7 @@ describe('physical consistency of the inertials', () => {
           expect(l[0]).toBeLessThanOrEqual(l[1] + 1e-9);
           expect(l[1]).toBeLessThanOrEqual(l[2] + 1e-9);
           expect(l[0] + l[1] + l[2]).toBeCloseTo(a! + b! + c!, 8);
-          const det = (M: number[][]) =>
+          const det = (M: readonly (readonly number[])[]) =>
             M[0]![0]! * (M[1]![1]! * M[2]![2]! - M[1]![2]! * M[2]![1]!) -
             M[0]![1]! * (M[1]![0]! * M[2]![2]! - M[1]![2]! * M[2]![0]!) +
             M[0]![2]! * (M[1]![0]! * M[2]![1]! - M[1]![1]! * M[2]![0]!);

@@ -1,0 +1,149 @@
+/**
+ * Recursive Newton-Euler inverse dynamics, written once over any field (issue 21): the
+ * numeric check (numeric/newton-euler.ts, on doubles), the generated code (codegen/rne.ts
+ * and codegen/grouped-rne.ts, on DAG nodes: Khalil & Kleinfinger's "customized"
+ * Newton-Euler, every product with a zero or a one of the geometry vanishing as it is
+ * built) are its instances.
+ *
+ *   τ = D(q) q̈ + C(q, q̇) q̇ + G(q) + Ia q̈   (friction apart)
+ *
+ * Luh, Walker & Paul (1980); Featherstone (2008) ch. 5 for trees. Outward, in index order
+ * (every link after its parent), each link's motion from its parent's through its joint
+ * (model/joint-model.ts), the base moving with v̇ = −g so that gravity needs no term of its
+ * own; the link's wrench about its frame origin
+ *
+ *   about the centre of mass c:  F = m (v̇ + ω̇ × c + ω × (ω × c)),  N = I_c ω̇ + ω × I_c ω,
+ *                                 n = N + c × F;
+ *   about the origin (MS = m c, J = I_O):  F = M v̇ + U MS,  n = J ω̇ + ω × J ω + MS × v̇
+ *
+ * (U = [ω̇]× + [ω]×², spatial/rigid-motion.ts). Inward, backward, each link's total wrench is
+ * its own plus its children's, each child's handed over by the child's joint, and the
+ * joint's force is its projection. A link with no child is a leaf; a chain is a tree with
+ * one child per link.
+ */
+import type { TrigField } from '../spatial/field';
+import type { BodyAtOrigin } from '../spatial/inertia';
+import { rigid, rigidMatrix, type Motion } from '../spatial/rigid-motion';
+import { vec3Ops, type Mat3, type Vec3 } from '../spatial/vec3';
+import type { JointAt, JointModel } from '../model/joint-model';
+import { jointOf, type RobotScalars } from '../model/robot-scalars';
+
+/** A body about its centre of mass (the robot file's), or about its frame origin (grouped). */
+export type LinkBody<T> =
+  | { readonly kind: 'com'; readonly mass: T; readonly com: Vec3<T>; readonly inertiaCom: Mat3<T> }
+  | { readonly kind: 'origin'; readonly body: BodyAtOrigin<T> };
+
+/** A link of the tree: its joint and its parent. */
+export interface TreeLink<T> {
+  readonly joint: JointModel<T>;
+  /** the parent link's index, −1 for the base, always before this link */
+  readonly parent: number;
+}
+
+export interface NewtonEulerLink<T> extends TreeLink<T> {
+  readonly body: LinkBody<T>;
+  /** actuator inertia reflected to the joint: + Ia q̈ */
+  readonly Ia: T;
+}
+
+export interface NewtonEulerInputs<T> {
+  readonly q: ArrayLike<T>;
+  readonly qd: ArrayLike<T>;
+  readonly qdd: ArrayLike<T>;
+  /** gravity's acceleration in the base frame; absent, none (the motion terms only) */
+  readonly gravity?: Vec3<T>;
+  /** names the recursion's quantities (ω_i as `w1x` …) where the field keeps names (a DAG) */
+  readonly label?: (x: T, name: string) => void;
+}
+
+/**
+ * The outward pass: each link's joint at q and its motion; `visit(i, motion)` runs as each
+ * link's motion is made (a DAG numbers its nodes in that order, link by link).
+ */
+export function outwardPass<T>(
+  F: TrigField<T>,
+  links: readonly TreeLink<T>[],
+  inputs: NewtonEulerInputs<T>,
+  visit?: (i: number, motion: Motion<T>) => void,
+): { joints: JointAt<T>[]; motions: Motion<T>[] } {
+  const V = vec3Ops(F);
+  const base: Motion<T> = {
+    w: V.zero,
+    dw: V.zero,
+    acc: inputs.gravity ? V.neg(inputs.gravity) : V.zero,
+  };
+  const joints: JointAt<T>[] = [];
+  const motions: Motion<T>[] = [];
+  links.forEach((l, i) => {
+    const joint = l.joint.at(inputs.q[i]!);
+    joints.push(joint);
+    const m = joint.motion(l.parent < 0 ? base : motions[l.parent]!, inputs.qd[i]!, inputs.qdd[i]!);
+    labelVec(inputs, m.w, `w${i + 1}`);
+    labelVec(inputs, m.dw, `dw${i + 1}`);
+    labelVec(inputs, m.acc, `dv${i + 1}`);
+    motions.push(m);
+    visit?.(i, m);
+  });
+  return { joints, motions };
+}
+
+/** τ for every joint (with Ia q̈). */
+export function newtonEuler<T>(
+  F: TrigField<T>,
+  links: readonly NewtonEulerLink<T>[],
+  inputs: NewtonEulerInputs<T>,
+): T[] {
+  const V = vec3Ops(F);
+  const n = links.length;
+  // the link's own wrench [F, N] (about the COM: c × F is added by the inward pass)
+  const own: (readonly [Vec3<T>, Vec3<T>])[] = [];
+  const { joints } = outwardPass(F, links, inputs, (i, { w, dw, acc }) => {
+    const b = links[i]!.body;
+    if (b.kind === 'origin') {
+      const U = rigidMatrix(F, dw, w);
+      const f = V.add(V.scale(acc, b.body.M), V.apply(U, b.body.MS));
+      const Jw = V.apply(b.body.J, w);
+      own.push([f, V.add(V.add(V.apply(b.body.J, dw), V.cross(w, Jw)), V.cross(b.body.MS, acc))]);
+      return;
+    }
+    const ac = V.add(acc, rigid(F, dw, w, b.com));
+    const f = labelVec(inputs, V.scale(ac, b.mass), `F${i + 1}`);
+    const I = b.inertiaCom;
+    const Iw: Vec3<T> = [V.dot(I[0], w), V.dot(I[1], w), V.dot(I[2], w)];
+    const Idw: Vec3<T> = [V.dot(I[0], dw), V.dot(I[1], dw), V.dot(I[2], dw)];
+    own.push([f, labelVec(inputs, V.add(Idw, V.cross(w, Iw)), `N${i + 1}`)]);
+  });
+  const children: number[][] = links.map(() => []);
+  links.forEach((l, i) => {
+    if (l.parent >= 0) children[l.parent]!.push(i);
+  });
+  const tau: T[] = new Array<T>(n);
+  const handed: (readonly [Vec3<T>, Vec3<T>])[] = new Array(n); // [f, moment] for the parent
+  for (let i = n - 1; i >= 0; i--) {
+    const l = links[i]!;
+    let [f, m] = own[i]!;
+    if (l.body.kind === 'com') m = V.add(m, V.cross(l.body.com, f));
+    for (const c of children[i]!) [f, m] = joints[c]!.addTo(f, m, ...handed[c]!);
+    labelVec(inputs, f, `f${i + 1}`);
+    labelVec(inputs, m, `n${i + 1}`);
+    const { tau: t, moment } = joints[i]!.project(f, m);
+    handed[i] = [f, moment];
+    tau[i] = F.add(t, F.mul(l.Ia, inputs.qdd[i]!));
+  }
+  return tau;
+}
+
+function labelVec<T>(inputs: NewtonEulerInputs<T>, v: Vec3<T>, name: string): Vec3<T> {
+  if (inputs.label) v.forEach((x, k) => inputs.label!(x, `${name}${'xyz'[k]}`));
+  return v;
+}
+
+/** The robot's links for the recursion: its joints, parents and bodies about their COMs. */
+export function newtonEulerLinks<T>(F: TrigField<T>, robot: RobotScalars<T>): NewtonEulerLink<T>[] {
+  return robot.links.map((l, i) => ({
+    joint: jointOf(F, robot.convention, l),
+    parent: robot.parents[i]!,
+    body: { kind: 'com', mass: l.mass, com: l.com, inertiaCom: l.inertiaCom },
+    Ia: l.Ia,
+  }));
+}

@@ -1,0 +1,142 @@
+/**
+ * The robot as scalars of one field (issue 21): the parsed robot (robot/types.ts) with
+ * every parameter turned into a double (numeric/numeric-robot.ts: the numeric check, the
+ * simulation, the view, identification) or a DAG node (codegen/robot-nodes.ts: the
+ * generated code), by one builder. The inertia is kept about the centre of mass,
+ *   I_c = I_o − m (|r|² E − r rᵀ)   (parallel axes)
+ * when the file gives it about the link frame's origin.
+ *
+ * The links form a tree: `parents[i]` is link i's parent (−1: the fixed base), always a
+ * link before i, so that the outward passes run in index order and the inward ones backward.
+ */
+import type { ExprNode } from '../robot/expr';
+import type { Convention, LinkModel, RobotModel } from '../robot/types';
+import type { TrigField } from '../spatial/field';
+import type { Mat3, Vec3 } from '../spatial/vec3';
+import { modifiedDhJoint, standardDhJoint } from './dh-joint';
+import type { JointModel, JointType } from './joint-model';
+import { rpyMatrix, urdfJoint, type UrdfOrigin } from './urdf-joint';
+
+export interface LinkScalars<T> {
+  readonly type: JointType;
+  /** urdf convention only (then theta … alpha are 0) */
+  readonly origin?: UrdfOrigin<T>;
+  readonly theta: T;
+  readonly d: T;
+  readonly a: T;
+  readonly alpha: T;
+  readonly mass: T;
+  /** centre of mass in frame i */
+  readonly com: Vec3<T>;
+  /** the inertia tensor about the centre of mass, axes of frame i */
+  readonly inertiaCom: Mat3<T>;
+  readonly Ia: T;
+  /** friction: τ_f = viscous·q̇ + coulomb·sgn(q̇) */
+  readonly viscous: T;
+  readonly coulomb: T;
+}
+
+export interface RobotScalars<T> {
+  readonly convention: Convention;
+  readonly links: readonly LinkScalars<T>[];
+  /** gravity's acceleration in the base frame */
+  readonly gravity: Vec3<T>;
+  /** parents[i]: link i's parent, −1 for the base */
+  readonly parents: readonly number[];
+}
+
+/** Each link's parent (−1: the base): the file's `parent`, else the link before. */
+export function parentsOf(model: Pick<RobotModel, 'links'>): number[] {
+  return model.links.map((l, i) => l.parent ?? i - 1);
+}
+
+/**
+ * The robot in scalars of F: `scalar(path, expr)` turns a parameter into one (it may throw,
+ * or record a problem and return a stand-in; `path` names the field, `links[2].mass`).
+ */
+export function robotScalars<T>(
+  F: TrigField<T>,
+  model: RobotModel,
+  scalar: (path: string, e: ExprNode) => T,
+): RobotScalars<T> {
+  const links = model.links.map((l, i) =>
+    linkScalars(F, model, l, (field, e) => scalar(`links[${i}].${field}`, e)),
+  );
+  return {
+    convention: model.convention,
+    links,
+    gravity: model.gravity.map((g, k) => scalar(`gravity[${k}]`, g.expr)) as unknown as Vec3<T>,
+    parents: parentsOf(model),
+  };
+}
+
+function linkScalars<T>(
+  F: TrigField<T>,
+  model: RobotModel,
+  l: LinkModel,
+  node: (field: string, e: ExprNode) => T,
+): LinkScalars<T> {
+  const mass = node('mass', l.mass.expr);
+  const com = l.com.map((c, k) => node(`com[${k}]`, c.expr)) as unknown as Vec3<T>;
+  const t = (k: keyof typeof l.inertia) => node(`inertia.${k}`, l.inertia[k].expr);
+  const [xx, yy, zz, xy, xz, yz] = [t('xx'), t('yy'), t('zz'), t('xy'), t('xz'), t('yz')];
+  let I: Mat3<T> = [
+    [xx, xy, xz],
+    [xy, yy, yz],
+    [xz, yz, zz],
+  ];
+  if (model.inertiaFrame === 'origin') {
+    // about the centre of mass: I_c = I_o − m (|r|² E − r rᵀ)
+    const r2 = F.add(F.add(F.mul(com[0], com[0]), F.mul(com[1], com[1])), F.mul(com[2], com[2]));
+    I = I.map((row, a) =>
+      row.map((x, b) =>
+        F.sub(x, F.mul(mass, F.sub(a === b ? r2 : F.zero, F.mul(com[a]!, com[b]!)))),
+      ),
+    ) as unknown as Mat3<T>;
+  }
+  const vec = (field: string, v: readonly { expr: ExprNode }[]) =>
+    v.map((x, k) => node(`${field}[${k}]`, x.expr)) as unknown as Vec3<T>;
+  const origin = l.origin && {
+    xyz: vec('xyz', l.origin.xyz),
+    F: rpyMatrix(F, vec('rpy', l.origin.rpy)),
+    axis: vec('axis', l.origin.axis),
+  };
+  return {
+    type: l.type,
+    ...(origin ? { origin } : {}),
+    theta: node('theta', l.theta.expr),
+    d: node('d', l.d.expr),
+    a: node('a', l.a.expr),
+    alpha: node('alpha', l.alpha.expr),
+    mass,
+    com,
+    inertiaCom: I,
+    Ia: node('Ia', l.Ia.expr),
+    viscous: node('friction.viscous', l.friction.viscous.expr),
+    coulomb: node('friction.coulomb', l.friction.coulomb.expr),
+  };
+}
+
+/** Link i's joint in the robot's convention. */
+export function jointOf<T>(
+  F: TrigField<T>,
+  convention: Convention,
+  l: LinkScalars<T>,
+): JointModel<T> {
+  if (l.origin) return urdfJoint(F, l.type, l.origin);
+  return convention === 'standard' ? standardDhJoint(F, l) : modifiedDhJoint(F, l);
+}
+
+/** Every link's joint. */
+export function jointsOf<T>(F: TrigField<T>, robot: RobotScalars<T>): JointModel<T>[] {
+  return robot.links.map((l) => jointOf(F, robot.convention, l));
+}
+
+/** children[i]: the links whose parent is link i, in index order. */
+export function childrenOf(parents: readonly number[]): number[][] {
+  const children: number[][] = parents.map(() => []);
+  parents.forEach((p, i) => {
+    if (p >= 0) children[p]!.push(i);
+  });
+  return children;
+}

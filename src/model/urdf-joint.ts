@@ -1,0 +1,79 @@
+/**
+ * The urdf joint (model/joint-model.ts; robot/types.ts's JointOrigin): the link frame is
+ * the joint frame,
+ *   T_{i−1,i}(q) = Trans(xyz) · F · Rot(k, q)   (revolute, F = Rz(yaw) Ry(pitch) Rx(roll))
+ *   T_{i−1,i}(q) = Trans(xyz) · F · Trans(k q)  (prismatic),
+ * so R = F·Rot(k, q) or F, and O_{i−1} → O_i in frame i − 1 is xyz or xyz + F k q.
+ * Rodrigues, applied to a vector:
+ *   Rot(k, q) v = cos q·v + sin q·(k × v) + (1 − cos q)(k·v) k,  Rot(k, q)ᵀ: sin q → −sin q.
+ * It steps as a modified DH joint does, about k instead of z (dh-joint.ts).
+ */
+import type { TrigField } from '../spatial/field';
+import { matrixRotation, type Rotation } from '../spatial/rotation';
+import { vec3Ops, type Mat3, type Vec3 } from '../spatial/vec3';
+import { jointAtItsFrame } from './dh-joint';
+import type { JointModel, JointType } from './joint-model';
+
+/** A urdf joint's scalars: xyz, F = Rz(yaw) Ry(pitch) Rx(roll), the unit axis k. */
+export interface UrdfOrigin<T> {
+  readonly xyz: Vec3<T>;
+  readonly F: Mat3<T>;
+  readonly axis: Vec3<T>;
+}
+
+/** The joint's frame at q: R and O_{i−1} → O_i in frame i − 1. */
+export function urdfFrame<T>(
+  F: TrigField<T>,
+  origin: UrdfOrigin<T>,
+  type: JointType,
+  q: T,
+): { R: Rotation<T>; p: Vec3<T> } {
+  const V = vec3Ops(F);
+  const { xyz, axis: k } = origin;
+  const fixed = matrixRotation(F, origin.F);
+  if (type === 'P') return { R: fixed, p: V.add(xyz, V.scale(fixed.apply(k), q)) };
+  const s = F.sin(q);
+  const c = F.cos(q);
+  const versine = F.sub(F.one, c);
+  const turn = (v: Vec3<T>, sin: T): Vec3<T> =>
+    V.add(
+      V.add(V.scale(v, c), V.scale(V.cross(k, v), sin)),
+      V.scale(k, F.mul(versine, V.dot(k, v))),
+    );
+  return {
+    R: { apply: (v) => fixed.apply(turn(v, s)), applyT: (v) => turn(fixed.applyT(v), F.neg(s)) },
+    p: xyz,
+  };
+}
+
+export function urdfJoint<T>(
+  F: TrigField<T>,
+  type: JointType,
+  origin: UrdfOrigin<T>,
+): JointModel<T> {
+  return {
+    type,
+    at(q) {
+      const { R, p } = urdfFrame(F, origin, type, q);
+      return jointAtItsFrame(F, type, R, p, origin.axis);
+    },
+  };
+}
+
+/** URDF's rpy: R = Rz(yaw) Ry(pitch) Rx(roll), multiplied out (quarter turns fold on a DAG). */
+export function rpyMatrix<T>(F: TrigField<T>, [roll, pitch, yaw]: Vec3<T>): Mat3<T> {
+  const [cr, sr, cp, sp, cy, sy] = [
+    F.cos(roll),
+    F.sin(roll),
+    F.cos(pitch),
+    F.sin(pitch),
+    F.cos(yaw),
+    F.sin(yaw),
+  ];
+  const m = (a: T, b: T) => F.mul(a, b);
+  return [
+    [m(cy, cp), F.sub(m(m(cy, sp), sr), m(sy, cr)), F.add(m(m(cy, sp), cr), m(sy, sr))],
+    [m(sy, cp), F.add(m(m(sy, sp), sr), m(cy, cr)), F.sub(m(m(sy, sp), cr), m(cy, sr))],
+    [F.neg(sp), m(cp, sr), m(cp, cr)],
+  ];
+}
