@@ -97,14 +97,18 @@ function allHashes(): Record<string, Record<string, string>> {
       const n = (JSON.parse(readFileSync(path, 'utf8')) as { links: unknown[] }).links.length;
       result[`examples/${f}`] = hashesOf(path, n, dir);
     }
-    for (const f of readdirSync(URDF)
+    const imports: [string, string, string[]][] = readdirSync(URDF)
       .filter((x) => x.endsWith('.urdf'))
-      .sort()) {
-      const imported = runCli(['import', join(URDF, f), ...(TIPS[f] ? ['--tip', TIPS[f]] : [])]);
-      const path = join(dir, f.replace('.urdf', '.json'));
+      .sort()
+      .map((f) => [f, f, TIPS[f] ? ['--tip', TIPS[f]] : []]);
+    // the trees imported whole (issue 21)
+    for (const f of Object.keys(TIPS)) imports.push([`${f} (whole tree)`, f, []]);
+    for (const [label, f, args] of imports) {
+      const imported = runCli(['import', join(URDF, f), ...args]);
+      const path = join(dir, `${label.replace(/\W+/g, '-')}.json`);
       writeFileSync(path, imported.out);
       const n = (JSON.parse(imported.out) as { links: unknown[] }).links.length;
-      result[`tests/fixtures/urdf/${f}`] = {
+      result[`tests/fixtures/urdf/${label}`] = {
         import: sha(
           `${imported.status}\n${imported.out}\n${imported.err}`.replaceAll(ROOT, '<root>'),
         ),

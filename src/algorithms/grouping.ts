@@ -15,6 +15,9 @@
  *   body symmetric about z_j), and XX_j becomes XX_j − YY_j;
  * - behind a prismatic joint j (link j turns with link j − 1) the whole tensor J_j moves,
  *   with orientation Rx(α_j) Rz(θ_j);
+ * On a tree "link j − 1" is link j's parent, and the rules hold as they are: the body that
+ * moves does not depend on q_j, whichever links hang from the parent besides.
+ *
  * - behind joint 1 what moves acts on the fixed base and leaves τ; behind a revolute
  *   joint 1, ZZ_1 acts only through ZZ_1 q̈_1 in τ_1, as the actuator's Ia_1 does, so Ia_1
  *   joins ZZ_1.
@@ -33,6 +36,8 @@ import { symmetric, vec3Ops, type Mat3, type Vec3 } from '../spatial/vec3';
  */
 export interface GroupingLink<T> {
   readonly type: 'R' | 'P';
+  /** the parent link's index (−1: the base); a chain's is j − 1 */
+  readonly parent: number;
   /** Rx(α_j) */
   rotX(): Mat3<T>;
   /** Rz(θ_j) (asked for behind a prismatic joint only) */
@@ -90,9 +95,9 @@ export function groupInertias<T>(
       bodies[j] = { M: body.M, MS: body.MS, J: symmetric(() => F.zero) };
       R = vec3Ops(F).matMul(link.rotX(), link.rotZ());
     }
-    if (j === 0) {
+    if (link.parent < 0) {
       // onto the fixed base: no effect on τ; Ia_1 joins ZZ_1 behind a revolute joint 1
-      if (link.type === 'R') {
+      if (j === 0 && link.type === 'R') {
         const J = bodies[0]!.J;
         bodies[0] = {
           ...bodies[0]!,
@@ -102,7 +107,7 @@ export function groupInertias<T>(
       }
       continue;
     }
-    bodies[j - 1] = addBodies(F, bodies[j - 1]!, moveBody(F, moved, R, link.origin()));
+    bodies[link.parent] = addBodies(F, bodies[link.parent]!, moveBody(F, moved, R, link.origin()));
   }
   return { bodies, actuatorInZZ1 };
 }

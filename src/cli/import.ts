@@ -2,8 +2,8 @@
  * dynagen import ROBOT.urdf [--tip LINK] [--base LINK] [--gravity gx,gy,gz]
  *     [--convention modified|urdf] [--no-snap]
  *
- * Prints the serial chain of a URDF as a dynagen robot (urdf/urdf-import.ts) on
- * standard output; what it merged, locked or read as quarter turns and zeros (snap.ts;
+ * Prints the serial chain of a URDF (with --tip, or when it has one), or else its whole
+ * tree, as a dynagen robot (urdf/urdf-import.ts) on standard output; what it merged, locked or read as quarter turns and zeros (snap.ts;
  * `--no-snap` keeps the file's numbers) goes to standard error as notes.
  */
 import type { Vec3n } from '../numeric/numeric-robot';
@@ -22,12 +22,10 @@ export function runImport(argv: readonly string[], io: Io): void {
     convention: 'value',
     'no-snap': 'flag',
   });
-  const convention = choice(
-    'convention',
-    options.get('convention'),
-    ['modified', 'urdf'] as const,
-    'modified',
-  );
+  // a chain is written in modified DH unless asked, a whole tree in the urdf convention
+  const convention = options.has('convention')
+    ? choice('convention', options.get('convention'), ['modified', 'urdf'] as const, 'modified')
+    : undefined;
   if (positional.length !== 1) throw new CliError('import takes one URDF file');
   const path = positional[0]!;
   let gravity: Vec3n | undefined;
@@ -47,7 +45,7 @@ export function runImport(argv: readonly string[], io: Io): void {
       ...(options.has('tip') ? { tip: options.get('tip')! } : {}),
       ...(options.has('base') ? { base: options.get('base')! } : {}),
       ...(gravity ? { gravity } : {}),
-      convention,
+      ...(convention ? { convention } : {}),
       snap: !options.has('no-snap'),
     });
   } catch (e) {

@@ -64,7 +64,7 @@ export function groupedLinks(dag: Dag, robot: RobotNodes): GroupedLink[] {
   const standard = robot.convention === 'standard';
   const links = robot.links.map((l, j) => {
     // standard DH frame j = modified frame j · Tx(a_j) Rx(α_j); the modified link j takes
-    // a_{j−1}, α_{j−1} of the standard table
+    // a_{j−1}, α_{j−1} of the standard table (its parent's, on a tree)
     let com = l.com;
     let I = l.inertiaCom;
     if (standard) {
@@ -72,7 +72,8 @@ export function groupedLinks(dag: Dag, robot: RobotNodes): GroupedLink[] {
       com = V.add([l.a, dag.zero, dag.zero], V.apply(Rx, com));
       I = congruence(dag, Rx, I);
     }
-    const prev = j > 0 ? robot.links[j - 1]! : undefined;
+    const parent = robot.parents[j]!;
+    const prev = parent >= 0 ? robot.links[parent]! : undefined;
     const alpha = standard ? (prev ? prev.alpha : dag.zero) : l.alpha;
     const a = standard ? (prev ? prev.a : dag.zero) : l.a;
     // about the origin: MS = M r, J = I_c + M (|r|² E − r rᵀ)
@@ -81,8 +82,9 @@ export function groupedLinks(dag: Dag, robot: RobotNodes): GroupedLink[] {
   });
   const grouped = groupInertias(
     dag,
-    links.map((g): GroupingLink<Node> => ({
+    links.map((g, j): GroupingLink<Node> => ({
       type: g.link.type,
+      parent: robot.parents[j]!,
       rotX: () => rotX(dag, g.alpha),
       rotZ: () => rotZ(dag, g.link.theta),
       origin: () => {

@@ -19,7 +19,9 @@ const MINUS_ONE = Rational.MINUS_ONE;
  * dD[k][i][j] = ∂D_ij/∂q_k (symmetric in i, j; the same Poly object at [i][j] and [j][i]).
  * D_ij does not depend on q_k for k ≤ min(i, j): joint k moves every link from k on
  * rigidly, and with them the motions of joints i and j and every inertia D_ij pairs them
- * through, so no inner product changes. Those derivatives are zero without being taken.
+ * through, so no inner product changes (on a tree, whose links come after their parents,
+ * such a joint k is an ancestor of both or on another branch, moving none of them). Those
+ * derivatives are zero without being taken.
  */
 export function massMatrixDerivatives(
   D: readonly (readonly Poly[])[],

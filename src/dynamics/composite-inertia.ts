@@ -152,7 +152,8 @@ function pairing(W: Vec3, V: Vec3, nf: readonly Poly[]): Poly {
 
 /**
  * bodies[k]: links k…n−1 as one rigid body about O_k in frame k's axes, carried down the
- * chain by bodies[k] = link k + bodies[k+1] moved by A_{k+1}. Its mass and first moment
+ * chain by bodies[k] = link k + bodies[k+1] moved by A_{k+1} (on a tree: link k and its
+ * descendants, link k + each child's composite body moved by the child's A). Its mass and first moment
  * are what gravity needs too (gravity.ts).
  */
 export function compositeBodies(robot: RobotPolys, control?: RunControl): SpatialInertia[] {
@@ -162,8 +163,11 @@ export function compositeBodies(robot: RobotPolys, control?: RunControl): Spatia
   for (let k = n - 1; k >= 0; k--) {
     tick(control, 'inertia', n - 1 - k, n);
     const link = links[k]!;
-    const own: SpatialInertia = { M: link.mass, h: link.firstMoment, J: link.inertiaOrigin };
-    bodies[k] = k === n - 1 ? own : addInertia(own, moveInertia(bodies[k + 1]!, links[k + 1]!.A));
+    let body: SpatialInertia = { M: link.mass, h: link.firstMoment, J: link.inertiaOrigin };
+    // on a tree, every child's composite body (a chain: link k + 1's alone)
+    for (let c = k + 1; c < n; c++)
+      if (robot.parents[c] === k) body = addInertia(body, moveInertia(bodies[c]!, links[c]!.A));
+    bodies[k] = body;
   }
   return bodies;
 }

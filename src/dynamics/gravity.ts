@@ -31,13 +31,16 @@ export function gravityFromMoments(
   const standard = robot.model.convention === 'standard';
   /** g[i]: gravity in frame i */
   const g: Vec3[] = [];
-  let prev = robot.gravity;
-  for (const link of robot.links) g.push((prev = matTVec(link.A.R, prev)));
+  robot.links.forEach((link, i) => {
+    const parent = robot.parents[i]!;
+    g.push(matTVec(link.A.R, parent < 0 ? robot.gravity : g[parent]!));
+  });
   return robot.links.map((link, i) => {
     tick(control, 'gravity', i, n);
     const { M, h: u } = bodies[i]!;
     const k = standard ? EZ : link.axis;
-    const gj = standard ? (i === 0 ? robot.gravity : g[i - 1]!) : g[i]!;
+    const parent = robot.parents[i]!;
+    const gj = standard ? (parent < 0 ? robot.gravity : g[parent]!) : g[i]!;
     if (link.joint.type !== 'R')
       return dot([...gj], [...k])
         .mul(M)

@@ -11,6 +11,8 @@
  *   modified DH (joint i about/along z_i), and urdf (about/along its axis k in frame i):
  *     same recursion for j < i;  R: W_i[i] = k, V_i[i] = 0;  P: W_i[i] = 0, V_i[i] = k
  * Gravity in frame i: g_i = R_iᵀ g_{i−1}, g_0 = g.
+ * On a tree, i − 1 is link i's parent and the columns of joints that are not its
+ * ancestors are zero (they do not move it).
  */
 import type { RunControl } from './progress';
 import { tick } from './progress';
@@ -34,15 +36,26 @@ export function linkJacobians(robot: RobotPolys, control?: RunControl): LinkJaco
   const Vc: Vec3[][] = [];
   const g: Vec3[] = [];
   const standard = robot.model.convention === 'standard';
-  let prevW: Vec3[] = [];
-  let prevV: Vec3[] = [];
-  let prevG = robot.gravity;
+  /** path[i]: the joints from the base to link i */
+  const path: Set<number>[] = [];
   robot.links.forEach((link, i) => {
     tick(control, 'jacobians', i, robot.n);
+    const parent = robot.parents[i]!;
+    const prevW = parent < 0 ? [] : W[parent]!;
+    const prevV = parent < 0 ? [] : V[parent]!;
+    const prevG = parent < 0 ? robot.gravity : g[parent]!;
+    const before = parent < 0 ? new Set<number>() : path[parent]!;
+    path.push(new Set([...before, i]));
     const { R, p } = link.A;
     const Wi: Vec3[] = [];
     const Vi: Vec3[] = [];
     for (let j = 0; j < i; j++) {
+      if (!before.has(j)) {
+        // joint j is not on the path from the base: it does not move link i
+        Wi.push(ZERO3);
+        Vi.push(ZERO3);
+        continue;
+      }
       Wi.push(matTVec(R, prevW[j]!));
       Vi.push(matTVec(R, vadd(prevV[j]!, cross(prevW[j]!, p))));
     }
@@ -59,9 +72,6 @@ export function linkJacobians(robot: RobotPolys, control?: RunControl): LinkJaco
     V.push(Vi);
     Vc.push(Wi.map((w, j) => vadd(Vi[j]!, cross(w, link.com))));
     g.push(gi);
-    prevW = Wi;
-    prevV = Vi;
-    prevG = gi;
   });
   return { W, V, Vc, g };
 }

@@ -26,6 +26,7 @@ import {
   type RobotModel,
 } from '../robot/types';
 import { jointSymbols, type JointSymbols } from './joint';
+import { parentsOf } from '../model/robot-scalars';
 import { EZ, matMul, matVec, vadd, type Mat3, type Transform, type Vec3 } from './vec';
 
 export interface LinkPolys {
@@ -61,6 +62,8 @@ export interface RobotPolys {
   readonly gravity: Vec3;
   /** parallel[i]: the first joint of the chain of parallel axes joint i continues (parallelGroups) */
   readonly parallel: readonly (number | undefined)[];
+  /** parents[i]: link i's parent (−1: the base), always before it (model/robot-scalars.ts) */
+  readonly parents: readonly number[];
 }
 
 function convert(path: string, p: Param, errors: ConfigError[], arithmetic: Arithmetic): Poly {
@@ -183,7 +186,14 @@ export function robotPolys(model: RobotModel, arithmetic: Arithmetic = 'exact'):
     convert(`gravity[${k}]`, g, errors, arithmetic),
   ) as unknown as Vec3;
   if (errors.length > 0) throw new RobotConfigError(errors);
-  return { model, n: links.length, links: withChainRule(links, groups), gravity, parallel: groups };
+  return {
+    model,
+    n: links.length,
+    links: withChainRule(links, groups),
+    gravity,
+    parallel: groups,
+    parents: parentsOf(model),
+  };
 }
 
 /**
@@ -220,7 +230,8 @@ export function parallelGroups(model: RobotModel): (number | undefined)[] {
     });
   const noRest = (p: Param) => holds(p, (x) => splitAngle(x).rest.isZero());
   model.links.forEach((l, i) => {
-    const prev = model.links[i - 1];
+    // a chain of parallel axes runs through consecutive links, each the parent of the next
+    const prev = l.parent === undefined ? model.links[i - 1] : undefined;
     const twist = model.convention === 'standard' ? prev?.alpha : l.alpha;
     const continues =
       prev !== undefined &&

@@ -146,8 +146,9 @@ function grouped(
   const trig = (e: Parameters<typeof toPoly>[0]) => trigOf(toPoly(e));
   const grouping = groupInertias(
     polyField,
-    geometry.links.map((l): GroupingLink<Poly> => ({
+    geometry.links.map((l, j): GroupingLink<Poly> => ({
       type: l.type,
+      parent: l.parent ?? j - 1,
       rotX: () => {
         const alpha = trig(l.alpha.expr);
         return rotationX(polyField, alpha.sin, alpha.cos);

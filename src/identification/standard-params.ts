@@ -137,7 +137,8 @@ export function deriveIdentification(
 
 /**
  * The robot's geometry in modified DH (Craig/Khalil): for standard DH, row j takes a_{j−1},
- * α_{j−1} of the table (0 for the first), θ_j and d_j its own; inertials as placeholders.
+ * α_{j−1} of the table (its parent's on a tree; 0 for a link on the base), θ_j and d_j its
+ * own; inertials as placeholders.
  */
 function geometryDoc(model: RobotModel): Record<string, unknown> {
   const standard = model.convention === 'standard';
@@ -147,9 +148,11 @@ function geometryDoc(model: RobotModel): Record<string, unknown> {
     inertiaFrame: 'origin',
     gravity: model.gravity.map((g) => g.source),
     links: model.links.map((l, j) => {
-      const prev = j > 0 ? model.links[j - 1]! : undefined;
+      const parent = l.parent ?? j - 1;
+      const prev = parent >= 0 ? model.links[parent]! : undefined;
       return {
         type: l.type,
+        ...(l.parent !== undefined ? { parent: l.parent + 1 } : {}),
         theta: l.theta.source,
         d: l.d.source,
         a: standard ? (prev ? prev.a.source : '0') : l.a.source,

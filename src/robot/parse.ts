@@ -41,6 +41,7 @@ const LINK_KEYS = new Set([
   'friction',
   'limits',
   'name',
+  'parent',
 ]);
 const DH_KEYS = ['theta', 'd', 'a', 'alpha'] as const;
 const URDF_KEYS = ['xyz', 'rpy', 'axis'] as const;
@@ -53,6 +54,27 @@ function isRecord(x: unknown): x is Record<string, unknown> {
 
 function own(o: Record<string, unknown>, k: string): unknown {
   return Object.prototype.hasOwnProperty.call(o, k) ? o[k] : undefined;
+}
+
+/**
+ * A link's `parent`: the 1-based number of a link before it, or 0 for the base (absent: the
+ * link before). Returned 0-based (−1: the base), as LinkModel keeps it.
+ */
+function parentOf(
+  p: string,
+  raw: unknown,
+  i: number,
+  err: (path: string, message: string) => void,
+): number | undefined {
+  if (raw === undefined) return undefined;
+  if (typeof raw !== 'number' || !Number.isInteger(raw) || raw < 0 || raw > i) {
+    err(
+      `${p}.parent`,
+      `must be the number of a link before this one (1 … ${i}) or 0 for the base, not ${JSON.stringify(raw)}`,
+    );
+    return undefined;
+  }
+  return raw - 1;
 }
 
 export function parseRobot(input: unknown): ParseResult {
@@ -197,8 +219,10 @@ export function parseRobot(input: unknown): ParseResult {
           err(`${p}.limits`, 'must be [lower, upper] with two numbers, lower < upper');
         } else limits = [limitsRaw[0], limitsRaw[1]];
       }
+      const parent = parentOf(p, own(raw, 'parent'), i, err);
       links.push({
         type: type === 'P' ? 'P' : 'R',
+        ...(parent !== undefined && parent !== i - 1 ? { parent } : {}),
         ...(origin ? { origin } : {}),
         theta: param(`${p}.theta`, own(raw, 'theta'), '0'),
         d: param(`${p}.d`, own(raw, 'd'), '0'),

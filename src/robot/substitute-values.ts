@@ -44,8 +44,16 @@ export function substituteValues(model: RobotModel): RobotModel {
   });
   const links = model.links.map((l, i): LinkModel => {
     const base = `links[${i}]`;
+    const vec = (v: readonly [Param, Param, Param], field: string) =>
+      v.map((x, k) => p(x, `${base}.${field}[${k}]`)) as unknown as readonly [Param, Param, Param];
+    const origin = l.origin && {
+      xyz: vec(l.origin.xyz, 'xyz'),
+      rpy: vec(l.origin.rpy, 'rpy'),
+      axis: vec(l.origin.axis, 'axis'),
+    };
     return {
       ...l,
+      ...(origin ? { origin } : {}),
       theta: p(l.theta, `${base}.theta`),
       d: p(l.d, `${base}.d`),
       a: p(l.a, `${base}.a`),

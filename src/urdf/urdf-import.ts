@@ -55,6 +55,8 @@ export interface ImportResult {
   readonly doc: Record<string, unknown>;
   /** what the importer did that a user should know (locked joints, merged links, damping) */
   readonly notes: readonly string[];
+  /** the whole tree was imported: its chains' tips, for a user who wants one (--tip) */
+  readonly tips?: readonly string[];
 }
 
 interface Pose {
@@ -142,37 +144,42 @@ function inertialsIn(at: Pose, b: Body, j: UrdfJoint): Record<string, unknown> {
 }
 
 /**
- * The chain in the `urdf` convention: link i's frame is joint i's frame (URDF's child
- * frame at q = 0); its xyz and rpy are the pose of that frame in the previous one (the
- * base link's for i = 1), so fixed joints between two chain joints are multiplied in;
- * gravity in the base link's axes.
+ * The joints in the `urdf` convention: link i's frame is joint i's frame (URDF's child
+ * frame at q = 0); its xyz and rpy are the pose of that frame in its parent link's (the
+ * base link's for a link on the base), so fixed joints between two joints are multiplied
+ * in; gravity in the base link's axes. `parents[i]` is joint i's parent joint (−1: the
+ * base), written as `parent` where it is not the joint before.
  */
 function urdfConventionDoc(
   name: string,
   base: string,
-  tip: string,
-  chain: readonly UrdfJoint[],
+  joints: readonly UrdfJoint[],
+  parents: readonly number[],
   bodies: readonly Body[],
   pose: ReadonlyMap<string, Pose>,
   gravity: Vec3n = [0, 0, -9.81],
+  /** each link named after its joint (a tree's, whose order a reader must follow) */
+  named = false,
 ): Record<string, unknown> {
-  let prev = pose.get(base)!;
-  const links = chain.map((j, i) => {
-    const J = compose(pose.get(j.parent)!, j.origin);
+  const frames = joints.map((j) => compose(pose.get(j.parent)!, j.origin));
+  const links = joints.map((j, i) => {
+    const J = frames[i]!;
+    const parent = parents[i]!;
+    const prev = parent < 0 ? pose.get(base)! : frames[parent]!;
     const PT = transpose(prev.R);
     const rel = matMul(PT, J.R);
-    const link = {
+    return {
+      ...(named ? { name: j.name } : {}),
       type: j.type === 'prismatic' ? 'P' : 'R',
+      ...(parent !== i - 1 ? { parent: parent + 1 } : {}),
       xyz: matVec(PT, sub(J.p, prev.p)).map(length),
       rpy: rpyOf(rel).map(angle),
       axis: unit(j.axis).map(length),
       ...inertialsIn(J, bodies[i]!, j),
     };
-    prev = J;
-    return link;
   });
   return {
-    name: `${name} (from URDF: ${base} → ${tip})`,
+    name,
     convention: 'urdf',
     inertiaFrame: 'com',
     gravity: matVec(transpose(pose.get(base)!.R), gravity).map(length),
@@ -218,9 +225,18 @@ function loopOf(byChild: ReadonlyMap<string, UrdfJoint>, start: string): string[
   return [last, ...seen.slice(at.get(last)).reverse()];
 }
 
-/** The chain of a URDF read (and snapped) into plain data. */
-function importChain(robot: UrdfRobot, options: ImportOptions): ImportResult {
-  const notes: string[] = [];
+/** The links as a tree: each link's joint from its parent, the joints below it, the poses at q = 0. */
+interface LinkTree {
+  readonly robot: UrdfRobot;
+  readonly base: string;
+  readonly byChild: ReadonlyMap<string, UrdfJoint>;
+  /** a link's child joints, in the file's order */
+  readonly childrenOf: ReadonlyMap<string, readonly UrdfJoint[]>;
+  /** every link's pose at q = 0, in the root link's frame */
+  readonly pose: ReadonlyMap<string, Pose>;
+}
+
+function linkTree(robot: UrdfRobot, options: ImportOptions): LinkTree {
   const byChild = new Map(robot.joints.map((j) => [j.child, j]));
   const childrenOf = new Map<string, UrdfJoint[]>();
   for (const j of robot.joints) childrenOf.set(j.parent, [...(childrenOf.get(j.parent) ?? []), j]);
@@ -236,22 +252,9 @@ function importChain(robot: UrdfRobot, options: ImportOptions): ImportResult {
     );
   const base = options.base ?? roots[0]!;
   if (!robot.links.has(base)) throw new UrdfError(`--base: there is no link "${base}"`);
-
   // poses of every link at q = 0, from the root
   const pose = new Map<string, Pose>();
-  const stack: [string, Pose][] = [
-    [
-      roots[0]!,
-      {
-        R: [
-          [1, 0, 0],
-          [0, 1, 0],
-          [0, 0, 1],
-        ],
-        p: [0, 0, 0],
-      },
-    ],
-  ];
+  const stack: [string, Pose][] = [[roots[0]!, { R: IDENTITY, p: [0, 0, 0] }]];
   while (stack.length > 0) {
     const [l, P] = stack.pop()!;
     if (pose.has(l)) throw new UrdfError(`link "${l}" is reached twice (the joints form a loop)`);
@@ -260,52 +263,131 @@ function importChain(robot: UrdfRobot, options: ImportOptions): ImportResult {
   }
   if (pose.size !== robot.links.size)
     throw new UrdfError('some links are not connected to the root');
+  return { robot, base, byChild, childrenOf, pose };
+}
 
-  // the chain base → tip
-  /** `l` and every link below it (iteratively: a hostile file may be deep). */
-  const below = (l: string): string[] => {
-    const out: string[] = [];
-    const todo = [l];
-    while (todo.length > 0) {
-      const x = todo.pop()!;
-      out.push(x);
-      for (const j of childrenOf.get(x) ?? []) todo.push(j.child);
-    }
-    return out;
-  };
-  let tip = options.tip;
-  if (tip === undefined) {
-    // a chain is its movable joints: leaves fixed to the same last moving link are one tip
-    const lastMovable = (l: string): UrdfJoint | undefined => {
-      for (let x = l; x !== base;) {
-        const j = byChild.get(x)!;
-        // floating and planar joints count, so that the chain check names them
-        if (j.type !== 'fixed') return j;
-        x = j.parent;
-      }
-      return undefined;
-    };
-    const tips = new Set<string>();
-    for (const l of below(base))
-      if ((childrenOf.get(l) ?? []).length === 0) {
-        const j = lastMovable(l);
-        if (j) tips.add(j.child);
-      }
-    if (tips.size !== 1)
-      throw new UrdfError(
-        `the robot has ${tips.size} chains; choose one with --tip: ${[...tips].join(', ')}`,
-        [...tips],
-      );
-    tip = [...tips][0]!;
+const IDENTITY: Mat3n = [
+  [1, 0, 0],
+  [0, 1, 0],
+  [0, 0, 1],
+];
+
+/** `l` and every link below it (iteratively: a hostile file may be deep). */
+function below(tree: LinkTree, l: string): string[] {
+  const out: string[] = [];
+  const todo = [l];
+  while (todo.length > 0) {
+    const x = todo.pop()!;
+    out.push(x);
+    for (const j of tree.childrenOf.get(x) ?? []) todo.push(j.child);
   }
-  if (!robot.links.has(tip)) throw new UrdfError(`--tip: there is no link "${tip}"`);
+  return out;
+}
+
+/** The tips of the chains below the base: leaves fixed to the same last moving link are one tip. */
+function chainTips(tree: LinkTree): string[] {
+  const lastMovable = (l: string): UrdfJoint | undefined => {
+    for (let x = l; x !== tree.base;) {
+      const j = tree.byChild.get(x)!;
+      // floating and planar joints count, so that the chain check names them
+      if (j.type !== 'fixed') return j;
+      x = j.parent;
+    }
+    return undefined;
+  };
+  const tips = new Set<string>();
+  for (const l of below(tree, tree.base))
+    if ((tree.childrenOf.get(l) ?? []).length === 0) {
+      const j = lastMovable(l);
+      if (j) tips.add(j.child);
+    }
+  return [...tips];
+}
+
+/** The joints from the base to `tip`, fixed ones included. */
+function pathTo(tree: LinkTree, tip: string): UrdfJoint[] {
+  if (!tree.robot.links.has(tip)) throw new UrdfError(`--tip: there is no link "${tip}"`);
   const path: UrdfJoint[] = [];
-  for (let l = tip; l !== base;) {
-    const j = byChild.get(l);
-    if (!j) throw new UrdfError(`--tip: link "${tip}" is not below the base "${base}"`);
+  for (let l = tip; l !== tree.base;) {
+    const j = tree.byChild.get(l);
+    if (!j) throw new UrdfError(`--tip: link "${tip}" is not below the base "${tree.base}"`);
     path.unshift(j);
     l = j.parent;
   }
+  return path;
+}
+
+/**
+ * The movable joints of the whole tree below the base, depth first from the base with each
+ * link's joints in the file's order (so every joint comes after the joint it hangs from, and
+ * each branch's joints are consecutive), and each one's parent joint (−1: the base).
+ */
+function treeJoints(tree: LinkTree): { joints: UrdfJoint[]; parents: number[]; locked: string[] } {
+  const joints: UrdfJoint[] = [];
+  const parents: number[] = [];
+  const locked: string[] = [];
+  // [link, the coordinate it moves with]; children pushed in reverse so the first is next
+  const todo: [string, number][] = [[tree.base, -1]];
+  while (todo.length > 0) {
+    const [l, parent] = todo.pop()!;
+    const next: [string, number][] = [];
+    for (const j of tree.childrenOf.get(l) ?? []) {
+      if (MOVABLE.has(j.type)) {
+        joints.push(j);
+        parents.push(parent);
+        next.push([j.child, joints.length - 1]);
+      } else {
+        if (j.type === 'floating' || j.type === 'planar') locked.push(j.name);
+        next.push([j.child, parent]);
+      }
+    }
+    for (let k = next.length - 1; k >= 0; k--) todo.push(next[k]!);
+  }
+  return { joints, parents, locked };
+}
+
+/**
+ * Each joint's body: its child link with everything rigidly attached below it (fixed joints,
+ * and the joints not among `joints`, locked at 0: listed in `locked`).
+ */
+function jointBodies(
+  tree: LinkTree,
+  joints: readonly UrdfJoint[],
+  locked: string[],
+  merged: string[],
+): Body[] {
+  const coordinate = new Set(joints.map((j) => j.name));
+  return joints.map((cj) => {
+    let body = EMPTY_BODY;
+    const todo = [cj.child];
+    while (todo.length > 0) {
+      const l = todo.pop()!;
+      body = addLinkTo(body, tree.robot, l, tree.pose.get(l)!);
+      if (l !== cj.child) merged.push(l);
+      for (const j of tree.childrenOf.get(l) ?? []) {
+        if (coordinate.has(j.name)) continue;
+        if (MOVABLE.has(j.type) || j.type === 'floating' || j.type === 'planar')
+          locked.push(j.name);
+        todo.push(j.child);
+      }
+    }
+    return body;
+  });
+}
+
+/** A URDF read (and snapped) into plain data: one chain, or the whole tree. */
+function importChain(robot: UrdfRobot, options: ImportOptions): ImportResult {
+  const tree = linkTree(robot, options);
+  let tip = options.tip;
+  if (tip === undefined) {
+    const tips = chainTips(tree);
+    if (tips.length > 1) return importTree(tree, tips, options);
+    if (tips.length === 0)
+      throw new UrdfError(`no revolute, continuous or prismatic joint below "${tree.base}"`);
+    tip = tips[0]!;
+  }
+  const notes: string[] = [];
+  const path = pathTo(tree, tip);
   for (const j of path) {
     if (j.type === 'floating' || j.type === 'planar')
       throw new UrdfError(`joint "${j.name}": a ${j.type} joint cannot be part of a serial chain`);
@@ -317,41 +399,81 @@ function importChain(robot: UrdfRobot, options: ImportOptions): ImportResult {
     throw new UrdfError(`the chain has ${chain.length} joints; dynagen takes at most ${MAX_LINKS}`);
   if (chain.length === 0)
     throw new UrdfError(
-      `no revolute, continuous or prismatic joint between "${base}" and "${tip}"`,
+      `no revolute, continuous or prismatic joint between "${tree.base}" and "${tip}"`,
     );
-
-  // bodies: each chain joint's child with everything rigidly attached below it
-  const onChain = new Set(chain.map((j) => j.name));
-  const pathJoints = new Set(path.map((j) => j.name));
   const locked: string[] = [];
   const merged: string[] = [];
-  const bodies: Body[] = chain.map(() => EMPTY_BODY);
-  chain.forEach((cj, k) => {
-    const todo = [cj.child];
-    while (todo.length > 0) {
-      const l = todo.pop()!;
-      bodies[k] = addLinkTo(bodies[k]!, robot, l, pose.get(l)!);
-      if (l !== cj.child) merged.push(l);
-      for (const j of childrenOf.get(l) ?? []) {
-        if (onChain.has(j.name)) continue;
-        if (MOVABLE.has(j.type) || j.type === 'floating' || j.type === 'planar') {
-          if (pathJoints.has(j.name))
-            throw new UrdfError(`joint "${j.name}": unexpected on the chain`);
-          locked.push(j.name);
-        }
-        todo.push(j.child);
-      }
-    }
-  });
+  const bodies = jointBodies(tree, chain, locked, merged);
   if (locked.length > 0) notes.push(`locked at 0 and merged into the chain: ${locked.join(', ')}`);
   if (merged.length > 0) notes.push(`links merged rigidly into chain links: ${merged.join(', ')}`);
+  const name = `${robot.name} (from URDF: ${tree.base} → ${tip})`;
+  if (options.convention === 'urdf') {
+    const parents = chain.map((_, i) => i - 1);
+    const doc = urdfConventionDoc(
+      name,
+      tree.base,
+      chain,
+      parents,
+      bodies,
+      tree.pose,
+      options.gravity,
+    );
+    return { doc, notes };
+  }
+  return { doc: modifiedDhDoc(name, tree, chain, bodies, options.gravity), notes };
+}
 
-  if (options.convention === 'urdf')
-    return {
-      doc: urdfConventionDoc(robot.name, base, tip, chain, bodies, pose, options.gravity),
-      notes,
-    };
+/**
+ * The whole tree below the base (no --tip, several chains): every movable joint a
+ * coordinate (treeJoints' order), in the `urdf` convention, the one whose joints can hang
+ * anywhere on their parent link (a DH row places a joint on its parent's z or x axis).
+ */
+function importTree(tree: LinkTree, tips: readonly string[], options: ImportOptions): ImportResult {
+  if (options.convention === 'modified')
+    throw new UrdfError(
+      `the robot is a tree of ${tips.length} chains, which DH rows cannot describe: import it in the urdf convention, or choose one chain with --tip: ${tips.join(', ')}`,
+      tips,
+    );
+  const { joints, parents, locked } = treeJoints(tree);
+  if (joints.length > MAX_LINKS)
+    throw new UrdfError(
+      `the tree has ${joints.length} joints; dynagen takes at most ${MAX_LINKS}: choose one chain with --tip`,
+      tips,
+    );
+  const notes = [
+    `the whole tree: ${joints.length} joints on ${tips.length} chains (${tips.join(', ')}), in the urdf convention; --tip imports one chain`,
+  ];
+  const mimics = joints.filter((j) => j.mimic).map((j) => j.name);
+  if (mimics.length > 0)
+    notes.push(`<mimic> not modelled: ${mimics.join(', ')}, each a joint of its own`);
+  const merged: string[] = [];
+  const bodies = jointBodies(tree, joints, locked, merged);
+  if (locked.length > 0) notes.push(`locked at 0 and merged: ${locked.join(', ')}`);
+  if (merged.length > 0)
+    notes.push(`links merged rigidly into the joints' links: ${merged.join(', ')}`);
+  const name = `${tree.robot.name} (from URDF: ${tree.base}, the whole tree)`;
+  const doc = urdfConventionDoc(
+    name,
+    tree.base,
+    joints,
+    parents,
+    bodies,
+    tree.pose,
+    options.gravity,
+    true,
+  );
+  return { doc, notes, tips };
+}
 
+/** The chain in modified DH: frames from the joint axes at q = 0 (Craig 2005 §3.4). */
+function modifiedDhDoc(
+  name: string,
+  tree: LinkTree,
+  chain: readonly UrdfJoint[],
+  bodies: readonly Body[],
+  gRoot: Vec3n = [0, 0, -9.81],
+): Record<string, unknown> {
+  const { pose } = tree;
   // joint axes at q = 0 (root frame), then the modified DH frames
   const axes = chain.map((j) => {
     const J = compose(pose.get(j.parent)!, j.origin);
@@ -396,7 +518,6 @@ function importChain(robot: UrdfRobot, options: ImportOptions): ImportResult {
     A.push(dot(sub(next.p, o), x));
   }
 
-  const gRoot = options.gravity ?? [0, 0, -9.81];
   const frame = (i: number): Mat3n => {
     const z = axes[i]!.u;
     const x = X[i]!;
@@ -437,14 +558,5 @@ function importChain(robot: UrdfRobot, options: ImportOptions): ImportResult {
     };
     return link;
   });
-  return {
-    doc: {
-      name: `${robot.name} (from URDF: ${base} → ${tip})`,
-      convention: 'modified',
-      inertiaFrame: 'com',
-      gravity,
-      links,
-    },
-    notes,
-  };
+  return { name, convention: 'modified', inertiaFrame: 'com', gravity, links };
 }

@@ -5,7 +5,8 @@
  *
  * Standard DH: link i runs from O_{i−1} along z_{i−1} by d_i, then along x_i by a_i to O_i,
  * and joint i sits at O_{i−1} on z_{i−1}. Modified DH: link i runs from O_{i−1} along
- * x_{i−1} by a_{i−1}, then along z_i by d_i to O_i, and joint i sits on z_i.
+ * x_{i−1} by a_{i−1}, then along z_i by d_i to O_i, and joint i sits on z_i. On a tree,
+ * "i − 1" is link i's parent: every branch is drawn from its parent's frame.
  */
 import { linkTransformN } from '../numeric/newton-euler';
 import type { NumericRobot } from '../numeric/numeric-robot';
@@ -61,7 +62,7 @@ export function armPose(robot: NumericRobot, q: ArrayLike<number>): ArmPose {
   const coms: ArmPose['coms'] = [];
   const standard = robot.convention === 'standard';
   robot.links.forEach((l, i) => {
-    const prev = frames[i]!;
+    const prev = frames[robot.parents[i]! + 1]!; // the parent's frame (the base's: T_00)
     const { R, p } = linkTransformN(robot, i, q[i]!);
     const A = new Float64Array([
       R[0][0],
@@ -111,12 +112,14 @@ export function armPose(robot: NumericRobot, q: ArrayLike<number>): ArmPose {
 
 /** A typical length of the arm (for sizing bodies and the camera). */
 export function armScale(robot: NumericRobot): number {
-  const s = robot.links.reduce(
-    (acc, l) =>
-      acc +
+  // the longest path from the base: on a chain, the sum over its links
+  const reach: number[] = [];
+  robot.links.forEach((l, i) => {
+    const parent = robot.parents[i]!;
+    const own =
       (l.origin ? Math.hypot(...l.origin.xyz) : Math.abs(l.a) + Math.abs(l.d)) +
-      (l.type === 'P' ? 0.3 : 0),
-    0,
-  );
-  return Math.max(0.2, s);
+      (l.type === 'P' ? 0.3 : 0);
+    reach.push((parent < 0 ? 0 : reach[parent]!) + own);
+  });
+  return Math.max(0.2, ...reach);
 }

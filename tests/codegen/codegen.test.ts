@@ -2,7 +2,7 @@
  * Generated code run for real: C (gcc, warning-free as C99 and as C++), Python (python3),
  * MATLAB (Octave) and JavaScript (imported here), for every example, every reference
  * robot (both variants) and random robots of 1-7 joints (R/P mixes, both DH conventions,
- * both inertia frames). Each function is compared with an independent reference at random
+ * both inertia frames) and random trees. Each function is compared with an independent reference at random
  * states: τ, M, G, C q̇ with the numeric Newton-Euler, C with the derivation's closed form,
  * fd with the q̈ that produced the Newton-Euler τ; all to 1e-9 relative. gcc and python3
  * are on every machine here; Octave (Debian's `octave`) is installed by .ci/run, and
@@ -77,6 +77,19 @@ const CASES: Case[] = [
       friction: k !== 1,
     });
     return { id: `urdf${k}_${n}`, robot: parseRobotOrThrow(doc) };
+  }),
+  // trees (issue 21): the recursion over a parent array, in each convention
+  ...(['standard', 'modified', 'urdf'] as const).map((convention, k) => {
+    const n = 5 + k;
+    const doc = randomRobot(rng(790 + k), {
+      n,
+      convention,
+      inertiaFrame: k % 2 ? 'origin' : 'com',
+      symbolic: k === 1 ? 0.6 : 0,
+      friction: k !== 1,
+      tree: true,
+    });
+    return { id: `tree${k}_${n}`, robot: parseRobotOrThrow(doc) };
   }),
 ];
 

@@ -14,6 +14,11 @@ export interface RandomRobotOptions {
   /** Give every joint viscous and Coulomb friction (drawn after the rest, so the same
    * seed gives the same robot apart from its friction). */
   friction?: boolean;
+  /**
+   * A tree: each link's parent drawn among the base and the links before it (drawn last, so
+   * the same seed gives the same links on a chain and on a tree).
+   */
+  tree?: boolean;
 }
 
 export function randomRobot(r: () => number, opts: RandomRobotOptions): Record<string, unknown> {
@@ -102,6 +107,10 @@ export function randomRobot(r: () => number, opts: RandomRobotOptions): Record<s
           coulomb: sym(`Fc${i + 1}`, decimal(r, 0, 1)),
         },
       });
+    });
+  if (opts.tree)
+    links.forEach((l, i) => {
+      if (i > 0) Object.assign(l, { parent: Math.floor(r() * (i + 1)) });
     });
   return {
     name: 'random',
