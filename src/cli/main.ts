@@ -63,7 +63,8 @@ phi_k = q_a + ... + q_k (auto: from a chain of ${ABSOLUTE_FROM} joints); joint k
 magnitude over the joint ranges, with the bound on what was left out (a real arm's
 equations to read; eval, simulate and codegen always use the full model).
 import reads 1.5708 as pi/2 and CAD noise (1e-17) as 0, and says so; --no-snap keeps the
-file's numbers.`;
+file's numbers. A URDF with several chains and no --tip is imported whole, as a tree in the
+urdf convention (a link's "parent" names the link it hangs from).`;
 
 export interface Io {
   out(s: string): void;

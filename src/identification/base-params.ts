@@ -144,28 +144,32 @@ function grouped(
     if (p.key === 'Ia' || p.key === 'Fv' || p.key === 'Fc')
       extra.set(`${p.key}${p.link}`, Poly.variable(p.variable));
   const trig = (e: Parameters<typeof toPoly>[0]) => trigOf(toPoly(e));
-  const grouping = groupInertias(
-    polyField,
-    geometry.links.map((l, j): GroupingLink<Poly> => ({
-      type: l.type,
-      parent: l.parent ?? j - 1,
-      rotX: () => {
-        const alpha = trig(l.alpha.expr);
-        return rotationX(polyField, alpha.sin, alpha.cos);
-      },
-      rotZ: () => {
-        const theta = trig(l.theta.expr);
-        return rotationZ(polyField, theta.sin, theta.cos);
-      },
-      origin: () => {
-        const alpha = trig(l.alpha.expr);
-        const d = toPoly(l.d.expr);
-        return [toPoly(l.a.expr), alpha.sin.mul(d).neg(), alpha.cos.mul(d)];
-      },
-    })),
-    bodies,
-    extra.get('Ia0') ?? Poly.ZERO,
-  );
+  // Khalil's rules need each joint on its frame's z axis: not a urdf joint's frame
+  const grouping =
+    geometry.convention === 'urdf'
+      ? { bodies, actuatorInZZ1: false }
+      : groupInertias(
+          polyField,
+          geometry.links.map((l, j): GroupingLink<Poly> => ({
+            type: l.type,
+            parent: l.parent ?? j - 1,
+            rotX: () => {
+              const alpha = trig(l.alpha.expr);
+              return rotationX(polyField, alpha.sin, alpha.cos);
+            },
+            rotZ: () => {
+              const theta = trig(l.theta.expr);
+              return rotationZ(polyField, theta.sin, theta.cos);
+            },
+            origin: () => {
+              const alpha = trig(l.alpha.expr);
+              const d = toPoly(l.d.expr);
+              return [toPoly(l.a.expr), alpha.sin.mul(d).neg(), alpha.cos.mul(d)];
+            },
+          })),
+          bodies,
+          extra.get('Ia0') ?? Poly.ZERO,
+        );
   bodies.splice(0, n, ...grouping.bodies);
   // joint 1's actuator inertia is then part of ZZ_1, no parameter of its own
   if (grouping.actuatorInZZ1) extra.delete('Ia0');

@@ -31,6 +31,8 @@ export interface IdentificationReport {
   /** the rank of Y_b stacked over random states: base.length, less one for each note */
   readonly rank: number;
   readonly notes: readonly string[];
+  /** the robot is in the urdf convention: the parameters are in its joint frames */
+  readonly jointFrames?: true;
 }
 
 export interface IdentifyOptions extends IdentificationOptions, DeriveOptions, RunControl {}
@@ -96,6 +98,7 @@ export function identificationReport(
     Yb,
     rank: numericalRank(b),
     notes: b.notes,
+    ...(b.idm.model.convention === 'urdf' ? { jointFrames: true as const } : {}),
   };
 }
 
@@ -109,7 +112,9 @@ function standardLatex(latex: string, b: BaseParameters): string {
 export function identificationText(r: IdentificationReport): string {
   const lines = [
     `# ${r.name || 'robot'}: ${r.standard.length} standard parameters, ${r.base.length} base parameters (numerical rank of Y_b: ${r.rank})`,
-    "# standard parameters per link j, in Khalil's frames (modified DH; for a standard-DH robot, the frame of joint j):",
+    r.jointFrames
+      ? '# standard parameters per link j, in its joint frame (the urdf convention, where the base parameters come from the exact and numeric reductions alone):'
+      : "# standard parameters per link j, in Khalil's frames (modified DH; for a standard-DH robot, the frame of joint j):",
     '#   XXj XYj XZj YYj YZj ZZj tensor about O_j, MXj MYj MZj = m_j r_j, Mj mass, Iaj actuator' +
       (r.friction ? ', Fvj viscous, Fcj Coulomb friction' : ''),
     '',

@@ -10,7 +10,10 @@
  *   Fvj Fcj                   viscous and Coulomb friction (with `friction`)
  *
  * Link frames are Khalil's, the modified DH frames: z_j along joint j's axis, O_j on it.
- * For a robot given in modified DH they are its own link frames; for one in standard DH,
+ * For a robot given in modified DH they are its own link frames, and for one in the urdf
+ * convention its joint frames (there Khalil's grouping rules, which need z_j along the
+ * axis, are not applied: the exact and numeric reductions find the base parameters); for
+ * one in standard DH,
  * link j's parameters are taken in the frame of its own joint (standard frame j−1 turned by
  * θ_j and moved by d_j along z_{j−1}; standard frame j is that frame · Tx(a_j) Rx(α_j)),
  * so that one set of grouping rules serves both (base-params.ts). τ is linear in these
@@ -59,14 +62,6 @@ export function identificationModel(
   model: RobotModel,
   options: IdentificationOptions = {},
 ): IdentificationModel {
-  if (model.convention === 'urdf')
-    throw new RobotConfigError([
-      {
-        path: 'convention',
-        message:
-          "identification works in DH frames (Khalil's): convert the robot with dynagen import ROBOT.urdf, which writes modified DH",
-      },
-    ]);
   const friction =
     options.friction === true ||
     model.links.some(
@@ -141,6 +136,23 @@ export function deriveIdentification(
  * own; inertials as placeholders.
  */
 function geometryDoc(model: RobotModel): Record<string, unknown> {
+  if (model.convention === 'urdf')
+    // a urdf joint's frame is its link's frame: the geometry as it is
+    return {
+      name: model.name,
+      convention: 'urdf',
+      inertiaFrame: 'origin',
+      gravity: model.gravity.map((g) => g.source),
+      links: model.links.map((l) => ({
+        type: l.type,
+        ...(l.parent !== undefined ? { parent: l.parent + 1 } : {}),
+        xyz: l.origin!.xyz.map((x) => x.source),
+        rpy: l.origin!.rpy.map((x) => x.source),
+        axis: l.origin!.axis.map((x) => x.source),
+        mass: '0',
+      })),
+      values: model.values,
+    };
   const standard = model.convention === 'standard';
   return {
     name: model.name,

@@ -17,6 +17,7 @@ const ORDER = [
   'ur5',
   'ur5-urdf-joints',
   'panda',
+  'two-branch',
 ];
 
 export interface Example {

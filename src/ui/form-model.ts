@@ -32,6 +32,11 @@ export interface LinkDoc {
   /** absent when both are 0 (so a robot without friction keeps its short document) */
   friction?: { viscous: string; coulomb: string };
   limits?: [number, number];
+  /**
+   * The parent link's number (1-based, 0 the base); absent, the link before. Text that is no
+   * whole number is kept as typed, for the parser to name.
+   */
+  parent?: number | string;
 }
 
 export interface RobotDoc {
@@ -117,6 +122,7 @@ export function toRobotDoc(raw: Record<string, unknown>): RobotDoc {
       ...(Array.isArray(l.limits)
         ? { limits: [Number(l.limits[0]), Number(l.limits[1])] as [number, number] }
         : {}),
+      ...(typeof l.parent === 'number' || typeof l.parent === 'string' ? { parent: l.parent } : {}),
     };
   });
   const g = (raw.gravity as unknown[] | undefined) ?? [0, 0, -9.81];
@@ -154,6 +160,7 @@ export function cloneDoc(doc: RobotDoc): RobotDoc {
 
 /** Reads a cell by its path within a link (`com[1]`, `inertia.xy`, `alpha`). */
 export function getLinkField(link: LinkDoc, field: string): string {
+  if (field === 'parent') return link.parent === undefined ? '' : String(link.parent);
   const m = /^(com|xyz|rpy|axis)\[(\d)\]$/.exec(field);
   if (m) return link[m[1] as 'com' | 'xyz' | 'rpy' | 'axis'][Number(m[2])]!;
   if (field.startsWith('inertia.')) return link.inertia[field.slice(8) as keyof LinkDoc['inertia']];
@@ -163,6 +170,12 @@ export function getLinkField(link: LinkDoc, field: string): string {
 }
 
 export function setLinkField(link: LinkDoc, field: string, value: string): void {
+  if (field === 'parent') {
+    const t = value.trim();
+    if (t === '') delete link.parent;
+    else link.parent = /^\d+$/.test(t) ? Number(t) : t;
+    return;
+  }
   const m = /^(com|xyz|rpy|axis)\[(\d)\]$/.exec(field);
   if (m) link[m[1] as 'com' | 'xyz' | 'rpy' | 'axis'][Number(m[2])] = value;
   else if (field.startsWith('inertia.'))
@@ -175,15 +188,66 @@ export function setLinkField(link: LinkDoc, field: string, value: string): void 
   } else (link as unknown as Record<string, string>)[field] = value;
 }
 
+/**
+ * The links reordered, each that names its parent keeping it: `order[k]` is the old index of
+ * the new link k (undefined: a new link). A parent that is gone becomes its own parent; a
+ * parent that would come after its link, the base; the link just before is written as the
+ * default (absent). With `keepDefaults` (a link moved or added) a link without a parent keeps
+ * the default, the link before; without (a link removed) it keeps its parent link too.
+ */
+function reorder(
+  d: RobotDoc,
+  links: (LinkDoc | undefined)[],
+  order: (number | undefined)[],
+  keepDefaults: boolean,
+): void {
+  const parentOld = (i: number): number | undefined => {
+    const l = d.links[i]!;
+    if (l.parent === undefined) return i - 1;
+    return typeof l.parent === 'number' ? l.parent - 1 : undefined;
+  };
+  const newIndex = new Map(order.flatMap((o, k) => (o === undefined ? [] : [[o, k] as const])));
+  const out = links.map((l, k) => {
+    const o = order[k];
+    const link = l ?? newLink();
+    // moved or added, the default stays the default (a chain reorders as a chain)
+    if (o === undefined || (keepDefaults && link.parent === undefined)) return link;
+    let p = parentOld(o);
+    if (p === undefined) return link; // text the parser will name
+    // the parent removed: its own parent
+    while (p >= 0 && !newIndex.has(p)) p = parentOld(p) ?? -1;
+    let np = p < 0 ? -1 : newIndex.get(p)!;
+    if (np >= k) np = -1;
+    const copy = { ...link };
+    if (np === k - 1) delete copy.parent;
+    else copy.parent = np + 1;
+    return copy;
+  });
+  d.links = out;
+}
+
 export function addLink(doc: RobotDoc, at = doc.links.length): RobotDoc {
   const d = cloneDoc(doc);
-  d.links.splice(at, 0, newLink());
+  const order: (number | undefined)[] = d.links.map((_, i) => i);
+  order.splice(at, 0, undefined);
+  reorder(
+    d,
+    order.map((o) => (o === undefined ? undefined : d.links[o]!)),
+    order,
+    true,
+  );
   return d;
 }
 
 export function removeLink(doc: RobotDoc, i: number): RobotDoc {
   const d = cloneDoc(doc);
-  d.links.splice(i, 1);
+  const order = d.links.map((_, k) => k).filter((k) => k !== i);
+  reorder(
+    d,
+    order.map((o) => d.links[o]!),
+    order,
+    false,
+  );
   return d;
 }
 
@@ -192,8 +256,15 @@ export function moveLink(doc: RobotDoc, i: number, delta: number): RobotDoc {
   const j = i + delta;
   if (j < 0 || j >= doc.links.length) return doc;
   const d = cloneDoc(doc);
-  const [l] = d.links.splice(i, 1);
-  d.links.splice(j, 0, l!);
+  const order = d.links.map((_, k) => k);
+  const [o] = order.splice(i, 1);
+  order.splice(j, 0, o!);
+  reorder(
+    d,
+    order.map((x) => d.links[x]!),
+    order,
+    true,
+  );
   return d;
 }
 

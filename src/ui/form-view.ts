@@ -217,6 +217,11 @@ export class FormView {
       {},
       el('th', { scope: 'col', text: '#' }),
       el('th', { scope: 'col', text: 'joint' }),
+      el('th', {
+        scope: 'col',
+        text: 'parent',
+        title: 'the parent link (0: the base); empty, the link before',
+      }),
       ...fields.map(([, l]) => el('th', { scope: 'col', text: l })),
       el('th', { scope: 'col', text: 'row' }),
     );
@@ -242,6 +247,15 @@ export class FormView {
         ],
         (v) => (link.type = v),
       );
+      // the parent link: empty is the link before (shown as the placeholder)
+      const parent = this.field(
+        `${p}.parent`,
+        `Link ${i + 1} parent (0: the base)`,
+        getLinkField(link, 'parent'),
+        (v) => setLinkField(link, 'parent', v),
+        'parent',
+      );
+      parent.querySelector('input')!.placeholder = String(i);
       const btn = (label: string, text: string, f: () => void, disabled = false) => {
         const b = el('button', {
           type: 'button',
@@ -260,6 +274,7 @@ export class FormView {
           {},
           el('th', { scope: 'row', text: String(i + 1) }),
           el('td', {}, type),
+          el('td', {}, parent),
           ...cells,
           el(
             'td',

@@ -320,8 +320,23 @@ function loadDocument(p: Page, derive: () => void, doc?: RobotDoc): void {
 
 /** URDF in (the button, or a file dropped on the editor) and out (the download button). */
 function connectUrdf(p: Page, load: (doc: RobotDoc) => void): void {
+  /** A choice of the chain's tip link and its Import button. */
+  const tipPicker = (tips: readonly string[]): (HTMLElement | Text)[] => {
+    const pick = el('select', { id: 'urdf-tip', 'aria-label': 'Tip link of the chain' });
+    for (const t of tips) pick.append(el('option', { value: t, text: t }));
+    const go = el('button', {
+      type: 'button',
+      class: 'small',
+      id: 'urdf-tip-import',
+      text: 'Import',
+    });
+    go.addEventListener('click', () => void openUrdf(lastFile!, pick.value));
+    return [pick, document.createTextNode(' '), go];
+  };
+  let lastFile: File | undefined;
   /** A URDF file, imported in the page: its robot loads like an example; notes show. */
   const openUrdf = async (file: File, tip?: string) => {
+    lastFile = file;
     const { importUrdf, MAX_URDF_BYTES } = await import('../urdf/urdf-import');
     let result;
     try {
@@ -333,28 +348,24 @@ function connectUrdf(p: Page, load: (doc: RobotDoc) => void): void {
       });
     } catch (e) {
       const tips = (e as { tips?: readonly string[] }).tips;
-      if (tips) {
-        // several chains: the user picks the tip link
-        const pick = el('select', { id: 'urdf-tip', 'aria-label': 'Tip link of the chain' });
-        for (const t of tips) pick.append(el('option', { value: t, text: t }));
-        const go = el('button', {
-          type: 'button',
-          class: 'small',
-          id: 'urdf-tip-import',
-          text: 'Import',
-        });
-        go.addEventListener('click', () => void openUrdf(file, pick.value));
-        p.notice.replaceChildren(
-          `${file.name} has ${tips.length} chains: import the one ending at `,
-          pick,
-          ' ',
-          go,
+      const why = (e as Error).message.split(': choose one chain with --tip')[0];
+      p.notice.replaceChildren(`${file.name}: ${why}`);
+      // several chains and the tree cannot be taken whole: the user picks the tip link
+      if (tips)
+        p.notice.append(
+          `. Import one of its ${tips.length} chains, ending at `,
+          ...tipPicker(tips),
         );
-      } else p.notice.textContent = `${file.name}: ${(e as Error).message}`;
       p.notice.hidden = false;
       return;
     }
-    p.notice.textContent = `Imported ${file.name}: ${result.doc.links ? (result.doc.links as unknown[]).length : 0} joints.${result.notes.length > 0 ? ` ${result.notes.join('; ')}.` : ''}`;
+    const joints = result.doc.links ? (result.doc.links as unknown[]).length : 0;
+    p.notice.replaceChildren(
+      `Imported ${file.name}: ${joints} joints${result.tips ? ' (the whole tree)' : ''}.${result.notes.length > 0 ? ` ${result.notes.join('; ')}.` : ''}`,
+    );
+    // a tree imported whole: one of its chains is a click away
+    if (result.tips)
+      p.notice.append(' Or import only the chain ending at ', ...tipPicker(result.tips));
     p.notice.hidden = false;
     p.exampleSel.value = '';
     load(toRobotDoc(result.doc));

@@ -60,8 +60,9 @@ export function exportUrdf(model: RobotModel): string {
         p: [0, 0, 0],
       };
     } else {
-      // joint frame i: frame i−1 · Rz(θ0) Tz(d0); the previous link's Tx(a) Rx(α) goes first
-      const prev = i > 0 ? robot.links[i - 1]! : undefined;
+      // joint frame i: frame i−1 · Rz(θ0) Tz(d0); the previous (parent) link's Tx(a) Rx(α) goes first
+      const parent = robot.parents[i]!;
+      const prev = parent >= 0 ? robot.links[parent]! : undefined;
       const R = matMul(prev ? rotX(prev.alpha) : rotX(0), rotZ(l.theta));
       const xyz: Vec3n = prev
         ? [prev.a, -Math.sin(prev.alpha) * l.d, Math.cos(prev.alpha) * l.d]
@@ -85,7 +86,7 @@ export function exportUrdf(model: RobotModel): string {
       '    </inertial>',
       '  </link>',
       `  <joint name="joint${i + 1}" type="${rev ? (lim ? 'revolute' : 'continuous') : 'prismatic'}">`,
-      `    <parent link="${i === 0 ? 'base_link' : `link${i}`}"/>`,
+      `    <parent link="${robot.parents[i]! < 0 ? 'base_link' : `link${robot.parents[i]! + 1}`}"/>`,
       `    <child link="link${i + 1}"/>`,
       `    <origin xyz="${v3(origin.xyz)}" rpy="${v3([rr, pp, yy])}"/>`,
       `    <axis xyz="${l.origin ? v3(l.origin.axis) : '0 0 1'}"/>`,

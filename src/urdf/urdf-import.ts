@@ -326,22 +326,19 @@ function treeJoints(tree: LinkTree): { joints: UrdfJoint[]; parents: number[]; l
   const joints: UrdfJoint[] = [];
   const parents: number[] = [];
   const locked: string[] = [];
-  // [link, the coordinate it moves with]; children pushed in reverse so the first is next
-  const todo: [string, number][] = [[tree.base, -1]];
+  // [the joint into a link, the coordinate its parent link moves with]: a joint is numbered
+  // when the walk reaches it, and a link's joints are pushed in reverse so the first is next
+  const todo: [UrdfJoint | undefined, number][] = [[undefined, -1]];
   while (todo.length > 0) {
-    const [l, parent] = todo.pop()!;
-    const next: [string, number][] = [];
-    for (const j of tree.childrenOf.get(l) ?? []) {
-      if (MOVABLE.has(j.type)) {
-        joints.push(j);
-        parents.push(parent);
-        next.push([j.child, joints.length - 1]);
-      } else {
-        if (j.type === 'floating' || j.type === 'planar') locked.push(j.name);
-        next.push([j.child, parent]);
-      }
-    }
-    for (let k = next.length - 1; k >= 0; k--) todo.push(next[k]!);
+    const [into, parent] = todo.pop()!;
+    let moves = parent;
+    if (into && MOVABLE.has(into.type)) {
+      joints.push(into);
+      parents.push(parent);
+      moves = joints.length - 1;
+    } else if (into && (into.type === 'floating' || into.type === 'planar')) locked.push(into.name);
+    const below = tree.childrenOf.get(into ? into.child : tree.base) ?? [];
+    for (let k = below.length - 1; k >= 0; k--) todo.push([below[k]!, moves]);
   }
   return { joints, parents, locked };
 }

@@ -117,7 +117,12 @@ describe('dynagen derive: floating point, --exact, the urdf convention', () => {
       expect(Math.abs(t - b.tau[i])).toBeLessThan(1e-9 * (1 + Math.abs(t))),
     );
     expect(cli('import', urdf, '--convention', 'dh').err).toMatch(/--convention/);
-    expect(cli('identify', u).err).toMatch(/identification works in DH frames/);
+    // identification in the joint frames: as many base parameters as in modified DH
+    const count = (out: string) => /(\d+) base parameters/.exec(out)![1];
+    const ui = cli('identify', u);
+    expect(ui.status).toBe(0);
+    expect(ui.out).toContain('in its joint frame (the urdf convention');
+    expect(count(ui.out)).toBe(count(cli('identify', m).out));
   });
 });
 

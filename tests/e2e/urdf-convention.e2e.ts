@@ -47,13 +47,14 @@ describe('URDF joints in the page', () => {
     await page.click('#sim-play');
     await page.locator('#view3d').screenshot({ path: join(SCREENSHOTS, 'ur5-urdf-joints.png') });
 
-    // identification and grouped parameters need DH frames: each panel says so
+    // identification works in the joint frames (as many base parameters as the DH UR5's);
+    // grouped parameters need DH frames: the Code panel says so
     await page.click('#identify-panel summary');
-    await expect
-      .poll(() => page.locator('#identify-panel [role="status"]').textContent(), {
-        timeout: 30_000,
-      })
-      .toMatch(/identification works in DH frames/);
+    await page.waitForSelector('#identify-panel[data-identified]', { timeout: 60_000 });
+    const dh = await page.evaluate(() =>
+      document.querySelector('#identify-panel')!.getAttribute('data-identified'),
+    );
+    expect(Number(dh)).toBeGreaterThan(0);
     await page.click('#code-panel summary');
     await page.waitForSelector('#code-panel[data-generated="c"]', { timeout: 60_000 });
     await page.selectOption('#code-params', 'grouped');

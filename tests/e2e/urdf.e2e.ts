@@ -64,16 +64,22 @@ describe('URDF in the page', () => {
     await expect
       .poll(() => page.locator('#notice').textContent())
       .toMatch(/^broken\.urdf: not well-formed XML/);
+    // a tree: imported whole (the arm and both fingers), one chain a click away
+    let gen = await derivedCount(page);
     await dropFile(page, 'panda.urdf', readFileSync(join(URDF, 'panda.urdf'), 'utf8'));
     await expect
       .poll(() => page.locator('#notice').textContent())
-      .toContain('panda.urdf has 3 chains');
+      .toContain('Imported panda.urdf: 9 joints (the whole tree)');
+    await page.waitForFunction((g) => Number(document.body.dataset.derived ?? 0) > g, gen, {
+      timeout: 60_000,
+    });
+    expect(await page.locator('.entry[data-entry^="tau"]').count()).toBe(9);
     const tips = await page
       .locator('#urdf-tip option')
       .evaluateAll((os) => os.map((o) => o.textContent));
     expect(tips).toEqual(expect.arrayContaining(['panda_leftfinger', 'panda_rightfinger']));
     // the user picks a chain: the left finger's (8 joints)
-    let gen = await derivedCount(page);
+    gen = await derivedCount(page);
     await page.selectOption('#urdf-tip', 'panda_leftfinger');
     await page.click('#urdf-tip-import');
     await page.waitForFunction((g) => Number(document.body.dataset.derived ?? 0) > g, gen, {

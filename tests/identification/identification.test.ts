@@ -46,11 +46,18 @@ const EX = join(__dirname, '..', '..', 'examples');
 const load = (f: string) => parseRobotOrThrow(JSON.parse(readFileSync(join(EX, f), 'utf8')));
 
 const CASES: { id: string; robot: RobotModel; friction: boolean }[] = [
-  // every example in DH frames (a urdf-convention robot is refused: tested below)
+  // every example: DH frames, the urdf convention's joint frames, the two-branch tree
   ...readdirSync(EX)
     .filter((f) => f.endsWith('.json'))
-    .map((f) => ({ id: f, robot: load(f), friction: f === 'scara.json' }))
-    .filter((c) => c.robot.convention !== 'urdf'),
+    .map((f) => ({ id: f, robot: load(f), friction: f === 'scara.json' })),
+  // trees (issue 21), in each convention
+  ...(['standard', 'modified', 'urdf'] as const).map((convention, k) => ({
+    id: `random tree ${k}: ${4 + k} joints, ${convention}`,
+    robot: parseRobotOrThrow(
+      randomRobot(rng(4300 + k), { n: 4 + k, convention, friction: k === 1, tree: true }),
+    ),
+    friction: k === 1,
+  })),
   ...Array.from({ length: 8 }, (_, k) => {
     const n = 2 + (k % 4);
     return {
@@ -73,10 +80,10 @@ const CASES: { id: string; robot: RobotModel; friction: boolean }[] = [
 const symbolicAngles = hasGenericAngles;
 
 describe('identification of a urdf-convention robot', () => {
-  it('is refused with a message naming the way out', () => {
-    expect(() => identificationModel(load('ur5-urdf-joints.json'))).toThrow(
-      /identification works in DH frames.*dynagen import ROBOT.urdf/,
-    );
+  it('finds as many base parameters as the same arm in modified DH', () => {
+    const urdf = baseParameters(identificationModel(load('ur5-urdf-joints.json')));
+    const dh = baseParameters(identificationModel(load('ur5.json')));
+    expect(urdf.base.length).toBe(dh.base.length);
   });
 });
 

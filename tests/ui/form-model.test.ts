@@ -67,6 +67,37 @@ describe('form model', () => {
     expect(removeLink(doc, 1).links.map((l) => l.a)).toEqual(['l1', 'l3']);
   });
 
+  it('a tree: the parent cell, kept through the document and as links come and go', () => {
+    const doc = toRobotDoc(load('two-branch.json'));
+    expect(doc.links.map((l) => l.parent)).toEqual([
+      undefined,
+      undefined,
+      0,
+      undefined,
+      undefined,
+      undefined,
+    ]);
+    const parents = (d: typeof doc) =>
+      parseRobotOrThrow(toJson(d)).links.map((l, i) => l.parent ?? i - 1);
+    expect(parents(doc)).toEqual([-1, 0, -1, 2, 3, 4]);
+    // removing the 2R's second link: the SCARA still hangs from the base
+    expect(parents(removeLink(doc, 1))).toEqual([-1, -1, 1, 2, 3]);
+    // a link added at the top: every named parent still names the same link
+    expect(parents(addLink(doc, 0))).toEqual([-1, 0, 1, -1, 3, 4, 5]);
+    // the SCARA's first link moved up past the 2R's second: still on the base, and the
+    // 2R's second, which names no parent, hangs from the link now before it
+    expect(parents(moveLink(doc, 2, -1))).toEqual([-1, -1, 1, 2, 3, 4]);
+    // a link named as parent removed: its child takes the removed link's parent
+    const named = toRobotDoc(load('two-branch.json'));
+    setLinkField(named.links[4]!, 'parent', '3');
+    expect(parents(removeLink(named, 2))).toEqual([-1, 0, -1, -1, 3]);
+    // typed text: empty is the default; text that is no number is named by the parser
+    setLinkField(named.links[4]!, 'parent', '');
+    expect(named.links[4]!.parent).toBeUndefined();
+    setLinkField(named.links[4]!, 'parent', 'x');
+    expect(cellErrors(named).get('links[4].parent')).toMatch(/must be the number of a link before/);
+  });
+
   it('names each invalid cell by its path', () => {
     const doc = toRobotDoc(load('planar-2r.json'));
     setLinkField(doc.links[1]!, 'alpha', 'foo(1)');

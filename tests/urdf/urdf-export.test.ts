@@ -30,8 +30,13 @@ describe('URDF export round trip', () => {
       const n = robot.links.length;
       expect(parsed.joints).toHaveLength(n);
       expect([...parsed.links.values()].filter((l) => l.inertial)).toHaveLength(n);
+      // a tree comes back whole (its joints depth first: the example's order)
+      const tree = robot.links.some((l) => l.parent !== undefined);
       const back = parseRobotOrThrow(
-        importUrdf(urdf, { tip: `link${n}`, gravity: numericRobot(robot).gravity }).doc,
+        importUrdf(urdf, {
+          ...(tree ? {} : { tip: `link${n}` }),
+          gravity: numericRobot(robot).gravity,
+        }).doc,
       );
       const d1 = derive(robot);
       const d2 = derive(back);

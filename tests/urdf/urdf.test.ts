@@ -232,10 +232,34 @@ describe('URDF import: bad files', () => {
     );
   });
 
-  it('several chains: the error lists the tips', () => {
-    expect(() => importUrdf(FIXTURE('panda.urdf'))).toThrow(
-      /the robot has 3 chains; choose one with --tip: .*panda_leftfinger/,
+  it('several chains: the whole tree, in the urdf convention; modified DH refuses, listing the tips', () => {
+    const { doc, tips, notes } = importUrdf(FIXTURE('panda.urdf'));
+    expect(doc.convention).toBe('urdf');
+    expect(tips).toEqual(expect.arrayContaining(['panda_leftfinger', 'panda_rightfinger']));
+    expect(notes).toContain('<mimic> not modelled: panda_finger_joint2, each a joint of its own');
+    expect((doc.links as { name: string }[]).map((l) => l.name)).toEqual([
+      ...[1, 2, 3, 4, 5, 6, 7].map((k) => `panda_joint${k}`),
+      'panda_finger_joint1',
+      'panda_finger_joint2',
+    ]);
+    expect(() => importUrdf(FIXTURE('panda.urdf'), { convention: 'modified' })).toThrow(
+      /the robot is a tree of 3 chains, which DH rows cannot describe: .*choose one chain with --tip: .*panda_leftfinger/,
     );
+  });
+  it('the command line imports a tree whole unless asked for DH rows', () => {
+    const out = (argv: string[]) => {
+      let o = '';
+      let e = '';
+      const status = run(argv, { out: (s) => (o += s), err: (s) => (e += s) });
+      return { status, o, e };
+    };
+    const whole = out(['import', join(URDF_DIR, 'panda.urdf')]);
+    expect(whole.status).toBe(0);
+    expect(JSON.parse(whole.o).links).toHaveLength(9);
+    expect(whole.e).toContain('dynagen: note: the whole tree: 9 joints');
+    const dh = out(['import', join(URDF_DIR, 'panda.urdf'), '--convention', 'modified']);
+    expect(dh.status).toBe(2);
+    expect(dh.e).toMatch(/which DH rows cannot describe/);
   });
   it('the command line names the file, exit 2', () => {
     let err = '';
