@@ -15,6 +15,7 @@ import { newtonEulerModel } from '../src/numeric/forward-model';
 import { rnea } from '../src/numeric/newton-euler';
 import { numericRobot } from '../src/numeric/numeric-robot';
 import { parseRobotOrThrow } from '../src/robot/parse';
+import { importUrdf } from '../src/urdf/urdf-import';
 import { SYMPY_CASES } from '../tests/helpers/sympy-robots';
 
 export function codegenCounts(): string[] {
@@ -119,6 +120,86 @@ int main(void) {
       'generated C for the PUMA 560 (numeric, gcc -O2) against the numeric Newton-Euler in TypeScript',
       `  tau: ${f(tauRate!)} evaluations/s (C)  vs  ${f(neTau)} (TypeScript RNEA): ${(tauRate! / neTau).toFixed(1)}x`,
       `  fd:  ${f(fdRate!)} evaluations/s (C)  vs  ${f(neFd)} (TypeScript, n+1 RNEA + Cholesky): ${(fdRate! / neFd).toFixed(1)}x`,
+    ];
+  } finally {
+    rmSync(dir, { recursive: true, force: true });
+  }
+}
+
+/**
+ * A tree's generated C tau against its branch's (issue 21): two Panda arms on a torso
+ * (tests/fixtures/urdf/dual-panda.urdf, imported whole) beside one Panda arm (panda.urdf to
+ * panda_link7, the same arm), per call and per joint: operation counts, and the time per
+ * call (gcc -O2) of the arm, of the arm called twice (each arm of the tree at its own state)
+ * and of the tree, measured in one program, best of 9 runs of 0.2 s each, interleaved. Both
+ * arms meet the same joint angles (glibc's sin and cos cost more beyond π/4).
+ */
+export function treeCodegenRates(urdfDir: string): string[] {
+  const load = (file: string, tip?: string) =>
+    parseRobotOrThrow(
+      importUrdf(readFileSync(join(urdfDir, file), 'utf8'), tip ? { tip } : {}).doc,
+    );
+  const arm = load('panda.urdf', 'panda_link7');
+  const tree = load('dual-panda.urdf');
+  const dir = mkdtempSync(join(tmpdir(), 'dynagen-bench-c-'));
+  try {
+    for (const [name, robot] of [
+      ['arm', arm],
+      ['tree', tree],
+    ] as const)
+      writeFileSync(
+        join(dir, `${name}.c`),
+        generateCode(robot, { lang: 'c', name, functions: ['tau'], version: 'bench' }).files[0]!
+          .content,
+      );
+    const v = (f: (i: number) => number) =>
+      Array.from({ length: 14 }, (_, i) => f(i % 7).toFixed(6)).join(', ');
+    writeFileSync(
+      join(dir, 'main.c'),
+      `#include <stdio.h>
+#include <time.h>
+void arm_tau(const double *q, const double *qd, const double *qdd, const double *p, double *tau);
+void tree_tau(const double *q, const double *qd, const double *qdd, const double *p, double *tau);
+static double now(void) { struct timespec t; clock_gettime(CLOCK_MONOTONIC, &t); return t.tv_sec + 1e-9 * t.tv_nsec; }
+int main(void) {
+  double q[14] = {${v((i) => 1.3 * Math.sin(1.7 * i + 0.4))}}, qd[14] = {${v((i) => 0.2 - 0.03 * i)}}, qdd[14] = {${v((i) => 1 - 0.2 * i)}}, out[14];
+  volatile double sink = 0;
+  double best[3] = {1e30, 1e30, 1e30};
+  for (int r = 0; r < 9; r++)
+    for (int mode = 0; mode < 3; mode++) {
+      long count = 0; double t0 = now(), t;
+      do {
+        for (int k = 0; k < 1000; k++) {
+          q[0] += 1e-9; q[7] += 1e-9;
+          if (mode == 0) arm_tau(q, qd, qdd, 0, out);
+          else if (mode == 1) { arm_tau(q, qd, qdd, 0, out); arm_tau(q + 7, qd + 7, qdd + 7, 0, out + 7); }
+          else tree_tau(q, qd, qdd, 0, out);
+          sink += out[0];
+        }
+        count += 1000; t = now();
+      } while (t - t0 < 0.2);
+      if (1e9 * (t - t0) / count < best[mode]) best[mode] = 1e9 * (t - t0) / count;
+    }
+  printf("%.1f %.1f %.1f\\n", best[0], best[1], best[2]);
+  return sink == 12345.0;
+}
+`,
+    );
+    execFileSync('gcc', ['-std=gnu99', '-O2', '-o', 'bench', 'main.c', 'arm.c', 'tree.c', '-lm'], {
+      cwd: dir,
+    });
+    const [one, twice, whole] = execFileSync(join(dir, 'bench'), { encoding: 'utf8' })
+      .trim()
+      .split(' ')
+      .map(Number) as [number, number, number];
+    const ops = (robot: typeof arm) => countOps(generatedFunctions(robot, ['tau']).outputs.tau);
+    const [a, t] = [ops(arm), ops(tree)];
+    return [
+      'generated C tau of a tree (gcc -O2, numeric): two Panda arms on a torso against one arm',
+      `  one Panda arm (panda.urdf to panda_link7, 7 joints)   ${a.mul} mul ${a.add} add ${a.trig} sin/cos  ${one.toFixed(0).padStart(4)} ns  ${(one / 7).toFixed(1)} ns/joint`,
+      `  the arm called twice (14 joints)                       ${2 * a.mul} mul ${2 * a.add} add ${2 * a.trig} sin/cos  ${twice.toFixed(0).padStart(4)} ns  ${(twice / 14).toFixed(1)} ns/joint`,
+      `  the tree (dual-panda.urdf imported whole, 14 joints)   ${t.mul} mul ${t.add} add ${t.trig} sin/cos  ${whole.toFixed(0).padStart(4)} ns  ${(whole / 14).toFixed(1)} ns/joint`,
+      `  (target: the tree's cost per joint no more than the single arm's: operations ${(t.mul + t.add) / 14 <= (a.mul + a.add) / 7 ? 'meet' : 'MISS'} it (${((t.mul + t.add) / 14 / ((a.mul + a.add) / 7)).toFixed(2)}x); time ${(whole / twice).toFixed(2)}x the arm called twice, ${(whole / 14 / (one / 7)).toFixed(2)}x the arm's per joint)`,
     ];
   } finally {
     rmSync(dir, { recursive: true, force: true });

@@ -24,6 +24,7 @@ import { parseRobotOrThrow } from '../src/robot/parse';
 import { codegenCounts, codegenRates } from './codegen';
 import { fitCase, identifyCase } from './identify';
 import { realRobotLines } from './real-robots';
+import { treeLines } from './trees';
 import { measureStartup } from './startup';
 import { bundleCli } from './cli-bundle';
 import { genericArm } from '../tests/helpers/generic-robots';
@@ -467,4 +468,6 @@ if (ci >= 0) {
   console.log('');
   for (const line of realRobotLines(join(here, '..', 'tests', 'fixtures', 'urdf')))
     console.log(line);
+  console.log('');
+  for (const line of treeLines(join(here, '..'))) console.log(line);
 }

@@ -2,13 +2,15 @@
  * npm run bench:page: the page's speed in headless Chromium (Debian's chromium), on the
  * built site served locally: page load to interactive, and the time from pressing Derive
  * to the equations being visible (τ_i shown: typeset, or as text where they are too long
- * to typeset), for the paper's Stanford arm, PUMA 560 fully symbolic and the 7-joint arm;
+ * to typeset), for the paper's Stanford arm, PUMA 560 fully symbolic, the 7-joint arm and
+ * a 14-joint tree (two Panda arms from one URDF);
  * and the production bundle's size.
  */
 import { readdirSync, readFileSync, statSync } from 'node:fs';
 import { join } from 'node:path';
 import { gzipSync } from 'node:zlib';
 import { encodeRobot } from '../src/robot/url-codec';
+import { importUrdf } from '../src/urdf/urdf-import';
 import { launch, ROOT, serveDist } from '../tests/e2e/browser';
 import { planarArm } from '../tests/helpers/planar-arm';
 
@@ -19,6 +21,8 @@ const CASES: { file: string; label: string; targetMs?: number }[] = [
   // planar arms with symbolic inertials, shown in their absolute angles
   { file: 'planar:12', label: 'planar 12R, symbolic' },
   { file: 'planar:20', label: 'planar 20R, symbolic' },
+  // a tree (issue 21): two Panda arms on a torso, one URDF imported whole
+  { file: 'urdf:dual-panda.urdf', label: 'two Panda arms (14-joint tree)', targetMs: 2000 },
 ];
 
 const median = (xs: number[]) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)]!;
@@ -46,7 +50,14 @@ try {
   for (const c of CASES) {
     const doc = c.file.startsWith('planar:')
       ? planarArm(Number(c.file.slice('planar:'.length)))
-      : JSON.parse(readFileSync(join(ROOT, 'examples', c.file), 'utf8'));
+      : c.file.startsWith('urdf:')
+        ? importUrdf(
+            readFileSync(
+              join(ROOT, 'tests', 'fixtures', 'urdf', c.file.slice('urdf:'.length)),
+              'utf8',
+            ),
+          ).doc
+        : JSON.parse(readFileSync(join(ROOT, 'examples', c.file), 'utf8'));
     const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
     await page.goto(`${site.url}#r=${encodeRobot(doc)}`);
     await page.waitForFunction(() => Number(document.body.dataset.derived ?? 0) > 0, undefined, {

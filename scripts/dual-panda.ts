@@ -1,7 +1,8 @@
 /**
  * Writes tests/fixtures/urdf/dual-panda.urdf: two Franka Panda arms (panda.urdf without its
  * fingers, the hand kept as a fixed link) on one fixed torso, the left arm 0.35 m to +y
- * rolled by +30°, the right one 0.35 m to −y rolled by −30°, both 0.5 m up: a 14-joint tree.
+ * turned by +30° about the vertical, the right one 0.35 m to −y turned by −30°, both 0.5 m
+ * up: a 14-joint tree (upright, so each arm's first joint is vertical as a Panda's is).
  *
  *   npx tsx scripts/dual-panda.ts
  */
@@ -20,10 +21,10 @@ const elements = [...body.matchAll(/<(link|joint)\b[\s\S]*?<\/\1>/g)]
   .filter((e) => !/finger/.test(e.slice(0, e.indexOf('>'))));
 const arm = (side: string) =>
   elements.map((e) => e.replace(/"panda_/g, `"${side}_panda_`)).join('\n    ');
-const mount = (side: string, y: number, roll: string) => `<joint name="${side}_mount" type="fixed">
+const mount = (side: string, y: number, yaw: string) => `<joint name="${side}_mount" type="fixed">
         <parent link="torso"/>
         <child link="${side}_panda_link0"/>
-        <origin xyz="0 ${y} 0.5" rpy="${roll} 0 0"/>
+        <origin xyz="0 ${y} 0.5" rpy="0 0 ${yaw}"/>
     </joint>`;
 const urdf = `<?xml version="1.0" ?>
 <!-- Written by scripts/dual-panda.ts from panda.urdf (Franka Emika, Apache-2.0): two arms on one torso -->

@@ -16,7 +16,9 @@
  * - behind a prismatic joint j (link j turns with link j − 1) the whole tensor J_j moves,
  *   with orientation Rx(α_j) Rz(θ_j);
  * On a tree "link j − 1" is link j's parent, and the rules hold as they are: the body that
- * moves does not depend on q_j, whichever links hang from the parent besides.
+ * moves does not depend on q_j, whichever links hang from the parent besides. A urdf joint
+ * is placed in its parent by its fixed rotation F (for rotX) and xyz (origin), θ 0; one
+ * along x or y is grouped in the frame whose z is its axis (GroupingLink.axis).
  *
  * - behind joint 1 what moves acts on the fixed base and leaves τ; behind a revolute
  *   joint 1, ZZ_1 acts only through ZZ_1 q̈_1 in τ_1, as the actuator's Ia_1 does, so Ia_1
@@ -26,7 +28,7 @@
  * centre of mass is at neither origin).
  */
 import type { Field } from '../spatial/field';
-import { addBodies, moveBody, type BodyAtOrigin } from '../spatial/inertia';
+import { addBodies, congruence, moveBody, type BodyAtOrigin } from '../spatial/inertia';
 import { symmetric, vec3Ops, type Mat3, type Vec3 } from '../spatial/vec3';
 
 /**
@@ -36,6 +38,14 @@ import { symmetric, vec3Ops, type Mat3, type Vec3 } from '../spatial/vec3';
  */
 export interface GroupingLink<T> {
   readonly type: 'R' | 'P';
+  /**
+   * The axis of its frame (0 x, 1 y, 2 z) the joint turns about or slides along, either way:
+   * z for every DH joint; a urdf joint's ±x, ±y or ±z. The rules are written for z, and are
+   * applied to a joint along x or y in the frame whose z that axis is (a cyclic permutation
+   * of the axes). Undefined for an axis along none: that link keeps its body (still exact,
+   * only not minimal).
+   */
+  readonly axis: 0 | 1 | 2 | undefined;
   /** the parent link's index (−1: the base); a chain's is j − 1 */
   readonly parent: number;
   /** Rx(α_j) */
@@ -67,8 +77,12 @@ export function groupInertias<T>(
   let actuatorInZZ1 = false;
   for (let j = links.length - 1; j >= 0; j--) {
     const link = links[j]!;
-    const body = bodies[j]!;
+    if (link.axis === undefined) continue;
+    // for an axis x or y, the link's body in the frame Q whose z is that axis
+    const Q = link.axis === 2 ? undefined : cyclicAxes(F, link.axis);
+    const body = Q ? turned(F, vec3Ops(F).transpose(Q), bodies[j]!) : bodies[j]!;
     let moved: BodyAtOrigin<T>;
+    let kept: BodyAtOrigin<T>;
     let R: Mat3<T>;
     if (link.type === 'R') {
       // M, MZ and YY·diag(1, 1, 0) move; XX becomes XX − YY
@@ -78,7 +92,7 @@ export function groupInertias<T>(
         MS: [F.zero, F.zero, body.MS[2]],
         J: symmetric((r, c) => (r === c && r < 2 ? YY : F.zero)),
       };
-      bodies[j] = {
+      kept = {
         M: F.zero,
         MS: [body.MS[0], body.MS[1], F.zero],
         J: symmetric((r, c) =>
@@ -92,24 +106,51 @@ export function groupInertias<T>(
       R = link.rotX();
     } else {
       moved = { M: F.zero, MS: [F.zero, F.zero, F.zero], J: body.J };
-      bodies[j] = { M: body.M, MS: body.MS, J: symmetric(() => F.zero) };
+      kept = { M: body.M, MS: body.MS, J: symmetric(() => F.zero) };
       R = vec3Ops(F).matMul(link.rotX(), link.rotZ());
     }
+    if (Q) R = vec3Ops(F).matMul(R, Q);
     if (link.parent < 0) {
       // onto the fixed base: no effect on τ; Ia_1 joins ZZ_1 behind a revolute joint 1
       if (j === 0 && link.type === 'R') {
-        const J = bodies[0]!.J;
-        bodies[0] = {
-          ...bodies[0]!,
+        const J = kept.J;
+        kept = {
+          ...kept,
           J: symmetric((r, c) => (r === 2 && c === 2 ? F.add(J[2][2], ia1) : J[r]![c]!)),
         };
         actuatorInZZ1 = true;
       }
+      bodies[j] = Q ? turned(F, Q, kept) : kept;
       continue;
     }
+    bodies[j] = Q ? turned(F, Q, kept) : kept;
     bodies[link.parent] = addBodies(F, bodies[link.parent]!, moveBody(F, moved, R, link.origin()));
   }
   return { bodies, actuatorInZZ1 };
+}
+
+/** The body's axes turned by R (about its origin): MS' = R MS, J' = R J Rᵀ. */
+function turned<T>(F: Field<T>, R: Mat3<T>, b: BodyAtOrigin<T>): BodyAtOrigin<T> {
+  return { M: b.M, MS: vec3Ops(F).apply(R, b.MS), J: congruence(F, R, b.J) };
+}
+
+/**
+ * The frame whose z is axis 0 (x) or 1 (y) of the link's, its axes a cyclic permutation of
+ * the link's (a rotation): columns (y, z, x) for x, (z, x, y) for y.
+ */
+function cyclicAxes<T>(F: Field<T>, axis: 0 | 1): Mat3<T> {
+  const [o, l] = [F.zero, F.one];
+  return axis === 0
+    ? [
+        [o, o, l],
+        [l, o, o],
+        [o, l, o],
+      ]
+    : [
+        [o, l, o],
+        [o, o, l],
+        [l, o, o],
+      ];
 }
 
 /** Rx(α) from its sine and cosine. */

@@ -56,34 +56,39 @@ export interface NewtonEulerInputs<T> {
   readonly label?: (x: T, name: string) => void;
 }
 
-/**
- * The outward pass: each link's joint at q and its motion; `visit(i, motion)` runs as each
- * link's motion is made (a DAG numbers its nodes in that order, link by link).
- */
+/** The base's motion: at rest, accelerating with −g so that gravity needs no term of its own. */
+function baseMotion<T>(F: TrigField<T>, inputs: NewtonEulerInputs<T>): Motion<T> {
+  const V = vec3Ops(F);
+  return { w: V.zero, dw: V.zero, acc: inputs.gravity ? V.neg(inputs.gravity) : V.zero };
+}
+
+/** Link i's joint at q_i and its motion from its parent's (already made). */
+function outwardStep<T>(
+  links: readonly TreeLink<T>[],
+  inputs: NewtonEulerInputs<T>,
+  base: Motion<T>,
+  motions: Motion<T>[],
+  i: number,
+): { joint: JointAt<T>; motion: Motion<T> } {
+  const l = links[i]!;
+  const joint = l.joint.at(inputs.q[i]!);
+  const m = joint.motion(l.parent < 0 ? base : motions[l.parent]!, inputs.qd[i]!, inputs.qdd[i]!);
+  labelVec(inputs, m.w, `w${i + 1}`);
+  labelVec(inputs, m.dw, `dw${i + 1}`);
+  labelVec(inputs, m.acc, `dv${i + 1}`);
+  motions[i] = m;
+  return { joint, motion: m };
+}
+
+/** The outward pass in index order: each link's joint at q and its motion. */
 export function outwardPass<T>(
   F: TrigField<T>,
   links: readonly TreeLink<T>[],
   inputs: NewtonEulerInputs<T>,
-  visit?: (i: number, motion: Motion<T>) => void,
 ): { joints: JointAt<T>[]; motions: Motion<T>[] } {
-  const V = vec3Ops(F);
-  const base: Motion<T> = {
-    w: V.zero,
-    dw: V.zero,
-    acc: inputs.gravity ? V.neg(inputs.gravity) : V.zero,
-  };
-  const joints: JointAt<T>[] = [];
+  const base = baseMotion(F, inputs);
   const motions: Motion<T>[] = [];
-  links.forEach((l, i) => {
-    const joint = l.joint.at(inputs.q[i]!);
-    joints.push(joint);
-    const m = joint.motion(l.parent < 0 ? base : motions[l.parent]!, inputs.qd[i]!, inputs.qdd[i]!);
-    labelVec(inputs, m.w, `w${i + 1}`);
-    labelVec(inputs, m.dw, `dw${i + 1}`);
-    labelVec(inputs, m.acc, `dv${i + 1}`);
-    motions.push(m);
-    visit?.(i, m);
-  });
+  const joints = links.map((_, i) => outwardStep(links, inputs, base, motions, i).joint);
   return { joints, motions };
 }
 
@@ -95,41 +100,55 @@ export function newtonEuler<T>(
 ): T[] {
   const V = vec3Ops(F);
   const n = links.length;
-  // the link's own wrench [F, N] (about the COM: c × F is added by the inward pass)
-  const own: (readonly [Vec3<T>, Vec3<T>])[] = [];
-  const { joints } = outwardPass(F, links, inputs, (i, { w, dw, acc }) => {
-    const b = links[i]!.body;
-    if (b.kind === 'origin') {
-      const U = rigidMatrix(F, dw, w);
-      const f = V.add(V.scale(acc, b.body.M), V.apply(U, b.body.MS));
-      const Jw = V.apply(b.body.J, w);
-      own.push([f, V.add(V.add(V.apply(b.body.J, dw), V.cross(w, Jw)), V.cross(b.body.MS, acc))]);
-      return;
-    }
-    const ac = V.add(acc, rigid(F, dw, w, b.com));
-    const f = labelVec(inputs, V.scale(ac, b.mass), `F${i + 1}`);
-    const I = b.inertiaCom;
-    const Iw: Vec3<T> = [V.dot(I[0], w), V.dot(I[1], w), V.dot(I[2], w)];
-    const Idw: Vec3<T> = [V.dot(I[0], dw), V.dot(I[1], dw), V.dot(I[2], dw)];
-    own.push([f, labelVec(inputs, V.add(Idw, V.cross(w, Iw)), `N${i + 1}`)]);
-  });
+  const base = baseMotion(F, inputs);
   const children: number[][] = links.map(() => []);
   links.forEach((l, i) => {
     if (l.parent >= 0) children[l.parent]!.push(i);
   });
+  const motions: Motion<T>[] = new Array(n);
+  const joints: JointAt<T>[] = new Array(n);
   const tau: T[] = new Array<T>(n);
   const handed: (readonly [Vec3<T>, Vec3<T>])[] = new Array(n); // [f, moment] for the parent
-  for (let i = n - 1; i >= 0; i--) {
+  /**
+   * Depth first: a link's outward step, each of its subtrees whole, then its inward step. A
+   * chain runs all its outward steps, then all its inward ones; on a tree each branch's
+   * quantities are made together (a DAG numbers its nodes as they are made and the generated
+   * code follows that order, so a branch's values are not kept through the other branches).
+   */
+  const visit = (i: number): void => {
     const l = links[i]!;
-    let [f, m] = own[i]!;
-    if (l.body.kind === 'com') m = V.add(m, V.cross(l.body.com, f));
+    const { joint, motion } = outwardStep(links, inputs, base, motions, i);
+    joints[i] = joint;
+    const { w, dw, acc } = motion;
+    // the link's own wrench: [F, n] about its origin (about the COM, N first and c × F after)
+    let f: Vec3<T>;
+    let m: Vec3<T>;
+    const b = l.body;
+    if (b.kind === 'origin') {
+      const U = rigidMatrix(F, dw, w);
+      f = V.add(V.scale(acc, b.body.M), V.apply(U, b.body.MS));
+      const Jw = V.apply(b.body.J, w);
+      m = V.add(V.add(V.apply(b.body.J, dw), V.cross(w, Jw)), V.cross(b.body.MS, acc));
+    } else {
+      const ac = V.add(acc, rigid(F, dw, w, b.com));
+      f = labelVec(inputs, V.scale(ac, b.mass), `F${i + 1}`);
+      const I = b.inertiaCom;
+      const Iw: Vec3<T> = [V.dot(I[0], w), V.dot(I[1], w), V.dot(I[2], w)];
+      const Idw: Vec3<T> = [V.dot(I[0], dw), V.dot(I[1], dw), V.dot(I[2], dw)];
+      m = labelVec(inputs, V.add(Idw, V.cross(w, Iw)), `N${i + 1}`);
+    }
+    for (const c of children[i]!) visit(c);
+    if (b.kind === 'com') m = V.add(m, V.cross(b.com, f));
     for (const c of children[i]!) [f, m] = joints[c]!.addTo(f, m, ...handed[c]!);
     labelVec(inputs, f, `f${i + 1}`);
     labelVec(inputs, m, `n${i + 1}`);
-    const { tau: t, moment } = joints[i]!.project(f, m);
+    const { tau: t, moment } = joint.project(f, m);
     handed[i] = [f, moment];
     tau[i] = F.add(t, F.mul(l.Ia, inputs.qdd[i]!));
-  }
+  };
+  links.forEach((l, i) => {
+    if (l.parent < 0) visit(i);
+  });
   return tau;
 }
 

@@ -15,7 +15,7 @@
  *
  * Matrices are row-major, n×n.
  */
-import { RobotConfigError, type RobotModel } from '../robot/types';
+import type { RobotModel } from '../robot/types';
 import { countOps, Dag, rebuild, topological, type Node } from './dag';
 import { derivative } from './derivative';
 import { groupedLinks, groupedRne, type GroupedLink } from './grouped-rne';
@@ -127,13 +127,6 @@ export function generatedFunctions(
   which: readonly FunctionName[] = FUNCTION_NAMES,
   options: FunctionOptions = {},
 ): GeneratedFunctions {
-  if (model.convention === 'urdf' && options.params && options.params !== 'standard')
-    throw new RobotConfigError([
-      {
-        path: 'convention',
-        message: `--params ${options.params} needs DH frames (Khalil's grouping rules): convert the robot with dynagen import ROBOT.urdf, which writes modified DH`,
-      },
-    ]);
   if (options.params === 'grouped') return groupedFunctions(model, which);
   if (options.params === 'base') {
     if (!options.base)
@@ -145,8 +138,7 @@ export function generatedFunctions(
   const dag = new Dag();
   const robot = robotNodes(dag, model);
   const plain = build(dag, robot, which, (i) => rne(dag, robot, i));
-  // Khalil's grouping works in DH frames; a urdf robot has only the plain recursion
-  if (options.readable || model.convention === 'urdf')
+  if (options.readable)
     return { dag, robot, n: robot.links.length, outputs: plain, params: robot.params };
   const links = groupedLinks(dag, robot);
   const grouped = build(dag, robot, which, (i) => groupedRne(dag, robot, i, links));

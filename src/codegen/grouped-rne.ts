@@ -13,10 +13,11 @@
  */
 import type { Dag, Node } from './dag';
 import type { RneInputs } from './rne';
-import type { LinkNodes, Mat3, RobotNodes } from './robot-nodes';
+import type { LinkNodes, Mat3, RobotNodes, Vec3 } from './robot-nodes';
 import { groupInertias, rotationX, rotationZ, type GroupingLink } from '../algorithms/grouping';
 import { newtonEuler } from '../algorithms/newton-euler';
 import { modifiedDhJoint } from '../model/dh-joint';
+import { urdfJoint } from '../model/urdf-joint';
 import { bodyAtOrigin, congruence, type BodyAtOrigin } from '../spatial/inertia';
 import { vec3Ops } from '../spatial/vec3';
 
@@ -44,7 +45,9 @@ export function groupedRne(
   return newtonEuler(
     dag,
     links.map(({ link, alpha, a, body }, j) => ({
-      joint: modifiedDhJoint(dag, { type: link.type, theta: link.theta, d: link.d, a, alpha }),
+      joint: link.origin
+        ? urdfJoint(dag, link.type, link.origin)
+        : modifiedDhJoint(dag, { type: link.type, theta: link.theta, d: link.d, a, alpha }),
       parent: robot.parents[j]!,
       body: { kind: 'origin', body },
       Ia: link.Ia,
@@ -67,7 +70,7 @@ export function groupedLinks(dag: Dag, robot: RobotNodes): GroupedLink[] {
     // a_{j−1}, α_{j−1} of the standard table (its parent's, on a tree)
     let com = l.com;
     let I = l.inertiaCom;
-    if (standard) {
+    if (standard && !l.origin) {
       const Rx = rotX(dag, l.alpha);
       com = V.add([l.a, dag.zero, dag.zero], V.apply(Rx, com));
       I = congruence(dag, Rx, I);
@@ -82,18 +85,32 @@ export function groupedLinks(dag: Dag, robot: RobotNodes): GroupedLink[] {
   });
   const grouped = groupInertias(
     dag,
-    links.map((g, j): GroupingLink<Node> => ({
-      type: g.link.type,
-      parent: robot.parents[j]!,
-      rotX: () => rotX(dag, g.alpha),
-      rotZ: () => rotZ(dag, g.link.theta),
-      origin: () => {
-        const d = g.link.d;
-        const sa = dag.sin(g.alpha);
-        const ca = dag.cos(g.alpha);
-        return [g.a, dag.neg(dag.mul(sa, d)), dag.mul(ca, d)];
-      },
-    })),
+    links.map((g, j): GroupingLink<Node> => {
+      const o = g.link.origin;
+      if (o)
+        // a urdf joint: frame j is Trans(xyz) F in its parent's at q = 0
+        return {
+          type: g.link.type,
+          axis: coordinateAxisOf(dag, o.axis),
+          parent: robot.parents[j]!,
+          rotX: () => o.F,
+          rotZ: () => rotationZ(dag, dag.zero, dag.one),
+          origin: () => o.xyz,
+        };
+      return {
+        type: g.link.type,
+        axis: 2,
+        parent: robot.parents[j]!,
+        rotX: () => rotX(dag, g.alpha),
+        rotZ: () => rotZ(dag, g.link.theta),
+        origin: () => {
+          const d = g.link.d;
+          const sa = dag.sin(g.alpha);
+          const ca = dag.cos(g.alpha);
+          return [g.a, dag.neg(dag.mul(sa, d)), dag.mul(ca, d)];
+        },
+      };
+    }),
     links.map((g) => g.own),
     links[0]?.link.Ia ?? dag.zero,
   );
@@ -101,6 +118,13 @@ export function groupedLinks(dag: Dag, robot: RobotNodes): GroupedLink[] {
   // joint 1's actuator inertia is then part of ZZ_1, no term of its own
   if (grouped.actuatorInZZ1) links[0] = { ...links[0]!, link: { ...links[0]!.link, Ia: dag.zero } };
   return links.map((g, j) => ({ ...g, body: bodies[j]! }));
+}
+
+/** The coordinate axis (0, 1, 2) a urdf joint's axis is, ± (known constants), or none. */
+function coordinateAxisOf(dag: Dag, k: Vec3): 0 | 1 | 2 | undefined {
+  const x = k.map((e) => dag.known(e));
+  const at = x.findIndex((e) => e !== undefined && Math.abs(e) === 1);
+  return at >= 0 && x.every((e, i) => i === at || e === 0) ? (at as 0 | 1 | 2) : undefined;
 }
 
 function rotX(dag: Dag, alpha: Node): Mat3 {

@@ -10,7 +10,6 @@ import { identificationModel } from './standard-params';
 
 /** `options` with the robot's base parameters when they ask for code over them. */
 export function withBaseParameters(model: RobotModel, options: CodegenOptions): CodegenOptions {
-  // a urdf-convention robot: the code generator says why it cannot (DH frames needed)
-  if (options.params !== 'base' || options.base || model.convention === 'urdf') return options;
+  if (options.params !== 'base' || options.base) return options;
   return { ...options, base: baseParameters(identificationModel(model)) };
 }

@@ -27,7 +27,8 @@ import type { BodyAtOrigin } from '../spatial/inertia';
 import { groupInertias, rotationX, rotationZ, type GroupingLink } from '../algorithms/grouping';
 import { fillDerivedValues, findVar, variableCount } from '../cas/variables';
 import type { Derivation, DeriveOptions } from '../dynamics/derive';
-import { toPoly, trigOf } from '../robot/to-poly';
+import { toPoly, trigOf, type Trig } from '../robot/to-poly';
+import { vec3Ops, type Mat3, type Vec3 } from '../spatial/vec3';
 import { reduceDependent } from './dependencies';
 import { reduceNumerically, stackedRegressor } from './numeric-dependencies';
 import { TermBudgetExceeded } from '../cas/term-budget';
@@ -144,32 +145,57 @@ function grouped(
     if (p.key === 'Ia' || p.key === 'Fv' || p.key === 'Fc')
       extra.set(`${p.key}${p.link}`, Poly.variable(p.variable));
   const trig = (e: Parameters<typeof toPoly>[0]) => trigOf(toPoly(e));
-  // Khalil's rules need each joint on its frame's z axis: not a urdf joint's frame
-  const grouping =
-    geometry.convention === 'urdf'
-      ? { bodies, actuatorInZZ1: false }
-      : groupInertias(
-          polyField,
-          geometry.links.map((l, j): GroupingLink<Poly> => ({
-            type: l.type,
-            parent: l.parent ?? j - 1,
-            rotX: () => {
-              const alpha = trig(l.alpha.expr);
-              return rotationX(polyField, alpha.sin, alpha.cos);
-            },
-            rotZ: () => {
-              const theta = trig(l.theta.expr);
-              return rotationZ(polyField, theta.sin, theta.cos);
-            },
-            origin: () => {
-              const alpha = trig(l.alpha.expr);
-              const d = toPoly(l.d.expr);
-              return [toPoly(l.a.expr), alpha.sin.mul(d).neg(), alpha.cos.mul(d)];
-            },
-          })),
-          bodies,
-          extra.get('Ia0') ?? Poly.ZERO,
-        );
+  const V = vec3Ops(polyField);
+  const grouping = groupInertias(
+    polyField,
+    geometry.links.map((l, j): GroupingLink<Poly> => {
+      const parent = l.parent ?? j - 1;
+      const o = l.origin;
+      if (o) {
+        // a urdf joint: frame j is Trans(xyz) F in its parent's at q = 0, F = Rz Ry Rx (rpy)
+        const axis = o.axis.map((x) => toPoly(x.expr));
+        const at = axis.findIndex((x) => x.constantValue()?.abs().isOne() === true);
+        return {
+          type: l.type,
+          axis:
+            at >= 0 && axis.every((x, i) => i === at || x.isZero()) ? (at as 0 | 1 | 2) : undefined,
+          parent,
+          rotX: () => {
+            const [r, p, y] = o.rpy.map((x) => trig(x.expr)) as [Trig, Trig, Trig];
+            const Ry: Mat3<Poly> = [
+              [p.cos, Poly.ZERO, p.sin],
+              [Poly.ZERO, Poly.ONE, Poly.ZERO],
+              [p.sin.neg(), Poly.ZERO, p.cos],
+            ];
+            const Rx = rotationX(polyField, r.sin, r.cos);
+            return V.matMul(rotationZ(polyField, y.sin, y.cos), V.matMul(Ry, Rx));
+          },
+          rotZ: () => rotationZ(polyField, Poly.ZERO, Poly.ONE),
+          origin: () => o.xyz.map((x) => toPoly(x.expr)) as unknown as Vec3<Poly>,
+        };
+      }
+      return {
+        type: l.type,
+        axis: 2,
+        parent,
+        rotX: () => {
+          const alpha = trig(l.alpha.expr);
+          return rotationX(polyField, alpha.sin, alpha.cos);
+        },
+        rotZ: () => {
+          const theta = trig(l.theta.expr);
+          return rotationZ(polyField, theta.sin, theta.cos);
+        },
+        origin: () => {
+          const alpha = trig(l.alpha.expr);
+          const d = toPoly(l.d.expr);
+          return [toPoly(l.a.expr), alpha.sin.mul(d).neg(), alpha.cos.mul(d)];
+        },
+      };
+    }),
+    bodies,
+    extra.get('Ia0') ?? Poly.ZERO,
+  );
   bodies.splice(0, n, ...grouping.bodies);
   // joint 1's actuator inertia is then part of ZZ_1, no parameter of its own
   if (grouping.actuatorInZZ1) extra.delete('Ia0');

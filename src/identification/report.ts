@@ -113,7 +113,7 @@ export function identificationText(r: IdentificationReport): string {
   const lines = [
     `# ${r.name || 'robot'}: ${r.standard.length} standard parameters, ${r.base.length} base parameters (numerical rank of Y_b: ${r.rank})`,
     r.jointFrames
-      ? '# standard parameters per link j, in its joint frame (the urdf convention, where the base parameters come from the exact and numeric reductions alone):'
+      ? '# standard parameters per link j, in its joint frame (the urdf convention):'
       : "# standard parameters per link j, in Khalil's frames (modified DH; for a standard-DH robot, the frame of joint j):",
     '#   XXj XYj XZj YYj YZj ZZj tensor about O_j, MXj MYj MZj = m_j r_j, Mj mass, Iaj actuator' +
       (r.friction ? ', Fvj viscous, Fcj Coulomb friction' : ''),

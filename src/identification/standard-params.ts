@@ -11,9 +11,8 @@
  *
  * Link frames are Khalil's, the modified DH frames: z_j along joint j's axis, O_j on it.
  * For a robot given in modified DH they are its own link frames, and for one in the urdf
- * convention its joint frames (there Khalil's grouping rules, which need z_j along the
- * axis, are not applied: the exact and numeric reductions find the base parameters); for
- * one in standard DH,
+ * convention its joint frames (Khalil's rules then apply to the joints along a coordinate
+ * axis of their frame, algorithms/grouping.ts); for one in standard DH,
  * link j's parameters are taken in the frame of its own joint (standard frame j−1 turned by
  * θ_j and moved by d_j along z_{j−1}; standard frame j is that frame · Tx(a_j) Rx(α_j)),
  * so that one set of grouping rules serves both (base-params.ts). τ is linear in these

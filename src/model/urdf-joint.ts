@@ -5,11 +5,12 @@
  *   T_{i−1,i}(q) = Trans(xyz) · F · Trans(k q)  (prismatic),
  * so R = F·Rot(k, q) or F, and O_{i−1} → O_i in frame i − 1 is xyz or xyz + F k q.
  * Rodrigues, applied to a vector:
- *   Rot(k, q) v = cos q·v + sin q·(k × v) + (1 − cos q)(k·v) k,  Rot(k, q)ᵀ: sin q → −sin q.
+ *   Rot(k, q) v = cos q·v + sin q·(k × v) + (1 − cos q)(k·v) k,  Rot(k, q)ᵀ: sin q → −sin q,
+ * and about a coordinate axis (URDF's usual `0 0 1`) the elementary rotation instead.
  * It steps as a modified DH joint does, about k instead of z (dh-joint.ts).
  */
 import type { TrigField } from '../spatial/field';
-import { matrixRotation, type Rotation } from '../spatial/rotation';
+import { axisRotation, matrixRotation, type Rotation } from '../spatial/rotation';
 import { vec3Ops, type Mat3, type Vec3 } from '../spatial/vec3';
 import { jointAtItsFrame } from './dh-joint';
 import type { JointModel, JointType } from './joint-model';
@@ -32,6 +33,17 @@ export function urdfFrame<T>(
   const { xyz, axis: k } = origin;
   const fixed = matrixRotation(F, origin.F);
   if (type === 'P') return { R: fixed, p: V.add(xyz, V.scale(fixed.apply(k), q)) };
+  const along = coordinateAxis(F, k);
+  if (along) {
+    // about ±e_x, ±e_y or ±e_z: the elementary rotation (Rodrigues' terms cancel only in value)
+    const s = F.sin(q);
+    const c = F.cos(q);
+    const turn = axisRotation(F, along.axis, along.sign < 0 ? F.neg(s) : s, c);
+    return {
+      R: { apply: (v) => fixed.apply(turn.apply(v)), applyT: (v) => turn.applyT(fixed.applyT(v)) },
+      p: xyz,
+    };
+  }
   const s = F.sin(q);
   const c = F.cos(q);
   const versine = F.sub(F.one, c);
@@ -44,6 +56,18 @@ export function urdfFrame<T>(
     R: { apply: (v) => fixed.apply(turn(v, s)), applyT: (v) => turn(fixed.applyT(v), F.neg(s)) },
     p: xyz,
   };
+}
+
+/** k as ±e_x, ±e_y or ±e_z, when its entries are known to be (0, 0, ±1) in some order. */
+function coordinateAxis<T>(
+  F: TrigField<T>,
+  k: Vec3<T>,
+): { axis: 0 | 1 | 2; sign: 1 | -1 } | undefined {
+  const x = k.map((e) => F.known?.(e));
+  if (x.some((e) => e === undefined)) return undefined;
+  const at = x.findIndex((e) => Math.abs(e!) === 1);
+  if (at < 0 || x.some((e, i) => i !== at && e !== 0)) return undefined;
+  return { axis: at as 0 | 1 | 2, sign: x[at]! > 0 ? 1 : -1 };
 }
 
 export function urdfJoint<T>(

@@ -29,6 +29,19 @@ export function rotX<T>(F: Field<T>, s: T, c: T, v: Vec3<T>, transpose: boolean)
     : [v[0], F.sub(F.mul(c, v[1]), F.mul(s, v[2])), F.add(F.mul(s, v[1]), F.mul(c, v[2]))];
 }
 
+/** Ry(β) v (or Ryᵀ v), with s = sin β, c = cos β. */
+export function rotY<T>(F: Field<T>, s: T, c: T, v: Vec3<T>, transpose: boolean): Vec3<T> {
+  return transpose
+    ? [F.sub(F.mul(c, v[0]), F.mul(s, v[2])), v[1], F.add(F.mul(s, v[0]), F.mul(c, v[2]))]
+    : [F.add(F.mul(c, v[0]), F.mul(s, v[2])), v[1], F.sub(F.mul(c, v[2]), F.mul(s, v[0]))];
+}
+
+/** The rotation by an angle (s = its sine, c its cosine) about coordinate axis 0, 1 or 2. */
+export function axisRotation<T>(F: Field<T>, axis: 0 | 1 | 2, s: T, c: T): Rotation<T> {
+  const turn = [rotX, rotY, rotZ][axis]!;
+  return { apply: (v) => turn(F, s, c, v, false), applyT: (v) => turn(F, s, c, v, true) };
+}
+
 /** R = Rz(θ) Rx(α) (standard DH). */
 export function rotationZX<T>(F: Field<T>, st: T, ct: T, sa: T, ca: T): Rotation<T> {
   return {

@@ -121,7 +121,7 @@ describe('dynagen derive: floating point, --exact, the urdf convention', () => {
     const count = (out: string) => /(\d+) base parameters/.exec(out)![1];
     const ui = cli('identify', u);
     expect(ui.status).toBe(0);
-    expect(ui.out).toContain('in its joint frame (the urdf convention');
+    expect(ui.out).toContain('in its joint frame (the urdf convention):');
     expect(count(ui.out)).toBe(count(cli('identify', m).out));
   });
 });

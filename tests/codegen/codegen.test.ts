@@ -16,7 +16,8 @@ import { pathToFileURL } from 'node:url';
 import { afterAll, describe, expect, it } from 'vitest';
 import { generateCode } from '../../src/codegen/generate';
 import { withBaseParameters } from '../../src/identification/base-code';
-import { FUNCTION_NAMES } from '../../src/codegen/functions';
+import { FUNCTION_NAMES, generatedFunctions } from '../../src/codegen/functions';
+import { countOps } from '../../src/codegen/dag';
 import type { Language } from '../../src/codegen/languages';
 import { derive } from '../../src/dynamics/derive';
 import { newtonEulerDynamics } from '../../src/numeric/newton-euler';
@@ -66,7 +67,7 @@ const CASES: Case[] = [
     });
     return { id: `random${k}_${n}`, robot: parseRobotOrThrow(doc) };
   }),
-  // URDF joints (oblique axes, random origins); only p standard: grouping needs DH frames
+  // URDF joints (oblique axes, random origins): Khalil's grouping on the joints about ±z
   ...Array.from({ length: 3 }, (_, k) => {
     const n = 2 + k;
     const doc = randomRobot(rng(760 + k), {
@@ -181,9 +182,8 @@ function generate(c: Case, lang: Language, split = false, params: Mode = 'standa
 /** Grouped and base parameters (p computed by the generated `grouped` from the robot's own)
  * for all cases in JavaScript, and for every third case in C, Python and Octave (grouped
  * and base by turns). */
-const groupedToo = (c: Case, k: number) => k % 3 === 0 && c.robot.convention !== 'urdf';
-const jsModes = (c: Case): Mode[] =>
-  c.robot.convention === 'urdf' ? ['standard'] : ['standard', 'grouped', 'base'];
+const groupedToo = (_c: Case, k: number) => k % 3 === 0;
+const jsModes = (): Mode[] => ['standard', 'grouped', 'base'];
 
 function writeAll(sub: string, files: readonly { name: string; content: string }[]): string {
   const d = join(dir, sub);
@@ -219,15 +219,23 @@ int main(void) {
 const FLAGS = ['-O1', '-Wall', '-Wextra', '-pedantic', '-Werror'];
 
 describe('generated code', () => {
-  it('a urdf robot: grouped and base parameters are refused with a message naming the way out', () => {
-    const urdf = CASES.find((c) => c.robot.convention === 'urdf')!;
-    for (const params of ['grouped', 'base'] as const)
-      expect(() =>
-        generateCode(
-          urdf.robot,
-          withBaseParameters(urdf.robot, { lang: 'js', params, version: 'test' }),
-        ),
-      ).toThrow(/needs DH frames.*dynagen import ROBOT.urdf/);
+  it("a urdf robot: Khalil's grouping on its joints about ±x, ±y, ±z makes the code cheaper", () => {
+    for (const c of CASES.filter((x) => x.robot.convention === 'urdf')) {
+      const g = generateCode(c.robot, { lang: 'js', params: 'grouped', version: 'test' });
+      expect(g.files[0]!.content).toContain('grouped');
+    }
+    // the UR5 in URDF joints (axes z and y): the grouped recursion is kept where cheaper,
+    // and G costs what the modified-DH import's does
+    const robot = (f: string) =>
+      parseRobotOrThrow(JSON.parse(readFileSync(join(EXAMPLES, f), 'utf8')));
+    const ops = (model: RobotModel, readable: boolean) => {
+      const g = generatedFunctions(model, ['tau', 'M', 'G'], { readable });
+      return (f: 'tau' | 'M' | 'G') => countOps(g.outputs[f]).mul;
+    };
+    const urdf = robot('ur5-urdf-joints.json');
+    const [best, plain, dh] = [ops(urdf, false), ops(urdf, true), ops(robot('ur5.json'), false)];
+    for (const f of ['tau', 'M', 'G'] as const) expect(best(f)).toBeLessThan(plain(f));
+    expect(best('G')).toBe(dh('G'));
   });
 
   it('octave is installed where CI runs', () => {
@@ -241,7 +249,7 @@ describe('generated code', () => {
     const input = harnessInput(states, refs);
     const p = c.robot.symbols.map((s) => c.robot.values[s]!);
 
-    for (const mode of jsModes(c))
+    for (const mode of jsModes())
       it(`${c.id}: JavaScript, ${mode} parameters`, async () => {
         const gen = generate(c, 'js', false, mode);
         const d = writeAll(`js-${mode}-${c.id}`, gen.files);

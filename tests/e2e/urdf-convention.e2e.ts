@@ -47,20 +47,19 @@ describe('URDF joints in the page', () => {
     await page.click('#sim-play');
     await page.locator('#view3d').screenshot({ path: join(SCREENSHOTS, 'ur5-urdf-joints.png') });
 
-    // identification works in the joint frames (as many base parameters as the DH UR5's);
-    // grouped parameters need DH frames: the Code panel says so
+    // identification and the grouped parameters work in the joint frames
     await page.click('#identify-panel summary');
     await page.waitForSelector('#identify-panel[data-identified]', { timeout: 60_000 });
-    const dh = await page.evaluate(() =>
+    const identified = await page.evaluate(() =>
       document.querySelector('#identify-panel')!.getAttribute('data-identified'),
     );
-    expect(Number(dh)).toBeGreaterThan(0);
+    expect(Number(identified)).toBeGreaterThan(0);
     await page.click('#code-panel summary');
     await page.waitForSelector('#code-panel[data-generated="c"]', { timeout: 60_000 });
     await page.selectOption('#code-params', 'grouped');
     await expect
-      .poll(() => page.locator('#code-panel [role="status"]').textContent(), { timeout: 30_000 })
-      .toMatch(/needs DH frames/);
+      .poll(() => page.locator('#code-panel pre').first().textContent(), { timeout: 30_000 })
+      .toContain('grouped');
 
     // switching to modified DH shows the DH columns; switching back restores the joints
     await page.selectOption('#f-convention', 'modified');

@@ -1,0 +1,98 @@
+/**
+ * Robots that branch, in the page (issue 21): the two-branch example derives with D
+ * block-diagonal (its zeros shown), its parent column edits the tree, it simulates and its
+ * view draws both branches; two Panda arms on a torso, dropped as one URDF, import whole.
+ */
+import { readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import type { Page } from 'playwright-core';
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { ROOT, SCREENSHOTS, useBrowser } from './browser';
+
+const env = useBrowser({ beforeAll, afterAll });
+
+async function open(): Promise<Page> {
+  const page = await env.browser().newPage({ viewport: { width: 1440, height: 1000 } });
+  await page.goto(env.site().url);
+  await page.waitForSelector('body[data-ready="true"]');
+  await page.waitForFunction(() => Number(document.body.dataset.derived ?? 0) > 0);
+  return page;
+}
+
+const derivedCount = (page: Page) =>
+  page.evaluate(() => Number(document.body.dataset.derived ?? 0));
+const label = (page: Page, entry: string) =>
+  page.locator(`.entry[data-entry="${entry}"] .math`).getAttribute('aria-label');
+
+describe('trees in the page', () => {
+  it('the two-branch example: D block-diagonal, a parent column, a simulation of both branches', async () => {
+    const page = await open();
+    const errors: string[] = [];
+    page.on('pageerror', (e) => errors.push(e.message));
+    let gen = await derivedCount(page);
+    await page.selectOption('#example', 'two-branch');
+    await page.waitForFunction((g) => Number(document.body.dataset.derived ?? 0) > g, gen);
+    expect(await page.locator('.entry[data-entry^="tau"]').count()).toBe(6);
+    // the 2R's joints and the SCARA's do not couple
+    for (const e of ['D13', 'D14', 'D23', 'D26']) expect(await label(page, e)).toBe(`${e} = 0`);
+    expect(await label(page, 'D12')).not.toBe('D12 = 0');
+    // the parent column: link 3 hangs from the base; link 2 from link 1 (the default)
+    expect(await page.locator('#f-links-2-parent').inputValue()).toBe('0');
+    expect(await page.locator('#f-links-1-parent').inputValue()).toBe('');
+    expect(await page.locator('#f-links-1-parent').getAttribute('placeholder')).toBe('1');
+    // the URL carries the tree
+    expect(await page.evaluate(() => location.hash)).toMatch(/^#r=1\./);
+    // the SCARA's first link moved onto the 2R's tip: now they couple
+    gen = await derivedCount(page);
+    await page.fill('#f-links-2-parent', '2');
+    await page.click('#derive');
+    await page.waitForFunction((g) => Number(document.body.dataset.derived ?? 0) > g, gen);
+    expect(await label(page, 'D13')).not.toBe('D13 = 0');
+    await page.fill('#f-links-2-parent', '0');
+    gen = await derivedCount(page);
+    await page.click('#derive');
+    await page.waitForFunction((g) => Number(document.body.dataset.derived ?? 0) > g, gen);
+    // it plays
+    await page.waitForSelector('#sim-play:not([disabled])', { timeout: 60_000 });
+    const readouts = () => page.locator('.slider output').allTextContents();
+    const before = await readouts();
+    await page.click('#sim-play');
+    await expect.poll(readouts, { timeout: 20_000 }).not.toEqual(before);
+    await page.click('#sim-play');
+    await page.locator('#view3d').screenshot({ path: join(SCREENSHOTS, 'two-branch.png') });
+    expect(errors).toEqual([]);
+    await page.close();
+  });
+
+  it('two Panda arms on a torso, dropped as one URDF: 14 joints, imported whole', async () => {
+    const page = await open();
+    const gen = await derivedCount(page);
+    const text = readFileSync(join(ROOT, 'tests', 'fixtures', 'urdf', 'dual-panda.urdf'), 'utf8');
+    const t0 = Date.now();
+    await page.evaluate(
+      ([n, t]) => {
+        const dt = new DataTransfer();
+        dt.items.add(new File([t!], n!, { type: 'text/xml' }));
+        const editor = document.querySelector('section.editor')!;
+        editor.dispatchEvent(
+          new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }),
+        );
+      },
+      ['dual-panda.urdf', text],
+    );
+    await page.waitForFunction((g) => Number(document.body.dataset.derived ?? 0) > g, gen, {
+      timeout: 60_000,
+    });
+    await page.waitForSelector(
+      '[data-entry="tau1"] .math.typeset, [data-entry="tau1"] .math.preview',
+    );
+    console.log(
+      `dual-panda.urdf dropped -> tau1 shown: ${Date.now() - t0} ms (incl. the test's own polling)`,
+    );
+    expect(await page.locator('.entry[data-entry^="tau"]').count()).toBe(14);
+    expect(await page.locator('#notice').textContent()).toContain('14 joints (the whole tree)');
+    // the left arm's joints do not couple with the right arm's
+    expect(await label(page, 'D18')).toBe('D18 = 0');
+    await page.close();
+  });
+});
