@@ -18,12 +18,12 @@
 import type { RobotModel } from '../robot/types';
 import { countOps, Dag, rebuild, topological, type Node } from './dag';
 import { derivative } from './derivative';
-import { groupedLinks, groupedRne, type GroupedLink } from './grouped-rne';
+import { groupedLinks, groupedMassMatrix, groupedRne, type GroupedLink } from './grouped-rne';
 import { factorAt } from '../cas/monomial';
 import type { Poly } from '../cas/poly';
 import { varInfo } from '../cas/variables';
 import type { VarInfo } from '../cas/variables';
-import { rne, type RneInputs } from './rne';
+import { compositeMass, rne, type RneInputs } from './rne';
 import {
   bodyOfParameters,
   standardParameters,
@@ -137,11 +137,23 @@ export function generatedFunctions(
   }
   const dag = new Dag();
   const robot = robotNodes(dag, model);
-  const plain = build(dag, robot, which, (i) => rne(dag, robot, i));
+  const plain = build(
+    dag,
+    robot,
+    which,
+    (i) => rne(dag, robot, i),
+    (q) => compositeMass(dag, robot, q),
+  );
   if (options.readable)
     return { dag, robot, n: robot.links.length, outputs: plain, params: robot.params };
   const links = groupedLinks(dag, robot);
-  const grouped = build(dag, robot, which, (i) => groupedRne(dag, robot, i, links));
+  const grouped = build(
+    dag,
+    robot,
+    which,
+    (i) => groupedRne(dag, robot, i, links),
+    (q) => groupedMassMatrix(dag, robot, q, links),
+  );
   const cost = (roots: readonly Node[]) => {
     const c = countOps(roots);
     return c.mul + c.add;
@@ -167,7 +179,13 @@ function groupedFunctions(model: RobotModel, which: readonly FunctionName[]): Ge
     });
     return { ...l, body: bodyOfParameters(entries) };
   });
-  const built = build(work, robot, which, (i) => groupedRne(work, robot, i, links));
+  const built = build(
+    work,
+    robot,
+    which,
+    (i) => groupedRne(work, robot, i, links),
+    (q) => groupedMassMatrix(work, robot, q, links),
+  );
   return withParams(work, robot, which, built, names, expressions, 'grouped');
 }
 
@@ -223,7 +241,13 @@ function baseFunctions(
     link: robotB.links[j]!,
     body: bodyOfParameters(entries[j]!),
   }));
-  const built = build(work, robotB, which, (i) => groupedRne(work, robotB, i, links));
+  const built = build(
+    work,
+    robotB,
+    which,
+    (i) => groupedRne(work, robotB, i, links),
+    (q) => groupedMassMatrix(work, robotB, q, links),
+  );
   return withParams(work, robot, which, built, names, expressions, 'base');
 }
 
@@ -341,6 +365,8 @@ function build(
   robot: RobotNodes,
   which: readonly FunctionName[],
   dyn: Dynamics,
+  /** M by composite rigid bodies, built last and kept where it costs fewer operations */
+  composite?: (q: readonly Node[]) => Node[][],
 ): Record<FunctionName, readonly Node[]> {
   const n = robot.links.length;
   const withFriction = (tau: readonly Node[], v: readonly Node[]) =>
@@ -379,14 +405,30 @@ function build(
     }
     outputs.C = C;
   }
-  if (need.has('fd')) {
+  const forward = (M: readonly Node[]) => {
     const bias = withFriction(dyn({ q, qd, qdd: zeros, gravity: true }), qd);
     const tau = vec('tau');
-    outputs.fd = ldltSolve(
+    return ldltSolve(
       dag,
-      outputs.M,
+      M,
       bias.map((b, i) => dag.sub(tau[i]!, b)),
     );
+  };
+  if (need.has('fd')) outputs.fd = forward(outputs.M!);
+  if (composite && (need.has('M') || need.has('fd'))) {
+    // Walker & Orin's method 3 beside method 1 (the columns above): the cheaper M, and fd on it
+    const cost = (roots: readonly Node[]) => {
+      const c = countOps(roots);
+      return c.mul + c.add;
+    };
+    const byBodies = composite(q).flat();
+    if (cost(byBodies) < cost(outputs.M!)) {
+      if (need.has('fd')) {
+        const fd = forward(byBodies);
+        if (cost(fd) < cost(outputs.fd!)) outputs.fd = fd;
+      }
+      outputs.M = byBodies;
+    }
   }
   for (const k of Object.keys(outputs) as FunctionName[]) if (!need.has(k)) delete outputs[k];
   return outputs;

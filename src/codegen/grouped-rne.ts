@@ -15,7 +15,8 @@ import type { Dag, Node } from './dag';
 import type { RneInputs } from './rne';
 import type { LinkNodes, Mat3, RobotNodes, Vec3 } from './robot-nodes';
 import { groupInertias, rotationX, rotationZ, type GroupingLink } from '../algorithms/grouping';
-import { newtonEuler } from '../algorithms/newton-euler';
+import { compositeMassMatrix } from '../algorithms/composite-rigid-body';
+import { newtonEuler, type NewtonEulerLink } from '../algorithms/newton-euler';
 import { modifiedDhJoint } from '../model/dh-joint';
 import { urdfJoint } from '../model/urdf-joint';
 import { bodyAtOrigin, congruence, type BodyAtOrigin } from '../spatial/inertia';
@@ -35,6 +36,22 @@ export interface GroupedLink {
   readonly body: Body;
 }
 
+/** The grouped links for the recursion: modified DH (or urdf) joints, bodies about their origins. */
+function recursionLinks(
+  dag: Dag,
+  robot: RobotNodes,
+  links: readonly GroupedLink[],
+): NewtonEulerLink<Node>[] {
+  return links.map(({ link, alpha, a, body }, j) => ({
+    joint: link.origin
+      ? urdfJoint(dag, link.type, link.origin)
+      : modifiedDhJoint(dag, { type: link.type, theta: link.theta, d: link.d, a, alpha }),
+    parent: robot.parents[j]!,
+    body: { kind: 'origin', body },
+    Ia: link.Ia,
+  }));
+}
+
 /** algorithms/newton-euler.ts with the grouped bodies about their origins, in modified DH. */
 export function groupedRne(
   dag: Dag,
@@ -42,23 +59,22 @@ export function groupedRne(
   inputs: RneInputs,
   links: readonly GroupedLink[] = groupedLinks(dag, robot),
 ): Node[] {
-  return newtonEuler(
-    dag,
-    links.map(({ link, alpha, a, body }, j) => ({
-      joint: link.origin
-        ? urdfJoint(dag, link.type, link.origin)
-        : modifiedDhJoint(dag, { type: link.type, theta: link.theta, d: link.d, a, alpha }),
-      parent: robot.parents[j]!,
-      body: { kind: 'origin', body },
-      Ia: link.Ia,
-    })),
-    {
-      q: inputs.q,
-      qd: inputs.qd,
-      qdd: inputs.qdd,
-      ...(inputs.gravity ? { gravity: robot.gravity } : {}),
-    },
-  );
+  return newtonEuler(dag, recursionLinks(dag, robot, links), {
+    q: inputs.q,
+    qd: inputs.qd,
+    qdd: inputs.qdd,
+    ...(inputs.gravity ? { gravity: robot.gravity } : {}),
+  });
+}
+
+/** M by composite rigid bodies (algorithms/composite-rigid-body.ts) on the grouped bodies. */
+export function groupedMassMatrix(
+  dag: Dag,
+  robot: RobotNodes,
+  q: readonly Node[],
+  links: readonly GroupedLink[],
+): Node[][] {
+  return compositeMassMatrix(dag, recursionLinks(dag, robot, links), q);
 }
 
 /** The robot in modified DH with grouped bodies about each link's origin. */

@@ -7,6 +7,7 @@
  *
  * The recursion names its quantities (ω_i as w1x …) for the compact form.
  */
+import { compositeMassMatrix } from '../algorithms/composite-rigid-body';
 import { newtonEuler, newtonEulerLinks } from '../algorithms/newton-euler';
 import type { Dag, Node } from './dag';
 import type { RobotNodes } from './robot-nodes';
@@ -27,4 +28,9 @@ export function rne(dag: Dag, robot: RobotNodes, inputs: RneInputs): Node[] {
     ...(inputs.gravity ? { gravity: robot.gravity } : {}),
     label: (x, name) => dag.label(x, name),
   });
+}
+
+/** M by composite rigid bodies (algorithms/composite-rigid-body.ts) on the robot's bodies. */
+export function compositeMass(dag: Dag, robot: RobotNodes, q: readonly Node[]): Node[][] {
+  return compositeMassMatrix(dag, newtonEulerLinks(dag, robot), q);
 }

@@ -9,7 +9,7 @@
  * Newton-Euler of the robot's own numbers (friction included), plus Gaussian noise of
  * standard deviation `noise` (N·m or N) on each τ_i.
  */
-import { newtonEulerDynamics } from '../numeric/newton-euler';
+import { frictionTorque, rnea } from '../numeric/newton-euler';
 import type { NumericRobot } from '../numeric/numeric-robot';
 import { mulberry32 } from '../numeric/seeded-random';
 
@@ -63,7 +63,9 @@ export function excitationLog(robot: NumericRobot, o: ExcitationOptions): LogRow
       qd.push(v);
       qdd.push(acc);
     }
-    const tau = newtonEulerDynamics(robot, q, qd, qdd).tau.map((x) => x + o.noise * gauss());
+    // τ = RNEA + friction, as newtonEulerDynamics gives it (without M, G and C q̇)
+    const friction = frictionTorque(robot, qd);
+    const tau = rnea(robot, q, qd, qdd, true).map((x, i) => x + friction[i]! + o.noise * gauss());
     rows.push({ t, q, qd, qdd, tau });
   }
   return rows;

@@ -65,6 +65,11 @@ export function standardDhJoint<T>(F: TrigField<T>, row: DhRow<T>): JointModel<T
       const joint: JointAt<T> = {
         R,
         translation: () => [F.mul(row.a, cosT), F.mul(row.a, sinT), d],
+        unitMotion() {
+          // z_{i−1} in frame i; a turn about it through O_{i−1} moves O_i by z × (O_i − O_{i−1})
+          const z = R.applyT([F.zero, F.zero, F.one]);
+          return row.type === 'R' ? { w: z, v: V.cross(z, offsetOf()) } : { w: V.zero, v: z };
+        },
         motion({ w, dw, acc }, qd, qdd) {
           const p = offsetOf();
           if (row.type === 'R') {
@@ -133,6 +138,10 @@ export function jointAtItsFrame<T>(
   return {
     R,
     translation: () => p,
+    unitMotion() {
+      const k: Vec3<T> = axis ?? [F.zero, F.zero, F.one];
+      return type === 'R' ? { w: k, v: V.zero } : { w: V.zero, v: k };
+    },
     motion({ w, dw, acc }, qd, qdd) {
       const ap = V.add(acc, rigid(F, dw, w, p));
       const wr = R.applyT(w);

@@ -25,6 +25,11 @@ export interface JointAt<T> {
   readonly R: Rotation<T>;
   /** O_parent → O_i, in the parent's frame */
   translation(): Vec3<T>;
+  /**
+   * The joint's unit motion in the link's frame: ω and the velocity of O_i when q̇_i = 1 and
+   * the parent is still (the joint's column of the link's Jacobian).
+   */
+  unitMotion(): { readonly w: Vec3<T>; readonly v: Vec3<T> };
   /** the link's motion from its parent's (the base's: ω = ω̇ = 0, v̇ = −g) */
   motion(parent: Motion<T>, qd: T, qdd: T): Motion<T>;
   /**

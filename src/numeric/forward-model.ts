@@ -4,7 +4,7 @@
  * and, as the independent reference, numeric Newton-Euler (M by columns, then a solve).
  */
 import { choleskySolve } from './compiled-dynamics';
-import { linkTransformN, rnea } from './newton-euler';
+import { linkTransformN, massMatrixN, rnea } from './newton-euler';
 import type { NumericRobot } from './numeric-robot';
 
 export interface ForwardModel {
@@ -27,21 +27,17 @@ export interface ForwardModel {
   energy(q: ArrayLike<number>, qd: ArrayLike<number>): { kinetic: number; potential: number };
 }
 
-/** Forward dynamics by Newton-Euler: M e_k = τ(q, 0, e_k) − G… (Walker & Orin method 1). */
+/**
+ * Forward dynamics by Newton-Euler: C q̇ + G by the recursion, M by composite rigid bodies
+ * (Walker & Orin method 3), then a Cholesky solve.
+ */
 export function newtonEulerModel(robot: NumericRobot): ForwardModel {
   const n = robot.links.length;
   const zero = new Array<number>(n).fill(0);
   const M = new Float64Array(n * n);
   const L = new Float64Array(n * n);
   const b = new Float64Array(n);
-  const massMatrix = (qa: number[]) => {
-    for (let k = 0; k < n; k++) {
-      const e = zero.slice();
-      e[k] = 1;
-      const col = rnea(robot, qa, zero, e, false);
-      for (let i = 0; i < n; i++) M[i * n + k] = col[i]!;
-    }
-  };
+  const massMatrix = (qa: number[]) => M.set(massMatrixN(robot, qa).flat());
   return {
     n,
     forward(q, qd, tau, qdd) {

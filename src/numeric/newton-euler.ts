@@ -5,9 +5,10 @@
  *
  *   rnea(robot, q, qd, qdd, gravityOn) → τ ∈ ℝⁿ   (Ia q̈ included, friction apart)
  *
- * M by columns: M e_k = τ(q, 0, e_k) without gravity (Walker & Orin method 1).
+ * M by composite rigid bodies (algorithms/composite-rigid-body.ts, Walker & Orin method 3).
  */
 import type { Mat3n, NumericRobot, Vec3n } from './numeric-robot';
+import { compositeMassMatrix } from '../algorithms/composite-rigid-body';
 import { newtonEuler, newtonEulerLinks, type NewtonEulerLink } from '../algorithms/newton-euler';
 import { jointOf } from '../model/robot-scalars';
 import { numberField } from '../spatial/field';
@@ -43,6 +44,11 @@ export function rnea(
   });
 }
 
+/** M(q) (Ia on its diagonal) by composite rigid bodies. */
+export function massMatrixN(robot: NumericRobot, q: ArrayLike<number>): number[][] {
+  return compositeMassMatrix(numberField, linksOf(robot), q);
+}
+
 export interface DynamicsAtState {
   tau: number[];
   M: number[][];
@@ -50,7 +56,7 @@ export interface DynamicsAtState {
   Cqd: number[];
 }
 
-/** τ (friction included), M (by columns), G and C q̇ by Newton-Euler. */
+/** τ (friction included), M (by composite rigid bodies), G and C q̇ by Newton-Euler. */
 export function newtonEulerDynamics(
   robot: NumericRobot,
   q: readonly number[],
@@ -61,13 +67,7 @@ export function newtonEulerDynamics(
   const zero = new Array<number>(n).fill(0);
   const G = rnea(robot, q, zero, zero, true);
   const Cqd = rnea(robot, q, qd, zero, false);
-  const M: number[][] = Array.from({ length: n }, () => new Array<number>(n).fill(0));
-  for (let k = 0; k < n; k++) {
-    const e = zero.slice();
-    e[k] = 1;
-    const col = rnea(robot, q, zero, e, false);
-    for (let i = 0; i < n; i++) M[i]![k] = col[i]!;
-  }
+  const M = massMatrixN(robot, q);
   const F = frictionTorque(robot, qd);
   const tau = rnea(robot, q, qd, qdd, true).map((t, i) => t + F[i]!);
   return { tau, M, G, Cqd };
