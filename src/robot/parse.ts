@@ -77,15 +77,18 @@ function parentOf(
   return raw - 1;
 }
 
-export function parseRobot(input: unknown): ParseResult {
+/** The problems found so far, and the readers of parameters, which record theirs. */
+interface Reader {
+  readonly errors: ConfigError[];
+  err(path: string, message: string): void;
+  /** an expression or a number; `fallback` when absent (else `required`) */
+  param(path: string, raw: unknown, fallback?: string): Param;
+  vector3(path: string, raw: unknown, fallback: string[]): [Param, Param, Param];
+}
+
+function reader(): Reader {
   const errors: ConfigError[] = [];
   const err = (path: string, message: string) => errors.push({ path, message });
-
-  if (!isRecord(input))
-    return { ok: false, errors: [{ path: '', message: 'the robot must be a JSON object' }] };
-
-  for (const k of Object.keys(input)) if (!TOP_KEYS.has(k)) err(k, 'unknown field');
-
   const param = (path: string, raw: unknown, fallback?: string): Param => {
     if (raw === undefined && fallback !== undefined)
       return { source: fallback, expr: { k: 'num', text: fallback } };
@@ -112,7 +115,6 @@ export function parseRobot(input: unknown): ParseResult {
       return ZERO;
     }
   };
-
   const vector3 = (path: string, raw: unknown, fallback: string[]): [Param, Param, Param] => {
     if (raw === undefined)
       return fallback.map((f, i) => param(`${path}[${i}]`, undefined, f)) as [Param, Param, Param];
@@ -122,6 +124,17 @@ export function parseRobot(input: unknown): ParseResult {
     }
     return raw.map((r, i) => param(`${path}[${i}]`, r)) as [Param, Param, Param];
   };
+  return { errors, err, param, vector3 };
+}
+
+export function parseRobot(input: unknown): ParseResult {
+  const r = reader();
+  const { errors, err, vector3 } = r;
+
+  if (!isRecord(input))
+    return { ok: false, errors: [{ path: '', message: 'the robot must be a JSON object' }] };
+
+  for (const k of Object.keys(input)) if (!TOP_KEYS.has(k)) err(k, 'unknown field');
 
   const name = own(input, 'name');
   if (name !== undefined && typeof name !== 'string') err('name', 'must be a string');
@@ -154,87 +167,8 @@ export function parseRobot(input: unknown): ParseResult {
     err('links', `at most ${MAX_LINKS} links are supported, got ${linksRaw.length}`);
   else {
     linksRaw.forEach((raw, i) => {
-      const p = `links[${i}]`;
-      if (!isRecord(raw)) {
-        err(p, 'must be an object');
-        return;
-      }
-      for (const k of Object.keys(raw)) {
-        if ((URDF_KEYS as readonly string[]).includes(k)) {
-          if (!urdf)
-            err(`${p}.${k}`, 'is for "convention": "urdf" (DH links give theta, d, a, alpha)');
-        } else if ((DH_KEYS as readonly string[]).includes(k)) {
-          if (urdf) err(`${p}.${k}`, 'is a DH parameter; a "urdf" link gives xyz, rpy and axis');
-        } else if (!LINK_KEYS.has(k)) err(`${p}.${k}`, 'unknown field');
-      }
-      const origin = urdf
-        ? {
-            xyz: vector3(`${p}.xyz`, own(raw, 'xyz'), ['0', '0', '0']),
-            rpy: vector3(`${p}.rpy`, own(raw, 'rpy'), ['0', '0', '0']),
-            axis: vector3(`${p}.axis`, own(raw, 'axis'), ['0', '0', '1']),
-          }
-        : undefined;
-      if (origin) checkUnitAxis(`${p}.axis`, origin.axis, err);
-      const type = own(raw, 'type');
-      if (type !== 'R' && type !== 'P') {
-        err(
-          `${p}.type`,
-          type === undefined
-            ? 'required ("R" or "P")'
-            : `must be "R" or "P", not ${JSON.stringify(type)}`,
-        );
-      }
-      const inertiaRaw = own(raw, 'inertia');
-      if (inertiaRaw !== undefined && !isRecord(inertiaRaw))
-        err(`${p}.inertia`, 'must be an object');
-      const inRec = isRecord(inertiaRaw) ? inertiaRaw : {};
-      for (const k of Object.keys(inRec)) {
-        if (!(INERTIA_KEYS as readonly string[]).includes(k))
-          err(`${p}.inertia.${k}`, 'unknown field');
-      }
-      const inertia = Object.fromEntries(
-        INERTIA_KEYS.map((k) => [k, param(`${p}.inertia.${k}`, own(inRec, k), '0')]),
-      ) as unknown as InertiaParams;
-      const frictionRaw = own(raw, 'friction');
-      if (frictionRaw !== undefined && !isRecord(frictionRaw))
-        err(`${p}.friction`, 'must be an object { "viscous": …, "coulomb": … }');
-      const frRec = isRecord(frictionRaw) ? frictionRaw : {};
-      for (const k of Object.keys(frRec)) {
-        if (!(FRICTION_KEYS as readonly string[]).includes(k))
-          err(`${p}.friction.${k}`, 'unknown field (viscous or coulomb)');
-      }
-      const friction = {
-        viscous: param(`${p}.friction.viscous`, own(frRec, 'viscous'), '0'),
-        coulomb: param(`${p}.friction.coulomb`, own(frRec, 'coulomb'), '0'),
-      };
-      const limitsRaw = own(raw, 'limits');
-      let limits: [number, number] | undefined;
-      if (limitsRaw !== undefined) {
-        if (
-          !Array.isArray(limitsRaw) ||
-          limitsRaw.length !== 2 ||
-          !limitsRaw.every((x) => typeof x === 'number' && Number.isFinite(x)) ||
-          limitsRaw[0] >= limitsRaw[1]
-        ) {
-          err(`${p}.limits`, 'must be [lower, upper] with two numbers, lower < upper');
-        } else limits = [limitsRaw[0], limitsRaw[1]];
-      }
-      const parent = parentOf(p, own(raw, 'parent'), i, err);
-      links.push({
-        type: type === 'P' ? 'P' : 'R',
-        ...(parent !== undefined && parent !== i - 1 ? { parent } : {}),
-        ...(origin ? { origin } : {}),
-        theta: param(`${p}.theta`, own(raw, 'theta'), '0'),
-        d: param(`${p}.d`, own(raw, 'd'), '0'),
-        a: param(`${p}.a`, own(raw, 'a'), '0'),
-        alpha: param(`${p}.alpha`, own(raw, 'alpha'), '0'),
-        mass: param(`${p}.mass`, own(raw, 'mass')),
-        com: vector3(`${p}.com`, own(raw, 'com'), ['0', '0', '0']),
-        inertia,
-        Ia: param(`${p}.Ia`, own(raw, 'Ia'), '0'),
-        friction,
-        ...(limits ? { limits } : {}),
-      });
+      const link = readLink(r, raw, i, urdf);
+      if (link) links.push(link);
     });
   }
 
@@ -285,6 +219,89 @@ export function parseRobot(input: unknown): ParseResult {
       values: { ...values },
       symbols: [...symbols].sort(),
     },
+  };
+}
+
+/** links[i] of the document, or undefined (its problems recorded) when it is no object. */
+function readLink(r: Reader, raw: unknown, i: number, urdf: boolean): LinkModel | undefined {
+  const { err, param, vector3 } = r;
+  const p = `links[${i}]`;
+  if (!isRecord(raw)) {
+    err(p, 'must be an object');
+    return undefined;
+  }
+  for (const k of Object.keys(raw)) {
+    if ((URDF_KEYS as readonly string[]).includes(k)) {
+      if (!urdf) err(`${p}.${k}`, 'is for "convention": "urdf" (DH links give theta, d, a, alpha)');
+    } else if ((DH_KEYS as readonly string[]).includes(k)) {
+      if (urdf) err(`${p}.${k}`, 'is a DH parameter; a "urdf" link gives xyz, rpy and axis');
+    } else if (!LINK_KEYS.has(k)) err(`${p}.${k}`, 'unknown field');
+  }
+  const origin = urdf
+    ? {
+        xyz: vector3(`${p}.xyz`, own(raw, 'xyz'), ['0', '0', '0']),
+        rpy: vector3(`${p}.rpy`, own(raw, 'rpy'), ['0', '0', '0']),
+        axis: vector3(`${p}.axis`, own(raw, 'axis'), ['0', '0', '1']),
+      }
+    : undefined;
+  if (origin) checkUnitAxis(`${p}.axis`, origin.axis, err);
+  const type = own(raw, 'type');
+  if (type !== 'R' && type !== 'P') {
+    err(
+      `${p}.type`,
+      type === undefined
+        ? 'required ("R" or "P")'
+        : `must be "R" or "P", not ${JSON.stringify(type)}`,
+    );
+  }
+  const inertiaRaw = own(raw, 'inertia');
+  if (inertiaRaw !== undefined && !isRecord(inertiaRaw)) err(`${p}.inertia`, 'must be an object');
+  const inRec = isRecord(inertiaRaw) ? inertiaRaw : {};
+  for (const k of Object.keys(inRec)) {
+    if (!(INERTIA_KEYS as readonly string[]).includes(k)) err(`${p}.inertia.${k}`, 'unknown field');
+  }
+  const inertia = Object.fromEntries(
+    INERTIA_KEYS.map((k) => [k, param(`${p}.inertia.${k}`, own(inRec, k), '0')]),
+  ) as unknown as InertiaParams;
+  const frictionRaw = own(raw, 'friction');
+  if (frictionRaw !== undefined && !isRecord(frictionRaw))
+    err(`${p}.friction`, 'must be an object { "viscous": …, "coulomb": … }');
+  const frRec = isRecord(frictionRaw) ? frictionRaw : {};
+  for (const k of Object.keys(frRec)) {
+    if (!(FRICTION_KEYS as readonly string[]).includes(k))
+      err(`${p}.friction.${k}`, 'unknown field (viscous or coulomb)');
+  }
+  const friction = {
+    viscous: param(`${p}.friction.viscous`, own(frRec, 'viscous'), '0'),
+    coulomb: param(`${p}.friction.coulomb`, own(frRec, 'coulomb'), '0'),
+  };
+  const limitsRaw = own(raw, 'limits');
+  let limits: [number, number] | undefined;
+  if (limitsRaw !== undefined) {
+    if (
+      !Array.isArray(limitsRaw) ||
+      limitsRaw.length !== 2 ||
+      !limitsRaw.every((x) => typeof x === 'number' && Number.isFinite(x)) ||
+      limitsRaw[0] >= limitsRaw[1]
+    ) {
+      err(`${p}.limits`, 'must be [lower, upper] with two numbers, lower < upper');
+    } else limits = [limitsRaw[0], limitsRaw[1]];
+  }
+  const parent = parentOf(p, own(raw, 'parent'), i, err);
+  return {
+    type: type === 'P' ? 'P' : 'R',
+    ...(parent !== undefined && parent !== i - 1 ? { parent } : {}),
+    ...(origin ? { origin } : {}),
+    theta: param(`${p}.theta`, own(raw, 'theta'), '0'),
+    d: param(`${p}.d`, own(raw, 'd'), '0'),
+    a: param(`${p}.a`, own(raw, 'a'), '0'),
+    alpha: param(`${p}.alpha`, own(raw, 'alpha'), '0'),
+    mass: param(`${p}.mass`, own(raw, 'mass')),
+    com: vector3(`${p}.com`, own(raw, 'com'), ['0', '0', '0']),
+    inertia,
+    Ia: param(`${p}.Ia`, own(raw, 'Ia'), '0'),
+    friction,
+    ...(limits ? { limits } : {}),
   };
 }
 
