@@ -1,0 +1,64 @@
+/** The JavaScript backend: an ES module on Float64Arrays, with its .d.ts. */
+import { straightLine, type Syntax } from '../straight-line';
+import type { GeneratedFunctions } from '../functions';
+import {
+  header,
+  units,
+  zeroBased,
+  type CodeOptions,
+  type GeneratedFile,
+  type LanguageBackend,
+} from './backend';
+
+/** JavaScript expressions: q[i], Math.sin(x) (the JS module and the simulation's recursion). */
+export const JS_SYNTAX: Syntax = zeroBased((fn, a) => `Math.${fn}(${a})`);
+
+/** JavaScript: an ES module on Float64Arrays (any array-like in), and its .d.ts. */
+function jsCode(g: GeneratedFunctions, o: CodeOptions): GeneratedFile[] {
+  const syntax = JS_SYNTAX;
+  const n = g.n;
+  const head = header(g, o, ' *').replace(/^ \*/, '/**');
+  const js = [
+    `${head}\n */`,
+    `export const N = ${n};`,
+    `export const PARAM_NAMES = Object.freeze([${g.params.map((s) => `'${s}'`).join(', ')}]);`,
+    ...(g.grouping
+      ? [
+          `export const ROBOT_PARAM_NAMES = Object.freeze([${g.robot.params.map((s) => `'${s}'`).join(', ')}]);`,
+        ]
+      : []),
+  ];
+  const dts = [
+    `${head}\n */`,
+    `export declare const N: ${n};`,
+    'export declare const PARAM_NAMES: readonly string[];',
+    ...(g.grouping ? ['export declare const ROBOT_PARAM_NAMES: readonly string[];'] : []),
+  ];
+  for (const u of units(g, o.functions)) {
+    const { temps, results } = straightLine(u.roots, syntax);
+    const out = u.out;
+    const args = [
+      ...u.args.map((a) => (a === 'p' ? 'p = []' : a)),
+      `${out} = new Float64Array(${results.length})`,
+    ];
+    js.push(
+      '',
+      `/** ${u.doc} */`,
+      `export function ${u.name}(${args.join(', ')}) {`,
+      ...temps.map(([t, e]) => `  const ${t} = ${e};`),
+      ...results.map((e, i) => `  ${out}[${i}] = ${e};`),
+      `  return ${out};`,
+      '}',
+    );
+    dts.push(
+      `/** ${u.doc} */`,
+      `export declare function ${u.name}(${[...u.args.map((a) => (a === 'p' ? 'p?: ArrayLike<number>' : `${a}: ArrayLike<number>`)), `${out}?: Float64Array`].join(', ')}): Float64Array;`,
+    );
+  }
+  return [
+    { name: `${o.name}.js`, content: js.join('\n') + '\n' },
+    { name: `${o.name}.d.ts`, content: dts.join('\n') + '\n' },
+  ];
+}
+
+export const js: LanguageBackend = { files: jsCode };
