@@ -15,6 +15,8 @@ import { newtonEulerModel } from '../src/numeric/forward-model';
 import { rnea } from '../src/numeric/newton-euler';
 import { numericRobot } from '../src/numeric/numeric-robot';
 import { parseRobotOrThrow } from '../src/robot/parse';
+import { baseParameters } from '../src/identification/base-params';
+import { identificationModel } from '../src/identification/standard-params';
 import { importUrdf } from '../src/urdf/urdf-import';
 import { SYMPY_CASES } from '../tests/helpers/sympy-robots';
 
@@ -31,7 +33,9 @@ export function codegenCounts(): string[] {
   ];
   for (const c of SYMPY_CASES) {
     for (const params of ['standard', 'grouped', 'base'] as const) {
-      const g = generatedFunctions(parseRobotOrThrow(c.doc), FUNCTION_NAMES, { params });
+      const robot = parseRobotOrThrow(c.doc);
+      const base = params === 'base' ? { base: baseParameters(identificationModel(robot)) } : {};
+      const g = generatedFunctions(robot, FUNCTION_NAMES, { params, ...base });
       const k = (f: (typeof FUNCTION_NAMES)[number]) => countOps(g.outputs[f]);
       const tau = k('tau');
       const grouping = g.grouping ? countOps(g.grouping.p) : undefined;

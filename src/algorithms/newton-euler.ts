@@ -7,19 +7,18 @@
  *
  *   τ = D(q) q̈ + C(q, q̇) q̇ + G(q) + Ia q̈   (friction apart)
  *
- * Luh, Walker & Paul (1980); Featherstone (2008) ch. 5 for trees. Outward, in index order
- * (every link after its parent), each link's motion from its parent's through its joint
- * (model/joint-model.ts), the base moving with v̇ = −g so that gravity needs no term of its
- * own; the link's wrench about its frame origin
+ * Luh, Walker & Paul (1980); Featherstone (2008) ch. 5 for trees. Outward, each link's motion
+ * from its parent's through its joint (model/joint-model.ts), the base moving with v̇ = −g so
+ * that gravity needs no term of its own; the link's wrench about its frame origin
  *
  *   about the centre of mass c:  F = m (v̇ + ω̇ × c + ω × (ω × c)),  N = I_c ω̇ + ω × I_c ω,
  *                                 n = N + c × F;
  *   about the origin (MS = m c, J = I_O):  F = M v̇ + U MS,  n = J ω̇ + ω × J ω + MS × v̇
  *
- * (U = [ω̇]× + [ω]×², spatial/rigid-motion.ts). Inward, backward, each link's total wrench is
- * its own plus its children's, each child's handed over by the child's joint, and the
- * joint's force is its projection. A link with no child is a leaf; a chain is a tree with
- * one child per link.
+ * (U = [ω̇]× + [ω]×², spatial/rigid-motion.ts). Inward, each link's total wrench is its own
+ * plus its children's, each child's handed over by the child's joint, and the joint's force
+ * is its projection. The links are visited depth first (a link, its subtrees, then its
+ * inward step); a chain is a tree with one child per link.
  */
 import type { TrigField } from '../spatial/field';
 import type { BodyAtOrigin } from '../spatial/inertia';

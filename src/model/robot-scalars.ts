@@ -126,17 +126,3 @@ export function jointOf<T>(
   if (l.origin) return urdfJoint(F, l.type, l.origin);
   return convention === 'standard' ? standardDhJoint(F, l) : modifiedDhJoint(F, l);
 }
-
-/** Every link's joint. */
-export function jointsOf<T>(F: TrigField<T>, robot: RobotScalars<T>): JointModel<T>[] {
-  return robot.links.map((l) => jointOf(F, robot.convention, l));
-}
-
-/** children[i]: the links whose parent is link i, in index order. */
-export function childrenOf(parents: readonly number[]): number[][] {
-  const children: number[][] = parents.map(() => []);
-  parents.forEach((p, i) => {
-    if (p >= 0) children[p]!.push(i);
-  });
-  return children;
-}
