@@ -91,6 +91,35 @@ export function outwardPass<T>(
   return { joints, motions };
 }
 
+/**
+ * The order of the steps: depth first, a link's outward step (i), each of its subtrees whole,
+ * then its inward step (~i). A chain runs all its outward steps, then all its inward ones; on
+ * a tree each branch's quantities are made together (a DAG numbers its nodes as they are made
+ * and the generated code follows that order, so a branch's values are not kept through the
+ * other branches). Made once per list of links.
+ */
+const schedules = new WeakMap<readonly TreeLink<unknown>[], Int32Array>();
+function schedule<T>(links: readonly TreeLink<T>[]): Int32Array {
+  let s = schedules.get(links as readonly TreeLink<unknown>[]);
+  if (s) return s;
+  const children: number[][] = links.map(() => []);
+  links.forEach((l, i) => {
+    if (l.parent >= 0) children[l.parent]!.push(i);
+  });
+  const steps: number[] = [];
+  const visit = (i: number): void => {
+    steps.push(i);
+    for (const c of children[i]!) visit(c);
+    steps.push(~i);
+  };
+  links.forEach((l, i) => {
+    if (l.parent < 0) visit(i);
+  });
+  s = Int32Array.from(steps);
+  schedules.set(links as readonly TreeLink<unknown>[], s);
+  return s;
+}
+
 /** τ for every joint (with Ia q̈). */
 export function newtonEuler<T>(
   F: TrigField<T>,
@@ -100,54 +129,50 @@ export function newtonEuler<T>(
   const V = vec3Ops(F);
   const n = links.length;
   const base = baseMotion(F, inputs);
-  const children: number[][] = links.map(() => []);
-  links.forEach((l, i) => {
-    if (l.parent >= 0) children[l.parent]!.push(i);
-  });
   const motions: Motion<T>[] = new Array(n);
   const joints: JointAt<T>[] = new Array(n);
+  // each link's wrench about its origin: its own (about the COM: N first and c × F after),
+  // then its children's added
+  const forces: Vec3<T>[] = new Array(n);
+  const moments: Vec3<T>[] = new Array(n);
   const tau: T[] = new Array<T>(n);
-  const handed: (readonly [Vec3<T>, Vec3<T>])[] = new Array(n); // [f, moment] for the parent
-  /**
-   * Depth first: a link's outward step, each of its subtrees whole, then its inward step. A
-   * chain runs all its outward steps, then all its inward ones; on a tree each branch's
-   * quantities are made together (a DAG numbers its nodes as they are made and the generated
-   * code follows that order, so a branch's values are not kept through the other branches).
-   */
-  const visit = (i: number): void => {
-    const l = links[i]!;
-    const { joint, motion } = outwardStep(links, inputs, base, motions, i);
-    joints[i] = joint;
-    const { w, dw, acc } = motion;
-    // the link's own wrench: [F, n] about its origin (about the COM, N first and c × F after)
-    let f: Vec3<T>;
-    let m: Vec3<T>;
-    const b = l.body;
-    if (b.kind === 'origin') {
-      const U = rigidMatrix(F, dw, w);
-      f = V.add(V.scale(acc, b.body.M), V.apply(U, b.body.MS));
-      const Jw = V.apply(b.body.J, w);
-      m = V.add(V.add(V.apply(b.body.J, dw), V.cross(w, Jw)), V.cross(b.body.MS, acc));
-    } else {
-      const ac = V.add(acc, rigid(F, dw, w, b.com));
-      f = labelVec(inputs, V.scale(ac, b.mass), `F${i + 1}`);
-      const I = b.inertiaCom;
-      const Iw: Vec3<T> = [V.dot(I[0], w), V.dot(I[1], w), V.dot(I[2], w)];
-      const Idw: Vec3<T> = [V.dot(I[0], dw), V.dot(I[1], dw), V.dot(I[2], dw)];
-      m = labelVec(inputs, V.add(Idw, V.cross(w, Iw)), `N${i + 1}`);
+  const handed: Vec3<T>[] = new Array(n); // the moment each link hands to its parent
+  for (const step of schedule(links)) {
+    if (step >= 0) {
+      const i = step;
+      const { joint, motion } = outwardStep(links, inputs, base, motions, i);
+      joints[i] = joint;
+      const { w, dw, acc } = motion;
+      const b = links[i]!.body;
+      if (b.kind === 'origin') {
+        const U = rigidMatrix(F, dw, w);
+        forces[i] = V.add(V.scale(acc, b.body.M), V.apply(U, b.body.MS));
+        const Jw = V.apply(b.body.J, w);
+        moments[i] = V.add(V.add(V.apply(b.body.J, dw), V.cross(w, Jw)), V.cross(b.body.MS, acc));
+      } else {
+        const ac = V.add(acc, rigid(F, dw, w, b.com));
+        forces[i] = labelVec(inputs, V.scale(ac, b.mass), `F${i + 1}`);
+        const I = b.inertiaCom;
+        const Iw: Vec3<T> = [V.dot(I[0], w), V.dot(I[1], w), V.dot(I[2], w)];
+        const Idw: Vec3<T> = [V.dot(I[0], dw), V.dot(I[1], dw), V.dot(I[2], dw)];
+        moments[i] = labelVec(inputs, V.add(Idw, V.cross(w, Iw)), `N${i + 1}`);
+      }
+      continue;
     }
-    for (const c of children[i]!) visit(c);
-    if (b.kind === 'com') m = V.add(m, V.cross(b.com, f));
-    for (const c of children[i]!) [f, m] = joints[c]!.addTo(f, m, ...handed[c]!);
+    const i = ~step;
+    const l = links[i]!;
+    let f = forces[i]!;
+    let m = moments[i]!;
+    if (l.body.kind === 'com') m = V.add(m, V.cross(l.body.com, f));
+    for (let c = i + 1; c < n; c++)
+      if (links[c]!.parent === i) [f, m] = joints[c]!.addTo(f, m, forces[c]!, handed[c]!);
     labelVec(inputs, f, `f${i + 1}`);
     labelVec(inputs, m, `n${i + 1}`);
-    const { tau: t, moment } = joint.project(f, m);
-    handed[i] = [f, moment];
+    const { tau: t, moment } = joints[i]!.project(f, m);
+    forces[i] = f;
+    handed[i] = moment;
     tau[i] = F.add(t, F.mul(l.Ia, inputs.qdd[i]!));
-  };
-  links.forEach((l, i) => {
-    if (l.parent < 0) visit(i);
-  });
+  }
   return tau;
 }
 

@@ -18,6 +18,16 @@ import { rigidMatrix } from '../spatial/rigid-motion';
 import { vec3Ops, type Vec3 } from '../spatial/vec3';
 import { outwardPass, type NewtonEulerInputs, type TreeLink } from './newton-euler';
 
+/** J_k x for the unit tensors of XX XY XZ YY YZ ZZ (o: the field's zero). */
+const UNIT_J = [
+  <T>(x: Vec3<T>, o: T): Vec3<T> => [x[0], o, o],
+  <T>(x: Vec3<T>, o: T): Vec3<T> => [x[1], x[0], o],
+  <T>(x: Vec3<T>, o: T): Vec3<T> => [x[2], o, x[0]],
+  <T>(x: Vec3<T>, o: T): Vec3<T> => [o, x[1], o],
+  <T>(x: Vec3<T>, o: T): Vec3<T> => [o, x[2], x[1]],
+  <T>(x: Vec3<T>, o: T): Vec3<T> => [o, o, x[2]],
+] as const;
+
 /** The standard parameters of a link, in their order in π_j. */
 export const LINK_PARAMETERS = 10;
 
@@ -36,15 +46,6 @@ export function regressor<T>(
   const { joints, motions } = outwardPass(F, links, inputs);
   links.forEach((_, j) => {
     const { w, dw, acc } = motions[j]!;
-    // J_k x for the unit tensors of XX XY XZ YY YZ ZZ
-    const unitJ: ((x: Vec3<T>) => Vec3<T>)[] = [
-      (x) => [x[0], o, o],
-      (x) => [x[1], x[0], o],
-      (x) => [x[2], o, x[0]],
-      (x) => [o, x[1], o],
-      (x) => [o, x[2], x[1]],
-      (x) => [o, o, x[2]],
-    ];
     const U = rigidMatrix(F, dw, w);
     const E: Vec3<T>[] = [
       [l, o, o],
@@ -52,7 +53,7 @@ export function regressor<T>(
       [o, o, l],
     ];
     const columns: (readonly [Vec3<T>, Vec3<T>])[] = [
-      ...unitJ.map((J) => [V.zero, V.add(J(dw), V.cross(w, J(w)))] as const),
+      ...UNIT_J.map((J) => [V.zero, V.add(J(dw, o), V.cross(w, J(w, o)))] as const),
       ...E.map((e) => [V.apply(U, e), V.cross(e, acc)] as const),
       [acc, V.zero],
     ];

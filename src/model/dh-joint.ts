@@ -16,9 +16,9 @@
  */
 import { quarterTurns } from '../robot/to-poly';
 import type { TrigField } from '../spatial/field';
-import { rigid } from '../spatial/rigid-motion';
+import { rigid, type Motion } from '../spatial/rigid-motion';
 import { rotationXZ, rotationZX, type Rotation } from '../spatial/rotation';
-import { vec3Ops, type Vec3 } from '../spatial/vec3';
+import { vec3Ops, type Vec3, type Vec3Ops } from '../spatial/vec3';
 import type { JointAt, JointModel, JointType } from './joint-model';
 
 /** A DH row's scalars. For modified DH, alpha and a are α_{i−1} and a_{i−1}. */
@@ -39,74 +39,106 @@ export function jointTrig<T>(F: TrigField<T>, row: DhRow<T>, q: T): { sinT: T; c
   if (k !== undefined) {
     const s = F.sin(q);
     const c = F.cos(q);
-    const turns = [
-      [s, c],
-      [c, F.neg(s)],
-      [F.neg(s), F.neg(c)],
-      [F.neg(c), s],
-    ][((k % 4) + 4) % 4]!;
-    return { sinT: turns[0]!, cosT: turns[1]!, d: row.d };
+    const ns = F.neg(s);
+    const nc = F.neg(c);
+    const turn = ((k % 4) + 4) % 4;
+    const [sinT, cosT] =
+      turn === 0 ? [s, c] : turn === 1 ? [c, ns] : turn === 2 ? [ns, nc] : [nc, s];
+    return { sinT, cosT, d: row.d };
   }
   const th = F.add(q, row.theta);
   return { sinT: F.sin(th), cosT: F.cos(th), d: row.d };
 }
 
+/** A standard DH joint at q (a class: the numeric recursion makes one per joint per call). */
+class StandardDhAt<T> implements JointAt<T> {
+  readonly R: Rotation<T>;
+  private readonly sinT: T;
+  private readonly cosT: T;
+  private readonly d: T;
+  private readonly sa: T;
+  private readonly ca: T;
+  /** O_{i−1} → O_i in frame i, made when first asked for */
+  private offset: Vec3<T> | undefined;
+
+  constructor(
+    private readonly F: TrigField<T>,
+    private readonly V: Vec3Ops<T>,
+    private readonly row: DhRow<T>,
+    q: T,
+  ) {
+    const { sinT, cosT, d } = jointTrig(F, row, q);
+    this.sinT = sinT;
+    this.cosT = cosT;
+    this.d = d;
+    this.sa = F.sin(row.alpha);
+    this.ca = F.cos(row.alpha);
+    this.R = rotationZX(F, sinT, cosT, this.sa, this.ca);
+  }
+
+  private offsetOf(): Vec3<T> {
+    const { F } = this;
+    return (this.offset ??= [this.row.a, F.mul(this.d, this.sa), F.mul(this.d, this.ca)]);
+  }
+
+  translation(): Vec3<T> {
+    const { F, row } = this;
+    return [F.mul(row.a, this.cosT), F.mul(row.a, this.sinT), this.d];
+  }
+
+  unitMotion(): { w: Vec3<T>; v: Vec3<T> } {
+    const { F, V } = this;
+    // z_{i−1} in frame i; a turn about it through O_{i−1} moves O_i by z × (O_i − O_{i−1})
+    const z = this.R.applyT([F.zero, F.zero, F.one]);
+    return this.row.type === 'R' ? { w: z, v: V.cross(z, this.offsetOf()) } : { w: V.zero, v: z };
+  }
+
+  motion({ w, dw, acc }: Motion<T>, qd: T, qdd: T): Motion<T> {
+    const { F, V, R } = this;
+    const p = this.offsetOf();
+    if (this.row.type === 'R') {
+      const wp: Vec3<T> = [w[0], w[1], F.add(w[2], qd)];
+      // ω̇ + z q̈ + ω × z q̇
+      const dwp: Vec3<T> = [
+        F.add(dw[0], F.mul(w[1], qd)),
+        F.sub(dw[1], F.mul(w[0], qd)),
+        F.add(dw[2], qdd),
+      ];
+      const wi = R.applyT(wp);
+      const dwi = R.applyT(dwp);
+      return { w: wi, dw: dwi, acc: V.add(R.applyT(acc), rigid(F, dwi, wi, p)) };
+    }
+    const wi = R.applyT(w);
+    const dwi = R.applyT(dw);
+    const u: Vec3<T> = [F.zero, this.sa, this.ca]; // z_{i−1} in frame i
+    const acci = V.add(
+      V.add(R.applyT([acc[0], acc[1], F.add(acc[2], qdd)]), rigid(F, dwi, wi, p)),
+      V.scale(V.cross(wi, u), F.mul(F.constant(2), qd)),
+    );
+    return { w: wi, dw: dwi, acc: acci };
+  }
+
+  project(f: Vec3<T>, n: Vec3<T>): { tau: T; moment: Vec3<T> } {
+    const { F, V } = this;
+    // about O_{i−1}, still in frame i; the joint axis z_{i−1} is (0, sin α, cos α) here
+    const moment = V.add(n, V.cross(this.offsetOf(), f));
+    const along = this.row.type === 'R' ? moment : f;
+    return { tau: F.add(F.mul(this.sa, along[1]), F.mul(this.ca, along[2])), moment };
+  }
+
+  addTo(fSum: Vec3<T>, nSum: Vec3<T>, f: Vec3<T>, moment: Vec3<T>): [Vec3<T>, Vec3<T>] {
+    const { V } = this;
+    return [V.add(fSum, this.R.apply(f)), V.add(nSum, this.R.apply(moment))];
+  }
+}
+
 export function standardDhJoint<T>(F: TrigField<T>, row: DhRow<T>): JointModel<T> {
   const V = vec3Ops(F);
-  return {
-    type: row.type,
-    at(q) {
-      const { sinT, cosT, d } = jointTrig(F, row, q);
-      const sa = F.sin(row.alpha);
-      const ca = F.cos(row.alpha);
-      const R = rotationZX(F, sinT, cosT, sa, ca);
-      let offset: Vec3<T> | undefined; // O_{i−1} → O_i in frame i
-      const offsetOf = () => (offset ??= [row.a, F.mul(d, sa), F.mul(d, ca)]);
-      const joint: JointAt<T> = {
-        R,
-        translation: () => [F.mul(row.a, cosT), F.mul(row.a, sinT), d],
-        unitMotion() {
-          // z_{i−1} in frame i; a turn about it through O_{i−1} moves O_i by z × (O_i − O_{i−1})
-          const z = R.applyT([F.zero, F.zero, F.one]);
-          return row.type === 'R' ? { w: z, v: V.cross(z, offsetOf()) } : { w: V.zero, v: z };
-        },
-        motion({ w, dw, acc }, qd, qdd) {
-          const p = offsetOf();
-          if (row.type === 'R') {
-            const wp: Vec3<T> = [w[0], w[1], F.add(w[2], qd)];
-            // ω̇ + z q̈ + ω × z q̇
-            const dwp: Vec3<T> = [
-              F.add(dw[0], F.mul(w[1], qd)),
-              F.sub(dw[1], F.mul(w[0], qd)),
-              F.add(dw[2], qdd),
-            ];
-            const wi = R.applyT(wp);
-            const dwi = R.applyT(dwp);
-            return { w: wi, dw: dwi, acc: V.add(R.applyT(acc), rigid(F, dwi, wi, p)) };
-          }
-          const wi = R.applyT(w);
-          const dwi = R.applyT(dw);
-          const u: Vec3<T> = [F.zero, sa, ca]; // z_{i−1} in frame i
-          const acci = V.add(
-            V.add(R.applyT([acc[0], acc[1], F.add(acc[2], qdd)]), rigid(F, dwi, wi, p)),
-            V.scale(V.cross(wi, u), F.mul(F.constant(2), qd)),
-          );
-          return { w: wi, dw: dwi, acc: acci };
-        },
-        project(f, n) {
-          // about O_{i−1}, still in frame i; the joint axis z_{i−1} is (0, sin α, cos α) here
-          const moment = V.add(n, V.cross(offsetOf(), f));
-          const along = row.type === 'R' ? moment : f;
-          return { tau: F.add(F.mul(sa, along[1]), F.mul(ca, along[2])), moment };
-        },
-        addTo: (fSum, nSum, f, moment) => [V.add(fSum, R.apply(f)), V.add(nSum, R.apply(moment))],
-      };
-      return joint;
-    },
-  };
+  return { type: row.type, at: (q) => new StandardDhAt(F, V, row, q) };
 }
 
 export function modifiedDhJoint<T>(F: TrigField<T>, row: DhRow<T>): JointModel<T> {
+  const V = vec3Ops(F);
   return {
     type: row.type,
     at(q) {
@@ -115,7 +147,7 @@ export function modifiedDhJoint<T>(F: TrigField<T>, row: DhRow<T>): JointModel<T
       const ca = F.cos(row.alpha);
       const R = rotationXZ(F, sinT, cosT, sa, ca);
       const p: Vec3<T> = [row.a, F.neg(F.mul(sa, d)), F.mul(ca, d)];
-      return jointAtItsFrame(F, row.type, R, p);
+      return new FrameJointAt(F, V, row.type, R, p);
     },
   };
 }
@@ -134,59 +166,74 @@ export function jointAtItsFrame<T>(
   p: Vec3<T>,
   axis?: Vec3<T>,
 ): JointAt<T> {
-  const V = vec3Ops(F);
-  return {
-    R,
-    translation: () => p,
-    unitMotion() {
-      const k: Vec3<T> = axis ?? [F.zero, F.zero, F.one];
-      return type === 'R' ? { w: k, v: V.zero } : { w: V.zero, v: k };
-    },
-    motion({ w, dw, acc }, qd, qdd) {
-      const ap = V.add(acc, rigid(F, dw, w, p));
-      const wr = R.applyT(w);
-      const dwr = R.applyT(dw);
-      const a0 = R.applyT(ap);
-      if (axis) {
-        if (type === 'R')
-          return {
-            w: V.add(wr, V.scale(axis, qd)),
-            dw: V.add(V.add(dwr, V.scale(axis, qdd)), V.scale(V.cross(wr, axis), qd)),
-            acc: a0,
-          };
-        return {
-          w: wr,
-          dw: dwr,
-          acc: V.add(
-            V.add(a0, V.scale(V.cross(wr, axis), F.mul(F.constant(2), qd))),
-            V.scale(axis, qdd),
-          ),
-        };
-      }
+  return new FrameJointAt(F, vec3Ops(F), type, R, p, axis);
+}
+
+class FrameJointAt<T> implements JointAt<T> {
+  constructor(
+    private readonly F: TrigField<T>,
+    private readonly V: Vec3Ops<T>,
+    private readonly type: JointType,
+    readonly R: Rotation<T>,
+    private readonly p: Vec3<T>,
+    private readonly axis?: Vec3<T>,
+  ) {}
+
+  translation(): Vec3<T> {
+    return this.p;
+  }
+
+  unitMotion(): { w: Vec3<T>; v: Vec3<T> } {
+    const { F } = this;
+    const k: Vec3<T> = this.axis ?? [F.zero, F.zero, F.one];
+    const zero = this.V.zero;
+    return this.type === 'R' ? { w: k, v: zero } : { w: zero, v: k };
+  }
+
+  motion({ w, dw, acc }: Motion<T>, qd: T, qdd: T): Motion<T> {
+    const { F, V, R, type, axis } = this;
+    const ap = V.add(acc, rigid(F, dw, w, this.p));
+    const wr = R.applyT(w);
+    const dwr = R.applyT(dw);
+    const a0 = R.applyT(ap);
+    if (axis) {
       if (type === 'R')
         return {
-          w: [wr[0], wr[1], F.add(wr[2], qd)],
-          dw: [
-            F.add(dwr[0], F.mul(wr[1], qd)),
-            F.sub(dwr[1], F.mul(wr[0], qd)),
-            F.add(dwr[2], qdd),
-          ],
+          w: V.add(wr, V.scale(axis, qd)),
+          dw: V.add(V.add(dwr, V.scale(axis, qdd)), V.scale(V.cross(wr, axis), qd)),
           acc: a0,
         };
-      const two = F.mul(F.constant(2), qd);
       return {
         w: wr,
         dw: dwr,
-        acc: [F.add(a0[0], F.mul(wr[1], two)), F.sub(a0[1], F.mul(wr[0], two)), F.add(a0[2], qdd)],
+        acc: V.add(
+          V.add(a0, V.scale(V.cross(wr, axis), F.mul(F.constant(2), qd))),
+          V.scale(axis, qdd),
+        ),
       };
-    },
-    project(f, n) {
-      const along = type === 'R' ? n : f;
-      return { tau: axis ? V.dot(along, axis) : along[2], moment: n };
-    },
-    addTo(fSum, nSum, f, moment) {
-      const fr = R.apply(f);
-      return [V.add(fSum, fr), V.add(V.add(nSum, R.apply(moment)), V.cross(p, fr))];
-    },
-  };
+    }
+    if (type === 'R')
+      return {
+        w: [wr[0], wr[1], F.add(wr[2], qd)],
+        dw: [F.add(dwr[0], F.mul(wr[1], qd)), F.sub(dwr[1], F.mul(wr[0], qd)), F.add(dwr[2], qdd)],
+        acc: a0,
+      };
+    const two = F.mul(F.constant(2), qd);
+    return {
+      w: wr,
+      dw: dwr,
+      acc: [F.add(a0[0], F.mul(wr[1], two)), F.sub(a0[1], F.mul(wr[0], two)), F.add(a0[2], qdd)],
+    };
+  }
+
+  project(f: Vec3<T>, n: Vec3<T>): { tau: T; moment: Vec3<T> } {
+    const along = this.type === 'R' ? n : f;
+    return { tau: this.axis ? this.V.dot(along, this.axis) : along[2], moment: n };
+  }
+
+  addTo(fSum: Vec3<T>, nSum: Vec3<T>, f: Vec3<T>, moment: Vec3<T>): [Vec3<T>, Vec3<T>] {
+    const { V } = this;
+    const fr = this.R.apply(f);
+    return [V.add(fSum, fr), V.add(V.add(nSum, this.R.apply(moment)), V.cross(this.p, fr))];
+  }
 }

@@ -10,7 +10,7 @@
  * It steps as a modified DH joint does, about k instead of z (dh-joint.ts).
  */
 import type { TrigField } from '../spatial/field';
-import { axisRotation, matrixRotation, type Rotation } from '../spatial/rotation';
+import { axisRotation, composed, matrixRotation, type Rotation } from '../spatial/rotation';
 import { vec3Ops, type Mat3, type Vec3 } from '../spatial/vec3';
 import { jointAtItsFrame } from './dh-joint';
 import type { JointModel, JointType } from './joint-model';
@@ -22,40 +22,58 @@ export interface UrdfOrigin<T> {
   readonly axis: Vec3<T>;
 }
 
-/** The joint's frame at q: R and O_{i−1} → O_i in frame i − 1. */
-export function urdfFrame<T>(
+/** Rot(k, q) v by Rodrigues' formula, after or before the fixed rotation (see the header). */
+class Rodrigues<T> implements Rotation<T> {
+  private readonly versine: T;
+  constructor(
+    private readonly F: TrigField<T>,
+    private readonly fixed: Rotation<T>,
+    private readonly k: Vec3<T>,
+    private readonly s: T,
+    private readonly c: T,
+  ) {
+    this.versine = F.sub(F.one, c);
+  }
+  private turn(v: Vec3<T>, sin: T): Vec3<T> {
+    const { F, k } = this;
+    const V = vec3Ops(F);
+    return V.add(
+      V.add(V.scale(v, this.c), V.scale(V.cross(k, v), sin)),
+      V.scale(k, F.mul(this.versine, V.dot(k, v))),
+    );
+  }
+  apply(v: Vec3<T>): Vec3<T> {
+    return this.fixed.apply(this.turn(v, this.s));
+  }
+  applyT(v: Vec3<T>): Vec3<T> {
+    return this.turn(this.fixed.applyT(v), this.F.neg(this.s));
+  }
+}
+
+/**
+ * The joint's frame at q: R and O_{i−1} → O_i in frame i − 1. `along`: the coordinate axis
+ * k is, if it is one (coordinateAxis).
+ */
+function urdfFrame<T>(
   F: TrigField<T>,
   origin: UrdfOrigin<T>,
   type: JointType,
   q: T,
+  along: { axis: 0 | 1 | 2; sign: 1 | -1 } | undefined,
 ): { R: Rotation<T>; p: Vec3<T> } {
   const V = vec3Ops(F);
   const { xyz, axis: k } = origin;
   const fixed = matrixRotation(F, origin.F);
   if (type === 'P') return { R: fixed, p: V.add(xyz, V.scale(fixed.apply(k), q)) };
-  const along = coordinateAxis(F, k);
-  if (along) {
-    // about ±e_x, ±e_y or ±e_z: the elementary rotation (Rodrigues' terms cancel only in value)
-    const s = F.sin(q);
-    const c = F.cos(q);
-    const turn = axisRotation(F, along.axis, along.sign < 0 ? F.neg(s) : s, c);
-    return {
-      R: { apply: (v) => fixed.apply(turn.apply(v)), applyT: (v) => turn.applyT(fixed.applyT(v)) },
-      p: xyz,
-    };
-  }
   const s = F.sin(q);
   const c = F.cos(q);
-  const versine = F.sub(F.one, c);
-  const turn = (v: Vec3<T>, sin: T): Vec3<T> =>
-    V.add(
-      V.add(V.scale(v, c), V.scale(V.cross(k, v), sin)),
-      V.scale(k, F.mul(versine, V.dot(k, v))),
-    );
-  return {
-    R: { apply: (v) => fixed.apply(turn(v, s)), applyT: (v) => turn(fixed.applyT(v), F.neg(s)) },
-    p: xyz,
-  };
+  // about ±e_x, ±e_y or ±e_z: the elementary rotation (Rodrigues' terms cancel only in value)
+  if (along)
+    return {
+      R: composed(fixed, axisRotation(F, along.axis, along.sign < 0 ? F.neg(s) : s, c)),
+      p: xyz,
+    };
+  return { R: new Rodrigues(F, fixed, k, s, c), p: xyz };
 }
 
 /** k as ±e_x, ±e_y or ±e_z, when its entries are known to be (0, 0, ±1) in some order. */
@@ -75,10 +93,11 @@ export function urdfJoint<T>(
   type: JointType,
   origin: UrdfOrigin<T>,
 ): JointModel<T> {
+  const along = coordinateAxis(F, origin.axis);
   return {
     type,
     at(q) {
-      const { R, p } = urdfFrame(F, origin, type, q);
+      const { R, p } = urdfFrame(F, origin, type, q, along);
       return jointAtItsFrame(F, type, R, p, origin.axis);
     },
   };

@@ -37,7 +37,10 @@ export function newtonEulerModel(robot: NumericRobot): ForwardModel {
   const M = new Float64Array(n * n);
   const L = new Float64Array(n * n);
   const b = new Float64Array(n);
-  const massMatrix = (qa: number[]) => M.set(massMatrixN(robot, qa).flat());
+  const massMatrix = (qa: number[]) => {
+    const rows = massMatrixN(robot, qa);
+    for (let i = 0; i < n; i++) for (let k = 0; k < n; k++) M[i * n + k] = rows[i]![k]!;
+  };
   return {
     n,
     forward(q, qd, tau, qdd) {

@@ -31,7 +31,16 @@ export interface Vec3Ops<T> {
   symmetric(entry: (r: number, c: number) => T): Mat3<T>;
 }
 
+const made = new WeakMap<Field<unknown>, Vec3Ops<unknown>>();
+
+/** The operations over F (made once per field: the algorithms ask for them on every call). */
 export function vec3Ops<T>(F: Field<T>): Vec3Ops<T> {
+  let ops = made.get(F as Field<unknown>) as Vec3Ops<T> | undefined;
+  if (!ops) made.set(F as Field<unknown>, (ops = makeVec3Ops(F)) as Vec3Ops<unknown>);
+  return ops;
+}
+
+function makeVec3Ops<T>(F: Field<T>): Vec3Ops<T> {
   const dot = (a: Vec3<T>, b: Vec3<T>): T =>
     F.add(F.add(F.mul(a[0], b[0]), F.mul(a[1], b[1])), F.mul(a[2], b[2]));
   const transpose = (A: Mat3<T>): Mat3<T> => [

@@ -79,9 +79,11 @@ const CASES: Case[] = [
     });
     return { id: `urdf${k}_${n}`, robot: parseRobotOrThrow(doc) };
   }),
-  // trees (issue 21): the recursion over a parent array, in each convention
+  // trees (issue 21): the recursion over a parent array, in each convention (up to 6 joints:
+  // base parameters over symbolic generic angles take the closed-form regressor's route, over
+  // a minute at 7 urdf joints)
   ...(['standard', 'modified', 'urdf'] as const).map((convention, k) => {
-    const n = 5 + k;
+    const n = 4 + k;
     const doc = randomRobot(rng(790 + k), {
       n,
       convention,
