@@ -1,6 +1,8 @@
 /**
  * URDF → dynagen: the serial chain from the root link (or `base`) to `tip`, as a robot
- * document in modified DH (Craig) with every number in it.
+ * document in modified DH (Craig) with every number in it; without `tip`, a file of several
+ * chains as its whole tree, in the urdf convention (importTree: every movable joint below
+ * the base a coordinate, depth first in the file's order, `<mimic>` joints their own).
  *
  * - Joints: `revolute`, `continuous` → R, `prismatic` → P, in chain order root → tip;
  *   q is the URDF joint position (the DH z axis is the URDF axis, θ or d offsets make
@@ -14,7 +16,8 @@
  *   `-5.19179e-17` is 0, each reading a note), unless `snap: false`. Computed DH angles
  *   within 1e-9 rad of a multiple of π/2 are then written as exact multiples (`pi/2`);
  *   lengths below 1e-12 m are 0; other numbers keep 12 significant digits.
- * - `floating` and `planar` joints and `mimic` on the chain cannot be modelled: UrdfError.
+ * - `floating` and `planar` joints and `mimic` on the chain cannot be modelled: UrdfError
+ *   (in a tree, floating and planar joints are locked at 0 with a note).
  *   A joint's <dynamics damping friction> becomes its viscous and Coulomb friction.
  */
 import { rpyMatrix, type Mat3n, type Vec3n } from '../numeric/numeric-robot';
