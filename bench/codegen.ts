@@ -123,7 +123,7 @@ int main(void) {
     return [
       'generated C for the PUMA 560 (numeric, gcc -O2) against the numeric Newton-Euler in TypeScript',
       `  tau: ${f(tauRate!)} evaluations/s (C)  vs  ${f(neTau)} (TypeScript RNEA): ${(tauRate! / neTau).toFixed(1)}x`,
-      `  fd:  ${f(fdRate!)} evaluations/s (C)  vs  ${f(neFd)} (TypeScript, n+1 RNEA + Cholesky): ${(fdRate! / neFd).toFixed(1)}x`,
+      `  fd:  ${f(fdRate!)} evaluations/s (C)  vs  ${f(neFd)} (TypeScript, RNEA + composite-body M + Cholesky): ${(fdRate! / neFd).toFixed(1)}x`,
     ];
   } finally {
     rmSync(dir, { recursive: true, force: true });

@@ -425,7 +425,7 @@ if (ci >= 0) {
     `  compiled closed form (${f.generated ? 'generated code' : 'interpreter'}): ${Math.round(f.compiled).toLocaleString('en')} evaluations/s (target >= 200,000: ${f.compiled >= 200000 ? 'meets' : 'MISSES'})`,
   );
   console.log(
-    `  numeric Newton-Euler (n+1 RNEA + Cholesky):  ${Math.round(f.ne).toLocaleString('en')} evaluations/s`,
+    `  numeric Newton-Euler (RNEA, M by composite bodies, Cholesky):  ${Math.round(f.ne).toLocaleString('en')} evaluations/s`,
   );
   console.log(`  ratio compiled / Newton-Euler: ${(f.compiled / f.ne).toFixed(2)}`);
   const f7 = child('forward7');
