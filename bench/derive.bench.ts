@@ -243,7 +243,7 @@ function runForward(file = 'puma560.json') {
   };
   const compiled = rate(() => c.forward(q, qd, tau, qdd));
   const compiledCold = coldRate;
-  // Newton-Euler forward dynamics: M by n RNEA calls, C q̇ + G by one, then a Cholesky solve
+  // Newton-Euler forward dynamics: C q̇ + G by one RNEA, M by composite rigid bodies, then a Cholesky solve
   const neModel = newtonEulerModel(nr);
   const ne = rate(() => neModel.forward(q, qd, tau, qdd));
   return { compiled, compiledCold, ne, generated: c.generated };
