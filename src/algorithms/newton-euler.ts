@@ -98,10 +98,15 @@ export function outwardPass<T>(
  * and the generated code follows that order, so a branch's values are not kept through the
  * other branches). Made once per list of links.
  */
-const schedules = new WeakMap<readonly TreeLink<unknown>[], Int32Array>();
-function schedule<T>(links: readonly TreeLink<T>[]): Int32Array {
-  let s = schedules.get(links as readonly TreeLink<unknown>[]);
-  if (s) return s;
+interface Schedule {
+  readonly steps: Int32Array;
+  /** children[i]: the links whose parent is i, in index order */
+  readonly children: readonly (readonly number[])[];
+}
+const schedules = new WeakMap<readonly TreeLink<unknown>[], Schedule>();
+function schedule<T>(links: readonly TreeLink<T>[]): Schedule {
+  const known = schedules.get(links as readonly TreeLink<unknown>[]);
+  if (known) return known;
   const children: number[][] = links.map(() => []);
   links.forEach((l, i) => {
     if (l.parent >= 0) children[l.parent]!.push(i);
@@ -115,7 +120,7 @@ function schedule<T>(links: readonly TreeLink<T>[]): Int32Array {
   links.forEach((l, i) => {
     if (l.parent < 0) visit(i);
   });
-  s = Int32Array.from(steps);
+  const s = { steps: Int32Array.from(steps), children };
   schedules.set(links as readonly TreeLink<unknown>[], s);
   return s;
 }
@@ -137,7 +142,8 @@ export function newtonEuler<T>(
   const moments: Vec3<T>[] = new Array(n);
   const tau: T[] = new Array<T>(n);
   const handed: Vec3<T>[] = new Array(n); // the moment each link hands to its parent
-  for (const step of schedule(links)) {
+  const { steps, children } = schedule(links);
+  for (const step of steps) {
     if (step >= 0) {
       const i = step;
       const { joint, motion } = outwardStep(links, inputs, base, motions, i);
@@ -164,8 +170,7 @@ export function newtonEuler<T>(
     let f = forces[i]!;
     let m = moments[i]!;
     if (l.body.kind === 'com') m = V.add(m, V.cross(l.body.com, f));
-    for (let c = i + 1; c < n; c++)
-      if (links[c]!.parent === i) [f, m] = joints[c]!.addTo(f, m, forces[c]!, handed[c]!);
+    for (const c of children[i]!) [f, m] = joints[c]!.addTo(f, m, forces[c]!, handed[c]!);
     labelVec(inputs, f, `f${i + 1}`);
     labelVec(inputs, m, `n${i + 1}`);
     const { tau: t, moment } = joints[i]!.project(f, m);

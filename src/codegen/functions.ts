@@ -120,7 +120,24 @@ export interface FunctionOptions {
   readonly readable?: boolean;
 }
 
-type Dynamics = (inputs: RneInputs) => Node[];
+/** A recursion the functions are built from: τ at given inputs, and M by composite bodies. */
+interface Dynamics {
+  tau(inputs: RneInputs): Node[];
+  massMatrix(q: readonly Node[]): Node[][];
+}
+
+/** The recursion on each link's centre of mass (rne.ts). */
+function plainDynamics(dag: Dag, robot: RobotNodes): Dynamics {
+  return { tau: (i) => rne(dag, robot, i), massMatrix: (q) => compositeMass(dag, robot, q) };
+}
+
+/** The recursion on the grouped bodies (grouped-rne.ts). */
+function groupedDynamics(dag: Dag, robot: RobotNodes, links: readonly GroupedLink[]): Dynamics {
+  return {
+    tau: (i) => groupedRne(dag, robot, i, links),
+    massMatrix: (q) => groupedMassMatrix(dag, robot, q, links),
+  };
+}
 
 export function generatedFunctions(
   model: RobotModel,
@@ -137,23 +154,11 @@ export function generatedFunctions(
   }
   const dag = new Dag();
   const robot = robotNodes(dag, model);
-  const plain = build(
-    dag,
-    robot,
-    which,
-    (i) => rne(dag, robot, i),
-    (q) => compositeMass(dag, robot, q),
-  );
+  const plain = build(dag, robot, which, plainDynamics(dag, robot));
   if (options.readable)
     return { dag, robot, n: robot.links.length, outputs: plain, params: robot.params };
   const links = groupedLinks(dag, robot);
-  const grouped = build(
-    dag,
-    robot,
-    which,
-    (i) => groupedRne(dag, robot, i, links),
-    (q) => groupedMassMatrix(dag, robot, q, links),
-  );
+  const grouped = build(dag, robot, which, groupedDynamics(dag, robot, links));
   const cost = (roots: readonly Node[]) => {
     const c = countOps(roots);
     return c.mul + c.add;
@@ -179,13 +184,7 @@ function groupedFunctions(model: RobotModel, which: readonly FunctionName[]): Ge
     });
     return { ...l, body: bodyOfParameters(entries) };
   });
-  const built = build(
-    work,
-    robot,
-    which,
-    (i) => groupedRne(work, robot, i, links),
-    (q) => groupedMassMatrix(work, robot, q, links),
-  );
+  const built = build(work, robot, which, groupedDynamics(work, robot, links));
   return withParams(work, robot, which, built, names, expressions, 'grouped');
 }
 
@@ -241,13 +240,7 @@ function baseFunctions(
     link: robotB.links[j]!,
     body: bodyOfParameters(entries[j]!),
   }));
-  const built = build(
-    work,
-    robotB,
-    which,
-    (i) => groupedRne(work, robotB, i, links),
-    (q) => groupedMassMatrix(work, robotB, q, links),
-  );
+  const built = build(work, robotB, which, groupedDynamics(work, robotB, links));
   return withParams(work, robot, which, built, names, expressions, 'base');
 }
 
@@ -357,16 +350,15 @@ function withParams(
 }
 
 /**
- * The functions from one recursion `dyn` (τ = dyn(q, q̇, q̈) with or without gravity), the
- * joints' friction τ_f = Fv q̇ + Fc sgn(q̇) added to τ (and so taken off in fd).
+ * The functions from one recursion `dyn` (τ = dyn.tau(q, q̇, q̈) with or without gravity; M by
+ * its columns or by composite bodies, whichever costs fewer operations), the joints'
+ * friction τ_f = Fv q̇ + Fc sgn(q̇) added to τ (and so taken off in fd).
  */
 function build(
   dag: Dag,
   robot: RobotNodes,
   which: readonly FunctionName[],
   dyn: Dynamics,
-  /** M by composite rigid bodies, built last and kept where it costs fewer operations */
-  composite?: (q: readonly Node[]) => Node[][],
 ): Record<FunctionName, readonly Node[]> {
   const n = robot.links.length;
   const withFriction = (tau: readonly Node[], v: readonly Node[]) =>
@@ -384,7 +376,7 @@ function build(
     const M: Node[] = new Array<Node>(n * n);
     for (let k = 0; k < n; k++) {
       const e = zeros.map((z, i) => (i === k ? dag.one : z));
-      const col = dyn({ q, qd: zeros, qdd: e, gravity: false });
+      const col = dyn.tau({ q, qd: zeros, qdd: e, gravity: false });
       // symmetric: the lower triangle from the columns, mirrored
       for (let i = k; i < n; i++) M[i * n + k] = M[k * n + i] = col[i]!;
     }
@@ -392,10 +384,11 @@ function build(
   };
   const need = new Set(which);
   if (need.has('tau'))
-    outputs.tau = withFriction(dyn({ q, qd, qdd: vec('qdd'), gravity: true }), qd);
+    outputs.tau = withFriction(dyn.tau({ q, qd, qdd: vec('qdd'), gravity: true }), qd);
   if (need.has('M') || need.has('fd')) outputs.M = massMatrix();
-  if (need.has('G')) outputs.G = dyn({ q, qd: zeros, qdd: zeros, gravity: true });
-  if (need.has('Cqd') || need.has('C')) outputs.Cqd = dyn({ q, qd, qdd: zeros, gravity: false });
+  if (need.has('G')) outputs.G = dyn.tau({ q, qd: zeros, qdd: zeros, gravity: true });
+  if (need.has('Cqd') || need.has('C'))
+    outputs.Cqd = dyn.tau({ q, qd, qdd: zeros, gravity: false });
   if (need.has('C')) {
     const half = dag.constant(0.5);
     const C: Node[] = new Array<Node>(n * n);
@@ -406,7 +399,7 @@ function build(
     outputs.C = C;
   }
   const forward = (M: readonly Node[]) => {
-    const bias = withFriction(dyn({ q, qd, qdd: zeros, gravity: true }), qd);
+    const bias = withFriction(dyn.tau({ q, qd, qdd: zeros, gravity: true }), qd);
     const tau = vec('tau');
     return ldltSolve(
       dag,
@@ -415,13 +408,14 @@ function build(
     );
   };
   if (need.has('fd')) outputs.fd = forward(outputs.M!);
-  if (composite && (need.has('M') || need.has('fd'))) {
+  if (need.has('M') || need.has('fd')) {
     // Walker & Orin's method 3 beside method 1 (the columns above): the cheaper M, and fd on it
     const cost = (roots: readonly Node[]) => {
       const c = countOps(roots);
       return c.mul + c.add;
     };
-    const byBodies = composite(q).flat();
+    // built last, so that the functions above read as they did
+    const byBodies = dyn.massMatrix(q).flat();
     if (cost(byBodies) < cost(outputs.M!)) {
       if (need.has('fd')) {
         const fd = forward(byBodies);

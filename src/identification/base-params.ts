@@ -29,6 +29,7 @@ import { fillDerivedValues, findVar, variableCount } from '../cas/variables';
 import type { Derivation, DeriveOptions } from '../dynamics/derive';
 import { toPoly, trigOf, type Trig } from '../robot/to-poly';
 import { vec3Ops, type Mat3, type Vec3 } from '../spatial/vec3';
+import { parentsOf } from '../model/robot-scalars';
 import { reduceDependent } from './dependencies';
 import { reduceNumerically, stackedRegressor } from './numeric-dependencies';
 import { TermBudgetExceeded } from '../cas/term-budget';
@@ -146,10 +147,11 @@ function grouped(
       extra.set(`${p.key}${p.link}`, Poly.variable(p.variable));
   const trig = (e: Parameters<typeof toPoly>[0]) => trigOf(toPoly(e));
   const V = vec3Ops(polyField);
+  const parents = parentsOf(geometry);
   const grouping = groupInertias(
     polyField,
     geometry.links.map((l, j): GroupingLink<Poly> => {
-      const parent = l.parent ?? j - 1;
+      const parent = parents[j]!;
       const o = l.origin;
       if (o) {
         // a urdf joint: frame j is Trans(xyz) F in its parent's at q = 0, F = Rz Ry Rx (rpy)

@@ -28,6 +28,7 @@ import { numericRobot, type Mat3n, type Vec3n } from '../numeric/numeric-robot';
 import { parseRobotOrThrow } from '../robot/parse';
 import { RobotConfigError, type RobotModel } from '../robot/types';
 import { STANDARD_PARAMETER_NAMES, type StandardParameterName } from '../spatial/inertia';
+import { parentsOf } from '../model/robot-scalars';
 
 /** A link's 10 standard parameters, in Khalil's order (spatial/inertia.ts). */
 export const BODY_KEYS = STANDARD_PARAMETER_NAMES;
@@ -152,6 +153,7 @@ function geometryDoc(model: RobotModel): Record<string, unknown> {
       })),
       values: model.values,
     };
+  const parents = parentsOf(model);
   const standard = model.convention === 'standard';
   return {
     name: model.name,
@@ -159,7 +161,7 @@ function geometryDoc(model: RobotModel): Record<string, unknown> {
     inertiaFrame: 'origin',
     gravity: model.gravity.map((g) => g.source),
     links: model.links.map((l, j) => {
-      const parent = l.parent ?? j - 1;
+      const parent = parents[j]!;
       const prev = parent >= 0 ? model.links[parent]! : undefined;
       return {
         type: l.type,
