@@ -120,3 +120,33 @@ export async function derivedAfter(page: Page, after: number): Promise<number> {
   });
   return Number(await page.evaluate(() => document.body.dataset.derived));
 }
+
+/** A new 1440 × 1000 page on the site, the form working and the first derivation shown. */
+export async function openPage(env: { site: () => Site; browser: () => Browser }): Promise<Page> {
+  const page = await env.browser().newPage({ viewport: { width: 1440, height: 1000 } });
+  await page.goto(env.site().url);
+  await page.waitForSelector('body[data-ready="true"]');
+  await page.waitForFunction(() => Number(document.body.dataset.derived ?? 0) > 0);
+  return page;
+}
+
+/** The number of the page's last finished derivation. */
+export const derivedCount = (page: Page): Promise<number> =>
+  page.evaluate(() => Number(document.body.dataset.derived ?? 0));
+
+/** A file dropped on the editor, as a user drags it there (dragover, then drop). */
+export const dropFile = (page: Page, name: string, text: string): Promise<void> =>
+  page.evaluate(
+    ([n, t]) => {
+      const dt = new DataTransfer();
+      dt.items.add(new File([t!], n!, { type: 'text/xml' }));
+      const editor = document.querySelector('section.editor')!;
+      editor.dispatchEvent(
+        new DragEvent('dragover', { dataTransfer: dt, bubbles: true, cancelable: true }),
+      );
+      editor.dispatchEvent(
+        new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }),
+      );
+    },
+    [name, text],
+  );

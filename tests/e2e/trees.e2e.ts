@@ -7,20 +7,19 @@ import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import type { Page } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { ROOT, SCREENSHOTS, useBrowser } from './browser';
+import {
+  derivedAfter,
+  derivedCount,
+  dropFile,
+  openPage,
+  ROOT,
+  SCREENSHOTS,
+  useBrowser,
+} from './browser';
 
 const env = useBrowser({ beforeAll, afterAll });
 
-async function open(): Promise<Page> {
-  const page = await env.browser().newPage({ viewport: { width: 1440, height: 1000 } });
-  await page.goto(env.site().url);
-  await page.waitForSelector('body[data-ready="true"]');
-  await page.waitForFunction(() => Number(document.body.dataset.derived ?? 0) > 0);
-  return page;
-}
-
-const derivedCount = (page: Page) =>
-  page.evaluate(() => Number(document.body.dataset.derived ?? 0));
+const open = () => openPage(env);
 const label = (page: Page, entry: string) =>
   page.locator(`.entry[data-entry="${entry}"] .math`).getAttribute('aria-label');
 
@@ -31,7 +30,7 @@ describe('trees in the page', () => {
     page.on('pageerror', (e) => errors.push(e.message));
     let gen = await derivedCount(page);
     await page.selectOption('#example', 'two-branch');
-    await page.waitForFunction((g) => Number(document.body.dataset.derived ?? 0) > g, gen);
+    await derivedAfter(page, gen);
     expect(await page.locator('.entry[data-entry^="tau"]').count()).toBe(6);
     // the 2R's joints and the SCARA's do not couple
     for (const e of ['D13', 'D14', 'D23', 'D26']) expect(await label(page, e)).toBe(`${e} = 0`);
@@ -46,12 +45,12 @@ describe('trees in the page', () => {
     gen = await derivedCount(page);
     await page.fill('#f-links-2-parent', '2');
     await page.click('#derive');
-    await page.waitForFunction((g) => Number(document.body.dataset.derived ?? 0) > g, gen);
+    await derivedAfter(page, gen);
     expect(await label(page, 'D13')).not.toBe('D13 = 0');
     await page.fill('#f-links-2-parent', '0');
     gen = await derivedCount(page);
     await page.click('#derive');
-    await page.waitForFunction((g) => Number(document.body.dataset.derived ?? 0) > g, gen);
+    await derivedAfter(page, gen);
     // it plays
     await page.waitForSelector('#sim-play:not([disabled])', { timeout: 60_000 });
     const readouts = () => page.locator('.slider output').allTextContents();
@@ -69,20 +68,8 @@ describe('trees in the page', () => {
     const gen = await derivedCount(page);
     const text = readFileSync(join(ROOT, 'tests', 'fixtures', 'urdf', 'dual-panda.urdf'), 'utf8');
     const t0 = Date.now();
-    await page.evaluate(
-      ([n, t]) => {
-        const dt = new DataTransfer();
-        dt.items.add(new File([t!], n!, { type: 'text/xml' }));
-        const editor = document.querySelector('section.editor')!;
-        editor.dispatchEvent(
-          new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }),
-        );
-      },
-      ['dual-panda.urdf', text],
-    );
-    await page.waitForFunction((g) => Number(document.body.dataset.derived ?? 0) > g, gen, {
-      timeout: 60_000,
-    });
+    await dropFile(page, 'dual-panda.urdf', text);
+    await derivedAfter(page, gen);
     await page.waitForSelector(
       '[data-entry="tau1"] .math.typeset, [data-entry="tau1"] .math.preview',
     );

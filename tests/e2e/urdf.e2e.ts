@@ -5,50 +5,21 @@
  */
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
-import type { Page } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { importUrdf } from '../../src/urdf/urdf-import';
-import { ROOT, useBrowser } from './browser';
+import { derivedAfter, derivedCount, dropFile, openPage, ROOT, useBrowser } from './browser';
 
 const env = useBrowser({ beforeAll, afterAll });
 const URDF = join(ROOT, 'tests', 'fixtures', 'urdf');
 
-async function open(): Promise<Page> {
-  const page = await env.browser().newPage({ viewport: { width: 1440, height: 1000 } });
-  await page.goto(env.site().url);
-  await page.waitForSelector('body[data-ready="true"]');
-  await page.waitForFunction(() => Number(document.body.dataset.derived ?? 0) > 0);
-  return page;
-}
-
-/** A file dropped on the editor, as a user drags it there (dragover, then drop). */
-const dropFile = (page: Page, name: string, text: string) =>
-  page.evaluate(
-    ([n, t]) => {
-      const dt = new DataTransfer();
-      dt.items.add(new File([t!], n!, { type: 'text/xml' }));
-      const editor = document.querySelector('section.editor')!;
-      editor.dispatchEvent(
-        new DragEvent('dragover', { dataTransfer: dt, bubbles: true, cancelable: true }),
-      );
-      editor.dispatchEvent(
-        new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }),
-      );
-    },
-    [name, text],
-  );
-
-const derivedCount = (page: Page) =>
-  page.evaluate(() => Number(document.body.dataset.derived ?? 0));
+const open = () => openPage(env);
 
 describe('URDF in the page', () => {
   it('Open URDF… imports the UR5, derives it and puts it in the URL', async () => {
     const page = await open();
     const gen = await derivedCount(page);
     await page.setInputFiles('#urdf-file', join(URDF, 'ur5_robot.urdf'));
-    await page.waitForFunction((g) => Number(document.body.dataset.derived ?? 0) > g, gen, {
-      timeout: 60_000,
-    });
+    await derivedAfter(page, gen);
     expect(await page.locator('#notice').textContent()).toMatch(
       /^Imported ur5_robot\.urdf: 6 joints\. links merged rigidly/,
     );
@@ -70,9 +41,7 @@ describe('URDF in the page', () => {
     await expect
       .poll(() => page.locator('#notice').textContent())
       .toContain('Imported panda.urdf: 9 joints (the whole tree)');
-    await page.waitForFunction((g) => Number(document.body.dataset.derived ?? 0) > g, gen, {
-      timeout: 60_000,
-    });
+    await derivedAfter(page, gen);
     expect(await page.locator('.entry[data-entry^="tau"]').count()).toBe(9);
     const tips = await page
       .locator('#urdf-tip option')
@@ -82,15 +51,11 @@ describe('URDF in the page', () => {
     gen = await derivedCount(page);
     await page.selectOption('#urdf-tip', 'panda_leftfinger');
     await page.click('#urdf-tip-import');
-    await page.waitForFunction((g) => Number(document.body.dataset.derived ?? 0) > g, gen, {
-      timeout: 60_000,
-    });
+    await derivedAfter(page, gen);
     expect(await page.locator('.entry[data-entry^="tau"]').count()).toBe(8);
     gen = await derivedCount(page);
     await dropFile(page, 'ur5.urdf', readFileSync(join(URDF, 'ur5_robot.urdf'), 'utf8'));
-    await page.waitForFunction((g) => Number(document.body.dataset.derived ?? 0) > g, gen, {
-      timeout: 60_000,
-    });
+    await derivedAfter(page, gen);
     expect(await page.locator('.entry[data-entry^="tau"]').count()).toBe(6);
     await page.close();
   });
@@ -114,9 +79,7 @@ describe('URDF in the page', () => {
     const so101 = readFileSync(join(URDF, 'so101-like.urdf'), 'utf8');
     let gen = await derivedCount(page);
     await dropFile(page, 'so101-like.urdf', so101);
-    await page.waitForFunction((g) => Number(document.body.dataset.derived ?? 0) > g, gen, {
-      timeout: 60_000,
-    });
+    await derivedAfter(page, gen);
     expect(await page.locator('#notice').textContent()).toContain(
       'numbers read as their author wrote them',
     );
@@ -128,9 +91,7 @@ describe('URDF in the page', () => {
     await page.uncheck('#urdf-snap');
     gen = await derivedCount(page);
     await dropFile(page, 'so101-like.urdf', so101);
-    await page.waitForFunction((g) => Number(document.body.dataset.derived ?? 0) > g, gen, {
-      timeout: 60_000,
-    });
+    await derivedAfter(page, gen);
     const raw = importUrdf(so101, { snap: false }).doc;
     const g = raw.gravity as number[];
     const values = await shown();
@@ -164,9 +125,7 @@ describe('URDF in the page', () => {
     const page = await open();
     let gen = await derivedCount(page);
     await page.setInputFiles('#urdf-file', join(URDF, 'xarm7-like.urdf'));
-    await page.waitForFunction((g) => Number(document.body.dataset.derived ?? 0) > g, gen, {
-      timeout: 60_000,
-    });
+    await derivedAfter(page, gen);
     expect(await page.locator('#significance').inputValue()).toBe('auto');
     await expect
       .poll(() => page.locator('#significance-note').textContent())
@@ -177,9 +136,7 @@ describe('URDF in the page', () => {
     );
     gen = await derivedCount(page);
     await page.selectOption('#significance', 'off');
-    await page.waitForFunction((g) => Number(document.body.dataset.derived ?? 0) > g, gen, {
-      timeout: 60_000,
-    });
+    await derivedAfter(page, gen);
     expect(await page.locator('#significance-note').count()).toBe(0);
     expect(await page.locator('.entry .dropped').count()).toBe(0);
     await page.close();

@@ -21,9 +21,21 @@ import { relativeError } from '../helpers/compare';
 import { URDF_DIR } from '../helpers/paths';
 import { rng } from '../helpers/random';
 import { randomRobot, randomState } from '../helpers/random-robot';
+import { urdfPieces } from '../helpers/random-urdf';
 import { urdfDynamics, type V } from '../helpers/urdf-tree';
 
 const EXAMPLES = join(__dirname, '..', '..', 'examples');
+
+/** M (row-major), G and C q̇ of the generated recursion at a state. */
+function generatedAt(
+  model: ReturnType<typeof instantiate>,
+  n: number,
+  s: { q: number[]; qd: number[] },
+): { M: number[]; G: number[]; Cqd: number[] } {
+  const [M, Cqd, G] = [new Float64Array(n * n), new Float64Array(n), new Float64Array(n)];
+  model.evaluate(s.q, s.qd, M, Cqd, G);
+  return { M: Array.from(M), G: Array.from(G), Cqd: Array.from(Cqd) };
+}
 const example = (f: string) => JSON.parse(readFileSync(join(EXAMPLES, f), 'utf8'));
 
 describe('the robot format: parent', () => {
@@ -142,13 +154,10 @@ describe('random trees against the numeric Newton-Euler over the tree', () => {
         const floor = Math.max(...ne.tau.map(Math.abs));
         for (const x of ['tau', 'M', 'G', 'Cqd'] as const)
           expect(relativeError(sym[x], ne[x], floor), `${x} state ${k}`).toBeLessThan(1e-9);
-        const D = new Float64Array(n * n);
-        const Cqd = new Float64Array(n);
-        const G = new Float64Array(n);
-        generated.evaluate(s.q, s.qd, D, Cqd, G);
-        expect(relativeError(Array.from(D), ne.M.flat())).toBeLessThan(1e-9);
-        expect(relativeError(Array.from(G), ne.G)).toBeLessThan(1e-9);
-        expect(relativeError(Array.from(Cqd), ne.Cqd, floor)).toBeLessThan(1e-9);
+        const gen = generatedAt(generated, n, s);
+        expect(relativeError(gen.M, ne.M.flat())).toBeLessThan(1e-9);
+        expect(relativeError(gen.G, ne.G)).toBeLessThan(1e-9);
+        expect(relativeError(gen.Cqd, ne.Cqd, floor)).toBeLessThan(1e-9);
       }
       // D_ij is zero where neither joint is an ancestor of the other
       const ancestors = robot.links.map(() => new Set<number>());
@@ -166,14 +175,7 @@ describe('random trees against the numeric Newton-Euler over the tree', () => {
 /** A URDF tree of our own: branches from the base and from links, fixed links, oblique axes. */
 function treeUrdf(seed: number, n: number): string {
   const r = rng(seed);
-  const num = (lo: number, hi: number) => (lo + (hi - lo) * r()).toFixed(4);
-  const vec = (lo: number, hi: number) => `${num(lo, hi)} ${num(lo, hi)} ${num(lo, hi)}`;
-  const inertial = () => {
-    const a = 0.02 + 0.05 * r();
-    const b = 0.02 + 0.05 * r();
-    const c = Math.abs(a - b) + 0.01 + 0.03 * r();
-    return `<inertial><origin xyz="${vec(-0.1, 0.1)}" rpy="${vec(-1, 1)}"/><mass value="${num(0.5, 3)}"/><inertia ixx="${a.toFixed(4)}" iyy="${b.toFixed(4)}" izz="${c.toFixed(4)}" ixy="0.001" ixz="-0.002" iyz="0.0005"/></inertial>`;
-  };
+  const { vec, inertial } = urdfPieces(r);
   const parts = [`<robot name="tree${seed}">`, '<link name="base"/>'];
   const names = ['base'];
   for (let i = 1; i <= n; i++) {
@@ -254,13 +256,9 @@ describe('URDF trees imported whole', () => {
           expect(relativeError(ne[x], ref[x]), `${x} state ${k}`).toBeLessThan(1e-9);
           expect(relativeError(sym[x], ref[x]), `${x} state ${k}`).toBeLessThan(1e-9);
         }
-        const n = joints;
-        const D = new Float64Array(n * n);
-        const Cqd = new Float64Array(n);
-        const G = new Float64Array(n);
-        generated.evaluate(s.q, s.qd, D, Cqd, G);
-        expect(relativeError(Array.from(D), ref.M.flat())).toBeLessThan(1e-9);
-        expect(relativeError(Array.from(G), ref.G)).toBeLessThan(1e-9);
+        const gen = generatedAt(generated, joints, s);
+        expect(relativeError(gen.M, ref.M.flat())).toBeLessThan(1e-9);
+        expect(relativeError(gen.G, ref.G)).toBeLessThan(1e-9);
       });
     });
   }

@@ -20,6 +20,7 @@ import { UrdfError } from '../../src/urdf/urdf-model';
 import { relativeError } from '../helpers/compare';
 import { URDF_DIR } from '../helpers/paths';
 import { rng } from '../helpers/random';
+import { urdfPieces } from '../helpers/random-urdf';
 import { urdfDynamics, type V } from '../helpers/urdf-tree';
 
 const FIXTURE = (f: string) => readFileSync(join(URDF_DIR, f), 'utf8');
@@ -81,14 +82,7 @@ describe('URDF import: the reference robots', () => {
 /** A URDF of our own with a fixed joint, an off-chain branch, odd axes and a prismatic joint. */
 function ourUrdf(seed: number): { text: string; chain: string[] } {
   const r = rng(seed);
-  const num = (lo: number, hi: number) => (lo + (hi - lo) * r()).toFixed(4);
-  const vec = (lo: number, hi: number) => `${num(lo, hi)} ${num(lo, hi)} ${num(lo, hi)}`;
-  const inertial = () => {
-    const a = 0.02 + 0.05 * r();
-    const b = 0.02 + 0.05 * r();
-    const c = Math.abs(a - b) + 0.01 + 0.03 * r();
-    return `<inertial><origin xyz="${vec(-0.1, 0.1)}" rpy="${vec(-1, 1)}"/><mass value="${num(0.5, 3)}"/><inertia ixx="${a.toFixed(4)}" iyy="${b.toFixed(4)}" izz="${c.toFixed(4)}" ixy="0.001" ixz="-0.002" iyz="0.0005"/></inertial>`;
-  };
+  const { vec, inertial } = urdfPieces(r);
   const types = ['revolute', 'continuous', 'prismatic', 'revolute'];
   const parts = [`<robot name="ours${seed}">`, '<link name="base"/>'];
   const chain: string[] = [];
