@@ -11,6 +11,7 @@ import { join } from 'node:path';
 import { countOps } from '../src/codegen/dag';
 import { FUNCTION_NAMES, generatedFunctions } from '../src/codegen/functions';
 import { generateCode } from '../src/codegen/generate';
+import { inverseDynamicsKernel } from '../src/codegen/numeric-kernels';
 import { newtonEulerModel } from '../src/numeric/forward-model';
 import { rnea } from '../src/numeric/newton-euler';
 import { numericRobot } from '../src/numeric/numeric-robot';
@@ -116,13 +117,17 @@ int main(void) {
       return n / ((performance.now() - t0) / 1000);
     };
     const neTau = rate(() => rnea(nr, q, qd, qdd, true));
+    const kernel = inverseDynamicsKernel(nr);
+    const tauOut = new Float64Array(6);
+    const kernelTau = rate(() => kernel(q, qd, qdd, tauOut));
     const model = newtonEulerModel(nr);
     const out = new Float64Array(6);
     const neFd = rate(() => model.forward(q, qd, qdd, out));
     const f = (x: number) => Math.round(x).toLocaleString('en');
     return [
       'generated C for the PUMA 560 (numeric, gcc -O2) against the numeric Newton-Euler in TypeScript',
-      `  tau: ${f(tauRate!)} evaluations/s (C)  vs  ${f(neTau)} (TypeScript RNEA): ${(tauRate! / neTau).toFixed(1)}x`,
+      `  tau: ${f(tauRate!)} evaluations/s (C)  vs  ${f(kernelTau)} (the recursion as straight-line JavaScript, codegen/numeric-kernels.ts: what the fit and the excitation log run): ${(tauRate! / kernelTau).toFixed(1)}x`,
+      `       vs  ${f(neTau)} (TypeScript RNEA on doubles, the numeric check, in this process after the DAG runs above: V8's type feedback is shared with them): ${(tauRate! / neTau).toFixed(1)}x`,
       `  fd:  ${f(fdRate!)} evaluations/s (C)  vs  ${f(neFd)} (TypeScript, RNEA + composite-body M + Cholesky): ${(fdRate! / neFd).toFixed(1)}x`,
     ];
   } finally {

@@ -6,10 +6,12 @@
  *
  * with q̇ and q̈ its exact derivatives (L = 5 harmonics, ω_f = 2π·0.1 rad/s, random a, b
  * from the seed so that |q̇_i| stays within about 1 rad/s), and τ from the numeric
- * Newton-Euler of the robot's own numbers (friction included), plus Gaussian noise of
+ * Newton-Euler of the robot's own numbers (friction included; as one straight-line function,
+ * codegen/numeric-kernels.ts), plus Gaussian noise of
  * standard deviation `noise` (N·m or N) on each τ_i.
  */
-import { frictionTorque, rnea } from '../numeric/newton-euler';
+import { inverseDynamicsKernel } from '../codegen/numeric-kernels';
+import { frictionTorque } from '../numeric/newton-euler';
 import type { NumericRobot } from '../numeric/numeric-robot';
 import { mulberry32 } from '../numeric/seeded-random';
 
@@ -42,6 +44,8 @@ export function excitationLog(robot: NumericRobot, o: ExcitationOptions): LogRow
   const q0 = Array.from({ length: n }, () => 0.5 * u());
   const gauss = () => Math.sqrt(-2 * Math.log(1 - r())) * Math.cos(2 * Math.PI * r());
   const rows: LogRow[] = [];
+  const rnea = inverseDynamicsKernel(robot);
+  const tauRnea = new Float64Array(n);
   for (let k = 0; k < o.samples; k++) {
     const t = k * o.dt;
     const q: number[] = [];
@@ -65,7 +69,8 @@ export function excitationLog(robot: NumericRobot, o: ExcitationOptions): LogRow
     }
     // τ = RNEA + friction, as newtonEulerDynamics gives it (without M, G and C q̇)
     const friction = frictionTorque(robot, qd);
-    const tau = rnea(robot, q, qd, qdd, true).map((x, i) => x + friction[i]! + o.noise * gauss());
+    rnea(q, qd, qdd, tauRnea);
+    const tau = Array.from(tauRnea, (x, i) => x + friction[i]! + o.noise * gauss());
     rows.push({ t, q, qd, qdd, tau });
   }
   return rows;

@@ -4,14 +4,16 @@
  * by ordinary least squares, weight each joint's equations by 1/σ_j (σ_j the standard
  * deviation of that joint's residual), solve again. W comes from the numeric Newton-Euler
  * regressor (numeric-regressor.ts) and is solved by Householder QR of the weighted W (the
- * error grows as cond·ε, not as the normal equations' cond²·ε). Reported: β, the
+ * error grows as cond·ε, not as the normal equations' cond²·ε), each joint's rows folded
+ * into a triangle as they come (streaming-qr.ts). Reported: β, the
  * standard deviations σ_β = sqrt(diag(σ² (WᵀW)⁻¹)) of the weighted problem (σ² =
  * |ρ|²/(rows − B)) and their relative values 100 σ_β/|β| %, the condition number of the
  * weighted W (with a note above 10⁵), and the residual RMS of each joint.
  */
 import type { BaseParameters } from './base-params';
-import { backSubstitute, householderQR, matrix, symmetricCondition } from './linear-algebra';
+import { backSubstitute, symmetricCondition } from './linear-algebra';
 import { numericRegressor } from './numeric-regressor';
+import { StreamingQr } from './streaming-qr';
 
 export interface Sample {
   readonly q: readonly number[];
@@ -61,32 +63,33 @@ export function fitBaseParameters(b: BaseParameters, samples: readonly Sample[])
     throw new FitError(
       `${N} samples give ${N * n} equations for ${B} base parameters: give at least ${Math.ceil(B / n)} samples`,
     );
-  // W (N·n × B) from the numeric regressor's columns of the base parameters
+  // W (N·n × B) from the numeric regressor's columns of the base parameters, and each joint's
+  // rows W_j folded into R_j as they come (streaming-qr.ts): W_jᵀW_j = R_jᵀR_j and
+  // W_jᵀy_j = R_jᵀz_j, so the weighted problem below needs the R_j and z_j alone
   const W = new Float64Array(N * n * B);
   const y = new Float64Array(N * n);
   const Y = new Float64Array(n * P);
+  const joints = Array.from({ length: n }, () => new StreamingQr(B));
   samples.forEach((s, k) => {
     reg.evaluate(s.q, s.qd, s.qdd, Y);
     for (let i = 0; i < n; i++) {
       const r = (k * n + i) * B;
       for (let c = 0; c < B; c++) W[r + c] = Y[i * P + columns[c]!]!;
       y[k * n + i] = s.tau[i]!;
+      joints[i]!.add(W, r, s.tau[i]!);
     }
   });
-  // W_ω β = y_ω with each row scaled by its joint's weight, solved by Householder QR of
-  // W_ω itself (not its normal equations, whose condition is the square of W_ω's: a base
-  // parameter excited 10⁻⁶ as much as the others, as a nearly exact dependency of the
-  // geometry leaves it, is still solved, with the large standard deviation it has)
+  const perJointR = joints.map((j) => j.result());
+  // W_ω β = y_ω with each joint's rows scaled by its weight, solved by the QR of W_ω itself
+  // (not its normal equations, whose condition is the square of W_ω's: a base parameter
+  // excited 10⁻⁶ as much as the others, as a nearly exact dependency of the geometry leaves
+  // it, is still solved, with the large standard deviation it has): W_ω = Q [w_j R_j]_j
   const solve = (weights: readonly number[]) => {
-    const A = matrix(N * n, B);
-    const rhs = new Float64Array(N * n);
-    for (let r = 0; r < N * n; r++) {
-      const w = weights[r % n]!;
-      const o = r * B;
-      for (let a = 0; a < B; a++) A.data[o + a] = w * W[o + a]!;
-      rhs[r] = w * y[r]!;
-    }
-    const { R, qtb } = householderQR(A, false, rhs);
+    const stacked = new StreamingQr(B);
+    perJointR.forEach(({ R, z }, j) => {
+      for (let r = 0; r < B; r++) stacked.add(R, r * B, z[r]!, weights[j]!);
+    });
+    const { R, z } = stacked.result();
     let largest = 0;
     for (let k = 0; k < B; k++) largest = Math.max(largest, Math.abs(R[k * B + k]!));
     for (let k = 0; k < B; k++)
@@ -94,7 +97,7 @@ export function fitBaseParameters(b: BaseParameters, samples: readonly Sample[])
         throw new FitError(
           `the log does not excite base parameter ${b.base[k]!.name} apart from the ones before it (the stacked regressor is rank deficient): use a richer trajectory`,
         );
-    return { R, beta: backSubstitute(R, B, qtb!) };
+    return { R, beta: backSubstitute(R, B, z) };
   };
   const residuals = (beta: Float64Array) => {
     const res = new Float64Array(N * n);

@@ -126,3 +126,30 @@ export function jointOf<T>(
   if (l.origin) return urdfJoint(F, l.type, l.origin);
   return convention === 'standard' ? standardDhJoint(F, l) : modifiedDhJoint(F, l);
 }
+
+/** The same robot in another field's scalars, each parameter through `f` (doubles → DAG constants). */
+export function mapScalars<A, B>(robot: RobotScalars<A>, f: (x: A) => B): RobotScalars<B> {
+  const v = (x: Vec3<A>) => x.map(f) as unknown as Vec3<B>;
+  const m = (x: Mat3<A>) => x.map(v) as unknown as Mat3<B>;
+  return {
+    convention: robot.convention,
+    parents: robot.parents,
+    gravity: v(robot.gravity),
+    links: robot.links.map((l) => ({
+      type: l.type,
+      ...(l.origin
+        ? { origin: { xyz: v(l.origin.xyz), F: m(l.origin.F), axis: v(l.origin.axis) } }
+        : {}),
+      theta: f(l.theta),
+      d: f(l.d),
+      a: f(l.a),
+      alpha: f(l.alpha),
+      mass: f(l.mass),
+      com: v(l.com),
+      inertiaCom: m(l.inertiaCom),
+      Ia: f(l.Ia),
+      viscous: f(l.viscous),
+      coulomb: f(l.coulomb),
+    })),
+  };
+}
