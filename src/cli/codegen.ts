@@ -1,7 +1,10 @@
 /**
  * dynagen codegen ROBOT.json --lang c|python|matlab|js [--name NAME]
- *     [--functions tau,M,G,Cqd,C,fd] [--params standard|grouped|base] [--out DIR] [--count]
+ *     [--functions tau,M,G,Cqd,C,fd,dtau,dfd|all] [--params standard|grouped|base] [--out DIR]
+ *     [--count]
  *
+ * --functions defaults to tau, M, G, Cqd, C and fd; dtau (NAME_tau_derivatives: ∂τ/∂q, ∂τ/∂q̇)
+ * and dfd (NAME_fd_derivatives: ∂q̈/∂q, ∂q̈/∂q̇, M⁻¹) are written when named, or with `all`.
  * Without --out the code goes to standard output: one self-contained C file, one Python
  * module, the JavaScript module, or the MATLAB function files one after the other (each
  * under a `% file: NAME_f.m` line; --out writes them as files). --count prints the
@@ -12,22 +15,24 @@
 import { mkdirSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { version } from '../../package.json';
-import { FUNCTION_NAMES, type FunctionName } from '../codegen/functions';
+import { DEFAULT_FUNCTIONS, FUNCTION_NAMES, type FunctionName } from '../codegen/functions';
 import { CODE_NAME, generateCode } from '../codegen/generate';
 import { withBaseParameters } from '../identification/base-code';
-import { LANGUAGES } from '../codegen/languages';
+import { LANGUAGES, nameProblem } from '../codegen/languages';
 import { choice, parseArgs } from './args';
 import { CliError } from './errors';
 import { readRobot, withRobotFile } from './io';
 import type { Io } from './main';
 
 function functionList(text: string | undefined): FunctionName[] {
-  if (text === undefined) return [...FUNCTION_NAMES];
+  if (text === undefined) return [...DEFAULT_FUNCTIONS];
   const names = text.split(',').map((x) => x.trim());
+  // `all`: the dynamics and their derivatives
+  if (names.includes('all')) return [...FUNCTION_NAMES];
   for (const f of names)
     if (!(FUNCTION_NAMES as readonly string[]).includes(f))
       throw new CliError(
-        `--functions: unknown function "${f}" (choose from ${FUNCTION_NAMES.join(', ')})`,
+        `--functions: unknown function "${f}" (choose from ${FUNCTION_NAMES.join(', ')}, or all)`,
       );
   // in the canonical order, each once
   return FUNCTION_NAMES.filter((f) => names.includes(f));
@@ -51,6 +56,8 @@ export function runCodegen(argv: readonly string[], io: Io): void {
     throw new CliError(
       `--name must be a letter then letters, digits or _ (at most 40), not "${name}"`,
     );
+  const taken = nameProblem(lang, name);
+  if (taken) throw new CliError(`--name ${taken}`);
   const functions = functionList(options.get('functions'));
   const params = choice(
     'params',

@@ -12,6 +12,15 @@
  *                                           ∂(C q̇)_i/∂q̇_j = 2 Σ_k c_ijk q̇_k = 2 C_ij
  *   fd(q, qd, tau, p) = q̈                  M q̈ = τ − C q̇ − G − F solved by LDLᵀ (M is
  *                                           symmetric positive definite), unrolled
+ *   dtau(q, qd, qdd, p)                     ∂τ/∂q and ∂τ/∂q̇ (∂τ/∂q̈ = M) by forward
+ *                                           differentiation of τ's DAG (derivative.ts), one
+ *                                           direction per joint variable; d sgn = 0 (Coulomb
+ *                                           friction: the derivative away from q̇ = 0)
+ *   dfd(q, qd, tau, p)                      ∂q̈/∂q, ∂q̈/∂q̇ and M⁻¹ = ∂q̈/∂τ at q̈ = fd: from
+ *                                           M(q) q̈ + h(q, q̇) = τ, ∂q̈/∂x = −M⁻¹ ∂τ/∂x with
+ *                                           ∂τ/∂x the partial one at that q̈ (Carpentier &
+ *                                           Mansard 2018, §III.B); M⁻¹ by the LDLᵀ solves of
+ *                                           the unit vectors
  *
  * Matrices are row-major, n×n.
  */
@@ -32,8 +41,17 @@ import {
 } from '../spatial/inertia';
 import { robotNodes, type RobotNodes } from './robot-nodes';
 
-export const FUNCTION_NAMES = ['tau', 'M', 'G', 'Cqd', 'C', 'fd'] as const;
+export const FUNCTION_NAMES = ['tau', 'M', 'G', 'Cqd', 'C', 'fd', 'dtau', 'dfd'] as const;
 export type FunctionName = (typeof FUNCTION_NAMES)[number];
+/** What `codegen` writes when no functions are named: the dynamics, not their derivatives. */
+export const DEFAULT_FUNCTIONS = [
+  'tau',
+  'M',
+  'G',
+  'Cqd',
+  'C',
+  'fd',
+] as const satisfies readonly FunctionName[];
 
 /**
  * What p holds. `standard`: the robot's own parameter symbols. `grouped`: the geometry,
@@ -53,15 +71,41 @@ export const FUNCTION_INPUTS: Record<FunctionName, readonly ('q' | 'qd' | 'qdd' 
   Cqd: ['q', 'qd'],
   C: ['q', 'qd'],
   fd: ['q', 'qd', 'tau'],
+  dtau: ['q', 'qd', 'qdd'],
+  dfd: ['q', 'qd', 'tau'],
 };
 
-export const FUNCTION_OUTPUT: Record<FunctionName, string> = {
+/** A function's output arrays, in order: a vector of n, or an n × n matrix (row-major). */
+export interface FunctionOutput {
+  readonly name: string;
+  readonly matrix: boolean;
+}
+
+const vector = (name: string): FunctionOutput => ({ name, matrix: false });
+const matrix = (name: string): FunctionOutput => ({ name, matrix: true });
+
+/** `outputs[f]` is these arrays one after the other. */
+export const FUNCTION_OUTPUTS: Record<FunctionName, readonly FunctionOutput[]> = {
+  tau: [vector('tau')],
+  M: [matrix('M')],
+  G: [vector('G')],
+  Cqd: [vector('Cqd')],
+  C: [matrix('C')],
+  fd: [vector('qdd')],
+  dtau: [matrix('dtau_dq'), matrix('dtau_dqd')],
+  dfd: [matrix('dqdd_dq'), matrix('dqdd_dqd'), matrix('Minv')],
+};
+
+/** The function's name in code (NAME_tau, NAME_tau_derivatives, …). */
+export const CODE_NAMES: Record<FunctionName, string> = {
   tau: 'tau',
   M: 'M',
   G: 'G',
   Cqd: 'Cqd',
   C: 'C',
-  fd: 'qdd',
+  fd: 'fd',
+  dtau: 'tau_derivatives',
+  dfd: 'fd_derivatives',
 };
 
 /** A grouped parameter: its name and its expression in the robot's own parameters. */
@@ -141,7 +185,7 @@ function groupedDynamics(dag: Dag, robot: RobotNodes, links: readonly GroupedLin
 
 export function generatedFunctions(
   model: RobotModel,
-  which: readonly FunctionName[] = FUNCTION_NAMES,
+  which: readonly FunctionName[] = DEFAULT_FUNCTIONS,
   options: FunctionOptions = {},
 ): GeneratedFunctions {
   if (options.params === 'grouped') return groupedFunctions(model, which);
@@ -383,9 +427,11 @@ function build(
     return M;
   };
   const need = new Set(which);
+  const needM = need.has('M') || need.has('fd') || need.has('dfd');
+  const needFd = need.has('fd') || need.has('dfd');
   if (need.has('tau'))
     outputs.tau = withFriction(dyn.tau({ q, qd, qdd: vec('qdd'), gravity: true }), qd);
-  if (need.has('M') || need.has('fd')) outputs.M = massMatrix();
+  if (needM) outputs.M = massMatrix();
   if (need.has('G')) outputs.G = dyn.tau({ q, qd: zeros, qdd: zeros, gravity: true });
   if (need.has('Cqd') || need.has('C'))
     outputs.Cqd = dyn.tau({ q, qd, qdd: zeros, gravity: false });
@@ -407,8 +453,8 @@ function build(
       bias.map((b, i) => dag.sub(tau[i]!, b)),
     );
   };
-  if (need.has('fd')) outputs.fd = forward(outputs.M!);
-  if (need.has('M') || need.has('fd')) {
+  if (needFd) outputs.fd = forward(outputs.M!);
+  if (needM) {
     // Walker & Orin's method 3 beside method 1 (the columns above): the cheaper M, and fd on it
     const cost = (roots: readonly Node[]) => {
       const c = countOps(roots);
@@ -417,15 +463,76 @@ function build(
     // built last, so that the functions above read as they did
     const byBodies = dyn.massMatrix(q).flat();
     if (cost(byBodies) < cost(outputs.M!)) {
-      if (need.has('fd')) {
+      if (needFd) {
         const fd = forward(byBodies);
         if (cost(fd) < cost(outputs.fd!)) outputs.fd = fd;
       }
       outputs.M = byBodies;
     }
   }
+  // built after the others, so that their code reads as it did
+  if (need.has('dtau')) {
+    const tau = outputs.tau ?? withFriction(dyn.tau({ q, qd, qdd: vec('qdd'), gravity: true }), qd);
+    outputs.dtau = jacobians(dag, tau, [q, qd]).flat();
+  }
+  if (need.has('dfd')) outputs.dfd = fdDerivatives(dag, dyn, withFriction, outputs.M!, outputs.fd!);
   for (const k of Object.keys(outputs) as FunctionName[]) if (!need.has(k)) delete outputs[k];
   return outputs;
+}
+
+/**
+ * ∂f/∂x for each x in `wrt` (n × n row-major each: entry (i, j) = ∂f_i/∂x_j), by forward
+ * differentiation along each x_j: derivative.ts's rules, structural zeros pruned as built.
+ */
+function jacobians(dag: Dag, f: readonly Node[], wrt: readonly (readonly Node[])[]): Node[][] {
+  const n = f.length;
+  return wrt.map((x) => {
+    const J = new Array<Node>(n * x.length);
+    x.forEach((xj, j) => {
+      const column = derivative(dag, f, xj);
+      for (let i = 0; i < n; i++) J[i * x.length + j] = column[i]!;
+    });
+    return J;
+  });
+}
+
+/**
+ * ∂q̈/∂q, ∂q̈/∂q̇ and M⁻¹ at q̈ = fd(q, q̇, τ): τ(q, q̇, q̈) = M q̈ + h differentiated with q̈
+ * held (the partial derivatives, as dtau gives them), then q̈ replaced by fd's q̈, and
+ * ∂q̈/∂x = −M⁻¹ ∂τ/∂x. M⁻¹'s columns are the LDLᵀ solves of the unit vectors (its
+ * factorization shared with fd's by the DAG); M⁻¹ is symmetric, its lower triangle mirrored.
+ */
+function fdDerivatives(
+  dag: Dag,
+  dyn: Dynamics,
+  withFriction: (tau: readonly Node[], v: readonly Node[]) => Node[],
+  M: readonly Node[],
+  qdd: readonly Node[],
+): Node[] {
+  const n = qdd.length;
+  const vec = (a: 'q' | 'qd' | 'qdd') => Array.from({ length: n }, (_, i) => dag.input(a, i));
+  const [q, qd, a] = [vec('q'), vec('qd'), vec('qdd')];
+  const tau = withFriction(dyn.tau({ q, qd, qdd: a, gravity: true }), qd);
+  const atFd = (J: readonly Node[]) =>
+    rebuild(dag, J, (x) => (x.array === 'qdd' ? qdd[x.index]! : x));
+  const [dq, dqd] = jacobians(dag, tau, [q, qd]).map(atFd);
+  const Minv = new Array<Node>(n * n);
+  for (let k = 0; k < n; k++) {
+    const e = Array.from({ length: n }, (_, i) => (i === k ? dag.one : dag.zero));
+    const col = ldltSolve(dag, M, e);
+    for (let i = k; i < n; i++) Minv[i * n + k] = Minv[k * n + i] = col[i]!;
+  }
+  const times = (J: readonly Node[]) => {
+    const out = new Array<Node>(n * n);
+    for (let i = 0; i < n; i++)
+      for (let j = 0; j < n; j++) {
+        let s: Node = dag.zero;
+        for (let k = 0; k < n; k++) s = dag.add(s, dag.mul(Minv[i * n + k]!, J[k * n + j]!));
+        out[i * n + j] = dag.neg(s);
+      }
+    return out;
+  };
+  return [...times(dq!), ...times(dqd!), ...Minv];
 }
 
 /**

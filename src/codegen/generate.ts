@@ -7,7 +7,7 @@ import type { RobotModel } from '../robot/types';
 import { compactLatexDocument, compactLines, compactText, type CompactLine } from './compact';
 import type { OpCount } from './dag';
 import {
-  FUNCTION_NAMES,
+  DEFAULT_FUNCTIONS,
   generatedFunctions,
   type BaseParameterSet,
   type FunctionName,
@@ -59,7 +59,7 @@ export function generateCode(model: RobotModel, options: CodegenOptions): Genera
       lines,
     };
   }
-  const functions = options.functions ?? FUNCTION_NAMES;
+  const functions = options.functions ?? DEFAULT_FUNCTIONS;
   const g = generatedFunctions(model, functions, {
     params: options.params,
     ...(options.base ? { base: options.base } : {}),

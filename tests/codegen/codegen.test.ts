@@ -16,7 +16,7 @@ import { pathToFileURL } from 'node:url';
 import { afterAll, describe, expect, it } from 'vitest';
 import { generateCode } from '../../src/codegen/generate';
 import { withBaseParameters } from '../../src/identification/base-code';
-import { FUNCTION_NAMES, generatedFunctions } from '../../src/codegen/functions';
+import { DEFAULT_FUNCTIONS, generatedFunctions } from '../../src/codegen/functions';
 import { countOps } from '../../src/codegen/dag';
 import type { Language } from '../../src/codegen/languages';
 import { derive } from '../../src/dynamics/derive';
@@ -136,7 +136,7 @@ function harnessInput(states: State[], refs: ReturnType<typeof references>): str
   );
 }
 
-/** Their stdout: per state, the outputs of every function, in FUNCTION_NAMES order. */
+/** Their stdout: per state, the outputs of every function, in DEFAULT_FUNCTIONS order. */
 function parseOutput(text: string, n: number) {
   const nums = text.trim().split(/\s+/).map(Number);
   const sizes = { tau: n, M: n * n, G: n, Cqd: n, C: n * n, fd: n };
@@ -146,7 +146,7 @@ function parseOutput(text: string, n: number) {
   for (let k = 0; k < nums.length; k += per) {
     let at = k;
     const r: Record<string, number[]> = {};
-    for (const f of FUNCTION_NAMES) {
+    for (const f of DEFAULT_FUNCTIONS) {
       r[f] = nums.slice(at, at + sizes[f]);
       at += sizes[f];
     }
@@ -162,7 +162,7 @@ function compare(
 ) {
   expect(got).toHaveLength(refs.length);
   got.forEach((g, k) => {
-    for (const f of FUNCTION_NAMES) {
+    for (const f of DEFAULT_FUNCTIONS) {
       const ref = refs[k]![f] as number[];
       // a quantity identically zero (C q̇ of one joint) is compared at the torques' scale
       const floor = 1e-3 * Math.max(...refs[k]!.tau.map(Math.abs));

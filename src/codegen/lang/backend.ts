@@ -5,8 +5,9 @@
  */
 import type { Node, OpCount } from '../dag';
 import {
+  CODE_NAMES,
   FUNCTION_INPUTS,
-  FUNCTION_OUTPUT,
+  FUNCTION_OUTPUTS,
   type FunctionName,
   type GeneratedFunctions,
 } from '../functions';
@@ -47,39 +48,68 @@ export const SIGNATURE_DOC: Record<FunctionName, string> = {
   Cqd: 'Coriolis and centrifugal vector C(q, qd) qd',
   C: 'Coriolis matrix C(q, qd), n x n, from the Christoffel symbols (Mdot - 2C skew-symmetric)',
   fd: 'forward dynamics: qdd = M(q)^-1 (tau - C(q, qd) qd - G(q) - F(qd)), by an LDL^T solve',
+  dtau: 'derivatives of inverse dynamics: dtau_dq = dtau/dq and dtau_dqd = dtau/dqd, n x n each (dtau/dqdd is M; the Coulomb term Fc sgn(qd) counts as constant: its derivative away from qd = 0)',
+  dfd: 'derivatives of forward dynamics at qdd = fd(q, qd, tau): dqdd_dq, dqdd_dqd and Minv = M(q)^-1 = dqdd/dtau, n x n each (dqdd/dx = -Minv dtau/dx)',
 };
 
-/** One generated function: its name, arguments (input arrays), output and expressions. */
+/** One output array of a generated function: a vector, or an n × n matrix (M, C, …). */
+export interface UnitOutput {
+  readonly name: string;
+  readonly roots: readonly Node[];
+  /** n × n, row-major */
+  readonly matrix: boolean;
+}
+
+/** One generated function: its name, arguments (input arrays), outputs and expressions. */
 export interface Unit {
   readonly name: string;
   readonly args: readonly string[];
-  readonly out: string;
+  /** one or more (dtau: ∂τ/∂q and ∂τ/∂q̇) */
+  readonly outs: readonly UnitOutput[];
+  /** every output's expressions, one output after the other */
   readonly roots: readonly Node[];
   readonly doc: string;
-  /** M and C: n × n, row-major */
-  readonly matrix: boolean;
+}
+
+/** Result k of a unit's roots: its output and its index there. */
+export function outputOf(u: Unit, k: number): { out: UnitOutput; index: number } {
+  let index = k;
+  for (const out of u.outs) {
+    if (index < out.roots.length) return { out, index };
+    index -= out.roots.length;
+  }
+  throw new RangeError(`result ${k} of ${u.name} has no output`);
 }
 
 export const GROUPED_DOC =
   'the grouped parameters p (the other functions take these) from the robot parameters ps';
 
 export function units(g: GeneratedFunctions, functions: readonly FunctionName[]): Unit[] {
-  const list: Unit[] = functions.map((f) => ({
-    name: f,
-    args: [...FUNCTION_INPUTS[f], 'p'],
-    out: FUNCTION_OUTPUT[f],
-    roots: g.outputs[f],
-    doc: SIGNATURE_DOC[f],
-    matrix: f === 'M' || f === 'C',
-  }));
+  const list: Unit[] = functions.map((f) => {
+    const roots = g.outputs[f];
+    let at = 0;
+    const outs = FUNCTION_OUTPUTS[f].map((o) => {
+      const size = o.matrix ? g.n * g.n : g.n;
+      const part = { name: o.name, matrix: o.matrix, roots: roots.slice(at, at + size) };
+      at += size;
+      return part;
+    });
+    if (at !== roots.length) throw new RangeError(`${f}: ${roots.length} results, ${at} expected`);
+    return {
+      name: CODE_NAMES[f],
+      args: [...FUNCTION_INPUTS[f], 'p'],
+      outs,
+      roots,
+      doc: SIGNATURE_DOC[f],
+    };
+  });
   if (g.grouping)
     list.push({
       name: 'grouped',
       args: ['ps'],
-      out: 'p',
+      outs: [{ name: 'p', roots: g.grouping.p, matrix: false }],
       roots: g.grouping.p,
       doc: GROUPED_DOC,
-      matrix: false,
     });
   return list;
 }
@@ -102,7 +132,8 @@ export function header(g: GeneratedFunctions, o: CodeOptions, comment: string): 
   const names = [...o.functions, ...(g.grouping ? ['grouped'] : [])];
   const counts = names.map((f) => {
     const c = o.counts[f]!;
-    return `  ${f.padEnd(4)} ${c.mul} multiplications, ${c.add} additions, ${c.trig} sin/cos${c.sqrt ? `, ${c.sqrt} sqrt` : ''}`;
+    const label = f in CODE_NAMES ? CODE_NAMES[f as FunctionName] : f;
+    return `  ${label.padEnd(4)} ${c.mul} multiplications, ${c.add} additions, ${c.trig} sin/cos${c.sqrt ? `, ${c.sqrt} sqrt` : ''}`;
   });
   const list = (v: string, names: readonly string[]) =>
     names.map((s, i) => `${v}[${i}] = ${s}`).join(', ');

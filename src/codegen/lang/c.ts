@@ -3,6 +3,7 @@ import { straightLine } from '../straight-line';
 import type { GeneratedFunctions } from '../functions';
 import {
   header,
+  outputOf,
   units,
   zeroBased,
   type CodeOptions,
@@ -21,7 +22,7 @@ function cCode(g: GeneratedFunctions, o: CodeOptions): GeneratedFile[] {
   const np = g.params.length;
   const all = units(g, o.functions);
   const proto = (u: Unit) =>
-    `void ${N}_${u.name}(${u.args.map((a) => `const double *${a}`).join(', ')}, double *${u.out})`;
+    `void ${N}_${u.name}(${[...u.args.map((a) => `const double *${a}`), ...u.outs.map((x) => `double *${x.name}`)].join(', ')})`;
   const decls = [
     `extern const int ${N}_n;`,
     `extern const int ${N}_np;`,
@@ -41,9 +42,14 @@ function cCode(g: GeneratedFunctions, o: CodeOptions): GeneratedFile[] {
       [
         `${proto(u)}`,
         '{',
-        ...[...unused, ...(results.length === 0 ? [u.out] : [])].map((a) => `  (void)${a};`),
+        ...[...unused, ...(results.length === 0 ? u.outs.map((x) => x.name) : [])].map(
+          (a) => `  (void)${a};`,
+        ),
         ...temps.map(([t, e]) => `  const double ${t} = ${e};`),
-        ...results.map((e, i) => `  ${u.out}[${i}] = ${e};`),
+        ...results.map((e, k) => {
+          const { out, index } = outputOf(u, k);
+          return `  ${out.name}[${index}] = ${e};`;
+        }),
         '}',
       ].join('\n'),
     );

@@ -3,6 +3,7 @@ import { straightLine, type Syntax } from '../straight-line';
 import type { GeneratedFunctions } from '../functions';
 import {
   header,
+  outputOf,
   units,
   zeroBased,
   type CodeOptions,
@@ -36,23 +37,32 @@ function jsCode(g: GeneratedFunctions, o: CodeOptions): GeneratedFile[] {
   ];
   for (const u of units(g, o.functions)) {
     const { temps, results } = straightLine(u.roots, syntax);
-    const out = u.out;
     const args = [
       ...u.args.map((a) => (a === 'p' ? 'p = []' : a)),
-      `${out} = new Float64Array(${results.length})`,
+      ...u.outs.map((x) => `${x.name} = new Float64Array(${x.roots.length})`),
     ];
+    // one output: it; several (the derivatives): an object of them by name
+    const names = u.outs.map((x) => x.name);
+    const ret = names.length === 1 ? names[0]! : `{ ${names.join(', ')} }`;
     js.push(
       '',
       `/** ${u.doc} */`,
       `export function ${u.name}(${args.join(', ')}) {`,
       ...temps.map(([t, e]) => `  const ${t} = ${e};`),
-      ...results.map((e, i) => `  ${out}[${i}] = ${e};`),
-      `  return ${out};`,
+      ...results.map((e, k) => {
+        const { out, index } = outputOf(u, k);
+        return `  ${out.name}[${index}] = ${e};`;
+      }),
+      `  return ${ret};`,
       '}',
     );
+    const retType =
+      names.length === 1
+        ? 'Float64Array'
+        : `{ ${names.map((x) => `${x}: Float64Array`).join('; ')} }`;
     dts.push(
       `/** ${u.doc} */`,
-      `export declare function ${u.name}(${[...u.args.map((a) => (a === 'p' ? 'p?: ArrayLike<number>' : `${a}: ArrayLike<number>`)), `${out}?: Float64Array`].join(', ')}): Float64Array;`,
+      `export declare function ${u.name}(${[...u.args.map((a) => (a === 'p' ? 'p?: ArrayLike<number>' : `${a}: ArrayLike<number>`)), ...names.map((x) => `${x}?: Float64Array`)].join(', ')}): ${retType};`,
     );
   }
   return [

@@ -4,6 +4,7 @@ import type { GeneratedFunctions } from '../functions';
 import {
   header,
   literal,
+  outputOf,
   units,
   type CodeOptions,
   type GeneratedFile,
@@ -22,20 +23,23 @@ function matlabCode(g: GeneratedFunctions, o: CodeOptions): GeneratedFile[] {
   const head = header(g, o, '%');
   const files: GeneratedFile[] = units(g, o.functions).map((u) => {
     const { temps, results } = straightLine(u.roots, syntax);
-    const out = u.out;
-    const assign = results.map((e, k) =>
-      u.matrix
-        ? `${out}(${Math.floor(k / n) + 1},${(k % n) + 1}) = ${e};`
-        : `${out}(${k + 1}) = ${e};`,
-    );
+    const assign = results.map((e, k) => {
+      const { out, index } = outputOf(u, k);
+      return out.matrix
+        ? `${out.name}(${Math.floor(index / n) + 1},${(index % n) + 1}) = ${e};`
+        : `${out.name}(${index + 1}) = ${e};`;
+    });
+    const names = u.outs.map((x) => x.name);
     return {
       name: `${o.name}_${u.name}.m`,
       content: [
-        `function ${out} = ${o.name}_${u.name}(${u.args.join(', ')})`,
+        `function ${names.length === 1 ? names[0] : `[${names.join(', ')}]`} = ${o.name}_${u.name}(${u.args.join(', ')})`,
         `% ${o.name}_${u.name}: ${u.doc}`,
         head,
         ...temps.map(([t, e]) => `${t} = ${e};`),
-        u.matrix ? `${out} = zeros(${n}, ${n});` : `${out} = zeros(${results.length}, 1);`,
+        ...u.outs.map((x) =>
+          x.matrix ? `${x.name} = zeros(${n}, ${n});` : `${x.name} = zeros(${x.roots.length}, 1);`,
+        ),
         ...assign,
         'end',
         '',

@@ -30,9 +30,15 @@ function pythonCode(g: GeneratedFunctions, o: CodeOptions): GeneratedFile[] {
   ];
   for (const u of units(g, o.functions)) {
     const { temps, results } = straightLine(u.roots, syntax);
-    const ret = u.matrix
-      ? `[${Array.from({ length: n }, (_, i) => `[${results.slice(i * n, i * n + n).join(', ')}]`).join(',\n            ')}]`
-      : `[${results.join(', ')}]`;
+    let at = 0;
+    const values = u.outs.map((x) => {
+      const r = results.slice(at, (at += x.roots.length));
+      return x.matrix
+        ? `[${Array.from({ length: n }, (_, i) => `[${r.slice(i * n, i * n + n).join(', ')}]`).join(',\n            ')}]`
+        : `[${r.join(', ')}]`;
+    });
+    // one output: its list; several (the derivatives): a tuple of them, in order
+    const ret = values.join(', ');
     out.push(
       '',
       '',

@@ -1,0 +1,171 @@
+/**
+ * The C++ backend (issue 22): one header-only C++17 file, the functions as templates on the
+ * scalar type S in `namespace NAME`, so that the same code runs on double, float, CppAD's
+ * AD<double>, autodiff's dual numbers or Ceres jets. The arguments are the C backend's
+ * (inputs, p, then the outputs, matrices row-major); `using std::sin` and friends let a
+ * scalar type's own sin, cos and sqrt be found by argument-dependent lookup; constants are
+ * written S(x), so S needs a constructor from double and + − * / of two S only; sgn needs
+ * S's < and >. When <Eigen/Core> is included first, overloads take Eigen::Ref vectors and
+ * (column-major, any) matrices, checking sizes with eigen_assert.
+ */
+import { straightLine, type Syntax } from '../straight-line';
+import type { GeneratedFunctions } from '../functions';
+import {
+  header,
+  literal,
+  outputOf,
+  units,
+  type CodeOptions,
+  type GeneratedFile,
+  type LanguageBackend,
+  type Unit,
+} from './backend';
+
+const SYNTAX: Syntax = {
+  input: (a, i) => `${a}[${i}]`,
+  constant: (x) => `S(${literal(x)})`,
+  call: (fn, a) => (fn === 'sign' ? `detail::sgn(${a})` : `${fn}(${a})`),
+  temp: (k) => `t${k}`,
+};
+
+/**
+ * Names the namespace cannot take: C++'s keywords, and what C++ or its C library declare
+ * in the global namespace (a namespace `random` clashes with POSIX random()).
+ */
+const TAKEN = new Set(
+  (
+    'alignas alignof and and_eq asm auto bitand bitor bool break case catch char char16_t ' +
+    'char32_t char8_t class compl concept const consteval constexpr constinit const_cast ' +
+    'continue co_await co_return co_yield decltype default delete do double dynamic_cast else ' +
+    'enum explicit export extern false float for friend goto if inline int long mutable ' +
+    'namespace new noexcept not not_eq nullptr operator or or_eq private protected public ' +
+    'register reinterpret_cast requires return short signed sizeof static static_assert ' +
+    'static_cast struct switch template this thread_local throw true try typedef typeid ' +
+    'typename union unsigned using virtual void volatile wchar_t while xor xor_eq ' +
+    'std detail Eigen main abs div exit free malloc rand random srand system time clock ' +
+    'signal index select read write open close sin cos tan asin acos atan atan2 sqrt exp ' +
+    'log pow floor ceil fabs fmod round trunc'
+  ).split(' '),
+);
+
+/** Why `name` cannot be the namespace, or undefined when it can. */
+export function cppNameProblem(name: string): string | undefined {
+  return TAKEN.has(name)
+    ? `"${name}" is taken in C++ (a keyword or a C library name): choose another for the namespace`
+    : undefined;
+}
+
+function cppCode(g: GeneratedFunctions, o: CodeOptions): GeneratedFile[] {
+  const N = o.name;
+  const problem = cppNameProblem(N);
+  if (problem) throw new RangeError(`name ${problem}`);
+  const n = g.n;
+  const np = g.params.length;
+  const all = units(g, o.functions);
+  const args = (
+    u: Unit,
+    input: (a: string) => string,
+    output: (x: Unit['outs'][number]) => string,
+  ) => [...u.args.map(input), ...u.outs.map(output)].join(', ');
+  const fns = all.map((u) => {
+    const { temps, results } = straightLine(u.roots, SYNTAX);
+    const text = [...temps.map((t) => t[1]), ...results].join(' ');
+    const unused = u.args.filter((a) => !new RegExp(`\\b${a}\\[`).test(text));
+    const trig = ['sin', 'cos', 'sqrt'].filter((f) => new RegExp(`\\b${f}\\(`).test(text));
+    return [
+      `/* ${u.doc} */`,
+      'template <class S>',
+      `void ${u.name}(${args(
+        u,
+        (a) => `const S *${a}`,
+        (x) => `S *${x.name}`,
+      )}) {`,
+      ...(trig.length > 0 ? [`  ${trig.map((f) => `using std::${f};`).join(' ')}`] : []),
+      ...[...unused, ...(results.length === 0 ? u.outs.map((x) => x.name) : [])].map(
+        (a) => `  (void)${a};`,
+      ),
+      ...temps.map(([t, e]) => `  const S ${t} = ${e};`),
+      ...results.map((e, k) => {
+        const { out, index } = outputOf(u, k);
+        return `  ${out.name}[${index}] = ${e};`;
+      }),
+      '}',
+    ].join('\n');
+  });
+  const eigen = all.map((u) => {
+    const vec = (a: string) =>
+      `const Eigen::Ref<const Eigen::Matrix<T<S>, Eigen::Dynamic, 1>> &${a}`;
+    const size = (a: string) => (a === 'p' || a === 'ps' ? (a === 'p' ? 'np' : 'nps') : 'n');
+    const matrixOuts = u.outs.filter((x) => x.matrix);
+    return [
+      `/* ${u.name} on Eigen vectors; matrices (n x n) in any Eigen storage order */`,
+      'template <class S = double>',
+      `void ${u.name}(${args(u, vec, (x) =>
+        x.matrix
+          ? `Eigen::Ref<Eigen::Matrix<T<S>, Eigen::Dynamic, Eigen::Dynamic>> ${x.name}`
+          : `Eigen::Ref<Eigen::Matrix<T<S>, Eigen::Dynamic, 1>> ${x.name}`,
+      )}) {`,
+      ...u.args.map((a) => `  eigen_assert(${a}.size() == ${size(a)});`),
+      ...u.outs.map((x) =>
+        x.matrix
+          ? `  eigen_assert(${x.name}.rows() == n && ${x.name}.cols() == n);`
+          : `  eigen_assert(${x.name}.size() == ${x.roots.length});`,
+      ),
+      ...matrixOuts.map((x) => `  Eigen::Matrix<S, n, n, Eigen::RowMajor> ${x.name}_rows;`),
+      // qualified: inside M's overload, `M` is the parameter
+      `  ${N}::${u.name}<S>(${[
+        ...u.args.map((a) => `${a}.data()`),
+        ...u.outs.map((x) => (x.matrix ? `${x.name}_rows.data()` : `${x.name}.data()`)),
+      ].join(', ')});`,
+      ...matrixOuts.map((x) => `  ${x.name} = ${x.name}_rows;`),
+      '}',
+    ].join('\n');
+  });
+  const guard = `${N.toUpperCase()}_DYNAMICS_HPP`;
+  const head = header(g, o, ' *').replace(/^ \*/, '/*');
+  const names = np > 0 ? g.params.map((s) => `"${s}"`).join(', ') : 'nullptr';
+  const content = [
+    `${head}\n *\n * C++17, header only: the functions are templates on the scalar type S (see the top of\n * the namespace); include <Eigen/Core> before this file for the Eigen overloads.\n */`,
+    `#ifndef ${guard}`,
+    `#define ${guard}`,
+    '#include <cmath>',
+    '',
+    `namespace ${N} {`,
+    '',
+    `constexpr int n = ${n};`,
+    `constexpr int np = ${np};`,
+    ...(g.grouping ? [`constexpr int nps = ${g.robot.params.length};`] : []),
+    `inline const char *const *param_names() {`,
+    `  static const char *const names[] = {${names}};`,
+    '  return names;',
+    '}',
+    '',
+    'namespace detail {',
+    '/* sgn x: -1, 0 or 1 (Coulomb friction), for any ordered S */',
+    'template <class S>',
+    'inline S sgn(const S &x) {',
+    '  return x > S(0) ? S(1) : (x < S(0) ? S(-1) : S(0));',
+    '}',
+    '} // namespace detail',
+    '',
+    fns.join('\n\n'),
+    '',
+    '#if defined(EIGEN_WORLD_VERSION)',
+    '} // namespace ' + N,
+    '#include <type_traits>',
+    `namespace ${N} {`,
+    '/* S from the call (tau<ceres::Jet<double, 6>>(...)), double when not given */',
+    'template <class S>',
+    'using T = typename std::enable_if<true, S>::type;',
+    '',
+    eigen.join('\n\n'),
+    '#endif',
+    '',
+    `} // namespace ${N}`,
+    '#endif',
+    '',
+  ].join('\n');
+  return [{ name: `${N}.hpp`, content }];
+}
+
+export const cpp: LanguageBackend = { files: cppCode };
