@@ -357,3 +357,50 @@ describe.each(SUBSET)('derivatives of $id in C, Python and Octave', (c) => {
     expect(relativeError(got, expected(m, p, list))).toBeLessThan(1e-12);
   });
 });
+
+describe('derivatives against Pinocchio (tests/fixtures/urdf/*.derivatives.json)', () => {
+  for (const [name, file, tip, convention, states] of [
+    ['ur5', 'ur5_robot.urdf', undefined, 'modified', 'ur5'],
+    ['ur5', 'ur5_robot.urdf', undefined, 'urdf', 'ur5'],
+    ['panda', 'panda.urdf', 'panda_hand', 'modified', 'panda'],
+    ['panda', 'panda.urdf', 'panda_hand', 'urdf', 'panda'],
+    ['panda-tree', 'panda.urdf', undefined, 'urdf', 'panda-tree'],
+    ['dual-panda-tree', 'dual-panda.urdf', undefined, 'urdf', 'dual-panda-tree'],
+  ] as const) {
+    it(`${name} (${convention} joints): dtau and dfd to 1e-9`, async () => {
+      const { doc } = importUrdf(readFileSync(join(URDF_DIR, file), 'utf8'), {
+        ...(tip ? { tip } : {}),
+        convention,
+      });
+      // Pinocchio's dynamics have no joint friction: the same robot without the URDF's damping
+      const links = (doc.links as Record<string, unknown>[]).map(({ friction: _, ...l }) => l);
+      const robot = parseRobotOrThrow({ ...doc, links });
+      const c = { id: `pin_${name.replace(/\W/g, '_')}_${convention}`, robot };
+      const m = await jsModule(c, 'standard');
+      const fixture = (f: string) => JSON.parse(readFileSync(join(URDF_DIR, f), 'utf8'));
+      const list = fixture(`${states}.states.json`).states as {
+        q: number[];
+        qd: number[];
+        qdd: number[];
+      }[];
+      const ref = fixture(`${name}.derivatives.json`).results as Record<
+        string,
+        number[] | number[][]
+      >[];
+      list.forEach((s, k) => {
+        const r = ref[k]!;
+        const a = m.tau_derivatives(s.q, s.qd, s.qdd, []);
+        const b = m.fd_derivatives(s.q, s.qd, r.tau as number[], []);
+        const check = (got: Float64Array, want: number[][], what: string) =>
+          expect(relativeError(Array.from(got), want.flat()), `${what} state ${k}`).toBeLessThan(
+            1e-9,
+          );
+        check(a.dtau_dq, r.dtau_dq as number[][], 'dtau_dq');
+        check(a.dtau_dqd, r.dtau_dqd as number[][], 'dtau_dqd');
+        check(b.dqdd_dq, r.dqdd_dq as number[][], 'dqdd_dq');
+        check(b.dqdd_dqd, r.dqdd_dqd as number[][], 'dqdd_dqd');
+        check(b.Minv, r.Minv as number[][], 'Minv');
+      });
+    });
+  }
+});
