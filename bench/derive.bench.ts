@@ -22,6 +22,7 @@ import { newtonEulerModel } from '../src/numeric/forward-model';
 import { numericRobot } from '../src/numeric/numeric-robot';
 import { parseRobotOrThrow } from '../src/robot/parse';
 import { codegenCounts, codegenRates } from './codegen';
+import { derivativeRates } from './derivatives';
 import { fitCase, identifyCase } from './identify';
 import { realRobotLines } from './real-robots';
 import { treeLines } from './trees';
@@ -450,6 +451,9 @@ if (ci >= 0) {
   for (const line of codegenCounts()) console.log(line);
   console.log('');
   for (const line of codegenRates(examples)) console.log(line);
+  console.log('');
+  for (const line of derivativeRates(join(here, '..', 'tests', 'fixtures', 'urdf')))
+    console.log(line);
   console.log('');
   console.log('identification (each in a fresh process)');
   for (const [file, label, target] of [
