@@ -1,6 +1,7 @@
 /**
- * The Code panel: the current robot's equations as C, Python, MATLAB/Octave or JavaScript
- * (or the Newton-Euler recursion in compact form, typeset), generated in a worker of its
+ * The Code panel: the current robot's equations as C, Python, MATLAB/Octave, JavaScript,
+ * C++ or CasADi, with their derivatives on request (or the Newton-Euler recursion in compact
+ * form, typeset), generated in a worker of its
  * own (codegen/generate.ts); the operation count of each function beside the SymPy figures
  * for the arms they were measured on; copy, and download (a .zip for several files).
  */
@@ -22,6 +23,8 @@ const LANGS: readonly (readonly [CodeLanguage, string, string])[] = [
   ['python', 'Python', 'python'],
   ['matlab', 'MATLAB / Octave', 'matlab'],
   ['js', 'JavaScript (+ .d.ts)', 'javascript'],
+  ['cpp', 'C++17 (templates on the scalar type; Eigen overloads)', 'cpp'],
+  ['casadi', 'CasADi (Python module of CasADi expressions)', 'python'],
   ['compact', 'Newton-Euler recursion (compact form)', 'plaintext'],
 ];
 
@@ -32,7 +35,12 @@ const FUNCTIONS: readonly (readonly [FunctionName, string])[] = [
   ['Cqd', 'Cqd: C(q, qd) qd'],
   ['C', 'C: Coriolis matrix'],
   ['fd', 'fd: forward dynamics'],
+  ['dtau', 'dtau: ∂τ/∂q, ∂τ/∂q̇'],
+  ['dfd', 'dfd: ∂q̈/∂q, ∂q̈/∂q̇, M⁻¹'],
 ];
+
+/** Checked when the panel opens: the dynamics; their derivatives when asked for. */
+const CHECKED: ReadonlySet<FunctionName> = new Set(['tau', 'M', 'G', 'Cqd', 'C', 'fd']);
 
 /**
  * SymPy 1.14's recursive Newton-Euler with sympy.cse, τ with every parameter a symbol,
@@ -70,7 +78,7 @@ export class CodePanel {
     const fns = el('fieldset', { class: 'code-functions' }, el('legend', { text: 'Functions' }));
     for (const [f, label] of FUNCTIONS) {
       const box = el('input', { type: 'checkbox', id: `code-fn-${f}` });
-      box.checked = true;
+      box.checked = CHECKED.has(f);
       this.boxes.set(f, box);
       fns.append(el('label', { for: box.id }, box, ` ${label}`));
     }
@@ -99,7 +107,10 @@ export class CodePanel {
       el(
         'summary',
         {},
-        el('span', { class: 'h', text: 'Code: the equations as C, Python, MATLAB, JavaScript' }),
+        el('span', {
+          class: 'h',
+          text: 'Code: the equations as C, Python, MATLAB, JavaScript, C++, CasADi',
+        }),
       ),
       el(
         'div',

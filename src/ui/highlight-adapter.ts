@@ -1,12 +1,14 @@
-/** The one place highlight.js is imported: its core and the four generated languages only. */
+/** The one place highlight.js is imported: its core and the generated languages only. */
 import hljs from 'highlight.js/lib/core';
 import c from 'highlight.js/lib/languages/c';
+import cpp from 'highlight.js/lib/languages/cpp';
 import javascript from 'highlight.js/lib/languages/javascript';
 import matlab from 'highlight.js/lib/languages/matlab';
 import python from 'highlight.js/lib/languages/python';
 import 'highlight.js/styles/github.css';
 
 hljs.registerLanguage('c', c);
+hljs.registerLanguage('cpp', cpp);
 hljs.registerLanguage('javascript', javascript);
 hljs.registerLanguage('matlab', matlab);
 hljs.registerLanguage('python', python);

@@ -117,4 +117,64 @@ describe('the Code panel', () => {
     expect(errors).toEqual([]);
     await context.close();
   });
+
+  it('offers the derivatives, C++ and CasADi: counted, and the C++ compiles', async () => {
+    const context = await env.browser().newContext({ viewport: { width: 1440, height: 1000 } });
+    const page = await context.newPage();
+    const errors: string[] = [];
+    page.on('pageerror', (e) => errors.push(e.message));
+    await page.goto(env.site().url);
+    await page.waitForSelector('body[data-ready="true"]');
+    const gen = await derivedAfter(page, 0);
+    await page.selectOption('#example', 'ur5');
+    await derivedAfter(page, gen);
+    await page.click('#code-panel summary');
+    await page.waitForSelector('#code-panel[data-generated="c"]', { timeout: 60_000 });
+    // the derivatives are offered, not checked until asked for
+    expect(await page.isChecked('#code-fn-dtau')).toBe(false);
+    await page.check('#code-fn-dtau');
+    await page.check('#code-fn-dfd');
+    await page.selectOption('#code-lang', 'cpp');
+    await page.waitForSelector('#code-panel[data-generated="cpp"]', { timeout: 60_000 });
+    await expect
+      .poll(() =>
+        page
+          .locator('table.code-counts tr[data-fn]')
+          .evaluateAll((rs) => rs.map((r) => r.getAttribute('data-fn'))),
+      )
+      .toEqual(['tau', 'M', 'G', 'Cqd', 'C', 'fd', 'dtau', 'dfd']);
+    const dtauMul = Number(await page.locator('tr[data-fn="dtau"] td').first().textContent());
+    const tauMul = Number(await page.locator('tr[data-fn="tau"] td').first().textContent());
+    expect(dtauMul).toBeGreaterThan(tauMul);
+    const [download] = await Promise.all([
+      page.waitForEvent('download'),
+      page.click('#code-download'),
+    ]);
+    expect(download.suggestedFilename()).toBe('robot.hpp');
+    const dir = mkdtempSync(join(tmpdir(), 'dynagen-e2e-cpp-'));
+    writeFileSync(join(dir, 'robot.hpp'), readFileSync((await download.path())!, 'utf8'));
+    writeFileSync(
+      join(dir, 'main.cpp'),
+      '#include "robot.hpp"\nint main() { double q[6] = {0}, a[36], b[36]; robot::tau_derivatives(q, q, q, q, a, b); return a[0] > 1e300; }\n',
+    );
+    const cc = spawnSync(
+      'g++',
+      ['-std=c++17', '-Wall', '-Wextra', '-pedantic', '-Werror', 'main.cpp'],
+      {
+        cwd: dir,
+        encoding: 'utf8',
+      },
+    );
+    expect(cc.stderr).toBe('');
+    expect(cc.status).toBe(0);
+    // CasADi: one Python module with functions()
+    await page.selectOption('#code-lang', 'casadi');
+    await page.waitForSelector('#code-panel[data-generated="casadi"]', { timeout: 60_000 });
+    const module = await page.locator('.code-file[data-file="robot.py"] code').textContent();
+    expect(module).toContain('import casadi as ca');
+    expect(module).toContain('def fd_derivatives(q, qd, tau, p=()):');
+    expect(module).toContain('def functions(sym=ca.SX):');
+    expect(errors).toEqual([]);
+    await context.close();
+  });
 });
