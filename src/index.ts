@@ -84,7 +84,7 @@ export function generateCode(model: RobotModel, options: CodegenOptions): Genera
 export type { CodegenOptions, CodeLanguage, GeneratedCode } from './codegen/generate';
 export { compactForm } from './codegen/compact';
 export type { CompactLine } from './codegen/compact';
-export { FUNCTION_NAMES } from './codegen/functions';
+export { DEFAULT_FUNCTIONS, FUNCTION_NAMES } from './codegen/functions';
 export type { FunctionName, ParamMode } from './codegen/functions';
 export type { OpCount } from './codegen/dag';
 export { importUrdf } from './urdf/urdf-import';

@@ -331,6 +331,31 @@ describe('dynagen codegen', () => {
     expect(py.out).toContain('def grouped(ps):');
     expect(py.out).toMatch(/PARAM_NAMES = \([^)]*"ZZ1R"/);
   });
+  it('the derivatives: only when asked for (dtau, dfd, or all), counted, in the header', () => {
+    const plain = JSON.parse(cli('codegen', robot, '--count').out);
+    expect(Object.keys(plain)).toEqual(['tau', 'M', 'G', 'Cqd', 'C', 'fd']);
+    const all = JSON.parse(cli('codegen', robot, '--count', '--functions', 'all').out);
+    expect(Object.keys(all)).toEqual(['tau', 'M', 'G', 'Cqd', 'C', 'fd', 'dtau', 'dfd']);
+    expect(all.dtau.mul).toBeGreaterThan(all.tau.mul);
+    const c = cli('codegen', robot, '--lang', 'c', '--functions', 'dtau,dfd');
+    expect(c.out).toContain(
+      'void robot_tau_derivatives(const double *q, const double *qd, const double *qdd, const double *p, double *dtau_dq, double *dtau_dqd)',
+    );
+    expect(c.out).toContain(
+      'void robot_fd_derivatives(const double *q, const double *qd, const double *tau, const double *p, double *dqdd_dq, double *dqdd_dqd, double *Minv)',
+    );
+    expect(c.out).toMatch(/ \*   tau_derivatives \d+ multiplications/);
+    const m = cli('codegen', robot, '--lang', 'matlab', '--functions', 'dtau');
+    expect(m.out).toContain('function [dtau_dq, dtau_dqd] = robot_tau_derivatives(q, qd, qdd, p)');
+    const cpp = cli('codegen', robot, '--lang', 'cpp', '--name', 'arm', '--functions', 'tau');
+    expect(cpp.out).toContain('namespace arm {');
+    expect(cpp.out).toContain(
+      'void tau(const S *q, const S *qd, const S *qdd, const S *p, S *tau)',
+    );
+    const cas = cli('codegen', robot, '--lang', 'casadi', '--functions', 'fd');
+    expect(cas.out).toContain('import casadi as ca');
+    expect(cas.out).toContain('def fd(q, qd, tau, p=()):');
+  });
   const bad: [string[], RegExp][] = [
     [['codegen', robot], /codegen needs --lang/],
     [
@@ -339,13 +364,14 @@ describe('dynagen codegen', () => {
     ],
     [
       ['codegen', robot, '--lang', 'fortran'],
-      /--lang must be one of c, python, matlab, js, not "fortran"/,
+      /--lang must be one of c, python, matlab, js, cpp, casadi, not "fortran"/,
     ],
     [
       ['codegen', robot, '--lang', 'c', '--functions', 'tau,foo'],
       /--functions: unknown function "foo"/,
     ],
     [['codegen', robot, '--lang', 'c', '--name', '1x'], /--name must be a letter/],
+    [['codegen', robot, '--lang', 'cpp', '--name', 'random'], /--name "random" is taken in C\+\+/],
     [
       [
         'codegen',
