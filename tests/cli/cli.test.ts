@@ -344,7 +344,7 @@ describe('dynagen codegen', () => {
     expect(c.out).toContain(
       'void robot_fd_derivatives(const double *q, const double *qd, const double *tau, const double *p, double *dqdd_dq, double *dqdd_dqd, double *Minv)',
     );
-    expect(c.out).toMatch(/ \*   tau_derivatives \d+ multiplications/);
+    expect(c.out).toMatch(/ \* {3}tau_derivatives \d+ multiplications/);
     const m = cli('codegen', robot, '--lang', 'matlab', '--functions', 'dtau');
     expect(m.out).toContain('function [dtau_dq, dtau_dqd] = robot_tau_derivatives(q, qd, qdd, p)');
     const cpp = cli('codegen', robot, '--lang', 'cpp', '--name', 'arm', '--functions', 'tau');
