@@ -1,18 +1,21 @@
 /**
- * dynagen identify ROBOT.json [STATES.json] [--data LOG.csv] [--friction]
- *     [--format text|latex|json] [--max-terms N]
+ * dynagen identify ROBOT.json [STATES.json] [--data LOG.csv [--cutoff HZ] [--decimate N]]
+ *     [--friction] [--format text|latex|json] [--max-terms N]
  * dynagen excite ROBOT.json [--samples N] [--dt S] [--noise SIGMA] [--seed K]
  *
  * identify: the standard and base parameters and the base regressor Y_b (identification/);
  * with STATES.json, Y_b at each state as JSON {"base": [{name, expression, value}],
  * "results": [{"Y": [[…]]}]}; with --data, the base parameters fitted to the log by
- * weighted least squares (text or JSON). excite: a synthetic log (CSV) of an exciting
+ * weighted least squares (text or JSON). The log is read line by line (any size); one of
+ * t, q and τ only is filtered, differentiated and decimated (identification/log-stream.ts;
+ * --cutoff and --decimate override the defaults fs/50 and fs/(4·cutoff)). excite: a synthetic log (CSV) of an exciting
  * trajectory with the robot's own numbers, optionally noisy, to try the loop.
  */
 import { regressorEvaluator } from '../identification/evaluate';
 import { excitationLog } from '../identification/excitation';
 import { fitBaseParameters, FitError, type FitResult } from '../identification/fit';
-import { formatLog, LogError, parseLog } from '../identification/log-csv';
+import { formatLog } from '../identification/log-csv';
+import { LogError, LogReader, type LogSummary } from '../identification/log-stream';
 import {
   identificationLatex,
   identificationText,
@@ -22,7 +25,7 @@ import {
 import { numericRobot } from '../numeric/numeric-robot';
 import { choice, maxTermsOption, parseArgs } from './args';
 import { CliError } from './errors';
-import { readJson, readRobot, readText, withRobotFile } from './io';
+import { readJson, readLines, readRobot, withRobotFile } from './io';
 import type { Io } from './main';
 import { parseStates } from './states';
 
@@ -31,6 +34,8 @@ export function runIdentify(argv: readonly string[], io: Io): void {
     format: 'value',
     friction: 'flag',
     data: 'value',
+    cutoff: 'value',
+    decimate: 'value',
     'max-terms': 'value',
   });
   if (positional.length < 1 || positional.length > 2)
@@ -74,9 +79,13 @@ export function runIdentify(argv: readonly string[], io: Io): void {
   }
   if (data !== undefined) {
     let fit: FitResult;
+    let log: LogSummary;
     try {
-      const samples = parseLog(readText(data), robot.links.length);
-      fit = withRobotFile(path, () => fitBaseParameters(b, samples));
+      const reader = new LogReader(robot.links.length, logOptions(options));
+      readLines(data, (text, lineNo) => reader.line(text, lineNo));
+      const read = reader.finish();
+      log = read.summary;
+      fit = withRobotFile(path, () => fitBaseParameters(b, read.samples));
     } catch (e) {
       if (e instanceof LogError || e instanceof FitError)
         throw new CliError(`${data}: ${e.message}`);
@@ -91,6 +100,7 @@ export function runIdentify(argv: readonly string[], io: Io): void {
         JSON.stringify(
           {
             samples: fit.samples,
+            log,
             condition: fit.condition,
             notes: fit.notes,
             rms: fit.rms,
@@ -109,7 +119,7 @@ export function runIdentify(argv: readonly string[], io: Io): void {
       );
       return;
     }
-    io.out(fitText(report, fit, own));
+    io.out(fitText(report, fit, own, log));
     return;
   }
   if (format === 'json') io.out(JSON.stringify(report, null, 1) + '\n');
@@ -121,14 +131,37 @@ function baseList(r: IdentificationReport) {
   return r.base.map((x) => ({ name: x.name, expression: x.expression.text, value: x.value }));
 }
 
+/** --cutoff HZ and --decimate N (logs of q and τ only). */
+function logOptions(options: ReadonlyMap<string, string>) {
+  const cutoff = options.get('cutoff');
+  const decimate = options.get('decimate');
+  const c = Number(cutoff);
+  const d = Number(decimate);
+  if (cutoff !== undefined && !(c > 0 && Number.isFinite(c)))
+    throw new CliError(`--cutoff must be a frequency in Hz above 0, not "${cutoff}"`);
+  if (decimate !== undefined && !(Number.isInteger(d) && d >= 1 && d <= 1e6))
+    throw new CliError(`--decimate must be a whole number from 1 to 1,000,000, not "${decimate}"`);
+  return {
+    ...(cutoff !== undefined ? { cutoff: c } : {}),
+    ...(decimate !== undefined ? { decimate: d } : {}),
+  };
+}
+
 function fitText(
   r: IdentificationReport,
   fit: FitResult,
   own: readonly number[] | undefined,
+  log: LogSummary,
 ): string {
   const g = (x: number) => Number(x.toPrecision(6)).toString();
   const w = Math.max(...r.base.map((b) => b.name.length), 4);
+  const p = log.processed;
   const lines = [
+    ...(p
+      ? [
+          `# log: ${log.rows} rows of t, q, tau at ${g(p.rate)} Hz; q and tau low-passed alike (zero-phase 4th-order Butterworth, cut-off ${g(p.cutoff)} Hz), qd and qdd by central differences, ${p.decimate === 1 ? 'every sample' : `1 sample in ${p.decimate}`} kept: ${log.kept} samples`,
+        ]
+      : []),
     `# ${r.name || 'robot'}: ${r.base.length} base parameters fitted to ${fit.samples} samples (weighted least squares)`,
     `# condition number of the weighted regressor: ${g(fit.condition)}`,
     `# residual RMS per joint: ${fit.rms.map(g).join(', ')}`,

@@ -1,5 +1,6 @@
 /** Reading the command line's input files, with errors that name the file and field. */
-import { readFileSync, statSync } from 'node:fs';
+import { closeSync, openSync, readFileSync, readSync, statSync } from 'node:fs';
+import { StringDecoder } from 'node:string_decoder';
 import { physicalIssues } from '../numeric/physical-consistency';
 import { parseRobot } from '../robot/parse';
 import type { Io } from './main';
@@ -16,16 +17,61 @@ export function readText(path: string, maxBytes = MAX_INPUT_BYTES): string {
     return readFileSync(path, 'utf8');
   } catch (e) {
     if (e instanceof CliError) throw e;
-    const code = (e as NodeJS.ErrnoException).code;
-    const why =
-      code === 'ENOENT'
-        ? 'no such file'
-        : code === 'EISDIR'
-          ? 'is a directory'
-          : code === 'EACCES'
-            ? 'permission denied'
-            : (e as Error).message;
-    throw new CliError(`${path}: cannot read file (${why})`);
+    throw cannotRead(path, e);
+  }
+}
+
+function cannotRead(path: string, e: unknown): CliError {
+  const code = (e as NodeJS.ErrnoException).code;
+  const why =
+    code === 'ENOENT'
+      ? 'no such file'
+      : code === 'EISDIR'
+        ? 'is a directory'
+        : code === 'EACCES'
+          ? 'permission denied'
+          : (e as Error).message;
+  return new CliError(`${path}: cannot read file (${why})`);
+}
+
+/**
+ * The file's lines one by one (numbered from 1), read in chunks of 1 MiB: memory for a
+ * chunk and a line, whatever the file's size (a log of 10⁸ rows). Errors of `line` pass.
+ */
+export function readLines(path: string, line: (text: string, lineNo: number) => void): void {
+  let fd: number;
+  try {
+    fd = openSync(path, 'r');
+  } catch (e) {
+    throw cannotRead(path, e);
+  }
+  try {
+    const buf = Buffer.alloc(1 << 20);
+    const decoder = new StringDecoder('utf8');
+    let rest = '';
+    let lineNo = 0;
+    for (;;) {
+      let got: number;
+      try {
+        got = readSync(fd, buf, 0, buf.length, null);
+      } catch (e) {
+        throw cannotRead(path, e);
+      }
+      if (got === 0) break;
+      const text = rest + decoder.write(buf.subarray(0, got));
+      let start = 0;
+      for (let nl = text.indexOf('\n'); nl >= 0; nl = text.indexOf('\n', start)) {
+        line(text.slice(start, nl), ++lineNo);
+        start = nl + 1;
+      }
+      rest = text.slice(start);
+      if (rest.length > 1 << 20)
+        throw new CliError(`${path}: line ${lineNo + 1} is longer than 1 MiB`);
+    }
+    rest += decoder.end();
+    if (rest !== '') line(rest, ++lineNo);
+  } finally {
+    closeSync(fd);
   }
 }
 

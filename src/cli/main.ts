@@ -47,7 +47,7 @@ export const USAGE = `usage:
       [--functions tau,M,G,Cqd,C,fd,dtau,dfd|all] [--params standard|grouped|base] [--out DIR]
       [--count]
   dynagen identify ROBOT.json [STATES.json] [--data LOG.csv] [--friction]
-      [--format text|latex|json] [--max-terms N]
+      [--cutoff HZ] [--decimate N] [--format text|latex|json] [--max-terms N]
   dynagen excite ROBOT.json [--samples 2000] [--dt 0.01] [--noise SIGMA] [--seed K]
   dynagen import ROBOT.urdf [--tip LINK] [--base LINK] [--gravity gx,gy,gz]
       [--convention modified|urdf] [--no-snap]
@@ -55,7 +55,8 @@ export const USAGE = `usage:
   dynagen help
 
 ROBOT.json follows docs/robot-format.md; STATES.json is {"states": [{"q": [...], "qd": [...], "qdd": [...]}]};
-LOG.csv has a header naming q1..qn, qd1..qn, qdd1..qn, tau1..taun (what excite writes).
+LOG.csv has a header naming q1..qn, qd1..qn, qdd1..qn, tau1..taun (what excite writes), or
+t, q1..qn, tau1..taun only (filtered, differentiated and decimated: --cutoff, --decimate).
 Decimals (0.4318) are measured numbers, kept as doubles with the sines and cosines of
 constant angles; --exact keeps every number an exact rational instead (slower).
 --coordinates absolute prints a chain of parallel axes in its absolute angles

@@ -63,20 +63,26 @@ export function fitBaseParameters(b: BaseParameters, samples: readonly Sample[])
     throw new FitError(
       `${N} samples give ${N * n} equations for ${B} base parameters: give at least ${Math.ceil(B / n)} samples`,
     );
-  // W (N·n × B) from the numeric regressor's columns of the base parameters, and each joint's
-  // rows W_j folded into R_j as they come (streaming-qr.ts): W_jᵀW_j = R_jᵀR_j and
-  // W_jᵀy_j = R_jᵀz_j, so the weighted problem below needs the R_j and z_j alone
-  const W = new Float64Array(N * n * B);
+  // W (N·n × B), the numeric regressor's columns of the base parameters, row by row and never
+  // stored whole (a long log's W is ten times its samples): each joint's rows W_j folded into
+  // R_j as they come (streaming-qr.ts): W_jᵀW_j = R_jᵀR_j and W_jᵀy_j = R_jᵀz_j, so the
+  // weighted problem below needs the R_j and z_j alone
   const y = new Float64Array(N * n);
   const Y = new Float64Array(n * P);
+  const row = new Float64Array(n * B);
+  /** W's n rows of sample k into `row` */
+  const rowsOf = (k: number) => {
+    const s = samples[k]!;
+    reg.evaluate(s.q, s.qd, s.qdd, Y);
+    for (let i = 0; i < n; i++)
+      for (let c = 0; c < B; c++) row[i * B + c] = Y[i * P + columns[c]!]!;
+  };
   const joints = Array.from({ length: n }, () => new StreamingQr(B));
   samples.forEach((s, k) => {
-    reg.evaluate(s.q, s.qd, s.qdd, Y);
+    rowsOf(k);
     for (let i = 0; i < n; i++) {
-      const r = (k * n + i) * B;
-      for (let c = 0; c < B; c++) W[r + c] = Y[i * P + columns[c]!]!;
       y[k * n + i] = s.tau[i]!;
-      joints[i]!.add(W, r, s.tau[i]!);
+      joints[i]!.add(row, i * B, s.tau[i]!);
     }
   });
   const perJointR = joints.map((j) => j.result());
@@ -99,13 +105,16 @@ export function fitBaseParameters(b: BaseParameters, samples: readonly Sample[])
         );
     return { R, beta: backSubstitute(R, B, z) };
   };
+  /** y − W β, W's rows made again (the regressor is cheap next to keeping W) */
   const residuals = (beta: Float64Array) => {
     const res = new Float64Array(N * n);
-    for (let r = 0; r < N * n; r++) {
-      let s = 0;
-      const o = r * B;
-      for (let a = 0; a < B; a++) s += W[o + a]! * beta[a]!;
-      res[r] = y[r]! - s;
+    for (let k = 0; k < N; k++) {
+      rowsOf(k);
+      for (let i = 0; i < n; i++) {
+        let s = 0;
+        for (let a = 0; a < B; a++) s += row[i * B + a]! * beta[a]!;
+        res[k * n + i] = y[k * n + i]! - s;
+      }
     }
     return res;
   };
@@ -118,7 +127,9 @@ export function fitBaseParameters(b: BaseParameters, samples: readonly Sample[])
   // 1: ordinary least squares; 2: each joint weighted by 1/σ_j of its residual
   const first = solve(new Array<number>(n).fill(1));
   const sigma = perJoint(residuals(first.beta));
-  const scale = Math.max(...Array.from(y, Math.abs), 1e-300);
+  // (a loop: spreading 10⁵ entries into Math.max overflows the stack)
+  let scale = 1e-300;
+  for (const x of y) scale = Math.max(scale, Math.abs(x));
   const weights = sigma.map((s) => 1 / Math.max(s, 1e-12 * scale));
   const { R, beta } = solve(weights);
   const res = residuals(beta);

@@ -19,7 +19,8 @@ export class IdentifyPanel {
   private readonly client = new DerivationClient(browserWorkerFactory());
   private robot: unknown;
   private robotName = '';
-  private csv: string | undefined;
+  /** the log dropped or opened, read by the worker as a stream (any size) */
+  private log: Blob | undefined;
   private readonly details: HTMLDetailsElement;
   private readonly friction: HTMLInputElement;
   private readonly status: HTMLElement;
@@ -97,7 +98,7 @@ export class IdentifyPanel {
   setRobot(robot: unknown, name: string): void {
     this.robot = robot;
     this.robotName = name;
-    this.csv = undefined;
+    this.log = undefined;
     this.shown = false;
     delete this.details.dataset.identified;
     delete this.details.dataset.fitted;
@@ -115,11 +116,7 @@ export class IdentifyPanel {
   }
 
   private async readFile(f: File): Promise<void> {
-    if (f.size > 50 * 1024 * 1024) {
-      this.status.textContent = `${f.name} is larger than 50 MB: decimate the log first.`;
-      return;
-    }
-    this.csv = await f.text();
+    this.log = f;
     await this.run();
   }
 
@@ -139,11 +136,13 @@ export class IdentifyPanel {
   }
 
   private async run(): Promise<void> {
-    this.status.textContent = this.csv ? 'Fitting…' : 'Finding the base parameters…';
+    this.status.textContent = this.log
+      ? 'Reading and fitting the log…'
+      : 'Finding the base parameters…';
     this.shown = true;
     const options = {
       friction: this.friction.checked,
-      ...(this.csv !== undefined ? { csv: this.csv } : {}),
+      ...(this.log !== undefined ? { log: this.log } : {}),
     };
     const r = await this.request('identify', (robot) => this.client.identify(robot, options));
     if (!r) {
@@ -198,9 +197,14 @@ export class IdentifyPanel {
         ),
       ),
     );
+    const p = f.log.processed;
+    const read = p
+      ? `${f.log.rows} rows of t, q, τ at ${g(p.rate)} Hz: q and τ low-passed alike (zero-phase Butterworth, ${g(p.cutoff)} Hz), q̇ and q̈ by central differences, ${p.decimate === 1 ? 'every sample' : `1 sample in ${p.decimate}`} kept. `
+      : '';
     const summary = el('p', {
       class: 'muted',
-      text: `${f.samples} samples, weighted least squares; condition number ${g(f.condition)}; residual RMS per joint ${f.rms.map(g).join(', ')}.`,
+      id: 'identify-summary',
+      text: `${read}${f.samples} samples, weighted least squares; condition number ${g(f.condition)}; residual RMS per joint ${f.rms.map(g).join(', ')}.`,
     });
     const notes = f.notes.map((text) =>
       el('p', { class: 'form-warnings fit-note', role: 'status', text }),

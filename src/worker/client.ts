@@ -96,8 +96,11 @@ export class DerivationClient {
     ) as Promise<CodeResult>;
   }
 
-  /** The base parameters, and a fit to `csv` when given (identification/), in the worker. */
-  identify(robot: unknown, options: { friction: boolean; csv?: string }): Promise<IdentifyResult> {
+  /** The base parameters, and a fit to `csv` or `log` (a file, streamed) when given, in the worker. */
+  identify(
+    robot: unknown,
+    options: { friction: boolean; csv?: string; log?: Blob },
+  ): Promise<IdentifyResult> {
     return this.send(
       { v: PROTOCOL_VERSION, id: 0, type: 'identify', robot, ...options },
       {},

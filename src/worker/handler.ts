@@ -17,7 +17,8 @@ import type { DynamicsSpec } from '../numeric/compiled-dynamics';
 import { recursionSpec } from '../codegen/simulation-spec';
 import { excitationLog } from '../identification/excitation';
 import { fitBaseParameters } from '../identification/fit';
-import { formatLog, parseLog } from '../identification/log-csv';
+import { formatLog } from '../identification/log-csv';
+import { LogError, LogReader, readLog } from '../identification/log-stream';
 import { identify } from '../identification/report';
 import { numericRobot } from '../numeric/numeric-robot';
 import { parseRobotOrThrow } from '../robot/parse';
@@ -89,9 +90,26 @@ export function handleRequest(
     }
     return;
   }
+  if (req.type === 'identify' && req.log !== undefined) {
+    // a dropped file, read as a stream: memory for what is kept, not the file
+    readLogBlob(req.log, parseRobotOrThrow(req.robot).links.length).then(
+      (read) => post(identifyResponse(req, read)),
+      (e: unknown) => post({ v, id: req.id, type: 'error', error: errorData(e) }),
+    );
+    return;
+  }
   if (req.type === 'identify' || req.type === 'excite') {
     try {
-      post(req.type === 'identify' ? identifyResponse(req) : exciteResponse(req));
+      post(
+        req.type === 'identify'
+          ? identifyResponse(
+              req,
+              req.csv === undefined
+                ? undefined
+                : readLog(req.csv, parseRobotOrThrow(req.robot).links.length),
+            )
+          : exciteResponse(req),
+      );
     } catch (e) {
       post({ v, id: req.id, type: 'error', error: errorData(e) });
     }
@@ -183,13 +201,38 @@ export function isRequest(x: unknown): x is WorkerRequest {
 /** At most this many points per joint in the fit's plot. */
 const PLOT_POINTS = 1500;
 
-function identifyResponse(req: Extract<WorkerRequest, { type: 'identify' }>): WorkerResponse {
+/** A log file's lines through a LogReader, as they come. */
+async function readLogBlob(blob: Blob, n: number): Promise<ReturnType<LogReader['finish']>> {
+  const reader = new LogReader(n);
+  const lines = blob.stream().pipeThrough(new TextDecoderStream()).getReader();
+  let rest = '';
+  let lineNo = 0;
+  for (;;) {
+    const { done, value } = await lines.read();
+    if (done) break;
+    const text = rest + value;
+    let start = 0;
+    for (let nl = text.indexOf('\n'); nl >= 0; nl = text.indexOf('\n', start)) {
+      reader.line(text.slice(start, nl), ++lineNo);
+      start = nl + 1;
+    }
+    rest = text.slice(start);
+    if (rest.length > 1 << 20) throw new LogError(`line ${lineNo + 1} is longer than 1 MiB`);
+  }
+  if (rest !== '') reader.line(rest, lineNo + 1);
+  return reader.finish();
+}
+
+function identifyResponse(
+  req: Extract<WorkerRequest, { type: 'identify' }>,
+  read: ReturnType<LogReader['finish']> | undefined,
+): WorkerResponse {
   const t0 = performance.now();
   const robot = parseRobotOrThrow(req.robot);
   const { b, report } = identify(robot, { friction: req.friction });
   let fit: Extract<WorkerResponse, { type: 'identified' }>['fit'];
-  if (req.csv !== undefined) {
-    const samples = parseLog(req.csv, robot.links.length);
+  if (read !== undefined) {
+    const samples = read.samples;
     const f = fitBaseParameters(b, samples);
     const step = Math.max(1, Math.ceil(samples.length / PLOT_POINTS));
     const thin = <T>(xs: readonly T[]) => xs.filter((_, k) => k % step === 0);
@@ -201,6 +244,7 @@ function identifyResponse(req: Extract<WorkerRequest, { type: 'identify' }>): Wo
       params: f.params,
       measured: thin(samples).map((s) => s.tau),
       predicted: thin(f.predicted),
+      log: read.summary,
     };
   }
   return {

@@ -10,6 +10,7 @@ import type { DynamicsSpec } from '../numeric/compiled-dynamics';
 import type { OpCount } from '../codegen/dag';
 import type { FunctionName, ParamMode } from '../codegen/functions';
 import type { CodeLanguage } from '../codegen/generate';
+import type { LogSummary } from '../identification/log-stream';
 import type { FittedParam } from '../identification/fit';
 import type { IdentificationReport } from '../identification/report';
 
@@ -43,13 +44,14 @@ export type WorkerRequest =
       readonly params?: ParamMode;
     }
   | {
-      /** the base parameters; with `csv`, a fit to that log */
+      /** the base parameters; with `csv` or `log` (a dropped file, read as a stream), a fit */
       readonly v: 1;
       readonly id: number;
       readonly type: 'identify';
       readonly robot: unknown;
       readonly friction: boolean;
       readonly csv?: string;
+      readonly log?: Blob;
     }
   | {
       /** a synthetic log (CSV) of an exciting trajectory with the robot's own numbers */
@@ -133,6 +135,8 @@ export type WorkerResponse =
         readonly params: readonly FittedParam[];
         readonly measured: readonly (readonly number[])[];
         readonly predicted: readonly (readonly number[])[];
+        /** what was read, and done to a log of q and τ only */
+        readonly log: LogSummary;
       };
       readonly ms: number;
     }

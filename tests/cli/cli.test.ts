@@ -555,6 +555,8 @@ describe('dynagen identify and excite', () => {
     [['identify', planar, '--data', '/nonexistent.csv'], /cannot read file \(no such file\)/],
     [['excite', planar, '--samples', '0'], /--samples must be a whole number/],
     [['excite', planar, '--noise', '-1'], /--noise must be a standard deviation/],
+    [['identify', planar, '--data', 'x.csv', '--cutoff', '0'], /--cutoff must be a frequency/],
+    [['identify', planar, '--data', 'x.csv', '--decimate', '1.5'], /--decimate must be a whole/],
   ];
   for (const [args, message] of bad)
     it(`${args.slice(0, 1).concat(args.slice(2)).join(' ')}: exit 2, one line`, () => {
@@ -563,6 +565,57 @@ describe('dynagen identify and excite', () => {
       expect(r.err).toMatch(message);
       expect(r.err.trim().split('\n')).toHaveLength(1);
     });
+  it('a log of t, q and tau only: filtered, differentiated, decimated, and said so', () => {
+    // the planar 2R's excitation with its velocity columns dropped, at 1 kHz
+    const log = cli('excite', planar, '--samples', '10000', '--dt', '0.001');
+    const rows = log.out
+      .trim()
+      .split('\n')
+      .map((l) => l.split(','));
+    const keep = rows[0]!.flatMap((h, k) => (/^(t|q\d|tau\d)$/.test(h) ? [k] : []));
+    const path = file(
+      'qtau.csv',
+      rows.map((r) => keep.map((k) => r[k]).join(',')).join('\n') + '\n',
+    );
+    const text = cli('identify', planar, '--data', path);
+    expect(text.err).toBe('');
+    expect(text.out).toContain(
+      '# log: 10000 rows of t, q, tau at 1000 Hz; q and tau low-passed alike (zero-phase 4th-order Butterworth, cut-off 20 Hz), qd and qdd by central differences, 1 sample in 12 kept: 780 samples',
+    );
+    const json = JSON.parse(
+      cli(
+        'identify',
+        planar,
+        '--data',
+        path,
+        '--cutoff',
+        '10',
+        '--decimate',
+        '5',
+        '--format',
+        'json',
+      ).out,
+    );
+    expect(json.log).toEqual({
+      rows: 10_000,
+      kept: 1758,
+      processed: { rate: 1000, cutoff: 10, decimate: 5 },
+    });
+    // a noise-free log: the fit recovers the robot's own values closely
+    for (const b of json.base)
+      expect(Math.abs(b.value - b.robotValue)).toBeLessThan(
+        1e-3 * Math.max(1, Math.abs(b.robotValue)),
+      );
+    const gap = file(
+      'gap.csv',
+      't,q1,q2,tau1,tau2\n0,0,0,0,0\n0.001,0,0,0,0\n0.002,0,0,0,0\n0.004,0,0,0,0\n',
+    );
+    const r = cli('identify', planar, '--data', gap);
+    expect(r.status).toBe(2);
+    expect(r.err).toMatch(
+      /gap\.csv: line 5, column "t": a step of 0\.002 s where the log's is 0\.001 s/,
+    );
+  });
   it('a log with a bad cell names its line and column', () => {
     const path = file('bad-log.csv', 'q1,q2,qd1,qd2,qdd1,qdd2,tau1,tau2\n1,2,3,4,5,6,7,oops\n');
     const r = cli('identify', planar, '--data', path);

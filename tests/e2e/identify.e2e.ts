@@ -77,6 +77,33 @@ describe('the Identify panel', () => {
     const text = readFileSync((await download.path())!, 'utf8');
     expect(text.split('\n')[0]).toMatch(/^t,q1,.*,tau6$/);
     expect(text.trim().split('\n')).toHaveLength(2001);
+
+    // a log as a robot records it: t, q (a 2¹⁸-count encoder) and τ at 1 kHz, no velocities
+    await page.uncheck('#identify-friction');
+    await page.waitForSelector('#identify-panel[data-identified="40"]', { timeout: 60_000 });
+    const count = (2 * Math.PI) / 2 ** 18;
+    const names = (p: string) => Array.from({ length: 6 }, (_, i) => `${p}${i + 1}`);
+    const measured = [
+      ['t', ...names('q'), ...names('tau')].join(','),
+      ...excitationLog(numericRobot(robot), {
+        samples: 12_000,
+        dt: 0.001,
+        noise: 0.01,
+        seed: 6,
+      }).map((r) =>
+        [r.t.toFixed(3), ...r.q.map((x) => Math.round(x / count) * count), ...r.tau].join(','),
+      ),
+    ].join('\n');
+    await page.setInputFiles('#identify-file', {
+      name: 'puma-encoders.csv',
+      mimeType: 'text/csv',
+      buffer: Buffer.from(measured),
+    });
+    await expect
+      .poll(() => page.locator('#identify-summary').textContent(), { timeout: 60_000 })
+      .toContain('12000 rows of t, q, τ at 1000 Hz: q and τ low-passed alike');
+    const zz = await page.locator('tr[data-name="ZZ1R"] td').allTextContents();
+    expect(Math.abs(Number(zz[0]) - Number(zz[3])) / Number(zz[3])).toBeLessThan(0.02);
     expect(errors).toEqual([]);
     await context.close();
   });
