@@ -23,7 +23,7 @@ import { numericRobot } from '../src/numeric/numeric-robot';
 import { parseRobotOrThrow } from '../src/robot/parse';
 import { codegenCounts, codegenRates } from './codegen';
 import { derivativeRates } from './derivatives';
-import { fitCase, identifyCase } from './identify';
+import { designCase, fitCase, identifyCase } from './identify';
 import { realRobotLines } from './real-robots';
 import { treeLines } from './trees';
 import { measureStartup } from './startup';
@@ -315,7 +315,9 @@ if (ci >= 0) {
               ? identifyCase(examples, id.slice('identify:'.length))
               : id === 'fit'
                 ? fitCase(examples)
-                : runCase(CASES.find((c) => c.id === id)!);
+                : id === 'design'
+                  ? designCase(examples)
+                  : runCase(CASES.find((c) => c.id === id)!);
   process.stdout.write(JSON.stringify(out));
 } else {
   const self = fileURLToPath(import.meta.url);
@@ -465,6 +467,10 @@ if (ci >= 0) {
       `  ${label.padEnd(28)} ${r.base} base parameters and closed-form Y_b in ${r.baseMs.toFixed(0)} ms (target <= ${target} ms: ${r.baseMs <= target ? 'meets' : 'MISSES'}); printing beta and Y_b (text, LaTeX) ${r.printMs.toFixed(0)} ms more`,
     );
   }
+  for (const d of child('design') as ReturnType<typeof designCase>)
+    console.log(
+      `  designed experiment, ${d.label.padEnd(20)} ${d.ms.toFixed(0)} ms (target <= 10000 ms in the page: ${d.ms <= 10_000 ? 'meets' : 'MISSES'}); condition number ${d.fixed.toFixed(0)} (fixed series) -> ${d.designed.toFixed(0)} (${(d.fixed / d.designed).toFixed(1)}x; target >= 10x: ${d.fixed / d.designed >= 10 ? 'meets' : 'MISSES'}); log det ${d.logDet[0].toFixed(1)} -> ${d.logDet[1].toFixed(1)}`,
+    );
   const fit = child('fit') as { samples: number; ms: number; base: number };
   console.log(
     `  fit, 7-joint arm with friction: ${fit.samples.toLocaleString('en')} samples, ${fit.base} base parameters, ${fit.ms.toFixed(0)} ms (median of 3; target <= 1000 ms: ${fit.ms <= 1000 ? 'meets' : 'MISSES'})`,

@@ -10,6 +10,7 @@ import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { baseParameters } from '../src/identification/base-params';
 import { excitationLog } from '../src/identification/excitation';
+import { designExcitation } from '../src/identification/excitation-design';
 import { fitBaseParameters } from '../src/identification/fit';
 import { identificationReport } from '../src/identification/report';
 import { identificationModel } from '../src/identification/standard-params';
@@ -49,4 +50,29 @@ export function fitCase(examples: string): { samples: number; ms: number; base: 
   }
   times.sort((a, c) => a - c);
   return { samples: log.length, ms: times[1]!, base: b.base.length };
+}
+
+/** The designed experiment (excite --optimize) for the PUMA 560 and the Panda: time, condition. */
+export function designCase(examples: string): {
+  label: string;
+  ms: number;
+  fixed: number;
+  designed: number;
+  logDet: [number, number];
+}[] {
+  return [
+    ['PUMA 560 (numeric)', 'puma560.json'],
+    ['Franka Panda (URDF)', 'panda.json'],
+  ].map(([label, file]) => {
+    const model = load(examples, file!);
+    const t0 = performance.now();
+    const d = designExcitation(model, baseParameters(identificationModel(model)), { dt: 0.01 });
+    return {
+      label: label!,
+      ms: performance.now() - t0,
+      fixed: d.fixed.condition,
+      designed: d.condition,
+      logDet: [d.fixed.logDet, d.logDet],
+    };
+  });
 }

@@ -2,6 +2,8 @@
  * dynagen identify ROBOT.json [STATES.json] [--data LOG.csv [--cutoff HZ] [--decimate N]]
  *     [--friction] [--format text|latex|json] [--max-terms N]
  * dynagen excite ROBOT.json [--samples N] [--dt S] [--noise SIGMA] [--seed K]
+ *     [--optimize [--period S] [--harmonics L] [--qd-max X] [--qdd-max Y] [--evaluations N]
+ *      [--coefficients FILE] [--friction]]
  *
  * identify: the standard and base parameters and the base regressor Y_b (identification/);
  * with STATES.json, Y_b at each state as JSON {"base": [{name, expression, value}],
@@ -9,10 +11,18 @@
  * weighted least squares (text or JSON). The log is read line by line (any size); one of
  * t, q and τ only is filtered, differentiated and decimated (identification/log-stream.ts;
  * --cutoff and --decimate override the defaults fs/50 and fs/(4·cutoff)). excite: a synthetic log (CSV) of an exciting
- * trajectory with the robot's own numbers, optionally noisy, to try the loop.
+ * trajectory with the robot's own numbers, optionally noisy, to try the loop; with
+ * --optimize, the trajectory designed for the best-conditioned base regressor within the
+ * joints' limits (identification/excitation-design.ts), its coefficients as JSON with
+ * --coefficients, the condition numbers before and after on standard error.
  */
 import { regressorEvaluator } from '../identification/evaluate';
+import { writeFileSync } from 'node:fs';
+import { baseParameters } from '../identification/base-params';
 import { excitationLog } from '../identification/excitation';
+import { designExcitation } from '../identification/excitation-design';
+import { trajectoryJson } from '../identification/fourier-trajectory';
+import { identificationModel } from '../identification/standard-params';
 import { fitBaseParameters, FitError, type FitResult } from '../identification/fit';
 import { formatLog } from '../identification/log-csv';
 import { LogError, LogReader, type LogSummary } from '../identification/log-stream';
@@ -182,6 +192,14 @@ export function runExcite(argv: readonly string[], io: Io): void {
     dt: 'value',
     noise: 'value',
     seed: 'value',
+    optimize: 'flag',
+    period: 'value',
+    harmonics: 'value',
+    'qd-max': 'value',
+    'qdd-max': 'value',
+    evaluations: 'value',
+    coefficients: 'value',
+    friction: 'flag',
   });
   if (positional.length !== 1) throw new CliError('excite takes one robot file');
   const path = positional[0]!;
@@ -213,5 +231,76 @@ export function runExcite(argv: readonly string[], io: Io): void {
   );
   const seed = number('seed', 1, (x) => Number.isInteger(x) && x >= 0, 'a whole number ≥ 0');
   const nr = withRobotFile(path, () => numericRobot(robot));
-  io.out(formatLog(robot.links.length, excitationLog(nr, { samples, dt, noise, seed })));
+  const n = robot.links.length;
+  const designOnly = ['period', 'harmonics', 'qd-max', 'qdd-max', 'evaluations', 'coefficients'];
+  if (!options.has('optimize')) {
+    const stray = designOnly.find((k) => options.has(k));
+    if (stray) throw new CliError(`--${stray} designs a trajectory: add --optimize`);
+    io.out(formatLog(n, excitationLog(nr, { samples, dt, noise, seed })));
+    return;
+  }
+  const limit = (name: string, fallback: number, unit: string) => {
+    const t = options.get(name);
+    if (t === undefined) return fallback;
+    const xs = t.split(',').map((x) => Number(x.trim()));
+    if (!xs.every((x) => x > 0 && Number.isFinite(x)) || (xs.length !== 1 && xs.length !== n))
+      throw new CliError(
+        `--${name} must be one limit above 0 (${unit}) or ${n} of them, comma-separated, not "${t}"`,
+      );
+    return xs.length === 1 ? xs[0]! : xs;
+  };
+  const design = withRobotFile(path, () => {
+    const b = baseParameters(
+      // friction's parameters when asked for or when the file has friction (as identify)
+      identificationModel(robot, { friction: options.has('friction') }),
+    );
+    return designExcitation(robot, b, {
+      period: number('period', 10, (x) => x > 0 && x <= 1000, 'a period in seconds (0 to 1000)'),
+      harmonics: number(
+        'harmonics',
+        5,
+        (x) => Number.isInteger(x) && x >= 1 && x <= 20,
+        'a whole number from 1 to 20',
+      ),
+      qdMax: limit('qd-max', 1, 'rad/s or m/s'),
+      qddMax: limit('qdd-max', 2, 'rad/s² or m/s²'),
+      evaluations: number(
+        'evaluations',
+        1000,
+        (x) => Number.isInteger(x) && x >= 1 && x <= 1e6,
+        'a whole number from 1 to 1,000,000',
+      ),
+      seed,
+      dt,
+    });
+  });
+  const g = (x: number) => Number(x.toPrecision(4)).toString();
+  io.err(
+    `dynagen: note: trajectory designed in ${(design.ms / 1000).toFixed(1)} s (${design.evaluations} candidates): condition number of the base regressor over one period ${g(design.fixed.condition)} (the fixed series of seed ${seed}) -> ${g(design.condition)}; log det(W'W/N) ${design.fixed.logDet.toFixed(1)} -> ${design.logDet.toFixed(1)}\n`,
+  );
+  const file = options.get('coefficients');
+  if (file !== undefined) {
+    try {
+      writeFileSync(
+        file,
+        JSON.stringify(
+          {
+            ...trajectoryJson(design.trajectory),
+            limits: design.limits,
+            condition: design.condition,
+            logDet: design.logDet,
+          },
+          null,
+          1,
+        ) + '\n',
+      );
+    } catch (e) {
+      throw new CliError(
+        `--coefficients ${file}: cannot write (${(e as NodeJS.ErrnoException).code ?? (e as Error).message})`,
+      );
+    }
+  }
+  io.out(
+    formatLog(n, excitationLog(nr, { samples, dt, noise, seed, trajectory: design.trajectory })),
+  );
 }

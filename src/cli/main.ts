@@ -49,6 +49,8 @@ export const USAGE = `usage:
   dynagen identify ROBOT.json [STATES.json] [--data LOG.csv] [--friction]
       [--cutoff HZ] [--decimate N] [--format text|latex|json] [--max-terms N]
   dynagen excite ROBOT.json [--samples 2000] [--dt 0.01] [--noise SIGMA] [--seed K]
+      [--optimize [--period 10] [--harmonics 5] [--qd-max 1] [--qdd-max 2]
+       [--evaluations 1000] [--coefficients FILE.json] [--friction]]
   dynagen import ROBOT.urdf [--tip LINK] [--base LINK] [--gravity gx,gy,gz]
       [--convention modified|urdf] [--no-snap]
   dynagen export ROBOT.json --format urdf

@@ -53,16 +53,27 @@ export class IdentifyPanel {
       title: 'an exciting trajectory with the robot’s own numbers, τ with noise 0.01',
     });
     synth.addEventListener('click', () => void this.synthetic());
+    const design = el('button', {
+      type: 'button',
+      id: 'identify-design',
+      class: 'small',
+      text: 'Design a trajectory',
+      title:
+        'the Fourier series whose base regressor is best conditioned, at rest at its ends, within the joint limits (1 rad/s, 2 rad/s²): its log (CSV) and coefficients (JSON)',
+    });
+    design.addEventListener('click', () => void this.design());
     this.status = el('span', { class: 'muted', role: 'status' });
     this.base = el('div', { class: 'identify-base' });
     this.fit = el('div', { class: 'identify-fit' });
     const drop = el(
       'div',
       { class: 'identify-drop', id: 'identify-drop' },
-      'Drop a CSV log here (columns q1…qn, qd1…, qdd1…, tau1…, with a header), or ',
+      'Drop a CSV log here (columns q1…qn, qd1…, qdd1…, tau1…, or t, q1…, tau1… as a robot records them; with a header), or ',
       open,
       ' ',
       synth,
+      ' ',
+      design,
       this.file,
     );
     drop.addEventListener('dragover', (e) => e.preventDefault());
@@ -213,6 +224,21 @@ export class IdentifyPanel {
     this.fit.replaceChildren(summary, ...notes, canvas, table);
     drawFit(canvas, f.measured, f.predicted);
     this.details.dataset.fitted = String(f.params.length);
+  }
+
+  private async design(): Promise<void> {
+    this.status.textContent = 'Designing an exciting trajectory…';
+    const r = await this.request('design a trajectory', (robot) =>
+      this.client.excite(robot, 2000, 0.01, true),
+    );
+    if (!r?.design) return;
+    const d = r.design;
+    const g = (x: number) => Number(x.toPrecision(4)).toString();
+    this.status.textContent = `Trajectory designed in ${(d.ms / 1000).toFixed(1)} s: condition number ${g(d.fixed.condition)} (the fixed series) → ${g(d.condition)}; log det(WᵀW/N) ${d.fixed.logDet.toFixed(1)} → ${d.logDet.toFixed(1)}. Its log and coefficients are downloaded; drop the log here to fit it.`;
+    this.details.dataset.designed = g(d.condition);
+    const base = `${this.robotName || 'robot'}-designed`.replace(/[^\w.-]+/g, '_');
+    download(`${base}-log.csv`, r.csv, 'text/csv');
+    download(`${base}-coefficients.json`, d.coefficients, 'application/json');
   }
 
   private async synthetic(): Promise<void> {

@@ -107,10 +107,13 @@ export class DerivationClient {
     ) as Promise<IdentifyResult>;
   }
 
-  /** A synthetic log of an exciting trajectory (identification/excitation.ts), as CSV. */
-  excite(robot: unknown, samples: number, noise: number): Promise<LogResult> {
+  /**
+   * A synthetic log of an exciting trajectory (identification/excitation.ts), as CSV; with
+   * `optimize`, of the designed one (excitation-design.ts), with its coefficients.
+   */
+  excite(robot: unknown, samples: number, noise: number, optimize = false): Promise<LogResult> {
     return this.send(
-      { v: PROTOCOL_VERSION, id: 0, type: 'excite', robot, samples, noise },
+      { v: PROTOCOL_VERSION, id: 0, type: 'excite', robot, samples, noise, optimize },
       {},
     ) as Promise<LogResult>;
   }

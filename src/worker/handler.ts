@@ -15,7 +15,11 @@ import { simulationSpec } from '../codegen/simulation-spec';
 import { hasGenericAngles } from '../robot/generic-geometry';
 import type { DynamicsSpec } from '../numeric/compiled-dynamics';
 import { recursionSpec } from '../codegen/simulation-spec';
+import { baseParameters } from '../identification/base-params';
 import { excitationLog } from '../identification/excitation';
+import { designExcitation } from '../identification/excitation-design';
+import { trajectoryJson } from '../identification/fourier-trajectory';
+import { identificationModel } from '../identification/standard-params';
 import { fitBaseParameters } from '../identification/fit';
 import { formatLog } from '../identification/log-csv';
 import { LogError, LogReader, readLog } from '../identification/log-stream';
@@ -259,11 +263,37 @@ function identifyResponse(
 
 function exciteResponse(req: Extract<WorkerRequest, { type: 'excite' }>): WorkerResponse {
   const robot = parseRobotOrThrow(req.robot);
+  const dt = 0.01;
+  const design = req.optimize
+    ? designExcitation(robot, baseParameters(identificationModel(robot)), { dt })
+    : undefined;
   const rows = excitationLog(numericRobot(robot), {
     samples: Math.min(Math.max(1, Math.floor(req.samples)), 100_000),
-    dt: 0.01,
+    dt,
     noise: Math.max(0, req.noise),
     seed: 1,
+    ...(design ? { trajectory: design.trajectory } : {}),
   });
-  return { v: PROTOCOL_VERSION, id: req.id, type: 'log', csv: formatLog(robot.links.length, rows) };
+  return {
+    v: PROTOCOL_VERSION,
+    id: req.id,
+    type: 'log',
+    csv: formatLog(robot.links.length, rows),
+    ...(design
+      ? {
+          design: {
+            coefficients:
+              JSON.stringify(
+                { ...trajectoryJson(design.trajectory), limits: design.limits },
+                null,
+                1,
+              ) + '\n',
+            condition: design.condition,
+            logDet: design.logDet,
+            fixed: design.fixed,
+            ms: design.ms,
+          },
+        }
+      : {}),
+  };
 }

@@ -61,6 +61,8 @@ export type WorkerRequest =
       readonly robot: unknown;
       readonly samples: number;
       readonly noise: number;
+      /** the designed trajectory (identification/excitation-design.ts) instead of the fixed one */
+      readonly optimize?: boolean;
     }
   | { readonly v: 1; readonly id: number; readonly type: 'cancel' };
 
@@ -140,7 +142,20 @@ export type WorkerResponse =
       };
       readonly ms: number;
     }
-  | { readonly v: 1; readonly id: number; readonly type: 'log'; readonly csv: string }
+  | {
+      readonly v: 1;
+      readonly id: number;
+      readonly type: 'log';
+      readonly csv: string;
+      /** a designed trajectory: its coefficients (JSON text) and condition numbers */
+      readonly design?: {
+        readonly coefficients: string;
+        readonly condition: number;
+        readonly logDet: number;
+        readonly fixed: { readonly condition: number; readonly logDet: number };
+        readonly ms: number;
+      };
+    }
   | {
       readonly v: 1;
       readonly id: number;

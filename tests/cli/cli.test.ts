@@ -556,6 +556,11 @@ describe('dynagen identify and excite', () => {
     [['excite', planar, '--samples', '0'], /--samples must be a whole number/],
     [['excite', planar, '--noise', '-1'], /--noise must be a standard deviation/],
     [['identify', planar, '--data', 'x.csv', '--cutoff', '0'], /--cutoff must be a frequency/],
+    [['excite', planar, '--period', '5'], /--period designs a trajectory: add --optimize/],
+    [
+      ['excite', planar, '--optimize', '--qd-max', '1,2,3'],
+      /--qd-max must be one limit above 0 \(rad\/s or m\/s\) or 2 of them/,
+    ],
     [['identify', planar, '--data', 'x.csv', '--decimate', '1.5'], /--decimate must be a whole/],
   ];
   for (const [args, message] of bad)
@@ -565,6 +570,45 @@ describe('dynagen identify and excite', () => {
       expect(r.err).toMatch(message);
       expect(r.err.trim().split('\n')).toHaveLength(1);
     });
+  it('excite --optimize: the designed trajectory as CSV, its coefficients as JSON, the condition numbers', () => {
+    const coefficients = join(dir, 'coefficients.json');
+    const r = cli(
+      'excite',
+      planar,
+      '--optimize',
+      '--evaluations',
+      '300',
+      '--qd-max',
+      '0.8',
+      '--samples',
+      '500',
+      '--coefficients',
+      coefficients,
+    );
+    expect(r.status).toBe(0);
+    const m =
+      /condition number of the base regressor over one period ([\d.e+]+) \(the fixed series of seed 1\) -> ([\d.e+]+)/.exec(
+        r.err,
+      );
+    expect(m).not.toBeNull();
+    expect(Number(m![2])).toBeLessThan(Number(m![1]));
+    const rows = r.out.trim().split('\n');
+    expect(rows).toHaveLength(501);
+    expect(rows[0]).toBe('t,q1,q2,qd1,qd2,qdd1,qdd2,tau1,tau2');
+    // at rest at t = 0, |qd| within its limit everywhere
+    const first = rows[1]!.split(',').map(Number);
+    expect(Math.abs(first[3]!)).toBeLessThan(1e-12);
+    for (const row of rows.slice(1)) {
+      const v = row.split(',').map(Number);
+      expect(Math.max(Math.abs(v[3]!), Math.abs(v[4]!))).toBeLessThanOrEqual(0.8);
+    }
+    const json = JSON.parse(readFileSync(coefficients, 'utf8'));
+    expect(json.period).toBe(10);
+    expect(json.harmonics).toBe(5);
+    expect(json.joints).toHaveLength(2);
+    expect(json.joints[0].a).toHaveLength(5);
+    expect(json.limits.qd).toEqual([0.8, 0.8]);
+  });
   it('a log of t, q and tau only: filtered, differentiated, decimated, and said so', () => {
     // the planar 2R's excitation with its velocity columns dropped, at 1 kHz
     const log = cli('excite', planar, '--samples', '10000', '--dt', '0.001');

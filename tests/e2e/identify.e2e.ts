@@ -104,6 +104,24 @@ describe('the Identify panel', () => {
       .toContain('12000 rows of t, q, τ at 1000 Hz: q and τ low-passed alike');
     const zz = await page.locator('tr[data-name="ZZ1R"] td').allTextContents();
     expect(Math.abs(Number(zz[0]) - Number(zz[3])) / Number(zz[3])).toBeLessThan(0.02);
+
+    // the experiment designed in the page: its log and coefficients, the condition numbers
+    const started = Date.now();
+    const downloads: string[] = [];
+    page.on('download', (d) => downloads.push(d.suggestedFilename()));
+    await page.click('#identify-design');
+    await page.waitForSelector('#identify-panel[data-designed]', { timeout: 60_000 });
+    const designMs = Date.now() - started;
+    const status = await page.locator('#identify-panel [role="status"]').first().textContent();
+    const m = /condition number ([\d.]+) \(the fixed series\) → ([\d.]+)/.exec(status ?? '');
+    expect(m, status ?? '').not.toBeNull();
+    expect(Number(m![1]) / Number(m![2])).toBeGreaterThanOrEqual(10);
+    await expect.poll(() => downloads.length).toBe(2);
+    expect(downloads.sort()).toEqual([
+      expect.stringMatching(/-designed-coefficients\.json$/),
+      expect.stringMatching(/-designed-log\.csv$/),
+    ]);
+    console.log(`designed in the page in ${designMs} ms`);
     expect(errors).toEqual([]);
     await context.close();
   });
