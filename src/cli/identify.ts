@@ -1,6 +1,6 @@
 /**
- * dynagen identify ROBOT.json [STATES.json] [--data LOG.csv [--cutoff HZ] [--decimate N]]
- *     [--friction] [--format text|latex|json] [--max-terms N]
+ * dynagen identify ROBOT.json [STATES.json] [--data LOG.csv [--cutoff HZ] [--decimate N]
+ *     [--consistent]] [--friction] [--format text|latex|json] [--max-terms N]
  * dynagen excite ROBOT.json [--samples N] [--dt S] [--noise SIGMA] [--seed K]
  *     [--optimize [--period S] [--harmonics L] [--qd-max X] [--qdd-max Y] [--evaluations N]
  *      [--coefficients FILE] [--friction]]
@@ -20,6 +20,13 @@ import { regressorEvaluator } from '../identification/evaluate';
 import { writeFileSync } from 'node:fs';
 import { baseParameters } from '../identification/base-params';
 import { excitationLog } from '../identification/excitation';
+import {
+  consistentFit,
+  ConsistencyError,
+  type ConsistentFit,
+  type LinkPhysics,
+  type StandardFit,
+} from '../identification/consistent-fit';
 import { designExcitation } from '../identification/excitation-design';
 import { trajectoryJson } from '../identification/fourier-trajectory';
 import { identificationModel } from '../identification/standard-params';
@@ -46,6 +53,7 @@ export function runIdentify(argv: readonly string[], io: Io): void {
     data: 'value',
     cutoff: 'value',
     decimate: 'value',
+    consistent: 'flag',
     'max-terms': 'value',
   });
   if (positional.length < 1 || positional.length > 2)
@@ -90,13 +98,16 @@ export function runIdentify(argv: readonly string[], io: Io): void {
   if (data !== undefined) {
     let fit: FitResult;
     let log: LogSummary;
+    let consistent: ConsistentFit | undefined;
     try {
       const reader = new LogReader(robot.links.length, logOptions(options));
       readLines(data, (text, lineNo) => reader.line(text, lineNo));
       const read = reader.finish();
       log = read.summary;
       fit = withRobotFile(path, () => fitBaseParameters(b, read.samples));
+      if (options.has('consistent')) consistent = consistentFit(b, fit);
     } catch (e) {
+      if (e instanceof ConsistencyError) throw new CliError(`${path}: ${e.message}`);
       if (e instanceof LogError || e instanceof FitError)
         throw new CliError(`${data}: ${e.message}`);
       throw e;
@@ -121,7 +132,17 @@ export function runIdentify(argv: readonly string[], io: Io): void {
               sd: fit.params[k]!.sd,
               relativeSd: fit.params[k]!.relativeSd,
               robotValue: own ? own[k]! : null,
+              ...(consistent ? { consistent: consistent.consistent.base[k]! } : {}),
             })),
+            ...(consistent
+              ? {
+                  consistent: {
+                    iterations: consistent.iterations,
+                    leastSquares: physicalJson(report, consistent.leastSquares),
+                    consistent: physicalJson(report, consistent.consistent),
+                  },
+                }
+              : {}),
           },
           null,
           1,
@@ -129,7 +150,7 @@ export function runIdentify(argv: readonly string[], io: Io): void {
       );
       return;
     }
-    io.out(fitText(report, fit, own, log));
+    io.out(fitText(report, fit, own, log) + (consistent ? consistentText(consistent) : ''));
     return;
   }
   if (format === 'json') io.out(JSON.stringify(report, null, 1) + '\n');
@@ -139,6 +160,33 @@ export function runIdentify(argv: readonly string[], io: Io): void {
 
 function baseList(r: IdentificationReport) {
   return r.base.map((x) => ({ name: x.name, expression: x.expression.text, value: x.value }));
+}
+
+function physicalJson(r: IdentificationReport, f: StandardFit) {
+  return {
+    rms: f.rms,
+    standard: r.standard.map((p, k) => ({ name: p.name, value: f.standard[k]! })),
+    links: f.links,
+  };
+}
+
+/** Both fits of π, link by link: mass, COM, principal moments, and whether J > 0. */
+function consistentText(c: ConsistentFit): string {
+  const g = (x: number) => Number(x.toPrecision(5)).toString();
+  const line = (j: number, what: string, l: LinkPhysics) =>
+    `${String(j + 1).padEnd(5)} ${what.padEnd(14)} ${g(l.mass).padStart(11)}  ${l.com.map(g).join(', ').padEnd(36)} ${l.principal.map(g).join(', ').padEnd(36)} ${l.consistent ? 'yes' : 'NO'}`;
+  return (
+    [
+      '',
+      `# physically consistent fit: every link's pseudo-inertia J positive definite (log-Cholesky parameters, Levenberg-Marquardt, ${c.iterations} iterations), with a small pull toward the robot file's values`,
+      `# residual RMS per joint: least squares ${c.leastSquares.rms.map(g).join(', ')}; consistent ${c.consistent.rms.map(g).join(', ')}`,
+      `${'link'.padEnd(5)} ${'fit'.padEnd(14)} ${'mass'.padStart(11)}  ${'centre of mass'.padEnd(36)} ${'principal moments'.padEnd(36)} J > 0`,
+      ...c.leastSquares.links.flatMap((l, j) => [
+        line(j, 'least squares', l),
+        line(j, 'consistent', c.consistent.links[j]!),
+      ]),
+    ].join('\n') + '\n'
+  );
 }
 
 /** --cutoff HZ and --decimate N (logs of q and τ only). */

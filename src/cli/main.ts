@@ -47,7 +47,7 @@ export const USAGE = `usage:
       [--functions tau,M,G,Cqd,C,fd,dtau,dfd|all] [--params standard|grouped|base] [--out DIR]
       [--count]
   dynagen identify ROBOT.json [STATES.json] [--data LOG.csv] [--friction]
-      [--cutoff HZ] [--decimate N] [--format text|latex|json] [--max-terms N]
+      [--cutoff HZ] [--decimate N] [--consistent] [--format text|latex|json] [--max-terms N]
   dynagen excite ROBOT.json [--samples 2000] [--dt 0.01] [--noise SIGMA] [--seed K]
       [--optimize [--period 10] [--harmonics 5] [--qd-max 1] [--qdd-max 2]
        [--evaluations 1000] [--coefficients FILE.json] [--friction]]

@@ -13,7 +13,7 @@
 import type { BaseParameters } from './base-params';
 import { backSubstitute, symmetricCondition } from './linear-algebra';
 import { numericRegressor } from './numeric-regressor';
-import { StreamingQr } from './streaming-qr';
+import { StreamingQr, type TriangularSystem } from './streaming-qr';
 
 export interface Sample {
   readonly q: readonly number[];
@@ -42,6 +42,14 @@ export interface FitResult {
   readonly notes: readonly string[];
   /** predicted τ per sample (for plots) */
   readonly predicted: readonly (readonly number[])[];
+  /**
+   * The log reduced to each joint's triangle (W_j = Q_j R_j, z_j = Q_jᵀ y_j, the rest's
+   * squared norm) and the joints' weights: what consistent-fit.ts fits again.
+   */
+  readonly system: {
+    readonly joints: readonly TriangularSystem[];
+    readonly weights: readonly number[];
+  };
 }
 
 /** |R_kk| at most this share of the largest: the log leaves base parameter k undetermined. */
@@ -180,5 +188,6 @@ export function fitBaseParameters(b: BaseParameters, samples: readonly Sample[])
         : [],
     rms: perJoint(res),
     predicted,
+    system: { joints: perJointR, weights },
   };
 }

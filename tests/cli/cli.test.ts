@@ -609,6 +609,38 @@ describe('dynagen identify and excite', () => {
     expect(json.joints[0].a).toHaveLength(5);
     expect(json.limits.qd).toEqual([0.8, 0.8]);
   });
+  it('identify --consistent: both fits of the standard parameters, link by link', () => {
+    const log = cli(
+      'excite',
+      join(EX, 'puma560.json'),
+      '--noise',
+      '0.3',
+      '--samples',
+      '600',
+      '--dt',
+      '0.02',
+      '--seed',
+      '2',
+    );
+    const path = file('noisy-puma.csv', log.out);
+    const r = cli('identify', join(EX, 'puma560.json'), '--data', path, '--consistent');
+    expect(r.status).toBe(0);
+    expect(r.out).toContain(
+      "# physically consistent fit: every link's pseudo-inertia J positive definite",
+    );
+    const rows = r.out.split('\n').filter((l) => /^\d+\s+(least squares|consistent)/.test(l));
+    expect(rows).toHaveLength(12);
+    expect(rows.filter((l) => l.includes('consistent ') && l.endsWith('yes'))).toHaveLength(6);
+    expect(rows.some((l) => l.includes('least squares') && l.endsWith('NO'))).toBe(true);
+    const json = JSON.parse(
+      cli('identify', join(EX, 'puma560.json'), '--data', path, '--consistent', '--format', 'json')
+        .out,
+    );
+    expect(
+      json.consistent.consistent.links.every((l: { consistent: boolean }) => l.consistent),
+    ).toBe(true);
+    expect(json.base[0].consistent).toEqual(expect.any(Number));
+  });
   it('a log of t, q and tau only: filtered, differentiated, decimated, and said so', () => {
     // the planar 2R's excitation with its velocity columns dropped, at 1 kHz
     const log = cli('excite', planar, '--samples', '10000', '--dt', '0.001');
