@@ -297,6 +297,7 @@ export function runExcite(argv: readonly string[], io: Io): void {
       );
     return xs.length === 1 ? xs[0]! : xs;
   };
+  const started = performance.now();
   const design = withRobotFile(path, () => {
     const b = baseParameters(
       // friction's parameters when asked for or when the file has friction (as identify)
@@ -324,7 +325,7 @@ export function runExcite(argv: readonly string[], io: Io): void {
   });
   const g = (x: number) => Number(x.toPrecision(4)).toString();
   io.err(
-    `dynagen: note: trajectory designed in ${(design.ms / 1000).toFixed(1)} s (${design.evaluations} candidates): condition number of the base regressor over one period ${g(design.fixed.condition)} (the fixed series of seed ${seed}) -> ${g(design.condition)}; log det(W'W/N) ${design.fixed.logDet.toFixed(1)} -> ${design.logDet.toFixed(1)}\n`,
+    `dynagen: note: trajectory designed in ${((performance.now() - started) / 1000).toFixed(1)} s (${design.evaluations} candidates): condition number of the base regressor over one period ${g(design.fixed.condition)} (the fixed series of seed ${seed}) -> ${g(design.condition)}; log det(W'W/N) ${design.fixed.logDet.toFixed(1)} -> ${design.logDet.toFixed(1)}\n`,
   );
   const file = options.get('coefficients');
   if (file !== undefined) {

@@ -56,7 +56,6 @@ export interface Design {
     readonly qdd: readonly number[];
   };
   readonly evaluations: number;
-  readonly ms: number;
 }
 
 /** Instants of the period at which W is stacked. */
@@ -74,7 +73,6 @@ export function designExcitation(
   b: BaseParameters,
   o: DesignOptions = {},
 ): Design {
-  const t0 = performance.now();
   const n = model.links.length;
   const period = o.period ?? 10;
   const L = o.harmonics ?? 5;
@@ -168,7 +166,6 @@ export function designExcitation(
     fixed,
     limits: { q: qLim, qd: qdMax, qdd: qddMax },
     evaluations: used,
-    ms: performance.now() - t0,
   };
 }
 

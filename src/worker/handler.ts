@@ -264,6 +264,7 @@ function identifyResponse(
 function exciteResponse(req: Extract<WorkerRequest, { type: 'excite' }>): WorkerResponse {
   const robot = parseRobotOrThrow(req.robot);
   const dt = 0.01;
+  const t0 = performance.now();
   const design = req.optimize
     ? designExcitation(robot, baseParameters(identificationModel(robot)), { dt })
     : undefined;
@@ -291,7 +292,7 @@ function exciteResponse(req: Extract<WorkerRequest, { type: 'excite' }>): Worker
             condition: design.condition,
             logDet: design.logDet,
             fixed: design.fixed,
-            ms: design.ms,
+            ms: performance.now() - t0,
           },
         }
       : {}),
