@@ -1,6 +1,7 @@
 /**
  * dynagen identify ROBOT.json [STATES.json] [--data LOG.csv [--cutoff HZ] [--decimate N]
- *     [--consistent]] [--friction] [--format text|latex|json] [--max-terms N]
+ *     [--consistent [--write-urdf OUT.urdf]]] [--friction] [--format text|latex|json]
+ *     [--max-terms N]
  * dynagen excite ROBOT.json [--samples N] [--dt S] [--noise SIGMA] [--seed K]
  *     [--optimize [--period S] [--harmonics L] [--qd-max X] [--qdd-max Y] [--evaluations N]
  *      [--coefficients FILE] [--friction]]
@@ -28,6 +29,8 @@ import {
   type StandardFit,
 } from '../identification/consistent-fit';
 import { designExcitation } from '../identification/excitation-design';
+import { identifiedRobot } from '../identification/identified-robot';
+import { exportNumericUrdf } from '../urdf/urdf-export';
 import { trajectoryJson } from '../identification/fourier-trajectory';
 import { identificationModel } from '../identification/standard-params';
 import { fitBaseParameters, FitError, type FitResult } from '../identification/fit';
@@ -54,6 +57,7 @@ export function runIdentify(argv: readonly string[], io: Io): void {
     cutoff: 'value',
     decimate: 'value',
     consistent: 'flag',
+    'write-urdf': 'value',
     'max-terms': 'value',
   });
   if (positional.length < 1 || positional.length > 2)
@@ -95,6 +99,11 @@ export function runIdentify(argv: readonly string[], io: Io): void {
     io.out(JSON.stringify({ base: baseList(report), results }, null, 1) + '\n');
     return;
   }
+  const writeUrdf = options.get('write-urdf');
+  if (writeUrdf !== undefined && (data === undefined || !options.has('consistent')))
+    throw new CliError(
+      '--write-urdf writes the identified bodies: it needs --data LOG.csv and --consistent (least squares alone may give links no body can have)',
+    );
   if (data !== undefined) {
     let fit: FitResult;
     let log: LogSummary;
@@ -106,6 +115,20 @@ export function runIdentify(argv: readonly string[], io: Io): void {
       log = read.summary;
       fit = withRobotFile(path, () => fitBaseParameters(b, read.samples));
       if (options.has('consistent')) consistent = consistentFit(b, fit);
+      if (writeUrdf !== undefined && consistent) {
+        const identified = identifiedRobot(
+          b.idm,
+          withRobotFile(path, () => numericRobot(robot)),
+          consistent.consistent.standard,
+        );
+        try {
+          writeFileSync(writeUrdf, exportNumericUrdf(robot, identified));
+        } catch (e) {
+          throw new CliError(
+            `--write-urdf ${writeUrdf}: cannot write (${(e as NodeJS.ErrnoException).code ?? (e as Error).message})`,
+          );
+        }
+      }
     } catch (e) {
       if (e instanceof ConsistencyError) throw new CliError(`${path}: ${e.message}`);
       if (e instanceof LogError || e instanceof FitError)

@@ -3,6 +3,8 @@ import { closeSync, openSync, readFileSync, readSync, statSync } from 'node:fs';
 import { StringDecoder } from 'node:string_decoder';
 import { physicalIssues } from '../numeric/physical-consistency';
 import { parseRobot } from '../robot/parse';
+import { importUrdf } from '../urdf/urdf-import';
+import { UrdfError } from '../urdf/urdf-model';
 import type { Io } from './main';
 import { RobotConfigError, type ConfigError, type RobotModel } from '../robot/types';
 import { CliError } from './errors';
@@ -91,7 +93,20 @@ function robotErrorLine(path: string, errors: readonly ConfigError[]): string {
   return `${path}: ${first.path ? `${first.path}: ` : ''}${first.message}${more}`;
 }
 
+/** A robot file: JSON in the robot format, or a URDF (imported as `dynagen import` does). */
 export function readRobot(path: string): RobotModel {
+  if (/\.urdf$/i.test(path)) {
+    let doc: Record<string, unknown>;
+    try {
+      doc = importUrdf(readText(path)).doc;
+    } catch (e) {
+      if (e instanceof UrdfError) throw new CliError(`${path}: ${e.message}`);
+      throw e;
+    }
+    const r = parseRobot(doc);
+    if (!r.ok) throw new CliError(robotErrorLine(path, r.errors));
+    return r.robot;
+  }
   const r = parseRobot(readJson(path));
   if (!r.ok) throw new CliError(robotErrorLine(path, r.errors));
   return r.robot;

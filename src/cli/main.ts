@@ -47,7 +47,8 @@ export const USAGE = `usage:
       [--functions tau,M,G,Cqd,C,fd,dtau,dfd|all] [--params standard|grouped|base] [--out DIR]
       [--count]
   dynagen identify ROBOT.json [STATES.json] [--data LOG.csv] [--friction]
-      [--cutoff HZ] [--decimate N] [--consistent] [--format text|latex|json] [--max-terms N]
+      [--cutoff HZ] [--decimate N] [--consistent [--write-urdf OUT.urdf]]
+      [--format text|latex|json] [--max-terms N]
   dynagen excite ROBOT.json [--samples 2000] [--dt 0.01] [--noise SIGMA] [--seed K]
       [--optimize [--period 10] [--harmonics 5] [--qd-max 1] [--qdd-max 2]
        [--evaluations 1000] [--coefficients FILE.json] [--friction]]
@@ -56,7 +57,8 @@ export const USAGE = `usage:
   dynagen export ROBOT.json --format urdf
   dynagen help
 
-ROBOT.json follows docs/robot-format.md; STATES.json is {"states": [{"q": [...], "qd": [...], "qdd": [...]}]};
+ROBOT.json follows docs/robot-format.md (a ROBOT.urdf is imported as dynagen import does);
+STATES.json is {"states": [{"q": [...], "qd": [...], "qdd": [...]}]};
 LOG.csv has a header naming q1..qn, qd1..qn, qdd1..qn, tau1..taun (what excite writes), or
 t, q1..qn, tau1..taun only (filtered, differentiated and decimated: --cutoff, --decimate).
 Decimals (0.4318) are measured numbers, kept as doubles with the sines and cosines of

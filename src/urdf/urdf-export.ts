@@ -13,7 +13,7 @@
  * frame i−1 rotated by Rz(θ_i0) and moved by d_i0 along z (the joint frame), and the next
  * joint's origin adds Tx(a_i) Rx(α_i); link i's inertials are moved from frame i into it.
  */
-import { numericRobot, type Mat3n, type Vec3n } from '../numeric/numeric-robot';
+import { numericRobot, type Mat3n, type NumericRobot, type Vec3n } from '../numeric/numeric-robot';
 import type { RobotModel } from '../robot/types';
 import { matMul, matVec, rotX, rotZ, rpyOf, sub, transpose } from './mat3';
 
@@ -25,7 +25,14 @@ function escape(s: string): string {
 }
 
 export function exportUrdf(model: RobotModel): string {
-  const robot = numericRobot(model);
+  return exportNumericUrdf(model, numericRobot(model));
+}
+
+/**
+ * The robot with these numbers (its geometry; the inertials, actuator inertias and friction
+ * may differ from the file's: identified ones) as a URDF; names and limits from `model`.
+ */
+export function exportNumericUrdf(model: RobotModel, robot: NumericRobot): string {
   const name = model.name || 'robot';
   const limits = model.links.map((l) => l.limits);
   const n = robot.links.length;

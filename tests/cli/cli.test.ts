@@ -8,7 +8,14 @@ import { relativeError } from '../helpers/compare';
 import { genericArm } from '../helpers/generic-robots';
 import { planarArm } from '../helpers/planar-arm';
 import { cli } from '../helpers/cli';
-import { VECTORS_DIR } from '../helpers/paths';
+import { URDF_DIR, VECTORS_DIR } from '../helpers/paths';
+import { baseParameters } from '../../src/identification/base-params';
+import { numericRegressor } from '../../src/identification/numeric-regressor';
+import { identificationModel } from '../../src/identification/standard-params';
+import { newtonEulerDynamics } from '../../src/numeric/newton-euler';
+import { numericRobot } from '../../src/numeric/numeric-robot';
+import { parseRobotOrThrow } from '../../src/robot/parse';
+import { importUrdf } from '../../src/urdf/urdf-import';
 
 const dir = mkdtempSync(join(tmpdir(), 'dynagen-cli-'));
 function file(name: string, content: string): string {
@@ -640,6 +647,59 @@ describe('dynagen identify and excite', () => {
       json.consistent.consistent.links.every((l: { consistent: boolean }) => l.consistent),
     ).toBe(true);
     expect(json.base[0].consistent).toEqual(expect.any(Number));
+  });
+  it('identify ROBOT.urdf --consistent --write-urdf: the identified URDF reproduces the fitted τ', () => {
+    const urdf = join(URDF_DIR, 'ur5_robot.urdf');
+    const log = cli(
+      'excite',
+      urdf,
+      '--noise',
+      '0.2',
+      '--samples',
+      '800',
+      '--dt',
+      '0.02',
+      '--friction',
+    );
+    expect(log.status).toBe(0);
+    const path = file('ur5-log.csv', log.out);
+    const out = join(dir, 'ur5-identified.urdf');
+    const r = cli(
+      'identify',
+      urdf,
+      '--data',
+      path,
+      '--consistent',
+      '--friction',
+      '--write-urdf',
+      out,
+      '--format',
+      'json',
+    );
+    expect(r.err).toBe('');
+    const fit = JSON.parse(r.out);
+    const pi = fit.consistent.consistent.standard.map((p: { value: number }) => p.value);
+    // τ = Y π of the fit, against the exported URDF imported and evaluated
+    const model = parseRobotOrThrow(importUrdf(readFileSync(urdf, 'utf8')).doc);
+    const reg = numericRegressor(
+      baseParameters(identificationModel(model, { friction: true })).idm,
+    );
+    const back = numericRobot(parseRobotOrThrow(importUrdf(readFileSync(out, 'utf8')).doc));
+    const Y = new Float64Array(reg.n * reg.P);
+    for (const row of log.out.trim().split('\n').slice(1, 40)) {
+      const v = row.split(',').map(Number);
+      const [q, qd, qdd] = [v.slice(1, 7), v.slice(7, 13), v.slice(13, 19)];
+      reg.evaluate(q, qd, qdd, Y);
+      const fitted = Array.from({ length: 6 }, (_, i) =>
+        pi.reduce((s: number, p: number, k: number) => s + Y[i * reg.P + k]! * p, 0),
+      );
+      expect(relativeError(newtonEulerDynamics(back, q, qd, qdd).tau, fitted)).toBeLessThan(1e-9);
+    }
+    const refused = cli('identify', urdf, '--data', path, '--write-urdf', out);
+    expect(refused.status).toBe(2);
+    expect(refused.err).toMatch(
+      /--write-urdf writes the identified bodies: it needs --data LOG.csv and --consistent/,
+    );
   });
   it('a log of t, q and tau only: filtered, differentiated, decimated, and said so', () => {
     // the planar 2R's excitation with its velocity columns dropped, at 1 kHz
