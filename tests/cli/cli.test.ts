@@ -8,7 +8,7 @@ import { relativeError } from '../helpers/compare';
 import { genericArm } from '../helpers/generic-robots';
 import { planarArm } from '../helpers/planar-arm';
 import { cli } from '../helpers/cli';
-import { URDF_DIR, VECTORS_DIR } from '../helpers/paths';
+import { VECTORS_DIR } from '../helpers/paths';
 import { baseParameters } from '../../src/identification/base-params';
 import { numericRegressor } from '../../src/identification/numeric-regressor';
 import { identificationModel } from '../../src/identification/standard-params';
