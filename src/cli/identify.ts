@@ -1,6 +1,7 @@
 /**
  * dynagen identify ROBOT.json [STATES.json] [--data LOG.csv [--cutoff HZ] [--decimate N]
- *     [--consistent [--write-urdf OUT.urdf]]] [--friction] [--format text|latex|json]
+ *     [--consistent [--write-urdf OUT.urdf]] [--payload LOADED.csv]] [--friction]
+ *     [--format text|latex|json]
  *     [--max-terms N]
  * dynagen excite ROBOT.json [--samples N] [--dt S] [--noise SIGMA] [--seed K]
  *     [--optimize [--period S] [--harmonics L] [--qd-max X] [--qdd-max Y] [--evaluations N]
@@ -30,6 +31,7 @@ import {
 } from '../identification/consistent-fit';
 import { designExcitation } from '../identification/excitation-design';
 import { identifiedRobot } from '../identification/identified-robot';
+import { identifyPayload, type Payload } from '../identification/payload';
 import { exportNumericUrdf } from '../urdf/urdf-export';
 import { trajectoryJson } from '../identification/fourier-trajectory';
 import { identificationModel } from '../identification/standard-params';
@@ -58,6 +60,7 @@ export function runIdentify(argv: readonly string[], io: Io): void {
     decimate: 'value',
     consistent: 'flag',
     'write-urdf': 'value',
+    payload: 'value',
     'max-terms': 'value',
   });
   if (positional.length < 1 || positional.length > 2)
@@ -97,6 +100,42 @@ export function runIdentify(argv: readonly string[], io: Io): void {
       };
     });
     io.out(JSON.stringify({ base: baseList(report), results }, null, 1) + '\n');
+    return;
+  }
+  const loaded = options.get('payload');
+  if (loaded !== undefined) {
+    if (data === undefined)
+      throw new CliError('--payload LOADED.csv needs --data LOG.csv, the log without the load');
+    const read = (file: string) => {
+      try {
+        const reader = new LogReader(robot.links.length, logOptions(options));
+        readLines(file, (text, lineNo) => reader.line(text, lineNo));
+        return reader.finish().samples;
+      } catch (e) {
+        if (e instanceof LogError) throw new CliError(`${file}: ${e.message}`);
+        throw e;
+      }
+    };
+    const [without, withLoad] = [read(data), read(loaded)];
+    let p: Payload;
+    try {
+      p = withRobotFile(path, () => identifyPayload(b, without, withLoad));
+    } catch (e) {
+      if (e instanceof FitError) throw new CliError(`${loaded}: ${e.message}`);
+      throw e;
+    }
+    const g = (x: number) => Number(x.toPrecision(6)).toString();
+    io.out(
+      format === 'json'
+        ? JSON.stringify({ payload: p }, null, 1) + '\n'
+        : [
+            `# payload held by link ${robot.links.length}, from ${data} (${p.samples[0]} samples, without it) and ${loaded} (${p.samples[1]} samples, with it); in link ${robot.links.length}'s frame`,
+            `mass            ${g(p.mass)}`,
+            `centre of mass  ${p.com.map(g).join(', ')}`,
+            `inertia about the centre of mass:`,
+            ...p.inertia.map((r) => `  ${r.map((x) => g(x).padStart(14)).join(' ')}`),
+          ].join('\n') + '\n',
+    );
     return;
   }
   const writeUrdf = options.get('write-urdf');

@@ -48,7 +48,7 @@ export const USAGE = `usage:
       [--count]
   dynagen identify ROBOT.json [STATES.json] [--data LOG.csv] [--friction]
       [--cutoff HZ] [--decimate N] [--consistent [--write-urdf OUT.urdf]]
-      [--format text|latex|json] [--max-terms N]
+      [--payload LOADED.csv] [--format text|latex|json] [--max-terms N]
   dynagen excite ROBOT.json [--samples 2000] [--dt 0.01] [--noise SIGMA] [--seed K]
       [--optimize [--period 10] [--harmonics 5] [--qd-max 1] [--qdd-max 2]
        [--evaluations 1000] [--coefficients FILE.json] [--friction]]

@@ -564,6 +564,7 @@ describe('dynagen identify and excite', () => {
     [['excite', planar, '--noise', '-1'], /--noise must be a standard deviation/],
     [['identify', planar, '--data', 'x.csv', '--cutoff', '0'], /--cutoff must be a frequency/],
     [['excite', planar, '--period', '5'], /--period designs a trajectory: add --optimize/],
+    [['identify', planar, '--payload', 'x.csv'], /--payload LOADED.csv needs --data LOG.csv/],
     [
       ['excite', planar, '--optimize', '--qd-max', '1,2,3'],
       /--qd-max must be one limit above 0 \(rad\/s or m\/s\) or 2 of them/,
@@ -615,6 +616,18 @@ describe('dynagen identify and excite', () => {
     expect(json.joints).toHaveLength(2);
     expect(json.joints[0].a).toHaveLength(5);
     expect(json.limits.qd).toEqual([0.8, 0.8]);
+  });
+  it('identify --payload: the same log twice carries no load', () => {
+    const puma = join(EX, 'puma560.json');
+    const path = file('puma-p.csv', cli('excite', puma, '--samples', '400', '--dt', '0.02').out);
+    const r = cli('identify', puma, '--data', path, '--payload', path, '--format', 'json');
+    expect(r.status).toBe(0);
+    const p = JSON.parse(r.out).payload;
+    expect(Math.abs(p.mass)).toBeLessThan(1e-9);
+    expect(p.samples).toEqual([400, 400]);
+    const text = cli('identify', puma, '--data', path, '--payload', path).out;
+    expect(text).toMatch(/^# payload held by link 6/);
+    expect(text).toContain('inertia about the centre of mass:');
   });
   it('identify --consistent: both fits of the standard parameters, link by link', () => {
     const log = cli(
