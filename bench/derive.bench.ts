@@ -471,9 +471,9 @@ if (ci >= 0) {
     console.log(
       `  designed experiment, ${d.label.padEnd(20)} ${d.ms.toFixed(0)} ms (target <= 10000 ms in the page: ${d.ms <= 10_000 ? 'meets' : 'MISSES'}); condition number ${d.fixed.toFixed(0)} (fixed series) -> ${d.designed.toFixed(0)} (${(d.fixed / d.designed).toFixed(1)}x; target >= 10x: ${d.fixed / d.designed >= 10 ? 'meets' : 'MISSES'}); log det ${d.logDet[0].toFixed(1)} -> ${d.logDet[1].toFixed(1)}`,
     );
-  const fit = child('fit') as { samples: number; ms: number; base: number };
+  const fit = child('fit') as ReturnType<typeof fitCase>;
   console.log(
-    `  fit, 7-joint arm with friction: ${fit.samples.toLocaleString('en')} samples, ${fit.base} base parameters, ${fit.ms.toFixed(0)} ms (median of 3; target <= 1000 ms: ${fit.ms <= 1000 ? 'meets' : 'MISSES'})`,
+    `  fit, 7-joint arm with friction: ${fit.samples.toLocaleString('en')} samples, ${fit.base} base parameters, ${fit.ms.toFixed(0)} ms (median of 3; target <= 1000 ms: ${fit.ms <= 1000 ? 'meets' : 'MISSES'}); consistent (--consistent, fit included) ${fit.consistentMs.toFixed(0)} ms (target <= 5000 ms: ${fit.consistentMs <= 5000 ? 'meets' : 'MISSES'})`,
   );
   console.log('');
   for (const line of realRobotLines(join(here, '..', 'tests', 'fixtures', 'urdf')))

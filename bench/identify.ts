@@ -11,6 +11,7 @@ import { join } from 'node:path';
 import { baseParameters } from '../src/identification/base-params';
 import { excitationLog } from '../src/identification/excitation';
 import { designExcitation } from '../src/identification/excitation-design';
+import { consistentFit } from '../src/identification/consistent-fit';
 import { fitBaseParameters } from '../src/identification/fit';
 import { identificationReport } from '../src/identification/report';
 import { identificationModel } from '../src/identification/standard-params';
@@ -33,7 +34,12 @@ export function identifyCase(
   return { base: b.base.length, baseMs: t1 - t0, printMs: t2 - t1 };
 }
 
-export function fitCase(examples: string): { samples: number; ms: number; base: number } {
+export function fitCase(examples: string): {
+  samples: number;
+  ms: number;
+  base: number;
+  consistentMs: number;
+} {
   const model = load(examples, 'panda7-symbolic.json');
   const b = baseParameters(identificationModel(model, { friction: true }));
   const log = excitationLog(numericRobot(model), {
@@ -49,7 +55,11 @@ export function fitCase(examples: string): { samples: number; ms: number; base: 
     times.push(performance.now() - t0);
   }
   times.sort((a, c) => a - c);
-  return { samples: log.length, ms: times[1]!, base: b.base.length };
+  // the consistent fit on top of the fit (its cost does not grow with the log)
+  const t0 = performance.now();
+  consistentFit(b, fitBaseParameters(b, log));
+  const consistentMs = performance.now() - t0;
+  return { samples: log.length, ms: times[1]!, base: b.base.length, consistentMs };
 }
 
 /** The designed experiment (excite --optimize) for the PUMA 560 and the Panda: time, condition. */
