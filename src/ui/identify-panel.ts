@@ -23,6 +23,7 @@ export class IdentifyPanel {
   private log: Blob | undefined;
   private readonly details: HTMLDetailsElement;
   private readonly friction: HTMLInputElement;
+  private readonly consistent: HTMLInputElement;
   private readonly status: HTMLElement;
   private readonly base: HTMLElement;
   private readonly fit: HTMLElement;
@@ -32,6 +33,10 @@ export class IdentifyPanel {
   constructor(host: HTMLElement) {
     this.friction = el('input', { type: 'checkbox', id: 'identify-friction' });
     this.friction.addEventListener('change', () => void this.run());
+    this.consistent = el('input', { type: 'checkbox', id: 'identify-consistent' });
+    this.consistent.addEventListener('change', () => {
+      if (this.log) void this.run();
+    });
     this.file = el('input', {
       type: 'file',
       id: 'identify-file',
@@ -94,6 +99,12 @@ export class IdentifyPanel {
         'div',
         { class: 'code-controls' },
         el('label', { for: 'identify-friction' }, this.friction, ' friction parameters (Fv, Fc)'),
+        el(
+          'label',
+          { for: 'identify-consistent' },
+          this.consistent,
+          ' physically consistent fit (every link a body that can exist)',
+        ),
         this.status,
       ),
       this.base,
@@ -113,6 +124,7 @@ export class IdentifyPanel {
     this.shown = false;
     delete this.details.dataset.identified;
     delete this.details.dataset.fitted;
+    delete this.details.dataset.consistent;
     this.fit.replaceChildren();
     if (this.details.open) void this.run();
     else this.base.replaceChildren();
@@ -153,7 +165,7 @@ export class IdentifyPanel {
     this.shown = true;
     const options = {
       friction: this.friction.checked,
-      ...(this.log !== undefined ? { log: this.log } : {}),
+      ...(this.log !== undefined ? { log: this.log, consistent: this.consistent.checked } : {}),
     };
     const r = await this.request('identify', (robot) => this.client.identify(robot, options));
     if (!r) {
@@ -221,9 +233,74 @@ export class IdentifyPanel {
       el('p', { class: 'form-warnings fit-note', role: 'status', text }),
     );
     const canvas = el('canvas', { class: 'identify-plot', id: 'identify-plot' });
-    this.fit.replaceChildren(summary, ...notes, canvas, table);
+    this.fit.replaceChildren(summary, ...notes, canvas, table, ...this.physical(r));
     drawFit(canvas, f.measured, f.predicted);
     this.details.dataset.fitted = String(f.params.length);
+  }
+
+  /** With the consistent fit: each link's mass and principal moments, and the URDF. */
+  private physical(r: IdentifyResult): HTMLElement[] {
+    const ph = r.fit?.physical;
+    if (!ph) {
+      delete this.details.dataset.consistent;
+      return [];
+    }
+    const g = (x: number) => Number(x.toPrecision(4)).toString();
+    const table = el('table', { class: 'code-counts identify-physical', id: 'identify-physical' });
+    table.append(
+      el(
+        'tr',
+        {},
+        ...['link', 'fit', 'mass', 'centre of mass', 'principal moments', 'J > 0'].map((h) =>
+          el('th', { scope: 'col', text: h }),
+        ),
+      ),
+    );
+    const rows: [string, readonly (typeof ph.consistent)[number][] | undefined][] = [
+      ['least squares', ph.leastSquares],
+      ['consistent', ph.consistent],
+      ['robot file', ph.file],
+    ];
+    ph.consistent.forEach((_, j) => {
+      for (const [what, links] of rows) {
+        const l = links?.[j];
+        if (!l) continue;
+        table.append(
+          el(
+            'tr',
+            { 'data-link': String(j + 1), 'data-fit': what },
+            el('th', { scope: 'row', text: String(j + 1) }),
+            el('td', { text: what }),
+            el('td', { text: g(l.mass) }),
+            el('td', { text: l.com.map(g).join(', ') }),
+            el('td', { text: l.principal.map(g).join(', ') }),
+            el('td', { text: l.consistent ? 'yes' : 'no' }),
+          ),
+        );
+      }
+    });
+    const urdf = el('button', {
+      type: 'button',
+      class: 'small',
+      id: 'identify-urdf',
+      text: 'Download the identified URDF',
+    });
+    urdf.addEventListener('click', () =>
+      download(
+        `${this.robotName || 'robot'}-identified.urdf`.replace(/[^\w.-]+/g, '_'),
+        ph.urdf,
+        'application/xml',
+      ),
+    );
+    this.details.dataset.consistent = String(ph.consistent.every((l) => l.consistent));
+    return [
+      el('p', {
+        class: 'muted',
+        text: `Physically consistent fit: every link's pseudo-inertia J positive definite (log-Cholesky, Levenberg-Marquardt), pulled a little toward the robot file's values; residual RMS per joint ${ph.rms.map(g).join(', ')}. Mass, centre of mass and principal moments in each link's identification frame.`,
+      }),
+      table,
+      urdf,
+    ];
   }
 
   private async design(): Promise<void> {

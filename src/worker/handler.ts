@@ -15,12 +15,15 @@ import { simulationSpec } from '../codegen/simulation-spec';
 import { hasGenericAngles } from '../robot/generic-geometry';
 import type { DynamicsSpec } from '../numeric/compiled-dynamics';
 import { recursionSpec } from '../codegen/simulation-spec';
-import { baseParameters } from '../identification/base-params';
+import { baseParameters, type BaseParameters } from '../identification/base-params';
+import { consistentFit, physics } from '../identification/consistent-fit';
+import { identifiedRobot } from '../identification/identified-robot';
+import { exportNumericUrdf } from '../urdf/urdf-export';
 import { excitationLog } from '../identification/excitation';
 import { designExcitation } from '../identification/excitation-design';
 import { trajectoryJson } from '../identification/fourier-trajectory';
-import { identificationModel } from '../identification/standard-params';
-import { fitBaseParameters } from '../identification/fit';
+import { identificationModel, standardValues } from '../identification/standard-params';
+import { fitBaseParameters, type FitResult } from '../identification/fit';
 import { formatLog } from '../identification/log-csv';
 import { LogError, LogReader, readLog } from '../identification/log-stream';
 import { identify } from '../identification/report';
@@ -227,6 +230,21 @@ async function readLogBlob(blob: Blob, n: number): Promise<ReturnType<LogReader[
   return reader.finish();
 }
 
+/** Both fits of the standard parameters link by link, the file's, and the identified URDF. */
+function physicalFit(robot: RobotModel, b: BaseParameters, f: FitResult) {
+  const c = consistentFit(b, f);
+  const own = standardValues(b.idm);
+  const per = b.idm.params.length / robot.links.length;
+  const nr = numericRobot(robot);
+  return {
+    leastSquares: c.leastSquares.links,
+    consistent: c.consistent.links,
+    ...(own ? { file: robot.links.map((_, j) => physics(own.slice(j * per, j * per + 10))) } : {}),
+    rms: c.consistent.rms,
+    urdf: exportNumericUrdf(robot, identifiedRobot(b.idm, nr, c.consistent.standard)),
+  };
+}
+
 function identifyResponse(
   req: Extract<WorkerRequest, { type: 'identify' }>,
   read: ReturnType<LogReader['finish']> | undefined,
@@ -249,6 +267,7 @@ function identifyResponse(
       measured: thin(samples).map((s) => s.tau),
       predicted: thin(f.predicted),
       log: read.summary,
+      ...(req.consistent ? { physical: physicalFit(robot, b, f) } : {}),
     };
   }
   return {

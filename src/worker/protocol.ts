@@ -10,6 +10,7 @@ import type { DynamicsSpec } from '../numeric/compiled-dynamics';
 import type { OpCount } from '../codegen/dag';
 import type { FunctionName, ParamMode } from '../codegen/functions';
 import type { CodeLanguage } from '../codegen/generate';
+import type { LinkPhysics } from '../identification/consistent-fit';
 import type { LogSummary } from '../identification/log-stream';
 import type { FittedParam } from '../identification/fit';
 import type { IdentificationReport } from '../identification/report';
@@ -52,6 +53,8 @@ export type WorkerRequest =
       readonly friction: boolean;
       readonly csv?: string;
       readonly log?: Blob;
+      /** also the physically consistent fit (identification/consistent-fit.ts) and its URDF */
+      readonly consistent?: boolean;
     }
   | {
       /** a synthetic log (CSV) of an exciting trajectory with the robot's own numbers */
@@ -139,6 +142,16 @@ export type WorkerResponse =
         readonly predicted: readonly (readonly number[])[];
         /** what was read, and done to a log of q and τ only */
         readonly log: LogSummary;
+        /** with `consistent`: both fits of the standard parameters, link by link */
+        readonly physical?: {
+          readonly leastSquares: readonly LinkPhysics[];
+          readonly consistent: readonly LinkPhysics[];
+          /** the robot file's own links, when it has numbers */
+          readonly file?: readonly LinkPhysics[];
+          readonly rms: readonly number[];
+          /** the robot with the consistent fit's bodies, as a URDF */
+          readonly urdf: string;
+        };
       };
       readonly ms: number;
     }

@@ -11,6 +11,7 @@ import { excitationLog } from '../../src/identification/excitation';
 import { formatLog } from '../../src/identification/log-csv';
 import { numericRobot } from '../../src/numeric/numeric-robot';
 import { parseRobotOrThrow } from '../../src/robot/parse';
+import { importUrdf } from '../../src/urdf/urdf-import';
 import { derivedAfter, SCREENSHOTS, useBrowser } from './browser';
 
 const env = useBrowser({ beforeAll, afterAll });
@@ -104,6 +105,21 @@ describe('the Identify panel', () => {
       .toContain('12000 rows of t, q, τ at 1000 Hz: q and τ low-passed alike');
     const zz = await page.locator('tr[data-name="ZZ1R"] td').allTextContents();
     expect(Math.abs(Number(zz[0]) - Number(zz[3])) / Number(zz[3])).toBeLessThan(0.02);
+
+    // the consistent fit of that log: every link a body, and the identified URDF
+    await page.check('#identify-consistent');
+    await page.waitForSelector('#identify-panel[data-consistent="true"]', { timeout: 60_000 });
+    expect(await page.locator('#identify-physical tr[data-fit="consistent"]').count()).toBe(6);
+    const [urdfDownload] = await Promise.all([
+      page.waitForEvent('download'),
+      page.click('#identify-urdf'),
+    ]);
+    expect(urdfDownload.suggestedFilename()).toMatch(/-identified\.urdf$/);
+    const identified = parseRobotOrThrow(
+      importUrdf(readFileSync((await urdfDownload.path())!, 'utf8')).doc,
+    );
+    expect(identified.links).toHaveLength(6);
+    await page.uncheck('#identify-consistent');
 
     // the experiment designed in the page: its log and coefficients, the condition numbers
     const started = Date.now();
