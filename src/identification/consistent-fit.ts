@@ -24,6 +24,7 @@ import type { BaseParameters } from './base-params';
 import { baseValues } from './base-params';
 import type { FitResult } from './fit';
 import { LINK_PARAMETERS } from '../algorithms/regressor';
+import { symmetricEigenvalues } from './linear-algebra';
 import { standardValues } from './standard-params';
 
 export interface LinkPhysics {
@@ -387,39 +388,9 @@ export function physics(p: readonly number[]): LinkPhysics {
     [xy + m * c[0] * c[1], yy - m * (r2 - c[1] * c[1]), yz + m * c[1] * c[2]],
     [xz + m * c[0] * c[2], yz + m * c[1] * c[2], zz - m * (r2 - c[2] * c[2])],
   ];
-  const principal = eigenvalues(I.flat(), 3) as [number, number, number];
-  const J = eigenvalues(pseudoInertia(p), 4);
+  const principal = symmetricEigenvalues(I.flat(), 3) as [number, number, number];
+  const J = symmetricEigenvalues(pseudoInertia(p), 4);
   return { mass: m, com: c, principal, pseudoInertia: J, consistent: J[0]! > 0 };
-}
-
-/** Eigenvalues of a small symmetric matrix (row-major) by cyclic Jacobi, ascending. */
-function eigenvalues(S: readonly number[], n: number): number[] {
-  const A = [...S];
-  for (let sweep = 0; sweep < 50; sweep++) {
-    let off = 0;
-    for (let p = 0; p < n; p++) for (let q = p + 1; q < n; q++) off += A[p * n + q]! ** 2;
-    if (off < 1e-32) break;
-    for (let p = 0; p < n; p++)
-      for (let q = p + 1; q < n; q++) {
-        const apq = A[p * n + q]!;
-        if (apq === 0) continue;
-        const theta = (A[q * n + q]! - A[p * n + p]!) / (2 * apq);
-        const t = Math.sign(theta || 1) / (Math.abs(theta) + Math.sqrt(theta * theta + 1));
-        const co = 1 / Math.sqrt(t * t + 1);
-        const si = t * co;
-        for (let k = 0; k < n; k++) {
-          const [akp, akq] = [A[k * n + p]!, A[k * n + q]!];
-          A[k * n + p] = co * akp - si * akq;
-          A[k * n + q] = si * akp + co * akq;
-        }
-        for (let k = 0; k < n; k++) {
-          const [apk, aqk] = [A[p * n + k]!, A[q * n + k]!];
-          A[p * n + k] = co * apk - si * aqk;
-          A[q * n + k] = si * apk + co * aqk;
-        }
-      }
-  }
-  return Array.from({ length: n }, (_, k) => A[k * n + k]!).sort((a, b) => a - b);
 }
 
 /**

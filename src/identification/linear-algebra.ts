@@ -141,7 +141,13 @@ function diagNorm(A: Float64Array, n: number): number {
 
 /** λ_max/λ_min of a symmetric positive-definite matrix (cyclic Jacobi). */
 export function symmetricCondition(S: Float64Array, n: number): number {
-  const A = S.slice();
+  const e = symmetricEigenvalues(S, n).map(Math.abs);
+  return Math.max(...e) / Math.min(...e);
+}
+
+/** The eigenvalues of a symmetric matrix (row-major) by cyclic Jacobi rotations, ascending. */
+export function symmetricEigenvalues(S: ArrayLike<number>, n: number): number[] {
+  const A = Float64Array.from(S);
   for (let sweep = 0; sweep < 60; sweep++) {
     let off = 0;
     for (let p = 0; p < n; p++) for (let q = p + 1; q < n; q++) off += A[p * n + q]! ** 2;
@@ -168,12 +174,5 @@ export function symmetricCondition(S: Float64Array, n: number): number {
         }
       }
   }
-  let lo = Infinity;
-  let hi = 0;
-  for (let k = 0; k < n; k++) {
-    const x = Math.abs(A[k * n + k]!);
-    lo = Math.min(lo, x);
-    hi = Math.max(hi, x);
-  }
-  return hi / lo;
+  return Array.from({ length: n }, (_, k) => A[k * n + k]!).sort((a, b) => a - b);
 }

@@ -18,6 +18,7 @@ import {
   type GeneratedFile,
   type LanguageBackend,
 } from './backend';
+import { pyTuple } from './python';
 
 const SYNTAX: Syntax = {
   input: (a, i) => `${a}[${i}]`,
@@ -25,9 +26,6 @@ const SYNTAX: Syntax = {
   call: (fn, a) => `ca.${fn}(${a})`,
   temp: (k) => `t${k}`,
 };
-
-const pyTuple = (names: readonly string[]) =>
-  `(${names.map((s) => `"${s}"`).join(', ')}${names.length === 1 ? ',' : ''})`;
 
 function casadiCode(g: GeneratedFunctions, o: CodeOptions): GeneratedFile[] {
   const n = g.n;

@@ -10,7 +10,8 @@ import {
   type LanguageBackend,
 } from './backend';
 
-const pyTuple = (names: readonly string[]) =>
+/** A Python tuple of strings (one entry keeps its comma). */
+export const pyTuple = (names: readonly string[]) =>
   `(${names.map((s) => `"${s}"`).join(', ')}${names.length === 1 ? ',' : ''})`;
 
 /** Python: plain functions of sequences returning lists (M and C as lists of rows). */
