@@ -15,10 +15,13 @@
  * The data term is the weighted fit's own (fit.ts): |W_ω E π − y_ω|² = Σ_j w_j² |R_j E π − z_j|²
  * + const, with β = E π (the base parameters' expressions, linear in π). The standard
  * parameters are not identifiable alone, so a small pull toward the robot file's own values
- * π₀ is added: γ Σ_k ((π_k − π₀_k)/s_k)², s_k each parameter's scale, γ 10⁻⁶ of the data's
- * mean curvature. Minimized by Levenberg-Marquardt (Marquardt 1963; Nocedal & Wright §10.3)
- * with a forward-difference Jacobian. The same objective without the constraint (π free: one
- * linear solve) is the least-squares fit it is compared with.
+ * π₀ is added: γ Σ_k ((π_k − π₀_k)/s_k)², s_k each parameter's scale, γ 10⁻¹⁰ of the data's
+ * mean curvature (enough to fix what the data cannot see, too little to move what it can),
+ * toward π₀ moved inside the cone when the file's link lies on its edge (a massless link).
+ * Minimized by Levenberg-Marquardt (Marquardt 1963; Nocedal & Wright §10.3): the Gauss-Newton
+ * matrix Dᵀ(ÃᵀÃ)D with D = ∂π/∂θ block diagonal (forward differences of each link's own
+ * map), so an iteration costs the same whatever the log's length. The same objective without
+ * the constraint (π free: one linear solve) is the least-squares fit it is compared with.
  */
 import type { BaseParameters } from './base-params';
 import { baseValues } from './base-params';

@@ -16,7 +16,8 @@
  * period and on the log's own samples), and its q0 clamped so that the excursion lies within
  * the position limits. Random multi-start (`starts` candidates), then a (1+1) evolution
  * strategy with the one-fifth success rule (Rechenberg 1973; Beyer & Schwefel 2002) from
- * the best, deterministic from the seed, within `evaluations` scorings.
+ * the best (its step widened again when it has shrunk to nothing), deterministic from the
+ * seed, within `evaluations` scorings.
  */
 import { mulberry32 } from '../numeric/seeded-random';
 import type { RobotModel } from '../robot/types';
