@@ -342,7 +342,15 @@ export function runExcite(argv: readonly string[], io: Io): void {
   const seed = number('seed', 1, (x) => Number.isInteger(x) && x >= 0, 'a whole number ≥ 0');
   const nr = withRobotFile(path, () => numericRobot(robot));
   const n = robot.links.length;
-  const designOnly = ['period', 'harmonics', 'qd-max', 'qdd-max', 'evaluations', 'coefficients'];
+  const designOnly = [
+    'period',
+    'harmonics',
+    'qd-max',
+    'qdd-max',
+    'evaluations',
+    'coefficients',
+    'friction',
+  ];
   if (!options.has('optimize')) {
     const stray = designOnly.find((k) => options.has(k));
     if (stray) throw new CliError(`--${stray} designs a trajectory: add --optimize`);

@@ -663,17 +663,7 @@ describe('dynagen identify and excite', () => {
   });
   it('identify ROBOT.urdf --consistent --write-urdf: the identified URDF reproduces the fitted τ', () => {
     const urdf = join(URDF_DIR, 'ur5_robot.urdf');
-    const log = cli(
-      'excite',
-      urdf,
-      '--noise',
-      '0.2',
-      '--samples',
-      '800',
-      '--dt',
-      '0.02',
-      '--friction',
-    );
+    const log = cli('excite', urdf, '--noise', '0.2', '--samples', '800', '--dt', '0.02');
     expect(log.status).toBe(0);
     const path = file('ur5-log.csv', log.out);
     const out = join(dir, 'ur5-identified.urdf');
