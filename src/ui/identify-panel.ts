@@ -27,6 +27,7 @@ export class IdentifyPanel {
   private readonly status: HTMLElement;
   private readonly base: HTMLElement;
   private readonly fit: HTMLElement;
+  private readonly trajectory: HTMLElement;
   private readonly file: HTMLInputElement;
   private shown = false;
 
@@ -70,6 +71,7 @@ export class IdentifyPanel {
     this.status = el('span', { class: 'muted', role: 'status' });
     this.base = el('div', { class: 'identify-base' });
     this.fit = el('div', { class: 'identify-fit' });
+    this.trajectory = el('div', { class: 'identify-trajectory' });
     const drop = el(
       'div',
       { class: 'identify-drop', id: 'identify-drop' },
@@ -109,6 +111,7 @@ export class IdentifyPanel {
       ),
       this.base,
       drop,
+      this.trajectory,
       this.fit,
     );
     this.details.addEventListener('toggle', () => {
@@ -125,6 +128,8 @@ export class IdentifyPanel {
     delete this.details.dataset.identified;
     delete this.details.dataset.fitted;
     delete this.details.dataset.consistent;
+    delete this.details.dataset.designed;
+    this.trajectory.replaceChildren();
     this.fit.replaceChildren();
     if (this.details.open) void this.run();
     else this.base.replaceChildren();
@@ -313,6 +318,23 @@ export class IdentifyPanel {
     const g = (x: number) => Number(x.toPrecision(4)).toString();
     this.status.textContent = `Trajectory designed in ${(d.ms / 1000).toFixed(1)} s: condition number ${g(d.fixed.condition)} (the fixed series) → ${g(d.condition)}; log det(WᵀW/N) ${d.fixed.logDet.toFixed(1)} → ${d.logDet.toFixed(1)}. Its log and coefficients are downloaded; drop the log here to fit it.`;
     this.details.dataset.designed = g(d.condition);
+    // the designed q(t), one band per joint, from the log's q columns
+    const lines = r.csv.trim().split('\n');
+    const head = lines[0]!.split(',');
+    const qCols = head.flatMap((h, k) => (/^q\d+$/.test(h) ? [k] : []));
+    const rows = lines.slice(1).map((l) => {
+      const v = l.split(',');
+      return qCols.map((k) => Number(v[k]));
+    });
+    const canvas = el('canvas', { class: 'identify-plot', id: 'identify-trajectory' });
+    this.trajectory.replaceChildren(
+      el('p', {
+        class: 'muted',
+        text: `The designed trajectory: q₁ … q${qCols.length} over ${rows.length} samples (each band scaled to its joint's range).`,
+      }),
+      canvas,
+    );
+    drawBands(canvas, [{ rows, width: 1.5 }], (i) => `q${i + 1}`);
     const base = `${this.robotName || 'robot'}-designed`.replace(/[^\w.-]+/g, '_');
     download(`${base}-log.csv`, r.csv, 'text/csv');
     download(`${base}-coefficients.json`, d.coefficients, 'application/json');
@@ -333,7 +355,30 @@ function drawFit(
   measured: readonly (readonly number[])[],
   predicted: readonly (readonly number[])[],
 ): void {
-  const n = measured[0]?.length ?? 0;
+  drawBands(
+    canvas,
+    [
+      { rows: measured, alpha: 0.35, width: 2.5 },
+      { rows: predicted, color: '#222', width: 1 },
+    ],
+    (i) => `τ${i + 1}`,
+  );
+}
+
+/** Rows of values (one per joint) drawn as one band per joint, each scaled to the first series. */
+function drawBands(
+  canvas: HTMLCanvasElement,
+  series: readonly {
+    rows: readonly (readonly number[])[];
+    /** default: the joint's colour */
+    color?: string;
+    alpha?: number;
+    width: number;
+  }[],
+  label: (joint: number) => string,
+): void {
+  const first = series[0]!.rows;
+  const n = first[0]?.length ?? 0;
   const width = canvas.parentElement?.clientWidth || 640;
   const band = 90;
   const dpr = globalThis.devicePixelRatio || 1;
@@ -346,26 +391,26 @@ function drawFit(
   ctx.scale(dpr, dpr);
   ctx.font = '11px system-ui, sans-serif';
   for (let i = 0; i < n; i++) {
-    const ys = measured.map((m) => m[i]!);
-    const lo = Math.min(...ys);
-    const hi = Math.max(...ys);
+    let lo = Infinity;
+    let hi = -Infinity;
+    for (const m of first) {
+      lo = Math.min(lo, m[i]!);
+      hi = Math.max(hi, m[i]!);
+    }
     const span = hi - lo || 1;
     const y0 = i * band;
-    const X = (k: number) => 40 + ((width - 50) * k) / Math.max(1, measured.length - 1);
+    const X = (k: number) => 40 + ((width - 50) * k) / Math.max(1, first.length - 1);
     const Y = (v: number) => y0 + band - 8 - ((band - 16) * (v - lo)) / span;
-    const line = (data: readonly (readonly number[])[], color: string, w: number) => {
-      ctx.strokeStyle = color;
-      ctx.lineWidth = w;
+    for (const s of series) {
+      ctx.strokeStyle = s.color ?? COLORS[i % COLORS.length]!;
+      ctx.globalAlpha = s.alpha ?? 1;
+      ctx.lineWidth = s.width;
       ctx.beginPath();
-      data.forEach((d, k) => (k === 0 ? ctx.moveTo(X(k), Y(d[i]!)) : ctx.lineTo(X(k), Y(d[i]!))));
+      s.rows.forEach((d, k) => (k === 0 ? ctx.moveTo(X(k), Y(d[i]!)) : ctx.lineTo(X(k), Y(d[i]!))));
       ctx.stroke();
-    };
-    const color = COLORS[i % COLORS.length]!;
-    ctx.globalAlpha = 0.35;
-    line(measured, color, 2.5);
+    }
     ctx.globalAlpha = 1;
-    line(predicted, '#222', 1);
     ctx.fillStyle = '#333';
-    ctx.fillText(`τ${i + 1}`, 4, y0 + band / 2);
+    ctx.fillText(label(i), 4, y0 + band / 2);
   }
 }

@@ -133,6 +133,16 @@ describe('the Identify panel', () => {
     expect(m, status ?? '').not.toBeNull();
     expect(Number(m![1]) / Number(m![2])).toBeGreaterThanOrEqual(10);
     await expect.poll(() => downloads.length).toBe(2);
+    // the designed q(t) plotted, one band per joint
+    const drawn = await page.evaluate(() => {
+      const c = document.getElementById('identify-trajectory') as HTMLCanvasElement | null;
+      if (!c) return 0;
+      const d = c.getContext('2d')!.getImageData(0, 0, c.width, c.height).data;
+      let k = 0;
+      for (let i = 3; i < d.length; i += 4) if (d[i]! > 0) k++;
+      return k;
+    });
+    expect(drawn).toBeGreaterThan(1000);
     expect(downloads.sort()).toEqual([
       expect.stringMatching(/-designed-coefficients\.json$/),
       expect.stringMatching(/-designed-log\.csv$/),
