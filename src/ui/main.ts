@@ -18,6 +18,7 @@ import { cellMarks, toJson, toRobotDoc, type RobotDoc } from './form-model';
 import { FormView } from './form-view';
 import { readLocation, writeLocation } from './url-state';
 import { parseRobot } from '../robot/parse';
+import { exportUrdf } from '../urdf/urdf-export';
 import type { SimPanel } from './sim-panel';
 import type { DynamicsSpec } from '../numeric/compiled-dynamics';
 import type { ErrorData } from '../worker/protocol';
@@ -390,24 +391,20 @@ function connectUrdf(p: Page, load: (doc: RobotDoc) => void): void {
     if (f) void openUrdf(f);
   });
   $('download-urdf').addEventListener('click', () => {
-    void import('../urdf/urdf-export').then(({ exportUrdf }) => {
-      const current = formOf(p).current;
-      const parsed = parseRobot(toJson(current));
-      if (!parsed.ok) {
-        p.status.textContent = 'Fix the invalid fields to download a URDF.';
-        return;
-      }
-      try {
-        const name = (current.name || 'robot').replace(/[^A-Za-z0-9]+/g, '-').toLowerCase();
-        download(
-          `${name.slice(0, 60) || 'robot'}.urdf`,
-          exportUrdf(parsed.robot),
-          'application/xml',
-        );
-      } catch (e) {
-        p.status.textContent = `Cannot export: ${(e as Error).message}`;
-      }
-    });
+    // (urdf-export is in the page's bundle already: the in-page worker fallback exports the
+    // identified URDF with it)
+    const current = formOf(p).current;
+    const parsed = parseRobot(toJson(current));
+    if (!parsed.ok) {
+      p.status.textContent = 'Fix the invalid fields to download a URDF.';
+      return;
+    }
+    try {
+      const name = (current.name || 'robot').replace(/[^A-Za-z0-9]+/g, '-').toLowerCase();
+      download(`${name.slice(0, 60) || 'robot'}.urdf`, exportUrdf(parsed.robot), 'application/xml');
+    } catch (e) {
+      p.status.textContent = `Cannot export: ${(e as Error).message}`;
+    }
   });
 }
 
