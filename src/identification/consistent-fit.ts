@@ -27,6 +27,8 @@ import type { BaseParameters } from './base-params';
 import { baseValues } from './base-params';
 import type { FitResult } from './fit';
 import { LINK_PARAMETERS } from '../algorithms/regressor';
+import type { StandardParameters } from '../spatial/inertia';
+import { aboutCom } from './identified-robot';
 import { symmetricEigenvalues } from './linear-algebra';
 import { standardValues } from './standard-params';
 
@@ -259,18 +261,7 @@ export function consistentFit(b: BaseParameters, fit: FitResult): ConsistentFit 
 
 /** π_body = (XX XY XZ YY YZ ZZ MX MY MZ M) → J (4 × 4, row-major). */
 export function pseudoInertia(p: readonly number[]): number[] {
-  const [xx, xy, xz, yy, yz, zz, mx, my, mz, m] = p as [
-    number,
-    number,
-    number,
-    number,
-    number,
-    number,
-    number,
-    number,
-    number,
-    number,
-  ];
+  const [xx, xy, xz, yy, yz, zz, mx, my, mz, m] = p as StandardParameters<number>;
   const half = (xx + yy + zz) / 2;
   return [half - xx, -xy, -xz, mx, -xy, half - yy, -yz, my, -xz, -yz, half - zz, mz, mx, my, mz, m];
 }
@@ -294,7 +285,8 @@ function fromPseudoInertia(J: readonly number[]): number[] {
 
 /** θ → J = U Uᵀ (Rucker & Wensing 2022, eq. 10). */
 function fromLogCholesky(t: readonly number[]): number[] {
-  const [alpha, d1, d2, d3, s12, s23, s13, t1, t2, t3] = t as [
+  // θ = (α, d₁, d₂, d₃, s₁₂, s₂₃, s₁₃, t₁, t₂, t₃): ten numbers, not standard parameters
+  const [alpha, d1, d2, d3, s12, s23, s13, t1, t2, t3] = t as readonly number[] as [
     number,
     number,
     number,
@@ -371,29 +363,10 @@ function upperCholesky(J: readonly number[]): number[] | undefined {
 
 /** Mass, centre of mass, principal moments and J's eigenvalues of one link. */
 export function physics(p: readonly number[]): LinkPhysics {
-  const [xx, xy, xz, yy, yz, zz, mx, my, mz, m] = p as [
-    number,
-    number,
-    number,
-    number,
-    number,
-    number,
-    number,
-    number,
-    number,
-    number,
-  ];
-  const c: [number, number, number] = m !== 0 ? [mx / m, my / m, mz / m] : [0, 0, 0];
-  const r2 = c[0] ** 2 + c[1] ** 2 + c[2] ** 2;
-  // I_c = I_O − m (|c|² E − c cᵀ)
-  const I = [
-    [xx - m * (r2 - c[0] * c[0]), xy + m * c[0] * c[1], xz + m * c[0] * c[2]],
-    [xy + m * c[0] * c[1], yy - m * (r2 - c[1] * c[1]), yz + m * c[1] * c[2]],
-    [xz + m * c[0] * c[2], yz + m * c[1] * c[2], zz - m * (r2 - c[2] * c[2])],
-  ];
-  const principal = symmetricEigenvalues(I.flat(), 3) as [number, number, number];
+  const { mass, com, inertiaCom } = aboutCom(p);
+  const principal = symmetricEigenvalues(inertiaCom.flat(), 3) as [number, number, number];
   const J = symmetricEigenvalues(pseudoInertia(p), 4);
-  return { mass: m, com: c, principal, pseudoInertia: J, consistent: J[0]! > 0 };
+  return { mass, com, principal, pseudoInertia: J, consistent: J[0]! > 0 };
 }
 
 /**

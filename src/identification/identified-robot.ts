@@ -11,7 +11,9 @@
  * The inverse of standardValues. A link needs a positive mass (a consistent fit's have).
  */
 import type { NumericLink, NumericRobot } from '../numeric/numeric-robot';
-import type { Mat3, Vec3 } from '../spatial/vec3';
+import { numberField } from '../spatial/field';
+import { bodyOfParameters, congruence, inertiaAboutCom } from '../spatial/inertia';
+import { vec3Ops, type Mat3, type Vec3 } from '../spatial/vec3';
 import type { IdentificationModel } from './standard-params';
 
 export class IdentifiedRobotError extends Error {
@@ -53,6 +55,21 @@ export function identifiedRobot(
 }
 
 /**
+ * A body's 10 standard parameters (XX … ZZ about the frame's origin, MX MY MZ, M) about its
+ * centre of mass, axes of the same frame (spatial/inertia.ts's map and parallel-axis move);
+ * a massless body's centre is put at the origin.
+ */
+export function aboutCom(body: readonly number[]): {
+  mass: number;
+  com: Vec3<number>;
+  inertiaCom: Mat3<number>;
+} {
+  const b = bodyOfParameters(body);
+  const com = b.M !== 0 ? vec3Ops(numberField).scale(b.MS, 1 / b.M) : ([0, 0, 0] as const);
+  return { mass: b.M, com, inertiaCom: inertiaAboutCom(numberField, b.MS, com, b.J) };
+}
+
+/**
  * A body's 10 standard parameters (XX XY XZ YY YZ ZZ about the identification frame's origin,
  * MX MY MZ, M) as its centre of mass and inertia about it in link l's own frame (see above).
  */
@@ -61,42 +78,19 @@ export function bodyInLinkFrame(
   l: NumericLink,
   body: readonly number[],
 ): { mass: number; com: Vec3<number>; inertiaCom: Mat3<number> } {
-  const [xx, xy, xz, yy, yz, zz, mx, my, mz, m] = body as [
-    number,
-    number,
-    number,
-    number,
-    number,
-    number,
-    number,
-    number,
-    number,
-    number,
+  const { mass, com, inertiaCom } = aboutCom(body);
+  if (idm.model.convention !== 'standard' || l.origin) return { mass, com, inertiaCom };
+  // frame i = joint frame · Tx(a) Rx(α): c_i = Rx(α)ᵀ (c − (a, 0, 0)), I_i = Rx(α)ᵀ I Rx(α)
+  const V = vec3Ops(numberField);
+  const [s, k] = [Math.sin(l.alpha), Math.cos(l.alpha)];
+  const RxT: Mat3<number> = [
+    [1, 0, 0],
+    [0, k, s],
+    [0, -s, k],
   ];
-  let c: Vec3<number> = [mx / m, my / m, mz / m];
-  const r2 = c[0] ** 2 + c[1] ** 2 + c[2] ** 2;
-  const J: Mat3<number> = [
-    [xx, xy, xz],
-    [xy, yy, yz],
-    [xz, yz, zz],
-  ];
-  let I = J.map((row, a) =>
-    row.map((x, b) => x - m * ((a === b ? r2 : 0) - c[a]! * c[b]!)),
-  ) as unknown as Mat3<number>;
-  if (idm.model.convention === 'standard' && !l.origin) {
-    const s = Math.sin(l.alpha);
-    const k = Math.cos(l.alpha);
-    // Rx(α) = [[1, 0, 0], [0, k, −s], [0, s, k]]; Rx(α)ᵀ x
-    const RT = (x: readonly number[]): [number, number, number] => [
-      x[0]!,
-      k * x[1]! + s * x[2]!,
-      -s * x[1]! + k * x[2]!,
-    ];
-    c = RT([c[0] - l.a, c[1], c[2]]);
-    // Rᵀ I R: the columns, then the rows
-    const cols = [0, 1, 2].map((b) => RT([I[0][b]!, I[1][b]!, I[2][b]!]));
-    const RI = [0, 1, 2].map((a) => [cols[0]![a]!, cols[1]![a]!, cols[2]![a]!]);
-    I = RI.map((row) => RT(row)) as unknown as Mat3<number>;
-  }
-  return { mass: m, com: c, inertiaCom: I };
+  return {
+    mass,
+    com: V.apply(RxT, [com[0] - l.a, com[1], com[2]]),
+    inertiaCom: congruence(numberField, RxT, inertiaCom),
+  };
 }
