@@ -57,6 +57,8 @@ export class LogReader {
   private columns:
     { q: number[]; qd: number[]; qdd: number[]; tau: number[]; t: number } | undefined;
   readonly samples: Sample[] = [];
+  /** each kept sample's time in s (the log's t column; absent when a full log has none) */
+  private readonly times: number[] = [];
   /** each kept sample's row (global index) */
   private readonly keptAt: number[] = [];
   private rows = 0;
@@ -107,6 +109,7 @@ export class LogReader {
         qdd: c.qdd.map(num),
         tau: c.tau.map(num),
       });
+      if (c.t >= 0) this.times.push(num(c.t));
       this.rows++;
       return;
     }
@@ -127,7 +130,7 @@ export class LogReader {
   }
 
   /** The end of the file: the last block, and what was done. */
-  finish(): { samples: Sample[]; summary: LogSummary } {
+  finish(): { samples: Sample[]; summary: LogSummary; time?: readonly number[] } {
     if (!this.header) throw new LogError('the log is empty: it needs a header row and samples');
     if (this.mode === 'measured') {
       const N = this.rawStart + this.raw.length;
@@ -139,6 +142,7 @@ export class LogReader {
       while (this.keptAt.length > 0 && this.keptAt[this.keptAt.length - 1]! > N - 1 - this.trim) {
         this.keptAt.pop();
         this.samples.pop();
+        this.times.pop();
       }
     }
     if (this.samples.length === 0) throw new LogError('the log has a header but no samples');
@@ -149,6 +153,7 @@ export class LogReader {
     return {
       samples: this.samples,
       summary: { rows: this.rows, kept: this.samples.length, ...(processed ? { processed } : {}) },
+      ...(this.times.length === this.samples.length ? { time: this.times } : {}),
     };
   }
 
@@ -172,7 +177,7 @@ export class LogReader {
         qd: find(want('qd'), full),
         qdd: find(want('qdd'), full),
         tau: find(want('tau'), full),
-        t: -1,
+        t: header.indexOf('t'),
       };
       return;
     }
@@ -267,6 +272,7 @@ export class LogReader {
       }
       this.samples.push({ q, qd, qdd, tau });
       this.keptAt.push(g);
+      this.times.push(this.t0 + g * dt);
     }
   }
 

@@ -10,10 +10,10 @@ import {
   DerivationError,
   type IdentifyResult,
 } from '../worker/client';
+import { axisLabel, forceUnit, jointColor, positionUnit } from './chart-range';
 import { download, el } from './dom';
 import { renderMath } from './katex-adapter';
-
-const COLORS = ['#1f5fbf', '#c0392b', '#2e8b57', '#8e44ad', '#d68910', '#16a085', '#7f8c8d'];
+import { ChartGroup, TimeChart } from './time-chart';
 
 export class IdentifyPanel {
   private readonly client = new DerivationClient(browserWorkerFactory());
@@ -21,6 +21,9 @@ export class IdentifyPanel {
   private robotName = '';
   /** the log dropped or opened, read by the worker as a stream (any size) */
   private log: Blob | undefined;
+  /** a second log, the robot holding a payload: its inertials are identified */
+  private payloadLog: Blob | undefined;
+  private readonly payloadButton: HTMLButtonElement;
   private readonly details: HTMLDetailsElement;
   private readonly friction: HTMLInputElement;
   private readonly consistent: HTMLInputElement;
@@ -30,6 +33,9 @@ export class IdentifyPanel {
   private readonly trajectory: HTMLElement;
   private readonly file: HTMLInputElement;
   private shown = false;
+  /** the charts drawn now, destroyed before new ones (each observes its host's size) */
+  private fitCharts: TimeChart[] = [];
+  private trajectoryCharts: TimeChart[] = [];
 
   constructor(host: HTMLElement) {
     this.friction = el('input', { type: 'checkbox', id: 'identify-friction' });
@@ -68,6 +74,29 @@ export class IdentifyPanel {
         'the Fourier series whose base regressor is best conditioned, at rest at its ends, within the joint limits (1 rad/s, 2 rad/s²): its log (CSV) and coefficients (JSON)',
     });
     design.addEventListener('click', () => void this.design());
+    const payloadFile = el('input', {
+      type: 'file',
+      id: 'identify-payload-file',
+      accept: '.csv,text/csv',
+      'aria-label': 'CSV log of the robot holding a payload',
+    });
+    payloadFile.hidden = true;
+    payloadFile.addEventListener('change', () => {
+      const f = payloadFile.files?.[0];
+      if (!f) return;
+      this.payloadLog = f;
+      void this.run();
+    });
+    this.payloadButton = el('button', {
+      type: 'button',
+      id: 'identify-payload',
+      class: 'small',
+      text: 'Payload: a log with the load…',
+      title:
+        'a second log, the same robot holding a load rigidly on its last link: the load’s mass, centre of mass and inertia, from both logs',
+    });
+    this.payloadButton.disabled = true;
+    this.payloadButton.addEventListener('click', () => payloadFile.click());
     this.status = el('span', { class: 'muted', role: 'status' });
     this.base = el('div', { class: 'identify-base' });
     this.fit = el('div', { class: 'identify-fit' });
@@ -81,7 +110,10 @@ export class IdentifyPanel {
       synth,
       ' ',
       design,
+      ' ',
+      this.payloadButton,
       this.file,
+      payloadFile,
     );
     drop.addEventListener('dragover', (e) => e.preventDefault());
     drop.addEventListener('drop', (e) => {
@@ -123,12 +155,14 @@ export class IdentifyPanel {
   setRobot(robot: unknown, name: string): void {
     this.robot = robot;
     this.robotName = name;
-    this.log = undefined;
+    this.setLog(undefined);
     this.shown = false;
     delete this.details.dataset.identified;
     delete this.details.dataset.fitted;
     delete this.details.dataset.consistent;
     delete this.details.dataset.designed;
+    delete this.details.dataset.payload;
+    this.clearCharts();
     this.trajectory.replaceChildren();
     this.fit.replaceChildren();
     if (this.details.open) void this.run();
@@ -139,12 +173,26 @@ export class IdentifyPanel {
     this.robot = undefined;
     this.shown = false;
     this.status.textContent = message;
+    this.clearCharts();
     this.base.replaceChildren();
     this.fit.replaceChildren();
   }
 
+  private clearCharts(): void {
+    for (const c of [...this.fitCharts, ...this.trajectoryCharts]) c.destroy();
+    this.fitCharts = [];
+    this.trajectoryCharts = [];
+  }
+
+  /** A new log: a payload log belonged to the previous experiment. */
+  private setLog(log: Blob | undefined): void {
+    this.log = log;
+    this.payloadLog = undefined;
+    this.payloadButton.disabled = log === undefined;
+  }
+
   private async readFile(f: File): Promise<void> {
-    this.log = f;
+    this.setLog(f);
     await this.run();
   }
 
@@ -171,9 +219,14 @@ export class IdentifyPanel {
     const options = {
       friction: this.friction.checked,
       ...(this.log !== undefined ? { log: this.log, consistent: this.consistent.checked } : {}),
+      ...(this.log !== undefined && this.payloadLog !== undefined
+        ? { payloadLog: this.payloadLog }
+        : {}),
     };
     const r = await this.request('identify', (robot) => this.client.identify(robot, options));
     if (!r) {
+      for (const c of this.fitCharts) c.destroy();
+      this.fitCharts = [];
       this.fit.replaceChildren();
       return;
     }
@@ -237,9 +290,17 @@ export class IdentifyPanel {
     const notes = f.notes.map((text) =>
       el('p', { class: 'form-warnings fit-note', role: 'status', text }),
     );
-    const canvas = el('canvas', { class: 'identify-plot', id: 'identify-plot' });
-    this.fit.replaceChildren(summary, ...notes, canvas, table, ...this.physical(r));
-    drawFit(canvas, f.measured, f.predicted);
+    const plots = el('div', { class: 'identify-plot', id: 'identify-plot' });
+    for (const c of this.fitCharts) c.destroy();
+    this.fit.replaceChildren(
+      summary,
+      ...notes,
+      plots,
+      table,
+      ...this.physical(r),
+      ...this.payload(r),
+    );
+    this.fitCharts = fitCharts(plots, f);
     this.details.dataset.fitted = String(f.params.length);
   }
 
@@ -308,6 +369,41 @@ export class IdentifyPanel {
     ];
   }
 
+  /** With a payload log: the load's mass, centre of mass and inertia in the last link's frame. */
+  private payload(r: IdentifyResult): HTMLElement[] {
+    const p = r.fit?.payload;
+    if (!p) {
+      delete this.details.dataset.payload;
+      return [];
+    }
+    const g = (x: number) => Number(x.toPrecision(6)).toString();
+    const n = r.fit!.joints.length;
+    const table = el('table', {
+      class: 'code-counts identify-payload',
+      id: 'identify-payload-table',
+    });
+    const row = (name: string, ...cells: string[]) =>
+      el(
+        'tr',
+        {},
+        el('th', { scope: 'row', text: name }),
+        ...cells.map((text) => el('td', { text })),
+      );
+    table.append(
+      row('mass (kg)', g(p.mass)),
+      row('centre of mass (m)', ...p.com.map(g)),
+      ...p.inertia.map((r, a) => row(a === 0 ? 'inertia about it (kg·m²)' : '', ...r.map(g))),
+    );
+    this.details.dataset.payload = g(p.mass);
+    return [
+      el('p', {
+        class: 'muted',
+        text: `The payload held by link ${n}, from both logs (${p.samples[0]} samples without it, ${p.samples[1]} with it), in link ${n}'s frame:`,
+      }),
+      table,
+    ];
+  }
+
   private async design(): Promise<void> {
     this.status.textContent = 'Designing an exciting trajectory…';
     const r = await this.request('design a trajectory', (robot) =>
@@ -318,23 +414,39 @@ export class IdentifyPanel {
     const g = (x: number) => Number(x.toPrecision(4)).toString();
     this.status.textContent = `Trajectory designed in ${(d.ms / 1000).toFixed(1)} s: condition number ${g(d.fixed.condition)} (the fixed series) → ${g(d.condition)}; log det(WᵀW/N) ${d.fixed.logDet.toFixed(1)} → ${d.logDet.toFixed(1)}. Its log and coefficients are downloaded; drop the log here to fit it.`;
     this.details.dataset.designed = g(d.condition);
-    // the designed q(t), one band per joint, from the log's q columns
+    // the designed q(t), from the log's t and q columns
     const lines = r.csv.trim().split('\n');
     const head = lines[0]!.split(',');
+    const tCol = head.indexOf('t');
     const qCols = head.flatMap((h, k) => (/^q\d+$/.test(h) ? [k] : []));
-    const rows = lines.slice(1).map((l) => {
-      const v = l.split(',');
-      return qCols.map((k) => Number(v[k]));
-    });
-    const canvas = el('canvas', { class: 'identify-plot', id: 'identify-trajectory' });
+    const t: number[] = [];
+    const q: number[][] = qCols.map(() => []);
+    for (const line of lines.slice(1)) {
+      const v = line.split(',');
+      t.push(Number(v[tCol]));
+      qCols.forEach((k, i) => q[i]!.push(Number(v[k])));
+    }
+    const plots = el('div', { class: 'identify-plot', id: 'identify-trajectory' });
+    for (const c of this.trajectoryCharts) c.destroy();
     this.trajectory.replaceChildren(
       el('p', {
         class: 'muted',
-        text: `The designed trajectory: q₁ … q${qCols.length} over ${rows.length} samples (each band scaled to its joint's range).`,
+        text: `The designed trajectory: q₁ … q${qCols.length} over ${g(t[t.length - 1] ?? 0)} s, ${t.length} samples. Drag across a plot to zoom in, double-click to zoom out.`,
       }),
-      canvas,
+      plots,
     );
-    drawBands(canvas, [{ rows, width: 1.5 }], (i) => `q${i + 1}`);
+    const units = d.joints.map(positionUnit);
+    const chart = new TimeChart(plots, {
+      yLabel: axisLabel('q', units),
+      height: 220,
+      lines: qCols.map((_, i) => ({
+        label: `q${i + 1} (${units[i] ?? 'rad'})`,
+        color: jointColor(i),
+        width: 1.5,
+      })),
+    });
+    chart.set(t, q);
+    this.trajectoryCharts = [chart];
     const base = `${this.robotName || 'robot'}-designed`.replace(/[^\w.-]+/g, '_');
     download(`${base}-log.csv`, r.csv, 'text/csv');
     download(`${base}-coefficients.json`, d.coefficients, 'application/json');
@@ -349,68 +461,26 @@ export class IdentifyPanel {
   }
 }
 
-/** Measured (thin, light) and predicted (dark) τ per joint, one band per joint. */
-function drawFit(
-  canvas: HTMLCanvasElement,
-  measured: readonly (readonly number[])[],
-  predicted: readonly (readonly number[])[],
-): void {
-  drawBands(
-    canvas,
-    [
-      { rows: measured, alpha: 0.35, width: 2.5 },
-      { rows: predicted, color: '#222', width: 1 },
-    ],
-    (i) => `τ${i + 1}`,
-  );
-}
-
-/** Rows of values (one per joint) drawn as one band per joint, each scaled to the first series. */
-function drawBands(
-  canvas: HTMLCanvasElement,
-  series: readonly {
-    rows: readonly (readonly number[])[];
-    /** default: the joint's colour */
-    color?: string;
-    alpha?: number;
-    width: number;
-  }[],
-  label: (joint: number) => string,
-): void {
-  const first = series[0]!.rows;
-  const n = first[0]?.length ?? 0;
-  const width = canvas.parentElement?.clientWidth || 640;
-  const band = 90;
-  const dpr = globalThis.devicePixelRatio || 1;
-  canvas.style.width = `${width}px`;
-  canvas.style.height = `${band * n}px`;
-  canvas.width = Math.round(width * dpr);
-  canvas.height = Math.round(band * n * dpr);
-  const ctx = canvas.getContext('2d');
-  if (!ctx || n === 0) return;
-  ctx.scale(dpr, dpr);
-  ctx.font = '11px system-ui, sans-serif';
-  for (let i = 0; i < n; i++) {
-    let lo = Infinity;
-    let hi = -Infinity;
-    for (const m of first) {
-      lo = Math.min(lo, m[i]!);
-      hi = Math.max(hi, m[i]!);
-    }
-    const span = hi - lo || 1;
-    const y0 = i * band;
-    const X = (k: number) => 40 + ((width - 50) * k) / Math.max(1, first.length - 1);
-    const Y = (v: number) => y0 + band - 8 - ((band - 16) * (v - lo)) / span;
-    for (const s of series) {
-      ctx.strokeStyle = s.color ?? COLORS[i % COLORS.length]!;
-      ctx.globalAlpha = s.alpha ?? 1;
-      ctx.lineWidth = s.width;
-      ctx.beginPath();
-      s.rows.forEach((d, k) => (k === 0 ? ctx.moveTo(X(k), Y(d[i]!)) : ctx.lineTo(X(k), Y(d[i]!))));
-      ctx.stroke();
-    }
-    ctx.globalAlpha = 1;
-    ctx.fillStyle = '#333';
-    ctx.fillText(label(i), 4, y0 + band / 2);
-  }
+/**
+ * Measured τ (wide, light) and predicted τ (thin) per joint, one chart each in the joint's
+ * colour, against time (or the sample's number when the log has no t), zoomed together.
+ */
+function fitCharts(host: HTMLElement, f: NonNullable<IdentifyResult['fit']>): TimeChart[] {
+  const group = new ChartGroup();
+  const x = f.time ?? f.measured.map((_, k) => k);
+  return f.joints.map((type, i) => {
+    const unit = forceUnit(type);
+    const chart = new TimeChart(host, {
+      yLabel: `τ${i + 1} (${unit})`,
+      xLabel: f.time ? 't (s)' : 'sample',
+      height: 120,
+      group,
+      lines: [
+        { label: `measured τ${i + 1} (${unit})`, color: jointColor(i), width: 3, alpha: 0.35 },
+        { label: `predicted τ${i + 1} (${unit})`, color: jointColor(i), width: 1.25 },
+      ],
+    });
+    chart.set(x, [f.measured.map((m) => m[i]!), f.predicted.map((p) => p[i]!)]);
+    return chart;
+  });
 }

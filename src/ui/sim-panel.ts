@@ -11,11 +11,12 @@ import { physicalIssuesOfNumeric } from '../numeric/physical-consistency';
 import { frictionOptions, numericRobot, type NumericRobot } from '../numeric/numeric-robot';
 import { chooseIntegrator, type Integrator, type TorqueMode } from '../numeric/simulate';
 import { RobotConfigError, type RobotModel } from '../robot/types';
+import { axisLabel, jointColor, positionUnit } from './chart-range';
 import { el } from './dom';
+import { LiveTimeChart } from './time-chart';
 import { browserSimWorkerFactory, SimClient } from '../worker/sim-client';
 import type { SimResponse, SimState } from '../worker/sim-protocol';
 import { armPose, type ArmPose } from '../view3d/kinematics';
-import { LinePlot } from '../view3d/plot';
 import { ArmScene, webglAvailable } from '../view3d/scene';
 
 /** Counters for tests and benchmarks. */
@@ -48,8 +49,8 @@ export class SimPanel {
   private readonly sliders: HTMLInputElement[] = [];
   private readonly readouts: HTMLOutputElement[] = [];
   private readonly els;
-  private readonly qPlot: LinePlot;
-  private readonly ePlot: LinePlot;
+  private readonly qPlot: LiveTimeChart;
+  private readonly ePlot: LiveTimeChart;
   private pose: ArmPose | undefined;
   /** The latest energy sample and the largest relative drift so far. */
   private energy: { last: number; maxDrift: number } | undefined;
@@ -110,14 +111,16 @@ export class SimPanel {
     const target = textIn('sim-target', 'target q', '0');
     const frames = el('input', { type: 'checkbox', id: 'sim-frames', checked: '' });
     const coms = el('input', { type: 'checkbox', id: 'sim-coms', checked: '' });
-    const qCanvas = el('canvas', {
-      width: '420',
-      height: '120',
+    const qChart = el('div', {
+      class: 'plot',
+      id: 'sim-q-plot',
+      role: 'img',
       'aria-label': 'Joint positions over time',
     });
-    const eCanvas = el('canvas', {
-      width: '420',
-      height: '120',
+    const eChart = el('div', {
+      class: 'plot',
+      id: 'sim-energy-plot',
+      role: 'img',
       'aria-label': 'Total energy over time',
     });
     const drift = el('span', { id: 'sim-drift', class: 'muted' });
@@ -150,7 +153,7 @@ export class SimPanel {
       message,
       physics,
       el('div', { class: 'sim-grid' }, sliders, t0n),
-      el('div', { class: 'plots' }, qCanvas, eCanvas),
+      el('div', { class: 'plots' }, qChart, eChart),
       drift,
     );
     this.els = {
@@ -176,8 +179,8 @@ export class SimPanel {
       time,
     };
     this.client = new SimClient(browserSimWorkerFactory(), (r) => this.receive(r));
-    this.qPlot = new LinePlot(qCanvas, 'q(t)');
-    this.ePlot = new LinePlot(eCanvas, 'total energy (kinetic + potential)');
+    this.qPlot = new LiveTimeChart(qChart);
+    this.ePlot = new LiveTimeChart(eChart);
     if (webglAvailable()) {
       try {
         this.scene = new ArmScene(view);
@@ -235,6 +238,7 @@ export class SimPanel {
     const n = this.robot.links.length;
     if (this.q.length !== n) this.q = new Float64Array(n);
     this.buildSliders(model);
+    this.resetPlots();
     this.scene?.setRobot(this.robot);
     this.redrawScene();
   }
@@ -357,12 +361,27 @@ export class SimPanel {
     this.conservative = isConservative(o);
     this.started = true;
     this.message('');
-    this.qPlot.clear(this.q.length);
-    this.ePlot.clear(1);
+    this.resetPlots();
     this.simT = 0;
     this.realTime = 1;
     this.energy = undefined;
     return true;
+  }
+
+  /** Empty plots for the current robot: one line per joint, q in rad or m; the energy in J. */
+  private resetPlots(): void {
+    const types = Array.from(this.q, (_, i) => this.robot?.links[i]?.type ?? 'R');
+    this.qPlot.reset({
+      yLabel: axisLabel('q', types.map(positionUnit)),
+      lines: types.map((t, i) => ({
+        label: `q${i + 1} (${positionUnit(t)})`,
+        color: jointColor(i),
+      })),
+    });
+    this.ePlot.reset({
+      yLabel: 'energy (J)',
+      lines: [{ label: 'kinetic + potential (J)', color: '#1d4e89' }],
+    });
   }
 
   private play(): void {

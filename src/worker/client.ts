@@ -99,7 +99,13 @@ export class DerivationClient {
   /** The base parameters, and a fit to `csv` or `log` (a file, streamed) when given, in the worker. */
   identify(
     robot: unknown,
-    options: { friction: boolean; csv?: string; log?: Blob },
+    options: {
+      friction: boolean;
+      csv?: string;
+      log?: Blob;
+      payloadLog?: Blob;
+      consistent?: boolean;
+    },
   ): Promise<IdentifyResult> {
     return this.send(
       { v: PROTOCOL_VERSION, id: 0, type: 'identify', robot, ...options },

@@ -27,6 +27,7 @@ import { fitBaseParameters, type FitResult } from '../identification/fit';
 import { formatLog } from '../identification/log-csv';
 import { LogError, LogReader, readLog } from '../identification/log-stream';
 import { identify } from '../identification/report';
+import { identifyPayload } from '../identification/payload';
 import { numericRobot } from '../numeric/numeric-robot';
 import { parseRobotOrThrow } from '../robot/parse';
 import { RobotConfigError, type RobotModel } from '../robot/types';
@@ -99,10 +100,19 @@ export function handleRequest(
   }
   if (req.type === 'identify' && req.log !== undefined) {
     // a dropped file, read as a stream: memory for what is kept, not the file
-    readLogBlob(req.log, parseRobotOrThrow(req.robot).links.length).then(
-      (read) => post(identifyResponse(req, read)),
-      (e: unknown) => post({ v, id: req.id, type: 'error', error: errorData(e) }),
-    );
+    const n = parseRobotOrThrow(req.robot).links.length;
+    const { log, payloadLog } = req;
+    (async () => {
+      const read = await readLogBlob(log, n);
+      const loaded = payloadLog
+        ? await readLogBlob(payloadLog, n).catch((e: unknown) => {
+            throw e instanceof LogError
+              ? new LogError(`the log with the payload: ${e.message}`)
+              : e;
+          })
+        : undefined;
+      return identifyResponse(req, read, loaded);
+    })().then(post, (e: unknown) => post({ v, id: req.id, type: 'error', error: errorData(e) }));
     return;
   }
   if (req.type === 'identify' || req.type === 'excite') {
@@ -248,6 +258,7 @@ function physicalFit(robot: RobotModel, b: BaseParameters, f: FitResult) {
 function identifyResponse(
   req: Extract<WorkerRequest, { type: 'identify' }>,
   read: ReturnType<LogReader['finish']> | undefined,
+  loaded?: ReturnType<LogReader['finish']>,
 ): WorkerResponse {
   const t0 = performance.now();
   const robot = parseRobotOrThrow(req.robot);
@@ -266,8 +277,11 @@ function identifyResponse(
       params: f.params,
       measured: thin(samples).map((s) => s.tau),
       predicted: thin(f.predicted),
+      ...(read.time ? { time: thin(read.time) } : {}),
+      joints: robot.links.map((l) => l.type),
       log: read.summary,
       ...(req.consistent ? { physical: physicalFit(robot, b, f) } : {}),
+      ...(loaded ? { payload: identifyPayload(b, samples, loaded.samples) } : {}),
     };
   }
   return {
@@ -311,6 +325,7 @@ function exciteResponse(req: Extract<WorkerRequest, { type: 'excite' }>): Worker
             condition: design.condition,
             logDet: design.logDet,
             fixed: design.fixed,
+            joints: robot.links.map((l) => l.type),
             ms: performance.now() - t0,
           },
         }

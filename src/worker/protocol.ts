@@ -14,6 +14,8 @@ import type { LinkPhysics } from '../identification/consistent-fit';
 import type { LogSummary } from '../identification/log-stream';
 import type { FittedParam } from '../identification/fit';
 import type { IdentificationReport } from '../identification/report';
+import type { Payload } from '../identification/payload';
+import type { JointType } from '../robot/types';
 
 export const PROTOCOL_VERSION = 1;
 
@@ -53,6 +55,8 @@ export type WorkerRequest =
       readonly friction: boolean;
       readonly csv?: string;
       readonly log?: Blob;
+      /** with `log`: a second log, the robot holding a payload (identification/payload.ts) */
+      readonly payloadLog?: Blob;
       /** also the physically consistent fit (identification/consistent-fit.ts) and its URDF */
       readonly consistent?: boolean;
     }
@@ -140,6 +144,10 @@ export type WorkerResponse =
         readonly params: readonly FittedParam[];
         readonly measured: readonly (readonly number[])[];
         readonly predicted: readonly (readonly number[])[];
+        /** each plotted sample's time in s, when the log has a t column (else plot by sample) */
+        readonly time?: readonly number[];
+        /** each joint's type: τ in N·m (R) or N (P) */
+        readonly joints: readonly JointType[];
         /** what was read, and done to a log of q and τ only */
         readonly log: LogSummary;
         /** with `consistent`: both fits of the standard parameters, link by link */
@@ -152,6 +160,8 @@ export type WorkerResponse =
           /** the robot with the consistent fit's bodies, as a URDF */
           readonly urdf: string;
         };
+        /** with `payloadLog`: the load's inertials in the last link's frame */
+        readonly payload?: Payload;
       };
       readonly ms: number;
     }
@@ -166,6 +176,8 @@ export type WorkerResponse =
         readonly condition: number;
         readonly logDet: number;
         readonly fixed: { readonly condition: number; readonly logDet: number };
+        /** each joint's type: q in rad (R) or m (P) */
+        readonly joints: readonly JointType[];
         readonly ms: number;
       };
     }

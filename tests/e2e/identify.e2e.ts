@@ -12,6 +12,8 @@ import { formatLog } from '../../src/identification/log-csv';
 import { numericRobot } from '../../src/numeric/numeric-robot';
 import { parseRobotOrThrow } from '../../src/robot/parse';
 import { importUrdf } from '../../src/urdf/urdf-import';
+import type { Page } from 'playwright-core';
+import { LOAD, loaded } from '../helpers/payload-load';
 import { derivedAfter, SCREENSHOTS, useBrowser } from './browser';
 
 const env = useBrowser({ beforeAll, afterAll });
@@ -53,18 +55,57 @@ describe('the Identify panel', () => {
     expect(Math.abs(Number(cells[0]) - Number(cells[3])) / Number(cells[3])).toBeLessThan(0.01);
     const box = await page.locator('#identify-plot').boundingBox();
     expect(box!.height).toBeGreaterThan(400);
-    // the plot has ink
-    const ink = await page.evaluate(() => {
-      const c = document.getElementById('identify-plot') as HTMLCanvasElement;
-      const d = c.getContext('2d')!.getImageData(0, 0, c.width, c.height).data;
-      let n = 0;
-      for (let k = 3; k < d.length; k += 4) if (d[k]! > 0) n++;
-      return n;
-    });
-    expect(ink).toBeGreaterThan(1000);
+    // one chart per joint, with ink, axes with units and a legend
+    const charts = page.locator('#identify-plot .time-chart');
+    expect(await charts.count()).toBe(6);
+    expect(await inkOf(page, '#identify-plot canvas')).toBeGreaterThan(1000);
+    const legend = await page.locator('#identify-plot .u-legend').first().textContent();
+    expect(legend).toContain('measured τ1 (N·m)');
+    expect(legend).toContain('predicted τ1 (N·m)');
+    expect(await charts.first().getAttribute('aria-label')).toBe('τ1 (N·m) against t (s)');
+    // zoom: a drag across the first chart narrows every chart's time axis alike
+    const before = await charts.first().getAttribute('data-x-range');
+    await page.locator('#identify-plot .u-over').first().scrollIntoViewIfNeeded();
+    const over = await page.locator('#identify-plot .u-over').first().boundingBox();
+    await page.mouse.move(over!.x + over!.width * 0.3, over!.y + over!.height / 2);
+    await page.mouse.down();
+    await page.mouse.move(over!.x + over!.width * 0.6, over!.y + over!.height / 2, { steps: 5 });
+    await page.mouse.up();
+    const ranges = await charts.evaluateAll((cs) =>
+      cs.map((c) => (c as HTMLElement).dataset.xRange),
+    );
+    const [lo0, hi0] = before!.split(',').map(Number);
+    const [lo1, hi1] = ranges[0]!.split(',').map(Number);
+    expect(hi1! - lo1!).toBeLessThan(0.5 * (hi0! - lo0!));
+    expect(new Set(ranges).size).toBe(1);
     await page
       .locator('#identify-panel')
       .screenshot({ path: join(SCREENSHOTS, 'identify-puma560.png') });
+    // a payload: two noise-free logs, without and with a known load on link 6
+    const log = (r: ReturnType<typeof numericRobot>, seed: number) =>
+      Buffer.from(formatLog(6, excitationLog(r, { samples: 800, dt: 0.02, noise: 0, seed })));
+    await page.setInputFiles('#identify-file', {
+      name: 'without.csv',
+      mimeType: 'text/csv',
+      buffer: log(numericRobot(robot), 4),
+    });
+    await page.waitForFunction(
+      () => !document.querySelector('#identify-payload')!.hasAttribute('disabled'),
+    );
+    await page.setInputFiles('#identify-payload-file', {
+      name: 'with-load.csv',
+      mimeType: 'text/csv',
+      buffer: log(loaded(robot), 5),
+    });
+    await page.waitForSelector('#identify-panel[data-payload]', { timeout: 60_000 });
+    const mass = Number(await page.getAttribute('#identify-panel', 'data-payload'));
+    expect(Math.abs(mass - LOAD.mass)).toBeLessThan(1e-5);
+    const com = await page
+      .locator('#identify-payload-table tr')
+      .nth(1)
+      .locator('td')
+      .allTextContents();
+    com.forEach((c, k) => expect(Math.abs(Number(c) - LOAD.com[k]!)).toBeLessThan(1e-6));
     // friction parameters: 6 joints × (Fv, Fc) more
     await page.check('#identify-friction');
     await page.waitForSelector('#identify-panel[data-identified="52"]', { timeout: 60_000 });
@@ -133,15 +174,11 @@ describe('the Identify panel', () => {
     expect(m, status ?? '').not.toBeNull();
     expect(Number(m![1]) / Number(m![2])).toBeGreaterThanOrEqual(10);
     await expect.poll(() => downloads.length).toBe(2);
-    // the designed q(t) plotted, one band per joint
-    const drawn = await page.evaluate(() => {
-      const c = document.getElementById('identify-trajectory') as HTMLCanvasElement | null;
-      if (!c) return 0;
-      const d = c.getContext('2d')!.getImageData(0, 0, c.width, c.height).data;
-      let k = 0;
-      for (let i = 3; i < d.length; i += 4) if (d[i]! > 0) k++;
-      return k;
-    });
+    // the designed q(t) plotted, one line per joint, t in s and q in rad
+    const drawn = await inkOf(page, '#identify-trajectory canvas');
+    expect(await page.locator('#identify-trajectory .time-chart').getAttribute('aria-label')).toBe(
+      'q (rad) against t (s)',
+    );
     expect(drawn).toBeGreaterThan(1000);
     expect(downloads.sort()).toEqual([
       expect.stringMatching(/-designed-coefficients\.json$/),
@@ -152,3 +189,15 @@ describe('the Identify panel', () => {
     await context.close();
   });
 });
+
+/** The number of painted pixels on the canvases the selector finds. */
+async function inkOf(page: Page, selector: string): Promise<number> {
+  return page.locator(selector).evaluateAll((cs) => {
+    let n = 0;
+    for (const c of cs as HTMLCanvasElement[]) {
+      const d = c.getContext('2d')!.getImageData(0, 0, c.width, c.height).data;
+      for (let k = 3; k < d.length; k += 4) if (d[k]! > 0) n++;
+    }
+    return n;
+  });
+}

@@ -37,6 +37,21 @@ describe('the simulation in the page', () => {
     expect(await page.locator('#sim-drift').textContent()).toMatch(
       /drift from the start \d\.\d\de-\d+/,
     );
+    // the live plots: q per joint in rad and the energy in J, with legends, drawn
+    expect(await page.locator('#sim-q-plot .time-chart').getAttribute('aria-label')).toBe(
+      'q (rad) against t (s)',
+    );
+    expect(await page.locator('#sim-q-plot .u-legend').textContent()).toContain('q6 (rad)');
+    expect(await page.locator('#sim-energy-plot .time-chart').getAttribute('aria-label')).toBe(
+      'energy (J) against t (s)',
+    );
+    const ink = await page.locator('#sim-q-plot canvas').evaluate((c: HTMLCanvasElement) => {
+      const d = c.getContext('2d')!.getImageData(0, 0, c.width, c.height).data;
+      let n = 0;
+      for (let k = 3; k < d.length; k += 4) if (d[k]! > 0) n++;
+      return n;
+    });
+    expect(ink).toBeGreaterThan(500);
     await page.locator('#view3d').screenshot({ path: join(SCREENSHOTS, 'simulation-puma560.png') });
     await page.click('#sim-play'); // pause
     await page.waitForSelector('#view3d[data-sim="paused"]'); // the worker's last state shown
