@@ -3,8 +3,8 @@
  * built site served locally: page load to interactive, and the time from pressing Derive
  * to the equations being visible (τ_i shown: typeset, or as text where they are too long
  * to typeset), for the paper's Stanford arm, PUMA 560 fully symbolic, the 7-joint arm and
- * a 14-joint tree (two Panda arms from one URDF);
- * and the production bundle's size.
+ * a 14-joint tree (two Panda arms from one URDF); the live simulation's frame rate; designing
+ * an exciting trajectory in the Identify panel (PUMA 560, Panda); and the bundle's size.
  */
 import { readdirSync, readFileSync, statSync } from 'node:fs';
 import { join } from 'node:path';
@@ -134,6 +134,34 @@ try {
     );
     console.log(
       `simulating the 7-joint arm (RK4, 1 ms physics step, 3-D view drawn every frame; 5 s measured after 6 s of warm-up): ${fps.toFixed(1)} frames/s, ${hz.toFixed(0)} physics steps/s (targets: 60 frames/s at 1000 steps/s: ${fps >= 58 && hz >= 990 ? 'meets' : 'MISSES'})`,
+    );
+    await page.close();
+  }
+  console.log('');
+  // issue 23: designing an exciting trajectory in the Identify panel (its worker)
+  for (const [id, label] of [
+    ['puma560', 'PUMA 560'],
+    ['panda', 'Panda (7 joints)'],
+  ] as const) {
+    const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+    await page.goto(site.url);
+    await page.waitForSelector('body[data-ready="true"]');
+    const derived = () => page.evaluate(() => Number(document.body.dataset.derived ?? 0));
+    const before = await derived();
+    await page.selectOption('#example', id);
+    await page.waitForFunction((n) => Number(document.body.dataset.derived ?? 0) > n, before, {
+      timeout: 120_000,
+    });
+    await page.click('#identify-panel summary');
+    await page.waitForSelector('#identify-panel[data-identified]', { timeout: 120_000 });
+    const t0 = Date.now();
+    await page.click('#identify-design');
+    await page.waitForSelector('#identify-panel[data-designed]', { timeout: 120_000 });
+    const ms = Date.now() - t0;
+    const status = await page.locator('#identify-panel [role="status"]').first().textContent();
+    const m = /condition number ([\d.]+) \(the fixed series\) → ([\d.]+)/.exec(status ?? '');
+    console.log(
+      `design an exciting trajectory in the page, ${label}: ${ms} ms from the click to the plot (target <= 10000 ms: ${ms <= 10_000 ? 'meets' : 'MISSES'}); condition number ${m?.[1]} -> ${m?.[2]}`,
     );
     await page.close();
   }
