@@ -6,6 +6,8 @@
  *   dynagen eval ROBOT.json STATES.json [--method symbolic|recursion|newton-euler] [--max-terms N]
  *       [--exact]
  *   dynagen url ROBOT.json [--base URL]    the shareable fragment #r=1.<base64url>
+ *   dynagen derive ROBOT.json --format steps|steps-latex|steps-json [--link N]
+ *   dynagen check ROBOT.json ENTRY EXPR    exit 0 equal, 1 not (the difference printed), 2 bad input
  *   dynagen simulate, codegen, import, export: see USAGE
  *
  * Bad input prints one line naming the file and field to standard error and exits 2.
@@ -14,6 +16,9 @@ import { compactForm, compactLatexDocument, compactText } from '../codegen/compa
 import { DEFAULT_SIZE_ADVICE, TermBudgetExceeded } from '../cas/term-budget';
 import { ABSOLUTE_FROM, COORDINATES, derive, METHODS } from '../dynamics/derive';
 import { formatReport, OUTPUT_FORMATS } from '../dynamics/format-report';
+import { CheckError, checkAnswer } from '../dynamics/check-answer';
+import { formatSteps, isStepsFormat, STEPS_FORMATS } from '../dynamics/steps-format';
+import { buildStepsReport } from '../dynamics/steps-report';
 import { buildReport } from '../dynamics/report';
 import { evaluateDerivation } from '../numeric/evaluate-derivation';
 import { frictionTorque, newtonEulerDynamics } from '../numeric/newton-euler';
@@ -37,6 +42,8 @@ export const USAGE = `usage:
   dynagen derive ROBOT.json [--format text|latex|json|compact|compact-latex]
       [--method energy|lagrange-euler] [--max-terms N] [--exact]
       [--coordinates auto|joint|absolute] [--significance EPS]
+  dynagen derive ROBOT.json --format steps|steps-latex|steps-json [--link N]
+  dynagen check ROBOT.json ENTRY 'EXPRESSION' [--format text|json]
   dynagen eval ROBOT.json STATES.json [--method symbolic|recursion|newton-euler] [--max-terms N]
       [--exact]
   dynagen url ROBOT.json [--base https://host/path/]
@@ -85,6 +92,7 @@ function runDerive(argv: readonly string[], io: Io): void {
     exact: 'flag',
     coordinates: 'value',
     significance: 'value',
+    link: 'value',
   });
   if (positional.length !== 1) throw new CliError('derive takes one robot file');
   const sigText = options.get('significance');
@@ -108,7 +116,7 @@ function runDerive(argv: readonly string[], io: Io): void {
   const format = choice(
     'format',
     options.get('format'),
-    [...OUTPUT_FORMATS, 'compact', 'compact-latex'] as const,
+    [...OUTPUT_FORMATS, 'compact', 'compact-latex', ...STEPS_FORMATS] as const,
     'text',
   );
   const method = choice('method', options.get('method'), METHODS, 'energy');
@@ -122,6 +130,28 @@ function runDerive(argv: readonly string[], io: Io): void {
     return;
   }
   const exact = options.has('exact');
+  if (isStepsFormat(format)) {
+    if (coordinates === 'absolute' || significance !== undefined)
+      throw new CliError(
+        `--format ${format} follows the paper in the joint angles q: leave out --coordinates absolute and --significance`,
+      );
+    const linkText = options.get('link');
+    const link = linkText === undefined ? undefined : Number(linkText) - 1;
+    if (link !== undefined && !(Number.isInteger(link) && link >= 0 && link < robot.links.length))
+      throw new CliError(
+        `--link must be a link of the robot, 1 to ${robot.links.length}, not "${linkText}"`,
+      );
+    const steps = withRobotFile(path, () =>
+      buildStepsReport(derive(robot, { method, maxTerms, exact, coordinates: 'joint' }), {
+        maxTerms,
+        ...(link !== undefined ? { link } : {}),
+      }),
+    );
+    io.out(formatSteps(steps, format));
+    return;
+  }
+  if (options.has('link'))
+    throw new CliError('--link N goes with --format steps, steps-latex or steps-json');
   const report = withRobotFile(path, () =>
     buildReport(
       derive(robot, { method, maxTerms, exact, coordinates }),
@@ -130,6 +160,40 @@ function runDerive(argv: readonly string[], io: Io): void {
     ),
   );
   io.out(formatReport(report, format));
+}
+
+/** dynagen check ROBOT ENTRY EXPR: 0 equal, 1 not (the difference on stdout), 2 bad input. */
+function runCheck(argv: readonly string[], io: Io): number {
+  const { positional, options } = parseArgs(argv, { 'max-terms': 'value', format: 'value' });
+  if (positional.length !== 3)
+    throw new CliError(
+      'check takes a robot file, an entry (D12, c123, C12, G1, tau1, U21, U211, A1, T1, J1) and your expression, quoted',
+    );
+  const [path, entry, answer] = positional as [string, string, string];
+  const format = choice('format', options.get('format'), ['text', 'json'] as const, 'text');
+  const maxTerms = maxTermsOption(options.get('max-terms'));
+  const robot = readRobot(path);
+  const result = withRobotFile(path, () => {
+    const d = derive(robot, { maxTerms, exact: true, coordinates: 'joint' });
+    try {
+      return checkAnswer(d, entry, answer);
+    } catch (e) {
+      if (e instanceof CheckError) throw new CliError(e.message);
+      throw e;
+    }
+  });
+  if (format === 'json') io.out(JSON.stringify(result, null, 1) + '\n');
+  else if (result.equal) io.out(`equal: your ${result.entry} is dynagen's\n`);
+  else
+    io.out(
+      [
+        `not equal: your ${result.entry} is not dynagen's`,
+        ...result.findings,
+        `difference (yours - dynagen's): ${result.difference!.text}`,
+        ...(result.expected ? [`dynagen's ${result.entry} = ${result.expected.text}`] : []),
+      ].join('\n') + '\n',
+    );
+  return result.equal ? 0 : 1;
 }
 
 function runUrl(argv: readonly string[], io: Io): void {
@@ -318,6 +382,8 @@ export function run(argv: readonly string[], io: Io): number {
       case 'eval':
         runEval(rest, io);
         return 0;
+      case 'check':
+        return runCheck(rest, io);
       case 'url':
         runUrl(rest, io);
         return 0;

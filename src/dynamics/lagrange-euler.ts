@@ -15,22 +15,22 @@ import { pseudoInertia, type RobotPolys } from './robot-polys';
 import type { Transform } from './vec';
 
 /** The top three rows of a 4×4 matrix whose last row is zero: 3 rows × 4 columns. */
-type Rows3x4 = Poly[][];
+export type Rows3x4 = Poly[][];
 
-function asRows(T: Transform): Rows3x4 {
+export function asRows(T: Transform): Rows3x4 {
   return [0, 1, 2].map((r) => [T.R[r]![0]!, T.R[r]![1]!, T.R[r]![2]!, T.p[r]!]);
 }
 
-function differentiate(U: Rows3x4, rules: ReadonlyMap<number, Poly>): Rows3x4 {
+export function differentiate(U: Rows3x4, rules: ReadonlyMap<number, Poly>): Rows3x4 {
   return U.map((row) => row.map((x) => x.derivative(rules)));
 }
 
-function isZeroRows(U: Rows3x4): boolean {
+export function isZeroRows(U: Rows3x4): boolean {
   return U.every((row) => row.every((x) => x.isZero()));
 }
 
 /** Tr(A J Bᵀ) = Σ_r Σ_a Σ_b A[r][a] J[a][b] B[r][b], via (B J) first (J symmetric). */
-function traceProduct(A: Rows3x4, BJ: Rows3x4): Poly {
+export function traceProduct(A: Rows3x4, BJ: Rows3x4): Poly {
   const a: Poly[] = [];
   const b: Poly[] = [];
   for (let r = 0; r < 3; r++) {
@@ -42,7 +42,7 @@ function traceProduct(A: Rows3x4, BJ: Rows3x4): Poly {
   return dot(a, b);
 }
 
-function timesJ(B: Rows3x4, J: Poly[][]): Rows3x4 {
+export function timesJ(B: Rows3x4, J: Poly[][]): Rows3x4 {
   return B.map((row) =>
     [0, 1, 2, 3].map((c) => dot(row, [J[0]![c]!, J[1]![c]!, J[2]![c]!, J[3]![c]!])),
   );

@@ -22,24 +22,32 @@ export class ExpressionError extends Error {
   override readonly name = 'ExpressionError';
 }
 
+export interface ParseOptions {
+  /** default MAX_EXPRESSION_LENGTH */
+  readonly maxLength?: number;
+  /** q1, qd1, qdd1 allowed (a student's answer, dynamics/check-answer.ts); a robot's parameters may not use them */
+  readonly jointVariables?: boolean;
+}
+
 /** Parses `text` into an ExprNode or throws an ExpressionError with a message for the user. */
-export function parseExpression(text: string): ExprNode {
+export function parseExpression(text: string, options: ParseOptions = {}): ExprNode {
+  const maxLength = options.maxLength ?? MAX_EXPRESSION_LENGTH;
   if (text.trim() === '') throw new ExpressionError('empty expression');
-  if (text.length > MAX_EXPRESSION_LENGTH) {
-    throw new ExpressionError(`expression is longer than ${MAX_EXPRESSION_LENGTH} characters`);
+  if (text.length > maxLength) {
+    throw new ExpressionError(`expression is longer than ${maxLength} characters`);
   }
-  return simpleExpression(text) ?? mathjsExpression(text);
+  return simpleExpression(text) ?? mathjsExpression(text, options.jointVariables ?? false);
 }
 
 /** parseExpression through mathjs alone (exported for the test of the direct path). */
-export function mathjsExpression(text: string): ExprNode {
+export function mathjsExpression(text: string, jointVariables = false): ExprNode {
   let node: MathNode;
   try {
     node = math.parse(text);
   } catch (e) {
     throw new ExpressionError(`cannot parse "${text}": ${(e as Error).message}`);
   }
-  return convert(node, 0);
+  return convert(node, 0, jointVariables);
 }
 
 /** A decimal literal as mathjs reads one (its value is then printed by String). */
@@ -98,7 +106,7 @@ const BINARY: Record<string, 'add' | 'sub' | 'mul' | 'div' | 'pow'> = {
   pow: 'pow',
 };
 
-function convert(node: MathNode, depth: number): ExprNode {
+function convert(node: MathNode, depth: number, jointVariables: boolean): ExprNode {
   if (depth > MAX_DEPTH) throw new ExpressionError('expression is nested too deeply');
   const n = node as MathNode & Record<string, unknown>;
   switch (node.type) {
@@ -112,22 +120,27 @@ function convert(node: MathNode, depth: number): ExprNode {
     case 'SymbolNode': {
       const name = n.name as string;
       if (!SYMBOL_NAME.test(name)) throw new ExpressionError(`invalid symbol "${name}"`);
-      if (RESERVED_NAME.test(name)) {
+      if (!jointVariables && RESERVED_NAME.test(name)) {
         throw new ExpressionError(`"${name}" is reserved for the joint variables`);
       }
       return { k: 'sym', name };
     }
     case 'ParenthesisNode':
-      return convert(n.content as MathNode, depth + 1);
+      return convert(n.content as MathNode, depth + 1, jointVariables);
     case 'OperatorNode': {
       const fn = n.fn as string;
       const args = n.args as MathNode[];
       if (fn === 'unaryMinus' && args.length === 1)
-        return { k: 'neg', a: convert(args[0]!, depth + 1) };
-      if (fn === 'unaryPlus' && args.length === 1) return convert(args[0]!, depth + 1);
+        return { k: 'neg', a: convert(args[0]!, depth + 1, jointVariables) };
+      if (fn === 'unaryPlus' && args.length === 1)
+        return convert(args[0]!, depth + 1, jointVariables);
       const k = BINARY[fn];
       if (k && args.length === 2) {
-        return { k, a: convert(args[0]!, depth + 1), b: convert(args[1]!, depth + 1) };
+        return {
+          k,
+          a: convert(args[0]!, depth + 1, jointVariables),
+          b: convert(args[1]!, depth + 1, jointVariables),
+        };
       }
       throw new ExpressionError(`operator "${n.op as string}" is not allowed`);
     }
@@ -139,7 +152,11 @@ function convert(node: MathNode, depth: number): ExprNode {
       }
       const args = n.args as MathNode[];
       if (args.length !== 1) throw new ExpressionError(`${name} takes one argument`);
-      return { k: 'call', fn: name as AllowedFunction, a: convert(args[0]!, depth + 1) };
+      return {
+        k: 'call',
+        fn: name as AllowedFunction,
+        a: convert(args[0]!, depth + 1, jointVariables),
+      };
     }
     default:
       throw new ExpressionError(`${describe(node.type)} is not allowed in an expression`);

@@ -1,0 +1,513 @@
+/**
+ * "Check an answer" (issue 24 part 2): a student's expression for one entry of the
+ * derivation (D12, c123 or H123, C12, G1, tau1 or F1, and the steps' U21, U211, A1, T2, J1,
+ * whole or one element such as U21[1,4]) against dynagen's, decided exactly: both are
+ * brought to the canonical polynomial of cas/poly.ts (sin and cos of each joint angle,
+ * q̇, q̈, the parameters; reduced modulo sin² + cos² = 1), where equal functions have equal
+ * terms. Angle sums (sin(q1 + q2), C12, S23), multiple angles (cos(2*q2)), products and
+ * powers are expanded on the way; an unknown symbol or function, q_i outside sin and cos
+ * of a revolute joint, or a division by a non-constant cannot be brought to that form and
+ * get a message saying which.
+ *
+ * When they differ, the difference (yours − dynagen's) is printed, and where it can tell,
+ * what part is off: a torque's terms are grouped by the q̈_k, q̇_j q̇_k or gravity (the
+ * rest) they carry, and in each group the terms missing from the answer, the extra ones,
+ * a flipped sign or a constant factor (2×) are named in words.
+ */
+import { Rational, type Coef } from '../cas/rational';
+import { factorAt } from '../cas/monomial';
+import { Poly } from '../cas/poly';
+import { paramVar, piVar, varInfo } from '../cas/variables';
+import type { ExprNode } from '../robot/expr';
+import { ExpressionError, parseExpression } from '../robot/mathjs-adapter';
+import { addAngles, toPoly, trigOf, type Trig } from '../robot/to-poly';
+import type { Derivation } from './derive';
+import { nameStyleFor, printPoly, type Printed } from './present';
+import { LagrangeEulerSteps, type Matrix4 } from './steps';
+
+export class CheckError extends Error {
+  override readonly name = 'CheckError';
+}
+
+/** The longest answer read, in characters (a PUMA's D11 by hand is a few hundred). */
+export const MAX_ANSWER_LENGTH = 20_000;
+
+export type EntryKind = 'D' | 'c' | 'C' | 'G' | 'tau' | 'U' | 'A' | 'T' | 'J';
+
+export interface EntryName {
+  readonly kind: EntryKind;
+  /** 0-based */
+  readonly indices: readonly number[];
+  /** one element of a matrix, 0-based [row, column] */
+  readonly element?: readonly [number, number];
+  /** as printed: D12, tau1, U21[1,4] */
+  readonly label: string;
+}
+
+const ARITY: Record<EntryKind, number[]> = {
+  D: [2],
+  c: [3],
+  C: [2],
+  G: [1],
+  tau: [1],
+  U: [2, 3],
+  A: [1],
+  T: [1],
+  J: [1],
+};
+
+/** D12, D1,2, H123, c123, C12, G1, tau1, F1, U21, U211, A1, T01, J1, each with [r,c]. */
+export function parseEntryName(text: string, n: number): EntryName {
+  const m =
+    /^\s*(tau|D|H|c|C|G|F|U|A|T0?|J)\s*_?\s*([\d,\s]+?)\s*(?:\[\s*(\d+)\s*,\s*(\d+)\s*\])?\s*$/.exec(
+      text,
+    );
+  if (!m)
+    throw new CheckError(
+      `the entry "${text}" is not one dynagen prints: write D12, c123 (or H123), C12, G1, tau1 (or F1), U21, U211, A1, T1 or J1, and an element as U21[1,4]`,
+    );
+  const letter = m[1]!;
+  const kind: EntryKind =
+    letter === 'H'
+      ? 'c'
+      : letter === 'F'
+        ? 'tau'
+        : letter.startsWith('T')
+          ? 'T'
+          : (letter as EntryKind);
+  const digits = m[2]!.replace(/\s/g, '');
+  const indices = digits.includes(',')
+    ? digits.split(',').map(Number)
+    : n < 10
+      ? [...digits].map(Number)
+      : [Number(digits)];
+  if (!ARITY[kind].includes(indices.length))
+    throw new CheckError(
+      `${text}: ${letter} takes ${ARITY[kind].join(' or ')} ind${ARITY[kind][0] === 1 ? 'ex' : 'ices'}${n >= 10 ? ' separated by commas (D10,11)' : ''}`,
+    );
+  for (const i of indices)
+    if (!(Number.isInteger(i) && i >= 1 && i <= n))
+      throw new CheckError(`${text}: index ${i} is not a joint of this ${n}-joint robot (1…${n})`);
+  const matrix = kind === 'U' || kind === 'A' || kind === 'T' || kind === 'J';
+  if (m[3] !== undefined && !matrix)
+    throw new CheckError(`${text}: ${letter} is a number, not a matrix: leave out [row, column]`);
+  const element = m[3] !== undefined ? ([Number(m[3]) - 1, Number(m[4]) - 1] as const) : undefined;
+  if (element && !element.every((x) => x >= 0 && x < 4))
+    throw new CheckError(`${text}: rows and columns of a 4×4 matrix run from 1 to 4`);
+  const name = `${kind}${indices.join(n >= 10 ? ',' : '')}`;
+  return {
+    kind,
+    indices: indices.map((i) => i - 1),
+    ...(element ? { element } : {}),
+    label: element ? `${name}[${element[0] + 1},${element[1] + 1}]` : name,
+  };
+}
+
+/** dynagen's value of an entry: a polynomial, or a 4×4 matrix of them. */
+export function entryValue(d: Derivation, steps: LagrangeEulerSteps, e: EntryName): Poly | Matrix4 {
+  const [i, j, k] = e.indices as [number, number, number];
+  let v: Poly | Matrix4 | undefined;
+  switch (e.kind) {
+    case 'D':
+      v = d.D[i]![j]!;
+      break;
+    case 'c':
+      v = d.christoffel[i]![j]![k]!;
+      break;
+    case 'C':
+      v = d.C[i]![j]!;
+      break;
+    case 'G':
+      v = d.G[i]!;
+      break;
+    case 'tau':
+      v = d.tau[i]!;
+      break;
+    case 'A':
+      v = steps.A(i);
+      break;
+    case 'T':
+      v = steps.T(i);
+      break;
+    case 'J':
+      v = steps.pseudoInertia(i);
+      break;
+    case 'U':
+      // U_ij = 0 for j > i, U_ijk = U_ikj
+      v =
+        (e.indices.length === 2 ? steps.U(i, j) : steps.U2(i, Math.min(j, k), Math.max(j, k))) ??
+        ZERO_MATRIX;
+      break;
+  }
+  if (e.element && !(v instanceof Poly)) return v[e.element[0]]![e.element[1]]!;
+  return v;
+}
+
+const ZERO_MATRIX: Matrix4 = Array.from({ length: 4 }, () => [
+  Poly.ZERO,
+  Poly.ZERO,
+  Poly.ZERO,
+  Poly.ZERO,
+]);
+
+/** How the answer's names map to the derivation's variables. */
+interface AnswerContext {
+  readonly d: Derivation;
+  readonly symbols: ReadonlySet<string>;
+}
+
+/** An angle Σ a_i q_i + rest: integer multiples of revolute joint angles and a constant. */
+interface Angle {
+  readonly joints: Map<number, number>;
+  readonly rest: Poly;
+}
+
+function angleOf(e: ExprNode, ctx: AnswerContext): Angle {
+  switch (e.k) {
+    case 'sym': {
+      const j = revoluteJoint(e.name, ctx);
+      if (j !== undefined) return { joints: new Map([[j, 1]]), rest: Poly.ZERO };
+      return { joints: new Map(), rest: answerPoly(e, ctx) };
+    }
+    case 'neg': {
+      const a = angleOf(e.a, ctx);
+      return { joints: new Map([...a.joints].map(([j, c]) => [j, -c])), rest: a.rest.neg() };
+    }
+    case 'add':
+    case 'sub': {
+      const a = angleOf(e.a, ctx);
+      const b = angleOf(e.b, ctx);
+      const s = e.k === 'add' ? 1 : -1;
+      const joints = new Map(a.joints);
+      for (const [j, c] of b.joints) joints.set(j, (joints.get(j) ?? 0) + s * c);
+      return { joints, rest: e.k === 'add' ? a.rest.add(b.rest) : a.rest.sub(b.rest) };
+    }
+    case 'mul': {
+      const a = angleOf(e.a, ctx);
+      const b = angleOf(e.b, ctx);
+      const [k, x] = a.joints.size === 0 ? [a.rest, b] : [b.rest, a];
+      if ((a.joints.size > 0 && b.joints.size > 0) || !(k.constantValue() instanceof Rational))
+        return nonLinear();
+      const c = k.constantValue() as Rational;
+      if (x.joints.size > 0 && !c.isInteger())
+        throw new CheckError(
+          `sin or cos of ${c.toString()} times a joint angle: dynagen's canonical form has whole multiples of the joint angles only`,
+        );
+      return {
+        joints: new Map([...x.joints].map(([j, m]) => [j, m * Number(c.n)])),
+        rest: x.rest.mul(k),
+      };
+    }
+    default: {
+      const p = answerPoly(e, ctx);
+      return { joints: new Map(), rest: p };
+    }
+  }
+}
+
+function nonLinear(): never {
+  throw new CheckError(
+    'the angle of a sin or cos must be a sum of joint angles and constants (q1 + q2, 2*q3, q1 - pi/2)',
+  );
+}
+
+/** The joint (0-based) a name is the angle of, when the joint is revolute. */
+function revoluteJoint(name: string, ctx: AnswerContext): number | undefined {
+  const m = /^q(\d+)$/.exec(name);
+  if (!m) return undefined;
+  const j = Number(m[1]) - 1;
+  const joint = ctx.d.joints[j];
+  if (!joint) throw new CheckError(`${name}: this robot has joints q1 … q${ctx.d.n}`);
+  return joint.type === 'R' ? j : undefined;
+}
+
+/** cos(k q_j), sin(k q_j) in the joint's canonical variables. */
+function jointTrig(ctx: AnswerContext, j: number, k: number): Trig {
+  const joint = ctx.d.joints[j]!;
+  let one = joint.trig!;
+  const chain = joint.slots.sum;
+  if (chain && chain.length > 1) {
+    // in a chain of parallel axes the variables are the absolute angle's,
+    // φ_j = φ_{j−1} + q_j (robot-polys.ts parallelGroups): q_j = φ_j − φ_{j−1}
+    const prev = ctx.d.joints[chain[chain.length - 2]!]!.trig!;
+    one = addAngles(one, { cos: prev.cos, sin: prev.sin.neg() });
+  } else if (joint.offset)
+    // a joint whose variables are sin(q + θ0), cos(q + θ0): q = (q + θ0) − θ0
+    one = addAngles(one, trigOf(joint.offset.neg(), 'exact'));
+  let t: Trig = { cos: Poly.ONE, sin: Poly.ZERO };
+  for (let r = 0; r < Math.abs(k); r++) t = addAngles(t, one);
+  return k < 0 ? { cos: t.cos, sin: t.sin.neg() } : t;
+}
+
+function trigOfAngle(a: Angle, ctx: AnswerContext): Trig {
+  let t = trigOf(a.rest, 'exact');
+  for (const [j, k] of a.joints) if (k !== 0) t = addAngles(t, jointTrig(ctx, j, k));
+  return t;
+}
+
+/** S12 = sin(q1 + q2), C3 = cos(q3): the short names dynagen prints. */
+function shortTrig(name: string, ctx: AnswerContext): Poly | undefined {
+  const m = /^([SC])(\d+)$/.exec(name);
+  if (!m || ctx.symbols.has(name) || ctx.d.n >= 10) return undefined;
+  const joints = new Map<number, number>();
+  for (const ch of m[2]!) {
+    const j = Number(ch) - 1;
+    if (!ctx.d.joints[j] || ctx.d.joints[j]!.type !== 'R')
+      throw new CheckError(`${name}: joint ${ch} is not a revolute joint of this robot`);
+    joints.set(j, (joints.get(j) ?? 0) + 1);
+  }
+  const t = trigOfAngle({ joints, rest: Poly.ZERO }, ctx);
+  return m[1] === 'S' ? t.sin : t.cos;
+}
+
+function answerPoly(e: ExprNode, ctx: AnswerContext): Poly {
+  switch (e.k) {
+    case 'num':
+      return toPoly(e, 'exact');
+    case 'sym': {
+      const name = e.name;
+      if (name === 'pi') return Poly.variable(piVar());
+      if (name === 'deg') return Poly.variable(piVar()).scale(Rational.of(1n, 180n));
+      const joint = /^(q|qd|qdd)(\d+)$/.exec(name);
+      if (joint) {
+        const j = Number(joint[2]) - 1;
+        const js = ctx.d.joints[j];
+        if (!js) throw new CheckError(`${name}: this robot has joints 1 … ${ctx.d.n}`);
+        if (joint[1] === 'qd') return js.qd;
+        if (joint[1] === 'qdd') return js.qdd;
+        if (js.type === 'P') return js.q!;
+        throw new CheckError(
+          `${name} outside sin and cos: joint ${j + 1} is revolute, and its equations are polynomials in sin(${name}) and cos(${name})`,
+        );
+      }
+      const short = shortTrig(name, ctx);
+      if (short) return short;
+      if (ctx.symbols.has(name)) return Poly.variable(paramVar(name));
+      const known = [...ctx.symbols];
+      throw new CheckError(
+        `unknown symbol "${name}": the robot's symbols are ${known.length ? known.join(', ') : '(none: every parameter is a number)'}; the joint variables q1…, qd1…, qdd1…; S12, C3 for sin(q1 + q2), cos(q3)`,
+      );
+    }
+    case 'neg':
+      return answerPoly(e.a, ctx).neg();
+    case 'add':
+      return answerPoly(e.a, ctx).add(answerPoly(e.b, ctx));
+    case 'sub':
+      return answerPoly(e.a, ctx).sub(answerPoly(e.b, ctx));
+    case 'mul':
+      return answerPoly(e.a, ctx).mul(answerPoly(e.b, ctx));
+    case 'div': {
+      const den = answerPoly(e.b, ctx).constantValue();
+      if (den === undefined)
+        throw new CheckError(
+          'a division by an expression that is not a number: dynagen compares polynomials in sin q, cos q, q̇, q̈ and the parameters; multiply it out',
+        );
+      if (den.isZero()) throw new CheckError('a division by zero');
+      return answerPoly(e.a, ctx).scale(Rational.ONE.div(den));
+    }
+    case 'pow': {
+      const ex = answerPoly(e.b, ctx).constantValue();
+      if (!(ex instanceof Rational) || !ex.isInteger() || ex.sign() < 0 || ex.n > 12n)
+        throw new CheckError('a power must be a whole number from 0 to 12 (sin(q2)^2, l1^2)');
+      return answerPoly(e.a, ctx).pow(Number(ex.n));
+    }
+    case 'call': {
+      if (e.fn === 'sqrt') return toPoly(e, 'exact');
+      const t = trigOfAngle(angleOf(e.a, ctx), ctx);
+      return e.fn === 'sin' ? t.sin : t.cos;
+    }
+  }
+}
+
+/** The answer's text as a canonical polynomial of the derivation's variables. */
+export function answerToPoly(d: Derivation, text: string): Poly {
+  if (text.length > MAX_ANSWER_LENGTH)
+    throw new CheckError(`the answer is longer than ${MAX_ANSWER_LENGTH} characters`);
+  let node: ExprNode;
+  try {
+    node = parseExpression(text, { maxLength: MAX_ANSWER_LENGTH, jointVariables: true });
+  } catch (e) {
+    if (e instanceof ExpressionError) throw new CheckError(e.message);
+    throw e;
+  }
+  return answerPoly(node, { d, symbols: new Set(d.robot.model.symbols) });
+}
+
+/** What the check says about one entry. */
+export interface CheckResult {
+  readonly entry: string;
+  readonly equal: boolean;
+  /** yours − dynagen's, simplified (absent when equal) */
+  readonly difference?: Printed;
+  /** in words, one line each: what is missing, extra, of the wrong sign or factor */
+  readonly findings: readonly string[];
+  /** dynagen's entry, when the answer is not equal */
+  readonly expected?: Printed;
+}
+
+/** Splits a polynomial by the q̈_k, q̇_j q̇_k (and sgn q̇) factors its terms carry. */
+function byRates(p: Poly): Map<string, Poly> {
+  const groups = new Map<string, Map<string, Coef>>();
+  for (const [m, c] of p.terms) {
+    let key = '';
+    let rest = '';
+    for (let k = 0; k < m.length; k++) {
+      const { index } = factorAt(m, k);
+      const kind = varInfo(index).kind;
+      if (kind === 'qd' || kind === 'qdd' || kind === 'sgn') key += m[k];
+      else rest += m[k];
+    }
+    let g = groups.get(key);
+    if (!g) groups.set(key, (g = new Map()));
+    g.set(rest, c);
+  }
+  return new Map([...groups].map(([k, g]) => [k, Poly.fromCanonicalTerms(g)]));
+}
+
+/** The factor a rate key stands for, in words: "the qdd2 term", "the qd1*qd2 term". */
+function rateWords(key: string, style: ReturnType<typeof nameStyleFor>): string {
+  if (key === '') return 'the gravity term (no q̇ or q̈)';
+  return `the ${printPoly(Poly.fromCanonicalTerms(new Map([[key, Rational.ONE]])), style).text} term`;
+}
+
+/** One group of terms compared: missing, extra, sign, factor or a different coefficient. */
+function compareGroup(
+  mine: Poly,
+  theirs: Poly,
+  what: string,
+  style: ReturnType<typeof nameStyleFor>,
+): string[] {
+  const pr = (p: Poly) => printPoly(p, style).text;
+  if (mine.equals(theirs)) return [];
+  if (mine.isZero()) return [`misses ${what}: ${pr(theirs)}`];
+  if (theirs.isZero()) return [`has ${what} extra: ${pr(mine)} (dynagen's has none)`];
+  // a constant factor: mine = k · theirs
+  const [m0, c0] = theirs.terms.entries().next().value as [string, Coef];
+  const c1 = mine.terms.get(m0);
+  if (c1 !== undefined && c0 instanceof Rational && c1 instanceof Rational) {
+    const k = c1.div(c0);
+    if (mine.equals(theirs.scale(k)))
+      return [
+        k.equals(Rational.of(-1n, 1n))
+          ? `has the sign of ${what} flipped`
+          : `has ${what} ${k.toString()} times dynagen's (${pr(theirs)})`,
+      ];
+  }
+  // terms dynagen has that the answer lacks, and terms only the answer has
+  const missing = new Map<string, Coef>();
+  const extra = new Map<string, Coef>();
+  let other = false;
+  for (const [m, c] of theirs.terms) if (!mine.terms.has(m)) missing.set(m, c);
+  for (const [m, c] of mine.terms) if (!theirs.terms.has(m)) extra.set(m, c);
+  for (const [m, c] of mine.terms) {
+    const t = theirs.terms.get(m);
+    if (t !== undefined && !t.sub(c).isZero()) other = true;
+  }
+  const out: string[] = [];
+  if (missing.size) out.push(`misses in ${what}: ${pr(Poly.fromCanonicalTerms(missing))}`);
+  if (extra.size)
+    out.push(`has in ${what} what dynagen's has not: ${pr(Poly.fromCanonicalTerms(extra))}`);
+  if (other || out.length === 0)
+    out.push(`differs in ${what} by ${pr(mine.sub(theirs))} (yours − dynagen's)`);
+  return out;
+}
+
+/** The check of one answer against one entry (a number entry, or one matrix element). */
+function checkPoly(d: Derivation, label: string, expected: Poly, answer: Poly): CheckResult {
+  const style = nameStyleFor(d);
+  const diff = answer.sub(expected);
+  if (diff.isZero()) return { entry: label, equal: true, findings: [] };
+  const mine = byRates(answer);
+  const theirs = byRates(expected);
+  const keys = [...new Set([...theirs.keys(), ...mine.keys()])].sort(
+    (a, b) => b.length - a.length || (a < b ? -1 : 1),
+  );
+  const grouped = keys.length > 1 || (keys.length === 1 && keys[0] !== '');
+  const findings = grouped
+    ? keys.flatMap((k) =>
+        compareGroup(
+          mine.get(k) ?? Poly.ZERO,
+          theirs.get(k) ?? Poly.ZERO,
+          rateWords(k, style),
+          style,
+        ),
+      )
+    : compareGroup(answer, expected, 'the terms', style);
+  return {
+    entry: label,
+    equal: false,
+    difference: printPoly(diff, style),
+    findings: findings.map((f) => `your ${label} ${f}`),
+    expected: printPoly(expected, style),
+  };
+}
+
+/** Splits "[[a, b], [c, d]]" (or "[a, b, c, d]") at its top-level commas. */
+function matrixCells(text: string): string[][] | undefined {
+  const t = text.trim();
+  if (!t.startsWith('[')) return undefined;
+  const parse = (s: string): (string | string[])[] => {
+    const inner = s.trim().slice(1, -1);
+    const parts: string[] = [];
+    let depth = 0;
+    let start = 0;
+    for (let k = 0; k < inner.length; k++) {
+      const ch = inner[k];
+      if (ch === '[' || ch === '(') depth++;
+      else if (ch === ']' || ch === ')') depth--;
+      else if (ch === ',' && depth === 0) {
+        parts.push(inner.slice(start, k));
+        start = k + 1;
+      }
+    }
+    parts.push(inner.slice(start));
+    return parts.map((p) => (p.trim().startsWith('[') ? (parse(p) as string[]) : p.trim()));
+  };
+  if (!t.endsWith(']')) throw new CheckError('a matrix answer ends with "]"');
+  const rows = parse(t);
+  if (rows.every((r) => Array.isArray(r))) return rows as string[][];
+  throw new CheckError('a matrix answer is a list of rows: [[a, b, c, d], [e, f, g, h], …]');
+}
+
+/**
+ * Checks `answer` against `entry` of `d` (derived exactly, in joint coordinates). A matrix
+ * entry takes a matrix answer (its four rows, or its top three: the last is 0 0 0 1) or one
+ * element (U21[1,4]). Throws CheckError for input it cannot read.
+ */
+export function checkAnswer(d: Derivation, entry: string, answer: string): CheckResult {
+  const e = parseEntryName(entry, d.n);
+  const steps = new LagrangeEulerSteps(d, 400_000);
+  const expected = entryValue(d, steps, e);
+  if (expected instanceof Poly) {
+    if (answer.trim().startsWith('['))
+      throw new CheckError(`${e.label} is one expression, not a matrix`);
+    return checkPoly(d, e.label, expected, answerToPoly(d, answer));
+  }
+  const cells = matrixCells(answer);
+  if (!cells)
+    throw new CheckError(
+      `${e.label} is a 4×4 matrix: answer [[…], […], […], […]], or one element as ${e.label}[1,4]`,
+    );
+  if (!(cells.length === 4 || cells.length === 3) || cells.some((r) => r.length !== 4))
+    throw new CheckError(`${e.label} is a 4×4 matrix: give 4 rows (or the top 3) of 4 entries`);
+  const results = cells.flatMap((row, r) =>
+    row.map((cell, c) =>
+      checkPoly(d, `${e.label}[${r + 1},${c + 1}]`, expected[r]![c]!, answerToPoly(d, cell)),
+    ),
+  );
+  const wrong = results.filter((x) => !x.equal);
+  if (wrong.length === 0) return { entry: e.label, equal: true, findings: [] };
+  return {
+    entry: e.label,
+    equal: false,
+    findings: wrong.flatMap((w) =>
+      w.findings.length ? w.findings : [`your ${w.entry} differs by ${w.difference!.text}`],
+    ),
+    difference: {
+      text: wrong.map((w) => `${w.entry}: ${w.difference!.text}`).join('; '),
+      latex: wrong
+        .map((w) => `${w.entry.replace(/\[.*/, '')}: ${w.difference!.latex}`)
+        .join(';\\; '),
+    },
+  };
+}
