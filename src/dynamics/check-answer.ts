@@ -18,11 +18,11 @@ import { Rational, type Coef } from '../cas/rational';
 import { factorAt } from '../cas/monomial';
 import { Poly } from '../cas/poly';
 import { paramVar, piVar, varInfo } from '../cas/variables';
-import type { ExprNode } from '../robot/expr';
+import { freeSymbols, type ExprNode } from '../robot/expr';
 import { ExpressionError, parseExpression } from '../robot/mathjs-adapter';
 import { addAngles, toPoly, trigOf, type Trig } from '../robot/to-poly';
 import type { Derivation } from './derive';
-import { nameStyleFor, printPoly, type Printed } from './present';
+import { nameStyleFor, printEquation, printPoly, type Printed } from './present';
 import { LagrangeEulerSteps, type Matrix4 } from './steps';
 
 export class CheckError extends Error {
@@ -198,10 +198,24 @@ function angleOf(e: ExprNode, ctx: AnswerContext): Angle {
         rest: x.rest.mul(k),
       };
     }
-    default: {
-      const p = answerPoly(e, ctx);
-      return { joints: new Map(), rest: p };
+    case 'div': {
+      const a = angleOf(e.a, ctx);
+      const c = answerPoly(e.b, ctx).constantValue();
+      if (!(c instanceof Rational) || c.isZero()) return nonLinear();
+      const k = Rational.ONE.div(c);
+      const joints = new Map<number, number>();
+      for (const [j, m] of a.joints) {
+        const x = Rational.int(BigInt(m)).mul(k);
+        if (!x.isInteger())
+          throw new CheckError(
+            `sin or cos of a fraction of a joint angle: dynagen's canonical form has whole multiples of the joint angles only`,
+          );
+        joints.set(j, Number(x.n));
+      }
+      return { joints, rest: a.rest.scale(k) };
     }
+    default:
+      return { joints: new Map(), rest: answerPoly(e, ctx) };
   }
 }
 
@@ -240,6 +254,13 @@ function jointTrig(ctx: AnswerContext, j: number, k: number): Trig {
 }
 
 function trigOfAngle(a: Angle, ctx: AnswerContext): Trig {
+  for (const v of a.rest.variables()) {
+    const kind = varInfo(v).kind;
+    if (kind === 'q' || kind === 'qd' || kind === 'qdd')
+      throw new CheckError(
+        `sin or cos of ${varInfo(v).name}: ${kind === 'q' ? 'a prismatic joint’s equations are polynomials in its q' : 'a joint rate'}, not an angle`,
+      );
+  }
   let t = trigOf(a.rest, 'exact');
   for (const [j, k] of a.joints) if (k !== 0) t = addAngles(t, jointTrig(ctx, j, k));
   return t;
@@ -306,7 +327,7 @@ function answerPoly(e: ExprNode, ctx: AnswerContext): Poly {
       return answerPoly(e.a, ctx).scale(Rational.ONE.div(den));
     }
     case 'pow': {
-      const ex = answerPoly(e.b, ctx).constantValue();
+      const ex = freeSymbols(e.b).size > 0 ? undefined : answerPoly(e.b, ctx).constantValue();
       if (!(ex instanceof Rational) || !ex.isInteger() || ex.sign() < 0 || ex.n > 12n)
         throw new CheckError('a power must be a whole number from 0 to 12 (sin(q2)^2, l1^2)');
       return answerPoly(e.a, ctx).pow(Number(ex.n));
@@ -325,7 +346,11 @@ export function answerToPoly(d: Derivation, text: string): Poly {
     throw new CheckError(`the answer is longer than ${MAX_ANSWER_LENGTH} characters`);
   let node: ExprNode;
   try {
-    node = parseExpression(text, { maxLength: MAX_ANSWER_LENGTH, jointVariables: true });
+    node = parseExpression(text, {
+      maxLength: MAX_ANSWER_LENGTH,
+      maxDepth: 5000,
+      jointVariables: true,
+    });
   } catch (e) {
     if (e instanceof ExpressionError) throw new CheckError(e.message);
     throw e;
@@ -393,27 +418,36 @@ function compareGroup(
           : `has ${what} ${k.toString()} times dynagen's (${pr(theirs)})`,
       ];
   }
-  // terms dynagen has that the answer lacks, and terms only the answer has
+  // term by term: missing from the answer, only in it, of the other sign, a multiple
   const missing = new Map<string, Coef>();
   const extra = new Map<string, Coef>();
-  let other = false;
+  const flipped = new Map<string, Coef>();
+  const other = new Map<string, Coef>();
   for (const [m, c] of theirs.terms) if (!mine.terms.has(m)) missing.set(m, c);
-  for (const [m, c] of mine.terms) if (!theirs.terms.has(m)) extra.set(m, c);
   for (const [m, c] of mine.terms) {
     const t = theirs.terms.get(m);
-    if (t !== undefined && !t.sub(c).isZero()) other = true;
+    if (t === undefined) extra.set(m, c);
+    else if (t.add(c).isZero()) flipped.set(m, t);
+    else if (!t.sub(c).isZero()) other.set(m, c.sub(t));
   }
+  const poly = (terms: Map<string, Coef>) => pr(Poly.fromCanonicalTerms(terms));
   const out: string[] = [];
-  if (missing.size) out.push(`misses in ${what}: ${pr(Poly.fromCanonicalTerms(missing))}`);
-  if (extra.size)
-    out.push(`has in ${what} what dynagen's has not: ${pr(Poly.fromCanonicalTerms(extra))}`);
-  if (other || out.length === 0)
-    out.push(`differs in ${what} by ${pr(mine.sub(theirs))} (yours − dynagen's)`);
+  if (missing.size) out.push(`misses in ${what}: ${poly(missing)}`);
+  if (extra.size) out.push(`has in ${what} what dynagen's has not: ${poly(extra)}`);
+  if (flipped.size) out.push(`has in ${what} the sign of ${poly(flipped)} flipped`);
+  if (other.size)
+    out.push(`has in ${what} a different coefficient: yours − dynagen's = ${poly(other)}`);
   return out;
 }
 
 /** The check of one answer against one entry (a number entry, or one matrix element). */
-function checkPoly(d: Derivation, label: string, expected: Poly, answer: Poly): CheckResult {
+function checkPoly(
+  d: Derivation,
+  label: string,
+  expected: Poly,
+  answer: Poly,
+  shown: Printed = printPoly(expected, nameStyleFor(d)),
+): CheckResult {
   const style = nameStyleFor(d);
   const diff = answer.sub(expected);
   if (diff.isZero()) return { entry: label, equal: true, findings: [] };
@@ -438,7 +472,7 @@ function checkPoly(d: Derivation, label: string, expected: Poly, answer: Poly): 
     equal: false,
     difference: printPoly(diff, style),
     findings: findings.map((f) => `your ${label} ${f}`),
-    expected: printPoly(expected, style),
+    expected: shown,
   };
 }
 
@@ -481,9 +515,23 @@ export function checkAnswer(d: Derivation, entry: string, answer: string): Check
   if (expected instanceof Poly) {
     if (answer.trim().startsWith('['))
       throw new CheckError(`${e.label} is one expression, not a matrix`);
-    return checkPoly(d, e.label, expected, answerToPoly(d, answer));
+    // a torque as the Equations panel shows it: by q̈, q̇q̇ and gravity (2.5)
+    const shown = e.kind === 'tau' ? printEquation(d, e.indices[0]!) : undefined;
+    return checkPoly(d, e.label, expected, answerToPoly(d, answer), shown);
   }
   const cells = matrixCells(answer);
+  if (!cells && expected.every((row) => row.every((x) => x.isZero()))) {
+    // U_ij = 0 for j > i: "0" is the answer
+    const zero = answerToPoly(d, answer).isZero();
+    return zero
+      ? { entry: e.label, equal: true, findings: [] }
+      : {
+          entry: e.label,
+          equal: false,
+          findings: [`your ${e.label} is not zero; dynagen's is the zero matrix`],
+          difference: printPoly(answerToPoly(d, answer), nameStyleFor(d)),
+        };
+  }
   if (!cells)
     throw new CheckError(
       `${e.label} is a 4×4 matrix: answer [[…], […], […], […]], or one element as ${e.label}[1,4]`,

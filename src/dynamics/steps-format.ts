@@ -65,7 +65,7 @@ export function stepsText(r: StepsReport): string {
     out.push(`m${ix(i)} = ${m.text}`);
     out.push(`r${ix(i)} = [${r.inputs.r[i]!.map((e) => e.text).join(', ')}]   # (2.10)`);
     out.push(
-      `I${ix(i)} = [${r.inputs.inertia[i]!.map((row) => `[${row.map((e) => e.text).join(', ')}]`).join(', ')}]   # about the centre of mass`,
+      `I${ix(i)} = [${r.inputs.inertia[i]!.map((row) => `[${row.map((e) => e.text).join(', ')}]`).join(', ')}]   # about the ${r.inertiaFrame === 'origin' ? 'frame origin' : 'centre of mass'}`,
     );
     out.push(`Ia${ix(i)} = ${r.inputs.Ia[i]!.text}`);
   });
@@ -194,7 +194,7 @@ export function stepsLatex(r: StepsReport): string {
     if (r.inputs.Ia[i]!.text !== '0') entry(`I_{a${ix(i)}}`, `Ia${ix(i)}`, r.inputs.Ia[i]!);
   });
   out.push(
-    `The centres of mass $r_i$ (2.10) are in frame $i$, the inertia tensors $I_i$ about them, in frame $i$'s axes. Gravity:`,
+    `The centres of mass $r_i$ (2.10) are in frame $i$, the inertia tensors $I_i$ about ${r.inertiaFrame === 'origin' ? "frame $i$'s origin" : 'them'}, in frame $i$'s axes${r.convention !== 'urdf' ? '; in the table a revolute joint turns by $\\theta_i = q_i + \\theta_{0i}$, a prismatic one slides by $d_i = q_i + d_{0i}$' : ''}. Gravity:`,
   );
   matrix('G_r^{\\mathsf T}', 'Gr', [r.inputs.Gr]);
   out.push('\\subsection*{1. The pseudo-inertia matrices}');

@@ -46,7 +46,7 @@ export interface StepsReport {
     readonly mass: readonly Printed[];
     /** r_i = [x y z 1]ᵀ in frame i (2.10) */
     readonly r: readonly (readonly Printed[])[];
-    /** the inertia tensor about the centre of mass, frame i's axes */
+    /** the inertia tensor as the file gives it (about the centre of mass, or the frame origin: `inertiaFrame`), frame i's axes */
     readonly inertia: readonly PrintedMatrix[];
     /** G_r = [g 0]ᵀ (2.11) */
     readonly Gr: readonly Printed[];
@@ -97,10 +97,19 @@ function geometry(model: RobotModel, style: NameStyle) {
     const params = urdf
       ? [...l.origin!.xyz, ...l.origin!.rpy, ...l.origin!.axis]
       : [l.theta, l.d, l.a, l.alpha];
+    // the joint variable in its cell: θ_i = q_i + θ0 (R), d_i = q_i + d0 (P)
+    const moving = urdf ? -1 : l.type === 'R' ? 0 : 1;
     return {
       type: l.type,
       ...(tree ? { parent: l.parent ?? i - 1 } : {}),
-      cells: params.map((p) => printParam(p, style)),
+      cells: params.map((p, k) => {
+        const c = printParam(p, style);
+        if (k !== moving) return c;
+        const q = { text: `q${i + 1}`, latex: `q_{${i + 1}}` };
+        return c.text === '0'
+          ? q
+          : { text: `${q.text} + ${c.text}`, latex: `${q.latex} + ${c.latex}` };
+      }),
     };
   });
   return { columns, geometry };
@@ -150,7 +159,11 @@ export function buildStepsReport(d: Derivation, options: StepsOptions): StepsRep
       ...geometry(model, style),
       mass: robot.links.map((l) => pr(l.mass)),
       r: robot.links.map((l) => [...l.com.map(pr), literal('1')]),
-      inertia: robot.links.map((l) => l.inertiaCom.map((row) => row.map(pr))),
+      inertia: robot.links.map((l) =>
+        (model.inertiaFrame === 'origin' ? l.inertiaOrigin : l.inertiaCom).map((row) =>
+          row.map(pr),
+        ),
+      ),
       Gr: [...robot.gravity.map(pr), literal('0')],
       Ia: robot.links.map((l) => pr(l.Ia)),
     },

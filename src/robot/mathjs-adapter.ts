@@ -25,6 +25,8 @@ export class ExpressionError extends Error {
 export interface ParseOptions {
   /** default MAX_EXPRESSION_LENGTH */
   readonly maxLength?: number;
+  /** how deeply operations may nest (a sum of k terms nests k deep); default 100 */
+  readonly maxDepth?: number;
   /** q1, qd1, qdd1 allowed (a student's answer, dynamics/check-answer.ts); a robot's parameters may not use them */
   readonly jointVariables?: boolean;
 }
@@ -36,18 +38,25 @@ export function parseExpression(text: string, options: ParseOptions = {}): ExprN
   if (text.length > maxLength) {
     throw new ExpressionError(`expression is longer than ${maxLength} characters`);
   }
-  return simpleExpression(text) ?? mathjsExpression(text, options.jointVariables ?? false);
+  return (
+    simpleExpression(text) ??
+    mathjsExpression(text, options.jointVariables ?? false, options.maxDepth ?? MAX_DEPTH)
+  );
 }
 
 /** parseExpression through mathjs alone (exported for the test of the direct path). */
-export function mathjsExpression(text: string, jointVariables = false): ExprNode {
+export function mathjsExpression(
+  text: string,
+  jointVariables = false,
+  maxDepth = MAX_DEPTH,
+): ExprNode {
   let node: MathNode;
   try {
     node = math.parse(text);
   } catch (e) {
     throw new ExpressionError(`cannot parse "${text}": ${(e as Error).message}`);
   }
-  return convert(node, 0, jointVariables);
+  return convert(node, 0, { jointVariables, maxDepth });
 }
 
 /** A decimal literal as mathjs reads one (its value is then printed by String). */
@@ -106,8 +115,12 @@ const BINARY: Record<string, 'add' | 'sub' | 'mul' | 'div' | 'pow'> = {
   pow: 'pow',
 };
 
-function convert(node: MathNode, depth: number, jointVariables: boolean): ExprNode {
-  if (depth > MAX_DEPTH) throw new ExpressionError('expression is nested too deeply');
+function convert(
+  node: MathNode,
+  depth: number,
+  o: { jointVariables: boolean; maxDepth: number },
+): ExprNode {
+  if (depth > o.maxDepth) throw new ExpressionError('expression is nested too deeply');
   const n = node as MathNode & Record<string, unknown>;
   switch (node.type) {
     case 'ConstantNode': {
@@ -120,26 +133,25 @@ function convert(node: MathNode, depth: number, jointVariables: boolean): ExprNo
     case 'SymbolNode': {
       const name = n.name as string;
       if (!SYMBOL_NAME.test(name)) throw new ExpressionError(`invalid symbol "${name}"`);
-      if (!jointVariables && RESERVED_NAME.test(name)) {
+      if (!o.jointVariables && RESERVED_NAME.test(name)) {
         throw new ExpressionError(`"${name}" is reserved for the joint variables`);
       }
       return { k: 'sym', name };
     }
     case 'ParenthesisNode':
-      return convert(n.content as MathNode, depth + 1, jointVariables);
+      return convert(n.content as MathNode, depth + 1, o);
     case 'OperatorNode': {
       const fn = n.fn as string;
       const args = n.args as MathNode[];
       if (fn === 'unaryMinus' && args.length === 1)
-        return { k: 'neg', a: convert(args[0]!, depth + 1, jointVariables) };
-      if (fn === 'unaryPlus' && args.length === 1)
-        return convert(args[0]!, depth + 1, jointVariables);
+        return { k: 'neg', a: convert(args[0]!, depth + 1, o) };
+      if (fn === 'unaryPlus' && args.length === 1) return convert(args[0]!, depth + 1, o);
       const k = BINARY[fn];
       if (k && args.length === 2) {
         return {
           k,
-          a: convert(args[0]!, depth + 1, jointVariables),
-          b: convert(args[1]!, depth + 1, jointVariables),
+          a: convert(args[0]!, depth + 1, o),
+          b: convert(args[1]!, depth + 1, o),
         };
       }
       throw new ExpressionError(`operator "${n.op as string}" is not allowed`);
@@ -155,7 +167,7 @@ function convert(node: MathNode, depth: number, jointVariables: boolean): ExprNo
       return {
         k: 'call',
         fn: name as AllowedFunction,
-        a: convert(args[0]!, depth + 1, jointVariables),
+        a: convert(args[0]!, depth + 1, o),
       };
     }
     default:

@@ -16,6 +16,7 @@ import {
 } from '../dynamics/text-report';
 import { copyButton, download, el } from './dom';
 import { renderMath } from './katex-adapter';
+import { checkField, type Checker } from './check-field';
 
 const sub = (...ix: number[]) => ix.map((i) => i + 1).join('');
 
@@ -33,6 +34,8 @@ export class EquationsView {
   private report: DerivationReport | undefined;
   /** characters of LaTeX still to typeset at once in this `show` (EAGER_LATEX) */
   private eager = 0;
+  /** checks a student's answer for an entry (absent in absolute angles: the checker works in q) */
+  private check: Checker | undefined;
 
   constructor(private readonly root: HTMLElement) {}
 
@@ -42,9 +45,10 @@ export class EquationsView {
     this.root.replaceChildren(el('p', { class: 'muted', text: message }));
   }
 
-  show(r: DerivationReport): void {
+  show(r: DerivationReport, check?: Checker): void {
     this.observer?.disconnect();
     this.report = r;
+    this.check = r.coordinates ? undefined : check;
     this.eager = EAGER_LATEX;
     this.observer =
       typeof IntersectionObserver === 'undefined'
@@ -334,6 +338,7 @@ export class EquationsView {
         copyButton('LaTeX', `Copy ${name} as LaTeX`, () => `${lhsLatex} = ${p.latex}`),
         copyButton('Text', `Copy ${name} as plain text`, () => `${name} = ${p.text}`),
       ),
+      ...(this.check ? [checkField(name, this.check)] : []),
     );
     this.lazy(math, `${lhsLatex} = ${p.latex}`, now, `${name} = ${p.text}`);
     return card;

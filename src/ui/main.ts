@@ -13,6 +13,7 @@ import {
 } from '../worker/client';
 import { copyText, download, el } from './dom';
 import { EquationsView } from './equations-view';
+import { checkerFor } from './check-field';
 import { DEFAULT_EXAMPLE, EXAMPLES } from './examples';
 import { cellMarks, toJson, toRobotDoc, type RobotDoc } from './form-model';
 import { FormView } from './form-view';
@@ -158,6 +159,7 @@ interface Page {
   readonly client: DerivationClient;
   readonly hooks: ReturnType<typeof connectSimulation>;
   readonly code: ReturnType<typeof connectLazy>;
+  readonly steps: ReturnType<typeof connectLazy>;
   readonly identifyPanel: ReturnType<typeof connectLazy>;
   form?: FormView;
 }
@@ -179,6 +181,9 @@ function pageParts(): Page {
     hooks: connectSimulation($('view3d')),
     code: connectLazy($('code'), 'Code', 'Fix the invalid fields to generate code.', (h) =>
       import('./code-panel').then((m) => new m.CodePanel(h)),
+    ),
+    steps: connectLazy($('steps'), 'Steps', 'Fix the invalid fields to see the steps.', (h) =>
+      import('./steps-panel').then((m) => new m.StepsPanel(h)),
     ),
     identifyPanel: connectLazy(
       $('identify'),
@@ -254,6 +259,7 @@ function deriver(p: Page): { run(): void; schedule(): void; cancel(): void } {
     if (errors.size > 0) {
       p.status.textContent = `${errors.size} invalid field${errors.size > 1 ? 's' : ''}: fix ${errors.size > 1 ? 'them' : 'it'} to derive.`;
       p.code.onInvalid();
+      p.steps.onInvalid();
       p.identifyPanel.onInvalid();
       return;
     }
@@ -266,6 +272,7 @@ function deriver(p: Page): { run(): void; schedule(): void; cancel(): void } {
     const robotJson = toJson(doc);
     // the code does not wait for the closed form: it comes from the recursion
     p.code.onDerived(robotJson, doc.name);
+    p.steps.onDerived(robotJson, doc.name);
     p.identifyPanel.onDerived(robotJson, doc.name);
     p.client
       .derive(
@@ -286,7 +293,7 @@ function deriver(p: Page): { run(): void; schedule(): void; cancel(): void } {
       .then((r) => {
         if (gen !== generation) return;
         setBusy(false);
-        p.equations.show(r.report);
+        p.equations.show(r.report, checkerFor(robotJson));
         const total = performance.now() - t0;
         p.status.textContent = `${r.report.n} joints, ${r.report.terms.toLocaleString('en')} terms; derived in ${r.timings.deriveMs.toFixed(0)} ms, simplified in ${r.timings.printMs.toFixed(0)} ms (${total.toFixed(0)} ms in all${p.client.usesWorker ? '' : ', in the page'})`;
         document.body.dataset.derived = String(gen);

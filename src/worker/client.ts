@@ -20,8 +20,13 @@ export type DeriveResult = Extract<WorkerResponse, { type: 'result' }>;
 export type CodeResult = Extract<WorkerResponse, { type: 'code' }>;
 export type IdentifyResult = Extract<WorkerResponse, { type: 'identified' }>;
 export type LogResult = Extract<WorkerResponse, { type: 'log' }>;
-type Result = DeriveResult | CodeResult | IdentifyResult | LogResult;
-type Request = Extract<WorkerRequest, { type: 'derive' | 'codegen' | 'identify' | 'excite' }>;
+export type StepsResult = Extract<WorkerResponse, { type: 'steps' }>;
+export type CheckedResult = Extract<WorkerResponse, { type: 'checked' }>;
+type Result = DeriveResult | CodeResult | IdentifyResult | LogResult | StepsResult | CheckedResult;
+type Request = Extract<
+  WorkerRequest,
+  { type: 'derive' | 'codegen' | 'identify' | 'excite' | 'steps' | 'check' }
+>;
 
 export interface DeriveCallbacks {
   onProgress?: (stage: string, fraction: number) => void;
@@ -124,6 +129,28 @@ export class DerivationClient {
     ) as Promise<LogResult>;
   }
 
+  /** The derivation step by step; `link` (0-based) for one link's rows. */
+  steps(robot: unknown, link?: number): Promise<StepsResult> {
+    return this.send(
+      {
+        v: PROTOCOL_VERSION,
+        id: 0,
+        type: 'steps',
+        robot,
+        ...(link !== undefined ? { link } : {}),
+      },
+      {},
+    ) as Promise<StepsResult>;
+  }
+
+  /** A student's answer for `entry` (D12, tau1, U21[1,4]), checked exactly. */
+  check(robot: unknown, entry: string, answer: string): Promise<CheckedResult> {
+    return this.send(
+      { v: PROTOCOL_VERSION, id: 0, type: 'check', robot, entry, answer },
+      {},
+    ) as Promise<CheckedResult>;
+  }
+
   /** Sends a request under a new id; it supersedes (cancels) the running one. */
   private send(body: Request, callbacks: DeriveCallbacks): Promise<Result> {
     this.cancel();
@@ -203,7 +230,9 @@ export class DerivationClient {
       r.type === 'result' ||
       r.type === 'code' ||
       r.type === 'identified' ||
-      r.type === 'log'
+      r.type === 'log' ||
+      r.type === 'steps' ||
+      r.type === 'checked'
     ) {
       this.pending = undefined;
       p.resolve(r);

@@ -6,8 +6,10 @@
 import { version } from '../../package.json';
 import { generateCode } from '../codegen/generate';
 import { withBaseParameters } from '../identification/base-code';
-import { DEFAULT_SIZE_ADVICE, TermBudgetExceeded } from '../cas/term-budget';
-import { COORDINATES, derivationSize, derive } from '../dynamics/derive';
+import { DEFAULT_MAX_TERMS, DEFAULT_SIZE_ADVICE, TermBudgetExceeded } from '../cas/term-budget';
+import { COORDINATES, derivationSize, derive, type Derivation } from '../dynamics/derive';
+import { CheckError, checkAnswer } from '../dynamics/check-answer';
+import { buildStepsReport } from '../dynamics/steps-report';
 import { autoSignificance } from '../dynamics/significance';
 import { DerivationCancelled, type RunControl } from '../dynamics/progress';
 import { buildReport } from '../dynamics/report';
@@ -59,6 +61,7 @@ export function errorData(e: unknown): ErrorData {
       errors: e.errors.map((x) => ({ path: x.path, message: x.message })),
     };
   }
+  if (e instanceof CheckError) return { name: e.name, code: 'bad-answer', message: e.message };
   const err = e instanceof Error ? e : new Error(String(e));
   return { name: err.name, code: 'internal', message: err.message };
 }
@@ -93,6 +96,14 @@ export function handleRequest(
         ...(code.lines ? { lines: code.lines } : {}),
         ms: performance.now() - t0,
       });
+    } catch (e) {
+      post({ v, id: req.id, type: 'error', error: errorData(e) });
+    }
+    return;
+  }
+  if (req.type === 'steps' || req.type === 'check') {
+    try {
+      post(req.type === 'steps' ? stepsResponse(req) : checkResponse(req));
     } catch (e) {
       post({ v, id: req.id, type: 'error', error: errorData(e) });
     }
@@ -211,6 +222,8 @@ export function isRequest(x: unknown): x is WorkerRequest {
       r.type === 'codegen' ||
       r.type === 'identify' ||
       r.type === 'excite' ||
+      r.type === 'steps' ||
+      r.type === 'check' ||
       r.type === 'cancel')
   );
 }
@@ -292,6 +305,40 @@ function identifyResponse(
     ...(fit ? { fit } : {}),
     ms: performance.now() - t0,
   };
+}
+
+/**
+ * The last derivation the steps or the checker used, by the robot's JSON and the arithmetic:
+ * a student checks answer after answer on one robot.
+ */
+let lastDerivation: { key: string; d: Derivation } | undefined;
+
+function derivationFor(robot: unknown, exact: boolean): Derivation {
+  const key = `${exact}:${JSON.stringify(robot)}`;
+  if (lastDerivation?.key !== key)
+    lastDerivation = {
+      key,
+      d: derive(parseRobotOrThrow(robot), { exact, coordinates: 'joint' }),
+    };
+  return lastDerivation.d;
+}
+
+function stepsResponse(req: Extract<WorkerRequest, { type: 'steps' }>): WorkerResponse {
+  const t0 = performance.now();
+  const d = derivationFor(req.robot, false);
+  if (req.link !== undefined && !(Number.isInteger(req.link) && req.link >= 0 && req.link < d.n))
+    throw new RangeError(`link ${req.link + 1} is not a link of this ${d.n}-joint robot`);
+  const report = buildStepsReport(d, {
+    maxTerms: DEFAULT_MAX_TERMS,
+    ...(req.link !== undefined ? { link: req.link } : {}),
+  });
+  return { v: PROTOCOL_VERSION, id: req.id, type: 'steps', report, ms: performance.now() - t0 };
+}
+
+function checkResponse(req: Extract<WorkerRequest, { type: 'check' }>): WorkerResponse {
+  const t0 = performance.now();
+  const result = checkAnswer(derivationFor(req.robot, true), req.entry, req.answer);
+  return { v: PROTOCOL_VERSION, id: req.id, type: 'checked', result, ms: performance.now() - t0 };
 }
 
 function exciteResponse(req: Extract<WorkerRequest, { type: 'excite' }>): WorkerResponse {

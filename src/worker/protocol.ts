@@ -16,6 +16,8 @@ import type { FittedParam } from '../identification/fit';
 import type { IdentificationReport } from '../identification/report';
 import type { Payload } from '../identification/payload';
 import type { JointType } from '../robot/types';
+import type { StepsReport } from '../dynamics/steps-report';
+import type { CheckResult } from '../dynamics/check-answer';
 
 export const PROTOCOL_VERSION = 1;
 
@@ -71,10 +73,34 @@ export type WorkerRequest =
       /** the designed trajectory (identification/excitation-design.ts) instead of the fixed one */
       readonly optimize?: boolean;
     }
+  | {
+      /** the derivation step by step (dynamics/steps-report.ts); `link` alone (0-based) */
+      readonly v: 1;
+      readonly id: number;
+      readonly type: 'steps';
+      readonly robot: unknown;
+      readonly link?: number;
+    }
+  | {
+      /** a student's answer for one entry, checked exactly (dynamics/check-answer.ts) */
+      readonly v: 1;
+      readonly id: number;
+      readonly type: 'check';
+      readonly robot: unknown;
+      readonly entry: string;
+      readonly answer: string;
+    }
   | { readonly v: 1; readonly id: number; readonly type: 'cancel' };
 
 export type ErrorCode =
-  'invalid-robot' | 'missing-values' | 'too-large' | 'cancelled' | 'protocol' | 'internal';
+  | 'invalid-robot'
+  | 'missing-values'
+  | 'too-large'
+  | 'cancelled'
+  | 'protocol'
+  | 'internal'
+  /** an answer dynagen cannot read or bring to its canonical form */
+  | 'bad-answer';
 
 export interface ErrorData {
   readonly name: string;
@@ -180,6 +206,20 @@ export type WorkerResponse =
         readonly joints: readonly JointType[];
         readonly ms: number;
       };
+    }
+  | {
+      readonly v: 1;
+      readonly id: number;
+      readonly type: 'steps';
+      readonly report: StepsReport;
+      readonly ms: number;
+    }
+  | {
+      readonly v: 1;
+      readonly id: number;
+      readonly type: 'checked';
+      readonly result: CheckResult;
+      readonly ms: number;
     }
   | {
       readonly v: 1;
