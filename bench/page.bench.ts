@@ -138,6 +138,51 @@ try {
     await page.close();
   }
   console.log('');
+  // issue 24: the Steps panel for the paper's Stanford arm (the default robot)
+  {
+    const page = await browser.newPage({ viewport: { width: 1280, height: 900 } });
+    await page.goto(site.url);
+    await page.waitForFunction(() => Number(document.body.dataset.derived ?? 0) > 0);
+    await page.waitForSelector('#steps-panel');
+    const ready = `new Promise((resolve) => {
+      const t0 = performance.now();
+      const check = () => {
+        const p = document.getElementById('steps-panel');
+        if (p && p.dataset.ready !== undefined && p.querySelector('.steps-section .katex'))
+          requestAnimationFrame(() => resolve(performance.now() - t0));
+        else setTimeout(check, 2);
+      };
+      document.querySelector('#steps-panel summary').click();
+      check();
+    })`;
+    const cold = (await page.evaluate(ready)) as number;
+    // open, then the robot derived again: from the equations shown to the steps shown
+    const after: number[] = [];
+    for (let k = 0; k < 3; k++) {
+      after.push(
+        (await page.evaluate(`new Promise((resolve) => {
+          const before = Number(document.body.dataset.derived ?? 0);
+          let derivedAt;
+          const check = () => {
+            const p = document.getElementById('steps-panel');
+            if (derivedAt === undefined && Number(document.body.dataset.derived ?? 0) > before)
+              derivedAt = performance.now();
+            if (derivedAt !== undefined && p.dataset.ready !== undefined && p.querySelector('.steps-section .katex'))
+              requestAnimationFrame(() => resolve(performance.now() - derivedAt));
+            else setTimeout(check, 2);
+          };
+          document.getElementById('derive').click();
+          check();
+        })`)) as number,
+      );
+    }
+    const m = median(after);
+    console.log(
+      `Steps panel, Stanford 3-joint: ${cold.toFixed(0)} ms from opening it (its worker started cold); ${m.toFixed(0)} ms after the equations appear when it is open (median of 3; target <= 200 ms: ${m <= 200 ? 'meets' : 'MISSES'})`,
+    );
+    await page.close();
+  }
+  console.log('');
   // issue 23: designing an exciting trajectory in the Identify panel (its worker)
   for (const [id, label] of [
     ['puma560', 'PUMA 560'],
