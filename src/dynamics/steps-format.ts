@@ -9,6 +9,19 @@ import type { Printed } from './present';
 import { conventionText } from './report';
 import type { PrintedMatrix, PrintedSum, StepsReport } from './steps-report';
 
+export const NE_KEYS = ['w', 'dw', 'dv', 'dvc', 'F', 'N', 'f', 'n'] as const;
+/** each Newton-Euler vector's symbol with link `i`'s subscript (1-based text) */
+export const NE_LATEX: Record<(typeof NE_KEYS)[number], (i: string) => string> = {
+  w: (i) => `\\omega_{${i}}`,
+  dw: (i) => `\\dot\\omega_{${i}}`,
+  dv: (i) => `\\dot v_{${i}}`,
+  dvc: (i) => `\\dot v_{c${i}}`,
+  F: (i) => `F_{${i}}`,
+  N: (i) => `N_{${i}}`,
+  f: (i) => `f_{${i}}`,
+  n: (i) => `n_{${i}}`,
+};
+
 /** 1-based indices run together (D12), with commas from 10 joints on (D10,11) */
 const indexer =
   (n: number) =>
@@ -120,6 +133,15 @@ export function stepsText(r: StepsReport): string {
     '## 5. The equations of motion (2.5): F_i = sum_k D_ik qdd_k + sum_k sum_m H_ikm qd_k qd_m + G_i',
   );
   for (const i of r.links) out.push(`F${ix(i)} = ${r.F[i]!.text}`);
+  out.push(
+    '',
+    '## The Newton-Euler route: outward w, dw, dv, dvc, F = m dvc, N = Ic dw + w x Ic w; inward f, n; tau (each vector in its link frame; v0dot = -g)',
+  );
+  for (const i of r.links) {
+    const e = r.NE[i]!;
+    for (const k of NE_KEYS) out.push(`${k}${ix(i)} = [${e[k].map((x) => x.text).join(', ')}]`);
+    out.push(`tau${ix(i)} = ${e.tau.text}`);
+  }
   return out.join('\n') + '\n';
 }
 
@@ -271,6 +293,22 @@ export function stepsLatex(r: StepsReport): string {
     '2.5',
   );
   for (const i of r.links) entry(`F_${li(i)}`, `F${ix(i)}`, r.F[i]!);
+  out.push('\\subsection*{8. The same torques by the Newton-Euler recursion}');
+  out.push(
+    'Outward from the base at rest with $\\dot v_0 = -g$, each vector in its own link frame; then inward. The torques equal $F_i$ above.',
+  );
+  formula(
+    '\\dot v_{ci} = \\dot v_i + \\dot\\omega_i \\times c_i + \\omega_i \\times (\\omega_i \\times c_i), \\quad F_i = m_i \\dot v_{ci}, \\quad N_i = I_{ci} \\dot\\omega_i + \\omega_i \\times I_{ci} \\omega_i',
+    'NE',
+  );
+  for (const i of r.links) {
+    const e = r.NE[i]!;
+    for (const k of NE_KEYS)
+      e[k].forEach((x, a) =>
+        entry(`\\bigl(${NE_LATEX[k](ix(i))}\\bigr)_{${'xyz'[a]}}`, `${k}${ix(i)}[${a + 1}]`, x),
+      );
+    entry(`\\tau_${li(i)}`, `tau${ix(i)}`, e.tau);
+  }
   out.push('\\end{document}', '');
   return out.join('\n');
 }

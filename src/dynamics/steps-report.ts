@@ -12,6 +12,7 @@ import type { Param, RobotModel } from '../robot/types';
 import type { Derivation } from './derive';
 import { nameStyleFor, printEquation, printPoly, type Printed } from './present';
 import { tick, type RunControl } from './progress';
+import { newtonEulerSteps } from './newton-euler-steps';
 import { LagrangeEulerSteps, type Matrix4, type SumStep } from './steps';
 
 export type PrintedMatrix = readonly (readonly Printed[])[];
@@ -67,6 +68,23 @@ export interface StepsReport {
   readonly G: readonly (PrintedSum | null)[];
   /** step 5: F_i assembled as (2.5) */
   readonly F: readonly (Printed | null)[];
+  /**
+   * The Newton-Euler route (newton-euler-steps.ts), per link, each vector [x, y, z] in the
+   * link's own frame: ω_i, ω̇_i, v̇_i, v̇_ci, F_i, N_i, then f_i, n_i and τ_i (= F_i)
+   */
+  readonly NE: readonly (NewtonEulerPrinted | null)[];
+}
+
+export interface NewtonEulerPrinted {
+  readonly w: readonly Printed[];
+  readonly dw: readonly Printed[];
+  readonly dv: readonly Printed[];
+  readonly dvc: readonly Printed[];
+  readonly F: readonly Printed[];
+  readonly N: readonly Printed[];
+  readonly f: readonly Printed[];
+  readonly n: readonly Printed[];
+  readonly tau: Printed;
 }
 
 export interface StepsOptions extends RunControl {
@@ -188,6 +206,24 @@ export function buildStepsReport(d: Derivation, options: StepsOptions): StepsRep
     H: rows((i) => idx.map((k) => idx.map((m) => sum(steps.H(i, k, m))))),
     G: rows((i) => sum(steps.G(i))),
     F: rows((i) => printEquation(d, i, style)),
+    NE: (() => {
+      const ne = newtonEulerSteps(d);
+      return rows((i) => {
+        const x = ne[i]!;
+        const v = (a: readonly Poly[]) => a.map(pr);
+        return {
+          w: v(x.w),
+          dw: v(x.dw),
+          dv: v(x.dv),
+          dvc: v(x.dvc),
+          F: v(x.F),
+          N: v(x.N),
+          f: v(x.f),
+          n: v(x.n),
+          tau: printEquation(d, i, style),
+        };
+      });
+    })(),
   };
 }
 

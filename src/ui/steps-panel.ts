@@ -7,12 +7,15 @@
  * offered one link at a time. "Download the worked solution" gives the LaTeX document.
  */
 import type { Printed } from '../dynamics/present';
-import { stepsLatex } from '../dynamics/steps-format';
+import { NE_KEYS, NE_LATEX, stepsLatex } from '../dynamics/steps-format';
 import type { PrintedMatrix, PrintedSum, StepsReport } from '../dynamics/steps-report';
 import { browserWorkerFactory, DerivationClient, DerivationError } from '../worker/client';
 import { checkerFor, checkField, type Checker } from './check-field';
 import { download, el } from './dom';
 import { renderMath } from './katex-adapter';
+
+/** The entries `dynagen check` takes (not m_i, nor the Newton-Euler vectors). */
+const CHECKABLE = /^(D|H|G|U|A|T|J|tau)[\d,]+$/;
 
 /** Robots with more joints than this are shown one link at a time. */
 export const ALL_LINKS_UP_TO = 4;
@@ -156,7 +159,7 @@ export class StepsPanel {
         'div',
         { class: 'entry steps-entry', 'data-entry': name },
         ...parts,
-        ...(/^m\d/.test(name) ? [] : [checkField(name, check)]),
+        ...(CHECKABLE.test(name) ? [checkField(name, check)] : []),
       );
     const entry = (name: string, lhs: string, p: Printed) =>
       card(name, math(`${lhs} = ${p.latex}`, `${name} = ${p.text}`));
@@ -291,6 +294,26 @@ export class StepsPanel {
       'F_i = Σ_k D_ik q̈_k + Σ_k Σ_m H_ikm q̇_k q̇_m + G_i',
       true,
       links.map((i) => entry(`tau${ix(i)}`, `F_{${ix(i)}}`, r.F[i]!)),
+    );
+    section(
+      '8. The same torques by the Newton-Euler recursion',
+      'Outward from the base at rest with v̇₀ = −g: ω_i, ω̇_i, v̇_i, v̇_ci, F_i = m_i v̇_ci, N_i = I_ci ω̇_i + ω_i × I_ci ω_i; inward f_i, n_i (about frame i’s origin); τ_i. Each vector in its own link’s frame.',
+      false,
+      links.flatMap((i) => {
+        const e = r.NE[i]!;
+        return [
+          ...NE_KEYS.map((k) =>
+            card(
+              `${k}${ix(i)}`,
+              math(
+                `${NE_LATEX[k](ix(i))} = \\begin{bmatrix}${e[k].map((x) => x.latex).join(' \\\\ ')}\\end{bmatrix}`,
+                `${k}${ix(i)} = [${e[k].map((x) => x.text).join(', ')}]`,
+              ),
+            ),
+          ),
+          entry(`tau${ix(i)}`, `\\tau_{${ix(i)}}`, e.tau),
+        ];
+      }),
     );
     this.body.replaceChildren(...sections);
   }

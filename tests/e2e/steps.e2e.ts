@@ -42,7 +42,7 @@ describe('the Steps panel', () => {
     await page.click('#steps-panel summary');
     await page.waitForSelector('#steps-panel[data-ready]', { timeout: 30_000 });
     const sections = page.locator('#steps-panel .steps-section');
-    expect(await sections.count()).toBe(7);
+    expect(await sections.count()).toBe(8);
     // the open sections are typeset; the D section when opened
     expect(await sections.nth(0).locator('.katex').count()).toBeGreaterThan(3);
     await sections.nth(3).locator(':scope > summary').click();
