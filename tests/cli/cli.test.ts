@@ -233,7 +233,7 @@ describe('bad input: one line naming the field, exit 2', () => {
     [
       'bad format',
       ['derive', robot, '--format', 'pdf'],
-      /--format must be one of text, latex, json, compact, compact-latex, not "pdf"/,
+      /--format must be one of text, latex, json, compact, compact-latex, steps, steps-latex, steps-json, not "pdf"/,
     ],
     [
       'bad method',
