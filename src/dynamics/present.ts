@@ -40,6 +40,16 @@ export function printDisplay(e: DExpr, style: NameStyle): Printed {
   return { text: toText(e, style), latex: toLatex(e, style) };
 }
 
+/** printPoly with a cache: entries recur (D_ik in F_i, a trace term in two sums). */
+export function cachedPrinter(style: NameStyle): (p: Poly) => Printed {
+  const cache = new Map<Poly, Printed>();
+  return (p) => {
+    let v = cache.get(p);
+    if (!v) cache.set(p, (v = printPoly(p, style)));
+    return v;
+  };
+}
+
 export function printPoly(p: Poly, style: NameStyle): Printed {
   return printDisplay(displayOf(p), style);
 }

@@ -15,7 +15,7 @@ import {
   printDisplay,
   printEquation,
   namedEquation,
-  printPoly,
+  cachedPrinter,
   type Printed,
 } from './present';
 import { tick, type RunControl } from './progress';
@@ -166,12 +166,7 @@ export function buildReport(
   options: ReportOptions = {},
 ): DerivationReport {
   const style = nameStyleFor(d);
-  const cache = new Map<Poly, Printed>();
-  const pr = (p: Poly): Printed => {
-    let v = cache.get(p);
-    if (!v) cache.set(p, (v = printPoly(p, style)));
-    return v;
-  };
+  const pr = cachedPrinter(style);
   const n = d.n;
   const model = d.robot.model;
   const full = shownForm(d);

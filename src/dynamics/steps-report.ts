@@ -10,7 +10,7 @@ import { Poly } from '../cas/poly';
 import { toPoly } from '../robot/to-poly';
 import type { Param, RobotModel } from '../robot/types';
 import type { Derivation } from './derive';
-import { nameStyleFor, printEquation, printPoly, type Printed } from './present';
+import { cachedPrinter, nameStyleFor, printEquation, type Printed } from './present';
 import { tick, type RunControl } from './progress';
 import { newtonEulerSteps } from './newton-euler-steps';
 import { LagrangeEulerSteps, type Matrix4, type SumStep } from './steps';
@@ -141,12 +141,7 @@ export function buildStepsReport(d: Derivation, options: StepsOptions): StepsRep
   if (d.absolute)
     throw new Error('the steps follow the paper in joint coordinates: derive with coordinates q');
   const style = nameStyleFor(d);
-  const cache = new Map<Poly, Printed>();
-  const pr = (p: Poly): Printed => {
-    let v = cache.get(p);
-    if (!v) cache.set(p, (v = printPoly(p, style)));
-    return v;
-  };
+  const pr = cachedPrinter(style);
   const matrix = (m: Matrix4): PrintedMatrix => m.map((row) => row.map(pr));
   const sum = (s: SumStep): PrintedSum => ({
     terms: s.terms.map((t) => ({ p: t.p, entry: pr(t.entry) })),

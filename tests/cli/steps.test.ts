@@ -5,16 +5,15 @@
  * every example compiling with pdflatex within its margins (skipped without TeX, except in
  * CI).
  */
-import { spawnSync } from 'node:child_process';
-import { mkdtempSync, readdirSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
+import { mkdtempSync, readdirSync, readFileSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { afterAll, describe, expect, it } from 'vitest';
+import { hasPdflatex, pdflatex as compile } from '../helpers/pdflatex';
 import { cli } from '../helpers/cli';
 import { EXAMPLES_DIR } from '../helpers/paths';
 
 const ex = (f: string) => join(EXAMPLES_DIR, f);
-const hasPdflatex = spawnSync('pdflatex', ['--version'], { encoding: 'utf8' }).status === 0;
 const dir = mkdtempSync(join(tmpdir(), 'dynagen-steps-'));
 afterAll(() => rmSync(dir, { recursive: true, force: true }));
 
@@ -108,16 +107,7 @@ describe('dynagen check', () => {
   });
 });
 
-/** `tex` written as `base`.tex and compiled: status and log. */
-function pdflatex(base: string, tex: string): { status: number | null; log: string } {
-  writeFileSync(join(dir, `${base}.tex`), tex);
-  const r = spawnSync(
-    'pdflatex',
-    ['-interaction=nonstopmode', '-halt-on-error', '-no-shell-escape', `${base}.tex`],
-    { cwd: dir, encoding: 'utf8', timeout: 300_000 },
-  );
-  return { status: r.status, log: readFileSync(join(dir, `${base}.log`), 'utf8') };
-}
+const pdflatex = (base: string, tex: string) => compile(dir, base, tex);
 
 describe('the worked solution (--format steps-latex)', () => {
   it('pdflatex is installed where CI runs', () => {

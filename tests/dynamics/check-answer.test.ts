@@ -12,7 +12,13 @@ import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
 import { expanded, toText } from '../../src/cas/display';
 import { Poly } from '../../src/cas/poly';
-import { CheckError, checkAnswer, parseEntryName } from '../../src/dynamics/check-answer';
+import {
+  CheckError,
+  checkAnswer,
+  entryValue,
+  parseEntryName,
+} from '../../src/dynamics/check-answer';
+import { LagrangeEulerSteps } from '../../src/dynamics/steps';
 import { derive, type Derivation } from '../../src/dynamics/derive';
 import { buildReport } from '../../src/dynamics/report';
 import { parseRobotOrThrow } from '../../src/robot/parse';
@@ -77,6 +83,10 @@ function entries(d: Derivation): [string, string][] {
   return out;
 }
 
+/** dynagen's entry `name` (D12, c123, G1, tau1) as a polynomial. */
+const valueOf = (d: Derivation, name: string): Poly =>
+  entryValue(d, new LagrangeEulerSteps(d, 400_000), parseEntryName(name, d.n)) as Poly;
+
 const canonical = (p: Poly) => toText(expanded(p), { trig: 'long', fullPrecision: true });
 
 describe('checking an answer', () => {
@@ -106,15 +116,7 @@ describe('checking an answer', () => {
         expect(res.equal, `${name}: ${answer}\n${res.findings.join('\n')}`).toBe(true);
       }
       // expanded, in sin(q1) and cos(q1) only
-      const e = parseEntryName(name, d.n);
-      const poly =
-        e.kind === 'tau'
-          ? d.tau[e.indices[0]!]!
-          : e.kind === 'G'
-            ? d.G[e.indices[0]!]!
-            : e.kind === 'D'
-              ? d.D[e.indices[0]!]![e.indices[1]!]!
-              : d.christoffel[e.indices[0]!]![e.indices[1]!]![e.indices[2]!]!;
+      const poly = valueOf(d, name);
       expect(checkAnswer(d, name, canonical(poly)).equal).toBe(true);
     }
   });
@@ -124,15 +126,7 @@ describe('checking an answer', () => {
     (_, d) => {
       const r = rng(5);
       for (const [name] of entries(d).filter(() => r() < 0.3)) {
-        const e = parseEntryName(name, d.n);
-        const poly =
-          e.kind === 'tau'
-            ? d.tau[e.indices[0]!]!
-            : e.kind === 'G'
-              ? d.G[e.indices[0]!]!
-              : e.kind === 'D'
-                ? d.D[e.indices[0]!]![e.indices[1]!]!
-                : d.christoffel[e.indices[0]!]![e.indices[1]!]![e.indices[2]!]!;
+        const poly = valueOf(d, name);
         if (poly.isZero()) continue;
         const terms = [...poly.terms];
         const drop = Math.floor(r() * terms.length);

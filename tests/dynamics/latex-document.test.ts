@@ -4,11 +4,11 @@
  * Debian's texlive-latex-base, which `.ci/run` installs; without it (a machine that has no
  * TeX) these tests are skipped, except in CI, where its absence is a failure.
  */
-import { spawnSync } from 'node:child_process';
-import { mkdtempSync, readdirSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
+import { mkdtempSync, readdirSync, readFileSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { afterAll, describe, expect, it } from 'vitest';
+import { hasPdflatex, pdflatex as compile } from '../helpers/pdflatex';
 import { identificationLatex, identify } from '../../src/identification/report';
 import { derive } from '../../src/dynamics/derive';
 import { latexDocument, MAX_DOCUMENT_ENTRY } from '../../src/dynamics/latex-document';
@@ -17,7 +17,6 @@ import { parseRobotOrThrow } from '../../src/robot/parse';
 import { planarArm } from '../helpers/planar-arm';
 
 const EXAMPLES = join(__dirname, '..', '..', 'examples');
-const hasPdflatex = spawnSync('pdflatex', ['--version'], { encoding: 'utf8' }).status === 0;
 const dir = mkdtempSync(join(tmpdir(), 'dynagen-tex-'));
 afterAll(() => rmSync(dir, { recursive: true, force: true }));
 
@@ -26,16 +25,7 @@ function documentOf(file: string): string {
   return latexDocument(buildReport(derive(robot)));
 }
 
-/** `tex` written as `base`.tex in the temporary folder and compiled: status and log. */
-function pdflatex(base: string, tex: string): { status: number | null; log: string } {
-  writeFileSync(join(dir, `${base}.tex`), tex);
-  const r = spawnSync(
-    'pdflatex',
-    ['-interaction=nonstopmode', '-halt-on-error', '-no-shell-escape', `${base}.tex`],
-    { cwd: dir, encoding: 'utf8', timeout: 120_000 },
-  );
-  return { status: r.status, log: readFileSync(join(dir, `${base}.log`), 'utf8') };
-}
+const pdflatex = (base: string, tex: string) => compile(dir, base, tex);
 
 describe('the LaTeX document', () => {
   it('pdflatex is installed where CI runs', () => {
