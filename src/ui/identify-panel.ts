@@ -1,8 +1,11 @@
 /**
  * The Identify panel: the current robot's base parameters typeset (identification/, in a
  * worker of its own), a CSV log dropped or opened to fit them, the fitted values with their
- * deviations in a table, and measured against predicted τ per joint in a plot. "Synthetic
- * log" writes a CSV from an exciting trajectory with the robot's own numbers, to try it.
+ * deviations in a table, and measured against predicted τ per joint in a chart each
+ * (time-chart.ts, zoomed together). "Synthetic log" writes a CSV from an exciting trajectory
+ * with the robot's own numbers, to try it; "Design a trajectory" plots and downloads the
+ * designed one; the consistent fit gives each link's body and the identified URDF; a second
+ * log of the robot holding a load gives the payload's mass, centre of mass and inertia.
  */
 import {
   browserWorkerFactory,

@@ -114,13 +114,13 @@ export class SimPanel {
     const qChart = el('div', {
       class: 'plot',
       id: 'sim-q-plot',
-      role: 'img',
+      role: 'group',
       'aria-label': 'Joint positions over time',
     });
     const eChart = el('div', {
       class: 'plot',
       id: 'sim-energy-plot',
-      role: 'img',
+      role: 'group',
       'aria-label': 'Total energy over time',
     });
     const drift = el('span', { id: 'sim-drift', class: 'muted' });
