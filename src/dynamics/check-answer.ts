@@ -5,7 +5,7 @@
  * brought to the canonical polynomial of cas/poly.ts (sin and cos of each joint angle,
  * q̇, q̈, the parameters; reduced modulo sin² + cos² = 1), where equal functions have equal
  * terms. Angle sums (sin(q1 + q2), C12, S23), multiple angles (cos(2*q2)), products and
- * powers are expanded on the way; an unknown symbol or function, q_i outside sin and cos
+ * powers are expanded on the way, and Coulomb friction's sign(qd_i) is read; an unknown symbol or function, q_i outside sin and cos
  * of a revolute joint, or a division by a non-constant cannot be brought to that form and
  * get a message saying which.
  *
@@ -149,6 +149,9 @@ const ZERO_MATRIX: Matrix4 = Array.from({ length: 4 }, () => [
   Poly.ZERO,
   Poly.ZERO,
 ]);
+
+/** sign(qd3) is read as the symbol sign__qd3 (a robot parameter of that name would be taken as it) */
+const SIGN_PREFIX = 'sign__qd';
 
 /** How the answer's names map to the derivation's variables. */
 interface AnswerContext {
@@ -301,6 +304,12 @@ function answerPoly(e: ExprNode, ctx: AnswerContext): Poly {
           `${name} outside sin and cos: joint ${j + 1} is revolute, and its equations are polynomials in sin(${name}) and cos(${name})`,
         );
       }
+      const sign = name.startsWith(SIGN_PREFIX) ? Number(name.slice(SIGN_PREFIX.length)) : 0;
+      if (sign) {
+        const js = ctx.d.joints[sign - 1];
+        if (!js) throw new CheckError(`sign(qd${sign}): this robot has joints 1 … ${ctx.d.n}`);
+        return js.sgn;
+      }
       const short = shortTrig(name, ctx);
       if (short) return short;
       if (ctx.symbols.has(name)) return Poly.variable(paramVar(name));
@@ -344,9 +353,14 @@ function answerPoly(e: ExprNode, ctx: AnswerContext): Poly {
 export function answerToPoly(d: Derivation, text: string): Poly {
   if (text.length > MAX_ANSWER_LENGTH)
     throw new CheckError(`the answer is longer than ${MAX_ANSWER_LENGTH} characters`);
+  // Coulomb friction's sign(qd_i) (as dynagen prints it; sgn too): a symbol of its own here,
+  // since robot files have no sign()
+  const signs = text.replace(/\b(?:sign|sgn)\s*\(\s*qd(\d+)\s*\)/g, `${SIGN_PREFIX}$1`);
+  if (/\b(?:sign|sgn)\s*\(/.test(signs))
+    throw new CheckError('sign() takes one joint rate only, as sign(qd1) (Coulomb friction)');
   let node: ExprNode;
   try {
-    node = parseExpression(text, {
+    node = parseExpression(signs, {
       maxLength: MAX_ANSWER_LENGTH,
       maxDepth: 5000,
       jointVariables: true,

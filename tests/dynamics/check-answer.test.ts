@@ -95,6 +95,13 @@ describe('checking an answer', () => {
     ['Stanford 1988', stanford],
     ['SCARA', load('scara.json')],
     [
+      'a random 3-joint arm with friction (Fv qd + Fc sign(qd))',
+      derive(parseRobotOrThrow(randomRobot(rng(8), { n: 3, friction: true })), {
+        exact: true,
+        coordinates: 'joint',
+      }),
+    ],
+    [
       'a random 3-joint arm with symbols',
       derive(parseRobotOrThrow(randomRobot(rng(7), { n: 3, symbolic: 0.5 })), {
         exact: true,
@@ -166,6 +173,22 @@ describe('checking an answer', () => {
     expect(s.findings).toEqual(['your tau2 has the sign of the qd1^2 term flipped']);
   });
 
+  it("reads Coulomb friction's sign(qd), as dynagen prints it or as sgn", () => {
+    const doc = JSON.parse(readFileSync(join(EXAMPLES_DIR, 'planar-2r.json'), 'utf8'));
+    for (const l of doc.links) l.friction = { viscous: 'Fv', coulomb: 0.3 };
+    doc.values = { ...doc.values, Fv: 0.1 };
+    const d = derive(parseRobotOrThrow(doc), { exact: true, coordinates: 'joint' });
+    const tau2 =
+      'l2*m2*(l1*C2 + l2)*qdd1 + l2^2*m2*qdd2 + l1*l2*m2*S2*qd1^2 + g*l2*m2*C12 + Fv*qd2';
+    expect(checkAnswer(d, 'tau2', `${tau2} + 0.3*sign(qd2)`).equal).toBe(true);
+    expect(checkAnswer(d, 'tau2', `${tau2} + 3/10*sgn(qd2)`).equal).toBe(true);
+    const r = checkAnswer(d, 'tau2', tau2);
+    expect(r.equal).toBe(false);
+    expect(r.findings.join('\n')).toMatch(
+      /misses the sign\(qd2\) term: 3\/10|misses the sign\(qd2\) term: 0\.3/,
+    );
+  });
+
   it('checks the steps: U, A, T, J, whole or one element', () => {
     expect(
       checkAnswer(
@@ -229,6 +252,8 @@ describe('checking an answer', () => {
     ['D11', 'sin(q1*q2)', /sum of joint angles/],
     ['D11', 'sin(q1/2)', /fraction of a joint angle/],
     ['D11', 'l1^q1', /power must be a whole number/],
+    ['D11', 'sign(q1)', /sign\(\) takes one joint rate only/],
+    ['D11', 'sign(qd3)', /this robot has joints 1 … 2/],
     ['D11', '', /empty/],
     ['X12', '1', /not one dynagen prints/],
     ['D13', '1', /not a joint of this 2-joint robot/],
