@@ -23,6 +23,7 @@
  * map), so an iteration costs the same whatever the log's length. The same objective without
  * the constraint (π free: one linear solve) is the least-squares fit it is compared with.
  */
+import { choleskySubstitute } from '../numeric/cholesky';
 import type { BaseParameters } from './base-params';
 import { baseValues } from './base-params';
 import type { FitResult } from './fit';
@@ -394,16 +395,7 @@ function choleskySolve(H: Float64Array, p: number, b: ArrayLike<number>, mu: num
     }
   }
   const y = new Float64Array(p);
-  for (let i = 0; i < p; i++) {
-    let s = b[i]!;
-    for (let k = 0; k < i; k++) s -= L[i * p + k]! * y[k]!;
-    y[i] = s / L[i * p + i]!;
-  }
-  for (let i = p - 1; i >= 0; i--) {
-    let s = y[i]!;
-    for (let k = i + 1; k < p; k++) s -= L[k * p + i]! * y[k]!;
-    y[i] = s / L[i * p + i]!;
-  }
+  choleskySubstitute(L, p, Float64Array.from(b), y);
   return y;
 }
 

@@ -19,6 +19,7 @@
  * the best (its step widened again when it has shrunk to nothing), deterministic from the
  * seed, within `evaluations` scorings.
  */
+import { choleskySubstitute } from '../numeric/cholesky';
 import { mulberry32 } from '../numeric/seeded-random';
 import type { RobotModel } from '../robot/types';
 import type { BaseParameters } from './base-params';
@@ -280,7 +281,7 @@ function scorer(
     for (let j = 0; j < B; j++) logDet += 2 * Math.log(chol[j * B + j]! / Math.sqrt(SAMPLES * n));
     if (exact) return { condition: Math.sqrt(symmetricCondition(G, B)), logDet };
     const hi = extremeEigenvalue(B, (x, y) => symmetricTimes(G, B, x, y));
-    const lo = 1 / extremeEigenvalue(B, (x, y) => choleskySolve(chol, B, x, y));
+    const lo = 1 / extremeEigenvalue(B, (x, y) => choleskySubstitute(chol, B, x, y));
     const condition = lo > 0 ? Math.sqrt(hi / lo) : Infinity;
     return { condition, logDet };
   };
@@ -310,20 +311,6 @@ function symmetricTimes(G: Float64Array, B: number, x: Float64Array, y: Float64A
     let s = 0;
     for (let j = 0; j < B; j++) s += G[i * B + j]! * x[j]!;
     y[i] = s;
-  }
-}
-
-/** y = G⁻¹ x by the factor L (L Lᵀ y = x). */
-function choleskySolve(Lf: Float64Array, B: number, x: Float64Array, y: Float64Array): void {
-  for (let i = 0; i < B; i++) {
-    let s = x[i]!;
-    for (let k = 0; k < i; k++) s -= Lf[i * B + k]! * y[k]!;
-    y[i] = s / Lf[i * B + i]!;
-  }
-  for (let i = B - 1; i >= 0; i--) {
-    let s = y[i]!;
-    for (let k = i + 1; k < B; k++) s -= Lf[k * B + i]! * y[k]!;
-    y[i] = s / Lf[i * B + i]!;
   }
 }
 

@@ -13,6 +13,7 @@
  * parameter values, joint slots) that a worker sends on; `instantiate` turns it into
  * working functions.
  */
+import { choleskySubstitute } from './cholesky';
 import { evaluatorsFromSource, type CompiledFn } from './compile';
 import {
   contractionFromSource,
@@ -174,14 +175,5 @@ export function choleskySolve(
       } else L[i * n + j] = s / L[j * n + j]!;
     }
   }
-  for (let i = 0; i < n; i++) {
-    let s = b[i]!;
-    for (let k = 0; k < i; k++) s -= L[i * n + k]! * x[k]!;
-    x[i] = s / L[i * n + i]!;
-  }
-  for (let i = n - 1; i >= 0; i--) {
-    let s = x[i]!;
-    for (let k = i + 1; k < n; k++) s -= L[k * n + i]! * x[k]!;
-    x[i] = s / L[i * n + i]!;
-  }
+  choleskySubstitute(L, n, b, x);
 }
