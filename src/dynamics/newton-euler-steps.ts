@@ -22,17 +22,14 @@ import { Poly } from '../cas/poly';
 import type { Derivation } from './derive';
 import { cross, matTVec, matVec, vadd, vscale, ZERO3, type Vec3 } from './vec';
 
-export interface NewtonEulerLinkSteps {
-  readonly w: Vec3;
-  readonly dw: Vec3;
-  readonly dv: Vec3;
-  readonly dvc: Vec3;
-  readonly F: Vec3;
-  readonly N: Vec3;
-  readonly f: Vec3;
-  readonly n: Vec3;
-  readonly tau: Poly;
-}
+/** The recursion's vectors per link, in the order they are worked out. */
+export const NE_KEYS = ['w', 'dw', 'dv', 'dvc', 'F', 'N', 'f', 'n'] as const;
+export type NewtonEulerVector = (typeof NE_KEYS)[number];
+
+/** One link's vectors (each in the link's frame) and its joint's τ. */
+export type NewtonEulerLinkSteps<V = Vec3, S = Poly> = {
+  readonly [K in NewtonEulerVector]: V;
+} & { readonly tau: S };
 
 const dot3 = (a: Vec3, b: Vec3): Poly => a[0].mul(b[0]).add(a[1].mul(b[1])).add(a[2].mul(b[2]));
 const Z: Vec3 = [Poly.ZERO, Poly.ZERO, Poly.ONE];

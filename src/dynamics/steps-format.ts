@@ -5,13 +5,13 @@
  * formulas). `steps-json` is the report itself (docs/steps-json.md).
  */
 import { DOCUMENT_PREAMBLE, documentEntry, escapeTextMode } from './latex-document';
+import { NE_KEYS, type NewtonEulerVector } from './newton-euler-steps';
 import type { Printed } from './present';
 import { conventionText } from './report';
 import type { PrintedMatrix, PrintedSum, StepsReport } from './steps-report';
 
-export const NE_KEYS = ['w', 'dw', 'dv', 'dvc', 'F', 'N', 'f', 'n'] as const;
 /** each Newton-Euler vector's symbol with link `i`'s subscript (1-based text) */
-export const NE_LATEX: Record<(typeof NE_KEYS)[number], (i: string) => string> = {
+export const NE_LATEX: Record<NewtonEulerVector, (i: string) => string> = {
   w: (i) => `\\omega_{${i}}`,
   dw: (i) => `\\dot\\omega_{${i}}`,
   dv: (i) => `\\dot v_{${i}}`,

@@ -6,13 +6,12 @@
  */
 import { expanded, toLatex, toText } from '../cas/display';
 import type { NameStyle } from '../cas/names';
-import { Poly } from '../cas/poly';
 import { toPoly } from '../robot/to-poly';
 import type { Param, RobotModel } from '../robot/types';
 import type { Derivation } from './derive';
 import { cachedPrinter, nameStyleFor, printEquation, type Printed } from './present';
 import { tick, type RunControl } from './progress';
-import { newtonEulerSteps } from './newton-euler-steps';
+import { NE_KEYS, newtonEulerSteps, type NewtonEulerLinkSteps } from './newton-euler-steps';
 import { LagrangeEulerSteps, type Matrix4, type SumStep } from './steps';
 
 export type PrintedMatrix = readonly (readonly Printed[])[];
@@ -75,17 +74,8 @@ export interface StepsReport {
   readonly NE: readonly (NewtonEulerPrinted | null)[];
 }
 
-export interface NewtonEulerPrinted {
-  readonly w: readonly Printed[];
-  readonly dw: readonly Printed[];
-  readonly dv: readonly Printed[];
-  readonly dvc: readonly Printed[];
-  readonly F: readonly Printed[];
-  readonly N: readonly Printed[];
-  readonly f: readonly Printed[];
-  readonly n: readonly Printed[];
-  readonly tau: Printed;
-}
+/** One link's Newton-Euler vectors [x, y, z] and τ, printed. */
+export type NewtonEulerPrinted = NewtonEulerLinkSteps<readonly Printed[], Printed>;
 
 export interface StepsOptions extends RunControl {
   /** only this link's rows (0-based): the page offers robots of more than 4 joints per link */
@@ -205,18 +195,8 @@ export function buildStepsReport(d: Derivation, options: StepsOptions): StepsRep
       const ne = newtonEulerSteps(d);
       return rows((i) => {
         const x = ne[i]!;
-        const v = (a: readonly Poly[]) => a.map(pr);
-        return {
-          w: v(x.w),
-          dw: v(x.dw),
-          dv: v(x.dv),
-          dvc: v(x.dvc),
-          F: v(x.F),
-          N: v(x.N),
-          f: v(x.f),
-          n: v(x.n),
-          tau: printEquation(d, i, style),
-        };
+        const vectors = Object.fromEntries(NE_KEYS.map((k) => [k, x[k].map(pr)]));
+        return { ...vectors, tau: printEquation(d, i, style) } as NewtonEulerPrinted;
       });
     })(),
   };

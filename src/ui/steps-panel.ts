@@ -7,7 +7,8 @@
  * offered one link at a time. "Download the worked solution" gives the LaTeX document.
  */
 import type { Printed } from '../dynamics/present';
-import { NE_KEYS, NE_LATEX, stepsLatex } from '../dynamics/steps-format';
+import { NE_KEYS } from '../dynamics/newton-euler-steps';
+import { NE_LATEX, stepsLatex } from '../dynamics/steps-format';
 import type { PrintedMatrix, PrintedSum, StepsReport } from '../dynamics/steps-report';
 import { browserWorkerFactory, DerivationClient, DerivationError } from '../worker/client';
 import { checkerFor, checkField, type Checker } from './check-field';

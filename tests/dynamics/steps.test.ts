@@ -21,8 +21,7 @@ import { answerToPoly, MAX_ANSWER_LENGTH } from '../../src/dynamics/check-answer
 import { derive, type Derivation } from '../../src/dynamics/derive';
 import { LagrangeEulerSteps, type Matrix4 } from '../../src/dynamics/steps';
 import { buildStepsReport, type PrintedMatrix } from '../../src/dynamics/steps-report';
-import { NE_KEYS } from '../../src/dynamics/steps-format';
-import { newtonEulerSteps } from '../../src/dynamics/newton-euler-steps';
+import { NE_KEYS, newtonEulerSteps } from '../../src/dynamics/newton-euler-steps';
 import type { Printed } from '../../src/dynamics/present';
 import { newtonEulerDynamics } from '../../src/numeric/newton-euler';
 import { numericRobot, type NumericRobot } from '../../src/numeric/numeric-robot';
