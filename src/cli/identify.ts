@@ -51,6 +51,18 @@ import { readJson, readLines, readRobot, withRobotFile } from './io';
 import type { Io } from './main';
 import { parseStates } from './states';
 
+/** A log file read line by line, filtered as the options say; a LogError names the file. */
+function readLogFile(file: string, n: number, options: ReadonlyMap<string, string>) {
+  try {
+    const reader = new LogReader(n, logOptions(options));
+    readLines(file, (text, lineNo) => reader.line(text, lineNo));
+    return reader.finish();
+  } catch (e) {
+    if (e instanceof LogError) throw new CliError(`${file}: ${e.message}`);
+    throw e;
+  }
+}
+
 export function runIdentify(argv: readonly string[], io: Io): void {
   const { positional, options } = parseArgs(argv, {
     format: 'value',
@@ -106,16 +118,7 @@ export function runIdentify(argv: readonly string[], io: Io): void {
   if (loaded !== undefined) {
     if (data === undefined)
       throw new CliError('--payload LOADED.csv needs --data LOG.csv, the log without the load');
-    const read = (file: string) => {
-      try {
-        const reader = new LogReader(robot.links.length, logOptions(options));
-        readLines(file, (text, lineNo) => reader.line(text, lineNo));
-        return reader.finish().samples;
-      } catch (e) {
-        if (e instanceof LogError) throw new CliError(`${file}: ${e.message}`);
-        throw e;
-      }
-    };
+    const read = (file: string) => readLogFile(file, robot.links.length, options).samples;
     const [without, withLoad] = [read(data), read(loaded)];
     let p: Payload;
     try {
@@ -148,9 +151,7 @@ export function runIdentify(argv: readonly string[], io: Io): void {
     let log: LogSummary;
     let consistent: ConsistentFit | undefined;
     try {
-      const reader = new LogReader(robot.links.length, logOptions(options));
-      readLines(data, (text, lineNo) => reader.line(text, lineNo));
-      const read = reader.finish();
+      const read = readLogFile(data, robot.links.length, options);
       log = read.summary;
       fit = withRobotFile(path, () => fitBaseParameters(b, read.samples));
       if (options.has('consistent')) consistent = consistentFit(b, fit);

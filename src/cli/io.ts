@@ -1,4 +1,5 @@
 /** Reading the command line's input files, with errors that name the file and field. */
+import { LineSplitter } from '../identification/line-splitter';
 import { closeSync, openSync, readFileSync, readSync, statSync } from 'node:fs';
 import { StringDecoder } from 'node:string_decoder';
 import { physicalIssues } from '../numeric/physical-consistency';
@@ -50,8 +51,7 @@ export function readLines(path: string, line: (text: string, lineNo: number) => 
   try {
     const buf = Buffer.alloc(1 << 20);
     const decoder = new StringDecoder('utf8');
-    let rest = '';
-    let lineNo = 0;
+    const lines = new LineSplitter(line);
     for (;;) {
       let got: number;
       try {
@@ -60,18 +60,10 @@ export function readLines(path: string, line: (text: string, lineNo: number) => 
         throw cannotRead(path, e);
       }
       if (got === 0) break;
-      const text = rest + decoder.write(buf.subarray(0, got));
-      let start = 0;
-      for (let nl = text.indexOf('\n'); nl >= 0; nl = text.indexOf('\n', start)) {
-        line(text.slice(start, nl), ++lineNo);
-        start = nl + 1;
-      }
-      rest = text.slice(start);
-      if (rest.length > 1 << 20)
-        throw new CliError(`${path}: line ${lineNo + 1} is longer than 1 MiB`);
+      lines.push(decoder.write(buf.subarray(0, got)));
     }
-    rest += decoder.end();
-    if (rest !== '') line(rest, ++lineNo);
+    lines.push(decoder.end());
+    lines.end();
   } finally {
     closeSync(fd);
   }

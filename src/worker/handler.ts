@@ -27,6 +27,7 @@ import { trajectoryJson } from '../identification/fourier-trajectory';
 import { identificationModel, standardValues } from '../identification/standard-params';
 import { fitBaseParameters, type FitResult } from '../identification/fit';
 import { formatLog } from '../identification/log-csv';
+import { LineSplitter } from '../identification/line-splitter';
 import { LogError, LogReader, readLog } from '../identification/log-stream';
 import { identify } from '../identification/report';
 import { identifyPayload } from '../identification/payload';
@@ -234,22 +235,14 @@ const PLOT_POINTS = 1500;
 /** A log file's lines through a LogReader, as they come. */
 async function readLogBlob(blob: Blob, n: number): Promise<ReturnType<LogReader['finish']>> {
   const reader = new LogReader(n);
-  const lines = blob.stream().pipeThrough(new TextDecoderStream()).getReader();
-  let rest = '';
-  let lineNo = 0;
+  const chunks = blob.stream().pipeThrough(new TextDecoderStream()).getReader();
+  const lines = new LineSplitter((text, lineNo) => reader.line(text, lineNo));
   for (;;) {
-    const { done, value } = await lines.read();
+    const { done, value } = await chunks.read();
     if (done) break;
-    const text = rest + value;
-    let start = 0;
-    for (let nl = text.indexOf('\n'); nl >= 0; nl = text.indexOf('\n', start)) {
-      reader.line(text.slice(start, nl), ++lineNo);
-      start = nl + 1;
-    }
-    rest = text.slice(start);
-    if (rest.length > 1 << 20) throw new LogError(`line ${lineNo + 1} is longer than 1 MiB`);
+    lines.push(value);
   }
-  if (rest !== '') reader.line(rest, lineNo + 1);
+  lines.end();
   return reader.finish();
 }
 
