@@ -384,6 +384,17 @@ export interface CheckResult {
   readonly expected?: Printed;
 }
 
+/** The sines and cosines of constant angles (not multiples of π/2) a polynomial holds. */
+function constantAngles(p: Poly): string[] {
+  const names = new Set<string>();
+  for (const v of p.variables()) {
+    const info = varInfo(v);
+    if ((info.kind === 'sin' || info.kind === 'cos') && info.joint === undefined)
+      names.add(info.name);
+  }
+  return [...names].sort();
+}
+
 /** Splits a polynomial by the q̈_k, q̇_j q̇_k (and sgn q̇) factors its terms carry. */
 function byRates(p: Poly): Map<string, Poly> {
   const groups = new Map<string, Map<string, Coef>>();
@@ -481,11 +492,20 @@ function checkPoly(
         ),
       )
     : compareGroup(answer, expected, 'the terms', style);
+  const exactAngles = constantAngles(expected);
   return {
     entry: label,
     equal: false,
     difference: printPoly(diff, style),
-    findings: findings.map((f) => `your ${label} ${f}`),
+    findings: [
+      ...findings.map((f) => `your ${label} ${f}`),
+      // a 60° twist is kept as cos(1.0471975512), not 0.5: a decimal answer cannot match it
+      ...(exactAngles.length
+        ? [
+            `note: the check keeps this robot's constant angles exact, as ${exactAngles.join(', ')}: write them so, not as their decimal values`,
+          ]
+        : []),
+    ],
     expected: shown,
   };
 }

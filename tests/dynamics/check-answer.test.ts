@@ -189,6 +189,21 @@ describe('checking an answer', () => {
     );
   });
 
+  it('keeps a 60° twist exact, and says so when a decimal answer misses it', () => {
+    const doc = JSON.parse(readFileSync(join(EXAMPLES_DIR, 'planar-3r.json'), 'utf8'));
+    doc.links[1].alpha = '1.0471975512';
+    const model = parseRobotOrThrow(doc);
+    const d = derive(model, { exact: true, coordinates: 'joint' });
+    const exactText = buildReport(d).G[0]!.text;
+    expect(exactText).toContain('1.0471975512');
+    expect(checkAnswer(d, 'G1', exactText).equal).toBe(true);
+    // the page's float printing writes cos(60°) as a decimal: not the exact entry
+    const floatText = buildReport(derive(model, { coordinates: 'joint' })).G[0]!.text;
+    const r = checkAnswer(d, 'G1', floatText);
+    expect(r.equal).toBe(false);
+    expect(r.findings.at(-1)).toMatch(/constant angles exact, as .*1\.0471975512/);
+  });
+
   it('checks the steps: U, A, T, J, whole or one element', () => {
     expect(
       checkAnswer(
