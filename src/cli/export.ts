@@ -1,5 +1,10 @@
-/** dynagen export ROBOT.json --format urdf: the robot as a URDF (urdf/urdf-export.ts). */
-import { exportUrdf } from '../urdf/urdf-export';
+/**
+ * dynagen export ROBOT.json --format urdf: the robot as a URDF: its source file with the
+ * robot's bodies written back (urdf/urdf-writeback.ts) when it was imported from one, else a
+ * new file (urdf/urdf-export.ts).
+ */
+import { numericRobot } from '../numeric/numeric-robot';
+import { identifiedUrdf } from '../urdf/urdf-writeback';
 import { choice, parseArgs } from './args';
 import { CliError } from './errors';
 import { readRobot, withRobotFile } from './io';
@@ -11,5 +16,7 @@ export function runExport(argv: readonly string[], io: Io): void {
   choice('format', options.get('format'), ['urdf'] as const, 'urdf');
   const path = positional[0]!;
   const robot = readRobot(path);
-  io.out(withRobotFile(path, () => exportUrdf(robot)));
+  const written = withRobotFile(path, () => identifiedUrdf(robot, numericRobot(robot)));
+  if (written.note) io.err(`dynagen: note: ${written.note}\n`);
+  io.out(written.urdf);
 }

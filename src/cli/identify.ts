@@ -32,7 +32,7 @@ import {
 import { designExcitation } from '../identification/excitation-design';
 import { identifiedRobot } from '../identification/identified-robot';
 import { identifyPayload, type Payload } from '../identification/payload';
-import { exportNumericUrdf } from '../urdf/urdf-export';
+import { identifiedUrdf } from '../urdf/urdf-writeback';
 import { trajectoryJson } from '../identification/fourier-trajectory';
 import { identificationModel } from '../identification/standard-params';
 import { fitBaseParameters, FitError, type FitResult } from '../identification/fit';
@@ -161,8 +161,10 @@ export function runIdentify(argv: readonly string[], io: Io): void {
           withRobotFile(path, () => numericRobot(robot)),
           consistent.consistent.standard,
         );
+        const written = identifiedUrdf(robot, identified);
+        if (written.note) io.err(`dynagen: note: --write-urdf: ${written.note}\n`);
         try {
-          writeFileSync(writeUrdf, exportNumericUrdf(robot, identified));
+          writeFileSync(writeUrdf, written.urdf);
         } catch (e) {
           throw new CliError(
             `--write-urdf ${writeUrdf}: cannot write (${(e as NodeJS.ErrnoException).code ?? (e as Error).message})`,

@@ -1,13 +1,15 @@
 /**
  * dynagen import ROBOT.urdf [--tip LINK] [--base LINK] [--gravity gx,gy,gz]
- *     [--convention modified|urdf] [--no-snap]
+ *     [--convention modified|urdf] [--no-snap] [--no-source]
  *
  * Prints the serial chain of a URDF (with --tip, or when it has one), or else its whole
  * tree, as a dynagen robot (urdf/urdf-import.ts) on standard output; what it merged, locked or read as quarter turns and zeros (snap.ts;
- * `--no-snap` keeps the file's numbers) goes to standard error as notes.
+ * `--no-snap` keeps the file's numbers) goes to standard error as notes. The document keeps the
+ * file as its `source` (so that `identify --write-urdf` and `export` write the user's own file
+ * back with the identified bodies), unless `--no-source`.
  */
 import type { Vec3n } from '../numeric/numeric-robot';
-import { importUrdf } from '../urdf/urdf-import';
+import { importUrdf, withSource } from '../urdf/urdf-import';
 import { MAX_URDF_BYTES, UrdfError } from '../urdf/urdf-model';
 import { choice, parseArgs } from './args';
 import { CliError } from './errors';
@@ -21,6 +23,7 @@ export function runImport(argv: readonly string[], io: Io): void {
     gravity: 'value',
     convention: 'value',
     'no-snap': 'flag',
+    'no-source': 'flag',
   });
   // a chain is written in modified DH unless asked, a whole tree in the urdf convention
   const convention = options.has('convention')
@@ -40,18 +43,20 @@ export function runImport(argv: readonly string[], io: Io): void {
   }
   const text = readText(path, MAX_URDF_BYTES);
   let result;
+  const importOptions = {
+    ...(options.has('tip') ? { tip: options.get('tip')! } : {}),
+    ...(options.has('base') ? { base: options.get('base')! } : {}),
+    ...(gravity ? { gravity } : {}),
+    ...(convention ? { convention } : {}),
+    snap: !options.has('no-snap'),
+  };
   try {
-    result = importUrdf(text, {
-      ...(options.has('tip') ? { tip: options.get('tip')! } : {}),
-      ...(options.has('base') ? { base: options.get('base')! } : {}),
-      ...(gravity ? { gravity } : {}),
-      ...(convention ? { convention } : {}),
-      snap: !options.has('no-snap'),
-    });
+    result = importUrdf(text, importOptions);
   } catch (e) {
     if (e instanceof UrdfError) throw new CliError(`${path}: ${e.message}`);
     throw e;
   }
   for (const note of result.notes) io.err(`dynagen: note: ${note}\n`);
-  io.out(JSON.stringify(result.doc, null, 2) + '\n');
+  const doc = options.has('no-source') ? result.doc : withSource(result.doc, text, importOptions);
+  io.out(JSON.stringify(doc, null, 2) + '\n');
 }

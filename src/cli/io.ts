@@ -4,7 +4,7 @@ import { closeSync, openSync, readFileSync, readSync, statSync } from 'node:fs';
 import { StringDecoder } from 'node:string_decoder';
 import { physicalIssues } from '../numeric/physical-consistency';
 import { parseRobot } from '../robot/parse';
-import { importUrdf } from '../urdf/urdf-import';
+import { importUrdf, withSource } from '../urdf/urdf-import';
 import { UrdfError } from '../urdf/urdf-model';
 import type { Io } from './main';
 import { RobotConfigError, type ConfigError, type RobotModel } from '../robot/types';
@@ -90,7 +90,9 @@ export function readRobot(path: string): RobotModel {
   if (/\.urdf$/i.test(path)) {
     let doc: Record<string, unknown>;
     try {
-      doc = importUrdf(readText(path)).doc;
+      const text = readText(path);
+      // the file kept as the robot's source: identify and export write it back
+      doc = withSource(importUrdf(text).doc, text);
     } catch (e) {
       if (e instanceof UrdfError) throw new CliError(`${path}: ${e.message}`);
       throw e;

@@ -60,7 +60,7 @@ export const USAGE = `usage:
       [--optimize [--period 10] [--harmonics 5] [--qd-max 1] [--qdd-max 2]
        [--evaluations 1000] [--coefficients FILE.json] [--friction]]
   dynagen import ROBOT.urdf [--tip LINK] [--base LINK] [--gravity gx,gy,gz]
-      [--convention modified|urdf] [--no-snap]
+      [--convention modified|urdf] [--no-snap] [--no-source]
   dynagen export ROBOT.json --format urdf
   dynagen help
 

@@ -10,7 +10,10 @@
  *
  * is positive definite, by the log-Cholesky parametrization (Rucker & Wensing 2022):
  * J = U Uᵀ with U = e^α [[e^d₁, s₁₂, s₁₃, t₁], [0, e^d₂, s₂₃, t₂], [0, 0, e^d₃, t₃], [0, 0, 0, 1]],
- * θ = (α, d₁, d₂, d₃, s₁₂, s₂₃, s₁₃, t₁, t₂, t₃) free. Ia, Fv, Fc stay free.
+ * θ = (α, d₁, d₂, d₃, s₁₂, s₂₃, s₁₃, t₁, t₂, t₃) free. Ia, Fv, Fc are physical too: each ≥ 0
+ * (a rotor has inertia, friction dissipates; a negative one makes Pinocchio refuse the URDF), held
+ * by projection: a step ends on the bound, and a parameter on its bound that the gradient pushes
+ * out is held there for the step (projected Newton, Bertsekas 1982).
  *
  * The data term is the weighted fit's own (fit.ts): |W_ω E π − y_ω|² = Σ_j w_j² |R_j E π − z_j|²
  * + const, with β = E π (the base parameters' expressions, linear in π). The standard
@@ -127,8 +130,10 @@ export function consistentFit(b: BaseParameters, fit: FitResult): ConsistentFit 
       ),
     ),
   );
-  const extras0 = pi0.flatMap((_, k) => (k % per < LINK_PARAMETERS ? [] : [pi0[k]!]));
+  // Ia, Fv, Fc ≥ 0: from the file's values, those below 0 on the bound
+  const extras0 = pi0.flatMap((_, k) => (k % per < LINK_PARAMETERS ? [] : [Math.max(pi0[k]!, 0)]));
   const x0 = [...links0.flat(), ...extras0];
+  const lower = Float64Array.from(x0, (_, k) => (k < 10 * n ? -Infinity : 0));
   const bodyOf = (j: number, t: ArrayLike<number>, at = 0) =>
     fromPseudoInertia(
       fromLogCholesky(Array.from({ length: 10 }, (_, k) => t[at + k]!)).map((v, k) =>
@@ -232,7 +237,13 @@ export function consistentFit(b: BaseParameters, fit: FitResult): ConsistentFit 
     for (let a = 0; a < P; a++) for (let k = 0; k < p; k++) g[k] = g[k]! + D[a * p + k]! * Atr[a]!;
     return { H, g };
   };
-  const { x, iterations } = levenbergMarquardt(x0, m, (xx, out) => residual(toPi(xx), out), normal);
+  const { x, iterations } = levenbergMarquardt(
+    x0,
+    lower,
+    m,
+    (xx, out) => residual(toPi(xx), out),
+    normal,
+  );
   const piC = toPi(x);
   const report = (pi: ArrayLike<number>): StandardFit => {
     const beta = Array.from({ length: B }, (_, r) => {
@@ -400,13 +411,16 @@ function choleskySolve(H: Float64Array, p: number, b: ArrayLike<number>, mu: num
 }
 
 /**
- * Levenberg-Marquardt from x0 on |r(x)|², given the Gauss-Newton matrix H = JᵀJ and
- * gradient g = Jᵀr at x (`normal`): the step solves (H + μ diag H) δ = −g; μ shrinks after a
- * step that lowers |r|² and grows after one that does not; stops when three steps running
- * gain less than 10⁻¹⁴ of |r|², or after 500.
+ * Levenberg-Marquardt from x0 on |r(x)|² with x ≥ lower, given the Gauss-Newton matrix
+ * H = JᵀJ and gradient g = Jᵀr at x (`normal`): the step solves (H + μ diag H) δ = −g over
+ * the free variables (those on their bound with g > 0 are held: their rows and columns of H
+ * become the identity's, g's entry 0) and is projected onto x ≥ lower; μ shrinks after a step
+ * that lowers |r|² and grows after one that does not; stops when three steps running gain
+ * less than 10⁻¹⁴ of |r|², or after 500.
  */
 function levenbergMarquardt(
   x0: readonly number[],
+  lower: Float64Array,
   m: number,
   residual: (x: Float64Array, out: Float64Array) => void,
   normal: (x: Float64Array, r: Float64Array) => { H: Float64Array; g: Float64Array },
@@ -422,6 +436,13 @@ function levenbergMarquardt(
   let stalled = 0;
   for (; it < 500; it++) {
     const { H, g } = normal(x, r);
+    const p = x.length;
+    for (let k = 0; k < p; k++)
+      if (x[k]! <= lower[k]! && g[k]! > 0) {
+        for (let c = 0; c < p; c++) H[k * p + c] = H[c * p + k] = 0;
+        H[k * p + k] = 1;
+        g[k] = 0;
+      }
     let improved = false;
     for (let attempt = 0; attempt < 12 && !improved; attempt++) {
       const d = choleskySolve(
@@ -430,7 +451,7 @@ function levenbergMarquardt(
         g.map((v) => -v),
         mu,
       );
-      const xt = x.map((v, k) => v + d[k]!);
+      const xt = x.map((v, k) => Math.max(v + d[k]!, lower[k]!));
       residual(xt, trial);
       const c = norm(trial);
       if (c < cost) {

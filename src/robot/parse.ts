@@ -15,6 +15,8 @@ import {
   type LinkModel,
   type Param,
   type RobotModel,
+  type RobotSource,
+  MAX_SOURCE_BYTES,
 } from './types';
 
 export const MAX_LINKS = 32;
@@ -27,6 +29,7 @@ const TOP_KEYS = new Set([
   'values',
   '$schema',
   'version',
+  'source',
 ]);
 const LINK_KEYS = new Set([
   'type',
@@ -207,10 +210,13 @@ export function parseRobot(input: unknown): ParseResult {
     }
   }
 
+  const source = readSource(own(input, 'source'), err);
+
   if (errors.length > 0) return { ok: false, errors };
   return {
     ok: true,
     robot: {
+      ...(source ? { source } : {}),
       name: typeof name === 'string' ? name : '',
       convention: convention as RobotModel['convention'],
       inertiaFrame: inertiaFrame as RobotModel['inertiaFrame'],
@@ -303,6 +309,55 @@ function readLink(r: Reader, raw: unknown, i: number, urdf: boolean): LinkModel 
     friction,
     ...(limits ? { limits } : {}),
   };
+}
+
+const SOURCE_IMPORT_KEYS = ['base', 'tip', 'convention', 'snap'] as const;
+
+/** `source`: the URDF the robot was imported from, and the import's options. */
+function readSource(
+  raw: unknown,
+  err: (path: string, message: string) => void,
+): RobotSource | undefined {
+  if (raw === undefined) return undefined;
+  if (!isRecord(raw)) {
+    err('source', 'must be an object {"format": "urdf", "text", "import"}');
+    return undefined;
+  }
+  const bad = (k: string, m: string) => {
+    err(`source.${k}`, m);
+    return undefined;
+  };
+  for (const k of Object.keys(raw))
+    if (!['format', 'text', 'import'].includes(k)) return bad(k, 'unknown field');
+  if (own(raw, 'format') !== 'urdf') return bad('format', 'must be "urdf"');
+  const text = own(raw, 'text');
+  if (typeof text !== 'string') return bad('text', 'must be the file as a string');
+  if (text.length > MAX_SOURCE_BYTES)
+    return bad('text', `is longer than ${MAX_SOURCE_BYTES} characters`);
+  const imp = own(raw, 'import') ?? {};
+  if (!isRecord(imp)) return bad('import', 'must be an object of the import options');
+  const options: Record<string, unknown> = {};
+  for (const [k, v] of Object.entries(imp)) {
+    if (!(SOURCE_IMPORT_KEYS as readonly string[]).includes(k))
+      return bad(`import.${k}`, `unknown field (one of ${SOURCE_IMPORT_KEYS.join(', ')})`);
+    const ok =
+      k === 'snap'
+        ? typeof v === 'boolean'
+        : k === 'convention'
+          ? v === 'modified' || v === 'urdf'
+          : typeof v === 'string';
+    if (!ok)
+      return bad(
+        `import.${k}`,
+        k === 'snap'
+          ? 'must be true or false'
+          : k === 'convention'
+            ? 'must be "modified" or "urdf"'
+            : 'must be a link name',
+      );
+    options[k] = v;
+  }
+  return { format: 'urdf', text, import: options as RobotSource['import'] };
 }
 
 /** parseRobot that throws a RobotConfigError. */

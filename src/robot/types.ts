@@ -86,6 +86,25 @@ export interface LinkModel {
   readonly limits?: readonly [number, number];
 }
 
+/** The largest file a robot may carry as its source (as URDF import reads at most). */
+export const MAX_SOURCE_BYTES = 5 * 1024 * 1024;
+
+/**
+ * The file a robot was imported from, kept so that the identified robot can be written back
+ * into it (urdf/urdf-writeback.ts): the text as read, and the import's options, which give
+ * each link's place in the file again.
+ */
+export interface RobotSource {
+  readonly format: 'urdf';
+  readonly text: string;
+  readonly import: {
+    readonly base?: string;
+    readonly tip?: string;
+    readonly convention?: 'modified' | 'urdf';
+    readonly snap?: boolean;
+  };
+}
+
 export interface RobotModel {
   readonly name: string;
   readonly convention: Convention;
@@ -96,6 +115,8 @@ export interface RobotModel {
   readonly values: Readonly<Record<string, number>>;
   /** Every free parameter symbol the robot uses, sorted. */
   readonly symbols: readonly string[];
+  /** The file it was imported from, where the document keeps it. */
+  readonly source?: RobotSource;
 }
 
 /** A problem with the input, located by a JSON path such as `links[2].alpha`. */

@@ -19,10 +19,15 @@ import { cellMarks, toJson, toRobotDoc, type RobotDoc } from './form-model';
 import { FormView } from './form-view';
 import { readLocation, writeLocation } from './url-state';
 import { parseRobot } from '../robot/parse';
-import { exportUrdf } from '../urdf/urdf-export';
+// (the URDF reader is in the page's bundle already: the in-page worker fallback writes the
+// identified robot back into its file with it)
+import { importUrdf, MAX_URDF_BYTES } from '../urdf/urdf-import';
+import { identifiedUrdf } from '../urdf/urdf-writeback';
+import { numericRobot } from '../numeric/numeric-robot';
 import type { SimPanel } from './sim-panel';
 import type { DynamicsSpec } from '../numeric/compiled-dynamics';
 import type { ErrorData } from '../worker/protocol';
+import type { RobotSource } from '../robot/types';
 import { DEFAULT_SIZE_ADVICE } from '../cas/term-budget';
 
 const $ = <T extends HTMLElement>(id: string) => document.getElementById(id) as T;
@@ -162,6 +167,8 @@ interface Page {
   readonly steps: ReturnType<typeof connectLazy>;
   readonly identifyPanel: ReturnType<typeof connectLazy>;
   form?: FormView;
+  /** the URDF the robot was imported from, while it is the page's robot */
+  source?: RobotSource;
 }
 
 function pageParts(): Page {
@@ -273,7 +280,8 @@ function deriver(p: Page): { run(): void; schedule(): void; cancel(): void } {
     // the code does not wait for the closed form: it comes from the recursion
     p.code.onDerived(robotJson, doc.name);
     p.steps.onDerived(robotJson, doc.name);
-    p.identifyPanel.onDerived(robotJson, doc.name);
+    // the Identify panel writes the identified robot back into the imported file, if any
+    p.identifyPanel.onDerived(p.source ? { ...robotJson, source: p.source } : robotJson, doc.name);
     p.client
       .derive(
         robotJson,
@@ -317,9 +325,14 @@ function deriver(p: Page): { run(): void; schedule(): void; cancel(): void } {
   };
 }
 
-/** The one way a document becomes the page's robot: an example, a URDF, a link. */
-function loadDocument(p: Page, derive: () => void, doc?: RobotDoc): void {
+/**
+ * The one way a document becomes the page's robot: an example, a URDF (with its file as
+ * `source`, kept beside the form and out of the address: URDF downloads write back into it),
+ * a link.
+ */
+function loadDocument(p: Page, derive: () => void, doc?: RobotDoc, source?: RobotSource): void {
   const form = formOf(p);
+  p.source = source;
   if (doc) form.load(doc);
   writeLocation(toJson(form.current));
   p.hooks.onDocChange(form.current);
@@ -327,7 +340,7 @@ function loadDocument(p: Page, derive: () => void, doc?: RobotDoc): void {
 }
 
 /** URDF in (the button, or a file dropped on the editor) and out (the download button). */
-function connectUrdf(p: Page, load: (doc: RobotDoc) => void): void {
+function connectUrdf(p: Page, load: (doc: RobotDoc, source?: RobotSource) => void): void {
   /** A choice of the chain's tip link and its Import button. */
   const tipPicker = (tips: readonly string[]): (HTMLElement | Text)[] => {
     const pick = el('select', { id: 'urdf-tip', 'aria-label': 'Tip link of the chain' });
@@ -345,15 +358,15 @@ function connectUrdf(p: Page, load: (doc: RobotDoc) => void): void {
   /** A URDF file, imported in the page: its robot loads like an example; notes show. */
   const openUrdf = async (file: File, tip?: string) => {
     lastFile = file;
-    const { importUrdf, MAX_URDF_BYTES } = await import('../urdf/urdf-import');
     let result;
+    let source: RobotSource | undefined;
     try {
       if (file.size > MAX_URDF_BYTES)
         throw new Error(`the file is larger than ${MAX_URDF_BYTES / 1024 / 1024} MB`);
-      result = importUrdf(await file.text(), {
-        ...(tip ? { tip } : {}),
-        snap: $<HTMLInputElement>('urdf-snap').checked,
-      });
+      const text = await file.text();
+      const options = { ...(tip ? { tip } : {}), snap: $<HTMLInputElement>('urdf-snap').checked };
+      result = importUrdf(text, options);
+      source = { format: 'urdf', text, import: options };
     } catch (e) {
       const tips = (e as { tips?: readonly string[] }).tips;
       const why = (e as Error).message.split(': choose one chain with --tip')[0];
@@ -376,7 +389,7 @@ function connectUrdf(p: Page, load: (doc: RobotDoc) => void): void {
       p.notice.append(' Or import only the chain ending at ', ...tipPicker(result.tips));
     p.notice.hidden = false;
     p.exampleSel.value = '';
-    load(toRobotDoc(result.doc));
+    load(toRobotDoc(result.doc), source);
   };
   const fileInput = $<HTMLInputElement>('urdf-file');
   $('open-urdf').addEventListener('click', () => fileInput.click());
@@ -398,17 +411,18 @@ function connectUrdf(p: Page, load: (doc: RobotDoc) => void): void {
     if (f) void openUrdf(f);
   });
   $('download-urdf').addEventListener('click', () => {
-    // (urdf-export is in the page's bundle already: the in-page worker fallback exports the
-    // identified URDF with it)
     const current = formOf(p).current;
-    const parsed = parseRobot(toJson(current));
+    const parsed = parseRobot({ ...toJson(current), ...(p.source ? { source: p.source } : {}) });
     if (!parsed.ok) {
       p.status.textContent = 'Fix the invalid fields to download a URDF.';
       return;
     }
     try {
       const name = (current.name || 'robot').replace(/[^A-Za-z0-9]+/g, '-').toLowerCase();
-      download(`${name.slice(0, 60) || 'robot'}.urdf`, exportUrdf(parsed.robot), 'application/xml');
+      // an imported robot: its own file, with the form's bodies written into it
+      const written = identifiedUrdf(parsed.robot, numericRobot(parsed.robot));
+      if (written.note) p.status.textContent = `URDF: ${written.note}.`;
+      download(`${name.slice(0, 60) || 'robot'}.urdf`, written.urdf, 'application/xml');
     } catch (e) {
       p.status.textContent = `Cannot export: ${(e as Error).message}`;
     }
@@ -437,7 +451,7 @@ function start(): void {
     },
   });
   p.form = form;
-  const load = (doc: RobotDoc) => loadDocument(p, derive.run, doc);
+  const load = (doc: RobotDoc, source?: RobotSource) => loadDocument(p, derive.run, doc, source);
 
   p.exampleSel.addEventListener('change', () => {
     const ex = EXAMPLES.find((e) => e.id === p.exampleSel.value);

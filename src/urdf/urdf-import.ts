@@ -54,8 +54,23 @@ export interface ImportOptions {
   readonly snap?: boolean;
 }
 
+/**
+ * What became of one dynagen link: the URDF joint it moves with, that joint's child link, the
+ * links merged rigidly into its body, and its frame in the child link's (at q = 0): a point
+ * x in link i's dynagen frame is R x + p in the child link's frame. What a writer needs to put
+ * an identified body back into the user's file (urdf-writeback.ts).
+ */
+export interface ImportedBody {
+  readonly joint: string;
+  readonly link: string;
+  readonly merged: readonly string[];
+  readonly frameInLink: { readonly R: Mat3n; readonly p: Vec3n };
+}
+
 export interface ImportResult {
   readonly doc: Record<string, unknown>;
+  /** link i of `doc` in the file (bodies[i]) */
+  readonly bodies: readonly ImportedBody[];
   /** what the importer did that a user should know (locked joints, merged links, damping) */
   readonly notes: readonly string[];
   /** the whole tree was imported: its chains' tips, for a user who wants one (--tip) */
@@ -214,6 +229,22 @@ export function importUrdf(text: string, options: ImportOptions = {}): ImportRes
   return { ...result, notes };
 }
 
+/**
+ * The robot document of `importUrdf(text, options)` with the file kept as its `source`
+ * (docs/robot-format.md), so that its bodies can be written back into the user's own file
+ * (urdf-writeback.ts). The gravity option is not kept: it is the document's own field.
+ */
+export function withSource(
+  doc: Record<string, unknown>,
+  text: string,
+  options: ImportOptions = {},
+): Record<string, unknown> {
+  const keep: Record<string, unknown> = {};
+  for (const k of ['base', 'tip', 'convention', 'snap'] as const)
+    if (options[k] !== undefined) keep[k] = options[k];
+  return { ...doc, source: { format: 'urdf', import: keep, text } };
+}
+
 /** A loop of joints (every link has a parent): the links around it, for the message. */
 function loopOf(byChild: ReadonlyMap<string, UrdfJoint>, start: string): string[] {
   // the walk up the parents, in order, and each link's place in it (a hostile file may be long)
@@ -354,16 +385,18 @@ function jointBodies(
   tree: LinkTree,
   joints: readonly UrdfJoint[],
   locked: string[],
-  merged: string[],
+  merged: string[][],
 ): Body[] {
   const coordinate = new Set(joints.map((j) => j.name));
   return joints.map((cj) => {
     let body = EMPTY_BODY;
+    const mine: string[] = [];
+    merged.push(mine);
     const todo = [cj.child];
     while (todo.length > 0) {
       const l = todo.pop()!;
       body = addLinkTo(body, tree.robot, l, tree.pose.get(l)!);
-      if (l !== cj.child) merged.push(l);
+      if (l !== cj.child) mine.push(l);
       for (const j of tree.childrenOf.get(l) ?? []) {
         if (coordinate.has(j.name)) continue;
         if (MOVABLE.has(j.type) || j.type === 'floating' || j.type === 'planar')
@@ -402,10 +435,11 @@ function importChain(robot: UrdfRobot, options: ImportOptions): ImportResult {
       `no revolute, continuous or prismatic joint between "${tree.base}" and "${tip}"`,
     );
   const locked: string[] = [];
-  const merged: string[] = [];
+  const merged: string[][] = [];
   const bodies = jointBodies(tree, chain, locked, merged);
   if (locked.length > 0) notes.push(`locked at 0 and merged into the chain: ${locked.join(', ')}`);
-  if (merged.length > 0) notes.push(`links merged rigidly into chain links: ${merged.join(', ')}`);
+  if (merged.flat().length > 0)
+    notes.push(`links merged rigidly into chain links: ${merged.flat().join(', ')}`);
   const name = `${robot.name} (from URDF: ${tree.base} → ${tip})`;
   if (options.convention === 'urdf') {
     const parents = chain.map((_, i) => i - 1);
@@ -418,9 +452,33 @@ function importChain(robot: UrdfRobot, options: ImportOptions): ImportResult {
       tree.pose,
       options.gravity,
     );
-    return { doc, notes };
+    return { doc, notes, bodies: importedBodies(tree, chain, merged) };
   }
-  return { doc: modifiedDhDoc(name, tree, chain, bodies, options.gravity), notes };
+  const dh = modifiedDhDoc(name, tree, chain, bodies, options.gravity);
+  return { doc: dh.doc, notes, bodies: importedBodies(tree, chain, merged, dh.frames) };
+}
+
+/**
+ * Each joint's ImportedBody: its dynagen frame (`frames`, root coordinates; without them
+ * the joint's own frame, which is its child link's) in its child link's frame.
+ */
+function importedBodies(
+  tree: LinkTree,
+  joints: readonly UrdfJoint[],
+  merged: readonly (readonly string[])[],
+  frames?: readonly Pose[],
+): ImportedBody[] {
+  return joints.map((j, i) => {
+    const L = tree.pose.get(j.child)!;
+    const F = frames?.[i] ?? L;
+    const LT = transpose(L.R);
+    return {
+      joint: j.name,
+      link: j.child,
+      merged: merged[i]!,
+      frameInLink: { R: matMul(LT, F.R), p: matVec(LT, sub(F.p, L.p)) },
+    };
+  });
 }
 
 /**
@@ -446,11 +504,11 @@ function importTree(tree: LinkTree, tips: readonly string[], options: ImportOpti
   const mimics = joints.filter((j) => j.mimic).map((j) => j.name);
   if (mimics.length > 0)
     notes.push(`<mimic> not modelled: ${mimics.join(', ')}, each a joint of its own`);
-  const merged: string[] = [];
+  const merged: string[][] = [];
   const bodies = jointBodies(tree, joints, locked, merged);
   if (locked.length > 0) notes.push(`locked at 0 and merged: ${locked.join(', ')}`);
-  if (merged.length > 0)
-    notes.push(`links merged rigidly into the joints' links: ${merged.join(', ')}`);
+  if (merged.flat().length > 0)
+    notes.push(`links merged rigidly into the joints' links: ${merged.flat().join(', ')}`);
   const name = `${tree.robot.name} (from URDF: ${tree.base}, the whole tree)`;
   const doc = urdfConventionDoc(
     name,
@@ -462,7 +520,7 @@ function importTree(tree: LinkTree, tips: readonly string[], options: ImportOpti
     options.gravity,
     true,
   );
-  return { doc, notes, tips };
+  return { doc, notes, tips, bodies: importedBodies(tree, joints, merged) };
 }
 
 /** The chain in modified DH: frames from the joint axes at q = 0 (Craig 2005 §3.4). */
@@ -472,7 +530,7 @@ function modifiedDhDoc(
   chain: readonly UrdfJoint[],
   bodies: readonly Body[],
   gRoot: Vec3n = [0, 0, -9.81],
-): Record<string, unknown> {
+): { doc: Record<string, unknown>; frames: Pose[] } {
   const { pose } = tree;
   // joint axes at q = 0 (root frame), then the modified DH frames
   const axes = chain.map((j) => {
@@ -558,5 +616,8 @@ function modifiedDhDoc(
     };
     return link;
   });
-  return { name, convention: 'modified', inertiaFrame: 'com', gravity, links };
+  return {
+    doc: { name, convention: 'modified', inertiaFrame: 'com', gravity, links },
+    frames: chain.map((_, i) => ({ R: frame(i), p: O[i]! })),
+  };
 }

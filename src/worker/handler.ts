@@ -20,7 +20,7 @@ import { recursionSpec } from '../codegen/simulation-spec';
 import { baseParameters, type BaseParameters } from '../identification/base-params';
 import { consistentFit, physics } from '../identification/consistent-fit';
 import { identifiedRobot } from '../identification/identified-robot';
-import { exportNumericUrdf } from '../urdf/urdf-export';
+import { identifiedUrdf } from '../urdf/urdf-writeback';
 import { excitationLog } from '../identification/excitation';
 import { designExcitation } from '../identification/excitation-design';
 import { trajectoryJson } from '../identification/fourier-trajectory';
@@ -257,7 +257,7 @@ function physicalFit(robot: RobotModel, b: BaseParameters, f: FitResult) {
     consistent: c.consistent.links,
     ...(own ? { file: robot.links.map((_, j) => physics(own.slice(j * per, j * per + 10))) } : {}),
     rms: c.consistent.rms,
-    urdf: exportNumericUrdf(robot, identifiedRobot(b.idm, nr, c.consistent.standard)),
+    urdf: identifiedUrdf(robot, identifiedRobot(b.idm, nr, c.consistent.standard)).urdf,
   };
 }
 

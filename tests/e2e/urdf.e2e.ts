@@ -1,7 +1,9 @@
 /**
  * URDF in the page: Open URDF… (the file picker) and a file dropped on the editor import
  * the robot in the browser, show the importer's notes, derive it and put it in the URL;
- * a bad file gives its message; Download URDF writes a file that imports back.
+ * a bad file gives its message; Download URDF writes a file that imports back, and for an
+ * imported robot the user's own file (byte for byte unchanged; after a geometry edit, a new
+ * file and a status line saying why).
  */
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
@@ -74,6 +76,30 @@ describe('URDF in the page', () => {
     expect((back.doc.links as unknown[]).length).toBe(6);
     await page.close();
   });
+  it('Download URDF of an imported robot gives the file back as it came', async () => {
+    const page = await open();
+    const panda = readFileSync(join(URDF, 'panda.urdf'), 'utf8');
+    const gen = await derivedCount(page);
+    await dropFile(page, 'panda.urdf', panda);
+    await derivedAfter(page, gen);
+    const downloaded = async () => {
+      const [d] = await Promise.all([page.waitForEvent('download'), page.click('#download-urdf')]);
+      return readFileSync((await d.path())!, 'utf8');
+    };
+    expect(await downloaded()).toBe(panda);
+    // a moved joint is no longer the file's robot: a new URDF, and the status says why
+    await page.fill('#f-links-1-xyz-2-', '0.5');
+    const edited = await downloaded();
+    expect(edited).toContain('exported by dynagen');
+    expect(await page.locator('#status').textContent()).toMatch(
+      /geometry is no longer its source file's \(links\[1\]\.xyz\)/,
+    );
+    // an example loaded after it has no source file
+    await page.selectOption('#example', 'puma560');
+    expect(await downloaded()).toContain('exported by dynagen');
+    await page.close();
+  });
+
   it('snap numbers: the SO-101-like arm as its author wrote it; unticked, long and tiny numbers read right in their cells', async () => {
     const page = await open();
     const so101 = readFileSync(join(URDF, 'so101-like.urdf'), 'utf8');

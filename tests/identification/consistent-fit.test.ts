@@ -79,6 +79,22 @@ describe('the consistent fit', () => {
     },
   );
 
+  it('keeps rotor inertia, viscous and Coulomb friction ≥ 0 where least squares makes some negative', () => {
+    const b = baseParameters(identificationModel(panda, { friction: true }));
+    const log = excitationLog(numericRobot(panda), { samples: 600, dt: 0.02, noise: 0.3, seed: 2 });
+    const fit = fitBaseParameters(b, log);
+    const c = consistentFit(b, fit);
+    const extras = (pi: readonly number[]) =>
+      b.idm.params.flatMap((p, k) => (['Ia', 'Fv', 'Fc'].includes(p.key) ? [pi[k]!] : []));
+    expect(extras(c.leastSquares.standard).length).toBe(3 * panda.links.length);
+    expect(Math.min(...extras(c.leastSquares.standard))).toBeLessThan(0);
+    expect(Math.min(...extras(c.consistent.standard))).toBeGreaterThanOrEqual(0);
+    // the bound costs little: the residual stays within 5% of least squares'
+    c.consistent.rms.forEach((r, j) =>
+      expect(r).toBeLessThanOrEqual(1.05 * c.leastSquares.rms[j]!),
+    );
+  });
+
   it('from a noise-free log recovers the true parameters’ predictions to 1e-6', () => {
     const { log, c } = fitOf(panda, 0);
     const n = panda.links.length;

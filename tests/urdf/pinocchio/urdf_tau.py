@@ -1,0 +1,44 @@
+"""The torques of a URDF as Pinocchio loads it (the write-back test, tests/urdf/urdf-writeback.test.ts).
+
+    python urdf_tau.py ROBOT.urdf STATES.json [LOCKED_JOINT ...]
+
+Loads ROBOT.urdf with pinocchio.buildModelFromUrdf (the joints named LOCKED_JOINT locked at 0
+by buildReducedModel), sets each joint's armature from dynagen's <dynagen:rotor_inertia value>
+(Pinocchio does not read that extension; it does read <dynamics damping friction>), and prints
+{"names": [...], "damping": [...], "friction": [...], "tau": [[...] per state]} with
+tau = rnea(q, v, a) (armature included) + damping * v + friction * sign(v), q, v, a from the
+states' q, qd, qdd in the model's joint order (a continuous joint's q as Pinocchio's cos, sin).
+"""
+import json
+import sys
+import xml.etree.ElementTree as ET
+
+import numpy as np
+import pinocchio as pin
+
+path, states_path, *locked = sys.argv[1:]
+model = pin.buildModelFromUrdf(path)
+if locked:
+    ids = [model.getJointId(n) for n in locked]
+    model = pin.buildReducedModel(model, ids, pin.neutral(model))
+data = model.createData()
+names = list(model.names)[1:]
+rotor = {}
+for j in ET.parse(path).getroot().iter('joint'):
+    for e in j:
+        if e.tag.endswith('rotor_inertia'):
+            rotor[j.get('name')] = float(e.get('value'))
+for k, n in enumerate(names):
+    model.armature[model.joints[k + 1].idx_v] = rotor.get(n, 0.0)
+damping = np.array(model.damping)
+friction = np.array(model.upperDryFrictionLimit)
+out = []
+for s in json.load(open(states_path))['states']:
+    angles, v, a = (np.array(s[k], dtype=float) for k in ('q', 'qd', 'qdd'))
+    q = np.zeros(model.nq)
+    for k, j in enumerate(model.joints[1:]):
+        x = angles[j.idx_v]
+        q[j.idx_q : j.idx_q + j.nq] = [np.cos(x), np.sin(x)] if j.nq == 2 else [x]
+    tau = pin.rnea(model, data, q, v, a) + damping * v + friction * np.sign(v)
+    out.append(tau.tolist())
+print(json.dumps({'names': names, 'damping': damping.tolist(), 'friction': friction.tolist(), 'tau': out}))
