@@ -22,7 +22,8 @@ import { buildStepsReport } from '../dynamics/steps-report';
 import { buildReport } from '../dynamics/report';
 import { evaluateDerivation } from '../numeric/evaluate-derivation';
 import { frictionTorque, newtonEulerDynamics } from '../numeric/newton-euler';
-import { frictionOptions, numericRobot } from '../numeric/numeric-robot';
+import { frictionOptions, numericRobot, type NumericRobot } from '../numeric/numeric-robot';
+import type { RobotModel } from '../robot/types';
 import { instantiate, SingularInertiaError } from '../numeric/compiled-dynamics';
 import { simulationSpec } from '../codegen/simulation-spec';
 import { hasGenericAngles } from '../robot/generic-geometry';
@@ -324,12 +325,17 @@ function runEval(argv: readonly string[], io: Io): void {
   );
   const robot = readRobot(positional[0]!);
   const states = parseStates(readJson(positional[1]!), robot.links.length, positional[1]!);
-  // generic twists or offsets: the closed form would be huge, the recursion answers at once
-  const method =
-    options.get('method') === undefined && hasGenericAngles(robot) ? 'recursion' : asked;
+  // generic twists or offsets, or more joints than a closed form can hold: the closed form
+  // would be huge (or over its budget after seconds of work), the recursion answers at once
+  const why = hasGenericAngles(robot)
+    ? 'generic twists or offsets'
+    : robot.links.length > CLOSED_FORM_MAX_JOINTS
+      ? `${robot.links.length} joints (a closed form of more than ${CLOSED_FORM_MAX_JOINTS} is over its budget)`
+      : undefined;
+  const method = options.get('method') === undefined && why ? 'recursion' : asked;
   if (method !== asked)
     io.err(
-      'dynagen: note: generic twists or offsets: evaluated by the generated Newton-Euler recursion (--method symbolic forces the closed form)\n',
+      `dynagen: note: ${why}: evaluated by the generated Newton-Euler recursion (--method symbolic forces the closed form)\n`,
     );
   const results = withRobotFile(positional[0]!, () => {
     const nr = numericRobot(robot); // checks every symbol has a number before the derivation
@@ -337,26 +343,45 @@ function runEval(argv: readonly string[], io: Io): void {
       return states.map((s) =>
         newtonEulerDynamics(nr, Array.from(s.q), Array.from(s.qd!), Array.from(s.qdd!)),
       );
-    if (method === 'recursion') {
-      const model = instantiate(recursionSpec(robot));
-      const n = robot.links.length;
-      return states.map((s) => {
-        const D = new Float64Array(n * n);
-        const Cqd = new Float64Array(n);
-        const G = new Float64Array(n);
-        model.evaluate(s.q, s.qd!, D, Cqd, G);
-        const M = Array.from({ length: n }, (_, i) => Array.from(D.subarray(i * n, i * n + n)));
-        const F = frictionTorque(nr, s.qd!);
-        const tau = M.map((row, i) =>
-          row.reduce((a, m, k) => a + m * s.qdd![k]!, Cqd[i]! + G[i]! + F[i]!),
-        );
-        return { tau, M, G: Array.from(G), Cqd: Array.from(Cqd) };
-      });
+    if (method === 'recursion') return byRecursion(robot, nr, states);
+    try {
+      const d = derive(robot, { maxTerms, exact: options.has('exact') });
+      return states.map((s) => evaluateDerivation(d, s));
+    } catch (e) {
+      // the closed form is over its budget: unless it was asked for, the recursion answers
+      if (!(e instanceof TermBudgetExceeded) || options.get('method') !== undefined) throw e;
+      io.err(
+        `dynagen: note: the closed form is over its term budget (${e.message}): evaluated by the generated Newton-Euler recursion (--method symbolic insists on the closed form)\n`,
+      );
+      return byRecursion(robot, nr, states);
     }
-    const d = derive(robot, { maxTerms, exact: options.has('exact') });
-    return states.map((s) => evaluateDerivation(d, s));
   });
   io.out(JSON.stringify({ results }, null, 1) + '\n');
+}
+
+/**
+ * The most joints `eval` tries the closed form for unasked: a 32-joint humanoid's is over the
+ * default budget already (the budget trips after seconds of work), and the recursion agrees
+ * with the closed form to 1e-12 wherever both exist.
+ */
+const CLOSED_FORM_MAX_JOINTS = 32;
+
+/** τ, M, G and C q̇ at each state by the generated recursion (its code grows linearly with n). */
+function byRecursion(robot: RobotModel, nr: NumericRobot, states: ReturnType<typeof parseStates>) {
+  const model = instantiate(recursionSpec(robot));
+  const n = robot.links.length;
+  return states.map((s) => {
+    const D = new Float64Array(n * n);
+    const Cqd = new Float64Array(n);
+    const G = new Float64Array(n);
+    model.evaluate(s.q, s.qd!, D, Cqd, G);
+    const M = Array.from({ length: n }, (_, i) => Array.from(D.subarray(i * n, i * n + n)));
+    const F = frictionTorque(nr, s.qd!);
+    const tau = M.map((row, i) =>
+      row.reduce((a, m, k) => a + m * s.qdd![k]!, Cqd[i]! + G[i]! + F[i]!),
+    );
+    return { tau, M, G: Array.from(G), Cqd: Array.from(Cqd) };
+  });
 }
 
 /** One line: how far the derivation got and what to do instead. */

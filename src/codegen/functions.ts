@@ -25,8 +25,8 @@
  * Matrices are row-major, n×n.
  */
 import type { RobotModel } from '../robot/types';
-import { countOps, Dag, rebuild, topological, type Node } from './dag';
-import { derivative } from './derivative';
+import { countOps, Dag, isZero, rebuild, topological, type Node } from './dag';
+import { derivatives } from './derivative';
 import { groupedLinks, groupedMassMatrix, groupedRne, type GroupedLink } from './grouped-rne';
 import { factorAt } from '../cas/monomial';
 import type { Poly } from '../cas/poly';
@@ -393,6 +393,9 @@ function withParams(
   };
 }
 
+/** The most joints for which M by its columns is built beside M by composite bodies. */
+const COLUMNS_MAX_JOINTS = 32;
+
 /**
  * The functions from one recursion `dyn` (τ = dyn.tau(q, q̇, q̈) with or without gravity; M by
  * its columns or by composite bodies, whichever costs fewer operations), the joints'
@@ -431,17 +434,18 @@ function build(
   const needFd = need.has('fd') || need.has('dfd');
   if (need.has('tau'))
     outputs.tau = withFriction(dyn.tau({ q, qd, qdd: vec('qdd'), gravity: true }), qd);
-  if (needM) outputs.M = massMatrix();
+  // M by its columns (n passes of the recursion) costs O(n²) nodes to build and loses to
+  // composite bodies on large robots: built where it may win
+  if (needM) outputs.M = n <= COLUMNS_MAX_JOINTS ? massMatrix() : dyn.massMatrix(q).flat();
   if (need.has('G')) outputs.G = dyn.tau({ q, qd: zeros, qdd: zeros, gravity: true });
   if (need.has('Cqd') || need.has('C'))
     outputs.Cqd = dyn.tau({ q, qd, qdd: zeros, gravity: false });
   if (need.has('C')) {
     const half = dag.constant(0.5);
     const C: Node[] = new Array<Node>(n * n);
-    for (let j = 0; j < n; j++) {
-      const dj = derivative(dag, outputs.Cqd, qd[j]!);
+    derivatives(dag, outputs.Cqd, qd).forEach((dj, j) => {
       for (let i = 0; i < n; i++) C[i * n + j] = dag.mul(half, dj[i]!);
-    }
+    });
     outputs.C = C;
   }
   const forward = (M: readonly Node[]) => {
@@ -488,8 +492,7 @@ function jacobians(dag: Dag, f: readonly Node[], wrt: readonly (readonly Node[])
   const n = f.length;
   return wrt.map((x) => {
     const J = new Array<Node>(n * x.length);
-    x.forEach((xj, j) => {
-      const column = derivative(dag, f, xj);
+    derivatives(dag, f, x).forEach((column, j) => {
       for (let i = 0; i < n; i++) J[i * x.length + j] = column[i]!;
     });
     return J;
@@ -537,36 +540,47 @@ function fdDerivatives(
 
 /**
  * x with A x = b for a symmetric positive-definite A (row-major), by A = L D Lᵀ
- * (Golub & Van Loan §4.1): D_j = A_jj − Σ_{k<j} L_jk² D_k,
- * L_ij = (A_ij − Σ_{k<j} L_ik L_jk D_k) / D_j, then L y = b, Lᵀ x = D⁻¹ y.
+ * (Golub & Van Loan §4.1) of A with its rows and columns in reverse order: D_j = A_jj −
+ * Σ_{k<j} L_jk² D_k, L_ij = (A_ij − Σ_{k<j} L_ik L_jk D_k) / D_j, then L y = b, Lᵀ x = D⁻¹ y.
+ * In reverse order it is Featherstone's LTDL (Rigid Body Dynamics Algorithms §6.5): a tree's
+ * joint-space inertia, numbered parents first, factors leaves first with no fill-in (A_ij ≠ 0
+ * only for i, j on one branch), so with the DAG's structural zeros pruned the code is
+ * O(n·depth²), not O(n³): a 101-joint tree of depth 12 factors in a few thousand operations.
  */
 export function ldltSolve(dag: Dag, A: readonly Node[], b: readonly Node[]): Node[] {
   const n = b.length;
+  // entry (i, j) of the reversed system
+  const a = (i: number, j: number) => A[(n - 1 - i) * n + (n - 1 - j)]!;
   const L: Node[][] = Array.from({ length: n }, () => new Array<Node>(n).fill(dag.zero));
   const LD: Node[][] = Array.from({ length: n }, () => new Array<Node>(n).fill(dag.zero));
   const invD: Node[] = [];
+  // the nonzero columns k < j of each row of L (a tree's row holds its branch only)
+  const nonzero: number[][] = Array.from({ length: n }, () => []);
   for (let j = 0; j < n; j++) {
-    let dj = A[j * n + j]!;
-    for (let k = 0; k < j; k++) dj = dag.sub(dj, dag.mul(LD[j]![k]!, L[j]![k]!));
+    let dj = a(j, j);
+    for (const k of nonzero[j]!) dj = dag.sub(dj, dag.mul(LD[j]![k]!, L[j]![k]!));
     invD[j] = dag.div(dag.one, dj);
     for (let i = j + 1; i < n; i++) {
-      let s = A[i * n + j]!;
-      for (let k = 0; k < j; k++) s = dag.sub(s, dag.mul(L[i]![k]!, LD[j]![k]!));
+      let s = a(i, j);
+      for (const k of nonzero[j]!) s = dag.sub(s, dag.mul(L[i]![k]!, LD[j]![k]!));
+      if (isZero(s)) continue;
       LD[i]![j] = s; // L_ij D_j
       L[i]![j] = dag.mul(s, invD[j]!);
+      nonzero[i]!.push(j);
     }
   }
   const y: Node[] = [];
   for (let i = 0; i < n; i++) {
-    let s = b[i]!;
-    for (let k = 0; k < i; k++) s = dag.sub(s, dag.mul(L[i]![k]!, y[k]!));
+    let s = b[n - 1 - i]!;
+    for (const k of nonzero[i]!) s = dag.sub(s, dag.mul(L[i]![k]!, y[k]!));
     y[i] = s;
   }
   const x: Node[] = new Array<Node>(n);
   for (let i = n - 1; i >= 0; i--) {
     let s = dag.mul(y[i]!, invD[i]!);
-    for (let k = i + 1; k < n; k++) s = dag.sub(s, dag.mul(L[k]![i]!, x[k]!));
+    for (let k = i + 1; k < n; k++)
+      if (!isZero(L[k]![i]!)) s = dag.sub(s, dag.mul(L[k]![i]!, x[k]!));
     x[i] = s;
   }
-  return x;
+  return x.reverse();
 }

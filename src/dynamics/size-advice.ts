@@ -19,8 +19,16 @@ export function sizeAdvice(model: RobotModel): SizeAdvice {
         'Generic twists and offsets (not multiples of 90 degrees, or symbols) make the expanded equations huge',
       remedy: 'give twists that are multiples of 90 degrees',
     };
+  const kind = model.links.some((l, i) => (l.parent ?? i - 1) !== i - 1) ? 'tree' : 'chain';
+  // what is symbolic, said only where something is (a URDF's robot has every number)
+  if (model.symbols.length > 0)
+    return {
+      cause: `A ${kind} of ${model.links.length} joints with symbolic ${model.symbols.length > 3 ? `parameters (${model.symbols.slice(0, 3).join(', ')}, …)` : `parameters (${model.symbols.join(', ')})`} makes the expanded equations huge (their terms grow as the fifth power of the joints)`,
+      remedy: 'give numbers for the masses, lengths and inertias',
+    };
   return {
-    cause: `A chain of ${model.links.length} joints with symbolic masses, lengths and inertias makes the expanded equations huge (their terms grow as the fifth power of the joints)`,
-    remedy: 'give numbers for the masses, lengths and inertias',
+    cause: `A ${kind} of ${model.links.length} joints makes the expanded equations too large to print whole, every number given as it is`,
+    remedy:
+      'read the significant terms only (a significance threshold), or a part of the robot (import one chain with --tip)',
   };
 }

@@ -19,7 +19,13 @@ import {
   MAX_SOURCE_BYTES,
 } from './types';
 
-export const MAX_LINKS = 32;
+/**
+ * The most joints a robot may have: not a limit of the model (the recursions and the generated
+ * code grow linearly with the joints, and work for any tree), a guard on memory: M alone holds
+ * n² numbers, and the page draws every link. Five times the largest robots built (a dual-arm
+ * mobile manipulator with hands: 101 joints).
+ */
+export const MAX_LINKS = 512;
 const TOP_KEYS = new Set([
   'name',
   'convention',
@@ -167,7 +173,10 @@ export function parseRobot(input: unknown): ParseResult {
     err('links', linksRaw === undefined ? 'required' : 'must be an array of links');
   else if (linksRaw.length === 0) err('links', 'a robot needs at least one joint');
   else if (linksRaw.length > MAX_LINKS)
-    err('links', `at most ${MAX_LINKS} links are supported, got ${linksRaw.length}`);
+    err(
+      'links',
+      `at most ${MAX_LINKS} links are supported, got ${linksRaw.length} (M alone would hold ${linksRaw.length ** 2} numbers): model a part of the robot`,
+    );
   else {
     linksRaw.forEach((raw, i) => {
       const link = readLink(r, raw, i, urdf);
@@ -294,7 +303,18 @@ function readLink(r: Reader, raw: unknown, i: number, urdf: boolean): LinkModel 
     } else limits = [limitsRaw[0], limitsRaw[1]];
   }
   const parent = parentOf(p, own(raw, 'parent'), i, err);
+  // the joint's name (a URDF's, kept by import): free text, shown in the page and files
+  const nameRaw = own(raw, 'name');
+  let name: string | undefined;
+  if (nameRaw !== undefined) {
+    if (typeof nameRaw !== 'string') err(`${p}.name`, 'must be a string');
+    else if (nameRaw.length > 200) err(`${p}.name`, 'is longer than 200 characters');
+    else if (hasMarkupOrControl(nameRaw))
+      err(`${p}.name`, 'may not contain <, > or control characters');
+    else if (nameRaw !== '') name = nameRaw;
+  }
   return {
+    ...(name !== undefined ? { name } : {}),
     type: type === 'P' ? 'P' : 'R',
     ...(parent !== undefined && parent !== i - 1 ? { parent } : {}),
     ...(origin ? { origin } : {}),

@@ -57,6 +57,8 @@ export interface JointOrigin {
 }
 
 export interface LinkModel {
+  /** The joint's name, where the document gives one (a URDF's joint names, kept by import). */
+  readonly name?: string;
   readonly type: JointType;
   /**
    * The link's parent as an index into `links` (−1: the fixed base), always before the

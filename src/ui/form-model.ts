@@ -16,6 +16,8 @@ import { INERTIA_KEYS } from '../robot/types';
 type Triple = [string, string, string];
 
 export interface LinkDoc {
+  /** the joint's name (a URDF's), kept as it came */
+  name?: string;
   type: 'R' | 'P';
   /** the urdf convention's joint (robot/types.ts JointOrigin) */
   xyz: Triple;
@@ -102,6 +104,7 @@ export function toRobotDoc(raw: Record<string, unknown>): RobotDoc {
     const triple = (x: unknown, fallback: Triple): Triple =>
       Array.isArray(x) ? [str(x[0]), str(x[1]), str(x[2])] : [...fallback];
     return {
+      ...(typeof l.name === 'string' ? { name: l.name } : {}),
       type: l.type === 'P' ? 'P' : 'R',
       xyz: triple(l.xyz, ['0', '0', '0']),
       rpy: triple(l.rpy, ['0', '0', '0']),

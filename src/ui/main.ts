@@ -339,6 +339,29 @@ function loadDocument(p: Page, derive: () => void, doc?: RobotDoc, source?: Robo
   derive();
 }
 
+/**
+ * The importer's notes, summarized: each note's subject with the number of things it lists
+ * (`links merged rigidly into the joints' links (40)`), the notes whole behind a disclosure (a
+ * 32-joint humanoid's would be a wall of names).
+ */
+function importNotes(notes: readonly string[]): (Node | string)[] {
+  if (notes.length === 0) return [];
+  const heads = notes.map((note) => {
+    const at = note.indexOf(': ');
+    if (at < 0) return note;
+    const items = note.slice(at + 2).split(/[;,] /).length;
+    return items >= 3 ? `${note.slice(0, at)} (${items})` : note.slice(0, at);
+  });
+  const list = el('ul', {}, ...notes.map((n) => el('li', { text: n })));
+  const details = el(
+    'details',
+    { class: 'import-notes' },
+    el('summary', { text: `the ${notes.length === 1 ? 'note' : `${notes.length} notes`} in full` }),
+    list,
+  );
+  return [` ${heads.join('; ')}. `, details];
+}
+
 /** URDF in (the button, or a file dropped on the editor) and out (the download button). */
 function connectUrdf(p: Page, load: (doc: RobotDoc, source?: RobotSource) => void): void {
   /** A choice of the chain's tip link and its Import button. */
@@ -382,7 +405,8 @@ function connectUrdf(p: Page, load: (doc: RobotDoc, source?: RobotSource) => voi
     }
     const joints = result.doc.links ? (result.doc.links as unknown[]).length : 0;
     p.notice.replaceChildren(
-      `Imported ${file.name}: ${joints} joints${result.tips ? ' (the whole tree)' : ''}.${result.notes.length > 0 ? ` ${result.notes.join('; ')}.` : ''}`,
+      `Imported ${file.name}: ${joints} joints${result.tips ? ' (the whole tree)' : ''}.`,
+      ...importNotes(result.notes),
     );
     // a tree imported whole: one of its chains is a click away
     if (result.tips)

@@ -276,7 +276,7 @@ export class SimPanel {
         min: String(lo),
         max: String(hi),
         step: '0.001',
-        'aria-label': `Joint ${i + 1} position (${l.type === 'R' ? 'rad' : 'm'})`,
+        'aria-label': `Joint ${i + 1}${l.name ? ` (${l.name})` : ''} position (${l.type === 'R' ? 'rad' : 'm'})`,
       });
       s.value = String(Math.min(hi, Math.max(lo, this.q[i] ?? 0)));
       this.q[i] = Number(s.value);
@@ -289,9 +289,19 @@ export class SimPanel {
       });
       this.sliders.push(s);
       this.readouts.push(out);
-      return el('div', { class: 'slider' }, el('label', { for: id, text: `q${i + 1}` }), s, out);
+      // named after the URDF's joint where the robot has names (q3 in its tooltip)
+      const label = el('label', {
+        for: id,
+        text: l.name ?? `q${i + 1}`,
+        title: l.name ? `q${i + 1}: ${l.name}` : `q${i + 1}`,
+      });
+      return el('div', { class: 'slider' }, label, s, out);
     });
     this.els.sliders.replaceChildren(...rows);
+    this.els.sliders.classList.toggle(
+      'named',
+      model.links.some((l) => l.name !== undefined),
+    );
   }
 
   private list(input: HTMLInputElement, label: string): number[] | undefined {

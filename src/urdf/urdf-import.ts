@@ -176,8 +176,6 @@ function urdfConventionDoc(
   bodies: readonly Body[],
   pose: ReadonlyMap<string, Pose>,
   gravity: Vec3n = [0, 0, -9.81],
-  /** each link named after its joint (a tree's, whose order a reader must follow) */
-  named = false,
 ): Record<string, unknown> {
   const frames = joints.map((j) => compose(pose.get(j.parent)!, j.origin));
   const links = joints.map((j, i) => {
@@ -187,7 +185,7 @@ function urdfConventionDoc(
     const PT = transpose(prev.R);
     const rel = matMul(PT, J.R);
     return {
-      ...(named ? { name: j.name } : {}),
+      name: j.name,
       type: j.type === 'prismatic' ? 'P' : 'R',
       ...(parent !== i - 1 ? { parent: parent + 1 } : {}),
       xyz: matVec(PT, sub(J.p, prev.p)).map(length),
@@ -518,7 +516,6 @@ function importTree(tree: LinkTree, tips: readonly string[], options: ImportOpti
     bodies,
     tree.pose,
     options.gravity,
-    true,
   );
   return { doc, notes, tips, bodies: importedBodies(tree, joints, merged) };
 }
@@ -607,6 +604,7 @@ function modifiedDhDoc(
     // the body's inertials in DH frame i (which moves with it)
     const Ri = frame(i);
     const link: Record<string, unknown> = {
+      name: j.name,
       type: j.type === 'prismatic' ? 'P' : 'R',
       theta: angle(theta),
       d: length(d),

@@ -126,7 +126,7 @@ describe('parseRobot', () => {
     [
       'too many links',
       { links: Array.from({ length: 1000 }, () => link) },
-      /^links: at most 32 links/,
+      /^links: at most 512 links are supported, got 1000/,
     ],
   ];
   for (const [what, doc, re] of bad) {

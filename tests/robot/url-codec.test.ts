@@ -59,7 +59,7 @@ describe('URL codec', () => {
       pack(
         JSON.stringify({ links: Array.from({ length: 1000 }, () => ({ type: 'R', mass: '1' })) }),
       ),
-      /at most 32 links|too large/,
+      /at most 512 links|too large/,
     ],
     ['an over-long link', 'x'.repeat(200_000), /too long/],
     [

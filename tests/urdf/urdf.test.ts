@@ -222,7 +222,7 @@ describe('URDF import: bad files', () => {
         `<joint name="j${i}" type="revolute"><parent link="l${i}"/><child link="l${i + 1}"/><axis xyz="0 0 1"/></joint>`,
     ).join('');
     expect(() => importUrdf(`<robot name="x">${links}${joints}</robot>`)).toThrow(
-      /the chain has 2999 joints; dynagen takes at most 32/,
+      /the chain has 2999 joints; dynagen takes at most 512/,
     );
   });
 

@@ -7,7 +7,9 @@ by buildReducedModel), sets each joint's armature from dynagen's <dynagen:rotor_
 (Pinocchio does not read that extension; it does read <dynamics damping friction>), and prints
 {"names": [...], "damping": [...], "friction": [...], "tau": [[...] per state]} with
 tau = rnea(q, v, a) (armature included) + damping * v + friction * sign(v), q, v, a from the
-states' q, qd, qdd in the model's joint order (a continuous joint's q as Pinocchio's cos, sin).
+states' q, qd, qdd in the model's joint order (a continuous joint's q as Pinocchio's cos, sin),
+or, where STATES.json has "names" (joint names in the states' order: Pinocchio numbers a tree's
+joints in its own order), in that order, and tau printed in it too.
 """
 import json
 import sys
@@ -32,13 +34,20 @@ for k, n in enumerate(names):
     model.armature[model.joints[k + 1].idx_v] = rotor.get(n, 0.0)
 damping = np.array(model.damping)
 friction = np.array(model.upperDryFrictionLimit)
+given = json.load(open(states_path))
+# the states' index of each of the model's velocity coordinates
+order = [given['names'].index(n) for n in names] if 'names' in given else list(range(len(names)))
 out = []
-for s in json.load(open(states_path))['states']:
-    angles, v, a = (np.array(s[k], dtype=float) for k in ('q', 'qd', 'qdd'))
+for s in given['states']:
+    angles, v, a = (np.array(s[k], dtype=float)[order] for k in ('q', 'qd', 'qdd'))
     q = np.zeros(model.nq)
     for k, j in enumerate(model.joints[1:]):
         x = angles[j.idx_v]
         q[j.idx_q : j.idx_q + j.nq] = [np.cos(x), np.sin(x)] if j.nq == 2 else [x]
     tau = pin.rnea(model, data, q, v, a) + damping * v + friction * np.sign(v)
-    out.append(tau.tolist())
+    back = np.zeros(len(names))
+    back[order] = tau
+    out.append(back.tolist())
+if 'names' in given:
+    names = given['names']
 print(json.dumps({'names': names, 'damping': damping.tolist(), 'friction': friction.tolist(), 'tau': out}))
