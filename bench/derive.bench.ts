@@ -25,7 +25,7 @@ import { codegenCounts, codegenRates } from './codegen';
 import { derivativeRates } from './derivatives';
 import { designCase, fitCase, identifyCase } from './identify';
 import { realRobotLines } from './real-robots';
-import { treeLines } from './trees';
+import { largeRobotCase, largeRobotLines, treeLines } from './trees';
 import { measureStartup } from './startup';
 import { bundleCli } from './cli-bundle';
 import { genericArm } from '../tests/helpers/generic-robots';
@@ -317,7 +317,9 @@ if (ci >= 0) {
                 ? fitCase(examples)
                 : id === 'design'
                   ? designCase(examples)
-                  : runCase(CASES.find((c) => c.id === id)!);
+                  : id === 'large'
+                    ? await largeRobotCase(process.env.DYNAGEN_BENCH_CLI ?? bundleCli())
+                    : runCase(CASES.find((c) => c.id === id)!);
   process.stdout.write(JSON.stringify(out));
 } else {
   const self = fileURLToPath(import.meta.url);
@@ -480,4 +482,7 @@ if (ci >= 0) {
     console.log(line);
   console.log('');
   for (const line of treeLines(join(here, '..'))) console.log(line);
+  console.log('');
+  for (const line of largeRobotLines(child('large') as Awaited<ReturnType<typeof largeRobotCase>>))
+    console.log(line);
 }

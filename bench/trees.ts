@@ -63,3 +63,50 @@ export function treeLines(root: string): string[] {
   lines.push(...treeCodegenRates(urdf));
   return lines;
 }
+
+/**
+ * Robots of any size (issue 32 part 1), in a fresh process as the user runs them: the
+ * 101-joint dual-arm mobile manipulator (tests/helpers/mobile-manipulator.ts) as a URDF file,
+ * `dynagen codegen ROBOT.urdf --lang c` (import and the default functions, files written) and
+ * `dynagen eval ROBOT.urdf STATES.json` of 10 states (the recursion, chosen by itself), timed
+ * from the call to the last byte, with the bundled command (bench/cli-bundle.ts).
+ */
+export async function largeRobotCase(bundle: string) {
+  const { mkdtempSync, writeFileSync, readdirSync, statSync } = await import('node:fs');
+  const { tmpdir } = await import('node:os');
+  const { mobileManipulatorUrdf } = await import('../tests/helpers/mobile-manipulator');
+  const { pathToFileURL } = await import('node:url');
+  const { run } = (await import(pathToFileURL(bundle).href)) as typeof import('../src/cli/main');
+  const dir = mkdtempSync(join(tmpdir(), 'dynagen-bench-large-'));
+  const urdf = join(dir, 'dual_arm_mobile.urdf');
+  writeFileSync(urdf, mobileManipulatorUrdf(101));
+  const states = join(dir, 'states.json');
+  const v = (k: number) => Array.from({ length: 101 }, (_, i) => Math.sin(i + k));
+  writeFileSync(
+    states,
+    JSON.stringify({
+      states: Array.from({ length: 10 }, (_, k) => ({ q: v(k), qd: v(k + 1), qdd: v(k + 2) })),
+    }),
+  );
+  const io = { out: () => undefined, err: () => undefined };
+  let t = performance.now();
+  const codegenStatus = run(['codegen', urdf, '--lang', 'c', '--out', join(dir, 'c')], io);
+  const codegenMs = performance.now() - t;
+  const bytes = readdirSync(join(dir, 'c')).reduce(
+    (s, f) => s + statSync(join(dir, 'c', f)).size,
+    0,
+  );
+  t = performance.now();
+  const evalStatus = run(['eval', urdf, states], io);
+  const evalMs = performance.now() - t;
+  return { codegenMs, codegenStatus, bytes, evalMs, evalStatus };
+}
+
+/** The lines of largeRobotCase's figures. */
+export function largeRobotLines(f: Awaited<ReturnType<typeof largeRobotCase>>): string[] {
+  return [
+    'robots of any size: a 101-joint dual-arm mobile manipulator (URDF, a fresh process)',
+    `  dynagen codegen ROBOT.urdf --lang c (import + tau, M, G, Cqd, C, fd): ${f.codegenMs.toFixed(0)} ms, ${(f.bytes / 1e6).toFixed(1)} MB of C (target <= 2000 ms: ${f.codegenStatus === 0 && f.codegenMs <= 2000 ? 'meets' : 'MISSES'})`,
+    `  dynagen eval ROBOT.urdf STATES.json (10 states, the recursion): ${f.evalMs.toFixed(0)} ms${f.evalStatus === 0 ? '' : ' (FAILED)'}`,
+  ];
+}

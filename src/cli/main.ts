@@ -447,6 +447,9 @@ export function run(argv: readonly string[], io: Io): number {
     else if (e instanceof SimulationError || e instanceof SingularInertiaError)
       io.err(`dynagen: simulation stopped: ${e.message}\n`);
     else io.err(`dynagen: internal error: ${(e as Error).message}\n`);
+    // check's 1 means "not equal": an internal error there never leaves with an answer's code
+    if (argv[0] === 'check' && !(e instanceof CliError) && !(e instanceof TermBudgetExceeded))
+      return 4;
     return e instanceof CliError
       ? 2
       : e instanceof SimulationError ||

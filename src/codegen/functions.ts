@@ -198,18 +198,38 @@ export function generatedFunctions(
   }
   const dag = new Dag();
   const robot = robotNodes(dag, model);
-  const plain = build(dag, robot, which, plainDynamics(dag, robot));
+  const n = robot.links.length;
   if (options.readable)
-    return { dag, robot, n: robot.links.length, outputs: plain, params: robot.params };
+    return {
+      dag,
+      robot,
+      n,
+      outputs: build(dag, robot, which, plainDynamics(dag, robot)),
+      params: robot.params,
+    };
+  // a large robot's C (n forward passes over C q̇) is built once, from the C q̇ kept, not for
+  // both recursions
+  const late = n > COLUMNS_MAX_JOINTS && which.includes('C');
+  const asked: readonly FunctionName[] = late ? [...new Set([...which, 'Cqd' as const])] : which;
+  const plain = build(dag, robot, asked, plainDynamics(dag, robot), !late);
   const links = groupedLinks(dag, robot);
-  const grouped = build(dag, robot, which, groupedDynamics(dag, robot, links));
+  const grouped = build(dag, robot, asked, groupedDynamics(dag, robot, links), !late);
   const cost = (roots: readonly Node[]) => {
     const c = countOps(roots);
     return c.mul + c.add;
   };
   const outputs = {} as Record<FunctionName, readonly Node[]>;
-  for (const f of which) outputs[f] = cost(grouped[f]) < cost(plain[f]) ? grouped[f] : plain[f];
-  return { dag, robot, n: robot.links.length, outputs, params: robot.params };
+  for (const f of asked)
+    if (!late || f !== 'C') outputs[f] = cost(grouped[f]) < cost(plain[f]) ? grouped[f] : plain[f];
+  if (late) {
+    outputs.C = coriolisMatrix(
+      dag,
+      outputs.Cqd,
+      robot.links.map((_, i) => dag.input('qd', i)),
+    );
+    if (!which.includes('Cqd')) delete (outputs as Partial<typeof outputs>).Cqd;
+  }
+  return { dag, robot, n, outputs, params: robot.params };
 }
 
 /** The functions over the geometry and the grouped parameters (ParamMode `grouped`). */
@@ -406,6 +426,8 @@ function build(
   robot: RobotNodes,
   which: readonly FunctionName[],
   dyn: Dynamics,
+  /** false: C is left to the caller (coriolisMatrix of the C q̇ it keeps) */
+  coriolis = true,
 ): Record<FunctionName, readonly Node[]> {
   const n = robot.links.length;
   const withFriction = (tau: readonly Node[], v: readonly Node[]) =>
@@ -440,14 +462,7 @@ function build(
   if (need.has('G')) outputs.G = dyn.tau({ q, qd: zeros, qdd: zeros, gravity: true });
   if (need.has('Cqd') || need.has('C'))
     outputs.Cqd = dyn.tau({ q, qd, qdd: zeros, gravity: false });
-  if (need.has('C')) {
-    const half = dag.constant(0.5);
-    const C: Node[] = new Array<Node>(n * n);
-    derivatives(dag, outputs.Cqd, qd).forEach((dj, j) => {
-      for (let i = 0; i < n; i++) C[i * n + j] = dag.mul(half, dj[i]!);
-    });
-    outputs.C = C;
-  }
+  if (need.has('C') && coriolis) outputs.C = coriolisMatrix(dag, outputs.Cqd!, qd);
   const forward = (M: readonly Node[]) => {
     const bias = withFriction(dyn.tau({ q, qd, qdd: zeros, gravity: true }), qd);
     const tau = vec('tau');
@@ -482,6 +497,17 @@ function build(
   if (need.has('dfd')) outputs.dfd = fdDerivatives(dag, dyn, withFriction, outputs.M!, outputs.fd!);
   for (const k of Object.keys(outputs) as FunctionName[]) if (!need.has(k)) delete outputs[k];
   return outputs;
+}
+
+/** C with C q̇ = `Cqd`: C_ij = ½ ∂(C q̇)_i/∂q̇_j (C q̇ is quadratic in q̇). */
+function coriolisMatrix(dag: Dag, Cqd: readonly Node[], qd: readonly Node[]): Node[] {
+  const n = Cqd.length;
+  const half = dag.constant(0.5);
+  const C: Node[] = new Array<Node>(n * n);
+  derivatives(dag, Cqd, qd).forEach((dj, j) => {
+    for (let i = 0; i < n; i++) C[i * n + j] = dag.mul(half, dj[i]!);
+  });
+  return C;
 }
 
 /**

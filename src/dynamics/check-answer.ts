@@ -17,6 +17,7 @@
 import { Rational, type Coef } from '../cas/rational';
 import { factorAt } from '../cas/monomial';
 import { Poly } from '../cas/poly';
+import { budgetStage, TermBudgetExceeded, withTermBudget } from '../cas/term-budget';
 import { paramVar, piVar, varInfo } from '../cas/variables';
 import { freeSymbols, type ExprNode } from '../robot/expr';
 import { ExpressionError, parseExpression } from '../robot/mathjs-adapter';
@@ -28,6 +29,12 @@ import { LagrangeEulerSteps, type Matrix4 } from './steps';
 export class CheckError extends Error {
   override readonly name = 'CheckError';
 }
+
+/**
+ * The most terms an answer may expand to (the work allowed is the term budget's measure of it):
+ * ten times the symbolic PUMA 560's largest entry.
+ */
+export const ANSWER_TERMS = 100_000;
 
 /** The longest answer read, in characters (a PUMA's D11 by hand is a few hundred). */
 export const MAX_ANSWER_LENGTH = 20_000;
@@ -369,7 +376,24 @@ export function answerToPoly(d: Derivation, text: string): Poly {
     if (e instanceof ExpressionError) throw new CheckError(e.message);
     throw e;
   }
-  return answerPoly(node, { d, symbols: new Set(d.robot.model.symbols) });
+  // bounded as the derivation is: an answer whose expansion would pass the budget (a sum of
+  // 16 terms to the 12th) is refused within a second, not expanded for minutes and gigabytes
+  try {
+    return withTermBudget(ANSWER_TERMS, () => {
+      budgetStage('your answer');
+      return answerPoly(node, { d, symbols: new Set(d.robot.model.symbols) });
+    });
+  } catch (e) {
+    if (e instanceof TermBudgetExceeded)
+      throw new CheckError(
+        `your answer expands to more than ${ANSWER_TERMS.toLocaleString('en')} terms, more than any entry of this robot can have: multiply out less of it (a sum to a high power)`,
+      );
+    if (e instanceof RangeError && /^exponent of /.test(e.message))
+      throw new CheckError(
+        `your answer has a power the canonical form cannot hold (${e.message}): sin and cos of multiples of an angle up to 15 (sin(15*q1)) are read`,
+      );
+    throw e;
+  }
 }
 
 /** What the check says about one entry. */

@@ -50,10 +50,17 @@ export function symmetricEigenvalues(A: Mat3n): [number, number, number] {
 
 const fmt = (x: number) => Number(x.toPrecision(6)).toString();
 
-export function physicalIssuesOfNumeric(robot: NumericRobot): PhysicalIssue[] {
+/**
+ * `labels[i]`: what the messages call link i (a URDF's link name, `link "panda_link3"`);
+ * by default `link 3`.
+ */
+export function physicalIssuesOfNumeric(
+  robot: NumericRobot,
+  labels: readonly string[] = [],
+): PhysicalIssue[] {
   const out: PhysicalIssue[] = [];
   robot.links.forEach((l, i) => {
-    const name = `link ${i + 1}`;
+    const name = labels[i] ?? `link ${i + 1}`;
     const I = l.inertiaCom;
     const zeroTensor = I.every((row) => row.every((x) => x === 0));
     if (l.mass < 0 || (l.mass === 0 && !zeroTensor))
@@ -88,8 +95,11 @@ export function physicalIssuesOfNumeric(robot: NumericRobot): PhysicalIssue[] {
   return out;
 }
 
-/** The issues of a robot whose parameters are numbers; none where some are symbols. */
-export function physicalIssues(model: RobotModel): PhysicalIssue[] {
+/**
+ * The issues of a robot whose parameters are numbers; none where some are symbols. A link
+ * whose joint has a name is called `link 3 (joint "elbow")`, unless `labels` say otherwise.
+ */
+export function physicalIssues(model: RobotModel, labels?: readonly string[]): PhysicalIssue[] {
   let robot: NumericRobot;
   try {
     robot = numericRobot(model);
@@ -97,5 +107,11 @@ export function physicalIssues(model: RobotModel): PhysicalIssue[] {
     if (e instanceof RobotConfigError) return []; // symbols without values: nothing to check
     throw e;
   }
-  return physicalIssuesOfNumeric(robot);
+  return physicalIssuesOfNumeric(
+    robot,
+    labels ??
+      model.links.map((l, i) =>
+        l.name !== undefined ? `link ${i + 1} (joint "${l.name}")` : `link ${i + 1}`,
+      ),
+  );
 }

@@ -223,7 +223,13 @@ export function importUrdf(text: string, options: ImportOptions = {}): ImportRes
     );
   // inertials no body can have: imported as they are, with a note naming the link
   const parsed = parseRobot(result.doc);
-  if (parsed.ok) for (const x of physicalIssues(parsed.robot)) notes.push(x.message);
+  // each named as the file names its body: the joint's child link
+  if (parsed.ok)
+    for (const x of physicalIssues(
+      parsed.robot,
+      result.bodies.map((b) => `link "${b.link}"`),
+    ))
+      notes.push(x.message);
   return { ...result, notes };
 }
 

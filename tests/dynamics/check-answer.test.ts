@@ -189,6 +189,21 @@ describe('checking an answer', () => {
     );
   });
 
+  it('is bounded: an answer whose expansion passes the budget, or a power past 15, is refused at once', () => {
+    const puma = load('puma560-symbolic.json');
+    const sum = '(S1+C1+S2+C2+S3+C3+S4+C4+S5+C5+S6+C6+a3+d3+m1+m2)';
+    for (const answer of [`(${sum}^12)^3`, `((${sum}^12)^12)`])
+      expect(() => checkAnswer(puma, 'D11', answer)).toThrow(
+        /^your answer expands to more than 100,000 terms/,
+      );
+    expect(() => checkAnswer(puma, 'D11', 'sin(16*q1)')).toThrow(CheckError);
+    expect(() => checkAnswer(puma, 'D11', 'sin(16*q1)')).toThrow(
+      /exponent of cos\(q1\) exceeds 15/,
+    );
+    // within the budget, the answer is still read
+    expect(checkAnswer(puma, 'D11', `${sum}^2`).equal).toBe(false);
+  });
+
   it('keeps a 60° twist exact, and says so when a decimal answer misses it', () => {
     const doc = JSON.parse(readFileSync(join(EXAMPLES_DIR, 'planar-3r.json'), 'utf8'));
     doc.links[1].alpha = '1.0471975512';

@@ -1,12 +1,15 @@
 /**
  * Robots that branch, in the page (issue 21): the two-branch example derives with D
  * block-diagonal (its zeros shown), its parent column edits the tree, it simulates and its
- * view draws both branches; two Panda arms on a torso, dropped as one URDF, import whole.
+ * view draws both branches; two Panda arms on a torso, dropped as one URDF, import whole; a
+ * 101-joint dual-arm mobile manipulator imports, is drawn and simulates, its sliders named after
+ * its joints and its import notes summarized.
  */
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import type { Page } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { mobileManipulatorUrdf } from '../helpers/mobile-manipulator';
 import {
   derivedAfter,
   derivedCount,
@@ -59,6 +62,41 @@ describe('trees in the page', () => {
     await expect.poll(readouts, { timeout: 20_000 }).not.toEqual(before);
     await page.click('#sim-play');
     await page.locator('#view3d').screenshot({ path: join(SCREENSHOTS, 'two-branch.png') });
+    expect(errors).toEqual([]);
+    await page.close();
+  });
+
+  it('a 101-joint dual-arm mobile manipulator: imported, drawn, simulated, its joints named', async () => {
+    const page = await open();
+    const errors: string[] = [];
+    page.on('pageerror', (e) => errors.push(e.message));
+    const t0 = Date.now();
+    await dropFile(page, 'dual_arm_mobile.urdf', mobileManipulatorUrdf(101));
+    await expect
+      .poll(() => page.locator('#notice').textContent(), { timeout: 20_000 })
+      .toContain('Imported dual_arm_mobile.urdf: 101 joints (the whole tree).');
+    // the notes summarized: counts in the line, the names behind a disclosure
+    const notice = page.locator('#notice');
+    expect(await notice.locator('details.import-notes').count()).toBe(1);
+    expect(await notice.locator('details.import-notes').getAttribute('open')).toBeNull();
+    expect(await notice.textContent()).toMatch(
+      /links merged rigidly into the joints' links \(\d+\)/,
+    );
+    // the sliders read the URDF's joint names
+    await page.waitForSelector('#sim-play:not([disabled])', { timeout: 60_000 });
+    const ready = Date.now() - t0;
+    const labels = await page.locator('.slider label').allTextContents();
+    expect(labels).toHaveLength(101);
+    expect(labels[0]).toBe('wheel_left_joint');
+    expect(labels).toContain('arm_left_7_joint');
+    // drawn, and it plays
+    const readouts = () => page.locator('.slider output').allTextContents();
+    const before = await readouts();
+    await page.click('#sim-play');
+    await expect.poll(readouts, { timeout: 30_000 }).not.toEqual(before);
+    await page.click('#sim-play');
+    await page.locator('#view3d').screenshot({ path: join(SCREENSHOTS, 'mobile-manipulator.png') });
+    console.log(`101-joint robot: ready to play ${ready} ms after the drop`);
     expect(errors).toEqual([]);
     await page.close();
   });

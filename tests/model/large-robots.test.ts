@@ -5,12 +5,13 @@
  * with the independent numeric Newton-Euler to 1e-12 and τ with Pinocchio to 1e-9 (pin from
  * DYNAGEN_PYTHON; skipped without it, except in CI); the generated C of tau, M and fd
  * (compiled at -O0: the straight-line code of a 101-joint tree is 1 MB) agrees with them to
- * 1e-12; 512 links is the guard on memory, named in the message.
+ * 1e-12, and its JavaScript C(q, q̇) gives C q̇; 512 links is the guard on memory, named in the message.
  */
 import { spawnSync } from 'node:child_process';
 import { mkdtempSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
+import { pathToFileURL } from 'node:url';
 import { afterAll, describe, expect, it } from 'vitest';
 import { generateCode } from '../../src/codegen/generate';
 import { newtonEulerDynamics } from '../../src/numeric/newton-euler';
@@ -140,6 +141,26 @@ int main(void) {
         // fd of its own τ: q̈ back
         expect(relativeError(v.slice(N + N * N), s.qdd)).toBeLessThan(1e-9);
       });
+  });
+
+  it('its generated JavaScript C(q, q̇) gives C q̇ as Newton-Euler does, to 1e-12', async () => {
+    const code = generateCode(robot, {
+      lang: 'js',
+      name: 'big',
+      functions: ['C'],
+      version: 'test',
+    });
+    for (const f of code.files) writeFileSync(join(dir, f.name), f.content);
+    const m = await import(pathToFileURL(join(dir, 'big.js')).href);
+    for (const s of states) {
+      const C = m.C(s.q, s.qd, []) as ArrayLike<number>; // row-major
+      const Cqd = Array.from({ length: N }, (_, i) =>
+        s.qd.reduce((a, x, j) => a + C[i * N + j]! * x, 0),
+      );
+      const zero = new Array<number>(N).fill(0);
+      const ref = newtonEulerDynamics(nr, s.q, s.qd, zero);
+      expect(relativeError(Cqd, ref.Cqd)).toBeLessThan(1e-12);
+    }
   });
 
   it('512 links is the guard on memory, said with the field', () => {

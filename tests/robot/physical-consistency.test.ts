@@ -97,14 +97,14 @@ describe('physical consistency of the inertials', () => {
     expect(physicalIssues(r)).toEqual([]);
   });
 
-  it('the URDF import, derive and identify say so; the derivation still runs', () => {
+  it('the URDF import (naming the URDF link), derive and identify (naming the joint) say so; the derivation still runs', () => {
     const urdf = `<robot name="bad"><link name="base"/><link name="l1"><inertial><mass value="1"/>
       <inertia ixx="0.1" iyy="0.1" izz="5" ixy="0" ixz="0" iyz="0"/></inertial></link>
       <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/><axis xyz="0 0 1"/>
       <origin xyz="0 0 0.1"/><limit lower="-1" upper="1"/></joint></robot>`;
     const { doc, notes } = importUrdf(urdf);
     expect(notes.join('\n')).toContain(
-      'link 1: the principal moments 0.1, 0.1, 5 fail the triangle inequality',
+      'link "l1": the principal moments 0.1, 0.1, 5 fail the triangle inequality',
     );
     const dir = mkdtempSync(join(tmpdir(), 'dynagen-phys-'));
     const file = join(dir, 'bad.json');
@@ -112,7 +112,7 @@ describe('physical consistency of the inertials', () => {
     const { status, out, err } = cli('derive', file);
     expect(status).toBe(0);
     expect(out).toContain('tau1');
-    expect(err).toContain('dynagen: note: link 1: the principal moments');
+    expect(err).toContain('dynagen: note: link 1 (joint "j1"): the principal moments');
     const { report } = identify(parseRobotOrThrow(doc));
     expect(report.notes.join('\n')).toContain('may be meaningless');
   });
