@@ -23,7 +23,7 @@ export function sizeAdvice(model: RobotModel): SizeAdvice {
   // what is symbolic, said only where something is (a URDF's robot has every number)
   if (model.symbols.length > 0)
     return {
-      cause: `A ${kind} of ${model.links.length} joints with symbolic ${model.symbols.length > 3 ? `parameters (${model.symbols.slice(0, 3).join(', ')}, …)` : `parameters (${model.symbols.join(', ')})`} makes the expanded equations huge (their terms grow as the fifth power of the joints)`,
+      cause: `A ${kind} of ${model.links.length} joints with symbolic masses, lengths and inertias makes the expanded equations huge (their terms grow as the fifth power of the joints)`,
       remedy: 'give numbers for the masses, lengths and inertias',
     };
   return {

@@ -18,6 +18,9 @@ import 'uplot/dist/uPlot.min.css';
 import { firstAtOrAfter, tickLabels, valueRange } from './chart-range';
 import { el } from './dom';
 
+/** The most lines a chart's legend lists. */
+export const MAX_LEGEND_LINES = 24;
+
 export interface ChartLine {
   /** the legend's label */
   readonly label: string;
@@ -129,7 +132,9 @@ export class TimeChart {
         drag: { x: true, y: false },
         ...(group ? { sync: { key: group.key } } : {}),
       },
-      legend: { show: true, live: true },
+      // a legend row per line up to a point: a 101-joint robot's would be a wall under the
+      // chart (its lines keep their joints' colours, and the aria-label names them all)
+      legend: { show: o.lines.length <= MAX_LEGEND_LINES, live: true },
       hooks: {
         setScale: [
           (u, key) => {

@@ -5,6 +5,8 @@ import { TermBudgetExceeded } from '../../src/cas/term-budget';
 import { parseRobotOrThrow } from '../../src/robot/parse';
 import { genericArm } from '../helpers/generic-robots';
 import { planarArm } from '../helpers/planar-arm';
+import { mobileManipulatorUrdf } from '../helpers/mobile-manipulator';
+import { importUrdf } from '../../src/urdf/urdf-import';
 
 const GENERIC = /^Generic twists and offsets/;
 
@@ -17,6 +19,15 @@ describe('the advice of the term budget names what makes the equations large', (
     const a = sizeAdvice(parseRobotOrThrow(planarArm(20)));
     expect(a.cause).toMatch(/^A chain of 20 joints with symbolic masses/);
     expect(a.remedy).toMatch(/give numbers/);
+  });
+  it('a robot whose every number is given: nothing called symbolic, and what to read instead', () => {
+    const text = mobileManipulatorUrdf(40);
+    const a = sizeAdvice(parseRobotOrThrow(importUrdf(text).doc));
+    expect(a.cause).toBe(
+      'A tree of 40 joints makes the expanded equations too large to print whole, every number given as it is',
+    );
+    expect(a.cause).not.toMatch(/symbolic/);
+    expect(a.remedy).toMatch(/significan.*--tip/);
   });
   it('quarter turns, in radians, degrees or as URDF writes them, are not generic', () => {
     const link = (alpha: unknown) => ({ type: 'R', a: 1, alpha, mass: 1 });

@@ -16,7 +16,7 @@ export function mobileManipulatorUrdf(joints: number, seed = 1): string {
   const inertial = () => {
     const a = 0.01 + 0.05 * r();
     const b = 0.01 + 0.05 * r();
-    const c = Math.abs(a - b) + 0.005 + 0.02 * r();
+    const c = Math.abs(a - b) + 0.005 + 0.01 * r(); // ≤ a + b: a body's
     return `<inertial><origin xyz="${u(-0.05, 0.05).toFixed(4)} ${u(-0.05, 0.05).toFixed(4)} ${u(0, 0.1).toFixed(4)}" rpy="0 0 0"/><mass value="${u(0.05, 3).toFixed(3)}"/><inertia ixx="${a.toFixed(5)}" iyy="${b.toFixed(5)}" izz="${c.toFixed(5)}" ixy="0" ixz="0" iyz="0"/></inertial>`;
   };
   const link = (name: string, body = true) =>
