@@ -4,7 +4,7 @@
  *   dynagen derive ROBOT.json [--format text|latex|json|compact|compact-latex]
  *       [--method energy|lagrange-euler] [--max-terms N] [--exact] [--coordinates auto|joint|absolute]
  *   dynagen eval ROBOT.json STATES.json [--method symbolic|recursion|newton-euler] [--max-terms N]
- *       [--exact]
+ *       [--exact] [--frames F1,F2]
  *   dynagen url ROBOT.json [--base URL]    the shareable fragment #r=1.<base64url>
  *   dynagen derive ROBOT.json --format steps|steps-latex|steps-json [--link N]
  *   dynagen check ROBOT.json ENTRY EXPR    exit 0 equal, 1 not (the difference printed), 2 bad input
@@ -38,6 +38,7 @@ import { runExport } from './export';
 import { runExcite, runIdentify } from './identify';
 import { runImport } from './import';
 import { parseStates } from './states';
+import { framesAtState } from '../numeric/frames';
 
 export const USAGE = `usage:
   dynagen derive ROBOT.json [--format text|latex|json|compact|compact-latex]
@@ -46,7 +47,7 @@ export const USAGE = `usage:
   dynagen derive ROBOT.json --format steps|steps-latex|steps-json [--link N]
   dynagen check ROBOT.json ENTRY 'EXPRESSION' [--format text|json]
   dynagen eval ROBOT.json STATES.json [--method symbolic|recursion|newton-euler] [--max-terms N]
-      [--exact]
+      [--exact] [--frames F1,F2]
   dynagen url ROBOT.json [--base https://host/path/]
   dynagen simulate ROBOT.json [--q0 0.1,0.2,...] [--qd0 ...] [--t 2] [--dt 1e-3]
       [--torque zero|gravity|pd] [--integrator auto|rk4|symplectic|implicit] [--every N]
@@ -314,8 +315,14 @@ function runEval(argv: readonly string[], io: Io): void {
     method: 'value',
     'max-terms': 'value',
     exact: 'flag',
+    frames: 'value',
   });
   if (positional.length !== 2) throw new CliError('eval takes a robot file and a states file');
+  const frameNames = options
+    .get('frames')
+    ?.split(',')
+    .map((x) => x.trim())
+    .filter((x) => x);
   const maxTerms = maxTermsOption(options.get('max-terms'));
   const asked = choice(
     'method',
@@ -356,7 +363,24 @@ function runEval(argv: readonly string[], io: Io): void {
       return byRecursion(robot, nr, states);
     }
   });
-  io.out(JSON.stringify({ results }, null, 1) + '\n');
+  // --frames: each state's frames (pose, Jacobians, drift, Λ), centre of mass and its Jacobian
+  const withFrames = frameNames
+    ? withRobotFile(positional[0]!, () => {
+        const nr = numericRobot(robot);
+        const said = new Set<string>();
+        return results.map((r, k) => {
+          const s = states[k]!;
+          const f = framesAtState(robot, nr, frameNames, s.q, s.qd!);
+          for (const note of f.notes)
+            if (!said.has(note)) {
+              said.add(note);
+              io.err(`dynagen: note: ${note}\n`);
+            }
+          return { ...r, frames: f.frames, com: f.com, Jcom: f.Jcom };
+        });
+      })
+    : results;
+  io.out(JSON.stringify({ results: withFrames }, null, 1) + '\n');
 }
 
 /**

@@ -5,6 +5,10 @@
  * thousands.
  */
 
+import { symmetricEigenvalues } from '../numeric/symmetric-eigenvalues';
+
+export { symmetricEigenvalues };
+
 export interface Matrix {
   readonly rows: number;
   readonly cols: number;
@@ -133,46 +137,8 @@ export function backSubstitute(R: Float64Array, n: number, y: ArrayLike<number>)
   return x;
 }
 
-function diagNorm(A: Float64Array, n: number): number {
-  let s = 0;
-  for (let k = 0; k < n; k++) s += A[k * n + k]! ** 2;
-  return s;
-}
-
 /** λ_max/λ_min of a symmetric positive-definite matrix (cyclic Jacobi). */
 export function symmetricCondition(S: Float64Array, n: number): number {
   const e = symmetricEigenvalues(S, n).map(Math.abs);
   return Math.max(...e) / Math.min(...e);
-}
-
-/** The eigenvalues of a symmetric matrix (row-major) by cyclic Jacobi rotations, ascending. */
-export function symmetricEigenvalues(S: ArrayLike<number>, n: number): number[] {
-  const A = Float64Array.from(S);
-  for (let sweep = 0; sweep < 60; sweep++) {
-    let off = 0;
-    for (let p = 0; p < n; p++) for (let q = p + 1; q < n; q++) off += A[p * n + q]! ** 2;
-    if (off < 1e-30 * (1 + diagNorm(A, n))) break;
-    for (let p = 0; p < n; p++)
-      for (let q = p + 1; q < n; q++) {
-        const apq = A[p * n + q]!;
-        if (apq === 0) continue;
-        const theta = (A[q * n + q]! - A[p * n + p]!) / (2 * apq);
-        const t = Math.sign(theta || 1) / (Math.abs(theta) + Math.sqrt(theta * theta + 1));
-        const c = 1 / Math.sqrt(t * t + 1);
-        const s = t * c;
-        for (let k = 0; k < n; k++) {
-          const akp = A[k * n + p]!;
-          const akq = A[k * n + q]!;
-          A[k * n + p] = c * akp - s * akq;
-          A[k * n + q] = s * akp + c * akq;
-        }
-        for (let k = 0; k < n; k++) {
-          const apk = A[p * n + k]!;
-          const aqk = A[q * n + k]!;
-          A[p * n + k] = c * apk - s * aqk;
-          A[q * n + k] = s * apk + c * aqk;
-        }
-      }
-  }
-  return Array.from({ length: n }, (_, k) => A[k * n + k]!).sort((a, b) => a - b);
 }

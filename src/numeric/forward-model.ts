@@ -4,7 +4,9 @@
  * and, as the independent reference, numeric Newton-Euler (M by columns, then a solve).
  */
 import { choleskySolve } from './compiled-dynamics';
-import { linkTransformN, massMatrixN, rnea } from './newton-euler';
+import { linksOf, massMatrixN, rnea } from './newton-euler';
+import { treeKinematics } from '../algorithms/frame-kinematics';
+import { numberField } from '../spatial/field';
 import type { NumericRobot } from './numeric-robot';
 
 export interface ForwardModel {
@@ -76,27 +78,19 @@ export function newtonEulerModel(robot: NumericRobot): ForwardModel {
   };
 }
 
-/** V = −Σ m_i g·p_ci from numeric forward kinematics. */
+/**
+ * V = −Σ m_i g·⁰c_i, the centres of mass placed by the one forward kinematics of the tree
+ * (algorithms/frame-kinematics.ts), so that a link's parent is its own, not the link before.
+ */
 export function potentialN(robot: NumericRobot, q: readonly number[]): number {
-  let R = [
-    [1, 0, 0],
-    [0, 1, 0],
-    [0, 0, 1],
-  ];
-  let p = [0, 0, 0];
+  const kin = treeKinematics(numberField, linksOf(robot), q);
   let V = 0;
   robot.links.forEach((l, i) => {
-    const A = linkTransformN(robot, i, q[i]!);
-    const Rn = R.map((row) =>
-      [0, 1, 2].map((c) => row[0]! * A.R[0][c]! + row[1]! * A.R[1][c]! + row[2]! * A.R[2][c]!),
-    );
-    p = [0, 1, 2].map((r) => R[r]![0]! * A.p[0] + R[r]![1]! * A.p[1] + R[r]![2]! * A.p[2] + p[r]!);
-    R = Rn;
-    const pc = [0, 1, 2].map(
+    const { R, p } = kin.poses[i]!;
+    const c = [0, 1, 2].map(
       (r) => R[r]![0]! * l.com[0] + R[r]![1]! * l.com[1] + R[r]![2]! * l.com[2] + p[r]!,
     );
-    V -=
-      l.mass * (robot.gravity[0] * pc[0]! + robot.gravity[1] * pc[1]! + robot.gravity[2] * pc[2]!);
+    V -= l.mass * (robot.gravity[0] * c[0]! + robot.gravity[1] * c[1]! + robot.gravity[2] * c[2]!);
   });
   return V;
 }

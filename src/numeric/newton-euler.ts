@@ -17,7 +17,7 @@ import { rotationMatrix } from '../spatial/rotation';
 const links = new WeakMap<NumericRobot, NewtonEulerLink<number>[]>();
 
 /** The robot's links for the recursion, made once per robot. */
-function linksOf(robot: NumericRobot): NewtonEulerLink<number>[] {
+export function linksOf(robot: NumericRobot): NewtonEulerLink<number>[] {
   let l = links.get(robot);
   if (!l) links.set(robot, (l = newtonEulerLinks(numberField, robot)));
   return l;

@@ -16,6 +16,7 @@ import {
   type Param,
   type RobotModel,
   type RobotSource,
+  type FrameModel,
   MAX_SOURCE_BYTES,
 } from './types';
 
@@ -26,6 +27,8 @@ import {
  * mobile manipulator with hands: 101 joints).
  */
 export const MAX_LINKS = 512;
+/** The most named frames (every link of the largest robots, their tools and sensors). */
+export const MAX_FRAMES = 4096;
 const TOP_KEYS = new Set([
   'name',
   'convention',
@@ -36,6 +39,7 @@ const TOP_KEYS = new Set([
   '$schema',
   'version',
   'source',
+  'frames',
 ]);
 const LINK_KEYS = new Set([
   'type',
@@ -220,12 +224,16 @@ export function parseRobot(input: unknown): ParseResult {
   }
 
   const source = readSource(own(input, 'source'), err);
+  const frames = readFrames(r, own(input, 'frames'), links);
+  for (const f of frames ?? [])
+    for (const prm of [...f.xyz, ...f.rpy]) freeSymbols(prm.expr, symbols);
 
   if (errors.length > 0) return { ok: false, errors };
   return {
     ok: true,
     robot: {
       ...(source ? { source } : {}),
+      ...(frames && frames.length > 0 ? { frames } : {}),
       name: typeof name === 'string' ? name : '',
       convention: convention as RobotModel['convention'],
       inertiaFrame: inertiaFrame as RobotModel['inertiaFrame'],
@@ -329,6 +337,62 @@ function readLink(r: Reader, raw: unknown, i: number, urdf: boolean): LinkModel 
     friction,
     ...(limits ? { limits } : {}),
   };
+}
+
+const FRAME_KEYS = ['name', 'link', 'xyz', 'rpy'];
+
+/**
+ * `frames`: [{name, link, xyz, rpy}], `link` the number of a link (1-based, 0 the base) or its
+ * name (links[i].name). Each problem names the frame and the field.
+ */
+function readFrames(
+  r: Reader,
+  raw: unknown,
+  links: readonly LinkModel[],
+): FrameModel[] | undefined {
+  if (raw === undefined) return undefined;
+  const { err, vector3 } = r;
+  if (!Array.isArray(raw)) {
+    err('frames', 'must be an array of frames {"name", "link", "xyz", "rpy"}');
+    return undefined;
+  }
+  if (raw.length > MAX_FRAMES) {
+    err('frames', `at most ${MAX_FRAMES} frames are supported, got ${raw.length}`);
+    return undefined;
+  }
+  const seen = new Set<string>();
+  const out: FrameModel[] = [];
+  raw.forEach((f, k) => {
+    const p = `frames[${k}]`;
+    if (!isRecord(f)) return err(p, 'must be an object {"name", "link", "xyz", "rpy"}');
+    for (const key of Object.keys(f))
+      if (!FRAME_KEYS.includes(key)) err(`${p}.${key}`, 'unknown field');
+    const name = own(f, 'name');
+    if (typeof name !== 'string' || name === '' || name.length > 200 || hasMarkupOrControl(name))
+      return err(`${p}.name`, 'must be a name (text of 1 to 200 characters, no markup)');
+    const what = `frame "${name}"`;
+    if (seen.has(name)) return err(`${p}.name`, `${what}: the name is used by another frame`);
+    seen.add(name);
+    const l = own(f, 'link');
+    let link: number | undefined;
+    if (typeof l === 'number' && Number.isInteger(l) && l >= 0 && l <= links.length) link = l - 1;
+    else if (typeof l === 'string') {
+      const at = links.findIndex((x) => x.name === l);
+      if (at >= 0) link = at;
+    }
+    if (link === undefined)
+      return err(
+        `${p}.link`,
+        `${what}: there is no link ${JSON.stringify(l)} (give the number of a link, 1 … ${links.length}, 0 for the base, or a link's name)`,
+      );
+    out.push({
+      name,
+      link,
+      xyz: vector3(`${p}.xyz`, own(f, 'xyz'), ['0', '0', '0']),
+      rpy: vector3(`${p}.rpy`, own(f, 'rpy'), ['0', '0', '0']),
+    });
+  });
+  return out;
 }
 
 const SOURCE_IMPORT_KEYS = ['base', 'tip', 'convention', 'snap'] as const;

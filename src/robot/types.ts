@@ -107,6 +107,19 @@ export interface RobotSource {
   };
 }
 
+/**
+ * A named frame fixed to a link (issue 31): a tool, a sensor, a foot, a URDF link merged into
+ * its parent. Its pose in the link's frame is Trans(xyz) · Rz(yaw) Ry(pitch) Rx(roll), rpy =
+ * [roll, pitch, yaw] as URDF's <origin> (symbols allowed: a symbolic tool length).
+ */
+export interface FrameModel {
+  readonly name: string;
+  /** the link it is fixed to: an index into `links`, −1 for the base */
+  readonly link: number;
+  readonly xyz: readonly [Param, Param, Param];
+  readonly rpy: readonly [Param, Param, Param];
+}
+
 export interface RobotModel {
   readonly name: string;
   readonly convention: Convention;
@@ -117,6 +130,8 @@ export interface RobotModel {
   readonly values: Readonly<Record<string, number>>;
   /** Every free parameter symbol the robot uses, sorted. */
   readonly symbols: readonly string[];
+  /** The named frames fixed to links (every link is a frame too: frames.ts). */
+  readonly frames?: readonly FrameModel[];
   /** The file it was imported from, where the document keeps it. */
   readonly source?: RobotSource;
 }

@@ -456,10 +456,53 @@ function importChain(robot: UrdfRobot, options: ImportOptions): ImportResult {
       tree.pose,
       options.gravity,
     );
-    return { doc, notes, bodies: importedBodies(tree, chain, merged) };
+    const frames = framesDoc(tree, chain, merged, tree.pose.get(tree.base)!);
+    return { doc: { ...doc, frames }, notes, bodies: importedBodies(tree, chain, merged) };
   }
   const dh = modifiedDhDoc(name, tree, chain, bodies, options.gravity);
-  return { doc: dh.doc, notes, bodies: importedBodies(tree, chain, merged, dh.frames) };
+  // frame 0 is frame 1 at q = 0
+  const frames = framesDoc(tree, chain, merged, dh.frames[0]!, dh.frames);
+  return {
+    doc: { ...dh.doc, frames },
+    notes,
+    bodies: importedBodies(tree, chain, merged, dh.frames),
+  };
+}
+
+/**
+ * Every URDF link below the base as a named frame of the document (issue 31): a joint's child
+ * link on its link, a link merged into a body on that body's link, a link fixed to the base on
+ * the base (link 0), each at its pose in that link's dynagen frame at q = 0 (`frames`, root
+ * coordinates, as importedBodies; `base`, the document's base frame).
+ */
+function framesDoc(
+  tree: LinkTree,
+  joints: readonly UrdfJoint[],
+  merged: readonly (readonly string[])[],
+  base: Pose,
+  frames?: readonly Pose[],
+): Record<string, unknown>[] {
+  const entry = (name: string, link: number, on: Pose) => {
+    const L = tree.pose.get(name)!;
+    const T = transpose(on.R);
+    return {
+      name,
+      link,
+      xyz: matVec(T, sub(L.p, on.p)).map(length),
+      rpy: rpyOf(matMul(T, L.R)).map(angle),
+    };
+  };
+  const out: Record<string, unknown>[] = [];
+  const placed = new Set<string>();
+  joints.forEach((j, i) => {
+    const on = frames?.[i] ?? tree.pose.get(j.child)!;
+    for (const l of [j.child, ...merged[i]!]) {
+      out.push(entry(l, i + 1, on));
+      placed.add(l);
+    }
+  });
+  for (const l of below(tree, tree.base)) if (!placed.has(l)) out.push(entry(l, 0, base));
+  return out;
 }
 
 /**
@@ -523,7 +566,8 @@ function importTree(tree: LinkTree, tips: readonly string[], options: ImportOpti
     tree.pose,
     options.gravity,
   );
-  return { doc, notes, tips, bodies: importedBodies(tree, joints, merged) };
+  const frames = framesDoc(tree, joints, merged, tree.pose.get(tree.base)!);
+  return { doc: { ...doc, frames }, notes, tips, bodies: importedBodies(tree, joints, merged) };
 }
 
 /** The chain in modified DH: frames from the joint axes at q = 0 (Craig 2005 §3.4). */

@@ -1,0 +1,207 @@
+/**
+ * A robot's frames in numbers (issue 31): which frame a name means, and at a state (q, q̇)
+ * its pose, Jacobian in the three references, drift, operational-space inertia, and the
+ * robot's centre of mass (algorithms/frame-kinematics.ts on doubles).
+ *
+ * A name is one of the robot's `frames` (a URDF's links, a tool), else `link<i>` (link i's
+ * own frame), else a link's (joint's) name. Operational-space inertia (Khatib 1987):
+ *   Λ = (J M⁻¹ Jᵀ)⁻¹  with J the LOCAL Jacobian (6 × 6), and Λ_p with the linear rows of the
+ *   LOCAL_WORLD_ALIGNED one (3 × 3); where J M⁻¹ Jᵀ is singular (a 3-joint leg's foot has no
+ *   6 × 6 Λ) it is null, with a note naming the frame and the smallest singular value.
+ */
+import {
+  centreOfMass,
+  frameDrift,
+  frameJacobian,
+  framePose,
+  motionsWithoutAcceleration,
+  treeKinematics,
+  type FrameOnLink,
+} from '../algorithms/frame-kinematics';
+import { rpyMatrix as rpyOver } from '../model/urdf-joint';
+import { evaluateExpr, MissingValueError } from '../robot/evaluate-expr';
+import { RobotConfigError, type RobotModel } from '../robot/types';
+import { numberField } from '../spatial/field';
+import type { Vec3 } from '../spatial/vec3';
+import { choleskySubstitute } from './cholesky';
+import { linksOf, massMatrixN } from './newton-euler';
+import type { NumericRobot } from './numeric-robot';
+import { symmetricEigenvalues } from './symmetric-eigenvalues';
+
+/** The frame a name means, in numbers. */
+export function resolveFrame(model: RobotModel, name: string): FrameOnLink<number> {
+  const own = model.frames?.find((f) => f.name === name);
+  if (own) {
+    const value = (path: string, e: (typeof own.xyz)[number]) => {
+      try {
+        return evaluateExpr(e.expr, model.values);
+      } catch (err) {
+        if (err instanceof MissingValueError)
+          throw new RobotConfigError([
+            { path, message: `frame "${name}": ${err.message} (give it a value)` },
+          ]);
+        throw err;
+      }
+    };
+    const k = model.frames!.indexOf(own);
+    const xyz = own.xyz.map((e, i) =>
+      value(`frames[${k}].xyz[${i}]`, e),
+    ) as unknown as Vec3<number>;
+    const rpy = own.rpy.map((e, i) =>
+      value(`frames[${k}].rpy[${i}]`, e),
+    ) as unknown as Vec3<number>;
+    return { link: own.link, placement: { R: rpyOver(numberField, rpy), p: xyz } };
+  }
+  const m = /^link(\d+)$/.exec(name);
+  const byNumber = m ? Number(m[1]) - 1 : -2;
+  const link =
+    byNumber >= 0 && byNumber < model.links.length
+      ? byNumber
+      : model.links.findIndex((l) => l.name === name);
+  if (link < 0)
+    throw new RobotConfigError([
+      {
+        path: 'frames',
+        message: `there is no frame "${name}" (frames: ${[...(model.frames ?? []).map((f) => f.name), `link1 … link${model.links.length}`].slice(0, 12).join(', ')})`,
+      },
+    ]);
+  return {
+    link,
+    placement: {
+      R: [
+        [1, 0, 0],
+        [0, 1, 0],
+        [0, 0, 1],
+      ],
+      p: [0, 0, 0],
+    },
+  };
+}
+
+export interface FrameAtState {
+  /** ⁰T_F, 4 × 4 */
+  readonly pose: number[][];
+  readonly J: { local: number[][]; world: number[][]; local_world_aligned: number[][] };
+  /** [a; ω̇] of the origin at q̈ = 0, base axes (LOCAL_WORLD_ALIGNED) */
+  readonly drift: number[];
+  readonly Lambda: number[][] | null;
+  readonly LambdaPosition: number[][] | null;
+}
+
+export interface FramesAtState {
+  readonly frames: Record<string, FrameAtState>;
+  readonly com: number[];
+  readonly Jcom: number[][];
+  /** what could not be computed and why (a singular J M⁻¹ Jᵀ) */
+  readonly notes: string[];
+}
+
+export function framesAtState(
+  model: RobotModel,
+  robot: NumericRobot,
+  names: readonly string[],
+  q: ArrayLike<number>,
+  qd: ArrayLike<number>,
+): FramesAtState {
+  const F = numberField;
+  const links = linksOf(robot);
+  const kin = treeKinematics(F, links, q);
+  const motions = motionsWithoutAcceleration(F, kin, qd);
+  const M = massMatrixN(robot, q);
+  const notes: string[] = [];
+  const frames: Record<string, FrameAtState> = {};
+  for (const name of names) {
+    const frame = resolveFrame(model, name);
+    const { R, p } = framePose(F, kin, frame);
+    const J = {
+      local: frameJacobian(F, kin, frame, 'local'),
+      world: frameJacobian(F, kin, frame, 'world'),
+      local_world_aligned: frameJacobian(F, kin, frame, 'local_world_aligned'),
+    };
+    const inertia = (rows: number[][], what: string) => {
+      const L = operationalInertia(M, rows);
+      if ('smallest' in L) {
+        notes.push(
+          `frame "${name}": ${what} J M⁻¹ Jᵀ is singular (smallest singular value ${L.smallest.toPrecision(3)}): the frame cannot move in every direction there, so ${what === '6 × 6' ? 'Lambda' : 'LambdaPosition'} is null`,
+        );
+        return null;
+      }
+      return L.Lambda;
+    };
+    frames[name] = {
+      pose: [
+        [...R[0], p[0]],
+        [...R[1], p[1]],
+        [...R[2], p[2]],
+        [0, 0, 0, 1],
+      ],
+      J,
+      drift: frameDrift(F, kin, motions, frame),
+      Lambda: inertia(J.local, '6 × 6'),
+      LambdaPosition: inertia(J.local_world_aligned.slice(0, 3), '3 × 3'),
+    };
+  }
+  const c = centreOfMass(
+    F,
+    kin,
+    links.map((l) => l.body),
+  );
+  return { frames, com: [...c.com], Jcom: c.J, notes };
+}
+
+/**
+ * Λ = (J M⁻¹ Jᵀ)⁻¹, or the smallest singular value of J M⁻¹ Jᵀ where it is below 10⁻¹⁰ of
+ * its largest (symmetric positive semidefinite: its singular values are its eigenvalues).
+ */
+export function operationalInertia(
+  M: readonly (readonly number[])[],
+  J: readonly (readonly number[])[],
+): { Lambda: number[][] } | { smallest: number } {
+  const n = M.length;
+  const m = J.length;
+  const LM = cholesky(Float64Array.from(M.flat()), n);
+  // X = M⁻¹ Jᵀ, one row of J at a time
+  const X = J.map((row) => solve(LM, n, row));
+  const A = new Float64Array(m * m);
+  for (let a = 0; a < m; a++)
+    for (let b = 0; b < m; b++) {
+      let s = 0;
+      for (let k = 0; k < n; k++) s += J[a]![k]! * X[b]![k]!;
+      A[a * m + b] = s;
+    }
+  const e = symmetricEigenvalues(A, m);
+  const top = Math.max(...e.map(Math.abs));
+  if (!(e[0]! > 1e-10 * top)) return { smallest: Math.max(e[0]!, 0) };
+  const LA = cholesky(A, m);
+  const cols = Array.from({ length: m }, (_, k) =>
+    solve(
+      LA,
+      m,
+      Array.from({ length: m }, (_, i) => (i === k ? 1 : 0)),
+    ),
+  );
+  return { Lambda: Array.from({ length: m }, (_, r) => cols.map((c) => c[r]!)) };
+}
+
+/** L (row-major) with L Lᵀ = A, A symmetric positive definite (M, or a checked J M⁻¹ Jᵀ). */
+function cholesky(A: Float64Array, n: number): Float64Array {
+  const L = new Float64Array(n * n);
+  for (let j = 0; j < n; j++) {
+    let d = A[j * n + j]!;
+    for (let k = 0; k < j; k++) d -= L[j * n + k]! ** 2;
+    const ljj = Math.sqrt(Math.max(d, 1e-300));
+    L[j * n + j] = ljj;
+    for (let i = j + 1; i < n; i++) {
+      let s = A[i * n + j]!;
+      for (let k = 0; k < j; k++) s -= L[i * n + k]! * L[j * n + k]!;
+      L[i * n + j] = s / ljj;
+    }
+  }
+  return L;
+}
+
+function solve(L: Float64Array, n: number, b: readonly number[]): number[] {
+  const x = new Float64Array(n);
+  choleskySubstitute(L, n, Float64Array.from(b), x);
+  return Array.from(x);
+}

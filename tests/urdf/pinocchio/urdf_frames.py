@@ -1,0 +1,54 @@
+"""Frames of a URDF as Pinocchio computes them (issue 31; tests/model/frames.test.ts).
+
+    python urdf_frames.py ROBOT.urdf STATES.json FRAME [FRAME ...]
+
+STATES.json: {"states": [{q, qd}], "names": [joint names in the states' order]}. For each
+state prints, per frame, oMf (4 x 4, framesForwardKinematics), getFrameJacobian in LOCAL,
+WORLD and LOCAL_WORLD_ALIGNED (6 x n, linear rows first), getFrameClassicalAcceleration in
+LOCAL_WORLD_ALIGNED after forwardKinematics(q, v, 0); and centerOfMass, jacobianCenterOfMass.
+Columns and rows in the states' joint order; a continuous joint's q as Pinocchio's cos, sin.
+"""
+import json
+import sys
+
+import numpy as np
+import pinocchio as pin
+
+path, states_path, *frames = sys.argv[1:]
+model = pin.buildModelFromUrdf(path)
+data = model.createData()
+names = list(model.names)[1:]
+given = json.load(open(states_path))
+order = [given['names'].index(n) for n in names]
+REFS = {'local': pin.LOCAL, 'world': pin.WORLD, 'local_world_aligned': pin.LOCAL_WORLD_ALIGNED}
+
+
+def columns(J):
+    out = np.zeros_like(J)
+    out[:, order] = J
+    return out.tolist()
+
+
+results = []
+for s in given['states']:
+    angles, v = (np.array(s[k], dtype=float)[order] for k in ('q', 'qd'))
+    q = np.zeros(model.nq)
+    for j in model.joints[1:]:
+        x = angles[j.idx_v]
+        q[j.idx_q : j.idx_q + j.nq] = [np.cos(x), np.sin(x)] if j.nq == 2 else [x]
+    pin.forwardKinematics(model, data, q, v, np.zeros(model.nv))
+    pin.updateFramePlacements(model, data)
+    pin.computeJointJacobians(model, data, q)
+    out = {'frames': {}}
+    for f in frames:
+        fid = model.getFrameId(f)
+        assert fid < len(model.frames), f
+        out['frames'][f] = {
+            'pose': data.oMf[fid].homogeneous.tolist(),
+            'J': {k: columns(pin.getFrameJacobian(model, data, fid, r)) for k, r in REFS.items()},
+            'drift': pin.getFrameClassicalAcceleration(model, data, fid, pin.LOCAL_WORLD_ALIGNED).vector.tolist(),
+        }
+    out['com'] = pin.centerOfMass(model, data, q).tolist()
+    out['Jcom'] = columns(pin.jacobianCenterOfMass(model, data, q))
+    results.append(out)
+print(json.dumps({'results': results}))
