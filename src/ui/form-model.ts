@@ -48,6 +48,8 @@ export interface RobotDoc {
   gravity: [string, string, string];
   links: LinkDoc[];
   values: Record<string, number>;
+  /** the robot's named frames (robot/types.ts FrameModel), kept as the document has them */
+  frames?: unknown[];
 }
 
 type Fields = readonly (readonly [string, string])[];
@@ -137,6 +139,7 @@ export function toRobotDoc(raw: Record<string, unknown>): RobotDoc {
     gravity: [str(g[0]), str(g[1]), str(g[2])],
     links,
     values: { ...((raw.values as Record<string, number> | undefined) ?? {}) },
+    ...(Array.isArray(raw.frames) ? { frames: raw.frames as unknown[] } : {}),
   };
 }
 
@@ -227,6 +230,14 @@ function reorder(
     return copy;
   });
   d.links = out;
+  // the frames follow their links (numbered ones; a removed link takes its frames with it)
+  if (d.frames)
+    d.frames = d.frames.flatMap((f) => {
+      const link = (f as { link?: unknown }).link;
+      if (typeof link !== 'number' || link === 0) return [f];
+      const k = newIndex.get(link - 1);
+      return k === undefined ? [] : [{ ...(f as object), link: k + 1 }];
+    });
 }
 
 export function addLink(doc: RobotDoc, at = doc.links.length): RobotDoc {

@@ -67,6 +67,34 @@ describe('form model', () => {
     expect(removeLink(doc, 1).links.map((l) => l.a)).toEqual(['l1', 'l3']);
   });
 
+  it('frames are kept through the document and follow their links as links come and go', () => {
+    const doc = toRobotDoc({
+      ...load('planar-3r.json'),
+      frames: [
+        { name: 'tool', link: 3, xyz: [0.1, 0, 0] },
+        { name: 'elbow', link: 2 },
+        { name: 'table', link: 0 },
+      ],
+    });
+    expect(toJson(doc).frames).toEqual(doc.frames);
+    const links = (d: typeof doc) =>
+      d.frames!.map((f) => [(f as { name: string }).name, (f as { link: number }).link]);
+    expect(links(moveLink(doc, 1, 1))).toEqual([
+      ['tool', 2],
+      ['elbow', 3],
+      ['table', 0],
+    ]);
+    expect(links(removeLink(doc, 1))).toEqual([
+      ['tool', 2],
+      ['table', 0],
+    ]);
+    expect(links(addLink(doc, 0))).toEqual([
+      ['tool', 4],
+      ['elbow', 3],
+      ['table', 0],
+    ]);
+  });
+
   it('a tree: the parent cell, kept through the document and as links come and go', () => {
     const doc = toRobotDoc(load('two-branch.json'));
     expect(doc.links.map((l) => l.parent)).toEqual([
