@@ -19,7 +19,7 @@
  * the best (its step widened again when it has shrunk to nothing), deterministic from the
  * seed, within `evaluations` scorings.
  */
-import { choleskySubstitute } from '../numeric/cholesky';
+import { choleskyFactor, choleskySubstitute } from '../numeric/cholesky';
 import { mulberry32 } from '../numeric/seeded-random';
 import type { RobotModel } from '../robot/types';
 import type { BaseParameters } from './base-params';
@@ -289,21 +289,8 @@ function scorer(
 
 /** The lower Cholesky factor of G (row-major), or undefined when G is not positive definite. */
 function cholesky(G: Float64Array, B: number): Float64Array | undefined {
-  const Lf = new Float64Array(B * B);
   const tiny = 1e-15 * Math.max(...Array.from({ length: B }, (_, j) => G[j * B + j]!));
-  for (let j = 0; j < B; j++) {
-    let d = G[j * B + j]!;
-    for (let k = 0; k < j; k++) d -= Lf[j * B + k]! ** 2;
-    if (!(d > tiny)) return undefined;
-    const ljj = Math.sqrt(d);
-    Lf[j * B + j] = ljj;
-    for (let i = j + 1; i < B; i++) {
-      let s = G[i * B + j]!;
-      for (let k = 0; k < j; k++) s -= Lf[i * B + k]! * Lf[j * B + k]!;
-      Lf[i * B + j] = s / ljj;
-    }
-  }
-  return Lf;
+  return choleskyFactor(G, B, tiny);
 }
 
 function symmetricTimes(G: Float64Array, B: number, x: Float64Array, y: Float64Array): void {

@@ -22,3 +22,28 @@ export function choleskySubstitute(
     x[i] = s / L[i * n + i]!;
   }
 }
+
+/**
+ * The lower Cholesky factor L of A (row-major, n × n, L Lᵀ = A), or undefined when a pivot is
+ * not above `tiny` (A not positive definite, to that margin).
+ */
+export function choleskyFactor(
+  A: ArrayLike<number>,
+  n: number,
+  tiny = 0,
+): Float64Array | undefined {
+  const L = new Float64Array(n * n);
+  for (let j = 0; j < n; j++) {
+    let d = A[j * n + j]!;
+    for (let k = 0; k < j; k++) d -= L[j * n + k]! ** 2;
+    if (!(d > tiny)) return undefined;
+    const ljj = Math.sqrt(d);
+    L[j * n + j] = ljj;
+    for (let i = j + 1; i < n; i++) {
+      let s = A[i * n + j]!;
+      for (let k = 0; k < j; k++) s -= L[i * n + k]! * L[j * n + k]!;
+      L[i * n + j] = s / ljj;
+    }
+  }
+  return L;
+}

@@ -23,7 +23,7 @@ import { evaluateExpr, MissingValueError } from '../robot/evaluate-expr';
 import { RobotConfigError, type RobotModel } from '../robot/types';
 import { numberField } from '../spatial/field';
 import type { Vec3 } from '../spatial/vec3';
-import { choleskySubstitute } from './cholesky';
+import { choleskyFactor, choleskySubstitute } from './cholesky';
 import { linksOf, massMatrixN } from './newton-euler';
 import type { NumericRobot } from './numeric-robot';
 import { symmetricEigenvalues } from './symmetric-eigenvalues';
@@ -86,6 +86,12 @@ export interface FrameAtState {
   readonly drift: number[];
   readonly Lambda: number[][] | null;
   readonly LambdaPosition: number[][] | null;
+  /**
+   * Velocity manipulability of the position Jacobian J_p (the LOCAL_WORLD_ALIGNED linear rows):
+   * its min(3, n) largest singular values, descending, and Yoshikawa's measure, their product
+   * (√det(J_p J_pᵀ), or √det(J_pᵀ J_p) for fewer than 3 joints).
+   */
+  readonly manipulability: { readonly singularValues: number[]; readonly yoshikawa: number };
 }
 
 export interface FramesAtState {
@@ -120,6 +126,12 @@ export function framesAtState(
     };
     const inertia = (rows: number[][], what: string) => {
       const L = operationalInertia(M, rows);
+      if ('singularM' in L) {
+        notes.push(
+          `frame "${name}": M is not positive definite (a massless link without a rotor inertia?), so there is no M⁻¹ and no ${what === '6 × 6' ? 'Lambda' : 'LambdaPosition'}`,
+        );
+        return null;
+      }
       if ('smallest' in L) {
         notes.push(
           `frame "${name}": ${what} J M⁻¹ Jᵀ is singular (smallest singular value ${L.smallest.toPrecision(3)}): the frame cannot move in every direction there, so ${what === '6 × 6' ? 'Lambda' : 'LambdaPosition'} is null`,
@@ -139,6 +151,7 @@ export function framesAtState(
       drift: frameDrift(F, kin, motions, frame),
       Lambda: inertia(J.local, '6 × 6'),
       LambdaPosition: inertia(J.local_world_aligned.slice(0, 3), '3 × 3'),
+      manipulability: manipulability(J.local_world_aligned.slice(0, 3)),
     };
   }
   const c = centreOfMass(
@@ -149,6 +162,26 @@ export function framesAtState(
   return { frames, com: [...c.com], Jcom: c.J, notes };
 }
 
+/** The singular values of a 3 × n position Jacobian (from J Jᵀ's eigenvalues) and their product. */
+export function manipulability(Jp: readonly (readonly number[])[]): {
+  singularValues: number[];
+  yoshikawa: number;
+} {
+  const n = Jp[0]!.length;
+  const JJ = new Float64Array(9);
+  for (let a = 0; a < 3; a++)
+    for (let b = 0; b < 3; b++) {
+      let s = 0;
+      for (let k = 0; k < n; k++) s += Jp[a]![k]! * Jp[b]![k]!;
+      JJ[a * 3 + b] = s;
+    }
+  const singularValues = symmetricEigenvalues(JJ, 3)
+    .map((e) => Math.sqrt(Math.max(e, 0)))
+    .reverse()
+    .slice(0, Math.min(3, n));
+  return { singularValues, yoshikawa: singularValues.reduce((a, x) => a * x, 1) };
+}
+
 /**
  * Λ = (J M⁻¹ Jᵀ)⁻¹, or the smallest singular value of J M⁻¹ Jᵀ where it is below 10⁻¹⁰ of
  * its largest (symmetric positive semidefinite: its singular values are its eigenvalues).
@@ -156,10 +189,11 @@ export function framesAtState(
 export function operationalInertia(
   M: readonly (readonly number[])[],
   J: readonly (readonly number[])[],
-): { Lambda: number[][] } | { smallest: number } {
+): { Lambda: number[][] } | { smallest: number } | { singularM: true } {
   const n = M.length;
   const m = J.length;
-  const LM = cholesky(Float64Array.from(M.flat()), n);
+  const LM = choleskyFactor(M.flat(), n);
+  if (!LM) return { singularM: true };
   // X = M⁻¹ Jᵀ, one row of J at a time
   const X = J.map((row) => solve(LM, n, row));
   const A = new Float64Array(m * m);
@@ -172,7 +206,7 @@ export function operationalInertia(
   const e = symmetricEigenvalues(A, m);
   const top = Math.max(...e.map(Math.abs));
   if (!(e[0]! > 1e-10 * top)) return { smallest: Math.max(e[0]!, 0) };
-  const LA = cholesky(A, m);
+  const LA = choleskyFactor(A, m)!; // positive definite: its eigenvalues were checked
   const cols = Array.from({ length: m }, (_, k) =>
     solve(
       LA,
@@ -181,23 +215,6 @@ export function operationalInertia(
     ),
   );
   return { Lambda: Array.from({ length: m }, (_, r) => cols.map((c) => c[r]!)) };
-}
-
-/** L (row-major) with L Lᵀ = A, A symmetric positive definite (M, or a checked J M⁻¹ Jᵀ). */
-function cholesky(A: Float64Array, n: number): Float64Array {
-  const L = new Float64Array(n * n);
-  for (let j = 0; j < n; j++) {
-    let d = A[j * n + j]!;
-    for (let k = 0; k < j; k++) d -= L[j * n + k]! ** 2;
-    const ljj = Math.sqrt(Math.max(d, 1e-300));
-    L[j * n + j] = ljj;
-    for (let i = j + 1; i < n; i++) {
-      let s = A[i * n + j]!;
-      for (let k = 0; k < j; k++) s -= L[i * n + k]! * L[j * n + k]!;
-      L[i * n + j] = s / ljj;
-    }
-  }
-  return L;
 }
 
 function solve(L: Float64Array, n: number, b: readonly number[]): number[] {

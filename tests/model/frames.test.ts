@@ -233,6 +233,29 @@ describe('frames', () => {
     expect(operationalInertia([[2]], [[0, 0].slice(0, 1)])).toEqual({ smallest: 0 });
   });
 
+  it('manipulability: a planar 2R arm’s σ1 σ2 = l1 l2 |sin q2|; a 7-joint arm has three', () => {
+    const model = parseRobotOrThrow({
+      convention: 'standard',
+      links: [
+        { type: 'R', a: 0.7, mass: 1, com: [-0.35, 0, 0] },
+        { type: 'R', a: 0.4, mass: 1, com: [-0.2, 0, 0] },
+      ],
+      frames: [{ name: 'tip', link: 2 }],
+    });
+    for (const q2 of [0.3, -1.2, 2.5]) {
+      const m = framesAtState(model, numericRobot(model), ['tip'], [0.4, q2], [0, 0]).frames.tip!
+        .manipulability;
+      expect(m.singularValues).toHaveLength(2);
+      expect(m.yoshikawa).toBeCloseTo(0.7 * 0.4 * Math.abs(Math.sin(q2)), 12);
+    }
+    const panda = parseRobotOrThrow(importUrdf(read('panda.urdf'), { tip: 'panda_hand' }).doc);
+    const s = randomState(rng(8), 7);
+    const m = framesAtState(panda, numericRobot(panda), ['panda_hand_tcp'], s.q, s.qd).frames
+      .panda_hand_tcp!.manipulability;
+    expect(m.singularValues).toHaveLength(3);
+    expect(m.singularValues[0]).toBeGreaterThanOrEqual(m.singularValues[1]!);
+  });
+
   it('eval --frames prints each state’s frames, com and Jcom; names the frame it cannot find', () => {
     const text = read('panda.urdf');
     const doc = join(dir, 'panda.json');
