@@ -483,14 +483,8 @@ function framesDoc(
   frames?: readonly Pose[],
 ): Record<string, unknown>[] {
   const entry = (name: string, link: number, on: Pose) => {
-    const L = tree.pose.get(name)!;
-    const T = transpose(on.R);
-    return {
-      name,
-      link,
-      xyz: matVec(T, sub(L.p, on.p)).map(length),
-      rpy: rpyOf(matMul(T, L.R)).map(angle),
-    };
+    const { R, p } = inFrame(on, tree.pose.get(name)!);
+    return { name, link, xyz: p.map(length), rpy: rpyOf(R).map(angle) };
   };
   const out: Record<string, unknown>[] = [];
   const placed = new Set<string>();
@@ -517,15 +511,19 @@ function importedBodies(
 ): ImportedBody[] {
   return joints.map((j, i) => {
     const L = tree.pose.get(j.child)!;
-    const F = frames?.[i] ?? L;
-    const LT = transpose(L.R);
     return {
       joint: j.name,
       link: j.child,
       merged: merged[i]!,
-      frameInLink: { R: matMul(LT, F.R), p: matVec(LT, sub(F.p, L.p)) },
+      frameInLink: inFrame(L, frames?.[i] ?? L),
     };
   });
+}
+
+/** Pose x (root coordinates) in frame `on`'s: onᵀ x. */
+function inFrame(on: Pose, x: Pose): Pose {
+  const T = transpose(on.R);
+  return { R: matMul(T, x.R), p: matVec(T, sub(x.p, on.p)) };
 }
 
 /**

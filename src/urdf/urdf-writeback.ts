@@ -52,23 +52,27 @@ export interface IdentifiedUrdf {
  */
 export function identifiedUrdf(model: RobotModel, robot: NumericRobot): IdentifiedUrdf {
   if (!model.source) return { urdf: exportNumericUrdf(model, robot), writtenBack: false };
-  const differs = geometryDifference(model);
+  // the file imported once: for the check and for the write-back
+  const imported = importUrdf(model.source.text, model.source.import);
+  const differs = geometryDifference(model, imported);
   if (differs)
     return {
       urdf: exportNumericUrdf(model, robot),
       writtenBack: false,
       note: `the robot's geometry is no longer its source file's (${differs}): written as a new URDF`,
     };
-  return { urdf: writeBackUrdf(model.source, robot), writtenBack: true };
+  return { urdf: writeBackUrdf(model.source, robot, imported), writtenBack: true };
 }
 
 /**
  * Where the robot's geometry differs from the one its source file imports to (the field), or
  * undefined: joint types, parents, DH rows or urdf joints (relative 10⁻¹²).
  */
-export function geometryDifference(model: RobotModel): string | undefined {
-  const source = model.source!;
-  const again = numericRobot(parseRobotOrThrow(importUrdf(source.text, source.import).doc));
+export function geometryDifference(
+  model: RobotModel,
+  imported = importUrdf(model.source!.text, model.source!.import),
+): string | undefined {
+  const again = numericRobot(parseRobotOrThrow(imported.doc));
   const mine = numericRobot(model);
   if (again.convention !== mine.convention) return 'convention';
   if (again.links.length !== mine.links.length) return 'the number of links';
@@ -99,9 +103,12 @@ const num = (x: number): string => (Object.is(x, -0) ? '0' : String(x));
  * The source file with `robot`'s bodies, friction and rotor inertias written into it. The
  * robot's links are the file's imported with `source.import` (identifiedUrdf checks that).
  */
-export function writeBackUrdf(source: RobotSource, robot: NumericRobot): string {
+export function writeBackUrdf(
+  source: RobotSource,
+  robot: NumericRobot,
+  imported = importUrdf(source.text, source.import),
+): string {
   const text = source.text;
-  const imported = importUrdf(text, source.import);
   const own = numericRobot(parseRobotOrThrow(imported.doc));
   const root = xmlSpans(text);
   const byName = (tag: string) =>
@@ -116,13 +123,13 @@ export function writeBackUrdf(source: RobotSource, robot: NumericRobot): string 
   let rotorWritten = false;
   imported.bodies.forEach((b, i) => {
     const l = robot.links[i]!;
-    const o = own.links[i]!;
+    // a body as the file has it stays as the file writes it
+    const changed = !sameBody(l, own.links[i]!);
     const span = links.get(b.link);
-    if (span && !sameBody(l, o)) edits.push(...inertialEdits(text, span, b, l));
-    for (const m of b.merged) {
-      const ms = links.get(m);
-      const inertial = ms?.children.find((c) => c.name === 'inertial');
-      if (inertial && !sameBody(l, o))
+    if (span && changed) edits.push(...inertialEdits(text, span, b, l));
+    for (const m of changed ? b.merged : []) {
+      const inertial = links.get(m)?.children.find((c) => c.name === 'inertial');
+      if (inertial)
         edits.push({
           start: inertial.start,
           end: inertial.end,
