@@ -26,7 +26,7 @@ import { frictionOptions, numericRobot, type NumericRobot } from '../numeric/num
 import type { RobotModel } from '../robot/types';
 import { instantiate, SingularInertiaError } from '../numeric/compiled-dynamics';
 import { simulationSpec } from '../codegen/simulation-spec';
-import { hasGenericAngles } from '../robot/generic-geometry';
+import { CLOSED_FORM_MAX_JOINTS, hasGenericAngles } from '../robot/generic-geometry';
 import { recursionSpec } from '../codegen/simulation-spec';
 import { chooseIntegrator, simulate, SimulationError } from '../numeric/simulate';
 import { robotFragment } from '../robot/url-codec';
@@ -382,13 +382,6 @@ function runEval(argv: readonly string[], io: Io): void {
     : results;
   io.out(JSON.stringify({ results: withFrames }, null, 1) + '\n');
 }
-
-/**
- * The most joints `eval` tries the closed form for unasked: a 32-joint humanoid's is over the
- * default budget already (the budget trips after seconds of work), and the recursion agrees
- * with the closed form to 1e-12 wherever both exist.
- */
-const CLOSED_FORM_MAX_JOINTS = 32;
 
 /** τ, M, G and C q̇ at each state by the generated recursion (its code grows linearly with n). */
 function byRecursion(robot: RobotModel, nr: NumericRobot, states: ReturnType<typeof parseStates>) {

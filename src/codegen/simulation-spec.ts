@@ -10,7 +10,7 @@ import { derive } from '../dynamics/derive';
 import type { DynamicsSpec } from '../numeric/compiled-dynamics';
 import { dynamicsSpec } from '../numeric/dynamics-spec';
 import type { RecursionSpec } from '../numeric/recursion-dynamics';
-import { hasGenericAngles } from '../robot/generic-geometry';
+import { CLOSED_FORM_MAX_JOINTS, hasGenericAngles } from '../robot/generic-geometry';
 import { substituteValues } from '../robot/substitute-values';
 import type { RobotModel } from '../robot/types';
 import { generatedFunctions } from './functions';
@@ -48,7 +48,8 @@ export function recursionSpec(model: RobotModel): RecursionSpec {
  * The compiled equations for simulation: the robot's derived closed form with its numbers
  * substituted before compiling (robot/substitute-values.ts) — or, for a robot whose twists
  * or joint offsets are not multiples of π/2 (there the expanded form is large and its exact
- * coefficients slow to build) or whose closed form exceeds the term budget, the
+ * coefficients slow to build), of more than CLOSED_FORM_MAX_JOINTS joints, or whose closed
+ * form exceeds the term budget, the
  * Newton-Euler recursion (recursion-dynamics.ts), which starts at once for any robot.
  * Throws RobotConfigError naming `values.X` when a symbol has no number.
  */
@@ -56,7 +57,8 @@ export function simulationSpec(
   model: RobotModel,
   options: { maxTerms?: number } = {},
 ): DynamicsSpec {
-  if (hasGenericAngles(model)) return recursionSpec(model);
+  if (hasGenericAngles(model) || model.links.length > CLOSED_FORM_MAX_JOINTS)
+    return recursionSpec(model);
   try {
     return dynamicsSpec(derive(substituteValues(model), options));
   } catch (e) {

@@ -15,6 +15,14 @@ function constantOf(e: ExprNode): number | undefined {
 }
 
 /**
+ * The most joints for which the closed form is tried when nobody asked for it (eval, the
+ * simulation): a 32-joint humanoid's is over the default term budget already, and the budget
+ * trips only after seconds of work; the recursion agrees with the closed form to 1e-12
+ * wherever both exist.
+ */
+export const CLOSED_FORM_MAX_JOINTS = 32;
+
+/**
  * A twist α, offset θ or urdf rpy angle that is a symbol, or a number that is not a quarter turn
  * (quarterTurns): there the closed form's exact sines and cosines grow without end.
  */
