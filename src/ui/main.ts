@@ -21,7 +21,7 @@ import { readLocation, writeLocation } from './url-state';
 import { parseRobot } from '../robot/parse';
 // (the URDF reader is in the page's bundle already: the in-page worker fallback writes the
 // identified robot back into its file with it)
-import { importUrdf, MAX_URDF_BYTES } from '../urdf/urdf-import';
+import { importUrdf, MAX_URDF_BYTES, urdfSource } from '../urdf/urdf-import';
 import { identifiedUrdf } from '../urdf/urdf-writeback';
 import { numericRobot } from '../numeric/numeric-robot';
 import type { SimPanel } from './sim-panel';
@@ -389,7 +389,7 @@ function connectUrdf(p: Page, load: (doc: RobotDoc, source?: RobotSource) => voi
       const text = await file.text();
       const options = { ...(tip ? { tip } : {}), snap: $<HTMLInputElement>('urdf-snap').checked };
       result = importUrdf(text, options);
-      source = { format: 'urdf', text, import: options };
+      source = urdfSource(text, options);
     } catch (e) {
       const tips = (e as { tips?: readonly string[] }).tips;
       const why = (e as Error).message.split(': choose one chain with --tip')[0];

@@ -23,6 +23,7 @@
 import { rpyMatrix, type Mat3n, type Vec3n } from '../numeric/numeric-robot';
 import { physicalIssues } from '../numeric/physical-consistency';
 import { MAX_LINKS, parseRobot } from '../robot/parse';
+import type { RobotSource } from '../robot/types';
 import { add, cross, dot, matMul, matVec, norm, rpyOf, scale, sub, transpose, unit } from './mat3';
 import { quarterTurnText, snapUrdf } from './snap';
 import { numberField } from '../spatial/field';
@@ -243,10 +244,17 @@ export function withSource(
   text: string,
   options: ImportOptions = {},
 ): Record<string, unknown> {
-  const keep: Record<string, unknown> = {};
-  for (const k of ['base', 'tip', 'convention', 'snap'] as const)
-    if (options[k] !== undefined) keep[k] = options[k];
-  return { ...doc, source: { format: 'urdf', import: keep, text } };
+  return { ...doc, source: urdfSource(text, options) };
+}
+
+/** The file and the options it was imported with, as a robot's `source`. */
+export function urdfSource(text: string, options: ImportOptions = {}): RobotSource {
+  const keep: { -readonly [K in keyof RobotSource['import']]: RobotSource['import'][K] } = {};
+  if (options.base !== undefined) keep.base = options.base;
+  if (options.tip !== undefined) keep.tip = options.tip;
+  if (options.convention !== undefined) keep.convention = options.convention;
+  if (options.snap !== undefined) keep.snap = options.snap;
+  return { format: 'urdf', import: keep, text };
 }
 
 /** A loop of joints (every link has a parent): the links around it, for the message. */
