@@ -346,12 +346,17 @@ function loadDocument(p: Page, derive: () => void, doc?: RobotDoc, source?: Robo
  */
 function importNotes(notes: readonly string[]): (Node | string)[] {
   if (notes.length === 0) return [];
-  const heads = notes.map((note) => {
+  const heads = notes.flatMap((note) => {
+    // the whole tree is said in the line already
+    if (note.startsWith('the whole tree')) return [];
     const at = note.indexOf(': ');
-    if (at < 0) return note;
-    const items = note.slice(at + 2).split(/[;,] /).length;
-    return items >= 3 ? `${note.slice(0, at)} (${items})` : note.slice(0, at);
+    if (at < 0) return [note];
+    // a plain list (no parentheses) of names or readings: counted
+    const tail = note.slice(at + 2);
+    const items = /[()]/.test(tail) ? 0 : tail.split(/[;,] /).length;
+    return [items >= 3 ? `${note.slice(0, at)} (${items})` : note.slice(0, at)];
   });
+  const line = heads.join('; ');
   const list = el('ul', {}, ...notes.map((n) => el('li', { text: n })));
   const details = el(
     'details',
@@ -359,7 +364,7 @@ function importNotes(notes: readonly string[]): (Node | string)[] {
     el('summary', { text: `the ${notes.length === 1 ? 'note' : `${notes.length} notes`} in full` }),
     list,
   );
-  return [` ${heads.join('; ')}. `, details];
+  return [line ? ` ${line.charAt(0).toUpperCase()}${line.slice(1)}. ` : ' ', details];
 }
 
 /** URDF in (the button, or a file dropped on the editor) and out (the download button). */

@@ -80,7 +80,7 @@ describe('trees in the page', () => {
     expect(await notice.locator('details.import-notes').count()).toBe(1);
     expect(await notice.locator('details.import-notes').getAttribute('open')).toBeNull();
     expect(await notice.textContent()).toMatch(
-      /links merged rigidly into the joints' links \(\d+\)/,
+      /[Ll]inks merged rigidly into the joints' links \(\d+\)/,
     );
     // the sliders read the URDF's joint names
     await page.waitForSelector('#sim-play:not([disabled])', { timeout: 60_000 });

@@ -23,7 +23,7 @@ describe('URDF in the page', () => {
     await page.setInputFiles('#urdf-file', join(URDF, 'ur5_robot.urdf'));
     await derivedAfter(page, gen);
     expect(await page.locator('#notice').textContent()).toMatch(
-      /^Imported ur5_robot\.urdf: 6 joints\. links merged rigidly/,
+      /^Imported ur5_robot\.urdf: 6 joints\. Links merged rigidly/,
     );
     expect(await page.locator('.entry[data-entry^="tau"]').count()).toBe(6);
     expect(await page.locator('#f-name').inputValue()).toContain('ur5');
