@@ -379,11 +379,13 @@ function readFrames(
     else if (typeof l === 'string') {
       const at = links.findIndex((x) => x.name === l);
       if (at >= 0) link = at;
+      // or a frame that is a link's own frame (a URDF link's name: its frame, at no offset)
+      else link = out.find((x) => x.name === l && atOrigin(x))?.link;
     }
     if (link === undefined)
       return err(
         `${p}.link`,
-        `${what}: there is no link ${JSON.stringify(l)} (give the number of a link, 1 … ${links.length}, 0 for the base, or a link's name)`,
+        `${what}: there is no link ${JSON.stringify(l)} (give the number of a link, 1 … ${links.length}, 0 for the base, a link's name, or an earlier frame at a link's own frame)`,
       );
     out.push({
       name,
@@ -393,6 +395,11 @@ function readFrames(
     });
   });
   return out;
+}
+
+/** A frame at its link's own frame: xyz and rpy all written 0. */
+function atOrigin(f: FrameModel): boolean {
+  return [...f.xyz, ...f.rpy].every((p) => p.expr.k === 'num' && Number(p.expr.text) === 0);
 }
 
 const SOURCE_IMPORT_KEYS = ['base', 'tip', 'convention', 'snap'] as const;

@@ -317,6 +317,13 @@ describe('frames', () => {
       expect(r.ok).toBe(false);
       if (!r.ok) expect(`${r.errors[0]!.path}: ${r.errors[0]!.message}`).toMatch(re);
     }
+    // a frame on a link named by its URDF link's frame (at the link's own frame)
+    const tree = importUrdf(read('panda.urdf')).doc as { frames: object[] };
+    const withTool = parseRobotOrThrow({
+      ...tree,
+      frames: [...tree.frames, { name: 'tool', link: 'panda_link4', xyz: [0, 0, 0.1] }],
+    });
+    expect(withTool.frames!.find((f) => f.name === 'tool')!.link).toBe(3);
     // a symbolic tool length without a value: named where numbers are needed
     const model: RobotModel = parseRobotOrThrow({
       ...base,
