@@ -217,7 +217,7 @@ function inertialEdits(
       ...attrEdits(inertia, values.inertia!),
     ];
   }
-  const nl = text.includes('\r\n') ? '\r\n' : '\n';
+  const nl = newline(text);
   const inner = old ? childIndent(text, old) : childIndent(text, span) + '  ';
   const outer = old ? indentOf(text, old).indent : childIndent(text, span);
   const attrs = (o: Record<string, string>) =>
@@ -242,6 +242,9 @@ function inertialEdits(
   }
   return [{ start: span.openEnd, end: span.openEnd, text: `${nl}${outer}${body}` }];
 }
+
+/** The file's line ending. */
+const newline = (text: string): string => (text.includes('\r\n') ? '\r\n' : '\n');
 
 /** The edits that give element `e` these attribute values: each replaced in place, or added. */
 function attrEdits(e: XmlSpan, values: Readonly<Record<string, string>>): TextEdit[] {
@@ -269,34 +272,24 @@ function jointEdits(
   l: NumericRobot['links'][number],
 ): { edits: TextEdit[]; rotorAdded: boolean } {
   const edits: TextEdit[] = [];
-  const nl = text.includes('\r\n') ? '\r\n' : '\n';
+  const nl = newline(text);
   const indent = childIndent(text, span);
   const own = indentOf(text, span).indent;
   const inserts: string[] = [];
-  const setAttr = (e: XmlSpan, attr: string, x: number, pending: string[]) => {
-    const a = e.attrs.get(attr);
-    if (a) {
-      if (Number(a.value) !== x)
-        edits.push({ start: a.start, end: a.end, text: `${attr}="${num(x)}"` });
-    } else if (x !== 0) pending.push(` ${attr}="${num(x)}"`);
-  };
+  /** the attributes of e whose numbers differ from the file's (a missing one counts as 0) */
+  const changed = (e: XmlSpan, values: Readonly<Record<string, number>>) =>
+    Object.fromEntries(
+      Object.entries(values)
+        .filter(([k, x]) => Number(e.attrs.get(k)?.value ?? 0) !== x)
+        .map(([k, x]) => [k, num(x)]),
+    );
   const dyn = span.children.find((c) => c.name === 'dynamics');
-  if (dyn) {
-    const added: string[] = [];
-    setAttr(dyn, 'damping', l.viscous, added);
-    setAttr(dyn, 'friction', l.coulomb, added);
-    if (added.length > 0) {
-      const at = [...dyn.attrs.values()].reduce(
-        (e, a) => Math.max(e, a.end),
-        dyn.start + '<dynamics'.length,
-      );
-      edits.push({ start: at, end: at, text: added.join('') });
-    }
-  } else if (l.viscous !== 0 || l.coulomb !== 0)
+  if (dyn) edits.push(...attrEdits(dyn, changed(dyn, { damping: l.viscous, friction: l.coulomb })));
+  else if (l.viscous !== 0 || l.coulomb !== 0)
     inserts.push(`<dynamics damping="${num(l.viscous)}" friction="${num(l.coulomb)}"/>`);
   const rotor = span.children.find((c) => c.name === 'dynagen:rotor_inertia');
   let rotorAdded = false;
-  if (rotor) setAttr(rotor, 'value', l.Ia, []);
+  if (rotor) edits.push(...attrEdits(rotor, changed(rotor, { value: l.Ia })));
   else if (l.Ia !== 0) {
     inserts.push(`<dynagen:rotor_inertia value="${num(l.Ia)}"/>`);
     rotorAdded = true;
