@@ -344,8 +344,9 @@ function runEval(argv: readonly string[], io: Io): void {
     io.err(
       `dynagen: note: ${why}: evaluated by the generated Newton-Euler recursion (--method symbolic forces the closed form)\n`,
     );
+  // (also checks that every symbol has a number, before the derivation)
+  const nr = withRobotFile(positional[0]!, () => numericRobot(robot));
   const results = withRobotFile(positional[0]!, () => {
-    const nr = numericRobot(robot); // checks every symbol has a number before the derivation
     if (method === 'newton-euler')
       return states.map((s) =>
         newtonEulerDynamics(nr, Array.from(s.q), Array.from(s.qd!), Array.from(s.qdd!)),
@@ -366,7 +367,6 @@ function runEval(argv: readonly string[], io: Io): void {
   // --frames: each state's frames (pose, Jacobians, drift, Λ), centre of mass and its Jacobian
   const withFrames = frameNames
     ? withRobotFile(positional[0]!, () => {
-        const nr = numericRobot(robot);
         const said = new Set<string>();
         return results.map((r, k) => {
           const s = states[k]!;
