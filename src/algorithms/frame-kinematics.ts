@@ -92,7 +92,7 @@ export function framePose<T>(
 }
 
 /** The joints whose motion moves link k: k and its ancestors. */
-function branch(parents: readonly number[], k: number): Set<number> {
+export function branch(parents: readonly number[], k: number): Set<number> {
   const out = new Set<number>();
   for (let j = k; j >= 0; j = parents[j]!) out.add(j);
   return out;
@@ -102,7 +102,7 @@ function branch(parents: readonly number[], k: number): Set<number> {
  * The velocity of a point p (base frame) moving with link k, per joint: ω and v columns in base
  * axes (zero off k's branch).
  */
-function pointColumns<T>(
+export function pointColumns<T>(
   F: TrigField<T>,
   kin: TreeKinematics<T>,
   k: number,

@@ -1,21 +1,25 @@
 /**
- * A small, strict option parser: `--name value` or `--name=value`, positional
- * arguments, and an error naming any unknown option or missing value.
+ * A small, strict option parser: `--name value` or `--name=value` (a 'values' option may be
+ * repeated), positional arguments, and an error naming any unknown option or missing value.
  */
 import { DEFAULT_MAX_TERMS } from '../cas/term-budget';
 import { CliError } from './errors';
 
 export interface ParsedArgs {
   readonly positional: string[];
+  /** each option's value (a repeated option's last) */
   readonly options: Map<string, string>;
+  /** every value of a repeatable ('values') option, in order */
+  readonly lists: Map<string, string[]>;
 }
 
 export function parseArgs(
   argv: readonly string[],
-  known: Readonly<Record<string, 'value' | 'flag'>>,
+  known: Readonly<Record<string, 'value' | 'values' | 'flag'>>,
 ): ParsedArgs {
   const positional: string[] = [];
   const options = new Map<string, string>();
+  const lists = new Map<string, string[]>();
   for (let i = 0; i < argv.length; i++) {
     const a = argv[i]!;
     if (!a.startsWith('--') || a === '--') {
@@ -35,8 +39,9 @@ export function parseArgs(
     if (value === undefined || (eq < 0 && value.startsWith('--')))
       throw new CliError(`--${name} needs a value`);
     options.set(name, value);
+    if (kind === 'values') lists.set(name, [...(lists.get(name) ?? []), value]);
   }
-  return { positional, options };
+  return { positional, options, lists };
 }
 
 export function choice<T extends string>(

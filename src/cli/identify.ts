@@ -92,6 +92,11 @@ export function runIdentify(argv: readonly string[], io: Io): void {
   );
   if (positional.length === 2) {
     const states = parseStates(readJson(positional[1]!), robot.links.length, positional[1]!);
+    const pushed = states.findIndex((s) => s.wrenches);
+    if (pushed >= 0)
+      throw new CliError(
+        `${positional[1]!}: states[${pushed}].wrenches: identify evaluates Y_b at q, q̇, q̈ only (the regressor has no external forces); remove the wrenches`,
+      );
     const ev = withRobotFile(path, () => {
       try {
         return regressorEvaluator(b);

@@ -37,7 +37,15 @@ import { runCodegen } from './codegen';
 import { runExport } from './export';
 import { runExcite, runIdentify } from './identify';
 import { runImport } from './import';
-import { parseStates } from './states';
+import { parseStates, type EvalState } from './states';
+import {
+  DEFAULT_WRENCH_REFERENCE,
+  externalTorques,
+  resolveWrenches,
+  WRENCH_REFERENCES,
+  type ExternalWrench,
+} from '../numeric/wrenches';
+import type { JacobianReference } from '../algorithms/frame-kinematics';
 import { framesAtState } from '../numeric/frames';
 
 export const USAGE = `usage:
@@ -52,6 +60,7 @@ export const USAGE = `usage:
   dynagen simulate ROBOT.json [--q0 0.1,0.2,...] [--qd0 ...] [--t 2] [--dt 1e-3]
       [--torque zero|gravity|pd] [--integrator auto|rk4|symplectic|implicit] [--every N]
       [--target ...] [--kp ...] [--kd ...] [--friction ...] [--max-terms N]
+      [--wrench FRAME:fx,fy,fz,mx,my,mz[:local|world|local_world_aligned]]...
   dynagen codegen ROBOT.json --lang c|python|matlab|js [--name NAME]
       [--functions tau,M,G,Cqd,C,fd,dtau,dfd|all] [--params standard|grouped|base] [--out DIR]
       [--count]
@@ -67,7 +76,10 @@ export const USAGE = `usage:
   dynagen help
 
 ROBOT.json follows docs/robot-format.md (a ROBOT.urdf is imported as dynagen import does);
-STATES.json is {"states": [{"q": [...], "qd": [...], "qdd": [...]}]};
+STATES.json is {"states": [{"q": [...], "qd": [...], "qdd": [...], "wrenches": [...]}]}
+(wrenches, optional: [{"frame", "force": [fx,fy,fz], "moment": [mx,my,mz], "reference":
+local|world|local_world_aligned (the default)}], acting at the frame's origin: then tau is
+M qdd + C qd + G - tauExt, tauExt = sum J_F^T w_F, and eval prints tauExt too);
 LOG.csv has a header naming q1..qn, qd1..qn, qdd1..qn, tau1..taun (what excite writes), or
 t, q1..qn, tau1..taun only (filtered, differentiated and decimated: --cutoff, --decimate).
 Decimals (0.4318) are measured numbers, kept as doubles with the sines and cosines of
@@ -243,6 +255,31 @@ function positiveNumber(
   return v;
 }
 
+/**
+ * `--wrench FRAME:fx,fy,fz,mx,my,mz[:REFERENCE]`: a constant wrench at the frame's origin
+ * (reference local | world | local_world_aligned, the default).
+ */
+export function wrenchOption(text: string): ExternalWrench {
+  const parts = text.split(':');
+  const last = parts[parts.length - 1]!;
+  const reference = (WRENCH_REFERENCES as readonly string[]).includes(last)
+    ? (parts.pop() as JacobianReference)
+    : DEFAULT_WRENCH_REFERENCE;
+  const numbers = parts.pop();
+  const frame = parts.join(':');
+  const values = numbers?.split(',').map((x) => (x.trim() === '' ? NaN : Number(x)));
+  if (frame === '' || !values || values.length !== 6 || !values.every(Number.isFinite))
+    throw new CliError(
+      `--wrench must be FRAME:fx,fy,fz,mx,my,mz[:${WRENCH_REFERENCES.join('|')}] (six numbers, N and N·m), not "${text}"`,
+    );
+  return {
+    frame,
+    force: [values[0]!, values[1]!, values[2]!],
+    moment: [values[3]!, values[4]!, values[5]!],
+    reference,
+  };
+}
+
 function runSimulate(argv: readonly string[], io: Io): void {
   const known = {
     q0: 'value',
@@ -256,9 +293,10 @@ function runSimulate(argv: readonly string[], io: Io): void {
     kp: 'value',
     kd: 'value',
     friction: 'value',
+    wrench: 'values',
     'max-terms': 'value',
   } as const;
-  const { positional, options } = parseArgs(argv, known);
+  const { positional, options, lists } = parseArgs(argv, known);
   if (positional.length !== 1) throw new CliError('simulate takes one robot file');
   const robot = readRobot(positional[0]!);
   notePhysicalIssues(robot, io, 'the simulated motion may be meaningless');
@@ -291,6 +329,9 @@ function runSimulate(argv: readonly string[], io: Io): void {
     () => [instantiate(simulationSpec(robot, { maxTerms })), numericRobot(robot)] as const,
   );
   const friction = frictionOptions(nr, numberList('friction', options.get('friction'), n, 0));
+  const wrenches = withRobotFile(positional[0]!, () =>
+    resolveWrenches(robot, (lists.get('wrench') ?? []).map(wrenchOption)),
+  );
   const trajectory = simulate(
     model,
     q0,
@@ -303,6 +344,9 @@ function runSimulate(argv: readonly string[], io: Io): void {
       kp: numberList('kp', options.get('kp'), n, 100),
       kd: numberList('kd', options.get('kd'), n, 20),
       ...friction,
+      ...(wrenches.length > 0
+        ? { external: (q, out) => out.set(externalTorques(nr, wrenches, q)) }
+        : {}),
     },
     duration,
     every,
@@ -344,8 +388,12 @@ function runEval(argv: readonly string[], io: Io): void {
     io.err(
       `dynagen: note: ${why}: evaluated by the generated Newton-Euler recursion (--method symbolic forces the closed form)\n`,
     );
-  // (also checks that every symbol has a number, before the derivation)
+  // (also checks that every symbol has a number, and that the wrenches' frames are there,
+  // before the derivation)
   const nr = withRobotFile(positional[0]!, () => numericRobot(robot));
+  const wrenches = withRobotFile(positional[0]!, () =>
+    states.map((s) => (s.wrenches ? resolveWrenches(robot, s.wrenches) : undefined)),
+  );
   const results = withRobotFile(positional[0]!, () => {
     if (method === 'newton-euler')
       return states.map((s) =>
@@ -364,11 +412,18 @@ function runEval(argv: readonly string[], io: Io): void {
       return byRecursion(robot, nr, states);
     }
   });
+  // the states' wrenches: τ = M q̈ + C q̇ + G + τ_f − τ_ext, and τ_ext itself
+  const withWrenches = results.map((r, k) => {
+    const w = wrenches[k];
+    if (!w) return r;
+    const tauExt = externalTorques(nr, w, states[k]!.q);
+    return { ...r, tau: r.tau.map((t, i) => t - tauExt[i]!), tauExt };
+  });
   // --frames: each state's frames (pose, Jacobians, drift, Λ), centre of mass and its Jacobian
   const withFrames = frameNames
     ? withRobotFile(positional[0]!, () => {
         const said = new Set<string>();
-        return results.map((r, k) => {
+        return withWrenches.map((r, k) => {
           const s = states[k]!;
           const f = framesAtState(robot, nr, frameNames, s.q, s.qd!);
           for (const note of f.notes)
@@ -379,12 +434,12 @@ function runEval(argv: readonly string[], io: Io): void {
           return { ...r, frames: f.frames, com: f.com, Jcom: f.Jcom };
         });
       })
-    : results;
+    : withWrenches;
   io.out(JSON.stringify({ results: withFrames }, null, 1) + '\n');
 }
 
 /** τ, M, G and C q̇ at each state by the generated recursion (its code grows linearly with n). */
-function byRecursion(robot: RobotModel, nr: NumericRobot, states: ReturnType<typeof parseStates>) {
+function byRecursion(robot: RobotModel, nr: NumericRobot, states: readonly EvalState[]) {
   const model = instantiate(recursionSpec(robot));
   const n = robot.links.length;
   return states.map((s) => {

@@ -1,8 +1,19 @@
-/** The `{"states": [{"q": [...], "qd": [...], "qdd": [...]}]}` input of `dynagen eval`. */
+/**
+ * The `{"states": [{"q": [...], "qd": [...], "qdd": [...], "wrenches": [...]}]}` input of
+ * `dynagen eval` (wrenches: numeric/wrenches.ts).
+ */
 import type { JointState } from '../numeric/state-values';
+import { readWrenches, type ExternalWrench } from '../numeric/wrenches';
 import { CliError } from './errors';
 
-export function parseStates(input: unknown, n: number, file: string): JointState[] {
+export interface EvalState extends JointState {
+  readonly qd: number[];
+  readonly qdd: number[];
+  /** wrenches acting at frames (absent: none) */
+  readonly wrenches?: ExternalWrench[];
+}
+
+export function parseStates(input: unknown, n: number, file: string): EvalState[] {
   const fail = (path: string, msg: string): never => {
     throw new CliError(`${file}: ${path}: ${msg}`);
   };
@@ -12,12 +23,12 @@ export function parseStates(input: unknown, n: number, file: string): JointState
   for (const k of Object.keys(rec)) if (k !== 'states') fail(k, 'unknown field');
   const states = rec.states;
   if (!Array.isArray(states)) return fail('states', 'must be an array of states');
-  return states.map((s, i): JointState => {
+  return states.map((s, i): EvalState => {
     const p = `states[${i}]`;
     if (typeof s !== 'object' || s === null || Array.isArray(s)) fail(p, 'must be an object');
     const o = s as Record<string, unknown>;
     for (const k of Object.keys(o))
-      if (!['q', 'qd', 'qdd'].includes(k)) fail(`${p}.${k}`, 'unknown field');
+      if (!['q', 'qd', 'qdd', 'wrenches'].includes(k)) fail(`${p}.${k}`, 'unknown field');
     const vec = (k: string, required: boolean): number[] => {
       const v = o[k];
       if (v === undefined && !required) return new Array<number>(n).fill(0);
@@ -29,6 +40,9 @@ export function parseStates(input: unknown, n: number, file: string): JointState
       });
       return v as number[];
     };
-    return { q: vec('q', true), qd: vec('qd', false), qdd: vec('qdd', false) };
+    const state = { q: vec('q', true), qd: vec('qd', false), qdd: vec('qdd', false) };
+    return o.wrenches === undefined
+      ? state
+      : { ...state, wrenches: readWrenches(o.wrenches, `${p}.wrenches`, fail) };
   });
 }

@@ -20,7 +20,7 @@
  * have friction and RK4 otherwise.
  *
  * Torque modes: `zero` (free motion), `gravity` (τ = G(q): the arm floats), `pd`
- * (τ = Kp (q* − q) − Kd q̇ + G(q)). Friction (the robot's own, plus any viscous friction the
+ * (τ = Kp (q* − q) − Kd q̇ + G(q)); wrenches from outside add τ_ext = Σ J_Fᵀ w_F (`external`). Friction (the robot's own, plus any viscous friction the
  * user adds) subtracts Fv_i q̇_i + Fc_i tanh(q̇_i / v_s): Coulomb friction's sgn q̇ smoothed
  * over v_s (COULOMB_SPEED, 0.01 rad/s or m/s), so that a fixed-step integrator can cross
  * q̇ = 0 (the step Fc would chatter there); a joint held still by gravity alone creeps
@@ -56,6 +56,11 @@ export interface SimulationOptions {
   readonly target?: readonly number[];
   /** Speeds above this (rad/s or m/s) stop the simulation as a blow-up; default 1e3. */
   readonly maxSpeed?: number;
+  /**
+   * Forces from outside: writes τ_ext = Σ J_Fᵀ w_F at q into `out` (numeric/wrenches.ts, or
+   * the generated tau_ext), added to the applied torque.
+   */
+  readonly external?: (q: ArrayLike<number>, out: Float64Array) => void;
 }
 
 /** v_s of the smoothed Coulomb friction Fc tanh(q̇ / v_s) (rad/s or m/s). */
@@ -73,6 +78,7 @@ export class Simulator {
   readonly qd: Float64Array;
   private readonly tau: Float64Array;
   private readonly G: Float64Array;
+  private readonly ext: Float64Array;
   private readonly k: Float64Array[];
   private readonly tmpQ: Float64Array;
   private readonly tmpQd: Float64Array;
@@ -100,6 +106,7 @@ export class Simulator {
     this.qd = Float64Array.from(qd0);
     this.tau = new Float64Array(n);
     this.G = new Float64Array(n);
+    this.ext = new Float64Array(n);
     this.k = Array.from({ length: 8 }, () => new Float64Array(n));
     this.tmpQ = new Float64Array(n);
     this.tmpQd = new Float64Array(n);
@@ -126,6 +133,10 @@ export class Simulator {
             out[i]! + (o.kp?.[i] ?? 0) * ((o.target?.[i] ?? 0) - q[i]!) - (o.kd?.[i] ?? 0) * qd[i]!;
         }
       }
+    }
+    if (o.external) {
+      o.external(q, this.ext);
+      for (let i = 0; i < n; i++) out[i] = out[i]! + this.ext[i]!;
     }
     if (!withFriction) return;
     if (o.friction) for (let i = 0; i < n; i++) out[i] = out[i]! - (o.friction[i] ?? 0) * qd[i]!;
