@@ -13,6 +13,9 @@
  *                                  (every entry as {text, latex}), as `dynagen derive` prints
  *   evaluate(d, state)             → {tau, M, G, Cqd} at one state, from the closed form
  *   newtonEuler(robot, state)      → the same from an independent numeric Newton-Euler
+ *   frames(robot, names, state)    → poses, Jacobians (three references), drift, Λ, com
+ *   externalTorque(robot, state, wrenches)
+ *                                  → Σ J_Fᵀ w_F of wrenches at frames
  *   compileRobot(robot)            → fast numeric forward dynamics (numbers substituted)
  *   simulate(model, q0, qd0, options, duration)
  *                                  → {t, q, qd, energy} by fixed-step RK4 / symplectic Euler
@@ -45,6 +48,8 @@ import {
   type GeneratedCode,
 } from './codegen/generate';
 import { withBaseParameters } from './identification/base-code';
+import { framesAtState, type FramesAtState } from './numeric/frames';
+import { externalTorques, resolveWrenches, type ExternalWrench } from './numeric/wrenches';
 
 export { COORDINATES, derive, METHODS } from './dynamics/derive';
 export type { Coordinates, Derivation, DeriveOptions, Method } from './dynamics/derive';
@@ -57,6 +62,9 @@ export { OUTPUT_FORMATS } from './dynamics/format-report';
 export type { OutputFormat } from './dynamics/format-report';
 export type { DynamicsAtState } from './numeric/newton-euler';
 export type { JointState } from './numeric/state-values';
+export type { FrameAtState, FramesAtState } from './numeric/frames';
+export type { ExternalWrench } from './numeric/wrenches';
+export type { JacobianReference } from './algorithms/frame-kinematics';
 export { SingularInertiaError } from './numeric/compiled-dynamics';
 export type { CompiledDynamics } from './numeric/compiled-dynamics';
 export type { ForwardModel } from './numeric/forward-model';
@@ -146,6 +154,40 @@ export function newtonEuler(robot: RobotModel, state: JointState): DynamicsAtSta
     state.qd ? Array.from(state.qd) : zeros,
     state.qdd ? Array.from(state.qdd) : zeros,
   );
+}
+
+/**
+ * Frames at a state (issue 31): for each name (a frame of the robot's `frames`, a URDF link,
+ * `link3`) its pose ⁰T_F, Jacobian in LOCAL, WORLD and LOCAL_WORLD_ALIGNED (6 × n, linear rows
+ * first), drift J̇ q̇, Λ and manipulability; and the centre of mass and its Jacobian.
+ */
+export function frames(
+  robot: RobotModel,
+  names: readonly string[],
+  state: JointState,
+): FramesAtState {
+  const n = robot.links.length;
+  checkState(n, state);
+  return framesAtState(
+    robot,
+    numericRobot(robot),
+    names,
+    state.q,
+    state.qd ?? new Array(n).fill(0),
+  );
+}
+
+/**
+ * τ_ext = Σ J_Fᵀ w_F at q, the joint forces of wrenches acting at frames' origins (each in its
+ * reference: local, world or local_world_aligned): τ = M q̈ + C q̇ + G − τ_ext.
+ */
+export function externalTorque(
+  robot: RobotModel,
+  state: JointState,
+  wrenches: readonly ExternalWrench[],
+): number[] {
+  checkState(robot.links.length, state);
+  return externalTorques(numericRobot(robot), resolveWrenches(robot, wrenches), state.q);
 }
 
 /**

@@ -80,7 +80,7 @@ describe('the packed and installed package', () => {
     writeFileSync(
       join(app, 'main.mjs'),
       `import { readFileSync } from 'node:fs';
-import { loadRobot, derive, formatDerivation, evaluate, newtonEuler, compileRobot, simulate, VERSION } from 'dynagen';
+import { loadRobot, derive, formatDerivation, evaluate, newtonEuler, compileRobot, simulate, frames, externalTorque, VERSION } from 'dynagen';
 const doc = JSON.parse(readFileSync('node_modules/dynagen/examples/planar-2r.json', 'utf8'));
 const robot = loadRobot(doc);
 const d = derive(robot);
@@ -96,6 +96,8 @@ console.log(JSON.stringify({
   newtonEuler: newtonEuler(robot, state).tau,
   samples: traj.t.length,
   error,
+  tip: frames(robot, ['link2'], state).frames.link2.pose,
+  pushed: externalTorque(robot, state, [{ frame: 'link2', force: [0, 1, 0], moment: [0, 0, 0], reference: 'local_world_aligned' }]),
 }));
 `,
     );
@@ -110,6 +112,9 @@ console.log(JSON.stringify({
     );
     expect(out.samples).toBe(3);
     expect(out.error).toMatch(/^links\[0\]\.alpha: unknown function "foo"/);
+    // a force of 1 N along y at the tip: joint 1's torque is the tip's x
+    expect(out.tip).toHaveLength(4);
+    expect(out.pushed[0]).toBeCloseTo(out.tip[0][3], 12);
   });
 
   it("runs the README's Library example as written", () => {
