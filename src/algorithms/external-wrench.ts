@@ -17,14 +17,14 @@
  * origin (frame-kinematics.ts). Featherstone (2008) §5.3 (external forces in the RNEA).
  */
 import { vec3Ops, type Vec3 } from '../spatial/vec3';
-import type { TrigField } from '../spatial/field';
+import type { Field } from '../spatial/field';
 import {
   branch,
   framePose,
   pointColumns,
   type FrameOnLink,
   type JacobianReference,
-  type TreeKinematics,
+  type TreePoses,
 } from './frame-kinematics';
 
 /** A wrench at a frame's origin: force and moment, in `reference`. */
@@ -37,12 +37,12 @@ export interface FrameWrench<T> {
 
 /** τ_ext = Σ J_Fᵀ w_F, one entry per joint. */
 export function wrenchTorques<T>(
-  F: TrigField<T>,
-  kin: TreeKinematics<T>,
+  F: Field<T>,
+  kin: TreePoses<T>,
   wrenches: readonly FrameWrench<T>[],
 ): T[] {
   const V = vec3Ops(F);
-  const tau = kin.joints.map(() => F.zero);
+  const tau = kin.units.map(() => F.zero);
   for (const w of wrenches) {
     const pose = framePose(F, kin, w.frame);
     const f = w.reference === 'local' ? V.apply(pose.R, w.force) : w.force;

@@ -21,7 +21,7 @@
  * Craig (2005) §5.6-5.8; Featherstone (2008) §4.3; Pinocchio's frames.hpp and its
  * ReferenceFrame (LOCAL, WORLD, LOCAL_WORLD_ALIGNED).
  */
-import type { TrigField } from '../spatial/field';
+import type { Field, TrigField } from '../spatial/field';
 import { rotationMatrix } from '../spatial/rotation';
 import type { Motion } from '../spatial/rigid-motion';
 import { vec3Ops, type Mat3, type Vec3 } from '../spatial/vec3';
@@ -42,11 +42,20 @@ export interface FrameOnLink<T> {
 
 export type JacobianReference = 'local' | 'world' | 'local_world_aligned';
 
-/** The tree at q: each link's joint and its pose in the base frame. */
-export interface TreeKinematics<T> {
-  readonly joints: readonly JointAt<T>[];
+/**
+ * What the poses, Jacobians and wrenches need of the tree at q: each link's pose in the base
+ * frame and its joint's unit motion (ω_j, v_j at O_j, link j's axes: JointAt.unitMotion). The
+ * closed form makes it from its transforms T_0i (dynamics/frame-polys.ts).
+ */
+export interface TreePoses<T> {
   readonly poses: readonly Pose<T>[];
+  readonly units: readonly { readonly w: Vec3<T>; readonly v: Vec3<T> }[];
   readonly parents: readonly number[];
+}
+
+/** The tree at q with its joints (for the motions: the drift). */
+export interface TreeKinematics<T> extends TreePoses<T> {
+  readonly joints: readonly JointAt<T>[];
 }
 
 export function treeKinematics<T>(
@@ -68,10 +77,15 @@ export function treeKinematics<T>(
         : { R, p: joint.translation() },
     );
   });
-  return { joints, poses, parents: links.map((l) => l.parent) };
+  return {
+    joints,
+    poses,
+    units: joints.map((j) => j.unitMotion()),
+    parents: links.map((l) => l.parent),
+  };
 }
 
-const identity = <T>(F: TrigField<T>): Mat3<T> => [
+const identity = <T>(F: Field<T>): Mat3<T> => [
   [F.one, F.zero, F.zero],
   [F.zero, F.one, F.zero],
   [F.zero, F.zero, F.one],
@@ -79,8 +93,8 @@ const identity = <T>(F: TrigField<T>): Mat3<T> => [
 
 /** ⁰T_F. */
 export function framePose<T>(
-  F: TrigField<T>,
-  kin: TreeKinematics<T>,
+  F: Field<T>,
+  kin: TreePoses<T>,
   frame: FrameOnLink<T>,
 ): Pose<T> {
   const V = vec3Ops(F);
@@ -103,16 +117,15 @@ export function branch(parents: readonly number[], k: number): Set<number> {
  * axes (zero off k's branch).
  */
 export function pointColumns<T>(
-  F: TrigField<T>,
-  kin: TreeKinematics<T>,
+  F: Field<T>,
+  kin: TreePoses<T>,
   k: number,
   p: Vec3<T>,
 ): { w: Vec3<T>; v: Vec3<T> }[] {
   const V = vec3Ops(F);
   const on = k < 0 ? new Set<number>() : branch(kin.parents, k);
-  return kin.joints.map((joint, j) => {
+  return kin.units.map((u, j) => {
     if (!on.has(j)) return { w: V.zero, v: V.zero };
-    const u = joint.unitMotion();
     const pose = kin.poses[j]!;
     const w = V.apply(pose.R, u.w);
     return { w, v: V.add(V.apply(pose.R, u.v), V.cross(w, V.sub(p, pose.p))) };
@@ -121,8 +134,8 @@ export function pointColumns<T>(
 
 /** The frame's 6 × n Jacobian (rows vx vy vz ωx ωy ωz) in `reference`. */
 export function frameJacobian<T>(
-  F: TrigField<T>,
-  kin: TreeKinematics<T>,
+  F: Field<T>,
+  kin: TreePoses<T>,
   frame: FrameOnLink<T>,
   reference: JacobianReference,
 ): T[][] {
@@ -142,8 +155,8 @@ export function frameJacobian<T>(
  * without gravity (`motions[i]`: ω, ω̇, v̇ of O_i in link i's axes).
  */
 export function frameDrift<T>(
-  F: TrigField<T>,
-  kin: TreeKinematics<T>,
+  F: Field<T>,
+  kin: TreePoses<T>,
   motions: readonly Motion<T>[],
   frame: FrameOnLink<T>,
 ): T[] {
@@ -174,14 +187,14 @@ export function motionsWithoutAcceleration<T>(
 
 /** The whole robot's mass, centre of mass (base frame) and its 3 × n Jacobian. */
 export function centreOfMass<T>(
-  F: TrigField<T>,
-  kin: TreeKinematics<T>,
+  F: Field<T>,
+  kin: TreePoses<T>,
   bodies: readonly LinkBody<T>[],
 ): { mass: T; com: Vec3<T>; J: T[][] } {
   const V = vec3Ops(F);
   let mass = F.zero;
   let first = V.zero;
-  let Jm: Vec3<T>[] = kin.joints.map(() => V.zero);
+  let Jm: Vec3<T>[] = kin.units.map(() => V.zero);
   bodies.forEach((b, i) => {
     const [m, c] =
       b.kind === 'com' ? [b.mass, b.com] : [b.body.M, V.scale(b.body.MS, F.div(F.one, b.body.M))];

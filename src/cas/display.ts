@@ -47,6 +47,16 @@ export function add(terms: DExpr[]): DExpr {
 }
 
 /** The expanded display form of a Poly: its terms in display order. */
+/**
+ * −(a + b) as −a − b: a minus sign that factoring pulled out of a whole sum, and nothing
+ * else, spread back over its terms (a Jacobian's −l1·S1 − l2·S12, as textbooks write it).
+ */
+export function spreadSign(e: DExpr): DExpr {
+  if (e.t !== 'mul' || e.factors.length !== 1 || e.factors[0]!.t !== 'add') return e;
+  if (!e.c.neg().isOne()) return e;
+  return add(e.factors[0]!.terms.map((t) => mul(e.c, [t])));
+}
+
 export function expanded(p: Poly): DExpr {
   return add(inDisplayOrder(p.terms).map((x) => monomialExpr(x.c, x.m)));
 }

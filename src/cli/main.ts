@@ -47,13 +47,14 @@ import {
 } from '../numeric/wrenches';
 import type { JacobianReference } from '../algorithms/frame-kinematics';
 import { framesAtState } from '../numeric/frames';
+import { findFrame } from '../robot/frame-names';
 
 export const USAGE = `usage:
   dynagen derive ROBOT.json [--format text|latex|json|compact|compact-latex]
       [--method energy|lagrange-euler] [--max-terms N] [--exact]
-      [--coordinates auto|joint|absolute] [--significance EPS]
+      [--coordinates auto|joint|absolute] [--significance EPS] [--frames F1,F2]
   dynagen derive ROBOT.json --format steps|steps-latex|steps-json [--link N]
-  dynagen check ROBOT.json ENTRY 'EXPRESSION' [--format text|json]
+  dynagen check ROBOT.json ENTRY 'EXPRESSION' [--format text|json] [--frame F]
   dynagen eval ROBOT.json STATES.json [--method symbolic|recursion|newton-euler] [--max-terms N]
       [--exact] [--frames F1,F2]
   dynagen url ROBOT.json [--base https://host/path/]
@@ -107,6 +108,7 @@ function runDerive(argv: readonly string[], io: Io): void {
     coordinates: 'value',
     significance: 'value',
     link: 'value',
+    frames: 'value',
   });
   if (positional.length !== 1) throw new CliError('derive takes one robot file');
   const sigText = options.get('significance');
@@ -166,19 +168,37 @@ function runDerive(argv: readonly string[], io: Io): void {
   }
   if (options.has('link'))
     throw new CliError('--link N goes with --format steps, steps-latex or steps-json');
+  const frames = frameList(options.get('frames'));
+  // (a frame that is not there is said before the derivation)
+  if (frames) withRobotFile(path, () => frames.forEach((f) => findFrame(robot, f)));
   const report = withRobotFile(path, () =>
-    buildReport(
-      derive(robot, { method, maxTerms, exact, coordinates }),
-      undefined,
-      significance === undefined ? {} : { significance },
-    ),
+    buildReport(derive(robot, { method, maxTerms, exact, coordinates }), undefined, {
+      ...(significance === undefined ? {} : { significance }),
+      ...(frames ? { frames } : {}),
+    }),
   );
   io.out(formatReport(report, format));
 }
 
+/** `--frames F1,F2`: the names, or undefined without the option. */
+function frameList(value: string | undefined): string[] | undefined {
+  if (value === undefined) return undefined;
+  const names = value
+    .split(',')
+    .map((x) => x.trim())
+    .filter((x) => x);
+  if (names.length === 0)
+    throw new CliError('--frames needs the names of frames, such as tool,link3');
+  return names;
+}
+
 /** dynagen check ROBOT ENTRY EXPR: 0 equal, 1 not (the difference on stdout), 2 bad input. */
 function runCheck(argv: readonly string[], io: Io): number {
-  const { positional, options } = parseArgs(argv, { 'max-terms': 'value', format: 'value' });
+  const { positional, options } = parseArgs(argv, {
+    'max-terms': 'value',
+    format: 'value',
+    frame: 'value',
+  });
   if (positional.length !== 3)
     throw new CliError(
       'check takes a robot file, an entry (D12, c123, C12, G1, tau1, U21, U211, A1, T1, J1) and your expression, quoted',
@@ -188,9 +208,11 @@ function runCheck(argv: readonly string[], io: Io): number {
   const maxTerms = maxTermsOption(options.get('max-terms'));
   const robot = readRobot(path);
   const result = withRobotFile(path, () => {
+    const frame = options.get('frame');
+    if (frame !== undefined) findFrame(robot, frame);
     const d = derive(robot, { maxTerms, exact: true, coordinates: 'joint' });
     try {
-      return checkAnswer(d, entry, answer);
+      return checkAnswer(d, entry, answer, frame === undefined ? {} : { frame });
     } catch (e) {
       if (e instanceof CheckError) throw new CliError(e.message);
       throw e;
@@ -362,11 +384,7 @@ function runEval(argv: readonly string[], io: Io): void {
     frames: 'value',
   });
   if (positional.length !== 2) throw new CliError('eval takes a robot file and a states file');
-  const frameNames = options
-    .get('frames')
-    ?.split(',')
-    .map((x) => x.trim())
-    .filter((x) => x);
+  const frameNames = frameList(options.get('frames'));
   const maxTerms = maxTermsOption(options.get('max-terms'));
   const asked = choice(
     'method',

@@ -25,6 +25,8 @@ import { addAngles, toPoly, trigOf, type Trig } from '../robot/to-poly';
 import type { Derivation } from './derive';
 import { nameStyleFor, printEquation, printPoly, type Printed } from './present';
 import { LagrangeEulerSteps, type Matrix4 } from './steps';
+import { defaultFrameName } from '../robot/frame-names';
+import { frameClosedForm } from './frame-polys';
 
 export class CheckError extends Error {
   override readonly name = 'CheckError';
@@ -39,7 +41,8 @@ export const ANSWER_TERMS = 100_000;
 /** The longest answer read, in characters (a PUMA's D11 by hand is a few hundred). */
 export const MAX_ANSWER_LENGTH = 20_000;
 
-export type EntryKind = 'D' | 'c' | 'C' | 'G' | 'tau' | 'U' | 'A' | 'T' | 'J';
+/** JF: the frame's Jacobian (6 × n), TF: its pose ⁰T_F (issue 31; frame-polys.ts) */
+export type EntryKind = 'D' | 'c' | 'C' | 'G' | 'tau' | 'U' | 'A' | 'T' | 'J' | 'JF' | 'TF';
 
 export interface EntryName {
   readonly kind: EntryKind;
@@ -61,17 +64,25 @@ const ARITY: Record<EntryKind, number[]> = {
   A: [1],
   T: [1],
   J: [1],
+  JF: [0, 2],
+  TF: [0],
 };
 
-/** D12, D1,2, H123, c123, C12, G1, tau1, F1, U21, U211, A1, T01, J1, each with [r,c]. */
+/**
+ * D12, D1,2, H123, c123, C12, G1, tau1, F1, U21, U211, A1, T01, J1 (the pseudo-inertia), each
+ * with [r,c]; and a frame's T0F (its pose) and Jacobian: J (whole), J[2,3] or J23 (J2,3 from 10
+ * joints on), row 1-6 (vx vy vz wx wy wz), column 1-n.
+ */
 export function parseEntryName(text: string, n: number): EntryName {
+  const frame = frameEntry(text, n);
+  if (frame) return frame;
   const m =
     /^\s*(tau|D|H|c|C|G|F|U|A|T0?|J)\s*_?\s*([\d,\s]+?)\s*(?:\[\s*(\d+)\s*,\s*(\d+)\s*\])?\s*$/.exec(
       text,
     );
   if (!m)
     throw new CheckError(
-      `the entry "${text}" is not one dynagen prints: write D12, c123 (or H123), C12, G1, tau1 (or F1), U21, U211, A1, T1 or J1, and an element as U21[1,4]`,
+      `the entry "${text}" is not one dynagen prints: write D12, c123 (or H123), C12, G1, tau1 (or F1), U21, U211, A1, T1 or J1, an element as U21[1,4], or a frame's T0F and Jacobian J, J[2,3]`,
     );
   const letter = m[1]!;
   const kind: EntryKind =
@@ -88,6 +99,9 @@ export function parseEntryName(text: string, n: number): EntryName {
     : n < 10
       ? [...digits].map(Number)
       : [Number(digits)];
+  // J with two indices: an element of the frame's Jacobian (J1 is link 1's pseudo-inertia)
+  if (kind === 'J' && indices.length === 2 && m[3] === undefined)
+    return frameElement('JF', text, indices[0]! - 1, indices[1]! - 1, n);
   if (!ARITY[kind].includes(indices.length))
     throw new CheckError(
       `${text}: ${letter} takes ${ARITY[kind].join(' or ')} ind${ARITY[kind][0] === 1 ? 'ex' : 'ices'}${n >= 10 ? ' separated by commas (D10,11)' : ''}`,
@@ -110,11 +124,54 @@ export function parseEntryName(text: string, n: number): EntryName {
   };
 }
 
-/** dynagen's value of an entry: a polynomial, or a 4×4 matrix of them. */
-export function entryValue(d: Derivation, steps: LagrangeEulerSteps, e: EntryName): Poly | Matrix4 {
+/** T0F, T0F[1,4], J, J[2,3]: the frame's entries, or undefined for any other name. */
+function frameEntry(text: string, n: number): EntryName | undefined {
+  const m = /^\s*(T_?0F|J)\s*(?:\[\s*(\d+)\s*,\s*(\d+)\s*\])?\s*$/.exec(text);
+  if (!m) return undefined;
+  const kind = m[1] === 'J' ? 'JF' : 'TF';
+  if (m[2] === undefined) return { kind, indices: [], label: kind === 'JF' ? 'J' : 'T0F' };
+  return frameElement(kind, text, Number(m[2]) - 1, Number(m[3]) - 1, n);
+}
+
+function frameElement(kind: 'JF' | 'TF', text: string, r: number, c: number, n: number): EntryName {
+  const [rows, cols] = kind === 'JF' ? [6, n] : [4, 4];
+  if (!(r >= 0 && r < rows && c >= 0 && c < cols))
+    throw new CheckError(
+      kind === 'JF'
+        ? `${text}: the frame's Jacobian has rows 1 to 6 (vx vy vz wx wy wz) and columns 1 to ${n} (the joints)`
+        : `${text}: rows and columns of a 4×4 matrix run from 1 to 4`,
+    );
+  return {
+    kind,
+    indices: [],
+    element: [r, c],
+    label: `${kind === 'JF' ? 'J' : 'T0F'}[${r + 1},${c + 1}]`,
+  };
+}
+
+/** dynagen's value of an entry: a polynomial, or a matrix of them (4×4; the Jacobian 6×n). */
+export function entryValue(
+  d: Derivation,
+  steps: LagrangeEulerSteps,
+  e: EntryName,
+  frame: string = defaultFrameName(d.robot.model),
+): Poly | Matrix4 {
   const [i, j, k] = e.indices as [number, number, number];
   let v: Poly | Matrix4 | undefined;
   switch (e.kind) {
+    case 'JF':
+      v = frameClosedForm(d, frame).J as Matrix4;
+      break;
+    case 'TF': {
+      const { R, p } = frameClosedForm(d, frame).T;
+      v = [
+        [...R[0], p[0]],
+        [...R[1], p[1]],
+        [...R[2], p[2]],
+        [Poly.ZERO, Poly.ZERO, Poly.ZERO, Poly.ONE],
+      ];
+      break;
+    }
     case 'D':
       v = d.D[i]![j]!;
       break;
@@ -566,10 +623,15 @@ function matrixCells(text: string): string[][] | undefined {
  * entry takes a matrix answer (its four rows, or its top three: the last is 0 0 0 1) or one
  * element (U21[1,4]). Throws CheckError for input it cannot read.
  */
-export function checkAnswer(d: Derivation, entry: string, answer: string): CheckResult {
+export function checkAnswer(
+  d: Derivation,
+  entry: string,
+  answer: string,
+  options: { readonly frame?: string } = {},
+): CheckResult {
   const e = parseEntryName(entry, d.n);
   const steps = new LagrangeEulerSteps(d, 400_000);
-  const expected = entryValue(d, steps, e);
+  const expected = entryValue(d, steps, e, options.frame);
   if (expected instanceof Poly) {
     if (answer.trim().startsWith('['))
       throw new CheckError(`${e.label} is one expression, not a matrix`);
@@ -590,12 +652,18 @@ export function checkAnswer(d: Derivation, entry: string, answer: string): Check
           difference: printPoly(answerToPoly(d, answer), nameStyleFor(d)),
         };
   }
+  const [rows, cols] = [expected.length, expected[0]!.length];
+  const jacobian = e.kind === 'JF';
+  const shape = jacobian ? `6×${cols} matrix (rows vx vy vz wx wy wz)` : '4×4 matrix';
   if (!cells)
     throw new CheckError(
-      `${e.label} is a 4×4 matrix: answer [[…], […], […], […]], or one element as ${e.label}[1,4]`,
+      `${e.label} is a ${shape}: answer [[…], …], or one element as ${e.label}[1,${jacobian ? 1 : 4}]`,
     );
-  if (!(cells.length === 4 || cells.length === 3) || cells.some((r) => r.length !== 4))
-    throw new CheckError(`${e.label} is a 4×4 matrix: give 4 rows (or the top 3) of 4 entries`);
+  // the top 3 rows: a transform's R and p, a Jacobian's linear part (the position Jacobian)
+  if (!(cells.length === rows || cells.length === 3) || cells.some((r) => r.length !== cols))
+    throw new CheckError(
+      `${e.label} is a ${shape}: give ${rows} rows (or the top 3) of ${cols} entries`,
+    );
   const results = cells.flatMap((row, r) =>
     row.map((cell, c) =>
       checkPoly(d, `${e.label}[${r + 1},${c + 1}]`, expected[r]![c]!, answerToPoly(d, cell)),

@@ -118,6 +118,21 @@ export function latexDocument(r: DerivationReport): string {
       }
     }
   });
+  for (const f of r.frames ?? []) {
+    const name = escapeTextMode(f.name);
+    out.push(
+      `\\subsection*{Frame ${name} (on ${f.link === 0 ? 'the base' : `link ${f.link}`})}`,
+      `Its pose $T_{0F}$ and its Jacobian $J$ (base axes, about the frame's origin; rows $v_x, v_y, v_z, \\omega_x, \\omega_y, \\omega_z$; the entries not shown are 0).`,
+    );
+    for (let row = 0; row < 3; row++)
+      for (let c = 0; c < 4; c++)
+        eq(`\\left(T_{0F}\\right)_{${row + 1}${c + 1}}`, `T0F[${row + 1},${c + 1}]`, f.T[row]![c]!);
+    f.J.forEach((cells, row) =>
+      cells.forEach((x, c) => {
+        if (x.text !== '0') eq(`J_{${row + 1},${c + 1}}`, `J[${row + 1},${c + 1}]`, x);
+      }),
+    );
+  }
   out.push('\\end{document}', '');
   return out.join('\n');
 }

@@ -35,7 +35,6 @@ export function linkJacobians(robot: RobotPolys, control?: RunControl): LinkJaco
   const V: Vec3[][] = [];
   const Vc: Vec3[][] = [];
   const g: Vec3[] = [];
-  const standard = robot.model.convention === 'standard';
   /** path[i]: the joints from the base to link i */
   const path: Set<number>[] = [];
   robot.links.forEach((link, i) => {
@@ -59,14 +58,9 @@ export function linkJacobians(robot: RobotPolys, control?: RunControl): LinkJaco
       Wi.push(matTVec(R, prevW[j]!));
       Vi.push(matTVec(R, vadd(prevV[j]!, cross(prevW[j]!, p))));
     }
-    const revolute = link.joint.type === 'R';
-    if (standard) {
-      Wi.push(revolute ? matTVec(R, EZ) : ZERO3);
-      Vi.push(revolute ? matTVec(R, cross(EZ, p)) : matTVec(R, EZ));
-    } else {
-      Wi.push(revolute ? link.axis : ZERO3);
-      Vi.push(revolute ? ZERO3 : link.axis);
-    }
+    const own = jointUnitMotion(robot, i);
+    Wi.push(own.w);
+    Vi.push(own.v);
     const gi = matTVec(R, prevG);
     W.push(Wi);
     V.push(Vi);
@@ -74,4 +68,20 @@ export function linkJacobians(robot: RobotPolys, control?: RunControl): LinkJaco
     g.push(gi);
   });
   return { W, V, Vc, g };
+}
+
+/**
+ * Joint i's own column in link i's frame (ω and the velocity of O_i for q̇_i = 1, the parent
+ * still): standard DH R: (R_iᵀ z, R_iᵀ (z × p_i)), P: (0, R_iᵀ z); modified DH and urdf
+ * R: (k, 0), P: (0, k).
+ */
+export function jointUnitMotion(robot: RobotPolys, i: number): { w: Vec3; v: Vec3 } {
+  const link = robot.links[i]!;
+  const revolute = link.joint.type === 'R';
+  if (robot.model.convention !== 'standard')
+    return revolute ? { w: link.axis, v: ZERO3 } : { w: ZERO3, v: link.axis };
+  const { R, p } = link.A;
+  return revolute
+    ? { w: matTVec(R, EZ), v: matTVec(R, cross(EZ, p)) }
+    : { w: ZERO3, v: matTVec(R, EZ) };
 }

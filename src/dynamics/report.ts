@@ -16,11 +16,15 @@ import {
   printEquation,
   namedEquation,
   cachedPrinter,
+  displayOf,
   type Printed,
 } from './present';
+import { spreadSign } from '../cas/display';
 import { tick, type RunControl } from './progress';
 import { significantForm, type FilteredEntry, type SignificantForm } from './significance';
 import { repeatedEntries } from './entry-references';
+import { frameClosedForm } from './frame-polys';
+import type { Transform } from './vec';
 
 export interface DerivationReport {
   readonly name: string;
@@ -60,6 +64,18 @@ export interface DerivationReport {
    * that guarantees |full − printed| over the joint ranges.
    */
   readonly significance?: SignificanceReport;
+  /** The frames asked for (`derive --frames`): each one's ⁰T_F and Jacobian (frame-polys.ts). */
+  readonly frames?: readonly FrameReport[];
+}
+
+export interface FrameReport {
+  readonly name: string;
+  /** the link it is fixed to, 1-based (0: the base) */
+  readonly link: number;
+  /** ⁰T_F, 4 × 4 (rows) */
+  readonly T: readonly (readonly Printed[])[];
+  /** J_F, 6 × n (rows vx vy vz ωx ωy ωz): base axes, about F's origin */
+  readonly J: readonly (readonly Printed[])[];
 }
 
 export interface DroppedTerms {
@@ -102,6 +118,8 @@ export interface ChristoffelReference {
 export interface ReportOptions {
   /** drop from D, the Christoffel symbols and G the terms below this share of their entry */
   readonly significance?: number;
+  /** frames whose pose and Jacobian to print (robot/frame-names.ts) */
+  readonly frames?: readonly string[];
 }
 
 /**
@@ -222,13 +240,33 @@ export function buildReport(
       ? { coordinates: { kind: 'absolute' as const, angles: absoluteAngles(d) } }
       : {}),
     ...(sig ? { significance: significanceReport(sig, same!) } : {}),
-    T0: d.T0.map((T) => [
-      [...T.R[0], T.p[0]].map(pr),
-      [...T.R[1], T.p[1]].map(pr),
-      [...T.R[2], T.p[2]].map(pr),
-      ['0', '0', '0', '1'].map((x) => ({ text: x, latex: x })),
-    ]),
+    T0: d.T0.map((T) => transformPrinted(T, pr)),
+    ...(options.frames
+      ? {
+          frames: options.frames.map((name): FrameReport => {
+            const f = frameClosedForm(d, name);
+            // a minus in front of a whole sum spread over it: −l1·S1 − l2·S12
+            const entry = (p: Poly) => printDisplay(spreadSign(displayOf(p)), style);
+            return {
+              name,
+              link: f.link + 1,
+              T: transformPrinted(f.T, entry),
+              J: f.J.map((row) => row.map(entry)),
+            };
+          }),
+        }
+      : {}),
   };
+}
+
+/** A transform as its printed 4 × 4 rows. */
+function transformPrinted(T: Transform, pr: (p: Poly) => Printed): Printed[][] {
+  return [
+    [...T.R[0], T.p[0]].map(pr),
+    [...T.R[1], T.p[1]].map(pr),
+    [...T.R[2], T.p[2]].map(pr),
+    ['0', '0', '0', '1'].map((x) => ({ text: x, latex: x })),
+  ];
 }
 
 /** "standard DH", "modified DH", "URDF joints (xyz, rpy, axis)": for report headers. */

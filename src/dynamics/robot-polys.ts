@@ -64,6 +64,8 @@ export interface RobotPolys {
   readonly parallel: readonly (number | undefined)[];
   /** parents[i]: link i's parent (−1: the base), always before it (model/robot-scalars.ts) */
   readonly parents: readonly number[];
+  /** how its numbers were made (robot/to-poly.ts), for anything made of the model later */
+  readonly arithmetic: Arithmetic;
 }
 
 function convert(path: string, p: Param, errors: ConfigError[], arithmetic: Arithmetic): Poly {
@@ -193,6 +195,7 @@ export function robotPolys(model: RobotModel, arithmetic: Arithmetic = 'exact'):
     gravity,
     parallel: groups,
     parents: parentsOf(model),
+    arithmetic,
   };
 }
 
@@ -326,7 +329,7 @@ function urdfJoint(
   const xyz = origin.xyz.map((x, k) => cv(`xyz[${k}]`, x)) as unknown as Vec3;
   const [roll, pitch, yaw] = origin.rpy.map((x, k) => ca(`rpy[${k}]`, x)) as [Trig, Trig, Trig];
   const axis = origin.axis.map((x, k) => cv(`axis[${k}]`, x)) as unknown as Vec3;
-  const F = matMul(matMul(rotZ(yaw), rotY(pitch)), rotX(roll));
+  const F = rpyRotation(roll, pitch, yaw);
   const joint = jointSymbols(number, type);
   if (type === 'P') {
     const slide = matVec(F, axis).map((x) => x.mul(joint.q!)) as unknown as Vec3;
@@ -348,6 +351,32 @@ function urdfJoint(
     ),
   ) as unknown as Mat3;
   return { joint, A: { R: matMul(F, rot), p: xyz }, axis };
+}
+
+/**
+ * A fixed placement from xyz and roll-pitch-yaw (a frame's on its link, as a URDF origin):
+ * R = Rz(yaw) Ry(pitch) Rx(roll). A RobotConfigError names a parameter it cannot convert.
+ */
+export function placementPolys(
+  xyz: readonly Param[],
+  rpy: readonly Param[],
+  path: string,
+  arithmetic: Arithmetic,
+): Transform {
+  const errors: ConfigError[] = [];
+  const p = xyz.map((x, k) =>
+    convert(`${path}.xyz[${k}]`, x, errors, arithmetic),
+  ) as unknown as Vec3;
+  const [roll, pitch, yaw] = rpy.map((x, k) =>
+    convertAngle(`${path}.rpy[${k}]`, x, errors, arithmetic),
+  ) as [Trig, Trig, Trig];
+  if (errors.length > 0) throw new RobotConfigError(errors);
+  return { R: rpyRotation(roll, pitch, yaw), p };
+}
+
+/** R = Rz(yaw) Ry(pitch) Rx(roll), URDF's fixed-axis roll-pitch-yaw. */
+function rpyRotation(roll: Trig, pitch: Trig, yaw: Trig): Mat3 {
+  return matMul(matMul(rotZ(yaw), rotY(pitch)), rotX(roll));
 }
 
 function rotX({ cos: c, sin: s }: Trig): Mat3 {

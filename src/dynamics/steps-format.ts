@@ -142,6 +142,18 @@ export function stepsText(r: StepsReport): string {
     for (const k of NE_KEYS) out.push(`${k}${ix(i)} = [${e[k].map((x) => x.text).join(', ')}]`);
     out.push(`tau${ix(i)} = ${e.tau.text}`);
   }
+  const f = r.frame;
+  const vec = (v: readonly Printed[]) => `[${v.map((x) => x.text).join(', ')}]`;
+  out.push(
+    '',
+    `## The Jacobian of frame ${f.name} (on ${f.link < 0 ? 'the base' : `link ${f.link + 1}`}): column j = [z x (pF - p); z] (revolute), [z; 0] (prismatic), z the joint's axis and p a point of it, in the base frame; rows vx vy vz wx wy wz`,
+    `pF = ${vec(f.pF)}`,
+  );
+  for (const c of f.columns)
+    out.push(
+      `joint ${c.joint + 1} (${c.type}): z${c.frame} = ${vec(c.z)}, p${c.frame} = ${vec(c.p)}, column ${c.joint + 1} = ${vec(c.column)}`,
+    );
+  out.push(`J = [${f.J.map(vec).join(',\n     ')}]`);
   return out.join('\n') + '\n';
 }
 
@@ -308,6 +320,28 @@ export function stepsLatex(r: StepsReport): string {
         entry(`\\bigl(${NE_LATEX[k](ix(i))}\\bigr)_{${'xyz'[a]}}`, `${k}${ix(i)}[${a + 1}]`, x),
       );
     entry(`\\tau_${li(i)}`, `tau${ix(i)}`, e.tau);
+  }
+  const f = r.frame;
+  out.push(
+    `\\subsection*{9. The Jacobian of frame ${escapeTextMode(f.name)}}`,
+    `Fixed to ${f.link < 0 ? 'the base' : `link ${f.link + 1}`}, its origin at $p_F$ in the base frame. Column $j$ from joint $j$'s axis $z$ and a point $p$ of it (base frame); rows $v_x, v_y, v_z, \\omega_x, \\omega_y, \\omega_z$ (base axes, about the frame's origin); the columns of the joints that do not move it are 0.`,
+  );
+  formula(
+    'J_{*j} = \\begin{bmatrix} z \\times (p_F - p) \\\\ z \\end{bmatrix} \\text{ (revolute)}, \\quad J_{*j} = \\begin{bmatrix} z \\\\ 0 \\end{bmatrix} \\text{ (prismatic)}',
+    'J',
+  );
+  f.pF.forEach((x, a) => entry(`\\bigl(p_F\\bigr)_{${'xyz'[a]}}`, `pF[${a + 1}]`, x));
+  for (const c of f.columns) {
+    c.z.forEach((x, a) =>
+      entry(`\\bigl(z_{${c.frame}}\\bigr)_{${'xyz'[a]}}`, `z${c.frame}[${a + 1}]`, x),
+    );
+    if (c.type === 'R')
+      c.p.forEach((x, a) =>
+        entry(`\\bigl(p_{${c.frame}}\\bigr)_{${'xyz'[a]}}`, `p${c.frame}[${a + 1}]`, x),
+      );
+    c.column.forEach((x, a) => {
+      if (x.text !== '0') entry(`J_{${a + 1},${c.joint + 1}}`, `J[${a + 1},${c.joint + 1}]`, x);
+    });
   }
   out.push('\\end{document}', '');
   return out.join('\n');

@@ -4,12 +4,22 @@
  * docs/steps-json.md. Indices are 0-based (joint i is index i − 1); printed names are
  * 1-based (D12, U21, H123), as in the paper.
  */
-import { expanded, toLatex, toText } from '../cas/display';
+import { expanded, spreadSign, toLatex, toText } from '../cas/display';
+import type { Poly } from '../cas/poly';
+import { defaultFrameName } from '../robot/frame-names';
+import { frameClosedForm, jacobianColumnSteps } from './frame-polys';
 import type { NameStyle } from '../cas/names';
 import { toPoly } from '../robot/to-poly';
 import type { Param, RobotModel } from '../robot/types';
 import type { Derivation } from './derive';
-import { cachedPrinter, nameStyleFor, printEquation, type Printed } from './present';
+import {
+  cachedPrinter,
+  displayOf,
+  nameStyleFor,
+  printDisplay,
+  printEquation,
+  type Printed,
+} from './present';
 import { tick, type RunControl } from './progress';
 import { NE_KEYS, newtonEulerSteps, type NewtonEulerLinkSteps } from './newton-euler-steps';
 import { LagrangeEulerSteps, type Matrix4, type SumStep } from './steps';
@@ -72,6 +82,30 @@ export interface StepsReport {
    * link's own frame: ω_i, ω̇_i, v̇_i, v̇_ci, F_i, N_i, then f_i, n_i and τ_i (= F_i)
    */
   readonly NE: readonly (NewtonEulerPrinted | null)[];
+  /**
+   * The tool's Jacobian (issue 31; frame-polys.ts): the frame (the robot's `tool`, its last
+   * link's frame, or the one asked for), its origin p_F in the base frame, and for each joint
+   * that moves it the axis z, a point p of it and the column [z × (p_F − p); z] or [z; 0]; J
+   * whole (6 × n, rows vx vy vz wx wy wz, base axes about the frame's origin).
+   */
+  readonly frame: FrameStepsPrinted;
+}
+
+export interface FrameStepsPrinted {
+  readonly name: string;
+  /** the link it is fixed to, 0-based (−1: the base) */
+  readonly link: number;
+  readonly pF: readonly Printed[];
+  readonly columns: readonly {
+    readonly joint: number;
+    readonly type: 'R' | 'P';
+    /** the frame whose axis z is (1-based, 0 the base): z_{j−1} in standard DH */
+    readonly frame: number;
+    readonly z: readonly Printed[];
+    readonly p: readonly Printed[];
+    readonly column: readonly Printed[];
+  }[];
+  readonly J: PrintedMatrix;
 }
 
 /** One link's Newton-Euler vectors [x, y, z] and τ, printed. */
@@ -81,6 +115,8 @@ export interface StepsOptions extends RunControl {
   /** only this link's rows (0-based): the page offers robots of more than 4 joints per link */
   readonly link?: number;
   readonly maxTerms: number;
+  /** the frame whose Jacobian the steps build (default: robot/frame-names.ts defaultFrameName) */
+  readonly frame?: string;
 }
 
 const literal = (s: string): Printed => ({ text: s, latex: s });
@@ -191,6 +227,7 @@ export function buildStepsReport(d: Derivation, options: StepsOptions): StepsRep
     H: rows((i) => idx.map((k) => idx.map((m) => sum(steps.H(i, k, m))))),
     G: rows((i) => sum(steps.G(i))),
     F: rows((i) => printEquation(d, i, style)),
+    frame: frameSteps(d, options.frame ?? defaultFrameName(model), style),
     NE: (() => {
       const ne = newtonEulerSteps(d);
       return rows((i) => {
@@ -199,6 +236,27 @@ export function buildStepsReport(d: Derivation, options: StepsOptions): StepsRep
         return { ...vectors, tau: printEquation(d, i, style) } as NewtonEulerPrinted;
       });
     })(),
+  };
+}
+
+/** The frame's Jacobian column by column, printed (a minus before a whole sum spread over it). */
+function frameSteps(d: Derivation, name: string, style: NameStyle): FrameStepsPrinted {
+  const f = frameClosedForm(d, name);
+  const { pF, columns } = jacobianColumnSteps(d, f);
+  const pr = (p: Poly) => printDisplay(spreadSign(displayOf(p)), style);
+  return {
+    name,
+    link: f.link,
+    pF: pF.map(pr),
+    columns: columns.map((c) => ({
+      joint: c.joint,
+      type: c.type,
+      frame: c.frame,
+      z: c.z.map(pr),
+      p: c.p.map(pr),
+      column: c.column.map(pr),
+    })),
+    J: f.J.map((row) => row.map(pr)),
   };
 }
 

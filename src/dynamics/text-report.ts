@@ -92,5 +92,15 @@ export function textReport(r: DerivationReport): string {
   }
   lines.push('', `## Transform T0${r.n} (rows)`);
   for (const row of r.T0[r.n - 1]!) lines.push(`[ ${row.map((x) => x.text).join(', ')} ]`);
+  for (const f of r.frames ?? []) {
+    const on = f.link === 0 ? 'the base' : `link ${f.link}`;
+    lines.push('', `## Frame ${f.name} (on ${on}): pose T0F (rows)`);
+    for (const row of f.T) lines.push(`[ ${row.map((x) => x.text).join(', ')} ]`);
+    lines.push(
+      '',
+      `## Frame ${f.name}: Jacobian J (base axes, about the frame's origin; rows vx vy vz wx wy wz)`,
+    );
+    for (const row of f.J) lines.push(`[ ${row.map((x) => x.text).join(', ')} ]`);
+  }
   return lines.join('\n') + '\n';
 }

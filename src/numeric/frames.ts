@@ -4,7 +4,7 @@
  * robot's centre of mass (algorithms/frame-kinematics.ts on doubles).
  *
  * A name is one of the robot's `frames` (a URDF's links, a tool), else `link<i>` (link i's
- * own frame), else a link's (joint's) name. Operational-space inertia (Khatib 1987):
+ * own frame), else a link's (joint's) name (robot/frame-names.ts). Operational-space inertia (Khatib 1987):
  *   Λ = (J M⁻¹ Jᵀ)⁻¹  with J the LOCAL Jacobian (6 × 6), and Λ_p with the linear rows of the
  *   LOCAL_WORLD_ALIGNED one (3 × 3); where J M⁻¹ Jᵀ is singular (a 3-joint leg's foot has no
  *   6 × 6 Λ) it is null, with a note naming the frame and the smallest singular value.
@@ -22,61 +22,39 @@ import { rpyMatrix as rpyOver } from '../model/urdf-joint';
 import { evaluateExpr, MissingValueError } from '../robot/evaluate-expr';
 import { RobotConfigError, type RobotModel } from '../robot/types';
 import { numberField } from '../spatial/field';
-import type { Vec3 } from '../spatial/vec3';
+import type { Mat3, Vec3 } from '../spatial/vec3';
+import { findFrame } from '../robot/frame-names';
 import { choleskyFactor, choleskySubstitute } from './cholesky';
 import { linksOf, massMatrixN } from './newton-euler';
 import type { NumericRobot } from './numeric-robot';
 import { symmetricEigenvalues } from './symmetric-eigenvalues';
 
-/** The frame a name means, in numbers. */
+/** The frame a name means, in numbers (robot/frame-names.ts). */
 export function resolveFrame(model: RobotModel, name: string): FrameOnLink<number> {
-  const own = model.frames?.find((f) => f.name === name);
-  if (own) {
-    const value = (path: string, e: (typeof own.xyz)[number]) => {
-      try {
-        return evaluateExpr(e.expr, model.values);
-      } catch (err) {
-        if (err instanceof MissingValueError)
-          throw new RobotConfigError([
-            { path, message: `frame "${name}": ${err.message} (give it a value)` },
-          ]);
-        throw err;
-      }
-    };
-    const k = model.frames!.indexOf(own);
-    const xyz = own.xyz.map((e, i) =>
-      value(`frames[${k}].xyz[${i}]`, e),
-    ) as unknown as Vec3<number>;
-    const rpy = own.rpy.map((e, i) =>
-      value(`frames[${k}].rpy[${i}]`, e),
-    ) as unknown as Vec3<number>;
-    return { link: own.link, placement: { R: rpyOver(numberField, rpy), p: xyz } };
-  }
-  const m = /^link(\d+)$/.exec(name);
-  const byNumber = m ? Number(m[1]) - 1 : -2;
-  const link =
-    byNumber >= 0 && byNumber < model.links.length
-      ? byNumber
-      : model.links.findIndex((l) => l.name === name);
-  if (link < 0)
-    throw new RobotConfigError([
-      {
-        path: 'frames',
-        message: `there is no frame "${name}" (frames: ${[...(model.frames ?? []).map((f) => f.name), `link1 … link${model.links.length}`].slice(0, 12).join(', ')})`,
-      },
-    ]);
-  return {
-    link,
-    placement: {
-      R: [
-        [1, 0, 0],
-        [0, 1, 0],
-        [0, 0, 1],
-      ],
-      p: [0, 0, 0],
-    },
+  const { link, frame: own } = findFrame(model, name);
+  if (!own) return { link, placement: { R: IDENTITY, p: [0, 0, 0] } };
+  const k = model.frames!.indexOf(own);
+  const value = (path: string, e: (typeof own.xyz)[number]) => {
+    try {
+      return evaluateExpr(e.expr, model.values);
+    } catch (err) {
+      if (err instanceof MissingValueError)
+        throw new RobotConfigError([
+          { path, message: `frame "${name}": ${err.message} (give it a value)` },
+        ]);
+      throw err;
+    }
   };
+  const xyz = own.xyz.map((e, i) => value(`frames[${k}].xyz[${i}]`, e)) as unknown as Vec3<number>;
+  const rpy = own.rpy.map((e, i) => value(`frames[${k}].rpy[${i}]`, e)) as unknown as Vec3<number>;
+  return { link, placement: { R: rpyOver(numberField, rpy), p: xyz } };
 }
+
+const IDENTITY: Mat3<number> = [
+  [1, 0, 0],
+  [0, 1, 0],
+  [0, 0, 1],
+];
 
 export interface FrameAtState {
   /** ⁰T_F, 4 × 4 */

@@ -4,7 +4,8 @@
  * J_i, the transforms A_i and ⁰T_i, the derivatives U_ij and U_ijk, each sum D_ik, H_ikm, G_i
  * term by term before it is collected, and F_i. Each step is a collapsed section typeset
  * when opened; every entry has a "Check an answer" field; robots of more than 4 joints are
- * offered one link at a time. "Download the worked solution" gives the LaTeX document.
+ * offered one link at a time; last, the tool's Jacobian column by column from z and p (issue
+ * 31). "Download the worked solution" gives the LaTeX document.
  */
 import type { Printed } from '../dynamics/present';
 import { NE_KEYS } from '../dynamics/newton-euler-steps';
@@ -16,7 +17,7 @@ import { download, el } from './dom';
 import { renderMath } from './katex-adapter';
 
 /** The entries `dynagen check` takes (not m_i, nor the Newton-Euler vectors). */
-const CHECKABLE = /^(D|H|G|U|A|T|J|tau)[\d,]+$/;
+const CHECKABLE = /^(?:(D|H|G|U|A|T|J|tau)[\d,]+|J\[\d+,\d+\])$/;
 
 /** Robots with more joints than this are shown one link at a time. */
 export const ALL_LINKS_UP_TO = 4;
@@ -315,6 +316,32 @@ export class StepsPanel {
           entry(`tau${ix(i)}`, `\\tau_{${ix(i)}}`, e.tau),
         ];
       }),
+    );
+    const f = r.frame;
+    const column = (v: readonly Printed[]) =>
+      `\\begin{bmatrix}${v.map((x) => x.latex).join(' \\\\ ')}\\end{bmatrix}`;
+    const listed = (v: readonly Printed[]) => `[${v.map((x) => x.text).join(', ')}]`;
+    section(
+      `9. The Jacobian of frame ${f.name}, column by column`,
+      `Fixed to ${f.link < 0 ? 'the base' : `link ${f.link + 1}`}, its origin at p_F. Column j from joint j's axis z and a point p of it (base frame): [z × (p_F − p); z] for a revolute joint, [z; 0] for a prismatic one; rows vx vy vz ωx ωy ωz; the joints that do not move the frame give 0.`,
+      false,
+      [
+        card('pF', math(`p_F = ${column(f.pF)}`, `pF = ${listed(f.pF)}`)),
+        ...f.columns.map((c) =>
+          card(
+            `column${c.joint + 1}`,
+            math(
+              `z_{${c.frame}} = ${column(c.z)}${c.type === 'R' ? `, \\quad p_{${c.frame}} = ${column(c.p)}` : ''}, \\quad J_{*${ix(c.joint)}} = ${column(c.column)}`,
+              `joint ${c.joint + 1}: z${c.frame} = ${listed(c.z)}, p${c.frame} = ${listed(c.p)}, column ${c.joint + 1} = ${listed(c.column)}`,
+            ),
+          ),
+        ),
+        ...f.J.flatMap((row, a) =>
+          row.flatMap((x, j) =>
+            x.text === '0' ? [] : [entry(`J[${a + 1},${j + 1}]`, `J_{${a + 1},${j + 1}}`, x)],
+          ),
+        ),
+      ],
     );
     this.body.replaceChildren(...sections);
   }
