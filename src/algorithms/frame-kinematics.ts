@@ -92,11 +92,7 @@ const identity = <T>(F: Field<T>): Mat3<T> => [
 ];
 
 /** ⁰T_F. */
-export function framePose<T>(
-  F: Field<T>,
-  kin: TreePoses<T>,
-  frame: FrameOnLink<T>,
-): Pose<T> {
+export function framePose<T>(F: Field<T>, kin: TreePoses<T>, frame: FrameOnLink<T>): Pose<T> {
   const V = vec3Ops(F);
   const on: Pose<T> = frame.link < 0 ? { R: identity(F), p: V.zero } : kin.poses[frame.link]!;
   return {
