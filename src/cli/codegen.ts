@@ -1,7 +1,13 @@
 /**
  * dynagen codegen ROBOT.json --lang c|python|matlab|js [--name NAME]
- *     [--functions tau,M,G,Cqd,C,fd,dtau,dfd|all] [--params standard|grouped|base] [--out DIR]
+ *     [--functions tau,M,G,Cqd,C,fd,dtau,dfd,fk,jacobian,drift,lambda,com,tau_ext,fd_ext,
+ *      dtau_ext,dfd_ext|all] [--frames F1,F2] [--params standard|grouped|base] [--out DIR]
  *     [--count]
+ *
+ * The frame functions (frame-functions.ts): NAME_fk_F, NAME_jacobian_F, NAME_drift_F,
+ * NAME_lambda_F and NAME_lambda_position_F for each frame F of --frames (default: the tool),
+ * NAME_com, and NAME_tau_ext / NAME_fd_ext (and their derivatives) with the wrenches w at
+ * those frames.
  *
  * --functions defaults to tau, M, G, Cqd, C and fd; dtau (NAME_tau_derivatives: ∂τ/∂q, ∂τ/∂q̇)
  * and dfd (NAME_fd_derivatives: ∂q̈/∂q, ∂q̈/∂q̇, M⁻¹) are written when named, or with `all`.
@@ -16,6 +22,8 @@ import { mkdirSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { version } from '../../package.json';
 import { DEFAULT_FUNCTIONS, FUNCTION_NAMES, type FunctionName } from '../codegen/functions';
+import { FRAME_FUNCTION_NAMES, type FrameFunctionName } from '../codegen/frame-functions';
+import { findFrame } from '../robot/frame-names';
 import { CODE_NAME, generateCode } from '../codegen/generate';
 import { withBaseParameters } from '../identification/base-code';
 import { LANGUAGES, nameProblem } from '../codegen/languages';
@@ -24,18 +32,20 @@ import { CliError } from './errors';
 import { readRobot, withRobotFile } from './io';
 import type { Io } from './main';
 
-function functionList(text: string | undefined): FunctionName[] {
+const ALL_FUNCTIONS = [...FUNCTION_NAMES, ...FRAME_FUNCTION_NAMES] as const;
+
+function functionList(text: string | undefined): (FunctionName | FrameFunctionName)[] {
   if (text === undefined) return [...DEFAULT_FUNCTIONS];
   const names = text.split(',').map((x) => x.trim());
-  // `all`: the dynamics and their derivatives
-  if (names.includes('all')) return [...FUNCTION_NAMES];
+  // `all`: the dynamics, their derivatives, the frames' and the wrenches' functions
+  if (names.includes('all')) return [...ALL_FUNCTIONS];
   for (const f of names)
-    if (!(FUNCTION_NAMES as readonly string[]).includes(f))
+    if (!(ALL_FUNCTIONS as readonly string[]).includes(f))
       throw new CliError(
-        `--functions: unknown function "${f}" (choose from ${FUNCTION_NAMES.join(', ')}, or all)`,
+        `--functions: unknown function "${f}" (choose from ${ALL_FUNCTIONS.join(', ')}, or all)`,
       );
   // in the canonical order, each once
-  return FUNCTION_NAMES.filter((f) => names.includes(f));
+  return ALL_FUNCTIONS.filter((f) => names.includes(f));
 }
 
 export function runCodegen(argv: readonly string[], io: Io): void {
@@ -46,6 +56,7 @@ export function runCodegen(argv: readonly string[], io: Io): void {
     out: 'value',
     count: 'flag',
     params: 'value',
+    frames: 'value',
   });
   if (positional.length !== 1) throw new CliError('codegen takes one robot file');
   if (!options.has('lang') && !options.has('count'))
@@ -58,16 +69,38 @@ export function runCodegen(argv: readonly string[], io: Io): void {
     );
   const taken = nameProblem(lang, name);
   if (taken) throw new CliError(`--name ${taken}`);
-  const functions = functionList(options.get('functions'));
   const params = choice(
     'params',
     options.get('params'),
     ['standard', 'grouped', 'base'] as const,
     'standard',
   );
+  // `all` over grouped or base parameters: the dynamics (the frame functions need the robot's own)
+  const functions = functionList(options.get('functions')).filter(
+    (f) =>
+      params === 'standard' ||
+      !(FRAME_FUNCTION_NAMES as readonly string[]).includes(f) ||
+      !options.get('functions')!.split(',').includes('all'),
+  );
   const path = positional[0]!;
   const robot = readRobot(path);
   const out = options.get('out');
+  const framesText = options.get('frames');
+  const frames = framesText
+    ?.split(',')
+    .map((x) => x.trim())
+    .filter((x) => x);
+  if (frames) {
+    if (frames.length === 0) throw new CliError('--frames needs the names of frames, such as tool');
+    withRobotFile(path, () => frames.forEach((f) => findFrame(robot, f)));
+  }
+  const hasFrameFunctions = functions.some((f) =>
+    (FRAME_FUNCTION_NAMES as readonly string[]).includes(f),
+  );
+  if (hasFrameFunctions && params !== 'standard')
+    throw new CliError(
+      `--functions ${functions.filter((f) => (FRAME_FUNCTION_NAMES as readonly string[]).includes(f)).join(',')} are generated over the robot's own parameters: leave out --params ${params} (or generate them apart)`,
+    );
   const code = withRobotFile(path, () =>
     generateCode(
       robot,
@@ -76,6 +109,7 @@ export function runCodegen(argv: readonly string[], io: Io): void {
         name,
         functions,
         params,
+        ...(frames ? { frames } : {}),
         split: out !== undefined,
         version,
       }),

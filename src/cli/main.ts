@@ -63,7 +63,8 @@ export const USAGE = `usage:
       [--target ...] [--kp ...] [--kd ...] [--friction ...] [--max-terms N]
       [--wrench FRAME:fx,fy,fz,mx,my,mz[:local|world|local_world_aligned]]...
   dynagen codegen ROBOT.json --lang c|python|matlab|js [--name NAME]
-      [--functions tau,M,G,Cqd,C,fd,dtau,dfd|all] [--params standard|grouped|base] [--out DIR]
+      [--functions tau,M,G,Cqd,C,fd,dtau,dfd,fk,jacobian,drift,lambda,com,tau_ext,fd_ext,
+       dtau_ext,dfd_ext|all] [--frames F1,F2] [--params standard|grouped|base] [--out DIR]
       [--count]
   dynagen identify ROBOT.json [STATES.json] [--data LOG.csv] [--friction]
       [--cutoff HZ] [--decimate N] [--consistent [--write-urdf OUT.urdf]]

@@ -15,7 +15,8 @@
 import { quarterTurns } from '../robot/to-poly';
 
 /** q, q̇, q̈, τ; p the parameters; ps the robot's own parameters where p are grouped ones */
-export type InputArray = 'q' | 'qd' | 'qdd' | 'tau' | 'p' | 'ps' | 'g';
+/** w: the wrenches at frames (frame-functions.ts), 6 per frame */
+export type InputArray = 'q' | 'qd' | 'qdd' | 'tau' | 'p' | 'ps' | 'g' | 'w';
 
 export type Node =
   | { readonly id: number; readonly op: 'const'; readonly value: number }

@@ -40,6 +40,7 @@ import {
   type StandardParameterName,
 } from '../spatial/inertia';
 import { robotNodes, type RobotNodes } from './robot-nodes';
+import type { ExtraUnit } from './frame-functions';
 
 export const FUNCTION_NAMES = ['tau', 'M', 'G', 'Cqd', 'C', 'fd', 'dtau', 'dfd'] as const;
 export type FunctionName = (typeof FUNCTION_NAMES)[number];
@@ -117,6 +118,8 @@ export interface GroupedParam {
 
 export interface GeneratedFunctions {
   readonly dag: Dag;
+  /** the frame and wrench functions asked for (frame-functions.ts), after the others */
+  readonly extra?: readonly ExtraUnit[];
   readonly robot: RobotNodes;
   readonly n: number;
   readonly outputs: Record<FunctionName, readonly Node[]>;
@@ -514,7 +517,11 @@ function coriolisMatrix(dag: Dag, Cqd: readonly Node[], qd: readonly Node[]): No
  * ∂f/∂x for each x in `wrt` (n × n row-major each: entry (i, j) = ∂f_i/∂x_j), by forward
  * differentiation along each x_j: derivative.ts's rules, structural zeros pruned as built.
  */
-function jacobians(dag: Dag, f: readonly Node[], wrt: readonly (readonly Node[])[]): Node[][] {
+export function jacobians(
+  dag: Dag,
+  f: readonly Node[],
+  wrt: readonly (readonly Node[])[],
+): Node[][] {
   const n = f.length;
   return wrt.map((x) => {
     const J = new Array<Node>(n * x.length);
@@ -574,18 +581,37 @@ function fdDerivatives(
  * O(n·depth²), not O(n³): a 101-joint tree of depth 12 factors in a few thousand operations.
  */
 export function ldltSolve(dag: Dag, A: readonly Node[], b: readonly Node[]): Node[] {
-  const n = b.length;
+  return ldltFactor(dag, A, b.length).solve(b);
+}
+
+/**
+ * ldltSolve's factorization, once for several right-hand sides, and its pivots D_j (in the
+ * reversed order): all positive for a positive-definite A, one ≈ 0 where A is singular.
+ */
+export function ldltFactor(
+  dag: Dag,
+  A: readonly Node[],
+  n: number,
+  /**
+   * A pivot that is 0 for every q (a frame that can never move in some direction): `throw`
+   * (the default), or `keep` it as 0 in `pivots` and divide by 1 instead, so that the code is
+   * written and its check of the pivots always refuses (frame-functions.ts)
+   */
+  zeroPivot: 'throw' | 'keep' = 'throw',
+): { solve(b: readonly Node[]): Node[]; readonly pivots: readonly Node[] } {
   // entry (i, j) of the reversed system
   const a = (i: number, j: number) => A[(n - 1 - i) * n + (n - 1 - j)]!;
   const L: Node[][] = Array.from({ length: n }, () => new Array<Node>(n).fill(dag.zero));
   const LD: Node[][] = Array.from({ length: n }, () => new Array<Node>(n).fill(dag.zero));
   const invD: Node[] = [];
+  const pivots: Node[] = [];
   // the nonzero columns k < j of each row of L (a tree's row holds its branch only)
   const nonzero: number[][] = Array.from({ length: n }, () => []);
   for (let j = 0; j < n; j++) {
     let dj = a(j, j);
     for (const k of nonzero[j]!) dj = dag.sub(dj, dag.mul(LD[j]![k]!, L[j]![k]!));
-    invD[j] = dag.div(dag.one, dj);
+    pivots.push(dj);
+    invD[j] = zeroPivot === 'keep' && isZero(dj) ? dag.one : dag.div(dag.one, dj);
     for (let i = j + 1; i < n; i++) {
       let s = a(i, j);
       for (const k of nonzero[j]!) s = dag.sub(s, dag.mul(L[i]![k]!, LD[j]![k]!));
@@ -595,18 +621,21 @@ export function ldltSolve(dag: Dag, A: readonly Node[], b: readonly Node[]): Nod
       nonzero[i]!.push(j);
     }
   }
-  const y: Node[] = [];
-  for (let i = 0; i < n; i++) {
-    let s = b[n - 1 - i]!;
-    for (const k of nonzero[i]!) s = dag.sub(s, dag.mul(L[i]![k]!, y[k]!));
-    y[i] = s;
-  }
-  const x: Node[] = new Array<Node>(n);
-  for (let i = n - 1; i >= 0; i--) {
-    let s = dag.mul(y[i]!, invD[i]!);
-    for (let k = i + 1; k < n; k++)
-      if (!isZero(L[k]![i]!)) s = dag.sub(s, dag.mul(L[k]![i]!, x[k]!));
-    x[i] = s;
-  }
-  return x.reverse();
+  const solve = (b: readonly Node[]): Node[] => {
+    const y: Node[] = [];
+    for (let i = 0; i < n; i++) {
+      let s = b[n - 1 - i]!;
+      for (const k of nonzero[i]!) s = dag.sub(s, dag.mul(L[i]![k]!, y[k]!));
+      y[i] = s;
+    }
+    const x: Node[] = new Array<Node>(n);
+    for (let i = n - 1; i >= 0; i--) {
+      let s = dag.mul(y[i]!, invD[i]!);
+      for (let k = i + 1; k < n; k++)
+        if (!isZero(L[k]![i]!)) s = dag.sub(s, dag.mul(L[k]![i]!, x[k]!));
+      x[i] = s;
+    }
+    return x.reverse();
+  };
+  return { solve, pivots };
 }

@@ -8,12 +8,20 @@ import { compactLatexDocument, compactLines, compactText, type CompactLine } fro
 import type { OpCount } from './dag';
 import {
   DEFAULT_FUNCTIONS,
+  FUNCTION_NAMES,
   generatedFunctions,
   type BaseParameterSet,
   type FunctionName,
   type ParamMode,
 } from './functions';
 import { functionCounts, generateFiles, type GeneratedFile, type Language } from './languages';
+import {
+  FRAME_FUNCTION_NAMES,
+  frameUnits,
+  needsJointDynamics,
+  type FrameFunctionName,
+} from './frame-functions';
+import { defaultFrameName } from '../robot/frame-names';
 
 export type CodeLanguage = Language | 'compact';
 
@@ -22,7 +30,13 @@ export interface CodegenOptions {
   readonly lang: CodeLanguage;
   /** identifier for the generated functions (C: NAME_tau, MATLAB: NAME_tau.m, module NAME) */
   readonly name?: string;
-  readonly functions?: readonly FunctionName[];
+  /** the dynamics (functions.ts) and the frame and wrench functions (frame-functions.ts) */
+  readonly functions?: readonly (FunctionName | FrameFunctionName)[];
+  /**
+   * The frames of fk, jacobian, drift, lambda, and those whose wrenches tau_ext and fd_ext take
+   * (robot/frame-names.ts; default: the tool, defaultFrameName)
+   */
+  readonly frames?: readonly string[];
   /** C: NAME.h and NAME.c instead of one self-contained NAME.c */
   readonly split?: boolean;
   /** what p holds (functions.ts): the robot's own symbols (default), or grouped parameters */
@@ -59,11 +73,38 @@ export function generateCode(model: RobotModel, options: CodegenOptions): Genera
       lines,
     };
   }
-  const functions = options.functions ?? DEFAULT_FUNCTIONS;
-  const g = generatedFunctions(model, functions, {
-    params: options.params,
-    ...(options.base ? { base: options.base } : {}),
-  });
+  const asked = options.functions ?? DEFAULT_FUNCTIONS;
+  const functions = FUNCTION_NAMES.filter((f) => asked.includes(f));
+  const frameFns = FRAME_FUNCTION_NAMES.filter((f) => asked.includes(f));
+  if (frameFns.length > 0 && options.params && options.params !== 'standard')
+    throw new RangeError(
+      `${frameFns.join(', ')} are generated over the robot's own parameters: leave out params ${options.params}`,
+    );
+  // lambda and the wrenches' functions are built on τ and M
+  const joint = needsJointDynamics(frameFns);
+  const built = generatedFunctions(
+    model,
+    joint ? [...new Set<FunctionName>([...functions, 'tau', 'M'])] : functions,
+    {
+      params: options.params,
+      ...(options.base ? { base: options.base } : {}),
+    },
+  );
+  const frames = options.frames ?? [defaultFrameName(model)];
+  const g =
+    frameFns.length === 0
+      ? built
+      : {
+          ...built,
+          extra: frameUnits(
+            built.dag,
+            built.robot,
+            model,
+            frames,
+            frameFns,
+            joint ? { tau: built.outputs.tau, M: built.outputs.M } : undefined,
+          ),
+        };
   const counts = functionCounts(g, functions);
   const files = generateFiles(options.lang, g, {
     name,

@@ -44,6 +44,8 @@ export function functionCounts(
   const counts: Record<string, OpCount> = Object.fromEntries(
     functions.map((f) => [f, countOps(g.outputs[f])]),
   );
+  for (const x of g.extra ?? [])
+    counts[x.name] = countOps([...x.outs.flatMap((o) => o.roots), ...(x.check?.roots ?? [])]);
   if (g.grouping) counts.grouped = countOps(g.grouping.p);
   return counts;
 }

@@ -7,6 +7,7 @@
  */
 import { strToU8, zipSync } from 'fflate';
 import type { FunctionName, ParamMode } from '../codegen/functions';
+import type { FrameFunctionName } from '../codegen/frame-functions';
 import type { CodeLanguage } from '../codegen/generate';
 import {
   browserWorkerFactory,
@@ -28,7 +29,7 @@ const LANGS: readonly (readonly [CodeLanguage, string, string])[] = [
   ['compact', 'Newton-Euler recursion (compact form)', 'plaintext'],
 ];
 
-const FUNCTIONS: readonly (readonly [FunctionName, string])[] = [
+const FUNCTIONS: readonly (readonly [FunctionName | FrameFunctionName, string])[] = [
   ['tau', 'tau: inverse dynamics'],
   ['M', 'M: inertia matrix'],
   ['G', 'G: gravity'],
@@ -37,10 +38,19 @@ const FUNCTIONS: readonly (readonly [FunctionName, string])[] = [
   ['fd', 'fd: forward dynamics'],
   ['dtau', 'dtau: ∂τ/∂q, ∂τ/∂q̇'],
   ['dfd', 'dfd: ∂q̈/∂q, ∂q̈/∂q̇, M⁻¹'],
+  ['fk', 'fk: pose of each frame'],
+  ['jacobian', 'jacobian: 6 × n, base axes'],
+  ['drift', 'drift: J̇ q̇'],
+  ['lambda', 'lambda: Λ (6 × 6, 3 × 3)'],
+  ['com', 'com: centre of mass, its Jacobian'],
+  ['tau_ext', 'tau_ext: τ with wrenches'],
+  ['fd_ext', 'fd_ext: q̈ with wrenches'],
+  ['dtau_ext', 'dtau_ext: its ∂/∂q, ∂/∂q̇'],
+  ['dfd_ext', 'dfd_ext: its ∂/∂q, ∂/∂q̇, M⁻¹'],
 ];
 
 /** Checked when the panel opens: the dynamics; their derivatives when asked for. */
-const CHECKED: ReadonlySet<FunctionName> = new Set(['tau', 'M', 'G', 'Cqd', 'C', 'fd']);
+const CHECKED: ReadonlySet<string> = new Set(['tau', 'M', 'G', 'Cqd', 'C', 'fd']);
 
 /**
  * SymPy 1.14's recursive Newton-Euler with sympy.cse, τ with every parameter a symbol,
@@ -66,7 +76,9 @@ export class CodePanel {
   private robotName = '';
   private readonly lang: HTMLSelectElement;
   private readonly params: HTMLSelectElement;
-  private readonly boxes = new Map<FunctionName, HTMLInputElement>();
+  private readonly boxes = new Map<FunctionName | FrameFunctionName, HTMLInputElement>();
+  /** the frame functions' frames, comma-separated (empty: the tool) */
+  private readonly frames: HTMLInputElement;
   private readonly output: HTMLElement;
   private readonly status: HTMLElement;
   private readonly details: HTMLDetailsElement;
@@ -95,6 +107,15 @@ export class CodePanel {
       }),
     );
     this.params.addEventListener('change', () => void this.generate());
+    this.frames = el('input', {
+      type: 'text',
+      id: 'code-frames',
+      'aria-label': 'Frames',
+      placeholder: 'the tool',
+      title:
+        'the frames of fk, jacobian, drift and lambda, and where tau_ext and fd_ext take wrenches: names of the robot’s frames or links, comma-separated',
+    });
+    this.frames.addEventListener('change', () => void this.generate());
     const generate = el('button', { type: 'button', id: 'code-generate', text: 'Generate' });
     generate.addEventListener('click', () => void this.generate());
     this.lang.addEventListener('change', () => void this.generate());
@@ -123,6 +144,12 @@ export class CodePanel {
         this.status,
       ),
       fns,
+      el(
+        'div',
+        { class: 'code-controls' },
+        el('label', { for: 'code-frames', text: 'Frames ' }),
+        this.frames,
+      ),
       this.output,
     );
     this.details.addEventListener('toggle', () => {
@@ -164,7 +191,11 @@ export class CodePanel {
     this.generated = true;
     let r: CodeResult;
     try {
-      r = await this.client.codegen(this.robot, lang, functions, 'robot', params);
+      const frames = this.frames.value
+        .split(',')
+        .map((x) => x.trim())
+        .filter((x) => x);
+      r = await this.client.codegen(this.robot, lang, functions, 'robot', params, frames);
     } catch (e) {
       if (e instanceof DerivationError && e.data.code === 'cancelled') return;
       this.status.textContent = `Cannot generate: ${(e as Error).message}`;

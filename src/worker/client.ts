@@ -7,6 +7,7 @@
 import type { Coordinates, Method } from '../dynamics/derive';
 import { handleRequest } from './handler';
 import type { FunctionName, ParamMode } from '../codegen/functions';
+import type { FrameFunctionName } from '../codegen/frame-functions';
 import type { DynamicsSpec } from '../numeric/compiled-dynamics';
 import type { CodeLanguage } from '../codegen/generate';
 import {
@@ -91,12 +92,23 @@ export class DerivationClient {
   codegen(
     robot: unknown,
     lang: CodeLanguage,
-    functions: readonly FunctionName[],
+    functions: readonly (FunctionName | FrameFunctionName)[],
     name: string,
     params: ParamMode = 'standard',
+    frames?: readonly string[],
   ): Promise<CodeResult> {
     return this.send(
-      { v: PROTOCOL_VERSION, id: 0, type: 'codegen', robot, lang, functions, name, params },
+      {
+        v: PROTOCOL_VERSION,
+        id: 0,
+        type: 'codegen',
+        robot,
+        lang,
+        functions,
+        name,
+        params,
+        ...(frames && frames.length > 0 ? { frames } : {}),
+      },
       {},
     ) as Promise<CodeResult>;
   }

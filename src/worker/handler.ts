@@ -83,6 +83,7 @@ export function handleRequest(
           lang: req.lang,
           name: req.name,
           functions: req.functions,
+          ...(req.frames && req.frames.length > 0 ? { frames: req.frames } : {}),
           params: req.params === 'grouped' || req.params === 'base' ? req.params : 'standard',
           split: true,
           version,

@@ -9,6 +9,7 @@ import type { DerivationReport } from '../dynamics/report';
 import type { DynamicsSpec } from '../numeric/compiled-dynamics';
 import type { OpCount } from '../codegen/dag';
 import type { FunctionName, ParamMode } from '../codegen/functions';
+import type { FrameFunctionName } from '../codegen/frame-functions';
 import type { CodeLanguage } from '../codegen/generate';
 import type { LinkPhysics } from '../identification/consistent-fit';
 import type { LogSummary } from '../identification/log-stream';
@@ -43,10 +44,12 @@ export type WorkerRequest =
       readonly type: 'codegen';
       readonly robot: unknown;
       readonly lang: CodeLanguage;
-      readonly functions: readonly FunctionName[];
+      readonly functions: readonly (FunctionName | FrameFunctionName)[];
       readonly name: string;
       /** what p holds; standard when absent */
       readonly params?: ParamMode;
+      /** the frame functions' frames (absent: the tool) */
+      readonly frames?: readonly string[];
     }
   | {
       /** the base parameters; with `csv` or `log` (a dropped file, read as a stream), a fit */

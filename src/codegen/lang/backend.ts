@@ -11,7 +11,7 @@ import {
   type FunctionName,
   type GeneratedFunctions,
 } from '../functions';
-import type { Syntax } from '../straight-line';
+import { straightLine, type Syntax } from '../straight-line';
 
 /** One language: the files of the generated functions. */
 export interface LanguageBackend {
@@ -52,23 +52,39 @@ export const SIGNATURE_DOC: Record<FunctionName, string> = {
   dfd: 'derivatives of forward dynamics at qdd = fd(q, qd, tau): dqdd_dq, dqdd_dqd and Minv = M(q)^-1 = dqdd/dtau, n x n each (dqdd/dx = -Minv dtau/dx)',
 };
 
-/** One output array of a generated function: a vector, or an n × n matrix (M, C, …). */
+/** One output array of a generated function: a vector, or a matrix (M, C: n × n; J: 6 × n). */
 export interface UnitOutput {
   readonly name: string;
   readonly roots: readonly Node[];
-  /** n × n, row-major */
+  /** a matrix, rows × cols, row-major (a vector: rows entries, cols 1) */
   readonly matrix: boolean;
+  readonly rows: number;
+  readonly cols: number;
 }
 
 /** One generated function: its name, arguments (input arrays), outputs and expressions. */
 export interface Unit {
   readonly name: string;
   readonly args: readonly string[];
+  /** the length of each argument that is not n long (p: np, ps: nps, w: 6 per frame) */
+  readonly sizes: Readonly<Record<string, number>>;
   /** one or more (dtau: ∂τ/∂q and ∂τ/∂q̇) */
   readonly outs: readonly UnitOutput[];
   /** every output's expressions, one output after the other */
   readonly roots: readonly Node[];
   readonly doc: string;
+  /**
+   * Pivots to check after the outputs (frame-functions.ts: Λ's LDLᵀ): below SINGULAR_PIVOT
+   * of the largest, or not finite, the function refuses, saying `message` (%g: the smallest).
+   */
+  readonly check?: { readonly roots: readonly Node[]; readonly message: string };
+}
+
+/** An argument's length: n (q, qd, qdd, tau), np (p), nps (ps), or its own (w). */
+export function argSize(g: GeneratedFunctions, u: Unit, a: string): number {
+  if (a === 'p') return g.params.length;
+  if (a === 'ps') return g.robot.params.length;
+  return u.sizes[a] ?? g.n;
 }
 
 /** Result k of a unit's roots: its output and its index there. */
@@ -88,9 +104,15 @@ export function units(g: GeneratedFunctions, functions: readonly FunctionName[])
   const list: Unit[] = functions.map((f) => {
     const roots = g.outputs[f];
     let at = 0;
-    const outs = FUNCTION_OUTPUTS[f].map((o) => {
+    const outs = FUNCTION_OUTPUTS[f].map((o): UnitOutput => {
       const size = o.matrix ? g.n * g.n : g.n;
-      const part = { name: o.name, matrix: o.matrix, roots: roots.slice(at, at + size) };
+      const part = {
+        name: o.name,
+        matrix: o.matrix,
+        rows: g.n,
+        cols: o.matrix ? g.n : 1,
+        roots: roots.slice(at, at + size),
+      };
       at += size;
       return part;
     });
@@ -98,20 +120,45 @@ export function units(g: GeneratedFunctions, functions: readonly FunctionName[])
     return {
       name: CODE_NAMES[f],
       args: [...FUNCTION_INPUTS[f], 'p'],
+      sizes: {},
       outs,
       roots,
       doc: SIGNATURE_DOC[f],
     };
   });
+  for (const x of g.extra ?? [])
+    list.push({
+      name: x.name,
+      args: x.args,
+      sizes: x.sizes,
+      outs: x.outs,
+      roots: x.outs.flatMap((o) => o.roots),
+      doc: x.doc,
+      ...(x.check ? { check: x.check } : {}),
+    });
   if (g.grouping)
     list.push({
       name: 'grouped',
       args: ['ps'],
-      outs: [{ name: 'p', roots: g.grouping.p, matrix: false }],
+      sizes: {},
+      outs: [{ name: 'p', roots: g.grouping.p, matrix: false, rows: g.grouping.p.length, cols: 1 }],
       roots: g.grouping.p,
       doc: GROUPED_DOC,
     });
   return list;
+}
+
+/** The unit's expressions and its check's, as one straight line, split back apart. */
+export function unitLines(
+  u: Unit,
+  syntax: Syntax,
+): { temps: readonly (readonly [string, string])[]; results: string[]; checks: string[] } {
+  const { temps, results } = straightLine([...u.roots, ...(u.check?.roots ?? [])], syntax);
+  return {
+    temps,
+    results: results.slice(0, u.roots.length),
+    checks: results.slice(u.roots.length),
+  };
 }
 
 /** `text` in lines of at most `width` characters, broken at spaces. */
@@ -129,7 +176,11 @@ export function wrapWords(text: string, width = 86): string[] {
 }
 
 export function header(g: GeneratedFunctions, o: CodeOptions, comment: string): string {
-  const names = [...o.functions, ...(g.grouping ? ['grouped'] : [])];
+  const names = [
+    ...o.functions,
+    ...(g.extra ?? []).map((x) => x.name),
+    ...(g.grouping ? ['grouped'] : []),
+  ];
   const counts = names.map((f) => {
     const c = o.counts[f]!;
     const label = f in CODE_NAMES ? CODE_NAMES[f as FunctionName] : f;

@@ -1,9 +1,11 @@
 /** The C backend: C99, also valid C++ (languages.ts's interface). */
-import { straightLine } from '../straight-line';
 import type { GeneratedFunctions } from '../functions';
+import { SINGULAR_PIVOT } from '../frame-functions';
 import {
   header,
+  literal,
   outputOf,
+  unitLines,
   units,
   zeroBased,
   type CodeOptions,
@@ -22,7 +24,7 @@ function cCode(g: GeneratedFunctions, o: CodeOptions): GeneratedFile[] {
   const np = g.params.length;
   const all = units(g, o.functions);
   const proto = (u: Unit) =>
-    `void ${N}_${u.name}(${[...u.args.map((a) => `const double *${a}`), ...u.outs.map((x) => `double *${x.name}`)].join(', ')})`;
+    `${u.check ? 'int' : 'void'} ${N}_${u.name}(${[...u.args.map((a) => `const double *${a}`), ...u.outs.map((x) => `double *${x.name}`)].join(', ')})`;
   const decls = [
     `extern const int ${N}_n;`,
     `extern const int ${N}_np;`,
@@ -35,8 +37,8 @@ function cCode(g: GeneratedFunctions, o: CodeOptions): GeneratedFile[] {
     `const char *const ${N}_param_names[] = {${np > 0 ? g.params.map((s) => `"${s}"`).join(', ') : '0'}};`,
   ];
   for (const u of all) {
-    const { temps, results } = straightLine(u.roots, syntax);
-    const text = [...temps.map((t) => t[1]), ...results].join(' ');
+    const { temps, results, checks } = unitLines(u, syntax);
+    const text = [...temps.map((t) => t[1]), ...results, ...checks].join(' ');
     const unused = u.args.filter((a) => !new RegExp(`\\b${a}\\[`).test(text));
     defs.push(
       [
@@ -50,6 +52,7 @@ function cCode(g: GeneratedFunctions, o: CodeOptions): GeneratedFile[] {
           const { out, index } = outputOf(u, k);
           return `  ${out.name}[${index}] = ${e};`;
         }),
+        ...(u.check ? cCheck(u, checks) : []),
         '}',
       ].join('\n'),
     );
@@ -74,6 +77,35 @@ function cCode(g: GeneratedFunctions, o: CodeOptions): GeneratedFile[] {
       name: `${N}.c`,
       content: `${top}\n#include <math.h>\n\n${decls.join('\n')}\n\n${defs.join('\n\n')}\n`,
     },
+  ];
+}
+
+/**
+ * A unit's pivot check (frame-functions.ts): 0 when the smallest pivot is above SINGULAR_PIVOT
+ * of the largest; else −1, and the outputs NaN rather than a matrix of garbage.
+ */
+export function cCheck(u: Unit, checks: readonly string[], scalar = 'double'): string[] {
+  const m = checks.length;
+  const S = (x: string) => (scalar === 'double' ? x : `S(${x})`);
+  return [
+    '  {',
+    `    const ${scalar} piv[${m}] = {${checks.join(', ')}};`,
+    `    ${scalar} lo = piv[0], hi = ${S('0.0')};`,
+    '    int k;',
+    `    for (k = 0; k < ${m}; k++) {`,
+    '      if (piv[k] < lo) lo = piv[k];',
+    '      if (piv[k] > hi) hi = piv[k];',
+    '      if (-piv[k] > hi) hi = -piv[k];',
+    '    }',
+    `    /* ${u.check!.message.replace('%g', 'lo').replace(/\*\//g, '* /')} */`,
+    `    if (!(lo > ${S(literal(SINGULAR_PIVOT))} * hi)) {`,
+    ...u.outs.map(
+      (x) => `      for (k = 0; k < ${x.roots.length}; k++) ${x.name}[k] = ${S('NAN')};`,
+    ),
+    '      return -1;',
+    '    }',
+    '  }',
+    '  return 0;',
   ];
 }
 

@@ -51,16 +51,18 @@ function casadiCode(g: GeneratedFunctions, o: CodeOptions): GeneratedFile[] {
     '    return ca.vertcat(*entries)',
     '',
     '',
-    'def _matrix(entries):',
-    '    """n x n from its entries row by row"""',
-    `    return ca.vertcat(*[ca.horzcat(*entries[i * ${n}:(i + 1) * ${n}]) for i in range(${n})])`,
+    'def _matrix(entries, rows, cols):',
+    '    """rows x cols from its entries row by row"""',
+    '    return ca.vertcat(*[ca.horzcat(*entries[i * cols:(i + 1) * cols]) for i in range(rows)])',
   ];
   for (const u of all) {
     const { temps, results } = straightLine(u.roots, SYNTAX);
     let at = 0;
     const values = u.outs.map((x) => {
       const r = results.slice(at, (at += x.roots.length));
-      return `${x.matrix ? '_matrix' : '_vector'}([${r.join(', ')}])`;
+      return x.matrix
+        ? `_matrix([${r.join(', ')}], ${x.rows}, ${x.cols})`
+        : `_vector([${r.join(', ')}])`;
     });
     out.push(
       '',
@@ -71,8 +73,14 @@ function casadiCode(g: GeneratedFunctions, o: CodeOptions): GeneratedFile[] {
       `    return ${values.join(', ')}`,
     );
   }
-  const size = (a: string) =>
-    a === 'p' ? 'len(PARAM_NAMES)' : a === 'ps' ? 'len(ROBOT_PARAM_NAMES)' : 'N';
+  const size = (u: (typeof all)[number], a: string) =>
+    a === 'p'
+      ? 'len(PARAM_NAMES)'
+      : a === 'ps'
+        ? 'len(ROBOT_PARAM_NAMES)'
+        : a in u.sizes
+          ? String(u.sizes[a])
+          : 'N';
   out.push(
     '',
     '',
@@ -80,7 +88,7 @@ function casadiCode(g: GeneratedFunctions, o: CodeOptions): GeneratedFile[] {
     '    """The functions as casadi.Function objects keyed by name (sym: ca.SX or ca.MX)."""',
     '    made = {}',
     ...all.flatMap((u) => [
-      `    args = [${u.args.map((a) => `sym.sym("${a}", ${size(a)})`).join(', ')}]`,
+      `    args = [${u.args.map((a) => `sym.sym("${a}", ${size(u, a)})`).join(', ')}]`,
       `    res = ${u.name}(*args)`,
       `    made["${u.name}"] = ca.Function("${u.name}", args, ${u.outs.length === 1 ? '[res]' : 'list(res)'}, ${pyList(u.args)}, ${pyList(u.outs.map((x) => x.name))})`,
     ]),

@@ -8,18 +8,21 @@
  * S's < and >. When <Eigen/Core> is included first, overloads take Eigen::Ref vectors and
  * (column-major, any) matrices, checking sizes with eigen_assert.
  */
-import { straightLine, type Syntax } from '../straight-line';
+import type { Syntax } from '../straight-line';
 import type { GeneratedFunctions } from '../functions';
 import {
+  argSize,
   header,
   literal,
   outputOf,
+  unitLines,
   units,
   type CodeOptions,
   type GeneratedFile,
   type LanguageBackend,
   type Unit,
 } from './backend';
+import { cCheck } from './c';
 
 const SYNTAX: Syntax = {
   input: (a, i) => `${a}[${i}]`,
@@ -68,14 +71,14 @@ function cppCode(g: GeneratedFunctions, o: CodeOptions): GeneratedFile[] {
     output: (x: Unit['outs'][number]) => string,
   ) => [...u.args.map(input), ...u.outs.map(output)].join(', ');
   const fns = all.map((u) => {
-    const { temps, results } = straightLine(u.roots, SYNTAX);
-    const text = [...temps.map((t) => t[1]), ...results].join(' ');
+    const { temps, results, checks } = unitLines(u, SYNTAX);
+    const text = [...temps.map((t) => t[1]), ...results, ...checks].join(' ');
     const unused = u.args.filter((a) => !new RegExp(`\\b${a}\\[`).test(text));
     const trig = ['sin', 'cos', 'sqrt'].filter((f) => new RegExp(`\\b${f}\\(`).test(text));
     return [
       `/* ${u.doc} */`,
       'template <class S>',
-      `void ${u.name}(${args(
+      `${u.check ? 'int' : 'void'} ${u.name}(${args(
         u,
         (a) => `const S *${a}`,
         (x) => `S *${x.name}`,
@@ -89,18 +92,23 @@ function cppCode(g: GeneratedFunctions, o: CodeOptions): GeneratedFile[] {
         const { out, index } = outputOf(u, k);
         return `  ${out.name}[${index}] = ${e};`;
       }),
+      ...(u.check ? cCheck(u, checks, 'S') : []),
       '}',
     ].join('\n');
   });
   const eigen = all.map((u) => {
     const vec = (a: string) =>
       `const Eigen::Ref<const Eigen::Matrix<T<S>, Eigen::Dynamic, 1>> &${a}`;
-    const size = (a: string) => (a === 'p' || a === 'ps' ? (a === 'p' ? 'np' : 'nps') : 'n');
+    const size = (a: string) =>
+      a === 'p' ? 'np' : a === 'ps' ? 'nps' : a in u.sizes ? String(argSize(g, u, a)) : 'n';
     const matrixOuts = u.outs.filter((x) => x.matrix);
+    // (Eigen has no row-major matrix of one column)
+    const rowMajor = (x: Unit['outs'][number]) =>
+      `Eigen::Matrix<S, ${x.rows}, ${x.cols}, ${x.cols === 1 ? 'Eigen::ColMajor' : 'Eigen::RowMajor'}>`;
     return [
-      `/* ${u.name} on Eigen vectors; matrices (n x n) in any Eigen storage order */`,
+      `/* ${u.name} on Eigen vectors; matrices in any Eigen storage order */`,
       'template <class S = double>',
-      `void ${u.name}(${args(u, vec, (x) =>
+      `${u.check ? 'int' : 'void'} ${u.name}(${args(u, vec, (x) =>
         x.matrix
           ? `Eigen::Ref<Eigen::Matrix<T<S>, Eigen::Dynamic, Eigen::Dynamic>> ${x.name}`
           : `Eigen::Ref<Eigen::Matrix<T<S>, Eigen::Dynamic, 1>> ${x.name}`,
@@ -108,16 +116,17 @@ function cppCode(g: GeneratedFunctions, o: CodeOptions): GeneratedFile[] {
       ...u.args.map((a) => `  eigen_assert(${a}.size() == ${size(a)});`),
       ...u.outs.map((x) =>
         x.matrix
-          ? `  eigen_assert(${x.name}.rows() == n && ${x.name}.cols() == n);`
+          ? `  eigen_assert(${x.name}.rows() == ${x.rows} && ${x.name}.cols() == ${x.cols});`
           : `  eigen_assert(${x.name}.size() == ${x.roots.length});`,
       ),
-      ...matrixOuts.map((x) => `  Eigen::Matrix<S, n, n, Eigen::RowMajor> ${x.name}_rows;`),
+      ...matrixOuts.map((x) => `  ${rowMajor(x)} ${x.name}_rows;`),
       // qualified: inside M's overload, `M` is the parameter
-      `  ${N}::${u.name}<S>(${[
+      `  ${u.check ? 'const int status = ' : ''}${N}::${u.name}<S>(${[
         ...u.args.map((a) => `${a}.data()`),
         ...u.outs.map((x) => (x.matrix ? `${x.name}_rows.data()` : `${x.name}.data()`)),
       ].join(', ')});`,
       ...matrixOuts.map((x) => `  ${x.name} = ${x.name}_rows;`),
+      ...(u.check ? ['  return status;'] : []),
       '}',
     ].join('\n');
   });

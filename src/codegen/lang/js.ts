@@ -1,9 +1,12 @@
 /** The JavaScript backend: an ES module on Float64Arrays, with its .d.ts. */
-import { straightLine, type Syntax } from '../straight-line';
+import type { Syntax } from '../straight-line';
 import type { GeneratedFunctions } from '../functions';
+import { SINGULAR_PIVOT } from '../frame-functions';
 import {
   header,
+  literal,
   outputOf,
+  unitLines,
   units,
   zeroBased,
   type CodeOptions,
@@ -36,7 +39,7 @@ function jsCode(g: GeneratedFunctions, o: CodeOptions): GeneratedFile[] {
     ...(g.grouping ? ['export declare const ROBOT_PARAM_NAMES: readonly string[];'] : []),
   ];
   for (const u of units(g, o.functions)) {
-    const { temps, results } = straightLine(u.roots, syntax);
+    const { temps, results, checks } = unitLines(u, syntax);
     const args = [
       ...u.args.map((a) => (a === 'p' ? 'p = []' : a)),
       ...u.outs.map((x) => `${x.name} = new Float64Array(${x.roots.length})`),
@@ -53,6 +56,18 @@ function jsCode(g: GeneratedFunctions, o: CodeOptions): GeneratedFile[] {
         const { out, index } = outputOf(u, k);
         return `  ${out.name}[${index}] = ${e};`;
       }),
+      // a unit's pivot check (frame-functions.ts): a RangeError saying why
+      ...(u.check
+        ? [
+            `  const piv = [${checks.join(', ')}];`,
+            '  const lo = Math.min(...piv);',
+            `  if (!(lo > ${literal(SINGULAR_PIVOT)} * Math.max(...piv.map(Math.abs))))`,
+            `    throw new RangeError(${u.check.message
+              .split('%g')
+              .map((x) => JSON.stringify(x))
+              .join(' + Number(lo.toPrecision(3)) + ')});`,
+          ]
+        : []),
       `  return ${ret};`,
       '}',
     );

@@ -1,10 +1,12 @@
 /** The MATLAB/Octave backend: one function file each, column vectors. */
-import { straightLine, type Syntax } from '../straight-line';
+import type { Syntax } from '../straight-line';
 import type { GeneratedFunctions } from '../functions';
+import { SINGULAR_PIVOT } from '../frame-functions';
 import {
   header,
   literal,
   outputOf,
+  unitLines,
   units,
   type CodeOptions,
   type GeneratedFile,
@@ -19,16 +21,24 @@ function matlabCode(g: GeneratedFunctions, o: CodeOptions): GeneratedFile[] {
     call: (fn, a) => `${fn}(${a})`,
     temp: (k) => `t${k}`,
   };
-  const n = g.n;
   const head = header(g, o, '%');
   const files: GeneratedFile[] = units(g, o.functions).map((u) => {
-    const { temps, results } = straightLine(u.roots, syntax);
+    const { temps, results, checks } = unitLines(u, syntax);
     const assign = results.map((e, k) => {
       const { out, index } = outputOf(u, k);
       return out.matrix
-        ? `${out.name}(${Math.floor(index / n) + 1},${(index % n) + 1}) = ${e};`
+        ? `${out.name}(${Math.floor(index / out.cols) + 1},${(index % out.cols) + 1}) = ${e};`
         : `${out.name}(${index + 1}) = ${e};`;
     });
+    // a unit's pivot check (frame-functions.ts): an error saying why, with the smallest pivot
+    const check = u.check
+      ? [
+          `pv = [${checks.join(', ')}];`,
+          `if ~(min(pv) > ${literal(SINGULAR_PIVOT)} * max(abs(pv)))`,
+          `  error('dynagen:singular', '${u.check.message.replace(/'/g, "''")}', min(pv));`,
+          'end',
+        ]
+      : [];
     const names = u.outs.map((x) => x.name);
     return {
       name: `${o.name}_${u.name}.m`,
@@ -37,8 +47,11 @@ function matlabCode(g: GeneratedFunctions, o: CodeOptions): GeneratedFile[] {
         `% ${o.name}_${u.name}: ${u.doc}`,
         head,
         ...temps.map(([t, e]) => `${t} = ${e};`),
+        ...check,
         ...u.outs.map((x) =>
-          x.matrix ? `${x.name} = zeros(${n}, ${n});` : `${x.name} = zeros(${x.roots.length}, 1);`,
+          x.matrix
+            ? `${x.name} = zeros(${x.rows}, ${x.cols});`
+            : `${x.name} = zeros(${x.roots.length}, 1);`,
         ),
         ...assign,
         'end',

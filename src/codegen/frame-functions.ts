@@ -1,0 +1,368 @@
+/**
+ * Generated code for frames and forces from outside (issue 31 part 5): frame kinematics
+ * (algorithms/frame-kinematics.ts) and the wrenches' joint forces (external-wrench.ts) on DAG
+ * nodes, beside the dynamics of functions.ts. For each frame F asked for (`--frames`):
+ *
+ *   fk_F(q, p) → R (3 × 3, row-major), pos (3)                ⁰T_F
+ *   jacobian_F(q, p) → J (6 × n)                               base axes, about F's origin
+ *                                                              (LOCAL_WORLD_ALIGNED), [v; ω]
+ *   drift_F(q, qd, p) → a (6)                                  J̇ q̇: F's classical
+ *                                                              acceleration at q̈ = 0
+ *   lambda_F(q, p) → Lambda (6 × 6)                            (J M⁻¹ Jᵀ)⁻¹, J in F's axes
+ *   lambda_position_F(q, p) → LambdaPosition (3 × 3)           the same with the position rows
+ *                                                              of the base-axes J
+ * and once for the robot:
+ *   com(q, p) → com (3), Jcom (3 × n)
+ *   tau_ext(q, qd, qdd, w, p) → tau = M q̈ + C q̇ + G + F − Σ_F J_Fᵀ w_F
+ *   fd_ext(q, qd, tau, w, p) → qdd: M q̈ = τ + Σ J_Fᵀ w_F − C q̇ − G − F
+ *   tau_ext_derivatives, fd_ext_derivatives: dtau and dfd of these (∂(Jᵀw)/∂q included)
+ * with w = [f_F1; m_F1; f_F2; …], 6 per frame, each in base axes about its frame's origin.
+ *
+ * Λ is solved by LDLᵀ (functions.ts's ldltFactor) twice: X = M⁻¹ Jᵀ, then A = J X and
+ * Λ = A⁻¹. Where A is singular (a 3-joint leg's foot has no 6 × 6 Λ) a pivot of A's LDLᵀ is
+ * ≈ 0: the units carry their pivots as a `check`, and each language's code refuses there
+ * (Python, JavaScript, MATLAB: an error naming the frame and the smallest pivot; C, C++: the
+ * return value −1 and NaN entries) instead of returning a matrix of garbage.
+ */
+import {
+  centreOfMass,
+  frameDrift,
+  frameJacobian,
+  framePose,
+  motionsWithoutAcceleration,
+  treeKinematics,
+  type FrameOnLink,
+} from '../algorithms/frame-kinematics';
+import { wrenchTorques } from '../algorithms/external-wrench';
+import { newtonEulerLinks } from '../algorithms/newton-euler';
+import { rpyMatrix } from '../model/urdf-joint';
+import { findFrame } from '../robot/frame-names';
+import { RobotConfigError, type RobotModel } from '../robot/types';
+import type { Vec3 } from '../spatial/vec3';
+import { rebuild, type Dag, type Node } from './dag';
+import { jacobians, ldltFactor } from './functions';
+import { exprNode, type RobotNodes } from './robot-nodes';
+
+export const FRAME_FUNCTION_NAMES = [
+  'fk',
+  'jacobian',
+  'drift',
+  'lambda',
+  'com',
+  'tau_ext',
+  'fd_ext',
+  'dtau_ext',
+  'dfd_ext',
+] as const;
+export type FrameFunctionName = (typeof FRAME_FUNCTION_NAMES)[number];
+
+/** The ones made once per frame (the others once per robot). */
+const PER_FRAME: ReadonlySet<FrameFunctionName> = new Set(['fk', 'jacobian', 'drift', 'lambda']);
+
+/** A pivot below this share of the largest is taken as zero: the matrix is singular. */
+export const SINGULAR_PIVOT = 1e-10;
+
+export interface ExtraOutput {
+  readonly name: string;
+  readonly roots: readonly Node[];
+  readonly rows: number;
+  readonly cols: number;
+  /** a matrix (rows × cols, row-major), not a vector */
+  readonly matrix: boolean;
+}
+
+/** One generated function of this module, in the shape the backends write (lang/backend.ts). */
+export interface ExtraUnit {
+  readonly fn: FrameFunctionName;
+  /** its name in code: fk_tool, com, tau_ext, … */
+  readonly name: string;
+  readonly args: readonly string[];
+  /** the sizes of the arguments that are not n long (w; p and ps as elsewhere) */
+  readonly sizes: Readonly<Record<string, number>>;
+  readonly outs: readonly ExtraOutput[];
+  readonly doc: string;
+  /**
+   * The LDLᵀ pivots of the matrix the unit inverts, and what to say when one is ≈ 0 (below
+   * SINGULAR_PIVOT of the largest, or not finite); `%g` stands for the smallest pivot.
+   */
+  readonly check?: { readonly roots: readonly Node[]; readonly message: string };
+}
+
+/** What the frame functions build on: the robot's τ (friction included) and M from functions.ts. */
+export interface JointDynamics {
+  readonly tau: readonly Node[];
+  readonly M: readonly Node[];
+}
+
+/** A frame's name as an identifier: letters, digits and _ (unique among the frames). */
+export function frameIdentifiers(frames: readonly string[]): string[] {
+  const taken = new Set<string>();
+  return frames.map((f) => {
+    let id = f.replace(/[^A-Za-z0-9_]/g, '_');
+    if (!/^[A-Za-z]/.test(id)) id = `f${id}`;
+    id = id.slice(0, 40);
+    while (taken.has(id)) id = `${id}_`;
+    taken.add(id);
+    return id;
+  });
+}
+
+export function frameUnits(
+  dag: Dag,
+  robot: RobotNodes,
+  model: RobotModel,
+  frames: readonly string[],
+  which: readonly FrameFunctionName[],
+  dyn: JointDynamics | undefined,
+): ExtraUnit[] {
+  const n = robot.links.length;
+  const vec = (a: 'q' | 'qd' | 'qdd' | 'tau') =>
+    Array.from({ length: n }, (_, i) => dag.input(a, i));
+  const q = vec('q');
+  const qd = vec('qd');
+  const links = newtonEulerLinks(dag, robot);
+  const kin = treeKinematics(dag, links, q);
+  const index = new Map(robot.params.map((s, i) => [s, i]));
+  const on = frames.map((name): FrameOnLink<Node> => {
+    const { link, frame } = findFrame(model, name);
+    if (!frame)
+      return {
+        link,
+        placement: {
+          R: [
+            [dag.one, dag.zero, dag.zero],
+            [dag.zero, dag.one, dag.zero],
+            [dag.zero, dag.zero, dag.one],
+          ],
+          p: [dag.zero, dag.zero, dag.zero],
+        },
+      };
+    const k = model.frames!.indexOf(frame);
+    const node = (path: string, e: (typeof frame.xyz)[number]) => {
+      try {
+        return exprNode(dag, e.expr, index);
+      } catch (err) {
+        if (err instanceof RangeError)
+          throw new RobotConfigError([{ path, message: `frame "${name}": ${err.message}` }]);
+        throw err;
+      }
+    };
+    const xyz = frame.xyz.map((e, i) => node(`frames[${k}].xyz[${i}]`, e)) as unknown as Vec3<Node>;
+    const rpy = frame.rpy.map((e, i) => node(`frames[${k}].rpy[${i}]`, e)) as unknown as Vec3<Node>;
+    return { link, placement: { R: rpyMatrix(dag, rpy), p: xyz } };
+  });
+  const ids = frameIdentifiers(frames);
+  const out = (name: string, roots: readonly Node[], rows: number, cols = 1): ExtraOutput => ({
+    name,
+    roots,
+    rows,
+    cols,
+    matrix: cols > 1,
+  });
+  const units: ExtraUnit[] = [];
+  const unit = (
+    fn: FrameFunctionName,
+    name: string,
+    args: readonly string[],
+    outs: readonly ExtraOutput[],
+    doc: string,
+    check?: ExtraUnit['check'],
+  ) =>
+    units.push({
+      fn,
+      name,
+      args: [...args, 'p'],
+      sizes: args.includes('w') ? { w: 6 * frames.length } : {},
+      outs,
+      doc,
+      ...(check ? { check } : {}),
+    });
+  const needDyn = () => {
+    if (!dyn) throw new RangeError('lambda and the functions with wrenches need tau and M');
+    return dyn;
+  };
+  const inverse = (J: readonly (readonly Node[])[], frame: string, what: string) => {
+    const { M } = needDyn();
+    const m = J.length;
+    const factor = ldltFactor(dag, M, n);
+    const X = J.map((row) => factor.solve(row)); // rows of (M⁻¹ Jᵀ)ᵀ
+    const A: Node[] = [];
+    for (let a = 0; a < m; a++)
+      for (let b = 0; b < m; b++) {
+        let s: Node = dag.zero;
+        for (let k = 0; k < n; k++) s = dag.add(s, dag.mul(J[a]![k]!, X[b]![k]!));
+        A.push(s);
+      }
+    const fa = ldltFactor(dag, A, m, 'keep');
+    const cols = Array.from({ length: m }, (_, k) =>
+      fa.solve(Array.from({ length: m }, (_, i) => (i === k ? dag.one : dag.zero))),
+    );
+    const L: Node[] = [];
+    for (let r = 0; r < m; r++) for (let c = 0; c < m; c++) L.push(cols[c]![r]!);
+    return {
+      roots: L,
+      check: {
+        roots: fa.pivots,
+        message: `frame "${frame}": ${what} J M^-1 J^T is singular (smallest LDL^T pivot %g): the frame cannot move in every direction there, so there is no ${what === '6 x 6' ? 'Lambda' : 'LambdaPosition'}`,
+      },
+    };
+  };
+  frames.forEach((frame, k) => {
+    const f = on[k]!;
+    const id = ids[k]!;
+    if (which.includes('fk')) {
+      const pose = framePose(dag, kin, f);
+      unit(
+        'fk',
+        `fk_${id}`,
+        ['q'],
+        [out('R', pose.R.flat(), 3, 3), out('pos', pose.p, 3)],
+        `pose of frame "${frame}" in the base frame: R (3 x 3, its axes as columns) and pos, its origin`,
+      );
+    }
+    if (which.includes('jacobian'))
+      unit(
+        'jacobian',
+        `jacobian_${id}`,
+        ['q'],
+        [out('J', frameJacobian(dag, kin, f, 'local_world_aligned').flat(), 6, n)],
+        `Jacobian of frame "${frame}", 6 x n: rows vx vy vz wx wy wz of its origin, base axes (Pinocchio's LOCAL_WORLD_ALIGNED)`,
+      );
+    if (which.includes('drift'))
+      unit(
+        'drift',
+        `drift_${id}`,
+        ['q', 'qd'],
+        [out('a', frameDrift(dag, kin, motionsWithoutAcceleration(dag, kin, qd), f), 6)],
+        `drift Jdot qd of frame "${frame}": the classical acceleration of its origin and its angular acceleration at qdd = 0, base axes`,
+      );
+    if (which.includes('lambda')) {
+      const six = inverse(frameJacobian(dag, kin, f, 'local'), frame, '6 x 6');
+      unit(
+        'lambda',
+        `lambda_${id}`,
+        ['q'],
+        [out('Lambda', six.roots, 6, 6)],
+        `operational-space inertia of frame "${frame}", Lambda = (J M^-1 J^T)^-1 with J in the frame's axes (6 x 6); singular where the frame cannot move in six directions`,
+        six.check,
+      );
+      const three = inverse(
+        frameJacobian(dag, kin, f, 'local_world_aligned').slice(0, 3),
+        frame,
+        '3 x 3',
+      );
+      unit(
+        'lambda',
+        `lambda_position_${id}`,
+        ['q'],
+        [out('LambdaPosition', three.roots, 3, 3)],
+        `operational-space inertia of the origin of frame "${frame}" (3 x 3), from the position rows of its base-axes Jacobian`,
+        three.check,
+      );
+    }
+  });
+  if (which.includes('com')) {
+    const c = centreOfMass(
+      dag,
+      kin,
+      links.map((l) => l.body),
+    );
+    unit(
+      'com',
+      'com',
+      ['q'],
+      [out('com', c.com, 3), out('Jcom', c.J.flat(), 3, n)],
+      "the robot's centre of mass in the base frame and its Jacobian (3 x n)",
+    );
+  }
+  const ext = ['tau_ext', 'fd_ext', 'dtau_ext', 'dfd_ext'] as const;
+  if (!ext.some((f) => which.includes(f))) return units;
+  // Σ J_Fᵀ w_F, each wrench in base axes about its frame's origin
+  const w = (k: number, at: number): Vec3<Node> => [
+    dag.input('w', 6 * k + at),
+    dag.input('w', 6 * k + at + 1),
+    dag.input('w', 6 * k + at + 2),
+  ];
+  const tauExt = wrenchTorques(
+    dag,
+    kin,
+    on.map((frame, k) => ({
+      frame,
+      force: w(k, 0),
+      moment: w(k, 3),
+      reference: 'local_world_aligned' as const,
+    })),
+  );
+  const { tau, M } = needDyn();
+  const list = frames.map((f) => `"${f}"`).join(', ');
+  const inverseDynamics = tau.map((t, i) => dag.sub(t, tauExt[i]!));
+  if (which.includes('tau_ext'))
+    unit(
+      'tau_ext',
+      'tau_ext',
+      ['q', 'qd', 'qdd', 'w'],
+      [out('tau', inverseDynamics, n)],
+      `inverse dynamics with wrenches at frames ${list}: tau = M qdd + C qd + G + F - sum J^T w, w = [f; m] per frame (6 each, base axes, about the frame's origin)`,
+    );
+  const factor = ldltFactor(dag, M, n);
+  const tauIn = vec('tau');
+  const bias = rebuild(dag, tau, (x) => (x.array === 'qdd' ? dag.zero : x));
+  const qdd = factor.solve(bias.map((b, i) => dag.sub(dag.add(tauIn[i]!, tauExt[i]!), b)));
+  if (which.includes('fd_ext'))
+    unit(
+      'fd_ext',
+      'fd_ext',
+      ['q', 'qd', 'tau', 'w'],
+      [out('qdd', qdd, n)],
+      `forward dynamics with wrenches at frames ${list}: qdd = M^-1 (tau + sum J^T w - C qd - G - F), w as in tau_ext`,
+    );
+  if (which.includes('dtau_ext')) {
+    const [dq, dqd] = jacobians(dag, inverseDynamics, [q, qd]);
+    unit(
+      'dtau_ext',
+      'tau_ext_derivatives',
+      ['q', 'qd', 'qdd', 'w'],
+      [out('dtau_dq', dq!, n, n), out('dtau_dqd', dqd!, n, n)],
+      "derivatives of tau_ext: dtau_dq (the wrenches' d(J^T w)/dq included) and dtau_dqd, n x n each",
+    );
+  }
+  if (which.includes('dfd_ext')) {
+    const atFd = (J: readonly Node[]) =>
+      rebuild(dag, J, (x) => (x.array === 'qdd' ? qdd[x.index]! : x));
+    const [dq, dqd] = jacobians(dag, inverseDynamics, [q, qd]).map(atFd);
+    const Minv: Node[] = new Array<Node>(n * n);
+    for (let k = 0; k < n; k++) {
+      const col = factor.solve(Array.from({ length: n }, (_, i) => (i === k ? dag.one : dag.zero)));
+      for (let i = k; i < n; i++) Minv[i * n + k] = Minv[k * n + i] = col[i]!;
+    }
+    const times = (J: readonly Node[]) => {
+      const r: Node[] = new Array<Node>(n * n);
+      for (let i = 0; i < n; i++)
+        for (let j = 0; j < n; j++) {
+          let s: Node = dag.zero;
+          for (let k = 0; k < n; k++) s = dag.add(s, dag.mul(Minv[i * n + k]!, J[k * n + j]!));
+          r[i * n + j] = dag.neg(s);
+        }
+      return r;
+    };
+    unit(
+      'dfd_ext',
+      'fd_ext_derivatives',
+      ['q', 'qd', 'tau', 'w'],
+      [
+        out('dqdd_dq', times(dq!), n, n),
+        out('dqdd_dqd', times(dqd!), n, n),
+        out('Minv', Minv, n, n),
+      ],
+      'derivatives of fd_ext at qdd = fd_ext(q, qd, tau, w): dqdd_dq, dqdd_dqd and Minv, n x n each (dqdd/dx = -Minv dtau_ext/dx)',
+    );
+  }
+  return units;
+}
+
+/** Whether any of `which` needs the robot's τ and M (JointDynamics). */
+export function needsJointDynamics(which: readonly FrameFunctionName[]): boolean {
+  return which.some((f) => f === 'lambda' || f.endsWith('_ext'));
+}
+
+export const isPerFrame = (f: FrameFunctionName): boolean => PER_FRAME.has(f);
