@@ -40,6 +40,7 @@ const TOP_KEYS = new Set([
   'version',
   'source',
   'frames',
+  'tool',
 ]);
 const LINK_KEYS = new Set([
   'type',
@@ -224,7 +225,9 @@ export function parseRobot(input: unknown): ParseResult {
   }
 
   const source = readSource(own(input, 'source'), err);
-  const frames = readFrames(r, own(input, 'frames'), links);
+  const listed = readFrames(r, own(input, 'frames'), links);
+  const tool = readTool(r, own(input, 'tool'), links, listed);
+  const frames = tool ? [...(listed ?? []), tool] : listed;
   for (const f of frames ?? [])
     for (const prm of [...f.xyz, ...f.rpy]) freeSymbols(prm.expr, symbols);
 
@@ -395,6 +398,37 @@ function readFrames(
     });
   });
   return out;
+}
+
+/**
+ * `tool`: {"xyz", "rpy"} (each optional), shorthand for a frame named "tool" on the last link
+ * (a DH table's tool: the flange to the tool centre point).
+ */
+function readTool(
+  r: Reader,
+  raw: unknown,
+  links: readonly LinkModel[],
+  frames: readonly FrameModel[] | undefined,
+): FrameModel | undefined {
+  if (raw === undefined) return undefined;
+  const { err, vector3 } = r;
+  if (!isRecord(raw)) {
+    err('tool', 'must be an object {"xyz", "rpy"}: the tool frame on the last link');
+    return undefined;
+  }
+  for (const key of Object.keys(raw))
+    if (key !== 'xyz' && key !== 'rpy') err(`tool.${key}`, 'unknown field (xyz, rpy)');
+  if (frames?.some((f) => f.name === 'tool')) {
+    err('tool', 'a frame named "tool" is in frames too: give the tool once');
+    return undefined;
+  }
+  if (links.length === 0) return undefined;
+  return {
+    name: 'tool',
+    link: links.length - 1,
+    xyz: vector3('tool.xyz', own(raw, 'xyz'), ['0', '0', '0']),
+    rpy: vector3('tool.rpy', own(raw, 'rpy'), ['0', '0', '0']),
+  };
 }
 
 /** A frame at its link's own frame: xyz and rpy all written 0. */

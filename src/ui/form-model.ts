@@ -139,8 +139,17 @@ export function toRobotDoc(raw: Record<string, unknown>): RobotDoc {
     gravity: [str(g[0]), str(g[1]), str(g[2])],
     links,
     values: { ...((raw.values as Record<string, number> | undefined) ?? {}) },
-    ...(Array.isArray(raw.frames) ? { frames: raw.frames as unknown[] } : {}),
+    ...framesOf(raw, links.length),
   };
+}
+
+/** The document's frames, its `tool` shorthand among them (the frame "tool" on the last link). */
+function framesOf(raw: Record<string, unknown>, n: number): { frames?: unknown[] } {
+  const frames = Array.isArray(raw.frames) ? [...(raw.frames as unknown[])] : [];
+  const tool = raw.tool;
+  if (tool && typeof tool === 'object' && !Array.isArray(tool))
+    frames.push({ ...(tool as Record<string, unknown>), name: 'tool', link: n });
+  return frames.length > 0 ? { frames } : {};
 }
 
 export function newLink(): LinkDoc {

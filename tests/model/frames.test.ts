@@ -245,6 +245,36 @@ describe('frames', () => {
     expect(bad.err).toMatch(/frames: there is no frame "gripper"/);
   });
 
+  it('a DH table’s tool: shorthand for the frame "tool" on the last link', () => {
+    const base = randomRobot(rng(2), { n: 3, convention: 'standard' });
+    const model = parseRobotOrThrow({ ...base, tool: { xyz: [0, 0, 0.1] } });
+    expect(model.frames).toHaveLength(1);
+    expect(model.frames![0]!.name).toBe('tool');
+    expect(model.frames![0]!.link).toBe(2);
+    const at = framesAtState(
+      model,
+      numericRobot(model),
+      ['tool', 'link3'],
+      [0.1, 0.2, 0.3],
+      [0, 0, 0],
+    );
+    const [T, L] = [at.frames.tool!.pose, at.frames.link3!.pose];
+    // 0.1 along link 3's z
+    expect([0, 1, 2].map((r) => T[r]![3]! - L[r]![3]!)).toEqual(
+      [0, 1, 2].map((r) => expect.closeTo(0.1 * L[r]![2]!, 12)),
+    );
+    for (const [tool, frames, re] of [
+      [{ xyz: [0, 0] }, undefined, /^tool\.xyz: must be an array of 3 expressions/],
+      [{ offset: 1 }, undefined, /^tool\.offset: unknown field/],
+      [[0, 0, 1], undefined, /^tool: must be an object/],
+      [{}, [{ name: 'tool', link: 1 }], /^tool: a frame named "tool" is in frames too/],
+    ] as const) {
+      const r = parseRobot({ ...base, tool, ...(frames ? { frames } : {}) });
+      expect(r.ok).toBe(false);
+      if (!r.ok) expect(`${r.errors[0]!.path}: ${r.errors[0]!.message}`).toMatch(re);
+    }
+  });
+
   it('bad frames in the file: one message naming the frame and the field', () => {
     const base = randomRobot(rng(1), { n: 2, convention: 'standard' });
     const cases: [unknown, RegExp][] = [
