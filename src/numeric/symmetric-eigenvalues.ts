@@ -8,7 +8,21 @@ function diagNorm(A: Float64Array, n: number): number {
 
 /** The eigenvalues of a symmetric matrix (row-major) by cyclic Jacobi rotations, ascending. */
 export function symmetricEigenvalues(S: ArrayLike<number>, n: number): number[] {
+  return symmetricEigen(S, n).values.sort((a, b) => a - b);
+}
+
+/**
+ * Eigenvalues and eigenvectors of a symmetric matrix (row-major) by cyclic Jacobi rotations
+ * (Golub & Van Loan §8.5): S = V diag(values) Vᵀ, eigenvector k in vectors[k n … k n + n − 1]
+ * (unsorted).
+ */
+export function symmetricEigen(
+  S: ArrayLike<number>,
+  n: number,
+): { values: number[]; vectors: Float64Array } {
   const A = Float64Array.from(S);
+  const V = new Float64Array(n * n);
+  for (let k = 0; k < n; k++) V[k * n + k] = 1;
   for (let sweep = 0; sweep < 60; sweep++) {
     let off = 0;
     for (let p = 0; p < n; p++) for (let q = p + 1; q < n; q++) off += A[p * n + q]! ** 2;
@@ -33,7 +47,18 @@ export function symmetricEigenvalues(S: ArrayLike<number>, n: number): number[] 
           A[p * n + k] = c * apk - s * aqk;
           A[q * n + k] = s * apk + c * aqk;
         }
+        for (let k = 0; k < n; k++) {
+          const vkp = V[k * n + p]!;
+          const vkq = V[k * n + q]!;
+          V[k * n + p] = c * vkp - s * vkq;
+          V[k * n + q] = s * vkp + c * vkq;
+        }
       }
   }
-  return Array.from({ length: n }, (_, k) => A[k * n + k]!).sort((a, b) => a - b);
+  const vectors = new Float64Array(n * n);
+  for (let k = 0; k < n; k++) for (let i = 0; i < n; i++) vectors[k * n + i] = V[i * n + k]!;
+  return { values: Array.from({ length: n }, (_, k) => A[k * n + k]!), vectors };
 }
+
+/** symmetricEigen of a 3 × 3. */
+export const symmetricEigen3 = (S: ArrayLike<number>) => symmetricEigen(S, 3);

@@ -1,0 +1,146 @@
+/**
+ * A frame's generated pose and Jacobian (codegen/frame-spec.ts) instantiated, and what the
+ * page computes with it: the velocity manipulability ellipsoid, one damped least-squares
+ * step of inverse kinematics, and the joint forces of a wrench at the frame.
+ *
+ *   ellipsoid  the image of ‖q̇‖ ≤ 1 under the position Jacobian J_p: axes the eigenvectors of
+ *              J_p J_pᵀ, semi-axes the square roots of its eigenvalues (Yoshikawa 1985)
+ *   DLS        Δq = J_pᵀ (J_p J_pᵀ + λ² E)⁻¹ e for a position error e (Wampler 1986;
+ *              Nakamura & Hanafusa 1986), then clamped to the joint limits
+ *   wrench     τ_ext = Jᵀ w, w = [f; m] in base axes about the frame's origin
+ */
+import { symmetricEigen3 } from './symmetric-eigenvalues';
+
+/** Plain data for a worker or the page: the function's source is numbers and indices only. */
+export interface FrameKernelSpec {
+  readonly n: number;
+  readonly frame: string;
+  /** `function (q, R, pos, J)`: R 3 × 3 and J 6 × n row-major, base axes about the origin */
+  readonly source: string;
+}
+
+export interface FrameKernel {
+  readonly n: number;
+  readonly frame: string;
+  /** writes R, pos and J at q (their own arrays, read them before the next call) */
+  at(q: ArrayLike<number>): {
+    readonly R: Float64Array;
+    readonly pos: Float64Array;
+    readonly J: Float64Array;
+  };
+}
+
+type Evaluator = (
+  q: ArrayLike<number>,
+  R: Float64Array,
+  pos: Float64Array,
+  J: Float64Array,
+) => void;
+
+export function instantiateFrameKernel(spec: FrameKernelSpec): FrameKernel {
+  // the source is made by codegen/frame-spec.ts from numbers and indices only
+  // eslint-disable-next-line no-new-func
+  const f = new Function(spec.source)() as Evaluator;
+  const R = new Float64Array(9);
+  const pos = new Float64Array(3);
+  const J = new Float64Array(6 * spec.n);
+  return {
+    n: spec.n,
+    frame: spec.frame,
+    at(q) {
+      f(q, R, pos, J);
+      return { R, pos, J };
+    },
+  };
+}
+
+/** J_p J_pᵀ (3 × 3, row-major) of a 6 × n Jacobian's position rows. */
+function positionGram(J: ArrayLike<number>, n: number): Float64Array {
+  const A = new Float64Array(9);
+  for (let a = 0; a < 3; a++)
+    for (let b = a; b < 3; b++) {
+      let s = 0;
+      for (let k = 0; k < n; k++) s += J[a * n + k]! * J[b * n + k]!;
+      A[a * 3 + b] = A[b * 3 + a] = s;
+    }
+  return A;
+}
+
+/** The velocity manipulability ellipsoid: semi-axes (descending) and their unit directions. */
+export function manipulabilityEllipsoid(
+  J: ArrayLike<number>,
+  n: number,
+): { radii: number[]; axes: [number, number, number][] } {
+  const { values, vectors } = symmetricEigen3(positionGram(J, n));
+  const order = [0, 1, 2].sort((a, b) => values[b]! - values[a]!);
+  return {
+    radii: order.map((k) => Math.sqrt(Math.max(0, values[k]!))),
+    axes: order.map((k) => [vectors[k * 3]!, vectors[k * 3 + 1]!, vectors[k * 3 + 2]!]),
+  };
+}
+
+/**
+ * One damped least-squares step toward `target` (the frame's origin, base frame), within
+ * [lower, upper] per joint; returns the distance left before the step.
+ */
+export function dlsStep(
+  kernel: FrameKernel,
+  q: Float64Array,
+  target: readonly number[],
+  lower: ArrayLike<number>,
+  upper: ArrayLike<number>,
+  damping: number,
+): number {
+  const n = kernel.n;
+  const { pos, J } = kernel.at(q);
+  const e = [target[0]! - pos[0]!, target[1]! - pos[1]!, target[2]! - pos[2]!];
+  const distance = Math.hypot(e[0]!, e[1]!, e[2]!);
+  const A = positionGram(J, n);
+  const d2 = damping * damping;
+  A[0] += d2;
+  A[4] += d2;
+  A[8] += d2;
+  const y = solve3(A, e);
+  for (let k = 0; k < n; k++) {
+    const dq = J[k]! * y[0]! + J[n + k]! * y[1]! + J[2 * n + k]! * y[2]!;
+    q[k] = Math.min(upper[k]!, Math.max(lower[k]!, q[k]! + dq));
+  }
+  return distance;
+}
+
+/** τ_ext = Jᵀ w at q (w = [f; m], base axes, about the frame's origin). */
+export function wrenchTorque(
+  kernel: FrameKernel,
+  q: ArrayLike<number>,
+  w: readonly number[],
+  out: Float64Array,
+): void {
+  const n = kernel.n;
+  const { J } = kernel.at(q);
+  for (let k = 0; k < n; k++) {
+    let s = 0;
+    for (let r = 0; r < 6; r++) s += J[r * n + k]! * w[r]!;
+    out[k] = s;
+  }
+}
+
+/** A x = b for a symmetric positive-definite 3 × 3 A (Cramer's rule). */
+function solve3(A: Float64Array, b: readonly number[]): [number, number, number] {
+  const [a, bb, c, d, e, f, g, h, i] = A as unknown as number[];
+  const co = [e! * i! - f! * h!, f! * g! - d! * i!, d! * h! - e! * g!];
+  const det = a! * co[0]! + bb! * co[1]! + c! * co[2]!;
+  const inv = [
+    co[0]!,
+    c! * h! - bb! * i!,
+    bb! * f! - c! * e!,
+    co[1]!,
+    a! * i! - c! * g!,
+    c! * d! - a! * f!,
+    co[2]!,
+    bb! * g! - a! * h!,
+    a! * e! - bb! * d!,
+  ];
+  return [0, 1, 2].map(
+    (r) => (inv[r * 3]! * b[0]! + inv[r * 3 + 1]! * b[1]! + inv[r * 3 + 2]! * b[2]!) / det,
+  ) as [number, number, number];
+}
