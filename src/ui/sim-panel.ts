@@ -7,6 +7,7 @@
  * its drift. Bad numbers stop the simulation with a message; the page keeps working.
  */
 import type { DynamicsSpec } from '../numeric/compiled-dynamics';
+import type { FrameKernelSpec } from '../numeric/frame-kernel';
 import { physicalIssuesOfNumeric } from '../numeric/physical-consistency';
 import { frictionOptions, numericRobot, type NumericRobot } from '../numeric/numeric-robot';
 import { chooseIntegrator, type Integrator, type TorqueMode } from '../numeric/simulate';
@@ -18,6 +19,7 @@ import { browserSimWorkerFactory, SimClient } from '../worker/sim-client';
 import type { SimResponse, SimState } from '../worker/sim-protocol';
 import { armPose, type ArmPose } from '../view3d/kinematics';
 import { ArmScene, webglAvailable } from '../view3d/scene';
+import { FrameView } from './frame-view';
 
 /** Counters for tests and benchmarks. */
 export const simStats = { frames: 0, physicsSteps: 0, physicsMs: 0, renderMs: 0 };
@@ -52,6 +54,9 @@ export class SimPanel {
   private readonly qPlot: LiveTimeChart;
   private readonly ePlot: LiveTimeChart;
   private pose: ArmPose | undefined;
+  private frameView!: FrameView;
+  /** the frame readout is due (typeset at most every TEXT_INTERVAL_MS while dragging) */
+  private frameTextAt = 0;
   /** The latest energy sample and the largest relative drift so far. */
   private energy: { last: number; maxDrift: number } | undefined;
 
@@ -109,6 +114,11 @@ export class SimPanel {
     const kp = textIn('sim-kp', 'Kp', '100');
     const kd = textIn('sim-kd', 'Kd', '20');
     const target = textIn('sim-target', 'target q', '0');
+    const wrench = textIn(
+      'sim-wrench',
+      'wrench at the frame (fx, fy, fz N, mx, my, mz N·m; base axes)',
+      '0, 0, 0, 0, 0, 0',
+    );
     const frames = el('input', { type: 'checkbox', id: 'sim-frames', checked: '' });
     const coms = el('input', { type: 'checkbox', id: 'sim-coms', checked: '' });
     const qChart = el('div', {
@@ -147,6 +157,7 @@ export class SimPanel {
         kp,
         kd,
         target,
+        wrench,
         el('label', { for: 'sim-frames' }, frames, ' frames'),
         el('label', { for: 'sim-coms' }, coms, ' centres of mass'),
       ),
@@ -173,6 +184,7 @@ export class SimPanel {
       kp: kp.querySelector('input')!,
       kd: kd.querySelector('input')!,
       target: target.querySelector('input')!,
+      wrench: wrench.querySelector('input')!,
       frames,
       coms,
       drift,
@@ -190,6 +202,28 @@ export class SimPanel {
     } else
       view.textContent =
         'The 3-D view needs WebGL, which this browser does not offer; the simulation and its plots still work.';
+    this.frameView = new FrameView(
+      {
+        q: () => this.q,
+        limits: () => ({
+          lower: this.sliders.map((x) => Number(x.min)),
+          upper: this.sliders.map((x) => Number(x.max)),
+        }),
+        moved: () => {
+          this.started = false;
+          const now = performance.now();
+          const text = now - this.frameTextAt >= TEXT_INTERVAL_MS;
+          if (text) this.frameTextAt = now;
+          this.redrawScene(false);
+          this.updateSliders();
+          this.frameView.update(text);
+          if (text) this.updateText();
+        },
+        dragStart: () => this.pause(),
+      },
+      this.scene,
+    );
+    host.querySelector('.sim-grid')!.after(this.frameView.element);
 
     play.addEventListener('click', () => (this.playing ? this.pause() : this.play()));
     step.addEventListener('click', () => {
@@ -203,6 +237,7 @@ export class SimPanel {
     for (const s of [
       torque,
       integrator,
+      this.els.wrench,
       this.els.friction,
       this.els.kp,
       this.els.kd,
@@ -238,6 +273,7 @@ export class SimPanel {
     const n = this.robot.links.length;
     if (this.q.length !== n) this.q = new Float64Array(n);
     this.buildSliders(model);
+    this.frameView.setModel(model);
     this.resetPlots();
     this.scene?.setRobot(this.robot);
     this.redrawScene();
@@ -325,6 +361,13 @@ export class SimPanel {
     const kp = this.list(this.els.kp, 'Kp');
     const kd = this.list(this.els.kd, 'Kd');
     const target = this.list(this.els.target, 'target q');
+    const w = this.els.wrench.value.split(',').map((x) => Number(x.trim()));
+    if (w.length !== 6 || !w.every(Number.isFinite)) {
+      this.message(
+        'wrench at the frame: enter six numbers separated by commas (fx, fy, fz in N, mx, my, mz in N·m)',
+      );
+      return undefined;
+    }
     if (!friction || !kp || !kd || !target) return undefined;
     // the robot's own friction (its `friction` entries) plus what the field adds
     const all = this.robot ? frictionOptions(this.robot, friction) : { friction, coulomb: [] };
@@ -344,6 +387,15 @@ export class SimPanel {
     };
   }
 
+  /** The wrench at the chosen frame, through its generated Jacobian (none when zero). */
+  private wrench(): { spec: FrameKernelSpec; w: number[] } | undefined {
+    const w = this.els.wrench.value.split(',').map((x) => Number(x.trim()));
+    const spec = this.frameView.kernelSpec;
+    if (!spec || w.length !== 6 || w.every((x) => x === 0) || !w.every(Number.isFinite))
+      return undefined;
+    return { spec, w };
+  }
+
   private speed(): number {
     return Number(this.els.speed.value) || 1;
   }
@@ -351,8 +403,9 @@ export class SimPanel {
   private applyOptions(): void {
     const o = this.options();
     if (!o || !this.started) return;
-    this.client.send({ type: 'options', options: o });
-    this.conservative = isConservative(o);
+    const wrench = this.wrench();
+    this.client.send({ type: 'options', options: o, ...(wrench ? { wrench } : {}) });
+    this.conservative = isConservative(o) && !wrench;
   }
 
   /** Starts a run in the worker from the sliders' q and the initial q̇, unless one is going. */
@@ -367,8 +420,15 @@ export class SimPanel {
     const o = this.options();
     const qd0 = this.list(this.els.qd0, 'initial q̇');
     if (!o || !qd0) return false;
-    this.runSeq = this.client.send({ type: 'start', q0: Array.from(this.q), qd0, options: o });
-    this.conservative = isConservative(o);
+    const wrench = this.wrench();
+    this.runSeq = this.client.send({
+      type: 'start',
+      q0: Array.from(this.q),
+      qd0,
+      options: o,
+      ...(wrench ? { wrench } : {}),
+    });
+    this.conservative = isConservative(o) && !wrench;
     this.started = true;
     this.message('');
     this.resetPlots();
@@ -505,6 +565,7 @@ export class SimPanel {
       this.scene.showComs = this.els.coms.checked;
     }
     this.pose = this.scene?.setJoints(this.q) ?? armPose(this.robot, this.q);
+    this.frameView.update(text);
     if (!text) return;
     this.updateSliders();
     this.updateText();
@@ -517,6 +578,7 @@ export class SimPanel {
    */
   private readonly domJobs = [
     { run: () => this.updateText(), every: TEXT_INTERVAL_MS, last: 0 },
+    { run: () => this.frameView.update(true), every: TEXT_INTERVAL_MS, last: 0 },
     { run: () => this.updateSliders(), every: TEXT_INTERVAL_MS, last: 0 },
     { run: () => this.qPlot.draw(), every: TEXT_INTERVAL_MS, last: 0 },
     { run: () => this.ePlot.draw(), every: TEXT_INTERVAL_MS, last: 0 },

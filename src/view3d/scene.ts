@@ -14,6 +14,7 @@ const scratchA = new THREE.Vector3();
 const scratchB = new THREE.Vector3();
 const scratchDir = new THREE.Vector3();
 const UP = new THREE.Vector3(0, 1, 0);
+const scratchM = new THREE.Matrix4();
 
 export class ArmScene {
   readonly renderer: THREE.WebGLRenderer;
@@ -26,6 +27,23 @@ export class ArmScene {
   private comMarkers: THREE.Mesh[] = [];
   private triads: THREE.Group[] = [];
   private effector: THREE.Mesh | undefined;
+  /** the chosen frame (issue 31): its axes, the handle the pointer drags, the ellipsoid */
+  private readonly chosen = new THREE.Group();
+  private readonly chosenAxes = new THREE.AxesHelper(1);
+  private readonly handle = new THREE.Mesh(
+    new THREE.SphereGeometry(1, 16, 12),
+    new THREE.MeshBasicMaterial({ color: 0xf1c40f, transparent: true, opacity: 0.85 }),
+  );
+  private readonly ellipsoid = new THREE.Mesh(
+    new THREE.SphereGeometry(1, 24, 16),
+    new THREE.MeshBasicMaterial({
+      color: 0x16a085,
+      transparent: true,
+      opacity: 0.25,
+      depthWrite: false,
+    }),
+  );
+  private readonly raycaster = new THREE.Raycaster();
   private robot: NumericRobot | undefined;
   private dirty = true;
   showFrames = true;
@@ -56,7 +74,10 @@ export class ArmScene {
     this.scene.add(sun);
     const grid = new THREE.GridHelper(4, 20, 0xb8c0cc, 0xd8dde4);
     grid.rotation.x = Math.PI / 2;
-    this.scene.add(grid, this.armGroup);
+    this.chosen.add(this.chosenAxes, this.handle);
+    this.chosen.visible = false;
+    this.ellipsoid.visible = false;
+    this.scene.add(grid, this.armGroup, this.chosen, this.ellipsoid);
     new ResizeObserver(() => this.resize()).observe(host);
     this.resize();
   }
@@ -137,6 +158,8 @@ export class ArmScene {
       ...this.triads,
       this.effector,
     );
+    this.chosenAxes.scale.setScalar(s * 0.18);
+    this.handle.scale.setScalar(r * 2.6);
     this.camera.position.set(s * 0.9, -s * 1.25, s * 0.8);
     this.controls.target.set(0, 0, s * 0.25);
     this.controls.update();
@@ -187,6 +210,140 @@ export class ArmScene {
     this.effector?.position.set(last[3]!, last[7]!, last[11]!);
     this.dirty = true;
     return pose;
+  }
+
+  /**
+   * The chosen frame at pose ⁰T_F (R row-major, pos), with its velocity manipulability
+   * ellipsoid (semi-axes `radii` along `axes`, scaled by `scale`); undefined hides them.
+   */
+  setChosenFrame(
+    frame:
+      | {
+          readonly R: ArrayLike<number>;
+          readonly pos: ArrayLike<number>;
+          readonly ellipsoid?: {
+            readonly radii: readonly number[];
+            readonly axes: readonly (readonly number[])[];
+            readonly scale: number;
+          };
+        }
+      | undefined,
+  ): void {
+    this.chosen.visible = frame !== undefined;
+    this.ellipsoid.visible = frame?.ellipsoid !== undefined;
+    this.dirty = true;
+    if (!frame) return;
+    const { R, pos } = frame;
+    this.chosen.position.set(pos[0]!, pos[1]!, pos[2]!);
+    this.chosen.quaternion.setFromRotationMatrix(
+      scratchM.set(
+        R[0]!,
+        R[1]!,
+        R[2]!,
+        0,
+        R[3]!,
+        R[4]!,
+        R[5]!,
+        0,
+        R[6]!,
+        R[7]!,
+        R[8]!,
+        0,
+        0,
+        0,
+        0,
+        1,
+      ),
+    );
+    const e = frame.ellipsoid;
+    if (!e) return;
+    const [a, b, c] = e.axes as [readonly number[], readonly number[], readonly number[]];
+    // columns: the axes (a right-handed basis: the third is a × b)
+    const z = [
+      a[1]! * b[2]! - a[2]! * b[1]!,
+      a[2]! * b[0]! - a[0]! * b[2]!,
+      a[0]! * b[1]! - a[1]! * b[0]!,
+    ];
+    void c;
+    scratchM.set(
+      a[0]!,
+      b[0]!,
+      z[0]!,
+      0,
+      a[1]!,
+      b[1]!,
+      z[1]!,
+      0,
+      a[2]!,
+      b[2]!,
+      z[2]!,
+      0,
+      0,
+      0,
+      0,
+      1,
+    );
+    this.ellipsoid.position.copy(this.chosen.position);
+    this.ellipsoid.quaternion.setFromRotationMatrix(scratchM);
+    // a flat ellipsoid (a singular direction) keeps a sliver of thickness to be seen
+    const floor = 1e-3 * e.scale * Math.max(...e.radii);
+    this.ellipsoid.scale.set(
+      Math.max(floor, e.scale * e.radii[0]!),
+      Math.max(floor, e.scale * e.radii[1]!),
+      Math.max(floor, e.scale * e.radii[2]!),
+    );
+  }
+
+  /** The ray through a point of the canvas (client pixels). */
+  private rayAt(clientX: number, clientY: number): THREE.Raycaster {
+    const rect = this.renderer.domElement.getBoundingClientRect();
+    const ndc = new THREE.Vector2(
+      ((clientX - rect.left) / rect.width) * 2 - 1,
+      -((clientY - rect.top) / rect.height) * 2 + 1,
+    );
+    this.raycaster.setFromCamera(ndc, this.camera);
+    return this.raycaster;
+  }
+
+  /** What the pointer is on: the chosen frame's handle, a link (0-based), or nothing. */
+  pick(clientX: number, clientY: number): 'handle' | number | undefined {
+    const ray = this.rayAt(clientX, clientY);
+    if (this.chosen.visible && ray.intersectObject(this.handle, false).length > 0) return 'handle';
+    const hit = ray.intersectObjects([...this.segments, ...this.jointMeshes], false)[0];
+    if (!hit) return undefined;
+    const s = this.segments.indexOf(hit.object as THREE.Mesh);
+    return s >= 0 ? Math.floor(s / 2) : this.jointMeshes.indexOf(hit.object as THREE.Mesh);
+  }
+
+  /**
+   * Where the pointer's ray meets the plane through `point` facing the camera: the target of
+   * a drag that keeps the frame at its depth in the view.
+   */
+  dragPoint(
+    clientX: number,
+    clientY: number,
+    point: readonly number[],
+  ): [number, number, number] | undefined {
+    const ray = this.rayAt(clientX, clientY).ray;
+    const normal = this.camera.getWorldDirection(scratchA.clone());
+    const plane = new THREE.Plane().setFromNormalAndCoplanarPoint(
+      normal,
+      scratchB.set(point[0]!, point[1]!, point[2]!),
+    );
+    const at = ray.intersectPlane(plane, new THREE.Vector3());
+    return at ? [at.x, at.y, at.z] : undefined;
+  }
+
+  /** The canvas point (client pixels) a base-frame point is drawn at. */
+  screenPoint(p: readonly number[]): [number, number] {
+    const rect = this.renderer.domElement.getBoundingClientRect();
+    const v = new THREE.Vector3(p[0]!, p[1]!, p[2]!).project(this.camera);
+    return [rect.left + ((v.x + 1) / 2) * rect.width, rect.top + ((1 - v.y) / 2) * rect.height];
+  }
+
+  /** Orbiting on or off (off while the frame is dragged). */
+  set orbit(on: boolean) {
+    this.controls.enabled = on;
   }
 
   /** Draws if anything changed since the last frame. */

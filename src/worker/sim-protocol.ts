@@ -6,6 +6,13 @@
  */
 import type { DynamicsSpec } from '../numeric/compiled-dynamics';
 import type { SimulationOptions } from '../numeric/simulate';
+import type { FrameKernelSpec } from '../numeric/frame-kernel';
+
+/** A constant wrench w = [f; m] (base axes, about the frame's origin) at a frame, by its code. */
+export interface SimWrench {
+  readonly spec: FrameKernelSpec;
+  readonly w: readonly number[];
+}
 
 export type SimRequest =
   | { readonly seq: number; readonly type: 'load'; readonly spec: DynamicsSpec }
@@ -16,8 +23,14 @@ export type SimRequest =
       readonly q0: readonly number[];
       readonly qd0: readonly number[];
       readonly options: SimulationOptions;
+      readonly wrench?: SimWrench;
     }
-  | { readonly seq: number; readonly type: 'options'; readonly options: SimulationOptions }
+  | {
+      readonly seq: number;
+      readonly type: 'options';
+      readonly options: SimulationOptions;
+      readonly wrench?: SimWrench;
+    }
   | { readonly seq: number; readonly type: 'play'; readonly speed: number }
   | { readonly seq: number; readonly type: 'speed'; readonly speed: number }
   | { readonly seq: number; readonly type: 'pause' }

@@ -14,8 +14,9 @@ import {
   SingularInertiaError,
   type CompiledDynamics,
 } from '../numeric/compiled-dynamics';
-import { SimulationError, Simulator } from '../numeric/simulate';
-import type { SimRequest, SimResponse, SimSamples } from './sim-protocol';
+import { SimulationError, Simulator, type SimulationOptions } from '../numeric/simulate';
+import { instantiateFrameKernel, wrenchTorque } from '../numeric/frame-kernel';
+import type { SimRequest, SimResponse, SimSamples, SimWrench } from './sim-protocol';
 
 export interface RunnerHost {
   now(): number;
@@ -88,7 +89,7 @@ export class SimRunner {
         this.start(r);
         return;
       case 'options':
-        if (this.sim) this.sim.options = r.options;
+        if (this.sim) this.sim.options = withWrench(r.options, r.wrench);
         return;
       case 'play':
         if (!this.sim) {
@@ -129,7 +130,7 @@ export class SimRunner {
       return;
     }
     try {
-      this.sim = new Simulator(this.dynamics, r.q0, r.qd0, r.options);
+      this.sim = new Simulator(this.dynamics, r.q0, r.qd0, withWrench(r.options, r.wrench));
       this.energy0 = this.sim.energy();
     } catch (e) {
       this.sim = undefined;
@@ -271,4 +272,16 @@ export class SimRunner {
     };
     this.host.schedule(slice, WARM_DELAY_MS);
   }
+}
+
+/**
+ * The options with a constant wrench at a frame: τ_ext = Jᵀ w through the frame's generated
+ * Jacobian (codegen/frame-spec.ts), added to the applied torque, so that the forward dynamics
+ * solve M q̈ = τ + Jᵀ w − C q̇ − G (fd_ext).
+ */
+export function withWrench(options: SimulationOptions, wrench?: SimWrench): SimulationOptions {
+  if (!wrench) return options;
+  const kernel = instantiateFrameKernel(wrench.spec);
+  const w = [...wrench.w];
+  return { ...options, external: (q, out) => wrenchTorque(kernel, q, w, out) };
 }
