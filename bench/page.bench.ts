@@ -138,6 +138,44 @@ try {
     await page.close();
   }
   console.log('');
+  // issue 31: dragging the 7-joint arm's tool (inverse kinematics, the ellipsoid drawn)
+  {
+    const page = await browser.newPage({ viewport: { width: 1280, height: 1000 } });
+    await page.goto(site.url);
+    await page.waitForFunction(() => Number(document.body.dataset.derived ?? 0) > 0);
+    await page.selectOption('#example', 'panda');
+    await page.waitForSelector('#sim-play:not([disabled])', { timeout: 120_000 });
+    for (const [i, v] of [
+      [2, '0.4'],
+      [4, '-1.6'],
+      [6, '1.2'],
+    ] as const)
+      await page.locator(`#q-slider-${i}`).fill(v);
+    await page.selectOption('#frame-select', 'link7');
+    await page.waitForTimeout(300);
+    type Stats = { frames: number; drawn: number; t: number; drags: number; ikMs: number };
+    const read = () =>
+      page.evaluate(
+        '({ ...globalThis.__dynagenSim, drags: globalThis.__dynagenFrame.drags, ikMs: globalThis.__dynagenFrame.ikMs, t: performance.now() })',
+      ) as Promise<Stats>;
+    const [x, y] = (await page.evaluate('globalThis.__dynagenFrame.handle')) as [number, number];
+    await page.mouse.move(x, y);
+    await page.mouse.down();
+    const a = await read();
+    const t0 = Date.now();
+    for (let k = 0; Date.now() - t0 < 4000; k++)
+      await page.mouse.move(x + 40 * Math.sin(k / 20), y + 30 * (1 - Math.cos(k / 20)));
+    const b = await read();
+    await page.mouse.up();
+    const secs = (b.t - a.t) / 1000;
+    const fps = (b.drawn - a.drawn) / secs;
+    const moves = b.drags - a.drags;
+    console.log(
+      `dragging the 7-joint arm's tool (damped least squares on the generated Jacobian, the ellipsoid drawn; 4 s): ${fps.toFixed(1)} frames/s drawn, ${(moves / secs).toFixed(0)} pointer moves/s, ${((b.ikMs - a.ikMs) / Math.max(1, moves)).toFixed(3)} ms of IK per move (target >= 50 frames/s: ${fps >= 50 ? 'meets' : 'MISSES'})`,
+    );
+    await page.close();
+  }
+  console.log('');
   // issue 24: the Steps panel for the paper's Stanford arm (the default robot)
   {
     const page = await browser.newPage({ viewport: { width: 1280, height: 900 } });

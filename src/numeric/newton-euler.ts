@@ -7,12 +7,10 @@
  *
  * M by composite rigid bodies (algorithms/composite-rigid-body.ts, Walker & Orin method 3).
  */
-import type { Mat3n, NumericRobot, Vec3n } from './numeric-robot';
+import type { NumericRobot } from './numeric-robot';
 import { compositeMassMatrix } from '../algorithms/composite-rigid-body';
 import { newtonEuler, newtonEulerLinks, type NewtonEulerLink } from '../algorithms/newton-euler';
-import { jointOf } from '../model/robot-scalars';
 import { numberField } from '../spatial/field';
-import { rotationMatrix } from '../spatial/rotation';
 
 const links = new WeakMap<NumericRobot, NewtonEulerLink<number>[]>();
 
@@ -21,12 +19,6 @@ export function linksOf(robot: NumericRobot): NewtonEulerLink<number>[] {
   let l = links.get(robot);
   if (!l) links.set(robot, (l = newtonEulerLinks(numberField, robot)));
   return l;
-}
-
-/** Link i's frame in its parent's at joint value q: ^{parent}R_i and O_parent → O_i. */
-export function linkTransformN(robot: NumericRobot, i: number, q: number): { R: Mat3n; p: Vec3n } {
-  const joint = jointOf(numberField, robot.convention, robot.links[i]!).at(q);
-  return { R: rotationMatrix(numberField, joint.R), p: joint.translation() };
 }
 
 export function rnea(

@@ -22,7 +22,7 @@ import { ArmScene, webglAvailable } from '../view3d/scene';
 import { FrameView } from './frame-view';
 
 /** Counters for tests and benchmarks. */
-export const simStats = { frames: 0, physicsSteps: 0, physicsMs: 0, renderMs: 0 };
+export const simStats = { frames: 0, drawn: 0, physicsSteps: 0, physicsMs: 0, renderMs: 0 };
 (globalThis as Record<string, unknown>).__dynagenSim = simStats;
 
 const PHYSICS_DT = 1e-3;
@@ -599,7 +599,7 @@ export class SimPanel {
       }
     }
     const t1 = performance.now();
-    this.scene?.render();
+    if (this.scene?.render()) simStats.drawn++;
     simStats.renderMs += performance.now() - t1;
     requestAnimationFrame((t) => this.frame(t));
   }

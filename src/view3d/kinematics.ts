@@ -1,6 +1,7 @@
 /**
- * Numeric forward kinematics for drawing: every frame T_0i (4×4, row-major Float64Array)
- * and the points a link body runs through, from the numeric DH table. Pure (no three.js),
+ * Numeric forward kinematics for drawing: every frame T_0i (4×4, row-major Float64Array,
+ * from the one forward kinematics of algorithms/frame-kinematics.ts) and the points a link
+ * body runs through, from the numeric DH table. Pure (no three.js),
  * so it is tested in Node; the view reads its results.
  *
  * Standard DH: link i runs from O_{i−1} along z_{i−1} by d_i, then along x_i by a_i to O_i,
@@ -8,7 +9,9 @@
  * x_{i−1} by a_{i−1}, then along z_i by d_i to O_i, and joint i sits on z_i. On a tree,
  * "i − 1" is link i's parent: every branch is drawn from its parent's frame.
  */
-import { linkTransformN } from '../numeric/newton-euler';
+import { treeKinematics, type Pose } from '../algorithms/frame-kinematics';
+import { linksOf } from '../numeric/newton-euler';
+import { numberField } from '../spatial/field';
 import type { NumericRobot } from '../numeric/numeric-robot';
 
 export type Mat4 = Float64Array;
@@ -34,17 +37,6 @@ export function identity4(): Mat4 {
   return m;
 }
 
-function mul4(a: Mat4, b: Mat4): Mat4 {
-  const out = new Float64Array(16);
-  for (let r = 0; r < 4; r++)
-    for (let c = 0; c < 4; c++) {
-      let s = 0;
-      for (let k = 0; k < 4; k++) s += a[r * 4 + k]! * b[k * 4 + c]!;
-      out[r * 4 + c] = s;
-    }
-  return out;
-}
-
 function apply(m: Mat4, p: readonly number[]): [number, number, number] {
   return [0, 1, 2].map(
     (r) => m[r * 4]! * p[0]! + m[r * 4 + 1]! * p[1]! + m[r * 4 + 2]! * p[2]! + m[r * 4 + 3]!,
@@ -56,34 +48,16 @@ function axisZ(m: Mat4): [number, number, number] {
 }
 
 export function armPose(robot: NumericRobot, q: ArrayLike<number>): ArmPose {
-  const frames: Mat4[] = [identity4()];
+  // the one forward kinematics (algorithms/frame-kinematics.ts), each pose as a 4 × 4
+  const kin = treeKinematics(numberField, linksOf(robot), q);
+  const frames: Mat4[] = [identity4(), ...kin.poses.map(mat4)];
   const bodies: ArmPose['bodies'] = [];
   const joints: ArmPose['joints'] = [];
   const coms: ArmPose['coms'] = [];
   const standard = robot.convention === 'standard';
   robot.links.forEach((l, i) => {
     const prev = frames[robot.parents[i]! + 1]!; // the parent's frame (the base's: T_00)
-    const { R, p } = linkTransformN(robot, i, q[i]!);
-    const A = new Float64Array([
-      R[0][0],
-      R[0][1],
-      R[0][2],
-      p[0],
-      R[1][0],
-      R[1][1],
-      R[1][2],
-      p[1],
-      R[2][0],
-      R[2][1],
-      R[2][2],
-      p[2],
-      0,
-      0,
-      0,
-      1,
-    ]);
-    const T = mul4(prev, A);
-    frames.push(T);
+    const T = frames[i + 1]!;
     const start = apply(prev, [0, 0, 0]);
     const end = apply(T, [0, 0, 0]);
     if (l.origin) {
@@ -108,6 +82,11 @@ export function armPose(robot: NumericRobot, q: ArrayLike<number>): ArmPose {
     coms.push(apply(T, l.com));
   });
   return { frames, bodies, joints, coms };
+}
+
+/** A pose (R, p) as a row-major 4 × 4. */
+function mat4({ R, p }: Pose<number>): Mat4 {
+  return Float64Array.from([...R[0], p[0], ...R[1], p[1], ...R[2], p[2], 0, 0, 0, 1]);
 }
 
 /** A typical length of the arm (for sizing bodies and the camera). */

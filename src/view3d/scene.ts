@@ -257,14 +257,13 @@ export class ArmScene {
     );
     const e = frame.ellipsoid;
     if (!e) return;
-    const [a, b, c] = e.axes as [readonly number[], readonly number[], readonly number[]];
-    // columns: the axes (a right-handed basis: the third is a × b)
+    const [a, b] = e.axes as [readonly number[], readonly number[]];
+    // columns: the axes, a right-handed basis (the third, ± the eigenvector, is a × b)
     const z = [
       a[1]! * b[2]! - a[2]! * b[1]!,
       a[2]! * b[0]! - a[0]! * b[2]!,
       a[0]! * b[1]! - a[1]! * b[0]!,
     ];
-    void c;
     scratchM.set(
       a[0]!,
       b[0]!,

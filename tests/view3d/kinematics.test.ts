@@ -34,7 +34,8 @@ describe('the drawn arm', () => {
         // a body starts where the previous frame is and ends at this frame's origin
         const [start, , end] = pose.bodies[i]!;
         const P = pose.frames[i]!;
-        expect(start).toEqual([P[3], P[7], P[11]]);
+        // (the parent's origin, up to the sign of a zero)
+        start.forEach((x, r) => expect(x).toBeCloseTo(P[r * 4 + 3]!, 15));
         end.forEach((x, r) => expect(x).toBeCloseTo(F[r * 4 + 3]!, 12));
       });
     });
