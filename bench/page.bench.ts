@@ -158,15 +158,26 @@ try {
       page.evaluate(
         '({ ...globalThis.__dynagenSim, drags: globalThis.__dynagenFrame.drags, ikMs: globalThis.__dynagenFrame.ikMs, t: performance.now() })',
       ) as Promise<Stats>;
-    const [x, y] = (await page.evaluate('globalThis.__dynagenFrame.handle')) as [number, number];
-    await page.mouse.move(x, y);
-    await page.mouse.down();
+    // the pointer moved once per animation frame for 4 s, from inside the page (a user's
+    // pointer reports at the display's rate; the test driver's round trips would not)
     const a = await read();
-    const t0 = Date.now();
-    for (let k = 0; Date.now() - t0 < 4000; k++)
-      await page.mouse.move(x + 40 * Math.sin(k / 20), y + 30 * (1 - Math.cos(k / 20)));
+    await page.evaluate(`new Promise((resolve) => {
+      const canvas = document.querySelector('#view3d canvas');
+      const [x, y] = globalThis.__dynagenFrame.handle;
+      const at = (type, cx, cy) => canvas.dispatchEvent(new PointerEvent(type, {
+        pointerId: 7, clientX: cx, clientY: cy, button: 0, buttons: 1, bubbles: true }));
+      at('pointerdown', x, y);
+      const end = performance.now() + 4000;
+      let k = 0;
+      const f = (t) => {
+        k++;
+        at('pointermove', x + 40 * Math.sin(k / 20), y + 30 * (1 - Math.cos(k / 20)));
+        if (t < end) requestAnimationFrame(f);
+        else { at('pointerup', x, y); resolve(); }
+      };
+      requestAnimationFrame(f);
+    })`);
     const b = await read();
-    await page.mouse.up();
     const secs = (b.t - a.t) / 1000;
     const fps = (b.drawn - a.drawn) / secs;
     const moves = b.drags - a.drags;

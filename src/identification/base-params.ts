@@ -21,14 +21,14 @@
  * which also finishes the symbolic route at the robot's numbers. Either way the count is the
  * numerical rank and Y_b has full column rank.
  */
+import { placementPolys } from '../dynamics/robot-polys';
 import { Poly } from '../cas/poly';
 import { polyField } from '../cas/poly-field';
 import type { BodyAtOrigin } from '../spatial/inertia';
 import { groupInertias, rotationX, rotationZ, type GroupingLink } from '../algorithms/grouping';
 import { fillDerivedValues, findVar, variableCount } from '../cas/variables';
 import type { Derivation, DeriveOptions } from '../dynamics/derive';
-import { toPoly, trigOf, type Trig } from '../robot/to-poly';
-import { vec3Ops, type Mat3, type Vec3 } from '../spatial/vec3';
+import { toPoly, trigOf } from '../robot/to-poly';
 import { parentsOf } from '../model/robot-scalars';
 import { reduceDependent } from './dependencies';
 import { reduceNumerically, stackedRegressor } from './numeric-dependencies';
@@ -146,7 +146,6 @@ function grouped(
     if (p.key === 'Ia' || p.key === 'Fv' || p.key === 'Fc')
       extra.set(`${p.key}${p.link}`, Poly.variable(p.variable));
   const trig = (e: Parameters<typeof toPoly>[0]) => trigOf(toPoly(e));
-  const V = vec3Ops(polyField);
   const parents = parentsOf(geometry);
   const grouping = groupInertias(
     polyField,
@@ -162,18 +161,10 @@ function grouped(
           axis:
             at >= 0 && axis.every((x, i) => i === at || x.isZero()) ? (at as 0 | 1 | 2) : undefined,
           parent,
-          rotX: () => {
-            const [r, p, y] = o.rpy.map((x) => trig(x.expr)) as [Trig, Trig, Trig];
-            const Ry: Mat3<Poly> = [
-              [p.cos, Poly.ZERO, p.sin],
-              [Poly.ZERO, Poly.ONE, Poly.ZERO],
-              [p.sin.neg(), Poly.ZERO, p.cos],
-            ];
-            const Rx = rotationX(polyField, r.sin, r.cos);
-            return V.matMul(rotationZ(polyField, y.sin, y.cos), V.matMul(Ry, Rx));
-          },
+          // the one placement of a URDF origin (dynamics/robot-polys.ts), exact
+          rotX: () => placementPolys(o.xyz, o.rpy, `links[${j}]`, 'exact').R,
           rotZ: () => rotationZ(polyField, Poly.ZERO, Poly.ONE),
-          origin: () => o.xyz.map((x) => toPoly(x.expr)) as unknown as Vec3<Poly>,
+          origin: () => placementPolys(o.xyz, o.rpy, `links[${j}]`, 'exact').p,
         };
       }
       return {

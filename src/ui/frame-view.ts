@@ -35,12 +35,18 @@ export const frameStats: {
 const IK_ITERATIONS = 12;
 const IK_DAMPING = 0.02;
 
+/** Runs `f` when the page is idle (within 300 ms). */
+function idle(f: () => void): void {
+  if ('requestIdleCallback' in globalThis) requestIdleCallback(f, { timeout: 300 });
+  else setTimeout(f, 50);
+}
+
 export interface FrameHost {
   /** the joint values (the panel's current array), changed in place by a drag */
   q(): Float64Array;
   readonly limits: () => { lower: number[]; upper: number[] };
-  /** the joints moved by a drag: redraw, sliders follow */
-  moved(): void;
+  /** the joints moved by a drag: redraw, sliders follow (`done`: the drag ended) */
+  moved(done?: boolean): void;
   /** a drag starts: stop the simulation first */
   dragStart(): void;
 }
@@ -56,6 +62,10 @@ export class FrameView {
   private dragging: { pointer: number; depth: number[] } | undefined;
   private typesetFor = '';
   private names: string[] = [];
+  /** the latest setModel's number (an idle choice made for an older robot is dropped) */
+  private pending = 0;
+  private typesetDue:
+    { R: Float64Array; pos: Float64Array; J: Float64Array; radii: number[] } | undefined;
 
   constructor(
     private readonly host: FrameHost,
@@ -104,7 +114,13 @@ export class FrameView {
       same && names.includes(this.select.value) ? this.select.value : defaultFrameName(model);
     this.select.replaceChildren(...names.map((f) => el('option', { value: f, text: f })));
     this.select.value = keep;
-    this.choose(keep);
+    // its code made and typeset when the page is idle: not in the way of the equations
+    this.kernel = undefined;
+    this.scene?.setChosenFrame(undefined);
+    const token = ++this.pending;
+    idle(() => {
+      if (token === this.pending) this.choose(this.select.value);
+    });
   }
 
   /** The frame the view shows. */
@@ -158,7 +174,16 @@ export class FrameView {
     this.scene?.setChosenFrame({ R, pos, ellipsoid: { ...e, scale } });
     frameStats.pos = Array.from(pos);
     if (this.scene) frameStats.handle = this.scene.screenPoint(Array.from(pos));
-    if (text) this.typeset(R, pos, J, e.radii);
+    if (!text) return;
+    // typeset in idle time, the latest values only
+    const first = this.typesetDue === undefined;
+    this.typesetDue = { R: R.slice(), pos: pos.slice(), J: J.slice(), radii: e.radii };
+    if (first)
+      idle(() => {
+        const d = this.typesetDue;
+        this.typesetDue = undefined;
+        if (d && this.kernel) this.typeset(d.R, d.pos, d.J, d.radii);
+      });
   }
 
   private typeset(
@@ -209,7 +234,11 @@ export class FrameView {
     this.host.dragStart();
     this.dragging = { pointer: e.pointerId, depth: Array.from(this.kernel.at(this.host.q()).pos) };
     this.scene.orbit = false;
-    (e.target as Element).setPointerCapture?.(e.pointerId);
+    try {
+      (e.target as Element).setPointerCapture(e.pointerId);
+    } catch {
+      // a synthetic pointer (a test's) has nothing to capture
+    }
     e.preventDefault();
   }
 
@@ -232,6 +261,6 @@ export class FrameView {
     if (!this.dragging || e.pointerId !== this.dragging.pointer) return;
     this.dragging = undefined;
     if (this.scene) this.scene.orbit = true;
-    this.host.moved();
+    this.host.moved(true);
   }
 }

@@ -28,6 +28,8 @@ export const simStats = { frames: 0, drawn: 0, physicsSteps: 0, physicsMs: 0, re
 const PHYSICS_DT = 1e-3;
 /** While playing, the text and each plot change at most this often; the 3-D view draws every frame. */
 const TEXT_INTERVAL_MS = 100;
+/** The frame's typeset pose and Jacobian change at most this often while playing or dragging. */
+const TYPESET_INTERVAL_MS = 500;
 
 export class SimPanel {
   private scene: ArmScene | undefined;
@@ -209,15 +211,18 @@ export class SimPanel {
           lower: this.sliders.map((x) => Number(x.min)),
           upper: this.sliders.map((x) => Number(x.max)),
         }),
-        moved: () => {
+        moved: (done = false) => {
           this.started = false;
+          // the arm at once; the sliders, text and typeset readout at most every
+          // TYPESET_INTERVAL_MS while the handle is dragged, and when it is let go
           const now = performance.now();
-          const text = now - this.frameTextAt >= TEXT_INTERVAL_MS;
+          const text = done || now - this.frameTextAt >= TYPESET_INTERVAL_MS;
           if (text) this.frameTextAt = now;
           this.redrawScene(false);
+          if (!text) return;
           this.updateSliders();
-          this.frameView.update(text);
-          if (text) this.updateText();
+          this.frameView.update(true);
+          this.updateText();
         },
         dragStart: () => this.pause(),
       },
@@ -578,7 +583,7 @@ export class SimPanel {
    */
   private readonly domJobs = [
     { run: () => this.updateText(), every: TEXT_INTERVAL_MS, last: 0 },
-    { run: () => this.frameView.update(true), every: TEXT_INTERVAL_MS, last: 0 },
+    { run: () => this.frameView.update(true), every: TYPESET_INTERVAL_MS, last: 0 },
     { run: () => this.updateSliders(), every: TEXT_INTERVAL_MS, last: 0 },
     { run: () => this.qPlot.draw(), every: TEXT_INTERVAL_MS, last: 0 },
     { run: () => this.ePlot.draw(), every: TEXT_INTERVAL_MS, last: 0 },

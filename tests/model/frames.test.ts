@@ -3,7 +3,8 @@
  * poses), and at a state a frame's pose, its Jacobian in LOCAL, WORLD and LOCAL_WORLD_ALIGNED,
  * its drift (classical acceleration at q̈ = 0), the centre of mass and its Jacobian agree with
  * Pinocchio (framesForwardKinematics, getFrameJacobian, getFrameClassicalAcceleration,
- * centerOfMass, jacobianCenterOfMass) to 1e-9 on the fixture URDFs, random URDF trees and a
+ * centerOfMass, jacobianCenterOfMass; Λ against the inverse of J M⁻¹ Jᵀ from its crba M and
+ * J, to 1e-8) to 1e-9 on the fixture URDFs, random URDF trees and a
  * 101-joint robot; on random robots of both DH conventions with prismatic joints, against
  * central differences of the pose (J) and of J along q̇ (the drift). Λ against the inverse
  * of J M⁻¹ Jᵀ, and null for a foot that cannot move in six directions. Bad frames name the
@@ -85,7 +86,13 @@ describe('frames', () => {
         const pin = JSON.parse(py.stdout).results as {
           frames: Record<
             string,
-            { pose: number[][]; J: Record<string, number[][]>; drift: number[] }
+            {
+              pose: number[][];
+              J: Record<string, number[][]>;
+              drift: number[];
+              Lambda: number[][] | null;
+              LambdaPosition: number[][] | null;
+            }
           >;
           com: number[];
           Jcom: number[][];
@@ -101,6 +108,12 @@ describe('frames', () => {
             // (a drift that is exactly 0 here, a link on one prismatic joint, is round-off of
             // 1e-8 m/s² in Pinocchio's: compared at the scale of the states' accelerations, 1)
             expect(relativeError(a.drift, b.drift, 1), `${f} drift`).toBeLessThan(1e-9);
+            // Λ from Pinocchio's M and J (numpy's inverse): null together, else equal
+            for (const key of ['Lambda', 'LambdaPosition'] as const) {
+              expect(a[key] === null, `${f} ${key} null`).toBe(b[key] === null);
+              if (a[key] && b[key])
+                expect(relativeError(a[key], b[key]), `${f} ${key}`).toBeLessThan(1e-8);
+            }
           }
           expect(relativeError(ours.com, pin[k]!.com)).toBeLessThan(1e-9);
           expect(relativeError(ours.Jcom, pin[k]!.Jcom)).toBeLessThan(1e-9);

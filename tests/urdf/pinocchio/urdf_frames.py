@@ -5,7 +5,10 @@
 STATES.json: {"states": [{q, qd}], "names": [joint names in the states' order]}. For each
 state prints, per frame, oMf (4 x 4, framesForwardKinematics), getFrameJacobian in LOCAL,
 WORLD and LOCAL_WORLD_ALIGNED (6 x n, linear rows first), getFrameClassicalAcceleration in
-LOCAL_WORLD_ALIGNED after forwardKinematics(q, v, 0); and centerOfMass, jacobianCenterOfMass.
+LOCAL_WORLD_ALIGNED after forwardKinematics(q, v, 0); Lambda = (J M^-1 J^T)^-1 with the LOCAL J
+and LambdaPosition with the linear rows of the LOCAL_WORLD_ALIGNED J, from Pinocchio's crba M
+(null where J M^-1 J^T's smallest eigenvalue is below 1e-10 of its largest); and centerOfMass,
+jacobianCenterOfMass.
 Columns and rows in the states' joint order; a continuous joint's q as Pinocchio's cos, sin.
 """
 import json
@@ -39,6 +42,15 @@ for s in given['states']:
     pin.forwardKinematics(model, data, q, v, np.zeros(model.nv))
     pin.updateFramePlacements(model, data)
     pin.computeJointJacobians(model, data, q)
+    M = pin.crba(model, data, q)
+    M = np.triu(M) + np.triu(M, 1).T
+    Minv = np.linalg.inv(M)
+
+    def inertia(J):
+        A = J @ Minv @ J.T
+        e = np.linalg.eigvalsh(A)
+        return np.linalg.inv(A)[:, :].tolist() if e[0] > 1e-10 * abs(e).max() else None
+
     out = {'frames': {}}
     for f in frames:
         fid = model.getFrameId(f)
@@ -47,6 +59,8 @@ for s in given['states']:
             'pose': data.oMf[fid].homogeneous.tolist(),
             'J': {k: columns(pin.getFrameJacobian(model, data, fid, r)) for k, r in REFS.items()},
             'drift': pin.getFrameClassicalAcceleration(model, data, fid, pin.LOCAL_WORLD_ALIGNED).vector.tolist(),
+            'Lambda': inertia(pin.getFrameJacobian(model, data, fid, pin.LOCAL)),
+            'LambdaPosition': inertia(pin.getFrameJacobian(model, data, fid, pin.LOCAL_WORLD_ALIGNED)[:3]),
         }
     out['com'] = pin.centerOfMass(model, data, q).tolist()
     out['Jcom'] = columns(pin.jacobianCenterOfMass(model, data, q))
