@@ -342,7 +342,42 @@ describe('dynagen codegen', () => {
     const plain = JSON.parse(cli('codegen', robot, '--count').out);
     expect(Object.keys(plain)).toEqual(['tau', 'M', 'G', 'Cqd', 'C', 'fd']);
     const all = JSON.parse(cli('codegen', robot, '--count', '--functions', 'all').out);
-    expect(Object.keys(all)).toEqual(['tau', 'M', 'G', 'Cqd', 'C', 'fd', 'dtau', 'dfd']);
+    // all: the dynamics, their derivatives, then the frame functions (the tool: link n's frame)
+    const n = JSON.parse(readFileSync(robot, 'utf8')).links.length;
+    expect(Object.keys(all)).toEqual([
+      'tau',
+      'M',
+      'G',
+      'Cqd',
+      'C',
+      'fd',
+      'dtau',
+      'dfd',
+      ...['fk', 'jacobian', 'drift', 'lambda', 'lambda_position'].map((f) => `${f}_link${n}`),
+      'com',
+      'tau_ext',
+      'fd_ext',
+      'tau_ext_derivatives',
+      'fd_ext_derivatives',
+    ]);
+    // over grouped parameters, `all` is the dynamics
+    const grouped = JSON.parse(
+      cli('codegen', robot, '--count', '--functions', 'all', '--params', 'grouped').out,
+    );
+    expect(Object.keys(grouped)).toEqual([
+      'tau',
+      'M',
+      'G',
+      'Cqd',
+      'C',
+      'fd',
+      'dtau',
+      'dfd',
+      'grouped',
+    ]);
+    expect(
+      cli('codegen', robot, '--count', '--functions', 'fk', '--params', 'grouped').err,
+    ).toMatch(/--functions fk are generated over the robot's own parameters/);
     expect(all.dtau.mul).toBeGreaterThan(all.tau.mul);
     const c = cli('codegen', robot, '--lang', 'c', '--functions', 'dtau,dfd');
     expect(c.out).toContain(
