@@ -42,7 +42,22 @@ describe('the Steps panel', () => {
     await page.click('#steps-panel summary');
     await page.waitForSelector('#steps-panel[data-ready]', { timeout: 30_000 });
     const sections = page.locator('#steps-panel .steps-section');
-    expect(await sections.count()).toBe(8);
+    expect(await sections.count()).toBe(9);
+    // the last: the tool's Jacobian column by column; its entries are checked as J[r,c]
+    const jacobian = sections.nth(8);
+    expect(await jacobian.locator(':scope > summary').textContent()).toBe(
+      '9. The Jacobian of frame link3, column by column',
+    );
+    await jacobian.locator(':scope > summary').click();
+    const j11 = page.locator('#steps-panel .entry[data-entry="J[1,1]"]');
+    await expect.poll(() => j11.locator('.katex').count()).toBeGreaterThan(0);
+    const printed = (await j11.locator('.math').getAttribute('aria-label'))!.replace(
+      /^J\[1,1\] = /,
+      '',
+    );
+    const jField = page.locator('#steps-panel .check-field[data-check="J[1,1]"]');
+    expect(await check(jField, printed)).toBe('true');
+    expect(await check(jField, `${printed} + 1`)).toBe('false');
     // the open sections are typeset; the D section when opened
     expect(await sections.nth(0).locator('.katex').count()).toBeGreaterThan(3);
     await sections.nth(3).locator(':scope > summary').click();
