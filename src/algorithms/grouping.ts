@@ -152,21 +152,3 @@ function cyclicAxes<T>(F: Field<T>, axis: 0 | 1): Mat3<T> {
         [l, o, o],
       ];
 }
-
-/** Rx(α) from its sine and cosine. */
-export function rotationX<T>(F: Field<T>, sin: T, cos: T): Mat3<T> {
-  return [
-    [F.one, F.zero, F.zero],
-    [F.zero, cos, F.neg(sin)],
-    [F.zero, sin, cos],
-  ];
-}
-
-/** Rz(θ) from its sine and cosine. */
-export function rotationZ<T>(F: Field<T>, sin: T, cos: T): Mat3<T> {
-  return [
-    [cos, F.neg(sin), F.zero],
-    [sin, cos, F.zero],
-    [F.zero, F.zero, F.one],
-  ];
-}

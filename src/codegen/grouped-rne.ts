@@ -14,7 +14,8 @@
 import type { Dag, Node } from './dag';
 import type { RneInputs } from './rne';
 import type { LinkNodes, Mat3, RobotNodes, Vec3 } from './robot-nodes';
-import { groupInertias, rotationX, rotationZ, type GroupingLink } from '../algorithms/grouping';
+import { groupInertias, type GroupingLink } from '../algorithms/grouping';
+import { jointPlacement, rotationX } from '../model/joint-placement';
 import { compositeMassMatrix } from '../algorithms/composite-rigid-body';
 import { newtonEuler, type NewtonEulerLink } from '../algorithms/newton-euler';
 import { modifiedDhJoint } from '../model/dh-joint';
@@ -101,32 +102,13 @@ export function groupedLinks(dag: Dag, robot: RobotNodes): GroupedLink[] {
   });
   const grouped = groupInertias(
     dag,
-    links.map((g, j): GroupingLink<Node> => {
-      const o = g.link.origin;
-      if (o)
-        // a urdf joint: frame j is Trans(xyz) F in its parent's at q = 0
-        return {
-          type: g.link.type,
-          axis: coordinateAxisOf(dag, o.axis),
-          parent: robot.parents[j]!,
-          rotX: () => o.F,
-          rotZ: () => rotationZ(dag, dag.zero, dag.one),
-          origin: () => o.xyz,
-        };
-      return {
-        type: g.link.type,
-        axis: 2,
-        parent: robot.parents[j]!,
-        rotX: () => rotX(dag, g.alpha),
-        rotZ: () => rotZ(dag, g.link.theta),
-        origin: () => {
-          const d = g.link.d;
-          const sa = dag.sin(g.alpha);
-          const ca = dag.cos(g.alpha);
-          return [g.a, dag.neg(dag.mul(sa, d)), dag.mul(ca, d)];
-        },
-      };
-    }),
+    links.map((g, j): GroupingLink<Node> => ({
+      type: g.link.type,
+      axis: g.link.origin ? coordinateAxisOf(dag, g.link.origin.axis) : 2,
+      parent: robot.parents[j]!,
+      // the one placement at q = 0 (model/joint-placement.ts), read as modified DH
+      ...jointPlacement(dag, { ...g.link, a: g.a, alpha: g.alpha }),
+    })),
     links.map((g) => g.own),
     links[0]?.link.Ia ?? dag.zero,
   );
@@ -145,8 +127,4 @@ function coordinateAxisOf(dag: Dag, k: Vec3): 0 | 1 | 2 | undefined {
 
 function rotX(dag: Dag, alpha: Node): Mat3 {
   return rotationX(dag, dag.sin(alpha), dag.cos(alpha));
-}
-
-function rotZ(dag: Dag, theta: Node): Mat3 {
-  return rotationZ(dag, dag.sin(theta), dag.cos(theta));
 }

@@ -25,7 +25,9 @@ import { placementPolys } from '../dynamics/robot-polys';
 import { Poly } from '../cas/poly';
 import { polyField } from '../cas/poly-field';
 import type { BodyAtOrigin } from '../spatial/inertia';
-import { groupInertias, rotationX, rotationZ, type GroupingLink } from '../algorithms/grouping';
+import { groupInertias, type GroupingLink } from '../algorithms/grouping';
+import { jointPlacement } from '../model/joint-placement';
+import type { TrigField } from '../spatial/field';
 import { fillDerivedValues, findVar, variableCount } from '../cas/variables';
 import type { Derivation, DeriveOptions } from '../dynamics/derive';
 import { toPoly, trigOf } from '../robot/to-poly';
@@ -80,6 +82,16 @@ export interface BaseOptions extends DeriveOptions {
    */
   readonly route?: 'auto' | 'numeric' | 'symbolic';
 }
+
+/**
+ * Polynomials with the sines and cosines of constant angles (robot/to-poly.ts's trigOf): what
+ * a placement at q = 0 needs (no joint variable appears there).
+ */
+const POLY_TRIG: TrigField<Poly> = {
+  ...polyField,
+  sin: (p) => trigOf(p).sin,
+  cos: (p) => trigOf(p).cos,
+};
 
 /** Whether the geometry (and gravity) are numbers: the numeric route can take it. */
 function numericGeometry(idm: IdentificationModel): boolean {
@@ -145,45 +157,42 @@ function grouped(
   for (const p of idm.params)
     if (p.key === 'Ia' || p.key === 'Fv' || p.key === 'Fc')
       extra.set(`${p.key}${p.link}`, Poly.variable(p.variable));
-  const trig = (e: Parameters<typeof toPoly>[0]) => trigOf(toPoly(e));
   const parents = parentsOf(geometry);
   const grouping = groupInertias(
     polyField,
     geometry.links.map((l, j): GroupingLink<Poly> => {
-      const parent = parents[j]!;
       const o = l.origin;
-      if (o) {
-        // a urdf joint: frame j is Trans(xyz) F in its parent's at q = 0, F = Rz Ry Rx (rpy)
-        const axis = o.axis.map((x) => toPoly(x.expr));
-        const at = axis.findIndex((x) => x.constantValue()?.abs().isOne() === true);
-        return {
-          type: l.type,
-          axis:
-            at >= 0 && axis.every((x, i) => i === at || x.isZero()) ? (at as 0 | 1 | 2) : undefined,
-          parent,
-          // the one placement of a URDF origin (dynamics/robot-polys.ts), exact
-          rotX: () => placementPolys(o.xyz, o.rpy, `links[${j}]`, 'exact').R,
-          rotZ: () => rotationZ(polyField, Poly.ZERO, Poly.ONE),
-          origin: () => placementPolys(o.xyz, o.rpy, `links[${j}]`, 'exact').p,
-        };
-      }
+      // the one placement at q = 0 (model/joint-placement.ts), in polynomials
+      const exact = (x: { expr: Parameters<typeof toPoly>[0] }) => toPoly(x.expr);
+      const placement = () => placementPolys(o!.xyz, o!.rpy, `links[${j}]`, 'exact');
+      const axis = o?.axis.map(exact);
+      const at = axis?.findIndex((x) => x.constantValue()?.abs().isOne() === true) ?? -1;
       return {
         type: l.type,
-        axis: 2,
-        parent,
-        rotX: () => {
-          const alpha = trig(l.alpha.expr);
-          return rotationX(polyField, alpha.sin, alpha.cos);
-        },
-        rotZ: () => {
-          const theta = trig(l.theta.expr);
-          return rotationZ(polyField, theta.sin, theta.cos);
-        },
-        origin: () => {
-          const alpha = trig(l.alpha.expr);
-          const d = toPoly(l.d.expr);
-          return [toPoly(l.a.expr), alpha.sin.mul(d).neg(), alpha.cos.mul(d)];
-        },
+        axis: !axis
+          ? 2
+          : at >= 0 && axis.every((x, i) => i === at || x.isZero())
+            ? (at as 0 | 1 | 2)
+            : undefined,
+        parent: parents[j]!,
+        ...jointPlacement(POLY_TRIG, {
+          theta: exact(l.theta),
+          d: exact(l.d),
+          a: exact(l.a),
+          alpha: exact(l.alpha),
+          ...(o
+            ? {
+                origin: {
+                  get F() {
+                    return placement().R;
+                  },
+                  get xyz() {
+                    return placement().p;
+                  },
+                },
+              }
+            : {}),
+        }),
       };
     }),
     bodies,

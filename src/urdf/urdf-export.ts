@@ -15,7 +15,9 @@
  */
 import { numericRobot, type Mat3n, type NumericRobot, type Vec3n } from '../numeric/numeric-robot';
 import type { RobotModel } from '../robot/types';
-import { matMul, matVec, rotX, rotZ, rpyOf, sub, transpose } from './mat3';
+import { asModified, jointPlacement } from '../model/joint-placement';
+import { numberField } from '../spatial/field';
+import { matMul, matVec, rotX, rpyOf, sub, transpose } from './mat3';
 
 const f = (x: number) => (Math.abs(x) < 1e-15 ? '0' : String(x));
 const v3 = (v: readonly number[]) => v.map(f).join(' ');
@@ -47,17 +49,15 @@ export function exportNumericUrdf(model: RobotModel, robot: NumericRobot): strin
   for (let i = 0; i < n; i++) {
     const l = robot.links[i]!;
     const rev = l.type === 'R';
-    let origin: { xyz: Vec3n; R: Mat3n };
+    // the joint's origin: the one placement at q = 0 (model/joint-placement.ts)
+    const parent = robot.parents[i]!;
+    const row = l.origin || !standard ? l : asModified(numberField, l, robot.links[parent]);
+    const placement = jointPlacement(numberField, row);
+    const origin = { xyz: placement.origin(), R: matMul(placement.rotX(), placement.rotZ()) };
     // URDF frame of link i, expressed in its DH frame i (to move the inertials)
     let inDh: { R: Mat3n; p: Vec3n };
     if (l.origin || !standard) {
       // urdf (URDF's own joint) and modified DH: the joint frame is the link's frame
-      origin = l.origin
-        ? { xyz: l.origin.xyz, R: l.origin.F }
-        : {
-            xyz: [l.a, -Math.sin(l.alpha) * l.d, Math.cos(l.alpha) * l.d],
-            R: matMul(rotX(l.alpha), rotZ(l.theta)),
-          };
       inDh = {
         R: [
           [1, 0, 0],
@@ -67,14 +67,7 @@ export function exportNumericUrdf(model: RobotModel, robot: NumericRobot): strin
         p: [0, 0, 0],
       };
     } else {
-      // joint frame i: frame i−1 · Rz(θ0) Tz(d0); the previous (parent) link's Tx(a) Rx(α) goes first
-      const parent = robot.parents[i]!;
-      const prev = parent >= 0 ? robot.links[parent]! : undefined;
-      const R = matMul(prev ? rotX(prev.alpha) : rotX(0), rotZ(l.theta));
-      const xyz: Vec3n = prev
-        ? [prev.a, -Math.sin(prev.alpha) * l.d, Math.cos(prev.alpha) * l.d]
-        : [0, 0, l.d];
-      origin = { xyz, R };
+      // joint frame i: frame i−1 · Rz(θ0) Tz(d0), after the parent link's Tx(a) Rx(α) (asModified);
       // frame i = joint frame · Tx(a_i) Rx(α_i): a point x in the joint frame is
       // Rx(α)ᵀ (x − (a, 0, 0)) in frame i
       const RxT = rotX(-l.alpha);
