@@ -23,6 +23,7 @@ import {
   type ExternalWrench,
 } from '../../src/numeric/wrenches';
 import { parseRobotOrThrow } from '../../src/robot/parse';
+import { exportUrdf } from '../../src/urdf/urdf-export';
 import { importUrdf } from '../../src/urdf/urdf-import';
 import { cli } from '../helpers/cli';
 import { relativeError } from '../helpers/compare';
@@ -104,6 +105,105 @@ describe('wrenches from outside', () => {
             qdd,
           );
           expect(relativeError(Array.from(qdd), pin[k]!.qdd), `state ${k} qdd`).toBeLessThan(1e-9);
+        });
+      },
+    );
+  });
+
+  describe.skipIf(!hasPinocchio && !process.env.CI)('DH robots against Pinocchio', () => {
+    it.each([
+      ['standard', 6, false],
+      ['standard', 5, true],
+      ['modified', 6, false],
+      ['modified', 7, true],
+    ] as const)(
+      'random %s-DH robots (%s joints, tree %s) with prismatic joints, loaded by Pinocchio as their exported URDF: frames and wrenches to 1e-9',
+      (convention, n, tree) => {
+        const plain = parseRobotOrThrow(randomRobot(rng(4400 + n), { n, convention, tree }));
+        const nr0 = numericRobot(plain);
+        // Pinocchio's link i is the joint frame: DH frame i in modified DH; in standard DH frame
+        // i-1 · Rz(θ0) Tz(d0), which is at Rx(-α_i), Rx(-α_i)·(-a_i, 0, 0) in DH frame i
+        // (urdf/urdf-export.ts)
+        const model = parseRobotOrThrow({
+          ...randomRobot(rng(4400 + n), { n, convention, tree }),
+          frames: nr0.links.map((l, i) => ({
+            name: `u${i + 1}`,
+            link: i + 1,
+            xyz: convention === 'standard' ? [-l.a, 0, 0] : [0, 0, 0],
+            rpy: [convention === 'standard' ? -l.alpha : 0, 0, 0],
+          })),
+        });
+        const nr = numericRobot(model);
+        const file = join(dir, `dh_${convention}_${n}_${tree}`);
+        writeFileSync(`${file}.urdf`, exportUrdf(plain));
+        const names = model.frames!.map((f) => f.name);
+        const pinNames = names.map((f) => f.replace(/^u/, 'link'));
+        const r = rng(19);
+        const states = Array.from({ length: 3 }, () => ({
+          ...randomState(r, n),
+          wrenches: randomWrenches(r, pinNames),
+        }));
+        writeFileSync(
+          `${file}.json`,
+          JSON.stringify({
+            states,
+            names: model.links.map((_, i) => `joint${i + 1}`),
+            gravity: nr.gravity,
+          }),
+        );
+        const run = (script: string, ...args: string[]) => {
+          const py = spawnSync(
+            PYTHON,
+            [
+              join(__dirname, '..', 'urdf', 'pinocchio', script),
+              `${file}.urdf`,
+              `${file}.json`,
+              ...args,
+            ],
+            { encoding: 'utf8', maxBuffer: 1 << 28 },
+          );
+          expect(py.stderr).toBe('');
+          return JSON.parse(py.stdout).results;
+        };
+        const pinFrames = run('urdf_frames.py', ...pinNames) as {
+          frames: Record<
+            string,
+            { pose: number[][]; J: Record<string, number[][]>; drift: number[] }
+          >;
+          com: number[];
+        }[];
+        const pinWrench = run('urdf_wrench.py') as { tau: number[]; qdd: number[] }[];
+        states.forEach((s, k) => {
+          const ours = framesAtState(model, nr, names, s.q, s.qd);
+          names.forEach((f, i) => {
+            const a = ours.frames[f]!;
+            const b = pinFrames[k]!.frames[pinNames[i]!]!;
+            expect(relativeError(a.pose, b.pose), `${f} pose`).toBeLessThan(1e-9);
+            for (const ref of ['local', 'world', 'local_world_aligned'] as const)
+              expect(relativeError(a.J[ref], b.J[ref]!), `${f} J ${ref}`).toBeLessThan(1e-9);
+            expect(relativeError(a.drift, b.drift, 1), `${f} drift`).toBeLessThan(1e-9);
+          });
+          expect(relativeError(ours.com, pinFrames[k]!.com)).toBeLessThan(1e-9);
+          const ws = s.wrenches.map((w) => ({ ...w, frame: w.frame.replace(/^link/, 'u') }));
+          const ext = externalTorques(nr, resolveWrenches(model, ws), s.q);
+          const tau0 = rnea(nr, s.q, s.qd, s.qdd);
+          expect(
+            relativeError(
+              tau0.map((t, i) => t - ext[i]!),
+              pinWrench[k]!.tau,
+            ),
+            `state ${k} tau`,
+          ).toBeLessThan(1e-9);
+          const qdd = new Float64Array(n);
+          newtonEulerModel(nr).forward(
+            s.q,
+            s.qd,
+            tau0.map((t, i) => t + ext[i]!),
+            qdd,
+          );
+          expect(relativeError(Array.from(qdd), pinWrench[k]!.qdd), `state ${k} qdd`).toBeLessThan(
+            1e-9,
+          );
         });
       },
     );

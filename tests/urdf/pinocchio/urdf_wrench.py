@@ -4,15 +4,18 @@ them (issue 31 part 3; tests/model/wrenches.test.ts).
     python urdf_wrench.py ROBOT.urdf STATES.json
 
 STATES.json: {"states": [{q, qd, qdd, wrenches: [{frame, force, moment, reference}]}],
-"names": [joint names in the states' order]}. Each wrench, at the origin of the frame named,
+"names": [joint names in the states' order], "gravity"?: [gx, gy, gz] (URDF has none: the
+robot's, where it is not Pinocchio's default 0 0 -9.81)}. Each wrench, at the origin of the frame named,
 is moved to its joint's frame as Pinocchio's fext wants it: LOCAL from the frame's placement
 (jMf.act), LOCAL_WORLD_ALIGNED from the world-axes frame at the frame's origin and WORLD from
 the world frame (oMi.actInv). Prints per state tau = rnea(q, v, a, fext) and
 qdd = aba(q, v, rnea(q, v, a), fext), in the states' joint order; a continuous joint's q as
-Pinocchio's cos, sin.
+Pinocchio's cos, sin. Each joint's armature is dynagen's <dynagen:rotor_inertia value> (Pinocchio
+does not read that extension), as urdf_tau.py sets it.
 """
 import json
 import sys
+import xml.etree.ElementTree as ET
 
 import numpy as np
 import pinocchio as pin
@@ -21,8 +24,17 @@ path, states_path = sys.argv[1:]
 model = pin.buildModelFromUrdf(path)
 data = model.createData()
 names = list(model.names)[1:]
+rotor = {}
+for j in ET.parse(path).getroot().iter('joint'):
+    for e in j:
+        if e.tag.endswith('rotor_inertia'):
+            rotor[j.get('name')] = float(e.get('value'))
+for k, n in enumerate(names):
+    model.armature[model.joints[k + 1].idx_v] = rotor.get(n, 0.0)
 given = json.load(open(states_path))
 order = [given['names'].index(n) for n in names]
+if 'gravity' in given:
+    model.gravity.linear = np.array(given['gravity'], dtype=float)
 
 results = []
 for s in given['states']:
