@@ -62,7 +62,7 @@ export const USAGE = `usage:
       [--torque zero|gravity|pd] [--integrator auto|rk4|symplectic|implicit] [--every N]
       [--target ...] [--kp ...] [--kd ...] [--friction ...] [--max-terms N]
       [--wrench FRAME:fx,fy,fz,mx,my,mz[:local|world|local_world_aligned]]...
-  dynagen codegen ROBOT.json --lang c|python|matlab|js [--name NAME]
+  dynagen codegen ROBOT.json --lang c|python|matlab|js|cpp|casadi [--name NAME]
       [--functions tau,M,G,Cqd,C,fd,dtau,dfd,fk,jacobian,drift,lambda,com,tau_ext,fd_ext,
        dtau_ext,dfd_ext|all] [--frames F1,F2] [--params standard|grouped|base] [--out DIR]
       [--count]
@@ -202,7 +202,7 @@ function runCheck(argv: readonly string[], io: Io): number {
   });
   if (positional.length !== 3)
     throw new CliError(
-      'check takes a robot file, an entry (D12, c123, C12, G1, tau1, U21, U211, A1, T1, J1) and your expression, quoted',
+      "check takes a robot file, an entry (D12, c123, C12, G1, tau1, U21, U211, A1, T1, J1, or a frame's J11, J[2,3], T0F) and your expression, quoted",
     );
   const [path, entry, answer] = positional as [string, string, string];
   const format = choice('format', options.get('format'), ['text', 'json'] as const, 'text');
