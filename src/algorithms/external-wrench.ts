@@ -20,6 +20,7 @@ import { vec3Ops, type Vec3 } from '../spatial/vec3';
 import type { Field } from '../spatial/field';
 import {
   branch,
+  frameLever,
   framePose,
   pointColumns,
   type FrameOnLink,
@@ -53,7 +54,7 @@ export function wrenchTorques<T>(
           ? V.sub(w.moment, V.cross(pose.p, w.force))
           : w.moment;
     const on = w.frame.link < 0 ? new Set<number>() : branch(kin.parents, w.frame.link);
-    pointColumns(F, kin, w.frame.link, pose.p).forEach((c, j) => {
+    pointColumns(F, kin, w.frame.link, frameLever(F, kin, w.frame)).forEach((c, j) => {
       if (!on.has(j)) return; // off the frame's branch: no force
       tau[j] = F.add(tau[j]!, F.add(V.dot(c.v, f), V.dot(c.w, m)));
     });

@@ -50,6 +50,8 @@ export type JacobianReference = 'local' | 'world' | 'local_world_aligned';
 export interface TreePoses<T> {
   readonly poses: readonly Pose<T>[];
   readonly units: readonly { readonly w: Vec3<T>; readonly v: Vec3<T> }[];
+  /** O_λ(i) → O_i in the parent's axes (at q): for lever arms without cancellation */
+  readonly translations: readonly Vec3<T>[];
   readonly parents: readonly number[];
 }
 
@@ -66,21 +68,21 @@ export function treeKinematics<T>(
   const V = vec3Ops(F);
   const joints: JointAt<T>[] = [];
   const poses: Pose<T>[] = [];
+  const translations: Vec3<T>[] = [];
   links.forEach((l, i) => {
     const joint = l.joint.at(q[i]!);
     const R = rotationMatrix(F, joint.R);
     const up = l.parent < 0 ? undefined : poses[l.parent]!;
+    const t = joint.translation();
     joints.push(joint);
-    poses.push(
-      up
-        ? { R: V.matMul(up.R, R), p: V.add(up.p, V.apply(up.R, joint.translation())) }
-        : { R, p: joint.translation() },
-    );
+    translations.push(t);
+    poses.push(up ? { R: V.matMul(up.R, R), p: V.add(up.p, V.apply(up.R, t)) } : { R, p: t });
   });
   return {
     joints,
     poses,
     units: joints.map((j) => j.unitMotion()),
+    translations,
     parents: links.map((l) => l.parent),
   };
 }
@@ -109,23 +111,40 @@ export function branch(parents: readonly number[], k: number): Set<number> {
 }
 
 /**
- * The velocity of a point p (base frame) moving with link k, per joint: ω and v columns in base
- * axes (zero off k's branch).
+ * The velocity of a point moving with link k, per joint: ω and v columns in base axes (zero
+ * off k's branch). The point is given by r, its offset from O_k in base axes; each joint's lever
+ * arm r_j = p − O_j is summed down the branch, r_λ(j) = r_j + ⁰R_λ(j) t_j (t_j: O_λ(j) → O_j),
+ * so that no p − O_j is formed as a difference of two positions (exact cancellation the DAG
+ * would not see, and round-off on long arms).
  */
 export function pointColumns<T>(
   F: Field<T>,
   kin: TreePoses<T>,
   k: number,
-  p: Vec3<T>,
+  r: Vec3<T>,
 ): { w: Vec3<T>; v: Vec3<T> }[] {
   const V = vec3Ops(F);
-  const on = k < 0 ? new Set<number>() : branch(kin.parents, k);
+  const lever = new Map<number, Vec3<T>>();
+  for (let j = k, rj = r; j >= 0;) {
+    lever.set(j, rj);
+    const parent = kin.parents[j]!;
+    if (parent < 0) break;
+    rj = V.add(rj, V.apply(kin.poses[parent]!.R, kin.translations[j]!));
+    j = parent;
+  }
   return kin.units.map((u, j) => {
-    if (!on.has(j)) return { w: V.zero, v: V.zero };
-    const pose = kin.poses[j]!;
-    const w = V.apply(pose.R, u.w);
-    return { w, v: V.add(V.apply(pose.R, u.v), V.cross(w, V.sub(p, pose.p))) };
+    const rj = lever.get(j);
+    if (!rj) return { w: V.zero, v: V.zero };
+    const R = kin.poses[j]!.R;
+    const w = V.apply(R, u.w);
+    return { w, v: V.add(V.apply(R, u.v), V.cross(w, rj)) };
   });
+}
+
+/** F's origin relative to its link's origin, base axes (0 for a frame on the base: no columns). */
+export function frameLever<T>(F: Field<T>, kin: TreePoses<T>, frame: FrameOnLink<T>): Vec3<T> {
+  const V = vec3Ops(F);
+  return frame.link < 0 ? V.zero : V.apply(kin.poses[frame.link]!.R, frame.placement.p);
 }
 
 /** The frame's 6 × n Jacobian (rows vx vy vz ωx ωy ωz) in `reference`. */
@@ -137,7 +156,7 @@ export function frameJacobian<T>(
 ): T[][] {
   const V = vec3Ops(F);
   const pose = framePose(F, kin, frame);
-  const columns = pointColumns(F, kin, frame.link, pose.p).map(({ w, v }) => {
+  const columns = pointColumns(F, kin, frame.link, frameLever(F, kin, frame)).map(({ w, v }) => {
     if (reference === 'local_world_aligned') return { w, v };
     if (reference === 'world') return { w, v: V.sub(v, V.cross(w, pose.p)) };
     return { w: V.applyT(pose.R, w), v: V.applyT(pose.R, v) };
@@ -195,10 +214,11 @@ export function centreOfMass<T>(
     const [m, c] =
       b.kind === 'com' ? [b.mass, b.com] : [b.body.M, V.scale(b.body.MS, F.div(F.one, b.body.M))];
     const pose = kin.poses[i]!;
-    const at = V.add(pose.p, V.apply(pose.R, c));
+    const r = V.apply(pose.R, c);
+    const at = V.add(pose.p, r);
     mass = F.add(mass, m);
     first = V.add(first, V.scale(at, m));
-    Jm = pointColumns(F, kin, i, at).map(({ v }, j) => V.add(Jm[j]!, V.scale(v, m)));
+    Jm = pointColumns(F, kin, i, r).map(({ v }, j) => V.add(Jm[j]!, V.scale(v, m)));
   });
   const inv = F.div(F.one, mass);
   return {

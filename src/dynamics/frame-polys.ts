@@ -39,6 +39,7 @@ function treePoses(d: Derivation): TreePoses<Poly> {
     t = {
       poses: d.T0,
       units: d.robot.links.map((_, i) => jointUnitMotion(d.robot, i)),
+      translations: d.robot.links.map((l) => l.A.p),
       parents: d.robot.parents,
     };
     poses.set(d, t);

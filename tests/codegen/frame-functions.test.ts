@@ -582,8 +582,10 @@ describe('a frame with no 6 × 6 Λ (a planar arm’s tool)', () => {
     }),
     frames: ['tool'],
   };
+  // (the pivot is 0 up to round-off: the arm's J M⁻¹ Jᵀ has rank 2, one pivot of its three
+  // nonzero rows is a difference of equal numbers)
   const message =
-    /frame "tool": 6 x 6 J M\^-1 J\^T is singular \(smallest LDL\^T pivot 0\): the frame cannot move in every direction there, so there is no Lambda/;
+    /frame "tool": 6 x 6 J M\^-1 J\^T is singular \(smallest LDL\^T pivot (-?\d(\.\d+)?e-1\d|0)\): the frame cannot move in every direction there, so there is no Lambda/;
 
   it('JavaScript throws, naming the frame and the pivot; LambdaPosition is fine', async () => {
     const m = await jsModule(planar, ['lambda']);
@@ -598,7 +600,7 @@ describe('a frame with no 6 × 6 Λ (a planar arm’s tool)', () => {
     const run = spawnSync('python3', ['run.py'], { cwd: py, encoding: 'utf8' });
     expect(run.status).not.toBe(0);
     expect(run.stderr).toMatch(
-      /ValueError: frame "tool": 6 x 6 J M\^-1 J\^T is singular \(smallest LDL\^T pivot 0\)/,
+      /ValueError: frame "tool": 6 x 6 J M\^-1 J\^T is singular \(smallest LDL\^T pivot (-?\d(\.\d+)?e-1\d|0)\)/,
     );
     const d = writeAll('c-planar', generate(planar, 'c', ['lambda']).files);
     writeFileSync(
@@ -645,7 +647,7 @@ int main(void) {
     });
     expect(run.status).not.toBe(0);
     expect(run.stderr).toMatch(
-      /frame "tool": 6 x 6 J M\^-1 J\^T is singular \(smallest LDL\^T pivot 0\)/,
+      /frame "tool": 6 x 6 J M\^-1 J\^T is singular \(smallest LDL\^T pivot (-?\d(\.\d+)?e-1\d|0)\)/,
     );
   });
 });
