@@ -19,7 +19,6 @@
 import { vec3Ops, type Vec3 } from '../spatial/vec3';
 import type { Field } from '../spatial/field';
 import {
-  branch,
   frameLever,
   framePose,
   pointColumns,
@@ -53,9 +52,8 @@ export function wrenchTorques<T>(
         : w.reference === 'world'
           ? V.sub(w.moment, V.cross(pose.p, w.force))
           : w.moment;
-    const on = w.frame.link < 0 ? new Set<number>() : branch(kin.parents, w.frame.link);
+    // (a joint off the frame's branch has zero columns: no force)
     pointColumns(F, kin, w.frame.link, frameLever(F, kin, w.frame)).forEach((c, j) => {
-      if (!on.has(j)) return; // off the frame's branch: no force
       tau[j] = F.add(tau[j]!, F.add(V.dot(c.v, f), V.dot(c.w, m)));
     });
   }

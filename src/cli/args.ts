@@ -67,3 +67,15 @@ export function maxTermsOption(value: string | undefined): number {
     );
   return n;
 }
+
+/** `--frames F1,F2`: the names, or undefined without the option. */
+export function frameList(value: string | undefined): string[] | undefined {
+  if (value === undefined) return undefined;
+  const names = value
+    .split(',')
+    .map((x) => x.trim())
+    .filter((x) => x);
+  if (names.length === 0)
+    throw new CliError('--frames needs the names of frames, such as tool,link3');
+  return names;
+}

@@ -27,18 +27,26 @@ import { findFrame } from '../robot/frame-names';
 import { CODE_NAME, generateCode } from '../codegen/generate';
 import { withBaseParameters } from '../identification/base-code';
 import { LANGUAGES, nameProblem } from '../codegen/languages';
-import { choice, parseArgs } from './args';
+import { choice, frameList, parseArgs } from './args';
 import { CliError } from './errors';
 import { readRobot, withRobotFile } from './io';
 import type { Io } from './main';
 
 const ALL_FUNCTIONS = [...FUNCTION_NAMES, ...FRAME_FUNCTION_NAMES] as const;
 
-function functionList(text: string | undefined): (FunctionName | FrameFunctionName)[] {
+const isFrameFunction = (f: string): f is FrameFunctionName =>
+  (FRAME_FUNCTION_NAMES as readonly string[]).includes(f);
+
+function functionList(
+  text: string | undefined,
+  params: string,
+): (FunctionName | FrameFunctionName)[] {
   if (text === undefined) return [...DEFAULT_FUNCTIONS];
   const names = text.split(',').map((x) => x.trim());
-  // `all`: the dynamics, their derivatives, the frames' and the wrenches' functions
-  if (names.includes('all')) return [...ALL_FUNCTIONS];
+  // `all`: the dynamics, their derivatives, the frames' and the wrenches' functions; over
+  // grouped or base parameters the dynamics (the frame functions need the robot's own)
+  if (names.includes('all'))
+    return params === 'standard' ? [...ALL_FUNCTIONS] : [...FUNCTION_NAMES];
   for (const f of names)
     if (!(ALL_FUNCTIONS as readonly string[]).includes(f))
       throw new CliError(
@@ -75,31 +83,16 @@ export function runCodegen(argv: readonly string[], io: Io): void {
     ['standard', 'grouped', 'base'] as const,
     'standard',
   );
-  // `all` over grouped or base parameters: the dynamics (the frame functions need the robot's own)
-  const functions = functionList(options.get('functions')).filter(
-    (f) =>
-      params === 'standard' ||
-      !(FRAME_FUNCTION_NAMES as readonly string[]).includes(f) ||
-      !options.get('functions')!.split(',').includes('all'),
-  );
+  const functions = functionList(options.get('functions'), params);
   const path = positional[0]!;
   const robot = readRobot(path);
   const out = options.get('out');
-  const framesText = options.get('frames');
-  const frames = framesText
-    ?.split(',')
-    .map((x) => x.trim())
-    .filter((x) => x);
-  if (frames) {
-    if (frames.length === 0) throw new CliError('--frames needs the names of frames, such as tool');
-    withRobotFile(path, () => frames.forEach((f) => findFrame(robot, f)));
-  }
-  const hasFrameFunctions = functions.some((f) =>
-    (FRAME_FUNCTION_NAMES as readonly string[]).includes(f),
-  );
-  if (hasFrameFunctions && params !== 'standard')
+  const frames = frameList(options.get('frames'));
+  if (frames) withRobotFile(path, () => frames.forEach((f) => findFrame(robot, f)));
+  const frameFunctions = functions.filter(isFrameFunction);
+  if (frameFunctions.length > 0 && params !== 'standard')
     throw new CliError(
-      `--functions ${functions.filter((f) => (FRAME_FUNCTION_NAMES as readonly string[]).includes(f)).join(',')} are generated over the robot's own parameters: leave out --params ${params} (or generate them apart)`,
+      `--functions ${frameFunctions.join(',')} are generated over the robot's own parameters: leave out --params ${params} (or generate them apart)`,
     );
   const code = withRobotFile(path, () =>
     generateCode(

@@ -30,7 +30,7 @@ import { CLOSED_FORM_MAX_JOINTS, hasGenericAngles } from '../robot/generic-geome
 import { recursionSpec } from '../codegen/simulation-spec';
 import { chooseIntegrator, simulate, SimulationError } from '../numeric/simulate';
 import { robotFragment } from '../robot/url-codec';
-import { choice, maxTermsOption, parseArgs } from './args';
+import { choice, frameList, maxTermsOption, parseArgs } from './args';
 import { CliError } from './errors';
 import { notePhysicalIssues, readJson, readRobot, withRobotFile } from './io';
 import { runCodegen } from './codegen';
@@ -179,18 +179,6 @@ function runDerive(argv: readonly string[], io: Io): void {
     }),
   );
   io.out(formatReport(report, format));
-}
-
-/** `--frames F1,F2`: the names, or undefined without the option. */
-function frameList(value: string | undefined): string[] | undefined {
-  if (value === undefined) return undefined;
-  const names = value
-    .split(',')
-    .map((x) => x.trim())
-    .filter((x) => x);
-  if (names.length === 0)
-    throw new CliError('--frames needs the names of frames, such as tool,link3');
-  return names;
 }
 
 /** dynagen check ROBOT ENTRY EXPR: 0 equal, 1 not (the difference on stdout), 2 bad input. */

@@ -31,16 +31,14 @@ import {
   framePose,
   motionsWithoutAcceleration,
   treeKinematics,
-  type FrameOnLink,
 } from '../algorithms/frame-kinematics';
 import { wrenchTorques } from '../algorithms/external-wrench';
 import { newtonEulerLinks } from '../algorithms/newton-euler';
-import { rpyMatrix } from '../model/urdf-joint';
-import { findFrame } from '../robot/frame-names';
+import { frameOnLink } from '../model/frame-placement';
 import { RobotConfigError, type RobotModel } from '../robot/types';
 import type { Vec3 } from '../spatial/vec3';
 import { rebuild, type Dag, type Node } from './dag';
-import { jacobians, ldltFactor } from './functions';
+import { fdDerivatives, jacobians, ldltFactor } from './functions';
 import { exprNode, type RobotNodes } from './robot-nodes';
 
 export const FRAME_FUNCTION_NAMES = [
@@ -123,34 +121,17 @@ export function frameUnits(
   const links = newtonEulerLinks(dag, robot);
   const kin = treeKinematics(dag, links, q);
   const index = new Map(robot.params.map((s, i) => [s, i]));
-  const on = frames.map((name): FrameOnLink<Node> => {
-    const { link, frame } = findFrame(model, name);
-    if (!frame)
-      return {
-        link,
-        placement: {
-          R: [
-            [dag.one, dag.zero, dag.zero],
-            [dag.zero, dag.one, dag.zero],
-            [dag.zero, dag.zero, dag.one],
-          ],
-          p: [dag.zero, dag.zero, dag.zero],
-        },
-      };
-    const k = model.frames!.indexOf(frame);
-    const node = (path: string, e: (typeof frame.xyz)[number]) => {
+  const on = frames.map((name) =>
+    frameOnLink(dag, model, name, (path, e) => {
       try {
-        return exprNode(dag, e.expr, index);
+        return exprNode(dag, e, index);
       } catch (err) {
         if (err instanceof RangeError)
           throw new RobotConfigError([{ path, message: `frame "${name}": ${err.message}` }]);
         throw err;
       }
-    };
-    const xyz = frame.xyz.map((e, i) => node(`frames[${k}].xyz[${i}]`, e)) as unknown as Vec3<Node>;
-    const rpy = frame.rpy.map((e, i) => node(`frames[${k}].rpy[${i}]`, e)) as unknown as Vec3<Node>;
-    return { link, placement: { R: rpyMatrix(dag, rpy), p: xyz } };
-  });
+    }),
+  );
   const ids = frameIdentifiers(frames);
   const out = (name: string, roots: readonly Node[], rows: number, cols = 1): ExtraOutput => ({
     name,
@@ -327,32 +308,15 @@ export function frameUnits(
     );
   }
   if (which.includes('dfd_ext')) {
-    const atFd = (J: readonly Node[]) =>
-      rebuild(dag, J, (x) => (x.array === 'qdd' ? qdd[x.index]! : x));
-    const [dq, dqd] = jacobians(dag, inverseDynamics, [q, qd]).map(atFd);
-    const Minv: Node[] = new Array<Node>(n * n);
-    for (let k = 0; k < n; k++) {
-      const col = factor.solve(Array.from({ length: n }, (_, i) => (i === k ? dag.one : dag.zero)));
-      for (let i = k; i < n; i++) Minv[i * n + k] = Minv[k * n + i] = col[i]!;
-    }
-    const times = (J: readonly Node[]) => {
-      const r: Node[] = new Array<Node>(n * n);
-      for (let i = 0; i < n; i++)
-        for (let j = 0; j < n; j++) {
-          let s: Node = dag.zero;
-          for (let k = 0; k < n; k++) s = dag.add(s, dag.mul(Minv[i * n + k]!, J[k * n + j]!));
-          r[i * n + j] = dag.neg(s);
-        }
-      return r;
-    };
+    const d = fdDerivatives(dag, inverseDynamics, M, qdd);
     unit(
       'dfd_ext',
       'fd_ext_derivatives',
       ['q', 'qd', 'tau', 'w'],
       [
-        out('dqdd_dq', times(dq!), n, n),
-        out('dqdd_dqd', times(dqd!), n, n),
-        out('Minv', Minv, n, n),
+        out('dqdd_dq', d.slice(0, n * n), n, n),
+        out('dqdd_dqd', d.slice(n * n, 2 * n * n), n, n),
+        out('Minv', d.slice(2 * n * n), n, n),
       ],
       'derivatives of fd_ext at qdd = fd_ext(q, qd, tau, w): dqdd_dq, dqdd_dqd and Minv, n x n each (dqdd/dx = -Minv dtau_ext/dx)',
     );

@@ -497,7 +497,11 @@ function build(
     const tau = outputs.tau ?? withFriction(dyn.tau({ q, qd, qdd: vec('qdd'), gravity: true }), qd);
     outputs.dtau = jacobians(dag, tau, [q, qd]).flat();
   }
-  if (need.has('dfd')) outputs.dfd = fdDerivatives(dag, dyn, withFriction, outputs.M!, outputs.fd!);
+  if (need.has('dfd')) {
+    const a = vec('qdd');
+    const tau = withFriction(dyn.tau({ q, qd, qdd: a, gravity: true }), qd);
+    outputs.dfd = fdDerivatives(dag, tau, outputs.M!, outputs.fd!);
+  }
   for (const k of Object.keys(outputs) as FunctionName[]) if (!need.has(k)) delete outputs[k];
   return outputs;
 }
@@ -538,17 +542,16 @@ export function jacobians(
  * ∂q̈/∂x = −M⁻¹ ∂τ/∂x. M⁻¹'s columns are the LDLᵀ solves of the unit vectors (its
  * factorization shared with fd's by the DAG); M⁻¹ is symmetric, its lower triangle mirrored.
  */
-function fdDerivatives(
+export function fdDerivatives(
   dag: Dag,
-  dyn: Dynamics,
-  withFriction: (tau: readonly Node[], v: readonly Node[]) => Node[],
+  /** τ(q, q̇, q̈) of the inputs q, qd, qdd, friction (and wrenches) included */
+  tau: readonly Node[],
   M: readonly Node[],
   qdd: readonly Node[],
 ): Node[] {
   const n = qdd.length;
-  const vec = (a: 'q' | 'qd' | 'qdd') => Array.from({ length: n }, (_, i) => dag.input(a, i));
-  const [q, qd, a] = [vec('q'), vec('qd'), vec('qdd')];
-  const tau = withFriction(dyn.tau({ q, qd, qdd: a, gravity: true }), qd);
+  const vec = (a: 'q' | 'qd') => Array.from({ length: n }, (_, i) => dag.input(a, i));
+  const [q, qd] = [vec('q'), vec('qd')];
   const atFd = (J: readonly Node[]) =>
     rebuild(dag, J, (x) => (x.array === 'qdd' ? qdd[x.index]! : x));
   const [dq, dqd] = jacobians(dag, tau, [q, qd]).map(atFd);

@@ -5,7 +5,7 @@
  * where h_ijk = c_ijk for j = k and 2 c_ijk for j < k (c the Christoffel symbols).
  */
 import { Rational } from '../cas/rational';
-import { add, monomialExpr, mul, toLatex, toText, type DExpr } from '../cas/display';
+import { add, monomialExpr, mul, spreadSign, toLatex, toText, type DExpr } from '../cas/display';
 import { factorForDisplay } from '../cas/factor';
 import { monomialOf, multiplyMonomials, type Monomial } from '../cas/monomial';
 import { absoluteAccelerationVar, absoluteVelocityVar } from '../cas/variables';
@@ -52,6 +52,11 @@ export function cachedPrinter(style: NameStyle): (p: Poly) => Printed {
 
 export function printPoly(p: Poly, style: NameStyle): Printed {
   return printDisplay(displayOf(p), style);
+}
+
+/** printPoly with a minus in front of a whole sum spread over it (a frame's −l1·S1 − l2·S12). */
+export function printPolySpread(p: Poly, style: NameStyle): Printed {
+  return printDisplay(spreadSign(displayOf(p)), style);
 }
 
 /**

@@ -16,10 +16,9 @@ import {
   printEquation,
   namedEquation,
   cachedPrinter,
-  displayOf,
+  printPolySpread,
   type Printed,
 } from './present';
-import { spreadSign } from '../cas/display';
 import { tick, type RunControl } from './progress';
 import { significantForm, type FilteredEntry, type SignificantForm } from './significance';
 import { repeatedEntries } from './entry-references';
@@ -246,7 +245,7 @@ export function buildReport(
           frames: options.frames.map((name): FrameReport => {
             const f = frameClosedForm(d, name);
             // a minus in front of a whole sum spread over it: −l1·S1 − l2·S12
-            const entry = (p: Poly) => printDisplay(spreadSign(displayOf(p)), style);
+            const entry = (p: Poly) => printPolySpread(p, style);
             return {
               name,
               link: f.link + 1,

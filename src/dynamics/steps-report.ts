@@ -4,7 +4,7 @@
  * docs/steps-json.md. Indices are 0-based (joint i is index i − 1); printed names are
  * 1-based (D12, U21, H123), as in the paper.
  */
-import { expanded, spreadSign, toLatex, toText } from '../cas/display';
+import { expanded, toLatex, toText } from '../cas/display';
 import type { Poly } from '../cas/poly';
 import { defaultFrameName } from '../robot/frame-names';
 import { frameClosedForm, jacobianColumnSteps } from './frame-polys';
@@ -14,10 +14,9 @@ import type { Param, RobotModel } from '../robot/types';
 import type { Derivation } from './derive';
 import {
   cachedPrinter,
-  displayOf,
   nameStyleFor,
-  printDisplay,
   printEquation,
+  printPolySpread,
   type Printed,
 } from './present';
 import { tick, type RunControl } from './progress';
@@ -243,7 +242,7 @@ export function buildStepsReport(d: Derivation, options: StepsOptions): StepsRep
 function frameSteps(d: Derivation, name: string, style: NameStyle): FrameStepsPrinted {
   const f = frameClosedForm(d, name);
   const { pF, columns } = jacobianColumnSteps(d, f);
-  const pr = (p: Poly) => printDisplay(spreadSign(displayOf(p)), style);
+  const pr = (p: Poly) => printPolySpread(p, style);
   return {
     name,
     link: f.link,

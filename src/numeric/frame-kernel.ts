@@ -5,10 +5,11 @@
  *
  *   ellipsoid  the image of ‖q̇‖ ≤ 1 under the position Jacobian J_p: axes the eigenvectors of
  *              J_p J_pᵀ, semi-axes the square roots of its eigenvalues (Yoshikawa 1985)
- *   DLS        Δq = J_pᵀ (J_p J_pᵀ + λ² E)⁻¹ e for a position error e (Wampler 1986;
+ *   DLS        Δq = J_pᵀ (J_p J_pᵀ + λ² E)⁻¹ e for a position error e (Cholesky; Wampler 1986;
  *              Nakamura & Hanafusa 1986), then clamped to the joint limits
  *   wrench     τ_ext = Jᵀ w, w = [f; m] in base axes about the frame's origin
  */
+import { choleskySolve } from './compiled-dynamics';
 import { symmetricEigen3 } from './symmetric-eigenvalues';
 
 /** Plain data for a worker or the page: the function's source is numbers and indices only. */
@@ -54,8 +55,8 @@ export function instantiateFrameKernel(spec: FrameKernelSpec): FrameKernel {
   };
 }
 
-/** J_p J_pᵀ (3 × 3, row-major) of a 6 × n Jacobian's position rows. */
-function positionGram(J: ArrayLike<number>, n: number): Float64Array {
+/** J_p J_pᵀ (3 × 3, row-major) of a Jacobian's first three (position) rows, n columns. */
+export function positionGram(J: ArrayLike<number>, n: number): Float64Array {
   const A = new Float64Array(9);
   for (let a = 0; a < 3; a++)
     for (let b = a; b < 3; b++) {
@@ -100,7 +101,8 @@ export function dlsStep(
   A[0] += d2;
   A[4] += d2;
   A[8] += d2;
-  const y = solve3(A, e);
+  const y = new Float64Array(3);
+  choleskySolve(A, 3, new Float64Array(9), Float64Array.from(e), y);
   for (let k = 0; k < n; k++) {
     const dq = J[k]! * y[0]! + J[n + k]! * y[1]! + J[2 * n + k]! * y[2]!;
     q[k] = Math.min(upper[k]!, Math.max(lower[k]!, q[k]! + dq));
@@ -122,25 +124,4 @@ export function wrenchTorque(
     for (let r = 0; r < 6; r++) s += J[r * n + k]! * w[r]!;
     out[k] = s;
   }
-}
-
-/** A x = b for a symmetric positive-definite 3 × 3 A (Cramer's rule). */
-function solve3(A: Float64Array, b: readonly number[]): [number, number, number] {
-  const [a, bb, c, d, e, f, g, h, i] = A as unknown as number[];
-  const co = [e! * i! - f! * h!, f! * g! - d! * i!, d! * h! - e! * g!];
-  const det = a! * co[0]! + bb! * co[1]! + c! * co[2]!;
-  const inv = [
-    co[0]!,
-    c! * h! - bb! * i!,
-    bb! * f! - c! * e!,
-    co[1]!,
-    a! * i! - c! * g!,
-    c! * d! - a! * f!,
-    co[2]!,
-    bb! * g! - a! * h!,
-    a! * e! - bb! * d!,
-  ];
-  return [0, 1, 2].map(
-    (r) => (inv[r * 3]! * b[0]! + inv[r * 3 + 1]! * b[1]! + inv[r * 3 + 2]! * b[2]!) / det,
-  ) as [number, number, number];
 }

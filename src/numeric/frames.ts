@@ -18,25 +18,21 @@ import {
   treeKinematics,
   type FrameOnLink,
 } from '../algorithms/frame-kinematics';
-import { rpyMatrix as rpyOver } from '../model/urdf-joint';
+import { frameOnLink } from '../model/frame-placement';
 import { evaluateExpr, MissingValueError } from '../robot/evaluate-expr';
 import { RobotConfigError, type RobotModel } from '../robot/types';
 import { numberField } from '../spatial/field';
-import type { Mat3, Vec3 } from '../spatial/vec3';
-import { findFrame } from '../robot/frame-names';
 import { choleskyFactor, choleskySubstitute } from './cholesky';
 import { linksOf, massMatrixN } from './newton-euler';
 import type { NumericRobot } from './numeric-robot';
 import { symmetricEigenvalues } from './symmetric-eigenvalues';
+import { positionGram } from './frame-kernel';
 
-/** The frame a name means, in numbers (robot/frame-names.ts). */
+/** The frame a name means, in numbers (model/frame-placement.ts). */
 export function resolveFrame(model: RobotModel, name: string): FrameOnLink<number> {
-  const { link, frame: own } = findFrame(model, name);
-  if (!own) return { link, placement: { R: IDENTITY, p: [0, 0, 0] } };
-  const k = model.frames!.indexOf(own);
-  const value = (path: string, e: (typeof own.xyz)[number]) => {
+  return frameOnLink(numberField, model, name, (path, e) => {
     try {
-      return evaluateExpr(e.expr, model.values);
+      return evaluateExpr(e, model.values);
     } catch (err) {
       if (err instanceof MissingValueError)
         throw new RobotConfigError([
@@ -44,17 +40,8 @@ export function resolveFrame(model: RobotModel, name: string): FrameOnLink<numbe
         ]);
       throw err;
     }
-  };
-  const xyz = own.xyz.map((e, i) => value(`frames[${k}].xyz[${i}]`, e)) as unknown as Vec3<number>;
-  const rpy = own.rpy.map((e, i) => value(`frames[${k}].rpy[${i}]`, e)) as unknown as Vec3<number>;
-  return { link, placement: { R: rpyOver(numberField, rpy), p: xyz } };
+  });
 }
-
-const IDENTITY: Mat3<number> = [
-  [1, 0, 0],
-  [0, 1, 0],
-  [0, 0, 1],
-];
 
 export interface FrameAtState {
   /** ⁰T_F, 4 × 4 */
@@ -146,14 +133,7 @@ export function manipulability(Jp: readonly (readonly number[])[]): {
   yoshikawa: number;
 } {
   const n = Jp[0]!.length;
-  const JJ = new Float64Array(9);
-  for (let a = 0; a < 3; a++)
-    for (let b = 0; b < 3; b++) {
-      let s = 0;
-      for (let k = 0; k < n; k++) s += Jp[a]![k]! * Jp[b]![k]!;
-      JJ[a * 3 + b] = s;
-    }
-  const singularValues = symmetricEigenvalues(JJ, 3)
+  const singularValues = symmetricEigenvalues(positionGram(Jp.flat(), n), 3)
     .map((e) => Math.sqrt(Math.max(e, 0)))
     .reverse()
     .slice(0, Math.min(3, n));

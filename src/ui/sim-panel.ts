@@ -7,7 +7,6 @@
  * its drift. Bad numbers stop the simulation with a message; the page keeps working.
  */
 import type { DynamicsSpec } from '../numeric/compiled-dynamics';
-import type { FrameKernelSpec } from '../numeric/frame-kernel';
 import { physicalIssuesOfNumeric } from '../numeric/physical-consistency';
 import { frictionOptions, numericRobot, type NumericRobot } from '../numeric/numeric-robot';
 import { chooseIntegrator, type Integrator, type TorqueMode } from '../numeric/simulate';
@@ -361,7 +360,8 @@ export class SimPanel {
     return values;
   }
 
-  private options() {
+  /** The simulation's options and the wrench at the chosen frame, read from the fields once. */
+  private settings() {
     const friction = this.list(this.els.friction, 'added viscous friction');
     const kp = this.list(this.els.kp, 'Kp');
     const kd = this.list(this.els.kd, 'Kd');
@@ -376,7 +376,10 @@ export class SimPanel {
     if (!friction || !kp || !kd || !target) return undefined;
     // the robot's own friction (its `friction` entries) plus what the field adds
     const all = this.robot ? frictionOptions(this.robot, friction) : { friction, coulomb: [] };
-    return {
+    // through the chosen frame's generated Jacobian; none when it is zero
+    const spec = this.frameView.kernelSpec;
+    const wrench = spec && w.some((x) => x !== 0) ? { spec, w } : undefined;
+    const options = {
       dt: PHYSICS_DT,
       torque: this.els.torque.value as TorqueMode,
       // auto: the implicit friction step when there is friction (stiff damping), else RK4
@@ -390,15 +393,7 @@ export class SimPanel {
       kd,
       target,
     };
-  }
-
-  /** The wrench at the chosen frame, through its generated Jacobian (none when zero). */
-  private wrench(): { spec: FrameKernelSpec; w: number[] } | undefined {
-    const w = this.els.wrench.value.split(',').map((x) => Number(x.trim()));
-    const spec = this.frameView.kernelSpec;
-    if (!spec || w.length !== 6 || w.every((x) => x === 0) || !w.every(Number.isFinite))
-      return undefined;
-    return { spec, w };
+    return { options, ...(wrench ? { wrench } : {}) };
   }
 
   private speed(): number {
@@ -406,11 +401,10 @@ export class SimPanel {
   }
 
   private applyOptions(): void {
-    const o = this.options();
-    if (!o || !this.started) return;
-    const wrench = this.wrench();
-    this.client.send({ type: 'options', options: o, ...(wrench ? { wrench } : {}) });
-    this.conservative = isConservative(o) && !wrench;
+    const set = this.settings();
+    if (!set || !this.started) return;
+    this.client.send({ type: 'options', ...set });
+    this.conservative = isConservative(set.options) && !set.wrench;
   }
 
   /** Starts a run in the worker from the sliders' q and the initial q̇, unless one is going. */
@@ -422,18 +416,11 @@ export class SimPanel {
       );
       return false;
     }
-    const o = this.options();
+    const set = this.settings();
     const qd0 = this.list(this.els.qd0, 'initial q̇');
-    if (!o || !qd0) return false;
-    const wrench = this.wrench();
-    this.runSeq = this.client.send({
-      type: 'start',
-      q0: Array.from(this.q),
-      qd0,
-      options: o,
-      ...(wrench ? { wrench } : {}),
-    });
-    this.conservative = isConservative(o) && !wrench;
+    if (!set || !qd0) return false;
+    this.runSeq = this.client.send({ type: 'start', q0: Array.from(this.q), qd0, ...set });
+    this.conservative = isConservative(set.options) && !set.wrench;
     this.started = true;
     this.message('');
     this.resetPlots();

@@ -13,6 +13,7 @@ import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { pathToFileURL } from 'node:url';
 import { afterAll, describe, expect, it } from 'vitest';
+import { FRAME_FUNCTION_NAMES } from '../../src/codegen/frame-functions';
 import { generateCode } from '../../src/codegen/generate';
 import type { Language } from '../../src/codegen/languages';
 import { newtonEulerModel } from '../../src/numeric/forward-model';
@@ -36,17 +37,7 @@ const PYTHON = process.env.DYNAGEN_PYTHON ?? 'python3';
 const hasCasadi = spawnSync(PYTHON, ['-c', 'import casadi']).status === 0;
 const hasEigen = has('test', '-d', '/usr/include/eigen3');
 
-const ALL = [
-  'fk',
-  'jacobian',
-  'drift',
-  'lambda',
-  'com',
-  'tau_ext',
-  'fd_ext',
-  'dtau_ext',
-  'dfd_ext',
-] as const;
+const ALL = FRAME_FUNCTION_NAMES;
 
 interface Case {
   readonly id: string;

@@ -16,6 +16,7 @@ import sys
 
 import numpy as np
 import pinocchio as pin
+from pin_common import configuration
 
 path, states_path, *frames = sys.argv[1:]
 model = pin.buildModelFromUrdf(path)
@@ -35,10 +36,7 @@ def columns(J):
 results = []
 for s in given['states']:
     angles, v = (np.array(s[k], dtype=float)[order] for k in ('q', 'qd'))
-    q = np.zeros(model.nq)
-    for j in model.joints[1:]:
-        x = angles[j.idx_v]
-        q[j.idx_q : j.idx_q + j.nq] = [np.cos(x), np.sin(x)] if j.nq == 2 else [x]
+    q = configuration(model, angles)
     pin.forwardKinematics(model, data, q, v, np.zeros(model.nv))
     pin.updateFramePlacements(model, data)
     pin.computeJointJacobians(model, data, q)

@@ -13,10 +13,10 @@ joints in its own order), in that order, and tau printed in it too.
 """
 import json
 import sys
-import xml.etree.ElementTree as ET
 
 import numpy as np
 import pinocchio as pin
+from pin_common import configuration, set_rotor_armature
 
 path, states_path, *locked = sys.argv[1:]
 model = pin.buildModelFromUrdf(path)
@@ -25,13 +25,7 @@ if locked:
     model = pin.buildReducedModel(model, ids, pin.neutral(model))
 data = model.createData()
 names = list(model.names)[1:]
-rotor = {}
-for j in ET.parse(path).getroot().iter('joint'):
-    for e in j:
-        if e.tag.endswith('rotor_inertia'):
-            rotor[j.get('name')] = float(e.get('value'))
-for k, n in enumerate(names):
-    model.armature[model.joints[k + 1].idx_v] = rotor.get(n, 0.0)
+set_rotor_armature(model, path)
 damping = np.array(model.damping)
 friction = np.array(model.upperDryFrictionLimit)
 given = json.load(open(states_path))
@@ -40,10 +34,7 @@ order = [given['names'].index(n) for n in names] if 'names' in given else list(r
 out = []
 for s in given['states']:
     angles, v, a = (np.array(s[k], dtype=float)[order] for k in ('q', 'qd', 'qdd'))
-    q = np.zeros(model.nq)
-    for k, j in enumerate(model.joints[1:]):
-        x = angles[j.idx_v]
-        q[j.idx_q : j.idx_q + j.nq] = [np.cos(x), np.sin(x)] if j.nq == 2 else [x]
+    q = configuration(model, angles)
     tau = pin.rnea(model, data, q, v, a) + damping * v + friction * np.sign(v)
     back = np.zeros(len(names))
     back[order] = tau

@@ -11,26 +11,20 @@ is moved to its joint's frame as Pinocchio's fext wants it: LOCAL from the frame
 the world frame (oMi.actInv). Prints per state tau = rnea(q, v, a, fext) and
 qdd = aba(q, v, rnea(q, v, a), fext), in the states' joint order; a continuous joint's q as
 Pinocchio's cos, sin. Each joint's armature is dynagen's <dynagen:rotor_inertia value> (Pinocchio
-does not read that extension), as urdf_tau.py sets it.
+does not read that extension; pin_common.py).
 """
 import json
 import sys
-import xml.etree.ElementTree as ET
 
 import numpy as np
 import pinocchio as pin
+from pin_common import configuration, set_rotor_armature
 
 path, states_path = sys.argv[1:]
 model = pin.buildModelFromUrdf(path)
 data = model.createData()
 names = list(model.names)[1:]
-rotor = {}
-for j in ET.parse(path).getroot().iter('joint'):
-    for e in j:
-        if e.tag.endswith('rotor_inertia'):
-            rotor[j.get('name')] = float(e.get('value'))
-for k, n in enumerate(names):
-    model.armature[model.joints[k + 1].idx_v] = rotor.get(n, 0.0)
+set_rotor_armature(model, path)
 given = json.load(open(states_path))
 order = [given['names'].index(n) for n in names]
 if 'gravity' in given:
@@ -39,10 +33,7 @@ if 'gravity' in given:
 results = []
 for s in given['states']:
     angles, v, a = (np.array(s[k], dtype=float)[order] for k in ('q', 'qd', 'qdd'))
-    q = np.zeros(model.nq)
-    for j in model.joints[1:]:
-        x = angles[j.idx_v]
-        q[j.idx_q : j.idx_q + j.nq] = [np.cos(x), np.sin(x)] if j.nq == 2 else [x]
+    q = configuration(model, angles)
     pin.forwardKinematics(model, data, q)
     pin.updateFramePlacements(model, data)
     fext = [pin.Force.Zero() for _ in range(model.njoints)]
