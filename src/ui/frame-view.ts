@@ -193,7 +193,8 @@ export class FrameView {
     radii: readonly number[],
   ): void {
     const n = this.kernel!.n;
-    const f = (x: number) => (Math.abs(x) < 5e-13 ? '0' : x.toFixed(3));
+    // 0 where it is zero to round-off; a small negative number not shown as −0.000
+    const f = (x: number) => (Math.abs(x) < 5e-13 ? '0' : x.toFixed(3).replace(/^-(0\.0+)$/, '$1'));
     const T = [0, 1, 2].map((r) => [R[r * 3]!, R[r * 3 + 1]!, R[r * 3 + 2]!, pos[r]!].map(f));
     const Jrows = [0, 1, 2, 3, 4, 5].map((r) =>
       Array.from({ length: n }, (_, k) => f(J[r * n + k]!)),
