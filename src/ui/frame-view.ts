@@ -117,6 +117,7 @@ export class FrameView {
     // its code made and typeset when the page is idle: not in the way of the equations
     this.kernel = undefined;
     this.scene?.setChosenFrame(undefined);
+    this.info.replaceChildren();
     const token = ++this.pending;
     idle(() => {
       if (token === this.pending) this.choose(this.select.value);
@@ -138,6 +139,8 @@ export class FrameView {
     this.spec = undefined;
     this.typesetFor = '';
     this.message.textContent = '';
+    // no readout of the frame chosen before, while this one's is typeset
+    this.info.replaceChildren();
     if (!this.model) return;
     try {
       this.spec = frameSpec(this.model, name);

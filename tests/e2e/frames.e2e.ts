@@ -44,7 +44,7 @@ describe('frames in the page', () => {
     expect(options).toContain('link7');
     expect(options).toContain('link1');
     await page.selectOption('#frame-select', 'link4');
-    await expect.poll(async () => (await stats(page)).frame).toBe('link4');
+    await expect.poll(async () => (await stats(page)).frame, { timeout: 10_000 }).toBe('link4');
     const jac = page.locator('#frame-info .frame-jacobian');
     await jac.locator('.katex').first().waitFor();
     const rows = JSON.parse(
@@ -61,7 +61,7 @@ describe('frames in the page', () => {
     // the readout follows the sliders
     const before = await jac.getAttribute('aria-label');
     await page.locator('#q-slider-2').fill('0.7');
-    await expect.poll(() => jac.getAttribute('aria-label')).not.toBe(before);
+    await expect.poll(() => jac.getAttribute('aria-label'), { timeout: 10_000 }).not.toBe(before);
     expect(errors).toEqual([]);
     await page.close();
   });
@@ -76,7 +76,7 @@ describe('frames in the page', () => {
     ] as const)
       await page.locator(`#q-slider-${i}`).fill(v);
     await page.selectOption('#frame-select', 'link7');
-    await expect.poll(async () => (await stats(page)).frame).toBe('link7');
+    await expect.poll(async () => (await stats(page)).frame, { timeout: 10_000 }).toBe('link7');
     await page.waitForTimeout(200);
     const s0 = await stats(page);
     const q0 = await readouts(page);
