@@ -21,18 +21,19 @@ import type { TrigField } from '../spatial/field';
 import { addBodies, bodyAtOrigin, moveBody, type BodyAtOrigin } from '../spatial/inertia';
 import { rotationMatrix } from '../spatial/rotation';
 import { vec3Ops, type Vec3 } from '../spatial/vec3';
-import type { JointAt } from '../model/joint-model';
+import { coordinatesOf } from '../model/coordinates';
+import type { JointAt, UnitMotion } from '../model/joint-model';
 import type { NewtonEulerLink } from './newton-euler';
 
-/** M (n × n, rows) at q; entries of joints on different branches are F.zero. */
-export function compositeMassMatrix<T>(
+/** The composite bodies Ic_i (about O_i, link i's axes) and the joints at q. */
+export function compositeBodies<T>(
   F: TrigField<T>,
   links: readonly NewtonEulerLink<T>[],
   q: ArrayLike<T>,
-): T[][] {
-  const V = vec3Ops(F);
+): { joints: JointAt<T>[]; composite: BodyAtOrigin<T>[] } {
   const n = links.length;
-  const joints: JointAt<T>[] = links.map((l, i) => l.joint.at(q[i]!));
+  const at = coordinatesOf(links);
+  const joints: JointAt<T>[] = links.map((l, i) => l.joint.at(q, at.iq[i]!));
   const own = links.map((l): BodyAtOrigin<T> => {
     const b = l.body;
     return b.kind === 'origin' ? b.body : bodyAtOrigin(F, b.mass, b.com, b.inertiaCom);
@@ -47,18 +48,48 @@ export function compositeMassMatrix<T>(
       }
     composite[i] = body;
   }
-  const M: T[][] = Array.from({ length: n }, () => new Array<T>(n).fill(F.zero));
-  for (let i = 0; i < n; i++) {
-    const { M: mass, MS, J } = composite[i]!;
-    const { w, v } = joints[i]!.unitMotion();
-    let f: Vec3<T> = V.add(V.scale(v, mass), V.cross(w, MS));
-    let m: Vec3<T> = V.add(V.apply(J, w), V.cross(MS, v));
-    for (let j = i; j >= 0; j = links[j]!.parent) {
-      const { tau, moment } = joints[j]!.project(f, m);
-      if (j === i) M[i]![i] = F.add(tau, links[i]!.Ia);
-      else M[i]![j] = M[j]![i] = tau;
-      if (links[j]!.parent >= 0) [f, m] = joints[j]!.addTo(V.zero, V.zero, f, moment);
-    }
-  }
+  return { joints, composite };
+}
+
+/**
+ * The wrench (f, n about O_i, link i's axes) that moves a composite body with the unit
+ * motion u: f = M v + ω × MS, n = J ω + MS × v (its spatial momentum).
+ */
+export function unitWrench<T>(
+  F: TrigField<T>,
+  { M: mass, MS, J }: BodyAtOrigin<T>,
+  { w, v }: UnitMotion<T>,
+): [Vec3<T>, Vec3<T>] {
+  const V = vec3Ops(F);
+  return [V.add(V.scale(v, mass), V.cross(w, MS)), V.add(V.apply(J, w), V.cross(MS, v))];
+}
+
+/** M (nv × nv, rows) at q; entries of joints on different branches are F.zero. */
+export function compositeMassMatrix<T>(
+  F: TrigField<T>,
+  links: readonly NewtonEulerLink<T>[],
+  q: ArrayLike<T>,
+): T[][] {
+  const V = vec3Ops(F);
+  const at = coordinatesOf(links);
+  const { joints, composite } = compositeBodies(F, links, q);
+  const nv = at.nv;
+  const M: T[][] = Array.from({ length: nv }, () => new Array<T>(nv).fill(F.zero));
+  links.forEach((li, i) => {
+    joints[i]!.unitMotions().forEach((u, a) => {
+      const r = at.iv[i]! + a;
+      let [f, m] = unitWrench(F, composite[i]!, u);
+      for (let j = i; j >= 0; j = links[j]!.parent) {
+        const { tau, moment } = joints[j]!.project(f, m);
+        const c0 = at.iv[j]!;
+        tau.forEach((t, b) => {
+          const c = c0 + b;
+          if (c === r) M[r]![r] = F.add(t, li.Ia);
+          else if (c < r || j !== i) M[r]![c] = M[c]![r] = t;
+        });
+        if (links[j]!.parent >= 0) [f, m] = joints[j]!.addTo(V.zero, V.zero, f, moment);
+      }
+    });
+  });
   return M;
 }

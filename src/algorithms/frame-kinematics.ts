@@ -25,7 +25,8 @@ import type { Field, TrigField } from '../spatial/field';
 import { rotationMatrix } from '../spatial/rotation';
 import type { Motion } from '../spatial/rigid-motion';
 import { vec3Ops, type Mat3, type Vec3 } from '../spatial/vec3';
-import type { JointAt } from '../model/joint-model';
+import { coordinatesOf } from '../model/coordinates';
+import type { JointAt, UnitMotion } from '../model/joint-model';
 import type { LinkBody, TreeLink } from './newton-euler';
 
 /** A pose: axes R (columns: the frame's axes in the reference frame) and origin p. */
@@ -49,7 +50,8 @@ export type JacobianReference = 'local' | 'world' | 'local_world_aligned';
  */
 export interface TreePoses<T> {
   readonly poses: readonly Pose<T>[];
-  readonly units: readonly { readonly w: Vec3<T>; readonly v: Vec3<T> }[];
+  /** each link's joint's unit motions (one per velocity coordinate, in order) */
+  readonly units: readonly (readonly UnitMotion<T>[])[];
   /** O_λ(i) → O_i in the parent's axes (at q): for lever arms without cancellation */
   readonly translations: readonly Vec3<T>[];
   readonly parents: readonly number[];
@@ -69,8 +71,9 @@ export function treeKinematics<T>(
   const joints: JointAt<T>[] = [];
   const poses: Pose<T>[] = [];
   const translations: Vec3<T>[] = [];
+  const at = coordinatesOf(links);
   links.forEach((l, i) => {
-    const joint = l.joint.at(q[i]!);
+    const joint = l.joint.at(q, at.iq[i]!);
     const R = rotationMatrix(F, joint.R);
     const up = l.parent < 0 ? undefined : poses[l.parent]!;
     const t = joint.translation();
@@ -81,7 +84,7 @@ export function treeKinematics<T>(
   return {
     joints,
     poses,
-    units: joints.map((j) => j.unitMotion()),
+    units: joints.map((j) => j.unitMotions()),
     translations,
     parents: links.map((l) => l.parent),
   };
@@ -132,12 +135,14 @@ export function pointColumns<T>(
     rj = V.add(rj, V.apply(kin.poses[parent]!.R, kin.translations[j]!));
     j = parent;
   }
-  return kin.units.map((u, j) => {
+  return kin.units.flatMap((us, j) => {
     const rj = lever.get(j);
-    if (!rj) return { w: V.zero, v: V.zero };
+    if (!rj) return us.map(() => ({ w: V.zero, v: V.zero }));
     const R = kin.poses[j]!.R;
-    const w = V.apply(R, u.w);
-    return { w, v: V.add(V.apply(R, u.v), V.cross(w, rj)) };
+    return us.map((u) => {
+      const w = V.apply(R, u.w);
+      return { w, v: V.add(V.apply(R, u.v), V.cross(w, rj)) };
+    });
   });
 }
 
@@ -193,9 +198,12 @@ export function motionsWithoutAcceleration<T>(
   const V = vec3Ops(F);
   const base: Motion<T> = { w: V.zero, dw: V.zero, acc: V.zero };
   const motions: Motion<T>[] = [];
+  const zeros = new Array<T>(qd.length).fill(F.zero);
+  let iv = 0;
   kin.joints.forEach((joint, i) => {
     const parent = kin.parents[i]!;
-    motions.push(joint.motion(parent < 0 ? base : motions[parent]!, qd[i]!, F.zero));
+    motions.push(joint.motion(parent < 0 ? base : motions[parent]!, qd, zeros, iv));
+    iv += kin.units[i]!.length;
   });
   return motions;
 }
@@ -209,7 +217,7 @@ export function centreOfMass<T>(
   const V = vec3Ops(F);
   let mass = F.zero;
   let first = V.zero;
-  let Jm: Vec3<T>[] = kin.units.map(() => V.zero);
+  let Jm: Vec3<T>[] = kin.units.flatMap((us) => us.map(() => V.zero));
   bodies.forEach((b, i) => {
     const [m, c] =
       b.kind === 'com' ? [b.mass, b.com] : [b.body.M, V.scale(b.body.MS, F.div(F.one, b.body.M))];

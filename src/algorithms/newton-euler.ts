@@ -26,6 +26,8 @@ import { rigid, rigidMatrix, type Motion } from '../spatial/rigid-motion';
 import { vec3Ops, type Mat3, type Vec3 } from '../spatial/vec3';
 import type { JointAt, JointModel } from '../model/joint-model';
 import { jointOf, type RobotScalars } from '../model/robot-scalars';
+import { coordinatesOf, type Coordinates } from '../model/coordinates';
+import { freeFlyerJoint } from '../model/free-flyer';
 
 /** A body about its centre of mass (the robot file's), or about its frame origin (grouped). */
 export type LinkBody<T> =
@@ -61,17 +63,19 @@ function baseMotion<T>(F: TrigField<T>, inputs: NewtonEulerInputs<T>): Motion<T>
   return { w: V.zero, dw: V.zero, acc: inputs.gravity ? V.neg(inputs.gravity) : V.zero };
 }
 
-/** Link i's joint at q_i and its motion from its parent's (already made). */
+/** Link i's joint at its q and its motion from its parent's (already made). */
 function outwardStep<T>(
   links: readonly TreeLink<T>[],
+  at: Coordinates,
   inputs: NewtonEulerInputs<T>,
   base: Motion<T>,
   motions: Motion<T>[],
   i: number,
 ): { joint: JointAt<T>; motion: Motion<T> } {
   const l = links[i]!;
-  const joint = l.joint.at(inputs.q[i]!);
-  const m = joint.motion(l.parent < 0 ? base : motions[l.parent]!, inputs.qd[i]!, inputs.qdd[i]!);
+  const joint = l.joint.at(inputs.q, at.iq[i]!);
+  const parent = l.parent < 0 ? base : motions[l.parent]!;
+  const m = joint.motion(parent, inputs.qd, inputs.qdd, at.iv[i]!);
   labelVec(inputs, m.w, `w${i + 1}`);
   labelVec(inputs, m.dw, `dw${i + 1}`);
   labelVec(inputs, m.acc, `dv${i + 1}`);
@@ -87,7 +91,8 @@ export function outwardPass<T>(
 ): { joints: JointAt<T>[]; motions: Motion<T>[] } {
   const base = baseMotion(F, inputs);
   const motions: Motion<T>[] = [];
-  const joints = links.map((_, i) => outwardStep(links, inputs, base, motions, i).joint);
+  const at = coordinatesOf(links);
+  const joints = links.map((_, i) => outwardStep(links, at, inputs, base, motions, i).joint);
   return { joints, motions };
 }
 
@@ -125,7 +130,7 @@ function schedule<T>(links: readonly TreeLink<T>[]): Schedule {
   return s;
 }
 
-/** τ for every joint (with Ia q̈). */
+/** τ for every velocity coordinate (with Ia q̈; a free-flyer's six: the base's wrench). */
 export function newtonEuler<T>(
   F: TrigField<T>,
   links: readonly NewtonEulerLink<T>[],
@@ -133,6 +138,7 @@ export function newtonEuler<T>(
 ): T[] {
   const V = vec3Ops(F);
   const n = links.length;
+  const at = coordinatesOf(links);
   const base = baseMotion(F, inputs);
   const motions: Motion<T>[] = new Array(n);
   const joints: JointAt<T>[] = new Array(n);
@@ -140,13 +146,13 @@ export function newtonEuler<T>(
   // then its children's added
   const forces: Vec3<T>[] = new Array(n);
   const moments: Vec3<T>[] = new Array(n);
-  const tau: T[] = new Array<T>(n);
+  const tau: T[] = new Array<T>(at.nv);
   const handed: Vec3<T>[] = new Array(n); // the moment each link hands to its parent
   const { steps, children } = schedule(links);
   for (const step of steps) {
     if (step >= 0) {
       const i = step;
-      const { joint, motion } = outwardStep(links, inputs, base, motions, i);
+      const { joint, motion } = outwardStep(links, at, inputs, base, motions, i);
       joints[i] = joint;
       const { w, dw, acc } = motion;
       const b = links[i]!.body;
@@ -176,7 +182,8 @@ export function newtonEuler<T>(
     const { tau: t, moment } = joints[i]!.project(f, m);
     forces[i] = f;
     handed[i] = moment;
-    tau[i] = F.add(t, F.mul(l.Ia, inputs.qdd[i]!));
+    const iv = at.iv[i]!;
+    t.forEach((x, k) => (tau[iv + k] = F.add(x, F.mul(l.Ia, inputs.qdd[iv + k]!))));
   }
   return tau;
 }
@@ -186,12 +193,26 @@ function labelVec<T>(inputs: NewtonEulerInputs<T>, v: Vec3<T>, name: string): Ve
   return v;
 }
 
-/** The robot's links for the recursion: its joints, parents and bodies about their COMs. */
+/**
+ * The robot's links for the recursion: its joints, parents and bodies about their COMs. A
+ * floating base is the tree's first link (issue 32), its joint the free-flyer and its body
+ * frame 0's, as Pinocchio's root_joint: the robot's link i is then the tree's link i + 1.
+ */
 export function newtonEulerLinks<T>(F: TrigField<T>, robot: RobotScalars<T>): NewtonEulerLink<T>[] {
-  return robot.links.map((l, i) => ({
+  const b = robot.floating;
+  const shift = b ? 1 : 0;
+  const links: NewtonEulerLink<T>[] = robot.links.map((l, i) => ({
     joint: jointOf(F, robot.convention, l),
-    parent: robot.parents[i]!,
+    parent: robot.parents[i]! < 0 ? shift - 1 : robot.parents[i]! + shift,
     body: { kind: 'com', mass: l.mass, com: l.com, inertiaCom: l.inertiaCom },
     Ia: l.Ia,
   }));
+  if (!b) return links;
+  const base: NewtonEulerLink<T> = {
+    joint: freeFlyerJoint(F),
+    parent: -1,
+    body: { kind: 'com', mass: b.mass, com: b.com, inertiaCom: b.inertiaCom },
+    Ia: F.zero,
+  };
+  return [base, ...links];
 }

@@ -16,6 +16,7 @@
 import type { TrigField } from '../spatial/field';
 import { rigidMatrix } from '../spatial/rigid-motion';
 import { vec3Ops, type Vec3 } from '../spatial/vec3';
+import { coordinatesOf } from '../model/coordinates';
 import { outwardPass, type NewtonEulerInputs, type TreeLink } from './newton-euler';
 
 /** J_k x for the unit tensors of XX XY XZ YY YZ ZZ (o: the field's zero). */
@@ -44,6 +45,7 @@ export function regressor<T>(
   const V = vec3Ops(F);
   const [o, l] = [F.zero, F.one];
   const { joints, motions } = outwardPass(F, links, inputs);
+  const at = coordinatesOf(links);
   links.forEach((_, j) => {
     const { w, dw, acc } = motions[j]!;
     const U = rigidMatrix(F, dw, w);
@@ -61,7 +63,7 @@ export function regressor<T>(
       let [f, n] = [f0, n0];
       for (let i = j; i >= 0; i = links[i]!.parent) {
         const { tau, moment } = joints[i]!.project(f, n);
-        put(i, j, k, tau);
+        tau.forEach((t, a) => put(at.iv[i]! + a, j, k, t));
         if (links[i]!.parent >= 0) [f, n] = joints[i]!.addTo(V.zero, V.zero, f, moment);
       }
     });

@@ -13,7 +13,7 @@ export function potentialEnergy(dag: Dag, robot: RobotNodes, q: readonly Node[])
   const origins: Vec3[] = [];
   let V = dag.zero;
   robot.links.forEach((l, i) => {
-    const joint = jointOf(dag, robot.convention, l).at(q[i]!);
+    const joint = jointOf(dag, robot.convention, l).at(q, i);
     const parent = robot.parents[i]!;
     const prev = parent < 0 ? (v: Vec3) => v : toBase[parent]!;
     const below: Vec3 = parent < 0 ? [dag.zero, dag.zero, dag.zero] : origins[parent]!;

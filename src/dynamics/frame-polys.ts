@@ -38,7 +38,7 @@ function treePoses(d: Derivation): TreePoses<Poly> {
   if (!t) {
     t = {
       poses: d.T0,
-      units: d.robot.links.map((_, i) => jointUnitMotion(d.robot, i)),
+      units: d.robot.links.map((_, i) => [jointUnitMotion(d.robot, i)]),
       translations: d.robot.links.map((l) => l.A.p),
       parents: d.robot.parents,
     };

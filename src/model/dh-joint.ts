@@ -19,7 +19,7 @@ import type { TrigField } from '../spatial/field';
 import { rigid, type Motion } from '../spatial/rigid-motion';
 import { rotationXZ, rotationZX, type Rotation } from '../spatial/rotation';
 import { vec3Ops, type Vec3, type Vec3Ops } from '../spatial/vec3';
-import type { JointAt, JointModel, JointType } from './joint-model';
+import type { JointAt, JointModel, JointType, UnitMotion } from './joint-model';
 
 /** A DH row's scalars. For modified DH, alpha and a are α_{i−1} and a_{i−1}. */
 export interface DhRow<T> {
@@ -86,15 +86,17 @@ class StandardDhAt<T> implements JointAt<T> {
     return [F.mul(row.a, this.cosT), F.mul(row.a, this.sinT), this.d];
   }
 
-  unitMotion(): { w: Vec3<T>; v: Vec3<T> } {
+  unitMotions(): UnitMotion<T>[] {
     const { F, V } = this;
     // z_{i−1} in frame i; a turn about it through O_{i−1} moves O_i by z × (O_i − O_{i−1})
     const z = this.R.applyT([F.zero, F.zero, F.one]);
-    return this.row.type === 'R' ? { w: z, v: V.cross(z, this.offsetOf()) } : { w: V.zero, v: z };
+    return [this.row.type === 'R' ? { w: z, v: V.cross(z, this.offsetOf()) } : { w: V.zero, v: z }];
   }
 
-  motion({ w, dw, acc }: Motion<T>, qd: T, qdd: T): Motion<T> {
+  motion({ w, dw, acc }: Motion<T>, qds: ArrayLike<T>, qdds: ArrayLike<T>, iv: number): Motion<T> {
     const { F, V, R } = this;
+    const qd = qds[iv]!;
+    const qdd = qdds[iv]!;
     const p = this.offsetOf();
     if (this.row.type === 'R') {
       const wp: Vec3<T> = [w[0], w[1], F.add(w[2], qd)];
@@ -118,12 +120,12 @@ class StandardDhAt<T> implements JointAt<T> {
     return { w: wi, dw: dwi, acc: acci };
   }
 
-  project(f: Vec3<T>, n: Vec3<T>): { tau: T; moment: Vec3<T> } {
+  project(f: Vec3<T>, n: Vec3<T>): { tau: T[]; moment: Vec3<T> } {
     const { F, V } = this;
     // about O_{i−1}, still in frame i; the joint axis z_{i−1} is (0, sin α, cos α) here
     const moment = V.add(n, V.cross(this.offsetOf(), f));
     const along = this.row.type === 'R' ? moment : f;
-    return { tau: F.add(F.mul(this.sa, along[1]), F.mul(this.ca, along[2])), moment };
+    return { tau: [F.add(F.mul(this.sa, along[1]), F.mul(this.ca, along[2]))], moment };
   }
 
   addTo(fSum: Vec3<T>, nSum: Vec3<T>, f: Vec3<T>, moment: Vec3<T>): [Vec3<T>, Vec3<T>] {
@@ -134,15 +136,17 @@ class StandardDhAt<T> implements JointAt<T> {
 
 export function standardDhJoint<T>(F: TrigField<T>, row: DhRow<T>): JointModel<T> {
   const V = vec3Ops(F);
-  return { type: row.type, at: (q) => new StandardDhAt(F, V, row, q) };
+  return { type: row.type, nq: 1, nv: 1, at: (q, iq) => new StandardDhAt(F, V, row, q[iq]!) };
 }
 
 export function modifiedDhJoint<T>(F: TrigField<T>, row: DhRow<T>): JointModel<T> {
   const V = vec3Ops(F);
   return {
     type: row.type,
-    at(q) {
-      const { sinT, cosT, d } = jointTrig(F, row, q);
+    nq: 1,
+    nv: 1,
+    at(q, iq) {
+      const { sinT, cosT, d } = jointTrig(F, row, q[iq]!);
       const sa = F.sin(row.alpha);
       const ca = F.cos(row.alpha);
       const R = rotationXZ(F, sinT, cosT, sa, ca);
@@ -183,15 +187,17 @@ class FrameJointAt<T> implements JointAt<T> {
     return this.p;
   }
 
-  unitMotion(): { w: Vec3<T>; v: Vec3<T> } {
+  unitMotions(): UnitMotion<T>[] {
     const { F } = this;
     const k: Vec3<T> = this.axis ?? [F.zero, F.zero, F.one];
     const zero = this.V.zero;
-    return this.type === 'R' ? { w: k, v: zero } : { w: zero, v: k };
+    return [this.type === 'R' ? { w: k, v: zero } : { w: zero, v: k }];
   }
 
-  motion({ w, dw, acc }: Motion<T>, qd: T, qdd: T): Motion<T> {
+  motion({ w, dw, acc }: Motion<T>, qds: ArrayLike<T>, qdds: ArrayLike<T>, iv: number): Motion<T> {
     const { F, V, R, type, axis } = this;
+    const qd = qds[iv]!;
+    const qdd = qdds[iv]!;
     const ap = V.add(acc, rigid(F, dw, w, this.p));
     const wr = R.applyT(w);
     const dwr = R.applyT(dw);
@@ -226,9 +232,9 @@ class FrameJointAt<T> implements JointAt<T> {
     };
   }
 
-  project(f: Vec3<T>, n: Vec3<T>): { tau: T; moment: Vec3<T> } {
+  project(f: Vec3<T>, n: Vec3<T>): { tau: T[]; moment: Vec3<T> } {
     const along = this.type === 'R' ? n : f;
-    return { tau: this.axis ? this.V.dot(along, this.axis) : along[2], moment: n };
+    return { tau: [this.axis ? this.V.dot(along, this.axis) : along[2]], moment: n };
   }
 
   addTo(fSum: Vec3<T>, nSum: Vec3<T>, f: Vec3<T>, moment: Vec3<T>): [Vec3<T>, Vec3<T>] {

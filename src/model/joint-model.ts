@@ -13,12 +13,25 @@
  *
  * Over a DAG the nodes are made in the order the code generator has always made them (the
  * generated code follows that order): each method makes its nodes when it is called.
+ *
+ * A joint has nq position coordinates and nv velocity coordinates (issue 32; Pinocchio's
+ * JointModel nq, nv): 1 and 1 for R and P, 7 and 6 for the free-flyer (model/free-flyer.ts).
+ * It reads its own q at `iq` and q̇, q̈ at `iv` (the index tables of model/coordinates.ts,
+ * Pinocchio's idx_q, idx_v), and its motion subspace S (6 × nv) is `unitMotions`.
  */
 import type { Rotation } from '../spatial/rotation';
 import type { Motion } from '../spatial/rigid-motion';
 import type { Vec3 } from '../spatial/vec3';
 
 export type JointType = 'R' | 'P';
+/** What a joint model is: a revolute or prismatic joint, or the free-flyer (six, floating). */
+export type JointKind = JointType | 'free';
+
+/** A column of a joint's motion subspace: ω and the velocity of O_i, link axes. */
+export interface UnitMotion<T> {
+  readonly w: Vec3<T>;
+  readonly v: Vec3<T>;
+}
 
 export interface JointAt<T> {
   /** ^{parent}R_i: the link's frame axes in its parent's frame */
@@ -26,24 +39,31 @@ export interface JointAt<T> {
   /** O_parent → O_i, in the parent's frame */
   translation(): Vec3<T>;
   /**
-   * The joint's unit motion in the link's frame: ω and the velocity of O_i when q̇_i = 1 and
-   * the parent is still (the joint's column of the link's Jacobian).
+   * The joint's unit motions in the link's frame, one per velocity coordinate: ω and the
+   * velocity of O_i when that q̇ is 1, the others 0 and the parent still (the columns of S,
+   * the joint's columns of the link's Jacobian).
    */
-  unitMotion(): { readonly w: Vec3<T>; readonly v: Vec3<T> };
-  /** the link's motion from its parent's (the base's: ω = ω̇ = 0, v̇ = −g) */
-  motion(parent: Motion<T>, qd: T, qdd: T): Motion<T>;
+  unitMotions(): readonly UnitMotion<T>[];
   /**
-   * The joint's force (revolute: the moment about its axis; prismatic: the force along it)
-   * from the link's total wrench (f, n about O_i, frame i), without actuator or friction,
-   * and the moment that `addTo` hands to the parent.
+   * The link's motion from its parent's (the base's: ω = ω̇ = 0, v̇ = −g), with the joint's
+   * rates and accelerations q̇[iv …], q̈[iv …].
    */
-  project(f: Vec3<T>, n: Vec3<T>): { readonly tau: T; readonly moment: Vec3<T> };
+  motion(parent: Motion<T>, qd: ArrayLike<T>, qdd: ArrayLike<T>, iv: number): Motion<T>;
+  /**
+   * The joint's forces, one per velocity coordinate, Sᵀ of the link's total wrench (f, n
+   * about O_i, frame i): revolute, the moment about its axis; prismatic, the force along it;
+   * free-flyer, [f; n]. Without actuator or friction; and the moment `addTo` hands on.
+   */
+  project(f: Vec3<T>, n: Vec3<T>): { readonly tau: readonly T[]; readonly moment: Vec3<T> };
   /** the parent's wrench sums (its frame, about its origin) with this link's (f, moment) added */
   addTo(fSum: Vec3<T>, nSum: Vec3<T>, f: Vec3<T>, moment: Vec3<T>): readonly [Vec3<T>, Vec3<T>];
 }
 
 export interface JointModel<T> {
-  readonly type: JointType;
-  /** the joint at q (its sines and cosines made here) */
-  at(q: T): JointAt<T>;
+  readonly type: JointKind;
+  /** position and velocity coordinates */
+  readonly nq: number;
+  readonly nv: number;
+  /** the joint at q[iq …] (its sines and cosines made here) */
+  at(q: ArrayLike<T>, iq: number): JointAt<T>;
 }

@@ -10,7 +10,7 @@
  * link before i, so that the outward passes run in index order and the inward ones backward.
  */
 import type { ExprNode } from '../robot/expr';
-import type { Convention, LinkModel, RobotModel } from '../robot/types';
+import type { BodyParams, Convention, LinkModel, RobotModel } from '../robot/types';
 import type { TrigField } from '../spatial/field';
 import type { Mat3, Vec3 } from '../spatial/vec3';
 import { modifiedDhJoint, standardDhJoint } from './dh-joint';
@@ -36,13 +36,30 @@ export interface LinkScalars<T> {
   readonly coulomb: T;
 }
 
+/** A body's scalars: mass, centre of mass and the inertia about it. */
+export interface BodyScalars<T> {
+  readonly mass: T;
+  readonly com: Vec3<T>;
+  readonly inertiaCom: Mat3<T>;
+}
+
 export interface RobotScalars<T> {
   readonly convention: Convention;
+  /** a floating base's body (frame 0's), absent for a fixed base (issue 32) */
+  readonly floating?: BodyScalars<T>;
   readonly links: readonly LinkScalars<T>[];
   /** gravity's acceleration in the base frame */
   readonly gravity: Vec3<T>;
   /** parents[i]: link i's parent, −1 for the base */
   readonly parents: readonly number[];
+}
+
+/**
+ * The tree link of the robot's link 0 (algorithms/newton-euler.ts's newtonEulerLinks): 1 when a
+ * floating base's free-flyer comes first, else 0.
+ */
+export function treeOffset(robot: Pick<RobotScalars<unknown>, 'floating'>): number {
+  return robot.floating ? 1 : 0;
 }
 
 /** Each link's parent (−1: the base): the file's `parent`, else the link before. */
@@ -62,8 +79,12 @@ export function robotScalars<T>(
   const links = model.links.map((l, i) =>
     linkScalars(F, model, l, (field, e) => scalar(`links[${i}].${field}`, e)),
   );
+  const floating =
+    model.baseBody &&
+    bodyScalars(F, model, model.baseBody, (field, e) => scalar(`baseBody.${field}`, e));
   return {
     convention: model.convention,
+    ...(floating ? { floating } : {}),
     links,
     gravity: model.gravity.map((g, k) => scalar(`gravity[${k}]`, g.expr)) as unknown as Vec3<T>,
     parents: parentsOf(model),
@@ -76,6 +97,37 @@ function linkScalars<T>(
   l: LinkModel,
   node: (field: string, e: ExprNode) => T,
 ): LinkScalars<T> {
+  const { mass, com, inertiaCom } = bodyScalars(F, model, l, node);
+  const vec = (field: string, v: readonly { expr: ExprNode }[]) =>
+    v.map((x, k) => node(`${field}[${k}]`, x.expr)) as unknown as Vec3<T>;
+  const origin = l.origin && {
+    xyz: vec('xyz', l.origin.xyz),
+    F: rpyMatrix(F, vec('rpy', l.origin.rpy)),
+    axis: vec('axis', l.origin.axis),
+  };
+  return {
+    type: l.type,
+    ...(origin ? { origin } : {}),
+    theta: node('theta', l.theta.expr),
+    d: node('d', l.d.expr),
+    a: node('a', l.a.expr),
+    alpha: node('alpha', l.alpha.expr),
+    mass,
+    com,
+    inertiaCom,
+    Ia: node('Ia', l.Ia.expr),
+    viscous: node('friction.viscous', l.friction.viscous.expr),
+    coulomb: node('friction.coulomb', l.friction.coulomb.expr),
+  };
+}
+
+/** A body's mass, centre of mass and inertia about it (moved there from the origin if given so). */
+function bodyScalars<T>(
+  F: TrigField<T>,
+  model: RobotModel,
+  l: BodyParams,
+  node: (field: string, e: ExprNode) => T,
+): BodyScalars<T> {
   const mass = node('mass', l.mass.expr);
   const com = l.com.map((c, k) => node(`com[${k}]`, c.expr)) as unknown as Vec3<T>;
   const t = (k: keyof typeof l.inertia) => node(`inertia.${k}`, l.inertia[k].expr);
@@ -94,27 +146,7 @@ function linkScalars<T>(
       ),
     ) as unknown as Mat3<T>;
   }
-  const vec = (field: string, v: readonly { expr: ExprNode }[]) =>
-    v.map((x, k) => node(`${field}[${k}]`, x.expr)) as unknown as Vec3<T>;
-  const origin = l.origin && {
-    xyz: vec('xyz', l.origin.xyz),
-    F: rpyMatrix(F, vec('rpy', l.origin.rpy)),
-    axis: vec('axis', l.origin.axis),
-  };
-  return {
-    type: l.type,
-    ...(origin ? { origin } : {}),
-    theta: node('theta', l.theta.expr),
-    d: node('d', l.d.expr),
-    a: node('a', l.a.expr),
-    alpha: node('alpha', l.alpha.expr),
-    mass,
-    com,
-    inertiaCom: I,
-    Ia: node('Ia', l.Ia.expr),
-    viscous: node('friction.viscous', l.friction.viscous.expr),
-    coulomb: node('friction.coulomb', l.friction.coulomb.expr),
-  };
+  return { mass, com, inertiaCom: I };
 }
 
 /** Link i's joint in the robot's convention. */
@@ -131,8 +163,10 @@ export function jointOf<T>(
 export function mapScalars<A, B>(robot: RobotScalars<A>, f: (x: A) => B): RobotScalars<B> {
   const v = (x: Vec3<A>) => x.map(f) as unknown as Vec3<B>;
   const m = (x: Mat3<A>) => x.map(v) as unknown as Mat3<B>;
+  const b = robot.floating;
   return {
     convention: robot.convention,
+    ...(b ? { floating: { mass: f(b.mass), com: v(b.com), inertiaCom: m(b.inertiaCom) } } : {}),
     parents: robot.parents,
     gravity: v(robot.gravity),
     links: robot.links.map((l) => ({

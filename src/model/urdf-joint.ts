@@ -96,8 +96,10 @@ export function urdfJoint<T>(
   const along = coordinateAxis(F, origin.axis);
   return {
     type,
-    at(q) {
-      const { R, p } = urdfFrame(F, origin, type, q, along);
+    nq: 1,
+    nv: 1,
+    at(q, iq) {
+      const { R, p } = urdfFrame(F, origin, type, q[iq]!, along);
       return jointAtItsFrame(F, type, R, p, origin.axis);
     },
   };

@@ -8,7 +8,11 @@
  * M by composite rigid bodies (algorithms/composite-rigid-body.ts, Walker & Orin method 3).
  */
 import type { NumericRobot } from './numeric-robot';
+import { centroidal, type Centroidal } from '../algorithms/centroidal';
 import { compositeMassMatrix } from '../algorithms/composite-rigid-body';
+import { choleskyFactor, choleskySubstitute } from './cholesky';
+import { coordinatesOf } from '../model/coordinates';
+import { treeOffset } from '../model/robot-scalars';
 import { newtonEuler, newtonEulerLinks, type NewtonEulerLink } from '../algorithms/newton-euler';
 import { numberField } from '../spatial/field';
 
@@ -55,7 +59,7 @@ export function newtonEulerDynamics(
   qd: readonly number[],
   qdd: readonly number[],
 ): DynamicsAtState {
-  const n = robot.links.length;
+  const n = coordinatesOf(linksOf(robot)).nv;
   const zero = new Array<number>(n).fill(0);
   const G = rnea(robot, q, zero, zero, true);
   const Cqd = rnea(robot, q, qd, zero, false);
@@ -65,7 +69,49 @@ export function newtonEulerDynamics(
   return { tau, M, G, Cqd };
 }
 
-/** τ_f,i = Fv_i q̇_i + Fc_i sgn(q̇_i), the joints' friction (part of τ, not of C q̇). */
+/**
+ * τ_f,i = Fv_i q̇_i + Fc_i sgn(q̇_i), the joints' friction (part of τ, not of C q̇), at each
+ * joint's velocity coordinate (a floating base's six have none).
+ */
 export function frictionTorque(robot: NumericRobot, qd: ArrayLike<number>): number[] {
-  return robot.links.map((l, i) => l.viscous * qd[i]! + l.coulomb * Math.sign(qd[i]!));
+  const at = coordinatesOf(linksOf(robot));
+  const out = new Array<number>(at.nv).fill(0);
+  const shift = treeOffset(robot);
+  robot.links.forEach((l, i) => {
+    const k = at.iv[i + shift]!;
+    out[k] = l.viscous * qd[k]! + l.coulomb * Math.sign(qd[k]!);
+  });
+  return out;
+}
+
+/**
+ * q̈ (or a floating robot's v̇: base and joints) for the generalized forces τ (nv; a floating
+ * base's six its wrench, 0 when it floats free), friction apart: M v̇ = τ − (C v + G), by
+ * Cholesky. Pinocchio's aba computes the same by articulated bodies.
+ */
+export function forwardDynamicsN(
+  robot: NumericRobot,
+  q: readonly number[],
+  qd: readonly number[],
+  tau: ArrayLike<number>,
+): number[] {
+  const nv = coordinatesOf(linksOf(robot)).nv;
+  const h = rnea(robot, q, qd, new Array<number>(nv).fill(0), true);
+  const M = massMatrixN(robot, q).flat();
+  const b = new Float64Array(nv);
+  for (let i = 0; i < nv; i++) b[i] = tau[i]! - h[i]!;
+  const L = choleskyFactor(M, nv);
+  if (!L) throw new RangeError('M is not positive definite at this configuration');
+  const x = new Float64Array(nv);
+  choleskySubstitute(L, nv, b, x);
+  return Array.from(x);
+}
+
+/** The centroidal quantities at (q, v) (algorithms/centroidal.ts). */
+export function centroidalN(
+  robot: NumericRobot,
+  q: readonly number[],
+  qd: readonly number[],
+): Centroidal<number> {
+  return centroidal(numberField, linksOf(robot), q, qd);
 }

@@ -41,6 +41,8 @@ const TOP_KEYS = new Set([
   'source',
   'frames',
   'tool',
+  'base',
+  'baseBody',
 ]);
 const LINK_KEYS = new Set([
   'type',
@@ -224,6 +226,24 @@ export function parseRobot(input: unknown): ParseResult {
     }
   }
 
+  const base = own(input, 'base') ?? 'fixed';
+  if (base !== 'fixed' && base !== 'floating')
+    err('base', `must be "fixed" or "floating", not ${JSON.stringify(base)}`);
+  const baseBodyRaw = own(input, 'baseBody');
+  let baseBody: RobotModel['baseBody'];
+  if (base === 'floating') {
+    if (baseBodyRaw === undefined)
+      err('baseBody', 'required for a floating base: the base\'s {"mass", "com", "inertia"}');
+    else baseBody = readBaseBody(r, baseBodyRaw);
+  } else if (baseBodyRaw !== undefined)
+    err(
+      'baseBody',
+      'is for "base": "floating" (a fixed base does not move: its body has no effect)',
+    );
+  if (baseBody)
+    for (const prm of [baseBody.mass, ...baseBody.com, ...Object.values(baseBody.inertia)])
+      freeSymbols(prm.expr, symbols);
+
   const source = readSource(own(input, 'source'), err);
   const listed = readFrames(r, own(input, 'frames'), links);
   const tool = readTool(r, own(input, 'tool'), links, listed);
@@ -237,6 +257,7 @@ export function parseRobot(input: unknown): ParseResult {
     robot: {
       ...(source ? { source } : {}),
       ...(frames && frames.length > 0 ? { frames } : {}),
+      ...(baseBody ? { base: 'floating' as const, baseBody } : {}),
       name: typeof name === 'string' ? name : '',
       convention: convention as RobotModel['convention'],
       inertiaFrame: inertiaFrame as RobotModel['inertiaFrame'],
@@ -280,15 +301,7 @@ function readLink(r: Reader, raw: unknown, i: number, urdf: boolean): LinkModel 
         : `must be "R" or "P", not ${JSON.stringify(type)}`,
     );
   }
-  const inertiaRaw = own(raw, 'inertia');
-  if (inertiaRaw !== undefined && !isRecord(inertiaRaw)) err(`${p}.inertia`, 'must be an object');
-  const inRec = isRecord(inertiaRaw) ? inertiaRaw : {};
-  for (const k of Object.keys(inRec)) {
-    if (!(INERTIA_KEYS as readonly string[]).includes(k)) err(`${p}.inertia.${k}`, 'unknown field');
-  }
-  const inertia = Object.fromEntries(
-    INERTIA_KEYS.map((k) => [k, param(`${p}.inertia.${k}`, own(inRec, k), '0')]),
-  ) as unknown as InertiaParams;
+  const inertia = readInertia(r, p, own(raw, 'inertia'));
   const frictionRaw = own(raw, 'friction');
   if (frictionRaw !== undefined && !isRecord(frictionRaw))
     err(`${p}.friction`, 'must be an object { "viscous": …, "coulomb": … }');
@@ -339,6 +352,47 @@ function readLink(r: Reader, raw: unknown, i: number, urdf: boolean): LinkModel 
     Ia: param(`${p}.Ia`, own(raw, 'Ia'), '0'),
     friction,
     ...(limits ? { limits } : {}),
+  };
+}
+
+/** `<path>.inertia`: the six entries, each 0 when absent. */
+function readInertia(r: Reader, p: string, inertiaRaw: unknown): InertiaParams {
+  const { err, param } = r;
+  if (inertiaRaw !== undefined && !isRecord(inertiaRaw)) err(`${p}.inertia`, 'must be an object');
+  const inRec = isRecord(inertiaRaw) ? inertiaRaw : {};
+  for (const k of Object.keys(inRec)) {
+    if (!(INERTIA_KEYS as readonly string[]).includes(k)) err(`${p}.inertia.${k}`, 'unknown field');
+  }
+  return Object.fromEntries(
+    INERTIA_KEYS.map((k) => [k, param(`${p}.inertia.${k}`, own(inRec, k), '0')]),
+  ) as unknown as InertiaParams;
+}
+
+const BASE_BODY_KEYS = new Set(['name', 'mass', 'com', 'inertia']);
+
+/** `baseBody`: {name?, mass, com, inertia} of a floating base. */
+function readBaseBody(r: Reader, raw: unknown): RobotModel['baseBody'] {
+  const { err, param, vector3 } = r;
+  if (!isRecord(raw)) {
+    err('baseBody', 'must be an object {"mass", "com", "inertia"}');
+    return undefined;
+  }
+  for (const k of Object.keys(raw))
+    if (!BASE_BODY_KEYS.has(k)) err(`baseBody.${k}`, 'unknown field');
+  const name = own(raw, 'name');
+  if (
+    name !== undefined &&
+    (typeof name !== 'string' || hasMarkupOrControl(name) || name.length > 200)
+  )
+    err(
+      'baseBody.name',
+      'must be a string of at most 200 characters, without <, > or control characters',
+    );
+  return {
+    ...(typeof name === 'string' && name !== '' ? { name } : {}),
+    mass: param('baseBody.mass', own(raw, 'mass')),
+    com: vector3('baseBody.com', own(raw, 'com'), ['0', '0', '0']),
+    inertia: readInertia(r, 'baseBody', own(raw, 'inertia')),
   };
 }
 

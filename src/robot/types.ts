@@ -120,8 +120,25 @@ export interface FrameModel {
   readonly rpy: readonly [Param, Param, Param];
 }
 
+/** A rigid body's parameters: mass, centre of mass and inertia (as the robot's inertiaFrame). */
+export interface BodyParams {
+  readonly mass: Param;
+  readonly com: readonly [Param, Param, Param];
+  readonly inertia: InertiaParams;
+}
+
+/**
+ * The base (issue 32): `fixed` (default, frame 0 bolted to the world) or `floating`: frame 0
+ * is a free body, its pose the first 7 coordinates (model/free-flyer.ts), with its own body.
+ */
+export type BaseKind = 'fixed' | 'floating';
+
 export interface RobotModel {
   readonly name: string;
+  /** absent: fixed */
+  readonly base?: BaseKind;
+  /** the floating base's body, in frame 0 (present exactly when base is floating) */
+  readonly baseBody?: BodyParams & { readonly name?: string };
   readonly convention: Convention;
   readonly inertiaFrame: InertiaFrame;
   /** Gravity acceleration in the base frame. */

@@ -53,6 +53,12 @@ export interface ImportOptions {
    * (snap.ts), each reading listed in the notes; false: the file's numbers as they are.
    */
   readonly snap?: boolean;
+  /**
+   * true: the root link floats (issue 32), a free-flyer as Pinocchio's
+   * buildModelFromUrdf(path, JointModelFreeFlyer()): the whole tree in the urdf convention,
+   * the root link and the links fixed to it the base's body, gravity in world axes.
+   */
+  readonly floating?: boolean;
 }
 
 /**
@@ -139,11 +145,23 @@ function length(x: number): number {
  * its joint's actuator inertia, friction and limits: the link entries after the geometry.
  */
 function inertialsIn(at: Pose, b: Body, j: UrdfJoint): Record<string, unknown> {
+  const out: Record<string, unknown> = {
+    ...bodyIn(at, b),
+    Ia: length(j.rotorInertia ?? 0),
+  };
+  if (j.damping || j.friction)
+    out.friction = { viscous: length(j.damping ?? 0), coulomb: length(j.friction ?? 0) };
+  if (j.limits) out.limits = [...j.limits];
+  return out;
+}
+
+/** A body's mass, COM and tensor about the COM in the frame `at` (root coordinates). */
+function bodyIn(at: Pose, b: Body): Record<string, unknown> {
   const RT = transpose(at.R);
   const c: Vec3n = b.M > 0 ? scale(b.MS as Vec3n, 1 / b.M) : [0, 0, 0];
   const Icom = inertiaAboutCom(numberField, b.MS, c, b.J) as Mat3n;
   const I = matMul(matMul(RT, Icom), at.R);
-  const out: Record<string, unknown> = {
+  return {
     mass: length(b.M),
     com: matVec(RT, sub(c, at.p)).map(length),
     inertia: {
@@ -154,12 +172,7 @@ function inertialsIn(at: Pose, b: Body, j: UrdfJoint): Record<string, unknown> {
       xz: length(I[0][2]),
       yz: length(I[1][2]),
     },
-    Ia: length(j.rotorInertia ?? 0),
   };
-  if (j.damping || j.friction)
-    out.friction = { viscous: length(j.damping ?? 0), coulomb: length(j.friction ?? 0) };
-  if (j.limits) out.limits = [...j.limits];
-  return out;
 }
 
 /**
@@ -280,6 +293,8 @@ interface LinkTree {
   readonly childrenOf: ReadonlyMap<string, readonly UrdfJoint[]>;
   /** every link's pose at q = 0, in the root link's frame */
   readonly pose: ReadonlyMap<string, Pose>;
+  /** the link with no parent */
+  readonly root: string;
 }
 
 function linkTree(robot: UrdfRobot, options: ImportOptions): LinkTree {
@@ -309,7 +324,7 @@ function linkTree(robot: UrdfRobot, options: ImportOptions): LinkTree {
   }
   if (pose.size !== robot.links.size)
     throw new UrdfError('some links are not connected to the root');
-  return { robot, base, byChild, childrenOf, pose };
+  return { robot, base, root: roots[0]!, byChild, childrenOf, pose };
 }
 
 const IDENTITY: Mat3n = [
@@ -401,28 +416,54 @@ function jointBodies(
 ): Body[] {
   const coordinate = new Set(joints.map((j) => j.name));
   return joints.map((cj) => {
-    let body = EMPTY_BODY;
     const mine: string[] = [];
     merged.push(mine);
-    const todo = [cj.child];
-    while (todo.length > 0) {
-      const l = todo.pop()!;
-      body = addLinkTo(body, tree.robot, l, tree.pose.get(l)!);
-      if (l !== cj.child) mine.push(l);
-      for (const j of tree.childrenOf.get(l) ?? []) {
-        if (coordinate.has(j.name)) continue;
-        if (MOVABLE.has(j.type) || j.type === 'floating' || j.type === 'planar')
-          locked.push(j.name);
-        todo.push(j.child);
-      }
-    }
-    return body;
+    return rigidBody(tree, cj.child, coordinate, locked, mine);
   });
+}
+
+/**
+ * The link `start` and every link rigidly attached below it, up to the joints in
+ * `coordinate`, as one body (root coordinates); the links other than `start` in `mine`.
+ */
+function rigidBody(
+  tree: LinkTree,
+  start: string,
+  coordinate: ReadonlySet<string>,
+  locked: string[],
+  mine: string[],
+): Body {
+  let body = EMPTY_BODY;
+  const todo = [start];
+  while (todo.length > 0) {
+    const l = todo.pop()!;
+    body = addLinkTo(body, tree.robot, l, tree.pose.get(l)!);
+    if (l !== start) mine.push(l);
+    for (const j of tree.childrenOf.get(l) ?? []) {
+      if (coordinate.has(j.name)) continue;
+      if (MOVABLE.has(j.type) || j.type === 'floating' || j.type === 'planar') locked.push(j.name);
+      todo.push(j.child);
+    }
+  }
+  return body;
 }
 
 /** A URDF read (and snapped) into plain data: one chain, or the whole tree. */
 function importChain(robot: UrdfRobot, options: ImportOptions): ImportResult {
   const tree = linkTree(robot, options);
+  if (options.floating) {
+    if (options.base !== undefined && options.base !== tree.root)
+      throw new UrdfError(
+        `--base ${options.base} with --floating: the floating base is the root link "${tree.root}" (a free-flyer joint to the world), not a link below it`,
+      );
+    if (options.tip !== undefined)
+      throw new UrdfError('--tip with --floating: a floating robot is imported whole');
+    if (options.convention === 'modified')
+      throw new UrdfError(
+        "--convention modified with --floating: a floating robot is imported in the urdf convention (its frame 0 is the root link's)",
+      );
+    return importTree(tree, chainTips(tree), options);
+  }
   let tip = options.tip;
   if (tip === undefined) {
     const tips = chainTips(tree);
@@ -573,7 +614,36 @@ function importTree(tree: LinkTree, tips: readonly string[], options: ImportOpti
     options.gravity,
   );
   const frames = framesDoc(tree, joints, merged, tree.pose.get(tree.base)!);
-  return { doc: { ...doc, frames }, notes, tips, bodies: importedBodies(tree, joints, merged) };
+  const floating = options.floating ? floatingBase(tree, joints, locked, notes) : {};
+  return {
+    doc: { ...doc, ...floating, frames },
+    notes,
+    tips,
+    bodies: importedBodies(tree, joints, merged),
+  };
+}
+
+/**
+ * A floating root (ImportOptions.floating): the root link and the links fixed to it as the
+ * base's body, in the root's frame (frame 0), about its centre of mass.
+ */
+function floatingBase(
+  tree: LinkTree,
+  joints: readonly UrdfJoint[],
+  locked: string[],
+  notes: string[],
+): Record<string, unknown> {
+  const mine: string[] = [];
+  const coordinate = new Set(joints.map((j) => j.name));
+  const body = rigidBody(tree, tree.root, coordinate, locked, mine);
+  notes.push(
+    `floating base: the root link "${tree.root}" is free (a free-flyer: q starts with x y z qx qy qz qw, v with the base's v and ω)` +
+      (mine.length > 0 ? `; fixed to it and merged into its body: ${mine.join(', ')}` : ''),
+  );
+  return {
+    base: 'floating',
+    baseBody: { name: tree.root, ...bodyIn({ R: IDENTITY, p: [0, 0, 0] }, body) },
+  };
 }
 
 /** The chain in modified DH: frames from the joint axes at q = 0 (Craig 2005 §3.4). */

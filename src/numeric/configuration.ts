@@ -1,0 +1,154 @@
+/**
+ * A robot's configuration space in numbers (issue 32): the sizes nq and nv, the check of a
+ * state, and integration on the joints' Lie groups (Pinocchio's integrate). A revolute or
+ * prismatic joint's q moves by v·h; a free-flyer's pose (x, y, z, qx, qy, qz, qw) moves by
+ * the exponential map of its twist, never by adding to the quaternion:
+ *
+ *   R ← R exp([ω h]×),  p ← p + R V(ω h) v h,
+ *   V(φ) = E + (1 − cos θ)/θ² [φ]× + (θ − sin θ)/θ³ [φ]×²,  θ = |φ|
+ *
+ * (SE(3)'s exponential, Murray, Li & Sastry 1994 §2.3; Pinocchio's exp6 with v and ω in the
+ * body's axes), the quaternion multiplied by exp's and normalized against round-off.
+ */
+import { coordinatesOf } from '../model/coordinates';
+import { RobotConfigError } from '../robot/types';
+import { linksOf } from './newton-euler';
+import type { NumericRobot } from './numeric-robot';
+
+export interface ConfigurationSizes {
+  /** position coordinates (7 + n floating, else n) */
+  readonly nq: number;
+  /** velocity coordinates (6 + n floating, else n) */
+  readonly nv: number;
+}
+
+export function configurationSizes(robot: NumericRobot): ConfigurationSizes {
+  const { nq, nv } = coordinatesOf(linksOf(robot));
+  return { nq, nv };
+}
+
+/** How far |quaternion| may be from 1 before a state is refused (4-digit rounding passes). */
+export const QUATERNION_TOLERANCE = 1e-3;
+
+/**
+ * Throws a RobotConfigError naming the field unless q has nq finite entries (a free-flyer's
+ * quaternion of norm 1 within QUATERNION_TOLERANCE) and q̇, q̈ have nv, where given.
+ */
+export function checkConfiguration(
+  robot: NumericRobot,
+  state: { q: ArrayLike<number>; qd?: ArrayLike<number>; qdd?: ArrayLike<number> },
+  path = 'state',
+): void {
+  const links = linksOf(robot);
+  const at = coordinatesOf(links);
+  const fail = (field: string, message: string): never => {
+    throw new RobotConfigError([{ path: `${path}.${field}`, message }]);
+  };
+  for (const key of ['q', 'qd', 'qdd'] as const) {
+    const x = state[key];
+    if (x === undefined) {
+      if (key === 'q') fail(key, 'required');
+      continue;
+    }
+    const n = key === 'q' ? at.nq : at.nv;
+    const what =
+      robot.floating && key === 'q'
+        ? `7 + ${n - 7} numbers (x y z qx qy qz qw, then the joints)`
+        : robot.floating
+          ? `6 + ${n - 6} numbers (v, ω of the base in its axes, then the joints)`
+          : `${n} numbers`;
+    if (x.length !== n) fail(key, `has ${x.length} entries; the robot needs ${what}`);
+    for (let i = 0; i < n; i++)
+      if (!Number.isFinite(x[i])) fail(`${key}[${i}]`, 'is not a finite number');
+  }
+  links.forEach((l, i) => {
+    if (l.joint.type !== 'free') return;
+    const k = at.iq[i]! + 3;
+    const norm = Math.hypot(state.q[k]!, state.q[k + 1]!, state.q[k + 2]!, state.q[k + 3]!);
+    if (Math.abs(norm - 1) > QUATERNION_TOLERANCE)
+      fail(
+        `q[${k}..${k + 3}]`,
+        `the base's quaternion (qx qy qz qw) has norm ${norm.toPrecision(6)}, not 1: give a unit quaternion ([0, 0, 0, 1] is upright)`,
+      );
+  });
+}
+
+/** The unit quaternion of q (norm 1 within the tolerance) made exactly unit: for the joints' R. */
+export function normalizedConfiguration(robot: NumericRobot, q: ArrayLike<number>): number[] {
+  const out = Array.from(q);
+  const links = linksOf(robot);
+  const at = coordinatesOf(links);
+  links.forEach((l, i) => {
+    if (l.joint.type !== 'free') return;
+    const k = at.iq[i]! + 3;
+    const s = Math.hypot(out[k]!, out[k + 1]!, out[k + 2]!, out[k + 3]!);
+    for (let j = 0; j < 4; j++) out[k + j] = out[k + j]! / s;
+  });
+  return out;
+}
+
+/** q ⊕ v·h on the joints' groups, into `out` (may be q). */
+export function integrateConfiguration(
+  robot: NumericRobot,
+  q: ArrayLike<number>,
+  v: ArrayLike<number>,
+  h: number,
+  out: number[] | Float64Array,
+): void {
+  const links = linksOf(robot);
+  const at = coordinatesOf(links);
+  links.forEach((l, i) => {
+    const iq = at.iq[i]!;
+    const iv = at.iv[i]!;
+    if (l.joint.type === 'free') freeFlyerStep(q, iq, v, iv, h, out);
+    else out[iq] = q[iq]! + h * v[iv]!;
+  });
+}
+
+/** The free-flyer's pose at q[iq …] moved by exp((v, ω)·h), body axes (the header). */
+function freeFlyerStep(
+  q: ArrayLike<number>,
+  iq: number,
+  v: ArrayLike<number>,
+  iv: number,
+  h: number,
+  out: number[] | Float64Array,
+): void {
+  const u = [v[iv]! * h, v[iv + 1]! * h, v[iv + 2]! * h];
+  const phi = [v[iv + 3]! * h, v[iv + 4]! * h, v[iv + 5]! * h];
+  const th2 = phi[0]! ** 2 + phi[1]! ** 2 + phi[2]! ** 2;
+  const th = Math.sqrt(th2);
+  // (1 − cos θ)/θ² and (θ − sin θ)/θ³, by their series near 0
+  const a = th < 1e-4 ? 0.5 - th2 / 24 : (1 - Math.cos(th)) / th2;
+  const b = th < 1e-4 ? 1 / 6 - th2 / 120 : (th - Math.sin(th)) / (th2 * th);
+  const cross = (x: number[], y: number[]) => [
+    x[1]! * y[2]! - x[2]! * y[1]!,
+    x[2]! * y[0]! - x[0]! * y[2]!,
+    x[0]! * y[1]! - x[1]! * y[0]!,
+  ];
+  const pu = cross(phi, u);
+  const ppu = cross(phi, pu);
+  const local = [0, 1, 2].map((k) => u[k]! + a * pu[k]! + b * ppu[k]!);
+  const [x, y, z, w] = [q[iq + 3]!, q[iq + 4]!, q[iq + 5]!, q[iq + 6]!];
+  // p += R(quaternion) · local
+  const R = [
+    [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+    [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+    [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+  ];
+  for (let k = 0; k < 3; k++)
+    out[iq + k] =
+      q[iq + k]! + R[k]![0]! * local[0]! + R[k]![1]! * local[1]! + R[k]![2]! * local[2]!;
+  // quaternion of exp([φ]×): (sin(θ/2) φ/θ, cos(θ/2)); then q ⊗ e
+  const s = th < 1e-4 ? 0.5 - th2 / 48 : Math.sin(th / 2) / th;
+  const [ex, ey, ez, ew] = [phi[0]! * s, phi[1]! * s, phi[2]! * s, Math.cos(th / 2)];
+  const nx = w * ex + x * ew + y * ez - z * ey;
+  const ny = w * ey - x * ez + y * ew + z * ex;
+  const nz = w * ez + x * ey - y * ex + z * ew;
+  const nw = w * ew - x * ex - y * ey - z * ez;
+  const n = Math.hypot(nx, ny, nz, nw);
+  out[iq + 3] = nx / n;
+  out[iq + 4] = ny / n;
+  out[iq + 5] = nz / n;
+  out[iq + 6] = nw / n;
+}
