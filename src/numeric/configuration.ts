@@ -11,6 +11,8 @@
  * body's axes), the quaternion multiplied by exp's and normalized against round-off.
  */
 import { coordinatesOf } from '../model/coordinates';
+import { quaternionMatrix } from '../model/free-flyer';
+import { numberField } from '../spatial/field';
 import { RobotConfigError } from '../robot/types';
 import { linksOf } from './newton-euler';
 import type { NumericRobot } from './numeric-robot';
@@ -121,27 +123,71 @@ function freeFlyerStep(
   // (1 − cos θ)/θ² and (θ − sin θ)/θ³, by their series near 0
   const a = th < 1e-4 ? 0.5 - th2 / 24 : (1 - Math.cos(th)) / th2;
   const b = th < 1e-4 ? 1 / 6 - th2 / 120 : (th - Math.sin(th)) / (th2 * th);
-  const cross = (x: number[], y: number[]) => [
-    x[1]! * y[2]! - x[2]! * y[1]!,
-    x[2]! * y[0]! - x[0]! * y[2]!,
-    x[0]! * y[1]! - x[1]! * y[0]!,
-  ];
   const pu = cross(phi, u);
   const ppu = cross(phi, pu);
   const local = [0, 1, 2].map((k) => u[k]! + a * pu[k]! + b * ppu[k]!);
-  const [x, y, z, w] = [q[iq + 3]!, q[iq + 4]!, q[iq + 5]!, q[iq + 6]!];
-  // p += R(quaternion) · local
-  const R = [
-    [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-    [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-    [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
-  ];
+  // p += R(quaternion) · local, then the quaternion turned by exp([φ]×)
+  const R = quaternionRows(q, iq);
   for (let k = 0; k < 3; k++)
     out[iq + k] =
       q[iq + k]! + R[k]![0]! * local[0]! + R[k]![1]! * local[1]! + R[k]![2]! * local[2]!;
-  // quaternion of exp([φ]×): (sin(θ/2) φ/θ, cos(θ/2)); then q ⊗ e
+  turnQuaternion(q, iq, phi, out);
+}
+
+/**
+ * Local coordinates y (nv values) about a configuration q0, for integrating with a Runge-Kutta
+ * method of full order on the joints' groups (Munthe-Kaas 1998's RKMK; Hairer, Lubich &
+ * Wanner, Geometric Numerical Integration, IV.8): a revolute or prismatic joint's y is q − q0;
+ * a free-flyer's is (Δp, θ), its origin moved by Δp in world axes and its axes by exp([θ]×):
+ *
+ *   p = p0 + Δp,   R = R0 exp([θ]×),
+ *   Δṗ = R v,      θ̇ = J_r(θ)⁻¹ ω,
+ *   J_r(θ)⁻¹ = E + ½[θ]× + (1/θ² − (1 + cos θ)/(2 θ sin θ)) [θ]×²
+ *
+ * (the inverse of SO(3)'s right Jacobian, for ω in body axes: Chirikjian 2012 §10.6; Barfoot
+ * 2017 §7.1.5). The step's result is q0 ⊕ y, a unit quaternion by construction.
+ */
+export interface ConfigurationChart {
+  readonly nq: number;
+  readonly nv: number;
+  /** q0 ⊕ y into out */
+  point(q0: ArrayLike<number>, y: ArrayLike<number>, out: Float64Array): void;
+  /** ẏ at y (q = q0 ⊕ y given) for the velocity v, into out (not y) */
+  rate(q: ArrayLike<number>, y: ArrayLike<number>, v: ArrayLike<number>, out: Float64Array): void;
+}
+
+/** The chart of a robot's configuration space (the identity's where every joint is 1-dof). */
+export function configurationChart(robot: NumericRobot): ConfigurationChart {
+  const links = linksOf(robot);
+  const at = coordinatesOf(links);
+  const free = links.flatMap((l, i) => (l.joint.type === 'free' ? [i] : []));
+  const scalar = links.flatMap((l, i) => (l.joint.type === 'free' ? [] : [i]));
+  return {
+    nq: at.nq,
+    nv: at.nv,
+    point(q0, y, out) {
+      for (const i of scalar) out[at.iq[i]!] = q0[at.iq[i]!]! + y[at.iv[i]!]!;
+      for (const i of free) freeFlyerPoint(q0, at.iq[i]!, y, at.iv[i]!, out);
+    },
+    rate(q, y, v, out) {
+      for (const i of scalar) out[at.iv[i]!] = v[at.iv[i]!]!;
+      for (const i of free) freeFlyerRate(q, at.iq[i]!, y, v, at.iv[i]!, out);
+    },
+  };
+}
+
+/** The quaternion (x, y, z, w) times exp([φ]×)'s, (sin(θ/2) φ/θ, cos(θ/2)), normalized. */
+function turnQuaternion(
+  q: ArrayLike<number>,
+  iq: number,
+  phi: readonly number[],
+  out: Float64Array | number[],
+): void {
+  const th2 = phi[0]! ** 2 + phi[1]! ** 2 + phi[2]! ** 2;
+  const th = Math.sqrt(th2);
   const s = th < 1e-4 ? 0.5 - th2 / 48 : Math.sin(th / 2) / th;
   const [ex, ey, ez, ew] = [phi[0]! * s, phi[1]! * s, phi[2]! * s, Math.cos(th / 2)];
+  const [x, y, z, w] = [q[iq + 3]!, q[iq + 4]!, q[iq + 5]!, q[iq + 6]!];
   const nx = w * ex + x * ew + y * ez - z * ey;
   const ny = w * ey - x * ez + y * ew + z * ex;
   const nz = w * ez + x * ey - y * ex + z * ew;
@@ -151,4 +197,55 @@ function freeFlyerStep(
   out[iq + 4] = ny / n;
   out[iq + 5] = nz / n;
   out[iq + 6] = nw / n;
+}
+
+function freeFlyerPoint(
+  q0: ArrayLike<number>,
+  iq: number,
+  y: ArrayLike<number>,
+  iv: number,
+  out: Float64Array,
+): void {
+  for (let k = 0; k < 3; k++) out[iq + k] = q0[iq + k]! + y[iv + k]!;
+  turnQuaternion(q0, iq, [y[iv + 3]!, y[iv + 4]!, y[iv + 5]!], out);
+}
+
+function freeFlyerRate(
+  q: ArrayLike<number>,
+  iq: number,
+  y: ArrayLike<number>,
+  v: ArrayLike<number>,
+  iv: number,
+  out: Float64Array,
+): void {
+  const R = quaternionRows(q, iq);
+  const lin = [v[iv]!, v[iv + 1]!, v[iv + 2]!];
+  // Δṗ = R v
+  for (let k = 0; k < 3; k++)
+    out[iv + k] = R[k]![0]! * lin[0]! + R[k]![1]! * lin[1]! + R[k]![2]! * lin[2]!;
+  // θ̇ = J_r(θ)⁻¹ ω
+  const t = [y[iv + 3]!, y[iv + 4]!, y[iv + 5]!];
+  const om = [v[iv + 3]!, v[iv + 4]!, v[iv + 5]!];
+  const th2 = t[0]! ** 2 + t[1]! ** 2 + t[2]! ** 2;
+  const th = Math.sqrt(th2);
+  // 1/θ² − (1 + cos θ)/(2θ sin θ) = 1/12 + θ²/720 + …
+  const k = th < 1e-3 ? 1 / 12 + th2 / 720 : 1 / th2 - (1 + Math.cos(th)) / (2 * th * Math.sin(th));
+  const tw = cross(t, om);
+  const ttw = cross(t, tw);
+  for (let j = 0; j < 3; j++) out[iv + 3 + j] = om[j]! + 0.5 * tw[j]! + k * ttw[j]!;
+}
+
+function cross(p: readonly number[], r: readonly number[]): number[] {
+  return [
+    p[1]! * r[2]! - p[2]! * r[1]!,
+    p[2]! * r[0]! - p[0]! * r[2]!,
+    p[0]! * r[1]! - p[1]! * r[0]!,
+  ];
+}
+
+/** R of the unit quaternion at q[iq + 3 …] (model/free-flyer.ts's quaternionMatrix, in numbers). */
+function quaternionRows(q: ArrayLike<number>, iq: number): number[][] {
+  return quaternionMatrix(numberField, q[iq + 3]!, q[iq + 4]!, q[iq + 5]!, q[iq + 6]!).map((r) => [
+    ...r,
+  ]);
 }

@@ -4,13 +4,22 @@
  * and, as the independent reference, numeric Newton-Euler (M by columns, then a solve).
  */
 import { choleskySolve } from './compiled-dynamics';
+import { configurationChart, type ConfigurationChart } from './configuration';
 import { linksOf, massMatrixN, rnea } from './newton-euler';
 import { treeKinematics } from '../algorithms/frame-kinematics';
 import { numberField } from '../spatial/field';
 import type { NumericRobot } from './numeric-robot';
 
 export interface ForwardModel {
+  /** velocity coordinates (q̇, q̈, τ) */
   readonly n: number;
+  /**
+   * The configuration's chart where q is not q̇'s integral (a floating base's quaternion:
+   * numeric/configuration.ts); absent, q has n entries and moves by q̇.
+   */
+  readonly chart?: ConfigurationChart;
+  /** the leading coordinates no actuator drives (a floating base's six): τ = 0 there */
+  readonly unactuated?: number;
   forward(
     q: ArrayLike<number>,
     qd: ArrayLike<number>,
@@ -34,7 +43,8 @@ export interface ForwardModel {
  * (Walker & Orin method 3), then a Cholesky solve.
  */
 export function newtonEulerModel(robot: NumericRobot): ForwardModel {
-  const n = robot.links.length;
+  const chart = robot.floating ? configurationChart(robot) : undefined;
+  const n = chart?.nv ?? robot.links.length;
   const zero = new Array<number>(n).fill(0);
   const M = new Float64Array(n * n);
   const L = new Float64Array(n * n);
@@ -45,6 +55,7 @@ export function newtonEulerModel(robot: NumericRobot): ForwardModel {
   };
   return {
     n,
+    ...(chart ? { chart, unactuated: 6 } : {}),
     forward(q, qd, tau, qdd) {
       const qa = Array.from(q);
       const h = rnea(robot, qa, Array.from(qd), zero, true); // C q̇ + G
@@ -83,14 +94,17 @@ export function newtonEulerModel(robot: NumericRobot): ForwardModel {
  * (algorithms/frame-kinematics.ts), so that a link's parent is its own, not the link before.
  */
 export function potentialN(robot: NumericRobot, q: readonly number[]): number {
-  const kin = treeKinematics(numberField, linksOf(robot), q);
+  const links = linksOf(robot);
+  const kin = treeKinematics(numberField, links, q);
   let V = 0;
-  robot.links.forEach((l, i) => {
+  links.forEach(({ body: b }, i) => {
+    const [mass, com] =
+      b.kind === 'com' ? [b.mass, b.com] : [b.body.M, b.body.MS.map((x) => x / b.body.M)];
     const { R, p } = kin.poses[i]!;
     const c = [0, 1, 2].map(
-      (r) => R[r]![0]! * l.com[0] + R[r]![1]! * l.com[1] + R[r]![2]! * l.com[2] + p[r]!,
+      (r) => R[r]![0]! * com[0]! + R[r]![1]! * com[1]! + R[r]![2]! * com[2]! + p[r]!,
     );
-    V -= l.mass * (robot.gravity[0] * c[0]! + robot.gravity[1] * c[1]! + robot.gravity[2] * c[2]!);
+    V -= mass * (robot.gravity[0] * c[0]! + robot.gravity[1] * c[1]! + robot.gravity[2] * c[2]!);
   });
   return V;
 }

@@ -27,6 +27,7 @@
  * at |q̇| ≲ v_s·|τ|/Fc instead of sticking.
  */
 import { choleskySolve } from './compiled-dynamics';
+import type { ConfigurationChart } from './configuration';
 import type { ForwardModel } from './forward-model';
 
 export type TorqueMode = 'zero' | 'gravity' | 'pd';
@@ -71,7 +72,10 @@ export class SimulationError extends Error {
 }
 
 export class Simulator {
+  /** velocity coordinates */
   readonly n: number;
+  /** position coordinates (n, or more on a chart: a floating base's quaternion) */
+  readonly nq: number;
   /** Steps taken; t = steps · dt (no accumulated round-off). */
   steps = 0;
   readonly q: Float64Array;
@@ -97,9 +101,15 @@ export class Simulator {
     public options: SimulationOptions,
   ) {
     const n = model.n;
+    const nq = model.chart?.nq ?? n;
     this.n = n;
-    if (q0.length !== n || qd0.length !== n)
-      throw new SimulationError(`initial state needs ${n} values`);
+    this.nq = nq;
+    if (q0.length !== nq || qd0.length !== n)
+      throw new SimulationError(
+        nq === n
+          ? `initial state needs ${n} values`
+          : `initial state needs q of ${nq} values and q̇ of ${n}`,
+      );
     if (!(options.dt > 0) || !Number.isFinite(options.dt))
       throw new SimulationError('the time step must be positive');
     this.q = Float64Array.from(q0);
@@ -107,10 +117,10 @@ export class Simulator {
     this.tau = new Float64Array(n);
     this.G = new Float64Array(n);
     this.ext = new Float64Array(n);
-    this.k = Array.from({ length: 8 }, () => new Float64Array(n));
-    this.tmpQ = new Float64Array(n);
+    this.k = Array.from({ length: 12 }, () => new Float64Array(n));
+    this.tmpQ = new Float64Array(nq);
     this.tmpQd = new Float64Array(n);
-    this.newQ = new Float64Array(n);
+    this.newQ = new Float64Array(nq);
     this.newQd = new Float64Array(n);
   }
 
@@ -127,12 +137,18 @@ export class Simulator {
     else {
       this.model.gravity(q, this.G);
       for (let i = 0; i < n; i++) out[i] = this.G[i]!;
+      // a joint's q is at its velocity index less the unactuated base's (7 − 6 = 1 on a chart)
+      const shift = this.nq - n;
       if (o.torque === 'pd') {
         for (let i = 0; i < n; i++) {
           out[i] =
-            out[i]! + (o.kp?.[i] ?? 0) * ((o.target?.[i] ?? 0) - q[i]!) - (o.kd?.[i] ?? 0) * qd[i]!;
+            out[i]! +
+            (o.kp?.[i] ?? 0) * ((o.target?.[i] ?? 0) - q[i + shift]!) -
+            (o.kd?.[i] ?? 0) * qd[i]!;
         }
       }
+      // nothing drives a floating base: its wrench stays 0 (the robot falls)
+      for (let i = 0; i < (this.model.unactuated ?? 0); i++) out[i] = 0;
     }
     if (o.external) {
       o.external(q, this.ext);
@@ -155,19 +171,21 @@ export class Simulator {
     const n = this.n;
     const h = this.options.dt;
     const { q, qd, tmpQ, tmpQd, newQ, newQd } = this;
+    const chart = this.model.chart;
     if (this.options.integrator === 'implicit') {
       this.implicit ??= new ImplicitFriction(n);
       this.torque(q, qd, this.tau, false);
       this.implicit.velocity(this.model, q, qd, this.tau, h, this.options, newQd);
-      for (let i = 0; i < n; i++) newQ[i] = q[i]! + h * newQd[i]!;
+      if (chart) this.chartStep(q, newQd, h, newQ);
+      else for (let i = 0; i < n; i++) newQ[i] = q[i]! + h * newQd[i]!;
     } else if (this.options.integrator === 'symplectic') {
       const a = this.k[0]!;
       this.accel(q, qd, a);
-      for (let i = 0; i < n; i++) {
-        newQd[i] = qd[i]! + h * a[i]!;
-        newQ[i] = q[i]! + h * newQd[i]!;
-      }
-    } else {
+      for (let i = 0; i < n; i++) newQd[i] = qd[i]! + h * a[i]!;
+      if (chart) this.chartStep(q, newQd, h, newQ);
+      else for (let i = 0; i < n; i++) newQ[i] = q[i]! + h * newQd[i]!;
+    } else if (chart) this.rk4OnChart(chart, h);
+    else {
       const [a1, a2, a3, a4, v2, v3, v4] = this.k as [
         Float64Array,
         Float64Array,
@@ -200,8 +218,13 @@ export class Simulator {
       }
     }
     const max = this.options.maxSpeed ?? 1e3;
+    for (let i = 0; i < this.nq; i++)
+      if (!Number.isFinite(newQ[i]!))
+        throw new SimulationError(
+          `the simulation blew up at t = ${this.t.toFixed(4)} s: q[${i}] is ${newQ[i]} (check the inertial numbers, or use a smaller time step)`,
+        );
     for (let i = 0; i < n; i++) {
-      if (!Number.isFinite(newQ[i]!) || !Number.isFinite(newQd[i]!) || Math.abs(newQd[i]!) > max) {
+      if (!Number.isFinite(newQd[i]!) || Math.abs(newQd[i]!) > max) {
         throw new SimulationError(
           `the simulation blew up at t = ${this.t.toFixed(4)} s: joint ${i + 1} speed ${Number.isFinite(newQd[i]!) ? Math.abs(newQd[i]!).toExponential(2) : newQd[i]} (check the inertial numbers, or use a smaller time step)`,
         );
@@ -215,6 +238,68 @@ export class Simulator {
   energy(): number {
     const e = this.model.energy(this.q, this.qd);
     return e.kinetic + e.potential;
+  }
+
+  /** q ⊕ h v on the chart, a first-order step (the symplectic and implicit methods' q update). */
+  private chartStep(q: Float64Array, v: Float64Array, h: number, out: Float64Array): void {
+    const chart = this.model.chart!;
+    const [zero, y] = [this.k[8]!, this.k[9]!];
+    zero.fill(0);
+    chart.rate(q, zero, v, y);
+    for (let i = 0; i < this.n; i++) y[i] = h * y[i]!;
+    chart.point(q, y, out);
+  }
+
+  /**
+   * Classic RK4 in the chart's local coordinates about q (RKMK, numeric/configuration.ts):
+   * y = 0 at q, ẏ = rate(q ⊕ y, y, v), the result q ⊕ y(h), fourth order on the group.
+   */
+  private rk4OnChart(chart: ConfigurationChart, h: number): void {
+    const n = this.n;
+    const { q, qd, tmpQ, newQ, newQd } = this;
+    const [a1, a2, a3, a4, v2, v3, v4, y, r1, r2, r3, r4] = this.k as Float64Array[] as [
+      Float64Array,
+      Float64Array,
+      Float64Array,
+      Float64Array,
+      Float64Array,
+      Float64Array,
+      Float64Array,
+      Float64Array,
+      Float64Array,
+      Float64Array,
+      Float64Array,
+      Float64Array,
+    ];
+    y.fill(0);
+    this.accel(q, qd, a1);
+    chart.rate(q, y, qd, r1);
+    for (let i = 0; i < n; i++) {
+      y[i] = 0.5 * h * r1[i]!;
+      v2[i] = qd[i]! + 0.5 * h * a1[i]!;
+    }
+    chart.point(q, y, tmpQ);
+    this.accel(tmpQ, v2, a2);
+    chart.rate(tmpQ, y, v2, r2);
+    for (let i = 0; i < n; i++) {
+      y[i] = 0.5 * h * r2[i]!;
+      v3[i] = qd[i]! + 0.5 * h * a2[i]!;
+    }
+    chart.point(q, y, tmpQ);
+    this.accel(tmpQ, v3, a3);
+    chart.rate(tmpQ, y, v3, r3);
+    for (let i = 0; i < n; i++) {
+      y[i] = h * r3[i]!;
+      v4[i] = qd[i]! + h * a3[i]!;
+    }
+    chart.point(q, y, tmpQ);
+    this.accel(tmpQ, v4, a4);
+    chart.rate(tmpQ, y, v4, r4);
+    for (let i = 0; i < n; i++) {
+      y[i] = (h / 6) * (r1[i]! + 2 * r2[i]! + 2 * r3[i]! + r4[i]!);
+      newQd[i] = qd[i]! + (h / 6) * (a1[i]! + 2 * a2[i]! + 2 * a3[i]! + a4[i]!);
+    }
+    chart.point(q, y, newQ);
   }
 }
 

@@ -11,7 +11,11 @@ import { mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { afterAll, describe, expect, it } from 'vitest';
-import { checkConfiguration, configurationSizes } from '../../src/numeric/configuration';
+import {
+  checkConfiguration,
+  configurationSizes,
+  integrateConfiguration,
+} from '../../src/numeric/configuration';
 import { centroidalN, forwardDynamicsN, massMatrixN, rnea } from '../../src/numeric/newton-euler';
 import { numericRobot } from '../../src/numeric/numeric-robot';
 import { parseRobot, parseRobotOrThrow } from '../../src/robot/parse';
@@ -65,6 +69,7 @@ interface PinResult {
   mass: number;
   Ig: number[][];
   dAg_v: number[];
+  integrate: number[];
 }
 
 describe('floating base', () => {
@@ -132,6 +137,17 @@ describe('floating base', () => {
               `${at} Ig`,
             ).toBeLessThan(1e-9);
             expect(relativeError(c.dAgV, p.dAg_v), `${at} dAg v`).toBeLessThan(1e-9);
+            const moved = [...s.q];
+            integrateConfiguration(
+              nr,
+              s.q,
+              s.qd.map((x) => 0.1 * x),
+              1,
+              moved,
+            );
+            // a quaternion and its negative are one orientation
+            if (moved[6]! * p.integrate[6]! < 0) for (let j = 3; j < 7; j++) moved[j] = -moved[j]!;
+            expect(relativeError(moved, p.integrate), `${at} integrate`).toBeLessThan(1e-12);
           });
         },
       );

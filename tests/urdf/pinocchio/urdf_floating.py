@@ -81,5 +81,9 @@ for s in given['states']:
     r['Ig'] = data.Ig.inertia.tolist()
     pin.dccrba(model, data, q, v)
     r['dAg_v'] = (data.dAg @ v).tolist()
+    # q ⊕ 0.1 v on the configuration's group, back in the states' order (joint angles)
+    qi = pin.integrate(model, q, 0.1 * v)
+    angles = [np.arctan2(qi[j.idx_q + 1], qi[j.idx_q]) if j.nq == 2 else qi[j.idx_q] for j in model.joints[2:]]
+    r['integrate'] = list(qi[:7]) + np.array(angles)[np.argsort(order)].tolist()
     results.append(r)
 print(json.dumps({'names': names, 'results': results}))
