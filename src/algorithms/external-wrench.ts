@@ -35,14 +35,14 @@ export interface FrameWrench<T> {
   readonly reference: JacobianReference;
 }
 
-/** τ_ext = Σ J_Fᵀ w_F, one entry per joint. */
+/** τ_ext = Σ J_Fᵀ w_F, one entry per velocity coordinate. */
 export function wrenchTorques<T>(
   F: Field<T>,
   kin: TreePoses<T>,
   wrenches: readonly FrameWrench<T>[],
 ): T[] {
   const V = vec3Ops(F);
-  const tau = kin.units.map(() => F.zero);
+  const tau = kin.units.flatMap((us) => us.map(() => F.zero));
   for (const w of wrenches) {
     const pose = framePose(F, kin, w.frame);
     const f = w.reference === 'local' ? V.apply(pose.R, w.force) : w.force;

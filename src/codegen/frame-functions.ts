@@ -33,7 +33,10 @@ import {
   treeKinematics,
 } from '../algorithms/frame-kinematics';
 import { wrenchTorques } from '../algorithms/external-wrench';
+import { centroidal } from '../algorithms/centroidal';
 import { newtonEulerLinks } from '../algorithms/newton-euler';
+import { coordinatesOf } from '../model/coordinates';
+import { refuseFloating } from '../robot/base-support';
 import { frameOnLink } from '../model/frame-placement';
 import { RobotConfigError, type RobotModel } from '../robot/types';
 import type { Vec3 } from '../spatial/vec3';
@@ -51,6 +54,7 @@ export const FRAME_FUNCTION_NAMES = [
   'fd_ext',
   'dtau_ext',
   'dfd_ext',
+  'centroidal',
 ] as const;
 export type FrameFunctionName = (typeof FRAME_FUNCTION_NAMES)[number];
 
@@ -113,12 +117,17 @@ export function frameUnits(
   which: readonly FrameFunctionName[],
   dyn: JointDynamics | undefined,
 ): ExtraUnit[] {
-  const n = robot.links.length;
+  const links = newtonEulerLinks(dag, robot);
+  // velocity coordinates (and q's, 7 + n with a floating base)
+  const { nv: n, nq } = coordinatesOf(links);
+  if (nq !== n)
+    for (const f of which)
+      if (f === 'dtau_ext' || f === 'dfd_ext')
+        refuseFloating(model, `the derivatives (${f}) in the tangent space`);
   const vec = (a: 'q' | 'qd' | 'qdd' | 'tau') =>
-    Array.from({ length: n }, (_, i) => dag.input(a, i));
+    Array.from({ length: a === 'q' ? nq : n }, (_, i) => dag.input(a, i));
   const q = vec('q');
   const qd = vec('qd');
-  const links = newtonEulerLinks(dag, robot);
   const kin = treeKinematics(dag, links, q);
   const index = new Map(robot.params.map((s, i) => [s, i]));
   const on = frames.map((name) =>
@@ -153,7 +162,10 @@ export function frameUnits(
       fn,
       name,
       args: [...args, 'p'],
-      sizes: args.includes('w') ? { w: 6 * frames.length } : {},
+      sizes: {
+        ...(args.includes('w') ? { w: 6 * frames.length } : {}),
+        ...(nq !== n && args.includes('q') ? { q: nq } : {}),
+      },
       outs,
       doc,
       ...(check ? { check } : {}),
@@ -254,6 +266,22 @@ export function frameUnits(
       ['q'],
       [out('com', c.com, 3), out('Jcom', c.J.flat(), 3, n)],
       "the robot's centre of mass in the base frame and its Jacobian (3 x n)",
+    );
+  }
+  if (which.includes('centroidal')) {
+    const c = centroidal(dag, links, q, qd);
+    unit(
+      'centroidal',
+      'centroidal',
+      ['q', 'qd'],
+      [
+        out('mass', [c.mass], 1),
+        out('com', c.com, 3),
+        out('Ag', c.Ag.flat(), 6, n),
+        out('hg', c.hg, 6),
+        out('dAg_v', c.dAgV, 6),
+      ],
+      "centroidal momentum (Orin & Goswami; Pinocchio's ccrba, dccrba): the mass, the centre of mass c (base frame), Ag (6 x n) with hg = Ag qd = [linear; angular momentum about c], base axes, and dAg qd",
     );
   }
   const ext = ['tau_ext', 'fd_ext', 'dtau_ext', 'dfd_ext'] as const;

@@ -40,6 +40,9 @@ import {
   type StandardParameterName,
 } from '../spatial/inertia';
 import { robotNodes, type RobotNodes } from './robot-nodes';
+import { newtonEulerLinks } from '../algorithms/newton-euler';
+import { coordinatesOf, type Coordinates } from '../model/coordinates';
+import { refuseFloating } from '../robot/base-support';
 import type { ExtraUnit } from './frame-functions';
 
 export const FUNCTION_NAMES = ['tau', 'M', 'G', 'Cqd', 'C', 'fd', 'dtau', 'dfd'] as const;
@@ -121,7 +124,10 @@ export interface GeneratedFunctions {
   /** the frame and wrench functions asked for (frame-functions.ts), after the others */
   readonly extra?: readonly ExtraUnit[];
   readonly robot: RobotNodes;
+  /** velocity coordinates: q̇, q̈, τ and the matrices' sides */
   readonly n: number;
+  /** position coordinates where they are not n (a floating base's 7 + joints) */
+  readonly nq?: number;
   readonly outputs: Record<FunctionName, readonly Node[]>;
   /** the names of p, in order */
   readonly params: readonly string[];
@@ -191,6 +197,8 @@ export function generatedFunctions(
   which: readonly FunctionName[] = DEFAULT_FUNCTIONS,
   options: FunctionOptions = {},
 ): GeneratedFunctions {
+  if (model.base === 'floating' && (options.params === 'grouped' || options.params === 'base'))
+    refuseFloating(model, `--params ${options.params}`);
   if (options.params === 'grouped') return groupedFunctions(model, which);
   if (options.params === 'base') {
     if (!options.base)
@@ -201,6 +209,7 @@ export function generatedFunctions(
   }
   const dag = new Dag();
   const robot = robotNodes(dag, model);
+  if (model.base === 'floating') return floatingFunctions(dag, robot, which);
   const n = robot.links.length;
   if (options.readable)
     return {
@@ -233,6 +242,24 @@ export function generatedFunctions(
     if (!which.includes('Cqd')) delete (outputs as Partial<typeof outputs>).Cqd;
   }
   return { dag, robot, n, outputs, params: robot.params };
+}
+
+/**
+ * A floating base's functions (issue 32): the plain recursion over the free-flyer's tree, in
+ * Pinocchio's coordinates (q of 7 + n, the rest 6 + n). The grouped bodies' rules and the
+ * tangent-space derivatives are a fixed base's so far: refused (robot/base-support.ts).
+ */
+function floatingFunctions(
+  dag: Dag,
+  robot: RobotNodes,
+  which: readonly FunctionName[],
+): GeneratedFunctions {
+  for (const f of which)
+    if (f === 'dtau' || f === 'dfd')
+      refuseFloating({ base: 'floating' }, `the derivatives (${f}) in the tangent space`);
+  const at = coordinatesOf(newtonEulerLinks(dag, robot));
+  const outputs = build(dag, robot, which, plainDynamics(dag, robot), true, at);
+  return { dag, robot, n: at.nv, nq: at.nq, outputs, params: robot.params };
 }
 
 /** The functions over the geometry and the grouped parameters (ParamMode `grouped`). */
@@ -431,15 +458,20 @@ function build(
   dyn: Dynamics,
   /** false: C is left to the caller (coriolisMatrix of the C q̇ it keeps) */
   coriolis = true,
+  /** the coordinates, where they are not one per link (a floating base) */
+  at?: Coordinates,
 ): Record<FunctionName, readonly Node[]> {
-  const n = robot.links.length;
+  const n = at?.nv ?? robot.links.length;
+  // joint i's velocity coordinate: i, after a floating base's six
+  const shift = n - robot.links.length;
   const withFriction = (tau: readonly Node[], v: readonly Node[]) =>
     tau.map((t, i) => {
-      const l = robot.links[i]!;
+      const l = robot.links[i - shift];
+      if (!l) return t;
       return dag.add(t, dag.add(dag.mul(l.viscous, v[i]!), dag.mul(l.coulomb, dag.sign(v[i]!))));
     });
   const vec = (a: 'q' | 'qd' | 'qdd' | 'tau') =>
-    Array.from({ length: n }, (_, i) => dag.input(a, i));
+    Array.from({ length: a === 'q' ? (at?.nq ?? n) : n }, (_, i) => dag.input(a, i));
   const zeros = new Array<Node>(n).fill(dag.zero);
   const q = vec('q');
   const qd = vec('qd');

@@ -3,6 +3,7 @@
  * centre of mass, inertia tensors about the COM and about the frame origin, pseudo-inertia
  * matrix, actuator inertia; and gravity. Everything downstream works on this.
  */
+import { refuseFloating } from '../robot/base-support';
 import { Rational } from '../cas/rational';
 import { Poly } from '../cas/poly';
 import {
@@ -135,6 +136,7 @@ export function dhTransform(
  * default, makes measured decimals and the sines and cosines of constant angles doubles.
  */
 export function robotPolys(model: RobotModel, arithmetic: Arithmetic = 'exact'): RobotPolys {
+  refuseFloating(model, 'the closed form');
   const errors: ConfigError[] = [];
   const groups = parallelGroups(model);
   let previous: JointSymbols | undefined;

@@ -19,6 +19,7 @@
  * parameters: the derivation's origin-frame formulas use m, m·r and the tensor about O_j
  * only (robot-polys.ts), never m and r apart.
  */
+import { refuseFloating } from '../robot/base-support';
 import { Poly } from '../cas/poly';
 import { paramVar, type VarInfo } from '../cas/variables';
 import { derivePolys, type Derivation, type DeriveOptions } from '../dynamics/derive';
@@ -62,6 +63,7 @@ export function identificationModel(
   model: RobotModel,
   options: IdentificationOptions = {},
 ): IdentificationModel {
+  refuseFloating(model, 'identification');
   const friction =
     options.friction === true ||
     model.links.some(

@@ -11,7 +11,11 @@ import type { TrigField } from '../spatial/field';
 import type { Mat3, Vec3 } from '../spatial/vec3';
 import { rpyMatrix } from './urdf-joint';
 
-/** The frame on link `link` (−1: the base) at `placement` (algorithms' FrameOnLink). */
+/**
+ * The frame on the tree's link `link` at `placement` (algorithms' FrameOnLink): the robot's
+ * link, −1 for a fixed base; with a floating base the tree's link 0 is the base and the
+ * robot's link i is link i + 1 (algorithms/newton-euler.ts's newtonEulerLinks).
+ */
 export interface PlacedFrame<T> {
   readonly link: number;
   readonly placement: { readonly R: Mat3<T>; readonly p: Vec3<T> };
@@ -23,7 +27,9 @@ export function frameOnLink<T>(
   name: string,
   scalar: (path: string, e: ExprNode) => T,
 ): PlacedFrame<T> {
-  const { link, frame } = findFrame(model, name);
+  const found = findFrame(model, name);
+  const frame = found.frame;
+  const link = model.base === 'floating' ? found.link + 1 : found.link;
   if (!frame)
     return {
       link,

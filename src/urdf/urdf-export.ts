@@ -13,6 +13,7 @@
  * frame i−1 rotated by Rz(θ_i0) and moved by d_i0 along z (the joint frame), and the next
  * joint's origin adds Tx(a_i) Rx(α_i); link i's inertials are moved from frame i into it.
  */
+import { refuseFloating } from '../robot/base-support';
 import { numericRobot, type Mat3n, type NumericRobot, type Vec3n } from '../numeric/numeric-robot';
 import type { RobotModel } from '../robot/types';
 import { asModified, jointPlacement } from '../model/joint-placement';
@@ -27,6 +28,7 @@ function escape(s: string): string {
 }
 
 export function exportUrdf(model: RobotModel): string {
+  refuseFloating(model, 'URDF export');
   return exportNumericUrdf(model, numericRobot(model));
 }
 

@@ -1,0 +1,18 @@
+/**
+ * What a floating base (issue 32) reaches so far: the recursion's numbers (eval, simulate,
+ * the centroidal quantities) and the generated tau, M, G, Cqd, C, fd and centroidal code. The
+ * routes written for a fixed base (the closed form and its steps, identification, the
+ * grouped and base parameters, the tangent-space derivatives, the frame functions, URDF
+ * export) refuse a floating robot with this message rather than answer for a bolted one.
+ */
+import { RobotConfigError, type RobotModel } from './types';
+
+export function refuseFloating(model: Pick<RobotModel, 'base'>, what: string): void {
+  if (model.base !== 'floating') return;
+  throw new RobotConfigError([
+    {
+      path: 'base',
+      message: `is "floating": ${what} is written for a fixed base and not yet for a floating one (eval, simulate and codegen's tau, M, G, Cqd, C, fd and centroidal are); "base": "fixed" bolts the base down`,
+    },
+  ]);
+}
