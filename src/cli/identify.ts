@@ -48,6 +48,7 @@ import { numericRobot } from '../numeric/numeric-robot';
 import { choice, maxTermsOption, parseArgs } from './args';
 import { CliError } from './errors';
 import { readJson, readLines, readRobot, withRobotFile } from './io';
+import { refuseFloating } from '../robot/base-support';
 import type { Io } from './main';
 import { parseStates } from './states';
 
@@ -85,6 +86,7 @@ export function runIdentify(argv: readonly string[], io: Io): void {
   );
   const path = positional[0]!;
   const robot = readRobot(path);
+  withRobotFile(path, () => refuseFloating(robot, 'identification'));
   const maxTerms = maxTermsOption(options.get('max-terms'));
   const data = options.get('data');
   const { b, report } = withRobotFile(path, () =>
@@ -322,6 +324,7 @@ export function runExcite(argv: readonly string[], io: Io): void {
   if (positional.length !== 1) throw new CliError('excite takes one robot file');
   const path = positional[0]!;
   const robot = readRobot(path);
+  withRobotFile(path, () => refuseFloating(robot, 'identification'));
   const number = (name: string, fallback: number, ok: (x: number) => boolean, what: string) => {
     const t = options.get(name);
     if (t === undefined) return fallback;

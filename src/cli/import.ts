@@ -1,12 +1,14 @@
 /**
  * dynagen import ROBOT.urdf [--tip LINK] [--base LINK] [--gravity gx,gy,gz]
- *     [--convention modified|urdf] [--no-snap] [--no-source]
+ *     [--convention modified|urdf] [--floating] [--no-snap] [--no-source]
  *
  * Prints the serial chain of a URDF (with --tip, or when it has one), or else its whole
  * tree, as a dynagen robot (urdf/urdf-import.ts) on standard output; what it merged, locked or read as quarter turns and zeros (snap.ts;
  * `--no-snap` keeps the file's numbers) goes to standard error as notes. The document keeps the
  * file as its `source` (so that `identify --write-urdf` and `export` write the user's own file
- * back with the identified bodies), unless `--no-source`.
+ * back with the identified bodies), unless `--no-source`. `--floating` frees the root link
+ * (issue 32): a free-flyer as Pinocchio's JointModelFreeFlyer, the whole tree in the urdf
+ * convention.
  */
 import type { Vec3n } from '../numeric/numeric-robot';
 import { importUrdf, withSource } from '../urdf/urdf-import';
@@ -24,6 +26,7 @@ export function runImport(argv: readonly string[], io: Io): void {
     convention: 'value',
     'no-snap': 'flag',
     'no-source': 'flag',
+    floating: 'flag',
   });
   // a chain is written in modified DH unless asked, a whole tree in the urdf convention
   const convention = options.has('convention')
@@ -48,6 +51,7 @@ export function runImport(argv: readonly string[], io: Io): void {
     ...(options.has('base') ? { base: options.get('base')! } : {}),
     ...(gravity ? { gravity } : {}),
     ...(convention ? { convention } : {}),
+    ...(options.has('floating') ? { floating: true } : {}),
     snap: !options.has('no-snap'),
   };
   try {

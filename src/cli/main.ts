@@ -21,7 +21,8 @@ import { formatSteps, isStepsFormat, STEPS_FORMATS } from '../dynamics/steps-for
 import { buildStepsReport } from '../dynamics/steps-report';
 import { buildReport } from '../dynamics/report';
 import { evaluateDerivation } from '../numeric/evaluate-derivation';
-import { frictionTorque, newtonEulerDynamics } from '../numeric/newton-euler';
+import { centroidalN, frictionTorque, newtonEulerDynamics } from '../numeric/newton-euler';
+import { checkConfiguration, normalizedConfiguration } from '../numeric/configuration';
 import { frictionOptions, numericRobot, type NumericRobot } from '../numeric/numeric-robot';
 import type { RobotModel } from '../robot/types';
 import { instantiate, SingularInertiaError } from '../numeric/compiled-dynamics';
@@ -73,7 +74,7 @@ export const USAGE = `usage:
       [--optimize [--period 10] [--harmonics 5] [--qd-max 1] [--qdd-max 2]
        [--evaluations 1000] [--coefficients FILE.json] [--friction]]
   dynagen import ROBOT.urdf [--tip LINK] [--base LINK] [--gravity gx,gy,gz]
-      [--convention modified|urdf] [--no-snap] [--no-source]
+      [--convention modified|urdf] [--floating] [--no-snap] [--no-source]
   dynagen export ROBOT.json --format urdf
   dynagen help
 
@@ -93,7 +94,10 @@ magnitude over the joint ranges, with the bound on what was left out (a real arm
 equations to read; eval, simulate and codegen always use the full model).
 import reads 1.5708 as pi/2 and CAD noise (1e-17) as 0, and says so; --no-snap keeps the
 file's numbers. A URDF with several chains and no --tip is imported whole, as a tree in the
-urdf convention (a link's "parent" names the link it hangs from).`;
+urdf convention (a link's "parent" names the link it hangs from). --floating frees the root
+link (a legged robot, a humanoid): then STATES' q is [x y z qx qy qz qw, the joints] and qd,
+qdd are [v, w of the base in its axes, the joints] (Pinocchio's free-flyer), eval adds
+"centroidal" (mass, com, Ag, dAg_v, hg) and simulate "hg".`;
 
 export interface Io {
   out(s: string): void;
@@ -324,8 +328,12 @@ function runSimulate(argv: readonly string[], io: Io): void {
     ['auto', 'rk4', 'symplectic', 'implicit'] as const,
     'auto',
   );
-  const q0 = numberList('q0', options.get('q0'), n, 0);
-  const qd0 = numberList('qd0', options.get('qd0'), n, 0);
+  // a floating robot: the joints' values alone (the base at rest at the origin, upright), or
+  // the whole configuration, q of 7 + n and q̇ of 6 + n
+  const floating = robot.base === 'floating';
+  const q0 = floatingList('q0', options.get('q0'), n, floating ? [0, 0, 0, 0, 0, 0, 1] : []);
+  const qd0 = floatingList('qd0', options.get('qd0'), n, floating ? [0, 0, 0, 0, 0, 0] : []);
+  const pad = (x: number[]) => (floating ? [0, 0, 0, 0, 0, 0, ...x] : x);
   const duration = positiveNumber('t', options.get('t'), 2, true);
   const dt = positiveNumber('dt', options.get('dt'), 1e-3);
   const everyText = options.get('every');
@@ -339,6 +347,10 @@ function runSimulate(argv: readonly string[], io: Io): void {
     positional[0]!,
     () => [instantiate(simulationSpec(robot, { maxTerms })), numericRobot(robot)] as const,
   );
+  if (floating) {
+    withRobotFile(positional[0]!, () => checkConfiguration(nr, { q: q0, qd: qd0 }, '--q0/--qd0'));
+    q0.splice(0, q0.length, ...normalizedConfiguration(nr, q0));
+  }
   const friction = frictionOptions(nr, numberList('friction', options.get('friction'), n, 0));
   const wrenches = withRobotFile(positional[0]!, () =>
     resolveWrenches(robot, (lists.get('wrench') ?? []).map(wrenchOption)),
@@ -351,9 +363,9 @@ function runSimulate(argv: readonly string[], io: Io): void {
       dt,
       torque,
       integrator: chooseIntegrator(askedIntegrator, friction.friction, friction.coulomb),
-      target: numberList('target', options.get('target'), n, 0),
-      kp: numberList('kp', options.get('kp'), n, 100),
-      kd: numberList('kd', options.get('kd'), n, 20),
+      target: pad(numberList('target', options.get('target'), n, 0)),
+      kp: pad(numberList('kp', options.get('kp'), n, 100)),
+      kd: pad(numberList('kd', options.get('kd'), n, 20)),
       ...friction,
       ...(wrenches.length > 0
         ? { external: (q, out) => out.set(externalTorques(nr, wrenches, q)) }
@@ -362,7 +374,30 @@ function runSimulate(argv: readonly string[], io: Io): void {
     duration,
     every,
   );
-  io.out(JSON.stringify(trajectory) + '\n');
+  // a floating robot's momentum about its centre of mass, [linear; angular], world axes
+  const withMomentum = floating
+    ? { ...trajectory, hg: trajectory.q.map((q, k) => centroidalN(nr, q, trajectory.qd[k]!).hg) }
+    : trajectory;
+  io.out(JSON.stringify(withMomentum) + '\n');
+}
+
+/**
+ * --q0 / --qd0: one number per joint, or with a floating base (`base` its values at rest)
+ * the whole configuration too, 7 + n or 6 + n numbers.
+ */
+function floatingList(
+  name: string,
+  value: string | undefined,
+  n: number,
+  base: readonly number[],
+): number[] {
+  if (base.length === 0 || value === undefined) return [...base, ...numberList(name, value, n, 0)];
+  const count = value.split(',').length;
+  if (count === n) return [...base, ...numberList(name, value, n, 0)];
+  if (count === base.length + n) return numberList(name, value, count, 0);
+  throw new CliError(
+    `--${name} needs ${n} comma-separated numbers (one per joint; the base at ${name === 'q0' ? 'the origin, upright' : 'rest'}) or ${base.length + n} (${name === 'q0' ? 'x y z qx qy qz qw' : "the base's v and ω in its axes"}, then the joints), got ${count}`,
+  );
 }
 
 function runEval(argv: readonly string[], io: Io): void {
@@ -382,22 +417,38 @@ function runEval(argv: readonly string[], io: Io): void {
     'symbolic',
   );
   const robot = readRobot(positional[0]!);
-  const states = parseStates(readJson(positional[1]!), robot.links.length, positional[1]!);
+  const floating = robot.base === 'floating';
+  const parsed = parseStates(
+    readJson(positional[1]!),
+    robot.links.length,
+    positional[1]!,
+    floating,
+  );
   // generic twists or offsets, or more joints than a closed form can hold: the closed form
   // would be huge (or over its budget after seconds of work), the recursion answers at once
-  const why = hasGenericAngles(robot)
-    ? 'generic twists or offsets'
-    : robot.links.length > CLOSED_FORM_MAX_JOINTS
-      ? `${robot.links.length} joints (a closed form of more than ${CLOSED_FORM_MAX_JOINTS} is over its budget)`
-      : undefined;
+  const why = floating
+    ? 'a floating base (its closed form is not derived yet)'
+    : hasGenericAngles(robot)
+      ? 'generic twists or offsets'
+      : robot.links.length > CLOSED_FORM_MAX_JOINTS
+        ? `${robot.links.length} joints (a closed form of more than ${CLOSED_FORM_MAX_JOINTS} is over its budget)`
+        : undefined;
   const method = options.get('method') === undefined && why ? 'recursion' : asked;
   if (method !== asked)
     io.err(
-      `dynagen: note: ${why}: evaluated by the generated Newton-Euler recursion (--method symbolic forces the closed form)\n`,
+      `dynagen: note: ${why}: evaluated by the generated Newton-Euler recursion${floating ? '' : ' (--method symbolic forces the closed form)'}\n`,
     );
   // (also checks that every symbol has a number, and that the wrenches' frames are there,
   // before the derivation)
   const nr = withRobotFile(positional[0]!, () => numericRobot(robot));
+  // a floating base's quaternion: unit within QUATERNION_TOLERANCE, then made exactly unit
+  if (floating)
+    withRobotFile(positional[1]!, () =>
+      parsed.forEach((s, k) => checkConfiguration(nr, s, `states[${k}]`)),
+    );
+  const states = floating
+    ? parsed.map((s) => ({ ...s, q: normalizedConfiguration(nr, s.q) }))
+    : parsed;
   const wrenches = withRobotFile(positional[0]!, () =>
     states.map((s) => (s.wrenches ? resolveWrenches(robot, s.wrenches) : undefined)),
   );
@@ -442,13 +493,24 @@ function runEval(argv: readonly string[], io: Io): void {
         });
       })
     : withWrenches;
-  io.out(JSON.stringify({ results: withFrames }, null, 1) + '\n');
+  // a floating robot's centroidal momentum (Pinocchio's ccrba, dccrba)
+  const withCentroidal = floating
+    ? withFrames.map((r, k) => {
+        const s = states[k]!;
+        const c = centroidalN(nr, Array.from(s.q), s.qd);
+        return {
+          ...r,
+          centroidal: { mass: c.mass, com: [...c.com], Ag: c.Ag, dAg_v: c.dAgV, hg: c.hg },
+        };
+      })
+    : withFrames;
+  io.out(JSON.stringify({ results: withCentroidal }, null, 1) + '\n');
 }
 
 /** τ, M, G and C q̇ at each state by the generated recursion (its code grows linearly with n). */
 function byRecursion(robot: RobotModel, nr: NumericRobot, states: readonly EvalState[]) {
   const model = instantiate(recursionSpec(robot));
-  const n = robot.links.length;
+  const n = model.n;
   return states.map((s) => {
     const D = new Float64Array(n * n);
     const Cqd = new Float64Array(n);

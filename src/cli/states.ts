@@ -13,7 +13,17 @@ export interface EvalState extends JointState {
   readonly wrenches?: ExternalWrench[];
 }
 
-export function parseStates(input: unknown, n: number, file: string): EvalState[] {
+/**
+ * The states of a robot of n joints, or, with `floating` (issue 32), of a floating robot: q of
+ * 7 + n (x y z qx qy qz qw, then the joints), q̇ and q̈ of 6 + n (the base's v and ω in its
+ * axes, then the joints).
+ */
+export function parseStates(
+  input: unknown,
+  n: number,
+  file: string,
+  floating = false,
+): EvalState[] {
   const fail = (path: string, msg: string): never => {
     throw new CliError(`${file}: ${path}: ${msg}`);
   };
@@ -31,9 +41,15 @@ export function parseStates(input: unknown, n: number, file: string): EvalState[
       if (!['q', 'qd', 'qdd', 'wrenches'].includes(k)) fail(`${p}.${k}`, 'unknown field');
     const vec = (k: string, required: boolean): number[] => {
       const v = o[k];
-      if (v === undefined && !required) return new Array<number>(n).fill(0);
-      if (!Array.isArray(v)) return fail(`${p}.${k}`, `must be an array of ${n} numbers`);
-      if (v.length !== n) fail(`${p}.${k}`, `has ${v.length} entries, the robot has ${n} joints`);
+      const size = floating ? n + (k === 'q' ? 7 : 6) : n;
+      const what = !floating
+        ? `the robot has ${n} joints`
+        : k === 'q'
+          ? `a floating robot's q has 7 + ${n} (x y z qx qy qz qw, then the joints)`
+          : `a floating robot's ${k} has 6 + ${n} (the base's v and ω in its axes, then the joints)`;
+      if (v === undefined && !required) return new Array<number>(size).fill(0);
+      if (!Array.isArray(v)) return fail(`${p}.${k}`, `must be an array of ${size} numbers`);
+      if (v.length !== size) fail(`${p}.${k}`, `has ${v.length} entries; ${what}`);
       v.forEach((x, j) => {
         if (typeof x !== 'number' || !Number.isFinite(x))
           fail(`${p}.${k}[${j}]`, 'must be a finite number');

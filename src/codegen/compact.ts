@@ -102,6 +102,13 @@ export function compactText(model: RobotModel, lines: readonly CompactLine[]): s
     '# (gravity included); F, N: its inertial force and moment about its centre of mass;',
     '# f, n: force and moment on link i from link i-1; x, y, z: components in frame i;',
     '# S1, C1: sin(q1), cos(q1); t: shared subexpressions.',
+    ...(model.base === 'floating'
+      ? [
+          '# Floating base: link 1 is the base (a free-flyer), q1..q7 its x y z qx qy qz qw, qd1..qd6',
+          "# and qdd1..qdd6 its v and w in its axes, tau1..tau6 the wrench it needs; the robot's",
+          '# joint k is link k + 1, at q(7+k), qd(6+k) and tau(6+k).',
+        ]
+      : []),
     ...lines.map((x) => x.text),
     '',
   ].join('\n');

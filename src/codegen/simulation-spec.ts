@@ -27,7 +27,7 @@ import { straightLine } from './straight-line';
 export function recursionSpec(model: RobotModel): RecursionSpec {
   const g = generatedFunctions(substituteValues(model), ['M', 'G', 'Cqd']);
   const n = g.n;
-  const q = Array.from({ length: n }, (_, i) => g.dag.input('q', i));
+  const q = Array.from({ length: g.nq ?? n }, (_, i) => g.dag.input('q', i));
   const V = potentialEnergy(g.dag, g.robot, q);
   const roots = [...g.outputs.M, ...g.outputs.G, ...g.outputs.Cqd, V];
   const code = straightLine(roots, JS_SYNTAX);
@@ -40,6 +40,7 @@ export function recursionSpec(model: RobotModel): RecursionSpec {
   return {
     kind: 'recursion',
     n,
+    ...(model.base === 'floating' ? { floating: true } : {}),
     source: `'use strict';\nreturn function (q, qd, M, G, Cqd, V) {\n${code.temps.map(([t, e]) => `const ${t} = ${e};`).join('\n')}\n${out.join('\n')}\n};`,
   };
 }
@@ -48,8 +49,8 @@ export function recursionSpec(model: RobotModel): RecursionSpec {
  * The compiled equations for simulation: the robot's derived closed form with its numbers
  * substituted before compiling (robot/substitute-values.ts) — or, for a robot whose twists
  * or joint offsets are not multiples of π/2 (there the expanded form is large and its exact
- * coefficients slow to build), of more than CLOSED_FORM_MAX_JOINTS joints, or whose closed
- * form exceeds the term budget, the
+ * coefficients slow to build), of more than CLOSED_FORM_MAX_JOINTS joints, with a floating
+ * base (no closed form yet), or whose closed form exceeds the term budget, the
  * Newton-Euler recursion (recursion-dynamics.ts), which starts at once for any robot.
  * Throws RobotConfigError naming `values.X` when a symbol has no number.
  */
@@ -57,7 +58,11 @@ export function simulationSpec(
   model: RobotModel,
   options: { maxTerms?: number } = {},
 ): DynamicsSpec {
-  if (hasGenericAngles(model) || model.links.length > CLOSED_FORM_MAX_JOINTS)
+  if (
+    model.base === 'floating' ||
+    hasGenericAngles(model) ||
+    model.links.length > CLOSED_FORM_MAX_JOINTS
+  )
     return recursionSpec(model);
   try {
     return dynamicsSpec(derive(substituteValues(model), options));

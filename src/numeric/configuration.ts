@@ -10,7 +10,7 @@
  * (SE(3)'s exponential, Murray, Li & Sastry 1994 §2.3; Pinocchio's exp6 with v and ω in the
  * body's axes), the quaternion multiplied by exp's and normalized against round-off.
  */
-import { coordinatesOf } from '../model/coordinates';
+import { coordinatesOf, type Coordinates } from '../model/coordinates';
 import { quaternionMatrix } from '../model/free-flyer';
 import { numberField } from '../spatial/field';
 import { RobotConfigError } from '../robot/types';
@@ -158,10 +158,24 @@ export interface ConfigurationChart {
 
 /** The chart of a robot's configuration space (the identity's where every joint is 1-dof). */
 export function configurationChart(robot: NumericRobot): ConfigurationChart {
-  const links = linksOf(robot);
-  const at = coordinatesOf(links);
-  const free = links.flatMap((l, i) => (l.joint.type === 'free' ? [i] : []));
-  const scalar = links.flatMap((l, i) => (l.joint.type === 'free' ? [] : [i]));
+  return chartOf(coordinatesOf(linksOf(robot)), (i) => linksOf(robot)[i]!.joint.type === 'free');
+}
+
+/** The chart of a free-flyer root and nv − 6 one-degree-of-freedom joints (plain data's). */
+export function floatingBaseChart(nv: number): ConfigurationChart {
+  const n = nv - 6 + 1;
+  const iq = Int32Array.from({ length: n }, (_, i) => (i === 0 ? 0 : 6 + i));
+  const iv = Int32Array.from({ length: n }, (_, i) => (i === 0 ? 0 : 5 + i));
+  return chartOf({ nq: nv + 1, nv, iq, iv }, (i) => i === 0);
+}
+
+function chartOf(
+  at: Pick<Coordinates, 'nq' | 'nv' | 'iq' | 'iv'>,
+  isFree: (link: number) => boolean,
+): ConfigurationChart {
+  const all = Array.from(at.iq, (_, i) => i);
+  const free = all.filter(isFree);
+  const scalar = all.filter((i) => !isFree(i));
   return {
     nq: at.nq,
     nv: at.nv,
@@ -248,4 +262,17 @@ function quaternionRows(q: ArrayLike<number>, iq: number): number[][] {
   return quaternionMatrix(numberField, q[iq + 3]!, q[iq + 4]!, q[iq + 5]!, q[iq + 6]!).map((r) => [
     ...r,
   ]);
+}
+
+/**
+ * One value per joint (the robot's links) as one per velocity coordinate: a floating base's
+ * six first, `base` each (its joints come first in the tree: newtonEulerLinks).
+ */
+export function perVelocityCoordinate(
+  robot: NumericRobot,
+  perJoint: readonly number[],
+  base = 0,
+): number[] {
+  const { nv } = configurationSizes(robot);
+  return [...new Array<number>(nv - perJoint.length).fill(base), ...perJoint];
 }

@@ -49,9 +49,11 @@ export function frictionOptions(
   robot: NumericRobot,
   extraViscous: readonly number[] = [],
 ): { friction: number[]; coulomb: number[] } {
+  // a floating base's six coordinates first, without friction
+  const base = new Array<number>(robot.floating ? 6 : 0).fill(0);
   return {
-    friction: robot.links.map((l, i) => l.viscous + (extraViscous[i] ?? 0)),
-    coulomb: robot.links.map((l) => l.coulomb),
+    friction: [...base, ...robot.links.map((l, i) => l.viscous + (extraViscous[i] ?? 0))],
+    coulomb: [...base, ...robot.links.map((l) => l.coulomb)],
   };
 }
 

@@ -4,12 +4,16 @@
  * writes (M, G, C q̇ and V; numbers and indices only, like compile.ts) instantiated, and
  * forward dynamics solving M q̈ = τ − C q̇ − G by Cholesky.
  */
+import { floatingBaseChart } from './configuration';
 import { choleskySolve, type CompiledDynamics } from './compiled-dynamics';
 
 /** Plain data for the simulation worker. */
 export interface RecursionSpec {
   readonly kind: 'recursion';
+  /** velocity coordinates */
   readonly n: number;
+  /** a floating base first (q of 7 + n − 6 values: numeric/configuration.ts's chart) */
+  readonly floating?: boolean;
   /** `function (q, qd, M, G, Cqd, V)` filling M (row-major), G, C q̇ and V[0] */
   readonly source: string;
 }
@@ -35,8 +39,10 @@ export function instantiateRecursion(spec: RecursionSpec): CompiledDynamics {
   const L = new Float64Array(n * n);
   const y = new Float64Array(n);
   const zeros = new Float64Array(n);
+  const chart = spec.floating ? floatingBaseChart(n) : undefined;
   return {
     n,
+    ...(chart ? { chart, unactuated: 6 } : {}),
     generated: true,
     evaluate(q, qd, D, Cqd, Gout) {
       f(q, qd, D, Gout, Cqd, V);

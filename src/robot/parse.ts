@@ -490,7 +490,7 @@ function atOrigin(f: FrameModel): boolean {
   return [...f.xyz, ...f.rpy].every((p) => p.expr.k === 'num' && Number(p.expr.text) === 0);
 }
 
-const SOURCE_IMPORT_KEYS = ['base', 'tip', 'convention', 'snap'] as const;
+const SOURCE_IMPORT_KEYS = ['base', 'tip', 'convention', 'snap', 'floating'] as const;
 
 /** `source`: the URDF the robot was imported from, and the import's options. */
 function readSource(
@@ -520,7 +520,7 @@ function readSource(
     if (!(SOURCE_IMPORT_KEYS as readonly string[]).includes(k))
       return bad(`import.${k}`, `unknown field (one of ${SOURCE_IMPORT_KEYS.join(', ')})`);
     const ok =
-      k === 'snap'
+      k === 'snap' || k === 'floating'
         ? typeof v === 'boolean'
         : k === 'convention'
           ? v === 'modified' || v === 'urdf'
@@ -528,7 +528,7 @@ function readSource(
     if (!ok)
       return bad(
         `import.${k}`,
-        k === 'snap'
+        k === 'snap' || k === 'floating'
           ? 'must be true or false'
           : k === 'convention'
             ? 'must be "modified" or "urdf"'

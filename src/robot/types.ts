@@ -104,6 +104,7 @@ export interface RobotSource {
     readonly tip?: string;
     readonly convention?: 'modified' | 'urdf';
     readonly snap?: boolean;
+    readonly floating?: boolean;
   };
 }
 

@@ -267,6 +267,7 @@ export function urdfSource(text: string, options: ImportOptions = {}): RobotSour
   if (options.tip !== undefined) keep.tip = options.tip;
   if (options.convention !== undefined) keep.convention = options.convention;
   if (options.snap !== undefined) keep.snap = options.snap;
+  if (options.floating) keep.floating = true;
   return { format: 'urdf', import: keep, text };
 }
 
