@@ -1,0 +1,122 @@
+/**
+ * The command line with a floating base (issue 32): import --floating, eval's sizes and its
+ * centroidal block (against the numeric recursion, itself checked against Pinocchio), the
+ * three methods agreeing, simulate's momentum, and the messages for bad states and for what
+ * a floating robot cannot do yet.
+ */
+import { mkdtempSync, rmSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { afterAll, describe, expect, it } from 'vitest';
+import { centroidalN } from '../../src/numeric/newton-euler';
+import { numericRobot } from '../../src/numeric/numeric-robot';
+import { parseRobotOrThrow } from '../../src/robot/parse';
+import { cli } from '../helpers/cli';
+import { relativeError } from '../helpers/compare';
+import { EXAMPLES_DIR, URDF_DIR } from '../helpers/paths';
+
+const dir = mkdtempSync(join(tmpdir(), 'dynagen-floating-cli-'));
+afterAll(() => rmSync(dir, { recursive: true, force: true }));
+const file = (name: string, content: unknown) => {
+  const p = join(dir, name);
+  writeFileSync(p, typeof content === 'string' ? content : JSON.stringify(content));
+  return p;
+};
+
+describe('dynagen with a floating base', () => {
+  const imported = cli('import', join(URDF_DIR, 'solo12.urdf'), '--floating');
+  const solo = file('solo.json', imported.out);
+  const state = {
+    q: [0.1, 0.2, 0.3, 0, 0, 0.3827, 0.9239, ...new Array(12).fill(0.2)],
+    qd: [0.1, 0, 0, 0, 0.2, 0, ...new Array(12).fill(0.5)],
+    qdd: [0, 0, 0, 0.1, 0, 0, ...new Array(12).fill(-0.3)],
+  };
+
+  it('import --floating writes the base and says so', () => {
+    expect(imported.status).toBe(0);
+    const doc = JSON.parse(imported.out);
+    expect(doc.base).toBe('floating');
+    expect(doc.baseBody.name).toBe('base_link');
+    expect(doc.source.import.floating).toBe(true);
+    expect(imported.err).toMatch(/floating base: the root link "base_link" is free/);
+  });
+
+  it('eval: tau, M, G, Cqd of 6 + n, the centroidal block, the same by every method', () => {
+    const states = file('states.json', { states: [state] });
+    const results = ['recursion', 'newton-euler'].map((method) => {
+      const r = cli('eval', solo, states, '--method', method);
+      expect(r.status, r.err).toBe(0);
+      return JSON.parse(r.out).results[0];
+    });
+    const byDefault = cli('eval', solo, states);
+    expect(byDefault.err).toMatch(/a floating base \(its closed form is not derived yet\)/);
+    const r = JSON.parse(byDefault.out).results[0];
+    expect(r.tau).toHaveLength(18);
+    expect(r.M).toHaveLength(18);
+    expect(r.M[0]).toHaveLength(18);
+    for (const other of results) {
+      expect(relativeError(other.tau, r.tau)).toBeLessThan(1e-12);
+      expect(relativeError(other.M, r.M)).toBeLessThan(1e-12);
+    }
+    const nr = numericRobot(parseRobotOrThrow(JSON.parse(imported.out)));
+    const norm = Math.hypot(0, 0, 0.3827, 0.9239);
+    const q = state.q.map((x, k) => (k >= 3 && k < 7 ? x / norm : x));
+    const c = centroidalN(nr, q, state.qd);
+    expect(r.centroidal.mass).toBeCloseTo(c.mass, 12);
+    expect(relativeError(r.centroidal.hg, c.hg)).toBeLessThan(1e-12);
+    expect(relativeError(r.centroidal.Ag, c.Ag)).toBeLessThan(1e-12);
+    expect(relativeError(r.centroidal.dAg_v, c.dAgV)).toBeLessThan(1e-12);
+    expect(relativeError(r.centroidal.com, [...c.com])).toBeLessThan(1e-12);
+  });
+
+  it('bad states name the field', () => {
+    const short = cli(
+      'eval',
+      solo,
+      file('s1.json', { states: [{ ...state, q: state.q.slice(7) }] }),
+    );
+    expect(short.status).toBe(2);
+    expect(short.err).toMatch(/states\[0\]\.q: has 12 entries; a floating robot's q has 7 \+ 12/);
+    const twisted = cli(
+      'eval',
+      solo,
+      file('s2.json', { states: [{ ...state, q: [0, 0, 0, 1, 1, 0, 0, ...state.q.slice(7)] }] }),
+    );
+    expect(twisted.status).toBe(2);
+    expect(twisted.err).toMatch(/states\[0\]\.q\[3\.\.6\]: the base's quaternion .* norm 1\.41421/);
+    const symbolic = cli(
+      'eval',
+      solo,
+      file('s3.json', { states: [state] }),
+      '--method',
+      'symbolic',
+    );
+    expect(symbolic.status).toBe(2);
+    expect(symbolic.err).toMatch(
+      /base: is "floating": the closed form is written for a fixed base/,
+    );
+    expect(cli('identify', solo).err).toMatch(/identification is written for a fixed base/);
+  });
+
+  it('simulate: the satellite keeps its momentum, the base turning as the arm moves', () => {
+    const r = cli(
+      'simulate',
+      join(EXAMPLES_DIR, 'satellite-arm.json'),
+      '--qd0',
+      '0.5,-0.3,0.8',
+      '--t',
+      '1',
+      '--every',
+      '100',
+    );
+    expect(r.status, r.err).toBe(0);
+    const t = JSON.parse(r.out) as { q: number[][]; hg: number[][]; energy: number[] };
+    expect(t.q[0]).toEqual([0, 0, 0, 0, 0, 0, 1, 0, 0, 0]);
+    for (const h of t.hg) expect(relativeError(h, t.hg[0]!)).toBeLessThan(1e-9);
+    expect(Math.abs(t.energy.at(-1)! - t.energy[0]!) / t.energy[0]!).toBeLessThan(1e-9);
+    // the base turned: its quaternion is no longer upright
+    expect(Math.abs(t.q.at(-1)![6]!)).toBeLessThan(1 - 1e-6);
+    const bad = cli('simulate', join(EXAMPLES_DIR, 'satellite-arm.json'), '--q0', '1,2');
+    expect(bad.err).toMatch(/--q0 needs 3 comma-separated numbers .* or 10 \(x y z qx qy qz qw/);
+  });
+});
