@@ -49,7 +49,7 @@ export function parseStates(
           : `a floating robot's ${k} has 6 + ${n} (the base's v and ω in its axes, then the joints)`;
       if (v === undefined && !required) return new Array<number>(size).fill(0);
       if (!Array.isArray(v)) return fail(`${p}.${k}`, `must be an array of ${size} numbers`);
-      if (v.length !== size) fail(`${p}.${k}`, `has ${v.length} entries; ${what}`);
+      if (v.length !== size) fail(`${p}.${k}`, `has ${v.length} entries, ${what}`);
       v.forEach((x, j) => {
         if (typeof x !== 'number' || !Number.isFinite(x))
           fail(`${p}.${k}[${j}]`, 'must be a finite number');

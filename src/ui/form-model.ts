@@ -50,6 +50,9 @@ export interface RobotDoc {
   values: Record<string, number>;
   /** the robot's named frames (robot/types.ts FrameModel), kept as the document has them */
   frames?: unknown[];
+  /** a floating base (issue 32) and its body, kept as the document has them */
+  base?: 'floating';
+  baseBody?: Record<string, unknown>;
 }
 
 type Fields = readonly (readonly [string, string])[];
@@ -140,6 +143,8 @@ export function toRobotDoc(raw: Record<string, unknown>): RobotDoc {
     links,
     values: { ...((raw.values as Record<string, number> | undefined) ?? {}) },
     ...framesOf(raw, links.length),
+    ...(raw.base === 'floating' ? { base: 'floating' as const } : {}),
+    ...(isRecord(raw.baseBody) ? { baseBody: { ...raw.baseBody } } : {}),
   };
 }
 
@@ -333,6 +338,13 @@ export function docSymbols(doc: RobotDoc): string[] {
     }
   };
   doc.gravity.forEach(add);
+  // a floating base's body: its mass, centre of mass and inertia may be symbols too
+  const b = doc.baseBody;
+  if (b) {
+    const entries = [b.mass, ...(Array.isArray(b.com) ? b.com : [])];
+    if (isRecord(b.inertia)) entries.push(...Object.values(b.inertia));
+    for (const x of entries) if (typeof x === 'string') add(x);
+  }
   const fields = linkFields(doc.convention);
   for (const l of doc.links) for (const [f] of fields) add(getLinkField(l, f));
   return [...set].sort();

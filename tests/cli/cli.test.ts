@@ -355,6 +355,7 @@ describe('dynagen codegen', () => {
       'dfd',
       ...['fk', 'jacobian', 'drift', 'lambda', 'lambda_position'].map((f) => `${f}_link${n}`),
       'com',
+      'centroidal',
       'tau_ext',
       'fd_ext',
       'tau_ext_derivatives',

@@ -76,7 +76,7 @@ describe('dynagen with a floating base', () => {
       file('s1.json', { states: [{ ...state, q: state.q.slice(7) }] }),
     );
     expect(short.status).toBe(2);
-    expect(short.err).toMatch(/states\[0\]\.q: has 12 entries; a floating robot's q has 7 \+ 12/);
+    expect(short.err).toMatch(/states\[0\]\.q: has 12 entries, a floating robot's q has 7 \+ 12/);
     const twisted = cli(
       'eval',
       solo,

@@ -5,13 +5,13 @@
  * every example compiling with pdflatex within its margins (skipped without TeX, except in
  * CI).
  */
-import { mkdtempSync, readdirSync, readFileSync, rmSync } from 'node:fs';
+import { mkdtempSync, readFileSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { afterAll, describe, expect, it } from 'vitest';
 import { hasPdflatex, pdflatex as compile } from '../helpers/pdflatex';
 import { cli } from '../helpers/cli';
-import { EXAMPLES_DIR } from '../helpers/paths';
+import { EXAMPLES_DIR, fixedBaseExamples } from '../helpers/paths';
 
 const ex = (f: string) => join(EXAMPLES_DIR, f);
 const dir = mkdtempSync(join(tmpdir(), 'dynagen-steps-'));
@@ -115,9 +115,7 @@ describe('the worked solution (--format steps-latex)', () => {
   });
 
   // the 7-joint Panda's steps run to hundreds of pages; every other example
-  const files = readdirSync(EXAMPLES_DIR).filter(
-    (f) => f.endsWith('.json') && !f.startsWith('panda'),
-  );
+  const files = fixedBaseExamples().filter((f) => f.endsWith('.json') && !f.startsWith('panda'));
   for (const file of files) {
     it.skipIf(!hasPdflatex)(`of ${file} compiles with pdflatex within the margins`, () => {
       const r = cli('derive', ex(file), '--format', 'steps-latex');

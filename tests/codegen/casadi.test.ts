@@ -8,15 +8,7 @@
  * dynamics reproduce.
  */
 import { spawnSync } from 'node:child_process';
-import {
-  copyFileSync,
-  mkdirSync,
-  mkdtempSync,
-  readdirSync,
-  readFileSync,
-  rmSync,
-  writeFileSync,
-} from 'node:fs';
+import { copyFileSync, mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { afterAll, describe, expect, it } from 'vitest';
@@ -27,7 +19,7 @@ import { parseRobotOrThrow } from '../../src/robot/parse';
 import type { RobotModel } from '../../src/robot/types';
 import { importUrdf } from '../../src/urdf/urdf-import';
 import { relativeError } from '../helpers/compare';
-import { URDF_DIR } from '../helpers/paths';
+import { URDF_DIR, fixedBaseExamples } from '../helpers/paths';
 import { rng } from '../helpers/random';
 import { randomRobot } from '../helpers/random-robot';
 
@@ -44,7 +36,7 @@ const urdf = (f: string, o = {}) =>
   parseRobotOrThrow(importUrdf(readFileSync(join(URDF_DIR, f), 'utf8'), o).doc);
 
 const CASES: { id: string; robot: RobotModel }[] = [
-  ...readdirSync(EXAMPLES)
+  ...fixedBaseExamples()
     .filter((f) => f.endsWith('.json'))
     .map((f) => ({ id: f.replace(/\.json$/, '').replace(/\W/g, '_'), robot: example(f) })),
   { id: 'ur5_urdf', robot: urdf('ur5_robot.urdf') },

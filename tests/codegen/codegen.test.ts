@@ -9,7 +9,7 @@
  * without it the MATLAB check is skipped except in CI.
  */
 import { spawnSync } from 'node:child_process';
-import { mkdirSync, mkdtempSync, readdirSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
+import { mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { pathToFileURL } from 'node:url';
@@ -26,7 +26,7 @@ import { stateValues } from '../../src/numeric/state-values';
 import { parseRobotOrThrow } from '../../src/robot/parse';
 import type { RobotModel } from '../../src/robot/types';
 import { relativeError } from '../helpers/compare';
-import { VECTORS_DIR } from '../helpers/paths';
+import { VECTORS_DIR, fixedBaseExamples } from '../helpers/paths';
 import { rng } from '../helpers/random';
 import { randomRobot } from '../helpers/random-robot';
 
@@ -43,7 +43,7 @@ interface Case {
 
 const load = (file: string) => parseRobotOrThrow(JSON.parse(readFileSync(file, 'utf8')));
 const CASES: Case[] = [
-  ...readdirSync(EXAMPLES)
+  ...fixedBaseExamples()
     .filter((f) => f.endsWith('.json'))
     .map((f) => ({
       id: f.replace(/\.json$/, '').replace(/\W/g, '_'),

@@ -7,7 +7,7 @@
  * functions in C, Python and Octave against the JavaScript (1e-12) for a subset.
  */
 import { spawnSync } from 'node:child_process';
-import { mkdirSync, mkdtempSync, readdirSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
+import { mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { pathToFileURL } from 'node:url';
@@ -20,7 +20,7 @@ import { parseRobotOrThrow } from '../../src/robot/parse';
 import type { RobotModel } from '../../src/robot/types';
 import { importUrdf } from '../../src/urdf/urdf-import';
 import { relativeError } from '../helpers/compare';
-import { URDF_DIR, VECTORS_DIR } from '../helpers/paths';
+import { URDF_DIR, VECTORS_DIR, fixedBaseExamples } from '../helpers/paths';
 import { rng } from '../helpers/random';
 import { randomRobot } from '../helpers/random-robot';
 
@@ -40,7 +40,7 @@ const urdf = (file: string, options = {}) =>
   parseRobotOrThrow(importUrdf(readFileSync(join(URDF_DIR, file), 'utf8'), options).doc);
 
 export const DERIVATIVE_CASES: Case[] = [
-  ...readdirSync(EXAMPLES)
+  ...fixedBaseExamples()
     .filter((f) => f.endsWith('.json'))
     .map((f) => ({
       id: f.replace(/\.json$/, '').replace(/\W/g, '_'),

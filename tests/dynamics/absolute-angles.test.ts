@@ -4,7 +4,7 @@
  * joint-coordinate route gives (exact arithmetic), agree with Newton-Euler in floating
  * point, and the printed form in φ stays small where q's grows as n⁵.
  */
-import { readdirSync, readFileSync } from 'node:fs';
+import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
 import { TermBudgetExceeded } from '../../src/cas/term-budget';
@@ -22,7 +22,7 @@ import { parseRobotOrThrow } from '../../src/robot/parse';
 import type { RobotModel } from '../../src/robot/types';
 import { relativeError } from '../helpers/compare';
 import { expectSameClosedForm } from '../helpers/same-derivation';
-import { EXAMPLES_DIR } from '../helpers/paths';
+import { EXAMPLES_DIR, fixedBaseExamples } from '../helpers/paths';
 import { planarArm } from '../helpers/planar-arm';
 import { rng } from '../helpers/random';
 import { randomRobot, randomState } from '../helpers/random-robot';
@@ -50,7 +50,7 @@ function chainedRobot(seed: number, n: number, from: number, to: number, convent
   return parseRobotOrThrow(doc);
 }
 
-const exampleModels = readdirSync(EXAMPLES_DIR)
+const exampleModels = fixedBaseExamples()
   .filter((f) => f.endsWith('.json'))
   .map(
     (f) => [f, parseRobotOrThrow(JSON.parse(readFileSync(join(EXAMPLES_DIR, f), 'utf8')))] as const,

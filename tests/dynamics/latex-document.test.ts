@@ -4,7 +4,8 @@
  * Debian's texlive-latex-base, which `.ci/run` installs; without it (a machine that has no
  * TeX) these tests are skipped, except in CI, where its absence is a failure.
  */
-import { mkdtempSync, readdirSync, readFileSync, rmSync } from 'node:fs';
+import { fixedBaseExamples } from '../helpers/paths';
+import { mkdtempSync, readFileSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { afterAll, describe, expect, it } from 'vitest';
@@ -48,7 +49,7 @@ describe('the LaTeX document', () => {
     for (const line of tex.split('\n')) expect(line.length).toBeLessThan(MAX_DOCUMENT_ENTRY + 200);
   });
 
-  for (const file of readdirSync(EXAMPLES).filter((f) => f.endsWith('.json'))) {
+  for (const file of fixedBaseExamples().filter((f) => f.endsWith('.json'))) {
     it.skipIf(!hasPdflatex)(`of ${file} compiles with pdflatex within the margins`, () => {
       const { status, log } = pdflatex(file.replace(/\.json$/, ''), documentOf(file));
       expect(status, log.slice(-2000)).toBe(0);

@@ -5,7 +5,8 @@
  * quadratic form). In floating point the two routes round differently, so they agree to
  * 1e-9 at random states instead.
  */
-import { readdirSync, readFileSync } from 'node:fs';
+import { fixedBaseExamples } from '../helpers/paths';
+import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
 import { derive, type Derivation } from '../../src/dynamics/derive';
@@ -25,7 +26,7 @@ function printed(d: Derivation): string {
   return JSON.stringify({ equations, D, christoffel, C, G, T0 });
 }
 
-const examples = readdirSync(EXAMPLES).filter((f) => f.endsWith('.json'));
+const examples = fixedBaseExamples().filter((f) => f.endsWith('.json'));
 
 describe('energy route = Lagrange-Euler route, structurally', () => {
   for (const file of examples) {

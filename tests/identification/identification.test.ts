@@ -14,7 +14,8 @@
  * - the fit recovers β from noise-free logs to 1e-6, and within the reported deviations
  *   from noisy ones.
  */
-import { readdirSync, readFileSync } from 'node:fs';
+import { fixedBaseExamples } from '../helpers/paths';
+import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
 import { Poly } from '../../src/cas/poly';
@@ -47,7 +48,7 @@ const load = (f: string) => parseRobotOrThrow(JSON.parse(readFileSync(join(EX, f
 
 const CASES: { id: string; robot: RobotModel; friction: boolean }[] = [
   // every example: DH frames, the urdf convention's joint frames, the two-branch tree
-  ...readdirSync(EX)
+  ...fixedBaseExamples()
     .filter((f) => f.endsWith('.json'))
     .map((f) => ({ id: f, robot: load(f), friction: f === 'scara.json' })),
   // trees (issue 21), in each convention

@@ -20,7 +20,7 @@ import {
 import { parseRobotOrThrow } from '../../src/robot/parse';
 import type { RobotModel } from '../../src/robot/types';
 import { importUrdf } from '../../src/urdf/urdf-import';
-import { EXAMPLES_DIR, URDF_DIR } from '../helpers/paths';
+import { EXAMPLES_DIR, URDF_DIR, fixedBaseExamples } from '../helpers/paths';
 import { rng } from '../helpers/random';
 
 /** A random pose within the joint limits (or ±π, prismatic ±0.1 m). */
@@ -49,7 +49,7 @@ const urdfRobots = readdirSync(URDF_DIR)
     const tip = f === 'panda.urdf' ? { tip: 'panda_hand' } : {};
     return [f, parseRobotOrThrow(importUrdf(text, tip).doc)] as const;
   });
-const examples = readdirSync(EXAMPLES_DIR)
+const examples = fixedBaseExamples()
   .filter((f) => f.endsWith('.json'))
   .map(
     (f) => [f, parseRobotOrThrow(JSON.parse(readFileSync(join(EXAMPLES_DIR, f), 'utf8')))] as const,

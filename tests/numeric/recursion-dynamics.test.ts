@@ -4,7 +4,8 @@
  * Newton-Euler to 1e-12, for the examples, random robots and generic arms; a generic 6R's
  * simulation conserves energy; simulationSpec picks the recursion for generic twists.
  */
-import { readdirSync, readFileSync } from 'node:fs';
+import { fixedBaseExamples } from '../helpers/paths';
+import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
 import { instantiate } from '../../src/numeric/compiled-dynamics';
@@ -23,7 +24,7 @@ import { randomRobot } from '../helpers/random-robot';
 
 const EXAMPLES = join(__dirname, '..', '..', 'examples');
 const cases: [string, RobotModel][] = [
-  ...readdirSync(EXAMPLES)
+  ...fixedBaseExamples()
     .filter((f) => f.endsWith('.json'))
     .map((f): [string, RobotModel] => [
       f,

@@ -1,4 +1,6 @@
 import { describe, expect, it } from 'vitest';
+import { rnea } from '../../src/numeric/newton-euler';
+import { numericRobot } from '../../src/numeric/numeric-robot';
 import { readdirSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import {
@@ -27,7 +29,15 @@ describe('form model', () => {
       const viaForm = parseRobotOrThrow(toJson(toRobotDoc(raw)));
       const direct = parseRobotOrThrow(raw);
       expect(viaForm.symbols).toEqual(direct.symbols);
-      if (direct.links.length <= 3) {
+      expect(viaForm.base).toEqual(direct.base);
+      expect(viaForm.baseBody).toEqual(direct.baseBody);
+      if (direct.base === 'floating') {
+        // no closed form: the same numbers
+        const n = direct.links.length;
+        const q = [0.1, 0.2, 0.3, 0, 0.6, 0, 0.8, ...new Array<number>(n).fill(0.4)];
+        const v = new Array<number>(6 + n).fill(0.3);
+        expect(rnea(numericRobot(viaForm), q, v, v)).toEqual(rnea(numericRobot(direct), q, v, v));
+      } else if (direct.links.length <= 3) {
         const a = derive(viaForm);
         const b = derive(direct);
         a.tau.forEach((t, i) => expect(t.equals(b.tau[i]!)).toBe(true));

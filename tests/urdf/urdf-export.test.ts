@@ -4,7 +4,8 @@
  * file is a URDF our reader (and ROS tools) take: links with inertials, joints with
  * origins, z axes and limits; the actuator inertia in dynagen's namespaced extension.
  */
-import { mkdtempSync, readdirSync, readFileSync, writeFileSync } from 'node:fs';
+import { fixedBaseExamples } from '../helpers/paths';
+import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
@@ -22,7 +23,7 @@ import { rng } from '../helpers/random';
 const EXAMPLES = join(__dirname, '..', '..', 'examples');
 
 describe('URDF export round trip', () => {
-  for (const file of readdirSync(EXAMPLES).filter((f) => f.endsWith('.json'))) {
+  for (const file of fixedBaseExamples().filter((f) => f.endsWith('.json'))) {
     it(`${file}: export, import, derive: the same equations to 1e-12`, () => {
       const robot = parseRobotOrThrow(JSON.parse(readFileSync(join(EXAMPLES, file), 'utf8')));
       const urdf = exportUrdf(robot);
