@@ -24,8 +24,13 @@ export function frameSpec(model: RobotModel, frame: string): FrameKernelSpec {
   const out = code.results.map((e, k) =>
     k < 9 ? `R[${k}] = ${e};` : k < 12 ? `pos[${k - 9}] = ${e};` : `J[${k - 12}] = ${e};`,
   );
+  // a floating base's J has its six columns first, its q seven entries
+  const n = jacobian!.outs[0]!.roots.length / 6;
   return {
-    n: robot.links.length,
+    n,
+    ...(n > robot.links.length
+      ? { joints: { v: n - robot.links.length, q: n - robot.links.length + 1 } }
+      : {}),
     frame,
     source: `'use strict';\nreturn function (q, R, pos, J) {\n${code.temps.map(([t, e]) => `const ${t} = ${e};`).join('\n')}\n${out.join('\n')}\n};`,
   };

@@ -13,6 +13,8 @@ import type { RecursionSpec } from '../numeric/recursion-dynamics';
 import { CLOSED_FORM_MAX_JOINTS, hasGenericAngles } from '../robot/generic-geometry';
 import { substituteValues } from '../robot/substitute-values';
 import type { RobotModel } from '../robot/types';
+import { centroidal } from '../algorithms/centroidal';
+import { newtonEulerLinks } from '../algorithms/newton-euler';
 import { generatedFunctions } from './functions';
 import { JS_SYNTAX } from './languages';
 import { potentialEnergy } from './potential';
@@ -29,19 +31,30 @@ export function recursionSpec(model: RobotModel): RecursionSpec {
   const n = g.n;
   const q = Array.from({ length: g.nq ?? n }, (_, i) => g.dag.input('q', i));
   const V = potentialEnergy(g.dag, g.robot, q);
-  const roots = [...g.outputs.M, ...g.outputs.G, ...g.outputs.Cqd, V];
+  const floating = model.base === 'floating';
+  // a floating robot's momentum about its centre of mass, for the page's plot
+  const H = floating
+    ? centroidal(
+        g.dag,
+        newtonEulerLinks(g.dag, g.robot),
+        q,
+        Array.from({ length: n }, (_, i) => g.dag.input('qd', i)),
+      ).hg
+    : [];
+  const roots = [...g.outputs.M, ...g.outputs.G, ...g.outputs.Cqd, V, ...H];
   const code = straightLine(roots, JS_SYNTAX);
   const out = code.results.map((e, k) => {
     if (k < n * n) return `M[${k}] = ${e};`;
     if (k < n * n + n) return `G[${k - n * n}] = ${e};`;
     if (k < n * n + 2 * n) return `Cqd[${k - n * n - n}] = ${e};`;
-    return `V[0] = ${e};`;
+    if (k === n * n + 2 * n) return `V[0] = ${e};`;
+    return `if (H) H[${k - n * n - 2 * n - 1}] = ${e};`;
   });
   return {
     kind: 'recursion',
     n,
-    ...(model.base === 'floating' ? { floating: true } : {}),
-    source: `'use strict';\nreturn function (q, qd, M, G, Cqd, V) {\n${code.temps.map(([t, e]) => `const ${t} = ${e};`).join('\n')}\n${out.join('\n')}\n};`,
+    ...(floating ? { floating: true } : {}),
+    source: `'use strict';\nreturn function (q, qd, M, G, Cqd, V${floating ? ', H' : ''}) {\n${code.temps.map(([t, e]) => `const ${t} = ${e};`).join('\n')}\n${out.join('\n')}\n};`,
   };
 }
 

@@ -65,6 +65,11 @@ export type DynamicsLayout = Omit<ClosedFormSpec, 'source' | 'contraction' | 'ki
 export interface CompiledDynamics extends ForwardModel {
   readonly n: number;
   readonly generated: boolean;
+  /**
+   * A floating robot's momentum about its centre of mass, h_G = [l; k_G] (world axes,
+   * algorithms/centroidal.ts), into out (6): the page plots it.
+   */
+  momentum?(q: ArrayLike<number>, qd: ArrayLike<number>, out: Float64Array): void;
 }
 
 /** Builds the functions from a spec (generated code; the interpreter needs the Polys). */

@@ -14,7 +14,10 @@ import { symmetricEigen3 } from './symmetric-eigenvalues';
 
 /** Plain data for a worker or the page: the function's source is numbers and indices only. */
 export interface FrameKernelSpec {
+  /** velocity coordinates: J's columns */
   readonly n: number;
+  /** a floating base's: the joints' first column of J (6) and first entry of q (7) */
+  readonly joints?: { readonly v: number; readonly q: number };
   readonly frame: string;
   /** `function (q, R, pos, J)`: R 3 × 3 and J 6 × n row-major, base axes about the origin */
   readonly source: string;
@@ -22,6 +25,8 @@ export interface FrameKernelSpec {
 
 export interface FrameKernel {
   readonly n: number;
+  /** the joints' first column of J and first entry of q (0 and 0 on a fixed base) */
+  readonly joints: { readonly v: number; readonly q: number };
   readonly frame: string;
   /** writes R, pos and J at q (their own arrays, read them before the next call) */
   at(q: ArrayLike<number>): {
@@ -47,6 +52,7 @@ export function instantiateFrameKernel(spec: FrameKernelSpec): FrameKernel {
   const J = new Float64Array(6 * spec.n);
   return {
     n: spec.n,
+    joints: spec.joints ?? { v: 0, q: 0 },
     frame: spec.frame,
     at(q) {
       f(q, R, pos, J);
@@ -55,13 +61,16 @@ export function instantiateFrameKernel(spec: FrameKernelSpec): FrameKernel {
   };
 }
 
-/** J_p J_pᵀ (3 × 3, row-major) of a Jacobian's first three (position) rows, n columns. */
-export function positionGram(J: ArrayLike<number>, n: number): Float64Array {
+/**
+ * J_p J_pᵀ (3 × 3, row-major) of a Jacobian's first three (position) rows, n columns, over
+ * the columns from `from` on (a floating base's six apart: the joints').
+ */
+export function positionGram(J: ArrayLike<number>, n: number, from = 0): Float64Array {
   const A = new Float64Array(9);
   for (let a = 0; a < 3; a++)
     for (let b = a; b < 3; b++) {
       let s = 0;
-      for (let k = 0; k < n; k++) s += J[a * n + k]! * J[b * n + k]!;
+      for (let k = from; k < n; k++) s += J[a * n + k]! * J[b * n + k]!;
       A[a * 3 + b] = A[b * 3 + a] = s;
     }
   return A;
@@ -71,8 +80,9 @@ export function positionGram(J: ArrayLike<number>, n: number): Float64Array {
 export function manipulabilityEllipsoid(
   J: ArrayLike<number>,
   n: number,
+  from = 0,
 ): { radii: number[]; axes: [number, number, number][] } {
-  const { values, vectors } = symmetricEigen3(positionGram(J, n));
+  const { values, vectors } = symmetricEigen3(positionGram(J, n, from));
   const order = [0, 1, 2].sort((a, b) => values[b]! - values[a]!);
   return {
     radii: order.map((k) => Math.sqrt(Math.max(0, values[k]!))),
@@ -93,19 +103,22 @@ export function dlsStep(
   damping: number,
 ): number {
   const n = kernel.n;
+  const { v: from, q: at } = kernel.joints;
   const { pos, J } = kernel.at(q);
   const e = [target[0]! - pos[0]!, target[1]! - pos[1]!, target[2]! - pos[2]!];
   const distance = Math.hypot(e[0]!, e[1]!, e[2]!);
-  const A = positionGram(J, n);
+  // the joints move, not a floating base
+  const A = positionGram(J, n, from);
   const d2 = damping * damping;
   A[0] += d2;
   A[4] += d2;
   A[8] += d2;
   const y = new Float64Array(3);
   choleskySolve(A, 3, new Float64Array(9), Float64Array.from(e), y);
-  for (let k = 0; k < n; k++) {
+  for (let k = from; k < n; k++) {
     const dq = J[k]! * y[0]! + J[n + k]! * y[1]! + J[2 * n + k]! * y[2]!;
-    q[k] = Math.min(upper[k]!, Math.max(lower[k]!, q[k]! + dq));
+    const [i, j] = [at + k - from, k - from];
+    q[i] = Math.min(upper[j]!, Math.max(lower[j]!, q[i]! + dq));
   }
   return distance;
 }

@@ -25,6 +25,8 @@ type Evaluator = (
   G: Float64Array,
   Cqd: Float64Array,
   V: Float64Array,
+  /** a floating robot's h_G (6), when asked */
+  H?: Float64Array,
 ) => void;
 
 export function instantiateRecursion(spec: RecursionSpec): CompiledDynamics {
@@ -42,7 +44,15 @@ export function instantiateRecursion(spec: RecursionSpec): CompiledDynamics {
   const chart = spec.floating ? floatingBaseChart(n) : undefined;
   return {
     n,
-    ...(chart ? { chart, unactuated: 6 } : {}),
+    ...(chart
+      ? {
+          chart,
+          unactuated: 6,
+          momentum(q: ArrayLike<number>, qd: ArrayLike<number>, out: Float64Array) {
+            f(q, qd, M, G, C, V, out);
+          },
+        }
+      : {}),
     generated: true,
     evaluate(q, qd, D, Cqd, Gout) {
       f(q, qd, D, Gout, Cqd, V);

@@ -18,6 +18,8 @@ const ORDER = [
   'ur5-urdf-joints',
   'panda',
   'two-branch',
+  'satellite-arm',
+  'solo12-floating',
 ];
 
 export interface Example {

@@ -151,6 +151,42 @@ export class FormView {
     return s;
   }
 
+  /**
+   * A floating base's body (issue 32): its mass, centre of mass and inertia in frame 0, as the
+   * links' are; its pose is q1…q7 (x y z qx qy qz qw) of the simulation, not a slider.
+   */
+  private baseFields(b: Record<string, unknown>): HTMLElement {
+    const text = (x: unknown) =>
+      typeof x === 'number' ? String(x) : typeof x === 'string' ? x : '0';
+    const com = (Array.isArray(b.com) ? b.com : [0, 0, 0]) as unknown[];
+    const inertia = (b.inertia ?? {}) as Record<string, unknown>;
+    const cells: HTMLElement[] = [
+      this.field('baseBody.mass', 'Base mass', text(b.mass), (v) => (b.mass = v)),
+      ...[0, 1, 2].map((k) =>
+        this.field(`baseBody.com[${k}]`, `Base COM ${'xyz'[k]}`, text(com[k]), (v) => {
+          com[k] = v;
+          b.com = com;
+        }),
+      ),
+      ...(['xx', 'yy', 'zz', 'xy', 'xz', 'yz'] as const).map((k) =>
+        this.field(`baseBody.inertia.${k}`, `Base I${k}`, text(inertia[k]), (v) => {
+          inertia[k] = v;
+          b.inertia = inertia;
+        }),
+      ),
+    ];
+    return el(
+      'fieldset',
+      { class: 'gravity floating-base', id: 'floating-base' },
+      el('legend', {
+        text: `Floating base${typeof b.name === 'string' ? ` "${b.name}"` : ''}: mass, COM (frame 0), inertia`,
+        title:
+          "A free-flying base (Pinocchio's free-flyer): the simulation's q starts with its x y z qx qy qz qw, q̇ with its v and ω in its own axes",
+      }),
+      ...cells,
+    );
+  }
+
   private render(): void {
     this.inputs.clear();
     this.errorSpans.clear();
@@ -210,6 +246,7 @@ export class FormView {
           ),
         ),
       ),
+      ...(d.base === 'floating' && d.baseBody ? [this.baseFields(d.baseBody)] : []),
     );
 
     const head = el(

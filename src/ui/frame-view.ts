@@ -170,7 +170,7 @@ export class FrameView {
       return;
     }
     const { R, pos, J } = k.at(this.host.q());
-    const e = manipulabilityEllipsoid(J, k.n);
+    const e = manipulabilityEllipsoid(J, k.n, k.joints.v);
     // the largest semi-axis drawn at a third of the arm's reach
     const reach = Math.max(1e-3, Math.hypot(pos[0]!, pos[1]!, pos[2]!));
     const scale = (0.3 * reach) / Math.max(1e-9, e.radii[0]!);

@@ -239,6 +239,17 @@ function deriver(p: Page): { run(): void; schedule(): void; cancel(): void } {
     }
     const data: Omit<ErrorData, 'name'> =
       e instanceof DerivationError ? e.data : { message: String(e), code: 'internal' };
+    if (data.code === 'floating-base') {
+      p.equations.clear(
+        "A floating base: its closed form is not derived yet. The Code panel gives its Newton-Euler recursion (compact form) and its code in six languages (q of 7 + n, the rest 6 + n, as Pinocchio's free-flyer); the 3-D view simulates it.",
+      );
+      p.status.textContent = `${data.message[0]!.toUpperCase()}${data.message.slice(1)}: the simulation runs on the generated recursion.`;
+      document.body.dataset.stopped = String(gen);
+      const spec = e instanceof DerivationError && e.dynamics?.ok ? e.dynamics.spec : undefined;
+      if (spec) p.hooks.onSpec(spec);
+      else p.hooks.onFailed('a symbol has no number (see the values)');
+      return;
+    }
     if (data.code === 'too-large') {
       // the robot is fine; its expanded equations are too large to build: say so where
       // the status goes, and offer what works for any robot
@@ -392,7 +403,13 @@ function connectUrdf(p: Page, load: (doc: RobotDoc, source?: RobotSource) => voi
       if (file.size > MAX_URDF_BYTES)
         throw new Error(`the file is larger than ${MAX_URDF_BYTES / 1024 / 1024} MB`);
       const text = await file.text();
-      const options = { ...(tip ? { tip } : {}), snap: $<HTMLInputElement>('urdf-snap').checked };
+      const floating = $<HTMLInputElement>('urdf-floating').checked;
+      const options = {
+        // a floating robot is imported whole (its tip choice is for a fixed chain)
+        ...(tip && !floating ? { tip } : {}),
+        snap: $<HTMLInputElement>('urdf-snap').checked,
+        ...(floating ? { floating: true } : {}),
+      };
       result = importUrdf(text, options);
       source = urdfSource(text, options);
     } catch (e) {
@@ -409,12 +426,13 @@ function connectUrdf(p: Page, load: (doc: RobotDoc, source?: RobotSource) => voi
       return;
     }
     const joints = result.doc.links ? (result.doc.links as unknown[]).length : 0;
+    const floats = result.doc.base === 'floating';
     p.notice.replaceChildren(
-      `Imported ${file.name}: ${joints} joints${result.tips ? ' (the whole tree)' : ''}.`,
+      `Imported ${file.name}: ${joints} joints${floats ? ' on a floating base' : result.tips ? ' (the whole tree)' : ''}.`,
       ...importNotes(result.notes),
     );
     // a tree imported whole: one of its chains is a click away
-    if (result.tips)
+    if (result.tips && !floats)
       p.notice.append(' Or import only the chain ending at ', ...tipPicker(result.tips));
     p.notice.hidden = false;
     p.exampleSel.value = '';

@@ -41,7 +41,10 @@ export class SimPanel {
   private started = false;
   /** The number of the request that started the current run. */
   private runSeq = 0;
+  /** the configuration: a floating base's 7 first (x y z qx qy qz qw), then the joints */
   private q = new Float64Array(0);
+  /** where the joints start in q (7 with a floating base) and in q̇ (6) */
+  private at = { q: 0, v: 0 };
   private playing = false;
   /** The latest state from the worker, not yet drawn. */
   private fresh: SimState | undefined;
@@ -54,6 +57,9 @@ export class SimPanel {
   private readonly els;
   private readonly qPlot: LiveTimeChart;
   private readonly ePlot: LiveTimeChart;
+  /** a floating robot's momentum about its centre of mass */
+  private readonly hPlot: LiveTimeChart;
+  private readonly hPlotBox: HTMLElement;
   private pose: ArmPose | undefined;
   private frameView!: FrameView;
   /** the frame readout is due (typeset at most every TEXT_INTERVAL_MS while dragging) */
@@ -134,6 +140,13 @@ export class SimPanel {
       role: 'group',
       'aria-label': 'Total energy over time',
     });
+    const hChart = el('div', {
+      class: 'plot',
+      id: 'sim-momentum-plot',
+      role: 'group',
+      'aria-label': 'Momentum about the centre of mass over time (floating base)',
+      hidden: '',
+    });
     const drift = el('span', { id: 'sim-drift', class: 'muted' });
     const time = el('span', { id: 'sim-time', class: 'muted' });
     host.replaceChildren(
@@ -165,7 +178,7 @@ export class SimPanel {
       message,
       physics,
       el('div', { class: 'sim-grid' }, sliders, t0n),
-      el('div', { class: 'plots' }, qChart, eChart),
+      el('div', { class: 'plots' }, qChart, eChart, hChart),
       drift,
     );
     this.els = {
@@ -194,6 +207,8 @@ export class SimPanel {
     this.client = new SimClient(browserSimWorkerFactory(), (r) => this.receive(r));
     this.qPlot = new LiveTimeChart(qChart);
     this.ePlot = new LiveTimeChart(eChart);
+    this.hPlot = new LiveTimeChart(hChart);
+    this.hPlotBox = hChart;
     if (webglAvailable()) {
       try {
         this.scene = new ArmScene(view);
@@ -275,7 +290,13 @@ export class SimPanel {
         ? ''
         : `Its motion may be meaningless: ${issues.map((x) => x.message).join('; ')}.`;
     const n = this.robot.links.length;
-    if (this.q.length !== n) this.q = new Float64Array(n);
+    const floating = this.robot.floating !== undefined;
+    this.at = floating ? { q: 7, v: 6 } : { q: 0, v: 0 };
+    if (this.q.length !== n + this.at.q) {
+      this.q = new Float64Array(n + this.at.q);
+      if (floating) this.q[6] = 1; // upright at the origin
+    }
+    this.hPlotBox.hidden = !floating;
     this.buildSliders(model);
     this.frameView.setModel(model);
     this.resetPlots();
@@ -318,12 +339,13 @@ export class SimPanel {
         step: '0.001',
         'aria-label': `Joint ${i + 1}${l.name ? ` (${l.name})` : ''} position (${l.type === 'R' ? 'rad' : 'm'})`,
       });
-      s.value = String(Math.min(hi, Math.max(lo, this.q[i] ?? 0)));
-      this.q[i] = Number(s.value);
-      const out = el('output', { id: `q-readout-${i + 1}`, for: id, text: this.q[i]!.toFixed(3) });
+      const k = this.at.q + i;
+      s.value = String(Math.min(hi, Math.max(lo, this.q[k] ?? 0)));
+      this.q[k] = Number(s.value);
+      const out = el('output', { id: `q-readout-${i + 1}`, for: id, text: this.q[k]!.toFixed(3) });
       s.addEventListener('input', () => {
-        this.q[i] = Number(s.value);
-        out.textContent = this.q[i]!.toFixed(3);
+        this.q[k] = Number(s.value);
+        out.textContent = this.q[k]!.toFixed(3);
         this.started = false;
         this.redrawScene();
       });
@@ -344,8 +366,9 @@ export class SimPanel {
     );
   }
 
+  /** One number per joint from a field (one number: the same for every joint). */
   private list(input: HTMLInputElement, label: string): number[] | undefined {
-    const n = this.q.length;
+    const n = this.q.length - this.at.q;
     const parts = input.value.split(',').map((x) => x.trim());
     const values = parts.map(Number);
     if (parts.some((p) => p === '') || values.some((v) => !Number.isFinite(v))) {
@@ -376,6 +399,8 @@ export class SimPanel {
     if (!friction || !kp || !kd || !target) return undefined;
     // the robot's own friction (its `friction` entries) plus what the field adds
     const all = this.robot ? frictionOptions(this.robot, friction) : { friction, coulomb: [] };
+    // a floating base's six velocity coordinates first: no gains, no target
+    const pad = (x: number[]) => [...new Array<number>(this.at.v).fill(0), ...x];
     // through the chosen frame's generated Jacobian; none when it is zero
     const spec = this.frameView.kernelSpec;
     const wrench = spec && w.some((x) => x !== 0) ? { spec, w } : undefined;
@@ -389,9 +414,9 @@ export class SimPanel {
         all.coulomb,
       ),
       ...all,
-      kp,
-      kd,
-      target,
+      kp: pad(kp),
+      kd: pad(kd),
+      target: pad(target),
     };
     return { options, ...(wrench ? { wrench } : {}) };
   }
@@ -419,7 +444,8 @@ export class SimPanel {
     const set = this.settings();
     const qd0 = this.list(this.els.qd0, 'initial q̇');
     if (!set || !qd0) return false;
-    this.runSeq = this.client.send({ type: 'start', q0: Array.from(this.q), qd0, ...set });
+    const v0 = [...new Array<number>(this.at.v).fill(0), ...qd0];
+    this.runSeq = this.client.send({ type: 'start', q0: Array.from(this.q), qd0: v0, ...set });
     this.conservative = isConservative(set.options) && !set.wrench;
     this.started = true;
     this.message('');
@@ -432,7 +458,7 @@ export class SimPanel {
 
   /** Empty plots for the current robot: one line per joint, q in rad or m; the energy in J. */
   private resetPlots(): void {
-    const types = Array.from(this.q, (_, i) => this.robot?.links[i]?.type ?? 'R');
+    const types = (this.robot?.links ?? []).map((l) => l.type);
     this.qPlot.reset({
       yLabel: axisLabel('q', types.map(positionUnit)),
       lines: types.map((t, i) => ({
@@ -443,6 +469,13 @@ export class SimPanel {
     this.ePlot.reset({
       yLabel: 'energy (J)',
       lines: [{ label: 'kinetic + potential (J)', color: '#1d4e89' }],
+    });
+    this.hPlot.reset({
+      yLabel: 'momentum about the COM',
+      lines: ['lx', 'ly', 'lz (N·s)', 'kx', 'ky', 'kz (N·m·s)'].map((label, k) => ({
+        label,
+        color: jointColor(k),
+      })),
     });
   }
 
@@ -469,10 +502,11 @@ export class SimPanel {
     this.pause();
     this.started = false;
     this.q.fill(0);
+    if (this.at.q > 0) this.q[6] = 1; // a floating base upright at the origin
     this.sliders.forEach((s, i) => {
       s.value = String(Math.min(Number(s.max), Math.max(Number(s.min), 0)));
-      this.q[i] = Number(s.value);
-      this.readouts[i]!.textContent = this.q[i]!.toFixed(3);
+      this.q[this.at.q + i] = Number(s.value);
+      this.readouts[i]!.textContent = this.q[this.at.q + i]!.toFixed(3);
     });
     this.simT = 0;
     this.message('');
@@ -501,10 +535,11 @@ export class SimPanel {
       this.realTime = 0.9 * this.realTime + 0.1 * r.realTime;
       simStats.physicsSteps = r.physicsSteps;
       simStats.physicsMs = r.physicsMs;
-      const { t, q, energy } = r.samples;
+      const { t, q, energy, hg } = r.samples;
       for (let k = 0; k < t.length; k++) {
-        this.qPlot.push(t[k]!, q[k]!);
+        this.qPlot.push(t[k]!, this.at.q > 0 ? q[k]!.slice(this.at.q) : q[k]!);
         this.ePlot.push(t[k]!, [energy[k]!]);
+        if (hg) this.hPlot.push(t[k]!, hg[k]!);
       }
       this.setData('sim', r.playing ? 'playing' : 'paused');
       this.fresh = r;
@@ -525,18 +560,22 @@ export class SimPanel {
 
   /** The sliders follow the simulated q. */
   private updateSliders(): void {
-    this.sliders.forEach((s, i) => (s.value = String(this.q[i])));
+    this.sliders.forEach((s, i) => (s.value = String(this.q[this.at.q + i])));
   }
 
   /** The readouts, time, T_0n and energy. */
   private updateText(): void {
-    this.readouts.forEach((o, i) => (o.textContent = this.q[i]!.toFixed(3)));
+    this.readouts.forEach((o, i) => (o.textContent = this.q[this.at.q + i]!.toFixed(3)));
     const slow = this.playing && this.realTime < 0.8 * this.speed();
     this.els.time.textContent = `t = ${this.simT.toFixed(3)} s${slow ? ` (running at ${this.realTime.toFixed(2)}× real time)` : ''}`;
     if (this.pose && this.robot) {
       const T = this.pose.frames[this.pose.frames.length - 1]!;
       const f = (x: number) => (Math.abs(x) < 5e-13 ? 0 : x).toFixed(4).padStart(8);
-      this.els.t0n.textContent = `T0${this.robot.links.length} =\n${[0, 1, 2, 3].map((r) => `[${[0, 1, 2, 3].map((c) => f(T[r * 4 + c]!)).join(' ')} ]`).join('\n')}`;
+      const base =
+        this.at.q > 0
+          ? `base at (${[0, 1, 2].map((k) => this.q[k]!.toFixed(3)).join(', ')}), quaternion (${[3, 4, 5, 6].map((k) => this.q[k]!.toFixed(3)).join(', ')})\n`
+          : '';
+      this.els.t0n.textContent = `${base}T0${this.robot.links.length} =\n${[0, 1, 2, 3].map((r) => `[${[0, 1, 2, 3].map((c) => f(T[r * 4 + c]!)).join(' ')} ]`).join('\n')}`;
     }
     if (this.energy && this.started) {
       const { last, maxDrift } = this.energy;
@@ -547,6 +586,7 @@ export class SimPanel {
   private drawPlots(): void {
     this.qPlot.draw();
     this.ePlot.draw();
+    if (this.at.q > 0) this.hPlot.draw();
   }
 
   /** The arm at this.q; with `text`, the sliders and text too. */
@@ -574,6 +614,7 @@ export class SimPanel {
     { run: () => this.updateSliders(), every: TEXT_INTERVAL_MS, last: 0 },
     { run: () => this.qPlot.draw(), every: TEXT_INTERVAL_MS, last: 0 },
     { run: () => this.ePlot.draw(), every: TEXT_INTERVAL_MS, last: 0 },
+    { run: () => this.at.q > 0 && this.hPlot.draw(), every: TEXT_INTERVAL_MS, last: 0 },
   ];
 
   private frame(now: number): void {

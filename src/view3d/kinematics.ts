@@ -17,7 +17,7 @@ import type { NumericRobot } from '../numeric/numeric-robot';
 export type Mat4 = Float64Array;
 
 export interface ArmPose {
-  /** T_0i for i = 0…n (T_00 = identity). */
+  /** T_0i for i = 0…n (T_00 = identity; a floating base's pose in the world). */
   readonly frames: Mat4[];
   /** Per link: [start, corner, end] of its body in base coordinates. */
   readonly bodies: [number, number, number][][];
@@ -50,7 +50,10 @@ function axisZ(m: Mat4): [number, number, number] {
 export function armPose(robot: NumericRobot, q: ArrayLike<number>): ArmPose {
   // the one forward kinematics (algorithms/frame-kinematics.ts), each pose as a 4 × 4
   const kin = treeKinematics(numberField, linksOf(robot), q);
-  const frames: Mat4[] = [identity4(), ...kin.poses.map(mat4)];
+  // a floating base is the tree's first link: frame 0 moves with it (q of 7 + n)
+  const frames: Mat4[] = robot.floating
+    ? kin.poses.map(mat4)
+    : [identity4(), ...kin.poses.map(mat4)];
   const bodies: ArmPose['bodies'] = [];
   const joints: ArmPose['joints'] = [];
   const coms: ArmPose['coms'] = [];
@@ -71,7 +74,7 @@ export function armPose(robot: NumericRobot, q: ArrayLike<number>): ArmPose {
       coms.push(apply(T, l.com));
       return;
     }
-    const d = l.type === 'P' ? l.d + q[i]! : l.d;
+    const d = l.type === 'P' ? l.d + q[i + (robot.floating ? 7 : 0)]! : l.d;
     const corner = standard ? apply(prev, [0, 0, d]) : apply(prev, [l.a, 0, 0]);
     bodies.push([start, corner, end]);
     joints.push(

@@ -27,6 +27,9 @@ export class ArmScene {
   private comMarkers: THREE.Mesh[] = [];
   private triads: THREE.Group[] = [];
   private effector: THREE.Mesh | undefined;
+  /** a floating base's body (a box of its inertia) and where the view last followed it */
+  private baseBox: { mesh: THREE.Mesh; com: readonly number[] } | undefined;
+  private followed: [number, number, number] | undefined;
   /** the chosen frame (issue 31): its axes, the handle the pointer drags, the ellipsoid */
   private readonly chosen = new THREE.Group();
   private readonly chosenAxes = new THREE.AxesHelper(1);
@@ -146,6 +149,27 @@ export class ArmScene {
     );
     base.rotation.x = Math.PI / 2;
     base.position.z = -r;
+    this.baseBox = undefined;
+    this.followed = undefined;
+    const b = robot.floating;
+    if (b) {
+      // a floating base: a box of its mass and inertia (sides from its principal moments),
+      // moving with frame 0
+      const I = b.inertiaCom;
+      const side = (a: number, c: number, e: number) =>
+        Math.sqrt(Math.max((6 * (I[c]![c]! + I[e]![e]! - I[a]![a]!)) / Math.max(b.mass, 1e-9), 0));
+      const dims = [side(0, 1, 2), side(1, 0, 2), side(2, 0, 1)].map((x) =>
+        Math.min(Math.max(x, r * 4), s),
+      );
+      const box = new THREE.Mesh(
+        new THREE.BoxGeometry(dims[0]!, dims[1]!, dims[2]!),
+        this.material({ color: 0x6b7785, roughness: 0.6 }),
+      );
+      box.matrixAutoUpdate = false;
+      base.visible = false;
+      this.baseBox = { mesh: box, com: b.com };
+      this.armGroup.add(box);
+    }
     this.effector = new THREE.Mesh(
       new THREE.SphereGeometry(r * 1.6, 16, 12),
       this.material({ color: 0x8e44ad }),
@@ -208,8 +232,48 @@ export class ArmScene {
     });
     const last = pose.frames[pose.frames.length - 1]!;
     this.effector?.position.set(last[3]!, last[7]!, last[11]!);
+    if (this.baseBox) this.placeBase(pose.frames[0]!);
     this.dirty = true;
     return pose;
+  }
+
+  /** A floating base's box at frame 0's pose; the camera follows the base as it moves. */
+  private placeBase(T: ArrayLike<number>): void {
+    const { mesh, com } = this.baseBox!;
+    const c = [0, 1, 2].map(
+      (r) =>
+        T[4 * r]! * com[0]! + T[4 * r + 1]! * com[1]! + T[4 * r + 2]! * com[2]! + T[4 * r + 3]!,
+    );
+    mesh.matrix.set(
+      T[0]!,
+      T[1]!,
+      T[2]!,
+      c[0]!,
+      T[4]!,
+      T[5]!,
+      T[6]!,
+      c[1]!,
+      T[8]!,
+      T[9]!,
+      T[10]!,
+      c[2]!,
+      0,
+      0,
+      0,
+      1,
+    );
+    const p: [number, number, number] = [T[3]!, T[7]!, T[11]!];
+    if (this.followed) {
+      const d = new THREE.Vector3(
+        p[0] - this.followed[0],
+        p[1] - this.followed[1],
+        p[2] - this.followed[2],
+      );
+      this.camera.position.add(d);
+      this.controls.target.add(d);
+      this.controls.update();
+    }
+    this.followed = p;
   }
 
   /**

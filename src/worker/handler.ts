@@ -163,6 +163,27 @@ export function handleRequest(
         post({ v, id: req.id, type: 'progress', stage: e.stage, fraction: e.fraction });
       },
     };
+    if (robot.base === 'floating') {
+      // no closed form yet: the page shows the recursion's code and simulates it
+      let dynamics: { ok: true; spec: DynamicsSpec } | undefined;
+      try {
+        dynamics = { ok: true, spec: recursionSpec(robot) };
+      } catch {
+        dynamics = undefined; // a symbol without a number: nothing to simulate
+      }
+      post({
+        v,
+        id: req.id,
+        type: 'error',
+        error: {
+          name: 'FloatingBase',
+          code: 'floating-base',
+          message: `a floating base (${robot.links.length} joints on a free-flying base): its closed form is not derived yet`,
+        },
+        ...(dynamics ? { dynamics } : {}),
+      });
+      return;
+    }
     if (hasGenericAngles(robot)) {
       try {
         early = recursionSpec(robot);

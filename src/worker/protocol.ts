@@ -103,7 +103,9 @@ export type ErrorCode =
   | 'protocol'
   | 'internal'
   /** an answer dynagen cannot read or bring to its canonical form */
-  | 'bad-answer';
+  | 'bad-answer'
+  /** a floating base (issue 32): no closed form yet; the recursion simulates it */
+  | 'floating-base';
 
 export interface ErrorData {
   readonly name: string;

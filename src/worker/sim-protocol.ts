@@ -41,6 +41,8 @@ export interface SimSamples {
   readonly t: number[];
   readonly q: number[][];
   readonly energy: number[];
+  /** a floating robot's momentum about its centre of mass, [l; k_G] (world axes), per sample */
+  hg?: number[][];
 }
 
 export interface SimState {

@@ -63,6 +63,8 @@ export class SimRunner {
   private physicsMs = 0;
   private lastPostWall = 0;
   private lastPostT = 0;
+  /** a floating robot's momentum, written by the compiled code */
+  private readonly h = new Float64Array(6);
 
   constructor(private readonly host: RunnerHost) {}
 
@@ -217,6 +219,11 @@ export class SimRunner {
     this.samples.t.push(sim.t);
     this.samples.q.push(Array.from(sim.q));
     this.samples.energy.push(e);
+    const d = this.dynamics;
+    if (d?.momentum) {
+      d.momentum(sim.q, sim.qd, this.h);
+      (this.samples.hg ??= []).push(Array.from(this.h));
+    }
     const scale = Math.max(Math.abs(this.energy0), 1e-9);
     this.maxDrift = Math.max(this.maxDrift, Math.abs(e - this.energy0) / scale);
   }
@@ -246,7 +253,9 @@ export class SimRunner {
   /** Runs the new equations for a while in slices, until a run starts or another load. */
   private warmUp(d: CompiledDynamics): void {
     const n = d.n;
-    const q = Float64Array.from({ length: n }, (_, i) => 0.3 * (i + 1));
+    const q = Float64Array.from({ length: d.chart?.nq ?? n }, (_, i) => 0.3 * (i + 1));
+    // a floating base upright (its quaternion unit)
+    if (d.chart) q.set([0, 0, 0, 1], 3);
     const qd = Float64Array.from({ length: n }, (_, i) => 0.2 - 0.1 * i);
     const tau = new Float64Array(n);
     const out = new Float64Array(n);
