@@ -226,7 +226,7 @@ export class Simulator {
     for (let i = 0; i < n; i++) {
       if (!Number.isFinite(newQd[i]!) || Math.abs(newQd[i]!) > max) {
         throw new SimulationError(
-          `the simulation blew up at t = ${this.t.toFixed(4)} s: joint ${i + 1} speed ${Number.isFinite(newQd[i]!) ? Math.abs(newQd[i]!).toExponential(2) : newQd[i]} (check the inertial numbers, or use a smaller time step)`,
+          `the simulation blew up at t = ${this.t.toFixed(4)} s: ${this.coordinateName(i)} speed ${Number.isFinite(newQd[i]!) ? Math.abs(newQd[i]!).toExponential(2) : newQd[i]} (check the inertial numbers, or use a smaller time step)`,
         );
       }
     }
@@ -238,6 +238,14 @@ export class Simulator {
   energy(): number {
     const e = this.model.energy(this.q, this.qd);
     return e.kinetic + e.potential;
+  }
+
+  /** Velocity coordinate i as a user reads it: joint k, or one of a floating base's six. */
+  private coordinateName(i: number): string {
+    const base = this.model.unactuated ?? 0;
+    return i < base
+      ? `the base's ${['vx', 'vy', 'vz', 'ωx', 'ωy', 'ωz'][i] ?? `coordinate ${i + 1}`}`
+      : `joint ${i - base + 1}`;
   }
 
   /** q ⊕ h v on the chart, a first-order step (the symplectic and implicit methods' q update). */

@@ -59,6 +59,8 @@ export class SimPanel {
   private readonly ePlot: LiveTimeChart;
   /** a floating robot's momentum about its centre of mass */
   private readonly hPlot: LiveTimeChart;
+  /** its value at the start of the run, its latest, and the largest relative change so far */
+  private momentum: { first: number[]; last: number[]; maxChange: number } | undefined;
   private readonly hPlotBox: HTMLElement;
   private pose: ArmPose | undefined;
   private frameView!: FrameView;
@@ -148,6 +150,7 @@ export class SimPanel {
       hidden: '',
     });
     const drift = el('span', { id: 'sim-drift', class: 'muted' });
+    const momentum = el('p', { id: 'sim-momentum', class: 'muted', hidden: '' });
     const time = el('span', { id: 'sim-time', class: 'muted' });
     host.replaceChildren(
       el('h3', { text: 'Arm and simulation' }),
@@ -180,6 +183,7 @@ export class SimPanel {
       el('div', { class: 'sim-grid' }, sliders, t0n),
       el('div', { class: 'plots' }, qChart, eChart, hChart),
       drift,
+      momentum,
     );
     this.els = {
       view,
@@ -202,6 +206,7 @@ export class SimPanel {
       frames,
       coms,
       drift,
+      momentum,
       time,
     };
     this.client = new SimClient(browserSimWorkerFactory(), (r) => this.receive(r));
@@ -453,6 +458,7 @@ export class SimPanel {
     this.simT = 0;
     this.realTime = 1;
     this.energy = undefined;
+    this.momentum = undefined;
     return true;
   }
 
@@ -471,7 +477,7 @@ export class SimPanel {
       lines: [{ label: 'kinetic + potential (J)', color: '#1d4e89' }],
     });
     this.hPlot.reset({
-      yLabel: 'momentum about the COM',
+      yLabel: 'momentum h_G',
       lines: ['lx', 'ly', 'lz (N·s)', 'kx', 'ky', 'kz (N·m·s)'].map((label, k) => ({
         label,
         color: jointColor(k),
@@ -539,7 +545,10 @@ export class SimPanel {
       for (let k = 0; k < t.length; k++) {
         this.qPlot.push(t[k]!, this.at.q > 0 ? q[k]!.slice(this.at.q) : q[k]!);
         this.ePlot.push(t[k]!, [energy[k]!]);
-        if (hg) this.hPlot.push(t[k]!, hg[k]!);
+        if (hg) {
+          this.hPlot.push(t[k]!, hg[k]!);
+          this.noteMomentum(hg[k]!);
+        }
       }
       this.setData('sim', r.playing ? 'playing' : 'paused');
       this.fresh = r;
@@ -573,7 +582,7 @@ export class SimPanel {
       const f = (x: number) => (Math.abs(x) < 5e-13 ? 0 : x).toFixed(4).padStart(8);
       const base =
         this.at.q > 0
-          ? `base at (${[0, 1, 2].map((k) => this.q[k]!.toFixed(3)).join(', ')}), quaternion (${[3, 4, 5, 6].map((k) => this.q[k]!.toFixed(3)).join(', ')})\n`
+          ? `base at (${[0, 1, 2].map((k) => this.q[k]!.toFixed(4)).join(', ')}),\nquaternion (${[3, 4, 5, 6].map((k) => this.q[k]!.toFixed(4)).join(', ')})\n`
           : '';
       this.els.t0n.textContent = `${base}T0${this.robot.links.length} =\n${[0, 1, 2, 3].map((r) => `[${[0, 1, 2, 3].map((c) => f(T[r * 4 + c]!)).join(' ')} ]`).join('\n')}`;
     }
@@ -581,6 +590,25 @@ export class SimPanel {
       const { last, maxDrift } = this.energy;
       this.els.drift.textContent = `energy ${last.toPrecision(8)} J; largest relative drift from the start ${maxDrift.toExponential(2)}${this.conservative ? ' (τ = 0, no friction: energy should be conserved)' : ''}`;
     }
+    const h = this.momentum;
+    this.els.momentum.hidden = !h || !this.started;
+    if (h && this.started) {
+      const v = (a: number) =>
+        h.last
+          .slice(a, a + 3)
+          .map((x) => x.toPrecision(6))
+          .join(', ');
+      this.els.momentum.textContent = `momentum about the centre of mass: linear (${v(0)}) N·s, angular (${v(3)}) N·m·s; largest relative change from the start ${h.maxChange.toExponential(2)}`;
+    }
+  }
+
+  /** The momentum's change since the start, relative to its size (0 while it is conserved). */
+  private noteMomentum(h: number[]): void {
+    const m = (this.momentum ??= { first: h, last: h, maxChange: 0 });
+    m.last = h;
+    const scale = Math.max(1e-9, ...m.first.map(Math.abs));
+    const change = Math.max(...h.map((x, k) => Math.abs(x - m.first[k]!))) / scale;
+    m.maxChange = Math.max(m.maxChange, change);
   }
 
   private drawPlots(): void {

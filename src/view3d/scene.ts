@@ -161,10 +161,12 @@ export class ArmScene {
       const dims = [side(0, 1, 2), side(1, 0, 2), side(2, 0, 1)].map((x) =>
         Math.min(Math.max(x, r * 4), s),
       );
-      const box = new THREE.Mesh(
-        new THREE.BoxGeometry(dims[0]!, dims[1]!, dims[2]!),
-        this.material({ color: 0x6b7785, roughness: 0.6 }),
-      );
+      // translucent: a real base's box hides the arm's joints behind it
+      const material = this.material({ color: 0x6b7785, roughness: 0.6 });
+      material.transparent = true;
+      material.opacity = 0.35;
+      material.depthWrite = false;
+      const box = new THREE.Mesh(new THREE.BoxGeometry(dims[0]!, dims[1]!, dims[2]!), material);
       box.matrixAutoUpdate = false;
       base.visible = false;
       this.baseBox = { mesh: box, com: b.com };
