@@ -8,8 +8,8 @@
  * NAME_lambda_F and NAME_lambda_position_F for each frame F of --frames (default: the tool),
  * NAME_com, NAME_centroidal (mass, com, A_G, h_G, Ȧ_G q̇), and NAME_tau_ext / NAME_fd_ext
  * (and their derivatives) with the wrenches w at those frames. A floating robot's code takes
- * q of 7 + n (x y z qx qy qz qw, then the joints) and q̇, q̈, τ of 6 + n; `all` leaves out the
- * derivatives, which are a fixed base's so far.
+ * q of 7 + n (x y z qx qy qz qw, then the joints) and q̇, q̈, τ of 6 + n, its derivatives in the
+ * tangent space as Pinocchio's (codegen/tangent.ts).
  *
  * --functions defaults to tau, M, G, Cqd, C and fd; dtau (NAME_tau_derivatives: ∂τ/∂q, ∂τ/∂q̇)
  * and dfd (NAME_fd_derivatives: ∂q̈/∂q, ∂q̈/∂q̇, M⁻¹) are written when named, or with `all`.
@@ -87,12 +87,7 @@ export function runCodegen(argv: readonly string[], io: Io): void {
   );
   const path = positional[0]!;
   const robot = readRobot(path);
-  const listed = functionList(options.get('functions'), params);
-  // `all` of a floating robot: what is written for it (the tangent-space derivatives are not)
-  const functions =
-    robot.base === 'floating' && options.get('functions')?.split(',').includes('all')
-      ? listed.filter((f) => !['dtau', 'dfd', 'dtau_ext', 'dfd_ext'].includes(f))
-      : listed;
+  const functions = functionList(options.get('functions'), params);
   const out = options.get('out');
   const frames = frameList(options.get('frames'));
   if (frames) withRobotFile(path, () => frames.forEach((f) => findFrame(robot, f)));

@@ -36,7 +36,7 @@ import { wrenchTorques } from '../algorithms/external-wrench';
 import { centroidal } from '../algorithms/centroidal';
 import { newtonEulerLinks } from '../algorithms/newton-euler';
 import { coordinatesOf } from '../model/coordinates';
-import { refuseFloating } from '../robot/base-support';
+import { tangentConfiguration } from './tangent';
 import { frameOnLink } from '../model/frame-placement';
 import { RobotConfigError, type RobotModel } from '../robot/types';
 import type { Vec3 } from '../spatial/vec3';
@@ -120,10 +120,6 @@ export function frameUnits(
   const links = newtonEulerLinks(dag, robot);
   // velocity coordinates (and q's, 7 + n with a floating base)
   const { nv: n, nq } = coordinatesOf(links);
-  if (nq !== n)
-    for (const f of which)
-      if (f === 'dtau_ext' || f === 'dfd_ext')
-        refuseFloating(model, `the derivatives (${f}) in the tangent space`);
   const vec = (a: 'q' | 'qd' | 'qdd' | 'tau') =>
     Array.from({ length: a === 'q' ? nq : n }, (_, i) => dag.input(a, i));
   const q = vec('q');
@@ -325,8 +321,16 @@ export function frameUnits(
       [out('qdd', qdd, n)],
       `forward dynamics with wrenches at frames ${list}: qdd = M^-1 (tau + sum J^T w - C qd - G - F), w as in tau_ext`,
     );
+  // a floating base's derivatives along the configuration's tangent space (tangent.ts): the
+  // same expressions with q replaced by q ⊕ δ
+  const tangent = nq !== n ? tangentConfiguration(dag, q, links, coordinatesOf(links)) : undefined;
+  const alongTangent = tangent
+    ? rebuild(dag, inverseDynamics, (x) => (x.array === 'q' ? tangent.q[x.index]! : x))
+    : inverseDynamics;
   if (which.includes('dtau_ext')) {
-    const [dq, dqd] = jacobians(dag, inverseDynamics, [q, qd]);
+    const [dq, dqd] = jacobians(dag, alongTangent, [tangent?.directions ?? q, qd]).map((J) =>
+      tangent ? tangent.atZero(J) : J,
+    );
     unit(
       'dtau_ext',
       'tau_ext_derivatives',
@@ -336,7 +340,7 @@ export function frameUnits(
     );
   }
   if (which.includes('dfd_ext')) {
-    const d = fdDerivatives(dag, inverseDynamics, M, qdd);
+    const d = fdDerivatives(dag, alongTangent, M, qdd, tangent);
     unit(
       'dfd_ext',
       'fd_ext_derivatives',

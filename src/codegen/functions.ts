@@ -43,6 +43,7 @@ import { robotNodes, type RobotNodes } from './robot-nodes';
 import { newtonEulerLinks } from '../algorithms/newton-euler';
 import { coordinatesOf, type Coordinates } from '../model/coordinates';
 import { refuseFloating } from '../robot/base-support';
+import { tangentConfiguration, type TangentConfiguration } from './tangent';
 import type { ExtraUnit } from './frame-functions';
 
 export const FUNCTION_NAMES = ['tau', 'M', 'G', 'Cqd', 'C', 'fd', 'dtau', 'dfd'] as const;
@@ -254,9 +255,6 @@ function floatingFunctions(
   robot: RobotNodes,
   which: readonly FunctionName[],
 ): GeneratedFunctions {
-  for (const f of which)
-    if (f === 'dtau' || f === 'dfd')
-      refuseFloating({ base: 'floating' }, `the derivatives (${f}) in the tangent space`);
   const at = coordinatesOf(newtonEulerLinks(dag, robot));
   const outputs = build(dag, robot, which, plainDynamics(dag, robot), true, at);
   return { dag, robot, n: at.nv, nq: at.nq, outputs, params: robot.params };
@@ -524,15 +522,20 @@ function build(
       outputs.M = byBodies;
     }
   }
-  // built after the others, so that their code reads as it did
+  // built after the others, so that their code reads as it did; a floating base's along
+  // the configuration's tangent space (tangent.ts)
+  const tangent = at && tangentConfiguration(dag, q, newtonEulerLinks(dag, robot), at);
   if (need.has('dtau')) {
-    const tau = outputs.tau ?? withFriction(dyn.tau({ q, qd, qdd: vec('qdd'), gravity: true }), qd);
-    outputs.dtau = jacobians(dag, tau, [q, qd]).flat();
+    const tau = tangent
+      ? withFriction(dyn.tau({ q: tangent.q, qd, qdd: vec('qdd'), gravity: true }), qd)
+      : (outputs.tau ?? withFriction(dyn.tau({ q, qd, qdd: vec('qdd'), gravity: true }), qd));
+    const J = jacobians(dag, tau, [tangent?.directions ?? q, qd]).flat();
+    outputs.dtau = tangent ? tangent.atZero(J) : J;
   }
   if (need.has('dfd')) {
     const a = vec('qdd');
-    const tau = withFriction(dyn.tau({ q, qd, qdd: a, gravity: true }), qd);
-    outputs.dfd = fdDerivatives(dag, tau, outputs.M!, outputs.fd!);
+    const tau = withFriction(dyn.tau({ q: tangent?.q ?? q, qd, qdd: a, gravity: true }), qd);
+    outputs.dfd = fdDerivatives(dag, tau, outputs.M!, outputs.fd!, tangent);
   }
   for (const k of Object.keys(outputs) as FunctionName[]) if (!need.has(k)) delete outputs[k];
   return outputs;
@@ -580,12 +583,14 @@ export function fdDerivatives(
   tau: readonly Node[],
   M: readonly Node[],
   qdd: readonly Node[],
+  /** a floating base's: τ built over its q ⊕ δ, differentiated along δ (tangent.ts) */
+  tangent?: TangentConfiguration,
 ): Node[] {
   const n = qdd.length;
   const vec = (a: 'q' | 'qd') => Array.from({ length: n }, (_, i) => dag.input(a, i));
-  const [q, qd] = [vec('q'), vec('qd')];
+  const [q, qd] = [tangent?.directions ?? vec('q'), vec('qd')];
   const atFd = (J: readonly Node[]) =>
-    rebuild(dag, J, (x) => (x.array === 'qdd' ? qdd[x.index]! : x));
+    rebuild(dag, tangent ? tangent.atZero(J) : J, (x) => (x.array === 'qdd' ? qdd[x.index]! : x));
   const [dq, dqd] = jacobians(dag, tau, [q, qd]).map(atFd);
   const Minv = new Array<Node>(n * n);
   for (let k = 0; k < n; k++) {

@@ -1,9 +1,9 @@
 /**
  * What a floating base (issue 32) reaches so far: the recursion's numbers (eval, simulate,
- * the centroidal quantities) and the generated tau, M, G, Cqd, C, fd and centroidal code. The
- * routes written for a fixed base (the closed form and its steps, identification, the
- * grouped and base parameters, the tangent-space derivatives, the frame functions, URDF
- * export) refuse a floating robot with this message rather than answer for a bolted one.
+ * the centroidal quantities) and all the generated code (its derivatives in the tangent
+ * space). The routes written for a fixed base (the closed form and its steps, identification,
+ * the grouped and base parameters, URDF export) refuse a floating robot with this message
+ * rather than answer for a bolted one.
  */
 import { RobotConfigError, type RobotModel } from './types';
 
@@ -12,7 +12,7 @@ export function refuseFloating(model: Pick<RobotModel, 'base'>, what: string): v
   throw new RobotConfigError([
     {
       path: 'base',
-      message: `is "floating": ${what} is written for a fixed base and not yet for a floating one (eval, simulate and codegen's tau, M, G, Cqd, C, fd and centroidal are); "base": "fixed" bolts the base down`,
+      message: `is "floating": ${what} is written for a fixed base and not yet for a floating one (eval, simulate and codegen are); "base": "fixed" bolts the base down`,
     },
   ]);
 }

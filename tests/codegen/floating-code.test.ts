@@ -2,9 +2,9 @@
  * Generated code of a floating-base robot (issue 32): tau, M, G, Cqd, C, fd, centroidal, com,
  * a frame's Jacobian, tau_ext and fd_ext, in Pinocchio's coordinates (q of 7 + n, the rest
  * 6 + n). The JavaScript, imported and run, against the numeric recursion (itself checked
- * against Pinocchio: tests/model/floating-base.test.ts) to 1e-9; C, C++, Python, Octave and
- * CasADi against the JavaScript to 1e-12; the derivatives and the grouped parameters refused
- * with a message naming the base.
+ * against Pinocchio: tests/model/floating-base.test.ts, with the tangent-space derivatives) to
+ * 1e-9; C, C++, Python, Octave and CasADi against the JavaScript to 1e-12, dtau and dfd among
+ * them; the grouped and base parameters refused with a message naming the base.
  */
 import { spawnSync } from 'node:child_process';
 import { mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
@@ -69,6 +69,8 @@ const FUNCTIONS = [
   'Cqd',
   'C',
   'fd',
+  'dtau',
+  'dfd',
   'jacobian',
   'com',
   'tau_ext',
@@ -217,6 +219,23 @@ describe.each(CASES)('floating-base code of $id', (c) => {
     { fn: 'Cqd', args: ['q', 'qd'], outs: [['Cqd', nv]] },
     { fn: 'C', args: ['q', 'qd'], outs: [['C', nv * nv]] },
     { fn: 'fd', args: ['q', 'qd', 'tau'], outs: [['qdd', nv]] },
+    {
+      fn: 'tau_derivatives',
+      args: ['q', 'qd', 'qdd'],
+      outs: [
+        ['dtau_dq', nv * nv],
+        ['dtau_dqd', nv * nv],
+      ],
+    },
+    {
+      fn: 'fd_derivatives',
+      args: ['q', 'qd', 'tau'],
+      outs: [
+        ['dqdd_dq', nv * nv],
+        ['dqdd_dqd', nv * nv],
+        ['Minv', nv * nv],
+      ],
+    },
     { fn: `jacobian_${c.frame}`, args: ['q'], outs: [['J', 6 * nv]] },
     {
       fn: 'com',
@@ -404,30 +423,15 @@ ${calls
 
 describe('what floating-base code refuses', () => {
   const c = CASES[0]!;
-  it.each([
-    [['dtau'], /derivatives \(dtau\) in the tangent space/],
-    [['dfd'], /derivatives \(dfd\) in the tangent space/],
-    [['dtau_ext'], /derivatives \(dtau_ext\) in the tangent space/],
-  ])('%s', (functions, message) => {
-    expect(() =>
-      generateCode(c.robot, {
-        lang: 'c',
-        name: 'x',
-        version: 't',
-        functions: functions as never,
-        frames: ['tool'],
-      }),
-    ).toThrow(message);
-  });
-  it('grouped parameters', () => {
+  it.each(['grouped', 'base'] as const)('--params %s', (params) => {
     expect(() =>
       generateCode(c.robot, {
         lang: 'c',
         name: 'x',
         version: 't',
         functions: ['tau'],
-        params: 'grouped',
+        params,
       }),
-    ).toThrow(/--params grouped is written for a fixed base/);
+    ).toThrow(new RegExp(`--params ${params} is written for a fixed base`));
   });
 });

@@ -7,10 +7,12 @@
  * floating base, its checks and messages.
  */
 import { spawnSync } from 'node:child_process';
-import { mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
+import { mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
+import { pathToFileURL } from 'node:url';
 import { afterAll, describe, expect, it } from 'vitest';
+import { generateCode } from '../../src/codegen/generate';
 import {
   checkConfiguration,
   configurationSizes,
@@ -70,6 +72,34 @@ interface PinResult {
   Ig: number[][];
   dAg_v: number[];
   integrate: number[];
+  dtau_dq: number[][];
+  dtau_dv: number[][];
+  dqdd_dq: number[][];
+  dqdd_dv: number[][];
+  Minv: number[][];
+}
+
+/** The robot without joint friction (Pinocchio's rnea and aba have none). */
+function withoutFriction(doc: Record<string, unknown>): Record<string, unknown> {
+  const links = (doc.links as Record<string, unknown>[]).map((l) =>
+    Object.fromEntries(Object.entries(l).filter(([k]) => k !== 'friction')),
+  );
+  return { ...doc, links };
+}
+
+/** The generated JavaScript of tau's and fd's derivatives, imported. */
+async function derivativeModule(id: string, doc: Record<string, unknown>) {
+  const code = generateCode(parseRobotOrThrow(withoutFriction(doc)), {
+    lang: 'js',
+    name: 'robot',
+    version: 'test',
+    functions: ['dtau', 'dfd'],
+  });
+  const d = join(dir, `js-${id.replace(/\W+/g, '_')}`);
+  mkdirSync(d, { recursive: true });
+  for (const f of code.files) writeFileSync(join(d, f.name), f.content);
+  type Fn = (...a: number[][]) => Record<string, Float64Array>;
+  return (await import(pathToFileURL(join(d, 'robot.js')).href)) as Record<string, Fn>;
 }
 
 describe('floating base', () => {
@@ -77,9 +107,13 @@ describe('floating base', () => {
     'against Pinocchio with a free-flyer root',
     () => {
       it.each(FLOATING_CASES)(
-        '$id: rnea, crba, nle, g, aba, ccrba and dccrba to 1e-9',
-        ({ id, text }) => {
-          const model = parseRobotOrThrow(importUrdf(text, { floating: true, snap: false }).doc);
+        '$id: rnea, crba, nle, g, aba, ccrba, dccrba, integrate and the derivatives to 1e-9',
+        async ({ id, text }) => {
+          const doc = importUrdf(text, { floating: true, snap: false }).doc;
+          const model = parseRobotOrThrow(doc);
+          // the derivatives' code is O(n²): not for the 101-joint robot
+          const derivatives =
+            model.links.length <= 40 ? await derivativeModule(id, doc) : undefined;
           expect(model.base).toBe('floating');
           const nr = numericRobot(model);
           const { nq, nv } = configurationSizes(nr);
@@ -148,6 +182,20 @@ describe('floating base', () => {
             // a quaternion and its negative are one orientation
             if (moved[6]! * p.integrate[6]! < 0) for (let j = 3; j < 7; j++) moved[j] = -moved[j]!;
             expect(relativeError(moved, p.integrate), `${at} integrate`).toBeLessThan(1e-12);
+            if (!derivatives) return;
+            const rows = (x: Float64Array) =>
+              Array.from({ length: nv }, (_, r) => Array.from(x.subarray(r * nv, r * nv + nv)));
+            const dt = derivatives.tau_derivatives!(s.q, s.qd, s.qdd, []);
+            expect(relativeError(rows(dt.dtau_dq!), p.dtau_dq), `${at} dtau_dq`).toBeLessThan(1e-9);
+            expect(relativeError(rows(dt.dtau_dqd!), p.dtau_dv), `${at} dtau_dv`).toBeLessThan(
+              1e-9,
+            );
+            const df = derivatives.fd_derivatives!(s.q, s.qd, s.tau, []);
+            expect(relativeError(rows(df.dqdd_dq!), p.dqdd_dq), `${at} dqdd_dq`).toBeLessThan(1e-9);
+            expect(relativeError(rows(df.dqdd_dqd!), p.dqdd_dv), `${at} dqdd_dv`).toBeLessThan(
+              1e-9,
+            );
+            expect(relativeError(rows(df.Minv!), p.Minv), `${at} Minv`).toBeLessThan(1e-9);
           });
         },
       );

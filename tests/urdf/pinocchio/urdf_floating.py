@@ -8,8 +8,9 @@ Loads ROBOT.urdf with buildModelFromUrdf(path, JointModelFreeFlyer()). STATES.js
 tau}]} with q = [x y z qx qy qz qw, one value per joint] (a continuous joint's as an angle,
 made Pinocchio's cos, sin here) and qd, qdd, tau of 6 + n (the base's v, ω in its axes first).
 Prints per state, in the states' order: rnea, crba (both triangles), nle, the generalized
-gravity, aba(q, v, tau), and ccrba's Ag, hg, com, mass and Ig (its rotational block), and
-dccrba's dAg @ v. Armature from dynagen's <dynagen:rotor_inertia> (pin_common.py).
+gravity, aba(q, v, tau), and ccrba's Ag, hg, com, mass and Ig (its rotational block),
+dccrba's dAg @ v, integrate(q, 0.1 v), and computeRNEADerivatives(q, v, a) and
+computeABADerivatives(q, v, tau) (rows and columns in the states' order). Armature from dynagen's <dynagen:rotor_inertia> (pin_common.py).
 """
 import json
 import sys
@@ -85,5 +86,14 @@ for s in given['states']:
     qi = pin.integrate(model, q, 0.1 * v)
     angles = [np.arctan2(qi[j.idx_q + 1], qi[j.idx_q]) if j.nq == 2 else qi[j.idx_q] for j in model.joints[2:]]
     r['integrate'] = list(qi[:7]) + np.array(angles)[np.argsort(order)].tolist()
+    # the derivatives in the tangent space (dynagen's without friction: the test strips it)
+    dq, dv, _ = pin.computeRNEADerivatives(model, data, q, v, a)
+    r['dtau_dq'] = back_rows(np.array(dq))
+    r['dtau_dv'] = back_rows(np.array(dv))
+    aq, av, Minv = pin.computeABADerivatives(model, data, q, v, tau)
+    Minv = np.triu(Minv) + np.triu(Minv, 1).T
+    r['dqdd_dq'] = back_rows(np.array(aq))
+    r['dqdd_dv'] = back_rows(np.array(av))
+    r['Minv'] = back_rows(Minv)
     results.append(r)
 print(json.dumps({'names': names, 'results': results}))
