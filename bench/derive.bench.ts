@@ -23,6 +23,7 @@ import { numericRobot } from '../src/numeric/numeric-robot';
 import { parseRobotOrThrow } from '../src/robot/parse';
 import { codegenCounts, codegenRates } from './codegen';
 import { derivativeRates } from './derivatives';
+import { floatingRates } from './floating';
 import { frameRates } from './frames';
 import { designCase, fitCase, identifyCase } from './identify';
 import { realRobotLines } from './real-robots';
@@ -461,6 +462,9 @@ if (ci >= 0) {
     console.log(line);
   console.log('');
   for (const line of frameRates(join(here, '..', 'tests', 'fixtures', 'urdf'))) console.log(line);
+  console.log('');
+  for (const line of floatingRates(join(here, '..', 'tests', 'fixtures', 'urdf')))
+    console.log(line);
   console.log('');
   console.log('identification (each in a fresh process)');
   for (const [file, label, target] of [

@@ -65,9 +65,17 @@ describe('the page', () => {
     await page.selectOption('#example', ids[1]!);
     gen = await derived(page, gen);
     for (const id of ids) {
-      await page.selectOption('#example', id);
-      gen = await derived(page, gen, 90_000);
       const doc = JSON.parse(readFileSync(join(ROOT, 'examples', `${id}.json`), 'utf8'));
+      await page.selectOption('#example', id);
+      if (doc.base === 'floating') {
+        // no closed form yet: the page says so and simulates the recursion
+        await expect
+          .poll(() => page.locator('#status').textContent(), { timeout: 60_000 })
+          .toMatch(/floating base .*: the simulation runs on the generated recursion/);
+        await page.waitForSelector('#sim-play:not([disabled])');
+        continue;
+      }
+      gen = await derived(page, gen, 90_000);
       expect(await page.locator('.entry[data-entry^="tau"]').count(), id).toBe(doc.links.length);
     }
     expect(errors).toEqual([]);
