@@ -100,11 +100,59 @@ export function forwardDynamicsN(
   const M = massMatrixN(robot, q).flat();
   const b = new Float64Array(nv);
   for (let i = 0; i < nv; i++) b[i] = tau[i]! - h[i]!;
-  const L = choleskyFactor(M, nv);
-  if (!L) throw new RangeError('M is not positive definite at this configuration');
+  // (numbers carry no names: the joint is numbered; callers with the model name it)
+  const singular = singularCoordinate(
+    robot.links.map(() => ({})),
+    M,
+  );
+  if (singular) throw new RangeError(singular);
+  const L = choleskyFactor(M, nv)!;
   const x = new Float64Array(nv);
   choleskySubstitute(L, nv, b, x);
   return Array.from(x);
+}
+
+/**
+ * A Cholesky pivot of M below this share of M's largest diagonal entry is round-off: M is
+ * singular there (a robot's light wrist gives 1e-5; a massless finger, 1e-17).
+ */
+export const SINGULAR_INERTIA = 1e-12;
+
+/**
+ * Why M (row-major, at some q) has no inverse, naming the first coordinate whose Cholesky pivot
+ * is round-off (a joint that moves no mass or inertia about its axis: massless links); or
+ * undefined when M is positive definite.
+ */
+export function singularCoordinate(
+  /** the robot's joints (a RobotModel's links name them) */
+  joints: readonly { readonly name?: string }[],
+  M: ArrayLike<number>,
+): string | undefined {
+  const nv = Math.round(Math.sqrt(M.length));
+  let largest = 0;
+  for (let i = 0; i < nv; i++) largest = Math.max(largest, Math.abs(M[i * nv + i]!));
+  const L = new Float64Array(nv * nv);
+  const shift = nv - joints.length;
+  for (let j = 0; j < nv; j++) {
+    let d = M[j * nv + j]!;
+    for (let k = 0; k < j; k++) d -= L[j * nv + k]! ** 2;
+    if (!(d > SINGULAR_INERTIA * largest)) {
+      const name = joints[j - shift]?.name;
+      const which =
+        j < shift
+          ? `the floating base's ${['vx', 'vy', 'vz', 'ωx', 'ωy', 'ωz'][j]}`
+          : `joint ${j - shift + 1}${name ? ` (${name})` : ''}`;
+      return `M is singular (${which} moves no mass or inertia that the others do not: its pivot ${d.toExponential(2)} is round-off of the largest diagonal ${largest.toPrecision(3)}): there are no forward dynamics; give its links a mass and inertia, or lock the joint`;
+    }
+    const ljj = Math.sqrt(d);
+    L[j * nv + j] = ljj;
+    for (let i = j + 1; i < nv; i++) {
+      let t = M[i * nv + j]!;
+      for (let k = 0; k < j; k++) t -= L[i * nv + k]! * L[j * nv + k]!;
+      L[i * nv + j] = t / ljj;
+    }
+  }
+  return undefined;
 }
 
 /** The centroidal quantities at (q, v) (algorithms/centroidal.ts). */

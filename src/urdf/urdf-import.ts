@@ -20,10 +20,12 @@
  *   (in a tree, floating and planar joints are locked at 0 with a note).
  *   A joint's <dynamics damping friction> becomes its viscous and Coulomb friction.
  */
-import { rpyMatrix, type Mat3n, type Vec3n } from '../numeric/numeric-robot';
+import { numericRobot, rpyMatrix, type Mat3n, type Vec3n } from '../numeric/numeric-robot';
 import { physicalIssues } from '../numeric/physical-consistency';
+import { configurationSizes } from '../numeric/configuration';
+import { massMatrixN, singularCoordinate } from '../numeric/newton-euler';
 import { MAX_LINKS, parseRobot } from '../robot/parse';
-import type { RobotSource } from '../robot/types';
+import type { RobotModel, RobotSource } from '../robot/types';
 import { add, cross, dot, matMul, matVec, norm, rpyOf, scale, sub, transpose, unit } from './mat3';
 import { quarterTurnText, snapUrdf } from './snap';
 import { numberField } from '../spatial/field';
@@ -237,6 +239,11 @@ export function importUrdf(text: string, options: ImportOptions = {}): ImportRes
     );
   // inertials no body can have: imported as they are, with a note naming the link
   const parsed = parseRobot(result.doc);
+  // massless links that leave a joint moving nothing: no forward dynamics (a note, at q = 0)
+  if (parsed.ok) {
+    const singular = singularAtZero(parsed.robot);
+    if (singular) notes.push(singular);
+  }
   // each named as the file names its body: the joint's child link
   if (parsed.ok)
     for (const x of physicalIssues(
@@ -245,6 +252,19 @@ export function importUrdf(text: string, options: ImportOptions = {}): ImportRes
     ))
       notes.push(x.message);
   return { ...result, notes };
+}
+
+/** Why M is singular at q = 0 (the base upright at the origin), if it is. */
+function singularAtZero(model: RobotModel): string | undefined {
+  try {
+    const robot = numericRobot(model);
+    const { nq } = configurationSizes(robot);
+    const q = new Array<number>(nq).fill(0);
+    if (model.base === 'floating') q[6] = 1;
+    return singularCoordinate(model.links, massMatrixN(robot, q).flat());
+  } catch {
+    return undefined; // a symbol without a number: said elsewhere
+  }
 }
 
 /**

@@ -255,6 +255,25 @@ describe('floating base', () => {
     expect(() => checkConfiguration(nr, { ...good, qd: [0, 0, 0] })).toThrow(/state\.qd: .*6 \+ 1/);
   });
 
+  it('a massless finger leaves M singular: import says so, forward dynamics refuse naming the joint', () => {
+    // a hand's joint whose link has no mass or inertia (Romeo's and iCub's URDFs have such)
+    const text = randomFloatingTree(84).replace(
+      '</robot>',
+      '<link name="finger"/><joint name="finger_joint" type="revolute"><parent link="l6"/><child link="finger"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>',
+    );
+    const { doc, notes } = importUrdf(text, { floating: true });
+    expect(notes.join('\n')).toMatch(
+      /M is singular \(joint \d+ \(finger_joint\) moves no mass or inertia .*: there are no forward dynamics/,
+    );
+    const nr = numericRobot(parseRobotOrThrow(doc));
+    const { nq, nv } = configurationSizes(nr);
+    const q = new Array<number>(nq).fill(0.2);
+    q.splice(3, 4, 0, 0, 0, 1);
+    expect(() => forwardDynamicsN(nr, q, new Array(nv).fill(0), new Array(nv).fill(0))).toThrow(
+      /M is singular \(joint \d+ moves no mass/,
+    );
+  });
+
   it('import --floating keeps the root body and refuses what it cannot mean', () => {
     const text = read('solo12.urdf');
     const { doc, notes } = importUrdf(text, { floating: true });
