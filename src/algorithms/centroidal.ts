@@ -18,11 +18,16 @@
  * axes; the mass and c come from the roots' composite bodies.
  */
 import type { TrigField } from '../spatial/field';
-import { addBodies, inertiaAboutCom, moveBody, type BodyAtOrigin } from '../spatial/inertia';
+import {
+  addBodies,
+  bodyAtOrigin,
+  inertiaAboutCom,
+  moveBody,
+  type BodyAtOrigin,
+} from '../spatial/inertia';
 import { rigidMatrix } from '../spatial/rigid-motion';
 import { vec3Ops, type Mat3, type Vec3 } from '../spatial/vec3';
 import { coordinatesOf } from '../model/coordinates';
-import { bodyAtOrigin } from '../spatial/inertia';
 import { compositeBodies, unitWrench } from './composite-rigid-body';
 import { treeKinematics } from './frame-kinematics';
 import { outwardPass, type NewtonEulerLink } from './newton-euler';
