@@ -144,10 +144,22 @@ function runDerive(argv: readonly string[], io: Io): void {
   const path = positional[0]!;
   const robot = readRobot(path);
   notePhysicalIssues(robot, io);
-  if (format === 'compact' || format === 'compact-latex') {
+  // a floating base has no closed form yet: its text and LaTeX are the recursion's
+  const floatingForm =
+    robot.base === 'floating' && (format === 'text' || format === 'latex')
+      ? format === 'text'
+        ? 'compact'
+        : 'compact-latex'
+      : undefined;
+  if (floatingForm)
+    io.err(
+      `dynagen: note: a floating base: its closed form is not derived yet; the Newton-Euler recursion (--format ${floatingForm}) follows\n`,
+    );
+  if (format === 'compact' || format === 'compact-latex' || floatingForm) {
     // the Newton-Euler recursion, without expanding the equations at all
     const lines = withRobotFile(path, () => compactForm(robot));
-    io.out(format === 'compact' ? compactText(robot, lines) : compactLatexDocument(robot, lines));
+    const compact = floatingForm ?? format;
+    io.out(compact === 'compact' ? compactText(robot, lines) : compactLatexDocument(robot, lines));
     return;
   }
   const exact = options.has('exact');

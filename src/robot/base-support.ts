@@ -1,9 +1,9 @@
 /**
  * What a floating base (issue 32) reaches so far: the recursion's numbers (eval, simulate,
  * the centroidal quantities) and all the generated code (its derivatives in the tangent
- * space). The routes written for a fixed base (the closed form and its steps, identification,
- * the grouped and base parameters, URDF export) refuse a floating robot with this message
- * rather than answer for a bolted one.
+ * space) and URDF export (the base's body on base_link). The routes written for a fixed base
+ * (the closed form and its steps, identification, the grouped and base parameters) refuse a
+ * floating robot with this message rather than answer for a bolted one.
  */
 import { RobotConfigError, type RobotModel } from './types';
 

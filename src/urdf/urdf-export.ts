@@ -12,8 +12,11 @@
  * rpy of Rx(α) Rz(θ). Standard DH: joint i turns about z_{i−1}, so link i's URDF frame is
  * frame i−1 rotated by Rz(θ_i0) and moved by d_i0 along z (the joint frame), and the next
  * joint's origin adds Tx(a_i) Rx(α_i); link i's inertials are moved from frame i into it.
+ *
+ * A floating base (issue 32): `base_link` is frame 0 and carries the base's body; URDF cannot
+ * say that its root floats (a comment does: load it with a free-flyer, as Pinocchio's
+ * buildModelFromUrdf(path, JointModelFreeFlyer()) or `dynagen import --floating`).
  */
-import { refuseFloating } from '../robot/base-support';
 import { numericRobot, type Mat3n, type NumericRobot, type Vec3n } from '../numeric/numeric-robot';
 import type { RobotModel } from '../robot/types';
 import { asModified, jointPlacement } from '../model/joint-placement';
@@ -28,8 +31,25 @@ function escape(s: string): string {
 }
 
 export function exportUrdf(model: RobotModel): string {
-  refuseFloating(model, 'URDF export');
   return exportNumericUrdf(model, numericRobot(model));
+}
+
+/** base_link: empty, or a floating base's body (its COM and tensor in frame 0). */
+function baseLink(robot: NumericRobot): string[] {
+  const b = robot.floating;
+  if (!b) return ['  <link name="base_link"/>'];
+  const I = b.inertiaCom;
+  return [
+    // (no double hyphen: an XML comment may not hold one)
+    "  <!-- a floating base: the root link is free (load it with a free-flyer root joint: dynagen's import with its floating option, or Pinocchio's JointModelFreeFlyer) -->",
+    '  <link name="base_link">',
+    '    <inertial>',
+    `      <origin xyz="${v3(b.com)}" rpy="0 0 0"/>`,
+    `      <mass value="${f(b.mass)}"/>`,
+    `      <inertia ixx="${f(I[0][0])}" ixy="${f(I[0][1])}" ixz="${f(I[0][2])}" iyy="${f(I[1][1])}" iyz="${f(I[1][2])}" izz="${f(I[2][2])}"/>`,
+    '    </inertial>',
+    '  </link>',
+  ];
 }
 
 /**
@@ -44,7 +64,7 @@ export function exportNumericUrdf(model: RobotModel, robot: NumericRobot): strin
     '<?xml version="1.0"?>',
     `<!-- ${escape(name)}: exported by dynagen. Gravity in base_link: [${robot.gravity.map(f).join(', ')}] m/s^2 -->`,
     `<robot name="${escape(name.replace(/[^A-Za-z0-9_]+/g, '_').slice(0, 60) || 'robot')}" xmlns:dynagen="https://dynagen.invalid/urdf">`,
-    '  <link name="base_link"/>',
+    ...baseLink(robot),
   ];
   // the pose of link i's URDF frame in its DH frame i: (R, p) with x_dh = R x_urdf + p
   const standard = robot.convention === 'standard';

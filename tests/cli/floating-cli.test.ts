@@ -98,6 +98,20 @@ describe('dynagen with a floating base', () => {
     expect(cli('identify', solo).err).toMatch(/identification is written for a fixed base/);
   });
 
+  it('derive prints the recursion with a note; export writes the base body on base_link', () => {
+    const d = cli('derive', solo);
+    expect(d.status).toBe(0);
+    expect(d.err).toMatch(
+      /a floating base: its closed form is not derived yet; the Newton-Euler recursion/,
+    );
+    expect(d.out).toMatch(/# Floating base: link 1 is the base/);
+    expect(d.out).toMatch(/^tau18 = /m);
+    const sat = cli('export', join(EXAMPLES_DIR, 'satellite-arm.json'), '--format', 'urdf');
+    expect(sat.status).toBe(0);
+    expect(sat.out).toMatch(/<link name="base_link">\s*<inertial>[\s\S]*<mass value="200"\/>/);
+    expect(sat.out).toMatch(/a floating base: the root link is free/);
+  });
+
   it('simulate: the satellite keeps its momentum, the base turning as the arm moves', () => {
     const r = cli(
       'simulate',

@@ -21,12 +21,14 @@ import {
 import { centroidalN, forwardDynamicsN, massMatrixN, rnea } from '../../src/numeric/newton-euler';
 import { numericRobot } from '../../src/numeric/numeric-robot';
 import { parseRobot, parseRobotOrThrow } from '../../src/robot/parse';
+import { exportUrdf } from '../../src/urdf/urdf-export';
 import { importUrdf } from '../../src/urdf/urdf-import';
 import { relativeError } from '../helpers/compare';
 import { randomTree } from '../helpers/frame-urdfs';
 import { mobileManipulatorUrdf } from '../helpers/mobile-manipulator';
 import { URDF_DIR } from '../helpers/paths';
 import { rng, uniform } from '../helpers/random';
+import { randomRobot } from '../helpers/random-robot';
 
 const PYTHON = process.env.DYNAGEN_PYTHON ?? 'python3';
 const hasPinocchio = spawnSync(PYTHON, ['-c', 'import pinocchio']).status === 0;
@@ -199,6 +201,94 @@ describe('floating base', () => {
           });
         },
       );
+    },
+  );
+
+  describe.skipIf(!hasPinocchio && !process.env.CI)(
+    'random floating robots of every convention, exported as URDF, against Pinocchio',
+    () => {
+      it.each([
+        ['standard', false, 'com'],
+        ['modified', true, 'origin'],
+        ['urdf', true, 'com'],
+        ['standard', true, 'origin'],
+      ] as const)('%s DH (tree %s, inertia about %s)', (convention, tree, inertiaFrame) => {
+        const r = rng(convention.length * 31 + (tree ? 7 : 0));
+        const doc = {
+          ...randomRobot(r, { n: 6, convention, tree, inertiaFrame }),
+          base: 'floating',
+          baseBody: {
+            name: 'hull',
+            mass: 4.2,
+            com: [0.03, -0.02, 0.05],
+            inertia: { xx: 0.3, yy: 0.4, zz: 0.35, xy: 0.01, xz: -0.02, yz: 0.015 },
+          },
+        };
+        const model = parseRobotOrThrow(doc);
+        const nr = numericRobot(model);
+        const { nv } = configurationSizes(nr);
+        const n = model.links.length;
+        const vec = (k: number, s: number) => Array.from({ length: k }, () => uniform(r, -s, s));
+        const states = [0, 1].map(() => ({
+          q: [...vec(3, 1), ...unitQuaternion(r), ...vec(n, 1.5)],
+          qd: vec(nv, 1),
+          qdd: vec(nv, 1),
+          tau: vec(nv, 3),
+        }));
+        const file = join(dir, `random-${convention}-${tree}-${inertiaFrame}`);
+        writeFileSync(`${file}.urdf`, exportUrdf(model));
+        writeFileSync(
+          `${file}.json`,
+          JSON.stringify({
+            states,
+            names: model.links.map((_, i) => `joint${i + 1}`),
+            gravity: nr.gravity,
+          }),
+        );
+        const py = spawnSync(
+          PYTHON,
+          [
+            join(__dirname, '..', 'urdf', 'pinocchio', 'urdf_floating.py'),
+            `${file}.urdf`,
+            `${file}.json`,
+          ],
+          { encoding: 'utf8', maxBuffer: 1 << 28 },
+        );
+        expect(py.stderr).toBe('');
+        const pin = JSON.parse(py.stdout).results as PinResult[];
+        states.forEach((s, k) => {
+          const p = pin[k]!;
+          expect(relativeError(rnea(nr, s.q, s.qd, s.qdd), p.rnea), 'rnea').toBeLessThan(1e-9);
+          expect(relativeError(massMatrixN(nr, s.q), p.crba), 'crba').toBeLessThan(1e-9);
+          expect(relativeError(forwardDynamicsN(nr, s.q, s.qd, s.tau), p.aba), 'aba').toBeLessThan(
+            1e-9,
+          );
+          const c = centroidalN(nr, s.q, s.qd);
+          expect(relativeError(c.Ag, p.Ag), 'Ag').toBeLessThan(1e-9);
+          expect(relativeError(c.dAgV, p.dAg_v), 'dAg v').toBeLessThan(1e-9);
+        });
+        // and back: import --floating of the export is the same robot (a tree's joints in the
+        // importer's depth-first order: matched by name)
+        const backModel = parseRobotOrThrow(
+          importUrdf(readFileSync(`${file}.urdf`, 'utf8'), {
+            floating: true,
+            snap: false,
+            gravity: nr.gravity,
+          }).doc,
+        );
+        const order = backModel.links.map((l) => Number(l.name!.replace('joint', '')) - 1);
+        const pick = (x: number[], base: number) => [
+          ...x.slice(0, base),
+          ...order.map((k) => x[base + k]!),
+        ];
+        const s = states[0]!;
+        expect(
+          relativeError(
+            rnea(numericRobot(backModel), pick(s.q, 7), pick(s.qd, 6), pick(s.qdd, 6)),
+            pick(rnea(nr, s.q, s.qd, s.qdd), 6),
+          ),
+        ).toBeLessThan(1e-9);
+      });
     },
   );
 
