@@ -22,7 +22,11 @@ import { buildStepsReport } from '../dynamics/steps-report';
 import { buildReport } from '../dynamics/report';
 import { evaluateDerivation } from '../numeric/evaluate-derivation';
 import { centroidalN, frictionTorque, newtonEulerDynamics } from '../numeric/newton-euler';
-import { checkConfiguration, normalizedConfiguration } from '../numeric/configuration';
+import {
+  checkConfiguration,
+  normalizedConfiguration,
+  perVelocityCoordinate,
+} from '../numeric/configuration';
 import { frictionOptions, numericRobot, type NumericRobot } from '../numeric/numeric-robot';
 import type { RobotModel } from '../robot/types';
 import { instantiate, SingularInertiaError } from '../numeric/compiled-dynamics';
@@ -345,7 +349,6 @@ function runSimulate(argv: readonly string[], io: Io): void {
   const floating = robot.base === 'floating';
   const q0 = floatingList('q0', options.get('q0'), n, floating ? [0, 0, 0, 0, 0, 0, 1] : []);
   const qd0 = floatingList('qd0', options.get('qd0'), n, floating ? [0, 0, 0, 0, 0, 0] : []);
-  const pad = (x: number[]) => (floating ? [0, 0, 0, 0, 0, 0, ...x] : x);
   const duration = positiveNumber('t', options.get('t'), 2, true);
   const dt = positiveNumber('dt', options.get('dt'), 1e-3);
   const everyText = options.get('every');
@@ -375,9 +378,9 @@ function runSimulate(argv: readonly string[], io: Io): void {
       dt,
       torque,
       integrator: chooseIntegrator(askedIntegrator, friction.friction, friction.coulomb),
-      target: pad(numberList('target', options.get('target'), n, 0)),
-      kp: pad(numberList('kp', options.get('kp'), n, 100)),
-      kd: pad(numberList('kd', options.get('kd'), n, 20)),
+      target: perVelocityCoordinate(nr, numberList('target', options.get('target'), n, 0)),
+      kp: perVelocityCoordinate(nr, numberList('kp', options.get('kp'), n, 100)),
+      kd: perVelocityCoordinate(nr, numberList('kd', options.get('kd'), n, 20)),
       ...friction,
       ...(wrenches.length > 0
         ? { external: (q, out) => out.set(externalTorques(nr, wrenches, q)) }

@@ -161,6 +161,20 @@ export function configurationChart(robot: NumericRobot): ConfigurationChart {
   return chartOf(coordinatesOf(linksOf(robot)), (i) => linksOf(robot)[i]!.joint.type === 'free');
 }
 
+/** The identity chart of n one-degree-of-freedom joints: q0 ⊕ y = q0 + y, ẏ = v. */
+export function identityChart(n: number): ConfigurationChart {
+  return {
+    nq: n,
+    nv: n,
+    point(q0, y, out) {
+      for (let i = 0; i < n; i++) out[i] = q0[i]! + y[i]!;
+    },
+    rate(_q, _y, v, out) {
+      for (let i = 0; i < n; i++) out[i] = v[i]!;
+    },
+  };
+}
+
 /** The chart of a free-flyer root and nv − 6 one-degree-of-freedom joints (plain data's). */
 export function floatingBaseChart(nv: number): ConfigurationChart {
   const n = nv - 6 + 1;

@@ -2,6 +2,7 @@
  * The robot with every parameter a number (from its `values`), for the numeric
  * Newton-Euler check and the simulation's reference.
  */
+import { perVelocityCoordinate } from './configuration';
 import { evaluateExpr, MissingValueError } from '../robot/evaluate-expr';
 import { RobotConfigError, type ConfigError, type RobotModel } from '../robot/types';
 import { numberField } from '../spatial/field';
@@ -50,10 +51,15 @@ export function frictionOptions(
   extraViscous: readonly number[] = [],
 ): { friction: number[]; coulomb: number[] } {
   // a floating base's six coordinates first, without friction
-  const base = new Array<number>(robot.floating ? 6 : 0).fill(0);
   return {
-    friction: [...base, ...robot.links.map((l, i) => l.viscous + (extraViscous[i] ?? 0))],
-    coulomb: [...base, ...robot.links.map((l) => l.coulomb)],
+    friction: perVelocityCoordinate(
+      robot,
+      robot.links.map((l, i) => l.viscous + (extraViscous[i] ?? 0)),
+    ),
+    coulomb: perVelocityCoordinate(
+      robot,
+      robot.links.map((l) => l.coulomb),
+    ),
   };
 }
 

@@ -27,7 +27,7 @@
  * at |q̇| ≲ v_s·|τ|/Fc instead of sticking.
  */
 import { choleskySolve } from './compiled-dynamics';
-import type { ConfigurationChart } from './configuration';
+import { identityChart, type ConfigurationChart } from './configuration';
 import type { ForwardModel } from './forward-model';
 
 export type TorqueMode = 'zero' | 'gravity' | 'pd';
@@ -85,7 +85,8 @@ export class Simulator {
   private readonly ext: Float64Array;
   private readonly k: Float64Array[];
   private readonly tmpQ: Float64Array;
-  private readonly tmpQd: Float64Array;
+  /** the configuration's chart: the model's, or the identity (q moves by q̇) */
+  private readonly chart: ConfigurationChart;
   private readonly newQ: Float64Array;
   private readonly newQd: Float64Array;
   private implicit?: ImplicitFriction;
@@ -101,7 +102,8 @@ export class Simulator {
     public options: SimulationOptions,
   ) {
     const n = model.n;
-    const nq = model.chart?.nq ?? n;
+    this.chart = model.chart ?? identityChart(n);
+    const nq = this.chart.nq;
     this.n = n;
     this.nq = nq;
     if (q0.length !== nq || qd0.length !== n)
@@ -119,7 +121,6 @@ export class Simulator {
     this.ext = new Float64Array(n);
     this.k = Array.from({ length: 12 }, () => new Float64Array(n));
     this.tmpQ = new Float64Array(nq);
-    this.tmpQd = new Float64Array(n);
     this.newQ = new Float64Array(nq);
     this.newQd = new Float64Array(n);
   }
@@ -170,53 +171,18 @@ export class Simulator {
   step(): void {
     const n = this.n;
     const h = this.options.dt;
-    const { q, qd, tmpQ, tmpQd, newQ, newQd } = this;
-    const chart = this.model.chart;
+    const { q, qd, newQ, newQd } = this;
     if (this.options.integrator === 'implicit') {
       this.implicit ??= new ImplicitFriction(n);
       this.torque(q, qd, this.tau, false);
       this.implicit.velocity(this.model, q, qd, this.tau, h, this.options, newQd);
-      if (chart) this.chartStep(q, newQd, h, newQ);
-      else for (let i = 0; i < n; i++) newQ[i] = q[i]! + h * newQd[i]!;
+      this.chartStep(q, newQd, h, newQ);
     } else if (this.options.integrator === 'symplectic') {
       const a = this.k[0]!;
       this.accel(q, qd, a);
       for (let i = 0; i < n; i++) newQd[i] = qd[i]! + h * a[i]!;
-      if (chart) this.chartStep(q, newQd, h, newQ);
-      else for (let i = 0; i < n; i++) newQ[i] = q[i]! + h * newQd[i]!;
-    } else if (chart) this.rk4OnChart(chart, h);
-    else {
-      const [a1, a2, a3, a4, v2, v3, v4] = this.k as [
-        Float64Array,
-        Float64Array,
-        Float64Array,
-        Float64Array,
-        Float64Array,
-        Float64Array,
-        Float64Array,
-      ];
-      this.accel(q, qd, a1);
-      for (let i = 0; i < n; i++) {
-        tmpQ[i] = q[i]! + 0.5 * h * qd[i]!;
-        v2[i] = qd[i]! + 0.5 * h * a1[i]!;
-      }
-      this.accel(tmpQ, v2, a2);
-      for (let i = 0; i < n; i++) {
-        tmpQ[i] = q[i]! + 0.5 * h * v2[i]!;
-        v3[i] = qd[i]! + 0.5 * h * a2[i]!;
-      }
-      this.accel(tmpQ, v3, a3);
-      for (let i = 0; i < n; i++) {
-        tmpQ[i] = q[i]! + h * v3[i]!;
-        v4[i] = qd[i]! + h * a3[i]!;
-      }
-      tmpQd.set(v4);
-      this.accel(tmpQ, tmpQd, a4);
-      for (let i = 0; i < n; i++) {
-        newQ[i] = q[i]! + (h / 6) * (qd[i]! + 2 * v2[i]! + 2 * v3[i]! + v4[i]!);
-        newQd[i] = qd[i]! + (h / 6) * (a1[i]! + 2 * a2[i]! + 2 * a3[i]! + a4[i]!);
-      }
-    }
+      this.chartStep(q, newQd, h, newQ);
+    } else this.rk4(h);
     const max = this.options.maxSpeed ?? 1e3;
     for (let i = 0; i < this.nq; i++)
       if (!Number.isFinite(newQ[i]!))
@@ -250,7 +216,7 @@ export class Simulator {
 
   /** q ⊕ h v on the chart, a first-order step (the symplectic and implicit methods' q update). */
   private chartStep(q: Float64Array, v: Float64Array, h: number, out: Float64Array): void {
-    const chart = this.model.chart!;
+    const chart = this.chart;
     const [zero, y] = [this.k[8]!, this.k[9]!];
     zero.fill(0);
     chart.rate(q, zero, v, y);
@@ -260,10 +226,12 @@ export class Simulator {
 
   /**
    * Classic RK4 in the chart's local coordinates about q (RKMK, numeric/configuration.ts):
-   * y = 0 at q, ẏ = rate(q ⊕ y, y, v), the result q ⊕ y(h), fourth order on the group.
+   * y = 0 at q, ẏ = rate(q ⊕ y, y, v), the result q ⊕ y(h), fourth order on the group. With
+   * the identity chart (one-degree-of-freedom joints) it is RK4 on (q, q̇), number for number.
    */
-  private rk4OnChart(chart: ConfigurationChart, h: number): void {
+  private rk4(h: number): void {
     const n = this.n;
+    const chart = this.chart;
     const { q, qd, tmpQ, newQ, newQd } = this;
     const [a1, a2, a3, a4, v2, v3, v4, y, r1, r2, r3, r4] = this.k as Float64Array[] as [
       Float64Array,

@@ -8,6 +8,7 @@
  */
 import type { DynamicsSpec } from '../numeric/compiled-dynamics';
 import { physicalIssuesOfNumeric } from '../numeric/physical-consistency';
+import { perVelocityCoordinate } from '../numeric/configuration';
 import { frictionOptions, numericRobot, type NumericRobot } from '../numeric/numeric-robot';
 import { chooseIntegrator, type Integrator, type TorqueMode } from '../numeric/simulate';
 import { RobotConfigError, type RobotModel } from '../robot/types';
@@ -43,8 +44,8 @@ export class SimPanel {
   private runSeq = 0;
   /** the configuration: a floating base's 7 first (x y z qx qy qz qw), then the joints */
   private q = new Float64Array(0);
-  /** where the joints start in q (7 with a floating base) and in q̇ (6) */
-  private at = { q: 0, v: 0 };
+  /** where the joints start in q (7 with a floating base) */
+  private at = { q: 0 };
   private playing = false;
   /** The latest state from the worker, not yet drawn. */
   private fresh: SimState | undefined;
@@ -296,7 +297,7 @@ export class SimPanel {
         : `Its motion may be meaningless: ${issues.map((x) => x.message).join('; ')}.`;
     const n = this.robot.links.length;
     const floating = this.robot.floating !== undefined;
-    this.at = floating ? { q: 7, v: 6 } : { q: 0, v: 0 };
+    this.at = { q: floating ? 7 : 0 };
     if (this.q.length !== n + this.at.q) {
       this.q = new Float64Array(n + this.at.q);
       if (floating) this.q[6] = 1; // upright at the origin
@@ -405,7 +406,7 @@ export class SimPanel {
     // the robot's own friction (its `friction` entries) plus what the field adds
     const all = this.robot ? frictionOptions(this.robot, friction) : { friction, coulomb: [] };
     // a floating base's six velocity coordinates first: no gains, no target
-    const pad = (x: number[]) => [...new Array<number>(this.at.v).fill(0), ...x];
+    const pad = (x: number[]) => (this.robot ? perVelocityCoordinate(this.robot, x) : x);
     // through the chosen frame's generated Jacobian; none when it is zero
     const spec = this.frameView.kernelSpec;
     const wrench = spec && w.some((x) => x !== 0) ? { spec, w } : undefined;
@@ -449,7 +450,7 @@ export class SimPanel {
     const set = this.settings();
     const qd0 = this.list(this.els.qd0, 'initial q̇');
     if (!set || !qd0) return false;
-    const v0 = [...new Array<number>(this.at.v).fill(0), ...qd0];
+    const v0 = this.robot ? perVelocityCoordinate(this.robot, qd0) : qd0;
     this.runSeq = this.client.send({ type: 'start', q0: Array.from(this.q), qd0: v0, ...set });
     this.conservative = isConservative(set.options) && !set.wrench;
     this.started = true;
