@@ -32,11 +32,24 @@ export function choleskyFactor(
   n: number,
   tiny = 0,
 ): Float64Array | undefined {
+  const r = choleskyOrPivot(A, n, tiny);
+  return 'L' in r ? r.L : undefined;
+}
+
+/**
+ * choleskyFactor, saying where it stops: the first column j whose pivot d_j = A_jj − Σ L_jk²
+ * is not above `tiny`, and that pivot (numeric/newton-euler.ts names the joint).
+ */
+export function choleskyOrPivot(
+  A: ArrayLike<number>,
+  n: number,
+  tiny = 0,
+): { readonly L: Float64Array } | { readonly column: number; readonly pivot: number } {
   const L = new Float64Array(n * n);
   for (let j = 0; j < n; j++) {
     let d = A[j * n + j]!;
     for (let k = 0; k < j; k++) d -= L[j * n + k]! ** 2;
-    if (!(d > tiny)) return undefined;
+    if (!(d > tiny)) return { column: j, pivot: d };
     const ljj = Math.sqrt(d);
     L[j * n + j] = ljj;
     for (let i = j + 1; i < n; i++) {
@@ -45,5 +58,5 @@ export function choleskyFactor(
       L[i * n + j] = s / ljj;
     }
   }
-  return L;
+  return { L };
 }

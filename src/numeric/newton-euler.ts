@@ -10,7 +10,7 @@
 import type { NumericRobot } from './numeric-robot';
 import { centroidal, type Centroidal } from '../algorithms/centroidal';
 import { compositeMassMatrix } from '../algorithms/composite-rigid-body';
-import { choleskyFactor, choleskySubstitute } from './cholesky';
+import { choleskyOrPivot, choleskySubstitute } from './cholesky';
 import { coordinatesOf } from '../model/coordinates';
 import { treeOffset } from '../model/robot-scalars';
 import { newtonEuler, newtonEulerLinks, type NewtonEulerLink } from '../algorithms/newton-euler';
@@ -101,12 +101,11 @@ export function forwardDynamicsN(
   const b = new Float64Array(nv);
   for (let i = 0; i < nv; i++) b[i] = tau[i]! - h[i]!;
   // (numbers carry no names: the joint is numbered; callers with the model name it)
-  const singular = singularCoordinate(
+  const L = massMatrixFactor(
     robot.links.map(() => ({})),
     M,
   );
-  if (singular) throw new RangeError(singular);
-  const L = choleskyFactor(M, nv)!;
+  if (typeof L === 'string') throw new RangeError(L);
   const x = new Float64Array(nv);
   choleskySubstitute(L, nv, b, x);
   return Array.from(x);
@@ -128,31 +127,28 @@ export function singularCoordinate(
   joints: readonly { readonly name?: string }[],
   M: ArrayLike<number>,
 ): string | undefined {
+  const r = massMatrixFactor(joints, M);
+  return typeof r === 'string' ? r : undefined;
+}
+
+/** M's Cholesky factor, or why M has none (singularCoordinate's message). */
+function massMatrixFactor(
+  joints: readonly { readonly name?: string }[],
+  M: ArrayLike<number>,
+): Float64Array | string {
   const nv = Math.round(Math.sqrt(M.length));
   let largest = 0;
   for (let i = 0; i < nv; i++) largest = Math.max(largest, Math.abs(M[i * nv + i]!));
-  const L = new Float64Array(nv * nv);
+  const r = choleskyOrPivot(M, nv, SINGULAR_INERTIA * largest);
+  if ('L' in r) return r.L;
+  const { column: j, pivot } = r;
   const shift = nv - joints.length;
-  for (let j = 0; j < nv; j++) {
-    let d = M[j * nv + j]!;
-    for (let k = 0; k < j; k++) d -= L[j * nv + k]! ** 2;
-    if (!(d > SINGULAR_INERTIA * largest)) {
-      const name = joints[j - shift]?.name;
-      const which =
-        j < shift
-          ? `the floating base's ${['vx', 'vy', 'vz', 'ωx', 'ωy', 'ωz'][j]}`
-          : `joint ${j - shift + 1}${name ? ` (${name})` : ''}`;
-      return `M is singular (${which} moves no mass or inertia that the others do not: its pivot ${d.toExponential(2)} is round-off of the largest diagonal ${largest.toPrecision(3)}): there are no forward dynamics; give its links a mass and inertia, or lock the joint`;
-    }
-    const ljj = Math.sqrt(d);
-    L[j * nv + j] = ljj;
-    for (let i = j + 1; i < nv; i++) {
-      let t = M[i * nv + j]!;
-      for (let k = 0; k < j; k++) t -= L[i * nv + k]! * L[j * nv + k]!;
-      L[i * nv + j] = t / ljj;
-    }
-  }
-  return undefined;
+  const name = joints[j - shift]?.name;
+  const which =
+    j < shift
+      ? `the floating base's ${['vx', 'vy', 'vz', 'ωx', 'ωy', 'ωz'][j]}`
+      : `joint ${j - shift + 1}${name ? ` (${name})` : ''}`;
+  return `M is singular (${which} moves no mass or inertia that the others do not: its pivot ${pivot.toExponential(2)} is round-off of the largest diagonal ${largest.toPrecision(3)}): there are no forward dynamics; give its links a mass and inertia, or lock the joint`;
 }
 
 /** The centroidal quantities at (q, v) (algorithms/centroidal.ts). */
