@@ -41,7 +41,7 @@ import { frameOnLink } from '../model/frame-placement';
 import { RobotConfigError, type RobotModel } from '../robot/types';
 import type { Vec3 } from '../spatial/vec3';
 import { rebuild, type Dag, type Node } from './dag';
-import { fdDerivatives, jacobians, ldltFactor } from './functions';
+import { configurationJacobians, fdDerivatives, ldltFactor } from './functions';
 import { exprNode, type RobotNodes } from './robot-nodes';
 
 export const FRAME_FUNCTION_NAMES = [
@@ -321,16 +321,10 @@ export function frameUnits(
       [out('qdd', qdd, n)],
       `forward dynamics with wrenches at frames ${list}: qdd = M^-1 (tau + sum J^T w - C qd - G - F), w as in tau_ext`,
     );
-  // a floating base's derivatives along the configuration's tangent space (tangent.ts): the
-  // same expressions with q replaced by q ⊕ δ
+  // a floating base's derivatives along the configuration's tangent space (tangent.ts)
   const tangent = nq !== n ? tangentConfiguration(dag, q, links, coordinatesOf(links)) : undefined;
-  const alongTangent = tangent
-    ? rebuild(dag, inverseDynamics, (x) => (x.array === 'q' ? tangent.q[x.index]! : x))
-    : inverseDynamics;
   if (which.includes('dtau_ext')) {
-    const [dq, dqd] = jacobians(dag, alongTangent, [tangent?.directions ?? q, qd]).map((J) =>
-      tangent ? tangent.atZero(J) : J,
-    );
+    const [dq, dqd] = configurationJacobians(dag, inverseDynamics, q, qd, tangent);
     unit(
       'dtau_ext',
       'tau_ext_derivatives',
@@ -340,7 +334,7 @@ export function frameUnits(
     );
   }
   if (which.includes('dfd_ext')) {
-    const d = fdDerivatives(dag, alongTangent, M, qdd, tangent);
+    const d = fdDerivatives(dag, inverseDynamics, M, qdd, tangent);
     unit(
       'dfd_ext',
       'fd_ext_derivatives',

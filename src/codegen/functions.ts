@@ -247,8 +247,9 @@ export function generatedFunctions(
 
 /**
  * A floating base's functions (issue 32): the plain recursion over the free-flyer's tree, in
- * Pinocchio's coordinates (q of 7 + n, the rest 6 + n). The grouped bodies' rules and the
- * tangent-space derivatives are a fixed base's so far: refused (robot/base-support.ts).
+ * Pinocchio's coordinates (q of 7 + n, the rest 6 + n), the derivatives in the tangent space
+ * (tangent.ts). The grouped bodies' rules are a fixed base's so far: refused in
+ * generatedFunctions (robot/base-support.ts).
  */
 function floatingFunctions(
   dag: Dag,
@@ -526,15 +527,12 @@ function build(
   // the configuration's tangent space (tangent.ts)
   const tangent = at && tangentConfiguration(dag, q, newtonEulerLinks(dag, robot), at);
   if (need.has('dtau')) {
-    const tau = tangent
-      ? withFriction(dyn.tau({ q: tangent.q, qd, qdd: vec('qdd'), gravity: true }), qd)
-      : (outputs.tau ?? withFriction(dyn.tau({ q, qd, qdd: vec('qdd'), gravity: true }), qd));
-    const J = jacobians(dag, tau, [tangent?.directions ?? q, qd]).flat();
-    outputs.dtau = tangent ? tangent.atZero(J) : J;
+    const tau = outputs.tau ?? withFriction(dyn.tau({ q, qd, qdd: vec('qdd'), gravity: true }), qd);
+    outputs.dtau = configurationJacobians(dag, tau, q, qd, tangent).flat();
   }
   if (need.has('dfd')) {
     const a = vec('qdd');
-    const tau = withFriction(dyn.tau({ q: tangent?.q ?? q, qd, qdd: a, gravity: true }), qd);
+    const tau = withFriction(dyn.tau({ q, qd, qdd: a, gravity: true }), qd);
     outputs.dfd = fdDerivatives(dag, tau, outputs.M!, outputs.fd!, tangent);
   }
   for (const k of Object.keys(outputs) as FunctionName[]) if (!need.has(k)) delete outputs[k];
@@ -572,6 +570,22 @@ export function jacobians(
 }
 
 /**
+ * [∂f/∂q, ∂f/∂q̇] (jacobians) of roots built over the inputs q and qd; with a floating base's
+ * `tangent`, ∂f/∂q along q ⊕ δ at δ = 0 (tangent.ts: q replaced by q ⊕ δ, then δ = 0).
+ */
+export function configurationJacobians(
+  dag: Dag,
+  f: readonly Node[],
+  q: readonly Node[],
+  qd: readonly Node[],
+  tangent?: TangentConfiguration,
+): Node[][] {
+  if (!tangent) return jacobians(dag, f, [q, qd]);
+  const along = rebuild(dag, f, (x) => (x.array === 'q' ? tangent.q[x.index]! : x));
+  return jacobians(dag, along, [tangent.directions, qd]).map((J) => tangent.atZero(J));
+}
+
+/**
  * ∂q̈/∂q, ∂q̈/∂q̇ and M⁻¹ at q̈ = fd(q, q̇, τ): τ(q, q̇, q̈) = M q̈ + h differentiated with q̈
  * held (the partial derivatives, as dtau gives them), then q̈ replaced by fd's q̈, and
  * ∂q̈/∂x = −M⁻¹ ∂τ/∂x. M⁻¹'s columns are the LDLᵀ solves of the unit vectors (its
@@ -583,15 +597,14 @@ export function fdDerivatives(
   tau: readonly Node[],
   M: readonly Node[],
   qdd: readonly Node[],
-  /** a floating base's: τ built over its q ⊕ δ, differentiated along δ (tangent.ts) */
+  /** a floating base's: ∂/∂q in the tangent space (configurationJacobians) */
   tangent?: TangentConfiguration,
 ): Node[] {
   const n = qdd.length;
   const vec = (a: 'q' | 'qd') => Array.from({ length: n }, (_, i) => dag.input(a, i));
-  const [q, qd] = [tangent?.directions ?? vec('q'), vec('qd')];
   const atFd = (J: readonly Node[]) =>
-    rebuild(dag, tangent ? tangent.atZero(J) : J, (x) => (x.array === 'qdd' ? qdd[x.index]! : x));
-  const [dq, dqd] = jacobians(dag, tau, [q, qd]).map(atFd);
+    rebuild(dag, J, (x) => (x.array === 'qdd' ? qdd[x.index]! : x));
+  const [dq, dqd] = configurationJacobians(dag, tau, vec('q'), vec('qd'), tangent).map(atFd);
   const Minv = new Array<Node>(n * n);
   for (let k = 0; k < n; k++) {
     const e = Array.from({ length: n }, (_, i) => (i === k ? dag.one : dag.zero));
