@@ -29,8 +29,8 @@ import { rigidMatrix } from '../spatial/rigid-motion';
 import { vec3Ops, type Mat3, type Vec3 } from '../spatial/vec3';
 import { coordinatesOf } from '../model/coordinates';
 import { compositeBodies, unitWrench } from './composite-rigid-body';
-import { treeKinematics } from './frame-kinematics';
-import { outwardPass, type NewtonEulerLink } from './newton-euler';
+import { motionsWithoutAcceleration, treeKinematics } from './frame-kinematics';
+import type { NewtonEulerLink } from './newton-euler';
 
 export interface Centroidal<T> {
   readonly mass: T;
@@ -55,7 +55,8 @@ export function centroidal<T>(
   const V = vec3Ops(F);
   const at = coordinatesOf(links);
   const kin = treeKinematics(F, links, q);
-  const { joints, composite } = compositeBodies(F, links, q);
+  const joints = kin.joints;
+  const composite = compositeBodies(F, links, joints);
   let whole: BodyAtOrigin<T> | undefined;
   links.forEach((l, i) => {
     if (l.parent >= 0) return;
@@ -79,8 +80,7 @@ export function centroidal<T>(
   );
   const Ag = [0, 1, 2, 3, 4, 5].map((r) => columns.map((col) => col[r]!));
   const hg = Ag.map((row) => row.reduce((s, x, k) => F.add(s, F.mul(x, v[k]!)), F.zero));
-  const zeros = new Array<T>(at.nv).fill(F.zero);
-  const { motions } = outwardPass(F, links, { q, qd: v, qdd: zeros });
+  const motions = motionsWithoutAcceleration(F, kin, v);
   let dAgV = new Array<T>(6).fill(F.zero);
   links.forEach((l, i) => {
     const b = l.body;

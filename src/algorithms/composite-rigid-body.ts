@@ -25,15 +25,19 @@ import { coordinatesOf } from '../model/coordinates';
 import type { JointAt, UnitMotion } from '../model/joint-model';
 import type { NewtonEulerLink } from './newton-euler';
 
-/** The composite bodies Ic_i (about O_i, link i's axes) and the joints at q. */
+/** The joints at q, each reading its own coordinates. */
+export function jointsAt<T>(links: readonly NewtonEulerLink<T>[], q: ArrayLike<T>): JointAt<T>[] {
+  const at = coordinatesOf(links);
+  return links.map((l, i) => l.joint.at(q, at.iq[i]!));
+}
+
+/** The composite bodies Ic_i (about O_i, link i's axes) of the links with their joints at q. */
 export function compositeBodies<T>(
   F: TrigField<T>,
   links: readonly NewtonEulerLink<T>[],
-  q: ArrayLike<T>,
-): { joints: JointAt<T>[]; composite: BodyAtOrigin<T>[] } {
+  joints: readonly JointAt<T>[],
+): BodyAtOrigin<T>[] {
   const n = links.length;
-  const at = coordinatesOf(links);
-  const joints: JointAt<T>[] = links.map((l, i) => l.joint.at(q, at.iq[i]!));
   const own = links.map((l): BodyAtOrigin<T> => {
     const b = l.body;
     return b.kind === 'origin' ? b.body : bodyAtOrigin(F, b.mass, b.com, b.inertiaCom);
@@ -48,7 +52,7 @@ export function compositeBodies<T>(
       }
     composite[i] = body;
   }
-  return { joints, composite };
+  return composite;
 }
 
 /**
@@ -72,7 +76,8 @@ export function compositeMassMatrix<T>(
 ): T[][] {
   const V = vec3Ops(F);
   const at = coordinatesOf(links);
-  const { joints, composite } = compositeBodies(F, links, q);
+  const joints = jointsAt(links, q);
+  const composite = compositeBodies(F, links, joints);
   const nv = at.nv;
   const M: T[][] = Array.from({ length: nv }, () => new Array<T>(nv).fill(F.zero));
   links.forEach((li, i) => {
