@@ -10,7 +10,7 @@
  *
  *   npx tsx bench/floating.ts   (also part of npm run bench)
  */
-import { execFileSync, spawnSync } from 'node:child_process';
+import { execFileSync } from 'node:child_process';
 import { mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
@@ -18,48 +18,9 @@ import { fileURLToPath } from 'node:url';
 import { generateCode } from '../src/codegen/generate';
 import { parseRobotOrThrow } from '../src/robot/parse';
 import { importUrdf } from '../src/urdf/urdf-import';
+import { runPinocchioCpp, timer } from './pinocchio-cpp';
 
-/** Pinocchio's free-flyer model of a URDF as C++ that builds it, from Python. */
-const MODEL_SCRIPT = `
-import sys, pinocchio as pin
-m = pin.buildModelFromUrdf(sys.argv[1], pin.JointModelFreeFlyer())
-f = lambda x: "%.17g" % x
-def se3(M):
-    R, p = M.rotation, M.translation
-    return ("[] { pinocchio::SE3 M; M.rotation() << " + ", ".join(f(R[i, j]) for i in range(3) for j in range(3))
-            + "; M.translation() << " + ", ".join(f(x) for x in p) + "; return M; }()")
-out = ["#include <pinocchio/multibody.hpp>", "inline pinocchio::Model robotModel() {", "  pinocchio::Model m;"]
-for i in range(1, m.njoints):
-    j = m.joints[i]
-    kind = j.shortname()
-    if kind == "JointModelRevoluteUnaligned":
-        a = j.extract().axis
-        model = "pinocchio::JointModelRevoluteUnaligned(%s, %s, %s)" % (f(a[0]), f(a[1]), f(a[2]))
-    elif kind in ("JointModelFreeFlyer", "JointModelRX", "JointModelRY", "JointModelRZ", "JointModelPX", "JointModelPY", "JointModelPZ"):
-        model = "pinocchio::%s()" % kind
-    else:
-        raise SystemExit("joint kind " + kind)
-    I = m.inertias[i]
-    out.append("  { auto id = m.addJoint(%d, %s, %s, \\"%s\\");" % (m.parents[i], model, se3(m.jointPlacements[i]), m.names[i]))
-    out.append("    Eigen::Matrix3d I; I << %s;" % ", ".join(f(I.inertia[a, b]) for a in range(3) for b in range(3)))
-    out.append("    m.appendBodyToJoint(id, pinocchio::Inertia(%s, Eigen::Vector3d(%s), I)); }" % (f(I.mass), ", ".join(f(x) for x in I.lever)))
-out += ["  return m;", "}"]
-print("\\n".join(out))
-import os
-d = os.path.dirname(pin.__file__)
-while d != "/" and not os.path.isdir(os.path.join(d, "include", "pinocchio")):
-    d = os.path.dirname(d)
-print("// prefix " + d)
-`;
-
-const TIMER = `
-#include <time.h>
-static double now(void) { struct timespec t; clock_gettime(CLOCK_MONOTONIC, &t); return t.tv_sec + 1e-9 * t.tv_nsec; }
-/* best ns per call of body over 7 runs of 0.2 s, q[7] (a joint) moving */
-#define BEST(result, body) do { result = 1e30; for (int r = 0; r < 7; r++) { long count = 0; double t0 = now(), t; \\
-  do { for (int k = 0; k < 100; k++) { q[7] += 1e-9; body; } count += 100; t = now(); } while (t - t0 < 0.2); \\
-  if (1e9 * (t - t0) / count < result) result = 1e9 * (t - t0) / count; } } while (0)
-`;
+const TIMER = timer('q[7] += 1e-9', 100);
 
 /** A configuration: the base somewhere, turned, the joints spread; v and tau alike. */
 const STATE = (nq: number, nv: number) => {
@@ -133,15 +94,11 @@ int main(void) {
 }
 
 function pinocchioCpp(dir: string, urdfPath: string, nq: number, nv: number): Rates | string {
-  const python = process.env.DYNAGEN_PYTHON ?? 'python3';
-  const made = spawnSync(python, ['-c', MODEL_SCRIPT, urdfPath], { encoding: 'utf8' });
-  if (made.status !== 0)
-    return `pin is not importable or the model has other joints (${made.stderr.trim().split('\n').at(-1) ?? ''})`;
-  const prefix = /prefix (.*)$/m.exec(made.stdout)![1]!;
-  writeFileSync(join(dir, 'model.hpp'), made.stdout);
   const st = STATE(nq, nv);
-  writeFileSync(
-    join(dir, 'pin.cpp'),
+  const out = runPinocchioCpp(
+    dir,
+    urdfPath,
+    { freeFlyer: true },
     `#include <cstdio>
 #include "model.hpp"
 #include <pinocchio/algorithm/rnea.hpp>
@@ -169,34 +126,8 @@ int main() {
 }
 `,
   );
-  const cc = spawnSync(
-    'g++',
-    [
-      '-std=c++17',
-      '-O2',
-      '-DNDEBUG',
-      '-DBOOST_MPL_LIMIT_LIST_SIZE=30',
-      '-DBOOST_MPL_LIMIT_VECTOR_SIZE=30',
-      '-DBOOST_MPL_CFG_NO_PREPROCESSED_HEADERS',
-      // rnea and aba pass seven arguments through boost::fusion's invoke (default arity 6)
-      '-DBOOST_FUSION_INVOKE_MAX_ARITY=12',
-      `-I${join(prefix, 'include')}`,
-      '-I/usr/include/eigen3',
-      '-o',
-      'pin',
-      'pin.cpp',
-      `-L${join(prefix, 'lib')}`,
-      `-Wl,-rpath,${join(prefix, 'lib')}`,
-      '-lpinocchio_default',
-    ],
-    { cwd: dir, encoding: 'utf8' },
-  );
-  if (cc.status !== 0)
-    return `Pinocchio's C++ did not compile: ${cc.stderr.split('\n').find((l) => l.includes('error')) ?? cc.stderr.slice(0, 200)}`;
-  const [tau, M, fd, centroidal] = execFileSync(join(dir, 'pin'), { encoding: 'utf8' })
-    .trim()
-    .split(' ')
-    .map(Number) as [number, number, number, number];
+  if (typeof out === 'string') return out;
+  const [tau, M, fd, centroidal] = out as [number, number, number, number];
   return { tau, M, fd, centroidal };
 }
 
@@ -221,10 +152,11 @@ export function floatingRates(urdfDir: string): string[] {
       );
       if (typeof pin === 'string') lines.push(`    Pinocchio: not measured: ${pin}`);
       else {
-        const ratio = (p: number, g: number) =>
-          `${(p / g).toFixed(1)}x${p / g >= 3 ? '' : ' (target >= 3x: MISSES)'}`;
+        // the issue's target (>= 3x) is for tau, M and fd; centroidal has none
+        const ratio = (p: number, g: number, target = true) =>
+          `${(p / g).toFixed(1)}x${!target || p / g >= 3 ? '' : ' (target >= 3x: MISSES)'}`;
         lines.push(
-          `    Pinocchio: rnea ${us(pin.tau)} (${ratio(pin.tau, gen.rates.tau)}), crba ${us(pin.M)} (${ratio(pin.M, gen.rates.M)}), aba ${us(pin.fd)} (${ratio(pin.fd, gen.rates.fd)}), ccrba ${us(pin.centroidal)} (${ratio(pin.centroidal, gen.rates.centroidal)})`,
+          `    Pinocchio: rnea ${us(pin.tau)} (${ratio(pin.tau, gen.rates.tau)}), crba ${us(pin.M)} (${ratio(pin.M, gen.rates.M)}), aba ${us(pin.fd)} (${ratio(pin.fd, gen.rates.fd)}), ccrba ${us(pin.centroidal)} (${ratio(pin.centroidal, gen.rates.centroidal, false)})`,
         );
       }
     } finally {

@@ -9,7 +9,7 @@
  *
  *   npx tsx bench/frames.ts   (also part of npm run bench)
  */
-import { execFileSync, spawnSync } from 'node:child_process';
+import { execFileSync } from 'node:child_process';
 import { mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
@@ -17,47 +17,11 @@ import { fileURLToPath } from 'node:url';
 import { generateCode } from '../src/codegen/generate';
 import { parseRobotOrThrow } from '../src/robot/parse';
 import { importUrdf } from '../src/urdf/urdf-import';
+import { runPinocchioCpp, timer } from './pinocchio-cpp';
 
 const FRAME = 'panda_hand_tcp';
 
-/** The Panda (to panda_hand, fingers locked) as C++ building a pinocchio::Model, from Python. */
-const MODEL_SCRIPT = `
-import sys, pinocchio as pin
-m = pin.buildModelFromUrdf(sys.argv[1])
-m = pin.buildReducedModel(m, [m.getJointId(j) for j in ("panda_finger_joint1", "panda_finger_joint2")], pin.neutral(m))
-f = lambda x: "%.17g" % x
-def se3(M):
-    R, p = M.rotation, M.translation
-    return ("[] { pinocchio::SE3 M; M.rotation() << " + ", ".join(f(R[i, j]) for i in range(3) for j in range(3))
-            + "; M.translation() << " + ", ".join(f(x) for x in p) + "; return M; }()")
-out = ["#include <pinocchio/multibody.hpp>", "inline pinocchio::Model pandaModel() {", "  pinocchio::Model m;"]
-for i in range(1, m.njoints):
-    j = m.joints[i]
-    kind = j.shortname()
-    assert kind in ("JointModelRX", "JointModelRY", "JointModelRZ"), kind
-    I = m.inertias[i]
-    out.append("  { auto id = m.addJoint(%d, pinocchio::%s(), %s, \\"%s\\");" % (m.parents[i], kind, se3(m.jointPlacements[i]), m.names[i]))
-    out.append("    Eigen::Matrix3d I; I << %s;" % ", ".join(f(I.inertia[a, b]) for a in range(3) for b in range(3)))
-    out.append("    m.appendBodyToJoint(id, pinocchio::Inertia(%s, Eigen::Vector3d(%s), I)); }" % (f(I.mass), ", ".join(f(x) for x in I.lever)))
-fr = m.frames[m.getFrameId("${FRAME}")]
-out.append("  m.addFrame(pinocchio::Frame(\\"${FRAME}\\", %d, %s, pinocchio::OP_FRAME));" % (fr.parentJoint, se3(fr.placement)))
-out += ["  return m;", "}"]
-print("\\n".join(out))
-import os
-d = os.path.dirname(pin.__file__)
-while d != "/" and not os.path.isdir(os.path.join(d, "include", "pinocchio")):
-    d = os.path.dirname(d)
-print("// prefix " + d)
-`;
-
-const TIMER = `
-#include <time.h>
-static double now(void) { struct timespec t; clock_gettime(CLOCK_MONOTONIC, &t); return t.tv_sec + 1e-9 * t.tv_nsec; }
-/* best ns per call of body(mode) over 7 runs of 0.2 s */
-#define BEST(result, body) do { result = 1e30; for (int r = 0; r < 7; r++) { long count = 0; double t0 = now(), t; \\
-  do { for (int k = 0; k < 200; k++) { q[0] += 1e-9; body; } count += 200; t = now(); } while (t - t0 < 0.2); \\
-  if (1e9 * (t - t0) / count < result) result = 1e9 * (t - t0) / count; } } while (0)
-`;
+const TIMER = timer('q[0] += 1e-9', 200);
 
 const Q0 = (n: number) =>
   Array.from({ length: n }, (_, i) => (1.1 * Math.sin(1.7 * i + 0.4)).toFixed(6)).join(', ');
@@ -105,13 +69,10 @@ int main(void) {
 }
 
 function pinocchioCpp(dir: string, urdfPath: string): { fkJ: number; lambda: number } | string {
-  const python = process.env.DYNAGEN_PYTHON ?? 'python3';
-  const made = spawnSync(python, ['-c', MODEL_SCRIPT, urdfPath], { encoding: 'utf8' });
-  if (made.status !== 0) return 'pin is not importable (DYNAGEN_PYTHON names a python that has it)';
-  const prefix = /prefix (.*)$/m.exec(made.stdout)![1]!;
-  writeFileSync(join(dir, 'model.hpp'), made.stdout);
-  writeFileSync(
-    join(dir, 'pin.cpp'),
+  const out = runPinocchioCpp(
+    dir,
+    urdfPath,
+    { lock: ['panda_finger_joint1', 'panda_finger_joint2'], frame: FRAME },
     `#include <cstdio>
 #include "model.hpp"
 #include <pinocchio/algorithm/kinematics.hpp>
@@ -120,7 +81,7 @@ function pinocchioCpp(dir: string, urdfPath: string): { fkJ: number; lambda: num
 #include <pinocchio/algorithm/aba.hpp>
 ${TIMER}
 int main() {
-  const pinocchio::Model m = pandaModel();
+  const pinocchio::Model m = robotModel();
   pinocchio::Data d(m);
   const auto fid = m.getFrameId("${FRAME}");
   Eigen::VectorXd q(m.nq); double q0[] = {${Q0(7)}};
@@ -141,32 +102,8 @@ int main() {
 }
 `,
   );
-  const cc = spawnSync(
-    'g++',
-    [
-      '-std=c++17',
-      '-O2',
-      '-DNDEBUG',
-      '-DBOOST_MPL_LIMIT_LIST_SIZE=30',
-      '-DBOOST_MPL_LIMIT_VECTOR_SIZE=30',
-      '-DBOOST_MPL_CFG_NO_PREPROCESSED_HEADERS',
-      `-I${join(prefix, 'include')}`,
-      '-I/usr/include/eigen3',
-      '-o',
-      'pin',
-      'pin.cpp',
-      `-L${join(prefix, 'lib')}`,
-      `-Wl,-rpath,${join(prefix, 'lib')}`,
-      '-lpinocchio_default',
-    ],
-    { cwd: dir, encoding: 'utf8' },
-  );
-  if (cc.status !== 0)
-    return `Pinocchio's C++ did not compile: ${cc.stderr.split('\n').find((l) => l.includes('error')) ?? cc.stderr.slice(0, 200)}`;
-  const [fkJ, lambda] = execFileSync(join(dir, 'pin'), { encoding: 'utf8' })
-    .trim()
-    .split(' ')
-    .map(Number) as [number, number];
+  if (typeof out === 'string') return out;
+  const [fkJ, lambda] = out as [number, number];
   return { fkJ, lambda };
 }
 
