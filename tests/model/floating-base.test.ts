@@ -6,7 +6,6 @@
  * Panda tree, random floating trees and a 101-joint mobile manipulator; and the robot format's
  * floating base, its checks and messages.
  */
-import { spawnSync } from 'node:child_process';
 import { mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
@@ -23,6 +22,7 @@ import { numericRobot } from '../../src/numeric/numeric-robot';
 import { parseRobot, parseRobotOrThrow } from '../../src/robot/parse';
 import { exportUrdf } from '../../src/urdf/urdf-export';
 import { importUrdf } from '../../src/urdf/urdf-import';
+import { hasPinocchio, runPinocchioScript } from '../helpers/pinocchio';
 import { relativeError } from '../helpers/compare';
 import { randomTree } from '../helpers/frame-urdfs';
 import { mobileManipulatorUrdf } from '../helpers/mobile-manipulator';
@@ -30,8 +30,6 @@ import { URDF_DIR } from '../helpers/paths';
 import { rng, uniform } from '../helpers/random';
 import { randomRobot } from '../helpers/random-robot';
 
-const PYTHON = process.env.DYNAGEN_PYTHON ?? 'python3';
-const hasPinocchio = spawnSync(PYTHON, ['-c', 'import pinocchio']).status === 0;
 const dir = mkdtempSync(join(tmpdir(), 'dynagen-floating-'));
 afterAll(() => rmSync(dir, { recursive: true, force: true }));
 const read = (f: string) => readFileSync(join(URDF_DIR, f), 'utf8');
@@ -130,20 +128,10 @@ describe('floating base', () => {
             tau: vec(nv, 5),
           }));
           const file = join(dir, id.replace(/\W+/g, '_'));
-          writeFileSync(`${file}.urdf`, text);
-          writeFileSync(
-            `${file}.json`,
-            JSON.stringify({ states, names: model.links.map((l) => l.name) }),
-          );
-          const py = spawnSync(
-            PYTHON,
-            [
-              join(__dirname, '..', 'urdf', 'pinocchio', 'urdf_floating.py'),
-              `${file}.urdf`,
-              `${file}.json`,
-            ],
-            { encoding: 'utf8', maxBuffer: 1 << 28 },
-          );
+          const py = runPinocchioScript('urdf_floating.py', file, text, {
+            states,
+            names: model.links.map((l) => l.name),
+          });
           expect(py.stderr).toBe('');
           const pin = JSON.parse(py.stdout).results as PinResult[];
           const zero = new Array<number>(nv).fill(0);
@@ -236,24 +224,11 @@ describe('floating base', () => {
           tau: vec(nv, 3),
         }));
         const file = join(dir, `random-${convention}-${tree}-${inertiaFrame}`);
-        writeFileSync(`${file}.urdf`, exportUrdf(model));
-        writeFileSync(
-          `${file}.json`,
-          JSON.stringify({
-            states,
-            names: model.links.map((_, i) => `joint${i + 1}`),
-            gravity: nr.gravity,
-          }),
-        );
-        const py = spawnSync(
-          PYTHON,
-          [
-            join(__dirname, '..', 'urdf', 'pinocchio', 'urdf_floating.py'),
-            `${file}.urdf`,
-            `${file}.json`,
-          ],
-          { encoding: 'utf8', maxBuffer: 1 << 28 },
-        );
+        const py = runPinocchioScript('urdf_floating.py', file, exportUrdf(model), {
+          states,
+          names: model.links.map((_, i) => `joint${i + 1}`),
+          gravity: nr.gravity,
+        });
         expect(py.stderr).toBe('');
         const pin = JSON.parse(py.stdout).results as PinResult[];
         states.forEach((s, k) => {

@@ -10,7 +10,6 @@
  * of J M⁻¹ Jᵀ, and null for a foot that cannot move in six directions. Bad frames name the
  * frame and the field.
  */
-import { spawnSync } from 'node:child_process';
 import { mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
@@ -23,14 +22,13 @@ import { parseRobot, parseRobotOrThrow } from '../../src/robot/parse';
 import type { RobotModel } from '../../src/robot/types';
 import { importUrdf } from '../../src/urdf/urdf-import';
 import { cli } from '../helpers/cli';
+import { hasPinocchio, runPinocchioScript } from '../helpers/pinocchio';
 import { relativeError } from '../helpers/compare';
 import { URDF_DIR } from '../helpers/paths';
 import { FRAME_URDF_CASES as URDF_CASES } from '../helpers/frame-urdfs';
 import { rng } from '../helpers/random';
 import { randomRobot, randomState } from '../helpers/random-robot';
 
-const PYTHON = process.env.DYNAGEN_PYTHON ?? 'python3';
-const hasPinocchio = spawnSync(PYTHON, ['-c', 'import pinocchio']).status === 0;
 const dir = mkdtempSync(join(tmpdir(), 'dynagen-frames-'));
 afterAll(() => rmSync(dir, { recursive: true, force: true }));
 const read = (f: string) => readFileSync(join(URDF_DIR, f), 'utf8');
@@ -64,23 +62,12 @@ describe('frames', () => {
         const r = rng(77);
         const states = Array.from({ length: 3 }, () => randomState(r, n));
         const file = join(dir, `${id.replace(/\W+/g, '_')}`);
-        writeFileSync(`${file}.urdf`, text);
-        writeFileSync(
-          `${file}.json`,
-          JSON.stringify({ states, names: model.links.map((l) => l.name) }),
-        );
-        const py = spawnSync(
-          PYTHON,
-          [
-            join(__dirname, '..', 'urdf', 'pinocchio', 'urdf_frames.py'),
-            `${file}.urdf`,
-            `${file}.json`,
-            ...names,
-          ],
-          {
-            encoding: 'utf8',
-            maxBuffer: 1 << 28,
-          },
+        const py = runPinocchioScript(
+          'urdf_frames.py',
+          file,
+          text,
+          { states, names: model.links.map((l) => l.name) },
+          [...names],
         );
         expect(py.stderr).toBe('');
         const pin = JSON.parse(py.stdout).results as {

@@ -26,13 +26,12 @@ import { parseRobotOrThrow } from '../../src/robot/parse';
 import { exportUrdf } from '../../src/urdf/urdf-export';
 import { importUrdf } from '../../src/urdf/urdf-import';
 import { cli } from '../helpers/cli';
+import { hasPinocchio, PYTHON, runPinocchioScript } from '../helpers/pinocchio';
 import { relativeError } from '../helpers/compare';
 import { FRAME_URDF_CASES } from '../helpers/frame-urdfs';
 import { rng, uniform } from '../helpers/random';
 import { randomRobot, randomState } from '../helpers/random-robot';
 
-const PYTHON = process.env.DYNAGEN_PYTHON ?? 'python3';
-const hasPinocchio = spawnSync(PYTHON, ['-c', 'import pinocchio']).status === 0;
 const dir = mkdtempSync(join(tmpdir(), 'dynagen-wrenches-'));
 afterAll(() => rmSync(dir, { recursive: true, force: true }));
 
@@ -75,20 +74,10 @@ describe('wrenches from outside', () => {
           reference,
         }));
         const file = join(dir, id.replace(/\W+/g, '_'));
-        writeFileSync(`${file}.urdf`, text);
-        writeFileSync(
-          `${file}.json`,
-          JSON.stringify({ states, names: model.links.map((l) => l.name) }),
-        );
-        const py = spawnSync(
-          PYTHON,
-          [
-            join(__dirname, '..', 'urdf', 'pinocchio', 'urdf_wrench.py'),
-            `${file}.urdf`,
-            `${file}.json`,
-          ],
-          { encoding: 'utf8', maxBuffer: 1 << 28 },
-        );
+        const py = runPinocchioScript('urdf_wrench.py', file, text, {
+          states,
+          names: model.links.map((l) => l.name),
+        });
         expect(py.stderr).toBe('');
         const pin = JSON.parse(py.stdout).results as { tau: number[]; qdd: number[] }[];
         const forward = newtonEulerModel(nr);
