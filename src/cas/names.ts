@@ -154,6 +154,8 @@ export function varLatex(index: number, style: NameStyle, printers: Printers): s
       return `\\operatorname{sgn}(\\dot{q}_{${v.joint}})`;
     case 'pi':
       return '\\pi';
+    case 'base':
+      return v.latex!;
     default:
       return symbolLatex(v.name);
   }

@@ -29,6 +29,8 @@ function rank(index: number): number {
 function computeRank(index: number): number {
   const v = varInfo(index);
   if ((v.kind === 'sin' || v.kind === 'cos') && v.joint === undefined) return 2;
+  // a floating base's: gravity with the parameters, v and ω with the rates, v̇ and ω̇ after
+  if (v.kind === 'base') return v.role === 'gravity' ? 1 : v.role === 'velocity' ? 6 : 7;
   return KIND_RANK[v.kind] ?? 9;
 }
 

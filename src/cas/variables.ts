@@ -15,11 +15,16 @@
  * - `phid`, `phidd`: φ̇_k, φ̈_k of an absolute angle (dynamics/absolute-angles.ts), for
  *   showing the equations in those angles; never part of a Poly that is evaluated.
  * - `param`: a robot parameter symbol (`m1`, `Ixx2`, `g`).
+ * - `base`: a floating base's velocity (v, ω in base axes), its rate, or gravity in base axes
+ *   (issue 32: dynamics/floating-derive.ts), with `role` and its LaTeX.
  * - `pi`: the number π, kept exact.
  * - `atom`: an opaque constant that is not polynomial (`sqrt(2)`, `1/(L1)`), with `arg`.
  */
 export type VarKind =
-  'sin' | 'cos' | 'q' | 'qd' | 'qdd' | 'sgn' | 'phid' | 'phidd' | 'param' | 'pi' | 'atom';
+  'sin' | 'cos' | 'q' | 'qd' | 'qdd' | 'sgn' | 'phid' | 'phidd' | 'param' | 'pi' | 'atom' | 'base';
+
+/** What a `base` variable is: a velocity, an acceleration or gravity's component. */
+export type BaseRole = 'velocity' | 'acceleration' | 'gravity';
 
 /** Anything that can be evaluated at a vector of variable values. */
 export interface Evaluable {
@@ -50,6 +55,9 @@ export interface VarInfo {
    * parallelGroups): printed as the angle sums are.
    */
   readonly absolute?: readonly number[];
+  /** `base` variables: what it is, and its LaTeX (`\dot{\omega}_{x}`) */
+  readonly role?: BaseRole;
+  readonly latex?: string;
 }
 
 export const MAX_VARIABLES = 4096;
@@ -94,6 +102,11 @@ function intern(info: Omit<VarInfo, 'index'>): VarInfo {
 
 export function paramVar(name: string): VarInfo {
   return intern({ name, kind: 'param' });
+}
+
+/** A floating base's variable (kind `base`): `w_x`, ω_x about the base's x axis. */
+export function baseVar(name: string, role: BaseRole, latex: string): VarInfo {
+  return intern({ name, kind: 'base', role, latex });
 }
 
 export function piVar(): VarInfo {

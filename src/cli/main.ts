@@ -20,7 +20,9 @@ import { CheckError, checkAnswer } from '../dynamics/check-answer';
 import { formatSteps, isStepsFormat, STEPS_FORMATS } from '../dynamics/steps-format';
 import { buildStepsReport } from '../dynamics/steps-report';
 import { buildReport } from '../dynamics/report';
-import { evaluateDerivation } from '../numeric/evaluate-derivation';
+import { deriveFloating } from '../dynamics/floating-derive';
+import { buildFloatingReport } from '../dynamics/floating-report';
+import { evaluateDerivation, evaluateFloating } from '../numeric/evaluate-derivation';
 import { centroidalN, frictionTorque, newtonEulerDynamics } from '../numeric/newton-euler';
 import {
   checkConfiguration,
@@ -148,25 +150,24 @@ function runDerive(argv: readonly string[], io: Io): void {
   const path = positional[0]!;
   const robot = readRobot(path);
   notePhysicalIssues(robot, io);
-  // a floating base has no closed form yet: its text and LaTeX are the recursion's
-  const floatingForm =
-    robot.base === 'floating' && (format === 'text' || format === 'latex')
-      ? format === 'text'
-        ? 'compact'
-        : 'compact-latex'
-      : undefined;
-  if (floatingForm)
-    io.err(
-      `dynagen: note: a floating base: its closed form is not derived yet; the Newton-Euler recursion (--format ${floatingForm}) follows\n`,
-    );
-  if (format === 'compact' || format === 'compact-latex' || floatingForm) {
+  if (format === 'compact' || format === 'compact-latex') {
     // the Newton-Euler recursion, without expanding the equations at all
     const lines = withRobotFile(path, () => compactForm(robot));
-    const compact = floatingForm ?? format;
-    io.out(compact === 'compact' ? compactText(robot, lines) : compactLatexDocument(robot, lines));
+    io.out(format === 'compact' ? compactText(robot, lines) : compactLatexDocument(robot, lines));
     return;
   }
   const exact = options.has('exact');
+  if (robot.base === 'floating') {
+    // the base's quasi-velocities: one route (Lagrange's, from M), in the joint angles
+    if (isStepsFormat(format))
+      throw new CliError(
+        `--format ${format} follows the 1988 paper for a fixed base; a floating base's closed form is printed by --format text, latex or json ("base": "fixed" bolts it down for the steps)`,
+      );
+    if (options.has('method') || coordinates === 'absolute')
+      throw new CliError(
+        "a floating base's closed form has one route (Lagrange's equations with the base's quasi-velocities, in the joint angles q): leave out --method and --coordinates",
+      );
+  }
   if (isStepsFormat(format)) {
     if (coordinates === 'absolute' || significance !== undefined)
       throw new CliError(
@@ -192,11 +193,18 @@ function runDerive(argv: readonly string[], io: Io): void {
   const frames = frameList(options.get('frames'));
   // (a frame that is not there is said before the derivation)
   if (frames) withRobotFile(path, () => frames.forEach((f) => findFrame(robot, f)));
+  const reportOptions = {
+    ...(significance === undefined ? {} : { significance }),
+    ...(frames ? { frames } : {}),
+  };
   const report = withRobotFile(path, () =>
-    buildReport(derive(robot, { method, maxTerms, exact, coordinates }), undefined, {
-      ...(significance === undefined ? {} : { significance }),
-      ...(frames ? { frames } : {}),
-    }),
+    robot.base === 'floating'
+      ? buildFloatingReport(deriveFloating(robot, { maxTerms, exact }), undefined, reportOptions)
+      : buildReport(
+          derive(robot, { method, maxTerms, exact, coordinates }),
+          undefined,
+          reportOptions,
+        ),
   );
   io.out(formatReport(report, format));
 }
@@ -441,17 +449,15 @@ function runEval(argv: readonly string[], io: Io): void {
   );
   // generic twists or offsets, or more joints than a closed form can hold: the closed form
   // would be huge (or over its budget after seconds of work), the recursion answers at once
-  const why = floating
-    ? 'a floating base (its closed form is not derived yet)'
-    : hasGenericAngles(robot)
-      ? 'generic twists or offsets'
-      : robot.links.length > CLOSED_FORM_MAX_JOINTS
-        ? `${robot.links.length} joints (a closed form of more than ${CLOSED_FORM_MAX_JOINTS} is over its budget)`
-        : undefined;
+  const why = hasGenericAngles(robot)
+    ? 'generic twists or offsets'
+    : robot.links.length > CLOSED_FORM_MAX_JOINTS
+      ? `${robot.links.length} joints (a closed form of more than ${CLOSED_FORM_MAX_JOINTS} is over its budget)`
+      : undefined;
   const method = options.get('method') === undefined && why ? 'recursion' : asked;
   if (method !== asked)
     io.err(
-      `dynagen: note: ${why}: evaluated by the generated Newton-Euler recursion${floating ? '' : ' (--method symbolic forces the closed form)'}\n`,
+      `dynagen: note: ${why}: evaluated by the generated Newton-Euler recursion (--method symbolic forces the closed form)\n`,
     );
   // (also checks that every symbol has a number, and that the wrenches' frames are there,
   // before the derivation)
@@ -474,7 +480,12 @@ function runEval(argv: readonly string[], io: Io): void {
       );
     if (method === 'recursion') return byRecursion(robot, nr, states);
     try {
-      const d = derive(robot, { maxTerms, exact: options.has('exact') });
+      const exact = options.has('exact');
+      if (floating) {
+        const f = deriveFloating(robot, { maxTerms, exact });
+        return states.map((s) => evaluateFloating(f, nr.gravity, s));
+      }
+      const d = derive(robot, { maxTerms, exact });
       return states.map((s) => evaluateDerivation(d, s));
     } catch (e) {
       // the closed form is over its budget: unless it was asked for, the recursion answers

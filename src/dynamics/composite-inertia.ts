@@ -31,13 +31,13 @@ export interface SpatialInertia {
   readonly J: Mat3;
 }
 
-function addInertia(a: SpatialInertia, b: SpatialInertia): SpatialInertia {
+export function addInertia(a: SpatialInertia, b: SpatialInertia): SpatialInertia {
   const J = a.J.map((row, r) => row.map((x, s) => x.add(b.J[r]![s]!))) as unknown as Mat3;
   return { M: a.M.add(b.M), h: vadd(a.h, b.h), J };
 }
 
 /** The body given in frame i, expressed in frame i−1 (A = ^{i−1}A_i). */
-function moveInertia(body: SpatialInertia, A: Transform): SpatialInertia {
+export function moveInertia(body: SpatialInertia, A: Transform): SpatialInertia {
   const { R, p } = A;
   const { M, h, J } = body;
   const c = matVec(R, h);
@@ -139,7 +139,7 @@ export function kineticPairing(W: Vec3, V: Vec3, body: SpatialInertia, omega: Ve
 }
 
 /** (n, f) = (J ω + h × v, M v + ω × h): the momentum of `body` moving with (ω, v). */
-function momentum(body: SpatialInertia, omega: Vec3, v: Vec3): Poly[] {
+export function momentum(body: SpatialInertia, omega: Vec3, v: Vec3): Poly[] {
   const f = vadd(vscale(v, body.M), cross(omega, body.h));
   const n = vadd(matVec(body.J, omega), cross(body.h, v));
   return [...n, ...f];

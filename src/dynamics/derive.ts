@@ -138,7 +138,7 @@ export function derivePolys(robot: RobotPolys, options: DeriveOptions = {}): Der
  * `build` within the term budget, and its result no larger than it (`size`, measured at
  * `stage`); past either, TermBudgetExceeded with the robot's advice (size-advice.ts).
  */
-function withinBudget<T>(
+export function withinBudget<T>(
   robot: RobotPolys,
   maxTerms: number,
   stage: string,

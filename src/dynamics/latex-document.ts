@@ -13,6 +13,7 @@
  */
 import type { Printed } from './present';
 import { conventionText, type DerivationReport } from './report';
+import { floatingLatex } from './floating-print';
 
 /** The longest entry typeset in the document, in characters of LaTeX (a few pages). */
 export const MAX_DOCUMENT_ENTRY = 30_000;
@@ -57,6 +58,7 @@ export const DOCUMENT_PREAMBLE: readonly string[] = [
 ];
 
 export function latexDocument(r: DerivationReport): string {
+  if (r.floating) return floatingLatex(r);
   const out: string[] = [];
   const eq = (lhs: string, name: string, p: Printed) => out.push(documentEntry(lhs, name, p));
   const abs = r.coordinates;

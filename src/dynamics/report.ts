@@ -24,6 +24,7 @@ import { significantForm, type FilteredEntry, type SignificantForm } from './sig
 import { repeatedEntries } from './entry-references';
 import { frameClosedForm } from './frame-polys';
 import type { Transform } from './vec';
+import type { FloatingReport } from './floating-report';
 
 export interface DerivationReport {
   readonly name: string;
@@ -65,6 +66,12 @@ export interface DerivationReport {
   readonly significance?: SignificanceReport;
   /** The frames asked for (`derive --frames`): each one's ⁰T_F and Jacobian (frame-polys.ts). */
   readonly frames?: readonly FrameReport[];
+  /**
+   * A floating base (floating-report.ts): the base's rows and blocks. Then D, the Christoffel
+   * symbols, C and T_0i are the joints' block (the robot bolted at its base), and `equations`,
+   * `tau` and `G` the joints' rows of the floating robot's, in full.
+   */
+  readonly floating?: FloatingReport;
 }
 
 export interface FrameReport {

@@ -19,6 +19,7 @@ import {
 } from '../robot/to-poly';
 import {
   RobotConfigError,
+  type BodyParams,
   type ConfigError,
   type Convention,
   type JointOrigin,
@@ -150,35 +151,11 @@ export function robotPolys(model: RobotModel, arithmetic: Arithmetic = 'exact'):
       ? urdfJoint(i + 1, l.type, l.origin, cv, ca)
       : dhJoint(i + 1, model.convention, l, cv, ca, arithmetic, start, previous);
     previous = joint;
-    const mass = convert(`${path}.mass`, l.mass, errors, arithmetic);
-    const com = l.com.map((c, k) =>
-      convert(`${path}.com[${k}]`, c, errors, arithmetic),
-    ) as unknown as Vec3;
-    const I = l.inertia;
-    const t = (k: keyof typeof I) => convert(`${path}.inertia.${k}`, I[k], errors, arithmetic);
-    const [xx, yy, zz, xy, xz, yz] = [t('xx'), t('yy'), t('zz'), t('xy'), t('xz'), t('yz')];
-    const given: Mat3 = [
-      [xx, xy, xz],
-      [xy, yy, yz],
-      [xz, yz, zz],
-    ];
-    // Parallel-axis theorem: I_o = I_c + m (|r|² E − r rᵀ).
-    const shift = parallelAxis(mass, com);
-    const sub = (a: Mat3, b: Mat3, sign: 1 | -1): Mat3 =>
-      a.map((row, r) =>
-        row.map((x, c) => (sign > 0 ? x.add(b[r]![c]!) : x.sub(b[r]![c]!))),
-      ) as unknown as Mat3;
-    const inertiaCom = model.inertiaFrame === 'com' ? given : sub(given, shift, -1);
-    const inertiaOrigin = model.inertiaFrame === 'origin' ? given : sub(given, shift, 1);
     return {
       joint,
       A,
       axis,
-      mass,
-      com,
-      firstMoment: com.map((c) => mass.mul(c)) as unknown as Vec3,
-      inertiaCom,
-      inertiaOrigin,
+      ...body(model, l, path, errors, arithmetic),
       Ia: convert(`${path}.Ia`, l.Ia, errors, arithmetic),
       friction: {
         viscous: convert(`${path}.friction.viscous`, l.friction.viscous, errors, arithmetic),
@@ -407,6 +384,59 @@ function rotZ({ cos: c, sin: s }: Trig): Mat3 {
 }
 
 /** m (|r|² E − r rᵀ) */
+/** A body's mass, centre of mass, first moment and inertia (about its COM and its frame's origin). */
+export type BodyPolys = Pick<
+  LinkPolys,
+  'mass' | 'com' | 'firstMoment' | 'inertiaCom' | 'inertiaOrigin'
+>;
+
+/** A link's or the floating base's body as polynomials (`path` names its fields). */
+function body(
+  model: RobotModel,
+  l: BodyParams,
+  path: string,
+  errors: ConfigError[],
+  arithmetic: Arithmetic,
+): BodyPolys {
+  const mass = convert(`${path}.mass`, l.mass, errors, arithmetic);
+  const com = l.com.map((c, k) =>
+    convert(`${path}.com[${k}]`, c, errors, arithmetic),
+  ) as unknown as Vec3;
+  const I = l.inertia;
+  const t = (k: keyof typeof I) => convert(`${path}.inertia.${k}`, I[k], errors, arithmetic);
+  const [xx, yy, zz, xy, xz, yz] = [t('xx'), t('yy'), t('zz'), t('xy'), t('xz'), t('yz')];
+  const given: Mat3 = [
+    [xx, xy, xz],
+    [xy, yy, yz],
+    [xz, yz, zz],
+  ];
+  // Parallel-axis theorem: I_o = I_c + m (|r|² E − r rᵀ).
+  const shift = parallelAxis(mass, com);
+  const sub = (a: Mat3, b: Mat3, sign: 1 | -1): Mat3 =>
+    a.map((row, r) =>
+      row.map((x, c) => (sign > 0 ? x.add(b[r]![c]!) : x.sub(b[r]![c]!))),
+    ) as unknown as Mat3;
+  return {
+    mass,
+    com,
+    firstMoment: com.map((c) => mass.mul(c)) as unknown as Vec3,
+    inertiaCom: model.inertiaFrame === 'com' ? given : sub(given, shift, -1),
+    inertiaOrigin: model.inertiaFrame === 'origin' ? given : sub(given, shift, 1),
+  };
+}
+
+/**
+ * A floating base's body (issue 32) as polynomials, in frame 0: what the closed form of a
+ * floating robot adds to its bolted joints' (floating-derive.ts). A RobotConfigError names
+ * a field that does not convert.
+ */
+export function baseBodyPolys(model: RobotModel, arithmetic: Arithmetic): BodyPolys {
+  const errors: ConfigError[] = [];
+  const b = body(model, model.baseBody!, 'baseBody', errors, arithmetic);
+  if (errors.length > 0) throw new RobotConfigError(errors);
+  return b;
+}
+
 function parallelAxis(m: Poly, r: Vec3): Mat3 {
   const r2 = r[0].mul(r[0]).add(r[1].mul(r[1])).add(r[2].mul(r[2]));
   const e = (i: number, j: number) => (i === j ? r2 : Poly.ZERO).sub(r[i]!.mul(r[j]!)).mul(m);

@@ -145,12 +145,21 @@ export function termBoundOf(
   };
 }
 
-export function significantForm(d: Derivation, eps: number): SignificantForm {
+/**
+ * The filter of the header for the entries of a derivation's joints (functions of q): each
+ * entry without its insignificant terms and its bound; `numeric` false when some symbol has
+ * no number (then nothing is dropped). Used for D, c and G here and for a floating base's
+ * blocks (floating-report.ts).
+ */
+export function entryFilter(
+  d: Derivation,
+  eps: number,
+): {
+  readonly filter: (p: Poly, full?: Poly) => FilteredEntry;
+  readonly numeric: boolean;
+  readonly ranges: readonly (readonly [number, number])[];
+} {
   if (!(eps > 0 && eps < 1)) throw new SignificanceError('the significance must be in (0, 1)');
-  if (d.absolute)
-    throw new SignificanceError(
-      'the significance filter works in the joint angles q: use --coordinates joint',
-    );
   const ranges = jointRanges(d);
   let values: Float64Array;
   try {
@@ -251,6 +260,16 @@ export function significantForm(d: Derivation, eps: number): SignificantForm {
       threshold,
     };
   };
+  return { filter, numeric, ranges };
+}
+
+export function significantForm(d: Derivation, eps: number): SignificantForm {
+  if (!(eps > 0 && eps < 1)) throw new SignificanceError('the significance must be in (0, 1)');
+  if (d.absolute)
+    throw new SignificanceError(
+      'the significance filter works in the joint angles q: use --coordinates joint',
+    );
+  const { filter, numeric, ranges } = entryFilter(d, eps);
   // D is symmetric: each entry once, mirrored
   const D = d.D.map((row) => new Array<FilteredEntry>(row.length));
   for (let i = 0; i < d.n; i++)

@@ -5,6 +5,7 @@ import {
   type DroppedTerms,
   type SignificanceReport,
 } from './report';
+import { floatingText } from './floating-print';
 
 const g3 = (x: number) => Number(x.toPrecision(3)).toString();
 
@@ -45,6 +46,7 @@ export function torqueNote(
 }
 
 export function textReport(r: DerivationReport): string {
+  if (r.floating) return floatingText(r);
   const lines: string[] = [];
   const sig = r.significance;
   lines.push(

@@ -1,6 +1,11 @@
 /** The derived closed-form equations evaluated exactly as written, at a state. */
 import { chainPrefixSums, chainSums } from '../dynamics/absolute-angles';
 import type { Derivation } from '../dynamics/derive';
+import type { FloatingDerivation } from '../dynamics/floating-derive';
+import type { Poly } from '../cas/poly';
+import { quaternionMatrix } from '../model/free-flyer';
+import { numberField } from '../spatial/field';
+import type { Vec3 } from '../spatial/vec3';
 import type { DynamicsAtState } from './newton-euler';
 import { stateValues, type JointState } from './state-values';
 
@@ -52,4 +57,44 @@ function inAbsoluteAngles(d: Derivation, state: JointState, values: Float64Array
       d.friction[i]!.evaluate(values),
   );
   return { tau, M, G, Cqd };
+}
+
+/**
+ * A floating robot's closed form (dynamics/floating-derive.ts) evaluated as written, at a
+ * state in Pinocchio's free-flyer coordinates (q of 7 + n, its quaternion unit; q̇ and q̈ of
+ * 6 + n): the base's v, ω, v̇, ω̇ from q̇ and q̈, gravity in base axes g = Rᵀ g_world.
+ */
+export function evaluateFloating(
+  f: FloatingDerivation,
+  gravity: Vec3<number>,
+  state: JointState,
+): DynamicsAtState {
+  const { q } = state;
+  const nv = 6 + f.n;
+  const qd = state.qd ?? new Array<number>(nv).fill(0);
+  const qdd = state.qdd ?? new Array<number>(nv).fill(0);
+  const joints = (x: ArrayLike<number>, from: number) => Array.from(x).slice(from);
+  const values = stateValues(f.joints, {
+    q: joints(q, 7),
+    qd: joints(qd, 6),
+    qdd: joints(qdd, 6),
+  });
+  const set = (p: Poly, x: number) => {
+    for (const v of p.variables()) values[v] = x;
+  };
+  for (let k = 0; k < 6; k++) {
+    set(f.nu[k]!, qd[k]!);
+    set(f.nuDot[k]!, qdd[k]!);
+  }
+  const R = quaternionMatrix(numberField, q[3]!, q[4]!, q[5]!, q[6]!);
+  f.gravity.forEach((g, k) =>
+    set(g, R[0]![k]! * gravity[0] + R[1]![k]! * gravity[1] + R[2]![k]! * gravity[2]),
+  );
+  const ev = (p: Poly) => p.evaluate(values);
+  return {
+    tau: f.tau.map(ev),
+    M: f.M.map((row) => row.map(ev)),
+    G: f.G.map(ev),
+    Cqd: f.Cv.map(ev),
+  };
 }

@@ -5,6 +5,8 @@
  * they scroll into view, so a 7-joint arm's thousands of terms cost nothing until read.
  */
 import type { DerivationReport } from '../dynamics/report';
+import type { FloatingReport } from '../dynamics/floating-report';
+import { rowNote } from '../dynamics/floating-print';
 import type { Printed } from '../dynamics/present';
 import { latexDocument } from '../dynamics/latex-document';
 import {
@@ -48,7 +50,7 @@ export class EquationsView {
   show(r: DerivationReport, check?: Checker): void {
     this.observer?.disconnect();
     this.report = r;
-    this.check = r.coordinates ? undefined : check;
+    this.check = r.coordinates || r.floating ? undefined : check;
     this.eager = EAGER_LATEX;
     this.observer =
       typeof IntersectionObserver === 'undefined'
@@ -80,6 +82,10 @@ export class EquationsView {
       ),
     );
 
+    if (r.floating) {
+      this.root.replaceChildren(toolbar, ...this.floatingSections(r, r.floating));
+      return;
+    }
     const n = r.n;
     const sections: HTMLElement[] = [toolbar];
     // in the absolute angles φ of chains of parallel axes (report.coordinates): D, C, c
@@ -209,6 +215,22 @@ export class EquationsView {
         h,
       ),
     );
+    sections.push(this.transforms(r));
+    const sig = r.significance;
+    const banner = sig
+      ? [
+          el('p', {
+            class: 'significance-note',
+            id: 'significance-note',
+            text: `Printed with significance ${sig.eps}: the terms of D, the Christoffel symbols and G below ${sig.eps} of their entry's largest magnitude over the joint ranges are left out, the Christoffel symbols (and C) are those of the printed D, filtered again, and τ is written by the names of its entries; each entry gives the bound on what it differs by from the full model. The simulation, the code and identification use the full model (Significance: off prints it).`,
+          }),
+        ]
+      : [];
+    this.root.replaceChildren(...banner, ...sections);
+  }
+
+  /** T_0i, each as a matrix when short, else entry by entry. */
+  private transforms(r: DerivationReport): HTMLElement {
     const t: HTMLElement[] = [];
     r.T0.forEach((T, i) => {
       const small = T.flat().reduce((s, x) => s + x.latex.length, 0) < 1500;
@@ -231,18 +253,119 @@ export class EquationsView {
         );
       }
     });
-    sections.push(this.section('Transforms T_0i', 'T_0i = A_1 A_2 ⋯ A_i', false, t));
-    const sig = r.significance;
-    const banner = sig
-      ? [
-          el('p', {
-            class: 'significance-note',
-            id: 'significance-note',
-            text: `Printed with significance ${sig.eps}: the terms of D, the Christoffel symbols and G below ${sig.eps} of their entry's largest magnitude over the joint ranges are left out, the Christoffel symbols (and C) are those of the printed D, filtered again, and τ is written by the names of its entries; each entry gives the bound on what it differs by from the full model. The simulation, the code and identification use the full model (Significance: off prints it).`,
-          }),
-        ]
-      : [];
-    this.root.replaceChildren(...banner, ...sections);
+    return this.section('Transforms T_0i', 'T_0i = A_1 A_2 ⋯ A_i', false, t);
+  }
+
+  /**
+   * A floating robot's closed form (issue 32): the 6 + n equations, M in blocks (the whole
+   * robot about the base origin, the coupling, the joints' D), C ν, G and the transforms.
+   */
+  private floatingSections(r: DerivationReport, f: FloatingReport): HTMLElement[] {
+    const n = r.n;
+    const sig = f.significance;
+    const axes = ['x', 'y', 'z'];
+    const rowSub = (a: number) => (a < 6 ? f.rows[a]!.latex : `${a - 5}`);
+    const rowText = (a: number) => (a < 6 ? f.rows[a]!.text : `${a - 5}`);
+    const sections: HTMLElement[] = [];
+    sections.push(
+      this.section(
+        'Equations of motion (floating base)',
+        `τ = M(q) ν̇ + C(q, ν) ν + G(q, g): ν = [v; ω; q̇], the base origin's velocity and the base's angular velocity in base axes, then the joints (Pinocchio's free-flyer); τ = [f; n; τ_q], the wrench on the base about its origin and the joint forces${f.gravity ? '; g = (g_x, g_y, g_z) is gravity in base axes' : '; zero gravity'}`,
+        true,
+        f.equations.map((e, a) =>
+          this.entry(f.rows[a]!.latex, f.rows[a]!.text, e, true, rowNote(sig?.tau[a])),
+        ),
+      ),
+    );
+    const overview = el('div', { class: 'overview' });
+    this.lazy(
+      overview,
+      'M = \\begin{bmatrix} M_{bb} & M_{bj} \\\\ M_{bj}^{\\mathsf T} & D \\end{bmatrix},\\quad M_{bb} = \\begin{bmatrix} m E & -[h]_\\times \\\\ [h]_\\times & I_O \\end{bmatrix}',
+      true,
+    );
+    const base: HTMLElement[] = [overview, this.entry('m', 'm', f.mass)];
+    f.firstMoment.forEach((h, k) =>
+      base.push(
+        this.entry(`h_${axes[k]}`, `h_${axes[k]}`, h, false, droppedNote(sig?.firstMoment[k])),
+      ),
+    );
+    for (let a = 0; a < 3; a++)
+      for (let c = a; c < 3; c++)
+        base.push(
+          this.entry(
+            `I_{O,${axes[a]}${axes[c]}}`,
+            `I_O${axes[a]}${axes[c]}`,
+            f.inertia[a]![c]!,
+            false,
+            droppedNote(sig?.inertia[a]![c]),
+          ),
+        );
+    sections.push(
+      this.section(
+        'Base block M_bb: the whole robot about the base origin',
+        'mass m, first moment h = m c, composite inertia tensor I_O, in base axes',
+        true,
+        base,
+      ),
+    );
+    const baseRows = ['v_x', 'v_y', 'v_z', '\\omega_x', '\\omega_y', '\\omega_z'];
+    const baseText = ['v_x', 'v_y', 'v_z', 'w_x', 'w_y', 'w_z'];
+    const coupling: HTMLElement[] = [];
+    f.coupling.forEach((row, b) =>
+      row.forEach((x, j) => {
+        if (x.text !== '0')
+          coupling.push(
+            this.entry(
+              `M_{${baseRows[b]},${j + 1}}`,
+              `M_${baseText[b]},${j + 1}`,
+              x,
+              false,
+              droppedNote(sig?.coupling[b]![j]),
+            ),
+          );
+      }),
+    );
+    sections.push(
+      this.section(
+        'Coupling M_bj',
+        "the base's rows of joint j's column: the momentum of joint j's subtree moving with joint j, at the base origin (entries not shown are 0)",
+        false,
+        coupling,
+      ),
+    );
+    const d: HTMLElement[] = [];
+    for (let i = 0; i < n; i++)
+      for (let k = i; k < n; k++)
+        d.push(
+          this.entry(
+            `D_{${sub(i, k)}}`,
+            `D${sub(i, k)}`,
+            r.D[i]![k]!,
+            false,
+            droppedNote(r.significance?.D[i]![k]),
+          ),
+        );
+    sections.push(this.section("Joints' block D (the robot bolted at its base)", '', false, d));
+    sections.push(
+      this.section(
+        'C(q, ν) ν',
+        "the base's rows carry Ṁ_b ν + V ×* P (P = M_b ν, the momentum about the base origin); the joints' Ṁ_j ν − ½ νᵀ ∂M/∂q_j ν",
+        false,
+        f.Cv.map((x, a) =>
+          this.entry(`(C\\nu)_{${rowSub(a)}}`, `Cv_${rowText(a)}`, x, false, rowNote(sig?.Cv[a])),
+        ),
+      ),
+      this.section(
+        'Gravity vector G(q, g)',
+        'G = [−m g; −h × g; G_q]: what holds the robot against gravity',
+        false,
+        f.G.map((x, a) =>
+          this.entry(`G_{${rowSub(a)}}`, `G_${rowText(a)}`, x, false, rowNote(sig?.G[a])),
+        ),
+      ),
+    );
+    sections.push(this.transforms(r));
+    return sections;
   }
 
   private button(label: string, onClick: () => void): HTMLButtonElement {

@@ -239,17 +239,6 @@ function deriver(p: Page): { run(): void; schedule(): void; cancel(): void } {
     }
     const data: Omit<ErrorData, 'name'> =
       e instanceof DerivationError ? e.data : { message: String(e), code: 'internal' };
-    if (data.code === 'floating-base') {
-      p.equations.clear(
-        "A floating base: its closed form is not derived yet. The Code panel gives its Newton-Euler recursion (compact form) and its code in six languages (q of 7 + n, the rest 6 + n, as Pinocchio's free-flyer); the 3-D view simulates it.",
-      );
-      p.status.textContent = `${data.message[0]!.toUpperCase()}${data.message.slice(1)}: the simulation runs on the generated recursion.`;
-      document.body.dataset.stopped = String(gen);
-      const spec = e instanceof DerivationError && e.dynamics?.ok ? e.dynamics.spec : undefined;
-      if (spec) p.hooks.onSpec(spec);
-      else p.hooks.onFailed('a symbol has no number (see the values)');
-      return;
-    }
     if (data.code === 'too-large') {
       // the robot is fine; its expanded equations are too large to build: say so where
       // the status goes, and offer what works for any robot
@@ -314,7 +303,7 @@ function deriver(p: Page): { run(): void; schedule(): void; cancel(): void } {
         setBusy(false);
         p.equations.show(r.report, checkerFor(robotJson));
         const total = performance.now() - t0;
-        p.status.textContent = `${r.report.n} joints, ${r.report.terms.toLocaleString('en')} terms; derived in ${r.timings.deriveMs.toFixed(0)} ms, simplified in ${r.timings.printMs.toFixed(0)} ms (${total.toFixed(0)} ms in all${p.client.usesWorker ? '' : ', in the page'})`;
+        p.status.textContent = `${r.report.n} joints${r.report.floating ? ' on a floating base' : ''}, ${r.report.terms.toLocaleString('en')} terms; derived in ${r.timings.deriveMs.toFixed(0)} ms, simplified in ${r.timings.printMs.toFixed(0)} ms (${total.toFixed(0)} ms in all${p.client.usesWorker ? '' : ', in the page'})`;
         document.body.dataset.derived = String(gen);
         p.hooks.onDerived(r);
       })

@@ -13,6 +13,8 @@ import { buildStepsReport } from '../dynamics/steps-report';
 import { autoSignificance } from '../dynamics/significance';
 import { DerivationCancelled, type RunControl } from '../dynamics/progress';
 import { buildReport } from '../dynamics/report';
+import { deriveFloating, floatingSize } from '../dynamics/floating-derive';
+import { buildFloatingReport } from '../dynamics/floating-report';
 import { simulationSpec } from '../codegen/simulation-spec';
 import { hasGenericAngles } from '../robot/generic-geometry';
 import type { DynamicsSpec } from '../numeric/compiled-dynamics';
@@ -164,24 +166,7 @@ export function handleRequest(
       },
     };
     if (robot.base === 'floating') {
-      // no closed form yet: the page shows the recursion's code and simulates it
-      let dynamics: { ok: true; spec: DynamicsSpec } | undefined;
-      try {
-        dynamics = { ok: true, spec: recursionSpec(robot) };
-      } catch {
-        dynamics = undefined; // a symbol without a number: nothing to simulate
-      }
-      post({
-        v,
-        id: req.id,
-        type: 'error',
-        error: {
-          name: 'FloatingBase',
-          code: 'floating-base',
-          message: `a floating base (${robot.links.length} joints on a free-flying base): its closed form is not derived yet`,
-        },
-        ...(dynamics ? { dynamics } : {}),
-      });
+      post(floatingResult(req, robot, control));
       return;
     }
     if (hasGenericAngles(robot)) {
@@ -232,6 +217,50 @@ export function handleRequest(
     }
     post({ v, id: req.id, type: 'error', error: errorData(e), ...(dynamics ? { dynamics } : {}) });
   }
+}
+
+/**
+ * A floating robot's closed form (floating-derive.ts), printed filtered when it is large as a
+ * fixed robot's is (significance `auto`), and its simulation on the recursion (the closed
+ * form in base axes does not integrate the base's pose; the recursion does, on its group).
+ */
+function floatingResult(
+  req: Extract<WorkerRequest, { type: 'derive' }>,
+  robot: RobotModel,
+  control: RunControl,
+): WorkerResponse {
+  const t0 = performance.now();
+  const f = deriveFloating(robot, control);
+  const t1 = performance.now();
+  const asked = req.significance ?? 'auto';
+  const significance =
+    asked === 'off'
+      ? undefined
+      : asked === 'auto'
+        ? autoSignificance(f.joints, floatingSize(f))
+        : typeof asked === 'number' && asked > 0 && asked < 1
+          ? asked
+          : undefined;
+  const report = buildFloatingReport(
+    f,
+    control,
+    significance === undefined ? {} : { significance },
+  );
+  const t2 = performance.now();
+  let dynamics: Extract<WorkerResponse, { type: 'result' }>['dynamics'];
+  try {
+    dynamics = { ok: true, spec: recursionSpec(robot) };
+  } catch (e) {
+    dynamics = { ok: false, error: errorData(e) };
+  }
+  return {
+    v: PROTOCOL_VERSION,
+    id: req.id,
+    type: 'result',
+    report,
+    timings: { deriveMs: t1 - t0, printMs: t2 - t1 },
+    dynamics,
+  };
 }
 
 /** Checks the shape of an incoming message before it is trusted. */

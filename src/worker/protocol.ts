@@ -103,9 +103,7 @@ export type ErrorCode =
   | 'protocol'
   | 'internal'
   /** an answer dynagen cannot read or bring to its canonical form */
-  | 'bad-answer'
-  /** a floating base (issue 32): no closed form yet; the recursion simulates it */
-  | 'floating-base';
+  | 'bad-answer';
 
 export interface ErrorData {
   readonly name: string;

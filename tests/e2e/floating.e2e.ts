@@ -2,7 +2,8 @@
  * A floating base in the page (issue 32): the satellite example simulates on the generated
  * recursion, its momentum about the centre of mass plotted and kept while the arm moves and
  * the base turns; the quadruped falls at g; the URDF import's floating-base checkbox makes the
- * root link free; the page says there is no closed form yet and gives the code.
+ * root link free; the page shows the floating closed form (the 6 + n equations, M in blocks)
+ * and gives the code.
  */
 import { join } from 'node:path';
 import type { Page } from 'playwright-core';
@@ -21,6 +22,15 @@ async function open(): Promise<{ page: Page; errors: string[] }> {
   return { page, errors };
 }
 
+/** Selects an example and waits for its closed form. */
+async function choose(page: Page, example: string): Promise<void> {
+  const before = Number(await page.evaluate(() => document.body.dataset.derived ?? 0));
+  await page.selectOption('#example', example);
+  await page.waitForFunction((n) => Number(document.body.dataset.derived ?? 0) > n, before, {
+    timeout: 60_000,
+  });
+}
+
 /** The base's position and quaternion from the readout beside the sliders. */
 async function basePose(page: Page): Promise<number[]> {
   const text = (await page.locator('.tmatrix').textContent()) ?? '';
@@ -32,11 +42,17 @@ async function basePose(page: Page): Promise<number[]> {
 describe('a floating base in the page', () => {
   it('the satellite: the arm moves, the base turns, the momentum is kept and plotted', async () => {
     const { page, errors } = await open();
-    await page.selectOption('#example', 'satellite-arm');
-    await page.waitForSelector('body[data-stopped]', { timeout: 60_000 });
-    expect(await page.locator('#status').textContent()).toMatch(
-      /floating base .* closed form is not derived yet: the simulation runs on the generated recursion/,
+    await choose(page, 'satellite-arm');
+    // the closed form: the base's six rows first, then the joints', and M's base block
+    const rows = await page.locator('#equations .eq-section').first().locator('.entry');
+    expect(await rows.count()).toBe(9);
+    expect(await rows.first().getAttribute('data-entry')).toBe('f_x');
+    expect(await page.locator('#equations .eq-section summary').allTextContents()).toContain(
+      'Base block M_bb: the whole robot about the base origin (10)',
     );
+    expect(await page.locator('[data-entry="m"]').getAttribute('class')).toBe('entry');
+    expect(await page.locator('[data-entry="m"] .math').getAttribute('aria-label')).toBe('m = 224');
+    await page.waitForSelector('[data-entry="f_x"] .katex');
     await page.waitForSelector('#sim-play:not([disabled])');
     expect(await page.locator('#floating-base legend').textContent()).toMatch(
       /Floating base "bus"/,
@@ -69,8 +85,10 @@ describe('a floating base in the page', () => {
 
   it('the Solo-12 quadruped falls at g with its joints held, named after the URDF', async () => {
     const { page, errors } = await open();
-    await page.selectOption('#example', 'solo12-floating');
-    await page.waitForSelector('body[data-stopped]', { timeout: 60_000 });
+    await choose(page, 'solo12-floating');
+    expect(await page.locator('#status').textContent()).toMatch(
+      /12 joints on a floating base, [\d,]+ terms; derived in/,
+    );
     await page.waitForSelector('#sim-play:not([disabled])');
     expect((await page.locator('.slider label').allTextContents()).slice(0, 3)).toEqual([
       'FL_HAA',
