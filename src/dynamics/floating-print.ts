@@ -139,8 +139,12 @@ export function floatingLatex(r: DerivationReport): string {
     ...DOCUMENT_PREAMBLE,
     `\\section*{${escapeTextMode(r.name || 'Robot')}: equations of motion on a floating base}`,
     `${n} joints (${r.jointTypes}) on a floating base, ${conventionText(r.convention)}, inertia about the ${r.inertiaFrame === 'com' ? 'centre of mass' : 'frame origin'}. $\\tau = M(q)\\dot\\nu + C(q,\\nu)\\nu + G(q, g)${r.friction ? ' + F(\\dot q)' : ''}$: Lagrange's equations with the base's velocity as a quasi-velocity (the Euler-Poincar\\'e equations of the base), ${conventions(f, true)}.`,
-    '\\subsection*{Equations of motion}',
   );
+  if (f.significance)
+    out.push(
+      `Printed with significance ${r.significance!.eps}: in every entry of $M$ and every coefficient (a function of $q$) of $C\\nu$, $G$ and $\\tau$, the terms below ${r.significance!.eps} of its largest magnitude over the joint ranges are dropped. Each entry's bound on what was dropped, over the joint ranges, is in the text and JSON formats (\\texttt{dynagen derive --significance}).`,
+    );
+  out.push('\\subsection*{Equations of motion}');
   f.equations.forEach((e, a) => eq(f.rows[a]!.latex, f.rows[a]!.text, e));
   out.push(
     '\\subsection*{Inertia matrix $M$ in blocks}',

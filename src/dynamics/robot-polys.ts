@@ -137,7 +137,8 @@ export function dhTransform(
  * default, makes measured decimals and the sines and cosines of constant angles doubles.
  */
 export function robotPolys(model: RobotModel, arithmetic: Arithmetic = 'exact'): RobotPolys {
-  refuseFloating(model, 'the closed form');
+  // (a floating robot's closed form bolts it down for its joints' block: floating-derive.ts)
+  refuseFloating(model, "the paper's steps and the answer checker");
   const errors: ConfigError[] = [];
   const groups = parallelGroups(model);
   let previous: JointSymbols | undefined;

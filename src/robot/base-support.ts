@@ -1,9 +1,10 @@
 /**
- * What a floating base (issue 32) reaches so far: the recursion's numbers (eval, simulate,
- * the centroidal quantities) and all the generated code (its derivatives in the tangent
- * space) and URDF export (the base's body on base_link). The routes written for a fixed base
- * (the closed form and its steps, identification, the grouped and base parameters) refuse a
- * floating robot with this message rather than answer for a bolted one.
+ * What a floating base (issue 32) reaches so far: its closed form (dynamics/floating-derive.ts),
+ * the recursion's numbers (eval, simulate, the centroidal quantities), all the generated code
+ * (its derivatives in the tangent space) and URDF export (the base's body on base_link). The
+ * routes written for a fixed base (the 1988 paper's steps and the answer checker on them,
+ * identification, the grouped and base parameters) refuse a floating robot with this message
+ * rather than answer for a bolted one.
  */
 import { RobotConfigError, type RobotModel } from './types';
 
@@ -12,7 +13,7 @@ export function refuseFloating(model: Pick<RobotModel, 'base'>, what: string): v
   throw new RobotConfigError([
     {
       path: 'base',
-      message: `is "floating": ${what} is written for a fixed base and not yet for a floating one (eval, simulate and codegen are); "base": "fixed" bolts the base down`,
+      message: `is "floating": ${what} is written for a fixed base and not yet for a floating one (derive, eval, simulate and codegen are); "base": "fixed" bolts the base down`,
     },
   ]);
 }

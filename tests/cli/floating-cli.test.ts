@@ -43,13 +43,15 @@ describe('dynagen with a floating base', () => {
 
   it('eval: tau, M, G, Cqd of 6 + n, the centroidal block, the same by every method', () => {
     const states = file('states.json', { states: [state] });
-    const results = ['recursion', 'newton-euler'].map((method) => {
+    const results = ['recursion', 'newton-euler', 'symbolic'].map((method) => {
       const r = cli('eval', solo, states, '--method', method);
       expect(r.status, r.err).toBe(0);
       return JSON.parse(r.out).results[0];
     });
+    // the closed form by default, as for a fixed robot
     const byDefault = cli('eval', solo, states);
-    expect(byDefault.err).toMatch(/a floating base \(its closed form is not derived yet\)/);
+    expect(byDefault.status, byDefault.err).toBe(0);
+    expect(byDefault.err).toBe('');
     const r = JSON.parse(byDefault.out).results[0];
     expect(r.tau).toHaveLength(18);
     expect(r.M).toHaveLength(18);
@@ -57,6 +59,8 @@ describe('dynagen with a floating base', () => {
     for (const other of results) {
       expect(relativeError(other.tau, r.tau)).toBeLessThan(1e-12);
       expect(relativeError(other.M, r.M)).toBeLessThan(1e-12);
+      expect(relativeError(other.G, r.G)).toBeLessThan(1e-12);
+      expect(relativeError(other.Cqd, r.Cqd)).toBeLessThan(1e-12);
     }
     const nr = numericRobot(parseRobotOrThrow(JSON.parse(imported.out)));
     const norm = Math.hypot(0, 0, 0.3827, 0.9239);
@@ -84,28 +88,39 @@ describe('dynagen with a floating base', () => {
     );
     expect(twisted.status).toBe(2);
     expect(twisted.err).toMatch(/states\[0\]\.q\[3\.\.6\]: the base's quaternion .* norm 1\.41421/);
-    const symbolic = cli(
-      'eval',
-      solo,
-      file('s3.json', { states: [state] }),
-      '--method',
-      'symbolic',
-    );
-    expect(symbolic.status).toBe(2);
-    expect(symbolic.err).toMatch(
-      /base: is "floating": the closed form is written for a fixed base/,
-    );
     expect(cli('identify', solo).err).toMatch(/identification is written for a fixed base/);
   });
 
-  it('derive prints the recursion with a note; export writes the base body on base_link', () => {
+  it('derive prints the closed form in blocks; compact the recursion; export the base body', () => {
     const d = cli('derive', solo);
-    expect(d.status).toBe(0);
-    expect(d.err).toMatch(
-      /a floating base: its closed form is not derived yet; the Newton-Euler recursion/,
-    );
-    expect(d.out).toMatch(/# Floating base: link 1 is the base/);
-    expect(d.out).toMatch(/^tau18 = /m);
+    expect(d.status, d.err).toBe(0);
+    expect(d.out).toMatch(/12 joints \(R{12}\) on a floating base/);
+    expect(d.out).toMatch(/^f_x = 2\.5\d*\*dv_x /m);
+    expect(d.out).toMatch(/^tau12 = /m);
+    expect(d.out).toMatch(/^m = 2\.5\d*$/m);
+    expect(d.out).toMatch(/^### M_bj/m);
+    expect(d.out).toMatch(/^G_f_z = -2\.5\d*\*g_z$/m);
+    const sig = cli('derive', solo, '--significance', '1e-3');
+    expect(sig.status, sig.err).toBe(0);
+    expect(sig.out.length).toBeLessThan(d.out.length);
+    expect(sig.out).toMatch(/terms? dropped, \|error\| <= [\d.e-]+\*\|nud\|_1/);
+    const json = JSON.parse(cli('derive', solo, '--format', 'json').out);
+    expect(json.floating.rows).toHaveLength(18);
+    expect(json.floating.equations).toHaveLength(18);
+    expect(json.floating.coupling).toHaveLength(6);
+    expect(json.equations).toHaveLength(12);
+    const compact = cli('derive', solo, '--format', 'compact');
+    expect(compact.out).toMatch(/# Floating base: link 1 is the base/);
+    expect(compact.out).toMatch(/^tau18 = /m);
+    for (const refused of [
+      ['--format', 'steps'],
+      ['--method', 'lagrange-euler'],
+      ['--coordinates', 'absolute'],
+    ]) {
+      const r = cli('derive', solo, ...refused);
+      expect(r.status).toBe(2);
+      expect(r.err).toMatch(/floating base/);
+    }
     const sat = cli('export', join(EXAMPLES_DIR, 'satellite-arm.json'), '--format', 'urdf');
     expect(sat.status).toBe(0);
     expect(sat.out).toMatch(/<link name="base_link">\s*<inertial>[\s\S]*<mass value="200"\/>/);

@@ -4,8 +4,7 @@
  * Debian's texlive-latex-base, which `.ci/run` installs; without it (a machine that has no
  * TeX) these tests are skipped, except in CI, where its absence is a failure.
  */
-import { fixedBaseExamples } from '../helpers/paths';
-import { mkdtempSync, readFileSync, rmSync } from 'node:fs';
+import { mkdtempSync, readdirSync, readFileSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { afterAll, describe, expect, it } from 'vitest';
@@ -14,6 +13,8 @@ import { identificationLatex, identify } from '../../src/identification/report';
 import { derive } from '../../src/dynamics/derive';
 import { latexDocument, MAX_DOCUMENT_ENTRY } from '../../src/dynamics/latex-document';
 import { buildReport } from '../../src/dynamics/report';
+import { deriveFloating } from '../../src/dynamics/floating-derive';
+import { buildFloatingReport } from '../../src/dynamics/floating-report';
 import { parseRobotOrThrow } from '../../src/robot/parse';
 import { planarArm } from '../helpers/planar-arm';
 
@@ -21,9 +22,14 @@ const EXAMPLES = join(__dirname, '..', '..', 'examples');
 const dir = mkdtempSync(join(tmpdir(), 'dynagen-tex-'));
 afterAll(() => rmSync(dir, { recursive: true, force: true }));
 
-function documentOf(file: string): string {
+/** An example's document: a floating one's is its closed form in blocks (floating-print.ts). */
+function documentOf(file: string, options: { significance?: number } = {}): string {
   const robot = parseRobotOrThrow(JSON.parse(readFileSync(join(EXAMPLES, file), 'utf8')));
-  return latexDocument(buildReport(derive(robot)));
+  return latexDocument(
+    robot.base === 'floating'
+      ? buildFloatingReport(deriveFloating(robot), undefined, options)
+      : buildReport(derive(robot), undefined, options),
+  );
 }
 
 const pdflatex = (base: string, tex: string) => compile(dir, base, tex);
@@ -49,7 +55,7 @@ describe('the LaTeX document', () => {
     for (const line of tex.split('\n')) expect(line.length).toBeLessThan(MAX_DOCUMENT_ENTRY + 200);
   });
 
-  for (const file of fixedBaseExamples().filter((f) => f.endsWith('.json'))) {
+  for (const file of readdirSync(EXAMPLES).filter((f) => f.endsWith('.json'))) {
     it.skipIf(!hasPdflatex)(`of ${file} compiles with pdflatex within the margins`, () => {
       const { status, log } = pdflatex(file.replace(/\.json$/, ''), documentOf(file));
       expect(status, log.slice(-2000)).toBe(0);
@@ -57,6 +63,18 @@ describe('the LaTeX document', () => {
       expect(log.match(/Overfull \\hbox.*/g) ?? []).toEqual([]);
     });
   }
+
+  it.skipIf(!hasPdflatex)(
+    'of a floating quadruped printed with significance compiles within the margins',
+    () => {
+      const tex = documentOf('solo12-floating.json', { significance: 1e-3 });
+      expect(tex).toContain('Printed with significance 0.001');
+      expect(tex).toContain('M_{bb}');
+      const { status, log } = pdflatex('solo-significance', tex);
+      expect(status, log.slice(-2000)).toBe(0);
+      expect(log.match(/Overfull \\hbox.*/g) ?? []).toEqual([]);
+    },
+  );
 
   it.skipIf(!hasPdflatex)(
     'printed with significance (the PUMA 560, 1e-2: tau by its entries) compiles within the margins',

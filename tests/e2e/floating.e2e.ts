@@ -47,12 +47,17 @@ describe('a floating base in the page', () => {
     const rows = await page.locator('#equations .eq-section').first().locator('.entry');
     expect(await rows.count()).toBe(9);
     expect(await rows.first().getAttribute('data-entry')).toBe('f_x');
-    expect(await page.locator('#equations .eq-section summary').allTextContents()).toContain(
-      'Base block M_bb: the whole robot about the base origin (10)',
-    );
+    const titles = await page.locator('#equations .eq-section summary').allTextContents();
+    expect(
+      titles.some((t) => t.startsWith('Base block M_bb: the whole robot about the base origin')),
+    ).toBe(true);
+    expect(titles.some((t) => t.startsWith('Coupling M_bj'))).toBe(true);
     expect(await page.locator('[data-entry="m"]').getAttribute('class')).toBe('entry');
     expect(await page.locator('[data-entry="m"] .math').getAttribute('aria-label')).toBe('m = 224');
     await page.waitForSelector('[data-entry="f_x"] .katex');
+    await page
+      .locator('#equations')
+      .screenshot({ path: join(SCREENSHOTS, 'floating-equations.png') });
     await page.waitForSelector('#sim-play:not([disabled])');
     expect(await page.locator('#floating-base legend').textContent()).toMatch(
       /Floating base "bus"/,
