@@ -170,6 +170,8 @@ const COMMAND_CASES: readonly { id: string; label: string; targetMs?: number; no
   { id: 'ur5.json', label: 'UR5 from its URDF', targetMs: 300 },
   { id: 'ur5-urdf-joints.json', label: 'UR5, URDF joints (--convention urdf)', targetMs: 300 },
   { id: 'panda.json', label: 'Franka Panda from its URDF', targetMs: 1000 },
+  { id: 'satellite-arm.json', label: 'satellite with a 3-joint arm, floating base (closed form)' },
+  { id: 'solo12-floating.json', label: 'Solo-12 quadruped, floating base (closed form)' },
   {
     id: 'generic:6',
     label: 'numeric 6R, generic twists and offsets',

@@ -449,7 +449,9 @@ function runEval(argv: readonly string[], io: Io): void {
   );
   // generic twists or offsets, or more joints than a closed form can hold: the closed form
   // would be huge (or over its budget after seconds of work), the recursion answers at once
-  const why = hasGenericAngles(robot)
+  const why = floating
+    ? 'a floating base (its closed form is often past its budget: a humanoid is)'
+    : hasGenericAngles(robot)
     ? 'generic twists or offsets'
     : robot.links.length > CLOSED_FORM_MAX_JOINTS
       ? `${robot.links.length} joints (a closed form of more than ${CLOSED_FORM_MAX_JOINTS} is over its budget)`
@@ -457,7 +459,7 @@ function runEval(argv: readonly string[], io: Io): void {
   const method = options.get('method') === undefined && why ? 'recursion' : asked;
   if (method !== asked)
     io.err(
-      `dynagen: note: ${why}: evaluated by the generated Newton-Euler recursion (--method symbolic forces the closed form)\n`,
+      `dynagen: note: ${why}: evaluated by the generated Newton-Euler recursion (--method symbolic ${floating ? 'evaluates' : 'forces'} the closed form)\n`,
     );
   // (also checks that every symbol has a number, and that the wrenches' frames are there,
   // before the derivation)

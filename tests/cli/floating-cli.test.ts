@@ -48,10 +48,10 @@ describe('dynagen with a floating base', () => {
       expect(r.status, r.err).toBe(0);
       return JSON.parse(r.out).results[0];
     });
-    // the closed form by default, as for a fixed robot
+    // the recursion by default (a humanoid's closed form is past its budget)
     const byDefault = cli('eval', solo, states);
     expect(byDefault.status, byDefault.err).toBe(0);
-    expect(byDefault.err).toBe('');
+    expect(byDefault.err).toMatch(/a floating base .*--method symbolic evaluates the closed form/);
     const r = JSON.parse(byDefault.out).results[0];
     expect(r.tau).toHaveLength(18);
     expect(r.M).toHaveLength(18);
