@@ -160,19 +160,44 @@ export class FormView {
       typeof x === 'number' ? String(x) : typeof x === 'string' ? x : '0';
     const com = (Array.isArray(b.com) ? b.com : [0, 0, 0]) as unknown[];
     const inertia = (b.inertia ?? {}) as Record<string, unknown>;
+    // each group under a visible name (m, COM, I), each field its own too (x, xx, …)
+    const group = (name: string, ...fields: HTMLElement[]) =>
+      el(
+        'span',
+        { class: 'base-group' },
+        el('span', { class: 'base-name', text: name }),
+        ...fields,
+      );
+    const labelled = (label: string, input: HTMLElement) =>
+      el('label', { class: 'base-field' }, label, input);
     const cells: HTMLElement[] = [
-      this.field('baseBody.mass', 'Base mass', text(b.mass), (v) => (b.mass = v)),
-      ...[0, 1, 2].map((k) =>
-        this.field(`baseBody.com[${k}]`, `Base COM ${'xyz'[k]}`, text(com[k]), (v) => {
-          com[k] = v;
-          b.com = com;
-        }),
+      group(
+        'm',
+        this.field('baseBody.mass', 'Base mass', text(b.mass), (v) => (b.mass = v)),
       ),
-      ...(['xx', 'yy', 'zz', 'xy', 'xz', 'yz'] as const).map((k) =>
-        this.field(`baseBody.inertia.${k}`, `Base I${k}`, text(inertia[k]), (v) => {
-          inertia[k] = v;
-          b.inertia = inertia;
-        }),
+      group(
+        'COM',
+        ...[0, 1, 2].map((k) =>
+          labelled(
+            'xyz'[k]!,
+            this.field(`baseBody.com[${k}]`, `Base COM ${'xyz'[k]}`, text(com[k]), (v) => {
+              com[k] = v;
+              b.com = com;
+            }),
+          ),
+        ),
+      ),
+      group(
+        'I',
+        ...(['xx', 'yy', 'zz', 'xy', 'xz', 'yz'] as const).map((k) =>
+          labelled(
+            k,
+            this.field(`baseBody.inertia.${k}`, `Base I${k}`, text(inertia[k]), (v) => {
+              inertia[k] = v;
+              b.inertia = inertia;
+            }),
+          ),
+        ),
       ),
     ];
     return el(
@@ -236,7 +261,10 @@ export class FormView {
       el(
         'fieldset',
         { class: 'gravity' },
-        el('legend', { text: 'Gravity (base frame)' }),
+        // a floating robot's gravity is in world axes (its base turns)
+        el('legend', {
+          text: d.base === 'floating' ? 'Gravity (world frame)' : 'Gravity (base frame)',
+        }),
         ...[0, 1, 2].map((k) =>
           this.field(
             `gravity[${k}]`,

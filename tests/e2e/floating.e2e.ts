@@ -62,6 +62,27 @@ describe('a floating base in the page', () => {
     expect(await page.locator('#floating-base legend').textContent()).toMatch(
       /Floating base "bus"/,
     );
+    // the base's fields are named where they show, and stay inside the Robot panel
+    expect(await page.locator('#floating-base .base-name').allTextContents()).toEqual([
+      'm',
+      'COM',
+      'I',
+    ]);
+    expect(await page.locator('.settings .gravity legend').first().textContent()).toBe(
+      'Gravity (world frame)',
+    );
+    for (const width of [1280, 1440]) {
+      await page.setViewportSize({ width, height: 1100 });
+      const overflow = await page.evaluate(() => {
+        const f = document.getElementById('floating-base')!.getBoundingClientRect();
+        const panel = document.querySelector('section.editor')!.getBoundingClientRect();
+        return f.right - panel.right;
+      });
+      expect(overflow, `at ${width} px wide`).toBeLessThanOrEqual(0);
+    }
+    await page
+      .locator('#form .settings')
+      .screenshot({ path: join(SCREENSHOTS, 'floating-form.png') });
     expect(await page.locator('.slider label').allTextContents()).toEqual([
       'shoulder_yaw',
       'shoulder_pitch',
