@@ -57,8 +57,11 @@ const fmt = (x: number) => Number(x.toPrecision(6)).toString();
 export function physicalIssuesOfNumeric(
   robot: NumericRobot,
   labels: readonly string[] = [],
+  /** the citation of a set kept as published (RobotModel.published): said after each issue */
+  published?: string,
 ): PhysicalIssue[] {
   const out: PhysicalIssue[] = [];
+  const asPublished = published ? `, as published (${published})` : '';
   robot.links.forEach((l, i) => {
     const name = labels[i] ?? `link ${i + 1}`;
     const I = l.inertiaCom;
@@ -67,7 +70,7 @@ export function physicalIssuesOfNumeric(
       out.push({
         link: i,
         path: `links[${i}].mass`,
-        message: `${name}: mass ${fmt(l.mass)} is not positive${l.mass === 0 ? ' but the link has an inertia tensor' : ''}`,
+        message: `${name}: mass ${fmt(l.mass)} is not positive${l.mass === 0 ? ' but the link has an inertia tensor' : ''}${asPublished}`,
       });
     if (zeroTensor) return;
     const [a, b, c] = symmetricEigenvalues(I);
@@ -82,14 +85,14 @@ export function physicalIssuesOfNumeric(
       out.push({
         link: i,
         path: `links[${i}].inertia`,
-        message: `${name}: the inertia tensor is not positive definite (principal moments ${moments})`,
+        message: `${name}: the inertia tensor is not positive definite (principal moments ${moments})${asPublished}`,
       });
     // ascending: the largest is the only one that can exceed the sum of the other two
     else if (c > a + b + tol)
       out.push({
         link: i,
         path: `links[${i}].inertia`,
-        message: `${name}: the principal moments ${moments} fail the triangle inequality (${fmt(c)} > ${fmt(a)} + ${fmt(b)}): no body has this tensor`,
+        message: `${name}: the principal moments ${moments} fail the triangle inequality (${fmt(c)} > ${fmt(a)} + ${fmt(b)}): no body has this tensor${asPublished}`,
       });
   });
   return out;
@@ -113,5 +116,6 @@ export function physicalIssues(model: RobotModel, labels?: readonly string[]): P
       model.links.map((l, i) =>
         l.name !== undefined ? `link ${i + 1} (joint "${l.name}")` : `link ${i + 1}`,
       ),
+    model.published,
   );
 }

@@ -43,6 +43,7 @@ const TOP_KEYS = new Set([
   'tool',
   'base',
   'baseBody',
+  'published',
 ]);
 const LINK_KEYS = new Set([
   'type',
@@ -152,6 +153,9 @@ export function parseRobot(input: unknown): ParseResult {
 
   for (const k of Object.keys(input)) if (!TOP_KEYS.has(k)) err(k, 'unknown field');
 
+  const published = own(input, 'published');
+  if (published !== undefined && (typeof published !== 'string' || published.length > 500))
+    err('published', 'must be a citation of at most 500 characters');
   const name = own(input, 'name');
   if (name !== undefined && typeof name !== 'string') err('name', 'must be a string');
   if (typeof name === 'string' && name.length > 200) err('name', 'is longer than 200 characters');
@@ -255,6 +259,7 @@ export function parseRobot(input: unknown): ParseResult {
   return {
     ok: true,
     robot: {
+      ...(typeof published === 'string' ? { published } : {}),
       ...(source ? { source } : {}),
       ...(frames && frames.length > 0 ? { frames } : {}),
       ...(baseBody ? { base: 'floating' as const, baseBody } : {}),

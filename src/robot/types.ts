@@ -152,6 +152,11 @@ export interface RobotModel {
   readonly frames?: readonly FrameModel[];
   /** The file it was imported from, where the document keeps it. */
   readonly source?: RobotSource;
+  /**
+   * Where its parameters were published, when they are kept exactly as published (a
+   * citation): the notes on an inertial no body can have say so (numeric/physical-consistency.ts).
+   */
+  readonly published?: string;
 }
 
 /** A problem with the input, located by a JSON path such as `links[2].alpha`. */

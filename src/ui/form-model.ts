@@ -53,6 +53,8 @@ export interface RobotDoc {
   /** a floating base (issue 32) and its body, kept as the document has them */
   base?: 'floating';
   baseBody?: Record<string, unknown>;
+  /** where a published set of parameters comes from, kept as the document has it */
+  published?: string;
 }
 
 type Fields = readonly (readonly [string, string])[];
@@ -145,6 +147,7 @@ export function toRobotDoc(raw: Record<string, unknown>): RobotDoc {
     ...framesOf(raw, links.length),
     ...(raw.base === 'floating' ? { base: 'floating' as const } : {}),
     ...(isRecord(raw.baseBody) ? { baseBody: { ...raw.baseBody } } : {}),
+    ...(typeof raw.published === 'string' ? { published: raw.published } : {}),
   };
 }
 

@@ -244,11 +244,11 @@ export function importUrdf(text: string, options: ImportOptions = {}): ImportRes
     const singular = singularAtZero(parsed.robot);
     if (singular) notes.push(singular);
   }
-  // each named as the file names its body: the joint's child link
+  // each by its number (the form's row) and as the file names its body: the joint's child link
   if (parsed.ok)
     for (const x of physicalIssues(
       parsed.robot,
-      result.bodies.map((b) => `link "${b.link}"`),
+      result.bodies.map((b, i) => `link ${i + 1} ("${b.link}")`),
     ))
       notes.push(x.message);
   return { ...result, notes };

@@ -11,7 +11,8 @@ import { physicalIssues, symmetricEigenvalues } from '../../src/numeric/physical
 import { parseRobotOrThrow } from '../../src/robot/parse';
 import { importUrdf } from '../../src/urdf/urdf-import';
 import { UrdfError } from '../../src/urdf/urdf-model';
-import { mkdtempSync, writeFileSync } from 'node:fs';
+import { mkdtempSync, readdirSync, readFileSync, writeFileSync } from 'node:fs';
+import { EXAMPLES_DIR } from '../helpers/paths';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 
@@ -97,14 +98,14 @@ describe('physical consistency of the inertials', () => {
     expect(physicalIssues(r)).toEqual([]);
   });
 
-  it('the URDF import (naming the URDF link), derive and identify (naming the joint) say so; the derivation still runs', () => {
+  it('the URDF import (numbering and naming the URDF link), derive and identify (naming the joint) say so; the derivation still runs', () => {
     const urdf = `<robot name="bad"><link name="base"/><link name="l1"><inertial><mass value="1"/>
       <inertia ixx="0.1" iyy="0.1" izz="5" ixy="0" ixz="0" iyz="0"/></inertial></link>
       <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/><axis xyz="0 0 1"/>
       <origin xyz="0 0 0.1"/><limit lower="-1" upper="1"/></joint></robot>`;
     const { doc, notes } = importUrdf(urdf);
     expect(notes.join('\n')).toContain(
-      'link "l1": the principal moments 0.1, 0.1, 5 fail the triangle inequality',
+      'link 1 ("l1"): the principal moments 0.1, 0.1, 5 fail the triangle inequality',
     );
     const dir = mkdtempSync(join(tmpdir(), 'dynagen-phys-'));
     const file = join(dir, 'bad.json');
@@ -124,6 +125,31 @@ describe('physical consistency of the inertials', () => {
     expect(() => importUrdf(urdf)).toThrow(UrdfError);
     expect(() => importUrdf(urdf)).toThrow(
       /every link has a parent: the joints form a loop \(a → b → a\)/,
+    );
+  });
+});
+
+describe('the shipped examples', () => {
+  const examples = readdirSync(EXAMPLES_DIR).filter((f) => f.endsWith('.json'));
+  const model = (f: string) =>
+    parseRobotOrThrow(JSON.parse(readFileSync(join(EXAMPLES_DIR, f), 'utf8')));
+
+  it('the idealized ones have tensors a body can have; a published set says it is one', () => {
+    for (const f of examples) {
+      const m = model(f);
+      const issues = physicalIssues(m);
+      if (m.published === undefined) expect(issues, f).toEqual([]);
+      else for (const x of issues) expect(x.message).toMatch(/, as published \(.+\)$/);
+    }
+    // the sets printed that way: PUMA 560 (link 3), Panda (link 1), Stanford (links 3, 4)
+    expect(physicalIssues(model('puma560-symbolic.json')).map((x) => x.link)).toEqual([2]);
+    expect(physicalIssues(model('panda7-symbolic.json')).map((x) => x.link)).toEqual([0]);
+  });
+
+  it('a citation that is not a short string is refused, naming the field', () => {
+    const doc = { ...JSON.parse(readFileSync(join(EXAMPLES_DIR, 'puma560.json'), 'utf8')) };
+    expect(() => parseRobotOrThrow({ ...doc, published: 42 })).toThrow(
+      /published: must be a citation/,
     );
   });
 });
