@@ -452,10 +452,10 @@ function runEval(argv: readonly string[], io: Io): void {
   const why = floating
     ? 'a floating base (its closed form is often past its budget: a humanoid is)'
     : hasGenericAngles(robot)
-    ? 'generic twists or offsets'
-    : robot.links.length > CLOSED_FORM_MAX_JOINTS
-      ? `${robot.links.length} joints (a closed form of more than ${CLOSED_FORM_MAX_JOINTS} is over its budget)`
-      : undefined;
+      ? 'generic twists or offsets'
+      : robot.links.length > CLOSED_FORM_MAX_JOINTS
+        ? `${robot.links.length} joints (a closed form of more than ${CLOSED_FORM_MAX_JOINTS} is over its budget)`
+        : undefined;
   const method = options.get('method') === undefined && why ? 'recursion' : asked;
   if (method !== asked)
     io.err(
