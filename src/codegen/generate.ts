@@ -39,6 +39,12 @@ export interface CodegenOptions {
   readonly frames?: readonly string[];
   /** C: NAME.h and NAME.c instead of one self-contained NAME.c */
   readonly split?: boolean;
+  /**
+   * C and C++: a function of more than `from` statements is written as parts of `size`
+   * (lang/parts.ts; default PART_FROM, PART_SIZE), their workspace on the stack up to `stack`
+   * scalars (default 32,768), else on the heap: what the tests lower to split small robots.
+   */
+  readonly parts?: { readonly from: number; readonly size: number; readonly stack?: number };
   /** what p holds (functions.ts): the robot's own symbols (default), or grouped parameters */
   readonly params?: ParamMode;
   /** `params: 'base'`: the base parameters (identification/base-params.ts) */
@@ -112,6 +118,7 @@ export function generateCode(model: RobotModel, options: CodegenOptions): Genera
     version: options.version,
     functions,
     split: options.split,
+    ...(options.parts ? { parts: options.parts } : {}),
     counts,
   });
   return { files, counts, params: g.params };

@@ -50,7 +50,10 @@ const CASES: { id: string; robot: RobotModel; params?: 'grouped' }[] = [
 ];
 const ALL: FunctionName[] = ['tau', 'M', 'G', 'Cqd', 'C', 'fd', 'dtau', 'dfd'];
 
-function files(c: (typeof CASES)[number], lang: 'cpp' | 'js') {
+/** `parts`: every function past 40 statements in parts of 25 (lang/parts.ts), as a humanoid's. */
+const PARTS = { from: 40, size: 25 };
+
+function files(c: (typeof CASES)[number], lang: 'cpp' | 'js', parts?: typeof PARTS) {
   return generateCode(
     c.robot,
     withBaseParameters(c.robot, {
@@ -59,6 +62,7 @@ function files(c: (typeof CASES)[number], lang: 'cpp' | 'js') {
       version: 'test',
       functions: ALL,
       ...(c.params ? { params: c.params } : {}),
+      ...(parts ? { parts } : {}),
     }),
   ).files;
 }
@@ -157,22 +161,25 @@ describe.each(CASES)('C++ for $id', (c) => {
       cppArray('p', p, type),
     ].join('\n');
 
-  it('on double: every function equals the JavaScript', async () => {
-    const { m, p, s } = await setup();
-    const d = write(`double-${c.id}`, files(c, 'cpp'));
-    const calls = [
-      `${c.id}::tau(q, qd, qdd, p, v); print(v, ${n});`,
-      `${c.id}::M(q, p, a); print(a, ${nn});`,
-      `${c.id}::G(q, p, v); print(v, ${n});`,
-      `${c.id}::Cqd(q, qd, p, v); print(v, ${n});`,
-      `${c.id}::C(q, qd, p, a); print(a, ${nn});`,
-      `${c.id}::fd(q, qd, tau_in, p, v); print(v, ${n});`,
-      `${c.id}::tau_derivatives(q, qd, qdd, p, a, b); print(a, ${nn}); print(b, ${nn});`,
-      `${c.id}::fd_derivatives(q, qd, tau_in, p, a, b, e); print(a, ${nn}); print(b, ${nn}); print(e, ${nn});`,
-    ];
-    writeFileSync(
-      join(d, 'main.cpp'),
-      `#include <cstdio>
+  for (const parts of [undefined, PARTS])
+    it(`on double${parts ? ', in parts' : ''}: every function equals the JavaScript`, async () => {
+      const { m, p, s } = await setup();
+      const code = files(c, 'cpp', parts);
+      if (parts && n >= 4) expect(code[0]!.content).toMatch(/_part1<S>\(/);
+      const d = write(`double-${c.id}${parts ? '-parts' : ''}`, code);
+      const calls = [
+        `${c.id}::tau(q, qd, qdd, p, v); print(v, ${n});`,
+        `${c.id}::M(q, p, a); print(a, ${nn});`,
+        `${c.id}::G(q, p, v); print(v, ${n});`,
+        `${c.id}::Cqd(q, qd, p, v); print(v, ${n});`,
+        `${c.id}::C(q, qd, p, a); print(a, ${nn});`,
+        `${c.id}::fd(q, qd, tau_in, p, v); print(v, ${n});`,
+        `${c.id}::tau_derivatives(q, qd, qdd, p, a, b); print(a, ${nn}); print(b, ${nn});`,
+        `${c.id}::fd_derivatives(q, qd, tau_in, p, a, b, e); print(a, ${nn}); print(b, ${nn}); print(e, ${nn});`,
+      ];
+      writeFileSync(
+        join(d, 'main.cpp'),
+        `#include <cstdio>
 #include "${c.id}.hpp"
 static void print(const double *x, int k) { for (int i = 0; i < k; i++) std::printf("%.17g ", x[i]); }
 int main() {
@@ -182,21 +189,22 @@ ${stateArrays(s, p)}
   return 0;
 }
 `,
-    );
-    compile(d);
-    const run = spawnSync(join(d, 'run'), { encoding: 'utf8' });
-    expect(run.status).toBe(0);
-    const got = run.stdout.trim().split(/\s+/).map(Number);
-    expect(relativeError(got, jsOutputs(m, s, p))).toBeLessThan(1e-12);
-  });
+      );
+      compile(d);
+      const run = spawnSync(join(d, 'run'), { encoding: 'utf8' });
+      expect(run.status).toBe(0);
+      const got = run.stdout.trim().split(/\s+/).map(Number);
+      expect(relativeError(got, jsOutputs(m, s, p))).toBeLessThan(1e-12);
+    });
 
-  it('on a dual number: the derivative part of tau equals tau_derivatives', async () => {
-    const { m, p, s } = await setup();
-    const d = write(`dual-${c.id}`, files(c, 'cpp'));
-    const D = 2 * n;
-    writeFileSync(
-      join(d, 'main.cpp'),
-      `#include <cmath>
+  for (const parts of [undefined, PARTS])
+    it(`on a dual number${parts ? ', in parts' : ''}: the derivative part of tau equals tau_derivatives`, async () => {
+      const { m, p, s } = await setup();
+      const d = write(`dual-${c.id}${parts ? '-parts' : ''}`, files(c, 'cpp', parts));
+      const D = 2 * n;
+      writeFileSync(
+        join(d, 'main.cpp'),
+        `#include <cmath>
 #include <cstdio>
 /* forward-mode dual number with ${D} directions: the test's own, not a library's */
 struct Dual {
@@ -233,17 +241,17 @@ ${stateArrays(s, p)}
   return 0;
 }
 `,
-    );
-    compile(d);
-    const run = spawnSync(join(d, 'run'), { encoding: 'utf8' });
-    expect(run.status).toBe(0);
-    const got = run.stdout.trim().split(/\s+/).map(Number);
-    const { dtau_dq, dtau_dqd } = m.tau_derivatives!(s.q, s.qd, s.qdd, p) as Record<
-      string,
-      Float64Array
-    >;
-    expect(relativeError(got, [...dtau_dq!, ...dtau_dqd!])).toBeLessThan(1e-12);
-  });
+      );
+      compile(d);
+      const run = spawnSync(join(d, 'run'), { encoding: 'utf8' });
+      expect(run.status).toBe(0);
+      const got = run.stdout.trim().split(/\s+/).map(Number);
+      const { dtau_dq, dtau_dqd } = m.tau_derivatives!(s.q, s.qd, s.qdd, p) as Record<
+        string,
+        Float64Array
+      >;
+      expect(relativeError(got, [...dtau_dq!, ...dtau_dqd!])).toBeLessThan(1e-12);
+    });
 
   it.skipIf(!hasEigen && !process.env.CI)(
     'through the Eigen overloads (VectorXd, MatrixXd)',

@@ -82,7 +82,7 @@ export const DERIVATIVE_CASES: Case[] = [
 type Mode = 'standard' | 'grouped' | 'base';
 const FUNCTIONS: FunctionName[] = ['tau', 'M', 'fd', 'dtau', 'dfd'];
 
-function generate(c: Case, lang: Language, params: Mode) {
+function generate(c: Case, lang: Language, params: Mode, parts?: { from: number; size: number }) {
   return generateCode(
     c.robot,
     withBaseParameters(c.robot, {
@@ -92,6 +92,7 @@ function generate(c: Case, lang: Language, params: Mode) {
       functions: FUNCTIONS,
       params,
       split: lang === 'c',
+      ...(parts ? { parts } : {}),
     }),
   );
 }
@@ -268,36 +269,42 @@ describe.each(SUBSET)('derivatives of $id in C, Python and Octave', (c) => {
     [p.join(' '), ...list.map((s) => [...s.q, ...s.qd, ...s.qdd, ...s.tau].join(' '))].join('\n') +
     '\n';
 
-  it('C (gcc -Wall -Wextra -pedantic -Werror) equals the JavaScript', async () => {
-    const m = await jsModule(c, 'standard');
-    const p = paramsOf(c, m);
-    const list = harnessStates(c, m, p);
-    const code = generate(c, 'c', 'standard');
-    const d = writeAll(`c-${c.id}`, code.files);
-    writeFileSync(join(d, 'main.c'), cHarness(c.id, n, p.length));
-    const cc = spawnSync(
-      'gcc',
-      [
-        '-std=c99',
-        '-O1',
-        '-Wall',
-        '-Wextra',
-        '-pedantic',
-        '-Werror',
-        '-o',
-        'run',
-        'main.c',
-        `${c.id}.c`,
-        '-lm',
-      ],
-      { cwd: d, encoding: 'utf8' },
-    );
-    expect(cc.stderr).toBe('');
-    const run = spawnSync(join(d, 'run'), { input: stdin(p, list), encoding: 'utf8' });
-    expect(run.status).toBe(0);
-    const got = uninterleave(run.stdout.trim().split(/\s+/).map(Number), n);
-    expect(relativeError(got, expected(m, p, list))).toBeLessThan(1e-12);
-  });
+  // the same code whole and in parts of 25 statements (lang/parts.ts: what a humanoid's
+  // derivatives are written as), every temporary crossing parts through the workspace
+  for (const parts of [undefined, { from: 40, size: 25 }, { from: 40, size: 25, stack: 4 }])
+    it(`C (gcc -Wall -Wextra -pedantic -Werror)${parts ? `, in parts${parts.stack ? ' on the heap' : ''},` : ''} equals the JavaScript`, async () => {
+      const m = await jsModule(c, 'standard');
+      const p = paramsOf(c, m);
+      const list = harnessStates(c, m, p);
+      const code = generate(c, 'c', 'standard', parts);
+      // (a robot of four joints or more has functions past 40 statements)
+      if (parts && n >= 4)
+        expect(code.files.find((f) => f.name.endsWith('.c'))!.content).toMatch(/_part1\(/);
+      const d = writeAll(`c-${c.id}${parts ? `-parts${parts.stack ?? ''}` : ''}`, code.files);
+      writeFileSync(join(d, 'main.c'), cHarness(c.id, n, p.length));
+      const cc = spawnSync(
+        'gcc',
+        [
+          '-std=c99',
+          '-O1',
+          '-Wall',
+          '-Wextra',
+          '-pedantic',
+          '-Werror',
+          '-o',
+          'run',
+          'main.c',
+          `${c.id}.c`,
+          '-lm',
+        ],
+        { cwd: d, encoding: 'utf8' },
+      );
+      expect(cc.stderr).toBe('');
+      const run = spawnSync(join(d, 'run'), { input: stdin(p, list), encoding: 'utf8' });
+      expect(run.status).toBe(0);
+      const got = uninterleave(run.stdout.trim().split(/\s+/).map(Number), n);
+      expect(relativeError(got, expected(m, p, list))).toBeLessThan(1e-12);
+    });
 
   it('Python equals the JavaScript', async () => {
     const m = await jsModule(c, 'standard');

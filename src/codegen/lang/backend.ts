@@ -31,6 +31,8 @@ export interface CodeOptions {
   readonly functions: readonly FunctionName[];
   /** C only: a header and a source file instead of one self-contained .c */
   readonly split?: boolean;
+  /** C and C++: when and how a large function is written in parts (parts.ts) */
+  readonly parts?: { readonly from: number; readonly size: number; readonly stack?: number };
   /** the operation counts of `functions` (functionCounts), for each file's header */
   readonly counts: Readonly<Record<string, OpCount>>;
 }

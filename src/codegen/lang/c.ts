@@ -13,6 +13,7 @@ import {
   type LanguageBackend,
   type Unit,
 } from './backend';
+import { splitBody, STACK_SLOTS, type Parts } from './parts';
 
 /** C99 (and C++): void NAME_f(inputs…, const double *p, double *out). */
 function cCode(g: GeneratedFunctions, o: CodeOptions): GeneratedFile[] {
@@ -36,8 +37,19 @@ function cCode(g: GeneratedFunctions, o: CodeOptions): GeneratedFile[] {
     `const int ${N}_np = ${np};`,
     `const char *const ${N}_param_names[] = {${np > 0 ? g.params.map((s) => `"${s}"`).join(', ') : '0'}};`,
   ];
+  let heap = false;
+  let split = false;
   for (const u of all) {
     const { temps, results, checks } = unitLines(u, syntax);
+    // a large function in parts (parts.ts), a Λ with its pivot check whole
+    const parts = u.check ? undefined : splitBody(temps, results, o.parts?.from, o.parts?.size);
+    if (parts) {
+      split = true;
+      const stack = o.parts?.stack ?? STACK_SLOTS;
+      heap ||= parts.slots > stack;
+      defs.push(...cParts(N, u, parts, proto(u), stack));
+      continue;
+    }
     const text = [...temps.map((t) => t[1]), ...results, ...checks].join(' ');
     const unused = u.args.filter((a) => !new RegExp(`\\b${a}\\[`).test(text));
     defs.push(
@@ -59,6 +71,7 @@ function cCode(g: GeneratedFunctions, o: CodeOptions): GeneratedFile[] {
   }
   const head = header(g, o, ' *').replace(/^ \*/, '/*');
   const top = `${head}\n */`;
+  const includes = `#include <math.h>${heap ? '\n#include <stdlib.h>' : ''}${split ? `\n\n${partMacro(N)}` : ''}`;
   const guard = `${N.toUpperCase()}_DYNAMICS_H`;
   if (o.split) {
     return [
@@ -68,16 +81,76 @@ function cCode(g: GeneratedFunctions, o: CodeOptions): GeneratedFile[] {
       },
       {
         name: `${N}.c`,
-        content: `${top}\n#include <math.h>\n#include "${N}.h"\n\n${defs.join('\n\n')}\n`,
+        content: `${top}\n${includes}\n#include "${N}.h"\n\n${defs.join('\n\n')}\n`,
       },
     ];
   }
   return [
     {
       name: `${N}.c`,
-      content: `${top}\n#include <math.h>\n\n${decls.join('\n')}\n\n${defs.join('\n\n')}\n`,
+      content: `${top}\n${includes}\n\n${decls.join('\n')}\n\n${defs.join('\n\n')}\n`,
     },
   ];
+}
+
+/** How a part is declared: a static function the compiler keeps apart (not inlined). */
+function partMacro(N: string): string {
+  const M = `${N.toUpperCase()}_PART`;
+  return [
+    '/* the parts of a large function: kept apart, so that each compiles as a small one */',
+    '#if defined(__GNUC__)',
+    `#define ${M} static __attribute__((noinline))`,
+    '#elif defined(_MSC_VER)',
+    `#define ${M} static __declspec(noinline)`,
+    '#else',
+    `#define ${M} static`,
+    '#endif',
+  ].join('\n');
+}
+
+/**
+ * A large unit as its parts (parts.ts) and the function that runs them in order over one
+ * workspace: the temporaries that cross from a part to a later one.
+ */
+function cParts(N: string, u: Unit, p: Parts, proto: string, stack: number): string[] {
+  const names = [...u.args, ...u.outs.map((x) => x.name)];
+  const params = [
+    ...u.args.map((a) => `const double *${a}`),
+    ...u.outs.map((x) => `double *${x.name}`),
+    'double *scratch',
+  ].join(', ');
+  const partName = (k: number) => `${N}_${u.name}_part${k}`;
+  const defs = p.parts.map((part, k) =>
+    [
+      `${N.toUpperCase()}_PART void ${partName(k)}(${params})`,
+      '{',
+      `  ${[...names, 'scratch'].map((a) => `(void)${a};`).join(' ')}`,
+      ...part.loads.map(([t, s]) => `  const double ${t} = scratch[${s}];`),
+      ...part.statements.map((st) => {
+        if (st.defines) return `  const double ${st.defines} = ${st.expression};`;
+        const { out, index } = outputOf(u, st.index);
+        return `  ${out.name}[${index}] = ${st.expression};`;
+      }),
+      ...part.stores.map(([t, s]) => `  scratch[${s}] = ${t};`),
+      '}',
+    ].join('\n'),
+  );
+  const slots = Math.max(1, p.slots);
+  const heap = slots > stack;
+  const calls = p.parts.map((_, k) => `  ${partName(k)}(${[...names, 'scratch'].join(', ')});`);
+  const body = heap
+    ? [
+        `  double *scratch = (double *)malloc(${slots} * sizeof(double));`,
+        '  int k;',
+        '  if (!scratch) {',
+        ...u.outs.map((x) => `    for (k = 0; k < ${x.roots.length}; k++) ${x.name}[k] = NAN;`),
+        '    return;',
+        '  }',
+        ...calls,
+        '  free(scratch);',
+      ]
+    : [`  double scratch[${slots}];`, ...calls];
+  return [...defs, [proto, '{', ...body, '}'].join('\n')];
 }
 
 /**

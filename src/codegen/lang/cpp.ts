@@ -23,6 +23,7 @@ import {
   type Unit,
 } from './backend';
 import { cCheck } from './c';
+import { splitBody, STACK_SLOTS, type Parts } from './parts';
 
 const SYNTAX: Syntax = {
   input: (a, i) => `${a}[${i}]`,
@@ -70,8 +71,15 @@ function cppCode(g: GeneratedFunctions, o: CodeOptions): GeneratedFile[] {
     input: (a: string) => string,
     output: (x: Unit['outs'][number]) => string,
   ) => [...u.args.map(input), ...u.outs.map(output)].join(', ');
+  let split = false;
   const fns = all.map((u) => {
     const { temps, results, checks } = unitLines(u, SYNTAX);
+    // a large function in parts (parts.ts), as the C backend writes it
+    const parts = u.check ? undefined : splitBody(temps, results, o.parts?.from, o.parts?.size);
+    if (parts) {
+      split = true;
+      return cppParts(N, u, parts, args, o.parts?.stack ?? STACK_SLOTS);
+    }
     const text = [...temps.map((t) => t[1]), ...results, ...checks].join(' ');
     const unused = u.args.filter((a) => !new RegExp(`\\b${a}\\[`).test(text));
     const trig = ['sin', 'cos', 'sqrt'].filter((f) => new RegExp(`\\b${f}\\(`).test(text));
@@ -138,6 +146,7 @@ function cppCode(g: GeneratedFunctions, o: CodeOptions): GeneratedFile[] {
     `#ifndef ${guard}`,
     `#define ${guard}`,
     '#include <cmath>',
+    ...(split ? ['#include <vector>'] : []),
     '',
     `namespace ${N} {`,
     '',
@@ -149,6 +158,19 @@ function cppCode(g: GeneratedFunctions, o: CodeOptions): GeneratedFile[] {
     '  return names;',
     '}',
     '',
+    ...(split
+      ? [
+          '/* the parts of a large function: kept apart, so that each compiles as a small one */',
+          '#if defined(__GNUC__)',
+          `#define ${N.toUpperCase()}_PART __attribute__((noinline))`,
+          '#elif defined(_MSC_VER)',
+          `#define ${N.toUpperCase()}_PART __declspec(noinline)`,
+          '#else',
+          `#define ${N.toUpperCase()}_PART`,
+          '#endif',
+          '',
+        ]
+      : []),
     'namespace detail {',
     '/* sgn x: -1, 0 or 1 (Coulomb friction), for any ordered S */',
     'template <class S>',
@@ -175,6 +197,68 @@ function cppCode(g: GeneratedFunctions, o: CodeOptions): GeneratedFile[] {
     '',
   ].join('\n');
   return [{ name: `${N}.hpp`, content }];
+}
+
+/**
+ * A large unit as its parts (parts.ts), templates in `detail`, and the function that runs
+ * them over one workspace (the temporaries that cross from a part to a later one).
+ */
+function cppParts(
+  ns: string,
+  u: Unit,
+  p: Parts,
+  args: (
+    u: Unit,
+    input: (a: string) => string,
+    output: (x: Unit['outs'][number]) => string,
+  ) => string,
+  stack: number,
+): string {
+  const names = [...u.args, ...u.outs.map((x) => x.name), 'scratch'];
+  const partName = (k: number) => `${u.name}_part${k}`;
+  const N = `${ns.toUpperCase()}_PART`;
+  const parts = p.parts.map((part, k) => {
+    const text = part.statements.map((st) => st.expression).join(' ');
+    const trig = ['sin', 'cos', 'sqrt'].filter((f) => new RegExp(`\\b${f}\\(`).test(text));
+    return [
+      'template <class S>',
+      `${N} void ${partName(k)}(${args(
+        u,
+        (a) => `const S *${a}`,
+        (x) => `S *${x.name}`,
+      )}, S *scratch) {`,
+      ...(trig.length > 0 ? [`  ${trig.map((f) => `using std::${f};`).join(' ')}`] : []),
+      `  ${names.map((a) => `(void)${a};`).join(' ')}`,
+      ...part.loads.map(([t, s]) => `  const S ${t} = scratch[${s}];`),
+      ...part.statements.map((st) => {
+        if (st.defines) return `  const S ${st.defines} = ${st.expression};`;
+        const { out, index } = outputOf(u, st.index);
+        return `  ${out.name}[${index}] = ${st.expression};`;
+      }),
+      ...part.stores.map(([t, s]) => `  scratch[${s}] = ${t};`),
+      '}',
+    ].join('\n');
+  });
+  const slots = Math.max(1, p.slots);
+  const work =
+    slots > stack
+      ? [`  std::vector<S> work(${slots});`, '  S *scratch = work.data();']
+      : [`  S scratch[${slots}];`];
+  return [
+    'namespace detail {',
+    ...parts,
+    '} // namespace detail',
+    `/* ${u.doc} */`,
+    'template <class S>',
+    `void ${u.name}(${args(
+      u,
+      (a) => `const S *${a}`,
+      (x) => `S *${x.name}`,
+    )}) {`,
+    ...work,
+    ...p.parts.map((_, k) => `  detail::${partName(k)}<S>(${names.join(', ')});`),
+    '}',
+  ].join('\n\n');
 }
 
 export const cpp: LanguageBackend = { files: cppCode };

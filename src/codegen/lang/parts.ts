@@ -1,0 +1,109 @@
+/**
+ * A large function's body in parts (issue 32 part 4, compile time). gcc's register allocation
+ * and combiner grow faster than linearly with a basic block: the 29-joint G1's dtau, 10,600
+ * statements of straight-line code, took 116 s at -O2 as one function and 15 s as 36 parts of
+ * 300 statements, each a function of its own. The statements are kept in order; a temporary
+ * made in one part and read in a later one goes through a workspace array: stored at the end
+ * of the part that makes it, loaded at the start of each part that reads it. Slots are reused
+ * once a temporary's last reader has run (interval colouring of the parts).
+ *
+ * Small functions are written whole (below PART_FROM statements), so that their code, and the
+ * speed of τ, M and fd the benchmarks hold, is what it was.
+ */
+
+/** Statements from which a function is split (τ, M and fd of a 30-joint humanoid stay whole). */
+export const PART_FROM = 2500;
+/** Statements per part. */
+export const PART_SIZE = 300;
+
+/** A workspace on the stack up to this many scalars (256 KB of doubles), else on the heap. */
+export const STACK_SLOTS = 32_768;
+
+/** One statement: a temporary's definition, or a result written to an output. */
+export interface Statement {
+  /** the temporary it defines (`t12`), if any */
+  readonly defines?: string;
+  /** the expression, whose temporaries are read */
+  readonly expression: string;
+  /** its index: among the temporaries (defines) or the results */
+  readonly index: number;
+}
+
+export interface Part {
+  readonly statements: readonly Statement[];
+  /** temporaries of earlier parts this part reads: [name, slot] */
+  readonly loads: readonly (readonly [string, number])[];
+  /** temporaries this part makes that later parts read: [name, slot] */
+  readonly stores: readonly (readonly [string, number])[];
+}
+
+export interface Parts {
+  readonly parts: readonly Part[];
+  /** the workspace's length */
+  readonly slots: number;
+}
+
+const TEMP = /\bt\d+\b/g;
+
+/**
+ * The body split into parts, or undefined when it is small enough to stay whole.
+ * `temps`: [name, expression] in order; `results`: the outputs' expressions in order.
+ */
+export function splitBody(
+  temps: readonly (readonly [string, string])[],
+  results: readonly string[],
+  from = PART_FROM,
+  size = PART_SIZE,
+): Parts | undefined {
+  const statements: Statement[] = [
+    ...temps.map(([t, e], index) => ({ defines: t, expression: e, index })),
+    ...results.map((e, index) => ({ expression: e, index })),
+  ];
+  if (statements.length <= from) return undefined;
+  const chunks: Statement[][] = [];
+  for (let k = 0; k < statements.length; k += size) chunks.push(statements.slice(k, k + size));
+  const madeIn = new Map<string, number>();
+  chunks.forEach((c, p) => c.forEach((s) => s.defines && madeIn.set(s.defines, p)));
+  // each crossing temporary's readers (the parts after its own that read it)
+  const readers = new Map<string, number[]>();
+  const reads: string[][] = chunks.map((c, p) => {
+    const here = new Set<string>();
+    for (const s of c)
+      for (const t of s.expression.match(TEMP) ?? []) {
+        const made = madeIn.get(t);
+        if (made !== undefined && made !== p) here.add(t);
+      }
+    for (const t of here) {
+      let r = readers.get(t);
+      if (!r) readers.set(t, (r = []));
+      r.push(p);
+    }
+    return [...here];
+  });
+  // interval colouring: a slot is free again after its temporary's last reader
+  const slot = new Map<string, number>();
+  const free: number[] = [];
+  let slots = 0;
+  const endsAt: string[][] = chunks.map(() => []);
+  chunks.forEach((c, p) => {
+    for (const s of c) {
+      const t = s.defines;
+      if (t === undefined || !readers.has(t)) continue;
+      const k = free.pop() ?? slots++;
+      slot.set(t, k);
+      endsAt[Math.max(...readers.get(t)!)]!.push(t);
+    }
+    // (a slot freed here is reused by the next part's stores, after this part's loads)
+    for (const t of endsAt[p]!) free.push(slot.get(t)!);
+  });
+  const parts = chunks.map((c, p): Part => ({
+    statements: c,
+    loads: reads[p]!.map((t) => [t, slot.get(t)!] as const),
+    stores: c.flatMap((s) =>
+      s.defines !== undefined && slot.has(s.defines)
+        ? [[s.defines, slot.get(s.defines)!] as const]
+        : [],
+    ),
+  }));
+  return { parts, slots };
+}
