@@ -67,7 +67,7 @@ export const USAGE = `usage:
   dynagen url ROBOT.json [--base https://host/path/]
   dynagen simulate ROBOT.json [--q0 0.1,0.2,...] [--qd0 ...] [--t 2] [--dt 1e-3]
       [--torque zero|gravity|pd] [--integrator auto|rk4|symplectic|implicit] [--every N]
-      [--target ...] [--kp ...] [--kd ...] [--friction ...] [--max-terms N]
+      [--target ...] [--kp ...] [--kd ...] [--friction ...] [--max-terms N] [--no-limits]
       [--wrench FRAME:fx,fy,fz,mx,my,mz[:local|world|local_world_aligned]]...
   dynagen codegen ROBOT.json --lang c|python|matlab|js|cpp|casadi [--name NAME]
       [--functions tau,M,G,Cqd,C,fd,dtau,dfd,fk,jacobian,drift,lambda,com,tau_ext,fd_ext,
@@ -334,6 +334,7 @@ function runSimulate(argv: readonly string[], io: Io): void {
     friction: 'value',
     wrench: 'values',
     'max-terms': 'value',
+    'no-limits': 'flag',
   } as const;
   const { positional, options, lists } = parseArgs(argv, known);
   if (positional.length !== 1) throw new CliError('simulate takes one robot file');
@@ -393,6 +394,8 @@ function runSimulate(argv: readonly string[], io: Io): void {
       ...(wrenches.length > 0
         ? { external: (q, out) => out.set(externalTorques(nr, wrenches, q)) }
         : {}),
+      // the links' limits are stops (numeric/joint-stops.ts) unless --no-limits
+      ...(options.has('no-limits') ? {} : { limits: robot.links.map((l) => l.limits) }),
     },
     duration,
     every,

@@ -19,6 +19,9 @@
  * is symplectic Euler. `auto` (the default) is `implicit` when the robot or the options
  * have friction and RK4 otherwise.
  *
+ * Joint limits (`limits`) are stops: a joint past one is put back on it and stopped by an
+ * inelastic impulse through M (joint-stops.ts).
+ *
  * Torque modes: `zero` (free motion), `gravity` (τ = G(q): the arm floats), `pd`
  * (τ = Kp (q* − q) − Kd q̇ + G(q)); wrenches from outside add τ_ext = Σ J_Fᵀ w_F (`external`). Friction (the robot's own, plus any viscous friction the
  * user adds) subtracts Fv_i q̇_i + Fc_i tanh(q̇_i / v_s): Coulomb friction's sgn q̇ smoothed
@@ -29,6 +32,7 @@
 import { choleskySolve } from './compiled-dynamics';
 import { identityChart, type ConfigurationChart } from './configuration';
 import type { ForwardModel } from './forward-model';
+import { JointStops, type JointLimits } from './joint-stops';
 
 export type TorqueMode = 'zero' | 'gravity' | 'pd';
 export type Integrator = 'rk4' | 'symplectic' | 'implicit';
@@ -62,6 +66,11 @@ export interface SimulationOptions {
    * the generated tau_ext), added to the applied torque.
    */
   readonly external?: (q: ArrayLike<number>, out: Float64Array) => void;
+  /**
+   * Each joint's [lower, upper] stops (joint-stops.ts): a joint is put back on its limit and
+   * stopped there by an inelastic impulse; undefined entries (and no array) move freely.
+   */
+  readonly limits?: JointLimits;
 }
 
 /** v_s of the smoothed Coulomb friction Fc tanh(q̇ / v_s) (rad/s or m/s). */
@@ -90,6 +99,8 @@ export class Simulator {
   private readonly newQ: Float64Array;
   private readonly newQd: Float64Array;
   private implicit?: ImplicitFriction;
+  /** the joints' stops, made for the options' limits (the page may change the options) */
+  private stops?: { limits: JointLimits; stops: JointStops };
 
   get t(): number {
     return this.steps * this.options.dt;
@@ -183,6 +194,15 @@ export class Simulator {
       for (let i = 0; i < n; i++) newQd[i] = qd[i]! + h * a[i]!;
       this.chartStep(q, newQd, h, newQ);
     } else this.rk4(h);
+    const limits = this.options.limits;
+    if (limits && limits.some((l) => l !== undefined)) {
+      if (this.stops?.limits !== limits) {
+        const base = this.model.unactuated ?? 0;
+        const stops = new JointStops(this.model, limits, base, this.nq - n);
+        this.stops = { limits, stops };
+      }
+      this.stops.stops.apply(newQ, newQd);
+    }
     const max = this.options.maxSpeed ?? 1e3;
     for (let i = 0; i < this.nq; i++)
       if (!Number.isFinite(newQ[i]!))

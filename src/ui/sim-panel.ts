@@ -46,6 +46,8 @@ export class SimPanel {
   private q = new Float64Array(0);
   /** where the joints start in q (7 with a floating base) */
   private at = { q: 0 };
+  /** each joint's limits, stops in the simulation (undefined: none) */
+  private limits: readonly (readonly [number, number] | undefined)[] = [];
   private playing = false;
   /** The latest state from the worker, not yet drawn. */
   private fresh: SimState | undefined;
@@ -303,6 +305,8 @@ export class SimPanel {
       if (floating) this.q[6] = 1; // upright at the origin
     }
     this.hPlotBox.hidden = !floating;
+    // the joints' limits are stops in the simulation (numeric/joint-stops.ts)
+    this.limits = model.links.map((l) => l.limits);
     this.buildSliders(model);
     this.frameView.setModel(model);
     this.resetPlots();
@@ -423,6 +427,7 @@ export class SimPanel {
       kp: pad(kp),
       kd: pad(kd),
       target: pad(target),
+      ...(this.limits.some((l) => l !== undefined) ? { limits: this.limits } : {}),
     };
     return { options, ...(wrench ? { wrench } : {}) };
   }
