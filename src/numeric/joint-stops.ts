@@ -11,9 +11,25 @@
  * kinetic energy ½ λᵀ J M⁻¹ Jᵀ λ ≥ 0 and never adds any: a joint on its stop under a steady
  * load rests there, and the energy does not grow. Putting q back on the limit moves it by the
  * step's overshoot (≤ |q̇| h); a limit is never passed at the end of a step.
+ *
+ * A floating base: the stop is inside the robot, so it must not move its centre of mass or
+ * change its momentum about it. The impulse does neither (it acts on a joint's row only, and
+ * the base's rows of M q̇ are the momentum [L; K_O] about the base origin in base axes).
+ * Moving the joint back does, at the same q̇, as it moves the centre of mass c = h/m within
+ * the base (h and m from M's base block): so the base is moved by R (c − c') to keep c where
+ * it was, and its velocity corrected by q̇ += M⁻¹ S_bᵀ μ, μ = [L; K_G + c' × L] − M_b(q') q̇
+ * with K_G = K_O − c × L, so that L and the momentum about the centre of mass are as they were.
  */
 import { choleskySolve } from './compiled-dynamics';
 import type { ForwardModel } from './forward-model';
+import { quaternionMatrix } from '../model/free-flyer';
+import { numberField } from '../spatial/field';
+
+const cross = (a: readonly number[], b: readonly number[]): number[] => [
+  a[1]! * b[2]! - a[2]! * b[1]!,
+  a[2]! * b[0]! - a[0]! * b[2]!,
+  a[0]! * b[1]! - a[1]! * b[0]!,
+];
 
 /** `limits[k]`: joint k's [lower, upper], or undefined (a continuous joint, or none given). */
 export type JointLimits = readonly (readonly [number, number] | undefined)[];
@@ -40,6 +56,11 @@ export class JointStops {
   /** Puts q back within the limits and stops the joints moving outward at them (in place). */
   apply(q: Float64Array, qd: Float64Array): void {
     const { base, shift } = this;
+    // a floating base's momentum M_b q̇ before q is moved (only when a joint is past a stop)
+    const past = this.limits.some(
+      (lim, k) => lim && (q[base + shift + k]! < lim[0] || q[base + shift + k]! > lim[1]),
+    );
+    const before = base > 0 && past ? this.centroidal(q, qd) : undefined;
     // the joints at a stop and moving outward: velocity index and the side (+1 lower, −1 upper)
     let active: { i: number; side: 1 | -1 }[] = [];
     this.limits.forEach((lim, k) => {
@@ -54,10 +75,28 @@ export class JointStops {
         if (qd[i]! > 0) active.push({ i, side: -1 });
       }
     });
-    if (active.length === 0) return;
+    if (active.length === 0 && !before) return;
     const n = this.model.n;
     const [Cqd, G, e] = this.scratch as [Float64Array, Float64Array, Float64Array];
     this.model.evaluate(q, qd, this.D, Cqd, G);
+    if (before) {
+      // the centre of mass back where it was, and q̇ += M⁻¹ S_bᵀ μ: L and K_G as they were
+      const c = this.com();
+      const R = quaternionMatrix(numberField, q[3]!, q[4]!, q[5]!, q[6]!);
+      const dc = [0, 1, 2].map((k) => before.c[k]! - c[k]!);
+      for (let r = 0; r < 3; r++)
+        q[r] = q[r]! + R[r]![0] * dc[0]! + R[r]![1] * dc[1]! + R[r]![2] * dc[2]!;
+      const L = before.L;
+      const target = [...L, ...[0, 1, 2].map((k) => before.KG[k]! + cross(c, L)[k]!)];
+      const now = this.rows(qd);
+      e.fill(0);
+      for (let r = 0; r < base; r++) e[r] = target[r]! - now[r]!;
+      const dv = new Float64Array(n);
+      choleskySolve(this.D, n, this.L, e, dv);
+      for (let j = 0; j < n; j++) qd[j] = qd[j]! + dv[j]!;
+      active = active.filter((a) => a.side * qd[a.i]! < 0);
+      if (active.length === 0) return;
+    }
     // the columns of M⁻¹ at the active joints
     const columns = new Map<number, Float64Array>();
     const column = (i: number) => {
@@ -98,5 +137,39 @@ export class JointStops {
       for (const a of active) qd[a.i] = 0;
       return;
     }
+  }
+
+  /**
+   * A floating base's linear momentum L, its momentum about the centre of mass K_G and the
+   * centre of mass c, base axes (M evaluated here).
+   */
+  private centroidal(q: Float64Array, qd: Float64Array) {
+    const [Cqd, G] = this.scratch as [Float64Array, Float64Array];
+    this.model.evaluate(q, qd, this.D, Cqd, G);
+    const p = this.rows(qd);
+    const c = this.com();
+    const L = [p[0]!, p[1]!, p[2]!];
+    const cL = cross(c, L);
+    return { L, KG: [0, 1, 2].map((k) => p[3 + k]! - cL[k]!), c };
+  }
+
+  /** c = h/m from the base block M_bb = [m E, −[h]×; [h]×, I_O] of the D last evaluated. */
+  private com(): number[] {
+    const n = this.model.n;
+    const D = (r: number, s: number) => this.D[r * n + s]!;
+    const m = D(0, 0);
+    return [D(5, 1) / m, D(3, 2) / m, D(4, 0) / m];
+  }
+
+  /** The base's rows of D q̇ with the D last evaluated. */
+  private rows(qd: Float64Array): Float64Array {
+    const n = this.model.n;
+    const out = new Float64Array(this.base);
+    for (let r = 0; r < this.base; r++) {
+      let s = 0;
+      for (let j = 0; j < n; j++) s += this.D[r * n + j]! * qd[j]!;
+      out[r] = s;
+    }
+    return out;
   }
 }

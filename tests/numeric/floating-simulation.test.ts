@@ -134,3 +134,52 @@ describe('floating-base simulation', () => {
     expect(worst).toBeLessThan(1e-9);
   });
 });
+
+describe('floating-base simulation with joint stops', () => {
+  it("a joint hitting its stop keeps the robot's momentum (the impulse is internal); no limit passed", () => {
+    const nr = numericRobot(satellite([0, 0, 0]));
+    const model = newtonEulerModel(nr);
+    const q0 = [0, 0, 0, 0, 0, 0, 1, 0.3, -0.5, 0.8];
+    const v0 = [0, 0, 0, 0, 0, 0, 0.8, -0.6, 3];
+    const limits: [number, number][] = [
+      [-1, 1],
+      [-1, 1],
+      [-1, 1.2],
+    ];
+    const sim = new Simulator(model, q0, v0, {
+      dt: 1e-3,
+      torque: 'zero',
+      integrator: 'rk4',
+      limits,
+    });
+    const cen = () => centroidalN(nr, Array.from(sim.q), Array.from(sim.qd));
+    const h = () => cen().hg;
+    const h0 = h();
+    const c0 = [...cen().com];
+    const e0 = sim.energy();
+    let worstH = 0;
+    let worstC = 0;
+    let worstPast = 0;
+    let stopped = false;
+    for (let s = 0; s < 2000; s++) {
+      sim.step();
+      worstH = Math.max(worstH, relativeError(h(), h0));
+      // the centre of mass moves on a straight line at L/m (zero gravity), stops or not
+      const c = cen();
+      const t = sim.t;
+      for (let k = 0; k < 3; k++)
+        worstC = Math.max(worstC, Math.abs(c.com[k]! - (c0[k]! + (t * h0[k]!) / c.mass)));
+      limits.forEach(([lo, hi], k) => {
+        const x = sim.q[7 + k]!;
+        worstPast = Math.max(worstPast, lo - x, x - hi);
+        if (x === lo || x === hi) stopped = true;
+      });
+      expect(sim.energy()).toBeLessThanOrEqual(e0 * (1 + 1e-9));
+    }
+    expect(stopped).toBe(true);
+    expect(worstPast).toBeLessThanOrEqual(1e-6);
+    expect(worstH).toBeLessThan(1e-9);
+    expect(worstC).toBeLessThan(1e-9);
+    expect(sim.energy()).toBeLessThan(e0 * 0.99); // the impacts took energy out
+  });
+});
