@@ -100,4 +100,20 @@ describe('the simulation in the page', () => {
       .toMatch(/values\.m1: no number for symbol "m1"|Cannot draw the arm: values\.m1/);
     await page.close();
   });
+
+  it("the joints' limits are stops: the cylindrical arm rests on its floor", async () => {
+    const { page, errors } = await openExample('cylindrical');
+    // τ = 0: the vertical prismatic joint (limits [0, 0.8]) falls onto its lower stop
+    await page.selectOption('#sim-torque', 'zero');
+    await page.click('#sim-play');
+    await page.waitForTimeout(1500);
+    await page.click('#sim-play');
+    await page.waitForSelector('#view3d[data-sim="paused"]');
+    const t = Number(/t = ([\d.]+) s/.exec((await page.locator('#sim-time').textContent())!)![1]);
+    expect(t).toBeGreaterThan(0.5); // long enough to fall 0.4 m (0.29 s)
+    const [, d] = (await readouts(page)).map(Number);
+    expect(d).toBe(0);
+    expect(errors).toEqual([]);
+    await page.close();
+  });
 });
