@@ -15,6 +15,7 @@
  * a flipped sign or a constant factor (2×) are named in words.
  */
 import { Rational, type Coef } from '../cas/rational';
+import { Real } from '../cas/real';
 import { factorAt } from '../cas/monomial';
 import { Poly } from '../cas/poly';
 import { budgetStage, TermBudgetExceeded, withTermBudget } from '../cas/term-budget';
@@ -546,6 +547,74 @@ function compareGroup(
   return out;
 }
 
+/**
+ * How close an answer in the Equations panel's own decimals counts as equal, for a robot with
+ * measured numbers: the panel prints each coefficient to 12 significant digits (factored, so
+ * expanding multiplies a few of them), and the check's closed form keeps them exact. Within
+ * Σ|yours − dynagen's| ≤ PRINTED_PRECISION · Σ|dynagen's| over the coefficients, the answer is
+ * the printed entry; a robot of exact numbers (integers, fractions, symbols) is compared exactly.
+ */
+export const PRINTED_PRECISION = 1e-9;
+
+/** Whether the robot has a measured number (a decimal such as 0.4318 or 1e-3) in its file. */
+function hasMeasuredNumbers(x: unknown, depth = 0): boolean {
+  if (depth > 12 || typeof x !== 'object' || x === null) return false;
+  const o = x as Record<string, unknown>;
+  if (o.k === 'num' && typeof o.text === 'string') return /[.eE]/.test(o.text);
+  return Object.values(o).some((v) => hasMeasuredNumbers(v, depth + 1));
+}
+const measuredRobots = new WeakMap<object, boolean>();
+
+/**
+ * p with the sines and cosines of its constant angles (a 60° twist kept exact as
+ * cos(1.0471975512)), π and numeric atoms (sqrt(2)) replaced by their doubles, as the Equations
+ * panel prints them; a constant of a symbol stays a variable.
+ */
+function withNumericConstants(p: Poly): Poly {
+  const values = new Map<number, number | undefined>();
+  const valueOf = (index: number): number | undefined => {
+    if (values.has(index)) return values.get(index);
+    const v = varInfo(index);
+    const arg = v.arg as Poly | undefined;
+    const x =
+      v.kind === 'pi'
+        ? Math.PI
+        : arg === undefined || arg.variables().size > 0 || v.joint !== undefined
+          ? undefined
+          : v.kind === 'sin'
+            ? Math.sin(arg.evaluate([]))
+            : v.kind === 'cos'
+              ? Math.cos(arg.evaluate([]))
+              : v.kind === 'atom'
+                ? v.atomFn === 'sqrt'
+                  ? Math.sqrt(arg.evaluate([]))
+                  : 1 / arg.evaluate([])
+                : undefined;
+    values.set(index, x);
+    return x;
+  };
+  const terms: [string, Coef][] = [];
+  p.terms.forEach((c, m) => {
+    let k = c.toNumber();
+    let rest = '';
+    for (let j = 0; j < m.length; j++) {
+      const f = factorAt(m, j);
+      const x = valueOf(f.index);
+      if (x === undefined) rest += m[j]!;
+      else k *= x ** f.exponent;
+    }
+    terms.push([rest, Real.of(k)]);
+  });
+  return Poly.fromTerms(terms);
+}
+
+/** Σ |c| over the coefficients of p (a measure of its size for PRINTED_PRECISION). */
+function coefficientSum(p: Poly): number {
+  let s = 0;
+  p.terms.forEach((c) => (s += Math.abs(c.toNumber())));
+  return s;
+}
+
 /** The check of one answer against one entry (a number entry, or one matrix element). */
 function checkPoly(
   d: Derivation,
@@ -557,6 +626,24 @@ function checkPoly(
   const style = nameStyleFor(d);
   const diff = answer.sub(expected);
   if (diff.isZero()) return { entry: label, equal: true, findings: [] };
+  // the panel's decimal form of a measured robot's entry: equal to its printed precision
+  const model = d.robot.model;
+  let measured = measuredRobots.get(model);
+  if (measured === undefined) measuredRobots.set(model, (measured = hasMeasuredNumbers(model)));
+  if (measured) {
+    // the constant angles' sines and cosines as the panel prints them, as doubles
+    const theirs = withNumericConstants(expected);
+    const gap = coefficientSum(withNumericConstants(answer).sub(theirs));
+    const size = coefficientSum(theirs);
+    if (gap <= PRINTED_PRECISION * size)
+      return {
+        entry: label,
+        equal: true,
+        findings: [
+          `equal to the 12 digits the Equations panel prints (the coefficients differ by ${(gap / size).toExponential(1)} of the entry's)`,
+        ],
+      };
+  }
   const mine = byRates(answer);
   const theirs = byRates(expected);
   const keys = [...new Set([...theirs.keys(), ...mine.keys()])].sort(

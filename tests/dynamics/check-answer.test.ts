@@ -204,7 +204,7 @@ describe('checking an answer', () => {
     expect(checkAnswer(puma, 'D11', `${sum}^2`).equal).toBe(false);
   });
 
-  it('keeps a 60° twist exact, and says so when a decimal answer misses it', () => {
+  it("keeps a 60° twist exact, and takes the panel's decimal form of it to its printed precision", () => {
     const doc = JSON.parse(readFileSync(join(EXAMPLES_DIR, 'planar-3r.json'), 'utf8'));
     doc.links[1].alpha = '1.0471975512';
     const model = parseRobotOrThrow(doc);
@@ -212,11 +212,41 @@ describe('checking an answer', () => {
     const exactText = buildReport(d).G[0]!.text;
     expect(exactText).toContain('1.0471975512');
     expect(checkAnswer(d, 'G1', exactText).equal).toBe(true);
-    // the page's float printing writes cos(60°) as a decimal: not the exact entry
+    // the page's float printing writes cos(60°) as a decimal: the same entry, to its 12 digits
     const floatText = buildReport(derive(model, { coordinates: 'joint' })).G[0]!.text;
+    expect(floatText).not.toContain('1.0471975512');
     const r = checkAnswer(d, 'G1', floatText);
-    expect(r.equal).toBe(false);
-    expect(r.findings.at(-1)).toMatch(/constant angles exact, as .*1\.0471975512/);
+    expect(r.equal).toBe(true);
+    expect(r.findings[0]).toMatch(/equal to the 12 digits the Equations panel prints/);
+    // a decimal answer that is wrong is still wrong, and the note says how the angles are kept
+    const wrong = checkAnswer(
+      d,
+      'G1',
+      floatText.replace(/(\d)\*/, (_, x) => `${(Number(x) + 1) % 10}*`),
+    );
+    expect(wrong.equal).toBe(false);
+    expect(wrong.findings.at(-1)).toMatch(/constant angles exact, as .*1\.0471975512/);
+  });
+
+  it("takes the Equations panel's decimals of a measured robot (URDF numbers); an exact robot stays exact", () => {
+    for (const f of ['ur5.json', 'panda.json']) {
+      const model = parseRobotOrThrow(JSON.parse(readFileSync(join(EXAMPLES_DIR, f), 'utf8')));
+      const d = derive(model, { exact: true, coordinates: 'joint' });
+      const shown = buildReport(derive(model, { coordinates: 'joint' }));
+      for (const [entry, p] of [
+        ['D22', shown.D[1]![1]!],
+        ['G2', shown.G[1]!],
+        ['c123', shown.christoffel[0]![1]![2]!],
+      ] as const) {
+        expect(checkAnswer(d, entry, p.text).equal, `${f} ${entry}`).toBe(true);
+        // one coefficient off in its fourth digit is another answer
+        const off = p.text.replace(/(\d\.\d\d)(\d)/, (_, a, b) => `${a}${(Number(b) + 5) % 10}`);
+        expect(checkAnswer(d, entry, off).equal, `${f} ${entry}: ${off.slice(0, 40)}`).toBe(false);
+      }
+    }
+    // the planar arm's numbers are exact (D22 = l2^2*m2): 1/3 is not 0.333333333333
+    expect(checkAnswer(planar, 'D22', '1/3*l2^2*m2 + 2/3*l2^2*m2').equal).toBe(true);
+    expect(checkAnswer(planar, 'D22', '0.333333333333*l2^2*m2 + 2/3*l2^2*m2').equal).toBe(false);
   });
 
   it('checks the steps: U, A, T, J, whole or one element', () => {
