@@ -23,6 +23,12 @@ const CASES: { file: string; label: string; targetMs?: number }[] = [
   { file: 'planar:20', label: 'planar 20R, symbolic' },
   // a tree (issue 21): two Panda arms on a torso, one URDF imported whole
   { file: 'urdf:dual-panda.urdf', label: 'two Panda arms (14-joint tree)', targetMs: 2000 },
+  // floating bases (issue 32): the closed form of the satellite and of a quadruped, and a
+  // 29-joint humanoid, whose closed form is past the budget: its summary (the message, the
+  // Code panel's recursion and the simulation) is what shows (target <= 3 s)
+  { file: 'satellite-arm.json', label: 'satellite, floating base' },
+  { file: 'solo12-floating.json', label: 'Solo-12 quadruped, floating', targetMs: 3000 },
+  { file: 'urdf-floating:g1_29dof.urdf', label: 'G1 humanoid (29), floating', targetMs: 3000 },
 ];
 
 const median = (xs: number[]) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)]!;
@@ -47,31 +53,47 @@ try {
   console.log(
     'Derive pressed -> equations visible (median of 3, after the first derivation warmed the worker)',
   );
-  for (const c of CASES) {
-    const doc = c.file.startsWith('planar:')
-      ? planarArm(Number(c.file.slice('planar:'.length)))
-      : c.file.startsWith('urdf:')
-        ? importUrdf(
-            readFileSync(
-              join(ROOT, 'tests', 'fixtures', 'urdf', c.file.slice('urdf:'.length)),
-              'utf8',
-            ),
-          ).doc
-        : JSON.parse(readFileSync(join(ROOT, 'examples', c.file), 'utf8'));
+  const only = process.env.DYNAGEN_PAGE_CASES;
+  for (const c of CASES.filter((x) => !only || new RegExp(only).test(x.label))) {
+    const floating = c.file.startsWith('urdf-floating:');
+    const doc = floating
+      ? importUrdf(
+          readFileSync(
+            join(ROOT, 'tests', 'fixtures', 'urdf', c.file.slice('urdf-floating:'.length)),
+            'utf8',
+          ),
+          { floating: true },
+        ).doc
+      : c.file.startsWith('planar:')
+        ? planarArm(Number(c.file.slice('planar:'.length)))
+        : c.file.startsWith('urdf:')
+          ? importUrdf(
+              readFileSync(
+                join(ROOT, 'tests', 'fixtures', 'urdf', c.file.slice('urdf:'.length)),
+                'utf8',
+              ),
+            ).doc
+          : JSON.parse(readFileSync(join(ROOT, 'examples', c.file), 'utf8'));
     const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
     await page.goto(`${site.url}#r=${encodeRobot(doc)}`);
-    await page.waitForFunction(() => Number(document.body.dataset.derived ?? 0) > 0, undefined, {
-      timeout: 120_000,
-    });
+    await page.waitForFunction(
+      () =>
+        Number(document.body.dataset.derived ?? 0) + Number(document.body.dataset.stopped ?? 0) > 0,
+      undefined,
+      { timeout: 120_000 },
+    );
     const times: number[] = [];
     for (let k = 0; k < 3; k++) {
       // a string, not a function: tsx would wrap a function's inner functions in __name()
+      // (a robot past the budget: until the page says so, its summary shown)
       const ms = (await page.evaluate(`new Promise((resolve) => {
-        const before = Number(document.body.dataset.derived ?? 0);
+        const count = () => Number(document.body.dataset.derived ?? 0) + Number(document.body.dataset.stopped ?? 0);
+        const before = count();
         const t0 = performance.now();
         const check = () => {
-          if (Number(document.body.dataset.derived ?? 0) > before &&
-              document.querySelector('[data-entry="tau1"] .math.typeset, [data-entry="tau1"] .math.preview')) {
+          if (count() > before &&
+              (document.body.dataset.stopped ||
+               document.querySelector('[data-entry="tau1"] .math.typeset, [data-entry="tau1"] .math.preview, [data-entry="f_x"] .math.typeset, [data-entry="f_x"] .math.preview'))) {
             requestAnimationFrame(() => resolve(performance.now() - t0));
           } else setTimeout(check, 2);
         };

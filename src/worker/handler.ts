@@ -220,6 +220,15 @@ export function handleRequest(
 }
 
 /**
+ * The page's term budget for a floating robot's closed form: a humanoid's is past any budget
+ * (the G1's stops at the 17th of its 29 links' composite inertias), and the page says so, with
+ * its recursion and simulation, within 3 s (issue 32) rather than after the default budget's
+ * 4-5 s of work; a quadruped's (16,000 terms) is far inside it. `dynagen derive` keeps
+ * DEFAULT_MAX_TERMS (and --max-terms).
+ */
+export const FLOATING_PAGE_MAX_TERMS = 150_000;
+
+/**
  * A floating robot's closed form (floating-derive.ts), printed filtered when it is large as a
  * fixed robot's is (significance `auto`), and its simulation on the recursion (the closed
  * form in base axes does not integrate the base's pose; the recursion does, on its group).
@@ -230,7 +239,7 @@ function floatingResult(
   control: RunControl,
 ): WorkerResponse {
   const t0 = performance.now();
-  const f = deriveFloating(robot, control);
+  const f = deriveFloating(robot, { ...control, maxTerms: FLOATING_PAGE_MAX_TERMS });
   const t1 = performance.now();
   const asked = req.significance ?? 'auto';
   const significance =
