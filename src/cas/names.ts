@@ -111,6 +111,8 @@ export function varText(index: number, style: NameStyle, printers: Printers): st
       return v.atomFn === 'sqrt'
         ? `sqrt(${printers.text(v.arg as Poly)})`
         : `(1/(${printers.text(v.arg as Poly)}))`;
+    case 'base':
+      return v.text!;
     default:
       return v.name;
   }

@@ -58,6 +58,8 @@ export interface VarInfo {
   /** `base` variables: what it is, and its LaTeX (`\dot{\omega}_{x}`) */
   readonly role?: BaseRole;
   readonly latex?: string;
+  /** `base` variables: their plain text (`w_x`) */
+  readonly text?: string;
 }
 
 export const MAX_VARIABLES = 4096;
@@ -104,9 +106,13 @@ export function paramVar(name: string): VarInfo {
   return intern({ name, kind: 'param' });
 }
 
-/** A floating base's variable (kind `base`): `w_x`, ω_x about the base's x axis. */
-export function baseVar(name: string, role: BaseRole, latex: string): VarInfo {
-  return intern({ name, kind: 'base', role, latex });
+/**
+ * A floating base's variable (kind `base`), printed `text` (`w_x`, ω_x about the base's x
+ * axis); its registry name `base.w_x` is one no robot parameter can have, so a robot with a
+ * symbol `w_x` and a floating robot can follow each other in one process (the page's worker).
+ */
+export function baseVar(text: string, role: BaseRole, latex: string): VarInfo {
+  return intern({ name: `base.${text}`, kind: 'base', role, latex, text });
 }
 
 export function piVar(): VarInfo {

@@ -221,7 +221,7 @@ export function handleRequest(
 
 /**
  * The page's term budget for a floating robot's closed form: a humanoid's is past any budget
- * (the G1's stops at the 17th of its 29 links' composite inertias), and the page says so, with
+ * (the G1's stops within the first 17 of its 29 links' composite inertias), and the page says so, with
  * its recursion and simulation, within 3 s (issue 32) rather than after the default budget's
  * 4-5 s of work; a quadruped's (16,000 terms) is far inside it. `dynagen derive` keeps
  * DEFAULT_MAX_TERMS (and --max-terms).

@@ -7,6 +7,7 @@
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
+import { derive } from '../../src/dynamics/derive';
 import { deriveFloating } from '../../src/dynamics/floating-derive';
 import { evaluateFloating } from '../../src/numeric/evaluate-derivation';
 import { TermBudgetExceeded } from '../../src/cas/term-budget';
@@ -133,6 +134,15 @@ describe('the closed form of a floating robot: its blocks, budget and names', ()
     expect(() => deriveFloating(parseRobotOrThrow(doc))).toThrow(
       /base: is "floating": its closed form names the base's velocities .* rename the parameter w_x/,
     );
+  });
+
+  it("a fixed robot's parameter named as a base symbol does not trouble a floating one after it", () => {
+    const doc = JSON.parse(readFileSync(join(EXAMPLES_DIR, 'planar-2r.json'), 'utf8'));
+    doc.gravity = [0, '-g_x', 0];
+    doc.values = { ...doc.values, g_x: 9.81 };
+    expect(derive(parseRobotOrThrow(doc)).G[0]!.isZero()).toBe(false);
+    const f = deriveFloating(example('solo12-floating.json'));
+    expect(f.G[2]!.variables().size).toBe(1);
   });
 
   it('zero gravity has no G; gravity gives G = [−m g; −h × g; G_q] in g_x, g_y, g_z', () => {
