@@ -135,6 +135,13 @@ function name(e: XmlElement, what: string): string {
 export function readUrdf(text: string): UrdfRobot {
   if (text.length > MAX_URDF_BYTES)
     throw new UrdfError(`the file is larger than ${MAX_URDF_BYTES} bytes`);
+  // entities are never expanded (the parser's processEntities is off): a file that declares
+  // them means them, and would get their names as text; say so once instead (issue 34 part 5:
+  // a "billion laughs" file, or an external entity naming another file)
+  if (/<!ENTITY/i.test(text))
+    throw new UrdfError(
+      'the file declares XML entities (<!ENTITY …>), which dynagen does not expand (nested ones can exhaust memory, external ones read other files): write their values out',
+    );
   const valid = XMLValidator.validate(text);
   if (valid !== true)
     throw new UrdfError(`not well-formed XML: ${valid.err.msg} (line ${valid.err.line})`);

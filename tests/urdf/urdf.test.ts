@@ -163,8 +163,19 @@ describe('URDF import: our own files against Newton-Euler on the URDF tree', () 
 
 describe('URDF import: bad files', () => {
   const wrap = (body: string) => `<robot name="x"><link name="a"/><link name="b"/>${body}</robot>`;
+  // a "billion laughs" file: ten entities, each ten of the one before
+  const laughs =
+    '<?xml version="1.0"?><!DOCTYPE robot [<!ENTITY lol0 "lol">' +
+    Array.from({ length: 9 }, (_, k) => `<!ENTITY lol${k + 1} "${`&lol${k};`.repeat(10)}">`).join(
+      '',
+    ) +
+    ']><robot name="&lol9;"><link name="a"/></robot>';
+  const external =
+    '<?xml version="1.0"?><!DOCTYPE robot [<!ENTITY x SYSTEM "file:///etc/passwd">]><robot name="&x;"><link name="a"/></robot>';
   const cases: [string, string, RegExp][] = [
     ['not XML', '<robot><link name="a">', /not well-formed XML/],
+    ['a billion laughs', laughs, /declares XML entities .* does not expand/],
+    ['an external entity', external, /declares XML entities .* does not expand/],
     ['no robot', '<thing/>', /no <robot> element/],
     [
       'floating on the chain',
