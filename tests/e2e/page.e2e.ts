@@ -67,16 +67,11 @@ describe('the page', () => {
     for (const id of ids) {
       const doc = JSON.parse(readFileSync(join(ROOT, 'examples', `${id}.json`), 'utf8'));
       await page.selectOption('#example', id);
-      if (doc.base === 'floating') {
-        // no closed form yet: the page says so and simulates the recursion
-        await expect
-          .poll(() => page.locator('#status').textContent(), { timeout: 60_000 })
-          .toMatch(/floating base .*: the simulation runs on the generated recursion/);
-        await page.waitForSelector('#sim-play:not([disabled])');
-        continue;
-      }
       gen = await derived(page, gen, 90_000);
       expect(await page.locator('.entry[data-entry^="tau"]').count(), id).toBe(doc.links.length);
+      // a floating base's closed form: the base's six rows (f_x … n_z) before the joints'
+      if (doc.base === 'floating')
+        expect(await page.locator('.entry[data-entry="n_z"]').count(), id).toBe(1);
     }
     expect(errors).toEqual([]);
     await page.close();
