@@ -181,15 +181,7 @@ export function handleRequest(
     const coordinates = COORDINATES.includes(req.coordinates!) ? req.coordinates : 'auto';
     const d = derive(robot, { method: req.method, coordinates, ...control });
     const t1 = performance.now();
-    const asked = req.significance ?? 'auto';
-    const significance =
-      asked === 'off'
-        ? undefined
-        : asked === 'auto'
-          ? autoSignificance(d, derivationSize(d))
-          : typeof asked === 'number' && asked > 0 && asked < 1 && !d.absolute
-            ? asked
-            : undefined;
+    const significance = significanceOf(req, d, derivationSize(d));
     const report = buildReport(d, control, significance === undefined ? {} : { significance });
     const t2 = performance.now();
     let dynamics: Extract<WorkerResponse, { type: 'result' }>['dynamics'];
@@ -220,6 +212,22 @@ export function handleRequest(
 }
 
 /**
+ * The significance the page asked for, as the report takes it: `off` none, `auto` the
+ * derivation's own (significance.ts: a large numeric closed form is printed filtered), a
+ * number in (0, 1) itself (none in absolute angles: the filter works in q).
+ */
+function significanceOf(
+  req: Extract<WorkerRequest, { type: 'derive' }>,
+  d: Derivation,
+  terms: number,
+): number | undefined {
+  const asked = req.significance ?? 'auto';
+  if (asked === 'off') return undefined;
+  if (asked === 'auto') return autoSignificance(d, terms);
+  return typeof asked === 'number' && asked > 0 && asked < 1 && !d.absolute ? asked : undefined;
+}
+
+/**
  * The page's term budget for a floating robot's closed form: a humanoid's is past any budget
  * (the G1's stops within the first 17 of its 29 links' composite inertias), and the page says so, with
  * its recursion and simulation, within 3 s (issue 32) rather than after the default budget's
@@ -241,15 +249,7 @@ function floatingResult(
   const t0 = performance.now();
   const f = deriveFloating(robot, { ...control, maxTerms: FLOATING_PAGE_MAX_TERMS });
   const t1 = performance.now();
-  const asked = req.significance ?? 'auto';
-  const significance =
-    asked === 'off'
-      ? undefined
-      : asked === 'auto'
-        ? autoSignificance(f.joints, floatingSize(f))
-        : typeof asked === 'number' && asked > 0 && asked < 1
-          ? asked
-          : undefined;
+  const significance = significanceOf(req, f.joints, floatingSize(f));
   const report = buildFloatingReport(
     f,
     control,
