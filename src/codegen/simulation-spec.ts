@@ -63,7 +63,8 @@ export function recursionSpec(model: RobotModel): RecursionSpec {
  * substituted before compiling (robot/substitute-values.ts) — or, for a robot whose twists
  * or joint offsets are not multiples of π/2 (there the expanded form is large and its exact
  * coefficients slow to build), of more than CLOSED_FORM_MAX_JOINTS joints, with a floating
- * base (no closed form yet), or whose closed form exceeds the term budget, the
+ * base (its closed form is in base axes and leaves out the base's pose, which the recursion
+ * integrates on its group), or whose closed form exceeds the term budget, the
  * Newton-Euler recursion (recursion-dynamics.ts), which starts at once for any robot.
  * Throws RobotConfigError naming `values.X` when a symbol has no number.
  */
