@@ -20,6 +20,7 @@ import { parseRobotOrThrow } from '../../src/robot/parse';
 import type { RobotModel } from '../../src/robot/types';
 import { importUrdf } from '../../src/urdf/urdf-import';
 import { relativeError } from '../helpers/compare';
+import { buildStrictC } from '../helpers/strict-c';
 import { URDF_DIR, VECTORS_DIR, fixedBaseExamples } from '../helpers/paths';
 import { rng } from '../helpers/random';
 import { randomRobot } from '../helpers/random-robot';
@@ -282,24 +283,7 @@ describe.each(SUBSET)('derivatives of $id in C, Python and Octave', (c) => {
         expect(code.files.find((f) => f.name.endsWith('.c'))!.content).toMatch(/_part1\(/);
       const d = writeAll(`c-${c.id}${parts ? `-parts${parts.stack ?? ''}` : ''}`, code.files);
       writeFileSync(join(d, 'main.c'), cHarness(c.id, n, p.length));
-      const cc = spawnSync(
-        'gcc',
-        [
-          '-std=c99',
-          '-O1',
-          '-Wall',
-          '-Wextra',
-          '-pedantic',
-          '-Werror',
-          '-o',
-          'run',
-          'main.c',
-          `${c.id}.c`,
-          '-lm',
-        ],
-        { cwd: d, encoding: 'utf8' },
-      );
-      expect(cc.stderr).toBe('');
+      expect(buildStrictC(d, `${c.id}.c`)).toBe('');
       const run = spawnSync(join(d, 'run'), { input: stdin(p, list), encoding: 'utf8' });
       expect(run.status).toBe(0);
       const got = uninterleave(run.stdout.trim().split(/\s+/).map(Number), n);

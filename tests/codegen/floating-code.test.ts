@@ -29,6 +29,7 @@ import { parseRobotOrThrow } from '../../src/robot/parse';
 import type { RobotModel } from '../../src/robot/types';
 import { importUrdf } from '../../src/urdf/urdf-import';
 import { relativeError } from '../helpers/compare';
+import { buildStrictC } from '../helpers/strict-c';
 import { EXAMPLES_DIR, URDF_DIR } from '../helpers/paths';
 import { rng, uniform } from '../helpers/random';
 
@@ -326,24 +327,7 @@ ${calls
   it('C (gcc -Wall -Wextra -pedantic -Werror) equals the JavaScript to 1e-12', async () => {
     const d = writeAll(`c-${c.id}`, generate(c, 'c').files);
     writeFileSync(join(d, 'main.c'), cHarness(false));
-    const cc = spawnSync(
-      'gcc',
-      [
-        '-std=c99',
-        '-O1',
-        '-Wall',
-        '-Wextra',
-        '-pedantic',
-        '-Werror',
-        '-o',
-        'run',
-        'main.c',
-        `${c.id}.c`,
-        '-lm',
-      ],
-      { cwd: d, encoding: 'utf8' },
-    );
-    expect(cc.stderr).toBe('');
+    expect(buildStrictC(d, `${c.id}.c`)).toBe('');
     const run = spawnSync(join(d, 'run'), { input: stdin, encoding: 'utf8' });
     expect(run.status).toBe(0);
     expect(

@@ -25,6 +25,7 @@ import { parseRobotOrThrow } from '../../src/robot/parse';
 import type { RobotModel } from '../../src/robot/types';
 import { importUrdf } from '../../src/urdf/urdf-import';
 import { relativeError } from '../helpers/compare';
+import { buildStrictC } from '../helpers/strict-c';
 import { URDF_DIR } from '../helpers/paths';
 import { rng, uniform } from '../helpers/random';
 import { randomRobot } from '../helpers/random-robot';
@@ -422,24 +423,7 @@ describe.each(LANGUAGE_CASES)('frame functions of $id in every language', (c) =>
   it('C (gcc -Wall -Wextra -pedantic -Werror) equals the JavaScript to 1e-12', async () => {
     const d = writeAll(`c-${c.id}`, generate(c, 'c').files);
     writeFileSync(join(d, 'main.c'), cHarness(c, false));
-    const cc = spawnSync(
-      'gcc',
-      [
-        '-std=c99',
-        '-O1',
-        '-Wall',
-        '-Wextra',
-        '-pedantic',
-        '-Werror',
-        '-o',
-        'run',
-        'main.c',
-        `${c.id}.c`,
-        '-lm',
-      ],
-      { cwd: d, encoding: 'utf8' },
-    );
-    expect(cc.stderr).toBe('');
+    expect(buildStrictC(d, `${c.id}.c`)).toBe('');
     const run = spawnSync(join(d, 'run'), { input: stdin(list), encoding: 'utf8' });
     expect(run.status).toBe(0);
     const got = run.stdout.trim().split(/\s+/).map(Number);
@@ -606,26 +590,7 @@ int main(void) {
 }
 `,
     );
-    const cc = spawnSync(
-      'gcc',
-      [
-        '-std=c99',
-        '-Wall',
-        '-Wextra',
-        '-pedantic',
-        '-Werror',
-        '-o',
-        'run',
-        'main.c',
-        'planar_tool.c',
-        '-lm',
-      ],
-      {
-        cwd: d,
-        encoding: 'utf8',
-      },
-    );
-    expect(cc.stderr).toBe('');
+    expect(buildStrictC(d, 'planar_tool.c', [])).toBe('');
     expect(spawnSync(join(d, 'run'), { encoding: 'utf8' }).stdout.trim()).toMatch(/^-1 -?nan$/);
   });
 
