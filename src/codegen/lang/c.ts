@@ -13,7 +13,7 @@ import {
   type LanguageBackend,
   type Unit,
 } from './backend';
-import { splitBody, STACK_SLOTS, type Parts } from './parts';
+import { partBody, partMacro, splitBody, STACK_SLOTS, type Parts } from './parts';
 
 /** C99 (and C++): void NAME_f(inputs…, const double *p, double *out). */
 function cCode(g: GeneratedFunctions, o: CodeOptions): GeneratedFile[] {
@@ -71,7 +71,7 @@ function cCode(g: GeneratedFunctions, o: CodeOptions): GeneratedFile[] {
   }
   const head = header(g, o, ' *').replace(/^ \*/, '/*');
   const top = `${head}\n */`;
-  const includes = `#include <math.h>${heap ? '\n#include <stdlib.h>' : ''}${split ? `\n\n${partMacro(N)}` : ''}`;
+  const includes = `#include <math.h>${heap ? '\n#include <stdlib.h>' : ''}${split ? `\n\n${partMacro(N, 'static ').join('\n')}` : ''}`;
   const guard = `${N.toUpperCase()}_DYNAMICS_H`;
   if (o.split) {
     return [
@@ -93,21 +93,6 @@ function cCode(g: GeneratedFunctions, o: CodeOptions): GeneratedFile[] {
   ];
 }
 
-/** How a part is declared: a static function the compiler keeps apart (not inlined). */
-function partMacro(N: string): string {
-  const M = `${N.toUpperCase()}_PART`;
-  return [
-    '/* the parts of a large function: kept apart, so that each compiles as a small one */',
-    '#if defined(__GNUC__)',
-    `#define ${M} static __attribute__((noinline))`,
-    '#elif defined(_MSC_VER)',
-    `#define ${M} static __declspec(noinline)`,
-    '#else',
-    `#define ${M} static`,
-    '#endif',
-  ].join('\n');
-}
-
 /**
  * A large unit as its parts (parts.ts) and the function that runs them in order over one
  * workspace: the temporaries that cross from a part to a later one.
@@ -124,14 +109,7 @@ function cParts(N: string, u: Unit, p: Parts, proto: string, stack: number): str
     [
       `${N.toUpperCase()}_PART void ${partName(k)}(${params})`,
       '{',
-      `  ${[...names, 'scratch'].map((a) => `(void)${a};`).join(' ')}`,
-      ...part.loads.map(([t, s]) => `  const double ${t} = scratch[${s}];`),
-      ...part.statements.map((st) => {
-        if (st.defines) return `  const double ${st.defines} = ${st.expression};`;
-        const { out, index } = outputOf(u, st.index);
-        return `  ${out.name}[${index}] = ${st.expression};`;
-      }),
-      ...part.stores.map(([t, s]) => `  scratch[${s}] = ${t};`),
+      ...partBody(u, part, 'double'),
       '}',
     ].join('\n'),
   );

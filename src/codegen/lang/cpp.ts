@@ -23,7 +23,7 @@ import {
   type Unit,
 } from './backend';
 import { cCheck } from './c';
-import { splitBody, STACK_SLOTS, type Parts } from './parts';
+import { partBody, partMacro, splitBody, STACK_SLOTS, type Parts } from './parts';
 
 const SYNTAX: Syntax = {
   input: (a, i) => `${a}[${i}]`,
@@ -158,19 +158,7 @@ function cppCode(g: GeneratedFunctions, o: CodeOptions): GeneratedFile[] {
     '  return names;',
     '}',
     '',
-    ...(split
-      ? [
-          '/* the parts of a large function: kept apart, so that each compiles as a small one */',
-          '#if defined(__GNUC__)',
-          `#define ${N.toUpperCase()}_PART __attribute__((noinline))`,
-          '#elif defined(_MSC_VER)',
-          `#define ${N.toUpperCase()}_PART __declspec(noinline)`,
-          '#else',
-          `#define ${N.toUpperCase()}_PART`,
-          '#endif',
-          '',
-        ]
-      : []),
+    ...(split ? [...partMacro(N, ''), ''] : []),
     'namespace detail {',
     '/* sgn x: -1, 0 or 1 (Coulomb friction), for any ordered S */',
     'template <class S>',
@@ -228,14 +216,7 @@ function cppParts(
         (x) => `S *${x.name}`,
       )}, S *scratch) {`,
       ...(trig.length > 0 ? [`  ${trig.map((f) => `using std::${f};`).join(' ')}`] : []),
-      `  ${names.map((a) => `(void)${a};`).join(' ')}`,
-      ...part.loads.map(([t, s]) => `  const S ${t} = scratch[${s}];`),
-      ...part.statements.map((st) => {
-        if (st.defines) return `  const S ${st.defines} = ${st.expression};`;
-        const { out, index } = outputOf(u, st.index);
-        return `  ${out.name}[${index}] = ${st.expression};`;
-      }),
-      ...part.stores.map(([t, s]) => `  scratch[${s}] = ${t};`),
+      ...partBody(u, part, 'S'),
       '}',
     ].join('\n');
   });

@@ -11,6 +11,8 @@
  * speed of τ, M and fd the benchmarks hold, is what it was.
  */
 
+import { outputOf, type Unit } from './backend';
+
 /** Statements from which a function is split (τ, M and fd of a 30-joint humanoid stay whole). */
 export const PART_FROM = 2500;
 /** Statements per part. */
@@ -106,4 +108,40 @@ export function splitBody(
     ),
   }));
   return { parts, slots };
+}
+
+/**
+ * The macro a part is declared with (`${NAME}_PART`): a function the compiler keeps apart, not
+ * inlined; `storage` before it (C's parts are `static`; C++'s are templates in `detail`).
+ */
+export function partMacro(name: string, storage: '' | 'static '): string[] {
+  const M = `${name.toUpperCase()}_PART`;
+  return [
+    '/* the parts of a large function: kept apart, so that each compiles as a small one */',
+    '#if defined(__GNUC__)',
+    `#define ${M} ${storage}__attribute__((noinline))`,
+    '#elif defined(_MSC_VER)',
+    `#define ${M} ${storage}__declspec(noinline)`,
+    '#else',
+    `#define ${M}${storage === '' ? '' : ` ${storage.trim()}`}`,
+    '#endif',
+  ];
+}
+
+/**
+ * A part's body in C or C++ (`scalar` double or S): every argument and the workspace cast to
+ * void, the crossing temporaries loaded, its statements, the ones later parts read stored.
+ */
+export function partBody(u: Unit, part: Part, scalar: string): string[] {
+  const names = [...u.args, ...u.outs.map((x) => x.name), 'scratch'];
+  return [
+    `  ${names.map((a) => `(void)${a};`).join(' ')}`,
+    ...part.loads.map(([t, s]) => `  const ${scalar} ${t} = scratch[${s}];`),
+    ...part.statements.map((st) => {
+      if (st.defines) return `  const ${scalar} ${st.defines} = ${st.expression};`;
+      const { out, index } = outputOf(u, st.index);
+      return `  ${out.name}[${index}] = ${st.expression};`;
+    }),
+    ...part.stores.map(([t, s]) => `  scratch[${s}] = ${t};`),
+  ];
 }
