@@ -4,7 +4,12 @@
  * then M in blocks (the base's: the whole robot as one rigid body about the base origin; the
  * coupling; the joints' D), C ν, G, the joints' Christoffel symbols and the transforms.
  */
-import { documentEntry, DOCUMENT_PREAMBLE, escapeTextMode } from './latex-document';
+import {
+  documentEntry,
+  DOCUMENT_PREAMBLE,
+  escapeTextMode,
+  frictionAndTransforms,
+} from './latex-document';
 import type { Printed } from './present';
 import { conventionText, type DerivationReport } from './report';
 import type { FloatingReport, RowBound } from './floating-report';
@@ -42,9 +47,7 @@ function conventions(f: FloatingReport, latex: boolean): string {
     ? latex
       ? "; $g = (g_x, g_y, g_z)$ is gravity in base axes ($R^{\\mathsf T} g_{\\mathrm{world}}$, $R$ the base's orientation)"
       : "; g_x, g_y, g_z: gravity in base axes (R^T g_world, R the base's orientation)"
-    : latex
-      ? '; zero gravity'
-      : '; zero gravity';
+    : '; zero gravity';
   return nu + g;
 }
 
@@ -170,22 +173,7 @@ export function floatingLatex(r: DerivationReport): string {
   f.Cv.forEach((x, a) => eq(`(C\\nu)_{${rowSub(f, a, true)}}`, `Cv_${rowSub(f, a, false)}`, x));
   out.push('\\subsection*{Gravity vector $G(q, g)$}');
   f.G.forEach((x, a) => eq(`G_{${rowSub(f, a, true)}}`, `G_${rowSub(f, a, false)}`, x));
-  if (r.friction) {
-    out.push(
-      '\\subsection*{Friction $F(\\dot q) = F_v \\dot q + F_c \\operatorname{sgn}(\\dot q)$}',
-    );
-    r.friction.forEach((x, i) => eq(`F_{${i + 1}}`, `F${i + 1}`, x));
-  }
-  out.push("\\subsection*{Transforms $T_{0i}$ (frame 0 is the base's)}");
-  r.T0.forEach((T, i) => {
-    for (let row = 0; row < 3; row++)
-      for (let c = 0; c < 4; c++)
-        eq(
-          `\\left(T_{0${i + 1}}\\right)_{${row + 1}${c + 1}}`,
-          `T0${i + 1}[${row + 1},${c + 1}]`,
-          T[row]![c]!,
-        );
-  });
+  frictionAndTransforms(r, out, eq, "\\subsection*{Transforms $T_{0i}$ (frame 0 is the base's)}");
   out.push('\\end{document}', '');
   return out.join('\n');
 }

@@ -57,6 +57,34 @@ export const DOCUMENT_PREAMBLE: readonly string[] = [
   '\\begin{document}',
 ];
 
+/**
+ * The friction's entries (when some joint has friction) and every T_0i entry by entry, under
+ * `heading`: the end of both documents (this one and a floating robot's, floating-print.ts).
+ */
+export function frictionAndTransforms(
+  r: DerivationReport,
+  out: string[],
+  eq: (lhs: string, name: string, p: Printed) => void,
+  heading: string,
+): void {
+  if (r.friction) {
+    out.push(
+      '\\subsection*{Friction $F(\\dot q) = F_v \\dot q + F_c \\operatorname{sgn}(\\dot q)$}',
+    );
+    r.friction.forEach((f, i) => eq(`F_{${i + 1}}`, `F${i + 1}`, f));
+  }
+  out.push(heading);
+  r.T0.forEach((T, i) => {
+    for (let row = 0; row < 3; row++)
+      for (let c = 0; c < 4; c++)
+        eq(
+          `\\left(T_{0${i + 1}}\\right)_{${row + 1}${c + 1}}`,
+          `T0${i + 1}[${row + 1},${c + 1}]`,
+          T[row]![c]!,
+        );
+  });
+}
+
 export function latexDocument(r: DerivationReport): string {
   if (r.floating) return floatingLatex(r);
   const out: string[] = [];
@@ -105,21 +133,7 @@ export function latexDocument(r: DerivationReport): string {
   }
   out.push(`\\subsection*{Gravity vector $G${phi}$}`);
   r.G.forEach((g, i) => eq(`G${phi}_{${i + 1}}`, `G${i + 1}`, g));
-  if (r.friction) {
-    out.push(
-      '\\subsection*{Friction $F(\\dot q) = F_v \\dot q + F_c \\operatorname{sgn}(\\dot q)$}',
-    );
-    r.friction.forEach((f, i) => eq(`F_{${i + 1}}`, `F${i + 1}`, f));
-  }
-  out.push('\\subsection*{Transforms $T_{0i}$}');
-  r.T0.forEach((T, i) => {
-    for (let row = 0; row < 3; row++) {
-      for (let c = 0; c < 4; c++) {
-        const ix = `${row + 1}${c + 1}`;
-        eq(`\\left(T_{0${i + 1}}\\right)_{${ix}}`, `T0${i + 1}[${row + 1},${c + 1}]`, T[row]![c]!);
-      }
-    }
-  });
+  frictionAndTransforms(r, out, eq, '\\subsection*{Transforms $T_{0i}$}');
   for (const f of r.frames ?? []) {
     const name = escapeTextMode(f.name);
     out.push(
