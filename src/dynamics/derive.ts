@@ -19,7 +19,7 @@ import {
   massMatrixDerivatives,
 } from './christoffel';
 import type { JointSymbols } from './joint';
-import { compositeBodies, massMatrixComposite } from './composite-inertia';
+import { compositeBodies, massMatrixComposite, type SpatialInertia } from './composite-inertia';
 import { gravityFromMoments } from './gravity';
 import {
   absoluteChains,
@@ -73,6 +73,11 @@ export interface Derivation {
   readonly D: readonly (readonly Poly[])[];
   /** dD[k][i][j] = ∂D_ij/∂q_k, where the route computed them (`energy`; the paper's route does not). */
   readonly dD?: readonly (readonly (readonly Poly[])[])[];
+  /**
+   * bodies[k]: link k's subtree as one rigid body about O_k (composite-inertia.ts), where the
+   * route built them (`energy` in q): a floating base's blocks are made of them too.
+   */
+  readonly bodies?: readonly SpatialInertia[];
   /** c[i][j][k]: Christoffel symbols of the first kind (= the paper's H_ijk), symmetric in j, k. */
   readonly christoffel: readonly (readonly (readonly Poly[])[])[];
   /** C(q, q̇) with Ḋ − 2C skew-symmetric. */
@@ -169,6 +174,7 @@ function deriveUnbounded(robot: RobotPolys, options: DeriveOptions, maxTerms: nu
   );
   let form: () => Form;
   let dD: Poly[][][] | undefined;
+  let bodies: SpatialInertia[] | undefined;
   let absolute: AbsoluteForm | undefined;
   // measured (floating-point) coefficients: negligible terms go (cas/negligible.ts), before
   // anything is built from D, c and G, so that τ = D q̈ + C q̇ + G still holds term by term
@@ -194,7 +200,7 @@ function deriveUnbounded(robot: RobotPolys, options: DeriveOptions, maxTerms: nu
     );
   } else {
     const J = linkJacobians(robot, options);
-    const bodies = compositeBodies(robot, options);
+    bodies = compositeBodies(robot, options);
     const D = massMatrixComposite(robot, J, bodies).map(prune);
     dD = massMatrixDerivatives(D, joints, options);
     const f = {
@@ -223,6 +229,7 @@ function deriveUnbounded(robot: RobotPolys, options: DeriveOptions, maxTerms: nu
       return form().D;
     },
     ...(dD ? { dD } : {}),
+    ...(bodies ? { bodies } : {}),
     get christoffel() {
       return form().christoffel;
     },

@@ -147,7 +147,8 @@ function floatingForm(
   const n = d.n;
   const nv = 6 + n;
   const prune = (p: Poly) => withoutNegligible(p);
-  const bodies = compositeBodies(robot, options);
+  // (the joints' derivation built them, in q by the energy route)
+  const bodies = d.bodies ?? compositeBodies(robot, options);
   // the whole robot about O_0: the base's body and each root's subtree moved into frame 0
   let whole = base;
   robot.parents.forEach((p, r) => {
