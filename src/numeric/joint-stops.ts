@@ -24,12 +24,9 @@ import { choleskySolve } from './compiled-dynamics';
 import type { ForwardModel } from './forward-model';
 import { quaternionMatrix } from '../model/free-flyer';
 import { numberField } from '../spatial/field';
+import { vec3Ops, type Vec3 } from '../spatial/vec3';
 
-const cross = (a: readonly number[], b: readonly number[]): number[] => [
-  a[1]! * b[2]! - a[2]! * b[1]!,
-  a[2]! * b[0]! - a[0]! * b[2]!,
-  a[0]! * b[1]! - a[1]! * b[0]!,
-];
+const { cross } = vec3Ops(numberField);
 
 /** `limits[k]`: joint k's [lower, upper], or undefined (a continuous joint, or none given). */
 export type JointLimits = readonly (readonly [number, number] | undefined)[];
@@ -56,7 +53,7 @@ export class JointStops {
   /** Puts q back within the limits and stops the joints moving outward at them (in place). */
   apply(q: Float64Array, qd: Float64Array): void {
     const { base, shift } = this;
-    // a floating base's momentum M_b q̇ before q is moved (only when a joint is past a stop)
+    // a floating base's momentum and centre of mass before q is moved (when a joint is past a stop)
     const past = this.limits.some(
       (lim, k) => lim && (q[base + shift + k]! < lim[0] || q[base + shift + k]! > lim[1]),
     );
@@ -148,13 +145,13 @@ export class JointStops {
     this.model.evaluate(q, qd, this.D, Cqd, G);
     const p = this.rows(qd);
     const c = this.com();
-    const L = [p[0]!, p[1]!, p[2]!];
+    const L: Vec3<number> = [p[0]!, p[1]!, p[2]!];
     const cL = cross(c, L);
     return { L, KG: [0, 1, 2].map((k) => p[3 + k]! - cL[k]!), c };
   }
 
   /** c = h/m from the base block M_bb = [m E, −[h]×; [h]×, I_O] of the D last evaluated. */
-  private com(): number[] {
+  private com(): Vec3<number> {
     const n = this.model.n;
     const D = (r: number, s: number) => this.D[r * n + s]!;
     const m = D(0, 0);
