@@ -32,11 +32,13 @@ export function rowNote(b: RowBound | undefined): string {
 const AXES = ['x', 'y', 'z'];
 
 /** Row a's subscript: f_x … n_z for the base's six, the joint's number after them. */
-function rowSub(f: FloatingReport, a: number, latex: boolean): string {
+export function rowSub(f: FloatingReport, a: number, latex: boolean): string {
   if (a >= 6) return `${a - 5}`;
   return latex ? f.rows[a]!.latex : f.rows[a]!.text;
 }
-const BASE_ROWS = ['v_x', 'v_y', 'v_z', 'w_x', 'w_y', 'w_z'];
+/** The base's six rows of M_bj (its velocities): text and LaTeX. */
+export const BASE_ROWS = ['v_x', 'v_y', 'v_z', 'w_x', 'w_y', 'w_z'];
+export const BASE_ROWS_LATEX = ['v_x', 'v_y', 'v_z', '\\omega_x', '\\omega_y', '\\omega_z'];
 
 /** What the symbols are: said once at the top of both formats. */
 function conventions(f: FloatingReport, latex: boolean): string {
@@ -137,7 +139,6 @@ export function floatingLatex(r: DerivationReport): string {
   const out: string[] = [];
   const eq = (lhs: string, name: string, p: Printed) => out.push(documentEntry(lhs, name, p));
   const axisL = (k: number) => AXES[k]!;
-  const baseRowL = ['v_x', 'v_y', 'v_z', '\\omega_x', '\\omega_y', '\\omega_z'];
   out.push(
     ...DOCUMENT_PREAMBLE,
     `\\section*{${escapeTextMode(r.name || 'Robot')}: equations of motion on a floating base}`,
@@ -163,7 +164,7 @@ export function floatingLatex(r: DerivationReport): string {
   );
   f.coupling.forEach((row, b) =>
     row.forEach((x, j) => {
-      if (x.text !== '0') eq(`M_{${baseRowL[b]},${j + 1}}`, `M_${BASE_ROWS[b]},${j + 1}`, x);
+      if (x.text !== '0') eq(`M_{${BASE_ROWS_LATEX[b]},${j + 1}}`, `M_${BASE_ROWS[b]},${j + 1}`, x);
     }),
   );
   out.push("$D$: the joints' block (the robot bolted at its base).");

@@ -6,7 +6,7 @@
  */
 import type { DerivationReport } from '../dynamics/report';
 import type { FloatingReport } from '../dynamics/floating-report';
-import { rowNote } from '../dynamics/floating-print';
+import { BASE_ROWS, BASE_ROWS_LATEX, rowNote, rowSub } from '../dynamics/floating-print';
 import type { Printed } from '../dynamics/present';
 import { latexDocument } from '../dynamics/latex-document';
 import {
@@ -264,8 +264,8 @@ export class EquationsView {
     const n = r.n;
     const sig = f.significance;
     const axes = ['x', 'y', 'z'];
-    const rowSub = (a: number) => (a < 6 ? f.rows[a]!.latex : `${a - 5}`);
-    const rowText = (a: number) => (a < 6 ? f.rows[a]!.text : `${a - 5}`);
+    const rowLatex = (a: number) => rowSub(f, a, true);
+    const rowText = (a: number) => rowSub(f, a, false);
     const sections: HTMLElement[] = [];
     sections.push(
       this.section(
@@ -308,16 +308,14 @@ export class EquationsView {
         base,
       ),
     );
-    const baseRows = ['v_x', 'v_y', 'v_z', '\\omega_x', '\\omega_y', '\\omega_z'];
-    const baseText = ['v_x', 'v_y', 'v_z', 'w_x', 'w_y', 'w_z'];
     const coupling: HTMLElement[] = [];
     f.coupling.forEach((row, b) =>
       row.forEach((x, j) => {
         if (x.text !== '0')
           coupling.push(
             this.entry(
-              `M_{${baseRows[b]},${j + 1}}`,
-              `M_${baseText[b]},${j + 1}`,
+              `M_{${BASE_ROWS_LATEX[b]},${j + 1}}`,
+              `M_${BASE_ROWS[b]},${j + 1}`,
               x,
               false,
               droppedNote(sig?.coupling[b]![j]),
@@ -352,7 +350,7 @@ export class EquationsView {
         "the base's rows carry Ṁ_b ν + V ×* P (P = M_b ν, the momentum about the base origin); the joints' Ṁ_j ν − ½ νᵀ ∂M/∂q_j ν",
         false,
         f.Cv.map((x, a) =>
-          this.entry(`(C\\nu)_{${rowSub(a)}}`, `Cv_${rowText(a)}`, x, false, rowNote(sig?.Cv[a])),
+          this.entry(`(C\\nu)_{${rowLatex(a)}}`, `Cv_${rowText(a)}`, x, false, rowNote(sig?.Cv[a])),
         ),
       ),
       this.section(
@@ -360,7 +358,7 @@ export class EquationsView {
         'G = [−m g; −h × g; G_q]: what holds the robot against gravity',
         false,
         f.G.map((x, a) =>
-          this.entry(`G_{${rowSub(a)}}`, `G_${rowText(a)}`, x, false, rowNote(sig?.G[a])),
+          this.entry(`G_{${rowLatex(a)}}`, `G_${rowText(a)}`, x, false, rowNote(sig?.G[a])),
         ),
       ),
     );
