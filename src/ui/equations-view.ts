@@ -83,7 +83,14 @@ export class EquationsView {
     );
 
     if (r.floating) {
-      this.root.replaceChildren(toolbar, ...this.floatingSections(r, r.floating));
+      // printed filtered (a quadruped's 16,000 terms, significance auto): said above it all
+      const note = significanceBanner(
+        r.significance?.eps,
+        'the terms of each entry of M, and of each coefficient of C ν, G and τ,',
+        '',
+        'The simulation and the code use',
+      );
+      this.root.replaceChildren(...note, toolbar, ...this.floatingSections(r, r.floating));
       return;
     }
     const n = r.n;
@@ -216,16 +223,12 @@ export class EquationsView {
       ),
     );
     sections.push(this.transforms(r));
-    const sig = r.significance;
-    const banner = sig
-      ? [
-          el('p', {
-            class: 'significance-note',
-            id: 'significance-note',
-            text: `Printed with significance ${sig.eps}: the terms of D, the Christoffel symbols and G below ${sig.eps} of their entry's largest magnitude over the joint ranges are left out, the Christoffel symbols (and C) are those of the printed D, filtered again, and τ is written by the names of its entries; each entry gives the bound on what it differs by from the full model. The simulation, the code and identification use the full model (Significance: off prints it).`,
-          }),
-        ]
-      : [];
+    const banner = significanceBanner(
+      r.significance?.eps,
+      'the terms of D, the Christoffel symbols and G',
+      ', the Christoffel symbols (and C) are those of the printed D, filtered again, and τ is written by the names of its entries',
+      'The simulation, the code and identification use',
+    );
     this.root.replaceChildren(...banner, ...sections);
   }
 
@@ -464,6 +467,26 @@ export class EquationsView {
     this.lazy(math, `${lhsLatex} = ${p.latex}`, now, `${name} = ${p.text}`);
     return card;
   }
+}
+
+/**
+ * The banner above a derivation printed with significance filtering (significance.ts): what
+ * was left out and what still uses the full model; none when printed whole.
+ */
+function significanceBanner(
+  eps: number | undefined,
+  what: string,
+  also: string,
+  uses: string,
+): HTMLElement[] {
+  if (eps === undefined) return [];
+  return [
+    el('p', {
+      class: 'significance-note',
+      id: 'significance-note',
+      text: `Printed with significance ${eps}: ${what} below ${eps} of their entry's largest magnitude over the joint ranges are left out${also}; each entry gives the bound on what it differs by from the full model. ${uses} the full model (Significance: off prints it).`,
+    }),
+  ];
 }
 
 function fileBase(r: DerivationReport): string {
