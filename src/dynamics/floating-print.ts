@@ -8,6 +8,7 @@ import {
   documentEntry,
   DOCUMENT_PREAMBLE,
   escapeTextMode,
+  framesLatex,
   frictionAndTransforms,
 } from './latex-document';
 import type { Printed } from './present';
@@ -175,6 +176,12 @@ export function floatingLatex(r: DerivationReport): string {
   out.push('\\subsection*{Gravity vector $G(q, g)$}');
   f.G.forEach((x, a) => eq(`G_{${rowSub(f, a, true)}}`, `G_${rowSub(f, a, false)}`, x));
   frictionAndTransforms(r, out, eq, "\\subsection*{Transforms $T_{0i}$ (frame 0 is the base's)}");
+  framesLatex(
+    r,
+    out,
+    eq,
+    "; its columns are the joints', the base's six being $[E, -[p]_\\times; 0, E]$, $p$ the frame's origin in the base frame",
+  );
   out.push('\\end{document}', '');
   return out.join('\n');
 }

@@ -134,11 +134,26 @@ export function latexDocument(r: DerivationReport): string {
   out.push(`\\subsection*{Gravity vector $G${phi}$}`);
   r.G.forEach((g, i) => eq(`G${phi}_{${i + 1}}`, `G${i + 1}`, g));
   frictionAndTransforms(r, out, eq, '\\subsection*{Transforms $T_{0i}$}');
+  framesLatex(r, out, eq);
+  out.push('\\end{document}', '');
+  return out.join('\n');
+}
+
+/**
+ * The frames' sections (derive --frames): each frame's pose and its Jacobian, entry by entry;
+ * `baseColumns` says what a floating base's six columns are (the Jacobian holds the joints').
+ */
+export function framesLatex(
+  r: DerivationReport,
+  out: string[],
+  eq: (lhs: string, name: string, p: Printed) => void,
+  baseColumns = '',
+): void {
   for (const f of r.frames ?? []) {
     const name = escapeTextMode(f.name);
     out.push(
       `\\subsection*{Frame ${name} (on ${f.link === 0 ? 'the base' : `link ${f.link}`})}`,
-      `Its pose $T_{0F}$ and its Jacobian $J$ (base axes, about the frame's origin; rows $v_x, v_y, v_z, \\omega_x, \\omega_y, \\omega_z$; the entries not shown are 0).`,
+      `Its pose $T_{0F}$ and its Jacobian $J$ (base axes, about the frame's origin; rows $v_x, v_y, v_z, \\omega_x, \\omega_y, \\omega_z$; the entries not shown are 0${baseColumns}).`,
     );
     for (let row = 0; row < 3; row++)
       for (let c = 0; c < 4; c++)
@@ -149,6 +164,4 @@ export function latexDocument(r: DerivationReport): string {
       }),
     );
   }
-  out.push('\\end{document}', '');
-  return out.join('\n');
 }

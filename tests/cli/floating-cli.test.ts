@@ -121,6 +121,16 @@ describe('dynagen with a floating base', () => {
       expect(r.status).toBe(2);
       expect(r.err).toMatch(/floating base/);
     }
+    // --frames in every format: the pose and the joints' Jacobian columns
+    const satellite = join(EXAMPLES_DIR, 'satellite-arm.json');
+    const framed = cli('derive', satellite, '--frames', 'tool');
+    expect(framed.status, framed.err).toBe(0);
+    expect(framed.out).toMatch(/^## Frame tool \(on link 3\): pose T0F in the base frame/m);
+    const latex = cli('derive', satellite, '--frames', 'tool', '--format', 'latex').out;
+    expect(latex).toContain('\\subsection*{Frame tool (on link 3)}');
+    expect(latex).toMatch(/\$\[E, -\[p\]_\\times; 0, E\]\$/);
+    expect(latex).toMatch(/\\left\(T_\{0F\}\\right\)_\{14\}/);
+    expect(latex.indexOf('Frame tool')).toBeLessThan(latex.indexOf('\\end{document}'));
     const sat = cli('export', join(EXAMPLES_DIR, 'satellite-arm.json'), '--format', 'urdf');
     expect(sat.status).toBe(0);
     expect(sat.out).toMatch(/<link name="base_link">\s*<inertial>[\s\S]*<mass value="200"\/>/);
