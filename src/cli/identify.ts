@@ -49,6 +49,7 @@ import { choice, maxTermsOption, parseArgs } from './args';
 import { CliError } from './errors';
 import { readJson, readLines, readRobot, withRobotFile } from './io';
 import { refuseFloating } from '../robot/base-support';
+import { refuseCoupled } from '../robot/coupling-support';
 import type { Io } from './main';
 import { parseStates } from './states';
 
@@ -86,7 +87,10 @@ export function runIdentify(argv: readonly string[], io: Io): void {
   );
   const path = positional[0]!;
   const robot = readRobot(path);
-  withRobotFile(path, () => refuseFloating(robot, 'identification'));
+  withRobotFile(path, () => {
+    refuseFloating(robot, 'identification');
+    refuseCoupled(robot, 'identification');
+  });
   const maxTerms = maxTermsOption(options.get('max-terms'));
   const data = options.get('data');
   const { b, report } = withRobotFile(path, () =>
@@ -324,7 +328,10 @@ export function runExcite(argv: readonly string[], io: Io): void {
   if (positional.length !== 1) throw new CliError('excite takes one robot file');
   const path = positional[0]!;
   const robot = readRobot(path);
-  withRobotFile(path, () => refuseFloating(robot, 'identification'));
+  withRobotFile(path, () => {
+    refuseFloating(robot, 'identification');
+    refuseCoupled(robot, 'identification');
+  });
   const number = (name: string, fallback: number, ok: (x: number) => boolean, what: string) => {
     const t = options.get(name);
     if (t === undefined) return fallback;

@@ -1,6 +1,6 @@
 /**
  * dynagen import ROBOT.urdf [--tip LINK] [--base LINK] [--gravity gx,gy,gz]
- *     [--convention modified|urdf] [--floating] [--no-snap] [--no-source]
+ *     [--convention modified|urdf] [--floating] [--no-mimic] [--no-snap] [--no-source]
  *
  * Prints the serial chain of a URDF (with --tip, or when it has one), or else its whole
  * tree, as a dynagen robot (urdf/urdf-import.ts) on standard output; what it merged, locked or read as quarter turns and zeros (snap.ts;
@@ -8,7 +8,7 @@
  * file as its `source` (so that `identify --write-urdf` and `export` write the user's own file
  * back with the identified bodies), unless `--no-source`. `--floating` frees the root link
  * (issue 32): a free-flyer as Pinocchio's JointModelFreeFlyer, the whole tree in the urdf
- * convention.
+ * convention. A `<mimic>` joint follows its joint (issue 33) unless `--no-mimic`.
  */
 import type { Vec3n } from '../numeric/numeric-robot';
 import { importUrdf, withSource } from '../urdf/urdf-import';
@@ -27,6 +27,7 @@ export function runImport(argv: readonly string[], io: Io): void {
     'no-snap': 'flag',
     'no-source': 'flag',
     floating: 'flag',
+    'no-mimic': 'flag',
   });
   // a chain is written in modified DH unless asked, a whole tree in the urdf convention
   const convention = options.has('convention')
@@ -52,6 +53,7 @@ export function runImport(argv: readonly string[], io: Io): void {
     ...(gravity ? { gravity } : {}),
     ...(convention ? { convention } : {}),
     ...(options.has('floating') ? { floating: true } : {}),
+    ...(options.has('no-mimic') ? { mimic: false } : {}),
     snap: !options.has('no-snap'),
   };
   try {

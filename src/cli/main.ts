@@ -45,6 +45,15 @@ import { runExport } from './export';
 import { runExcite, runIdentify } from './identify';
 import { runImport } from './import';
 import { parseStates, type EvalState } from './states';
+import { couplingOf } from '../model/coupling';
+import { refuseCoupled } from '../robot/coupling-support';
+import { coupledCoordinatesText } from '../model/coupled-coordinates';
+import {
+  coupledDynamicsAtState,
+  coupledFrictionOptions,
+  coupledFrictionTorque,
+} from '../numeric/coupled';
+
 import {
   DEFAULT_WRENCH_REFERENCE,
   externalTorques,
@@ -80,7 +89,7 @@ export const USAGE = `usage:
       [--optimize [--period 10] [--harmonics 5] [--qd-max 1] [--qdd-max 2]
        [--evaluations 1000] [--coefficients FILE.json] [--friction]]
   dynagen import ROBOT.urdf [--tip LINK] [--base LINK] [--gravity gx,gy,gz]
-      [--convention modified|urdf] [--floating] [--no-snap] [--no-source]
+      [--convention modified|urdf] [--floating] [--no-mimic] [--no-snap] [--no-source]
   dynagen export ROBOT.json --format urdf
   dynagen help
 
@@ -103,7 +112,9 @@ file's numbers. A URDF with several chains and no --tip is imported whole, as a 
 urdf convention (a link's "parent" names the link it hangs from). --floating frees the root
 link (a legged robot, a humanoid): then STATES' q is [x y z qx qy qz qw, the joints] and qd,
 qdd are [v, w of the base in its axes, the joints] (Pinocchio's free-flyer), eval adds
-"centroidal" (mass, com, Ag, dAg_v, hg) and simulate "hg".`;
+"centroidal" (mass, com, Ag, dAg_v, hg) and simulate "hg". A URDF's <mimic> joints follow
+their joints (a link's "mimic"; a "coupling" matrix couples them generally): STATES, eval,
+simulate and codegen are then in the independent joints; --no-mimic makes each its own.`;
 
 export interface Io {
   out(s: string): void;
@@ -168,6 +179,13 @@ function runDerive(argv: readonly string[], io: Io): void {
         "a floating base's closed form has one route (Lagrange's equations with the base's quasi-velocities, in the joint angles q): leave out --method and --coordinates",
       );
   }
+  // coupled joints (issue 33): the closed form in the independent joints, not yet the rest
+  if (couplingOf(robot))
+    withRobotFile(path, () => {
+      if (isStepsFormat(format)) refuseCoupled(robot, `--format ${format}`);
+      if (coordinates === 'absolute') refuseCoupled(robot, '--coordinates absolute');
+      if (options.has('frames')) refuseCoupled(robot, '--frames');
+    });
   if (isStepsFormat(format)) {
     if (coordinates === 'absolute' || significance !== undefined)
       throw new CliError(
@@ -340,7 +358,9 @@ function runSimulate(argv: readonly string[], io: Io): void {
   if (positional.length !== 1) throw new CliError('simulate takes one robot file');
   const robot = readRobot(positional[0]!);
   notePhysicalIssues(robot, io, 'the simulated motion may be meaningless');
-  const n = robot.links.length;
+  // coupled joints (issue 33): the motion of the independent coordinates y
+  const coupling = couplingOf(robot);
+  const n = coupling?.m ?? robot.links.length;
   const torque = choice(
     'torque',
     options.get('torque'),
@@ -375,10 +395,22 @@ function runSimulate(argv: readonly string[], io: Io): void {
     withRobotFile(positional[0]!, () => checkConfiguration(nr, { q: q0, qd: qd0 }, '--q0/--qd0'));
     q0.splice(0, q0.length, ...normalizedConfiguration(nr, q0));
   }
-  const friction = frictionOptions(nr, numberList('friction', options.get('friction'), n, 0));
+  const extraViscous = numberList('friction', options.get('friction'), n, 0);
+  const friction = coupling
+    ? withRobotFile(positional[0]!, () => {
+        const own = frictionOptions(nr);
+        const y = coupledFrictionOptions(coupling, own.friction, own.coulomb);
+        return { ...y, friction: y.friction.map((f, j) => f + extraViscous[j]!) };
+      })
+    : frictionOptions(nr, extraViscous);
+  if (coupling && lists.get('wrench')) refuseCoupled(robot, '--wrench');
   const wrenches = withRobotFile(positional[0]!, () =>
     resolveWrenches(robot, (lists.get('wrench') ?? []).map(wrenchOption)),
   );
+  // a coupled robot's stops: its independent joints' (a mimic's are its primary's, scaled)
+  const limits = robot.links
+    .map((l) => l.limits)
+    .filter((_, i) => !coupling || coupling.independent?.includes(i));
   const trajectory = simulate(
     model,
     q0,
@@ -395,7 +427,7 @@ function runSimulate(argv: readonly string[], io: Io): void {
         ? { external: (q, out) => out.set(externalTorques(nr, wrenches, q)) }
         : {}),
       // the links' limits are stops (numeric/joint-stops.ts) unless --no-limits
-      ...(options.has('no-limits') ? {} : { limits: robot.links.map((l) => l.limits) }),
+      ...(options.has('no-limits') || (coupling && !coupling.independent) ? {} : { limits }),
     },
     duration,
     every,
@@ -444,21 +476,28 @@ function runEval(argv: readonly string[], io: Io): void {
   );
   const robot = readRobot(positional[0]!);
   const floating = robot.base === 'floating';
+  // coupled joints (issue 33): the states are in the independent coordinates y
+  const coupling = couplingOf(robot);
+  if (coupling && frameNames) refuseCoupled(robot, '--frames');
   const parsed = parseStates(
     readJson(positional[1]!),
-    robot.links.length,
+    coupling?.m ?? robot.links.length,
     positional[1]!,
     floating,
+    coupling && coupledCoordinatesText(robot, coupling),
   );
+  if (coupling && parsed.some((s) => s.wrenches)) refuseCoupled(robot, 'wrenches');
   // generic twists or offsets, or more joints than a closed form can hold: the closed form
   // would be huge (or over its budget after seconds of work), the recursion answers at once
   const why = floating
     ? 'a floating base (its closed form is often past its budget: a humanoid is)'
-    : hasGenericAngles(robot)
-      ? 'generic twists or offsets'
-      : robot.links.length > CLOSED_FORM_MAX_JOINTS
-        ? `${robot.links.length} joints (a closed form of more than ${CLOSED_FORM_MAX_JOINTS} is over its budget)`
-        : undefined;
+    : coupling && !coupling.independent
+      ? 'a coupling matrix (its closed form is not written yet)'
+      : hasGenericAngles(robot)
+        ? 'generic twists or offsets'
+        : robot.links.length > CLOSED_FORM_MAX_JOINTS
+          ? `${robot.links.length} joints (a closed form of more than ${CLOSED_FORM_MAX_JOINTS} is over its budget)`
+          : undefined;
   const method = options.get('method') === undefined && why ? 'recursion' : asked;
   if (method !== asked)
     io.err(
@@ -481,7 +520,9 @@ function runEval(argv: readonly string[], io: Io): void {
   const results = withRobotFile(positional[0]!, () => {
     if (method === 'newton-euler')
       return states.map((s) =>
-        newtonEulerDynamics(nr, Array.from(s.q), Array.from(s.qd!), Array.from(s.qdd!)),
+        coupling
+          ? coupledDynamicsAtState(nr, coupling, Array.from(s.q), s.qd!, s.qdd!)
+          : newtonEulerDynamics(nr, Array.from(s.q), Array.from(s.qd!), Array.from(s.qdd!)),
       );
     if (method === 'recursion') return byRecursion(robot, nr, states);
     try {
@@ -541,6 +582,7 @@ function runEval(argv: readonly string[], io: Io): void {
 /** τ, M, G and C q̇ at each state by the generated recursion (its code grows linearly with n). */
 function byRecursion(robot: RobotModel, nr: NumericRobot, states: readonly EvalState[]) {
   const model = instantiate(recursionSpec(robot));
+  const coupling = couplingOf(robot);
   const n = model.n;
   return states.map((s) => {
     const D = new Float64Array(n * n);
@@ -548,7 +590,7 @@ function byRecursion(robot: RobotModel, nr: NumericRobot, states: readonly EvalS
     const G = new Float64Array(n);
     model.evaluate(s.q, s.qd!, D, Cqd, G);
     const M = Array.from({ length: n }, (_, i) => Array.from(D.subarray(i * n, i * n + n)));
-    const F = frictionTorque(nr, s.qd!);
+    const F = coupling ? coupledFrictionTorque(nr, coupling, s.qd!) : frictionTorque(nr, s.qd!);
     const tau = M.map((row, i) =>
       row.reduce((a, m, k) => a + m * s.qdd![k]!, Cqd[i]! + G[i]! + F[i]!),
     );

@@ -23,6 +23,8 @@ export function parseStates(
   n: number,
   file: string,
   floating = false,
+  /** what the n values are, where they are not the joints (coupled joints' coordinates) */
+  coordinates?: string,
 ): EvalState[] {
   const fail = (path: string, msg: string): never => {
     throw new CliError(`${file}: ${path}: ${msg}`);
@@ -43,7 +45,7 @@ export function parseStates(
       const v = o[k];
       const size = floating ? n + (k === 'q' ? 7 : 6) : n;
       const what = !floating
-        ? `the robot has ${n} joints`
+        ? (coordinates ?? `the robot has ${n} joints`)
         : k === 'q'
           ? `a floating robot's q has 7 + ${n} (x y z qx qy qz qw, then the joints)`
           : `a floating robot's ${k} has 6 + ${n} (the base's v and ω in its axes, then the joints)`;

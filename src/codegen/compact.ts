@@ -7,6 +7,8 @@
  */
 import { symbolLatex } from '../cas/names';
 import type { RobotModel } from '../robot/types';
+import { couplingOf } from '../model/coupling';
+import { coupledCoordinatesText } from '../model/coupled-coordinates';
 import type { Node } from './dag';
 import { generatedFunctions, type GeneratedFunctions } from './functions';
 import { straightLine, type Syntax } from './straight-line';
@@ -109,6 +111,7 @@ export function compactText(model: RobotModel, lines: readonly CompactLine[]): s
           '# joint k is link k + 1, at q(7+k), qd(6+k) and tau(6+k).',
         ]
       : []),
+    ...coupledHeader(model),
     ...lines.map((x) => x.text),
     '',
   ].join('\n');
@@ -126,9 +129,28 @@ export function compactLatexDocument(model: RobotModel, lines: readonly CompactL
     '\\begin{document}',
     `\\section*{${name}: the Newton-Euler recursion of $\\tau$}`,
     '$\\omega_i, \\dot\\omega_i$: angular velocity and acceleration of link $i$; $\\dot v_i$: acceleration of its origin (gravity included); $F_i, N_i$: its inertial force and moment; $f_i, n_i$: force and moment on link $i$ from link $i-1$; components in frame $i$; $S_i = \\sin q_i$, $C_i = \\cos q_i$.',
+    ...coupledHeader(model).map((x) =>
+      x
+        .replace(/^# /, '')
+        .replace(/[\\{}$&#^_%~]/g, '')
+        .replace(/ · /g, ' ')
+        .replace(/…/g, '...'),
+    ),
     '\\medskip',
     ...lines.map((x) => `\\par\\noindent\\hangindent=3em\\hangafter=1$${x.latex}$`),
     '\\end{document}',
     '',
   ].join('\n');
+}
+
+/**
+ * Coupled joints (issue 33): the recursion's inputs q1 … qm are the independent coordinates
+ * y, and the tree's joints follow from them (the first lines below).
+ */
+function coupledHeader(model: RobotModel): string[] {
+  const c = couplingOf(model);
+  if (!c) return [];
+  return [
+    `# Coupled: q1..q${c.m}, qd, qdd and tau are the independent coordinates y (${coupledCoordinatesText(model, c)}); the links' joints are at q = G y + q0.`,
+  ];
 }

@@ -44,6 +44,9 @@ import { newtonEulerLinks } from '../algorithms/newton-euler';
 import { coordinatesOf, type Coordinates } from '../model/coordinates';
 import { refuseFloating } from '../robot/base-support';
 import { tangentConfiguration, type TangentConfiguration } from './tangent';
+import { couplingOf, type Coupling } from '../model/coupling';
+import { coupledForces, coupledMatrix, treeCoordinates } from '../algorithms/coupled-dynamics';
+import { refuseCoupled } from '../robot/coupling-support';
 import type { ExtraUnit } from './frame-functions';
 
 export const FUNCTION_NAMES = ['tau', 'M', 'G', 'Cqd', 'C', 'fd', 'dtau', 'dfd'] as const;
@@ -174,15 +177,33 @@ export interface FunctionOptions {
   readonly readable?: boolean;
 }
 
-/** A recursion the functions are built from: τ at given inputs, and M by composite bodies. */
+/**
+ * A recursion the functions are built from: τ at given inputs, M by composite bodies, and the
+ * joints' friction τ_f at given rates, each over the coordinates the functions take.
+ */
 interface Dynamics {
   tau(inputs: RneInputs): Node[];
   massMatrix(q: readonly Node[]): Node[][];
+  /** τ_f of coordinate i at the rates v (made when asked, in the order asked) */
+  friction(v: readonly Node[]): (i: number) => Node;
+}
+
+/** τ_f = Fv q̇ + Fc sgn q̇ of each joint (0 for a floating base's six, which come first). */
+function jointFriction(dag: Dag, robot: RobotNodes): Dynamics['friction'] {
+  return (v) => (i) => {
+    const l = robot.links[i - (v.length - robot.links.length)];
+    if (!l) return dag.zero;
+    return dag.add(dag.mul(l.viscous, v[i]!), dag.mul(l.coulomb, dag.sign(v[i]!)));
+  };
 }
 
 /** The recursion on each link's centre of mass (rne.ts). */
 function plainDynamics(dag: Dag, robot: RobotNodes): Dynamics {
-  return { tau: (i) => rne(dag, robot, i), massMatrix: (q) => compositeMass(dag, robot, q) };
+  return {
+    tau: (i) => rne(dag, robot, i),
+    massMatrix: (q) => compositeMass(dag, robot, q),
+    friction: jointFriction(dag, robot),
+  };
 }
 
 /** The recursion on the grouped bodies (grouped-rne.ts). */
@@ -190,6 +211,44 @@ function groupedDynamics(dag: Dag, robot: RobotNodes, links: readonly GroupedLin
   return {
     tau: (i) => groupedRne(dag, robot, i, links),
     massMatrix: (q) => groupedMassMatrix(dag, robot, q, links),
+    friction: jointFriction(dag, robot),
+  };
+}
+
+/**
+ * A tree's recursion in a coupled mechanism's coordinates y (issue 33; algorithms/
+ * coupled-dynamics.ts): the tree at q = G y + q0, q̇ = G ẏ, q̈ = G ÿ, and τ_y = Gᵀ τ,
+ * M_y = Gᵀ M G, the friction Gᵀ τ_f(G ẏ). Derivatives with respect to y follow by the chain
+ * rule through q(y), as the DAG differentiates.
+ */
+function coupledDynamics(dag: Dag, dyn: Dynamics, c: Coupling): Dynamics {
+  const rate = (y: readonly Node[]) => treeCoordinates(dag, c, y, false);
+  return {
+    tau: (i) =>
+      coupledForces(
+        dag,
+        c,
+        dyn.tau({
+          q: treeCoordinates(dag, c, i.q, true),
+          qd: rate(i.qd),
+          qdd: rate(i.qdd),
+          gravity: i.gravity,
+        }),
+      ),
+    massMatrix: (q) => {
+      const flat = coupledMatrix(dag, c, dyn.massMatrix(treeCoordinates(dag, c, q, true)).flat());
+      return Array.from({ length: c.m }, (_, i) => flat.slice(i * c.m, (i + 1) * c.m));
+    },
+    friction: (v) => {
+      const tree = rate(v);
+      const at = dyn.friction(tree);
+      const f = coupledForces(
+        dag,
+        c,
+        tree.map((_, i) => at(i)),
+      );
+      return (i) => f[i]!;
+    },
   };
 }
 
@@ -200,6 +259,9 @@ export function generatedFunctions(
 ): GeneratedFunctions {
   if (model.base === 'floating' && (options.params === 'grouped' || options.params === 'base'))
     refuseFloating(model, `--params ${options.params}`);
+  const coupling = couplingOf(model);
+  if (coupling && (options.params === 'grouped' || options.params === 'base'))
+    refuseCoupled(model, `--params ${options.params}`);
   if (options.params === 'grouped') return groupedFunctions(model, which);
   if (options.params === 'base') {
     if (!options.base)
@@ -210,23 +272,44 @@ export function generatedFunctions(
   }
   const dag = new Dag();
   const robot = robotNodes(dag, model);
-  if (model.base === 'floating') return floatingFunctions(dag, robot, which);
-  const n = robot.links.length;
+  if (model.base === 'floating') {
+    if (coupling) refuseCoupled(model, 'a floating base');
+    return floatingFunctions(dag, robot, which);
+  }
+  // coupled joints (issue 33): the functions of y, each recursion at q(y)
+  const over = (dyn: Dynamics) => (coupling ? coupledDynamics(dag, dyn, coupling) : dyn);
+  const n = coupling?.m ?? robot.links.length;
   if (options.readable)
     return {
       dag,
       robot,
       n,
-      outputs: build(dag, robot, which, plainDynamics(dag, robot)),
+      outputs: build(dag, robot, which, over(plainDynamics(dag, robot)), true, undefined, coupling),
       params: robot.params,
     };
   // a large robot's C (n forward passes over C q̇) is built once, from the C q̇ kept, not for
   // both recursions
   const late = n > COLUMNS_MAX_JOINTS && which.includes('C');
   const asked: readonly FunctionName[] = late ? [...new Set([...which, 'Cqd' as const])] : which;
-  const plain = build(dag, robot, asked, plainDynamics(dag, robot), !late);
+  const plain = build(
+    dag,
+    robot,
+    asked,
+    over(plainDynamics(dag, robot)),
+    !late,
+    undefined,
+    coupling,
+  );
   const links = groupedLinks(dag, robot);
-  const grouped = build(dag, robot, asked, groupedDynamics(dag, robot, links), !late);
+  const grouped = build(
+    dag,
+    robot,
+    asked,
+    over(groupedDynamics(dag, robot, links)),
+    !late,
+    undefined,
+    coupling,
+  );
   const cost = (roots: readonly Node[]) => {
     const c = countOps(roots);
     return c.mul + c.add;
@@ -238,7 +321,7 @@ export function generatedFunctions(
     outputs.C = coriolisMatrix(
       dag,
       outputs.Cqd,
-      robot.links.map((_, i) => dag.input('qd', i)),
+      Array.from({ length: n }, (_, i) => dag.input('qd', i)),
     );
     if (!which.includes('Cqd')) delete (outputs as Partial<typeof outputs>).Cqd;
   }
@@ -459,16 +542,14 @@ function build(
   coriolis = true,
   /** the coordinates, where they are not one per link (a floating base) */
   at?: Coordinates,
+  /** coupled joints: the coordinates are y, `dyn` is coupledDynamics */
+  coupled?: Coupling,
 ): Record<FunctionName, readonly Node[]> {
-  const n = at?.nv ?? robot.links.length;
-  // joint i's velocity coordinate: i, after a floating base's six
-  const shift = n - robot.links.length;
-  const withFriction = (tau: readonly Node[], v: readonly Node[]) =>
-    tau.map((t, i) => {
-      const l = robot.links[i - shift];
-      if (!l) return t;
-      return dag.add(t, dag.add(dag.mul(l.viscous, v[i]!), dag.mul(l.coulomb, dag.sign(v[i]!))));
-    });
+  const n = at?.nv ?? coupled?.m ?? robot.links.length;
+  const withFriction = (tau: readonly Node[], v: readonly Node[]) => {
+    const f = dyn.friction(v);
+    return tau.map((t, i) => dag.add(t, f(i)));
+  };
   const vec = (a: 'q' | 'qd' | 'qdd' | 'tau') =>
     Array.from({ length: a === 'q' ? (at?.nq ?? n) : n }, (_, i) => dag.input(a, i));
   const zeros = new Array<Node>(n).fill(dag.zero);

@@ -18,6 +18,8 @@ import { newtonEulerLinks } from '../algorithms/newton-euler';
 import { generatedFunctions } from './functions';
 import { JS_SYNTAX } from './languages';
 import { potentialEnergy } from './potential';
+import { couplingOf } from '../model/coupling';
+import { treeCoordinates } from '../algorithms/coupled-dynamics';
 import { straightLine } from './straight-line';
 
 /**
@@ -30,7 +32,13 @@ export function recursionSpec(model: RobotModel): RecursionSpec {
   const g = generatedFunctions(substituteValues(model), ['M', 'G', 'Cqd']);
   const n = g.n;
   const q = Array.from({ length: g.nq ?? n }, (_, i) => g.dag.input('q', i));
-  const V = potentialEnergy(g.dag, g.robot, q);
+  // coupled joints (issue 33): the tree's V at q(y)
+  const coupling = couplingOf(model);
+  const V = potentialEnergy(
+    g.dag,
+    g.robot,
+    coupling ? treeCoordinates(g.dag, coupling, q, true) : q,
+  );
   const floating = model.base === 'floating';
   // a floating robot's momentum about its centre of mass, for the page's plot
   const H = floating
@@ -64,7 +72,8 @@ export function recursionSpec(model: RobotModel): RecursionSpec {
  * or joint offsets are not multiples of π/2 (there the expanded form is large and its exact
  * coefficients slow to build), of more than CLOSED_FORM_MAX_JOINTS joints, with a floating
  * base (its closed form is in base axes and leaves out the base's pose, which the recursion
- * integrates on its group), or whose closed form exceeds the term budget, the
+ * integrates on its group), with coupled joints (the recursion at q(y) is exact and starts at
+ * once; their closed form is derive's), or whose closed form exceeds the term budget, the
  * Newton-Euler recursion (recursion-dynamics.ts), which starts at once for any robot.
  * Throws RobotConfigError naming `values.X` when a symbol has no number.
  */
@@ -74,6 +83,7 @@ export function simulationSpec(
 ): DynamicsSpec {
   if (
     model.base === 'floating' ||
+    couplingOf(model) ||
     hasGenericAngles(model) ||
     model.links.length > CLOSED_FORM_MAX_JOINTS
   )

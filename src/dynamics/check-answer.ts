@@ -14,6 +14,7 @@
  * rest) they carry, and in each group the terms missing from the answer, the extra ones,
  * a flipped sign or a constant factor (2×) are named in words.
  */
+import { refuseCoupled } from '../robot/coupling-support';
 import { Rational, type Coef } from '../cas/rational';
 import { Real } from '../cas/real';
 import { factorAt } from '../cas/monomial';
@@ -716,6 +717,7 @@ export function checkAnswer(
   answer: string,
   options: { readonly frame?: string } = {},
 ): CheckResult {
+  if (d.coupled) refuseCoupled(d.robot.model, 'the answer checker');
   const e = parseEntryName(entry, d.n);
   const steps = new LagrangeEulerSteps(d, 400_000);
   const expected = entryValue(d, steps, e, options.frame);

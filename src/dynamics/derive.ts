@@ -33,6 +33,7 @@ import { linkJacobians } from './link-jacobians';
 import { tick, type RunControl } from './progress';
 import { robotPolys, type RobotPolys } from './robot-polys';
 import { sizeAdvice } from './size-advice';
+import { deriveCoupled, type CoupledForm } from './coupled-derive';
 import { baseTransforms } from './transforms';
 import { matVec, type Transform } from './vec';
 
@@ -97,6 +98,11 @@ export interface Derivation {
    * same term budget, and the report prints this form.
    */
   readonly absolute?: AbsoluteForm;
+  /**
+   * Mimic joints (issue 33; coupled-derive.ts): the equations are in the independent joints
+   * (`joints`), the transforms and any kept mimic variables in the tree's.
+   */
+  readonly coupled?: CoupledForm;
 }
 
 export interface DeriveOptions extends RunControl {
@@ -121,6 +127,7 @@ export interface DeriveOptions extends RunControl {
  * be too large (generic twists) stops early with TermBudgetExceeded, saying where.
  */
 export function derive(model: RobotModel, options: DeriveOptions = {}): Derivation {
+  if (model.coupling || model.links.some((l) => l.mimic)) return deriveCoupled(model, options);
   return derivePolys(robotPolys(model, options.exact ? 'exact' : 'float'), options);
 }
 

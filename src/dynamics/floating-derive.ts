@@ -28,6 +28,7 @@
  *
  * and G = [−m g; −h × g; G_q(g)], G_q the bolted robot's with gravity g (base axes).
  */
+import { refuseCoupled } from '../robot/coupling-support';
 import { withoutNegligible } from '../cas/negligible';
 import { dot, Poly } from '../cas/poly';
 import { Rational } from '../cas/rational';
@@ -109,6 +110,7 @@ function bolted(model: RobotModel): RobotModel {
  * with the robot's advice, as derive's).
  */
 export function deriveFloating(model: RobotModel, options: DeriveOptions = {}): FloatingDerivation {
+  refuseCoupled(model, 'a floating base');
   const clash = model.symbols.filter((s) => BASE_SYMBOLS.includes(s));
   if (clash.length > 0)
     throw new RobotConfigError([

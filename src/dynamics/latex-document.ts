@@ -93,7 +93,7 @@ export function latexDocument(r: DerivationReport): string {
   out.push(
     ...DOCUMENT_PREAMBLE,
     `\\section*{${escapeTextMode(r.name || 'Robot')}: equations of motion}`,
-    `${r.n} joints (${r.jointTypes}), ${conventionText(r.convention)}, inertia about the ${r.inertiaFrame === 'com' ? 'centre of mass' : 'frame origin'}, derived by the ${r.method} route.`,
+    `${r.n} joints (${r.jointTypes}), ${conventionText(r.convention)}, inertia about the ${r.inertiaFrame === 'com' ? 'centre of mass' : 'frame origin'}, derived by the ${r.method} route.${r.coupling ? ` ${escapeTextMode(r.coupling.replace(/\*/g, ' ').replace(/…/g, '...'))}.` : ''}`,
     abs
       ? `In the absolute angles $\\varphi$ of the chains of parallel axes: $\\tau = A^{\\mathsf T} \\tau^{\\varphi}${r.friction ? ' + F(\\dot q)' : ''}$, $\\tau^{\\varphi} = D(\\varphi)\\ddot \\varphi + C(\\varphi,\\dot \\varphi)\\dot \\varphi + G(\\varphi)$; $S_{123} = \\sin(q_1 + q_2 + q_3)$.`
       : `$\\tau = D(q)\\ddot q + C(q,\\dot q)\\dot q + G(q)${r.friction ? ' + F(\\dot q)' : ''}$; $S_i = \\sin q_i$, $C_i = \\cos q_i$.`,

@@ -20,6 +20,7 @@ import {
   type Printed,
 } from './present';
 import { tick, type RunControl } from './progress';
+import { coupledNote } from './coupled-derive';
 import { significantForm, type FilteredEntry, type SignificantForm } from './significance';
 import { repeatedEntries } from './entry-references';
 import { frameClosedForm } from './frame-polys';
@@ -33,6 +34,8 @@ export interface DerivationReport {
   readonly convention: string;
   readonly inertiaFrame: string;
   readonly jointTypes: string;
+  /** mimic joints (issue 33): what the equations are in (coupled-derive.ts's coupledNote) */
+  readonly coupling?: string;
   /** Terms in canonical form (D, Christoffel j ≤ k, G, τ). */
   readonly terms: number;
   /** τ_i = F_i in the paper's form, grouped by q̈_k, q̇_j q̇_k and gravity. */
@@ -224,7 +227,13 @@ export function buildReport(
     method: d.method,
     convention: model.convention,
     inertiaFrame: model.inertiaFrame,
-    jointTypes: model.links.map((l) => l.type).join(''),
+    jointTypes: (d.coupled
+      ? d.coupled.coupling.independent!.map((i) => model.links[i]!)
+      : model.links
+    )
+      .map((l) => l.type)
+      .join(''),
+    ...(d.coupled ? { coupling: coupledNote(d, model) } : {}),
     terms: derivationSize(d),
     equations,
     D: f.D.map((row) => row.map(pr)),

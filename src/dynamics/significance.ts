@@ -46,6 +46,9 @@ import { jointOffsets, parameterValues, setJointValues } from '../numeric/state-
 import { christoffelSymbols, massMatrixDerivatives } from './christoffel';
 import { RobotConfigError } from '../robot/types';
 import type { Derivation } from './derive';
+import { coupledMassMatrixDerivatives } from './coupled-derive';
+import type { JointSymbols } from './joint';
+import { jointValues } from '../model/coupling';
 
 /** The page's `auto` significance: a numeric robot this large is printed filtered. */
 export const AUTO_SIGNIFICANCE = 1e-3;
@@ -92,9 +95,35 @@ export class SignificanceError extends Error {
 
 /** The ranges the robot format documents: `limits`, else ±π or [0, 1] m. */
 export function jointRanges(d: Derivation): [number, number][] {
-  return d.robot.model.links.map((l) =>
+  const links = d.robot.model.links;
+  // mimic joints (issue 33): the independent joints' ranges, the coordinates of the equations
+  return (d.coupled ? d.coupled.coupling.independent!.map((i) => links[i]!) : links).map((l) =>
     l.limits ? [l.limits[0], l.limits[1]] : l.type === 'P' ? [0, 1] : [-Math.PI, Math.PI],
   );
+}
+
+/**
+ * Each of the tree's joints' ranges from the coordinates' (interval arithmetic on q = G y +
+ * q0; the coordinates' own where the derivation is not coupled), and the joints they are of.
+ */
+function treeRanges(
+  d: Derivation,
+  ranges: readonly (readonly [number, number])[],
+): { joints: readonly JointSymbols[]; ranges: (readonly [number, number])[] } {
+  const f = d.coupled;
+  if (!f) return { joints: d.joints, ranges: [...ranges] };
+  return {
+    joints: f.treeJoints,
+    ranges: f.coupling.G.map((row, i) => {
+      let [lo, hi] = [f.coupling.offset[i]!, f.coupling.offset[i]!];
+      row.forEach((g, j) => {
+        const [a, b] = [g * ranges[j]![0], g * ranges[j]![1]];
+        lo += Math.min(a, b);
+        hi += Math.max(a, b);
+      });
+      return [lo, hi] as const;
+    }),
+  };
 }
 
 /**
@@ -109,23 +138,25 @@ export function termBoundOf(
 ): (m: Monomial, c: Coef) => number {
   // |x| bounds per variable: joint sines and cosines 1, prismatic q its range, others their number
   const mag = Float64Array.from(values, (x) => (Number.isFinite(x) ? Math.abs(x) : Infinity));
-  d.joints.forEach((j, k) => {
+  const tree = treeRanges(d, ranges);
+  const joints = tree.joints;
+  joints.forEach((j, k) => {
     const s = j.slots;
     if (s.sin >= 0) {
       mag[s.sin] = 1;
       mag[s.cos] = 1;
-    } else mag[s.q] = Math.max(Math.abs(ranges[k]![0]), Math.abs(ranges[k]![1]));
+    } else mag[s.q] = Math.max(Math.abs(tree.ranges[k]![0]), Math.abs(tree.ranges[k]![1]));
   });
   // a joint's sine and cosine: max |sin^a cos^b| = sqrt(a^a b^b / (a + b)^(a + b)) (at
   // tan² = a/b), a bound over any range, tighter than 1 for a product of both
   const trigOf = new Map<number, { joint: number; sin: boolean }>();
-  d.joints.forEach((j, k) => {
+  joints.forEach((j, k) => {
     if (j.slots.sin < 0) return;
     trigOf.set(j.slots.sin, { joint: k, sin: true });
     trigOf.set(j.slots.cos, { joint: k, sin: false });
   });
-  const a = new Int32Array(d.n);
-  const b = new Int32Array(d.n);
+  const a = new Int32Array(joints.length);
+  const b = new Int32Array(joints.length);
   return (m: Monomial, c: Coef): number => {
     let bound = Math.abs(c.toNumber());
     a.fill(0);
@@ -136,7 +167,7 @@ export function termBoundOf(
       if (t) (t.sin ? a : b)[t.joint] += f.exponent;
       else bound *= (mag[f.index] ?? Infinity) ** f.exponent;
     }
-    for (let k = 0; k < d.n; k++) {
+    for (let k = 0; k < joints.length; k++) {
       const x = a[k]!;
       const y = b[k]!;
       if (x > 0 && y > 0) bound *= Math.sqrt((x ** x * y ** y) / (x + y) ** (x + y));
@@ -176,8 +207,12 @@ export function entryFilter(
   const poses: number[][] = [];
   const samples: Float64Array[] = [];
   const offsets = numeric ? jointOffsets(d.joints, values) : [];
+  const treeOffsets = numeric && d.coupled ? jointOffsets(d.coupled.treeJoints, values) : [];
   const stateAt = (q: readonly number[]): Float64Array => {
     const v = Float64Array.from(values);
+    // mimic joints (issue 33): the tree's joints at q = G y + q0
+    const c = d.coupled;
+    if (c) setJointValues(v, c.treeJoints, { q: jointValues(c.coupling, q) }, treeOffsets);
     setJointValues(v, d.joints, { q: [...q] }, offsets);
     return v;
   };
@@ -278,7 +313,11 @@ export function significantForm(d: Derivation, eps: number): SignificantForm {
   // skew-symmetric), filtered again; their bound is that of what differs from the full c
   const shownD = D.map((row) => row.map((e) => e.poly));
   const ofShown = numeric
-    ? christoffelSymbols(massMatrixDerivatives(shownD, d.joints))
+    ? christoffelSymbols(
+        d.coupled
+          ? coupledMassMatrixDerivatives(shownD, d.coupled)
+          : massMatrixDerivatives(shownD, d.joints),
+      )
     : d.christoffel;
   const christoffel = ofShown.map((ci, i) => {
     const row = ci.map(() => new Array<FilteredEntry>(d.n));

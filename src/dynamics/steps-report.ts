@@ -4,6 +4,7 @@
  * docs/steps-json.md. Indices are 0-based (joint i is index i − 1); printed names are
  * 1-based (D12, U21, H123), as in the paper.
  */
+import { refuseCoupled } from '../robot/coupling-support';
 import { expanded, toLatex, toText } from '../cas/display';
 import type { Poly } from '../cas/poly';
 import { defaultFrameName } from '../robot/frame-names';
@@ -163,6 +164,7 @@ function geometry(model: RobotModel, style: NameStyle) {
  * Equations panel's are; the work is bounded by the term budget (steps.ts).
  */
 export function buildStepsReport(d: Derivation, options: StepsOptions): StepsReport {
+  if (d.coupled) refuseCoupled(d.robot.model, "the 1988 paper's steps");
   if (d.absolute)
     throw new Error('the steps follow the paper in joint coordinates: derive with coordinates q');
   const style = nameStyleFor(d);

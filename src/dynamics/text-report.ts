@@ -51,6 +51,7 @@ export function textReport(r: DerivationReport): string {
   const sig = r.significance;
   lines.push(
     `# ${r.name || 'robot'}: ${r.n} joints (${r.jointTypes}), ${conventionText(r.convention)}, inertia about the ${r.inertiaFrame}`,
+    ...(r.coupling ? [`# ${r.coupling}`] : []),
   );
   const abs = r.coordinates;
   lines.push(

@@ -20,6 +20,7 @@
  * only (robot-polys.ts), never m and r apart.
  */
 import { refuseFloating } from '../robot/base-support';
+import { refuseCoupled } from '../robot/coupling-support';
 import { Poly } from '../cas/poly';
 import { paramVar, type VarInfo } from '../cas/variables';
 import { derivePolys, type Derivation, type DeriveOptions } from '../dynamics/derive';
@@ -64,6 +65,7 @@ export function identificationModel(
   options: IdentificationOptions = {},
 ): IdentificationModel {
   refuseFloating(model, 'identification');
+  refuseCoupled(model, 'identification');
   const friction =
     options.friction === true ||
     model.links.some(

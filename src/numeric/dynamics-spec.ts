@@ -61,6 +61,9 @@ function nonzeroDerivatives(d: Derivation): {
 
 /** Throws RobotConfigError naming `values.X` when a symbol has no number. */
 export function dynamicsSpec(d: Derivation): ClosedFormSpec {
+  // its slots are the independent joints' alone (a mimic's kept sin and cos have none)
+  if (d.coupled)
+    throw new RangeError('coupled joints simulate on the recursion (codegen/simulation-spec.ts)');
   const { layout, groups } = parts(d);
   return {
     ...layout,

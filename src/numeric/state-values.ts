@@ -7,6 +7,7 @@ import { fillDerivedValues, findVar, variableCount } from '../cas/variables';
 import type { Derivation } from '../dynamics/derive';
 import type { JointSymbols } from '../dynamics/joint';
 import { RobotConfigError, type RobotModel } from '../robot/types';
+import { jointValues } from '../model/coupling';
 
 export interface JointState {
   readonly q: ArrayLike<number>;
@@ -86,6 +87,16 @@ export function jointOffsets(
 export function stateValues(d: Derivation, state: JointState): Float64Array {
   const values = parameterValues(d.robot.model);
   fillDerivedValues(values);
+  // mimic joints (issue 33): every joint of the tree at q = G y + q0 (a mimic's own variables
+  // that stayed in the equations), then the independent joints' rates
+  const c = d.coupled;
+  if (c)
+    setJointValues(
+      values,
+      c.treeJoints,
+      { q: jointValues(c.coupling, state.q) },
+      jointOffsets(c.treeJoints, values),
+    );
   setJointValues(values, d.joints, state, jointOffsets(d.joints, values));
   return values;
 }

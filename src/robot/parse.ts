@@ -5,6 +5,7 @@
 import { evaluateExpr, MissingValueError } from './evaluate-expr';
 import { freeSymbols, RESERVED_NAME, SYMBOL_NAME } from './expr';
 import { ExpressionError, parseExpression } from './mathjs-adapter';
+import { readCouplingBlock, readMimics } from './parse-coupling';
 import {
   CONVENTIONS,
   FRICTION_KEYS,
@@ -44,6 +45,7 @@ const TOP_KEYS = new Set([
   'base',
   'baseBody',
   'published',
+  'coupling',
 ]);
 const LINK_KEYS = new Set([
   'type',
@@ -59,6 +61,7 @@ const LINK_KEYS = new Set([
   'limits',
   'name',
   'parent',
+  'mimic',
 ]);
 const DH_KEYS = ['theta', 'd', 'a', 'alpha'] as const;
 const URDF_KEYS = ['xyz', 'rpy', 'axis'] as const;
@@ -193,7 +196,18 @@ export function parseRobot(input: unknown): ParseResult {
       const link = readLink(r, raw, i, urdf);
       if (link) links.push(link);
     });
+    // coupled joints (issue 33): mimic joints found by number or name once all are read
+    if (links.length === linksRaw.length)
+      readMimics(linksRaw, links, err).forEach((m, i) => {
+        if (m) links[i] = { ...links[i]!, mimic: m };
+      });
   }
+  const coupling = readCouplingBlock(
+    own(input, 'coupling'),
+    links.length,
+    links.some((l) => l.mimic),
+    err,
+  );
 
   const symbols = new Set<string>();
   for (const g of gravity) freeSymbols(g.expr, symbols);
@@ -263,6 +277,7 @@ export function parseRobot(input: unknown): ParseResult {
       ...(source ? { source } : {}),
       ...(frames && frames.length > 0 ? { frames } : {}),
       ...(baseBody ? { base: 'floating' as const, baseBody } : {}),
+      ...(coupling ? { coupling } : {}),
       name: typeof name === 'string' ? name : '',
       convention: convention as RobotModel['convention'],
       inertiaFrame: inertiaFrame as RobotModel['inertiaFrame'],
@@ -495,7 +510,7 @@ function atOrigin(f: FrameModel): boolean {
   return [...f.xyz, ...f.rpy].every((p) => p.expr.k === 'num' && Number(p.expr.text) === 0);
 }
 
-const SOURCE_IMPORT_KEYS = ['base', 'tip', 'convention', 'snap', 'floating'] as const;
+const SOURCE_IMPORT_KEYS = ['base', 'tip', 'convention', 'snap', 'floating', 'mimic'] as const;
 
 /** `source`: the URDF the robot was imported from, and the import's options. */
 function readSource(
@@ -525,7 +540,7 @@ function readSource(
     if (!(SOURCE_IMPORT_KEYS as readonly string[]).includes(k))
       return bad(`import.${k}`, `unknown field (one of ${SOURCE_IMPORT_KEYS.join(', ')})`);
     const ok =
-      k === 'snap' || k === 'floating'
+      k === 'snap' || k === 'floating' || k === 'mimic'
         ? typeof v === 'boolean'
         : k === 'convention'
           ? v === 'modified' || v === 'urdf'
@@ -533,7 +548,7 @@ function readSource(
     if (!ok)
       return bad(
         `import.${k}`,
-        k === 'snap' || k === 'floating'
+        k === 'snap' || k === 'floating' || k === 'mimic'
           ? 'must be true or false'
           : k === 'convention'
             ? 'must be "modified" or "urdf"'

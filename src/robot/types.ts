@@ -86,6 +86,24 @@ export interface LinkModel {
   readonly friction: FrictionParams;
   /** Optional joint limits [lower, upper] (rad or m), for sliders and the view. */
   readonly limits?: readonly [number, number];
+  /**
+   * The joint follows another (URDF's <mimic>; issue 33): q = multiplier · q_joint + offset,
+   * `joint` an index into `links` (model/coupling.ts).
+   */
+  readonly mimic?: MimicModel;
+}
+
+export interface MimicModel {
+  readonly joint: number;
+  readonly multiplier: number;
+  readonly offset: number;
+}
+
+/** A linear coupling of all the joints, q = matrix · y + offset (model/coupling.ts). */
+export interface CouplingModel {
+  /** one row per joint, one column per independent coordinate */
+  readonly matrix: readonly (readonly number[])[];
+  readonly offset: readonly number[];
 }
 
 /** The largest file a robot may carry as its source (as URDF import reads at most). */
@@ -105,6 +123,7 @@ export interface RobotSource {
     readonly convention?: 'modified' | 'urdf';
     readonly snap?: boolean;
     readonly floating?: boolean;
+    readonly mimic?: boolean;
   };
 }
 
@@ -157,6 +176,8 @@ export interface RobotModel {
    * citation): the notes on an inertial no body can have say so (numeric/physical-consistency.ts).
    */
   readonly published?: string;
+  /** Coupled joints by a matrix (issue 33; links' `mimic` is the other way to couple them). */
+  readonly coupling?: CouplingModel;
 }
 
 /** A problem with the input, located by a JSON path such as `links[2].alpha`. */

@@ -61,6 +61,12 @@ export interface ImportOptions {
    * the root link and the links fixed to it the base's body, gravity in world axes.
    */
   readonly floating?: boolean;
+  /**
+   * true (default): a `<mimic>` joint follows its joint (issue 33), the equations in the
+   * independent joints; false: each a joint of its own (Pinocchio's buildModelFromUrdf
+   * without mimic=True).
+   */
+  readonly mimic?: boolean;
 }
 
 /**
@@ -178,6 +184,26 @@ function bodyIn(at: Pose, b: Body): Record<string, unknown> {
 }
 
 /**
+ * A joint's `mimic` for the robot file (issue 33): the joint it follows by name, which must be
+ * one of the imported movable joints.
+ */
+function mimicDoc(j: UrdfJoint, joints: readonly UrdfJoint[]): Record<string, unknown> {
+  if (!j.mimic) return {};
+  const primary = joints.find((k) => k.name === j.mimic!.joint);
+  if (!primary)
+    throw new UrdfError(
+      `joint "${j.name}": <mimic joint="${j.mimic.joint}"> names no movable joint that is imported (a fixed joint, a joint off the chain, or none)`,
+    );
+  return {
+    mimic: {
+      joint: primary.name,
+      multiplier: j.mimic.multiplier,
+      offset: j.mimic.offset,
+    },
+  };
+}
+
+/**
  * The joints in the `urdf` convention: link i's frame is joint i's frame (URDF's child
  * frame at q = 0); its xyz and rpy are the pose of that frame in its parent link's (the
  * base link's for a link on the base), so fixed joints between two joints are multiplied
@@ -204,6 +230,7 @@ function urdfConventionDoc(
       name: j.name,
       type: j.type === 'prismatic' ? 'P' : 'R',
       ...(parent !== i - 1 ? { parent: parent + 1 } : {}),
+      ...mimicDoc(j, joints),
       xyz: matVec(PT, sub(J.p, prev.p)).map(length),
       rpy: rpyOf(rel).map(angle),
       axis: unit(j.axis).map(length),
@@ -498,8 +525,10 @@ function importChain(robot: UrdfRobot, options: ImportOptions): ImportResult {
   for (const j of path) {
     if (j.type === 'floating' || j.type === 'planar')
       throw new UrdfError(`joint "${j.name}": a ${j.type} joint cannot be part of a serial chain`);
-    if (j.mimic && MOVABLE.has(j.type))
-      throw new UrdfError(`joint "${j.name}": <mimic> joints are not supported on the chain`);
+    if (j.mimic && MOVABLE.has(j.type) && options.convention !== 'urdf' && options.mimic !== false)
+      throw new UrdfError(
+        `joint "${j.name}": <mimic> on the chain is read in the urdf convention (--convention urdf), or each joint its own with --no-mimic`,
+      );
   }
   const chain = path.filter((j) => MOVABLE.has(j.type));
   if (chain.length > MAX_LINKS)
@@ -520,7 +549,7 @@ function importChain(robot: UrdfRobot, options: ImportOptions): ImportResult {
     const doc = urdfConventionDoc(
       name,
       tree.base,
-      chain,
+      options.mimic === false ? chain.map(({ mimic: _, ...j }) => j) : chain,
       parents,
       bodies,
       tree.pose,
@@ -617,8 +646,14 @@ function importTree(tree: LinkTree, tips: readonly string[], options: ImportOpti
     `the whole tree: ${joints.length} joints on ${tips.length} chains (${tips.join(', ')}), in the urdf convention; --tip imports one chain`,
   ];
   const mimics = joints.filter((j) => j.mimic).map((j) => j.name);
+  // coupled joints on a floating base are not modelled yet: each its own joint, as before
+  const coupled = !options.floating && options.mimic !== false;
   if (mimics.length > 0)
-    notes.push(`<mimic> not modelled: ${mimics.join(', ')}, each a joint of its own`);
+    notes.push(
+      coupled
+        ? `coupled: ${mimics.join(', ')} ${mimics.length === 1 ? 'follows its <mimic> joint' : 'follow their <mimic> joints'} (q = multiplier · q_joint + offset); the equations are in the ${joints.length - mimics.length} independent joints`
+        : `<mimic> not modelled${options.floating ? ' on a floating base yet' : ' (--no-mimic)'}: ${mimics.join(', ')}, each a joint of its own`,
+    );
   const merged: string[][] = [];
   const bodies = jointBodies(tree, joints, locked, merged);
   if (locked.length > 0) notes.push(`locked at 0 and merged: ${locked.join(', ')}`);
@@ -628,7 +663,7 @@ function importTree(tree: LinkTree, tips: readonly string[], options: ImportOpti
   const doc = urdfConventionDoc(
     name,
     tree.base,
-    joints,
+    coupled ? joints : joints.map(({ mimic: _, ...j }) => j),
     parents,
     bodies,
     tree.pose,

@@ -55,7 +55,14 @@ export interface UrdfJoint {
   readonly friction?: number;
   /** dynagen's extension <dynagen:rotor_inertia value>: the actuator inertia (kg m²) */
   readonly rotorInertia?: number;
-  readonly mimic: boolean;
+  /** <mimic joint multiplier offset>: q = multiplier · q_joint + offset (issue 33) */
+  readonly mimic?: UrdfMimic;
+}
+
+export interface UrdfMimic {
+  readonly joint: string;
+  readonly multiplier: number;
+  readonly offset: number;
 }
 
 export interface UrdfRobot {
@@ -234,7 +241,7 @@ export function readUrdf(text: string): UrdfRobot {
       ...(damping !== undefined ? { damping } : {}),
       ...(friction !== undefined ? { friction } : {}),
       ...(rotorInertia !== undefined ? { rotorInertia } : {}),
-      mimic: first(j, 'mimic', where) !== undefined,
+      ...mimicOf(first(j, 'mimic', where), where),
     };
   });
   const parentOf = new Map<string, string>();
@@ -243,4 +250,20 @@ export function readUrdf(text: string): UrdfRobot {
     parentOf.set(j.child, j.name);
   }
   return { name: typeof robot['@_name'] === 'string' ? robot['@_name'] : 'robot', links, joints };
+}
+
+/** A joint's <mimic joint multiplier="1" offset="0">, or nothing. */
+function mimicOf(e: XmlElement | undefined, where: string): { mimic?: UrdfMimic } {
+  if (e === undefined) return {};
+  // (an empty <mimic/> is read as no attributes at all)
+  const joint = typeof e === 'object' && e !== null ? e['@_joint'] : undefined;
+  if (typeof joint !== 'string' || joint === '')
+    throw new UrdfError(`${where}: <mimic joint> is missing (the joint it follows)`);
+  return {
+    mimic: {
+      joint,
+      multiplier: number(e as XmlElement, 'multiplier', `${where} <mimic>`, 1),
+      offset: number(e as XmlElement, 'offset', `${where} <mimic>`, 0),
+    },
+  };
 }

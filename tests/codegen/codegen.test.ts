@@ -29,6 +29,14 @@ import { relativeError } from '../helpers/compare';
 import { VECTORS_DIR, fixedBaseExamples } from '../helpers/paths';
 import { rng } from '../helpers/random';
 import { randomRobot } from '../helpers/random-robot';
+import {
+  lift,
+  pushDown,
+  pushDownMatrix,
+  randomMatrixRobot,
+  randomMimicRobot,
+  type CoupledCase,
+} from '../helpers/coupled-robots';
 
 const EXAMPLES = join(__dirname, '..', '..', 'examples');
 const dir = mkdtempSync(join(tmpdir(), 'dynagen-codegen-'));
@@ -39,6 +47,8 @@ const hasOctave = has('octave', '--version');
 interface Case {
   readonly id: string;
   readonly robot: RobotModel;
+  /** coupled joints (issue 33): the references are the tree's, projected explicitly */
+  readonly coupled?: CoupledCase;
 }
 
 const load = (file: string) => parseRobotOrThrow(JSON.parse(readFileSync(file, 'utf8')));
@@ -94,6 +104,35 @@ const CASES: Case[] = [
     });
     return { id: `tree${k}_${n}`, robot: parseRobotOrThrow(doc) };
   }),
+  // coupled joints (issue 33): mimic joints on chains and trees, and a coupling matrix
+  ...(
+    [
+      [3, 'urdf', false, [2]],
+      [5, 'modified', true, [1, 4]],
+      [4, 'standard', false, [3]],
+    ] as const
+  ).map(([n, convention, tree, mimics], k) => {
+    const coupled = randomMimicRobot(
+      rng(820 + k),
+      { n, convention, tree, friction: true, symbolic: k === 1 ? 0.5 : 0 },
+      mimics,
+    );
+    return { id: `mimic${k}_${n}`, robot: coupled.robot, coupled };
+  }),
+  (() => {
+    const coupled = randomMatrixRobot(
+      rng(830),
+      { n: 4, convention: 'urdf', tree: true },
+      [
+        [1, 0, 0],
+        [0, 0.5, 0.5],
+        [0, 0.5, -0.5],
+        [0.3, 0, 1],
+      ],
+      [0, 0.1, -0.2, 0.05],
+    );
+    return { id: 'differential_4', robot: coupled.robot, coupled };
+  })(),
 ];
 
 interface State {
@@ -103,7 +142,9 @@ interface State {
 }
 
 /** What each function must give at a state. */
-function references(robot: RobotModel, states: State[]) {
+function references(c: Case, states: State[]) {
+  if (c.coupled) return coupledReferences(c.coupled, states);
+  const robot = c.robot;
   const nr = numericRobot(robot);
   const d = derive(robot);
   const n = robot.links.length;
@@ -119,6 +160,36 @@ function references(robot: RobotModel, states: State[]) {
       fd: s.qdd,
       tauIn: ne.tau,
       n,
+    };
+  });
+}
+
+/**
+ * A coupled robot's: the uncoupled tree's at q = G y + q0, q̇ = G ẏ, q̈ = G ÿ, projected by
+ * hand (tests/helpers/coupled-robots.ts): τ_y = Gᵀ τ, M_y = Gᵀ M G, C_y = Gᵀ C G.
+ */
+function coupledReferences(c: CoupledCase, states: State[]) {
+  const nr = numericRobot(c.tree);
+  const d = derive(c.tree);
+  return states.map((s) => {
+    const q = lift(c, s.q, true);
+    const qd = lift(c, s.qd, false);
+    const qdd = lift(c, s.qdd, false);
+    const ne = newtonEulerDynamics(nr, q, qd, qdd);
+    const v = stateValues(d, { q, qd, qdd });
+    const tau = pushDown(c, ne.tau);
+    return {
+      tau,
+      M: pushDownMatrix(c, ne.M).flat(),
+      G: pushDown(c, ne.G),
+      Cqd: pushDown(c, ne.Cqd),
+      C: pushDownMatrix(
+        c,
+        d.C.map((row) => row.map((p) => p.evaluate(v))),
+      ).flat(),
+      fd: s.qdd,
+      tauIn: tau,
+      n: s.q.length,
     };
   });
 }
@@ -184,8 +255,10 @@ function generate(c: Case, lang: Language, split = false, params: Mode = 'standa
 /** Grouped and base parameters (p computed by the generated `grouped` from the robot's own)
  * for all cases in JavaScript, and for every third case in C, Python and Octave (grouped
  * and base by turns). */
-const groupedToo = (_c: Case, k: number) => k % 3 === 0;
-const jsModes = (): Mode[] => ['standard', 'grouped', 'base'];
+const groupedToo = (c: Case, k: number) => k % 3 === 0 && !c.coupled;
+const jsModes = (c: Case): Mode[] => (c.coupled ? ['standard'] : ['standard', 'grouped', 'base']);
+/** the coordinates: the joints, or a coupled robot's independent ones */
+const coordinates = (c: Case) => c.coupled?.G[0]!.length ?? c.robot.links.length;
 
 function writeAll(sub: string, files: readonly { name: string; content: string }[]): string {
   const d = join(dir, sub);
@@ -245,13 +318,13 @@ describe('generated code', () => {
   });
 
   CASES.forEach((c, k) => {
-    const n = c.robot.links.length;
+    const n = coordinates(c);
     const states = statesFor(n, 9000 + k);
-    const refs = references(c.robot, states);
+    const refs = references(c, states);
     const input = harnessInput(states, refs);
     const p = c.robot.symbols.map((s) => c.robot.values[s]!);
 
-    for (const mode of jsModes())
+    for (const mode of jsModes(c))
       it(`${c.id}: JavaScript, ${mode} parameters`, async () => {
         const gen = generate(c, 'js', false, mode);
         const d = writeAll(`js-${mode}-${c.id}`, gen.files);
@@ -345,9 +418,9 @@ for k in range(0, len(nums), 4 * n):
       ).map((mode) => ({ c, k, mode })),
     );
     runs.forEach(({ c, k, mode }) => {
-      const n = c.robot.links.length;
+      const n = coordinates(c);
       const states = statesFor(n, 9000 + k);
-      const refs = references(c.robot, states);
+      const refs = references(c, states);
       expected.push(refs);
       const gen = generate(c, 'matlab', false, mode);
       const d = writeAll(`m-${mode}-${c.id}`, gen.files);
@@ -384,7 +457,7 @@ for k in range(0, len(nums), 4 * n):
     expect(blocks).toHaveLength(runs.length);
     blocks.forEach((b, k) => {
       const { c, mode } = runs[k]!;
-      compare(parseOutput(b, c.robot.links.length), expected[k]!, `octave ${c.id} ${mode}`);
+      compare(parseOutput(b, coordinates(c)), expected[k]!, `octave ${c.id} ${mode}`);
     });
   });
 });

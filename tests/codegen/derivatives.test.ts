@@ -362,6 +362,7 @@ describe('derivatives against Pinocchio (tests/fixtures/urdf/*.derivatives.json)
       const { doc } = importUrdf(readFileSync(join(URDF_DIR, file), 'utf8'), {
         ...(tip ? { tip } : {}),
         convention,
+        mimic: false, // the fixtures are Pinocchio's without mimic=True
       });
       // Pinocchio's dynamics have no joint friction: the same robot without the URDF's damping
       const links = (doc.links as Record<string, unknown>[]).map(({ friction: _, ...l }) => l);

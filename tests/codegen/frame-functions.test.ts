@@ -72,7 +72,10 @@ const CASES: Case[] = [
   {
     id: 'panda_tree',
     robot: parseRobotOrThrow(
-      importUrdf(readFileSync(join(URDF_DIR, 'panda.urdf'), 'utf8'), { convention: 'urdf' }).doc,
+      importUrdf(readFileSync(join(URDF_DIR, 'panda.urdf'), 'utf8'), {
+        convention: 'urdf',
+        mimic: false,
+      }).doc,
     ),
     frames: ['panda_hand_tcp', 'panda_leftfinger', 'panda_link3'],
   },

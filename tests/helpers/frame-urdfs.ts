@@ -42,6 +42,7 @@ export const FRAME_URDF_CASES: {
   {
     id: 'panda (tree)',
     text: read('panda.urdf'),
+    options: { mimic: false },
     frames: ['panda_hand_tcp', 'panda_link4', 'panda_leftfinger', 'panda_link0'],
   },
   {
@@ -50,7 +51,7 @@ export const FRAME_URDF_CASES: {
     options: { convention: 'urdf' },
     frames: ['tool0', 'ee_link', 'wrist_2_link'],
   },
-  { id: 'dual panda', text: read('dual-panda.urdf'), frames: [] },
+  { id: 'dual panda', text: read('dual-panda.urdf'), options: { mimic: false }, frames: [] },
   // a chain: in the urdf convention, whose base frame is the URDF's root (modified DH's is frame 0)
   { id: 'xarm7-like', text: read('xarm7-like.urdf'), options: { convention: 'urdf' }, frames: [] },
   { id: 'random tree 1', text: randomTree(71), frames: ['l7', 'l3'] },

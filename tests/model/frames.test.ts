@@ -214,7 +214,8 @@ describe('frames', () => {
   it('eval --frames prints each state’s frames, com and Jcom; names the frame it cannot find', () => {
     const text = read('panda.urdf');
     const doc = join(dir, 'panda.json');
-    writeFileSync(doc, JSON.stringify(importUrdf(text).doc));
+    // each finger its own joint: --frames is for independent joints so far
+    writeFileSync(doc, JSON.stringify(importUrdf(text, { mimic: false }).doc));
     const states = join(dir, 'panda-states.json');
     writeFileSync(states, JSON.stringify({ states: [randomState(rng(3), 9)] }));
     const out = cli(

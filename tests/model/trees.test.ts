@@ -233,7 +233,10 @@ describe('URDF trees imported whole', () => {
   ] as const) {
     it(`${file} (${joints} joints): closed form, Newton-Euler and the generated recursion agree with Pinocchio to 1e-9`, () => {
       const fixture = (f: string) => JSON.parse(readFileSync(join(URDF_DIR, f), 'utf8'));
-      const { doc, tips } = importUrdf(readFileSync(join(URDF_DIR, file), 'utf8'));
+      // the fixtures are Pinocchio's without mimic=True: each finger a joint of its own
+      const { doc, tips } = importUrdf(readFileSync(join(URDF_DIR, file), 'utf8'), {
+        mimic: false,
+      });
       expect(tips!.length).toBeGreaterThan(1);
       const links = doc.links as { name: string; friction?: { viscous: number } }[];
       expect(links.length).toBe(joints);

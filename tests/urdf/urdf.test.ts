@@ -192,7 +192,7 @@ describe('URDF import: bad files', () => {
       wrap(
         '<joint name="m" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/><mimic joint="x"/></joint>',
       ),
-      /joint "m": <mimic> joints are not supported/,
+      /joint "m": <mimic> on the chain is read in the urdf convention \(--convention urdf\), or each joint its own with --no-mimic/,
     ],
     [
       'unknown type',
@@ -241,7 +241,17 @@ describe('URDF import: bad files', () => {
     const { doc, tips, notes } = importUrdf(FIXTURE('panda.urdf'));
     expect(doc.convention).toBe('urdf');
     expect(tips).toEqual(expect.arrayContaining(['panda_leftfinger', 'panda_rightfinger']));
-    expect(notes).toContain('<mimic> not modelled: panda_finger_joint2, each a joint of its own');
+    expect(notes).toContain(
+      'coupled: panda_finger_joint2 follows its <mimic> joint (q = multiplier · q_joint + offset); the equations are in the 8 independent joints',
+    );
+    expect((doc.links as { mimic?: unknown }[])[8]!.mimic).toEqual({
+      joint: 'panda_finger_joint1',
+      multiplier: 1,
+      offset: 0,
+    });
+    expect(importUrdf(FIXTURE('panda.urdf'), { mimic: false }).notes).toContain(
+      '<mimic> not modelled (--no-mimic): panda_finger_joint2, each a joint of its own',
+    );
     expect((doc.links as { name: string }[]).map((l) => l.name)).toEqual([
       ...[1, 2, 3, 4, 5, 6, 7].map((k) => `panda_joint${k}`),
       'panda_finger_joint1',

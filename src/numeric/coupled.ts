@@ -1,0 +1,75 @@
+/**
+ * Coupled joints on numbers (issue 33 part 1): the numeric Newton-Euler check and the
+ * simulation's options in the independent coordinates y (model/coupling.ts, algorithms/
+ * coupled-dynamics.ts on doubles).
+ */
+import { coupledForces, coupledMatrix, treeCoordinates } from '../algorithms/coupled-dynamics';
+import type { Coupling } from '../model/coupling';
+import { numberField } from '../spatial/field';
+import { newtonEulerDynamics, type DynamicsAtState } from './newton-euler';
+import type { NumericRobot } from './numeric-robot';
+
+/** τ_y = Gᵀ τ (friction included), M_y = Gᵀ M G, G_y, (C ẏ)_y of the tree at q(y). */
+export function coupledDynamicsAtState(
+  robot: NumericRobot,
+  c: Coupling,
+  y: readonly number[],
+  yd: readonly number[],
+  ydd: readonly number[],
+): DynamicsAtState {
+  const F = numberField;
+  const tree = newtonEulerDynamics(
+    robot,
+    treeCoordinates(F, c, y, true),
+    treeCoordinates(F, c, yd, false),
+    treeCoordinates(F, c, ydd, false),
+  );
+  const M = coupledMatrix(F, c, tree.M.flat());
+  return {
+    tau: coupledForces(F, c, tree.tau),
+    M: Array.from({ length: c.m }, (_, i) => M.slice(i * c.m, (i + 1) * c.m)),
+    G: coupledForces(F, c, tree.G),
+    Cqd: coupledForces(F, c, tree.Cqd),
+  };
+}
+
+/** Gᵀ τ_f(G ẏ): the joints' friction as forces on y, Fv q̇ + Fc sgn q̇ at q̇ = G ẏ. */
+export function coupledFrictionTorque(
+  robot: NumericRobot,
+  c: Coupling,
+  yd: readonly number[],
+): number[] {
+  const qd = treeCoordinates(numberField, c, yd, false);
+  return coupledForces(
+    numberField,
+    c,
+    robot.links.map((l, i) => l.viscous * qd[i]! + l.coulomb * Math.sign(qd[i]!)),
+  );
+}
+
+/**
+ * The simulation's per-coordinate friction in y: viscous Σ_i G_ij² Fv_i and Coulomb
+ * Σ_i |G_ij| Fc_i, exact where each joint moves with one coordinate (a mimic: k (Fv k ẏ + Fc
+ * sgn(k ẏ)) = k² Fv ẏ + |k| Fc sgn ẏ). A joint with friction that moves with several
+ * coordinates has no such diagonal form: refused, naming it.
+ */
+export function coupledFrictionOptions(
+  c: Coupling,
+  viscous: readonly number[],
+  coulomb: readonly number[],
+): { friction: number[]; coulomb: number[] } {
+  const friction = new Array<number>(c.m).fill(0);
+  const dry = new Array<number>(c.m).fill(0);
+  c.G.forEach((row, i) => {
+    const moving = row.filter((g) => g !== 0).length;
+    if (moving > 1 && (viscous[i] !== 0 || coulomb[i] !== 0))
+      throw new RangeError(
+        `links[${i}].friction: joint ${i + 1} moves with ${moving} coupled coordinates, and the simulation's friction is per coordinate: simulate it without this joint's friction (the generated code has it exactly)`,
+      );
+    row.forEach((g, j) => {
+      friction[j] += g * g * viscous[i]!;
+      dry[j] += Math.abs(g) * coulomb[i]!;
+    });
+  });
+  return { friction, coulomb: dry };
+}

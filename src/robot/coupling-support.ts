@@ -1,0 +1,19 @@
+/**
+ * What coupled joints (issue 33 part 1: links' `mimic`, a `coupling` block) reach so far: the
+ * closed form in the independent coordinates, eval, simulate and all the generated code. The
+ * routes written for independent joints (the 1988 paper's steps and the answer checker,
+ * identification and the grouped and base parameters, the frame functions, a floating base)
+ * refuse a coupled robot with this message rather than answer for its uncoupled tree.
+ */
+import { RobotConfigError, type RobotModel } from './types';
+
+export function refuseCoupled(model: Pick<RobotModel, 'links' | 'coupling'>, what: string): void {
+  const mimic = model.links.findIndex((l) => l.mimic);
+  if (mimic < 0 && !model.coupling) return;
+  throw new RobotConfigError([
+    {
+      path: mimic >= 0 ? `links[${mimic}].mimic` : 'coupling',
+      message: `couples the joints: ${what} is written for independent joints and not yet for coupled ones (derive, eval, simulate and codegen are); without ${mimic >= 0 ? '"mimic"' : '"coupling"'} each joint is its own`,
+    },
+  ]);
+}

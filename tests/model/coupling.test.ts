@@ -1,0 +1,427 @@
+/**
+ * Coupled joints (issue 33 part 1): mimic joints and a coupling matrix, q = G y + q0.
+ *
+ * - Against Pinocchio 4 built with mimic=True (its RNEA and CRBA support mimic joints): the
+ *   Panda with its fingers (tests/fixtures/urdf/panda.urdf, finger 2 mimics finger 1) and a
+ *   linkage gripper written for these tests (gripper-mimic.urdf: multipliers 1, −1, 0.02 for a
+ *   prismatic pad, 0.5 with an offset), by the three routes: the numeric Newton-Euler, the
+ *   closed form in the independent joints, the generated recursion.
+ * - Random coupled trees (mimics of mimics, a coupling matrix) against the explicit
+ *   projection Gᵀ τ(G y + q0, G ẏ, G ÿ), Gᵀ M G written in tests/helpers/coupled-robots.ts.
+ * - The command line (eval's three methods, simulate in y) and the messages for bad input.
+ * Generated code in every language is run against the same projection in
+ * tests/codegen/codegen.test.ts.
+ */
+import { mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { afterAll, describe, expect, it } from 'vitest';
+import { recursionSpec } from '../../src/codegen/simulation-spec';
+import { derive } from '../../src/dynamics/derive';
+import { couplingOf } from '../../src/model/coupling';
+import { instantiate } from '../../src/numeric/compiled-dynamics';
+import { coupledDynamicsAtState } from '../../src/numeric/coupled';
+import { evaluateDerivation } from '../../src/numeric/evaluate-derivation';
+import { newtonEulerDynamics } from '../../src/numeric/newton-euler';
+import { numericRobot } from '../../src/numeric/numeric-robot';
+import { parseRobot, parseRobotOrThrow } from '../../src/robot/parse';
+import type { RobotModel } from '../../src/robot/types';
+import { importUrdf } from '../../src/urdf/urdf-import';
+import { UrdfError } from '../../src/urdf/urdf-model';
+import { cli } from '../helpers/cli';
+import { relativeError } from '../helpers/compare';
+import {
+  lift,
+  pushDown,
+  pushDownMatrix,
+  randomMatrixRobot,
+  randomMimicRobot,
+  type CoupledCase,
+} from '../helpers/coupled-robots';
+import { URDF_DIR } from '../helpers/paths';
+import { runPinocchioScript } from '../helpers/pinocchio';
+import { rng, seededStates } from '../helpers/random';
+import { randomRobot } from '../helpers/random-robot';
+
+const dir = mkdtempSync(join(tmpdir(), 'dynagen-coupling-'));
+afterAll(() => rmSync(dir, { recursive: true, force: true }));
+const read = (f: string) => readFileSync(join(URDF_DIR, f), 'utf8');
+
+/** τ, M, G, C q̇ by each route at state s. */
+function routes(robot: RobotModel, s: { q: number[]; qd: number[]; qdd: number[] }) {
+  const c = couplingOf(robot)!;
+  const nr = numericRobot(robot);
+  const ne = coupledDynamicsAtState(nr, c, s.q, s.qd, s.qdd);
+  const rec = instantiate(recursionSpec(robot));
+  const m = c.m;
+  const D = new Float64Array(m * m);
+  const Cqd = new Float64Array(m);
+  const G = new Float64Array(m);
+  rec.evaluate(s.q, s.qd, D, Cqd, G);
+  const M = Array.from({ length: m }, (_, i) => Array.from(D.subarray(i * m, i * m + m)));
+  const recursion = {
+    M,
+    G: Array.from(G),
+    Cqd: Array.from(Cqd),
+    tau: M.map((row, i) => row.reduce((a, x, k) => a + x * s.qdd[k]!, Cqd[i]! + G[i]!)),
+  };
+  return { ne, recursion };
+}
+
+/** Without the URDF's damping (Pinocchio's RNEA has no joint friction). */
+function frictionless(doc: Record<string, unknown>): RobotModel {
+  const links = (doc.links as Record<string, unknown>[]).map(({ friction: _, ...l }) => l);
+  return parseRobotOrThrow({ ...doc, links });
+}
+
+describe('mimic joints against Pinocchio (buildModelFromUrdf(path, mimic=True))', () => {
+  for (const [file, independent] of [
+    ['panda.urdf', 8],
+    ['gripper-mimic.urdf', 2],
+  ] as const) {
+    it(`${file}: the ${independent} independent joints' tau, M, G and C qd by every route to 1e-9`, () => {
+      const text = read(file);
+      const { doc, notes } = importUrdf(text, { snap: false });
+      expect(notes.some((n) => n.startsWith('coupled: '))).toBe(true);
+      const robot = frictionless(doc);
+      const c = couplingOf(robot)!;
+      expect(c.m).toBe(independent);
+      const names = c.independent!.map((i) => robot.links[i]!.name!);
+      const states = seededStates(c.m, 4, 41 + independent);
+      const py = runPinocchioScript('urdf_mimic.py', join(dir, file), text, { states, names });
+      expect(py.stderr).toBe('');
+      const pin = JSON.parse(py.stdout) as {
+        names: string[];
+        results: { rnea: number[]; crba: number[][]; nle: number[]; g: number[] }[];
+      };
+      const d = derive(robot);
+      expect(d.n).toBe(independent);
+      states.forEach((s, k) => {
+        const p = pin.results[k]!;
+        const ref = { tau: p.rnea, M: p.crba, G: p.g, Cqd: p.nle.map((x, i) => x - p.g[i]!) };
+        const { ne, recursion } = routes(robot, s);
+        const closed = evaluateDerivation(d, s);
+        for (const [route, r] of [
+          ['newton-euler', ne],
+          ['recursion', recursion],
+          ['closed form', closed],
+        ] as const)
+          for (const x of ['tau', 'M', 'G', 'Cqd'] as const) {
+            // (a C q̇ of a state at rest-like scale: compared at the torques' scale)
+            const floor = 1e-6 * Math.max(...ref.tau.map(Math.abs));
+            expect(relativeError(r[x], ref[x], floor), `${route} ${x} at state ${k}`).toBeLessThan(
+              1e-9,
+            );
+          }
+      });
+    });
+  }
+
+  it("the gripper's printed equations: exact mimics replaced, the others kept with their relation", () => {
+    const robot = parseRobotOrThrow(importUrdf(read('gripper-mimic.urdf')).doc);
+    const out = cli('derive', writeRobot('gripper.json', robot));
+    expect(out.status, out.err).toBe(0);
+    expect(out.out).toMatch(/^# gripper_mimic .*: 2 joints \(RR\)/m);
+    expect(out.out).toContain(
+      '# coupled (mimic): the equations are in the 2 independent joints 1, 2; q3 = -q2 ("left_inner_finger_joint"), replaced; q4 = 0.02*q2 ("left_pad_joint"), its own q4 stay, with that value',
+    );
+    expect(out.out).toMatch(/q7 = 0\.5\*q2 \+ 0\.1 \("thumb_joint"\), its own S7, C7 stay/);
+    // the replaced joints' variables are gone from the equations; the kept ones remain
+    const equations = out.out.split('## Transform')[0]!;
+    expect(equations).not.toMatch(/\b[SC][356]\b|S23|C56/);
+    expect(equations).toMatch(/\bS7\b|\bC7\b/);
+    expect(equations).toMatch(/^tau2 = /m);
+    expect(equations).not.toMatch(/^tau3 = /m);
+  });
+});
+
+/** A robot document file for the command line. */
+function writeRobot(name: string, robot: RobotModel | Record<string, unknown>): string {
+  const p = join(dir, name);
+  const doc =
+    'links' in robot && Array.isArray(robot.links) && 'symbols' in robot
+      ? robotDocument(robot as RobotModel)
+      : robot;
+  writeFileSync(p, JSON.stringify(doc));
+  return p;
+}
+
+/** A parsed robot back as a document (its parameters by their source text). */
+function robotDocument(r: RobotModel): Record<string, unknown> {
+  const text = (p: { source: string }) => p.source;
+  return {
+    name: r.name,
+    convention: r.convention,
+    inertiaFrame: r.inertiaFrame,
+    gravity: r.gravity.map(text),
+    values: r.values,
+    ...(r.coupling ? { coupling: r.coupling } : {}),
+    links: r.links.map((l, i) => ({
+      ...(l.name ? { name: l.name } : {}),
+      type: l.type,
+      ...(l.parent !== undefined ? { parent: l.parent + 1 } : {}),
+      ...(l.origin
+        ? {
+            xyz: l.origin.xyz.map(text),
+            rpy: l.origin.rpy.map(text),
+            axis: l.origin.axis.map(text),
+          }
+        : { theta: text(l.theta), d: text(l.d), a: text(l.a), alpha: text(l.alpha) }),
+      mass: text(l.mass),
+      com: l.com.map(text),
+      inertia: Object.fromEntries(Object.entries(l.inertia).map(([k, v]) => [k, text(v)])),
+      Ia: text(l.Ia),
+      friction: { viscous: text(l.friction.viscous), coulomb: text(l.friction.coulomb) },
+      ...(l.limits ? { limits: l.limits } : {}),
+      ...(l.mimic ? { mimic: { ...l.mimic, joint: l.mimic.joint + 1 } } : {}),
+      ...(i < 0 ? {} : {}),
+    })),
+  };
+}
+
+describe('random coupled trees against the explicit projection', () => {
+  const cases: [string, CoupledCase][] = [
+    ...(
+      [
+        [4, 'urdf', true, [1]],
+        [5, 'standard', false, [0, 3]],
+        [6, 'modified', true, [2, 4, 5]],
+        [3, 'urdf', false, [2]],
+      ] as const
+    ).map(
+      ([n, convention, tree, mimics], k) =>
+        [
+          `mimic ${n} ${convention}${tree ? ' tree' : ''}`,
+          randomMimicRobot(
+            rng(510 + k),
+            { n, convention, tree, friction: true, symbolic: k === 1 ? 0.5 : 0 },
+            mimics,
+          ),
+        ] as [string, CoupledCase],
+    ),
+    [
+      'coupling matrix (a differential wrist)',
+      randomMatrixRobot(
+        rng(530),
+        { n: 3, convention: 'urdf', friction: false },
+        [
+          [1, 0],
+          [0.5, 0.5],
+          [0.5, -0.5],
+        ],
+        [0, 0, 0.1],
+      ),
+    ],
+  ];
+  // a mimic of a mimic (q3 = -q2 + 0.1, q2 = 0.5 q1): G's rows made transitive
+  const doc = randomRobot(rng(540), { n: 4, convention: 'urdf', tree: true }) as {
+    links: Record<string, unknown>[];
+  };
+  doc.links[1] = { ...doc.links[1], mimic: { joint: 1, multiplier: 0.5 } };
+  doc.links[2] = { ...doc.links[2], mimic: { joint: 2, multiplier: -1, offset: 0.1 } };
+  cases.push([
+    'a mimic of a mimic',
+    {
+      robot: parseRobotOrThrow(doc),
+      tree: parseRobotOrThrow({
+        ...doc,
+        links: doc.links.map(({ mimic: _, ...l }) => l),
+      }),
+      G: [
+        [1, 0],
+        [0.5, 0],
+        [-0.5, 0],
+        [0, 1],
+      ],
+      q0: [0, 0, 0.1, 0],
+    },
+  ]);
+
+  for (const [id, c] of cases)
+    it(`${id}: numeric, generated recursion${c.robot.coupling ? '' : ' and closed form'} to 1e-9`, () => {
+      const m = c.G[0]!.length;
+      const nr = numericRobot(c.tree);
+      const d = c.robot.coupling ? undefined : derive(c.robot);
+      for (const s of seededStates(m, 3, 77)) {
+        const t = newtonEulerDynamics(
+          nr,
+          lift(c, s.q, true),
+          lift(c, s.qd, false),
+          lift(c, s.qdd, false),
+        );
+        const ref = {
+          tau: pushDown(c, t.tau),
+          M: pushDownMatrix(c, t.M),
+          G: pushDown(c, t.G),
+          Cqd: pushDown(c, t.Cqd),
+        };
+        const { ne, recursion } = routes(c.robot, s);
+        const got: [string, Record<'tau' | 'M' | 'G' | 'Cqd', number[] | number[][]>][] = [
+          ['newton-euler', ne],
+          ['recursion', { ...recursion, tau: recursion.tau.map((x, i) => x + friction(c, s)[i]!) }],
+        ];
+        if (d) got.push(['closed form', evaluateDerivation(d, s)]);
+        const floor = 1e-6 * Math.max(...ref.tau.map(Math.abs));
+        for (const [route, r] of got)
+          for (const x of ['tau', 'M', 'G', 'Cqd'] as const)
+            expect(relativeError(r[x], ref[x], floor), `${route} ${x}`).toBeLessThan(1e-9);
+      }
+    });
+
+  /** Gᵀ τ_f(G ẏ), the friction the recursion's M, C q̇, G leave out. */
+  function friction(c: CoupledCase, s: { qd: number[] }): number[] {
+    const qd = lift(c, s.qd, false);
+    const nr = numericRobot(c.tree);
+    return pushDown(
+      c,
+      nr.links.map((l, i) => l.viscous * qd[i]! + l.coulomb * Math.sign(qd[i]!)),
+    );
+  }
+});
+
+describe('coupled joints on the command line', () => {
+  const c = randomMimicRobot(rng(560), { n: 4, convention: 'urdf', tree: true }, [2]);
+  const file = writeRobot('coupled.json', robotDocument(c.robot));
+  const states = join(dir, 'coupled-states.json');
+  writeFileSync(states, JSON.stringify({ states: seededStates(3, 2, 5) }));
+
+  it('eval: the three methods agree, in the independent joints', () => {
+    const by = (method: string) => {
+      const r = cli('eval', file, states, '--method', method);
+      expect(r.status, r.err).toBe(0);
+      return JSON.parse(r.out).results as { tau: number[]; M: number[][] }[];
+    };
+    const [sym, rec, ne] = ['symbolic', 'recursion', 'newton-euler'].map(by);
+    expect(sym![0]!.tau).toHaveLength(3);
+    for (const other of [rec!, ne!])
+      other.forEach((r, k) => {
+        expect(relativeError(r.tau, sym![k]!.tau)).toBeLessThan(1e-9);
+        expect(relativeError(r.M, sym![k]!.M)).toBeLessThan(1e-9);
+      });
+    const wrong = join(dir, 'wrong-states.json');
+    writeFileSync(wrong, JSON.stringify({ states: seededStates(4, 1, 5) }));
+    const bad = cli('eval', file, wrong);
+    expect(bad.status).toBe(2);
+    expect(bad.err).toMatch(
+      /states\[0\]\.q: .*the robot has 3 independent joints \(1, 2, 4\), one value each; joint 3 = /,
+    );
+  });
+
+  it('simulate: in the independent joints, the energy kept without friction or torque', () => {
+    const r = cli(
+      'simulate',
+      file,
+      '--t',
+      '1',
+      '--dt',
+      '0.001',
+      '--every',
+      '100',
+      '--q0',
+      '0.3,-0.2,0.1',
+    );
+    expect(r.status, r.err).toBe(0);
+    const out = JSON.parse(r.out) as { q: number[][]; energy: number[] };
+    expect(out.q[0]).toHaveLength(3);
+    const e = out.energy;
+    const scale = Math.max(...e.map(Math.abs), 1e-9);
+    expect(Math.max(...e.map((x) => Math.abs(x - e[0]!))) / scale).toBeLessThan(1e-6);
+  });
+
+  it('the routes written for independent joints refuse, naming the mimic', () => {
+    for (const args of [
+      ['derive', file, '--format', 'steps'],
+      ['derive', file, '--coordinates', 'absolute'],
+      ['identify', file, '--data', states],
+      ['codegen', file, '--lang', 'c', '--params', 'grouped'],
+    ]) {
+      const r = cli(...args);
+      expect(r.status, args.join(' ')).toBe(2);
+      expect(r.err).toMatch(/links\[2\]\.mimic: couples the joints: .* not yet for coupled ones/);
+    }
+  });
+});
+
+describe('bad coupling input', () => {
+  const link = (extra: Record<string, unknown> = {}) => ({
+    type: 'R',
+    a: 0.3,
+    mass: 1,
+    inertia: { xx: 0.01, yy: 0.01, zz: 0.01 },
+    ...extra,
+  });
+  const robot = (links: unknown[], more: Record<string, unknown> = {}) =>
+    parseRobot({ links, ...more });
+  const message = (r: ReturnType<typeof parseRobot>) =>
+    r.ok ? '' : r.errors.map((e) => `${e.path}: ${e.message}`).join('\n');
+
+  it('each problem names its field', () => {
+    const cases: [ReturnType<typeof parseRobot>, RegExp][] = [
+      [
+        robot([link(), link({ mimic: { joint: 7 } })]),
+        /links\[1\]\.mimic\.joint: names no joint of this robot: 7/,
+      ],
+      [
+        robot([link(), link({ mimic: { joint: 'elbow' } })]),
+        /links\[1\]\.mimic\.joint: names no joint .*"elbow"/,
+      ],
+      [
+        robot([link(), link({ mimic: { joint: 2 } })]),
+        /links\[1\]\.mimic\.joint: is this joint itself/,
+      ],
+      [
+        robot([link(), link({ mimic: { joint: 3 } }), link({ mimic: { joint: 2 } })]),
+        /links\[1\]\.mimic\.joint: makes a loop of mimic joints/,
+      ],
+      [
+        robot([link(), link({ mimic: { joint: 1, multiplier: 0 } })]),
+        /links\[1\]\.mimic\.multiplier: is 0/,
+      ],
+      [
+        robot([link(), link({ mimic: { joint: 1, gain: 2 } })]),
+        /links\[1\]\.mimic\.gain: unknown field/,
+      ],
+      [
+        robot([link(), link({ mimic: { joint: 1 } })], { coupling: { matrix: [[1], [1]] } }),
+        /coupling: and links' "mimic" both couple the joints/,
+      ],
+      [
+        robot([link(), link(), link()], {
+          coupling: {
+            matrix: [
+              [1, 2],
+              [2, 4],
+              [0.5, 1],
+            ],
+          },
+        }),
+        /coupling\.matrix: is singular: column 2 depends on the columns before it/,
+      ],
+      [
+        robot([link(), link()], { coupling: { matrix: [[1], [1], [1]] } }),
+        /coupling\.matrix: has 3 rows; it needs one per joint \(2\)/,
+      ],
+      [
+        robot([link(), link()], { coupling: { matrix: [[1], [1]], offset: [0] } }),
+        /coupling\.offset: must be 2 finite numbers/,
+      ],
+    ];
+    for (const [r, re] of cases) {
+      expect(r.ok).toBe(false);
+      expect(message(r)).toMatch(re);
+    }
+  });
+
+  it('a URDF mimic of a joint that is not imported names both', () => {
+    const urdf = `<robot name="r"><link name="a"/><link name="b"><inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link><link name="c"><inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link>
+<joint name="j1" type="fixed"><parent link="a"/><child link="b"/></joint>
+<joint name="j2" type="revolute"><parent link="b"/><child link="c"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/><mimic joint="j1"/></joint></robot>`;
+    expect(() => importUrdf(urdf, { convention: 'urdf' })).toThrow(UrdfError);
+    expect(() => importUrdf(urdf, { convention: 'urdf' })).toThrow(
+      /joint "j2": <mimic joint="j1"> names no movable joint that is imported/,
+    );
+    expect(() => importUrdf(urdf.replace('<mimic joint="j1"/>', '<mimic/>'))).toThrow(
+      /<mimic joint> is missing/,
+    );
+  });
+});
