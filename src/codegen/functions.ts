@@ -47,6 +47,7 @@ import { tangentConfiguration, type TangentConfiguration } from './tangent';
 import { couplingOf, type Coupling } from '../model/coupling';
 import { coupledForces, coupledMatrix, treeCoordinates } from '../algorithms/coupled-dynamics';
 import { refuseCoupled } from '../robot/coupling-support';
+import { coupledCoordinatesText } from '../model/coupled-coordinates';
 import type { ExtraUnit } from './frame-functions';
 
 export const FUNCTION_NAMES = ['tau', 'M', 'G', 'Cqd', 'C', 'fd', 'dtau', 'dfd'] as const;
@@ -132,6 +133,8 @@ export interface GeneratedFunctions {
   readonly n: number;
   /** position coordinates where they are not n (a floating base's 7 + joints) */
   readonly nq?: number;
+  /** coupled joints (issue 33): what the n coordinates are (model/coupled-coordinates.ts) */
+  readonly coupled?: string;
   readonly outputs: Record<FunctionName, readonly Node[]>;
   /** the names of p, in order */
   readonly params: readonly string[];
@@ -286,6 +289,7 @@ export function generatedFunctions(
       n,
       outputs: build(dag, robot, which, over(plainDynamics(dag, robot)), true, undefined, coupling),
       params: robot.params,
+      ...(coupling ? { coupled: coupledCoordinatesText(model, coupling) } : {}),
     };
   // a large robot's C (n forward passes over C q̇) is built once, from the C q̇ kept, not for
   // both recursions
@@ -325,7 +329,14 @@ export function generatedFunctions(
     );
     if (!which.includes('Cqd')) delete (outputs as Partial<typeof outputs>).Cqd;
   }
-  return { dag, robot, n, outputs, params: robot.params };
+  return {
+    dag,
+    robot,
+    n,
+    outputs,
+    params: robot.params,
+    ...(coupling ? { coupled: coupledCoordinatesText(model, coupling) } : {}),
+  };
 }
 
 /**

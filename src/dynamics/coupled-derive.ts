@@ -23,7 +23,7 @@
 import { Poly } from '../cas/poly';
 import { Rational, type Coef } from '../cas/rational';
 import { Real } from '../cas/real';
-import { couplingOf, type Coupling } from '../model/coupling';
+import { couplingOf, uncoupledModel, type Coupling } from '../model/coupling';
 import { RobotConfigError, type RobotModel } from '../robot/types';
 import { coriolisMatrix, coriolisVector, jointTorques } from './christoffel';
 import { derive, type DeriveOptions, type Derivation } from './derive';
@@ -37,14 +37,6 @@ export interface CoupledForm {
   readonly treeJoints: readonly JointSymbols[];
   /** the mimic joints whose own variables remain in the equations (set from y) */
   readonly kept: readonly number[];
-}
-
-/** The robot without its coupling: every joint its own. */
-export function uncoupledModel(model: RobotModel): RobotModel {
-  const links = model.links.map(({ mimic: _, ...l }) => l);
-  const out: RobotModel & { coupling?: unknown } = { ...model, links };
-  delete out.coupling;
-  return out;
 }
 
 /** `derive` of a robot with mimic joints, in its independent joints (the module comment). */

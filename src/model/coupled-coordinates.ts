@@ -20,7 +20,7 @@ export function coupledCoordinatesText(model: Pick<RobotModel, 'links'>, c: Coup
     p === i
       ? []
       : [
-          `${jointName(model, i)} = ${formatNumber(c.G[i]![c.independent!.indexOf(p)]!)} · q${p + 1}${c.offset[i] ? ` ${c.offset[i]! < 0 ? '-' : '+'} ${formatNumber(Math.abs(c.offset[i]!))}` : ''}`,
+          `${jointName(model, i)} = ${formatNumber(c.G[i]![c.independent!.indexOf(p)]!)}*q${p + 1}${c.offset[i] ? ` ${c.offset[i]! < 0 ? '-' : '+'} ${formatNumber(Math.abs(c.offset[i]!))}` : ''}`,
         ],
   );
   return `the robot has ${c.m} independent joints (${c.independent.map((j) => j + 1).join(', ')}), one value each; ${followers.join(', ')} (mimic)`;

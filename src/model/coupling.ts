@@ -87,3 +87,11 @@ export function jointValues(c: Coupling, y: ArrayLike<number>, withOffset = true
     return s;
   });
 }
+
+/** The robot without its coupling: every joint its own. */
+export function uncoupledModel(model: RobotModel): RobotModel {
+  const links = model.links.map(({ mimic: _, ...l }) => l);
+  const out: RobotModel & { coupling?: unknown } = { ...model, links };
+  delete out.coupling;
+  return out;
+}

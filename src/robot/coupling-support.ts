@@ -13,7 +13,7 @@ export function refuseCoupled(model: Pick<RobotModel, 'links' | 'coupling'>, wha
   throw new RobotConfigError([
     {
       path: mimic >= 0 ? `links[${mimic}].mimic` : 'coupling',
-      message: `couples the joints: ${what} is written for independent joints and not yet for coupled ones (derive, eval, simulate and codegen are); without ${mimic >= 0 ? '"mimic"' : '"coupling"'} each joint is its own`,
+      message: `couples the joints: ${what} is written for independent joints and not yet for coupled ones (derive, eval, simulate and codegen are); without ${mimic >= 0 ? '"mimic" (dynagen import --no-mimic, or the page\'s "mimic" box off)' : '"coupling"'} each joint is its own`,
     },
   ]);
 }

@@ -229,7 +229,11 @@ export class EquationsView {
       ', the Christoffel symbols (and C) are those of the printed D, filtered again, and τ is written by the names of its entries',
       'The simulation, the code and identification use',
     );
-    this.root.replaceChildren(...banner, ...sections);
+    // mimic joints (issue 33): what the equations are in, said above them
+    const coupled = r.coupling
+      ? [el('p', { class: 'coupling-note', id: 'coupling-note', text: `${r.coupling}.` })]
+      : [];
+    this.root.replaceChildren(...banner, ...coupled, ...sections);
   }
 
   /** T_0i, each as a matrix when short, else entry by entry. */

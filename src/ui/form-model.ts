@@ -39,6 +39,8 @@ export interface LinkDoc {
    * whole number is kept as typed, for the parser to name.
    */
   parent?: number | string;
+  /** the joint it follows (issue 33: { joint, multiplier, offset }), kept as the document has it */
+  mimic?: Record<string, unknown>;
 }
 
 export interface RobotDoc {
@@ -55,6 +57,8 @@ export interface RobotDoc {
   baseBody?: Record<string, unknown>;
   /** where a published set of parameters comes from, kept as the document has it */
   published?: string;
+  /** coupled joints by a matrix (issue 33), kept as the document has it */
+  coupling?: unknown;
 }
 
 type Fields = readonly (readonly [string, string])[];
@@ -133,6 +137,7 @@ export function toRobotDoc(raw: Record<string, unknown>): RobotDoc {
         ? { limits: [Number(l.limits[0]), Number(l.limits[1])] as [number, number] }
         : {}),
       ...(typeof l.parent === 'number' || typeof l.parent === 'string' ? { parent: l.parent } : {}),
+      ...(isRecord(l.mimic) ? { mimic: { ...l.mimic } } : {}),
     };
   });
   const g = (raw.gravity as unknown[] | undefined) ?? [0, 0, -9.81];
@@ -148,6 +153,7 @@ export function toRobotDoc(raw: Record<string, unknown>): RobotDoc {
     ...(raw.base === 'floating' ? { base: 'floating' as const } : {}),
     ...(isRecord(raw.baseBody) ? { baseBody: { ...raw.baseBody } } : {}),
     ...(typeof raw.published === 'string' ? { published: raw.published } : {}),
+    ...(raw.coupling !== undefined ? { coupling: raw.coupling } : {}),
   };
 }
 
@@ -246,7 +252,18 @@ function reorder(
     else copy.parent = np + 1;
     return copy;
   });
-  d.links = out;
+  // a mimic follows its joint by number (a name needs nothing); a joint removed, it is free
+  d.links = out.map((l) => {
+    const j = l.mimic?.joint;
+    if (typeof j !== 'number') return l;
+    const k = newIndex.get(j - 1);
+    if (k === undefined) {
+      const free = { ...l };
+      delete free.mimic;
+      return free;
+    }
+    return k === j - 1 ? l : { ...l, mimic: { ...l.mimic, joint: k + 1 } };
+  });
   // the frames follow their links (numbered ones; a removed link takes its frames with it)
   if (d.frames)
     d.frames = d.frames.flatMap((f) => {

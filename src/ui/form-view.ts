@@ -336,8 +336,21 @@ export class FormView {
       body.append(
         el(
           'tr',
-          {},
-          el('th', { scope: 'row', text: String(i + 1) }),
+          link.mimic ? { class: 'mimic', title: mimicText(link.mimic) } : {},
+          el(
+            'th',
+            { scope: 'row', text: String(i + 1) },
+            // a mimic joint (issue 33): it follows another, the equations are in the others
+            ...(link.mimic
+              ? [
+                  el('span', {
+                    class: 'mimic-mark',
+                    text: ' =',
+                    'aria-label': mimicText(link.mimic),
+                  }),
+                ]
+              : []),
+          ),
           el('td', {}, type),
           el('td', {}, parent),
           ...cells,
@@ -493,4 +506,12 @@ function scrollHint(wrap: HTMLElement): HTMLButtonElement {
   if (typeof ResizeObserver !== 'undefined') new ResizeObserver(update).observe(wrap);
   requestAnimationFrame(update);
   return hint;
+}
+
+/** A mimic joint's relation as the form's row says it: "follows joint 2: q = -1 q2 + 0.05". */
+function mimicText(m: Record<string, unknown>): string {
+  const j = typeof m.joint === 'number' ? `joint ${m.joint}` : `"${String(m.joint)}"`;
+  const k = typeof m.multiplier === 'number' ? m.multiplier : 1;
+  const o = typeof m.offset === 'number' ? m.offset : 0;
+  return `a mimic joint: follows ${j}, q = ${k} · q_${typeof m.joint === 'number' ? m.joint : 'joint'}${o ? ` ${o < 0 ? '-' : '+'} ${Math.abs(o)}` : ''}`;
 }

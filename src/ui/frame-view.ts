@@ -49,6 +49,11 @@ export interface FrameHost {
   moved(done?: boolean): void;
   /** a drag starts: stop the simulation first */
   dragStart(): void;
+  /**
+   * Why the handle cannot be dragged, if it cannot: coupled joints (issue 33), whose
+   * inverse kinematics would move each joint on its own
+   */
+  readonly noDrag?: () => string | undefined;
 }
 
 export class FrameView {
@@ -235,6 +240,11 @@ export class FrameView {
       return;
     }
     if (!this.kernel) return;
+    const why = this.host.noDrag?.();
+    if (why) {
+      this.message.textContent = why;
+      return;
+    }
     this.host.dragStart();
     this.dragging = { pointer: e.pointerId, depth: Array.from(this.kernel.at(this.host.q()).pos) };
     this.scene.orbit = false;

@@ -398,6 +398,7 @@ function connectUrdf(p: Page, load: (doc: RobotDoc, source?: RobotSource) => voi
         ...(tip && !floating ? { tip } : {}),
         snap: $<HTMLInputElement>('urdf-snap').checked,
         ...(floating ? { floating: true } : {}),
+        ...($<HTMLInputElement>('urdf-mimic').checked ? {} : { mimic: false }),
       };
       result = importUrdf(text, options);
       source = urdfSource(text, options);

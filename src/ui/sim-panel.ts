@@ -20,6 +20,8 @@ import type { SimResponse, SimState } from '../worker/sim-protocol';
 import { armPose, type ArmPose } from '../view3d/kinematics';
 import { ArmScene, webglAvailable } from '../view3d/scene';
 import { FrameView } from './frame-view';
+import { couplingOf, jointValues, uncoupledModel, type Coupling } from '../model/coupling';
+import { coupledFrictionOptions } from '../numeric/coupled';
 
 /** Counters for tests and benchmarks. */
 export const simStats = { frames: 0, drawn: 0, physicsSteps: 0, physicsMs: 0, renderMs: 0 };
@@ -43,7 +45,12 @@ export class SimPanel {
   /** The number of the request that started the current run. */
   private runSeq = 0;
   /** the configuration: a floating base's 7 first (x y z qx qy qz qw), then the joints */
+  /** the simulation's coordinates: the joints, or a coupled robot's independent ones (y) */
   private q = new Float64Array(0);
+  /** coupled joints (issue 33): the links' joints at q = G y + q0 */
+  private coupling: Coupling | undefined;
+  /** the robot of the last setModel, for its joints' names and types */
+  private model: RobotModel | undefined;
   /** where the joints start in q (7 with a floating base) */
   private at = { q: 0 };
   /** each joint's limits, stops in the simulation (undefined: none) */
@@ -228,7 +235,11 @@ export class SimPanel {
         'The 3-D view needs WebGL, which this browser does not offer; the simulation and its plots still work.';
     this.frameView = new FrameView(
       {
-        q: () => this.q,
+        q: () => this.treeQ(),
+        noDrag: () =>
+          this.coupling
+            ? 'The handle moves each joint on its own, and this robot couples its joints (a mimic or coupling): move the sliders instead.'
+            : undefined,
         limits: () => ({
           lower: this.sliders.map((x) => Number(x.min)),
           upper: this.sliders.map((x) => Number(x.max)),
@@ -297,7 +308,9 @@ export class SimPanel {
       issues.length === 0
         ? ''
         : `Its motion may be meaningless: ${issues.map((x) => x.message).join('; ')}.`;
-    const n = this.robot.links.length;
+    this.coupling = couplingOf(model);
+    this.model = model;
+    const n = this.coupling?.m ?? this.robot.links.length;
     const floating = this.robot.floating !== undefined;
     this.at = { q: floating ? 7 : 0 };
     if (this.q.length !== n + this.at.q) {
@@ -306,9 +319,10 @@ export class SimPanel {
     }
     this.hPlotBox.hidden = !floating;
     // the joints' limits are stops in the simulation (numeric/joint-stops.ts)
-    this.limits = model.links.map((l) => l.limits);
+    this.limits = this.coordinates(model).map((c) => c.limits);
     this.buildSliders(model);
-    this.frameView.setModel(model);
+    // (the frames of the tree, at the joints' q(y))
+    this.frameView.setModel(this.coupling ? uncoupledModel(model) : model);
     this.resetPlots();
     this.scene?.setRobot(this.robot);
     this.redrawScene();
@@ -335,10 +349,32 @@ export class SimPanel {
     this.els.message.hidden = text === '';
   }
 
+  /**
+   * The simulated coordinates as the sliders show them: each joint, or a coupled robot's
+   * independent joints (its mimic joints follow) or a coupling matrix's y1 … ym.
+   */
+  private coordinates(model: RobotModel): {
+    name?: string;
+    type: 'R' | 'P';
+    limits?: readonly [number, number];
+    symbol: string;
+  }[] {
+    const c = this.coupling;
+    if (!c) return model.links.map((l, i) => ({ ...l, symbol: `q${i + 1}` }));
+    if (!c.independent)
+      return Array.from({ length: c.m }, (_, j) => ({ type: 'R' as const, symbol: `y${j + 1}` }));
+    return c.independent.map((i) => ({ ...model.links[i]!, symbol: `q${i + 1}` }));
+  }
+
+  /** The links' joints: this.q, or q = G y + q0 of a coupled robot's y. */
+  private treeQ(): Float64Array {
+    return this.coupling ? Float64Array.from(jointValues(this.coupling, this.q)) : this.q;
+  }
+
   private buildSliders(model: RobotModel): void {
     this.sliders.length = 0;
     this.readouts.length = 0;
-    const rows = model.links.map((l, i) => {
+    const rows = this.coordinates(model).map((l, i) => {
       const [lo, hi] = l.limits ?? (l.type === 'R' ? [-Math.PI, Math.PI] : [0, 1]);
       const id = `q-slider-${i + 1}`;
       const s = el('input', {
@@ -347,7 +383,7 @@ export class SimPanel {
         min: String(lo),
         max: String(hi),
         step: '0.001',
-        'aria-label': `Joint ${i + 1}${l.name ? ` (${l.name})` : ''} position (${l.type === 'R' ? 'rad' : 'm'})`,
+        'aria-label': `${this.coupling ? `Coordinate ${i + 1}, ${l.symbol}` : `Joint ${i + 1}`}${l.name ? ` (${l.name})` : ''} position (${l.type === 'R' ? 'rad' : 'm'})`,
       });
       const k = this.at.q + i;
       s.value = String(Math.min(hi, Math.max(lo, this.q[k] ?? 0)));
@@ -364,8 +400,8 @@ export class SimPanel {
       // named after the URDF's joint where the robot has names (q3 in its tooltip)
       const label = el('label', {
         for: id,
-        text: l.name ?? `q${i + 1}`,
-        title: l.name ? `q${i + 1}: ${l.name}` : `q${i + 1}`,
+        text: l.name ?? l.symbol,
+        title: l.name ? `${l.symbol}: ${l.name}` : l.symbol,
       });
       return el('div', { class: 'slider' }, label, s, out);
     });
@@ -408,9 +444,16 @@ export class SimPanel {
     }
     if (!friction || !kp || !kd || !target) return undefined;
     // the robot's own friction (its `friction` entries) plus what the field adds
-    const all = this.robot ? frictionOptions(this.robot, friction) : { friction, coulomb: [] };
+    const all = this.robot ? this.friction(friction) : { friction, coulomb: [] };
+    if (!all) return undefined;
+    if (this.coupling && w.some((x) => x !== 0)) {
+      this.message(
+        'wrench at the frame: not yet for coupled joints (a mimic or coupling); leave it 0',
+      );
+      return undefined;
+    }
     // a floating base's six velocity coordinates first: no gains, no target
-    const pad = (x: number[]) => (this.robot ? perVelocityCoordinate(this.robot, x) : x);
+    const pad = (x: number[]) => this.pad(x);
     // through the chosen frame's generated Jacobian; none when it is zero
     const spec = this.frameView.kernelSpec;
     const wrench = spec && w.some((x) => x !== 0) ? { spec, w } : undefined;
@@ -430,6 +473,24 @@ export class SimPanel {
       ...(this.limits.some((l) => l !== undefined) ? { limits: this.limits } : {}),
     };
     return { options, ...(wrench ? { wrench } : {}) };
+  }
+
+  /** Per simulated coordinate: a floating base's six first (none for the others). */
+  private pad(x: number[]): number[] {
+    return this.robot?.floating ? perVelocityCoordinate(this.robot, x) : x;
+  }
+
+  /** The robot's friction (plus the field's viscous), per simulated coordinate. */
+  private friction(extra: number[]): { friction: number[]; coulomb: number[] } | undefined {
+    if (!this.coupling) return frictionOptions(this.robot!, extra);
+    const own = frictionOptions(this.robot!);
+    try {
+      const y = coupledFrictionOptions(this.coupling, own.friction, own.coulomb);
+      return { ...y, friction: y.friction.map((f, j) => f + extra[j]!) };
+    } catch (e) {
+      this.message((e as Error).message);
+      return undefined;
+    }
   }
 
   private speed(): number {
@@ -455,7 +516,7 @@ export class SimPanel {
     const set = this.settings();
     const qd0 = this.list(this.els.qd0, 'initial q̇');
     if (!set || !qd0) return false;
-    const v0 = this.robot ? perVelocityCoordinate(this.robot, qd0) : qd0;
+    const v0 = this.pad(qd0);
     this.runSeq = this.client.send({ type: 'start', q0: Array.from(this.q), qd0: v0, ...set });
     this.conservative = isConservative(set.options) && !set.wrench;
     this.started = true;
@@ -470,11 +531,12 @@ export class SimPanel {
 
   /** Empty plots for the current robot: one line per joint, q in rad or m; the energy in J. */
   private resetPlots(): void {
-    const types = (this.robot?.links ?? []).map((l) => l.type);
+    const shown = this.model ? this.coordinates(this.model) : [];
+    const types = shown.map((l) => l.type);
     this.qPlot.reset({
       yLabel: axisLabel('q', types.map(positionUnit)),
-      lines: types.map((t, i) => ({
-        label: `q${i + 1} (${positionUnit(t)})`,
+      lines: shown.map((l, i) => ({
+        label: `${l.symbol} (${positionUnit(l.type)})`,
         color: jointColor(i),
       })),
     });
@@ -630,7 +692,8 @@ export class SimPanel {
       this.scene.showFrames = this.els.frames.checked;
       this.scene.showComs = this.els.coms.checked;
     }
-    this.pose = this.scene?.setJoints(this.q) ?? armPose(this.robot, this.q);
+    const q = this.treeQ();
+    this.pose = this.scene?.setJoints(q) ?? armPose(this.robot, q);
     this.frameView.update(text);
     if (!text) return;
     this.updateSliders();

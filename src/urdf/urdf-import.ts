@@ -315,6 +315,7 @@ export function urdfSource(text: string, options: ImportOptions = {}): RobotSour
   if (options.convention !== undefined) keep.convention = options.convention;
   if (options.snap !== undefined) keep.snap = options.snap;
   if (options.floating) keep.floating = true;
+  if (options.mimic === false) keep.mimic = false;
   return { format: 'urdf', import: keep, text };
 }
 

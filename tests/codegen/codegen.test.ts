@@ -295,7 +295,7 @@ const FLAGS = ['-O1', '-Wall', '-Wextra', '-pedantic', '-Werror'];
 
 describe('generated code', () => {
   it("a urdf robot: Khalil's grouping on its joints about ±x, ±y, ±z makes the code cheaper", () => {
-    for (const c of CASES.filter((x) => x.robot.convention === 'urdf')) {
+    for (const c of CASES.filter((x) => x.robot.convention === 'urdf' && !x.coupled)) {
       const g = generateCode(c.robot, { lang: 'js', params: 'grouped', version: 'test' });
       expect(g.files[0]!.content).toContain('grouped');
     }

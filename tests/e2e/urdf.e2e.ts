@@ -44,7 +44,12 @@ describe('URDF in the page', () => {
       .poll(() => page.locator('#notice').textContent())
       .toContain('Imported panda.urdf: 9 joints (the whole tree)');
     await derivedAfter(page, gen);
-    expect(await page.locator('.entry[data-entry^="tau"]').count()).toBe(9);
+    // finger 2 mimics finger 1 (issue 33): the equations are in the 8 independent joints
+    expect(await page.locator('.entry[data-entry^="tau"]').count()).toBe(8);
+    expect(await page.locator('#coupling-note').textContent()).toMatch(
+      /^coupled \(mimic\): the equations are in the 8 independent joints 1, 2, 3, 4, 5, 6, 7, 8; q9 = q8 \("panda_finger_joint2"\), replaced\.$/,
+    );
+    expect(await page.locator('.slider').count()).toBe(8);
     const tips = await page
       .locator('#urdf-tip option')
       .evaluateAll((os) => os.map((o) => o.textContent));

@@ -21,19 +21,28 @@ import { parseRobotOrThrow } from '../../src/robot/parse';
 import type { RobotModel } from '../../src/robot/types';
 import { importUrdf } from '../../src/urdf/urdf-import';
 import { EXAMPLES_DIR, URDF_DIR, fixedBaseExamples } from '../helpers/paths';
+import { couplingOf } from '../../src/model/coupling';
+import { coupledFrictionOptions } from '../../src/numeric/coupled';
 import { rng } from '../helpers/random';
 
-/** A random pose within the joint limits (or ±π, prismatic ±0.1 m). */
+/**
+ * A random pose within the joint limits (or ±π, prismatic ±0.1 m); a coupled robot's
+ * independent joints (issue 33).
+ */
 function pose(robot: RobotModel, seed: number): number[] {
   const r = rng(seed);
-  return robot.links.map((l) => {
+  const c = couplingOf(robot);
+  const joints = c ? c.independent!.map((i) => robot.links[i]!) : robot.links;
+  return joints.map((l) => {
     const [lo, hi] = l.limits ?? (l.type === 'P' ? [-0.1, 0.1] : [-Math.PI, Math.PI]);
     return lo + (hi - lo) * (0.1 + 0.8 * r());
   });
 }
 
 function optionsFor(robot: RobotModel, dt = 1e-3): SimulationOptions {
-  const f = frictionOptions(numericRobot(robot));
+  const own = frictionOptions(numericRobot(robot));
+  const c = couplingOf(robot);
+  const f = c ? coupledFrictionOptions(c, own.friction, own.coulomb) : own;
   return {
     dt,
     torque: 'zero',
@@ -85,7 +94,7 @@ describe('stiff joint friction', () => {
     '%s: 5 s from rest at a random pose, τ = 0, 1 ms, without stopping',
     (_name, robot) => {
       const model = instantiate(simulationSpec(robot));
-      const n = robot.links.length;
+      const n = model.n;
       const tr = simulate(model, pose(robot, 3), new Array(n).fill(0), optionsFor(robot), 5, 500);
       expect(tr.t.at(-1)).toBeCloseTo(5, 9);
       for (const q of tr.q) for (const x of q) expect(Number.isFinite(x)).toBe(true);

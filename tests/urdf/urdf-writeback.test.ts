@@ -116,7 +116,8 @@ function randomUrdf(seed: number): string {
 }
 
 const CASES: { id: string; text: string; options: ImportOptions; locked?: string[] }[] = [
-  { id: 'panda, the whole tree', text: read('panda.urdf'), options: {} },
+  // each finger its own joint: identification is for independent joints so far (issue 33)
+  { id: 'panda, the whole tree', text: read('panda.urdf'), options: { mimic: false } },
   {
     id: 'panda, the chain to the hand (modified DH)',
     text: read('panda.urdf'),
@@ -125,7 +126,7 @@ const CASES: { id: string; text: string; options: ImportOptions; locked?: string
   },
   { id: 'ur5 (modified DH)', text: read('ur5_robot.urdf'), options: {} },
   { id: 'ur5 (urdf)', text: read('ur5_robot.urdf'), options: { convention: 'urdf' } },
-  { id: 'dual panda tree', text: read('dual-panda.urdf'), options: {} },
+  { id: 'dual panda tree', text: read('dual-panda.urdf'), options: { mimic: false } },
   { id: 'xarm7-like', text: read('xarm7-like.urdf'), options: {} },
   { id: 'so101-like', text: read('so101-like.urdf'), options: {} },
   { id: 'random tree 1', text: randomUrdf(341), options: {} },

@@ -213,7 +213,12 @@ export function header(g: GeneratedFunctions, o: CodeOptions, comment: string): 
           `Floating base (Pinocchio's free-flyer): q = [x y z qx qy qz qw, the ${g.n - 6} joints] (${g.nq} values: the base origin in the world, its orientation as a unit quaternion); qd, qdd, tau and the matrices' sides are 6 + ${g.n - 6} = ${g.n} (the base's velocity v and angular velocity w in its own axes, then the joints); tau's first six are the wrench [f; m] the base needs (0 when it floats), base axes.`,
         )
       : []),
-    `${g.n} ${g.nq !== undefined ? 'velocity coordinates' : 'joints'}. Conventions: tau = M(q) qdd + C(q, qd) qd + G(q) + F(qd); M includes the`,
+    ...(g.coupled
+      ? wrapWords(
+          `Coupled joints: q, qd, qdd and tau are the ${g.n} independent coordinates y (${g.coupled}); every function is the tree's at q = G y + q0, projected (tau_y = G^T tau, M_y = G^T M G).`,
+        )
+      : []),
+    `${g.n} ${g.nq !== undefined ? 'velocity coordinates' : g.coupled ? 'coordinates' : 'joints'}. Conventions: tau = M(q) qdd + C(q, qd) qd + G(q) + F(qd); M includes the`,
     'actuator inertias; G is the torque that holds the arm still; F = Fv qd + Fc sgn(qd) is the',
     "joints' friction (sgn 0 = 0); SI units; joint i is index i-1",
     '(MATLAB: i). Matrices are row-major (C, JavaScript) or n x n (Python lists of rows, MATLAB).',
