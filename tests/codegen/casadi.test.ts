@@ -7,6 +7,7 @@
  * torque limits by Opti and IPOPT (casadi/swing_up.py), whose solution the generated
  * dynamics reproduce.
  */
+import { couplingOf } from '../../src/model/coupling';
 import { spawnSync } from 'node:child_process';
 import { copyFileSync, mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
@@ -42,6 +43,8 @@ const CASES: { id: string; robot: RobotModel }[] = [
   { id: 'ur5_urdf', robot: urdf('ur5_robot.urdf') },
   { id: 'panda_urdf', robot: urdf('panda.urdf', { tip: 'panda_link7', convention: 'urdf' }) },
   { id: 'xarm7_like', robot: urdf('xarm7-like.urdf') },
+  // coupled joints (issue 33): five mimics of one knuckle
+  { id: 'gripper_mimic', robot: urdf('gripper-mimic.urdf') },
   ...(['standard', 'modified', 'urdf'] as const).map((convention, k) => ({
     id: `random_${convention}`,
     robot: parseRobotOrThrow(
@@ -133,7 +136,7 @@ print(json.dumps({"out": out, "jacobian": jac}))
 
 describe.skipIf(!hasCasadi && !process.env.CI)('CasADi', () => {
   it.each(CASES)('$id: every function equals the C, and CasADi’s jacobian dtau', (c) => {
-    const n = c.robot.links.length;
+    const n = couplingOf(c.robot)?.m ?? c.robot.links.length;
     const p = c.robot.symbols.map((s) => c.robot.values[s]!);
     const input =
       [

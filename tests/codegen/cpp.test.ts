@@ -5,6 +5,7 @@
  * tau_derivatives (1e-12); and through the Eigen overloads (VectorXd, column-major MatrixXd)
  * when Debian's libeigen3-dev is installed (always in CI).
  */
+import { couplingOf } from '../../src/model/coupling';
 import { spawnSync } from 'node:child_process';
 import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
@@ -46,6 +47,27 @@ const CASES: { id: string; robot: RobotModel; params?: 'grouped' }[] = [
     robot: parseRobotOrThrow(
       randomRobot(rng(4242), { n: 4, convention: 'modified', friction: true, symbolic: 0.5 }),
     ),
+  },
+  // coupled joints (issue 33): five mimics of one knuckle, and a coupling matrix
+  {
+    id: 'gripper',
+    robot: parseRobotOrThrow(
+      importUrdf(readFileSync(join(URDF_DIR, 'gripper-mimic.urdf'), 'utf8')).doc,
+    ),
+  },
+  {
+    id: 'differential',
+    robot: parseRobotOrThrow({
+      ...randomRobot(rng(4343), { n: 3, convention: 'urdf', friction: true }),
+      coupling: {
+        matrix: [
+          [1, 0],
+          [0.5, 0.5],
+          [0.5, -0.5],
+        ],
+        offset: [0, 0.1, 0],
+      },
+    }),
   },
 ];
 const ALL: FunctionName[] = ['tau', 'M', 'G', 'Cqd', 'C', 'fd', 'dtau', 'dfd'];
@@ -135,7 +157,7 @@ describe('C++ names', () => {
 });
 
 describe.each(CASES)('C++ for $id', (c) => {
-  const n = c.robot.links.length;
+  const n = couplingOf(c.robot)?.m ?? c.robot.links.length;
   const nn = n * n;
   const setup = async () => {
     const jsDir = write(`js-${c.id}`, files(c, 'js'));
