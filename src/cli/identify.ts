@@ -49,7 +49,7 @@ import { choice, maxTermsOption, parseArgs } from './args';
 import { CliError } from './errors';
 import { readJson, readLines, readRobot, withRobotFile } from './io';
 import { refuseFloating } from '../robot/base-support';
-import { refuseCoupled } from '../robot/coupling-support';
+import { couplingOf } from '../model/coupling';
 import type { Io } from './main';
 import { parseStates } from './states';
 
@@ -87,17 +87,17 @@ export function runIdentify(argv: readonly string[], io: Io): void {
   );
   const path = positional[0]!;
   const robot = readRobot(path);
-  withRobotFile(path, () => {
-    refuseFloating(robot, 'identification');
-    refuseCoupled(robot, 'identification');
-  });
+  withRobotFile(path, () => refuseFloating(robot, 'identification'));
+  // coupled joints (issue 33): the states and logs in the independent coordinates y
+  const coupling = couplingOf(robot);
+  const coordinates = coupling?.m ?? robot.links.length;
   const maxTerms = maxTermsOption(options.get('max-terms'));
   const data = options.get('data');
   const { b, report } = withRobotFile(path, () =>
     identify(robot, { friction: options.has('friction'), maxTerms }),
   );
   if (positional.length === 2) {
-    const states = parseStates(readJson(positional[1]!), robot.links.length, positional[1]!);
+    const states = parseStates(readJson(positional[1]!), coordinates, positional[1]!);
     const pushed = states.findIndex((s) => s.wrenches);
     if (pushed >= 0)
       throw new CliError(
@@ -129,7 +129,7 @@ export function runIdentify(argv: readonly string[], io: Io): void {
   if (loaded !== undefined) {
     if (data === undefined)
       throw new CliError('--payload LOADED.csv needs --data LOG.csv, the log without the load');
-    const read = (file: string) => readLogFile(file, robot.links.length, options).samples;
+    const read = (file: string) => readLogFile(file, coordinates, options).samples;
     const [without, withLoad] = [read(data), read(loaded)];
     let p: Payload;
     try {
@@ -162,7 +162,7 @@ export function runIdentify(argv: readonly string[], io: Io): void {
     let log: LogSummary;
     let consistent: ConsistentFit | undefined;
     try {
-      const read = readLogFile(data, robot.links.length, options);
+      const read = readLogFile(data, coordinates, options);
       log = read.summary;
       fit = withRobotFile(path, () => fitBaseParameters(b, read.samples));
       if (options.has('consistent')) consistent = consistentFit(b, fit);
@@ -328,10 +328,10 @@ export function runExcite(argv: readonly string[], io: Io): void {
   if (positional.length !== 1) throw new CliError('excite takes one robot file');
   const path = positional[0]!;
   const robot = readRobot(path);
-  withRobotFile(path, () => {
-    refuseFloating(robot, 'identification');
-    refuseCoupled(robot, 'identification');
-  });
+  withRobotFile(path, () => refuseFloating(robot, 'identification'));
+  // coupled joints (issue 33): the states and logs in the independent coordinates y
+  const coupling = couplingOf(robot);
+  const coordinates = coupling?.m ?? robot.links.length;
   const number = (name: string, fallback: number, ok: (x: number) => boolean, what: string) => {
     const t = options.get(name);
     if (t === undefined) return fallback;
@@ -359,7 +359,7 @@ export function runExcite(argv: readonly string[], io: Io): void {
   );
   const seed = number('seed', 1, (x) => Number.isInteger(x) && x >= 0, 'a whole number ≥ 0');
   const nr = withRobotFile(path, () => numericRobot(robot));
-  const n = robot.links.length;
+  const n = coordinates;
   const designOnly = [
     'period',
     'harmonics',
@@ -372,7 +372,12 @@ export function runExcite(argv: readonly string[], io: Io): void {
   if (!options.has('optimize')) {
     const stray = designOnly.find((k) => options.has(k));
     if (stray) throw new CliError(`--${stray} designs a trajectory: add --optimize`);
-    io.out(formatLog(n, excitationLog(nr, { samples, dt, noise, seed })));
+    io.out(
+      formatLog(
+        n,
+        excitationLog(nr, { samples, dt, noise, seed, ...(coupling ? { coupling } : {}) }),
+      ),
+    );
     return;
   }
   const limit = (name: string, fallback: number, unit: string) => {
@@ -438,6 +443,16 @@ export function runExcite(argv: readonly string[], io: Io): void {
     }
   }
   io.out(
-    formatLog(n, excitationLog(nr, { samples, dt, noise, seed, trajectory: design.trajectory })),
+    formatLog(
+      n,
+      excitationLog(nr, {
+        samples,
+        dt,
+        noise,
+        seed,
+        trajectory: design.trajectory,
+        ...(coupling ? { coupling } : {}),
+      }),
+    ),
   );
 }

@@ -36,6 +36,7 @@ import { reduceDependent } from './dependencies';
 import { reduceNumerically, stackedRegressor } from './numeric-dependencies';
 import { TermBudgetExceeded } from '../cas/term-budget';
 import { regressor } from './regressor';
+import { RobotConfigError } from '../robot/types';
 import {
   BODY_KEYS,
   type BodyKey,
@@ -103,6 +104,19 @@ export function baseParameters(
   options: BaseOptions = {},
 ): BaseParameters {
   const route = options.route ?? 'auto';
+  // coupled joints (issue 33): the projected numeric regressor (the closed-form regressor is
+  // the tree's, every joint its own)
+  if (idm.coupling) {
+    if (route === 'symbolic' || !numericGeometry(idm))
+      throw new RobotConfigError([
+        {
+          path: idm.model.coupling ? 'coupling' : 'links',
+          message:
+            'coupled joints are identified on the numeric route: give every geometry symbol a number (the closed-form regressor is for independent joints so far)',
+        },
+      ]);
+    return grouped(idm, undefined);
+  }
   if (route === 'numeric' || (route === 'auto' && idm.robot.model.symbols.length === 0))
     return grouped(idm, undefined);
   if (route === 'auto' && numericGeometry(idm))

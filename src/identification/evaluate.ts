@@ -77,7 +77,14 @@ function numericEvaluator(b: BaseParameters): RegressorEvaluator {
 
 /** A state drawn uniformly: q in ±π (±0.5 m prismatic), q̇ and q̈ in ±1. */
 export function randomState(r: () => number, idm: IdentificationModel): Required<JointState> {
-  const joints = idm.robot.model.links;
+  // a coupled robot's independent coordinates (a coupling matrix's y as angles)
+  const c = idm.coupling;
+  const links = idm.robot.model.links;
+  const joints = !c
+    ? links
+    : c.independent
+      ? c.independent.map((i) => links[i]!)
+      : Array.from({ length: c.m }, () => ({ type: 'R' as const }));
   const u = () => 2 * r() - 1;
   return {
     q: joints.map((j) => (j.type === 'R' ? Math.PI * u() : 0.5 * u())),

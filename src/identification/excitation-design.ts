@@ -75,13 +75,20 @@ export function designExcitation(
   b: BaseParameters,
   o: DesignOptions = {},
 ): Design {
-  const n = model.links.length;
+  // coupled joints (issue 33): the independent coordinates' trajectories, within their limits
+  const c = b.idm.coupling;
+  const joints = !c
+    ? model.links
+    : c.independent
+      ? c.independent.map((i) => model.links[i]!)
+      : Array.from({ length: c.m }, () => ({ type: 'R' as const, limits: undefined }));
+  const n = joints.length;
   const period = o.period ?? 10;
   const L = o.harmonics ?? 5;
   const seed = o.seed ?? 1;
   const qdMax = perJoint(o.qdMax, n, 1);
   const qddMax = perJoint(o.qddMax, n, 2);
-  const qLim: (readonly [number, number])[] = model.links.map(
+  const qLim: (readonly [number, number])[] = joints.map(
     (l) => l.limits ?? (l.type === 'P' ? [-0.5, 0.5] : [-Math.PI, Math.PI]),
   );
   const score = scorer(b, period, L);

@@ -12,6 +12,9 @@ import { frictionTorque } from '../numeric/newton-euler';
 import type { NumericRobot } from '../numeric/numeric-robot';
 import { mulberry32 } from '../numeric/seeded-random';
 import { trajectoryAt, type FourierTrajectory } from './fourier-trajectory';
+import type { Coupling } from '../model/coupling';
+import { coupledForces, treeCoordinates } from '../algorithms/coupled-dynamics';
+import { numberField } from '../spatial/field';
 
 export interface ExcitationOptions {
   readonly samples: number;
@@ -21,6 +24,11 @@ export interface ExcitationOptions {
   readonly seed: number;
   /** the trajectory; default fixedTrajectory(n, seed) */
   readonly trajectory?: FourierTrajectory;
+  /**
+   * Coupled joints (issue 33): the trajectory and τ in the independent coordinates y,
+   * τ_y = Gᵀ τ(G y + q0, G ẏ, G ÿ)
+   */
+  readonly coupling?: Coupling;
 }
 
 export interface LogRow {
@@ -46,7 +54,8 @@ export function fixedTrajectory(n: number, seed: number): FourierTrajectory {
 }
 
 export function excitationLog(robot: NumericRobot, o: ExcitationOptions): LogRow[] {
-  const n = robot.links.length;
+  const c = o.coupling;
+  const n = c?.m ?? robot.links.length;
   const trajectory = o.trajectory ?? fixedTrajectory(n, o.seed);
   // the noise's draws come after the trajectory's, as they always have
   const r = mulberry32(o.seed);
@@ -54,14 +63,24 @@ export function excitationLog(robot: NumericRobot, o: ExcitationOptions): LogRow
   const gauss = () => Math.sqrt(-2 * Math.log(1 - r())) * Math.cos(2 * Math.PI * r());
   const rows: LogRow[] = [];
   const rnea = inverseDynamicsKernel(robot);
-  const tauRnea = new Float64Array(n);
+  const tauRnea = new Float64Array(robot.links.length);
+  const F = numberField;
   for (let k = 0; k < o.samples; k++) {
     const t = k * o.dt;
     const { q, qd, qdd } = trajectoryAt(trajectory, t);
-    // τ = RNEA + friction, as newtonEulerDynamics gives it (without M, G and C q̇)
-    const friction = frictionTorque(robot, qd);
-    rnea(q, qd, qdd, tauRnea);
-    const tau = Array.from(tauRnea, (x, i) => x + friction[i]! + o.noise * gauss());
+    // τ = RNEA + friction, as newtonEulerDynamics gives it (without M, G and C q̇); a
+    // coupled robot's at q(y), projected
+    const tree = c
+      ? {
+          q: treeCoordinates(F, c, q, true),
+          qd: treeCoordinates(F, c, qd, false),
+          qdd: treeCoordinates(F, c, qdd, false),
+        }
+      : { q, qd, qdd };
+    const friction = frictionTorque(robot, tree.qd);
+    rnea(tree.q, tree.qd, tree.qdd, tauRnea);
+    const full = Array.from(tauRnea, (x, i) => x + friction[i]!);
+    const tau = (c ? coupledForces(F, c, full) : full).map((x) => x + o.noise * gauss());
     rows.push({ t, q, qd, qdd, tau });
   }
   return rows;

@@ -196,7 +196,7 @@ export function reduceNumerically(b: BaseParameters, all?: StackedRegressor): Ba
     notes: [
       ...b.notes,
       `${gone.length} more dependent ${gone.length === 1 ? 'column' : 'columns'} found numerically ` +
-        `(QR of the Newton-Euler regressor over ${S.rows / b.idm.robot.model.links.length} random states) and regrouped ` +
+        `(QR of the Newton-Euler regressor over ${S.rows / (b.idm.coupling?.m ?? b.idm.robot.model.links.length)} random states) and regrouped ` +
         `into the others with numeric coefficients: ${gone.join(', ')}`,
     ],
   };

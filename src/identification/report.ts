@@ -72,7 +72,7 @@ export function identificationReport(
   const style: NameStyle = b.derivation ? nameStyleFor(b.derivation) : { trig: 'short' };
   const std = standardValues(b.idm);
   const beta = std ? baseValues(b, std) : undefined;
-  const n = b.idm.robot.model.links.length;
+  const n = b.idm.coupling?.m ?? b.idm.robot.model.links.length;
   const Yb = b.Yb.map((row, i) => {
     tick(control, 'simplification', i, n);
     return row.map((y) => (y.isZero() ? { text: '0', latex: '0' } : printPoly(y, style)));

@@ -20,7 +20,7 @@
  * only (robot-polys.ts), never m and r apart.
  */
 import { refuseFloating } from '../robot/base-support';
-import { refuseCoupled } from '../robot/coupling-support';
+import { couplingOf, type Coupling } from '../model/coupling';
 import { Poly } from '../cas/poly';
 import { paramVar, type VarInfo } from '../cas/variables';
 import { derivePolys, type Derivation, type DeriveOptions } from '../dynamics/derive';
@@ -53,6 +53,11 @@ export interface IdentificationModel {
   readonly robot: RobotPolys;
   readonly params: readonly StandardParam[];
   readonly friction: boolean;
+  /**
+   * Coupled joints (issue 33): the regressor is the tree's projected, Y_y = Gᵀ Y(q(y), G ẏ,
+   * G ÿ), the states and logs in y, the standard parameters still every link's
+   */
+  readonly coupling?: Coupling;
 }
 
 export interface IdentificationOptions {
@@ -65,7 +70,7 @@ export function identificationModel(
   options: IdentificationOptions = {},
 ): IdentificationModel {
   refuseFloating(model, 'identification');
-  refuseCoupled(model, 'identification');
+  const coupling = couplingOf(model);
   const friction =
     options.friction === true ||
     model.links.some(
@@ -123,7 +128,7 @@ export function identificationModel(
         : { viscous: Poly.ZERO, coulomb: Poly.ZERO },
     };
   });
-  return { model, robot: { ...base, links }, params, friction };
+  return { model, robot: { ...base, links }, params, friction, ...(coupling ? { coupling } : {}) };
 }
 
 /** The closed form over the standard parameters (τ linear in them). */

@@ -1,8 +1,9 @@
 /**
  * What coupled joints (issue 33 part 1: links' `mimic`, a `coupling` block) reach so far: the
- * closed form in the independent coordinates, eval, simulate and all the generated code. The
- * routes written for independent joints (the 1988 paper's steps and the answer checker,
- * identification and the grouped and base parameters, the frame functions, a floating base)
+ * closed form in the independent coordinates, eval, simulate, all the generated code and
+ * identification (the numeric route). The routes written for independent joints (the 1988
+ * paper's steps and the answer checker, the grouped and base parameters in generated code, the
+ * frame functions, a floating base)
  * refuse a coupled robot with this message rather than answer for its uncoupled tree.
  */
 import { RobotConfigError, type RobotModel } from './types';
@@ -13,7 +14,7 @@ export function refuseCoupled(model: Pick<RobotModel, 'links' | 'coupling'>, wha
   throw new RobotConfigError([
     {
       path: mimic >= 0 ? `links[${mimic}].mimic` : 'coupling',
-      message: `couples the joints: ${what} is written for independent joints and not yet for coupled ones (derive, eval, simulate and codegen are); without ${mimic >= 0 ? '"mimic" (dynagen import --no-mimic, or the page\'s "mimic" box off)' : '"coupling"'} each joint is its own`,
+      message: `couples the joints: ${what} is written for independent joints and not yet for coupled ones (derive, eval, simulate, codegen and identify are); without ${mimic >= 0 ? '"mimic" (dynagen import --no-mimic, or the page\'s "mimic" box off)' : '"coupling"'} each joint is its own`,
     },
   ]);
 }

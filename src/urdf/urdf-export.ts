@@ -18,7 +18,7 @@
  * buildModelFromUrdf(path, JointModelFreeFlyer()) or `dynagen import --floating`).
  */
 import { numericRobot, type Mat3n, type NumericRobot, type Vec3n } from '../numeric/numeric-robot';
-import type { RobotModel } from '../robot/types';
+import type { MimicModel, RobotModel } from '../robot/types';
 import { asModified, jointPlacement } from '../model/joint-placement';
 import { numberField } from '../spatial/field';
 import { matMul, matVec, rotX, rpyOf, sub, transpose } from './mat3';
@@ -65,6 +65,11 @@ export function exportNumericUrdf(model: RobotModel, robot: NumericRobot): strin
     `<!-- ${escape(name)}: exported by dynagen. Gravity in base_link: [${robot.gravity.map(f).join(', ')}] m/s^2 -->`,
     `<robot name="${escape(name.replace(/[^A-Za-z0-9_]+/g, '_').slice(0, 60) || 'robot')}" xmlns:dynagen="https://dynagen.invalid/urdf">`,
     ...baseLink(robot),
+    ...(model.coupling
+      ? [
+          '  <!-- the robot\'s "coupling" matrix (issue 33) has no URDF form (a <mimic> is one joint following one): each joint is written free -->',
+        ]
+      : []),
   ];
   // the pose of link i's URDF frame in its DH frame i: (R, p) with x_dh = R x_urdf + p
   const standard = robot.convention === 'standard';
@@ -122,9 +127,19 @@ export function exportNumericUrdf(model: RobotModel, robot: NumericRobot): strin
         ? [`    <dynamics damping="${f(l.viscous)}" friction="${f(l.coulomb)}"/>`]
         : []),
       ...(l.Ia !== 0 ? [`    <dynagen:rotor_inertia value="${f(l.Ia)}"/>`] : []),
+      // a mimic joint (issue 33) as URDF writes it: q = multiplier · q_joint + offset
+      ...mimicXml(model.links[i]!.mimic),
       '  </joint>',
     );
   }
   out.push('</robot>', '');
   return out.join('\n');
+}
+
+/** <mimic joint multiplier offset> of a mimic joint, or nothing. */
+function mimicXml(m: MimicModel | undefined): string[] {
+  if (!m) return [];
+  return [
+    `    <mimic joint="joint${m.joint + 1}" multiplier="${f(m.multiplier)}" offset="${f(m.offset)}"/>`,
+  ];
 }

@@ -328,11 +328,37 @@ describe('coupled joints on the command line', () => {
     expect(Math.max(...e.map((x) => Math.abs(x - e[0]!))) / scale).toBeLessThan(1e-6);
   });
 
+  it('export --format urdf writes the <mimic> tags: imported back, the same mechanism', () => {
+    const out = cli('export', file, '--format', 'urdf');
+    expect(out.status, out.err).toBe(0);
+    expect(out.out).toMatch(/<mimic joint="joint\d" multiplier="[-\d.e]+" offset="[-\d.e]+"\/>/);
+    // (gravity in the file's comment only: given again, as the random robot tilts it)
+    const gravity = numericRobot(c.robot).gravity;
+    const back = parseRobotOrThrow(importUrdf(out.out, { snap: false, gravity }).doc);
+    const [a, b] = [couplingOf(c.robot)!, couplingOf(back)!];
+    expect(b.m).toBe(a.m);
+    // the tree comes back in the importer's depth-first order: its y matched by joint name
+    const at = b.independent!.map((i) =>
+      a.independent!.indexOf(Number(back.links[i]!.name!.replace('joint', '')) - 1),
+    );
+    const pick = (x: readonly number[]) => at.map((k) => x[k]!);
+    for (const s of seededStates(a.m, 2, 9)) {
+      const x = coupledDynamicsAtState(numericRobot(c.robot), a, s.q, s.qd, s.qdd);
+      const y = coupledDynamicsAtState(numericRobot(back), b, pick(s.q), pick(s.qd), pick(s.qdd));
+      expect(relativeError(y.tau, pick(x.tau))).toBeLessThan(1e-9);
+      expect(
+        relativeError(
+          y.M,
+          at.map((i) => pick(x.M[i]!)),
+        ),
+      ).toBeLessThan(1e-9);
+    }
+  });
+
   it('the routes written for independent joints refuse, naming the mimic', () => {
     for (const args of [
       ['derive', file, '--format', 'steps'],
       ['derive', file, '--coordinates', 'absolute'],
-      ['identify', file, '--data', states],
       ['codegen', file, '--lang', 'c', '--params', 'grouped'],
     ]) {
       const r = cli(...args);
