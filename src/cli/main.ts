@@ -24,11 +24,7 @@ import { deriveFloating } from '../dynamics/floating-derive';
 import { buildFloatingReport } from '../dynamics/floating-report';
 import { evaluateDerivation, evaluateFloating } from '../numeric/evaluate-derivation';
 import { centroidalN, frictionTorque, newtonEulerDynamics } from '../numeric/newton-euler';
-import {
-  checkConfiguration,
-  normalizedConfiguration,
-  perVelocityCoordinate,
-} from '../numeric/configuration';
+import { checkConfiguration, normalizedConfiguration } from '../numeric/configuration';
 import { frictionOptions, numericRobot, type NumericRobot } from '../numeric/numeric-robot';
 import type { RobotModel } from '../robot/types';
 import { instantiate, SingularInertiaError } from '../numeric/compiled-dynamics';
@@ -46,12 +42,15 @@ import { runExcite, runIdentify } from './identify';
 import { runImport } from './import';
 import { parseStates, type EvalState } from './states';
 import { couplingOf } from '../model/coupling';
+import { coupledForces } from '../algorithms/coupled-dynamics';
+import { numberField } from '../spatial/field';
 import { refuseCoupled } from '../robot/coupling-support';
 import { coupledCoordinatesText } from '../model/coupled-coordinates';
 import {
   coupledDynamicsAtState,
   coupledFrictionOptions,
   coupledFrictionTorque,
+  treeState,
 } from '../numeric/coupled';
 
 import {
@@ -392,7 +391,13 @@ function runSimulate(argv: readonly string[], io: Io): void {
     () => [instantiate(simulationSpec(robot, { maxTerms })), numericRobot(robot)] as const,
   );
   if (floating) {
-    withRobotFile(positional[0]!, () => checkConfiguration(nr, { q: q0, qd: qd0 }, '--q0/--qd0'));
+    withRobotFile(positional[0]!, () =>
+      checkConfiguration(
+        nr,
+        coupling ? treeState(nr, coupling, { q: q0, qd: qd0 }) : { q: q0, qd: qd0 },
+        '--q0/--qd0',
+      ),
+    );
     q0.splice(0, q0.length, ...normalizedConfiguration(nr, q0));
   }
   const extraViscous = numberList('friction', options.get('friction'), n, 0);
@@ -400,10 +405,14 @@ function runSimulate(argv: readonly string[], io: Io): void {
     ? withRobotFile(positional[0]!, () => {
         const own = frictionOptions(nr);
         const y = coupledFrictionOptions(coupling, own.friction, own.coulomb);
-        return { ...y, friction: y.friction.map((f, j) => f + extraViscous[j]!) };
+        // (a floating base's six first, without friction)
+        const lead = y.friction.length - n;
+        return { ...y, friction: y.friction.map((f, j) => f + (extraViscous[j - lead] ?? 0)) };
       })
     : frictionOptions(nr, extraViscous);
   if (coupling && lists.get('wrench')) refuseCoupled(robot, '--wrench');
+  // one value per simulated velocity coordinate: a floating base's six (none) first
+  const perCoordinate = (x: number[]) => (floating ? [...new Array<number>(6).fill(0), ...x] : x);
   const wrenches = withRobotFile(positional[0]!, () =>
     resolveWrenches(robot, (lists.get('wrench') ?? []).map(wrenchOption)),
   );
@@ -419,9 +428,9 @@ function runSimulate(argv: readonly string[], io: Io): void {
       dt,
       torque,
       integrator: chooseIntegrator(askedIntegrator, friction.friction, friction.coulomb),
-      target: perVelocityCoordinate(nr, numberList('target', options.get('target'), n, 0)),
-      kp: perVelocityCoordinate(nr, numberList('kp', options.get('kp'), n, 100)),
-      kd: perVelocityCoordinate(nr, numberList('kd', options.get('kd'), n, 20)),
+      target: perCoordinate(numberList('target', options.get('target'), n, 0)),
+      kp: perCoordinate(numberList('kp', options.get('kp'), n, 100)),
+      kd: perCoordinate(numberList('kd', options.get('kd'), n, 20)),
       ...friction,
       ...(wrenches.length > 0
         ? { external: (q, out) => out.set(externalTorques(nr, wrenches, q)) }
@@ -434,7 +443,15 @@ function runSimulate(argv: readonly string[], io: Io): void {
   );
   // a floating robot's momentum about its centre of mass, [linear; angular], world axes
   const withMomentum = floating
-    ? { ...trajectory, hg: trajectory.q.map((q, k) => centroidalN(nr, q, trajectory.qd[k]!).hg) }
+    ? {
+        ...trajectory,
+        hg: trajectory.q.map((q, k) => {
+          const t = coupling
+            ? treeState(nr, coupling, { q, qd: trajectory.qd[k]! })
+            : { q, qd: trajectory.qd[k]! };
+          return centroidalN(nr, t.q, t.qd).hg;
+        }),
+      }
     : trajectory;
   io.out(JSON.stringify(withMomentum) + '\n');
 }
@@ -509,7 +526,9 @@ function runEval(argv: readonly string[], io: Io): void {
   // a floating base's quaternion: unit within QUATERNION_TOLERANCE, then made exactly unit
   if (floating)
     withRobotFile(positional[1]!, () =>
-      parsed.forEach((s, k) => checkConfiguration(nr, s, `states[${k}]`)),
+      parsed.forEach((s, k) =>
+        checkConfiguration(nr, coupling ? treeState(nr, coupling, s) : s, `states[${k}]`),
+      ),
     );
   const states = floating
     ? parsed.map((s) => ({ ...s, q: normalizedConfiguration(nr, s.q) }))
@@ -569,10 +588,15 @@ function runEval(argv: readonly string[], io: Io): void {
   const withCentroidal = floating
     ? withFrames.map((r, k) => {
         const s = states[k]!;
-        const c = centroidalN(nr, Array.from(s.q), s.qd);
+        // coupled joints: the tree's at q(y), A_G's joint columns by G (A_G,y = A_G G)
+        const t = coupling ? treeState(nr, coupling, s) : { q: Array.from(s.q), qd: s.qd };
+        const c = centroidalN(nr, t.q, t.qd);
+        const Ag = coupling
+          ? c.Ag.map((row) => coupledForces(numberField, coupling, row, 6))
+          : c.Ag;
         return {
           ...r,
-          centroidal: { mass: c.mass, com: [...c.com], Ag: c.Ag, dAg_v: c.dAgV, hg: c.hg },
+          centroidal: { mass: c.mass, com: [...c.com], Ag, dAg_v: c.dAgV, hg: c.hg },
         };
       })
     : withFrames;

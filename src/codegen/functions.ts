@@ -224,23 +224,28 @@ function groupedDynamics(dag: Dag, robot: RobotNodes, links: readonly GroupedLin
  * M_y = Gᵀ M G, the friction Gᵀ τ_f(G ẏ). Derivatives with respect to y follow by the chain
  * rule through q(y), as the DAG differentiates.
  */
-function coupledDynamics(dag: Dag, dyn: Dynamics, c: Coupling): Dynamics {
-  const rate = (y: readonly Node[]) => treeCoordinates(dag, c, y, false);
+function coupledDynamics(dag: Dag, dyn: Dynamics, c: Coupling, floating = false): Dynamics {
+  // a floating base's 7 and 6 coordinates first, passed through (algorithms/coupled-dynamics.ts)
+  const [leadQ, leadV] = floating ? [7, 6] : [0, 0];
+  const rate = (y: readonly Node[]) => treeCoordinates(dag, c, y, false, leadV);
+  const m = leadV + c.m;
   return {
     tau: (i) =>
       coupledForces(
         dag,
         c,
         dyn.tau({
-          q: treeCoordinates(dag, c, i.q, true),
+          q: treeCoordinates(dag, c, i.q, true, leadQ),
           qd: rate(i.qd),
           qdd: rate(i.qdd),
           gravity: i.gravity,
         }),
+        leadV,
       ),
     massMatrix: (q) => {
-      const flat = coupledMatrix(dag, c, dyn.massMatrix(treeCoordinates(dag, c, q, true)).flat());
-      return Array.from({ length: c.m }, (_, i) => flat.slice(i * c.m, (i + 1) * c.m));
+      const tree = dyn.massMatrix(treeCoordinates(dag, c, q, true, leadQ)).flat();
+      const flat = coupledMatrix(dag, c, tree, leadV);
+      return Array.from({ length: m }, (_, i) => flat.slice(i * m, (i + 1) * m));
     },
     friction: (v) => {
       const tree = rate(v);
@@ -249,6 +254,7 @@ function coupledDynamics(dag: Dag, dyn: Dynamics, c: Coupling): Dynamics {
         dag,
         c,
         tree.map((_, i) => at(i)),
+        leadV,
       );
       return (i) => f[i]!;
     },
@@ -275,10 +281,7 @@ export function generatedFunctions(
   }
   const dag = new Dag();
   const robot = robotNodes(dag, model);
-  if (model.base === 'floating') {
-    if (coupling) refuseCoupled(model, 'a floating base');
-    return floatingFunctions(dag, robot, which);
-  }
+  if (model.base === 'floating') return floatingFunctions(dag, robot, which, model, coupling);
   // coupled joints (issue 33): the functions of y, each recursion at q(y)
   const over = (dyn: Dynamics) => (coupling ? coupledDynamics(dag, dyn, coupling) : dyn);
   const n = coupling?.m ?? robot.links.length;
@@ -349,10 +352,29 @@ function floatingFunctions(
   dag: Dag,
   robot: RobotNodes,
   which: readonly FunctionName[],
+  model: RobotModel,
+  coupling?: Coupling,
 ): GeneratedFunctions {
-  const at = coordinatesOf(newtonEulerLinks(dag, robot));
-  const outputs = build(dag, robot, which, plainDynamics(dag, robot), true, at);
-  return { dag, robot, n: at.nv, nq: at.nq, outputs, params: robot.params };
+  const links = newtonEulerLinks(dag, robot);
+  if (!coupling) {
+    const at = coordinatesOf(links);
+    const outputs = build(dag, robot, which, plainDynamics(dag, robot), true, at);
+    return { dag, robot, n: at.nv, nq: at.nq, outputs, params: robot.params };
+  }
+  // coupled joints on a floating base (issue 33): the base, then the independent joints
+  if (!coupling.independent) refuseCoupled(model, 'a coupling matrix on a floating base');
+  const at = coordinatesOf([links[0]!, ...coupling.independent!.map((i) => links[1 + i]!)]);
+  const dyn = coupledDynamics(dag, plainDynamics(dag, robot), coupling, true);
+  const outputs = build(dag, robot, which, dyn, true, at, coupling);
+  return {
+    dag,
+    robot,
+    n: at.nv,
+    nq: at.nq,
+    outputs,
+    params: robot.params,
+    coupled: coupledCoordinatesText(model, coupling),
+  };
 }
 
 /** The functions over the geometry and the grouped parameters (ParamMode `grouped`). */
@@ -617,7 +639,10 @@ function build(
   }
   // built after the others, so that their code reads as it did; a floating base's along
   // the configuration's tangent space (tangent.ts)
-  const tangent = at && tangentConfiguration(dag, q, newtonEulerLinks(dag, robot), at);
+  const tree = at && newtonEulerLinks(dag, robot);
+  // (a coupled robot's coordinates are the base's and its independent joints')
+  const own = tree && coupled ? [tree[0]!, ...coupled.independent!.map((i) => tree[1 + i]!)] : tree;
+  const tangent = at && own && tangentConfiguration(dag, q, own, at);
   if (need.has('dtau')) {
     const tau = outputs.tau ?? withFriction(dyn.tau({ q, qd, qdd: vec('qdd'), gravity: true }), qd);
     outputs.dtau = configurationJacobians(dag, tau, q, qd, tangent).flat();

@@ -32,23 +32,20 @@ export function recursionSpec(model: RobotModel): RecursionSpec {
   const g = generatedFunctions(substituteValues(model), ['M', 'G', 'Cqd']);
   const n = g.n;
   const q = Array.from({ length: g.nq ?? n }, (_, i) => g.dag.input('q', i));
-  // coupled joints (issue 33): the tree's V at q(y)
-  const coupling = couplingOf(model);
-  const V = potentialEnergy(
-    g.dag,
-    g.robot,
-    coupling ? treeCoordinates(g.dag, coupling, q, true) : q,
-  );
   const floating = model.base === 'floating';
+  // coupled joints (issue 33): the tree's V and momentum at q(y), q̇(y) (a floating base's
+  // 7 and 6 first)
+  const coupling = couplingOf(model);
+  const qd = Array.from({ length: n }, (_, i) => g.dag.input('qd', i));
+  const [treeQ, treeQd] = coupling
+    ? [
+        treeCoordinates(g.dag, coupling, q, true, floating ? 7 : 0),
+        treeCoordinates(g.dag, coupling, qd, false, floating ? 6 : 0),
+      ]
+    : [q, qd];
+  const V = potentialEnergy(g.dag, g.robot, treeQ);
   // a floating robot's momentum about its centre of mass, for the page's plot
-  const H = floating
-    ? centroidal(
-        g.dag,
-        newtonEulerLinks(g.dag, g.robot),
-        q,
-        Array.from({ length: n }, (_, i) => g.dag.input('qd', i)),
-      ).hg
-    : [];
+  const H = floating ? centroidal(g.dag, newtonEulerLinks(g.dag, g.robot), treeQ, treeQd).hg : [];
   const roots = [...g.outputs.M, ...g.outputs.G, ...g.outputs.Cqd, V, ...H];
   const code = straightLine(roots, JS_SYNTAX);
   const out = code.results.map((e, k) => {

@@ -110,7 +110,7 @@ function bolted(model: RobotModel): RobotModel {
  * with the robot's advice, as derive's).
  */
 export function deriveFloating(model: RobotModel, options: DeriveOptions = {}): FloatingDerivation {
-  refuseCoupled(model, 'a floating base');
+  refuseCoupled(model, "a floating base's closed form");
   const clash = model.symbols.filter((s) => BASE_SYMBOLS.includes(s));
   if (clash.length > 0)
     throw new RobotConfigError([

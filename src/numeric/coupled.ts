@@ -18,18 +18,21 @@ export function coupledDynamicsAtState(
   ydd: readonly number[],
 ): DynamicsAtState {
   const F = numberField;
+  // a floating base's 7 and 6 coordinates first, passed through
+  const [lq, lv] = robot.floating ? [7, 6] : [0, 0];
   const tree = newtonEulerDynamics(
     robot,
-    treeCoordinates(F, c, y, true),
-    treeCoordinates(F, c, yd, false),
-    treeCoordinates(F, c, ydd, false),
+    treeCoordinates(F, c, y, true, lq),
+    treeCoordinates(F, c, yd, false, lv),
+    treeCoordinates(F, c, ydd, false, lv),
   );
-  const M = coupledMatrix(F, c, tree.M.flat());
+  const m = lv + c.m;
+  const M = coupledMatrix(F, c, tree.M.flat(), lv);
   return {
-    tau: coupledForces(F, c, tree.tau),
-    M: Array.from({ length: c.m }, (_, i) => M.slice(i * c.m, (i + 1) * c.m)),
-    G: coupledForces(F, c, tree.G),
-    Cqd: coupledForces(F, c, tree.Cqd),
+    tau: coupledForces(F, c, tree.tau, lv),
+    M: Array.from({ length: m }, (_, i) => M.slice(i * m, (i + 1) * m)),
+    G: coupledForces(F, c, tree.G, lv),
+    Cqd: coupledForces(F, c, tree.Cqd, lv),
   };
 }
 
@@ -39,11 +42,16 @@ export function coupledFrictionTorque(
   c: Coupling,
   yd: readonly number[],
 ): number[] {
-  const qd = treeCoordinates(numberField, c, yd, false);
+  const lv = robot.floating ? 6 : 0;
+  const qd = treeCoordinates(numberField, c, yd, false, lv);
   return coupledForces(
     numberField,
     c,
-    robot.links.map((l, i) => l.viscous * qd[i]! + l.coulomb * Math.sign(qd[i]!)),
+    [
+      ...new Array<number>(lv).fill(0),
+      ...robot.links.map((l, i) => l.viscous * qd[lv + i]! + l.coulomb * Math.sign(qd[lv + i]!)),
+    ],
+    lv,
   );
 }
 
@@ -55,11 +63,16 @@ export function coupledFrictionTorque(
  */
 export function coupledFrictionOptions(
   c: Coupling,
-  viscous: readonly number[],
-  coulomb: readonly number[],
+  /** per velocity coordinate: a floating base's six (none) first, then the joints */
+  perCoordinate: readonly number[],
+  perCoordinateCoulomb: readonly number[],
 ): { friction: number[]; coulomb: number[] } {
+  const lead = perCoordinate.length - c.n;
+  const viscous = perCoordinate.slice(lead);
+  const coulomb = perCoordinateCoulomb.slice(lead);
   const friction = new Array<number>(c.m).fill(0);
   const dry = new Array<number>(c.m).fill(0);
+  const zeros = new Array<number>(lead).fill(0);
   c.G.forEach((row, i) => {
     const moving = row.filter((g) => g !== 0).length;
     if (moving > 1 && (viscous[i] !== 0 || coulomb[i] !== 0))
@@ -71,5 +84,28 @@ export function coupledFrictionOptions(
       dry[j] += Math.abs(g) * coulomb[i]!;
     });
   });
-  return { friction, coulomb: dry };
+  return { friction: [...zeros, ...friction], coulomb: [...zeros, ...dry] };
+}
+
+/** The tree's state of a coupled robot's (q = G y + q0, …; a floating base's 7 and 6 kept). */
+export function treeState(
+  robot: NumericRobot,
+  c: Coupling,
+  s: { q: ArrayLike<number>; qd: ArrayLike<number> },
+): { q: number[]; qd: number[] };
+export function treeState(
+  robot: NumericRobot,
+  c: Coupling,
+  s: { q: ArrayLike<number>; qd?: ArrayLike<number> },
+): { q: number[]; qd?: number[] };
+export function treeState(
+  robot: NumericRobot,
+  c: Coupling,
+  s: { q: ArrayLike<number>; qd?: ArrayLike<number> },
+): { q: number[]; qd?: number[] } {
+  const [lq, lv] = robot.floating ? [7, 6] : [0, 0];
+  return {
+    q: treeCoordinates(numberField, c, s.q, true, lq),
+    ...(s.qd ? { qd: treeCoordinates(numberField, c, s.qd, false, lv) } : {}),
+  };
 }

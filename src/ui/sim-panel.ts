@@ -20,7 +20,9 @@ import type { SimResponse, SimState } from '../worker/sim-protocol';
 import { armPose, type ArmPose } from '../view3d/kinematics';
 import { ArmScene, webglAvailable } from '../view3d/scene';
 import { FrameView } from './frame-view';
-import { couplingOf, jointValues, uncoupledModel, type Coupling } from '../model/coupling';
+import { couplingOf, uncoupledModel, type Coupling } from '../model/coupling';
+import { treeCoordinates } from '../algorithms/coupled-dynamics';
+import { numberField } from '../spatial/field';
 import { coupledFrictionOptions } from '../numeric/coupled';
 
 /** Counters for tests and benchmarks. */
@@ -366,9 +368,10 @@ export class SimPanel {
     return c.independent.map((i) => ({ ...model.links[i]!, symbol: `q${i + 1}` }));
   }
 
-  /** The links' joints: this.q, or q = G y + q0 of a coupled robot's y. */
+  /** The links' joints: this.q, or q = G y + q0 of a coupled robot's y (a base's 7 kept). */
   private treeQ(): Float64Array {
-    return this.coupling ? Float64Array.from(jointValues(this.coupling, this.q)) : this.q;
+    if (!this.coupling) return this.q;
+    return Float64Array.from(treeCoordinates(numberField, this.coupling, this.q, true, this.at.q));
   }
 
   private buildSliders(model: RobotModel): void {
@@ -486,7 +489,9 @@ export class SimPanel {
     const own = frictionOptions(this.robot!);
     try {
       const y = coupledFrictionOptions(this.coupling, own.friction, own.coulomb);
-      return { ...y, friction: y.friction.map((f, j) => f + extra[j]!) };
+      // (a floating base's six first, without friction)
+      const lead = y.friction.length - extra.length;
+      return { ...y, friction: y.friction.map((f, j) => f + (extra[j - lead] ?? 0)) };
     } catch (e) {
       this.message((e as Error).message);
       return undefined;

@@ -647,13 +647,12 @@ function importTree(tree: LinkTree, tips: readonly string[], options: ImportOpti
     `the whole tree: ${joints.length} joints on ${tips.length} chains (${tips.join(', ')}), in the urdf convention; --tip imports one chain`,
   ];
   const mimics = joints.filter((j) => j.mimic).map((j) => j.name);
-  // coupled joints on a floating base are not modelled yet: each its own joint, as before
-  const coupled = !options.floating && options.mimic !== false;
+  const coupled = options.mimic !== false;
   if (mimics.length > 0)
     notes.push(
       coupled
         ? `coupled: ${mimics.join(', ')} ${mimics.length === 1 ? 'follows its <mimic> joint' : 'follow their <mimic> joints'} (q = multiplier · q_joint + offset); the equations are in the ${joints.length - mimics.length} independent joints`
-        : `<mimic> not modelled${options.floating ? ' on a floating base yet' : ' (--no-mimic)'}: ${mimics.join(', ')}, each a joint of its own`,
+        : `<mimic> not modelled (--no-mimic): ${mimics.join(', ')}, each a joint of its own`,
     );
   const merged: string[][] = [];
   const bodies = jointBodies(tree, joints, locked, merged);

@@ -3,6 +3,7 @@
  * worker shell and the in-page fallback): parse, derive, print, compile; progress and
  * errors as messages.
  */
+import { couplingOf } from '../model/coupling';
 import { version } from '../../package.json';
 import { generateCode } from '../codegen/generate';
 import { withBaseParameters } from '../identification/base-code';
@@ -200,7 +201,10 @@ export function handleRequest(
     });
   } catch (e) {
     let dynamics: { ok: true; spec: DynamicsSpec } | undefined;
-    if (e instanceof TermBudgetExceeded && robot) {
+    // over budget, or a floating base with mimic joints (no closed form yet): the recursion
+    // still simulates it
+    const noClosedForm = robot?.base === 'floating' && couplingOf(robot) !== undefined;
+    if ((e instanceof TermBudgetExceeded || noClosedForm) && robot) {
       try {
         dynamics = { ok: true, spec: early ?? recursionSpec(robot) };
       } catch {

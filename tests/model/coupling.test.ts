@@ -53,7 +53,7 @@ function routes(robot: RobotModel, s: { q: number[]; qd: number[]; qdd: number[]
   const nr = numericRobot(robot);
   const ne = coupledDynamicsAtState(nr, c, s.q, s.qd, s.qdd);
   const rec = instantiate(recursionSpec(robot));
-  const m = c.m;
+  const m = rec.n;
   const D = new Float64Array(m * m);
   const Cqd = new Float64Array(m);
   const G = new Float64Array(m);
@@ -116,6 +116,55 @@ describe('mimic joints against Pinocchio (buildModelFromUrdf(path, mimic=True))'
       });
     });
   }
+
+  for (const [file, independent] of [
+    ['panda.urdf', 8],
+    ['gripper-mimic.urdf', 2],
+  ] as const)
+    it(`${file} on a floating base (JointModelFreeFlyer(), mimic=True): tau, M, G, C qd of 6 + ${independent} by the recursion and Newton-Euler to 1e-9`, () => {
+      const text = read(file);
+      const robot = frictionless(importUrdf(text, { snap: false, floating: true }).doc);
+      const c = couplingOf(robot)!;
+      expect(c.m).toBe(independent);
+      const names = c.independent!.map((i) => robot.links[i]!.name!);
+      const states = seededStates(c.m, 3, 61).map((s, k) => {
+        const w = [0.1 * k, -0.2, 0.3, 0.9];
+        const norm = Math.hypot(...w);
+        return {
+          q: [0.1, -0.2, 0.3 * k, ...w.map((x) => x / norm), ...s.q],
+          qd: [0.2, -0.1, 0.05, 0.3, -0.4, 0.2, ...s.qd],
+          qdd: [-0.3, 0.1, 0.2, -0.1, 0.5, 0.3, ...s.qdd],
+        };
+      });
+      const py = runPinocchioScript('urdf_mimic.py', join(dir, `floating-${file}`), text, {
+        states,
+        names,
+        floating: true,
+      });
+      expect(py.stderr).toBe('');
+      const pin = JSON.parse(py.stdout).results as {
+        rnea: number[];
+        crba: number[][];
+        nle: number[];
+        g: number[];
+      }[];
+      states.forEach((s, k) => {
+        const p = pin[k]!;
+        const ref = { tau: p.rnea, M: p.crba, G: p.g, Cqd: p.nle.map((x, i) => x - p.g[i]!) };
+        const { ne, recursion } = routes(robot, s);
+        expect(ne.tau).toHaveLength(6 + independent);
+        for (const [route, r] of [
+          ['newton-euler', ne],
+          ['recursion', recursion],
+        ] as const)
+          for (const x of ['tau', 'M', 'G', 'Cqd'] as const) {
+            const floor = 1e-6 * Math.max(...ref.tau.map(Math.abs));
+            expect(relativeError(r[x], ref[x], floor), `${route} ${x} at state ${k}`).toBeLessThan(
+              1e-9,
+            );
+          }
+      });
+    });
 
   it("the gripper's printed equations: exact mimics replaced, the others kept with their relation", () => {
     const robot = parseRobotOrThrow(importUrdf(read('gripper-mimic.urdf')).doc);
