@@ -24,6 +24,7 @@ import { buildStrictC } from '../helpers/strict-c';
 import { URDF_DIR, VECTORS_DIR, fixedBaseExamples } from '../helpers/paths';
 import { rng } from '../helpers/random';
 import { randomRobot } from '../helpers/random-robot';
+import { couplingOf } from '../../src/model/coupling';
 
 const EXAMPLES = join(__dirname, '..', '..', 'examples');
 const dir = mkdtempSync(join(tmpdir(), 'dynagen-derivatives-'));
@@ -62,6 +63,8 @@ export const DERIVATIVE_CASES: Case[] = [
   { id: 'xarm7_like_urdf', robot: urdf('xarm7-like.urdf') },
   { id: 'so101_like_urdf', robot: urdf('so101-like.urdf') },
   { id: 'dual_panda_tree', robot: urdf('dual-panda.urdf', { convention: 'urdf' }) },
+  // coupled joints (issue 33): the derivatives with respect to y, through q(y)
+  { id: 'gripper_mimic', robot: urdf('gripper-mimic.urdf') },
   ...Array.from({ length: 12 }, (_, k) => {
     const n = 1 + (k % 7);
     const convention = (['standard', 'modified', 'urdf'] as const)[k % 3]!;
@@ -81,6 +84,8 @@ export const DERIVATIVE_CASES: Case[] = [
 ];
 
 type Mode = 'standard' | 'grouped' | 'base';
+/** the coordinates: the joints, or a coupled robot's independent ones */
+const coordinates = (c: Case) => couplingOf(c.robot)?.m ?? c.robot.links.length;
 const FUNCTIONS: FunctionName[] = ['tau', 'M', 'fd', 'dtau', 'dfd'];
 
 function generate(c: Case, lang: Language, params: Mode, parts?: { from: number; size: number }) {
@@ -166,10 +171,13 @@ async function jsModule(c: Case, params: Mode): Promise<Module> {
 }
 
 describe.each(DERIVATIVE_CASES)('derivatives of $id', (c) => {
-  const n = c.robot.links.length;
+  const n = coordinates(c);
   // base parameters of random robots past 4 joints take identification's slow route (tens of
-  // seconds for generic axes); the examples and fixtures have them all
-  const modes = ['standard', 'grouped', ...(c.id.startsWith('random') && n > 4 ? [] : ['base'])];
+  // seconds for generic axes); the examples and fixtures have them all (a coupled robot's
+  // code is over its own parameters only)
+  const modes = couplingOf(c.robot)
+    ? ['standard']
+    : ['standard', 'grouped', ...(c.id.startsWith('random') && n > 4 ? [] : ['base'])];
   it.each(modes as Mode[])(
     'JavaScript, %s parameters: against central differences of τ and fd',
     async (params) => {
@@ -209,7 +217,7 @@ describe.each(DERIVATIVE_CASES)('derivatives of $id', (c) => {
 
 /** Per state q, qd, qdd, tau on stdin; dtau_dq, dtau_dqd, dqdd_dq, dqdd_dqd, Minv on stdout. */
 function harnessStates(c: Case, m: Module, p: number[]) {
-  const n = c.robot.links.length;
+  const n = coordinates(c);
   return states(n, 5 + n).map((s) => ({ ...s, tau: Array.from(m.tau(s.q, s.qd, s.qdd, p)) }));
 }
 
@@ -265,7 +273,7 @@ function uninterleave(nums: number[], n: number): number[] {
 const SUBSET = DERIVATIVE_CASES.filter((c, k) => k % 3 === 0 && c.robot.links.length <= 7);
 
 describe.each(SUBSET)('derivatives of $id in C, Python and Octave', (c) => {
-  const n = c.robot.links.length;
+  const n = coordinates(c);
   const stdin = (p: number[], list: ReturnType<typeof harnessStates>) =>
     [p.join(' '), ...list.map((s) => [...s.q, ...s.qd, ...s.qdd, ...s.tau].join(' '))].join('\n') +
     '\n';

@@ -12,10 +12,12 @@
  * Generated code in every language is run against the same projection in
  * tests/codegen/codegen.test.ts.
  */
-import { mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
+import { mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
+import { pathToFileURL } from 'node:url';
 import { afterAll, describe, expect, it } from 'vitest';
+import { generateCode } from '../../src/codegen/generate';
 import { recursionSpec } from '../../src/codegen/simulation-spec';
 import { derive } from '../../src/dynamics/derive';
 import { couplingOf } from '../../src/model/coupling';
@@ -165,6 +167,69 @@ describe('mimic joints against Pinocchio (buildModelFromUrdf(path, mimic=True))'
           }
       });
     });
+
+  it('the floating Panda with its fingers: the generated dtau in the tangent space, against central differences of tau', async () => {
+    const robot = frictionless(importUrdf(read('panda.urdf'), { floating: true }).doc);
+    const gen = generateCode(robot, {
+      lang: 'js',
+      name: 'pf',
+      version: 'test',
+      functions: ['tau', 'dtau'],
+    });
+    const d = join(dir, 'js-floating-panda');
+    mkdirSync(d, { recursive: true });
+    for (const f of gen.files) writeFileSync(join(d, f.name), f.content);
+    const m = await import(pathToFileURL(join(d, 'pf.js')).href);
+    const nv = m.N as number;
+    expect(nv).toBe(6 + 8);
+    const w = [0.2, -0.1, 0.3, 0.9].map((x, _, a) => x / Math.hypot(...a));
+    const s = seededStates(8, 1, 12)[0]!;
+    const q = [0.1, -0.2, 0.3, ...w, ...s.q];
+    const qd = [0.2, -0.1, 0.05, 0.3, -0.4, 0.2, ...s.qd];
+    const qdd = [-0.3, 0.1, 0.2, -0.1, 0.5, 0.3, ...s.qdd];
+    // q ⊕ h e_k: the base by the right exponential (p + h R e_k; quat ⊗ exp(h e_k / 2)), a
+    // joint by h
+    const plus = (k: number, h: number): number[] => {
+      const out = [...q];
+      const [x, y, z, qw] = [q[3]!, q[4]!, q[5]!, q[6]!];
+      const R = [
+        [1 - 2 * (y * y + z * z), 2 * (x * y - z * qw), 2 * (x * z + y * qw)],
+        [2 * (x * y + z * qw), 1 - 2 * (x * x + z * z), 2 * (y * z - x * qw)],
+        [2 * (x * z - y * qw), 2 * (y * z + x * qw), 1 - 2 * (x * x + y * y)],
+      ];
+      if (k < 3) for (let r = 0; r < 3; r++) out[r] = q[r]! + h * R[r]![k]!;
+      else if (k < 6) {
+        const e = [0, 0, 0];
+        e[k - 3] = Math.sin(h / 2);
+        const c = Math.cos(h / 2);
+        // (x, y, z, w) ⊗ (e, c)
+        out[3] = qw * e[0]! + x * c + y * e[2]! - z * e[1]!;
+        out[4] = qw * e[1]! - x * e[2]! + y * c + z * e[0]!;
+        out[5] = qw * e[2]! + x * e[1]! - y * e[0]! + z * c;
+        out[6] = qw * c - x * e[0]! - y * e[1]! - z * e[2]!;
+      } else out[k + 1] = q[k + 1]! + h;
+      return out;
+    };
+    const h = 1e-6;
+    const { dtau_dq, dtau_dqd } = m.tau_derivatives(q, qd, qdd, []);
+    const tau = (qq: number[], vv: number[]) => Array.from(m.tau(qq, vv, qdd, []) as number[]);
+    const scale = Math.max(...tau(q, qd).map(Math.abs));
+    for (let k = 0; k < nv; k++) {
+      const a = tau(plus(k, h), qd);
+      const b = tau(plus(k, -h), qd);
+      const col = a.map((x, i) => (x - b[i]!) / (2 * h));
+      const got = Array.from({ length: nv }, (_, i) => dtau_dq[i * nv + k] as number);
+      expect(relativeError(got, col, scale), `dtau_dq column ${k}`).toBeLessThan(1e-6);
+      const vp = [...qd];
+      const vm = [...qd];
+      vp[k] = vp[k]! + h;
+      vm[k] = vm[k]! - h;
+      const [c, e] = [tau(q, vp), tau(q, vm)];
+      const colv = c.map((x, i) => (x - e[i]!) / (2 * h));
+      const gotv = Array.from({ length: nv }, (_, i) => dtau_dqd[i * nv + k] as number);
+      expect(relativeError(gotv, colv, scale), `dtau_dqd column ${k}`).toBeLessThan(1e-6);
+    }
+  });
 
   it("the gripper's printed equations: exact mimics replaced, the others kept with their relation", () => {
     const robot = parseRobotOrThrow(importUrdf(read('gripper-mimic.urdf')).doc);
