@@ -109,7 +109,9 @@ describe('floating base', () => {
       it.each(FLOATING_CASES)(
         '$id: rnea, crba, nle, g, aba, ccrba, dccrba, integrate and the derivatives to 1e-9',
         async ({ id, text }) => {
-          const doc = importUrdf(text, { floating: true, snap: false }).doc;
+          // each joint its own, as urdf_floating.py loads it (without mimic=True; the Panda's
+          // fingers coupled are tests/model/coupling.test.ts's)
+          const doc = importUrdf(text, { floating: true, snap: false, mimic: false }).doc;
           const model = parseRobotOrThrow(doc);
           // the derivatives' code is O(n²): not for the 101-joint robot
           const derivatives =
