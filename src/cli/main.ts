@@ -495,7 +495,6 @@ function runEval(argv: readonly string[], io: Io): void {
   const floating = robot.base === 'floating';
   // coupled joints (issue 33): the states are in the independent coordinates y
   const coupling = couplingOf(robot);
-  if (coupling && frameNames) refuseCoupled(robot, '--frames');
   const parsed = parseStates(
     readJson(positional[1]!),
     coupling?.m ?? robot.links.length,
@@ -503,7 +502,6 @@ function runEval(argv: readonly string[], io: Io): void {
     floating,
     coupling && coupledCoordinatesText(robot, coupling),
   );
-  if (coupling && parsed.some((s) => s.wrenches)) refuseCoupled(robot, 'wrenches');
   // generic twists or offsets, or more joints than a closed form can hold: the closed form
   // would be huge (or over its budget after seconds of work), the recursion answers at once
   const why = floating
@@ -565,7 +563,15 @@ function runEval(argv: readonly string[], io: Io): void {
   const withWrenches = results.map((r, k) => {
     const w = wrenches[k];
     if (!w) return r;
-    const tauExt = externalTorques(nr, w, states[k]!.q);
+    // coupled joints: the tree's J_Fᵀ w at q(y), by Gᵀ
+    const tauExt = coupling
+      ? coupledForces(
+          numberField,
+          coupling,
+          externalTorques(nr, w, treeState(nr, coupling, states[k]!).q),
+          floating ? 6 : 0,
+        )
+      : externalTorques(nr, w, states[k]!.q);
     return { ...r, tau: r.tau.map((t, i) => t - tauExt[i]!), tauExt };
   });
   // --frames: each state's frames (pose, Jacobians, drift, Λ), centre of mass and its Jacobian

@@ -3,6 +3,7 @@
  * language and the operation count of each function (dynagen codegen, the page's Code
  * panel, the library).
  */
+import { refuseCoupled } from '../robot/coupling-support';
 import type { RobotModel } from '../robot/types';
 import { compactLatexDocument, compactLines, compactText, type CompactLine } from './compact';
 import type { OpCount } from './dag';
@@ -82,6 +83,8 @@ export function generateCode(model: RobotModel, options: CodegenOptions): Genera
   const asked = options.functions ?? DEFAULT_FUNCTIONS;
   const functions = FUNCTION_NAMES.filter((f) => asked.includes(f));
   const frameFns = FRAME_FUNCTION_NAMES.filter((f) => asked.includes(f));
+  // (the frame functions are the tree's, every joint its own: issue 33)
+  if (frameFns.length > 0) refuseCoupled(model, `the frame functions (${frameFns.join(', ')})`);
   if (frameFns.length > 0 && options.params && options.params !== 'standard')
     throw new RangeError(
       `${frameFns.join(', ')} are generated over the robot's own parameters: leave out params ${options.params}`,

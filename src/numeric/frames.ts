@@ -9,6 +9,9 @@
  *   LOCAL_WORLD_ALIGNED one (3 × 3); where J M⁻¹ Jᵀ is singular (a 3-joint leg's foot has no
  *   6 × 6 Λ) it is null, with a note naming the frame and the smallest singular value.
  */
+import { couplingOf } from '../model/coupling';
+import { coupledForces, coupledMatrix } from '../algorithms/coupled-dynamics';
+import { treeState } from './coupled';
 import {
   centreOfMass,
   frameDrift,
@@ -71,23 +74,32 @@ export function framesAtState(
   model: RobotModel,
   robot: NumericRobot,
   names: readonly string[],
-  q: ArrayLike<number>,
-  qd: ArrayLike<number>,
+  y: ArrayLike<number>,
+  yd: ArrayLike<number>,
 ): FramesAtState {
   const F = numberField;
   const links = linksOf(robot);
+  // coupled joints (issue 33): the tree at q(y), each Jacobian's joint columns by G (J_y = J G)
+  // and Λ from M_y = Gᵀ M G; the poses and the drift J̇ q̇ are the tree's
+  const c = couplingOf(model);
+  const lead = robot.floating ? 6 : 0;
+  const { q, qd } = c ? treeState(robot, c, { q: y, qd: yd }) : { q: y, qd: yd };
+  const columns = (rows: number[][]) => (c ? rows.map((r) => coupledForces(F, c, r, lead)) : rows);
   const kin = treeKinematics(F, links, q);
   const motions = motionsWithoutAcceleration(F, kin, qd);
-  const M = massMatrixN(robot, q);
+  const tree = massMatrixN(robot, q);
+  const m = lead + (c?.m ?? 0);
+  const My = c && coupledMatrix(F, c, tree.flat(), lead);
+  const M = My ? Array.from({ length: m }, (_, i) => My.slice(i * m, (i + 1) * m)) : tree;
   const notes: string[] = [];
   const frames: Record<string, FrameAtState> = {};
   for (const name of names) {
     const frame = resolveFrame(model, name);
     const { R, p } = framePose(F, kin, frame);
     const J = {
-      local: frameJacobian(F, kin, frame, 'local'),
-      world: frameJacobian(F, kin, frame, 'world'),
-      local_world_aligned: frameJacobian(F, kin, frame, 'local_world_aligned'),
+      local: columns(frameJacobian(F, kin, frame, 'local')),
+      world: columns(frameJacobian(F, kin, frame, 'world')),
+      local_world_aligned: columns(frameJacobian(F, kin, frame, 'local_world_aligned')),
     };
     const inertia = (rows: number[][], what: string) => {
       const L = operationalInertia(M, rows);
@@ -119,12 +131,12 @@ export function framesAtState(
       manipulability: manipulability(J.local_world_aligned.slice(0, 3)),
     };
   }
-  const c = centreOfMass(
+  const com = centreOfMass(
     F,
     kin,
     links.map((l) => l.body),
   );
-  return { frames, com: [...c.com], Jcom: c.J, notes };
+  return { frames, com: [...com.com], Jcom: columns(com.J), notes };
 }
 
 /** The singular values of a 3 × n position Jacobian (from J Jᵀ's eigenvalues) and their product. */

@@ -3,7 +3,8 @@
  * closed form in the independent coordinates, eval, simulate, all the generated code and
  * identification (the numeric route). The routes written for independent joints (the 1988
  * paper's steps and the answer checker, the grouped and base parameters in generated code, the
- * frame functions, a floating base's closed form)
+ * closed form's and the generated frame functions, wrenches in simulation, a floating base's
+ * closed form)
  * refuse a coupled robot with this message rather than answer for its uncoupled tree.
  */
 import { RobotConfigError, type RobotModel } from './types';

@@ -26,6 +26,8 @@ import { coupledDynamicsAtState } from '../../src/numeric/coupled';
 import { evaluateDerivation } from '../../src/numeric/evaluate-derivation';
 import { newtonEulerDynamics } from '../../src/numeric/newton-euler';
 import { numericRobot } from '../../src/numeric/numeric-robot';
+import { framesAtState } from '../../src/numeric/frames';
+import { externalTorques, readWrenches, resolveWrenches } from '../../src/numeric/wrenches';
 import { parseRobot, parseRobotOrThrow } from '../../src/robot/parse';
 import type { RobotModel } from '../../src/robot/types';
 import { importUrdf } from '../../src/urdf/urdf-import';
@@ -421,6 +423,41 @@ describe('coupled joints on the command line', () => {
     );
   });
 
+  it('eval --frames and wrenches: J_y = J G, tau_ext = G^T J^T w, from the tree at q(y)', () => {
+    const w = { frame: 'link4', force: [1.5, -2, 0.5], moment: [0.1, 0.3, -0.2] };
+    const s = seededStates(3, 1, 21)[0]!;
+    const withWrench = join(dir, 'coupled-wrench.json');
+    writeFileSync(withWrench, JSON.stringify({ states: [{ ...s, wrenches: [w] }] }));
+    const r = cli('eval', file, withWrench, '--frames', 'link4');
+    expect(r.status, r.err).toBe(0);
+    const got = JSON.parse(r.out).results[0] as {
+      tauExt: number[];
+      frames: Record<string, { J: { world: number[][] } }>;
+      Jcom: number[][];
+    };
+    // by hand, on the tree every joint its own
+    const tree = numericRobot(c.tree);
+    const q = lift(c, s.q, true);
+    const qd = lift(c, s.qd, false);
+    const f = framesAtState(c.tree, tree, ['link4'], q, qd);
+    const times = (J: number[][]) => J.map((row) => pushDown(c, row));
+    expect(relativeError(got.frames.link4!.J.world, times(f.frames.link4!.J.world))).toBeLessThan(
+      1e-12,
+    );
+    expect(relativeError(got.Jcom, times(f.Jcom))).toBeLessThan(1e-12);
+    const ext = externalTorques(
+      tree,
+      resolveWrenches(
+        c.tree,
+        readWrenches([w], 'w', (path, m) => {
+          throw new Error(`${path}: ${m}`);
+        }),
+      ),
+      q,
+    );
+    expect(relativeError(got.tauExt, pushDown(c, ext))).toBeLessThan(1e-12);
+  });
+
   it('simulate: in the independent joints, the energy kept without friction or torque', () => {
     const r = cli(
       'simulate',
@@ -474,6 +511,8 @@ describe('coupled joints on the command line', () => {
       ['derive', file, '--format', 'steps'],
       ['derive', file, '--coordinates', 'absolute'],
       ['codegen', file, '--lang', 'c', '--params', 'grouped'],
+      ['codegen', file, '--lang', 'c', '--functions', 'tau,fk'],
+      ['derive', file, '--frames', 'link4'],
     ]) {
       const r = cli(...args);
       expect(r.status, args.join(' ')).toBe(2);
