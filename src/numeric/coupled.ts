@@ -8,6 +8,7 @@ import type { Coupling } from '../model/coupling';
 import { numberField } from '../spatial/field';
 import { newtonEulerDynamics, type DynamicsAtState } from './newton-euler';
 import type { NumericRobot } from './numeric-robot';
+import { RobotConfigError } from '../robot/types';
 
 /** τ_y = Gᵀ τ (friction included), M_y = Gᵀ M G, G_y, (C ẏ)_y of the tree at q(y). */
 export function coupledDynamicsAtState(
@@ -76,9 +77,12 @@ export function coupledFrictionOptions(
   c.G.forEach((row, i) => {
     const moving = row.filter((g) => g !== 0).length;
     if (moving > 1 && (viscous[i] !== 0 || coulomb[i] !== 0))
-      throw new RangeError(
-        `links[${i}].friction: joint ${i + 1} moves with ${moving} coupled coordinates, and the simulation's friction is per coordinate: simulate it without this joint's friction (the generated code has it exactly)`,
-      );
+      throw new RobotConfigError([
+        {
+          path: `links[${i}].friction`,
+          message: `joint ${i + 1} moves with ${moving} coupled coordinates, and the simulation's friction is per coordinate: simulate it without this joint's friction (the generated code has it exactly)`,
+        },
+      ]);
     row.forEach((g, j) => {
       friction[j] += g * g * viscous[i]!;
       dry[j] += Math.abs(g) * coulomb[i]!;

@@ -591,6 +591,29 @@ describe('bad coupling input', () => {
     }
   });
 
+  it('simulate refuses friction on a joint that moves with several coordinates, naming it', () => {
+    const doc = {
+      links: [link(), link({ friction: { viscous: 0.1 } })],
+      coupling: {
+        matrix: [
+          [1, 0],
+          [0.5, 0.5],
+        ],
+      },
+    };
+    const p = join(dir, 'differential-friction.json');
+    writeFileSync(p, JSON.stringify(doc));
+    const r = cli('simulate', p, '--t', '0.01');
+    expect(r.status).toBe(2);
+    expect(r.err).toMatch(
+      /links\[1\]\.friction: joint 2 moves with 2 coupled coordinates, and the simulation's friction is per coordinate/,
+    );
+    // eval has it exactly
+    const s = join(dir, 'differential-states.json');
+    writeFileSync(s, JSON.stringify({ states: seededStates(2, 1, 3) }));
+    expect(cli('eval', p, s).status).toBe(0);
+  });
+
   it('a URDF mimic of a joint that is not imported names both', () => {
     const urdf = `<robot name="r"><link name="a"/><link name="b"><inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link><link name="c"><inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link>
 <joint name="j1" type="fixed"><parent link="a"/><child link="b"/></joint>
