@@ -39,6 +39,11 @@ export interface CoupledForm {
   readonly kept: readonly number[];
 }
 
+/** A multiplier or offset as a coefficient: an integer exact, a decimal a measured double. */
+function coefOf(x: number): Coef {
+  return Number.isInteger(x) ? Rational.fromNumber(x) : Real.of(x);
+}
+
 /** `derive` of a robot with mimic joints, in its independent joints (the module comment). */
 export function deriveCoupled(model: RobotModel, options: DeriveOptions = {}): Derivation {
   const c = couplingOf(model)!;
@@ -60,8 +65,7 @@ export function deriveCoupled(model: RobotModel, options: DeriveOptions = {}): D
   const moves = Array.from({ length: m }, (_, a) =>
     c.G.flatMap((row, i) => (row[a] !== 0 ? [[i, row[a]!] as const] : [])),
   );
-  const scaled = (p: Poly, k: number) =>
-    k === 1 ? p : p.scale(Number.isInteger(k) ? Rational.fromNumber(k) : Real.of(k));
+  const scaled = (p: Poly, k: number) => (k === 1 ? p : p.scale(coefOf(k)));
   const D = Array.from({ length: m }, (_, a) =>
     Array.from({ length: m }, (_, b) => {
       let s = Poly.ZERO;
@@ -139,7 +143,7 @@ function mimicSubstitutions(
     const k = c.G[i]![c.independent!.indexOf(p)]!;
     const o = c.offset[i]!;
     const [mi, pi] = [joints[i]!, joints[p]!];
-    const num = (x: number): Coef => (Number.isInteger(x) ? Rational.fromNumber(x) : Real.of(x));
+    const num = coefOf;
     if (model.links[i]!.type === 'P' && model.links[p]!.type === 'P') {
       rules.push([mi.positionVars[0]!, pi.q!.scale(num(k)).add(Poly.constant(num(o)))]);
       return;
@@ -200,7 +204,7 @@ export function coupledMassMatrixDerivatives(
     for (const i of f.kept) {
       const g = c.G[i]![col]!;
       if (g === 0) continue;
-      const k: Coef = Number.isInteger(g) ? Rational.fromNumber(g) : Real.of(g);
+      const k = coefOf(g);
       f.treeJoints[i]!.dRules.forEach((rule, v) => rules.set(v, rule.scale(k)));
     }
     const rows: Poly[][] = Array.from({ length: m }, () => new Array<Poly>(m));

@@ -3,6 +3,7 @@
  * C, G and τ as text and LaTeX, plus the equations of motion in the paper's form. This is
  * what `dynagen derive --format json` prints and what the worker sends to the page.
  */
+import { coordinateJoints } from '../model/coupling';
 import type { Poly } from '../cas/poly';
 import type { Derivation } from './derive';
 import { derivationSize } from './derive';
@@ -227,10 +228,7 @@ export function buildReport(
     method: d.method,
     convention: model.convention,
     inertiaFrame: model.inertiaFrame,
-    jointTypes: (d.coupled
-      ? d.coupled.coupling.independent!.map((i) => model.links[i]!)
-      : model.links
-    )
+    jointTypes: coordinateJoints(model.links, d.coupled?.coupling)
       .map((l) => l.type)
       .join(''),
     ...(d.coupled ? { coupling: coupledNote(d, model) } : {}),

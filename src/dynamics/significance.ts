@@ -48,7 +48,7 @@ import { RobotConfigError } from '../robot/types';
 import type { Derivation } from './derive';
 import { coupledMassMatrixDerivatives } from './coupled-derive';
 import type { JointSymbols } from './joint';
-import { jointValues } from '../model/coupling';
+import { coordinateJoints, jointValues } from '../model/coupling';
 
 /** The page's `auto` significance: a numeric robot this large is printed filtered. */
 export const AUTO_SIGNIFICANCE = 1e-3;
@@ -95,9 +95,8 @@ export class SignificanceError extends Error {
 
 /** The ranges the robot format documents: `limits`, else ±π or [0, 1] m. */
 export function jointRanges(d: Derivation): [number, number][] {
-  const links = d.robot.model.links;
   // mimic joints (issue 33): the independent joints' ranges, the coordinates of the equations
-  return (d.coupled ? d.coupled.coupling.independent!.map((i) => links[i]!) : links).map((l) =>
+  return coordinateJoints(d.robot.model.links, d.coupled?.coupling).map((l) =>
     l.limits ? [l.limits[0], l.limits[1]] : l.type === 'P' ? [0, 1] : [-Math.PI, Math.PI],
   );
 }

@@ -3,6 +3,7 @@
  * evaluated row by row; and the numerical rank of Y_b stacked over random states, the
  * independent check that the base parameters are as few as they can be.
  */
+import { coordinateJoints } from '../model/coupling';
 import { fillDerivedValues, findVar, variableCount } from '../cas/variables';
 import { compilePolys } from '../numeric/compile';
 import { jointOffsets, setJointValues, type JointState } from '../numeric/state-values';
@@ -78,13 +79,7 @@ function numericEvaluator(b: BaseParameters): RegressorEvaluator {
 /** A state drawn uniformly: q in ±π (±0.5 m prismatic), q̇ and q̈ in ±1. */
 export function randomState(r: () => number, idm: IdentificationModel): Required<JointState> {
   // a coupled robot's independent coordinates (a coupling matrix's y as angles)
-  const c = idm.coupling;
-  const links = idm.robot.model.links;
-  const joints = !c
-    ? links
-    : c.independent
-      ? c.independent.map((i) => links[i]!)
-      : Array.from({ length: c.m }, () => ({ type: 'R' as const }));
+  const joints = coordinateJoints(idm.robot.model.links, idm.coupling);
   const u = () => 2 * r() - 1;
   return {
     q: joints.map((j) => (j.type === 'R' ? Math.PI * u() : 0.5 * u())),

@@ -19,6 +19,7 @@
  * the best (its step widened again when it has shrunk to nothing), deterministic from the
  * seed, within `evaluations` scorings.
  */
+import { coordinateJoints } from '../model/coupling';
 import { choleskyFactor, choleskySubstitute } from '../numeric/cholesky';
 import { mulberry32 } from '../numeric/seeded-random';
 import type { RobotModel } from '../robot/types';
@@ -76,12 +77,7 @@ export function designExcitation(
   o: DesignOptions = {},
 ): Design {
   // coupled joints (issue 33): the independent coordinates' trajectories, within their limits
-  const c = b.idm.coupling;
-  const joints = !c
-    ? model.links
-    : c.independent
-      ? c.independent.map((i) => model.links[i]!)
-      : Array.from({ length: c.m }, () => ({ type: 'R' as const, limits: undefined }));
+  const joints = coordinateJoints(model.links, b.idm.coupling);
   const n = joints.length;
   const period = o.period ?? 10;
   const L = o.harmonics ?? 5;

@@ -95,3 +95,17 @@ export function uncoupledModel(model: RobotModel): RobotModel {
   delete out.coupling;
   return out;
 }
+
+/**
+ * What each coordinate is, as a joint: the links themselves without a coupling, the independent
+ * joints' links for mimic joints, and a revolute joint without limits for each of a coupling
+ * matrix's y (its ranges and units unknown).
+ */
+export function coordinateJoints<L extends { readonly type: 'R' | 'P' }>(
+  links: readonly L[],
+  c: Coupling | undefined,
+): readonly (L | { readonly type: 'R'; readonly limits?: undefined })[] {
+  if (!c) return links;
+  if (c.independent) return c.independent.map((i) => links[i]!);
+  return Array.from({ length: c.m }, () => ({ type: 'R' as const }));
+}

@@ -20,7 +20,7 @@ import type { SimResponse, SimState } from '../worker/sim-protocol';
 import { armPose, type ArmPose } from '../view3d/kinematics';
 import { ArmScene, webglAvailable } from '../view3d/scene';
 import { FrameView } from './frame-view';
-import { couplingOf, uncoupledModel, type Coupling } from '../model/coupling';
+import { coordinateJoints, couplingOf, uncoupledModel, type Coupling } from '../model/coupling';
 import { treeCoordinates } from '../algorithms/coupled-dynamics';
 import { numberField } from '../spatial/field';
 import { coupledFrictionOptions } from '../numeric/coupled';
@@ -362,10 +362,10 @@ export class SimPanel {
     symbol: string;
   }[] {
     const c = this.coupling;
-    if (!c) return model.links.map((l, i) => ({ ...l, symbol: `q${i + 1}` }));
-    if (!c.independent)
-      return Array.from({ length: c.m }, (_, j) => ({ type: 'R' as const, symbol: `y${j + 1}` }));
-    return c.independent.map((i) => ({ ...model.links[i]!, symbol: `q${i + 1}` }));
+    // a coordinate's symbol: its joint's q, or a coupling matrix's y
+    const symbol = (k: number) =>
+      c && !c.independent ? `y${k + 1}` : `q${(c?.independent?.[k] ?? k) + 1}`;
+    return coordinateJoints(model.links, c).map((l, k) => ({ ...l, symbol: symbol(k) }));
   }
 
   /** The links' joints: this.q, or q = G y + q0 of a coupled robot's y (a base's 7 kept). */

@@ -23,3 +23,20 @@ def configuration(model, angles):
         x = angles[j.idx_v]
         q[j.idx_q : j.idx_q + j.nq] = [np.cos(x), np.sin(x)] if j.nq == 2 else [x]
     return q
+
+
+def in_states_order(vorder):
+    """back(x), back_rows(M): a vector, and a matrix's rows and columns, of the model's velocity
+    order in the states' order (vorder[k]: the states' index of the model's coordinate k)."""
+
+    def back(x):
+        out = np.zeros(len(vorder))
+        out[vorder] = x
+        return out.tolist()
+
+    def back_rows(M):
+        out = np.zeros_like(M)
+        out[np.ix_(vorder, vorder)] = M
+        return out.tolist()
+
+    return back, back_rows

@@ -17,7 +17,7 @@ import sys
 
 import numpy as np
 import pinocchio as pin
-from pin_common import set_rotor_armature
+from pin_common import in_states_order, set_rotor_armature
 
 path, states_path = sys.argv[1:]
 model = pin.buildModelFromUrdf(path, pin.JointModelFreeFlyer())
@@ -43,17 +43,7 @@ def configuration(s):
     return q
 
 
-def back(x):
-    """A vector of the model's velocity order in the states' order."""
-    out = np.zeros(6 + n)
-    out[vorder] = x
-    return out.tolist()
-
-
-def back_rows(M):
-    out = np.zeros_like(M)
-    out[np.ix_(vorder, vorder)] = M
-    return out.tolist()
+back, back_rows = in_states_order(vorder)
 
 
 def back_cols(A):

@@ -17,7 +17,7 @@ import sys
 
 import numpy as np
 import pinocchio as pin
-from pin_common import set_rotor_armature
+from pin_common import in_states_order, set_rotor_armature
 
 path, states_path = sys.argv[1:]
 given = json.load(open(states_path))
@@ -54,16 +54,7 @@ def configuration(values):
     return q
 
 
-def back(x):
-    out = np.zeros(lead_v + len(names))
-    out[vorder] = x
-    return out.tolist()
-
-
-def back_rows(M):
-    out = np.zeros_like(M)
-    out[np.ix_(vorder, vorder)] = M
-    return out.tolist()
+back, back_rows = in_states_order(vorder)
 
 
 results = []
