@@ -1,15 +1,15 @@
 /**
- * The generated derivatives' speed (issue 22): C of the UR5 and the Panda (the fixture
+ * The generated derivatives' speed (issues 22 and 32): C of the UR5 and the Panda (the fixture
  * URDFs, tests/fixtures/urdf; the Panda to panda_hand, fingers locked, as the Pinocchio
- * fixtures), at -O2 and -O3: tau, fd, tau_derivatives and fd_derivatives per call, best of
- * 7 runs of 0.2 s each with q moving so that nothing is hoisted. Beside them, Pinocchio's
- * computeRNEADerivatives and computeABADerivatives: measured in this run through its Python
- * bindings when `pin` is importable by DYNAGEN_PYTHON (or python3) — which adds the binding's
- * call overhead — and the issue's C++ figures from the same machine.
+ * fixtures): tau, fd, tau_derivatives and fd_derivatives per call, best of 7 runs of 0.2 s each
+ * with q moving so that nothing is hoisted. Beside them, in the same run and compiled with the
+ * same flags, Pinocchio's C++ computeRNEADerivatives and computeABADerivatives (the headers of
+ * the `pin` wheel that DYNAGEN_PYTHON, or python3, imports); at -O2 for any x86-64, and at
+ * -O3 -march=native for this machine's own instructions (FMA, AVX2).
  *
  *   npx tsx bench/derivatives.ts   (also part of npm run bench)
  */
-import { execFileSync, spawnSync } from 'node:child_process';
+import { execFileSync } from 'node:child_process';
 import { mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
@@ -18,20 +18,16 @@ import type { FunctionName } from '../src/codegen/functions';
 import { generateCode } from '../src/codegen/generate';
 import { parseRobotOrThrow } from '../src/robot/parse';
 import { importUrdf } from '../src/urdf/urdf-import';
+import { runPinocchioCpp, timer } from './pinocchio-cpp';
 
 const FUNCTIONS: FunctionName[] = ['tau', 'fd', 'dtau', 'dfd'];
 
-/** Pinocchio 3.x C++ at -O3 on this machine, as issue 22 gives them (µs per call). */
-const PINOCCHIO_CPP: Record<string, { rnea: number; aba: number }> = {
-  ur5: { rnea: 3.6, aba: 4.4 },
-  panda: { rnea: 4.1, aba: 5.4 },
-};
 const TARGETS: Record<string, { dtau: number; dfd: number }> = {
   ur5: { dtau: 1.2, dfd: 1.5 },
   panda: { dtau: 1.4, dfd: 1.8 },
 };
 
-function timeC(dir: string, id: string, n: number, flag: string): number[] {
+function timeC(dir: string, id: string, n: number, flags: readonly string[]): number[] {
   const v = (f: (i: number) => number) =>
     Array.from({ length: n }, (_, i) => f(i).toFixed(6)).join(', ');
   const nn = n * n;
@@ -67,72 +63,82 @@ int main(void) {
 }
 `,
   );
-  execFileSync('gcc', ['-std=gnu99', flag, '-o', 'bench', 'main.c', `${id}.c`, '-lm'], {
+  execFileSync('gcc', ['-std=gnu99', ...flags, '-o', 'bench', 'main.c', `${id}.c`, '-lm'], {
     cwd: dir,
   });
   return execFileSync(join(dir, 'bench'), { encoding: 'utf8' }).trim().split(' ').map(Number);
 }
 
-/** Pinocchio through Python, µs per call (best of 5 × 2,000 calls), or undefined. */
-function pinocchioPython(
-  urdfDir: string,
-): Record<string, { rnea: number; aba: number }> | undefined {
-  const python = process.env.DYNAGEN_PYTHON ?? 'python3';
-  const script = `
-import json, time, numpy as np, pinocchio as pin
-def model(f, locked):
-    m = pin.buildModelFromUrdf(f)
-    if locked:
-        m = pin.buildReducedModel(m, [m.getJointId(j) for j in locked], pin.neutral(m))
-    return m
-out = {}
-for name, f, locked in (("ur5", "ur5_robot.urdf", []), ("panda", "panda.urdf", ["panda_finger_joint1", "panda_finger_joint2"])):
-    m = model(${JSON.stringify(urdfDir)} + "/" + f, locked); d = m.createData()
-    q = np.sin(np.arange(m.nq) * 1.7 + 0.4); v = 0.3 - 0.07 * np.arange(m.nv); a = 1 - 0.2 * np.arange(m.nv)
-    tau = pin.rnea(m, d, q, v, a)
-    def best(f):
-        t = []
-        for _ in range(5):
-            t0 = time.perf_counter()
-            for _ in range(2000): f()
-            t.append((time.perf_counter() - t0) / 2000 * 1e6)
-        return min(t)
-    out[name] = {"rnea": best(lambda: pin.computeRNEADerivatives(m, d, q, v, a)),
-                 "aba": best(lambda: pin.computeABADerivatives(m, d, q, v, tau)),
-                 "empty": best(lambda: None)}
-print(json.dumps(out))
-`;
-  const r = spawnSync(python, ['-c', script], { encoding: 'utf8' });
-  if (r.status !== 0) return undefined;
-  return JSON.parse(r.stdout) as Record<string, { rnea: number; aba: number }>;
+/**
+ * Pinocchio's C++ computeRNEADerivatives and computeABADerivatives on the same robot (its model
+ * from its own reading of the URDF, `lock`ed joints at 0), compiled with the same `flags` as
+ * the generated C: ns per call, or why there are none.
+ */
+function pinocchioDerivatives(
+  dir: string,
+  urdfPath: string,
+  lock: readonly string[],
+  n: number,
+  flags: readonly string[],
+): { rnea: number; aba: number } | string {
+  const v = (f: (i: number) => number) =>
+    Array.from({ length: n }, (_, i) => f(i).toFixed(6)).join(', ');
+  const out = runPinocchioCpp(
+    dir,
+    urdfPath,
+    { lock },
+    `#include <cstdio>
+#include "model.hpp"
+#include <pinocchio/algorithm/rnea-derivatives.hpp>
+#include <pinocchio/algorithm/aba-derivatives.hpp>
+${timer('q[0] += 1e-9', 200)}
+int main() {
+  const pinocchio::Model m = robotModel();
+  pinocchio::Data d(m);
+  double q0[] = {${v((i) => 1.1 * Math.sin(1.7 * i + 0.4))}}, v0[] = {${v((i) => 0.3 - 0.07 * i)}};
+  double a0[] = {${v((i) => 1 - 0.2 * i)}}, t0[] = {${v((i) => 2 - 0.5 * i)}};
+  Eigen::VectorXd q(m.nq), v(m.nv), a(m.nv), tau(m.nv);
+  for (int i = 0; i < m.nq; i++) { q[i] = q0[i]; v[i] = v0[i]; a[i] = a0[i]; tau[i] = t0[i]; }
+  volatile double sink = 0;
+  double x, y;
+  BEST(x, (pinocchio::computeRNEADerivatives(m, d, q, v, a), sink += d.dtau_dq(0, 0) + d.dtau_dv(1, 1)));
+  BEST(y, (pinocchio::computeABADerivatives(m, d, q, v, tau), sink += d.ddq_dq(0, 0) + d.Minv(1, 1)));
+  std::printf("%.1f %.1f\\n", x, y);
+  return sink == 12345.0;
 }
+`,
+    flags,
+  );
+  if (typeof out === 'string') return out;
+  return { rnea: out[0]!, aba: out[1]! };
+}
+
+/** The compilers' settings timed: the default, and the machine's own instructions (FMA, AVX). */
+const FLAGS: readonly (readonly string[])[] = [['-O2'], ['-O3', '-march=native']];
 
 export function derivativeRates(urdfDir: string): string[] {
   const dir = mkdtempSync(join(tmpdir(), 'dynagen-bench-d-'));
   const robots = [
-    [
-      'ur5',
-      'UR5 (ur5_robot.urdf, 6 joints)',
-      parseRobotOrThrow(importUrdf(readFileSync(join(urdfDir, 'ur5_robot.urdf'), 'utf8')).doc),
-    ],
-    [
-      'panda',
-      'Panda (panda.urdf to panda_hand, 7 joints)',
-      parseRobotOrThrow(
-        importUrdf(readFileSync(join(urdfDir, 'panda.urdf'), 'utf8'), { tip: 'panda_hand' }).doc,
-      ),
-    ],
+    { id: 'ur5', label: 'UR5 (ur5_robot.urdf, 6 joints)', file: 'ur5_robot.urdf', lock: [] },
+    {
+      id: 'panda',
+      label: 'Panda (panda.urdf to panda_hand, 7 joints)',
+      file: 'panda.urdf',
+      tip: 'panda_hand',
+      lock: ['panda_finger_joint1', 'panda_finger_joint2'],
+    },
   ] as const;
-  const pin = pinocchioPython(urdfDir);
   const us = (ns: number) => `${(ns / 1000).toFixed(2)} µs`;
   const lines = [
-    'derivatives of the dynamics, generated C (numeric), per call; Pinocchio beside them',
+    "derivatives of the dynamics, generated C (numeric), per call, beside Pinocchio's C++ compiled alike in the same run",
   ];
   try {
-    for (const [id, label, robot] of robots) {
+    for (const r of robots) {
+      const text = readFileSync(join(urdfDir, r.file), 'utf8');
+      const robot = parseRobotOrThrow(importUrdf(text, 'tip' in r ? { tip: r.tip } : {}).doc);
       const code = generateCode(robot, {
         lang: 'c',
-        name: id,
+        name: r.id,
         functions: FUNCTIONS,
         split: true,
         version: 'bench',
@@ -141,27 +147,21 @@ export function derivativeRates(urdfDir: string): string[] {
       const c = code.counts;
       const ops = (f: string) => `${c[f]!.mul + c[f]!.add} ops`;
       lines.push(
-        `  ${label}: tau ${ops('tau')}, fd ${ops('fd')}, dtau ${ops('dtau')}, dfd ${ops('dfd')}`,
+        `  ${r.label}: tau ${ops('tau')}, fd ${ops('fd')}, dtau ${ops('dtau')}, dfd ${ops('dfd')}`,
       );
       const n = robot.links.length;
-      for (const flag of ['-O2', '-O3']) {
-        const [tau, fd, dtau, dfd] = timeC(dir, id, n, flag) as [number, number, number, number];
-        const t = TARGETS[id]!;
+      const t = TARGETS[r.id]!;
+      for (const flags of FLAGS) {
+        const [tau, fd, dtau, dfd] = timeC(dir, r.id, n, flags) as [number, number, number, number];
+        const pin = pinocchioDerivatives(dir, join(urdfDir, r.file), r.lock, n, flags);
+        const ratio = (p: number, g: number) =>
+          `${(p / g).toFixed(1)}x${p / g >= 3 ? '' : ' (target >= 3x: MISSES)'}`;
         lines.push(
-          `    gcc ${flag}: tau ${us(tau)}  fd ${us(fd)}  dtau ${us(dtau)} (target <= ${t.dtau} µs: ${dtau / 1000 <= t.dtau ? 'meets' : 'MISSES'})  dfd ${us(dfd)} (target <= ${t.dfd} µs: ${dfd / 1000 <= t.dfd ? 'meets' : 'MISSES'})`,
+          `    ${flags.join(' ')}: tau ${us(tau)}  fd ${us(fd)}  dtau ${us(dtau)} (target <= ${t.dtau} µs: ${dtau / 1000 <= t.dtau ? 'meets' : 'MISSES'})  dfd ${us(dfd)} (target <= ${t.dfd} µs: ${dfd / 1000 <= t.dfd ? 'meets' : 'MISSES'})`,
+          typeof pin === 'string'
+            ? `      Pinocchio: not measured: ${pin}`
+            : `      Pinocchio: computeRNEADerivatives ${us(pin.rnea)} (${ratio(pin.rnea, dtau)}), computeABADerivatives ${us(pin.aba)} (${ratio(pin.aba, dfd)})`,
         );
-        if (flag === '-O2') {
-          const p = PINOCCHIO_CPP[id]!;
-          lines.push(
-            `    Pinocchio C++ (issue 22's figures): computeRNEADerivatives ${p.rnea} µs (${(p.rnea / (dtau / 1000)).toFixed(1)}x), computeABADerivatives ${p.aba} µs (${(p.aba / (dfd / 1000)).toFixed(1)}x)`,
-          );
-          const m = pin?.[id] as { rnea: number; aba: number; empty: number } | undefined;
-          lines.push(
-            m
-              ? `    Pinocchio in this run, through Python (an empty call costs ${m.empty.toFixed(2)} µs): computeRNEADerivatives ${m.rnea.toFixed(2)} µs, computeABADerivatives ${m.aba.toFixed(2)} µs`
-              : '    Pinocchio in this run: not measured (pin is not importable; DYNAGEN_PYTHON names a python that has it)',
-          );
-        }
       }
     }
   } finally {

@@ -2,8 +2,9 @@
  * A floating base's speed (issue 32): a 12-joint quadruped (Solo-12) and a 29-joint humanoid
  * (Unitree G1), each imported with `--floating`, as generated C (gcc -O2) beside Pinocchio's
  * C++ in the same run with a free-flyer root: tau against rnea, M against crba, fd against aba,
- * centroidal against ccrba, best of 7 runs of 0.2 s each with q moving; and how long gcc takes
- * to compile the functions. Pinocchio's model is built in code from Pinocchio's own reading of
+ * centroidal against ccrba, dtau against computeRNEADerivatives and dfd against
+ * computeABADerivatives (issue 32's target: the derivatives >= 2x), best of 7 runs of 0.2 s each
+ * with q moving; and how long gcc takes to compile the functions. Pinocchio's model is built in code from Pinocchio's own reading of
  * the URDF (buildModelFromUrdf(path, JointModelFreeFlyer())), compiled against the headers and
  * libraries of the `pin` wheel that DYNAGEN_PYTHON (or python3) imports; without it the
  * Pinocchio side is not measured.
@@ -45,6 +46,8 @@ interface Rates {
   M: number;
   fd: number;
   centroidal: number;
+  dtau: number;
+  dfd: number;
 }
 
 function generatedC(
@@ -55,7 +58,7 @@ function generatedC(
   const code = generateCode(robot, {
     lang: 'c',
     name: 'robot',
-    functions: ['tau', 'M', 'fd', 'centroidal'],
+    functions: ['tau', 'M', 'fd', 'centroidal', 'dtau', 'dfd'],
     split: true,
     version: 'bench',
   });
@@ -71,13 +74,16 @@ ${TIMER}
 int main(void) {
   double q[${nq}] = {${st.q}}, v[${nv}] = {${st.v}}, a[${nv}] = {${st.v}}, tau[${nv}] = {${st.tau}};
   double out[${nv}], M[${nv * nv}], mass, com[3], Ag[${6 * nv}], hg[6], dAg[6];
+  static double A[${nv * nv}], B[${nv * nv}], C[${nv * nv}];
   volatile double sink = 0;
-  double x, y, z, w;
+  double x, y, z, w, da, db;
   BEST(x, (robot_tau(q, v, a, 0, out), sink += out[3]));
   BEST(y, (robot_M(q, 0, M), sink += M[7]));
   BEST(z, (robot_fd(q, v, tau, 0, out), sink += out[2]));
   BEST(w, (robot_centroidal(q, v, 0, &mass, com, Ag, hg, dAg), sink += hg[4]));
-  printf("%.1f %.1f %.1f %.1f\\n", x, y, z, w);
+  BEST(da, (robot_tau_derivatives(q, v, a, 0, A, B), sink += A[7] + B[8]));
+  BEST(db, (robot_fd_derivatives(q, v, tau, 0, A, B, C), sink += A[7] + B[8] + C[9]));
+  printf("%.1f %.1f %.1f %.1f %.1f %.1f\\n", x, y, z, w, da, db);
   return sink == 12345.0;
 }
 `,
@@ -86,11 +92,11 @@ int main(void) {
   execFileSync('gcc', ['-std=gnu99', '-O2', '-c', 'robot.c'], { cwd: dir });
   const compileS = (performance.now() - t0) / 1000;
   execFileSync('gcc', ['-std=gnu99', '-O2', '-o', 'gen', 'gen.c', 'robot.o', '-lm'], { cwd: dir });
-  const [tau, M, fd, centroidal] = execFileSync(join(dir, 'gen'), { encoding: 'utf8' })
+  const [tau, M, fd, centroidal, dtau, dfd] = execFileSync(join(dir, 'gen'), { encoding: 'utf8' })
     .trim()
     .split(' ')
-    .map(Number) as [number, number, number, number];
-  return { rates: { tau, M, fd, centroidal }, compileS, nq, nv };
+    .map(Number) as [number, number, number, number, number, number];
+  return { rates: { tau, M, fd, centroidal, dtau, dfd }, compileS, nq, nv };
 }
 
 function pinocchioCpp(dir: string, urdfPath: string, nq: number, nv: number): Rates | string {
@@ -105,6 +111,8 @@ function pinocchioCpp(dir: string, urdfPath: string, nq: number, nv: number): Ra
 #include <pinocchio/algorithm/crba.hpp>
 #include <pinocchio/algorithm/aba.hpp>
 #include <pinocchio/algorithm/centroidal.hpp>
+#include <pinocchio/algorithm/rnea-derivatives.hpp>
+#include <pinocchio/algorithm/aba-derivatives.hpp>
 ${TIMER}
 int main() {
   const pinocchio::Model m = robotModel();
@@ -116,19 +124,28 @@ int main() {
   for (int i = 0; i < m.nq; i++) q[i] = q0[i];
   for (int i = 0; i < m.nv; i++) { v[i] = v0[i]; a[i] = v0[i]; tau[i] = t0[i]; }
   volatile double sink = 0;
-  double x, y, z, w;
+  double x, y, z, w, da, db;
   BEST(x, (pinocchio::rnea(m, d, q, v, a), sink += d.tau[3]));
   BEST(y, (pinocchio::crba(m, d, q), sink += d.M(0, 7)));
   BEST(z, (pinocchio::aba(m, d, q, v, tau), sink += d.ddq[2]));
   BEST(w, (pinocchio::ccrba(m, d, q, v), sink += d.hg.angular()[1]));
-  std::printf("%.1f %.1f %.1f %.1f\\n", x, y, z, w);
+  BEST(da, (pinocchio::computeRNEADerivatives(m, d, q, v, a), sink += d.dtau_dq(7, 7) + d.dtau_dv(8, 8)));
+  BEST(db, (pinocchio::computeABADerivatives(m, d, q, v, tau), sink += d.ddq_dq(7, 7) + d.Minv(8, 8)));
+  std::printf("%.1f %.1f %.1f %.1f %.1f %.1f\\n", x, y, z, w, da, db);
   return sink == 12345.0;
 }
 `,
   );
   if (typeof out === 'string') return out;
-  const [tau, M, fd, centroidal] = out as [number, number, number, number];
-  return { tau, M, fd, centroidal };
+  const [tau, M, fd, centroidal, dtau, dfd] = out as [
+    number,
+    number,
+    number,
+    number,
+    number,
+    number,
+  ];
+  return { tau, M, fd, centroidal, dtau, dfd };
 }
 
 const ROBOTS = [
@@ -148,15 +165,15 @@ export function floatingRates(urdfDir: string): string[] {
       const gen = generatedC(dir, readFileSync(path, 'utf8'));
       const pin = pinocchioCpp(dir, path, gen.nq, gen.nv);
       lines.push(
-        `  ${label}: tau ${us(gen.rates.tau)}, M ${us(gen.rates.M)}, fd ${us(gen.rates.fd)}, centroidal ${us(gen.rates.centroidal)}; robot.c compiles in ${gen.compileS.toFixed(1)} s`,
+        `  ${label}: tau ${us(gen.rates.tau)}, M ${us(gen.rates.M)}, fd ${us(gen.rates.fd)}, centroidal ${us(gen.rates.centroidal)}, dtau ${us(gen.rates.dtau)}, dfd ${us(gen.rates.dfd)}; robot.c compiles in ${gen.compileS.toFixed(1)} s`,
       );
       if (typeof pin === 'string') lines.push(`    Pinocchio: not measured: ${pin}`);
       else {
-        // the issue's target (>= 3x) is for tau, M and fd; centroidal has none
-        const ratio = (p: number, g: number, target = true) =>
-          `${(p / g).toFixed(1)}x${!target || p / g >= 3 ? '' : ' (target >= 3x: MISSES)'}`;
+        // the issue's targets: >= 3x for tau, M and fd, >= 2x for the derivatives; centroidal has none
+        const ratio = (p: number, g: number, target = 3) =>
+          `${(p / g).toFixed(1)}x${!target || p / g >= target ? '' : ` (target >= ${target}x: MISSES)`}`;
         lines.push(
-          `    Pinocchio: rnea ${us(pin.tau)} (${ratio(pin.tau, gen.rates.tau)}), crba ${us(pin.M)} (${ratio(pin.M, gen.rates.M)}), aba ${us(pin.fd)} (${ratio(pin.fd, gen.rates.fd)}), ccrba ${us(pin.centroidal)} (${ratio(pin.centroidal, gen.rates.centroidal, false)})`,
+          `    Pinocchio: rnea ${us(pin.tau)} (${ratio(pin.tau, gen.rates.tau)}), crba ${us(pin.M)} (${ratio(pin.M, gen.rates.M)}), aba ${us(pin.fd)} (${ratio(pin.fd, gen.rates.fd)}), ccrba ${us(pin.centroidal)} (${ratio(pin.centroidal, gen.rates.centroidal, 0)}), computeRNEADerivatives ${us(pin.dtau)} (${ratio(pin.dtau, gen.rates.dtau, 2)}), computeABADerivatives ${us(pin.dfd)} (${ratio(pin.dfd, gen.rates.dfd, 2)})`,
         );
       }
     } finally {

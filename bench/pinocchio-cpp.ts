@@ -75,13 +75,14 @@ static double now(void) { struct timespec t; clock_gettime(CLOCK_MONOTONIC, &t);
 
 /**
  * Pinocchio's model of `urdfPath` as dir/model.hpp, `main` (C++ including "model.hpp") as
- * dir/pin.cpp compiled at -O2 and run: the numbers it prints, or why there are none.
+ * dir/pin.cpp compiled (at -O2, or `flags`) and run: the numbers it prints, or why there are none.
  */
 export function runPinocchioCpp(
   dir: string,
   urdfPath: string,
   options: ModelOptions,
   main: string,
+  flags: readonly string[] = ['-O2'],
 ): number[] | string {
   const python = process.env.DYNAGEN_PYTHON ?? 'python3';
   const made = spawnSync(python, ['-c', modelScript(options), urdfPath], { encoding: 'utf8' });
@@ -94,7 +95,7 @@ export function runPinocchioCpp(
     'g++',
     [
       '-std=c++17',
-      '-O2',
+      ...flags,
       '-DNDEBUG',
       '-DBOOST_MPL_LIMIT_LIST_SIZE=30',
       '-DBOOST_MPL_LIMIT_VECTOR_SIZE=30',

@@ -72,3 +72,80 @@ export function derivatives(dag: Dag, roots: readonly Node[], wrt: readonly Node
     return roots.map((r) => d[at.get(r.id)!]!);
   });
 }
+
+/**
+ * The gradients of each of `roots` with respect to `wrt` (one row per root), by reverse
+ * accumulation (Griewank & Walther, Evaluating Derivatives, 2008, ch. 3): for root r, the
+ * adjoint x̄ = ∂r/∂x of every node x in r's cone, from r̄ = 1 down the topological order,
+ *
+ *   c = a + b: ā += c̄, b̄ += c̄;   c = ab: ā += c̄ b, b̄ += c̄ a;   c = a/b: ā += c̄/b, b̄ −= c̄ c/b;
+ *   c = −a: ā −= c̄;   c = sin a: ā += c̄ cos a;   c = cos a: ā −= c̄ sin a;   c = √a: ā += c̄/(2c)
+ *
+ * (sgn: 0 almost everywhere), and only into nodes that depend on `wrt`. One pass per root
+ * gives its derivatives along every input at once: for τ of a tree (n roots, 2n inputs q
+ * and q̇) a link's wrench reaches only its ancestors' τ, so the passes touch about half of
+ * what forward differentiation's 2n directions do (issue 32 part 4).
+ */
+export function gradients(dag: Dag, roots: readonly Node[], wrt: readonly Node[]): Node[][] {
+  const order = topological(roots);
+  const at = new Map<number, number>();
+  order.forEach((n, k) => at.set(n.id, k));
+  const wrtIds = new Set(wrt.map((w) => w.id));
+  const a = order.map((n) => ('a' in n ? at.get(n.a.id)! : -1));
+  const b = order.map((n) => ('b' in n ? at.get(n.b.id)! : -1));
+  // whether a node depends on `wrt` (its adjoint is needed)
+  const dep = new Array<boolean>(order.length).fill(false);
+  order.forEach((n, k) => {
+    if (n.op === 'input') dep[k] = wrtIds.has(n.id);
+    else if (n.op !== 'const' && n.op !== 'sign')
+      dep[k] = (a[k]! >= 0 && dep[a[k]!]!) || (b[k]! >= 0 && dep[b[k]!]!);
+  });
+  const adjoint = new Array<Node | undefined>(order.length);
+  return roots.map((root) => {
+    adjoint.fill(undefined);
+    const top = at.get(root.id)!;
+    const push = (k: number, v: Node) => {
+      if (!dep[k]) return;
+      const o = adjoint[k];
+      adjoint[k] = o ? dag.add(o, v) : v;
+    };
+    if (dep[top]) adjoint[top] = dag.one;
+    for (let k = top; k >= 0; k--) {
+      const g = adjoint[k];
+      if (!g) continue;
+      const n = order[k]!;
+      switch (n.op) {
+        case 'add':
+          push(a[k]!, g);
+          push(b[k]!, g);
+          break;
+        case 'neg':
+          push(a[k]!, dag.neg(g));
+          break;
+        case 'mul':
+          if (dep[a[k]!]) push(a[k]!, dag.mul(g, n.b));
+          if (dep[b[k]!]) push(b[k]!, dag.mul(g, n.a));
+          break;
+        case 'div':
+          if (dep[a[k]!]) push(a[k]!, dag.div(g, n.b));
+          if (dep[b[k]!]) push(b[k]!, dag.neg(dag.div(dag.mul(g, n), n.b)));
+          break;
+        case 'sin':
+          push(a[k]!, dag.mul(g, dag.cos(n.a)));
+          break;
+        case 'cos':
+          push(a[k]!, dag.neg(dag.mul(g, dag.sin(n.a))));
+          break;
+        case 'sqrt':
+          push(a[k]!, dag.div(g, dag.mul(dag.constant(2), n)));
+          break;
+        default:
+          break;
+      }
+    }
+    return wrt.map((w) => {
+      const k = at.get(w.id);
+      return (k === undefined ? undefined : adjoint[k]) ?? dag.zero;
+    });
+  });
+}

@@ -12,10 +12,11 @@
  *                                           ∂(C q̇)_i/∂q̇_j = 2 Σ_k c_ijk q̇_k = 2 C_ij
  *   fd(q, qd, tau, p) = q̈                  M q̈ = τ − C q̇ − G − F solved by LDLᵀ (M is
  *                                           symmetric positive definite), unrolled
- *   dtau(q, qd, qdd, p)                     ∂τ/∂q and ∂τ/∂q̇ (∂τ/∂q̈ = M) by forward
- *                                           differentiation of τ's DAG (derivative.ts), one
- *                                           direction per joint variable; d sgn = 0 (Coulomb
- *                                           friction: the derivative away from q̇ = 0)
+ *   dtau(q, qd, qdd, p)                     ∂τ/∂q and ∂τ/∂q̇ (∂τ/∂q̈ = M) by reverse
+ *                                           accumulation over τ's DAG (derivative.ts), one
+ *                                           pass per τ_i along every q and q̇; d sgn = 0
+ *                                           (Coulomb friction: the derivative away from
+ *                                           q̇ = 0)
  *   dfd(q, qd, tau, p)                      ∂q̈/∂q, ∂q̈/∂q̇ and M⁻¹ = ∂q̈/∂τ at q̈ = fd: from
  *                                           M(q) q̈ + h(q, q̇) = τ, ∂q̈/∂x = −M⁻¹ ∂τ/∂x with
  *                                           ∂τ/∂x the partial one at that q̈ (Carpentier &
@@ -26,7 +27,7 @@
  */
 import type { RobotModel } from '../robot/types';
 import { countOps, Dag, isZero, rebuild, topological, type Node } from './dag';
-import { derivatives } from './derivative';
+import { derivatives, gradients } from './derivative';
 import { groupedLinks, groupedMassMatrix, groupedRne, type GroupedLink } from './grouped-rne';
 import { factorAt } from '../cas/monomial';
 import type { Poly } from '../cas/poly';
@@ -668,8 +669,10 @@ function coriolisMatrix(dag: Dag, Cqd: readonly Node[], qd: readonly Node[]): No
 }
 
 /**
- * ∂f/∂x for each x in `wrt` (n × n row-major each: entry (i, j) = ∂f_i/∂x_j), by forward
- * differentiation along each x_j: derivative.ts's rules, structural zeros pruned as built.
+ * ∂f/∂x for each x in `wrt` (n × n row-major each: entry (i, j) = ∂f_i/∂x_j): by reverse
+ * accumulation, one pass per f_i along every x at once (derivative.ts's gradients), where
+ * the f are fewer than the x (τ's n against q and q̇'s 2n), else by forward differentiation
+ * along each x_j; structural zeros pruned as built either way.
  */
 export function jacobians(
   dag: Dag,
@@ -677,6 +680,18 @@ export function jacobians(
   wrt: readonly (readonly Node[])[],
 ): Node[][] {
   const n = f.length;
+  const all = wrt.flat();
+  if (n < all.length) {
+    const rows = gradients(dag, f, all);
+    let from = 0;
+    return wrt.map((x) => {
+      const J = new Array<Node>(n * x.length);
+      for (let i = 0; i < n; i++)
+        for (let j = 0; j < x.length; j++) J[i * x.length + j] = rows[i]![from + j]!;
+      from += x.length;
+      return J;
+    });
+  }
   return wrt.map((x) => {
     const J = new Array<Node>(n * x.length);
     derivatives(dag, f, x).forEach((column, j) => {
@@ -707,6 +722,7 @@ export function configurationJacobians(
  * held (the partial derivatives, as dtau gives them), then q̈ replaced by fd's q̈, and
  * ∂q̈/∂x = −M⁻¹ ∂τ/∂x. M⁻¹'s columns are the LDLᵀ solves of the unit vectors (its
  * factorization shared with fd's by the DAG); M⁻¹ is symmetric, its lower triangle mirrored.
+ * −M⁻¹ ∂τ/∂x is M⁻¹'s products or the same factor's solves, the cheaper.
  */
 export function fdDerivatives(
   dag: Dag,
@@ -722,13 +738,16 @@ export function fdDerivatives(
   const atFd = (J: readonly Node[]) =>
     rebuild(dag, J, (x) => (x.array === 'qdd' ? qdd[x.index]! : x));
   const [dq, dqd] = configurationJacobians(dag, tau, vec('q'), vec('qd'), tangent).map(atFd);
+  const factor = ldltFactor(dag, M, n);
   const Minv = new Array<Node>(n * n);
   for (let k = 0; k < n; k++) {
     const e = Array.from({ length: n }, (_, i) => (i === k ? dag.one : dag.zero));
-    const col = ldltSolve(dag, M, e);
+    const col = factor.solve(e);
     for (let i = k; i < n; i++) Minv[i * n + k] = Minv[k * n + i] = col[i]!;
   }
-  const times = (J: readonly Node[]) => {
+  // −M⁻¹ J by the products with M⁻¹ (n³ each), or by the factor's solves of J's columns
+  // (O(n·depth) each on a tree, whose L has no fill-in): whichever counts fewer operations
+  const byProducts = (J: readonly Node[]) => {
     const out = new Array<Node>(n * n);
     for (let i = 0; i < n; i++)
       for (let j = 0; j < n; j++) {
@@ -738,7 +757,21 @@ export function fdDerivatives(
       }
     return out;
   };
-  return [...times(dq!), ...times(dqd!), ...Minv];
+  const bySolves = (J: readonly Node[]) => {
+    const out = new Array<Node>(n * n);
+    for (let j = 0; j < n; j++) {
+      const col = factor.solve(Array.from({ length: n }, (_, i) => dag.neg(J[i * n + j]!)));
+      for (let i = 0; i < n; i++) out[i * n + j] = col[i]!;
+    }
+    return out;
+  };
+  const cost = (roots: readonly Node[]) => {
+    const c = countOps(roots);
+    return c.mul + c.add;
+  };
+  const products = [...byProducts(dq!), ...byProducts(dqd!), ...Minv];
+  const solves = [...bySolves(dq!), ...bySolves(dqd!), ...Minv];
+  return cost(solves) < cost(products) ? solves : products;
 }
 
 /**

@@ -6,7 +6,7 @@
  * cpp.test.ts (C++).
  */
 import { describe, expect, it } from 'vitest';
-import { splitBody } from '../../src/codegen/lang/parts';
+import { bodyStatements, splitBody } from '../../src/codegen/lang/parts';
 
 describe('splitBody', () => {
   const temps: [string, string][] = [
@@ -19,25 +19,32 @@ describe('splitBody', () => {
   ];
   const results = ['t5 + t2', 't4'];
 
+  it('writes each result as soon as the last temporary it reads is made', () => {
+    const order = bodyStatements([...temps], [...results, 'q[2]']).map(
+      (s) => s.defines ?? `r${s.index}`,
+    );
+    expect(order).toEqual(['r2', 't0', 't1', 't2', 't3', 't4', 'r1', 't5', 'r0']);
+  });
+
   it('keeps a small body whole', () => {
-    expect(splitBody(temps, results, 100, 10)).toBeUndefined();
+    expect(splitBody(bodyStatements(temps, results), 100, 10)).toBeUndefined();
   });
 
   it('splits a large one in order, each crossing temporary stored once and loaded where read', () => {
-    const p = splitBody(temps, results, 3, 2)!;
+    const p = splitBody(bodyStatements(temps, results), 3, 2)!;
     expect(p.parts.map((x) => x.statements.map((s) => s.defines ?? `r${s.index}`))).toEqual([
       ['t0', 't1'],
       ['t2', 't3'],
-      ['t4', 't5'],
-      ['r0', 'r1'],
+      ['t4', 'r1'],
+      ['t5', 'r0'],
     ]);
     const slotOf = new Map<string, number>();
     p.parts.forEach((part) => part.stores.forEach(([t, s]) => slotOf.set(t, s)));
-    // t0, t1 cross into part 1; t1 into part 2; t2 into part 3; t3 into 2; t4, t5 into 3
-    expect([...slotOf.keys()].sort()).toEqual(['t0', 't1', 't2', 't3', 't4', 't5']);
+    // t0, t1 cross into part 1 (t1 into part 3 too); t3 into part 2; t2, t4 into part 3
+    expect([...slotOf.keys()].sort()).toEqual(['t0', 't1', 't2', 't3', 't4']);
     expect(p.parts[1]!.loads.map(([t]) => t).sort()).toEqual(['t0', 't1']);
-    expect(p.parts[2]!.loads.map(([t]) => t).sort()).toEqual(['t1', 't3']);
-    expect(p.parts[3]!.loads.map(([t]) => t).sort()).toEqual(['t2', 't4', 't5']);
+    expect(p.parts[2]!.loads.map(([t]) => t).sort()).toEqual(['t3']);
+    expect(p.parts[3]!.loads.map(([t]) => t).sort()).toEqual(['t1', 't2', 't4']);
     for (const part of p.parts)
       for (const [t, s] of part.loads) expect(slotOf.get(t), `${t}'s slot`).toBe(s);
     // t0's last reader is part 1: its slot is free for part 2's t4 or t5
@@ -58,7 +65,7 @@ describe('splitBody', () => {
         return [`t${k}`, k < 2 ? `q[${k}]` : `t${a}*t${b} + t${Math.max(0, k - 1)}`];
       });
       const outs = Array.from({ length: 30 }, () => `t${Math.floor(r() * n)}`);
-      const p = splitBody(body, outs, 10, 1 + Math.floor(r() * 40))!;
+      const p = splitBody(bodyStatements(body, outs), 10, 1 + Math.floor(r() * 40))!;
       // each temporary's life: stored at the end of part `from`, last loaded at the start of `to`
       const life = new Map<string, { slot: number; from: number; to: number }>();
       p.parts.forEach((part, k) =>

@@ -13,7 +13,11 @@ import {
   type LanguageBackend,
   type Unit,
 } from './backend';
-import { partBody, partMacro, splitBody, STACK_SLOTS, type Parts } from './parts';
+import { bodyStatements, partBody, partMacro, splitBody, STACK_SLOTS, type Parts } from './parts';
+
+/** What the caller must not do (parts.ts's bodyStatements writes each output when it is made). */
+export const OVERLAP =
+  'Each output is written as soon as it is computed: output arrays must not overlap the inputs.';
 
 /** C99 (and C++): void NAME_f(inputs…, const double *p, double *out). */
 function cCode(g: GeneratedFunctions, o: CodeOptions): GeneratedFile[] {
@@ -42,7 +46,8 @@ function cCode(g: GeneratedFunctions, o: CodeOptions): GeneratedFile[] {
   for (const u of all) {
     const { temps, results, checks } = unitLines(u, syntax);
     // a large function in parts (parts.ts), a Λ with its pivot check whole
-    const parts = u.check ? undefined : splitBody(temps, results, o.parts?.from, o.parts?.size);
+    const statements = bodyStatements(temps, results);
+    const parts = u.check ? undefined : splitBody(statements, o.parts?.from, o.parts?.size);
     if (parts) {
       split = true;
       const stack = o.parts?.stack ?? STACK_SLOTS;
@@ -59,10 +64,10 @@ function cCode(g: GeneratedFunctions, o: CodeOptions): GeneratedFile[] {
         ...[...unused, ...(results.length === 0 ? u.outs.map((x) => x.name) : [])].map(
           (a) => `  (void)${a};`,
         ),
-        ...temps.map(([t, e]) => `  const double ${t} = ${e};`),
-        ...results.map((e, k) => {
-          const { out, index } = outputOf(u, k);
-          return `  ${out.name}[${index}] = ${e};`;
+        ...statements.map((st) => {
+          if (st.defines) return `  const double ${st.defines} = ${st.expression};`;
+          const { out, index } = outputOf(u, st.index);
+          return `  ${out.name}[${index}] = ${st.expression};`;
         }),
         ...(u.check ? cCheck(u, checks) : []),
         '}',
@@ -70,7 +75,7 @@ function cCode(g: GeneratedFunctions, o: CodeOptions): GeneratedFile[] {
     );
   }
   const head = header(g, o, ' *').replace(/^ \*/, '/*');
-  const top = `${head}\n */`;
+  const top = `${head}\n * ${OVERLAP}\n */`;
   const includes = `#include <math.h>${heap ? '\n#include <stdlib.h>' : ''}${split ? `\n\n${partMacro(N, 'static ').join('\n')}` : ''}`;
   const guard = `${N.toUpperCase()}_DYNAMICS_H`;
   if (o.split) {

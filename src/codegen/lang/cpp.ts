@@ -22,8 +22,8 @@ import {
   type LanguageBackend,
   type Unit,
 } from './backend';
-import { cCheck } from './c';
-import { partBody, partMacro, splitBody, STACK_SLOTS, type Parts } from './parts';
+import { cCheck, OVERLAP } from './c';
+import { bodyStatements, partBody, partMacro, splitBody, STACK_SLOTS, type Parts } from './parts';
 
 const SYNTAX: Syntax = {
   input: (a, i) => `${a}[${i}]`,
@@ -75,7 +75,8 @@ function cppCode(g: GeneratedFunctions, o: CodeOptions): GeneratedFile[] {
   const fns = all.map((u) => {
     const { temps, results, checks } = unitLines(u, SYNTAX);
     // a large function in parts (parts.ts), as the C backend writes it
-    const parts = u.check ? undefined : splitBody(temps, results, o.parts?.from, o.parts?.size);
+    const statements = bodyStatements(temps, results);
+    const parts = u.check ? undefined : splitBody(statements, o.parts?.from, o.parts?.size);
     if (parts) {
       split = true;
       return cppParts(N, u, parts, args, o.parts?.stack ?? STACK_SLOTS);
@@ -95,10 +96,10 @@ function cppCode(g: GeneratedFunctions, o: CodeOptions): GeneratedFile[] {
       ...[...unused, ...(results.length === 0 ? u.outs.map((x) => x.name) : [])].map(
         (a) => `  (void)${a};`,
       ),
-      ...temps.map(([t, e]) => `  const S ${t} = ${e};`),
-      ...results.map((e, k) => {
-        const { out, index } = outputOf(u, k);
-        return `  ${out.name}[${index}] = ${e};`;
+      ...statements.map((st) => {
+        if (st.defines) return `  const S ${st.defines} = ${st.expression};`;
+        const { out, index } = outputOf(u, st.index);
+        return `  ${out.name}[${index}] = ${st.expression};`;
       }),
       ...(u.check ? cCheck(u, checks, 'S') : []),
       '}',
@@ -142,7 +143,7 @@ function cppCode(g: GeneratedFunctions, o: CodeOptions): GeneratedFile[] {
   const head = header(g, o, ' *').replace(/^ \*/, '/*');
   const names = np > 0 ? g.params.map((s) => `"${s}"`).join(', ') : 'nullptr';
   const content = [
-    `${head}\n *\n * C++17, header only: the functions are templates on the scalar type S (see the top of\n * the namespace); include <Eigen/Core> before this file for the Eigen overloads.\n */`,
+    `${head}\n * ${OVERLAP}\n *\n * C++17, header only: the functions are templates on the scalar type S (see the top of\n * the namespace); include <Eigen/Core> before this file for the Eigen overloads.\n */`,
     `#ifndef ${guard}`,
     `#define ${guard}`,
     '#include <cmath>',

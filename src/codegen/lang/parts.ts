@@ -48,19 +48,43 @@ export interface Parts {
 const TEMP = /\bt\d+\b/g;
 
 /**
- * The body split into parts, or undefined when it is small enough to stay whole.
+ * A body's statements in order: each temporary's definition, and each result as soon as the
+ * last temporary it reads is made. A result's operands then die where it is stored, not at
+ * the end of the function: written last, every result's operands stay live (in registers, or
+ * spilled) until then, and the Panda's tau_derivatives ran 11% slower so (1.76 against
+ * 1.56 µs at -O2). The outputs are therefore written before the function ends and must not
+ * overlap its inputs (the C and C++ headers say so).
  * `temps`: [name, expression] in order; `results`: the outputs' expressions in order.
  */
-export function splitBody(
+export function bodyStatements(
   temps: readonly (readonly [string, string])[],
   results: readonly string[],
+): Statement[] {
+  const at = new Map<string, number>();
+  temps.forEach(([t], k) => at.set(t, k));
+  // the results to write after temporary k (−1: before any)
+  const after = new Map<number, Statement[]>();
+  results.forEach((expression, index) => {
+    let last = -1;
+    for (const t of expression.match(TEMP) ?? []) last = Math.max(last, at.get(t) ?? -1);
+    let list = after.get(last);
+    if (!list) after.set(last, (list = []));
+    list.push({ expression, index });
+  });
+  const out: Statement[] = [...(after.get(-1) ?? [])];
+  temps.forEach(([t, e], index) => {
+    out.push({ defines: t, expression: e, index });
+    out.push(...(after.get(index) ?? []));
+  });
+  return out;
+}
+
+/** The body (bodyStatements) split into parts, or undefined when it is small enough to stay whole. */
+export function splitBody(
+  statements: readonly Statement[],
   from = PART_FROM,
   size = PART_SIZE,
 ): Parts | undefined {
-  const statements: Statement[] = [
-    ...temps.map(([t, e], index) => ({ defines: t, expression: e, index })),
-    ...results.map((e, index) => ({ expression: e, index })),
-  ];
   if (statements.length <= from) return undefined;
   const chunks: Statement[][] = [];
   for (let k = 0; k < statements.length; k += size) chunks.push(statements.slice(k, k + size));
@@ -134,14 +158,25 @@ export function partMacro(name: string, storage: '' | 'static '): string[] {
  */
 export function partBody(u: Unit, part: Part, scalar: string): string[] {
   const names = [...u.args, ...u.outs.map((x) => x.name), 'scratch'];
+  // an earlier part's temporary is read from the workspace where it is used (a local loaded
+  // at the start would be live through the whole part: gcc's register allocation, most of the
+  // compile time, grows with what is live at once); one read by a later part is stored as soon
+  // as it is made
+  const loaded = new Map(part.loads.map(([t, s]) => [t, `scratch[${s}]`]));
+  const stored = new Map(part.stores);
+  const read = (e: string) => (loaded.size === 0 ? e : e.replace(TEMP, (t) => loaded.get(t) ?? t));
   return [
     `  ${names.map((a) => `(void)${a};`).join(' ')}`,
-    ...part.loads.map(([t, s]) => `  const ${scalar} ${t} = scratch[${s}];`),
-    ...part.statements.map((st) => {
-      if (st.defines) return `  const ${scalar} ${st.defines} = ${st.expression};`;
+    ...part.statements.flatMap((st) => {
+      if (st.defines) {
+        const slot = stored.get(st.defines);
+        return [
+          `  const ${scalar} ${st.defines} = ${read(st.expression)};`,
+          ...(slot === undefined ? [] : [`  scratch[${slot}] = ${st.defines};`]),
+        ];
+      }
       const { out, index } = outputOf(u, st.index);
-      return `  ${out.name}[${index}] = ${st.expression};`;
+      return [`  ${out.name}[${index}] = ${read(st.expression)};`];
     }),
-    ...part.stores.map(([t, s]) => `  scratch[${s}] = ${t};`),
   ];
 }
