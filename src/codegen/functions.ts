@@ -669,20 +669,20 @@ function coriolisMatrix(dag: Dag, Cqd: readonly Node[], qd: readonly Node[]): No
 }
 
 /**
- * ∂f/∂x for each x in `wrt` (n × n row-major each: entry (i, j) = ∂f_i/∂x_j): by reverse
- * accumulation, one pass per f_i along every x at once (derivative.ts's gradients), where
- * the f are fewer than the x (τ's n against q and q̇'s 2n), else by forward differentiation
- * along each x_j; structural zeros pruned as built either way.
+ * ∂f/∂x for each x in `wrt` (n × n row-major each: entry (i, j) = ∂f_i/∂x_j): by forward
+ * differentiation along each x_j, or by reverse accumulation, one pass per f_i along every x
+ * at once (derivative.ts's derivatives and gradients); structural zeros pruned as built
+ * either way.
  */
 export function jacobians(
   dag: Dag,
   f: readonly Node[],
   wrt: readonly (readonly Node[])[],
+  mode: 'forward' | 'reverse' = 'forward',
 ): Node[][] {
   const n = f.length;
-  const all = wrt.flat();
-  if (n < all.length) {
-    const rows = gradients(dag, f, all);
+  if (mode === 'reverse') {
+    const rows = gradients(dag, f, wrt.flat());
     let from = 0;
     return wrt.map((x) => {
       const J = new Array<Node>(n * x.length);
@@ -703,7 +703,12 @@ export function jacobians(
 
 /**
  * [∂f/∂q, ∂f/∂q̇] (jacobians) of roots built over the inputs q and qd; with a floating base's
- * `tangent`, ∂f/∂q along q ⊕ δ at δ = 0 (tangent.ts: q replaced by q ⊕ δ, then δ = 0).
+ * `tangent`, ∂f/∂q along q ⊕ δ at δ = 0 (tangent.ts: q replaced by q ⊕ δ, then δ = 0). Both
+ * ways are built and the one that counts fewer operations kept: reverse accumulation touches
+ * about half of what forward differentiation does on a fixed tree (a link's wrench reaches
+ * only its ancestors' τ: the Panda's ∂τ 5,114 operations against 6,111), but on a floating
+ * base each of the base's six rows takes a pass over the whole robot, and forward wins on a
+ * small one (Solo-12: 12,062 against 14,411).
  */
 export function configurationJacobians(
   dag: Dag,
@@ -712,9 +717,20 @@ export function configurationJacobians(
   qd: readonly Node[],
   tangent?: TangentConfiguration,
 ): Node[][] {
-  if (!tangent) return jacobians(dag, f, [q, qd]);
-  const along = rebuild(dag, f, (x) => (x.array === 'q' ? tangent.q[x.index]! : x));
-  return jacobians(dag, along, [tangent.directions, qd]).map((J) => tangent.atZero(J));
+  const along = tangent ? rebuild(dag, f, (x) => (x.array === 'q' ? tangent.q[x.index]! : x)) : f;
+  const wrt = [tangent ? tangent.directions : q, qd];
+  const made = (mode: 'forward' | 'reverse') => {
+    const J = jacobians(dag, along, wrt, mode);
+    return tangent ? J.map((x) => tangent.atZero(x)) : J;
+  };
+  if (f.length >= wrt.flat().length) return made('forward');
+  const reverse = made('reverse');
+  const forward = made('forward');
+  const cost = (J: readonly (readonly Node[])[]) => {
+    const c = countOps(J.flat());
+    return c.mul + c.add;
+  };
+  return cost(forward) < cost(reverse) ? forward : reverse;
 }
 
 /**

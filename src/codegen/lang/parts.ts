@@ -51,9 +51,9 @@ const TEMP = /\bt\d+\b/g;
  * A body's statements in order: each temporary's definition, and each result as soon as the
  * last temporary it reads is made. A result's operands then die where it is stored, not at
  * the end of the function: written last, every result's operands stay live (in registers, or
- * spilled) until then, and the Panda's tau_derivatives ran 11% slower so (1.76 against
- * 1.56 µs at -O2). The outputs are therefore written before the function ends and must not
- * overlap its inputs (the C and C++ headers say so).
+ * spilled) until then, and the Panda's tau_derivatives ran 10% slower so (1.73 against
+ * 1.56 µs at -O2, the best of six alternating runs). The outputs are therefore written
+ * before the function ends and must not overlap its inputs (the C and C++ headers say so).
  * `temps`: [name, expression] in order; `results`: the outputs' expressions in order.
  */
 export function bodyStatements(
