@@ -4,10 +4,10 @@
  * C++ in the same run with a free-flyer root: tau against rnea, M against crba, fd against aba,
  * centroidal against ccrba, dtau against computeRNEADerivatives and dfd against
  * computeABADerivatives (issue 32's target: the derivatives >= 2x), best of 7 runs of 0.2 s each
- * with q moving; and how long gcc takes to compile the functions. Pinocchio's model is built in code from Pinocchio's own reading of
- * the URDF (buildModelFromUrdf(path, JointModelFreeFlyer())), compiled against the headers and
- * libraries of the `pin` wheel that DYNAGEN_PYTHON (or python3) imports; without it the
- * Pinocchio side is not measured.
+ * with q moving; and how long gcc takes to compile the functions. Pinocchio's model is built
+ * in code from Pinocchio's own reading of the URDF (buildModelFromUrdf(path,
+ * JointModelFreeFlyer())), compiled against the headers and libraries of the `pin` wheel that
+ * DYNAGEN_PYTHON (or python3) imports; without it the Pinocchio side is not measured.
  *
  *   npx tsx bench/floating.ts   (also part of npm run bench)
  */

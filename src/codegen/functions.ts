@@ -12,11 +12,12 @@
  *                                           ∂(C q̇)_i/∂q̇_j = 2 Σ_k c_ijk q̇_k = 2 C_ij
  *   fd(q, qd, tau, p) = q̈                  M q̈ = τ − C q̇ − G − F solved by LDLᵀ (M is
  *                                           symmetric positive definite), unrolled
- *   dtau(q, qd, qdd, p)                     ∂τ/∂q and ∂τ/∂q̇ (∂τ/∂q̈ = M) by reverse
- *                                           accumulation over τ's DAG (derivative.ts), one
- *                                           pass per τ_i along every q and q̇; d sgn = 0
- *                                           (Coulomb friction: the derivative away from
- *                                           q̇ = 0)
+ *   dtau(q, qd, qdd, p)                     ∂τ/∂q and ∂τ/∂q̇ (∂τ/∂q̈ = M) over τ's DAG
+ *                                           (derivative.ts) by reverse accumulation, one
+ *                                           pass per τ_i along every q and q̇, or forward
+ *                                           differentiation, whichever counts fewer
+ *                                           (configurationJacobians); d sgn = 0 (Coulomb
+ *                                           friction: the derivative away from q̇ = 0)
  *   dfd(q, qd, tau, p)                      ∂q̈/∂q, ∂q̈/∂q̇ and M⁻¹ = ∂q̈/∂τ at q̈ = fd: from
  *                                           M(q) q̈ + h(q, q̇) = τ, ∂q̈/∂x = −M⁻¹ ∂τ/∂x with
  *                                           ∂τ/∂x the partial one at that q̈ (Carpentier &
