@@ -41,13 +41,13 @@ const STATE = (nq: number, nv: number) => {
   };
 };
 
-interface Rates {
-  tau: number;
-  M: number;
-  fd: number;
-  centroidal: number;
-  dtau: number;
-  dfd: number;
+/** What each side times, in the order both programs print them (ns per call). */
+const RATES = ['tau', 'M', 'fd', 'centroidal', 'dtau', 'dfd'] as const;
+type Rates = Record<(typeof RATES)[number], number>;
+
+/** The rates from the numbers a timing program printed, in RATES' order. */
+function ratesOf(printed: readonly number[]): Rates {
+  return Object.fromEntries(RATES.map((k, i) => [k, printed[i]!])) as Rates;
 }
 
 function generatedC(
@@ -92,11 +92,8 @@ int main(void) {
   execFileSync('gcc', ['-std=gnu99', '-O2', '-c', 'robot.c'], { cwd: dir });
   const compileS = (performance.now() - t0) / 1000;
   execFileSync('gcc', ['-std=gnu99', '-O2', '-o', 'gen', 'gen.c', 'robot.o', '-lm'], { cwd: dir });
-  const [tau, M, fd, centroidal, dtau, dfd] = execFileSync(join(dir, 'gen'), { encoding: 'utf8' })
-    .trim()
-    .split(' ')
-    .map(Number) as [number, number, number, number, number, number];
-  return { rates: { tau, M, fd, centroidal, dtau, dfd }, compileS, nq, nv };
+  const printed = execFileSync(join(dir, 'gen'), { encoding: 'utf8' }).trim().split(' ');
+  return { rates: ratesOf(printed.map(Number)), compileS, nq, nv };
 }
 
 function pinocchioCpp(dir: string, urdfPath: string, nq: number, nv: number): Rates | string {
@@ -136,16 +133,7 @@ int main() {
 }
 `,
   );
-  if (typeof out === 'string') return out;
-  const [tau, M, fd, centroidal, dtau, dfd] = out as [
-    number,
-    number,
-    number,
-    number,
-    number,
-    number,
-  ];
-  return { tau, M, fd, centroidal, dtau, dfd };
+  return typeof out === 'string' ? out : ratesOf(out);
 }
 
 const ROBOTS = [

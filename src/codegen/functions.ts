@@ -319,10 +319,6 @@ export function generatedFunctions(
     undefined,
     coupling,
   );
-  const cost = (roots: readonly Node[]) => {
-    const c = countOps(roots);
-    return c.mul + c.add;
-  };
   const outputs = {} as Record<FunctionName, readonly Node[]>;
   for (const f of asked)
     if (!late || f !== 'C') outputs[f] = cost(grouped[f]) < cost(plain[f]) ? grouped[f] : plain[f];
@@ -560,6 +556,12 @@ function withParams(
   };
 }
 
+/** What the functions' choices between two ways compare: multiplications and additions. */
+function cost(roots: readonly Node[]): number {
+  const c = countOps(roots);
+  return c.mul + c.add;
+}
+
 /** The most joints for which M by its columns is built beside M by composite bodies. */
 const COLUMNS_MAX_JOINTS = 32;
 
@@ -625,10 +627,6 @@ function build(
   if (needFd) outputs.fd = forward(outputs.M!);
   if (needM) {
     // Walker & Orin's method 3 beside method 1 (the columns above): the cheaper M, and fd on it
-    const cost = (roots: readonly Node[]) => {
-      const c = countOps(roots);
-      return c.mul + c.add;
-    };
     // built last, so that the functions above read as they did
     const byBodies = dyn.massMatrix(q).flat();
     if (cost(byBodies) < cost(outputs.M!)) {
@@ -727,11 +725,7 @@ export function configurationJacobians(
   if (f.length >= wrt.flat().length) return made('forward');
   const reverse = made('reverse');
   const forward = made('forward');
-  const cost = (J: readonly (readonly Node[])[]) => {
-    const c = countOps(J.flat());
-    return c.mul + c.add;
-  };
-  return cost(forward) < cost(reverse) ? forward : reverse;
+  return cost(forward.flat()) < cost(reverse.flat()) ? forward : reverse;
 }
 
 /**
@@ -781,10 +775,6 @@ export function fdDerivatives(
       for (let i = 0; i < n; i++) out[i * n + j] = col[i]!;
     }
     return out;
-  };
-  const cost = (roots: readonly Node[]) => {
-    const c = countOps(roots);
-    return c.mul + c.add;
   };
   const products = [...byProducts(dq!), ...byProducts(dqd!), ...Minv];
   const solves = [...bySolves(dq!), ...bySolves(dqd!), ...Minv];

@@ -5,52 +5,16 @@
  * of the generated code do not reach those rules).
  */
 import { describe, expect, it } from 'vitest';
-import { Dag, type Node } from '../../src/codegen/dag';
+import { Dag, rebuild, type Node } from '../../src/codegen/dag';
 import { derivatives, gradients } from '../../src/codegen/derivative';
 
-/** A node's value with the inputs q[i] = x[i]. */
+/** The roots' values with the inputs q[i] = x[i]: built again over constants, which fold. */
 function evaluate(roots: readonly Node[], x: readonly number[]): number[] {
-  const memo = new Map<number, number>();
-  const value = (n: Node): number => {
-    const known = memo.get(n.id);
-    if (known !== undefined) return known;
-    let v: number;
-    switch (n.op) {
-      case 'const':
-        v = n.value;
-        break;
-      case 'input':
-        v = x[n.index]!;
-        break;
-      case 'add':
-        v = value(n.a) + value(n.b);
-        break;
-      case 'mul':
-        v = value(n.a) * value(n.b);
-        break;
-      case 'div':
-        v = value(n.a) / value(n.b);
-        break;
-      case 'neg':
-        v = -value(n.a);
-        break;
-      case 'sin':
-        v = Math.sin(value(n.a));
-        break;
-      case 'cos':
-        v = Math.cos(value(n.a));
-        break;
-      case 'sqrt':
-        v = Math.sqrt(value(n.a));
-        break;
-      case 'sign':
-        v = Math.sign(value(n.a));
-        break;
-    }
-    memo.set(n.id, v);
-    return v;
-  };
-  return roots.map(value);
+  const into = new Dag();
+  return rebuild(into, roots, (n) => into.constant(x[n.index]!)).map((r) => {
+    if (r.op !== 'const') throw new Error(`${r.op} did not fold`);
+    return r.value;
+  });
 }
 
 /** Random expressions over q[0..m): sums, products, quotients, sines, roots and signs. */
