@@ -86,7 +86,7 @@ export function runCodegen(argv: readonly string[], io: Io): void {
     'standard',
   );
   const path = positional[0]!;
-  const robot = readRobot(path);
+  const robot = readRobot(path, 'codegen');
   const functions = functionList(options.get('functions'), params);
   const out = options.get('out');
   const frames = frameList(options.get('frames'));

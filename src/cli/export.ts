@@ -15,7 +15,7 @@ export function runExport(argv: readonly string[], io: Io): void {
   if (positional.length !== 1) throw new CliError('export takes one robot file');
   choice('format', options.get('format'), ['urdf'] as const, 'urdf');
   const path = positional[0]!;
-  const robot = readRobot(path);
+  const robot = readRobot(path, 'export');
   const written = withRobotFile(path, () => identifiedUrdf(robot, numericRobot(robot)));
   if (written.note) io.err(`dynagen: note: ${written.note}\n`);
   io.out(written.urdf);

@@ -86,7 +86,7 @@ export function runIdentify(argv: readonly string[], io: Io): void {
     'text',
   );
   const path = positional[0]!;
-  const robot = readRobot(path);
+  const robot = readRobot(path, 'identify');
   withRobotFile(path, () => refuseFloating(robot, 'identification'));
   // coupled joints (issue 33): the states and logs in the independent coordinates y
   const coupling = couplingOf(robot);
@@ -327,7 +327,7 @@ export function runExcite(argv: readonly string[], io: Io): void {
   });
   if (positional.length !== 1) throw new CliError('excite takes one robot file');
   const path = positional[0]!;
-  const robot = readRobot(path);
+  const robot = readRobot(path, 'excite');
   withRobotFile(path, () => refuseFloating(robot, 'identification'));
   // coupled joints (issue 33): the states and logs in the independent coordinates y
   const coupling = couplingOf(robot);

@@ -37,6 +37,10 @@ import { choice, frameList, maxTermsOption, parseArgs } from './args';
 import { CliError } from './errors';
 import { notePhysicalIssues, readJson, readRobot, withRobotFile } from './io';
 import { runCodegen } from './codegen';
+import { closedChainCoordinates, closedChainForCli, evalClosedChain } from './closed-chain';
+import { refuseLoops } from '../robot/loop-support';
+import { closedChainModel } from '../numeric/closed-chain-model';
+import { loopError } from '../numeric/closed-chain';
 import { runExport } from './export';
 import { runExcite, runIdentify } from './identify';
 import { runImport } from './import';
@@ -158,7 +162,7 @@ function runDerive(argv: readonly string[], io: Io): void {
   );
   const method = choice('method', options.get('method'), METHODS, 'energy');
   const path = positional[0]!;
-  const robot = readRobot(path);
+  const robot = readRobot(path, 'derive (the closed form)');
   notePhysicalIssues(robot, io);
   if (format === 'compact' || format === 'compact-latex') {
     // the Newton-Euler recursion, without expanding the equations at all
@@ -240,7 +244,7 @@ function runCheck(argv: readonly string[], io: Io): number {
   const [path, entry, answer] = positional as [string, string, string];
   const format = choice('format', options.get('format'), ['text', 'json'] as const, 'text');
   const maxTerms = maxTermsOption(options.get('max-terms'));
-  const robot = readRobot(path);
+  const robot = readRobot(path, 'the answer checker');
   const result = withRobotFile(path, () => {
     const frame = options.get('frame');
     if (frame !== undefined) findFrame(robot, frame);
@@ -357,9 +361,11 @@ function runSimulate(argv: readonly string[], io: Io): void {
   if (positional.length !== 1) throw new CliError('simulate takes one robot file');
   const robot = readRobot(positional[0]!);
   notePhysicalIssues(robot, io, 'the simulated motion may be meaningless');
+  // closed loops (issue 33): the motion of the actuated joints q_a, the loops closed each step
+  const chain = withRobotFile(positional[0]!, () => closedChainForCli(robot, io));
   // coupled joints (issue 33): the motion of the independent coordinates y
   const coupling = couplingOf(robot);
-  const n = coupling?.m ?? robot.links.length;
+  const n = chain?.active.length ?? coupling?.m ?? robot.links.length;
   const torque = choice(
     'torque',
     options.get('torque'),
@@ -386,9 +392,11 @@ function runSimulate(argv: readonly string[], io: Io): void {
   if (duration / dt > 1e7)
     throw new CliError(`--t / --dt is ${Math.round(duration / dt)} steps; at most 10,000,000`);
   const maxTerms = maxTermsOption(options.get('max-terms'));
+  const closed = chain && closedChainModel(chain);
   const [model, nr] = withRobotFile(
     positional[0]!,
-    () => [instantiate(simulationSpec(robot, { maxTerms })), numericRobot(robot)] as const,
+    () =>
+      [closed ?? instantiate(simulationSpec(robot, { maxTerms })), numericRobot(robot)] as const,
   );
   if (floating) {
     withRobotFile(positional[0]!, () =>
@@ -409,17 +417,28 @@ function runSimulate(argv: readonly string[], io: Io): void {
         const lead = y.friction.length - n;
         return { ...y, friction: y.friction.map((f, j) => f + (extraViscous[j - lead] ?? 0)) };
       })
-    : frictionOptions(nr, extraViscous);
+    : chain
+      ? {
+          // the actuated joints' own (the passive joints' act through the model: Wᵀ τ_f,p)
+          friction: chain.active.map((j, i) => nr.links[j]!.viscous + extraViscous[i]!),
+          coulomb: chain.active.map((j) => nr.links[j]!.coulomb),
+        }
+      : frictionOptions(nr, extraViscous);
   if (coupling && lists.get('wrench')) refuseCoupled(robot, '--wrench');
+  if (chain && lists.get('wrench'))
+    withRobotFile(positional[0]!, () => refuseLoops(robot, '--wrench'));
   // one value per simulated velocity coordinate: a floating base's six (none) first
   const perCoordinate = (x: number[]) => (floating ? [...new Array<number>(6).fill(0), ...x] : x);
   const wrenches = withRobotFile(positional[0]!, () =>
     resolveWrenches(robot, (lists.get('wrench') ?? []).map(wrenchOption)),
   );
   // a coupled robot's stops: its independent joints' (a mimic's are its primary's, scaled)
+  // a closed chain's: its actuated joints' (the passive joints follow the loops)
   const limits = robot.links
     .map((l) => l.limits)
-    .filter((_, i) => !coupling || coupling.independent?.includes(i));
+    .filter((_, i) =>
+      chain ? chain.active.includes(i) : !coupling || coupling.independent?.includes(i),
+    );
   const trajectory = simulate(
     model,
     q0,
@@ -452,7 +471,14 @@ function runSimulate(argv: readonly string[], io: Io): void {
           return centroidalN(nr, t.q, t.qd).hg;
         }),
       }
-    : trajectory;
+    : closed
+      ? // a closed chain: every joint's q (the tree's) and the loops' closure error at each frame
+        {
+          ...trajectory,
+          tree: trajectory.q.map((qa) => closed.treeConfiguration(qa)),
+          loopError: trajectory.q.map((qa) => loopError(chain!, closed.treeConfiguration(qa))),
+        }
+      : trajectory;
   io.out(JSON.stringify(withMomentum) + '\n');
 }
 
@@ -492,6 +518,26 @@ function runEval(argv: readonly string[], io: Io): void {
     'symbolic',
   );
   const robot = readRobot(positional[0]!);
+  // closed loops (issue 33): the states are in the actuated joints q_a
+  const chain = withRobotFile(positional[0]!, () => closedChainForCli(robot, io));
+  if (chain) {
+    if (asked !== 'newton-euler' && options.get('method') !== undefined)
+      throw new CliError(
+        `--method ${asked}: a closed chain is evaluated by Newton-Euler on its tree (its closed form is not written yet)`,
+      );
+    if (frameNames) withRobotFile(positional[0]!, () => refuseLoops(robot, '--frames'));
+    const states = parseStates(
+      readJson(positional[1]!),
+      chain.active.length,
+      positional[1]!,
+      false,
+      closedChainCoordinates(chain),
+    );
+    if (states.some((s) => s.wrenches))
+      withRobotFile(positional[0]!, () => refuseLoops(robot, "a state's wrenches"));
+    io.out(JSON.stringify({ results: evalClosedChain(chain, states) }, null, 1) + '\n');
+    return;
+  }
   const floating = robot.base === 'floating';
   // coupled joints (issue 33): the states are in the independent coordinates y
   const coupling = couplingOf(robot);

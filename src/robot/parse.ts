@@ -6,6 +6,7 @@ import { evaluateExpr, MissingValueError } from './evaluate-expr';
 import { freeSymbols, RESERVED_NAME, SYMBOL_NAME } from './expr';
 import { ExpressionError, parseExpression } from './mathjs-adapter';
 import { readCouplingBlock, readMimics } from './parse-coupling';
+import { readLoops } from './parse-loops';
 import {
   CONVENTIONS,
   FRICTION_KEYS,
@@ -46,6 +47,7 @@ const TOP_KEYS = new Set([
   'baseBody',
   'published',
   'coupling',
+  'loops',
 ]);
 const LINK_KEYS = new Set([
   'type',
@@ -62,6 +64,7 @@ const LINK_KEYS = new Set([
   'name',
   'parent',
   'mimic',
+  'actuated',
 ]);
 const DH_KEYS = ['theta', 'd', 'a', 'alpha'] as const;
 const URDF_KEYS = ['xyz', 'rpy', 'axis'] as const;
@@ -268,6 +271,7 @@ export function parseRobot(input: unknown): ParseResult {
   const frames = tool ? [...(listed ?? []), tool] : listed;
   for (const f of frames ?? [])
     for (const prm of [...f.xyz, ...f.rpy]) freeSymbols(prm.expr, symbols);
+  const loops = readLoops(own(input, 'loops'), links, frames, err);
 
   if (errors.length > 0) return { ok: false, errors };
   return {
@@ -278,6 +282,7 @@ export function parseRobot(input: unknown): ParseResult {
       ...(frames && frames.length > 0 ? { frames } : {}),
       ...(baseBody ? { base: 'floating' as const, baseBody } : {}),
       ...(coupling ? { coupling } : {}),
+      ...(loops && loops.length > 0 ? { loops } : {}),
       name: typeof name === 'string' ? name : '',
       convention: convention as RobotModel['convention'],
       inertiaFrame: inertiaFrame as RobotModel['inertiaFrame'],
@@ -357,6 +362,9 @@ function readLink(r: Reader, raw: unknown, i: number, urdf: boolean): LinkModel 
       err(`${p}.name`, 'may not contain <, > or control characters');
     else if (nameRaw !== '') name = nameRaw;
   }
+  const actuated = own(raw, 'actuated');
+  if (actuated !== undefined && typeof actuated !== 'boolean')
+    err(`${p}.actuated`, 'must be true or false (false: a passive joint, held by a loop)');
   return {
     ...(name !== undefined ? { name } : {}),
     type: type === 'P' ? 'P' : 'R',
@@ -372,6 +380,7 @@ function readLink(r: Reader, raw: unknown, i: number, urdf: boolean): LinkModel 
     Ia: param(`${p}.Ia`, own(raw, 'Ia'), '0'),
     friction,
     ...(limits ? { limits } : {}),
+    ...(actuated === false ? { actuated: false } : {}),
   };
 }
 

@@ -91,6 +91,11 @@ export interface LinkModel {
    * `joint` an index into `links` (model/coupling.ts).
    */
   readonly mimic?: MimicModel;
+  /**
+   * false: a passive joint (issue 33 part 2), which no actuator drives and a loop holds
+   * (`loops`); absent or true: actuated.
+   */
+  readonly actuated?: boolean;
 }
 
 export interface MimicModel {
@@ -178,7 +183,23 @@ export interface RobotModel {
   readonly published?: string;
   /** Coupled joints by a matrix (issue 33; links' `mimic` is the other way to couple them). */
   readonly coupling?: CouplingModel;
+  /** Closed loops (issue 33 part 2); the passive joints are the links' `actuated: false`. */
+  readonly loops?: readonly LoopModel[];
 }
+
+/**
+ * A closed loop (issue 33 part 2): two frames that must coincide, a weld ("6D": position and
+ * orientation) or a ball joint ("3D": position only). It closes the tree at a cut joint, as
+ * SYMORO does (algorithms/loop-constraints.ts, numeric/closed-chain.ts).
+ */
+export interface LoopModel {
+  readonly name: string;
+  /** the two frames' names (robot/frame-names.ts: a frame, `link<i>`, a link's name) */
+  readonly frames: readonly [string, string];
+  readonly type: LoopType;
+}
+
+export type LoopType = '3D' | '6D';
 
 /** A problem with the input, located by a JSON path such as `links[2].alpha`. */
 export interface ConfigError {

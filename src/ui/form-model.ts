@@ -41,6 +41,8 @@ export interface LinkDoc {
   parent?: number | string;
   /** the joint it follows (issue 33: { joint, multiplier, offset }), kept as the document has it */
   mimic?: Record<string, unknown>;
+  /** false: a passive joint held by a loop (issue 33), kept as the document has it */
+  actuated?: boolean;
 }
 
 export interface RobotDoc {
@@ -59,6 +61,8 @@ export interface RobotDoc {
   published?: string;
   /** coupled joints by a matrix (issue 33), kept as the document has it */
   coupling?: unknown;
+  /** closed loops (issue 33), kept as the document has them */
+  loops?: unknown;
 }
 
 type Fields = readonly (readonly [string, string])[];
@@ -138,6 +142,7 @@ export function toRobotDoc(raw: Record<string, unknown>): RobotDoc {
         : {}),
       ...(typeof l.parent === 'number' || typeof l.parent === 'string' ? { parent: l.parent } : {}),
       ...(isRecord(l.mimic) ? { mimic: { ...l.mimic } } : {}),
+      ...(typeof l.actuated === 'boolean' ? { actuated: l.actuated } : {}),
     };
   });
   const g = (raw.gravity as unknown[] | undefined) ?? [0, 0, -9.81];
@@ -154,6 +159,7 @@ export function toRobotDoc(raw: Record<string, unknown>): RobotDoc {
     ...(isRecord(raw.baseBody) ? { baseBody: { ...raw.baseBody } } : {}),
     ...(typeof raw.published === 'string' ? { published: raw.published } : {}),
     ...(raw.coupling !== undefined ? { coupling: raw.coupling } : {}),
+    ...(raw.loops !== undefined ? { loops: raw.loops } : {}),
   };
 }
 
