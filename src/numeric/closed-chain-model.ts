@@ -2,7 +2,7 @@
  * A closed chain as the simulation's model (issue 33 part 2): its motion in the actuated
  * joints q_a by the reduced equations M_a q̈_a = τ_a − h_a (closed-chain-dynamics.ts), each
  * evaluation closing the loops by Newton's method from the last pose, so that the loops stay
- * closed to Newton's tolerance (10⁻¹³ of the robot's size) along the whole motion, whatever
+ * closed to Newton's tolerance (round-off: 10⁻¹⁵ of the robot's size) along the whole motion, whatever
  * the integrator; a loop the motion cannot close stops the simulation (SimulationError).
  * The passive joints' friction acts through Wᵀ (their Coulomb friction smoothed as the
  * simulation's, tanh(q̇/COULOMB_SPEED)); the actuated joints' is the simulation's own.

@@ -70,8 +70,12 @@ export interface ClosedChain {
 
 /** How far from closed a loop may be at q = 0, relative to the robot's size (and in rad). */
 export const ASSEMBLY_TOLERANCE = 1e-4;
-/** Newton stops when every row is within this of 0 (× the size for the linear rows). */
-export const CLOSURE_TOLERANCE = 1e-13;
+/**
+ * Newton stops when every row is within this of 0 (× the size for the linear rows), or when a
+ * step no longer makes it smaller (round-off's floor); it fails above CLOSURE_FAILURE.
+ */
+export const CLOSURE_TOLERANCE = 1e-15;
+export const CLOSURE_FAILURE = 1e-11;
 
 const rowName = (chain: Pick<ClosedChain, 'model' | 'loops'>, r: LoopRow) =>
   `loop "${chain.model.loops![r.loop]!.name}" row ${LOOP_ROWS[chain.loops[r.loop]!.type][r.row]}`;
@@ -180,7 +184,7 @@ function jointName(model: RobotModel, j: number): string {
 }
 
 function formatLength(m: number): string {
-  return m >= 0.01 ? `${(m * 1000).toPrecision(3)} mm` : `${m.toExponential(2)} m`;
+  return m >= 1e-4 ? `${Number((m * 1000).toPrecision(3))} mm` : `${m.toExponential(2)} m`;
 }
 
 /** The loops at q: the tree's kinematics, every row's residual, and the imposed rows' Φ, J_c. */
@@ -318,7 +322,7 @@ function closeLoops(chain: ClosedChain, qa: ArrayLike<number>, guess: ArrayLike<
     }
     if (!better) break;
   }
-  if (!(err <= 1e3 * CLOSURE_TOLERANCE))
+  if (!(err <= CLOSURE_FAILURE))
     throw new LoopClosureError(
       `the loops cannot close at these actuated joints' values (closure error ${err.toExponential(2)} of the robot's size after Newton's method): out of the mechanism's reach`,
     );

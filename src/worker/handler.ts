@@ -36,6 +36,7 @@ import { identify } from '../identification/report';
 import { identifyPayload } from '../identification/payload';
 import { numericRobot } from '../numeric/numeric-robot';
 import { parseRobotOrThrow } from '../robot/parse';
+import { refuseLoops } from '../robot/loop-support';
 import { RobotConfigError, type RobotModel } from '../robot/types';
 import {
   PROTOCOL_VERSION,
@@ -70,6 +71,16 @@ export function errorData(e: unknown): ErrorData {
   return { name: err.name, code: 'internal', message: err.message };
 }
 
+/**
+ * The robot of a request; one with closed loops is refused with a message naming `loops`
+ * (the page is written for open chains; the command line's eval and simulate take loops).
+ */
+function parseOpenRobot(raw: unknown): RobotModel {
+  const robot = parseRobotOrThrow(raw);
+  refuseLoops(robot, 'the page');
+  return robot;
+}
+
 export function handleRequest(
   req: WorkerRequest,
   post: (r: WorkerResponse) => void,
@@ -78,7 +89,7 @@ export function handleRequest(
   const v = PROTOCOL_VERSION;
   if (req.type === 'codegen') {
     try {
-      const robot = parseRobotOrThrow(req.robot);
+      const robot = parseOpenRobot(req.robot);
       const t0 = performance.now();
       const code = generateCode(
         robot,
@@ -116,7 +127,7 @@ export function handleRequest(
   }
   if (req.type === 'identify' && req.log !== undefined) {
     // a dropped file, read as a stream: memory for what is kept, not the file
-    const n = parseRobotOrThrow(req.robot).links.length;
+    const n = parseOpenRobot(req.robot).links.length;
     const { log, payloadLog } = req;
     (async () => {
       const read = await readLogBlob(log, n);
@@ -139,7 +150,7 @@ export function handleRequest(
               req,
               req.csv === undefined
                 ? undefined
-                : readLog(req.csv, parseRobotOrThrow(req.robot).links.length),
+                : readLog(req.csv, parseOpenRobot(req.robot).links.length),
             )
           : exciteResponse(req),
       );
@@ -154,7 +165,7 @@ export function handleRequest(
   let early: DynamicsSpec | undefined;
   let robot: RobotModel | undefined;
   try {
-    robot = parseRobotOrThrow(req.robot);
+    robot = parseOpenRobot(req.robot);
     let last = -1;
     const control: RunControl = {
       isCancelled,
@@ -331,7 +342,7 @@ function identifyResponse(
   loaded?: ReturnType<LogReader['finish']>,
 ): WorkerResponse {
   const t0 = performance.now();
-  const robot = parseRobotOrThrow(req.robot);
+  const robot = parseOpenRobot(req.robot);
   const { b, report } = identify(robot, { friction: req.friction });
   let fit: Extract<WorkerResponse, { type: 'identified' }>['fit'];
   if (read !== undefined) {
@@ -375,7 +386,7 @@ function derivationFor(robot: unknown, exact: boolean): Derivation {
   if (lastDerivation?.key !== key)
     lastDerivation = {
       key,
-      d: derive(parseRobotOrThrow(robot), { exact, coordinates: 'joint' }),
+      d: derive(parseOpenRobot(robot), { exact, coordinates: 'joint' }),
     };
   return lastDerivation.d;
 }
@@ -399,7 +410,7 @@ function checkResponse(req: Extract<WorkerRequest, { type: 'check' }>): WorkerRe
 }
 
 function exciteResponse(req: Extract<WorkerRequest, { type: 'excite' }>): WorkerResponse {
-  const robot = parseRobotOrThrow(req.robot);
+  const robot = parseOpenRobot(req.robot);
   const dt = 0.01;
   const t0 = performance.now();
   const design = req.optimize
