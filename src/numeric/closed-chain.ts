@@ -192,20 +192,22 @@ export interface LoopsAt {
   readonly kin: TreeKinematics<number>;
   /** every row of every loop (dropped ones too), as LOOP_ROWS */
   readonly residual: readonly (readonly number[])[];
-  /** the imposed rows */
+  /** the imposed rows (J empty when not asked for) */
   readonly phi: number[];
   readonly J: number[][];
 }
 
-export function loopsAt(chain: ClosedChain, q: ArrayLike<number>): LoopsAt {
+export function loopsAt(chain: ClosedChain, q: ArrayLike<number>, jacobian = true): LoopsAt {
   const kin = treeKinematics(numberField, chain.links, q);
   const residual = chain.loops.map((l) => loopResidual(numberField, kin, l));
   const jac = new Map<number, number[][]>();
-  const J = chain.rows.map((r) => {
-    let rows = jac.get(r.loop);
-    if (!rows) jac.set(r.loop, (rows = loopJacobian(numberField, kin, chain.loops[r.loop]!)));
-    return rows[r.row]!;
-  });
+  const J = jacobian
+    ? chain.rows.map((r) => {
+        let rows = jac.get(r.loop);
+        if (!rows) jac.set(r.loop, (rows = loopJacobian(numberField, kin, chain.loops[r.loop]!)));
+        return rows[r.row]!;
+      })
+    : [];
   return { kin, residual, phi: chain.rows.map((r) => residual[r.loop]![r.row]!), J };
 }
 
@@ -245,7 +247,7 @@ export function loopError(
   chain: ClosedChain,
   q: ArrayLike<number>,
 ): { position: number; angle: number } {
-  const at = loopsAt(chain, q);
+  const at = loopsAt(chain, q, false);
   let position = 0;
   let angle = 0;
   at.residual.forEach((e, k) => {
@@ -295,32 +297,41 @@ function closeLoops(chain: ClosedChain, qa: ArrayLike<number>, guess: ArrayLike<
   chain.active.forEach((j, i) => (q[j] = qa[i]!));
   const size = (phi: readonly number[]) =>
     Math.max(0, ...phi.map((x, i) => Math.abs(chain.rows[i]!.row < 3 ? x / chain.scale : x)));
-  let at = loopsAt(chain, q);
-  let err = size(at.phi);
+  let phi = loopsAt(chain, q, false).phi;
+  let err = size(phi);
+  // Newton's method with J_p kept while it serves (the chord method: near the last pose it
+  // converges in a few residuals), made afresh when a step gains less than a factor 4
+  let f: LU | null = null;
+  let fresh = false;
   for (let it = 0; it < 60 && err > CLOSURE_TOLERANCE; it++) {
-    const f = passiveFactor(chain, at.J);
-    if (!f)
-      throw new LoopClosureError(
-        `the passive joints cannot close the loops here (a singular pose; closure error ${err.toExponential(2)})`,
-      );
-    const step = solvePassive(chain, f, at.phi);
-    // Newton's step, halved while it makes the closure error larger (far from the solution);
-    // none smaller: round-off's floor
+    if (!f) {
+      f = passiveFactor(chain, loopsAt(chain, q).J);
+      fresh = true;
+      if (!f)
+        throw new LoopClosureError(
+          `the passive joints cannot close the loops here (a singular pose; closure error ${err.toExponential(2)})`,
+        );
+    }
+    const step = solvePassive(chain, f, phi);
+    // the step, halved while it makes the closure error larger (far from the solution)
     let t = 1;
-    let better = false;
-    for (let k = 0; k < 12 && !better; k++, t /= 2) {
+    let gained = 0;
+    for (let k = 0; k < 12 && gained === 0; k++, t /= 2) {
       const trial = [...q];
       chain.passive.forEach((j, c) => (trial[j] = q[j]! - t * step[c]!));
-      const next = loopsAt(chain, trial);
-      const e = size(next.phi);
+      const next = loopsAt(chain, trial, false).phi;
+      const e = size(next);
       if (e < err) {
         chain.passive.forEach((j) => (q[j] = trial[j]!));
-        at = next;
+        phi = next;
+        gained = err / e;
         err = e;
-        better = true;
       }
     }
-    if (!better) break;
+    // no gain with a fresh J_p: round-off's floor (or no solution); a poor one: refresh J_p
+    if (gained === 0 && fresh) break;
+    if (gained < 4) f = null;
+    fresh = false;
   }
   if (!(err <= CLOSURE_FAILURE))
     throw new LoopClosureError(
