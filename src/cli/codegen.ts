@@ -1,7 +1,8 @@
 /**
  * dynagen codegen ROBOT.json --lang c|python|matlab|js [--name NAME]
  *     [--functions tau,M,G,Cqd,C,fd,dtau,dfd,fk,jacobian,drift,lambda,com,tau_ext,fd_ext,
- *      dtau_ext,dfd_ext,centroidal|all] [--frames F1,F2] [--params standard|grouped|base] [--out DIR]
+ *      dtau_ext,dfd_ext,centroidal,loop_residual,loop_jacobian,loop_drift,constrained_fd|all]
+ *     [--frames F1,F2] [--params standard|grouped|base] [--out DIR]
  *     [--count]
  *
  * The frame functions (frame-functions.ts): NAME_fk_F, NAME_jacobian_F, NAME_drift_F,
@@ -9,7 +10,9 @@
  * NAME_com, NAME_centroidal (mass, com, A_G, h_G, Ȧ_G q̇), and NAME_tau_ext / NAME_fd_ext
  * (and their derivatives) with the wrenches w at those frames. A floating robot's code takes
  * q of 7 + n (x y z qx qy qz qw, then the joints) and q̇, q̈, τ of 6 + n, its derivatives in the
- * tangent space as Pinocchio's (codegen/tangent.ts).
+ * tangent space as Pinocchio's (codegen/tangent.ts). A robot with loops gets its closed chain's
+ * functions (codegen/loop-functions.ts: NAME_loop_residual, NAME_loop_jacobian, NAME_loop_drift,
+ * NAME_constrained_fd), and only those.
  *
  * --functions defaults to tau, M, G, Cqd, C and fd; dtau (NAME_tau_derivatives: ∂τ/∂q, ∂τ/∂q̇)
  * and dfd (NAME_fd_derivatives: ∂q̈/∂q, ∂q̈/∂q̇, M⁻¹) are written when named, or with `all`.
@@ -20,6 +23,7 @@
  * inertial parameters (functions.ts), and a `grouped` function computes them; --params base:
  * p holds the base parameters of dynagen identify (fitted values can go straight in).
  */
+import { LOOP_FUNCTION_NAMES, type LoopFunctionName } from '../codegen/loop-functions';
 import { mkdirSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { version } from '../../package.json';
@@ -34,7 +38,7 @@ import { CliError } from './errors';
 import { readRobot, withRobotFile } from './io';
 import type { Io } from './main';
 
-const ALL_FUNCTIONS = [...FUNCTION_NAMES, ...FRAME_FUNCTION_NAMES] as const;
+const ALL_FUNCTIONS = [...FUNCTION_NAMES, ...FRAME_FUNCTION_NAMES, ...LOOP_FUNCTION_NAMES] as const;
 
 const isFrameFunction = (f: string): f is FrameFunctionName =>
   (FRAME_FUNCTION_NAMES as readonly string[]).includes(f);
@@ -42,13 +46,18 @@ const isFrameFunction = (f: string): f is FrameFunctionName =>
 function functionList(
   text: string | undefined,
   params: string,
-): (FunctionName | FrameFunctionName)[] {
+  loops: boolean,
+): (FunctionName | FrameFunctionName | LoopFunctionName)[] {
+  // a closed chain: its own functions (codegen/loop-functions.ts), not the open tree's
+  if (loops && (text === undefined || text.trim() === 'all')) return [...LOOP_FUNCTION_NAMES];
   if (text === undefined) return [...DEFAULT_FUNCTIONS];
   const names = text.split(',').map((x) => x.trim());
   // `all`: the dynamics, their derivatives, the frames' and the wrenches' functions; over
   // grouped or base parameters the dynamics (the frame functions need the robot's own)
   if (names.includes('all'))
-    return params === 'standard' ? [...ALL_FUNCTIONS] : [...FUNCTION_NAMES];
+    return params === 'standard'
+      ? [...FUNCTION_NAMES, ...FRAME_FUNCTION_NAMES]
+      : [...FUNCTION_NAMES];
   for (const f of names)
     if (!(ALL_FUNCTIONS as readonly string[]).includes(f))
       throw new CliError(
@@ -86,8 +95,8 @@ export function runCodegen(argv: readonly string[], io: Io): void {
     'standard',
   );
   const path = positional[0]!;
-  const robot = readRobot(path, 'codegen');
-  const functions = functionList(options.get('functions'), params);
+  const robot = readRobot(path);
+  const functions = functionList(options.get('functions'), params, !!robot.loops?.length);
   const out = options.get('out');
   const frames = frameList(options.get('frames'));
   if (frames) withRobotFile(path, () => frames.forEach((f) => findFrame(robot, f)));

@@ -40,6 +40,8 @@ import { runCodegen } from './codegen';
 import { closedChainCoordinates, closedChainForCli, evalClosedChain } from './closed-chain';
 import { refuseLoops } from '../robot/loop-support';
 import { closedChainModel } from '../numeric/closed-chain-model';
+import { instantiateClosedChainKernel } from '../numeric/closed-chain-kernel';
+import { closedChainSpec } from '../codegen/closed-chain-spec';
 import { loopError } from '../numeric/closed-chain';
 import { runExport } from './export';
 import { runExcite, runIdentify } from './identify';
@@ -392,7 +394,15 @@ function runSimulate(argv: readonly string[], io: Io): void {
   if (duration / dt > 1e7)
     throw new CliError(`--t / --dt is ${Math.round(duration / dt)} steps; at most 10,000,000`);
   const maxTerms = maxTermsOption(options.get('max-terms'));
-  const closed = chain && closedChainModel(chain);
+  // (the generated kernels: codegen/closed-chain-spec.ts)
+  const closed =
+    chain &&
+    withRobotFile(positional[0]!, () =>
+      closedChainModel(
+        chain,
+        instantiateClosedChainKernel(chain, closedChainSpec(robot, chain.rows)),
+      ),
+    );
   const [model, nr] = withRobotFile(
     positional[0]!,
     () =>

@@ -17,7 +17,18 @@ import { quarterTurns } from '../robot/to-poly';
 /** q, q̇, q̈, τ; p the parameters; ps the robot's own parameters where p are grouped ones */
 /** w: the wrenches at frames (frame-functions.ts), 6 per frame */
 /** dq: a tangent direction of the configuration (codegen/tangent.ts), 0 once differentiated */
-export type InputArray = 'q' | 'qd' | 'qdd' | 'tau' | 'p' | 'ps' | 'g' | 'w' | 'dq';
+export type InputArray =
+  | 'q'
+  | 'qd'
+  | 'qdd'
+  | 'tau'
+  | 'p'
+  | 'ps'
+  | 'g'
+  | 'w'
+  | 'dq'
+  /** Baumgarte's gains [α, β] (loop-functions.ts) */
+  | 'gains';
 
 export type Node =
   | { readonly id: number; readonly op: 'const'; readonly value: number }

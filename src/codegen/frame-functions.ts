@@ -43,6 +43,7 @@ import type { Vec3 } from '../spatial/vec3';
 import { rebuild, type Dag, type Node } from './dag';
 import { configurationJacobians, fdDerivatives, ldltFactor } from './functions';
 import { exprNode, type RobotNodes } from './robot-nodes';
+import type { LoopFunctionName } from './loop-functions';
 
 export const FRAME_FUNCTION_NAMES = [
   'fk',
@@ -75,7 +76,7 @@ export interface ExtraOutput {
 
 /** One generated function of this module, in the shape the backends write (lang/backend.ts). */
 export interface ExtraUnit {
-  readonly fn: FrameFunctionName;
+  readonly fn: FrameFunctionName | LoopFunctionName;
   /** its name in code: fk_tool, com, tau_ext, … */
   readonly name: string;
   readonly args: readonly string[];

@@ -4,7 +4,7 @@
  * panel, the library).
  */
 import { refuseCoupled } from '../robot/coupling-support';
-import type { RobotModel } from '../robot/types';
+import { RobotConfigError, type RobotModel } from '../robot/types';
 import { compactLatexDocument, compactLines, compactText, type CompactLine } from './compact';
 import type { OpCount } from './dag';
 import {
@@ -23,6 +23,9 @@ import {
   type FrameFunctionName,
 } from './frame-functions';
 import { defaultFrameName } from '../robot/frame-names';
+import { refuseLoops } from '../robot/loop-support';
+import { closedChainOf } from '../numeric/closed-chain';
+import { LOOP_FUNCTION_NAMES, loopUnits, type LoopFunctionName } from './loop-functions';
 
 export type CodeLanguage = Language | 'compact';
 
@@ -32,7 +35,7 @@ export interface CodegenOptions {
   /** identifier for the generated functions (C: NAME_tau, MATLAB: NAME_tau.m, module NAME) */
   readonly name?: string;
   /** the dynamics (functions.ts) and the frame and wrench functions (frame-functions.ts) */
-  readonly functions?: readonly (FunctionName | FrameFunctionName)[];
+  readonly functions?: readonly (FunctionName | FrameFunctionName | LoopFunctionName)[];
   /**
    * The frames of fk, jacobian, drift, lambda, and those whose wrenches tau_ext and fd_ext take
    * (robot/frame-names.ts; default: the tool, defaultFrameName)
@@ -68,6 +71,7 @@ export function generateCode(model: RobotModel, options: CodegenOptions): Genera
   if (!CODE_NAME.test(name))
     throw new RangeError(`name "${name}" must be a letter then letters, digits or _ (at most 40)`);
   if (options.lang === 'compact') {
+    refuseLoops(model, 'the compact form (the open recursion of τ)');
     const g = generatedFunctions(model, ['tau'], { readable: true });
     const lines = compactLines(g);
     return {
@@ -80,7 +84,17 @@ export function generateCode(model: RobotModel, options: CodegenOptions): Genera
       lines,
     };
   }
-  const asked = options.functions ?? DEFAULT_FUNCTIONS;
+  const asked =
+    options.functions ?? (model.loops?.length ? LOOP_FUNCTION_NAMES : DEFAULT_FUNCTIONS);
+  if (model.loops?.length) return closedChainCode(model, options, asked);
+  const loopFns = LOOP_FUNCTION_NAMES.filter((f) => asked.includes(f));
+  if (loopFns.length > 0)
+    throw new RobotConfigError([
+      {
+        path: 'loops',
+        message: `none are given: ${loopFns.join(', ')} ${loopFns.length === 1 ? 'is a closed chain’s function' : 'are a closed chain’s functions'} (give the robot its "loops")`,
+      },
+    ]);
   const functions = FUNCTION_NAMES.filter((f) => asked.includes(f));
   const frameFns = FRAME_FUNCTION_NAMES.filter((f) => asked.includes(f));
   // (the frame functions are the tree's, every joint its own: issue 33)
@@ -120,6 +134,51 @@ export function generateCode(model: RobotModel, options: CodegenOptions): Genera
     robotName: model.name,
     version: options.version,
     functions,
+    split: options.split,
+    ...(options.parts ? { parts: options.parts } : {}),
+    counts,
+  });
+  return { files, counts, params: g.params };
+}
+
+/**
+ * A robot with loops (issue 33): the closed chain's functions (loop-functions.ts) on the
+ * tree's τ and M; the open tree's own functions are refused (they would answer for the tree
+ * with its loops cut).
+ */
+function closedChainCode(
+  model: RobotModel,
+  options: CodegenOptions,
+  asked: readonly string[],
+): GeneratedCode {
+  const open = asked.filter((f) => !(LOOP_FUNCTION_NAMES as readonly string[]).includes(f));
+  if (open.length > 0)
+    refuseLoops(
+      model,
+      `codegen of ${open.join(', ')} (with loops it writes ${LOOP_FUNCTION_NAMES.join(', ')})`,
+    );
+  if (options.params && options.params !== 'standard')
+    throw new RangeError(
+      `a closed chain's functions are generated over the robot's own parameters: leave out params ${options.params}`,
+    );
+  // the rows the loops impose, decided in numbers at the assembled q = 0 (and its checks)
+  const chain = closedChainOf(model)!;
+  const built = generatedFunctions(model, ['tau', 'M']);
+  const which = LOOP_FUNCTION_NAMES.filter((f) => asked.includes(f));
+  const g = {
+    ...built,
+    extra: loopUnits(built.dag, built.robot, model, chain.rows, which, {
+      tau: built.outputs.tau,
+      M: built.outputs.M,
+    }),
+  };
+  const counts = functionCounts(g, []);
+  const name = options.name ?? 'robot';
+  const files = generateFiles(options.lang as Language, g, {
+    name,
+    robotName: model.name,
+    version: options.version,
+    functions: [],
     split: options.split,
     ...(options.parts ? { parts: options.parts } : {}),
     counts,

@@ -1,17 +1,35 @@
 /**
  * A closed chain as the simulation's model (issue 33 part 2): its motion in the actuated
- * joints q_a by the reduced equations M_a q̈_a = τ_a − h_a (closed-chain-dynamics.ts), each
- * evaluation closing the loops by Newton's method from the last pose, so that the loops stay
- * closed to Newton's tolerance (round-off: 10⁻¹⁵ of the robot's size) along the whole motion, whatever
- * the integrator; a loop the motion cannot close stops the simulation (SimulationError).
- * The passive joints' friction acts through Wᵀ (their Coulomb friction smoothed as the
- * simulation's, tanh(q̇/COULOMB_SPEED)); the actuated joints' is the simulation's own.
+ * joints q_a. Each evaluation closes the loops by Newton's method from the last pose
+ * (closed-chain.ts), so that they stay closed to round-off (10⁻¹⁵ of the robot's size) along
+ * the whole motion, whatever the integrator, and a motion the loops cannot follow stops the
+ * simulation (SimulationError). Then, on that consistent state (q, q̇ = W q̇_a):
+ *
+ *   with the generated kernel (closed-chain-kernel.ts, what `simulate` and the page use): the
+ *     constrained equations [M J_cᵀ; J_c 0] [q̈; −λ] = [τ − h; −γ] of every joint, of which
+ *     q̈_a is the actuated joints' part, and G_a = Wᵀ G (= G_a + W_pᵀ G_p by one solve);
+ *   without: the reduced equations M_a q̈_a = τ_a − h_a in numbers (closed-chain-dynamics.ts),
+ *     the reference.
+ *
+ * The two agree to round-off on a closed chain (J_c W = 0; tests/numeric/closed-chain-
+ * simulation.test.ts). M_a, C_a q̇_a and the energy (stops, the implicit friction step, the
+ * trajectory's energy) are the numbers' in both. The passive joints' friction acts on them
+ * (their torque −τ_f,p, Coulomb's smoothed as the simulation's, tanh(q̇/COULOMB_SPEED)); the
+ * actuated joints' is the simulation's own.
  */
 import { choleskySolve } from './compiled-dynamics';
-import { assemble, LoopClosureError, type ClosedChain } from './closed-chain';
+import {
+  assemble,
+  LoopClosureError,
+  passiveFactor,
+  solvePassive,
+  type ClosedChain,
+} from './closed-chain';
 import { reducedDynamics, type ReducedDynamics } from './closed-chain-dynamics';
+import type { ClosedChainKernel } from './closed-chain-kernel';
 import type { ForwardModel } from './forward-model';
 import { potentialN } from './forward-model';
+import { luSolveTransposed, type LU } from './lu';
 import { massMatrixN } from './newton-euler';
 import { COULOMB_SPEED, SimulationError } from './simulate';
 
@@ -20,52 +38,111 @@ export interface ClosedChainModel extends ForwardModel {
   treeConfiguration(qa: ArrayLike<number>): number[];
 }
 
-export function closedChainModel(chain: ClosedChain): ClosedChainModel {
+/** A LoopClosureError as the simulation's error (the simulation stops saying why). */
+function simulating<T>(work: () => T): T {
+  try {
+    return work();
+  } catch (e) {
+    if (e instanceof LoopClosureError) throw new SimulationError(e.message);
+    throw e;
+  }
+}
+
+export function closedChainModel(chain: ClosedChain, kernel?: ClosedChainKernel): ClosedChainModel {
   const na = chain.active.length;
+  const n = chain.n;
   let last: readonly number[] = chain.reference;
   const L = new Float64Array(na * na);
   const D = new Float64Array(na * na);
   const b = new Float64Array(na);
-  const reduced = (qa: ArrayLike<number>, qda: ArrayLike<number>): ReducedDynamics => {
-    try {
+  const friction = (j: number, v: number) => {
+    const l = chain.robot.links[j]!;
+    return l.viscous * v + l.coulomb * Math.tanh(v / COULOMB_SPEED);
+  };
+  const reduced = (qa: ArrayLike<number>, qda: ArrayLike<number>): ReducedDynamics =>
+    simulating(() => {
       const r = reducedDynamics(chain, qa, qda, last);
       last = r.q;
       return r;
-    } catch (e) {
-      if (e instanceof LoopClosureError) throw new SimulationError(e.message);
-      throw e;
-    }
-  };
+    });
   /** h_a with the passive joints' friction, Wᵀ τ_f,p */
   const bias = (r: ReducedDynamics): number[] =>
-    r.h.map((h, i) =>
-      chain.passive.reduce((s, j) => {
-        const l = chain.robot.links[j]!;
-        const f = l.viscous * r.qd[j]! + l.coulomb * Math.tanh(r.qd[j]! / COULOMB_SPEED);
-        return s + r.W[j]![i]! * f;
-      }, h),
-    );
+    r.h.map((h, i) => chain.passive.reduce((s, j) => s + r.W[j]![i]! * friction(j, r.qd[j]!), h));
+  // the kernel's route: the closed pose, J_p's factor and J_c there
+  // (kept for the same q_a: the simulation asks for G, then q̈, at each stage)
+  let pose: { qa: number[]; q: number[]; J: readonly (readonly number[])[]; f: LU } | undefined;
+  const closed = (qa: ArrayLike<number>) => {
+    if (pose && pose.qa.every((x, i) => x === qa[i])) return pose;
+    const q = assemble(chain, qa, last, kernel!.loops);
+    last = q;
+    const { J } = kernel!.loops.at(q, true);
+    const f = passiveFactor(chain, J);
+    if (!f)
+      throw new LoopClosureError(
+        'the mechanism is at a singular pose: the passive joints cannot follow the actuated ones',
+      );
+    return (pose = { qa: Array.from(qa), q, J, f });
+  };
+  const qd = new Float64Array(n);
+  const tau = new Float64Array(n);
+  const qdd = new Float64Array(n);
+  const lambda = new Float64Array(chain.rows.length);
+  const G = new Float64Array(n);
+  const gains = [0, 0] as const;
   return {
     n: na,
-    forward(qa, qda, tau, qdd) {
-      const r = reduced(qa, qda);
-      const h = bias(r);
-      for (let i = 0; i < na; i++) {
-        b[i] = tau[i]! - h[i]!;
-        for (let k = 0; k < na; k++) D[i * na + k] = r.M[i]![k]!;
+    forward(qa, qda, tauA, out) {
+      if (!kernel) {
+        const r = reduced(qa, qda);
+        const h = bias(r);
+        for (let i = 0; i < na; i++) {
+          b[i] = tauA[i]! - h[i]!;
+          for (let k = 0; k < na; k++) D[i * na + k] = r.M[i]![k]!;
+        }
+        choleskySolve(D, na, L, b, out);
+        return;
       }
-      choleskySolve(D, na, L, b, qdd);
+      simulating(() => {
+        const { q, J, f } = closed(qa);
+        // q̇_p = −J_p⁻¹ J_a q̇_a
+        chain.active.forEach((j, i) => (qd[j] = qda[i]!));
+        const vp = solvePassive(
+          chain,
+          f,
+          J.map((row) => -chain.active.reduce((s, j, i) => s + row[j]! * qda[i]!, 0)),
+        );
+        chain.passive.forEach((j, c) => (qd[j] = vp[c]!));
+        chain.active.forEach((j, i) => (tau[j] = tauA[i]!));
+        chain.passive.forEach((j) => (tau[j] = -friction(j, qd[j]!)));
+        kernel.dynamics(q, qd, tau, gains, qdd, lambda);
+        chain.active.forEach((j, i) => (out[i] = qdd[j]!));
+      });
     },
-    gravity(qa, G) {
-      const r = reduced(qa, new Array<number>(na).fill(0));
-      for (let i = 0; i < na; i++) G[i] = r.G[i]!;
+    gravity(qa, out) {
+      if (!kernel) {
+        const r = reduced(qa, new Array<number>(na).fill(0));
+        for (let i = 0; i < na; i++) out[i] = r.G[i]!;
+        return;
+      }
+      simulating(() => {
+        const { q, J, f } = closed(qa);
+        kernel.gravity(q, G);
+        // Wᵀ G = G_a − J_aᵀ J_p⁻ᵀ G_p (the factor is of D J_p, D: 1/size on the linear rows)
+        const y = luSolveTransposed(
+          f,
+          chain.passive.map((j) => G[j]!),
+        ).map((x, i) => (chain.rows[i]!.row < 3 ? x / chain.scale : x));
+        chain.active.forEach((j, i) => {
+          out[i] = J.reduce((s, row, k) => s - row[j]! * y[k]!, G[j]!);
+        });
+      });
     },
-    evaluate(qa, qda, Dout, Cqd, G) {
+    evaluate(qa, qda, Dout, Cqd, Gout) {
       const r = reduced(qa, qda);
       const h = bias(r);
       for (let i = 0; i < na; i++) {
         for (let k = 0; k < na; k++) Dout[i * na + k] = r.M[i]![k]!;
-        G[i] = r.G[i]!;
+        Gout[i] = r.G[i]!;
         Cqd[i] = h[i]! - r.G[i]!;
       }
     },
@@ -77,12 +154,7 @@ export function closedChainModel(chain: ClosedChain): ClosedChainModel {
       return { kinetic, potential: potentialN(chain.robot, r.q) };
     },
     treeConfiguration(qa) {
-      try {
-        return (last = assemble(chain, qa, last));
-      } catch (e) {
-        if (e instanceof LoopClosureError) throw new SimulationError(e.message);
-        throw e;
-      }
+      return simulating(() => (last = assemble(chain, qa, last, kernel?.loops)));
     },
   };
 }

@@ -259,6 +259,24 @@ export function loopError(
 }
 
 /**
+ * What Newton's assembly evaluates: the imposed rows' Φ, with or without J_c (imposed rows ×
+ * n), and every row's closure error. In numbers here (loopsAt); the generated kernel's
+ * (closed-chain-kernel.ts) is the same on straight-line code.
+ */
+export interface LoopEvaluator {
+  at(
+    q: ArrayLike<number>,
+    jacobian: boolean,
+  ): { phi: readonly number[]; J: readonly (readonly number[])[] };
+  error(q: ArrayLike<number>): { position: number; angle: number };
+}
+
+export const numericLoops = (chain: ClosedChain): LoopEvaluator => ({
+  at: (q, jacobian) => loopsAt(chain, q, jacobian),
+  error: (q) => loopError(chain, q),
+});
+
+/**
  * The tree's q with the actuated joints at q_a and the passive ones solved by Newton's method
  * from `guess` (a tree q: the last solution). Throws LoopClosureError when the loops cannot
  * close (the actuated joints put them out of reach, or the pose is singular).
@@ -267,6 +285,7 @@ export function assemble(
   chain: ClosedChain,
   qa: ArrayLike<number>,
   guess: ArrayLike<number> = chain.reference,
+  loops: LoopEvaluator = numericLoops(chain),
 ): number[] {
   // far from the guess: along the straight line in q_a, in steps of at most CONTINUATION_STEP
   // (rad, or of the robot's size for a prismatic joint), so that Newton follows the guess's
@@ -285,19 +304,25 @@ export function assemble(
       chain,
       chain.active.map((j, i) => guess[j]! + ((qa[i]! - guess[j]!) * k) / steps),
       q,
+      loops,
     );
-  return closeLoops(chain, qa, q);
+  return closeLoops(chain, qa, q, loops);
 }
 
 /** The largest step in the actuated joints that Newton takes at once (rad; × size for m). */
 export const CONTINUATION_STEP = 0.1;
 
-function closeLoops(chain: ClosedChain, qa: ArrayLike<number>, guess: ArrayLike<number>): number[] {
+function closeLoops(
+  chain: ClosedChain,
+  qa: ArrayLike<number>,
+  guess: ArrayLike<number>,
+  loops: LoopEvaluator,
+): number[] {
   const q = Array.from(guess);
   chain.active.forEach((j, i) => (q[j] = qa[i]!));
   const size = (phi: readonly number[]) =>
     Math.max(0, ...phi.map((x, i) => Math.abs(chain.rows[i]!.row < 3 ? x / chain.scale : x)));
-  let phi = loopsAt(chain, q, false).phi;
+  let phi = loops.at(q, false).phi;
   let err = size(phi);
   // Newton's method with J_p kept while it serves (the chord method: near the last pose it
   // converges in a few residuals), made afresh when a step gains less than a factor 4
@@ -305,7 +330,7 @@ function closeLoops(chain: ClosedChain, qa: ArrayLike<number>, guess: ArrayLike<
   let fresh = false;
   for (let it = 0; it < 60 && err > CLOSURE_TOLERANCE; it++) {
     if (!f) {
-      f = passiveFactor(chain, loopsAt(chain, q).J);
+      f = passiveFactor(chain, loops.at(q, true).J);
       fresh = true;
       if (!f)
         throw new LoopClosureError(
@@ -319,7 +344,7 @@ function closeLoops(chain: ClosedChain, qa: ArrayLike<number>, guess: ArrayLike<
     for (let k = 0; k < 12 && gained === 0; k++, t /= 2) {
       const trial = [...q];
       chain.passive.forEach((j, c) => (trial[j] = q[j]! - t * step[c]!));
-      const next = loopsAt(chain, trial, false).phi;
+      const next = loops.at(trial, false).phi;
       const e = size(next);
       if (e < err) {
         chain.passive.forEach((j) => (q[j] = trial[j]!));
@@ -338,7 +363,7 @@ function closeLoops(chain: ClosedChain, qa: ArrayLike<number>, guess: ArrayLike<
       `the loops cannot close at these actuated joints' values (closure error ${err.toExponential(2)} of the robot's size after Newton's method): out of the mechanism's reach`,
     );
   // the rows dropped as implied must hold too
-  const e = loopError(chain, q);
+  const e = loops.error(q);
   if (e.position > 1e-9 * chain.scale || e.angle > 1e-9)
     throw new LoopClosureError(
       `a row dropped as implied by the others at q = 0 does not hold here (gap ${formatLength(e.position)}, turn ${e.angle.toExponential(2)} rad): the loops' rows are independent here, so the mechanism is over-constrained`,

@@ -77,9 +77,27 @@ describe('dynagen with closed loops', () => {
     expect(Math.max(...t.loopError.map((e) => e.position))).toBeLessThan(1e-12);
   });
 
+  it("codegen writes the closed chain's functions, and only those", () => {
+    const r = cli('codegen', delta, '--lang', 'c');
+    expect(r.status).toBe(0);
+    for (const f of ['loop_residual', 'loop_jacobian', 'loop_drift', 'constrained_fd'])
+      expect(r.out).toContain(`robot_${f}(`);
+    expect(r.out).not.toContain('robot_tau(');
+    const plain = cli(
+      'codegen',
+      join(EXAMPLES_DIR, 'planar-2r.json'),
+      '--lang',
+      'c',
+      '--functions',
+      'constrained_fd',
+    );
+    expect(plain.status).toBe(2);
+    expect(plain.err).toMatch(/loops: none are given: constrained_fd is a closed chain’s function/);
+  });
+
   it.each([
     ['derive', [fourBar]],
-    ['codegen', [fourBar, '--lang', 'c']],
+    ['codegen', [fourBar, '--lang', 'c', '--functions', 'tau,M']],
     ['export', [fourBar, '--format', 'urdf']],
     ['identify', [fourBar, 'log.csv']],
   ])('%s refuses a robot with loops, by name', (cmd, args) => {

@@ -9,6 +9,9 @@ import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
 import { closedChainOf, loopError } from '../../src/numeric/closed-chain';
 import { closedChainModel } from '../../src/numeric/closed-chain-model';
+import { closedChainSpec } from '../../src/codegen/closed-chain-spec';
+import { instantiateClosedChainKernel } from '../../src/numeric/closed-chain-kernel';
+import { rng, uniform } from '../helpers/random';
 import { simulate, SimulationError, type SimulationOptions } from '../../src/numeric/simulate';
 import { parseRobotOrThrow } from '../../src/robot/parse';
 import { EXAMPLES_DIR } from '../helpers/paths';
@@ -20,6 +23,15 @@ const chainOf = (f: string, edit: (d: { links: Record<string, unknown>[] }) => v
   edit(doc);
   return closedChainOf(parseRobotOrThrow(doc))!;
 };
+
+/** The simulation's model: the generated kernels' (as `simulate`), or the numbers' alone. */
+const modelOf = (chain: ReturnType<typeof chainOf>, generated = true) =>
+  closedChainModel(
+    chain,
+    generated
+      ? instantiateClosedChainKernel(chain, closedChainSpec(chain.model, chain.rows))
+      : undefined,
+  );
 
 /** The largest closure error (m, rad) over the trajectory's poses. */
 function worstClosure(
@@ -36,10 +48,35 @@ function worstClosure(
 }
 
 describe('closed chains in simulation', () => {
+  it.each(['four-bar.json', 'palletizer.json', 'delta.json'])(
+    '%s: the generated kernels give the reduced equations’ q̈ and G (1e-12)',
+    (f) => {
+      const chain = chainOf(f);
+      const fast = modelOf(chain);
+      const slow = modelOf(chain, false);
+      const na = chain.active.length;
+      const r = rng(3305);
+      for (let k = 0; k < 8; k++) {
+        const qa = Array.from({ length: na }, () => uniform(r, -0.5, 0.5));
+        const qda = Array.from({ length: na }, () => uniform(r, -2, 2));
+        const tau = Array.from({ length: na }, () => uniform(r, -5, 5));
+        const [a, b, ga, gb] = [0, 0, 0, 0].map(() => new Float64Array(na));
+        fast.forward(qa, qda, tau, a!);
+        slow.forward(qa, qda, tau, b!);
+        fast.gravity(qa, ga!);
+        slow.gravity(qa, gb!);
+        const scale = Math.max(1, ...Array.from(b!, Math.abs));
+        a!.forEach((x, i) => expect(Math.abs(x - b![i]!)).toBeLessThan(1e-12 * scale));
+        const gScale = Math.max(1, ...Array.from(gb!, Math.abs));
+        ga!.forEach((x, i) => expect(Math.abs(x - gb![i]!)).toBeLessThan(1e-12 * gScale));
+      }
+    },
+  );
+
   it('the four-bar swinging freely for 10 s: closed to 1e-9, its energy kept', () => {
     // no friction: the crank whirls and swings back under gravity
     const chain = chainOf('four-bar.json', (d) => d.links.forEach((l) => delete l.friction));
-    const model = closedChainModel(chain);
+    const model = modelOf(chain);
     const options: SimulationOptions = { dt: 1e-3, torque: 'zero', integrator: 'rk4' };
     const t = simulate(model, [0], [6], options, 10, 10);
     expect(t.t.at(-1)).toBeCloseTo(10, 9);
@@ -53,7 +90,7 @@ describe('closed chains in simulation', () => {
 
   it('the Delta under PD control and then falling onto its stops: closed to 1e-9 for 10 s', () => {
     const chain = chainOf('delta.json');
-    const model = closedChainModel(chain);
+    const model = modelOf(chain);
     const limits = chain.active.map((j) => chain.model.links[j]!.limits);
     const pd: SimulationOptions = {
       dt: 2e-3,
@@ -79,7 +116,7 @@ describe('closed chains in simulation', () => {
 
   it('a fall the loops cannot follow stops the simulation with a message', () => {
     const chain = chainOf('delta.json');
-    const model = closedChainModel(chain);
+    const model = modelOf(chain);
     const options: SimulationOptions = { dt: 2e-3, torque: 'zero', integrator: 'rk4' };
     expect(() => simulate(model, [0, 0, 0], [0, 0, 0], options, 5)).toThrow(SimulationError);
     expect(() => simulate(model, [0, 0, 0], [0, 0, 0], options, 5)).toThrow(
