@@ -6,6 +6,7 @@
  * indices only (as frame-spec.ts's), instantiated by numeric/closed-chain-kernel.ts.
  */
 import type { LoopRow } from '../numeric/closed-chain';
+import type { ClosedChainKernelSpec } from '../numeric/closed-chain-kernel';
 import type { ExprNode } from '../robot/expr';
 import { substituteValues } from '../robot/substitute-values';
 import type { RobotModel } from '../robot/types';
@@ -15,21 +16,6 @@ import { JS_SYNTAX } from './languages';
 import { loopUnits } from './loop-functions';
 import { straightLine } from './straight-line';
 import type { Node } from './dag';
-
-export interface ClosedChainKernelSpec {
-  /** the tree's joints */
-  readonly n: number;
-  /** the imposed rows (Jc's, λ's) */
-  readonly rows: number;
-  /** every loop's rows (phi's) */
-  readonly residualRows: number;
-  /** `function (q, phi, Jc)`: every row's Φ, the imposed rows' J_c (row-major) */
-  readonly loops: string;
-  /** `function (q, qd, tau, gains, qdd, lambda, pivots)`: constrained_fd and its LDLᵀ pivots */
-  readonly dynamics: string;
-  /** `function (q, G)`: the tree's G */
-  readonly gravity: string;
-}
 
 const ZERO: { source: string; expr: ExprNode } = { source: '0', expr: { k: 'num', text: '0' } };
 

@@ -4,8 +4,23 @@
  * forward dynamics, straight-line JavaScript instead of the recursions on numbers: what the
  * simulation and the page step with.
  */
-import type { ClosedChainKernelSpec } from '../codegen/closed-chain-spec';
 import { LoopClosureError, type ClosedChain, type LoopEvaluator } from './closed-chain';
+
+/** Plain data for a worker or the page: the functions' sources are numbers and indices only. */
+export interface ClosedChainKernelSpec {
+  /** the tree's joints */
+  readonly n: number;
+  /** the imposed rows (Jc's, λ's) */
+  readonly rows: number;
+  /** every loop's rows (phi's) */
+  readonly residualRows: number;
+  /** `function (q, phi, Jc)`: every row's Φ, the imposed rows' J_c (row-major) */
+  readonly loops: string;
+  /** `function (q, qd, tau, gains, qdd, lambda, pivots)`: constrained_fd and its LDLᵀ pivots */
+  readonly dynamics: string;
+  /** `function (q, G)`: the tree's G */
+  readonly gravity: string;
+}
 
 export interface ClosedChainKernel {
   readonly loops: LoopEvaluator;
