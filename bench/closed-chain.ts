@@ -4,9 +4,10 @@
  * (NAME_constrained_fd, gcc -O2) beside Pinocchio's C++ constraintDynamics with the same three
  * RigidConstraintModel CONTACT_3D in the same run (default ProximalSettings: one exact
  * Cholesky solve, as the loops are independent), best of 7 runs of 0.2 s with q moving; the
- * issue's target is >= 3x. And the JavaScript side a page or `simulate` runs: a step of the
- * reduced equations (numeric/closed-chain-model.ts, Newton closing the loops) and of the
- * generated JavaScript's constrained_fd. Pinocchio's model is its own reading of the open
+ * issue's target is >= 3x. And the JavaScript side `simulate` runs: an RK4 step of
+ * numeric/closed-chain-model.ts on the generated kernels (Newton closing the loops, then the
+ * constrained equations; the issue's target for the page: >= 1 kHz), and a call of the
+ * generated JavaScript module's constrained_fd. Pinocchio's model is its own reading of the open
  * tree's URDF (dynagen's export, the loops left out), compiled against the headers and
  * libraries of the `pin` wheel that DYNAGEN_PYTHON (or python3) imports.
  *
@@ -20,6 +21,8 @@ import { fileURLToPath, pathToFileURL } from 'node:url';
 import { generateCode } from '../src/codegen/generate';
 import { closedChainOf, closedChainState } from '../src/numeric/closed-chain';
 import { closedChainModel } from '../src/numeric/closed-chain-model';
+import { instantiateClosedChainKernel } from '../src/numeric/closed-chain-kernel';
+import { closedChainSpec } from '../src/codegen/closed-chain-spec';
 import { simulate } from '../src/numeric/simulate';
 import { parseRobotOrThrow } from '../src/robot/parse';
 import type { RobotModel } from '../src/robot/types';
@@ -81,7 +84,10 @@ int main(void) {
       );
     }
     // JavaScript: the reduced equations as simulate runs them, and the generated module
-    const model = closedChainModel(chain);
+    const model = closedChainModel(
+      chain,
+      instantiateClosedChainKernel(chain, closedChainSpec(robot, chain.rows)),
+    );
     const steps = 2000;
     const t0 = performance.now();
     simulate(
@@ -111,7 +117,7 @@ int main(void) {
     }
     const perCall = ((performance.now() - t1) / calls) * 1000;
     lines.push(
-      `  JavaScript: simulate's RK4 step (reduced equations, Newton closing the loops) ${(perStep * 1000).toFixed(0)} µs (${(1000 / perStep).toFixed(0)} steps/s); generated constrained_fd ${perCall.toFixed(1)} µs per call (an RK4 step: four)`,
+      `  JavaScript: simulate's RK4 step (Newton closing the loops, the constrained equations, both generated kernels) ${(perStep * 1000).toFixed(0)} µs (${(1000 / perStep).toFixed(0)} steps/s); generated constrained_fd ${perCall.toFixed(1)} µs per call (an RK4 step: four)`,
     );
   } finally {
     rmSync(dir, { recursive: true, force: true });
@@ -127,7 +133,16 @@ function pinocchioConstraintDynamics(
   v: readonly number[],
   tau: readonly number[],
 ): number | string {
-  const open = { ...robot, links: robot.links.map((l) => ({ ...l, actuated: true })) };
+  // (limits on every joint: revolute joints in the URDF, not continuous ones, whose q in
+  // Pinocchio is (cos, sin))
+  const open = {
+    ...robot,
+    links: robot.links.map((l) => ({
+      ...l,
+      actuated: true,
+      limits: l.limits ?? ([-10, 10] as const),
+    })),
+  };
   delete (open as { loops?: unknown }).loops;
   const urdf = join(dir, 'delta.urdf');
   writeFileSync(urdf, exportUrdf(open));
@@ -157,7 +172,7 @@ int main() {
   ${contacts.join('\n  ')}
   PINOCCHIO_STD_VECTOR_WITH_EIGEN_ALLOCATOR(pinocchio::RigidConstraintData) cds;
   for (const auto & c : cms) cds.push_back(pinocchio::RigidConstraintData(c));
-  pinocchio::initConstraintDynamics(m, d, cms);
+  pinocchio::initConstraintDynamics(m, d, cms, cds);
   pinocchio::ProximalSettings prox;
   // dynagen's joint k is Pinocchio's joint "joint<k>": its q index
   double q0[] = {${list(q)}}, v0[] = {${list(v)}}, t0[] = {${list(tau)}};

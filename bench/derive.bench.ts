@@ -24,6 +24,7 @@ import { parseRobotOrThrow } from '../src/robot/parse';
 import { codegenCounts, codegenRates } from './codegen';
 import { derivativeRates } from './derivatives';
 import { floatingRates } from './floating';
+import { closedChainRates } from './closed-chain';
 import { compileTimes } from './compile-time';
 import { frameRates } from './frames';
 import { designCase, fitCase, identifyCase } from './identify';
@@ -468,6 +469,8 @@ if (ci >= 0) {
   console.log('');
   for (const line of floatingRates(join(here, '..', 'tests', 'fixtures', 'urdf')))
     console.log(line);
+  console.log('');
+  for (const line of await closedChainRates(examples)) console.log(line);
   console.log('');
   for (const line of compileTimes(join(here, '..', 'tests', 'fixtures', 'urdf'))) console.log(line);
   console.log('');
