@@ -37,6 +37,7 @@ import { resolveFrame } from './frames';
 import { independentRows, luFactor, luSolve, type LU } from './lu';
 import { linksOf } from './newton-euler';
 import { numericRobot, type NumericRobot } from './numeric-robot';
+import { closedFormPose, fourBar, type ClosedForm } from './closed-chain-geometry';
 
 /** A loop the actuated joints' values cannot close (out of reach, or a singular pose). */
 export class LoopClosureError extends Error {
@@ -66,6 +67,8 @@ export interface ClosedChain {
   readonly reference: readonly number[];
   /** what the user should know: the rows dropped as implied by the others */
   readonly notes: readonly string[];
+  /** the passive joints in closed form, where the loops allow it (closed-chain-geometry.ts) */
+  readonly closedForm?: ClosedForm;
 }
 
 /** How far from closed a loop may be at q = 0, relative to the robot's size (and in rad). */
@@ -171,7 +174,66 @@ export function closedChainOf(model: RobotModel, given?: NumericRobot): ClosedCh
     if (e instanceof LoopClosureError) refuse(`at q = 0: ${e.message}`);
     throw e;
   }
-  return { ...chain, reference };
+  const assembled = { ...chain, reference };
+  const closedForm = linearForm(assembled) ?? fourBar(assembled);
+  if (!closedForm) return assembled;
+  return {
+    ...assembled,
+    closedForm,
+    notes: [...notes, closedFormNote(assembled, closedForm)],
+  };
+}
+
+/**
+ * q = q₀ + W q_a exactly (a parallelogram), where W at q = 0 and the assembled poses at a
+ * few q_a (by Newton, from q = 0) agree with that map to 1e-10; else undefined.
+ */
+function linearForm(chain: ClosedChain): ClosedForm | undefined {
+  const na = chain.active.length;
+  let W: number[][];
+  try {
+    W = velocityMap(chain, loopsAt(chain, chain.reference)).W;
+  } catch {
+    return undefined;
+  }
+  const q0 = chain.reference.map(
+    (x, j) => x - W[j]!.reduce((s, w, i) => s + w * chain.reference[chain.active[i]!]!, 0),
+  );
+  for (const k of [1, 2, 3]) {
+    const qa = Array.from({ length: na }, (_, i) => 0.2 * Math.sin(1.3 * k + 0.7 * i + 0.4));
+    try {
+      const q = assemble(chain, qa);
+      const Wq = velocityMap(chain, loopsAt(chain, q)).W;
+      for (let j = 0; j < chain.n; j++) {
+        const affine = W[j]!.reduce((s, w, i) => s + w * qa[i]!, q0[j]!);
+        if (Math.abs(q[j]! - affine) > 1e-10) return undefined;
+        if (Wq[j]!.some((w, i) => Math.abs(w - W[j]![i]!) > 1e-10)) return undefined;
+      }
+    } catch {
+      return undefined;
+    }
+  }
+  // (round-off: the entries of a parallelogram's W are ±1 and 0)
+  const clean = (x: number) => (Math.abs(x - Math.round(x)) < 1e-12 ? Math.round(x) : x);
+  return { kind: 'linear', q0: q0.map(clean), W: W.map((row) => row.map(clean)) };
+}
+
+function closedFormNote(chain: ClosedChain, form: ClosedForm): string {
+  const name = (j: number) => chain.model.links[j]!.name ?? `q${j + 1}`;
+  if (form.kind === 'four-bar')
+    return `loop "${chain.model.loops![0]!.name}" is a planar four-bar: its passive joints by the cosine rule`;
+  const term = (w: number, j: number, first: boolean) => {
+    const sign = w < 0 ? (first ? '-' : ' - ') : first ? '' : ' + ';
+    const a = Math.abs(w);
+    return `${sign}${a === 1 ? '' : `${Number(a.toPrecision(12))}*`}${name(j)}`;
+  };
+  const relations = chain.passive.map((j) => {
+    const parts = form.W[j]!.flatMap((w, i) => (w === 0 ? [] : [[w, chain.active[i]!] as const]));
+    const text = parts.map(([w, a], k) => term(w, a, k === 0)).join('') || '0';
+    const o = form.q0[j]!;
+    return `${name(j)} = ${text}${o ? ` ${o < 0 ? '-' : '+'} ${Number(Math.abs(o).toPrecision(12))}` : ''}`;
+  });
+  return `the loops make the passive joints linear in the actuated ones (a parallelogram): ${relations.join(', ')}; solved in closed form`;
 }
 
 function sameRow(a: LoopRow, b: LoopRow): boolean {
@@ -288,8 +350,9 @@ export function assemble(
   loops: LoopEvaluator = numericLoops(chain),
 ): number[] {
   // far from the guess: along the straight line in q_a, in steps of at most CONTINUATION_STEP
-  // (rad, or of the robot's size for a prismatic joint), so that Newton follows the guess's
-  // branch of the mechanism (a four-bar's crossed or open assembly) instead of jumping
+  // (rad, or of the robot's size for a prismatic joint), so that the pose follows the guess's
+  // branch of the mechanism (a four-bar's crossed or open assembly) and its turns instead of
+  // jumping, and a pose the mechanism cannot reach from there is an error
   const far = Math.max(
     0,
     ...chain.active.map(
@@ -299,14 +362,32 @@ export function assemble(
   );
   const steps = Math.min(1000, Math.ceil(far / CONTINUATION_STEP));
   let q = Array.from(guess);
-  for (let k = 1; k < steps; k++)
-    q = closeLoops(
-      chain,
-      chain.active.map((j, i) => guess[j]! + ((qa[i]! - guess[j]!) * k) / steps),
-      q,
-      loops,
-    );
-  return closeLoops(chain, qa, q, loops);
+  for (let k = 1; k <= steps || k === 1; k++) {
+    const at =
+      k >= steps ? qa : chain.active.map((j, i) => guess[j]! + ((qa[i]! - guess[j]!) * k) / steps);
+    q = closeStep(chain, at, q, loops);
+  }
+  return q;
+}
+
+/**
+ * One step of the assembly: in closed form where the loops allow it (checked by the residual;
+ * a pose it cannot give, Newton's), else Newton's method from `guess`.
+ */
+function closeStep(
+  chain: ClosedChain,
+  qa: ArrayLike<number>,
+  guess: ArrayLike<number>,
+  loops: LoopEvaluator,
+): number[] {
+  if (chain.closedForm) {
+    const q = closedFormPose(chain, chain.closedForm, qa, guess);
+    if (q) {
+      const e = loops.error(q);
+      if (e.position <= CLOSURE_FAILURE * chain.scale && e.angle <= CLOSURE_FAILURE) return q;
+    }
+  }
+  return closeLoops(chain, qa, guess, loops);
 }
 
 /** The largest step in the actuated joints that Newton takes at once (rad; × size for m). */

@@ -15,6 +15,7 @@ import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
 import { closedChainOf, assemble, loopError } from '../../src/numeric/closed-chain';
+import { closedFormPose } from '../../src/numeric/closed-chain-geometry';
 import {
   closedChainInverse,
   constrainedForward,
@@ -52,26 +53,37 @@ describe('a four-bar against the cosine rule', () => {
       );
   });
 
-  it('the passive angles over whole turns of the crank, the example and random ones', () => {
-    const r = rng(3301);
-    for (const fb of [EXAMPLE, ...Array.from({ length: 12 }, () => randomFourBar(r))]) {
-      const chain = closedChainOf(parseRobotOrThrow(fourBarDoc(fb)))!;
-      expect(chain.notes.join()).toMatch(/row z: implied by the other rows/);
-      let guess = chain.reference;
-      let worst = 0;
-      // forward and back over two turns, as a motion would go (each pose from the last)
-      for (let k = 0; k <= 400; k++) {
-        const q1 = 4 * Math.PI * Math.sin((k / 400) * Math.PI);
-        const q = assemble(chain, [q1], guess);
-        guess = q;
-        const [q2, q3] = analyticPassive(fb, q1)!;
-        worst = Math.max(worst, Math.abs(wrap(q[1]! - q2)), Math.abs(wrap(q[2]! - q3)));
-        // (every row: a turned plane's out-of-plane row, dropped as implied, is round-off)
-        expect(loopError(chain, q).position).toBeLessThan(1e-13);
+  it.each(['in closed form', "by Newton's method"])(
+    'the passive angles over whole turns of the crank %s, the example and random ones',
+    (route) => {
+      const r = rng(3301);
+      for (const fb of [EXAMPLE, ...Array.from({ length: 12 }, () => randomFourBar(r))]) {
+        const found = closedChainOf(parseRobotOrThrow(fourBarDoc(fb)))!;
+        expect(found.notes.join()).toMatch(/row z: implied by the other rows/);
+        expect(found.notes.join()).toMatch(/loop "c" is a planar four-bar: .* by the cosine rule/);
+        expect(found.closedForm?.kind).toBe('four-bar');
+        const chain = route === 'in closed form' ? found : { ...found, closedForm: undefined };
+        let guess = chain.reference;
+        let worst = 0;
+        // forward and back over two turns, as a motion would go (each pose from the last)
+        for (let k = 0; k <= 400; k++) {
+          const q1 = 4 * Math.PI * Math.sin((k / 400) * Math.PI);
+          const q = assemble(chain, [q1], guess);
+          // (the closed form itself gave it, not Newton after it)
+          if (chain.closedForm)
+            expect(closedFormPose(chain, chain.closedForm, [q1], guess)).toEqual(q);
+          // whole turns followed: each passive angle moves little from the last pose
+          q.forEach((x, i) => expect(Math.abs(x - guess[i]!)).toBeLessThan(1));
+          guess = q;
+          const [q2, q3] = analyticPassive(fb, q1)!;
+          worst = Math.max(worst, Math.abs(wrap(q[1]! - q2)), Math.abs(wrap(q[2]! - q3)));
+          // (every row: a turned plane's out-of-plane row, dropped as implied, is round-off)
+          expect(loopError(chain, q).position).toBeLessThan(1e-13);
+        }
+        expect(worst).toBeLessThan(1e-11);
       }
-      expect(worst).toBeLessThan(1e-11);
-    }
-  });
+    },
+  );
 
   it("the crank's torque is Lagrange's equation of the analytic geometry", () => {
     const r = rng(3302);
@@ -161,6 +173,11 @@ describe('a parallelogram', () => {
       },
     };
     delete coupledDoc.loops;
+    // found linear, and solved so
+    expect(chain.closedForm?.kind).toBe('linear');
+    expect(chain.notes.join()).toMatch(
+      /passive joints linear in the actuated ones \(a parallelogram\): elbow = -shoulder \+ crank, link_rod = shoulder - crank/,
+    );
     const coupled = parseRobotOrThrow(coupledDoc);
     const nr = numericRobot(coupled);
     const G = couplingOf(coupled)!;
@@ -194,6 +211,8 @@ describe('constrained, reduced and inverse dynamics agree', () => {
     const chain = closedChainOf(parseRobotOrThrow(loopExample('delta.json')))!;
     expect(chain.active.map((j) => chain.model.links[j]!.name)).toEqual(['hip1', 'hip2', 'hip3']);
     expect(chain.rows.length).toBe(9);
+    // three loops: Newton's method
+    expect(chain.closedForm).toBeUndefined();
     const r = rng(3304);
     let guess = chain.reference;
     for (let k = 0; k < 10; k++) {
