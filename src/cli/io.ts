@@ -1,5 +1,5 @@
 /** Reading the command line's input files, with errors that name the file and field. */
-import { refuseLoops } from '../robot/loop-support';
+import { refuseConstraints } from '../robot/loop-support';
 import { LineSplitter } from '../identification/line-splitter';
 import { closeSync, openSync, readFileSync, readSync, statSync } from 'node:fs';
 import { StringDecoder } from 'node:string_decoder';
@@ -87,10 +87,10 @@ function robotErrorLine(path: string, errors: readonly ConfigError[]): string {
 }
 
 /** A robot file: JSON in the robot format, or a URDF (imported as `dynagen import` does). */
-export function readRobot(path: string, refuseLoopsFor?: string): RobotModel {
+export function readRobot(path: string, refuseConstraintsFor?: string): RobotModel {
   const robot = readRobotFile(path);
   // a command not written for closed chains names itself (robot/loop-support.ts)
-  if (refuseLoopsFor) withRobotFile(path, () => refuseLoops(robot, refuseLoopsFor));
+  if (refuseConstraintsFor) withRobotFile(path, () => refuseConstraints(robot, refuseConstraintsFor));
   return robot;
 }
 

@@ -38,11 +38,13 @@ import { CliError } from './errors';
 import { notePhysicalIssues, readJson, readRobot, withRobotFile } from './io';
 import { runCodegen } from './codegen';
 import { closedChainCoordinates, closedChainForCli, evalClosedChain } from './closed-chain';
-import { refuseLoops } from '../robot/loop-support';
+import { refuseConstraints } from '../robot/loop-support';
 import { closedChainModel } from '../numeric/closed-chain-model';
 import { instantiateClosedChainKernel } from '../numeric/closed-chain-kernel';
 import { closedChainSpec } from '../codegen/closed-chain-spec';
 import { loopError } from '../numeric/closed-chain';
+import { contactInverse, contactRowsAt, contactsOf } from '../numeric/contact-dynamics';
+import { contactModel } from '../numeric/contact-model';
 import { runExport } from './export';
 import { runExcite, runIdentify } from './identify';
 import { runImport } from './import';
@@ -403,11 +405,21 @@ function runSimulate(argv: readonly string[], io: Io): void {
         instantiateClosedChainKernel(chain, closedChainSpec(robot, chain.rows)),
       ),
     );
-  const [model, nr] = withRobotFile(
+  const [freeModel, nr] = withRobotFile(
     positional[0]!,
     () =>
       [closed ?? instantiate(simulationSpec(robot, { maxTerms })), numericRobot(robot)] as const,
   );
+  // contacts with the ground (issue 33): held where they are at the start (numeric/contact-model.ts)
+  const contacts = withRobotFile(positional[0]!, () => contactsOf(robot));
+  if (contacts && askedIntegrator !== 'auto' && askedIntegrator !== 'rk4')
+    throw new CliError(
+      `--integrator ${askedIntegrator}: a robot with contacts is integrated by rk4 (the other steps work on the free robot's M)`,
+    );
+  if (contacts && !options.has('no-limits') && robot.links.some((l) => l.limits))
+    io.err(
+      "dynagen: note: the joints' stops are off for a robot with contacts (they would act on the free robot): the motion may pass its limits\n",
+    );
   if (floating) {
     withRobotFile(positional[0]!, () =>
       checkConfiguration(
@@ -436,7 +448,7 @@ function runSimulate(argv: readonly string[], io: Io): void {
       : frictionOptions(nr, extraViscous);
   if (coupling && lists.get('wrench')) refuseCoupled(robot, '--wrench');
   if (chain && lists.get('wrench'))
-    withRobotFile(positional[0]!, () => refuseLoops(robot, '--wrench'));
+    withRobotFile(positional[0]!, () => refuseConstraints(robot, '--wrench'));
   // one value per simulated velocity coordinate: a floating base's six (none) first
   const perCoordinate = (x: number[]) => (floating ? [...new Array<number>(6).fill(0), ...x] : x);
   const wrenches = withRobotFile(positional[0]!, () =>
@@ -449,6 +461,7 @@ function runSimulate(argv: readonly string[], io: Io): void {
     .filter((_, i) =>
       chain ? chain.active.includes(i) : !coupling || coupling.independent?.includes(i),
     );
+  const model = contacts ? contactModel(freeModel, nr, contacts, q0) : freeModel;
   const trajectory = simulate(
     model,
     q0,
@@ -456,7 +469,9 @@ function runSimulate(argv: readonly string[], io: Io): void {
     {
       dt,
       torque,
-      integrator: chooseIntegrator(askedIntegrator, friction.friction, friction.coulomb),
+      integrator: contacts
+        ? 'rk4'
+        : chooseIntegrator(askedIntegrator, friction.friction, friction.coulomb),
       target: perCoordinate(numberList('target', options.get('target'), n, 0)),
       kp: perCoordinate(numberList('kp', options.get('kp'), n, 100)),
       kd: perCoordinate(numberList('kd', options.get('kd'), n, 20)),
@@ -465,7 +480,9 @@ function runSimulate(argv: readonly string[], io: Io): void {
         ? { external: (q, out) => out.set(externalTorques(nr, wrenches, q)) }
         : {}),
       // the links' limits are stops (numeric/joint-stops.ts) unless --no-limits
-      ...(options.has('no-limits') || (coupling && !coupling.independent) ? {} : { limits }),
+      ...(options.has('no-limits') || contacts || (coupling && !coupling.independent)
+        ? {}
+        : { limits }),
     },
     duration,
     every,
@@ -535,7 +552,7 @@ function runEval(argv: readonly string[], io: Io): void {
       throw new CliError(
         `--method ${asked}: a closed chain is evaluated by Newton-Euler on its tree (its closed form is not written yet)`,
       );
-    if (frameNames) withRobotFile(positional[0]!, () => refuseLoops(robot, '--frames'));
+    if (frameNames) withRobotFile(positional[0]!, () => refuseConstraints(robot, '--frames'));
     const states = parseStates(
       readJson(positional[1]!),
       chain.active.length,
@@ -544,7 +561,7 @@ function runEval(argv: readonly string[], io: Io): void {
       closedChainCoordinates(chain),
     );
     if (states.some((s) => s.wrenches))
-      withRobotFile(positional[0]!, () => refuseLoops(robot, "a state's wrenches"));
+      withRobotFile(positional[0]!, () => refuseConstraints(robot, "a state's wrenches"));
     io.out(JSON.stringify({ results: evalClosedChain(chain, states) }, null, 1) + '\n');
     return;
   }
@@ -662,7 +679,27 @@ function runEval(argv: readonly string[], io: Io): void {
         };
       })
     : withFrames;
-  io.out(JSON.stringify({ results: withCentroidal }, null, 1) + '\n');
+  // contacts with the ground (issue 33): the motion's torques with the contact forces of
+  // least norm (numeric/contact-dynamics.ts), and the contacts' Jacobians
+  const contacts = withRobotFile(positional[0]!, () => contactsOf(robot));
+  const withContacts = contacts
+    ? withCentroidal.map((r, k) => {
+        const s = states[k]!;
+        const inv = contactInverse(nr, contacts, s.q, s.qd!, s.qdd!, floating ? 6 : 0);
+        const { J } = contactRowsAt(nr, contacts, s.q);
+        return {
+          ...r,
+          contacts: {
+            names: contacts.map((c) => c.name),
+            tau: inv.tau,
+            lambda: inv.lambda,
+            unbalanced: inv.unbalanced,
+            Jc: J,
+          },
+        };
+      })
+    : withCentroidal;
+  io.out(JSON.stringify({ results: withContacts }, null, 1) + '\n');
 }
 
 /** τ, M, G and C q̇ at each state by the generated recursion (its code grows linearly with n). */

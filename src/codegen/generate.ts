@@ -23,7 +23,7 @@ import {
   type FrameFunctionName,
 } from './frame-functions';
 import { defaultFrameName } from '../robot/frame-names';
-import { refuseLoops } from '../robot/loop-support';
+import { refuseConstraints } from '../robot/loop-support';
 import { closedChainOf } from '../numeric/closed-chain';
 import { LOOP_FUNCTION_NAMES, loopUnits, type LoopFunctionName } from './loop-functions';
 
@@ -71,7 +71,7 @@ export function generateCode(model: RobotModel, options: CodegenOptions): Genera
   if (!CODE_NAME.test(name))
     throw new RangeError(`name "${name}" must be a letter then letters, digits or _ (at most 40)`);
   if (options.lang === 'compact') {
-    refuseLoops(model, 'the compact form (the open recursion of τ)');
+    refuseConstraints(model, 'the compact form (the open recursion of τ)');
     const g = generatedFunctions(model, ['tau'], { readable: true });
     const lines = compactLines(g);
     return {
@@ -86,6 +86,8 @@ export function generateCode(model: RobotModel, options: CodegenOptions): Genera
   }
   const asked =
     options.functions ?? (model.loops?.length ? LOOP_FUNCTION_NAMES : DEFAULT_FUNCTIONS);
+  if (model.contacts?.length)
+    refuseConstraints({ contacts: model.contacts }, 'codegen (its contact functions)');
   if (model.loops?.length) return closedChainCode(model, options, asked);
   const loopFns = LOOP_FUNCTION_NAMES.filter((f) => asked.includes(f));
   if (loopFns.length > 0)
@@ -153,7 +155,7 @@ function closedChainCode(
 ): GeneratedCode {
   const open = asked.filter((f) => !(LOOP_FUNCTION_NAMES as readonly string[]).includes(f));
   if (open.length > 0)
-    refuseLoops(
+    refuseConstraints(
       model,
       `codegen of ${open.join(', ')} (with loops it writes ${LOOP_FUNCTION_NAMES.join(', ')})`,
     );

@@ -17,7 +17,7 @@
  * axes (−λ on B's): M q̈ + h = τ + J_cᵀ λ with J_c = J_A − J_B. Featherstone (2008) §8.3-8.5;
  * Pinocchio's constraintDynamics.
  */
-import { choleskyFactor, choleskySubstitute } from './cholesky';
+import { constrainedSolve, dot } from './constrained-solve';
 import {
   closedChainState,
   loopDriftAt,
@@ -36,8 +36,6 @@ export interface Baumgarte {
   readonly beta: number;
 }
 
-const mat = (M: readonly (readonly number[])[]) => M.flat();
-
 /** q̈ and λ of the tree held by its loops, for the joint torques τ (passive joints' 0). */
 export function constrainedForward(
   chain: ClosedChain,
@@ -48,36 +46,19 @@ export function constrainedForward(
 ): { qdd: number[]; lambda: number[] } {
   const n = chain.n;
   const qa = Array.from(q);
-  const zero = new Array<number>(n).fill(0);
-  const h = rnea(chain.robot, qa, Array.from(qd), zero, true);
-  const L = choleskyFactor(mat(massMatrixN(chain.robot, qa)), n);
-  if (!L) throw new LoopClosureError('M is not positive definite (a massless link?): no M⁻¹');
-  const solveM = (b: readonly number[]) => {
-    const x = new Float64Array(n);
-    choleskySubstitute(L, n, Float64Array.from(b), x);
-    return Array.from(x);
-  };
+  const h = rnea(chain.robot, qa, Array.from(qd), new Array<number>(n).fill(0), true);
   const at = loopsAt(chain, q);
-  const { J, phi } = at;
   const gamma = loopDriftAt(chain, at, qd);
-  const free = solveM(Array.from({ length: n }, (_, i) => tau[i]! - h[i]!));
-  const Y = J.map((row) => solveM(row)); // rows: (M⁻¹ J_cᵀ)'s columns
-  const r = J.length;
-  const S = new Float64Array(r * r);
-  const rhs = J.map((row, i) => {
-    for (let k = 0; k < r; k++) S[i * r + k] = dot(row, Y[k]!);
-    const { alpha, beta } = stabilization;
-    return -gamma[i]! - 2 * alpha * dot(row, qd) - beta * beta * phi[i]! - dot(row, free);
-  });
-  const LS = choleskyFactor(S, r);
-  if (!LS)
+  const { alpha, beta } = stabilization;
+  const a = at.J.map((row, i) => -gamma[i]! - 2 * alpha * dot(row, qd) - beta * beta * at.phi[i]!);
+  const s = constrainedSolve(massMatrixN(chain.robot, qa), h, tau, at.J, a);
+  if ('singular' in s)
     throw new LoopClosureError(
-      'the loops are singular here (J_c M⁻¹ J_cᵀ is not positive definite): the mechanism is at a singular pose',
+      s.singular === 'M'
+        ? 'M is not positive definite (a massless link?): no M⁻¹'
+        : 'the loops are singular here (J_c M⁻¹ J_cᵀ is not positive definite): the mechanism is at a singular pose',
     );
-  const lambda = new Float64Array(r);
-  choleskySubstitute(LS, r, Float64Array.from(rhs), lambda);
-  const qdd = free.map((x, i) => x + Y.reduce((s, y, k) => s + y[i]! * lambda[k]!, 0));
-  return { qdd, lambda: Array.from(lambda) };
+  return s;
 }
 
 export interface ReducedDynamics {
@@ -153,12 +134,6 @@ export function closedChainInverse(
   );
   const lambda = scaled.map((x, i) => (chain.rows[i]!.row < 3 ? x / chain.scale : x));
   return { tau: project(s.W, tree), lambda, q: s.q, qd: s.qd, qdd: s.qdd! };
-}
-
-function dot(a: readonly number[], b: ArrayLike<number>): number {
-  let s = 0;
-  for (let i = 0; i < a.length; i++) s += a[i]! * b[i]!;
-  return s;
 }
 
 /** Σ_k row[k] W[k][i] */

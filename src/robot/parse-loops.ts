@@ -1,11 +1,12 @@
 /**
  * The robot file's closed loops (issue 33 part 2; docs/robot-format.md):
  *   "loops": [{ "name": "knee", "frames": ["shin_tip", "thigh_pin"], "type": "3D" }]
- * and each passive joint's `"actuated": false`. A frame is named as anywhere else
+ * and each passive joint's `"actuated": false`; and its contacts with the ground. A frame is
+ * named as anywhere else
  * (robot/frame-names.ts). Each problem names its field.
  */
 import { findFrame } from './frame-names';
-import type { FrameModel, LinkModel, LoopModel, LoopType, RobotModel } from './types';
+import type { ContactModel, FrameModel, LinkModel, LoopModel, LoopType, RobotModel } from './types';
 
 type Err = (path: string, message: string) => void;
 
@@ -85,5 +86,67 @@ export function readLoops(
       'loops',
       'no joint is passive: mark the joints the loops move ("actuated": false on each link whose joint no motor drives)',
     );
+  return out;
+}
+
+const CONTACT_KEYS = new Set(['name', 'frame', 'type']);
+
+/**
+ * The robot file's contacts (issue 33 part 3):
+ *   "contacts": [{ "name": "FL", "frame": "FL_FOOT", "type": "3D" }]
+ */
+export function readContacts(
+  raw: unknown,
+  links: readonly LinkModel[],
+  frames: readonly FrameModel[] | undefined,
+  floating: boolean,
+  err: Err,
+): ContactModel[] | undefined {
+  if (raw === undefined) return undefined;
+  if (!Array.isArray(raw)) {
+    err('contacts', 'must be an array of contacts {"name", "frame", "type": "3D" | "6D"}');
+    return undefined;
+  }
+  if (raw.length > MAX_LOOPS) {
+    err('contacts', `at most ${MAX_LOOPS} contacts are supported, got ${raw.length}`);
+    return undefined;
+  }
+  const model = { links, ...(frames ? { frames } : {}) } as unknown as RobotModel;
+  const seen = new Set<string>();
+  const out: ContactModel[] = [];
+  raw.forEach((c, k) => {
+    const p = `contacts[${k}]`;
+    if (!isRecord(c)) return err(p, 'must be an object {"name", "frame", "type"}');
+    for (const key of Object.keys(c))
+      if (!CONTACT_KEYS.has(key)) err(`${p}.${key}`, 'unknown field');
+    const frame = c.frame;
+    if (typeof frame !== 'string') return err(`${p}.frame`, "required: the frame's name");
+    const name = c.name ?? frame;
+    if (typeof name !== 'string' || name === '' || name.length > 200 || /[<>\p{Cc}]/u.test(name))
+      return err(`${p}.name`, 'must be a name (text of 1 to 200 characters, no markup)');
+    if (seen.has(name)) return err(`${p}.name`, `contact "${name}": another contact has this name`);
+    seen.add(name);
+    const type = c.type ?? '3D';
+    if (type !== '3D' && type !== '6D')
+      return err(
+        `${p}.type`,
+        `contact "${name}": must be "3D" (a point) or "6D" (a flat foot), not ${JSON.stringify(type)}`,
+      );
+    let link: number;
+    try {
+      link = findFrame(model, frame).link;
+    } catch (e) {
+      return err(
+        `${p}.frame`,
+        `contact "${name}": ${(e as Error).message.replace(/^frames: /, '')}`,
+      );
+    }
+    if (link < 0 && !floating)
+      return err(
+        `${p}.frame`,
+        `contact "${name}": the frame is on the fixed base, which never moves`,
+      );
+    out.push({ name, frame, type: type as LoopType });
+  });
   return out;
 }

@@ -6,7 +6,7 @@ import { evaluateExpr, MissingValueError } from './evaluate-expr';
 import { freeSymbols, RESERVED_NAME, SYMBOL_NAME } from './expr';
 import { ExpressionError, parseExpression } from './mathjs-adapter';
 import { readCouplingBlock, readMimics } from './parse-coupling';
-import { readLoops } from './parse-loops';
+import { readContacts, readLoops } from './parse-loops';
 import {
   CONVENTIONS,
   FRICTION_KEYS,
@@ -48,6 +48,7 @@ const TOP_KEYS = new Set([
   'published',
   'coupling',
   'loops',
+  'contacts',
 ]);
 const LINK_KEYS = new Set([
   'type',
@@ -272,6 +273,7 @@ export function parseRobot(input: unknown): ParseResult {
   for (const f of frames ?? [])
     for (const prm of [...f.xyz, ...f.rpy]) freeSymbols(prm.expr, symbols);
   const loops = readLoops(own(input, 'loops'), links, frames, err);
+  const contacts = readContacts(own(input, 'contacts'), links, frames, base === 'floating', err);
 
   if (errors.length > 0) return { ok: false, errors };
   return {
@@ -283,6 +285,7 @@ export function parseRobot(input: unknown): ParseResult {
       ...(baseBody ? { base: 'floating' as const, baseBody } : {}),
       ...(coupling ? { coupling } : {}),
       ...(loops && loops.length > 0 ? { loops } : {}),
+      ...(contacts && contacts.length > 0 ? { contacts } : {}),
       name: typeof name === 'string' ? name : '',
       convention: convention as RobotModel['convention'],
       inertiaFrame: inertiaFrame as RobotModel['inertiaFrame'],

@@ -185,6 +185,8 @@ export interface RobotModel {
   readonly coupling?: CouplingModel;
   /** Closed loops (issue 33 part 2); the passive joints are the links' `actuated: false`. */
   readonly loops?: readonly LoopModel[];
+  /** Contacts with the ground (issue 33 part 3): frames held where they are. */
+  readonly contacts?: readonly ContactModel[];
 }
 
 /**
@@ -200,6 +202,17 @@ export interface LoopModel {
 }
 
 export type LoopType = '3D' | '6D';
+
+/**
+ * A contact with the ground (issue 33 part 3): a frame held where it is, a point ("3D": its
+ * origin does not move) or a flat foot ("6D": nor does it turn). Declared, not detected: no
+ * collision detection, no friction cone, the contact never lets go.
+ */
+export interface ContactModel {
+  readonly name: string;
+  readonly frame: string;
+  readonly type: LoopType;
+}
 
 /** A problem with the input, located by a JSON path such as `links[2].alpha`. */
 export interface ConfigError {

@@ -61,8 +61,9 @@ export interface RobotDoc {
   published?: string;
   /** coupled joints by a matrix (issue 33), kept as the document has it */
   coupling?: unknown;
-  /** closed loops (issue 33), kept as the document has them */
+  /** closed loops and contacts (issue 33), kept as the document has them */
   loops?: unknown;
+  contacts?: unknown;
 }
 
 type Fields = readonly (readonly [string, string])[];
@@ -160,6 +161,7 @@ export function toRobotDoc(raw: Record<string, unknown>): RobotDoc {
     ...(typeof raw.published === 'string' ? { published: raw.published } : {}),
     ...(raw.coupling !== undefined ? { coupling: raw.coupling } : {}),
     ...(raw.loops !== undefined ? { loops: raw.loops } : {}),
+    ...(raw.contacts !== undefined ? { contacts: raw.contacts } : {}),
   };
 }
 

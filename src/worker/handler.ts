@@ -36,7 +36,7 @@ import { identify } from '../identification/report';
 import { identifyPayload } from '../identification/payload';
 import { numericRobot } from '../numeric/numeric-robot';
 import { parseRobotOrThrow } from '../robot/parse';
-import { refuseLoops } from '../robot/loop-support';
+import { refuseConstraints } from '../robot/loop-support';
 import { RobotConfigError, type RobotModel } from '../robot/types';
 import {
   PROTOCOL_VERSION,
@@ -77,7 +77,7 @@ export function errorData(e: unknown): ErrorData {
  */
 function parseOpenRobot(raw: unknown): RobotModel {
   const robot = parseRobotOrThrow(raw);
-  refuseLoops(robot, 'the page');
+  refuseConstraints(robot, 'the page');
   return robot;
 }
 

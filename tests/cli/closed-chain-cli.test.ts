@@ -3,12 +3,13 @@
  * with the tree's pose, the loops' forces and the closure error; every other command refuses a
  * robot with loops by name instead of answering for its open tree.
  */
-import { mkdtempSync, writeFileSync } from 'node:fs';
+import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
 import { cli } from '../helpers/cli';
-import { EXAMPLES_DIR } from '../helpers/paths';
+import { EXAMPLES_DIR, URDF_DIR } from '../helpers/paths';
+import { importUrdf } from '../../src/urdf/urdf-import';
 import { EXAMPLE, fourBarDoc } from '../helpers/four-bar';
 
 const delta = join(EXAMPLES_DIR, 'loops', 'delta.json');
@@ -95,6 +96,24 @@ describe('dynagen with closed loops', () => {
     expect(plain.err).toMatch(/loops: none are given: constrained_fd is a closed chain’s function/);
   });
 
+  it('eval with contacts: the torques and the contact forces of least norm, m·g carried', () => {
+    const doc = importUrdf(readFileSync(join(URDF_DIR, 'solo12.urdf'), 'utf8'), { floating: true })
+      .doc as Record<string, unknown>;
+    const feet = ['FL_FOOT', 'FR_FOOT', 'HL_FOOT', 'HR_FOOT'];
+    const robot = file('solo-feet.json', { ...doc, contacts: feet.map((frame) => ({ frame })) });
+    const q = [0, 0, 0.3, 0, 0, 0, 1, 0, 0.8, -1.6, 0, 0.8, -1.6, 0, -0.8, 1.6, 0, -0.8, 1.6];
+    const r = cli('eval', robot, file('stand.json', { states: [{ q }] }));
+    expect(r.status).toBe(0);
+    const res = (JSON.parse(r.out) as { results: Record<string, unknown>[] }).results[0]! as {
+      centroidal: { mass: number };
+      contacts: { names: string[]; lambda: number[]; tau: number[]; Jc: number[][] };
+    };
+    expect(res.contacts.names).toEqual(feet);
+    expect(res.contacts.Jc).toHaveLength(12);
+    const lift = res.contacts.lambda.filter((_, i) => i % 3 === 2).reduce((a, b) => a + b, 0);
+    expect(lift).toBeCloseTo(res.centroidal.mass * 9.81, 9);
+  });
+
   it.each([
     ['derive', [fourBar]],
     ['codegen', [fourBar, '--lang', 'c', '--functions', 'tau,M']],
@@ -104,7 +123,7 @@ describe('dynagen with closed loops', () => {
     const r = cli(cmd, ...args);
     expect(r.status).toBe(2);
     expect(r.err).toMatch(
-      /loops: closes a loop: .* is written for open chains and not yet for closed ones \(eval and simulate are\)/,
+      /loops: closes a loop: .* is written for open chains and not yet for closed ones \(eval, simulate and codegen are\)/,
     );
   });
 });
