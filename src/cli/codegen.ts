@@ -24,6 +24,7 @@
  * p holds the base parameters of dynagen identify (fitted values can go straight in).
  */
 import { LOOP_FUNCTION_NAMES, type LoopFunctionName } from '../codegen/loop-functions';
+import { CONTACT_FUNCTION_NAMES, type ContactFunctionName } from '../codegen/contact-functions';
 import { mkdirSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { version } from '../../package.json';
@@ -38,7 +39,12 @@ import { CliError } from './errors';
 import { readRobot, withRobotFile } from './io';
 import type { Io } from './main';
 
-const ALL_FUNCTIONS = [...FUNCTION_NAMES, ...FRAME_FUNCTION_NAMES, ...LOOP_FUNCTION_NAMES] as const;
+const ALL_FUNCTIONS = [
+  ...FUNCTION_NAMES,
+  ...FRAME_FUNCTION_NAMES,
+  ...LOOP_FUNCTION_NAMES,
+  ...CONTACT_FUNCTION_NAMES,
+] as const;
 
 const isFrameFunction = (f: string): f is FrameFunctionName =>
   (FRAME_FUNCTION_NAMES as readonly string[]).includes(f);
@@ -47,16 +53,18 @@ function functionList(
   text: string | undefined,
   params: string,
   loops: boolean,
-): (FunctionName | FrameFunctionName | LoopFunctionName)[] {
+  contacts: boolean,
+): (FunctionName | FrameFunctionName | LoopFunctionName | ContactFunctionName)[] {
   // a closed chain: its own functions (codegen/loop-functions.ts), not the open tree's
   if (loops && (text === undefined || text.trim() === 'all')) return [...LOOP_FUNCTION_NAMES];
-  if (text === undefined) return [...DEFAULT_FUNCTIONS];
+  if (text === undefined)
+    return contacts ? [...DEFAULT_FUNCTIONS, ...CONTACT_FUNCTION_NAMES] : [...DEFAULT_FUNCTIONS];
   const names = text.split(',').map((x) => x.trim());
   // `all`: the dynamics, their derivatives, the frames' and the wrenches' functions; over
   // grouped or base parameters the dynamics (the frame functions need the robot's own)
   if (names.includes('all'))
     return params === 'standard'
-      ? [...FUNCTION_NAMES, ...FRAME_FUNCTION_NAMES]
+      ? [...FUNCTION_NAMES, ...FRAME_FUNCTION_NAMES, ...(contacts ? CONTACT_FUNCTION_NAMES : [])]
       : [...FUNCTION_NAMES];
   for (const f of names)
     if (!(ALL_FUNCTIONS as readonly string[]).includes(f))
@@ -96,7 +104,12 @@ export function runCodegen(argv: readonly string[], io: Io): void {
   );
   const path = positional[0]!;
   const robot = readRobot(path);
-  const functions = functionList(options.get('functions'), params, !!robot.loops?.length);
+  const functions = functionList(
+    options.get('functions'),
+    params,
+    !!robot.loops?.length,
+    !!robot.contacts?.length,
+  );
   const out = options.get('out');
   const frames = frameList(options.get('frames'));
   if (frames) withRobotFile(path, () => frames.forEach((f) => findFrame(robot, f)));

@@ -44,6 +44,7 @@ import { rebuild, type Dag, type Node } from './dag';
 import { configurationJacobians, fdDerivatives, ldltFactor } from './functions';
 import { exprNode, type RobotNodes } from './robot-nodes';
 import type { LoopFunctionName } from './loop-functions';
+import type { ContactFunctionName } from './contact-functions';
 
 export const FRAME_FUNCTION_NAMES = [
   'fk',
@@ -76,7 +77,7 @@ export interface ExtraOutput {
 
 /** One generated function of this module, in the shape the backends write (lang/backend.ts). */
 export interface ExtraUnit {
-  readonly fn: FrameFunctionName | LoopFunctionName;
+  readonly fn: FrameFunctionName | LoopFunctionName | ContactFunctionName;
   /** its name in code: fk_tool, com, tau_ext, … */
   readonly name: string;
   readonly args: readonly string[];

@@ -26,6 +26,11 @@ import { defaultFrameName } from '../robot/frame-names';
 import { refuseConstraints } from '../robot/loop-support';
 import { closedChainOf } from '../numeric/closed-chain';
 import { LOOP_FUNCTION_NAMES, loopUnits, type LoopFunctionName } from './loop-functions';
+import {
+  CONTACT_FUNCTION_NAMES,
+  contactUnits,
+  type ContactFunctionName,
+} from './contact-functions';
 
 export type CodeLanguage = Language | 'compact';
 
@@ -35,7 +40,9 @@ export interface CodegenOptions {
   /** identifier for the generated functions (C: NAME_tau, MATLAB: NAME_tau.m, module NAME) */
   readonly name?: string;
   /** the dynamics (functions.ts) and the frame and wrench functions (frame-functions.ts) */
-  readonly functions?: readonly (FunctionName | FrameFunctionName | LoopFunctionName)[];
+  readonly functions?: readonly (
+    FunctionName | FrameFunctionName | LoopFunctionName | ContactFunctionName
+  )[];
   /**
    * The frames of fk, jacobian, drift, lambda, and those whose wrenches tau_ext and fd_ext take
    * (robot/frame-names.ts; default: the tool, defaultFrameName)
@@ -85,9 +92,12 @@ export function generateCode(model: RobotModel, options: CodegenOptions): Genera
     };
   }
   const asked =
-    options.functions ?? (model.loops?.length ? LOOP_FUNCTION_NAMES : DEFAULT_FUNCTIONS);
-  if (model.contacts?.length)
-    refuseConstraints({ contacts: model.contacts }, 'codegen (its contact functions)');
+    options.functions ??
+    (model.loops?.length
+      ? LOOP_FUNCTION_NAMES
+      : model.contacts?.length
+        ? [...DEFAULT_FUNCTIONS, ...CONTACT_FUNCTION_NAMES]
+        : DEFAULT_FUNCTIONS);
   if (model.loops?.length) return closedChainCode(model, options, asked);
   const loopFns = LOOP_FUNCTION_NAMES.filter((f) => asked.includes(f));
   if (loopFns.length > 0)
@@ -97,16 +107,26 @@ export function generateCode(model: RobotModel, options: CodegenOptions): Genera
         message: `none are given: ${loopFns.join(', ')} ${loopFns.length === 1 ? 'is a closed chain’s function' : 'are a closed chain’s functions'} (give the robot its "loops")`,
       },
     ]);
+  const contactFns = CONTACT_FUNCTION_NAMES.filter((f) => asked.includes(f));
+  if (contactFns.length > 0 && !model.contacts?.length)
+    throw new RobotConfigError([
+      {
+        path: 'contacts',
+        message: `none are given: ${contactFns.join(', ')} ${contactFns.length === 1 ? 'is a function' : 'are functions'} of a robot's contacts`,
+      },
+    ]);
   const functions = FUNCTION_NAMES.filter((f) => asked.includes(f));
   const frameFns = FRAME_FUNCTION_NAMES.filter((f) => asked.includes(f));
   // (the frame functions are the tree's, every joint its own: issue 33)
   if (frameFns.length > 0) refuseCoupled(model, `the frame functions (${frameFns.join(', ')})`);
+  if (contactFns.length > 0)
+    refuseCoupled(model, `the contact functions (${contactFns.join(', ')})`);
   if (frameFns.length > 0 && options.params && options.params !== 'standard')
     throw new RangeError(
       `${frameFns.join(', ')} are generated over the robot's own parameters: leave out params ${options.params}`,
     );
-  // lambda and the wrenches' functions are built on τ and M
-  const joint = needsJointDynamics(frameFns);
+  // lambda, the wrenches' functions and contact_fd are built on τ and M
+  const joint = needsJointDynamics(frameFns) || contactFns.includes('contact_fd');
   const built = generatedFunctions(
     model,
     joint ? [...new Set<FunctionName>([...functions, 'tau', 'M'])] : functions,
@@ -116,20 +136,14 @@ export function generateCode(model: RobotModel, options: CodegenOptions): Genera
     },
   );
   const frames = options.frames ?? [defaultFrameName(model)];
-  const g =
-    frameFns.length === 0
-      ? built
-      : {
-          ...built,
-          extra: frameUnits(
-            built.dag,
-            built.robot,
-            model,
-            frames,
-            frameFns,
-            joint ? { tau: built.outputs.tau, M: built.outputs.M } : undefined,
-          ),
-        };
+  const dyn = joint ? { tau: built.outputs.tau, M: built.outputs.M } : undefined;
+  const extra = [
+    ...(frameFns.length > 0
+      ? frameUnits(built.dag, built.robot, model, frames, frameFns, dyn)
+      : []),
+    ...(contactFns.length > 0 ? contactUnits(built.dag, built.robot, model, contactFns, dyn) : []),
+  ];
+  const g = extra.length === 0 ? built : { ...built, extra };
   const counts = functionCounts(g, functions);
   const files = generateFiles(options.lang, g, {
     name,
