@@ -90,7 +90,8 @@ function robotErrorLine(path: string, errors: readonly ConfigError[]): string {
 export function readRobot(path: string, refuseConstraintsFor?: string): RobotModel {
   const robot = readRobotFile(path);
   // a command not written for closed chains names itself (robot/loop-support.ts)
-  if (refuseConstraintsFor) withRobotFile(path, () => refuseConstraints(robot, refuseConstraintsFor));
+  if (refuseConstraintsFor)
+    withRobotFile(path, () => refuseConstraints(robot, refuseConstraintsFor));
   return robot;
 }
 
