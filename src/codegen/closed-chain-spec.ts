@@ -6,7 +6,8 @@
  * indices only (as frame-spec.ts's), instantiated by numeric/closed-chain-kernel.ts.
  */
 import type { LoopRow } from '../numeric/closed-chain';
-import type { ClosedChainKernelSpec } from '../numeric/closed-chain-kernel';
+import type { ClosedChainKernelSpec, ClosedChainSpec } from '../numeric/closed-chain-kernel';
+import { closedChainOf } from '../numeric/closed-chain';
 import type { ExprNode } from '../robot/expr';
 import { substituteValues } from '../robot/substitute-values';
 import type { RobotModel } from '../robot/types';
@@ -67,5 +68,18 @@ export function closedChainSpec(
       ['pivots', fd!.check!.roots],
     ]),
     gravity: fn('q, G', [['G', G]]),
+  };
+}
+
+/** A closed chain's simulation for the page's worker (numeric/closed-chain-model.ts). */
+export function closedChainSimulationSpec(model: RobotModel): ClosedChainSpec {
+  const chain = closedChainOf(model)!;
+  const kernel = closedChainSpec(model, chain.rows);
+  return {
+    kind: 'closed-chain',
+    n: chain.active.length,
+    source: kernel.loops + kernel.dynamics,
+    model,
+    kernel,
   };
 }

@@ -4,6 +4,7 @@
  * forward dynamics, straight-line JavaScript instead of the recursions on numbers: what the
  * simulation and the page step with.
  */
+import type { RobotModel } from '../robot/types';
 import { LoopClosureError, type ClosedChain, type LoopEvaluator } from './closed-chain';
 
 /** Plain data for a worker or the page: the functions' sources are numbers and indices only. */
@@ -20,6 +21,19 @@ export interface ClosedChainKernelSpec {
   readonly dynamics: string;
   /** `function (q, G)`: the tree's G */
   readonly gravity: string;
+}
+
+/**
+ * A closed chain's simulation as plain data (the page's simulation worker): the robot (its
+ * loops decided again from it) and the generated kernels; `n` the actuated joints it moves,
+ * `source` what tells one spec from another.
+ */
+export interface ClosedChainSpec {
+  readonly kind: 'closed-chain';
+  readonly n: number;
+  readonly source: string;
+  readonly model: RobotModel;
+  readonly kernel: ClosedChainKernelSpec;
 }
 
 export interface ClosedChainKernel {

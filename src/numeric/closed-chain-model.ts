@@ -20,13 +20,19 @@
 import { choleskySolve } from './compiled-dynamics';
 import {
   assemble,
+  closedChainOf,
   LoopClosureError,
   passiveFactor,
   solvePassive,
   type ClosedChain,
 } from './closed-chain';
 import { reducedDynamics, type ReducedDynamics } from './closed-chain-dynamics';
-import type { ClosedChainKernel } from './closed-chain-kernel';
+import {
+  instantiateClosedChainKernel,
+  type ClosedChainKernel,
+  type ClosedChainSpec,
+} from './closed-chain-kernel';
+import type { CompiledDynamics } from './compiled-dynamics';
 import type { ForwardModel } from './forward-model';
 import { potentialN } from './forward-model';
 import { luSolveTransposed, type LU } from './lu';
@@ -156,5 +162,14 @@ export function closedChainModel(chain: ClosedChain, kernel?: ClosedChainKernel)
     treeConfiguration(qa) {
       return simulating(() => (last = assemble(chain, qa, last, kernel?.loops)));
     },
+  };
+}
+
+/** A closed chain's simulation spec instantiated (the page's worker; compiled-dynamics.ts). */
+export function instantiateClosedChain(spec: ClosedChainSpec): CompiledDynamics {
+  const chain = closedChainOf(spec.model)!;
+  return {
+    ...closedChainModel(chain, instantiateClosedChainKernel(chain, spec.kernel)),
+    generated: true,
   };
 }

@@ -13,6 +13,8 @@
  * parameter values, joint slots) that a worker sends on; `instantiate` turns it into
  * working functions.
  */
+import type { ClosedChainSpec } from './closed-chain-kernel';
+import { instantiateClosedChain } from './closed-chain-model';
 import { choleskySubstitute } from './cholesky';
 import { evaluatorsFromSource, type CompiledFn } from './compile';
 import {
@@ -31,9 +33,10 @@ export class SingularInertiaError extends Error {
 /**
  * What the simulation compiles, plain data that crosses the worker boundary as JSON: the
  * closed form (below), or the Newton-Euler recursion (recursion-dynamics.ts) for robots
- * whose closed form is too large or slow to build.
+ * whose closed form is too large or slow to build, or a closed chain's kernels
+ * (closed-chain-kernel.ts).
  */
-export type DynamicsSpec = ClosedFormSpec | RecursionSpec;
+export type DynamicsSpec = ClosedFormSpec | RecursionSpec | ClosedChainSpec;
 
 /** The expanded closed form's compiled sources. */
 export interface ClosedFormSpec {
@@ -75,6 +78,7 @@ export interface CompiledDynamics extends ForwardModel {
 /** Builds the functions from a spec (generated code; the interpreter needs the Polys). */
 export function instantiate(spec: DynamicsSpec): CompiledDynamics {
   if (spec.kind === 'recursion') return instantiateRecursion(spec);
+  if (spec.kind === 'closed-chain') return instantiateClosedChain(spec);
   // The source is made by generateSource from numbers and indices only.
   return buildDynamics(
     spec,

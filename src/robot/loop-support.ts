@@ -1,8 +1,9 @@
 /**
  * What closed loops (issue 33 part 2: `loops`, passive joints) and contacts (part 3:
- * `contacts`) reach so far: eval and simulate, and for loops codegen (numeric/closed-chain.ts,
- * numeric/contact-dynamics.ts, codegen/loop-functions.ts). Every other route (the closed form,
- * identification, the frame functions, URDF export, the page) is written for an open tree
+ * `contacts`) reach so far: eval, simulate and codegen (numeric/closed-chain.ts,
+ * numeric/contact-dynamics.ts, codegen/loop-functions.ts, codegen/contact-functions.ts), and
+ * for loops the page's simulation. Every other route (the closed form, identification, the
+ * frame functions, URDF export, the page's panels for contacts) is written for an open tree
  * without contacts and refuses such a robot with this message rather than answer for the
  * tree with its loops cut or its feet in the air.
  */
@@ -26,7 +27,7 @@ export function refuseConstraints(
     throw new RobotConfigError([
       {
         path: 'contacts',
-        message: `holds ${k === 1 ? 'a contact' : `${k} contacts`}: ${what} is written for robots without contacts and not yet with them (eval and simulate are); without "contacts" the robot moves free`,
+        message: `holds ${k === 1 ? 'a contact' : `${k} contacts`}: ${what} is written for robots without contacts and not yet with them (eval, simulate and codegen are); without "contacts" the robot moves free`,
       },
     ]);
   }

@@ -336,7 +336,11 @@ export class FormView {
       body.append(
         el(
           'tr',
-          link.mimic ? { class: 'mimic', title: mimicText(link.mimic) } : {},
+          link.mimic
+            ? { class: 'mimic', title: mimicText(link.mimic) }
+            : link.actuated === false
+              ? { class: 'passive', title: PASSIVE_TEXT }
+              : {},
           el(
             'th',
             { scope: 'row', text: String(i + 1) },
@@ -349,6 +353,10 @@ export class FormView {
                     'aria-label': mimicText(link.mimic),
                   }),
                 ]
+              : []),
+            // a passive joint (issue 33): a loop holds it, no motor drives it
+            ...(link.actuated === false && !link.mimic
+              ? [el('span', { class: 'passive-mark', text: ' ○', 'aria-label': PASSIVE_TEXT })]
               : []),
           ),
           el('td', {}, type),
@@ -507,6 +515,8 @@ function scrollHint(wrap: HTMLElement): HTMLButtonElement {
   requestAnimationFrame(update);
   return hint;
 }
+
+const PASSIVE_TEXT = 'a passive joint: no motor drives it, the loops move it';
 
 /** A mimic joint's relation as the form's row says it: "follows joint 2: q = -1 q2 + 0.05". */
 function mimicText(m: Record<string, unknown>): string {

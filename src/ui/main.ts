@@ -251,6 +251,16 @@ function deriver(p: Page): { run(): void; schedule(): void; cancel(): void } {
       else p.hooks.onFailed('its expanded equations are too large to build (see the status line)');
       return;
     }
+    // a closed chain (issue 33): no closed form yet, said where the equations go; its
+    // simulation runs in its actuated joints on the loops' kernels
+    const chainSpec = e instanceof DerivationError && e.dynamics?.ok ? e.dynamics.spec : undefined;
+    if (chainSpec?.kind === 'closed-chain') {
+      p.equations.clear(`This robot closes loops: ${data.message}.`);
+      p.status.textContent = `A closed chain of ${chainSpec.n} actuated joints: it simulates with its loops closed at every step (below); dynagen eval and codegen give its equations in numbers and code.`;
+      document.body.dataset.derived = String(gen);
+      p.hooks.onSpec(chainSpec);
+      return;
+    }
     if (data.errors) formOf(p).showErrors(new Map(data.errors.map((x) => [x.path, x.message])));
     p.errorBox.textContent = `The derivation failed: ${data.message}`;
     p.errorBox.hidden = false;

@@ -21,6 +21,7 @@ import { armPose, type ArmPose } from '../view3d/kinematics';
 import { ArmScene, webglAvailable } from '../view3d/scene';
 import { FrameView } from './frame-view';
 import { coordinateJoints, couplingOf, uncoupledModel, type Coupling } from '../model/coupling';
+import { assemble, closedChainOf, loopError, type ClosedChain } from '../numeric/closed-chain';
 import { treeCoordinates } from '../algorithms/coupled-dynamics';
 import { numberField } from '../spatial/field';
 import { coupledFrictionOptions } from '../numeric/coupled';
@@ -51,6 +52,10 @@ export class SimPanel {
   private q = new Float64Array(0);
   /** coupled joints (issue 33): the links' joints at q = G y + q0 */
   private coupling: Coupling | undefined;
+  /** a robot's loops (issue 33): it moves in its actuated joints, the loops closed by Newton */
+  private chain: ClosedChain | undefined;
+  /** the tree's last assembled pose (the next one is solved from it) */
+  private chainPose: readonly number[] | undefined;
   /** the robot of the last setModel, for its joints' names and types */
   private model: RobotModel | undefined;
   /** where the joints start in q (7 with a floating base) */
@@ -241,7 +246,9 @@ export class SimPanel {
         noDrag: () =>
           this.coupling
             ? 'The handle moves each joint on its own, and this robot couples its joints (a mimic or coupling): move the sliders instead.'
-            : undefined,
+            : this.chain
+              ? 'The handle moves each joint on its own, and this robot closes loops: move the sliders of its actuated joints instead.'
+              : undefined,
         limits: () => ({
           lower: this.sliders.map((x) => Number(x.min)),
           upper: this.sliders.map((x) => Number(x.max)),
@@ -311,8 +318,21 @@ export class SimPanel {
         ? ''
         : `Its motion may be meaningless: ${issues.map((x) => x.message).join('; ')}.`;
     this.coupling = couplingOf(model);
+    try {
+      this.chain = closedChainOf(model);
+    } catch (e) {
+      this.chain = undefined;
+      this.robot = undefined;
+      this.message(
+        e instanceof RobotConfigError
+          ? `Cannot close the loops: ${e.errors[0]?.path}: ${e.errors[0]?.message}`
+          : String(e),
+      );
+      return;
+    }
+    this.chainPose = this.chain?.reference;
     this.model = model;
-    const n = this.coupling?.m ?? this.robot.links.length;
+    const n = this.chain?.active.length ?? this.coupling?.m ?? this.robot.links.length;
     const floating = this.robot.floating !== undefined;
     this.at = { q: floating ? 7 : 0 };
     if (this.q.length !== n + this.at.q) {
@@ -361,6 +381,18 @@ export class SimPanel {
     limits?: readonly [number, number];
     symbol: string;
   }[] {
+    const chain = this.chain;
+    // a closed chain's: its actuated joints (the passive ones follow the loops)
+    if (chain)
+      return chain.active.map((j) => {
+        const l = model.links[j]!;
+        return {
+          ...(l.name !== undefined ? { name: l.name } : {}),
+          type: l.type,
+          ...(l.limits ? { limits: l.limits } : {}),
+          symbol: `q${j + 1}`,
+        };
+      });
     const c = this.coupling;
     // a coordinate's symbol: its joint's q, or a coupling matrix's y
     const symbol = (k: number) =>
@@ -370,8 +402,26 @@ export class SimPanel {
 
   /** The links' joints: this.q, or q = G y + q0 of a coupled robot's y (a base's 7 kept). */
   private treeQ(): Float64Array {
+    if (this.chain) return Float64Array.from(this.closedPose());
     if (!this.coupling) return this.q;
     return Float64Array.from(treeCoordinates(numberField, this.coupling, this.q, true, this.at.q));
+  }
+
+  /**
+   * A closed chain's pose at the sliders' (or the simulation's) actuated joints, from the last
+   * pose, and its closure error said; where the loops cannot close there, the last pose.
+   */
+  private closedPose(): readonly number[] {
+    const chain = this.chain!;
+    try {
+      this.chainPose = assemble(chain, this.q, this.chainPose ?? chain.reference);
+      const e = loopError(chain, this.chainPose);
+      this.setData('loopError', e.position.toExponential(2));
+      this.els.physics.textContent = `Loops closed to ${e.position.toExponential(1)} m${chain.loops.some((l) => l.type === '6D') ? ` and ${e.angle.toExponential(1)} rad` : ''}; the passive joints follow the actuated ones.`;
+    } catch (err) {
+      this.els.physics.textContent = `The loops cannot close here: ${(err as Error).message}.`;
+    }
+    return this.chainPose ?? chain.reference;
   }
 
   private buildSliders(model: RobotModel): void {
@@ -449,6 +499,10 @@ export class SimPanel {
     // the robot's own friction (its `friction` entries) plus what the field adds
     const all = this.robot ? this.friction(friction) : { friction, coulomb: [] };
     if (!all) return undefined;
+    if (this.chain && w.some((x) => x !== 0)) {
+      this.message('wrench at the frame: not yet for closed loops; leave it 0');
+      return undefined;
+    }
     if (this.coupling && w.some((x) => x !== 0)) {
       this.message(
         'wrench at the frame: not yet for coupled joints (a mimic or coupling); leave it 0',
@@ -485,6 +539,14 @@ export class SimPanel {
 
   /** The robot's friction (plus the field's viscous), per simulated coordinate. */
   private friction(extra: number[]): { friction: number[]; coulomb: number[] } | undefined {
+    // a closed chain's actuated joints' own (its passive joints' act in its model)
+    if (this.chain) {
+      const own = frictionOptions(this.robot!);
+      return {
+        friction: this.chain.active.map((j, i) => own.friction[j]! + (extra[i] ?? 0)),
+        coulomb: this.chain.active.map((j) => own.coulomb[j]!),
+      };
+    }
     if (!this.coupling) return frictionOptions(this.robot!, extra);
     const own = frictionOptions(this.robot!);
     try {

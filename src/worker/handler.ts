@@ -37,6 +37,7 @@ import { identifyPayload } from '../identification/payload';
 import { numericRobot } from '../numeric/numeric-robot';
 import { parseRobotOrThrow } from '../robot/parse';
 import { refuseConstraints } from '../robot/loop-support';
+import { closedChainSimulationSpec } from '../codegen/closed-chain-spec';
 import { RobotConfigError, type RobotModel } from '../robot/types';
 import {
   PROTOCOL_VERSION,
@@ -73,7 +74,8 @@ export function errorData(e: unknown): ErrorData {
 
 /**
  * The robot of a request; one with closed loops is refused with a message naming `loops`
- * (the page is written for open chains; the command line's eval and simulate take loops).
+ * (the page's panels are written for open chains; a derivation of a robot with loops goes to
+ * closedChainResult, whose simulation runs on the loops' kernels).
  */
 function parseOpenRobot(raw: unknown): RobotModel {
   const robot = parseRobotOrThrow(raw);
@@ -165,6 +167,13 @@ export function handleRequest(
   let early: DynamicsSpec | undefined;
   let robot: RobotModel | undefined;
   try {
+    const parsed = parseRobotOrThrow(req.robot);
+    // a closed chain (issue 33): no closed form yet, said, and its simulation on the loops'
+    // generated kernels (codegen/closed-chain-spec.ts)
+    if (parsed.loops?.length && !parsed.contacts?.length) {
+      post(closedChainResult(req, parsed));
+      return;
+    }
     robot = parseOpenRobot(req.robot);
     let last = -1;
     const control: RunControl = {
@@ -224,6 +233,32 @@ export function handleRequest(
     }
     post({ v, id: req.id, type: 'error', error: errorData(e), ...(dynamics ? { dynamics } : {}) });
   }
+}
+
+/**
+ * A robot with loops: the page's equations panel says that its closed form is not written yet
+ * (the error), and the simulation runs on the closed chain's kernels; a loop that does not
+ * close, or a robot the chain refuses, is the error alone.
+ */
+function closedChainResult(
+  req: Extract<WorkerRequest, { type: 'derive' }>,
+  robot: RobotModel,
+): WorkerResponse {
+  let dynamics: { ok: true; spec: DynamicsSpec } | undefined;
+  let error: unknown;
+  try {
+    dynamics = { ok: true, spec: closedChainSimulationSpec(robot) };
+    refuseConstraints(robot, 'the closed form (the equations panel)');
+  } catch (e) {
+    error = e;
+  }
+  return {
+    v: PROTOCOL_VERSION,
+    id: req.id,
+    type: 'error',
+    error: errorData(error),
+    ...(dynamics ? { dynamics } : {}),
+  };
 }
 
 /**
