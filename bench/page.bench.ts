@@ -160,6 +160,35 @@ try {
     await page.close();
   }
   console.log('');
+  // issue 33: the Delta robot's loops closed at every physics step in the page's worker
+  {
+    const doc = JSON.parse(readFileSync(join(ROOT, 'examples', 'loops', 'delta.json'), 'utf8'));
+    const page = await browser.newPage({ viewport: { width: 1280, height: 1000 } });
+    await page.goto(`${site.url}#r=${encodeRobot(doc)}`);
+    await page.waitForSelector('#sim-play:not([disabled])', { timeout: 120_000 });
+    await page.selectOption('#sim-torque', 'pd');
+    await page.fill('#sim-qd0', '2, -1, 1.5');
+    await page.click('#sim-play');
+    await page.waitForTimeout(3000);
+    const read = () =>
+      page.evaluate('({ ...globalThis.__dynagenSim, t: performance.now() })') as Promise<{
+        frames: number;
+        physicsSteps: number;
+        physicsMs: number;
+        t: number;
+      }>;
+    const a = await read();
+    await page.waitForTimeout(5000);
+    const b = await read();
+    const secs = (b.t - a.t) / 1000;
+    const hz = (b.physicsSteps - a.physicsSteps) / secs;
+    const perStep = (b.physicsMs - a.physicsMs) / Math.max(1, b.physicsSteps - a.physicsSteps);
+    console.log(
+      `simulating the Delta robot (3 loops closed by Newton each evaluation, RK4, 1 ms step; 5 s after 3 s): ${hz.toFixed(0)} physics steps/s, ${(perStep * 1000).toFixed(0)} µs of worker time per step, so at most ${(1000 / perStep).toFixed(0)} steps/s (target >= 1 kHz: ${hz >= 990 && perStep < 1 ? 'meets' : 'MISSES'})`,
+    );
+    await page.close();
+  }
+  console.log('');
   // issue 31: dragging the 7-joint arm's tool (inverse kinematics, the ellipsoid drawn)
   {
     const page = await browser.newPage({ viewport: { width: 1280, height: 1000 } });
