@@ -424,6 +424,18 @@ export class SimPanel {
     return this.chainPose ?? chain.reference;
   }
 
+  /** Each loop's two frames' origins in the drawn pose (T_0i for link i − 1, row-major). */
+  private cutPoints(pose: ArmPose): [number[], number[]][] {
+    const at = (f: { link: number; placement: { p: readonly number[] } }) => {
+      const T = pose.frames[f.link + 1]!;
+      const p = f.placement.p;
+      return [0, 1, 2].map(
+        (r) => T[4 * r]! * p[0]! + T[4 * r + 1]! * p[1]! + T[4 * r + 2]! * p[2]! + T[4 * r + 3]!,
+      );
+    };
+    return this.chain!.loops.map((l) => [at(l.a), at(l.b)]);
+  }
+
   private buildSliders(model: RobotModel): void {
     this.sliders.length = 0;
     this.readouts.length = 0;
@@ -761,6 +773,7 @@ export class SimPanel {
     }
     const q = this.treeQ();
     this.pose = this.scene?.setJoints(q) ?? armPose(this.robot, q);
+    if (this.chain && this.scene) this.scene.setLoops(this.cutPoints(this.pose));
     this.frameView.update(text);
     if (!text) return;
     this.updateSliders();

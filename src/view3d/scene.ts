@@ -27,6 +27,9 @@ export class ArmScene {
   private comMarkers: THREE.Mesh[] = [];
   private triads: THREE.Group[] = [];
   private effector: THREE.Mesh | undefined;
+  /** a closed chain's cut joints (issue 33): a ball at frame A, a rod to frame B */
+  private loopMarkers: { ball: THREE.Mesh; rod: THREE.Mesh }[] = [];
+  private markerRadius = 0.01;
   /** a floating base's body (a box of its inertia) and where the view last followed it */
   private baseBox: { mesh: THREE.Mesh; com: readonly number[] } | undefined;
   private followed: [number, number, number] | undefined;
@@ -176,6 +179,8 @@ export class ArmScene {
       new THREE.SphereGeometry(r * 1.6, 16, 12),
       this.material({ color: 0x8e44ad }),
     );
+    this.loopMarkers = [];
+    this.markerRadius = r;
     this.armGroup.add(
       base,
       ...this.segments,
@@ -237,6 +242,32 @@ export class ArmScene {
     if (this.baseBox) this.placeBase(pose.frames[0]!);
     this.dirty = true;
     return pose;
+  }
+
+  /**
+   * A closed chain's loops (issue 33): each cut joint as a ball at its frame A and, where the
+   * loop is open by more than round-off, a rod on to its frame B (base coordinates).
+   */
+  setLoops(cuts: readonly (readonly [readonly number[], readonly number[]])[]): void {
+    while (this.loopMarkers.length < cuts.length) {
+      const mat = this.material({ color: 0x27ae60, roughness: 0.4 });
+      const ball = new THREE.Mesh(new THREE.SphereGeometry(this.markerRadius * 1.5, 12, 8), mat);
+      const rod = new THREE.Mesh(
+        new THREE.CylinderGeometry(this.markerRadius * 0.4, this.markerRadius * 0.4, 1, 8),
+        mat,
+      );
+      this.armGroup.add(ball, rod);
+      this.loopMarkers.push({ ball, rod });
+    }
+    this.loopMarkers.forEach((m, k) => {
+      const cut = cuts[k];
+      m.ball.visible = cut !== undefined;
+      m.rod.visible = false;
+      if (!cut) return;
+      m.ball.position.set(cut[0][0]!, cut[0][1]!, cut[0][2]!);
+      place(m.rod, cut[0], cut[1]);
+    });
+    this.dirty = true;
   }
 
   /** A floating base's box at frame 0's pose; the camera follows the base as it moves. */
