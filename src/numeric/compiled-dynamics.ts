@@ -13,6 +13,8 @@
  * parameter values, joint slots) that a worker sends on; `instantiate` turns it into
  * working functions.
  */
+import type { RobotModel } from '../robot/types';
+import { instantiateContacts } from './contact-model';
 import type { ClosedChainSpec } from './closed-chain-kernel';
 import { instantiateClosedChain } from './closed-chain-model';
 import { choleskySubstitute } from './cholesky';
@@ -36,7 +38,16 @@ export class SingularInertiaError extends Error {
  * whose closed form is too large or slow to build, or a closed chain's kernels
  * (closed-chain-kernel.ts).
  */
-export type DynamicsSpec = ClosedFormSpec | RecursionSpec | ClosedChainSpec;
+export type DynamicsSpec = ClosedFormSpec | RecursionSpec | ClosedChainSpec | ContactSpec;
+
+/** A free robot's equations held by its contacts (contact-model.ts): `base` its own spec. */
+export interface ContactSpec {
+  readonly kind: 'contacts';
+  readonly n: number;
+  readonly source: string;
+  readonly base: ClosedFormSpec | RecursionSpec;
+  readonly model: RobotModel;
+}
 
 /** The expanded closed form's compiled sources. */
 export interface ClosedFormSpec {
@@ -73,12 +84,17 @@ export interface CompiledDynamics extends ForwardModel {
    * algorithms/centroidal.ts), into out (6): the page plots it.
    */
   momentum?(q: ArrayLike<number>, qd: ArrayLike<number>, out: Float64Array): void;
+  /** a run starts at q0 (contacts are held where they are then: contact-model.ts) */
+  begin?(q0: ArrayLike<number>): void;
+  /** the contacts' forces λ at (q, q̇, τ), per contact row, world axes (contact-model.ts) */
+  contactForces?(q: ArrayLike<number>, qd: ArrayLike<number>, tau: ArrayLike<number>): number[];
 }
 
 /** Builds the functions from a spec (generated code; the interpreter needs the Polys). */
 export function instantiate(spec: DynamicsSpec): CompiledDynamics {
   if (spec.kind === 'recursion') return instantiateRecursion(spec);
   if (spec.kind === 'closed-chain') return instantiateClosedChain(spec);
+  if (spec.kind === 'contacts') return instantiateContacts(spec, instantiate(spec.base));
   // The source is made by generateSource from numbers and indices only.
   return buildDynamics(
     spec,

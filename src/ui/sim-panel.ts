@@ -22,6 +22,7 @@ import { ArmScene, webglAvailable } from '../view3d/scene';
 import { FrameView } from './frame-view';
 import { coordinateJoints, couplingOf, uncoupledModel, type Coupling } from '../model/coupling';
 import { assemble, closedChainOf, loopError, type ClosedChain } from '../numeric/closed-chain';
+import { contactsOf, type Contact } from '../numeric/contact-dynamics';
 import { treeCoordinates } from '../algorithms/coupled-dynamics';
 import { numberField } from '../spatial/field';
 import { coupledFrictionOptions } from '../numeric/coupled';
@@ -56,6 +57,9 @@ export class SimPanel {
   private chain: ClosedChain | undefined;
   /** the tree's last assembled pose (the next one is solved from it) */
   private chainPose: readonly number[] | undefined;
+  /** a robot's contacts on its tree (issue 33), and their forces in the last state */
+  private contacts: Contact[] | undefined;
+  private contactForces: number[] | undefined;
   /** the robot of the last setModel, for its joints' names and types */
   private model: RobotModel | undefined;
   /** where the joints start in q (7 with a floating base) */
@@ -331,6 +335,12 @@ export class SimPanel {
       return;
     }
     this.chainPose = this.chain?.reference;
+    try {
+      this.contacts = contactsOf(model);
+    } catch {
+      this.contacts = undefined; // (said by the derivation)
+    }
+    this.contactForces = undefined;
     this.model = model;
     const n = this.chain?.active.length ?? this.coupling?.m ?? this.robot.links.length;
     const floating = this.robot.floating !== undefined;
@@ -351,7 +361,15 @@ export class SimPanel {
   }
 
   /** The derived, compiled equations to simulate (or why there are none). */
-  setDynamics(spec: DynamicsSpec | undefined, why?: string): void {
+  setDynamics(given: DynamicsSpec | undefined, why?: string): void {
+    // a robot's contacts (issue 33): its own equations, held by them (numeric/contact-model.ts)
+    const model = this.model;
+    const spec: DynamicsSpec | undefined =
+      given &&
+      model?.contacts?.length &&
+      (given.kind === undefined || given.kind === 'closed-form' || given.kind === 'recursion')
+        ? { kind: 'contacts', n: given.n, source: `${given.source}\ncontacts`, base: given, model }
+        : given;
     // the same equations again (sent early, then with the derivation): keep the run going
     if (spec && this.loaded && spec.source === this.loadedSource) return;
     this.loadedSource = spec?.source;
@@ -422,6 +440,31 @@ export class SimPanel {
       this.els.physics.textContent = `The loops cannot close here: ${(err as Error).message}.`;
     }
     return this.chainPose ?? chain.reference;
+  }
+
+  /**
+   * A robot's contacts: each force as an arrow at its frame (the ground's force on the robot,
+   * world axes), and the total lift said as `data-contact-lift` (N).
+   */
+  private drawContacts(pose: ArmPose): void {
+    const contacts = this.contacts!;
+    const f = this.contactForces;
+    const floating = this.robot?.floating !== undefined;
+    let row = 0;
+    let lift = 0;
+    const arrows = contacts.map((c) => {
+      const T = pose.frames[floating ? c.frame.link : c.frame.link + 1]!;
+      const p = c.frame.placement.p;
+      const at = [0, 1, 2].map(
+        (r) => T[4 * r]! * p[0]! + T[4 * r + 1]! * p[1]! + T[4 * r + 2]! * p[2]! + T[4 * r + 3]!,
+      );
+      const force = f ? [f[row]!, f[row + 1]!, f[row + 2]!] : [0, 0, 0];
+      lift += force[2]!;
+      row += c.type === '3D' ? 3 : 6;
+      return { at, force };
+    });
+    if (f) this.setData('contactLift', lift.toFixed(3));
+    this.scene?.setContactForces(arrows);
   }
 
   /** Each loop's two frames' origins in the drawn pose (T_0i for link i − 1, row-major). */
@@ -539,7 +582,10 @@ export class SimPanel {
       kp: pad(kp),
       kd: pad(kd),
       target: pad(target),
-      ...(this.limits.some((l) => l !== undefined) ? { limits: this.limits } : {}),
+      // (the stops act on the free robot's M: off while contacts hold it, as on the command line)
+      ...(this.limits.some((l) => l !== undefined) && !this.contacts
+        ? { limits: this.limits }
+        : {}),
     };
     return { options, ...(wrench ? { wrench } : {}) };
   }
@@ -698,6 +744,7 @@ export class SimPanel {
         }
       }
       this.setData('sim', r.playing ? 'playing' : 'paused');
+      this.contactForces = r.contactForces;
       this.fresh = r;
       if (!r.playing) this.drawState(true);
     }
@@ -774,6 +821,7 @@ export class SimPanel {
     const q = this.treeQ();
     this.pose = this.scene?.setJoints(q) ?? armPose(this.robot, q);
     if (this.chain && this.scene) this.scene.setLoops(this.cutPoints(this.pose));
+    if (this.contacts) this.drawContacts(this.pose);
     this.frameView.update(text);
     if (!text) return;
     this.updateSliders();

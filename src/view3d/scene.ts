@@ -29,6 +29,10 @@ export class ArmScene {
   private effector: THREE.Mesh | undefined;
   /** a closed chain's cut joints (issue 33): a ball at frame A, a rod to frame B */
   private loopMarkers: { ball: THREE.Mesh; rod: THREE.Mesh }[] = [];
+  /** a robot's contact forces (issue 33): an arrow per contact, m·g drawn as the robot's size */
+  private contactArrows: THREE.ArrowHelper[] = [];
+  private robotSize = 1;
+  private weight = 1;
   private markerRadius = 0.01;
   /** a floating base's body (a box of its inertia) and where the view last followed it */
   private baseBox: { mesh: THREE.Mesh; com: readonly number[] } | undefined;
@@ -180,7 +184,11 @@ export class ArmScene {
       this.material({ color: 0x8e44ad }),
     );
     this.loopMarkers = [];
+    this.contactArrows = [];
     this.markerRadius = r;
+    this.robotSize = s;
+    const mass = robot.links.reduce((m, l) => m + l.mass, robot.floating?.mass ?? 0);
+    this.weight = Math.max(1e-9, mass * Math.hypot(...robot.gravity));
     this.armGroup.add(
       base,
       ...this.segments,
@@ -266,6 +274,26 @@ export class ArmScene {
       if (!cut) return;
       m.ball.position.set(cut[0][0]!, cut[0][1]!, cut[0][2]!);
       place(m.rod, cut[0], cut[1]);
+    });
+    this.dirty = true;
+  }
+
+  /** Contact forces as arrows at their points (base coordinates); the robot's weight is its size. */
+  setContactForces(list: readonly { at: readonly number[]; force: readonly number[] }[]): void {
+    while (this.contactArrows.length < list.length) {
+      const a = new THREE.ArrowHelper(new THREE.Vector3(0, 0, 1), new THREE.Vector3(), 1, 0xc0392b);
+      this.armGroup.add(a);
+      this.contactArrows.push(a);
+    }
+    this.contactArrows.forEach((a, k) => {
+      const c = list[k];
+      const size = c ? Math.hypot(c.force[0]!, c.force[1]!, c.force[2]!) : 0;
+      a.visible = size > 1e-9 * this.weight;
+      if (!c || !a.visible) return;
+      const len = (size / this.weight) * this.robotSize;
+      a.position.set(c.at[0]!, c.at[1]!, c.at[2]!);
+      a.setDirection(scratchDir.set(c.force[0]!, c.force[1]!, c.force[2]!).normalize());
+      a.setLength(len, Math.min(len * 0.3, this.markerRadius * 4), this.markerRadius * 2);
     });
     this.dirty = true;
   }

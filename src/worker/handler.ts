@@ -170,11 +170,13 @@ export function handleRequest(
     const parsed = parseRobotOrThrow(req.robot);
     // a closed chain (issue 33): no closed form yet, said, and its simulation on the loops'
     // generated kernels (codegen/closed-chain-spec.ts)
-    if (parsed.loops?.length && !parsed.contacts?.length) {
+    if (parsed.loops?.length) {
       post(closedChainResult(req, parsed));
       return;
     }
-    robot = parseOpenRobot(req.robot);
+    // contacts (issue 33) leave the free robot's equations as they are: the page derives them,
+    // and its simulation holds the contacts (ui/sim-panel.ts wraps the spec)
+    robot = parsed;
     let last = -1;
     const control: RunControl = {
       isCancelled,
@@ -247,6 +249,10 @@ function closedChainResult(
   let dynamics: { ok: true; spec: DynamicsSpec } | undefined;
   let error: unknown;
   try {
+    if (robot.contacts?.length)
+      throw new RobotConfigError([
+        { path: 'contacts', message: 'contacts together with closed loops are not written yet' },
+      ]);
     dynamics = { ok: true, spec: closedChainSimulationSpec(robot) };
     refuseConstraints(robot, 'the closed form (the equations panel)');
   } catch (e) {

@@ -59,6 +59,8 @@ export interface SimState {
   /** Counters since the worker started: physics steps and the milliseconds spent in them. */
   readonly physicsSteps: number;
   readonly physicsMs: number;
+  /** a robot's contacts: their forces λ now, per contact row, world axes (contact-model.ts) */
+  readonly contactForces?: number[];
 }
 
 export type SimResponse =

@@ -132,6 +132,8 @@ export class SimRunner {
       return;
     }
     try {
+      // (contacts are held where they are at the start: numeric/contact-model.ts)
+      this.dynamics.begin?.(r.q0);
       this.sim = new Simulator(this.dynamics, r.q0, r.qd0, withWrench(r.options, r.wrench));
       this.energy0 = this.sim.energy();
     } catch (e) {
@@ -246,8 +248,20 @@ export class SimRunner {
       realTime,
       physicsSteps: this.physicsSteps,
       physicsMs: this.physicsMs,
+      ...(this.dynamics?.contactForces ? { contactForces: this.contactForces(sim) } : {}),
     });
     this.samples = { t: [], q: [], energy: [] };
+  }
+
+  /** The contacts' forces at the run's state, under the torques it applies there (or none). */
+  private contactForces(sim: Simulator): number[] | undefined {
+    const tau = new Float64Array(sim.n);
+    try {
+      sim.torque(sim.q, sim.qd, tau);
+      return this.dynamics!.contactForces!(sim.q, sim.qd, tau);
+    } catch {
+      return undefined; // (a singular pose: the run itself stops and says so)
+    }
   }
 
   /** Runs the new equations for a while in slices, until a run starts or another load. */
