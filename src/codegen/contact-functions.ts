@@ -20,12 +20,16 @@ import {
 } from '../algorithms/frame-kinematics';
 import { newtonEulerLinks } from '../algorithms/newton-euler';
 import { coordinatesOf } from '../model/coordinates';
-import { frameOnLink } from '../model/frame-placement';
-import { RobotConfigError, type RobotModel } from '../robot/types';
+import type { RobotModel } from '../robot/types';
 import { rebuild, type Dag, type Node } from './dag';
-import type { ExtraOutput, ExtraUnit, JointDynamics } from './frame-functions';
-import { ldltFactor } from './functions';
-import { exprNode, type RobotNodes } from './robot-nodes';
+import {
+  constrainedNodes,
+  frameNodes,
+  type ExtraOutput,
+  type ExtraUnit,
+  type JointDynamics,
+} from './frame-functions';
+import type { RobotNodes } from './robot-nodes';
 
 export const CONTACT_FUNCTION_NAMES = ['contact_jacobian', 'contact_drift', 'contact_fd'] as const;
 export type ContactFunctionName = (typeof CONTACT_FUNCTION_NAMES)[number];
@@ -44,18 +48,9 @@ export function contactUnits(
   const q = vec('q');
   const qd = vec('qd');
   const kin = treeKinematics(dag, links, q);
-  const index = new Map(robot.params.map((s, i) => [s, i]));
   const contacts = (model.contacts ?? []).map((c) => ({
     rows: c.type === '3D' ? 3 : 6,
-    frame: frameOnLink(dag, model, c.frame, (path, e) => {
-      try {
-        return exprNode(dag, e, index);
-      } catch (err) {
-        if (err instanceof RangeError)
-          throw new RobotConfigError([{ path, message: `contact "${c.name}": ${err.message}` }]);
-        throw err;
-      }
-    }),
+    frame: frameNodes(dag, robot, model, c.frame, `contact "${c.name}"`),
   }));
   const J = contacts.flatMap((c) =>
     frameJacobian(dag, kin, c.frame, 'local_world_aligned').slice(0, c.rows),
@@ -96,21 +91,14 @@ export function contactUnits(
   if (which.includes('contact_fd')) {
     if (!dyn) throw new RangeError('contact_fd needs tau and M');
     const { tau, M } = dyn;
-    const tauIn = vec('tau');
     const bias = rebuild(dag, tau, (x) => (x.array === 'qdd' ? dag.zero : x));
-    const factor = ldltFactor(dag, M, n);
-    const free = factor.solve(bias.map((b, i) => dag.sub(tauIn[i]!, b)));
-    const Y = J.map((row) => factor.solve(row));
-    const dot = (a: readonly Node[], b: readonly Node[]) =>
-      a.reduce((s, x, k) => dag.add(s, dag.mul(x, b[k]!)), dag.zero);
-    const S: Node[] = [];
-    for (let i = 0; i < r; i++) for (let k = 0; k < r; k++) S.push(dot(J[i]!, Y[k]!));
-    const gamma = drift();
-    const rhs = J.map((row, i) => dag.sub(dag.neg(gamma[i]!), dot(row, free)));
-    const fs = ldltFactor(dag, S, r, 'keep');
-    const lambda = fs.solve(rhs);
-    const qdd = free.map((x, i) =>
-      Y.reduce((s, y, k) => dag.add(s, dag.mul(y[i]!, lambda[k]!)), x),
+    const { qdd, lambda, pivots } = constrainedNodes(
+      dag,
+      M,
+      bias,
+      vec('tau'),
+      J,
+      drift().map((g) => dag.neg(g)),
     );
     units.push({
       fn: 'contact_fd',
@@ -120,7 +108,7 @@ export function contactUnits(
       outs: [out('qdd', qdd, n), out('lambda', lambda, r)],
       doc: `forward dynamics held by the contacts ${names}: [M Jc^T; Jc 0] [qdd; -lambda] = [tau - C qd - G - F; -gamma]; lambda: the ground's wrench on each frame at its origin, world axes`,
       check: {
-        roots: fs.pivots,
+        roots: pivots,
         message: `the contacts ${names} are singular here (smallest LDL^T pivot %g of Jc M^-1 Jc^T): they hold more than the robot can move`,
       },
     });

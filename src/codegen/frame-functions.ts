@@ -37,7 +37,7 @@ import { centroidal } from '../algorithms/centroidal';
 import { newtonEulerLinks } from '../algorithms/newton-euler';
 import { coordinatesOf } from '../model/coordinates';
 import { tangentConfiguration } from './tangent';
-import { frameOnLink } from '../model/frame-placement';
+import { frameOnLink, type PlacedFrame } from '../model/frame-placement';
 import { RobotConfigError, type RobotModel } from '../robot/types';
 import type { Vec3 } from '../spatial/vec3';
 import { rebuild, type Dag, type Node } from './dag';
@@ -127,18 +127,7 @@ export function frameUnits(
   const q = vec('q');
   const qd = vec('qd');
   const kin = treeKinematics(dag, links, q);
-  const index = new Map(robot.params.map((s, i) => [s, i]));
-  const on = frames.map((name) =>
-    frameOnLink(dag, model, name, (path, e) => {
-      try {
-        return exprNode(dag, e, index);
-      } catch (err) {
-        if (err instanceof RangeError)
-          throw new RobotConfigError([{ path, message: `frame "${name}": ${err.message}` }]);
-        throw err;
-      }
-    }),
-  );
+  const on = frames.map((name) => frameNodes(dag, robot, model, name));
   const ids = frameIdentifiers(frames);
   const out = (name: string, roots: readonly Node[], rows: number, cols = 1): ExtraOutput => ({
     name,
@@ -350,6 +339,58 @@ export function frameUnits(
     );
   }
   return units;
+}
+
+/**
+ * The frame a name means on DAG nodes (model/frame-placement.ts), its placement's symbols
+ * p's; a symbol p does not hold is an error naming `what` ("frame "tool"", "contact "FL"").
+ */
+export function frameNodes(
+  dag: Dag,
+  robot: RobotNodes,
+  model: RobotModel,
+  name: string,
+  what = `frame "${name}"`,
+): PlacedFrame<Node> {
+  const index = new Map(robot.params.map((s, i) => [s, i]));
+  return frameOnLink(dag, model, name, (path, e) => {
+    try {
+      return exprNode(dag, e, index);
+    } catch (err) {
+      if (err instanceof RangeError)
+        throw new RobotConfigError([{ path, message: `${what}: ${err.message}` }]);
+      throw err;
+    }
+  });
+}
+
+/**
+ * The constrained equations on DAG nodes (the loops' and the contacts' constrained_fd /
+ * contact_fd; numeric/constrained-solve.ts in numbers): M q̈ + bias = τ + Jᵀ λ with J q̈ = a,
+ * by M's LDLᵀ (ldltFactor) and the Schur complement J M⁻¹ Jᵀ's, whose pivots are returned for
+ * the unit's check (one ≈ 0 where the rows are singular).
+ */
+export function constrainedNodes(
+  dag: Dag,
+  M: readonly Node[],
+  bias: readonly Node[],
+  tau: readonly Node[],
+  J: readonly (readonly Node[])[],
+  a: readonly Node[],
+): { qdd: Node[]; lambda: Node[]; pivots: readonly Node[] } {
+  const n = tau.length;
+  const r = J.length;
+  const factor = ldltFactor(dag, M, n);
+  const free = factor.solve(bias.map((b, i) => dag.sub(tau[i]!, b)));
+  const Y = J.map((row) => factor.solve(row)); // (M⁻¹ Jᵀ)'s columns
+  const dot = (x: readonly Node[], y: readonly Node[]) =>
+    x.reduce((s, v, k) => dag.add(s, dag.mul(v, y[k]!)), dag.zero);
+  const S: Node[] = [];
+  for (let i = 0; i < r; i++) for (let k = 0; k < r; k++) S.push(dot(J[i]!, Y[k]!));
+  const fs = ldltFactor(dag, S, r, 'keep');
+  const lambda = fs.solve(J.map((row, i) => dag.sub(a[i]!, dot(row, free))));
+  const qdd = free.map((x, i) => Y.reduce((s, y, k) => dag.add(s, dag.mul(y[i]!, lambda[k]!)), x));
+  return { qdd, lambda, pivots: fs.pivots };
 }
 
 /** Whether any of `which` needs the robot's τ and M (JointDynamics). */

@@ -24,13 +24,17 @@ import {
   type LoopOnTree,
 } from '../algorithms/loop-constraints';
 import { newtonEulerLinks } from '../algorithms/newton-euler';
-import { frameOnLink } from '../model/frame-placement';
 import type { LoopRow } from '../numeric/closed-chain';
-import { RobotConfigError, type RobotModel } from '../robot/types';
+import type { RobotModel } from '../robot/types';
 import { rebuild, type Dag, type Node } from './dag';
-import type { ExtraOutput, ExtraUnit, JointDynamics } from './frame-functions';
-import { ldltFactor } from './functions';
-import { exprNode, type RobotNodes } from './robot-nodes';
+import {
+  constrainedNodes,
+  frameNodes,
+  type ExtraOutput,
+  type ExtraUnit,
+  type JointDynamics,
+} from './frame-functions';
+import type { RobotNodes } from './robot-nodes';
 
 export const LOOP_FUNCTION_NAMES = [
   'loop_residual',
@@ -55,17 +59,7 @@ export function loopUnits(
   const q = vec('q');
   const qd = vec('qd');
   const kin = treeKinematics(dag, links, q);
-  const index = new Map(robot.params.map((s, i) => [s, i]));
-  const placed = (name: string) =>
-    frameOnLink(dag, model, name, (path, e) => {
-      try {
-        return exprNode(dag, e, index);
-      } catch (err) {
-        if (err instanceof RangeError)
-          throw new RobotConfigError([{ path, message: `frame "${name}": ${err.message}` }]);
-        throw err;
-      }
-    });
+  const placed = (name: string) => frameNodes(dag, robot, model, name);
   const loops = (model.loops ?? []).map((l): LoopOnTree<Node> => ({
     a: placed(l.frames[0]),
     b: placed(l.frames[1]),
@@ -121,32 +115,22 @@ export function loopUnits(
     });
   if (which.includes('constrained_fd')) {
     const { tau, M } = dyn;
-    const tauIn = vec('tau');
     // C q̇ + G + τ_f: τ at q̈ = 0
     const bias = rebuild(dag, tau, (x) => (x.array === 'qdd' ? dag.zero : x));
-    const factor = ldltFactor(dag, M, n);
-    const free = factor.solve(bias.map((b, i) => dag.sub(tauIn[i]!, b)));
-    const Y = J.map((row) => factor.solve(row)); // (M⁻¹ J_cᵀ)'s columns
-    const dot = (a: readonly Node[], b: readonly Node[]) =>
-      a.reduce((s, x, k) => dag.add(s, dag.mul(x, b[k]!)), dag.zero);
-    const S: Node[] = [];
-    for (let i = 0; i < r; i++) for (let k = 0; k < r; k++) S.push(dot(J[i]!, Y[k]!));
     const alpha = dag.input('gains', 0);
     const beta = dag.input('gains', 1);
     const gamma = drift();
     const two = dag.constant(2);
-    const rhs = J.map((row, i) => {
+    const dot = (a: readonly Node[], b: readonly Node[]) =>
+      a.reduce((s, x, k) => dag.add(s, dag.mul(x, b[k]!)), dag.zero);
+    // the rows' acceleration: −γ − 2α J_c q̇ − β² Φ
+    const a = J.map((row, i) => {
       const phi = residual[rows[i]!.loop]![rows[i]!.row]!;
       let s = dag.neg(gamma[i]!);
       s = dag.sub(s, dag.mul(dag.mul(two, alpha), dot(row, qd)));
-      s = dag.sub(s, dag.mul(dag.mul(beta, beta), phi));
-      return dag.sub(s, dot(row, free));
+      return dag.sub(s, dag.mul(dag.mul(beta, beta), phi));
     });
-    const fs = ldltFactor(dag, S, r, 'keep');
-    const lambda = fs.solve(rhs);
-    const qdd = free.map((x, i) =>
-      Y.reduce((s, y, k) => dag.add(s, dag.mul(y[i]!, lambda[k]!)), x),
-    );
+    const { qdd, lambda, pivots } = constrainedNodes(dag, M, bias, vec('tau'), J, a);
     units.push({
       fn: 'constrained_fd',
       name: 'constrained_fd',
@@ -155,7 +139,7 @@ export function loopUnits(
       outs: [out('qdd', qdd, n), out('lambda', lambda, r)],
       doc: `forward dynamics of the tree held by its loops ${names}: [M Jc^T; Jc 0] [qdd; -lambda] = [tau - C qd - G - F; -gamma - 2 alpha Jc qd - beta^2 phi], gains = [alpha, beta] (Baumgarte, 1/s; 0 0 for the exact equations); lambda: the wrench on frame A's link per imposed row, base axes`,
       check: {
-        roots: fs.pivots,
+        roots: pivots,
         message: `the loops ${names} are singular here (smallest LDL^T pivot %g of Jc M^-1 Jc^T): the mechanism is at a singular pose`,
       },
     });
