@@ -5,7 +5,6 @@
  * on Solo-12 standing on four feet (a floating base) and an arm with a symbolic mass pushing
  * on a wall; C, C++, Python, Octave and CasADi against the JavaScript to 1e-12.
  */
-import { spawnSync } from 'node:child_process';
 import { mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
@@ -29,14 +28,10 @@ import { importUrdf } from '../../src/urdf/urdf-import';
 import { relativeError } from '../helpers/compare';
 import { EXAMPLES_DIR, URDF_DIR } from '../helpers/paths';
 import { rng, uniform } from '../helpers/random';
-import { buildStrictC } from '../helpers/strict-c';
+import { itRunsInEveryLanguage, stdinOf, type Harness } from '../helpers/language-harness';
 
 const dir = mkdtempSync(join(tmpdir(), 'dynagen-contact-code-'));
 afterAll(() => rmSync(dir, { recursive: true, force: true }));
-const has = (cmd: string, ...args: string[]) => spawnSync(cmd, args).status === 0;
-const hasOctave = has('octave', '--version');
-const PYTHON = process.env.DYNAGEN_PYTHON ?? 'python3';
-const hasCasadi = spawnSync(PYTHON, ['-c', 'import casadi']).status === 0;
 
 interface Case {
   readonly id: string;
@@ -188,136 +183,26 @@ describe.each(CASES)('the contact functions of $id in JavaScript', (c) => {
   });
 });
 
-const stdin = (list: State[]) =>
-  list.map((s) => [...s.q, ...s.qd, ...s.tau].join(' ')).join('\n') + '\n';
-
-function cHarness(c: Case, cpp: boolean): string {
-  const outs = FN_OUTS(c);
-  const call = (fn: (typeof CONTACT_FUNCTION_NAMES)[number]) => {
-    const o = outs[fn]!;
-    const f = cpp ? `${c.id}::${fn}<double>` : `${c.id}_${fn}`;
-    return [
-      `    { double ${o.map(([x, size]) => `${x}[${size}]`).join(', ')};`,
-      `      ${f}(${[...FN_ARGS[fn], 'p', ...o.map(([x]) => x)].join(', ')});`,
-      ...o.map(([x, size]) => `      for (i = 0; i < ${size}; i++) printf("%.17g ", ${x}[i]);`),
-      '    }',
-    ].join('\n');
-  };
-  return `#include <stdio.h>
-#include "${c.id}.${cpp ? 'hpp' : 'h'}"
-int main(void) {
-  double q[${c.nq}], qd[${c.nv}], tau[${c.nv}], p[${Math.max(1, P(c).length)}] = {${
-    P(c)
-      .map((x) => x.toPrecision(17))
-      .join(', ') || '0'
-  }};
-  int i;
-  for (;;) {
-    for (i = 0; i < ${c.nq}; i++) if (scanf("%lf", &q[i]) != 1) return 0;
-    for (i = 0; i < ${c.nv}; i++) if (scanf("%lf", &qd[i]) != 1) return 1;
-    for (i = 0; i < ${c.nv}; i++) if (scanf("%lf", &tau[i]) != 1) return 1;
-${CONTACT_FUNCTION_NAMES.map(call).join('\n')}
-    printf("\\n");
-  }
-}
-`;
-}
-
-const pyHarness = (c: Case, casadi: boolean) =>
-  [
-    'import sys, json',
-    ...(casadi ? ['import casadi as ca'] : []),
-    `import ${c.id} as r`,
-    `p = [${P(c)
-      .map((x) => x.toPrecision(17))
-      .join(', ')}]`,
-    'def flat(x):',
-    casadi
-      ? '    return [float(v) for v in ca.DM(x).full().flatten()]'
-      : '    return [v for row in x for v in row] if x and isinstance(x[0], list) else list(x)',
-    'out = []',
-    'for line in sys.stdin.read().split("\\n"):',
-    '    v = [float(x) for x in line.split()]',
-    '    if not v: continue',
-    `    nq, nv = ${c.nq}, ${c.nv}`,
-    '    s = {"q": v[:nq], "qd": v[nq:nq+nv], "tau": v[nq+nv:]}',
-    ...CONTACT_FUNCTION_NAMES.flatMap((fn) => [
-      `    res = r.${fn}(${[...FN_ARGS[fn].map((a) => `s["${a}"]`), 'p'].join(', ')})`,
-      `    for part in (${FN_OUTS(c)[fn]!.length === 1 ? '(res,)' : 'res'}): out.extend(flat(part))`,
-    ]),
-    'print(json.dumps(out))',
-  ].join('\n');
+/** The harness: each state's q, q̇, τ; every function, its outputs. */
+const harness = (c: Case): Harness => ({
+  id: c.id,
+  inputs: [
+    ['q', c.nq],
+    ['qd', c.nv],
+    ['tau', c.nv],
+  ],
+  calls: CONTACT_FUNCTION_NAMES.map((fn) => ({ fn, args: FN_ARGS[fn], outs: FN_OUTS(c)[fn]! })),
+  p: P(c),
+});
 
 describe.each(CASES)('the contact functions of $id in every language', (c) => {
   const list = states(c, 53);
-  it('C (gcc -Wall -Wextra -pedantic -Werror) equals the JavaScript to 1e-12', async () => {
-    const d = writeAll(`c-${c.id}`, generate(c, 'c').files);
-    writeFileSync(join(d, 'main.c'), cHarness(c, false));
-    expect(buildStrictC(d, `${c.id}.c`)).toBe('');
-    const run = spawnSync(join(d, 'run'), { input: stdin(list), encoding: 'utf8' });
-    expect(run.status).toBe(0);
-    const got = run.stdout.trim().split(/\s+/).map(Number);
-    expect(relativeError(got, await expectedOf(c, list))).toBeLessThan(1e-12);
-  });
-
-  it('C++ (templates on double, -Wall -Wextra -Werror) equals the JavaScript to 1e-12', async () => {
-    const d = writeAll(`cpp-${c.id}`, generate(c, 'cpp').files);
-    writeFileSync(join(d, 'main.cpp'), cHarness(c, true));
-    const cc = spawnSync(
-      'g++',
-      ['-std=c++17', '-O1', '-Wall', '-Wextra', '-Werror', '-o', 'run', 'main.cpp'],
-      { cwd: d, encoding: 'utf8' },
-    );
-    expect(cc.stderr).toBe('');
-    const run = spawnSync(join(d, 'run'), { input: stdin(list), encoding: 'utf8' });
-    expect(run.status).toBe(0);
-    const got = run.stdout.trim().split(/\s+/).map(Number);
-    expect(relativeError(got, await expectedOf(c, list))).toBeLessThan(1e-12);
-  });
-
-  it('Python equals the JavaScript to 1e-12', async () => {
-    const d = writeAll(`py-${c.id}`, generate(c, 'python').files);
-    writeFileSync(join(d, 'run.py'), pyHarness(c, false));
-    const run = spawnSync('python3', ['run.py'], { cwd: d, input: stdin(list), encoding: 'utf8' });
-    expect(run.stderr).toBe('');
-    expect(relativeError(JSON.parse(run.stdout), await expectedOf(c, list))).toBeLessThan(1e-12);
-  });
-
-  it.skipIf(!hasCasadi && !process.env.CI)('CasADi equals the JavaScript to 1e-12', async () => {
-    const d = writeAll(`casadi-${c.id}`, generate(c, 'casadi').files);
-    writeFileSync(join(d, 'run.py'), pyHarness(c, true));
-    const run = spawnSync(PYTHON, ['run.py'], { cwd: d, input: stdin(list), encoding: 'utf8' });
-    expect(run.stderr).toBe('');
-    expect(relativeError(JSON.parse(run.stdout), await expectedOf(c, list))).toBeLessThan(1e-12);
-  });
-
-  it.skipIf(!hasOctave && !process.env.CI)('Octave equals the JavaScript to 1e-12', async () => {
-    const d = writeAll(`m-${c.id}`, generate(c, 'matlab').files);
-    writeFileSync(join(d, 'input.txt'), stdin(list));
-    const script = [
-      `nq = ${c.nq}; nv = ${c.nv};`,
-      `p = [${P(c)
-        .map((x) => x.toPrecision(17))
-        .join('; ')}];`,
-      'f = fopen("input.txt"); out = [];',
-      'while true',
-      '  l = fgetl(f); if ~ischar(l) || isempty(l), break; end',
-      "  v = str2num(l)';",
-      '  q = v(1:nq); qd = v(nq+1:nq+nv); tau = v(nq+nv+1:end);',
-      ...CONTACT_FUNCTION_NAMES.map((fn) => {
-        const outs = FN_OUTS(c)[fn]!.map(([o]) => `o_${o}`);
-        return `  [${outs.join(', ')}] = ${c.id}_${fn}(${[...FN_ARGS[fn], 'p'].join(', ')}); for m = {${outs.join(', ')}}, x = m{1}'; out = [out; x(:)]; end`;
-      }),
-      'end',
-      'printf("%.17g ", out);',
-    ].join('\n');
-    writeFileSync(join(d, 'contacts_harness.m'), script);
-    const run = spawnSync('octave', ['--no-gui', '--quiet', 'contacts_harness.m'], {
-      cwd: d,
-      encoding: 'utf8',
-    });
-    expect(run.status, run.stderr).toBe(0);
-    const got = run.stdout.trim().split(/\s+/).map(Number);
-    expect(relativeError(got, await expectedOf(c, list))).toBeLessThan(1e-12);
-  });
+  const h = harness(c);
+  itRunsInEveryLanguage(
+    h,
+    dir,
+    (lang) => generate(c, lang).files,
+    stdinOf(h, list as unknown as Record<string, number[]>[]),
+    () => expectedOf(c, list),
+  );
 });

@@ -6,7 +6,6 @@
  * terms off the closed pose) to 1e-9 on the examples and on a four-bar with a symbolic mass;
  * C, C++, Python, Octave and CasADi against the JavaScript to 1e-12.
  */
-import { spawnSync } from 'node:child_process';
 import { mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
@@ -29,14 +28,10 @@ import type { RobotModel } from '../../src/robot/types';
 import { relativeError } from '../helpers/compare';
 import { EXAMPLES_DIR } from '../helpers/paths';
 import { rng, uniform } from '../helpers/random';
-import { buildStrictC } from '../helpers/strict-c';
+import { itRunsInEveryLanguage, stdinOf, type Harness } from '../helpers/language-harness';
 
 const dir = mkdtempSync(join(tmpdir(), 'dynagen-loop-code-'));
 afterAll(() => rmSync(dir, { recursive: true, force: true }));
-const has = (cmd: string, ...args: string[]) => spawnSync(cmd, args).status === 0;
-const hasOctave = has('octave', '--version');
-const PYTHON = process.env.DYNAGEN_PYTHON ?? 'python3';
-const hasCasadi = spawnSync(PYTHON, ['-c', 'import casadi']).status === 0;
 
 const example = (f: string) =>
   JSON.parse(readFileSync(join(EXAMPLES_DIR, 'loops', f), 'utf8')) as Record<string, unknown> & {
@@ -181,148 +176,30 @@ describe.each(CASES)('the closed chain functions of $id in JavaScript', (c) => {
   });
 });
 
-const stdin = (list: State[]) =>
-  list.map((s) => [...s.q, ...s.qd, ...s.tau, ...s.gains].join(' ')).join('\n') + '\n';
-
-function cHarness(c: Case, cpp: boolean): string {
-  const n = c.chain.n;
-  const outs = FN_OUTS(c);
-  const call = (fn: (typeof LOOP_FUNCTION_NAMES)[number]) => {
-    const o = outs[fn]!;
-    const f = cpp ? `${c.id}::${fn}<double>` : `${c.id}_${fn}`;
-    return [
-      `    { double ${o.map(([x, size]) => `${x}[${size}]`).join(', ')};`,
-      `      ${f}(${[...FN_ARGS[fn], 'p', ...o.map(([x]) => x)].join(', ')});`,
-      ...o.map(([x, size]) => `      for (i = 0; i < ${size}; i++) printf("%.17g ", ${x}[i]);`),
-      '    }',
-    ].join('\n');
-  };
-  return `#include <stdio.h>
-#include "${c.id}.${cpp ? 'hpp' : 'h'}"
-int main(void) {
-  double q[${n}], qd[${n}], tau[${n}], gains[2], p[${Math.max(1, P(c).length)}] = {${
-    P(c)
-      .map((x) => x.toPrecision(17))
-      .join(', ') || '0'
-  }};
-  int i;
-  for (;;) {
-    for (i = 0; i < ${n}; i++) if (scanf("%lf", &q[i]) != 1) return 0;
-    for (i = 0; i < ${n}; i++) if (scanf("%lf", &qd[i]) != 1) return 1;
-    for (i = 0; i < ${n}; i++) if (scanf("%lf", &tau[i]) != 1) return 1;
-    for (i = 0; i < 2; i++) if (scanf("%lf", &gains[i]) != 1) return 1;
-${LOOP_FUNCTION_NAMES.map(call).join('\n')}
-    printf("\\n");
-  }
-}
-`;
-}
-
-const pyHarness = (c: Case, casadi: boolean) => {
-  const n = c.chain.n;
-  return [
-    'import sys, json',
-    ...(casadi ? ['import casadi as ca'] : []),
-    `import ${c.id} as r`,
-    `p = [${P(c)
-      .map((x) => x.toPrecision(17))
-      .join(', ')}]`,
-    'def flat(x):',
-    casadi
-      ? '    return [float(v) for v in ca.DM(x).full().flatten()]'
-      : '    return [v for row in x for v in row] if x and isinstance(x[0], list) else list(x)',
-    'out = []',
-    'for line in sys.stdin.read().split("\\n"):',
-    '    v = [float(x) for x in line.split()]',
-    '    if not v: continue',
-    `    n = ${n}`,
-    '    s = {"q": v[:n], "qd": v[n:2*n], "tau": v[2*n:3*n], "gains": v[3*n:]}',
-    ...LOOP_FUNCTION_NAMES.flatMap((fn) => [
-      `    res = r.${fn}(${[...FN_ARGS[fn].map((a) => `s["${a}"]`), 'p'].join(', ')})`,
-      `    for part in (${FN_OUTS(c)[fn]!.length === 1 ? '(res,)' : 'res'}): out.extend(flat(part))`,
-    ]),
-    'print(json.dumps(out))',
-  ].join('\n');
-};
+/** The harness: each state's q, q̇, τ, gains; every function, its outputs. */
+const harness = (c: Case): Harness => ({
+  id: c.id,
+  inputs: [
+    ['q', c.chain.n],
+    ['qd', c.chain.n],
+    ['tau', c.chain.n],
+    ['gains', 2],
+  ],
+  calls: LOOP_FUNCTION_NAMES.map((fn) => ({ fn, args: FN_ARGS[fn], outs: FN_OUTS(c)[fn]! })),
+  p: P(c),
+});
 
 describe.each(CASES.filter((c) => c.id !== 'palletizer'))(
   'the closed chain functions of $id in every language',
   (c) => {
     const list = states(c, 43);
-    it('C (gcc -Wall -Wextra -pedantic -Werror) equals the JavaScript to 1e-12', async () => {
-      const d = writeAll(`c-${c.id}`, generate(c, 'c').files);
-      writeFileSync(join(d, 'main.c'), cHarness(c, false));
-      expect(buildStrictC(d, `${c.id}.c`)).toBe('');
-      const run = spawnSync(join(d, 'run'), { input: stdin(list), encoding: 'utf8' });
-      expect(run.status).toBe(0);
-      const got = run.stdout.trim().split(/\s+/).map(Number);
-      expect(relativeError(got, await expectedOf(c, list))).toBeLessThan(1e-12);
-    });
-
-    it('C++ (templates on double, -Wall -Wextra -Werror) equals the JavaScript to 1e-12', async () => {
-      const d = writeAll(`cpp-${c.id}`, generate(c, 'cpp').files);
-      writeFileSync(join(d, 'main.cpp'), cHarness(c, true));
-      const cc = spawnSync(
-        'g++',
-        ['-std=c++17', '-O1', '-Wall', '-Wextra', '-Werror', '-o', 'run', 'main.cpp'],
-        { cwd: d, encoding: 'utf8' },
-      );
-      expect(cc.stderr).toBe('');
-      const run = spawnSync(join(d, 'run'), { input: stdin(list), encoding: 'utf8' });
-      expect(run.status).toBe(0);
-      const got = run.stdout.trim().split(/\s+/).map(Number);
-      expect(relativeError(got, await expectedOf(c, list))).toBeLessThan(1e-12);
-    });
-
-    it('Python equals the JavaScript to 1e-12', async () => {
-      const d = writeAll(`py-${c.id}`, generate(c, 'python').files);
-      writeFileSync(join(d, 'run.py'), pyHarness(c, false));
-      const run = spawnSync('python3', ['run.py'], {
-        cwd: d,
-        input: stdin(list),
-        encoding: 'utf8',
-      });
-      expect(run.stderr).toBe('');
-      expect(relativeError(JSON.parse(run.stdout), await expectedOf(c, list))).toBeLessThan(1e-12);
-    });
-
-    it.skipIf(!hasCasadi && !process.env.CI)('CasADi equals the JavaScript to 1e-12', async () => {
-      const d = writeAll(`casadi-${c.id}`, generate(c, 'casadi').files);
-      writeFileSync(join(d, 'run.py'), pyHarness(c, true));
-      const run = spawnSync(PYTHON, ['run.py'], { cwd: d, input: stdin(list), encoding: 'utf8' });
-      expect(run.stderr).toBe('');
-      expect(relativeError(JSON.parse(run.stdout), await expectedOf(c, list))).toBeLessThan(1e-12);
-    });
-
-    it.skipIf(!hasOctave && !process.env.CI)('Octave equals the JavaScript to 1e-12', async () => {
-      const n = c.chain.n;
-      const d = writeAll(`m-${c.id}`, generate(c, 'matlab').files);
-      writeFileSync(join(d, 'input.txt'), stdin(list));
-      const script = [
-        `n = ${n};`,
-        `p = [${P(c)
-          .map((x) => x.toPrecision(17))
-          .join('; ')}];`,
-        'f = fopen("input.txt"); out = [];',
-        'while true',
-        '  l = fgetl(f); if ~ischar(l) || isempty(l), break; end',
-        "  v = str2num(l)';",
-        '  q = v(1:n); qd = v(n+1:2*n); tau = v(2*n+1:3*n); gains = v(3*n+1:end);',
-        ...LOOP_FUNCTION_NAMES.map((fn) => {
-          const outs = FN_OUTS(c)[fn]!.map(([o]) => `o_${o}`);
-          return `  [${outs.join(', ')}] = ${c.id}_${fn}(${[...FN_ARGS[fn], 'p'].join(', ')}); for m = {${outs.join(', ')}}, x = m{1}'; out = [out; x(:)]; end`;
-        }),
-        'end',
-        'printf("%.17g ", out);',
-      ].join('\n');
-      writeFileSync(join(d, 'loops_harness.m'), script);
-      const run = spawnSync('octave', ['--no-gui', '--quiet', 'loops_harness.m'], {
-        cwd: d,
-        encoding: 'utf8',
-      });
-      expect(run.status, run.stderr).toBe(0);
-      const got = run.stdout.trim().split(/\s+/).map(Number);
-      expect(relativeError(got, await expectedOf(c, list))).toBeLessThan(1e-12);
-    });
+    const h = harness(c);
+    itRunsInEveryLanguage(
+      h,
+      dir,
+      (lang) => generate(c, lang).files,
+      stdinOf(h, list as unknown as Record<string, number[]>[]),
+      () => expectedOf(c, list),
+    );
   },
 );
