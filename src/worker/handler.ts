@@ -73,9 +73,9 @@ export function errorData(e: unknown): ErrorData {
 }
 
 /**
- * The robot of a request; one with closed loops is refused with a message naming `loops`
- * (the page's panels are written for open chains; a derivation of a robot with loops goes to
- * closedChainResult, whose simulation runs on the loops' kernels).
+ * The robot of a request; one with closed loops or contacts is refused with a message naming
+ * them (the Steps and Identify panels are written for open chains without contacts; a
+ * derivation goes to closedChainResult or derives the free robot, and codegen writes both).
  */
 function parseOpenRobot(raw: unknown): RobotModel {
   const robot = parseRobotOrThrow(raw);
@@ -91,7 +91,8 @@ export function handleRequest(
   const v = PROTOCOL_VERSION;
   if (req.type === 'codegen') {
     try {
-      const robot = parseOpenRobot(req.robot);
+      // (codegen writes a closed chain's and a robot's contacts' functions itself)
+      const robot = parseRobotOrThrow(req.robot);
       const t0 = performance.now();
       const code = generateCode(
         robot,
