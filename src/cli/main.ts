@@ -39,11 +39,11 @@ import { notePhysicalIssues, readJson, readRobot, withRobotFile } from './io';
 import { runCodegen } from './codegen';
 import { closedChainCoordinates, closedChainForCli, evalClosedChain } from './closed-chain';
 import { refuseConstraints } from '../robot/loop-support';
-import { closedChainModel } from '../numeric/closed-chain-model';
+import { closedChainModel, type ClosedChainModel } from '../numeric/closed-chain-model';
 import { instantiateClosedChainKernel } from '../numeric/closed-chain-kernel';
 import { closedChainSpec } from '../codegen/closed-chain-spec';
-import { loopError } from '../numeric/closed-chain';
-import { contactInverse, contactRowsAt, contactsOf } from '../numeric/contact-dynamics';
+import { loopError, type ClosedChain } from '../numeric/closed-chain';
+import { contactInverse, contactsOf } from '../numeric/contact-dynamics';
 import { contactModel } from '../numeric/contact-model';
 import { runExport } from './export';
 import { runExcite, runIdentify } from './identify';
@@ -499,14 +499,19 @@ function runSimulate(argv: readonly string[], io: Io): void {
         }),
       }
     : closed
-      ? // a closed chain: every joint's q (the tree's) and the loops' closure error at each frame
-        {
-          ...trajectory,
-          tree: trajectory.q.map((qa) => closed.treeConfiguration(qa)),
-          loopError: trajectory.q.map((qa) => loopError(chain!, closed.treeConfiguration(qa))),
-        }
+      ? closedChainFrames(trajectory, closed, chain!)
       : trajectory;
   io.out(JSON.stringify(withMomentum) + '\n');
+}
+
+/** A closed chain's trajectory with every joint's q (the tree's) and the loops' closure error. */
+function closedChainFrames<T extends { q: number[][] }>(
+  trajectory: T,
+  model: ClosedChainModel,
+  chain: ClosedChain,
+) {
+  const tree = trajectory.q.map((qa) => model.treeConfiguration(qa));
+  return { ...trajectory, tree, loopError: tree.map((q) => loopError(chain, q)) };
 }
 
 /**
@@ -686,7 +691,6 @@ function runEval(argv: readonly string[], io: Io): void {
     ? withCentroidal.map((r, k) => {
         const s = states[k]!;
         const inv = contactInverse(nr, contacts, s.q, s.qd!, s.qdd!, floating ? 6 : 0);
-        const { J } = contactRowsAt(nr, contacts, s.q);
         return {
           ...r,
           contacts: {
@@ -694,7 +698,7 @@ function runEval(argv: readonly string[], io: Io): void {
             tau: inv.tau,
             lambda: inv.lambda,
             unbalanced: inv.unbalanced,
-            Jc: J,
+            Jc: inv.J,
           },
         };
       })

@@ -18,12 +18,15 @@
  * Pinocchio's constraintDynamics.
  */
 import { constrainedSolve, dot } from './constrained-solve';
+import { coupledForces, coupledMatrix } from '../algorithms/coupled-dynamics';
+import type { Coupling } from '../model/coupling';
+import { numberField } from '../spatial/field';
 import {
   closedChainState,
   loopDriftAt,
   loopsAt,
   LoopClosureError,
-  velocityMap,
+  perSize,
   type ClosedChain,
 } from './closed-chain';
 import { luSolveTransposed } from './lu';
@@ -88,19 +91,20 @@ export function reducedDynamics(
   const Mw = M.map((row) => dot(row, s.qdd!)); // M w (w = q̈ at q̈_a = 0)
   const hTree = rnea(chain.robot, s.q, s.qd, zero, true);
   const GTree = rnea(chain.robot, s.q, zero, zero, true);
-  const MW = M.map((row) => Array.from({ length: na }, (_, i) => dotColumn(row, s.W, i)));
+  // Wᵀ M W, Wᵀ h: the products of a coupling q̇ = G ẏ with G = W (algorithms/coupled-dynamics.ts)
+  const c = velocityCoupling(s.W);
+  const Ma = coupledMatrix(numberField, c, M.flat());
   return {
     q: s.q,
     qd: s.qd,
     W: s.W,
-    M: Array.from({ length: na }, (_, a) =>
-      Array.from({ length: na }, (_, b) => columnDot(s.W, a, MW, b)),
-    ),
-    h: project(
-      s.W,
+    M: Array.from({ length: na }, (_, a) => Ma.slice(a * na, (a + 1) * na)),
+    h: coupledForces(
+      numberField,
+      c,
       hTree.map((x, i) => x + Mw[i]!),
     ),
-    G: project(s.W, GTree),
+    G: coupledForces(numberField, c, GTree),
   };
 }
 
@@ -126,36 +130,21 @@ export function closedChainInverse(
   const s = closedChainState(chain, qa, qda, qdda, guess);
   const f = frictionTorque(chain.robot, s.qd);
   const tree = rnea(chain.robot, s.q, s.qd, s.qdd!, true).map((t, i) => t + f[i]!);
-  const { factor } = velocityMap(chain, loopsAt(chain, s.q));
   // J_pᵀ λ = τ_p; the factor is of J_p with its linear rows per unit of size (D J_p)
   const scaled = luSolveTransposed(
-    factor,
+    s.factor,
     chain.passive.map((j) => tree[j]!),
   );
-  const lambda = scaled.map((x, i) => (chain.rows[i]!.row < 3 ? x / chain.scale : x));
-  return { tau: project(s.W, tree), lambda, q: s.q, qd: s.qd, qdd: s.qdd! };
+  return {
+    tau: coupledForces(numberField, velocityCoupling(s.W), tree),
+    lambda: scaled.map((x, i) => perSize(chain, i, x)),
+    q: s.q,
+    qd: s.qd,
+    qdd: s.qdd!,
+  };
 }
 
-/** Σ_k row[k] W[k][i] */
-function dotColumn(row: readonly number[], W: readonly (readonly number[])[], i: number): number {
-  let s = 0;
-  for (let k = 0; k < row.length; k++) s += row[k]! * W[k]![i]!;
-  return s;
-}
-
-/** Σ_k W[k][a] X[k][b] */
-function columnDot(
-  W: readonly (readonly number[])[],
-  a: number,
-  X: readonly (readonly number[])[],
-  b: number,
-): number {
-  let s = 0;
-  for (let k = 0; k < W.length; k++) s += W[k]![a]! * X[k]![b]!;
-  return s;
-}
-
-/** Wᵀ v */
-function project(W: readonly (readonly number[])[], v: readonly number[]): number[] {
-  return Array.from({ length: W[0]?.length ?? 0 }, (_, i) => dotColumn(v, W, i));
+/** W = ∂q/∂q_a as a coupling's G (q̇ = W q̇_a), for its projections Wᵀ τ and Wᵀ M W. */
+export function velocityCoupling(W: readonly (readonly number[])[]): Coupling {
+  return { n: W.length, m: W[0]?.length ?? 0, G: W, offset: new Array<number>(W.length).fill(0) };
 }

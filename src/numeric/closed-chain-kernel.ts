@@ -5,7 +5,7 @@
  * simulation and the page step with.
  */
 import type { RobotModel } from '../robot/types';
-import { LoopClosureError, type ClosedChain, type LoopEvaluator } from './closed-chain';
+import { closure, LoopClosureError, type ClosedChain, type LoopEvaluator } from './closed-chain';
 
 /** Plain data for a worker or the page: the functions' sources are numbers and indices only. */
 export interface ClosedChainKernelSpec {
@@ -90,13 +90,9 @@ export function instantiateClosedChainKernel(
         let position = 0;
         let angle = 0;
         chain.loops.forEach((l, k) => {
-          const s = starts[k]!;
-          position = Math.max(position, Math.hypot(phi[s]!, phi[s + 1]!, phi[s + 2]!));
-          if (l.type === '6D')
-            angle = Math.max(
-              angle,
-              Math.asin(Math.min(1, Math.hypot(phi[s + 3]!, phi[s + 4]!, phi[s + 5]!))),
-            );
+          const c = closure(l.type, phi, starts[k]!);
+          position = Math.max(position, c.position);
+          angle = Math.max(angle, c.angle);
         });
         return { position, angle };
       },

@@ -18,15 +18,19 @@
  * actuated joints' is the simulation's own.
  */
 import { choleskySolve } from './compiled-dynamics';
+import { coupledForces } from '../algorithms/coupled-dynamics';
+import { numberField } from '../spatial/field';
 import {
   assemble,
   closedChainOf,
+  closedChainState,
+  followingFactor,
   LoopClosureError,
-  passiveFactor,
+  perSize,
   solvePassive,
   type ClosedChain,
 } from './closed-chain';
-import { reducedDynamics, type ReducedDynamics } from './closed-chain-dynamics';
+import { reducedDynamics, velocityCoupling, type ReducedDynamics } from './closed-chain-dynamics';
 import {
   instantiateClosedChainKernel,
   type ClosedChainKernel,
@@ -72,8 +76,11 @@ export function closedChainModel(chain: ClosedChain, kernel?: ClosedChainKernel)
       return r;
     });
   /** h_a with the passive joints' friction, Wᵀ τ_f,p */
-  const bias = (r: ReducedDynamics): number[] =>
-    r.h.map((h, i) => chain.passive.reduce((s, j) => s + r.W[j]![i]! * friction(j, r.qd[j]!), h));
+  const bias = (r: ReducedDynamics): number[] => {
+    const f = r.qd.map((v, j) => (chain.active.includes(j) ? 0 : friction(j, v)));
+    const Wf = coupledForces(numberField, velocityCoupling(r.W), f);
+    return r.h.map((h, i) => h + Wf[i]!);
+  };
   // the kernel's route: the closed pose, J_p's factor and J_c there
   // (kept for the same q_a: the simulation asks for G, then q̈, at each stage)
   let pose: { qa: number[]; q: number[]; J: readonly (readonly number[])[]; f: LU } | undefined;
@@ -82,12 +89,7 @@ export function closedChainModel(chain: ClosedChain, kernel?: ClosedChainKernel)
     const q = assemble(chain, qa, last, kernel!.loops);
     last = q;
     const { J } = kernel!.loops.at(q, true);
-    const f = passiveFactor(chain, J);
-    if (!f)
-      throw new LoopClosureError(
-        'the mechanism is at a singular pose: the passive joints cannot follow the actuated ones',
-      );
-    return (pose = { qa: Array.from(qa), q, J, f });
+    return (pose = { qa: Array.from(qa), q, J, f: followingFactor(chain, J) });
   };
   const qd = new Float64Array(n);
   const tau = new Float64Array(n);
@@ -137,7 +139,7 @@ export function closedChainModel(chain: ClosedChain, kernel?: ClosedChainKernel)
         const y = luSolveTransposed(
           f,
           chain.passive.map((j) => G[j]!),
-        ).map((x, i) => (chain.rows[i]!.row < 3 ? x / chain.scale : x));
+        ).map((x, i) => perSize(chain, i, x));
         chain.active.forEach((j, i) => {
           out[i] = J.reduce((s, row, k) => s - row[j]! * y[k]!, G[j]!);
         });
@@ -153,7 +155,9 @@ export function closedChainModel(chain: ClosedChain, kernel?: ClosedChainKernel)
       }
     },
     energy(qa, qda) {
-      const r = reduced(qa, qda);
+      // (the pose and its velocities: the reduced equations are not needed)
+      const r = simulating(() => closedChainState(chain, qa, qda, undefined, last));
+      last = r.q;
       const M = massMatrixN(chain.robot, r.q);
       let kinetic = 0;
       M.forEach((row, i) => row.forEach((m, k) => (kinetic += 0.5 * r.qd[i]! * m * r.qd[k]!)));

@@ -80,6 +80,27 @@ export const ASSEMBLY_TOLERANCE = 1e-4;
 export const CLOSURE_TOLERANCE = 1e-15;
 export const CLOSURE_FAILURE = 1e-11;
 
+/**
+ * An imposed row's value per unit of the robot's size where the row is linear (a gap, m),
+ * as it is where it is angular: what J_p's factor, Newton's closure error and λ from that
+ * factor are measured in.
+ */
+export const perSize = (chain: Pick<ClosedChain, 'rows' | 'scale'>, i: number, x: number) =>
+  chain.rows[i]!.row < 3 ? x / chain.scale : x;
+
+/** A loop's closure in its residual's rows from `at`: gap (m) and, for 6D, turn (rad). */
+export function closure(
+  type: LoopOnTree<number>['type'],
+  e: ArrayLike<number>,
+  at = 0,
+): { position: number; angle: number } {
+  return {
+    position: Math.hypot(e[at]!, e[at + 1]!, e[at + 2]!),
+    angle:
+      type === '6D' ? Math.asin(Math.min(1, Math.hypot(e[at + 3]!, e[at + 4]!, e[at + 5]!))) : 0,
+  };
+}
+
 const rowName = (chain: Pick<ClosedChain, 'model' | 'loops'>, r: LoopRow) =>
   `loop "${chain.model.loops![r.loop]!.name}" row ${LOOP_ROWS[chain.loops[r.loop]!.type][r.row]}`;
 
@@ -112,9 +133,10 @@ export function closedChainOf(model: RobotModel, given?: NumericRobot): ClosedCh
   );
   // the loops must meet at q = 0
   loops.forEach((loop, k) => {
-    const e = loopResidual(numberField, kin0, loop);
-    const gap = Math.hypot(e[0]!, e[1]!, e[2]!);
-    const turn = loop.type === '6D' ? Math.asin(Math.min(1, Math.hypot(e[3]!, e[4]!, e[5]!))) : 0;
+    const { position: gap, angle: turn } = closure(
+      loop.type,
+      loopResidual(numberField, kin0, loop),
+    );
     if (gap > ASSEMBLY_TOLERANCE * scale || turn > ASSEMBLY_TOLERANCE) {
       const [f1, f2] = model.loops![k]!.frames;
       refuse(
@@ -131,7 +153,8 @@ export function closedChainOf(model: RobotModel, given?: NumericRobot): ClosedCh
     })),
   );
   const keep = independentRows(all.map((x) => x.J));
-  const rows = all.filter((_, i) => keep[i]).map((x) => x.at);
+  const kept = all.filter((_, i) => keep[i]);
+  const rows = kept.map((x) => x.at);
   const dropped = all.filter((_, i) => !keep[i]).map((x) => x.at);
   const notes: string[] = [];
   if (dropped.length > 0)
@@ -139,7 +162,7 @@ export function closedChainOf(model: RobotModel, given?: NumericRobot): ClosedCh
       `${dropped.map((r) => rowName({ model, loops }, r)).join(', ')}: implied by the other rows (a planar or spherical loop), not imposed twice`,
     );
   // as many rows as passive joints, and J_p invertible: q_a are the mechanism's coordinates
-  const Jp = rows.map((r) => passive.map((j) => all.find((x) => sameRow(x.at, r))!.J[j]!));
+  const Jp = kept.map((x) => passive.map((j) => x.J[j]!));
   const rowsHeld = independentRows(Jp);
   const colsHeld = independentRows(passive.map((_, c) => Jp.map((row) => row[c]!)));
   const over = rows.filter((_, i) => !rowsHeld[i]);
@@ -236,10 +259,6 @@ function closedFormNote(chain: ClosedChain, form: ClosedForm): string {
   return `the loops make the passive joints linear in the actuated ones (a parallelogram): ${relations.join(', ')}; solved in closed form`;
 }
 
-function sameRow(a: LoopRow, b: LoopRow): boolean {
-  return a.loop === b.loop && a.row === b.row;
-}
-
 function jointName(model: RobotModel, j: number): string {
   const name = model.links[j]!.name;
   return name ? `"${name}" (joint ${j + 1})` : `joint ${j + 1}`;
@@ -289,9 +308,7 @@ export function passiveFactor(chain: ClosedChain, J: readonly (readonly number[]
   const m = chain.passive.length;
   const Jp = new Float64Array(m * m);
   J.forEach((row, i) =>
-    chain.passive.forEach(
-      (j, c) => (Jp[i * m + c] = chain.rows[i]!.row < 3 ? row[j]! / chain.scale : row[j]!),
-    ),
+    chain.passive.forEach((j, c) => (Jp[i * m + c] = perSize(chain, i, row[j]!))),
   );
   return luFactor(Jp, m, 1e-10);
 }
@@ -300,7 +317,7 @@ export function passiveFactor(chain: ClosedChain, J: readonly (readonly number[]
 export function solvePassive(chain: ClosedChain, f: LU, b: readonly number[]): number[] {
   return luSolve(
     f,
-    b.map((x, i) => (chain.rows[i]!.row < 3 ? x / chain.scale : x)),
+    b.map((x, i) => perSize(chain, i, x)),
   );
 }
 
@@ -313,9 +330,9 @@ export function loopError(
   let position = 0;
   let angle = 0;
   at.residual.forEach((e, k) => {
-    position = Math.max(position, Math.hypot(e[0]!, e[1]!, e[2]!));
-    if (chain.loops[k]!.type === '6D')
-      angle = Math.max(angle, Math.asin(Math.min(1, Math.hypot(e[3]!, e[4]!, e[5]!))));
+    const c = closure(chain.loops[k]!.type, e);
+    position = Math.max(position, c.position);
+    angle = Math.max(angle, c.angle);
   });
   return { position, angle };
 }
@@ -402,7 +419,7 @@ function closeLoops(
   const q = Array.from(guess);
   chain.active.forEach((j, i) => (q[j] = qa[i]!));
   const size = (phi: readonly number[]) =>
-    Math.max(0, ...phi.map((x, i) => Math.abs(chain.rows[i]!.row < 3 ? x / chain.scale : x)));
+    Math.max(0, ...phi.map((x, i) => Math.abs(perSize(chain, i, x))));
   let phi = loops.at(q, false).phi;
   let err = size(phi);
   // Newton's method with J_p kept while it serves (the chord method: near the last pose it
@@ -452,13 +469,22 @@ function closeLoops(
   return q;
 }
 
-/** W = ∂q/∂q_a (n × n_a, rows by joint) at q, and J_p's factor. Throws LoopClosureError. */
-export function velocityMap(chain: ClosedChain, at: LoopsAt): { W: number[][]; factor: LU } {
-  const factor = passiveFactor(chain, at.J);
+/** J_p's factor at q; where it is singular, a LoopClosureError saying so. */
+export function followingFactor(chain: ClosedChain, J: readonly (readonly number[])[]): LU {
+  const factor = passiveFactor(chain, J);
   if (!factor)
     throw new LoopClosureError(
       'the mechanism is at a singular pose: the passive joints cannot follow the actuated ones',
     );
+  return factor;
+}
+
+/** W = ∂q/∂q_a (n × n_a, rows by joint) at q, and J_p's factor. Throws LoopClosureError. */
+export function velocityMap(
+  chain: ClosedChain,
+  at: { readonly J: readonly (readonly number[])[] },
+): { W: number[][]; factor: LU } {
+  const factor = followingFactor(chain, at.J);
   const W = Array.from({ length: chain.n }, () => new Array<number>(chain.active.length).fill(0));
   chain.active.forEach((j, i) => {
     W[j]![i] = 1;
@@ -479,15 +505,15 @@ export function closedChainState(
   qda: ArrayLike<number>,
   qdda?: ArrayLike<number>,
   guess?: ArrayLike<number>,
-): { q: number[]; qd: number[]; qdd?: number[]; W: number[][] } {
+): { q: number[]; qd: number[]; qdd?: number[]; W: number[][]; factor: LU } {
   const q = assemble(chain, qa, guess);
   const at = loopsAt(chain, q);
   const { W, factor } = velocityMap(chain, at);
   const qd = W.map((row) => row.reduce((s, w, i) => s + w * qda[i]!, 0));
-  if (!qdda) return { q, qd, W };
+  if (!qdda) return { q, qd, W, factor };
   // q̈ = W q̈_a + w, w's passive part −J_p⁻¹ γ
   const w = solvePassive(chain, factor, loopDriftAt(chain, at, qd));
   const qdd = W.map((row) => row.reduce((s, x, i) => s + x * qdda[i]!, 0));
   chain.passive.forEach((p, c) => (qdd[p] = qdd[p]! - w[c]!));
-  return { q, qd, qdd, W };
+  return { q, qd, qdd, W, factor };
 }

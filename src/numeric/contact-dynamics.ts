@@ -34,6 +34,7 @@ import { constrainedSolve, dot } from './constrained-solve';
 import { resolveFrame } from './frames';
 import { frictionTorque, linksOf, massMatrixN, rnea } from './newton-euler';
 import type { NumericRobot } from './numeric-robot';
+import { symmetricEigen } from './symmetric-eigenvalues';
 
 export interface Contact {
   readonly name: string;
@@ -151,7 +152,7 @@ export function contactInverse(
   v: ArrayLike<number>,
   vdot: ArrayLike<number>,
   unactuated: number,
-): { tau: number[]; lambda: number[]; unbalanced: number } {
+): { tau: number[]; lambda: number[]; unbalanced: number; J: number[][] } {
   const f = frictionTorque(robot, v);
   const tree = rnea(robot, Array.from(q), Array.from(v), Array.from(vdot), true).map(
     (t, i) => t + f[i]!,
@@ -168,7 +169,7 @@ export function contactInverse(
   }
   const tau = tree.map((t, i) => J.reduce((s, row, k) => s - row[i]! * lambda[k]!, t));
   const unbalanced = Math.max(0, ...tau.slice(0, unactuated).map(Math.abs));
-  return { tau, lambda, unbalanced };
+  return { tau, lambda, unbalanced, J };
 }
 
 /**
@@ -185,51 +186,17 @@ function leastNorm(A: readonly (readonly number[])[], b: readonly number[]): num
   return A.map((row) => dot(row, y));
 }
 
-/** G⁺ b for a symmetric positive semidefinite G, by its eigen-decomposition (Jacobi). */
+/** G⁺ b for a symmetric positive semidefinite G, by its eigen-decomposition. */
 function pseudoSolve(G: readonly (readonly number[])[], b: readonly number[]): number[] {
   const n = G.length;
-  const a = G.map((row) => [...row]);
-  const V = Array.from({ length: n }, (_, i) =>
-    Array.from({ length: n }, (_, j): number => (i === j ? 1 : 0)),
-  );
-  for (let sweep = 0; sweep < 60; sweep++) {
-    let off = 0;
-    for (let p = 0; p < n; p++) for (let q = p + 1; q < n; q++) off += a[p]![q]! ** 2;
-    if (off < 1e-30) break;
-    for (let p = 0; p < n; p++)
-      for (let q = p + 1; q < n; q++) {
-        if (Math.abs(a[p]![q]!) < 1e-300) continue;
-        const theta = (a[q]![q]! - a[p]![p]!) / (2 * a[p]![q]!);
-        const t = Math.sign(theta || 1) / (Math.abs(theta) + Math.sqrt(theta * theta + 1));
-        const c = 1 / Math.sqrt(t * t + 1);
-        const s = t * c;
-        for (let k = 0; k < n; k++) {
-          const akp = a[k]![p]!;
-          const akq = a[k]![q]!;
-          a[k]![p] = c * akp - s * akq;
-          a[k]![q] = s * akp + c * akq;
-        }
-        for (let k = 0; k < n; k++) {
-          const apk = a[p]![k]!;
-          const aqk = a[q]![k]!;
-          a[p]![k] = c * apk - s * aqk;
-          a[q]![k] = s * apk + c * aqk;
-        }
-        for (let k = 0; k < n; k++) {
-          const vkp = V[k]![p]!;
-          const vkq = V[k]![q]!;
-          V[k]![p] = c * vkp - s * vkq;
-          V[k]![q] = s * vkp + c * vkq;
-        }
-      }
-  }
-  const top = Math.max(0, ...a.map((row, i) => row[i]!));
+  const { values, vectors } = symmetricEigen(G.flat(), n);
+  const top = Math.max(0, ...values);
   const y = new Array<number>(n).fill(0);
-  for (let k = 0; k < n; k++) {
-    const e = a[k]![k]!;
-    if (!(e > 1e-12 * top)) continue;
-    const c = V.reduce((s, row, i) => s + row[k]! * b[i]!, 0) / e;
-    for (let i = 0; i < n; i++) y[i] = y[i]! + c * V[i]![k]!;
-  }
+  values.forEach((e, k) => {
+    if (!(e > 1e-12 * top)) return;
+    const v = vectors.subarray(k * n, (k + 1) * n);
+    const c = dot(Array.from(v), b) / e;
+    for (let i = 0; i < n; i++) y[i] = y[i]! + c * v[i]!;
+  });
   return y;
 }
