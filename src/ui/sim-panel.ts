@@ -55,8 +55,13 @@ export class SimPanel {
   private coupling: Coupling | undefined;
   /** a robot's loops (issue 33): it moves in its actuated joints, the loops closed by Newton */
   private chain: ClosedChain | undefined;
-  /** the tree's last assembled pose (the next one is solved from it) */
+  /** the tree's last assembled pose (the next one is solved from it), at the actuated q_a */
   private chainPose: readonly number[] | undefined;
+  private chainAt: Float64Array | undefined;
+  /** what the physics line says of the loops (written with the other text, not each frame) */
+  private loopNote = '';
+  /** what it says of the inertials (setModel) */
+  private physicsNote = '';
   /** a robot's contacts on its tree (issue 33), and their forces in the last state */
   private contacts: Contact[] | undefined;
   private contactForces: number[] | undefined;
@@ -317,10 +322,12 @@ export class SimPanel {
     }
     this.message('');
     const issues = physicalIssuesOfNumeric(this.robot);
-    this.els.physics.textContent =
+    this.physicsNote =
       issues.length === 0
         ? ''
         : `Its motion may be meaningless: ${issues.map((x) => x.message).join('; ')}.`;
+    this.els.physics.textContent = this.physicsNote;
+    this.loopNote = '';
     this.coupling = couplingOf(model);
     try {
       this.chain = closedChainOf(model);
@@ -335,6 +342,7 @@ export class SimPanel {
       return;
     }
     this.chainPose = this.chain?.reference;
+    this.chainAt = undefined;
     try {
       this.contacts = contactsOf(model);
     } catch {
@@ -431,13 +439,16 @@ export class SimPanel {
    */
   private closedPose(): readonly number[] {
     const chain = this.chain!;
+    // (asked for several times a frame: the view, the frame panel; solved once per q_a)
+    if (this.chainAt && this.chainAt.every((x, i) => x === this.q[i])) return this.chainPose!;
+    this.chainAt = Float64Array.from(this.q);
     try {
       this.chainPose = assemble(chain, this.q, this.chainPose ?? chain.reference);
       const e = loopError(chain, this.chainPose);
       this.setData('loopError', e.position.toExponential(2));
-      this.els.physics.textContent = `Loops closed to ${e.position.toExponential(1)} m${chain.loops.some((l) => l.type === '6D') ? ` and ${e.angle.toExponential(1)} rad` : ''}; the passive joints follow the actuated ones.`;
+      this.loopNote = `Loops closed to ${e.position.toExponential(1)} m${chain.loops.some((l) => l.type === '6D') ? ` and ${e.angle.toExponential(1)} rad` : ''}; the passive joints follow the actuated ones.`;
     } catch (err) {
-      this.els.physics.textContent = `The loops cannot close here: ${(err as Error).message}.`;
+      this.loopNote = `The loops cannot close here: ${(err as Error).message}.`;
     }
     return this.chainPose ?? chain.reference;
   }
@@ -453,11 +464,8 @@ export class SimPanel {
     let row = 0;
     let lift = 0;
     const arrows = contacts.map((c) => {
-      const T = pose.frames[floating ? c.frame.link : c.frame.link + 1]!;
-      const p = c.frame.placement.p;
-      const at = [0, 1, 2].map(
-        (r) => T[4 * r]! * p[0]! + T[4 * r + 1]! * p[1]! + T[4 * r + 2]! * p[2]! + T[4 * r + 3]!,
-      );
+      // (a floating tree's link 0 is the base, pose.frames[0]; a fixed one's link i is frame i + 1)
+      const at = framePoint(pose, floating ? c.frame.link : c.frame.link + 1, c.frame.placement.p);
       const force = f ? [f[row]!, f[row + 1]!, f[row + 2]!] : [0, 0, 0];
       lift += force[2]!;
       row += c.type === '3D' ? 3 : 6;
@@ -469,14 +477,10 @@ export class SimPanel {
 
   /** Each loop's two frames' origins in the drawn pose (T_0i for link i − 1, row-major). */
   private cutPoints(pose: ArmPose): [number[], number[]][] {
-    const at = (f: { link: number; placement: { p: readonly number[] } }) => {
-      const T = pose.frames[f.link + 1]!;
-      const p = f.placement.p;
-      return [0, 1, 2].map(
-        (r) => T[4 * r]! * p[0]! + T[4 * r + 1]! * p[1]! + T[4 * r + 2]! * p[2]! + T[4 * r + 3]!,
-      );
-    };
-    return this.chain!.loops.map((l) => [at(l.a), at(l.b)]);
+    return this.chain!.loops.map((l) => [
+      framePoint(pose, l.a.link + 1, l.a.placement.p),
+      framePoint(pose, l.b.link + 1, l.b.placement.p),
+    ]);
   }
 
   private buildSliders(model: RobotModel): void {
@@ -768,6 +772,8 @@ export class SimPanel {
 
   /** The readouts, time, T_0n and energy. */
   private updateText(): void {
+    if (this.chain)
+      this.els.physics.textContent = [this.physicsNote, this.loopNote].filter(Boolean).join(' ');
     this.readouts.forEach((o, i) => (o.textContent = this.q[this.at.q + i]!.toFixed(3)));
     const slow = this.playing && this.realTime < 0.8 * this.speed();
     this.els.time.textContent = `t = ${this.simT.toFixed(3)} s${slow ? ` (running at ${this.realTime.toFixed(2)}× real time)` : ''}`;
@@ -882,4 +888,12 @@ function isConservative(o: {
   coulomb: readonly number[];
 }): boolean {
   return o.torque === 'zero' && [...o.friction, ...o.coulomb].every((b) => b === 0);
+}
+
+/** A point fixed in frame `i` of the drawn pose (T_0i row-major), in base coordinates. */
+function framePoint(pose: ArmPose, i: number, p: readonly number[]): number[] {
+  const T = pose.frames[i]!;
+  return [0, 1, 2].map(
+    (r) => T[4 * r]! * p[0]! + T[4 * r + 1]! * p[1]! + T[4 * r + 2]! * p[2]! + T[4 * r + 3]!,
+  );
 }
